@@ -1,0 +1,46 @@
+# fogdesign: `make run` opens the editor, `make test` runs the whole suite.
+# Both set up what they need on first use (Debian packages, .venv) and are quick the second time.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+SCENE  ?= scenes/countryside.json
+DESIGN ?= scenes/default.json
+
+.PHONY: run test bench screenshots scenes clean
+
+$(VENV)/.stamp-base: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[gui]'
+	touch $@
+
+$(VENV)/.stamp-test: $(VENV)/.stamp-base
+	$(PY) -m pip install -q -e '.[gui,test]'
+	touch $@
+
+.stamp-system-run: scripts/system-deps.sh
+	bash scripts/system-deps.sh run
+	touch $@
+
+.stamp-system-test: scripts/system-deps.sh
+	bash scripts/system-deps.sh test
+	touch $@
+
+run: .stamp-system-run $(VENV)/.stamp-base
+	$(VENV)/bin/fogdesign edit $(DESIGN) --scene $(SCENE)
+
+test: .stamp-system-test $(VENV)/.stamp-test
+	xvfb-run -a -s "-screen 0 1920x1080x24" $(PY) -m pytest -q $(PYTEST_ARGS)
+
+bench: $(VENV)/.stamp-base
+	$(VENV)/bin/fogdesign bench
+
+screenshots: .stamp-system-test $(VENV)/.stamp-test
+	xvfb-run -a -s "-screen 0 1920x1080x24" $(PY) scripts/screenshots.py
+
+scenes: $(VENV)/.stamp-base
+	$(PY) scenes/build_scenes.py
+
+clean:
+	rm -rf $(VENV) .stamp-system-* .pytest_cache .hypothesis

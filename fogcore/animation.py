@@ -1,0 +1,107 @@
+"""Animation tracks: keyed values written into a design at time t.
+
+A track's ``target`` is a JSON Pointer (RFC 6901) into the design's JSON
+document, e.g. ``/terms/2/weight`` or ``/terms/0/control``; its keys hold
+values of the same shape as the target (a number or nested lists of numbers).
+Between keys a and b, with s = (t - t_a) / (t_b - t_a):
+``linear`` a + (b - a) s, ``smooth`` a + (b - a)(3 s^2 - 2 s^3), ``step`` a.
+Before the first key the first value holds, after the last the last. With
+``loop`` the tracks read t modulo ``duration`` (the wind keeps blowing).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+INTERPOLATIONS = ("linear", "step", "smooth")
+
+
+@dataclass(frozen=True)
+class Key:
+    """A value (float or nested tuple of floats) at time ``t`` seconds."""
+
+    t: float
+    value: object
+
+
+@dataclass(frozen=True)
+class Track:
+    target: str
+    keys: tuple[Key, ...]
+    interpolation: str = "linear"
+
+    def value_at(self, t: float):
+        """The track's value at time ``t`` as plain floats / nested lists."""
+        ts = [k.t for k in self.keys]
+        if t <= ts[0] or len(ts) == 1:
+            return _plain(self.keys[0].value)
+        if t >= ts[-1]:
+            return _plain(self.keys[-1].value)
+        i = int(np.searchsorted(ts, t, side="right")) - 1
+        a, b = self.keys[i], self.keys[i + 1]
+        if self.interpolation == "step":
+            return _plain(a.value)
+        s = (t - a.t) / (b.t - a.t)
+        if self.interpolation == "smooth":
+            s = s * s * (3.0 - 2.0 * s)
+        va, vb = np.asarray(a.value, dtype=np.float64), np.asarray(b.value, dtype=np.float64)
+        return _plain(va + (vb - va) * s)
+
+
+@dataclass(frozen=True)
+class Animation:
+    duration: float
+    loop: bool = False
+    tracks: tuple[Track, ...] = ()
+
+    def track_time(self, t: float) -> float:
+        """The time the tracks read at preview time ``t``."""
+        return float(t) % self.duration if self.loop else float(t)
+
+
+def _plain(value):
+    """Nested lists of Python floats from an array, tuple or float."""
+    return np.asarray(value, dtype=np.float64).tolist()
+
+
+# --- JSON Pointer (RFC 6901) on plain dict/list documents -------------------
+
+def pointer_tokens(pointer: str) -> list[str]:
+    """The reference tokens of ``pointer``; raises ValueError if it is malformed."""
+    if pointer == "":
+        return []
+    if not pointer.startswith("/"):
+        raise ValueError("a JSON Pointer starts with '/'")
+    return [tok.replace("~1", "/").replace("~0", "~") for tok in pointer[1:].split("/")]
+
+
+def _step(node, token: str, pointer: str):
+    if isinstance(node, dict):
+        if token not in node:
+            raise KeyError(token)
+        return token
+    if isinstance(node, list):
+        if not token.isdigit() or (len(token) > 1 and token[0] == "0") or int(token) >= len(node):
+            raise KeyError(token)
+        return int(token)
+    raise KeyError(token)
+
+
+def resolve(document, pointer: str):
+    """The value ``pointer`` names in ``document``; KeyError if it does not exist."""
+    node = document
+    for token in pointer_tokens(pointer):
+        node = node[_step(node, token, pointer)]
+    return node
+
+
+def assign(document, pointer: str, value) -> None:
+    """Replace the value ``pointer`` names in ``document`` (which must exist)."""
+    tokens = pointer_tokens(pointer)
+    if not tokens:
+        raise KeyError("")
+    node = document
+    for token in tokens[:-1]:
+        node = node[_step(node, token, pointer)]
+    node[_step(node, tokens[-1], pointer)] = value

@@ -1,0 +1,91 @@
+"""The ``fogdesign`` command line: one argparse entry point, a subcommand per task.
+
+Every subcommand turns bad input into one-line messages on stderr and exit
+status 1 (2 for bad usage), never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from collections import Counter
+
+from .errors import DesignError
+
+
+def _cmd_validate(args) -> int:
+    from . import io, validation
+
+    status = 0
+    for path in args.files:
+        try:
+            design = io.load(path)
+        except DesignError as error:
+            for problem in error.problems:
+                print(problem, file=sys.stderr)
+            status = 1
+            continue
+        warnings = validation.validate(design)
+        counts = Counter(t.type for t in design.terms)
+        kinds = ", ".join(f"{n} {k}" for k, n in counts.items()) or "no terms"
+        label = f" {design.name!r}" if design.name else ""
+        print(f"{path}: valid fog design{label}: {len(design.terms)} terms ({kinds}), "
+              f"{len(warnings)} warning{'s' if len(warnings) != 1 else ''}")
+        for warning in warnings:
+            print(f"{path}: warning: {warning}")
+    return status
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fogdesign",
+        description="Design, render and export non-homogeneous fog (Biri, Michelin and Arques 2002).")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    p = sub.add_parser("validate", help="check design files and report problems and warnings")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.set_defaults(run=_cmd_validate)
+    for register in _extensions():
+        register(sub)
+    return parser
+
+
+def _extensions():
+    """Subcommands contributed by the layers above the core (renderer, editor)."""
+    found = []
+    for module in ("fogcore.render.cli", "app.cli"):
+        try:
+            mod = __import__(module, fromlist=["register"])
+        except ModuleNotFoundError as error:
+            if error.name and module.startswith(error.name):
+                continue  # that layer is not written or not installed
+            raise
+        found.append(mod.register)
+    return found
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "run", None) is None:
+        # Plain `fogdesign` opens the editor, as `fogdesign edit` does.
+        args = parser.parse_args(["edit"]) if "edit" in _subcommands(parser) else None
+        if args is None:
+            parser.print_help()
+            return 0
+    try:
+        return args.run(args)
+    except DesignError as error:
+        for problem in error.problems:
+            print(problem, file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+def _subcommands(parser: argparse.ArgumentParser) -> set[str]:
+    for action in parser._subparsers._group_actions:  # argparse keeps them here
+        return set(action.choices)
+    return set()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,141 @@
+"""FogDesign: a whole fog, its evaluation and its blend with the scene.
+
+Everything is float64 numpy and vectorised over N points or N segments. The
+extinction at point x and time t is
+
+    K(x, t) = sum over enabled terms of rho_i(x - wind_i * D(t))
+
+with D(t) the wind displacement; the tracks of ``animation`` are applied
+first (:meth:`FogDesign.at`). Lengths are scene units, times seconds,
+extinction 1/length, optical depth dimensionless.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .animation import Animation
+from .terms import Term, Vec3
+from .wind import Wind
+
+DEFAULT_FOG_COLOR: Vec3 = (0.75, 0.77, 0.8)
+
+
+@dataclass(frozen=True)
+class Inscattering:
+    """``C_fog(u) = fog_color + strength * color * max(0, u . sun)^exponent``."""
+
+    color: Vec3 = (1.0, 0.9, 0.7)
+    strength: float = 0.5
+    exponent: float = 8.0
+
+
+@dataclass(frozen=True)
+class FogDesign:
+    """An immutable fog design (edit with :func:`dataclasses.replace`).
+
+    Field meanings are those of the fog design file, version 1.
+    ``extra`` keeps top-level fields this version does not know.
+    """
+
+    terms: tuple[Term, ...] = ()
+    name: str = ""
+    fog_color: Vec3 = DEFAULT_FOG_COLOR
+    max_distance: float = 1000.0
+    sky_distance: float | None = None
+    start_distance: float = 0.0
+    max_opacity: float = 1.0
+    inscattering: Inscattering | None = None
+    wind: Wind = field(default_factory=Wind)
+    animation: Animation | None = None
+    extra: tuple[tuple[str, object], ...] = field(default=(), repr=False)
+
+    # --- time ----------------------------------------------------------------
+
+    def at(self, t: float) -> "FogDesign":
+        """The still design at time ``t`` (seconds): the tracks' values written in,
+        ``animation`` None.
+
+        The wind is not applied here: it is a translation that
+        :meth:`density` and :meth:`optical_depth` apply per term.
+        """
+        if self.animation is None or not self.animation.tracks:
+            return self
+        from . import io
+        from .animation import assign
+
+        document = io.to_dict(self, complete=True)
+        del document["animation"]
+        tt = self.animation.track_time(t)
+        for track in self.animation.tracks:
+            assign(document, track.target, track.value_at(tt))
+        return io.from_dict(document, source="<animated design>")
+
+    def wind_displacement(self, t: float) -> np.ndarray:
+        """D(t) (3,) in scene units."""
+        return self.wind.displacement(t)
+
+    def _enabled_shifted(self, t: float):
+        """Pairs (term, shift) of the design at time t: evaluate rho at x - shift."""
+        design = self.at(t)
+        displacement = design.wind.displacement(t)
+        return [(term, term.wind * displacement) for term in design.terms if term.enabled]
+
+    # --- evaluation ----------------------------------------------------------
+
+    def density(self, points, t: float = 0.0) -> np.ndarray:
+        """K(x, t) (N,) in 1/length at ``points`` (N, 3)."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        total = np.zeros(len(points))
+        for term, shift in self._enabled_shifted(t):
+            total += term.density(points - shift)
+        return total
+
+    def optical_depth(self, origins, ends, t: float = 0.0) -> np.ndarray:
+        """tau (N,): the exact integral of K along each segment origin -> end."""
+        origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
+        ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
+        origins, ends = np.broadcast_arrays(origins, ends)
+        total = np.zeros(len(origins))
+        for term, shift in self._enabled_shifted(t):
+            total += term.optical_depth(origins - shift, ends - shift)
+        return total
+
+    def transmittance(self, origins, ends, t: float = 0.0) -> np.ndarray:
+        """f (N,) from each eye ``origins`` to each seen point ``ends``.
+
+        The integral starts ``start_distance`` along the ray (nothing if the
+        point is nearer), f = exp(-max(tau, 0)), f = 0 beyond ``max_distance``,
+        and f >= 1 - ``max_opacity``.
+        """
+        origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
+        ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
+        origins, ends = np.broadcast_arrays(origins, ends)
+        delta = ends - origins
+        length = np.linalg.norm(delta, axis=1)
+        start = np.minimum(self.start_distance, length)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            u = np.where(length[:, None] > 0, delta / np.where(length > 0, length, 1.0)[:, None], 0.0)
+        tau = self.optical_depth(origins + start[:, None] * u, ends, t)
+        f = np.exp(-np.maximum(tau, 0.0))
+        f = np.where(length > self.max_distance, 0.0, f)
+        return np.maximum(f, 1.0 - self.max_opacity)
+
+    def fog_color_along(self, directions, sun=None) -> np.ndarray:
+        """C_fog(u) (N, 3) for unit view directions (N, 3); ``sun`` points towards the sun."""
+        directions = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
+        color = np.broadcast_to(np.array(self.fog_color, dtype=np.float64), directions.shape).copy()
+        if self.inscattering is not None and sun is not None:
+            sun = np.asarray(sun, dtype=np.float64)
+            sun = sun / np.linalg.norm(sun)
+            cos = np.maximum(directions @ sun, 0.0)
+            glow = self.inscattering.strength * cos ** self.inscattering.exponent
+            color += glow[:, None] * np.array(self.inscattering.color)
+        return color
+
+    def blend(self, scene_colors, f, directions, sun=None) -> np.ndarray:
+        """C = f C_in + (1 - f) C_fog(u), linear RGB (N, 3)."""
+        scene_colors = np.asarray(scene_colors, dtype=np.float64).reshape(-1, 3)
+        f = np.asarray(f, dtype=np.float64).reshape(-1, 1)
+        return f * scene_colors + (1.0 - f) * self.fog_color_along(directions, sun)

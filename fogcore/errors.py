@@ -1,0 +1,21 @@
+"""The one exception type for invalid designs."""
+from __future__ import annotations
+
+
+class DesignError(ValueError):
+    """An invalid fog design.
+
+    ``problems`` lists every problem found, each a one-line message of the form
+    ``FILE: /json/pointer: what is wrong; what is allowed``. ``str(error)`` is
+    the first of them (with a count of the others), so that a plain
+    ``print(error)`` is one readable line.
+    """
+
+    def __init__(self, problems: list[str] | str):
+        if isinstance(problems, str):
+            problems = [problems]
+        self.problems = list(problems)
+        text = self.problems[0] if self.problems else "invalid fog design"
+        if len(self.problems) > 1:
+            text += f" (and {len(self.problems) - 1} more problem{'s' if len(self.problems) > 2 else ''})"
+        super().__init__(text)

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages fogdesign needs that are missing, and nothing else.
+#   scripts/system-deps.sh run    what the editor needs on a desktop (Qt's xcb libraries, Mesa)
+#   scripts/system-deps.sh test   that plus Xvfb, for the test suite on a machine with no display
+# Safe to run again: it asks dpkg first and calls apt-get only for what is missing.
+set -euo pipefail
+
+mode=${1:-test}
+packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1
+          libxcb-icccm4 libxcb-image0 libxcb-keysyms1 libxcb-randr0 libxcb-render-util0
+          libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxkbcommon-x11-0 libxcb-cursor0
+          libfontconfig1 libdbus-1-3)
+if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
+if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
+
+if ! command -v dpkg-query >/dev/null; then
+  echo "system-deps: not a Debian system; install the equivalents of: ${packages[*]}" >&2
+  exit 0
+fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "system-deps: installing ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then sudo=""; elif command -v sudo >/dev/null; then sudo="sudo"; else
+  echo "system-deps: need root to install: ${missing[*]} (run: apt-get install ${missing[*]})" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,292 @@
+"""The design file: round trips, every refusal with its JSON path, atomic save, the schema."""
+import json
+import os
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+import fogcore
+from fogcore import io
+
+ROOT = Path(__file__).resolve().parents[2]
+
+FULL = {
+    "format": "fogdesign", "version": 1, "name": "everything",
+    "fog_color": [0.8, 0.82, 0.85], "max_distance": 400.0, "sky_distance": 350.0,
+    "start_distance": 2.0, "max_opacity": 0.95,
+    "inscattering": {"color": [1.0, 0.9, 0.7], "strength": 0.6, "exponent": 12.0},
+    "wind": {"velocity": [1.0, 0.0, 0.5], "keys": [{"t": 0, "velocity": [1, 0, 0]}, {"t": 4, "velocity": [0, 0, 2]}]},
+    "animation": {"duration": 8.0, "loop": True, "tracks": [
+        {"target": "/terms/0/weight", "interpolation": "smooth", "keys": [{"t": 0, "value": 0.01}, {"t": 4, "value": 0.02}]},
+        {"target": "/terms/3/control", "interpolation": "linear",
+         "keys": [{"t": 0, "value": [0.8, 0.1, 0.8]}, {"t": 8, "value": [0.2, 1.0, 0.2]}]},
+        {"target": "/fog_color", "interpolation": "step", "keys": [{"t": 0, "value": [0.8, 0.8, 0.8]}]},
+    ]},
+    "terms": [
+        {"type": "constant", "weight": 0.01},
+        {"type": "cosine", "weight": 0.003, "direction": [1, 0, 1], "wavelength": 60.0, "phase": 0.5, "name": "wave"},
+        {"type": "cosine", "weight": 0.002, "direction": [0, 1, 0], "wavelength": 20.0, "enabled": False},
+        {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 40.0, "control": [0.8, 0.1, 0.8]},
+        {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0], [0, 0, 1]], "half_width": [30.0, 20.0],
+         "offset": [1.0, -2.0], "control": [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6]], "tiling": "none"},
+        {"type": "point", "weight": 0.05, "center": [10, 2, -5], "c": 1.0, "d": 0.05, "wind": 0.0},
+        {"type": "line", "weight": 0.02, "point": [0, 0, 0], "direction": [0, 1, 0], "c": 1.0, "d": 0.1},
+        {"type": "line", "weight": 0.02, "point": [5, 0, 0], "direction": [1, 0, 0], "length": 10.0, "c": 1.0, "d": 0.1},
+        {"type": "sphere", "weight": -0.01, "center": [0, 5, 0], "radius": 3.0, "c": 2.0, "d": 0.5},
+        {"type": "height", "weight": 0.02, "base": 0.0, "falloff": 0.15, "wind": 0.5},
+        {"type": "gaussian", "weight": 0.04, "center": [3, 1, 2], "sigma": 4.0},
+    ],
+}
+
+
+def bundled_designs():
+    found = []
+    for path in sorted((ROOT / "scenes").glob("*.json")):
+        try:
+            if json.loads(path.read_text()).get("format") == "fogdesign":
+                found.append(path)
+        except json.JSONDecodeError:
+            found.append(path)  # a broken bundled file must fail the tests below
+    return found
+
+
+def problems_of(document, source="t.json"):
+    with pytest.raises(fogcore.DesignError) as info:
+        fogcore.from_dict(document, source)
+    assert isinstance(info.value, ValueError)
+    return info.value.problems
+
+
+def with_term(term, **top):
+    return {"format": "fogdesign", "version": 1, "terms": [term], **top}
+
+
+def test_full_design_round_trips_exactly():
+    design = fogcore.from_dict(FULL)
+    text = fogcore.dumps(design)
+    again = fogcore.loads(text)
+    assert again == design
+    assert fogcore.dumps(again) == text
+
+
+def test_fields_read_as_written():
+    design = fogcore.from_dict(FULL)
+    assert design.sky_distance == 350.0 and design.max_opacity == 0.95
+    cosine = design.terms[1]
+    assert cosine.name == "wave" and cosine.phase == 0.5
+    assert cosine.direction == pytest.approx((2 ** -0.5, 0.0, 2 ** -0.5))
+    poly2 = design.terms[4]
+    assert poly2.half_width == (30.0, 20.0) and poly2.offset == (1.0, -2.0) and poly2.tiling == "none"
+    assert poly2.control_array.shape == (3, 2)
+    assert design.terms[7].length == 10.0 and design.terms[6].length is None
+    assert design.terms[2].enabled is False and design.terms[9].wind == 0.5
+
+
+def test_defaults_follow_the_format():
+    design = fogcore.loads('{"format": "fogdesign", "version": 1, "terms": []}')
+    assert design.fog_color == (0.75, 0.77, 0.8)
+    assert design.max_distance == 1000 and design.sky_distance is None
+    assert design.start_distance == 0 and design.max_opacity == 1 and design.inscattering is None
+    assert design.wind.is_calm and design.animation is None
+
+
+def test_unknown_fields_survive_a_round_trip():
+    doc = json.loads(json.dumps(FULL))
+    doc["x_studio"] = {"owner": "ana", "tags": [1, 2]}
+    doc["terms"][0]["x_note"] = "keep me"
+    design = fogcore.from_dict(doc)
+    saved = json.loads(fogcore.dumps(design))
+    assert saved["x_studio"] == {"owner": "ana", "tags": [1, 2]}
+    assert saved["terms"][0]["x_note"] == "keep me"
+    warnings = [str(w) for w in fogcore.validate(design)]
+    assert any("/x_studio" in w for w in warnings) and any("/terms/0/x_note" in w for w in warnings)
+
+
+def test_misspelt_field_gets_a_hint():
+    design = fogcore.from_dict(with_term({"type": "cosine", "weight": 0.1, "direction": [1, 0, 0],
+                                          "wavelength": 5.0, "phse": 1.0}))
+    assert any("did you mean 'phase'" in str(w) for w in fogcore.validate(design))
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("not json", "not JSON"),
+    ("[1, 2]", "must hold a JSON object"),
+    ('{"format": "fog", "version": 1, "terms": []}', "/format"),
+    ('{"version": 1, "terms": []}', "/format"),
+    ('{"format": "fogdesign", "version": 2, "terms": []}', "newer"),
+    ('{"format": "fogdesign", "version": "1", "terms": []}', "/version"),
+    ('{"format": "fogdesign", "version": 1}', "/terms: missing"),
+    ('{"format": "fogdesign", "version": 1, "terms": {}}', "/terms"),
+    ("[" * 100000 + "]" * 100000, "nested too deeply"),
+])
+def test_refusals_of_the_whole_file(text, fragment):
+    with pytest.raises(fogcore.DesignError) as info:
+        fogcore.loads(text, "bad.json")
+    message = str(info.value)
+    assert message.startswith("bad.json") and fragment in message and "\n" not in message
+
+
+CASES = {
+    "unknown type": ({"type": "blob", "weight": 1}, "/terms/0/type"),
+    "missing weight": ({"type": "constant"}, "/terms/0/weight: missing"),
+    "string weight": ({"type": "constant", "weight": "1"}, "/terms/0/weight"),
+    "bool weight": ({"type": "constant", "weight": True}, "/terms/0/weight"),
+    "nan": ({"type": "constant", "weight": float("nan")}, "/terms/0/weight: nan"),
+    "inf": ({"type": "constant", "weight": float("inf")}, "/terms/0/weight: inf"),
+    "huge int": ({"type": "constant", "weight": 10 ** 400}, "/terms/0/weight: the number is too large"),
+    "negative wind": ({"type": "constant", "weight": 1, "wind": -1}, "/terms/0/wind"),
+    "enabled not bool": ({"type": "constant", "weight": 1, "enabled": 1}, "/terms/0/enabled"),
+    "zero wavelength": ({"type": "cosine", "weight": 1, "direction": [1, 0, 0], "wavelength": 0}, "/terms/0/wavelength"),
+    "zero direction": ({"type": "cosine", "weight": 1, "direction": [0, 0, 0], "wavelength": 1}, "/terms/0/direction"),
+    "short direction": ({"type": "cosine", "weight": 1, "direction": [0, 1], "wavelength": 1}, "/terms/0/direction"),
+    "zero c": ({"type": "point", "weight": 1, "center": [0, 0, 0], "c": 0, "d": 1}, "/terms/0/c"),
+    "negative d": ({"type": "point", "weight": 1, "center": [0, 0, 0], "c": 1, "d": -1}, "/terms/0/d"),
+    "missing center": ({"type": "point", "weight": 1, "c": 1, "d": 1}, "/terms/0/center: missing"),
+    "zero radius": ({"type": "sphere", "weight": 1, "center": [0, 0, 0], "radius": 0, "c": 1, "d": 1}, "/terms/0/radius"),
+    "zero sigma": ({"type": "gaussian", "weight": 1, "center": [0, 0, 0], "sigma": 0}, "/terms/0/sigma"),
+    "zero length": ({"type": "line", "weight": 1, "point": [0, 0, 0], "direction": [1, 0, 0], "length": 0,
+                     "c": 1, "d": 1}, "/terms/0/length"),
+    "negative falloff": ({"type": "height", "weight": 1, "base": 0, "falloff": -1}, "/terms/0/falloff"),
+    "zero half width": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0]], "half_width": 0,
+                         "control": [1, 1]}, "/terms/0/half_width"),
+    "half width per axis": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0]], "half_width": [1, 2],
+                             "control": [1, 1]}, "/terms/0/half_width"),
+    "four axes": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0]] * 4, "half_width": 1,
+                   "control": [1]}, "/terms/0/axes"),
+    "ragged grid": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0], [0, 0, 1]], "half_width": 1,
+                     "control": [[1, 2], [3]]}, "ragged"),
+    "wrong depth": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0], [0, 0, 1]], "half_width": 1,
+                     "control": [1, 2]}, "/terms/0/control/0"),
+    "oversized grid": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0]], "half_width": 1,
+                        "control": [1] * 18}, "degree at most 16"),
+    "bad tiling": ({"type": "polynomial", "weight": 1, "axes": [[1, 0, 0]], "half_width": 1, "control": [1],
+                    "tiling": "mirror"}, "/terms/0/tiling"),
+    "term not object": (3, "/terms/0"),
+}
+
+
+@pytest.mark.parametrize("term, fragment", CASES.values(), ids=CASES.keys())
+def test_term_refusals_name_the_place(term, fragment):
+    problems = problems_of(with_term(term))
+    assert any(p.startswith("t.json: ") and fragment in p for p in problems), problems
+    assert all("\n" not in p for p in problems)
+
+
+TOP_CASES = {
+    "fog colour out of range": ({"fog_color": [1.2, 0, 0]}, "/fog_color/0"),
+    "max distance zero": ({"max_distance": 0}, "/max_distance"),
+    "sky distance negative": ({"sky_distance": -1}, "/sky_distance"),
+    "opacity above one": ({"max_opacity": 1.5}, "/max_opacity"),
+    "inscattering exponent": ({"inscattering": {"color": [1, 1, 1], "strength": 1, "exponent": 0}},
+                              "/inscattering/exponent"),
+    "inscattering unknown": ({"inscattering": {"colour": [1, 1, 1]}}, "/inscattering/colour"),
+    "wind velocity": ({"wind": {"velocity": [1, 0]}}, "/wind/velocity"),
+    "wind keys order": ({"wind": {"keys": [{"t": 1, "velocity": [0, 0, 0]}, {"t": 1, "velocity": [1, 0, 0]}]}},
+                        "/wind/keys/1/t"),
+    "animation target missing": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/terms/5/weight", "keys": [{"t": 0, "value": 1}]}]}}, "/animation/tracks/0/target"),
+    "animation target not a pointer": ({"animation": {"duration": 1, "tracks": [
+        {"target": "terms/0/weight", "keys": [{"t": 0, "value": 1}]}]}}, "/animation/tracks/0/target"),
+    "animation of the wind": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/wind", "keys": [{"t": 0, "value": 1}]}]}, "wind": {"velocity": [1, 0, 0]}}, "cannot be animated"),
+    "animation value shape": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/fog_color", "keys": [{"t": 0, "value": [1, 1]}]}]}}, "/animation/tracks/0/keys/0/value"),
+    "animation value refused": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/terms/0/weight", "keys": [{"t": 0, "value": 1}]},
+        {"target": "/max_opacity", "keys": [{"t": 0, "value": 1}, {"t": 1, "value": 3}]}]}},
+        "/animation/tracks/1/keys/1/value"),
+    "animation duration": ({"animation": {"duration": 0, "tracks": []}}, "/animation/duration"),
+    "animation interpolation": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/terms/0/weight", "interpolation": "cubic", "keys": [{"t": 0, "value": 1}]}]}},
+        "/animation/tracks/0/interpolation"),
+    "name too long": ({"name": "x" * 2000}, "/name"),
+}
+
+
+@pytest.mark.parametrize("top, fragment", TOP_CASES.values(), ids=TOP_CASES.keys())
+def test_design_refusals_name_the_place(top, fragment):
+    problems = problems_of(with_term({"type": "constant", "weight": 0.01}, **top))
+    assert any(fragment in p for p in problems), problems
+
+
+def test_every_problem_is_reported_not_only_the_first():
+    doc = with_term({"type": "cosine", "weight": "x", "direction": [0, 0, 0], "wavelength": -1})
+    problems = problems_of(doc)
+    assert len(problems) == 3
+    assert "(and 2 more problems)" in str(fogcore.DesignError(problems))
+
+
+def test_size_limits():
+    terms = [{"type": "constant", "weight": 0.001}] * (io.MAX_TERMS + 1)
+    assert any("at most 256" in p for p in problems_of({"format": "fogdesign", "version": 1, "terms": terms}))
+    with pytest.raises(fogcore.DesignError, match="at most"):
+        fogcore.loads(b" " * (io.MAX_FILE_BYTES + 1), "big.json")
+
+
+def test_load_errors_name_the_file(tmp_path):
+    with pytest.raises(fogcore.DesignError, match="no such file"):
+        fogcore.load(tmp_path / "missing.json")
+    with pytest.raises(fogcore.DesignError, match="is a folder"):
+        fogcore.load(tmp_path)
+    bad = tmp_path / "latin1.json"
+    bad.write_bytes(b'{"name": "\xe9"}')
+    with pytest.raises(fogcore.DesignError, match="latin1.json: /: not UTF-8"):
+        fogcore.load(bad)
+
+
+def test_save_then_load_is_identity(tmp_path):
+    design = fogcore.from_dict(FULL)
+    path = tmp_path / "d.json"
+    fogcore.save(design, path)
+    assert fogcore.load(path) == design
+    assert path.read_text() == fogcore.dumps(design)
+    assert [p.name for p in tmp_path.iterdir()] == ["d.json"]
+
+
+def test_failed_save_leaves_the_old_file(tmp_path, monkeypatch):
+    path = tmp_path / "d.json"
+    old = fogcore.from_dict(with_term({"type": "constant", "weight": 0.01}))
+    fogcore.save(old, path)
+    before = path.read_bytes()
+
+    def broken_fsync(fd):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", broken_fsync)
+    with pytest.raises(OSError):
+        fogcore.save(fogcore.from_dict(FULL), path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["d.json"]  # no temp file left behind
+
+
+def test_save_keeps_the_file_mode(tmp_path):
+    path = tmp_path / "d.json"
+    path.write_text("{}")
+    os.chmod(path, 0o600)
+    fogcore.save(fogcore.from_dict(FULL), path)
+    assert path.stat().st_mode & 0o777 == 0o600
+
+
+def test_schema_is_valid_and_accepts_what_the_loader_accepts():
+    schema = io.schema()
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.validate(FULL, schema)
+    jsonschema.validate(json.loads(fogcore.dumps(fogcore.from_dict(FULL))), schema)
+
+
+@pytest.mark.parametrize("term", [CASES[k][0] for k in ("unknown type", "zero wavelength", "zero c", "four axes")])
+def test_schema_refuses_what_the_loader_refuses(term):
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(with_term(term), io.schema())
+
+
+def test_bundled_designs_exist_and_match_the_schema():
+    paths = bundled_designs()
+    assert len(paths) >= 4, "the paper-figure designs and the default design ship in scenes/"
+    schema = io.schema()
+    for path in paths:
+        document = json.loads(path.read_text())
+        jsonschema.validate(document, schema)
+        design = fogcore.load(path)
+        assert fogcore.loads(fogcore.dumps(design)) == design
