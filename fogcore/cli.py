@@ -6,6 +6,7 @@ status 1 (2 for bad usage), never a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections import Counter
 
@@ -79,6 +80,12 @@ def main(argv=None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except Exception as error:  # a bug: say so in one line; FOGDESIGN_DEBUG=1 shows the traceback
+        if os.environ.get("FOGDESIGN_DEBUG"):
+            raise
+        print(f"fogdesign: internal error: {type(error).__name__}: {error} "
+              "(please report it; FOGDESIGN_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return 3
 
 
 def _subcommands(parser: argparse.ArgumentParser) -> set[str]:

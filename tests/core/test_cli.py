@@ -1,0 +1,57 @@
+"""`fogdesign validate`: exit codes, one line per problem, never a traceback."""
+import json
+import subprocess
+import sys
+
+from samples import FULL
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "fogcore.cli", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_valid_design_prints_a_summary(tmp_path):
+    path = tmp_path / "good.json"
+    path.write_text(json.dumps(FULL))
+    result = run("validate", str(path))
+    assert result.returncode == 0, result.stderr
+    assert f"{path}: valid fog design 'everything': 11 terms" in result.stdout
+    assert "cosine" in result.stdout and result.stderr == ""
+
+
+def test_invalid_design_exits_1_with_one_line_per_problem(tmp_path):
+    bad = dict(FULL, terms=[{"type": "cosine", "weight": 1, "direction": [0, 0, 0], "wavelength": -2}])
+    bad.pop("animation")
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(bad))
+    result = run("validate", str(path))
+    assert result.returncode == 1
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith(f"{path}: /terms/0/") for line in lines)
+    assert "Traceback" not in result.stderr
+
+
+def test_several_files_and_a_missing_one(tmp_path):
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps(FULL))
+    result = run("validate", str(good), str(tmp_path / "nope.json"), str(tmp_path))
+    assert result.returncode == 1
+    assert "valid fog design" in result.stdout
+    assert "nope.json: no such file" in result.stderr and "is a folder" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_warnings_are_printed_but_do_not_fail(tmp_path):
+    doc = {"format": "fogdesign", "version": 1, "terms": [
+        {"type": "cosine", "weight": 0.02, "direction": [1, 0, 0], "wavelength": 50.0},
+        {"type": "polynomial", "weight": 0.01, "axes": [[0, 0, 1]], "half_width": 10, "control": [1.0, 0.0]}]}
+    path = tmp_path / "warn.json"
+    path.write_text(json.dumps(doc))
+    result = run("validate", str(path))
+    assert result.returncode == 0
+    assert "2 warnings" in result.stdout
+    assert "negative" in result.stdout and "do not meet" in result.stdout
+
+
+def test_usage_error_exits_2():
+    assert run("validate").returncode == 2

@@ -1,0 +1,74 @@
+"""The design's transmittance and blend, exactly as the format defines them."""
+import numpy as np
+import pytest
+
+import fogcore
+from fogcore import Constant, FogDesign, Gaussian, Inscattering
+
+EYE = np.zeros((1, 3))
+
+
+def const(k, **kw):
+    return FogDesign(terms=(Constant(weight=k),), **kw)
+
+
+def test_constant_fog_is_beer_lambert():
+    ends = np.array([[10.0, 0, 0], [0, 0, 50.0], [3.0, 4.0, 0.0]])
+    np.testing.assert_allclose(const(0.02).transmittance(EYE, ends), np.exp(-0.02 * np.array([10, 50, 5])))
+
+
+def test_start_distance_begins_the_integral_along_the_ray():
+    design = const(0.1, start_distance=4.0)
+    f = design.transmittance(EYE, [[10.0, 0, 0], [3.0, 0, 0], [0, 0, 0]])
+    np.testing.assert_allclose(f, [np.exp(-0.6), 1.0, 1.0])
+
+
+def test_points_beyond_max_distance_are_fully_fogged():
+    f = const(0.0, max_distance=100.0).transmittance(EYE, [[99.0, 0, 0], [101.0, 0, 0]])
+    np.testing.assert_array_equal(f, [1.0, 0.0])
+
+
+def test_max_opacity_keeps_far_things_faintly_visible():
+    f = const(1.0, max_opacity=0.9, max_distance=50.0).transmittance(EYE, [[30.0, 0, 0], [60.0, 0, 0]])
+    np.testing.assert_allclose(f, [0.1, 0.1])
+
+
+def test_negative_density_is_clamped_to_no_fog():
+    assert const(-0.5).transmittance(EYE, [[10.0, 0, 0]])[0] == 1.0
+
+
+def test_disabled_terms_do_not_count():
+    design = FogDesign(terms=(Constant(weight=0.1), Constant(weight=5.0, enabled=False)))
+    assert design.optical_depth(EYE, [[2.0, 0, 0]])[0] == pytest.approx(0.2)
+    assert design.density([[1.0, 2.0, 3.0]])[0] == pytest.approx(0.1)
+
+
+def test_wind_slides_each_term_by_its_factor():
+    blob = Gaussian(weight=1.0, center=(0.0, 0.0, 0.0), sigma=1.0)
+    design = FogDesign(terms=(blob,), wind=fogcore.Wind(velocity=(1.0, 0.0, 0.0)))
+    assert design.density([[3.0, 0, 0]], t=3.0)[0] == pytest.approx(1.0)
+    still = FogDesign(terms=(Gaussian(weight=1.0, center=(0.0, 0.0, 0.0), sigma=1.0, wind=0.0),), wind=design.wind)
+    assert still.density([[0.0, 0, 0]], t=3.0)[0] == pytest.approx(1.0)
+    # The integral moves with the density: the segment shifted by D(t) sees the same fog.
+    a = design.optical_depth([[-5.0, 0.5, 0]], [[5.0, 0.5, 0]], t=0.0)
+    b = design.optical_depth([[-2.0, 0.5, 0]], [[8.0, 0.5, 0]], t=3.0)
+    np.testing.assert_allclose(a, b, rtol=1e-12)
+
+
+def test_blend_and_inscattering_glow_towards_the_sun():
+    design = const(0.1, fog_color=(0.5, 0.5, 0.5),
+                   inscattering=Inscattering(color=(1.0, 0.5, 0.0), strength=0.4, exponent=2.0))
+    sun = np.array([0.0, 0.0, 2.0])  # need not be unit
+    u = np.array([[0.0, 0.0, 1.0], [0.0, 0.6, 0.8], [0.0, 0.0, -1.0]])
+    glow = 0.4 * np.array([1.0, 0.64, 0.0])
+    expected_fog = np.array([0.5, 0.5, 0.5]) + glow[:, None] * np.array([1.0, 0.5, 0.0])
+    np.testing.assert_allclose(design.fog_color_along(u, sun), expected_fog)
+    c_in = np.array([[0.1, 0.2, 0.3]] * 3)
+    f = np.array([0.25, 0.5, 1.0])
+    np.testing.assert_allclose(design.blend(c_in, f, u, sun), f[:, None] * c_in + (1 - f[:, None]) * expected_fog)
+
+
+def test_zero_length_segments_and_broadcast_eye():
+    design = const(0.3)
+    f = design.transmittance(np.array([1.0, 2.0, 3.0]), [[1.0, 2.0, 3.0], [1.0, 2.0, 13.0]])
+    np.testing.assert_allclose(f, [1.0, np.exp(-3.0)])
