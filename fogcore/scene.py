@@ -1,0 +1,655 @@
+"""Scenes the fog is rendered over: triangle meshes, cameras, a sun, landmarks.
+
+No Qt and no GL here: :func:`load_scene` turns a file into plain numpy arrays
+that a renderer uploads as they are.
+
+Conventions
+-----------
+* World coordinates, **y up**, x and z horizontal, lengths in scene units
+  ("metres"), as in glTF and the fog design format.
+* Matrices are 4x4 ``float64`` numpy arrays in the OpenGL convention:
+  right-handed, column vectors (``clip = P @ V @ [x, y, z, 1]``), the camera
+  looks down its -z axis, NDC depth in [-1, 1]. numpy is row-major, so a
+  renderer uploads ``M.T`` (or passes ``transpose=True``) to get GLSL's
+  column-major ``mat4``; moderngl: ``prog["m"].write(M.T.astype("f4").tobytes())``.
+* Colours are **linear** RGB(A) in [0, 1]. glTF's ``baseColorFactor`` and
+  ``COLOR_0`` are linear by specification and taken as they are; colours from
+  formats without a colour space (PLY/OBJ/OFF vertex colours, MTL ``Kd``) are
+  taken as sRGB-encoded, as 8-bit colours almost always are, and decoded.
+  A renderer shades in linear and encodes to sRGB on output.
+* Textures are kept as ``(H, W, 4) uint8`` **sRGB-encoded** images (decode
+  them in the sampler, e.g. ``GL_SRGB8_ALPHA8``), stored **bottom row first**
+  so that ``uv`` (origin lower-left, v up) samples them directly once uploaded
+  as they are: texel row ``floor(v * H)``, column ``floor(u * W)``.
+* A mesh's albedo is ``colors * texture(uv)`` where it has a texture and
+  ``colors`` alone otherwise; ``colors`` already includes the material's base
+  colour factor (kept apart in ``base_color`` for information).
+
+Scene JSON (schema)
+-------------------
+A scene file ties a mesh to how it is looked at and lit. Paths are relative
+to the JSON file; every field but ``mesh`` is optional::
+
+    {
+      "mesh": "countryside.glb",             # any mesh file trimesh reads
+      "cameras": {                           # name -> camera; default: one framing the bounds
+        "default": {"eye": [x, y, z], "target": [x, y, z], "up": [0, 1, 0],
+                    "fov_y": 50.0,           # vertical field of view, degrees, in (0, 180)
+                    "near": 0.5, "far": 2000.0}   # 0 < near < far
+      },
+      "default_camera": "default",           # a key of "cameras" (default: the first)
+      "sun": {"direction": [x, y, z],        # towards the sun, normalised on load
+              "color": [1.0, 0.97, 0.9],     # linear RGB
+              "intensity": 1.0},
+      "ambient": 0.55,                       # ambient term (the paper's "high ambient"), >= 0
+      "sky_color": [r, g, b],                # linear RGB, the background
+      "landmarks": {"trees": [[x, y, z], ...], "house": [x, y, z], "bridge": [x, y, z]}
+    }
+
+``landmarks`` maps a name to a point ``[x, y, z]`` or a list of points; they
+are where designs are placed (figure 8's point potentials on the trees). The
+bundled scenes give ``trees`` (trunk bases on the ground), ``tree_canopies``
+(canopy centres), ``house`` (centre of the footprint, ground level),
+``bridge`` (centre of the deck), ``bridge_ends`` and ``stream`` (points on
+the water surface along the stream).
+
+A bare mesh file (glTF/glb, OBJ, PLY, STL, OFF, anything trimesh loads) gives
+a scene with one camera, ``"default"``, framing its bounds from a 3/4
+elevated view, and the default sun, ambient and sky.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = [
+    "Camera",
+    "Scene",
+    "SceneError",
+    "SceneMesh",
+    "Sun",
+    "load_scene",
+    "DEFAULT_AMBIENT",
+    "DEFAULT_SKY_COLOR",
+    "DEFAULT_GREY",
+]
+
+DEFAULT_AMBIENT = 0.55
+DEFAULT_SKY_COLOR = (0.40, 0.58, 0.81)  # linear (sRGB about 0.68, 0.79, 0.91)
+DEFAULT_GREY = (0.5, 0.5, 0.5, 1.0)  # linear base colour of a mesh without colours
+DEFAULT_SUN_DIRECTION = (0.55, 0.62, 0.42)  # towards the sun, normalised on use
+GLTF_SUFFIXES = (".glb", ".gltf")
+
+
+class SceneError(ValueError):
+    """A scene or mesh file that cannot be loaded; the message is one line
+    naming the file, what is wrong and how to fix it."""
+
+
+# --------------------------------------------------------------------------
+# camera and sun
+# --------------------------------------------------------------------------
+def _vec3(v, dtype=np.float64) -> np.ndarray:
+    a = np.asarray(v, dtype=dtype).reshape(3)
+    return a
+
+
+@dataclass
+class Camera:
+    """A perspective camera.
+
+    ``eye``, ``target`` and ``up`` are world points/directions (float64, 3);
+    ``fov_y`` is the vertical field of view in degrees, ``near`` and ``far``
+    the clip distances in scene units.
+    """
+
+    eye: np.ndarray
+    target: np.ndarray
+    up: np.ndarray = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
+    fov_y: float = 50.0
+    near: float = 0.5
+    far: float = 2000.0
+
+    def __post_init__(self):
+        self.eye = _vec3(self.eye)
+        self.target = _vec3(self.target)
+        self.up = _vec3(self.up)
+        self.fov_y = float(self.fov_y)
+        self.near = float(self.near)
+        self.far = float(self.far)
+
+    # -- basis -------------------------------------------------------------
+    def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(right, true_up, forward) unit vectors in world space.
+
+        If ``up`` is parallel to the view direction another up is chosen
+        (world z, then x), so the matrices stay finite.
+        """
+        f = self.target - self.eye
+        n = np.linalg.norm(f)
+        f = f / n if n > 0 else np.array([0.0, 0.0, -1.0])
+        for up in (self.up, np.array([0.0, 0.0, -1.0]), np.array([1.0, 0.0, 0.0])):
+            r = np.cross(f, up)
+            rn = np.linalg.norm(r)
+            if rn > 1e-9 * max(np.linalg.norm(up), 1e-300):
+                r = r / rn
+                break
+        u = np.cross(r, f)
+        return r, u, f
+
+    def view_matrix(self) -> np.ndarray:
+        """World -> camera (eye at the origin, looking down -z, y up), 4x4 float64."""
+        r, u, f = self.basis()
+        m = np.eye(4)
+        m[0, :3], m[1, :3], m[2, :3] = r, u, -f
+        m[:3, 3] = -m[:3, :3] @ self.eye
+        return m
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        """Camera -> clip (gluPerspective), 4x4 float64; ``aspect`` = width / height."""
+        t = 1.0 / math.tan(math.radians(self.fov_y) / 2.0)
+        n, f = self.near, self.far
+        m = np.zeros((4, 4))
+        m[0, 0] = t / float(aspect)
+        m[1, 1] = t
+        m[2, 2] = (f + n) / (n - f)
+        m[2, 3] = 2.0 * f * n / (n - f)
+        m[3, 2] = -1.0
+        return m
+
+    def view_projection(self, aspect: float) -> np.ndarray:
+        """``projection_matrix(aspect) @ view_matrix()``."""
+        return self.projection_matrix(aspect) @ self.view_matrix()
+
+    @property
+    def forward(self) -> np.ndarray:
+        return self.basis()[2]
+
+    # -- construction ------------------------------------------------------
+    @classmethod
+    def frame_bounds(
+        cls,
+        bounds,
+        fov_y: float = 50.0,
+        aspect: float = 1.0,
+        direction=(0.6124, 0.5, 0.6124),
+        up=(0.0, 1.0, 0.0),
+    ) -> "Camera":
+        """A camera that sees the whole box ``bounds`` ((2, 3): min, max).
+
+        It looks at the box centre from ``direction`` (from the centre towards
+        the eye; the default is a 3/4 view, 45 degrees round and 30 degrees up)
+        far enough that the bounding sphere fits inside the narrower of the
+        vertical and horizontal fields of view at ``aspect`` (so the default
+        aspect 1 frames it for any landscape viewport). ``near`` and ``far``
+        follow from the bounds: far just past the sphere, near small enough to
+        fly in (radius / 500, a depth range of about 1:2000).
+        """
+        b = np.asarray(bounds, dtype=np.float64).reshape(2, 3)
+        centre = b.mean(axis=0)
+        radius = 0.5 * float(np.linalg.norm(b[1] - b[0]))
+        if not np.isfinite(radius) or radius <= 0:
+            radius = 1.0
+        d = _vec3(direction)
+        d = d / np.linalg.norm(d)
+        half_v = math.radians(fov_y) / 2
+        half_h = math.atan(math.tan(half_v) * float(aspect))
+        half = min(half_v, half_h)
+        dist = radius / math.sin(half) * 1.02
+        eye = centre + d * dist
+        far = (dist + radius) * 1.1
+        near = max(radius / 500.0, far * 1e-6)
+        return cls(eye=eye, target=centre, up=_vec3(up), fov_y=fov_y, near=near, far=far)
+
+    def to_dict(self) -> dict:
+        return {"eye": self.eye.tolist(), "target": self.target.tolist(), "up": self.up.tolist(),
+                "fov_y": self.fov_y, "near": self.near, "far": self.far}
+
+
+@dataclass
+class Sun:
+    """A directional light: ``direction`` points towards the sun (unit, world)."""
+
+    direction: np.ndarray = field(default_factory=lambda: _unit(DEFAULT_SUN_DIRECTION))
+    color: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.97, 0.9]))
+    intensity: float = 1.0
+
+    def __post_init__(self):
+        self.direction = _unit(self.direction)
+        self.color = _vec3(self.color)
+        self.intensity = float(self.intensity)
+
+
+def _unit(v) -> np.ndarray:
+    a = _vec3(v)
+    n = np.linalg.norm(a)
+    return a / n if n > 0 else np.array([0.0, 1.0, 0.0])
+
+
+# --------------------------------------------------------------------------
+# meshes and scene
+# --------------------------------------------------------------------------
+@dataclass
+class SceneMesh:
+    """One drawable: world-space triangles with per-vertex attributes.
+
+    positions (N, 3) float32 world; normals (N, 3) float32 unit;
+    indices (M, 3) uint32 counter-clockwise seen from outside;
+    colors (N, 4) float32 linear RGBA (base colour factor included);
+    base_color (4,) float32 linear; uv (N, 2) float32 or None (origin
+    lower-left); texture (H, W, 4) uint8 sRGB, bottom row first, or None.
+    """
+
+    name: str
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+    colors: np.ndarray
+    base_color: np.ndarray = field(default_factory=lambda: np.array(DEFAULT_GREY, np.float32))
+    uv: np.ndarray | None = None
+    texture: np.ndarray | None = None
+
+    @property
+    def triangle_count(self) -> int:
+        return int(len(self.indices))
+
+    @property
+    def vertex_count(self) -> int:
+        return int(len(self.positions))
+
+    @property
+    def bounds(self) -> np.ndarray:
+        p = self.positions.astype(np.float64)
+        return np.array([p.min(axis=0), p.max(axis=0)])
+
+
+@dataclass
+class Scene:
+    """What :func:`load_scene` returns.
+
+    bounds (2, 3) float64 world box of all meshes; landmarks name -> (3,) or
+    (K, 3) float64; source: the file loaded (the JSON for a scene file);
+    mesh_source: the mesh file.
+    """
+
+    meshes: list[SceneMesh]
+    cameras: dict[str, Camera]
+    default_camera: str
+    sun: Sun
+    ambient: float
+    sky_color: np.ndarray
+    bounds: np.ndarray
+    landmarks: dict[str, np.ndarray]
+    source: Path
+    mesh_source: Path | None = None
+
+    @property
+    def triangle_count(self) -> int:
+        return sum(m.triangle_count for m in self.meshes)
+
+    @property
+    def vertex_count(self) -> int:
+        return sum(m.vertex_count for m in self.meshes)
+
+    @property
+    def center(self) -> np.ndarray:
+        return self.bounds.mean(axis=0)
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * float(np.linalg.norm(self.bounds[1] - self.bounds[0]))
+
+    def camera(self, name: str | None = None) -> Camera:
+        """The named camera (the default one if ``name`` is None)."""
+        key = self.default_camera if name is None else name
+        try:
+            return self.cameras[key]
+        except KeyError:
+            raise SceneError(f"{self.source}: no camera {key!r}; choose one of "
+                             f"{', '.join(sorted(self.cameras))}") from None
+
+
+# --------------------------------------------------------------------------
+# loading
+# --------------------------------------------------------------------------
+def load_scene(path) -> Scene:
+    """Load a scene JSON file or a bare mesh file into a :class:`Scene`.
+
+    Raises :class:`SceneError` (one line: the file, what is wrong, the fix)
+    for a missing or unreadable file, a mesh without triangles, or a scene
+    JSON that does not follow the schema in this module's docstring.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise SceneError(f"{path}: no such file; give the path of a scene JSON or a mesh file")
+    if path.is_dir():
+        raise SceneError(f"{path}: is a folder, not a file; give a scene JSON or a mesh file inside it")
+    if path.suffix.lower() == ".json":
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+        except UnicodeDecodeError as e:
+            raise SceneError(f"{path}: not UTF-8 text ({e.reason}); save the scene JSON as UTF-8") from None
+        except json.JSONDecodeError as e:
+            raise SceneError(f"{path}: not valid JSON ({e.msg} at line {e.lineno} column {e.colno}); "
+                             "fix the syntax") from None
+        if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
+            return _scene_from_mesh(path)  # a glTF saved with a .json name
+        return _scene_from_json(path, doc)
+    return _scene_from_mesh(path)
+
+
+def _scene_from_mesh(path: Path) -> Scene:
+    meshes = _load_meshes(path)
+    bounds = _bounds(meshes)
+    cam = Camera.frame_bounds(bounds)
+    return Scene(meshes=meshes, cameras={"default": cam}, default_camera="default", sun=Sun(),
+                 ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
+                 landmarks={}, source=path, mesh_source=path)
+
+
+class _Checker:
+    """Small schema checker producing one-line errors with a JSON path."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def fail(self, where: str, what: str, fix: str):
+        raise SceneError(f"{self.path}: {where or '/'}: {what}; {fix}")
+
+    def obj(self, v, where):
+        if not isinstance(v, dict):
+            self.fail(where, f"expected an object, got {_short(v)}", "write it as {...}")
+        return v
+
+    def number(self, v, where, lo=None, hi=None, lo_open=False, hi_open=False):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            self.fail(where, f"expected a number, got {_short(v)}", "write a finite number")
+        bad = ((lo is not None and (v < lo or (lo_open and v == lo)))
+               or (hi is not None and (v > hi or (hi_open and v == hi))))
+        if bad:
+            rng = f"{'(' if lo_open else '['}{'-inf' if lo is None else lo}, " \
+                  f"{'inf' if hi is None else hi}{')' if hi_open else ']'}"
+            self.fail(where, f"{v} is out of range {rng}", f"give a value in {rng}")
+        return float(v)
+
+    def vec3(self, v, where, nonzero=False):
+        if (not isinstance(v, list) or len(v) != 3
+                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
+                           for c in v)):
+            self.fail(where, f"expected 3 numbers, got {_short(v)}", "write [x, y, z]")
+        a = np.array(v, dtype=np.float64)
+        if nonzero and not np.any(a):
+            self.fail(where, "is a zero vector", "give a non-zero direction")
+        return a
+
+    def color(self, v, where):
+        a = self.vec3(v, where)
+        if np.any(a < 0):
+            self.fail(where, f"colour {_short(v)} has a negative component", "use values >= 0")
+        return a
+
+    def known(self, d, allowed, where):
+        for k in d:
+            if k not in allowed:
+                self.fail(f"{where}/{k}", "unknown field", f"use only {', '.join(allowed)}")
+
+
+def _short(v, n=40) -> str:
+    s = json.dumps(v) if not isinstance(v, str) else repr(v)
+    return s if len(s) <= n else s[: n - 3] + "..."
+
+
+SCENE_FIELDS = ("mesh", "cameras", "default_camera", "sun", "ambient", "sky_color", "landmarks", "name",
+                "description")
+CAMERA_FIELDS = ("eye", "target", "up", "fov_y", "near", "far")
+SUN_FIELDS = ("direction", "color", "intensity")
+
+
+def _scene_from_json(path: Path, doc) -> Scene:
+    ck = _Checker(path)
+    ck.obj(doc, "")
+    ck.known(doc, SCENE_FIELDS, "")
+    if "mesh" not in doc:
+        ck.fail("/mesh", "missing", 'name the mesh file, e.g. "mesh": "countryside.glb"')
+    if not isinstance(doc["mesh"], str) or not doc["mesh"]:
+        ck.fail("/mesh", f"expected a file name, got {_short(doc['mesh'])}", "give a path relative to this file")
+    mesh_path = (path.parent / doc["mesh"])
+    cams_doc = doc.get("cameras", {})
+    ck.obj(cams_doc, "/cameras")
+    cameras: dict[str, Camera] = {}
+    for name, c in cams_doc.items():
+        w = f"/cameras/{name}"
+        ck.obj(c, w)
+        ck.known(c, CAMERA_FIELDS, w)
+        for req in ("eye", "target"):
+            if req not in c:
+                ck.fail(f"{w}/{req}", "missing", "give a point [x, y, z]")
+        eye = ck.vec3(c["eye"], f"{w}/eye")
+        target = ck.vec3(c["target"], f"{w}/target")
+        if np.allclose(eye, target):
+            ck.fail(f"{w}/target", "equals the eye", "put the target somewhere the camera looks at")
+        up = ck.vec3(c.get("up", [0, 1, 0]), f"{w}/up", nonzero=True)
+        fov = ck.number(c.get("fov_y", 50.0), f"{w}/fov_y", 0, 180, lo_open=True, hi_open=True)
+        near = ck.number(c.get("near", 0.5), f"{w}/near", 0, None, lo_open=True)
+        far = ck.number(c.get("far", 2000.0), f"{w}/far", 0, None, lo_open=True)
+        if far <= near:
+            ck.fail(f"{w}/far", f"far {far} is not beyond near {near}", "make far > near")
+        cameras[str(name)] = Camera(eye=eye, target=target, up=up, fov_y=fov, near=near, far=far)
+    default_camera = doc.get("default_camera")
+    if default_camera is not None:
+        if not isinstance(default_camera, str):
+            ck.fail("/default_camera", f"expected a camera name, got {_short(default_camera)}",
+                    "give a key of /cameras")
+        if cameras and default_camera not in cameras:
+            ck.fail("/default_camera", f"no camera {default_camera!r}",
+                    f"choose one of {', '.join(cameras)}")
+    sun = Sun()
+    if "sun" in doc:
+        s = ck.obj(doc["sun"], "/sun")
+        ck.known(s, SUN_FIELDS, "/sun")
+        sun = Sun(direction=ck.vec3(s.get("direction", list(DEFAULT_SUN_DIRECTION)), "/sun/direction",
+                                    nonzero=True),
+                  color=ck.color(s.get("color", [1.0, 0.97, 0.9]), "/sun/color"),
+                  intensity=ck.number(s.get("intensity", 1.0), "/sun/intensity", 0))
+    ambient = ck.number(doc.get("ambient", DEFAULT_AMBIENT), "/ambient", 0)
+    sky = ck.color(doc.get("sky_color", list(DEFAULT_SKY_COLOR)), "/sky_color")
+    landmarks: dict[str, np.ndarray] = {}
+    lm = ck.obj(doc.get("landmarks", {}), "/landmarks")
+    for k, v in lm.items():
+        w = f"/landmarks/{k}"
+        if isinstance(v, list) and v and all(isinstance(p, list) for p in v):
+            landmarks[str(k)] = np.array([ck.vec3(p, f"{w}/{i}") for i, p in enumerate(v)])
+        elif isinstance(v, list) and not v:
+            landmarks[str(k)] = np.zeros((0, 3))
+        else:
+            landmarks[str(k)] = ck.vec3(v, w)
+    # the mesh last: JSON mistakes are reported before a slow load
+    if not mesh_path.exists():
+        ck.fail("/mesh", f"{doc['mesh']!r} not found (looked for {mesh_path})",
+                "give a mesh path relative to this file")
+    meshes = _load_meshes(mesh_path)
+    bounds = _bounds(meshes)
+    if not cameras:
+        cameras = {"default": Camera.frame_bounds(bounds)}
+    if default_camera is None:
+        default_camera = next(iter(cameras))
+    return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
+                 sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path)
+
+
+def _bounds(meshes: list[SceneMesh]) -> np.ndarray:
+    lo = np.min([m.positions.min(axis=0) for m in meshes], axis=0).astype(np.float64)
+    hi = np.max([m.positions.max(axis=0) for m in meshes], axis=0).astype(np.float64)
+    return np.array([lo, hi])
+
+
+def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _load_meshes(path: Path) -> list[SceneMesh]:
+    try:
+        import trimesh
+    except ImportError as e:  # pragma: no cover - trimesh is a dependency
+        raise SceneError(f"{path}: cannot load meshes without trimesh ({e}); pip install trimesh") from None
+    if not path.exists():
+        raise SceneError(f"{path}: no such file; give the path of a mesh file")
+    try:
+        loaded = trimesh.load(str(path), force="scene", process=False)
+    except Exception as e:  # trimesh raises many kinds
+        msg = " ".join(str(e).split())[:160] or type(e).__name__
+        raise SceneError(f"{path}: not a mesh trimesh can read ({msg}); "
+                         "give a glTF, OBJ, PLY or STL file") from None
+    is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"
+    meshes: list[SceneMesh] = []
+    graph = loaded.graph
+    for node in graph.nodes_geometry:
+        transform, geom_name = graph[node]
+        geom = loaded.geometry.get(geom_name)
+        if not isinstance(geom, trimesh.Trimesh) or len(geom.faces) == 0:
+            continue  # paths, point clouds, empty meshes
+        meshes.append(_scene_mesh(str(node), geom, np.asarray(transform, np.float64), is_gltf))
+    if not meshes:
+        raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
+                         "give a mesh with faces")
+    return meshes
+
+
+def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneMesh:
+    import trimesh
+
+    V = np.asarray(geom.vertices, np.float64)
+    F = np.asarray(geom.faces, np.int64)
+    visual = geom.visual
+    kind = getattr(visual, "kind", None)
+
+    # face colours cannot live on shared vertices: give each face its own three
+    if kind == "face":
+        fc = np.asarray(visual.face_colors)
+        V = V[F].reshape(-1, 3)
+        vcol = np.repeat(fc, 3, axis=0)
+        normals = None
+        F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
+        uv = None
+        texture = None
+        base = np.array([1.0, 1.0, 1.0, 1.0])
+    else:
+        normals = _cached_normals(geom)
+        vcol = None
+        uv = None
+        texture = None
+        base = np.array(DEFAULT_GREY, np.float64)
+        if kind == "vertex":
+            vcol = np.asarray(visual.vertex_colors)
+            base = np.array([1.0, 1.0, 1.0, 1.0])
+        elif isinstance(visual, trimesh.visual.TextureVisuals):
+            attrs = getattr(visual, "vertex_attributes", {}) or {}
+            if "color" in attrs and len(attrs["color"]) == len(V):
+                vcol = np.asarray(attrs["color"])
+            mat = visual.material
+            if mat is not None:
+                base, image = _material(mat, is_gltf)
+                if visual.uv is not None and len(visual.uv) == len(V) and image is not None:
+                    uv = np.asarray(visual.uv, np.float32)[:, :2]
+                    texture = image
+    # colours: (N, 4) linear float
+    if vcol is not None:
+        c = np.asarray(vcol)
+        c = c.astype(np.float64) / 255.0 if c.dtype.kind in "ui" else c.astype(np.float64)
+        if c.shape[1] == 3:
+            c = np.c_[c, np.ones(len(c))]
+        if not is_gltf:
+            c[:, :3] = _srgb_to_linear(c[:, :3])
+        colors = c * base[None, :]
+    else:
+        colors = np.tile(base, (len(V), 1))
+
+    # transform to world (float64 throughout; mirrored transforms flip the winding)
+    M = transform[:3, :3]
+    P = V @ M.T + transform[:3, 3]
+    if normals is None or len(normals) != len(V):
+        normals = _vertex_normals(V, F)
+    try:
+        Nm = np.linalg.inv(M).T
+    except np.linalg.LinAlgError:
+        Nm = M
+    N = normals @ Nm.T
+    if np.linalg.det(M) < 0:
+        F = F[:, ::-1]
+    N = _normalize(N)
+    return SceneMesh(
+        name=name,
+        positions=P.astype(np.float32),
+        normals=N.astype(np.float32),
+        indices=F.astype(np.uint32),
+        colors=np.clip(colors, 0.0, None).astype(np.float32),
+        base_color=base.astype(np.float32),
+        uv=uv,
+        texture=texture,
+    )
+
+
+def _cached_normals(geom):
+    """Normals the file gave (trimesh keeps them in its cache), else None."""
+    n = geom._cache.cache.get("vertex_normals") if hasattr(geom, "_cache") else None
+    if n is None:
+        return None
+    n = np.asarray(n, np.float64)
+    if n.shape != (len(geom.vertices), 3) or not np.all(np.isfinite(n)):
+        return None
+    return n
+
+
+def _vertex_normals(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals, computed relative to the mesh centre (precise at 1e5 offsets)."""
+    if len(V) == 0:
+        return np.zeros((0, 3))
+    Vc = V - V.mean(axis=0)
+    fn = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
+    N = np.zeros_like(Vc)
+    for k in range(3):
+        np.add.at(N, F[:, k], fn)
+    return N
+
+
+def _normalize(N: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(N, axis=1)
+    bad = ~np.isfinite(n) | (n < 1e-30)
+    N = N / np.where(bad, 1.0, n)[:, None]
+    N[bad] = (0.0, 1.0, 0.0)
+    return N
+
+
+def _material(mat, is_gltf: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    """(base colour factor (4,) linear float64, texture (H, W, 4) uint8 bottom row first or None)."""
+    factor = None
+    image = None
+    try:
+        pbr = mat if hasattr(mat, "baseColorFactor") else mat.to_pbr()
+    except Exception:
+        pbr = None
+    if pbr is not None:
+        factor = getattr(pbr, "baseColorFactor", None)
+        image = getattr(pbr, "baseColorTexture", None)
+    if image is None:
+        image = getattr(mat, "image", None)
+    if factor is None:
+        base = np.array([1.0, 1.0, 1.0, 1.0]) if image is not None else np.array(DEFAULT_GREY, np.float64)
+    else:
+        f = np.asarray(factor)
+        base = f.astype(np.float64) / 255.0 if f.dtype.kind in "ui" else f.astype(np.float64)
+        if base.shape[0] == 3:
+            base = np.r_[base, 1.0]
+        if not is_gltf:
+            base[:3] = _srgb_to_linear(base[:3])
+    tex = None
+    if image is not None:
+        try:
+            tex = np.asarray(image.convert("RGBA"), dtype=np.uint8)[::-1].copy()
+        except Exception:
+            tex = None
+    return base, tex
