@@ -1,0 +1,25 @@
+"""fogcore.render: the real-time fog renderer (moderngl, GLSL 3.30), the paper's section 4.
+
+One renderer for both hosts::
+
+    from fogcore.render import FogRenderer, RenderSettings, create_context
+    ctx = create_context()            # standalone EGL (CLI, tests, benchmark)
+    r = FogRenderer(ctx)              # or moderngl.create_context() inside a QOpenGLWidget
+    r.set_scene(scene)                # fogcore.scene.Scene: uploads the meshes
+    r.set_design(design)              # rebuilds programs only when the design's structure changes
+    r.render(camera, (w, h), RenderSettings(method="texture", fog_size=(512, 512)), t=0.0,
+             framebuffer=None)        # the widget's detected framebuffer, or an internal one
+    img = r.read_image()              # (h, w, 3) uint8 sRGB, row 0 = top
+    aux = r.read_aux()                # fog_world, fog_transmittance, eye (float32)
+    p = r.pick(x, y)                  # world point under a pixel of the last frame, or None
+    r.last_frame_ms                   # GPU-synchronised frame time
+    r.release()
+
+Imports moderngl; nothing below :mod:`fogcore`'s model imports this package.
+"""
+from .context import RenderError, create_context, renderer_string
+from .renderer import FogRenderer, Frame
+from .settings import METHODS, VIEWS, RenderSettings
+
+__all__ = ["FogRenderer", "Frame", "RenderSettings", "RenderError", "create_context", "renderer_string",
+           "METHODS", "VIEWS"]

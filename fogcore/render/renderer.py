@@ -1,0 +1,347 @@
+"""FogRenderer: one renderer class for both hosts (standalone EGL and the editor's QOpenGLWidget).
+
+A frame is (paper section 4.4)::
+
+    scene pass      meshes -> linear colour + depth (full resolution)
+    fog pass        per fog texel: depth -> world point -> f in closed form (or per vertex,
+                    or a march), into a float fog texture of its own size
+    composite       C = f C_in + (1 - f) C_fog(u) per pixel (bilateral upsampling of f), sRGB
+
+Everything that does not depend on the pixel (matrices, eye, the camera's ray basis, the
+design's uniforms) is computed once per frame on the CPU and passed as uniforms.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from . import programs
+from .context import RenderError
+from .fog_pass import FogPasses, check_gl, density_scale, fog_eval_define
+from .scene_pass import ScenePass
+from .settings import RenderSettings
+
+
+@dataclass
+class Frame:
+    """What the last :meth:`FogRenderer.render` used (for readback, picking and the aux buffers)."""
+
+    size: tuple[int, int]
+    fog_size: tuple[int, int]
+    settings: RenderSettings
+    t: float
+    view: np.ndarray
+    projection: np.ndarray
+    view_proj: np.ndarray
+    inv_view_proj: np.ndarray
+    eye: np.ndarray
+    framebuffer: moderngl.Framebuffer
+    fog_valid: bool = False       # the fog texture holds this frame's f (and world points)
+
+
+def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye) -> dict:
+    if abs(proj[3, 2] + 1.0) > 1e-9 or abs(proj[3, 3]) > 1e-9:
+        raise RenderError("only perspective projections are supported (projection[3] must be [0, 0, -1, 0])")
+    a, b = proj[2, 2], proj[2, 3]
+    near, far = b / (a - 1.0), b / (a + 1.0)
+    return {
+        "u_eye": tuple(float(v) for v in eye),
+        "u_proj": (float(proj[0, 0]), float(proj[1, 1]), float(proj[0, 2]), float(proj[1, 2])),
+        "u_near_far": (float(near), float(far)),
+    }
+
+
+class FogRenderer:
+    """Renders a scene with a fog design; see the package docstring for the API."""
+
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self.scene = None
+        self.design = None
+        self.shader = None
+        self.scene_pass = ScenePass(ctx)
+        self.fog = FogPasses(ctx)
+        self.last_frame_ms = 0.0
+        self._frame: Frame | None = None
+        self._scene_size = None
+        self._scene_color = self._scene_depth = self._scene_fbo = None
+        self._out_color = self._out_fbo = None
+        self._fog_size = None
+        self._fog_tex = self._world_tex = self._fog_depth = self._fog_fbo = None
+        self._density_scales: dict = {}
+
+    # --- inputs --------------------------------------------------------------
+
+    def set_scene(self, scene) -> None:
+        """Upload the meshes of ``scene`` (a :class:`fogcore.scene.Scene`), replacing the last one."""
+        self.scene_pass.upload(scene)
+        self.scene = scene
+        self._density_scales.clear()
+        self._frame = None
+
+    def set_design(self, design) -> None:
+        """Use ``design`` (a :class:`fogcore.FogDesign`, or None for no fog).
+
+        Cheap: the programs are rebuilt only when the design's structure key changes;
+        otherwise only the uniform values are new.
+        """
+        self._density_scales.clear()
+        self._frame = None
+        if design is None:
+            self.design = None
+            self.shader = None
+            return
+        from ..glsl import FogShader
+
+        shader = FogShader.from_design(design)
+        self.fog.set_library(shader.structure_key, shader.source)
+        self.design = design
+        self.shader = shader
+
+    # --- targets -------------------------------------------------------------
+
+    def _ensure_targets(self, size, fog_size) -> None:
+        ctx = self.ctx
+        if self._scene_size != size:
+            for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color):
+                if obj is not None:
+                    obj.release()
+            self._scene_color = ctx.texture(size, 4, dtype="f2")
+            self._scene_color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._scene_depth = ctx.depth_texture(size)
+            self._scene_depth.compare_func = ""
+            self._scene_depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._scene_fbo = ctx.framebuffer([self._scene_color], self._scene_depth)
+            self._out_color = ctx.renderbuffer(size, 4)
+            self._out_fbo = ctx.framebuffer([self._out_color])
+            self._scene_size = size
+        if self._fog_size != fog_size:
+            for obj in (self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth):
+                if obj is not None:
+                    obj.release()
+            self._fog_tex = ctx.texture(fog_size, 4, dtype="f4")
+            self._fog_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self._fog_tex.repeat_x = self._fog_tex.repeat_y = False
+            self._world_tex = ctx.texture(fog_size, 4, dtype="f4")
+            self._world_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._fog_depth = ctx.depth_renderbuffer(fog_size)
+            self._fog_fbo = ctx.framebuffer([self._fog_tex, self._world_tex], self._fog_depth)
+            self._fog_size = fog_size
+
+    # --- per-frame uniforms --------------------------------------------------
+
+    def _sun(self):
+        sun = getattr(self.scene, "sun", None)
+        if sun is None:
+            return np.array([0.55, 0.62, 0.42]) / np.linalg.norm([0.55, 0.62, 0.42]), np.ones(3)
+        direction = np.asarray(sun.direction, dtype=np.float64)
+        direction = direction / np.linalg.norm(direction)
+        return direction, np.asarray(sun.color, dtype=np.float64) * float(sun.intensity)
+
+    def _frame_uniforms(self, frame: Frame) -> dict:
+        values = _camera_uniforms(frame.view, frame.projection, frame.eye)
+        values["u_image_size"] = tuple(int(v) for v in frame.size)
+        values["u_fog_size"] = tuple(int(v) for v in frame.fog_size)
+        design = self.design
+        values["u_sky_distance"] = float(design.sky_distance) if design is not None and design.sky_distance else -1.0
+        s = frame.settings
+        values["u_slice_axis"] = "xyz".index(s.slice_axis)
+        values["u_slice_value"] = float(s.slice_value)
+        values["u_bilateral_sigma"] = float(s.bilateral_sigma)
+        if s.view == "density_slice" and design is not None:
+            scale = s.density_scale
+            if scale is None:
+                key = (s.slice_axis, float(s.slice_value), float(frame.t))
+                if key not in self._density_scales:
+                    bounds = getattr(self.scene, "bounds", np.array([[-100, -10, -100], [100, 50, 100]]))
+                    self._density_scales[key] = density_scale(design, s.slice_axis, s.slice_value, bounds, frame.t)
+                scale = self._density_scales[key]
+            values["u_density_scale"] = float(scale)
+        return values
+
+    def _prepare(self, program: moderngl.Program, frame: Frame, values: dict) -> None:
+        for name, value in values.items():
+            programs.set_uniform(program, name, value)
+        programs.write_matrix(program, "u_cam_to_world", np.linalg.inv(frame.view)[:3, :3])
+        programs.write_matrix(program, "u_view_proj", frame.view_proj)
+        if self.shader is not None and self.fog.has_library(program):
+            self.shader.apply(program, self.design, frame.t, self._sun()[0])
+
+    # --- rendering -----------------------------------------------------------
+
+    def render(self, camera, size, settings: RenderSettings | None = None, t: float = 0.0,
+               framebuffer: moderngl.Framebuffer | None = None) -> None:
+        """Draw one frame of ``camera`` at ``size`` (w, h) pixels into ``framebuffer`` (or an internal one)."""
+        if self.scene is None:
+            raise RenderError("no scene: call set_scene(scene) before render()")
+        settings = settings or RenderSettings()
+        w, h = int(size[0]), int(size[1])
+        if w < 1 or h < 1:
+            raise RenderError(f"image size {w}x{h}: both sides must be >= 1")
+        ctx = self.ctx
+        start = time.perf_counter()
+        view = np.asarray(camera.view_matrix(), dtype=np.float64)
+        proj = np.asarray(camera.projection_matrix(w / h), dtype=np.float64)
+        view_proj = proj @ view
+        fog_size = settings.resolved_fog_size((w, h))
+        self._ensure_targets((w, h), fog_size)
+        out = framebuffer if framebuffer is not None else self._out_fbo
+        frame = Frame(size=(w, h), fog_size=fog_size, settings=settings, t=float(t), view=view,
+                      projection=proj, view_proj=view_proj, inv_view_proj=np.linalg.inv(view_proj),
+                      eye=np.asarray(camera.eye, dtype=np.float64), framebuffer=out)
+        self._frame = frame
+        values = self._frame_uniforms(frame)
+
+        # 1. the scene: linear colour and depth
+        sun_dir, sun_color = self._sun()
+        ambient = float(getattr(self.scene, "ambient", 0.55))
+        sky = np.asarray(getattr(self.scene, "sky_color", (0.4, 0.58, 0.81)), dtype=np.float64)
+        self._scene_fbo.use()
+        self._scene_fbo.viewport = (0, 0, w, h)
+        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        self._scene_fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 1.0, depth=1.0)
+        self.scene_pass.draw(view_proj, sun_dir, sun_color, (ambient, ambient, ambient))
+
+        # 2. the fog texture (or nothing: the pixel method evaluates in the composite)
+        has_design = self.design is not None
+        view_kind = settings.view
+        if not has_design or view_kind == "scene":
+            composite = {"FOG_NONE": True, "VIEW_SCENE": True, "FOG_NONE_LIBRARY": True}
+        elif view_kind == "density_slice":
+            composite = {"FOG_NONE": True, "VIEW_DENSITY_SLICE": True}
+        elif settings.method == "pixel":
+            composite = {"FOG_INLINE": True, f"VIEW_{view_kind.upper()}": True, **fog_eval_define(None, True)}
+        else:
+            self._fog_pass(frame, values, optical_depth=view_kind == "optical_depth")
+            composite = {"FOG_TEXTURE": True, f"VIEW_{view_kind.upper()}": True}
+            if settings.bilateral and fog_size != (w, h):
+                composite["FOG_BILATERAL"] = True
+
+        # 3. composite into the output
+        prog = self.fog.program("composite", composite)
+        out.use()
+        out.viewport = (0, 0, w, h)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        self._scene_color.use(0)
+        self._scene_depth.use(1)
+        if self._fog_tex is not None:
+            self._fog_tex.use(2)
+        self._prepare(prog, frame, dict(values, u_color=0, u_depth=1, u_fog=2))
+        self.fog.fullscreen(prog)
+        ctx.finish()
+        self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+        check_gl(ctx, "render")
+
+    def _fog_pass(self, frame: Frame, values: dict, optical_depth: bool = False) -> None:
+        """Fill the fog texture (f, tau, hit, view depth) and world texture for ``frame``."""
+        ctx = self.ctx
+        s = frame.settings
+        has_design = self.design is not None
+        fw, fh = frame.fog_size
+        self._fog_fbo.use()
+        self._fog_fbo.viewport = (0, 0, fw, fh)
+        ctx.disable(moderngl.BLEND)
+        method = s.method if s.method != "pixel" else "texture"
+        defines = dict(fog_eval_define(s.march_steps, has_design))
+        if optical_depth and has_design:
+            defines["VIEW_OPTICAL_DEPTH"] = True
+        if not has_design:
+            defines["FOG_NONE_LIBRARY"] = True
+        values = dict(values, u_depth=1)
+        if method == "vertex":
+            # the geometry's interpolated per-vertex f, then the sky's f where nothing was drawn
+            ctx.enable(moderngl.DEPTH_TEST)
+            ctx.depth_func = "<"
+            self._fog_fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            prog = self.fog.program("vertex", defines)
+            self._prepare(prog, frame, values)
+            self.scene_pass.draw_geometry(prog)
+            ctx.depth_func = "<="
+            sky = self.fog.program("sky", defines)
+            self._prepare(sky, frame, values)
+            self.fog.fullscreen(sky)
+            ctx.depth_func = "<"
+            ctx.disable(moderngl.DEPTH_TEST)
+        else:
+            if s.aa:
+                defines["FOG_AA"] = True
+            ctx.disable(moderngl.DEPTH_TEST)
+            self._scene_depth.use(1)
+            prog = self.fog.program("texture", defines)
+            self._prepare(prog, frame, values)
+            self.fog.fullscreen(prog)
+        frame.fog_valid = True
+
+    # --- readback ------------------------------------------------------------
+
+    def _need_frame(self) -> Frame:
+        if self._frame is None:
+            raise RenderError("nothing rendered yet: call render() first")
+        return self._frame
+
+    def read_image(self) -> np.ndarray:
+        """The last frame as (h, w, 3) uint8 sRGB, row 0 = top of the image."""
+        frame = self._need_frame()
+        w, h = frame.size
+        data = frame.framebuffer.read(viewport=(0, 0, w, h), components=3, alignment=1)
+        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 3)[::-1].copy()
+
+    def read_depth(self) -> np.ndarray:
+        """The last frame's window depth (h, w) float32 in [0, 1] (1: nothing hit), row 0 = top."""
+        frame = self._need_frame()
+        w, h = frame.size
+        data = self._scene_depth.read(alignment=4)
+        return np.frombuffer(data, dtype=np.float32).reshape(h, w)[::-1].copy()
+
+    def read_aux(self) -> dict:
+        """The last frame's fog texture: ``fog_world`` (fh, fw, 3) float32 (NaN where no hit),
+        ``fog_transmittance`` (fh, fw) float32 and ``eye`` (3,) float32; row 0 = top.
+
+        For a frame that drew no fog texture (the pixel method, the scene and slice views)
+        it is computed now from the frame's depth map, with the same closed form.
+        """
+        frame = self._need_frame()
+        if not frame.fog_valid:
+            self._fog_pass(frame, self._frame_uniforms(frame))
+            self.ctx.finish()
+        fw, fh = frame.fog_size
+        fog = np.frombuffer(self._fog_tex.read(alignment=4), dtype=np.float32).reshape(fh, fw, 4)[::-1]
+        world = np.frombuffer(self._world_tex.read(alignment=4), dtype=np.float32).reshape(fh, fw, 4)[::-1]
+        points = np.where(world[..., 3:4] > 0.5, world[..., :3], np.nan).astype(np.float32)
+        return {"fog_world": points.copy(), "fog_transmittance": fog[..., 0].copy(),
+                "eye": frame.eye.astype(np.float32)}
+
+    def pick(self, x: int, y: int):
+        """The world point (3,) float64 under pixel (x, y) (from the top-left) of the last frame, or None (sky)."""
+        frame = self._need_frame()
+        w, h = frame.size
+        if not (0 <= x < w and 0 <= y < h):
+            return None
+        gl_y = h - 1 - int(y)
+        data = self._scene_fbo.read(viewport=(int(x), gl_y, 1, 1), components=1, attachment=-1, dtype="f4")
+        d = float(np.frombuffer(data, dtype=np.float32)[0])
+        if d >= 1.0:
+            return None
+        ndc = np.array([(x + 0.5) / w * 2 - 1, (gl_y + 0.5) / h * 2 - 1, 2 * d - 1, 1.0])
+        p = frame.inv_view_proj @ ndc
+        return p[:3] / p[3]
+
+    # --- lifetime ------------------------------------------------------------
+
+    def release(self) -> None:
+        """Free every GL object (call with the context current)."""
+        for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color,
+                    self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth):
+            if obj is not None:
+                obj.release()
+        self._scene_fbo = self._scene_color = self._scene_depth = self._out_fbo = self._out_color = None
+        self._fog_fbo = self._fog_tex = self._world_tex = self._fog_depth = None
+        self._scene_size = self._fog_size = None
+        self.scene_pass.release()
+        self.fog.release()
+        self._frame = None

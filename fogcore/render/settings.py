@@ -1,0 +1,90 @@
+"""RenderSettings: how one frame is rendered (method, fog texture size, view)."""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+METHODS = ("pixel", "texture", "vertex", "march-8", "march-32", "march-128")
+"""Named methods; any ``march-N`` (1 <= N <= 4096) is accepted too."""
+VIEWS = ("final", "transmittance", "optical_depth", "density_slice", "scene")
+SLICE_AXES = ("x", "y", "z")
+MAX_FOG_SIZE = 4096
+MAX_MARCH_STEPS = 4096
+_MARCH = re.compile(r"^march-(\d+)$")
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """How :meth:`fogcore.render.FogRenderer.render` draws a frame.
+
+    method
+        ``"texture"`` the paper's depth-texture method (section 4.2): f per texel
+        of a fog texture of ``fog_size``, in closed form; ``"pixel"`` the closed
+        form at every pixel (no texture); ``"vertex"`` the paper's buffer method
+        (section 4.3): f per vertex, interpolated, into a buffer of ``fog_size``;
+        ``"march-N"`` the texture method with a fixed N-step march of the density
+        instead of the closed form (for comparison).
+    fog_size
+        ``(width, height)`` of the fog texture in texels, or ``"full"`` (the image size).
+    aa
+        The paper's antialiasing: average the depth map (its world points) down to the
+        fog size first (texture and march methods).
+    bilateral
+        Depth-aware upsampling of the fog texture (no halos at silhouettes); off: the
+        paper's plain bilinear texture.
+    view
+        ``"final"`` the fogged image; ``"transmittance"`` f as grey (grey level = f);
+        ``"optical_depth"`` tau in false colour (tau / (1 + tau) on a viridis ramp);
+        ``"density_slice"`` the plane ``slice_axis = slice_value`` coloured by K(x)
+        where the camera sees it; ``"scene"`` the scene without fog.
+    density_scale
+        Extinction (1/length) at the top of the density slice's ramp; None: chosen from
+        the design (the 95th percentile of |K| over the visible slice of the scene's bounds).
+    bilateral_sigma
+        Relative view-depth difference at which a fog texel's weight is halved.
+    """
+
+    method: str = "texture"
+    fog_size: tuple[int, int] | str = (512, 512)
+    aa: bool = False
+    bilateral: bool = True
+    view: str = "final"
+    slice_axis: str = "y"
+    slice_value: float = 0.0
+    density_scale: float | None = None
+    bilateral_sigma: float = 0.08
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            match = _MARCH.match(str(self.method))
+            if not match or not 1 <= int(match.group(1)) <= MAX_MARCH_STEPS:
+                raise ValueError(f"method {self.method!r}: use one of {', '.join(METHODS)} "
+                                 f"(or march-N with 1 <= N <= {MAX_MARCH_STEPS})")
+        if self.fog_size != "full":
+            try:
+                w, h = (int(v) for v in self.fog_size)
+            except (TypeError, ValueError):
+                raise ValueError(f"fog_size {self.fog_size!r}: give (width, height) or 'full'") from None
+            if not (1 <= w <= MAX_FOG_SIZE and 1 <= h <= MAX_FOG_SIZE):
+                raise ValueError(f"fog_size {self.fog_size!r}: each side in 1..{MAX_FOG_SIZE}")
+            object.__setattr__(self, "fog_size", (w, h))
+        if self.view not in VIEWS:
+            raise ValueError(f"view {self.view!r}: use one of {', '.join(VIEWS)}")
+        if self.slice_axis not in SLICE_AXES:
+            raise ValueError(f"slice_axis {self.slice_axis!r}: use one of x, y, z")
+        if self.density_scale is not None and not self.density_scale > 0:
+            raise ValueError("density_scale must be > 0 (or None for automatic)")
+        if not self.bilateral_sigma > 0:
+            raise ValueError("bilateral_sigma must be > 0")
+
+    @property
+    def march_steps(self) -> int | None:
+        """N of ``march-N``, None for the closed-form methods."""
+        match = _MARCH.match(self.method)
+        return int(match.group(1)) if match else None
+
+    def resolved_fog_size(self, image_size) -> tuple[int, int]:
+        """The fog texture size for an image of ``image_size`` (w, h); the pixel method is always full."""
+        if self.fog_size == "full" or self.method == "pixel":
+            return int(image_size[0]), int(image_size[1])
+        return self.fog_size

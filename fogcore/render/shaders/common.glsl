@@ -1,0 +1,57 @@
+// Shared helpers of the renderer's passes: colour transfer, depth and ray reconstruction.
+// Uniforms are set once per frame by fogcore/render/renderer.py (nothing here depends on the pixel).
+
+uniform vec3 u_eye;              // camera position, world
+uniform mat3 u_cam_to_world;     // rotation part of the inverse view matrix
+uniform vec4 u_proj;             // (P[0][0], P[1][1], P[0][2], P[1][2]) of the perspective projection
+uniform vec2 u_near_far;         // near, far (scene units)
+uniform ivec2 u_image_size;      // full-resolution image, pixels
+
+vec3 linear_to_srgb(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
+vec3 srgb_to_linear(vec3 c) {
+    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
+}
+
+// Window depth in [0, 1] -> distance along the view axis. Written as
+// n f / (f (1 - d) + n d), which keeps float32 accuracy for d near 1
+// (the textbook form through the inverse projection cancels there).
+float linear_view_depth(float d) {
+    float n = u_near_far.x, f = u_near_far.y;
+    return n * f / (f * (1.0 - d) + n * d);
+}
+
+// NDC of the centre of a full-resolution pixel (GL convention: y up, row 0 at the bottom).
+vec2 pixel_ndc(ivec2 pixel) {
+    return (vec2(pixel) + 0.5) / vec2(u_image_size) * 2.0 - 1.0;
+}
+
+// World-space ray through an NDC position, scaled so that its view-axis component is 1:
+// the point at view depth z is u_eye + view_ray(ndc) * z. This is the inverse view-projection
+// applied in two exact steps (inverse projection of a direction, then the camera rotation).
+vec3 view_ray(vec2 ndc) {
+    vec3 d = vec3((ndc.x + u_proj.z) / u_proj.x, (ndc.y + u_proj.w) / u_proj.y, -1.0);
+    return u_cam_to_world * d;
+}
+
+// A point along the ray of a pixel that hit nothing (the sky): fog_transmittance(.., false) only
+// uses its direction from the eye.
+vec3 sky_point(vec3 ray) {
+    return u_eye + normalize(ray) * u_near_far.y;
+}
+
+// A perceptual false-colour ramp (viridis, polynomial fit), x in [0, 1].
+vec3 false_colour(float x) {
+    x = clamp(x, 0.0, 1.0);
+    const vec3 c0 = vec3(0.2777273272234177, 0.005407344544966578, 0.3340998053353061);
+    const vec3 c1 = vec3(0.1050930431085774, 1.404613529898575, 1.384590162594685);
+    const vec3 c2 = vec3(-0.3308618287255563, 0.214847559468213, 0.09509516302823659);
+    const vec3 c3 = vec3(-4.634230498983486, -5.799100973351585, -19.33244095627987);
+    const vec3 c4 = vec3(6.228269936347081, 14.17993336680509, 56.69055260068105);
+    const vec3 c5 = vec3(4.776384997670288, -13.74514537774601, -65.35303263337234);
+    const vec3 c6 = vec3(-5.435455855934631, 4.645852612178535, 26.3124352495832);
+    return c0 + x * (c1 + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * c6)))));
+}

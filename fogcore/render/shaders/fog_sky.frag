@@ -1,0 +1,15 @@
+// The buffer method's background: the sky's f per fog texel, drawn after the geometry at the far
+// plane (depth test <=), so it lands only where no geometry was drawn.
+uniform ivec2 u_fog_size;
+
+layout(location = 0) out vec4 out_fog;
+layout(location = 1) out vec4 out_world;
+
+void main() {
+    ivec2 texel = ivec2(gl_FragCoord.xy);
+    ivec2 centre = min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
+    vec3 ray = view_ray(pixel_ndc(centre));
+    out_fog = vec4(FOG_EVAL(u_eye, sky_point(ray), false), 0.0, 0.0, 1.0e30);
+    out_world = vec4(0.0);
+    gl_FragDepth = 1.0;
+}

@@ -1,0 +1,13 @@
+// The buffer method's fog texture: interpolated per-vertex f where geometry is, the sky's
+// per-texel f (drawn first by fog_sky.frag) elsewhere.
+in float v_f;
+in vec3 v_world;
+
+layout(location = 0) out vec4 out_fog;
+layout(location = 1) out vec4 out_world;
+
+void main() {
+    float z = dot(v_world - u_eye, -u_cam_to_world[2]);
+    out_fog = vec4(v_f, 0.0, 1.0, z);
+    out_world = vec4(v_world, 1.0);
+}

@@ -1,0 +1,13 @@
+// The paper's buffer method (section 4.3): f per vertex, interpolated by the rasteriser.
+in vec3 in_position;
+
+uniform mat4 u_view_proj;
+
+out float v_f;
+out vec3 v_world;
+
+void main() {
+    v_f = FOG_EVAL(u_eye, in_position, true);
+    v_world = in_position;
+    gl_Position = u_view_proj * vec4(in_position, 1.0);
+}
