@@ -1,0 +1,173 @@
+"""The viewport's camera: orbit / pan / zoom around a target, and fly (WASD + mouse look).
+
+One representation for both: a target, a distance and yaw/pitch (radians) of the
+eye as seen from the target. Fly mode turns the view around the eye instead of
+the target. Matrices are numpy row-major (OpenGL conventions, y up, looking down -z).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ViewCamera:
+    """A stand-in with fogcore.scene.Camera's interface, used until (or when) that module is missing."""
+
+    eye: tuple
+    target: tuple
+    up: tuple = (0.0, 1.0, 0.0)
+    fov_y: float = 50.0
+    near: float = 0.1
+    far: float = 10000.0
+
+    def view_matrix(self) -> np.ndarray:
+        return look_at(self.eye, self.target, self.up)
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        return perspective(self.fov_y, aspect, self.near, self.far)
+
+
+def look_at(eye, target, up) -> np.ndarray:
+    eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
+    f = target - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    if np.linalg.norm(s) < 1e-9:
+        s = np.cross(f, [0.0, 0.0, 1.0])
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    f = 1.0 / math.tan(math.radians(fov_y_deg) / 2)
+    m = np.zeros((4, 4))
+    m[0, 0], m[1, 1] = f / aspect, f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def make_camera(eye, target, up, fov_y, near, far):
+    """A fogcore.scene.Camera when that module is there, else a :class:`ViewCamera`."""
+    values = dict(eye=tuple(float(v) for v in eye), target=tuple(float(v) for v in target),
+                  up=tuple(float(v) for v in up), fov_y=float(fov_y), near=float(near), far=float(far))
+    try:
+        from fogcore.scene import Camera
+        return Camera(**values)
+    except Exception:  # noqa: BLE001 - not written yet, or another signature
+        return ViewCamera(**values)
+
+
+class CameraController:
+    def __init__(self):
+        self.target = np.zeros(3)
+        self.distance = 60.0
+        self.yaw = math.radians(30)
+        self.pitch = math.radians(20)
+        self.fov_y = 50.0
+        self.near = 0.1
+        self.far = 5000.0
+        self.fly = False
+        self.speed = 10.0  # m/s in fly mode
+
+    # --- derived --------------------------------------------------------------
+
+    @property
+    def back(self) -> np.ndarray:
+        """Unit vector from the target towards the eye."""
+        cp = math.cos(self.pitch)
+        return np.array([cp * math.sin(self.yaw), math.sin(self.pitch), cp * math.cos(self.yaw)])
+
+    @property
+    def eye(self) -> np.ndarray:
+        return self.target + self.distance * self.back
+
+    def camera(self):
+        near = max(self.near, self.distance * 1e-4)
+        return make_camera(self.eye, self.target, (0, 1, 0), self.fov_y, near, self.far)
+
+    def view_matrix(self) -> np.ndarray:
+        return look_at(self.eye, self.target, (0, 1, 0))
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        return perspective(self.fov_y, aspect, max(self.near, self.distance * 1e-4), self.far)
+
+    def ray(self, x: float, y: float, w: int, h: int):
+        """(origin, unit direction) of the ray through widget pixel (x, y) (top-left origin)."""
+        ndc_x, ndc_y = 2 * x / w - 1, 1 - 2 * y / h
+        t = math.tan(math.radians(self.fov_y) / 2)
+        forward = -self.back
+        right = np.cross(forward, [0, 1, 0])
+        right /= np.linalg.norm(right)
+        up = np.cross(right, forward)
+        d = forward + ndc_x * t * (w / h) * right + ndc_y * t * up
+        return self.eye, d / np.linalg.norm(d)
+
+    def project(self, point, w: int, h: int):
+        """Widget pixel (x, y) of a world point, or None behind the eye."""
+        clip = self.projection_matrix(w / h) @ self.view_matrix() @ np.append(np.asarray(point, float), 1.0)
+        if clip[3] <= 1e-9:
+            return None
+        ndc = clip[:3] / clip[3]
+        return ((ndc[0] + 1) / 2 * w, (1 - ndc[1]) / 2 * h)
+
+    # --- moves ----------------------------------------------------------------
+
+    def set_look(self, eye, target, fov_y=None, near=None, far=None) -> None:
+        eye, target = np.asarray(eye, float), np.asarray(target, float)
+        offset = eye - target
+        self.distance = max(float(np.linalg.norm(offset)), 1e-3)
+        b = offset / self.distance
+        self.pitch = math.asin(max(-1.0, min(1.0, b[1])))
+        self.yaw = math.atan2(b[0], b[2])
+        self.target = target
+        if fov_y is not None:
+            self.fov_y = float(fov_y)
+        if near is not None:
+            self.near = float(near)
+        if far is not None:
+            self.far = float(far)
+
+    def orbit(self, dx: float, dy: float) -> None:
+        """Turn around the target by mouse pixels (or around the eye in fly mode)."""
+        eye = self.eye
+        self.yaw -= dx * 0.008
+        self.pitch = max(-1.55, min(1.55, self.pitch + dy * 0.008 * (-1 if self.fly else 1)))
+        if self.fly:
+            self.target = eye - self.distance * self.back
+
+    def pan(self, dx: float, dy: float, height: int) -> None:
+        scale = 2 * self.distance * math.tan(math.radians(self.fov_y) / 2) / max(height, 1)
+        forward = -self.back
+        right = np.cross(forward, [0, 1, 0])
+        right /= np.linalg.norm(right)
+        up = np.cross(right, forward)
+        self.target = self.target + scale * (-dx * right + dy * up)
+
+    def zoom(self, steps: float) -> None:
+        if self.fly:
+            self.target = self.target - self.back * steps * self.speed * 0.5
+        else:
+            self.distance = max(1e-3, self.distance * 0.85 ** steps)
+
+    def fly_move(self, forward: float, right: float, up: float, dt: float) -> None:
+        f = -self.back
+        r = np.cross(f, [0, 1, 0])
+        r /= np.linalg.norm(r)
+        self.target = self.target + self.speed * dt * (forward * f + right * r + up * np.array([0, 1.0, 0]))
+
+    def frame(self, low, high) -> None:
+        """Look at the whole box low..high from the current direction."""
+        low, high = np.asarray(low, float), np.asarray(high, float)
+        self.target = (low + high) / 2
+        radius = max(float(np.linalg.norm(high - low)) / 2, 1e-3)
+        self.distance = radius / math.sin(math.radians(self.fov_y) / 2) * 1.05
+        self.far = max(self.far, self.distance + 4 * radius)

@@ -1,0 +1,68 @@
+"""``fogdesign edit [DESIGN] [--scene SCENE]`` and ``fogdesign bench-editor`` (registered into fogcore.cli)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_DESIGN = ROOT / "scenes" / "default.json"
+DEFAULT_SCENE = ROOT / "scenes" / "countryside.json"
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("edit", help="open the fog editor (default: scenes/default.json on countryside)")
+    p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
+    p.add_argument("--scene", metavar="SCENE", help="scene file to show the fog on")
+    p.set_defaults(run=_cmd_edit)
+    b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor")
+    b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"))
+    b.add_argument("--scene", default=str(DEFAULT_SCENE))
+    b.add_argument("--size", default="1280x720")
+    b.add_argument("--steps", type=int, default=60)
+    b.set_defaults(run=_cmd_bench)
+
+
+def _cmd_edit(args) -> int:
+    design = args.design
+    scene = args.scene
+    if design is None and scene is None:
+        design = str(DEFAULT_DESIGN) if DEFAULT_DESIGN.exists() else None
+        scene = str(DEFAULT_SCENE) if DEFAULT_SCENE.exists() else None
+    return run_editor(design, scene)
+
+
+def run_editor(design=None, scene=None, argv=None) -> int:
+    from PySide6.QtGui import QSurfaceFormat
+    from PySide6.QtWidgets import QApplication, QMessageBox
+
+    from .mainwindow import MainWindow, install_excepthook
+    from .recovery import orphaned_sessions
+    from .viewport import default_format
+
+    QSurfaceFormat.setDefaultFormat(default_format())
+    app = QApplication.instance() or QApplication(argv or sys.argv[:1])
+    app.setApplicationName("fogdesign")
+    app.setOrganizationName("fogdesign")
+    window = MainWindow()
+    install_excepthook(window)
+    if scene:
+        window.open_scene(scene)
+    if design:
+        window.open_design(design)
+    window.show()
+    for session in orphaned_sessions()[:1]:
+        answer = QMessageBox.question(
+            window, "Recover unsaved work?",
+            "fogdesign did not close normally last time. Open the work it autosaved?",
+            QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
+        if answer == QMessageBox.Yes:
+            window.recover(session)
+    for session in orphaned_sessions():
+        session.unlink(missing_ok=True)
+    return app.exec()
+
+
+def _cmd_bench(args) -> int:
+    from .bench_latency import main
+
+    return main(args)

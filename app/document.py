@@ -1,0 +1,254 @@
+"""The editor's document: the current FogDesign, its file, its undo stack.
+
+Widgets never modify a design themselves: they call :meth:`Document.apply` (or one
+of the helpers built on it), which pushes a :class:`DesignCommand` on the undo
+stack. Designs are frozen, so a command keeps the design before and after and
+undo is exact: undoing back to the start gives back the very object loaded
+from the file (``fogcore.dumps`` of it equals the file's canonical text).
+
+Continuous edits (a slider drag, a point drag in the viewport) pass a
+``merge`` key: successive commands with the same key merge into one undo step
+until :meth:`Document.end_merge` is called (on slider release).
+"""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+import fogcore
+from fogcore import FogDesign
+from fogcore.terms import Term
+
+
+class DesignCommand(QUndoCommand):
+    """Replace the document's design (and selection); undo puts the old one back."""
+
+    MERGE_ID = 0x464F47  # "FOG"
+
+    def __init__(self, document: "Document", before: FogDesign, after: FogDesign, text: str,
+                 merge=None, selection_before: int = -1, selection_after: int = -1):
+        super().__init__(text)
+        self.document = document
+        self.before, self.after = before, after
+        self.merge = merge
+        self.selection_before, self.selection_after = selection_before, selection_after
+
+    def id(self) -> int:  # noqa: A003 - Qt's name
+        return self.MERGE_ID if self.merge is not None else -1
+
+    def mergeWith(self, other) -> bool:  # noqa: N802 - Qt's name
+        if not isinstance(other, DesignCommand) or other.merge is None or other.merge != self.merge:
+            return False
+        self.after = other.after
+        self.selection_after = other.selection_after
+        return True
+
+    def redo(self) -> None:
+        self.document._set(self.after, self.selection_after)
+
+    def undo(self) -> None:
+        self.document._set(self.before, self.selection_before)
+
+
+class Document(QObject):
+    """The current design, its path and clean state, the selection and the view settings.
+
+    Signals
+    -------
+    changed(FogDesign)       the design changed (any edit, undo, redo, open)
+    selection_changed(int)   the selected term index (-1: none)
+    path_changed(str)        the file path ('' for an unsaved design)
+    modified_changed(bool)   the design differs from the saved file
+    scene_changed(object)    the scene (a fogcore.scene.Scene, or None)
+    view_changed(dict)       render settings that are not part of the design
+    place_requested(int)     a panel asks the viewport to place term i by a click
+    """
+
+    changed = Signal(object)
+    selection_changed = Signal(int)
+    path_changed = Signal(str)
+    modified_changed = Signal(bool)
+    scene_changed = Signal(object)
+    view_changed = Signal(dict)
+    place_requested = Signal(int)
+
+    DEFAULT_VIEW = {
+        "method": "texture", "fog_size": (512, 512), "aa": False, "bilateral": True,
+        "view": "final", "slice_axis": "y", "slice_value": 0.0, "t": 0.0,
+    }
+
+    def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
+        super().__init__(parent)
+        self.undo_stack = QUndoStack(self)
+        self.undo_stack.cleanChanged.connect(lambda clean: self.modified_changed.emit(not clean))
+        self._design = design if design is not None else FogDesign()
+        self._path = str(path) if path else ""
+        self._selected = 0 if self._design.terms else -1
+        self._merge_session = 0
+        self.scene = None
+        self.scene_path = ""
+        self.view = dict(self.DEFAULT_VIEW)
+
+    # --- state ---------------------------------------------------------------
+
+    @property
+    def design(self) -> FogDesign:
+        return self._design
+
+    @property
+    def path(self) -> str:
+        return self._path
+
+    @property
+    def selected(self) -> int:
+        return self._selected
+
+    @property
+    def selected_term(self) -> Term | None:
+        if 0 <= self._selected < len(self._design.terms):
+            return self._design.terms[self._selected]
+        return None
+
+    def is_modified(self) -> bool:
+        return not self.undo_stack.isClean()
+
+    def display_name(self) -> str:
+        return Path(self._path).name if self._path else "untitled"
+
+    def select(self, index: int) -> None:
+        index = index if 0 <= index < len(self._design.terms) else -1
+        if index != self._selected:
+            self._selected = index
+            self.selection_changed.emit(index)
+
+    def set_view(self, **settings) -> None:
+        """Change render settings (method, fog size, diagnostic view...): not undoable, not saved."""
+        changed = {k: v for k, v in settings.items() if self.view.get(k) != v}
+        if changed:
+            self.view.update(changed)
+            self.view_changed.emit(dict(self.view))
+
+    def set_scene(self, scene, path: str = "") -> None:
+        self.scene = scene
+        self.scene_path = str(path) if path else ""
+        self.scene_changed.emit(scene)
+
+    def _set(self, design: FogDesign, selection: int) -> None:
+        """Called by commands only."""
+        self._design = design
+        self.changed.emit(design)
+        if selection < -1 or selection >= len(design.terms):
+            selection = len(design.terms) - 1
+        if selection != self._selected:
+            self._selected = selection
+            self.selection_changed.emit(selection)
+
+    # --- edits (all through the undo stack) ------------------------------------
+
+    def apply(self, design: FogDesign, text: str, merge=None, select: int | None = None) -> None:
+        """Push a command that makes ``design`` current; ``merge``: a key for continuous edits."""
+        if design == self._design and select in (None, self._selected):
+            return
+        key = None if merge is None else (merge, self._merge_session)
+        if merge is None:
+            self._merge_session += 1
+        after_sel = self._selected if select is None else select
+        self.undo_stack.push(DesignCommand(self, self._design, design, text, key, self._selected, after_sel))
+
+    def end_merge(self) -> None:
+        """End a continuous edit: the next edit starts a new undo step."""
+        self._merge_session += 1
+
+    def set_fields(self, text: str, merge=None, **fields) -> None:
+        """Change top-level design fields (fog_color=..., max_distance=...)."""
+        self.apply(dataclasses.replace(self._design, **fields), text, merge)
+
+    def replace_term(self, index: int, term: Term, text: str, merge=None) -> None:
+        terms = list(self._design.terms)
+        terms[index] = term
+        self.apply(dataclasses.replace(self._design, terms=tuple(terms)), text, merge)
+
+    def edit_term(self, index: int, text: str | None = None, merge=None, **fields) -> None:
+        """Change fields of term ``index`` (weight=..., center=...)."""
+        term = self._design.terms[index]
+        text = text or f"Change {', '.join(fields)} of {term_label(term, index)}"
+        self.replace_term(index, dataclasses.replace(term, **fields), text, merge)
+
+    def add_terms(self, new_terms, index: int | None = None, text: str | None = None) -> None:
+        terms = list(self._design.terms)
+        index = len(terms) if index is None else index
+        terms[index:index] = list(new_terms)
+        text = text or f"Add {', '.join(t.type for t in new_terms)}"
+        self.apply(dataclasses.replace(self._design, terms=tuple(terms)), text, select=index)
+
+    def add_term(self, term: Term, index: int | None = None) -> None:
+        self.add_terms([term], index, f"Add {term.type}")
+
+    def remove_term(self, index: int) -> None:
+        terms = list(self._design.terms)
+        removed = terms.pop(index)
+        select = min(index, len(terms) - 1)
+        self.apply(dataclasses.replace(self._design, terms=tuple(terms)),
+                   f"Remove {term_label(removed, index)}", select=select)
+
+    def duplicate_term(self, index: int) -> None:
+        term = self._design.terms[index]
+        copy = dataclasses.replace(term, name=(term.name + " copy") if term.name else None)
+        self.add_terms([copy], index + 1, f"Duplicate {term_label(term, index)}")
+
+    def move_term(self, index: int, to: int) -> None:
+        terms = list(self._design.terms)
+        if not (0 <= to < len(terms)) or to == index:
+            return
+        term = terms.pop(index)
+        terms.insert(to, term)
+        self.apply(dataclasses.replace(self._design, terms=tuple(terms)),
+                   f"Move {term_label(term, index)}", select=to)
+
+    # --- files -----------------------------------------------------------------
+
+    def load_file(self, path) -> None:
+        """Open a design file; raises fogcore.DesignError (and changes nothing) if it is bad."""
+        design = fogcore.load(path)
+        self.reset(design, str(Path(path).resolve()))
+
+    def reset(self, design: FogDesign, path: str = "", modified: bool = False) -> None:
+        """Start over with ``design`` (open, new, recovery): empties the undo stack."""
+        self.undo_stack.clear()
+        self._merge_session += 1
+        self._design = design
+        self._selected = 0 if design.terms else -1
+        self._path = path
+        self.changed.emit(design)
+        self.selection_changed.emit(self._selected)
+        self.path_changed.emit(path)
+        if modified:
+            # A recovered design differs from its file: one undoable step from the file's version.
+            self.modified_changed.emit(True)
+        self.modified_changed.emit(self.is_modified())
+
+    def save(self, path=None) -> None:
+        """Write the design (atomically); raises OSError on failure, leaving the state as it was."""
+        path = str(Path(path or self._path).resolve())
+        fogcore.save(self._design, path)
+        if path != self._path:
+            self._path = path
+            self.path_changed.emit(path)
+        self.undo_stack.setClean()
+
+    def revert(self) -> None:
+        """Re-read the file from disk (raises DesignError if it became bad)."""
+        if self._path:
+            selected = self._selected
+            self.load_file(self._path)
+            self.select(selected)
+
+
+def term_label(term: Term, index: int | None = None) -> str:
+    """What the term list shows: its name, or its type and number."""
+    if term.name:
+        return term.name
+    return f"{term.type} {index + 1}" if index is not None else term.type

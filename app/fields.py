@@ -1,0 +1,176 @@
+"""Small input controls the panels are built from.
+
+Each control shows a value set with ``set_value`` (which never echoes a signal)
+and emits ``edited(value, final)`` when the user changes it; ``final`` is False
+while a slider is being dragged and True when the change is complete, so a
+panel can merge a drag into one undo step.
+"""
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QPushButton, QSlider,
+                               QWidget)
+
+SLIDER_STEPS = 1000
+
+
+class NumberField(QWidget):
+    """A spin box with an optional slider beside it; log scale for positive ranges spanning decades."""
+
+    edited = Signal(float, bool)
+
+    def __init__(self, low: float, high: float, value: float = 0.0, *, decimals: int = 4,
+                 slider: bool = True, log: bool = False, suffix: str = "", step: float | None = None,
+                 slider_low: float | None = None, slider_high: float | None = None, parent=None):
+        super().__init__(parent)
+        self.log = log
+        self.slider_low = low if slider_low is None else slider_low
+        self.slider_high = high if slider_high is None else slider_high
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        self.spin = QDoubleSpinBox()
+        self.spin.setRange(low, high)
+        self.spin.setDecimals(decimals)
+        self.spin.setKeyboardTracking(False)
+        self.spin.setSuffix(suffix)
+        self.spin.setSingleStep(step if step is not None else _nice_step(self.slider_high - self.slider_low))
+        if log:
+            self.spin.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
+        self.spin.setMinimumWidth(92)
+        self.slider = None
+        if slider:
+            self.slider = QSlider(Qt.Horizontal)
+            self.slider.setRange(0, SLIDER_STEPS)
+            self.slider.setMinimumWidth(80)
+            layout.addWidget(self.slider, 1)
+            self.slider.valueChanged.connect(self._on_slider)
+            self.slider.sliderReleased.connect(self._on_slider_released)
+        layout.addWidget(self.spin)
+        self.spin.valueChanged.connect(self._on_spin)
+        self.set_value(value)
+
+    def value(self) -> float:
+        return self.spin.value()
+
+    def set_slider_range(self, low: float, high: float) -> None:
+        """Change the range the slider covers (the spin box keeps its own limits)."""
+        if high > low:
+            self.slider_low, self.slider_high = low, high
+            self._sync_slider(self.spin.value())
+
+    def set_value(self, value: float) -> None:
+        self.spin.blockSignals(True)
+        self.spin.setValue(value)
+        self.spin.blockSignals(False)
+        self._sync_slider(value)
+
+    def _sync_slider(self, value):
+        if self.slider is not None:
+            self.slider.blockSignals(True)
+            self.slider.setValue(self._to_slider(value))
+            self.slider.blockSignals(False)
+
+    def _to_slider(self, value: float) -> int:
+        lo, hi = self.slider_low, self.slider_high
+        if self.log:
+            value = max(value, lo)
+            frac = math.log(value / lo) / math.log(hi / lo)
+        else:
+            frac = (value - lo) / (hi - lo) if hi != lo else 0.0
+        return int(round(min(max(frac, 0.0), 1.0) * SLIDER_STEPS))
+
+    def _from_slider(self, position: int) -> float:
+        frac = position / SLIDER_STEPS
+        lo, hi = self.slider_low, self.slider_high
+        return lo * (hi / lo) ** frac if self.log else lo + frac * (hi - lo)
+
+    def _on_slider(self, position: int) -> None:
+        value = self._from_slider(position)
+        self.spin.blockSignals(True)
+        self.spin.setValue(value)
+        self.spin.blockSignals(False)
+        dragging = self.slider.isSliderDown()
+        self.edited.emit(self.spin.value(), not dragging)
+
+    def _on_slider_released(self) -> None:
+        self.edited.emit(self.spin.value(), True)
+
+    def _on_spin(self, value: float) -> None:
+        self._sync_slider(value)
+        self.edited.emit(value, True)
+
+
+class Vec3Field(QWidget):
+    """Three spin boxes (x, y, z)."""
+
+    edited = Signal(tuple, bool)
+
+    def __init__(self, low=-1e6, high=1e6, decimals=3, step=0.1, parent=None):
+        super().__init__(parent)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        self.spins = []
+        for axis in "xyz":
+            spin = QDoubleSpinBox()
+            spin.setRange(low, high)
+            spin.setDecimals(decimals)
+            spin.setSingleStep(step)
+            spin.setKeyboardTracking(False)
+            spin.setPrefix(f"{axis} ")
+            spin.setMinimumWidth(70)
+            spin.valueChanged.connect(self._on_change)
+            layout.addWidget(spin)
+            self.spins.append(spin)
+
+    def value(self) -> tuple:
+        return tuple(float(s.value()) for s in self.spins)
+
+    def set_value(self, value) -> None:
+        for spin, v in zip(self.spins, value):
+            spin.blockSignals(True)
+            spin.setValue(float(v))
+            spin.blockSignals(False)
+
+    def _on_change(self, _value) -> None:
+        self.edited.emit(self.value(), True)
+
+
+class ColorButton(QPushButton):
+    """A swatch; clicking opens the colour picker. Colours are (r, g, b) in [0, 1]."""
+
+    edited = Signal(tuple, bool)
+
+    def __init__(self, color=(1.0, 1.0, 1.0), parent=None):
+        super().__init__(parent)
+        self.setMinimumWidth(64)
+        self._color = tuple(color)
+        self.clicked.connect(self._pick)
+        self.set_value(color)
+
+    def value(self) -> tuple:
+        return self._color
+
+    def set_value(self, color) -> None:
+        self._color = tuple(float(c) for c in color)
+        q = QColor.fromRgbF(*[min(max(c, 0.0), 1.0) for c in self._color])
+        self.setText(q.name())
+        text = "#000" if q.lightnessF() > 0.5 else "#fff"
+        self.setStyleSheet(f"QPushButton {{ background: {q.name()}; color: {text}; }}")
+
+    def _pick(self) -> None:
+        initial = QColor.fromRgbF(*[min(max(c, 0.0), 1.0) for c in self._color])
+        chosen = QColorDialog.getColor(initial, self, "Choose a colour")
+        if chosen.isValid():
+            color = (round(chosen.redF(), 4), round(chosen.greenF(), 4), round(chosen.blueF(), 4))
+            if color != self._color:
+                self.set_value(color)
+                self.edited.emit(color, True)
+
+
+def _nice_step(span: float) -> float:
+    if span <= 0 or not math.isfinite(span):
+        return 0.1
+    return 10 ** math.floor(math.log10(span / 100))

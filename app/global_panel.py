@@ -1,0 +1,163 @@
+"""The design's global settings (veil colour, distances, opacity, in-scattering, wind)
+and the render settings of the viewport (method, fog texture size, anti-aliasing)."""
+from __future__ import annotations
+
+import dataclasses
+
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit, QVBoxLayout,
+                               QWidget)
+
+from fogcore import Inscattering
+
+from .fields import ColorButton, NumberField, Vec3Field
+
+FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
+             ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
+METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
+           ("pixel (exact per pixel)", "pixel"), ("vertex (per vertex, interpolated)", "vertex")]
+
+
+class GlobalPanel(QWidget):
+    def __init__(self, document, parent=None):
+        super().__init__(parent)
+        self.document = document
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+
+        fog = QGroupBox("Fog")
+        form = QFormLayout(fog)
+        self.name = QLineEdit()
+        self.name.setPlaceholderText("design name")
+        self.name.editingFinished.connect(self._on_name_edit)
+        form.addRow("Name", self.name)
+        self.fog_color = ColorButton()
+        self.fog_color.edited.connect(lambda v, f: self._set("fog colour", "fog_color", f, fog_color=v))
+        form.addRow("Colour", self.fog_color)
+        self.max_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
+                                        decimals=2, suffix=" m")
+        self.max_distance.edited.connect(lambda v, f: self._set("max distance", "max_distance", f, max_distance=v))
+        form.addRow("Max distance", self.max_distance)
+        self.has_sky = QCheckBox("sky at a distance (else fully fogged)")
+        self.has_sky.toggled.connect(self._on_sky_toggle)
+        form.addRow("", self.has_sky)
+        self.sky_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
+                                        decimals=2, suffix=" m")
+        self.sky_distance.edited.connect(lambda v, f: self._set("sky distance", "sky_distance", f, sky_distance=v))
+        form.addRow("Sky distance", self.sky_distance)
+        self.start_distance = NumberField(0, 1e6, 0, slider_high=500, decimals=2, suffix=" m")
+        self.start_distance.edited.connect(
+            lambda v, f: self._set("start distance", "start_distance", f, start_distance=v))
+        form.addRow("Start distance", self.start_distance)
+        self.max_opacity = NumberField(0, 1, 1, decimals=3)
+        self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
+        form.addRow("Max opacity", self.max_opacity)
+        self.wind = Vec3Field(-1000, 1000, decimals=2, step=0.5)
+        self.wind.edited.connect(self._on_wind_edit)
+        form.addRow("Wind (m/s)", self.wind)
+        layout.addWidget(fog)
+
+        self.ins_group = QGroupBox("In-scattering (glow towards the sun)")
+        self.ins_group.setCheckable(True)
+        self.ins_group.toggled.connect(self._on_ins_toggle)
+        form = QFormLayout(self.ins_group)
+        self.ins_color = ColorButton()
+        self.ins_color.edited.connect(lambda v, f: self._set_ins("glow colour", f, color=v))
+        form.addRow("Colour", self.ins_color)
+        self.ins_strength = NumberField(0, 100, 0.5, slider_high=4, decimals=3)
+        self.ins_strength.edited.connect(lambda v, f: self._set_ins("glow strength", f, strength=v))
+        form.addRow("Strength", self.ins_strength)
+        self.ins_exponent = NumberField(0.01, 10000, 8, log=True, slider_low=0.5, slider_high=256, decimals=2)
+        self.ins_exponent.edited.connect(lambda v, f: self._set_ins("glow exponent", f, exponent=v))
+        form.addRow("Exponent", self.ins_exponent)
+        layout.addWidget(self.ins_group)
+
+        render = QGroupBox("Rendering (viewport only, not saved)")
+        form = QFormLayout(render)
+        self.method = QComboBox()
+        for label, key in METHODS:
+            self.method.addItem(label, key)
+        self.method.currentIndexChanged.connect(lambda: document.set_view(method=self.method.currentData()))
+        form.addRow("Method", self.method)
+        self.fog_size = QComboBox()
+        for label, key in FOG_SIZES:
+            self.fog_size.addItem(label, key)
+        self.fog_size.currentIndexChanged.connect(lambda: document.set_view(fog_size=self.fog_size.currentData()))
+        form.addRow("Fog texture", self.fog_size)
+        self.aa = QCheckBox("anti-aliasing")
+        self.aa.toggled.connect(lambda on: document.set_view(aa=on))
+        form.addRow("", self.aa)
+        self.bilateral = QCheckBox("bilateral upsampling")
+        self.bilateral.toggled.connect(lambda on: document.set_view(bilateral=on))
+        form.addRow("", self.bilateral)
+        layout.addWidget(render)
+        layout.addStretch(1)
+
+        document.changed.connect(self._on_design_change)
+        document.view_changed.connect(self._on_view_change)
+        self._on_design_change(document.design)
+        self._on_view_change(document.view)
+
+    # --- model -> widgets ------------------------------------------------------
+
+    def _on_design_change(self, design) -> None:
+        if not self.name.hasFocus():
+            self.name.setText(design.name)
+        self.fog_color.set_value(design.fog_color)
+        self.max_distance.set_value(design.max_distance)
+        self.has_sky.blockSignals(True)
+        self.has_sky.setChecked(design.sky_distance is not None)
+        self.has_sky.blockSignals(False)
+        self.sky_distance.setEnabled(design.sky_distance is not None)
+        if design.sky_distance is not None:
+            self.sky_distance.set_value(design.sky_distance)
+        self.start_distance.set_value(design.start_distance)
+        self.max_opacity.set_value(design.max_opacity)
+        self.wind.set_value(design.wind.velocity)
+        self.wind.setEnabled(not design.wind.keys)
+        self.wind.setToolTip("the wind has keys; edit them in the file" if design.wind.keys else "")
+        ins = design.inscattering
+        self.ins_group.blockSignals(True)
+        self.ins_group.setChecked(ins is not None)
+        self.ins_group.blockSignals(False)
+        shown = ins or Inscattering()
+        self.ins_color.set_value(shown.color)
+        self.ins_strength.set_value(shown.strength)
+        self.ins_exponent.set_value(shown.exponent)
+
+    def _on_view_change(self, view) -> None:
+        for combo, key in ((self.method, "method"), (self.fog_size, "fog_size")):
+            combo.blockSignals(True)
+            index = next((i for i in range(combo.count()) if combo.itemData(i) == view[key]), 0)
+            combo.setCurrentIndex(max(index, 0))
+            combo.blockSignals(False)
+        for box, key in ((self.aa, "aa"), (self.bilateral, "bilateral")):
+            box.blockSignals(True)
+            box.setChecked(bool(view[key]))
+            box.blockSignals(False)
+
+    # --- widgets -> model (commands) -----------------------------------------------
+
+    def _set(self, what, key, final, **fields) -> None:
+        self.document.set_fields(f"Change {what}", merge=("global", key), **fields)
+        if final:
+            self.document.end_merge()
+
+    def _on_name_edit(self) -> None:
+        if self.name.text() != self.document.design.name:
+            self.document.set_fields("Rename design", name=self.name.text())
+
+    def _on_sky_toggle(self, on: bool) -> None:
+        value = self.sky_distance.value() if on else None
+        self.document.set_fields("Sky distance " + ("on" if on else "off"), sky_distance=value)
+
+    def _on_wind_edit(self, velocity, final) -> None:
+        wind = dataclasses.replace(self.document.design.wind, velocity=tuple(velocity))
+        self.document.set_fields("Change wind", wind=wind)
+
+    def _on_ins_toggle(self, on: bool) -> None:
+        ins = Inscattering(self.ins_color.value(), self.ins_strength.value(), self.ins_exponent.value()) if on else None
+        self.document.set_fields("In-scattering " + ("on" if on else "off"), inscattering=ins)
+
+    def _set_ins(self, what, final, **fields) -> None:
+        ins = self.document.design.inscattering or Inscattering()
+        self._set(what, "ins." + next(iter(fields)), final, inscattering=dataclasses.replace(ins, **fields))

@@ -1,0 +1,423 @@
+"""The editor's main window: viewport in the centre, term list and global settings on the
+left, the inspector on the right; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
+from __future__ import annotations
+
+import json
+import sys
+import traceback
+from pathlib import Path
+
+from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDockWidget, QDoubleSpinBox, QFileDialog, QLabel,
+                               QMainWindow, QMessageBox, QScrollArea, QToolBar)
+
+import fogcore
+from fogcore import Constant, DesignError, FogDesign, Height
+
+from .document import Document
+from .global_panel import GlobalPanel
+from .inspector import InspectorPanel
+from .recovery import Autosaver, read_session
+from .term_list import TermListPanel
+from .viewport import Viewport
+
+DESIGN_FILTER = "Fog designs (*.json *.fog.json);;All files (*)"
+SCENE_FILTER = "Scenes (*.json);;All files (*)"
+VIEWS = [("Final image", "final"), ("Transmittance", "transmittance"), ("Optical depth", "optical_depth"),
+         ("Density slice", "density_slice"), ("Scene only", "scene")]
+MAX_RECENT = 8
+
+
+def settings() -> QSettings:
+    import os
+
+    folder = os.environ.get("FOGDESIGN_CONFIG_DIR")
+    if folder:
+        return QSettings(str(Path(folder) / "editor.ini"), QSettings.IniFormat)
+    return QSettings("fogdesign", "editor")
+
+
+def starter_design() -> FogDesign:
+    """What File > New opens: a light haze and some ground fog."""
+    return FogDesign(name="new fog", terms=(Constant(weight=0.002, name="haze"),
+                                            Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
+
+
+def load_scene(path):
+    from fogcore.scene import load_scene as load
+
+    return load(path)
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, document: Document | None = None, parent=None):
+        super().__init__(parent)
+        self.document = document or Document(starter_design())
+        self.setAcceptDrops(True)
+        self.resize(1500, 900)
+        self.viewport = Viewport(self.document)
+        self.setCentralWidget(self.viewport)
+        self.term_list = TermListPanel(self.document)
+        self.global_panel = GlobalPanel(self.document)
+        self.inspector = InspectorPanel(self.document)
+        self._dock("Terms", self.term_list, Qt.LeftDockWidgetArea)
+        self._dock("Fog settings", _scroll(self.global_panel), Qt.LeftDockWidgetArea)
+        self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
+        self.autosaver = Autosaver(self.document, self)
+        self._build_actions()
+        self._build_toolbar()
+        self.document.path_changed.connect(lambda _p: self._update_title())
+        self.document.modified_changed.connect(lambda _m: self._update_title())
+        self.document.scene_changed.connect(lambda _s: self._update_cameras())
+        self.viewport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self._update_title()
+        self._update_cameras()
+
+    def _dock(self, title, widget, area, width=None):
+        dock = QDockWidget(title, self)
+        dock.setObjectName(title)
+        dock.setWidget(widget)
+        dock.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
+        self.addDockWidget(area, dock)
+        if width:
+            self.resizeDocks([dock], [width], Qt.Horizontal)
+        return dock
+
+    # --- actions -------------------------------------------------------------
+
+    def _action(self, menu, text, slot, shortcut=None, tip=""):
+        action = QAction(text, self)
+        if shortcut is not None:
+            action.setShortcut(shortcut)
+        action.setStatusTip(tip)
+        action.triggered.connect(slot)
+        menu.addAction(action)
+        return action
+
+    def _build_actions(self):
+        bar = self.menuBar()
+        file = bar.addMenu("&File")
+        self.new_action = self._action(file, "&New", self.new, QKeySequence.New)
+        self.open_action = self._action(file, "&Open...", self.open_dialog, QKeySequence.Open)
+        self.recent_menu = file.addMenu("Open &Recent")
+        self.recent_menu.aboutToShow.connect(self._fill_recent)
+        self._action(file, "Open &Scene...", self.open_scene_dialog, "Ctrl+Shift+O",
+                     "Load the scene (terrain, cameras) the fog is shown on")
+        file.addSeparator()
+        self.save_action = self._action(file, "&Save", self.save, QKeySequence.Save)
+        self.save_as_action = self._action(file, "Save &As...", self.save_as, QKeySequence.SaveAs)
+        self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
+        self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
+                                          "Save the viewport's current frame as a PNG")
+        file.addSeparator()
+        self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)
+        edit = bar.addMenu("&Edit")
+        self.undo_action = self.document.undo_stack.createUndoAction(self, "&Undo")
+        self.undo_action.setShortcut(QKeySequence.Undo)
+        self.redo_action = self.document.undo_stack.createRedoAction(self, "&Redo")
+        self.redo_action.setShortcut(QKeySequence.Redo)
+        edit.addAction(self.undo_action)
+        edit.addAction(self.redo_action)
+        view = bar.addMenu("&View")
+        self._action(view, "&Frame Scene", self.viewport.frame_all, "F")
+        self.fly_action = self._action(view, "F&ly Mode (WASD + mouse)", lambda on: self.viewport.set_fly(on), "Tab")
+        self.fly_action.setCheckable(True)
+        self.cameras_menu = view.addMenu("&Cameras")
+        view.addSeparator()
+        self.view_actions = {}
+        for i, (label, key) in enumerate(VIEWS):
+            a = self._action(view, label, lambda _=False, k=key: self.document.set_view(view=k), f"Ctrl+{i + 1}")
+            a.setCheckable(True)
+            self.view_actions[key] = a
+        self.document.view_changed.connect(self._on_view_change)
+        self._on_view_change(self.document.view)
+
+    def _build_toolbar(self):
+        bar = QToolBar("Viewport")
+        bar.setObjectName("viewport-toolbar")
+        self.addToolBar(Qt.TopToolBarArea, bar)
+        bar.addWidget(QLabel(" View "))
+        self.view_combo = QComboBox()
+        for label, key in VIEWS:
+            self.view_combo.addItem(label, key)
+        self.view_combo.currentIndexChanged.connect(lambda: self.document.set_view(view=self.view_combo.currentData()))
+        bar.addWidget(self.view_combo)
+        self.slice_axis = QComboBox()
+        self.slice_axis.addItems(["x", "y", "z"])
+        self.slice_axis.currentTextChanged.connect(lambda a: self.document.set_view(slice_axis=a))
+        bar.addWidget(QLabel(" slice "))
+        bar.addWidget(self.slice_axis)
+        self.slice_value = QDoubleSpinBox()
+        self.slice_value.setRange(-1e6, 1e6)
+        self.slice_value.setSuffix(" m")
+        self.slice_value.valueChanged.connect(lambda v: self.document.set_view(slice_value=v))
+        bar.addWidget(self.slice_value)
+        bar.addSeparator()
+        bar.addWidget(QLabel(" Camera "))
+        self.camera_combo = QComboBox()
+        self.camera_combo.setMinimumWidth(120)
+        self.camera_combo.activated.connect(self._on_camera_pick)
+        bar.addWidget(self.camera_combo)
+        bar.addAction(self.fly_action)
+        bar.addWidget(QLabel(" speed "))
+        self.speed = QDoubleSpinBox()
+        self.speed.setRange(0.1, 10000)
+        self.speed.setValue(self.viewport.camera.speed)
+        self.speed.setSuffix(" m/s")
+        self.speed.valueChanged.connect(self.viewport.set_fly_speed)
+        bar.addWidget(self.speed)
+        frame = QAction("Frame", self)
+        frame.triggered.connect(self.viewport.frame_all)
+        bar.addAction(frame)
+        self._on_view_change(self.document.view)
+
+    def _on_view_change(self, view):
+        for key, action in getattr(self, "view_actions", {}).items():
+            action.setChecked(key == view["view"])
+        if hasattr(self, "view_combo"):
+            self.view_combo.blockSignals(True)
+            self.view_combo.setCurrentIndex(max(self.view_combo.findData(view["view"]), 0))
+            self.view_combo.blockSignals(False)
+            slicing = view["view"] == "density_slice"
+            self.slice_axis.setEnabled(slicing)
+            self.slice_value.setEnabled(slicing)
+
+    def _update_cameras(self):
+        scene = self.document.scene
+        cameras = dict(getattr(scene, "cameras", {}) or {}) if scene is not None else {}
+        self.cameras_menu.clear()
+        self.camera_combo.clear()
+        for name, cam in cameras.items():
+            self.camera_combo.addItem(name, name)
+            a = self.cameras_menu.addAction(name)
+            a.triggered.connect(lambda _=False, c=cam: self.viewport.go_to_camera(c))
+        self.cameras_menu.setEnabled(bool(cameras))
+        self.camera_combo.setEnabled(bool(cameras))
+
+    def _on_camera_pick(self, index):
+        scene = self.document.scene
+        cam = getattr(scene, "cameras", {}).get(self.camera_combo.itemData(index))
+        if cam is not None:
+            self.viewport.go_to_camera(cam)
+
+    def _update_title(self):
+        self.setWindowTitle(f"{self.document.display_name()}[*] - fogdesign")
+        self.setWindowModified(self.document.is_modified())
+        self.revert_action.setEnabled(bool(self.document.path))
+
+    # --- files -----------------------------------------------------------------
+
+    def show_error(self, title, error) -> None:
+        problems = getattr(error, "problems", None) or [str(error)]
+        box_text = "\n".join(problems[:12]) + (f"\n... and {len(problems) - 12} more" if len(problems) > 12 else "")
+        QMessageBox.critical(self, title, box_text)
+
+    def maybe_save(self) -> bool:
+        """True if it is fine to throw the current design away (saved, discarded, or unchanged)."""
+        if not self.document.is_modified():
+            return True
+        answer = QMessageBox.question(
+            self, "Unsaved changes", f"Save the changes to {self.document.display_name()}?",
+            QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel, QMessageBox.Save)
+        if answer == QMessageBox.Save:
+            return self.save()
+        return answer == QMessageBox.Discard
+
+    def new(self) -> None:
+        if self.maybe_save():
+            self.document.reset(starter_design(), "")
+
+    def open_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Open fog design", self._folder(), DESIGN_FILTER)
+        if path:
+            self.open_design(path)
+
+    def open_design(self, path) -> bool:
+        if not self.maybe_save():
+            return False
+        try:
+            self.document.load_file(path)
+        except DesignError as error:
+            self.show_error("Cannot open the design", error)
+            return False
+        except (OSError, ValueError) as error:
+            self.show_error("Cannot open the design", f"{path}: {error}")
+            return False
+        self._add_recent(path)
+        self.statusBar().showMessage(f"Opened {path}", 5000)
+        return True
+
+    def open_scene_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._folder(), SCENE_FILTER)
+        if path:
+            self.open_scene(path)
+
+    def open_scene(self, path) -> bool:
+        try:
+            scene = load_scene(path)
+        except ImportError as error:
+            self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
+            return False
+        except (ValueError, OSError, KeyError, TypeError) as error:
+            self.show_error("Cannot open the scene", getattr(error, "problems", None) and error or f"{path}: {error}")
+            return False
+        self.document.set_scene(scene, str(Path(path).resolve()))
+        self.statusBar().showMessage(f"Scene {path}", 5000)
+        return True
+
+    def save(self) -> bool:
+        if not self.document.path:
+            return self.save_as()
+        try:
+            self.document.save()
+        except OSError as error:
+            self.show_error("Cannot save", f"{self.document.path}: {error}")
+            return False
+        self.statusBar().showMessage(f"Saved {self.document.path}", 5000)
+        return True
+
+    def save_as(self) -> bool:
+        path, _ = QFileDialog.getSaveFileName(self, "Save fog design as", self._folder(), DESIGN_FILTER)
+        if not path:
+            return False
+        if not Path(path).suffix:
+            path += ".json"
+        try:
+            self.document.save(path)
+        except OSError as error:
+            self.show_error("Cannot save", f"{path}: {error}")
+            return False
+        self._add_recent(path)
+        return True
+
+    def revert(self) -> None:
+        if not self.document.path:
+            return
+        if self.document.is_modified():
+            answer = QMessageBox.question(self, "Revert", f"Throw away the changes to {self.document.display_name()}?",
+                                          QMessageBox.Yes | QMessageBox.No, QMessageBox.No)
+            if answer != QMessageBox.Yes:
+                return
+        try:
+            self.document.revert()
+        except DesignError as error:
+            self.show_error("Cannot revert", error)
+        except OSError as error:
+            self.show_error("Cannot revert", f"{self.document.path}: {error}")
+
+    def export_image(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(self, "Export viewport image", self._folder(), "PNG images (*.png)")
+        if path:
+            if not path.lower().endswith(".png"):
+                path += ".png"
+            if not self.viewport.grabFramebuffer().save(path):
+                self.show_error("Cannot export", f"{path}: could not write the image")
+
+    def recover(self, session_path) -> bool:
+        """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""
+        try:
+            design, original, scene, _time = read_session(session_path)
+        except (DesignError, OSError, ValueError, KeyError) as error:
+            self.show_error("Cannot recover", error)
+            return False
+        base = FogDesign()
+        if original and Path(original).exists():
+            try:
+                base = fogcore.load(original)
+            except DesignError:
+                original = ""
+        else:
+            original = ""
+        self.document.reset(base, original)
+        self.document.apply(design, "Recover unsaved changes")
+        if scene and self.document.scene is None and Path(scene).exists():
+            self.open_scene(scene)
+        return True
+
+    def _folder(self) -> str:
+        return str(Path(self.document.path).parent) if self.document.path else str(Path.cwd())
+
+    def _recent(self) -> list[str]:
+        value = settings().value("recent", [])
+        if isinstance(value, str):
+            value = [value]
+        return [v for v in (value or []) if v]
+
+    def _add_recent(self, path) -> None:
+        path = str(Path(path).resolve())
+        recent = [path] + [p for p in self._recent() if p != path]
+        settings().setValue("recent", recent[:MAX_RECENT])
+
+    def _fill_recent(self) -> None:
+        self.recent_menu.clear()
+        recent = self._recent()
+        for path in recent:
+            a = self.recent_menu.addAction(path)
+            a.triggered.connect(lambda _=False, p=path: self.open_design(p))
+        if not recent:
+            a = self.recent_menu.addAction("(none)")
+            a.setEnabled(False)
+
+    # --- window events ------------------------------------------------------------
+
+    def dragEnterEvent(self, event):  # noqa: N802
+        if event.mimeData().hasUrls() and any(u.isLocalFile() for u in event.mimeData().urls()):
+            event.acceptProposedAction()
+
+    def dropEvent(self, event):  # noqa: N802
+        for url in event.mimeData().urls():
+            if url.isLocalFile():
+                self.open_dropped(url.toLocalFile())
+        event.acceptProposedAction()
+
+    def open_dropped(self, path) -> bool:
+        """A dropped file: a fog design if it says so, else a scene."""
+        try:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError, UnicodeDecodeError):
+            data = None
+        if isinstance(data, dict) and data.get("format") != "fogdesign" and "terms" not in data:
+            return self.open_scene(path)
+        return self.open_design(path)
+
+    def closeEvent(self, event):  # noqa: N802
+        if self.maybe_save():
+            self.autosaver.discard()
+            event.accept()
+        else:
+            event.ignore()
+
+
+def _scroll(widget):
+    area = QScrollArea()
+    area.setWidgetResizable(True)
+    area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+    area.setWidget(widget)
+    area.setFrameShape(QScrollArea.NoFrame)
+    return area
+
+
+def install_excepthook(parent=None) -> None:
+    """Show uncaught exceptions in a dialog (and on stderr) instead of aborting the editor."""
+    showing = []
+
+    def hook(kind, value, tb):
+        text = "".join(traceback.format_exception(kind, value, tb))
+        sys.stderr.write(text)
+        if showing or issubclass(kind, KeyboardInterrupt):
+            return
+        showing.append(True)
+        try:
+            box = QMessageBox(QMessageBox.Critical, "Unexpected error",
+                              f"{kind.__name__}: {value}\n\nThe editor keeps running; save your work.", parent=parent)
+            box.setDetailedText(text)
+            box.exec()
+        finally:
+            showing.clear()
+
+    sys.excepthook = hook
+
+
+def schedule(delay_ms, fn):
+    QTimer.singleShot(delay_ms, fn)

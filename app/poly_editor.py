@@ -1,0 +1,280 @@
+"""Polynomial terms: the curve (one axis) or heat map (two or three axes) of the control
+values, degree up/down, per-axis direction, half width and offset, tiling."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QPushButton,
+                               QSpinBox, QStackedWidget, QWidget)
+
+from fogcore import io as fogio
+from fogcore import validation
+
+from . import curvemath
+from .curve_widget import CurveWidget
+from .fields import NumberField, Vec3Field
+from .grid_widget import GridWidget
+from .inspector import TermEditor
+
+AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+
+
+def axis_name(v) -> str:
+    for name, a in AXES.items():
+        if all(abs(p - q) < 1e-9 for p, q in zip(v, a)):
+            return name
+    return "direction"
+
+
+def change_dimensions(control: np.ndarray, k: int) -> np.ndarray:
+    """Control values with ``k`` axes: new axes constant (same density), removed axes averaged."""
+    c = np.asarray(control, dtype=np.float64)
+    while c.ndim < k:
+        c = np.repeat(c[..., None], 2, axis=-1)
+    while c.ndim > k:
+        c = c.mean(axis=-1)
+    return c
+
+
+class PolynomialEditor(TermEditor):
+    kind = "polynomial"
+
+    def __init__(self, document, parent=None):
+        super().__init__(document, parent)
+        top = QWidget()
+        h = QHBoxLayout(top)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.dims = QComboBox()
+        self.dims.addItems(["1 axis (curve)", "2 axes (grid)", "3 axes (grid slices)"])
+        self.dims.currentIndexChanged.connect(self._on_dims)
+        h.addWidget(self.dims)
+        self.tiling = QComboBox()
+        self.tiling.addItem("periodic tiling", "periodic")
+        self.tiling.addItem("zero outside", "none")
+        self.tiling.currentIndexChanged.connect(
+            lambda: self.commit("tiling", True, "Change tiling", tiling=self.tiling.currentData()))
+        h.addWidget(self.tiling)
+        self.form.addRow(top)
+
+        self.views = QStackedWidget()
+        self.curve = CurveWidget()
+        self.curve.control_edited.connect(lambda c, f: self.commit("control", f, "Edit curve", control=tuple(c)))
+        self.grid = GridWidget()
+        self.grid.control_edited.connect(self._on_grid_edit)
+        self.grid.cell_selected.connect(lambda i, j: self._show_cell())
+        self.views.addWidget(self.curve)
+        self.views.addWidget(self.grid)
+        self.form.addRow(self.views)
+
+        grid_tools = QWidget()
+        g = QHBoxLayout(grid_tools)
+        g.setContentsMargins(0, 0, 0, 0)
+        self.slice = QSpinBox()
+        self.slice.setPrefix("axis-3 slice ")
+        self.slice.valueChanged.connect(lambda _v: self._show_grid())
+        g.addWidget(self.slice)
+        g.addWidget(QLabel("brush"))
+        self.brush = QDoubleSpinBox()
+        self.brush.setRange(-1e6, 1e6)
+        self.brush.setDecimals(3)
+        self.brush.setValue(1.0)
+        self.brush.valueChanged.connect(lambda v: setattr(self.grid, "brush", v))
+        g.addWidget(self.brush)
+        g.addWidget(QLabel("selected"))
+        self.cell = QDoubleSpinBox()
+        self.cell.setRange(-1e6, 1e6)
+        self.cell.setDecimals(4)
+        self.cell.setKeyboardTracking(False)
+        self.cell.valueChanged.connect(self._on_cell_edit)
+        g.addWidget(self.cell)
+        self.grid_tools = grid_tools
+        self.form.addRow(grid_tools)
+
+        self.allow_negative = QCheckBox("allow negative control values")
+        self.allow_negative.toggled.connect(lambda _on: self._refresh_views())
+        self.form.addRow(self.allow_negative)
+        self.seam = QLabel()
+        self.seam.setWordWrap(True)
+        self.seam.setStyleSheet("color: #b00;")
+        self.form.addRow(self.seam)
+
+        self.axis_pick = QComboBox()
+        self.axis_pick.currentIndexChanged.connect(lambda _i: self._show_axis())
+        self.form.addRow("Edit axis", self.axis_pick)
+        row = QWidget()
+        h = QHBoxLayout(row)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.axis_kind = QComboBox()
+        self.axis_kind.addItems(["x", "y", "z", "direction"])
+        self.axis_kind.currentTextChanged.connect(self._on_axis_kind)
+        h.addWidget(self.axis_kind)
+        self.axis_dir = Vec3Field(-1, 1, step=0.05)
+        self.axis_dir.edited.connect(lambda v, f: self._set_axis(v))
+        h.addWidget(self.axis_dir, 1)
+        self.form.addRow("Along", row)
+        self.half_width = NumberField(1e-4, 1e7, 1, log=True, slider_low=0.1, slider_high=2000, decimals=3,
+                                      suffix=" m")
+        self.half_width.edited.connect(lambda v, f: self._set_per_axis("half_width", v, f))
+        self.form.addRow("Half width C", self.half_width)
+        self.offset = NumberField(-1e7, 1e7, 0, slider_low=-500, slider_high=500, decimals=3, suffix=" m")
+        self.offset.edited.connect(lambda v, f: self._set_per_axis("offset", v, f))
+        self.form.addRow("Offset", self.offset)
+        row = QWidget()
+        h = QHBoxLayout(row)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.degree = QLabel()
+        self.degree_down = QPushButton("Degree -")
+        self.degree_down.clicked.connect(lambda: self._change_degree(-1))
+        self.degree_up = QPushButton("Degree +")
+        self.degree_up.clicked.connect(lambda: self._change_degree(+1))
+        h.addWidget(self.degree, 1)
+        h.addWidget(self.degree_down)
+        h.addWidget(self.degree_up)
+        self.form.addRow("Degree", row)
+        self.term = None
+
+    # --- model -> widgets ------------------------------------------------------
+
+    def show_term(self, index, term):
+        super().show_term(index, term)
+        self.term = term
+        k = len(term.axes)
+        for combo, value in ((self.dims, k - 1), (self.tiling, self.tiling.findData(term.tiling))):
+            combo.blockSignals(True)
+            combo.setCurrentIndex(value)
+            combo.blockSignals(False)
+        self.axis_pick.blockSignals(True)
+        current = self.axis_pick.currentIndex()
+        if self.axis_pick.count() != k:
+            self.axis_pick.clear()
+            self.axis_pick.addItems([f"axis {i + 1}" for i in range(k)])
+        self.axis_pick.setCurrentIndex(min(max(current, 0), k - 1))
+        self.axis_pick.blockSignals(False)
+        control = term.control_array
+        if control.min() < 0 and not self.allow_negative.isChecked():
+            self.allow_negative.blockSignals(True)
+            self.allow_negative.setChecked(True)
+            self.allow_negative.blockSignals(False)
+        self.slice.blockSignals(True)
+        self.slice.setRange(0, control.shape[2] - 1 if k == 3 else 0)
+        self.slice.blockSignals(False)
+        self.slice.setVisible(k == 3)
+        self._refresh_views()
+        self._show_axis()
+        jumps = validation.seam_jumps(term) if term.tiling == "periodic" else []
+        self.seam.setText("; ".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
+                                    "make the first and last control values equal." for a, j in jumps))
+        self.seam.setVisible(bool(jumps))
+
+    def _refresh_views(self):
+        term = self.term
+        if term is None:
+            return
+        k = len(term.axes)
+        self.views.setCurrentWidget(self.curve if k == 1 else self.grid)
+        self.grid_tools.setVisible(k > 1)
+        if k == 1:
+            self.curve.set_curve(term.control_array, term.half_width[0], term.offset[0], term.tiling,
+                                 self.allow_negative.isChecked())
+        else:
+            self._show_grid()
+
+    def _show_grid(self):
+        control = self.term.control_array
+        if control.ndim == 3:
+            control = control[:, :, self.slice.value()]
+        self.grid.set_grid(control)
+        self._show_cell()
+
+    def _show_cell(self):
+        i, j = self.grid.selected
+        self.cell.blockSignals(True)
+        self.cell.setValue(float(self.grid.control[i, j]))
+        self.cell.blockSignals(False)
+
+    def _show_axis(self):
+        term = self.term
+        a = max(self.axis_pick.currentIndex(), 0)
+        direction = term.axes[a]
+        self.axis_kind.blockSignals(True)
+        self.axis_kind.setCurrentText(axis_name(direction))
+        self.axis_kind.blockSignals(False)
+        self.axis_dir.set_value(direction)
+        self.axis_dir.setEnabled(axis_name(direction) == "direction")
+        self.half_width.set_value(term.half_width[a])
+        self.offset.set_value(term.offset[a])
+        n = term.control_array.shape[a] - 1
+        self.degree.setText(f"{n} on axis {a + 1} ({n + 1} control values)")
+        self.degree_down.setEnabled(n > 0)
+        self.degree_up.setEnabled(n < fogio.MAX_DEGREE)
+        exact = curvemath.is_exact_reduction(term.control_array, a)
+        self.degree_down.setToolTip("exact: the curve is unchanged" if exact else
+                                    "approximate: the nearest curve of one degree less (ends kept)")
+
+    # --- widgets -> model ------------------------------------------------------
+
+    def _control(self, array):
+        array = np.asarray(array, dtype=np.float64)
+        if not self.allow_negative.isChecked():
+            array = np.maximum(array, 0.0)
+        return curvemath.to_nested(array)
+
+    def _on_grid_edit(self, grid, final):
+        control = self.term.control_array.copy()
+        if control.ndim == 3:
+            control[:, :, self.slice.value()] = grid
+        else:
+            control = np.asarray(grid)
+        self.commit("control", final, "Paint control values", control=self._control(control))
+
+    def _on_cell_edit(self, value):
+        i, j = self.grid.selected
+        control = self.term.control_array.copy()
+        if control.ndim == 3:
+            control[i, j, self.slice.value()] = value
+        else:
+            control[i, j] = value
+        self.commit("cell", True, "Edit control value", control=self._control(control))
+
+    def _on_dims(self, index):
+        k = index + 1
+        term = self.term
+        axes = list(term.axes)[:k]
+        for name in "xyz":
+            if len(axes) >= k:
+                break
+            if AXES[name] not in axes:
+                axes.append(AXES[name])
+        hw = (list(term.half_width) + [term.half_width[-1]] * 3)[:k]
+        off = (list(term.offset) + [0.0] * 3)[:k]
+        control = change_dimensions(term.control_array, k)
+        self.commit("dims", True, f"Use {k} axes", axes=tuple(axes), half_width=tuple(hw), offset=tuple(off),
+                    control=curvemath.to_nested(control))
+
+    def _on_axis_kind(self, name):
+        if name in AXES:
+            self._set_axis(AXES[name])
+        else:
+            self.axis_dir.setEnabled(True)
+
+    def _set_axis(self, v):
+        n = math.sqrt(sum(x * x for x in v))
+        if n == 0:
+            return
+        a = self.axis_pick.currentIndex()
+        axes = list(self.term.axes)
+        axes[a] = tuple(x / n for x in v)
+        self.commit("axes", True, "Change axis", axes=tuple(axes))
+
+    def _set_per_axis(self, key, value, final):
+        a = self.axis_pick.currentIndex()
+        values = list(getattr(self.term, key))
+        values[a] = value
+        self.commit(key, final, None, **{key: tuple(values)})
+
+    def _change_degree(self, step):
+        a = self.axis_pick.currentIndex()
+        control = self.term.control_array
+        new = curvemath.elevate(control, a) if step > 0 else curvemath.reduce(control, a)
+        self.commit("degree", True, "Raise degree" if step > 0 else "Lower degree", control=curvemath.to_nested(new))
