@@ -83,7 +83,7 @@ class Document(QObject):
     def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
-        self.undo_stack.cleanChanged.connect(lambda clean: self.modified_changed.emit(not clean))
+        self.undo_stack.cleanChanged.connect(self._on_clean_changed)
         self._design = design if design is not None else FogDesign()
         self._path = str(path) if path else ""
         self._selected = 0 if self._design.terms else -1
@@ -91,6 +91,12 @@ class Document(QObject):
         self.scene = None
         self.scene_path = ""
         self.view = dict(self.DEFAULT_VIEW)
+
+    def _on_clean_changed(self, clean: bool) -> None:
+        try:
+            self.modified_changed.emit(not clean)
+        except RuntimeError:  # the document is being destroyed
+            pass
 
     # --- state ---------------------------------------------------------------
 

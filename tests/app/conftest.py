@@ -1,0 +1,87 @@
+"""pytest-qt fixtures for the editor: an isolated settings and recovery folder, sample designs."""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+
+_TMP = tempfile.mkdtemp(prefix="fogdesign-app-tests-")
+os.environ.setdefault("FOGDESIGN_RECOVERY_DIR", str(Path(_TMP) / "recovery"))
+os.environ.setdefault("FOGDESIGN_CONFIG_DIR", str(Path(_TMP) / "config"))
+
+pytest.importorskip("PySide6")
+
+from PySide6.QtGui import QSurfaceFormat  # noqa: E402
+
+import fogcore  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"
+
+SAMPLE = """{
+  "format": "fogdesign", "version": 1, "name": "valley mist",
+  "fog_color": [0.82, 0.84, 0.88], "max_distance": 400.0, "sky_distance": null,
+  "wind": {"velocity": [1.5, 0.0, 0.3]},
+  "terms": [
+    {"type": "constant", "weight": 0.004},
+    {"type": "height", "weight": 0.02, "base": 0.0, "falloff": 0.15, "wind": 0.0},
+    {"type": "cosine", "weight": 0.003, "direction": [1, 0, 0.2], "wavelength": 60.0, "phase": 0.0},
+    {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 40.0,
+     "control": [0.8, 0.1, 0.0, 0.4, 0.8], "tiling": "periodic"},
+    {"type": "point", "weight": 0.05, "center": [10, 2, -5], "c": 1.0, "d": 0.05, "wind": 0.0}
+  ]
+}
+"""
+
+
+def pytest_configure(config):
+    from app.viewport import default_format
+
+    QSurfaceFormat.setDefaultFormat(default_format())
+
+
+@pytest.fixture
+def sample_path(tmp_path) -> Path:
+    path = tmp_path / "valley.json"
+    path.write_text(SAMPLE, encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def sample_design():
+    return fogcore.loads(SAMPLE)
+
+
+@pytest.fixture
+def document(sample_design):
+    from app.document import Document
+
+    return Document(sample_design)
+
+
+@pytest.fixture
+def window(qtbot, sample_path, monkeypatch):
+    """A main window with the sample design open (no scene)."""
+    from app.mainwindow import MainWindow
+
+    w = MainWindow()
+    qtbot.addWidget(w)
+    w.open_design(sample_path)
+    yield w
+    # never block on the unsaved-changes prompt at teardown
+    w.document.undo_stack.setClean()
+
+
+def have_renderer() -> str:
+    """'' when fogcore.render and the scene loader import, else why not."""
+    try:
+        import fogcore.render  # noqa: F401
+        import fogcore.scene  # noqa: F401
+        import fogcore.glsl  # noqa: F401
+    except Exception as error:  # noqa: BLE001
+        return f"renderer not available: {type(error).__name__}: {error}"
+    if not (SCENES / "countryside.json").exists():
+        return "scenes/countryside.json is missing"
+    return ""
