@@ -1,0 +1,165 @@
+"""``fogdesign render`` and ``fogdesign bench``: the renderer on the command line.
+
+Registered by :func:`fogcore.cli.build_parser` through :func:`register`. Bad input
+(a design or scene that does not load, a malformed flag, an unwritable output)
+is one line on stderr naming the file or flag and how to fix it, exit status 1;
+never a traceback.
+"""
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+from .settings import MAX_FOG_SIZE, RenderSettings
+
+MAX_IMAGE_SIDE = 8192
+_SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
+
+
+class UsageError(Exception):
+    """A bad command-line value; the message is the one line printed."""
+
+
+def parse_size(text: str, flag: str, limit: int, allow_full: bool = False):
+    """``"800x600"`` -> (800, 600); ``"full"`` -> "full" where allowed."""
+    if allow_full and text.strip().lower() == "full":
+        return "full"
+    match = _SIZE.match(text)
+    if not match:
+        extra = " or full" if allow_full else ""
+        raise UsageError(f"{flag} {text!r}: give WIDTHxHEIGHT, e.g. 800x600{extra}")
+    w, h = int(match.group(1)), int(match.group(2))
+    if not (1 <= w <= limit and 1 <= h <= limit):
+        raise UsageError(f"{flag} {text!r}: each side must be between 1 and {limit}")
+    return w, h
+
+
+def register(subparsers) -> None:
+    """Add the ``render`` and ``bench`` subcommands to ``fogdesign``'s parser."""
+    p = subparsers.add_parser("render", help="render a design over a scene into a PNG",
+                              description="Render DESIGN over SCENE with the fog renderer (headless EGL).")
+    p.add_argument("design", metavar="DESIGN", help="fog design file (.json), or 'none' for no fog")
+    p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
+    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+    p.add_argument("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
+    p.add_argument("--method", default="texture", metavar="METHOD",
+                   help="pixel | texture | vertex | march-N (default texture)")
+    p.add_argument("--fog-size", default="512x512", metavar="WxH|full", help="fog texture size (default 512x512)")
+    p.add_argument("--aa", action="store_true", help="average the depth map down to the fog size (paper 4.3)")
+    p.add_argument("--no-bilateral", action="store_true", help="plain bilinear upsampling of the fog texture")
+    p.add_argument("--view", default="final", metavar="VIEW",
+                   help="final | transmittance | optical_depth | density_slice | scene (default final)")
+    p.add_argument("--time", default="0", metavar="T", help="time in seconds (animation and wind)")
+    p.add_argument("--out", required=True, metavar="IMAGE.png", help="the PNG to write")
+    p.add_argument("--aux", metavar="DIR", help="also write fog_world.npy, fog_transmittance.npy, eye.npy here")
+    p.set_defaults(run=_cmd_render)
+
+    b = subparsers.add_parser("bench", help="the paper's Table 1 on this machine",
+                              description="Frame rates of the fog methods on the countryside scene.")
+    b.add_argument("--json", metavar="FILE", help="also write the records as JSON")
+    b.add_argument("--quick", action="store_true", help="a small smoke subset (seconds)")
+    b.add_argument("--scene", metavar="SCENE", help="scene JSON (default: the bundled countryside)")
+    b.set_defaults(run=_cmd_bench)
+
+
+def _fail(message: str) -> int:
+    print(f"fogdesign: {message}", file=sys.stderr)
+    return 1
+
+
+def _cmd_render(args) -> int:
+    from ..errors import DesignError
+
+    try:
+        return _render(args)
+    except UsageError as error:
+        return _fail(str(error))
+    except DesignError as error:
+        return _fail(str(error))
+    except Exception as error:  # SceneError, RenderError, OSError: all one line
+        from ..scene import SceneError
+        from .context import RenderError
+
+        if isinstance(error, (SceneError, RenderError, OSError)):
+            return _fail(" ".join(str(error).split()))
+        raise
+
+
+def _render(args) -> int:
+    size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
+    fog_size = parse_size(args.fog_size, "--fog-size", MAX_FOG_SIZE, allow_full=True)
+    try:
+        t = float(args.time)
+    except ValueError:
+        raise UsageError(f"--time {args.time!r}: give a number of seconds, e.g. 2.5") from None
+    try:
+        settings = RenderSettings(method=args.method, fog_size=fog_size, aa=args.aa,
+                                  bilateral=not args.no_bilateral, view=args.view)
+    except ValueError as error:
+        flag = "--method" if "method" in str(error) else "--view" if "view" in str(error) else "--fog-size"
+        raise UsageError(f"{flag}: {error}") from None
+    out = Path(args.out)
+    if out.suffix.lower() != ".png":
+        raise UsageError(f"--out {args.out!r}: the image is written as PNG; give a name ending in .png")
+    if not out.parent.exists():
+        raise UsageError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
+    aux_dir = Path(args.aux) if args.aux else None
+    if aux_dir is not None and aux_dir.exists() and not aux_dir.is_dir():
+        raise UsageError(f"--aux {args.aux!r}: is a file; give a folder (it is created if missing)")
+
+    from .. import io
+    from ..scene import load_scene
+
+    design = None if args.design.lower() == "none" else io.load(args.design)
+    scene = load_scene(args.scene)
+    camera = scene.camera(args.camera)
+
+    import numpy as np
+    from PIL import Image
+
+    from .context import create_context
+    from .renderer import FogRenderer
+
+    ctx = create_context()
+    renderer = FogRenderer(ctx)
+    try:
+        renderer.set_scene(scene)
+        renderer.set_design(design)
+        renderer.render(camera, size, settings, t=t)
+        image = renderer.read_image()
+        aux = renderer.read_aux() if aux_dir is not None else None
+    finally:
+        renderer.release()
+        ctx.release()
+    Image.fromarray(image).save(out)
+    if aux is not None:
+        aux_dir.mkdir(parents=True, exist_ok=True)
+        for name in ("fog_world", "fog_transmittance", "eye"):
+            np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
+    print(f"{out}: {size[0]}x{size[1]}, {settings.method}"
+          f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
+          f"{' aa' if settings.aa else ''}, {renderer.last_frame_ms:.1f} ms")
+    return 0
+
+
+def _size_text(size) -> str:
+    return f"{size[0]}x{size[1]}"
+
+
+def _cmd_bench(args) -> int:
+    from ..errors import DesignError
+    from ..scene import SceneError
+    from .context import RenderError
+
+    if args.json:
+        target = Path(args.json)
+        if not target.parent.exists():
+            return _fail(f"--json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first")
+    try:
+        from . import bench
+
+        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+    except (DesignError, SceneError, RenderError, OSError) as error:
+        return _fail(" ".join(str(error).split()))
+    return 0
