@@ -23,7 +23,9 @@ Conventions
   as they are: texel row ``floor(v * H)``, column ``floor(u * W)``.
 * A mesh's albedo is ``colors * texture(uv)`` where it has a texture and
   ``colors`` alone otherwise; ``colors`` already includes the material's base
-  colour factor (kept apart in ``base_color`` for information).
+  colour factor (kept apart in ``base_color`` for information). glTF multiplies
+  its texture by ``baseColorFactor``; for other formats a diffuse map replaces
+  the material colour (MTL ``map_Kd`` over ``Kd``), so the factor is white.
 
 Scene JSON (schema)
 -------------------
@@ -646,6 +648,10 @@ def _material(mat, is_gltf: bool) -> tuple[np.ndarray, np.ndarray | None]:
             base = np.r_[base, 1.0]
         if not is_gltf:
             base[:3] = _srgb_to_linear(base[:3])
+    if image is not None and not is_gltf:
+        # MTL and friends: a diffuse map replaces Kd (as Blender and most viewers read it);
+        # only glTF defines the factor as a multiplier of the texture
+        base = np.array([1.0, 1.0, 1.0, base[3]])
     tex = None
     if image is not None:
         try:

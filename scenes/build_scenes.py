@@ -807,6 +807,22 @@ def look(eye, target, fov=50.0, near=0.5, far=2000.0):
             "up": [0.0, 1.0, 0.0], "fov_y": fov, "near": near, "far": far}
 
 
+def dumps(value, indent=""):
+    """JSON with short number lists on one line (vectors, control values), as an artist reads it."""
+    inner = indent + "  "
+    if isinstance(value, dict):
+        if not value:
+            return "{}"
+        items = [f"{inner}{json.dumps(k)}: {dumps(v, inner)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + "\n" + indent + "}"
+    if isinstance(value, list):
+        flat = json.dumps(value)
+        if len(flat) <= 88 and not any(isinstance(v, dict) for v in value):
+            return flat.replace(", ", ", ")
+        return "[\n" + ",\n".join(inner + dumps(v, inner) for v in value) + "\n" + indent + "]"
+    return json.dumps(value)
+
+
 def r3(p):
     return [round(float(v), 3) for v in p]
 
@@ -903,7 +919,7 @@ def make_scene(name, L: Layout, detail: bool, spans, pier_w, bridge_width, hump)
             "stream": [r3(p) for p in stream],
         },
     }
-    (HERE / f"{name}.json").write_text(json.dumps(desc, indent=2) + "\n")
+    (HERE / f"{name}.json").write_text(dumps(desc) + "\n")
     return desc, ntri, T, kinds
 
 
@@ -1078,7 +1094,7 @@ def write_designs(country, bridge):
     for fname, d in [("fig6-cosine-layers.json", fig6), ("fig7-polynomials.json", fig7),
                      ("fig8-point-potentials.json", fig8), ("fig10-bridge-wind.json", fig10),
                      ("default.json", default), ("mix16.json", mix)]:
-        (HERE / fname).write_text(json.dumps(d, indent=2) + "\n")
+        (HERE / fname).write_text(dumps(d) + "\n")
 
 
 def main():
