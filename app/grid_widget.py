@@ -112,7 +112,9 @@ class GridWidget(QWidget):
 
     def mouseMoveEvent(self, event):  # noqa: N802
         if self._painting and self.paint_mode:
-            self._moved = True
+            if not self._moved:
+                self._moved = True
+                self._paint(self.cell_pos(*self.selected), False)
             self._paint(event.position(), False)
 
     def mouseReleaseEvent(self, event):  # noqa: N802
@@ -124,7 +126,7 @@ class GridWidget(QWidget):
         i, j = self.cell_at(pos)
         control = self.control.copy()
         control[i, j] = self.brush
-        if final or control[i, j] != self.control[i, j]:
+        if final or self.control[i, j] != self.brush:
             self.control = control
             self.selected = (i, j)
             self.update()

@@ -1,0 +1,243 @@
+"""Each panel against a document, both directions: widget -> command -> model, model -> widget."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPointF, Qt
+
+from fogcore import Polynomial
+
+from app.cosine_editor import CosineEditor, negativity_warning
+from app.curve_widget import CurveWidget
+from app.global_panel import GlobalPanel
+from app.inspector import InspectorPanel, PotentialEditor, half_radius
+from app.poly_editor import PolynomialEditor
+from app.term_list import TermListPanel
+
+
+def test_global_panel_both_directions(qtbot, document):
+    panel = GlobalPanel(document)
+    qtbot.addWidget(panel)
+    panel.max_distance.spin.setValue(250.0)
+    assert document.design.max_distance == 250.0
+    document.set_fields("x", max_distance=777.0)
+    assert panel.max_distance.value() == 777.0
+    panel.has_sky.setChecked(True)
+    assert document.design.sky_distance is not None
+    panel.ins_group.setChecked(True)
+    assert document.design.inscattering is not None
+    panel.ins_strength.spin.setValue(1.5)
+    assert document.design.inscattering.strength == 1.5
+    document.undo_stack.undo()
+    assert panel.ins_strength.value() == 0.5
+    panel.method.setCurrentIndex(panel.method.findData("pixel"))
+    assert document.view["method"] == "pixel"
+    panel.fog_size.setCurrentIndex(panel.fog_size.findData("full"))
+    assert document.view["fog_size"] == "full"
+    document.set_view(aa=True)
+    assert panel.aa.isChecked()
+
+
+def test_colour_picker_sets_the_fog_colour(qtbot, document, monkeypatch):
+    from PySide6.QtGui import QColor
+    from PySide6.QtWidgets import QColorDialog
+
+    panel = GlobalPanel(document)
+    qtbot.addWidget(panel)
+    monkeypatch.setattr(QColorDialog, "getColor", staticmethod(lambda *a, **k: QColor.fromRgbF(1.0, 0.0, 0.0)))
+    panel.fog_color.click()
+    assert document.design.fog_color == (1.0, 0.0, 0.0)
+
+
+def test_slider_drag_is_one_undo_step(qtbot, document):
+    panel = GlobalPanel(document)
+    qtbot.addWidget(panel)
+    slider = panel.max_opacity.slider
+    slider.setSliderDown(True)
+    for v in (900, 800, 700, 600):
+        slider.setValue(v)
+    slider.setSliderDown(False)
+    slider.sliderReleased.emit()
+    assert document.undo_stack.count() == 1
+    assert document.design.max_opacity == pytest.approx(0.6)
+    document.undo_stack.undo()
+    assert document.design.max_opacity == 1.0
+
+
+def test_term_list_add_remove_reorder_enable_rename(qtbot, document):
+    panel = TermListPanel(document)
+    qtbot.addWidget(panel)
+    assert panel.list.count() == 5
+    panel.list.setCurrentRow(1)
+    assert document.selected == 1
+    panel.add("sphere")
+    assert document.design.terms[2].type == "sphere" and panel.list.count() == 6
+    panel.duplicate_button.click()
+    assert document.design.terms[3].type == "sphere"
+    panel.up_button.click()
+    assert document.selected == 2
+    panel.remove_button.click()
+    assert panel.list.count() == 6
+    panel.list.item(0).setCheckState(Qt.Unchecked)
+    assert not document.design.terms[0].enabled
+    panel.list.item(0).setText("base haze")
+    assert document.design.terms[0].name == "base haze"
+    document.undo_stack.undo()
+    assert panel.list.item(0).text() == "constant 1"
+    document.edit_term(0, enabled=True)
+    assert panel.list.item(0).checkState() == Qt.Checked
+
+
+def test_inspector_common_fields_and_visibility(qtbot, document):
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    document.select(0)
+    assert "978" in panel.common.visibility_label.text()  # 3.912 / 0.004
+    panel.common.visibility.spin.setValue(100.0)
+    assert document.design.terms[0].weight == pytest.approx(0.03912)
+    panel.common.wind.spin.setValue(0.5)
+    assert document.design.terms[0].wind == 0.5
+    document.edit_term(0, weight=0.3912)
+    assert panel.common.weight.value() == pytest.approx(0.3912)
+    assert "10.0 m" in panel.common.visibility_label.text()
+
+
+@pytest.mark.parametrize("kind", ["constant", "cosine", "polynomial", "point", "line", "sphere", "height", "gaussian"])
+def test_inspector_shows_an_editor_for_every_type(qtbot, document, kind):
+    from app.term_defaults import new_term
+
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    document.add_term(new_term(kind, document))
+    assert panel.current_editor().kind == kind
+    assert panel.common.isVisibleTo(panel)
+
+
+def test_cosine_editor(qtbot, document):
+    editor = CosineEditor(document)
+    qtbot.addWidget(editor)
+    editor.show_term(2, document.design.terms[2])
+    editor.wavelength.spin.setValue(120.0)
+    assert document.design.terms[2].wavelength == 120.0
+    editor.phase.spin.setValue(90.0)
+    assert document.design.terms[2].phase == pytest.approx(math.pi / 2)
+    editor.azimuth.spin.setValue(90.0)
+    d = document.design.terms[2].direction
+    assert d[2] == pytest.approx(1.0) and abs(d[0]) < 1e-6
+    n = len(document.design.terms)
+    editor.add_octaves.click()
+    assert len(document.design.terms) == n + editor.octaves.value()
+    assert document.undo_stack.count() == 4
+    waves = [t.wavelength for t in document.design.terms[3:3 + editor.octaves.value()]]
+    assert waves == sorted(waves, reverse=True) and waves[0] == pytest.approx(60.0)
+
+
+def test_cosine_negativity_warning(document):
+    assert negativity_warning(document.design) == ""
+    document.edit_term(2, weight=1.0)
+    assert "negative" in negativity_warning(document.design)
+
+
+def test_potential_editor_half_radius(qtbot, document):
+    editor = PotentialEditor(document, "point")
+    qtbot.addWidget(editor)
+    term = document.design.terms[4]
+    editor.show_term(4, term)
+    assert editor.r_half.value() == pytest.approx(math.sqrt(1.0 / 0.05), rel=1e-3)
+    editor.r_half.spin.setValue(2.0)
+    assert document.design.terms[4].d == pytest.approx(0.25)
+    assert half_radius(document.design.terms[4]) == pytest.approx(2.0)
+    editor.position.spins[1].setValue(7.0)
+    assert document.design.terms[4].center == (10.0, 7.0, -5.0)
+
+
+def test_polynomial_curve_drag_clamps_and_merges(qtbot, document):
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    editor.resize(420, 500)
+    editor.show()
+    editor.show_term(3, document.design.terms[3])
+    curve = editor.curve
+    handle = curve.handle_positions()[2]
+    below = QPointF(handle.x(), curve.height() - 2.0)
+    qtbot.mousePress(curve, Qt.LeftButton, pos=handle.toPoint())
+    qtbot.mouseMove(curve, pos=QPointF(handle.x(), handle.y() - 20).toPoint())
+    qtbot.mouseMove(curve, pos=below.toPoint())
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=below.toPoint())
+    control = document.design.terms[3].control
+    assert control[2] == 0.0  # clamped at 0 without "allow negative"
+    assert document.undo_stack.count() == 1
+    editor.allow_negative.setChecked(True)
+    qtbot.mousePress(curve, Qt.LeftButton, pos=curve.handle_positions()[2].toPoint())
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=below.toPoint())
+    assert document.design.terms[3].control[2] < 0
+
+
+def test_polynomial_degree_up_down_keeps_the_curve(qtbot, document):
+    from app import curvemath
+
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    term = document.design.terms[3]
+    editor.show_term(3, term)
+    q = np.linspace(-1, 1, 33)
+    editor.degree_up.click()
+    up = document.design.terms[3]
+    assert len(up.control) == 6
+    assert np.allclose(curvemath.evaluate(up.control, q), curvemath.evaluate(term.control, q))
+    editor.show_term(3, up)  # the inspector does this on every change
+    editor.degree_down.click()
+    assert np.allclose(document.design.terms[3].control, term.control)
+
+
+def test_polynomial_seam_warning_and_fields(qtbot, document):
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    editor.show()
+    editor.show_term(3, document.design.terms[3])
+    assert not editor.seam.isVisible()
+    document.edit_term(3, control=(0.8, 0.1, 0.0, 0.4, 0.2))
+    editor.show_term(3, document.design.terms[3])
+    assert editor.seam.isVisible() and "do not meet" in editor.seam.text()
+    editor.half_width.spin.setValue(12.0)
+    assert document.design.terms[3].half_width == (12.0,)
+    editor.axis_kind.setCurrentText("z")
+    assert document.design.terms[3].axes == ((0.0, 0.0, 1.0),)
+    editor.tiling.setCurrentIndex(editor.tiling.findData("none"))
+    assert document.design.terms[3].tiling == "none"
+
+
+def test_polynomial_two_axes_grid_paint_and_edit(qtbot, document):
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    editor.resize(420, 600)
+    editor.show()
+    editor.show_term(3, document.design.terms[3])
+    editor.dims.setCurrentIndex(1)
+    term = document.design.terms[3]
+    assert len(term.axes) == 2 and np.asarray(term.control).shape == (5, 2)
+    editor.show_term(3, term)
+    grid = editor.grid
+    editor.brush.setValue(2.5)
+    a, b = grid.cell_pos(0, 0).toPoint(), grid.cell_pos(1, 1).toPoint()
+    qtbot.mousePress(grid, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(grid, pos=b)
+    qtbot.mouseRelease(grid, Qt.LeftButton, pos=b)
+    control = np.asarray(document.design.terms[3].control)
+    assert control[1, 1] == 2.5 and control[0, 0] == 2.5
+    editor.show_term(3, document.design.terms[3])
+    grid.selected = (4, 0)
+    editor.cell.setValue(0.75)
+    assert np.asarray(document.design.terms[3].control)[4, 0] == 0.75
+
+
+def test_curve_widget_alone(qtbot):
+    curve = CurveWidget()
+    qtbot.addWidget(curve)
+    curve.set_curve([1, 0, 1], 10.0, 0.0, "periodic", False)
+    curve.resize(300, 200)
+    curve.show()
+    curve.repaint()
+    assert len(curve.handle_positions()) == 3
