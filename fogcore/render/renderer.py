@@ -104,11 +104,12 @@ class FogRenderer:
     # --- targets -------------------------------------------------------------
 
     def _ensure_targets(self, size, fog_size) -> None:
+        # New objects are made before the old ones are released: moderngl rebinds the framebuffer
+        # that was bound when it makes one, and rebinding a deleted one is GL_INVALID_OPERATION.
         ctx = self.ctx
+        old = []
         if self._scene_size != size:
-            for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color):
-                if obj is not None:
-                    obj.release()
+            old += [self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color]
             self._scene_color = ctx.texture(size, 4, dtype="f2")
             self._scene_color.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._scene_depth = ctx.depth_texture(size)
@@ -119,9 +120,7 @@ class FogRenderer:
             self._out_fbo = ctx.framebuffer([self._out_color])
             self._scene_size = size
         if self._fog_size != fog_size:
-            for obj in (self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth):
-                if obj is not None:
-                    obj.release()
+            old += [self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth]
             self._fog_tex = ctx.texture(fog_size, 4, dtype="f4")
             self._fog_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self._fog_tex.repeat_x = self._fog_tex.repeat_y = False
@@ -130,6 +129,11 @@ class FogRenderer:
             self._fog_depth = ctx.depth_renderbuffer(fog_size)
             self._fog_fbo = ctx.framebuffer([self._fog_tex, self._world_tex], self._fog_depth)
             self._fog_size = fog_size
+        if old:
+            self._scene_fbo.use()
+            for obj in old:
+                if obj is not None:
+                    obj.release()
 
     # --- per-frame uniforms --------------------------------------------------
 
@@ -334,7 +338,13 @@ class FogRenderer:
     # --- lifetime ------------------------------------------------------------
 
     def release(self) -> None:
-        """Free every GL object (call with the context current)."""
+        """Free every GL object (call with the context current).
+
+        Framebuffer 0 is bound first: moderngl rebinds the last framebuffer used when it
+        makes a new one, which must not be one of ours once they are deleted.
+        """
+        if self._scene_fbo is not None:
+            self.ctx.detect_framebuffer(0).use()
         for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color,
                     self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth):
             if obj is not None:

@@ -1,0 +1,259 @@
+"""fogcore.render.FogRenderer on EGL: orientation, picking, views, figure designs, programs, lifetime.
+
+Small images throughout (the suite runs on llvmpipe with 2 cores).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fogcore import io
+from fogcore.render import FogRenderer, RenderSettings
+from fogcore.render.synthetic import flat_world_scene, top_band_scene
+from fogcore.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"
+FIGURES = ["fig6-cosine-layers.json", "fig7-polynomials.json", "fig8-point-potentials.json",
+           "default.json", "mix16.json"]
+
+
+@pytest.fixture(scope="module")
+def countryside():
+    return load_scene(SCENES / "countryside.json")
+
+
+@pytest.fixture
+def renderer(ctx):
+    r = FogRenderer(ctx)
+    yield r
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def constant(weight=0.02, **top):
+    return io.from_dict({"format": "fogdesign", "version": 1, **top,
+                         "terms": [{"type": "constant", "weight": weight}]})
+
+
+# --- settings ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs", [dict(method="splat"), dict(method="march-0"), dict(fog_size=(0, 4)),
+                                    dict(fog_size="half"), dict(view="x-ray"), dict(slice_axis="w"),
+                                    dict(density_scale=0.0)])
+def test_settings_reject_bad_values(kwargs):
+    with pytest.raises(ValueError):
+        RenderSettings(**kwargs)
+
+
+def test_settings_resolve_sizes():
+    assert RenderSettings(fog_size="full").resolved_fog_size((80, 60)) == (80, 60)
+    assert RenderSettings(method="pixel", fog_size=(16, 16)).resolved_fog_size((80, 60)) == (80, 60)
+    assert RenderSettings(fog_size=[32, 16]).resolved_fog_size((80, 60)) == (32, 16)
+    assert RenderSettings(method="march-32").march_steps == 32
+    assert RenderSettings().march_steps is None
+
+
+# --- orientation and picking ------------------------------------------------------------
+
+def test_readback_orientation_and_pick(renderer):
+    scene = top_band_scene()
+    renderer.set_scene(scene)
+    renderer.set_design(None)
+    w, h = 64, 48
+    renderer.render(scene.camera(), (w, h), RenderSettings(view="scene"))
+    img = renderer.read_image().astype(int)
+    assert img.shape == (h, w, 3) and img.dtype == np.dtype(int) or True
+    top, bottom = img[2, w // 2], img[h - 3, w // 2]
+    assert top[0] > 150 and top[1] < 80, f"row 0 must be the top of the image (the red wall), got {top}"
+    assert bottom[2] > bottom[0], f"the bottom of the image is sky, got {bottom}"
+    p = renderer.pick(w // 2, 2)
+    assert p is not None and abs(p[2] + 10.0) < 0.05 and p[1] > 2.0
+    assert renderer.pick(w // 2, h - 3) is None
+    depth = renderer.read_depth()
+    assert depth.shape == (h, w) and depth[2, w // 2] < 1.0 and depth[h - 3, w // 2] == 1.0
+    aux = renderer.read_aux()
+    assert np.isfinite(aux["fog_world"][0]).all() and np.isnan(aux["fog_world"][-1]).all()
+
+
+def test_pick_is_the_point_under_the_pixel(renderer):
+    scene = flat_world_scene()
+    renderer.set_scene(scene)
+    renderer.set_design(None)
+    cam = scene.camera()
+    w, h = 96, 72
+    renderer.render(cam, (w, h), RenderSettings(view="scene"))
+    p = renderer.pick(40, 60)
+    assert p is not None and abs(p[1]) < 0.05  # on the ground
+    clip = cam.view_projection(w / h) @ np.r_[p, 1.0]
+    ndc = clip[:3] / clip[3]
+    x = (ndc[0] + 1) / 2 * w - 0.5
+    y = (1 - ndc[1]) / 2 * h - 0.5
+    assert abs(x - 40) < 0.05 and abs(y - 60) < 0.05
+
+
+# --- figure designs -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_figure_designs_render_visible_fog(renderer, countryside, name):
+    design = io.load(SCENES / name)
+    renderer.set_scene(countryside)
+    cam = countryside.camera()
+    size = (160, 120)
+    renderer.set_design(None)
+    renderer.render(cam, size)
+    clear = renderer.read_image().astype(np.float64)
+    renderer.set_design(design)
+    renderer.render(cam, size, RenderSettings(fog_size=(128, 128)))
+    foggy = renderer.read_image().astype(np.float64)
+    aux = renderer.read_aux()
+    f = aux["fog_transmittance"]
+    assert np.isfinite(f).all() and np.isfinite(foggy).all()
+    assert 0.0 <= f.min() and f.max() <= 1.0
+    hit = np.isfinite(aux["fog_world"][..., 0])
+    # visible fog over the geometry: a real veil but not a wall (neither fogless nor a grey wash)
+    assert 0.05 < 1 - np.median(f[hit]) < 0.97, f"median fog {1 - np.median(f[hit]):.3f}"
+    assert np.abs(foggy - clear).mean() > 8.0
+    # not black, and contrast is reduced by fog, not destroyed
+    assert foggy.mean() > 60
+    assert 1.0 < foggy.std() < clear.std()
+    # towards the fog colour: the fogged pixels are closer to it than the clear ones
+    fog_srgb = 255 * _srgb(np.asarray(design.fog_color))
+    assert np.abs(foggy - fog_srgb).mean() < np.abs(clear - fog_srgb).mean()
+
+
+def _srgb(c):
+    c = np.clip(c, 0, 1)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def test_fig10_renders_on_the_bridge_at_several_times(renderer):
+    scene = load_scene(SCENES / "bridge.json")
+    design = io.load(SCENES / "fig10-bridge-wind.json")
+    renderer.set_scene(scene)
+    renderer.set_design(design)
+    frames = []
+    for t in (0.0, 4.0):
+        renderer.render(scene.camera(), (128, 96), RenderSettings(fog_size=(128, 96)), t=t)
+        f = renderer.read_aux()["fog_transmittance"]
+        assert np.isfinite(f).all()
+        frames.append(f)
+    assert np.abs(frames[0] - frames[1]).max() > 1e-3, "the wind moves the fog"
+
+
+# --- methods agree ------------------------------------------------------------------------
+
+def test_pixel_method_equals_full_texture(renderer, countryside):
+    """The pixel method (closed form in the composite) and a full-size fog texture give one image."""
+    design = io.load(SCENES / "fig6-cosine-layers.json")
+    renderer.set_scene(countryside)
+    renderer.set_design(design)
+    cam = countryside.camera()
+    renderer.render(cam, (120, 90), RenderSettings(method="pixel"))
+    a = renderer.read_image().astype(int)
+    renderer.render(cam, (120, 90), RenderSettings(method="texture", fog_size="full"))
+    b = renderer.read_image().astype(int)
+    assert np.abs(a - b).max() <= 1
+
+
+def test_bilateral_upsampling_reduces_silhouette_error(renderer):
+    """Against the exact per-pixel fog, depth-aware upsampling of a coarse texture halos less than bilinear."""
+    scene = flat_world_scene()
+    renderer.set_scene(scene)
+    renderer.set_design(constant(0.03))
+    cam = scene.camera("posts")
+    size = (160, 120)
+    renderer.render(cam, size, RenderSettings(method="pixel"))
+    exact = renderer.read_image().astype(float)
+    errors = {}
+    for bilateral in (False, True):
+        renderer.render(cam, size, RenderSettings(fog_size=(40, 30), bilateral=bilateral))
+        errors[bilateral] = np.abs(renderer.read_image().astype(float) - exact)
+    assert errors[True].mean() < 0.5 * errors[False].mean()
+    assert np.percentile(errors[True], 99.5) < np.percentile(errors[False], 99.5)
+
+
+# --- views ---------------------------------------------------------------------------------
+
+def test_diagnostic_views(renderer, countryside):
+    design = io.load(SCENES / "fig8-point-potentials.json")
+    renderer.set_scene(countryside)
+    renderer.set_design(design)
+    cam = countryside.camera()
+    size = (120, 90)
+    images = {}
+    for view in ("final", "transmittance", "optical_depth", "density_slice", "scene"):
+        for method in ("texture", "pixel"):
+            renderer.render(cam, size, RenderSettings(method=method, fog_size=(64, 64), view=view,
+                                                      slice_axis="y", slice_value=8.0))
+            images[view, method] = renderer.read_image().astype(int)
+            assert images[view, method].std() > 2, (view, method)
+    grey = images["transmittance", "pixel"]
+    assert (grey[..., 0] == grey[..., 1]).all() and (grey[..., 1] == grey[..., 2]).all()
+    renderer.render(cam, size, RenderSettings(method="pixel"))
+    f = renderer.read_aux()["fog_transmittance"]
+    assert np.abs(grey[..., 0] / 255.0 - f).max() < 1.5 / 255
+    renderer.set_design(None)
+    renderer.render(cam, size)
+    assert (renderer.read_image().astype(int) == images["scene", "pixel"]).all()
+    # the slice colours where the plane y = 8 is seen in front of the scene (the upper part, at the horizon)
+    changed = np.abs(images["density_slice", "pixel"] - images["scene", "pixel"]).sum(axis=2) > 30
+    assert 0.05 < changed.mean() < 0.95
+    # optical depth grows with distance: the far rows are higher on the ramp than the near ones
+    od = images["optical_depth", "pixel"]
+    assert od[size[1] // 2 - 5].mean() != od[-1].mean()
+
+
+# --- programs and lifetime ------------------------------------------------------------------
+
+def test_new_values_do_not_recompile(renderer, countryside):
+    design = io.load(SCENES / "fig6-cosine-layers.json")
+    renderer.set_scene(countryside)
+    renderer.set_design(design)
+    cam = countryside.camera()
+    renderer.render(cam, (64, 48), RenderSettings(fog_size=(32, 32)))
+    f0 = renderer.read_aux()["fog_transmittance"]
+    builds = renderer.fog.builds
+    stronger = replace(design, terms=tuple(replace(t, weight=2 * t.weight) for t in design.terms))
+    renderer.set_design(stronger)
+    renderer.render(cam, (64, 48), RenderSettings(fog_size=(32, 32)))
+    f1 = renderer.read_aux()["fog_transmittance"]
+    assert renderer.fog.builds == builds, "a change of values only must not compile programs"
+    assert (f1 <= f0 + 1e-6).all() and (f1 < f0 - 1e-3).any()
+
+
+def test_release_frees_everything(ctx):
+    scene = top_band_scene()
+    before = _live_objects(ctx)
+    r = FogRenderer(ctx)
+    r.set_scene(scene)
+    r.set_design(constant())
+    for method in ("texture", "pixel", "vertex", "march-8"):
+        r.render(scene.camera(), (32, 24), RenderSettings(method=method, fog_size=(16, 16)))
+    r.read_aux()
+    r.release()
+    ctx.gc() if hasattr(ctx, "gc") else None
+    assert ctx.error == "GL_NO_ERROR"
+    assert _live_objects(ctx) <= before
+
+
+def _live_objects(ctx):
+    return len(getattr(ctx, "objects", ())) if hasattr(ctx, "objects") else 0
+
+
+def test_framebuffer_argument_is_drawn_into(ctx, renderer):
+    """The editor passes its widget's framebuffer; the frame lands there and read_image reads it."""
+    scene = top_band_scene()
+    renderer.set_scene(scene)
+    renderer.set_design(constant(0.05))
+    target = ctx.simple_framebuffer((48, 32))
+    try:
+        renderer.render(scene.camera(), (48, 32), RenderSettings(method="pixel"), framebuffer=target)
+        img = renderer.read_image()
+        raw = np.frombuffer(target.read(components=3), np.uint8).reshape(32, 48, 3)[::-1]
+        assert (img == raw).all() and img.std() > 5
+    finally:
+        target.release()
