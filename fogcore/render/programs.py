@@ -76,3 +76,19 @@ def write_matrix(program: moderngl.Program, name: str, matrix) -> None:
     except KeyError:
         return
     member.write(np.ascontiguousarray(np.asarray(matrix, dtype=np.float64).T, dtype="f4").tobytes())
+
+
+def write_uniforms(program: moderngl.Program, values: dict) -> None:
+    """Set the fog library's uniforms (as :meth:`fogcore.glsl.FogShader.apply` does) from a dict
+    computed once per frame: names optimised out are skipped, arrays written up to the length kept."""
+    import numpy as np
+
+    for name, value in values.items():
+        member = program.get(name, None)
+        if member is None:
+            continue
+        if isinstance(value, np.ndarray):
+            kept = member.array_length * member.dimension
+            member.write(np.ascontiguousarray(value, dtype=np.float32).ravel()[:kept].tobytes())
+        else:
+            member.value = value

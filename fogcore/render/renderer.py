@@ -39,6 +39,7 @@ class Frame:
     inv_view_proj: np.ndarray
     eye: np.ndarray
     framebuffer: moderngl.Framebuffer
+    fog_uniforms: dict | None = None  # the design's library uniforms at t, relative to the eye
     fog_valid: bool = False       # the fog texture holds this frame's f (and world points)
 
 
@@ -97,6 +98,10 @@ class FogRenderer:
         from ..glsl import FogShader
 
         shader = FogShader.from_design(design)
+        try:
+            shader.check_limits(self.ctx)
+        except ValueError as error:
+            raise RenderError(str(error)) from None
         self.fog.set_library(shader.structure_key, shader.source)
         self.design = design
         self.shader = shader
@@ -171,8 +176,26 @@ class FogRenderer:
             programs.set_uniform(program, name, value)
         programs.write_matrix(program, "u_cam_to_world", np.linalg.inv(frame.view)[:3, :3])
         programs.write_matrix(program, "u_view_proj", frame.view_proj)
-        if self.shader is not None and self.fog.has_library(program):
-            self.shader.apply(program, self.design, frame.t, self._sun()[0])
+        if frame.fog_uniforms and self.fog.has_library(program):
+            programs.write_uniforms(program, frame.fog_uniforms)
+
+    def _fog_uniforms(self, frame: Frame) -> dict:
+        """The design's uniforms for this frame (origin = eye), once per frame.
+
+        An animation may change the design's structure over time (a track that toggles
+        ``enabled``): then the library of the design at this time is built.
+        """
+        if self.design is None:
+            return {}
+        sun = self._sun()[0]
+        try:
+            return self.shader.uniforms(self.design, frame.t, sun, origin=frame.eye)
+        except ValueError:
+            from ..glsl import FogShader
+
+            self.shader = FogShader.from_design(self.design.at(frame.t))
+            self.fog.set_library(self.shader.structure_key, self.shader.source)
+            return self.shader.uniforms(self.design, frame.t, sun, origin=frame.eye)
 
     # --- rendering -----------------------------------------------------------
 
@@ -197,6 +220,7 @@ class FogRenderer:
                       projection=proj, view_proj=view_proj, inv_view_proj=np.linalg.inv(view_proj),
                       eye=np.asarray(camera.eye, dtype=np.float64), framebuffer=out)
         self._frame = frame
+        frame.fog_uniforms = self._fog_uniforms(frame)
         values = self._frame_uniforms(frame)
 
         # 1. the scene: linear colour and depth

@@ -37,10 +37,12 @@ vec3 view_ray(vec2 ndc) {
     return u_cam_to_world * d;
 }
 
-// A point along the ray of a pixel that hit nothing (the sky): fog_transmittance(.., false) only
-// uses its direction from the eye.
-vec3 sky_point(vec3 ray) {
-    return u_eye + normalize(ray) * u_near_far.y;
+// The fog library is given eye-relative positions (its uniforms are set with origin = eye):
+// the eye is vec3(0) and a seen point is view_ray(ndc) * z, small numbers even far from the
+// world origin. A pixel that hit nothing (the sky) passes a point along its ray:
+// fog_transmittance(.., false) only uses its direction.
+vec3 sky_offset(vec3 ray) {
+    return normalize(ray) * u_near_far.y;
 }
 
 // A perceptual false-colour ramp (viridis, polynomial fit), x in [0, 1].

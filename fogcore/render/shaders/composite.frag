@@ -63,11 +63,11 @@ void main() {
     float f = 1.0;
     float tau = 0.0;
 #if defined(FOG_INLINE)
-    vec3 p = hit ? u_eye + ray * z : sky_point(ray);
-    f = FOG_EVAL(u_eye, p, hit);
+    vec3 p = hit ? ray * z : sky_offset(ray);   // relative to the eye
+    f = FOG_EVAL(vec3(0.0), p, hit);
 #ifdef VIEW_OPTICAL_DEPTH
-    if (hit) tau = fog_optical_depth(u_eye, p);
-    else tau = u_sky_distance < 0.0 ? 1.0e30 : fog_optical_depth(u_eye, u_eye + u * u_sky_distance);
+    if (hit) tau = fog_optical_depth(vec3(0.0), p);
+    else tau = u_sky_distance < 0.0 ? 1.0e30 : fog_optical_depth(vec3(0.0), u * u_sky_distance);
 #endif
 #elif defined(FOG_TEXTURE)
     vec2 ft = fog_sample(pix, hit, z);
@@ -88,8 +88,7 @@ void main() {
     float ra = ray[u_slice_axis];
     float tz = abs(ra) > 1.0e-12 ? (u_slice_value - u_eye[u_slice_axis]) / ra : -1.0;
     if (tz > u_near_far.x && tz < z) {
-        vec3 x = u_eye + ray * tz;
-        float k = fog_density(x);
+        float k = fog_density(ray * tz);   // eye-relative
         float level = k / u_density_scale;
         vec3 colour = k >= 0.0 ? false_colour(level) : mix(vec3(0.35, 0.0, 0.0), vec3(1.0, 0.3, 0.2), clamp(-level, 0.0, 1.0));
         float lv = abs(level) * 10.0;

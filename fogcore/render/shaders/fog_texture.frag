@@ -19,17 +19,18 @@ ivec2 texel_pixel(ivec2 texel) {
     return min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
 }
 
+// p: the seen point relative to the eye
 float eval_f(vec3 p, bool hit) {
-    return FOG_EVAL(u_eye, p, hit);
+    return FOG_EVAL(vec3(0.0), p, hit);
 }
 
 float eval_tau(vec3 p, bool hit) {
 #ifdef VIEW_OPTICAL_DEPTH
     if (!hit) {
         if (u_sky_distance < 0.0) return 1.0e30;
-        p = u_eye + normalize(p - u_eye) * u_sky_distance;
+        p = normalize(p) * u_sky_distance;
     }
-    return fog_optical_depth(u_eye, p);
+    return fog_optical_depth(vec3(0.0), p);
 #else
     return 0.0;
 #endif
@@ -66,21 +67,21 @@ void main() {
         if (d < 1.0) { hits = 1; sum = ray * linear_view_depth(d); }
     }
     float coverage = float(hits) / float(total);
-    vec3 p = u_eye + sum / float(max(hits, 1));
-    vec3 ps = sky_point(ray);
+    vec3 p = sum / float(max(hits, 1));
+    vec3 ps = sky_offset(ray);
     float f = 0.0;
     float tau = 0.0;
     if (hits > 0) { f += coverage * eval_f(p, true); tau += coverage * eval_tau(p, true); }
     if (hits < total) { f += (1.0 - coverage) * eval_f(ps, false); tau += (1.0 - coverage) * eval_tau(ps, false); }
     float z = hits > 0 ? dot(sum / float(hits), -u_cam_to_world[2]) : 1.0e30;
     out_fog = vec4(f, tau, coverage, z);
-    out_world = vec4(hits > 0 ? p : vec3(0.0), hits > 0 ? 1.0 : 0.0);
+    out_world = vec4(hits > 0 ? u_eye + p : vec3(0.0), hits > 0 ? 1.0 : 0.0);
 #else
     float d = texelFetch(u_depth, centre, 0).r;
     bool hit = d < 1.0;
     float z = hit ? linear_view_depth(d) : 1.0e30;
-    vec3 p = hit ? u_eye + ray * z : sky_point(ray);
+    vec3 p = hit ? ray * z : sky_offset(ray);
     out_fog = vec4(eval_f(p, hit), eval_tau(p, hit), hit ? 1.0 : 0.0, z);
-    out_world = vec4(hit ? p : vec3(0.0), hit ? 1.0 : 0.0);
+    out_world = vec4(hit ? u_eye + p : vec3(0.0), hit ? 1.0 : 0.0);
 #endif
 }

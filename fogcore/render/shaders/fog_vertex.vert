@@ -7,7 +7,7 @@ out float v_f;
 out vec3 v_world;
 
 void main() {
-    v_f = FOG_EVAL(u_eye, in_position, true);
+    v_f = FOG_EVAL(vec3(0.0), in_position - u_eye, true);   // eye-relative
     v_world = in_position;
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }
