@@ -307,6 +307,11 @@ class FogRenderer:
 
     # --- readback ------------------------------------------------------------
 
+    @property
+    def frame(self) -> Frame | None:
+        """What the last frame used (matrices, eye, sizes, settings), or None before the first."""
+        return self._frame
+
     def _need_frame(self) -> Frame:
         if self._frame is None:
             raise RenderError("nothing rendered yet: call render() first")
