@@ -394,6 +394,7 @@ def _scroll(widget):
     area.setWidgetResizable(True)
     area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
     area.setWidget(widget)
+    area.setMinimumWidth(widget.minimumSizeHint().width() + area.verticalScrollBar().sizeHint().width() + 4)
     area.setFrameShape(QScrollArea.NoFrame)
     return area
 

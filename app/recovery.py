@@ -74,7 +74,7 @@ class Autosaver(QObject):
         self.timer.setSingleShot(True)
         self.timer.setInterval(interval_ms)
         self.timer.timeout.connect(self.write)
-        document.changed.connect(self._on_change)
+        document.undo_stack.indexChanged.connect(self._on_change)
         document.modified_changed.connect(self._on_modified)
 
     def _on_change(self, _design) -> None:

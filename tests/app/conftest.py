@@ -85,3 +85,13 @@ def have_renderer() -> str:
     if not (SCENES / "countryside.json").exists():
         return "scenes/countryside.json is missing"
     return ""
+
+
+@pytest.fixture(autouse=True)
+def no_blocking_dialogs(monkeypatch):
+    """No test may hang on a modal dialog: unanswered questions discard, errors are recorded."""
+    from PySide6.QtWidgets import QMessageBox
+
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: QMessageBox.Discard))
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda *a, **k: QMessageBox.Ok))
+    yield

@@ -1,0 +1,209 @@
+"""Open, save, revert, the unsaved-changes prompt, bad files, drag and drop, autosave and recovery.
+
+Dialogs are driven by the test: QMessageBox / QFileDialog static methods are monkeypatched."""
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+import fogcore
+
+from app import recovery
+from app.mainwindow import MainWindow
+
+
+class Answers:
+    """Records the dialogs shown and answers them."""
+
+    def __init__(self, monkeypatch, question=QMessageBox.Discard, save_path=""):
+        self.questions, self.errors = [], []
+        self.question = question
+        self.save_path = save_path
+        monkeypatch.setattr(QMessageBox, "question", staticmethod(self._question))
+        monkeypatch.setattr(QMessageBox, "critical", staticmethod(self._critical))
+        monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (self.save_path, "")))
+
+    def _question(self, parent, title, text, *args, **kwargs):
+        self.questions.append(text)
+        return self.question
+
+    def _critical(self, parent, title, text, *args, **kwargs):
+        self.errors.append(text)
+        return QMessageBox.Ok
+
+
+def test_title_shows_name_and_modified_mark(window):
+    assert window.windowTitle().startswith("valley.json")
+    assert not window.isWindowModified()
+    window.document.edit_term(0, weight=0.5)
+    assert window.isWindowModified()
+    window.document.undo_stack.undo()
+    assert not window.isWindowModified()
+
+
+def test_bad_design_shows_the_error_and_changes_nothing(window, tmp_path, monkeypatch):
+    answers = Answers(monkeypatch)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "point", "weight": 1}]}')
+    before = window.document.design
+    window.document.edit_term(0, weight=0.5)
+    answers.question = QMessageBox.Cancel
+    assert not window.open_design(bad)  # cancelled at the prompt: nothing happens
+    assert not answers.errors
+    answers.question = QMessageBox.Discard
+    edited = window.document.design
+    assert not window.open_design(bad)
+    assert answers.errors and "/terms/0/center" in answers.errors[0]
+    assert window.document.design == edited and window.document.is_modified()
+    assert before != edited
+    garbage = tmp_path / "garbage.json"
+    garbage.write_bytes(b"\x00\xff not json")
+    assert not window.open_design(garbage)
+    assert len(answers.errors) == 2 and window.document.design == edited
+
+
+def test_bad_scene_shows_the_error(window, tmp_path, monkeypatch):
+    answers = Answers(monkeypatch)
+    bad = tmp_path / "scene.json"
+    bad.write_text('{"cameras": 3}')
+    design = window.document.design
+    assert not window.open_scene(bad)
+    assert answers.errors
+    assert window.document.design == design and window.document.scene is None
+
+
+def test_save_as_then_save(window, tmp_path, monkeypatch):
+    target = tmp_path / "saved"
+    Answers(monkeypatch, save_path=str(target))
+    window.document.edit_term(0, weight=0.25)
+    assert window.save_as()
+    saved = tmp_path / "saved.json"
+    assert fogcore.load(saved).terms[0].weight == 0.25
+    assert window.windowTitle().startswith("saved.json") and not window.isWindowModified()
+    window.document.edit_term(0, weight=0.5)
+    assert window.save()
+    assert fogcore.load(saved).terms[0].weight == 0.5
+
+
+def test_revert_asks_and_reloads(window, sample_design, monkeypatch):
+    answers = Answers(monkeypatch, question=QMessageBox.No)
+    window.document.edit_term(0, weight=0.25)
+    window.revert()
+    assert window.document.design.terms[0].weight == 0.25
+    answers.question = QMessageBox.Yes
+    window.revert()
+    assert window.document.design == sample_design and not window.document.is_modified()
+
+
+@pytest.mark.parametrize("answer, closes, saved", [(QMessageBox.Cancel, False, False),
+                                                   (QMessageBox.Discard, True, False),
+                                                   (QMessageBox.Save, True, True)])
+def test_close_with_unsaved_changes_asks(window, sample_path, monkeypatch, answer, closes, saved):
+    answers = Answers(monkeypatch, question=answer)
+    window.document.edit_term(0, weight=0.125)
+    assert window.close() == closes
+    assert len(answers.questions) == 1
+    assert (fogcore.load(sample_path).terms[0].weight == 0.125) == saved
+
+
+def test_new_and_quit_without_changes_do_not_ask(window, monkeypatch):
+    answers = Answers(monkeypatch)
+    window.new()
+    assert window.document.path == "" and window.windowTitle().startswith("untitled")
+    assert not answers.questions
+    assert window.close()
+
+
+def test_drop_a_design_or_a_scene(window, tmp_path, sample_path, monkeypatch):
+    answers = Answers(monkeypatch)
+    other = tmp_path / "other.json"
+    other.write_text(fogcore.dumps(fogcore.FogDesign(name="other")))
+    assert window.open_dropped(other)
+    assert window.document.design.name == "other"
+    notscene = tmp_path / "scene.json"
+    notscene.write_text(json.dumps({"mesh": "missing.glb"}))
+    assert not window.open_dropped(notscene)  # taken as a scene; its error is shown
+    assert answers.errors and window.document.design.name == "other"
+
+
+def test_open_recent_lists_opened_files(window, sample_path):
+    window._fill_recent()
+    paths = [a.text() for a in window.recent_menu.actions()]
+    assert str(sample_path.resolve()) in paths
+
+
+def test_autosave_and_recovery(qtbot, window, sample_path, monkeypatch):
+    saver = window.autosaver
+    window.document.edit_term(0, weight=0.75)
+    saver.write()
+    assert saver.path.exists()
+    # pretend the editor that wrote it crashed: rename to a dead pid
+    dead = saver.path.with_name("session-999999999.json")
+    os.replace(saver.path, dead)
+    assert dead in recovery.orphaned_sessions()
+    other = MainWindow()
+    qtbot.addWidget(other)
+    assert other.recover(dead)
+    assert other.document.design.terms[0].weight == 0.75
+    assert other.document.path == str(sample_path.resolve())
+    assert other.document.is_modified()
+    other.document.undo_stack.undo()
+    assert other.document.design == fogcore.load(sample_path)
+    other.document.undo_stack.setClean()
+    dead.unlink()
+
+
+def test_saving_removes_the_recovery_file(window, monkeypatch):
+    window.document.edit_term(0, weight=0.75)
+    window.autosaver.write()
+    assert window.autosaver.path.exists()
+    window.save()
+    assert not window.autosaver.path.exists()
+
+
+def test_autosave_timer_fires_after_changes(qtbot, document):
+    saver = recovery.Autosaver(document, interval_ms=50)
+    document.edit_term(0, weight=0.33)
+    qtbot.waitUntil(saver.path.exists, timeout=2000)
+    saved = json.loads(saver.path.read_text())
+    assert saved["design"]["terms"][0]["weight"] == 0.33
+    saver.discard()
+
+
+def test_excepthook_shows_a_dialog(monkeypatch):
+    import sys
+
+    from app.mainwindow import install_excepthook
+
+    shown = []
+    monkeypatch.setattr(QMessageBox, "exec", lambda self: shown.append(self.text()))
+    old = sys.excepthook
+    try:
+        install_excepthook()
+        try:
+            raise RuntimeError("boom")
+        except RuntimeError:
+            sys.excepthook(*sys.exc_info())
+    finally:
+        sys.excepthook = old
+    assert shown and "boom" in shown[0]
+
+
+def test_cli_registers_edit(monkeypatch):
+    import argparse
+
+    from app import cli
+
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers()
+    cli.register(sub)
+    args = parser.parse_args(["edit", "x.json", "--scene", "s.json"])
+    assert args.design == "x.json" and args.scene == "s.json"
+    calls = []
+    monkeypatch.setattr(cli, "run_editor", lambda d, s: calls.append((d, s)) or 0)
+    cli._cmd_edit(parser.parse_args(["edit"]))
+    design, scene = calls[0]
+    assert design.endswith("default.json") and scene.endswith("countryside.json")
