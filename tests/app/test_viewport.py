@@ -1,0 +1,133 @@
+"""The viewport: frames, gizmo dragging, placing a term by a click (r.pick), diagnostic views."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+def have_renderer() -> str:
+    """'' when fogcore.render, its shaders and the bundled scene are there, else why not."""
+    try:
+        import fogcore.glsl  # noqa: F401
+        import fogcore.render  # noqa: F401
+        import fogcore.scene  # noqa: F401
+        from fogcore.glsl import FogShader  # noqa: F401
+    except Exception as error:  # noqa: BLE001
+        return f"renderer not available yet: {type(error).__name__}: {error}"
+    if not (SCENES / "countryside.json").exists():
+        return "scenes/countryside.json is missing"
+    return ""
+
+
+NO_RENDERER = have_renderer()
+
+
+def _image(viewport) -> np.ndarray:
+    img = viewport.grabFramebuffer().convertToFormat(viewport.grabFramebuffer().format().Format_RGB888)
+    w, h = img.width(), img.height()
+    data = np.frombuffer(img.constBits(), np.uint8, count=img.bytesPerLine() * h).reshape(h, img.bytesPerLine())
+    return data[:, : 3 * w].reshape(h, w, 3).astype(int)
+
+
+def _shown(qtbot, window):
+    window.resize(1280, 800)
+    window.show()
+    qtbot.waitExposed(window)
+    qtbot.waitUntil(lambda: window.viewport.frames > 0, timeout=10000)
+    return window.viewport
+
+
+def test_viewport_draws_and_moves_a_gizmo_by_dragging(qtbot, window):
+    vp = _shown(qtbot, window)
+    image = _image(vp)
+    assert image.std() > 1.0  # not a blank frame
+    doc = window.document
+    doc.select(4)  # the point potential
+    w, h = vp.width(), vp.height()
+    vp.camera.set_look((10, 40, 60), (10, 2, -5))
+    vp.update()
+    start = vp.camera.project(np.array(doc.design.terms[4].center), w, h)
+    a = QPoint(int(start[0]), int(start[1]))
+    b = a + QPoint(60, 0)
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    for step in range(1, 7):
+        qtbot.mouseMove(vp, pos=a + QPoint(10 * step, 0))
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=b)
+    moved = np.array(doc.design.terms[4].center)
+    assert moved[0] > 10.5 and doc.undo_stack.count() == 1  # one drag, one undo step
+    doc.undo_stack.undo()
+    assert doc.design.terms[4].center == (10.0, 2.0, -5.0)
+
+
+def test_place_a_point_by_clicking(qtbot, window):
+    """With a scene and the renderer, the click lands on the terrain (r.pick); without, on y = 0."""
+    if not NO_RENDERER:
+        window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    doc = window.document
+    doc.select(4)
+    window.inspector.editors["point"].place.click()
+    assert vp._place_index == 4
+    qtbot.wait(50)
+    click = QPoint(vp.width() // 2, int(vp.height() * 0.7))
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=click)
+    center = np.array(doc.design.terms[4].center)
+    assert not np.allclose(center, (10, 2, -5))
+    expected = vp.pick(click.x(), click.y())
+    assert np.allclose(center, expected, atol=1e-2)
+    if not NO_RENDERER:
+        assert vp.renderer is not None and not vp.renderer_error
+    else:
+        assert abs(center[1]) < 1e-3
+    doc.undo_stack.undo()
+    assert doc.design.terms[4].center == (10.0, 2.0, -5.0)
+
+
+def test_camera_fly_and_frame(qtbot, window):
+    vp = _shown(qtbot, window)
+    vp.setFocus()
+    vp.set_fly(True)
+    eye = vp.camera.eye.copy()
+    vp.camera.fly_move(1, 0, 0, 1.0)
+    assert np.linalg.norm(vp.camera.eye - eye) == pytest.approx(vp.camera.speed)
+    window.speed.setValue(50.0)
+    assert vp.camera.speed == 50.0
+    vp.frame_all()
+    assert np.isfinite(vp.camera.eye).all()
+
+
+@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+def test_frame_changes_when_a_slider_moves(qtbot, window):
+    window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    qtbot.waitUntil(lambda: vp.renderer is not None and not vp.renderer_error and vp.frames > 1, timeout=10000)
+    before = _image(vp)
+    assert before.std() > 1.0
+    window.document.select(0)  # the constant
+    slider = window.inspector.common.weight.slider
+    frames = vp.frames
+    slider.setSliderDown(True)
+    slider.setValue(slider.maximum())
+    slider.setSliderDown(False)
+    qtbot.waitUntil(lambda: vp.frames > frames, timeout=5000)
+    after = _image(vp)
+    assert np.abs(after - before).mean() > 1.0
+
+
+@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+@pytest.mark.parametrize("view", ["transmittance", "optical_depth", "density_slice", "scene"])
+def test_diagnostic_views_render(qtbot, window, view):
+    window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    final = _image(vp)
+    frames = vp.frames
+    window.view_combo.setCurrentIndex(window.view_combo.findData(view))
+    assert window.document.view["view"] == view
+    qtbot.waitUntil(lambda: vp.frames > frames, timeout=5000)
+    assert not vp.renderer_error
+    assert np.abs(_image(vp) - final).mean() > 0.5
