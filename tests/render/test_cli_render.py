@@ -1,0 +1,98 @@
+"""``fogdesign render`` and ``fogdesign bench`` end to end."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fogcore.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"
+SCENE = str(SCENES / "countryside.json")
+FIG6 = str(SCENES / "fig6-cosine-layers.json")
+
+
+def test_render_writes_png_and_aux(tmp_path, capsys):
+    out = tmp_path / "fig6.png"
+    aux = tmp_path / "aux"
+    code = main(["render", FIG6, "--scene", SCENE, "--size", "120x90", "--fog-size", "64x32", "--aa",
+                 "--time", "1.5", "--out", str(out), "--aux", str(aux)])
+    assert code == 0, capsys.readouterr().err
+    img = np.asarray(Image.open(out))
+    assert img.shape == (90, 120, 3) and img.std() > 3
+    world = np.load(aux / "fog_world.npy")
+    f = np.load(aux / "fog_transmittance.npy")
+    eye = np.load(aux / "eye.npy")
+    assert world.shape == (32, 64, 3) and f.shape == (32, 64) and eye.shape == (3,)
+    assert world.dtype == f.dtype == eye.dtype == np.float32
+    assert np.isfinite(f).all() and np.isnan(world[0, 0]).all() and np.isfinite(world[-1]).all()
+
+
+@pytest.mark.parametrize("method,fog,expect", [("pixel", "32x32", (90, 120)), ("vertex", "full", (90, 120)),
+                                               ("march-8", "40x30", (30, 40))])
+def test_render_methods_and_aux_size(tmp_path, capsys, method, fog, expect):
+    out = tmp_path / "x.png"
+    code = main(["render", FIG6, "--scene", SCENE, "--camera", "house", "--size", "120x90", "--method", method,
+                 "--fog-size", fog, "--out", str(out), "--aux", str(tmp_path)])
+    assert code == 0, capsys.readouterr().err
+    assert np.load(tmp_path / "fog_transmittance.npy").shape == expect
+
+
+def _one_line_failure(capsys, argv, *needles):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 1
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+    return lines[0]
+
+
+def test_bad_inputs_are_one_line_exit_1(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "cosine", "weight": 1}]}')
+    out = str(tmp_path / "o.png")
+    _one_line_failure(capsys, ["render", str(bad), "--scene", SCENE, "--out", out], "bad.json")
+    _one_line_failure(capsys, ["render", str(tmp_path / "missing.json"), "--scene", SCENE, "--out", out], "missing.json")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", str(tmp_path / "nope.json"), "--out", out], "nope.json")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--camera", "moon", "--out", out], "moon")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "80x", "--out", out], "--size")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--fog-size", "0x4", "--out", out], "--fog-size")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--method", "splat", "--out", out], "--method")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--time", "soon", "--out", out], "--time")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "o.jpg")], "--out")
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "no" / "o.png")], "--out")
+
+
+def test_entry_point_bad_design_subprocess(tmp_path):
+    """The real command line: a broken design file is one line on stderr and exit 1."""
+    bad = tmp_path / "broken.json"
+    bad.write_text("{ not json")
+    proc = subprocess.run([sys.executable, "-m", "fogcore.cli", "render", str(bad), "--scene", SCENE,
+                           "--out", str(tmp_path / "o.png")], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert proc.returncode == 1
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "broken.json" in lines[0] and "Traceback" not in proc.stderr
+
+
+def test_bench_quick_json(tmp_path, capsys):
+    target = tmp_path / "bench.json"
+    assert main(["bench", "--quick", "--json", str(target)]) == 0
+    printed = capsys.readouterr().out
+    assert "GL renderer" in printed and "goals:" in printed
+    result = json.loads(target.read_text())
+    assert result["renderer"]
+    records = result["records"]
+    keys = {"scene", "size", "design", "method", "fog_size", "aa", "fps", "ms"}
+    assert records and all(keys <= set(r) for r in records)
+    assert {r["design"] for r in records} >= {"none", "constant", "fig7"}
+    assert any("max_err" in r for r in records)
+    assert all(r["ms"] > 0 and r["fps"] > 0 for r in records)
