@@ -39,12 +39,12 @@ class NumberField(QWidget):
         self.spin.setSingleStep(step if step is not None else _nice_step(self.slider_high - self.slider_low))
         if log:
             self.spin.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
-        self.spin.setMinimumWidth(92)
+        self.spin.setMinimumWidth(84)
         self.slider = None
         if slider:
             self.slider = QSlider(Qt.Horizontal)
             self.slider.setRange(0, SLIDER_STEPS)
-            self.slider.setMinimumWidth(80)
+            self.slider.setMinimumWidth(60)
             layout.addWidget(self.slider, 1)
             self.slider.valueChanged.connect(self._on_slider)
             self.slider.sliderReleased.connect(self._on_slider_released)
@@ -120,7 +120,7 @@ class Vec3Field(QWidget):
             spin.setSingleStep(step)
             spin.setKeyboardTracking(False)
             spin.setPrefix(f"{axis} ")
-            spin.setMinimumWidth(70)
+            spin.setMinimumWidth(62)
             spin.valueChanged.connect(self._on_change)
             layout.addWidget(spin)
             self.spins.append(spin)

@@ -294,7 +294,14 @@ class InspectorPanel(QWidget):
         key = (index, term.type)
         self.common.show_term(index, term, reset_range=key != self._shown)
         editor = self.editors[term.type]
-        self.stack.setCurrentWidget(editor)
+        if self.stack.currentWidget() is not editor or key != self._shown:
+            from PySide6.QtWidgets import QSizePolicy
+
+            for page in self.editors.values():  # size the stack to the shown editor only
+                policy = QSizePolicy.Preferred if page is editor else QSizePolicy.Ignored
+                page.setSizePolicy(policy, policy)
+            self.stack.setCurrentWidget(editor)
+            self.stack.adjustSize()
         self.details.setTitle(f"{term.type} shape")
         editor.show_term(index, term)
         self._shown = key

@@ -109,10 +109,11 @@ class PolynomialEditor(TermEditor):
         self.axis_kind.addItems(["x", "y", "z", "direction"])
         self.axis_kind.currentTextChanged.connect(self._on_axis_kind)
         h.addWidget(self.axis_kind)
+        h.addStretch(1)
+        self.form.addRow("Along", row)
         self.axis_dir = Vec3Field(-1, 1, step=0.05)
         self.axis_dir.edited.connect(lambda v, f: self._set_axis(v))
-        h.addWidget(self.axis_dir, 1)
-        self.form.addRow("Along", row)
+        self.form.addRow("Direction", self.axis_dir)
         self.half_width = NumberField(1e-4, 1e7, 1, log=True, slider_low=0.1, slider_high=2000, decimals=3,
                                       suffix=" m")
         self.half_width.edited.connect(lambda v, f: self._set_per_axis("half_width", v, f))
@@ -205,7 +206,7 @@ class PolynomialEditor(TermEditor):
         self.half_width.set_value(term.half_width[a])
         self.offset.set_value(term.offset[a])
         n = term.control_array.shape[a] - 1
-        self.degree.setText(f"{n} on axis {a + 1} ({n + 1} control values)")
+        self.degree.setText(f"{n} ({n + 1} values)")
         self.degree_down.setEnabled(n > 0)
         self.degree_up.setEnabled(n < fogio.MAX_DEGREE)
         exact = curvemath.is_exact_reduction(term.control_array, a)

@@ -77,9 +77,12 @@ class Autosaver(QObject):
         document.undo_stack.indexChanged.connect(self._on_change)
         document.modified_changed.connect(self._on_modified)
 
-    def _on_change(self, _design) -> None:
-        if self.document.is_modified() and not self.timer.isActive():
-            self.timer.start()
+    def _on_change(self, _index) -> None:
+        try:
+            if self.document.is_modified() and not self.timer.isActive():
+                self.timer.start()
+        except RuntimeError:  # the window is being destroyed
+            pass
 
     def _on_modified(self, modified: bool) -> None:
         if not modified:

@@ -33,6 +33,7 @@ class TermListPanel(QWidget):
         self.list.setEditTriggers(QListWidget.DoubleClicked | QListWidget.EditKeyPressed)
         self.list.currentRowChanged.connect(self._on_row_change)
         self.list.itemChanged.connect(self._on_item_change)
+        self.list.setMinimumHeight(120)
         layout.addWidget(self.list, 1)
 
         buttons = QHBoxLayout()
