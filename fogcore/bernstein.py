@@ -54,6 +54,22 @@ def degree(control, axis: int = 0) -> int:
 # --------------------------------------------------------------------------- evaluation
 
 
+def _basis_rows(n: int, q: np.ndarray) -> np.ndarray:
+    """Basis values of degree n at flat points q (M,), laid out (n + 1, M) for speed."""
+    t = 0.5 * (1.0 + q)
+    s = 0.5 * (1.0 - q)
+    tp = np.empty((n + 1, q.size))
+    sp = np.empty((n + 1, q.size))
+    tp[0] = 1.0
+    sp[0] = 1.0
+    for i in range(1, n + 1):
+        np.multiply(tp[i - 1], t, out=tp[i])
+        np.multiply(sp[i - 1], s, out=sp[i])
+    for i in range(n + 1):
+        tp[i] *= sp[n - i] * comb(n, i)
+    return tp
+
+
 def basis(n: int, q) -> np.ndarray:
     """The ``n + 1`` Bernstein basis polynomials of degree ``n`` at ``q``.
 
@@ -64,16 +80,7 @@ def basis(n: int, q) -> np.ndarray:
     if n < 0:
         raise ValueError("a Bernstein polynomial needs at least one control value")
     q = np.asarray(q, dtype=np.float64)
-    t = 0.5 * (1.0 + q)
-    s = 0.5 * (1.0 - q)
-    shape = q.shape + (n + 1,)
-    tp = np.ones(shape)
-    sp = np.ones(shape)
-    for i in range(1, n + 1):
-        tp[..., i] = tp[..., i - 1] * t
-        sp[..., i] = sp[..., i - 1] * s
-    binom = np.array([comb(n, i) for i in range(n + 1)], dtype=np.float64)
-    return tp * sp[..., ::-1] * binom
+    return _basis_rows(n, q.ravel()).T.reshape(q.shape + (n + 1,))
 
 
 def evaluate(control, q) -> np.ndarray:
@@ -81,7 +88,8 @@ def evaluate(control, q) -> np.ndarray:
     c = np.asarray(control, dtype=np.float64)
     if c.ndim != 1:
         raise ValueError("evaluate() takes 1D control values; use evaluate_tensor()")
-    return basis(c.size - 1, q) @ c
+    q = np.asarray(q, dtype=np.float64)
+    return (c @ _basis_rows(c.size - 1, q.ravel())).reshape(q.shape)
 
 
 def de_casteljau(control, q) -> np.ndarray:
@@ -112,12 +120,15 @@ def evaluate_tensor(control, q) -> np.ndarray:
         raise ValueError(f"points have {q.shape[-1]} coordinates, control has {k} axes")
     lead = q.shape[:-1]
     qf = q.reshape(-1, k)
-    # contract the first axis, then fold each further axis in one at a time
-    acc = basis(c.shape[0] - 1, qf[:, 0]) @ c.reshape(c.shape[0], -1)   # (M, rest)
-    for j in range(1, k):
-        nj = c.shape[j]
-        acc = acc.reshape(acc.shape[0], nj, -1)
-        acc = np.einsum("mi,mir->mr", basis(nj - 1, qf[:, j]), acc)
+    # contract the last axis first, then fold the others in: acc has shape c.shape[:j] + (M,)
+    acc = c.reshape(-1, c.shape[-1]) @ _basis_rows(c.shape[-1] - 1, qf[:, -1])
+    acc = acc.reshape(c.shape[:-1] + (qf.shape[0],))
+    for j in range(k - 2, -1, -1):
+        bj = _basis_rows(c.shape[j] - 1, qf[:, j])
+        folded = acc[..., 0, :] * bj[0]
+        for i in range(1, bj.shape[0]):
+            folded += acc[..., i, :] * bj[i]
+        acc = folded
     return acc.reshape(lead)
 
 

@@ -44,7 +44,7 @@ __all__ = ["DENSITY", "OPTICAL_DEPTH", "MAX_TILE_CROSSINGS"]
 MAX_TILE_CROSSINGS = 4096
 
 # Gauss-Legendre evaluations per batch in the polynomial routine (memory bound).
-_POLY_BATCH_POINTS = 1 << 20
+_POLY_BATCH_POINTS = 1 << 16
 
 
 # --------------------------------------------------------------------------- helpers
@@ -79,6 +79,21 @@ class _Segments:
 
     def __len__(self) -> int:
         return self.L.shape[0]
+
+    def relative(self, centre) -> tuple[np.ndarray, np.ndarray]:
+        """``(O - centre, P - centre)``."""
+        centre = _vec(centre)
+        return self.O - centre, self.P - centre
+
+    def at(self, rel: tuple[np.ndarray, np.ndarray], s: np.ndarray) -> np.ndarray:
+        """The point at arc length ``s`` relative to a centre, from ``rel = relative(centre)``.
+
+        Stepped from the nearer end of the segment, so that a point near P is
+        as accurate as P itself on a long segment (no ``O + L u`` round-off).
+        """
+        start, end = rel
+        from_start = (s <= 0.5 * self.L)[:, None]
+        return np.where(from_start, start + s[:, None] * self.u, end - (self.L - s)[:, None] * self.u)
 
     def finish(self, weight: float, tau: np.ndarray) -> np.ndarray:
         return np.where(self.live, float(weight) * tau, 0.0)
@@ -132,29 +147,30 @@ def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
     return out
 
 
-def _point_form(q, u, sa, sb, c, d):
-    """``integral over [sa, sb] of ds / (c + d |q + s u|^2)`` (q = O - centre), any sa <= sb."""
-    g0 = _dot(q, u)
-    perp = q - g0[:, None] * u
+def _point_form(seg, rel, sa, sb, c, d):
+    """``integral over [sa, sb] of ds / (c + d |x(s) - centre|^2)``, ``rel = seg.relative(centre)``."""
+    u = seg.u
+    xa, xb = seg.at(rel, sa), seg.at(rel, sb)
+    ga, gb = _dot(xa, u), _dot(xb, u)
+    perp = xa - ga[:, None] * u
     h2 = _dot(perp, perp)
-    ga, gb = g0 + sa, g0 + sb
     return _inverse_quadratic(sb - sa, h2 + ga * ga, h2 + gb * gb, ga, gb, c, d, d * (c + d * h2))
 
 
-def _line_form(w, u, v, sa, sb, c, d):
-    """``integral over [sa, sb] of ds / (c + d dist^2(O + s u, infinite line))``.
+def _line_form(seg, rel, v, sa, sb, c, d):
+    """``integral over [sa, sb] of ds / (c + d dist^2(x(s), infinite line))``.
 
-    ``w = O - line point``, ``v`` the unit line direction. ``alpha = |u_perp|^2``
-    (u_perp = u - (u.v) v) -> 0 for a ray along the line; the products used
-    here never divide by it.
+    ``rel = seg.relative(line point)``, ``v`` the unit line direction. With
+    ``u_perp = u - (u.v) v``, ``alpha = |u_perp|^2`` -> 0 for a ray along the
+    line; nothing here divides by it.
     """
-    a = _dot(u, v)
-    up = u - a[:, None] * v
-    wp = w - _dot(w, v)[:, None] * v
+    u = seg.u
+    up = u - _dot(u, v)[:, None] * v
     alpha = _dot(up, up)
-    triple = _dot(w, np.cross(u, v))                 # = sqrt(alpha) * closest distance of the lines
-    pa = wp + sa[:, None] * up
-    pb = wp + sb[:, None] * up
+    wa, wb = seg.at(rel, sa), seg.at(rel, sb)
+    pa = wa - _dot(wa, v)[:, None] * v
+    pb = wb - _dot(wb, v)[:, None] * v
+    triple = _dot(wa, np.cross(u, v))                # = sqrt(alpha) * closest distance of the lines
     return _inverse_quadratic(sb - sa, _dot(pa, pa), _dot(pb, pb), _dot(up, pa), _dot(up, pb),
                               c, d, d * (alpha * c + d * triple * triple))
 
@@ -259,11 +275,11 @@ def _tau_gaussian(term, origins, ends):
     seg = _Segments(origins, ends)
     sigma = float(term.sigma)
     scale = 1.0 / (sigma * np.sqrt(2.0))
-    q = seg.O - _vec(term.center)
-    g0 = _dot(q, seg.u)
+    q, qe = seg.relative(term.center)
+    g0, g1 = _dot(q, seg.u), _dot(qe, seg.u)          # g1 from P: exact near P on long segments
     perp = q - g0[:, None] * seg.u
     hp = _dot(perp, perp) * scale * scale
-    tau = (sigma * np.sqrt(2.0)) * _gauss_integral(g0 * scale, (g0 + seg.L) * scale, hp)
+    tau = (sigma * np.sqrt(2.0)) * _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, hp)
     return seg.finish(term.weight, tau)
 
 
@@ -277,8 +293,7 @@ def _density_point(term, x):
 
 def _tau_point(term, origins, ends):
     seg = _Segments(origins, ends)
-    q = seg.O - _vec(term.center)
-    tau = _point_form(q, seg.u, np.zeros(len(seg)), seg.L, float(term.c), float(term.d))
+    tau = _point_form(seg, seg.relative(term.center), np.zeros(len(seg)), seg.L, float(term.c), float(term.d))
     return seg.finish(term.weight, tau)
 
 
@@ -306,10 +321,11 @@ def _tau_line(term, origins, ends):
     seg = _Segments(origins, ends)
     c, d = float(term.c), float(term.d)
     v = _vec(term.direction)
-    w = seg.O - _vec(term.point)
+    rel = seg.relative(term.point)
+    w = rel[0]
     zero = np.zeros(len(seg))
     if term.length is None:
-        return seg.finish(term.weight, _line_form(w, seg.u, v, zero, seg.L, c, d))
+        return seg.finish(term.weight, _line_form(seg, rel, v, zero, seg.L, c, d))
     length = float(term.length)
     a = _dot(seg.u, v)
     t0 = _dot(w, v)
@@ -324,9 +340,9 @@ def _tau_line(term, origins, ends):
     hi = np.where(flat, np.where(t0 > length, 0.0, seg.L), hi)
     first_end = np.where(forward[:, None], 0.0, length * v)   # the end met on [0, lo]
     last_end = np.where(forward[:, None], length * v, 0.0)    # the end met on [hi, L]
-    tau = (_point_form(w - first_end, seg.u, zero, lo, c, d)
-           + _line_form(w, seg.u, v, lo, hi, c, d)
-           + _point_form(w - last_end, seg.u, hi, seg.L, c, d))
+    tau = (_point_form(seg, (rel[0] - first_end, rel[1] - first_end), zero, lo, c, d)
+           + _line_form(seg, rel, v, lo, hi, c, d)
+           + _point_form(seg, (rel[0] - last_end, rel[1] - last_end), hi, seg.L, c, d))
     return seg.finish(term.weight, tau)
 
 
@@ -346,11 +362,11 @@ def _tau_sphere(term, origins, ends):
     """
     seg = _Segments(origins, ends)
     c, d, rad2 = float(term.c), float(term.d), float(term.radius) ** 2
-    q = seg.O - _vec(term.center)
-    g0 = _dot(q, seg.u)
+    q, qe = seg.relative(term.center)
+    g0, g1 = _dot(q, seg.u), _dot(qe, seg.u)          # g1 from P: exact near P on long segments
+    g1 = np.maximum(g1, g0)
     perp = q - g0[:, None] * seg.u
     h2 = _dot(perp, perp)
-    g1 = g0 + seg.L
     crosses = h2 < rad2
     xc = np.sqrt(np.where(crosses, rad2 - h2, 0.0))
 
@@ -498,9 +514,11 @@ def _tau_polynomial_1d_periodic(geo, slope, q0, q1, length):
 def _tau_polynomial_nd_periodic(term, geo, slope, q0, q1, length):
     """Split each segment at every tile boundary of every axis; integrate each piece exactly.
 
-    All crossings of all segments are gathered in one flat array, sorted by
-    (segment, s), and the consecutive differences form the pieces; the tile of
-    a piece is read at its mid-point. Cost is O(total crossings).
+    The crossings of all segments are gathered in one flat array (one block per
+    segment), segments are grouped by their number of crossings M and each
+    group is sorted row-wise as an (n, M) array (widths above 16 are padded to
+    a power of two with copies of L, which give empty pieces). The tile of a
+    piece is read at its mid-point. Cost is O(total crossings).
     """
     n, k = q0.shape
     k0 = np.floor(0.5 * (q0 + 1.0))
@@ -512,27 +530,36 @@ def _tau_polynomial_nd_periodic(term, geo, slope, q0, q1, length):
         i = int(per_segment.argmax())
         raise ValueError(
             f"polynomial term {_label(term)}: a segment of length {length[i]:.6g} crosses {worst} tile "
-            f"boundaries (half_width {tuple(geo.C)}), more than MAX_TILE_CROSSINGS = {MAX_TILE_CROSSINGS}; "
-            "use a larger half_width, a shorter max_distance, or tiling 'none'")
+            f"boundaries (half_width {tuple(float(c) for c in geo.C)}), more than MAX_TILE_CROSSINGS = "
+            f"{MAX_TILE_CROSSINGS}; use a larger half_width, a shorter max_distance, or tiling 'none'")
     flat = counts.ravel()
     total = int(flat.sum())
-    owner = np.repeat(np.arange(n * k), flat)
-    first = np.cumsum(flat) - flat
-    index = np.arange(total) - np.repeat(first, flat)
+    owner = np.repeat(np.arange(n * k), flat)                  # (segment, axis) of each crossing
+    index = np.arange(total) - np.repeat(np.cumsum(flat) - flat, flat)
     seg_c, ax_c = owner // k, owner % k
-    lower = np.minimum(k0, k1).ravel()[owner]
-    boundary = 2.0 * (lower + index) + 1.0                     # q of the crossed edge
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s_cross = (boundary - q0[seg_c, ax_c]) / slope[seg_c, ax_c]
-    s_cross = np.clip(s_cross, 0.0, length[seg_c])
-    ids = np.arange(n)
-    seg_all = np.concatenate([ids, seg_c, ids])
-    s_all = np.concatenate([np.zeros(n), s_cross, length])
-    order = np.lexsort((s_all, seg_all))
-    seg_all, s_all = seg_all[order], s_all[order]
-    sid = seg_all[:-1]
-    keep = sid == seg_all[1:]
-    sid, sa, sb = sid[keep], s_all[:-1][keep], s_all[1:][keep]
+    boundary = 2.0 * (np.minimum(k0, k1).ravel()[owner] + index) + 1.0   # q of the crossed edge
+    s_cross = np.clip((boundary - q0[seg_c, ax_c]) / slope[seg_c, ax_c], 0.0, length[seg_c])
+    block = np.cumsum(per_segment) - per_segment                # start of each segment's crossings
+    width = np.where(per_segment <= 16, per_segment,
+                     2 ** np.ceil(np.log2(np.maximum(per_segment, 1))).astype(np.int64))
+    sid, sa, sb = [], [], []
+    for w in np.unique(width):
+        rows = np.flatnonzero(width == w)
+        ends = length[rows][:, None]
+        if w:
+            j = np.arange(w)
+            idx = np.minimum(block[rows][:, None] + j, total - 1)
+            cuts = np.where(j < per_segment[rows][:, None], s_cross[idx], ends)
+            cuts.sort(axis=1)
+            points = np.hstack([np.zeros((rows.size, 1)), cuts, ends])
+        else:
+            points = np.hstack([np.zeros((rows.size, 1)), ends])
+        sid.append(np.repeat(rows, w + 1))
+        sa.append(points[:, :-1].ravel())
+        sb.append(points[:, 1:].ravel())
+    sid, sa, sb = np.concatenate(sid), np.concatenate(sa), np.concatenate(sb)
+    keep = sb > sa                                             # empty pieces contribute exactly 0
+    sid, sa, sb = sid[keep], sa[keep], sb[keep]
     tile = np.floor(0.5 * (q0[sid] + (0.5 * (sa + sb))[:, None] * slope[sid] + 1.0))
     anchor_r = q0[sid] - 2.0 * tile
     return _integrate_pieces(geo.control, slope, sid, sa, sb, np.zeros(sid.size), anchor_r, n)

@@ -113,7 +113,11 @@ def reference(term, O, P, pieces: int = 8) -> tuple[float, float]:
     def f(s):
         return float(rho_of(term, O + s * u)[0])
 
-    breaks = sorted(set([0.0, L] + list(np.linspace(0.0, L, pieces + 1)[1:-1]) + kinks(term, O, P)))
+    ks = kinks(term, O, P)
+    # geometric refinement around every kink / peak, so that narrow peaks on long segments are resolved
+    near = [k + sgn * 10.0 ** j for k in ks + [0.0, L] for sgn in (-1.0, 1.0) for j in range(-2, 4)]
+    breaks = sorted(set([0.0, L] + list(np.linspace(0.0, L, pieces + 1)[1:-1]) + ks
+                        + [x for x in near if 0.0 < x < L]))
     total = 0.0
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", integrate.IntegrationWarning)
@@ -323,9 +327,11 @@ def test_additive_and_symmetric(kind):
 @pytest.mark.parametrize("kind", TYPES)
 def test_vectorised_equals_one_by_one(kind):
     rng = np.random.default_rng(5 + TYPES.index(kind))
-    term = random_term(kind, rng) if kind != "polynomial" else random_polynomial(rng, k=2, tiling="periodic")
+    # small tiles: the polynomial's segments cross 0 to ~70 boundaries (every sorting bucket)
+    term = random_term(kind, rng) if kind != "polynomial" else random_polynomial(rng, k=2, tiling="periodic",
+                                                                               half_width=(0.2, 0.4))
     O = rng.normal(size=(40, 3)) * 4
-    P = O + rng.normal(size=(40, 3)) * rng.uniform(0, 6, size=(40, 1))
+    P = O + rng.normal(size=(40, 3)) * rng.uniform(0, 15 if kind == "polynomial" else 6, size=(40, 1))
     P[::7] = O[::7]                                    # some zero-length segments among them
     batch = OPTICAL_DEPTH[kind](term, O, P)
     single = np.array([tau_of(term, o, p) for o, p in zip(O, P)])
@@ -357,6 +363,15 @@ def test_polynomial_perpendicular_ray():
         for tilt in (0.0, 1e-13, 1e-7, 1e-3):
             P = O + 9.0 * np.array([tilt, 0.0, math.sqrt(1 - tilt ** 2)])
             assert_matches_quadrature(t, O, P)
+
+
+@pytest.mark.parametrize("k", [2, 3], ids=["2axes", "3axes"])
+def test_polynomial_many_tile_crossings(k):
+    rng = np.random.default_rng(900 + k)
+    term = random_polynomial(rng, k=k, tiling="periodic", half_width=(0.25, 0.5))
+    O, P = random_segment(rng, scale=2.0, length=(15.0, 16.0))
+    assert 30 < len(kinks(term, O, P)) <= 200
+    assert_matches_quadrature(term, O, P)
 
 
 def test_polynomial_ray_along_tile_boundary():
@@ -398,6 +413,8 @@ def test_finite_line_split_regions():
         ([-4.0, 1.0, 4.0], [4.0, -1.0, 4.0]),    # perpendicular above the far end
         ([-4.0, 0.0, -4.0], [4.0, 0.0, 7.0]),    # oblique through the segment itself
         ([0.0, 0.0, -2.0], [0.0, 0.0, 5.0]),     # along the line axis through both ends
+        ([-4.0, 1.0, 0.0], [4.0, -1.0, 0.0]),    # perpendicular exactly in the plane of the first end
+        ([-4.0, 1.0, 3.0], [4.0, -1.0, 3.0]),    # ... and of the far end
     ]
     for O, P in cases:
         assert_matches_quadrature(term, O, P)
@@ -486,6 +503,23 @@ def test_gaussian_far_tails():
         assert_matches_quadrature(term, O, P)
 
 
+def test_gaussian_short_segments_tight():
+    """Short segments (mid-point series) and just longer ones (erf/erfc forms) to 1e-12."""
+    sigma = 0.5
+    term = Gaussian(weight=1.0, center=(0.0, 0.0, 0.0), sigma=sigma)
+    u = np.asarray(unit((1.0, 0.3, 0.0)))
+    side = np.asarray(unit((-0.3, 1.0, 0.5)))
+    side -= (side @ u) * u
+    side /= np.linalg.norm(side)
+    for m in (0.0, 0.4, 2.0, 9.0):                     # mid-point, in units of sigma sqrt(2)
+        for eps in (1e-6, 5e-3, 0.99e-2, 1.01e-2, 3e-2, 9e-2):  # delta (1 + |m|), the series switch is at 1e-2
+            delta = eps / (1.0 + m) * sigma * math.sqrt(2)
+            mid = m * sigma * math.sqrt(2) * u + 0.3 * side
+            O, P = mid - 0.5 * delta * u, mid + 0.5 * delta * u
+            ref = integrate.quad(lambda s: float(rho_of(term, O + s * u)[0]), 0.0, delta, epsabs=0.0, epsrel=2e-14)[0]
+            assert tau_of(term, O, P) == pytest.approx(ref, rel=1e-12)
+
+
 def test_height_limits():
     term = Height(weight=0.7, base=1.0, falloff=0.4)
     O = np.array([1.0, 3.0, -2.0])
@@ -532,6 +566,30 @@ def test_huge_coordinates(kind):
     assert_matches_quadrature(cos, HUGE, HUGE + [-0.1, 500.0, 1.0])
 
 
+@pytest.mark.parametrize("kind", ["point", "line", "finite_line", "sphere", "gaussian"])
+def test_long_segment_ending_at_a_peak(kind):
+    """1e5 units long, ending 1e-3 before / after a sharp peak: the end near P must be as exact as P."""
+    centre = np.array([1.0, 2.0, 3.0])
+    u = np.asarray(unit((1, 2, 2)))
+    c, d, sigma = 0.01, 1.0, 0.01
+    term = {"point": Point(weight=1.0, center=tuple(centre), c=c, d=d),
+            "line": Line(weight=1.0, point=tuple(centre), direction=unit((0, 1, -1)), c=c, d=d),
+            "finite_line": Line(weight=1.0, point=tuple(centre), direction=unit((0, 1, -1)), length=1e-9, c=c, d=d),
+            "sphere": Sphere(weight=1.0, center=tuple(centre), radius=1e-9, c=c, d=d),
+            "gaussian": Gaussian(weight=1.0, center=tuple(centre), sigma=sigma)}[kind]
+    for near in (1e-3, -1e-3, 0.6, -0.6):
+        for O, P in ((centre - 1e5 * u, centre - near * u), (centre - near * u, centre - 1e5 * u)):
+            w = (P - O) / np.linalg.norm(P - O)
+            x1, x2 = (O - centre) @ w, (P - centre) @ w
+            if kind == "gaussian":
+                k = 1 / (sigma * math.sqrt(2))
+                want = sigma * math.sqrt(math.pi / 2) * (math.erf(x2 * k) - math.erf(x1 * k))
+            else:
+                a = math.sqrt(d / c)
+                want = (math.atan(x2 * a) - math.atan(x1 * a)) / math.sqrt(c * d)
+            assert tau_of(term, O, P) == pytest.approx(want, rel=1e-13)
+
+
 def test_far_term_from_huge_segment():
     # potentials at the origin seen from 1e5 away: tiny but exact values
     for term in (Point(weight=1.0, center=(0, 0, 0), c=1.0, d=1.0),
@@ -574,7 +632,7 @@ def test_polynomial_1d_counts_whole_periods(length):
         P = O + length * np.array([math.cos(angle), math.sin(angle), 0.0])
         tau = tau_of(term, O, P)
         want = analytic_1d(term, O, P)
-        assert abs(tau - want) <= 1e-9 * length * max(abs(c) for c in control), (tau, want)
+        assert abs(tau - want) <= 1e-12 * length * max(abs(c) for c in control), (tau, want)
     # many segments of length 1e9 in one call are cheap (periods are counted, not walked)
     O = rng.normal(size=(2000, 3))
     P = O + 1e9 * rng.normal(size=(2000, 3))
