@@ -40,7 +40,8 @@ class Frame:
     eye: np.ndarray
     framebuffer: moderngl.Framebuffer
     fog_uniforms: dict | None = None  # the design's library uniforms at t, relative to the eye
-    fog_valid: bool = False       # the fog texture holds this frame's f (and world points)
+    fog_valid: bool = False       # the fog texture holds this frame's f
+    world_valid: bool = False     # the world texture holds this frame's world points
 
 
 def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye) -> dict:
@@ -71,7 +72,7 @@ class FogRenderer:
         self._scene_color = self._scene_depth = self._scene_fbo = None
         self._out_color = self._out_fbo = None
         self._fog_size = None
-        self._fog_tex = self._world_tex = self._fog_depth = self._fog_fbo = None
+        self._fog_tex = self._world_tex = self._fog_depth = self._fog_fbo = self._fog_only_fbo = None
         self._density_scales: dict = {}
 
     # --- inputs --------------------------------------------------------------
@@ -125,7 +126,7 @@ class FogRenderer:
             self._out_fbo = ctx.framebuffer([self._out_color])
             self._scene_size = size
         if self._fog_size != fog_size:
-            old += [self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth]
+            old += [self._fog_fbo, self._fog_only_fbo, self._fog_tex, self._world_tex, self._fog_depth]
             self._fog_tex = ctx.texture(fog_size, 4, dtype="f4")
             self._fog_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self._fog_tex.repeat_x = self._fog_tex.repeat_y = False
@@ -133,6 +134,7 @@ class FogRenderer:
             self._world_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._fog_depth = ctx.depth_renderbuffer(fog_size)
             self._fog_fbo = ctx.framebuffer([self._fog_tex, self._world_tex], self._fog_depth)
+            self._fog_only_fbo = ctx.framebuffer([self._fog_tex], self._fog_depth)
             self._fog_size = fog_size
         if old:
             self._scene_fbo.use()
@@ -250,6 +252,10 @@ class FogRenderer:
             if settings.bilateral and fog_size != (w, h):
                 composite["FOG_BILATERAL"] = True
 
+        if has_design and view_kind == "final" and self._flat_fog_color(frame):
+            composite["FOG_FLAT_COLOR"] = True
+            values["u_fog_rgb"] = tuple(frame.fog_uniforms.get("fog_color_rgb", self.design.fog_color))
+
         # 3. composite into the output
         prog = self.fog.program("composite", composite)
         out.use()
@@ -265,17 +271,26 @@ class FogRenderer:
         self.last_frame_ms = (time.perf_counter() - start) * 1000.0
         check_gl(ctx, "render")
 
-    def _fog_pass(self, frame: Frame, values: dict, optical_depth: bool = False) -> None:
-        """Fill the fog texture (f, tau, hit, view depth) and world texture for ``frame``."""
+    def _flat_fog_color(self, frame: Frame) -> bool:
+        """True when C_fog does not depend on the view direction this frame (no glow)."""
+        glow = frame.fog_uniforms.get("fog_inscatter") if frame.fog_uniforms else None
+        return glow is None or not any(float(v) for v in tuple(glow)[:3])
+
+    def _fog_pass(self, frame: Frame, values: dict, optical_depth: bool = False, world: bool = False) -> None:
+        """Fill the fog texture (f, tau, hit, view depth) for ``frame``, and with ``world`` the
+        world-point texture too (only :meth:`read_aux` needs it: a frame skips that write)."""
         ctx = self.ctx
         s = frame.settings
         has_design = self.design is not None
         fw, fh = frame.fog_size
-        self._fog_fbo.use()
-        self._fog_fbo.viewport = (0, 0, fw, fh)
+        fbo = self._fog_fbo if world else self._fog_only_fbo
+        fbo.use()
+        fbo.viewport = (0, 0, fw, fh)
         ctx.disable(moderngl.BLEND)
         method = s.method if s.method != "pixel" else "texture"
         defines = dict(fog_eval_define(s.march_steps, has_design))
+        if world:
+            defines["FOG_WRITE_WORLD"] = True
         if optical_depth and has_design:
             defines["VIEW_OPTICAL_DEPTH"] = True
         if not has_design:
@@ -285,7 +300,7 @@ class FogRenderer:
             # the geometry's interpolated per-vertex f, then the sky's f where nothing was drawn
             ctx.enable(moderngl.DEPTH_TEST)
             ctx.depth_func = "<"
-            self._fog_fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
             prog = self.fog.program("vertex", defines)
             self._prepare(prog, frame, values)
             self.scene_pass.draw_geometry(prog)
@@ -304,6 +319,7 @@ class FogRenderer:
             self._prepare(prog, frame, values)
             self.fog.fullscreen(prog)
         frame.fog_valid = True
+        frame.world_valid = world
 
     # --- readback ------------------------------------------------------------
 
@@ -339,8 +355,8 @@ class FogRenderer:
         it is computed now from the frame's depth map, with the same closed form.
         """
         frame = self._need_frame()
-        if not frame.fog_valid:
-            self._fog_pass(frame, self._frame_uniforms(frame))
+        if not frame.world_valid:
+            self._fog_pass(frame, self._frame_uniforms(frame), world=True)
             self.ctx.finish()
         fw, fh = frame.fog_size
         fog = np.frombuffer(self._fog_tex.read(alignment=4), dtype=np.float32).reshape(fh, fw, 4)[::-1]
@@ -375,11 +391,11 @@ class FogRenderer:
         if self._scene_fbo is not None:
             self.ctx.detect_framebuffer(0).use()
         for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color,
-                    self._fog_fbo, self._fog_tex, self._world_tex, self._fog_depth):
+                    self._fog_fbo, self._fog_only_fbo, self._fog_tex, self._world_tex, self._fog_depth):
             if obj is not None:
                 obj.release()
         self._scene_fbo = self._scene_color = self._scene_depth = self._out_fbo = self._out_color = None
-        self._fog_fbo = self._fog_tex = self._world_tex = self._fog_depth = None
+        self._fog_fbo = self._fog_only_fbo = self._fog_tex = self._world_tex = self._fog_depth = None
         self._scene_size = self._fog_size = None
         self.scene_pass.release()
         self.fog.release()

@@ -2,6 +2,8 @@
 // Defines chosen by the renderer:
 //   FOG_NONE | FOG_INLINE (closed form at this pixel: the "pixel" method) | FOG_TEXTURE (a fog texture)
 //   FOG_BILATERAL      depth-aware upsampling of a low-resolution fog texture
+//   FOG_FLAT_COLOR     the design has no in-scattering: C_fog is the uniform u_fog_rgb (skips
+//                      fog_color's normalize and pow per pixel, a quarter of this pass on llvmpipe)
 //   VIEW_FINAL | VIEW_TRANSMITTANCE | VIEW_OPTICAL_DEPTH | VIEW_DENSITY_SLICE | VIEW_SCENE
 
 uniform sampler2D u_color;      // linear scene colour, full resolution
@@ -13,6 +15,7 @@ uniform int u_slice_axis;       // 0 x, 1 y, 2 z
 uniform float u_slice_value;
 uniform float u_density_scale;  // extinction shown at the top of the ramp (1/length)
 uniform float u_bilateral_sigma;// relative view-depth difference that halves a texel's weight
+uniform vec3 u_fog_rgb;         // C_fog (linear) when FOG_FLAT_COLOR
 
 out vec4 frag_color;
 
@@ -26,27 +29,37 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
     vec4 s = texture(u_fog, (tc + 0.5) / vec2(u_fog_size));
     return s.rg;
 #else
-    ivec2 i0 = ivec2(floor(tc));
-    vec2 fr = tc - vec2(i0);
-    vec2 acc = vec2(0.0);
-    float wsum = 0.0;
-    float best = 1.0e30;
-    vec2 nearest = vec2(0.0);
-    for (int k = 0; k < 4; ++k) {
-        ivec2 off = ivec2(k & 1, k >> 1);
-        ivec2 c = clamp(i0 + off, ivec2(0), u_fog_size - 1);
-        vec4 s = texelFetch(u_fog, c, 0);
-        float wb = (off.x == 1 ? fr.x : 1.0 - fr.x) * (off.y == 1 ? fr.y : 1.0 - fr.y);
-        bool texel_hit = s.b > 0.5;
-        float diff = hit ? (texel_hit ? abs(s.a - z) / max(z, 1.0e-6) : 1.0e3)
-                         : (texel_hit ? 1.0e3 : 0.0);
-        float r = diff / u_bilateral_sigma;
-        float w = wb / (1.0 + r * r * r * r);
-        acc += w * s.rg;
-        wsum += w;
-        if (diff < best) { best = diff; nearest = s.rg; }
-    }
-    return wsum > 1.0e-3 ? acc / wsum : nearest;
+    // The bilinear footprint's four texels (f, hit, view depth), weighted in vec4s: branch-free,
+    // which is what a SIMD rasteriser like llvmpipe runs fastest.
+    // Order: (i0, j1), (i1, j1), (i1, j0), (i0, j0).
+    vec2 base = floor(tc);
+    vec2 fr = tc - base;
+    ivec2 c0 = clamp(ivec2(base), ivec2(0), u_fog_size - 1);
+    ivec2 c1 = clamp(ivec2(base) + 1, ivec2(0), u_fog_size - 1);
+    vec4 t0 = texelFetch(u_fog, ivec2(c0.x, c1.y), 0), t1 = texelFetch(u_fog, c1, 0);
+    vec4 t2 = texelFetch(u_fog, ivec2(c1.x, c0.y), 0), t3 = texelFetch(u_fog, c0, 0);
+    vec4 F = vec4(t0.r, t1.r, t2.r, t3.r), H = vec4(t0.b, t1.b, t2.b, t3.b), Z = vec4(t0.a, t1.a, t2.a, t3.a);
+    vec4 wb = vec4((1.0 - fr.x) * fr.y, fr.x * fr.y, fr.x * (1.0 - fr.y), (1.0 - fr.x) * (1.0 - fr.y));
+    vec4 texel_hit = step(0.5, H);
+    vec4 same = hit ? texel_hit : 1.0 - texel_hit;             // 1 where texel and pixel agree on hit/sky
+    vec4 diff = hit ? abs(Z - z) / max(z, 1.0e-6) : vec4(0.0);
+    diff = mix(vec4(1.0e3), diff, same);
+    vec4 r = diff / u_bilateral_sigma;
+    vec4 r2 = r * r;
+    vec4 w = wb / (1.0 + r2 * r2);
+    float wsum = dot(w, vec4(1.0));
+    // nearest depth: the texel of smallest diff
+    float m = min(min(diff.x, diff.y), min(diff.z, diff.w));
+    vec4 pick = step(diff, vec4(m));
+    pick /= dot(pick, vec4(1.0));
+    vec4 weights = wsum > 1.0e-3 ? w / wsum : pick;
+    float f = dot(weights, F);
+#ifdef VIEW_OPTICAL_DEPTH
+    float tau = dot(weights, vec4(t0.g, t1.g, t2.g, t3.g));
+#else
+    float tau = 0.0;
+#endif
+    return vec2(f, tau);
 #endif
 }
 #endif
@@ -100,7 +113,11 @@ void main() {
     return;
 #else
 #if !defined(FOG_NONE) && !defined(VIEW_SCENE)
+#ifdef FOG_FLAT_COLOR
+    rgb = f * c_in + (1.0 - f) * u_fog_rgb;
+#else
     rgb = f * c_in + (1.0 - f) * fog_color(u);
+#endif
 #else
     rgb = c_in;
 #endif

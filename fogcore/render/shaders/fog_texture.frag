@@ -13,7 +13,9 @@ uniform ivec2 u_fog_size;
 uniform float u_sky_distance;   // < 0: null (the sky is fully fogged)
 
 layout(location = 0) out vec4 out_fog;    // f, optical depth (VIEW_OPTICAL_DEPTH only), hit fraction, view depth
+#ifdef FOG_WRITE_WORLD  // only for read_aux
 layout(location = 1) out vec4 out_world;  // world point, 1 where something was hit (else 0)
+#endif
 
 ivec2 texel_pixel(ivec2 texel) {
     return min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
@@ -75,13 +77,17 @@ void main() {
     if (hits < total) { f += (1.0 - coverage) * eval_f(ps, false); tau += (1.0 - coverage) * eval_tau(ps, false); }
     float z = hits > 0 ? dot(sum / float(hits), -u_cam_to_world[2]) : 1.0e30;
     out_fog = vec4(f, tau, coverage, z);
+    #ifdef FOG_WRITE_WORLD
     out_world = vec4(hits > 0 ? u_eye + p : vec3(0.0), hits > 0 ? 1.0 : 0.0);
+    #endif
 #else
     float d = texelFetch(u_depth, centre, 0).r;
     bool hit = d < 1.0;
     float z = hit ? linear_view_depth(d) : 1.0e30;
     vec3 p = hit ? ray * z : sky_offset(ray);
     out_fog = vec4(eval_f(p, hit), eval_tau(p, hit), hit ? 1.0 : 0.0, z);
+    #ifdef FOG_WRITE_WORLD
     out_world = vec4(hit ? u_eye + p : vec3(0.0), hit ? 1.0 : 0.0);
+    #endif
 #endif
 }
