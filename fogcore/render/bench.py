@@ -227,22 +227,26 @@ def goals(result: dict) -> list[str]:
     mix = _find(records, design="mix16", method="pixel", size=[1280, 720])
     if mix:
         out.append(f"  mix16 pixel 1280x720          = {mix['fps']:.1f} fps (goal >= 30) {'met' if mix['fps'] >= 30 else 'MISSED'}")
+    # marching vs closed form: compare the fog's own cost (frame minus the fogless frame), since
+    # the scene pass is common to both and would cap any frame-time ratio
+    base = none["ms"] if none else 0.0
     for design in dict.fromkeys(r["design"] for r in records if "max_err" in r):
         marches = [r for r in records if r["design"] == design and "max_err" in r]
         closed = _find(records, design=design, method="texture", aa=False, size=list(IMAGE),
                        fog_size=marches[0]["fog_size"])
-        ok = [r for r in marches if r["max_err"] <= 0.01]
         if not closed:
             continue
+        c_cost = max(closed["ms"] - base, 1e-3)
+        ok = [r for r in marches if r["max_err"] <= 0.01]
         if ok:
             best = min(ok, key=lambda r: r["ms"])
-            ratio = best["ms"] / closed["ms"]
-            out.append(f"  {design}: {best['method']} reaches err {best['max_err']:.4f} <= 0.01 at {best['ms']:.1f} ms; "
-                       f"closed form {closed['ms']:.1f} ms: {ratio:.1f}x {'met' if ratio >= 10 else 'MISSED'} (goal >= 10x)")
+            ratio = max(best["ms"] - base, 0.0) / c_cost
+            out.append(f"  {design}: {best['method']} (err {best['max_err']:.4f} <= 0.01) fog cost "
+                       f"{best['ms'] - base:.1f} ms vs closed form {c_cost:.1f} ms: {ratio:.1f}x "
+                       f"{'met' if ratio >= 10 else 'MISSED'} (goal >= 10x)")
         else:
             worst = max(marches, key=lambda r: int(r["method"].split("-")[1]))
-            out.append(f"  {design}: no march reaches err <= 0.01 ({worst['method']}: {worst['max_err']:.4f} at "
-                       f"{worst['ms']:.1f} ms, {worst['ms'] / closed['ms']:.1f}x the closed form's {closed['ms']:.1f} ms): met")
+            out.append(f"  {design}: no march reaches err <= 0.01 ({worst['method']}: {worst['max_err']:.4f}): met")
     return out
 
 
