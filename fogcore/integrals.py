@@ -128,7 +128,9 @@ def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
     pos = r2 > 0.0
     if pos.any():
         r = np.sqrt(r2[pos])
-        out[pos] = np.arctan2(r * delta[pos], den[pos]) / r
+        dl = delta[pos]
+        with np.errstate(invalid="ignore"):            # r = inf (|x| ~ 1e154) on an empty piece
+            out[pos] = np.where(dl > 0.0, np.arctan2(r * dl, den[pos]) / r, 0.0)
     neg = r2 < 0.0
     if neg.any():
         r = np.sqrt(-r2[neg])
@@ -258,9 +260,11 @@ def _gauss_integral(ta, tb, hp):
     mid = ~(short | right | left)
     if short.any():
         dl, mm = delta[short], m[short]
-        m2, d2 = mm * mm, dl * dl
-        series = 1.0 + d2 * (4.0 * m2 - 2.0) / 24.0 + d2 * d2 * (16.0 * m2 * m2 - 48.0 * m2 + 12.0) / 1920.0
-        out[short] = dl * np.exp(-(hp[short] + m2)) * series
+        # In products (delta m)^2 < 1e-4 and delta^2 < 1e-4, so nothing overflows
+        # even where m itself is huge (the exponential is then 0, not inf * 0).
+        d2, dm2 = dl * dl, (dl * mm) ** 2
+        series = 1.0 + (4.0 * dm2 - 2.0 * d2) / 24.0 + (16.0 * dm2 * dm2 - 48.0 * dm2 * d2 + 12.0 * d2 * d2) / 1920.0
+        out[short] = dl * np.exp(-(hp[short] + mm * mm)) * series
     half_sqrt_pi = 0.5 * np.sqrt(np.pi)
     for sel, lo, hi in ((right, ta, tb), (left, -tb, -ta)):
         if sel.any():

@@ -206,7 +206,7 @@ def _read_term(r: _Reader, raw, path: str) -> Term | None:
         "name": r.string(raw, "name", path, None, nullable=True),
     }
     values.update(_TERM_READERS[kind](r, raw, path))
-    known = set(cls.field_names())
+    known = {"type", *cls.field_names()}
     extra = tuple((k, v) for k, v in raw.items() if k not in known)
     if len(r.problems) > before:
         return None
@@ -456,7 +456,7 @@ def _target_value(r, document, target, where):
         return None
     try:
         arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         arr = None
     if arr is None or isinstance(value, bool) or arr.dtype == object or (arr.ndim and arr.size == 0):
         r.fail(where, f"{target!r} holds {_describe(value)}; only numbers and lists of numbers can be animated")
@@ -468,7 +468,7 @@ def _same_shape(r, value, current, where):
     try:
         arr = np.asarray(value, dtype=np.float64)
         ok = not isinstance(value, bool) and arr.shape == np.shape(current)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
         r.fail(where, f"{_describe(value)} does not match the target's shape {list(np.shape(current)) or 'number'}")

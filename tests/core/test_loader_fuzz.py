@@ -63,10 +63,13 @@ def test_mutated_designs_load_or_raise_design_error(mutations):
     except fogcore.DesignError as error:
         assert error.problems and all(p.startswith("fuzz.json: ") and "\n" not in p for p in error.problems)
         return
-    # Whatever loads must save, reload to the same design, and evaluate to finite numbers.
+    # Whatever loads must save, reload to the same design, and evaluate without NaN
+    # (tau may be +inf where the density itself overflows, e.g. height fog 4 km above its base).
     assert fogcore.loads(fogcore.dumps(design)) == design
     tau = design.optical_depth([[0.0, 1.0, 0.0]], [[30.0, 2.0, 40.0]])
-    assert all(math.isfinite(v) for v in tau)
+    assert not any(math.isnan(v) for v in tau)
+    f = design.transmittance([[0.0, 1.0, 0.0]], [[30.0, 2.0, 40.0]])
+    assert all(0.0 <= v <= 1.0 for v in f)
 
 
 @settings(max_examples=200, deadline=None)
