@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 SCENE  ?= scenes/countryside.json
 DESIGN ?= scenes/default.json
 
-.PHONY: run test bench screenshots scenes clean
+.PHONY: run test bench bench-core bench-editor screenshots scenes clean
 
 $(VENV)/.stamp-base: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,6 +35,12 @@ test: .stamp-system-test $(VENV)/.stamp-test
 
 bench: $(VENV)/.stamp-base
 	$(VENV)/bin/fogdesign bench
+
+bench-core: $(VENV)/.stamp-base
+	$(PY) benchmarks/core_integrals.py
+
+bench-editor: .stamp-system-test $(VENV)/.stamp-base
+	xvfb-run -a -s "-screen 0 1920x1080x24" $(VENV)/bin/fogdesign bench-editor
 
 screenshots: .stamp-system-test $(VENV)/.stamp-test
 	xvfb-run -a -s "-screen 0 1920x1080x24" $(PY) scripts/screenshots.py

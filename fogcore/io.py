@@ -357,6 +357,29 @@ def _read_inscattering(r, raw, path="/inscattering"):
     return Inscattering(color=color, strength=strength, exponent=exponent)
 
 
+def _read_keys(r, keys_raw, path, value_name, read_value):
+    """``(t, value)`` pairs of a key list ``[{"t": seconds, value_name: ...}]``, strictly increasing in t.
+
+    Keys with a problem are reported and left out.
+    """
+    pairs = []
+    for i, key in enumerate(keys_raw):
+        where = f"{path}/{i}"
+        if not isinstance(key, dict):
+            r.fail(where, f"{_describe(key)} is not allowed; give {{\"t\": seconds, \"{value_name}\": ...}}")
+            continue
+        r.check_fields(key, where, ("t", value_name))
+        t = r.number(key, "t", where)
+        value = read_value(key, where)
+        if t is not None and pairs and t <= pairs[-1][0]:
+            r.fail(f"{where}/t", f"{t:g} is not after the previous key ({pairs[-1][0]:g}); "
+                                 "keys must be in increasing time")
+            continue
+        if t is not None and value is not None:
+            pairs.append((t, value))
+    return pairs
+
+
 def _read_wind(r, raw, path="/wind"):
     if not isinstance(raw, dict):
         r.fail(path, f"{_describe(raw)} is not allowed; give {{\"velocity\": [x, y, z]}}")
@@ -368,20 +391,9 @@ def _read_wind(r, raw, path="/wind"):
         r.fail(f"{path}/keys", f"{_describe(keys_raw)} is not allowed; give a list of at most {MAX_KEYS} "
                                "{\"t\", \"velocity\"} keys")
         return Wind()
-    keys = []
-    for i, key in enumerate(keys_raw):
-        where = f"{path}/keys/{i}"
-        if not isinstance(key, dict):
-            r.fail(where, f"{_describe(key)} is not allowed; give {{\"t\": seconds, \"velocity\": [x, y, z]}}")
-            continue
-        r.check_fields(key, where, ("t", "velocity"))
-        t = r.number(key, "t", where)
-        v = r.vec3(key, "velocity", where)
-        if t is not None and keys and t <= keys[-1].t:
-            r.fail(f"{where}/t", f"{t:g} is not after the previous key ({keys[-1].t:g}); keys must be in increasing time")
-            continue
-        if t is not None and v is not None:
-            keys.append(WindKey(t=t, velocity=v))
+    pairs = _read_keys(r, keys_raw, f"{path}/keys", "velocity",
+                       lambda key, where: r.vec3(key, "velocity", where))
+    keys = [WindKey(t=t, velocity=v) for t, v in pairs]
     return Wind(velocity=velocity or (0.0, 0.0, 0.0), keys=tuple(keys))
 
 
@@ -418,28 +430,22 @@ def _read_animation(r, raw, document, path="/animation"):
         if total_keys > MAX_KEYS:
             r.fail(f"{where}/keys", f"too many keys; at most {MAX_KEYS} in all tracks together")
             break
-        keys = []
-        for j, key in enumerate(keys_raw):
-            kw = f"{where}/keys/{j}"
-            if not isinstance(key, dict):
-                r.fail(kw, f"{_describe(key)} is not allowed; give {{\"t\": seconds, \"value\": ...}}")
-                continue
-            r.check_fields(key, kw, ("t", "value"))
-            t = r.number(key, "t", kw)
-            if "value" not in key:
-                r.fail(f"{kw}/value", "missing; give a value of the target's shape")
-                continue
-            value = _same_shape(r, key["value"], current, f"{kw}/value") if current is not None else None
-            if t is not None and keys and t <= keys[-1].t:
-                r.fail(f"{kw}/t", f"{t:g} is not after the previous key ({keys[-1].t:g}); keys must be in increasing time")
-                continue
-            if t is not None and value is not None:
-                keys.append(Key(t=t, value=value))
+        pairs = _read_keys(r, keys_raw, f"{where}/keys", "value",
+                           lambda key, kw, current=current: _track_value(r, key, kw, current))
+        keys = [Key(t=t, value=v) for t, v in pairs]
         if target is not None and current is not None and len(keys) == len(keys_raw):
             tracks.append(Track(target=target, keys=tuple(keys), interpolation=interpolation or "linear"))
     if duration is None or loop is None:
         return None
     return Animation(duration=duration, loop=loop, tracks=tuple(tracks))
+
+
+def _track_value(r, key, where, current):
+    """A key's value, checked against the shape of the target's ``current`` value."""
+    if "value" not in key:
+        r.fail(f"{where}/value", "missing; give a value of the target's shape")
+        return None
+    return _same_shape(r, key["value"], current, f"{where}/value") if current is not None else None
 
 
 def _target_value(r, document, target, where):
