@@ -575,8 +575,8 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
         try:
             text = text.decode("utf-8")
         except UnicodeDecodeError as error:
-            raise DesignError(f"{source}: /: not UTF-8 text ({error.reason} at byte {error.start}); "
-                              "save the design as UTF-8 JSON") from None
+            raise DesignError(f"{source}: /: not a fog design: binary data, not UTF-8 text ({error.reason} at "
+                              f"byte {error.start}); a design is a UTF-8 JSON file") from None
     if len(text) > MAX_FILE_BYTES:
         raise DesignError(f"{source}: /: the text has {len(text)} characters; at most {MAX_FILE_BYTES} are read")
     try:

@@ -340,6 +340,9 @@ def load_scene(path) -> Scene:
                              "fix the syntax") from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
             return _scene_from_mesh(path)  # a glTF saved with a .json name
+        if isinstance(doc, dict) and doc.get("format") == "fogdesign":
+            raise SceneError(f"{path}: is a fog design, not a scene; give it as the design and a scene JSON "
+                             "or a mesh file as the scene")
         return _scene_from_json(path, doc)
     return _scene_from_mesh(path)
 

@@ -204,7 +204,7 @@ def test_load_errors_name_the_file(tmp_path):
         fogcore.load(tmp_path)
     bad = tmp_path / "latin1.json"
     bad.write_bytes(b'{"name": "\xe9"}')
-    with pytest.raises(fogcore.DesignError, match="latin1.json: /: not UTF-8"):
+    with pytest.raises(fogcore.DesignError, match="latin1.json: /: not a fog design: binary data, not UTF-8"):
         fogcore.load(bad)
 
 

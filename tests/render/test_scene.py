@@ -425,3 +425,10 @@ def test_frame_bounds_for_portrait_aspect():
     cam = Camera.frame_bounds(b, aspect=0.5)
     p, w = ndc(cam, _corners(b), 0.5)
     assert np.all(w > 0) and np.all(np.abs(p) <= 1.0)
+
+
+def test_a_design_given_as_the_scene_says_so(tmp_path):
+    path = tmp_path / "mist.json"
+    path.write_text('{"format": "fogdesign", "version": 1, "terms": []}')
+    with pytest.raises(SceneError, match="mist.json: is a fog design, not a scene"):
+        load_scene(path)
