@@ -47,10 +47,8 @@ float fog_density(vec3 x) {
 // f = max(exp(-max(tau, 0)), 1 - max_opacity), tau from eye + start_distance u to the seen point: p
 // when hit, else eye + sky_distance u; f = 0 (clamped) beyond max_distance or, when hit is false and
 // there is no sky_distance, always. Written without early returns (llvmpipe runs every branch anyway).
-float fog_transmittance(vec3 eye, vec3 p, bool hit) {
-    vec3 dv = p - eye;
-    float len = length(dv);
-    vec3 u = len > 0.0 ? dv / len : vec3(1.0, 0.0, 0.0);
+// u = (p - eye) / len, len = |p - eye| (fog_transmittance_ray: given by a caller that has them).
+float fog_transmittance_along(vec3 eye, vec3 p, vec3 u, float len, bool hit) {
     float L = hit ? len : fog_view.w;
     vec3 seen = hit ? p : eye + fog_view.w * u;
     float start = min(fog_view.x, L);
@@ -58,6 +56,18 @@ float fog_transmittance(vec3 eye, vec3 p, bool hit) {
     float f = L > 0.0 ? exp(-max(tau, 0.0)) : 1.0;
     f = (L > fog_view.y || L < 0.0) ? 0.0 : f;            // beyond max_distance, or sky without distance
     return max(f, fog_view.z);
+}
+
+float fog_transmittance(vec3 eye, vec3 p, bool hit) {
+    vec3 dv = p - eye;
+    float len = length(dv);
+    return fog_transmittance_along(eye, p, len > 0.0 ? dv / len : vec3(1.0, 0.0, 0.0), len, hit);
+}
+
+// The eye at the origin and the seen point len along the unit direction u: what a pass that
+// reconstructs eye-relative points already knows (no length, no division here).
+float fog_transmittance_ray(vec3 u, float len, bool hit) {
+    return fog_transmittance_along(vec3(0.0), len * u, u, len, hit);
 }
 
 // The same f with tau by a fixed-step mid-point ray march of fog_density (steps clamped to

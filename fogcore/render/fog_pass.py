@@ -33,12 +33,16 @@ NO_FOG_EVAL = "1.0"
 
 
 def fog_eval_define(march_steps: int | None, has_design: bool) -> dict:
-    """The FOG_EVAL(o, p, hit) macro: closed form, march of N steps, or no fog."""
+    """The FOG_EVAL(o, p, hit) macro (closed form, march of N steps, or no fog), and
+    FOG_EVAL_RAY(u, len, hit), the same f from the eye (origin) along the unit u to len."""
     if not has_design:
-        return {"FOG_EVAL(o, p, h)": NO_FOG_EVAL}
+        return {"FOG_EVAL(o, p, h)": NO_FOG_EVAL, "FOG_EVAL_RAY(u, l, h)": NO_FOG_EVAL}
     if march_steps is None:
-        return {"FOG_EVAL(o, p, h)": "fog_transmittance(o, p, h)"}
-    return {"FOG_EVAL(o, p, h)": f"fog_march_transmittance(o, p, h, {int(march_steps)})"}
+        return {"FOG_EVAL(o, p, h)": "fog_transmittance(o, p, h)",
+                "FOG_EVAL_RAY(u, l, h)": "fog_transmittance_ray(u, l, h)"}
+    n = int(march_steps)
+    return {"FOG_EVAL(o, p, h)": f"fog_march_transmittance(o, p, h, {n})",
+            "FOG_EVAL_RAY(u, l, h)": f"fog_march_transmittance(vec3(0.0), (l) * (u), h, {n})"}
 
 
 class FogPasses:

@@ -44,12 +44,22 @@ class Frame:
     world_valid: bool = False     # the world texture holds this frame's world points
 
 
-def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye) -> dict:
+def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye, size) -> dict:
     if abs(proj[3, 2] + 1.0) > 1e-9 or abs(proj[3, 3]) > 1e-9:
         raise RenderError("only perspective projections are supported (projection[3] must be [0, 0, -1, 0])")
     a, b = proj[2, 2], proj[2, 3]
     near, far = b / (a - 1.0), b / (a + 1.0)
+    # view_ray(pixel_ndc(.)) of common.glsl composed into an affine map of the window position
+    # (x, y) = pixel + 0.5: ray = R ((2 x / W - 1 + P02) / P00, (2 y / H - 1 + P12) / P11, -1)
+    rot = np.linalg.inv(view)[:3, :3]
+    w, h = float(size[0]), float(size[1])
+    dx = rot[:, 0] * (2.0 / (w * proj[0, 0]))
+    dy = rot[:, 1] * (2.0 / (h * proj[1, 1]))
+    ray0 = rot[:, 0] * ((proj[0, 2] - 1.0) / proj[0, 0]) + rot[:, 1] * ((proj[1, 2] - 1.0) / proj[1, 1]) - rot[:, 2]
     return {
+        "u_ray0": tuple(float(v) for v in ray0),
+        "u_ray_dx": tuple(float(v) for v in dx),
+        "u_ray_dy": tuple(float(v) for v in dy),
         "u_eye": tuple(float(v) for v in eye),
         "u_proj": (float(proj[0, 0]), float(proj[1, 1]), float(proj[0, 2]), float(proj[1, 2])),
         "u_near_far": (float(near), float(far)),
@@ -67,6 +77,9 @@ class FogRenderer:
         self.scene_pass = ScenePass(ctx)
         self.fog = FogPasses(ctx)
         self.last_frame_ms = 0.0
+        self.profile_passes = False   # True: finish after each pass and time it into last_pass_ms
+        self.last_pass_ms: dict = {}
+        self._mark_time = 0.0
         self._frame: Frame | None = None
         self._scene_size = None
         self._scene_color = self._scene_depth = self._scene_fbo = None
@@ -153,7 +166,7 @@ class FogRenderer:
         return direction, np.asarray(sun.color, dtype=np.float64) * float(sun.intensity)
 
     def _frame_uniforms(self, frame: Frame) -> dict:
-        values = _camera_uniforms(frame.view, frame.projection, frame.eye)
+        values = _camera_uniforms(frame.view, frame.projection, frame.eye, frame.size)
         values["u_image_size"] = tuple(int(v) for v in frame.size)
         values["u_fog_size"] = tuple(int(v) for v in frame.fog_size)
         design = self.design
@@ -212,6 +225,8 @@ class FogRenderer:
             raise RenderError(f"image size {w}x{h}: both sides must be >= 1")
         ctx = self.ctx
         start = time.perf_counter()
+        self.last_pass_ms = {}
+        self._mark_time = start
         view = np.asarray(camera.view_matrix(), dtype=np.float64)
         proj = np.asarray(camera.projection_matrix(w / h), dtype=np.float64)
         view_proj = proj @ view
@@ -234,8 +249,9 @@ class FogRenderer:
         ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        self._scene_fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 1.0, depth=1.0)
+        self._scene_fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 0.0, depth=1.0)  # alpha: 1 / depth
         self.scene_pass.draw(view_proj, sun_dir, sun_color, (ambient, ambient, ambient))
+        self._mark("scene")
 
         # 2. the fog texture (or nothing: the pixel method evaluates in the composite)
         has_design = self.design is not None
@@ -248,6 +264,7 @@ class FogRenderer:
             composite = {"FOG_INLINE": True, f"VIEW_{view_kind.upper()}": True, **fog_eval_define(None, True)}
         else:
             self._fog_pass(frame, values, optical_depth=view_kind == "optical_depth")
+            self._mark("fog")
             composite = {"FOG_TEXTURE": True, f"VIEW_{view_kind.upper()}": True}
             if settings.bilateral and fog_size != (w, h):
                 composite["FOG_BILATERAL"] = True
@@ -268,8 +285,20 @@ class FogRenderer:
         self._prepare(prog, frame, dict(values, u_color=0, u_depth=1, u_fog=2))
         self.fog.fullscreen(prog)
         ctx.finish()
-        self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+        end = time.perf_counter()
+        if self.profile_passes:
+            self.last_pass_ms["composite"] = (end - self._mark_time) * 1000.0
+        self.last_frame_ms = (end - start) * 1000.0
         check_gl(ctx, "render")
+
+    def _mark(self, name: str) -> None:
+        """With ``profile_passes``: wait for the GPU and record the time since the last mark as ``name``."""
+        if not self.profile_passes:
+            return
+        self.ctx.finish()
+        now = time.perf_counter()
+        self.last_pass_ms[name] = (now - self._mark_time) * 1000.0
+        self._mark_time = now
 
     def _flat_fog_color(self, frame: Frame) -> bool:
         """True when C_fog does not depend on the view direction this frame (no glow)."""

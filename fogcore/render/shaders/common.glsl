@@ -6,6 +6,9 @@ uniform mat3 u_cam_to_world;     // rotation part of the inverse view matrix
 uniform vec4 u_proj;             // (P[0][0], P[1][1], P[0][2], P[1][2]) of the perspective projection
 uniform vec2 u_near_far;         // near, far (scene units)
 uniform ivec2 u_image_size;      // full-resolution image, pixels
+uniform vec3 u_ray0;             // view_ray(pixel_ndc(.)) as an affine function of the window position
+uniform vec3 u_ray_dx;           // (gl_FragCoord.xy, a pixel centre): u_ray0 + x u_ray_dx + y u_ray_dy,
+uniform vec3 u_ray_dy;           // composed on the CPU in float64 once per frame (no divisions per pixel)
 
 vec3 linear_to_srgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
@@ -35,6 +38,25 @@ vec2 pixel_ndc(ivec2 pixel) {
 vec3 view_ray(vec2 ndc) {
     vec3 d = vec3((ndc.x + u_proj.z) / u_proj.x, (ndc.y + u_proj.w) / u_proj.y, -1.0);
     return u_cam_to_world * d;
+}
+
+// The same ray at window position xy (pixel centres are at + 0.5): two multiply-adds, no division.
+vec3 window_ray(vec2 xy) {
+    return u_ray0 + xy.x * u_ray_dx + xy.y * u_ray_dy;
+}
+
+// The fog texture's texel for the final and transmittance views: (f, f g, g, g^2) with g the inverse
+// view depth (0 for the sky, also for an aa texel less than half covered). One bilinear fetch then
+// gives the footprint's weighted means of f, g, f g and g^2, all the guided upsampling in
+// composite.frag needs. The optical-depth view keeps (f, tau, hit fraction, view depth) and the
+// four-tap bilateral.
+vec4 fog_texel(float f, float tau, float coverage, float z) {
+#ifdef VIEW_OPTICAL_DEPTH
+    return vec4(f, tau, coverage, z);
+#else
+    float g = coverage >= 0.5 ? 1.0 / z : 0.0;
+    return vec4(f, f * g, g, g * g);
+#endif
 }
 
 // The fog library is given eye-relative positions (its uniforms are set with origin = eye):

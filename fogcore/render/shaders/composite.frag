@@ -1,14 +1,16 @@
 // Final pass: C = f C_in + (1 - f) C_fog(u) per pixel (paper equation 5), then sRGB.
 // Defines chosen by the renderer:
 //   FOG_NONE | FOG_INLINE (closed form at this pixel: the "pixel" method) | FOG_TEXTURE (a fog texture)
-//   FOG_BILATERAL      depth-aware upsampling of a low-resolution fog texture
+//   FOG_BILATERAL      depth-aware upsampling of a low-resolution fog texture: guided by the inverse
+//                      view depth (one bilinear fetch, see fog_sample), or with VIEW_OPTICAL_DEPTH the
+//                      four-tap joint bilateral
 //   FOG_FLAT_COLOR     the design has no in-scattering: C_fog is the uniform u_fog_rgb (skips
 //                      fog_color's normalize and pow per pixel, a quarter of this pass on llvmpipe)
 //   VIEW_FINAL | VIEW_TRANSMITTANCE | VIEW_OPTICAL_DEPTH | VIEW_DENSITY_SLICE | VIEW_SCENE
 
-uniform sampler2D u_color;      // linear scene colour, full resolution
+uniform sampler2D u_color;      // linear scene colour, full resolution; alpha: 1 / view depth (0: sky)
 uniform sampler2D u_depth;      // window depth, full resolution
-uniform sampler2D u_fog;        // (f, optical depth, hit fraction, view depth) at fog size
+uniform sampler2D u_fog;        // fog_texel(..) at fog size (common.glsl)
 uniform ivec2 u_fog_size;
 uniform float u_sky_distance;   // < 0: null
 uniform int u_slice_axis;       // 0 x, 1 y, 2 z
@@ -20,9 +22,26 @@ uniform vec3 u_fog_rgb;         // C_fog (linear) when FOG_FLAT_COLOR
 out vec4 frag_color;
 
 #ifdef FOG_TEXTURE
-// Joint bilateral upsampling: the 2x2 bilinear footprint, each texel weighted by how close its
-// view depth is to this pixel's; if none is close (a thin object the texture missed), the texel
-// of nearest depth.
+// Guided upsampling (final and transmittance views). The texel holds (f, f g, g, g^2), g = 1 / view
+// depth, so one bilinear fetch gives the footprint's means of f, f g, g and g^2 (bilinear weights);
+// f is fitted as a line in g over the footprint (the local linear model of a guided filter) and read
+// at this pixel's g (the scene pass wrote it into the colour's alpha). Where the footprint straddles
+// a silhouette between two surfaces (or a surface and the sky, g = 0) the line goes through both
+// and gives each side its own f, no halo; where its depths agree (variance below the scale set by
+// u_bilateral_sigma, a relative depth difference) the slope fades to 0 and this is plain bilinear.
+// Branch-free, one fetch: on llvmpipe a texel fetch costs more than the arithmetic here.
+float fog_sample_guided(vec2 xy, float g) {
+    vec4 s = texture(u_fog, xy / vec2(u_image_size));
+    float var = max(s.w - s.z * s.z, 0.0);
+    float cov = s.y - s.x * s.z;
+    float scale = u_bilateral_sigma * s.z;
+    float slope = cov / (var + scale * scale + 1.0e-30);
+    return clamp(s.x + slope * (g - s.z), 0.0, 1.0);
+}
+
+// Joint bilateral upsampling (optical-depth view, whose texels keep (f, tau, hit, view depth)): the
+// 2x2 bilinear footprint, each texel weighted by how close its view depth is to this pixel's; if none
+// is close (a thin object the texture missed), the texel of nearest depth.
 vec2 fog_sample(ivec2 pix, bool hit, float z) {
     vec2 tc = (vec2(pix) + 0.5) * vec2(u_fog_size) / vec2(u_image_size) - 0.5;
 #ifndef FOG_BILATERAL
@@ -54,11 +73,7 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
     pick /= dot(pick, vec4(1.0));
     vec4 weights = wsum > 1.0e-3 ? w / wsum : pick;
     float f = dot(weights, F);
-#ifdef VIEW_OPTICAL_DEPTH
     float tau = dot(weights, vec4(t0.g, t1.g, t2.g, t3.g));
-#else
-    float tau = 0.0;
-#endif
     return vec2(f, tau);
 #endif
 }
@@ -66,26 +81,35 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
 
 void main() {
     ivec2 pix = ivec2(gl_FragCoord.xy);
-    vec3 c_in = texelFetch(u_color, pix, 0).rgb;
+    vec4 scene = texelFetch(u_color, pix, 0);
+    vec3 c_in = scene.rgb;
+    // (each input below is read only by the defines that use it; the compiler drops the rest)
     float d = texelFetch(u_depth, pix, 0).r;
     bool hit = d < 1.0;
     float z = hit ? linear_view_depth(d) : 1.0e30;
-    vec3 ray = view_ray(pixel_ndc(pix));
-    vec3 u = normalize(ray);
+    vec3 ray = window_ray(gl_FragCoord.xy);
 
     float f = 1.0;
     float tau = 0.0;
 #if defined(FOG_INLINE)
-    vec3 p = hit ? ray * z : sky_offset(ray);   // relative to the eye
-    f = FOG_EVAL(vec3(0.0), p, hit);
+    float rr = dot(ray, ray);
+    float inv = inversesqrt(rr);
+    vec3 u = ray * inv;                         // unit view direction; |p| = z |ray|
+    f = FOG_EVAL_RAY(u, z * rr * inv, hit);
 #ifdef VIEW_OPTICAL_DEPTH
+    vec3 p = hit ? ray * z : sky_offset(ray);   // relative to the eye
     if (hit) tau = fog_optical_depth(vec3(0.0), p);
     else tau = u_sky_distance < 0.0 ? 1.0e30 : fog_optical_depth(vec3(0.0), u * u_sky_distance);
 #endif
+#elif defined(FOG_TEXTURE) && defined(FOG_BILATERAL) && !defined(VIEW_OPTICAL_DEPTH)
+    f = fog_sample_guided(gl_FragCoord.xy, scene.a);
 #elif defined(FOG_TEXTURE)
     vec2 ft = fog_sample(pix, hit, z);
     f = ft.x;
     tau = ft.y;
+#endif
+#ifndef FOG_INLINE
+    vec3 u = normalize(ray);
 #endif
 
     vec3 rgb;

@@ -10,8 +10,8 @@ layout(location = 1) out vec4 out_world;
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy);
     ivec2 centre = min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
-    vec3 ray = view_ray(pixel_ndc(centre));
-    out_fog = vec4(FOG_EVAL(vec3(0.0), sky_offset(ray), false), 0.0, 0.0, 1.0e30);
+    vec3 ray = window_ray(vec2(centre) + 0.5);
+    out_fog = fog_texel(FOG_EVAL(vec3(0.0), sky_offset(ray), false), 0.0, 0.0, 1.0e30);
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(0.0);
     #endif

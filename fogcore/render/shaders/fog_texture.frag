@@ -12,7 +12,7 @@ uniform sampler2D u_depth;       // full-resolution window depth
 uniform ivec2 u_fog_size;
 uniform float u_sky_distance;   // < 0: null (the sky is fully fogged)
 
-layout(location = 0) out vec4 out_fog;    // f, optical depth (VIEW_OPTICAL_DEPTH only), hit fraction, view depth
+layout(location = 0) out vec4 out_fog;    // fog_texel(f, optical depth, hit fraction, view depth) (common.glsl)
 #ifdef FOG_WRITE_WORLD  // only for read_aux
 layout(location = 1) out vec4 out_world;  // world point, 1 where something was hit (else 0)
 #endif
@@ -41,7 +41,7 @@ float eval_tau(vec3 p, bool hit) {
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy);
     ivec2 centre = texel_pixel(texel);
-    vec3 ray = view_ray(pixel_ndc(centre));
+    vec3 ray = window_ray(vec2(centre) + 0.5);
 #ifdef FOG_AA
     ivec2 lo = (texel * u_image_size) / u_fog_size;
     ivec2 hi = min(((texel + 1) * u_image_size) / u_fog_size, u_image_size - 1);
@@ -59,7 +59,7 @@ void main() {
             total += 1;
             if (d < 1.0) {
                 hits += 1;
-                sum += view_ray(pixel_ndc(ivec2(x, y))) * linear_view_depth(d);
+                sum += window_ray(vec2(x, y) + 0.5) * linear_view_depth(d);
             }
         }
     }
@@ -76,7 +76,7 @@ void main() {
     if (hits > 0) { f += coverage * eval_f(p, true); tau += coverage * eval_tau(p, true); }
     if (hits < total) { f += (1.0 - coverage) * eval_f(ps, false); tau += (1.0 - coverage) * eval_tau(ps, false); }
     float z = hits > 0 ? dot(sum / float(hits), -u_cam_to_world[2]) : 1.0e30;
-    out_fog = vec4(f, tau, coverage, z);
+    out_fog = fog_texel(f, tau, coverage, z);
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(hits > 0 ? u_eye + p : vec3(0.0), hits > 0 ? 1.0 : 0.0);
     #endif
@@ -85,7 +85,10 @@ void main() {
     bool hit = d < 1.0;
     float z = hit ? linear_view_depth(d) : 1.0e30;
     vec3 p = hit ? ray * z : sky_offset(ray);
-    out_fog = vec4(eval_f(p, hit), eval_tau(p, hit), hit ? 1.0 : 0.0, z);
+    float rr = dot(ray, ray);
+    float inv = inversesqrt(rr);            // u = ray / |ray|, |p| = z |ray|: no length, no division
+    float f = FOG_EVAL_RAY(ray * inv, z * rr * inv, hit);
+    out_fog = fog_texel(f, eval_tau(p, hit), hit ? 1.0 : 0.0, z);
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(hit ? u_eye + p : vec3(0.0), hit ? 1.0 : 0.0);
     #endif

@@ -10,7 +10,7 @@ layout(location = 1) out vec4 out_world;
 
 void main() {
     float z = dot(v_world - u_eye, -u_cam_to_world[2]);
-    out_fog = vec4(v_f, 0.0, 1.0, z);
+    out_fog = fog_texel(v_f, 0.0, 1.0, z);
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(v_world, 1.0);
     #endif

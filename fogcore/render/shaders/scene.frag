@@ -1,5 +1,7 @@
 // Scene pass: base colour lit by a directional sun and a high ambient (the paper's daylight),
-// linear RGB out; sRGB is applied once, on the final blit.
+// linear RGB out; sRGB is applied once, on the final blit. Alpha: 1 / view depth (gl_FragCoord.w is
+// 1 / w_clip, and w_clip is the view depth for a perspective projection), the guide of the composite's
+// upsampling of the fog texture; the clear leaves 0 there (the sky).
 in vec3 v_normal;
 in vec4 v_color;
 in vec2 v_uv;
@@ -17,5 +19,5 @@ void main() {
     if (u_has_texture) base *= texture(u_texture, v_uv);
     vec3 n = normalize(v_normal);
     float ndl = max(dot(n, u_sun_dir), 0.0);
-    frag_color = vec4(base.rgb * (u_ambient + u_sun_color * ndl), 1.0);
+    frag_color = vec4(base.rgb * (u_ambient + u_sun_color * ndl), gl_FragCoord.w);
 }
