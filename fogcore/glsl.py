@@ -80,7 +80,7 @@ from . import bernstein
 
 __all__ = [
     "FogShader", "TemplateError", "render", "template", "structure_key",
-    "GPU_MAX_TILE_STEPS", "GPU_MAX_MARCH_STEPS", "FAMILIES",
+    "GPU_MAX_TILE_STEPS", "GPU_MAX_MARCH_STEPS", "FAMILIES", "write_uniforms",
 ]
 
 #: Tile boundaries (all axes together) a segment may cross and still be integrated exactly by a 2- or
@@ -429,15 +429,7 @@ class FogShader:
         elements) are written up to the length it kept.
         """
         values = self.uniforms(design, t, sun_direction, origin)
-        for name, value in values.items():
-            member = program.get(name, None)
-            if member is None:
-                continue
-            if isinstance(value, np.ndarray):
-                kept = member.array_length * member.dimension
-                member.write(np.ascontiguousarray(value, dtype=np.float32).ravel()[:kept].tobytes())
-            else:
-                member.value = value
+        write_uniforms(program, values)
         return values
 
     def check_limits(self, ctx) -> None:
@@ -449,6 +441,22 @@ class FogShader:
 
     def __repr__(self) -> str:
         return f"FogShader({self.counts}, polynomials={[(p.shape, p.tiling) for p in self._polys]})"
+
+
+def write_uniforms(program, values: dict) -> None:
+    """Set the uniforms in ``values`` (as :meth:`FogShader.uniforms` returns them) that ``program``
+    (a moderngl program) kept: names the compiler optimised out are skipped, arrays it shortened
+    (unused trailing elements) are written up to the length it kept. The one writer of these
+    uniforms: :meth:`FogShader.apply` and the renderer (``fogcore.render.programs``) both use it."""
+    for name, value in values.items():
+        member = program.get(name, None)
+        if member is None:
+            continue
+        if isinstance(value, np.ndarray):
+            kept = member.array_length * member.dimension
+            member.write(np.ascontiguousarray(value, dtype=np.float32).ravel()[:kept].tobytes())
+        else:
+            member.value = value
 
 
 @lru_cache(maxsize=64)
@@ -517,6 +525,15 @@ def _pack(family: str, term, shift: np.ndarray, origin: np.ndarray) -> np.ndarra
     raise AssertionError(family)
 
 
+@lru_cache(maxsize=256)
+def _power_coefficients(shape: tuple, control: bytes) -> np.ndarray:
+    """bernstein.to_power of a control array (given as shape + float64 bytes), cached: the uniforms
+    are rebuilt every frame and the control values rarely change between frames."""
+    power = bernstein.to_power(np.frombuffer(control, dtype=np.float64).reshape(shape))
+    power.setflags(write=False)
+    return power
+
+
 def _poly_data(layout: _PolyLayout, term, shift: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """Rows of one polynomial: axes (a/C, offset'/C), (w mean, 0, 0, 0), packed w * coefficients."""
     axes = np.atleast_2d(np.asarray(term.axes, dtype=np.float64))
@@ -535,7 +552,7 @@ def _poly_data(layout: _PolyLayout, term, shift: np.ndarray, origin: np.ndarray)
         rows[j] = [*(axes[j] / half[j]), off / half[j]]
     control = term.control_array
     rows[k, 0] = w * float(control.mean())
-    power = w * bernstein.to_power(control)
+    power = w * _power_coefficients(control.shape, np.ascontiguousarray(control, dtype=np.float64).tobytes())
     floats = power.ravel()
     if k == 1:
         floats = np.concatenate([floats, floats / np.arange(1, floats.size + 1)])   # antiderivative coefficients a_j / (j + 1)

@@ -42,7 +42,8 @@ def fog_eval_define(march_steps: int | None, has_design: bool) -> dict:
                 "FOG_EVAL_RAY(u, l, h)": "fog_transmittance_ray(u, l, h)"}
     n = int(march_steps)
     return {"FOG_EVAL(o, p, h)": f"fog_march_transmittance(o, p, h, {n})",
-            "FOG_EVAL_RAY(u, l, h)": f"fog_march_transmittance(vec3(0.0), (l) * (u), h, {n})"}
+            # the sky (h false): only the direction counts, and l may be huge (1e30 |ray|)
+            "FOG_EVAL_RAY(u, l, h)": f"fog_march_transmittance(vec3(0.0), (h) ? (l) * (u) : (u), h, {n})"}
 
 
 class FogPasses:

@@ -79,16 +79,9 @@ def write_matrix(program: moderngl.Program, name: str, matrix) -> None:
 
 
 def write_uniforms(program: moderngl.Program, values: dict) -> None:
-    """Set the fog library's uniforms (as :meth:`fogcore.glsl.FogShader.apply` does) from a dict
-    computed once per frame: names optimised out are skipped, arrays written up to the length kept."""
-    import numpy as np
+    """Set the fog library's uniforms from a dict computed once per frame (names optimised out are
+    skipped, arrays written up to the length kept): :func:`fogcore.glsl.write_uniforms`, the one
+    implementation shared with :meth:`fogcore.glsl.FogShader.apply`."""
+    from ..glsl import write_uniforms as write
 
-    for name, value in values.items():
-        member = program.get(name, None)
-        if member is None:
-            continue
-        if isinstance(value, np.ndarray):
-            kept = member.array_length * member.dimension
-            member.write(np.ascontiguousarray(value, dtype=np.float32).ravel()[:kept].tobytes())
-        else:
-            member.value = value
+    write(program, values)
