@@ -23,7 +23,6 @@ bridge) come from the generated layout.
 """
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +30,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 from trimesh.visual.material import PBRMaterial
+
+import fogcore
+from fogcore.io import _format as _format_json  # the formatter behind fogcore.dumps
 
 HERE = Path(__file__).resolve().parent
 UP_FROM_Z = trimesh.transformations.rotation_matrix(-math.pi / 2, [1, 0, 0])  # maps +z to +y
@@ -65,9 +67,11 @@ WINDOW = lin(0.16, 0.19, 0.24)
 FRAME = lin(0.92, 0.91, 0.88)
 SHUTTER = lin(0.26, 0.38, 0.30)
 TRUNK = lin(0.36, 0.26, 0.17)
-LEAF = lin(0.20, 0.36, 0.13)
-LEAF_DARK = lin(0.13, 0.27, 0.11)
-CONIFER = lin(0.11, 0.25, 0.14)
+# canopies a step lighter and warmer than a photo would give: under fog a dark green turns to a
+# grey-blue blob, a sunlit mid green stays green (and reads as a tree) through a light veil
+LEAF = lin(0.30, 0.50, 0.15)
+LEAF_DARK = lin(0.19, 0.37, 0.11)
+CONIFER = lin(0.18, 0.40, 0.20)
 BRIDGE = lin(0.60, 0.58, 0.54)
 BRIDGE_DARK = lin(0.48, 0.46, 0.43)
 DECK = lin(0.54, 0.50, 0.43)
@@ -807,20 +811,10 @@ def look(eye, target, fov=50.0, near=0.5, far=2000.0):
             "up": [0.0, 1.0, 0.0], "fov_y": fov, "near": near, "far": far}
 
 
-def dumps(value, indent=""):
-    """JSON with short number lists on one line (vectors, control values), as an artist reads it."""
-    inner = indent + "  "
-    if isinstance(value, dict):
-        if not value:
-            return "{}"
-        items = [f"{inner}{json.dumps(k)}: {dumps(v, inner)}" for k, v in value.items()]
-        return "{\n" + ",\n".join(items) + "\n" + indent + "}"
-    if isinstance(value, list):
-        flat = json.dumps(value)
-        if len(flat) <= 88 and not any(isinstance(v, dict) for v in value):
-            return flat.replace(", ", ", ")
-        return "[\n" + ",\n".join(inner + dumps(v, inner) for v in value) + "\n" + indent + "]"
-    return json.dumps(value)
+def write_scene_json(path: Path, desc: dict) -> None:
+    """The scene document in the layout fogcore writes designs in (2-space indent, number lists on
+    one line): one formatter for every JSON file in ``scenes/``."""
+    path.write_text(_format_json(desc, "") + "\n")
 
 
 def r3(p):
@@ -852,6 +846,9 @@ def make_scene(name, L: Layout, detail: bool, spans, pier_w, bridge_width, hump)
     bridge, bridge_ends, _ = build_bridge(b, T, spans, pier_w, bridge_width, hump, detail)
     default_eye = (-55.0, 88.0) if not detail else (-95.0, 130.0)
     avoid = [(hx, hz, 13.0), (xb, zb, bridge_half + 5), (default_eye[0], default_eye[1], 40.0)]
+    wind_eye = (-52.0, 48.0)  # the bridge scene's "wind" camera (figure 10): a clear view of house and bridge
+    if detail:
+        avoid += [(wind_eye[0], wind_eye[1], 30.0), (0.5 * (wind_eye[0] + xb), 0.5 * (wind_eye[1] + zb), 18.0)]
     path_np = np.asarray(path)
     trees, canopies, kinds = [], [], []
     clusters = [(hx - 16, hz - 14, 7.0), (hx + 22, hz - 22, 9.0), (xb + 20, zb - 28, 9.0),
@@ -899,7 +896,21 @@ def make_scene(name, L: Layout, detail: bool, spans, pier_w, bridge_width, hump)
     cams["bridge"] = look(be, bridge + [0, -1.0, 0])
     over = np.array([0.0, half * 0.9, half * 1.25])
     cams["overview"] = look(over, [0.0, 0.0, -half * 0.1])
-    sun = np.array([0.55, 0.62, 0.42])
+    if not detail:
+        # figure 6: low across the valley, the house in the middle and the back hills behind, so that
+        # layers of mist lying at a height are seen edge on (bands across the hills)
+        eye = np.array([-80.0, 0.0, 30.0])
+        eye[1] = float(T.height(eye[[0]], eye[[2]])[0]) + 5.0
+        cams["valley"] = look(eye, [60.0, 8.0, -80.0])
+    else:
+        # figure 10: the house in front, the bridge behind on the right, the sun beyond the bridge,
+        # close enough that the banks of fog are seen passing through both
+        eye = np.array([wind_eye[0], 0.0, wind_eye[1]])
+        eye[1] = float(T.height(eye[[0]], eye[[2]])[0]) + 7.0
+        cams["wind"] = look(eye, [2.0, 4.0, -4.0], fov=46.0)
+    # a low morning sun ahead and to the right of the default views: the fog's in-scattering glows
+    # in the upper right, the house fronts and the canopies facing the camera are side lit
+    sun = np.array([0.85, 0.45, -0.31])
     sun /= np.linalg.norm(sun)
     stream = [[float(T.stream_x(np.array([zz]))[0]), float(T.water_level(np.array([zz]))[0]), float(zz)]
               for zz in np.linspace(-L.half, L.half, 9)]
@@ -907,9 +918,9 @@ def make_scene(name, L: Layout, detail: bool, spans, pier_w, bridge_width, hump)
         "mesh": glb.name,
         "cameras": cams,
         "default_camera": "default",
-        "sun": {"direction": r3(sun), "color": [1.0, 0.97, 0.9], "intensity": 1.0},
-        "ambient": 0.55,
-        "sky_color": r3(srgb_to_linear([0.68, 0.79, 0.91])),
+        "sun": {"direction": r3(sun), "color": [1.0, 0.93, 0.8], "intensity": 1.2},
+        "ambient": 0.5,
+        "sky_color": r3(srgb_to_linear([0.56, 0.72, 0.92])),
         "landmarks": {
             "trees": [r3(p) for p in trees],
             "tree_canopies": [r3(p) for p in canopies],
@@ -919,7 +930,7 @@ def make_scene(name, L: Layout, detail: bool, spans, pier_w, bridge_width, hump)
             "stream": [r3(p) for p in stream],
         },
     }
-    (HERE / f"{name}.json").write_text(dumps(desc) + "\n")
+    write_scene_json(HERE / f"{name}.json", desc)
     return desc, ntri, T, kinds
 
 
@@ -975,59 +986,84 @@ def write_designs(country, bridge):
     lm = country["landmarks"]
     house = lm["house"]
     canopies = lm["tree_canopies"]
-    fog = [0.78, 0.80, 0.84]
-    # fig 6: four cosines plus a constant (constant >= sum |weights|)
+    # Art direction shared by the figures. A cool, slightly blue veil (linear RGB; about sRGB 0.85,
+    # 0.86, 0.89) a little darker than white, so that it reads as mist in the air and not as an
+    # overexposed wash; a warm in-scattering glow towards the low morning sun (ahead and to the right
+    # of the default views); and a sky that is not fully fogged: a pixel that hits nothing lies
+    # ``sky_distance`` along its ray, so the blue of the sky shows through where the air above the
+    # horizon is thin and the horizon itself stays in the mist.
+    fog = [0.66, 0.70, 0.76]
+    glow = {"color": [1.0, 0.85, 0.6], "strength": 0.5, "exponent": 8.0}
+    sky = 220.0
+
+    def peak_at(y0, wavelength):
+        """The phase that puts a vertical cosine's crest at height ``y0``."""
+        return round(-2.0 * math.pi * y0 / wavelength, 4)
+
+    # fig 6: four cosines plus a constant (constant >= sum |weights|, so the density is >= 0 everywhere).
+    # Two vertical ones stack into a sharp crest at the valley floor (y = 3 m) and again 20 m higher:
+    # layers of mist lying at a height, with clearer air between them, seen edge on across the valley
+    # from the "valley" camera (the back hills rise out of the lower layer into the upper one); two
+    # long horizontal ones break the layers into banks.
     cos_terms = [
-        {"type": "cosine", "weight": 0.0035, "direction": [0.0, 1.0, 0.0], "wavelength": 14.0, "phase": 0.0,
-         "name": "vertical layers"},
-        {"type": "cosine", "weight": 0.0015, "direction": [0.15, 1.0, 0.1], "wavelength": 6.5, "phase": 1.2,
-         "name": "fine layers"},
-        {"type": "cosine", "weight": 0.002, "direction": [1.0, 0.0, 0.35], "wavelength": 70.0, "phase": 0.5,
+        {"type": "cosine", "weight": 0.003, "direction": [0.0, 1.0, 0.0], "wavelength": 20.0,
+         "phase": peak_at(3.0, 20.0), "name": "layers"},
+        {"type": "cosine", "weight": 0.0015, "direction": [0.03, 1.0, 0.02], "wavelength": 10.0,
+         "phase": peak_at(3.0, 10.0), "name": "fine layers"},
+        {"type": "cosine", "weight": 0.0008, "direction": [1.0, 0.0, 0.35], "wavelength": 90.0, "phase": 0.5,
          "name": "banks along x"},
-        {"type": "cosine", "weight": 0.0015, "direction": [-0.3, 0.0, 1.0], "wavelength": 45.0, "phase": 2.0,
+        {"type": "cosine", "weight": 0.0005, "direction": [-0.4, 0.0, 1.0], "wavelength": 55.0, "phase": 2.0,
          "name": "banks along z"},
     ]
     total = sum(abs(t["weight"]) for t in cos_terms)
     fig6 = design("fig 6: layered mist (four cosines plus a constant)",
-                  [{"type": "constant", "weight": round(total + 0.0005, 6), "name": "base"}] + [
+                  [{"type": "constant", "weight": round(total + 0.0001, 6), "name": "base"}] + [
                       dict(t, wind=0.0) for t in cos_terms],
-                  fog_color=fog, max_distance=1000.0)
+                  fog_color=fog, max_distance=1000.0, sky_distance=sky, inscattering=glow)
     # fig 7: the paper's curve 0.8 - t + t^4 on t in [0, 1] (coefficients {0.8, -1, 0, 0, 1}),
     # as Bernstein control values: ends equal (continuous tiling), all >= 0 (non-negative).
+    # Light enough (mean density 0.0065) that the tiles read as walls of mist standing left and right
+    # of the house (seen from the default camera) rather than as one uniform veil.
     control = [0.8, 0.55, 0.3, 0.05, 0.8]
     C = 8.0
     qmin = 2 * (0.25 ** (1 / 3)) - 1  # t = 4^(-1/3) is the curve's minimum
     fig7 = design("fig 7: two polynomials on x and z, clear at the middle of the house",
-                  [{"type": "polynomial", "weight": 0.022, "axes": [[1.0, 0.0, 0.0]], "half_width": C,
+                  [{"type": "polynomial", "weight": 0.0065, "axes": [[1.0, 0.0, 0.0]], "half_width": C,
                     "offset": [round(house[0] - qmin * C, 3)], "control": control, "tiling": "periodic",
                     "wind": 0.0, "name": "waves along x"},
-                   {"type": "polynomial", "weight": 0.022, "axes": [[0.0, 0.0, 1.0]], "half_width": C,
+                   {"type": "polynomial", "weight": 0.0065, "axes": [[0.0, 0.0, 1.0]], "half_width": C,
                     "offset": [round(house[2] - qmin * C, 3)], "control": control, "tiling": "periodic",
                     "wind": 0.0, "name": "waves along z"}],
-                  fog_color=fog, max_distance=1000.0)
-    # fig 8: constant fog plus four point potentials centred on four trees
+                  fog_color=fog, max_distance=1000.0, sky_distance=200.0, inscattering=glow)
+    # fig 8: a thin constant haze plus four point potentials centred on the canopies of the four
+    # trees nearest the default camera that it sees: the fog gathers on the trees (half density
+    # 5.3 m from a canopy centre), the house and the open ground stay clear
     fig8 = design("fig 8: constant fog with point potentials on four trees",
-                  [{"type": "constant", "weight": 0.005, "name": "haze"}] + [
-                      {"type": "point", "weight": 0.06, "center": p, "c": 1.0, "d": 0.04, "wind": 0.0,
-                       "name": f"tree {i}"} for i, p in enumerate(canopies[:4])],
-                  fog_color=fog, max_distance=1000.0)
-    # fig 10: the bridge animation, wind through the house and the bridge
+                  [{"type": "constant", "weight": 0.003, "name": "haze"}] + [
+                      {"type": "point", "weight": 0.045, "center": p, "c": 1.0, "d": 0.035, "wind": 0.0,
+                       "name": f"tree {i}"} for i, p in enumerate(visible_trees(country, 4))],
+                  # the sky through max_opacity, not sky_distance: the ray-march methods do not follow
+                  # sky_distance (they give the sky one value), and test_reference compares them on this
+                  # design; capped at 80 % the sky keeps a hint of blue under the glow
+                  fog_color=fog, max_distance=1000.0, max_opacity=0.8, inscattering=glow)
+    # fig 10: the bridge animation (the "wind" camera of bridge.json), banks of fog carried by a keyed
+    # wind through the house and the bridge over a base just heavy enough to keep the density >= 0, so that clear air passes too
     bl = bridge["landmarks"]
     fig10 = design(
         "fig 10: wind through the bridge",
-        [{"type": "constant", "weight": 0.0045, "wind": 0.0, "name": "base"},
-         {"type": "cosine", "weight": 0.002, "direction": [1.0, 0.0, 0.25], "wavelength": 80.0, "phase": 0.0,
+        [{"type": "constant", "weight": 0.00351, "wind": 0.0, "name": "base"},  # >= the cosines: density >= 0
+         {"type": "cosine", "weight": 0.0022, "direction": [1.0, 0.0, 0.25], "wavelength": 60.0, "phase": 0.0,
           "name": "long banks"},
-         {"type": "cosine", "weight": 0.0015, "direction": [0.6, 0.0, -0.8], "wavelength": 35.0, "phase": 1.0,
+         {"type": "cosine", "weight": 0.0009, "direction": [0.6, 0.0, -0.8], "wavelength": 30.0, "phase": 1.0,
           "name": "cross banks"},
-         {"type": "cosine", "weight": 0.001, "direction": [0.0, 1.0, 0.0], "wavelength": 9.0, "phase": 0.0,
+         {"type": "cosine", "weight": 0.0004, "direction": [0.0, 1.0, 0.0], "wavelength": 9.0, "phase": 0.0,
           "wind": 0.0, "name": "layers"},
-         {"type": "polynomial", "weight": 0.008, "axes": [[1.0, 0.0, 0.0]], "half_width": 30.0,
+         {"type": "polynomial", "weight": 0.012, "axes": [[1.0, 0.0, 0.0]], "half_width": 30.0,
           "offset": [round(bl["bridge"][0], 3)], "control": [0.0, 0.2, 1.0, 0.2, 0.0], "tiling": "periodic",
           "name": "rolling wall"},
-         {"type": "height", "weight": 0.015, "base": round(bl["stream"][4][1], 3), "falloff": 0.35, "wind": 0.0,
+         {"type": "height", "weight": 0.02, "base": round(bl["stream"][4][1], 3), "falloff": 0.35, "wind": 0.0,
           "name": "river mist"}],
-        fog_color=[0.80, 0.82, 0.86], max_distance=1000.0,
+        fog_color=fog, max_distance=1000.0, sky_distance=sky, inscattering=dict(glow, strength=0.6),
         wind={"velocity": [3.0, 0.0, 0.6],
               "keys": [{"t": 0.0, "velocity": [2.0, 0.0, 0.4]}, {"t": 8.0, "velocity": [5.0, 0.0, 1.2]},
                        {"t": 16.0, "velocity": [2.5, 0.0, -0.6]}]},
@@ -1036,26 +1072,27 @@ def write_designs(country, bridge):
              "keys": [{"t": 0.0, "value": [0.0, 0.2, 1.0, 0.2, 0.0]}, {"t": 10.0, "value": [0.0, 1.0, 0.1, 0.8, 0.0]},
                       {"t": 20.0, "value": [0.0, 0.2, 1.0, 0.2, 0.0]}]},
             {"target": "/terms/5/weight", "interpolation": "linear",
-             "keys": [{"t": 0.0, "value": 0.015}, {"t": 10.0, "value": 0.03}, {"t": 20.0, "value": 0.015}]}]},
+             "keys": [{"t": 0.0, "value": 0.02}, {"t": 10.0, "value": 0.035}, {"t": 20.0, "value": 0.02}]}]},
     )
-    # default: valley mist on the countryside
+    # default: valley mist on the countryside, what `make run` opens: ground mist thinning with height
+    # (the sky clears above the horizon), drifting banks, mist along the stream and on two trees
     wl = lm["stream"][4][1]
     default = design(
         "valley morning mist",
-        [{"type": "constant", "weight": 0.0035, "wind": 0.0, "name": "haze"},
-         {"type": "height", "weight": 0.03, "base": round(wl, 3), "falloff": 0.45, "wind": 0.0,
+        [{"type": "constant", "weight": 0.0023, "wind": 0.0, "name": "haze"},  # >= the cosines: density >= 0
+         {"type": "height", "weight": 0.032, "base": round(wl, 3), "falloff": 0.3, "wind": 0.0,
           "name": "ground mist"},
-         {"type": "cosine", "weight": 0.002, "direction": [1.0, 0.0, 0.3], "wavelength": 60.0, "phase": 0.0,
-          "name": "drifting banks"},
-         {"type": "cosine", "weight": 0.0012, "direction": [0.0, 1.0, 0.0], "wavelength": 10.0, "phase": 0.0,
+         {"type": "cosine", "weight": 0.0014, "direction": [0.5, 0.0, -0.85], "wavelength": 60.0, "phase": 0.0,
+          "name": "drifting banks"},  # along the default view: crossed by its rays, no stripe in its sky
+         {"type": "cosine", "weight": 0.0008, "direction": [0.0, 1.0, 0.0], "wavelength": 10.0, "phase": 0.0,
           "wind": 0.0, "name": "layers"},
-         {"type": "line", "weight": 0.03, "point": lm["stream"][0], "direction":
+         {"type": "line", "weight": 0.024, "point": lm["stream"][0], "direction":
              [lm["stream"][-1][i] - lm["stream"][0][i] for i in range(3)], "c": 1.0, "d": 0.02, "wind": 0.0,
           "name": "river mist"}] + [
-            {"type": "point", "weight": 0.025, "center": p, "c": 1.0, "d": 0.05, "wind": 0.0,
-             "name": f"tree mist {i}"} for i, p in enumerate(canopies[:2])],
-        fog_color=[0.80, 0.82, 0.86], max_distance=1000.0,
-        inscattering={"color": [1.0, 0.9, 0.7], "strength": 0.25, "exponent": 8.0},
+            {"type": "point", "weight": 0.02, "center": p, "c": 1.0, "d": 0.05, "wind": 0.0,
+             "name": f"tree mist {i}"} for i, p in enumerate(visible_trees(country, 2))],
+        fog_color=[0.68, 0.72, 0.78], max_distance=1000.0, sky_distance=200.0,
+        inscattering={"color": [1.0, 0.84, 0.6], "strength": 0.6, "exponent": 6.0},
         wind={"velocity": [1.2, 0.0, 0.3]},
     )
     # mix16: every term type, for benchmarks
@@ -1094,7 +1131,9 @@ def write_designs(country, bridge):
     for fname, d in [("fig6-cosine-layers.json", fig6), ("fig7-polynomials.json", fig7),
                      ("fig8-point-potentials.json", fig8), ("fig10-bridge-wind.json", fig10),
                      ("default.json", default), ("mix16.json", mix)]:
-        (HERE / fname).write_text(dumps(d) + "\n")
+        # through fogcore's own loader and writer: the file is checked as it is written and comes out
+        # in the canonical form the editor saves (directions normalised, defaults as fogcore spells them)
+        fogcore.save(fogcore.from_dict(d, fname), HERE / fname)
 
 
 def main():
