@@ -89,8 +89,13 @@ float fog_march_transmittance(vec3 eye, vec3 p, bool hit, int steps) {
     return max(f, fog_view.z);
 }
 
+// C_fog given c = cos(angle between the view direction and fog_sun): a caller that has the unit
+// direction, or dot(ray, sun) and 1 / |ray|, skips the normalize.
+vec3 fog_color_cos(float c) {
+    return fog_color_rgb + fog_inscatter.rgb * pow(max(c, 0.0), fog_inscatter.w);
+}
+
 // C_fog(u) = fog_color + strength * colour * max(0, u . sun)^exponent (u need not be unit).
 vec3 fog_color(vec3 u) {
-    float c = max(dot(normalize(u), fog_sun), 0.0);
-    return fog_color_rgb + fog_inscatter.rgb * pow(c, fog_inscatter.w);
+    return fog_color_cos(dot(normalize(u), fog_sun));
 }

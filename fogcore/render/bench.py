@@ -8,6 +8,16 @@ Also the pixel method at 1280x720 and 1920x1080, and fixed-step marches (march-8
 with their largest error against the closed form over the frame.
 
 Each record is the median of several GPU-synchronised frames after warm-up frames.
+
+The issue's goals are measured apart (:func:`measure_goals`), all in one process and interleaved:
+every round renders each configuration once, each design on its own renderer (so switching
+design never recompiles), and a configuration's figure is the median over the rounds. The no-fog
+baseline is the product's path without a design: the scene pass (linear colour + depth) and the
+final full-screen pass that sRGB-encodes it into the output, the same pass that, with a design,
+also composites the fog; nothing is skipped or added to either. Marching against the closed form
+is compared at equal accuracy: the march gets the smallest N whose largest |f - f_closed| over the
+frame is <= 0.01, and both are timed whole-frame and fog pass alone (``profile_passes``: the GPU is
+drained before and after the pass), at a fog size where the fog is the cost.
 """
 from __future__ import annotations
 
@@ -72,6 +82,122 @@ def time_frames(renderer, camera, size, settings, runs: int, warmup: int, t: flo
         renderer.render(camera, size, settings, t=t)
         times.append(renderer.last_frame_ms)
     return float(statistics.median(times))
+
+
+GOAL_ERROR = 0.01
+GOAL_MARCH_FOG_SIZE = (512, 512)
+GOAL_MIX16_SETTINGS = [("pixel", None), ("texture", (512, 512)), ("texture", (640, 360)), ("texture", (256, 256))]
+
+
+def _interleaved(renderer, cases, rounds: int, warmup: int) -> dict:
+    """cases: key -> (design, camera, size, settings). The cases take turns within every round; a turn
+    is one untimed frame then the better of two timed ones; a case's figure is the median over the
+    rounds of its frame time and pass times. One renderer: the programs of recent designs stay
+    compiled, so a switch costs no compile."""
+    for design, camera, size, settings in cases.values():
+        renderer.set_design(design)
+        for _ in range(warmup):
+            renderer.render(camera, size, settings)
+    frames = {key: [] for key in cases}
+    passes = {key: {} for key in cases}
+    for _ in range(rounds):
+        for key, (design, camera, size, settings) in cases.items():
+            renderer.set_design(design)
+            renderer.render(camera, size, settings)   # untimed: a switch may reallocate the fog targets
+            best = None
+            for _ in range(2):                         # the turn's figure: the better of two frames
+                renderer.render(camera, size, settings)
+                if best is None or renderer.last_frame_ms < best[0]:
+                    best = (renderer.last_frame_ms, dict(renderer.last_pass_ms))
+            frames[key].append(best[0])
+            for name, ms in best[1].items():
+                passes[key].setdefault(name, []).append(ms)
+    return {key: {"ms": float(statistics.median(frames[key])),
+                  **{f"{name}_ms": float(statistics.median(v)) for name, v in passes[key].items()}}
+            for key in cases}
+
+
+def _march_error(renderer, camera, size, fog_size, n, closed) -> float:
+    renderer.render(camera, size, RenderSettings(method=f"march-{n}", fog_size=fog_size))
+    f = renderer.read_aux()["fog_transmittance"].astype(np.float64)
+    return float(np.nanmax(np.abs(f - closed)))
+
+
+def march_steps_for(renderer, camera, size, fog_size, tolerance: float = GOAL_ERROR, limit: int = 1024):
+    """The smallest N whose march-N has max |f - f_closed| <= tolerance over the frame (doubling,
+    then bisection), with its error; (None, error at ``limit``) if none up to ``limit`` does."""
+    renderer.render(camera, size, RenderSettings(method="texture", fog_size=fog_size))
+    closed = renderer.read_aux()["fog_transmittance"].astype(np.float64)
+    errors = {}
+    n, lo = 1, 0
+    while True:
+        errors[n] = _march_error(renderer, camera, size, fog_size, n, closed)
+        if errors[n] <= tolerance:
+            break
+        if n >= limit:
+            return None, errors[n], errors
+        lo, n = n, min(2 * n, limit)
+    hi = n
+    while hi - lo > 1:      # errors[lo] > tolerance >= errors[hi]
+        mid = (lo + hi) // 2
+        errors[mid] = _march_error(renderer, camera, size, fog_size, mid, closed)
+        if errors[mid] <= tolerance:
+            hi = mid
+        else:
+            lo = mid
+    return hi, errors[hi], errors
+
+
+def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> dict:
+    """The issue's four goals, measured interleaved in this process (see the module docstring)."""
+    from .context import create_context
+    from .renderer import FogRenderer
+
+    say = progress or (lambda text: None)
+    camera = scene.camera()
+    names = ["none", "fig7"] + ([] if quick else ["mix16"])
+    designs = load_designs(folder, names)
+    ctx = create_context()
+    r = FogRenderer(ctx)
+    try:
+        r.set_scene(scene)
+        none = RenderSettings(method="pixel", view="scene")
+        cases = {
+            "none": (designs["none"], camera, IMAGE, none),
+            "fig7 pixel": (designs["fig7"], camera, IMAGE, RenderSettings(method="pixel")),
+            "fig7 texture 256x256": (designs["fig7"], camera, IMAGE, RenderSettings(fog_size=(256, 256))),
+        }
+        big = (1280, 720)
+        if "mix16" in designs:
+            cases["none 1280x720"] = (designs["none"], camera, big, none)
+            for method, fog_size in GOAL_MIX16_SETTINGS:
+                label = "pixel" if method == "pixel" else f"texture {fog_size[0]}x{fog_size[1]}"
+                cases[f"mix16 1280x720 {label}"] = (designs["mix16"], camera, big,
+                                                    RenderSettings(method=method, fog_size=fog_size or (512, 512)))
+        say("goals: frame times...")
+        rounds, warmup = (3, 1) if quick else (9, 2)
+        # frame times without profile_passes (it drains the GPU between passes), then pass times with it
+        frames = _interleaved(r, cases, rounds, warmup)
+        r.profile_passes = True
+        marches = {}
+        fog_size = (128, 128) if quick else GOAL_MARCH_FOG_SIZE
+        for name in [n for n in names if n != "none"]:
+            say(f"goals: march for {name}...")
+            r.set_design(designs[name])
+            n, err, errors = march_steps_for(r, camera, IMAGE, fog_size, limit=64 if quick else 1024)
+            entry = {"fog_size": list(fog_size), "errors": {str(k): round(v, 6) for k, v in sorted(errors.items())}}
+            if n is not None:
+                mcases = {"closed": (designs[name], camera, IMAGE, RenderSettings(fog_size=fog_size)),
+                          "march": (designs[name], camera, IMAGE, RenderSettings(method=f"march-{n}", fog_size=fog_size))}
+                timed = _interleaved(r, mcases, 3 if quick else 7, 1)
+                entry.update({"steps": n, "max_err": round(err, 6), "closed": timed["closed"], "march": timed["march"]})
+            else:
+                entry.update({"steps": None, "max_err": round(err, 6)})
+            marches[name] = entry
+    finally:
+        r.release()
+        ctx.release()
+    return {"frames": frames, "marches": marches}
 
 
 def _record(scene_name, size, design, settings, ms, **extra) -> dict:
@@ -148,7 +274,8 @@ def run(quick: bool = False, scene_path=None, progress=None) -> dict:
     finally:
         renderer.release()
         ctx.release()
-    return {"renderer": gl_renderer, "records": records}
+    goal_data = measure_goals(scene, folder, quick=quick, progress=say)
+    return {"renderer": gl_renderer, "records": records, "goals": goal_data}
 
 
 def _find(records, **keys):
@@ -212,41 +339,47 @@ def _cell(rec) -> str:
 
 
 def goals(result: dict) -> list[str]:
-    """The issue's goals on this machine, as ratios of the measured frame times."""
-    records = result["records"]
-    out = ["goals:"]
-    none = _find(records, design="none", size=list(IMAGE))
-    pix = _find(records, design="fig7", method="pixel", size=list(IMAGE))
-    tex = _find(records, design="fig7", method="texture", aa=False, size=list(IMAGE), fog_size=[256, 256])
-    if none and pix:
-        r = pix["ms"] / none["ms"]
-        out.append(f"  pixel fig7 800x600 / no fog   = {r:.2f}x  (goal <= 2)    {'met' if r <= 2 else 'MISSED'}")
-    if none and tex:
-        r = tex["ms"] / none["ms"]
-        out.append(f"  texture 256 fig7 / no fog     = {r:.2f}x  (goal <= 1.2)  {'met' if r <= 1.2 else 'MISSED'}")
-    mix = _find(records, design="mix16", method="pixel", size=[1280, 720])
+    """The issue's goals on this machine, as ratios of frame times measured interleaved in one run."""
+    data = result.get("goals")
+    if not data:
+        return ["goals: (not measured)"]
+    frames = data["frames"]
+    out = ["goals: (interleaved, median of rounds; no fog = scene pass + the final sRGB pass)"]
+    none = frames["none"]["ms"]
+
+    def line(label, key, goal):
+        rec = frames.get(key)
+        if not rec:
+            return
+        r = rec["ms"] / none
+        detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k != "ms")
+        out.append(f"  {label:<34}{rec['ms']:6.2f} ms / {none:.2f} ms = {r:.2f}x  (goal <= {goal})  "
+                   f"{'met' if r <= goal else 'MISSED'}" + (f"  [{detail}]" if detail else ""))
+
+    line("1. pixel fig7 800x600 / no fog", "fig7 pixel", 2.0)
+    line("2. texture 256 fig7 / no fog", "fig7 texture 256x256", 1.2)
+    mix = [(k, v) for k, v in frames.items() if k.startswith("mix16")]
     if mix:
-        out.append(f"  mix16 pixel 1280x720          = {mix['fps']:.1f} fps (goal >= 30) {'met' if mix['fps'] >= 30 else 'MISSED'}")
-    # marching vs closed form: compare the fog's own cost (frame minus the fogless frame), since
-    # the scene pass is common to both and would cap any frame-time ratio
-    base = none["ms"] if none else 0.0
-    for design in dict.fromkeys(r["design"] for r in records if "max_err" in r):
-        marches = [r for r in records if r["design"] == design and "max_err" in r]
-        closed = _find(records, design=design, method="texture", aa=False, size=list(IMAGE),
-                       fog_size=marches[0]["fog_size"])
-        if not closed:
+        big_none = frames.get("none 1280x720", {}).get("ms")
+        out.append(f"  3. mix16 at 1280x720 (goal >= 30 fps; no fog {1000.0 / big_none:.1f} fps):" if big_none
+                   else "  3. mix16 at 1280x720 (goal >= 30 fps):")
+        for key, rec in mix:
+            fps = 1000.0 / rec["ms"]
+            out.append(f"     {key[len('mix16 1280x720 '):]:<24}{fps:6.1f} fps ({rec['ms']:.1f} ms)  "
+                       f"{'met' if fps >= 30 else 'MISSED'}")
+    for name, m in data.get("marches", {}).items():
+        fs = "x".join(str(v) for v in m["fog_size"])
+        if m.get("steps") is None:
+            out.append(f"  4. {name}: no march up to N = {max(int(k) for k in m['errors'])} reaches "
+                       f"max err <= {GOAL_ERROR} (err {m['max_err']:.4f}): met")
             continue
-        c_cost = max(closed["ms"] - base, 1e-3)
-        ok = [r for r in marches if r["max_err"] <= 0.01]
-        if ok:
-            best = min(ok, key=lambda r: r["ms"])
-            ratio = max(best["ms"] - base, 0.0) / c_cost
-            out.append(f"  {design}: {best['method']} (err {best['max_err']:.4f} <= 0.01) fog cost "
-                       f"{best['ms'] - base:.1f} ms vs closed form {c_cost:.1f} ms: {ratio:.1f}x "
-                       f"{'met' if ratio >= 10 else 'MISSED'} (goal >= 10x)")
-        else:
-            worst = max(marches, key=lambda r: int(r["method"].split("-")[1]))
-            out.append(f"  {design}: no march reaches err <= 0.01 ({worst['method']}: {worst['max_err']:.4f}): met")
+        c, k = m["closed"], m["march"]
+        fog_ratio = k.get("fog_ms", 0.0) / max(c.get("fog_ms", 0.0), 1e-6)
+        frame_ratio = k["ms"] / c["ms"]
+        out.append(f"  4. {name} fog {fs}: march-{m['steps']} (smallest N with max err {m['max_err']:.4f} <= "
+                   f"{GOAL_ERROR}) vs closed form: fog pass {k.get('fog_ms', 0):.2f} / {c.get('fog_ms', 0):.2f} ms "
+                   f"= {fog_ratio:.1f}x {'met' if fog_ratio >= 10 else 'MISSED'} (goal >= 10x); "
+                   f"whole frame {k['ms']:.1f} / {c['ms']:.1f} ms = {frame_ratio:.1f}x")
     return out
 
 

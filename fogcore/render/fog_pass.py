@@ -49,6 +49,10 @@ def fog_eval_define(march_steps: int | None, has_design: bool) -> dict:
 class FogPasses:
     """Programs of the fog and composite passes for the current fog library."""
 
+    #: Libraries (design structures) whose programs stay compiled: switching back to a recent
+    #: structure (an editor toggling a term, a benchmark alternating designs) does not recompile.
+    KEEP_LIBRARIES = 4
+
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self.library: str | None = None
@@ -56,22 +60,28 @@ class FogPasses:
         self._programs: dict = {}
         self._vaos: dict = {}
         self._with_library: set = set()
+        self._recent: list = []   # structure keys, most recent last
         self.builds = 0  # programs compiled so far (tests check that values do not recompile)
 
     # --- programs ------------------------------------------------------------
 
     def set_library(self, structure_key, library: str | None) -> None:
-        """Use a new fog library; drops the programs only when the structure changed."""
+        """Use a new fog library; programs of the last few structures are kept compiled."""
         if structure_key == self.structure_key and library == self.library:
             return
-        self._release_programs()
         self.structure_key = structure_key
         self.library = library
+        if structure_key in self._recent:
+            self._recent.remove(structure_key)
+        self._recent.append(structure_key)
+        for old in self._recent[:-self.KEEP_LIBRARIES]:
+            self._release_programs(lambda key, old=old: key[0] == old)
+        self._recent = self._recent[-self.KEEP_LIBRARIES:]
 
     def program(self, kind: str, defines: dict) -> moderngl.Program:
         """The program of ``kind`` with ``defines``, compiled once."""
         uses_library = self.library is not None and not defines.get("FOG_NONE_LIBRARY", False)
-        key = (kind, tuple(sorted(defines.items())), uses_library)
+        key = (self.structure_key if uses_library else None, kind, tuple(sorted(defines.items())), uses_library)
         prog = self._programs.get(key)
         if prog is None:
             vertex, fragment = _KINDS[kind]
@@ -97,17 +107,19 @@ class FogPasses:
             self._vaos[program.glo] = vao
         vao.render(moderngl.TRIANGLES, vertices=3)
 
-    def _release_programs(self) -> None:
-        for vao in self._vaos.values():
-            vao.release()
-        self._vaos.clear()
-        for prog in self._programs.values():
+    def _release_programs(self, which=None) -> None:
+        """Release the programs whose key ``which(key)`` accepts (all without ``which``)."""
+        for key in [k for k in self._programs if which is None or which(k)]:
+            prog = self._programs.pop(key)
+            vao = self._vaos.pop(prog.glo, None)
+            if vao is not None:
+                vao.release()
+            self._with_library.discard(prog.glo)
             prog.release()
-        self._programs.clear()
-        self._with_library.clear()
 
     def release(self) -> None:
         self._release_programs()
+        self._recent.clear()
 
 
 def check_gl(ctx: moderngl.Context, what: str) -> None:

@@ -269,7 +269,7 @@ class FogRenderer:
             if settings.bilateral and fog_size != (w, h):
                 composite["FOG_BILATERAL"] = True
 
-        if has_design and view_kind == "final" and self._flat_fog_color(frame):
+        if has_design and view_kind == "final" and self._flat_fog_color(frame, values):
             composite["FOG_FLAT_COLOR"] = True
             values["u_fog_rgb"] = tuple(frame.fog_uniforms.get("fog_color_rgb", self.design.fog_color))
 
@@ -300,10 +300,20 @@ class FogRenderer:
         self.last_pass_ms[name] = (now - self._mark_time) * 1000.0
         self._mark_time = now
 
-    def _flat_fog_color(self, frame: Frame) -> bool:
-        """True when C_fog does not depend on the view direction this frame (no glow)."""
-        glow = frame.fog_uniforms.get("fog_inscatter") if frame.fog_uniforms else None
-        return glow is None or not any(float(v) for v in tuple(glow)[:3])
+    def _flat_fog_color(self, frame: Frame, values: dict) -> bool:
+        """True when C_fog is the same for every pixel this frame: no glow, or the sun at least 90
+        degrees from every view ray (the glow max(0, u . sun)^exponent is then exactly 0 everywhere).
+        The rays of the image are the positive combinations of its four corner rays, so
+        u . sun <= 0 at the four corners means u . sun <= 0 at every pixel."""
+        uniforms = frame.fog_uniforms or {}
+        glow = uniforms.get("fog_inscatter")
+        if glow is None or not any(float(v) for v in tuple(glow)[:3]):
+            return True
+        sun = np.asarray(uniforms.get("fog_sun", (0.0, 1.0, 0.0)), dtype=np.float64)
+        ray0, dx, dy = (np.asarray(values[k], dtype=np.float64) for k in ("u_ray0", "u_ray_dx", "u_ray_dy"))
+        w, h = frame.size
+        corners = [ray0 + x * dx + y * dy for x in (0.0, w) for y in (0.0, h)]
+        return all(float(c @ sun) <= 0.0 for c in corners)
 
     def _fog_pass(self, frame: Frame, values: dict, optical_depth: bool = False, world: bool = False) -> None:
         """Fill the fog texture (f, tau, hit, view depth) for ``frame``, and with ``world`` the

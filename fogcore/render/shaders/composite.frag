@@ -109,7 +109,8 @@ void main() {
     tau = ft.y;
 #endif
 #ifndef FOG_INLINE
-    vec3 u = normalize(ray);
+    float inv = inversesqrt(dot(ray, ray));
+    vec3 u = ray * inv;                         // (only fog_color_cos below uses it: dot(ray, sun) * inv)
 #endif
 
     vec3 rgb;
@@ -140,7 +141,7 @@ void main() {
 #ifdef FOG_FLAT_COLOR
     rgb = f * c_in + (1.0 - f) * u_fog_rgb;
 #else
-    rgb = f * c_in + (1.0 - f) * fog_color(u);
+    rgb = f * c_in + (1.0 - f) * fog_color_cos(dot(ray, fog_sun) * inv);   // u . sun, u unit
 #endif
 #else
     rgb = c_in;
