@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QWidge
 
 from fogcore import Cosine, validation
 
-from .fields import NumberField
+from .fields import NumberField, set_text
 from .inspector import TermEditor
 
 
@@ -98,7 +98,7 @@ class CosineEditor(TermEditor):
 
     def _update_warning(self):
         text = negativity_warning(self.document.design)
-        self.warning.setText(("Warning: " + text) if text else "")
+        set_text(self.warning, ("Warning: " + text) if text else "")
         self.warning.setVisible(bool(text))
 
     def _on_angles(self, final):

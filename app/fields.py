@@ -1,7 +1,8 @@
 """Small input controls the panels are built from.
 
-Each control shows a value set with ``set_value`` (which never echoes a signal)
-and emits ``edited(value, final)`` when the user changes it; ``final`` is False
+Each control shows a value set with ``set_value`` (which never echoes a signal, and
+leaves the widget alone when it already shows that value: a panel refreshed on
+every design change repaints only what changed) and emits ``edited(value, final)`` when the user changes it; ``final`` is False
 while a slider is being dragged and True when the change is complete, so a
 panel can merge a drag into one undo step.
 """
@@ -62,16 +63,16 @@ class NumberField(QWidget):
             self._sync_slider(self.spin.value())
 
     def set_value(self, value: float) -> None:
-        self.spin.blockSignals(True)
-        self.spin.setValue(value)
-        self.spin.blockSignals(False)
+        _set_spin(self.spin, value)
         self._sync_slider(value)
 
     def _sync_slider(self, value):
         if self.slider is not None:
-            self.slider.blockSignals(True)
-            self.slider.setValue(self._to_slider(value))
-            self.slider.blockSignals(False)
+            position = self._to_slider(value)
+            if position != self.slider.value():
+                self.slider.blockSignals(True)
+                self.slider.setValue(position)
+                self.slider.blockSignals(False)
 
     def _to_slider(self, value: float) -> int:
         lo, hi = self.slider_low, self.slider_high
@@ -130,9 +131,7 @@ class Vec3Field(QWidget):
 
     def set_value(self, value) -> None:
         for spin, v in zip(self.spins, value):
-            spin.blockSignals(True)
-            spin.setValue(float(v))
-            spin.blockSignals(False)
+            _set_spin(spin, float(v))
 
     def _on_change(self, _value) -> None:
         self.edited.emit(self.value(), True)
@@ -154,7 +153,10 @@ class ColorButton(QPushButton):
         return self._color
 
     def set_value(self, color) -> None:
-        self._color = tuple(float(c) for c in color)
+        color = tuple(float(c) for c in color)
+        if color == self._color and self.text():
+            return  # a style sheet set again re-polishes and relays out the whole panel
+        self._color = color
         q = QColor.fromRgbF(*[min(max(c, 0.0), 1.0) for c in self._color])
         self.setText(q.name())
         text = "#000" if q.lightnessF() > 0.5 else "#fff"
@@ -168,6 +170,27 @@ class ColorButton(QPushButton):
             if color != self._color:
                 self.set_value(color)
                 self.edited.emit(color, True)
+
+
+def _set_spin(spin, value: float) -> None:
+    """Show ``value`` in a spin box without a signal; nothing at all if it shows that value already."""
+    if spin.value() == round(float(value), spin.decimals()) and spin.minimum() <= value <= spin.maximum():
+        return
+    spin.blockSignals(True)
+    spin.setValue(value)
+    spin.blockSignals(False)
+
+
+def set_text(widget, text: str) -> None:
+    """setText only when the text differs (a label or line edit set again repaints, and may relayout)."""
+    if widget.text() != text:
+        widget.setText(text)
+
+
+def set_title(box, title: str) -> None:
+    """setTitle only when it differs (a group box's new title relays out everything in it)."""
+    if box.title() != title:
+        box.setTitle(title)
 
 
 def _nice_step(span: float) -> float:

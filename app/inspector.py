@@ -12,17 +12,8 @@ from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineE
                                QStackedWidget, QVBoxLayout, QWidget)
 
 from .document import term_label
-from .fields import NumberField, Vec3Field
-
-VISIBILITY = 3.912
-"""Koschmieder: the distance at which contrast falls to 2 % is 3.912 / K."""
-
-
-def visibility_text(k: float) -> str:
-    if k <= 0:
-        return "no fog from this term" if k == 0 else "negative: removes fog"
-    v = VISIBILITY / k
-    return f"visibility {v:,.1f} m" if v < 1e5 else f"visibility {v / 1000:,.0f} km"
+from .fields import NumberField, Vec3Field, set_text, set_title
+from .terminfo import VISIBILITY, half_radius, visibility_text
 
 
 class TermEditor(QWidget):
@@ -92,8 +83,8 @@ class HeightEditor(TermEditor):
         super().show_term(index, term)
         self.base.set_value(term.base)
         self.falloff.set_value(term.falloff)
-        self.scale.setText("infinite (constant)" if term.falloff == 0 else
-                           f"{1 / term.falloff:,.2f} m (density /e per this height)")
+        set_text(self.scale, "infinite (constant)" if term.falloff == 0 else
+                 f"{1 / term.falloff:,.2f} m (density /e per this height)")
 
 
 class GaussianEditor(TermEditor):
@@ -114,7 +105,7 @@ class GaussianEditor(TermEditor):
         super().show_term(index, term)
         self.center.set_value(term.center)
         self.sigma.set_value(term.sigma)
-        self.half.setText(f"r = {term.sigma * math.sqrt(2 * math.log(2)):,.3f} m")
+        set_text(self.half, f"r = {term.sigma * math.sqrt(2 * math.log(2)):,.3f} m")
 
 
 class PotentialEditor(TermEditor):
@@ -169,7 +160,7 @@ class PotentialEditor(TermEditor):
         self.r_half.setEnabled(r is not None)
         if r is not None:
             self.r_half.set_value(r)
-        self.peak.setText(f"K = {term.weight / term.c:.4g} /m at the centre ({visibility_text(term.weight / term.c)})")
+        set_text(self.peak, f"K = {term.weight / term.c:.4g} /m at the centre ({visibility_text(term.weight / term.c)})")
 
     def _on_finite(self, on):
         term = self.document.design.terms[self.index]
@@ -182,14 +173,6 @@ class PotentialEditor(TermEditor):
         if r * r <= core:
             return
         self.commit("d", final, "Change half-density radius", d=term.c / (r * r - core))
-
-
-def half_radius(term) -> float | None:
-    """Distance from the centre (line: from the line) where the density is half the peak."""
-    if term.d <= 0:
-        return None
-    core = term.radius ** 2 if getattr(term, "type", "") == "sphere" else 0.0
-    return math.sqrt(term.c / term.d + core)
 
 
 class CommonEditor(QGroupBox):
@@ -219,14 +202,14 @@ class CommonEditor(QGroupBox):
 
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
-        self.setTitle(f"{term.type}: {term_label(term, index)}")
+        set_title(self, f"{term.type}: {term_label(term, index)}")
         if not self.name.hasFocus():
-            self.name.setText(term.name or "")
+            set_text(self.name, term.name or "")
         if reset_range:
             span = max(abs(term.weight) * 4, 1e-3)
             self.weight.set_slider_range(-span if term.weight < 0 else 0.0, 0.0 if term.weight < 0 else span)
         self.weight.set_value(term.weight)
-        self.visibility_label.setText(visibility_text(term.weight))
+        set_text(self.visibility_label, visibility_text(term.weight))
         if term.weight > 0:
             self.visibility.set_value(VISIBILITY / term.weight)
         self.wind.set_value(term.wind)
@@ -302,6 +285,6 @@ class InspectorPanel(QWidget):
                 page.setSizePolicy(policy, policy)
             self.stack.setCurrentWidget(editor)
             self.stack.adjustSize()
-        self.details.setTitle(f"{term.type} shape")
+        set_title(self.details, f"{term.type} shape")
         editor.show_term(index, term)
         self._shown = key

@@ -13,7 +13,7 @@ from fogcore import validation
 
 from . import curvemath
 from .curve_widget import CurveWidget
-from .fields import NumberField, Vec3Field
+from .fields import NumberField, Vec3Field, set_text
 from .grid_widget import GridWidget
 from .inspector import TermEditor
 
@@ -164,7 +164,7 @@ class PolynomialEditor(TermEditor):
         self._refresh_views()
         self._show_axis()
         jumps = validation.seam_jumps(term) if term.tiling == "periodic" else []
-        self.seam.setText("; ".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
+        set_text(self.seam, "; ".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
                                     "make the first and last control values equal." for a, j in jumps))
         self.seam.setVisible(bool(jumps))
 
@@ -206,7 +206,7 @@ class PolynomialEditor(TermEditor):
         self.half_width.set_value(term.half_width[a])
         self.offset.set_value(term.offset[a])
         n = term.control_array.shape[a] - 1
-        self.degree.setText(f"{n} ({n + 1} values)")
+        set_text(self.degree, f"{n} ({n + 1} values)")
         self.degree_down.setEnabled(n > 0)
         self.degree_up.setEnabled(n < fogio.MAX_DEGREE)
         exact = curvemath.is_exact_reduction(term.control_array, a)

@@ -12,7 +12,8 @@ from fogcore import Polynomial
 from app.cosine_editor import CosineEditor, negativity_warning
 from app.curve_widget import CurveWidget
 from app.global_panel import GlobalPanel
-from app.inspector import InspectorPanel, PotentialEditor, half_radius
+from app.inspector import InspectorPanel, PotentialEditor
+from app.terminfo import half_radius
 from app.poly_editor import PolynomialEditor
 from app.term_list import TermListPanel
 
