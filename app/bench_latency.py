@@ -1,9 +1,14 @@
 """Editor latency: time from a slider change to the new frame on screen.
 
 Opens the editor at 1280x720 viewport size on a design (default scenes/mix16.json),
-then sweeps the selected term's weight slider; each step is timed from the
-slider's setValue to the QOpenGLWidget's frameSwapped signal (the frame handed
-to the window system). Prints the median and p95 in milliseconds.
+then sweeps the selected term's weight slider (held down, as a drag); each step is
+timed from the slider's setValue to the QOpenGLWidget's frameSwapped signal (the
+frame handed to the window system). The sweep runs twice on the same window: with
+the interactive preview off (every frame full quality) and on (frames while the
+slider is held are previews, see app/preview.py). Then the time to the refined
+(full-quality) frame: from the slider's release to its frame, and from the last
+change of a slider that is held still (the idle wait plus a full frame).
+Prints medians and 95th percentiles in milliseconds, and paintGL's phases.
 Run: ``xvfb-run -a fogdesign bench-editor`` or ``python -m app.bench_latency``.
 """
 from __future__ import annotations
@@ -17,7 +22,17 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def measure(design: str, scene: str, size=(1280, 720), steps: int = 60) -> dict:
+def _p95(values):
+    values = sorted(values)
+    return values[min(len(values) - 1, int(round(0.95 * (len(values) - 1))))] if values else float("nan")
+
+
+def _summary(times):
+    return {"median_ms": statistics.median(times) if times else float("nan"), "p95_ms": _p95(times),
+            "n": len(times)}
+
+
+def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines: int = 5) -> dict:
     from PySide6.QtCore import QElapsedTimer
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication
@@ -45,37 +60,91 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60) -> dict:
     app.processEvents()
     slider = window.inspector.common.weight.slider
     swapped = []
-    vp.frameSwapped.connect(lambda: swapped.append(time.perf_counter()))
-    times, render_ms = [], []
+    # a swap of a window composition that carries no new frame (a label repaint) does not count
+    vp.frameSwapped.connect(lambda: swapped.append((time.perf_counter(), vp.frames, vp.last_quality,
+                                                    dict(vp.timings))))
     clock = QElapsedTimer()
-    slider.setSliderDown(True)
-    for i in range(steps):
-        position = int(slider.maximum() * (0.2 + 0.6 * (i % 20) / 19))
-        if position == slider.value():
-            position += 1
-        swapped.clear()
+
+    def wait_frame(quality=None, timeout_ms=10000, after=None):
+        """(time, quality, phases) of the first swap of a frame painted after this call (and ``after()``)."""
+        frames = vp.frames
+        if after is not None:
+            after()
         clock.start()
-        t0 = time.perf_counter()
-        slider.setValue(position)
-        while not swapped and clock.elapsed() < 10000:
+        while clock.elapsed() < timeout_ms:
             app.processEvents()
-        if swapped:
-            times.append((swapped[0] - t0) * 1000)
-            render_ms.append(vp.last_frame_ms)
-    slider.setSliderDown(False)
-    info = {"renderer": vp.ctx.info.get("GL_RENDERER", "?") if vp.ctx else "?",
-            "size": (vp.width(), vp.height()), "steps": len(times), "undo_steps": window.document.undo_stack.count(),
-            "render_error": vp.renderer_error}
+            for when, count, q, timings in swapped:
+                if count > frames and (quality is None or q == quality):
+                    return when, q, timings
+        return None
+
+    def settle(ms):
+        clock.start()
+        while clock.elapsed() < ms:
+            app.processEvents()
+
+    def sweep():
+        times, phases, qualities = [], [], []
+        slider.setSliderDown(True)
+        for i in range(steps):
+            position = int(slider.maximum() * (0.2 + 0.6 * (i % 20) / 19))
+            if position == slider.value():
+                position += 1
+            swapped.clear()
+            t0 = time.perf_counter()
+            got = wait_frame(after=lambda: slider.setValue(position))
+            if got:
+                times.append((got[0] - t0) * 1000)
+                qualities.append(got[1])
+                phases.append(got[2])
+        slider.setSliderDown(False)
+        settle(600)
+        out = _summary(times)
+        out["qualities"] = sorted(set(qualities))
+        out["phases"] = {k: statistics.median(p[k] for p in phases if k in p) for k in
+                         ("design", "render", "blit", "depth", "overlays", "total")
+                         if any(k in p for p in phases)}
+        return out
+
+    info = {"renderer": vp.ctx.info.get("GL_RENDERER", "?") if vp.ctx else "?", "size": (vp.width(), vp.height())}
+    window.document.set_view(progressive=False)
+    settle(300)
+    info["full"] = sweep()
+    window.document.set_view(progressive=True)
+    settle(300)
+    info["preview"] = sweep()
+
+    release, still = [], []
+    for i in range(refines):
+        slider.setSliderDown(True)
+        slider.setValue(int(slider.maximum() * (0.3 + 0.1 * i)))
+        wait_frame("preview")
+        swapped.clear()
+        t0 = time.perf_counter()
+        got = wait_frame("full", after=lambda: slider.setSliderDown(False))  # the release: a full frame at once
+        if got:
+            release.append((got[0] - t0) * 1000)
+        settle(400)
+        slider.setSliderDown(True)
+        swapped.clear()
+        t0 = time.perf_counter()
+        got = wait_frame("full", after=lambda: slider.setValue(int(slider.maximum() * (0.35 + 0.1 * i))))
+        if got:
+            still.append((got[0] - t0) * 1000)
+        slider.setSliderDown(False)
+        settle(400)
+    info["refine_release"] = _summary(release)
+    info["refine_still"] = _summary(still)
+    info["undo_steps"] = window.document.undo_stack.count()
+    info["render_error"] = vp.renderer_error
     window.document.undo_stack.setClean()
     window.close()
-    times.sort()
-    info["median_ms"] = statistics.median(times) if times else float("nan")
-    info["p95_ms"] = times[min(len(times) - 1, int(round(0.95 * (len(times) - 1))))] if times else float("nan")
-    info["paint_median_ms"] = statistics.median(render_ms) if render_ms else float("nan")
     return info
 
 
 def main(args=None) -> int:
+    from .preview import IDLE_MS
+
     if args is None or isinstance(args, list):
         parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
         parser.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"))
@@ -87,8 +156,20 @@ def main(args=None) -> int:
     info = measure(args.design, args.scene, (w, h), args.steps)
     print(f"editor latency, slider change -> frame swapped, {Path(args.design).name} on "
           f"{Path(args.scene).name}, viewport {info['size'][0]}x{info['size'][1]}, {info['renderer']}")
-    print(f"  {info['steps']} steps: median {info['median_ms']:.1f} ms, p95 {info['p95_ms']:.1f} ms "
-          f"(paintGL median {info['paint_median_ms']:.1f} ms); the sweep made {info['undo_steps']} undo step(s)")
+
+    def phases(p):
+        return ", ".join(f"{k} {v:.1f}" for k, v in p.items() if v >= 0.05)
+
+    for key, label in (("full", "interactive preview off (every frame full quality)"),
+                       ("preview", "interactive preview on (frames while dragging)")):
+        r = info[key]
+        print(f"  {label}: {r['n']} steps, median {r['median_ms']:.1f} ms, p95 {r['p95_ms']:.1f} ms "
+              f"[{'/'.join(r['qualities'])} frames; paintGL ms: {phases(r['phases'])}]")
+    for key, label in (("refine_release", "slider released -> full frame"),
+                       ("refine_still", f"slider held still -> full frame (idle {IDLE_MS} ms + a full frame)")):
+        r = info[key]
+        print(f"  {label}: median {r['median_ms']:.1f} ms, p95 {r['p95_ms']:.1f} ms ({r['n']} times)")
+    print(f"  the sweeps made {info['undo_steps']} undo step(s)")
     if info["render_error"]:
         print(f"  render error: {info['render_error']}")
     return 0

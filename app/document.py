@@ -8,7 +8,9 @@ from the file (``fogcore.dumps`` of it equals the file's canonical text).
 
 Continuous edits (a slider drag, a point drag in the viewport) pass a
 ``merge`` key: successive commands with the same key merge into one undo step
-until :meth:`Document.end_merge` is called (on slider release).
+until :meth:`Document.end_merge` is called (on slider release). While such an
+edit is open :attr:`Document.merging` is True (the viewport previews at reduced
+quality then) and ``end_merge`` emits ``edit_finished``.
 """
 from __future__ import annotations
 
@@ -44,6 +46,8 @@ class DesignCommand(QUndoCommand):
             return False
         self.after = other.after
         self.selection_after = other.selection_after
+        if self.document._cancelling and self.after == self.before:
+            self.setObsolete(True)  # a cancelled drag is back where it started: no undo step is left
         return True
 
     def redo(self) -> None:
@@ -65,6 +69,7 @@ class Document(QObject):
     scene_changed(object)    the scene (a fogcore.scene.Scene, or None)
     view_changed(dict)       render settings that are not part of the design
     place_requested(int)     a panel asks the viewport to place term i by a click
+    edit_finished()          a continuous edit (slider drag, gizmo drag) ended
     """
 
     changed = Signal(object)
@@ -74,10 +79,12 @@ class Document(QObject):
     scene_changed = Signal(object)
     view_changed = Signal(dict)
     place_requested = Signal(int)
+    edit_finished = Signal()
 
     DEFAULT_VIEW = {
         "method": "texture", "fog_size": (512, 512), "aa": False, "bilateral": True,
         "view": "final", "slice_axis": "y", "slice_value": 0.0, "t": 0.0,
+        "progressive": True,  # reduced-quality frames while editing, one full frame when input stops
     }
 
     def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
@@ -88,6 +95,8 @@ class Document(QObject):
         self._path = str(path) if path else ""
         self._selected = 0 if self._design.terms else -1
         self._merge_session = 0
+        self._merge_open = False
+        self._cancelling = False
         self.scene = None
         self.scene_path = ""
         self.view = dict(self.DEFAULT_VIEW)
@@ -117,6 +126,11 @@ class Document(QObject):
         if 0 <= self._selected < len(self._design.terms):
             return self._design.terms[self._selected]
         return None
+
+    @property
+    def merging(self) -> bool:
+        """True while a continuous edit (merged into one undo step) is in progress."""
+        return self._merge_open
 
     def is_modified(self) -> bool:
         return not self.undo_stack.isClean()
@@ -156,17 +170,34 @@ class Document(QObject):
 
     def apply(self, design: FogDesign, text: str, merge=None, select: int | None = None) -> None:
         """Push a command that makes ``design`` current; ``merge``: a key for continuous edits."""
+        if merge is None:
+            self._merge_open = False
         if design == self._design and select in (None, self._selected):
             return
         key = None if merge is None else (merge, self._merge_session)
         if merge is None:
             self._merge_session += 1
+        else:
+            self._merge_open = True
         after_sel = self._selected if select is None else select
         self.undo_stack.push(DesignCommand(self, self._design, design, text, key, self._selected, after_sel))
 
     def end_merge(self) -> None:
         """End a continuous edit: the next edit starts a new undo step."""
         self._merge_session += 1
+        if self._merge_open:
+            self._merge_open = False
+            self.edit_finished.emit()
+
+    def cancel_edit(self, design: FogDesign, text: str, merge) -> None:
+        """End the continuous edit ``merge`` by going back to ``design`` (where it started, Esc):
+        the merged undo step is dropped when nothing is left changed."""
+        self._cancelling = True
+        try:
+            self.apply(design, text, merge)
+        finally:
+            self._cancelling = False
+        self.end_merge()
 
     def set_fields(self, text: str, merge=None, **fields) -> None:
         """Change top-level design fields (fog_color=..., max_distance=...)."""
@@ -225,6 +256,7 @@ class Document(QObject):
         """Start over with ``design`` (open, new, recovery): empties the undo stack."""
         self.undo_stack.clear()
         self._merge_session += 1
+        self._merge_open = False
         self._design = design
         self._selected = 0 if design.terms else -1
         self._path = path

@@ -9,7 +9,7 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QFormLayout, QGroupBox, QLi
 
 from fogcore import Inscattering
 
-from .fields import ColorButton, NumberField, Vec3Field
+from .fields import ColorButton, NumberField, Vec3Field, set_text
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
@@ -89,6 +89,11 @@ class GlobalPanel(QWidget):
         self.bilateral = QCheckBox("bilateral upsampling")
         self.bilateral.toggled.connect(lambda on: document.set_view(bilateral=on))
         form.addRow("", self.bilateral)
+        self.progressive = QCheckBox("interactive preview")
+        self.progressive.setToolTip("While a slider, a handle or the camera moves, draw quick frames (a quarter of "
+                                    "the pixels and of the fog texels), then the full frame once input stops")
+        self.progressive.toggled.connect(lambda on: document.set_view(progressive=on))
+        form.addRow("", self.progressive)
         layout.addWidget(render)
         layout.addStretch(1)
 
@@ -101,7 +106,7 @@ class GlobalPanel(QWidget):
 
     def _on_design_change(self, design) -> None:
         if not self.name.hasFocus():
-            self.name.setText(design.name)
+            set_text(self.name, design.name)
         self.fog_color.set_value(design.fog_color)
         self.max_distance.set_value(design.max_distance)
         self.has_sky.blockSignals(True)
@@ -130,7 +135,7 @@ class GlobalPanel(QWidget):
             index = next((i for i in range(combo.count()) if combo.itemData(i) == view[key]), 0)
             combo.setCurrentIndex(max(index, 0))
             combo.blockSignals(False)
-        for box, key in ((self.aa, "aa"), (self.bilateral, "bilateral")):
+        for box, key in ((self.aa, "aa"), (self.bilateral, "bilateral"), (self.progressive, "progressive")):
             box.blockSignals(True)
             box.setChecked(bool(view[key]))
             box.blockSignals(False)

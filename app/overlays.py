@@ -1,12 +1,13 @@
 """Gizmos for the potentials (point, line, sphere, gaussian), drawn with moderngl lines
-and points after the fog, on the same framebuffer; and handle picking on screen."""
+and points after the fog, on the same framebuffer, depth-tested against the scene
+(occluded parts dimmed); the axis guides of a constrained drag; handle positions."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from .inspector import half_radius
+from .terminfo import half_radius
 
 VERTEX = """
 #version 330
@@ -23,15 +24,43 @@ void main() {
 """
 FRAGMENT = """
 #version 330
+uniform sampler2D u_scene_depth;  // the scene's window depth (any size: sampled by the pixel's place)
+uniform vec2 u_target_size;       // the framebuffer the gizmos are drawn into, in pixels
+uniform vec2 u_near_far;
+uniform float u_hidden_alpha;     // alpha factor where the scene is in front of the gizmo
+uniform bool u_round;             // points: round handles with a dark rim
 in vec4 v_color;
 out vec4 f_color;
-void main() { f_color = v_color; }
+
+float linear_depth(float d) {
+    float n = u_near_far.x, f = u_near_far.y;
+    return 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));
+}
+
+void main() {
+    vec4 c = v_color;
+    if (u_round) {
+        float r = length(gl_PointCoord - vec2(0.5)) * 2.0;
+        if (r > 1.0) discard;
+        if (r > 0.72) c.rgb *= 0.25;
+    }
+    float scene = texture(u_scene_depth, gl_FragCoord.xy / u_target_size).r;
+    if (scene < 1.0) {
+        float zs = linear_depth(scene), zg = linear_depth(gl_FragCoord.z);
+        if (zg > zs * 1.004 + 0.03) c.a *= u_hidden_alpha;
+    }
+    f_color = c;
+}
 """
 
 NORMAL = (0.35, 0.85, 1.0, 0.85)
 SELECTED = (1.0, 0.8, 0.1, 1.0)
 DISABLED = (0.6, 0.6, 0.6, 0.5)
 GROUND = (1.0, 1.0, 1.0, 0.12)
+AXIS_COLORS = ((1.0, 0.3, 0.3, 0.95), (0.4, 1.0, 0.4, 0.95), (0.35, 0.55, 1.0, 0.95))
+HIDDEN_ALPHA = 0.3
+"""Occluded gizmo parts are drawn with this fraction of their alpha (dimmed, not hidden)."""
+AXIS_NAMES = "xyz"
 
 
 def handle_position(term):
@@ -106,8 +135,56 @@ def ground_grid(center, size: float, lines: int = 21) -> np.ndarray:
     return np.array(out, float)
 
 
+def constraint_lines(origin, axes, length: float) -> np.ndarray:
+    """Vertex pairs of the constraint guides: a line through ``origin`` along each world axis in ``axes``."""
+    out = []
+    for axis in axes:
+        d = np.zeros(3)
+        d[axis] = length
+        out += [np.asarray(origin, float) - d, np.asarray(origin, float) + d]
+    return np.array(out, float).reshape(-1, 3)
+
+
+def overlay_geometry(design, selected: int, grid=None, constraint=None):
+    """(line vertices+colours (N, 7), point vertices+colours (M, 7)) float32 of every gizmo.
+
+    ``constraint``: (origin, axes) of a constrained drag, drawn as axis-coloured lines.
+    """
+    lines, points = [], []
+
+    def add(target, verts, color):
+        verts = np.asarray(verts, float).reshape(-1, 3)
+        if len(verts):
+            target.append(np.hstack([verts, np.tile(color, (len(verts), 1))]))
+
+    if grid is not None:
+        add(lines, grid, GROUND)
+    for i, term in enumerate(design.terms):
+        pos = handle_position(term)
+        if pos is None:
+            continue
+        color = SELECTED if i == selected else (NORMAL if term.enabled else DISABLED)
+        add(lines, term_lines(term, far=design.max_distance), color)
+        add(points, pos[None, :], color)
+    if constraint is not None:
+        origin, axes = constraint
+        for axis in axes:
+            add(lines, constraint_lines(origin, [axis], design.max_distance), AXIS_COLORS[axis])
+
+    def pack(parts):
+        return np.concatenate(parts).astype("f4") if parts else np.zeros((0, 7), "f4")
+    return pack(lines), pack(points)
+
+
 class OverlayRenderer:
-    """Owns its moderngl program; call :meth:`draw` with the context current."""
+    """Owns its moderngl program and buffers; call :meth:`draw` with the context current.
+
+    The gizmos are depth-tested against the scene's depth map (``set_scene_depth``):
+    where terrain is in front they are drawn dimmed. Their geometry is rebuilt only
+    when the design, the selection, the grid or the constraint changes. The blending
+    keeps the framebuffer's alpha at 1, so the widget composes opaque (``window.grab()``
+    and ``grabFramebuffer()`` agree).
+    """
 
     def __init__(self, ctx):
         import moderngl
@@ -115,40 +192,99 @@ class OverlayRenderer:
         self.ctx = ctx
         self.moderngl = moderngl
         self.program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
+        self._no_depth = ctx.texture((1, 1), 1, np.ones(1, "f4").tobytes(), dtype="f4")
+        self._no_depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self._depth = None
+        self._depth_key = None
+        self._key = None
+        self._buffers = {}  # mode -> (vbo, vao, count)
+        self.builds = 0  # geometry rebuilds (the tests check that frames reuse it)
 
-    def draw(self, framebuffer, mvp: np.ndarray, design, selected: int, grid=None) -> None:
-        lines, line_colors, points, point_colors = [], [], [], []
-        if grid is not None:
-            lines.append(grid)
-            line_colors.append(np.tile(GROUND, (len(grid), 1)))
-        for i, term in enumerate(design.terms):
-            pos = handle_position(term)
-            if pos is None:
-                continue
-            color = SELECTED if i == selected else (NORMAL if term.enabled else DISABLED)
-            seg = term_lines(term, far=design.max_distance)
-            lines.append(seg)
-            line_colors.append(np.tile(color, (len(seg), 1)))
-            points.append(pos[None, :])
-            point_colors.append(np.array([color]))
-        framebuffer.use()
-        ctx = self.ctx
-        ctx.disable(self.moderngl.DEPTH_TEST | self.moderngl.CULL_FACE)
-        ctx.enable(self.moderngl.BLEND | self.moderngl.PROGRAM_POINT_SIZE)
-        ctx.blend_func = self.moderngl.SRC_ALPHA, self.moderngl.ONE_MINUS_SRC_ALPHA
-        self.program["mvp"].write(np.ascontiguousarray(mvp.T, dtype="f4").tobytes())
-        for verts, colors, mode, size in ((lines, line_colors, self.moderngl.LINES, 1.0),
-                                          (points, point_colors, self.moderngl.POINTS, 11.0)):
-            if not verts:
-                continue
-            data = np.hstack([np.concatenate(verts), np.concatenate(colors)]).astype("f4")
-            vbo = ctx.buffer(data.tobytes())
-            vao = ctx.vertex_array(self.program, [(vbo, "3f 4f", "in_pos", "in_color")])
-            self.program["point_size"].value = size
-            vao.render(mode)
+    # --- scene depth -----------------------------------------------------------
+
+    def set_scene_depth(self, depth, key=None) -> None:
+        """The scene's window depth (h, w) float32, row 0 = top (``FogRenderer.read_depth()``), or None.
+
+        With ``key`` (hashable), a call with the key of the last upload does nothing.
+        """
+        if key is not None and key == self._depth_key:
+            return
+        self._depth_key = key
+        if depth is None:
+            if self._depth is not None:
+                self._depth.release()
+            self._depth = None
+            return
+        depth = np.ascontiguousarray(np.asarray(depth, "f4")[::-1])
+        h, w = depth.shape
+        if self._depth is None or self._depth.size != (w, h):
+            if self._depth is not None:
+                self._depth.release()
+            self._depth = self.ctx.texture((w, h), 1, dtype="f4")
+            self._depth.filter = (self.moderngl.NEAREST, self.moderngl.NEAREST)
+            self._depth.repeat_x = self._depth.repeat_y = False
+        self._depth.write(depth.tobytes())
+
+    def depth_key(self):
+        return self._depth_key
+
+    # --- drawing ---------------------------------------------------------------
+
+    def _geometry(self, design, selected, grid, constraint):
+        grid_key = None if grid is None else (grid.shape, grid[0].tobytes(), grid[-1].tobytes())
+        c_key = None if constraint is None else (tuple(np.round(constraint[0], 6)), tuple(constraint[1]))
+        key = (id(design), design, selected, grid_key, c_key)
+        if key == self._key:
+            return
+        self._key = key
+        self.builds += 1
+        for vbo, vao, _n in self._buffers.values():
             vao.release()
             vbo.release()
-        ctx.disable(self.moderngl.BLEND)
+        self._buffers = {}
+        lines, points = overlay_geometry(design, selected, grid, constraint)
+        for mode, data in ((self.moderngl.LINES, lines), (self.moderngl.POINTS, points)):
+            if len(data):
+                vbo = self.ctx.buffer(data.tobytes())
+                vao = self.ctx.vertex_array(self.program, [(vbo, "3f 4f", "in_pos", "in_color")])
+                self._buffers[mode] = (vbo, vao, len(data))
+
+    def draw(self, framebuffer, mvp: np.ndarray, design, selected: int, grid=None, *, size=None,
+             near_far=(0.1, 1000.0), constraint=None) -> None:
+        """Draw the gizmos over ``framebuffer`` (``size``: its (w, h); default its viewport)."""
+        self._geometry(design, selected, grid, constraint)
+        framebuffer.use()
+        ctx = self.ctx
+        mgl = self.moderngl
+        if size is None:
+            size = framebuffer.viewport[2:]
+        framebuffer.viewport = (0, 0, int(size[0]), int(size[1]))
+        ctx.disable(mgl.DEPTH_TEST | mgl.CULL_FACE)
+        ctx.enable(mgl.BLEND | mgl.PROGRAM_POINT_SIZE)
+        # colour: over; alpha: over too, so an opaque framebuffer stays opaque (alpha 1)
+        ctx.blend_func = mgl.SRC_ALPHA, mgl.ONE_MINUS_SRC_ALPHA, mgl.ONE, mgl.ONE_MINUS_SRC_ALPHA
+        prog = self.program
+        prog["mvp"].write(np.ascontiguousarray(mvp.T, dtype="f4").tobytes())
+        (self._depth or self._no_depth).use(0)
+        prog["u_scene_depth"].value = 0
+        prog["u_target_size"].value = (float(size[0]), float(size[1]))
+        prog["u_near_far"].value = (float(near_far[0]), float(near_far[1]))
+        prog["u_hidden_alpha"].value = HIDDEN_ALPHA
+        for mode, point_size, rounded in ((mgl.LINES, 1.0, False), (mgl.POINTS, 11.0, True)):
+            if mode in self._buffers:
+                _vbo, vao, count = self._buffers[mode]
+                prog["point_size"].value = point_size
+                prog["u_round"].value = rounded
+                vao.render(mode, vertices=count)
+        ctx.disable(mgl.BLEND)
+        ctx.blend_func = mgl.SRC_ALPHA, mgl.ONE_MINUS_SRC_ALPHA
 
     def release(self) -> None:
-        self.program.release()
+        for vbo, vao, _n in self._buffers.values():
+            vao.release()
+            vbo.release()
+        self._buffers = {}
+        for obj in (self._depth, self._no_depth, self.program):
+            if obj is not None:
+                obj.release()
+        self._depth = self._no_depth = self.program = None

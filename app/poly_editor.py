@@ -165,7 +165,7 @@ class PolynomialEditor(TermEditor):
         self._show_axis()
         jumps = validation.seam_jumps(term) if term.tiling == "periodic" else []
         set_text(self.seam, "; ".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
-                                    "make the first and last control values equal." for a, j in jumps))
+                                      "make the first and last control values equal." for a, j in jumps))
         self.seam.setVisible(bool(jumps))
 
     def _refresh_views(self):

@@ -1,0 +1,107 @@
+"""Interactive degradation: what a preview frame is, and the buffer it is drawn into.
+
+While a slider, a gizmo or the camera moves, the viewport renders *preview* frames:
+the image at half the viewport's resolution on each side and the fog texture at
+half its size on each side (a quarter of the pixels and of the fog texels), scaled
+up to the widget. When input stops (:data:`IDLE_MS` without a change, or at once
+when a drag is released) one *full* frame is rendered, the same call with the same
+settings as without previews, straight into the widget's framebuffer.
+No Qt here: this is moderngl and arithmetic, usable with any current context.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+IDLE_MS = 200
+"""Input idle this long: render the full-quality frame."""
+PREVIEW_SCALE = 2
+"""The preview divides the image size and the fog texture size by this, on each side."""
+
+
+def preview_size(size, scale: int = PREVIEW_SCALE) -> tuple[int, int]:
+    """Image size of a preview frame for a full frame of ``size`` (w, h)."""
+    return max(1, -(-int(size[0]) // scale)), max(1, -(-int(size[1]) // scale))
+
+
+def preview_settings(settings, scale: int = PREVIEW_SCALE):
+    """The RenderSettings of a preview frame: the fog texture ``scale`` times smaller on each side.
+
+    ``"full"`` (and the pixel method) already follow the image, which is smaller itself.
+    """
+    if settings.fog_size == "full":
+        return settings
+    w, h = settings.fog_size
+    return dataclasses.replace(settings, fog_size=(max(1, w // scale), max(1, h // scale)))
+
+
+BLIT_VERTEX = """
+#version 330
+out vec2 v_uv;
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    v_uv = p;
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+BLIT_FRAGMENT = """
+#version 330
+uniform sampler2D u_image;
+in vec2 v_uv;
+out vec4 f_color;
+void main() { f_color = vec4(texture(u_image, v_uv).rgb, 1.0); }
+"""
+
+
+class PreviewBuffer:
+    """An offscreen colour target for preview frames and the bilinear blit that scales it up."""
+
+    def __init__(self, ctx):
+        import moderngl
+
+        self.ctx = ctx
+        self.moderngl = moderngl
+        self.program = ctx.program(vertex_shader=BLIT_VERTEX, fragment_shader=BLIT_FRAGMENT)
+        self.vao = ctx.vertex_array(self.program, [])
+        self.size = None
+        self.texture = self.framebuffer = None
+
+    def target(self, size):
+        """The framebuffer to render a preview of ``size`` into (made, or remade on a new size)."""
+        size = (int(size[0]), int(size[1]))
+        if size != self.size:
+            old = (self.framebuffer, self.texture)
+            self.texture = self.ctx.texture(size, 4)
+            self.texture.filter = (self.moderngl.LINEAR, self.moderngl.LINEAR)
+            self.texture.repeat_x = self.texture.repeat_y = False
+            self.framebuffer = self.ctx.framebuffer([self.texture])
+            self.size = size
+            self.framebuffer.use()  # never leave a framebuffer about to be deleted bound
+            for obj in old:
+                if obj is not None:
+                    obj.release()
+        return self.framebuffer
+
+    def blit(self, framebuffer, size) -> None:
+        """Draw the preview scaled to ``size`` (w, h) over all of ``framebuffer`` (alpha 1)."""
+        ctx = self.ctx
+        framebuffer.use()
+        framebuffer.viewport = (0, 0, int(size[0]), int(size[1]))
+        ctx.disable(self.moderngl.DEPTH_TEST | self.moderngl.BLEND | self.moderngl.CULL_FACE)
+        self.texture.use(0)
+        self.program["u_image"].value = 0
+        self.vao.render(self.moderngl.TRIANGLES, vertices=3)
+
+    def read(self) -> np.ndarray:
+        """The preview image (h, w, 4) uint8, row 0 = top (for tests)."""
+        w, h = self.size
+        data = np.frombuffer(self.texture.read(), np.uint8).reshape(h, w, 4)
+        return data[::-1].copy()
+
+    def release(self) -> None:
+        for obj in (self.vao, self.framebuffer, self.texture, self.program):
+            if obj is not None:
+                obj.release()
+        self.vao = self.framebuffer = self.texture = self.program = None
+        self.size = None
