@@ -169,6 +169,7 @@ class FogRenderer:
         values = _camera_uniforms(frame.view, frame.projection, frame.eye, frame.size)
         values["u_image_size"] = tuple(int(v) for v in frame.size)
         values["u_fog_size"] = tuple(int(v) for v in frame.fog_size)
+        values["u_inv_twice_fog_size"] = tuple(0.5 / float(v) for v in frame.fog_size)
         design = self.design
         values["u_sky_distance"] = float(design.sky_distance) if design is not None and design.sky_distance else -1.0
         s = frame.settings

@@ -257,3 +257,45 @@ def test_framebuffer_argument_is_drawn_into(ctx, renderer):
         assert (img == raw).all() and img.std() > 5
     finally:
         target.release()
+
+
+def test_div_exact_is_integer_division(ctx):
+    """common.glsl's div_exact (the fog pass's texel -> pixel map without a vector integer divide)
+    equals floor division for the products (2 i + 1) W over 2 fw the fog pass forms, boundaries included."""
+    from fogcore.render import programs
+
+    fragment = programs.GLSL_VERSION + programs.template("common.glsl") + """
+uniform isampler2D nm;
+out ivec4 result;
+void main() {
+    ivec4 v = texelFetch(nm, ivec2(gl_FragCoord.xy), 0);
+    result = ivec4(div_exact(v.xy, v.zw, 1.0 / vec2(v.zw)), 0, 0);
+}
+"""
+    rng = np.random.default_rng(3)
+    image = rng.integers(1, 8193, 4096)
+    fog = rng.integers(1, 4097, 4096)
+    fog[:512] = image[:512] // 2 + 1                      # many exact quotients
+    i = rng.integers(0, fog)
+    n = (2 * i + 1) * image
+    m = 2 * fog
+    data = np.stack([n, n[::-1] // 3, m, m[::-1]], axis=1).astype(np.int32)
+    side = 64
+    tex = ctx.texture((side, side), 4, data.tobytes(), dtype="i4")
+    out = ctx.texture((side, side), 4, dtype="i4")
+    fbo = ctx.framebuffer([out])
+    prog = ctx.program(vertex_shader=programs.assemble("fullscreen.vert"), fragment_shader=fragment)
+    vao = ctx.vertex_array(prog, [])
+    try:
+        tex.use(0)
+        prog["nm"].value = 0
+        fbo.use()
+        fbo.viewport = (0, 0, side, side)
+        vao.render(vertices=3)
+        got = np.frombuffer(fbo.read(components=4, dtype="i4"), dtype=np.int32).reshape(-1, 4)
+    finally:
+        ctx.detect_framebuffer(0).use()
+        for obj in (vao, prog, fbo, out, tex):
+            obj.release()
+    assert (got[:, 0] == data[:, 0] // data[:, 2]).all()
+    assert (got[:, 1] == data[:, 1] // data[:, 3]).all()

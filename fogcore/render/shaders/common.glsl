@@ -40,6 +40,16 @@ vec3 view_ray(vec2 ndc) {
     return u_cam_to_world * d;
 }
 
+// Integer division n / m for 0 <= n < 2^31, 0 < m < 2^16, given inv_m = 1 / m as a float: a float
+// estimate corrected by one integer remainder step (exact; llvmpipe has no vector integer divide and
+// splits an ivec2 division into scalar ones, a tenth of a small fog pass).
+ivec2 div_exact(ivec2 n, ivec2 m, vec2 inv_m) {
+    ivec2 q = ivec2(vec2(n) * inv_m);
+    ivec2 r = n - q * m;
+    q += ivec2(greaterThanEqual(r, m)) - ivec2(lessThan(r, ivec2(0)));
+    return q;
+}
+
 // The same ray at window position xy (pixel centres are at + 0.5): two multiply-adds, no division.
 vec3 window_ray(vec2 xy) {
     return u_ray0 + xy.x * u_ray_dx + xy.y * u_ray_dy;

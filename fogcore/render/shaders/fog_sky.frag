@@ -1,6 +1,7 @@
 // The buffer method's background: the sky's f per fog texel, drawn after the geometry at the far
 // plane (depth test <=), so it lands only where no geometry was drawn.
 uniform ivec2 u_fog_size;
+uniform vec2 u_inv_twice_fog_size;   // 1 / (2 fog size), for div_exact
 
 layout(location = 0) out vec4 out_fog;
 #ifdef FOG_WRITE_WORLD
@@ -9,7 +10,8 @@ layout(location = 1) out vec4 out_world;
 
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy);
-    ivec2 centre = min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
+    ivec2 centre = min(div_exact((2 * texel + 1) * u_image_size, 2 * u_fog_size, u_inv_twice_fog_size),
+                       u_image_size - 1);
     vec3 ray = window_ray(vec2(centre) + 0.5);
     out_fog = fog_texel(FOG_EVAL(vec3(0.0), sky_offset(ray), false), 0.0, 0.0, 1.0e30);
     #ifdef FOG_WRITE_WORLD

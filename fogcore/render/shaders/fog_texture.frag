@@ -10,6 +10,7 @@
 
 uniform sampler2D u_depth;       // full-resolution window depth
 uniform ivec2 u_fog_size;
+uniform vec2 u_inv_twice_fog_size;   // 1 / (2 fog size), for div_exact
 uniform float u_sky_distance;   // < 0: null (the sky is fully fogged)
 
 layout(location = 0) out vec4 out_fog;    // fog_texel(f, optical depth, hit fraction, view depth) (common.glsl)
@@ -18,7 +19,7 @@ layout(location = 1) out vec4 out_world;  // world point, 1 where something was 
 #endif
 
 ivec2 texel_pixel(ivec2 texel) {
-    return min(((2 * texel + 1) * u_image_size) / (2 * u_fog_size), u_image_size - 1);
+    return min(div_exact((2 * texel + 1) * u_image_size, 2 * u_fog_size, u_inv_twice_fog_size), u_image_size - 1);
 }
 
 // p: the seen point relative to the eye
