@@ -131,3 +131,26 @@ def test_diagnostic_views_render(qtbot, window, view):
     qtbot.waitUntil(lambda: vp.frames > frames, timeout=5000)
     assert not vp.renderer_error
     assert np.abs(_image(vp) - final).mean() > 0.5
+
+
+@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+def test_number_keys_go_to_the_scene_cameras(qtbot, window):
+    window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    cameras = list(window.document.scene.cameras.values())
+    vp.setFocus()
+    vp.camera.set_look((500, 500, 500), (0, 0, 0))
+    qtbot.keyClick(vp, Qt.Key_1)
+    assert np.allclose(vp.camera.eye, cameras[0].eye, atol=1e-6)
+    assert not vp.go_to_camera_index(len(cameras))  # no such camera: nothing happens
+
+
+def test_controls_document_the_viewport_keys():
+    from app.viewport import AXIS_KEYS, FLY_KEYS
+
+    text = (Path(__file__).resolve().parents[2] / "app" / "CONTROLS.md").read_text(encoding="utf-8")
+    for key in list(FLY_KEYS) + list(AXIS_KEYS):
+        name = Qt.Key(key).name.removeprefix("Key_")
+        assert f"`{name}`" in text, name
+    for words in ("orbit", "pan", "zoom", "fly", "speed", "frame", "cameras", "select", "drag", "Esc", "place"):
+        assert words.lower() in text.lower()
