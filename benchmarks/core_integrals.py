@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from fogcore import FogDesign
+from fogcore import FogDesign, integrals
 from fogcore.terms import Constant, Cosine, Gaussian, Height, Line, Point, Polynomial, Sphere
 
 TERMS = {
@@ -52,8 +52,12 @@ def median_time(fn, repeat: int) -> float:
     return float(np.median(times))
 
 
-def march(design: FogDesign, origins, ends, steps: int, chunk: int = 250_000) -> np.ndarray:
-    """Midpoint rule with ``steps`` density samples per segment (the engines' way)."""
+def march(design: FogDesign, origins, ends, steps: int, chunk: int = integrals._BLOCK) -> np.ndarray:
+    """Midpoint rule with ``steps`` density samples per segment (the engines' way).
+
+    Segments are taken in the same blocks as the closed form's (``design.density``
+    of one block of sample points stays in cache), so both sides get that benefit.
+    """
     out = np.empty(len(origins))
     for lo in range(0, len(origins), chunk):
         o, e = origins[lo:lo + chunk], ends[lo:lo + chunk]

@@ -86,21 +86,19 @@ class FogDesign:
 
     def density(self, points, t: float = 0.0) -> np.ndarray:
         """K(x, t) (N,) in 1/length at ``points`` (N, 3)."""
+        from . import integrals
+
         points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        total = np.zeros(len(points))
-        for term, shift in self._enabled_shifted(t):
-            total += term.density(points - shift)
-        return total
+        return integrals.design_density(self._enabled_shifted(t), points)
 
     def optical_depth(self, origins, ends, t: float = 0.0) -> np.ndarray:
         """tau (N,): the exact integral of K along each segment origin -> end."""
+        from . import integrals
+
         origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
         ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
         origins, ends = np.broadcast_arrays(origins, ends)
-        total = np.zeros(len(origins))
-        for term, shift in self._enabled_shifted(t):
-            total += term.optical_depth(origins - shift, ends - shift)
-        return total
+        return integrals.design_optical_depth(self._enabled_shifted(t), origins, ends)
 
     def transmittance(self, origins, ends, t: float = 0.0) -> np.ndarray:
         """f (N,) from each eye ``origins`` to each seen point ``ends``.
@@ -109,18 +107,26 @@ class FogDesign:
         point is nearer), f = exp(-max(tau, 0)), f = 0 beyond ``max_distance``,
         and f >= 1 - ``max_opacity``.
         """
+        from . import integrals
+
         origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
         ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
         origins, ends = np.broadcast_arrays(origins, ends)
-        delta = ends - origins
-        length = np.linalg.norm(delta, axis=1)
-        start = np.minimum(self.start_distance, length)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            u = np.where(length[:, None] > 0, delta / np.where(length > 0, length, 1.0)[:, None], 0.0)
-        tau = self.optical_depth(origins + start[:, None] * u, ends, t)
-        f = np.exp(-np.maximum(tau, 0.0))
-        f = np.where(length > self.max_distance, 0.0, f)
-        return np.maximum(f, 1.0 - self.max_opacity)
+        prepared = integrals.kernels(self._enabled_shifted(t))
+        n = len(origins)
+        f = np.empty(n)
+        for lo in range(0, n, integrals._BLOCK):          # blocks that stay in cache
+            o, e = origins[lo:lo + integrals._BLOCK], ends[lo:lo + integrals._BLOCK]
+            delta = e - o
+            length = np.linalg.norm(delta, axis=1)
+            start = np.minimum(self.start_distance, length)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                u = np.where(length[:, None] > 0, delta / np.where(length > 0, length, 1.0)[:, None], 0.0)
+            tau = integrals.block_optical_depth(prepared, o + start[:, None] * u, e)
+            fb = np.exp(-np.maximum(tau, 0.0))
+            fb = np.where(length > self.max_distance, 0.0, fb)
+            f[lo:lo + integrals._BLOCK] = np.maximum(fb, 1.0 - self.max_opacity)
+        return f
 
     def fog_color_along(self, directions, sun=None) -> np.ndarray:
         """C_fog(u) (N, 3) for unit view directions (N, 3); ``sun`` points towards the sun."""

@@ -26,10 +26,22 @@ along the ray from the closest approach and ``h2 = |q - (q.u) u|^2`` the squared
 distance of the closest approach. Everything is computed relative to the
 term's own centre / origin, which keeps coordinates of 1e5 accurate.
 
-Requires scipy (``scipy.special.erf/erfc/erfcx``, gaussian term only).
+Evaluation layout (speed only; every result is a row-wise function of its own
+segment, so it does not depend on how rows are grouped): segments are handled
+in blocks of :data:`_BLOCK` rows that stay in the CPU cache, as coordinate
+rows (``O[0]`` is the x of every origin, contiguous). A term's optical depth
+is a *kernel* ``kernel(seg) -> tau`` made once per term (constants prepared)
+and applied to one block ``seg`` (:class:`_Segments`); a design builds L, u
+and ``live`` once per block and shares them between its terms
+(:func:`design_optical_depth`, :func:`block_optical_depth`); a wind shift
+only moves O and P (:meth:`_Segments.shifted`). Rows that are exactly zero
+(an axis-aligned direction, a centre coordinate 0) are skipped, not computed.
+
+Requires scipy (``scipy.special.erfc/erfcx``, gaussian term only).
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -43,8 +55,11 @@ __all__ = ["DENSITY", "OPTICAL_DEPTH", "MAX_TILE_CROSSINGS"]
 #: polynomial term (all axes together). More raises ValueError.
 MAX_TILE_CROSSINGS = 4096
 
-# Gauss-Legendre evaluations per batch in the polynomial routine (memory bound).
+# Gauss-Legendre evaluations per batch in the polynomial's general tile walk (memory bound).
 _POLY_BATCH_POINTS = 1 << 16
+
+#: Segments per block (rows kept in cache while every term is integrated).
+_BLOCK = 16384
 
 
 # --------------------------------------------------------------------------- helpers
@@ -59,47 +74,222 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("...i,...i->...", a, b)
 
 
-class _Segments:
-    """Origins, ends, lengths and unit directions of N segments.
+# Coordinate rows: a list of 3 arrays (N,), or None for a row known to be exactly 0.
+# Rows may be views of a block's arrays: never modified in place.
 
-    Zero-length segments get the direction (1, 0, 0) so that every formula
-    stays finite; their results are forced to exactly 0 by :meth:`finish`.
+def _rdot(a, b, n: int) -> np.ndarray:
+    """``sum_j a[j] * b[j]`` over rows (None rows are zeros)."""
+    out = None
+    for x, y in zip(a, b):
+        if x is None or y is None:
+            continue
+        if out is None:
+            out = x * y
+        else:
+            out += x * y
+    return np.zeros(n) if out is None else out
+
+
+def _cdot(a, v, n: int) -> np.ndarray:
+    """``sum_j a[j] * v[j]`` with a constant vector v (zero components skipped, exactly)."""
+    out = None
+    for x, vj in zip(a, v):
+        if x is None or vj == 0.0:
+            continue
+        if out is None:
+            out = x * vj
+        elif vj == 1.0:
+            out += x
+        else:
+            out += x * vj
+    return np.zeros(n) if out is None else out
+
+
+def _minus(a, c):
+    """Rows ``a - c`` for a constant vector c (a zero component keeps the row itself)."""
+    return [x if cj == 0.0 else x - cj for x, cj in zip(a, c)]
+
+
+def _unit_axis(v) -> int:
+    """j if v is +-e_j (then ``x - (x.v) v`` has row j exactly 0, see :func:`_reject`), else -1."""
+    nz = np.flatnonzero(v)
+    return int(nz[0]) if nz.size == 1 and abs(v[nz[0]]) == 1.0 else -1
+
+
+def _reject(a, t, v, axis: int):
+    """Rows ``a - t v`` (t = a . v from :func:`_cdot`); row ``axis`` of a unit-axis v is exactly 0."""
+    return [None if j == axis else (x if v[j] == 0.0 else x - t * v[j]) for j, x in enumerate(a)]
+
+
+def _perp(a, g, u):
+    """Rows ``a - g u`` (u rows all present)."""
+    return [x - g * uj if x is not None else -(g * uj) for x, uj in zip(a, u)]
+
+
+def _cross_const(a, v):
+    """Rows of ``a x v`` for a constant vector v (a zero row where both products vanish)."""
+    out = []
+    for i, j in ((1, 2), (2, 0), (0, 1)):
+        # component = a_i v_j - a_j v_i
+        parts = [(v[j], a[i]), (-v[i], a[j])]
+        row = None
+        for coef, x in parts:
+            if coef == 0.0 or x is None:
+                continue
+            if row is None:
+                row = x * coef
+            else:
+                row += x * coef
+        out.append(row)
+    return out
+
+
+class _Segments:
+    """A block of N segments as coordinate rows.
+
+    ``O``, ``P``, ``u``: (3, N) origins, ends and unit directions (``O[0]`` the
+    x row); ``L`` (N,) lengths; ``live`` (N,) L > 0. Zero-length segments get
+    the direction (1, 0, 0) so that every formula stays finite; their results
+    are forced to exactly 0 by :meth:`finish`.
     """
 
-    def __init__(self, origins: np.ndarray, ends: np.ndarray):
-        self.O = np.atleast_2d(_vec(origins))
-        self.P = np.atleast_2d(_vec(ends))
-        if self.O.shape != self.P.shape or self.O.shape[-1] != 3:
-            raise ValueError(f"origins {self.O.shape} and ends {self.P.shape} must both be (N, 3)")
-        delta = self.P - self.O
-        self.L = np.sqrt(_dot(delta, delta))
-        live = self.L > 0
-        self.u = np.where(live[:, None], delta / np.where(live, self.L, 1.0)[:, None], [1.0, 0.0, 0.0])
-        self.live = live
+    __slots__ = ("O", "P", "u", "L", "live", "all_live", "n")
+
+    def __init__(self, O, P, u, L, live, all_live):
+        self.O, self.P, self.u, self.L, self.live, self.all_live = O, P, u, L, live, all_live
+        self.n = L.shape[0]
+
+    @classmethod
+    def from_rows(cls, origins: np.ndarray, ends: np.ndarray) -> "_Segments":
+        """From (N, 3) float64 origins and ends (already checked)."""
+        O = np.ascontiguousarray(origins.T)
+        P = np.ascontiguousarray(ends.T)
+        delta = P - O
+        L = np.sqrt(delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2])
+        live = L > 0
+        all_live = bool(live.all())
+        if all_live:
+            u = delta / L
+        else:
+            u = delta / np.where(live, L, 1.0)
+            u[:, ~live] = np.array([[1.0], [0.0], [0.0]])
+        return cls(O, P, u, L, live, all_live)
+
+    def shifted(self, shift: np.ndarray) -> "_Segments":
+        """The same segments moved by ``-shift`` (L, u and live shared)."""
+        s = shift[:, None]
+        return _Segments(self.O - s, self.P - s, self.u, self.L, self.live, self.all_live)
 
     def __len__(self) -> int:
-        return self.L.shape[0]
+        return self.n
 
-    def relative(self, centre) -> tuple[np.ndarray, np.ndarray]:
-        """``(O - centre, P - centre)``."""
+    def relative(self, centre):
+        """Rows of ``(O - centre, P - centre)``."""
         centre = _vec(centre)
-        return self.O - centre, self.P - centre
-
-    def at(self, rel: tuple[np.ndarray, np.ndarray], s: np.ndarray) -> np.ndarray:
-        """The point at arc length ``s`` relative to a centre, from ``rel = relative(centre)``.
-
-        Stepped from the nearer end of the segment, so that a point near P is
-        as accurate as P itself on a long segment (no ``O + L u`` round-off).
-        """
-        start, end = rel
-        from_start = (s <= 0.5 * self.L)[:, None]
-        return np.where(from_start, start + s[:, None] * self.u, end - (self.L - s)[:, None] * self.u)
+        return _minus(self.O, centre), _minus(self.P, centre)
 
     def finish(self, weight: float, tau: np.ndarray) -> np.ndarray:
+        if self.all_live:
+            return float(weight) * tau
         return np.where(self.live, float(weight) * tau, 0.0)
 
 
+def _g_at(g0, g1, length, s):
+    """``g(s)`` from the nearer end of the segment: ``g0 + s`` or ``g1 - (L - s)``.
+
+    Stepping from the nearer end keeps a point near P as accurate as P itself
+    on a long segment (no ``O + L u`` round-off).
+    """
+    return np.where(s <= 0.5 * length, g0 + s, g1 - (length - s))
+
+
+def _check_segments(origins, ends):
+    O = np.atleast_2d(_vec(origins))
+    P = np.atleast_2d(_vec(ends))
+    if O.shape != P.shape or O.shape[-1] != 3 or O.ndim != 2:
+        raise ValueError(f"origins {O.shape} and ends {P.shape} must both be (N, 3)")
+    return O, P
+
+
+def _run_blocks(kernel, O: np.ndarray, P: np.ndarray) -> np.ndarray:
+    n = O.shape[0]
+    if n <= _BLOCK:
+        return kernel(_Segments.from_rows(O, P))
+    out = np.empty(n)
+    for lo in range(0, n, _BLOCK):
+        hi = min(lo + _BLOCK, n)
+        out[lo:hi] = kernel(_Segments.from_rows(O[lo:hi], P[lo:hi]))
+    return out
+
+
+# --------------------------------------------------------------------------- design-level evaluation
+
+
+def kernels(pairs):
+    """``[(kernel, shift or None)]`` of ``(term, shift)`` pairs: the per-block work of a design.
+
+    A zero shift becomes None (the block's own segments are used, unshifted).
+    """
+    out = []
+    for term, shift in pairs:
+        shift = _vec(shift).reshape(3)
+        out.append((_KERNELS[term.type](term), shift if np.any(shift) else None))
+    return out
+
+
+def block_optical_depth(prepared, origins: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Sum of the prepared terms' optical depths over one block of (n, 3) segments.
+
+    L, u and live are computed once and shared by every term; a term with a
+    shift sees the segments moved by ``-shift``.
+    """
+    seg = _Segments.from_rows(origins, ends)
+    total = np.zeros(seg.n)
+    for kernel, shift in prepared:
+        total += kernel(seg if shift is None else seg.shifted(shift))
+    return total
+
+
+def design_optical_depth(pairs, origins: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """``sum over (term, shift) of term.optical_depth(origins - shift, ends - shift)``, by blocks."""
+    prepared = kernels(pairs)
+    n = origins.shape[0]
+    out = np.empty(n)
+    for lo in range(0, n, _BLOCK):
+        hi = min(lo + _BLOCK, n)
+        out[lo:hi] = block_optical_depth(prepared, origins[lo:hi], ends[lo:hi])
+    return out
+
+
+def design_density(pairs, points: np.ndarray) -> np.ndarray:
+    """``sum over (term, shift) of term.density(points - shift)``, by blocks of :data:`_BLOCK` points."""
+    pairs = [(term, None if not np.any(shift) else _vec(shift)) for term, shift in pairs]
+    n = points.shape[0]
+    out = np.empty(n)
+    for lo in range(0, n, _BLOCK):
+        x = points[lo:lo + _BLOCK]
+        total = np.zeros(x.shape[0])
+        for term, shift in pairs:
+            total += term.density(x if shift is None else x - shift)
+        out[lo:lo + _BLOCK] = total
+    return out
+
+
 # --------------------------------------------------------------------------- 1 / (c + d e(s))
+
+
+def _artanh_branch(dl, dn, ea, eb, ga, gb, c, d, r2):
+    r = np.sqrt(-r2)
+    w = r * dl / dn
+    # 1 - w without cancellation: den - r delta = (c + d e_near)(|g_far| + r/d)/(|g_near| + r/d)
+    right = gb > 0.0                               # the piece lies on the side s > s*
+    e_near = np.where(right, ea, eb)
+    g_near = np.where(right, ga, -gb)
+    g_far = np.where(right, gb, -ga)
+    k = r / d
+    one_minus_w = (c + d * e_near) * (g_far + k) / ((g_near + k) * dn)
+    art = np.where(w < 0.5, np.arctanh(np.minimum(w, 0.5)), 0.5 * (np.log1p(w) - np.log(one_minus_w)))
+    return art / r
 
 
 def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
@@ -121,60 +311,41 @@ def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
     a sum of non-negative terms unless the piece straddles s*, where the
     atan2 form is well conditioned anyway. All branches tend to ``delta / den``
     as r2 -> 0, so the transition is smooth, and a zero-length piece gives 0.
+
+    All arguments are (N,) arrays. A branch taken by every row (or most) is
+    computed on whole arrays, a rare one on its rows only.
     """
-    delta, ea, eb, ga, gb, r2 = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in (delta, ea, eb, ga, gb, r2)))
     den = np.where(gb <= 0.0, c + d * (eb - gb * delta), c + d * (ea + ga * delta))
     out = delta / den                                  # r2 == 0, and the limit of both others
+    n = out.shape[0]
     pos = r2 > 0.0
-    if pos.any():
+    npos = np.count_nonzero(pos)
+    if npos == n:
+        r = np.sqrt(r2)
+        with np.errstate(invalid="ignore"):            # r = inf (|x| ~ 1e154) on an empty piece
+            at = np.arctan2(r * delta, den)
+            at /= r
+        out = np.where(delta > 0.0, at, 0.0)
+        return out
+    if npos:
         r = np.sqrt(r2[pos])
         dl = delta[pos]
-        with np.errstate(invalid="ignore"):            # r = inf (|x| ~ 1e154) on an empty piece
+        with np.errstate(invalid="ignore"):
             out[pos] = np.where(dl > 0.0, np.arctan2(r * dl, den[pos]) / r, 0.0)
     neg = r2 < 0.0
-    if neg.any():
-        r = np.sqrt(-r2[neg])
-        dl, dn = delta[neg], den[neg]
-        w = r * dl / dn
-        # 1 - w without cancellation: den - r delta = (c + d e_near)(|g_far| + r/d)/(|g_near| + r/d)
-        right = gb[neg] > 0.0                          # the piece lies on the side s > s*
-        e_near = np.where(right, ea[neg], eb[neg])
-        g_near = np.where(right, ga[neg], -gb[neg])
-        g_far = np.where(right, gb[neg], -ga[neg])
-        k = r / d
-        with np.errstate(divide="ignore", invalid="ignore"):       # only empty pieces hit these
-            one_minus_w = (c + d * e_near) * (g_far + k) / ((g_near + k) * dn)
-            art = np.where(w < 0.5, np.arctanh(np.minimum(w, 0.5)), 0.5 * (np.log1p(w) - np.log(one_minus_w)))
-        out[neg] = art / r
+    nneg = np.count_nonzero(neg)
+    if nneg:
+        with np.errstate(divide="ignore", invalid="ignore"):       # only empty pieces (or other rows) hit these
+            if 4 * nneg >= n:
+                out = np.where(neg, _artanh_branch(delta, den, ea, eb, ga, gb, c, d, r2), out)
+            else:
+                out[neg] = _artanh_branch(delta[neg], den[neg], ea[neg], eb[neg], ga[neg], gb[neg], c, d, r2[neg])
     return out
 
 
-def _point_form(seg, rel, sa, sb, c, d):
-    """``integral over [sa, sb] of ds / (c + d |x(s) - centre|^2)``, ``rel = seg.relative(centre)``."""
-    u = seg.u
-    xa, xb = seg.at(rel, sa), seg.at(rel, sb)
-    ga, gb = _dot(xa, u), _dot(xb, u)
-    perp = xa - ga[:, None] * u
-    h2 = _dot(perp, perp)
-    return _inverse_quadratic(sb - sa, h2 + ga * ga, h2 + gb * gb, ga, gb, c, d, d * (c + d * h2))
-
-
-def _line_form(seg, rel, v, sa, sb, c, d):
-    """``integral over [sa, sb] of ds / (c + d dist^2(x(s), infinite line))``.
-
-    ``rel = seg.relative(line point)``, ``v`` the unit line direction. With
-    ``u_perp = u - (u.v) v``, ``alpha = |u_perp|^2`` -> 0 for a ray along the
-    line; nothing here divides by it.
-    """
-    u = seg.u
-    up = u - _dot(u, v)[:, None] * v
-    alpha = _dot(up, up)
-    wa, wb = seg.at(rel, sa), seg.at(rel, sb)
-    pa = wa - _dot(wa, v)[:, None] * v
-    pb = wb - _dot(wb, v)[:, None] * v
-    triple = _dot(wa, np.cross(u, v))                # = sqrt(alpha) * closest distance of the lines
-    return _inverse_quadratic(sb - sa, _dot(pa, pa), _dot(pb, pb), _dot(up, pa), _dot(up, pb),
-                              c, d, d * (alpha * c + d * triple * triple))
+def _point_piece(delta, ga, gb, h2, c, d):
+    """``integral over a piece of ds / (c + d |x(s) - centre|^2)``: g at its ends, h2 of the ray."""
+    return _inverse_quadratic(delta, h2 + ga * ga, h2 + gb * gb, ga, gb, c, d, d * (c + d * h2))
 
 
 # --------------------------------------------------------------------------- constant, cosine, height
@@ -184,9 +355,12 @@ def _density_constant(term, x):
     return np.full(np.shape(x)[0], float(term.weight))
 
 
-def _tau_constant(term, origins, ends):
-    seg = _Segments(origins, ends)
-    return seg.finish(term.weight, seg.L)
+def _kernel_constant(term):
+    w = float(term.weight)
+
+    def kernel(seg):
+        return seg.finish(w, seg.L)
+    return kernel
 
 
 def _cosine_phase(term, x):
@@ -202,38 +376,67 @@ def _density_cosine(term, x):
 def _sinc(x):
     """sin(x) / x, 1 at 0."""
     x = np.asarray(x, dtype=np.float64)
-    safe = np.where(x == 0.0, 1.0, x)
-    return np.where(x == 0.0, 1.0, np.sin(safe) / safe)
+    zero = x == 0.0
+    if not zero.any():
+        out = np.sin(x)
+        out /= x
+        return out
+    safe = np.where(zero, 1.0, x)
+    return np.where(zero, 1.0, np.sin(safe) / safe)
 
 
-def _tau_cosine(term, origins, ends):
+def _kernel_cosine(term):
     """Mid-point form ``L cos(k (a . M) + phase) sinc(k (a . u) L / 2)``, M = (O + P) / 2."""
-    seg = _Segments(origins, ends)
-    k = 2.0 * np.pi / float(term.wavelength)
-    b = _dot(seg.u, _vec(term.direction))
-    mid = 0.5 * (seg.O + seg.P)
-    tau = seg.L * np.cos(_cosine_phase(term, mid)) * _sinc(0.5 * k * b * seg.L)
-    return seg.finish(term.weight, tau)
+    w = float(term.weight)
+    lam = float(term.wavelength)
+    k = 2.0 * np.pi / lam
+    a = _vec(term.direction)
+    phase = float(term.phase)
+
+    def kernel(seg):
+        n = seg.n
+        b = _cdot(seg.u, a, n)
+        mid = [0.5 * (o + p) if a[j] != 0.0 else None for j, (o, p) in enumerate(zip(seg.O, seg.P))]
+        arg = k * np.fmod(_cdot(mid, a, n), lam)
+        arg += phase
+        tau = np.cos(arg)
+        tau *= seg.L
+        tau *= _sinc(0.5 * k * b * seg.L)
+        return seg.finish(w, tau)
+    return kernel
 
 
 def _density_height(term, x):
     return float(term.weight) * np.exp(-float(term.falloff) * (_vec(x)[:, 1] - float(term.base)))
 
 
-def _tau_height(term, origins, ends):
+def _kernel_height(term):
     """``L exp(max(a0, a1)) E(-|a1 - a0|)``, a = -falloff (y - base), E(x) = expm1(x) / x.
 
     Factoring out the larger end exponent keeps every intermediate finite
     (E(-|x|) is in (0, 1]); ``u_y -> 0`` and ``falloff = 0`` give E -> 1.
     """
-    seg = _Segments(origins, ends)
-    f, y0 = float(term.falloff), float(term.base)
-    a0 = -f * (seg.O[:, 1] - y0)
-    a1 = -f * (seg.P[:, 1] - y0)
-    x = np.abs(f * (seg.P[:, 1] - seg.O[:, 1]))
-    e = np.where(x == 0.0, 1.0, -np.expm1(-x) / np.where(x == 0.0, 1.0, x))
-    top = np.where(seg.live, np.maximum(a0, a1), 0.0)   # no overflow warning for L = 0
-    return seg.finish(term.weight, seg.L * np.exp(top) * e)
+    w, f, y0 = float(term.weight), float(term.falloff), float(term.base)
+
+    def kernel(seg):
+        oy, py = seg.O[1], seg.P[1]
+        a0 = -f * (oy - y0)
+        a1 = -f * (py - y0)
+        x = np.abs(f * (py - oy))
+        zero = x == 0.0
+        if zero.any():
+            e = np.where(zero, 1.0, -np.expm1(-x) / np.where(zero, 1.0, x))
+        else:
+            e = -np.expm1(-x)
+            e /= x
+        top = np.maximum(a0, a1)
+        if not seg.all_live:
+            top = np.where(seg.live, top, 0.0)          # no overflow warning for L = 0
+        tau = np.exp(top)
+        tau *= seg.L
+        tau *= e
+        return seg.finish(w, tau)
+    return kernel
 
 
 # --------------------------------------------------------------------------- gaussian
@@ -244,20 +447,40 @@ def _density_gaussian(term, x):
     return float(term.weight) * np.exp(-_dot(r, r) / (2.0 * float(term.sigma) ** 2))
 
 
+#: Beyond this |t| erfc underflows towards subnormals; one-sided pieces there use erfcx.
+_ERFC_SAFE = 25.0
+
+
 def _gauss_integral(ta, tb, hp):
     """``exp(-hp) * integral from ta to tb of exp(-t^2) dt`` for ta <= tb, stably.
 
-    Short intervals use the mid-point Taylor series (to delta^5); intervals on
-    one side of 0 use erfcx tails folded with the exponent (no erf
-    cancellation far from the centre); straddling ones use erf(tb) - erf(ta).
+    Short intervals use the mid-point Taylor series (to delta^5). Otherwise,
+    with E(t) = erfc(|t|) (no cancellation in either tail): intervals on one
+    side of 0 take ``erfc(a) - erfc(b)`` (a < b their distances from 0),
+    straddling ones ``(2 - erfc(|ta|)) - erfc(tb)`` (= erf(tb) - erf(ta)).
+    Far out on one side (a > 25, where erfc(a) < 1e-270) the exponent is
+    folded in through erfcx instead, so nothing underflows before it must.
     """
     delta = tb - ta
     m = 0.5 * (ta + tb)
-    out = np.empty_like(delta)
     short = delta * (1.0 + np.abs(m)) < 1e-2
-    right = ~short & (ta >= 0.0)
-    left = ~short & (tb <= 0.0)
-    mid = ~(short | right | left)
+    right = ta >= 0.0
+    left = tb <= 0.0
+    abs_a = np.abs(ta)
+    abs_b = np.abs(tb)
+    ea = special.erfc(abs_a)
+    eb = special.erfc(abs_b)
+    diff = np.where(right, ea - eb, np.where(left, eb - ea, (2.0 - ea) - eb))
+    out = np.exp(-hp)
+    out *= diff
+    out *= 0.5 * np.sqrt(np.pi)
+    far = ~short & (np.minimum(abs_a, abs_b) > _ERFC_SAFE) & (right | left)
+    if far.any():
+        half_sqrt_pi = 0.5 * np.sqrt(np.pi)
+        lo = np.where(right, abs_a, abs_b)[far]
+        hi = np.where(right, abs_b, abs_a)[far]
+        h = hp[far]
+        out[far] = half_sqrt_pi * (np.exp(-(h + lo * lo)) * special.erfcx(lo) - np.exp(-(h + hi * hi)) * special.erfcx(hi))
     if short.any():
         dl, mm = delta[short], m[short]
         # In products (delta m)^2 < 1e-4 and delta^2 < 1e-4, so nothing overflows
@@ -265,26 +488,25 @@ def _gauss_integral(ta, tb, hp):
         d2, dm2 = dl * dl, (dl * mm) ** 2
         series = 1.0 + (4.0 * dm2 - 2.0 * d2) / 24.0 + (16.0 * dm2 * dm2 - 48.0 * dm2 * d2 + 12.0 * d2 * d2) / 1920.0
         out[short] = dl * np.exp(-(hp[short] + mm * mm)) * series
-    half_sqrt_pi = 0.5 * np.sqrt(np.pi)
-    for sel, lo, hi in ((right, ta, tb), (left, -tb, -ta)):
-        if sel.any():
-            a, b, h = lo[sel], hi[sel], hp[sel]
-            out[sel] = half_sqrt_pi * (np.exp(-(h + a * a)) * special.erfcx(a) - np.exp(-(h + b * b)) * special.erfcx(b))
-    if mid.any():
-        out[mid] = half_sqrt_pi * np.exp(-hp[mid]) * (special.erf(tb[mid]) - special.erf(ta[mid]))
     return out
 
 
-def _tau_gaussian(term, origins, ends):
-    seg = _Segments(origins, ends)
+def _kernel_gaussian(term):
+    w = float(term.weight)
     sigma = float(term.sigma)
     scale = 1.0 / (sigma * np.sqrt(2.0))
-    q, qe = seg.relative(term.center)
-    g0, g1 = _dot(q, seg.u), _dot(qe, seg.u)          # g1 from P: exact near P on long segments
-    perp = q - g0[:, None] * seg.u
-    hp = _dot(perp, perp) * scale * scale
-    tau = (sigma * np.sqrt(2.0)) * _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, hp)
-    return seg.finish(term.weight, tau)
+    centre = _vec(term.center)
+
+    def kernel(seg):
+        n, u = seg.n, seg.u
+        q, qe = seg.relative(centre)
+        g0, g1 = _rdot(q, u, n), _rdot(qe, u, n)      # g1 from P: exact near P on long segments
+        perp = _perp(q, g0, u)
+        hp = _rdot(perp, perp, n) * scale * scale
+        tau = _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, hp)
+        tau *= sigma * np.sqrt(2.0)
+        return seg.finish(w, tau)
+    return kernel
 
 
 # --------------------------------------------------------------------------- potentials
@@ -295,10 +517,18 @@ def _density_point(term, x):
     return float(term.weight) / (float(term.c) + float(term.d) * _dot(r, r))
 
 
-def _tau_point(term, origins, ends):
-    seg = _Segments(origins, ends)
-    tau = _point_form(seg, seg.relative(term.center), np.zeros(len(seg)), seg.L, float(term.c), float(term.d))
-    return seg.finish(term.weight, tau)
+def _kernel_point(term):
+    w, c, d = float(term.weight), float(term.c), float(term.d)
+    centre = _vec(term.center)
+
+    def kernel(seg):
+        n, u = seg.n, seg.u
+        q, qe = seg.relative(centre)
+        g0, g1 = _rdot(q, u, n), _rdot(qe, u, n)
+        perp = _perp(q, g0, u)
+        tau = _point_piece(seg.L, g0, g1, _rdot(perp, perp, n), c, d)
+        return seg.finish(w, tau)
+    return kernel
 
 
 def _line_dist2(term, x):
@@ -315,39 +545,78 @@ def _density_line(term, x):
     return float(term.weight) / (float(term.c) + float(term.d) * _line_dist2(term, x))
 
 
-def _tau_line(term, origins, ends):
+def _kernel_line(term):
     """Infinite line: one line form. Finite line: split where t = (x - point) . v hits 0 and length.
 
     Along the ray t(s) = t0 + (u . v) s is monotone: the piece where t is out
     of [0, length] on the side first met uses that end's point form, then the
     line form, then the other end's point form (any piece may be empty).
+
+    Line form over ``[sa, sb]``: with ``p(s) = w(s) - (w(s) . v) v`` the offset
+    from the line, ``u_perp = u - (u.v) v`` (its rate, ``alpha = |u_perp|^2`` -> 0
+    for a ray along the line; nothing divides by it), ``e = |p|^2``,
+    ``e'/2 = u_perp . p``, and ``r2 = d (alpha c + d triple^2)`` with
+    ``triple = w . (u x v) = sqrt(alpha)`` times the distance of the lines.
+    ``p(s)`` is stepped from the nearer end of the segment.
     """
-    seg = _Segments(origins, ends)
-    c, d = float(term.c), float(term.d)
+    w_, c, d = float(term.weight), float(term.c), float(term.d)
     v = _vec(term.direction)
-    rel = seg.relative(term.point)
-    w = rel[0]
-    zero = np.zeros(len(seg))
-    if term.length is None:
-        return seg.finish(term.weight, _line_form(seg, rel, v, zero, seg.L, c, d))
-    length = float(term.length)
-    a = _dot(seg.u, v)
-    t0 = _dot(w, v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s_start = np.clip(-t0 / a, 0.0, seg.L)            # where t = 0
-        s_end = np.clip((length - t0) / a, 0.0, seg.L)     # where t = length
-    forward = a >= 0.0
-    lo = np.where(forward, s_start, s_end)
-    hi = np.where(forward, s_end, s_start)
-    flat = a == 0.0                                        # t = t0 along the whole segment
-    lo = np.where(flat, np.where(t0 < 0.0, seg.L, 0.0), lo)
-    hi = np.where(flat, np.where(t0 > length, 0.0, seg.L), hi)
-    first_end = np.where(forward[:, None], 0.0, length * v)   # the end met on [0, lo]
-    last_end = np.where(forward[:, None], length * v, 0.0)    # the end met on [hi, L]
-    tau = (_point_form(seg, (rel[0] - first_end, rel[1] - first_end), zero, lo, c, d)
-           + _line_form(seg, rel, v, lo, hi, c, d)
-           + _point_form(seg, (rel[0] - last_end, rel[1] - last_end), hi, seg.L, c, d))
-    return seg.finish(term.weight, tau)
+    axis = _unit_axis(v)
+    point = _vec(term.point)
+    length = None if term.length is None else float(term.length)
+    far_end = None if length is None else length * v
+
+    def kernel(seg):
+        n, u, L = seg.n, seg.u, seg.L
+        w0, w1 = seg.relative(point)
+        a = _cdot(u, v, n)                              # u . v
+        up = _reject(u, a, v, axis)
+        alpha = _rdot(up, up, n)
+        t0 = _cdot(w0, v, n)
+        p0 = _reject(w0, t0, v, axis)
+        triple = _rdot(w0, _cross_const(u, v), n)
+        r2 = d * (alpha * c + d * triple * triple)
+        p1 = _reject(w1, _cdot(w1, v, n), v, axis)
+        if length is None:
+            tau = _inverse_quadratic(L, _rdot(p0, p0, n), _rdot(p1, p1, n), _rdot(up, p0, n), _rdot(up, p1, n),
+                                     c, d, r2)
+            return seg.finish(w_, tau)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_start = np.clip(-t0 / a, 0.0, L)            # where t = 0
+            s_end = np.clip((length - t0) / a, 0.0, L)     # where t = length
+        forward = a >= 0.0
+        lo = np.where(forward, s_start, s_end)
+        hi = np.where(forward, s_end, s_start)
+        flat = a == 0.0                                    # t = t0 along the whole segment
+        if flat.any():
+            lo = np.where(flat, np.where(t0 < 0.0, L, 0.0), lo)
+            hi = np.where(flat, np.where(t0 > length, 0.0, L), hi)
+
+        # the line form on [lo, hi]
+        half = 0.5 * L
+
+        def offset_at(s):
+            near = s <= half
+            back = L - s
+            return [None if x0 is None else np.where(near, x0 + s * m, x1 - back * m)
+                    for x0, x1, m in zip(p0, p1, up)]
+        pa, pb = offset_at(lo), offset_at(hi)
+        tau = _inverse_quadratic(hi - lo, _rdot(pa, pa, n), _rdot(pb, pb, n), _rdot(up, pa, n), _rdot(up, pb, n),
+                                 c, d, r2)
+
+        # the ends: A = point (met first when forward), B = point + length v
+        def end_terms(x0, x1):
+            g0, g1 = _rdot(x0, u, n), _rdot(x1, u, n)
+            e0, e1 = _perp(x0, g0, u), _perp(x1, g1, u)
+            return g0, g1, _rdot(e0, e0, n), _rdot(e1, e1, n)
+        gA0, gA1, hA0, hA1 = end_terms(w0, w1)
+        gB0, gB1, hB0, hB1 = end_terms(_minus(w0, far_end), _minus(w1, far_end))
+        gF0, gF1, hF = np.where(forward, gA0, gB0), np.where(forward, gA1, gB1), np.where(forward, hA0, hB0)
+        gL0, gL1, hL = np.where(forward, gB0, gA0), np.where(forward, gB1, gA1), np.where(forward, hB1, hA1)
+        tau += _point_piece(lo, gF0, _g_at(gF0, gF1, L, lo), hF, c, d)        # [0, lo] around the first end
+        tau += _point_piece(L - hi, _g_at(gL0, gL1, L, hi), gL1, hL, c, d)    # [hi, L] around the last end
+        return seg.finish(w_, tau)
+    return kernel
 
 
 def _density_sphere(term, x):
@@ -356,7 +625,7 @@ def _density_sphere(term, x):
     return float(term.weight) / (float(term.c) + float(term.d) * excess)
 
 
-def _tau_sphere(term, origins, ends):
+def _kernel_sphere(term):
     """Inside the sphere ``l_in / c``; the two exterior pieces by :func:`_inverse_quadratic`.
 
     With g = s - s0 the exterior excess is e(g) = g^2 - (R^2 - h^2), written as
@@ -364,25 +633,35 @@ def _tau_sphere(term, origins, ends):
     exact 0 at the crossings), else (h^2 - R^2) + g^2 (split at the closest
     approach, no interior).
     """
-    seg = _Segments(origins, ends)
+    w = float(term.weight)
     c, d, rad2 = float(term.c), float(term.d), float(term.radius) ** 2
-    q, qe = seg.relative(term.center)
-    g0, g1 = _dot(q, seg.u), _dot(qe, seg.u)          # g1 from P: exact near P on long segments
-    g1 = np.maximum(g1, g0)
-    perp = q - g0[:, None] * seg.u
-    h2 = _dot(perp, perp)
-    crosses = h2 < rad2
-    xc = np.sqrt(np.where(crosses, rad2 - h2, 0.0))
+    centre = _vec(term.center)
 
-    def excess(g):
-        return np.maximum(np.where(crosses, (g - xc) * (g + xc), (h2 - rad2) + g * g), 0.0)
+    def kernel(seg):
+        n, u = seg.n, seg.u
+        q, qe = seg.relative(centre)
+        g0, g1 = _rdot(q, u, n), _rdot(qe, u, n)      # g1 from P: exact near P on long segments
+        g1 = np.maximum(g1, g0)
+        perp = _perp(q, g0, u)
+        h2 = _rdot(perp, perp, n)
+        crosses = h2 < rad2
+        gap = h2 - rad2
+        xc = np.sqrt(np.where(crosses, -gap, 0.0))
+        rest = np.where(crosses, 0.0, gap)             # excess = (g - xc)(g + xc) + rest
 
-    r2 = d * (c + d * (h2 - rad2))
-    tau = np.maximum(np.minimum(g1, xc) - np.maximum(g0, -xc), 0.0) / c    # interior
-    for ga, gb in ((g0, np.maximum(np.minimum(g1, -xc), g0)),                # side before the core
-                   (np.minimum(np.maximum(g0, xc), g1), g1)):                # side after it
-        tau = tau + _inverse_quadratic(gb - ga, excess(ga), excess(gb), ga, gb, c, d, r2)
-    return seg.finish(term.weight, tau)
+        def excess(g):
+            e = (g - xc) * (g + xc)
+            e += rest
+            return np.maximum(e, 0.0)
+
+        r2 = d * (c + d * gap)
+        neg_xc = -xc
+        tau = np.maximum(np.minimum(g1, xc) - np.maximum(g0, neg_xc), 0.0) / c    # interior
+        for ga, gb in ((g0, np.maximum(np.minimum(g1, neg_xc), g0)),              # side before the core
+                       (np.minimum(np.maximum(g0, xc), g1), g1)):                 # side after it
+            tau += _inverse_quadratic(gb - ga, excess(ga), excess(gb), ga, gb, c, d, r2)
+        return seg.finish(w, tau)
+    return kernel
 
 
 # --------------------------------------------------------------------------- polynomial
@@ -431,111 +710,300 @@ def _density_polynomial(term, x):
     return float(term.weight) * np.where(inside, vals, 0.0)
 
 
+def _horner(a: np.ndarray, r):
+    """Tensor polynomial ``sum a[j0, j1, ..] r[0]^j0 r[1]^j1 ..`` (power basis) at rows r.
+
+    Horner's rule axis by axis, the last axis innermost; exact zero
+    coefficients (and all-zero sub-polynomials) are skipped, not added.
+    Returns a new array.
+    """
+    x = r[0]
+    if a.ndim == 1:
+        if a.size == 1:
+            return np.full(x.shape, a[0])
+        out = a[-1] * x
+        for coef in a[-2:0:-1]:
+            if coef != 0.0:
+                out += coef
+            out *= x
+        if a[0] != 0.0:
+            out += a[0]
+        return out
+    out = _horner(a[-1], r[1:])
+    for i in range(a.shape[0] - 2, -1, -1):
+        out *= x
+        if a[i].any():
+            out += _horner(a[i], r[1:])
+    return out
+
+
+def _gl_sum(coeffs, wts, base, slope, arcs):
+    """``sum_g wts[g] B(base + arcs[g] slope)`` (rows base, slope; arcs[g] the node's arc length)."""
+    acc = None
+    for wg, s in zip(wts, arcs):
+        val = _horner(coeffs, [b + s * m for b, m in zip(base, slope)])
+        val *= wg
+        if acc is None:
+            acc = val
+        else:
+            acc += val
+    return acc
+
+
+@lru_cache(maxsize=None)
+def _merge_network(half: int) -> tuple[tuple[int, int], ...]:
+    """Batcher's odd-even merge: comparators sorting 2 * half values whose halves are sorted."""
+    def merge(lo, hi, r):
+        step = 2 * r
+        if step < hi - lo:
+            yield from merge(lo, hi, step)
+            yield from merge(lo + r, hi, step)
+            yield from ((i, i + r) for i in range(lo + r, hi - r, step))
+        else:
+            yield (lo, lo + r)
+    return tuple(merge(0, 2 * half - 1, 1))
+
+
+def _merge_sorted(a: list, b: list, pad, keep: int) -> list:
+    """First ``keep`` of the sorted union of two sorted lists of rows (padded with ``pad`` = L).
+
+    Every value is <= pad, so a comparator with ``pad`` on its high side is a
+    no-op and one with ``pad`` on its low side a swap: only real pairs are
+    compared (np.minimum / np.maximum, exact).
+    """
+    half = 1
+    while half < max(len(a), len(b)):
+        half *= 2
+    seq = list(a) + [pad] * (half - len(a)) + list(b) + [pad] * (half - len(b))
+    for i, j in _merge_network(half):
+        x, y = seq[i], seq[j]
+        if y is pad:
+            continue
+        if x is pad:
+            seq[i], seq[j] = y, pad
+            continue
+        seq[i], seq[j] = np.minimum(x, y), np.maximum(x, y)
+    return seq[:keep]
+
+
+#: Classes of the 2- and 3-axis tile walk: segments with at most this many
+#: crossings in all (and more than the previous bound) are cut densely with
+#: that many cuts; beyond the last, the general (flat) walk.
+_WALK_CLASSES = (0, 1, 2, 3, 5, 7, 15)
+
+
+def _kernel_polynomial(term):
+    geo = _PolyGeometry(term)
+    w = float(term.weight)
+    k = geo.k
+    axes = geo.axes
+    C, offset = geo.C, geo.offset
+    control = geo.control
+    coeffs = bernstein.to_power(control)
+    n_nodes = (sum(control.shape) - control.ndim) // 2 + 1
+    xi, wts = np.polynomial.legendre.leggauss(n_nodes)
+    xi, wts = 0.5 * (xi + 1.0), 0.5 * wts
+    centred = xi - 0.5
+    mean = float(control.mean())
+
+    def coordinates(seg):
+        n = seg.n
+        q0 = [(_cdot(seg.O, axes[j], n) - offset[j]) / C[j] for j in range(k)]
+        slope = [_cdot(seg.u, axes[j], n) / C[j] for j in range(k)]    # dq/ds
+        q1 = [q + seg.L * m for q, m in zip(q0, slope)]                  # consistent with slope
+        return q0, slope, q1
+
+    def box(seg):
+        L = seg.L
+        q0, slope, _ = coordinates(seg)
+        lo, hi = _box_interval(q0, slope, L)
+        delta = hi - lo
+        tau = _gl_sum(coeffs, wts, q0, slope, [lo + delta * x for x in xi])
+        tau *= delta
+        return seg.finish(w, tau)
+
+    def periodic_1d(seg):
+        """Whole periods counted: first partial tile + (whole tiles) * mean + last partial tile.
+
+        The partial tiles are integrated exactly (Gauss-Legendre) from their own
+        end of the segment, the whole tiles contribute their arc length times the
+        mean of the curve over a period (= mean of the control values).
+        """
+        L = seg.L
+        q0, slope, q1 = coordinates(seg)
+        b = slope[0]
+        k0, r0 = _wrap(q0[0])
+        k1, r1 = _wrap(q1[0])
+        crossed = k1 != k0
+        step = np.sign(b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_first = np.where(crossed, (step - r0) / b, L)           # leaves tile k0
+            s_last = np.where(crossed, L - (r1 + step) / b, L)        # enters tile k1
+        s_first = np.clip(s_first, 0.0, L)
+        s_last = np.clip(s_last, s_first, L)
+        first = _gl_sum(coeffs, wts, [r0], [b], [s_first * x for x in xi])
+        first *= s_first
+        last_len = L - s_last
+        last = _gl_sum(coeffs, wts, [r1], [b], [(s_last + last_len * x) - L for x in xi])
+        last *= last_len
+        first += last
+        first += (s_last - s_first) * mean
+        return seg.finish(w, first)
+
+    def periodic_nd(seg):
+        """Split each segment at every tile boundary of every axis; integrate each piece exactly.
+
+        A segment's crossings of axis j, in travel order, lie at the
+        boundaries ``q = 2 (k0 + m step) + step``; the sorted lists of all axes
+        are merged (a merging network on rows) into its cuts. Segments are
+        grouped by their number of crossings (:data:`_WALK_CLASSES`), each class
+        cut densely (missing cuts are L: empty pieces); more crossings than
+        the last class take the general walk. The tile of a piece is read at
+        its mid-point, and its Gauss-Legendre nodes are placed from there.
+        """
+        n, L = seg.n, seg.L
+        q0, slope, q1 = coordinates(seg)
+        k0 = [np.floor(0.5 * (q + 1.0)) for q in q0]
+        k1 = [np.floor(0.5 * (q + 1.0)) for q in q1]
+        counts = [np.abs(b - a) for a, b in zip(k0, k1)]
+        total = counts[0].copy()
+        for cnt in counts[1:]:
+            total += cnt
+        worst = int(total.max(initial=0))
+        if worst > MAX_TILE_CROSSINGS:
+            i = int(total.argmax())
+            raise ValueError(
+                f"polynomial term {_label(term)}: a segment of length {L[i]:.6g} crosses {worst} tile "
+                f"boundaries (half_width {tuple(float(c) for c in C)}), more than MAX_TILE_CROSSINGS = "
+                f"{MAX_TILE_CROSSINGS}; use a larger half_width, a shorter max_distance, or tiling 'none'")
+        tau = np.empty(n)
+        cls = np.searchsorted(np.asarray(_WALK_CLASSES, dtype=np.float64), total)   # first bound >= total
+        present = np.bincount(cls, minlength=len(_WALK_CLASSES) + 1)
+        rows_all = np.arange(n)
+        for ci, width in enumerate(_WALK_CLASSES + (None,)):
+            if not present[ci]:
+                continue
+            rows = rows_all if present[ci] == n else np.flatnonzero(cls == ci)
+            pick = (lambda x: x) if present[ci] == n else (lambda x: x[rows])
+            args = ([pick(x) for x in q0], [pick(x) for x in slope], [pick(x) for x in k0],
+                    [pick(x) for x in counts], pick(L))
+            if width is None:
+                tau[rows] = _walk_flat(control, *args, pick(total))
+            else:
+                tau[rows] = dense(width, *args)
+        return seg.finish(w, tau)
+
+    def dense(width, q0, slope, k0, counts, L):
+        m = L.shape[0]
+        lists = []
+        for j in range(k):
+            cap = min(width, int(counts[j].max(initial=0)))
+            if not cap:
+                continue
+            step = np.sign(slope[j])
+            base = 2.0 * k0[j] + step
+            col = []
+            with np.errstate(divide="ignore", invalid="ignore"):
+                for i in range(cap):
+                    s = np.clip((base + (2.0 * i) * step - q0[j]) / slope[j], 0.0, L)
+                    col.append(np.where(counts[j] > i, s, L))
+            lists.append(col)
+        cuts = lists[0] if lists else []
+        for other in lists[1:]:
+            cuts = _merge_sorted(cuts, other, L, width)
+        cuts = cuts[:width] + [L] * (width - len(cuts))
+        points = np.empty((width + 2, m))
+        points[0] = 0.0
+        for i, cut in enumerate(cuts):
+            points[i + 1] = cut
+        points[-1] = L
+        sa, sb = points[:-1], points[1:]
+        delta = sb - sa
+        mid = 0.5 * (sa + sb)
+        base = []
+        for j in range(k):
+            qm = q0[j] + mid * slope[j]
+            base.append(qm - 2.0 * np.floor(0.5 * (qm + 1.0)))
+        piece = _gl_sum(coeffs, wts, base, slope, [delta * x for x in centred])
+        piece *= delta
+        return piece.sum(axis=0) if width else piece[0]
+
+    if not geo.periodic:
+        return box
+    if k == 1:
+        return periodic_1d
+    return periodic_nd
+
+
+def _box_interval(q0, slope, length):
+    """Arc-length interval [lo, hi] (clipped to [0, L]) where every |q_j(s)| <= 1; hi >= lo."""
+    enter = leave = None
+    for q, m in zip(q0, slope):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e1 = (-1.0 - q) / m
+            e2 = (1.0 - q) / m
+        flat = m == 0.0
+        inside = np.abs(q) <= 1.0
+        a = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(e1, e2))
+        b = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(e1, e2))
+        enter = a if enter is None else np.maximum(enter, a)
+        leave = b if leave is None else np.minimum(leave, b)
+    lo = np.maximum(enter, 0.0)
+    hi = np.minimum(leave, length)
+    lo = np.minimum(lo, length)
+    return lo, np.maximum(hi, lo)
+
+
 def _integrate_pieces(control, slope, seg_id, sa, sb, anchor_s, anchor_r, n_segments):
     """Sum over pieces of ``integral over [sa, sb] of B(anchor_r + (s - anchor_s) slope) ds``.
 
     Each piece lies inside one tile, with local coordinates r (k,) at arc
     length ``anchor_s``; ``slope`` is dr/ds (per segment, (N, k)). Gauss-Legendre
     with ``sum(degrees) // 2 + 1`` nodes is exact for the polynomial integrand.
-    Returns the per-segment sums (n_segments,).
+    Returns the per-segment sums (n_segments,), each summed in piece order.
     """
     n_nodes = (sum(control.shape) - control.ndim) // 2 + 1
     xi, wts = np.polynomial.legendre.leggauss(n_nodes)
     xi, wts = 0.5 * (xi + 1.0), 0.5 * wts
-    out = np.zeros(n_segments)
-    batch = max(1, _POLY_BATCH_POINTS // n_nodes)
-    for start in range(0, seg_id.size, batch):
-        sl = slice(start, start + batch)
-        i, a, b = seg_id[sl], sa[sl], sb[sl]
-        s = a[:, None] + (b - a)[:, None] * xi                                  # (P, G)
-        r = anchor_r[sl][:, None, :] + (s - anchor_s[sl][:, None])[:, :, None] * slope[i][:, None, :]
-        vals = bernstein.evaluate_tensor(control, r)                            # (P, G)
-        out += np.bincount(i, weights=(b - a) * (vals @ wts), minlength=n_segments)
-    return out
+    s = sa[:, None] + (sb - sa)[:, None] * xi                                   # (P, G)
+    r = anchor_r[:, None, :] + (s - anchor_s[:, None])[:, :, None] * slope[seg_id][:, None, :]
+    vals = bernstein.evaluate_tensor(control, r)                                # (P, G)
+    return np.bincount(seg_id, weights=(sb - sa) * (vals @ wts), minlength=n_segments)
 
 
-def _box_interval(q0, slope, length):
-    """Arc-length interval [lo, hi] (clipped to [0, L]) where every |q_j(s)| <= 1; hi >= lo."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        e1 = (-1.0 - q0) / slope
-        e2 = (1.0 - q0) / slope
-    flat = slope == 0.0
-    inside = np.abs(q0) <= 1.0
-    enter = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(e1, e2))
-    leave = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(e1, e2))
-    lo = np.maximum(enter.max(axis=1), 0.0)
-    hi = np.minimum(leave.min(axis=1), length)
-    lo = np.minimum(lo, length)
-    return lo, np.maximum(hi, lo)
-
-
-def _tau_polynomial(term, origins, ends):
-    seg = _Segments(origins, ends)
-    geo = _PolyGeometry(term)
-    n = len(seg)
-    q0 = geo.q(seg.O)                         # (N, k)
-    slope = (seg.u @ geo.axes.T) / geo.C      # dq/ds
-    q1 = q0 + seg.L[:, None] * slope          # consistent with slope (slope 0 -> same tile)
-    ids = np.arange(n)
-    if not geo.periodic:
-        lo, hi = _box_interval(q0, slope, seg.L)
-        tau = _integrate_pieces(geo.control, slope, ids, lo, hi, np.zeros(n), q0, n)
-    elif geo.k == 1:
-        tau = _tau_polynomial_1d_periodic(geo, slope, q0, q1, seg.L)
-    else:
-        tau = _tau_polynomial_nd_periodic(term, geo, slope, q0, q1, seg.L)
-    return seg.finish(term.weight, tau)
-
-
-def _tau_polynomial_1d_periodic(geo, slope, q0, q1, length):
-    """Whole periods counted: first partial tile + (whole tiles) * mean + last partial tile.
-
-    The partial tiles are integrated exactly (Gauss-Legendre) from their own
-    end of the segment, the whole tiles contribute their arc length times the
-    mean of the curve over a period (= mean of the control values).
-    """
-    n = length.size
-    ids = np.arange(n)
-    b = slope[:, 0]
-    k0, r0 = _wrap(q0[:, 0])
-    k1, r1 = _wrap(q1[:, 0])
-    crossed = k1 != k0
-    step = np.sign(b)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s_first = np.where(crossed, (step - r0) / b, length)           # leaves tile k0
-        s_last = np.where(crossed, length - (r1 + step) / b, length)   # enters tile k1
-    s_first = np.clip(s_first, 0.0, length)
-    s_last = np.clip(s_last, s_first, length)
-    zero = np.zeros(n)
-    pieces = (np.concatenate([ids, ids]),
-              np.concatenate([zero, s_last]), np.concatenate([s_first, length]),
-              np.concatenate([zero, length]), np.concatenate([r0, r1])[:, None])
-    sid, sa, sb, anchor_s, anchor_r = pieces
-    tau = _integrate_pieces(geo.control, slope, sid, sa, sb, anchor_s, anchor_r, n)
-    return tau + (s_last - s_first) * float(geo.control.mean())
-
-
-def _tau_polynomial_nd_periodic(term, geo, slope, q0, q1, length):
-    """Split each segment at every tile boundary of every axis; integrate each piece exactly.
+def _walk_flat(control, q0, slope, k0, counts, length, per_segment):
+    """The general tile walk for segments with many crossings (rows of q0, slope, k0, counts).
 
     The crossings of all segments are gathered in one flat array (one block per
     segment), segments are grouped by their number of crossings M and each
     group is sorted row-wise as an (n, M) array (widths above 16 are padded to
     a power of two with copies of L, which give empty pieces). The tile of a
-    piece is read at its mid-point. Cost is O(total crossings).
+    piece is read at its mid-point. Segments are taken in batches of whole
+    segments (memory bound), so a segment's sum never depends on the others.
     """
+    q0 = np.stack(q0, axis=1)
+    slope = np.stack(slope, axis=1)
+    counts = np.stack(counts, axis=1).astype(np.int64)
+    k1 = np.stack(k0, axis=1) + np.sign(slope) * counts
+    k0 = np.stack(k0, axis=1)
+    per_segment = per_segment.astype(np.int64)
+    n = q0.shape[0]
+    out = np.empty(n)
+    n_nodes = (sum(control.shape) - control.ndim) // 2 + 1
+    budget = max(1, _POLY_BATCH_POINTS // n_nodes)
+    ends = np.cumsum(per_segment + 1)
+    start = 0
+    while start < n:
+        stop = max(start + 1, int(np.searchsorted(ends, ends[start] - per_segment[start] - 1 + budget, side="right")))
+        sl = slice(start, min(stop, n))
+        out[sl] = _walk_flat_batch(control, q0[sl], slope[sl], k0[sl], k1[sl], counts[sl], length[sl],
+                                   per_segment[sl])
+        start = sl.stop
+    return out
+
+
+def _walk_flat_batch(control, q0, slope, k0, k1, counts, length, per_segment):
     n, k = q0.shape
-    k0 = np.floor(0.5 * (q0 + 1.0))
-    k1 = np.floor(0.5 * (q1 + 1.0))
-    counts = np.abs(k1 - k0).astype(np.int64)                 # (N, k)
-    per_segment = counts.sum(axis=1)
-    worst = int(per_segment.max(initial=0))
-    if worst > MAX_TILE_CROSSINGS:
-        i = int(per_segment.argmax())
-        raise ValueError(
-            f"polynomial term {_label(term)}: a segment of length {length[i]:.6g} crosses {worst} tile "
-            f"boundaries (half_width {tuple(float(c) for c in geo.C)}), more than MAX_TILE_CROSSINGS = "
-            f"{MAX_TILE_CROSSINGS}; use a larger half_width, a shorter max_distance, or tiling 'none'")
     flat = counts.ravel()
     total = int(flat.sum())
     owner = np.repeat(np.arange(n * k), flat)                  # (segment, axis) of each crossing
@@ -566,7 +1034,7 @@ def _tau_polynomial_nd_periodic(term, geo, slope, q0, q1, length):
     sid, sa, sb = sid[keep], sa[keep], sb[keep]
     tile = np.floor(0.5 * (q0[sid] + (0.5 * (sa + sb))[:, None] * slope[sid] + 1.0))
     anchor_r = q0[sid] - 2.0 * tile
-    return _integrate_pieces(geo.control, slope, sid, sa, sb, np.zeros(sid.size), anchor_r, n)
+    return _integrate_pieces(control, slope, sid, sa, sb, np.zeros(sid.size), anchor_r, n)
 
 
 # --------------------------------------------------------------------------- tables
@@ -582,13 +1050,29 @@ DENSITY: dict[str, Callable[..., np.ndarray]] = {
     "gaussian": _density_gaussian,
 }
 
-OPTICAL_DEPTH: dict[str, Callable[..., np.ndarray]] = {
-    "constant": _tau_constant,
-    "cosine": _tau_cosine,
-    "polynomial": _tau_polynomial,
-    "point": _tau_point,
-    "line": _tau_line,
-    "sphere": _tau_sphere,
-    "height": _tau_height,
-    "gaussian": _tau_gaussian,
+#: Per-term kernel makers: ``_KERNELS[type](term)`` -> ``kernel(seg: _Segments) -> tau (n,)``,
+#: weight included, exactly 0 on zero-length segments.
+_KERNELS: dict[str, Callable] = {
+    "constant": _kernel_constant,
+    "cosine": _kernel_cosine,
+    "polynomial": _kernel_polynomial,
+    "point": _kernel_point,
+    "line": _kernel_line,
+    "sphere": _kernel_sphere,
+    "height": _kernel_height,
+    "gaussian": _kernel_gaussian,
 }
+
+
+def _optical_depth_function(kind: str):
+    make = _KERNELS[kind]
+
+    def optical_depth(term, origins, ends):
+        O, P = _check_segments(origins, ends)
+        return _run_blocks(make(term), O, P)
+    optical_depth.__name__ = f"_tau_{kind}"
+    optical_depth.__doc__ = make.__doc__
+    return optical_depth
+
+
+OPTICAL_DEPTH: dict[str, Callable[..., np.ndarray]] = {kind: _optical_depth_function(kind) for kind in _KERNELS}
