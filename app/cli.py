@@ -32,6 +32,20 @@ def _cmd_edit(args) -> int:
 
 
 def run_editor(design=None, scene=None, argv=None) -> int:
+    """``fogdesign edit``: the editor window (see :func:`start_editor`), then Qt's event loop."""
+    from PySide6.QtWidgets import QApplication
+
+    start_editor(design, scene, argv)
+    return QApplication.instance().exec()
+
+
+def start_editor(design=None, scene=None, argv=None):
+    """Everything ``fogdesign edit`` does before the event loop; returns the main window.
+
+    Makes the QApplication if there is none, opens ``scene`` and ``design``, shows the
+    window, then offers the newest crashed session's autosave (a recovery file whose
+    editor process is gone) and removes the orphaned recovery files.
+    """
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication, QMessageBox
 
@@ -59,7 +73,7 @@ def run_editor(design=None, scene=None, argv=None) -> int:
             window.recover(session)
     for session in orphaned_sessions():
         session.unlink(missing_ok=True)
-    return app.exec()
+    return window
 
 
 def _cmd_bench(args) -> int:

@@ -1,0 +1,110 @@
+"""The recovery prompt at startup, end to end, through the code path of ``fogdesign edit``.
+
+A crashed editor is simulated by what it leaves behind: its autosave, written by the
+real Autosaver, under the name of a process that has exited. ``cli.start_editor`` is
+everything ``fogdesign edit`` does before Qt's event loop; the prompt is answered by
+a monkeypatched QMessageBox.question.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from PySide6.QtWidgets import QMessageBox
+
+import fogcore
+
+from app import cli, recovery
+from app.document import Document
+
+
+def _dead_pid() -> int:
+    """The pid of a process that has exited (so no editor owns a session file of that name)."""
+    proc = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True, check=True)
+    pid = int(proc.stdout)
+    assert not recovery._alive(pid)
+    return pid
+
+
+@pytest.fixture
+def crashed_session(tmp_path, monkeypatch, sample_path):
+    """(session file, the unsaved design in it): an edit of sample_path that was autosaved, then a crash."""
+    monkeypatch.setenv("FOGDESIGN_RECOVERY_DIR", str(tmp_path / "recovery"))
+    doc = Document()
+    doc.load_file(sample_path)
+    doc.edit_term(0, weight=0.0125)
+    doc.set_fields("Rename design", name="recovered mist")
+    saver = recovery.Autosaver(doc)
+    saver.write()
+    assert saver.path.exists()
+    session = saver.path.with_name(f"session-{_dead_pid()}.json")
+    os.replace(saver.path, session)
+    doc.undo_stack.setClean()
+    return session, doc.design
+
+
+class Prompt:
+    def __init__(self, monkeypatch, answer):
+        self.asked = []
+        self.answer = answer
+        monkeypatch.setattr(QMessageBox, "question", staticmethod(self._question))
+        monkeypatch.setattr(sys, "excepthook", sys.excepthook)  # start_editor installs its own
+
+    def _question(self, parent, title, text, *args, **kwargs):
+        self.asked.append((parent, title))
+        return self.answer
+
+
+def test_startup_recovers_a_crashed_session_and_undo_gives_the_file_back(qtbot, monkeypatch, sample_path,
+                                                                         crashed_session):
+    session, unsaved = crashed_session
+    assert recovery.orphaned_sessions() == [session]
+    prompt = Prompt(monkeypatch, QMessageBox.Yes)
+    window = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(window)
+    assert [title for _parent, title in prompt.asked] == ["Recover unsaved work?"]
+    assert prompt.asked[0][0] is window and window.isVisible()
+    doc = window.document
+    # the recovered design is what the window shows
+    assert doc.design == unsaved
+    assert doc.path == str(sample_path.resolve())
+    assert window.isWindowModified() and window.windowTitle().startswith("valley.json")
+    assert window.global_panel.name.text() == "recovered mist"
+    assert window.term_list.list.count() == len(unsaved.terms)
+    doc.select(0)
+    assert window.inspector.common.weight.value() == pytest.approx(0.0125)
+    assert not session.exists() and recovery.orphaned_sessions() == []
+    # one undo step back to the file's contents
+    assert doc.undo_stack.count() == 1
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == fogcore.dumps(fogcore.load(sample_path))
+    assert not window.isWindowModified()
+    assert window.global_panel.name.text() == "valley mist"
+    doc.undo_stack.setClean()
+
+
+def test_declining_the_prompt_keeps_the_file_and_discards_the_session(qtbot, monkeypatch, sample_path,
+                                                                      crashed_session):
+    session, _unsaved = crashed_session
+    prompt = Prompt(monkeypatch, QMessageBox.No)
+    window = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(window)
+    assert len(prompt.asked) == 1
+    assert window.document.design == fogcore.load(sample_path)
+    assert not window.isWindowModified() and not window.document.undo_stack.canUndo()
+    assert not session.exists()
+
+
+def test_no_prompt_without_a_crashed_session(qtbot, monkeypatch, tmp_path, sample_path):
+    monkeypatch.setenv("FOGDESIGN_RECOVERY_DIR", str(tmp_path / "recovery"))
+    live = tmp_path / "recovery" / f"session-{os.getppid()}.json"  # a running process: not a crash
+    live.parent.mkdir()
+    live.write_text("{}")
+    prompt = Prompt(monkeypatch, QMessageBox.Yes)
+    window = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(window)
+    assert prompt.asked == [] and live.exists()
+    assert window.document.design == fogcore.load(sample_path)
