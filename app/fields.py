@@ -13,7 +13,7 @@ import math
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QPushButton, QSlider,
-                               QWidget)
+                               QVBoxLayout, QWidget)
 
 SLIDER_STEPS = 1000
 
@@ -170,6 +170,28 @@ class ColorButton(QPushButton):
             if color != self._color:
                 self.set_value(color)
                 self.edited.emit(color, True)
+
+
+class DocumentPanel(QWidget):
+    """Base of the dock panels: the document they edit and a vertical layout with the panels' margins."""
+
+    def __init__(self, document, parent=None):
+        super().__init__(parent)
+        self.document = document
+        self.box = QVBoxLayout(self)
+        self.box.setContentsMargins(4, 4, 4, 4)
+
+
+def show_optional(field, value, check=None) -> None:
+    """Show an optional number (None: off): ``check`` ticked when it is set (without a signal),
+    ``field`` enabled then and showing it (left as it was while off, to come back when ticked)."""
+    if check is not None and check.isChecked() != (value is not None):
+        check.blockSignals(True)
+        check.setChecked(value is not None)
+        check.blockSignals(False)
+    field.setEnabled(value is not None)
+    if value is not None:
+        field.set_value(value)
 
 
 def _set_spin(spin, value: float) -> None:

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit, QVBoxLayout,
-                               QWidget)
+from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit
 
 from fogcore import Inscattering
 
-from .fields import ColorButton, NumberField, Vec3Field, set_text
+from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text, show_optional
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
@@ -17,12 +16,10 @@ METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
            ("pixel (exact per pixel)", "pixel"), ("vertex (per vertex, interpolated)", "vertex")]
 
 
-class GlobalPanel(QWidget):
+class GlobalPanel(DocumentPanel):
     def __init__(self, document, parent=None):
-        super().__init__(parent)
-        self.document = document
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(4, 4, 4, 4)
+        super().__init__(document, parent)
+        layout = self.box
 
         fog = QGroupBox("Fog")
         form = QFormLayout(fog)
@@ -109,12 +106,7 @@ class GlobalPanel(QWidget):
             set_text(self.name, design.name)
         self.fog_color.set_value(design.fog_color)
         self.max_distance.set_value(design.max_distance)
-        self.has_sky.blockSignals(True)
-        self.has_sky.setChecked(design.sky_distance is not None)
-        self.has_sky.blockSignals(False)
-        self.sky_distance.setEnabled(design.sky_distance is not None)
-        if design.sky_distance is not None:
-            self.sky_distance.set_value(design.sky_distance)
+        show_optional(self.sky_distance, design.sky_distance, self.has_sky)
         self.start_distance.set_value(design.start_distance)
         self.max_opacity.set_value(design.max_opacity)
         self.wind.set_value(design.wind.velocity)

@@ -12,7 +12,7 @@ from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineE
                                QStackedWidget, QVBoxLayout, QWidget)
 
 from .document import term_label
-from .fields import NumberField, Vec3Field, set_text, set_title
+from .fields import DocumentPanel, NumberField, Vec3Field, set_text, set_title, show_optional
 from .terminfo import VISIBILITY, half_radius, visibility_text
 
 
@@ -144,22 +144,14 @@ class PotentialEditor(TermEditor):
         if self.kind == "line":
             self.position.set_value(term.point)
             self.direction.set_value(term.direction)
-            self.finite.blockSignals(True)
-            self.finite.setChecked(term.length is not None)
-            self.finite.blockSignals(False)
-            self.length.setEnabled(term.length is not None)
-            if term.length is not None:
-                self.length.set_value(term.length)
+            show_optional(self.length, term.length, self.finite)
         else:
             self.position.set_value(term.center)
         if self.kind == "sphere":
             self.radius.set_value(term.radius)
         self.c.set_value(term.c)
         self.d.set_value(term.d)
-        r = half_radius(term)
-        self.r_half.setEnabled(r is not None)
-        if r is not None:
-            self.r_half.set_value(r)
+        show_optional(self.r_half, half_radius(term))
         set_text(self.peak, f"K = {term.weight / term.c:.4g} /m at the centre ({visibility_text(term.weight / term.c)})")
 
     def _on_finite(self, on):
@@ -232,15 +224,13 @@ class CommonEditor(QGroupBox):
             self._commit("weight", final, weight=VISIBILITY / v)
 
 
-class InspectorPanel(QWidget):
+class InspectorPanel(DocumentPanel):
     def __init__(self, document, parent=None):
-        super().__init__(parent)
+        super().__init__(document, parent)
         from .cosine_editor import CosineEditor
         from .poly_editor import PolynomialEditor
 
-        self.document = document
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(4, 4, 4, 4)
+        layout = self.box
         self.empty = QLabel("No term selected. Add one with the Add button of the term list.")
         self.empty.setWordWrap(True)
         layout.addWidget(self.empty)

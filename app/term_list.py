@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import (QHBoxLayout, QListWidget, QListWidgetItem, QMenu, QToolButton, QVBoxLayout,
-                               QWidget)
+from PySide6.QtWidgets import QHBoxLayout, QListWidget, QListWidgetItem, QMenu, QToolButton
 
 from fogcore import TERM_TYPES
 
 from .document import term_label
+from .fields import DocumentPanel
 from .term_defaults import new_term
 
 TYPE_HELP = {
@@ -23,12 +23,10 @@ TYPE_HELP = {
 }
 
 
-class TermListPanel(QWidget):
+class TermListPanel(DocumentPanel):
     def __init__(self, document, parent=None):
-        super().__init__(parent)
-        self.document = document
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(4, 4, 4, 4)
+        super().__init__(document, parent)
+        layout = self.box
         self.list = QListWidget()
         self.list.setEditTriggers(QListWidget.DoubleClicked | QListWidget.EditKeyPressed)
         self.list.currentRowChanged.connect(self._on_row_change)
