@@ -40,6 +40,15 @@ def pytest_configure(config):
     from app.viewport import default_format
 
     QSurfaceFormat.setDefaultFormat(default_format())
+    config.addinivalue_line("markers", "needs_renderer: skipped when fogcore.render or the bundled scene is missing")
+
+
+def pytest_collection_modifyitems(config, items):
+    reason = have_renderer()
+    if reason:
+        for item in items:
+            if item.get_closest_marker("needs_renderer"):
+                item.add_marker(pytest.mark.skip(reason=reason))
 
 
 @pytest.fixture
@@ -79,12 +88,18 @@ def have_renderer() -> str:
     try:
         import fogcore.render  # noqa: F401
         import fogcore.scene  # noqa: F401
-        import fogcore.glsl  # noqa: F401
+        from fogcore.glsl import FogShader  # noqa: F401
     except Exception as error:  # noqa: BLE001
         return f"renderer not available: {type(error).__name__}: {error}"
     if not (SCENES / "countryside.json").exists():
         return "scenes/countryside.json is missing"
     return ""
+
+
+@pytest.fixture
+def no_renderer() -> str:
+    """'' when the viewport can render the bundled scene, else why not."""
+    return have_renderer()
 
 
 @pytest.fixture(autouse=True)

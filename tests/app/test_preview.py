@@ -17,18 +17,7 @@ from app.preview import IDLE_MS, preview_settings, preview_size
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
-def _no_renderer() -> str:
-    try:
-        import fogcore.glsl  # noqa: F401
-        import fogcore.render  # noqa: F401
-        import fogcore.scene  # noqa: F401
-    except Exception as error:  # noqa: BLE001
-        return f"renderer not available: {type(error).__name__}: {error}"
-    return "" if (SCENES / "countryside.json").exists() else "scenes/countryside.json is missing"
-
-
-NO_RENDERER = _no_renderer()
-needs_renderer = pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+needs_renderer = pytest.mark.needs_renderer
 
 
 class Frames:

@@ -10,23 +10,6 @@ from PySide6.QtCore import QPoint, Qt
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
-def have_renderer() -> str:
-    """'' when fogcore.render, its shaders and the bundled scene are there, else why not."""
-    try:
-        import fogcore.glsl  # noqa: F401
-        import fogcore.render  # noqa: F401
-        import fogcore.scene  # noqa: F401
-        from fogcore.glsl import FogShader  # noqa: F401
-    except Exception as error:  # noqa: BLE001
-        return f"renderer not available yet: {type(error).__name__}: {error}"
-    if not (SCENES / "countryside.json").exists():
-        return "scenes/countryside.json is missing"
-    return ""
-
-
-NO_RENDERER = have_renderer()
-
-
 def _image(viewport) -> np.ndarray:
     img = viewport.grabFramebuffer().convertToFormat(viewport.grabFramebuffer().format().Format_RGB888)
     w, h = img.width(), img.height()
@@ -64,9 +47,9 @@ def test_viewport_draws_and_moves_a_gizmo_by_dragging(qtbot, window):
     assert doc.design.terms[4].center == (10.0, 2.0, -5.0)
 
 
-def test_place_a_point_by_clicking(qtbot, window):
+def test_place_a_point_by_clicking(qtbot, window, no_renderer):
     """With a scene and the renderer, the click lands on the terrain (r.pick); without, on y = 0."""
-    if not NO_RENDERER:
+    if not no_renderer:
         window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
     doc = window.document
@@ -80,7 +63,7 @@ def test_place_a_point_by_clicking(qtbot, window):
     assert not np.allclose(center, (10, 2, -5))
     expected = vp.pick(click.x(), click.y())
     assert np.allclose(center, expected, atol=1e-2)
-    if not NO_RENDERER:
+    if not no_renderer:
         assert vp.renderer is not None and not vp.renderer_error
     else:
         assert abs(center[1]) < 1e-3
@@ -101,7 +84,7 @@ def test_camera_fly_and_frame(qtbot, window):
     assert np.isfinite(vp.camera.eye).all()
 
 
-@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+@pytest.mark.needs_renderer
 def test_frame_changes_when_a_slider_moves(qtbot, window):
     window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
@@ -119,7 +102,7 @@ def test_frame_changes_when_a_slider_moves(qtbot, window):
     assert np.abs(after - before).mean() > 1.0
 
 
-@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+@pytest.mark.needs_renderer
 @pytest.mark.parametrize("view", ["transmittance", "optical_depth", "density_slice", "scene"])
 def test_diagnostic_views_render(qtbot, window, view):
     window.open_scene(SCENES / "countryside.json")
@@ -133,7 +116,7 @@ def test_diagnostic_views_render(qtbot, window, view):
     assert np.abs(_image(vp) - final).mean() > 0.5
 
 
-@pytest.mark.skipif(bool(NO_RENDERER), reason=NO_RENDERER or "x")
+@pytest.mark.needs_renderer
 def test_number_keys_go_to_the_scene_cameras(qtbot, window):
     window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
