@@ -92,7 +92,7 @@ GPU_MAX_TILE_STEPS = 64
 GPU_MAX_MARCH_STEPS = 1024
 
 #: Bumped whenever a template changes what the generated code means (part of the structure key).
-TEMPLATE_VERSION = 1
+TEMPLATE_VERSION = 2
 
 #: Families of non-polynomial terms, in the fixed order of the generated sum; ``segment`` is a
 #: ``line`` with a ``length``. Constants are summed into one uniform and generate no code.
@@ -468,7 +468,7 @@ def _advance_code(comps: str) -> str:
     """GLSL statements stepping over the nearest tile edge (ties: first axis first)."""
     def step(c: str) -> str:
         return (f"boundary.{c} += 2.0 * dir.{c}; "
-                f"s_next.{c} = (boundary.{c} - q0.{c}) / slope.{c};")
+                f"s_next.{c} = (boundary.{c} - q0.{c}) * inv_slope.{c};")
     pad = " " * 8
     if len(comps) == 2:
         return (f"{pad}if (s_next.x <= s_next.y) {{ {step('x')} }}\n"
@@ -517,7 +517,7 @@ def _pack(family: str, term, shift: np.ndarray, origin: np.ndarray) -> np.ndarra
         return np.array([[*(_v(term.center) + shift - origin), w], [float(term.c), float(term.d), 0.0, 0.0]])
     if family == "sphere":
         return np.array([[*(_v(term.center) + shift - origin), w],
-                         [float(term.c), float(term.d), float(term.radius) ** 2, 0.0]])
+                         [float(term.c), float(term.d), float(term.radius) ** 2, 1.0 / float(term.c)]])
     if family in ("line", "segment"):
         length = float(term.length) if term.length is not None else 0.0
         return np.array([[*(_v(term.point) + shift - origin), w], [*_v(term.direction), float(term.c)],

@@ -25,8 +25,9 @@ float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     float r1 = q1 - 2.0 * k1;
     bool crossed = k1 != k0;
     float dir = sign(b);
-    float s_first = crossed ? clamp((dir - r0) / b, 0.0, L) : L;          // leaves tile k0
-    float s_last = crossed ? clamp(L - (r1 + dir) / b, s_first, L) : L;   // enters tile k1
+    float inv_b = 1.0 / (crossed ? b : 1.0);                              // (b != 0 when crossed)
+    float s_first = crossed ? clamp((dir - r0) * inv_b, 0.0, L) : L;      // leaves tile k0
+    float s_last = crossed ? clamp(L - (r1 + dir) * inv_b, s_first, L) : L;   // enters tile k1
     return s_first * fog_poly{{id}}_mean(r0, r0 + s_first * b)
          + (L - s_last) * fog_poly{{id}}_mean(r1 - (L - s_last) * b, r1)
          + (s_last - s_first) * fog_poly[{{h}} + 1].x;

@@ -9,7 +9,8 @@ float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     {{bvec}} moving = notEqual(slope, {{vec}}(0.0));
     {{vec}} dir = sign(slope);
     {{vec}} boundary = 2.0 * floor(0.5 * (q0 + 1.0)) + dir;     // next tile edge along each axis
-    {{vec}} s_next = mix({{vec}}(FOG_BIG), (boundary - q0) / slope, moving);
+    {{vec}} inv_slope = 1.0 / mix({{vec}}(1.0), slope, moving);       // one division per axis, not per step
+    {{vec}} s_next = mix({{vec}}(FOG_BIG), (boundary - q0) * inv_slope, moving);
     float s = 0.0;
     float tau = 0.0;
     for (int crossing = 0; crossing <= FOG_MAX_TILE_STEPS; ++crossing) {

@@ -1,5 +1,5 @@
 // ---- sphere: rho = w / (c + d max(0, |x - centre|^2 - R^2)) ----
-// fog_sphere[2i] = (centre', w), fog_sphere[2i + 1] = (c, d, R^2, 0)
+// fog_sphere[2i] = (centre', w), fog_sphere[2i + 1] = (c, d, R^2, 1 / c)
 uniform vec4 fog_sphere[{{vec4_count}}];
 
 // exterior excess e(g) = g^2 - (R^2 - h^2), written (g - xc)(g + xc) when the ray crosses the sphere
@@ -24,8 +24,9 @@ float fog_tau_sphere(int i, vec3 o, vec3 p, vec3 u, float L) {
     float xc = sqrt(crosses ? rad2 - h2 : 0.0);
     float r2 = d * (c + d * (h2 - rad2));
     float r = sqrt(abs(r2));
+    float inv_r = 1.0 / r;                  // (r = 0: only the r2 = 0 branch below is kept)
     float k = r / d;
-    float interior = max(min(g1, xc) - max(g0, -xc), 0.0) / c;
+    float interior = max(min(g1, xc) - max(g0, -xc), 0.0) * B.w;
     // piece 1: side before the core, [g0, b1]; piece 2: side after it, [a2, g1]
     float b1 = max(min(g1, -xc), g0);
     float a2 = min(max(g0, xc), g1);
@@ -36,24 +37,29 @@ float fog_tau_sphere(int i, vec3 o, vec3 p, vec3 u, float L) {
     float delta1 = b1 - g0, delta2 = g1 - a2;
     float den1 = fog_iq_den(delta1, e0, e1, g0, b1, c, d);
     float den2 = fog_iq_den(delta2, e2, e3, a2, g1, c, d);
-    float ratio1 = delta1 > 0.0 ? delta1 / den1 : 0.0;
-    float ratio2 = delta2 > 0.0 ? delta2 / den2 : 0.0;
+    float inv_dens = 1.0 / (den1 * den2);  // one division for both (den >= c > 0)
+    float ratio1 = delta1 > 0.0 ? delta1 * den2 * inv_dens : 0.0;
+    float ratio2 = delta2 > 0.0 ? delta2 * den1 * inv_dens : 0.0;
     float z1 = r * ratio1, z2 = r * ratio2;
     float zz1 = z1 * z1, zz2 = z2 * z2;
     float zmax = max(z1, z2);
     // r2 > 0: atan2(z1) + atan2(z2) = arg((1 + i z1)(1 + i z2)), both angles in [0, pi/2)
     float atan_branch = zmax < 1.0e-3
         ? ratio1 * (1.0 - zz1 * (1.0 / 3.0)) + ratio2 * (1.0 - zz2 * (1.0 / 3.0))
-        : atan(z1 + z2, 1.0 - z1 * z2) / r;
+        : atan(z1 + z2, 1.0 - z1 * z2) * inv_r;
     // r2 < 0: artanh(z1) + artanh(z2) = 0.5 log((1 + z1)(1 + z2) / ((1 - z1)(1 - z2))), 0 <= z < 1;
     // 1 - z without cancellation near 1: den - r delta = (c + d e_near)(|g_far| + k) / (|g_near| + k)
-    float omz1 = z1 < 0.5 ? 1.0 - z1 : (c + d * e1) * (-g0 + k) / ((-b1 + k) * den1);
-    float omz2 = z2 < 0.5 ? 1.0 - z2 : (c + d * e2) * (g1 + k) / ((a2 + k) * den2);
+    // (as numerator / denominator pairs, so that the log's argument takes one division)
+    bool near1 = z1 < 0.5, near2 = z2 < 0.5;
+    float omz1_num = near1 ? 1.0 - z1 : (c + d * e1) * (-g0 + k);
+    float omz1_den = near1 ? 1.0 : (-b1 + k) * den1;
+    float omz2_num = near2 ? 1.0 - z2 : (c + d * e2) * (g1 + k);
+    float omz2_den = near2 ? 1.0 : (a2 + k) * den2;
     float s1 = 1.0 + zz1 * (1.0 / 3.0 + zz1 * (0.2 + zz1 * (1.0 / 7.0 + zz1 * (1.0 / 9.0))));
     float s2 = 1.0 + zz2 * (1.0 / 3.0 + zz2 * (0.2 + zz2 * (1.0 / 7.0 + zz2 * (1.0 / 9.0))));
     float artanh_branch = zmax < 0.1
         ? ratio1 * s1 + ratio2 * s2
-        : 0.5 * log((1.0 + z1) * (1.0 + z2) / (omz1 * omz2)) / r;
+        : 0.5 * log((1.0 + z1) * (1.0 + z2) * omz1_den * omz2_den / (omz1_num * omz2_num)) * inv_r;
     float outside = r2 > 0.0 ? atan_branch : (r2 < 0.0 ? artanh_branch : ratio1 + ratio2);
     return A.w * (interior + outside);
 }
