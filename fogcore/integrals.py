@@ -320,14 +320,16 @@ def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
     n = out.shape[0]
     pos = r2 > 0.0
     npos = np.count_nonzero(pos)
-    if npos == n:
-        r = np.sqrt(r2)
-        with np.errstate(invalid="ignore"):            # r = inf (|x| ~ 1e154) on an empty piece
+    if 4 * npos >= n:                                  # most rows: whole arrays
+        with np.errstate(invalid="ignore"):            # r = inf (|x| ~ 1e154) on an empty piece; r2 < 0 rows
+            r = np.sqrt(r2)
             at = np.arctan2(r * delta, den)
             at /= r
-        out = np.where(delta > 0.0, at, 0.0)
-        return out
-    if npos:
+        at = np.where(delta > 0.0, at, 0.0)
+        if npos == n:
+            return at
+        out = np.where(pos, at, out)
+    elif npos:
         r = np.sqrt(r2[pos])
         dl = delta[pos]
         with np.errstate(invalid="ignore"):
@@ -344,8 +346,27 @@ def _inverse_quadratic(delta, ea, eb, ga, gb, c, d, r2):
 
 
 def _point_piece(delta, ga, gb, h2, c, d):
-    """``integral over a piece of ds / (c + d |x(s) - centre|^2)``: g at its ends, h2 of the ray."""
-    return _inverse_quadratic(delta, h2 + ga * ga, h2 + gb * gb, ga, gb, c, d, d * (c + d * h2))
+    """``integral over a piece of ds / (c + d |x(s) - centre|^2)``: g at its ends, h2 of the ray.
+
+    Here e(s) = h2 + g^2, so for c > 0, d > 0 (every loaded term) r2 =
+    d (c + d h2) > 0 and ``den = c + d (h2 + ga gb)``, the same quantity as in
+    :func:`_inverse_quadratic` (a sum of non-negative terms unless the piece
+    straddles the closest approach); otherwise that general form is used.
+    """
+    if not (c > 0.0 and d > 0.0):
+        return _inverse_quadratic(delta, h2 + ga * ga, h2 + gb * gb, ga, gb, c, d, d * (c + d * h2))
+    r2 = d * h2
+    r2 += c
+    r2 *= d
+    den = ga * gb
+    den += h2
+    den *= d
+    den += c
+    r = np.sqrt(r2)
+    with np.errstate(invalid="ignore"):                # r = inf (|x| ~ 1e154) on an empty piece
+        at = np.arctan2(r * delta, den)
+    at /= r
+    return np.where(delta > 0.0, at, 0.0)
 
 
 # --------------------------------------------------------------------------- constant, cosine, height
@@ -582,17 +603,22 @@ def _kernel_line(term):
                                      c, d, r2)
             return seg.finish(w_, tau)
         with np.errstate(divide="ignore", invalid="ignore"):
-            s_start = np.clip(-t0 / a, 0.0, L)            # where t = 0
-            s_end = np.clip((length - t0) / a, 0.0, L)     # where t = length
+            s_start = -t0 / a                              # where t = 0
+            s_end = length - t0
+            s_end /= a                                     # where t = length
+        for x in (s_start, s_end):                         # clip to [0, L] (NaN kept, as np.clip)
+            np.maximum(x, 0.0, out=x)
+            np.minimum(x, L, out=x)
         forward = a >= 0.0
         lo = np.where(forward, s_start, s_end)
         hi = np.where(forward, s_end, s_start)
+        del s_start, s_end
         flat = a == 0.0                                    # t = t0 along the whole segment
         if flat.any():
             lo = np.where(flat, np.where(t0 < 0.0, L, 0.0), lo)
             hi = np.where(flat, np.where(t0 > length, 0.0, L), hi)
 
-        # the line form on [lo, hi]
+        # the line form on [lo, hi], the offset from the line stepped from the nearer end
         half = 0.5 * L
 
         def offset_at(s):
@@ -600,21 +626,30 @@ def _kernel_line(term):
             back = L - s
             return [None if x0 is None else np.where(near, x0 + s * m, x1 - back * m)
                     for x0, x1, m in zip(p0, p1, up)]
-        pa, pb = offset_at(lo), offset_at(hi)
-        tau = _inverse_quadratic(hi - lo, _rdot(pa, pa, n), _rdot(pb, pb, n), _rdot(up, pa, n), _rdot(up, pb, n),
-                                 c, d, r2)
+        pa = offset_at(lo)
+        ea, ga = _rdot(pa, pa, n), _rdot(up, pa, n)
+        del pa
+        pb = offset_at(hi)
+        eb, gb = _rdot(pb, pb, n), _rdot(up, pb, n)
+        del pb
+        tau = _inverse_quadratic(hi - lo, ea, eb, ga, gb, c, d, r2)
+        del ea, eb, ga, gb
 
-        # the ends: A = point (met first when forward), B = point + length v
-        def end_terms(x0, x1):
-            g0, g1 = _rdot(x0, u, n), _rdot(x1, u, n)
-            e0, e1 = _perp(x0, g0, u), _perp(x1, g1, u)
-            return g0, g1, _rdot(e0, e0, n), _rdot(e1, e1, n)
-        gA0, gA1, hA0, hA1 = end_terms(w0, w1)
-        gB0, gB1, hB0, hB1 = end_terms(_minus(w0, far_end), _minus(w1, far_end))
-        gF0, gF1, hF = np.where(forward, gA0, gB0), np.where(forward, gA1, gB1), np.where(forward, hA0, hB0)
-        gL0, gL1, hL = np.where(forward, gB0, gA0), np.where(forward, gB1, gA1), np.where(forward, hB1, hA1)
-        tau += _point_piece(lo, gF0, _g_at(gF0, gF1, L, lo), hF, c, d)        # [0, lo] around the first end
-        tau += _point_piece(L - hi, _g_at(gL0, gL1, L, hi), gL1, hL, c, d)    # [hi, L] around the last end
+        # the ends: F met first ([0, lo]), E last ([hi, L]); F = point when forward, else point + length v
+        first = [None if vj == 0.0 else np.where(forward, 0.0, length * vj) for vj in v]
+        last = [None if f is None else (length * vj) - f for f, vj in zip(first, v)]
+
+        def moved(x, e):
+            return [xj if ej is None else xj - ej for xj, ej in zip(x, e)]
+        f0, f1 = moved(w0, first), moved(w1, first)
+        gf0, gf1 = _rdot(f0, u, n), _rdot(f1, u, n)
+        perp = _perp(f0, gf0, u)                                    # from O, the end of this piece
+        tau += _point_piece(lo, gf0, _g_at(gf0, gf1, L, lo), _rdot(perp, perp, n), c, d)
+        del f0, f1, gf0, gf1, perp
+        e0, e1 = moved(w0, last), moved(w1, last)
+        ge0, ge1 = _rdot(e0, u, n), _rdot(e1, u, n)
+        perp = _perp(e1, ge1, u)                                    # from P, the end of this piece
+        tau += _point_piece(L - hi, _g_at(ge0, ge1, L, hi), ge1, _rdot(perp, perp, n), c, d)
         return seg.finish(w_, tau)
     return kernel
 
