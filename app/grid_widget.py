@@ -26,6 +26,12 @@ def heat(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return out
 
 
+LABEL_BAND = 16
+"""Pixels left and below the map for the axis labels."""
+HANDLE_ROOM = 10
+"""Pixels around the map for the handles (radius 7) that sit on its edges."""
+
+
 class GridWidget(QWidget):
     """Emits ``control_edited(array, final)`` and ``cell_selected(i, j)``."""
 
@@ -50,8 +56,12 @@ class GridWidget(QWidget):
         self.update()
 
     def _rect(self) -> QRectF:
-        side = min(self.width() - 16, self.height() - 16)
-        return QRectF((self.width() - side) / 2, (self.height() - side) / 2, side, side)
+        """The square of the map: room around it for the handles and, left and below, the axis labels."""
+        band = LABEL_BAND + HANDLE_ROOM
+        side = max(min(self.width() - band - HANDLE_ROOM, self.height() - band - HANDLE_ROOM), 10)
+        left = band + (self.width() - band - HANDLE_ROOM - side) / 2
+        top = HANDLE_ROOM + (self.height() - band - HANDLE_ROOM - side) / 2
+        return QRectF(left, top, side, side)
 
     def cell_pos(self, i, j) -> QPointF:
         r = self._rect()
@@ -96,9 +106,15 @@ class GridWidget(QWidget):
                 color = heat(np.array([self.control[i, j]]), lo, hi)[0]
                 p.setBrush(QColor(int(color[0]), int(color[1]), int(color[2])))
                 p.drawEllipse(c, 7, 7)
-        p.setPen(QColor("#444"))
-        p.drawText(QRectF(r.left(), r.bottom() - 2, r.width(), 16), Qt.AlignRight, "axis 1 ->")
-        p.drawText(QRectF(r.left() + 2, r.top(), r.width(), 16), Qt.AlignLeft, "^ axis 2")
+        p.setPen(QColor("#444"))  # the labels beside the map, clear of the handles
+        p.drawText(QRectF(r.left(), r.bottom() + HANDLE_ROOM, r.width(), LABEL_BAND),
+                   Qt.AlignHCenter | Qt.AlignVCenter, "axis 1 \u2192")
+        p.save()
+        p.translate(r.left() - HANDLE_ROOM, r.center().y())
+        p.rotate(-90)
+        p.drawText(QRectF(-r.height() / 2, -LABEL_BAND, r.height(), LABEL_BAND),
+                   Qt.AlignHCenter | Qt.AlignVCenter, "axis 2 \u2192")
+        p.restore()
         p.end()
 
     def mousePressEvent(self, event):  # noqa: N802
