@@ -1,7 +1,9 @@
 """Screenshots of the editor for the docs: run under Xvfb (``make screenshots``).
 
-Writes docs/images/editor-main.png (the whole window), editor-inspector-<type>.png
-(the inspector for each term type) and editor-view-<view>.png (each diagnostic view).
+Writes docs/images/editor-main.png (the whole window, 1920x1080), editor-inspector-<type>.png
+(the inspector for each term type, cropped to its content) and editor-view-<view>.png (each
+diagnostic view, the viewport alone at 1280x720). Every image is taken once the viewport has
+refined its frame to full quality (no interactive preview in the docs).
 """
 from __future__ import annotations
 
@@ -11,8 +13,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from PySide6.QtCore import QRect  # noqa: E402
 from PySide6.QtGui import QSurfaceFormat  # noqa: E402
-from PySide6.QtWidgets import QApplication  # noqa: E402
+from PySide6.QtWidgets import QApplication, QDockWidget  # noqa: E402
 
 
 def settle(app, ms=300):
@@ -22,6 +25,28 @@ def settle(app, ms=300):
     timer.start()
     while timer.elapsed() < ms:
         app.processEvents()
+
+
+def settle_frame(app, window, ms=300):
+    """Wait ``ms``, then until the viewport's last frame is the full-quality one."""
+    from app.preview import IDLE_MS
+
+    settle(app, max(ms, IDLE_MS + 100))
+    vp = window.viewport
+    for _ in range(100):
+        if vp.last_quality == "full" and not vp._live:
+            return
+        settle(app, 50)
+
+
+def viewport_size(app, window, size):
+    """Resize the window so that the viewport is ``size`` (w, h) pixels."""
+    vp = window.viewport
+    for _ in range(20):
+        if (vp.width(), vp.height()) == tuple(size):
+            return
+        window.resize(window.width() + size[0] - vp.width(), window.height() + size[1] - vp.height())
+        settle(app, 100)
 
 
 def main(out=ROOT / "docs" / "images") -> int:
@@ -34,7 +59,7 @@ def main(out=ROOT / "docs" / "images") -> int:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     window = MainWindow()
-    window.resize(1680, 1000)
+    window.resize(1920, 1080)
     window.open_scene(ROOT / "scenes" / "countryside.json")
     window.open_design(ROOT / "scenes" / "default.json")
     window.show()
@@ -43,11 +68,17 @@ def main(out=ROOT / "docs" / "images") -> int:
     # select the first polynomial if there is one: it shows the curve widget
     kinds = [t.type for t in doc.design.terms]
     doc.select(kinds.index("cosine") if "cosine" in kinds else 0)
-    settle(app, 800)
+    settle_frame(app, window, 800)
     window.grab().save(str(out / "editor-main.png"))
     written = ["editor-main.png"]
 
     inspector = window.inspector.parentWidget().parentWidget()  # the scroll area
+
+    def grab_inspector(name):
+        # the inspector's content, not the empty rest of its dock
+        height = min(inspector.height(), window.inspector.sizeHint().height() + 6)
+        inspector.grab(QRect(0, 0, inspector.width(), height)).save(str(out / name))
+        written.append(name)
     for kind in ("constant", "cosine", "polynomial", "point", "line", "sphere", "height", "gaussian"):
         kinds = [t.type for t in doc.design.terms]
         if kind in kinds:
@@ -55,9 +86,7 @@ def main(out=ROOT / "docs" / "images") -> int:
         else:
             doc.add_term(new_term(kind, doc))
         settle(app, 200)
-        name = f"editor-inspector-{kind}.png"
-        inspector.grab().save(str(out / name))
-        written.append(name)
+        grab_inspector(f"editor-inspector-{kind}.png")
     # a two-axis polynomial shows the heat map
     editor = window.inspector.editors["polynomial"]
     kinds = [t.type for t in doc.design.terms]
@@ -65,18 +94,24 @@ def main(out=ROOT / "docs" / "images") -> int:
     settle(app, 100)
     editor.dims.setCurrentIndex(1)
     settle(app, 200)
-    inspector.grab().save(str(out / "editor-inspector-polynomial-2d.png"))
-    written.append("editor-inspector-polynomial-2d.png")
+    grab_inspector("editor-inspector-polynomial-2d.png")
     while doc.undo_stack.canUndo():
         doc.undo_stack.undo()
     doc.select(0)
+    docks = [d for d in window.findChildren(QDockWidget) if d.isVisible()]
+    for dock in docks:  # the viewport alone, at a screen's proportions
+        dock.hide()
+    viewport_size(app, window, (1280, 720))
+    window.viewport.frame_scene()
     for view in ("final", "transmittance", "optical_depth", "density_slice"):
         doc.set_view(view=view, slice_value=2.0)
-        settle(app, 700)
+        settle_frame(app, window, 700)
         name = f"editor-view-{view}.png"
         window.viewport.grabFramebuffer().save(str(out / name))
         written.append(name)
     doc.set_view(view="final")
+    for dock in docks:
+        dock.show()
     doc.undo_stack.setClean()
     window.close()
     print("\n".join(str(out / n) for n in written))
