@@ -57,7 +57,13 @@ the cosine one cos and one sin, the height two exps, polynomials none). With
 the bundled 16-term ``scenes/mix16.json`` a full-screen ``fog_transmittance``
 pass at 1280x720 measured about 35 ms (best of 9); per term roughly 1.5 ms
 (cosine, 1-axis polynomial, height), 2-2.5 ms (point, infinite line), 3-4 ms
-(finite line, sphere, gaussian, 2-axis periodic polynomial).
+(finite line, sphere, gaussian, 2-axis periodic polynomial). Since then the
+sphere takes 4 divisions instead of 9 and the tile walk none per step; a fog
+pass of mix16 at 512x512 (262,144 texels) costs about 12 ms, per term (removed
+one at a time, interleaved): 2-axis periodic polynomial 1.5, finite line 2.1,
+gaussian 1.6, infinite line, height, point 1.1-1.4, 1-axis polynomial 0.8-1,
+sphere 0.6-0.8, cosine 0.4-1. A division costs about a third of an exp on
+llvmpipe, and the transcendental calls (about 24 for mix16) are most of it.
 
 **Uniforms** are in the default block: ``uniform_vec4_count`` vec4 slots,
 5 global ones plus, per term, cosine 2, height 1, gaussian 2, point 2, line 3,

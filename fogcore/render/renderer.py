@@ -5,7 +5,12 @@ A frame is (paper section 4.4)::
     scene pass      meshes -> linear colour + depth (full resolution)
     fog pass        per fog texel: depth -> world point -> f in closed form (or per vertex,
                     or a march), into a float fog texture of its own size
-    composite       C = f C_in + (1 - f) C_fog(u) per pixel (bilateral upsampling of f), sRGB
+    composite       C = f C_in + (1 - f) C_fog(u) per pixel (depth-guided upsampling of f), sRGB:
+                    the pass that encodes the scene to sRGB anyway; without fog it is just that
+
+The scene pass also writes 1 / view depth into the colour's alpha (gl_FragCoord.w, free): the
+composite's guide for upsampling the fog texture, so a fogged frame's final pass reads the scene
+colour and one bilinear tap of the fog texture, and no depth.
 
 Everything that does not depend on the pixel (matrices, eye, the camera's ray basis, the
 design's uniforms) is computed once per frame on the CPU and passed as uniforms.

@@ -31,7 +31,9 @@ class RenderSettings:
         fog size first (texture and march methods).
     bilateral
         Depth-aware upsampling of the fog texture (no halos at silhouettes); off: the
-        paper's plain bilinear texture.
+        paper's plain bilinear texture. Guided by the inverse view depth: one bilinear fetch
+        of (f, f g, g, g^2), f fitted as a line in g = 1 / depth over the footprint and read
+        at the pixel's g (the optical-depth view keeps a four-tap joint bilateral).
     view
         ``"final"`` the fogged image; ``"transmittance"`` f as grey (grey level = f);
         ``"optical_depth"`` tau in false colour (tau / (1 + tau) on a viridis ramp);
@@ -41,7 +43,9 @@ class RenderSettings:
         Extinction (1/length) at the top of the density slice's ramp; None: chosen from
         the design (the 95th percentile of |K| over the visible slice of the scene's bounds).
     bilateral_sigma
-        Relative view-depth difference at which a fog texel's weight is halved.
+        Relative view-depth difference below which texels count as one surface: the guided
+        fit's slope fades out when the footprint's depths spread less than this (four-tap
+        bilateral: the difference at which a texel's weight is halved).
     """
 
     method: str = "texture"
