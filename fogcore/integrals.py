@@ -923,7 +923,7 @@ def _kernel_polynomial(term):
             args = ([pick(x) for x in q0], [pick(x) for x in slope], [pick(x) for x in k0],
                     [pick(x) for x in counts], pick(L))
             if width is None:
-                tau[rows] = _walk_flat(control, *args, pick(total))
+                tau[rows] = _walk_flat(coeffs, xi, wts, *args, pick(total))
             else:
                 tau[rows] = dense(width, *args)
         return seg.finish(w, tau)
@@ -961,7 +961,10 @@ def _kernel_polynomial(term):
             base.append(qm - 2.0 * np.floor(0.5 * (qm + 1.0)))
         piece = _gl_sum(coeffs, wts, base, slope, [delta * x for x in centred])
         piece *= delta
-        return piece.sum(axis=0) if width else piece[0]
+        tau = piece[0]
+        for row in piece[1:]:                 # in piece order (a sum over axis 0 of a single row pairs them)
+            tau += row
+        return tau
 
     if not geo.periodic:
         return box
@@ -989,24 +992,24 @@ def _box_interval(q0, slope, length):
     return lo, np.maximum(hi, lo)
 
 
-def _integrate_pieces(control, slope, seg_id, sa, sb, anchor_s, anchor_r, n_segments):
-    """Sum over pieces of ``integral over [sa, sb] of B(anchor_r + (s - anchor_s) slope) ds``.
+def _integrate_pieces(coeffs, xi, wts, slope, seg_id, sa, sb, anchor_r, n_segments):
+    """Sum over pieces of ``integral over [sa, sb] of B(anchor_r + s slope) ds``.
 
-    Each piece lies inside one tile, with local coordinates r (k,) at arc
-    length ``anchor_s``; ``slope`` is dr/ds (per segment, (N, k)). Gauss-Legendre
-    with ``sum(degrees) // 2 + 1`` nodes is exact for the polynomial integrand.
+    Each piece lies inside one tile, with local coordinates ``anchor_r`` (P, k)
+    at arc length 0; ``slope`` is dr/ds (per segment, (N, k)). Gauss-Legendre
+    (nodes ``xi``, weights ``wts`` on [0, 1], ``sum(degrees) // 2 + 1`` of them)
+    is exact for the polynomial integrand, B in the power basis ``coeffs``.
     Returns the per-segment sums (n_segments,), each summed in piece order.
     """
-    n_nodes = (sum(control.shape) - control.ndim) // 2 + 1
-    xi, wts = np.polynomial.legendre.leggauss(n_nodes)
-    xi, wts = 0.5 * (xi + 1.0), 0.5 * wts
-    s = sa[:, None] + (sb - sa)[:, None] * xi                                   # (P, G)
-    r = anchor_r[:, None, :] + (s - anchor_s[:, None])[:, :, None] * slope[seg_id][:, None, :]
-    vals = bernstein.evaluate_tensor(control, r)                                # (P, G)
-    return np.bincount(seg_id, weights=(sb - sa) * (vals @ wts), minlength=n_segments)
+    delta = sb - sa
+    k = anchor_r.shape[1]
+    acc = _gl_sum(coeffs, wts, [anchor_r[:, j] for j in range(k)], [slope[seg_id, j] for j in range(k)],
+                  [sa + delta * x for x in xi])
+    acc *= delta
+    return np.bincount(seg_id, weights=acc, minlength=n_segments)
 
 
-def _walk_flat(control, q0, slope, k0, counts, length, per_segment):
+def _walk_flat(coeffs, xi, wts, q0, slope, k0, counts, length, per_segment):
     """The general tile walk for segments with many crossings (rows of q0, slope, k0, counts).
 
     The crossings of all segments are gathered in one flat array (one block per
@@ -1024,20 +1027,19 @@ def _walk_flat(control, q0, slope, k0, counts, length, per_segment):
     per_segment = per_segment.astype(np.int64)
     n = q0.shape[0]
     out = np.empty(n)
-    n_nodes = (sum(control.shape) - control.ndim) // 2 + 1
-    budget = max(1, _POLY_BATCH_POINTS // n_nodes)
+    budget = max(1, _POLY_BATCH_POINTS // len(xi))
     ends = np.cumsum(per_segment + 1)
     start = 0
     while start < n:
         stop = max(start + 1, int(np.searchsorted(ends, ends[start] - per_segment[start] - 1 + budget, side="right")))
         sl = slice(start, min(stop, n))
-        out[sl] = _walk_flat_batch(control, q0[sl], slope[sl], k0[sl], k1[sl], counts[sl], length[sl],
+        out[sl] = _walk_flat_batch(coeffs, xi, wts, q0[sl], slope[sl], k0[sl], k1[sl], counts[sl], length[sl],
                                    per_segment[sl])
         start = sl.stop
     return out
 
 
-def _walk_flat_batch(control, q0, slope, k0, k1, counts, length, per_segment):
+def _walk_flat_batch(coeffs, xi, wts, q0, slope, k0, k1, counts, length, per_segment):
     n, k = q0.shape
     flat = counts.ravel()
     total = int(flat.sum())
@@ -1069,7 +1071,7 @@ def _walk_flat_batch(control, q0, slope, k0, k1, counts, length, per_segment):
     sid, sa, sb = sid[keep], sa[keep], sb[keep]
     tile = np.floor(0.5 * (q0[sid] + (0.5 * (sa + sb))[:, None] * slope[sid] + 1.0))
     anchor_r = q0[sid] - 2.0 * tile
-    return _integrate_pieces(control, slope, sid, sa, sb, np.zeros(sid.size), anchor_r, n)
+    return _integrate_pieces(coeffs, xi, wts, slope, sid, sa, sb, anchor_r, n)
 
 
 # --------------------------------------------------------------------------- tables

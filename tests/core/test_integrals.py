@@ -768,3 +768,108 @@ def test_bernstein_power_matrix_exact():
         M = bernstein.power_matrix(n)
         assert np.all(M * 2 ** n == np.round(M * 2 ** n))
         np.testing.assert_allclose(M @ np.ones(n + 1), np.eye(n + 1)[0], atol=1e-15)   # partition of unity
+
+
+# --------------------------------------------------------------------------- blocks and the design's shared segments
+
+
+def _bench_like_segments(rng, n):
+    O = rng.uniform([-8, -2, -8], [8, 4, 8], size=(n, 3))
+    P = O + rng.normal(size=(n, 3)) * np.array([6.0, 2.0, 6.0])
+    P[::13] = O[::13]                                  # zero-length segments among them
+    return O, P
+
+
+@pytest.mark.parametrize("kind", TYPES)
+def test_blocked_equals_unblocked_bit_for_bit(kind, monkeypatch):
+    """Every row's tau is a function of its own segment: block size changes no bit."""
+    rng = np.random.default_rng(4242 + TYPES.index(kind))
+    O, P = _bench_like_segments(rng, 3001)
+    for _ in range(3):
+        term = random_term(kind, rng) if kind != "polynomial" else random_polynomial(
+            rng, k=int(rng.integers(1, 4)), half_width=(0.2, 1.5))
+        whole = OPTICAL_DEPTH[kind](term, O, P)
+        for block, rows in ((1, 200), (7, 3001), (256, 3001), (1000, 3001)):
+            monkeypatch.setattr(integrals, "_BLOCK", block)
+            np.testing.assert_array_equal(OPTICAL_DEPTH[kind](term, O[:rows], P[:rows]), whole[:rows])
+        monkeypatch.undo()
+
+
+def test_polynomial_walk_classes_and_general_walk_agree(monkeypatch):
+    """The dense per-class cuts and the general (flat) walk give the same tau to round-off."""
+    rng = np.random.default_rng(31337)
+    O, P = _bench_like_segments(rng, 800)
+    for k in (2, 3):
+        term = random_polynomial(rng, k=k, tiling="periodic", half_width=(0.3, 1.0))
+        dense = OPTICAL_DEPTH["polynomial"](term, O, P)
+        monkeypatch.setattr(integrals, "_WALK_CLASSES", ())   # every segment takes the general walk
+        flat = OPTICAL_DEPTH["polynomial"](term, O, P)
+        monkeypatch.undo()
+        scale = np.abs(term.weight) * np.linalg.norm(P - O, axis=1) * np.max(np.abs(term.control_array))
+        assert np.all(np.abs(dense - flat) <= 1e-13 * np.maximum(scale, 1e-300))
+
+
+def test_merge_network_sorts():
+    rng = np.random.default_rng(5)
+    L = np.full(50, 10.0)
+    for na, nb in ((1, 1), (1, 3), (3, 2), (4, 4), (5, 7), (8, 1)):
+        a = np.sort(rng.uniform(0, 10, (50, na)), axis=1)
+        b = np.sort(rng.uniform(0, 10, (50, nb)), axis=1)
+        merged = integrals._merge_sorted(list(a.T), list(b.T), L, na + nb)
+        np.testing.assert_array_equal(np.array(merged).T, np.sort(np.hstack([a, b]), axis=1))
+
+
+def _design_terms(rng):
+    terms = [random_term(kind, rng) for kind in TYPES for _ in range(2)]
+    terms.append(random_polynomial(rng, k=2, tiling="periodic", half_width=(0.5, 2.0)))
+    return terms
+
+
+def test_design_shares_segments_exactly_without_wind():
+    """FogDesign.optical_depth (L, u, live shared per block) == sum of the per-term optical depths."""
+    from fogcore import FogDesign
+
+    rng = np.random.default_rng(77)
+    terms = _design_terms(rng)
+    design = FogDesign(terms=tuple(terms))
+    O, P = _bench_like_segments(rng, 40_000)              # more than one block
+    total = np.zeros(len(O))
+    for term in terms:
+        total += term.optical_depth(O, P)
+    np.testing.assert_array_equal(design.optical_depth(O, P), total)
+    x = O + 0.3 * (P - O)
+    dens = np.zeros(len(x))
+    for term in terms:
+        dens += term.density(x)
+    np.testing.assert_allclose(design.density(x), dens, rtol=1e-15, atol=1e-300)
+
+
+def test_design_with_wind_matches_shifted_terms():
+    """With wind each term sees the segments moved by -shift; L, u from the unshifted ones (round-off only)."""
+    from dataclasses import replace as dc_replace
+
+    import fogcore
+    from fogcore import FogDesign
+
+    rng = np.random.default_rng(78)
+    terms = [dc_replace(t, wind=float(rng.choice([0.0, 0.5, 1.0, 2.0]))) for t in _design_terms(rng)]
+    design = FogDesign(terms=tuple(terms), wind=fogcore.Wind(velocity=(1.5, 0.2, -0.7)))
+    O, P = _bench_like_segments(rng, 20_000)
+    t = 2.5
+    D = design.wind_displacement(t)
+    total = np.zeros(len(O))
+    scale = np.zeros(len(O))
+    for term in terms:
+        shift = term.wind * D
+        tau = term.optical_depth(O - shift, P - shift)
+        total += tau
+        scale += np.abs(tau)
+    got = design.optical_depth(O, P, t)
+    assert np.all(np.abs(got - total) <= 1e-12 * scale + 1e-300)
+    # transmittance: the same tau through its own blocks
+    f = design.transmittance(O, P, t)
+    start = np.minimum(design.start_distance, np.linalg.norm(P - O, axis=1))
+    assert np.all(start == 0.0)
+    want = np.maximum(np.where(np.linalg.norm(P - O, axis=1) > design.max_distance, 0.0,
+                               np.exp(-np.maximum(got, 0.0))), 1.0 - design.max_opacity)
+    np.testing.assert_array_equal(f, want)
