@@ -131,6 +131,11 @@ class Viewport(QOpenGLWidget):
             return "full"
         return "preview" if self._live or (self._design_dirty and self.document.merging) else "full"
 
+    @property
+    def refined(self) -> bool:
+        """The frame on screen is the full-quality one and no input is live (nothing more will come)."""
+        return self.last_quality == "full" and not self._live
+
     def note_input(self) -> None:
         """Interactive input (a continuous edit, a camera move): previews until IDLE_MS without input."""
         self._live = True

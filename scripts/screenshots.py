@@ -34,7 +34,7 @@ def settle_frame(app, window, ms=300):
     settle(app, max(ms, IDLE_MS + 100))
     vp = window.viewport
     for _ in range(100):
-        if vp.last_quality == "full" and not vp._live:
+        if vp.refined:
             return
         settle(app, 50)
 

@@ -214,27 +214,28 @@ def test_gizmos_behind_the_terrain_are_dimmed_not_hidden(qtbot, window, monkeypa
     vp.camera.set_look((0, 40, 120), (0, 0, 0))
     doc.select(4)  # the point potential: its handle is drawn in the selection colour
     ratio = vp.devicePixelRatioF()
+    default = overlays.HIDDEN_ALPHA
 
     def handle_pixels(center):
         doc.edit_term(4, center=center)
         qtbot.wait(IDLE_MS * 2)
         images = {}
-        for alpha in (overlays.HIDDEN_ALPHA, 1.0):
+        for alpha in (0.0, default, 1.0):
             monkeypatch.setattr(overlays, "HIDDEN_ALPHA", alpha)
             frames = Frames(vp)
             vp.request_frame()
             qtbot.waitUntil(lambda f=frames: bool(f.qualities), timeout=5000)
             xy = vp.camera.project(np.array(center), vp.width(), vp.height())
             images[alpha] = _pixel(frames.images[0], (xy[0] * ratio, xy[1] * ratio))
-        monkeypatch.setattr(overlays, "HIDDEN_ALPHA", 0.3)
+        monkeypatch.setattr(overlays, "HIDDEN_ALPHA", default)
         return images
 
     buried = handle_pixels((0.0, -60.0, 0.0))   # under the ground: the terrain is in front
-    dimmed, undimmed = buried[overlays.HIDDEN_ALPHA], buried[1.0]
-    assert np.abs(dimmed - undimmed).max() > 20
-    assert np.abs(dimmed - undimmed).max() > 0  # dimmed, and still there (not the same as no gizmo)
-    airborne = handle_pixels((0.0, 30.0, 0.0))  # in the open: nothing in front
-    assert np.abs(airborne[overlays.HIDDEN_ALPHA] - airborne[1.0]).max() < 1
+    hidden, dimmed, undimmed = buried[0.0], buried[default], buried[1.0]
+    assert np.abs(dimmed - undimmed).max() > 20  # the terrain in front dims it
+    assert np.abs(dimmed - hidden).max() > 5     # and it is still there
+    airborne = handle_pixels((0.0, 36.0, 90.0))  # 30 m from the eye, in the open: nothing in front
+    assert np.abs(airborne[0.0] - airborne[1.0]).max() < 1
 
 
 def test_frames_stay_opaque_where_gizmos_blend(qtbot, window):
