@@ -148,6 +148,25 @@ def march_steps_for(renderer, camera, size, fog_size, tolerance: float = GOAL_ER
     return hi, errors[hi], errors
 
 
+def _empty_fog_pass_ms(renderer, camera, size, fog_size, runs: int) -> float:
+    """Median time of the fog pass with no design (f = 1): the depth fetch, the point's
+    reconstruction and the texel write the closed form and the march both pay."""
+    import time
+
+    renderer.set_design(None)
+    renderer.render(camera, size, RenderSettings(fog_size=fog_size))
+    frame = renderer.frame
+    values = renderer._frame_uniforms(frame)
+    times = []
+    for _ in range(runs + 1):
+        renderer.ctx.finish()
+        start = time.perf_counter()
+        renderer._fog_pass(frame, values)
+        renderer.ctx.finish()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return float(statistics.median(times[1:]))
+
+
 def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> dict:
     """The issue's four goals, measured interleaved in this process (see the module docstring)."""
     from .context import create_context
@@ -190,6 +209,8 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
                 mcases = {"closed": (designs[name], camera, IMAGE, RenderSettings(fog_size=fog_size)),
                           "march": (designs[name], camera, IMAGE, RenderSettings(method=f"march-{n}", fog_size=fog_size))}
                 timed = _interleaved(r, mcases, 3 if quick else 7, 1)
+                entry["empty_fog_ms"] = _empty_fog_pass_ms(r, camera, IMAGE, fog_size, 3 if quick else 7)
+                r.set_design(designs[name])
                 entry.update({"steps": n, "max_err": round(err, 6), "closed": timed["closed"], "march": timed["march"]})
             else:
                 entry.update({"steps": None, "max_err": round(err, 6)})
@@ -380,6 +401,11 @@ def goals(result: dict) -> list[str]:
                    f"{GOAL_ERROR}) vs closed form: fog pass {k.get('fog_ms', 0):.2f} / {c.get('fog_ms', 0):.2f} ms "
                    f"= {fog_ratio:.1f}x {'met' if fog_ratio >= 10 else 'MISSED'} (goal >= 10x); "
                    f"whole frame {k['ms']:.1f} / {c['ms']:.1f} ms = {frame_ratio:.1f}x")
+        empty = m.get("empty_fog_ms")
+        if empty is not None:
+            km, cm = k.get("fog_ms", 0.0) - empty, c.get("fog_ms", 0.0) - empty
+            out.append(f"     fog arithmetic only (fog pass minus the same pass with f = 1, {empty:.2f} ms): "
+                       f"{km:.2f} / {cm:.2f} ms = {km / max(cm, 1e-6):.1f}x")
     return out
 
 
