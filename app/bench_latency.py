@@ -101,6 +101,7 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
         settle(600)
         out = _summary(times)
         out["qualities"] = sorted(set(qualities))
+        out["scales"] = sorted({int(p["scale"]) for p in phases if "scale" in p})
         out["phases"] = {k: statistics.median(p[k] for p in phases if k in p) for k in
                          ("design", "render", "blit", "depth", "overlays", "total")
                          if any(k in p for p in phases)}
@@ -164,7 +165,9 @@ def main(args=None) -> int:
                        ("preview", "interactive preview on (frames while dragging)")):
         r = info[key]
         print(f"  {label}: {r['n']} steps, median {r['median_ms']:.1f} ms, p95 {r['p95_ms']:.1f} ms "
-              f"[{'/'.join(r['qualities'])} frames; paintGL ms: {phases(r['phases'])}]")
+              f"[{'/'.join(r['qualities'])} frames"
+              + (f" at 1/{', 1/'.join(str(v) for v in r['scales'])} each side" if r["scales"] else "")
+              + f"; paintGL ms: {phases(r['phases'])}]")
     for key, label in (("refine_release", "slider released -> full frame"),
                        ("refine_still", f"slider held still -> full frame (idle {IDLE_MS} ms + a full frame)")):
         r = info[key]

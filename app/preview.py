@@ -3,7 +3,8 @@
 While a slider, a gizmo or the camera moves, the viewport renders *preview* frames:
 the image at half the viewport's resolution on each side and the fog texture at
 half its size on each side (a quarter of the pixels and of the fog texels), scaled
-up to the widget. When input stops (:data:`IDLE_MS` without a change, or at once
+up to the widget; coarser (down to a quarter each side) while previews take longer
+than their budget, as on a loaded machine. When input stops (:data:`IDLE_MS` without a change, or at once
 when a drag is released) one *full* frame is rendered, the same call with the same
 settings as without previews, straight into the widget's framebuffer.
 No Qt here: this is moderngl and arithmetic, usable with any current context.
@@ -17,7 +18,29 @@ import numpy as np
 IDLE_MS = 200
 """Input idle this long: render the full-quality frame."""
 PREVIEW_SCALE = 2
-"""The preview divides the image size and the fog texture size by this, on each side."""
+"""The preview divides the image size and the fog texture size by this, on each side (at least)."""
+MAX_PREVIEW_SCALE = 4
+PREVIEW_BUDGET_MS = 12.0
+"""What a preview frame's paintGL may take; over 1.5 times this the preview gets coarser."""
+
+
+class PreviewScale:
+    """The preview's divisor, adapted to how long previews take (as dynamic resolution does):
+    one step coarser after a preview over 1.5 budgets, one step finer after one under half a
+    budget, between :data:`PREVIEW_SCALE` and :data:`MAX_PREVIEW_SCALE`. Pure arithmetic."""
+
+    def __init__(self, budget_ms: float = PREVIEW_BUDGET_MS, low: int = PREVIEW_SCALE,
+                 high: int = MAX_PREVIEW_SCALE):
+        self.budget_ms, self.low, self.high = budget_ms, low, high
+        self.value = low
+
+    def update(self, frame_ms: float) -> int:
+        """Record a preview frame's time; returns the scale for the next preview."""
+        if frame_ms > 1.5 * self.budget_ms and self.value < self.high:
+            self.value += 1
+        elif frame_ms < 0.5 * self.budget_ms and self.value > self.low:
+            self.value -= 1
+        return self.value
 
 
 def preview_size(size, scale: int = PREVIEW_SCALE) -> tuple[int, int]:

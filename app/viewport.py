@@ -32,7 +32,7 @@ from PySide6.QtWidgets import QApplication, QLabel
 from .camera import CameraController
 from .document import term_label
 from .overlays import AXIS_NAMES, OverlayRenderer, ground_grid, handle_field, handle_position
-from .preview import IDLE_MS, PreviewBuffer, preview_settings, preview_size
+from .preview import IDLE_MS, PreviewBuffer, PreviewScale, preview_settings, preview_size
 
 FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.Key_A: (0, -1, 0),
             Qt.Key_E: (0, 0, 1), Qt.Key_Q: (0, 0, -1)}
@@ -64,6 +64,7 @@ class Viewport(QOpenGLWidget):
         self.renderer_error = ""
         self.overlays = None
         self.preview = None
+        self.preview_scale = PreviewScale()
         self.last_frame_ms = 0.0
         self.last_quality = ""        # "preview" or "full": the last frame painted
         self.timings = {}             # ms per phase of the last frame (design, render, blit, depth, overlays)
@@ -249,9 +250,11 @@ class Viewport(QOpenGLWidget):
                 t_now = self.document.view.get("t", 0.0)
                 t = time.perf_counter()
                 if quality == "preview":
-                    small = preview_size(size)
+                    scale = self.preview_scale.value
+                    small = preview_size(size, scale)
                     target = self.preview.target(small)
-                    self.renderer.render(cam, small, preview_settings(settings), t=t_now, framebuffer=target)
+                    self.renderer.render(cam, small, preview_settings(settings, scale), t=t_now,
+                                         framebuffer=target)
                     timings["render"] = (time.perf_counter() - t) * 1000
                     t = time.perf_counter()
                     self.preview.blit(fbo, size)
@@ -295,6 +298,9 @@ class Viewport(QOpenGLWidget):
         timings["total"] = self.last_frame_ms
         self.timings = timings
         self.last_quality = quality
+        if quality == "preview":
+            timings["scale"] = self.preview_scale.value
+            self.preview_scale.update(self.last_frame_ms)
         self._ms[quality] = self.last_frame_ms
         self._fog_ms[quality] = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
         self.frames += 1
@@ -318,6 +324,8 @@ class Viewport(QOpenGLWidget):
     def readout_text(self, quality: str | None = None) -> str:
         quality = quality or self.last_quality or "full"
         text = f"{quality}  {self._ms[quality]:.1f} ms"
+        if quality == "preview":
+            text = f"preview 1/{self.preview_scale.value}  {self._ms[quality]:.1f} ms"
         if self._fog_ms[quality]:
             text += f" (render {self._fog_ms[quality]:.1f} ms)"
         text += f"  {self.document.view['view']}"

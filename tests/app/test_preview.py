@@ -12,7 +12,7 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 
 from app import overlays
-from app.preview import IDLE_MS, preview_settings, preview_size
+from app.preview import IDLE_MS, PreviewScale, preview_settings, preview_size
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
@@ -66,6 +66,13 @@ def test_preview_is_a_quarter_of_the_pixels_and_of_the_fog_texels():
     assert preview_settings(full) is full  # follows the (smaller) preview image already
 
 
+def test_the_preview_gets_coarser_while_it_is_slow_and_finer_when_it_is_fast():
+    scale = PreviewScale(budget_ms=10)
+    assert scale.value == 2
+    assert [scale.update(ms) for ms in (16, 14, 30, 30, 30)] == [3, 3, 4, 4, 4]  # over 15 ms: coarser, to 4
+    assert [scale.update(ms) for ms in (9, 6, 4, 4, 4)] == [4, 4, 3, 2, 2]       # under 5 ms: finer, to 2
+
+
 def test_document_reports_continuous_edits(document, qtbot):
     finished = []
     document.edit_finished.connect(lambda: finished.append(True))
@@ -105,7 +112,8 @@ def test_slider_drag_previews_and_the_release_renders_exactly_the_full_frame(qtb
     slider.setSliderDown(True)
     slider.setValue(slider.value() + 150)
     qtbot.waitUntil(lambda: "preview" in frames.qualities, timeout=5000)
-    assert vp.renderer.frame.size == preview_size(vp.frame_size())
+    assert vp.renderer.frame.size == preview_size(vp.frame_size(), vp.timings["scale"])
+    assert vp.timings["scale"] >= 2
     assert "preview" in vp.readout.text()
     preview = frames.images[frames.qualities.index("preview")]
     frames.clear()
