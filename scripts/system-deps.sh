@@ -6,10 +6,14 @@
 set -euo pipefail
 
 mode=${1:-test}
-packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1
+# Mesa (EGL for headless moderngl, GL for Qt), then what Qt's xcb platform plugin links against
+# (platform notes: it fails with "libxcb-icccm.so.4: cannot open shared object file" without them).
+packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
+          libxcb1 libx11-6 libx11-xcb1 libxext6 libxrender1 libsm6 libice6
           libxcb-icccm4 libxcb-image0 libxcb-keysyms1 libxcb-randr0 libxcb-render-util0
-          libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxkbcommon-x11-0 libxcb-cursor0
-          libfontconfig1 libdbus-1-3)
+          libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxcb-xfixes0 libxcb-shm0 libxcb-sync1
+          libxcb-glx0 libxcb-util1 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0
+          libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3)
 if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
