@@ -8,7 +8,9 @@ One renderer for both hosts::
     r.set_scene(scene)                # fogcore.scene.Scene: uploads the meshes
     r.set_design(design)              # rebuilds programs only when the design's structure changes
     r.render(camera, (w, h), RenderSettings(method="texture", fog_size=(512, 512)), t=0.0,
-             framebuffer=None)        # the widget's detected framebuffer, or an internal one
+             framebuffer=None,        # the widget's detected framebuffer, or an internal one
+             reuse_scene=False)       # True: keep the last scene pass if camera, size, scene are unchanged
+                                      # (an editor's fog-only edits; never for timings; r.frame.scene_reused)
     img = r.read_image()              # (h, w, 3) uint8 sRGB, row 0 = top
     aux = r.read_aux()                # fog_world, fog_transmittance, eye (float32)
     p = r.pick(x, y)                  # world point under a pixel of the last frame, or None

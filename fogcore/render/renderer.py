@@ -12,6 +12,17 @@ The scene pass also writes 1 / view depth into the colour's alpha (gl_FragCoord.
 composite's guide for upsampling the fog texture, so a fogged frame's final pass reads the scene
 colour and one bilinear tap of the fog texture, and no depth.
 
+Reusing the scene pass (opt-in, ``render(..., reuse_scene=True)``, for an editor whose slider changes
+only the fog): the scene pass depends on the scene's meshes (a version that :meth:`FogRenderer.set_scene`
+bumps), its sun, ambient and sky colour, the view and projection matrices and the image size, and on
+nothing of the design, the settings or t. Each image size has its own scene targets (the last
+:attr:`FogRenderer.KEEP_SCENE_TARGETS` sizes while frames reuse, so an editor's preview and full-size
+frames each keep theirs) stamped with the key of the pass drawn into them; a frame that asks for reuse
+and finds its key there skips the pass (``Frame.scene_reused``), otherwise it draws it. Without the
+flag every frame draws the scene pass and only one size's targets are kept, as benchmarks need
+(``fogdesign bench`` never passes it). The fog pass is always drawn: what it derives from depth alone
+(the view ray, the point) is a few instructions per texel, cheaper to redo than to fetch.
+
 Everything that does not depend on the pixel (matrices, eye, the camera's ray basis, the
 design's uniforms) is computed once per frame on the CPU and passed as uniforms.
 """
@@ -30,6 +41,28 @@ from .scene_pass import ScenePass
 from .settings import RenderSettings
 
 
+class SceneTargets:
+    """The scene pass's targets at one image size (linear colour + 1 / depth, depth) and the
+    internal output, with the key of the scene pass last drawn into them (None: none valid)."""
+
+    def __init__(self, ctx: moderngl.Context, size):
+        self.size = size
+        self.color = ctx.texture(size, 4, dtype="f2")
+        self.color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.depth = ctx.depth_texture(size)
+        self.depth.compare_func = ""
+        self.depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.fbo = ctx.framebuffer([self.color], self.depth)
+        self.out_color = ctx.renderbuffer(size, 4)
+        self.out_fbo = ctx.framebuffer([self.out_color])
+        self.key = None
+
+    def release(self) -> None:
+        for obj in (self.fbo, self.color, self.depth, self.out_fbo, self.out_color):
+            obj.release()
+        self.key = None
+
+
 @dataclass
 class Frame:
     """What the last :meth:`FogRenderer.render` used (for readback, picking and the aux buffers)."""
@@ -44,6 +77,8 @@ class Frame:
     inv_view_proj: np.ndarray
     eye: np.ndarray
     framebuffer: moderngl.Framebuffer
+    targets: SceneTargets | None = None  # the scene pass's colour and depth of this frame
+    scene_reused: bool = False    # the scene pass was not drawn: the targets held it already
     fog_uniforms: dict | None = None  # the design's library uniforms at t, relative to the eye
     fog_valid: bool = False       # the fog texture holds this frame's f
     world_valid: bool = False     # the world texture holds this frame's world points
@@ -74,6 +109,9 @@ def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye, size) -> dict:
 class FogRenderer:
     """Renders a scene with a fog design; see the package docstring for the API."""
 
+    #: Image sizes whose scene targets (and scene pass) are kept while frames pass ``reuse_scene``.
+    KEEP_SCENE_TARGETS = 2
+
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self.scene = None
@@ -86,9 +124,9 @@ class FogRenderer:
         self.last_pass_ms: dict = {}
         self._mark_time = 0.0
         self._frame: Frame | None = None
-        self._scene_size = None
-        self._scene_color = self._scene_depth = self._scene_fbo = None
-        self._out_color = self._out_fbo = None
+        self._scene_targets: dict = {}    # image size -> SceneTargets, most recently used last
+        self._scene_version = 0           # bumped by set_scene: part of the scene pass's key
+        self.scene_passes = 0             # scene passes drawn so far (tests check reuse with it)
         self._fog_size = None
         self._fog_tex = self._world_tex = self._fog_depth = self._fog_fbo = self._fog_only_fbo = None
         self._density_scales: dict = {}
@@ -97,6 +135,9 @@ class FogRenderer:
 
     def set_scene(self, scene) -> None:
         """Upload the meshes of ``scene`` (a :class:`fogcore.scene.Scene`), replacing the last one."""
+        self._scene_version += 1
+        for targets in self._scene_targets.values():
+            targets.key = None
         self.scene_pass.upload(scene)
         self.scene = scene
         self._density_scales.clear()
@@ -127,22 +168,18 @@ class FogRenderer:
 
     # --- targets -------------------------------------------------------------
 
-    def _ensure_targets(self, size, fog_size) -> None:
+    def _ensure_targets(self, size, fog_size, keep: int = 1) -> SceneTargets:
+        """The scene targets of ``size`` (made if new), keeping those of ``keep`` sizes in all."""
         # New objects are made before the old ones are released: moderngl rebinds the framebuffer
         # that was bound when it makes one, and rebinding a deleted one is GL_INVALID_OPERATION.
         ctx = self.ctx
         old = []
-        if self._scene_size != size:
-            old += [self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color]
-            self._scene_color = ctx.texture(size, 4, dtype="f2")
-            self._scene_color.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._scene_depth = ctx.depth_texture(size)
-            self._scene_depth.compare_func = ""
-            self._scene_depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._scene_fbo = ctx.framebuffer([self._scene_color], self._scene_depth)
-            self._out_color = ctx.renderbuffer(size, 4)
-            self._out_fbo = ctx.framebuffer([self._out_color])
-            self._scene_size = size
+        targets = self._scene_targets.pop(size, None)
+        if targets is None:
+            targets = SceneTargets(ctx, size)
+        self._scene_targets[size] = targets   # most recently used last
+        while len(self._scene_targets) > keep:
+            old.append(self._scene_targets.pop(next(iter(self._scene_targets))))
         if self._fog_size != fog_size:
             old += [self._fog_fbo, self._fog_only_fbo, self._fog_tex, self._world_tex, self._fog_depth]
             self._fog_tex = ctx.texture(fog_size, 4, dtype="f4")
@@ -155,10 +192,11 @@ class FogRenderer:
             self._fog_only_fbo = ctx.framebuffer([self._fog_tex], self._fog_depth)
             self._fog_size = fog_size
         if old:
-            self._scene_fbo.use()
+            targets.fbo.use()
             for obj in old:
                 if obj is not None:
                     obj.release()
+        return targets
 
     # --- per-frame uniforms --------------------------------------------------
 
@@ -220,9 +258,19 @@ class FogRenderer:
 
     # --- rendering -----------------------------------------------------------
 
+    def _scene_key(self, view, proj, sun_dir, sun_color, ambient, sky) -> tuple:
+        """Everything the scene pass depends on, besides the image size (each size has its targets)."""
+        return (self._scene_version, view.tobytes(), proj.tobytes(), sun_dir.tobytes(), sun_color.tobytes(),
+                float(ambient), sky.tobytes())
+
     def render(self, camera, size, settings: RenderSettings | None = None, t: float = 0.0,
-               framebuffer: moderngl.Framebuffer | None = None) -> None:
-        """Draw one frame of ``camera`` at ``size`` (w, h) pixels into ``framebuffer`` (or an internal one)."""
+               framebuffer: moderngl.Framebuffer | None = None, reuse_scene: bool = False) -> None:
+        """Draw one frame of ``camera`` at ``size`` (w, h) pixels into ``framebuffer`` (or an internal one).
+
+        ``reuse_scene``: skip the scene pass when the targets of this size hold one drawn with the same
+        camera matrices, scene (version) and lighting (see the module docstring); the image is the same
+        to the bit. Off (the default), every frame draws it, as a frame time must include it.
+        """
         if self.scene is None:
             raise RenderError("no scene: call set_scene(scene) before render()")
         settings = settings or RenderSettings()
@@ -237,27 +285,34 @@ class FogRenderer:
         proj = np.asarray(camera.projection_matrix(w / h), dtype=np.float64)
         view_proj = proj @ view
         fog_size = settings.resolved_fog_size((w, h))
-        self._ensure_targets((w, h), fog_size)
-        out = framebuffer if framebuffer is not None else self._out_fbo
+        targets = self._ensure_targets((w, h), fog_size, self.KEEP_SCENE_TARGETS if reuse_scene else 1)
+        out = framebuffer if framebuffer is not None else targets.out_fbo
         frame = Frame(size=(w, h), fog_size=fog_size, settings=settings, t=float(t), view=view,
                       projection=proj, view_proj=view_proj, inv_view_proj=np.linalg.inv(view_proj),
-                      eye=np.asarray(camera.eye, dtype=np.float64), framebuffer=out)
+                      eye=np.asarray(camera.eye, dtype=np.float64), framebuffer=out, targets=targets)
         self._frame = frame
         frame.fog_uniforms = self._fog_uniforms(frame)
         values = self._frame_uniforms(frame)
 
-        # 1. the scene: linear colour and depth
+        # 1. the scene: linear colour and depth (or the same pass, kept from an earlier frame)
         sun_dir, sun_color = self._sun()
         ambient = float(getattr(self.scene, "ambient", 0.55))
         sky = np.asarray(getattr(self.scene, "sky_color", (0.4, 0.58, 0.81)), dtype=np.float64)
-        self._scene_fbo.use()
-        self._scene_fbo.viewport = (0, 0, w, h)
-        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
-        ctx.enable(moderngl.DEPTH_TEST)
-        ctx.depth_func = "<"
-        self._scene_fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 0.0, depth=1.0)  # alpha: 1 / depth
-        self.scene_pass.draw(view_proj, sun_dir, sun_color, (ambient, ambient, ambient))
-        self._mark("scene")
+        key = self._scene_key(view, proj, sun_dir, sun_color, ambient, sky)
+        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)   # the later passes count on this state too
+        if reuse_scene and targets.key == key:
+            frame.scene_reused = True
+        else:
+            targets.key = None            # until the pass is drawn (a failed draw leaves nothing to reuse)
+            targets.fbo.use()
+            targets.fbo.viewport = (0, 0, w, h)
+            ctx.enable(moderngl.DEPTH_TEST)
+            ctx.depth_func = "<"
+            targets.fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 0.0, depth=1.0)  # alpha: 1 / depth
+            self.scene_pass.draw(view_proj, sun_dir, sun_color, (ambient, ambient, ambient))
+            targets.key = key
+            self.scene_passes += 1
+            self._mark("scene")
 
         # 2. the fog texture (or nothing: the pixel method evaluates in the composite)
         has_design = self.design is not None
@@ -284,8 +339,8 @@ class FogRenderer:
         out.use()
         out.viewport = (0, 0, w, h)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
-        self._scene_color.use(0)
-        self._scene_depth.use(1)
+        targets.color.use(0)
+        targets.depth.use(1)
         if self._fog_tex is not None:
             self._fog_tex.use(2)
         self._prepare(prog, frame, dict(values, u_color=0, u_depth=1, u_fog=2))
@@ -359,7 +414,7 @@ class FogRenderer:
             if s.aa:
                 defines["FOG_AA"] = True
             ctx.disable(moderngl.DEPTH_TEST)
-            self._scene_depth.use(1)
+            frame.targets.depth.use(1)
             prog = self.fog.program("texture", defines)
             self._prepare(prog, frame, values)
             self.fog.fullscreen(prog)
@@ -389,7 +444,7 @@ class FogRenderer:
         """The last frame's window depth (h, w) float32 in [0, 1] (1: nothing hit), row 0 = top."""
         frame = self._need_frame()
         w, h = frame.size
-        data = self._scene_depth.read(alignment=4)
+        data = frame.targets.depth.read(alignment=4)
         return np.frombuffer(data, dtype=np.float32).reshape(h, w)[::-1].copy()
 
     def read_aux(self) -> dict:
@@ -417,7 +472,7 @@ class FogRenderer:
         if not (0 <= x < w and 0 <= y < h):
             return None
         gl_y = h - 1 - int(y)
-        data = self._scene_fbo.read(viewport=(int(x), gl_y, 1, 1), components=1, attachment=-1, dtype="f4")
+        data = frame.targets.fbo.read(viewport=(int(x), gl_y, 1, 1), components=1, attachment=-1, dtype="f4")
         d = float(np.frombuffer(data, dtype=np.float32)[0])
         if d >= 1.0:
             return None
@@ -433,15 +488,16 @@ class FogRenderer:
         Framebuffer 0 is bound first: moderngl rebinds the last framebuffer used when it
         makes a new one, which must not be one of ours once they are deleted.
         """
-        if self._scene_fbo is not None:
+        if self._scene_targets:
             self.ctx.detect_framebuffer(0).use()
-        for obj in (self._scene_fbo, self._scene_color, self._scene_depth, self._out_fbo, self._out_color,
-                    self._fog_fbo, self._fog_only_fbo, self._fog_tex, self._world_tex, self._fog_depth):
+        for targets in self._scene_targets.values():
+            targets.release()
+        self._scene_targets.clear()
+        for obj in (self._fog_fbo, self._fog_only_fbo, self._fog_tex, self._world_tex, self._fog_depth):
             if obj is not None:
                 obj.release()
-        self._scene_fbo = self._scene_color = self._scene_depth = self._out_fbo = self._out_color = None
         self._fog_fbo = self._fog_only_fbo = self._fog_tex = self._world_tex = self._fog_depth = None
-        self._scene_size = self._fog_size = None
+        self._fog_size = None
         self.scene_pass.release()
         self.fog.release()
         self._frame = None

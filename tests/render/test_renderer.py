@@ -299,3 +299,154 @@ void main() {
             obj.release()
     assert (got[:, 0] == data[:, 0] // data[:, 2]).all()
     assert (got[:, 1] == data[:, 1] // data[:, 3]).all()
+
+
+# --- reusing the scene pass (opt-in) -----------------------------------------------------------
+
+def _readback(renderer, size):
+    w, h = size
+    return {"image": renderer.read_image(), "depth": renderer.read_depth(),
+            "picks": [renderer.pick(x, y) for x, y in ((w // 2, h // 4), (w // 3, 3 * h // 4), (w - 1, 0))],
+            "aux": renderer.read_aux()}
+
+
+def _assert_same_readback(a, b):
+    assert (a["image"] == b["image"]).all()
+    assert (a["depth"] == b["depth"]).all()
+    for p, q in zip(a["picks"], b["picks"]):
+        assert (p is None and q is None) or (p == q).all()
+    for key in ("fog_world", "fog_transmittance", "eye"):
+        assert np.array_equal(a["aux"][key], b["aux"][key], equal_nan=True), key
+
+
+@pytest.mark.parametrize("settings", [RenderSettings(fog_size=(64, 48)), RenderSettings(method="pixel"),
+                                      RenderSettings(method="vertex", fog_size=(64, 48)),
+                                      RenderSettings(fog_size=(40, 30), aa=True),
+                                      RenderSettings(view="optical_depth", fog_size=(64, 48)),
+                                      RenderSettings(view="density_slice", slice_value=8.0)],
+                         ids=["texture", "pixel", "vertex", "aa", "optical_depth", "density_slice"])
+def test_a_reused_scene_pass_gives_the_fresh_frame_after_a_design_change(renderer, countryside, settings):
+    """Only the design changes (its values, then its structure): the scene pass is kept, and the frame,
+    its depth, picks and aux buffers are those of a frame that draws the scene pass again."""
+    renderer.set_scene(countryside)
+    cam = countryside.camera()
+    size = (120, 90)
+    renderer.set_design(io.load(SCENES / "fig8-point-potentials.json"))
+    renderer.render(cam, size, settings, reuse_scene=True)
+    assert not renderer.frame.scene_reused
+    first = renderer.read_image()
+    for design in (constant(0.03, fog_color=[0.9, 0.6, 0.5]), io.load(SCENES / "fig6-cosine-layers.json")):
+        renderer.set_design(design)
+        passes = renderer.scene_passes
+        renderer.render(cam, size, settings, t=2.0, reuse_scene=True)
+        assert renderer.frame.scene_reused and renderer.scene_passes == passes
+        reused = _readback(renderer, size)
+        renderer.render(cam, size, settings, t=2.0)
+        assert not renderer.frame.scene_reused and renderer.scene_passes == passes + 1
+        _assert_same_readback(reused, _readback(renderer, size))
+    assert (reused["image"] != first).any(), "the new design shows"
+
+
+def test_the_scene_pass_is_redone_after_a_camera_move_a_resize_or_set_scene(renderer, countryside):
+    renderer.set_scene(countryside)
+    renderer.set_design(constant(0.01))
+    cam = countryside.camera()
+    settings = RenderSettings(fog_size=(32, 32))
+
+    def frame(camera=cam, size=(80, 60)):
+        before = renderer.scene_passes
+        renderer.render(camera, size, settings, reuse_scene=True)
+        drawn = renderer.scene_passes - before
+        assert drawn == (0 if renderer.frame.scene_reused else 1)
+        return drawn, renderer.read_image()
+
+    assert frame()[0] == 1
+    drawn, still = frame()
+    assert drawn == 0
+    moved = replace(cam, eye=tuple(np.asarray(cam.eye) + (0.5, 0.0, 0.0)))
+    drawn, image = frame(moved)
+    assert drawn == 1 and (image != still).any()
+    turned = replace(moved, fov_y=moved.fov_y * 0.8)
+    assert frame(turned)[0] == 1 and frame(turned)[0] == 0
+    assert frame(turned, (64, 60))[0] == 1, "a new size (a new aspect) draws the pass"
+    renderer.set_scene(countryside)        # the same scene again: uploaded again, drawn again
+    assert frame(turned, (64, 60))[0] == 1
+    renderer.set_scene(flat_world_scene())
+    drawn, other = frame(turned, (64, 60))
+    assert drawn == 1
+
+
+def test_each_size_keeps_its_scene_pass_while_frames_reuse(renderer, countryside):
+    """An editor's preview and full-size frames alternate: each size keeps its targets and its pass
+    (the last KEEP_SCENE_TARGETS sizes); a frame without reuse keeps one size, as before."""
+    renderer.set_scene(countryside)
+    renderer.set_design(constant(0.02))
+    cam = countryside.camera()
+    settings = RenderSettings(fog_size=(32, 32))
+    full, preview, other = (96, 72), (48, 36), (40, 30)
+    for size in (full, preview):
+        renderer.render(cam, size, settings, reuse_scene=True)
+        assert not renderer.frame.scene_reused
+    fresh = {}
+    for size in (full, preview, full):
+        renderer.render(cam, size, settings, reuse_scene=True)
+        assert renderer.frame.scene_reused and renderer.frame.size == size
+        fresh[size] = _readback(renderer, size)
+    assert renderer.KEEP_SCENE_TARGETS == 2 and len(renderer._scene_targets) == 2
+    renderer.render(cam, other, settings, reuse_scene=True)  # a third size: the least recent (preview) goes
+    assert not renderer.frame.scene_reused and set(renderer._scene_targets) == {full, other}
+    renderer.render(cam, full, settings, reuse_scene=True)
+    assert renderer.frame.scene_reused
+    for size in (full, preview):
+        renderer.render(cam, size, settings)
+        assert not renderer.frame.scene_reused and list(renderer._scene_targets) == [size]
+        _assert_same_readback(fresh[size], _readback(renderer, size))
+
+
+def test_without_reuse_every_frame_draws_the_scene_pass(renderer, countryside):
+    renderer.set_scene(countryside)
+    renderer.set_design(constant(0.02))
+    cam = countryside.camera()
+    start = renderer.scene_passes
+    images = []
+    for i in range(3):
+        renderer.render(cam, (64, 48), RenderSettings(fog_size=(32, 32)))
+        assert not renderer.frame.scene_reused and renderer.scene_passes == start + i + 1
+        images.append(renderer.read_image())
+    renderer.profile_passes = True
+    renderer.render(cam, (64, 48), RenderSettings(fog_size=(32, 32)))
+    assert "scene" in renderer.last_pass_ms
+    renderer.render(cam, (64, 48), RenderSettings(fog_size=(32, 32)), reuse_scene=True)
+    assert renderer.frame.scene_reused and "scene" not in renderer.last_pass_ms
+    renderer.profile_passes = False
+    assert all((image == images[0]).all() for image in images)
+    assert (renderer.read_image() == images[0]).all()
+
+
+def test_the_benchmark_never_reuses_the_scene_pass(renderer, countryside, monkeypatch):
+    """``fogdesign bench``'s frames all include the scene pass: its timing loops never ask for reuse."""
+    from fogcore.render import bench
+
+    calls = []
+    render = renderer.render
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("reuse_scene", False))
+        return render(*args, **kwargs)
+
+    monkeypatch.setattr(renderer, "render", spy)
+    renderer.set_scene(countryside)
+    cam = countryside.camera()
+    design = constant(0.02)
+    renderer.set_design(design)
+    start = renderer.scene_passes
+    bench.time_frames(renderer, cam, (64, 48), RenderSettings(fog_size=(32, 32)), runs=3, warmup=1)
+    cases = {"none": (None, cam, (64, 48), RenderSettings(method="pixel", view="scene")),
+             "constant": (design, cam, (64, 48), RenderSettings(fog_size=(32, 32))),
+             "big": (design, cam, (80, 60), RenderSettings(method="pixel"))}
+    bench._interleaved(renderer, cases, rounds=2, warmup=1)
+    bench.march_steps_for(renderer, cam, (64, 48), (16, 16), limit=4)
+    assert calls and not any(calls)
+    assert renderer.scene_passes - start == len(calls), "every benchmark frame draws the scene pass"
+    source = (Path(bench.__file__).read_text() + Path(bench.__file__).with_name("cli.py").read_text())
+    assert "reuse_scene" not in source
