@@ -16,12 +16,13 @@ Reusing the scene pass (opt-in, ``render(..., reuse_scene=True)``, for an editor
 only the fog): the scene pass depends on the scene's meshes (a version that :meth:`FogRenderer.set_scene`
 bumps), its sun, ambient and sky colour, the view and projection matrices and the image size, and on
 nothing of the design, the settings or t. Each image size has its own scene targets (the last
-:attr:`FogRenderer.KEEP_SCENE_TARGETS` sizes while frames reuse, so an editor's preview and full-size
-frames each keep theirs) stamped with the key of the pass drawn into them; a frame that asks for reuse
-and finds its key there skips the pass (``Frame.scene_reused``), otherwise it draws it. Without the
-flag every frame draws the scene pass and only one size's targets are kept, as benchmarks need
-(``fogdesign bench`` never passes it). The fog pass is always drawn: what it derives from depth alone
-(the view ray, the point) is a few instructions per texel, cheaper to redo than to fetch.
+:attr:`FogRenderer.KEEP_SCENE_TARGETS` sizes while frames reuse, so an editor's full-size frames and
+its previews at each scale keep theirs) stamped with the key of the pass drawn into them; a frame
+that asks for reuse and finds its key there skips the pass (``Frame.scene_reused``), otherwise it
+draws it. Without the flag every frame draws the scene pass and only one size's targets are kept,
+as benchmarks need (``fogdesign bench`` never passes it). The fog pass is always drawn: what it
+derives from depth alone (the view ray, the point) is a few instructions per texel, cheaper to redo
+than to fetch from a kept texture.
 
 Everything that does not depend on the pixel (matrices, eye, the camera's ray basis, the
 design's uniforms) is computed once per frame on the CPU and passed as uniforms.
@@ -109,8 +110,9 @@ def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye, size) -> dict:
 class FogRenderer:
     """Renders a scene with a fog design; see the package docstring for the API."""
 
-    #: Image sizes whose scene targets (and scene pass) are kept while frames pass ``reuse_scene``.
-    KEEP_SCENE_TARGETS = 2
+    #: Image sizes whose scene targets (and scene pass) are kept while frames pass ``reuse_scene``:
+    #: an editor's full size and its previews at 1/2, 1/3 and 1/4 each side (together 1.4 full sizes).
+    KEEP_SCENE_TARGETS = 4
 
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx

@@ -377,27 +377,34 @@ def test_the_scene_pass_is_redone_after_a_camera_move_a_resize_or_set_scene(rend
 
 
 def test_each_size_keeps_its_scene_pass_while_frames_reuse(renderer, countryside):
-    """An editor's preview and full-size frames alternate: each size keeps its targets and its pass
-    (the last KEEP_SCENE_TARGETS sizes); a frame without reuse keeps one size, as before."""
+    """An editor's full-size frames and its previews (at several scales) alternate: each size keeps
+    its targets and its pass (the last KEEP_SCENE_TARGETS sizes); a frame without reuse keeps one
+    size, as before."""
     renderer.set_scene(countryside)
     renderer.set_design(constant(0.02))
     cam = countryside.camera()
     settings = RenderSettings(fog_size=(32, 32))
-    full, preview, other = (96, 72), (48, 36), (40, 30)
-    for size in (full, preview):
+    keep = renderer.KEEP_SCENE_TARGETS
+    assert keep >= 4, "the full size and previews at 1/2, 1/3, 1/4"
+    sizes = [(96 // k, 72 // k) for k in range(1, keep + 1)]
+    for size in sizes:
         renderer.render(cam, size, settings, reuse_scene=True)
         assert not renderer.frame.scene_reused
     fresh = {}
-    for size in (full, preview, full):
+    for size in sizes[::-1] + sizes[:1]:
         renderer.render(cam, size, settings, reuse_scene=True)
         assert renderer.frame.scene_reused and renderer.frame.size == size
         fresh[size] = _readback(renderer, size)
-    assert renderer.KEEP_SCENE_TARGETS == 2 and len(renderer._scene_targets) == 2
-    renderer.render(cam, other, settings, reuse_scene=True)  # a third size: the least recent (preview) goes
-    assert not renderer.frame.scene_reused and set(renderer._scene_targets) == {full, other}
-    renderer.render(cam, full, settings, reuse_scene=True)
-    assert renderer.frame.scene_reused
-    for size in (full, preview):
+    assert len(renderer._scene_targets) == keep
+    # one size more: the least recently used (sizes[-1]) goes, the others stay
+    renderer.render(cam, (40, 30), settings, reuse_scene=True)
+    assert not renderer.frame.scene_reused and sizes[-1] not in renderer._scene_targets
+    for size in sizes[:-1]:
+        renderer.render(cam, size, settings, reuse_scene=True)
+        assert renderer.frame.scene_reused
+    renderer.render(cam, sizes[-1], settings, reuse_scene=True)
+    assert not renderer.frame.scene_reused
+    for size in sizes[:2]:
         renderer.render(cam, size, settings)
         assert not renderer.frame.scene_reused and list(renderer._scene_targets) == [size]
         _assert_same_readback(fresh[size], _readback(renderer, size))
