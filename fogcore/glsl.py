@@ -359,7 +359,7 @@ class FogShader:
                 lines.append("    R = T + ra * R;")
             lines.append("    return R;")
             values["mean_body"] = "\n".join(lines)
-            return _render_file(f"poly1_{poly.tiling}.glsl", values)
+            return _render_file("poly1_common.glsl", values) + "\n" + _render_file(f"poly1_{poly.tiling}.glsl", values)
         k = poly.axes
         vec, bvec = f"vec{k}", f"bvec{k}"
         comps = "xyz"[:k]

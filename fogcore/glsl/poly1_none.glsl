@@ -1,13 +1,3 @@
-// ---- polynomial {{id}}: 1 axis, degree {{degree}}, tiling none (0 outside |q| <= 1) ----
-// fog_poly[{{h}}] = (a / C, offset' / C); then w * power coefficients of B(q) and of its antiderivative.
-float fog_poly{{id}}_value(float r) {
-    return {{horner}};
-}
-
-float fog_poly{{id}}_mean(float ra, float rb) {
-{{mean_body}}
-}
-
 // Clip the segment to the slab |q| <= 1 (integrals._box_interval), integrate the piece in closed form.
 float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     vec4 A = fog_poly[{{h}}];
