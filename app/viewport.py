@@ -16,6 +16,11 @@ edit (:attr:`Document.merging`) or a camera move is in progress, and the
 "interactive preview" view setting is on, frames are previews (:mod:`app.preview`);
 when input stops, one full-quality frame follows, rendered exactly as without
 previews. paintGL records its phases in :attr:`Viewport.timings` (ms).
+
+A frame whose camera, size and scene are those of the last frame of its size (a slider or
+gizmo edit changes only the fog) keeps that frame's scene pass (:attr:`Viewport.reuse_scene`,
+``FogRenderer.render(..., reuse_scene=True)``): the renderer compares the camera matrices, the
+size and the scene itself and redraws the pass on any change, so the image is the same to the bit.
 """
 from __future__ import annotations
 
@@ -67,6 +72,8 @@ class Viewport(QOpenGLWidget):
         self.preview_scale = PreviewScale()
         self.last_frame_ms = 0.0
         self.last_quality = ""        # "preview" or "full": the last frame painted
+        self.reuse_scene = True       # fog-only changes keep the scene pass (False: redraw it every frame)
+        self.last_scene_reused = False  # the last frame kept its scene pass
         self.timings = {}             # ms per phase of the last frame (design, render, blit, depth, overlays)
         self.frames = 0
         self._ms = {"preview": 0.0, "full": 0.0}
@@ -254,15 +261,17 @@ class Viewport(QOpenGLWidget):
                     small = preview_size(size, scale)
                     target = self.preview.target(small)
                     self.renderer.render(cam, small, preview_settings(settings, scale), t=t_now,
-                                         framebuffer=target)
+                                         framebuffer=target, reuse_scene=self.reuse_scene)
                     timings["render"] = (time.perf_counter() - t) * 1000
                     t = time.perf_counter()
                     self.preview.blit(fbo, size)
                     timings["blit"] = (time.perf_counter() - t) * 1000
                 else:
-                    self.renderer.render(cam, size, settings, t=t_now, framebuffer=fbo)
+                    self.renderer.render(cam, size, settings, t=t_now, framebuffer=fbo,
+                                         reuse_scene=self.reuse_scene)
                     timings["render"] = (time.perf_counter() - t) * 1000
                 rendered = True
+                self.last_scene_reused = self.renderer.frame.scene_reused
                 if self.renderer_error:
                     self.renderer_error = ""
                     self._show_notice()
@@ -273,6 +282,8 @@ class Viewport(QOpenGLWidget):
                     traceback.print_exc()
                     self._show_notice()
         t = time.perf_counter()
+        if not rendered:
+            self.last_scene_reused = False
         if rendered:
             # the scene's depth for the gizmos: read again only when the camera, size or scene changed
             key = (self.renderer.frame.size, tuple(cam.eye), tuple(cam.target), cam.fov_y, cam.near, cam.far,

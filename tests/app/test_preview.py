@@ -345,3 +345,54 @@ def test_a_weight_edit_repaints_only_the_inspector(qtbot, window):
     repainted = [w for w in paints.widgets if w is panel or panel.isAncestorOf(w)]
     assert repainted == []
     assert any(window.inspector.isAncestorOf(w) for w in paints.widgets)
+
+
+# --- the scene pass is kept while only the fog changes ------------------------------------
+
+
+@needs_renderer
+def test_fog_edits_keep_the_scene_pass_and_camera_moves_redraw_it(qtbot, window):
+    vp = _shown(qtbot, window)
+    qtbot.wait(IDLE_MS * 2)
+    doc = window.document
+    renderer = vp.renderer
+    assert vp.reuse_scene
+    frames = Frames(vp)
+
+    def next_frame(action):
+        frames.clear()
+        passes = renderer.scene_passes
+        action()
+        qtbot.waitUntil(lambda: bool(frames.qualities), timeout=5000)
+        return frames.qualities[0], frames.images[0], renderer.scene_passes - passes
+
+    # a design edit (not continuous: one full frame): the scene pass is kept, the pixels are a fresh frame's
+    quality, kept, drawn = next_frame(lambda: doc.edit_term(0, weight=0.02))
+    assert quality == "full" and drawn == 0 and vp.last_scene_reused
+    vp.reuse_scene = False
+    quality, fresh, drawn = next_frame(vp.request_frame)
+    assert quality == "full" and drawn == 1 and not vp.last_scene_reused
+    assert np.array_equal(kept, fresh)
+    vp.reuse_scene = True
+
+    # the camera moves: drawn again; then still: kept
+    quality, moved, drawn = next_frame(lambda: (vp.camera.orbit(12, 0), vp.request_frame()))
+    assert drawn == 1 and not vp.last_scene_reused and not np.array_equal(moved, fresh)
+    quality, _image, drawn = next_frame(lambda: doc.edit_term(0, weight=0.03))
+    assert quality == "full" and drawn == 0
+
+    # a slider drag: previews keep their own scene pass, and the refined frame keeps the full one's
+    doc.select(0)
+    slider = window.inspector.common.weight.slider
+    slider.setSliderDown(True)
+    kept_previews = []
+    for step in range(4):
+        frames.clear()
+        slider.setValue(int(slider.maximum() * (0.3 + 0.05 * step)))
+        qtbot.waitUntil(lambda: bool(frames.qualities), timeout=5000)
+        if frames.qualities[0] == "preview":
+            kept_previews.append(vp.last_scene_reused)
+    # the first preview at a scale draws its pass; the next ones at that scale keep it
+    assert len(kept_previews) >= 2 and any(kept_previews[1:])
+    quality, _image, drawn = next_frame(lambda: slider.setSliderDown(False))
+    assert quality == "full" and drawn == 0 and vp.last_scene_reused
