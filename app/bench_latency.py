@@ -8,7 +8,9 @@ the interactive preview off (every frame full quality) and on (frames while the
 slider is held are previews, see app/preview.py). Then the time to the refined
 (full-quality) frame: from the slider's release to its frame, and from the last
 change of a slider that is held still (the idle wait plus a full frame).
-Prints medians and 95th percentiles in milliseconds, and paintGL's phases.
+Prints medians and 95th percentiles in milliseconds, paintGL's phases, and how many of
+the frames kept their scene pass (a slider changes only the fog: the viewport reuses the
+scene pass, see app/viewport.py; ``--no-reuse-scene`` redraws it every frame, as before).
 Run: ``xvfb-run -a fogdesign bench-editor`` or ``python -m app.bench_latency``.
 """
 from __future__ import annotations
@@ -32,7 +34,8 @@ def _summary(times):
             "n": len(times)}
 
 
-def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines: int = 5) -> dict:
+def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines: int = 5,
+            reuse_scene: bool = True) -> dict:
     from PySide6.QtCore import QElapsedTimer
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication
@@ -49,6 +52,7 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
         raise SystemExit(f"cannot open {design}")
     window.show()
     vp = window.viewport
+    vp.reuse_scene = reuse_scene
     # make the viewport itself size x height
     extra_w, extra_h = window.width() - vp.width(), window.height() - vp.height()
     window.resize(size[0] + extra_w, size[1] + extra_h)
@@ -62,7 +66,7 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
     swapped = []
     # a swap of a window composition that carries no new frame (a label repaint) does not count
     vp.frameSwapped.connect(lambda: swapped.append((time.perf_counter(), vp.frames, vp.last_quality,
-                                                    dict(vp.timings))))
+                                                    dict(vp.timings, scene_reused=vp.last_scene_reused))))
     clock = QElapsedTimer()
 
     def wait_frame(quality=None, timeout_ms=10000, after=None):
@@ -102,12 +106,14 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
         out = _summary(times)
         out["qualities"] = sorted(set(qualities))
         out["scales"] = sorted({int(p["scale"]) for p in phases if "scale" in p})
+        out["scene_reused"] = sum(1 for p in phases if p.get("scene_reused"))
         out["phases"] = {k: statistics.median(p[k] for p in phases if k in p) for k in
                          ("design", "render", "blit", "depth", "overlays", "total")
                          if any(k in p for p in phases)}
         return out
 
-    info = {"renderer": vp.ctx.info.get("GL_RENDERER", "?") if vp.ctx else "?", "size": (vp.width(), vp.height())}
+    info = {"renderer": vp.ctx.info.get("GL_RENDERER", "?") if vp.ctx else "?", "size": (vp.width(), vp.height()),
+            "reuse_scene": reuse_scene}
     window.document.set_view(progressive=False)
     settle(300)
     info["full"] = sweep()
@@ -152,11 +158,15 @@ def main(args=None) -> int:
         parser.add_argument("--scene", default=str(ROOT / "scenes" / "countryside.json"))
         parser.add_argument("--size", default="1280x720")
         parser.add_argument("--steps", type=int, default=60)
+        parser.add_argument("--no-reuse-scene", dest="reuse_scene", action="store_false",
+                            help="redraw the scene pass every frame (the editor before it kept it)")
         args = parser.parse_args(args)
     w, h = (int(v) for v in args.size.lower().split("x"))
-    info = measure(args.design, args.scene, (w, h), args.steps)
+    reuse = getattr(args, "reuse_scene", True)
+    info = measure(args.design, args.scene, (w, h), args.steps, reuse_scene=reuse)
     print(f"editor latency, slider change -> frame swapped, {Path(args.design).name} on "
-          f"{Path(args.scene).name}, viewport {info['size'][0]}x{info['size'][1]}, {info['renderer']}")
+          f"{Path(args.scene).name}, viewport {info['size'][0]}x{info['size'][1]}, {info['renderer']}, "
+          f"scene pass {'kept when only the fog changes' if reuse else 'redrawn every frame'}")
 
     def phases(p):
         return ", ".join(f"{k} {v:.1f}" for k, v in p.items() if v >= 0.05)
@@ -167,7 +177,7 @@ def main(args=None) -> int:
         print(f"  {label}: {r['n']} steps, median {r['median_ms']:.1f} ms, p95 {r['p95_ms']:.1f} ms "
               f"[{'/'.join(r['qualities'])} frames"
               + (f" at 1/{', 1/'.join(str(v) for v in r['scales'])} each side" if r["scales"] else "")
-              + f"; paintGL ms: {phases(r['phases'])}]")
+              + f"; scene pass kept in {r['scene_reused']}; paintGL ms: {phases(r['phases'])}]")
     for key, label in (("refine_release", "slider released -> full frame"),
                        ("refine_still", f"slider held still -> full frame (idle {IDLE_MS} ms + a full frame)")):
         r = info[key]
