@@ -1,6 +1,7 @@
 // The buffer method's fog texture: interpolated per-vertex f where geometry is, the sky's
 // per-texel f (drawn first by fog_sky.frag) elsewhere.
 in float v_f;
+in float v_tau;
 in vec3 v_world;
 
 layout(location = 0) out vec4 out_fog;
@@ -10,7 +11,7 @@ layout(location = 1) out vec4 out_world;
 
 void main() {
     float z = dot(v_world - u_eye, -u_cam_to_world[2]);
-    out_fog = fog_texel(v_f, 0.0, 1.0, z);
+    out_fog = fog_texel(v_f, v_tau, 1.0, z);
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(v_world, 1.0);
     #endif
