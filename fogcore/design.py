@@ -17,7 +17,7 @@ import numpy as np
 
 from .animation import Animation
 from .terms import Term, Vec3
-from .wind import Wind
+from .wind import Wind, check_time
 
 DEFAULT_FOG_COLOR: Vec3 = (0.75, 0.77, 0.8)
 
@@ -59,7 +59,9 @@ class FogDesign:
 
         The wind is not applied here: it is a translation that
         :meth:`density` and :meth:`optical_depth` apply per term.
+        Raises ValueError for a time that is not finite.
         """
+        check_time(t)
         if self.animation is None or not self.animation.tracks:
             return self
         from . import io
@@ -73,7 +75,7 @@ class FogDesign:
         return io.from_dict(document, source="<animated design>")
 
     def wind_displacement(self, t: float) -> np.ndarray:
-        """D(t) (3,) in scene units."""
+        """D(t) (3,) in scene units (ValueError for a time that is not finite)."""
         return self.wind.displacement(t)
 
     def _enabled_shifted(self, t: float):

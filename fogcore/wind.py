@@ -6,6 +6,7 @@ scene units. A term with wind factor ``s`` sees the field translated by
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,7 +47,9 @@ class Wind:
         return np.array([np.interp(t, ts, vs[:, i]) for i in range(3)])
 
     def displacement(self, t: float) -> np.ndarray:
-        """D(t) (3,): the exact integral of the velocity from 0 to ``t`` (negative t allowed)."""
+        """D(t) (3,): the exact integral of the velocity from 0 to ``t`` (negative t allowed;
+        ValueError for a time that is not finite)."""
+        check_time(t)
         return self._antiderivative(float(t)) - self._antiderivative(0.0)
 
     def _antiderivative(self, t: float) -> np.ndarray:
@@ -67,3 +70,14 @@ class Wind:
         dt = t - ts[i]
         v_t = vs[i] + (vs[i + 1] - vs[i]) * (dt / (ts[i + 1] - ts[i]))
         return cumulative[i] + 0.5 * (vs[i] + v_t) * dt
+
+
+def check_time(t) -> float:
+    """``t`` as a float; ValueError (one line) when it is not a finite number of seconds."""
+    try:
+        value = float(t)
+    except (TypeError, ValueError):
+        raise ValueError(f"time {t!r}: give a finite number of seconds") from None
+    if not math.isfinite(value):
+        raise ValueError(f"time {t!r}: give a finite number of seconds (not NaN or infinite)")
+    return value

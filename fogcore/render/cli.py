@@ -7,6 +7,7 @@ never a traceback.
 """
 from __future__ import annotations
 
+import math
 import re
 import sys
 from pathlib import Path
@@ -93,6 +94,9 @@ def _render(args) -> int:
         t = float(args.time)
     except ValueError:
         raise UsageError(f"--time {args.time!r}: give a number of seconds, e.g. 2.5") from None
+    if not math.isfinite(t):
+        raise UsageError(f"--time {args.time!r}: give a finite number of seconds, e.g. 2.5 "
+                         "(a negative one as --time=-2.5)")
     try:
         settings = RenderSettings(method=args.method, fog_size=fog_size, aa=args.aa,
                                   bilateral=not args.no_bilateral, view=args.view)

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 from scipy.integrate import quad
+from pathlib import Path
 
 import fogcore
 from fogcore.animation import assign, pointer_tokens, resolve
@@ -98,3 +99,15 @@ def test_json_pointer_follows_rfc6901():
             resolve(doc, bad)
     with pytest.raises(ValueError):
         pointer_tokens("terms")
+
+
+@pytest.mark.parametrize("t", [float("nan"), float("inf"), -float("inf")])
+def test_non_finite_time_is_refused_with_a_value_error(t):
+    """A NaN time fell through the animation's key search to an IndexError (and NaN wind shifts)."""
+    import fogcore
+
+    design = fogcore.load(Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json")
+    for call in (lambda: design.at(t), lambda: design.wind_displacement(t),
+                 lambda: design.transmittance(np.zeros((1, 3)), np.ones((1, 3)), t)):
+        with pytest.raises(ValueError, match="finite"):
+            call()
