@@ -274,7 +274,9 @@ class InspectorPanel(DocumentPanel):
                 policy = QSizePolicy.Preferred if page is editor else QSizePolicy.Ignored
                 page.setSizePolicy(policy, policy)
             self.stack.setCurrentWidget(editor)
-            self.stack.adjustSize()
+            # the stack's size hint changed: let the box lay it out again (adjustSize() here gave the
+            # stack the editor's preferred width, which the box then kept, wider than itself)
+            self.stack.updateGeometry()
         set_title(self.details, f"{term.type} shape")
         editor.show_term(index, term)
         self._shown = key
