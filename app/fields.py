@@ -28,6 +28,11 @@ class NumberField(QWidget):
                  slider_low: float | None = None, slider_high: float | None = None, parent=None):
         super().__init__(parent)
         self.log = log
+        if 0 < low < 10 ** -decimals:
+            # Qt rounds the range to the shown decimals: a minimum of 1e-4 shown with 3 decimals
+            # would become 0 and let the user type 0 where the model needs > 0 (wavelength, length...)
+            low = 10 ** -decimals
+        self.low, self.high = low, high
         self.slider_low = low if slider_low is None else slider_low
         self.slider_high = high if slider_high is None else slider_high
         layout = QHBoxLayout(self)
@@ -100,6 +105,7 @@ class NumberField(QWidget):
         self.edited.emit(self.spin.value(), True)
 
     def _on_spin(self, value: float) -> None:
+        value = min(max(value, self.low), self.high)
         self._sync_slider(value)
         self.edited.emit(value, True)
 

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineE
 
 from .document import term_label
 from .fields import DocumentPanel, NumberField, Vec3Field, set_text, set_title, show_optional
+from .term_defaults import scene_extent
 from .terminfo import VISIBILITY, half_radius, visibility_text
 
 
@@ -114,6 +115,7 @@ class PotentialEditor(TermEditor):
     def __init__(self, document, kind, parent=None):
         super().__init__(document, parent)
         self.kind = kind
+        self._last_length = None
         if kind == "line":
             self.position = self.vector("Point", "point")
             self.direction = self.vector("Direction", "direction", normalise=True, low=-1, high=1, step=0.05)
@@ -140,8 +142,12 @@ class PotentialEditor(TermEditor):
         self.form.addRow("", self.place)
 
     def show_term(self, index, term):
+        if index != self.index:
+            self._last_length = None
         super().show_term(index, term)
         if self.kind == "line":
+            if term.length is not None:
+                self._last_length = term.length
             self.position.set_value(term.point)
             self.direction.set_value(term.direction)
             show_optional(self.length, term.length, self.finite)
@@ -155,9 +161,10 @@ class PotentialEditor(TermEditor):
         set_text(self.peak, f"K = {term.weight / term.c:.4g} /m at the centre ({visibility_text(term.weight / term.c)})")
 
     def _on_finite(self, on):
-        term = self.document.design.terms[self.index]
-        self.commit("length", True, "Segment " + ("on" if on else "off"),
-                    length=(self.length.value() if on else None))
+        length = None
+        if on:  # the length this line had before it was made infinite, else a fifth of the scene
+            length = self._last_length or round(scene_extent(self.document)[1] / 5, 3)
+        self.commit("length", True, "Segment " + ("on" if on else "off"), length=length)
 
     def _on_r_half(self, r, final):
         term = self.document.design.terms[self.index]

@@ -39,3 +39,58 @@ def test_inspector_editor_never_wider_than_its_box(qtbot):
     qtbot.wait(30)
     assert inspector.stack.height() < inspector.editors["line"].sizeHint().height()
 
+
+@pytest.mark.parametrize("kind, field", [("cosine", "wavelength"), ("sphere", "radius"), ("gaussian", "sigma"),
+                                         ("point", "c"), ("line", "c")])
+def test_typing_zero_never_makes_an_invalid_design(qtbot, kind, field):
+    """Qt rounds a spin box's minimum to its decimals: 1e-4 shown with 3 decimals became 0, so
+    typing 0 set wavelength (radius, sigma, c) to 0: a ZeroDivisionError in the renderer and a
+    file that Save wrote and Open then refused."""
+    from app.document import Document
+    from app.inspector import InspectorPanel
+
+    document = Document(_design_with(new_term(kind)))
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    spin = getattr(panel.current_editor(), field).spin
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), "0")
+    qtbot.keyClick(spin.lineEdit(), Qt.Key_Return)
+    assert getattr(document.design.terms[0], field) > 0
+    fogcore.loads(fogcore.dumps(document.design))  # what Save writes, Open reads
+
+
+def test_polynomial_half_width_zero_stays_valid(qtbot):
+    from app.document import Document
+    from app.inspector import InspectorPanel
+
+    document = Document(_design_with(new_term("polynomial")))
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    spin = panel.current_editor().half_width.spin
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), "0")
+    qtbot.keyClick(spin.lineEdit(), Qt.Key_Return)
+    assert document.design.terms[0].half_width[0] > 0
+    fogcore.loads(fogcore.dumps(document.design))
+
+
+def test_making_a_line_finite_gives_it_a_real_length(qtbot):
+    """Ticking "segment of finite length" on an infinite line set length = 0 (the disabled field's
+    rounded minimum): the line vanished and the design could no longer be saved and reopened."""
+    from app.document import Document
+    from app.inspector import InspectorPanel
+
+    document = Document(_design_with(Line(weight=0.02, point=(0, 1, 0), direction=(0, 0, 1), c=1, d=0.02)))
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    editor = panel.current_editor()
+    editor.finite.click()
+    length = document.design.terms[0].length
+    assert length is not None and length >= 1.0
+    fogcore.loads(fogcore.dumps(document.design))
+    document.edit_term(0, "longer", length=42.0)
+    editor.finite.click()
+    assert document.design.terms[0].length is None
+    editor.finite.click()  # ticked again: the length it had comes back
+    assert document.design.terms[0].length == 42.0
