@@ -405,7 +405,7 @@ class FogRenderer:
             fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
             prog = self.fog.program("vertex", defines)
             self._prepare(prog, frame, values)
-            self.scene_pass.draw_geometry(prog)
+            self.scene_pass.draw_geometry(prog, frame.view_proj, frame.eye)
             ctx.depth_func = "<="
             sky = self.fog.program("sky", defines)
             self._prepare(sky, frame, values)

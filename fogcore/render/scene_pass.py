@@ -2,6 +2,12 @@
 
 Lighting (linear RGB): ``albedo * (ambient + sun_color * intensity * max(0, n . sun))``, a
 directional sun and a high ambient (the paper's section 6), the sky colour as background.
+
+Positions are uploaded relative to the scene's centre when it is far from the world origin
+(:attr:`ScenePass.origin`, float64; :meth:`ScenePass.choose_origin`) and the
+view-projection is composed with that translation in float64 (:meth:`ScenePass.mesh_view_proj`):
+a float32 matrix whose translation is as large as the positions it multiplies cancels them with
+an error of 1e-7 times the distance from the world origin (a metre at 1e7).
 """
 from __future__ import annotations
 
@@ -57,11 +63,12 @@ def _pad(part: str, used: bool) -> str:
     return f"{4 * count}x"
 
 
-def interleave(mesh) -> np.ndarray:
-    """(N, 12) float32 rows of position, normal, colour RGBA, uv."""
+def interleave(mesh, origin=None) -> np.ndarray:
+    """(N, 12) float32 rows of position (minus ``origin``, subtracted in float64), normal, colour RGBA, uv."""
     n = len(mesh.positions)
     rows = np.zeros((n, 12), dtype=np.float32)
-    rows[:, 0:3] = mesh.positions
+    positions = np.asarray(mesh.positions, dtype=np.float64)
+    rows[:, 0:3] = positions - (np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64))
     rows[:, 3:6] = mesh.normals if mesh.normals is not None else (0.0, 1.0, 0.0)
     colors = np.asarray(mesh.colors if mesh.colors is not None else np.ones((n, 4)), np.float32)
     rows[:, 6:6 + colors.shape[1]] = colors
@@ -79,12 +86,14 @@ class ScenePass:
         self.ctx = ctx
         self.program = programs.build(ctx, "scene.vert", "scene.frag")
         self.meshes: list[GpuMesh] = []
+        self.origin = np.zeros(3)   # world point the uploaded positions are relative to
 
     def upload(self, scene) -> None:
         """Replace the meshes by those of ``scene`` (a :class:`fogcore.scene.Scene`)."""
         self.clear()
+        self.origin = self.choose_origin(scene)
         for mesh in scene.meshes:
-            vbo = self.ctx.buffer(interleave(mesh).tobytes())
+            vbo = self.ctx.buffer(interleave(mesh, self.origin).tobytes())
             ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
             texture = None
             if mesh.texture is not None and mesh.uv is not None:
@@ -101,10 +110,31 @@ class ScenePass:
             self.meshes.append(GpuMesh(mesh.name, vbo, ibo, texture, len(mesh.positions),
                                        int(np.asarray(mesh.indices).size // 3), {}))
 
+    @staticmethod
+    def choose_origin(scene) -> np.ndarray:
+        """The centre of the meshes' box when it lies farther from the world origin than the box's
+        half-diagonal (a scene placed at 1e5 or 1e7), else the world origin: rebasing a scene that
+        surrounds the origin gains nothing and only changes the float32 rounding of the pass."""
+        boxes = [np.asarray(m.positions, np.float64) for m in scene.meshes if len(m.positions)]
+        if not boxes:
+            return np.zeros(3)
+        lo = np.min([b.min(axis=0) for b in boxes], axis=0)
+        hi = np.max([b.max(axis=0) for b in boxes], axis=0)
+        centre = 0.5 * (lo + hi)
+        radius = 0.5 * float(np.linalg.norm(hi - lo))
+        return centre if np.all(np.isfinite(centre)) and np.linalg.norm(centre) > radius else np.zeros(3)
+
+    def mesh_view_proj(self, view_proj: np.ndarray) -> np.ndarray:
+        """``view_proj`` (world -> clip) composed, in float64, with the translation from the uploaded
+        positions (relative to :attr:`origin`) to the world."""
+        shift = np.eye(4)
+        shift[:3, 3] = self.origin
+        return np.asarray(view_proj, dtype=np.float64) @ shift
+
     def draw(self, view_proj: np.ndarray, sun_direction, sun_color, ambient) -> None:
         """Draw every mesh into the bound framebuffer (depth test on, no culling)."""
         prog = self.program
-        programs.write_matrix(prog, "u_view_proj", view_proj)
+        programs.write_matrix(prog, "u_view_proj", self.mesh_view_proj(view_proj))
         programs.set_uniform(prog, "u_sun_dir", tuple(float(v) for v in sun_direction))
         programs.set_uniform(prog, "u_sun_color", tuple(float(v) for v in sun_color))
         programs.set_uniform(prog, "u_ambient", tuple(float(v) for v in ambient))
@@ -115,8 +145,14 @@ class ScenePass:
                 mesh.texture.use(0)
             mesh.vao(self.ctx, prog).render(moderngl.TRIANGLES)
 
-    def draw_geometry(self, program: moderngl.Program) -> None:
-        """Draw every mesh with another program (the buffer method's per-vertex fog)."""
+    def draw_geometry(self, program: moderngl.Program, view_proj: np.ndarray, eye) -> None:
+        """Draw every mesh with another program (the buffer method's per-vertex fog): it gets
+        ``u_view_proj`` for the uploaded positions, ``u_mesh_to_eye`` (origin - eye, float64
+        difference) to make them eye-relative and ``u_mesh_origin`` to make them world points."""
+        programs.write_matrix(program, "u_view_proj", self.mesh_view_proj(view_proj))
+        to_eye = self.origin - np.asarray(eye, dtype=np.float64)
+        programs.set_uniform(program, "u_mesh_to_eye", tuple(float(v) for v in to_eye))
+        programs.set_uniform(program, "u_mesh_origin", tuple(float(v) for v in self.origin))
         for mesh in self.meshes:
             mesh.vao(self.ctx, program).render(moderngl.TRIANGLES)
 

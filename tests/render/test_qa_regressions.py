@@ -66,3 +66,37 @@ def test_non_finite_time_is_a_usage_error(tmp_path, capsys, design, t):
     _one_line(capsys, ["render", design, "--scene", SCENE, "--size", "8x6", f"--time={t}",
                        "--out", str(tmp_path / "o.png")], "--time", "finite")
     assert not (tmp_path / "o.png").exists()
+
+
+# --- far from the origin ----------------------------------------------------------------------
+
+def _pillar_scene(tmp_path, offset):
+    """A 20 x 20 plate with a 2 x 4 x 2 pillar, every vertex exactly representable in float32 at offset."""
+    trimesh = pytest.importorskip("trimesh")
+    plate = trimesh.creation.box((20, 0.5, 20))
+    pillar = trimesh.creation.box((2, 4, 2))
+    pillar.apply_translation([3, 2, 0])
+    mesh = trimesh.util.concatenate([plate, pillar])
+    mesh.apply_translation([offset, 0, -offset])
+    path = tmp_path / f"pillar{offset:g}.ply"
+    mesh.export(path)
+    return load_scene(path)
+
+
+def test_a_scene_at_1e7_renders_as_at_the_origin(renderer, tmp_path):
+    """The scene pass multiplied world positions of 1e7 by a float32 view-projection whose translation
+    is 1e7 too: ~1 m of cancellation error, the pillar drawn visibly thinner and the edges jagged."""
+    images, depths = {}, {}
+    for offset in (0.0, 1e7):
+        scene = _pillar_scene(tmp_path, offset)
+        renderer.set_scene(scene)
+        renderer.set_design(io.from_dict({"format": "fogdesign", "version": 1,
+                                          "terms": [{"type": "constant", "weight": 0.02}]}))
+        for method in ("texture", "vertex"):
+            renderer.render(scene.camera(), (160, 120), RenderSettings(method=method, fog_size=(160, 120)))
+            images[offset, method] = renderer.read_image().astype(float)
+            depths[offset, method] = renderer.read_aux()["fog_transmittance"]
+    for method in ("texture", "vertex"):
+        differ = np.abs(images[0.0, method] - images[1e7, method]).max(axis=2) > 8
+        assert differ.mean() < 0.002, (method, differ.mean())
+        assert np.abs(depths[0.0, method] - depths[1e7, method]).max() < 2e-3, method
