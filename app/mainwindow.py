@@ -261,7 +261,12 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
             return False
         except (ValueError, OSError, KeyError, TypeError) as error:
-            self.show_error("Cannot open the scene", getattr(error, "problems", None) and error or f"{path}: {error}")
+            message = str(error)
+            if getattr(error, "problems", None):
+                message = error
+            elif str(path) not in message:  # the scene loader's own messages name the file already
+                message = f"{path}: {message}"
+            self.show_error("Cannot open the scene", message)
             return False
         self.document.set_scene(scene, str(Path(path).resolve()))
         self.statusBar().showMessage(f"Scene {path}", 5000)

@@ -94,3 +94,22 @@ def test_making_a_line_finite_gives_it_a_real_length(qtbot):
     assert document.design.terms[0].length is None
     editor.finite.click()  # ticked again: the length it had comes back
     assert document.design.terms[0].length == 42.0
+
+
+@pytest.mark.parametrize("content", ['{"mesh": "nope.glb"}', '{"format": "fogdesign"', ""])
+def test_scene_errors_name_the_file_once(qtbot, tmp_path, monkeypatch, content):
+    """The scene loader's messages start with the path; the editor put it in front again
+    ("/x/s.json: /x/s.json: /mesh: ...")."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from app.mainwindow import MainWindow
+
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _p, _t, text, *a, **k: errors.append(text)))
+    w = MainWindow()
+    qtbot.addWidget(w)
+    path = tmp_path / ("scene.json" if content else "empty.ply")
+    path.write_text(content)
+    assert not w.open_scene(str(path))
+    assert len(errors) == 1 and errors[0].count(str(path)) == 1, errors
+    assert "\n" not in errors[0]
