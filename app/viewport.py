@@ -43,6 +43,8 @@ FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.K
             Qt.Key_E: (0, 0, 1), Qt.Key_Q: (0, 0, -1)}
 AXIS_KEYS = {Qt.Key_X: 0, Qt.Key_Y: 1, Qt.Key_Z: 2}
 HANDLE_PIXELS = 12
+VIEW_NAMES = {"final": "final image", "transmittance": "transmittance f", "optical_depth": "optical depth",
+              "density_slice": "density slice", "scene": "scene only"}
 
 
 def default_format() -> QSurfaceFormat:
@@ -339,7 +341,10 @@ class Viewport(QOpenGLWidget):
             text = f"preview 1/{self.preview_scale.value}  {self._ms[quality]:.1f} ms"
         if self._fog_ms[quality]:
             text += f" (render {self._fog_ms[quality]:.1f} ms)"
-        text += f"  {self.document.view['view']}"
+        view = self.document.view
+        text += f"  {VIEW_NAMES.get(view['view'], view['view'])}"  # the view, not "final" quality
+        if view["view"] == "density_slice":
+            text += f" {view['slice_axis']} = {view['slice_value']:g} m"
         if self.camera.fly:
             text += f"  fly {self.camera.speed:g} m/s"
         if self._place_index >= 0:

@@ -113,3 +113,18 @@ def test_scene_errors_name_the_file_once(qtbot, tmp_path, monkeypatch, content):
     assert not w.open_scene(str(path))
     assert len(errors) == 1 and errors[0].count(str(path)) == 1, errors
     assert "\n" not in errors[0]
+
+
+def test_readout_names_the_view_not_a_quality(qtbot):
+    """The readout ended with the view's key, so a preview frame read "preview 1/2 ... final"."""
+    from app.document import Document
+    from app.viewport import Viewport
+
+    document = Document(_design_with(fogcore.Constant(weight=0.01)))
+    vp = Viewport(document)
+    qtbot.addWidget(vp)
+    assert vp.readout_text("preview").endswith("final image")
+    assert not vp.readout_text("full").endswith(" final")
+    document.set_view(view="density_slice", slice_axis="x", slice_value=12.5)
+    assert vp.readout_text("full").endswith("density slice x = 12.5 m")
+
