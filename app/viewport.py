@@ -127,7 +127,7 @@ class Viewport(QOpenGLWidget):
     def request_frame(self) -> None:
         """Ask for a repaint. Qt makes one frame of all the update() calls of an event-loop turn; the
         readout is set here, not in paintGL, so that the label and the frame are composed together."""
-        self._refresh_readout(self._next_quality())
+        self._refresh_readout(self._next_quality(), frame_coming=True)
         self.update()
 
     @property
@@ -355,12 +355,19 @@ class Viewport(QOpenGLWidget):
                 "  in " + "".join(AXIS_NAMES[a] for a in axes)
         return text
 
-    def _refresh_readout(self, quality: str | None = None) -> None:
-        """Set the readout (outside paintGL: a label changed there would compose the window twice)."""
+    def _refresh_readout(self, quality: str | None = None, frame_coming: bool = False) -> None:
+        """Set the readout (outside paintGL: a label changed there would compose the window twice).
+
+        The label shrinks only when a frame is coming anyway: a smaller label uncovers viewport
+        pixels, and Qt repaints them by calling paintGL, a whole frame rendered again for a label."""
         text = self.readout_text(quality)
         if text != self.readout.text():
             self.readout.setText(text)
-            self.readout.adjustSize()
+            hint = self.readout.sizeHint()
+            if frame_coming:
+                self.readout.resize(hint)
+            else:
+                self.readout.resize(max(hint.width(), self.readout.width()), max(hint.height(), self.readout.height()))
 
     # --- model -----------------------------------------------------------------
 

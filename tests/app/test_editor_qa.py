@@ -128,3 +128,24 @@ def test_readout_names_the_view_not_a_quality(qtbot):
     document.set_view(view="density_slice", slice_axis="x", slice_value=12.5)
     assert vp.readout_text("full").endswith("density slice x = 12.5 m")
 
+
+def test_readout_refresh_alone_never_renders_a_frame(qtbot, window):
+    """The readout's exact figures come in a while after the last frame; when the new text was
+    shorter, the label shrank, Qt repainted the viewport under it and paintGL rendered the whole
+    frame again (an extra full frame after edits, now and then: the flaky one-frame test)."""
+    window.resize(900, 600)
+    window.show()
+    qtbot.waitExposed(window)
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
+    vp._ms["full"] = 12345.6
+    vp.request_frame()  # a frame is coming anyway: the label may take its size now
+    qtbot.waitUntil(lambda: vp._ms["full"] != 12345.6, timeout=5000)
+    qtbot.wait(50)
+    vp._readout_timer.stop()
+    frames = vp.frames
+    vp._ms["full"] = 1.0  # a much shorter text, set with no frame coming
+    vp._refresh_readout()
+    qtbot.wait(150)
+    assert vp.frames == frames
+    assert "1.0 ms" in vp.readout.text()
