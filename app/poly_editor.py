@@ -278,4 +278,5 @@ class PolynomialEditor(TermEditor):
         a = self.axis_pick.currentIndex()
         control = self.term.control_array
         new = curvemath.elevate(control, a) if step > 0 else curvemath.reduce(control, a)
-        self.commit("degree", True, "Raise degree" if step > 0 else "Lower degree", control=curvemath.to_nested(new))
+        # the nearest curve of one degree less can dip below 0: clamped like any edit unless negatives are allowed
+        self.commit("degree", True, "Raise degree" if step > 0 else "Lower degree", control=self._control(new))

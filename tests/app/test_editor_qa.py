@@ -149,3 +149,30 @@ def test_readout_refresh_alone_never_renders_a_frame(qtbot, window):
     qtbot.wait(150)
     assert vp.frames == frames
     assert "1.0 ms" in vp.readout.text()
+
+
+def test_lowering_the_degree_keeps_the_curve_non_negative(qtbot):
+    """Degree - on (1, 0.2, 0, 0.2, 1) gave (1, -0.03, -0.03, 1): negative density with "allow
+    negative" off, and the editor then ticked "allow negative" by itself."""
+    from app.document import Document
+    from app.inspector import InspectorPanel
+
+    document = Document(_design_with(new_term("polynomial")))
+    panel = InspectorPanel(document)
+    qtbot.addWidget(panel)
+    editor = panel.current_editor()
+    assert not editor.allow_negative.isChecked()
+    for _ in range(3):
+        editor.degree_down.click()
+        assert min(document.design.terms[0].control) >= 0
+    assert not editor.allow_negative.isChecked()
+    editor.allow_negative.setChecked(True)
+    for _ in range(3):
+        editor.degree_up.click()
+    document.undo_stack.undo()
+    document.undo_stack.undo()
+    document.undo_stack.undo()
+    document.edit_term(0, control=(1.0, 0.2, 0.0, 0.2, 1.0))
+    editor.degree_down.click()  # allowed now: the nearest curve as it is
+    assert min(document.design.terms[0].control) < 0
+
