@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QFont, QPainter, QPainterPath, QPen
+from PySide6.QtGui import QColor, QFont, QFontMetrics, QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from . import curvemath
@@ -122,17 +122,32 @@ class CurveWidget(QWidget):
             p.drawEllipse(h, HANDLE, HANDLE)
         # axes labels: world position along the axis, density
         p.setPen(QColor("#555"))
-        font = QFont(p.font())
-        font.setPointSizeF(max(font.pointSizeF() - 1, 6))
-        p.setFont(font)
-        for q in range(int(q0), int(q1) + 1):
-            x = self.to_screen(q, 0).x()
-            p.drawText(QRectF(x - 40, r.bottom() + 2, 80, 16), Qt.AlignHCenter,
-                       f"{self.offset + q * self.half_width:g}")
+        p.setFont(self._label_font())
+        for rect, text in self.x_labels():
+            p.drawText(rect, Qt.AlignCenter, text)
         for v in (y0, 0.0, y1):
             y = self.to_screen(0, v).y()
             p.drawText(QRectF(0, y - 8, 40, 16), Qt.AlignRight | Qt.AlignVCenter, f"{v:.3g}")
         p.end()
+
+    def _label_font(self) -> QFont:
+        font = QFont(self.font())
+        font.setPointSizeF(max(font.pointSizeF() - 1, 6))
+        return font
+
+    def x_labels(self):
+        """(rect, text) of the world positions under the tile boundaries, each rect kept inside
+        the widget (the outermost labels were centred on the plot's edges and cut off)."""
+        r = self._plot_rect()
+        q0, q1 = self._q_range()
+        metrics = QFontMetrics(self._label_font())
+        out = []
+        for q in range(int(q0), int(q1) + 1):
+            text = f"{self.offset + q * self.half_width:g}"
+            width = metrics.horizontalAdvance(text) + 4
+            x = min(max(self.to_screen(q, 0).x() - width / 2, 0.0), self.width() - width)
+            out.append((QRectF(x, r.bottom() + 2, width, 16), text))
+        return out
 
     def _segments(self, q0, q1):
         edges = list(range(int(np.floor(q0)), int(np.ceil(q1)) + 1, 2))

@@ -176,3 +176,16 @@ def test_lowering_the_degree_keeps_the_curve_non_negative(qtbot):
     editor.degree_down.click()  # allowed now: the nearest curve as it is
     assert min(document.design.terms[0].control) < 0
 
+
+def test_curve_axis_labels_stay_inside_the_widget(qtbot):
+    """The outermost tile-boundary labels were centred on the plot's edges: '60.54' was cut off."""
+    from app.curve_widget import CurveWidget
+
+    widget = CurveWidget()
+    qtbot.addWidget(widget)
+    widget.resize(420, 240)
+    widget.set_curve([1.0, 0.2, 0.0, 0.2, 1.0], 20.18, 0.0, "periodic", False)
+    labels = widget.x_labels()
+    assert [t for _r, t in labels][-1] == "60.54"
+    for rect, _text in labels:
+        assert rect.left() >= 0 and rect.right() <= widget.width()
