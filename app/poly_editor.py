@@ -70,10 +70,8 @@ class PolynomialEditor(TermEditor):
         grid_tools = QWidget()
         g = QHBoxLayout(grid_tools)
         g.setContentsMargins(0, 0, 0, 0)
-        self.slice = QSpinBox()
-        self.slice.setPrefix("axis-3 slice ")
+        self.slice = QSpinBox()  # a row of its own: beside brush and selected it made the 3-axis page too wide
         self.slice.valueChanged.connect(lambda _v: self._show_grid())
-        g.addWidget(self.slice)
         g.addWidget(QLabel("brush"))
         self.brush = QDoubleSpinBox()
         self.brush.setRange(-1e6, 1e6)
@@ -90,6 +88,7 @@ class PolynomialEditor(TermEditor):
         g.addWidget(self.cell)
         self.grid_tools = grid_tools
         self.form.addRow(grid_tools)
+        self.form.addRow("Axis-3 slice", self.slice)
 
         self.allow_negative = QCheckBox("allow negative control values")
         self.allow_negative.toggled.connect(lambda _on: self._refresh_views())
@@ -160,11 +159,12 @@ class PolynomialEditor(TermEditor):
         self.slice.blockSignals(True)
         self.slice.setRange(0, control.shape[2] - 1 if k == 3 else 0)
         self.slice.blockSignals(False)
-        self.slice.setVisible(k == 3)
+        self.slice.setSuffix(f" of 0-{control.shape[2] - 1}" if k == 3 else "")
+        self.form.setRowVisible(self.slice, k == 3)
         self._refresh_views()
         self._show_axis()
         jumps = validation.seam_jumps(term) if term.tiling == "periodic" else []
-        set_text(self.seam, "; ".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
+        set_text(self.seam, "\n".join(f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
                                       "make the first and last control values equal." for a, j in jumps))
         self.seam.setVisible(bool(jumps))
 

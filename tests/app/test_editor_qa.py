@@ -189,3 +189,29 @@ def test_curve_axis_labels_stay_inside_the_widget(qtbot):
     assert [t for _r, t in labels][-1] == "60.54"
     for rect, _text in labels:
         assert rect.left() >= 0 and rect.right() <= widget.width()
+
+
+def test_three_axis_polynomial_fits_the_inspector(qtbot):
+    """With 3 axes the slice box sat beside brush and selected: the page's minimum width went past
+    the inspector's and its right edge (fields, the seam warning) was cut off. The two seam
+    warnings also ran together as "...equal.; The tiles...". """
+    from app.document import Document
+    from app.mainwindow import MainWindow
+
+    design = _design_with(new_term("polynomial"))
+    w = MainWindow(Document(design))
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    editor = w.inspector.current_editor()
+    editor.dims.setCurrentIndex(2)
+    qtbot.wait(30)
+    area = w.inspector.parentWidget().parentWidget()
+    assert w.inspector.minimumSizeHint().width() <= area.viewport().width()
+    assert w.inspector.stack.geometry().right() <= w.inspector.details.width()
+    assert editor.slice.isVisible()
+    editor.dims.setCurrentIndex(1)
+    assert not editor.slice.isVisible()
+    w.document.edit_term(0, control=((3.0, 1.0), (0.2, 0.2), (0.0, 0.0), (0.2, 0.2), (1.0, 1.0)))
+    text = editor.seam.text()
+    assert ".;" not in text and text.count("do not meet") == 2, text
