@@ -378,14 +378,22 @@ class MainWindow(QMainWindow):
         event.acceptProposedAction()
 
     def open_dropped(self, path) -> bool:
-        """A dropped file: a fog design if it says so, else a scene."""
+        """A dropped file: a fog design if it says so, a scene JSON or a mesh (glTF, OBJ, STL...)
+        as the scene; a .json file that cannot be read goes to the design's error message."""
+        data = None
         try:
-            data = json.loads(Path(path).read_text(encoding="utf-8"))
+            with open(path, "rb") as handle:
+                head = handle.read(64).lstrip()
+            if head.startswith(b"{") and Path(path).stat().st_size <= fogcore.io.MAX_FILE_BYTES:
+                data = json.loads(Path(path).read_text(encoding="utf-8"))
         except (OSError, ValueError, UnicodeDecodeError):
             data = None
-        if isinstance(data, dict) and data.get("format") != "fogdesign" and "terms" not in data:
-            return self.open_scene(path)
-        return self.open_design(path)
+        if isinstance(data, dict):
+            is_design = data.get("format") == "fogdesign" or "terms" in data
+            return self.open_design(path) if is_design else self.open_scene(path)
+        if str(path).lower().endswith(".json"):
+            return self.open_design(path)
+        return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
 
     def closeEvent(self, event):  # noqa: N802
         if self.maybe_save():

@@ -215,3 +215,30 @@ def test_three_axis_polynomial_fits_the_inspector(qtbot):
     w.document.edit_term(0, control=((3.0, 1.0), (0.2, 0.2), (0.0, 0.0), (0.2, 0.2), (1.0, 1.0)))
     text = editor.seam.text()
     assert ".;" not in text and text.count("do not meet") == 2, text
+
+
+@pytest.mark.needs_renderer
+def test_dropping_a_mesh_opens_it_as_the_scene(qtbot, window, tmp_path, monkeypatch):
+    """A dropped STL/OBJ/PLY/glTF was taken for a design (it is not JSON): the unsaved-changes
+    prompt, then "not a fog design: binary data"; it is the scene the fog is shown on."""
+    import trimesh
+    from PySide6.QtWidgets import QMessageBox
+
+    questions, errors = [], []
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: questions.append(a) or QMessageBox.Cancel))
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _p, _t, text, *a, **k: errors.append(text)))
+    box = trimesh.creation.box(extents=(10, 1, 10))
+    window.document.edit_term(0, weight=0.5)  # unsaved changes: a scene must not ask about them
+    design = window.document.design
+    for name in ("ground.stl", "ground.obj", "ground.ply"):
+        path = tmp_path / name
+        box.export(path)
+        assert window.open_dropped(str(path)), errors
+        assert window.document.scene_path == str(path.resolve())
+    assert not questions and not errors
+    assert window.document.design == design and window.document.is_modified()
+    broken = tmp_path / "broken.json"
+    broken.write_text('{"format": "fogdesign", "terms": [')
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: QMessageBox.Discard))
+    assert not window.open_dropped(str(broken))
+    assert len(errors) == 1 and "broken.json" in errors[0] and "JSON" in errors[0]
