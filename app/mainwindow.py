@@ -23,7 +23,7 @@ from .term_list import TermListPanel
 from .viewport import Viewport
 
 DESIGN_FILTER = "Fog designs (*.json *.fog.json);;All files (*)"
-SCENE_FILTER = "Scenes (*.json);;All files (*)"
+SCENE_FILTER = "Scenes and meshes (*.json *.glb *.gltf *.obj *.ply *.stl *.off);;Scene JSON (*.json);;All files (*)"
 VIEWS = [("Final image", "final"), ("Transmittance", "transmittance"), ("Optical depth", "optical_depth"),
          ("Density slice", "density_slice"), ("Scene only", "scene")]
 MAX_RECENT = 8

@@ -242,3 +242,19 @@ def test_dropping_a_mesh_opens_it_as_the_scene(qtbot, window, tmp_path, monkeypa
     monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: QMessageBox.Discard))
     assert not window.open_dropped(str(broken))
     assert len(errors) == 1 and "broken.json" in errors[0] and "JSON" in errors[0]
+
+
+def test_open_scene_dialog_lists_meshes(qtbot, monkeypatch):
+    """Open Scene's file dialog showed *.json only, hiding the bare meshes it can open."""
+    from PySide6.QtWidgets import QFileDialog
+
+    from app.mainwindow import MainWindow
+
+    seen = []
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: seen.append(a) or ("", "")))
+    w = MainWindow()
+    qtbot.addWidget(w)
+    w.open_scene_dialog()
+    first = seen[0][3].split(";;")[0]
+    for pattern in ("*.json", "*.glb", "*.gltf", "*.obj", "*.ply", "*.stl"):
+        assert pattern in first
