@@ -676,7 +676,13 @@ def to_dict(design: FogDesign, complete: bool = False) -> dict:
 
 def dumps(design: FogDesign) -> str:
     """The design as JSON text: 2-space indent, lists of numbers on one line."""
-    return _format(to_dict(design), "") + "\n"
+    return format_json(to_dict(design))
+
+
+def format_json(document) -> str:
+    """Any JSON document as fogdesign writes files: 2-space indent, lists of numbers
+    on one line (as people write vectors), a final newline."""
+    return _format(document, "") + "\n"
 
 
 def _format(value, indent: str) -> str:

@@ -32,7 +32,7 @@ import trimesh
 from trimesh.visual.material import PBRMaterial
 
 import fogcore
-from fogcore.io import _format as _format_json  # the formatter behind fogcore.dumps
+from fogcore.io import format_json  # the formatter behind fogcore.dumps
 
 HERE = Path(__file__).resolve().parent
 UP_FROM_Z = trimesh.transformations.rotation_matrix(-math.pi / 2, [1, 0, 0])  # maps +z to +y
@@ -814,7 +814,7 @@ def look(eye, target, fov=50.0, near=0.5, far=2000.0):
 def write_scene_json(path: Path, desc: dict) -> None:
     """The scene document in the layout fogcore writes designs in (2-space indent, number lists on
     one line): one formatter for every JSON file in ``scenes/``."""
-    path.write_text(_format_json(desc, "") + "\n")
+    path.write_text(format_json(desc))
 
 
 def r3(p):
