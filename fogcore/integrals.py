@@ -427,8 +427,14 @@ def _kernel_cosine(term):
     return kernel
 
 
+#: Largest exponent the height term takes (exp(700) ~ 1e304): far below its base the
+#: fog saturates there instead of overflowing to inf (and to NaN with a zero weight).
+HEIGHT_EXPONENT_CAP = 700.0
+
+
 def _density_height(term, x):
-    return float(term.weight) * np.exp(-float(term.falloff) * (_vec(x)[:, 1] - float(term.base)))
+    exponent = np.minimum(-float(term.falloff) * (_vec(x)[:, 1] - float(term.base)), HEIGHT_EXPONENT_CAP)
+    return float(term.weight) * np.exp(exponent)
 
 
 def _kernel_height(term):
@@ -450,7 +456,7 @@ def _kernel_height(term):
         else:
             e = -np.expm1(-x)
             e /= x
-        top = np.maximum(a0, a1)
+        top = np.minimum(np.maximum(a0, a1), HEIGHT_EXPONENT_CAP)
         if not seg.all_live:
             top = np.where(seg.live, top, 0.0)          # no overflow warning for L = 0
         tau = np.exp(top)

@@ -72,3 +72,16 @@ def test_zero_length_segments_and_broadcast_eye():
     design = const(0.3)
     f = design.transmittance(np.array([1.0, 2.0, 3.0]), [[1.0, 2.0, 3.0], [1.0, 2.0, 13.0]])
     np.testing.assert_allclose(f, [1.0, np.exp(-3.0)])
+
+
+def test_height_fog_far_below_its_base_saturates_without_overflow(recwarn):
+    import warnings
+
+    from fogcore import Height
+    warnings.simplefilter("error")
+    for weight in (0.02, 0.0):
+        design = FogDesign(terms=(Height(weight=weight, base=0.0, falloff=2.5),))
+        k = design.density([[0.0, -1000.0, 0.0]])
+        tau = design.optical_depth([[0.0, -1000.0, 0.0]], [[0.0, -900.0, 10.0]])
+        assert np.all(np.isfinite(k)) and np.all(np.isfinite(tau))
+        assert (k[0] > 1e300) == (weight > 0) and (tau[0] > 1e300) == (weight > 0)
