@@ -702,10 +702,15 @@ def _format(value, indent: str) -> str:
 def save(design: FogDesign, path) -> None:
     """Write ``design`` to ``path`` atomically: a temp file beside it, fsync, rename.
 
-    On any failure the previous file is left as it was and the temp file removed.
+    On any failure the previous file is left as it was and the temp file removed. A design
+    the loader would refuse raises :class:`DesignError` (naming ``path`` and the bad value)
+    before anything is written.
     """
     path = Path(path)
     text = dumps(design)
+    # The loader is the one judge of a valid design: never write a file it would refuse
+    # (a design built in code can hold, say, a zero wavelength the loader does not allow).
+    loads(text, str(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:

@@ -263,3 +263,17 @@ def test_bundled_designs_exist_and_match_the_schema():
         jsonschema.validate(document, schema)
         design = fogcore.load(path)
         assert fogcore.loads(fogcore.dumps(design)) == design
+
+
+def test_save_refuses_a_design_the_loader_would_refuse(tmp_path):
+    from dataclasses import replace
+
+    path = tmp_path / "d.json"
+    good = fogcore.from_dict(FULL)
+    fogcore.save(good, path)
+    before = path.read_bytes()
+    bad = replace(good, terms=(replace(good.terms[1], wavelength=0.0),) + good.terms[2:])
+    with pytest.raises(fogcore.DesignError, match=r"d.json: /terms/0/wavelength"):
+        fogcore.save(bad, path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["d.json"]
