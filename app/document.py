@@ -269,7 +269,8 @@ class Document(QObject):
         self.modified_changed.emit(self.is_modified())
 
     def save(self, path=None) -> None:
-        """Write the design (atomically); raises OSError on failure, leaving the state as it was."""
+        """Write the design (atomically); raises OSError, or DesignError for a design the loader would
+        refuse, leaving the file and the state as they were."""
         path = str(Path(path or self._path).resolve())
         fogcore.save(self._design, path)
         if path != self._path:

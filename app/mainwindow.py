@@ -275,12 +275,20 @@ class MainWindow(QMainWindow):
     def save(self) -> bool:
         if not self.document.path:
             return self.save_as()
+        return self._save_to(None)
+
+    def _save_to(self, path) -> bool:
+        """Save to ``path`` (None: the document's own); errors go to a dialog and nothing is written."""
+        target = path or self.document.path
         try:
-            self.document.save()
-        except OSError as error:
-            self.show_error("Cannot save", f"{self.document.path}: {error}")
+            self.document.save(path)
+        except DesignError as error:  # a design the loader would refuse is never written
+            self.show_error("Cannot save", str(error))
             return False
-        self.statusBar().showMessage(f"Saved {self.document.path}", 5000)
+        except OSError as error:
+            self.show_error("Cannot save", f"{target}: {error.strerror or error}")
+            return False
+        self.statusBar().showMessage(f"Saved {target}", 5000)
         return True
 
     def save_as(self) -> bool:
@@ -289,10 +297,12 @@ class MainWindow(QMainWindow):
             return False
         if not Path(path).suffix:
             path += ".json"
-        try:
-            self.document.save(path)
-        except OSError as error:
-            self.show_error("Cannot save", f"{path}: {error}")
+            # The dialog checked the name as typed; ask again for the name we really write.
+            if Path(path).exists() and QMessageBox.question(
+                    self, "Replace file?", f"{path} already exists. Replace it?",
+                    QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+                return False
+        if not self._save_to(path):
             return False
         self._add_recent(path)
         return True

@@ -207,3 +207,24 @@ def test_cli_registers_edit(monkeypatch):
     cli._cmd_edit(parser.parse_args(["edit"]))
     design, scene = calls[0]
     assert design.endswith("default.json") and scene.endswith("countryside.json")
+
+
+def test_save_of_a_design_the_loader_refuses_shows_why_and_keeps_the_file(window, sample_path, monkeypatch):
+    answers = Answers(monkeypatch)
+    before = sample_path.read_bytes()
+    window.document.edit_term(1, falloff=-1.0)  # a value only code (not a field) can set
+    assert not window.save()
+    assert answers.errors and "/terms/1/falloff" in answers.errors[0] and str(sample_path.name) in answers.errors[0]
+    assert sample_path.read_bytes() == before and window.document.is_modified()
+
+
+def test_save_as_without_suffix_asks_before_replacing_the_json(window, tmp_path, monkeypatch):
+    existing = tmp_path / "old.json"
+    existing.write_text("keep me")
+    answers = Answers(monkeypatch, question=QMessageBox.No, save_path=str(tmp_path / "old"))
+    assert not window.save_as()
+    assert answers.questions and "old.json already exists" in answers.questions[-1]
+    assert existing.read_text() == "keep me"
+    answers.question = QMessageBox.Yes
+    assert window.save_as()
+    assert fogcore.load(existing) == window.document.design
