@@ -159,6 +159,8 @@ class MainWindow(QMainWindow):
         self.camera_combo = QComboBox()
         self.camera_combo.setMinimumWidth(120)
         self.camera_combo.activated.connect(self._on_camera_pick)
+        self.viewport.camera_bookmark.connect(
+            lambda name: self.camera_combo.setCurrentIndex(self.camera_combo.findData(name)))
         bar.addWidget(self.camera_combo)
         bar.addAction(self.fly_action)
         bar.addWidget(QLabel(" speed "))

@@ -58,6 +58,7 @@ def default_format() -> QSurfaceFormat:
 class Viewport(QOpenGLWidget):
     frame_rendered = Signal(float)   # ms of the last paintGL (emitted inside it, the context current)
     status_message = Signal(str)
+    camera_bookmark = Signal(str)    # the name of the scene camera a number key went to
 
     def __init__(self, document, parent=None):
         super().__init__(parent)
@@ -413,9 +414,11 @@ class Viewport(QOpenGLWidget):
 
     def go_to_camera_index(self, index: int) -> bool:
         """Jump to the scene's index-th camera (keys 1-9); False if there is none."""
-        cameras = list((getattr(self.document.scene, "cameras", None) or {}).values())
+        cameras = list((getattr(self.document.scene, "cameras", None) or {}).items())
         if 0 <= index < len(cameras):
-            self.go_to_camera(cameras[index])
+            name, cam = cameras[index]
+            self.go_to_camera(cam)
+            self.camera_bookmark.emit(name)
             return True
         return False
 

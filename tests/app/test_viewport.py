@@ -125,6 +125,9 @@ def test_number_keys_go_to_the_scene_cameras(qtbot, window):
     vp.camera.set_look((500, 500, 500), (0, 0, 0))
     qtbot.keyClick(vp, Qt.Key_1)
     assert np.allclose(vp.camera.eye, cameras[0].eye, atol=1e-6)
+    qtbot.keyClick(vp, Qt.Key_2)
+    assert np.allclose(vp.camera.eye, cameras[1].eye, atol=1e-6)
+    assert window.camera_combo.currentText() == list(window.document.scene.cameras)[1]  # the toolbar follows
     assert not vp.go_to_camera_index(len(cameras))  # no such camera: nothing happens
 
 
