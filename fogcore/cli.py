@@ -29,7 +29,7 @@ def _cmd_validate(args) -> int:
         counts = Counter(t.type for t in design.terms)
         kinds = ", ".join(f"{n} {k}" for k, n in counts.items()) or "no terms"
         label = f" {design.name!r}" if design.name else ""
-        print(f"{path}: valid fog design{label}: {len(design.terms)} terms ({kinds}), "
+        print(f"{path}: valid fog design{label}: {len(design.terms)} term{'s' if len(design.terms) != 1 else ''} ({kinds}), "
               f"{len(warnings)} warning{'s' if len(warnings) != 1 else ''}")
         for warning in warnings:
             print(f"{path}: warning: {warning}")

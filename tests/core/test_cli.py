@@ -55,3 +55,10 @@ def test_warnings_are_printed_but_do_not_fail(tmp_path):
 
 def test_usage_error_exits_2():
     assert run("validate").returncode == 2
+
+
+def test_one_term_is_singular(tmp_path):
+    path = tmp_path / "one.json"
+    path.write_text(json.dumps({"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 0.01}]}))
+    result = run("validate", str(path))
+    assert ": 1 term (1 constant), 0 warnings" in result.stdout, result.stdout
