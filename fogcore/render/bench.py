@@ -335,11 +335,12 @@ def table(result: dict) -> str:
         if rec:
             lines.append(f"{DESIGN_LABELS.get(design, design):<20}{'pixel':<13}{_cell(rec):>16}")
     lines.append("")
-    lines.append("pixel method at larger images, fps (ms):")
-    for rec in records:
-        if rec["size"] != list(IMAGE) and rec["method"] in ("pixel", "none"):
+    larger = [rec for rec in records if rec["size"] != list(IMAGE) and rec["method"] in ("pixel", "none")]
+    if larger:   # none in --quick: no heading over an empty table
+        lines.append("pixel method at larger images, fps (ms):")
+        for rec in larger:
             lines.append(f"  {rec['size'][0]}x{rec['size'][1]:<6} {DESIGN_LABELS.get(rec['design'], rec['design']):<20}{_cell(rec)}")
-    lines.append("")
+        lines.append("")
     lines.append("fixed-step march vs closed form (same fog texture), fps (ms), max |f - f_closed|:")
     for rec in records:
         if "max_err" in rec:

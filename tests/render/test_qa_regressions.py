@@ -100,3 +100,10 @@ def test_a_scene_at_1e7_renders_as_at_the_origin(renderer, tmp_path):
         differ = np.abs(images[0.0, method] - images[1e7, method]).max(axis=2) > 8
         assert differ.mean() < 0.002, (method, differ.mean())
         assert np.abs(depths[0.0, method] - depths[1e7, method]).max() < 2e-3, method
+
+
+def test_bench_quick_prints_no_empty_table(capsys):
+    """--quick measures no larger images, yet printed that table's heading over nothing."""
+    assert main(["bench", "--quick"]) == 0
+    printed = capsys.readouterr().out
+    assert "pixel method at larger images" not in printed and "goals:" in printed
