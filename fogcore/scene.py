@@ -503,6 +503,8 @@ def _load_meshes(path: Path) -> list[SceneMesh]:
         raise SceneError(f"{path}: cannot load meshes without trimesh ({e}); pip install trimesh") from None
     if not path.exists():
         raise SceneError(f"{path}: no such file; give the path of a mesh file")
+    if path.stat().st_size == 0:
+        raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
         loaded = trimesh.load(str(path), force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds

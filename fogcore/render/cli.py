@@ -141,9 +141,13 @@ def _render(args) -> int:
         aux_dir.mkdir(parents=True, exist_ok=True)
         for name in ("fog_world", "fog_transmittance", "eye"):
             np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
-    print(f"{out}: {size[0]}x{size[1]}, {settings.method}"
-          f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
-          f"{' aa' if settings.aa else ''}, {renderer.last_frame_ms:.1f} ms")
+    if design is None or settings.view == "scene":
+        what = "no fog"
+    else:
+        what = (f"{settings.method}"
+                f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
+                f"{' aa' if settings.aa else ''}")
+    print(f"{out}: {size[0]}x{size[1]}, {what}, {renderer.last_frame_ms:.1f} ms")
     return 0
 
 

@@ -107,3 +107,19 @@ def test_bench_quick_prints_no_empty_table(capsys):
     assert main(["bench", "--quick"]) == 0
     printed = capsys.readouterr().out
     assert "pixel method at larger images" not in printed and "goals:" in printed
+
+
+def test_an_empty_mesh_file_says_it_is_empty(tmp_path, capsys):
+    """A 0-byte .glb gave trimesh's 'index 0 is out of bounds for axis 0 with size 0'."""
+    empty = tmp_path / "empty.glb"
+    empty.write_bytes(b"")
+    line = _one_line(capsys, ["render", DEFAULT, "--scene", str(empty), "--out", str(tmp_path / "o.png")],
+                     "empty.glb", "empty")
+    assert "out of bounds" not in line
+
+
+def test_render_without_a_design_says_no_fog(tmp_path, capsys):
+    """'render none' reported 'texture fog 512x512' for a frame that drew no fog."""
+    assert main(["render", "none", "--scene", SCENE, "--size", "16x12", "--out", str(tmp_path / "o.png")]) == 0
+    out = capsys.readouterr().out
+    assert "no fog" in out and "512x512" not in out
