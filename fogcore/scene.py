@@ -37,7 +37,7 @@ to the JSON file; every field but ``mesh`` is optional::
       "cameras": {                           # name -> camera; default: one framing the bounds
         "default": {"eye": [x, y, z], "target": [x, y, z], "up": [0, 1, 0],
                     "fov_y": 50.0,           # vertical field of view, degrees, in (0, 180)
-                    "near": 0.5, "far": 2000.0}   # 0 < near < far
+                    "near": 0.5, "far": 2000.0}   # 0 < near < far, far / near <= 1e6
       },
       "default_camera": "default",           # a key of "cameras" (default: the first)
       "sun": {"direction": [x, y, z],        # towards the sun, normalised on load
@@ -85,6 +85,9 @@ DEFAULT_SKY_COLOR = (0.40, 0.58, 0.81)  # linear (sRGB about 0.68, 0.79, 0.91)
 DEFAULT_GREY = (0.5, 0.5, 0.5, 1.0)  # linear base colour of a mesh without colours
 DEFAULT_SUN_DIRECTION = (0.55, 0.62, 0.42)  # towards the sun, normalised on use
 GLTF_SUFFIXES = (".glb", ".gltf")
+MAX_DEPTH_RATIO = 1e6
+"""The largest far / near a scene camera may have: beyond it a 24-bit depth buffer has no steps left
+(at 1e21 the projection's depth terms round to those of an infinite far plane and nothing is drawn)."""
 
 
 class SceneError(ValueError):
@@ -443,6 +446,9 @@ def _scene_from_json(path: Path, doc) -> Scene:
         far = ck.number(c.get("far", 2000.0), f"{w}/far", 0, None, lo_open=True)
         if far <= near:
             ck.fail(f"{w}/far", f"far {far} is not beyond near {near}", "make far > near")
+        if far / near > MAX_DEPTH_RATIO:
+            ck.fail(f"{w}/far", f"far / near = {far / near:.3g} is more than the depth buffer resolves "
+                    f"({MAX_DEPTH_RATIO:.0e})", "raise near or lower far")
         cameras[str(name)] = Camera(eye=eye, target=target, up=up, fov_y=fov, near=near, far=far)
     default_camera = doc.get("default_camera")
     if default_camera is not None:

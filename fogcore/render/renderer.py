@@ -29,6 +29,7 @@ design's uniforms) is computed once per frame on the CPU and passed as uniforms.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -88,8 +89,12 @@ class Frame:
 def _camera_uniforms(view: np.ndarray, proj: np.ndarray, eye, size) -> dict:
     if abs(proj[3, 2] + 1.0) > 1e-9 or abs(proj[3, 3]) > 1e-9:
         raise RenderError("only perspective projections are supported (projection[3] must be [0, 0, -1, 0])")
-    a, b = proj[2, 2], proj[2, 3]
-    near, far = b / (a - 1.0), b / (a + 1.0)
+    a, b = float(proj[2, 2]), float(proj[2, 3])
+    near = b / (a - 1.0) if a != 1.0 else math.inf
+    far = b / (a + 1.0) if a != -1.0 else math.inf
+    if not (0.0 < near < far < math.inf):
+        raise RenderError(f"the camera's depth range cannot be drawn (near {near:.3g}, far {far:.3g} from the "
+                          "projection): give 0 < near < far with far / near at most about 1e6")
     # view_ray(pixel_ndc(.)) of common.glsl composed into an affine map of the window position
     # (x, y) = pixel + 0.5: ray = R ((2 x / W - 1 + P02) / P00, (2 y / H - 1 + P12) / P11, -1)
     rot = np.linalg.inv(view)[:3, :3]

@@ -123,3 +123,28 @@ def test_render_without_a_design_says_no_fog(tmp_path, capsys):
     assert main(["render", "none", "--scene", SCENE, "--size", "16x12", "--out", str(tmp_path / "o.png")]) == 0
     out = capsys.readouterr().out
     assert "no fog" in out and "512x512" not in out
+
+
+# --- cameras the depth buffer cannot resolve ---------------------------------------------------
+
+def test_a_far_to_near_ratio_beyond_the_depth_buffer_is_refused(tmp_path, capsys):
+    """near 1e-9, far 1e12: the projection's (f + n) / (n - f) rounds to -1, every fragment lands on
+    the far plane and the image showed no geometry at all (plus a divide-by-zero RuntimeWarning)."""
+    trimesh = pytest.importorskip("trimesh")
+    trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]).export(tmp_path / "tri.ply")
+    scene = tmp_path / "wide.json"
+    scene.write_text('{"mesh": "tri.ply", "cameras": {"a": {"eye": [0, 0, 5], "target": [0, 0, 0], '
+                     '"near": 1e-9, "far": 1e12}}}')
+    line = _one_line(capsys, ["render", DEFAULT, "--scene", str(scene), "--size", "8x6",
+                              "--out", str(tmp_path / "o.png")], "wide.json", "/cameras/a/far", "near")
+    assert not (tmp_path / "o.png").exists(), line
+
+
+def test_the_renderer_refuses_a_projection_without_a_finite_depth_range(renderer, countryside):
+    from fogcore.render.context import RenderError
+    from fogcore.scene import Camera
+
+    renderer.set_scene(countryside)
+    cam = Camera(eye=[0, 10, 50], target=[0, 0, 0], near=1e-9, far=1e12)
+    with pytest.raises(RenderError, match="near"):
+        renderer.render(cam, (8, 6))
