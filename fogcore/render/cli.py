@@ -106,6 +106,8 @@ def _render(args) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out {args.out!r}: the image is written as PNG; give a name ending in .png")
+    if out.is_dir():
+        raise UsageError(f"--out {args.out!r}: is a folder; give the name of the PNG file to write")
     if not out.parent.exists():
         raise UsageError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
     aux_dir = Path(args.aux) if args.aux else None
@@ -136,11 +138,19 @@ def _render(args) -> int:
     finally:
         renderer.release()
         ctx.release()
-    Image.fromarray(image).save(out)
+    try:
+        Image.fromarray(image).save(out)
+    except OSError as error:
+        raise UsageError(f"--out {args.out!r}: cannot write it ({error.strerror or error}); "
+                         "give a path in a folder you can write to") from None
     if aux is not None:
-        aux_dir.mkdir(parents=True, exist_ok=True)
-        for name in ("fog_world", "fog_transmittance", "eye"):
-            np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
+        try:
+            aux_dir.mkdir(parents=True, exist_ok=True)
+            for name in ("fog_world", "fog_transmittance", "eye"):
+                np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
+        except OSError as error:
+            raise UsageError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
+                             "give a folder you can write to") from None
     if design is None or settings.view == "scene":
         what = "no fog"
     else:

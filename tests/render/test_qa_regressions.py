@@ -148,3 +148,22 @@ def test_the_renderer_refuses_a_projection_without_a_finite_depth_range(renderer
     cam = Camera(eye=[0, 10, 50], target=[0, 0, 0], near=1e-9, far=1e12)
     with pytest.raises(RenderError, match="near"):
         renderer.render(cam, (8, 6))
+
+
+def test_out_naming_a_folder_is_refused_before_rendering(tmp_path, capsys):
+    """--out dir.png (a folder) rendered the frame, then failed with '[Errno 21] Is a directory' naming no flag."""
+    folder = tmp_path / "dir.png"
+    folder.mkdir()
+    _one_line(capsys, ["render", DEFAULT, "--scene", SCENE, "--size", "8x6", "--out", str(folder)],
+              "--out", "dir.png", "folder")
+
+
+def test_an_unwritable_out_names_the_flag(tmp_path, capsys, monkeypatch):
+    from PIL import Image
+
+    def refuse(self, fp, *args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(fp))
+
+    monkeypatch.setattr(Image.Image, "save", refuse)
+    _one_line(capsys, ["render", DEFAULT, "--scene", SCENE, "--size", "8x6", "--out", str(tmp_path / "o.png")],
+              "--out", "o.png", "Permission denied")
