@@ -496,7 +496,13 @@ def from_dict(document, source: str = "<design>") -> FogDesign:
         raise DesignError(f"{source}: /: {_describe(document)} is not a fog design; the file must hold a JSON object")
     fmt = document.get("format")
     if fmt != FORMAT:
-        raise DesignError(f"{source}: /format: {_describe(fmt) if 'format' in document else 'missing'} is not "
+        if "format" not in document and "mesh" in document:
+            raise DesignError(f"{source}: /format: missing; this is a scene (it names a mesh), not a fog design; "
+                              "give it as the scene and a fog design file as the design")
+        if "format" not in document:
+            raise DesignError(f"{source}: /format: missing; this is not a fog design: the file must have "
+                              f"\"format\": \"{FORMAT}\"")
+        raise DesignError(f"{source}: /format: {_describe(fmt)} is not "
                           f"a fog design; the file must have \"format\": \"{FORMAT}\"")
     version = document.get("version")
     if isinstance(version, bool) or not isinstance(version, int):

@@ -277,3 +277,13 @@ def test_save_refuses_a_design_the_loader_would_refuse(tmp_path):
         fogcore.save(bad, path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["d.json"]
+
+
+def test_a_scene_json_given_as_the_design_says_so():
+    """A scene JSON given as the design read '/format: missing is not a fog design'."""
+    with pytest.raises(fogcore.DesignError) as info:
+        fogcore.loads('{"mesh": "countryside.glb", "cameras": {}}', source="countryside.json")
+    text = str(info.value)
+    assert text.startswith("countryside.json: /format: missing") and "is a scene" in text
+    with pytest.raises(fogcore.DesignError, match=r"/format: missing; this is not a fog design"):
+        fogcore.loads('{"version": 1, "terms": []}', source="x.json")
