@@ -16,6 +16,19 @@ from .terms import Cosine, Gaussian, Height, Line, Point, Polynomial, Sphere, Te
 SEAM_TOLERANCE = 1e-9
 """Relative jump at a periodic polynomial's tile boundary that is reported."""
 
+POLYNOMIAL_COST_WARNING = 2000
+"""Control values times Gauss-Legendre nodes per tile piece above which a 2- or 3-axis
+polynomial is reported as slow: each piece of a ray costs about that many multiply-adds
+per pixel (a 3-axis degree-16 polynomial, 4,913 values x 25 nodes, takes minutes a frame
+on a software rasteriser; a 2-axis degree-4 one, 25 x 5, is interactive)."""
+
+
+def polynomial_cost(term: Polynomial) -> int:
+    """Multiply-adds per tile piece of a ray: control values times Gauss-Legendre nodes."""
+    shape = term.control_array.shape
+    nodes = sum(n - 1 for n in shape) // 2 + 1
+    return int(np.prod(shape)) * nodes
+
 
 @dataclass(frozen=True)
 class Warning:  # noqa: A001 - the name reads well as fogcore.validation.Warning
@@ -104,6 +117,12 @@ def validate(design: FogDesign) -> list[Warning]:
                 f"the density may go negative: the terms' minima sum to {bound:.4g} per unit; "
                 "a constant of at least that much keeps it >= 0"))
     for i, term in enumerate(design.terms):
+        if isinstance(term, Polynomial) and len(term.axes) > 1 and polynomial_cost(term) > POLYNOMIAL_COST_WARNING:
+            shape = " x ".join(str(n - 1) for n in term.control_array.shape)
+            warnings.append(Warning(
+                f"/terms/{i}/control",
+                f"degrees {shape} cost about {polynomial_cost(term):,} multiply-adds per tile a ray crosses; "
+                "rendering will be slow: lower the degrees (the editor's Degree -) or use fewer axes"))
         if isinstance(term, Polynomial) and term.tiling == "periodic":
             for axis, jump in seam_jumps(term):
                 warnings.append(Warning(

@@ -85,3 +85,20 @@ def test_height_fog_far_below_its_base_saturates_without_overflow(recwarn):
         tau = design.optical_depth([[0.0, -1000.0, 0.0]], [[0.0, -900.0, 10.0]])
         assert np.all(np.isfinite(k)) and np.all(np.isfinite(tau))
         assert (k[0] > 1e300) == (weight > 0) and (tau[0] > 1e300) == (weight > 0)
+
+
+def test_validate_warns_of_a_polynomial_too_costly_to_render():
+    from fogcore import Polynomial
+    from fogcore.validation import POLYNOMIAL_COST_WARNING, polynomial_cost
+
+    def poly(degree):
+        n = degree + 1
+        control = tuple(tuple(tuple(1.0 for _ in range(n)) for _ in range(n)) for _ in range(n))
+        return Polynomial(weight=0.01, axes=((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0)), half_width=(10.0,) * 3,
+                          offset=(0.0,) * 3, control=control)
+
+    assert polynomial_cost(poly(16)) == 17 ** 3 * 25 > POLYNOMIAL_COST_WARNING
+    assert polynomial_cost(poly(3)) == 4 ** 3 * 5 < POLYNOMIAL_COST_WARNING
+    slow = [str(w) for w in fogcore.validate(FogDesign(terms=(poly(16),)))]
+    assert any("/terms/0/control" in w and "slow" in w for w in slow)
+    assert not any("slow" in str(w) for w in fogcore.validate(FogDesign(terms=(poly(3),))))
