@@ -210,6 +210,21 @@ def test_polynomial_seam_warning_and_fields(qtbot, document):
     assert document.design.terms[3].tiling == "none"
 
 
+def test_polynomial_editor_warns_when_the_degrees_make_it_slow(qtbot, document):
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    editor.show()
+    cube = tuple(tuple(tuple(1.0 for _ in range(12)) for _ in range(12)) for _ in range(12))
+    document.edit_term(3, axes=((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0)), half_width=(40.0,) * 3,
+                       offset=(0.0,) * 3, control=cube)
+    editor.show_term(3, document.design.terms[3])
+    assert editor.seam.isVisible() and "will be slow" in editor.seam.text()
+    small = tuple(tuple(tuple(1.0 for _ in range(3)) for _ in range(3)) for _ in range(3))
+    document.edit_term(3, control=small)
+    editor.show_term(3, document.design.terms[3])
+    assert not editor.seam.isVisible()
+
+
 def test_polynomial_two_axes_grid_paint_and_edit(qtbot, document):
     editor = PolynomialEditor(document)
     qtbot.addWidget(editor)
