@@ -11,8 +11,6 @@ _TMP = tempfile.mkdtemp(prefix="fogdesign-app-tests-")
 os.environ.setdefault("FOGDESIGN_RECOVERY_DIR", str(Path(_TMP) / "recovery"))
 os.environ.setdefault("FOGDESIGN_CONFIG_DIR", str(Path(_TMP) / "config"))
 
-pytest.importorskip("PySide6")
-
 from PySide6.QtGui import QSurfaceFormat  # noqa: E402
 
 import fogcore  # noqa: E402
@@ -40,15 +38,7 @@ def pytest_configure(config):
     from app.viewport import default_format
 
     QSurfaceFormat.setDefaultFormat(default_format())
-    config.addinivalue_line("markers", "needs_renderer: skipped when fogcore.render or the bundled scene is missing")
-
-
-def pytest_collection_modifyitems(config, items):
-    reason = have_renderer()
-    if reason:
-        for item in items:
-            if item.get_closest_marker("needs_renderer"):
-                item.add_marker(pytest.mark.skip(reason=reason))
+    config.addinivalue_line("markers", "needs_renderer: draws through fogcore.render on the bundled scene")
 
 
 @pytest.fixture
@@ -81,25 +71,6 @@ def window(qtbot, sample_path, monkeypatch):
     yield w
     # never block on the unsaved-changes prompt at teardown
     w.document.undo_stack.setClean()
-
-
-def have_renderer() -> str:
-    """'' when fogcore.render and the scene loader import, else why not."""
-    try:
-        import fogcore.render  # noqa: F401
-        import fogcore.scene  # noqa: F401
-        from fogcore.glsl import FogShader  # noqa: F401
-    except Exception as error:  # noqa: BLE001
-        return f"renderer not available: {type(error).__name__}: {error}"
-    if not (SCENES / "countryside.json").exists():
-        return "scenes/countryside.json is missing"
-    return ""
-
-
-@pytest.fixture
-def no_renderer() -> str:
-    """'' when the viewport can render the bundled scene, else why not."""
-    return have_renderer()
 
 
 @pytest.fixture(autouse=True)

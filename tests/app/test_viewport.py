@@ -47,10 +47,9 @@ def test_viewport_draws_and_moves_a_gizmo_by_dragging(qtbot, window):
     assert doc.design.terms[4].center == (10.0, 2.0, -5.0)
 
 
-def test_place_a_point_by_clicking(qtbot, window, no_renderer):
-    """With a scene and the renderer, the click lands on the terrain (r.pick); without, on y = 0."""
-    if not no_renderer:
-        window.open_scene(SCENES / "countryside.json")
+def test_place_a_point_by_clicking(qtbot, window):
+    """The click lands on the terrain under the cursor: the renderer's depth gives the point (r.pick)."""
+    window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
     doc = window.document
     doc.select(4)
@@ -61,12 +60,14 @@ def test_place_a_point_by_clicking(qtbot, window, no_renderer):
     qtbot.mouseClick(vp, Qt.LeftButton, pos=click)
     center = np.array(doc.design.terms[4].center)
     assert not np.allclose(center, (10, 2, -5))
-    expected = vp.pick(click.x(), click.y())
-    assert np.allclose(center, expected, atol=1e-2)
-    if not no_renderer:
-        assert vp.renderer is not None and not vp.renderer_error
-    else:
-        assert abs(center[1]) < 1e-3
+    assert vp.renderer is not None and not vp.renderer_error
+    fw, fh = vp.renderer.frame.size
+    vp.makeCurrent()
+    try:  # the renderer's own depth under the click, not the viewport's y = 0 fallback
+        on_terrain = vp.renderer.pick(int(click.x() * fw / vp.width()), int(click.y() * fh / vp.height()))
+    finally:
+        vp.doneCurrent()
+    assert on_terrain is not None and np.allclose(center, on_terrain, atol=1e-2)
     doc.undo_stack.undo()
     assert doc.design.terms[4].center == (10.0, 2.0, -5.0)
 

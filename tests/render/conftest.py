@@ -3,17 +3,17 @@
 ``ctx`` checks ``ctx.error`` before and after every test that uses it (the moderngl test suite's
 habit), so a GL error is reported by the test that caused it.
 """
+import moderngl
 import pytest
-
-moderngl = pytest.importorskip("moderngl")
 
 
 @pytest.fixture(scope="session")
 def gl_context():
     try:
         context = moderngl.create_standalone_context(backend="egl")
-    except Exception as error:  # no EGL / no Mesa on this machine
-        pytest.skip(f"no standalone EGL context: {error}")
+    except Exception as error:  # no EGL / no Mesa: a broken set-up, not a reason to skip
+        pytest.fail(f"no standalone EGL context ({error}); `make test` installs Mesa's EGL "
+                    "(scripts/system-deps.sh)", pytrace=False)
     yield context
     context.release()
 

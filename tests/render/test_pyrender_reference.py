@@ -93,8 +93,6 @@ def pyrender_depth(tmp_path, camera_name):
                           timeout=240, cwd=ROOT)
     if proc.returncode != 0:
         last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
-        if "ModuleNotFoundError" in proc.stderr and "pyrender" in proc.stderr:
-            pytest.skip(f"pyrender not installed: {last}")
         pytest.fail(f"pyrender failed: {last}")
     return np.load(out), json.loads(Path(str(out) + ".json").read_text())
 

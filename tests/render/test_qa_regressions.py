@@ -72,7 +72,7 @@ def test_non_finite_time_is_a_usage_error(tmp_path, capsys, design, t):
 
 def _pillar_scene(tmp_path, offset):
     """A 20 x 20 plate with a 2 x 4 x 2 pillar, every vertex exactly representable in float32 at offset."""
-    trimesh = pytest.importorskip("trimesh")
+    import trimesh
     plate = trimesh.creation.box((20, 0.5, 20))
     pillar = trimesh.creation.box((2, 4, 2))
     pillar.apply_translation([3, 2, 0])
@@ -130,7 +130,7 @@ def test_render_without_a_design_says_no_fog(tmp_path, capsys):
 def test_a_far_to_near_ratio_beyond_the_depth_buffer_is_refused(tmp_path, capsys):
     """near 1e-9, far 1e12: the projection's (f + n) / (n - f) rounds to -1, every fragment lands on
     the far plane and the image showed no geometry at all (plus a divide-by-zero RuntimeWarning)."""
-    trimesh = pytest.importorskip("trimesh")
+    import trimesh
     trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]).export(tmp_path / "tri.ply")
     scene = tmp_path / "wide.json"
     scene.write_text('{"mesh": "tri.ply", "cameras": {"a": {"eye": [0, 0, 5], "target": [0, 0, 0], '
