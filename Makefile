@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 SCENE  ?= scenes/countryside.json
-DESIGN ?= scenes/default.json
+DESIGN ?= scenes/fig8-point-potentials.json
 
 .PHONY: run test bench bench-core bench-editor screenshots scenes clean
 

@@ -5,12 +5,12 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_DESIGN = ROOT / "scenes" / "default.json"
+DEFAULT_DESIGN = ROOT / "scenes" / "fig8-point-potentials.json"  # the paper's figure 8
 DEFAULT_SCENE = ROOT / "scenes" / "countryside.json"
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("edit", help="open the fog editor (default: scenes/default.json on countryside)")
+    p = subparsers.add_parser("edit", help="open the fog editor (default: the paper's figure 8 on the countryside)")
     p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
     p.add_argument("--scene", metavar="SCENE", help="scene file to show the fog on")
     p.set_defaults(run=_cmd_edit)

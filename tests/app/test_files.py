@@ -206,7 +206,7 @@ def test_cli_registers_edit(monkeypatch):
     monkeypatch.setattr(cli, "run_editor", lambda d, s: calls.append((d, s)) or 0)
     cli._cmd_edit(parser.parse_args(["edit"]))
     design, scene = calls[0]
-    assert design.endswith("default.json") and scene.endswith("countryside.json")
+    assert design.endswith("fig8-point-potentials.json") and scene.endswith("countryside.json")
 
 
 def test_save_of_a_design_the_loader_refuses_shows_why_and_keeps_the_file(window, sample_path, monkeypatch):
