@@ -52,7 +52,7 @@ def median_time(fn, repeat: int) -> float:
     return float(np.median(times))
 
 
-def march(design: FogDesign, origins, ends, steps: int, chunk: int = integrals._BLOCK) -> np.ndarray:
+def march(design: FogDesign, origins, ends, steps: int, chunk: int = integrals.segments.BLOCK) -> np.ndarray:
     """Midpoint rule with ``steps`` density samples per segment (the engines' way).
 
     Segments are taken in the same blocks as the closed form's (``design.density``

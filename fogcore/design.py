@@ -117,8 +117,8 @@ class FogDesign:
         prepared = integrals.kernels(self._enabled_shifted(t))
         n = len(origins)
         f = np.empty(n)
-        for lo in range(0, n, integrals._BLOCK):          # blocks that stay in cache
-            o, e = origins[lo:lo + integrals._BLOCK], ends[lo:lo + integrals._BLOCK]
+        for lo in range(0, n, integrals.segments.BLOCK):          # blocks that stay in cache
+            o, e = origins[lo:lo + integrals.segments.BLOCK], ends[lo:lo + integrals.segments.BLOCK]
             delta = e - o
             length = np.linalg.norm(delta, axis=1)
             start = np.minimum(self.start_distance, length)
@@ -127,7 +127,7 @@ class FogDesign:
             tau = integrals.block_optical_depth(prepared, o + start[:, None] * u, e)
             fb = np.exp(-np.maximum(tau, 0.0))
             fb = np.where(length > self.max_distance, 0.0, fb)
-            f[lo:lo + integrals._BLOCK] = np.maximum(fb, 1.0 - self.max_opacity)
+            f[lo:lo + integrals.segments.BLOCK] = np.maximum(fb, 1.0 - self.max_opacity)
         return f
 
     def fog_color_along(self, directions, sun=None) -> np.ndarray:

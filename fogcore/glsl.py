@@ -241,7 +241,7 @@ class _PolyLayout:
 
     @property
     def nodes(self) -> int:
-        return (sum(self.shape) - len(self.shape)) // 2 + 1   # as integrals._integrate_pieces
+        return (sum(self.shape) - len(self.shape)) // 2 + 1   # as integrals.polynomial._integrate_pieces
 
     def ref(self, i: int) -> str:
         """GLSL reference to float ``i`` of the coefficient block."""

@@ -3,7 +3,7 @@
 // fog_cosine[2i + 1] = (w, 0, 0, 0)
 uniform vec4 fog_cosine[{{vec4_count}}];
 
-// Mid-point form L cos(k (a . M) + phase) sinc(k (a . u) L / 2), M = (O + P) / 2 (integrals._tau_cosine).
+// Mid-point form L cos(k (a . M) + phase) sinc(k (a . u) L / 2), M = (O + P) / 2 (integrals.projections, the cosine).
 float fog_tau_cosine(int i, vec3 o, vec3 p, vec3 u, float L) {
     vec4 A = fog_cosine[2 * i];
     float arg = dot(A.xyz, 0.5 * (o + p)) + A.w;

@@ -1,4 +1,4 @@
-// ---- fogcore.glsl: shared closed-form helpers (float32 versions of fogcore/integrals.py) ----
+// ---- fogcore.glsl: shared closed-form helpers (float32 versions of fogcore/integrals/) ----
 // Every helper is a pure function of its arguments; the family code below calls them.
 
 const float FOG_PI = 3.14159265358979;
@@ -26,7 +26,7 @@ float fog_expm1_ratio(float x) {
 
 // integral over a piece [sa, sb] of ds / (c + d e(s)), e a convex quadratic in s: the "atan point form"
 // shared by point, line, the finite line's ends and the sphere's exterior (sphere.glsl). Mirror of
-// integrals._inverse_quadratic (den formed from the far end of the piece, a sum of non-negative terms
+// integrals.potentials._inverse_quadratic (den formed from the far end of the piece, a sum of non-negative terms
 // unless the piece straddles the closest approach; branch on the sign of r2):
 //   r2 > 0: atan2(r delta, den) / r       r2 < 0: artanh(r delta / den) / r       r2 = 0: delta / den
 // float32 additions: both branches switch to their series (delta / den) (1 -/+ z^2/3 ...) for small
@@ -48,7 +48,7 @@ float fog_atan_form(float delta, float ea, float eb, float ga, float gb, float c
     return delta > 0.0 ? result : 0.0;
 }
 
-// integral over [sa, sb] of ds / (c + d |q + s u|^2), q = O - centre (integrals._point_form).
+// integral over [sa, sb] of ds / (c + d |q + s u|^2), q = O - centre (integrals.potentials, the point).
 float fog_point_form(vec3 q, vec3 u, float sa, float sb, float c, float d) {
     float g0 = dot(q, u);
     vec3 perp = q - g0 * u;
@@ -59,7 +59,7 @@ float fog_point_form(vec3 q, vec3 u, float sa, float sb, float c, float d) {
 }
 
 // integral over [sa, sb] of ds / (c + d dist^2(O + s u, infinite line)), w = O - line point,
-// v the unit line direction (integrals._line_form; never divides by alpha = |u_perp|^2).
+// v the unit line direction (integrals.potentials, the line; never divides by alpha = |u_perp|^2).
 float fog_line_form(vec3 w, vec3 u, vec3 v, float sa, float sb, float c, float d) {
     float a = dot(u, v);
     vec3 up = u - a * v;
@@ -81,7 +81,7 @@ float fog_erfc_scaled(float a, float h) {
     return t * exp(p - h - a * a);
 }
 
-// exp(-hp) * integral from ta to tb of exp(-t^2) dt, ta <= tb (integrals._gauss_integral):
+// exp(-hp) * integral from ta to tb of exp(-t^2) dt, ta <= tb (integrals.gaussian._gauss_integral):
 // short intervals by the mid-point series, one-sided ones by the erfc tails (no erf cancellation),
 // straddling ones as 2 - erfc - erfc; written with selects (4 exps in all). float32: the series is
 // used below delta (1 + |m|) < 0.1 (float64 uses 1e-2); its truncation error there is < 1e-9 relative.

@@ -5,7 +5,7 @@ uniform vec4 fog_height[{{vec4_count}}];
 // exponents are capped at 80 (exp(80) ~ 5.5e34 < float max): beyond it tau is astronomically large anyway.
 const float FOG_MAX_EXPONENT = 80.0;
 
-// L exp(max(a0, a1)) E(-|a1 - a0|), a = -falloff (y - base), E(x) = expm1(x) / x (integrals._tau_height).
+// L exp(max(a0, a1)) E(-|a1 - a0|), a = -falloff (y - base), E(x) = expm1(x) / x (integrals.projections, the height term).
 float fog_tau_height(int i, vec3 o, vec3 p, vec3 u, float L) {
     vec4 H = fog_height[i];
     float a0 = -H.x * (o.y - H.y);

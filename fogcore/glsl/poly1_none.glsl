@@ -1,4 +1,4 @@
-// Clip the segment to the slab |q| <= 1 (integrals._box_interval), integrate the piece in closed form.
+// Clip the segment to the slab |q| <= 1 (integrals.polynomial._box_interval), integrate the piece in closed form.
 float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     vec4 A = fog_poly[{{h}}];
     float q0 = dot(A.xyz, o) - A.w;

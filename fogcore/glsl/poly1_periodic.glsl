@@ -1,5 +1,5 @@
 // Whole periods counted: first partial tile + whole tiles * mean + last partial tile
-// (integrals._tau_polynomial_1d_periodic); no loop, no bound.
+// (integrals.polynomial); no loop, no bound.
 float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     vec4 A = fog_poly[{{h}}];
     float q0 = dot(A.xyz, o) - A.w;

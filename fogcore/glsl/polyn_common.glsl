@@ -15,7 +15,7 @@ float fog_poly{{id}}_value({{vec}} r) {
 }
 
 // One piece inside one tile: integral over [sa, sb] of w B(anchor + s slope) ds by {{nodes}}-node
-// Gauss-Legendre, exact for the degree-{{line_degree}} polynomial in s (integrals._integrate_pieces).
+// Gauss-Legendre, exact for the degree-{{line_degree}} polynomial in s (integrals.polynomial._integrate_pieces).
 float fog_poly{{id}}_piece({{vec}} anchor, {{vec}} slope, float sa, float sb) {
     float ds = sb - sa;
     float acc = 0.0;

@@ -1,4 +1,4 @@
-// Clip the segment to the box |q_k| <= 1 (integrals._box_interval): one piece, no walk.
+// Clip the segment to the box |q_k| <= 1 (integrals.polynomial._box_interval): one piece, no walk.
 float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     {{vec}} q0 = fog_poly{{id}}_q(o);
     {{vec}} slope = fog_poly{{id}}_slope(u);

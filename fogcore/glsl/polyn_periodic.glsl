@@ -1,5 +1,5 @@
 // Walk the tile crossings of all axes in order of arc length (a DDA); the tile of a piece is read at
-// its mid-point (as integrals._tau_polynomial_nd_periodic). Segments crossing at most FOG_MAX_TILE_STEPS
+// its mid-point (as integrals.polynomial). Segments crossing at most FOG_MAX_TILE_STEPS
 // boundaries are exact; otherwise the first FOG_MAX_TILE_STEPS + 1 pieces are, the rest of the segment
 // is integrated as its length times the mean over a tile (exact for whole tiles) and
 // fog_tile_walk_truncated is set.

@@ -3,7 +3,7 @@
 uniform vec4 fog_segment[{{vec4_count}}];
 
 // Split where t = (x - point) . v crosses 0 and length: the end met first (point form), the line form
-// between, the other end (point form); any piece may be empty (integrals._tau_line).
+// between, the other end (point form); any piece may be empty (integrals.potentials, the line).
 float fog_tau_segment(int i, vec3 o, vec3 p, vec3 u, float L) {
     vec4 A = fog_segment[3 * i];
     vec4 B = fog_segment[3 * i + 1];

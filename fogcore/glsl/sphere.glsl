@@ -7,7 +7,7 @@ float fog_sphere_excess(float g, bool crosses, float xc, float h2, float rad2) {
     return max(crosses ? (g - xc) * (g + xc) : (h2 - rad2) + g * g, 0.0);
 }
 
-// Inside l_in / c; the two exterior pieces by the inverse-quadratic form (integrals._tau_sphere), whose
+// Inside l_in / c; the two exterior pieces by the inverse-quadratic form (integrals.potentials, the sphere), whose
 // r2 < 0 branch is the log (artanh) form of A^2 = c/d + h^2 - R^2 < 0. Each exterior piece lies on one
 // side of the closest approach, so its angle atan2(r delta, den) is in [0, pi/2): the two angles add as
 // the argument of a complex product (one atan for both), the two artanh as one log.

@@ -655,7 +655,7 @@ def test_tile_bound_raises():
 def test_tile_bound_is_exact(monkeypatch):
     term = Polynomial(weight=1.0, axes=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0)), half_width=(1.0, 1.0),
                       offset=(0.0, 0.0), control=((1.0, 0.5), (0.2, 1.0)), tiling="periodic")
-    monkeypatch.setattr(integrals, "MAX_TILE_CROSSINGS", 10)
+    monkeypatch.setattr(integrals.polynomial, "MAX_TILE_CROSSINGS", 10)
     O = np.array([[0.1, 0.2, 0.0]])
     # x crosses 1, 3, 5, 7, 9 and y crosses 1, 3, 5, 7, 9: 10 crossings, allowed
     assert_matches_quadrature(term, O[0], [9.5, 9.6, 0.0])
@@ -733,7 +733,6 @@ def test_bernstein_antiderivative(n):
 
 def test_bernstein_degree_reduction():
     rng = np.random.default_rng(8)
-    q = np.linspace(-1, 1, 101)
     # exact when the curve has the lower degree
     for n in (1, 2, 4, 7):
         c = rng.uniform(-1, 1, n)
@@ -790,7 +789,7 @@ def test_blocked_equals_unblocked_bit_for_bit(kind, monkeypatch):
             rng, k=int(rng.integers(1, 4)), half_width=(0.2, 1.5))
         whole = OPTICAL_DEPTH[kind](term, O, P)
         for block, rows in ((1, 200), (7, 3001), (256, 3001), (1000, 3001)):
-            monkeypatch.setattr(integrals, "_BLOCK", block)
+            monkeypatch.setattr(integrals.segments, "BLOCK", block)
             np.testing.assert_array_equal(OPTICAL_DEPTH[kind](term, O[:rows], P[:rows]), whole[:rows])
         monkeypatch.undo()
 
@@ -802,7 +801,7 @@ def test_polynomial_walk_classes_and_general_walk_agree(monkeypatch):
     for k in (2, 3):
         term = random_polynomial(rng, k=k, tiling="periodic", half_width=(0.3, 1.0))
         dense = OPTICAL_DEPTH["polynomial"](term, O, P)
-        monkeypatch.setattr(integrals, "_WALK_CLASSES", ())   # every segment takes the general walk
+        monkeypatch.setattr(integrals.polynomial, "_WALK_CLASSES", ())   # every segment takes the general walk
         flat = OPTICAL_DEPTH["polynomial"](term, O, P)
         monkeypatch.undo()
         scale = np.abs(term.weight) * np.linalg.norm(P - O, axis=1) * np.max(np.abs(term.control_array))
@@ -815,7 +814,7 @@ def test_merge_network_sorts():
     for na, nb in ((1, 1), (1, 3), (3, 2), (4, 4), (5, 7), (8, 1)):
         a = np.sort(rng.uniform(0, 10, (50, na)), axis=1)
         b = np.sort(rng.uniform(0, 10, (50, nb)), axis=1)
-        merged = integrals._merge_sorted(list(a.T), list(b.T), L, na + nb)
+        merged = integrals.polynomial._merge_sorted(list(a.T), list(b.T), L, na + nb)
         np.testing.assert_array_equal(np.array(merged).T, np.sort(np.hstack([a, b]), axis=1))
 
 

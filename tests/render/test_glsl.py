@@ -13,7 +13,7 @@ Tolerances asserted (float32 shader vs float64 numpy)::
     |K_gpu - K|      <= 1e-4 * S_K + 1e-7        S_K = sum over terms of |rho_i|
 
 Why: float32 has eps = 6e-8. Every closed form is a short, well-conditioned chain (the float32
-versions of integrals.py's stable forms: atan2/artanh of the inverse quadratic, erfc tails, series
+versions of fogcore.integrals' stable forms: atan2/artanh of the inverse quadratic, erfc tails, series
 near the removable singularities), so each term's relative error is a few hundred eps at most;
 the largest contributors are arguments such as k (a . M) of a cosine (|M| ~ 1e3, k ~ 1: ~1e-4
 absolute phase error) and atan2 near pi. Errors add per term, hence the scale sum |tau_i| (a

@@ -1,0 +1,100 @@
+"""Terms that depend on one projection of x: constant, cosine and height."""
+from __future__ import annotations
+
+import numpy as np
+
+from .segments import _cdot, _dot, _vec
+
+
+def _density_constant(term, x):
+    return np.full(np.shape(x)[0], float(term.weight))
+
+
+def _kernel_constant(term):
+    w = float(term.weight)
+
+    def kernel(seg):
+        return seg.finish(w, seg.L)
+    return kernel
+
+
+def _cosine_phase(term, x):
+    """``k (a . x) + phase`` with ``a . x`` reduced modulo the wavelength first (exact fmod)."""
+    lam = float(term.wavelength)
+    return (2.0 * np.pi / lam) * np.fmod(_dot(x, _vec(term.direction)), lam) + float(term.phase)
+
+
+def _density_cosine(term, x):
+    return float(term.weight) * np.cos(_cosine_phase(term, _vec(x)))
+
+
+def _sinc(x):
+    """sin(x) / x, 1 at 0."""
+    x = np.asarray(x, dtype=np.float64)
+    zero = x == 0.0
+    if not zero.any():
+        out = np.sin(x)
+        out /= x
+        return out
+    safe = np.where(zero, 1.0, x)
+    return np.where(zero, 1.0, np.sin(safe) / safe)
+
+
+def _kernel_cosine(term):
+    """Mid-point form ``L cos(k (a . M) + phase) sinc(k (a . u) L / 2)``, M = (O + P) / 2."""
+    w = float(term.weight)
+    lam = float(term.wavelength)
+    k = 2.0 * np.pi / lam
+    a = _vec(term.direction)
+    phase = float(term.phase)
+
+    def kernel(seg):
+        n = seg.n
+        b = _cdot(seg.u, a, n)
+        mid = [0.5 * (o + p) if a[j] != 0.0 else None for j, (o, p) in enumerate(zip(seg.O, seg.P))]
+        arg = k * np.fmod(_cdot(mid, a, n), lam)
+        arg += phase
+        tau = np.cos(arg)
+        tau *= seg.L
+        tau *= _sinc(0.5 * k * b * seg.L)
+        return seg.finish(w, tau)
+    return kernel
+
+
+#: Largest exponent the height term takes (exp(700) ~ 1e304): far below its base the
+#: fog saturates there instead of overflowing to inf (and to NaN with a zero weight).
+HEIGHT_EXPONENT_CAP = 700.0
+
+
+def _density_height(term, x):
+    exponent = np.minimum(-float(term.falloff) * (_vec(x)[:, 1] - float(term.base)), HEIGHT_EXPONENT_CAP)
+    return float(term.weight) * np.exp(exponent)
+
+
+def _kernel_height(term):
+    """``L exp(max(a0, a1)) E(-|a1 - a0|)``, a = -falloff (y - base), E(x) = expm1(x) / x.
+
+    Factoring out the larger end exponent keeps every intermediate finite
+    (E(-|x|) is in (0, 1]); ``u_y -> 0`` and ``falloff = 0`` give E -> 1.
+    """
+    w, f, y0 = float(term.weight), float(term.falloff), float(term.base)
+
+    def kernel(seg):
+        oy, py = seg.O[1], seg.P[1]
+        a0 = -f * (oy - y0)
+        a1 = -f * (py - y0)
+        x = np.abs(f * (py - oy))
+        zero = x == 0.0
+        if zero.any():
+            e = np.where(zero, 1.0, -np.expm1(-x) / np.where(zero, 1.0, x))
+        else:
+            e = -np.expm1(-x)
+            e /= x
+        top = np.minimum(np.maximum(a0, a1), HEIGHT_EXPONENT_CAP)
+        if not seg.all_live:
+            top = np.where(seg.live, top, 0.0)          # no overflow warning for L = 0
+        tau = np.exp(top)
+        tau *= seg.L
+        tau *= e
+        return seg.finish(w, tau)
+    return kernel
