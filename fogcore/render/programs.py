@@ -39,7 +39,7 @@ def assemble(body: str, defines: dict[str, object] | None = None, library: str |
         lines.append("\n// ---- fog library (fogcore.glsl) ----\n")
         lines.append(_strip_version(library))
         lines.append("\n// ---- end of fog library ----\n")
-    lines.append(f"#line 1 1\n")
+    lines.append("#line 1 1\n")
     lines.append(template(body))
     return "".join(lines)
 

@@ -7,8 +7,6 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPointF, Qt
 
-from fogcore import Polynomial
-
 from app.cosine_editor import CosineEditor, negativity_warning
 from app.curve_widget import CurveWidget
 from app.global_panel import GlobalPanel
