@@ -7,23 +7,11 @@ import numpy as np
 import pytest
 
 from fogcore import io
-from fogcore.render import FogRenderer, RenderSettings
+from fogcore.render import RenderSettings
 from fogcore.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
-
-
-@pytest.fixture(scope="module")
-def countryside():
-    return load_scene(SCENES / "countryside.json")
-
-
-@pytest.fixture
-def renderer(ctx):
-    r = FogRenderer(ctx)
-    yield r
-    r.release()
 
 
 def test_vertex_method_optical_depth_view_shows_tau(renderer, countryside):

@@ -25,9 +25,9 @@ import pytest
 
 from fogcore import io
 from fogcore.reference import fog_texture_from_depth
-from fogcore.render import FogRenderer, RenderSettings
+from fogcore.render import RenderSettings
 from fogcore.render.synthetic import flat_world_scene
-from fogcore.scene import Camera, load_scene
+from fogcore.scene import Camera
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
@@ -74,20 +74,8 @@ for figure in ("fig6-cosine-layers", "fig7-polynomials", "fig8-point-potentials"
 
 
 @pytest.fixture(scope="module")
-def countryside():
-    return load_scene(SCENES / "countryside.json")
-
-
-@pytest.fixture(scope="module")
 def flat():
     return flat_world_scene()
-
-
-@pytest.fixture
-def renderer(ctx):
-    r = FogRenderer(ctx)
-    yield r
-    r.release()
 
 
 def random_camera(scene, rng) -> Camera:

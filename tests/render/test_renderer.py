@@ -21,19 +21,6 @@ FIGURES = ["fig6-cosine-layers.json", "fig7-polynomials.json", "fig8-point-poten
            "default.json", "mix16.json"]
 
 
-@pytest.fixture(scope="module")
-def countryside():
-    return load_scene(SCENES / "countryside.json")
-
-
-@pytest.fixture
-def renderer(ctx):
-    r = FogRenderer(ctx)
-    yield r
-    r.release()
-    assert ctx.error == "GL_NO_ERROR"
-
-
 def constant(weight=0.02, **top):
     return io.from_dict({"format": "fogdesign", "version": 1, **top,
                          "terms": [{"type": "constant", "weight": weight}]})

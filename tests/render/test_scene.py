@@ -25,11 +25,6 @@ def ndc(cam: Camera, points, aspect=4 / 3):
 # bundled scenes
 # --------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def countryside() -> Scene:
-    return load_scene(SCENES / "countryside.json")
-
-
-@pytest.fixture(scope="module")
 def bridge() -> Scene:
     return load_scene(SCENES / "bridge.json")
 
