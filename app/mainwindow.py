@@ -55,7 +55,7 @@ class MainWindow(QMainWindow):
         super().__init__(parent)
         self.document = document or Document(starter_design())
         self.setAcceptDrops(True)
-        self.resize(1500, 900)
+        self._fit_to_screen()
         self.viewport = Viewport(self.document)
         self.setCentralWidget(self.viewport)
         self.term_list = TermListPanel(self.document)
@@ -74,6 +74,30 @@ class MainWindow(QMainWindow):
         self.viewport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
         self._update_title()
         self._update_cameras()
+        self._restore_layout()
+
+    def _fit_to_screen(self) -> None:
+        """A first-run size: 90 % of the screen (at most 1920 x 1200), so the viewport is not squeezed."""
+        screen = self.screen().availableGeometry() if self.screen() is not None else None
+        if screen is None:
+            self.resize(1500, 900)
+            return
+        self.resize(min(int(screen.width() * 0.9), 1920), min(int(screen.height() * 0.9), 1200))
+
+    def _restore_layout(self) -> None:
+        """The window's size, position and docks as the user left them (QSettings)."""
+        store = settings()
+        geometry, state = store.value("window/geometry"), store.value("window/state")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        if state is not None:
+            self.restoreState(state)
+
+    def _save_layout(self) -> None:
+        store = settings()
+        store.setValue("window/geometry", self.saveGeometry())
+        store.setValue("window/state", self.saveState())
+        store.sync()
 
     def _dock(self, title, widget, area, width=None):
         dock = QDockWidget(title, self)
@@ -410,6 +434,7 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event):  # noqa: N802
         if self.maybe_save():
             self.autosaver.discard()
+            self._save_layout()
             event.accept()
         else:
             event.ignore()

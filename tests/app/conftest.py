@@ -74,6 +74,16 @@ def window(qtbot, sample_path, monkeypatch):
 
 
 @pytest.fixture(autouse=True)
+def fresh_window_layout():
+    """Each test's window starts at the first-run layout: a window closed by an earlier test
+    (resized, say) saved its geometry and docks into the shared test settings."""
+    from app.mainwindow import settings
+
+    settings().remove("window")
+    yield
+
+
+@pytest.fixture(autouse=True)
 def no_blocking_dialogs(monkeypatch):
     """No test may hang on a modal dialog: unanswered questions discard, errors are recorded."""
     from PySide6.QtWidgets import QMessageBox

@@ -228,3 +228,15 @@ def test_save_as_without_suffix_asks_before_replacing_the_json(window, tmp_path,
     answers.question = QMessageBox.Yes
     assert window.save_as()
     assert fogcore.load(existing) == window.document.design
+
+
+def test_window_layout_is_kept_between_sessions(qtbot):
+    first = MainWindow()
+    qtbot.addWidget(first)
+    first.show()
+    first.resize(1700, 950)
+    qtbot.waitUntil(lambda: first.size().width() == 1700)
+    first.close()
+    second = MainWindow()
+    qtbot.addWidget(second)
+    assert (second.size().width(), second.size().height()) == (1700, 950)
