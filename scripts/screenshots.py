@@ -7,11 +7,15 @@ refined its frame to full quality (no interactive preview in the docs).
 """
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+# The docs show the first-run layout, not whatever this user's saved window layout is.
+os.environ["FOGDESIGN_CONFIG_DIR"] = tempfile.mkdtemp(prefix="fogdesign-screenshots-")
 
 from PySide6.QtCore import QRect  # noqa: E402
 from PySide6.QtGui import QSurfaceFormat  # noqa: E402
