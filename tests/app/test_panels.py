@@ -152,12 +152,19 @@ def test_potential_editor_half_radius(qtbot, document):
     assert document.design.terms[4].center == (10.0, 7.0, -5.0)
 
 
-def test_polynomial_curve_drag_clamps_and_merges(qtbot, document):
+def shown_polynomial_editor(qtbot, document, size=None):
+    """A shown polynomial editor on the sample's polynomial (term 3)."""
     editor = PolynomialEditor(document)
     qtbot.addWidget(editor)
-    editor.resize(420, 500)
+    if size:
+        editor.resize(*size)
     editor.show()
     editor.show_term(3, document.design.terms[3])
+    return editor
+
+
+def test_polynomial_curve_drag_clamps_and_merges(qtbot, document):
+    editor = shown_polynomial_editor(qtbot, document, (420, 500))
     curve = editor.curve
     handle = curve.handle_positions()[2]
     below = QPointF(handle.x(), curve.height() - 2.0)
@@ -192,10 +199,7 @@ def test_polynomial_degree_up_down_keeps_the_curve(qtbot, document):
 
 
 def test_polynomial_seam_warning_and_fields(qtbot, document):
-    editor = PolynomialEditor(document)
-    qtbot.addWidget(editor)
-    editor.show()
-    editor.show_term(3, document.design.terms[3])
+    editor = shown_polynomial_editor(qtbot, document)
     assert not editor.seam.isVisible()
     document.edit_term(3, control=(0.8, 0.1, 0.0, 0.4, 0.2))
     editor.show_term(3, document.design.terms[3])
@@ -224,11 +228,7 @@ def test_polynomial_editor_warns_when_the_degrees_make_it_slow(qtbot, document):
 
 
 def test_polynomial_two_axes_grid_paint_and_edit(qtbot, document):
-    editor = PolynomialEditor(document)
-    qtbot.addWidget(editor)
-    editor.resize(420, 600)
-    editor.show()
-    editor.show_term(3, document.design.terms[3])
+    editor = shown_polynomial_editor(qtbot, document, (420, 600))
     editor.dims.setCurrentIndex(1)
     term = document.design.terms[3]
     assert len(term.axes) == 2 and np.asarray(term.control).shape == (5, 2)
