@@ -78,11 +78,11 @@ class FogDesign:
         """D(t) (3,) in scene units (ValueError for a time that is not finite)."""
         return self.wind.displacement(t)
 
-    def _enabled_shifted(self, t: float):
-        """Pairs (term, shift) of the design at time t: evaluate rho at x - shift."""
-        design = self.at(t)
-        displacement = design.wind.displacement(t)
-        return [(term, term.wind * displacement) for term in design.terms if term.enabled]
+    def _still_and_shifted(self, t: float):
+        """The design at time t (tracks applied) and its (term, shift) pairs: evaluate rho at x - shift."""
+        still = self.at(t)
+        displacement = still.wind.displacement(t)
+        return still, [(term, term.wind * displacement) for term in still.terms if term.enabled]
 
     # --- evaluation ----------------------------------------------------------
 
@@ -91,43 +91,41 @@ class FogDesign:
         from . import integrals
 
         points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        return integrals.design_density(self._enabled_shifted(t), points)
+        return integrals.design_density(self._still_and_shifted(t)[1], points)
 
     def optical_depth(self, origins, ends, t: float = 0.0) -> np.ndarray:
         """tau (N,): the exact integral of K along each segment origin -> end."""
         from . import integrals
 
-        origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
-        ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
-        origins, ends = np.broadcast_arrays(origins, ends)
-        return integrals.design_optical_depth(self._enabled_shifted(t), origins, ends)
+        origins, ends = _segment_arrays(origins, ends)
+        return integrals.design_optical_depth(self._still_and_shifted(t)[1], origins, ends)
 
     def transmittance(self, origins, ends, t: float = 0.0) -> np.ndarray:
         """f (N,) from each eye ``origins`` to each seen point ``ends``.
 
         The integral starts ``start_distance`` along the ray (nothing if the
         point is nearer), f = exp(-max(tau, 0)), f = 0 beyond ``max_distance``,
-        and f >= 1 - ``max_opacity``.
+        and f >= 1 - ``max_opacity``; all three as animated at time ``t``.
         """
         from . import integrals
 
-        origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
-        ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
-        origins, ends = np.broadcast_arrays(origins, ends)
-        prepared = integrals.kernels(self._enabled_shifted(t))
+        origins, ends = _segment_arrays(origins, ends)
+        still, pairs = self._still_and_shifted(t)
+        prepared = integrals.kernels(pairs)
+        block = integrals.segments.BLOCK
         n = len(origins)
         f = np.empty(n)
-        for lo in range(0, n, integrals.segments.BLOCK):          # blocks that stay in cache
-            o, e = origins[lo:lo + integrals.segments.BLOCK], ends[lo:lo + integrals.segments.BLOCK]
+        for lo in range(0, n, block):          # blocks that stay in cache
+            o, e = origins[lo:lo + block], ends[lo:lo + block]
             delta = e - o
             length = np.linalg.norm(delta, axis=1)
-            start = np.minimum(self.start_distance, length)
+            start = np.minimum(still.start_distance, length)
             with np.errstate(invalid="ignore", divide="ignore"):
                 u = np.where(length[:, None] > 0, delta / np.where(length > 0, length, 1.0)[:, None], 0.0)
             tau = integrals.block_optical_depth(prepared, o + start[:, None] * u, e)
             fb = np.exp(-np.maximum(tau, 0.0))
-            fb = np.where(length > self.max_distance, 0.0, fb)
-            f[lo:lo + integrals.segments.BLOCK] = np.maximum(fb, 1.0 - self.max_opacity)
+            fb = np.where(length > still.max_distance, 0.0, fb)
+            f[lo:lo + block] = np.maximum(fb, 1.0 - still.max_opacity)
         return f
 
     def fog_color_along(self, directions, sun=None) -> np.ndarray:
@@ -147,3 +145,10 @@ class FogDesign:
         scene_colors = np.asarray(scene_colors, dtype=np.float64).reshape(-1, 3)
         f = np.asarray(f, dtype=np.float64).reshape(-1, 1)
         return f * scene_colors + (1.0 - f) * self.fog_color_along(directions, sun)
+
+
+def _segment_arrays(origins, ends):
+    """(N, 3) float64 origins and ends, either one broadcast against the other."""
+    origins = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
+    ends = np.asarray(ends, dtype=np.float64).reshape(-1, 3)
+    return np.broadcast_arrays(origins, ends)

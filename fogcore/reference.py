@@ -51,11 +51,12 @@ def unproject(inv_view_proj, px, py, depth, width: int, height: int) -> np.ndarr
 def sky_transmittance(design, eye, directions, t: float = 0.0) -> np.ndarray:
     """f (N,) along view rays that hit nothing: the sky at ``sky_distance``, or fully fogged."""
     directions = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
-    if design.sky_distance is None:
-        return np.full(len(directions), max(0.0, 1.0 - design.max_opacity))
+    still = design.at(t)  # sky_distance and max_opacity as animated at t, as the GPU sees them
+    if still.sky_distance is None:
+        return np.full(len(directions), max(0.0, 1.0 - still.max_opacity))
     unit = directions / np.linalg.norm(directions, axis=1, keepdims=True)
     eye = np.asarray(eye, dtype=np.float64).reshape(1, 3)
-    return design.transmittance(eye, eye + unit * design.sky_distance, t)
+    return design.transmittance(eye, eye + unit * still.sky_distance, t)
 
 
 def fog_texture_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, aa: bool = False,

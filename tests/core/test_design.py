@@ -102,3 +102,21 @@ def test_validate_warns_of_a_polynomial_too_costly_to_render():
     slow = [str(w) for w in fogcore.validate(FogDesign(terms=(poly(16),)))]
     assert any("/terms/0/control" in w and "slow" in w for w in slow)
     assert not any("slow" in str(w) for w in fogcore.validate(FogDesign(terms=(poly(3),))))
+
+
+def test_transmittance_uses_the_fog_settings_as_animated_at_t():
+    design = fogcore.from_dict({
+        "format": "fogdesign", "version": 1, "sky_distance": 50.0,
+        "animation": {"duration": 10, "tracks": [
+            {"target": "/start_distance", "keys": [{"t": 0, "value": 0.0}, {"t": 10, "value": 8.0}]},
+            {"target": "/max_opacity", "keys": [{"t": 0, "value": 1.0}, {"t": 10, "value": 0.5}]},
+            {"target": "/sky_distance", "keys": [{"t": 0, "value": 50.0}, {"t": 10, "value": 10.0}]}]},
+        "terms": [{"type": "constant", "weight": 0.1}]})
+    end = [[10.0, 0.0, 0.0]]
+    assert design.transmittance(EYE, end, t=0.0)[0] == pytest.approx(np.exp(-1.0))
+    # t = 5: start 4 m, so tau = 0.6; max opacity 0.75 keeps f >= 0.25
+    assert design.transmittance(EYE, end, t=5.0)[0] == pytest.approx(np.exp(-0.6))
+    assert design.transmittance(EYE, [[40.0, 0, 0]], t=5.0)[0] == pytest.approx(0.25)
+    from fogcore.reference import sky_transmittance
+    # the sky at t = 10 lies 10 m out, the integral starts at 8 m: tau = 0.2, f floor 0.5
+    assert sky_transmittance(design, [0.0, 0.0, 0.0], [[1.0, 0, 0]], t=10.0)[0] == pytest.approx(np.exp(-0.2))
