@@ -1,0 +1,27 @@
+"""``cosine``: layers of mist along a direction, ``rho = w cos(2 pi / lambda (a . x) + phi)``."""
+from __future__ import annotations
+
+from ..integrals.projections import _density_cosine, _kernel_cosine
+from ..terms import Cosine
+from .base import UI, Family, Field
+from .scale import scene_extinction
+
+
+def _new(centre, size) -> Cosine:
+    return Cosine(weight=round(scene_extinction(size) / 2, 6), direction=(1.0, 0.0, 0.0),
+                  wavelength=round(size / 4, 3), phase=0.0)
+
+
+FAMILY = Family(
+    type="cosine", term=Cosine, formula="rho = w cos(2 pi / wavelength (direction . x) + phase)",
+    fields=(
+        Field("direction", "direction", "the direction the layers vary along (normalised)",
+              ui=UI("Direction", -1.0, 1.0)),
+        Field("wavelength", "number", "distance between two crests", "m", low=0.0, low_open=True,
+              ui=UI("Wavelength", 1e-4, 1e7, 0.5, 5000.0, log=True, suffix=" m")),
+        Field("phase", "number", "shift of the crests", "rad", default=0.0,
+              ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
+    ),
+    density=_density_cosine, kernel=_kernel_cosine,
+    minimum=lambda term: -abs(term.weight), new_term=_new,
+)

@@ -1,0 +1,27 @@
+"""``gaussian``: a radial blob, ``rho = w exp(-|x - center|^2 / (2 sigma^2))``."""
+from __future__ import annotations
+
+import math
+
+from ..integrals.gaussian import _density_gaussian, _kernel_gaussian
+from ..terms import Gaussian
+from .base import UI, Family, Field
+from .scale import scene_extinction
+
+
+def _new(centre, size) -> Gaussian:
+    return Gaussian(weight=round(4 * scene_extinction(size), 6), center=tuple(float(v) for v in centre),
+                    sigma=round(size / 20, 3))
+
+
+FAMILY = Family(
+    type="gaussian", term=Gaussian, formula="rho = w exp(-|x - center|^2 / (2 sigma^2))",
+    fields=(
+        Field("center", "vec3", "the blob's centre", "m", ui=UI("Centre")),
+        Field("sigma", "number", "the blob's standard deviation (half density at 1.177 sigma)", "m",
+              low=0.0, low_open=True, ui=UI("Sigma", 1e-4, 1e6, 0.1, 1000.0, log=True, suffix=" m")),
+    ),
+    density=_density_gaussian, kernel=_kernel_gaussian,
+    minimum=lambda term: min(term.weight, 0.0), new_term=_new,
+    handle="center", half_radius=lambda term: term.sigma * math.sqrt(2.0 * math.log(2.0)),
+)

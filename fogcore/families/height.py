@@ -1,0 +1,32 @@
+"""``height``: exponential height fog, ``rho = w exp(-falloff (y - base))``."""
+from __future__ import annotations
+
+import math
+
+from ..integrals.projections import _density_height, _kernel_height
+from ..terms import Height
+from .base import UI, Family, Field
+from .scale import scene_extinction
+
+
+def _new(centre, size) -> Height:
+    return Height(weight=round(4 * scene_extinction(size), 6), base=round(float(centre[1]) - size / 10, 3),
+                  falloff=round(20 / size, 5))
+
+
+def _minimum(term) -> float:
+    if term.weight >= 0:
+        return 0.0
+    return term.weight if term.falloff == 0 else -math.inf
+
+
+FAMILY = Family(
+    type="height", term=Height, formula="rho = w exp(-falloff (y - base))",
+    fields=(
+        Field("base", "number", "the height where the density is w", "m",
+              ui=UI("Base height (y0)", -1e6, 1e6, -100.0, 100.0, decimals=2, suffix=" m")),
+        Field("falloff", "number", "how fast the density falls with height (1/falloff: the scale height)", "1/m",
+              low=0.0, ui=UI("Falloff", 0.0, 1e4, None, 1.0, decimals=5, suffix=" /m")),
+    ),
+    density=_density_height, kernel=_kernel_height, minimum=_minimum, new_term=_new,
+)

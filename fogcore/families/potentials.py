@@ -1,0 +1,86 @@
+"""The equipotentials ``rho = w / (c + d r^2)``: around a ``point``, a ``line`` (or segment), a ``sphere``.
+
+r is the distance to the centre, to the line, or beyond the sphere's flat core
+(``r^2 = max(0, |x - center|^2 - radius^2)``). The three share ``c`` and ``d``.
+"""
+from __future__ import annotations
+
+import math
+
+from ..integrals.potentials import (_density_line, _density_point, _density_sphere, _kernel_line, _kernel_point,
+                                    _kernel_sphere)
+from ..terms import Line, Point, Sphere
+from .base import UI, Family, Field
+from .scale import scene_extinction
+
+_C = Field("c", "number", "the constant of the denominator: the peak is w / c", "", low=0.0, low_open=True,
+           ui=UI("c", 1e-9, 1e9, 1e-3, 1e3, log=True, decimals=6))
+_D = Field("d", "number", "how fast the density falls with distance (half density at r = sqrt(c / d))", "1/m^2",
+           low=0.0, ui=UI("d", 0.0, 1e9, decimals=8, slider=False))
+
+
+def _minimum(term) -> float:
+    return min(term.weight / term.c, 0.0)
+
+
+def _half_radius(term) -> float | None:
+    """Distance from the centre (line: from the line) where the density is half the peak."""
+    if term.d <= 0:
+        return None
+    core = term.radius ** 2 if isinstance(term, Sphere) else 0.0
+    return math.sqrt(term.c / term.d + core)
+
+
+def _shape(centre, size):
+    """(weight, centre tuple, d) of a new potential: half density at a twentieth of the scene."""
+    r = size / 20
+    return round(4 * scene_extinction(size), 6), tuple(float(v) for v in centre), round(1.0 / r ** 2, 8), r
+
+
+def _new_point(centre, size) -> Point:
+    w, c, d, _ = _shape(centre, size)
+    return Point(weight=w, center=c, c=1.0, d=d)
+
+
+def _new_line(centre, size) -> Line:
+    w, c, d, _ = _shape(centre, size)
+    return Line(weight=w, point=c, direction=(1.0, 0.0, 0.0), c=1.0, d=d)
+
+
+def _new_sphere(centre, size) -> Sphere:
+    w, c, d, r = _shape(centre, size)
+    return Sphere(weight=w, center=c, radius=round(r, 3), c=1.0, d=d)
+
+
+POINT = Family(
+    type="point", term=Point, formula="rho = w / (c + d |x - center|^2)",
+    fields=(Field("center", "vec3", "the point the fog gathers around", "m", ui=UI("Centre")), _C, _D),
+    density=_density_point, kernel=_kernel_point, minimum=_minimum, new_term=_new_point,
+    handle="center", half_radius=_half_radius,
+)
+
+LINE = Family(
+    type="line", term=Line, formula="rho = w / (c + d dist(x, line)^2)",
+    fields=(
+        Field("point", "vec3", "a point of the line (a segment's start)", "m", ui=UI("Point")),
+        Field("direction", "direction", "the line's direction (normalised)", ui=UI("Direction", -1.0, 1.0)),
+        Field("length", "number", "a segment's length from point along direction; null: an infinite line", "m",
+              default=None, low=0.0, low_open=True, nullable=True,
+              ui=UI("Length", 1e-4, 1e7, 0.1, 1e4, log=True, suffix=" m")),
+        _C, _D,
+    ),
+    density=_density_line, kernel=_kernel_line, minimum=_minimum, new_term=_new_line,
+    handle="point", half_radius=_half_radius,
+)
+
+SPHERE = Family(
+    type="sphere", term=Sphere, formula="rho = w / (c + d max(0, |x - center|^2 - radius^2))",
+    fields=(
+        Field("center", "vec3", "the sphere's centre", "m", ui=UI("Centre")),
+        Field("radius", "number", "the radius of the flat core of density w / c", "m", low=0.0, low_open=True,
+              ui=UI("Core radius", 1e-4, 1e7, 0.1, 1000.0, log=True, suffix=" m")),
+        _C, _D,
+    ),
+    density=_density_sphere, kernel=_kernel_sphere, minimum=_minimum, new_term=_new_sphere,
+    handle="center", half_radius=_half_radius,
+)
