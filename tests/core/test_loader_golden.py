@@ -1,0 +1,58 @@
+"""The loader says exactly what it said before it was rebuilt on the family registry.
+
+``data/loader_golden.jsonl`` was recorded from the hand-written loader (main at
+cef3f27) by ``data/make_loader_golden.py``: about 8,000 documents, each a base
+document with mutations at and around every field (each edge value, wrong types,
+missing and extra fields). Every refusal must give the same problems word for
+word and in the same order; every design that loads must save to the same text
+and draw the same warnings. ``data/broken/`` holds sample broken files and what
+``fogdesign validate`` printed for them.
+"""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).resolve().parent / "data"
+sys.path.insert(0, str(DATA))
+
+import make_loader_golden as golden  # noqa: E402
+
+
+def _corpus():
+    lines = (DATA / "loader_golden.jsonl").read_text("utf-8").splitlines()
+    return json.loads(lines[0])["bases"], [json.loads(line) for line in lines[1:]]
+
+
+BASES, CASES = _corpus()
+
+
+def test_corpus_is_the_recorded_one():
+    """The generator still makes the recorded documents (so the replay below tests what it says)."""
+    assert [{"base": c["base"], "mutations": c["mutations"]} for c in CASES] == \
+        json.loads(json.dumps(golden.cases()))
+    assert len(CASES) > 8000 and sum("problems" in c for c in CASES) > 6000
+
+
+@pytest.mark.parametrize("chunk", range(8))
+def test_loader_outcomes_are_unchanged(chunk):
+    changed = []
+    for case in CASES[chunk::8]:
+        document = golden.mutate(BASES[case["base"]], case["mutations"])
+        expected = {k: case[k] for k in ("problems", "saved", "warnings") if k in case}
+        got = golden.outcome(document)
+        if got != expected:
+            changed.append((case["base"], case["mutations"], expected, got))
+    assert not changed, f"{len(changed)} outcomes changed; first: {changed[0]}"
+
+
+def test_validate_prints_the_same_on_the_broken_samples():
+    broken = DATA / "broken"
+    files = sorted(p.name for p in broken.glob("*.json"))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", *files], cwd=broken,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    assert result.stderr == (broken / "expected-stderr.txt").read_text("utf-8")
+    assert result.stdout == (broken / "expected-stdout.txt").read_text("utf-8")
