@@ -10,7 +10,9 @@
   and written back (and reported as warnings by :func:`fogcore.validate`).
 
 Limits, so that a hostile or broken file cannot exhaust memory or the GPU:
-see the ``MAX_*`` constants below.
+see the ``MAX_*`` constants of :mod:`fogcore.format_fields`, which
+describes every design-level field; each term's fields are its family's
+(:mod:`fogcore.families`), read by the generic readers of :mod:`fogcore.reader`.
 """
 from __future__ import annotations
 
@@ -23,341 +25,81 @@ from pathlib import Path
 
 import numpy as np
 
-from .animation import INTERPOLATIONS, Animation, Key, Track, assign, pointer_tokens, resolve
-from .design import DEFAULT_FOG_COLOR, FogDesign, Inscattering
+from .animation import Animation, Key, Track, assign, pointer_tokens, resolve
+from .design import FogDesign, Inscattering
 from .errors import DesignError
-from .terms import TERM_TYPES, Polynomial, Term
+from .families import COMMON_FIELDS, FAMILIES, Field
+from .families.term import Term
+from .format_fields import (ANIMATION, FORMAT, INSCATTERING, MAX_DEGREE, MAX_FILE_BYTES, MAX_KEYS, MAX_NAME,
+                            MAX_TERMS, TOP, TOP_FIELD_NAMES, TRACK, TRACK_KEY, VERSION, WIND, WIND_KEY, Section)
+from .reader import AXIS_KINDS, READ_ORDER, Reader, describe
 from .wind import Wind, WindKey
 
-FORMAT = "fogdesign"
-VERSION = 1
-
-MAX_FILE_BYTES = 16 * 1024 * 1024
-"""Largest design file read, in bytes."""
-MAX_TERMS = 256
-"""Most terms in one design."""
-MAX_DEGREE = 16
-"""Highest polynomial degree per axis (17 control values)."""
-MAX_KEYS = 10_000
-"""Most keys in the wind and in all animation tracks together."""
-MAX_NAME = 1000
-"""Longest name, in characters."""
-
-TILINGS = ("periodic", "none")
-COMMON_FIELDS = ("type", "weight", "enabled", "wind", "name")
-TOP_FIELDS = (
-    "format", "version", "name", "fog_color", "max_distance", "sky_distance", "start_distance",
-    "max_opacity", "inscattering", "wind", "animation", "terms",
-)
+__all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "FORMAT", "VERSION",
+           "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME", "TOP_FIELD_NAMES"]
 
 _MISSING = object()
 
-
-class _Reader:
-    """Walks a parsed JSON document, collecting problems instead of stopping at the first."""
-
-    def __init__(self, source: str):
-        self.source = source
-        self.problems: list[str] = []
-
-    def fail(self, path: str, what: str) -> None:
-        self.problems.append(f"{self.source}: {path or '/'}: {what}")
-
-    # --- scalars -------------------------------------------------------------
-
-    def number(self, obj: dict, key: str, path: str, default=_MISSING, *, low=None, low_open=False,
-               high=None, nullable=False):
-        """A finite float from ``obj[key]`` within [low, high] (low exclusive if low_open)."""
-        where = f"{path}/{key}"
-        if key not in obj:
-            if default is _MISSING:
-                self.fail(where, "missing; a number is required")
-                return None
-            return default
-        value = obj[key]
-        if value is None and nullable:
-            return None
-        return self._finite(value, where, low, low_open, high, "null or a number" if nullable else "a number")
-
-    def _finite(self, value, where, low=None, low_open=False, high=None, expected="a number"):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(where, f"{_describe(value)} is not allowed; give {expected}")
-            return None
-        try:
-            value = float(value)
-        except OverflowError:
-            self.fail(where, "the number is too large; give a finite number")
-            return None
-        if not math.isfinite(value):
-            self.fail(where, f"{value} is not allowed; give a finite number")
-            return None
-        if low is not None and (value <= low if low_open else value < low):
-            self.fail(where, f"{value:g} is out of range; it must be {'>' if low_open else '>='} {low:g}")
-            return None
-        if high is not None and value > high:
-            self.fail(where, f"{value:g} is out of range; it must be <= {high:g}")
-            return None
-        return value
-
-    def boolean(self, obj, key, path, default):
-        value = obj.get(key, default)
-        if not isinstance(value, bool):
-            self.fail(f"{path}/{key}", f"{_describe(value)} is not allowed; give true or false")
-            return None
-        return value
-
-    def string(self, obj, key, path, default=_MISSING, choices=None, nullable=False):
-        where = f"{path}/{key}"
-        if key not in obj:
-            if default is _MISSING:
-                self.fail(where, "missing; a string is required" + (f" ({_choices(choices)})" if choices else ""))
-                return None
-            return default
-        value = obj[key]
-        if value is None and nullable:
-            return None
-        if not isinstance(value, str):
-            self.fail(where, f"{_describe(value)} is not allowed; give a string")
-            return None
-        if len(value) > MAX_NAME:
-            self.fail(where, f"the string has {len(value)} characters; at most {MAX_NAME} are allowed")
-            return None
-        if choices and value not in choices:
-            self.fail(where, f"{value!r} is not allowed; use {_choices(choices)}")
-            return None
-        return value
-
-    # --- vectors -------------------------------------------------------------
-
-    def vector(self, value, where, size=3, *, low=None, high=None, what="numbers"):
-        if not isinstance(value, list) or len(value) != size:
-            self.fail(where, f"{_describe(value)} is not allowed; give a list of {size} {what}")
-            return None
-        items = [self._finite(v, f"{where}/{i}", low, False, high) for i, v in enumerate(value)]
-        return None if any(v is None for v in items) else tuple(items)
-
-    def vec3(self, obj, key, path, default=_MISSING, **bounds):
-        if key not in obj:
-            if default is _MISSING:
-                self.fail(f"{path}/{key}", "missing; a list of 3 numbers [x, y, z] is required")
-                return None
-            return default
-        return self.vector(obj[key], f"{path}/{key}", **bounds)
-
-    def direction(self, value, where):
-        """A unit vector from a non-zero 3-vector."""
-        vec = self.vector(value, where)
-        if vec is None:
-            return None
-        norm = math.sqrt(sum(v * v for v in vec))
-        if not norm > 0 or not math.isfinite(norm):
-            self.fail(where, "a zero direction is not allowed; give a non-zero [x, y, z]")
-            return None
-        if abs(norm - 1.0) <= 1e-12:
-            return vec  # already unit: keep it bit for bit, so load -> save -> load is the identity
-        return tuple(v / norm for v in vec)
-
-    def check_fields(self, obj: dict, path: str, known) -> None:
-        """Refuse fields this version cannot keep (in places that have no ``extra``)."""
-        for key in obj:
-            if key not in known:
-                self.fail(f"{path}/{_escape(key)}", f"unknown field; allowed here: {', '.join(known)}")
-
-
-def _escape(token: str) -> str:
-    return str(token).replace("~", "~0").replace("/", "~1")
-
-
-def _choices(choices) -> str:
-    return " or ".join(repr(c) for c in choices)
-
-
-def _describe(value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return f"the string {value[:40]!r}"
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    if isinstance(value, dict):
-        return "an object"
-    return type(value).__name__
+#: The dataclass each object of the file is read into.
+_CLASSES = {INSCATTERING.name: Inscattering, WIND.name: Wind, WIND_KEY.name: WindKey, ANIMATION.name: Animation,
+            TRACK.name: Track, TRACK_KEY.name: Key}
 
 
 # --- terms ------------------------------------------------------------------
 
-def _read_term(r: _Reader, raw, path: str) -> Term | None:
+_TYPE = Field("type", "string", "the term's family", choices=tuple(FAMILIES))
+"""A term's ``type``: one of the registered families."""
+
+
+def _read_term(r: Reader, raw, path: str) -> Term | None:
+    """A term through its family's field descriptions; None (with problems) if anything is wrong."""
     if not isinstance(raw, dict):
-        r.fail(path, f"{_describe(raw)} is not allowed; a term is an object with a \"type\"")
+        r.fail(path, f"{describe(raw)} is not allowed; a term is an object with a \"type\"")
         return None
-    kind = r.string(raw, "type", path, choices=tuple(TERM_TYPES))
+    kind = r.field(_TYPE, raw, path)
     if kind is None:
         return None
-    cls = TERM_TYPES[kind]
+    record = FAMILIES[kind]
     before = len(r.problems)
-    values = {
-        "weight": r.number(raw, "weight", path),
-        "enabled": r.boolean(raw, "enabled", path, True),
-        "wind": r.number(raw, "wind", path, 1.0, low=0.0),
-        "name": r.string(raw, "name", path, None, nullable=True),
-    }
-    values.update(_TERM_READERS[kind](r, raw, path))
-    known = {"type", *cls.field_names()}
+    values = {f.name: r.field(f, raw, path) for f in COMMON_FIELDS}
+    axes = None
+    for f in sorted(record.fields, key=lambda f: READ_ORDER.get(f.kind, 1)):
+        if f.kind in AXIS_KINDS:
+            if axes is None:
+                continue  # the axes are unreadable: their number is unknown
+            values[f.name] = r.field(f, raw, path, axes=len(axes))
+        else:
+            values[f.name] = r.field(f, raw, path)
+            if f.kind == "axes":
+                axes = values[f.name]
+    known = {"type", *record.term.field_names()}
     extra = tuple((k, v) for k, v in raw.items() if k not in known)
     if len(r.problems) > before:
         return None
-    return cls(**values, extra=extra)
-
-
-def _read_cosine(r, raw, path):
-    return {
-        "direction": r.direction(raw["direction"], f"{path}/direction") if "direction" in raw
-        else r.vec3(raw, "direction", path),
-        "wavelength": r.number(raw, "wavelength", path, low=0.0, low_open=True),
-        "phase": r.number(raw, "phase", path, 0.0),
-    }
-
-
-def _read_potential(r, raw, path):
-    return {
-        "c": r.number(raw, "c", path, low=0.0, low_open=True),
-        "d": r.number(raw, "d", path, low=0.0),
-    }
-
-
-def _read_point(r, raw, path):
-    return {"center": r.vec3(raw, "center", path), **_read_potential(r, raw, path)}
-
-
-def _read_line(r, raw, path):
-    direction = (r.direction(raw["direction"], f"{path}/direction") if "direction" in raw
-                 else r.vec3(raw, "direction", path))
-    return {
-        "point": r.vec3(raw, "point", path),
-        "direction": direction,
-        "length": r.number(raw, "length", path, None, low=0.0, low_open=True, nullable=True),
-        **_read_potential(r, raw, path),
-    }
-
-
-def _read_sphere(r, raw, path):
-    return {
-        "center": r.vec3(raw, "center", path),
-        "radius": r.number(raw, "radius", path, low=0.0, low_open=True),
-        **_read_potential(r, raw, path),
-    }
-
-
-def _read_height(r, raw, path):
-    return {"base": r.number(raw, "base", path), "falloff": r.number(raw, "falloff", path, low=0.0)}
-
-
-def _read_gaussian(r, raw, path):
-    return {"center": r.vec3(raw, "center", path), "sigma": r.number(raw, "sigma", path, low=0.0, low_open=True)}
-
-
-def _read_polynomial(r, raw, path):
-    out = {"tiling": r.string(raw, "tiling", path, "periodic", choices=TILINGS)}
-    axes_raw = raw.get("axes", _MISSING)
-    if axes_raw is _MISSING:
-        r.fail(f"{path}/axes", "missing; give a list of 1 to 3 directions, e.g. [[1, 0, 0]]")
-        return out
-    if not isinstance(axes_raw, list) or not 1 <= len(axes_raw) <= 3:
-        r.fail(f"{path}/axes", f"{_describe(axes_raw)} is not allowed; give a list of 1 to 3 directions")
-        return out
-    axes = tuple(r.direction(a, f"{path}/axes/{i}") for i, a in enumerate(axes_raw))
-    k = len(axes)
-    out["axes"] = axes
-    out["half_width"] = _per_axis(r, raw, "half_width", path, k, None, low_open=True)
-    out["offset"] = _per_axis(r, raw, "offset", path, k, 0.0, low_open=False)
-    out["control"] = _read_control(r, raw, path, k)
-    return out
-
-
-def _per_axis(r, raw, key, path, k, default, low_open):
-    """One number for all axes or a list of one per axis (half_width > 0)."""
-    where = f"{path}/{key}"
-    if key not in raw:
-        if default is None:
-            r.fail(where, f"missing; give a number > 0 or a list of {k}")
-            return None
-        return (default,) * k
-    value = raw[key]
-    low = 0.0 if key == "half_width" else None
-    if isinstance(value, list):
-        if len(value) != k:
-            r.fail(where, f"{_describe(value)} is not allowed; give one number per axis ({k})")
-            return None
-        items = [r._finite(v, f"{where}/{i}", low, low_open) for i, v in enumerate(value)]
-        return None if any(v is None for v in items) else tuple(items)
-    single = r._finite(value, where, low, low_open, expected=f"a number or a list of {k}")
-    return None if single is None else (single,) * k
-
-
-def _read_control(r, raw, path, k):
-    where = f"{path}/control"
-    if "control" not in raw:
-        r.fail(where, f"missing; give Bernstein control values nested {k} level(s) deep")
-        return None
-
-    def walk(node, depth, here):
-        if depth == k:
-            return r._finite(node, here)
-        if not isinstance(node, list) or not 1 <= len(node) <= MAX_DEGREE + 1:
-            r.fail(here, f"{_describe(node)} is not allowed; give a list of 1 to {MAX_DEGREE + 1} "
-                         f"values (degree at most {MAX_DEGREE}) nested {k} level(s) deep")
-            return None
-        items = [walk(child, depth + 1, f"{here}/{i}") for i, child in enumerate(node)]
-        return None if any(v is None for v in items) else tuple(items)
-
-    control = walk(raw["control"], 0, where)
-    if control is None:
-        return None
-    try:
-        arr = np.asarray(control, dtype=np.float64)
-    except ValueError:
-        arr = None
-    if arr is None or arr.ndim != k:
-        r.fail(where, "the grid is ragged; every row along an axis must have the same number of values")
-        return None
-    return control
-
-
-_TERM_READERS = {
-    "constant": lambda r, raw, path: {},
-    "cosine": _read_cosine,
-    "polynomial": _read_polynomial,
-    "point": _read_point,
-    "line": _read_line,
-    "sphere": _read_sphere,
-    "height": _read_height,
-    "gaussian": _read_gaussian,
-}
+    return record.term(**values, extra=extra)
 
 
 # --- the rest of the design --------------------------------------------------
+
+def _read_fields(r: Reader, section: Section, raw: dict, path: str, names) -> dict:
+    """``{name: value}`` of the section's fields ``names`` (each None where it has a problem)."""
+    return {name: r.field(section.field(name), raw, path) for name in names}
+
 
 def _read_inscattering(r, raw, path="/inscattering"):
     if raw is None:
         return None
     if not isinstance(raw, dict):
-        r.fail(path, f"{_describe(raw)} is not allowed; give null or {{\"color\", \"strength\", \"exponent\"}}")
+        r.fail(path, f"{describe(raw)} is not allowed; {INSCATTERING.hint}")
         return None
-    r.check_fields(raw, path, ("color", "strength", "exponent"))
-    default = Inscattering()
-    color = r.vec3(raw, "color", path, default.color, low=0.0)
-    strength = r.number(raw, "strength", path, default.strength, low=0.0)
-    exponent = r.number(raw, "exponent", path, default.exponent, low=0.0, low_open=True)
-    if None in (color, strength, exponent):
+    r.check_fields(raw, path, INSCATTERING.names)
+    values = _read_fields(r, INSCATTERING, raw, path, INSCATTERING.names)
+    if None in values.values():
         return None
-    return Inscattering(color=color, strength=strength, exponent=exponent)
+    return Inscattering(**values)
 
 
-def _read_keys(r, keys_raw, path, value_name, read_value):
+def _read_keys(r, keys_raw, path, section: Section, read_value):
     """``(t, value)`` pairs of a key list ``[{"t": seconds, value_name: ...}]``, strictly increasing in t.
 
     Keys with a problem are reported and left out.
@@ -366,10 +108,10 @@ def _read_keys(r, keys_raw, path, value_name, read_value):
     for i, key in enumerate(keys_raw):
         where = f"{path}/{i}"
         if not isinstance(key, dict):
-            r.fail(where, f"{_describe(key)} is not allowed; give {{\"t\": seconds, \"{value_name}\": ...}}")
+            r.fail(where, f"{describe(key)} is not allowed; {section.hint}")
             continue
-        r.check_fields(key, where, ("t", value_name))
-        t = r.number(key, "t", where)
+        r.check_fields(key, where, section.names)
+        t = r.field(section.field("t"), key, where)
         value = read_value(key, where)
         if t is not None and pairs and t <= pairs[-1][0]:
             r.fail(f"{where}/t", f"{t:g} is not after the previous key ({pairs[-1][0]:g}); "
@@ -382,17 +124,17 @@ def _read_keys(r, keys_raw, path, value_name, read_value):
 
 def _read_wind(r, raw, path="/wind"):
     if not isinstance(raw, dict):
-        r.fail(path, f"{_describe(raw)} is not allowed; give {{\"velocity\": [x, y, z]}}")
+        r.fail(path, f"{describe(raw)} is not allowed; {WIND.hint}")
         return Wind()
-    r.check_fields(raw, path, ("velocity", "keys"))
-    velocity = r.vec3(raw, "velocity", path, (0.0, 0.0, 0.0))
+    r.check_fields(raw, path, WIND.names)
+    velocity = r.field(WIND.field("velocity"), raw, path)
     keys_raw = raw.get("keys", [])
     if not isinstance(keys_raw, list) or len(keys_raw) > MAX_KEYS:
-        r.fail(f"{path}/keys", f"{_describe(keys_raw)} is not allowed; give a list of at most {MAX_KEYS} "
-                               "{\"t\", \"velocity\"} keys")
+        r.fail(f"{path}/keys", f"{describe(keys_raw)} is not allowed; give a list of at most {MAX_KEYS} "
+                               f"{{{', '.join(map(json.dumps, WIND_KEY.names))}}} keys")
         return Wind()
-    pairs = _read_keys(r, keys_raw, f"{path}/keys", "velocity",
-                       lambda key, where: r.vec3(key, "velocity", where))
+    pairs = _read_keys(r, keys_raw, f"{path}/keys", WIND_KEY,
+                       lambda key, where: r.field(WIND_KEY.field("velocity"), key, where))
     keys = [WindKey(t=t, velocity=v) for t, v in pairs]
     return Wind(velocity=velocity or (0.0, 0.0, 0.0), keys=tuple(keys))
 
@@ -401,36 +143,34 @@ def _read_animation(r, raw, document, path="/animation"):
     if raw is None:
         return None
     if not isinstance(raw, dict):
-        r.fail(path, f"{_describe(raw)} is not allowed; give {{\"duration\", \"loop\", \"tracks\"}}")
+        r.fail(path, f"{describe(raw)} is not allowed; {ANIMATION.hint}")
         return None
-    r.check_fields(raw, path, ("duration", "loop", "tracks"))
-    duration = r.number(raw, "duration", path, low=0.0, low_open=True)
-    loop = r.boolean(raw, "loop", path, False)
+    r.check_fields(raw, path, ANIMATION.names)
+    duration, loop = _read_fields(r, ANIMATION, raw, path, ("duration", "loop")).values()
     tracks_raw = raw.get("tracks", [])
     if not isinstance(tracks_raw, list):
-        r.fail(f"{path}/tracks", f"{_describe(tracks_raw)} is not allowed; give a list of tracks")
+        r.fail(f"{path}/tracks", f"{describe(tracks_raw)} is not allowed; give a list of tracks")
         return None
     tracks = []
     total_keys = 0
     for i, tr in enumerate(tracks_raw):
         where = f"{path}/tracks/{i}"
         if not isinstance(tr, dict):
-            r.fail(where, f"{_describe(tr)} is not allowed; a track is {{\"target\", \"interpolation\", \"keys\"}}")
+            r.fail(where, f"{describe(tr)} is not allowed; {TRACK.hint}")
             continue
-        r.check_fields(tr, where, ("target", "interpolation", "keys"))
-        target = r.string(tr, "target", where)
-        interpolation = r.string(tr, "interpolation", where, "linear", choices=INTERPOLATIONS)
+        r.check_fields(tr, where, TRACK.names)
+        target, interpolation = _read_fields(r, TRACK, tr, where, ("target", "interpolation")).values()
         current = _target_value(r, document, target, f"{where}/target") if target is not None else None
         keys_raw = tr.get("keys")
         if not isinstance(keys_raw, list) or not keys_raw:
-            r.fail(f"{where}/keys", f"{_describe(keys_raw)} is not allowed; give a non-empty list of "
+            r.fail(f"{where}/keys", f"{describe(keys_raw)} is not allowed; give a non-empty list of "
                                     "{\"t\": seconds, \"value\": ...}")
             continue
         total_keys += len(keys_raw)
         if total_keys > MAX_KEYS:
             r.fail(f"{where}/keys", f"too many keys; at most {MAX_KEYS} in all tracks together")
             break
-        pairs = _read_keys(r, keys_raw, f"{where}/keys", "value",
+        pairs = _read_keys(r, keys_raw, f"{where}/keys", TRACK_KEY,
                            lambda key, kw, current=current: _track_value(r, key, kw, current))
         keys = [Key(t=t, value=v) for t, v in pairs]
         if target is not None and current is not None and len(keys) == len(keys_raw):
@@ -465,7 +205,7 @@ def _target_value(r, document, target, where):
     except (TypeError, ValueError, OverflowError):
         arr = None
     if arr is None or isinstance(value, bool) or arr.dtype == object or (arr.ndim and arr.size == 0):
-        r.fail(where, f"{target!r} holds {_describe(value)}; only numbers and lists of numbers can be animated")
+        r.fail(where, f"{target!r} holds {describe(value)}; only numbers and lists of numbers can be animated")
         return None
     return value
 
@@ -477,7 +217,7 @@ def _same_shape(r, value, current, where):
     except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
-        r.fail(where, f"{_describe(value)} does not match the target's shape {list(np.shape(current)) or 'number'}")
+        r.fail(where, f"{describe(value)} does not match the target's shape {list(np.shape(current)) or 'number'}")
         return None
     if not np.all(np.isfinite(arr)):
         r.fail(where, "NaN and infinities are not allowed; give finite numbers")
@@ -491,9 +231,9 @@ def _freeze(value):
 
 def from_dict(document, source: str = "<design>") -> FogDesign:
     """A validated :class:`FogDesign` from a parsed JSON document."""
-    r = _Reader(source)
+    r = Reader(source)
     if not isinstance(document, dict):
-        raise DesignError(f"{source}: /: {_describe(document)} is not a fog design; the file must hold a JSON object")
+        raise DesignError(f"{source}: /: {describe(document)} is not a fog design; {TOP.hint}")
     fmt = document.get("format")
     if fmt != FORMAT:
         if "format" not in document and "mesh" in document:
@@ -502,11 +242,11 @@ def from_dict(document, source: str = "<design>") -> FogDesign:
         if "format" not in document:
             raise DesignError(f"{source}: /format: missing; this is not a fog design: the file must have "
                               f"\"format\": \"{FORMAT}\"")
-        raise DesignError(f"{source}: /format: {_describe(fmt)} is not "
+        raise DesignError(f"{source}: /format: {describe(fmt)} is not "
                           f"a fog design; the file must have \"format\": \"{FORMAT}\"")
     version = document.get("version")
     if isinstance(version, bool) or not isinstance(version, int):
-        raise DesignError(f"{source}: /version: {_describe(version) if 'version' in document else 'missing'}; "
+        raise DesignError(f"{source}: /version: {describe(version) if 'version' in document else 'missing'}; "
                           f"give the integer {VERSION}")
     if version > VERSION:
         raise DesignError(f"{source}: /version: the file comes from a newer fogdesign (format version {version}); "
@@ -519,7 +259,7 @@ def from_dict(document, source: str = "<design>") -> FogDesign:
     if terms_raw is _MISSING:
         r.fail("/terms", "missing; give a list of terms (it may be empty)")
     elif not isinstance(terms_raw, list):
-        r.fail("/terms", f"{_describe(terms_raw)} is not allowed; give a list of terms")
+        r.fail("/terms", f"{describe(terms_raw)} is not allowed; give a list of terms")
     elif len(terms_raw) > MAX_TERMS:
         r.fail("/terms", f"{len(terms_raw)} terms; at most {MAX_TERMS} are allowed")
     else:
@@ -528,21 +268,15 @@ def from_dict(document, source: str = "<design>") -> FogDesign:
             if term is not None:
                 terms.append(term)
 
-    default = FogDesign()
-    values = dict(
-        name=r.string(document, "name", "", ""),
-        fog_color=r.vec3(document, "fog_color", "", DEFAULT_FOG_COLOR, low=0.0, high=1.0,
-                         what="numbers in [0, 1]"),
-        max_distance=r.number(document, "max_distance", "", default.max_distance, low=0.0, low_open=True),
-        sky_distance=r.number(document, "sky_distance", "", None, low=0.0, low_open=True, nullable=True),
-        start_distance=r.number(document, "start_distance", "", 0.0, low=0.0),
-        max_opacity=r.number(document, "max_opacity", "", 1.0, low=0.0, high=1.0),
-        inscattering=_read_inscattering(r, document.get("inscattering")),
-        wind=_read_wind(r, document.get("wind", {})),
-    )
+    values = {}
+    for f in TOP.fields:
+        if f.kind in ("number", "string", "vec3"):
+            values[f.name] = r.field(f, document, "")
+    values["inscattering"] = _read_inscattering(r, document.get("inscattering"))
+    values["wind"] = _read_wind(r, document.get("wind", {}))
     if r.problems:
         raise DesignError(r.problems)
-    extra = tuple((k, v) for k, v in document.items() if k not in TOP_FIELDS)
+    extra = tuple((k, v) for k, v in document.items() if k not in TOP_FIELD_NAMES)
     design = FogDesign(terms=tuple(terms), extra=extra, **values)
     if document.get("animation") is None:
         return design
@@ -615,25 +349,51 @@ def load(path) -> FogDesign:
 
 
 # --- writing -----------------------------------------------------------------
+#
+# The canonical form writes every field in the order of its description, except that a
+# field with ``omit_default`` is left out while it holds its default. ``complete`` (the
+# document animation targets point into) spells those out too where the default is a
+# number or a flag, so that /terms/0/wind or /start_distance can be animated.
+
+def _written(f, value, complete: bool) -> bool:
+    if not f.omit_default or value != f.default:
+        return True
+    return complete and isinstance(f.default, (bool, int, float))
+
+
+def _value(f, value, complete: bool):
+    """The JSON form of one field's value."""
+    if f.kind == "const":
+        return f.choices[0]
+    if f.kind == "object":
+        return None if value is None else _section_dict(f.part, value, complete)
+    if f.kind == "list":
+        return [_section_dict(f.part, item, complete) for item in value]
+    if f.kind == "per_axis" and not complete and len(set(value)) == 1:
+        return value[0]  # one number for every axis, as people write it
+    return _thaw(value)
+
+
+def _section_dict(section: Section, obj, complete: bool) -> dict:
+    out = {}
+    for f in section.fields:
+        value = getattr(obj, f.name)
+        if _written(f, value, complete):
+            out[f.name] = _value(f, value, complete)
+    return out
+
+
+_TERM_HEAD = ("name",)
+"""Common fields written right after ``type``, where a reader of the file looks for them."""
+
 
 def _term_dict(term: Term, complete: bool) -> dict:
     out: dict = {"type": term.type}
-    if term.name is not None:
-        out["name"] = term.name
-    out["weight"] = term.weight
-    if complete or not term.enabled:
-        out["enabled"] = term.enabled
-    if complete or term.wind != 1.0:
-        out["wind"] = term.wind
-    for name in term.field_names():
-        if name in COMMON_FIELDS:
-            continue
-        value = getattr(term, name)
-        if name == "length" and value is None:
-            continue
-        if not complete and isinstance(term, Polynomial) and name in ("half_width", "offset") and len(set(value)) == 1:
-            value = value[0]
-        out[name] = _thaw(value)
+    fields = COMMON_FIELDS + term.family.fields
+    for f in sorted(fields, key=lambda f: f.name not in _TERM_HEAD):
+        value = getattr(term, f.name)
+        if _written(f, value, complete):
+            out[f.name] = _value(f, value, complete)
     out.update({k: v for k, v in term.extra})
     return out
 
@@ -644,39 +404,19 @@ def _thaw(value):
 
 def to_dict(design: FogDesign, complete: bool = False) -> dict:
     """The design as a JSON-ready document: the canonical form :func:`dumps` writes,
-    or with ``complete`` every field spelt out, defaults included (what animation
-    targets point into)."""
-    out: dict = {"format": FORMAT, "version": VERSION}
-    if design.name:
-        out["name"] = design.name
-    out["fog_color"] = list(design.fog_color)
-    out["max_distance"] = design.max_distance
-    out["sky_distance"] = design.sky_distance
-    if complete or design.start_distance:
-        out["start_distance"] = design.start_distance
-    if complete or design.max_opacity != 1.0:
-        out["max_opacity"] = design.max_opacity
-    if design.inscattering is not None:
-        ins = design.inscattering
-        out["inscattering"] = {"color": list(ins.color), "strength": ins.strength, "exponent": ins.exponent}
-    wind = design.wind
-    if wind.keys or any(wind.velocity):
-        out["wind"] = {"velocity": list(wind.velocity)}
-        if wind.keys:
-            out["wind"]["keys"] = [{"t": k.t, "velocity": list(k.velocity)} for k in wind.keys]
-    if design.animation is not None:
-        anim = design.animation
-        out["animation"] = {
-            "duration": anim.duration,
-            "loop": anim.loop,
-            "tracks": [
-                {"target": tr.target, "interpolation": tr.interpolation,
-                 "keys": [{"t": k.t, "value": _thaw(k.value)} for k in tr.keys]}
-                for tr in anim.tracks
-            ],
-        }
-    out.update({k: v for k, v in design.extra})
-    out["terms"] = [_term_dict(t, complete) for t in design.terms]
+    or with ``complete`` every number and flag spelt out, defaults included (what
+    animation targets point into). Unknown top-level fields are kept, before the terms."""
+    out: dict = {}
+    for f in TOP.fields:
+        if f.kind == "terms":
+            out.update({k: v for k, v in design.extra})
+            out[f.name] = [_term_dict(t, complete) for t in design.terms]
+            continue
+        value = getattr(design, f.name, None)
+        if f.kind == "object" and not f.nullable and value == _CLASSES[f.part.name]():
+            value = f.default  # e.g. a calm wind: the file's {}
+        if _written(f, value, complete):
+            out[f.name] = _value(f, value, complete)
     return out
 
 

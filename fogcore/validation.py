@@ -11,7 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import FogDesign
-from .terms import Cosine, Gaussian, Height, Line, Point, Polynomial, Sphere, Term
+from .families.polynomial import Polynomial
+from .families.term import Term
+from .format_fields import TOP_FIELD_NAMES
 
 SEAM_TOLERANCE = 1e-9
 """Relative jump at a periodic polynomial's tile boundary that is reported."""
@@ -42,24 +44,8 @@ class Warning:  # noqa: A001 - the name reads well as fogcore.validation.Warning
 
 
 def term_minimum(term: Term) -> float:
-    """A lower bound (maybe -inf) of one term's density over all space, in 1/length."""
-    w = term.weight
-    if isinstance(term, Cosine):
-        return -abs(w)
-    if isinstance(term, Polynomial):
-        # Bernstein control values bound the polynomial (convex hull property).
-        control = term.control_array
-        low = w * (control.min() if w >= 0 else control.max())
-        return min(low, 0.0) if term.tiling == "none" else low
-    if isinstance(term, (Point, Line, Sphere)):
-        return min(w / term.c, 0.0)
-    if isinstance(term, Height):
-        if w >= 0:
-            return 0.0
-        return w if term.falloff == 0 else -np.inf
-    if isinstance(term, Gaussian):
-        return min(w, 0.0)
-    return w  # constant
+    """A lower bound (maybe -inf) of one term's density over all space, in 1/length (its family's ``minimum``)."""
+    return term.family.minimum(term)
 
 
 def density_lower_bound(design: FogDesign) -> float:
@@ -71,15 +57,15 @@ def find_negative_place(design: FogDesign, samples: int = 20000, seed: int = 0):
     """A sampled point where the density is lowest, and that density.
 
     Samples a box of half size ``max_distance`` around the origin, plus the
-    centres of the potentials (where subtracted potentials are strongest).
+    place of every term that has one (its family's ``handle``: the centres of
+    the potentials and blobs, where subtracted terms are strongest).
     """
     rng = np.random.default_rng(seed)
     extent = min(design.max_distance, 1e4)
     points = [rng.uniform(-extent, extent, size=(samples, 3))]
     for term in design.terms:
-        for attr in ("center", "point"):
-            if hasattr(term, attr):
-                points.append(np.asarray(getattr(term, attr))[None, :])
+        if term.family.handle is not None:  # the field that places the term: a centre, a line's point
+            points.append(np.asarray(getattr(term, term.family.handle))[None, :])
     pts = np.concatenate(points)
     values = design.density(pts)
     i = int(np.argmin(values))
@@ -136,8 +122,6 @@ def validate(design: FogDesign) -> list[Warning]:
                 f"/terms/{i}/{key}",
                 "unknown field, kept as is" + (f" (did you mean {hint[0]!r}?)" if hint else "")))
     for key, _ in design.extra:
-        from .io import TOP_FIELDS
-
-        hint = difflib.get_close_matches(key, TOP_FIELDS, n=1)
+        hint = difflib.get_close_matches(key, TOP_FIELD_NAMES, n=1)
         warnings.append(Warning(f"/{key}", "unknown field, kept as is" + (f" (did you mean {hint[0]!r}?)" if hint else "")))
     return warnings

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .terms import Vec3
+from .families.term import Vec3
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,12 @@ FIELD_KINDS = (
     "axes",        # a list of 1 to 3 directions (polynomial)
     "per_axis",    # one number for every axis, or a list of one per axis (polynomial)
     "control",     # Bernstein control values nested one level per axis (polynomial)
+    # design-level parts (fogcore.format_fields):
+    "const",       # exactly choices[0] (the format's name, its version)
+    "object",      # an object holding the fields of ``part`` (a Section); null if nullable
+    "list",        # a list of ``min_items`` to ``max_items`` objects, each holding the fields of ``part``
+    "terms",       # the list of terms, each read through its family's record
+    "value",       # a track key's value: a number or nested lists of numbers, of its target's shape
 )
 
 
@@ -52,7 +58,12 @@ class UI:
 
 @dataclass(frozen=True)
 class Field:
-    """One field of the file: its name, kind, unit, bounds, default and one-line meaning."""
+    """One field of the file: its name, kind, unit, bounds, default and one-line meaning.
+
+    ``omit_default``: the canonical file leaves the field out while it holds its
+    default (written ``complete``, it is always there). ``part``, ``min_items``
+    and ``max_items`` describe what an ``object`` or ``list`` field holds.
+    """
 
     name: str
     kind: str
@@ -63,8 +74,12 @@ class Field:
     low_open: bool = False
     high: float | None = None
     nullable: bool = False
-    choices: tuple[str, ...] = ()
+    choices: tuple = ()
     ui: UI | None = None
+    omit_default: bool = False
+    part: object = None
+    min_items: int = 0
+    max_items: int | None = None
 
     def __post_init__(self):
         if self.kind not in FIELD_KINDS:
@@ -115,6 +130,10 @@ class Family:
     half_radius: Callable | None = None
     shader: object = None
 
+    def __post_init__(self):
+        # The term class dispatches its density and optical depth through its record.
+        self.term.family = self
+
     def field(self, name: str) -> Field:
         """The description of field ``name`` (common or own); KeyError if it has none."""
         for f in COMMON_FIELDS + self.fields:
@@ -126,8 +145,9 @@ class Family:
 COMMON_FIELDS: tuple[Field, ...] = (
     Field("weight", "number", "scales the term's density; the density's unit is 1/m", "1/m",
           ui=UI("Weight", -1e4, 1e4, 0.0, 0.1, decimals=6)),
-    Field("enabled", "bool", "a disabled term is kept in the file but adds nothing", default=True),
+    Field("enabled", "bool", "a disabled term is kept in the file but adds nothing", default=True,
+          omit_default=True),
     Field("wind", "number", "how far the design's wind moves the term (0: fixed, 1: with the wind)", "",
-          default=1.0, low=0.0, ui=UI("Wind factor", 0.0, 100.0, None, 2.0)),
-    Field("name", "string", "a label shown in the editor", default=None, nullable=True),
+          default=1.0, low=0.0, omit_default=True, ui=UI("Wind factor", 0.0, 100.0, None, 2.0)),
+    Field("name", "string", "a label shown in the editor", default=None, nullable=True, omit_default=True),
 )

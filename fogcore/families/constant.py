@@ -1,10 +1,20 @@
 """``constant``: the same extinction everywhere."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import ClassVar
+
 from ..integrals.projections import _density_constant, _kernel_constant
-from ..terms import Constant
 from .base import Family
 from .scale import scene_extinction
+from .term import Term
+
+
+@dataclass(frozen=True)
+class Constant(Term):
+    """``rho = weight`` everywhere."""
+
+    type: ClassVar[str] = "constant"
 
 
 def _new(centre, size) -> Constant:

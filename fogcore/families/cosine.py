@@ -1,10 +1,23 @@
 """``cosine``: layers of mist along a direction, ``rho = w cos(2 pi / lambda (a . x) + phi)``."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import ClassVar
+
 from ..integrals.projections import _density_cosine, _kernel_cosine
-from ..terms import Cosine
 from .base import UI, Family, Field
 from .scale import scene_extinction
+from .term import Term, Vec3
+
+
+@dataclass(frozen=True)
+class Cosine(Term):
+    """``rho = weight * cos(2 pi / wavelength * (direction . x) + phase)``; phase in radians."""
+
+    type: ClassVar[str] = "cosine"
+    direction: Vec3 = (1.0, 0.0, 0.0)
+    wavelength: float = 1.0
+    phase: float = 0.0
 
 
 def _new(centre, size) -> Cosine:

@@ -2,11 +2,22 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 from ..integrals.gaussian import _density_gaussian, _kernel_gaussian
-from ..terms import Gaussian
 from .base import UI, Family, Field
 from .scale import scene_extinction
+from .term import Term, Vec3
+
+
+@dataclass(frozen=True)
+class Gaussian(Term):
+    """``rho = weight * exp(-|x - center|^2 / (2 sigma^2))``: a radial blob."""
+
+    type: ClassVar[str] = "gaussian"
+    center: Vec3 = (0.0, 0.0, 0.0)
+    sigma: float = 1.0
 
 
 def _new(centre, size) -> Gaussian:

@@ -2,11 +2,22 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 from ..integrals.projections import _density_height, _kernel_height
-from ..terms import Height
 from .base import UI, Family, Field
 from .scale import scene_extinction
+from .term import Term
+
+
+@dataclass(frozen=True)
+class Height(Term):
+    """``rho = weight * exp(-falloff * (y - base))``: exponential height fog (1/falloff in metres)."""
+
+    type: ClassVar[str] = "height"
+    base: float = 0.0
+    falloff: float = 0.1
 
 
 def _new(centre, size) -> Height:

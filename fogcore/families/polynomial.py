@@ -6,16 +6,44 @@ makes it zero outside the box.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
 
 from ..integrals.polynomial import _density_polynomial, _kernel_polynomial
-from ..terms import Polynomial
 from .base import UI, Family, Field
 from .scale import scene_extinction
+from .term import Term, Vec3
 
 MAX_DEGREE = 16
 """Highest degree per axis (17 control values)."""
 
 TILINGS = ("periodic", "none")
+
+
+@dataclass(frozen=True)
+class Polynomial(Term):
+    """A tensor-product Bernstein polynomial over 1 to 3 projections.
+
+    ``q_k = (axes[k] . x - offset[k]) / half_width[k]``; the polynomial is defined
+    on ``[-1, 1]^k`` by its Bernstein control values ``control`` (a nested tuple,
+    one level per axis, degree = number of values - 1 on that axis).
+    ``tiling`` is ``"periodic"`` (period 2 in every q_k) or ``"none"`` (zero
+    outside the box).
+    """
+
+    type: ClassVar[str] = "polynomial"
+    axes: tuple[Vec3, ...] = ((1.0, 0.0, 0.0),)
+    half_width: tuple[float, ...] = (1.0,)
+    offset: tuple[float, ...] = (0.0,)
+    control: tuple = (1.0,)
+    tiling: str = "periodic"
+
+    @property
+    def control_array(self) -> np.ndarray:
+        """``control`` as a float64 array of shape (n_0 + 1, ..., n_{k-1} + 1)."""
+        return np.asarray(self.control, dtype=np.float64)
 
 
 def _new(centre, size) -> Polynomial:

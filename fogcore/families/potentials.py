@@ -6,12 +6,51 @@ r is the distance to the centre, to the line, or beyond the sphere's flat core
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 from ..integrals.potentials import (_density_line, _density_point, _density_sphere, _kernel_line, _kernel_point,
                                     _kernel_sphere)
-from ..terms import Line, Point, Sphere
 from .base import UI, Family, Field
 from .scale import scene_extinction
+from .term import Term, Vec3
+
+
+@dataclass(frozen=True)
+class Point(Term):
+    """``rho = weight / (c + d |x - center|^2)``: an equipotential around a point."""
+
+    type: ClassVar[str] = "point"
+    center: Vec3 = (0.0, 0.0, 0.0)
+    c: float = 1.0
+    d: float = 1.0
+
+
+@dataclass(frozen=True)
+class Line(Term):
+    """``rho = weight / (c + d dist(x, line)^2)``.
+
+    Infinite through ``point`` along ``direction``, or with ``length`` the segment
+    from ``point`` to ``point + length * direction``.
+    """
+
+    type: ClassVar[str] = "line"
+    point: Vec3 = (0.0, 0.0, 0.0)
+    direction: Vec3 = (0.0, 1.0, 0.0)
+    length: float | None = None
+    c: float = 1.0
+    d: float = 1.0
+
+
+@dataclass(frozen=True)
+class Sphere(Term):
+    """``rho = weight / (c + d max(0, |x - center|^2 - radius^2))``: a flat core of radius ``radius``."""
+
+    type: ClassVar[str] = "sphere"
+    center: Vec3 = (0.0, 0.0, 0.0)
+    radius: float = 1.0
+    c: float = 1.0
+    d: float = 1.0
 
 _C = Field("c", "number", "the constant of the denominator: the peak is w / c", "", low=0.0, low_open=True,
            ui=UI("c", 1e-9, 1e9, 1e-3, 1e3, log=True, decimals=6))
@@ -65,7 +104,7 @@ LINE = Family(
         Field("point", "vec3", "a point of the line (a segment's start)", "m", ui=UI("Point")),
         Field("direction", "direction", "the line's direction (normalised)", ui=UI("Direction", -1.0, 1.0)),
         Field("length", "number", "a segment's length from point along direction; null: an infinite line", "m",
-              default=None, low=0.0, low_open=True, nullable=True,
+              default=None, low=0.0, low_open=True, nullable=True, omit_default=True,
               ui=UI("Length", 1e-4, 1e7, 0.1, 1e4, log=True, suffix=" m")),
         _C, _D,
     ),

@@ -1,12 +1,15 @@
 """Density and exact optical depth of every term type, vectorised over points / segments.
 
-Two tables keyed by the term's ``type`` string:
+Each family's record (:mod:`fogcore.families`) names its two functions, which
+live in the submodules here:
 
-* ``DENSITY[type](term, points)``: ``points`` (N, 3) float64 -> (N,) extinction
-  (optical depth per unit length), weight included;
-* ``OPTICAL_DEPTH[type](term, origins, ends)``: (N, 3), (N, 3) -> (N,) the line
-  integral of the density along each straight segment, by arc length, weight
-  included; a zero-length segment gives exactly 0.
+* ``family.density(term, points)``: ``points`` (N, 3) float64 -> (N,) extinction
+  (optical depth per unit length), weight included (``term.density(points)``);
+* ``family.kernel(term)``: the closed-form optical depth of the term, a
+  function of a block of segments (below); ``term.optical_depth(origins, ends)``
+  runs it: (N, 3), (N, 3) -> (N,) the line integral of the density along each
+  straight segment, by arc length, weight included; a zero-length segment gives
+  exactly 0.
 
 Neither applies the term's wind nor looks at ``enabled``: the caller shifts
 the points by ``-term.wind * D(t)`` and sums only enabled terms.
@@ -41,19 +44,15 @@ Requires scipy (``scipy.special.erfc/erfcx``, gaussian term only).
 """
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
 
 from . import segments
-from .gaussian import _density_gaussian, _kernel_gaussian
-from .polynomial import MAX_TILE_CROSSINGS, _density_polynomial, _kernel_polynomial
-from .potentials import _density_line, _density_point, _density_sphere, _kernel_line, _kernel_point, _kernel_sphere
-from .projections import (HEIGHT_EXPONENT_CAP, _density_constant, _density_cosine, _density_height,
-                          _kernel_constant, _kernel_cosine, _kernel_height)
-from .segments import _Segments, _check_segments, _run_blocks, _vec
+from .polynomial import MAX_TILE_CROSSINGS
+from .projections import HEIGHT_EXPONENT_CAP
+from .segments import _Segments, _vec
 
-__all__ = ["DENSITY", "OPTICAL_DEPTH", "MAX_TILE_CROSSINGS", "HEIGHT_EXPONENT_CAP"]
+__all__ = ["MAX_TILE_CROSSINGS", "HEIGHT_EXPONENT_CAP", "kernels", "block_optical_depth", "design_optical_depth",
+           "design_density"]
 
 
 def kernels(pairs):
@@ -64,7 +63,7 @@ def kernels(pairs):
     out = []
     for term, shift in pairs:
         shift = _vec(shift).reshape(3)
-        out.append((_KERNELS[term.type](term), shift if np.any(shift) else None))
+        out.append((term.family.kernel(term), shift if np.any(shift) else None))
     return out
 
 
@@ -104,43 +103,3 @@ def design_density(pairs, points: np.ndarray) -> np.ndarray:
             total += term.density(x if shift is None else x - shift)
         out[lo:lo + segments.BLOCK] = total
     return out
-
-
-
-DENSITY: dict[str, Callable[..., np.ndarray]] = {
-    "constant": _density_constant,
-    "cosine": _density_cosine,
-    "polynomial": _density_polynomial,
-    "point": _density_point,
-    "line": _density_line,
-    "sphere": _density_sphere,
-    "height": _density_height,
-    "gaussian": _density_gaussian,
-}
-
-#: Per-term kernel makers: ``_KERNELS[type](term)`` -> ``kernel(seg: _Segments) -> tau (n,)``,
-#: weight included, exactly 0 on zero-length segments.
-_KERNELS: dict[str, Callable] = {
-    "constant": _kernel_constant,
-    "cosine": _kernel_cosine,
-    "polynomial": _kernel_polynomial,
-    "point": _kernel_point,
-    "line": _kernel_line,
-    "sphere": _kernel_sphere,
-    "height": _kernel_height,
-    "gaussian": _kernel_gaussian,
-}
-
-
-def _optical_depth_function(kind: str):
-    make = _KERNELS[kind]
-
-    def optical_depth(term, origins, ends):
-        O, P = _check_segments(origins, ends)
-        return _run_blocks(make(term), O, P)
-    optical_depth.__name__ = f"_tau_{kind}"
-    optical_depth.__doc__ = make.__doc__
-    return optical_depth
-
-
-OPTICAL_DEPTH: dict[str, Callable[..., np.ndarray]] = {kind: _optical_depth_function(kind) for kind in _KERNELS}

@@ -1,9 +1,9 @@
 """Closed-form densities / optical depths (fogcore.integrals) and Bernstein helpers (fogcore.bernstein).
 
 The reference for every optical depth is adaptive quadrature (scipy.integrate.quad)
-of DENSITY along the same segment, split at every kink or peak of the integrand
+of the density along the same segment, split at every kink or peak of the integrand
 (tile boundaries, box faces, sphere crossings, finite-line end projections,
-closest approaches). DENSITY itself is checked against independent naive
+closest approaches). The density itself is checked against independent naive
 formulas written here from the format's table.
 
 Error measure: |tau - ref| <= RTOL * max(|ref|, FLOOR * L * max|rho on the segment|).
@@ -25,7 +25,7 @@ import pytest
 from scipy import integrate
 
 from fogcore import bernstein, integrals
-from fogcore.integrals import DENSITY, MAX_TILE_CROSSINGS, OPTICAL_DEPTH
+from fogcore.integrals import MAX_TILE_CROSSINGS
 from fogcore.terms import Constant, Cosine, Gaussian, Height, Line, Point, Polynomial, Sphere
 
 RTOL = 1e-8
@@ -42,11 +42,11 @@ def unit(v) -> tuple[float, float, float]:
 
 
 def tau_of(term, O, P) -> float:
-    return float(OPTICAL_DEPTH[term.type](term, np.asarray(O, float)[None], np.asarray(P, float)[None])[0])
+    return float(term.optical_depth(np.asarray(O, float)[None], np.asarray(P, float)[None])[0])
 
 
 def rho_of(term, x) -> np.ndarray:
-    return DENSITY[term.type](term, np.atleast_2d(np.asarray(x, float)))
+    return term.density(np.atleast_2d(np.asarray(x, float)))
 
 
 def poly_axes(term):
@@ -303,7 +303,7 @@ def test_zero_length_is_exactly_zero(kind):
     rng = np.random.default_rng(7)
     term = random_term(kind, rng)
     pts = np.vstack([rng.normal(size=(5, 3)) * 3, np.asarray(getattr(term, "center", (0, 0, 0)))[None], [[1e5, -1e5, 3e4]]])
-    tau = OPTICAL_DEPTH[kind](term, pts, pts.copy())
+    tau = term.optical_depth(pts, pts.copy())
     assert tau.shape == (len(pts),)
     assert np.all(tau == 0.0)
 
@@ -316,9 +316,9 @@ def test_additive_and_symmetric(kind):
         O, P = random_segment(rng)
         M = O + rng.uniform(0.05, 0.95) * (P - O)
         O2, M2, P2 = (np.tile(v, (1, 1)) for v in (O, M, P))
-        whole = OPTICAL_DEPTH[kind](term, O2, P2)[0]
-        parts = OPTICAL_DEPTH[kind](term, O2, M2)[0] + OPTICAL_DEPTH[kind](term, M2, P2)[0]
-        back = OPTICAL_DEPTH[kind](term, P2, O2)[0]
+        whole = term.optical_depth(O2, P2)[0]
+        parts = term.optical_depth(O2, M2)[0] + term.optical_depth(M2, P2)[0]
+        back = term.optical_depth(P2, O2)[0]
         _, scale = reference(term, O, P, pieces=1)
         assert abs(whole - parts) <= 1e-10 * scale
         assert abs(whole - back) <= 1e-10 * scale
@@ -333,7 +333,7 @@ def test_vectorised_equals_one_by_one(kind):
     O = rng.normal(size=(40, 3)) * 4
     P = O + rng.normal(size=(40, 3)) * rng.uniform(0, 15 if kind == "polynomial" else 6, size=(40, 1))
     P[::7] = O[::7]                                    # some zero-length segments among them
-    batch = OPTICAL_DEPTH[kind](term, O, P)
+    batch = term.optical_depth(O, P)
     single = np.array([tau_of(term, o, p) for o, p in zip(O, P)])
     np.testing.assert_allclose(batch, single, rtol=1e-13, atol=1e-300)
 
@@ -636,7 +636,7 @@ def test_polynomial_1d_counts_whole_periods(length):
     # many segments of length 1e9 in one call are cheap (periods are counted, not walked)
     O = rng.normal(size=(2000, 3))
     P = O + 1e9 * rng.normal(size=(2000, 3))
-    assert np.all(np.isfinite(OPTICAL_DEPTH["polynomial"](term, O, P)))
+    assert np.all(np.isfinite(term.optical_depth(O, P)))
 
 
 def test_tile_bound_raises():
@@ -645,11 +645,11 @@ def test_tile_bound_raises():
     O = np.zeros((3, 3))
     P = np.array([[1.0, 0.0, 0.0], [100.0, 0.0, 100.0], [0.0, 3.0, 0.0]])
     with pytest.raises(ValueError, match=r"(?s)'mist'.*MAX_TILE_CROSSINGS.*half_width"):
-        OPTICAL_DEPTH["polynomial"](term, O, P)
+        term.optical_depth(O, P)
     # the 'none' tiling and the 1-axis form have no bound
-    assert np.all(np.isfinite(OPTICAL_DEPTH["polynomial"](replace(term, tiling="none"), O, P)))
+    assert np.all(np.isfinite(replace(term, tiling="none").optical_depth(O, P)))
     one = replace(term, axes=((1.0, 0.0, 0.0),), half_width=(0.01,), offset=(0.0,), control=(1.0, 0.5))
-    assert np.all(np.isfinite(OPTICAL_DEPTH["polynomial"](one, O, P)))
+    assert np.all(np.isfinite(one.optical_depth(O, P)))
 
 
 def test_tile_bound_is_exact(monkeypatch):
@@ -660,7 +660,7 @@ def test_tile_bound_is_exact(monkeypatch):
     # x crosses 1, 3, 5, 7, 9 and y crosses 1, 3, 5, 7, 9: 10 crossings, allowed
     assert_matches_quadrature(term, O[0], [9.5, 9.6, 0.0])
     with pytest.raises(ValueError, match="11 tile"):
-        OPTICAL_DEPTH["polynomial"](term, O, np.array([[11.5, 9.6, 0.0]]))
+        term.optical_depth(O, np.array([[11.5, 9.6, 0.0]]))
     assert MAX_TILE_CROSSINGS >= 1024
 
 
@@ -787,10 +787,10 @@ def test_blocked_equals_unblocked_bit_for_bit(kind, monkeypatch):
     for _ in range(3):
         term = random_term(kind, rng) if kind != "polynomial" else random_polynomial(
             rng, k=int(rng.integers(1, 4)), half_width=(0.2, 1.5))
-        whole = OPTICAL_DEPTH[kind](term, O, P)
+        whole = term.optical_depth(O, P)
         for block, rows in ((1, 200), (7, 3001), (256, 3001), (1000, 3001)):
             monkeypatch.setattr(integrals.segments, "BLOCK", block)
-            np.testing.assert_array_equal(OPTICAL_DEPTH[kind](term, O[:rows], P[:rows]), whole[:rows])
+            np.testing.assert_array_equal(term.optical_depth(O[:rows], P[:rows]), whole[:rows])
         monkeypatch.undo()
 
 
@@ -800,9 +800,9 @@ def test_polynomial_walk_classes_and_general_walk_agree(monkeypatch):
     O, P = _bench_like_segments(rng, 800)
     for k in (2, 3):
         term = random_polynomial(rng, k=k, tiling="periodic", half_width=(0.3, 1.0))
-        dense = OPTICAL_DEPTH["polynomial"](term, O, P)
+        dense = term.optical_depth(O, P)
         monkeypatch.setattr(integrals.polynomial, "_WALK_CLASSES", ())   # every segment takes the general walk
-        flat = OPTICAL_DEPTH["polynomial"](term, O, P)
+        flat = term.optical_depth(O, P)
         monkeypatch.undo()
         scale = np.abs(term.weight) * np.linalg.norm(P - O, axis=1) * np.max(np.abs(term.control_array))
         assert np.all(np.abs(dense - flat) <= 1e-13 * np.maximum(scale, 1e-300))

@@ -1,9 +1,9 @@
 """Record what the loader says about a fixed corpus of documents, as test data.
 
 Run once, on the code whose behaviour is to be kept (it was run on main at
-cef3f27, before the loader was rebuilt on the family registry):
+cef3f27, before the loader was rebuilt on the family registry, from this tree:
 
-    PYTHONPATH=. python tests/core/data/make_loader_golden.py
+    PYTHONPATH=/path/to/main/checkout python tests/core/data/make_loader_golden.py
 
 It writes ``loader_golden.jsonl`` (the base documents on the first line, one case a line) beside itself: for every document (a base
 document and a list of mutations ``[path, action, value]``), either the
@@ -141,6 +141,17 @@ def cases():
         if path:
             out.append({"base": "top", "mutations": [[list(path), "delete", 0]]})
             out.append({"base": "top", "mutations": [[list(path), "add", 5]]})
+    bad = EDGE.index("x")
+    for name, term in BASES.items():  # two bad fields at once: the problems' order
+        keys = list(term)
+        for i, first in enumerate(keys):
+            for second in keys[i + 1:]:
+                out.append({"base": name, "mutations": [[["terms", 0, first], "replace", bad],
+                                                        [["terms", 0, second], "replace", bad]]})
+    keys = [k for k in TOP if k != "terms"]
+    for i, first in enumerate(keys):
+        for second in keys[i + 1:]:
+            out.append({"base": "top", "mutations": [[[first], "replace", bad], [[second], "replace", bad]]})
     rng = random.Random(20261215)
     full_paths = [list(p) for p in paths(FULL) if p]
     for _ in range(400):
