@@ -10,7 +10,7 @@ Before the first key the first value holds, after the last the last. With
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, is_dataclass, replace
 
 import numpy as np
 
@@ -105,3 +105,36 @@ def assign(document, pointer: str, value) -> None:
     for token in tokens[:-1]:
         node = node[_step(node, token, pointer)]
     node[_step(node, tokens[-1], pointer)] = value
+
+
+# --- the same pointers on the model: frozen dataclasses and tuples -----------
+
+def assign_on_model(node, pointer: str, value):
+    """A copy of ``node`` (a frozen dataclass or tuple) with the value ``pointer`` names replaced.
+
+    The pointer's tokens are field names (of dataclasses) and indices (of tuples),
+    as in the file; ``value`` (a float or nested lists of floats) is stored as
+    floats and nested tuples. KeyError if the pointer names nothing.
+    """
+    tokens = pointer_tokens(pointer)
+    if not tokens:
+        raise KeyError("")
+    return _assign_tokens(node, tokens, _frozen(value), pointer)
+
+
+def _assign_tokens(node, tokens, value, pointer):
+    if not tokens:
+        return value
+    token, rest = tokens[0], tokens[1:]
+    if isinstance(node, tuple):
+        if not token.isdigit() or (len(token) > 1 and token[0] == "0") or int(token) >= len(node):
+            raise KeyError(pointer)
+        i = int(token)
+        return node[:i] + (_assign_tokens(node[i], rest, value, pointer),) + node[i + 1:]
+    if not is_dataclass(node) or token not in {f.name for f in fields(node)}:
+        raise KeyError(pointer)
+    return replace(node, **{token: _assign_tokens(getattr(node, token), rest, value, pointer)})
+
+
+def _frozen(value):
+    return tuple(_frozen(v) for v in value) if isinstance(value, (list, tuple)) else float(value)

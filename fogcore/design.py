@@ -11,24 +11,27 @@ extinction 1/length, optical depth dimensionless.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .animation import Animation
-from .terms import Term, Vec3
+from .animation import Animation, assign_on_model, pointer_tokens
+from .errors import DesignError
+from .families.term import Term, Vec3
+from .format_fields import INSCATTERING, TOP
+from .reader import Reader
 from .wind import Wind, check_time
 
-DEFAULT_FOG_COLOR: Vec3 = (0.75, 0.77, 0.8)
+DEFAULT_FOG_COLOR: Vec3 = TOP.field("fog_color").default
 
 
 @dataclass(frozen=True)
 class Inscattering:
     """``C_fog(u) = fog_color + strength * color * max(0, u . sun)^exponent``."""
 
-    color: Vec3 = (1.0, 0.9, 0.7)
-    strength: float = 0.5
-    exponent: float = 8.0
+    color: Vec3 = INSCATTERING.field("color").default
+    strength: float = INSCATTERING.field("strength").default
+    exponent: float = INSCATTERING.field("exponent").default
 
 
 @dataclass(frozen=True)
@@ -40,12 +43,12 @@ class FogDesign:
     """
 
     terms: tuple[Term, ...] = ()
-    name: str = ""
+    name: str = TOP.field("name").default
     fog_color: Vec3 = DEFAULT_FOG_COLOR
-    max_distance: float = 1000.0
-    sky_distance: float | None = None
-    start_distance: float = 0.0
-    max_opacity: float = 1.0
+    max_distance: float = TOP.field("max_distance").default
+    sky_distance: float | None = TOP.field("sky_distance").default
+    start_distance: float = TOP.field("start_distance").default
+    max_opacity: float = TOP.field("max_opacity").default
     inscattering: Inscattering | None = None
     wind: Wind = field(default_factory=Wind)
     animation: Animation | None = None
@@ -64,15 +67,11 @@ class FogDesign:
         check_time(t)
         if self.animation is None or not self.animation.tracks:
             return self
-        from . import io
-        from .animation import assign
-
-        document = io.to_dict(self, complete=True)
-        del document["animation"]
         tt = self.animation.track_time(t)
+        still = replace(self, animation=None)
         for track in self.animation.tracks:
-            assign(document, track.target, track.value_at(tt))
-        return io.from_dict(document, source="<animated design>")
+            still = assign_on_model(still, track.target, track.value_at(tt))
+        return _unit_directions(still, [track.target for track in self.animation.tracks])
 
     def wind_displacement(self, t: float) -> np.ndarray:
         """D(t) (3,) in scene units (ValueError for a time that is not finite)."""
@@ -145,6 +144,34 @@ class FogDesign:
         scene_colors = np.asarray(scene_colors, dtype=np.float64).reshape(-1, 3)
         f = np.asarray(f, dtype=np.float64).reshape(-1, 1)
         return f * scene_colors + (1.0 - f) * self.fog_color_along(directions, sun)
+
+
+def _unit_directions(design: FogDesign, targets) -> FogDesign:
+    """``design`` with every animated direction (a term's direction or axes) normalised, as the loader does.
+
+    Raises DesignError where an interpolated direction is zero (two keys pointing opposite ways).
+    """
+    r = Reader("<animated design>")
+    terms = list(design.terms)
+    for target in targets:
+        tokens = pointer_tokens(target)
+        if len(tokens) < 3 or tokens[0] != "terms":
+            continue
+        i, name = int(tokens[1]), tokens[2]
+        term = terms[i]
+        kind = term.family.field(name).kind
+        where = f"/terms/{i}/{name}"
+        value = getattr(term, name)
+        if kind == "direction":
+            unit = r.direction(None, list(value), where)
+        elif kind == "axes":
+            unit = tuple(r.direction(None, list(a), f"{where}/{j}") for j, a in enumerate(value))
+        else:
+            continue
+        terms[i] = replace(term, **{name: unit})
+    if r.problems:
+        raise DesignError(r.problems)
+    return replace(design, terms=tuple(terms))
 
 
 def _segment_arrays(origins, ends):
