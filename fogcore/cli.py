@@ -36,6 +36,13 @@ def _cmd_validate(args) -> int:
     return status
 
 
+def _cmd_schema(args) -> int:
+    from . import schema
+
+    sys.stdout.write(schema.text())
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="fogdesign",
@@ -44,6 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check design files and report problems and warnings")
     p.add_argument("files", nargs="+", metavar="FILE")
     p.set_defaults(run=_cmd_validate)
+    p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)")
+    p.set_defaults(run=_cmd_schema)
     for register in _extensions():
         register(sub)
     return parser

@@ -222,7 +222,24 @@ def _same_shape(r, value, current, where):
     if not np.all(np.isfinite(arr)):
         r.fail(where, "NaN and infinities are not allowed; give finite numbers")
         return None
+    leaf = _not_a_number(value)
+    if leaf is not _MISSING:
+        r.fail(where, f"{describe(leaf)} is not a number; give numbers in the target's shape "
+                      f"{list(np.shape(current)) or 'number'}")
+        return None
     return _freeze(arr.tolist())
+
+
+def _not_a_number(value):
+    """The first leaf of ``value`` that is not a number (numpy would take "1" and true for
+    numbers), or _MISSING if it is a number or nested lists of numbers."""
+    if isinstance(value, list):
+        for v in value:
+            leaf = _not_a_number(v)
+            if leaf is not _MISSING:
+                return leaf
+        return _MISSING
+    return _MISSING if isinstance(value, (int, float)) and not isinstance(value, bool) else value
 
 
 def _freeze(value):

@@ -174,6 +174,12 @@ TOP_CASES = {
         {"target": "/terms/0/weight", "interpolation": "cubic", "keys": [{"t": 0, "value": 1}]}]}},
         "/animation/tracks/0/interpolation"),
     "name too long": ({"name": "x" * 2000}, "/name"),
+    "animation value of flags": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/fog_color", "keys": [{"t": 0, "value": [1, True, 0]}]}]}},
+        "/animation/tracks/0/keys/0/value: true is not a number"),
+    "animation value of strings": ({"animation": {"duration": 1, "tracks": [
+        {"target": "/max_distance", "keys": [{"t": 0, "value": "1"}]}]}},
+        "/animation/tracks/0/keys/0/value: the string '1' is not a number"),
 }
 
 

@@ -5,7 +5,7 @@ cef3f27) by ``data/make_loader_golden.py``: about 8,000 documents, each a base
 document with mutations at and around every field (each edge value, wrong types,
 missing and extra fields). Every refusal must give the same problems word for
 word and in the same order; every design that loads must save to the same text
-and draw the same warnings. ``data/broken/`` holds sample broken files and what
+and draw the same warnings (one deliberate exception: :func:`fixed`). ``data/broken/`` holds sample broken files and what
 ``fogdesign validate`` printed for them.
 """
 import json
@@ -36,6 +36,13 @@ def test_corpus_is_the_recorded_one():
     assert len(CASES) > 8000 and sum("problems" in c for c in CASES) > 6000
 
 
+def fixed(expected, got) -> bool:
+    """A deliberate change: the hand-written loader took true, false or "1" inside a track key's
+    list for a number (numpy converts them); the schema never allowed it and now neither does the loader."""
+    return "saved" in expected and bool(got.get("problems")) and all(
+        "is not a number; give numbers in the target's shape" in p for p in got["problems"])
+
+
 @pytest.mark.parametrize("chunk", range(8))
 def test_loader_outcomes_are_unchanged(chunk):
     changed = []
@@ -43,7 +50,7 @@ def test_loader_outcomes_are_unchanged(chunk):
         document = golden.mutate(BASES[case["base"]], case["mutations"])
         expected = {k: case[k] for k in ("problems", "saved", "warnings") if k in case}
         got = golden.outcome(document)
-        if got != expected:
+        if got != expected and not fixed(expected, got):
             changed.append((case["base"], case["mutations"], expected, got))
     assert not changed, f"{len(changed)} outcomes changed; first: {changed[0]}"
 
