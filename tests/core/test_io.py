@@ -223,16 +223,45 @@ def test_save_then_load_is_identity(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["d.json"]
 
 
-def test_failed_save_leaves_the_old_file(tmp_path, monkeypatch):
+class _FailingFile:
+    """A file object whose ``write`` or ``flush`` fails as a full disk does."""
+
+    def __init__(self, handle, fail_at):
+        self._handle, self._fail_at = handle, fail_at
+
+    def __getattr__(self, name):
+        if name == self._fail_at:
+            def broken(*args, **kwargs):
+                raise OSError(28, "No space left on device")
+            return broken
+        return getattr(self._handle, name)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return self._handle.__exit__(*exc)
+
+
+@pytest.mark.parametrize("fail_at", ["write", "flush", "fsync", "rename"])
+def test_failed_save_leaves_the_old_file(tmp_path, monkeypatch, fail_at):
+    """A failure at any step leaves the old file whole and no temp file; the new text arrives only by rename."""
     path = tmp_path / "d.json"
     old = fogcore.from_dict(with_term({"type": "constant", "weight": 0.01}))
     fogcore.save(old, path)
     before = path.read_bytes()
 
-    def broken_fsync(fd):
+    def broken(*args, **kwargs):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(os, "fsync", broken_fsync)
+    if fail_at in ("write", "flush"):
+        real_fdopen = os.fdopen
+        monkeypatch.setattr(os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k), fail_at))
+    elif fail_at == "fsync":
+        monkeypatch.setattr(os, "fsync", broken)
+    else:
+        monkeypatch.setattr(os, "replace", broken)
+        monkeypatch.setattr(os, "rename", broken)
     with pytest.raises(OSError):
         fogcore.save(fogcore.from_dict(FULL), path)
     assert path.read_bytes() == before

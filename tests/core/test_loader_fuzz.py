@@ -3,6 +3,7 @@ import copy
 import json
 import math
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -84,9 +85,20 @@ def test_arbitrary_text_loads_or_raises_design_error(text):
 @settings(max_examples=200, deadline=None)
 @given(st.integers(0, len(json.dumps(FULL)) - 1), st.integers(1, 20))
 def test_truncated_and_spliced_files_raise_design_error(cut, width):
+    """A file cut short is never a design; a spliced one that is no longer JSON says so (one that
+    still is JSON may even load: the loader judges it)."""
     text = json.dumps(FULL)
-    for broken in (text[:cut], text[:cut] + text[cut + width:]):
-        try:
-            fogcore.loads(broken, "fuzz.json")
-        except fogcore.DesignError:
-            pass
+    with pytest.raises(fogcore.DesignError) as info:
+        fogcore.loads(text[:cut], "fuzz.json")
+    assert str(info.value).startswith("fuzz.json: ")
+    spliced = text[:cut] + text[cut + width:]
+    try:
+        json.loads(spliced)
+    except json.JSONDecodeError:
+        with pytest.raises(fogcore.DesignError, match=r"^fuzz\.json: line \d+ column \d+: not JSON"):
+            fogcore.loads(spliced, "fuzz.json")
+        return
+    try:
+        fogcore.loads(spliced, "fuzz.json")
+    except fogcore.DesignError as error:
+        assert str(error).startswith("fuzz.json: ")
