@@ -93,8 +93,9 @@ ANIMATION = Section("animation", (
 ), 'give {"duration", "loop", "tracks"}')
 
 TOP = Section("design", (
-    Field("format", "const", "what the file is", choices=(FORMAT,)),
-    Field("version", "const", "the format version; a larger one is refused as coming from a newer fogdesign",
+    Field("format", "const", "anything else is refused as \"not a fog design\"", choices=(FORMAT,)),
+    Field("version", "const", "the format version, an integer; a larger one is refused as coming from a newer "
+          "fogdesign",
           choices=(VERSION,)),
     Field("name", "string", "a label", default="", omit_default=True),
     Field("fog_color", "vec3", "linear RGB of the veil, C_fog", default=(0.75, 0.77, 0.8), low=0.0, high=1.0),
