@@ -27,3 +27,14 @@ FULL = {
         {"type": "gaussian", "weight": 0.04, "center": [3, 1, 2], "sigma": 4.0},
     ],
 }
+
+
+def paths(node, prefix=()):
+    """Every place in a JSON document, as a tuple of keys and indices (the root first, as ())."""
+    yield prefix
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from paths(value, prefix + (key,))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from paths(value, prefix + (i,))

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import fogcore
 
-from samples import FULL
+from samples import FULL, paths
 
 WEIRD = st.one_of(
     st.none(), st.booleans(), st.integers(-10 ** 30, 10 ** 30), st.floats(allow_nan=True, allow_infinity=True),
@@ -17,16 +17,6 @@ WEIRD = st.one_of(
     st.lists(st.lists(st.integers(-3, 3), max_size=3), max_size=3), st.dictionaries(st.text(max_size=4), st.integers(), max_size=2),
     st.just(10 ** 400), st.just([0, 0, 0]), st.just(-1.0), st.just(0.0),
 )
-
-
-def paths(node, prefix=()):
-    yield prefix
-    if isinstance(node, dict):
-        for key, value in node.items():
-            yield from paths(value, prefix + (key,))
-    elif isinstance(node, list):
-        for i, value in enumerate(node):
-            yield from paths(value, prefix + (i,))
 
 
 ALL_PATHS = [p for p in paths(FULL) if p]

@@ -26,7 +26,7 @@ sys.path.insert(0, str(HERE.parent))
 
 import fogcore  # noqa: E402
 
-from samples import FULL  # noqa: E402
+from samples import FULL, paths  # noqa: E402
 
 #: One small valid document per term type, and one with every design-level part.
 BASES = {
@@ -62,16 +62,6 @@ EDGE = [
     [1, 2, 3], [1, 2, 3, 4], [[1, 0, 0]], [[0, 0, 0]], [[1]], [[1, 2], [3]], [1] * 18, {}, {"a": 1},
     [None, 1, 2], [0.5, 0.5, 0.5], [1.5, 0, 0], "/terms/0/weight", "/wind", "terms/0",
 ]
-
-
-def paths(node, prefix=()):
-    yield prefix
-    if isinstance(node, dict):
-        for key, value in node.items():
-            yield from paths(value, prefix + (key,))
-    elif isinstance(node, list):
-        for i, value in enumerate(node):
-            yield from paths(value, prefix + (i,))
 
 
 def mutate(document, mutations):
