@@ -17,7 +17,6 @@ describes every design-level field; each term's fields are its family's
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 from dataclasses import replace
@@ -39,11 +38,6 @@ __all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_jso
            "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME", "TOP_FIELD_NAMES"]
 
 _MISSING = object()
-
-#: The dataclass each object of the file is read into.
-_CLASSES = {INSCATTERING.name: Inscattering, WIND.name: Wind, WIND_KEY.name: WindKey, ANIMATION.name: Animation,
-            TRACK.name: Track, TRACK_KEY.name: Key}
-
 
 # --- terms ------------------------------------------------------------------
 
@@ -430,8 +424,8 @@ def to_dict(design: FogDesign, complete: bool = False) -> dict:
             out[f.name] = [_term_dict(t, complete) for t in design.terms]
             continue
         value = getattr(design, f.name, None)
-        if f.kind == "object" and not f.nullable and value == _CLASSES[f.part.name]():
-            value = f.default  # e.g. a calm wind: the file's {}
+        if f.kind == "object" and not f.nullable and value == type(value)():
+            value = f.default  # all defaults (a calm wind): the file's {}
         if _written(f, value, complete):
             out[f.name] = _value(f, value, complete)
     return out

@@ -43,6 +43,7 @@ def fixed(expected, got) -> bool:
         "is not a number; give numbers in the target's shape" in p for p in got["problems"])
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the corpus holds extreme designs (weights of 1e308)
 @pytest.mark.parametrize("chunk", range(8))
 def test_loader_outcomes_are_unchanged(chunk):
     changed = []
