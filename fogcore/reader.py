@@ -22,6 +22,16 @@ AXIS_KINDS = ("per_axis", "control")
 """Kinds whose shape depends on the term's ``axes`` field (read after it; skipped if it is unreadable)."""
 
 
+_MISSING_TEXT = {
+    "number": "missing; a number is required",
+    "string": "missing; a string is required",
+    "vec3": "missing; a list of 3 numbers [x, y, z] is required",
+    "direction": "missing; a list of 3 numbers [x, y, z] is required",
+    "axes": "missing; give a list of 1 to 3 directions, e.g. [[1, 0, 0]]",
+}
+"""What a required field of each kind says when the file omits it (per-axis kinds say it themselves)."""
+
+
 class Reader:
     """Walks a parsed JSON document, collecting problems instead of stopping at the first."""
 
@@ -47,16 +57,10 @@ class Reader:
         """The default of an optional field; a problem for a required one."""
         if not f.required:
             return f.default
-        if f.kind == "number":
-            self.fail(where, "missing; a number is required")
-        elif f.kind == "string":
-            self.fail(where, "missing; a string is required" + (f" ({_choices(f.choices)})" if f.choices else ""))
-        elif f.kind in ("vec3", "direction"):
-            self.fail(where, "missing; a list of 3 numbers [x, y, z] is required")
-        elif f.kind == "axes":
-            self.fail(where, "missing; give a list of 1 to 3 directions, e.g. [[1, 0, 0]]")
+        if f.kind == "string" and f.choices:
+            self.fail(where, f"missing; a string is required ({_choices(f.choices)})")
         else:
-            self.fail(where, "missing")
+            self.fail(where, _MISSING_TEXT[f.kind])
         return None
 
     # --- scalars -------------------------------------------------------------
