@@ -17,6 +17,7 @@ describes every design-level field; each term's fields are its family's
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from dataclasses import replace
@@ -31,7 +32,7 @@ from .families import COMMON_FIELDS, FAMILIES, Field
 from .families.term import Term
 from .format_fields import (ANIMATION, FORMAT, INSCATTERING, MAX_DEGREE, MAX_FILE_BYTES, MAX_KEYS, MAX_NAME,
                             MAX_TERMS, TOP, TOP_FIELD_NAMES, TRACK, TRACK_KEY, VERSION, WIND, WIND_KEY, Section)
-from .reader import AXIS_KINDS, READ_ORDER, Reader, describe
+from .reader import AXIS_KINDS, READ_ORDER, Reader, describe, escape
 from .wind import Wind, WindKey
 
 __all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "FORMAT", "VERSION",
@@ -67,10 +68,34 @@ def _read_term(r: Reader, raw, path: str) -> Term | None:
             if f.kind == "axes":
                 axes = values[f.name]
     known = {"type", *record.term.field_names()}
-    extra = tuple((k, v) for k, v in raw.items() if k not in known)
+    extra = _kept(r, raw, known, path)
     if len(r.problems) > before:
         return None
     return record.term(**values, extra=extra)
+
+
+def _kept(r: Reader, obj: dict, known, path: str) -> tuple:
+    """The ``(name, value)`` pairs of the fields this version does not know, kept to be written back.
+
+    Their numbers must be finite too: the file could not be saved again otherwise
+    (Python's JSON reader takes NaN and Infinity, JSON has neither).
+    """
+    extra = tuple((k, v) for k, v in obj.items() if k not in known)
+    for key, value in extra:
+        if not _finite_everywhere(value):
+            r.fail(f"{path}/{escape(key)}", "NaN and infinities are not allowed, even in a field this version "
+                                            "does not know (it is kept and written back); give finite numbers")
+    return extra
+
+
+def _finite_everywhere(value) -> bool:
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list):
+        return all(_finite_everywhere(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite_everywhere(v) for v in value.values())
+    return True
 
 
 # --- the rest of the design --------------------------------------------------
@@ -285,9 +310,9 @@ def from_dict(document, source: str = "<design>") -> FogDesign:
             values[f.name] = r.field(f, document, "")
     values["inscattering"] = _read_inscattering(r, document.get("inscattering"))
     values["wind"] = _read_wind(r, document.get("wind", {}))
+    extra = _kept(r, document, TOP_FIELD_NAMES, "")
     if r.problems:
         raise DesignError(r.problems)
-    extra = tuple((k, v) for k, v in document.items() if k not in TOP_FIELD_NAMES)
     design = FogDesign(terms=tuple(terms), extra=extra, **values)
     if document.get("animation") is None:
         return design

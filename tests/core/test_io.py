@@ -76,6 +76,14 @@ def test_unknown_fields_survive_a_round_trip():
     assert any("/x_studio" in w for w in warnings) and any("/terms/0/x_note" in w for w in warnings)
 
 
+def test_an_unknown_field_holding_nan_is_refused_as_it_could_not_be_saved():
+    with pytest.raises(fogcore.DesignError, match=r"^x.json: /terms/0/x_a~1b: NaN and infinities are not allowed"):
+        fogcore.loads('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 1, '
+                      '"x_a/b": {"k": [1, NaN]}}]}', "x.json")
+    with pytest.raises(fogcore.DesignError, match=r"^x.json: /x_note: NaN and infinities"):
+        fogcore.loads('{"format": "fogdesign", "version": 1, "x_note": Infinity, "terms": []}', "x.json")
+
+
 def test_misspelt_field_gets_a_hint():
     design = fogcore.from_dict(with_term({"type": "cosine", "weight": 0.1, "direction": [1, 0, 0],
                                           "wavelength": 5.0, "phse": 1.0}))

@@ -5,7 +5,7 @@ cef3f27) by ``data/make_loader_golden.py``: about 8,000 documents, each a base
 document with mutations at and around every field (each edge value, wrong types,
 missing and extra fields). Every refusal must give the same problems word for
 word and in the same order; every design that loads must save to the same text
-and draw the same warnings (one deliberate exception: :func:`fixed`). ``data/broken/`` holds sample broken files and what
+and draw the same warnings (deliberate exceptions: :data:`FIXES`). ``data/broken/`` holds sample broken files and what
 ``fogdesign validate`` printed for them.
 """
 import json
@@ -36,11 +36,30 @@ def test_corpus_is_the_recorded_one():
     assert len(CASES) > 8000 and sum("problems" in c for c in CASES) > 6000
 
 
+FIXES = (
+    # The hand-written loader took true, false or "1" inside a track key's list for a number
+    # (numpy converts them); the schema never allowed it and now neither does the loader.
+    "is not a number; give numbers in the target's shape",
+    # It kept NaN in a field it did not know, and the design could then not be saved.
+    "NaN and infinities are not allowed, even in a field this version does not know",
+)
+
+
 def fixed(expected, got) -> bool:
-    """A deliberate change: the hand-written loader took true, false or "1" inside a track key's
-    list for a number (numpy converts them); the schema never allowed it and now neither does the loader."""
-    return "saved" in expected and bool(got.get("problems")) and all(
-        "is not a number; give numbers in the target's shape" in p for p in got["problems"])
+    """A deliberate change: the outcome differs only by problems of a fixed bug.
+
+    A document that loaded may now be refused for them; one that was refused keeps its
+    problems, but those found after the design's fields (the animation's, read only
+    when the rest is valid) may no longer be reached.
+    """
+    problems = got.get("problems", [])
+    rest = [p for p in problems if not any(words in p for words in FIXES)]
+    if len(rest) == len(problems):
+        return False
+    if "saved" in expected:
+        return not rest
+    return expected["problems"][:len(rest)] == rest and (
+        rest == expected["problems"] or all("/animation" in p for p in expected["problems"][len(rest):]))
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the corpus holds extreme designs (weights of 1e308)
