@@ -4,6 +4,7 @@ from __future__ import annotations
 from ..integrals.projections import _density_constant, _kernel_constant
 from ..terms import Constant
 from .base import Family
+from .shader import SUMMED
 from .scale import scene_extinction
 
 
@@ -14,5 +15,5 @@ def _new(centre, size) -> Constant:
 FAMILY = Family(
     type="constant", term=Constant, formula="rho = w", fields=(),
     density=_density_constant, kernel=_kernel_constant,
-    minimum=lambda term: term.weight, new_term=_new,
+    minimum=lambda term: term.weight, new_term=_new, shader=SUMMED,
 )

@@ -1,9 +1,12 @@
 """``cosine``: layers of mist along a direction, ``rho = w cos(2 pi / lambda (a . x) + phi)``."""
 from __future__ import annotations
 
+import math
+
 from ..integrals.projections import _density_cosine, _kernel_cosine
 from ..terms import Cosine
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 
 
@@ -11,6 +14,18 @@ def _new(centre, size) -> Cosine:
     return Cosine(weight=round(scene_extinction(size) / 2, 6), direction=(1.0, 0.0, 0.0),
                   wavelength=round(size / 4, 3), phase=0.0)
 
+
+def _rows(term):
+    """(k a, phase), (w, 0, 0, 0) with k = 2 pi / wavelength: rho = w cos(dot(k a, x) + phase)."""
+    k = 2.0 * math.pi / float(term.wavelength)
+    return [[*(k * v for v in term.direction), float(term.phase)], [float(term.weight), 0.0, 0.0, 0.0]]
+
+
+# phase' = phase - k a . d, reduced modulo 2 pi (float64, so huge coordinates keep a small phase)
+_SHIFTS = (Shift(0, "plane", sign=-1.0, period=2.0 * math.pi),)
+
+SHADER = FamilyShader(codes=(CodeFamily("cosine", order=10, rows=2, templates=("cosine",)),),
+                      rows=_rows, shifts=lambda term: _SHIFTS)
 
 FAMILY = Family(
     type="cosine", term=Cosine, formula="rho = w cos(2 pi / wavelength (direction . x) + phase)",
@@ -23,5 +38,5 @@ FAMILY = Family(
               ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
     ),
     density=_density_cosine, kernel=_kernel_cosine,
-    minimum=lambda term: -abs(term.weight), new_term=_new,
+    minimum=lambda term: -abs(term.weight), new_term=_new, shader=SHADER,
 )

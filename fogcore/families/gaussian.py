@@ -6,6 +6,7 @@ import math
 from ..integrals.gaussian import _density_gaussian, _kernel_gaussian
 from ..terms import Gaussian
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 
 
@@ -13,6 +14,17 @@ def _new(centre, size) -> Gaussian:
     return Gaussian(weight=round(4 * scene_extinction(size), 6), center=tuple(float(v) for v in centre),
                     sigma=round(size / 20, 3))
 
+
+def _rows(term):
+    """(centre, w), (1 / (sigma sqrt 2), sigma sqrt 2, 0, 0)."""
+    s = float(term.sigma) * math.sqrt(2.0)
+    return [[*(float(v) for v in term.center), float(term.weight)], [1.0 / s, s, 0.0, 0.0]]
+
+
+_SHIFTS = (Shift(0, "point"),)
+
+SHADER = FamilyShader(codes=(CodeFamily("gaussian", order=30, rows=2, templates=("gaussian",)),),
+                      rows=_rows, shifts=lambda term: _SHIFTS)
 
 FAMILY = Family(
     type="gaussian", term=Gaussian, formula="rho = w exp(-|x - center|^2 / (2 sigma^2))",
@@ -23,5 +35,5 @@ FAMILY = Family(
     ),
     density=_density_gaussian, kernel=_kernel_gaussian,
     minimum=lambda term: min(term.weight, 0.0), new_term=_new,
-    handle="center", half_radius=lambda term: term.sigma * math.sqrt(2.0 * math.log(2.0)),
+    handle="center", half_radius=lambda term: term.sigma * math.sqrt(2.0 * math.log(2.0)), shader=SHADER,
 )

@@ -6,6 +6,7 @@ import math
 from ..integrals.projections import _density_height, _kernel_height
 from ..terms import Height
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 
 
@@ -20,6 +21,12 @@ def _minimum(term) -> float:
     return term.weight if term.falloff == 0 else -math.inf
 
 
+_SHIFTS = (Shift(0, "y"),)
+
+SHADER = FamilyShader(codes=(CodeFamily("height", order=20, rows=1, templates=("height",)),),
+                      rows=lambda term: [[float(term.falloff), float(term.base), float(term.weight), 0.0]],
+                      shifts=lambda term: _SHIFTS)
+
 FAMILY = Family(
     type="height", term=Height, formula="rho = w exp(-falloff (y - base))",
     fields=(
@@ -28,5 +35,5 @@ FAMILY = Family(
         Field("falloff", "number", "how fast the density falls with height (1/falloff: the scale height)", "1/m",
               low=0.0, ui=UI("Falloff", 0.0, 1e4, None, 1.0, decimals=5, suffix=" /m")),
     ),
-    density=_density_height, kernel=_kernel_height, minimum=_minimum, new_term=_new,
+    density=_density_height, kernel=_kernel_height, minimum=_minimum, new_term=_new, shader=SHADER,
 )

@@ -6,10 +6,15 @@ makes it zero outside the box.
 """
 from __future__ import annotations
 
+from functools import lru_cache
 
+import numpy as np
+
+from .. import bernstein
 from ..integrals.polynomial import _density_polynomial, _kernel_polynomial
 from ..terms import Polynomial
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 
 MAX_DEGREE = 16
@@ -32,6 +37,90 @@ def _minimum(term) -> float:
     return min(low, 0.0) if term.tiling == "none" else low
 
 
+# --- shaders: one code block per term, by its signature (control shape, tiling). Rows:
+#   axes k = 0 .. K-1: (a_k / C_k, offset_k / C_k), so q_k = dot(xyz, x) - w;
+#   K: (w * mean of the control values, 0, 0, 0): w times the mean over a tile;
+#   K + 1 ...: w * the power coefficients of B(q) on [-1, 1] (bernstein.to_power, tensor order,
+#   four per row), for one axis followed by those of its antiderivative, a_j / (j + 1).
+
+
+def signature(term) -> tuple:
+    """(control shape, tiling): everything about a polynomial that changes its shader code."""
+    shape = tuple(int(n) for n in np.shape(term.control))
+    k = len(np.atleast_2d(np.asarray(term.axes, dtype=np.float64)))
+    if len(shape) != k or not 1 <= k <= 3:
+        raise ValueError(f"polynomial term {term.name or '(unnamed)'}: control has {len(shape)} axes, "
+                         f"axes has {k} (1 to 3 supported)")
+    if term.tiling not in TILINGS:
+        raise ValueError(f"polynomial term {term.name or '(unnamed)'}: unknown tiling {term.tiling!r}")
+    return shape, term.tiling
+
+
+def coefficient_count(shape) -> int:
+    """Floats of the coefficient block: the power coefficients (and, for one axis, the antiderivative's)."""
+    n = int(np.prod(shape))
+    return 2 * n if len(shape) == 1 else n
+
+
+def row_count(sig) -> int:
+    shape = sig[0]
+    return len(shape) + 1 + (coefficient_count(shape) + 3) // 4
+
+
+def quadrature_nodes(shape) -> int:
+    """Gauss-Legendre nodes that integrate B along a line exactly (as integrals.polynomial._integrate_pieces)."""
+    return (sum(shape) - len(shape)) // 2 + 1
+
+
+def walks(sig) -> bool:
+    """Whether the code walks tile crossings in a loop (2-3 axes, periodic)."""
+    return len(sig[0]) > 1 and sig[1] == "periodic"
+
+
+@lru_cache(maxsize=256)
+def _power_coefficients(shape: tuple, control: bytes) -> np.ndarray:
+    """bernstein.to_power of a control array (given as shape + float64 bytes), cached: the rows
+    are rebuilt every frame and the control values rarely change between frames."""
+    power = bernstein.to_power(np.frombuffer(control, dtype=np.float64).reshape(shape))
+    power.setflags(write=False)
+    return power
+
+
+def _rows(term) -> np.ndarray:
+    axes = np.atleast_2d(np.asarray(term.axes, dtype=np.float64))
+    k = axes.shape[0]
+    half = np.broadcast_to(np.asarray(term.half_width, dtype=np.float64), (k,))
+    offset = np.asarray(term.offset, dtype=np.float64)
+    offset = np.broadcast_to(offset if offset.size else 0.0, (k,))
+    control = term.control_array
+    rows = np.zeros((row_count((control.shape, term.tiling)), 4))
+    rows[:k, :3] = axes / half[:, None]
+    rows[:k, 3] = offset / half
+    w = float(term.weight)
+    rows[k, 0] = w * float(control.mean())
+    floats = w * _power_coefficients(control.shape, np.ascontiguousarray(control, dtype=np.float64).tobytes()).ravel()
+    if k == 1:
+        floats = np.concatenate([floats, floats / np.arange(1, floats.size + 1)])
+    rows[k + 1:].reshape(-1)[:floats.size] = floats
+    return rows
+
+
+def _shifts(term) -> tuple:
+    """q_k's offset follows d: w_k += (a_k / C_k) . d; a tiled one modulo its period 2 (in q)."""
+    period = 2.0 if term.tiling == "periodic" else None
+    return tuple(Shift(j, "plane", sign=1.0, period=period) for j in range(len(term.control_array.shape)))
+
+
+def _templates(sig) -> tuple[str, str]:
+    stem = "poly1" if len(sig[0]) == 1 else "polyn"
+    return f"{stem}_common", f"{stem}_{sig[1]}"
+
+
+SHADER = FamilyShader(
+    codes=(CodeFamily("polynomial", order=80, rows=row_count, templates=_templates, signature=signature,
+                      array="poly"),),
+    rows=_rows, shifts=_shifts)
+
 FAMILY = Family(
     type="polynomial", term=Polynomial, formula="rho = w B(q_1, .., q_k), q_j = (axes_j . x - offset_j) / half_width_j",
     fields=(
@@ -46,5 +135,6 @@ FAMILY = Family(
               choices=TILINGS),
     ),
     density=_density_polynomial, kernel=_kernel_polynomial, minimum=_minimum, new_term=_new,
+    shader=SHADER,
 )
 

@@ -11,6 +11,7 @@ from ..integrals.potentials import (_density_line, _density_point, _density_sphe
                                     _kernel_sphere)
 from ..terms import Line, Point, Sphere
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 
 _C = Field("c", "number", "the constant of the denominator: the peak is w / c", "", low=0.0, low_open=True,
@@ -52,11 +53,40 @@ def _new_sphere(centre, size) -> Sphere:
     return Sphere(weight=w, center=c, radius=round(r, 3), c=1.0, d=d)
 
 
+# --- shaders: row 0 is (centre or line point, w), moved by the wind; the rest (c, d, ...)
+_MOVES = (Shift(0, "point"),)
+
+
+def _head(position, term) -> list[float]:
+    return [*(float(v) for v in position), float(term.weight)]
+
+
+def _line_rows(term):
+    """(point, w), (unit direction, c), (d, length or 0, 0, 0)."""
+    length = float(term.length) if term.length is not None else 0.0
+    return [_head(term.point, term), [*(float(v) for v in term.direction), float(term.c)],
+            [float(term.d), length, 0.0, 0.0]]
+
+
+_LINE_CODE = CodeFamily("line", order=50, rows=3, templates=("line",))
+_SEGMENT_CODE = CodeFamily("segment", order=60, rows=3, templates=("segment",))
+
+POINT_SHADER = FamilyShader(codes=(CodeFamily("point", order=40, rows=2, templates=("point",)),),
+                            rows=lambda term: [_head(term.center, term), [float(term.c), float(term.d), 0.0, 0.0]],
+                            shifts=lambda term: _MOVES)
+LINE_SHADER = FamilyShader(codes=(_LINE_CODE, _SEGMENT_CODE), rows=_line_rows, shifts=lambda term: _MOVES,
+                           choose=lambda term: _LINE_CODE if term.length is None else _SEGMENT_CODE)
+SPHERE_SHADER = FamilyShader(
+    codes=(CodeFamily("sphere", order=70, rows=2, templates=("sphere",)),),
+    rows=lambda term: [_head(term.center, term),
+                       [float(term.c), float(term.d), float(term.radius) ** 2, 1.0 / float(term.c)]],
+    shifts=lambda term: _MOVES)
+
 POINT = Family(
     type="point", term=Point, formula="rho = w / (c + d |x - center|^2)",
     fields=(Field("center", "vec3", "the point the fog gathers around", "m", ui=UI("Centre")), _C, _D),
     density=_density_point, kernel=_kernel_point, minimum=_minimum, new_term=_new_point,
-    handle="center", half_radius=_half_radius,
+    handle="center", half_radius=_half_radius, shader=POINT_SHADER,
 )
 
 LINE = Family(
@@ -70,7 +100,7 @@ LINE = Family(
         _C, _D,
     ),
     density=_density_line, kernel=_kernel_line, minimum=_minimum, new_term=_new_line,
-    handle="point", half_radius=_half_radius,
+    handle="point", half_radius=_half_radius, shader=LINE_SHADER,
 )
 
 SPHERE = Family(
@@ -82,5 +112,5 @@ SPHERE = Family(
         _C, _D,
     ),
     density=_density_sphere, kernel=_kernel_sphere, minimum=_minimum, new_term=_new_sphere,
-    handle="center", half_radius=_half_radius,
+    handle="center", half_radius=_half_radius, shader=SPHERE_SHADER,
 )

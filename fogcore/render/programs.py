@@ -2,7 +2,7 @@
 
 A program's source is ``#version 330 core``, its ``#define`` lines, the shared
 helpers (``common.glsl``), optionally the fog library generated from the design
-(:class:`fogcore.glsl.FogShader`), then the pass's own file. Structure lives in
+(:class:`fogcore.shader.glsl.FogShader`), then the pass's own file. Structure lives in
 defines and in the library; values go through uniforms, so changing a design's
 numbers never recompiles.
 """
@@ -36,7 +36,7 @@ def assemble(body: str, defines: dict[str, object] | None = None, library: str |
         lines.append(f"#define {key} {'' if value is None or value is True else value}\n")
     lines.append(template("common.glsl"))
     if library:
-        lines.append("\n// ---- fog library (fogcore.glsl) ----\n")
+        lines.append("\n// ---- fog library (fogcore.shader.glsl) ----\n")
         lines.append(_strip_version(library))
         lines.append("\n// ---- end of fog library ----\n")
     lines.append("#line 1 1\n")
@@ -80,8 +80,8 @@ def write_matrix(program: moderngl.Program, name: str, matrix) -> None:
 
 def write_uniforms(program: moderngl.Program, values: dict) -> None:
     """Set the fog library's uniforms from a dict computed once per frame (names optimised out are
-    skipped, arrays written up to the length kept): :func:`fogcore.glsl.write_uniforms`, the one
-    implementation shared with :meth:`fogcore.glsl.FogShader.apply`."""
-    from ..glsl import write_uniforms as write
+    skipped, arrays written up to the length kept): :func:`fogcore.shader.glsl.write_uniforms`, the one
+    implementation shared with :meth:`fogcore.shader.glsl.FogShader.apply`."""
+    from ..shader.glsl import write_uniforms as write
 
     write(program, values)

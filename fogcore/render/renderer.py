@@ -162,7 +162,7 @@ class FogRenderer:
             self.design = None
             self.shader = None
             return
-        from ..glsl import FogShader
+        from ..shader.glsl import FogShader
 
         shader = FogShader.from_design(design)
         try:
@@ -257,7 +257,7 @@ class FogRenderer:
         try:
             return self.shader.uniforms(self.design, frame.t, sun, origin=frame.eye)
         except ValueError:
-            from ..glsl import FogShader
+            from ..shader.glsl import FogShader
 
             self.shader = FogShader.from_design(self.design.at(frame.t))
             self.fog.set_library(self.shader.structure_key, self.shader.source)

@@ -8,7 +8,7 @@
     shell     the main window, the CLI, the latency benchmark: the only ones that assemble panels
 
 and app uses fogcore's public API only: ``fogcore.render`` as a package (its modules are the
-renderer's internals, which change under it), never ``fogcore.glsl`` or a private module.
+renderer's internals, which change under it), never ``fogcore.shader`` or a private module.
 Every module of app/ must be in a layer, so a new one is placed deliberately.
 """
 from __future__ import annotations
@@ -39,7 +39,7 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"}, {"viewport"}]
-FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
+FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.shader")
 
 
 def layer_of(module: str) -> str | None:
@@ -134,7 +134,7 @@ def test_the_rules_reject_what_they_forbid():
         ("viewport", "from . import global_panel\n"): "panels do not import each other",
         ("document", "from .mainwindow import MainWindow\n"): "may not import the shell layer",
         ("viewport", "from fogcore.render.renderer import FogRenderer\n"): "public API",
-        ("viewport", "import fogcore.glsl\n"): "public API",
+        ("viewport", "import fogcore.shader.glsl\n"): "public API",
         ("preview", "from fogcore import _private\n"): "public API",
         ("new_module", "import numpy\n"): "in no layer",
     }

@@ -1,4 +1,4 @@
-"""fogcore.glsl: the generated fog library, as strings and on the GPU (EGL, llvmpipe) against numpy.
+"""fogcore.shader.glsl: the generated fog library, as strings and on the GPU (EGL, llvmpipe) against numpy.
 
 The GPU harness writes N segment origins / ends (float32, relative to a frame origin) into RGBA32F
 textures, runs one full-screen fragment pass that evaluates fog_optical_depth, fog_transmittance
@@ -30,8 +30,8 @@ import numpy as np
 import pytest
 
 import fogcore
-from fogcore import glsl
-from fogcore.glsl import GPU_MAX_TILE_STEPS, FogShader, TemplateError
+from fogcore.shader import glsl
+from fogcore.shader.glsl import GPU_MAX_TILE_STEPS, FogShader, TemplateError
 
 TAU_REL = 1e-4
 F_ABS = 2e-4

@@ -1,7 +1,7 @@
 // ---- polynomial {{id}}: 1 axis, degree {{degree}}, tiling {{tiling}} ----
 // fog_poly[{{h}}] = (a / C, offset' / C): q = dot(.xyz, x) - .w; fog_poly[{{h}} + 1].x = w * mean of the
 // control values (= w * the curve's mean over a period); then w * power coefficients of B(q) and of its
-// antiderivative (see fogcore.glsl._poly_data).
+// antiderivative (see fogcore.families.polynomial).
 float fog_poly{{id}}_value(float r) {
     return {{horner}};
 }

@@ -1,6 +1,6 @@
 // ---- polynomial {{id}}: {{axes}} axes, degrees {{degrees}}, tiling {{tiling}} ----
 // fog_poly[{{h}} + k] = (a_k / C_k, offset'_k / C_k): q_k = dot(.xyz, x) - .w; fog_poly[{{mean_index}}].x =
-// w * mean of the control values; then w * tensor power coefficients of B (see fogcore.glsl._poly_data).
+// w * mean of the control values; then w * tensor power coefficients of B (see fogcore.families.polynomial).
 {{vec}} fog_poly{{id}}_q(vec3 x) {
     return {{q_expr}};
 }

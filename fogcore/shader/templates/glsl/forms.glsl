@@ -1,4 +1,4 @@
-// ---- fogcore.glsl: shared closed-form helpers (float32 versions of fogcore/integrals/) ----
+// ---- fogcore.shader.glsl: shared closed-form helpers (float32 versions of fogcore/integrals/) ----
 // Every helper is a pure function of its arguments; the family code below calls them.
 
 const float FOG_PI = 3.14159265358979;
