@@ -46,3 +46,53 @@ def renderer(ctx):
     yield r
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+class GLObjects:
+    """Every GL object made through ``ctx`` while tracking, to count those never released.
+
+    moderngl's ``ctx.objects`` cannot see a leak: it is empty unless ``gc_mode`` is
+    ``"context_gc"``, and then it lists wrappers that Python collected, released or not. This
+    wraps the context's factories instead (``ctx.buffer``, ``ctx.texture``, ``ctx.program``, ...)
+    and calls an object live while its ``mglo`` is not moderngl's ``InvalidObject`` (what
+    ``release()`` leaves).
+    """
+
+    FACTORIES = ("buffer", "texture", "texture_array", "texture3d", "texture_cube", "depth_texture",
+                 "depth_texture_cube", "vertex_array", "simple_vertex_array", "program", "query", "scope",
+                 "simple_framebuffer", "framebuffer", "empty_framebuffer", "renderbuffer", "depth_renderbuffer",
+                 "compute_shader", "sampler")
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.made: list = []
+
+    def _wrap(self, name):
+        make = getattr(type(self.ctx), name)
+
+        def tracked(*args, **kwargs):
+            obj = make(self.ctx, *args, **kwargs)
+            self.made.append(obj)
+            return obj
+        return tracked
+
+    def __enter__(self) -> "GLObjects":
+        for name in self.FACTORIES:
+            setattr(self.ctx, name, self._wrap(name))
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for name in self.FACTORIES:
+            delattr(self.ctx, name)
+
+    def live(self) -> list:
+        """The tracked objects not released yet (each once)."""
+        unique = {id(obj): obj for obj in self.made}.values()
+        return [obj for obj in unique if not isinstance(obj.mglo, moderngl.InvalidObject)]
+
+
+@pytest.fixture
+def gl_objects(ctx):
+    """A :class:`GLObjects` tracking what ``ctx`` makes during the test."""
+    with GLObjects(ctx) as tracker:
+        yield tracker

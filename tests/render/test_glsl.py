@@ -8,32 +8,47 @@ evaluated at exactly the float32 points the GPU saw (origin + float64(local floa
 
 Tolerances asserted (float32 shader vs float64 numpy)::
 
-    |tau_gpu - tau|  <= 1e-4 * (1 + S_tau)       S_tau = sum over terms of |tau_i|
+    |tau_gpu - tau|  <= sum over terms of TAU_REL[code of term i] |tau_i| + TAU_FLOOR
     |f_gpu - f|      <= 2e-4
     |K_gpu - K|      <= 1e-4 * S_K + 1e-7        S_K = sum over terms of |rho_i|
 
 Why: float32 has eps = 6e-8. Every closed form is a short, well-conditioned chain (the float32
 versions of fogcore.integrals' stable forms: atan2/artanh of the inverse quadratic, erfc tails, series
-near the removable singularities), so each term's relative error is a few hundred eps at most;
-the largest contributors are arguments such as k (a . M) of a cosine (|M| ~ 1e3, k ~ 1: ~1e-4
-absolute phase error) and atan2 near pi. Errors add per term, hence the scale sum |tau_i| (a
-negative sphere cancelling a positive fog leaves the same absolute error). For f = exp(-tau) the
-error is f |dtau| <= 1e-4 f (1 + tau) <= 1e-4 (max of e^-t (1 + t) is 1) plus exp's own rounding,
-hence 2e-4. Points within 1e-4 relative of max_distance (where f jumps) are excluded.
+near the removable singularities), so each term's relative error is some tens of eps: measured on
+these segment sets (fixed seeds), with the floor, at most 4e-6 for every code family (TAU_REL allows
+2.5-5x that). Errors add per term, hence a bound per term (a negative sphere cancelling a positive
+fog leaves the same absolute error). The floor 1e-6 covers what float32 cannot resolve: a short
+piece far from a term's centre loses eps * |distance| in its length (the sphere's core, the
+gaussian's tails: 5e-4 relative at tau_i ~ 1e-3, 5e-7 absolute); a tau of 1e-6 moves f by 1e-6.
+For f = exp(-tau) the error is f |dtau| <= 1e-5 f tau + 1e-6 plus exp's own rounding, well inside
+2e-4. Points within 1e-4 relative of max_distance (where f jumps) are excluded.
 """
 from __future__ import annotations
 
 import math
+import zlib
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
 import fogcore
+from fogcore.families import FAMILIES
 from fogcore.shader import glsl
 from fogcore.shader.glsl import GPU_MAX_TILE_STEPS, FogShader, TemplateError
 
-TAU_REL = 1e-4
+TAU_REL = {   # relative error allowed per term, by code family (measured maximum in the comment)
+    "constant": 1e-6,     # 1e-7
+    "cosine": 1e-5,       # 2.4e-6
+    "height": 1e-5,       # 3.0e-6 (also at tau ~ 1e13)
+    "gaussian": 1e-5,     # 3e-8
+    "point": 1.5e-5,      # 4.0e-6
+    "line": 1e-5,         # 1.5e-6
+    "segment": 1e-5,      # 2.7e-6
+    "sphere": 1e-5,       # 2.3e-7
+    "polynomial": 1e-5,   # 3.0e-6
+}
+TAU_FLOOR = 1e-6
 F_ABS = 2e-4
 K_REL = 1e-4
 
@@ -120,6 +135,14 @@ def per_term(design, t, fn, n):
     return np.array(rows) if rows else np.zeros((0, n))
 
 
+def tau_rel(design, t):
+    """TAU_REL of every enabled term of the design at time t (the order of per_term)."""
+    def code(term):
+        record = FAMILIES[term.type].shader
+        return "constant" if record.summed else record.code(term).name
+    return np.array([TAU_REL[code(term)] for term in design.at(t).terms if term.enabled])
+
+
 def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=True):
     """GPU tau / f / K at the float32 local points vs numpy at origin + those points (world)."""
     base = np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64)
@@ -127,12 +150,13 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
     o = base + got["o32"]
     p = base + got["p32"]
     tau = design.optical_depth(o, p, t)
-    scale = np.abs(per_term(design, t, lambda term, s: term.optical_depth(o - s, p - s), len(o))).sum(axis=0)
+    taus = np.abs(per_term(design, t, lambda term, s: term.optical_depth(o - s, p - s), len(o)))
+    bound = tau_rel(design, t) @ taus + TAU_FLOOR
     err = np.abs(got["tau"] - tau)
-    worst = int(np.argmax(err / (1.0 + scale)))
-    assert np.all(err <= TAU_REL * (1.0 + scale)), (
-        f"tau: worst segment {worst}: gpu {got['tau'][worst]!r} numpy {tau[worst]!r} scale {scale[worst]!r} "
-        f"o {o[worst]} p {p[worst]}")
+    worst = int(np.argmax(err / bound))
+    assert np.all(err <= bound), (
+        f"tau: worst segment {worst}: gpu {got['tau'][worst]!r} numpy {tau[worst]!r} allowed {bound[worst]!r} "
+        f"per term {taus[:, worst]} o {o[worst]} p {p[worst]}")
     assert not got["truncated"].any()
     length = np.linalg.norm(p - o, axis=1)
     keep = np.abs(length - design.at(t).max_distance) > 1e-4 * design.at(t).max_distance
@@ -338,7 +362,7 @@ def poly_case(axes, degrees, tiling, rng, half_width=(15.0, 25.0, 12.0)):
 
 @pytest.mark.parametrize("family", sorted(FAMILY_CASES))
 def test_family_matches_numpy(ctx, family):
-    rng = np.random.default_rng(abs(hash(family)) % 2 ** 32)
+    rng = np.random.default_rng(zlib.crc32(family.encode()))    # fixed per family (hash(str) changes per run)
     terms = FAMILY_CASES[family]
     design = design_of(terms, wind=WIND, max_distance=2000.0)
     targets = [t.get("center", t.get("point", [0, 0, 0])) for t in terms]

@@ -18,6 +18,8 @@ with a rounding one step away from the value read back for the CPU.
 """
 from __future__ import annotations
 
+import zlib
+
 from pathlib import Path
 
 import numpy as np
@@ -113,7 +115,7 @@ def test_closed_form_matches_reference_for_every_term(renderer, countryside, nam
     d = DESIGNS[name]
     renderer.set_scene(countryside)
     renderer.set_design(d)
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))     # fixed per name (hash(str) changes per run)
     for k in range(2):
         cam = random_camera(countryside, rng) if k else countryside.camera()
         fog_size = [(96, 72), (37, 23)][k]

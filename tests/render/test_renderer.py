@@ -52,8 +52,9 @@ def test_readback_orientation_and_pick(renderer):
     renderer.set_design(None)
     w, h = 64, 48
     renderer.render(scene.camera(), (w, h), RenderSettings(view="scene"))
-    img = renderer.read_image().astype(int)
-    assert img.shape == (h, w, 3) and img.dtype == np.dtype(int) or True
+    raw = renderer.read_image()
+    assert raw.shape == (h, w, 3) and raw.dtype == np.uint8
+    img = raw.astype(int)
     top, bottom = img[2, w // 2], img[h - 3, w // 2]
     assert top[0] > 150 and top[1] < 80, f"row 0 must be the top of the image (the red wall), got {top}"
     assert bottom[2] > bottom[0], f"the bottom of the image is sky, got {bottom}"
@@ -189,9 +190,12 @@ def test_diagnostic_views(renderer, countryside):
     # the slice colours where the plane y = 8 is seen in front of the scene (the upper part, at the horizon)
     changed = np.abs(images["density_slice", "pixel"] - images["scene", "pixel"]).sum(axis=2) > 30
     assert 0.05 < changed.mean() < 0.95
-    # optical depth grows with distance: the far rows are higher on the ramp than the near ones
+    # optical depth grows with distance: the far rows are higher on the ramp (viridis: its green
+    # rises from 0 at tau = 0 to 0.9 at infinite tau) than the near ones, row after row down the ground
     od = images["optical_depth", "pixel"]
-    assert od[size[1] // 2 - 5].mean() != od[-1].mean()
+    green = od[size[1] // 2 - 5:, :, 1].mean(axis=1)
+    assert green[0] > green[-1] + 40, green
+    assert (np.diff(green[::8]) < 0).all(), green
 
 
 # --- programs and lifetime ------------------------------------------------------------------
@@ -212,23 +216,39 @@ def test_new_values_do_not_recompile(renderer, countryside):
     assert (f1 <= f0 + 1e-6).all() and (f1 < f0 - 1e-3).any()
 
 
-def test_release_frees_everything(ctx):
+def test_release_frees_everything(ctx, gl_objects):
     scene = top_band_scene()
-    before = _live_objects(ctx)
     r = FogRenderer(ctx)
     r.set_scene(scene)
     r.set_design(constant())
     for method in ("texture", "pixel", "vertex", "march-8"):
         r.render(scene.camera(), (32, 24), RenderSettings(method=method, fog_size=(16, 16)))
     r.read_aux()
+    made = len(gl_objects.made)
+    assert made > 10 and gl_objects.live(), "the tracker sees the renderer's objects"
     r.release()
-    ctx.gc() if hasattr(ctx, "gc") else None
     assert ctx.error == "GL_NO_ERROR"
-    assert _live_objects(ctx) <= before
+    assert gl_objects.live() == [], f"{len(gl_objects.live())} of {made} GL objects not released"
 
 
-def _live_objects(ctx):
-    return len(getattr(ctx, "objects", ())) if hasattr(ctx, "objects") else 0
+def test_live_objects_stay_flat_across_sizes_and_structures(ctx, renderer, gl_objects):
+    """Frames at ever new sizes and fog sizes, with designs of ever new structures: what is kept
+    (KEEP_SCENE_TARGETS sizes, FogPasses.KEEP_LIBRARIES structures) stays bounded."""
+    scene = top_band_scene()
+    renderer.set_scene(scene)
+    def design(n):     # n point terms: a structure of its own
+        return io.from_dict({"format": "fogdesign", "version": 1, "terms": [
+            {"type": "constant", "weight": 0.01}] + [{"type": "point", "weight": 0.1, "center": [0, 1, -5],
+                                                      "c": 1.0, "d": 0.5}] * n})
+
+    counts = []
+    for cycle in range(2):
+        for i in range(6):
+            renderer.set_design(design(6 * cycle + i))
+            size = (24 + 2 * i + 20 * cycle, 18 + i)
+            renderer.render(scene.camera(), size, RenderSettings(fog_size=(8 + i, 8)), reuse_scene=True)
+        counts.append(len(gl_objects.live()))
+    assert counts[1] == counts[0], counts
 
 
 def test_framebuffer_argument_is_drawn_into(ctx, renderer):
