@@ -131,7 +131,3 @@ class FamilyShader:
 SUMMED = FamilyShader(summed=True)
 """The record of a family summed into the constant extinction (no code, no rows)."""
 
-
-def vec(x) -> list[float]:
-    """A 3-vector as three Python floats (for building rows)."""
-    return [float(v) for v in np.asarray(x, dtype=np.float64).reshape(3)]

@@ -32,7 +32,9 @@ family's fields:
      ``rows`` unmoved (world origin, no wind), its ``wind`` factor and its ``shifts``
      (:class:`fogcore.families.shader.Shift`: ``point`` xyz += d, ``y`` y += d.y, ``plane``
      w += sign dot(xyz, d) reduced modulo its period), to apply in the shader with
-     d = wind * D(t) - eye before the family code runs on eye-relative points. A track that
+     d = wind * D(t) - eye before the family code runs on eye-relative points (D(t) is the
+     integral of ``design.wind``'s velocity keys, piecewise quadratic in t:
+     :meth:`fogcore.wind.Wind.displacement` is the float64 truth to test it against). A track that
      animates a term's field changes its rows: sample ``d.terms`` at the track's keys, or
      rebuild the rows from ``family.shader.rows(term)`` per key.
 3. The row layout of every family is written once, in its record's ``rows`` docstrings and
