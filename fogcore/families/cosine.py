@@ -25,7 +25,7 @@ def _rows(term):
 _SHIFTS = (Shift(0, "plane", sign=-1.0, period=2.0 * math.pi),)
 
 SHADER = FamilyShader(codes=(CodeFamily("cosine", order=10, rows=2, templates=("cosine",)),),
-                      rows=_rows, shifts=lambda term: _SHIFTS)
+                      rows=_rows, shifts=_SHIFTS)
 
 FAMILY = Family(
     type="cosine", term=Cosine, formula="rho = w cos(2 pi / wavelength (direction . x) + phase)",

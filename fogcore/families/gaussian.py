@@ -24,7 +24,7 @@ def _rows(term):
 _SHIFTS = (Shift(0, "point"),)
 
 SHADER = FamilyShader(codes=(CodeFamily("gaussian", order=30, rows=2, templates=("gaussian",)),),
-                      rows=_rows, shifts=lambda term: _SHIFTS)
+                      rows=_rows, shifts=_SHIFTS)
 
 FAMILY = Family(
     type="gaussian", term=Gaussian, formula="rho = w exp(-|x - center|^2 / (2 sigma^2))",

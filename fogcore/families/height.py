@@ -25,7 +25,7 @@ _SHIFTS = (Shift(0, "y"),)
 
 SHADER = FamilyShader(codes=(CodeFamily("height", order=20, rows=1, templates=("height",)),),
                       rows=lambda term: [[float(term.falloff), float(term.base), float(term.weight), 0.0]],
-                      shifts=lambda term: _SHIFTS)
+                      shifts=_SHIFTS)
 
 FAMILY = Family(
     type="height", term=Height, formula="rho = w exp(-falloff (y - base))",

@@ -73,14 +73,14 @@ _SEGMENT_CODE = CodeFamily("segment", order=60, rows=3, templates=("segment",))
 
 POINT_SHADER = FamilyShader(codes=(CodeFamily("point", order=40, rows=2, templates=("point",)),),
                             rows=lambda term: [_head(term.center, term), [float(term.c), float(term.d), 0.0, 0.0]],
-                            shifts=lambda term: _MOVES)
-LINE_SHADER = FamilyShader(codes=(_LINE_CODE, _SEGMENT_CODE), rows=_line_rows, shifts=lambda term: _MOVES,
+                            shifts=_MOVES)
+LINE_SHADER = FamilyShader(codes=(_LINE_CODE, _SEGMENT_CODE), rows=_line_rows, shifts=_MOVES,
                            choose=lambda term: _LINE_CODE if term.length is None else _SEGMENT_CODE)
 SPHERE_SHADER = FamilyShader(
     codes=(CodeFamily("sphere", order=70, rows=2, templates=("sphere",)),),
     rows=lambda term: [_head(term.center, term),
                        [float(term.c), float(term.d), float(term.radius) ** 2, 1.0 / float(term.c)]],
-    shifts=lambda term: _MOVES)
+    shifts=_MOVES)
 
 POINT = Family(
     type="point", term=Point, formula="rho = w / (c + d |x - center|^2)",

@@ -105,14 +105,15 @@ class FamilyShader:
     """A family's shader description (``Family.shader``).
 
     * ``codes``: the code families its terms use; ``code(term)`` picks one (default: the only one);
-    * ``rows(term)`` / ``shifts(term)``: the unmoved rows and how they move (module docstring);
+    * ``rows(term)``: the unmoved rows; ``shifts``: how they move (module docstring), a tuple of
+      :class:`Shift` or ``shifts(term)`` when it depends on the term (:meth:`shifts_of`);
     * ``summed``: the family generates no code: its weights add up into the design's constant
       extinction (the ``constant`` family; ``codes`` empty).
     """
 
     codes: tuple[CodeFamily, ...] = ()
     rows: Callable | None = None
-    shifts: Callable = lambda term: ()
+    shifts: tuple | Callable = ()
     choose: Callable | None = None
     summed: bool = False
 
@@ -122,10 +123,14 @@ class FamilyShader:
             return None
         return self.choose(term) if self.choose is not None else self.codes[0]
 
+    def shifts_of(self, term) -> tuple:
+        """The :class:`Shift` rules of ``term``'s rows."""
+        return tuple(self.shifts(term)) if callable(self.shifts) else self.shifts
+
     def pack(self, term, shift, origin) -> np.ndarray:
         """The rows of ``term`` moved by the wind ``shift`` (3,) relative to ``origin`` (3,), float64."""
         d = np.asarray(shift, dtype=np.float64).reshape(3) - np.asarray(origin, dtype=np.float64).reshape(3)
-        return apply_shifts(np.array(self.rows(term), dtype=np.float64), self.shifts(term), d)
+        return apply_shifts(np.array(self.rows(term), dtype=np.float64), self.shifts_of(term), d)
 
 
 SUMMED = FamilyShader(summed=True)

@@ -212,7 +212,7 @@ class ShaderDescription:
         for use in self.codes:
             for slot, (term, record) in zip(use.slots, groups[use.code.name]):
                 out.append(TermInput(slot, term, float(term.wind), np.array(record.rows(term), dtype=np.float64),
-                                     tuple(record.shifts(term))))
+                                     record.shifts_of(term)))
         return tuple(out)
 
     def frame(self, design, t: float = 0.0, sun_direction=None, origin=None) -> FrameValues:

@@ -56,7 +56,7 @@ def test_record_has_its_shader_description_and_glsl(kind):
     if shader.summed:
         assert shader.codes == () and shader.code(term) is None
         return
-    assert shader.codes and callable(shader.rows) and callable(shader.shifts)
+    assert shader.codes and callable(shader.rows)
     used = set()
     for variant in _variants(record, term):
         code = shader.code(variant)
@@ -65,7 +65,7 @@ def test_record_has_its_shader_description_and_glsl(kind):
         sig = code.signature(variant) if code.per_term else None
         rows = shader.pack(variant, np.array([1.0, 2.0, 3.0]), np.array([-4.0, 0.5, 7.0]))
         assert rows.shape == (code.rows_of(sig), 4) and np.isfinite(rows).all()
-        for shift in shader.shifts(variant):
+        for shift in shader.shifts_of(variant):
             assert 0 <= shift.row < rows.shape[0]
         for name in code.templates_of(sig):
             assert glsl.template(f"{name}.glsl"), name           # FileNotFoundError if missing

@@ -102,7 +102,7 @@ def test_shift_rules_mean_moving_the_term(kind):
         origin = rng.uniform(-300, 300, 3)
         packed = record.shader.pack(term, shift, origin)
         expected = _periodic(np.array(record.shader.rows(_moved(term, shift - origin)), dtype=np.float64),
-                             record.shader.shifts(term))
+                             record.shader.shifts_of(term))
         np.testing.assert_allclose(packed, expected, rtol=1e-10, atol=1e-9)
 
 
