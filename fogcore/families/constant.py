@@ -6,6 +6,7 @@ from typing import ClassVar
 
 from ..integrals.projections import _density_constant, _kernel_constant
 from .base import Family
+from .shader import SUMMED
 from .scale import scene_extinction
 from .term import Term
 
@@ -24,5 +25,5 @@ def _new(centre, size) -> Constant:
 FAMILY = Family(
     type="constant", term=Constant, formula="rho = w", fields=(),
     density=_density_constant, kernel=_kernel_constant,
-    minimum=lambda term: term.weight, new_term=_new,
+    minimum=lambda term: term.weight, new_term=_new, shader=SUMMED,
 )

@@ -1,11 +1,13 @@
 """``cosine``: layers of mist along a direction, ``rho = w cos(2 pi / lambda (a . x) + phi)``."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 from ..integrals.projections import _density_cosine, _kernel_cosine
 from .base import UI, Family, Field
+from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term, Vec3
 
@@ -25,6 +27,18 @@ def _new(centre, size) -> Cosine:
                   wavelength=round(size / 4, 3), phase=0.0)
 
 
+def _rows(term):
+    """(k a, phase), (w, 0, 0, 0) with k = 2 pi / wavelength: rho = w cos(dot(k a, x) + phase)."""
+    k = 2.0 * math.pi / float(term.wavelength)
+    return [[*(k * v for v in term.direction), float(term.phase)], [float(term.weight), 0.0, 0.0, 0.0]]
+
+
+# phase' = phase - k a . d, reduced modulo 2 pi (float64, so huge coordinates keep a small phase)
+_SHIFTS = (Shift(0, "plane", sign=-1.0, period=2.0 * math.pi),)
+
+SHADER = FamilyShader(codes=(CodeFamily("cosine", order=10, rows=2, templates=("cosine",)),),
+                      rows=_rows, shifts=_SHIFTS)
+
 FAMILY = Family(
     type="cosine", term=Cosine, formula="rho = w cos(2 pi / wavelength (direction . x) + phase)",
     fields=(
@@ -36,5 +50,5 @@ FAMILY = Family(
               ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
     ),
     density=_density_cosine, kernel=_kernel_cosine,
-    minimum=lambda term: -abs(term.weight), new_term=_new,
+    minimum=lambda term: -abs(term.weight), new_term=_new, shader=SHADER,
 )
