@@ -7,9 +7,20 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetrics, QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from . import curvemath
+from fogcore import Polynomial, bernstein
+from fogcore.families import family
 
 HANDLE = 6.0
+
+
+def tiled(control, q, tiling: str) -> np.ndarray:
+    """The 1-axis polynomial ``control`` at any q, tiled as the model tiles it (its own density)."""
+    term = Polynomial(weight=1.0, axes=((1.0, 0.0, 0.0),), half_width=(1.0,), offset=(0.0,),
+                      control=tuple(float(v) for v in np.ravel(control)), tiling=tiling)
+    q = np.asarray(q, dtype=np.float64)
+    points = np.zeros((q.size, 3))
+    points[:, 0] = q.ravel()
+    return family("polynomial").density(term, points).reshape(q.shape)
 
 
 class CurveWidget(QWidget):
@@ -48,7 +59,7 @@ class CurveWidget(QWidget):
     def _y_range(self):
         if self._yrange is None:
             q = np.linspace(-1, 1, 200)
-            values = np.concatenate([self.control, curvemath.evaluate(self.control, q), [0.0]])
+            values = np.concatenate([self.control, bernstein.evaluate(self.control, q), [0.0]])
             lo, hi = float(values.min()), float(values.max())
             if hi - lo < 1e-9:
                 hi = lo + 1.0
@@ -96,7 +107,7 @@ class CurveWidget(QWidget):
         q0, q1 = self._q_range()
         for lo, hi, central in self._segments(q0, q1):
             q = np.linspace(lo, hi, 160)
-            v = curvemath.tiled(self.control, q, self.tiling)
+            v = tiled(self.control, q, self.tiling)
             path = QPainterPath(self.to_screen(q[0], v[0]))
             for qq, vv in zip(q[1:], v[1:]):
                 path.lineTo(self.to_screen(qq, vv))

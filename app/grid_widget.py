@@ -9,7 +9,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QImage, QPainter, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from . import curvemath
+from fogcore import bernstein
 
 
 def heat(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -87,7 +87,7 @@ class GridWidget(QWidget):
         r = self._rect()
         res = 96
         q = np.linspace(-1, 1, res)
-        values = curvemath.evaluate_2d(self.control, q, q)  # [i along axis 0 (x), j along axis 1 (y)]
+        values = bernstein.evaluate_tensor(self.control, np.stack(np.meshgrid(q, q, indexing="ij"), -1))  # [i along axis 0 (x), j along axis 1 (y)]
         lo = min(0.0, float(self.control.min()))
         hi = max(float(self.control.max()), lo + 1e-9)
         rgba = np.ascontiguousarray(heat(values.T[::-1], lo, hi))  # rows from top = axis 1 descending

@@ -8,10 +8,9 @@ import numpy as np
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QPushButton,
                                QSpinBox, QStackedWidget, QWidget)
 
-from fogcore import io as fogio
-from fogcore import validation
+from fogcore import bernstein, validation
+from fogcore.families.polynomial import MAX_DEGREE
 
-from . import curvemath
 from .curve_widget import CurveWidget
 from .fields import NumberField, Vec3Field, set_text
 from .grid_widget import GridWidget
@@ -25,6 +24,14 @@ def axis_name(v) -> str:
         if all(abs(p - q) < 1e-9 for p, q in zip(v, a)):
             return name
     return "direction"
+
+
+def to_nested(array) -> tuple:
+    """A numpy array as the nested tuple of floats a Polynomial stores."""
+    a = np.asarray(array, dtype=np.float64)
+    if a.ndim == 1:
+        return tuple(float(round(v, 12)) for v in a)
+    return tuple(to_nested(row) for row in a)
 
 
 def change_dimensions(control: np.ndarray, k: int) -> np.ndarray:
@@ -212,8 +219,8 @@ class PolynomialEditor(TermEditor):
         n = term.control_array.shape[a] - 1
         set_text(self.degree, f"{n} ({n + 1} values)")
         self.degree_down.setEnabled(n > 0)
-        self.degree_up.setEnabled(n < fogio.MAX_DEGREE)
-        exact = curvemath.is_exact_reduction(term.control_array, a)
+        self.degree_up.setEnabled(n < MAX_DEGREE)
+        exact = bernstein.reduction_is_exact(term.control_array, a)
         self.degree_down.setToolTip("exact: the curve is unchanged" if exact else
                                     "approximate: the nearest curve of one degree less (ends kept)")
 
@@ -223,7 +230,7 @@ class PolynomialEditor(TermEditor):
         array = np.asarray(array, dtype=np.float64)
         if not self.allow_negative.isChecked():
             array = np.maximum(array, 0.0)
-        return curvemath.to_nested(array)
+        return to_nested(array)
 
     def _on_grid_edit(self, grid, final):
         control = self.term.control_array.copy()
@@ -255,7 +262,7 @@ class PolynomialEditor(TermEditor):
         off = (list(term.offset) + [0.0] * 3)[:k]
         control = change_dimensions(term.control_array, k)
         self.commit("dims", True, f"Use {k} axes", axes=tuple(axes), half_width=tuple(hw), offset=tuple(off),
-                    control=curvemath.to_nested(control))
+                    control=to_nested(control))
 
     def _on_axis_kind(self, name):
         if name in AXES:
@@ -281,6 +288,6 @@ class PolynomialEditor(TermEditor):
     def _change_degree(self, step):
         a = self.axis_pick.currentIndex()
         control = self.term.control_array
-        new = curvemath.elevate(control, a) if step > 0 else curvemath.reduce(control, a)
+        new = bernstein.elevate(control, axis=a) if step > 0 else bernstein.reduce_degree(control, axis=a)
         # the nearest curve of one degree less can dip below 0: clamped like any edit unless negatives are allowed
         self.commit("degree", True, "Raise degree" if step > 0 else "Lower degree", control=self._control(new))

@@ -182,7 +182,7 @@ def test_polynomial_curve_drag_clamps_and_merges(qtbot, document):
 
 
 def test_polynomial_degree_up_down_keeps_the_curve(qtbot, document):
-    from app import curvemath
+    from fogcore import bernstein
 
     editor = PolynomialEditor(document)
     qtbot.addWidget(editor)
@@ -192,10 +192,36 @@ def test_polynomial_degree_up_down_keeps_the_curve(qtbot, document):
     editor.degree_up.click()
     up = document.design.terms[3]
     assert len(up.control) == 6
-    assert np.allclose(curvemath.evaluate(up.control, q), curvemath.evaluate(term.control, q))
+    assert np.allclose(bernstein.evaluate(up.control, q), bernstein.evaluate(term.control, q))
     editor.show_term(3, up)  # the inspector does this on every change
     editor.degree_down.click()
     assert np.allclose(document.design.terms[3].control, term.control)
+
+
+def test_polynomial_degree_down_gives_the_cores_values(qtbot, document):
+    """The editor lowers the degree with fogcore.bernstein (the reference), not a twin of its own:
+    [0.8, 0.1, 0, 0.4, 0.8] -> [0.8, -0.1619, 0.2381, 0.8] (an L2 fit with the ends kept)."""
+    from fogcore import bernstein
+
+    editor = PolynomialEditor(document)
+    qtbot.addWidget(editor)
+    term = document.design.terms[3]
+    assert term.control == (0.8, 0.1, 0.0, 0.4, 0.8)
+    editor.allow_negative.setChecked(True)
+    editor.show_term(3, term)
+    editor.degree_down.click()
+    down = np.array(document.design.terms[3].control)
+    assert np.allclose(down, bernstein.reduce_degree(term.control), atol=1e-12)
+    assert down[1] == pytest.approx(-0.161905, abs=1e-6)  # the editor's old twin gave -0.165714
+    editor.allow_negative.setChecked(False)  # without negatives: the same fit, clamped at 0
+    document.undo_stack.undo()
+    editor.show_term(3, document.design.terms[3])
+    editor.degree_down.click()
+    assert np.allclose(document.design.terms[3].control, np.maximum(bernstein.reduce_degree(term.control), 0.0))
+    editor.show_term(3, document.design.terms[3])
+    editor.degree_up.click()
+    assert np.allclose(document.design.terms[3].control,
+                       bernstein.elevate(np.maximum(bernstein.reduce_degree(term.control), 0.0)))
 
 
 def test_polynomial_seam_warning_and_fields(qtbot, document):
