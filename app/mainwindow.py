@@ -15,6 +15,7 @@ from PySide6.QtWidgets import (QComboBox, QDockWidget, QDoubleSpinBox, QFileDial
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
 
+from . import environment
 from .document import Document
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
@@ -30,11 +31,9 @@ MAX_RECENT = 8
 
 
 def settings() -> QSettings:
-    import os
-
-    folder = os.environ.get("FOGDESIGN_CONFIG_DIR")
-    if folder:
-        return QSettings(str(Path(folder) / "editor.ini"), QSettings.IniFormat)
+    folder = environment.config_dir()
+    if folder is not None:
+        return QSettings(str(folder / "editor.ini"), QSettings.IniFormat)
     return QSettings("fogdesign", "editor")
 
 

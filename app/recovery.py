@@ -17,13 +17,15 @@ from PySide6.QtCore import QObject, QStandardPaths, QTimer
 
 import fogcore
 
+from . import environment
+
 AUTOSAVE_MS = 3000
 
 
 def recovery_dir() -> Path:
-    env = os.environ.get("FOGDESIGN_RECOVERY_DIR")
-    if env:
-        return Path(env)
+    chosen = environment.recovery_dir()
+    if chosen is not None:
+        return chosen
     base = QStandardPaths.writableLocation(QStandardPaths.AppLocalDataLocation)
     if not base:
         base = str(Path.home() / ".local" / "share" / "fogdesign")

@@ -2,18 +2,22 @@
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
 import pytest
+from PySide6.QtGui import QSurfaceFormat
 
-_TMP = tempfile.mkdtemp(prefix="fogdesign-app-tests-")
-os.environ.setdefault("FOGDESIGN_RECOVERY_DIR", str(Path(_TMP) / "recovery"))
-os.environ.setdefault("FOGDESIGN_CONFIG_DIR", str(Path(_TMP) / "config"))
+import fogcore
+from app import environment
 
-from PySide6.QtGui import QSurfaceFormat  # noqa: E402
-
-import fogcore  # noqa: E402
+# The tests' own settings and recovery folders, whatever the developer's environment names
+# (set over any value, given back and removed when the session ends).
+_TMP = Path(tempfile.mkdtemp(prefix="fogdesign-app-tests-"))
+_FOLDERS = {environment.RECOVERY_DIR: _TMP / "recovery", environment.CONFIG_DIR: _TMP / "config"}
+_SAVED = {name: os.environ.get(name) for name in _FOLDERS}
+os.environ.update({name: str(path) for name, path in _FOLDERS.items()})
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
@@ -39,6 +43,15 @@ def pytest_configure(config):
 
     QSurfaceFormat.setDefaultFormat(default_format())
     config.addinivalue_line("markers", "needs_renderer: draws through fogcore.render on the bundled scene")
+
+
+def pytest_unconfigure(config):
+    for name, value in _SAVED.items():
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
+    shutil.rmtree(_TMP, ignore_errors=True)
 
 
 @pytest.fixture

@@ -19,7 +19,7 @@ from pathlib import Path
 APP = Path(__file__).resolve().parents[2] / "app"
 
 LAYERS = {
-    "core": {"camera", "terminfo", "term_defaults", "overlays", "preview"},
+    "core": {"camera", "environment", "terminfo", "term_defaults", "overlays", "preview"},
     "model": {"document", "recovery"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport"},

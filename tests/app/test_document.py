@@ -71,12 +71,40 @@ def test_continuous_edits_merge_into_one_step(document):
 def test_signals_and_selection(qtbot, document):
     seen = []
     document.changed.connect(seen.append)
+    document.select(2)
     with qtbot.waitSignal(document.selection_changed):
         document.add_term(Point(weight=1.0))
     assert document.selected == len(document.design.terms) - 1
     document.undo_stack.undo()
-    assert document.selected < len(document.design.terms)
+    assert document.selected == 2  # the term the user had selected, not the clamp's last one
     assert len(seen) == 2
+
+
+def test_undo_and_redo_restore_the_selection_of_each_step(document):
+    document.select(1)
+    document.remove_term(1)          # selects what took its place
+    document.select(3)
+    document.duplicate_term(3)       # selects the copy, 4
+    assert document.selected == 4
+    document.undo_stack.undo()
+    assert document.selected == 3
+    document.undo_stack.undo()
+    assert document.selected == 1 and document.design.terms[1].type == "height"
+    document.undo_stack.redo()
+    assert document.selected == 1 and document.design.terms[1].type == "cosine"
+    document.undo_stack.redo()
+    assert document.selected == 4
+
+
+def test_redo_of_a_merged_drag_gives_its_last_value(document):
+    for v in (0.1, 0.2, 0.3, 0.4):
+        document.edit_term(0, merge=(0, "weight"), weight=v)
+    document.end_merge()
+    document.undo_stack.undo()
+    assert document.design.terms[0].weight == 0.004
+    document.undo_stack.redo()
+    assert document.design.terms[0].weight == 0.4
+    assert document.undo_stack.count() == 1
 
 
 def test_no_op_edits_push_nothing(document):
