@@ -114,10 +114,10 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
 
     info = {"renderer": vp.ctx.info.get("GL_RENDERER", "?") if vp.ctx else "?", "size": (vp.width(), vp.height()),
             "reuse_scene": reuse_scene}
-    window.document.set_view(progressive=False)
+    window.view.set_progressive(False)
     settle(300)
     info["full"] = sweep()
-    window.document.set_view(progressive=True)
+    window.view.set_progressive(True)
     settle(300)
     info["preview"] = sweep()
 

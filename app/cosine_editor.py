@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QWidge
 from fogcore import Cosine, validation
 
 from .fields import NumberField, set_text
-from .inspector import TermEditor
+from .term_editor import TermEditor, number_field, tooltip
 
 
 def negativity_warning(design) -> str:
@@ -51,18 +51,18 @@ class CosineEditor(TermEditor):
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        self.wavelength = self.number("Wavelength", "wavelength", 1e-4, 1e7, log=True, slider_low=0.5,
-                                      slider_high=5000, decimals=3, suffix=" m")
-        self.phase = NumberField(-360, 360, 0, decimals=1, suffix=" deg", slider_low=-180, slider_high=180)
+        self.wavelength = self.number("wavelength")
+        phase = self.family.field("phase")  # radians in the file, degrees here
+        self.phase = number_field(phase.ui, tooltip(phase).replace("[rad]", "[deg here, rad in the file]"))
         self.phase.edited.connect(lambda v, f: self.commit("phase", f, phase=math.radians(v)))
-        self.form.addRow("Phase", self.phase)
+        self.form.addRow(phase.ui.label, self.phase)
         self.azimuth = NumberField(-180, 180, 0, decimals=1, suffix=" deg")
         self.azimuth.edited.connect(lambda v, f: self._on_angles(f))
         self.form.addRow("Azimuth", self.azimuth)
         self.elevation = NumberField(-90, 90, 0, decimals=1, suffix=" deg")
         self.elevation.edited.connect(lambda v, f: self._on_angles(f))
         self.form.addRow("Elevation", self.elevation)
-        self.direction = self.vector("Direction", "direction", normalise=True, low=-1, high=1, step=0.05)
+        self.direction = self.vector("direction")
         self.warning = QLabel()
         self.warning.setWordWrap(True)
         self.warning.setStyleSheet("color: #b00;")

@@ -58,34 +58,27 @@ class DesignCommand(QUndoCommand):
 
 
 class Document(QObject):
-    """The current design, its path and clean state, the selection and the view settings.
+    """The current design, its path and clean state, the undo stack and the selection.
+
+    (How it is looked at, the render settings, camera, time and scene, is :class:`app.view_state.ViewState`.)
 
     Signals
     -------
     changed(FogDesign)       the design changed (any edit, undo, redo, open)
+    fields_changed(frozenset) the names of the design's top-level fields that changed with it
+                             ("terms", "fog_color", ...): panels redraw only for the fields they show
     selection_changed(int)   the selected term index (-1: none)
     path_changed(str)        the file path ('' for an unsaved design)
     modified_changed(bool)   the design differs from the saved file
-    scene_changed(object)    the scene (a fogcore.scene.Scene, or None)
-    view_changed(dict)       render settings that are not part of the design
-    place_requested(int)     a panel asks the viewport to place term i by a click
     edit_finished()          a continuous edit (slider drag, gizmo drag) ended
     """
 
     changed = Signal(object)
+    fields_changed = Signal(object)
     selection_changed = Signal(int)
     path_changed = Signal(str)
     modified_changed = Signal(bool)
-    scene_changed = Signal(object)
-    view_changed = Signal(dict)
-    place_requested = Signal(int)
     edit_finished = Signal()
-
-    DEFAULT_VIEW = {
-        "method": "texture", "fog_size": (512, 512), "aa": False, "bilateral": True,
-        "view": "final", "slice_axis": "y", "slice_value": 0.0, "t": 0.0,
-        "progressive": True,  # reduced-quality frames while editing, one full frame when input stops
-    }
 
     def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
         super().__init__(parent)
@@ -97,9 +90,6 @@ class Document(QObject):
         self._merge_session = 0
         self._merge_open = False
         self._cancelling = False
-        self.scene = None
-        self.scene_path = ""
-        self.view = dict(self.DEFAULT_VIEW)
 
     def _on_clean_changed(self, clean: bool) -> None:
         try:
@@ -144,27 +134,19 @@ class Document(QObject):
             self._selected = index
             self.selection_changed.emit(index)
 
-    def set_view(self, **settings) -> None:
-        """Change render settings (method, fog size, diagnostic view...): not undoable, not saved."""
-        changed = {k: v for k, v in settings.items() if self.view.get(k) != v}
-        if changed:
-            self.view.update(changed)
-            self.view_changed.emit(dict(self.view))
-
-    def set_scene(self, scene, path: str = "") -> None:
-        self.scene = scene
-        self.scene_path = str(path) if path else ""
-        self.scene_changed.emit(scene)
-
     def _set(self, design: FogDesign, selection: int) -> None:
         """Called by commands only."""
-        self._design = design
-        self.changed.emit(design)
+        before, self._design = self._design, design
+        self._emit_changed(changed_fields(before, design))
         if selection < -1 or selection >= len(design.terms):
             selection = len(design.terms) - 1
         if selection != self._selected:
             self._selected = selection
             self.selection_changed.emit(selection)
+
+    def _emit_changed(self, fields: frozenset) -> None:
+        self.changed.emit(self._design)
+        self.fields_changed.emit(fields)
 
     # --- edits (all through the undo stack) ------------------------------------
 
@@ -260,7 +242,7 @@ class Document(QObject):
         self._design = design
         self._selected = 0 if design.terms else -1
         self._path = path
-        self.changed.emit(design)
+        self._emit_changed(frozenset(f.name for f in dataclasses.fields(design)))
         self.selection_changed.emit(self._selected)
         self.path_changed.emit(path)
         if modified:
@@ -284,6 +266,11 @@ class Document(QObject):
             selected = self._selected
             self.load_file(self._path)
             self.select(selected)
+
+
+def changed_fields(before: FogDesign, after: FogDesign) -> frozenset:
+    """The names of the top-level fields whose values differ between two designs."""
+    return frozenset(f.name for f in dataclasses.fields(after) if getattr(before, f.name) != getattr(after, f.name))
 
 
 def term_label(term: Term, index: int | None = None) -> str:

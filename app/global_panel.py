@@ -17,8 +17,15 @@ METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
 
 
 class GlobalPanel(DocumentPanel):
-    def __init__(self, document, parent=None):
+    """The design's global fields (undoable, through the document) and the view state's render settings."""
+
+    FIELDS = frozenset({"name", "fog_color", "max_distance", "sky_distance", "start_distance", "max_opacity",
+                        "wind", "inscattering"})
+    """The design fields this panel shows: it redraws only when one of them changed."""
+
+    def __init__(self, document, view, parent=None):
         super().__init__(document, parent)
+        self.view = view
         layout = self.box
 
         fog = QGroupBox("Fog")
@@ -73,33 +80,39 @@ class GlobalPanel(DocumentPanel):
         self.method = QComboBox()
         for label, key in METHODS:
             self.method.addItem(label, key)
-        self.method.currentIndexChanged.connect(lambda: document.set_view(method=self.method.currentData()))
+        self.method.currentIndexChanged.connect(lambda: view.set_render(method=self.method.currentData()))
         form.addRow("Method", self.method)
         self.fog_size = QComboBox()
         for label, key in FOG_SIZES:
             self.fog_size.addItem(label, key)
-        self.fog_size.currentIndexChanged.connect(lambda: document.set_view(fog_size=self.fog_size.currentData()))
+        self.fog_size.currentIndexChanged.connect(lambda: view.set_render(fog_size=self.fog_size.currentData()))
         form.addRow("Fog texture", self.fog_size)
         self.aa = QCheckBox("anti-aliasing")
-        self.aa.toggled.connect(lambda on: document.set_view(aa=on))
+        self.aa.toggled.connect(lambda on: view.set_render(aa=on))
         form.addRow("", self.aa)
         self.bilateral = QCheckBox("bilateral upsampling")
-        self.bilateral.toggled.connect(lambda on: document.set_view(bilateral=on))
+        self.bilateral.toggled.connect(lambda on: view.set_render(bilateral=on))
         form.addRow("", self.bilateral)
         self.progressive = QCheckBox("interactive preview")
         self.progressive.setToolTip("While a slider, a handle or the camera moves, draw quick frames (a quarter of "
                                     "the pixels and of the fog texels), then the full frame once input stops")
-        self.progressive.toggled.connect(lambda on: document.set_view(progressive=on))
+        self.progressive.toggled.connect(view.set_progressive)
         form.addRow("", self.progressive)
         layout.addWidget(render)
         layout.addStretch(1)
 
-        document.changed.connect(self._on_design_change)
-        document.view_changed.connect(self._on_view_change)
+        document.fields_changed.connect(self._on_fields_change)
+        view.settings_changed.connect(self._on_settings_change)
+        view.progressive_changed.connect(self._on_progressive_change)
         self._on_design_change(document.design)
-        self._on_view_change(document.view)
+        self._on_settings_change(view.settings)
+        self._on_progressive_change(view.progressive)
 
     # --- model -> widgets ------------------------------------------------------
+
+    def _on_fields_change(self, names) -> None:
+        if names & self.FIELDS:
+            self._on_design_change(self.document.design)
 
     def _on_design_change(self, design) -> None:
         if not self.name.hasFocus():
@@ -121,16 +134,17 @@ class GlobalPanel(DocumentPanel):
         self.ins_strength.set_value(shown.strength)
         self.ins_exponent.set_value(shown.exponent)
 
-    def _on_view_change(self, view) -> None:
-        for combo, key in ((self.method, "method"), (self.fog_size, "fog_size")):
+    def _on_settings_change(self, settings) -> None:
+        for combo, value in ((self.method, settings.method), (self.fog_size, settings.fog_size)):
             combo.blockSignals(True)
-            index = next((i for i in range(combo.count()) if combo.itemData(i) == view[key]), 0)
+            index = next((i for i in range(combo.count()) if combo.itemData(i) == value), 0)
             combo.setCurrentIndex(max(index, 0))
             combo.blockSignals(False)
-        for box, key in ((self.aa, "aa"), (self.bilateral, "bilateral"), (self.progressive, "progressive")):
-            box.blockSignals(True)
-            box.setChecked(bool(view[key]))
-            box.blockSignals(False)
+        for box, on in ((self.aa, settings.aa), (self.bilateral, settings.bilateral)):
+            _check(box, on)
+
+    def _on_progressive_change(self, on: bool) -> None:
+        _check(self.progressive, on)
 
     # --- widgets -> model (commands) -----------------------------------------------
 
@@ -158,3 +172,10 @@ class GlobalPanel(DocumentPanel):
     def _set_ins(self, what, final, **fields) -> None:
         ins = self.document.design.inscattering or Inscattering()
         self._set(what, "ins." + next(iter(fields)), final, inscattering=dataclasses.replace(ins, **fields))
+
+
+def _check(box, on) -> None:
+    """Tick a check box without its signal."""
+    box.blockSignals(True)
+    box.setChecked(bool(on))
+    box.blockSignals(False)

@@ -1,203 +1,131 @@
-"""The inspector: the selected term's fields, one small editor per term type.
+"""The inspector: the selected term's fields, one editor per term family.
 
-Every term shows name, weight (with the meteorological visibility 3.912/K beside
-it and a field that sets the weight from a visibility) and wind factor; the
-type's own editor is below.
+Every term shows name, weight (with the meteorological visibility 3.912/K beside it and a
+field that sets the weight from a visibility) and wind factor; the family's own editor is
+below. A family's editor is built from its registry record (:mod:`fogcore.families`: the
+fields' labels, limits, tooltips) with the extras of :mod:`app.family_extras` (a note, a
+check box for a nullable field, derived quantities, read-outs, the "place by clicking" button
+of a family with a handle); a family with widgets of its own is in ``CUSTOM_EDITORS``.
 """
 from __future__ import annotations
 
-import math
+from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineEdit, QPushButton, QSizePolicy,
+                               QStackedWidget, QVBoxLayout)
 
-from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineEdit, QPushButton,
-                               QStackedWidget, QVBoxLayout, QWidget)
+from fogcore.families import COMMON_FIELDS, FAMILIES
 
+from .cosine_editor import CosineEditor
 from .document import term_label
-from .fields import DocumentPanel, NumberField, Vec3Field, set_text, set_title, show_optional
+from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
+from .fields import DocumentPanel, NumberField, set_text, set_title, show_optional
+from .poly_editor import PolynomialEditor
 from .term_defaults import scene_extent
-from .terminfo import VISIBILITY, half_radius, visibility_text
+from .term_editor import TermEditor, number_field, tooltip
+from .terminfo import VISIBILITY, visibility_text
+
+CUSTOM_EDITORS = {"cosine": CosineEditor, "polynomial": PolynomialEditor}
+"""Families whose editor has widgets of its own (built with the document); the others get a FieldsEditor."""
 
 
-class TermEditor(QWidget):
-    """Base of the per-type editors: ``show_term`` fills the fields, ``commit`` pushes a command."""
+class FieldsEditor(TermEditor):
+    """A family's fields in file order (numbers, vectors, directions; a nullable number with a check
+    box), then its derived quantities and read-outs, then the place button if it has a handle.
 
-    kind = ""
+    ``toggles``: the check box of each nullable field; ``derived``: the derived quantities' fields.
+    """
 
-    def __init__(self, document, parent=None):
-        super().__init__(parent)
-        self.document = document
-        self.index = -1
-        self.form = QFormLayout(self)
-        self.form.setContentsMargins(0, 0, 0, 0)
-
-    def show_term(self, index: int, term) -> None:
-        self.index = index
-
-    def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
-        if self.index < 0:
-            return
-        self.document.edit_term(self.index, text, merge=(self.index, key), **fields)
-        if final:
-            self.document.end_merge()
-
-    def number(self, label, key, low, high, **kw) -> NumberField:
-        field = NumberField(low, high, **kw)
-        field.edited.connect(lambda v, f: self.commit(key, f, **{key: v}))
-        self.form.addRow(label, field)
-        return field
-
-    def vector(self, label, key, normalise=False, **kw) -> Vec3Field:
-        field = Vec3Field(**kw)
-
-        def edited(v, f):
-            if normalise:
-                n = math.sqrt(sum(x * x for x in v))
-                if n == 0:
-                    field.set_value(getattr(self.document.design.terms[self.index], key))
-                    return
-                v = tuple(x / n for x in v)
-            self.commit(key, f, **{key: v})
-        field.edited.connect(edited)
-        self.form.addRow(label, field)
-        return field
-
-
-class ConstantEditor(TermEditor):
-    kind = "constant"
-
-    def __init__(self, document, parent=None):
-        super().__init__(document, parent)
-        self.form.addRow(QLabel("The same extinction everywhere: the weight is K in 1/m."))
-
-
-class HeightEditor(TermEditor):
-    kind = "height"
-
-    def __init__(self, document, parent=None):
-        super().__init__(document, parent)
-        self.base = self.number("Base height (y0)", "base", -1e6, 1e6, slider_low=-100, slider_high=100,
-                                decimals=2, suffix=" m")
-        self.falloff = self.number("Falloff", "falloff", 0, 1e4, slider_high=1.0, decimals=5, suffix=" /m")
-        self.scale = QLabel()
-        self.form.addRow("Scale height", self.scale)
-
-    def show_term(self, index, term):
-        super().show_term(index, term)
-        self.base.set_value(term.base)
-        self.falloff.set_value(term.falloff)
-        set_text(self.scale, "infinite (constant)" if term.falloff == 0 else
-                 f"{1 / term.falloff:,.2f} m (density /e per this height)")
-
-
-class GaussianEditor(TermEditor):
-    kind = "gaussian"
-
-    def __init__(self, document, parent=None):
-        super().__init__(document, parent)
-        self.center = self.vector("Centre", "center")
-        self.sigma = self.number("Sigma", "sigma", 1e-4, 1e6, log=True, slider_low=0.1, slider_high=1000,
-                                 decimals=3, suffix=" m")
-        self.half = QLabel()
-        self.form.addRow("Half density at", self.half)
-        self.place = QPushButton("Place by clicking in the viewport")
-        self.place.clicked.connect(lambda: self.document.place_requested.emit(self.index))
-        self.form.addRow("", self.place)
-
-    def show_term(self, index, term):
-        super().show_term(index, term)
-        self.center.set_value(term.center)
-        self.sigma.set_value(term.sigma)
-        set_text(self.half, f"r = {term.sigma * math.sqrt(2 * math.log(2)):,.3f} m")
-
-
-class PotentialEditor(TermEditor):
-    """Point, line and sphere: rho = w / (c + d r^2); c and d also as the radius where density halves."""
-
-    def __init__(self, document, kind, parent=None):
+    def __init__(self, document, view, kind, parent=None):
         super().__init__(document, parent)
         self.kind = kind
-        self._last_length = None
-        if kind == "line":
-            self.position = self.vector("Point", "point")
-            self.direction = self.vector("Direction", "direction", normalise=True, low=-1, high=1, step=0.05)
-            self.finite = QCheckBox("segment of finite length")
-            self.finite.toggled.connect(self._on_finite)
-            self.form.addRow("", self.finite)
-            self.length = self.number("Length", "length", 1e-4, 1e7, log=True, slider_low=0.1, slider_high=1e4,
-                                      decimals=3, suffix=" m")
-        else:
-            self.position = self.vector("Centre", "center")
-        if kind == "sphere":
-            self.radius = self.number("Core radius", "radius", 1e-4, 1e7, log=True, slider_low=0.1,
-                                      slider_high=1000, decimals=3, suffix=" m")
-        self.c = self.number("c", "c", 1e-9, 1e9, log=True, slider_low=1e-3, slider_high=1e3, decimals=6)
-        self.d = self.number("d", "d", 0, 1e9, slider=False, decimals=8)
-        self.r_half = NumberField(1e-4, 1e7, 1, log=True, slider_low=0.1, slider_high=1000, decimals=3, suffix=" m")
-        self.r_half.edited.connect(self._on_r_half)
-        self.form.addRow("Half-density radius", self.r_half)
-        self.peak = QLabel()
-        self.form.addRow("Peak", self.peak)
-        self.place = QPushButton("Place by clicking in the viewport")
-        self.place.setToolTip("Then click a surface in the viewport; drag the handle there to move it")
-        self.place.clicked.connect(lambda: self.document.place_requested.emit(self.index))
-        self.form.addRow("", self.place)
+        self.view = view
+        self.toggles = {}
+        self.derived = []
+        self._readouts = []
+        self._last = {}   # a nullable field's value before it was turned off
+        if kind in NOTES:
+            self.form.addRow(QLabel(NOTES[kind]))
+        for spec in self.family.fields:
+            toggle = TOGGLES.get((kind, spec.name))
+            if toggle is not None:
+                box = QCheckBox(toggle.text)
+                box.toggled.connect(lambda on, s=spec, t=toggle: self._on_toggle(s.name, t, on))
+                self.form.addRow("", box)
+                self.toggles[spec.name] = box
+            if spec.kind == "number":
+                self.number(spec.name)
+            elif spec.kind in ("vec3", "direction"):
+                self.vector(spec.name)
+        for derived in DERIVED.get(kind, ()):
+            field = number_field(derived.ui)
+            field.edited.connect(lambda v, f, d=derived: self._on_derived(d, v, f))
+            self.form.addRow(derived.ui.label, field)
+            self.derived.append((derived, field))
+        for label, text in READOUTS.get(kind, ()):
+            shown = QLabel()
+            self.form.addRow(label, shown)
+            self._readouts.append((shown, text))
+        self.place = None
+        if self.family.handle is not None:
+            self.place = QPushButton("Place by clicking in the viewport")
+            self.place.setToolTip("Then click a surface in the viewport; drag the handle there to move it")
+            self.place.clicked.connect(lambda: self.view.request_place(self.index))
+            self.form.addRow("", self.place)
 
     def show_term(self, index, term):
         if index != self.index:
-            self._last_length = None
+            self._last = {}
         super().show_term(index, term)
-        if self.kind == "line":
-            if term.length is not None:
-                self._last_length = term.length
-            self.position.set_value(term.point)
-            self.direction.set_value(term.direction)
-            show_optional(self.length, term.length, self.finite)
-        else:
-            self.position.set_value(term.center)
-        if self.kind == "sphere":
-            self.radius.set_value(term.radius)
-        self.c.set_value(term.c)
-        self.d.set_value(term.d)
-        show_optional(self.r_half, half_radius(term))
-        set_text(self.peak, f"K = {term.weight / term.c:.4g} /m at the centre ({visibility_text(term.weight / term.c)})")
+        for name, field in self.fields.items():
+            value = getattr(term, name)
+            if name in self.toggles:
+                if value is not None:
+                    self._last[name] = value
+                show_optional(field, value, self.toggles[name])
+            else:
+                field.set_value(value)
+        for derived, field in self.derived:
+            show_optional(field, derived.get(term))
+        for shown, text in self._readouts:
+            set_text(shown, text(term))
 
-    def _on_finite(self, on):
-        length = None
-        if on:  # the length this line had before it was made infinite, else a fifth of the scene
-            length = self._last_length or round(scene_extent(self.document)[1] / 5, 3)
-        self.commit("length", True, "Segment " + ("on" if on else "off"), length=length)
+    def _on_toggle(self, name, toggle, on):
+        value = None
+        if on:  # the value it had before it was turned off, else one for the scene's size
+            value = self._last.get(name) or toggle.default(scene_extent(self.view.scene)[1])
+        self.commit(name, True, f"{toggle.undo} " + ("on" if on else "off"), **{name: value})
 
-    def _on_r_half(self, r, final):
-        term = self.document.design.terms[self.index]
-        core = term.radius ** 2 if self.kind == "sphere" else 0.0
-        if r * r <= core:
-            return
-        self.commit("d", final, "Change half-density radius", d=term.c / (r * r - core))
+    def _on_derived(self, derived, value, final):
+        fields = derived.fields(self.document.design.terms[self.index], value)
+        if fields is not None:
+            self.commit(next(iter(fields)), final, derived.undo, **fields)
 
 
 class CommonEditor(QGroupBox):
-    """Name, weight (with visibility) and wind factor, for every term."""
+    """Name, weight (with visibility) and wind factor, for every term (the registry's common fields)."""
 
     def __init__(self, document, parent=None):
         super().__init__("Term", parent)
         self.document = document
         self.index = -1
+        common = {f.name: f for f in COMMON_FIELDS}
         form = QFormLayout(self)
         self.name = QLineEdit()
         self.name.setPlaceholderText("(unnamed)")
+        self.name.setToolTip(tooltip(common["name"]))
         self.name.editingFinished.connect(self._on_name)
         form.addRow("Name", self.name)
-        self.weight = NumberField(-1e4, 1e4, 0, decimals=6, slider_low=0, slider_high=0.1)
+        self.weight = number_field(common["weight"].ui, tooltip(common["weight"]))
         self.weight.edited.connect(lambda v, f: self._commit("weight", f, weight=v))
-        form.addRow("Weight", self.weight)
+        form.addRow(common["weight"].ui.label, self.weight)
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
         self.visibility = NumberField(0.01, 1e8, 1000, slider=False, decimals=1, suffix=" m")
         self.visibility.setToolTip("Set the weight from a visibility: weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)
         form.addRow("Set from visibility", self.visibility)
-        self.wind = NumberField(0, 100, 1, decimals=3, slider_high=2)
+        self.wind = number_field(common["wind"].ui, tooltip(common["wind"]))
         self.wind.edited.connect(lambda v, f: self._commit("wind", f, wind=v))
-        form.addRow("Wind factor", self.wind)
+        form.addRow(common["wind"].ui.label, self.wind)
 
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
@@ -232,11 +160,10 @@ class CommonEditor(QGroupBox):
 
 
 class InspectorPanel(DocumentPanel):
-    def __init__(self, document, parent=None):
-        super().__init__(document, parent)
-        from .cosine_editor import CosineEditor
-        from .poly_editor import PolynomialEditor
+    """It redraws when the selection or the design's terms change (not for global fields)."""
 
+    def __init__(self, document, view, parent=None):
+        super().__init__(document, parent)
         layout = self.box
         self.empty = QLabel("No term selected. Add one with the Add button of the term list.")
         self.empty.setWordWrap(True)
@@ -245,10 +172,10 @@ class InspectorPanel(DocumentPanel):
         layout.addWidget(self.common)
         self.stack = QStackedWidget()
         self.editors = {}
-        for editor in (ConstantEditor(document), CosineEditor(document), PolynomialEditor(document),
-                       PotentialEditor(document, "point"), PotentialEditor(document, "line"),
-                       PotentialEditor(document, "sphere"), HeightEditor(document), GaussianEditor(document)):
-            self.editors[editor.kind] = editor
+        for kind in FAMILIES:
+            custom = CUSTOM_EDITORS.get(kind)
+            editor = custom(document) if custom is not None else FieldsEditor(document, view, kind)
+            self.editors[kind] = editor
             self.stack.addWidget(editor)
         self.details = QGroupBox("Shape")
         box = QVBoxLayout(self.details)
@@ -256,7 +183,7 @@ class InspectorPanel(DocumentPanel):
         layout.addWidget(self.details)
         layout.addStretch(1)
         self._shown = None
-        document.changed.connect(lambda _d: self.refresh())
+        document.fields_changed.connect(lambda names: "terms" in names and self.refresh())
         document.selection_changed.connect(lambda _i: self.refresh())
         self.refresh()
 
@@ -275,8 +202,6 @@ class InspectorPanel(DocumentPanel):
         self.common.show_term(index, term, reset_range=key != self._shown)
         editor = self.editors[term.type]
         if self.stack.currentWidget() is not editor or key != self._shown:
-            from PySide6.QtWidgets import QSizePolicy
-
             for page in self.editors.values():  # size the stack to the shown editor only
                 policy = QSizePolicy.Preferred if page is editor else QSizePolicy.Ignored
                 page.setSizePolicy(policy, policy)

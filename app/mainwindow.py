@@ -21,6 +21,7 @@ from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .recovery import Autosaver, read_session
 from .term_list import TermListPanel
+from .view_state import ViewState
 from .viewport import Viewport
 
 DESIGN_FILTER = "Fog designs (*.json *.fog.json);;All files (*)"
@@ -53,23 +54,24 @@ class MainWindow(QMainWindow):
     def __init__(self, document: Document | None = None, parent=None):
         super().__init__(parent)
         self.document = document or Document(starter_design())
+        self.view = ViewState(self)  # render settings, camera, time and scene: not part of the document
         self.setAcceptDrops(True)
         self._fit_to_screen()
-        self.viewport = Viewport(self.document)
+        self.viewport = Viewport(self.document, self.view)
         self.setCentralWidget(self.viewport)
-        self.term_list = TermListPanel(self.document)
-        self.global_panel = GlobalPanel(self.document)
-        self.inspector = InspectorPanel(self.document)
+        self.term_list = TermListPanel(self.document, self.view)
+        self.global_panel = GlobalPanel(self.document, self.view)
+        self.inspector = InspectorPanel(self.document, self.view)
         terms = self._dock("Terms", self.term_list, Qt.LeftDockWidgetArea)
         fog = self._dock("Fog settings", _scroll(self.global_panel), Qt.LeftDockWidgetArea)
         self.resizeDocks([terms, fog], [230, 700], Qt.Vertical)
         self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
-        self.autosaver = Autosaver(self.document, self)
+        self.autosaver = Autosaver(self.document, self.view, self)
         self._build_actions()
         self._build_toolbar()
         self.document.path_changed.connect(lambda _p: self._update_title())
         self.document.modified_changed.connect(lambda _m: self._update_title())
-        self.document.scene_changed.connect(lambda _s: self._update_cameras())
+        self.view.scene_changed.connect(lambda _s: self._update_cameras())
         self.viewport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
         self._update_title()
         self._update_cameras()
@@ -151,11 +153,11 @@ class MainWindow(QMainWindow):
         view.addSeparator()
         self.view_actions = {}
         for i, (label, key) in enumerate(VIEWS):
-            a = self._action(view, label, lambda _=False, k=key: self.document.set_view(view=k), f"Ctrl+{i + 1}")
+            a = self._action(view, label, lambda _=False, k=key: self.view.set_render(view=k), f"Ctrl+{i + 1}")
             a.setCheckable(True)
             self.view_actions[key] = a
-        self.document.view_changed.connect(self._on_view_change)
-        self._on_view_change(self.document.view)
+        self.view.settings_changed.connect(self._on_view_change)
+        self._on_view_change(self.view.settings)
 
     def _build_toolbar(self):
         bar = QToolBar("Viewport")
@@ -165,17 +167,17 @@ class MainWindow(QMainWindow):
         self.view_combo = QComboBox()
         for label, key in VIEWS:
             self.view_combo.addItem(label, key)
-        self.view_combo.currentIndexChanged.connect(lambda: self.document.set_view(view=self.view_combo.currentData()))
+        self.view_combo.currentIndexChanged.connect(lambda: self.view.set_render(view=self.view_combo.currentData()))
         bar.addWidget(self.view_combo)
         self.slice_axis = QComboBox()
         self.slice_axis.addItems(["x", "y", "z"])
-        self.slice_axis.currentTextChanged.connect(lambda a: self.document.set_view(slice_axis=a))
+        self.slice_axis.currentTextChanged.connect(lambda a: self.view.set_render(slice_axis=a))
         bar.addWidget(QLabel(" slice "))
         bar.addWidget(self.slice_axis)
         self.slice_value = QDoubleSpinBox()
         self.slice_value.setRange(-1e6, 1e6)
         self.slice_value.setSuffix(" m")
-        self.slice_value.valueChanged.connect(lambda v: self.document.set_view(slice_value=v))
+        self.slice_value.valueChanged.connect(lambda v: self.view.set_render(slice_value=v))
         bar.addWidget(self.slice_value)
         bar.addSeparator()
         bar.addWidget(QLabel(" Camera "))
@@ -196,21 +198,21 @@ class MainWindow(QMainWindow):
         frame = QAction("Frame", self)
         frame.triggered.connect(self.viewport.frame_all)
         bar.addAction(frame)
-        self._on_view_change(self.document.view)
+        self._on_view_change(self.view.settings)
 
-    def _on_view_change(self, view):
+    def _on_view_change(self, settings):
         for key, action in getattr(self, "view_actions", {}).items():
-            action.setChecked(key == view["view"])
+            action.setChecked(key == settings.view)
         if hasattr(self, "view_combo"):
             self.view_combo.blockSignals(True)
-            self.view_combo.setCurrentIndex(max(self.view_combo.findData(view["view"]), 0))
+            self.view_combo.setCurrentIndex(max(self.view_combo.findData(settings.view), 0))
             self.view_combo.blockSignals(False)
-            slicing = view["view"] == "density_slice"
+            slicing = settings.view == "density_slice"
             self.slice_axis.setEnabled(slicing)
             self.slice_value.setEnabled(slicing)
 
     def _update_cameras(self):
-        scene = self.document.scene
+        scene = self.view.scene
         cameras = dict(getattr(scene, "cameras", {}) or {}) if scene is not None else {}
         self.cameras_menu.clear()
         self.camera_combo.clear()
@@ -222,7 +224,7 @@ class MainWindow(QMainWindow):
         self.camera_combo.setEnabled(bool(cameras))
 
     def _on_camera_pick(self, index):
-        scene = self.document.scene
+        scene = self.view.scene
         cam = getattr(scene, "cameras", {}).get(self.camera_combo.itemData(index))
         if cam is not None:
             self.viewport.go_to_camera(cam)
@@ -293,7 +295,7 @@ class MainWindow(QMainWindow):
                 message = f"{path}: {message}"
             self.show_error("Cannot open the scene", message)
             return False
-        self.document.set_scene(scene, str(Path(path).resolve()))
+        self.view.set_scene(scene, str(Path(path).resolve()))
         self.statusBar().showMessage(f"Scene {path}", 5000)
         return True
 
@@ -372,7 +374,7 @@ class MainWindow(QMainWindow):
             original = ""
         self.document.reset(base, original)
         self.document.apply(design, "Recover unsaved changes")
-        if scene and self.document.scene is None and Path(scene).exists():
+        if scene and self.view.scene is None and Path(scene).exists():
             self.open_scene(scene)
         return True
 

@@ -1,57 +1,21 @@
-"""Gizmos for the potentials (point, line, sphere, gaussian), drawn with moderngl lines
-and points after the fog, on the same framebuffer, depth-tested against the scene
-(occluded parts dimmed); the axis guides of a constrained drag; handle positions."""
+"""Gizmos for the terms with a handle (``Family.handle``: point, line, sphere, gaussian), drawn with
+moderngl lines and points after the fog, on the same framebuffer, depth-tested against the scene
+(occluded parts dimmed, app/shaders/gizmo.*); the axis guides of a constrained drag.
+
+A term whose family has a ``direction`` field is drawn as its line (a segment when it has a
+length); the others as rings around the handle at the radii of :func:`app.family_extras.gizmo_radii`."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from .terminfo import half_radius
+from fogcore.families import family
 
-VERTEX = """
-#version 330
-uniform mat4 mvp;
-uniform float point_size;
-in vec3 in_pos;
-in vec4 in_color;
-out vec4 v_color;
-void main() {
-    gl_Position = mvp * vec4(in_pos, 1.0);
-    gl_PointSize = point_size;
-    v_color = in_color;
-}
-"""
-FRAGMENT = """
-#version 330
-uniform sampler2D u_scene_depth;  // the scene's window depth (any size: sampled by the pixel's place)
-uniform vec2 u_target_size;       // the framebuffer the gizmos are drawn into, in pixels
-uniform vec2 u_near_far;
-uniform float u_hidden_alpha;     // alpha factor where the scene is in front of the gizmo
-uniform bool u_round;             // points: round handles with a dark rim
-in vec4 v_color;
-out vec4 f_color;
+from .family_extras import gizmo_radii
+from .gl_programs import program
+from .terminfo import half_radius, handle_position
 
-float linear_depth(float d) {
-    float n = u_near_far.x, f = u_near_far.y;
-    return 2.0 * n * f / (f + n - (2.0 * d - 1.0) * (f - n));
-}
-
-void main() {
-    vec4 c = v_color;
-    if (u_round) {
-        float r = length(gl_PointCoord - vec2(0.5)) * 2.0;
-        if (r > 1.0) discard;
-        if (r > 0.72) c.rgb *= 0.25;
-    }
-    float scene = texture(u_scene_depth, gl_FragCoord.xy / u_target_size).r;
-    if (scene < 1.0) {
-        float zs = linear_depth(scene), zg = linear_depth(gl_FragCoord.z);
-        if (zg > zs * 1.004 + 0.03) c.a *= u_hidden_alpha;
-    }
-    f_color = c;
-}
-"""
 
 NORMAL = (0.35, 0.85, 1.0, 0.85)
 SELECTED = (1.0, 0.8, 0.1, 1.0)
@@ -61,19 +25,6 @@ AXIS_COLORS = ((1.0, 0.3, 0.3, 0.95), (0.4, 1.0, 0.4, 0.95), (0.35, 0.55, 1.0, 0
 HIDDEN_ALPHA = 0.3
 """Occluded gizmo parts are drawn with this fraction of their alpha (dimmed, not hidden)."""
 AXIS_NAMES = "xyz"
-
-
-def handle_position(term):
-    """The world point a term is dragged by (None for terms without one)."""
-    if term.type in ("point", "sphere", "gaussian"):
-        return np.asarray(term.center, float)
-    if term.type == "line":
-        return np.asarray(term.point, float)
-    return None
-
-
-def handle_field(term) -> str:
-    return "point" if term.type == "line" else "center"
 
 
 def _circle(center, radius, axis, n=48):
@@ -86,43 +37,36 @@ def _circle(center, radius, axis, n=48):
 
 
 def term_lines(term, far: float = 1000.0) -> np.ndarray:
-    """Line-segment vertex pairs (2N, 3) outlining a term."""
-    segs = []
-    if term.type in ("point", "sphere", "gaussian"):
-        c = term.center
-        radii = []
-        if term.type == "gaussian":
-            radii.append(term.sigma)
-        elif term.type == "sphere":
-            radii.append(term.radius)
-        r = half_radius(term) if term.type != "gaussian" else None
-        if r is not None:
-            radii.append(r)
-        if not radii:
-            radii.append(1.0)
-        for radius in radii:
-            for axis in range(3):
-                segs.append(_circle(c, radius, axis))
-    elif term.type == "line":
-        p = np.asarray(term.point, float)
-        d = np.asarray(term.direction, float)
-        if term.length is not None:
-            a, b = p, p + term.length * d
-        else:
-            a, b = p - far * d, p + far * d
-        segs.append(np.array([a, b]))
-        r = half_radius(term)
-        if r is not None:
-            # rings at the handle (and the far end of a segment) around the line
-            helper = np.array([0, 1.0, 0]) if abs(d[1]) < 0.9 else np.array([1.0, 0, 0])
-            u = np.cross(d, helper)
-            u /= np.linalg.norm(u)
-            v = np.cross(d, u)
-            t = np.linspace(0, 2 * math.pi, 33)
-            for centre in ([a, b] if term.length is not None else [p]):
-                ring = centre + r * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
-                segs.append(np.stack([ring[:-1], ring[1:]], axis=1).reshape(-1, 3))
-    return np.concatenate(segs) if segs else np.zeros((0, 3))
+    """Line-segment vertex pairs (2N, 3) outlining a term (none for a term without a handle)."""
+    record = family(term.type)
+    if record.handle is None:
+        return np.zeros((0, 3))
+    names = {f.name for f in record.fields}
+    if "direction" in names:
+        return _line_lines(term, np.asarray(getattr(term, record.handle), float), far)
+    segs = [_circle(getattr(term, record.handle), radius, axis)
+            for radius in (gizmo_radii(term) or [1.0]) for axis in range(3)]
+    return np.concatenate(segs)
+
+
+def _line_lines(term, p, far: float) -> np.ndarray:
+    """The line (or segment) from ``p`` along the term's direction, and rings of its half radius."""
+    d = np.asarray(term.direction, float)
+    length = getattr(term, "length", None)
+    a, b = (p, p + length * d) if length is not None else (p - far * d, p + far * d)
+    segs = [np.array([a, b])]
+    r = half_radius(term)
+    if r is not None:
+        # rings at the handle (and the far end of a segment) around the line
+        helper = np.array([0, 1.0, 0]) if abs(d[1]) < 0.9 else np.array([1.0, 0, 0])
+        u = np.cross(d, helper)
+        u /= np.linalg.norm(u)
+        v = np.cross(d, u)
+        t = np.linspace(0, 2 * math.pi, 33)
+        for centre in ([a, b] if length is not None else [p]):
+            ring = centre + r * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
+            segs.append(np.stack([ring[:-1], ring[1:]], axis=1).reshape(-1, 3))
+    return np.concatenate(segs)
 
 
 def ground_grid(center, size: float, lines: int = 21) -> np.ndarray:
@@ -191,7 +135,7 @@ class OverlayRenderer:
 
         self.ctx = ctx
         self.moderngl = moderngl
-        self.program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
+        self.program = program(ctx, "gizmo")
         self._no_depth = ctx.texture((1, 1), 1, np.ones(1, "f4").tobytes(), dtype="f4")
         self._no_depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self._depth = None

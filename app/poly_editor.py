@@ -12,9 +12,9 @@ from fogcore import bernstein, validation
 from fogcore.families.polynomial import MAX_DEGREE
 
 from .curve_widget import CurveWidget
-from .fields import NumberField, Vec3Field, set_text
+from .fields import Vec3Field, set_text
 from .grid_widget import GridWidget
-from .inspector import TermEditor
+from .term_editor import TermEditor, number_field, tooltip
 
 AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
@@ -120,13 +120,8 @@ class PolynomialEditor(TermEditor):
         self.axis_dir = Vec3Field(-1, 1, step=0.05)
         self.axis_dir.edited.connect(lambda v, f: self._set_axis(v))
         self.form.addRow("Direction", self.axis_dir)
-        self.half_width = NumberField(1e-4, 1e7, 1, log=True, slider_low=0.1, slider_high=2000, decimals=3,
-                                      suffix=" m")
-        self.half_width.edited.connect(lambda v, f: self._set_per_axis("half_width", v, f))
-        self.form.addRow("Half width C", self.half_width)
-        self.offset = NumberField(-1e7, 1e7, 0, slider_low=-500, slider_high=500, decimals=3, suffix=" m")
-        self.offset.edited.connect(lambda v, f: self._set_per_axis("offset", v, f))
-        self.form.addRow("Offset", self.offset)
+        self.half_width = self._per_axis("half_width")
+        self.offset = self._per_axis("offset")
         row = QWidget()
         h = QHBoxLayout(row)
         h.setContentsMargins(0, 0, 0, 0)
@@ -140,6 +135,15 @@ class PolynomialEditor(TermEditor):
         h.addWidget(self.degree_up)
         self.form.addRow("Degree", row)
         self.term = None
+
+    def _per_axis(self, name):
+        """A row for per-axis field ``name``: the value of the axis being edited."""
+        spec = self.family.field(name)
+        field = number_field(spec.ui, tooltip(spec))
+        field.edited.connect(lambda v, f: self._set_per_axis(name, v, f))
+        self.form.addRow(spec.ui.label, field)
+        self.fields[name] = field
+        return field
 
     # --- model -> widgets ------------------------------------------------------
 

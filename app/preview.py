@@ -7,13 +7,15 @@ up to the widget; coarser (down to a quarter each side) while previews take long
 than their budget, as on a loaded machine. When input stops (:data:`IDLE_MS` without a change, or at once
 when a drag is released) one *full* frame is rendered, the same call with the same
 settings as without previews, straight into the widget's framebuffer.
-No Qt here: this is moderngl and arithmetic, usable with any current context.
+No Qt here: this is moderngl and arithmetic, usable with any current context; the blit's GLSL is app/shaders/blit.*.
 """
 from __future__ import annotations
 
 import dataclasses
 
 import numpy as np
+
+from .gl_programs import program
 
 IDLE_MS = 200
 """Input idle this long: render the full-quality frame."""
@@ -59,24 +61,6 @@ def preview_settings(settings, scale: int = PREVIEW_SCALE):
     return dataclasses.replace(settings, fog_size=(max(1, w // scale), max(1, h // scale)))
 
 
-BLIT_VERTEX = """
-#version 330
-out vec2 v_uv;
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    v_uv = p;
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
-BLIT_FRAGMENT = """
-#version 330
-uniform sampler2D u_image;
-in vec2 v_uv;
-out vec4 f_color;
-void main() { f_color = vec4(texture(u_image, v_uv).rgb, 1.0); }
-"""
-
-
 class PreviewBuffer:
     """An offscreen colour target for preview frames and the bilinear blit that scales it up."""
 
@@ -85,7 +69,7 @@ class PreviewBuffer:
 
         self.ctx = ctx
         self.moderngl = moderngl
-        self.program = ctx.program(vertex_shader=BLIT_VERTEX, fragment_shader=BLIT_FRAGMENT)
+        self.program = program(ctx, "blit")
         self.vao = ctx.vertex_array(self.program, [])
         self.size = None
         self.texture = self.framebuffer = None

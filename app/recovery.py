@@ -68,9 +68,12 @@ def read_session(path: Path):
 
 
 class Autosaver(QObject):
-    def __init__(self, document, parent=None, interval_ms: int = AUTOSAVE_MS):
+    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file."""
+
+    def __init__(self, document, view, parent=None, interval_ms: int = AUTOSAVE_MS):
         super().__init__(parent)
         self.document = document
+        self.view = view
         self.path = recovery_dir() / f"session-{os.getpid()}.json"
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
@@ -94,7 +97,7 @@ class Autosaver(QObject):
     def write(self) -> None:
         if not self.document.is_modified():
             return
-        data = {"path": self.document.path, "scene": self.document.scene_path, "time": time.time(),
+        data = {"path": self.document.path, "scene": self.view.scene_path, "time": time.time(),
                 "design": fogcore.to_dict(self.document.design)}
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)

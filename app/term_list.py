@@ -5,27 +5,20 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QHBoxLayout, QListWidget, QListWidgetItem, QMenu, QToolButton
 
-from fogcore import TERM_TYPES
+from fogcore.families import FAMILIES
 
 from .document import term_label
+from .family_extras import add_help
 from .fields import DocumentPanel
 from .term_defaults import new_term
 
-TYPE_HELP = {
-    "constant": "the same density everywhere",
-    "cosine": "waves along a direction",
-    "polynomial": "a drawn profile (Bernstein curve), tiled",
-    "point": "a blob around a point",
-    "line": "a sheet around a line or segment",
-    "sphere": "a ball with a flat core",
-    "height": "exponential height fog",
-    "gaussian": "a soft radial blob",
-}
-
 
 class TermListPanel(DocumentPanel):
-    def __init__(self, document, parent=None):
+    """The design's terms (it redraws when the design's ``terms`` change); new terms fit the view's scene."""
+
+    def __init__(self, document, view, parent=None):
         super().__init__(document, parent)
+        self.view = view
         layout = self.box
         self.list = QListWidget()
         self.list.setEditTriggers(QListWidget.DoubleClicked | QListWidget.EditKeyPressed)
@@ -40,8 +33,8 @@ class TermListPanel(DocumentPanel):
         self.add_button.setPopupMode(QToolButton.InstantPopup)
         menu = QMenu(self.add_button)
         self.add_actions = {}
-        for kind in TERM_TYPES:
-            action = QAction(f"{kind} - {TYPE_HELP.get(kind, '')}", menu)
+        for kind in FAMILIES:
+            action = QAction(f"{kind} - {add_help(kind)}", menu)
             action.triggered.connect(lambda _=False, k=kind: self.add(k))
             menu.addAction(action)
             self.add_actions[kind] = action
@@ -56,7 +49,7 @@ class TermListPanel(DocumentPanel):
         buttons.addStretch(1)
         layout.addLayout(buttons)
 
-        document.changed.connect(self._on_design_change)
+        document.fields_changed.connect(self._on_fields_change)
         document.selection_changed.connect(self._on_selection_change)
         self._on_design_change(document.design)
 
@@ -68,6 +61,10 @@ class TermListPanel(DocumentPanel):
         return b
 
     # --- model -> widgets ------------------------------------------------------
+
+    def _on_fields_change(self, names) -> None:
+        if "terms" in names:
+            self._on_design_change(self.document.design)
 
     def _on_design_change(self, design) -> None:
         self.list.blockSignals(True)
@@ -82,7 +79,7 @@ class TermListPanel(DocumentPanel):
             label = term_label(term, i)
             if item.text() != label:
                 item.setText(label)
-            item.setToolTip(f"{term.type}: {TYPE_HELP.get(term.type, '')}; double-click to rename, "
+            item.setToolTip(f"{term.type}: {add_help(term.type)}; double-click to rename, "
                             "tick to enable")
             item.setCheckState(Qt.Checked if term.enabled else Qt.Unchecked)
             item.setForeground(Qt.black if term.enabled else Qt.gray)
@@ -121,7 +118,7 @@ class TermListPanel(DocumentPanel):
 
     def add(self, kind: str) -> None:
         index = self.document.selected + 1 if self.document.selected >= 0 else None
-        self.document.add_term(new_term(kind, self.document), index)
+        self.document.add_term(new_term(kind, self.view.scene), index)
 
     def _remove(self) -> None:
         if self.document.selected >= 0:

@@ -1,21 +1,29 @@
-"""The live viewport: a QOpenGLWidget driving fogcore.render through moderngl on Qt's context.
+"""The live viewport: a QOpenGLWidget hosting the editor's GL frame on Qt's context.
 
-Until :mod:`fogcore.render` is importable it shows a ground grid, the potentials'
-gizmos and a "renderer not available" notice (with the import error) instead.
-Controls are in app/CONTROLS.md: left drag orbits (in fly mode: looks), middle or
-shift+left pans, wheel zooms; left-drag a gizmo's handle moves it on a
-camera-facing plane (X/Y/Z while dragging: along that axis, Shift+X/Y/Z: in the
-plane across it, Ctrl: along the main axis of the move, Esc: cancel). F frames the
-scene, Tab toggles fly mode, WASD/QE fly, 1-9 go to the scene's cameras.
+What is where:
 
-Frames: every repaint request goes through :meth:`Viewport.request_frame`: it sets
-the readout there and then (a label changed inside paintGL would make Qt compose the
-whole window a second time) and calls ``update()``, which Qt coalesces into one
-frame per event-loop turn, together with the panels' repaints. While a continuous
-edit (:attr:`Document.merging`) or a camera move is in progress, and the
-"interactive preview" view setting is on, frames are previews (:mod:`app.preview`);
-when input stops, one full-quality frame follows, rendered exactly as without
-previews. paintGL records its phases in :attr:`Viewport.timings` (ms).
+* this widget: the GL host (context, framebuffer, release of every GL object when Qt's context
+  goes away: ``QOpenGLContext.aboutToBeDestroyed``), the readout and notice labels, and the
+  input: camera moves, handle drags, placing a term by a click;
+* :mod:`app.frame_painter` (no Qt): one frame on the context (fog, preview path, gizmos);
+* :mod:`app.preview_scheduler`: previews while input is live, the full frame when it stops;
+* :mod:`app.picking` and :mod:`app.handle_drag` (no Qt): rays, the handle under the cursor, the
+  drag maths; :mod:`app.camera` (no Qt): the camera.
+
+It draws the document's design as the view state (:mod:`app.view_state`) says: render settings,
+time, scene and camera. Controls are in app/CONTROLS.md: left drag orbits (in fly mode: looks),
+middle or shift+left pans, wheel zooms; left-drag a gizmo's handle moves it on a camera-facing
+plane (X/Y/Z while dragging: along that axis, Shift+X/Y/Z: in the plane across it, Ctrl: along
+the main axis of the move, Esc: cancel). F frames the scene, Tab toggles fly mode, WASD/QE fly,
+1-9 go to the scene's cameras.
+
+Frames: every repaint request goes through :meth:`Viewport.request_frame`: it sets the readout
+there and then (a label changed inside paintGL would make Qt compose the whole window a second
+time) and calls ``update()``, which Qt coalesces into one frame per event-loop turn, together
+with the panels' repaints. While a continuous edit (:attr:`Document.merging`) or a camera move
+is in progress, and the interactive preview is on, frames are previews; when input stops, one
+full-quality frame follows, rendered exactly as without previews. paintGL records its phases
+in :attr:`Viewport.timings` (ms).
 
 A frame whose camera, size and scene are those of the last frame of its size (a slider or
 gizmo edit changes only the fog) keeps that frame's scene pass (:attr:`Viewport.reuse_scene`,
@@ -26,7 +34,6 @@ from __future__ import annotations
 
 import dataclasses
 import time
-import traceback
 
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, Qt, QTimer, Signal
@@ -34,15 +41,18 @@ from PySide6.QtGui import QSurfaceFormat
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QApplication, QLabel
 
-from .camera import CameraController
 from .document import term_label
-from .overlays import AXIS_NAMES, OverlayRenderer, ground_grid, handle_field, handle_position
-from .preview import IDLE_MS, PreviewBuffer, PreviewScale, preview_settings, preview_size
+from .frame_painter import FramePainter
+from .handle_drag import HandleDrag
+from .overlays import AXIS_NAMES
+from .picking import ground_point, handle_at
+from .preview import IDLE_MS
+from .preview_scheduler import PreviewScheduler
+from .terminfo import handle_field, handle_position
 
 FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.Key_A: (0, -1, 0),
             Qt.Key_E: (0, 0, 1), Qt.Key_Q: (0, 0, -1)}
 AXIS_KEYS = {Qt.Key_X: 0, Qt.Key_Y: 1, Qt.Key_Z: 2}
-HANDLE_PIXELS = 12
 VIEW_NAMES = {"final": "final image", "transmittance": "transmittance f", "optical_depth": "optical depth",
               "density_slice": "density slice", "scene": "scene only"}
 
@@ -60,47 +70,36 @@ class Viewport(QOpenGLWidget):
     status_message = Signal(str)
     camera_bookmark = Signal(str)    # the name of the scene camera a number key went to
 
-    def __init__(self, document, parent=None):
+    def __init__(self, document, view, parent=None):
         super().__init__(parent)
         self.setFormat(default_format())
         self.document = document
-        self.camera = CameraController()
+        self.view = view
         self.setFocusPolicy(Qt.StrongFocus)
         self.setMinimumSize(320, 240)
         self.ctx = None
-        self.renderer = None
-        self.renderer_error = ""
-        self.overlays = None
-        self.preview = None
-        self.preview_scale = PreviewScale()
+        self.painter = None           # the FramePainter while a GL context exists
+        self._gl_context = None       # the QOpenGLContext whose end releases the painter
+        self.gl_releases = 0          # times the painter's GL objects were released
+        self.scheduler = PreviewScheduler(self)
+        self.scheduler.idle.connect(self._on_idle)
         self.last_frame_ms = 0.0
-        self.last_quality = ""        # "preview" or "full": the last frame painted
         self.reuse_scene = True       # fog-only changes keep the scene pass (False: redraw it every frame)
         self.last_scene_reused = False  # the last frame kept its scene pass
         self.timings = {}             # ms per phase of the last frame (design, render, blit, depth, overlays)
         self.frames = 0
         self._ms = {"preview": 0.0, "full": 0.0}
         self._fog_ms = {"preview": 0.0, "full": 0.0}
-        self._design_dirty = True
-        self._scene_dirty = True
-        self._scene_serial = 0
-        self._settings_key = self._settings = None
-        self._fbo_key = self._fbo = None
         self._place_index = -1
-        self._drag = None
+        self._drag = None             # the HandleDrag in progress
         self._last_pos = None
         self._camera_drag = False
         self._keys = set()
-        self._live = False            # interactive input within the last IDLE_MS: previews
         self._painting = False
         self._fly_clock = QElapsedTimer()
         self._fly_timer = QTimer(self)
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
-        self._idle_timer = QTimer(self)    # input stopped: the full-quality frame
-        self._idle_timer.setSingleShot(True)
-        self._idle_timer.setInterval(IDLE_MS)
-        self._idle_timer.timeout.connect(self._on_idle)
         self._readout_timer = QTimer(self)  # the readout's exact figures, once frames stop
         self._readout_timer.setSingleShot(True)
         self._readout_timer.setInterval(IDLE_MS + 100)
@@ -115,13 +114,33 @@ class Viewport(QOpenGLWidget):
         self.readout.move(6, 6)
 
         document.changed.connect(self._on_design_change)
-        document.scene_changed.connect(self._on_scene_change)
         document.selection_changed.connect(lambda _i: self.request_frame())
-        document.view_changed.connect(lambda _v: self.request_frame())
-        document.place_requested.connect(self.begin_place)
         document.edit_finished.connect(self.end_input)
-        if document.scene is not None:
+        view.scene_changed.connect(self._on_scene_change)
+        view.settings_changed.connect(lambda _s: self.request_frame())
+        view.progressive_changed.connect(lambda _on: self.request_frame())
+        view.time_changed.connect(lambda _t: self.request_frame())
+        view.place_requested.connect(self.begin_place)
+        if view.scene is not None:
             self.frame_scene()
+
+    @property
+    def camera(self):
+        """The view state's camera (app.camera.CameraController)."""
+        return self.view.camera
+
+    @property
+    def renderer(self):
+        """The fogcore.render.FogRenderer (None: no GL context yet, or it failed to start)."""
+        return self.painter.renderer if self.painter is not None else None
+
+    @property
+    def renderer_error(self) -> str:
+        return self.painter.renderer_error if self.painter is not None else ""
+
+    @property
+    def overlays(self):
+        return self.painter.overlays if self.painter is not None else None
 
     # --- frame requests, previews ----------------------------------------------
 
@@ -133,32 +152,35 @@ class Viewport(QOpenGLWidget):
 
     @property
     def progressive(self) -> bool:
-        return bool(self.document.view.get("progressive", True))
+        return self.view.progressive
+
+    @property
+    def last_quality(self) -> str:
+        return self.scheduler.last_quality
+
+    @property
+    def preview_scale(self):
+        return self.scheduler.scale
 
     def _next_quality(self) -> str:
-        """What the next frame will be: a preview while input is live or a continuous edit changes
-        the design (a slider or gizmo drag, :attr:`Document.merging`), else full quality."""
-        if self.renderer is None or self.document.scene is None or not self.progressive:
-            return "full"
-        return "preview" if self._live or (self._design_dirty and self.document.merging) else "full"
+        can_preview = self.renderer is not None and self.view.scene is not None and self.progressive
+        editing = self.painter is not None and self.painter.design_dirty and self.document.merging
+        return self.scheduler.next_quality(can_preview, editing)
 
     @property
     def refined(self) -> bool:
         """The frame on screen is the full-quality one and no input is live (nothing more will come)."""
-        return self.last_quality == "full" and not self._live
+        return self.scheduler.refined
 
     def note_input(self) -> None:
         """Interactive input (a continuous edit, a camera move): previews until IDLE_MS without input."""
-        self._live = True
-        self._idle_timer.start()
+        self.scheduler.note_input()
 
     def end_input(self) -> None:
         """The drag or edit ended: the full-quality frame now (if the last one was a preview)."""
-        self._idle_timer.stop()
-        self._on_idle()
+        self.scheduler.end_input()
 
     def _on_idle(self) -> None:
-        self._live = False
         if self.last_quality == "preview":
             self.request_frame()
         else:
@@ -169,22 +191,30 @@ class Viewport(QOpenGLWidget):
     def initializeGL(self) -> None:  # noqa: N802
         import moderngl
 
+        self._release_gl()  # a new context (the widget moved to another window): the old one's objects
         self.ctx = moderngl.create_context()
-        try:
-            from fogcore.render import FogRenderer
-
-            self.renderer = FogRenderer(self.ctx)
-        except Exception as error:  # noqa: BLE001 - any failure must leave a usable editor
-            self.renderer = None
-            self.renderer_error = f"{type(error).__name__}: {error}"
-        self.overlays = OverlayRenderer(self.ctx)
-        self.preview = PreviewBuffer(self.ctx)
-        self._design_dirty = self._scene_dirty = True
-        self._fbo_key = None
+        self.painter = FramePainter(self.ctx)
+        context = self.context()
+        if context is not self._gl_context:
+            self._gl_context = context
+            context.aboutToBeDestroyed.connect(self._release_gl)
         self._show_notice()
 
+    def _release_gl(self) -> None:
+        """Release every GL object of the painter, with its context current (Qt's context is going away)."""
+        if self.painter is None:
+            return
+        self.makeCurrent()
+        try:
+            self.painter.release()
+        finally:
+            self.doneCurrent()
+        self.painter = None
+        self.ctx = None
+        self.gl_releases += 1
+
     def _show_notice(self) -> None:
-        if self.renderer is None:
+        if self.painter is not None and self.renderer is None:
             self.notice.setText("Renderer not available: the fog is not drawn (the design can still be edited, "
                                 f"and the gizmos are shown over a ground grid).\n{self.renderer_error}")
             self.notice.show()
@@ -204,23 +234,8 @@ class Viewport(QOpenGLWidget):
         self._place_notice()
 
     def render_settings(self):
-        """The full-quality RenderSettings of the view settings (made, and validated, once per change)."""
-        from fogcore.render import RenderSettings
-
-        v = self.document.view
-        key = (v["method"], v["fog_size"], v["aa"], v["bilateral"], v["view"], v["slice_axis"], v["slice_value"])
-        if key != self._settings_key:
-            self._settings = RenderSettings(method=key[0], fog_size=key[1], aa=key[2], bilateral=key[3],
-                                            view=key[4], slice_axis=key[5], slice_value=key[6])
-            self._settings_key = key
-        return self._settings
-
-    def _framebuffer(self, size):
-        key = (self.defaultFramebufferObject(), size)
-        if key != self._fbo_key:
-            self._fbo = self.ctx.detect_framebuffer(key[0])
-            self._fbo_key = key
-        return self._fbo
+        """The full-quality frame's RenderSettings (the view state's)."""
+        return self.view.settings
 
     def frame_size(self) -> tuple[int, int]:
         ratio = self.devicePixelRatioF()
@@ -235,88 +250,28 @@ class Viewport(QOpenGLWidget):
 
     def _paint(self) -> None:
         start = time.perf_counter()
-        timings = {}
         size = self.frame_size()
-        fbo = self._framebuffer(size)
-        fbo.use()
-        cam = self.camera.camera()
+        painter = self.painter
+        fbo = painter.framebuffer(self.defaultFramebufferObject(), size)
         quality = self._next_quality()
-        if quality == "preview" and self._design_dirty and self.document.merging:
+        if quality == "preview" and painter.design_dirty and self.document.merging:
             self.note_input()  # a slider or gizmo drag: previews until it stops
-        grid = None
-        rendered = False
-        if self.renderer is not None and self.document.scene is not None:
-            try:
-                if self._scene_dirty and self.document.scene is not None:
-                    self.renderer.set_scene(self.document.scene)
-                    self._scene_serial += 1
-                self._scene_dirty = False
-                if self._design_dirty:
-                    t = time.perf_counter()
-                    self.renderer.set_design(self.document.design)
-                    self._design_dirty = False
-                    timings["design"] = (time.perf_counter() - t) * 1000
-                settings = self.render_settings()
-                t_now = self.document.view.get("t", 0.0)
-                t = time.perf_counter()
-                if quality == "preview":
-                    scale = self.preview_scale.value
-                    small = preview_size(size, scale)
-                    target = self.preview.target(small)
-                    self.renderer.render(cam, small, preview_settings(settings, scale), t=t_now,
-                                         framebuffer=target, reuse_scene=self.reuse_scene)
-                    timings["render"] = (time.perf_counter() - t) * 1000
-                    t = time.perf_counter()
-                    self.preview.blit(fbo, size)
-                    timings["blit"] = (time.perf_counter() - t) * 1000
-                else:
-                    self.renderer.render(cam, size, settings, t=t_now, framebuffer=fbo,
-                                         reuse_scene=self.reuse_scene)
-                    timings["render"] = (time.perf_counter() - t) * 1000
-                rendered = True
-                self.last_scene_reused = self.renderer.frame.scene_reused
-                if self.renderer_error:
-                    self.renderer_error = ""
-                    self._show_notice()
-            except Exception as error:  # noqa: BLE001
-                message = f"{type(error).__name__}: {error}"
-                if message != self.renderer_error:
-                    self.renderer_error = message
-                    traceback.print_exc()
-                    self._show_notice()
-        t = time.perf_counter()
-        if not rendered:
-            self.last_scene_reused = False
-        if rendered:
-            # the scene's depth for the gizmos: read again only when the camera, size or scene changed
-            key = (self.renderer.frame.size, tuple(cam.eye), tuple(cam.target), cam.fov_y, cam.near, cam.far,
-                   self._scene_serial)
-            if key != self.overlays.depth_key():
-                self.overlays.set_scene_depth(self.renderer.read_depth(), key)
-        else:
-            quality = "full"
-            self.overlays.set_scene_depth(None)
-            c = self.document.design.fog_color
-            fbo.use()
-            fbo.viewport = (0, 0, size[0], size[1])
-            self.ctx.clear(c[0] * 0.5, c[1] * 0.5, c[2] * 0.55, 1.0, depth=1.0)
-            grid = ground_grid(self.camera.target * np.array([1, 0, 1]), max(self.camera.distance * 2, 10))
-        timings["depth"] = (time.perf_counter() - t) * 1000
-        t = time.perf_counter()
-        aspect = size[0] / size[1]
-        mvp = np.asarray(cam.projection_matrix(aspect), float) @ np.asarray(cam.view_matrix(), float)
-        self.overlays.draw(fbo, mvp, self.document.design, self.document.selected, grid, size=size,
-                           near_far=(cam.near, cam.far), constraint=self.constraint())
-        timings["overlays"] = (time.perf_counter() - t) * 1000
+        error = painter.renderer_error
+        quality, timings = painter.paint(
+            fbo, size, self.camera, self.document.design, self.document.selected, self.view.scene,
+            self.view.settings, self.view.t, quality, self.preview_scale.value, self.reuse_scene,
+            self.constraint())
+        if painter.renderer_error != error:
+            self._show_notice()
+        self.last_scene_reused = painter.scene_reused
         self.last_frame_ms = (time.perf_counter() - start) * 1000
         timings["total"] = self.last_frame_ms
-        self.timings = timings
-        self.last_quality = quality
         if quality == "preview":
             timings["scale"] = self.preview_scale.value
-            self.preview_scale.update(self.last_frame_ms)
+        self.timings = timings
+        self.scheduler.frame_done(quality, self.last_frame_ms)
         self._ms[quality] = self.last_frame_ms
-        self._fog_ms[quality] = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
+        self._fog_ms[quality] = painter.fog_ms
         self.frames += 1
         self._readout_timer.start()
         self.frame_rendered.emit(self.last_frame_ms)
@@ -329,7 +284,8 @@ class Viewport(QOpenGLWidget):
         if not inside:
             self.makeCurrent()
         try:
-            data = self._framebuffer(size).read(viewport=(0, 0, size[0], size[1]), components=4, alignment=1)
+            fbo = self.painter.framebuffer(self.defaultFramebufferObject(), size)
+            data = fbo.read(viewport=(0, 0, size[0], size[1]), components=4, alignment=1)
         finally:
             if not inside:
                 self.doneCurrent()
@@ -342,10 +298,10 @@ class Viewport(QOpenGLWidget):
             text = f"preview 1/{self.preview_scale.value}  {self._ms[quality]:.1f} ms"
         if self._fog_ms[quality]:
             text += f" (render {self._fog_ms[quality]:.1f} ms)"
-        view = self.document.view
-        text += f"  {VIEW_NAMES.get(view['view'], view['view'])}"  # the view, not "final" quality
-        if view["view"] == "density_slice":
-            text += f" {view['slice_axis']} = {view['slice_value']:g} m"
+        settings = self.view.settings
+        text += f"  {VIEW_NAMES.get(settings.view, settings.view)}"  # the view, not "final" quality
+        if settings.view == "density_slice":
+            text += f" {settings.slice_axis} = {settings.slice_value:g} m"
         if self.camera.fly:
             text += f"  fly {self.camera.speed:g} m/s"
         if self._place_index >= 0:
@@ -373,16 +329,18 @@ class Viewport(QOpenGLWidget):
     # --- model -----------------------------------------------------------------
 
     def _on_design_change(self, _design) -> None:
-        self._design_dirty = True
+        if self.painter is not None:
+            self.painter.design_dirty = True
         self.request_frame()
 
     def _on_scene_change(self, _scene) -> None:
-        self._scene_dirty = True
+        if self.painter is not None:
+            self.painter.scene_dirty = True
         self.frame_scene()
         self.request_frame()
 
     def frame_scene(self) -> None:
-        scene = self.document.scene
+        scene = self.view.scene
         bounds = getattr(scene, "bounds", None) if scene is not None else None
         default = getattr(scene, "default_camera", None) if scene is not None else None
         if default is not None and isinstance(default, str):
@@ -396,7 +354,7 @@ class Viewport(QOpenGLWidget):
 
     def frame_all(self) -> None:
         """Frame the scene's bounds (or the potentials when there is no scene)."""
-        scene = self.document.scene
+        scene = self.view.scene
         bounds = getattr(scene, "bounds", None) if scene is not None else None
         if bounds is not None:
             lo, hi = (np.asarray(b, float) for b in bounds)
@@ -414,7 +372,7 @@ class Viewport(QOpenGLWidget):
 
     def go_to_camera_index(self, index: int) -> bool:
         """Jump to the scene's index-th camera (keys 1-9); False if there is none."""
-        cameras = list((getattr(self.document.scene, "cameras", None) or {}).items())
+        cameras = list((getattr(self.view.scene, "cameras", None) or {}).items())
         if 0 <= index < len(cameras):
             name, cam = cameras[index]
             self.go_to_camera(cam)
@@ -426,21 +384,17 @@ class Viewport(QOpenGLWidget):
 
     def pick(self, x: float, y: float):
         """World point under widget pixel (x, y): the renderer's depth, else the ground plane y = 0."""
-        if self.renderer is not None and not self.renderer_error and self.renderer.frame is not None:
-            fw, fh = self.renderer.frame.size  # a preview frame is smaller than the widget
+        renderer = self.renderer
+        if renderer is not None and not self.renderer_error and renderer.frame is not None:
+            fw, fh = renderer.frame.size  # a preview frame is smaller than the widget
             try:
                 self.makeCurrent()
-                point = self.renderer.pick(int(x * fw / max(self.width(), 1)), int(y * fh / max(self.height(), 1)))
+                point = self.painter.pick(int(x * fw / max(self.width(), 1)), int(y * fh / max(self.height(), 1)))
             finally:
                 self.doneCurrent()
             if point is not None:
                 return np.asarray(point, float)
-        origin, direction = self.camera.ray(x, y, self.width(), self.height())
-        if abs(direction[1]) > 1e-9:
-            t = -origin[1] / direction[1]
-            if t > 0:
-                return origin + t * direction
-        return None
+        return ground_point(self.camera, x, y, self.width(), self.height())
 
     def begin_place(self, index: int) -> None:
         self._place_index = index
@@ -449,18 +403,8 @@ class Viewport(QOpenGLWidget):
         self.request_frame()
 
     def handle_at(self, x, y) -> int:
-        best, best_d = -1, HANDLE_PIXELS ** 2
-        for i, term in enumerate(self.document.design.terms):
-            pos = handle_position(term)
-            if pos is None:
-                continue
-            screen = self.camera.project(pos, self.width(), self.height())
-            if screen is None:
-                continue
-            d = (screen[0] - x) ** 2 + (screen[1] - y) ** 2
-            if d <= best_d or (i == self.document.selected and d <= HANDLE_PIXELS ** 2):
-                best, best_d = i, d
-        return best
+        return handle_at(self.camera, self.document.design.terms, x, y, self.width(), self.height(),
+                         self.document.selected)
 
     # --- mouse and keys ------------------------------------------------------------
 
@@ -474,14 +418,8 @@ class Viewport(QOpenGLWidget):
             hit = self.handle_at(pos.x(), pos.y())
             if hit >= 0:
                 self.document.select(hit)
-                term = self.document.design.terms[hit]
-                start = handle_position(term)
-                normal = -self.camera.back
-                origin, direction = self.camera.ray(pos.x(), pos.y(), self.width(), self.height())
-                hit_point = _ray_plane(origin, direction, start, normal)
-                grab = (hit_point - start) if hit_point is not None else np.zeros(3)
-                self._drag = {"index": hit, "start": start, "normal": normal, "grab": grab,
-                              "lock": None, "dominant": None, "pos": (pos.x(), pos.y())}
+                start = handle_position(self.document.design.terms[hit])
+                self._drag = HandleDrag(hit, start, self.camera, pos.x(), pos.y(), self.width(), self.height())
 
     def mouseMoveEvent(self, event):  # noqa: N802
         pos = event.position()
@@ -596,26 +534,20 @@ class Viewport(QOpenGLWidget):
 
     def constraint_axes(self) -> tuple:
         """The world axes the current drag is held to: (a,) along an axis, (a, b) in a plane, () free."""
-        drag = self._drag
-        if drag is None:
-            return ()
-        if drag["lock"] is not None:
-            axis, plane = drag["lock"]
-            return tuple(a for a in range(3) if a != axis) if plane else (axis,)
-        return (drag["dominant"],) if drag["dominant"] is not None else ()
+        return self._drag.axes() if self._drag is not None else ()
 
     def constraint(self):
         """(origin, axes) of the guides to draw for the current drag, or None."""
         axes = self.constraint_axes()
-        return (self._drag["start"], axes) if axes else None
+        return (self._drag.start, axes) if axes else None
 
     def set_drag_lock(self, axis: int, plane: bool = False) -> None:
         """During a drag: hold it to ``axis`` (or, with ``plane``, to the plane across it); again: free."""
         drag = self._drag
         if drag is None:
             return
-        drag["lock"] = None if drag["lock"] == (axis, plane) else (axis, plane)
-        self._drag_to(*drag["pos"], False, False)
+        drag.set_lock(axis, plane)
+        self._drag_to(*drag.pos, False, False)
         self._refresh_readout()
         self.request_frame()
 
@@ -624,9 +556,9 @@ class Viewport(QOpenGLWidget):
         drag = self._drag
         if drag is None:
             return
-        index = drag["index"]
+        index = drag.index
         term = self.document.design.terms[index]
-        value = tuple(float(v) for v in drag["start"])
+        value = tuple(float(v) for v in drag.start)
         terms = list(self.document.design.terms)
         terms[index] = dataclasses.replace(term, **{handle_field(term): value})
         self.document.cancel_edit(dataclasses.replace(self.document.design, terms=tuple(terms)),
@@ -636,58 +568,16 @@ class Viewport(QOpenGLWidget):
 
     def drag_target(self, x, y, dominant: bool):
         """Where the dragged handle goes for the mouse at (x, y), under the drag's constraint."""
-        drag = self._drag
-        start, grab = drag["start"], drag["grab"]
-        origin, direction = self.camera.ray(x, y, self.width(), self.height())
-        drag["dominant"] = None
-        if drag["lock"] is not None:
-            axis, plane = drag["lock"]
-            a = np.zeros(3)
-            a[axis] = 1.0
-            if plane:  # the plane through the grabbed point across the axis
-                hit = _ray_plane(origin, direction, start + grab, a)
-                return None if hit is None else hit - grab
-            s = _ray_line(origin, direction, start + grab, a)
-            return None if s is None else start + s * a
-        hit = _ray_plane(origin, direction, start, drag["normal"])
-        if hit is None:
-            return None
-        new = hit - grab
-        if dominant:
-            delta = new - start
-            axis = int(np.argmax(np.abs(delta)))
-            drag["dominant"] = axis
-            new = start.copy()
-            new[axis] += delta[axis]
-        return new
+        return self._drag.target(self.camera, x, y, self.width(), self.height(), dominant)
 
     def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:
         drag = self._drag
-        drag["pos"] = (x, y)
         new = self.drag_target(x, y, axis_only)
         if new is not None:
-            index = drag["index"]
+            index = drag.index
             term = self.document.design.terms[index]
             value = tuple(round(float(v), 4) for v in new)
             self.document.edit_term(index, f"Move {term_label(term, index)}", merge=(index, "drag"),
                                     **{handle_field(term): value})
         if final:
             self.document.end_merge()
-
-
-def _ray_plane(origin, direction, point, normal):
-    denom = float(np.dot(direction, normal))
-    if abs(denom) < 1e-9:
-        return None
-    t = float(np.dot(np.asarray(point) - origin, normal)) / denom
-    return origin + t * direction if t > 0 else None
-
-
-def _ray_line(origin, direction, point, axis):
-    """Parameter s of the point ``point + s axis`` nearest the ray (unit vectors); None if they are parallel."""
-    b = float(np.dot(axis, direction))
-    denom = 1.0 - b * b
-    if denom < 1e-6:
-        return None
-    w = np.asarray(point, float) - origin
-    return (b * float(np.dot(direction, w)) - float(np.dot(axis, w))) / denom

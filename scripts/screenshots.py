@@ -88,7 +88,7 @@ def main(out=ROOT / "docs" / "images") -> int:
         if kind in kinds:
             doc.select(kinds.index(kind))
         else:
-            doc.add_term(new_term(kind, doc))
+            doc.add_term(new_term(kind, window.view.scene))
         settle(app, 200)
         grab_inspector(f"editor-inspector-{kind}.png")
     # a two-axis polynomial shows the heat map
@@ -108,12 +108,12 @@ def main(out=ROOT / "docs" / "images") -> int:
     viewport_size(app, window, (1280, 720))
     window.viewport.frame_scene()
     for view in ("final", "transmittance", "optical_depth", "density_slice"):
-        doc.set_view(view=view, slice_value=2.0)
+        window.view.set_render(view=view, slice_value=2.0)
         settle_frame(app, window, 700)
         name = f"editor-view-{view}.png"
         window.viewport.grabFramebuffer().save(str(out / name))
         written.append(name)
-    doc.set_view(view="final")
+    window.view.set_render(view="final")
     for dock in docks:
         dock.show()
     doc.undo_stack.setClean()

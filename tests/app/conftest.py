@@ -74,6 +74,14 @@ def document(sample_design):
 
 
 @pytest.fixture
+def view(qtbot):
+    """A view state (render settings, camera, time, scene) for panels built without a window."""
+    from app.view_state import ViewState
+
+    return ViewState()
+
+
+@pytest.fixture
 def window(qtbot, sample_path, monkeypatch):
     """A main window with the sample design open (no scene)."""
     from app.mainwindow import MainWindow

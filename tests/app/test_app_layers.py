@@ -19,10 +19,11 @@ from pathlib import Path
 APP = Path(__file__).resolve().parents[2] / "app"
 
 LAYERS = {
-    "core": {"camera", "environment", "terminfo", "term_defaults", "overlays", "preview"},
-    "model": {"document", "recovery"},
+    "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
+             "gl_programs", "frame_painter", "picking", "handle_drag"},
+    "model": {"document", "recovery", "view_state", "preview_scheduler"},
     "controls": {"fields", "curve_widget", "grid_widget"},
-    "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport"},
+    "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport"},
     "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
@@ -38,7 +39,8 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "model": {"PySide6.QtCore", "PySide6.QtGui"},
     "controls": None, "panels": None, "shell": None,
 }
-PANEL_FAMILIES = [{"inspector", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"}, {"viewport"}]
+PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
+                  {"viewport"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
 
 
@@ -120,8 +122,8 @@ def test_the_rules_see_the_real_imports():
     """The parser finds the imports the app is known to have (a checker that saw none would pass anything)."""
     found = {m: {name for _line, name in imports(s)} for m, s in app_modules().items()}
     assert {"app.viewport", "app.inspector", "app.document"} <= found["mainwindow"]
-    assert "app.overlays" in found["viewport"] and "app.inspector" in found["cosine_editor"]
-    assert "PySide6.QtCore" in found["document"] and "fogcore.render" in found["viewport"]
+    assert "app.frame_painter" in found["viewport"] and "app.term_editor" in found["cosine_editor"]
+    assert "PySide6.QtCore" in found["document"] and "fogcore.render" in found["frame_painter"]
 
 
 def test_the_rules_reject_what_they_forbid():
@@ -142,6 +144,6 @@ def test_the_rules_reject_what_they_forbid():
         found = violations(module, source)
         assert len(found) == 1 and expected in found[0], (module, source, found)
     # and what they allow
-    assert violations("poly_editor", "from .inspector import TermEditor\nfrom .fields import NumberField\n") == []
+    assert violations("poly_editor", "from .term_editor import TermEditor\nfrom .fields import NumberField\n") == []
     assert violations("viewport", "from fogcore.render import FogRenderer\nimport numpy as np\n") == []
     assert violations("mainwindow", "from .viewport import Viewport\nfrom .recovery import Autosaver\n") == []

@@ -48,11 +48,12 @@ def test_typing_zero_never_makes_an_invalid_design(qtbot, kind, field):
     file that Save wrote and Open then refused."""
     from app.document import Document
     from app.inspector import InspectorPanel
+    from app.view_state import ViewState
 
     document = Document(_design_with(new_term(kind)))
-    panel = InspectorPanel(document)
+    panel = InspectorPanel(document, ViewState())
     qtbot.addWidget(panel)
-    spin = getattr(panel.current_editor(), field).spin
+    spin = panel.current_editor().fields[field].spin
     spin.lineEdit().selectAll()
     qtbot.keyClicks(spin.lineEdit(), "0")
     qtbot.keyClick(spin.lineEdit(), Qt.Key_Return)
@@ -63,9 +64,10 @@ def test_typing_zero_never_makes_an_invalid_design(qtbot, kind, field):
 def test_polynomial_half_width_zero_stays_valid(qtbot):
     from app.document import Document
     from app.inspector import InspectorPanel
+    from app.view_state import ViewState
 
     document = Document(_design_with(new_term("polynomial")))
-    panel = InspectorPanel(document)
+    panel = InspectorPanel(document, ViewState())
     qtbot.addWidget(panel)
     spin = panel.current_editor().half_width.spin
     spin.lineEdit().selectAll()
@@ -80,19 +82,20 @@ def test_making_a_line_finite_gives_it_a_real_length(qtbot):
     rounded minimum): the line vanished and the design could no longer be saved and reopened."""
     from app.document import Document
     from app.inspector import InspectorPanel
+    from app.view_state import ViewState
 
     document = Document(_design_with(Line(weight=0.02, point=(0, 1, 0), direction=(0, 0, 1), c=1, d=0.02)))
-    panel = InspectorPanel(document)
+    panel = InspectorPanel(document, ViewState())
     qtbot.addWidget(panel)
     editor = panel.current_editor()
-    editor.finite.click()
+    editor.toggles["length"].click()
     length = document.design.terms[0].length
     assert length is not None and length >= 1.0
     fogcore.loads(fogcore.dumps(document.design))
     document.edit_term(0, "longer", length=42.0)
-    editor.finite.click()
+    editor.toggles["length"].click()
     assert document.design.terms[0].length is None
-    editor.finite.click()  # ticked again: the length it had comes back
+    editor.toggles["length"].click()  # ticked again: the length it had comes back
     assert document.design.terms[0].length == 42.0
 
 
@@ -118,14 +121,16 @@ def test_scene_errors_name_the_file_once(qtbot, tmp_path, monkeypatch, content):
 def test_readout_names_the_view_not_a_quality(qtbot):
     """The readout ended with the view's key, so a preview frame read "preview 1/2 ... final"."""
     from app.document import Document
+    from app.view_state import ViewState
     from app.viewport import Viewport
 
     document = Document(_design_with(fogcore.Constant(weight=0.01)))
-    vp = Viewport(document)
+    view = ViewState()
+    vp = Viewport(document, view)
     qtbot.addWidget(vp)
     assert vp.readout_text("preview").endswith("final image")
     assert not vp.readout_text("full").endswith(" final")
-    document.set_view(view="density_slice", slice_axis="x", slice_value=12.5)
+    view.set_render(view="density_slice", slice_axis="x", slice_value=12.5)
     assert vp.readout_text("full").endswith("density slice x = 12.5 m")
 
 
@@ -156,9 +161,10 @@ def test_lowering_the_degree_keeps_the_curve_non_negative(qtbot):
     negative" off, and the editor then ticked "allow negative" by itself."""
     from app.document import Document
     from app.inspector import InspectorPanel
+    from app.view_state import ViewState
 
     document = Document(_design_with(new_term("polynomial")))
-    panel = InspectorPanel(document)
+    panel = InspectorPanel(document, ViewState())
     qtbot.addWidget(panel)
     editor = panel.current_editor()
     assert not editor.allow_negative.isChecked()
@@ -234,7 +240,7 @@ def test_dropping_a_mesh_opens_it_as_the_scene(qtbot, window, tmp_path, monkeypa
         path = tmp_path / name
         box.export(path)
         assert window.open_dropped(str(path)), errors
-        assert window.document.scene_path == str(path.resolve())
+        assert window.view.scene_path == str(path.resolve())
     assert not questions and not errors
     assert window.document.design == design and window.document.is_modified()
     broken = tmp_path / "broken.json"

@@ -72,7 +72,7 @@ def test_bad_scene_shows_the_error(window, tmp_path, monkeypatch):
     design = window.document.design
     assert not window.open_scene(bad)
     assert answers.errors
-    assert window.document.design == design and window.document.scene is None
+    assert window.document.design == design and window.view.scene is None
 
 
 def test_save_as_then_save(window, tmp_path, monkeypatch):
@@ -164,8 +164,8 @@ def test_saving_removes_the_recovery_file(window, monkeypatch):
     assert not window.autosaver.path.exists()
 
 
-def test_autosave_timer_fires_after_changes(qtbot, document):
-    saver = recovery.Autosaver(document, interval_ms=50)
+def test_autosave_timer_fires_after_changes(qtbot, document, view):
+    saver = recovery.Autosaver(document, view, interval_ms=50)
     document.edit_term(0, weight=0.33)
     qtbot.waitUntil(saver.path.exists, timeout=2000)
     saved = json.loads(saver.path.read_text())

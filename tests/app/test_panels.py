@@ -10,14 +10,14 @@ from PySide6.QtCore import QPointF, Qt
 from app.cosine_editor import CosineEditor, negativity_warning
 from app.curve_widget import CurveWidget
 from app.global_panel import GlobalPanel
-from app.inspector import InspectorPanel, PotentialEditor
+from app.inspector import FieldsEditor, InspectorPanel
 from app.terminfo import half_radius
 from app.poly_editor import PolynomialEditor
 from app.term_list import TermListPanel
 
 
-def test_global_panel_both_directions(qtbot, document):
-    panel = GlobalPanel(document)
+def test_global_panel_both_directions(qtbot, document, view):
+    panel = GlobalPanel(document, view)
     qtbot.addWidget(panel)
     panel.max_distance.spin.setValue(250.0)
     assert document.design.max_distance == 250.0
@@ -32,26 +32,26 @@ def test_global_panel_both_directions(qtbot, document):
     document.undo_stack.undo()
     assert panel.ins_strength.value() == 0.5
     panel.method.setCurrentIndex(panel.method.findData("pixel"))
-    assert document.view["method"] == "pixel"
+    assert view.settings.method == "pixel"
     panel.fog_size.setCurrentIndex(panel.fog_size.findData("full"))
-    assert document.view["fog_size"] == "full"
-    document.set_view(aa=True)
+    assert view.settings.fog_size == "full"
+    view.set_render(aa=True)
     assert panel.aa.isChecked()
 
 
-def test_colour_picker_sets_the_fog_colour(qtbot, document, monkeypatch):
+def test_colour_picker_sets_the_fog_colour(qtbot, document, view, monkeypatch):
     from PySide6.QtGui import QColor
     from PySide6.QtWidgets import QColorDialog
 
-    panel = GlobalPanel(document)
+    panel = GlobalPanel(document, view)
     qtbot.addWidget(panel)
     monkeypatch.setattr(QColorDialog, "getColor", staticmethod(lambda *a, **k: QColor.fromRgbF(1.0, 0.0, 0.0)))
     panel.fog_color.click()
     assert document.design.fog_color == (1.0, 0.0, 0.0)
 
 
-def test_slider_drag_is_one_undo_step(qtbot, document):
-    panel = GlobalPanel(document)
+def test_slider_drag_is_one_undo_step(qtbot, document, view):
+    panel = GlobalPanel(document, view)
     qtbot.addWidget(panel)
     slider = panel.max_opacity.slider
     slider.setSliderDown(True)
@@ -65,8 +65,8 @@ def test_slider_drag_is_one_undo_step(qtbot, document):
     assert document.design.max_opacity == 1.0
 
 
-def test_term_list_add_remove_reorder_enable_rename(qtbot, document):
-    panel = TermListPanel(document)
+def test_term_list_add_remove_reorder_enable_rename(qtbot, document, view):
+    panel = TermListPanel(document, view)
     qtbot.addWidget(panel)
     assert panel.list.count() == 5
     panel.list.setCurrentRow(1)
@@ -89,8 +89,8 @@ def test_term_list_add_remove_reorder_enable_rename(qtbot, document):
     assert panel.list.item(0).checkState() == Qt.Checked
 
 
-def test_inspector_common_fields_and_visibility(qtbot, document):
-    panel = InspectorPanel(document)
+def test_inspector_common_fields_and_visibility(qtbot, document, view):
+    panel = InspectorPanel(document, view)
     qtbot.addWidget(panel)
     document.select(0)
     assert "978" in panel.common.visibility_label.text()  # 3.912 / 0.004
@@ -104,12 +104,12 @@ def test_inspector_common_fields_and_visibility(qtbot, document):
 
 
 @pytest.mark.parametrize("kind", ["constant", "cosine", "polynomial", "point", "line", "sphere", "height", "gaussian"])
-def test_inspector_shows_an_editor_for_every_type(qtbot, document, kind):
+def test_inspector_shows_an_editor_for_every_type(qtbot, document, view, kind):
     from app.term_defaults import new_term
 
-    panel = InspectorPanel(document)
+    panel = InspectorPanel(document, view)
     qtbot.addWidget(panel)
-    document.add_term(new_term(kind, document))
+    document.add_term(new_term(kind, view.scene))
     assert panel.current_editor().kind == kind
     assert panel.common.isVisibleTo(panel)
 
@@ -139,16 +139,16 @@ def test_cosine_negativity_warning(document):
     assert "negative" in negativity_warning(document.design)
 
 
-def test_potential_editor_half_radius(qtbot, document):
-    editor = PotentialEditor(document, "point")
+def test_potential_editor_half_radius(qtbot, document, view):
+    editor = FieldsEditor(document, view, "point")
     qtbot.addWidget(editor)
     term = document.design.terms[4]
     editor.show_term(4, term)
-    assert editor.r_half.value() == pytest.approx(math.sqrt(1.0 / 0.05), rel=1e-3)
-    editor.r_half.spin.setValue(2.0)
+    assert editor.derived[0][1].value() == pytest.approx(math.sqrt(1.0 / 0.05), rel=1e-3)
+    editor.derived[0][1].spin.setValue(2.0)
     assert document.design.terms[4].d == pytest.approx(0.25)
     assert half_radius(document.design.terms[4]) == pytest.approx(2.0)
-    editor.position.spins[1].setValue(7.0)
+    editor.fields["center"].spins[1].setValue(7.0)
     assert document.design.terms[4].center == (10.0, 7.0, -5.0)
 
 

@@ -127,7 +127,7 @@ def test_slider_drag_previews_and_the_release_renders_exactly_the_full_frame(qtb
 
     # the same state with previews switched off: the very same pixels
     frames.clear()
-    window.document.set_view(progressive=False)
+    window.view.set_progressive(False)
     qtbot.waitUntil(lambda: bool(frames.qualities), timeout=5000)
     assert frames.qualities == ["full"]
     assert np.array_equal(frames.images[0], refined)
@@ -155,7 +155,7 @@ def test_previews_can_be_switched_off_in_the_rendering_settings(qtbot, window):
     box = window.global_panel.progressive
     assert box.isChecked()
     box.setChecked(False)
-    assert window.document.view["progressive"] is False
+    assert window.view.progressive is False
     frames = Frames(vp, pixels=False)
     window.document.select(0)
     slider = window.inspector.common.weight.slider

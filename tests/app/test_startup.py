@@ -18,6 +18,7 @@ import fogcore
 
 from app import cli, recovery
 from app.document import Document
+from app.view_state import ViewState
 
 
 def _dead_pid() -> int:
@@ -37,7 +38,7 @@ def crashed_session(tmp_path, monkeypatch, sample_path):
     doc.load_file(sample_path)
     doc.edit_term(0, weight=0.0125)
     doc.set_fields("Rename design", name="recovered mist")
-    saver = recovery.Autosaver(doc)
+    saver = recovery.Autosaver(doc, ViewState())
     saver.write()
     assert saver.path.exists()
     session = saver.path.with_name(f"session-{_dead_pid()}.json")

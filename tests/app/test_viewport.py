@@ -111,7 +111,7 @@ def test_diagnostic_views_render(qtbot, window, view):
     final = _image(vp)
     frames = vp.frames
     window.view_combo.setCurrentIndex(window.view_combo.findData(view))
-    assert window.document.view["view"] == view
+    assert window.view.settings.view == view
     qtbot.waitUntil(lambda: vp.frames > frames, timeout=5000)
     assert not vp.renderer_error
     assert np.abs(_image(vp) - final).mean() > 0.5
@@ -121,14 +121,14 @@ def test_diagnostic_views_render(qtbot, window, view):
 def test_number_keys_go_to_the_scene_cameras(qtbot, window):
     window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
-    cameras = list(window.document.scene.cameras.values())
+    cameras = list(window.view.scene.cameras.values())
     vp.setFocus()
     vp.camera.set_look((500, 500, 500), (0, 0, 0))
     qtbot.keyClick(vp, Qt.Key_1)
     assert np.allclose(vp.camera.eye, cameras[0].eye, atol=1e-6)
     qtbot.keyClick(vp, Qt.Key_2)
     assert np.allclose(vp.camera.eye, cameras[1].eye, atol=1e-6)
-    assert window.camera_combo.currentText() == list(window.document.scene.cameras)[1]  # the toolbar follows
+    assert window.camera_combo.currentText() == list(window.view.scene.cameras)[1]  # the toolbar follows
     assert not vp.go_to_camera_index(len(cameras))  # no such camera: nothing happens
 
 

@@ -1,0 +1,133 @@
+"""One viewport frame, drawn on a moderngl context (no Qt): the fog through fogcore.render, the
+preview path, the gizmos; and every GL object that takes, released in :meth:`FramePainter.release`.
+
+The widget (app/viewport.py) makes the context current and calls :meth:`FramePainter.paint`
+with the framebuffer Qt gives it; the painter never asks Qt anything. Without a renderer (it
+failed to start) or a scene, a frame is the ground grid and the gizmos on a plain background.
+"""
+from __future__ import annotations
+
+import time
+import traceback
+
+import numpy as np
+
+from .overlays import OverlayRenderer, ground_grid
+from .preview import PreviewBuffer, preview_settings, preview_size
+
+
+class FramePainter:
+    """The GL side of the viewport on ``ctx``: the renderer (or why it is missing), the gizmos,
+    the preview buffer; what the last frame did (``timings`` in ms, ``scene_reused``)."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.renderer = None
+        self.renderer_error = ""   # why the renderer is missing, or why the last frame failed
+        try:
+            from fogcore.render import FogRenderer
+
+            self.renderer = FogRenderer(ctx)
+        except Exception as error:  # noqa: BLE001 - any failure must leave a usable editor
+            self.renderer_error = f"{type(error).__name__}: {error}"
+        self.overlays = OverlayRenderer(ctx)
+        self.preview = PreviewBuffer(ctx)
+        self.design_dirty = self.scene_dirty = True
+        self.scene_serial = 0
+        self.scene_reused = False
+        self.fog_ms = 0.0
+        self._fbo_key = self._fbo = None
+
+    def framebuffer(self, glo: int, size):
+        """The moderngl wrapper of framebuffer ``glo`` (Qt's; detected again when it or the size changes)."""
+        key = (glo, tuple(size))
+        if key != self._fbo_key:
+            self._fbo = self.ctx.detect_framebuffer(glo)
+            self._fbo_key = key
+        return self._fbo
+
+    def paint(self, fbo, size, camera, design, selected, scene, settings, t, quality, scale=2,
+              reuse_scene=True, constraint=None) -> tuple[str, dict]:
+        """Draw a frame of ``design`` on ``scene`` seen by ``camera`` (a CameraController) into ``fbo``.
+
+        ``quality``: "preview" (at 1/``scale`` of ``size`` each side, scaled up) or "full".
+        Returns (the quality drawn: "full" when there was no fog to draw, timings in ms).
+        """
+        timings = {}
+        fbo.use()
+        cam = camera.camera()
+        rendered = False
+        grid = None
+        if self.renderer is not None and scene is not None:
+            rendered = self._render(fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene, timings)
+        start = time.perf_counter()
+        self.scene_reused = rendered and self.renderer.frame.scene_reused
+        if rendered:
+            # the scene's depth for the gizmos: read again only when the camera, size or scene changed
+            key = (self.renderer.frame.size, tuple(cam.eye), tuple(cam.target), cam.fov_y, cam.near, cam.far,
+                   self.scene_serial)
+            if key != self.overlays.depth_key():
+                self.overlays.set_scene_depth(self.renderer.read_depth(), key)
+        else:
+            quality = "full"
+            self.overlays.set_scene_depth(None)
+            c = design.fog_color
+            fbo.use()
+            fbo.viewport = (0, 0, size[0], size[1])
+            self.ctx.clear(c[0] * 0.5, c[1] * 0.5, c[2] * 0.55, 1.0, depth=1.0)
+            grid = ground_grid(camera.target * np.array([1, 0, 1]), max(camera.distance * 2, 10))
+        timings["depth"] = (time.perf_counter() - start) * 1000
+        start = time.perf_counter()
+        mvp = np.asarray(cam.projection_matrix(size[0] / size[1]), float) @ np.asarray(cam.view_matrix(), float)
+        self.overlays.draw(fbo, mvp, design, selected, grid, size=size, near_far=(cam.near, cam.far),
+                           constraint=constraint)
+        timings["overlays"] = (time.perf_counter() - start) * 1000
+        self.fog_ms = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
+        return quality, timings
+
+    def _render(self, fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene, timings) -> bool:
+        """The fog (and scene) pass; False (and ``renderer_error`` set) if it failed."""
+        try:
+            if self.scene_dirty:
+                self.renderer.set_scene(scene)
+                self.scene_serial += 1
+            self.scene_dirty = False
+            if self.design_dirty:
+                start = time.perf_counter()
+                self.renderer.set_design(design)
+                self.design_dirty = False
+                timings["design"] = (time.perf_counter() - start) * 1000
+            start = time.perf_counter()
+            if quality == "preview":
+                small = preview_size(size, scale)
+                self.renderer.render(cam, small, preview_settings(settings, scale), t=t,
+                                     framebuffer=self.preview.target(small), reuse_scene=reuse_scene)
+                timings["render"] = (time.perf_counter() - start) * 1000
+                start = time.perf_counter()
+                self.preview.blit(fbo, size)
+                timings["blit"] = (time.perf_counter() - start) * 1000
+            else:
+                self.renderer.render(cam, size, settings, t=t, framebuffer=fbo, reuse_scene=reuse_scene)
+                timings["render"] = (time.perf_counter() - start) * 1000
+        except Exception as error:  # noqa: BLE001 - a failed frame is shown as a notice, not a crash
+            message = f"{type(error).__name__}: {error}"
+            if message != self.renderer_error:
+                traceback.print_exc()  # once per new failure
+            self.renderer_error = message
+            return False
+        self.renderer_error = ""
+        return True
+
+    def pick(self, px: int, py: int):
+        """The world point under pixel (px, py) of the last rendered frame (its own size), or None."""
+        if self.renderer is None or self.renderer_error or self.renderer.frame is None:
+            return None
+        return self.renderer.pick(px, py)
+
+    def release(self) -> None:
+        """Release every GL object the painter made (the context current); the painter is done."""
+        for owner in (self.renderer, self.overlays, self.preview):
+            if owner is not None:
+                owner.release()
+        self.renderer = self.overlays = self.preview = None
+        self._fbo_key = self._fbo = None

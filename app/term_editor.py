@@ -1,0 +1,89 @@
+"""The base of the inspector's per-family editors: a form of the family's fields, read from the
+registry (:mod:`fogcore.families`): each row's label, limits, slider, format and tooltip come
+from its :class:`~fogcore.families.Field` (``ui``, ``meaning``, ``unit``)."""
+from __future__ import annotations
+
+import math
+
+from PySide6.QtWidgets import QFormLayout, QWidget
+
+from fogcore.families import family
+
+from .fields import NumberField, Vec3Field
+
+
+def tooltip(field) -> str:
+    """A field's meaning and unit, as its widget's tooltip."""
+    return f"{field.meaning} [{field.unit}]" if field.unit else field.meaning
+
+
+def number_field(ui, tip: str = "") -> NumberField:
+    """The NumberField a :class:`fogcore.families.UI` describes."""
+    field = NumberField(ui.low, ui.high, decimals=ui.decimals, slider=ui.slider, log=ui.log, suffix=ui.suffix,
+                        slider_low=ui.slider_low, slider_high=ui.slider_high)
+    field.setToolTip(tip)
+    return field
+
+
+class TermEditor(QWidget):
+    """Base of the per-type editors: ``show_term`` fills the fields, ``commit`` pushes a command.
+
+    ``fields``: the widget of each field shown, by field name.
+    """
+
+    kind = ""
+
+    def __init__(self, document, parent=None):
+        super().__init__(parent)
+        self.document = document
+        self.index = -1
+        self.fields = {}
+        self.form = QFormLayout(self)
+        self.form.setContentsMargins(0, 0, 0, 0)
+
+    @property
+    def family(self):
+        return family(self.kind)
+
+    def show_term(self, index: int, term) -> None:
+        self.index = index
+
+    def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
+        if self.index < 0:
+            return
+        self.document.edit_term(self.index, text, merge=(self.index, key), **fields)
+        if final:
+            self.document.end_merge()
+
+    def number(self, name: str) -> NumberField:
+        """A row for number field ``name`` of the family, edited as it is stored."""
+        spec = self.family.field(name)
+        field = number_field(spec.ui, tooltip(spec))
+        field.edited.connect(lambda v, f: self.commit(name, f, **{name: v}))
+        return self._row(spec, field)
+
+    def vector(self, name: str) -> Vec3Field:
+        """A row for a vec3 or direction field ``name`` (a direction is normalised; zero is refused)."""
+        spec = self.family.field(name)
+        ui = spec.ui
+        if spec.kind == "direction":
+            field = Vec3Field(ui.low, ui.high, step=0.05)
+        else:
+            field = Vec3Field()
+
+        def edited(v, f):
+            if spec.kind == "direction":
+                n = math.sqrt(sum(x * x for x in v))
+                if n == 0:
+                    field.set_value(getattr(self.document.design.terms[self.index], name))
+                    return
+                v = tuple(x / n for x in v)
+            self.commit(name, f, **{name: v})
+        field.edited.connect(edited)
+        field.setToolTip(tooltip(spec))
+        return self._row(spec, field)
+
+    def _row(self, spec, field):
+        self.fields[spec.name] = field
+        self.form.addRow(spec.ui.label, field)
+        return field
