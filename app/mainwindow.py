@@ -53,7 +53,7 @@ def load_scene(path):
 class MainWindow(QMainWindow):
     def __init__(self, document: Document | None = None, parent=None):
         super().__init__(parent)
-        self.document = document or Document(starter_design())
+        self.document = document or Document(starter_design(), parent=self)  # deleted with the window
         self.view = ViewState(self)  # render settings, camera, time and scene: not part of the document
         self.setAcceptDrops(True)
         self._fit_to_screen()

@@ -36,8 +36,8 @@ import dataclasses
 import time
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, Qt, QTimer, Signal
-from PySide6.QtGui import QSurfaceFormat
+from PySide6.QtCore import QElapsedTimer, QObject, Qt, QTimer, Signal, Slot
+from PySide6.QtGui import QOffscreenSurface, QSurfaceFormat
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QApplication, QLabel
 
@@ -65,6 +65,50 @@ def default_format() -> QSurfaceFormat:
     return fmt
 
 
+class GLResources(QObject):
+    """A FramePainter and the QOpenGLContext it lives on: released when that context goes away.
+
+    ``QOpenGLContext.aboutToBeDestroyed`` calls :meth:`release` on this object, which is apart
+    from the widget (no parent; kept in :data:`_ALIVE` until then): when the widget is deleted,
+    its Python side (and that of its context) is gone by the time the context is destroyed, so
+    the slot takes the context from ``sender()`` and makes it current on an offscreen surface.
+    """
+
+    def __init__(self, context, painter):
+        super().__init__()
+        self.painter = painter
+        self.releases = 0
+        self._context = context
+        self._surface = QOffscreenSurface()
+        self._surface.setFormat(context.format())
+        self._surface.create()
+        context.aboutToBeDestroyed.connect(self._on_context_end)
+        _ALIVE.add(self)
+
+    @Slot()
+    def _on_context_end(self) -> None:
+        self.release(self.sender())
+
+    def release(self, context=None) -> None:
+        """Release every GL object of the painter, its context current (once; later calls do nothing)."""
+        if self.painter is not None:
+            context = context or self._context
+            current = context.makeCurrent(self._surface)
+            try:
+                self.painter.release()
+            finally:
+                if current:
+                    context.doneCurrent()
+            self.painter = None
+            self.releases += 1
+        self._surface.destroy()
+        _ALIVE.discard(self)
+
+
+_ALIVE: set = set()
+"""The GLResources whose context is alive (they must outlive the widget that made them)."""
+
+
 class Viewport(QOpenGLWidget):
     frame_rendered = Signal(float)   # ms of the last paintGL (emitted inside it, the context current)
     status_message = Signal(str)
@@ -77,10 +121,7 @@ class Viewport(QOpenGLWidget):
         self.view = view
         self.setFocusPolicy(Qt.StrongFocus)
         self.setMinimumSize(320, 240)
-        self.ctx = None
-        self.painter = None           # the FramePainter while a GL context exists
-        self._gl_context = None       # the QOpenGLContext whose end releases the painter
-        self.gl_releases = 0          # times the painter's GL objects were released
+        self._gl = None               # the GLResources of the current GL context
         self.scheduler = PreviewScheduler(self)
         self.scheduler.idle.connect(self._on_idle)
         self.last_frame_ms = 0.0
@@ -123,6 +164,16 @@ class Viewport(QOpenGLWidget):
         view.place_requested.connect(self.begin_place)
         if view.scene is not None:
             self.frame_scene()
+
+    @property
+    def painter(self):
+        """The FramePainter of the current GL context (None before the first one, or after its end)."""
+        return self._gl.painter if self._gl is not None else None
+
+    @property
+    def ctx(self):
+        """The moderngl context on Qt's (None without one)."""
+        return self.painter.ctx if self.painter is not None else None
 
     @property
     def camera(self):
@@ -191,27 +242,10 @@ class Viewport(QOpenGLWidget):
     def initializeGL(self) -> None:  # noqa: N802
         import moderngl
 
-        self._release_gl()  # a new context (the widget moved to another window): the old one's objects
-        self.ctx = moderngl.create_context()
-        self.painter = FramePainter(self.ctx)
-        context = self.context()
-        if context is not self._gl_context:
-            self._gl_context = context
-            context.aboutToBeDestroyed.connect(self._release_gl)
+        if self._gl is not None:  # a new context (the widget moved to another window): the old one's go
+            self._gl.release()
+        self._gl = GLResources(self.context(), FramePainter(moderngl.create_context()))
         self._show_notice()
-
-    def _release_gl(self) -> None:
-        """Release every GL object of the painter, with its context current (Qt's context is going away)."""
-        if self.painter is None:
-            return
-        self.makeCurrent()
-        try:
-            self.painter.release()
-        finally:
-            self.doneCurrent()
-        self.painter = None
-        self.ctx = None
-        self.gl_releases += 1
 
     def _show_notice(self) -> None:
         if self.painter is not None and self.renderer is None:
