@@ -164,10 +164,13 @@ class CameraController:
         r /= np.linalg.norm(r)
         self.target = self.target + self.speed * dt * (forward * f + right * r + up * np.array([0, 1.0, 0]))
 
-    def frame(self, low, high) -> None:
-        """Look at the whole box low..high from the current direction."""
+    def frame(self, low, high, aspect: float = 1.0) -> None:
+        """Look at the whole box low..high from the current direction, in a view of ``aspect``
+        (width / height): its bounding sphere fits the narrower of the two fields of view."""
         low, high = np.asarray(low, float), np.asarray(high, float)
         self.target = (low + high) / 2
         radius = max(float(np.linalg.norm(high - low)) / 2, 1e-3)
-        self.distance = radius / math.sin(math.radians(self.fov_y) / 2) * 1.05
+        half_y = math.radians(self.fov_y) / 2
+        half = min(half_y, math.atan(math.tan(half_y) * max(float(aspect), 1e-3)))
+        self.distance = radius / math.sin(half) * 1.05
         self.far = max(self.far, self.distance + 4 * radius)

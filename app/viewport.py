@@ -383,7 +383,7 @@ class Viewport(QOpenGLWidget):
             self.go_to_camera(default)
         elif bounds is not None:
             lo, hi = (np.asarray(b, float) for b in bounds)
-            self.camera.frame(lo, hi)
+            self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
         self.request_frame()
 
     def frame_all(self) -> None:
@@ -396,7 +396,7 @@ class Viewport(QOpenGLWidget):
             pts = [handle_position(t) for t in self.document.design.terms]
             pts = [p for p in pts if p is not None] or [np.zeros(3)]
             lo, hi = np.min(pts, axis=0) - 10, np.max(pts, axis=0) + 10
-        self.camera.frame(lo, hi)
+        self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
         self.request_frame()
 
     def go_to_camera(self, cam) -> None:

@@ -81,8 +81,33 @@ def test_camera_fly_and_frame(qtbot, window):
     assert np.linalg.norm(vp.camera.eye - eye) == pytest.approx(vp.camera.speed)
     window.speed.setValue(50.0)
     assert vp.camera.speed == 50.0
-    vp.frame_all()
-    assert np.isfinite(vp.camera.eye).all()
+    vp.camera.set_look((400.0, 300.0, -250.0), (300.0, 0.0, 0.0))  # looking away from the terms
+    vp.frame_all()  # no scene: frames the handles (the point at (10, 2, -5)) with 10 m around them
+    assert _framed(vp, np.array([0.0, -8.0, -15.0]), np.array([20.0, 12.0, 5.0]))
+
+
+def _framed(vp, lo, hi) -> bool:
+    """Every corner of the box lo..hi is inside the viewport, and the box is not a speck in it."""
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    w, h = vp.width(), vp.height()
+    pixels = [vp.camera.project(c, w, h) for c in corners]
+    if any(p is None for p in pixels):  # behind the eye
+        return False
+    pixels = np.array(pixels)
+    inside = (pixels[:, 0] >= 0).all() and (pixels[:, 0] <= w).all() and (pixels[:, 1] >= 0).all() \
+        and (pixels[:, 1] <= h).all()
+    return bool(inside and max(np.ptp(pixels[:, 0]) / w, np.ptp(pixels[:, 1]) / h) > 0.3)
+
+
+@pytest.mark.needs_renderer
+def test_frame_frames_the_scene(qtbot, window):
+    window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    vp.camera.set_look((0.0, 5.0, 0.0), (0.0, 5.0, -1.0))  # somewhere inside, looking at a corner
+    lo, hi = (np.asarray(b, float) for b in window.view.scene.bounds)
+    assert not _framed(vp, lo, hi)
+    qtbot.keyClick(vp, Qt.Key_F)
+    assert _framed(vp, lo, hi)
 
 
 @pytest.mark.needs_renderer
