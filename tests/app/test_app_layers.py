@@ -23,7 +23,8 @@ LAYERS = {
              "gl_programs", "frame_painter", "picking", "handle_drag"},
     "model": {"document", "recovery", "view_state", "preview_scheduler"},
     "controls": {"fields", "curve_widget", "grid_widget"},
-    "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport"},
+    "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
+               "viewport_input"},
     "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
@@ -40,7 +41,7 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
-                  {"viewport"}]
+                  {"viewport", "viewport_input"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
 
 

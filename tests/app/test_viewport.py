@@ -158,7 +158,7 @@ def test_number_keys_go_to_the_scene_cameras(qtbot, window):
 
 
 def test_controls_document_the_viewport_keys():
-    from app.viewport import AXIS_KEYS, FLY_KEYS
+    from app.viewport_input import AXIS_KEYS, FLY_KEYS
 
     text = (Path(__file__).resolve().parents[2] / "app" / "CONTROLS.md").read_text(encoding="utf-8")
     for key in list(FLY_KEYS) + list(AXIS_KEYS):

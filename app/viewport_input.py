@@ -1,0 +1,279 @@
+"""The viewport's input: camera moves (mouse, wheel, fly keys, the scene's cameras, Frame),
+dragging a term's handle and placing a term by a click (app/CONTROLS.md lists them).
+
+A mixin of :class:`app.viewport.Viewport` (its ``document``, ``view``, ``camera``, ``painter``,
+``request_frame``, ``note_input``, ``end_input``, and the ``status_message`` / ``camera_bookmark``
+signals); the maths is in :mod:`app.picking`, :mod:`app.handle_drag` and :mod:`app.camera`.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from PySide6.QtCore import QElapsedTimer, Qt, QTimer
+from PySide6.QtWidgets import QApplication
+
+from .document import term_label
+from .handle_drag import HandleDrag
+from .picking import ground_point, handle_at
+from .terminfo import handle_field, handle_position
+
+FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.Key_A: (0, -1, 0),
+            Qt.Key_E: (0, 0, 1), Qt.Key_Q: (0, 0, -1)}
+AXIS_KEYS = {Qt.Key_X: 0, Qt.Key_Y: 1, Qt.Key_Z: 2}
+
+
+class ViewportInput:
+    """Mouse, wheel and keys of the viewport (call :meth:`_init_input` from the widget's __init__)."""
+
+    def _init_input(self) -> None:
+        self._place_index = -1        # the term a click places (-1: none)
+        self._drag = None             # the HandleDrag in progress
+        self._last_pos = None
+        self._camera_drag = False
+        self._keys = set()
+        self._fly_clock = QElapsedTimer()
+        self._fly_timer = QTimer(self)
+        self._fly_timer.setInterval(16)
+        self._fly_timer.timeout.connect(self._fly_step)
+
+    # --- camera ------------------------------------------------------------------
+
+    def frame_scene(self) -> None:
+        scene = self.view.scene
+        bounds = getattr(scene, "bounds", None) if scene is not None else None
+        default = getattr(scene, "default_camera", None) if scene is not None else None
+        if default is not None and isinstance(default, str):
+            default = getattr(scene, "cameras", {}).get(default)
+        if default is not None:
+            self.go_to_camera(default)
+        elif bounds is not None:
+            lo, hi = (np.asarray(b, float) for b in bounds)
+            self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
+        self.request_frame()
+
+    def frame_all(self) -> None:
+        """Frame the scene's bounds (or the potentials when there is no scene)."""
+        scene = self.view.scene
+        bounds = getattr(scene, "bounds", None) if scene is not None else None
+        if bounds is not None:
+            lo, hi = (np.asarray(b, float) for b in bounds)
+        else:
+            pts = [handle_position(t) for t in self.document.design.terms]
+            pts = [p for p in pts if p is not None] or [np.zeros(3)]
+            lo, hi = np.min(pts, axis=0) - 10, np.max(pts, axis=0) + 10
+        self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
+        self.request_frame()
+
+    def go_to_camera(self, cam) -> None:
+        self.camera.set_look(cam.eye, cam.target, getattr(cam, "fov_y", None), getattr(cam, "near", None),
+                             getattr(cam, "far", None))
+        self.request_frame()
+
+    def go_to_camera_index(self, index: int) -> bool:
+        """Jump to the scene's index-th camera (keys 1-9); False if there is none."""
+        cameras = list((getattr(self.view.scene, "cameras", None) or {}).items())
+        if 0 <= index < len(cameras):
+            name, cam = cameras[index]
+            self.go_to_camera(cam)
+            self.camera_bookmark.emit(name)
+            return True
+        return False
+
+    # --- picking -----------------------------------------------------------------
+
+    def pick(self, x: float, y: float):
+        """World point under widget pixel (x, y): the renderer's depth, else the ground plane y = 0."""
+        renderer = self.renderer
+        if renderer is not None and not self.renderer_error and renderer.frame is not None:
+            fw, fh = renderer.frame.size  # a preview frame is smaller than the widget
+            try:
+                self.makeCurrent()
+                point = self.painter.pick(int(x * fw / max(self.width(), 1)), int(y * fh / max(self.height(), 1)))
+            finally:
+                self.doneCurrent()
+            if point is not None:
+                return np.asarray(point, float)
+        return ground_point(self.camera, x, y, self.width(), self.height())
+
+    def begin_place(self, index: int) -> None:
+        self._place_index = index
+        self.setCursor(Qt.CrossCursor)
+        self.status_message.emit("Click a surface in the viewport to place the term (Esc cancels)")
+        self.request_frame()
+
+    def handle_at(self, x, y) -> int:
+        return handle_at(self.camera, self.document.design.terms, x, y, self.width(), self.height(),
+                         self.document.selected)
+
+    # --- mouse and keys ------------------------------------------------------------
+
+    def mousePressEvent(self, event):  # noqa: N802
+        pos = event.position()
+        self._last_pos = pos
+        if event.button() == Qt.LeftButton and self._place_index >= 0:
+            self._place(pos.x(), pos.y())
+            return
+        if event.button() == Qt.LeftButton and not event.modifiers() & Qt.ShiftModifier:
+            hit = self.handle_at(pos.x(), pos.y())
+            if hit >= 0:
+                self.document.select(hit)
+                start = handle_position(self.document.design.terms[hit])
+                self._drag = HandleDrag(hit, start, self.camera, pos.x(), pos.y(), self.width(), self.height())
+
+    def mouseMoveEvent(self, event):  # noqa: N802
+        pos = event.position()
+        if self._last_pos is None:
+            return
+        dx, dy = pos.x() - self._last_pos.x(), pos.y() - self._last_pos.y()
+        self._last_pos = pos
+        buttons = event.buttons()
+        if self._drag is not None and buttons & Qt.LeftButton:
+            self._drag_to(pos.x(), pos.y(), bool(event.modifiers() & Qt.ControlModifier), False)
+            return
+        if buttons & Qt.MiddleButton or (buttons & Qt.LeftButton and event.modifiers() & Qt.ShiftModifier):
+            self.camera.pan(dx, dy, self.height())
+        elif buttons & Qt.LeftButton:
+            self.camera.orbit(dx, dy)
+        elif buttons & Qt.RightButton:
+            self.camera.zoom(-dy / 20)
+        else:
+            return
+        self._camera_drag = True
+        self.note_input()
+        self.request_frame()
+
+    def mouseReleaseEvent(self, event):  # noqa: N802
+        if self._drag is not None:
+            self._drag_to(event.position().x(), event.position().y(),
+                          bool(event.modifiers() & Qt.ControlModifier), True)
+            self._drag = None
+            self.request_frame()
+        if self._camera_drag:
+            self._camera_drag = False
+            self.end_input()
+        self._last_pos = None
+
+    def wheelEvent(self, event):  # noqa: N802
+        steps = event.angleDelta().y() / 120
+        if self.camera.fly and event.modifiers() & Qt.ControlModifier:
+            self.set_fly_speed(self.camera.speed * (1.25 ** steps))
+        else:
+            self.camera.zoom(steps)
+            self.note_input()
+        self.request_frame()
+
+    def set_fly_speed(self, speed: float) -> None:
+        self.camera.speed = float(min(max(speed, 0.1), 10000))
+        self.request_frame()
+
+    def set_fly(self, on: bool) -> None:
+        self.camera.fly = bool(on)
+        self.request_frame()
+
+    def keyPressEvent(self, event):  # noqa: N802
+        key = event.key()
+        if key == Qt.Key_Escape and self._drag is not None:
+            self.cancel_drag()
+        elif key == Qt.Key_Escape and self._place_index >= 0:
+            self._place_index = -1
+            self.unsetCursor()
+            self.request_frame()
+        elif key in AXIS_KEYS and self._drag is not None and not event.isAutoRepeat():
+            plane = bool(event.modifiers() & Qt.ShiftModifier)
+            self.set_drag_lock(AXIS_KEYS[key], plane)
+        elif key == Qt.Key_F:
+            self.frame_all()
+        elif key == Qt.Key_Tab:
+            self.set_fly(not self.camera.fly)
+        elif Qt.Key_1 <= key <= Qt.Key_9 and not event.modifiers() & (Qt.ControlModifier | Qt.AltModifier):
+            if not self.go_to_camera_index(key - Qt.Key_1):
+                super().keyPressEvent(event)
+        elif key in FLY_KEYS and self.camera.fly and not event.isAutoRepeat():
+            self._keys.add(key)
+            if not self._fly_timer.isActive():
+                self._fly_clock.start()
+                self._fly_timer.start()
+        else:
+            super().keyPressEvent(event)
+
+    def focusNextPrevChild(self, _next):  # noqa: N802 - keep Tab for fly mode
+        return False
+
+    def keyReleaseEvent(self, event):  # noqa: N802
+        if not event.isAutoRepeat():
+            self._keys.discard(event.key())
+        if not self._keys and self._fly_timer.isActive():
+            self._fly_timer.stop()
+            self.end_input()
+
+    def _fly_step(self) -> None:
+        dt = min(self._fly_clock.restart() / 1000.0, 0.1)
+        move = np.sum([FLY_KEYS[k] for k in self._keys], axis=0) if self._keys else np.zeros(3)
+        fast = 4.0 if QApplication.keyboardModifiers() & Qt.ShiftModifier else 1.0
+        self.camera.fly_move(move[0] * fast, move[1] * fast, move[2] * fast, dt)
+        self.note_input()
+        self.request_frame()
+
+    # --- edits ---------------------------------------------------------------------
+
+    def _place(self, x, y) -> None:
+        index = self._place_index
+        self._place_index = -1
+        self.unsetCursor()
+        point = self.pick(x, y)
+        terms = self.document.design.terms
+        if point is None or not (0 <= index < len(terms)):
+            self.status_message.emit("Nothing there to place on")
+            self.request_frame()
+            return
+        term = terms[index]
+        value = tuple(round(float(v), 4) for v in point)
+        self.document.edit_term(index, f"Place {term_label(term, index)}", **{handle_field(term): value})
+        self.status_message.emit(f"Placed {term_label(term, index)} at {value}")
+
+    def constraint_axes(self) -> tuple:
+        """The world axes the current drag is held to: (a,) along an axis, (a, b) in a plane, () free."""
+        return self._drag.axes() if self._drag is not None else ()
+
+    def constraint(self):
+        """(origin, axes) of the guides to draw for the current drag, or None."""
+        axes = self.constraint_axes()
+        return (self._drag.start, axes) if axes else None
+
+    def set_drag_lock(self, axis: int, plane: bool = False) -> None:
+        """During a drag: hold it to ``axis`` (or, with ``plane``, to the plane across it); again: free."""
+        drag = self._drag
+        if drag is None:
+            return
+        drag.set_lock(axis, plane)
+        self._drag_to(*drag.pos, False, False)
+        self._refresh_readout()
+        self.request_frame()
+
+    def cancel_drag(self) -> None:
+        """Esc during a drag: the handle goes back and the drag leaves no undo step."""
+        drag = self._drag
+        if drag is None:
+            return
+        index = drag.index
+        term = self.document.design.terms[index]
+        value = tuple(float(v) for v in drag.start)
+        terms = list(self.document.design.terms)
+        terms[index] = dataclasses.replace(term, **{handle_field(term): value})
+        self.document.cancel_edit(dataclasses.replace(self.document.design, terms=tuple(terms)),
+                                  f"Move {term_label(term, index)}", (index, "drag"))
+        self._drag = None
+        self.request_frame()
+
+    def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:
+        drag = self._drag
+        new = drag.target(self.camera, x, y, self.width(), self.height(), axis_only)
+        if new is not None:
+            index = drag.index
+            term = self.document.design.terms[index]
+            value = tuple(round(float(v), 4) for v in new)
+            self.document.edit_term(index, f"Move {term_label(term, index)}", merge=(index, "drag"),
+                                    **{handle_field(term): value})
+        if final:
+            self.document.end_merge()
