@@ -1,4 +1,5 @@
-"""The viewport's picking and drag maths and the frame painter, without a window (no Qt)."""
+"""The viewport's picking and drag maths, without a window (no Qt; the frame painter's test, on EGL,
+is tests/render/test_editor_gl.py)."""
 from __future__ import annotations
 
 import subprocess
@@ -125,38 +126,3 @@ def test_framing_puts_the_whole_box_in_view():
     cam.frame(lo, hi, aspect=tall[0] / tall[1])
     pixels = np.array([cam.project(c, *tall) for c in corners])
     assert (pixels[:, 0] >= 0).all() and (pixels[:, 0] <= tall[0]).all()
-
-
-def test_the_frame_painter_draws_and_releases_everything_without_a_window():
-    """One FramePainter on a standalone EGL context: a full frame and a preview of the bundled
-    scene, then release(): every GL object it made is gone (counted as benchmarks/editor_windows.py does)."""
-    import importlib.util
-
-    import fogcore
-    from fogcore.render import RenderSettings, create_context
-    from fogcore.scene import load_scene
-
-    from app.frame_painter import FramePainter
-
-    spec = importlib.util.spec_from_file_location("editor_windows", ROOT / "benchmarks" / "editor_windows.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
-    ctx = create_context()
-    scene = load_scene(ROOT / "scenes" / "countryside.json")
-    design = fogcore.load(ROOT / "scenes" / "default.json")
-    cam = CameraController()
-    cam.frame(*(np.asarray(b, float) for b in scene.bounds))
-    size = (160, 120)
-    target = ctx.framebuffer([ctx.texture(size, 4)], ctx.depth_renderbuffer(size))  # not counted: the test's
-    with bench.GLObjects() as gl:
-        painter = FramePainter(ctx)
-        for quality in ("full", "preview"):
-            drawn, timings = painter.paint(target, size, cam, design, 0, scene, RenderSettings(fog_size=(64, 64)),
-                                           0.0, quality)
-            assert drawn == quality and "render" in timings and not painter.renderer_error
-        image = np.frombuffer(target.read(components=3), np.uint8)
-        assert image.std() > 1.0  # a picture, not a cleared frame
-        made = len(gl.alive())
-        painter.release()
-    assert made > 10 and gl.alive() == []
-    ctx.release()

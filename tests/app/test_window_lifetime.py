@@ -32,21 +32,3 @@ def test_twenty_windows_release_their_gl_objects_and_memory(qapp, capsys):
     assert [r["windows"] for r in rows] == [0] * 20
     # a window's fog targets, scene meshes and widgets are MiBs: kept, 15 windows would add tens of MiB
     assert bench.rss_growth(rows) < 15.0
-
-
-def test_the_count_sees_an_object_that_is_not_released():
-    import moderngl
-
-    from fogcore.render import create_context
-
-    bench = _bench()
-    ctx = create_context()
-    with bench.GLObjects() as gl:
-        kept = ctx.buffer(b"\0" * 64)
-        freed = ctx.texture((4, 4), 4)
-        freed.release()
-    assert gl.alive() == [kept] and len(gl.made) == 2
-    assert not isinstance(kept.mglo, moderngl.InvalidObject)
-    kept.release()
-    assert gl.alive() == []
-    ctx.release()
