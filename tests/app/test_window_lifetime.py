@@ -6,24 +6,12 @@ through a moderngl context and counts it until its release()); the figures are p
 """
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("editor_windows", ROOT / "benchmarks" / "editor_windows.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.mark.needs_renderer
-def test_twenty_windows_release_their_gl_objects_and_memory(qapp, capsys):
-    bench = _bench()
+def test_twenty_windows_release_their_gl_objects_and_memory(qapp, capsys, editor_windows):
+    bench = editor_windows
     rows = bench.open_and_close(20)
     with capsys.disabled():
         print("\n" + bench.report(rows))

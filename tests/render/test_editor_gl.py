@@ -2,7 +2,6 @@
 the Qt tests' process before their windows upsets Qt's own contexts, so they run here)."""
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import moderngl
@@ -17,18 +16,10 @@ from app.frame_painter import FramePainter
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _bench():
-    """benchmarks/editor_windows.py, whose GLObjects counts the objects made through a context."""
-    spec = importlib.util.spec_from_file_location("editor_windows", ROOT / "benchmarks" / "editor_windows.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_the_frame_painter_draws_and_releases_everything_without_a_window(ctx, countryside):
+def test_the_frame_painter_draws_and_releases_everything_without_a_window(ctx, countryside, editor_windows):
     """One FramePainter on the EGL context: a full frame and a preview of the bundled
     scene, then release(): every GL object it made is gone (counted as benchmarks/editor_windows.py does)."""
-    bench = _bench()
+    bench = editor_windows
     design = fogcore.load(ROOT / "scenes" / "default.json")
     cam = CameraController()
     cam.frame(*(np.asarray(b, float) for b in countryside.bounds))
@@ -51,8 +42,8 @@ def test_the_frame_painter_draws_and_releases_everything_without_a_window(ctx, c
     assert made > 10 and gl.alive() == []
 
 
-def test_the_count_sees_an_object_that_is_not_released(ctx):
-    bench = _bench()
+def test_the_count_sees_an_object_that_is_not_released(ctx, editor_windows):
+    bench = editor_windows
     with bench.GLObjects() as gl:
         kept = ctx.buffer(b"\0" * 64)
         freed = ctx.texture((4, 4), 4)
