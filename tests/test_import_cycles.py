@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ["fogcore"]
+PACKAGES = ["fogcore", "app"]
 
 
 def module_files(package: str) -> dict[str, Path]:
@@ -96,5 +96,8 @@ def test_the_reader_sees_lazy_and_relative_imports():
     assert "fogcore.integrals" in graph["fogcore.design"]          # `from . import integrals` inside methods
     assert "fogcore.bernstein" in graph["fogcore.integrals.polynomial"]  # `from .. import bernstein`
     assert "fogcore.families" in graph["fogcore.io"]               # `from .families import FAMILIES` (__init__)
+    app = import_graph("app")
+    assert {"app.cosine_editor", "app.poly_editor", "app.term_editor"} <= app["app.inspector"]
+    assert "app.term_editor" in app["app.cosine_editor"]           # the editors' base, not the inspector
     assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert find_cycle({"a": {"b"}, "b": set()}) is None

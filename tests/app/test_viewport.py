@@ -81,8 +81,33 @@ def test_camera_fly_and_frame(qtbot, window):
     assert np.linalg.norm(vp.camera.eye - eye) == pytest.approx(vp.camera.speed)
     window.speed.setValue(50.0)
     assert vp.camera.speed == 50.0
-    vp.frame_all()
-    assert np.isfinite(vp.camera.eye).all()
+    vp.camera.set_look((400.0, 300.0, -250.0), (300.0, 0.0, 0.0))  # looking away from the terms
+    vp.frame_all()  # no scene: frames the handles (the point at (10, 2, -5)) with 10 m around them
+    assert _framed(vp, np.array([0.0, -8.0, -15.0]), np.array([20.0, 12.0, 5.0]))
+
+
+def _framed(vp, lo, hi) -> bool:
+    """Every corner of the box lo..hi is inside the viewport, and the box is not a speck in it."""
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    w, h = vp.width(), vp.height()
+    pixels = [vp.camera.project(c, w, h) for c in corners]
+    if any(p is None for p in pixels):  # behind the eye
+        return False
+    pixels = np.array(pixels)
+    inside = (pixels[:, 0] >= 0).all() and (pixels[:, 0] <= w).all() and (pixels[:, 1] >= 0).all() \
+        and (pixels[:, 1] <= h).all()
+    return bool(inside and max(np.ptp(pixels[:, 0]) / w, np.ptp(pixels[:, 1]) / h) > 0.3)
+
+
+@pytest.mark.needs_renderer
+def test_frame_frames_the_scene(qtbot, window):
+    window.open_scene(SCENES / "countryside.json")
+    vp = _shown(qtbot, window)
+    vp.camera.set_look((0.0, 5.0, 0.0), (0.0, 5.0, -1.0))  # somewhere inside, looking at a corner
+    lo, hi = (np.asarray(b, float) for b in window.view.scene.bounds)
+    assert not _framed(vp, lo, hi)
+    qtbot.keyClick(vp, Qt.Key_F)
+    assert _framed(vp, lo, hi)
 
 
 @pytest.mark.needs_renderer
@@ -111,7 +136,7 @@ def test_diagnostic_views_render(qtbot, window, view):
     final = _image(vp)
     frames = vp.frames
     window.view_combo.setCurrentIndex(window.view_combo.findData(view))
-    assert window.document.view["view"] == view
+    assert window.view.settings.view == view
     qtbot.waitUntil(lambda: vp.frames > frames, timeout=5000)
     assert not vp.renderer_error
     assert np.abs(_image(vp) - final).mean() > 0.5
@@ -121,19 +146,19 @@ def test_diagnostic_views_render(qtbot, window, view):
 def test_number_keys_go_to_the_scene_cameras(qtbot, window):
     window.open_scene(SCENES / "countryside.json")
     vp = _shown(qtbot, window)
-    cameras = list(window.document.scene.cameras.values())
+    cameras = list(window.view.scene.cameras.values())
     vp.setFocus()
     vp.camera.set_look((500, 500, 500), (0, 0, 0))
     qtbot.keyClick(vp, Qt.Key_1)
     assert np.allclose(vp.camera.eye, cameras[0].eye, atol=1e-6)
     qtbot.keyClick(vp, Qt.Key_2)
     assert np.allclose(vp.camera.eye, cameras[1].eye, atol=1e-6)
-    assert window.camera_combo.currentText() == list(window.document.scene.cameras)[1]  # the toolbar follows
+    assert window.camera_combo.currentText() == list(window.view.scene.cameras)[1]  # the toolbar follows
     assert not vp.go_to_camera_index(len(cameras))  # no such camera: nothing happens
 
 
 def test_controls_document_the_viewport_keys():
-    from app.viewport import AXIS_KEYS, FLY_KEYS
+    from app.viewport_input import AXIS_KEYS, FLY_KEYS
 
     text = (Path(__file__).resolve().parents[2] / "app" / "CONTROLS.md").read_text(encoding="utf-8")
     for key in list(FLY_KEYS) + list(AXIS_KEYS):
