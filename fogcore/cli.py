@@ -10,6 +10,7 @@ import os
 import sys
 from collections import Counter
 
+from . import __version__, new_command
 from .errors import DesignError
 
 
@@ -44,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check design files and report problems and warnings")
     p.add_argument("files", nargs="+", metavar="FILE")
     p.set_defaults(run=_cmd_validate)
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    new_command.register(sub)
     for register in _extensions():
         register(sub)
     return parser

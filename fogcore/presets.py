@@ -1,0 +1,158 @@
+"""Ready-made fogs: starting points a user instantiates to their own scene.
+
+Each preset is built only from the term families of :mod:`fogcore.terms` and
+the wind (no image textures), authored in metres over :data:`REFERENCE_BOUNDS`
+(the bundled 200 m countryside valley, on which the gallery's thumbnails are
+rendered). :func:`instantiate` fits it to another scene's bounds with
+:func:`fogcore.fit.fit_to_scene`: the floor centre of the box is the anchor and
+the diagonal its size, so the fog keeps its place and its visibility relative
+to the scene, over a 20 cm object as over a 5 km city.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from . import io
+from .design import FogDesign, Inscattering
+from .fit import fit_to_scene
+from .terms import Constant, Cosine, Gaussian, Height, Line, Polynomial
+from .wind import Wind
+
+REFERENCE_BOUNDS = ((-100.0, -1.848, -101.242), (100.0, 27.292, 100.562))
+"""The box (min, max; metres) the presets are authored for: ``scenes/countryside.json``'s bounds."""
+
+
+@dataclass(frozen=True)
+class Preset:
+    """``name`` (what ``fogdesign new --preset`` takes), ``title`` and ``summary`` (what the gallery
+    shows) and ``build`` (makes the design over :data:`REFERENCE_BOUNDS`)."""
+
+    name: str
+    title: str
+    summary: str
+    build: Callable[[], FogDesign]
+
+    def design(self) -> FogDesign:
+        """The design over :data:`REFERENCE_BOUNDS` as the loader reads it back (directions unit length)."""
+        return io.from_dict(io.to_dict(self.build()), source=f"<preset {self.name}>")
+
+
+def _valley_morning_mist() -> FogDesign:
+    return FogDesign(
+        name="valley morning mist",
+        fog_color=(0.80, 0.80, 0.82), max_distance=1000.0, sky_distance=260.0,
+        inscattering=Inscattering(color=(1.0, 0.78, 0.52), strength=0.9, exponent=6.0),
+        wind=Wind(velocity=(0.4, 0.0, 0.15)),
+        terms=(
+            Constant(weight=0.002, name="morning haze"),
+            Height(weight=0.06, base=0.0, falloff=0.3, name="mist on the valley floor", wind=0.0),
+            Gaussian(weight=0.025, center=(25.0, 0.0, -10.0), sigma=30.0, name="thicker along the stream",
+                     wind=0.0),
+            Cosine(weight=0.0008, direction=(0.8, 0.0, 0.6), wavelength=55.0, phase=0.0, name="thicker banks"),
+        ))
+
+
+def _ground_fog() -> FogDesign:
+    # A height fog about a metre deep; half-buried gaussians make the cover uneven (a cosine would
+    # stripe the sky: it does not fade with height).
+    return FogDesign(
+        name="ground fog",
+        fog_color=(0.72, 0.74, 0.77), max_distance=1000.0, sky_distance=320.0,
+        inscattering=Inscattering(color=(1.0, 0.92, 0.8), strength=0.35, exponent=10.0),
+        terms=(
+            Constant(weight=0.0012, name="clear air"),
+            Height(weight=0.7, base=-1.848, falloff=0.8, name="ground layer (about 1 m)", wind=0.0),
+            Gaussian(weight=0.08, center=(-40.0, 0.0, 40.0), sigma=9.0, name="deeper patch", wind=0.0),
+            Gaussian(weight=0.08, center=(30.0, -1.0, -20.0), sigma=12.0, name="deeper patch 2", wind=0.0),
+        ))
+
+
+def _sea_fog_bank() -> FogDesign:
+    # A bank over the far corner of the valley (along q = (x - z) / sqrt 2), its front soft, its top
+    # below the hill tops, its billows the bumps of the control values; the wind blows it in.
+    return FogDesign(
+        name="sea fog bank rolling in",
+        fog_color=(0.78, 0.80, 0.83), max_distance=1000.0, sky_distance=300.0,
+        inscattering=Inscattering(color=(1.0, 0.95, 0.85), strength=0.3, exponent=8.0),
+        wind=Wind(velocity=(-1.6, 0.0, 1.6)),
+        terms=(
+            Constant(weight=0.0015, name="damp air", wind=0.0),
+            Polynomial(weight=0.1, axes=((0.7071, 0.0, -0.7071), (0.0, 1.0, 0.0)), half_width=(80.0, 10.0),
+                       offset=(65.0, 8.2), tiling="none", name="fog bank",
+                       control=((0.0, 0.0, 0.0, 0.0), (0.8, 0.6, 0.2, 0.0), (1.0, 1.0, 0.5, 0.0),
+                                (1.0, 0.7, 0.2, 0.0), (1.0, 1.0, 0.6, 0.0), (1.0, 0.8, 0.3, 0.0),
+                                (1.0, 1.0, 0.4, 0.0))),
+        ))
+
+
+def _city_haze() -> FogDesign:
+    return FogDesign(
+        name="city haze",
+        fog_color=(0.66, 0.62, 0.55), max_distance=1000.0, sky_distance=180.0, max_opacity=0.92,
+        inscattering=Inscattering(color=(1.0, 0.8, 0.55), strength=0.45, exponent=4.0),
+        wind=Wind(velocity=(0.6, 0.0, 0.0)),
+        terms=(
+            Constant(weight=0.0045, name="smog"),
+            Height(weight=0.01, base=0.0, falloff=0.035, name="inversion layer (about 30 m)", wind=0.0),
+            Cosine(weight=0.0015, direction=(0.7, 0.0, -0.7), wavelength=90.0, phase=0.0, name="plumes"),
+        ))
+
+
+def _fog_in_hollows() -> FogDesign:
+    # A steep height fog puts a flat-topped lake of fog in every dip below its top (y about 1.5 m);
+    # gaussians thicken it where the countryside's stream runs.
+    return FogDesign(
+        name="fog pooled in hollows",
+        fog_color=(0.74, 0.77, 0.82), max_distance=1000.0, sky_distance=400.0,
+        inscattering=Inscattering(color=(1.0, 0.9, 0.75), strength=0.4, exponent=8.0),
+        terms=(
+            Constant(weight=0.001, name="clear air"),
+            Height(weight=0.25, base=0.6, falloff=2.2, name="pooled fog", wind=0.0),
+            Gaussian(weight=0.12, center=(20.0, -1.0, 10.0), sigma=14.0, name="thicker in the stream bed",
+                     wind=0.0),
+        ))
+
+
+def _drifting_wisps() -> FogDesign:
+    # Wisps are line segments (a line potential falls off over 1 / sqrt(d), about 4 m) at different
+    # heights, drifting with the wind at different speeds (wind factors) for depth.
+    wisps = [((-70.0, 6.0, 30.0), (0.95, 0.05, -0.3), 70.0, 1.0), ((-30.0, 10.0, -40.0), (0.9, 0.0, 0.44), 60.0, 0.8),
+             ((-10.0, 4.0, 50.0), (0.98, -0.02, -0.2), 50.0, 1.2), ((20.0, 14.0, -70.0), (0.85, 0.08, 0.52), 80.0, 0.6),
+             ((-60.0, 9.0, -10.0), (0.99, 0.0, 0.1), 45.0, 1.0), ((10.0, 5.0, 10.0), (0.8, 0.05, -0.6), 40.0, 0.9)]
+    return FogDesign(
+        name="light drifting wisps",
+        fog_color=(0.84, 0.86, 0.89), max_distance=1000.0, sky_distance=500.0,
+        inscattering=Inscattering(color=(1.0, 0.9, 0.7), strength=0.35, exponent=8.0),
+        wind=Wind(velocity=(1.5, 0.0, 0.4)),
+        terms=(Constant(weight=0.0008, name="thin veil"),
+               *(Line(weight=0.12, point=p, direction=d, length=n, c=1.0, d=0.3, wind=w, name=f"wisp {i + 1}")
+                 for i, (p, d, n, w) in enumerate(wisps))),
+    )
+
+
+PRESETS: dict[str, Preset] = {p.name: p for p in (
+    Preset("valley-morning-mist", "Valley morning mist",
+           "Mist on the valley floor, thicker along the stream, lit warm by a low sun", _valley_morning_mist),
+    Preset("ground-fog", "Ground fog", "A dense knee-high layer over the whole ground, clear above", _ground_fog),
+    Preset("sea-fog-bank", "Sea fog bank", "A thick bank rolling in with the wind from one side", _sea_fog_bank),
+    Preset("city-haze", "City haze", "Brownish smog under an inversion, the distance fades", _city_haze),
+    Preset("fog-in-hollows", "Fog pooled in hollows", "Flat-topped fog filling every dip, hills above it",
+           _fog_in_hollows),
+    Preset("drifting-wisps", "Light drifting wisps", "A thin, uneven veil drifting through the scene",
+           _drifting_wisps),
+)}
+"""The presets by name, in the gallery's order."""
+
+
+def preset(name: str) -> Preset:
+    """The preset called ``name``; ValueError naming the choices for an unknown one."""
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"no preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+
+
+def instantiate(name: str, bounds=REFERENCE_BOUNDS) -> FogDesign:
+    """Preset ``name`` fitted to a scene of ``bounds`` ((2, 3): min, max, scene units)."""
+    return fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)

@@ -1,0 +1,96 @@
+"""Presets and ``fogdesign new`` / ``fogdesign --version``: what the user runs first."""
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+import fogcore
+from fogcore.fit import fit_to_scene
+from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate, preset
+
+ROOT = Path(__file__).resolve().parents[2]
+REQUIRED = {"valley-morning-mist", "ground-fog", "sea-fog-bank", "city-haze", "fog-in-hollows", "drifting-wisps"}
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "fogcore.cli", *args], capture_output=True, text=True,
+                          timeout=120, cwd=ROOT)
+
+
+def test_the_presets_the_issue_asks_for_exist_and_use_term_families_only():
+    assert REQUIRED <= set(PRESETS)
+    for name in PRESETS:
+        design = preset(name).design()
+        assert design.terms and all(type(t) in fogcore.TERM_TYPES.values() for t in design.terms)
+        assert fogcore.validate(design) == []
+        assert fogcore.loads(fogcore.dumps(design)) == design  # a file the loader takes back as it is
+
+
+def test_the_reference_bounds_are_the_bundled_countryside():
+    from fogcore.scene import load_scene
+
+    assert np.allclose(load_scene(ROOT / "scenes" / "countryside.json").bounds, REFERENCE_BOUNDS, atol=1e-3)
+
+
+@pytest.mark.parametrize("bounds", [[[-0.1, 0.0, -0.1], [0.1, 0.2, 0.1]], [[0.0, 20.0, 0.0], [5000.0, 400.0, 5000.0]]])
+def test_instantiate_fits_the_preset_to_the_scene(bounds):
+    for name in PRESETS:
+        assert instantiate(name, bounds) == fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)
+    small = instantiate("ground-fog", bounds)
+    height = next(t for t in small.terms if t.type == "height")
+    size = np.linalg.norm(np.subtract(bounds[1], bounds[0]))
+    reference = np.linalg.norm(np.subtract(REFERENCE_BOUNDS[1], REFERENCE_BOUNDS[0]))
+    assert height.base == pytest.approx(bounds[0][1])  # the layer lies on the floor of the new scene
+    assert 1.0 / height.falloff == pytest.approx(1.25 * size / reference)  # 1.25 m in the valley, scaled
+
+
+def test_unknown_preset_names_the_choices():
+    with pytest.raises(ValueError, match="ground-fog"):
+        preset("fog-of-war")
+
+
+def test_new_list_prints_one_preset_a_line_name_first():
+    result = run("new", "--list")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert [line.split()[0] for line in lines] == list(PRESETS)
+    assert all(PRESETS[line.split()[0]].title in line for line in lines)
+
+
+def test_new_writes_the_preset_fitted_to_a_20_cm_mesh(tmp_path):
+    mesh = tmp_path / "product.stl"
+    trimesh.creation.box(extents=(0.2, 0.2, 0.2)).export(mesh)
+    out = tmp_path / "fog.json"
+    result = run("new", "--preset", "sea-fog-bank", "--scene", str(mesh), "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    from fogcore.scene import load_scene
+
+    bounds = load_scene(mesh).bounds
+    assert np.allclose(bounds, [[-0.1, -0.1, -0.1], [0.1, 0.1, 0.1]])
+    expected = instantiate("sea-fog-bank", bounds)
+    assert fogcore.dumps(fogcore.load(out)) == fogcore.dumps(expected)
+    bank = next(t for t in expected.terms if t.type == "polynomial")
+    assert max(bank.half_width) < 0.2  # a bank over the object, not over a 200 m valley
+
+
+@pytest.mark.parametrize("args, status, message", [
+    (["new", "--preset", "fog-of-war", "--out", "x.json"], 2, "choose one of valley-morning-mist"),
+    (["new", "--preset", "ground-fog"], 2, "give --preset NAME and --out"),
+    (["new", "--preset", "ground-fog", "--scene", "no-such-scene.glb", "--out", "x.json"], 1, "no such file"),
+    (["new", "--preset", "ground-fog", "--out", "no/such/folder/x.json"], 1, "give --out a path"),
+])
+def test_new_refuses_bad_input_in_one_line(args, status, message):
+    result = run(*args)
+    assert result.returncode == status
+    assert message in result.stderr and "Traceback" not in result.stderr
+    assert not (ROOT / "x.json").exists()
+
+
+def test_version_prints_the_package_version():
+    version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    result = run("--version")
+    assert result.returncode == 0 and result.stdout.strip() == f"fogdesign {version}"
