@@ -32,11 +32,30 @@ def _cmd_edit(args) -> int:
 
 
 def run_editor(design=None, scene=None, argv=None) -> int:
-    """``fogdesign edit``: the editor window (see :func:`start_editor`), then Qt's event loop."""
+    """``fogdesign edit``: the editor window (see :func:`start_editor`), then Qt's event loop.
+
+    Without a usable display or OpenGL 3.3 it prints one line saying what is missing and what
+    to do instead, and returns 1 (:mod:`app.display_check`).
+    """
+    from .display_check import display_problem, message, opengl_problem
+
+    problem = display_problem()
+    if problem is not None:
+        print(message(problem), file=sys.stderr)
+        return 1
+    from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication
 
+    from .viewport import default_format
+
+    QSurfaceFormat.setDefaultFormat(default_format())
+    app = QApplication.instance() or QApplication(argv or sys.argv[:1])
+    problem = opengl_problem()
+    if problem is not None:
+        print(message(problem, opengl=True), file=sys.stderr)
+        return 1
     start_editor(design, scene, argv)
-    return QApplication.instance().exec()
+    return app.exec()
 
 
 def start_editor(design=None, scene=None, argv=None):
@@ -78,5 +97,11 @@ def start_editor(design=None, scene=None, argv=None):
 
 def _cmd_bench(args) -> int:
     from .bench_latency import main
+    from .display_check import display_problem, message
+
+    problem = display_problem()
+    if problem is not None:
+        print(message(problem, command="fogdesign bench-editor"), file=sys.stderr)
+        return 1
 
     return main(args)
