@@ -57,7 +57,11 @@ the water surface along the stream).
 
 A bare mesh file (glTF/glb, OBJ, PLY, STL, OFF, anything trimesh loads) gives
 a scene with one camera, ``"default"``, framing its bounds from a 3/4
-elevated view, and the default sun, ambient and sky.
+elevated view, and the default sun, ambient and sky. A glTF file's own
+perspective cameras and its first ``KHR_lights_punctual`` directional light
+are read instead where it has them (:mod:`fogcore.gltf_views`: named as in the
+file, the first camera the default). In a scene JSON, ``cameras`` and ``sun``
+override the glTF's (given ``cameras`` replace all of the file's).
 """
 from __future__ import annotations
 
@@ -350,11 +354,24 @@ def load_scene(path) -> Scene:
     return _scene_from_mesh(path)
 
 
+def _file_views(path: Path, bounds) -> tuple[dict[str, Camera], Sun | None]:
+    """The cameras and sun a glTF mesh file carries (none for other formats)."""
+    if path.suffix.lower() not in (*GLTF_SUFFIXES, ".json"):
+        return {}, None
+    from .gltf_views import cameras_and_sun
+
+    def fail(where, what, fix):
+        raise SceneError(f"{path}: {where}: {what}; {fix}")
+
+    return cameras_and_sun(path, bounds, fail)
+
+
 def _scene_from_mesh(path: Path) -> Scene:
     meshes = _load_meshes(path)
     bounds = _bounds(meshes)
-    cam = Camera.frame_bounds(bounds)
-    return Scene(meshes=meshes, cameras={"default": cam}, default_camera="default", sun=Sun(),
+    cameras, sun = _file_views(path, bounds)
+    cameras = cameras or {"default": Camera.frame_bounds(bounds)}
+    return Scene(meshes=meshes, cameras=cameras, default_camera=next(iter(cameras)), sun=sun or Sun(),
                  ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
                  landmarks={}, source=path, mesh_source=path)
 
@@ -484,8 +501,14 @@ def _scene_from_json(path: Path, doc) -> Scene:
                 "give a mesh path relative to this file")
     meshes = _load_meshes(mesh_path)
     bounds = _bounds(meshes)
+    file_cameras, file_sun = _file_views(mesh_path, bounds)
+    if "sun" not in doc and file_sun is not None:
+        sun = file_sun
     if not cameras:
-        cameras = {"default": Camera.frame_bounds(bounds)}
+        cameras = file_cameras or {"default": Camera.frame_bounds(bounds)}
+        if default_camera is not None and default_camera not in cameras:
+            ck.fail("/default_camera", f"no camera {default_camera!r} in the mesh file",
+                    f"choose one of {', '.join(cameras)}")
     if default_camera is None:
         default_camera = next(iter(cameras))
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
