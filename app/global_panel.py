@@ -15,6 +15,9 @@ FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512",
 METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
            ("pixel (exact per pixel)", "pixel"), ("vertex (per vertex, interpolated)", "vertex")]
 
+WIND_TIP = ("Wind velocity (x, y, z; scene units per second, here m/s): each term drifts with it times its "
+            "wind factor")
+
 
 class GlobalPanel(DocumentPanel):
     def __init__(self, document, parent=None):
@@ -25,45 +28,62 @@ class GlobalPanel(DocumentPanel):
         form = QFormLayout(fog)
         self.name = QLineEdit()
         self.name.setPlaceholderText("design name")
+        self.name.setToolTip("The design's name, saved in its file (the window title shows the file's name)")
         self.name.editingFinished.connect(self._on_name_edit)
         form.addRow("Name", self.name)
         self.fog_color = ColorButton()
+        self.fog_color.setToolTip("Colour of the fog veil (linear RGB, 0 to 1): what a fully fogged point turns to")
         self.fog_color.edited.connect(lambda v, f: self._set("fog colour", "fog_color", f, fog_color=v))
         form.addRow("Colour", self.fog_color)
         self.max_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
                                         decimals=2, suffix=" m")
+        self.max_distance.setToolTip("Beyond this distance from the eye everything is fully fogged "
+                                     "(scene units, here metres)")
         self.max_distance.edited.connect(lambda v, f: self._set("max distance", "max_distance", f, max_distance=v))
         form.addRow("Max distance", self.max_distance)
         self.has_sky = QCheckBox("sky at a distance (else fully fogged)")
+        self.has_sky.setToolTip("On: the sky is fogged as a surface at the sky distance; off: the sky is the fog colour")
         self.has_sky.toggled.connect(self._on_sky_toggle)
         form.addRow("", self.has_sky)
         self.sky_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
                                         decimals=2, suffix=" m")
+        self.sky_distance.setToolTip("How far away the sky counts as, for the fog in front of it "
+                                     "(scene units, here metres)")
         self.sky_distance.edited.connect(lambda v, f: self._set("sky distance", "sky_distance", f, sky_distance=v))
         form.addRow("Sky distance", self.sky_distance)
         self.start_distance = NumberField(0, 1e6, 0, slider_high=500, decimals=2, suffix=" m")
+        self.start_distance.setToolTip("The fog starts this far from the eye; nearer is clear (scene units, here metres)")
         self.start_distance.edited.connect(
             lambda v, f: self._set("start distance", "start_distance", f, start_distance=v))
         form.addRow("Start distance", self.start_distance)
         self.max_opacity = NumberField(0, 1, 1, decimals=3)
+        self.max_opacity.setToolTip("The most the fog hides: transmittance never falls below 1 - max opacity "
+                                    "(0 to 1, no unit)")
         self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
         form.addRow("Max opacity", self.max_opacity)
         self.wind = Vec3Field(-1000, 1000, decimals=2, step=0.5)
+        self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)
         layout.addWidget(fog)
 
         self.ins_group = QGroupBox("In-scattering (glow towards the sun)")
         self.ins_group.setCheckable(True)
+        self.ins_group.setToolTip("A glow in the fog towards the sun: fog colour + strength * colour * "
+                                  "cos(angle to the sun)^exponent")
         self.ins_group.toggled.connect(self._on_ins_toggle)
         form = QFormLayout(self.ins_group)
         self.ins_color = ColorButton()
+        self.ins_color.setToolTip("Colour of the glow towards the sun (linear RGB, 0 to 1)")
         self.ins_color.edited.connect(lambda v, f: self._set_ins("glow colour", f, color=v))
         form.addRow("Colour", self.ins_color)
         self.ins_strength = NumberField(0, 100, 0.5, slider_high=4, decimals=3)
+        self.ins_strength.setToolTip("How bright the glow is where one looks at the sun (0: none; no unit)")
         self.ins_strength.edited.connect(lambda v, f: self._set_ins("glow strength", f, strength=v))
         form.addRow("Strength", self.ins_strength)
         self.ins_exponent = NumberField(0.01, 10000, 8, log=True, slider_low=0.5, slider_high=256, decimals=2)
+        self.ins_exponent.setToolTip("How tight the glow is round the sun: the power of cos(angle) "
+                                     "(larger: a smaller halo; no unit)")
         self.ins_exponent.edited.connect(lambda v, f: self._set_ins("glow exponent", f, exponent=v))
         form.addRow("Exponent", self.ins_exponent)
         layout.addWidget(self.ins_group)
@@ -71,19 +91,27 @@ class GlobalPanel(DocumentPanel):
         render = QGroupBox("Rendering (viewport only, not saved)")
         form = QFormLayout(render)
         self.method = QComboBox()
+        self.method.setToolTip("How the viewport computes the fog: closed form per fog texel (texture), per pixel, "
+                               "or per vertex (the paper's 4.2 and 4.3); not saved in the design")
         for label, key in METHODS:
             self.method.addItem(label, key)
         self.method.currentIndexChanged.connect(lambda: document.set_view(method=self.method.currentData()))
         form.addRow("Method", self.method)
         self.fog_size = QComboBox()
+        self.fog_size.setToolTip("Texels of the fog texture (texture and vertex methods): larger is sharper and "
+                                 "slower; not saved in the design")
         for label, key in FOG_SIZES:
             self.fog_size.addItem(label, key)
         self.fog_size.currentIndexChanged.connect(lambda: document.set_view(fog_size=self.fog_size.currentData()))
         form.addRow("Fog texture", self.fog_size)
         self.aa = QCheckBox("anti-aliasing")
+        self.aa.setToolTip("Average the depth map down to the fog texture first (the paper's anti-aliasing); "
+                           "not saved in the design")
         self.aa.toggled.connect(lambda on: document.set_view(aa=on))
         form.addRow("", self.aa)
         self.bilateral = QCheckBox("bilateral upsampling")
+        self.bilateral.setToolTip("Depth-aware upsampling of the fog texture (no halos at silhouettes); off: plain "
+                                  "bilinear; not saved in the design")
         self.bilateral.toggled.connect(lambda on: document.set_view(bilateral=on))
         form.addRow("", self.bilateral)
         self.progressive = QCheckBox("interactive preview")
@@ -111,7 +139,7 @@ class GlobalPanel(DocumentPanel):
         self.max_opacity.set_value(design.max_opacity)
         self.wind.set_value(design.wind.velocity)
         self.wind.setEnabled(not design.wind.keys)
-        self.wind.setToolTip("the wind has keys; edit them in the file" if design.wind.keys else "")
+        self.wind.setToolTip("The wind has keys; edit them in the file" if design.wind.keys else WIND_TIP)
         ins = design.inscattering
         self.ins_group.blockSignals(True)
         self.ins_group.setChecked(ins is not None)

@@ -184,18 +184,24 @@ class CommonEditor(QGroupBox):
         form = QFormLayout(self)
         self.name = QLineEdit()
         self.name.setPlaceholderText("(unnamed)")
+        self.name.setToolTip("The term's name, shown in the term list (optional)")
         self.name.editingFinished.connect(self._on_name)
         form.addRow("Name", self.name)
         self.weight = NumberField(-1e4, 1e4, 0, decimals=6, slider_low=0, slider_high=0.1)
+        self.weight.setToolTip("The term's extinction at full strength (1/length, here 1/m): optical depth per "
+                               "metre; visibility = 3.912 / weight")
         self.weight.edited.connect(lambda v, f: self._commit("weight", f, weight=v))
         form.addRow("Weight", self.weight)
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
         self.visibility = NumberField(0.01, 1e8, 1000, slider=False, decimals=1, suffix=" m")
-        self.visibility.setToolTip("Set the weight from a visibility: weight = 3.912 / visibility")
+        self.visibility.setToolTip("Set the weight from a visibility (scene units, here metres): "
+                                   "weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)
         form.addRow("Set from visibility", self.visibility)
         self.wind = NumberField(0, 100, 1, decimals=3, slider_high=2)
+        self.wind.setToolTip("How much the wind moves this term: 0 stays put, 1 drifts with the wind, 2 twice as "
+                             "fast (no unit)")
         self.wind.edited.connect(lambda v, f: self._commit("wind", f, wind=v))
         form.addRow("Wind factor", self.wind)
 

@@ -9,16 +9,20 @@ from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QComboBox, QDockWidget, QDoubleSpinBox, QFileDialog, QLabel,
+from PySide6.QtWidgets import (QComboBox, QDialog, QDockWidget, QDoubleSpinBox, QFileDialog, QLabel,
                                QMainWindow, QMessageBox, QScrollArea, QToolBar)
 
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
+from fogcore.presets import REFERENCE_BOUNDS, instantiate
 
 from .document import Document
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
+from .preset_gallery import PresetGallery
+from .quick_start import show_quick_start
 from .recovery import Autosaver, read_session
+from .scene_fit import DesignFrames
 from .term_list import TermListPanel
 from .viewport import Viewport
 
@@ -66,6 +70,7 @@ class MainWindow(QMainWindow):
         self.resizeDocks([terms, fog], [230, 700], Qt.Vertical)
         self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
         self.autosaver = Autosaver(self.document, self)
+        self.frames = DesignFrames(self.document)
         self._build_actions()
         self._build_toolbar()
         self.document.path_changed.connect(lambda _p: self._update_title())
@@ -124,6 +129,8 @@ class MainWindow(QMainWindow):
         bar = self.menuBar()
         file = bar.addMenu("&File")
         self.new_action = self._action(file, "&New", self.new, QKeySequence.New)
+        self.new_preset_action = self._action(file, "New from &Preset...", lambda: self.new_from_preset(),
+                                              "Ctrl+Shift+N", "Start from a ready-made fog fitted to the scene")
         self.open_action = self._action(file, "&Open...", self.open_dialog, QKeySequence.Open)
         self.recent_menu = file.addMenu("Open &Recent")
         self.recent_menu.aboutToShow.connect(self._fill_recent)
@@ -144,6 +151,9 @@ class MainWindow(QMainWindow):
         self.redo_action.setShortcut(QKeySequence.Redo)
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
+        design = bar.addMenu("&Design")
+        self.fit_action = self._action(design, "&Fit to Scene", self.fit_to_scene, None,
+                                       "Rescale the design from the scene it was made for to the open scene")
         view = bar.addMenu("&View")
         self._action(view, "&Frame Scene", self.viewport.frame_all, "F")
         self.fly_action = self._action(view, "F&ly Mode (WASD + mouse)", lambda on: self.viewport.set_fly(on), "Tab")
@@ -157,6 +167,9 @@ class MainWindow(QMainWindow):
             self.view_actions[key] = a
         self.document.view_changed.connect(self._on_view_change)
         self._on_view_change(self.document.view)
+        help_menu = bar.addMenu("&Help")
+        self.quick_start_action = self._action(help_menu, "&Quick Start", lambda: show_quick_start(self), "F1",
+                                               "The five steps from an empty design to an exported fog")
 
     def _build_toolbar(self):
         bar = QToolBar("Viewport")
@@ -164,24 +177,29 @@ class MainWindow(QMainWindow):
         self.addToolBar(Qt.TopToolBarArea, bar)
         bar.addWidget(QLabel(" View "))
         self.view_combo = QComboBox()
+        self.view_combo.setToolTip("What the viewport shows: the fogged image, the transmittance (grey = share of "
+                                   "light through the fog), the optical depth, a density slice or the bare scene")
         for label, key in VIEWS:
             self.view_combo.addItem(label, key)
         self.view_combo.currentIndexChanged.connect(lambda: self.document.set_view(view=self.view_combo.currentData()))
         bar.addWidget(self.view_combo)
         self.slice_axis = QComboBox()
         self.slice_axis.addItems(["x", "y", "z"])
+        self.slice_axis.setToolTip("The world axis the density slice is across (Density slice view)")
         self.slice_axis.currentTextChanged.connect(lambda a: self.document.set_view(slice_axis=a))
         bar.addWidget(QLabel(" slice "))
         bar.addWidget(self.slice_axis)
         self.slice_value = QDoubleSpinBox()
         self.slice_value.setRange(-1e6, 1e6)
         self.slice_value.setSuffix(" m")
+        self.slice_value.setToolTip("Where the density slice cuts its axis (scene units, here metres)")
         self.slice_value.valueChanged.connect(lambda v: self.document.set_view(slice_value=v))
         bar.addWidget(self.slice_value)
         bar.addSeparator()
         bar.addWidget(QLabel(" Camera "))
         self.camera_combo = QComboBox()
         self.camera_combo.setMinimumWidth(120)
+        self.camera_combo.setToolTip("Go to one of the scene's cameras (from its glTF or scene JSON; keys 1 to 9)")
         self.camera_combo.activated.connect(self._on_camera_pick)
         self.viewport.camera_bookmark.connect(
             lambda name: self.camera_combo.setCurrentIndex(self.camera_combo.findData(name)))
@@ -192,9 +210,12 @@ class MainWindow(QMainWindow):
         self.speed.setRange(0.1, 10000)
         self.speed.setValue(self.viewport.camera.speed)
         self.speed.setSuffix(" m/s")
+        self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; Ctrl + wheel changes it)")
         self.speed.valueChanged.connect(self.viewport.set_fly_speed)
         bar.addWidget(self.speed)
         frame = QAction("Frame", self)
+        frame.setToolTip("Frame the whole scene (F)")
+        self.fly_action.setToolTip("Fly mode: look with a left drag, move with W A S D, E and Q (Tab)")
         frame.triggered.connect(self.viewport.frame_all)
         bar.addAction(frame)
         self._on_view_change(self.document.view)
@@ -254,6 +275,29 @@ class MainWindow(QMainWindow):
     def new(self) -> None:
         if self.maybe_save():
             self.document.reset(starter_design(), "")
+
+    def new_from_preset(self, name: str | None = None) -> bool:
+        """A new design from preset ``name`` (None: chosen in the gallery), fitted to the open scene."""
+        scene = self.document.scene
+        if name is None:
+            label = (f"the open scene ({Path(self.document.scene_path).name or 'unsaved'})" if scene is not None
+                     else "the bundled countryside's size (no scene is open)")
+            gallery = PresetGallery(label, self)
+            if gallery.exec() != QDialog.Accepted or gallery.chosen() is None:
+                return False
+            name = gallery.chosen()
+        if not self.maybe_save():
+            return False
+        bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
+        design = instantiate(name, bounds)
+        self.document.reset(design, "")
+        self.frames.made_for(design, bounds)
+        self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
+        return True
+
+    def fit_to_scene(self) -> None:
+        """Design > Fit to scene (one undo step; see :mod:`app.scene_fit`)."""
+        self.statusBar().showMessage(self.frames.fit(), 8000)
 
     def open_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Open fog design", self._folder(), DESIGN_FILTER)

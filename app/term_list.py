@@ -28,6 +28,8 @@ class TermListPanel(DocumentPanel):
         super().__init__(document, parent)
         layout = self.box
         self.list = QListWidget()
+        self.list.setToolTip("The terms summed into the fog: select one to edit it in the Inspector; tick to "
+                             "enable, double-click to rename; Up and Down reorder")
         self.list.setEditTriggers(QListWidget.DoubleClicked | QListWidget.EditKeyPressed)
         self.list.currentRowChanged.connect(self._on_row_change)
         self.list.itemChanged.connect(self._on_item_change)
@@ -36,6 +38,8 @@ class TermListPanel(DocumentPanel):
 
         buttons = QHBoxLayout()
         self.add_button = QToolButton()
+        self.add_button.setToolTip("Add a term: pick its family (constant, cosine, polynomial, point, line, "
+                                   "sphere, height, gaussian); it is sized to the scene")
         self.add_button.setText("Add")
         self.add_button.setPopupMode(QToolButton.InstantPopup)
         menu = QMenu(self.add_button)

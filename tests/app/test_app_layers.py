@@ -20,10 +20,11 @@ APP = Path(__file__).resolve().parents[2] / "app"
 
 LAYERS = {
     "core": {"camera", "curvemath", "terminfo", "term_defaults", "overlays", "preview"},
-    "model": {"document", "recovery"},
+    "model": {"document", "recovery", "scene_fit"},
     "controls": {"fields", "curve_widget", "grid_widget"},
-    "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
+    "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport",
+               "preset_gallery", "quick_start"},
+    "shell": {"mainwindow", "cli", "bench_latency", "display_check", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
@@ -38,7 +39,8 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "model": {"PySide6.QtCore", "PySide6.QtGui"},
     "controls": None, "panels": None, "shell": None,
 }
-PANEL_FAMILIES = [{"inspector", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"}, {"viewport"}]
+PANEL_FAMILIES = [{"inspector", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"}, {"viewport"},
+                  {"preset_gallery"}, {"quick_start"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
 
 

@@ -1,0 +1,159 @@
+"""A new user's first hour in the editor: New from preset (the gallery), Design > Fit to scene (one undo
+step), Help > Quick start, and a tooltip on every control."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QApplication,
+                               QComboBox, QLineEdit, QMessageBox, QScrollBar, QWidget)
+
+import fogcore
+from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate
+
+from app.preset_gallery import THUMBNAIL_SIZE, PresetGallery, thumbnail_path
+from app.quick_start import STEPS, quick_start_html
+
+CONTROLS = (QAbstractButton, QAbstractSpinBox, QComboBox, QAbstractSlider, QLineEdit, QAbstractItemView)
+COMPOSITES = ("NumberField", "Vec3Field")
+"""Fields made of several controls (a slider and a spin box...): one tooltip on the field covers its parts."""
+
+
+@pytest.fixture
+def small_scene(tmp_path):
+    """A 20 cm box as the scene file (a product shot)."""
+    path = tmp_path / "product.stl"
+    trimesh.creation.box(extents=(0.2, 0.2, 0.2)).export(path)
+    return path
+
+
+def test_gallery_shows_every_preset_with_its_thumbnail(qtbot):
+    gallery = PresetGallery("the test scene")
+    qtbot.addWidget(gallery)
+    names = [gallery.list.item(i).data(Qt.UserRole) for i in range(gallery.list.count())]
+    assert names == list(PRESETS)
+    for i, name in enumerate(names):
+        assert thumbnail_path(name).exists(), f"{thumbnail_path(name)}: run scripts/preset_thumbnails.py"
+        icon = gallery.list.item(i).icon()
+        assert not icon.isNull() and icon.availableSizes()[0].width() >= THUMBNAIL_SIZE.width()
+        assert gallery.list.item(i).toolTip() == PRESETS[name].summary
+    gallery.list.setCurrentRow(2)
+    assert gallery.chosen() == names[2] and PRESETS[names[2]].summary in gallery.summary.text()
+
+
+def test_new_from_preset_is_fitted_to_the_open_scene(window, small_scene, monkeypatch):
+    assert window.open_scene(small_scene)
+    bounds = window.document.scene.bounds
+    monkeypatch.setattr(PresetGallery, "exec", lambda self: (self.list.setCurrentRow(3), PresetGallery.Accepted)[1])
+    assert window.new_from_preset()
+    name = list(PRESETS)[3]
+    assert window.document.design == instantiate(name, bounds)
+    assert window.document.path == "" and window.document.undo_stack.count() == 0
+    # Fit to scene right after is nothing to do: the preset already fits
+    window.fit_to_scene()
+    assert window.document.undo_stack.count() == 0
+    assert "already fits" in window.statusBar().currentMessage()
+
+
+def test_cancelling_the_gallery_keeps_the_design(window, monkeypatch):
+    before = window.document.design
+    monkeypatch.setattr(PresetGallery, "exec", lambda self: PresetGallery.Rejected)
+    assert not window.new_from_preset()
+    assert window.document.design is before
+
+
+def test_fit_to_scene_is_one_undo_step_and_undo_brings_the_frame_back(window, small_scene):
+    """The sample design is in the bundled designs' metres; the open scene is a 20 cm box."""
+    original = window.document.design
+    assert window.open_scene(small_scene)
+    bounds = window.document.scene.bounds
+    window.fit_action.trigger()
+    fitted = fogcore.fit_to_scene(original, REFERENCE_BOUNDS, bounds)
+    assert window.document.design == fitted and window.document.undo_stack.count() == 1
+    assert window.document.undo_stack.undoText() == "Fit to scene"
+    assert "x0.00" in window.statusBar().currentMessage()  # about 0.35 m / 285 m
+    window.fit_action.trigger()  # fitted already: no second step
+    assert window.document.undo_stack.count() == 1
+    window.document.undo_stack.undo()
+    assert window.document.design is original
+    window.fit_action.trigger()  # the undone design is in metres again: the same fit
+    assert window.document.design == fitted and window.document.undo_stack.count() == 1
+    window.document.undo_stack.undo()
+    window.document.undo_stack.redo()
+    assert window.document.design == fitted
+
+
+def test_fit_to_scene_without_a_scene_says_what_to_do(window):
+    before = window.document.design
+    window.fit_action.trigger()
+    assert window.document.design is before and "Open a scene first" in window.statusBar().currentMessage()
+
+
+def test_quick_start_shows_five_steps(window, qtbot):
+    assert len(STEPS) == 5
+    html = quick_start_html()
+    for words in ("Open Scene", "New from Preset", "Fit to scene", "Inspector", "Save", "Export"):
+        assert words in html
+    shown = []
+
+    def close_it():
+        box = QApplication.activeModalWidget()
+        shown.append(box.text() if isinstance(box, QMessageBox) else None)
+        box.close()
+
+    QTimer.singleShot(100, close_it)
+    window.quick_start_action.trigger()
+    assert shown == [html]
+
+
+def controls_without_tooltips(root: QWidget, skip: QWidget | None = None) -> list[str]:
+    """Controls under ``root`` with no tooltip of their own nor of the field they are part of, or a
+    tooltip that only repeats their label. Not counted: Qt's own parts of widgets (object names
+    ``qt_*``: a spin box's line edit, a dock's float button), scroll bars, the parts of a combo box or
+    spin box (its popup list, its line edit), and everything under ``skip``."""
+    missing = []
+    for widget in root.findChildren(QWidget):
+        if (not isinstance(widget, CONTROLS) or isinstance(widget, QScrollBar)
+                or widget.objectName().startswith("qt_")):
+            continue
+        parents, parent = [], widget.parentWidget()
+        while parent is not None and parent is not root:
+            parents.append(parent)
+            parent = parent.parentWidget()
+        if skip is not None and skip in parents or any(isinstance(p, (QComboBox, QAbstractSpinBox)) for p in parents):
+            continue
+        tip = widget.toolTip() or next((p.toolTip() for p in parents if type(p).__name__ in COMPOSITES
+                                        and p.toolTip()), "")
+        label = widget.text() if hasattr(widget, "text") and callable(widget.text) else ""
+        if not tip.strip() or tip.strip() == str(label).strip():
+            missing.append(f"{type(widget).__name__} {label!r} in {' < '.join(type(p).__name__ for p in parents[:4])}")
+    return missing
+
+
+def test_every_control_of_the_main_window_has_a_tooltip(window):
+    """Except the term inspector's per-family fields (the Shape box, ``window.inspector.stack``): the
+    field-description registry will give those theirs; drop ``skip`` then to check them too."""
+    window.show()
+    assert controls_without_tooltips(window, skip=window.inspector.stack) == []
+    assert len(window.findChildren(QAbstractSpinBox)) > 20  # the walk sees the panels' fields
+
+
+def test_the_tooltip_check_finds_a_control_without_one(window):
+    window.global_panel.max_opacity.setToolTip("")
+    assert controls_without_tooltips(window, skip=window.inspector.stack) != []
+
+
+def test_gallery_controls_have_tooltips(qtbot):
+    gallery = PresetGallery("the test scene")
+    qtbot.addWidget(gallery)
+    assert controls_without_tooltips(gallery) == []
+
+
+def test_presets_thumbnails_are_renders_of_the_bundled_scene():
+    """Each thumbnail is an image of the countryside with fog: not blank, not one colour."""
+    from PIL import Image
+
+    for name in PRESETS:
+        image = np.asarray(Image.open(thumbnail_path(name)).convert("RGB"), dtype=float)
+        assert image.shape[0] >= THUMBNAIL_SIZE.height() and image.std() > 5
