@@ -43,11 +43,12 @@ class DesignFrames:
             return "Open a scene first: Fit to scene maps the design onto it"
         before = self.document.design
         after = fogcore.fit_to_scene(before, self.bounds, scene.bounds)
-        old, new = SceneFrame.of(self.bounds).size, SceneFrame.of(scene.bounds).size
+        old, new = SceneFrame.of(self.bounds).width, SceneFrame.of(scene.bounds).width
         self.made_for(before, self.bounds)
         self._known[id(after)] = (after, np.asarray(scene.bounds, dtype=np.float64))
         self.document.apply(after, "Fit to scene")
         self.bounds = self._known[id(after)][1]
         if after == before:
             return "The design already fits the scene"
-        return f"Fitted the design from a scene {old:.4g} across to this one, {new:.4g} across (x{new / old:.4g})"
+        return (f"Fitted the design from a scene {old:.4g} wide to this one, {new:.4g} wide "
+                f"(lengths x{new / old:.4g})")

@@ -1,32 +1,35 @@
-"""Fit a fog design to another scene: the same fog relative to the scene's size.
+"""Fit a fog design to another scene: the same fog relative to the scene's size and height range.
 
-A scene's *frame* is its bounding box's anchor, the centre of its floor
-``(centre x, min y, centre z)``, and its size, the length of the box's diagonal.
-Fitting a design from one frame to another applies the similarity
+A scene's *frame* (:class:`SceneFrame`) is its bounding box's anchor, the centre of its floor
+``(centre x, min y, centre z)``, its width ``W = max(dx, dz)`` and its height range
+``H = max(dy, W / 100)``. Fitting a design from one frame to another applies the map
 
-    x' = anchor' + s (x - anchor),   s = size' / size
+    x' = anchor' + A (x - anchor),   A = diag(h, v, h),   h = W' / W,   v = H' / H
 
-to everything in the design that is a position or a length, and keeps every
-optical depth: along the mapped ray a mapped fog has ``K'(x') = K(x) / s``, so
-``tau`` over a scaled path, the transmittance image seen by a camera mapped
-the same way and the fog's look relative to the scene are unchanged. Field by
-field (see :data:`TERM_FIELD_KINDS`):
+and divides every extinction by ``h``, so that along mapped horizontal paths the optical
+depth, hence the visibility relative to the scene's width, stays. Field by field
+(:data:`TERM_FIELD_KINDS`):
 
-* positions (centres, a line's point) are mapped; a height fog's ``base`` too (its y);
-* lengths (wavelength, sigma, radius, half widths, a segment's length, the
-  design's ``max_distance``, ``sky_distance`` and ``start_distance``) times ``s``;
-* a height fog's ``falloff`` (1/length) and every ``weight`` (extinction, 1/length)
-  divided by ``s``; a potential's ``d`` (1/length^2) by ``s^2``; ``c`` stays;
-* a cosine's ``phase`` and a polynomial's ``offset`` move with the anchor, so the
-  waves and boxes stay over the same part of the scene;
-* the wind's velocities (length per second) times ``s``; times, directions, axes,
-  control values, colours, ``max_opacity`` and the wind factors stay;
+* positions (centres, a line's point, a height fog's ``base``) are mapped;
+* every ``weight`` (extinction, 1/length) is divided by ``h``, a height fog's ``falloff``
+  (1/height) by ``v``;
+* a cosine's wave vector ``k = 2 pi / wavelength * direction`` and a polynomial's axes
+  become ``A^-T k`` (directions and wavelengths, half widths, offsets and phase follow), so
+  their layers keep their place and tilt relative to the scene;
+* the radial families (point, line, sphere, gaussian) stay round: their lengths (``sigma``,
+  ``radius``, ``1 / sqrt(d)``) scale with ``h``; a line's direction and length are mapped;
+* the wind's velocities are mapped by ``A`` (length per second); ``max_distance``,
+  ``sky_distance`` and ``start_distance`` (view distances) scale with ``h``;
+* times, control values, colours, ``max_opacity``, ``c`` and the wind factors stay;
 * an animation track's keys are mapped as the field they target is.
 
-A cosine's phase shift and a polynomial's offsets depend on its direction and
-wavelength (its axes): they are computed from the design's still values, so a
-track that animates a cosine's direction or wavelength (or a polynomial's axes)
-while the anchor moves is fitted only approximately (the only inexact case).
+When the scene is scaled the same way in all three axes (``h == v``) the fit is a similarity
+and exact for every term: the transmittance image seen by a camera mapped the same way is
+unchanged. Otherwise it is exact for the constant, cosine, polynomial and height terms
+(their density is ``K(x) / h``), and the radial terms keep their round shape instead of being
+squashed. A cosine's or polynomial's values that depend on one another (its phase or offsets
+on its direction or axes) are fitted from the design's still values, so a track animating a
+cosine's direction or a polynomial's axes is fitted approximately while the anchor moves.
 """
 from __future__ import annotations
 
@@ -40,97 +43,170 @@ from . import io
 from .animation import pointer_tokens
 from .design import FogDesign
 
-COMMON_FIELD_KINDS = {"weight": "per_length"}
+COMMON_FIELD_KINDS = {"weight": "extinction"}
 TERM_FIELD_KINDS = {
     "constant": {},
-    "cosine": {"wavelength": "length", "phase": "phase"},
-    "polynomial": {"half_width": "length", "offset": "offset"},
+    "cosine": {"direction": "wave_direction", "wavelength": "wavelength", "phase": "phase"},
+    "polynomial": {"axes": "wave_direction", "half_width": "half_width", "offset": "offset"},
     "point": {"center": "position", "d": "per_area"},
-    "line": {"point": "position", "length": "length", "d": "per_area"},
+    "line": {"point": "position", "direction": "line_direction", "length": "line_length", "d": "per_area"},
     "sphere": {"center": "position", "radius": "length", "d": "per_area"},
-    "height": {"base": "height", "falloff": "per_length"},
+    "height": {"base": "height", "falloff": "per_height"},
     "gaussian": {"center": "position", "sigma": "length"},
 }
-"""How each term field changes under the fit: ``position`` mapped, ``height`` its y mapped,
-``length`` times s, ``per_length`` divided by s, ``per_area`` divided by s^2, ``phase`` and
-``offset`` moved with the anchor; fields not named stay as they are."""
+"""How each term field changes under the fit (see :meth:`SceneFit.value`); fields not named stay."""
 TOP_FIELD_KINDS = {"max_distance": "length", "sky_distance": "length", "start_distance": "length"}
 
 
 @dataclass(frozen=True)
 class SceneFrame:
-    """A scene's anchor (the centre of its floor, (3,)) and size (its bounds' diagonal), scene units."""
+    """A scene's anchor (the centre of its floor, (3,)), width and height range, in scene units."""
 
     anchor: tuple[float, float, float]
-    size: float
+    width: float
+    height: float
 
     @classmethod
     def of(cls, bounds) -> "SceneFrame":
         """The frame of a bounding box ``bounds`` ((2, 3): min, max); ValueError for an empty or
         non-finite box."""
         b = np.asarray(bounds, dtype=np.float64).reshape(2, 3)
-        size = float(np.linalg.norm(b[1] - b[0]))
-        if not np.all(np.isfinite(b)) or not size > 0:
+        if not np.all(np.isfinite(b)):
+            raise ValueError(f"scene bounds {b.tolist()} are not finite; give a box with finite corners")
+        dx, dy, dz = b[1] - b[0]
+        width = max(dx, dz) if max(dx, dz) > 0 else dy
+        if not width > 0:
             raise ValueError(f"scene bounds {b.tolist()} have no size; give a box with min < max")
         centre = b.mean(axis=0)
-        return cls(anchor=(float(centre[0]), float(b[0, 1]), float(centre[2])), size=size)
+        return cls(anchor=(float(centre[0]), float(b[0, 1]), float(centre[2])), width=float(width),
+                   height=float(max(dy, width / 100.0)))
+
+    @property
+    def size(self) -> float:
+        """The diagonal of the frame's box (width, height, width), scene units."""
+        return math.sqrt(2.0 * self.width ** 2 + self.height ** 2)
 
 
 @dataclass(frozen=True)
-class Similarity:
-    """``x' = to_anchor + scale (x - from_anchor)``: what :func:`fit_to_scene` applies."""
+class SceneFit:
+    """``x' = to_anchor + scale * (x - from_anchor)`` with ``scale = (h, v, h)``: what
+    :func:`fit_to_scene` applies."""
 
     from_anchor: np.ndarray
     to_anchor: np.ndarray
-    scale: float
+    scale: np.ndarray
 
     @classmethod
-    def between(cls, from_bounds, to_bounds) -> "Similarity":
+    def between(cls, from_bounds, to_bounds) -> "SceneFit":
         a, b = SceneFrame.of(from_bounds), SceneFrame.of(to_bounds)
-        return cls(np.array(a.anchor), np.array(b.anchor), b.size / a.size)
+        h, v = b.width / a.width, b.height / a.height
+        return cls(np.array(a.anchor), np.array(b.anchor), np.array([h, v, h]))
+
+    @property
+    def horizontal(self) -> float:
+        """h: the factor of horizontal lengths (and of all lengths of the radial terms)."""
+        return float(self.scale[0])
+
+    @property
+    def uniform(self) -> bool:
+        """True for a similarity (the same factor on every axis)."""
+        return bool(self.scale[0] == self.scale[1])
 
     def point(self, x) -> np.ndarray:
         """Map points (..., 3)."""
         return self.to_anchor + self.scale * (np.asarray(x, dtype=np.float64) - self.from_anchor)
 
+    def _wave(self, direction) -> tuple[np.ndarray, float]:
+        """(unit A^-T d, |A^-T d|) for a unit direction d: a plane wave's new direction and the factor
+        its wave number is multiplied by."""
+        d = np.asarray(direction, dtype=np.float64)
+        if self.uniform:  # a similarity turns no direction (and renormalising would change last digits)
+            return d, 1.0 / self.horizontal
+        b = d / self.scale
+        n = float(np.linalg.norm(b))
+        return b / n, n
+
+    def _unit_wave(self, direction) -> list[float]:
+        return self._wave(direction)[0].tolist()
+
+    def _unit_waves(self, axes) -> list[list[float]]:
+        return [self._unit_wave(a) for a in axes]
+
+    def _line_direction(self, direction) -> list[float]:
+        if self.uniform:
+            return list(direction)
+        mapped = np.asarray(direction, dtype=np.float64) * self.scale
+        return (mapped / np.linalg.norm(mapped)).tolist()
+
     # --- one value of a field of the given kind ------------------------------------
 
     def value(self, kind: str, value, rest: list[str], term: dict | None):
         """The fitted ``value`` of a field of ``kind``; ``rest``: the pointer's tokens below the
-        field (a component of a vector); ``term``: the term's original document."""
+        field (a component, an axis); ``term``: the term's original document."""
         if value is None:
             return None
-        s = self.scale
+        h, v = self.horizontal, float(self.scale[1])
         if kind == "length":
-            return _map(value, lambda v: v * s)
-        if kind == "per_length":
-            return _map(value, lambda v: v / s)
+            return _map(value, lambda x: x * h)
+        if kind == "extinction":
+            return _map(value, lambda x: x / h)
         if kind == "per_area":
-            return _map(value, lambda v: v / (s * s))
+            return _map(value, lambda x: x / (h * h))
+        if kind == "per_height":
+            return value / v
         if kind == "height":
-            return self.to_anchor[1] + s * (value - self.from_anchor[1])
+            return float(self.to_anchor[1] + v * (value - self.from_anchor[1]))
         if kind == "position":
             if rest:
                 k = int(rest[0])
-                return float(self.to_anchor[k] + s * (value - self.from_anchor[k]))
+                return float(self.to_anchor[k] + self.scale[k] * (value - self.from_anchor[k]))
             return self.point(value).tolist()
+        if kind == "wave_direction":  # a cosine's direction, each of a polynomial's axes
+            field, fit = ("direction", self._unit_wave) if term["type"] == "cosine" else ("axes", self._unit_waves)
+            return _substituted(term[field], rest, value, fit)
+        if kind == "wavelength":
+            return value / self._wave(term["direction"])[1]
         if kind == "phase":
-            d = np.asarray(term["direction"], dtype=np.float64)
-            shift = 2.0 * math.pi / term["wavelength"] * float(d @ (self.from_anchor - self.to_anchor / s))
+            k = 2.0 * math.pi / term["wavelength"] * np.asarray(term["direction"], dtype=np.float64)
+            shift = float(k @ self.from_anchor - (k / self.scale) @ self.to_anchor)
             return value + math.remainder(shift, 2.0 * math.pi)
-        if kind == "offset":
+        if kind in ("half_width", "offset"):
             axes = np.asarray(term["axes"], dtype=np.float64)
-            fixed = axes @ self.to_anchor - s * (axes @ self.from_anchor)  # off' = a.o' + s (off - a.o)
+            fitted = [self._wave(a) for a in axes]
+            if kind == "half_width":
+                per_axis = lambda k, hw: hw / fitted[k][1]  # noqa: E731
+            else:  # off' = a'.o' + (off - a.o) / n  (q keeps its value at mapped points)
+                per_axis = lambda k, off: float(  # noqa: E731
+                    fitted[k][0] @ self.to_anchor + (off - axes[k] @ self.from_anchor) / fitted[k][1])
             if rest:
-                k = int(rest[0])
-                return float(fixed[k] + s * value)
-            return (fixed + s * np.asarray(value, dtype=np.float64)).tolist()
+                return per_axis(int(rest[0]), value)
+            return [per_axis(k, x) for k, x in enumerate(value)]
+        if kind == "line_direction":
+            return _substituted(term["direction"], rest, value, self._line_direction)
+        if kind == "line_length":
+            return value * float(np.linalg.norm(np.asarray(term["direction"], dtype=np.float64) * self.scale))
         raise ValueError(f"unknown field kind {kind!r}")
+
+
+def _substituted(whole, rest: list[str], value, fit):
+    """The part ``rest`` of ``fit(whole with value at rest)``: fits one component of a vector (a track
+    that animates ``/terms/0/direction/1``) as part of the whole vector."""
+    if not rest:
+        return fit(value)
+    whole = copy.deepcopy(whole)
+    node = whole
+    for token in rest[:-1]:
+        node = node[int(token)]
+    node[int(rest[-1])] = value
+    fitted = fit(whole)
+    for token in rest:
+        fitted = fitted[int(token)]
+    return fitted
 
 
 def _map(value, fn):
     if isinstance(value, list):
-        return [_map(v, fn) for v in value]
+        return [_map(x, fn) for x in value]
     return fn(value)
 
 
@@ -144,20 +220,20 @@ def field_kind(document: dict, tokens: list[str]) -> tuple[str | None, list[str]
     if len(tokens) == 1 and tokens[0] in TOP_FIELD_KINDS:
         return TOP_FIELD_KINDS[tokens[0]], [], None
     if tokens[:2] == ["wind", "velocity"]:
-        return "length", tokens[2:], None
+        return "position_delta", tokens[2:], None
     if len(tokens) >= 4 and tokens[0] == "wind" and tokens[1] == "keys" and tokens[3] == "velocity":
-        return "length", tokens[4:], None
+        return "position_delta", tokens[4:], None
     return None, [], None
 
 
 def fit_to_scene(design: FogDesign, from_bounds, to_bounds) -> FogDesign:
     """``design`` (made for a scene of ``from_bounds``) refitted to a scene of ``to_bounds``
     ((2, 3) boxes, min and max): see the module docstring for what changes and why."""
-    return apply_similarity(design, Similarity.between(from_bounds, to_bounds))
+    return apply_fit(design, SceneFit.between(from_bounds, to_bounds))
 
 
-def apply_similarity(design: FogDesign, similarity: Similarity) -> FogDesign:
-    """``design`` with ``similarity`` applied to its positions and lengths (module docstring)."""
+def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
+    """``design`` with ``fit`` applied to its positions, lengths and extinctions (module docstring)."""
     original = io.to_dict(design, complete=True)
     fitted = copy.deepcopy(original)
     pointers = [["terms", str(i), name] for i, term in enumerate(original["terms"]) for name in term]
@@ -171,10 +247,18 @@ def apply_similarity(design: FogDesign, similarity: Similarity) -> FogDesign:
             parent = fitted
             for token in tokens[:-1]:
                 parent = parent[int(token) if isinstance(parent, list) else token]
-            parent[tokens[-1]] = similarity.value(kind, parent[tokens[-1]], rest, term)
+            parent[tokens[-1]] = _value(fit, kind, parent[tokens[-1]], rest, term)
     for track in fitted.get("animation", {}).get("tracks", []):
         kind, rest, term = field_kind(original, pointer_tokens(track["target"]))
         if kind is not None:
             for key in track["keys"]:
-                key["value"] = similarity.value(kind, key["value"], rest, term)
+                key["value"] = _value(fit, kind, key["value"], rest, term)
     return io.from_dict(fitted, source=f"<{design.name or 'design'} fitted to the scene>")
+
+
+def _value(fit: SceneFit, kind, value, rest, term):
+    if kind == "position_delta":  # a velocity: mapped by A without the anchors
+        if rest:
+            return value * float(fit.scale[int(rest[0])])
+        return (np.asarray(value, dtype=np.float64) * fit.scale).tolist()
+    return fit.value(kind, value, rest, term)

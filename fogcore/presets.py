@@ -4,9 +4,10 @@ Each preset is built only from the term families of :mod:`fogcore.terms` and
 the wind (no image textures), authored in metres over :data:`REFERENCE_BOUNDS`
 (the bundled 200 m countryside valley, on which the gallery's thumbnails are
 rendered). :func:`instantiate` fits it to another scene's bounds with
-:func:`fogcore.fit.fit_to_scene`: the floor centre of the box is the anchor and
-the diagonal its size, so the fog keeps its place and its visibility relative
-to the scene, over a 20 cm object as over a 5 km city.
+:func:`fogcore.fit.fit_to_scene`: the floor centre of the box is the anchor,
+horizontal lengths scale with its width and heights with its height range, and
+extinctions keep the visibility relative to the width, so the fog keeps its place
+and look relative to the scene, over a 20 cm object as over a 5 km city.
 """
 from __future__ import annotations
 
@@ -54,15 +55,17 @@ def _valley_morning_mist() -> FogDesign:
 
 
 def _ground_fog() -> FogDesign:
-    # A height fog about a metre deep; half-buried gaussians make the cover uneven (a cosine would
-    # stripe the sky: it does not fade with height).
+    # A slab on the scene's floor (a polynomial across y, zero outside it: nothing below the floor, so
+    # an object over a void is not seen through a wall), densest at the bottom, gone 6 m up;
+    # half-buried gaussians make the cover uneven (a cosine would stripe the sky: it does not fade).
     return FogDesign(
         name="ground fog",
         fog_color=(0.72, 0.74, 0.77), max_distance=1000.0, sky_distance=320.0,
         inscattering=Inscattering(color=(1.0, 0.92, 0.8), strength=0.35, exponent=10.0),
         terms=(
             Constant(weight=0.0012, name="clear air"),
-            Height(weight=0.7, base=-1.848, falloff=0.8, name="ground layer (about 1 m)", wind=0.0),
+            Polynomial(weight=0.5, axes=((0.0, 1.0, 0.0),), half_width=(3.0,), offset=(1.152,), tiling="none",
+                       control=(1.0, 1.0, 0.45, 0.12, 0.0), name="ground layer", wind=0.0),
             Gaussian(weight=0.08, center=(-40.0, 0.0, 40.0), sigma=9.0, name="deeper patch", wind=0.0),
             Gaussian(weight=0.08, center=(30.0, -1.0, -20.0), sigma=12.0, name="deeper patch 2", wind=0.0),
         ))
@@ -94,21 +97,22 @@ def _city_haze() -> FogDesign:
         wind=Wind(velocity=(0.6, 0.0, 0.0)),
         terms=(
             Constant(weight=0.0045, name="smog"),
-            Height(weight=0.01, base=0.0, falloff=0.035, name="inversion layer (about 30 m)", wind=0.0),
+            Height(weight=0.01, base=0.0, falloff=0.035, name="inversion layer", wind=0.0),
             Cosine(weight=0.0015, direction=(0.7, 0.0, -0.7), wavelength=90.0, phase=0.0, name="plumes"),
         ))
 
 
 def _fog_in_hollows() -> FogDesign:
-    # A steep height fog puts a flat-topped lake of fog in every dip below its top (y about 1.5 m);
-    # gaussians thicken it where the countryside's stream runs.
+    # A slab of fog from the floor to a flat top (about 3.5 m up) fills every dip below it, a lake
+    # of fog; gaussians thicken it where the countryside's stream runs.
     return FogDesign(
         name="fog pooled in hollows",
         fog_color=(0.74, 0.77, 0.82), max_distance=1000.0, sky_distance=400.0,
         inscattering=Inscattering(color=(1.0, 0.9, 0.75), strength=0.4, exponent=8.0),
         terms=(
             Constant(weight=0.001, name="clear air"),
-            Height(weight=0.25, base=0.6, falloff=2.2, name="pooled fog", wind=0.0),
+            Polynomial(weight=0.3, axes=((0.0, 1.0, 0.0),), half_width=(2.7,), offset=(0.852,), tiling="none",
+                       control=(1.0, 1.0, 1.0, 1.0, 0.8, 0.0), name="pooled fog", wind=0.0),
             Gaussian(weight=0.12, center=(20.0, -1.0, 10.0), sigma=14.0, name="thicker in the stream bed",
                      wind=0.0),
         ))

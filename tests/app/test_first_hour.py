@@ -72,7 +72,7 @@ def test_fit_to_scene_is_one_undo_step_and_undo_brings_the_frame_back(window, sm
     fitted = fogcore.fit_to_scene(original, REFERENCE_BOUNDS, bounds)
     assert window.document.design == fitted and window.document.undo_stack.count() == 1
     assert window.document.undo_stack.undoText() == "Fit to scene"
-    assert "x0.00" in window.statusBar().currentMessage()  # about 0.35 m / 285 m
+    assert "x0.00099" in window.statusBar().currentMessage()  # 0.2 m wide / 201.8 m
     window.fit_action.trigger()  # fitted already: no second step
     assert window.document.undo_stack.count() == 1
     window.document.undo_stack.undo()

@@ -40,12 +40,11 @@ def test_the_reference_bounds_are_the_bundled_countryside():
 def test_instantiate_fits_the_preset_to_the_scene(bounds):
     for name in PRESETS:
         assert instantiate(name, bounds) == fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)
-    small = instantiate("ground-fog", bounds)
-    height = next(t for t in small.terms if t.type == "height")
-    size = np.linalg.norm(np.subtract(bounds[1], bounds[0]))
-    reference = np.linalg.norm(np.subtract(REFERENCE_BOUNDS[1], REFERENCE_BOUNDS[0]))
-    assert height.base == pytest.approx(bounds[0][1])  # the layer lies on the floor of the new scene
-    assert 1.0 / height.falloff == pytest.approx(1.25 * size / reference)  # 1.25 m in the valley, scaled
+    layer = next(t for t in instantiate("ground-fog", bounds).terms if t.type == "polynomial")
+    v = (bounds[1][1] - bounds[0][1]) / (REFERENCE_BOUNDS[1][1] - REFERENCE_BOUNDS[0][1])
+    bottom = layer.offset[0] - layer.half_width[0]
+    assert bottom == pytest.approx(bounds[0][1])  # the slab lies on the floor of the new scene
+    assert layer.half_width[0] == pytest.approx(3.0 * v)  # 6 m of the valley's 29 m height, scaled
 
 
 def test_unknown_preset_names_the_choices():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import fogcore
-from fogcore.fit import Similarity, fit_to_scene
+from fogcore.fit import SceneFit, fit_to_scene
 from fogcore.presets import PRESETS, instantiate
 from fogcore.render import RenderSettings
 from fogcore.scene import Camera, SceneMesh
@@ -16,15 +16,15 @@ from fogcore.scene import Camera, SceneMesh
 SIZE = (160, 100)
 
 
-def mapped_scene(scene, similarity: Similarity):
-    """``scene`` with its meshes, cameras and bounds moved by ``similarity`` (an independent copy)."""
-    meshes = [SceneMesh(name=m.name, positions=similarity.point(m.positions).astype(np.float32),
+def mapped_scene(scene, fit: SceneFit):
+    """``scene`` with its meshes, cameras and bounds moved by ``fit`` (uniform here; an independent copy)."""
+    meshes = [SceneMesh(name=m.name, positions=fit.point(m.positions).astype(np.float32),
                         normals=m.normals, indices=m.indices, colors=m.colors, base_color=m.base_color,
                         uv=m.uv, texture=m.texture) for m in scene.meshes]
-    s = similarity.scale
-    cameras = {name: Camera(eye=similarity.point(c.eye), target=similarity.point(c.target), up=c.up,
+    s = fit.horizontal
+    cameras = {name: Camera(eye=fit.point(c.eye), target=fit.point(c.target), up=c.up,
                             fov_y=c.fov_y, near=c.near * s, far=c.far * s) for name, c in scene.cameras.items()}
-    return dataclasses.replace(scene, meshes=meshes, cameras=cameras, bounds=similarity.point(scene.bounds))
+    return dataclasses.replace(scene, meshes=meshes, cameras=cameras, bounds=fit.point(scene.bounds))
 
 
 def transmittance_image(renderer, scene, design, camera, t=0.0, method="texture"):
@@ -46,7 +46,7 @@ def test_transmittance_image_is_unchanged_over_a_1000_times_larger_scene(rendere
     design = (instantiate(design_name[7:]) if design_name.startswith("preset:")
               else fogcore.load(SCENES / design_name))
     big_bounds = (countryside.bounds - countryside.bounds[0]) * 1000.0 + (2.0e5, -50.0, -3.0e5)
-    big = mapped_scene(countryside, Similarity.between(countryside.bounds, big_bounds))
+    big = mapped_scene(countryside, SceneFit.between(countryside.bounds, big_bounds))
     before = transmittance_image(renderer, countryside, design, camera, t)
     after = transmittance_image(renderer, big, fit_to_scene(design, countryside.bounds, big.bounds), camera, t)
     assert before.std() > 10, "the fog must vary over the image for the comparison to mean something"
@@ -56,7 +56,7 @@ def test_transmittance_image_is_unchanged_over_a_1000_times_larger_scene(rendere
 def test_the_unfitted_design_over_the_large_scene_differs(renderer, countryside):
     """The comparison above can fail: without the fit the fog over the large scene is another image."""
     design = instantiate("valley-morning-mist")
-    big = mapped_scene(countryside, Similarity.between(countryside.bounds, countryside.bounds * 1000.0))
+    big = mapped_scene(countryside, SceneFit.between(countryside.bounds, countryside.bounds * 1000.0))
     before = transmittance_image(renderer, countryside, design, "default")
     after = transmittance_image(renderer, big, design, "default")
     assert np.abs(after - before).max() > 50
