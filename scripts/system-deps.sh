@@ -14,7 +14,8 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxcb-xfixes0 libxcb-shm0 libxcb-sync1
           libxcb-glx0 libxcb-util1 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0
           libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3)
-if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
+# test: Xvfb, and the X libraries Blender's bpy links against beyond Qt's (the glTF test scenes)
+if [ "$mode" = test ]; then packages+=(xvfb xauth libxi6 libxfixes3); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
 if ! command -v dpkg-query >/dev/null; then
