@@ -93,7 +93,7 @@ def test_fit_to_scene_without_a_scene_says_what_to_do(window):
 def test_quick_start_shows_five_steps(window, qtbot):
     assert len(STEPS) == 5
     html = quick_start_html()
-    for words in ("Open Scene", "New from Preset", "Fit to scene", "Inspector", "Save", "Export"):
+    for words in ("Open Scene", "New from Preset", "Fit to Scene", "Inspector", "Save", "Export"):
         assert words in html
     shown = []
 
