@@ -56,10 +56,17 @@ def test_a_display_without_working_opengl_names_what_was_found(env, found):
     assert all(text in line for text in found) and "give the display an OpenGL 3.3 driver" in line
 
 
-def test_the_test_display_is_usable(qapp):
-    """No false alarm: on the session's Xvfb with Mesa the checks find nothing wrong."""
-    assert display_check.display_problem() is None
-    assert display_check.opengl_problem() is None
+def test_the_test_display_is_usable():
+    """No false alarm: on the session's Xvfb with Mesa the checks find nothing wrong. Run in a fresh
+    process, as ``fogdesign edit`` runs them first thing (in this one the render tests' EGL context
+    may be current, and Qt cannot make another current on top of it)."""
+    code = ("import sys; from PySide6.QtWidgets import QApplication; from app import display_check as d; "
+            "print(d.display_problem()); app = QApplication(sys.argv[:1]); print(d.opengl_problem())")
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120,
+                            cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["None", "None"]
 
 
 def test_headless_platforms_asked_for_by_name_are_not_refused():
