@@ -120,7 +120,8 @@ class CommonEditor(QGroupBox):
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
         self.visibility = NumberField(0.01, 1e8, 1000, slider=False, decimals=1, suffix=" m")
-        self.visibility.setToolTip("Set the weight from a visibility: weight = 3.912 / visibility")
+        self.visibility.setToolTip("Set the weight from a visibility (scene units, here metres): "
+                                   "weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)
         form.addRow("Set from visibility", self.visibility)
         self.wind = number_field(common["wind"].ui, tooltip(common["wind"]))

@@ -10,6 +10,7 @@ import os
 import sys
 from collections import Counter
 
+from . import __version__, new_command
 from .errors import DesignError
 
 
@@ -53,6 +54,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_validate)
     p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)")
     p.set_defaults(run=_cmd_schema)
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    new_command.register(sub)
     for register in _extensions():
         register(sub)
     return parser

@@ -21,11 +21,11 @@ APP = Path(__file__).resolve().parents[2] / "app"
 LAYERS = {
     "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
              "gl_programs", "frame_painter", "picking", "handle_drag"},
-    "model": {"document", "recovery", "view_state", "preview_scheduler"},
+    "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
-               "viewport_input"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
+               "viewport_input", "preset_gallery", "quick_start"},
+    "shell": {"mainwindow", "cli", "bench_latency", "display_check", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
@@ -41,7 +41,7 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
-                  {"viewport", "viewport_input"}]
+                  {"viewport", "viewport_input"}, {"preset_gallery"}, {"quick_start"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.shader")
 
 
