@@ -83,19 +83,20 @@ def world_nodes(doc: dict) -> list[tuple[int, np.ndarray]]:
     return out
 
 
-def cameras_and_sun(path: Path, bounds, where_fail) -> tuple[dict, object | None]:
-    """({name: Camera}, Sun or None) of the glTF file ``path`` for a scene of ``bounds``.
+def cameras_and_sun(path: Path, bounds, where_fail, max_depth_ratio: float) -> tuple[dict, dict | None]:
+    """({name: camera fields}, sun fields or None) of the glTF file ``path`` for a scene of ``bounds``.
 
-    ``where_fail(where, what, fix)`` raises the scene loader's one-line error for bad camera or
-    light data (``where`` a JSON Pointer into the glTF).
+    The fields are the keyword arguments of :class:`fogcore.scene.Camera` (eye, target, up, fov_y in
+    degrees, near, far; near at least far / ``max_depth_ratio``) and :class:`fogcore.scene.Sun`
+    (direction towards the sun, color), which the scene loader builds: this module knows the glTF,
+    not the scene's classes. ``where_fail(where, what, fix)`` raises the scene loader's one-line
+    error for bad camera or light data (``where`` a JSON Pointer into the glTF).
     """
-    from .scene import MAX_DEPTH_RATIO, Camera, Sun
-
     doc = read_document(path)
     if doc is None:
         return {}, None
     nodes = doc.get("nodes", [])
-    cameras: dict[str, Camera] = {}
+    cameras: dict[str, dict] = {}
     sun = None
     lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
     b = np.asarray(bounds, dtype=np.float64)
@@ -119,19 +120,19 @@ def cameras_and_sun(path: Path, bounds, where_fail) -> tuple[dict, object | None
             up = axes[:, 1] / np.linalg.norm(axes[:, 1])
             farthest = float(np.max(np.linalg.norm(_corners(b) - eye, axis=1)))
             far = float(p["zfar"]) if isinstance(p.get("zfar"), (int, float)) else farthest * 1.1
-            near = max(float(znear), far / MAX_DEPTH_RATIO)
+            near = max(float(znear), far / max_depth_ratio)
             if not far > near:
                 where_fail(f"{where}/zfar", f"zfar {far} is not beyond znear {znear}", "export the camera again")
             reach = max(float(np.linalg.norm(b.mean(axis=0) - eye)), near * 10.0)
             name = _unique(node.get("name") or spec.get("name") or f"camera {len(cameras) + 1}", cameras)
-            cameras[name] = Camera(eye=eye, target=eye + forward * reach, up=up, fov_y=math.degrees(yfov),
-                                   near=near, far=far)
+            cameras[name] = dict(eye=eye, target=eye + forward * reach, up=up, fov_y=math.degrees(yfov),
+                                 near=near, far=far)
         light_ref = node.get("extensions", {}).get("KHR_lights_punctual", {}).get("light")
         if sun is None and isinstance(light_ref, int) and 0 <= light_ref < len(lights):
             light = lights[light_ref]
             if light.get("type") == "directional":
                 towards = axes[:, 2] / np.linalg.norm(axes[:, 2])
-                sun = Sun(direction=towards, color=np.asarray(light.get("color", (1.0, 1.0, 1.0)), dtype=float))
+                sun = dict(direction=towards, color=np.asarray(light.get("color", (1.0, 1.0, 1.0)), dtype=float))
     return cameras, sun
 
 

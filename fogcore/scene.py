@@ -363,7 +363,8 @@ def _file_views(path: Path, bounds) -> tuple[dict[str, Camera], Sun | None]:
     def fail(where, what, fix):
         raise SceneError(f"{path}: {where}: {what}; {fix}")
 
-    return cameras_and_sun(path, bounds, fail)
+    cameras, sun = cameras_and_sun(path, bounds, fail, MAX_DEPTH_RATIO)
+    return {name: Camera(**fields) for name, fields in cameras.items()}, (Sun(**sun) if sun else None)
 
 
 def _scene_from_mesh(path: Path) -> Scene:
