@@ -44,6 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check design files and report problems and warnings")
     p.add_argument("files", nargs="+", metavar="FILE")
     p.set_defaults(run=_cmd_validate)
+    from .export.formats import register as register_export
+
+    register_export(sub)
     for register in _extensions():
         register(sub)
     return parser

@@ -1,0 +1,73 @@
+"""Flags and error handling shared by the ``fogdesign export`` formats that bake a volume."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .grid import GridError, parse_resolution, parse_times
+
+
+def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128") -> None:
+    """DESIGN, --scene, --resolution, --time: the flags every volume-based format takes."""
+    p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
+    p.add_argument("--scene", required=scene_required, metavar="SCENE", help="scene JSON or mesh file")
+    p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
+                   help=f"grid cells per axis (default {default_resolution})")
+    p.add_argument("--time", default="0", metavar="T",
+                   help="seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
+
+
+def fail(message: str, status: int = 1) -> int:
+    print(f"fogdesign: {' '.join(str(message).split())}", file=sys.stderr)
+    return status
+
+
+def guarded(body, args) -> int:
+    """Run ``body(args)``; bad flags exit 2, bad files and failed writes 1, each as one line."""
+    from ..errors import DesignError
+    from ..scene import SceneError
+    from .extent import UnboundedError
+    from .openvdb_module import MissingOpenVDB
+    from .volume import Cancelled
+
+    try:
+        return body(args)
+    except GridError as error:
+        return fail(error, 2)
+    except DesignError as error:
+        return fail(error)
+    except (SceneError, UnboundedError, MissingOpenVDB, OSError) as error:
+        return fail(error)
+    except (Cancelled, KeyboardInterrupt):
+        return fail("export cancelled; nothing was written", 130)
+
+
+def read_times_and_resolution(args, single_time: bool = False):
+    """(times, resolution) from --time and --resolution (GridError, exit 2, when malformed)."""
+    times = parse_times(args.time)
+    if single_time and len(times) != 1:
+        raise GridError(f"--time {args.time!r}: this format takes one time; give one number of seconds")
+    return times, parse_resolution(args.resolution)
+
+
+def check_out_folder(text: str, flag: str = "--out") -> Path:
+    """The output folder (created later if missing); a file there is a bad flag."""
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise GridError(f"{flag} {text!r}: is a file; give a folder (it is created if missing)")
+    return out
+
+
+def progress_bar(description: str):
+    """A ``progress(done, total)`` callback drawing a tqdm bar on stderr (none when stderr is not a terminal),
+    and a ``close()``."""
+    from tqdm import tqdm
+
+    bar = tqdm(desc=description, unit="slab", disable=None, file=sys.stderr, leave=False)
+
+    def progress(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+
+    return progress, bar.close

@@ -1,0 +1,106 @@
+"""Where a design's fog is: the box that holds every point denser than a fraction of its peak.
+
+How the box is found, in closed form per term (no sampling that could miss a
+thin term). With ``n`` enabled terms and the design's peak ``P`` (the largest
+of the design density at every term's centre and of each term's own peak),
+a point where the sum exceeds ``fraction * P`` has at least one term above
+``e = fraction * P / n``; so the union of the per-term regions
+``|rho_i| >= e`` contains the wanted region. Those regions are:
+
+* point ``w / (c + d r^2)``: a ball of ``r^2 = (w / e - c) / d``;
+* sphere: the same with ``radius^2`` added; gaussian: ``r^2 = 2 sigma^2 ln(w / e)``;
+* line with a ``length``: the capsule of the point's radius round its segment;
+* polynomial with ``tiling: none`` over 3 independent axes: its parallelepiped.
+
+Constant, cosine, height, infinite lines, periodic or 1- and 2-axis
+polynomials fill all space (or an infinite slab): such a design has no finite
+extent and :class:`UnboundedError` names the first such term. The box is taken
+at each of the given times (tracks and wind applied) and their union returned.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..design import FogDesign
+
+
+class UnboundedError(ValueError):
+    """The design fills space without limit; the message names the term and the fix."""
+
+
+def term_peak(term) -> float:
+    """The largest |rho| of one term (weight included), 1/length."""
+    w = abs(term.weight)
+    if term.type in ("point", "line", "sphere"):
+        return w / term.c if term.c > 0 else np.inf
+    if term.type == "polynomial":
+        return w * float(np.max(np.abs(term.control_array)))
+    if term.type == "height":
+        return np.inf
+    return w                                        # constant, cosine, gaussian
+
+
+def _centre(term, shift) -> np.ndarray | None:
+    for name in ("center", "point"):
+        if hasattr(term, name):
+            return np.asarray(getattr(term, name), float) + shift
+    return None
+
+
+def _term_box(term, shift, e: float) -> np.ndarray | None:
+    """(2, 3) box holding ``|rho| >= e`` for one term at wind shift ``shift``; None where it is empty;
+    raises :class:`UnboundedError` when it is not finite."""
+    w = abs(term.weight)
+    if term.type in ("point", "sphere", "line", "gaussian"):
+        if term.type == "gaussian":
+            if w < e:
+                return None
+            r2 = 2.0 * term.sigma ** 2 * np.log(w / e)
+        else:
+            if term.c > 0 and w / term.c < e:
+                return None
+            if term.d <= 0 or (term.type == "line" and term.length is None):
+                raise UnboundedError("fills all space")
+            r2 = (w / e - term.c) / term.d + (term.radius ** 2 if term.type == "sphere" else 0.0)
+        r = np.sqrt(max(r2, 0.0))
+        a = _centre(term, shift)
+        b = a + term.length * np.asarray(term.direction, float) if term.type == "line" else a
+        return np.array([np.minimum(a, b) - r, np.maximum(a, b) + r])
+    if term.type == "polynomial" and term.tiling == "none" and len(term.axes) == 3:
+        axes = np.asarray(term.axes, float)
+        if abs(np.linalg.det(axes)) > 1e-12:
+            inverse = np.linalg.inv(axes)             # x = inverse @ (offset + q * half_width)
+            q = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1], indexing="ij")).reshape(3, -1).T
+            corners = (np.asarray(term.offset) + q * np.asarray(term.half_width)) @ inverse.T + shift
+            return np.array([corners.min(axis=0), corners.max(axis=0)])
+    raise UnboundedError("fills all space" if term.type != "polynomial" else
+                         "is an infinite slab or repeats without end (periodic, or fewer than 3 axes)")
+
+
+def design_extent(design: FogDesign, times, fraction: float = 0.01) -> np.ndarray:
+    """(2, 3) box holding every point where K(x, t) > ``fraction`` of its peak, for each t in ``times``.
+
+    Raises :class:`UnboundedError` (one line, naming the term) when the design
+    has no finite extent, or ValueError when it has no fog at all.
+    """
+    boxes = []
+    for t in times:
+        still = design.at(t)
+        displacement = still.wind_displacement(t)
+        live = [(i, term) for i, term in enumerate(still.terms) if term.enabled and term.weight != 0]
+        if not live:
+            raise UnboundedError("has no enabled term with a weight: there is no fog to bake")
+        centres = [c for c in (_centre(term, term.wind * displacement) for _, term in live) if c is not None]
+        peak = max(max(term_peak(term) for _, term in live),
+                   float(np.max(np.abs(still.density(np.array(centres), t)))) if centres else 0.0)
+        e = fraction * peak / len(live)
+        for i, term in live:
+            try:
+                box = _term_box(term, term.wind * displacement, e)
+            except UnboundedError as error:
+                label = f" {term.name!r}" if term.name else ""
+                raise UnboundedError(f"term {i}{label} ({term.type}) {error}") from None
+            if box is not None:
+                boxes.append(box)
+    boxes = np.array(boxes)
+    return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])

@@ -1,0 +1,138 @@
+"""The regular grid a design is baked on, and the parsing of its command-line values.
+
+A :class:`BakeGrid` is an axis-aligned box ``bounds`` ((2, 3): min, max
+corner, scene units) cut into ``resolution`` = (nx, ny, nz) cells; values are
+taken at the cell centres ``x_i = x0 + (i + 0.5) * dx`` with
+``dx = (x1 - x0) / nx``, and arrays are indexed ``[z, y, x]`` (x fastest in
+memory), the layout of Mitsuba's ``.vol`` and of ``density.npy``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+MAX_RESOLUTION = 4096
+"""The most cells along one axis (4096^3 float32 would be 256 GiB)."""
+
+
+class GridError(ValueError):
+    """A bad grid, bounds, resolution or time value; the message is one line naming the flag and the fix."""
+
+
+@dataclass(frozen=True)
+class BakeGrid:
+    """``bounds`` ((x0, y0, z0), (x1, y1, z1)) in scene units, ``resolution`` (nx, ny, nz) cells."""
+
+    bounds: tuple[tuple[float, float, float], tuple[float, float, float]]
+    resolution: tuple[int, int, int]
+
+    def __post_init__(self):
+        lo, hi = np.asarray(self.bounds[0], float), np.asarray(self.bounds[1], float)
+        if lo.shape != (3,) or hi.shape != (3,) or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+            raise GridError(f"bounds {self.bounds}: give six finite numbers x0,y0,z0,x1,y1,z1")
+        if not np.all(hi > lo):
+            raise GridError(f"bounds {self.bounds}: the max corner must exceed the min corner on every axis")
+        if len(self.resolution) != 3 or not all(1 <= int(n) <= MAX_RESOLUTION for n in self.resolution):
+            raise GridError(f"resolution {self.resolution}: give 1 to {MAX_RESOLUTION} cells per axis")
+        object.__setattr__(self, "bounds", (tuple(map(float, lo)), tuple(map(float, hi))))
+        object.__setattr__(self, "resolution", tuple(int(n) for n in self.resolution))
+
+    @property
+    def lo(self) -> np.ndarray:
+        return np.array(self.bounds[0])
+
+    @property
+    def hi(self) -> np.ndarray:
+        return np.array(self.bounds[1])
+
+    @property
+    def cell_size(self) -> np.ndarray:
+        """(dx, dy, dz) in scene units."""
+        return (self.hi - self.lo) / np.array(self.resolution)
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """The array shape, (nz, ny, nx)."""
+        nx, ny, nz = self.resolution
+        return nz, ny, nx
+
+    def centers(self, axis: int) -> np.ndarray:
+        """Cell-centre coordinates along ``axis`` (0 = x, 1 = y, 2 = z), float64."""
+        n = self.resolution[axis]
+        return self.lo[axis] + (np.arange(n) + 0.5) * self.cell_size[axis]
+
+    def slab_points(self, z0: int, z1: int) -> np.ndarray:
+        """The cell centres of z layers ``z0 <= k < z1`` as (N, 3) points, in ``[z, y, x]`` order."""
+        z, y, x = np.meshgrid(self.centers(2)[z0:z1], self.centers(1), self.centers(0), indexing="ij")
+        return np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
+
+    def index_to_world(self) -> np.ndarray:
+        """4x4 matrix (column vectors) taking index (i, j, k) = (x, y, z cell) to its centre in world space."""
+        m = np.eye(4)
+        m[:3, :3] = np.diag(self.cell_size)
+        m[:3, 3] = self.lo + 0.5 * self.cell_size
+        return m
+
+    def box_to_world(self) -> np.ndarray:
+        """4x4 matrix (column vectors) taking the unit cube [0, 1]^3 onto ``bounds``."""
+        m = np.eye(4)
+        m[:3, :3] = np.diag(self.hi - self.lo)
+        m[:3, 3] = self.lo
+        return m
+
+
+def parse_numbers(text: str, flag: str, count: int, example: str) -> list[float]:
+    """``"1,2,3"`` -> [1.0, 2.0, 3.0], exactly ``count`` finite numbers, else :class:`GridError`."""
+    parts = [p.strip() for p in str(text).split(",")]
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        values = []
+    if len(values) != count or not all(math.isfinite(v) for v in values):
+        raise GridError(f"{flag} {text!r}: give {count} finite numbers separated by commas, e.g. {example}")
+    return values
+
+
+def parse_bounds(text: str, flag: str = "--bounds") -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """``"x0,y0,z0,x1,y1,z1"`` -> ((x0, y0, z0), (x1, y1, z1)), max above min on each axis."""
+    v = parse_numbers(text, flag, 6, "-100,0,-100,100,40,100")
+    lo, hi = tuple(v[:3]), tuple(v[3:])
+    if not all(b > a for a, b in zip(lo, hi)):
+        raise GridError(f"{flag} {text!r}: each of x1, y1, z1 must exceed x0, y0, z0")
+    return lo, hi
+
+
+def parse_resolution(text: str, flag: str = "--resolution") -> tuple[int, int, int]:
+    """``"128"`` -> (128, 128, 128); ``"256,64,256"`` -> (256, 64, 256)."""
+    parts = [p.strip() for p in str(text).split(",")]
+    if len(parts) not in (1, 3) or not all(p.isdigit() and 1 <= int(p) <= MAX_RESOLUTION for p in parts):
+        raise GridError(f"{flag} {text!r}: give N or NX,NY,NZ, whole numbers from 1 to {MAX_RESOLUTION}, "
+                        "e.g. 128 or 256,64,256")
+    n = [int(p) for p in parts]
+    return (n[0],) * 3 if len(n) == 1 else (n[0], n[1], n[2])
+
+
+MAX_TIMES = 10000
+
+
+def parse_times(text: str, flag: str = "--time") -> list[float]:
+    """``"2.5"``, a list ``"0,1,2"`` or a range ``"a:b:step"`` (b included when on the step) -> times in seconds."""
+    text = str(text).strip()
+    fix = f"{flag} {text!r}: give seconds as T, a list T1,T2,... or a range START:STOP:STEP, e.g. 0:10:0.5"
+    try:
+        if ":" in text:
+            a, b, step = (float(p) for p in text.split(":"))
+            if not all(math.isfinite(v) for v in (a, b, step)) or step <= 0 or b < a:
+                raise ValueError
+            count = int(math.floor((b - a) / step + 1e-9)) + 1
+            if count > MAX_TIMES:
+                raise GridError(f"{flag} {text!r}: {count} time steps; give at most {MAX_TIMES}")
+            return [a + i * step for i in range(count)]
+        times = [float(p) for p in text.split(",")]
+    except ValueError:
+        raise GridError(fix) from None
+    if not times or not all(math.isfinite(t) for t in times):
+        raise GridError(fix)
+    return times

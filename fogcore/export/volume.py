@@ -1,0 +1,245 @@
+"""Bake a design's extinction K on a grid and write it as .npy, Mitsuba .vol and OpenVDB .vdb.
+
+Units and layout: K in 1/scene unit at the cell centres of a
+:class:`~fogcore.export.grid.BakeGrid`; arrays ``[z, y, x]`` float32.
+
+* ``density.npy``: numpy's format, shape (nz, ny, nx).
+* ``density.vol``: Mitsuba 3's grid volume (``VOL``, version 3, float32,
+  one channel, the bounds as its bounding box), values x fastest.
+* ``density.vdb``: an OpenVDB FloatGrid named ``density`` whose transform
+  puts voxel (i, j, k) at the centre of cell (x i, y j, z k); cells that bake
+  to exactly 0 stay inactive (background 0), and constant leaves are pruned
+  into tiles.
+* ``volume.json``: the grid, the time(s), the files, and what they cannot carry.
+
+Streaming: layers of z are baked a slab at a time by a pool of threads (numpy
+releases the GIL in its loops, so threads use every core) and handed to each
+writer in order; at most ``2 * workers`` slabs are in flight. The .npy and
+.vol writers append each slab to their file and keep nothing; OpenVDB writes a
+whole tree at once, so the .vdb writer holds the sparse tree of the active
+cells (4 bytes a cell plus the tree's overhead) until the end.
+
+Atomic: every file is written under a temporary name in the output folder and
+renamed only once all of them are complete; a failure or a cancel removes the
+temporary files and leaves the folder as it was.
+"""
+from __future__ import annotations
+
+import json
+import os
+import struct
+import tempfile
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Callable, Iterator
+
+import numpy as np
+
+from ..design import FogDesign
+from .grid import BakeGrid
+
+FORMATS = ("npy", "vol", "vdb")
+SLAB_POINTS = 1 << 18
+"""About how many cells one slab holds (whole z layers, at least one)."""
+LIMITS = ("one time step per file (a --time list or range writes one file per step)",
+          "the grid's resolution: detail finer than a cell is averaged away by the renderer's interpolation",
+          "extinction only: no fog colour, no in-scattering glow, no start/max distance or max opacity")
+
+
+class Cancelled(Exception):
+    """The bake was cancelled through its ``cancel`` callback; nothing was written."""
+
+
+def bake_slabs(design: FogDesign, grid: BakeGrid, t: float = 0.0, *, workers: int | None = None,
+               cancel: Callable[[], bool] | None = None) -> Iterator[tuple[int, np.ndarray]]:
+    """Yield ``(z0, slab)`` in order: ``slab`` float32 (nz_slab, ny, nx) = K at the centres of layers z0...
+
+    ``workers`` threads (default: every core) bake ahead of the consumer;
+    ``cancel()`` is polled before each slab and raises :class:`Cancelled` when true.
+    """
+    still = design.at(t)
+    nz, ny, nx = grid.shape
+    step = max(1, SLAB_POINTS // (nx * ny))
+    starts = list(range(0, nz, step))
+    workers = workers or os.cpu_count() or 1
+
+    def bake(z0: int) -> np.ndarray:
+        z1 = min(z0 + step, nz)
+        k = still.density(grid.slab_points(z0, z1), t)
+        return k.astype(np.float32).reshape(z1 - z0, ny, nx)
+
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="bake") as pool:
+        pending: deque = deque()
+        try:
+            for z0 in starts:
+                if cancel is not None and cancel():
+                    raise Cancelled()
+                pending.append((z0, pool.submit(bake, z0)))
+                if len(pending) >= 2 * workers:
+                    z, future = pending.popleft()
+                    yield z, future.result()
+            while pending:
+                if cancel is not None and cancel():
+                    raise Cancelled()
+                z, future = pending.popleft()
+                yield z, future.result()
+        finally:
+            for _, future in pending:
+                future.cancel()
+
+
+# ---------------------------------------------------------------------------
+# writers: open(path, grid) -> write(z0, slab) in order -> close()
+# ---------------------------------------------------------------------------
+class NpyWriter:
+    """``.npy`` (nz, ny, nx) float32, appended slab by slab through a memory map."""
+
+    def __init__(self, path: Path, grid: BakeGrid, meta: dict):
+        self.array = np.lib.format.open_memmap(path, mode="w+", dtype=np.float32, shape=grid.shape)
+
+    def write(self, z0: int, slab: np.ndarray) -> None:
+        self.array[z0:z0 + len(slab)] = slab
+        self.array.flush()
+
+    def close(self) -> None:
+        self.array.flush()
+        del self.array
+
+
+class VolWriter:
+    """Mitsuba 3's ``.vol``: 'VOL', version 3, float32 encoding (1), xres, yres, zres, 1 channel,
+    the bounding box (6 float32), then the values with x fastest, then y, then z."""
+
+    def __init__(self, path: Path, grid: BakeGrid, meta: dict):
+        self.file = open(path, "wb")
+        nx, ny, nz = grid.resolution
+        self.file.write(b"VOL" + bytes([3]) + struct.pack("<5i", 1, nx, ny, nz, 1)
+                        + struct.pack("<6f", *grid.bounds[0], *grid.bounds[1]))
+
+    def write(self, z0: int, slab: np.ndarray) -> None:
+        self.file.write(np.ascontiguousarray(slab, dtype="<f4").tobytes())
+
+    def close(self) -> None:
+        self.file.close()
+
+
+class VdbWriter:
+    """OpenVDB FloatGrid ``density``: slabs copied in as they come (zeros inactive), pruned and written at the end."""
+
+    def __init__(self, path: Path, grid: BakeGrid, meta: dict):
+        from .openvdb_module import openvdb
+
+        self.vdb = openvdb()
+        self.path = path
+        self.grid = self.vdb.FloatGrid(0.0)
+        self.grid.name = "density"
+        self.grid.gridClass = self.vdb.GridClass.FOG_VOLUME
+        # OpenVDB multiplies row vectors: the translation is the last row
+        self.grid.transform = self.vdb.createLinearTransform(grid.index_to_world().T.tolist())
+        for key, value in meta.items():
+            self.grid[key] = value
+
+    def write(self, z0: int, slab: np.ndarray) -> None:
+        # the grid is indexed (i, j, k) = (x, y, z): hand it the slab as [x, y, z]
+        self.grid.copyFromArray(slab.transpose(2, 1, 0), (0, 0, z0), 0.0)
+
+    def close(self) -> None:
+        self.grid.prune(0.0)
+        self.vdb.write(str(self.path), [self.grid])
+        del self.grid
+
+
+WRITERS = {"npy": NpyWriter, "vol": VolWriter, "vdb": VdbWriter}
+
+
+# ---------------------------------------------------------------------------
+# the whole export
+# ---------------------------------------------------------------------------
+def file_names(times, formats=FORMATS) -> list[dict[str, str]]:
+    """Per time step, format -> file name: ``density.EXT`` for one time, ``density_0000.EXT``... for several."""
+    stems = ["density"] if len(times) == 1 else [f"density_{i:04d}" for i in range(len(times))]
+    return [{fmt: f"{stem}.{fmt}" for fmt in formats} for stem in stems]
+
+
+def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design_file=None) -> dict:
+    """The content of ``volume.json``."""
+    names = file_names(times, formats)
+    return {
+        "bounds": [list(grid.bounds[0]), list(grid.bounds[1])],
+        "resolution": list(grid.resolution),
+        "cell_size": grid.cell_size.tolist(),
+        "time": times[0] if len(times) == 1 else list(times),
+        "samples": "cell-centers",
+        "units": "extinction K in 1/scene unit (optical depth per scene unit), at the cell centres",
+        "layout": "npy: float32 [z, y, x]; vol: Mitsuba 3 grid, x fastest; vdb: FloatGrid 'density', "
+                  "index (i, j, k) = (x, y, z), transform to the cell centres, zero cells inactive",
+        "design": {"name": design.name, "file": None if design_file is None else str(design_file)},
+        "files": names[0] if len(times) == 1 else names,
+        "cannot_carry": list(LIMITS),
+    }
+
+
+def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
+                  design_file=None, progress: Callable[[int, int], None] | None = None,
+                  cancel: Callable[[], bool] | None = None, workers: int | None = None) -> list[Path]:
+    """Bake ``design`` on ``grid`` at each of ``times`` into ``out_dir``; return the files written.
+
+    ``progress(done, total)`` is called after each slab (total = slabs of all
+    times). All files appear together at the end, or none (on an error or
+    :class:`Cancelled`). The folder is created if missing (and removed again if
+    the export fails and it is left empty).
+    """
+    times = [float(t) for t in times]
+    formats = tuple(formats)
+    unknown = set(formats) - set(WRITERS)
+    if unknown:
+        raise ValueError(f"unknown volume formats {sorted(unknown)}; choose from {', '.join(FORMATS)}")
+    out_dir = Path(out_dir)
+    created = not out_dir.exists()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": "fogdesign",
+            "limits": "; ".join(LIMITS)}
+    nz = grid.shape[0]
+    step = max(1, SLAB_POINTS // (grid.shape[1] * grid.shape[2]))
+    total = len(times) * -(-nz // step)
+    done = 0
+    staged: list[tuple[Path, Path]] = []              # (temporary, final)
+    try:
+        for t, names in zip(times, file_names(times, formats)):
+            writers = []
+            for fmt in formats:
+                tmp = _temporary(out_dir, names[fmt])
+                staged.append((tmp, out_dir / names[fmt]))
+                writers.append(WRITERS[fmt](tmp, grid, {**meta, "time": t}))
+            for z0, slab in bake_slabs(design, grid, t, workers=workers, cancel=cancel):
+                for writer in writers:
+                    writer.write(z0, slab)
+                done += 1
+                if progress is not None:
+                    progress(done, total)
+            for writer in writers:
+                writer.close()
+        description = volume_description(design, grid, times, formats, design_file)
+        tmp = _temporary(out_dir, "volume.json")
+        staged.append((tmp, out_dir / "volume.json"))
+        tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")
+        for tmp, final in staged:
+            os.replace(tmp, final)
+    except BaseException:
+        for tmp, _ in staged:
+            tmp.unlink(missing_ok=True)
+        if created and not any(out_dir.iterdir()):
+            out_dir.rmdir()
+        raise
+    return [final for _, final in staged]
+
+
+def _temporary(folder: Path, name: str) -> Path:
+    """A fresh hidden file name beside ``name`` in ``folder`` (same file system, so the rename is atomic)."""
+    fd, path = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=folder)
+    os.close(fd)
+    umask = os.umask(0o022)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)                    # mkstemp makes 0600; the export is an ordinary file
+    return Path(path)

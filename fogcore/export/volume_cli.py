@@ -1,0 +1,56 @@
+"""``fogdesign export volume DESIGN --out DIR``: the command-line face of :mod:`fogcore.export.volume`."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
+from .grid import BakeGrid, parse_bounds
+
+
+def add_arguments(p) -> None:
+    add_design_arguments(p, scene_required=False)
+    p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (created if missing)")
+    p.add_argument("--bounds", metavar="x0,y0,z0,x1,y1,z1",
+                   help="the box to bake, scene units (default: the scene's bounds with --scene, "
+                        "else the box of the design's fog denser than 1%% of its peak)")
+
+
+def default_bounds(design, times, scene_path=None, design_file="the design"):
+    """The scene's bounds when a scene is given, else the design's 1%-of-peak box (UnboundedError if none)."""
+    if scene_path is not None:
+        from ..scene import load_scene
+
+        return load_scene(scene_path).bounds
+    from .extent import UnboundedError, design_extent
+
+    try:
+        return design_extent(design, times)
+    except UnboundedError as error:
+        raise UnboundedError(f"{design_file}: {error}, so the design has no box of its own to bake; "
+                             "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE") from None
+
+
+def run(args) -> int:
+    return guarded(_run, args)
+
+
+def _run(args) -> int:
+    from .. import io
+    from .volume import export_volume
+
+    times, resolution = read_times_and_resolution(args)
+    out = check_out_folder(args.out)
+    bounds = parse_bounds(args.bounds) if args.bounds else None
+    design = io.load(args.design)
+    if bounds is None:
+        bounds = default_bounds(design, times, args.scene, args.design)
+    grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
+    progress, close = progress_bar(f"baking {Path(args.design).name}")
+    try:
+        files = export_volume(design, out, grid, times, design_file=args.design, progress=progress)
+    finally:
+        close()
+    nx, ny, nz = grid.resolution
+    print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
+          f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})")
+    return 0
