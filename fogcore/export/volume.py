@@ -141,8 +141,9 @@ class VdbWriter:
             self.grid[key] = value
 
     def write(self, z0: int, slab: np.ndarray) -> None:
-        # the grid is indexed (i, j, k) = (x, y, z): hand it the slab as [x, y, z]
-        self.grid.copyFromArray(slab.transpose(2, 1, 0), (0, 0, z0), 0.0)
+        # the grid is indexed (i, j, k) = (x, y, z): hand it the slab as [x, y, z], C-contiguous
+        # (the binding reads the buffer as C order and ignores a view's strides)
+        self.grid.copyFromArray(np.ascontiguousarray(slab.transpose(2, 1, 0)), (0, 0, z0), 0.0)
 
     def close(self) -> None:
         self.grid.prune(0.0)
