@@ -13,13 +13,16 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
 
 # a finite fog: a 3-axis polynomial box (exactly 0 outside) and a narrow gaussian (0 in float32 beyond ~1.2)
+# A finite fog, smooth enough for a 32^3 grid: a 3-axis polynomial bump (Bernstein controls 0 on the faces
+# of its box, so it is continuous there and exactly 0 outside) and a gaussian (0 in float32 beyond ~1.3).
+_BUMP = [[[0.0] * 3 for _ in range(3)] for _ in range(4)]
+_BUMP[1][1][1], _BUMP[2][1][1], _BUMP[2][1][2] = 3.0, 1.0, 2.0
 BLOB = {
     "format": "fogdesign", "version": 1, "name": "blob",
     "terms": [
-        {"type": "polynomial", "weight": 0.6, "axes": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
-         "half_width": [0.5, 0.4, 0.45], "offset": [0.1, 0.0, -0.1],
-         "control": [[[0.2, 1.0, 0.2], [1.0, 2.0, 1.0]], [[0.5, 1.5, 0.5], [0.3, 0.8, 0.3]]], "tiling": "none"},
-        {"type": "gaussian", "weight": 3.0, "center": [-0.3, 0.2, 0.25], "sigma": 0.1},
+        {"type": "polynomial", "weight": 2.5, "axes": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+         "half_width": [0.5, 0.4, 0.45], "offset": [0.1, 0.0, -0.1], "control": _BUMP, "tiling": "none"},
+        {"type": "gaussian", "weight": 4.0, "center": [-0.3, 0.2, 0.25], "sigma": 0.14},
     ],
 }
 

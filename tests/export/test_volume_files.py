@@ -1,6 +1,7 @@
 """export volume: the baked grid against the numpy density, and each file read back by its own library."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import struct
@@ -20,8 +21,10 @@ RES = (23, 17, 19)                                  # odd and unequal: a transpo
 
 @pytest.fixture
 def baked(tmp_path, blob):
+    """The blob's polynomial bump alone (exactly 0 outside its box, so the .vdb has inactive cells)."""
     grid = BakeGrid(BOUNDS, RES)
-    files = volume.export_volume(blob, tmp_path / "out", grid, [0.0], design_file="blob.json")
+    bump = dataclasses.replace(blob, terms=blob.terms[:1])
+    files = volume.export_volume(bump, tmp_path / "out", grid, [0.0], design_file="blob.json")
     return tmp_path / "out", grid, files
 
 
@@ -133,6 +136,7 @@ def test_streaming_memory_does_not_grow_with_the_grid(tmp_path, blob, monkeypatc
     import tracemalloc
 
     monkeypatch.setattr(volume, "SLAB_POINTS", 96 * 96)
+    blob = dataclasses.replace(blob, terms=blob.terms[1:])        # the gaussian: few temporaries per point
     peaks = []
     for nz in (48, 384):
         tracemalloc.start()
