@@ -1,6 +1,213 @@
-def add_arguments(p):
-    pass
+"""``fogdesign export blender DESIGN --scene SCENE --out FILE.blend``: a Blender file that renders the fog in Cycles.
+
+The .blend holds the scene's meshes (vertex colours into a Principled BSDF),
+its camera, a sun, the sky colour as the world, and the fog as a Volume
+object reading ``density.vdb`` beside the .blend (a relative path, so the two
+move together) through a Principled Volume: density = the grid's ``density``
+(extinction in 1/scene unit, one Blender unit = one scene unit), colour = the
+design's fog colour as the scattering albedo, absorption colour black, so
+that the extinction is exactly the baked K. Cycles on the CPU is set up.
+
+Axes: fogdesign is y up, Blender z up; every object gets :data:`Y_UP_TO_Z_UP`
+(x, y, z) -> (x, -z, y), the glTF importer's convention, and keeps its data in
+fogdesign's coordinates (the VDB's own transform included).
+
+Needs Blender's ``bpy`` module (``pip install 'fogdesign[blender]'``); it is
+imported only when the format runs.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .cli_common import add_design_arguments, fail, guarded, read_times_and_resolution
+
+INSTALL_HINT = "the blender format needs Blender's bpy module: pip install 'fogdesign[blender]' (Python 3.11)"
+Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 
-def run(args):
-    return 1
+def import_bpy():
+    """``bpy``, or None (the caller prints :data:`INSTALL_HINT`)."""
+    try:
+        import bpy
+    except ImportError:
+        return None
+    return bpy
+
+
+def add_fog_volume(bpy, vdb_path: str, color, name: str = "fog"):
+    """A Volume object reading ``vdb_path`` with a Principled Volume: extinction = the grid, albedo = ``color``."""
+    data = bpy.data.volumes.new(name)
+    data.filepath = vdb_path
+    data.render.clipping = 0.0                      # keep thin fog: Blender drops values below 0.001 by default
+    obj = bpy.data.objects.new(name, data)
+    obj.matrix_world = _matrix(Y_UP_TO_Z_UP)
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    nodes.clear()
+    volume = nodes.new("ShaderNodeVolumePrincipled")
+    volume.inputs["Density"].default_value = 1.0
+    volume.inputs["Density Attribute"].default_value = "density"
+    volume.inputs["Color"].default_value = (*color, 1.0)
+    volume.inputs["Absorption Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+    out = nodes.new("ShaderNodeOutputMaterial")
+    material.node_tree.links.new(volume.outputs["Volume"], out.inputs["Volume"])
+    data.materials.append(material)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def set_up_cycles(bpy, width: int, height: int, samples: int) -> None:
+    """Cycles on the CPU, linear 'Standard' view, a box pixel filter, no denoiser."""
+    scene = bpy.context.scene
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False
+    scene.cycles.pixel_filter_type = "BOX"
+    scene.cycles.filter_width = 1.0
+    scene.render.resolution_x, scene.render.resolution_y = width, height
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"
+
+
+def set_world_color(bpy, color, strength: float = 1.0) -> None:
+    world = bpy.data.worlds.new("sky")
+    world.use_nodes = True
+    background = world.node_tree.nodes["Background"]
+    background.inputs["Color"].default_value = (*color, 1.0)
+    background.inputs["Strength"].default_value = strength
+    bpy.context.scene.world = world
+
+
+def _matrix(m):
+    from mathutils import Matrix
+
+    return Matrix(np.asarray(m).tolist())
+
+
+def _to_blender(v) -> np.ndarray:
+    return Y_UP_TO_Z_UP[:3, :3] @ np.asarray(v, float)
+
+
+def add_scene(bpy, scene, camera_name=None, aspect: float = 4 / 3) -> None:
+    """The scene's meshes, its camera (the named or default one) and its sun."""
+    from mathutils import Vector
+
+    for mesh in scene.meshes:
+        data = bpy.data.meshes.new(mesh.name)
+        data.vertices.add(len(mesh.positions))
+        data.vertices.foreach_set("co", mesh.positions.astype(np.float32).ravel())
+        n = len(mesh.indices)
+        data.loops.add(3 * n)
+        data.loops.foreach_set("vertex_index", mesh.indices.astype(np.int32).ravel())
+        data.polygons.add(n)
+        data.polygons.foreach_set("loop_start", np.arange(0, 3 * n, 3, dtype=np.int32))
+        data.update()
+        colors = data.color_attributes.new("color", "FLOAT_COLOR", "POINT")
+        colors.data.foreach_set("color", mesh.colors.astype(np.float32).ravel())
+        material = bpy.data.materials.new(mesh.name)
+        material.use_nodes = True
+        tree = material.node_tree
+        attribute = tree.nodes.new("ShaderNodeVertexColor")
+        attribute.layer_name = "color"
+        tree.links.new(attribute.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
+        data.materials.append(material)
+        obj = bpy.data.objects.new(mesh.name, data)
+        obj.matrix_world = _matrix(Y_UP_TO_Z_UP)
+        bpy.context.scene.collection.objects.link(obj)
+    cam = scene.camera(camera_name)
+    data = bpy.data.cameras.new("camera")
+    data.sensor_fit = "VERTICAL"
+    data.angle_y = np.radians(cam.fov_y)
+    data.clip_start, data.clip_end = cam.near, cam.far
+    obj = bpy.data.objects.new("camera", data)
+    eye = Vector(_to_blender(cam.eye).tolist())
+    obj.location = eye
+    forward = Vector(_to_blender(cam.target - cam.eye).tolist())
+    obj.rotation_euler = forward.to_track_quat("-Z", "Y").to_euler()
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.scene.camera = obj
+    light = bpy.data.lights.new("sun", "SUN")
+    light.energy = 3.0 * scene.sun.intensity        # W/m^2: a clear-day look with the 'Standard' view
+    light.color = tuple(scene.sun.color / max(scene.sun.color.max(), 1e-9))
+    sun = bpy.data.objects.new("sun", light)
+    sun.rotation_euler = Vector(_to_blender(scene.sun.direction).tolist()).to_track_quat("Z", "Y").to_euler()
+    bpy.context.scene.collection.objects.link(sun)
+
+
+def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
+                size=(800, 600), samples: int = 64, progress=None, cancel=None) -> list[Path]:
+    """Bake ``density.vdb`` beside ``out`` and write the .blend there; both appear only once complete."""
+    bpy = import_bpy()
+    if bpy is None:
+        raise ImportError(INSTALL_HINT)
+    from .grid import BakeGrid
+    from .volume import export_volume
+
+    out = Path(out)
+    grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel)
+    try:
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        add_scene(bpy, scene, camera, aspect=size[0] / size[1])
+        set_world_color(bpy, scene.sky_color)
+        add_fog_volume(bpy, "//density.vdb", design.fog_color)
+        set_up_cycles(bpy, size[0], size[1], samples)
+        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".blend", dir=out.parent)
+        os.close(fd)
+        bpy.context.preferences.filepaths.save_version = 0      # no .blend1 backup of the temporary
+        try:
+            bpy.ops.wm.save_as_mainfile(filepath=str(Path(tmp).resolve()), relative_remap=False, compress=True)
+            os.replace(tmp, out)
+        finally:
+            Path(tmp).unlink(missing_ok=True)
+    except BaseException:
+        for f in files:
+            f.unlink(missing_ok=True)
+        raise
+    return [out, *files]
+
+
+# --- command line ---------------------------------------------------------------
+def add_arguments(p) -> None:
+    add_design_arguments(p, scene_required=True)
+    p.add_argument("--out", required=True, metavar="FILE.blend", help="the .blend to write (density.vdb goes beside it)")
+    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+
+
+def run(args) -> int:
+    return guarded(_run, args)
+
+
+def _run(args) -> int:
+    from .grid import GridError
+
+    times, resolution = read_times_and_resolution(args, single_time=True)
+    out = Path(args.out)
+    if out.suffix.lower() != ".blend":
+        raise GridError(f"--out {args.out!r}: give a file name ending in .blend")
+    if not out.parent.is_dir():
+        raise GridError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
+    if import_bpy() is None:
+        return fail(INSTALL_HINT)
+    from .. import io
+    from ..scene import load_scene
+    from .cli_common import progress_bar
+
+    design = io.load(args.design)
+    scene = load_scene(args.scene)
+    scene.camera(args.camera)                       # a bad camera name fails before the bake
+    progress, close = progress_bar(f"baking {Path(args.design).name}")
+    try:
+        files = write_blend(design, scene, out, camera=args.camera, resolution=resolution, t=times[0],
+                            progress=progress)
+    finally:
+        close()
+    print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
+          "render it in Blender (Cycles)")
+    return 0

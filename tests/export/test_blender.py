@@ -1,0 +1,89 @@
+"""Blender (Cycles, CPU) renders density.vdb: transmittance against the closed form; the exported .blend renders fog.
+
+Blender runs in a child process (bpy keeps one global state per process)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from conftest import ROOT, SCENES
+from fogcore.export import volume
+from fogcore.export.grid import BakeGrid
+from transmittance import compare
+
+HERE = Path(__file__).parent
+BOUNDS = ((-0.8, -0.6, -0.7), (0.9, 0.7, 0.75))
+X0, X1, W, H, SPP, BLOCK, SUB = -1.05, 1.15, 64, 48, 64, 16, 3
+Y0, Y1 = 0.05 - (X1 - X0) * H / W / 2, 0.05 + (X1 - X0) * H / W / 2
+
+
+def python(*args, timeout=300):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    result = subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, timeout=timeout,
+                            env=env)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    return result
+
+
+def test_cycles_transmittance_through_density_vdb(tmp_path, blob):
+    grid = BakeGrid(BOUNDS, (32, 32, 32))
+    volume.export_volume(blob, tmp_path, grid, formats=("npy", "vdb"))
+    python(HERE / "blender_transmittance.py", tmp_path / "density.vdb", f"{X0},{Y0},{X1},{Y1}", 3.0, W, H, SPP,
+           tmp_path / "render.npy")
+    render = np.load(tmp_path / "render.npy").astype(np.float64)
+    # the orthographic camera's rays: straight down -z, SUB x SUB spread over each pixel (a box filter), top row first
+    u = (np.arange(SUB) + 0.5) / SUB
+    px = X0 + (np.arange(W)[:, None] + u[None, :]).ravel() / W * (X1 - X0)         # (W * SUB,)
+    py = Y1 - (np.arange(H)[:, None] + u[None, :]).ravel() / H * (Y1 - Y0)         # (H * SUB,)
+    x = px.reshape(W, SUB)[None, :, None, :].repeat(H, 0).repeat(SUB, 2)           # (H, W, SUBy, SUBx)
+    y = py.reshape(H, SUB)[:, None, :, None].repeat(W, 1).repeat(SUB, 3)
+    origins = np.stack([x, y, np.full_like(x, 3.0)], axis=-1).reshape(H, W, SUB * SUB, 3)
+    directions = np.broadcast_to([0.0, 0.0, -1.0], origins.shape)
+    npy = np.load(tmp_path / "density.npy")
+    total, grid_error, noise, exact = compare(blob, npy, grid.lo, grid.hi, origins, directions, render, BLOCK,
+                                              SUB * SUB)
+    print(f"\ncycles: max |total| {abs(total).max():.4f}, grid {abs(grid_error).max():.4f}, "
+          f"noise {abs(noise).max():.4f}")
+    assert exact.min() < 0.6 and exact.max() > 0.99
+    assert abs(total).max() < 0.02
+
+
+RENDER_BLEND = """
+import sys, numpy as np, bpy
+bpy.ops.wm.open_mainfile(filepath=sys.argv[1])
+scene = bpy.context.scene
+assert scene.render.engine == "CYCLES", scene.render.engine
+fog = bpy.data.objects["fog"]
+fog.data.grids.load()
+assert [g.name for g in fog.data.grids] == ["density"], list(fog.data.grids)
+scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = 80, 60, 8
+for name in sys.argv[3:]:                     # hide the fog: the same view without it
+    bpy.data.objects[name].hide_render = True
+scene.render.image_settings.file_format = "OPEN_EXR"
+scene.render.filepath = sys.argv[2] + ".exr"
+bpy.ops.render.render(write_still=True)
+image = bpy.data.images.load(sys.argv[2] + ".exr")
+pixels = np.empty(80 * 60 * 4, np.float32)
+image.pixels.foreach_get(pixels)
+np.save(sys.argv[2], pixels.reshape(60, 80, 4)[::-1, :, :3])
+"""
+
+
+def test_exported_blend_opens_and_renders_visible_fog(tmp_path):
+    """export blender of fig. 10 over the countryside (a 24^3 grid); the .blend, reopened, renders fog: finite, not flat,
+    and unlike the same view with the fog hidden."""
+    result = python("-m", "fogcore.cli", "export", "blender", SCENES / "fig10-bridge-wind.json",
+                    "--scene", SCENES / "countryside.json", "--resolution", "24", "--out", tmp_path / "bridge.blend")
+    assert "bridge.blend" in result.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bridge.blend", "density.vdb", "volume.json"]
+    script = tmp_path / "render_blend.py"
+    script.write_text(RENDER_BLEND)
+    python(script, tmp_path / "bridge.blend", tmp_path / "fog.npy")
+    python(script, tmp_path / "bridge.blend", tmp_path / "clear.npy", "fog")
+    fog, clear = np.load(tmp_path / "fog.npy"), np.load(tmp_path / "clear.npy")
+    assert np.all(np.isfinite(fog)) and fog.std() > 0.01
+    assert np.abs(fog - clear).mean() > 0.05, "the fog changes nothing"
