@@ -1,6 +1,184 @@
-def add_arguments(p):
-    pass
+"""``fogdesign export mitsuba DESIGN --scene SCENE --out DIR``: a Mitsuba 3 scene that renders the fog.
+
+``DIR`` receives ``scene.xml`` (``mitsuba DIR/scene.xml`` renders it), the
+scene's meshes as binary PLY in ``DIR/meshes/`` (positions in scene units,
+float vertex colours, linear RGB, read as the ``vertex_color`` attribute of a
+diffuse BSDF), and ``density.vol`` with ``volume.json`` baked over the scene's
+bounds. The fog is a ``heterogeneous`` medium: sigma_t = the grid (the baked
+K, 1/scene unit, ``scale`` 1), albedo = the design's fog colour, isotropic
+phase; it fills a ``cube`` with a ``null`` BSDF over the bounds. Every mesh
+and, when its eye is inside the box, the camera lie in it. The camera is the
+scene's (perspective, vertical field of view), the sun a ``directional``
+emitter, the sky a ``constant`` emitter of the scene's sky colour.
+
+What it cannot carry: the in-scattering glow (the path tracer computes its own
+scattering from the sun and sky instead), the design's distances and max
+opacity, and any animation beyond the one baked time.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
 
 
-def run(args):
-    return 1
+def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
+    """Binary little-endian PLY: float x y z, float r g b (linear) per vertex, uint8-count int faces."""
+    n, m = len(positions), len(indices)
+    header = ("ply\nformat binary_little_endian 1.0\n"
+              f"element vertex {n}\nproperty float x\nproperty float y\nproperty float z\n"
+              "property float r\nproperty float g\nproperty float b\n"
+              f"element face {m}\nproperty list uchar int vertex_indices\nend_header\n")
+    vertices = np.empty(n, dtype=[(c, "<f4") for c in "xyzrgb"])
+    for i, c in enumerate("xyz"):
+        vertices[c] = positions[:, i]
+    for i, c in enumerate("rgb"):
+        vertices[c] = colors[:, i]
+    faces = np.empty(m, dtype=[("n", "u1"), ("v", "<i4", 3)])
+    faces["n"], faces["v"] = 3, indices
+    with open(path, "wb") as f:
+        f.write(header.encode("ascii"))
+        f.write(vertices.tobytes())
+        f.write(faces.tobytes())
+
+
+def _v(values) -> str:
+    return ", ".join(f"{float(v):.9g}" for v in values)
+
+
+def _matrix(m) -> str:
+    return " ".join(f"{float(v):.9g}" for v in np.asarray(m).ravel())
+
+
+def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
+    """The Mitsuba 3 XML (version 3.0.0) of ``scene`` with the fog of ``grid`` read from density.vol."""
+    lo, hi = grid.lo, grid.hi
+    inside = bool(np.all(camera.eye > lo) and np.all(camera.eye < hi))
+    cube = np.eye(4)
+    cube[:3, :3] = np.diag((hi - lo) / 2)
+    cube[:3, 3] = (lo + hi) / 2
+    sun = scene.sun
+    lines = [
+        '<scene version="3.0.0">',
+        '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
+        '    <medium type="heterogeneous" id="fog">',
+        '        <volume name="sigma_t" type="gridvolume">',
+        '            <string name="filename" value="density.vol"/>',
+        f'            <transform name="to_world"><matrix value="{_matrix(grid.box_to_world())}"/></transform>',
+        '        </volume>',
+        f'        <rgb name="albedo" value="{_v(design.fog_color)}"/>',
+        '        <float name="scale" value="1"/>',
+        '        <phase type="isotropic"/>',
+        '    </medium>',
+        '    <sensor type="perspective">',
+        '        <string name="fov_axis" value="y"/>',
+        f'        <float name="fov" value="{camera.fov_y:.9g}"/>',
+        f'        <float name="near_clip" value="{camera.near:.9g}"/>',
+        f'        <float name="far_clip" value="{camera.far:.9g}"/>',
+        f'        <transform name="to_world"><lookat origin="{_v(camera.eye)}" target="{_v(camera.target)}" '
+        f'up="{_v(camera.up)}"/></transform>',
+        f'        <sampler type="independent"><integer name="sample_count" value="{spp}"/></sampler>',
+        f'        <film type="hdrfilm"><integer name="width" value="{size[0]}"/>'
+        f'<integer name="height" value="{size[1]}"/><rfilter type="gaussian"/></film>',
+        *(['        <ref name="medium" id="fog"/>'] if inside else []),
+        '    </sensor>',
+        '    <emitter type="directional">',
+        f'        <vector name="direction" value="{_v(-sun.direction)}"/>',
+        f'        <rgb name="irradiance" value="{_v(sun.color * sun.intensity * np.pi)}"/>',
+        '    </emitter>',
+        f'    <emitter type="constant"><rgb name="radiance" value="{_v(scene.sky_color)}"/></emitter>',
+        '    <shape type="cube">',
+        f'        <transform name="to_world"><matrix value="{_matrix(cube)}"/></transform>',
+        '        <bsdf type="null"/>',
+        '        <ref name="interior" id="fog"/>',
+        '    </shape>',
+    ]
+    for mesh_file in mesh_files:
+        lines += [
+            '    <shape type="ply">',
+            f'        <string name="filename" value={quoteattr(mesh_file)}/>',
+            '        <bsdf type="diffuse"><texture type="mesh_attribute" name="reflectance">'
+            '<string name="name" value="vertex_color"/></texture></bsdf>',
+            '        <ref name="exterior" id="fog"/>',
+            '    </shape>',
+        ]
+    lines.append("</scene>")
+    return "\n".join(lines) + "\n"
+
+
+def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
+                  size=(800, 600), spp: int = 64, progress=None, cancel=None) -> list[Path]:
+    """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
+
+    The meshes and the XML are staged in a temporary folder beside them and renamed at the end, after the
+    volume (itself atomic); on any failure nothing new is left.
+    """
+    import os
+    import shutil
+    import tempfile
+
+    from .grid import BakeGrid
+    from .volume import export_volume
+
+    out_dir = Path(out_dir)
+    created = not out_dir.exists()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cam = scene.camera(camera)
+    grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    stage = Path(tempfile.mkdtemp(prefix=".mitsuba-", dir=out_dir))
+    written: list[Path] = []
+    try:
+        (stage / "meshes").mkdir()
+        names = []
+        for i, mesh in enumerate(scene.meshes):
+            name = f"meshes/{i:02d}_{''.join(c if c.isalnum() or c in '-_' else '_' for c in mesh.name)}.ply"
+            write_ply(stage / name, mesh.positions, mesh.indices, mesh.colors)
+            names.append(name)
+        (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names), encoding="utf-8")
+        written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel)
+        if (out_dir / "meshes").exists():
+            shutil.rmtree(out_dir / "meshes")
+        os.replace(stage / "meshes", out_dir / "meshes")
+        os.replace(stage / "scene.xml", out_dir / "scene.xml")
+    except BaseException:
+        for f in written:
+            f.unlink(missing_ok=True)
+        shutil.rmtree(stage, ignore_errors=True)
+        if created and not any(out_dir.iterdir()):
+            out_dir.rmdir()
+        raise
+    stage.rmdir()
+    return [out_dir / "scene.xml", out_dir / "meshes", *written]
+
+
+# --- command line ---------------------------------------------------------------
+def add_arguments(p) -> None:
+    add_design_arguments(p, scene_required=True)
+    p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol")
+    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+
+
+def run(args) -> int:
+    return guarded(_run, args)
+
+
+def _run(args) -> int:
+    from .. import io
+    from ..scene import load_scene
+
+    times, resolution = read_times_and_resolution(args, single_time=True)
+    out = check_out_folder(args.out)
+    design = io.load(args.design)
+    scene = load_scene(args.scene)
+    scene.camera(args.camera)
+    progress, close = progress_bar(f"baking {Path(args.design).name}")
+    try:
+        write_mitsuba(design, scene, out, camera=args.camera, resolution=resolution, t=times[0], progress=progress)
+    finally:
+        close()
+    print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
+          f"render it with: mitsuba {out / 'scene.xml'}")
+    return 0
