@@ -13,8 +13,10 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libxcb-icccm4 libxcb-image0 libxcb-keysyms1 libxcb-randr0 libxcb-render-util0
           libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxcb-xfixes0 libxcb-shm0 libxcb-sync1
           libxcb-glx0 libxcb-util1 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0
-          libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3)
-if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
+          libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3
+          libxi6 libxfixes3)  # and what Blender's bpy wheel links against beyond those (export blender)
+# tests: Xvfb; vdb_print (OpenVDB 10) reads back the exported .vdb independently of the bpy wheel's OpenVDB 12
+if [ "$mode" = test ]; then packages+=(xvfb xauth libopenvdb-tools); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
 if ! command -v dpkg-query >/dev/null; then

@@ -1,0 +1,135 @@
+"""The default box (1% of the peak, in closed form per term) and the `fogdesign export` command line."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import fogcore
+from conftest import SCENES
+from fogcore.export.extent import UnboundedError, design_extent
+from fogcore.export.grid import GridError, parse_times
+
+FINITE = {"format": "fogdesign", "version": 1, "name": "finite",
+          "wind": {"velocity": [2.0, 0.0, 0.0]},
+          "terms": [{"type": "point", "weight": 0.3, "center": [0, 1, 0], "c": 1.0, "d": 0.5, "wind": 0.0},
+                    {"type": "sphere", "weight": 0.2, "center": [6, 0, 2], "radius": 1.5, "c": 1.0, "d": 2.0,
+                     "wind": 0.0},
+                    {"type": "gaussian", "weight": 0.4, "center": [-4, 0, -3], "sigma": 1.2},
+                    {"type": "line", "weight": 0.1, "point": [0, -3, 0], "direction": [0, 0, 1], "length": 6.0,
+                     "c": 1.0, "d": 3.0, "wind": 0.0}]}
+
+
+def test_box_holds_all_fog_above_one_percent_of_the_peak():
+    design = fogcore.from_dict(FINITE)
+    box = design_extent(design, [0.0])
+    axes = [np.linspace(-40, 40, 81)] * 3
+    x, y, z = np.meshgrid(*axes, indexing="ij")
+    points = np.stack([x.ravel(), y.ravel(), z.ravel()], 1)
+    k = design.density(points)
+    dense = points[k > 0.01 * k.max()]
+    assert np.all(dense >= box[0]) and np.all(dense <= box[1])
+    assert np.all(box[1] - box[0] < 3 * (dense.max(0) - dense.min(0)) + 2)    # and not far too big
+
+
+def test_box_follows_the_wind_and_spans_the_times():
+    gaussian = fogcore.from_dict(dict(FINITE, terms=FINITE["terms"][2:3]))      # the one term with wind
+    b0, b5 = design_extent(gaussian, [0.0]), design_extent(gaussian, [5.0])
+    np.testing.assert_allclose(b5, b0 + [10.0, 0.0, 0.0])                         # 2 m/s for 5 s along x
+    design = fogcore.from_dict(FINITE)
+    b0, b5 = design_extent(design, [0.0]), design_extent(design, [5.0])
+    both = design_extent(design, [0.0, 5.0])
+    np.testing.assert_allclose(both, [np.minimum(b0[0], b5[0]), np.maximum(b0[1], b5[1])])
+
+
+@pytest.mark.parametrize("term", [
+    {"type": "constant", "weight": 0.01},
+    {"type": "height", "weight": 0.02, "base": 0.0, "falloff": 0.1},
+    {"type": "cosine", "weight": 0.01, "direction": [1, 0, 0], "wavelength": 10.0},
+    {"type": "line", "weight": 0.1, "point": [0, 0, 0], "direction": [0, 1, 0], "c": 1.0, "d": 1.0},
+    {"type": "polynomial", "weight": 0.1, "axes": [[1, 0, 0]], "half_width": 5.0, "control": [0, 1, 0],
+     "tiling": "none"},
+])
+def test_a_term_that_fills_space_is_named(term):
+    design = fogcore.from_dict(dict(FINITE, terms=FINITE["terms"] + [dict(term, name="wide")]))
+    with pytest.raises(UnboundedError, match=rf"term 4 'wide' \({term['type']}\)"):
+        design_extent(design, [0.0])
+
+
+def test_time_ranges_and_lists():
+    assert parse_times("2.5") == [2.5]
+    assert parse_times("0,1.5, 3") == [0.0, 1.5, 3.0]
+    assert parse_times("0:2:0.5") == [0.0, 0.5, 1.0, 1.5, 2.0]
+    for bad in ("", "a", "0:1", "1:0:0.5", "0:1:0", "nan", "0:1e9:1e-3"):
+        with pytest.raises(GridError):
+            parse_times(bad)
+
+
+def fogdesign(*args):
+    return subprocess.run([sys.executable, "-m", "fogcore.cli", *map(str, args)], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_export_help_lists_the_formats():
+    result = fogdesign("export", "--help")
+    assert result.returncode == 0
+    for name in ("volume", "mitsuba", "blender"):
+        assert f"  {name} " in result.stdout
+
+
+def test_export_volume_on_the_command_line(tmp_path):
+    design = tmp_path / "finite.json"
+    design.write_text(json.dumps(FINITE))
+    result = fogdesign("export", "volume", design, "--out", tmp_path / "out", "--resolution", "8,6,4",
+                       "--time", "0:1:1")
+    assert result.returncode == 0, result.stderr
+    assert "8x6x4 cells, 2 time steps, 7 files" in result.stdout
+    assert np.load(tmp_path / "out" / "density_0001.npy").shape == (4, 6, 8)
+    doc = json.loads((tmp_path / "out" / "volume.json").read_text())
+    np.testing.assert_allclose(doc["bounds"], design_extent(fogcore.load(design), [0.0, 1.0]))
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--resolution", "0"], "--resolution '0': give N or NX,NY,NZ"),
+    (["--resolution", "4,4"], "--resolution '4,4'"),
+    (["--bounds", "0,0,0,1,1"], "--bounds '0,0,0,1,1': give 6 finite numbers"),
+    (["--bounds", "0,0,0,1,-1,1"], "each of x1, y1, z1 must exceed"),
+    (["--time", "0:x:1"], "--time '0:x:1'"),
+])
+def test_bad_flags_exit_2_in_one_line(tmp_path, flags, message):
+    result = fogdesign("export", "volume", SCENES / "fig8-point-potentials.json", "--out", tmp_path / "o", *flags)
+    assert result.returncode == 2 and message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and not (tmp_path / "o").exists()
+
+
+def test_a_design_without_extent_and_no_bounds_is_refused(tmp_path):
+    result = fogdesign("export", "volume", SCENES / "fig8-point-potentials.json", "--out", tmp_path / "o")
+    assert result.returncode == 1 and not (tmp_path / "o").exists()
+    line, = result.stderr.strip().splitlines()
+    assert "fig8-point-potentials.json: term 0 'haze' (constant) fills all space" in line
+    assert "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE" in line
+
+
+def test_bad_files_exit_1(tmp_path):
+    result = fogdesign("export", "volume", tmp_path / "nope.json", "--out", tmp_path / "o", "--bounds", "0,0,0,1,1,1")
+    assert result.returncode == 1 and "nope.json" in result.stderr and "Traceback" not in result.stderr
+    result = fogdesign("export", "mitsuba", SCENES / "fig8-point-potentials.json", "--scene", tmp_path / "no.json",
+                       "--out", tmp_path / "o")
+    assert result.returncode == 1 and "no.json: no such file" in result.stderr
+    result = fogdesign("export", "blender", SCENES / "fig8-point-potentials.json", "--scene",
+                       SCENES / "countryside.json", "--out", tmp_path / "x.txt")
+    assert result.returncode == 2 and "ending in .blend" in result.stderr
+
+
+def test_blender_without_bpy_says_what_to_install(tmp_path):
+    code = ("import sys; sys.modules['bpy'] = None; from fogcore.cli import main; "
+            f"sys.exit(main(['export', 'blender', {str(SCENES / 'fig8-point-potentials.json')!r}, '--scene', "
+            f"{str(SCENES / 'countryside.json')!r}, '--out', {str(tmp_path / 'a.blend')!r}]))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    assert result.stderr.strip() == ("fogdesign: the blender format needs Blender's bpy module: "
+                                     "pip install 'fogdesign[blender]' (Python 3.11)")
+    assert list(tmp_path.iterdir()) == []
