@@ -3,7 +3,7 @@
 Units and layout: K in 1/scene unit at the cell centres of a
 :class:`~fogcore.export.grid.BakeGrid`; arrays ``[z, y, x]`` float32.
 
-* ``density.npy``: numpy's format, shape (nz, ny, nx).
+* ``density.npy``: numpy's format, shape (nz, ny, nx), C order.
 * ``density.vol``: Mitsuba 3's grid volume (``VOL``, version 3, float32,
   one channel, the bounds as its bounding box), values x fastest.
 * ``density.vdb``: an OpenVDB FloatGrid named ``density`` whose transform
@@ -92,36 +92,40 @@ def bake_slabs(design: FogDesign, grid: BakeGrid, t: float = 0.0, *, workers: in
 # ---------------------------------------------------------------------------
 # writers: open(path, grid) -> write(z0, slab) in order -> close()
 # ---------------------------------------------------------------------------
-class NpyWriter:
-    """``.npy`` (nz, ny, nx) float32, appended slab by slab through a memory map."""
-
-    def __init__(self, path: Path, grid: BakeGrid, meta: dict):
-        self.array = np.lib.format.open_memmap(path, mode="w+", dtype=np.float32, shape=grid.shape)
-
-    def write(self, z0: int, slab: np.ndarray) -> None:
-        self.array[z0:z0 + len(slab)] = slab
-        self.array.flush()
-
-    def close(self) -> None:
-        self.array.flush()
-        del self.array
-
-
-class VolWriter:
-    """Mitsuba 3's ``.vol``: 'VOL', version 3, float32 encoding (1), xres, yres, zres, 1 channel,
-    the bounding box (6 float32), then the values with x fastest, then y, then z."""
+class _AppendWriter:
+    """A header, then each slab's float32 bytes appended in order (nothing kept in memory)."""
 
     def __init__(self, path: Path, grid: BakeGrid, meta: dict):
         self.file = open(path, "wb")
-        nx, ny, nz = grid.resolution
-        self.file.write(b"VOL" + bytes([3]) + struct.pack("<5i", 1, nx, ny, nz, 1)
-                        + struct.pack("<6f", *grid.bounds[0], *grid.bounds[1]))
+        self.write_header(grid)
+
+    def write_header(self, grid: BakeGrid) -> None:
+        raise NotImplementedError
 
     def write(self, z0: int, slab: np.ndarray) -> None:
         self.file.write(np.ascontiguousarray(slab, dtype="<f4").tobytes())
 
     def close(self) -> None:
         self.file.close()
+
+
+class NpyWriter(_AppendWriter):
+    """``.npy`` (nz, ny, nx) float32, C order (written by appending, not through a memory map,
+    whose written pages would stay resident until the end)."""
+
+    def write_header(self, grid: BakeGrid) -> None:
+        np.lib.format.write_array_header_1_0(self.file, {"descr": "<f4", "fortran_order": False,
+                                                          "shape": grid.shape})
+
+
+class VolWriter(_AppendWriter):
+    """Mitsuba 3's ``.vol``: 'VOL', version 3, float32 encoding (1), xres, yres, zres, 1 channel,
+    the bounding box (6 float32), then the values with x fastest, then y, then z."""
+
+    def write_header(self, grid: BakeGrid) -> None:
+        nx, ny, nz = grid.resolution
+        self.file.write(b"VOL" + bytes([3]) + struct.pack("<5i", 1, nx, ny, nz, 1)
+                        + struct.pack("<6f", *grid.bounds[0], *grid.bounds[1]))
 
 
 class VdbWriter:
@@ -206,6 +210,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     total = len(times) * -(-nz // step)
     done = 0
     staged: list[tuple[Path, Path]] = []              # (temporary, final)
+    writers: list = []
     try:
         for t, names in zip(times, file_names(times, formats)):
             writers = []
@@ -228,6 +233,9 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
         for tmp, final in staged:
             os.replace(tmp, final)
     except BaseException:
+        for writer in writers:
+            if getattr(writer, "file", None) is not None:
+                writer.file.close()
         for tmp, _ in staged:
             tmp.unlink(missing_ok=True)
         if created and not any(out_dir.iterdir()):
