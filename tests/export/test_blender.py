@@ -61,15 +61,15 @@ fog = bpy.data.objects["fog"]
 fog.data.grids.load()
 assert [g.name for g in fog.data.grids] == ["density"], list(fog.data.grids)
 scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = 80, 60, 8
-for name in sys.argv[3:]:                     # hide the fog: the same view without it
-    bpy.data.objects[name].hide_render = True
 scene.render.image_settings.file_format = "OPEN_EXR"
-scene.render.filepath = sys.argv[2] + ".exr"
-bpy.ops.render.render(write_still=True)
-image = bpy.data.images.load(sys.argv[2] + ".exr")
-pixels = np.empty(80 * 60 * 4, np.float32)
-image.pixels.foreach_get(pixels)
-np.save(sys.argv[2], pixels.reshape(60, 80, 4)[::-1, :, :3])
+for name, hidden in (("fog", False), ("clear", True)):     # the same view with the fog hidden
+    fog.hide_render = hidden
+    scene.render.filepath = f"{sys.argv[2]}/{name}.exr"
+    bpy.ops.render.render(write_still=True)
+    image = bpy.data.images.load(scene.render.filepath)
+    pixels = np.empty(80 * 60 * 4, np.float32)
+    image.pixels.foreach_get(pixels)
+    np.save(f"{sys.argv[2]}/{name}.npy", pixels.reshape(60, 80, 4)[::-1, :, :3])
 """
 
 
@@ -80,10 +80,9 @@ def test_exported_blend_opens_and_renders_visible_fog(tmp_path):
                     "--scene", SCENES / "countryside.json", "--resolution", "24", "--out", tmp_path / "bridge.blend")
     assert "bridge.blend" in result.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bridge.blend", "density.vdb", "volume.json"]
-    script = tmp_path / "render_blend.py"
+    script = tmp_path.parent / "render_blend.py"
     script.write_text(RENDER_BLEND)
-    python(script, tmp_path / "bridge.blend", tmp_path / "fog.npy")
-    python(script, tmp_path / "bridge.blend", tmp_path / "clear.npy", "fog")
+    python(script, tmp_path / "bridge.blend", tmp_path)
     fog, clear = np.load(tmp_path / "fog.npy"), np.load(tmp_path / "clear.npy")
     assert np.all(np.isfinite(fog)) and fog.std() > 0.01
     assert np.abs(fog - clear).mean() > 0.05, "the fog changes nothing"
