@@ -1,6 +1,6 @@
 """Seconds to bake a design into density.npy / .vol / .vdb, and the peak memory, at 128^3 and 512^3.
 
-    python benchmarks/bake_volume.py [--sizes 128,512] [--formats npy,vol,vdb] [--json FILE]
+    python benchmarks/bake_volume.py [--sizes 128,512] [--formats npy,vol,vdb] [--designs fig7] [--json FILE]
 
 Each case runs in its own process (so its peak resident memory, from
 getrusage, is its own) over the bundled scene the design belongs to (figure 10:
@@ -55,6 +55,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--sizes", default="128,512")
     p.add_argument("--formats", default="npy,vol,vdb")
+    p.add_argument("--designs", default="", help="only the designs whose file name contains this")
     p.add_argument("--json", metavar="FILE")
     p.add_argument("--one", nargs=2, metavar=("DESIGN", "N"), help=argparse.SUPPRESS)
     args = p.parse_args()
@@ -64,7 +65,7 @@ def main() -> None:
         return
     records = []
     for n in (int(s) for s in args.sizes.split(",")):
-        for design in DESIGNS:
+        for design in (d for d in DESIGNS if args.designs in d.name):
             out = subprocess.run([sys.executable, __file__, "--formats", args.formats, "--one", str(design), str(n)],
                                  capture_output=True, text=True, check=True).stdout
             record = json.loads(out.strip().splitlines()[-1])
