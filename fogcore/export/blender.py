@@ -94,7 +94,7 @@ def _to_blender(v) -> np.ndarray:
     return Y_UP_TO_Z_UP[:3, :3] @ np.asarray(v, float)
 
 
-def add_scene(bpy, scene, camera_name=None, aspect: float = 4 / 3) -> None:
+def add_scene(bpy, scene, camera_name=None) -> None:
     """The scene's meshes, its camera (the named or default one) and its sun."""
     from mathutils import Vector
 
@@ -154,7 +154,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
     files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel)
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
-        add_scene(bpy, scene, camera, aspect=size[0] / size[1])
+        add_scene(bpy, scene, camera)
         set_world_color(bpy, scene.sky_color)
         add_fog_volume(bpy, "//density.vdb", design.fog_color)
         set_up_cycles(bpy, size[0], size[1], samples)

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from fogcore.export.blender import Y_UP_TO_Z_UP, _to_blender, add_fog_volume, import_bpy, set_up_cycles, set_world_color
+from fogcore.export.blender import _to_blender, add_fog_volume, import_bpy, set_up_cycles, set_world_color
 
 vdb, rect, ztop, width, height, spp, out = sys.argv[1:8]
 x0, y0, x1, y1 = map(float, rect.split(","))
@@ -41,4 +41,3 @@ pixels = np.empty(width * height * 4, np.float32)
 image.pixels.foreach_get(pixels)
 rgb = pixels.reshape(height, width, 4)[::-1, :, :3]      # Blender's rows are bottom first
 np.save(out, rgb.mean(axis=2))
-assert Y_UP_TO_Z_UP is not None

@@ -87,7 +87,7 @@ def test_vdb_read_by_openvdb_10_vdb_print(baked):
                                rtol=5e-3, atol=5e-3)
 
 
-def test_volume_json_describes_grid_and_limits(baked, blob):
+def test_volume_json_describes_grid_and_limits(baked):
     out, grid, files = baked
     doc = json.loads((out / "volume.json").read_text())
     assert doc["bounds"] == [list(BOUNDS[0]), list(BOUNDS[1])] and doc["resolution"] == list(RES)
