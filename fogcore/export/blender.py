@@ -90,7 +90,7 @@ def _matrix(m):
     return Matrix(np.asarray(m).tolist())
 
 
-def _to_blender(v) -> np.ndarray:
+def to_blender(v) -> np.ndarray:
     return Y_UP_TO_Z_UP[:3, :3] @ np.asarray(v, float)
 
 
@@ -126,9 +126,9 @@ def add_scene(bpy, scene, camera_name=None) -> None:
     data.angle_y = np.radians(cam.fov_y)
     data.clip_start, data.clip_end = cam.near, cam.far
     obj = bpy.data.objects.new("camera", data)
-    eye = Vector(_to_blender(cam.eye).tolist())
+    eye = Vector(to_blender(cam.eye).tolist())
     obj.location = eye
-    forward = Vector(_to_blender(cam.target - cam.eye).tolist())
+    forward = Vector(to_blender(cam.target - cam.eye).tolist())
     obj.rotation_euler = forward.to_track_quat("-Z", "Y").to_euler()
     bpy.context.scene.collection.objects.link(obj)
     bpy.context.scene.camera = obj
@@ -136,7 +136,7 @@ def add_scene(bpy, scene, camera_name=None) -> None:
     light.energy = 3.0 * scene.sun.intensity        # W/m^2: a clear-day look with the 'Standard' view
     light.color = tuple(scene.sun.color / max(scene.sun.color.max(), 1e-9))
     sun = bpy.data.objects.new("sun", light)
-    sun.rotation_euler = Vector(_to_blender(scene.sun.direction).tolist()).to_track_quat("Z", "Y").to_euler()
+    sun.rotation_euler = Vector(to_blender(scene.sun.direction).tolist()).to_track_quat("Z", "Y").to_euler()
     bpy.context.scene.collection.objects.link(sun)
 
 

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from fogcore.export.blender import _to_blender, add_fog_volume, import_bpy, set_up_cycles, set_world_color
+from fogcore.export.blender import to_blender, add_fog_volume, import_bpy, set_up_cycles, set_world_color
 
 vdb, rect, ztop, width, height, spp, out = sys.argv[1:8]
 x0, y0, x1, y1 = map(float, rect.split(","))
@@ -27,8 +27,8 @@ data.sensor_fit = "HORIZONTAL"
 data.ortho_scale = x1 - x0
 data.clip_start, data.clip_end = 0.01, 100.0
 cam = bpy.data.objects.new("ortho", data)
-cam.location = Vector(_to_blender([(x0 + x1) / 2, (y0 + y1) / 2, float(ztop)]).tolist())
-cam.rotation_euler = Vector(_to_blender([0, 0, -1]).tolist()).to_track_quat("-Z", "Y").to_euler()
+cam.location = Vector(to_blender([(x0 + x1) / 2, (y0 + y1) / 2, float(ztop)]).tolist())
+cam.rotation_euler = Vector(to_blender([0, 0, -1]).tolist()).to_track_quat("-Z", "Y").to_euler()
 bpy.context.scene.collection.objects.link(cam)
 bpy.context.scene.camera = cam
 scene = bpy.context.scene
