@@ -5,7 +5,8 @@
     controls  reusable input widgets; they know nothing of documents or panels
     panels    one dock or the viewport each; a panel never imports another panel
               (the inspector's per-type editors are the inspector's own family)
-    shell     the main window, the CLI, the latency benchmark: the only ones that assemble panels
+    shell     the main window, its export dialogs, the CLI, the latency benchmark: the only ones that
+              assemble panels
 
 and app uses fogcore's public API only: ``fogcore.render`` as a package (its modules are the
 renderer's internals, which change under it), never ``fogcore.glsl`` or a private module.
@@ -23,7 +24,7 @@ LAYERS = {
     "model": {"document", "recovery"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
+    "shell": {"mainwindow", "cli", "bench_latency", "export_dialogs", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
