@@ -1,30 +1,12 @@
-"""Designs and helpers shared by the export tests (volumes, Mitsuba, Blender)."""
+"""Fixtures of the export tests: the designs of :mod:`volume_samples` as FogDesigns."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
-import numpy as np
 import pytest
 
 import fogcore
-
-ROOT = Path(__file__).resolve().parents[2]
-SCENES = ROOT / "scenes"
-
-# a finite fog: a 3-axis polynomial box (exactly 0 outside) and a narrow gaussian (0 in float32 beyond ~1.2)
-# A finite fog, smooth enough for a 32^3 grid: a 3-axis polynomial bump (Bernstein controls 0 on the faces
-# of its box, so it is continuous there and exactly 0 outside) and a gaussian (0 in float32 beyond ~1.3).
-_BUMP = [[[0.0] * 3 for _ in range(3)] for _ in range(4)]
-_BUMP[1][1][1], _BUMP[2][1][1], _BUMP[2][1][2] = 3.0, 1.0, 2.0
-BLOB = {
-    "format": "fogdesign", "version": 1, "name": "blob",
-    "terms": [
-        {"type": "polynomial", "weight": 2.5, "axes": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
-         "half_width": [0.5, 0.4, 0.45], "offset": [0.1, 0.0, -0.1], "control": _BUMP, "tiling": "none"},
-        {"type": "gaussian", "weight": 4.0, "center": [-0.3, 0.2, 0.25], "sigma": 0.14},
-    ],
-}
+from volume_samples import BLOB, SCENES
 
 
 @pytest.fixture
@@ -35,16 +17,3 @@ def blob():
 @pytest.fixture
 def fig10():
     return fogcore.load(SCENES / "fig10-bridge-wind.json")
-
-
-def centres_by_formula(bounds, resolution):
-    """Cell centres (nz, ny, nx, 3), written out from the definition x_i = x0 + (i + 1/2) (x1 - x0) / nx."""
-    (x0, y0, z0), (x1, y1, z1) = bounds
-    nx, ny, nz = resolution
-    out = np.empty((nz, ny, nx, 3))
-    for k in range(nz):
-        for j in range(ny):
-            out[k, j, :, 0] = x0 + (np.arange(nx) + 0.5) * (x1 - x0) / nx
-            out[k, j, :, 1] = y0 + (j + 0.5) * (y1 - y0) / ny
-            out[k, j, :, 2] = z0 + (k + 0.5) * (z1 - z0) / nz
-    return out

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from conftest import ROOT, SCENES
+from volume_samples import ROOT, SCENES
 from fogcore.export import volume
 from fogcore.export.grid import BakeGrid
 from transmittance import compare

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import fogcore
-from conftest import SCENES
+from volume_samples import SCENES
 from fogcore.export.extent import UnboundedError, design_extent
 from fogcore.export.grid import GridError, parse_times
 

@@ -6,7 +6,7 @@ import sys
 
 import numpy as np
 
-from conftest import SCENES
+from volume_samples import SCENES
 
 
 def test_exported_scene_loads_and_renders_fog(tmp_path):

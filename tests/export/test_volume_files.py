@@ -10,7 +10,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import centres_by_formula
+from volume_samples import centres_by_formula
 from fogcore.export import volume
 from fogcore.export.grid import BakeGrid
 from fogcore.export.openvdb_module import openvdb
