@@ -140,6 +140,16 @@ def add_scene(bpy, scene, camera_name=None) -> None:
     bpy.context.scene.collection.objects.link(sun)
 
 
+def add_note(bpy, design, grid, t: float) -> None:
+    """A text block ``fogdesign`` saying what was baked and what the volume cannot carry."""
+    from .volume import LIMITS
+
+    note = bpy.data.texts.new("fogdesign")
+    note.write(f"The fog of {design.name or 'the design'} baked into density.vdb on "
+               f"{'x'.join(map(str, grid.resolution))} cells at t = {t} s.\nIt cannot carry:\n"
+               + "".join(f"- {line}\n" for line in LIMITS))
+
+
 def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
                 size=(800, 600), samples: int = 64, progress=None, cancel=None) -> list[Path]:
     """Bake ``density.vdb`` beside ``out`` and write the .blend there; both appear only once complete."""
@@ -158,6 +168,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
         set_world_color(bpy, scene.sky_color)
         add_fog_volume(bpy, "//density.vdb", design.fog_color)
         set_up_cycles(bpy, size[0], size[1], samples)
+        add_note(bpy, design, grid, t)
         fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".blend", dir=out.parent)
         os.close(fd)
         bpy.context.preferences.filepaths.save_version = 0      # no .blend1 backup of the temporary

@@ -61,8 +61,13 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
     cube[:3, :3] = np.diag((hi - lo) / 2)
     cube[:3, 3] = (lo + hi) / 2
     sun = scene.sun
+    from .volume import LIMITS
+
+    cells = "x".join(map(str, grid.resolution))
+    limits = "; ".join(LIMITS).replace("--", "-")          # '--' may not appear in an XML comment
     lines = [
         '<scene version="3.0.0">',
+        f'    <!-- fogdesign: {design.name or "the fog"} baked on {cells} cells; cannot carry: {limits} -->',
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',

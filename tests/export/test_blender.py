@@ -60,6 +60,7 @@ assert scene.render.engine == "CYCLES", scene.render.engine
 fog = bpy.data.objects["fog"]
 fog.data.grids.load()
 assert [g.name for g in fog.data.grids] == ["density"], list(fog.data.grids)
+assert "no in-scattering glow" in bpy.data.texts["fogdesign"].as_string()
 scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = 80, 60, 8
 scene.render.image_settings.file_format = "OPEN_EXR"
 for name, hidden in (("fog", False), ("clear", True)):     # the same view with the fog hidden

@@ -19,6 +19,7 @@ def test_exported_scene_loads_and_renders_fog(tmp_path):
                              "--resolution", "16", "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert sorted(p.name for p in out.iterdir()) == ["density.vol", "meshes", "scene.xml", "volume.json"]
+    assert "cannot carry: one time step" in (out / "scene.xml").read_text()
     scene = mi.load_file(str(out / "scene.xml"))
     assert len(scene.shapes()) == 1 + len(list((out / "meshes").iterdir()))     # the fog box and each mesh
     params = mi.traverse(scene)
