@@ -18,6 +18,7 @@ from fogcore.presets import REFERENCE_BOUNDS, instantiate
 
 from . import environment
 from .document import Document
+from .export_dialogs import add_export_menu
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
@@ -143,6 +144,7 @@ class MainWindow(QMainWindow):
         self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
                                           "Save the viewport's current frame as a PNG")
+        add_export_menu(self, file)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)
         edit = bar.addMenu("&Edit")

@@ -56,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_schema)
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     new_command.register(sub)
+    from .export.formats import register as register_export
+
+    register_export(sub)
     for register in _extensions():
         register(sub)
     return parser
