@@ -1,0 +1,77 @@
+"""The exported source text of a design in one shader language: header comment + emitted functions."""
+from __future__ import annotations
+
+from . import dialect, library
+from .emit_glsl import GlslEmitter
+from .emit_godot import GodotEmitter
+from .emit_hlsl import HlslEmitter
+from .emit_wgsl import WgslEmitter
+
+#: language -> (emitter, words for the header)
+LANGUAGES = {
+    "glsl": (GlslEmitter, "GLSL 3.30 core and GLSL ES 3.00 (WebGL 2); no #version line, no main"),
+    "hlsl": (HlslEmitter, "HLSL, shader model 5 or later (Unity, Unreal, DXC, FXC, glslang)"),
+    "wgsl": (WgslEmitter, "WGSL (WebGPU, wgpu, Bevy)"),
+    "godot": (GodotEmitter, "Godot 4 shading language"),
+}
+
+#: How to call the functions from each language's engines (header lines).
+_USAGE = {
+    "glsl": ["Paste or #include this text before your fragment shader's main (WebGL 2: after its",
+             "`precision highp float;`), then e.g. color.rgb = fog_apply(color.rgb, cameraPos, worldPos, time, sunDir);"],
+    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, this file, Name fog_apply_float is not",
+             "needed: call fog_apply(...) from a small wrapper function `void FogApply_float(float3 c, float3 eye,",
+             "float3 p, float t, float3 sun, out float3 o) { o = fog_apply(c, eye, p, t, sun); }` appended here.",
+             "Unreal: a Custom expression node whose Include File Paths lists this file (under a shader",
+             "directory mapping) and whose code is `return fog_apply(Color, Eye, WorldPos, Time, SunDir);`."],
+    "wgsl": ["Concatenate this text with your shader module (Bevy: a #import-free helper file added to your",
+             "material's shader), then e.g. let c = fog_apply(color, eye, world_pos, time, sun_dir);"],
+    "godot": ["In a spatial shader: #include \"res://path/to/this.gdshaderinc\" and call e.g.",
+              "ALBEDO = fog_apply(ALBEDO, CAMERA_POSITION_WORLD, world_pos, TIME, sun_dir);"],
+}
+
+_CANNOT = [
+    "The wind may not be animated by tracks (its keys are carried); tracks keep the design's structure.",
+    "fog_color(view_dir, sun_dir) has no time argument: it reads tracks on the colour at t = 0",
+    "(fog_apply reads them at its t). Sky distance (rays that hit nothing) is the caller's choice of p.",
+    "The renderer's truncated-tile-walk flag is not exported: a 2-3 axis periodic polynomial integrates",
+    "the first 65 tiles a segment crosses exactly and the rest as length x tile mean.",
+]
+
+
+def header(design, language: str, source: str, prefix: str) -> str:
+    """The header comment: name, origin, conventions, how to call, what is not carried, float32 error."""
+    from .accuracy import ERROR_NOTE
+
+    p = prefix.rstrip("_") + "_"
+    lines = [
+        f"fog design {design.name or '(unnamed)'!r}, exported by fogdesign from {source}",
+        f"Language: {LANGUAGES[language][1]}.",
+        "Conventions: y up, lengths in scene units, time t in seconds, colours linear RGB, directions",
+        "need not be unit. Every value of the design is a constant below; time (wind and tracks) is inside.",
+        "Functions:",
+        f"  float {p}density(vec3 p, float t)                 extinction K at world point p (1 / scene unit)",
+        f"  float {p}optical_depth(vec3 eye, vec3 p, float t) tau along eye -> p, closed form",
+        f"  float {p}transmittance(vec3 eye, vec3 p, float t) f: start/max distance, max opacity",
+        f"  vec3  {p}color(vec3 view_dir, vec3 sun_dir)       C_fog, in-scattering towards sun_dir (0: none)",
+        f"  vec3  {p}apply(vec3 color, vec3 eye, vec3 p, float t, vec3 sun_dir)   f C + (1 - f) C_fog",
+        "Positions are world points; the functions subtract the eye (the density: p) before anything",
+        "else, so they stay accurate far from the origin: " + ERROR_NOTE,
+        "How to call:", *("  " + u for u in _USAGE[language]),
+        "Not carried:", *("  " + c for c in _CANNOT),
+    ]
+    return "\n".join("// " + line for line in lines) + "\n\n"
+
+
+def program(design, prefix: str = "fog_") -> dialect.Program:
+    """The design's exported tree with ``prefix`` applied (GLSL text round trip)."""
+    tree = library.build(design)
+    text = GlslEmitter(tree).emit()
+    return dialect.parse(library.with_prefix(text, prefix))
+
+
+def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None) -> str:
+    """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``)."""
+    emitter_class = LANGUAGES[language][0]
+    tree = program(design, prefix) if tree is None else tree
+    return header(design, language, source, prefix) + emitter_class(tree).emit()
