@@ -15,6 +15,10 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libxcb-glx0 libxcb-util1 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0
           libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3)
 if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
+# The shader exports' tests run each export in its own compiler / runtime (platform notes):
+# glslangValidator (GLSL, HLSL), Mesa's Vulkan CPU driver for wgpu (WGSL, HLSL's SPIR-V),
+# headless Chromium for the three.js page.
+if [ "$mode" = test ]; then packages+=(glslang-tools mesa-vulkan-drivers chromium); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
 if ! command -v dpkg-query >/dev/null; then

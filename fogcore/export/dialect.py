@@ -1,6 +1,6 @@
 """The shader code of an export as a syntax tree: a parser of the GLSL subset fogcore writes.
 
-fogcore's shader code (the family templates of :mod:`fogcore.glsl` and the export's own
+fogcore's shader code (the family templates of :mod:`fogcore.shader.glsl` and the export's own
 functions) is written in a small, regular subset of GLSL 3.30: typed declarations, functions
 (overloads allowed), ``if`` / ``for`` / ``return`` / ``break``, the usual operators and the
 ternary, constructors, swizzles, arrays and structs. :func:`parse` turns such code into a tree

@@ -25,6 +25,13 @@ FORMATS: tuple[ExportFormat, ...] = (
                  "a Mitsuba 3 scene (scene.xml, meshes, camera, sun and sky, the fog as a medium)"),
     ExportFormat("blender", "fogcore.export.blender",
                  "a Blender .blend (scene, camera, sun, the fog as a Volume from density.vdb, Cycles)"),
+    ExportFormat("glsl", "fogcore.export.shader_cli",
+                 "GLSL 3.30 / GLSL ES 3.00 functions (three.js, WebGL 2, OpenGL): fog_apply and friends"),
+    ExportFormat("hlsl", "fogcore.export.shader_cli",
+                 "HLSL functions (Unity custom function node, Unreal custom expression)"),
+    ExportFormat("wgsl", "fogcore.export.shader_cli", "WGSL functions (WebGPU, wgpu, Bevy)"),
+    ExportFormat("godot", "fogcore.export.shader_cli",
+                 "a Godot 4 FogVolume shader (shader_type fog) and a .gdshaderinc of the functions"),
 )
 
 

@@ -1,6 +1,7 @@
 """The exported fog functions of a design, as one language-neutral tree (:mod:`.dialect`).
 
-Built from the renderer's own GLSL library (``fogcore.glsl.FogShader``: the closed forms of
+Built from the renderer's own GLSL library (``fogcore.shader.glsl.FogShader``, read through the description of
+:mod:`fogcore.shader.description`: the closed forms of
 every term family, the design's structure) by turning its uniforms into the members of one
 ``FogFrame`` struct that ``fog_frame(t, eye)`` fills with the design's values at time t
 (:mod:`.timeline`), and adding the public functions, the same in every language::
@@ -20,7 +21,8 @@ import copy
 import re
 
 from .. import io
-from ..glsl import FogShader, _grouped, structure_key
+from ..shader.description import ShaderDescription, _grouped, structure_key
+from ..shader.glsl import FogShader
 from . import dialect as d
 from . import timeline as tl
 
@@ -213,27 +215,24 @@ def _frame_code(design, still, document: dict, uniforms: dict) -> str:
     wind = [tl.Val(code=f"D.{c}") for c in "xyz"]
     terms = document["terms"]
     index_of = {id(term): i for i, term in enumerate(still.terms)}
-    constants, groups, polys = _grouped(still)
+    summed, groups = _grouped(still)
     constant = tl.Val(0.0)
-    for term in constants:
+    for term in summed:
         constant = constant + terms[index_of[id(term)]]["weight"]
     lines.append(f"    F.fog_constant = {constant};")
     max_opacity = document["max_opacity"]
     lines.append(f"    F.fog_view = {tl.vec4([document['start_distance'], document['max_distance'], 1.0 - max_opacity, -1.0])};")
-    for family, members in groups.items():
-        row = 0
-        for term in members:
+    for use in ShaderDescription.from_design(still).codes:
+        array = use.code.array_name
+        for slot, (term, _) in zip(use.slots, groups[use.code.name]):
             values = terms[index_of[id(term)]]
             shift = [values["wind"] * c for c in wind]
-            for packed in tl.pack_term(family, values, shift, eye):
-                lines.append(f"    F.fog_{family}[{row}] = {tl.vec4(packed)};")
-                row += 1
-    shader = FogShader.from_design(still)
-    for layout, term in zip(shader._polys, polys):
-        values = terms[index_of[id(term)]]
-        shift = [values["wind"] * c for c in wind]
-        for j, packed in enumerate(tl.pack_polynomial(layout, values, shift, eye)):
-            lines.append(f"    F.fog_poly[{layout.base + j}] = {tl.vec4(packed)};")
+            if use.code.per_term:
+                rows = tl.pack_polynomial(slot.signature[1], slot.rows, values, shift, eye)
+            else:
+                rows = tl.pack_term(use.code.name, values, shift, eye)
+            for j, packed in enumerate(rows):
+                lines.append(f"    F.fog_{array}[{slot.base + j}] = {tl.vec4(packed)};")
     lines += ["    return F;", "}"]
     return tl.wind_function(design.wind) + "\n\n" + "\n".join(lines) + "\n"
 

@@ -31,9 +31,9 @@ _USAGE = {
 }
 
 _CANNOT = [
-    "The wind may not be animated by tracks (its keys are carried); tracks keep the design's structure.",
+    "sky_distance (rays that hit nothing: the caller picks p) and tracks on it; tracks that change the structure.",
     "fog_color(view_dir, sun_dir) has no time argument: it reads tracks on the colour at t = 0",
-    "(fog_apply reads them at its t). Sky distance (rays that hit nothing) is the caller's choice of p.",
+    "(fog_apply reads them at its t).",
     "The renderer's truncated-tile-walk flag is not exported: a 2-3 axis periodic polynomial integrates",
     "the first 65 tiles a segment crosses exactly and the rest as length x tile mean.",
 ]

@@ -3,8 +3,9 @@ values at time t relative to the eye, all written as shader code (the GLSL subse
 
 Values are :class:`Val`: a float64 constant, folded at export time, or shader code. A design
 without tracks packs into constants except where the eye and D(t) enter; a track turns the
-values it reaches into code. The packing is that of ``fogcore.glsl`` (``_pack`` / ``_poly_data``,
-the renderer's uniforms), done here in float32 inside the shader:
+values it reaches into code. The packing is that of the family records (``Family.shader.pack``, the renderer's uniforms),
+written again here as shader code so that a track on any field (a wavelength, a radius, a
+control value) stays exact between keys, and done in float32 inside the shader:
 
 * positions are differences taken first, ``(centre - eye) + wind * D(t)``, so a far eye and
   a far centre cancel before anything small is added;
@@ -231,7 +232,7 @@ def assign(document, pointer: str, value, carried: tuple) -> None:
 
 
 def pack_term(family: str, term: dict, shift, eye) -> list[list]:
-    """The vec4 rows of one term at time t, as :class:`Val` (layout of ``fogcore.glsl._pack``)."""
+    """The vec4 rows of one term at time t, as :class:`Val` (layout of its family record's ``pack``)."""
     w = term["weight"]
     if family == "cosine":
         lam = term["wavelength"]
@@ -266,8 +267,9 @@ def _per_axis(value, k: int) -> list:
     return value * k if len(value) == 1 else value
 
 
-def pack_polynomial(layout, term: dict, shift, eye) -> list[list]:
-    """Rows of one polynomial (``fogcore.glsl._poly_data``): axes, mean, w * power coefficients."""
+def pack_polynomial(tiling: str, size: int, term: dict, shift, eye) -> list[list]:
+    """The ``size`` rows of one polynomial (``fogcore.families.polynomial``): axes, mean,
+    w * power coefficients (and their antiderivative's for one axis)."""
     axes = term["axes"]
     axes = [normalize(a) for a in ([axes] if not isinstance(axes[0], list) else axes)]
     k = len(axes)
@@ -277,7 +279,7 @@ def pack_polynomial(layout, term: dict, shift, eye) -> list[list]:
     rows = []
     for j in range(k):
         off = offset[j] + dot(axes[j], [s - e for s, e in zip(shift, eye)])
-        if layout.tiling == "periodic":
+        if tiling == "periodic":
             off = reduce(off, 2.0 * half[j])
         rows.append([*(c / half[j] for c in axes[j]), off / half[j]])
     control = np.array(term["control"], dtype=object)
@@ -289,7 +291,7 @@ def pack_polynomial(layout, term: dict, shift, eye) -> list[list]:
     mean = w * _linear(np.full(len(flat), 1.0 / len(flat)), flat)
     rows.append([mean, 0.0, 0.0, 0.0])
     floats = power + ([p / (j + 1) for j, p in enumerate(power)] if k == 1 else [])
-    floats += [Val(0.0)] * (4 * (layout.size - k - 1) - len(floats))
+    floats += [Val(0.0)] * (4 * (size - k - 1) - len(floats))
     rows += [floats[i:i + 4] for i in range(0, len(floats), 4)]
     return rows
 

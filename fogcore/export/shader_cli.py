@@ -1,0 +1,115 @@
+"""``fogdesign export glsl|hlsl|wgsl|godot DESIGN --out PATH [--prefix NAME]``: shader code files.
+
+Each writes its files atomically (a temporary file beside each, then renames): a failed export
+leaves nothing behind. ``godot`` writes PATH (a ``shader_type fog;`` shader for a FogVolume,
+self-contained) and PATH with the suffix ``.gdshaderinc`` (the functions alone, for spatial
+shaders).
+"""
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from pathlib import Path
+
+from .cli_common import fail
+
+_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
+
+#: format -> default file suffix
+SUFFIXES = {"glsl": ".glsl", "hlsl": ".hlsl", "wgsl": ".wgsl", "godot": ".gdshader"}
+
+
+class UsageError(ValueError):
+    """A bad flag value (exit 2)."""
+
+
+def add_arguments(p) -> None:
+    p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
+    p.add_argument("--out", required=True, metavar="PATH", help="the file to write")
+    p.add_argument("--prefix", default="fog_", metavar="NAME",
+                   help="the functions' name prefix instead of fog_ (letters and digits), so that two "
+                        "designs can live in one program")
+
+
+def check_prefix(text: str) -> str:
+    if not _PREFIX.match(text):
+        raise UsageError(f"--prefix {text!r}: give letters and digits starting with a letter, e.g. mist_")
+    return text.rstrip("_") + "_"
+
+
+def godot_fog_shader(functions: str, prefix: str) -> str:
+    """The FogVolume shader around the Godot functions (``functions`` starts with its header)."""
+    return ("shader_type fog;\n\n" + functions +
+            "\n// Godot integrates DENSITY on its own froxel grid (Environment > Volumetric Fog), scaled by\n"
+            "// the FogVolume's material density; TIME wraps after 3600 s (Project Settings > rendering).\n"
+            "void fog() {\n"
+            f"    DENSITY = max({prefix}density(WORLD_POSITION, TIME), 0.0);\n"
+            f"    ALBEDO = {prefix}color_at(vec3(0.0), vec3(0.0), TIME);\n"
+            "}\n")
+
+
+def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_") -> dict[Path, str]:
+    """Path -> text of the files ``fmt`` writes for ``design`` at ``out``."""
+    from .shader_source import emit
+
+    text = emit(design, fmt, source, prefix)
+    if fmt != "godot":
+        return {out: text}
+    return {out: godot_fog_shader(text, prefix), out.with_suffix(".gdshaderinc"): text}
+
+
+def write_atomically(files: dict[Path, str]) -> None:
+    """Write every file through a temporary beside it, then rename them all; on failure remove the
+    temporaries (the targets are untouched)."""
+    temps = []
+    try:
+        for path, text in files.items():
+            fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            temps.append((temp, path))
+            with os.fdopen(fd, "w", encoding="utf-8") as handle:
+                handle.write(text)
+        for temp, path in temps:
+            os.replace(temp, path)
+    finally:
+        for temp, _ in temps:
+            if os.path.exists(temp):
+                os.unlink(temp)
+
+
+def check_out(text: str) -> Path:
+    out = Path(text)
+    if out.is_dir():
+        raise OSError(f"--out {text!r}: is a folder; give a file path")
+    if not out.parent.is_dir():
+        raise OSError(f"--out {text!r}: the folder {str(out.parent)!r} does not exist; create it or give another path")
+    if not os.access(out.parent, os.W_OK):
+        raise OSError(f"--out {text!r}: the folder {str(out.parent)!r} is not writable; give a writable path")
+    return out
+
+
+def run(args) -> int:
+    from .. import io
+    from ..errors import DesignError
+    from .timeline import ExportError
+
+    try:
+        prefix = check_prefix(args.prefix)
+        design = io.load(args.design)
+        out = check_out(args.out)
+        files = shader_files(args.format, design, out, args.design, prefix)
+        write_atomically(files)
+    except UsageError as error:
+        return fail(error, 2)
+    except DesignError as error:
+        for problem in error.problems:
+            print(problem, file=__import__("sys").stderr)
+        return 1
+    except ExportError as error:
+        return fail(f"{args.design}: {error}")
+    except OSError as error:
+        message = str(error) if str(error).startswith("--out") else \
+            f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable path"
+        return fail(message)
+    print(f"{args.format}: wrote {', '.join(str(p) for p in files)}")
+    return 0
