@@ -32,6 +32,8 @@ FORMATS: tuple[ExportFormat, ...] = (
     ExportFormat("wgsl", "fogcore.export.shader_cli", "WGSL functions (WebGPU, wgpu, Bevy)"),
     ExportFormat("godot", "fogcore.export.shader_cli",
                  "a Godot 4 FogVolume shader (shader_type fog) and a .gdshaderinc of the functions"),
+    ExportFormat("threejs", "fogcore.export.threejs",
+                 "a three.js page (index.html, main.js, scene.glb, fog.glsl): the fog over the scene, animated"),
 )
 
 

@@ -1,0 +1,162 @@
+"""``fogdesign export threejs DESIGN --scene SCENE [--camera NAME] --out DIR``: a page that shows the fog in three.js.
+
+The folder holds ``index.html``, ``main.js`` (a module script), ``scene.glb`` and ``fog.glsl``
+(the GLSL export). As the paper does it: the scene is drawn into a render target with a float
+depth texture, then a full-screen pass turns each depth into a world point and applies
+``fog_apply`` (the sky: the design's sky distance along the ray, or the fog colour at full
+opacity). Orbit controls, a time readout and play / pause; ``?time=T`` holds the time,
+``?probe=f`` writes f per pixel (float32, base64) into ``<pre id="fog-probe">`` for tests.
+
+three.js (:data:`THREE_VERSION`, pinned) comes from the jsDelivr CDN by default; with
+``--three DIR`` (a ``node_modules/three`` folder, e.g. the one ``scripts/npm-deps.sh`` installs)
+its few files are copied into the folder, and the page needs no internet. A browser refuses
+module scripts and ``fetch`` on ``file://``: serve the folder, ``python3 -m http.server -d DIR``,
+and open http://127.0.0.1:8000/.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+THREE_VERSION = "0.187.0"
+CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
+
+#: The files of the three package the page imports (GLTFLoader's own imports included).
+THREE_FILES = ("build/three.module.js", "build/three.core.js", "examples/jsm/controls/OrbitControls.js",
+               "examples/jsm/loaders/GLTFLoader.js", "examples/jsm/utils/BufferGeometryUtils.js",
+               "examples/jsm/utils/SkeletonUtils.js")
+
+_ASSETS = Path(__file__).with_name("threejs_page")
+
+
+def add_arguments(p) -> None:
+    p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
+    p.add_argument("--out", required=True, metavar="DIR", help="the folder to write (created, or replaced whole)")
+    p.add_argument("--prefix", default="fog_", metavar="NAME", help="the functions' name prefix instead of fog_")
+    p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
+    p.add_argument("--camera", metavar="NAME", help="the scene camera the page starts from (default: the scene's)")
+    p.add_argument("--size", default="960x540", metavar="WxH", help="canvas size in pixels (default 960x540)")
+    p.add_argument("--three", metavar="DIR",
+                   help="a node_modules/three folder (three " + THREE_VERSION + ") to copy into the page, "
+                        "so that it needs no internet (default: load three from the jsDelivr CDN)")
+
+
+def page_config(design, scene, camera, size, sky_distance) -> dict:
+    """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range."""
+    duration = design.animation.duration if design.animation is not None else 20.0
+    return {
+        "size": list(size),
+        "camera": {"eye": list(map(float, camera.eye)), "target": list(map(float, camera.target)),
+                   "up": list(map(float, camera.up)), "fov_y": camera.fov_y, "near": camera.near, "far": camera.far},
+        "sun": {"direction": list(map(float, scene.sun.direction)), "color": list(map(float, scene.sun.color)),
+                "intensity": scene.sun.intensity},
+        "ambient": scene.ambient,
+        "sky_color": list(map(float, scene.sky_color)),
+        "sky_distance": -1.0 if sky_distance is None else float(sky_distance),
+        "min_transmittance": max(0.0, 1.0 - float(design.max_opacity)),
+        "duration": float(duration),
+        "design": design.name,
+    }
+
+
+def write_page(design, scene, camera, out: Path, size, design_source: str, prefix: str = "fog_",
+               three_dir: Path | None = None) -> list[str]:
+    """Write the page folder ``out`` atomically (a temporary folder beside it, then a rename;
+    an existing ``out`` is replaced only once the new one is complete). Returns the file names."""
+    from .shader_source import emit
+
+    out = Path(out)
+    if three_dir is not None:
+        missing = [f for f in THREE_FILES if not (three_dir / f).is_file()]
+        if missing:
+            raise OSError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
+                          f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
+    temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        (temp / "fog.glsl").write_text(emit(design, "glsl", design_source, prefix), encoding="utf-8")
+        _write_glb(scene, temp / "scene.glb")
+        local = three_dir is not None
+        if local:
+            for name in THREE_FILES:
+                (temp / "three" / name).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(three_dir / name, temp / "three" / name)
+        base = "./three" if local else CDN
+        imports = {"three": f"{base}/build/three.module.js", "three/addons/": f"{base}/examples/jsm/"}
+        config = page_config(design, scene, camera, size, design.sky_distance)
+        html = (_ASSETS / "index.html").read_text(encoding="utf-8")
+        html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
+        html = html.replace("{{title}}", f"fog: {design.name or Path(design_source).stem}")
+        html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
+        (temp / "index.html").write_text(html, encoding="utf-8")
+        main = (_ASSETS / "main.js").read_text(encoding="utf-8")
+        main = main.replace("{{config}}", json.dumps(config, indent=2)).replace("{{prefix}}", prefix)
+        (temp / "main.js").write_text(main, encoding="utf-8")
+        os.chmod(temp, 0o755)
+        _replace_folder(temp, out)
+    except BaseException:
+        shutil.rmtree(temp, ignore_errors=True)
+        raise
+    return sorted(p.name for p in out.iterdir())
+
+
+def _write_glb(scene, path: Path) -> None:
+    """The scene's mesh as binary glTF: copied when it is one, else converted by trimesh."""
+    source = scene.mesh_source
+    if source is not None and Path(source).suffix.lower() == ".glb":
+        shutil.copyfile(source, path)
+        return
+    import trimesh
+
+    trimesh.load(str(source)).export(str(path), file_type="glb")
+
+
+def _replace_folder(new: Path, out: Path) -> None:
+    if not out.exists():
+        os.replace(new, out)
+        return
+    old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
+    os.rmdir(old)
+    os.replace(out, old)
+    os.replace(new, out)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def run(args) -> int:
+    from .. import io
+    from ..errors import DesignError
+    from ..render.cli import MAX_IMAGE_SIDE, UsageError as RenderUsage, parse_size
+    from ..scene import SceneError, load_scene
+    from .cli_common import fail
+    from .shader_cli import UsageError, check_prefix
+    from .timeline import ExportError
+
+    try:
+        prefix = check_prefix(args.prefix)
+        size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created or replaced)")
+        if not out.parent.is_dir():
+            raise OSError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
+        design = io.load(args.design)
+        scene = load_scene(args.scene)
+        camera = scene.camera(args.camera)
+        files = write_page(design, scene, camera, out, size, args.design, prefix,
+                           Path(args.three) if args.three else None)
+    except (UsageError, RenderUsage) as error:
+        return fail(error, 2)
+    except DesignError as error:
+        for problem in error.problems:
+            print(problem, file=__import__("sys").stderr)
+        return 1
+    except (ExportError, SceneError) as error:
+        return fail(error)
+    except OSError as error:
+        text = str(error) if str(error).startswith("--") else \
+            f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable folder"
+        return fail(text)
+    print(f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000")
+    return 0

@@ -1,0 +1,90 @@
+"""The three.js export in headless Chromium (WebGL 2 on SwiftShader): its f per pixel against
+`fogdesign render` of the same design, scene, camera and time, away from silhouette edges."""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from numpy.lib.stride_tricks import sliding_window_view
+
+import browser
+from designs import ROOT
+from fogcore.export.threejs import CDN, THREE_VERSION
+
+THREE = ROOT / ".cache" / "npm" / "node_modules" / "three"
+DESIGN = ROOT / "scenes" / "fig10-bridge-wind.json"
+SCENE = ROOT / "scenes" / "countryside.json"
+SIZE = (160, 120)
+TIME = 3.0
+#: f per pixel, page vs renderer, on pixels whose 3x3 neighbourhood is all geometry at depths within
+#: 3 % (or all sky): measured max 1.3e-3 (99th percentile 1e-4), from depth-buffer precision.
+F_TOLERANCE = 4e-3
+
+
+def fogdesign(*args):
+    return subprocess.run([sys.executable, "-m", "fogcore.cli", *args], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    assert (THREE / "package.json").is_file(), "three.js is missing: `make test` installs it (scripts/npm-deps.sh)"
+    assert json.loads((THREE / "package.json").read_text())["version"] == THREE_VERSION
+    out = tmp_path_factory.mktemp("threejs") / "page"
+    run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--camera", "bridge", "--out", str(out),
+                    "--size", f"{SIZE[0]}x{SIZE[1]}", "--three", str(THREE))
+    assert run.returncode == 0, run.stderr
+    return out
+
+
+def test_the_page_folder_holds_the_files_and_finds_three_locally(page):
+    assert sorted(p.name for p in page.iterdir()) == ["fog.glsl", "index.html", "main.js", "scene.glb", "three"]
+    html = (page / "index.html").read_text()
+    assert '"three": "./three/build/three.module.js"' in html and 'id="play"' in html and 'id="time"' in html
+    assert "OrbitControls" in (page / "main.js").read_text()
+
+
+def test_without_three_the_page_imports_the_pinned_version_from_the_cdn(tmp_path):
+    run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--out", str(tmp_path / "p"))
+    assert run.returncode == 0, run.stderr
+    assert f'"three": "{CDN}/build/three.module.js"' in (tmp_path / "p" / "index.html").read_text()
+    assert not (tmp_path / "p" / "three").exists()
+
+
+def test_page_f_matches_fogdesign_render_per_pixel_away_from_edges(page, tmp_path):
+    aux = tmp_path / "aux"
+    run = fogdesign("render", str(DESIGN), "--scene", str(SCENE), "--camera", "bridge", "--size", f"{SIZE[0]}x{SIZE[1]}",
+                    "--method", "pixel", "--fog-size", "full", "--view", "transmittance", f"--time={TIME}",
+                    "--out", str(tmp_path / "r.png"), "--aux", str(aux))
+    assert run.returncode == 0, run.stderr
+    reference = np.load(aux / "fog_transmittance.npy")
+    world = np.load(aux / "fog_world.npy")
+    eye = np.load(aux / "eye.npy")
+    f = browser.probe_f(page, TIME)
+    assert f.shape == reference.shape
+    hit = np.isfinite(world[..., 0])
+    dist = np.where(hit, np.linalg.norm(np.where(hit[..., None], world, 0.0) - eye, axis=-1), np.nan)
+    windows = sliding_window_view(np.pad(dist, 1, constant_values=np.nan), (3, 3))
+    all_hit = np.all(np.isfinite(windows), axis=(-1, -2))
+    filled = np.nan_to_num(windows, nan=0.0)
+    spread = filled.max(axis=(-1, -2)) - filled.min(axis=(-1, -2))
+    interior = all_hit & (spread < 0.03 * np.nan_to_num(dist, nan=1.0))
+    sky = np.all(~np.isfinite(sliding_window_view(np.pad(dist, 1, constant_values=0.0), (3, 3))), axis=(-1, -2))
+    assert interior.sum() > 1000 and sky.sum() > 1000
+    error = np.abs(f - reference)
+    assert error[interior].max() <= F_TOLERANCE, f"geometry: f error {error[interior].max():.2e}"
+    assert error[sky].max() <= F_TOLERANCE, f"sky: f error {error[sky].max():.2e}"
+    assert np.ptp(reference[interior]) > 0.2          # the fog varies over the picture
+
+
+def test_a_bad_scene_or_out_is_one_line(tmp_path):
+    run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(tmp_path / "none.json"), "--out", str(tmp_path / "p"))
+    assert run.returncode == 1 and run.stderr.count("\n") == 1 and "Traceback" not in run.stderr
+    (tmp_path / "file").write_text("x")
+    run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--out", str(tmp_path / "file"))
+    assert run.returncode == 2 and "--out" in run.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+    assert not re.search(r"\.p\.", " ".join(p.name for p in tmp_path.iterdir()))
