@@ -16,6 +16,7 @@ import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
 
 from .document import Document
+from .export_shader_dialog import add_shader_export_menu
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .recovery import Autosaver, read_session
@@ -135,6 +136,7 @@ class MainWindow(QMainWindow):
         self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
                                           "Save the viewport's current frame as a PNG")
+        add_shader_export_menu(self, file)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)
         edit = bar.addMenu("&Edit")

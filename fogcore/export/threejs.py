@@ -34,7 +34,7 @@ _ASSETS = Path(__file__).with_name("threejs_page")
 
 def add_arguments(p) -> None:
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
-    p.add_argument("--out", required=True, metavar="DIR", help="the folder to write (created, or replaced whole)")
+    p.add_argument("--out", required=True, metavar="DIR", help="the folder to write (created; an earlier export there is replaced)")
     p.add_argument("--prefix", default="fog_", metavar="NAME", help="the functions' name prefix instead of fog_")
     p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
     p.add_argument("--camera", metavar="NAME", help="the scene camera the page starts from (default: the scene's)")
@@ -69,6 +69,9 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     from .shader_source import emit
 
     out = Path(out)
+    if out.is_dir() and any(out.iterdir()) and not ((out / "index.html").is_file() and (out / "fog.glsl").is_file()):
+        raise OSError(f"--out {str(out)!r}: the folder holds other files (not an earlier export); "
+                      "give a new or empty folder")
     if three_dir is not None:
         missing = [f for f in THREE_FILES if not (three_dir / f).is_file()]
         if missing:

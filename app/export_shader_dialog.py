@@ -1,0 +1,88 @@
+"""File > Export > GLSL / HLSL / WGSL / Godot / three.js: the shader exports of ``fogdesign export``.
+
+The same files as the command line (:mod:`fogcore.export.shader_cli`, :mod:`fogcore.export.threejs`),
+written atomically; the status bar says where they went, a dialog says why not. The three.js page
+(a folder ``NAME-threejs`` in the folder picked) needs the open scene and loads three.js from its CDN (the command line's ``--three`` copies it).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QFileDialog
+
+#: format -> (menu text, status tip, file dialog filter; None: a folder)
+ENTRIES = {
+    "glsl": ("&GLSL (three.js, WebGL 2, OpenGL)...", "GLSL functions of the fog: fog_apply and friends",
+             "GLSL (*.glsl)"),
+    "hlsl": ("&HLSL (Unity, Unreal)...", "HLSL functions for a custom function node or expression", "HLSL (*.hlsl)"),
+    "wgsl": ("&WGSL (WebGPU, Bevy)...", "WGSL functions of the fog", "WGSL (*.wgsl)"),
+    "godot": ("G&odot 4 Fog Shader...", "A FogVolume shader and a .gdshaderinc of the functions",
+              "Godot shader (*.gdshader)"),
+    "threejs": ("&three.js Page...", "A folder with a page showing the fog over the scene, animated", None),
+}
+
+
+def add_shader_export_menu(window, file_menu) -> None:
+    """Add the shader formats to File > Export (made here if no other module made it yet)."""
+    menu = next((a.menu() for a in file_menu.actions() if a.menu() is not None and
+                 a.menu().title().replace("&", "") == "Export"), None)
+    if menu is None:
+        menu = file_menu.addMenu("E&xport")
+    menu.addSeparator()
+    window.shader_export_actions = {}
+    for fmt, (text, tip, _) in ENTRIES.items():
+        action = QAction(text, window)
+        action.setStatusTip(tip)
+        action.triggered.connect(lambda _=False, f=fmt: export_shader(window, f))
+        menu.addAction(action)
+        window.shader_export_actions[fmt] = action
+
+
+def _ask_path(window, fmt: str) -> str:
+    stem = Path(window.document.path).stem if window.document.path else "fog"
+    folder = Path(window._folder())
+    _, _, file_filter = ENTRIES[fmt]
+    if file_filter is None:
+        return QFileDialog.getExistingDirectory(window, "Export the three.js page into folder", str(folder))
+    from fogcore.export.shader_cli import SUFFIXES
+
+    path, _ = QFileDialog.getSaveFileName(window, f"Export {fmt.upper()}", str(folder / (stem + SUFFIXES[fmt])),
+                                          file_filter)
+    if path and not Path(path).suffix:
+        path += SUFFIXES[fmt]
+    return path
+
+
+def export_shader(window, fmt: str) -> list[str]:
+    """Ask where, write ``fmt`` for the window's design, and say where it went; returns the paths written."""
+    from fogcore.export.shader_cli import shader_files, write_atomically
+    from fogcore.export.threejs import write_page
+    from fogcore.export.timeline import ExportError
+
+    document = window.document
+    if fmt == "threejs" and document.scene is None:
+        window.show_error("Cannot export the three.js page", "The page shows the fog over a scene: open one first "
+                          "(File > Open Scene).")
+        return []
+    path = _ask_path(window, fmt)
+    if not path:
+        return []
+    source = document.path or "an unsaved design"
+    try:
+        if fmt == "threejs":
+            stem = Path(document.path).stem if document.path else "fog"
+            out = Path(path) / f"{stem}-threejs"
+            camera = document.scene.camera(None)
+            write_page(document.design, document.scene, camera, out, (960, 540), source)
+            written = [str(out)]
+        else:
+            files = shader_files(fmt, document.design, Path(path), source)
+            write_atomically(files)
+            written = [str(p) for p in files]
+    except (ExportError, OSError, ValueError) as error:
+        window.show_error(f"Cannot export {fmt}", f"{path}: {getattr(error, 'strerror', None) or error}")
+        return []
+    hint = " (serve it: python3 -m http.server -d FOLDER)" if fmt == "threejs" else ""
+    window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
+    return written
