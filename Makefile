@@ -30,12 +30,13 @@ $(VENV)/.stamp-test: $(VENV)/.stamp-base
 run: .stamp-system-run $(VENV)/.stamp-base
 	$(VENV)/bin/fogdesign edit $(DESIGN) --scene $(SCENE)
 
-# three.js (pinned) for the threejs export's browser test, into a cache folder
+# three.js and the Godot web build (pinned) for the shader exports' browser tests, into a cache folder
 NPM_CACHE := .cache/npm
-$(NPM_CACHE)/node_modules/three/package.json: scripts/npm-deps.sh
+$(NPM_CACHE)/.stamp: scripts/npm-deps.sh
 	bash scripts/npm-deps.sh $(NPM_CACHE)
+	touch $@
 
-test: .stamp-system-test $(VENV)/.stamp-test $(NPM_CACHE)/node_modules/three/package.json
+test: .stamp-system-test $(VENV)/.stamp-test $(NPM_CACHE)/.stamp
 	xvfb-run -a -s "-screen 0 1920x1080x24" $(PY) -m pytest -q $(PYTEST_ARGS)
 
 bench: $(VENV)/.stamp-base
