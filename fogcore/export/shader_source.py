@@ -19,11 +19,12 @@ LANGUAGES = {
 _USAGE = {
     "glsl": ["Paste or #include this text before your fragment shader's main (WebGL 2: after its",
              "`precision highp float;`), then e.g. color.rgb = fog_apply(color.rgb, cameraPos, worldPos, time, sunDir);"],
-    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, this file, Name fog_apply_float is not",
-             "needed: call fog_apply(...) from a small wrapper function `void FogApply_float(float3 c, float3 eye,",
-             "float3 p, float t, float3 sun, out float3 o) { o = fog_apply(c, eye, p, t, sun); }` appended here.",
+    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, Source this file, Name fog_apply",
+             "(it calls fog_apply_float at the end of this file: inputs Color, Eye, WorldPos, Time, SunDir,",
+             "output Out; feed it the Camera node's position, the Position node (World), the Time node).",
              "Unreal: a Custom expression node whose Include File Paths lists this file (under a shader",
-             "directory mapping) and whose code is `return fog_apply(Color, Eye, WorldPos, Time, SunDir);`."],
+             "directory mapping), Output Type CMOT Float 3, Code `return fog_apply(Color, Eye, WorldPos, Time, SunDir);`",
+             "with inputs from CameraPositionWS, AbsoluteWorldPosition (Unreal: z up, cm: convert)."],
     "wgsl": ["Concatenate this text with your shader module (Bevy: a #import-free helper file added to your",
              "material's shader), then e.g. let c = fog_apply(color, eye, world_pos, time, sun_dir);"],
     "godot": ["In a spatial shader: #include \"res://path/to/this.gdshaderinc\" and call e.g.",
@@ -74,4 +75,10 @@ def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", 
     """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``)."""
     emitter_class = LANGUAGES[language][0]
     tree = program(design, prefix) if tree is None else tree
-    return header(design, language, source, prefix) + emitter_class(tree).emit()
+    text = header(design, language, source, prefix) + emitter_class(tree).emit()
+    if language == "hlsl":
+        p = prefix.rstrip("_") + "_"
+        text += (f"\n// Unity Shader Graph's Custom Function node (Type File, Name {p}apply) calls this one.\n"
+                 f"void {p}apply_float(float3 Color, float3 Eye, float3 WorldPos, float Time, float3 SunDir, "
+                 f"out float3 Out) {{\n    Out = {p}apply(Color, Eye, WorldPos, Time, SunDir);\n}}\n")
+    return text
