@@ -14,6 +14,10 @@ _PRECEDENCE = {"||": 1, "&&": 2, "==": 3, "!=": 3, "<": 4, ">": 4, "<=": 4, ">="
 _UNARY = 7
 _TERNARY = 0
 
+#: GLSL's component-wise comparison functions, as the operators HLSL and WGSL write them with
+COMPARE = {"notEqual": "!=", "equal": "==", "lessThan": "<", "lessThanEqual": "<=",
+           "greaterThan": ">", "greaterThanEqual": ">="}
+
 
 class Emitter:
     """Prints a :class:`~.dialect.Program` as GLSL; subclasses print other languages."""
@@ -21,6 +25,10 @@ class Emitter:
     #: identifiers the language reserves; a name in the code that is one of them gets a trailing "_"
     reserved: frozenset = frozenset()
     indent_unit = "    "
+    #: built-in function name -> this language's name for it
+    renamed: dict = {}
+    #: print notEqual(a, b) and the other component-wise comparisons as operators (a != b)
+    compare_operators = False
 
     def __init__(self, program: d.Program):
         self.program = program
@@ -84,12 +92,28 @@ class Emitter:
         return f"for ({init}; {self.expr(stmt.cond)}; {self.assign_text(stmt.step)})"
 
     def call(self, expr: d.Call) -> str:
-        return f"{self.call_name(expr)}({', '.join(self.expr(a) for a in expr.args)})"
-
-    def call_name(self, expr: d.Call) -> str:
+        args = self.args(expr)
+        if expr.fn in d.TYPES or expr.fn in self.module_scope.structs:
+            return self.constructor(expr.fn, args)
+        if self.compare_operators and expr.fn in COMPARE:
+            return f"({args[0]} {COMPARE[expr.fn]} {args[1]})"
+        if expr.fn == "mix" and d.components(self.type_of(expr.args[2]))[0] == "bool":
+            return self.select(args[0], args[1], args[2])
         if expr.fn in self.module_scope.functions:
-            return self.function_name(expr.fn, [self.type_of(a) for a in expr.args])
-        return expr.fn
+            name = self.function_name(expr.fn, [self.type_of(a) for a in expr.args])
+        else:
+            name = self.builtin_name(expr.fn, len(args))
+        return f"{name}({', '.join(args)})"
+
+    def constructor(self, type_name: str, args: list[str]) -> str:
+        return f"{self.type_name(type_name)}({', '.join(args)})"
+
+    def select(self, if_false: str, if_true: str, cond: str) -> str:
+        """Component-wise choice by a boolean vector (GLSL: ``mix`` with a ``bvec``)."""
+        return f"mix({if_false}, {if_true}, {cond})"
+
+    def builtin_name(self, name: str, arg_count: int) -> str:
+        return self.renamed.get(name, name)
 
     def array_ctor(self, expr: d.ArrayCtor) -> str:
         args = ", ".join(self.expr(a) for a in expr.args)

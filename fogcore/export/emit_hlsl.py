@@ -10,16 +10,14 @@ from __future__ import annotations
 from . import dialect as d
 from .emit_base import Emitter
 
-_RENAMED = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt", "mod": "fmod"}
-_COMPARE = {"notEqual": "!=", "equal": "==", "lessThan": "<", "lessThanEqual": "<=",
-            "greaterThan": ">", "greaterThanEqual": ">="}
-
 
 class HlslEmitter(Emitter):
     reserved = frozenset({"line", "point", "triangle", "lineadj", "triangleadj", "linear", "centroid",
                           "sample", "precise", "shared", "static", "vector", "matrix", "string", "half",
                           "register", "pass", "technique", "texture", "in", "out", "inout", "snorm",
                           "unorm", "nointerpolation", "noperspective", "groupshared", "uniform", "dword"})
+    renamed = {"mix": "lerp", "fract": "frac", "inversesqrt": "rsqrt"}   # (GLSL mod has no HLSL twin: fmod truncates)
+    compare_operators = True
 
     def type_name(self, t: str) -> str:
         if t in d.VECTORS:
@@ -36,17 +34,13 @@ class HlslEmitter(Emitter):
     def array_ctor(self, expr: d.ArrayCtor) -> str:
         return "{" + ", ".join(self.args(expr)) + "}"
 
-    def call(self, expr: d.Call) -> str:
-        args = self.args(expr)
-        if expr.fn in d.TYPES and len(args) == 1:
-            return f"(({self.type_name(expr.fn)})({args[0]}))"
-        if expr.fn in d.TYPES:
-            return f"{self.type_name(expr.fn)}({', '.join(args)})"
-        if expr.fn in _COMPARE:
-            return f"({args[0]} {_COMPARE[expr.fn]} {args[1]})"
-        if expr.fn == "mix" and d.components(self.type_of(expr.args[2]))[0] == "bool":
-            return f"({args[2]} ? {args[1]} : {args[0]})"
-        if expr.fn == "atan" and len(args) == 2:
-            return f"atan2({args[0]}, {args[1]})"
-        name = _RENAMED.get(expr.fn, self.call_name(expr))
-        return f"{name}({', '.join(args)})"
+    def constructor(self, type_name: str, args: list[str]) -> str:
+        if len(args) == 1:                       # a splat or a conversion: HLSL writes it as a cast
+            return f"(({self.type_name(type_name)})({args[0]}))"
+        return super().constructor(type_name, args)
+
+    def select(self, if_false: str, if_true: str, cond: str) -> str:
+        return f"({cond} ? {if_true} : {if_false})"
+
+    def builtin_name(self, name: str, arg_count: int) -> str:
+        return "atan2" if name == "atan" and arg_count == 2 else super().builtin_name(name, arg_count)

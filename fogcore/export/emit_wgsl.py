@@ -11,9 +11,6 @@ from __future__ import annotations
 from . import dialect as d
 from .emit_base import Emitter
 
-_RENAMED = {"inversesqrt": "inverseSqrt", "atan": "atan2"}
-_COMPARE = {"notEqual": "!=", "equal": "==", "lessThan": "<", "lessThanEqual": "<=",
-            "greaterThan": ">", "greaterThanEqual": ">="}
 _SCALAR = {"float": "f32", "int": "i32", "bool": "bool"}
 
 
@@ -25,6 +22,8 @@ class WgslEmitter(Emitter):
                           "pub", "do", "from", "new", "null", "this", "union", "active", "precise",
                           "shared", "patch", "partition", "resource", "unless", "auto", "async", "await",
                           "macro", "package", "attribute", "export", "import", "demote", "signed", "unsigned"})
+    renamed = {"inversesqrt": "inverseSqrt"}
+    compare_operators = True
 
     def type_name(self, t: str) -> str:
         if t in d.VECTORS:
@@ -101,18 +100,11 @@ class WgslEmitter(Emitter):
             return f"({text})" if context > 0 else text
         return super().expr(e, context)
 
-    def call(self, expr: d.Call) -> str:
-        args = self.args(expr)
-        if expr.fn in d.TYPES:
-            return f"{self.type_name(expr.fn)}({', '.join(args)})"
-        if expr.fn in _COMPARE:
-            return f"({args[0]} {_COMPARE[expr.fn]} {args[1]})"
-        if expr.fn == "mix" and d.components(self.type_of(expr.args[2]))[0] == "bool":
-            return f"select({args[0]}, {args[1]}, {args[2]})"
-        if expr.fn == "atan" and len(args) == 1:
-            return f"atan({args[0]})"
-        name = _RENAMED.get(expr.fn, self.call_name(expr))
-        return f"{name}({', '.join(args)})"
+    def select(self, if_false: str, if_true: str, cond: str) -> str:
+        return f"select({if_false}, {if_true}, {cond})"
+
+    def builtin_name(self, name: str, arg_count: int) -> str:
+        return "atan2" if name == "atan" and arg_count == 2 else super().builtin_name(name, arg_count)
 
 
 def _is_logic(e) -> bool:

@@ -88,28 +88,43 @@ def check_out(text: str) -> Path:
     return out
 
 
-def run(args) -> int:
-    from .. import io
+def guarded(args, body, out_words: str = "path") -> int:
+    """Run ``body()`` (which writes and returns the line to print) with the shader exports' error rules:
+    bad flags exit 2, bad designs / scenes / unwritable outputs 1, each as one line, never a traceback."""
+    import sys
+
     from ..errors import DesignError
+    from ..render.cli import UsageError as RenderUsage
+    from ..scene import SceneError
     from .timeline import ExportError
 
     try:
-        prefix = check_prefix(args.prefix)
-        design = io.load(args.design)
-        out = check_out(args.out)
-        files = shader_files(args.format, design, out, args.design, prefix)
-        write_atomically(files)
-    except UsageError as error:
+        line = body()
+    except (UsageError, RenderUsage) as error:
         return fail(error, 2)
     except DesignError as error:
         for problem in error.problems:
-            print(problem, file=__import__("sys").stderr)
+            print(problem, file=sys.stderr)
         return 1
     except ExportError as error:
         return fail(f"{args.design}: {error}")
+    except SceneError as error:
+        return fail(error)
     except OSError as error:
-        message = str(error) if str(error).startswith("--out") else \
-            f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable path"
-        return fail(message)
-    print(f"{args.format}: wrote {', '.join(str(p) for p in files)}")
+        return fail(str(error) if str(error).startswith("--") else
+                    f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable {out_words}")
+    print(line)
     return 0
+
+
+def run(args) -> int:
+    from .. import io
+
+    def body() -> str:
+        prefix = check_prefix(args.prefix)
+        design = io.load(args.design)
+        files = shader_files(args.format, design, check_out(args.out), args.design, prefix)
+        write_atomically(files)
+        return f"{args.format}: wrote {', '.join(str(p) for p in files)}"
+
+    return guarded(args, body)

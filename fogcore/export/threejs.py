@@ -129,37 +129,22 @@ def _replace_folder(new: Path, out: Path) -> None:
 
 def run(args) -> int:
     from .. import io
-    from ..errors import DesignError
-    from ..render.cli import MAX_IMAGE_SIDE, UsageError as RenderUsage, parse_size
-    from ..scene import SceneError, load_scene
-    from .cli_common import fail
-    from .shader_cli import UsageError, check_prefix
-    from .timeline import ExportError
+    from ..render.cli import MAX_IMAGE_SIDE, parse_size
+    from ..scene import load_scene
+    from .shader_cli import UsageError, check_prefix, guarded
 
-    try:
+    def body() -> str:
         prefix = check_prefix(args.prefix)
         size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
         out = Path(args.out)
         if out.exists() and not out.is_dir():
-            raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created or replaced)")
+            raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created, or an earlier export replaced)")
         if not out.parent.is_dir():
             raise OSError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
         design = io.load(args.design)
         scene = load_scene(args.scene)
-        camera = scene.camera(args.camera)
-        files = write_page(design, scene, camera, out, size, args.design, prefix,
+        files = write_page(design, scene, scene.camera(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
-    except (UsageError, RenderUsage) as error:
-        return fail(error, 2)
-    except DesignError as error:
-        for problem in error.problems:
-            print(problem, file=__import__("sys").stderr)
-        return 1
-    except (ExportError, SceneError) as error:
-        return fail(error)
-    except OSError as error:
-        text = str(error) if str(error).startswith("--") else \
-            f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable folder"
-        return fail(text)
-    print(f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000")
-    return 0
+        return f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000"
+
+    return guarded(args, body, "folder")

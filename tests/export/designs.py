@@ -71,7 +71,7 @@ DESIGNS = designs()
 
 def segments(n: int, seed: int, centre=(0.0, 0.0, 0.0)):
     """(eyes, ends, times), float32-exact float64: eyes within 40 of ``centre``, rays of 0 to 120
-    (some of length 0, some along an axis), times in [-4, 30] s. y stays above -15 (height fog's
+    (some of length 0, some along an axis), 24 random times in [-4, 30] s. y stays above -15 (height fog's
     float32 exponent cap lies far below)."""
     rng = np.random.default_rng(seed)
     eyes = np.asarray(centre) + rng.uniform(-40, 40, (n, 3))
@@ -83,7 +83,7 @@ def segments(n: int, seed: int, centre=(0.0, 0.0, 0.0)):
     lengths[-4:] = 0.0
     ends = eyes + directions * lengths[:, None]
     ends[:, 1] = np.maximum(ends[:, 1], np.asarray(centre)[1] - 15.0)
-    times = rng.uniform(-4, 30, n)
+    times = rng.choice(rng.uniform(-4, 30, 24), n)        # 24 distinct times: the numpy side batches by time
     f32 = lambda a: a.astype(np.float32).astype(np.float64)  # noqa: E731
     return f32(eyes), f32(ends), f32(times)
 
@@ -93,7 +93,10 @@ def reference(name: str, n: int = 192, seed: int = 7):
     """(eyes, ends, times, tau, f, K at ends) by the numpy model (float64), one time per segment."""
     design = DESIGNS[name]
     eyes, ends, times = segments(n, seed)
-    tau = np.array([design.optical_depth(eyes[i], ends[i], times[i])[0] for i in range(n)])
-    f = np.array([design.transmittance(eyes[i], ends[i], times[i])[0] for i in range(n)])
-    k = np.array([design.density(ends[i], times[i])[0] for i in range(n)])
+    tau, f, k = np.empty(n), np.empty(n), np.empty(n)
+    for t in np.unique(times):
+        at = times == t
+        tau[at] = design.optical_depth(eyes[at], ends[at], t)
+        f[at] = design.transmittance(eyes[at], ends[at], t)
+        k[at] = design.density(ends[at], t)
     return eyes, ends, times, tau, f, k
