@@ -9,7 +9,8 @@ tree, so one description of the maths becomes GLSL, HLSL, WGSL or Godot code wit
 hand-written copy. :func:`infer` gives an expression's type (what WGSL needs to pick an
 overload or to turn ``mix(a, b, bvec)`` into ``select``).
 
-Anything outside the subset raises :class:`DialectError` naming the line, so a template that
+Comments on lines of their own are kept (before the statement or function that follows); a comment
+that ends a line of code is dropped. Anything outside the subset raises :class:`DialectError` naming the line, so a template that
 grows a new construct fails loudly in the export tests, not silently in a user's renderer.
 """
 from __future__ import annotations
@@ -217,7 +218,9 @@ def _tokens(source: str) -> list[_Tok]:
             raise DialectError(f"line {line}: unexpected character {source[pos]!r}")
         kind, text = match.lastgroup, match.group()
         if kind == "comment":
-            out.append(_Tok("comment", text[2:].rstrip(), line))
+            # a comment ending a line of code is dropped: a tree has no place for it beside its line
+            if not out or out[-1].kind == "comment" or out[-1].line != line:
+                out.append(_Tok("comment", text[2:].rstrip(), line))
         elif kind != "space":
             out.append(_Tok(kind, text, line))
         line += text.count("\n")

@@ -106,8 +106,10 @@ def _library_tree(source: str) -> d.Program:
                 item.name = "fog_density_local"
             items += pending + [item]
         elif isinstance(item, d.Global) and item.qualifier == "const":
-            items += pending + [item]
+            items.append(item)              # (the library's comments before them speak of uniforms)
         pending = []
+    named = {n.id for n in d.walk([i for i in items if isinstance(i, d.Function)]) if isinstance(n, d.Name)}
+    items = [i for i in items if not isinstance(i, d.Global) or i.decl.name in named]   # constants in use
     used = _referenced_uniforms(items, set(uniforms)) | {"fog_constant", "fog_view"}
     items.insert(0, d.Struct("FogFrame", [uniforms[name] for name in uniforms if name in used]))
     program.items = items
