@@ -23,7 +23,7 @@ LAYERS = {
     "model": {"document", "recovery"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "cosine_editor", "poly_editor", "viewport"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
+    "shell": {"mainwindow", "cli", "bench_latency", "export_shader_dialog", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
