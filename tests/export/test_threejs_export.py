@@ -87,4 +87,10 @@ def test_a_bad_scene_or_out_is_one_line(tmp_path):
     run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--out", str(tmp_path / "file"))
     assert run.returncode == 2 and "--out" in run.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
-    assert not re.search(r"\.p\.", " ".join(p.name for p in tmp_path.iterdir()))
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--out", str(mine))
+    assert run.returncode == 1 and "not an earlier export" in run.stderr
+    assert [p.name for p in mine.iterdir()] == ["notes.txt"]
+    assert not re.search(r"^\.", " ".join(p.name for p in tmp_path.iterdir()))   # no temporary folder left
