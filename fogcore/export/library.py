@@ -39,9 +39,9 @@ def build(design) -> d.Program:
     still = design.at(0.0)
     _check_fixed_structure(design, still)
     library = _library_tree(FogShader.from_design(still).source)
-    document = _value_document(design)
+    document = value_document(design)
     uniforms = [m for m in library.items if isinstance(m, d.Struct)][0].members
-    frame_code = _frame_code(design, still, document, {m.name: m for m in uniforms})
+    frame_code = _frame_code(design, still, document)
     extra = d.parse(_struct_code(uniforms) + "\n" + frame_code + "\n" + _api_code(design, document))
     struct = extra.items[0]
     library.items = [struct] + [item for item in library.items if not isinstance(item, d.Struct)] + extra.items[1:]
@@ -73,7 +73,7 @@ def _check_fixed_structure(design, still) -> None:
                                      "structure for all times")
 
 
-def _value_document(design) -> dict:
+def value_document(design) -> dict:
     """The design's complete JSON document as :class:`~.timeline.Val` (tracks not yet applied)."""
     document = io.to_dict(design, complete=True)
     document.pop("animation", None)
@@ -205,7 +205,7 @@ def _track_code(design, document: dict, wanted) -> list[str]:
     return lines if len(lines) > 1 else []
 
 
-def _frame_code(design, still, document: dict, uniforms: dict) -> str:
+def _frame_code(design, still, document: dict) -> str:
     """``FogFrame fog_frame(float t, vec3 eye)``: every packed value at time t, relative to ``eye``."""
     for track in (design.animation.tracks if design.animation else ()):
         if track.target.split("/")[1] not in CARRIED_TRACKS:
@@ -215,17 +215,28 @@ def _frame_code(design, still, document: dict, uniforms: dict) -> str:
     lines += _track_code(design, document, [c for c in CARRIED_TRACKS if c not in _COLOR_TRACKS])
     eye = [tl.Val(code=f"eye.{c}") for c in "xyz"]
     wind = [tl.Val(code=f"D.{c}") for c in "xyz"]
+    for array, row, packed in packed_rows(still, document, wind, eye):
+        lines.append(f"    F.fog_{array}{'' if row is None else f'[{row}]'} = "
+                     f"{packed if row is None else tl.vec4(packed)};")
+    lines += ["    return F;", "}"]
+    return tl.wind_function(design.wind) + "\n\n" + "\n".join(lines) + "\n"
+
+
+def packed_rows(still, document: dict, wind, eye):
+    """(array, row, values) of every packed value of ``still`` (the design at t = 0 for the structure)
+    read from ``document`` (:class:`~.timeline.Val` values, tracks applied), wind displacement ``wind``
+    and eye ``eye`` (three :class:`~.timeline.Val` each): ("constant", None, Val), ("view", None, vec4
+    text) and every family row, in the renderer's layout (``ShaderDescription.frame``)."""
     terms = document["terms"]
     index_of = {id(term): i for i, term in enumerate(still.terms)}
     summed, groups = _grouped(still)
     constant = tl.Val(0.0)
     for term in summed:
         constant = constant + terms[index_of[id(term)]]["weight"]
-    lines.append(f"    F.fog_constant = {constant};")
-    max_opacity = document["max_opacity"]
-    lines.append(f"    F.fog_view = {tl.vec4([document['start_distance'], document['max_distance'], 1.0 - max_opacity, -1.0])};")
+    yield "constant", None, constant
+    view = [document["start_distance"], document["max_distance"], 1.0 - document["max_opacity"], -1.0]
+    yield "view", None, tl.vec4(view)
     for use in ShaderDescription.from_design(still).codes:
-        array = use.code.array_name
         for slot, (term, _) in zip(use.slots, groups[use.code.name]):
             values = terms[index_of[id(term)]]
             shift = [values["wind"] * c for c in wind]
@@ -234,9 +245,7 @@ def _frame_code(design, still, document: dict, uniforms: dict) -> str:
             else:
                 rows = tl.pack_term(use.code.name, values, shift, eye)
             for j, packed in enumerate(rows):
-                lines.append(f"    F.fog_{array}[{slot.base + j}] = {tl.vec4(packed)};")
-    lines += ["    return F;", "}"]
-    return tl.wind_function(design.wind) + "\n\n" + "\n".join(lines) + "\n"
+                yield use.code.array_name, slot.base + j, packed
 
 
 def _api_code(design, document: dict) -> str:
