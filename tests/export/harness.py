@@ -61,6 +61,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 """
 
+#: fog_apply on a fixed scene colour and sun (see APPLY_COLOR, APPLY_SUN) instead of tau, f and K
+WGSL_APPLY_MAIN = WGSL_MAIN.replace(
+    "results[i] = vec4<f32>(fog_optical_depth(s.eye.xyz, s.p.xyz, s.eye.w),\n"
+    "                           fog_transmittance(s.eye.xyz, s.p.xyz, s.eye.w), fog_density(s.p.xyz, s.eye.w), 0.0);",
+    "results[i] = vec4<f32>(fog_apply(vec3<f32>(0.2, 0.5, 0.8), s.eye.xyz, s.p.xyz, s.eye.w,"
+    " vec3<f32>(0.3, 0.8, -0.5)), 0.0);")
+APPLY_COLOR = (0.2, 0.5, 0.8)
+APPLY_SUN = (0.3, 0.8, -0.5)
+
 HLSL_MAIN = """
 struct FogTestSegment { float4 eye; float4 p; };
 [[vk::binding(0, 0)]] RWStructuredBuffer<FogTestSegment> segments;
@@ -129,8 +138,8 @@ def _run_module(module, data: np.ndarray) -> np.ndarray:
     return np.frombuffer(dev.queue.read_buffer(out), dtype=np.float32).reshape(n, 4).copy()
 
 
-def run_wgsl(functions: str, eyes, ends, times) -> np.ndarray:
-    module = device().create_shader_module(code=functions + WGSL_MAIN)
+def run_wgsl(functions: str, eyes, ends, times, main: str = WGSL_MAIN) -> np.ndarray:
+    module = device().create_shader_module(code=functions + main)
     return _run_module(module, pack_segments(eyes, ends, times))
 
 

@@ -66,6 +66,22 @@ def test_hlsl_export_compiled_by_glslang_runs_on_wgpu_and_matches_numpy(name):
     check(name, harness.run_spirv(spirv, eyes, ends, times))
 
 
+@pytest.mark.parametrize("name", ["full", "every_family", "fig10-bridge-wind"])
+def test_fog_apply_blends_with_the_fog_colour_and_glow_as_numpy(name):
+    """C = f C + (1 - f) C_fog(u) with in-scattering towards the sun and the fog colour's tracks at t."""
+    eyes, ends, times, _, f, _ = reference(name)
+    design = DESIGNS[name]
+    assert harness.WGSL_APPLY_MAIN != harness.WGSL_MAIN
+    result = harness.run_wgsl(shader_source.emit(design, "wgsl"), eyes, ends, times, harness.WGSL_APPLY_MAIN)
+    expected = np.empty((len(eyes), 3))
+    for i in range(len(eyes)):
+        delta = ends[i] - eyes[i]
+        u = delta / max(np.linalg.norm(delta), 1e-30)
+        expected[i] = design.at(times[i]).blend([harness.APPLY_COLOR], [f[i]], [u], harness.APPLY_SUN)[0]
+    moving = np.linalg.norm(ends - eyes, axis=1) > 0
+    assert np.abs(result[moving, :3] - expected[moving]).max() <= F_ABS
+
+
 def test_two_designs_with_two_prefixes_live_in_one_wgsl_module():
     a, b = "every_family", "fig10-bridge-wind"
     text = (shader_source.emit(DESIGNS[a], "wgsl", prefix="fog_") + shader_source.emit(DESIGNS[b], "wgsl", prefix="mist_"))
