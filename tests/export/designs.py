@@ -93,6 +93,11 @@ def reference(name: str, n: int = 192, seed: int = 7):
     """(eyes, ends, times, tau, f, K at ends) by the numpy model (float64), one time per segment."""
     design = DESIGNS[name]
     eyes, ends, times = segments(n, seed)
+    # some eyes exactly on a term's centre or line point (at t = 0, before the wind moves it)
+    centres = [getattr(t, "center", None) if hasattr(t, "center") else getattr(t, "point", None) for t in design.terms]
+    for j, centre in enumerate(c for c in centres if c is not None):
+        eyes[n // 8 + j] = np.asarray(centre, dtype=np.float32)
+        times[n // 8 + j] = 0.0
     tau, f, k = np.empty(n), np.empty(n), np.empty(n)
     for t in np.unique(times):
         at = times == t
