@@ -1,6 +1,8 @@
 """The exported source text of a design in one shader language: header comment + emitted functions."""
 from __future__ import annotations
 
+import textwrap
+
 from . import dialect, library
 from .emit_glsl import GlslEmitter
 from .emit_godot import GodotEmitter
@@ -57,7 +59,8 @@ def header(design, language: str, source: str, prefix: str) -> str:
         f"  vec3  {p}color(vec3 view_dir, vec3 sun_dir)       C_fog, in-scattering towards sun_dir (0: none)",
         f"  vec3  {p}apply(vec3 color, vec3 eye, vec3 p, float t, vec3 sun_dir)   f C + (1 - f) C_fog",
         "Positions are world points; the functions subtract the eye (the density: p) before anything",
-        "else, so they stay accurate far from the origin: " + ERROR_NOTE,
+        "else, so they stay accurate far from the origin:",
+        *textwrap.wrap(ERROR_NOTE, 96, initial_indent="  ", subsequent_indent="  "),
         "How to call:", *("  " + u for u in _USAGE[language]),
         "Not carried:", *("  " + c for c in _CANNOT),
     ]
