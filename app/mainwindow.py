@@ -19,6 +19,7 @@ from fogcore.presets import REFERENCE_BOUNDS, instantiate
 from . import environment
 from .document import Document
 from .export_dialogs import add_export_menu
+from .export_shader_dialog import add_shader_export_menu
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
@@ -145,6 +146,7 @@ class MainWindow(QMainWindow):
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
                                           "Save the viewport's current frame as a PNG")
         add_export_menu(self, file)
+        add_shader_export_menu(self, file)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)
         edit = bar.addMenu("&Edit")

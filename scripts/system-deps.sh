@@ -17,6 +17,10 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libxi6 libxfixes3)  # and what Blender's bpy wheel links against beyond those (export blender, glTF test scenes)
 # tests: Xvfb; vdb_print (OpenVDB 10) reads back the exported .vdb independently of the bpy wheel's OpenVDB 12
 if [ "$mode" = test ]; then packages+=(xvfb xauth libopenvdb-tools); fi
+# The shader exports' tests run each export in its own compiler / runtime (platform notes):
+# glslangValidator (GLSL, HLSL), Mesa's Vulkan CPU driver for wgpu (WGSL, HLSL's SPIR-V),
+# headless Chromium for the three.js page.
+if [ "$mode" = test ]; then packages+=(glslang-tools mesa-vulkan-drivers chromium); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
 if ! command -v dpkg-query >/dev/null; then

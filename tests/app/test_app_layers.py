@@ -26,7 +26,8 @@ LAYERS = {
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
                "viewport_input", "preset_gallery", "quick_start"},
-    "shell": {"mainwindow", "cli", "bench_latency", "display_check", "export_dialogs", "__init__"},
+    "shell": {"mainwindow", "cli", "bench_latency", "display_check", "export_dialogs", "export_shader_dialog",
+              "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import

@@ -1,0 +1,87 @@
+"""The exported source text of a design in one shader language: header comment + emitted functions."""
+from __future__ import annotations
+
+import textwrap
+
+from . import dialect, library
+from .emit_glsl import GlslEmitter
+from .emit_godot import GodotEmitter
+from .emit_hlsl import HlslEmitter
+from .emit_wgsl import WgslEmitter
+
+#: language -> (emitter, words for the header)
+LANGUAGES = {
+    "glsl": (GlslEmitter, "GLSL 3.30 core and GLSL ES 3.00 (WebGL 2); no #version line, no main"),
+    "hlsl": (HlslEmitter, "HLSL, shader model 5 or later (Unity, Unreal, DXC, FXC, glslang)"),
+    "wgsl": (WgslEmitter, "WGSL (WebGPU, wgpu, Bevy)"),
+    "godot": (GodotEmitter, "Godot 4 shading language"),
+}
+
+#: How to call the functions from each language's engines (header lines).
+_USAGE = {
+    "glsl": ["Paste or #include this text before your fragment shader's main (WebGL 2: after its",
+             "`precision highp float;`), then e.g. color.rgb = fog_apply(color.rgb, cameraPos, worldPos, time, sunDir);"],
+    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, Source this file, Name fog_apply",
+             "(it calls fog_apply_float at the end of this file: inputs Color, Eye, WorldPos, Time, SunDir,",
+             "output Out; feed it the Camera node's position, the Position node (World), the Time node).",
+             "Unreal: a Custom expression node whose Include File Paths lists this file (under a shader",
+             "directory mapping), Output Type CMOT Float 3, Code `return fog_apply(Color, Eye, WorldPos, Time, SunDir);`",
+             "with inputs from CameraPositionWS, AbsoluteWorldPosition (Unreal: z up, cm: convert)."],
+    "wgsl": ["Concatenate this text with your shader module (Bevy: a #import-free helper file added to your",
+             "material's shader), then e.g. let c = fog_apply(color, eye, world_pos, time, sun_dir);"],
+    "godot": ["In a spatial shader: #include \"res://path/to/this.gdshaderinc\" and call e.g.",
+              "ALBEDO = fog_apply(ALBEDO, CAMERA_POSITION_WORLD, world_pos, TIME, sun_dir);"],
+}
+
+_CANNOT = [
+    "sky_distance (rays that hit nothing: the caller picks p) and tracks on it; tracks that change the structure.",
+    "fog_color(view_dir, sun_dir) has no time argument: it reads tracks on the colour at t = 0",
+    "(fog_apply reads them at its t).",
+    "The renderer's truncated-tile-walk flag is not exported: a 2-3 axis periodic polynomial integrates",
+    "the first 65 tiles a segment crosses exactly and the rest as length x tile mean.",
+]
+
+
+def header(design, language: str, source: str, prefix: str) -> str:
+    """The header comment: name, origin, conventions, how to call, what is not carried, float32 error."""
+    from .accuracy import ERROR_NOTE
+
+    p = prefix.rstrip("_") + "_"
+    lines = [
+        f"fog design {design.name or '(unnamed)'!r}, exported by fogdesign from {source}",
+        f"Language: {LANGUAGES[language][1]}.",
+        "Conventions: y up, lengths in scene units, time t in seconds, colours linear RGB, directions",
+        "need not be unit. Every value of the design is a constant below; time (wind and tracks) is inside.",
+        "Functions:",
+        f"  float {p}density(vec3 p, float t)                 extinction K at world point p (1 / scene unit)",
+        f"  float {p}optical_depth(vec3 eye, vec3 p, float t) tau along eye -> p, closed form",
+        f"  float {p}transmittance(vec3 eye, vec3 p, float t) f: start/max distance, max opacity",
+        f"  vec3  {p}color(vec3 view_dir, vec3 sun_dir)       C_fog, in-scattering towards sun_dir (0: none)",
+        f"  vec3  {p}apply(vec3 color, vec3 eye, vec3 p, float t, vec3 sun_dir)   f C + (1 - f) C_fog",
+        "Positions are world points; the functions subtract the eye (the density: p) before anything",
+        "else, so they stay accurate far from the origin:",
+        *textwrap.wrap(ERROR_NOTE, 96, initial_indent="  ", subsequent_indent="  "),
+        "How to call:", *("  " + u for u in _USAGE[language]),
+        "Not carried:", *("  " + c for c in _CANNOT),
+    ]
+    return "\n".join("// " + line for line in lines) + "\n\n"
+
+
+def program(design, prefix: str = "fog_") -> dialect.Program:
+    """The design's exported tree with ``prefix`` applied (GLSL text round trip)."""
+    tree = library.build(design)
+    text = GlslEmitter(tree).emit()
+    return dialect.parse(library.with_prefix(text, prefix))
+
+
+def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None) -> str:
+    """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``)."""
+    emitter_class = LANGUAGES[language][0]
+    tree = program(design, prefix) if tree is None else tree
+    text = header(design, language, source, prefix) + emitter_class(tree).emit()
+    if language == "hlsl":
+        p = prefix.rstrip("_") + "_"
+        text += (f"\n// Unity Shader Graph's Custom Function node (Type File, Name {p}apply) calls this one.\n"
+                 f"void {p}apply_float(float3 Color, float3 Eye, float3 WorldPos, float Time, float3 SunDir, "
+                 f"out float3 Out) {{\n    Out = {p}apply(Color, Eye, WorldPos, Time, SunDir);\n}}\n")
+    return text
