@@ -1,9 +1,10 @@
 """When the viewport draws previews and when the full-quality frame (QtCore timers only).
 
 While input is live (a camera move, a continuous edit: a slider or gizmo drag) frames are
-previews (:mod:`app.preview`); :data:`~app.preview.IDLE_MS` after the last input, or at once
-when a drag is released (:meth:`PreviewScheduler.end_input`), ``idle`` is emitted and the
-viewport draws one full-quality frame. The preview's scale adapts to how long previews take
+previews (:mod:`app.preview`); :data:`~app.preview.IDLE_MS` after the last input or the end of
+the last preview, whichever is later, or at once when a drag is released
+(:meth:`PreviewScheduler.end_input`), ``idle`` is emitted and the viewport draws one full-quality
+frame. The preview's scale adapts to how long previews take
 (:class:`~app.preview.PreviewScale`).
 """
 from __future__ import annotations
@@ -55,6 +56,10 @@ class PreviewScheduler(QObject):
         self.last_quality = quality
         if quality == "preview":
             self.scale.update(ms)
+            if self.live:
+                # Count the idle time from the end of this frame: a preview slower than IDLE_MS
+                # would otherwise find the timer run out behind it and refine in mid-drag.
+                self._timer.start()
 
     def _on_idle(self) -> None:
         self.live = False
