@@ -1,0 +1,129 @@
+"""fogcore.loop: the wind (or duration) with which the fog at t = T is the fog at t = 0."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fogcore
+from fogcore.loop import loop_mismatch, plan_loop
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+def design(terms, wind):
+    return fogcore.from_dict({"format": "fogdesign", "version": 1, "wind": wind, "terms": terms})
+
+
+# periods along the wind: cosine x 6, cosine z 4, polynomial x 2*3 = 6; D(10) = (20, 0, 10):
+# phases 10/3, 2.5, 10/3 -> whole at a speed factor of 1.2 (4, 3, 4) and at no factor nearer 1.
+COMMENSURATE = [
+    {"type": "constant", "weight": 0.002},
+    {"type": "cosine", "weight": 0.004, "direction": [1, 0, 0], "wavelength": 6.0},
+    {"type": "cosine", "weight": 0.003, "direction": [0, 0, 1], "wavelength": 4.0, "phase": 0.7},
+    {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 3.0, "control": [0.1, 1.0, 0.3, 0.0]},
+    {"type": "height", "weight": 0.02, "base": 0.0, "falloff": 0.2},          # wind without y: loops
+    {"type": "point", "weight": 0.5, "center": [3, 1, 2], "c": 1, "d": 0.1, "wind": 0.0},   # does not move
+]
+POINTS = np.random.default_rng(3).uniform((-60, -2, -60), (60, 20, 60), (400, 3))
+
+
+def test_speed_mode_finds_the_nearest_exact_factor_and_the_density_loops():
+    d = design(COMMENSURATE, {"velocity": [2.0, 0.0, 1.0]})
+    assert loop_mismatch(d, POINTS, duration=10.0) > 1e-3           # as it is, the fog jumps
+    plan = plan_loop(d, 10.0, "speed")
+    assert plan.scale == pytest.approx(1.2, rel=1e-12) and plan.duration == 10.0
+    assert plan.phase_error < 1e-9 and plan.seamless() and plan.blockers == ()
+    looped = plan.apply(d)
+    assert looped.animation.duration == 10.0 and looped.animation.loop
+    np.testing.assert_allclose(looped.wind.velocity, [2.4, 0.0, 1.2])
+    assert loop_mismatch(looped, POINTS) < 1e-14
+    assert loop_mismatch(looped) < 1e-14           # the default random points
+
+
+def test_duration_mode_keeps_the_wind():
+    d = design(COMMENSURATE, {"velocity": [2.0, 0.0, 1.0]})
+    plan = plan_loop(d, 10.0, "duration")
+    assert plan.duration == pytest.approx(12.0, rel=1e-12) and plan.scale == 1.0 and plan.wind == d.wind
+    assert loop_mismatch(plan.apply(d), POINTS) < 1e-14
+
+
+def test_keyed_wind_plan_is_the_best_of_a_brute_force_scan():
+    """Speed and duration searched through finely: nothing in the range misses whole periods by less."""
+    wind = {"velocity": [1, 0, 0], "keys": [{"t": 0, "velocity": [1.0, 0.0, 0.5]}, {"t": 3, "velocity": [4.0, 0.0, 0.0]},
+                                            {"t": 7, "velocity": [0.5, 0.0, 1.0]}]}
+    d = design([{"type": "cosine", "weight": 0.01, "direction": [1, 0, 0], "wavelength": 7.0},
+                {"type": "polynomial", "weight": 0.02, "axes": [[0, 0, 1]], "half_width": 2.5,
+                 "control": [0.0, 1.0, 0.0], "wind": 0.5}], wind)
+    w = fogcore.Wind(keys=d.wind.keys)
+
+    def miss(displacement):
+        phases = np.array([displacement[0] / 7.0, 0.5 * displacement[2] / 5.0])
+        return np.max(np.abs(phases - np.round(phases)))
+
+    speed, duration = plan_loop(d, 8.0, "speed"), plan_loop(d, 8.0, "duration")
+    scan_speed = min(miss(c * w.displacement(8.0)) for c in np.linspace(0.5, 2.0, 60001))
+    scan_duration = min(miss(w.displacement(t)) for t in np.linspace(4.0, 16.0, 60001))
+    assert speed.phase_error == pytest.approx(miss(speed.wind.displacement(8.0)), abs=1e-12)
+    assert duration.phase_error == pytest.approx(miss(w.displacement(duration.duration)), abs=1e-12)
+    assert speed.phase_error <= scan_speed + 1e-12 and duration.phase_error <= scan_duration + 1e-12
+    before = loop_mismatch(d, POINTS, duration=8.0)
+    assert loop_mismatch(speed.apply(d), POINTS) < before and loop_mismatch(duration.apply(d), POINTS) < before
+
+
+def test_single_cosine_with_keyed_wind_loops_exactly_by_duration():
+    wind = {"velocity": [0, 0, 0], "keys": [{"t": 0, "velocity": [1.0, 0.0, 0.0]}, {"t": 5, "velocity": [3.0, 0.0, 0.0]}]}
+    d = design([{"type": "cosine", "weight": 0.01, "direction": [1, 0, 0], "wavelength": 7.0, "phase": 0.3}], wind)
+    plan = plan_loop(d, 6.0, "duration")
+    # D(T) = 7 n: D(5) = 10, then 3/s: T = 5 + (14 - 10) / 3
+    assert plan.duration == pytest.approx(5 + 4 / 3, rel=1e-12)
+    assert loop_mismatch(plan.apply(d), POINTS) < 1e-14
+
+
+def test_terms_that_cannot_loop_are_named():
+    d = design([
+        {"type": "point", "name": "lamp", "weight": 0.5, "center": [3, 1, 2], "c": 1, "d": 0.1},
+        {"type": "gaussian", "weight": 0.5, "center": [3, 1, 2], "sigma": 3.0},
+        {"type": "sphere", "weight": 0.5, "center": [3, 1, 2], "radius": 2.0, "c": 1, "d": 0.1},
+        {"type": "line", "name": "along", "weight": 0.5, "point": [0, 1, 0], "direction": [4, 1, 0], "c": 1, "d": 1},
+        {"type": "line", "name": "across", "weight": 0.5, "point": [0, 1, 0], "direction": [0, 0, 1], "c": 1, "d": 1},
+        {"type": "line", "name": "segment", "weight": 0.5, "point": [0, 1, 0], "direction": [1, 0, 0], "length": 4,
+         "c": 1, "d": 1},
+        {"type": "height", "name": "mist", "weight": 0.02, "base": 0.0, "falloff": 0.2},
+        {"type": "polynomial", "name": "box", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 3.0,
+         "control": [0.0, 1.0, 0.0], "tiling": "none"},
+        {"type": "polynomial", "name": "box across", "weight": 0.01, "axes": [[0, 0, 1]], "half_width": 3.0,
+         "control": [0.0, 1.0, 0.0], "tiling": "none"},
+        {"type": "gaussian", "name": "still", "weight": 0.5, "center": [3, 1, 2], "sigma": 3.0, "wind": 0.0},
+    ], {"velocity": [2.0, 0.5, 0.0]})
+    blockers = plan_loop(d, 10.0).blockers
+    text = "\n".join(blockers)
+    assert len(blockers) == 7, text
+    for name in ("'lamp' (point)", "term 1 (gaussian)", "term 2 (sphere)", "'across' (line)", "'segment' (line)",
+                 "'mist' (height)", "'box' (polynomial)"):
+        assert name in text
+    for kept in ("'along'", "'box across'", "'still'"):      # these do come back (or do not move)
+        assert kept not in text
+    assert not plan_loop(d, 10.0).seamless()
+
+
+def test_fig10_nearest_loop_and_its_check():
+    d = fogcore.load(SCENES / "fig10-bridge-wind.json")
+    before = loop_mismatch(d, POINTS)
+    for mode in ("speed", "duration"):
+        plan = plan_loop(d, 20.0, mode)
+        assert plan.blockers == ()
+        # its periods are not commensurate (a direction of (4, 0, 1) / sqrt 17): no exact loop, a near one
+        assert 0 < plan.phase_error < 0.03
+        assert loop_mismatch(plan.apply(d), POINTS) < before / 5
+    assert plan_loop(d, 20.0, "duration").jumps            # its tracks are keyed to return at 20 s, not at T
+
+
+def test_calm_wind_loops_at_any_duration_and_bad_arguments_fail():
+    d = design(COMMENSURATE, {"velocity": [0, 0, 0]})
+    plan = plan_loop(d, 3.0)
+    assert plan.scale == 1.0 and plan.phase_error == 0.0 and plan.seamless()
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError):
+            plan_loop(d, bad)
+    with pytest.raises(ValueError, match="mode"):
+        plan_loop(d, 3.0, "vector")
