@@ -14,7 +14,8 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libxcb-shape0 libxcb-xinerama0 libxcb-xkb1 libxcb-xfixes0 libxcb-shm0 libxcb-sync1
           libxcb-glx0 libxcb-util1 libxkbcommon0 libxkbcommon-x11-0 libxcb-cursor0
           libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3)
-if [ "$mode" = test ]; then packages+=(xvfb xauth); fi
+# ffmpeg: its ffprobe reads the recorded MP4 and GIF back in the tests (a reader apart from the encoder)
+if [ "$mode" = test ]; then packages+=(xvfb xauth ffmpeg); fi
 if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then packages+=(python3-venv); fi
 
 if ! command -v dpkg-query >/dev/null; then

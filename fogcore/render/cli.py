@@ -36,10 +36,9 @@ def parse_size(text: str, flag: str, limit: int, allow_full: bool = False):
     return w, h
 
 
-def register(subparsers) -> None:
-    """Add the ``render`` and ``bench`` subcommands to ``fogdesign``'s parser."""
-    p = subparsers.add_parser("render", help="render a design over a scene into a PNG",
-                              description="Render DESIGN over SCENE with the fog renderer (headless EGL).")
+def add_view_arguments(p) -> None:
+    """The flags that say what to draw and how, shared by ``render`` and ``animate``:
+    DESIGN, --scene, --camera, --size, --method, --fog-size, --aa, --no-bilateral, --view."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json), or 'none' for no fog")
     p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
@@ -51,10 +50,20 @@ def register(subparsers) -> None:
     p.add_argument("--no-bilateral", action="store_true", help="plain bilinear upsampling of the fog texture")
     p.add_argument("--view", default="final", metavar="VIEW",
                    help="final | transmittance | optical_depth | density_slice | scene (default final)")
+
+
+def register(subparsers) -> None:
+    """Add the ``render``, ``animate`` and ``bench`` subcommands to ``fogdesign``'s parser."""
+    from . import animate_cli
+
+    p = subparsers.add_parser("render", help="render a design over a scene into a PNG",
+                              description="Render DESIGN over SCENE with the fog renderer (headless EGL).")
+    add_view_arguments(p)
     p.add_argument("--time", default="0", metavar="T", help="time in seconds (animation and wind)")
     p.add_argument("--out", required=True, metavar="IMAGE.png", help="the PNG to write")
     p.add_argument("--aux", metavar="DIR", help="also write fog_world.npy, fog_transmittance.npy, eye.npy here")
     p.set_defaults(run=_cmd_render)
+    animate_cli.register(subparsers)
 
     b = subparsers.add_parser("bench", help="the paper's Table 1 on this machine",
                               description="Frame rates of the fog methods on the countryside scene.")
@@ -70,12 +79,19 @@ def _fail(message: str) -> int:
 
 
 def _cmd_render(args) -> int:
+    return guarded(_render, args)
+
+
+def guarded(body, args, usage_status: int = 1) -> int:
+    """``body(args)``, its bad input turned into one line on stderr: ``usage_status`` for a bad flag
+    (:class:`UsageError`), 1 for a design, scene, renderer or file that fails."""
     from ..errors import DesignError
 
     try:
-        return _render(args)
+        return body(args)
     except UsageError as error:
-        return _fail(str(error))
+        print(f"fogdesign: {error}", file=sys.stderr)
+        return usage_status
     except DesignError as error:
         return _fail(str(error))
     except Exception as error:  # SceneError, RenderError, OSError: all one line
@@ -87,22 +103,53 @@ def _cmd_render(args) -> int:
         raise
 
 
-def _render(args) -> int:
+def parse_time(text: str, flag: str) -> float:
+    """A finite number of seconds from ``text``, else :class:`UsageError` naming ``flag``."""
+    try:
+        t = float(text)
+    except ValueError:
+        raise UsageError(f"{flag} {text!r}: give a number of seconds, e.g. 2.5") from None
+    if not math.isfinite(t):
+        raise UsageError(f"{flag} {text!r}: give a finite number of seconds, e.g. 2.5 "
+                         f"(a negative one as {flag}=-2.5)")
+    return t
+
+
+def view_settings(args):
+    """(size, RenderSettings) from the flags of :func:`add_view_arguments`; UsageError if one is bad."""
     size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
     fog_size = parse_size(args.fog_size, "--fog-size", MAX_FOG_SIZE, allow_full=True)
-    try:
-        t = float(args.time)
-    except ValueError:
-        raise UsageError(f"--time {args.time!r}: give a number of seconds, e.g. 2.5") from None
-    if not math.isfinite(t):
-        raise UsageError(f"--time {args.time!r}: give a finite number of seconds, e.g. 2.5 "
-                         "(a negative one as --time=-2.5)")
     try:
         settings = RenderSettings(method=args.method, fog_size=fog_size, aa=args.aa,
                                   bilateral=not args.no_bilateral, view=args.view)
     except ValueError as error:
         flag = "--method" if "method" in str(error) else "--view" if "view" in str(error) else "--fog-size"
         raise UsageError(f"{flag}: {error}") from None
+    return size, settings
+
+
+def load_inputs(args):
+    """(design or None, scene, camera) named by DESIGN, --scene and --camera."""
+    from .. import io
+    from ..scene import load_scene
+
+    design = None if args.design.lower() == "none" else io.load(args.design)
+    scene = load_scene(args.scene)
+    return design, scene, scene.camera(args.camera)
+
+
+def what_text(design, settings, size) -> str:
+    """``texture fog 512x512 aa``: the method and fog size a frame was drawn with."""
+    if design is None or settings.view == "scene":
+        return "no fog"
+    return (f"{settings.method}"
+            f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
+            f"{' aa' if settings.aa else ''}")
+
+
+def _render(args) -> int:
+    size, settings = view_settings(args)
+    t = parse_time(args.time, "--time")
     out = Path(args.out)
     if out.suffix.lower() != ".png":
         raise UsageError(f"--out {args.out!r}: the image is written as PNG; give a name ending in .png")
@@ -114,12 +161,7 @@ def _render(args) -> int:
     if aux_dir is not None and aux_dir.exists() and not aux_dir.is_dir():
         raise UsageError(f"--aux {args.aux!r}: is a file; give a folder (it is created if missing)")
 
-    from .. import io
-    from ..scene import load_scene
-
-    design = None if args.design.lower() == "none" else io.load(args.design)
-    scene = load_scene(args.scene)
-    camera = scene.camera(args.camera)
+    design, scene, camera = load_inputs(args)
 
     import numpy as np
     from PIL import Image
@@ -151,12 +193,7 @@ def _render(args) -> int:
         except OSError as error:
             raise UsageError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
                              "give a folder you can write to") from None
-    if design is None or settings.view == "scene":
-        what = "no fog"
-    else:
-        what = (f"{settings.method}"
-                f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
-                f"{' aa' if settings.aa else ''}")
+    what = what_text(design, settings, size)
     print(f"{out}: {size[0]}x{size[1]}, {what}, {renderer.last_frame_ms:.1f} ms")
     return 0
 

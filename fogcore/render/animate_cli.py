@@ -1,0 +1,130 @@
+"""``fogdesign animate``: record a design's animation (tracks and wind) as PNGs, a GIF or an MP4.
+
+Registered by :func:`fogcore.render.cli.register`. Frame k shows time
+``start + k / fps`` and is the image ``fogdesign render --time`` gives for that
+time (same flags); ``--frames A:B`` records frames A to B-1 of the same
+sequence, so pieces recorded apart concatenate into the whole. A progress bar
+(tqdm) with the time left goes to stderr; Ctrl+C stops and keeps the frames
+written so far (exit 130). Bad flags exit 2, files that do not load exit 1,
+each with one line.
+"""
+from __future__ import annotations
+
+import math
+import re
+import sys
+from pathlib import Path
+
+from .cli import UsageError, add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
+from .recording import frame_count, frame_time, open_writer, output_kind, record
+
+MAX_FPS = 240.0
+_RANGE = re.compile(r"^\s*(\d*)\s*:\s*(\d*)\s*$")
+
+
+def register(subparsers) -> None:
+    """Add ``animate`` to ``fogdesign``'s parser."""
+    p = subparsers.add_parser(
+        "animate", help="record the animation over a time range (PNG folder, .gif or .mp4)",
+        description="Render DESIGN over SCENE at start + k / fps for each frame k and write the frames: "
+                    "a folder of frame_00000.png ..., a .gif, or an .mp4 (H.264, yuv420p).")
+    add_view_arguments(p)
+    p.add_argument("--start", default="0", metavar="S", help="time of frame 0 in seconds (default 0)")
+    p.add_argument("--duration", metavar="S",
+                   help="seconds to record (default: the design's animation duration)")
+    p.add_argument("--fps", required=True, metavar="N", help="frames per second")
+    p.add_argument("--frames", metavar="A:B", help="record only frames A to B-1 of the sequence (default all)")
+    p.add_argument("--out", required=True, metavar="OUT", help="a folder, a .gif or an .mp4")
+    p.set_defaults(run=lambda args: guarded(_animate, args, usage_status=2))
+
+
+def _positive(text: str, flag: str, limit: float) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0 < value <= limit):
+        raise UsageError(f"{flag} {text!r}: give a number above 0 and at most {limit:g}")
+    return value
+
+
+def frame_range(text: str | None, total: int) -> range:
+    """The frames ``A:B`` names (A or B may be left out) of a sequence of ``total``; UsageError if bad."""
+    if text is None:
+        return range(total)
+    match = _RANGE.match(text)
+    if not match:
+        raise UsageError(f"--frames {text!r}: give A:B, the first frame and one past the last, e.g. 0:48")
+    first = int(match.group(1)) if match.group(1) else 0
+    end = int(match.group(2)) if match.group(2) else total
+    if not first < end <= total:
+        raise UsageError(f"--frames {text!r}: the recording has frames 0 to {total - 1}; "
+                         f"give A < B <= {total}")
+    return range(first, end)
+
+
+def _check_out(out: Path, size) -> str:
+    kind = output_kind(out)
+    if not out.parent.exists():
+        raise UsageError(f"--out {str(out)!r}: folder {str(out.parent)!r} does not exist; create it first")
+    if kind == "folder" and out.exists() and not out.is_dir():
+        raise UsageError(f"--out {str(out)!r}: is a file; give a folder for PNG frames, or a .gif or .mp4")
+    if kind != "folder" and out.is_dir():
+        raise UsageError(f"--out {str(out)!r}: is a folder; give the name of the {kind} file to write")
+    if kind == "mp4" and (size[0] % 2 or size[1] % 2):
+        raise UsageError(f"--size {size[0]}x{size[1]}: H.264 in yuv420p needs an even width and height; "
+                         f"give e.g. {size[0] + size[0] % 2}x{size[1] + size[1] % 2}")
+    return kind
+
+
+def _animate(args) -> int:
+    size, settings = view_settings(args)
+    start = parse_time(args.start, "--start")
+    fps = _positive(args.fps, "--fps", MAX_FPS)
+    out = Path(args.out)
+    kind = _check_out(out, size)
+    duration = _positive(args.duration, "--duration", 1e6) if args.duration is not None else None
+
+    design, scene, camera = load_inputs(args)
+    if duration is None:
+        if design is None or design.animation is None:
+            raise UsageError(f"--duration: {args.design!r} has no animation to take it from; give --duration S")
+        duration = design.animation.duration
+    total = frame_count(duration, fps)
+    if total < 1:
+        raise UsageError(f"--duration {duration:g} at --fps {fps:g} makes no frame; give a longer duration")
+    frames = frame_range(args.frames, total)
+
+    from tqdm import tqdm
+
+    from .context import create_context
+    from .renderer import FogRenderer
+
+    ctx = create_context()
+    renderer = FogRenderer(ctx)
+    try:
+        renderer.set_scene(scene)
+        renderer.set_design(design)
+        try:
+            writer = open_writer(out, size, fps)
+        except OSError as error:
+            raise UsageError(f"--out {str(out)!r}: cannot write there ({error.strerror or error}); "
+                             "give a path in a folder you can write to") from None
+        with tqdm(total=len(frames), unit="frame", desc=out.name, file=sys.stderr, dynamic_ncols=True,
+                  disable=None) as bar:
+            stats = record(renderer, camera, size, settings, [(k, frame_time(start, fps, k)) for k in frames],
+                           writer, progress=lambda done: bar.update(1))
+    finally:
+        renderer.release()
+        ctx.release()
+    first, last = frames[0], frames[0] + stats.frames - 1
+    what = what_text(design, settings, size)
+    if stats.stopped:
+        held = f"frames {first} to {last}" if stats.frames else "no frame"
+        print(f"fogdesign: stopped after {stats.frames} of {len(frames)} frames; {out} holds {held}"
+              f"{'' if kind == 'folder' or stats.frames else ' (nothing was written)'}", file=sys.stderr)
+        return 130
+    print(f"{out}: {stats.frames} frames {size[0]}x{size[1]} ({what}), frames {first} to {last} "
+          f"(t {frame_time(start, fps, first):g} to {frame_time(start, fps, last):g} s) at {fps:g} fps; "
+          f"{stats.fps:.1f} frames/s: {stats.split_text()}")
+    return 0

@@ -1,0 +1,239 @@
+"""Recording an animation: frame times, frame writers and the render-readback-encode loop.
+
+Frame k of a recording that starts at ``start`` seconds at ``fps`` frames per
+second shows time ``start + k / fps`` (:func:`frame_time`), the same time
+``fogdesign render --time`` is given, so frame k is that render's image.
+A recording of ``duration`` seconds has ``round(duration * fps)`` frames;
+a piece ``A:B`` of it holds frames A to B-1, and pieces concatenate into the
+whole.
+
+Three writers, picked by :func:`open_writer` from the output's name:
+
+* a folder: ``frame_00000.png`` ... numbered by the frame's index in the whole
+  recording (so pieces written into one folder make the whole), each PNG
+  written to a temporary name and renamed, so every file there is complete;
+* ``.gif``: Pillow's GIF writer (frame durations are whole hundredths of a
+  second in GIF, so 24 fps plays at 25);
+* ``.mp4``: H.264 in yuv420p (plays in browsers) through imageio-ffmpeg's
+  ffmpeg; width and height must be even.
+
+GIF and MP4 are written to a temporary file beside the output and renamed
+when closed: a recording that fails leaves nothing, one that is stopped
+(:class:`Stopped`, or Ctrl+C) is closed with the frames it has, a shorter but
+complete file. Nothing here imports Qt.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+FRAME_NAME = "frame_{:05d}.png"
+KINDS = ("folder", "gif", "mp4")
+
+
+def frame_time(start: float, fps: float, k: int) -> float:
+    """The time (seconds) that frame ``k`` shows."""
+    return float(start) + k / float(fps)
+
+
+def frame_count(duration: float, fps: float) -> int:
+    """Frames in a recording of ``duration`` seconds at ``fps``."""
+    return int(round(float(duration) * float(fps)))
+
+
+def output_kind(out) -> str:
+    """``"gif"``, ``"mp4"`` or ``"folder"`` (anything else) from the output's name."""
+    suffix = Path(out).suffix.lower()
+    return {".gif": "gif", ".mp4": "mp4"}.get(suffix, "folder")
+
+
+class Stopped(Exception):
+    """Raised by a ``should_stop`` callback's owner to end a recording early (the frames so far are kept)."""
+
+
+class FolderWriter:
+    """PNG files ``frame_NNNNN.png`` in a folder (made if missing), each complete or absent."""
+
+    def __init__(self, folder, size, fps):
+        self.path = Path(folder)
+        self.path.mkdir(exist_ok=True)
+
+    def write(self, k: int, image: np.ndarray) -> None:
+        from PIL import Image
+
+        target = self.path / FRAME_NAME.format(k)
+        handle, temp = tempfile.mkstemp(prefix=".frame-", suffix=".png", dir=self.path)
+        try:
+            with os.fdopen(handle, "wb") as stream:
+                Image.fromarray(image).save(stream, format="PNG")
+            os.replace(temp, target)
+        except BaseException:
+            _remove(temp)
+            raise
+
+    def close(self, complete: bool = True) -> None:
+        """Nothing to finish: every frame is already in place."""
+
+    def discard(self) -> None:
+        """Frames already written stay: each is a complete file of the sequence."""
+
+
+class _FileWriter:
+    """A file written under a temporary name beside ``out`` and renamed by :meth:`close`."""
+
+    def __init__(self, out, size, fps):
+        self.path = Path(out)
+        self.size = tuple(size)
+        self.fps = float(fps)
+        handle, temp = tempfile.mkstemp(prefix=f".{self.path.stem}-", suffix=self.path.suffix,
+                                        dir=self.path.parent)
+        os.close(handle)
+        self.temp = Path(temp)
+        self.frames = 0
+
+    def close(self, complete: bool = True) -> None:
+        """Finish the file and put it in place (with the frames so far when not ``complete``)."""
+        if self.frames == 0:
+            self.discard()
+            return
+        self._finish()
+        os.replace(self.temp, self.path)
+
+    def discard(self) -> None:
+        """Leave nothing: the recording failed."""
+        try:
+            self._abandon()
+        finally:
+            _remove(self.temp)
+
+    def _finish(self) -> None:
+        raise NotImplementedError
+
+    def _abandon(self) -> None:
+        """Stop without finishing (a failed recording)."""
+
+
+class GifWriter(_FileWriter):
+    """An animated GIF through Pillow; frames are kept as 8-bit palette images until it is closed."""
+
+    def __init__(self, out, size, fps):
+        super().__init__(out, size, fps)
+        self._images = []
+
+    def write(self, k: int, image: np.ndarray) -> None:
+        from PIL import Image
+
+        self._images.append(Image.fromarray(image).quantize(colors=256, method=Image.Quantize.MEDIANCUT))
+        self.frames += 1
+
+    def _finish(self) -> None:
+        first, *rest = self._images
+        first.save(self.temp, format="GIF", save_all=True, append_images=rest, loop=0,
+                   duration=max(10, int(round(100.0 / self.fps)) * 10), disposal=1, optimize=False)
+        self._images = []
+
+
+class Mp4Writer(_FileWriter):
+    """H.264, yuv420p, through imageio-ffmpeg's ffmpeg (its own process; Ctrl+C does not reach it)."""
+
+    def __init__(self, out, size, fps, quality: float = 8.0):
+        import imageio_ffmpeg
+
+        super().__init__(out, size, fps)
+        self._encoder = imageio_ffmpeg.write_frames(
+            str(self.temp), self.size, fps=self.fps, codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
+            quality=quality, macro_block_size=2, output_params=["-movflags", "+faststart"],
+            ffmpeg_log_level="error")
+        self._encoder.send(None)
+
+    def write(self, k: int, image: np.ndarray) -> None:
+        self._encoder.send(np.ascontiguousarray(image))
+        self.frames += 1
+
+    def _finish(self) -> None:
+        self._encoder.close()
+
+    def _abandon(self) -> None:
+        self._encoder.close()
+
+
+WRITERS = {"folder": FolderWriter, "gif": GifWriter, "mp4": Mp4Writer}
+
+
+def open_writer(out, size, fps):
+    """The writer for ``out`` (a folder, ``.gif`` or ``.mp4``) of ``size`` (w, h) frames at ``fps``."""
+    return WRITERS[output_kind(out)](out, size, fps)
+
+
+@dataclass
+class RecordStats:
+    """Seconds spent, summed over the frames written: drawing (GPU work included), reading the
+    image back, and encoding/writing it."""
+
+    frames: int = 0
+    render_s: float = 0.0
+    readback_s: float = 0.0
+    encode_s: float = 0.0
+    stopped: bool = False
+    wall_s: float = field(default=0.0)
+
+    @property
+    def fps(self) -> float:
+        return self.frames / self.wall_s if self.wall_s > 0 else 0.0
+
+    def split_text(self) -> str:
+        """``render 61 ms, readback 4 ms, encode 20 ms per frame``."""
+        n = max(self.frames, 1)
+        return ", ".join(f"{name} {1000 * seconds / n:.1f} ms" for name, seconds in
+                         (("render", self.render_s), ("readback", self.readback_s), ("encode", self.encode_s))) \
+            + " per frame"
+
+
+def record(renderer, camera, size, settings, times, writer, progress=None, should_stop=None) -> RecordStats:
+    """Render each ``(k, t)`` of ``times`` with ``renderer`` (scene and design set) and write it.
+
+    ``progress(done)`` is called after each frame; ``should_stop()`` is asked before each and
+    ends the recording, as KeyboardInterrupt does, with the frames written so far kept
+    (``stats.stopped``). Any other error discards the output. The writer is closed either way.
+    """
+    stats = RecordStats()
+    begin = time.perf_counter()
+    try:
+        for k, t in times:
+            if should_stop is not None and should_stop():
+                raise Stopped
+            a = time.perf_counter()
+            renderer.render(camera, size, settings, t=t)
+            b = time.perf_counter()
+            image = renderer.read_image()
+            c = time.perf_counter()
+            writer.write(k, image)
+            d = time.perf_counter()
+            stats.render_s += b - a
+            stats.readback_s += c - b
+            stats.encode_s += d - c
+            stats.frames += 1
+            if progress is not None:
+                progress(stats.frames)
+    except (Stopped, KeyboardInterrupt):
+        stats.stopped = True
+    except BaseException:
+        writer.discard()
+        raise
+    a = time.perf_counter()
+    writer.close(complete=not stats.stopped)
+    stats.encode_s += time.perf_counter() - a
+    stats.wall_s = time.perf_counter() - begin
+    return stats
+
+
+def _remove(path) -> None:
+    try:
+        os.remove(path)
+    except FileNotFoundError:
+        pass

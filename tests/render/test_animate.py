@@ -1,0 +1,202 @@
+"""``fogdesign animate``: frames are ``render --time`` images, pieces concatenate, files read back by ffprobe."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fogcore.cli import main
+from fogcore.render.recording import GifWriter, Mp4Writer, frame_time, record
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"
+FIG10 = str(SCENES / "fig10-bridge-wind.json")
+BRIDGE = str(SCENES / "bridge.json")
+VIEW = ["--scene", BRIDGE, "--camera", "wind", "--size", "96x72", "--fog-size", "48x36"]
+
+
+def animate(capsys, *argv):
+    code = main(["animate", FIG10, *VIEW, *argv])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    return captured.out
+
+
+def probe(path) -> dict:
+    """Debian's ffprobe, an encoder-independent reader: frames counted by decoding."""
+    out = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-show_entries",
+                          "stream=codec_name,pix_fmt,width,height,nb_read_frames,duration", "-of", "json",
+                          str(path)], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)["streams"][0]
+
+
+def decode(path, size) -> np.ndarray:
+    """Every frame as (n, h, w, 3) uint8, decoded by Debian's ffmpeg."""
+    raw = subprocess.run(["ffmpeg", "-v", "error", "-i", str(path), "-f", "rawvideo", "-pix_fmt", "rgb24", "-"],
+                         capture_output=True, check=True).stdout
+    w, h = size
+    return np.frombuffer(raw, dtype=np.uint8).reshape(-1, h, w, 3)
+
+
+def png(path) -> np.ndarray:
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
+def test_frame_k_is_render_at_start_plus_k_over_fps(tmp_path, capsys):
+    folder = tmp_path / "frames"
+    text = animate(capsys, "--start", "1.5", "--duration", "1.5", "--fps", "4", "--out", str(folder))
+    assert "6 frames 96x72" in text
+    names = sorted(p.name for p in folder.iterdir())
+    assert names == [f"frame_{k:05d}.png" for k in range(6)]
+    for k in (0, 3, 5):
+        t = 1.5 + k / 4
+        assert frame_time(1.5, 4, k) == t
+        still = tmp_path / f"still{k}.png"
+        assert main(["render", FIG10, *VIEW, "--time", repr(t), "--out", str(still)]) == 0
+        np.testing.assert_array_equal(png(folder / f"frame_{k:05d}.png"), png(still))
+    frames = [png(folder / n) for n in names]
+    for a, b in zip(frames, frames[1:]):     # the wind moves the fog between frames
+        assert np.abs(a.astype(int) - b.astype(int)).mean() > 0.05
+
+
+def test_frame_pieces_concatenate_into_the_whole(tmp_path, capsys):
+    whole, pieces = tmp_path / "whole", tmp_path / "pieces"
+    animate(capsys, "--duration", "1", "--fps", "5", "--out", str(whole))
+    for piece in ("0:2", "2:4", "4:"):
+        animate(capsys, "--duration", "1", "--fps", "5", "--frames", piece, "--out", str(pieces))
+    names = sorted(p.name for p in whole.iterdir())
+    assert names == sorted(p.name for p in pieces.iterdir()) and len(names) == 5
+    for name in names:
+        assert (whole / name).read_bytes() == (pieces / name).read_bytes()
+    # video pieces hold their frames: 2 + 3 of the 5
+    for piece, n in (("0:2", 2), ("2:5", 3)):
+        out = tmp_path / f"piece{n}.mp4"
+        animate(capsys, "--duration", "1", "--fps", "5", "--frames", piece, "--out", str(out))
+        assert int(probe(out)["nb_read_frames"]) == n
+
+
+def test_mp4_reads_back_with_its_frames_size_and_duration(tmp_path, capsys):
+    out, folder = tmp_path / "wind.mp4", tmp_path / "png"
+    animate(capsys, "--duration", "2", "--fps", "6", "--out", str(out))
+    animate(capsys, "--duration", "2", "--fps", "6", "--out", str(folder))
+    info = probe(out)
+    assert (info["codec_name"], info["pix_fmt"], info["width"], info["height"]) == ("h264", "yuv420p", 96, 72)
+    assert int(info["nb_read_frames"]) == 12
+    assert float(info["duration"]) == pytest.approx(2.0, abs=1e-3)
+    video = decode(out, (96, 72)).astype(int)
+    assert len(video) == 12
+    steps = np.abs(np.diff(video, axis=0)).mean(axis=(1, 2, 3))
+    assert np.all(steps > 0.05), steps                    # consecutive frames differ: the fog moves
+    for k in (0, 7, 11):                                   # lossy, but the frames are those of the PNGs
+        assert np.abs(video[k] - png(folder / f"frame_{k:05d}.png")).mean() < 3.0
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]     # no temporary file left
+
+
+def test_gif_reads_back(tmp_path, capsys):
+    out = tmp_path / "wind.gif"
+    animate(capsys, "--duration", "1", "--fps", "5", "--out", str(out))
+    info = probe(out)
+    assert (info["width"], info["height"], int(info["nb_read_frames"])) == (96, 72, 5)
+    assert float(info["duration"]) == pytest.approx(1.0, abs=0.011)
+    with Image.open(out) as gif:
+        assert gif.n_frames == 5 and gif.info["loop"] == 0 and gif.info["duration"] == 200
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--fps", "0", "--duration", "1", "--out", "{tmp}/a.mp4"], "--fps '0'"),
+    (["--fps", "5", "--duration", "1", "--frames", "4:2", "--out", "{tmp}/a"], "--frames '4:2'"),
+    (["--fps", "5", "--duration", "1", "--frames", "0:9", "--out", "{tmp}/a"], "frames 0 to 4"),
+    (["--fps", "5", "--duration", "1", "--frames", "x", "--out", "{tmp}/a"], "--frames 'x'"),
+    (["--fps", "5", "--duration", "-1", "--out", "{tmp}/a"], "--duration '-1'"),
+    (["--fps", "5", "--duration", "1", "--start", "nan", "--out", "{tmp}/a"], "--start 'nan'"),
+    (["--fps", "5", "--duration", "1", "--size", "95x72", "--out", "{tmp}/a.mp4"], "even width and height"),
+    (["--fps", "5", "--duration", "1", "--out", "{tmp}/missing/a.gif"], "does not exist"),
+    (["--fps", "5", "--duration", "1", "--method", "magic", "--out", "{tmp}/a"], "--method"),
+])
+def test_bad_flags_exit_2_with_one_line(tmp_path, capsys, argv, needle):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    code = main(["animate", FIG10, *VIEW, *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and needle in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_missing_duration_without_animation_and_argparse_errors_exit_2(tmp_path, capsys):
+    fig6 = str(SCENES / "fig6-cosine-layers.json")
+    assert main(["animate", fig6, *VIEW, "--fps", "5", "--out", str(tmp_path / "a")]) == 2
+    assert "--duration" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["animate", FIG10, *VIEW, "--duration", "1", "--out", str(tmp_path / "a")])   # no --fps
+    assert stop.value.code == 2
+
+
+def test_bad_files_exit_1_with_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "cosine", "weight": 1}]}')
+    for design, scene, needle in ((str(bad), BRIDGE, "bad.json"), (str(tmp_path / "none.json"), BRIDGE, "none.json"),
+                                  (FIG10, str(tmp_path / "scene.json"), "scene.json")):
+        code = main(["animate", design, "--scene", scene, "--fps", "5", "--duration", "1",
+                     "--out", str(tmp_path / "a.mp4")])
+        err = capsys.readouterr().err
+        assert code == 1 and len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.json"]
+
+
+def test_ctrl_c_keeps_a_playable_video(tmp_path):
+    """SIGINT in the middle: exit 130, the frames so far in a complete MP4, no temporary file."""
+    out = tmp_path / "long.mp4"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "fogcore.cli", "animate", FIG10, *VIEW, "--duration", "600",
+                             "--fps", "10", "--out", str(out)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not any(p.name.startswith(".long-") for p in tmp_path.iterdir()):
+        time.sleep(0.1)                       # the encoder has started
+    time.sleep(3.0)                           # and has been sent some frames
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "stopped after" in stderr and "Traceback" not in stderr
+    n = int(probe(out)["nb_read_frames"])
+    assert 1 <= n < 6000 and f"frames 0 to {n - 1}" in stderr
+    assert [p.name for p in tmp_path.iterdir()] == ["long.mp4"]
+
+
+class FakeRenderer:
+    """Frames of a moving gradient, and an error at ``fail_at`` (no GL: tests the recording loop)."""
+
+    def __init__(self, size, fail_at=None):
+        self.w, self.h = size
+        self.fail_at = fail_at
+        self.t = 0.0
+
+    def render(self, camera, size, settings, t=0.0):
+        if self.fail_at is not None and t >= self.fail_at:
+            raise OSError("disk full")
+        self.t = t
+
+    def read_image(self):
+        x = np.arange(self.w)[None, :, None] + 40 * self.t
+        return np.broadcast_to((x % 256).astype(np.uint8), (self.h, self.w, 3)).copy()
+
+
+@pytest.mark.parametrize("writer", [Mp4Writer, GifWriter])
+def test_a_failed_recording_leaves_nothing_and_a_stopped_one_keeps_its_frames(tmp_path, writer):
+    out = tmp_path / f"x{'.mp4' if writer is Mp4Writer else '.gif'}"
+    times = [(k, k / 10) for k in range(10)]
+    with pytest.raises(OSError):
+        record(FakeRenderer((64, 48), fail_at=0.5), None, (64, 48), None, times, writer(out, (64, 48), 10))
+    assert list(tmp_path.iterdir()) == []
+    asked = []
+    stats = record(FakeRenderer((64, 48)), None, (64, 48), None, times, writer(out, (64, 48), 10),
+                   should_stop=lambda: asked.append(1) or len(asked) > 4)
+    assert stats.stopped and stats.frames == 4
+    assert int(probe(out)["nb_read_frames"]) == 4 and [p.name for p in tmp_path.iterdir()] == [out.name]
