@@ -71,6 +71,7 @@ class FolderWriter:
         try:
             with os.fdopen(handle, "wb") as stream:
                 Image.fromarray(image).save(stream, format="PNG")
+            _usual_mode(temp)
             os.replace(temp, target)
         except BaseException:
             _remove(temp)
@@ -102,6 +103,7 @@ class _FileWriter:
             self.discard()
             return
         self._finish()
+        _usual_mode(self.temp)
         os.replace(self.temp, self.path)
 
     def discard(self) -> None:
@@ -230,6 +232,13 @@ def record(renderer, camera, size, settings, times, writer, progress=None, shoul
     stats.encode_s += time.perf_counter() - a
     stats.wall_s = time.perf_counter() - begin
     return stats
+
+
+def _usual_mode(path) -> None:
+    """The permissions a plain ``open()`` would have given (mkstemp makes files only the owner reads)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(path, 0o666 & ~mask)
 
 
 def _remove(path) -> None:

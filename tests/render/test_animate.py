@@ -98,6 +98,10 @@ def test_mp4_reads_back_with_its_frames_size_and_duration(tmp_path, capsys):
     for k in (0, 7, 11):                                   # lossy, but the frames are those of the PNGs
         assert np.abs(video[k] - png(folder / f"frame_{k:05d}.png")).mean() < 3.0
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]     # no temporary file left
+    mask = os.umask(0)
+    os.umask(mask)
+    for made in (out, folder / "frame_00000.png"):   # as readable as any file the user writes
+        assert made.stat().st_mode & 0o777 == 0o666 & ~mask
 
 
 def test_gif_reads_back(tmp_path, capsys):
