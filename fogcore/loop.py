@@ -27,7 +27,6 @@ import numpy as np
 
 from .animation import Animation
 from .design import FogDesign
-from .terms import Cosine, Height, Line, Polynomial
 from .wind import Wind, WindKey, check_time
 
 MODES = ("speed", "duration")
@@ -118,9 +117,9 @@ def _phase_rows(design: FogDesign) -> np.ndarray:
     for term in design.terms:
         if not term.enabled or term.wind == 0:
             continue
-        if isinstance(term, Cosine):
+        if term.type == "cosine":
             rows.append(term.wind * np.asarray(term.direction) / term.wavelength)
-        elif isinstance(term, Polynomial) and term.tiling == "periodic":
+        elif term.type == "polynomial" and term.tiling == "periodic":
             for axis, half_width in zip(term.axes, term.half_width):
                 rows.append(term.wind * np.asarray(axis) / (2.0 * half_width))
     return np.array(rows, dtype=np.float64).reshape(-1, 3)
@@ -187,22 +186,22 @@ def _blockers(design: FogDesign, shift: np.ndarray) -> tuple[str, ...]:
     eps = 1e-9 * (1.0 + float(np.linalg.norm(shift)))
     out = []
     for i, term in enumerate(design.terms):
-        if not term.enabled or term.wind == 0 or isinstance(term, Cosine):
+        if not term.enabled or term.wind == 0 or term.type == "cosine":
             continue
         delta = term.wind * shift
         label = f"term {i}{f' {term.name!r}' if term.name else ''} ({term.type})"
         if term.type == "constant":
             continue
-        if isinstance(term, Polynomial):
+        if term.type == "polynomial":
             across = np.abs(np.asarray(term.axes) @ delta)
             if term.tiling == "periodic" or np.all(across <= eps):
                 continue
             out.append(f"{label}: boxed (tiling none), so the wind carries it away; "
                        "make it periodic or set its wind to 0")
-        elif isinstance(term, Height):
+        elif term.type == "height":
             if abs(delta[1]) > eps:
                 out.append(f"{label}: the wind moves it in y; take y out of the wind or set its wind to 0")
-        elif isinstance(term, Line) and term.length is None:
+        elif term.type == "line" and term.length is None:
             direction = np.asarray(term.direction)
             if np.linalg.norm(delta - (delta @ direction) * direction) > eps:
                 out.append(f"{label}: the wind moves it across its line; blow along the line or set its wind to 0")
