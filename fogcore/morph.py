@@ -24,7 +24,6 @@ import numpy as np
 from .animation import INTERPOLATIONS, Animation, Key, Track
 from .design import FogDesign
 from .errors import DesignError
-from .io import _escape, _freeze
 
 #: Top-level fields that tracks do not reach (format section "Animation").
 _NOT_MORPHED = ("format", "version", "wind", "animation", "name")
@@ -95,7 +94,8 @@ def _numeric_pairs(va, vb, pointer: str):
         for key in va:
             if key == "name" and pointer.startswith("/terms/"):
                 continue
-            yield from _numeric_pairs(va[key], vb[key], f"{pointer}/{_escape(key)}")
+            token = str(key).replace("~", "~0").replace("/", "~1")      # RFC 6901
+            yield from _numeric_pairs(va[key], vb[key], f"{pointer}/{token}")
         return
     if _is_numeric(va) and _is_numeric(vb):
         sa, sb = np.shape(va), np.shape(vb)
@@ -135,7 +135,8 @@ def _check_no_zero_direction(pointer: str, va: np.ndarray, vb: np.ndarray) -> No
 
 
 def _frozen(value: np.ndarray):
-    return _freeze(value.tolist())
+    """A key's value as the loader keeps it: a float, or nested tuples of floats."""
+    return float(value) if value.ndim == 0 else tuple(_frozen(v) for v in value)
 
 
 def _shape_text(shape) -> str:
