@@ -22,6 +22,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 
 import fogcore
 from fogcore import FogDesign
+from fogcore.retarget import follow_terms
 from fogcore.terms import Term
 
 
@@ -199,9 +200,11 @@ class Document(QObject):
     def add_terms(self, new_terms, index: int | None = None, text: str | None = None) -> None:
         terms = list(self._design.terms)
         index = len(terms) if index is None else index
+        origin = list(range(len(terms)))
         terms[index:index] = list(new_terms)
+        origin[index:index] = [None] * len(new_terms)
         text = text or f"Add {', '.join(t.type for t in new_terms)}"
-        self.apply(dataclasses.replace(self._design, terms=tuple(terms)), text, select=index)
+        self._apply_terms(terms, origin, text, select=index)
 
     def add_term(self, term: Term, index: int | None = None) -> None:
         self.add_terms([term], index, f"Add {term.type}")
@@ -209,14 +212,17 @@ class Document(QObject):
     def remove_term(self, index: int) -> None:
         terms = list(self._design.terms)
         removed = terms.pop(index)
-        select = min(index, len(terms) - 1)
-        self.apply(dataclasses.replace(self._design, terms=tuple(terms)),
-                   f"Remove {term_label(removed, index)}", select=select)
+        origin = [i for i in range(len(self._design.terms)) if i != index]
+        self._apply_terms(terms, origin, f"Remove {term_label(removed, index)}", select=min(index, len(terms) - 1))
 
     def duplicate_term(self, index: int) -> None:
         term = self._design.terms[index]
         copy = dataclasses.replace(term, name=(term.name + " copy") if term.name else None)
-        self.add_terms([copy], index + 1, f"Duplicate {term_label(term, index)}")
+        terms = list(self._design.terms)
+        terms.insert(index + 1, copy)
+        origin = list(range(len(self._design.terms)))
+        origin.insert(index + 1, index)                 # the copy keeps the original's tracks
+        self._apply_terms(terms, origin, f"Duplicate {term_label(term, index)}", select=index + 1)
 
     def move_term(self, index: int, to: int) -> None:
         terms = list(self._design.terms)
@@ -224,8 +230,13 @@ class Document(QObject):
             return
         term = terms.pop(index)
         terms.insert(to, term)
-        self.apply(dataclasses.replace(self._design, terms=tuple(terms)),
-                   f"Move {term_label(term, index)}", select=to)
+        origin = list(range(len(terms)))
+        origin.insert(to, origin.pop(index))
+        self._apply_terms(terms, origin, f"Move {term_label(term, index)}", select=to)
+
+    def _apply_terms(self, terms, origin, text: str, select: int) -> None:
+        """New terms (``origin[i]``: the old index of new term i, None if new), the tracks following them."""
+        self.apply(follow_terms(self._design, terms, origin), text, select=select)
 
     # --- files -----------------------------------------------------------------
 

@@ -24,6 +24,7 @@ import numpy as np
 from .animation import INTERPOLATIONS, Animation, Key, Track
 from .design import FogDesign
 from .errors import DesignError
+from .keyframes import frozen_value
 
 #: Top-level fields that tracks do not reach (format section "Animation").
 _NOT_MORPHED = ("format", "version", "wind", "animation", "name")
@@ -61,7 +62,7 @@ def morph(a: FogDesign, b: FogDesign, t0: float, t1: float,
         if pointer.endswith("/direction") or pointer.endswith("/axes"):
             _check_no_zero_direction(pointer, va, vb)
         tracks.append(Track(target=pointer, interpolation=interpolation,
-                            keys=(Key(t0, _frozen(va)), Key(t1, _frozen(vb)))))
+                            keys=(Key(t0, frozen_value(va)), Key(t1, frozen_value(vb)))))
     return tuple(tracks)
 
 
@@ -132,11 +133,6 @@ def _check_no_zero_direction(pointer: str, va: np.ndarray, vb: np.ndarray) -> No
         if np.allclose(cross, 0.0, atol=1e-12 * (np.linalg.norm(u) * np.linalg.norm(v) + 1e-300)) and u @ v < 0:
             raise ValueError(f"{pointer}: a's and b's directions are opposite, so the morph would pass through "
                              "a zero direction; turn one of them a little")
-
-
-def _frozen(value: np.ndarray):
-    """A key's value as the loader keeps it: a float, or nested tuples of floats."""
-    return float(value) if value.ndim == 0 else tuple(_frozen(v) for v in value)
 
 
 def _shape_text(shape) -> str:

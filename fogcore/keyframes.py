@@ -1,0 +1,152 @@
+"""Editing keys: the track keys and wind keys of a design, as new designs (no Qt).
+
+A key is named by a :class:`KeyRef`: ``("track", i, j)`` is key j of animation
+track i, ``("wind", -1, j)`` key j of the wind. Every function returns a new
+:class:`~fogcore.design.FogDesign` (designs are frozen), which the editor pushes
+on its undo stack. Keys stay in strictly increasing time: a key dragged past a
+neighbour stops :data:`MIN_GAP` seconds before it. Times are seconds.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .animation import INTERPOLATIONS, Animation, Key, Track
+from .design import FogDesign
+from .wind import WindKey
+
+MIN_GAP = 1e-3
+"""Seconds kept between two keys of one track."""
+SAME_TIME = 1e-6
+"""Keys closer than this (seconds) are at the same time."""
+DEFAULT_DURATION = 10.0
+"""Seconds of the animation made for a design's first key (or the key's time if later)."""
+
+
+@dataclass(frozen=True)
+class KeyRef:
+    """Which key: ``kind`` "track" (``track`` its index) or "wind" (``track`` -1), ``key`` its index."""
+
+    kind: str
+    track: int
+    key: int
+
+
+def all_keys(design: FogDesign) -> list[tuple[KeyRef, float]]:
+    """Every key of the design with its time: the wind's first, then each track's."""
+    found = [(KeyRef("wind", -1, j), k.t) for j, k in enumerate(design.wind.keys)]
+    if design.animation is not None:
+        for i, track in enumerate(design.animation.tracks):
+            found += [(KeyRef("track", i, j), k.t) for j, k in enumerate(track.keys)]
+    return found
+
+
+def key_time(design: FogDesign, ref: KeyRef) -> float:
+    return _keys(design, ref)[ref.key].t
+
+
+def move_key(design: FogDesign, ref: KeyRef, t: float) -> FogDesign:
+    """The key at time ``t``, held between its neighbours (and at or after 0 s for a track's)."""
+    keys = list(_keys(design, ref))
+    low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else (0.0 if ref.kind == "track" else -np.inf)
+    high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else np.inf
+    keys[ref.key] = replace(keys[ref.key], t=float(min(max(t, low), high)))
+    return _with_keys(design, ref, keys)
+
+
+def delete_key(design: FogDesign, ref: KeyRef) -> FogDesign:
+    """Without the key; a track left with no key goes, and a wind left with none blows the
+    deleted key's velocity."""
+    keys = list(_keys(design, ref))
+    gone = keys.pop(ref.key)
+    if ref.kind == "wind":
+        wind = replace(design.wind, keys=tuple(keys), velocity=design.wind.velocity if keys else gone.velocity)
+        return replace(design, wind=wind)
+    tracks = list(design.animation.tracks)
+    if keys:
+        tracks[ref.track] = replace(tracks[ref.track], keys=tuple(keys))
+    else:
+        tracks.pop(ref.track)
+    return replace(design, animation=replace(design.animation, tracks=tuple(tracks)))
+
+
+def set_interpolation(design: FogDesign, track: int, interpolation: str) -> FogDesign:
+    """Track ``track`` interpolating by ``interpolation`` (linear, step or smooth)."""
+    if interpolation not in INTERPOLATIONS:
+        raise ValueError(f"interpolation {interpolation!r}: choose one of {', '.join(INTERPOLATIONS)}")
+    tracks = list(design.animation.tracks)
+    tracks[track] = replace(tracks[track], interpolation=interpolation)
+    return replace(design, animation=replace(design.animation, tracks=tuple(tracks)))
+
+
+def track_index(design: FogDesign, target: str) -> int:
+    """The index of the track on ``target`` (a JSON Pointer), or -1."""
+    if design.animation is None:
+        return -1
+    return next((i for i, tr in enumerate(design.animation.tracks) if tr.target == target), -1)
+
+
+def key_at(design: FogDesign, target: str, t: float) -> KeyRef | None:
+    """The key of ``target``'s track at time ``t``, if there is one."""
+    i = track_index(design, target)
+    if i < 0:
+        return None
+    j = next((j for j, k in enumerate(design.animation.tracks[i].keys) if abs(k.t - t) <= SAME_TIME), None)
+    return None if j is None else KeyRef("track", i, j)
+
+
+def set_key(design: FogDesign, target: str, t: float, value) -> FogDesign:
+    """``target`` keyed to ``value`` at time ``t``: that key changed, or a key added (the track and the
+    animation made when missing; an animation shorter than ``t`` is lengthened)."""
+    frozen = frozen_value(np.asarray(value, dtype=np.float64))
+    animation = design.animation or Animation(duration=max(DEFAULT_DURATION, t))
+    if t > animation.duration:
+        animation = replace(animation, duration=float(t))
+    tracks = list(animation.tracks)
+    i = track_index(replace(design, animation=animation), target)
+    if i < 0:
+        tracks.append(Track(target=target, keys=(Key(float(t), frozen),)))
+    else:
+        tracks[i] = replace(tracks[i], keys=_placed(tracks[i].keys, Key(float(t), frozen)))
+    return replace(design, animation=replace(animation, tracks=tuple(tracks)))
+
+
+def remove_key_at(design: FogDesign, target: str, t: float) -> FogDesign:
+    """Without ``target``'s key at ``t`` (the design itself if there is none)."""
+    ref = key_at(design, target, t)
+    return design if ref is None else delete_key(design, ref)
+
+
+def wind_key_at(design: FogDesign, t: float) -> KeyRef | None:
+    j = next((j for j, k in enumerate(design.wind.keys) if abs(k.t - t) <= SAME_TIME), None)
+    return None if j is None else KeyRef("wind", -1, j)
+
+
+def set_wind_key(design: FogDesign, t: float, velocity) -> FogDesign:
+    """The wind keyed to ``velocity`` (m/s) at time ``t``: that key changed or one added."""
+    key = WindKey(float(t), tuple(float(v) for v in velocity))
+    return replace(design, wind=replace(design.wind, keys=_placed(design.wind.keys, key)))
+
+
+def _placed(keys, key):
+    """``keys`` with ``key`` in time order, replacing one at the same time."""
+    kept = [k for k in keys if abs(k.t - key.t) > SAME_TIME]
+    return tuple(sorted(kept + [key], key=lambda k: k.t))
+
+
+def _keys(design: FogDesign, ref: KeyRef):
+    return design.wind.keys if ref.kind == "wind" else design.animation.tracks[ref.track].keys
+
+
+def _with_keys(design: FogDesign, ref: KeyRef, keys) -> FogDesign:
+    if ref.kind == "wind":
+        return replace(design, wind=replace(design.wind, keys=tuple(keys)))
+    tracks = list(design.animation.tracks)
+    tracks[ref.track] = replace(tracks[ref.track], keys=tuple(keys))
+    return replace(design, animation=replace(design.animation, tracks=tuple(tracks)))
+
+
+def frozen_value(value: np.ndarray):
+    """A key's value as the loader keeps it: a float, or nested tuples of floats."""
+    return float(value) if value.ndim == 0 else tuple(frozen_value(v) for v in value)

@@ -1,0 +1,64 @@
+"""fogcore.keyframes: adding, moving, deleting keys and their interpolation, as designs the loader takes."""
+from pathlib import Path
+
+import pytest
+
+import fogcore
+from fogcore.keyframes import (KeyRef, all_keys, delete_key, key_at, move_key, remove_key_at, set_interpolation,
+                               set_key, set_wind_key, wind_key_at)
+
+FIG10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
+
+
+def reloaded(design):
+    again = fogcore.loads(fogcore.dumps(design))
+    assert again == design
+    return again
+
+
+def test_set_key_adds_changes_and_removes():
+    d = fogcore.load(FIG10)
+    a = reloaded(set_key(d, "/terms/1/weight", 5.0, 0.004))
+    assert a.animation.tracks[-1].target == "/terms/1/weight" and a.at(5.0).terms[1].weight == 0.004
+    b = reloaded(set_key(a, "/terms/1/weight", 12.0, 0.001))
+    assert [k.t for k in b.animation.tracks[-1].keys] == [5.0, 12.0]
+    assert b.at(8.5).terms[1].weight == pytest.approx(0.0025)
+    c = set_key(b, "/terms/1/weight", 5.0, 0.003)                 # the key at 5 s changed, not a third
+    assert [k.value for k in c.animation.tracks[-1].keys] == [0.003, 0.001]
+    assert key_at(c, "/terms/1/weight", 12.0) == KeyRef("track", 2, 1)
+    assert remove_key_at(remove_key_at(c, "/terms/1/weight", 5.0), "/terms/1/weight", 12.0) == d
+    vector = reloaded(set_key(d, "/fog_color", 30.0, [0.1, 0.2, 0.3]))
+    assert vector.animation.duration == 30.0          # lengthened to hold the key
+
+
+def test_first_key_makes_an_animation():
+    d = fogcore.from_dict({"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 1}]})
+    keyed = reloaded(set_key(d, "/terms/0/weight", 2.0, 3.0))
+    assert keyed.animation.duration == 10.0 and not keyed.animation.loop
+
+
+def test_move_keeps_keys_in_order_and_interpolation_changes():
+    d = fogcore.load(FIG10)
+    ref = KeyRef("track", 0, 1)                        # control at 10 s, between 0 and 20
+    assert move_key(d, ref, 14.0).animation.tracks[0].keys[1].t == 14.0
+    assert move_key(d, ref, 99.0).animation.tracks[0].keys[1].t == pytest.approx(20.0 - 1e-3)
+    assert move_key(d, KeyRef("track", 0, 0), -5.0).animation.tracks[0].keys[0].t == 0.0
+    reloaded(move_key(d, ref, 99.0))
+    stepped = reloaded(set_interpolation(d, 1, "step"))
+    assert stepped.at(9.9).terms[5].weight == 0.02
+    with pytest.raises(ValueError):
+        set_interpolation(d, 1, "cubic")
+
+
+def test_wind_keys():
+    d = fogcore.load(FIG10)
+    assert [r for r, _t in all_keys(d)][:3] == [KeyRef("wind", -1, j) for j in range(3)]
+    a = reloaded(set_wind_key(d, 4.0, (1.0, 0.0, 0.0)))
+    assert [k.t for k in a.wind.keys] == [0.0, 4.0, 8.0, 16.0]
+    assert list(a.wind.velocity_at(4.0)) == [1.0, 0.0, 0.0]
+    assert wind_key_at(a, 4.0) == KeyRef("wind", -1, 1)
+    assert reloaded(move_key(a, KeyRef("wind", -1, 1), 6.0)).wind.keys[1].t == 6.0
+    only = fogcore.Wind(keys=(fogcore.WindKey(0.0, (2.0, 0.0, 1.0)),))
+    calm = delete_key(fogcore.FogDesign(wind=only), KeyRef("wind", -1, 0))
+    assert calm.wind.keys == () and calm.wind.velocity == (2.0, 0.0, 1.0)   # it keeps blowing
+    assert delete_key(d, KeyRef("track", 1, 0)).animation.tracks[1].keys[0].t == 10.0
