@@ -16,6 +16,7 @@ import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
 
 from . import environment
+from .animation_menu import install_time
 from .document import Document
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
@@ -69,6 +70,7 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.view, self)
         self._build_actions()
         self._build_toolbar()
+        install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
         self.document.modified_changed.connect(lambda _m: self._update_title())
         self.view.scene_changed.connect(lambda _s: self._update_cameras())

@@ -1,0 +1,226 @@
+"""The editor's time: the timeline and wind docks, the wind arrow, and the Animation menu.
+
+:func:`install_time` adds them to a :class:`~app.mainwindow.MainWindow`. The menu:
+Play/Pause (Space), Go to Start (Home), Go to End (End), Morph to... (the tracks that
+carry this design into another of the same structure, :mod:`fogcore.morph`), Make
+Loop... (the nearest looping wind or duration, :mod:`fogcore.loop`), Record... (PNG
+frames, GIF or MP4 of the viewport's camera, size and settings, in a worker thread
+with a cancellable progress dialog). Each change to the design is one command on the
+undo stack. The methods without dialogs (:meth:`AnimationActions.morph_to`,
+:meth:`~AnimationActions.plan_loop`, :meth:`~AnimationActions.record`) are what the
+dialogs call, and what the tests drive.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Qt, QUrl
+from PySide6.QtGui import QAction, QDesktopServices
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QDoubleSpinBox, QFileDialog,
+                               QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
+                               QPushButton, QSpinBox, QWidget)
+
+import fogcore
+from fogcore.animation import INTERPOLATIONS
+from fogcore.loop import MODES, plan_loop
+from fogcore.morph import StructureError, with_morph
+from fogcore.render.recording import frame_count, frame_time
+
+from .recording_job import RecordingJob
+from .timeline import TimelinePanel, duration_of
+from .wind_overlay import WindOverlay
+from .wind_panel import WindPanel
+
+
+def install_time(window) -> "AnimationActions":
+    """Timeline dock (bottom), wind dock (left), wind arrow on the viewport, Animation menu."""
+    window.timeline = TimelinePanel(window.document, window.view, window.viewport)
+    dock = QDockWidget("Timeline", window)
+    dock.setObjectName("Timeline")
+    dock.setWidget(window.timeline)
+    dock.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
+    window.addDockWidget(Qt.BottomDockWidgetArea, dock)
+    window.wind_panel = WindPanel(window.document, window.view, window.timeline.auto_key)
+    wind = QDockWidget("Wind", window)
+    wind.setObjectName("Wind")
+    wind.setWidget(window.wind_panel)
+    wind.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
+    window.addDockWidget(Qt.LeftDockWidgetArea, wind)
+    window.wind_overlay = WindOverlay(window.viewport, window.document, window.view)
+    window.animation = AnimationActions(window)
+    return window.animation
+
+
+class AnimationActions(QObject):
+    def __init__(self, window):
+        super().__init__(window)
+        self.window = window
+        self.document, self.view, self.player = window.document, window.view, window.timeline.player
+        self.job: RecordingJob | None = None
+        self.open_result = True            # show the recording in the system viewer when done
+        menu = window.menuBar().addMenu("&Animation")
+        self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
+        self._add(menu, "Go to &Start", self.player.stop, "Home")
+        self._add(menu, "Go to &End", self.player.go_to_end, "End")
+        menu.addSeparator()
+        self._add(menu, "&Morph to...", self.morph_dialog)
+        self._add(menu, "Make &Loop...", self.loop_dialog)
+        self._add(menu, "&Record...", self.record_dialog)
+
+    def _add(self, menu, text, slot, shortcut=None) -> QAction:
+        action = QAction(text, self.window)
+        if shortcut:
+            action.setShortcut(shortcut)
+            action.setShortcutContext(Qt.WindowShortcut)
+        action.triggered.connect(slot)
+        menu.addAction(action)
+        return action
+
+    # --- morph -------------------------------------------------------------------
+
+    def morph_to(self, path, t0: float, t1: float, interpolation: str = "linear") -> None:
+        """Add the tracks that carry the design into the one at ``path`` between ``t0`` and ``t1`` s.
+        Raises DesignError (a file that does not load, or of another structure: the message names
+        the first difference) or ValueError (a bad span)."""
+        target = fogcore.load(path)
+        try:
+            morphed = with_morph(self.document.design, target, t0, t1, interpolation)
+        except StructureError as error:
+            raise StructureError(f"{path}: {error}") from None
+        self.document.apply(morphed, f"Morph to {Path(path).name}")
+
+    def morph_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self.window, "Morph to design", self.window._folder(),
+                                              "Fog designs (*.json);;All files (*)")
+        if not path:
+            return
+        dialog, form = _dialog(self.window, f"Morph to {Path(path).name}")
+        t0 = _seconds(self.view.t)
+        t1 = _seconds(max(self.view.t + 5.0, duration_of(self.document.design)))
+        how = QComboBox()
+        how.addItems(INTERPOLATIONS)
+        form.addRow("From (this design)", t0)
+        form.addRow("To (the other)", t1)
+        form.addRow("Interpolation", how)
+        if not _accepted(dialog, form):
+            return
+        try:
+            self.morph_to(path, t0.value(), t1.value(), how.currentText())
+        except (fogcore.DesignError, ValueError) as error:
+            self.window.show_error("Cannot morph", error)
+
+    # --- loop --------------------------------------------------------------------
+
+    def plan_loop(self, duration: float, mode: str = "speed"):
+        return plan_loop(self.document.design, duration, mode)
+
+    def apply_loop(self, plan) -> None:
+        self.document.apply(plan.apply(self.document.design), f"Make loop of {plan.duration:g} s")
+
+    def loop_dialog(self) -> None:
+        dialog, form = _dialog(self.window, "Make loop")
+        duration = _seconds(duration_of(self.document.design))
+        mode = QComboBox()
+        mode.addItems(MODES)
+        result = QLabel()
+        result.setWordWrap(True)
+        result.setMinimumWidth(420)
+        form.addRow("Duration", duration)
+        form.addRow("Change", mode)
+        form.addRow(result)
+        found = {}
+
+        def update():
+            plan = found["plan"] = self.plan_loop(duration.value(), mode.currentText())
+            lines = [f"duration {plan.duration:.4g} s, wind x {plan.scale:.4g}",
+                     "seamless" if plan.seamless() else f"largest miss {plan.phase_error:.3g} of a period"]
+            lines += list(plan.blockers) + list(plan.jumps)
+            result.setText("\n".join(lines))
+
+        duration.valueChanged.connect(update)
+        mode.currentIndexChanged.connect(update)
+        update()
+        if _accepted(dialog, form):
+            self.apply_loop(found["plan"])
+
+    # --- record ------------------------------------------------------------------
+
+    def record(self, out, start: float, duration: float, fps: float, size=None) -> RecordingJob:
+        """Start recording the viewport's camera, size (or ``size``) and settings into ``out``;
+        returns the running job (its ``done(ok, message)`` says how it ended)."""
+        if self.job is not None and self.job.isRunning():
+            raise RuntimeError("a recording is already running")
+        if self.view.scene is None:
+            raise ValueError("open a scene first: the recording shows the fog on it")
+        size = tuple(size or self.window.viewport.frame_size())
+        times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
+        self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
+                                self.view.settings, times, str(out), fps, self)
+        self.job.done.connect(self._on_recorded)
+        self.job.start()
+        return self.job
+
+    def _on_recorded(self, ok: bool, message: str) -> None:
+        self.window.statusBar().showMessage(message, 8000)
+        if ok and self.open_result:
+            QDesktopServices.openUrl(QUrl.fromLocalFile(str(self.job.out)))
+
+    def record_dialog(self) -> None:
+        dialog, form = _dialog(self.window, "Record")
+        out = QLineEdit(str(Path(self.window._folder()) / "fog.mp4"))
+        browse = QPushButton("...")
+        browse.clicked.connect(lambda: out.setText(QFileDialog.getSaveFileName(
+            dialog, "Record to", out.text(), "MP4 video (*.mp4);;GIF (*.gif);;PNG frames (folder) (*)")[0]
+            or out.text()))
+        row = QWidget()
+        line = QHBoxLayout(row)
+        line.setContentsMargins(0, 0, 0, 0)
+        line.addWidget(out, 1)
+        line.addWidget(browse)
+        start, duration = _seconds(0.0), _seconds(duration_of(self.document.design))
+        fps = QSpinBox()
+        fps.setRange(1, 240)
+        fps.setValue(24)
+        w, h = self.window.viewport.frame_size()
+        form.addRow("File or folder", row)
+        form.addRow("Start", start)
+        form.addRow("Duration", duration)
+        form.addRow("Frames per second", fps)
+        form.addRow(QLabel(f"{w}x{h}, the viewport's camera and render settings ({self.view.settings.method})"))
+        if not _accepted(dialog, form):
+            return
+        try:
+            job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w - w % 2, h - h % 2))
+        except (ValueError, RuntimeError) as error:
+            self.window.show_error("Cannot record", error)
+            return
+        progress = QProgressDialog("Recording...", "Cancel", 0, len(job.times), self.window)
+        progress.setWindowModality(Qt.WindowModal)
+        progress.canceled.connect(job.cancel)
+        job.progress.connect(lambda n, _total: progress.setValue(n))
+        job.done.connect(lambda _ok, _m: progress.close())
+        progress.show()
+
+
+def _dialog(parent, title):
+    dialog = QDialog(parent)
+    dialog.setWindowTitle(title)
+    return dialog, QFormLayout(dialog)
+
+
+def _accepted(dialog, form) -> bool:
+    """Add OK and Cancel under the rows and run the dialog."""
+    buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+    buttons.accepted.connect(dialog.accept)
+    buttons.rejected.connect(dialog.reject)
+    form.addRow(buttons)
+    return dialog.exec() == QDialog.Accepted
+
+
+def _seconds(value: float) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(0.0, 1e6)
+    spin.setDecimals(2)
+    spin.setSuffix(" s")
+    spin.setValue(value)
+    return spin

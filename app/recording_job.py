@@ -1,0 +1,59 @@
+"""Recording from the editor in a worker thread, so the window stays responsive.
+
+The job draws with its own standalone EGL context (not the viewport's: Qt's context
+belongs to the GUI thread) through :func:`fogcore.render.recording.record`, the loop
+``fogdesign animate`` uses, so frame k is the CLI's frame k for the same design,
+scene, camera, size and settings. ``progress(done, total)`` after each frame;
+``done(ok, message)`` at the end (ok False: failed or cancelled with no frame).
+:meth:`RecordingJob.cancel` stops it after the current frame, keeping the frames so far.
+"""
+from __future__ import annotations
+
+from PySide6.QtCore import QThread, Signal
+
+
+class RecordingJob(QThread):
+    progress = Signal(int, int)
+    done = Signal(bool, str)
+
+    def __init__(self, design, scene, camera, size, settings, times, out, fps, parent=None):
+        super().__init__(parent)
+        self.design, self.scene, self.camera = design, scene, camera
+        self.size, self.settings, self.times = tuple(size), settings, list(times)
+        self.out, self.fps = out, fps
+        self._cancelled = False
+        self.stats = None
+
+    def cancel(self) -> None:
+        self._cancelled = True
+
+    def run(self) -> None:  # in the worker thread
+        from fogcore.render import FogRenderer
+        from fogcore.render.context import create_context
+        from fogcore.render.recording import open_writer, record
+
+        try:
+            ctx = create_context()
+        except Exception as error:  # RenderError: no EGL
+            self.done.emit(False, str(error))
+            return
+        renderer = FogRenderer(ctx)
+        total = len(self.times)
+        try:
+            renderer.set_scene(self.scene)
+            renderer.set_design(self.design)
+            writer = open_writer(self.out, self.size, self.fps)
+            self.stats = record(renderer, self.camera, self.size, self.settings, self.times, writer,
+                                progress=lambda n: self.progress.emit(n, total), should_stop=lambda: self._cancelled)
+        except Exception as error:  # a write or render failure: the writer left nothing partial
+            self.done.emit(False, f"{self.out}: {' '.join(str(error).split())}")
+            return
+        finally:
+            renderer.release()
+            ctx.release()
+        n = self.stats.frames
+        if self.stats.stopped:
+            self.done.emit(n > 0, f"cancelled: {self.out} holds the first {n} of {total} frames" if n
+                           else "cancelled before the first frame; nothing was written")
+        else:
+            self.done.emit(True, f"{self.out}: {n} frames, {self.stats.fps:.1f} frames/s")

@@ -1,0 +1,459 @@
+"""The timeline dock: play, pause, stop, scrub, and the design's keys on a strip.
+
+Time lives in the view state (:attr:`ViewState.t`, seconds, not saved); what is
+saved, the animation's ``duration`` and ``loop`` and every key, changes only
+through the document's undo stack.
+
+* :class:`Player`: plays at wall-clock speed times ``speed`` (0.25x to 4x).
+  Each tick sets the time the clock says, so a slow frame is dropped, not
+  slowed; the ticks count as interactive input for the viewport, which draws
+  previews at the scale that keeps up (app/preview.py). Pausing asks for the
+  full-quality frame. With the animation's ``loop`` on, time wraps at the
+  duration; otherwise playing stops there.
+* :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
+  keys and one per track, keys drawn as diamonds. Click a key to select it,
+  drag it in time (one undo step), Delete removes it, the right button sets
+  its track's interpolation (linear, step, smooth).
+* :class:`CurveView`: the selected key's track over time (each component).
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from PySide6.QtCore import QElapsedTimer, QObject, QPointF, Qt, QTimer, Signal
+from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QMenu, QStyle,
+                               QToolButton, QVBoxLayout, QWidget)
+
+from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
+from fogcore.keyframes import DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation
+
+from .document import term_label
+
+SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
+TICK_MS = 10
+"""The player's clock tick; frames are made at whatever rate the viewport manages."""
+ROW = 16
+RULER = 18
+MARGIN = 8
+LABEL_WIDTH = 120
+
+
+def duration_of(design) -> float:
+    return design.animation.duration if design.animation is not None else DEFAULT_DURATION
+
+
+def with_animation(design, **fields):
+    """``design`` with animation fields changed (an animation made if there is none)."""
+    animation = design.animation or Animation(duration=DEFAULT_DURATION)
+    return dataclasses.replace(design, animation=dataclasses.replace(animation, **fields))
+
+
+class Player(QObject):
+    """Plays the view state's time. ``playing_changed(bool)``."""
+
+    playing_changed = Signal(bool)
+
+    def __init__(self, document, view, viewport=None, parent=None):
+        super().__init__(parent)
+        self.document, self.view, self.viewport = document, view, viewport
+        self.speed = 1.0
+        self._origin = 0.0
+        self._clock = QElapsedTimer()
+        self._timer = QTimer(self)
+        self._timer.setInterval(TICK_MS)
+        self._timer.timeout.connect(self._tick)
+
+    @property
+    def playing(self) -> bool:
+        return self._timer.isActive()
+
+    def play(self) -> None:
+        if self.playing:
+            return
+        design = self.document.design
+        looping = design.animation is not None and design.animation.loop
+        if not looping and self.view.t >= duration_of(design):
+            self.view.set_time(0.0)
+        self._restart()
+        self._timer.start()
+        self.playing_changed.emit(True)
+
+    def pause(self) -> None:
+        if not self.playing:
+            return
+        self._timer.stop()
+        self.playing_changed.emit(False)
+        if self.viewport is not None:
+            self.viewport.end_input()      # the full-quality frame of where it stopped
+
+    def toggle(self) -> None:
+        self.pause() if self.playing else self.play()
+
+    def stop(self) -> None:
+        self.pause()
+        self.view.set_time(0.0)
+
+    def go_to_end(self) -> None:
+        self.pause()
+        self.view.set_time(duration_of(self.document.design))
+
+    def set_speed(self, speed: float) -> None:
+        self._restart()
+        self.speed = float(speed)
+
+    def _restart(self) -> None:
+        self._origin = self.view.t
+        self._clock.start()
+
+    def _tick(self) -> None:
+        design = self.document.design
+        duration = duration_of(design)
+        t = self._origin + self.speed * self._clock.elapsed() / 1000.0
+        if design.animation is not None and design.animation.loop:
+            t = t % duration
+        elif t >= duration:
+            self.view.set_time(duration)
+            self.pause()
+            return
+        if self.viewport is not None:
+            self.viewport.note_input()     # previews while playing
+        self.view.set_time(t)
+
+
+class KeyStrip(QWidget):
+    """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None."""
+
+    key_selected = Signal(object)
+
+    def __init__(self, document, view, parent=None):
+        super().__init__(parent)
+        self.document, self.view = document, view
+        self.selected: KeyRef | None = None
+        self._drag = None          # (design at press, KeyRef) while a key is dragged
+        self._scrubbing = False
+        self.setFocusPolicy(Qt.ClickFocus)
+        self.setMinimumHeight(RULER + 2 * ROW + 4)
+        self.setMouseTracking(False)
+        document.changed.connect(self._on_design_change)
+        view.time_changed.connect(lambda _t: self.update())
+        self._on_design_change(document.design)
+
+    # --- geometry --------------------------------------------------------------
+
+    def rows(self) -> list[str]:
+        """The row labels: the wind, then each track as its term's label and field."""
+        design = self.document.design
+        tracks = design.animation.tracks if design.animation is not None else ()
+        return ["wind"] + [track_label(design, track.target) for track in tracks]
+
+    def row_of(self, ref: KeyRef) -> int:
+        return 0 if ref.kind == "wind" else ref.track + 1
+
+    def x_of(self, t: float) -> float:
+        return time_x(self, t, duration_of(self.document.design))
+
+    def t_of(self, x: float) -> float:
+        duration = duration_of(self.document.design)
+        span = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+        return float(min(max((x - LABEL_WIDTH - MARGIN) / span * duration, 0.0), duration))
+
+    def key_at(self, x: float, y: float) -> KeyRef | None:
+        row = int((y - RULER) // ROW)
+        best, best_d = None, 7.0
+        for ref, t in all_keys(self.document.design):
+            if self.row_of(ref) == row and abs(self.x_of(t) - x) < best_d:
+                best, best_d = ref, abs(self.x_of(t) - x)
+        return best
+
+    def key_position(self, ref: KeyRef) -> QPointF:
+        """The centre of ``ref``'s diamond (for tests and tooltips)."""
+        t = dict(all_keys(self.document.design))[ref]
+        return QPointF(self.x_of(t), RULER + self.row_of(ref) * ROW + ROW / 2)
+
+    def _on_design_change(self, design) -> None:
+        if self.selected is not None and self.selected not in dict(all_keys(design)):
+            self.select(None)
+        self.setMinimumHeight(RULER + len(self.rows()) * ROW + 4)
+        self.update()
+
+    def select(self, ref) -> None:
+        if ref != self.selected:
+            self.selected = ref
+            self.key_selected.emit(ref)
+            self.update()
+
+    # --- drawing ---------------------------------------------------------------
+
+    def paintEvent(self, event):  # noqa: N802
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.fillRect(self.rect(), self.palette().base())
+        duration = duration_of(self.document.design)
+        step = _nice_step(duration / max(self.width() / 70.0, 1.0))
+        p.setPen(self.palette().text().color())
+        for t in np.arange(0.0, duration + 1e-9, step):
+            x = self.x_of(t)
+            p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
+            p.drawText(QPointF(x + 2, RULER - 6), f"{t:g}")
+        for row, label in enumerate(self.rows()):
+            y = RULER + row * ROW
+            if row % 2:
+                p.fillRect(0, y, self.width(), ROW, self.palette().alternateBase())
+            p.drawText(QPointF(4, y + ROW - 4), p.fontMetrics().elidedText(label, Qt.ElideLeft, LABEL_WIDTH - 8))
+        for ref, t in all_keys(self.document.design):
+            centre = QPointF(self.x_of(t), RULER + self.row_of(ref) * ROW + ROW / 2)
+            r = 5.0
+            diamond = QPolygonF([centre + QPointF(0, -r), centre + QPointF(r, 0), centre + QPointF(0, r),
+                                 centre + QPointF(-r, 0)])
+            p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
+            p.setPen(QPen(QColor("#202020"), 1))
+            p.drawPolygon(diamond)
+        x = self.x_of(min(self.view.t, duration))
+        p.setPen(QPen(QColor("#e03030"), 2))
+        p.drawLine(QPointF(x, 0), QPointF(x, self.height()))
+        p.end()
+
+    # --- input -----------------------------------------------------------------
+
+    def mousePressEvent(self, event):  # noqa: N802
+        pos = event.position()
+        ref = self.key_at(pos.x(), pos.y()) if pos.y() >= RULER else None
+        if event.button() == Qt.RightButton:
+            if ref is not None:
+                self.select(ref)
+                self._key_menu(ref, event.globalPosition().toPoint())
+            return
+        if event.button() != Qt.LeftButton:
+            return
+        if ref is not None:
+            self.select(ref)
+            self._drag = (self.document.design, ref)
+        else:
+            self._scrubbing = True
+            self.view.set_time(self.t_of(pos.x()))
+
+    def mouseMoveEvent(self, event):  # noqa: N802
+        x = event.position().x()
+        if self._drag is not None:
+            start, ref = self._drag
+            self.document.apply(move_key(start, ref, self.t_of(x)), "Move key", merge="timeline-key")
+        elif self._scrubbing:
+            self.view.set_time(self.t_of(x))
+
+    def mouseReleaseEvent(self, event):  # noqa: N802
+        if self._drag is not None:
+            self._drag = None
+            self.document.end_merge()
+        self._scrubbing = False
+
+    def keyPressEvent(self, event):  # noqa: N802
+        if event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
+            self.delete_selected()
+        else:
+            super().keyPressEvent(event)
+
+    def delete_selected(self) -> None:
+        ref, self.selected = self.selected, None
+        self.document.apply(delete_key(self.document.design, ref), "Delete key")
+        self.key_selected.emit(None)
+
+    def set_interpolation(self, ref: KeyRef, interpolation: str) -> None:
+        self.document.apply(set_interpolation(self.document.design, ref.track, interpolation),
+                            f"Interpolate {self.rows()[ref.track + 1]} {interpolation}")
+
+    def _key_menu(self, ref: KeyRef, where) -> None:
+        menu = QMenu(self)
+        if ref.kind == "track":
+            current = self.document.design.animation.tracks[ref.track].interpolation
+            for name in INTERPOLATIONS:
+                action = menu.addAction(name)
+                action.setCheckable(True)
+                action.setChecked(name == current)
+                action.triggered.connect(lambda _=False, n=name: self.set_interpolation(ref, n))
+            menu.addSeparator()
+        menu.addAction("Delete key", self.delete_selected)
+        menu.exec(where)
+
+
+class CurveView(QWidget):
+    """One track's value over the animation (each component a line), keys marked, the time drawn."""
+
+    COLORS = ("#d04040", "#40a040", "#4060d0", "#a040a0")
+
+    def __init__(self, document, view, parent=None):
+        super().__init__(parent)
+        self.document, self.view = document, view
+        self.ref: KeyRef | None = None
+        self.setMinimumHeight(70)
+        document.changed.connect(lambda _d: self.update())
+        view.time_changed.connect(lambda _t: self.update())
+
+    def show_key(self, ref) -> None:
+        self.ref = ref
+        self.update()
+
+    def samples(self):
+        """(times (n,), values (n, components), key times) of the shown track, or None."""
+        design, ref = self.document.design, self.ref
+        if ref is None:
+            return None
+        ts = np.linspace(0.0, duration_of(design), 161)
+        if ref.kind == "wind":
+            return ts, np.array([design.wind.velocity_at(t) for t in ts]), [k.t for k in design.wind.keys]
+        track = design.animation.tracks[ref.track]
+        values = np.array([np.ravel(track.value_at(t)) for t in ts])
+        return ts, values, [k.t for k in track.keys]
+
+    def paintEvent(self, event):  # noqa: N802
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.fillRect(self.rect(), self.palette().base())
+        found = self.samples()
+        if found is None:
+            p.drawText(self.rect(), Qt.AlignCenter, "select a key to see its curve")
+            p.end()
+            return
+        ts, values, keys = found
+        duration = duration_of(self.document.design)
+        low, high = float(values.min()), float(values.max())
+        if high - low < 1e-12:
+            low, high = low - 1.0, high + 1.0
+        h = self.height() - 2 * MARGIN
+        point = lambda t, v: QPointF(time_x(self, t, duration), MARGIN + h * (1 - (v - low) / (high - low)))
+        for c in range(min(values.shape[1], 12)):
+            path = QPainterPath(point(ts[0], values[0, c]))
+            for t, v in zip(ts[1:], values[1:, c]):
+                path.lineTo(point(t, v))
+            p.setPen(QPen(QColor(self.COLORS[c % len(self.COLORS)]), 1.5))
+            p.drawPath(path)
+        p.setPen(QPen(QColor("#808080"), 1, Qt.DashLine))
+        for t in keys:
+            p.drawLine(point(t, low), point(t, high))
+        p.setPen(QPen(QColor("#e03030"), 2))
+        p.drawLine(point(min(self.view.t, duration), low), point(min(self.view.t, duration), high))
+        p.setPen(self.palette().text().color())
+        p.drawText(QPointF(4, 12), f"{high:.4g}")
+        p.drawText(QPointF(4, self.height() - 4), f"{low:.4g}")
+        p.drawText(QPointF(4, self.height() / 2 + 4), self.label)
+        p.end()
+
+    @property
+    def label(self) -> str:
+        if self.ref is None:
+            return ""
+        if self.ref.kind == "wind":
+            return "wind x y z"
+        return track_label(self.document.design, self.document.design.animation.tracks[self.ref.track].target)
+
+
+class TimelinePanel(QWidget):
+    """Transport, time, loop, duration, speed, auto-key; the key strip and the curve view."""
+
+    def __init__(self, document, view, viewport=None, parent=None):
+        super().__init__(parent)
+        self.document, self.view = document, view
+        self.player = Player(document, view, viewport, self)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 2, 4, 2)
+        bar = QHBoxLayout()
+        self.play_button = self._button(QStyle.SP_MediaPlay, "Play / pause (Space)", self.player.toggle)
+        self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s", self.player.stop)
+        bar.addWidget(self.play_button)
+        bar.addWidget(self.stop_button)
+        self.time = QDoubleSpinBox()
+        self.time.setRange(-1e6, 1e6)
+        self.time.setDecimals(3)
+        self.time.setSuffix(" s")
+        self.time.setKeyboardTracking(False)
+        self.time.valueChanged.connect(view.set_time)
+        bar.addWidget(QLabel("time"))
+        bar.addWidget(self.time)
+        self.loop = QCheckBox("loop")
+        self.loop.setToolTip("The animation's loop (saved): time wraps at the duration")
+        self.loop.toggled.connect(self._on_loop)
+        bar.addWidget(self.loop)
+        self.duration = QDoubleSpinBox()
+        self.duration.setRange(0.01, 1e6)
+        self.duration.setDecimals(2)
+        self.duration.setSuffix(" s")
+        self.duration.setKeyboardTracking(False)
+        self.duration.valueChanged.connect(self._on_duration)
+        bar.addWidget(QLabel("duration"))
+        bar.addWidget(self.duration)
+        self.speed = QComboBox()
+        for s in SPEEDS:
+            self.speed.addItem(f"{s:g}x", s)
+        self.speed.setCurrentIndex(SPEEDS.index(1.0))
+        self.speed.currentIndexChanged.connect(lambda _i: self.player.set_speed(self.speed.currentData()))
+        bar.addWidget(QLabel("speed"))
+        bar.addWidget(self.speed)
+        self.auto_key = QCheckBox("auto-key")
+        self.auto_key.setToolTip("Editing a keyed value at a time without a key adds one (off: asks)")
+        self.auto_key.setChecked(True)
+        bar.addWidget(self.auto_key)
+        bar.addStretch(1)
+        layout.addLayout(bar)
+        self.strip = KeyStrip(document, view)
+        self.curve = CurveView(document, view)
+        self.strip.key_selected.connect(self.curve.show_key)
+        layout.addWidget(self.strip, 1)
+        layout.addWidget(self.curve)
+        self.player.playing_changed.connect(self._on_playing)
+        view.time_changed.connect(self._on_time)
+        document.changed.connect(self._on_design_change)
+        self._on_design_change(document.design)
+        self._on_time(view.t)
+
+    def _button(self, icon, tip, slot) -> QToolButton:
+        button = QToolButton()
+        button.setIcon(self.style().standardIcon(icon))
+        button.setToolTip(tip)
+        button.setFocusPolicy(Qt.NoFocus)
+        button.clicked.connect(slot)
+        return button
+
+    def _on_playing(self, playing: bool) -> None:
+        self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
+
+    def _on_time(self, t: float) -> None:
+        self.time.blockSignals(True)
+        self.time.setValue(t)
+        self.time.blockSignals(False)
+
+    def _on_design_change(self, design) -> None:
+        for widget, value in ((self.loop, design.animation is not None and design.animation.loop),
+                              (self.duration, duration_of(design))):
+            widget.blockSignals(True)
+            widget.setChecked(value) if widget is self.loop else widget.setValue(value)
+            widget.blockSignals(False)
+
+    def _on_loop(self, on: bool) -> None:
+        self.document.apply(with_animation(self.document.design, loop=bool(on)), f"Loop {'on' if on else 'off'}")
+
+    def _on_duration(self, seconds: float) -> None:
+        if seconds != duration_of(self.document.design):
+            self.document.apply(with_animation(self.document.design, duration=float(seconds)),
+                                f"Duration {seconds:g} s")
+
+
+def time_x(widget, t: float, duration: float) -> float:
+    """The x of time ``t`` in the strip and the curve view (both leave LABEL_WIDTH on the left)."""
+    span = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+    return LABEL_WIDTH + MARGIN + span * t / duration
+
+
+def track_label(design, target: str) -> str:
+    """``rolling wall control`` for /terms/4/control; the pointer itself for fog settings."""
+    tokens = pointer_tokens(target)
+    if len(tokens) >= 3 and tokens[0] == "terms" and int(tokens[1]) < len(design.terms):
+        i = int(tokens[1])
+        return f"{term_label(design.terms[i], i)} {'/'.join(tokens[2:])}"
+    return target.lstrip("/")
+
+
+def _nice_step(span: float) -> float:
+    """1, 2 or 5 times a power of ten, at least ``span``."""
+    power = 10.0 ** np.floor(np.log10(max(span, 1e-9)))
+    return float(next(m * power for m in (1, 2, 5, 10) if m * power >= span))

@@ -1,0 +1,86 @@
+"""The wind drawn over the viewport: an arrow in a corner pointing where the mist goes on screen.
+
+A child widget of the viewport (it lets every mouse event through). The arrow is the
+wind velocity at the view state's time turned into the camera's frame: its screen
+direction is that of the velocity's (x, y) in camera space, its length grows with the
+speed across the screen, and a dot alone means the wind blows straight at or away
+from the camera. The label gives the speed in m/s. Nothing is drawn in a calm.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import QEvent, QPointF, Qt
+from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
+from PySide6.QtWidgets import QWidget
+
+SIDE = 92
+
+
+def screen_arrow(view_matrix, velocity) -> tuple[float, float, float]:
+    """(dx, dy, speed): the unit screen direction (x right, y down) of ``velocity`` seen through
+    ``view_matrix`` (4x4 world -> camera), scaled by the fraction of the speed across the view
+    (0 when it blows along the line of sight), and the speed (m/s)."""
+    v = np.asarray(velocity, dtype=np.float64)
+    speed = float(np.linalg.norm(v))
+    if speed == 0.0:
+        return 0.0, 0.0, 0.0
+    camera = np.asarray(view_matrix, dtype=np.float64)[:3, :3] @ v
+    return float(camera[0] / speed), float(-camera[1] / speed), speed
+
+
+class WindOverlay(QWidget):
+    def __init__(self, viewport, document, view):
+        super().__init__(viewport)
+        self.document, self.view, self.viewport = document, view, viewport
+        self.setAttribute(Qt.WA_TransparentForMouseEvents)
+        self.setAttribute(Qt.WA_NoSystemBackground)
+        self.resize(SIDE, SIDE + 16)
+        document.changed.connect(lambda _d: self.update())
+        view.time_changed.connect(lambda _t: self.update())
+        viewport.frame_rendered.connect(lambda _ms: self.update())   # the camera may have moved
+        viewport.installEventFilter(self)
+        self.place()
+
+    def eventFilter(self, watched, event):  # noqa: N802
+        if watched is self.viewport and event.type() == QEvent.Resize:
+            self.place()
+        return False
+
+    def place(self) -> None:
+        """In the viewport's bottom-right corner."""
+        parent = self.parentWidget()
+        self.move(parent.width() - self.width() - 8, parent.height() - self.height() - 8)
+
+    def arrow(self):
+        velocity = self.document.design.wind.velocity_at(self.view.t)
+        return screen_arrow(self.view.camera.view_matrix(), velocity)
+
+    def paintEvent(self, event):  # noqa: N802
+        dx, dy, speed = self.arrow()
+        if speed == 0.0:
+            return
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.setBrush(QColor(0, 0, 0, 90))
+        p.setPen(Qt.NoPen)
+        p.drawEllipse(QPointF(SIDE / 2, SIDE / 2), SIDE / 2 - 2, SIDE / 2 - 2)
+        centre = QPointF(SIDE / 2, SIDE / 2)
+        reach = SIDE / 2 - 10
+        tip = centre + QPointF(dx * reach, dy * reach)
+        p.setPen(QPen(QColor("#ffffff"), 3))
+        p.drawLine(centre, tip)
+        length = math.hypot(dx, dy)
+        if length > 0.05:
+            ux, uy = dx / length, dy / length
+            head = QPolygonF([tip + QPointF(ux * 4, uy * 4), tip + QPointF(-ux * 8 - uy * 6, -uy * 8 + ux * 6),
+                              tip + QPointF(-ux * 8 + uy * 6, -uy * 8 - ux * 6)])
+            p.setBrush(QColor("#ffffff"))
+            p.drawPolygon(head)
+        else:
+            p.setBrush(QColor("#ffffff"))
+            p.drawEllipse(centre, 4, 4)
+        p.setPen(QColor("#ffffff"))
+        p.drawText(0, SIDE, SIDE, 16, Qt.AlignCenter, f"wind {speed:.1f} m/s")
+        p.end()

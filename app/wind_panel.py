@@ -1,0 +1,119 @@
+"""The wind panel: a compass dial for the direction, the speed and the vertical part, at the current time.
+
+Conventions: the dial's angle is the heading the wind blows towards in the ground
+plane, 0 degrees along +x and 90 degrees along +z (clockwise seen from above, y
+up); ``speed`` is the ground-plane speed sqrt(vx^2 + vz^2) in m/s and ``up`` the
+vertical velocity vy. The panel shows the velocity at the view state's time.
+
+Editing: with no wind keys the edit changes ``wind.velocity``; with keys it
+changes the key at the current time, or adds one there (auto-key on; off: it
+asks). The key button adds or removes a key at the current time. Every change
+is a command on the document's undo stack (a dial or spin drag is one step).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from PySide6.QtWidgets import QDial, QDoubleSpinBox, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
+
+from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
+
+
+def heading_speed_up(velocity) -> tuple[float, float, float]:
+    """(heading degrees in [0, 360), ground speed, vertical speed) of a velocity (vx, vy, vz)."""
+    vx, vy, vz = (float(v) for v in velocity)
+    return math.degrees(math.atan2(vz, vx)) % 360.0, math.hypot(vx, vz), vy
+
+
+def velocity_of(heading: float, speed: float, up: float) -> tuple[float, float, float]:
+    a = math.radians(heading)
+    return (speed * math.cos(a), float(up), speed * math.sin(a))
+
+
+class WindPanel(QWidget):
+    """Direction dial, speed, vertical speed, and a key button; reads and edits the wind at ``view.t``."""
+
+    def __init__(self, document, view, auto_key=None, parent=None):
+        super().__init__(parent)
+        self.document, self.view = document, view
+        self.auto_key = auto_key          # a QCheckBox (the timeline's), or None: always add keys
+        layout = QHBoxLayout(self)
+        self.dial = QDial()
+        self.dial.setRange(0, 359)
+        self.dial.setWrapping(True)
+        self.dial.setNotchesVisible(True)
+        self.dial.setFixedSize(96, 96)
+        self.dial.setToolTip("Heading the wind blows towards: 0 = +x, 90 = +z (seen from above)")
+        layout.addWidget(self.dial)
+        form = QFormLayout()
+        self.heading = QLabel()
+        form.addRow("Heading", self.heading)
+        self.speed = _spin(0.0, 1000.0, " m/s")
+        form.addRow("Speed", self.speed)
+        self.up = _spin(-1000.0, 1000.0, " m/s")
+        form.addRow("Vertical", self.up)
+        self.key_button = QPushButton("Key")
+        self.key_button.setCheckable(True)
+        self.key_button.setToolTip("Add or remove a wind key at the current time")
+        self.key_button.clicked.connect(self._on_key_button)
+        form.addRow("", self.key_button)
+        layout.addLayout(form)
+        self.dial.valueChanged.connect(lambda _v: self._edit(final=not self.dial.isSliderDown()))
+        self.dial.sliderReleased.connect(self.document.end_merge)
+        self.speed.valueChanged.connect(lambda _v: self._edit(final=True))
+        self.up.valueChanged.connect(lambda _v: self._edit(final=True))
+        document.changed.connect(lambda _d: self.refresh())
+        view.time_changed.connect(lambda _t: self.refresh())
+        self.refresh()
+
+    def velocity_shown(self) -> tuple[float, float, float]:
+        return velocity_of(self.dial.value(), self.speed.value(), self.up.value())
+
+    def refresh(self) -> None:
+        wind = self.document.design.wind
+        heading, speed, up = heading_speed_up(wind.velocity_at(self.view.t))
+        for widget, value in ((self.dial, int(round(heading)) % 360), (self.speed, speed), (self.up, up)):
+            widget.blockSignals(True)
+            widget.setValue(value)
+            widget.blockSignals(False)
+        self.heading.setText(f"{heading:.0f} deg" + ("  (keyed)" if wind.keys else ""))
+        self.key_button.setChecked(wind_key_at(self.document.design, self.view.t) is not None)
+
+    def _edit(self, final: bool) -> None:
+        design, t = self.document.design, self.view.t
+        velocity = self.velocity_shown()
+        merge = None if final else "wind-dial"
+        if not design.wind.keys:
+            new = dataclasses.replace(design, wind=dataclasses.replace(design.wind, velocity=velocity))
+            self.document.apply(new, "Change wind", merge=merge)
+            return
+        if wind_key_at(design, t) is None and not self._may_add_key(t):
+            self.refresh()
+            return
+        self.document.apply(set_wind_key(design, t, velocity), f"Wind key at {t:g} s", merge=merge)
+
+    def _may_add_key(self, t: float) -> bool:
+        if self.auto_key is None or self.auto_key.isChecked():
+            return True
+        answer = QMessageBox.question(self, "Add a wind key?", f"The wind has no key at {t:g} s. Add one?",
+                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
+        return answer == QMessageBox.Yes
+
+    def _on_key_button(self) -> None:
+        design, t = self.document.design, self.view.t
+        ref = wind_key_at(design, t)
+        if ref is not None:
+            self.document.apply(delete_key(design, ref), f"Remove wind key at {t:g} s")
+        else:
+            self.document.apply(set_wind_key(design, t, design.wind.velocity_at(t)), f"Wind key at {t:g} s")
+
+
+def _spin(low: float, high: float, suffix: str) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(low, high)
+    spin.setDecimals(2)
+    spin.setSingleStep(0.5)
+    spin.setSuffix(suffix)
+    spin.setKeyboardTracking(False)
+    return spin

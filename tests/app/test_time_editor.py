@@ -1,0 +1,225 @@
+"""Time in the editor: playing, the timeline's keys, the wind panel, tracks following their terms,
+morph, loop and record from the Animation menu (pytest-qt under Xvfb)."""
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+import fogcore
+from fogcore.keyframes import KeyRef
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
+
+
+def _image(viewport) -> np.ndarray:
+    frame = viewport.read_frame()
+    return frame[..., :3].astype(int)
+
+
+@pytest.fixture
+def fig10_window(qtbot, window):
+    window.open_design(FIG10)
+    window.open_scene(SCENES / "bridge.json")
+    window.viewport.go_to_camera(window.view.scene.camera("wind"))
+    window.resize(1100, 800)
+    window.show()
+    qtbot.waitExposed(window)
+    window.activateWindow()
+    qtbot.waitActive(window)
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.renderer is not None and not vp.renderer_error and vp.frames > 0, timeout=20000)
+    window.animation.open_result = False
+    return window
+
+
+def canonical(path) -> str:
+    return fogcore.dumps(fogcore.load(path))
+
+
+@pytest.mark.needs_renderer
+def test_play_advances_time_and_the_frames_change_with_the_wind(qtbot, fig10_window):
+    w, vp = fig10_window, fig10_window.viewport
+    qtbot.wait(300)
+    before, frames = _image(vp), vp.frames
+    w.timeline.speed.setCurrentIndex(4)                       # 4x
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_Space)                          # Space plays
+    assert w.timeline.player.playing
+    qtbot.waitUntil(lambda: w.view.t > 1.0 and vp.frames > frames + 2, timeout=20000)
+    assert vp.last_quality == "preview"                       # playing draws previews that keep up
+    qtbot.keyClick(vp, Qt.Key_Space)                          # and pauses
+    assert not w.timeline.player.playing
+    paused_at = w.view.t
+    qtbot.waitUntil(lambda: vp.last_quality == "full", timeout=20000)    # pausing draws the full frame
+    assert w.view.t == paused_at
+    after = _image(vp)
+    assert np.abs(after - before).mean() > 0.3                # the fog moved
+    qtbot.keyClick(vp, Qt.Key_Home)
+    assert w.view.t == 0.0
+    qtbot.keyClick(vp, Qt.Key_End)
+    assert w.view.t == w.document.design.animation.duration
+
+
+def test_play_wraps_with_loop_and_stops_at_the_end_without(qtbot, window):
+    player = window.timeline.player
+    window.document.apply(fogcore.from_dict({**fogcore.to_dict(window.document.design),
+                                             "animation": {"duration": 0.3, "loop": False, "tracks": []}}), "short")
+    player.play()
+    qtbot.waitUntil(lambda: not player.playing, timeout=5000)
+    assert window.view.t == 0.3
+    window.timeline.loop.setChecked(True)                     # the animation's loop, an undo step
+    assert window.document.design.animation.loop and window.document.undo_stack.undoText() == "Loop on"
+    player.play()
+    qtbot.waitUntil(lambda: 0.0 < window.view.t < 0.15, timeout=5000)    # wrapped past 0.3 s
+    assert player.playing
+    player.pause()
+
+
+def test_key_from_the_wind_field_dragged_on_the_timeline_and_undone_restores_the_file(qtbot, window, tmp_path):
+    window.open_design(FIG10)
+    window.show()
+    doc, strip = window.document, window.timeline.strip
+    strip.resize(900, strip.minimumHeight())
+    window.view.set_time(4.0)
+    window.wind_panel.key_button.click()                      # a key button beside the wind's fields
+    assert [k.t for k in doc.design.wind.keys] == [0.0, 4.0, 8.0, 16.0]
+    ref = KeyRef("wind", -1, 1)
+    start = strip.key_position(ref).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=start)
+    assert strip.selected == ref
+    for dx in range(10, 81, 10):
+        qtbot.mouseMove(strip, pos=start + QPoint(dx, 0))
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=start + QPoint(80, 0))
+    moved = doc.design.wind.keys[1].t
+    assert moved == pytest.approx(strip.t_of(start.x() + 80)) and moved > 4.5
+    assert doc.undo_stack.count() == 2                        # the key, then one drag
+    out = tmp_path / "keyed.json"
+    assert window._save_to(str(out))
+    assert json.loads(out.read_text())["wind"]["keys"][1]["t"] == moved     # saved as wind.keys
+    doc.undo_stack.undo()
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def test_keys_are_deleted_and_given_an_interpolation_undoably(qtbot, window):
+    window.open_design(FIG10)
+    window.show()
+    doc, strip = window.document, window.timeline.strip
+    strip.resize(900, strip.minimumHeight())
+    strip.select(KeyRef("track", 1, 1))                       # river mist weight at 10 s
+    strip.set_interpolation(strip.selected, "step")
+    assert doc.design.animation.tracks[1].interpolation == "step"
+    assert doc.design.at(9.9).terms[5].weight == 0.02
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 20.0]
+    curve = window.timeline.curve
+    curve.show_key(KeyRef("track", 0, 0))
+    ts, values, keys = curve.samples()
+    assert values.shape == (161, 5) and keys == [0.0, 10.0, 20.0]
+    doc.undo_stack.undo()
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def test_wind_panel_edits_the_key_at_the_current_time_or_asks(qtbot, window):
+    window.open_design(FIG10)
+    panel, doc = window.wind_panel, window.document
+    window.view.set_time(8.0)                                 # on a key: that key changes
+    panel.speed.setValue(2.0)
+    assert len(doc.design.wind.keys) == 3
+    assert np.hypot(*np.array(doc.design.wind.keys[1].velocity)[[0, 2]]) == pytest.approx(2.0)
+    window.view.set_time(5.0)                                 # between keys, auto-key on: a key is added
+    panel.up.setValue(0.5)
+    assert [k.t for k in doc.design.wind.keys] == [0.0, 5.0, 8.0, 16.0] and doc.design.wind.keys[1].velocity[1] == 0.5
+    window.timeline.auto_key.setChecked(False)                # off: it asks (the tests' dialogs say no)
+    window.view.set_time(6.0)
+    panel.up.setValue(1.0)
+    assert [k.t for k in doc.design.wind.keys] == [0.0, 5.0, 8.0, 16.0]
+
+
+def test_moving_and_removing_a_keyed_term_keeps_its_tracks(qtbot, window):
+    window.open_design(FIG10)
+    doc = window.document
+    control_at_7 = doc.design.at(7.0).terms[4].control
+    doc.move_term(4, 0)
+    assert doc.design.animation.tracks[0].target == "/terms/0/control"
+    assert doc.design.at(7.0).terms[0].control == control_at_7
+    doc.duplicate_term(0)
+    assert [t.target for t in doc.design.animation.tracks] == ["/terms/0/control", "/terms/1/control",
+                                                               "/terms/6/weight"]
+    doc.remove_term(0)
+    doc.remove_term(0)
+    assert [t.target for t in doc.design.animation.tracks] == ["/terms/4/weight"]
+    assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design
+    for _ in range(4):
+        doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def test_morph_and_make_loop_from_the_animation_menu(qtbot, window, tmp_path):
+    window.open_design(FIG10)
+    doc = window.document
+    other = fogcore.to_dict(doc.design)
+    other["terms"][1]["wavelength"] = 80.0
+    target = tmp_path / "other.json"
+    target.write_text(json.dumps(other))
+    window.animation.morph_to(target, 2.0, 12.0)
+    assert doc.design.at(12.0).terms[1].wavelength == 80.0 and doc.design.at(2.0).terms[1].wavelength == 60.0
+    other["terms"].pop()
+    other.pop("animation")
+    target.write_text(json.dumps(other))
+    with pytest.raises(fogcore.DesignError, match="other.json: /terms: 6 terms in a, 5 in b"):
+        window.animation.morph_to(target, 2.0, 12.0)
+    plan = window.animation.plan_loop(20.0, "speed")
+    window.animation.apply_loop(plan)
+    assert doc.design.wind == plan.wind and doc.design.animation.loop
+    doc.undo_stack.undo()
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def _probe_frames(path) -> int:
+    out = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-show_entries", "stream=nb_read_frames",
+                          "-of", "json", str(path)], capture_output=True, text=True, check=True).stdout
+    return int(json.loads(out)["streams"][0]["nb_read_frames"])
+
+
+@pytest.mark.needs_renderer
+def test_record_from_the_editor_writes_the_frames_asked_and_stays_responsive(qtbot, fig10_window, tmp_path):
+    actions = fig10_window.animation
+    job = actions.record(tmp_path / "frames", 1.0, 1.0, 6, size=(64, 48))
+    ticks = []
+    while job.isRunning():                                    # the event loop keeps turning meanwhile
+        qtbot.wait(20)
+        ticks.append(1)
+    with qtbot.waitSignal(job.finished, timeout=60000, raising=False):
+        pass
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [f"frame_{k:05d}.png" for k in range(6)]
+    assert len(ticks) > 1
+    job = actions.record(tmp_path / "clip.mp4", 0.0, 2.0, 5, size=(64, 48))
+    with qtbot.waitSignal(job.done, timeout=60000) as done:
+        pass
+    assert done.args[0] is True and _probe_frames(tmp_path / "clip.mp4") == 10
+
+
+@pytest.mark.needs_renderer
+def test_a_cancelled_recording_keeps_the_frames_so_far(qtbot, fig10_window, tmp_path):
+    actions = fig10_window.animation
+    job = actions.record(tmp_path / "long.mp4", 0.0, 100.0, 10, size=(64, 48))
+    qtbot.waitUntil(lambda: job.stats is not None or (tmp_path / "long.mp4").exists() or _started(tmp_path),
+                    timeout=20000)
+    with qtbot.waitSignal(job.done, timeout=60000) as done:
+        job.cancel()
+    assert done.args[0] is True and "cancelled" in done.args[1]
+    assert 1 <= _probe_frames(tmp_path / "long.mp4") < 1000
+
+
+def _started(folder) -> bool:
+    return any(p.name.startswith(".long-") and p.stat().st_size > 0 for p in folder.iterdir())
