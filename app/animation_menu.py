@@ -24,7 +24,7 @@ import fogcore
 from fogcore.animation import INTERPOLATIONS
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render.recording import frame_count, frame_time
+from fogcore.render import frame_count, frame_time
 
 from .recording_job import RecordingJob
 from .timeline import TimelinePanel, duration_of

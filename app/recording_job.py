@@ -28,9 +28,7 @@ class RecordingJob(QThread):
         self._cancelled = True
 
     def run(self) -> None:  # in the worker thread
-        from fogcore.render import FogRenderer
-        from fogcore.render.context import create_context
-        from fogcore.render.recording import open_writer, record
+        from fogcore.render import FogRenderer, create_context, open_writer, record
 
         try:
             ctx = create_context()

@@ -5,13 +5,14 @@ wind velocity at the view state's time turned into the camera's frame: its scree
 direction is that of the velocity's (x, y) in camera space, its length grows with the
 speed across the screen, and a dot alone means the wind blows straight at or away
 from the camera. The label gives the speed in m/s. Nothing is drawn in a calm.
+An opaque square of its own (see :class:`WindOverlay`), redrawn only when the arrow changes.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from PySide6.QtCore import QEvent, QPointF, Qt
+from PySide6.QtCore import QEvent, QPointF, Qt, QTimer
 from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QWidget
 
@@ -35,11 +36,17 @@ class WindOverlay(QWidget):
         super().__init__(viewport)
         self.document, self.view, self.viewport = document, view, viewport
         self.setAttribute(Qt.WA_TransparentForMouseEvents)
-        self.setAttribute(Qt.WA_NoSystemBackground)
+        # Opaque: a see-through child would make Qt repaint the GL viewport under it (a whole frame)
+        # each time the arrow is redrawn.
+        self.setAttribute(Qt.WA_OpaquePaintEvent)
         self.resize(SIDE, SIDE + 16)
         document.changed.connect(lambda _d: self.update())
         view.time_changed.connect(lambda _t: self.update())
-        viewport.frame_rendered.connect(lambda _ms: self.update())   # the camera may have moved
+        self._shown = None
+        self._watch = QTimer(self)          # the camera moves without a signal: look 10 times a second
+        self._watch.setInterval(100)
+        self._watch.timeout.connect(self._follow_camera)
+        self._watch.start()
         viewport.installEventFilter(self)
         self.place()
 
@@ -47,6 +54,13 @@ class WindOverlay(QWidget):
         if watched is self.viewport and event.type() == QEvent.Resize:
             self.place()
         return False
+
+    def _follow_camera(self) -> None:
+        arrow = self.arrow()
+        if arrow != self._shown:
+            self._shown = arrow
+            self.setVisible(arrow[2] > 0.0)       # nothing in a calm
+            self.update()
 
     def place(self) -> None:
         """In the viewport's bottom-right corner."""
@@ -58,14 +72,13 @@ class WindOverlay(QWidget):
         return screen_arrow(self.view.camera.view_matrix(), velocity)
 
     def paintEvent(self, event):  # noqa: N802
-        dx, dy, speed = self.arrow()
-        if speed == 0.0:
-            return
+        dx, dy, speed = self._shown = self.arrow()
+        self.setVisible(speed > 0.0)
         p = QPainter(self)
         p.setRenderHint(QPainter.Antialiasing)
-        p.setBrush(QColor(0, 0, 0, 90))
-        p.setPen(Qt.NoPen)
-        p.drawEllipse(QPointF(SIDE / 2, SIDE / 2), SIDE / 2 - 2, SIDE / 2 - 2)
+        p.fillRect(self.rect(), QColor(48, 52, 58))
+        p.setPen(QPen(QColor(110, 116, 124), 1))
+        p.drawEllipse(QPointF(SIDE / 2, SIDE / 2), SIDE / 2 - 4, SIDE / 2 - 4)
         centre = QPointF(SIDE / 2, SIDE / 2)
         reach = SIDE / 2 - 10
         tip = centre + QPointF(dx * reach, dy * reach)

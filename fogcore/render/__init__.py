@@ -17,11 +17,18 @@ One renderer for both hosts::
     r.last_frame_ms                   # GPU-synchronised frame time
     r.release()
 
+Recording (what ``fogdesign animate`` runs, :mod:`fogcore.render.recording`)::
+
+    writer = open_writer("out.mp4", (w, h), fps)      # a folder of PNGs, a .gif or an .mp4
+    stats = record(r, camera, (w, h), settings, [(k, frame_time(start, fps, k)) for k in ...], writer,
+                   progress=None, should_stop=None)
+
 Imports moderngl; nothing below :mod:`fogcore`'s model imports this package.
 """
 from .context import RenderError, create_context, renderer_string
+from .recording import RecordStats, frame_count, frame_time, open_writer, record
 from .renderer import FogRenderer, Frame
 from .settings import METHODS, VIEWS, RenderSettings
 
 __all__ = ["FogRenderer", "Frame", "RenderSettings", "RenderError", "create_context", "renderer_string",
-           "METHODS", "VIEWS"]
+           "METHODS", "VIEWS", "RecordStats", "frame_count", "frame_time", "open_writer", "record"]

@@ -21,10 +21,11 @@ APP = Path(__file__).resolve().parents[2] / "app"
 LAYERS = {
     "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
              "gl_programs", "frame_painter", "picking", "handle_drag"},
-    "model": {"document", "recovery", "view_state", "preview_scheduler"},
+    "model": {"document", "recovery", "view_state", "preview_scheduler", "recording_job"},
     "controls": {"fields", "curve_widget", "grid_widget"},
-    "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__"},
+    "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
+               "timeline", "wind_panel", "wind_overlay"},
+    "shell": {"mainwindow", "cli", "bench_latency", "__init__", "animation_menu"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
@@ -40,7 +41,7 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
-                  {"viewport"}]
+                  {"viewport"}, {"timeline"}, {"wind_panel"}, {"wind_overlay"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
 
 
