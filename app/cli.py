@@ -14,7 +14,8 @@ def register(subparsers) -> None:
     p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
     p.add_argument("--scene", metavar="SCENE", help="scene file to show the fog on")
     p.set_defaults(run=_cmd_edit)
-    b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor")
+    b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor, "
+                                                   "then frames per second playing figure 10")
     b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"))
     b.add_argument("--scene", default=str(DEFAULT_SCENE))
     b.add_argument("--size", default="1280x720")
@@ -77,6 +78,7 @@ def start_editor(design=None, scene=None, argv=None):
 
 
 def _cmd_bench(args) -> int:
+    from . import bench_playback
     from .bench_latency import main
 
-    return main(args)
+    return main(args) or bench_playback.main()

@@ -25,7 +25,7 @@ LAYERS = {
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
                "timeline", "wind_panel", "wind_overlay"},
-    "shell": {"mainwindow", "cli", "bench_latency", "__init__", "animation_menu"},
+    "shell": {"mainwindow", "cli", "bench_latency", "bench_playback", "__init__", "animation_menu"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
