@@ -26,6 +26,7 @@ from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import frame_count, frame_time
 
+from .keying import install_key_buttons
 from .recording_job import RecordingJob
 from .timeline import TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
@@ -33,7 +34,8 @@ from .wind_panel import WindPanel
 
 
 def install_time(window) -> "AnimationActions":
-    """Timeline dock (bottom), wind dock (left), wind arrow on the viewport, Animation menu."""
+    """Timeline dock (bottom), wind dock (left), wind arrow on the viewport, key buttons beside the
+    panels' numeric fields, Animation menu."""
     window.timeline = TimelinePanel(window.document, window.view, window.viewport)
     dock = QDockWidget("Timeline", window)
     dock.setObjectName("Timeline")
@@ -47,6 +49,7 @@ def install_time(window) -> "AnimationActions":
     wind.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
     window.addDockWidget(Qt.LeftDockWidgetArea, wind)
     window.wind_overlay = WindOverlay(window.viewport, window.document, window.view)
+    window.key_buttons = install_key_buttons(window, window.timeline.auto_key)
     window.animation = AnimationActions(window)
     return window.animation
 

@@ -91,6 +91,9 @@ class Document(QObject):
         self._merge_session = 0
         self._merge_open = False
         self._cancelling = False
+        # edit_filter(before, after, merge key or None) -> the design to apply instead (app.keying: an edit
+        # of an animated field becomes a key at the current time); None: edits apply as they are
+        self.edit_filter = None
 
     def _on_clean_changed(self, clean: bool) -> None:
         try:
@@ -155,9 +158,11 @@ class Document(QObject):
         """Push a command that makes ``design`` current; ``merge``: a key for continuous edits."""
         if merge is None:
             self._merge_open = False
+        key = None if merge is None else (merge, self._merge_session)
+        if self.edit_filter is not None:
+            design = self.edit_filter(self._design, design, key)
         if design == self._design and select in (None, self._selected):
             return
-        key = None if merge is None else (merge, self._merge_session)
         if merge is None:
             self._merge_session += 1
         else:

@@ -24,7 +24,7 @@ LAYERS = {
     "model": {"document", "recovery", "view_state", "preview_scheduler", "recording_job"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
-               "timeline", "wind_panel", "wind_overlay"},
+               "timeline", "wind_panel", "wind_overlay", "keying"},
     "shell": {"mainwindow", "cli", "bench_latency", "bench_playback", "__init__", "animation_menu"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
@@ -41,7 +41,7 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
-                  {"viewport"}, {"timeline"}, {"wind_panel"}, {"wind_overlay"}]
+                  {"viewport"}, {"timeline"}, {"wind_panel"}, {"wind_overlay"}, {"keying"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.glsl")
 
 

@@ -193,16 +193,19 @@ def _probe_frames(path) -> int:
 
 @pytest.mark.needs_renderer
 def test_record_from_the_editor_writes_the_frames_asked_and_stays_responsive(qtbot, fig10_window, tmp_path):
+    from PySide6.QtCore import QTimer
+
     actions = fig10_window.animation
     job = actions.record(tmp_path / "frames", 1.0, 1.0, 6, size=(64, 48))
     ticks = []
-    while job.isRunning():                                    # the event loop keeps turning meanwhile
-        qtbot.wait(20)
-        ticks.append(1)
-    with qtbot.waitSignal(job.finished, timeout=60000, raising=False):
+    timer = QTimer()                                          # the GUI thread's event loop meanwhile
+    timer.timeout.connect(lambda: ticks.append(job.isRunning()))
+    timer.start(5)
+    with qtbot.waitSignal(job.done, timeout=60000):
         pass
+    timer.stop()
     assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [f"frame_{k:05d}.png" for k in range(6)]
-    assert len(ticks) > 1
+    assert sum(ticks) >= 2                                    # the window kept turning while it recorded
     job = actions.record(tmp_path / "clip.mp4", 0.0, 2.0, 5, size=(64, 48))
     with qtbot.waitSignal(job.done, timeout=60000) as done:
         pass
@@ -223,3 +226,36 @@ def test_a_cancelled_recording_keeps_the_frames_so_far(qtbot, fig10_window, tmp_
 
 def _started(folder) -> bool:
     return any(p.name.startswith(".long-") and p.stat().st_size > 0 for p in folder.iterdir())
+
+
+def test_keyed_field_shows_its_animated_value_and_edits_become_keys(qtbot, window):
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(5)                                             # river mist: its weight has a track
+    weight = window.inspector.common.weight
+    button = weight.layout().itemAt(weight.layout().count() - 1).widget()
+    view.set_time(5.0)
+    assert weight.value() == pytest.approx(0.0275) and button.text() == "◇"      # animated, no key here
+    weight.edited.emit(0.05, True)                            # an edit at a time without a key adds one
+    track = doc.design.animation.tracks[1]
+    assert [(k.t, k.value) for k in track.keys] == [(0.0, 0.02), (5.0, 0.05), (10.0, 0.035), (20.0, 0.02)]
+    assert doc.design.terms[5].weight == 0.02                 # the plain value stays as the file has it
+    assert button.text() == "◆" and button.isChecked()
+    view.set_time(10.0)
+    weight.edited.emit(0.04, True)                            # at a key: that key changes
+    assert [k.value for k in doc.design.animation.tracks[1].keys] == [0.02, 0.05, 0.04, 0.02]
+    view.set_time(3.0)
+    window.timeline.auto_key.setChecked(False)                # off: it asks (the tests' dialogs say no)
+    weight.edited.emit(0.09, True)
+    assert len(doc.design.animation.tracks[1].keys) == 4
+    doc.select(1)                                             # a term without tracks: a plain edit
+    common_button = weight.layout().itemAt(weight.layout().count() - 1).widget()
+    assert common_button.text() == "+"
+    common_button.click()                                     # the key button: a key with the value shown
+    assert doc.design.animation.tracks[-1].target == "/terms/1/weight"
+    assert doc.design.animation.tracks[-1].keys[0].t == 3.0
+    common_button.click()                                     # and off again
+    assert all(t.target != "/terms/1/weight" for t in doc.design.animation.tracks)
+    while doc.undo_stack.canUndo():
+        doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)

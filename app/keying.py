@@ -1,0 +1,161 @@
+"""Keyed values in the panels: key buttons beside numeric fields, animated values shown, edits made keys.
+
+* :func:`key_edit` is the document's edit filter (:attr:`Document.edit_filter`): an edit that
+  changes the plain value of a field that has a track (a slider on a keyed weight) becomes a key
+  at the current time instead, changing the key there or adding one (auto-key on; off: it asks
+  once per edit or drag), since the track, not the plain value, decides what is shown.
+* :class:`KeyButtons`: a small key button at the end of each registered field's row (weights,
+  wind factors, positions, shape values, fog settings): "◆" checked when the field has a key at
+  the current time, "◇" when it has a track but no key there, "+" when it is not animated;
+  clicking adds a key there with the value shown, or removes that key. A keyed field shows its
+  animated value at the current time, marked by the button.
+Every change goes through the document (one undo step each).
+"""
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtWidgets import QMessageBox, QToolButton
+
+import fogcore
+from fogcore.animation import assign, resolve
+from fogcore.keyframes import key_at, remove_key_at, set_key, track_index
+
+
+def _plain(design):
+    return fogcore.to_dict(design, complete=True)
+
+
+def animated_value(design, target: str, t: float):
+    """The value ``target`` shows at time ``t`` (the track's, or the plain value)."""
+    return resolve(_plain(design.at(t)), target)
+
+
+class KeyFilter:
+    """The document's edit filter: plain-value edits of animated fields become keys at ``view.t``."""
+
+    def __init__(self, view, auto_key=None, parent=None):
+        self.view, self.auto_key, self.parent = view, auto_key, parent
+        self._answer = None        # (merge session, yes/no) of the last question
+
+    def __call__(self, before, after, session):
+        animation = before.animation
+        if animation is None or not animation.tracks or after.animation != animation \
+                or len(after.terms) != len(before.terms):
+            return after
+        was, now = _plain(before), _plain(after)
+        changed = [tr.target for tr in animation.tracks if _differs(was, now, tr.target)]
+        if not changed:
+            return after
+        t = self.view.t
+        result = after
+        for target in changed:
+            if key_at(before, target, t) is None and not self._may_add(session, target, t):
+                return before
+            value = resolve(now, target)
+            restored = fogcore.from_dict(_assign(_plain(result), target, resolve(was, target)))
+            result = set_key(restored, target, t, value)
+        return result
+
+    def _may_add(self, session, target, t) -> bool:
+        if self.auto_key is None or self.auto_key.isChecked():
+            return True
+        if session is not None and self._answer is not None and self._answer[0] == session:
+            return self._answer[1]
+        answer = QMessageBox.question(self.parent, "Add a key?", f"{target} has no key at {t:g} s. Add one?",
+                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes) == QMessageBox.Yes
+        self._answer = (session, answer)
+        return answer
+
+
+def _differs(a, b, target) -> bool:
+    try:
+        return not np.array_equal(np.asarray(resolve(a, target), dtype=float), np.asarray(resolve(b, target), float))
+    except (KeyError, TypeError, ValueError):
+        return False
+
+
+def _assign(document, target, value):
+    assign(document, target, value)
+    return document
+
+
+class KeyButtons:
+    """Key buttons for fields: ``add(field, target)`` with ``target()`` giving the field's JSON Pointer
+    (or None when nothing is shown)."""
+
+    def __init__(self, document, view):
+        self.document, self.view = document, view
+        self.entries = []           # (field, target function, button)
+        document.fields_changed.connect(lambda _names: self.refresh())   # after the panels' own refresh
+        document.selection_changed.connect(lambda _i: self.refresh())
+        view.time_changed.connect(lambda _t: self.refresh())
+
+    def add(self, field, target) -> QToolButton:
+        button = QToolButton()
+        button.setAutoRaise(True)
+        button.setCheckable(True)
+        button.setFixedWidth(22)
+        button.clicked.connect(lambda _=False: self.toggle(target()))
+        field.layout().addWidget(button)
+        self.entries.append((field, target, button))
+        self._show(field, target, button)
+        return button
+
+    def toggle(self, target) -> None:
+        if target is None:
+            return
+        design, t = self.document.design, self.view.t
+        if key_at(design, target, t) is not None:
+            self.document.apply(remove_key_at(design, target, t), f"Remove key of {target} at {t:g} s")
+        else:
+            self.document.apply(set_key(design, target, t, animated_value(design, target, t)),
+                                f"Key {target} at {t:g} s")
+
+    def refresh(self) -> None:
+        for entry in self.entries:
+            self._show(*entry)
+
+    def _show(self, field, target, button) -> None:
+        pointer = target()
+        design, t = self.document.design, self.view.t
+        try:
+            tracked = pointer is not None and track_index(design, pointer) >= 0
+        except (KeyError, ValueError):
+            tracked = False
+        keyed = tracked and key_at(design, pointer, t) is not None
+        button.setText("◆" if keyed else "◇" if tracked else "+")
+        button.setChecked(keyed)
+        button.setToolTip("Remove the key at the current time" if keyed else
+                          "Add a key at the current time" + (" (the value is animated)" if tracked else ""))
+        if tracked:
+            try:
+                field.set_value(animated_value(design, pointer, t))
+            except (KeyError, ValueError):
+                pass
+
+
+def install_key_buttons(window, auto_key) -> KeyButtons:
+    """Key buttons beside the fog settings, the common term fields and each family's fields; the
+    document's edit filter turning edits of animated fields into keys."""
+    document, view = window.document, window.view
+    document.edit_filter = KeyFilter(view, auto_key, window)
+    keys = KeyButtons(document, view)
+    panel = window.global_panel
+    for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):
+        keys.add(getattr(panel, name), lambda n=name: f"/{n}")
+    for name, attr in (("strength", "ins_strength"), ("exponent", "ins_exponent")):
+        keys.add(getattr(panel, attr), lambda n=name: f"/inscattering/{n}"
+                 if document.design.inscattering is not None else None)
+
+    def term_field(name):
+        return lambda: f"/terms/{document.selected}/{name}" if document.selected >= 0 else None
+
+    common = window.inspector.common
+    keys.add(common.weight, term_field("weight"))
+    keys.add(common.wind, term_field("wind"))
+    for kind, editor in window.inspector.editors.items():
+        for name, field in editor.fields.items():
+            if hasattr(field, "set_value") and field.layout() is not None:
+                keys.add(field, lambda n=name, k=kind: term_field(n)()
+                         if document.selected_term is not None and document.selected_term.type == k else None)
+    return keys
