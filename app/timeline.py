@@ -362,24 +362,14 @@ class TimelinePanel(QWidget):
         self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s", self.player.stop)
         bar.addWidget(self.play_button)
         bar.addWidget(self.stop_button)
-        self.time = QDoubleSpinBox()
-        self.time.setRange(-1e6, 1e6)
-        self.time.setDecimals(3)
-        self.time.setSuffix(" s")
-        self.time.setKeyboardTracking(False)
-        self.time.valueChanged.connect(view.set_time)
+        self.time = _seconds_spin(-1e6, 3, view.set_time)
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
         self.loop = QCheckBox("loop")
         self.loop.setToolTip("The animation's loop (saved): time wraps at the duration")
         self.loop.toggled.connect(self._on_loop)
         bar.addWidget(self.loop)
-        self.duration = QDoubleSpinBox()
-        self.duration.setRange(0.01, 1e6)
-        self.duration.setDecimals(2)
-        self.duration.setSuffix(" s")
-        self.duration.setKeyboardTracking(False)
-        self.duration.valueChanged.connect(self._on_duration)
+        self.duration = _seconds_spin(0.01, 2, self._on_duration)
         bar.addWidget(QLabel("duration"))
         bar.addWidget(self.duration)
         self.speed = QComboBox()
@@ -436,6 +426,16 @@ class TimelinePanel(QWidget):
         if seconds != duration_of(self.document.design):
             self.document.apply(with_animation(self.document.design, duration=float(seconds)),
                                 f"Duration {seconds:g} s")
+
+
+def _seconds_spin(low: float, decimals: int, slot) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(low, 1e6)
+    spin.setDecimals(decimals)
+    spin.setSuffix(" s")
+    spin.setKeyboardTracking(False)
+    spin.valueChanged.connect(slot)
+    return spin
 
 
 def time_x(widget, t: float, duration: float) -> float:
