@@ -196,7 +196,7 @@ def test_record_from_the_editor_writes_the_frames_asked_and_stays_responsive(qtb
     from PySide6.QtCore import QTimer
 
     actions = fig10_window.animation
-    job = actions.record(tmp_path / "frames", 1.0, 1.0, 6, size=(64, 48))
+    job = actions.record(tmp_path / "frames", 1.0, 5.0, 6, size=(64, 48))
     ticks = []
     timer = QTimer()                                          # the GUI thread's event loop meanwhile
     timer.timeout.connect(lambda: ticks.append(job.isRunning()))
@@ -204,8 +204,8 @@ def test_record_from_the_editor_writes_the_frames_asked_and_stays_responsive(qtb
     with qtbot.waitSignal(job.done, timeout=60000):
         pass
     timer.stop()
-    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [f"frame_{k:05d}.png" for k in range(6)]
-    assert sum(ticks) >= 2                                    # the window kept turning while it recorded
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [f"frame_{k:05d}.png" for k in range(30)]
+    assert sum(ticks) >= 5                                    # the window kept turning while it recorded
     job = actions.record(tmp_path / "clip.mp4", 0.0, 2.0, 5, size=(64, 48))
     with qtbot.waitSignal(job.done, timeout=60000) as done:
         pass
