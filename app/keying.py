@@ -8,7 +8,9 @@
   wind factors, positions, shape values, fog settings): "◆" checked when the field has a key at
   the current time, "◇" when it has a track but no key there, "+" when it is not animated;
   clicking adds a key there with the value shown, or removes that key. A keyed field shows its
-  animated value at the current time, marked by the button.
+  animated value at the current time, marked by the button, and the inspector shows an animated
+  term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
+  keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
 Every change goes through the document (one undo step each).
 """
 from __future__ import annotations
@@ -49,9 +51,12 @@ class KeyFilter:
         t = self.view.t
         result = after
         for target in changed:
+            value = resolve(now, target)
+            if np.shape(value) != np.shape(resolve(was, target)):
+                result = _without_track(result, target)    # a new degree: the keys cannot follow
+                continue
             if key_at(before, target, t) is None and not self._may_add(session, target, t):
                 return before
-            value = resolve(now, target)
             restored = fogcore.from_dict(_assign(_plain(result), target, resolve(was, target)))
             result = set_key(restored, target, t, value)
         return result
@@ -65,6 +70,13 @@ class KeyFilter:
                                       QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes) == QMessageBox.Yes
         self._answer = (session, answer)
         return answer
+
+
+def _without_track(design, target):
+    from dataclasses import replace
+
+    tracks = tuple(tr for tr in design.animation.tracks if tr.target != target)
+    return replace(design, animation=replace(design.animation, tracks=tracks))
 
 
 def _differs(a, b, target) -> bool:
@@ -83,8 +95,8 @@ class KeyButtons:
     """Key buttons for fields: ``add(field, target)`` with ``target()`` giving the field's JSON Pointer
     (or None when nothing is shown)."""
 
-    def __init__(self, document, view):
-        self.document, self.view = document, view
+    def __init__(self, document, view, inspector=None):
+        self.document, self.view, self.inspector = document, view, inspector
         self.entries = []           # (field, target function, button)
         document.fields_changed.connect(lambda _names: self.refresh())   # after the panels' own refresh
         document.selection_changed.connect(lambda _i: self.refresh())
@@ -114,6 +126,17 @@ class KeyButtons:
     def refresh(self) -> None:
         for entry in self.entries:
             self._show(*entry)
+        self._show_animated_term()
+
+    def _show_animated_term(self) -> None:
+        """The inspector shows the selected term as it is at the current time when it has tracks."""
+        design, i = self.document.design, self.document.selected
+        if self.inspector is None or i < 0 or design.animation is None or not any(
+                tr.target.startswith(f"/terms/{i}/") for tr in design.animation.tracks):
+            return
+        term = design.at(self.view.t).terms[i]
+        self.inspector.common.show_term(i, term, reset_range=False)
+        self.inspector.current_editor().show_term(i, term)
 
     def _show(self, field, target, button) -> None:
         pointer = target()
@@ -139,7 +162,7 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     document's edit filter turning edits of animated fields into keys."""
     document, view = window.document, window.view
     document.edit_filter = KeyFilter(view, auto_key, window)
-    keys = KeyButtons(document, view)
+    keys = KeyButtons(document, view, window.inspector)
     panel = window.global_panel
     for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):
         keys.add(getattr(panel, name), lambda n=name: f"/{n}")

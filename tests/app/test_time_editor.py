@@ -259,3 +259,21 @@ def test_keyed_field_shows_its_animated_value_and_edits_become_keys(qtbot, windo
     while doc.undo_stack.canUndo():
         doc.undo_stack.undo()
     assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def test_the_inspector_shows_an_animated_term_at_the_current_time(qtbot, window):
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(4)                                             # rolling wall: its control values have a track
+    editor = window.inspector.current_editor()
+    view.set_time(10.0)
+    assert editor.term.control == (0.0, 1.0, 0.1, 0.8, 0.0)
+    view.set_time(0.0)
+    assert editor.term.control == (0.0, 0.2, 1.0, 0.2, 0.0)
+    view.set_time(10.0)
+    editor.curve.control_edited.emit((0.0, 0.5, 0.5, 0.5, 0.0), True)     # drawn on the curve: the key at 10 s
+    assert doc.design.animation.tracks[0].keys[1].value == (0.0, 0.5, 0.5, 0.5, 0.0)
+    assert doc.design.terms[4].control == (0.0, 0.2, 1.0, 0.2, 0.0)
+    editor.curve.control_edited.emit((0.0, 0.5, 0.5, 0.0), True)          # a new degree: the track goes
+    assert [t.target for t in doc.design.animation.tracks] == ["/terms/5/weight"]
+    assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design
