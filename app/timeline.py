@@ -38,6 +38,8 @@ ROW = 16
 RULER = 18
 MARGIN = 8
 LABEL_WIDTH = 120
+SHOWN = frozenset({"wind", "animation", "terms"})
+"""The design fields the strip and the curve show (keys, tracks, the terms' labels): they redraw for these only."""
 
 
 def duration_of(design) -> float:
@@ -133,10 +135,11 @@ class KeyStrip(QWidget):
         self.selected: KeyRef | None = None
         self._drag = None          # (design at press, KeyRef) while a key is dragged
         self._scrubbing = False
+        self._shown = None         # (rows, keys, duration) last drawn
         self.setFocusPolicy(Qt.ClickFocus)
         self.setMinimumHeight(RULER + 2 * ROW + 4)
         self.setMouseTracking(False)
-        document.changed.connect(self._on_design_change)
+        document.fields_changed.connect(lambda names: names & SHOWN and self._on_design_change(document.design))
         view.time_changed.connect(lambda _t: self.update())
         self._on_design_change(document.design)
 
@@ -173,10 +176,14 @@ class KeyStrip(QWidget):
         return QPointF(self.x_of(t), RULER + self.row_of(ref) * ROW + ROW / 2)
 
     def _on_design_change(self, design) -> None:
-        if self.selected is not None and self.selected not in dict(all_keys(design)):
+        keys = all_keys(design)
+        if self.selected is not None and self.selected not in dict(keys):
             self.select(None)
-        self.setMinimumHeight(RULER + len(self.rows()) * ROW + 4)
-        self.update()
+        shown = (tuple(self.rows()), tuple(keys), duration_of(design))
+        if shown != self._shown:       # a weight slider changes the terms but nothing drawn here
+            self._shown = shown
+            self.setMinimumHeight(RULER + len(self.rows()) * ROW + 4)
+            self.update()
 
     def select(self, ref) -> None:
         if ref != self.selected:
@@ -287,7 +294,7 @@ class CurveView(QWidget):
         self.document, self.view = document, view
         self.ref: KeyRef | None = None
         self.setMinimumHeight(70)
-        document.changed.connect(lambda _d: self.update())
+        document.fields_changed.connect(lambda names: names & SHOWN and self.ref is not None and self.update())
         view.time_changed.connect(lambda _t: self.update())
 
     def show_key(self, ref) -> None:
@@ -392,7 +399,7 @@ class TimelinePanel(QWidget):
         layout.addWidget(self.curve)
         self.player.playing_changed.connect(self._on_playing)
         view.time_changed.connect(self._on_time)
-        document.changed.connect(self._on_design_change)
+        document.fields_changed.connect(lambda names: "animation" in names and self._on_design_change(document.design))
         self._on_design_change(document.design)
         self._on_time(view.t)
 

@@ -40,8 +40,8 @@ class WindOverlay(QWidget):
         # each time the arrow is redrawn.
         self.setAttribute(Qt.WA_OpaquePaintEvent)
         self.resize(SIDE, SIDE + 16)
-        document.changed.connect(lambda _d: self.update())
-        view.time_changed.connect(lambda _t: self.update())
+        document.fields_changed.connect(lambda names: "wind" in names and self._follow_camera())
+        view.time_changed.connect(lambda _t: self._follow_camera())
         self._shown = None
         self._watch = QTimer(self)          # the camera moves without a signal: look 10 times a second
         self._watch.setInterval(100)

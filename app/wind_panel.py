@@ -63,7 +63,7 @@ class WindPanel(QWidget):
         self.dial.sliderReleased.connect(self.document.end_merge)
         self.speed.valueChanged.connect(lambda _v: self._edit(final=True))
         self.up.valueChanged.connect(lambda _v: self._edit(final=True))
-        document.changed.connect(lambda _d: self.refresh())
+        document.fields_changed.connect(lambda names: "wind" in names and self.refresh())
         view.time_changed.connect(lambda _t: self.refresh())
         self.refresh()
 
