@@ -61,6 +61,8 @@ def measure(design=ROOT / "scenes" / "fig10-bridge-wind.json", scene=ROOT / "sce
             "played_s": window.view.t, "full_after_pause_ms": (full[0][0] - paused) * 1000 if full else float("nan")}
     window.document.undo_stack.setClean()
     window.close()
+    window.deleteLater()          # its GL objects go while the application still runs
+    app.processEvents()
     return info
 
 
