@@ -17,6 +17,7 @@ from fogcore import Constant, DesignError, FogDesign, Height
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
 
 from . import environment
+from .animation_menu import install_time
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
@@ -76,6 +77,7 @@ class MainWindow(QMainWindow):
         self.frames = DesignFrames(self.document, self.view)
         self._build_actions()
         self._build_toolbar()
+        install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
         self.document.modified_changed.connect(lambda _m: self._update_title())
         self.view.scene_changed.connect(lambda _s: self._update_cameras())

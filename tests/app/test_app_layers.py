@@ -22,12 +22,12 @@ APP = Path(__file__).resolve().parents[2] / "app"
 LAYERS = {
     "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
              "gl_programs", "frame_painter", "picking", "handle_drag"},
-    "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit"},
+    "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit", "recording_job"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
-               "viewport_input", "preset_gallery", "quick_start"},
-    "shell": {"mainwindow", "cli", "bench_latency", "display_check", "export_dialogs", "export_shader_dialog",
-              "__init__"},
+               "viewport_input", "preset_gallery", "quick_start", "timeline", "wind_panel", "wind_overlay", "keying"},
+    "shell": {"mainwindow", "cli", "bench_latency", "bench_playback", "display_check", "export_dialogs",
+              "export_shader_dialog", "animation_menu", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]
 MAY_IMPORT = {  # layer -> the app layers its modules may import
@@ -43,7 +43,8 @@ QT_ALLOWED = {  # layer -> the PySide6 modules it may import (None: any)
     "controls": None, "panels": None, "shell": None,
 }
 PANEL_FAMILIES = [{"inspector", "term_editor", "cosine_editor", "poly_editor"}, {"term_list"}, {"global_panel"},
-                  {"viewport", "viewport_input"}, {"preset_gallery"}, {"quick_start"}]
+                  {"viewport", "viewport_input"}, {"preset_gallery"}, {"quick_start"}, {"timeline"}, {"wind_panel"},
+                  {"wind_overlay"}, {"keying"}]
 FOGCORE_INTERNAL = ("fogcore.render.", "fogcore.shader")
 
 
