@@ -46,9 +46,12 @@ class Toggle:
     text: str
     undo: str
     default: Callable[[float], float]
+    tip: str = ""
 
 
-TOGGLES = {("line", "length"): Toggle("segment of finite length", "Segment", lambda size: round(size / 5, 3))}
+TOGGLES = {("line", "length"): Toggle("segment of finite length", "Segment", lambda size: round(size / 5, 3),
+                                      "On: a segment from the point along the direction, of the length below; "
+                                      "off: an infinite line")}
 
 
 @dataclass(frozen=True)
@@ -60,6 +63,7 @@ class Derived:
     get: Callable
     fields: Callable
     undo: str
+    tip: str = ""
 
 
 def _d_for_half_radius(term, r):
@@ -68,7 +72,9 @@ def _d_for_half_radius(term, r):
 
 
 _HALF = Derived(UI("Half-density radius", 1e-4, 1e7, 0.1, 1000.0, log=True, suffix=" m"), half_radius,
-                _d_for_half_radius, "Change half-density radius")
+                _d_for_half_radius, "Change half-density radius",
+                "Distance from the centre (a line: from the line) where the density is half its peak, in scene "
+                "units (here metres); setting it sets d")
 DERIVED = {"point": (_HALF,), "line": (_HALF,), "sphere": (_HALF,)}
 
 

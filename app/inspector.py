@@ -48,6 +48,7 @@ class FieldsEditor(TermEditor):
             toggle = TOGGLES.get((kind, spec.name))
             if toggle is not None:
                 box = QCheckBox(toggle.text)
+                box.setToolTip(toggle.tip)
                 box.toggled.connect(lambda on, s=spec, t=toggle: self._on_toggle(s.name, t, on))
                 self.form.addRow("", box)
                 self.toggles[spec.name] = box
@@ -56,7 +57,7 @@ class FieldsEditor(TermEditor):
             elif spec.kind in ("vec3", "direction"):
                 self.vector(spec.name)
         for derived in DERIVED.get(kind, ()):
-            field = number_field(derived.ui)
+            field = number_field(derived.ui, derived.tip)
             field.edited.connect(lambda v, f, d=derived: self._on_derived(d, v, f))
             self.form.addRow(derived.ui.label, field)
             self.derived.append((derived, field))

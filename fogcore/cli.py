@@ -67,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _extensions():
     """Subcommands contributed by the layers above the core (renderer, editor)."""
     found = []
-    for module in ("fogcore.render.cli", "app.cli"):
+    for module in ("fogcore.render.cli", "fogcore.render.animate_cli", "app.cli"):
         try:
             mod = __import__(module, fromlist=["register"])
         except ModuleNotFoundError as error:

@@ -53,9 +53,8 @@ def add_view_arguments(p) -> None:
 
 
 def register(subparsers) -> None:
-    """Add the ``render``, ``animate`` and ``bench`` subcommands to ``fogdesign``'s parser."""
-    from . import animate_cli
-
+    """Add the ``render`` and ``bench`` subcommands to ``fogdesign``'s parser (``animate`` is
+    :mod:`fogcore.render.animate_cli`'s, which reuses this module's flags)."""
     p = subparsers.add_parser("render", help="render a design over a scene into a PNG",
                               description="Render DESIGN over SCENE with the fog renderer (headless EGL).")
     add_view_arguments(p)
@@ -63,7 +62,6 @@ def register(subparsers) -> None:
     p.add_argument("--out", required=True, metavar="IMAGE.png", help="the PNG to write")
     p.add_argument("--aux", metavar="DIR", help="also write fog_world.npy, fog_transmittance.npy, eye.npy here")
     p.set_defaults(run=_cmd_render)
-    animate_cli.register(subparsers)
 
     b = subparsers.add_parser("bench", help="the paper's Table 1 on this machine",
                               description="Frame rates of the fog methods on the countryside scene.")

@@ -132,10 +132,9 @@ def controls_without_tooltips(root: QWidget, skip: QWidget | None = None) -> lis
 
 
 def test_every_control_of_the_main_window_has_a_tooltip(window):
-    """Except the term inspector's per-family fields (the Shape box, ``window.inspector.stack``): the
-    field-description registry will give those theirs; drop ``skip`` then to check them too."""
+    """The term inspector's per-family fields included: they get theirs from the field registry."""
     window.show()
-    assert controls_without_tooltips(window, skip=window.inspector.stack) == []
+    assert controls_without_tooltips(window) == []
     assert len(window.findChildren(QAbstractSpinBox)) > 20  # the walk sees the panels' fields
 
 
