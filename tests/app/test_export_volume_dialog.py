@@ -54,7 +54,7 @@ def test_cancel_from_the_progress_dialog_writes_nothing_and_the_window_stays_liv
 
     def cancel_when_running():
         dialog = window.findChild(QProgressDialog)
-        if dialog is not None and dialog.value() >= 3:
+        if dialog is not None and dialog.value() >= 3 and len(ticks) >= 3:   # the loop ran during the bake
             seen.append(dialog.value())
             dialog.findChild(QPushButton).click()               # what the user does: the Cancel button
         else:
@@ -65,4 +65,3 @@ def test_cancel_from_the_progress_dialog_writes_nothing_and_the_window_stays_liv
     timer.stop()
     assert files == [] and seen and seen[0] < 400
     assert not (tmp_path / "out").exists()
-    assert len(ticks) >= 3
