@@ -13,7 +13,10 @@ extinction in 1/scene unit, angles in radians in the file, times in seconds.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
+
+if TYPE_CHECKING:
+    from .shader import FamilyShader
 
 REQUIRED = object()
 """``Field.default`` of a field the file must give."""
@@ -115,7 +118,8 @@ class Family:
       centre and size (scene units);
     * ``handle``: the vec3 field a viewport gizmo drags (None: no handle);
     * ``half_radius(term) -> float | None``: where the density is half its peak, for gizmos;
-    * ``shader``: the family's shader description (packing and code, see :mod:`fogcore.shader`).
+    * ``shader``: its :class:`~fogcore.families.shader.FamilyShader` (code families, vec4 rows,
+      packing, how the rows follow the wind; read by :mod:`fogcore.shader` and the exports).
     """
 
     type: str
@@ -128,7 +132,7 @@ class Family:
     new_term: Callable
     handle: str | None = None
     half_radius: Callable | None = None
-    shader: object = None
+    shader: "FamilyShader | None" = None
 
     def __post_init__(self):
         # The term class dispatches its density and optical depth through its record.
