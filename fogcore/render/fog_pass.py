@@ -5,6 +5,9 @@
   optionally with the depth map averaged down first (``aa``);
 * buffer pass (``fog_vertex.vert`` over ``fog_sky.frag``): the paper's buffer method, f per
   vertex, interpolated into a buffer of the fog size;
+* the adaptive method's cell pass (``adaptive_cells.frag``, :mod:`fogcore.adaptive`): per lattice
+  cell its corners' f and whether it is refined; its refinement pass (``adaptive_refine.vert`` +
+  ``composite.frag``): the refined cells' quads, instanced;
 * composite (``composite.frag``): the fog-coloured full-screen quad over the scene with f as
   transparency, or a diagnostic view; sRGB out.
 
@@ -26,7 +29,10 @@ _KINDS = {
     "sky": ("fullscreen.vert", "fog_sky.frag"),
     "vertex": ("fog_vertex.vert", "fog_vertex.frag"),
     "composite": ("fullscreen.vert", "composite.frag"),
+    "cells": ("fullscreen.vert", "adaptive_cells.frag"),
+    "refine": ("adaptive_refine.vert", "composite.frag"),
 }
+_OUTPUTS = {"composite": None, "refine": None, "cells": {"out_cell_f": 0, "out_refine": 1}}
 
 NO_FOG_EVAL = "1.0"
 """FOG_EVAL without a design: no fog, f = 1 (used for the auxiliary buffers of a fogless frame)."""
@@ -86,7 +92,7 @@ class FogPasses:
         if prog is None:
             vertex, fragment = _KINDS[kind]
             defines = {k: v for k, v in defines.items() if k != "FOG_NONE_LIBRARY"}
-            outputs = None if kind == "composite" else FOG_OUTPUTS
+            outputs = _OUTPUTS.get(kind, FOG_OUTPUTS)
             prog = programs.build(self.ctx, vertex, fragment, defines,
                                   self.library if uses_library else None, fragment_outputs=outputs)
             self._programs[key] = prog

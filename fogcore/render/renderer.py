@@ -36,11 +36,24 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from .. import adaptive
 from . import programs
 from .context import RenderError
 from .fog_pass import FogPasses, check_gl, density_scale, fog_eval_define
 from .scene_pass import ScenePass
 from .settings import RenderSettings
+
+
+def refined_runs(flags: np.ndarray) -> np.ndarray:
+    """(n, 3) float32 (i, j, length) of the runs of True along each row of ``flags`` (rows, columns):
+    the refinement pass draws one quad per run (llvmpipe sets up each triangle at a cost, so runs
+    of cells rather than single cells)."""
+    padded = np.zeros((flags.shape[0], flags.shape[1] + 2), dtype=np.int8)
+    padded[:, 1:-1] = flags
+    change = np.diff(padded, axis=1)
+    rows, starts = np.nonzero(change == 1)
+    _, ends = np.nonzero(change == -1)      # row-major order: each row's starts and ends pair up
+    return np.stack([starts, rows, ends - starts], axis=1).astype(np.float32)
 
 
 class SceneTargets:
@@ -129,7 +142,12 @@ class FogRenderer:
         self.last_frame_ms = 0.0
         self.profile_passes = False   # True: finish after each pass and time it into last_pass_ms
         self.last_pass_ms: dict = {}
+        self.last_refined = None      # the adaptive method's refined fraction of its cells, last frame
         self._mark_time = 0.0
+        self._cells = None                # the adaptive method's cell textures and their framebuffer
+        self._refine_buffer = None        # its runs of refined cells, (i, j, n) float32 per instance
+        self._refine_vaos: dict = {}      # refinement program -> its vertex array over that buffer
+        self._refined = 0
         self._frame: Frame | None = None
         self._scene_targets: dict = {}    # image size -> SceneTargets, most recently used last
         self._scene_version = 0           # bumped by set_scene: part of the scene pass's key
@@ -328,8 +346,17 @@ class FogRenderer:
             composite = {"FOG_NONE": True, "VIEW_SCENE": True, "FOG_NONE_LIBRARY": True}
         elif view_kind == "density_slice":
             composite = {"FOG_NONE": True, "VIEW_DENSITY_SLICE": True}
-        elif settings.method == "pixel":
+        elif settings.method == "pixel" or (settings.method == "adaptive" and view_kind == "optical_depth"):
             composite = {"FOG_INLINE": True, f"VIEW_{view_kind.upper()}": True, **fog_eval_define(None, True)}
+        elif settings.method == "adaptive":
+            self._fog_pass(frame, values)
+            self._mark("lattice")
+            values["u_adaptive_tolerance"] = (float(settings.adaptive_tolerance), float(adaptive.DEPTH_TOLERANCE))
+            self._cell_pass(frame, values)
+            self._mark("cells")
+            shift = settings.adaptive_step.bit_length() - 1
+            composite = {"FOG_ADAPTIVE": True, "FOG_LATTICE_SHIFT": shift, f"VIEW_{view_kind.upper()}": True}
+            refine = {"FOG_INLINE": True, f"VIEW_{view_kind.upper()}": True, **fog_eval_define(None, True)}
         else:
             self._fog_pass(frame, values, optical_depth=view_kind == "optical_depth")
             self._mark("fog")
@@ -348,16 +375,81 @@ class FogRenderer:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         targets.color.use(0)
         targets.depth.use(1)
-        if self._fog_tex is not None:
+        adaptive_frame = "FOG_ADAPTIVE" in composite
+        if adaptive_frame:
+            self._cells[0].use(2)
+        elif self._fog_tex is not None:
             self._fog_tex.use(2)
-        self._prepare(prog, frame, dict(values, u_color=0, u_depth=1, u_fog=2))
+        inputs = dict(values, u_color=0, u_depth=1, u_fog=2)
+        self._prepare(prog, frame, inputs)
         self.fog.fullscreen(prog)
+        if adaptive_frame:
+            self._refine(frame, refine, inputs)
         ctx.finish()
         end = time.perf_counter()
         if self.profile_passes:
             self.last_pass_ms["composite"] = (end - self._mark_time) * 1000.0
         self.last_frame_ms = (end - start) * 1000.0
         check_gl(ctx, "render")
+
+    def _cell_pass(self, frame: Frame, values: dict) -> None:
+        """The adaptive method's cells (``adaptive_cells.frag``) from its lattice in the fog texture:
+        their corner f into a texture, and the list of refined cells (read back) into the instance
+        buffer of the refinement pass (``self._refined`` cells)."""
+        ctx = self.ctx
+        lattice = frame.fog_size
+        size = (max(lattice[0] - 1, 1), max(lattice[1] - 1, 1))
+        if self._cells is None or self._cells[0].size != size:
+            self._release_cells()
+            corner_f = ctx.texture(size, 4, dtype="f4")
+            refine = ctx.texture(size, 1, dtype="f1")
+            for tex in (corner_f, refine):
+                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._cells = [corner_f, refine, ctx.framebuffer([corner_f, refine])]
+        fbo = self._cells[2]
+        fbo.use()
+        fbo.viewport = (0, 0, size[0], size[1])
+        self._fog_tex.use(2)
+        frame.targets.color.use(0)
+        prog = self.fog.program("cells", {"FOG_NONE_LIBRARY": True,
+                                          "FOG_LATTICE_SHIFT": frame.settings.adaptive_step.bit_length() - 1})
+        self._prepare(prog, frame, dict(values, u_fog=2, u_color=0))
+        self.fog.fullscreen(prog)
+        flags = np.frombuffer(self._cells[1].read(alignment=1), dtype=np.uint8).reshape(size[1], size[0]) > 127
+        self.last_refined = float(flags.mean())
+        runs = refined_runs(flags)
+        self._refined = len(runs)
+        if self._refined:
+            if self._refine_buffer is None or self._refine_buffer.size < runs.nbytes:
+                if self._refine_buffer is not None:
+                    self._refine_buffer.release()
+                    for vao in self._refine_vaos.values():
+                        vao.release()
+                    self._refine_vaos.clear()
+                self._refine_buffer = ctx.buffer(reserve=max(runs.nbytes, 6 * size[0] * size[1]))
+            self._refine_buffer.write(runs.tobytes())
+
+    def _refine(self, frame: Frame, defines: dict, inputs: dict) -> None:
+        """The adaptive method's second pass: the closed form over the quads of the refined cells' runs."""
+        self._mark("composite")
+        if not self._refined:
+            return
+        shift = frame.settings.adaptive_step.bit_length() - 1
+        prog = self.fog.program("refine", dict(defines, FOG_LATTICE_SHIFT=shift))
+        self._prepare(prog, frame, inputs)
+        vao = self._refine_vaos.get(prog.glo)
+        if vao is None:
+            vao = self._refine_vaos[prog.glo] = self.ctx.vertex_array(prog, [(self._refine_buffer, "3f/i", "in_run")])
+        vao.render(moderngl.TRIANGLES, vertices=6, instances=self._refined)
+        self._mark("refine")
+
+    def _release_cells(self) -> None:
+        if self._cells is not None:
+            (next(iter(self._scene_targets.values())).fbo if self._scene_targets
+             else self.ctx.detect_framebuffer(0)).use()
+            for obj in reversed(self._cells):
+                obj.release()
+        self._cells = None
 
     def _mark(self, name: str) -> None:
         """With ``profile_passes``: wait for the GPU and record the time since the last mark as ``name``."""
@@ -396,6 +488,8 @@ class FogRenderer:
         ctx.disable(moderngl.BLEND)
         method = s.method if s.method != "pixel" else "texture"
         defines = dict(fog_eval_define(s.march_steps, has_design))
+        if method == "adaptive":
+            defines["FOG_LATTICE_SHIFT"] = s.adaptive_step.bit_length() - 1
         if world:
             defines["FOG_WRITE_WORLD"] = True
         if optical_depth and has_design:
@@ -418,7 +512,7 @@ class FogRenderer:
             ctx.depth_func = "<"
             ctx.disable(moderngl.DEPTH_TEST)
         else:
-            if s.aa:
+            if s.aa and method != "adaptive":
                 defines["FOG_AA"] = True
             ctx.disable(moderngl.DEPTH_TEST)
             frame.targets.depth.use(1)
@@ -495,6 +589,13 @@ class FogRenderer:
         Framebuffer 0 is bound first: moderngl rebinds the last framebuffer used when it
         makes a new one, which must not be one of ours once they are deleted.
         """
+        self._release_cells()
+        for vao in self._refine_vaos.values():
+            vao.release()
+        self._refine_vaos.clear()
+        if self._refine_buffer is not None:
+            self._refine_buffer.release()
+            self._refine_buffer = None
         if self._scene_targets:
             self.ctx.detect_framebuffer(0).use()
         for targets in self._scene_targets.values():

@@ -4,12 +4,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-METHODS = ("pixel", "texture", "vertex", "march-8", "march-32", "march-128")
+METHODS = ("pixel", "adaptive", "texture", "vertex", "march-8", "march-32", "march-128")
 """Named methods; any ``march-N`` (1 <= N <= 4096) is accepted too."""
 VIEWS = ("final", "transmittance", "optical_depth", "density_slice", "scene")
 SLICE_AXES = ("x", "y", "z")
 MAX_FOG_SIZE = 4096
 MAX_MARCH_STEPS = 4096
+ADAPTIVE_STEPS = (2, 4, 8)
 _MARCH = re.compile(r"^march-(\d+)$")
 
 
@@ -23,9 +24,14 @@ class RenderSettings:
         form at every pixel (no texture); ``"vertex"`` the paper's buffer method
         (section 4.3): f per vertex, interpolated, into a buffer of ``fog_size``;
         ``"march-N"`` the texture method with a fixed N-step march of the density
-        instead of the closed form (for comparison).
+        instead of the closed form (for comparison); ``"adaptive"`` the image of
+        ``pixel`` at about the cost of a small fog texture: f exactly at every
+        ``adaptive_step``-th pixel of each row and column (a lattice), bilinear
+        between them, and the closed form again at every pixel whose lattice cell
+        fails the test of :mod:`fogcore.adaptive` (``adaptive_tolerance``).
     fog_size
-        ``(width, height)`` of the fog texture in texels, or ``"full"`` (the image size).
+        ``(width, height)`` of the fog texture in texels, or ``"full"`` (the image size);
+        the adaptive method ignores it (its lattice follows the image, see ``adaptive_step``).
     aa
         The paper's antialiasing: average the depth map (its world points) down to the
         fog size first (texture and march methods).
@@ -46,6 +52,12 @@ class RenderSettings:
         Relative view-depth difference below which texels count as one surface: the guided
         fit's slope fades out when the footprint's depths spread less than this (four-tap
         bilateral: the difference at which a texel's weight is halved).
+    adaptive_step
+        Pixels between two lattice samples of the adaptive method (2, 4 or 8).
+    adaptive_tolerance
+        The adaptive method's threshold on a lattice cell's spread of f and on its curvature
+        estimate, below which the cell is interpolated rather than computed per pixel
+        (:mod:`fogcore.adaptive` states the bound).
     """
 
     method: str = "texture"
@@ -57,6 +69,8 @@ class RenderSettings:
     slice_value: float = 0.0
     density_scale: float | None = None
     bilateral_sigma: float = 0.08
+    adaptive_step: int = 4
+    adaptive_tolerance: float = 1.0 / 1024.0
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -80,6 +94,10 @@ class RenderSettings:
             raise ValueError("density_scale must be > 0 (or None for automatic)")
         if not self.bilateral_sigma > 0:
             raise ValueError("bilateral_sigma must be > 0")
+        if self.adaptive_step not in ADAPTIVE_STEPS:
+            raise ValueError(f"adaptive_step {self.adaptive_step!r}: use one of {', '.join(map(str, ADAPTIVE_STEPS))}")
+        if not 0 <= self.adaptive_tolerance <= 1:
+            raise ValueError("adaptive_tolerance must be in [0, 1]")
 
     @property
     def march_steps(self) -> int | None:
@@ -88,7 +106,12 @@ class RenderSettings:
         return int(match.group(1)) if match else None
 
     def resolved_fog_size(self, image_size) -> tuple[int, int]:
-        """The fog texture size for an image of ``image_size`` (w, h); the pixel method is always full."""
+        """The fog texture size for an image of ``image_size`` (w, h); the pixel method is always full,
+        the adaptive method's is its lattice (:func:`fogcore.adaptive.lattice_size`)."""
+        if self.method == "adaptive":
+            from ..adaptive import lattice_size
+
+            return lattice_size(image_size, self.adaptive_step)
         if self.fog_size == "full" or self.method == "pixel":
             return int(image_size[0]), int(image_size[1])
         return self.fog_size

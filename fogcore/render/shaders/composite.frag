@@ -4,6 +4,10 @@
 //   FOG_BILATERAL      depth-aware upsampling of a low-resolution fog texture: guided by the inverse
 //                      view depth (one bilinear fetch, see fog_sample), or with VIEW_OPTICAL_DEPTH the
 //                      four-tap joint bilateral
+//   FOG_ADAPTIVE       the adaptive method's first pass (fogcore.adaptive): u_fog holds its cells' corner
+//                      f (adaptive_cells.frag), FOG_LATTICE_SHIFT its step; every pixel takes the bilinear
+//                      f, then the refinement pass (this file with FOG_INLINE over adaptive_refine.vert)
+//                      draws the refined cells again
 //   FOG_FLAT_COLOR     the design has no in-scattering: C_fog is the uniform u_fog_rgb (skips
 //                      fog_color's normalize and pow per pixel, a quarter of this pass on llvmpipe)
 //   VIEW_FINAL | VIEW_TRANSMITTANCE | VIEW_OPTICAL_DEPTH | VIEW_DENSITY_SLICE | VIEW_SCENE
@@ -79,6 +83,20 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
 }
 #endif
 
+#ifdef FOG_ADAPTIVE
+// f of the pixel: the bilinear interpolation of its lattice cell's four exact corners (u_fog holds them
+// per cell); the refined cells are drawn over by the refinement pass (fogcore.adaptive).
+float fog_adaptive(ivec2 pix) {
+    ivec2 last = u_fog_size - 1;
+    ivec2 i0 = clamp(pix >> FOG_LATTICE_SHIFT, ivec2(0), max(last - 1, ivec2(0)));
+    ivec2 x0 = min(i0 << FOG_LATTICE_SHIFT, u_image_size - 1);
+    ivec2 x1 = min(min(i0 + 1, last) << FOG_LATTICE_SHIFT, u_image_size - 1);
+    vec2 t = vec2(pix - x0) / vec2(max(x1 - x0, ivec2(1)));
+    vec4 w = vec4((1.0 - t.x) * (1.0 - t.y), t.x * (1.0 - t.y), (1.0 - t.x) * t.y, t.x * t.y);
+    return dot(w, texelFetch(u_fog, i0, 0));
+}
+#endif
+
 void main() {
     ivec2 pix = ivec2(gl_FragCoord.xy);
     vec4 scene = texelFetch(u_color, pix, 0);
@@ -101,6 +119,8 @@ void main() {
     if (hit) tau = fog_optical_depth(vec3(0.0), p);
     else tau = u_sky_distance < 0.0 ? 1.0e30 : fog_optical_depth(vec3(0.0), u * u_sky_distance);
 #endif
+#elif defined(FOG_ADAPTIVE)
+    f = fog_adaptive(pix);
 #elif defined(FOG_TEXTURE) && defined(FOG_BILATERAL) && !defined(VIEW_OPTICAL_DEPTH)
     f = fog_sample_guided(gl_FragCoord.xy, scene.a);
 #elif defined(FOG_TEXTURE)

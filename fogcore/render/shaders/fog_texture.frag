@@ -6,6 +6,7 @@
 //
 // Texel (i, j) of an (fw, fh) texture stands for the pixel ((2i + 1) W / (2 fw), (2j + 1) H / (2 fh))
 // (integer division: the pixel under the texel's centre); GL orientation, row 0 at the bottom.
+// With FOG_LATTICE_SHIFT (the adaptive method) texel i stands for pixel min(i 2^shift, W - 1) instead.
 // fogcore.reference does exactly the same on the CPU.
 
 uniform sampler2D u_depth;       // full-resolution window depth
@@ -19,6 +20,9 @@ layout(location = 1) out vec4 out_world;  // world point, 1 where something was 
 #endif
 
 ivec2 texel_pixel(ivec2 texel) {
+#ifdef FOG_LATTICE_SHIFT   // the adaptive method's lattice: every 2^shift-th pixel, edge to edge (fogcore.adaptive)
+    return min(texel << FOG_LATTICE_SHIFT, u_image_size - 1);
+#endif
     return min(div_exact((2 * texel + 1) * u_image_size, 2 * u_fog_size, u_inv_twice_fog_size), u_image_size - 1);
 }
 

@@ -1,0 +1,164 @@
+"""The adaptive method's rule: where f can be interpolated from a lattice and where it must be computed.
+
+The renderer's ``adaptive`` method (``fogcore/render/shaders/composite.frag``, ``FOG_ADAPTIVE``)
+and the CPU reference (:func:`fogcore.reference.adaptive_from_depth`) both follow this module;
+the numpy functions here *are* the rule, the GLSL is its float32 transcription.
+
+**Lattice.** With a step s (2, 4 or 8 pixels), lattice index i in [0, n) samples pixel column
+``x_i = min(s i, W - 1)``, ``n = ceil((W - 1) / s) + 1`` (:func:`lattice_size`), the same for rows:
+the lattice spans the image edge to edge, and f at a lattice sample is the exact closed form at that
+pixel (the pixel method's value). Pixel x lies in cell ``i = min(x // s, n - 2)`` between samples
+x_i and x_{i+1}, at ``t = (x - x_i) / (x_{i+1} - x_i)`` (:func:`cells`).
+
+**Test** (:func:`cell_test`, :func:`refine_cells`). A *cell* is refined, all its pixels computed
+exactly by the closed form (the pixel method's), unless it passes two tests; every pixel of a cell
+that passes takes the bilinear interpolation f_lin = sum_k w_k f_k of the cell's four corners.
+
+1. *Smooth fog* (from the lattice alone): its four corners all hit geometry or all see the sky, and
+   either their spread ``max f_k - min f_k <= tolerance`` or the curvature estimate
+   ``E = max over the corners of (|d2x f| + |d2y f|) / 8 <= tolerance``, where d2x f is the lattice's
+   second difference f_{i-1} - 2 f_i + f_{i+1} along x at the corner (its neighbour repeated at the
+   lattice's edge), d2y the same along y.
+2. *One surface* (from every pixel's depth): each pixel of the cell hits geometry exactly when the
+   corners do, and its inverse view depth g = 1 / z agrees with the corners' bilinear
+   g_lin = sum_k w_k g_k within ``DEPTH_TOLERANCE`` relative (``|g - g_lin| <= eps g``). On a plane,
+   1 / z is affine in window coordinates, so its bilinear interpolation is exact and the test
+   passes; a depth discontinuity inside the cell (a silhouette, a thin pole the corners miss) fails it.
+
+Whole cells are refined (not single pixels) so that the refinement pass draws only their quads:
+llvmpipe shades every 4 x 4 block a triangle covers, masked or not (a depth or stencil test that
+fails everywhere still costs the whole shader), so per-pixel masks save nothing there.
+
+**Bound.** A refined pixel is exact (up to float32, as the pixel method). A kept pixel lies on the
+corners' surface (test 2), where f is a smooth function of the window position, and:
+
+* if the spread passed: f_lin is a convex combination of the corners, so with m, M the smallest and
+  largest corner value ``|f - f_lin| <= (M - m) + dist(f, [m, M]) <= tolerance + dist(f, [m, M])``;
+  the second term is zero whenever f on the cell has no extremum beyond its corner values (f monotone
+  along each window axis over the cell, as for every fog feature wider on screen than two cells);
+* if the curvature estimate passed: bilinear interpolation on a cell of width h errs by at most
+  ``h^2 / 8 (max |f_xx| + max |f_yy|)`` over the cell (the classical bound; f_xy is reproduced
+  exactly), and each second difference is h^2 f'' at some point of its 2h span (mean value theorem),
+  so ``|f - f_lin| <= E + h^2 / 8 (variation of f_xx and f_yy over the 3 x 3 cells around it)``.
+
+So a kept pixel is within ``tolerance`` of the pixel method up to how much f's first (spread) or
+second (curvature) derivatives change within a few cells: features narrower than a cell that every
+corner misses (a point potential a few pixels wide, a cosine whose wavelength projects to fewer than
+2 s pixels) are what the lattice cannot see. The tests (``tests/render/test_adaptive.py``) measure the
+whole error, |f - f_pixel| over every pixel, for every family and the figure designs, against the pixel
+method on the GPU and in float64 on the CPU (``fogcore.reference.adaptive_from_depth``).
+
+The expected cost: lattice samples are 1 / s^2 of the pixels; the refined fraction is what fails the
+test (silhouettes and steep fog), reported by the benchmark.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["lattice_size", "lattice_pixels", "cells", "cell_test", "refine_cells", "keep_mask", "interpolate", "DEPTH_TOLERANCE"]
+
+#: Largest relative difference |g - g_lin| / g between a pixel's inverse view depth and the bilinear
+#: one of its cell's corners for the pixel to count as on the corners' surface.
+DEPTH_TOLERANCE = 1.0 / 256.0
+
+
+def _lattice_count(n_pixels: int, step: int) -> int:
+    return 1 if n_pixels <= 1 else -(-(n_pixels - 1) // step) + 1
+
+
+def lattice_size(image_size, step: int) -> tuple[int, int]:
+    """(columns, rows) of the lattice of an image of ``image_size`` (w, h) with ``step``."""
+    return _lattice_count(int(image_size[0]), step), _lattice_count(int(image_size[1]), step)
+
+
+def lattice_pixels(n_pixels: int, step: int) -> np.ndarray:
+    """The pixel index of each lattice sample along one axis: ``min(step i, n_pixels - 1)``."""
+    return np.minimum(step * np.arange(_lattice_count(n_pixels, step)), n_pixels - 1)
+
+
+def cells(n_pixels: int, step: int):
+    """Per pixel along one axis: (the cell's first lattice index i0, its second i1, the weight t of i1)."""
+    n = _lattice_count(n_pixels, step)
+    x = np.arange(n_pixels)
+    i0 = np.clip(x // step, 0, max(n - 2, 0))
+    i1 = np.minimum(i0 + 1, n - 1)
+    samples = lattice_pixels(n_pixels, step)
+    span = np.maximum(samples[i1] - samples[i0], 1)
+    t = (x - samples[i0]) / span
+    return i0, i1, t
+
+
+def _corners(values: np.ndarray, width: int, height: int, step: int):
+    """The four corner values (00, 10, 01, 11: x then y) per pixel of a (rows, columns) lattice
+    array, and the bilinear weights, each (height, width)."""
+    i0, i1, tx = cells(width, step)
+    j0, j1, ty = cells(height, step)
+    corners = [values[np.ix_(j, i)] for j, i in ((j0, i0), (j0, i1), (j1, i0), (j1, i1))]
+    tx, ty = tx[None, :], ty[:, None]
+    weights = [(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty]
+    exact = (tx == 0) & (ty == 0)
+    return corners, weights, exact
+
+
+def interpolate(lattice_values: np.ndarray, image_size, step: int) -> np.ndarray:
+    """The bilinear interpolation (h, w) of a (rows, columns) lattice array over the image."""
+    corners, weights, _ = _corners(np.asarray(lattice_values, dtype=np.float64), int(image_size[0]),
+                                   int(image_size[1]), step)
+    return sum(w * c for w, c in zip(weights, corners))
+
+
+def _second_differences(values: np.ndarray) -> np.ndarray:
+    """(|d2x| + |d2y|) / 8 of a (rows, columns) lattice array, edges repeated."""
+    p = np.pad(values, 1, mode="edge")
+    d2x = np.abs(p[1:-1, :-2] - 2.0 * values + p[1:-1, 2:])
+    d2y = np.abs(p[:-2, 1:-1] - 2.0 * values + p[2:, 1:-1])
+    return (d2x + d2y) / 8.0
+
+
+def cell_test(lattice_f, lattice_g, tolerance: float) -> np.ndarray:
+    """True per cell (rows - 1, columns - 1; at least 1 x 1) where the cell is *smooth* (module
+    docstring): its corners agree on sky or geometry, and their spread or the curvature estimate
+    is at most ``tolerance``. Cell (j, i) has the corners (j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1)."""
+    f = np.asarray(lattice_f, dtype=np.float64)
+    g = np.asarray(lattice_g, dtype=np.float64)
+    rows, cols = f.shape
+    j = np.arange(max(rows - 1, 1))
+    i = np.arange(max(cols - 1, 1))
+    j1, i1 = np.minimum(j + 1, rows - 1), np.minimum(i + 1, cols - 1)
+    pick = lambda a: [a[np.ix_(jj, ii)] for jj, ii in ((j, i), (j, i1), (j1, i), (j1, i1))]
+    fc, gc, ec = pick(f), pick(g > 0), pick(_second_differences(f))
+    same_class = np.logical_and.reduce(gc) | ~np.logical_or.reduce(gc)
+    spread = np.maximum.reduce(fc) - np.minimum.reduce(fc)
+    return same_class & ((spread <= tolerance) | (np.maximum.reduce(ec) <= tolerance))
+
+
+def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
+                 depth_tolerance: float = DEPTH_TOLERANCE) -> np.ndarray:
+    """True per cell (rows - 1, columns - 1; at least 1 x 1) that is refined (module docstring, the test).
+
+    ``lattice_f``, ``lattice_g``: (rows, columns) f and inverse view depth (0: sky) at the lattice
+    samples; ``pixel_g`` (h, w) every pixel's inverse view depth (0: sky). Arrays in one orientation
+    (row 0 at the bottom or top, the same for all).
+    """
+    pixel_g = np.asarray(pixel_g, dtype=np.float64)
+    height, width = pixel_g.shape
+    smooth = cell_test(lattice_f, lattice_g, tolerance)
+    gc, weights, _ = _corners(np.asarray(lattice_g, dtype=np.float64), width, height, step)
+    g_lin = sum(w * g for w, g in zip(weights, gc))
+    fails = ((gc[0] > 0) != (pixel_g > 0)) | (np.abs(pixel_g - g_lin) > depth_tolerance * pixel_g)
+    i0, _, _ = cells(width, step)
+    j0, _, _ = cells(height, step)
+    index = (j0[:, None] * smooth.shape[1] + i0[None, :]).reshape(-1)
+    failed = np.bincount(index, weights=fails.reshape(-1), minlength=smooth.size).reshape(smooth.shape) > 0
+    return ~smooth | failed
+
+
+def keep_mask(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
+              depth_tolerance: float = DEPTH_TOLERANCE) -> np.ndarray:
+    """True where a pixel takes the lattice's bilinear f (its cell is not refined), (h, w)."""
+    pixel_g = np.asarray(pixel_g)
+    height, width = pixel_g.shape
+    refined = refine_cells(lattice_f, lattice_g, pixel_g, step, tolerance, depth_tolerance)
+    i0, _, _ = cells(width, step)
+    j0, _, _ = cells(height, step)
+    return ~refined[np.ix_(j0, i0)]
