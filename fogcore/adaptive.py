@@ -15,10 +15,11 @@ exactly by the closed form (the pixel method's), unless it passes two tests; eve
 that passes takes the bilinear interpolation f_lin = sum_k w_k f_k of the cell's four corners.
 
 1. *Smooth fog* (from the lattice alone): its four corners all hit geometry or all see the sky, and
-   either their spread ``max f_k - min f_k <= tolerance`` or the curvature estimate
-   ``E = max over the corners of (|d2x f| + |d2y f|) / 8 <= tolerance``, where d2x f is the lattice's
-   second difference f_{i-1} - 2 f_i + f_{i+1} along x at the corner (its neighbour repeated at the
-   lattice's edge), d2y the same along y.
+   the curvature estimate ``E = max over the corners of (|d2x f| + |d2y f|) / 8 <= tolerance``, where
+   d2x f is the lattice's second difference f_{i-1} - 2 f_i + f_{i+1} along x at the corner (its
+   neighbour repeated at the lattice's edge), d2y the same along y. (A test on the corners' spread
+   alone, max f_k - min f_k, is not enough: a ridge of fog between two lattice rows leaves the four
+   corners equal; the second differences of the neighbouring samples see it.)
 2. *One surface* (from every pixel's depth): each pixel of the cell hits geometry exactly when the
    corners do, and its inverse view depth g = 1 / z agrees with the corners' bilinear
    g_lin = sum_k w_k g_k within ``DEPTH_TOLERANCE`` relative (``|g - g_lin| <= eps g``). On a plane,
@@ -30,23 +31,22 @@ llvmpipe shades every 4 x 4 block a triangle covers, masked or not (a depth or s
 fails everywhere still costs the whole shader), so per-pixel masks save nothing there.
 
 **Bound.** A refined pixel is exact (up to float32, as the pixel method). A kept pixel lies on the
-corners' surface (test 2), where f is a smooth function of the window position, and:
+corners' surface (test 2), where f is a smooth function of the window position. Bilinear
+interpolation on a cell of width h errs by at most ``h^2 / 8 (max |f_xx| + max |f_yy|)`` over the cell
+(the classical bound; the bilinear form reproduces f_xy exactly), and each second difference is
+h^2 f'' at some point of its 2h span (mean value theorem), so::
 
-* if the spread passed: f_lin is a convex combination of the corners, so with m, M the smallest and
-  largest corner value ``|f - f_lin| <= (M - m) + dist(f, [m, M]) <= tolerance + dist(f, [m, M])``;
-  the second term is zero whenever f on the cell has no extremum beyond its corner values (f monotone
-  along each window axis over the cell, as for every fog feature wider on screen than two cells);
-* if the curvature estimate passed: bilinear interpolation on a cell of width h errs by at most
-  ``h^2 / 8 (max |f_xx| + max |f_yy|)`` over the cell (the classical bound; f_xy is reproduced
-  exactly), and each second difference is h^2 f'' at some point of its 2h span (mean value theorem),
-  so ``|f - f_lin| <= E + h^2 / 8 (variation of f_xx and f_yy over the 3 x 3 cells around it)``.
+    |f - f_lin| <= E + h^2 / 8 (variation of f_xx and f_yy over the 3 x 3 cells around it)
+               <= tolerance + (that variation)
 
-So a kept pixel is within ``tolerance`` of the pixel method up to how much f's first (spread) or
-second (curvature) derivatives change within a few cells: features narrower than a cell that every
-corner misses (a point potential a few pixels wide, a cosine whose wavelength projects to fewer than
-2 s pixels) are what the lattice cannot see. The tests (``tests/render/test_adaptive.py``) measure the
-whole error, |f - f_pixel| over every pixel, for every family and the figure designs, against the pixel
-method on the GPU and in float64 on the CPU (``fogcore.reference.adaptive_from_depth``).
+So a kept pixel is within ``tolerance`` of the pixel method up to how much f's second derivatives
+change within a few cells. What the lattice cannot see is a feature it aliases: one narrower than
+about two cells (a point potential a few pixels wide, a cosine whose wavelength projects to fewer than
+2 s pixels) that every sample misses, or whose samples happen to fall on a straight line. Measured
+(``tests/render/test_adaptive.py``: |f - f_pixel| over every pixel, float64, for every family and the
+figure designs, on the default camera and a random one, at 320x240 and 301x229 with step 4, and steps
+2 and 8): at most 1/255 with the default tolerance 1/1024. At 96x72 the default design's sky shows
+the limit: a cosine bank of 4-5 pixels per period, 3.2/255.
 
 The expected cost: lattice samples are 1 / s^2 of the pixels; the refined fraction is what fails the
 test (silhouettes and steep fog), reported by the benchmark.
@@ -126,10 +126,9 @@ def cell_test(lattice_f, lattice_g, tolerance: float) -> np.ndarray:
     i = np.arange(max(cols - 1, 1))
     j1, i1 = np.minimum(j + 1, rows - 1), np.minimum(i + 1, cols - 1)
     pick = lambda a: [a[np.ix_(jj, ii)] for jj, ii in ((j, i), (j, i1), (j1, i), (j1, i1))]
-    fc, gc, ec = pick(f), pick(g > 0), pick(_second_differences(f))
+    gc, ec = pick(g > 0), pick(_second_differences(f))
     same_class = np.logical_and.reduce(gc) | ~np.logical_or.reduce(gc)
-    spread = np.maximum.reduce(fc) - np.minimum.reduce(fc)
-    return same_class & ((spread <= tolerance) | (np.maximum.reduce(ec) <= tolerance))
+    return same_class & (np.maximum.reduce(ec) <= tolerance)
 
 
 def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,

@@ -20,6 +20,10 @@ A pixel whose depth is 1 (the far plane, cleared) hit nothing: it is the sky,
 taken to lie ``sky_distance`` along its ray, or fully fogged when
 ``sky_distance`` is null (then f = 1 - max_opacity).
 
+:func:`adaptive_from_depth` is the same for the renderer's ``adaptive`` method: f exactly on the
+lattice, the cells to refine by the rule of :mod:`fogcore.adaptive`, bilinear f elsewhere and the
+exact f at every pixel of a refined cell.
+
 Arrays given and returned here have row 0 at the **top** of the image, like
 :meth:`fogcore.render.FogRenderer.read_image`.
 """
@@ -27,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fog_texture_from_depth", "unproject", "texel_pixels", "sky_transmittance"]
+__all__ = ["fog_texture_from_depth", "adaptive_from_depth", "unproject", "texel_pixels", "sky_transmittance"]
 
 
 def texel_pixels(image_size: int, fog_size: int) -> np.ndarray:
@@ -116,16 +120,62 @@ def fog_texture_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, aa
             world = np.where(empty[..., None], w1, world)
             coverage = np.where(empty, (d < 1.0).astype(np.float64), coverage)
             hit = coverage > 0
-    f = np.zeros((fh, fw))
-    flat_hit = hit.reshape(-1)
-    f_hit = np.zeros(fh * fw)
-    if np.any(flat_hit):
-        f_hit[flat_hit] = design.transmittance(eye[None, :], world.reshape(-1, 3)[flat_hit], t)
-    f_sky = sky_transmittance(design, eye, sky_dirs, t)
-    c = coverage.reshape(-1)
-    f = (c * f_hit + (1.0 - c) * f_sky).reshape(fh, fw)
+    f = _blend(design, eye, world, hit, coverage, sky_dirs, t)
     world = np.where(hit[..., None], world, np.nan)
     return {"world": world[::-1].copy(), "transmittance": f[::-1].copy(), "coverage": coverage[::-1].copy()}
+
+
+def _blend(design, eye, world, hit, coverage, sky_dirs, t):
+    """f = c f(eye -> world) + (1 - c) f(sky) per entry (shape of ``hit``)."""
+    flat_hit = hit.reshape(-1)
+    f_hit = np.zeros(flat_hit.size)
+    if np.any(flat_hit):
+        f_hit[flat_hit] = design.transmittance(eye[None, :], world.reshape(-1, 3)[flat_hit], t)
+    f_sky = sky_transmittance(design, eye, sky_dirs.reshape(-1, 3), t)
+    c = np.asarray(coverage, dtype=np.float64).reshape(-1)
+    return (c * f_hit + (1.0 - c) * f_sky).reshape(hit.shape)
+
+
+def _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t):
+    """The exact f at pixels (px, py) (GL orientation, same shapes) of the depth map, and their
+    inverse view depth g (0 for the sky): the pixel method's value."""
+    height, width = gl_depth.shape
+    d = gl_depth[py, px]
+    hit = d < 1.0
+    world = unproject(inv_view_proj, px, py, d, width, height)
+    sky_dirs = unproject(inv_view_proj, px, py, np.ones_like(d), width, height) - eye
+    f = _blend(design, eye, world, hit, hit.astype(np.float64), sky_dirs, t)
+    # clip w of a perspective projection is the view depth
+    clip_w = np.concatenate([world, np.ones(world.shape[:-1] + (1,))], axis=-1) @ np.linalg.inv(inv_view_proj)[3]
+    g = np.where(hit, 1.0 / np.where(hit, clip_w, 1.0), 0.0)
+    return f, g
+
+
+def adaptive_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, step: int = 4,
+                        tolerance: float = 1.0 / 1024.0) -> dict:
+    """The adaptive method's f at every pixel, computed on the CPU (float64, :mod:`fogcore.adaptive`).
+
+    ``depth``, ``inv_view_proj``, ``eye``, ``t`` as for :func:`fog_texture_from_depth`; ``step`` and
+    ``tolerance`` as the settings' ``adaptive_step`` and ``adaptive_tolerance``. Returns
+    ``transmittance`` (H, W) f, ``exact`` (H, W) the pixel method's f, ``keep`` (H, W) True where
+    f is the lattice's interpolation, and ``refined`` (cell rows, cell columns) the refined cells; row 0
+    at the top.
+    """
+    from . import adaptive
+
+    depth = np.asarray(depth, dtype=np.float64)
+    height, width = depth.shape
+    eye = np.asarray(eye, dtype=np.float64).reshape(3)
+    gl_depth = depth[::-1]
+    px, py = np.meshgrid(np.arange(width), np.arange(height))
+    exact, g = _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t)
+    xs, ys = adaptive.lattice_pixels(width, step), adaptive.lattice_pixels(height, step)
+    lattice_f, lattice_g = exact[np.ix_(ys, xs)], g[np.ix_(ys, xs)]
+    refined = adaptive.refine_cells(lattice_f, lattice_g, g, step, tolerance)
+    keep = adaptive.keep_mask(lattice_f, lattice_g, g, step, tolerance)
+    f = np.where(keep, adaptive.interpolate(lattice_f, (width, height), step), exact)
+    return {"transmittance": f[::-1].copy(), "exact": exact[::-1].copy(), "keep": keep[::-1].copy(),
+            "refined": refined[::-1].copy()}
 
 
 def _average_world(inv_view_proj, gl_depth, fw: int, fh: int):

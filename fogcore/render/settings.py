@@ -55,8 +55,8 @@ class RenderSettings:
     adaptive_step
         Pixels between two lattice samples of the adaptive method (2, 4 or 8).
     adaptive_tolerance
-        The adaptive method's threshold on a lattice cell's spread of f and on its curvature
-        estimate, below which the cell is interpolated rather than computed per pixel
+        The adaptive method's threshold on a lattice cell's curvature estimate (the bilinear
+        interpolation's error bound), below which the cell is interpolated rather than computed per pixel
         (:mod:`fogcore.adaptive` states the bound).
     """
 

@@ -2,8 +2,8 @@
 // lattice samples (i, j) and (i + 1, j + 1) of u_fog (the lattice: (f, g, hit, 0) per sample). Writes
 // the cell's four corner f (order 00, 10, 01, 11: x then y), so the composite interpolates a pixel
 // from one fetch, and whether the cell is refined (1) or interpolated (0): refined unless its fog is
-// smooth (corners agree on sky or geometry, and their spread of f or the curvature estimate
-// max (|d2x f| + |d2y f|) / 8 over the corners is within the tolerance) and every pixel of the cell is
+// smooth (corners agree on sky or geometry, and the curvature estimate max (|d2x f| + |d2y f|) / 8
+// over the corners is within the tolerance) and every pixel of the cell is
 // on the corners' surface (same sky / geometry class, 1 / depth within the relative depth tolerance
 // of the corners' bilinear one).
 
@@ -38,9 +38,8 @@ void main() {
     vec4 F = vec4(a.x, b.x, c.x, e.x), G = vec4(a.y, b.y, c.y, e.y);
     bvec4 hits = greaterThan(G, vec4(0.0));
     bool same_class = all(hits) || !any(hits);
-    float spread = max(max(F.x, F.y), max(F.z, F.w)) - min(min(F.x, F.y), min(F.z, F.w));
     float estimate = max(max(curvature(i0, F.x), curvature(c10, F.y)), max(curvature(c01, F.z), curvature(i1, F.w)));
-    bool refine = !(same_class && (spread <= u_adaptive_tolerance.x || estimate <= u_adaptive_tolerance.x));
+    bool refine = !(same_class && estimate <= u_adaptive_tolerance.x);
     // every pixel of the cell: [x0, x0 + STEP) on each axis, up to the image's last pixel for the last cell
     ivec2 x0 = min(i0 << FOG_LATTICE_SHIFT, u_image_size - 1);
     ivec2 x1 = min(i1 << FOG_LATTICE_SHIFT, u_image_size - 1);
