@@ -38,13 +38,18 @@ float fog_iq_den(float delta, float ea, float eb, float ga, float gb, float c, f
 }
 
 // The r2 >= 0 case alone (point, line, finite line: r2 = d (c + d h^2) or d (alpha c + d triple^2)):
-// one atan. The sphere, where r2 may be negative, has its own (sphere.glsl).
+// one atan and one division. The sphere, where r2 may be negative, has its own (sphere.glsl).
+// atan2(r delta, den) with r delta >= 0 is atan(z) + (pi where den < 0), z = r delta / den: the
+// one-argument atan of the ratio already formed (atan2 divides again), and 1 / r by inversesqrt
+// (r2 floored at 1e-30 so that r2 = 0 gives r = 0, 1 / r finite: the series branch is taken there).
 float fog_atan_form(float delta, float ea, float eb, float ga, float gb, float c, float d, float r2) {
     float den = fog_iq_den(delta, ea, eb, ga, gb, c, d);
-    float r = sqrt(r2);
+    float inv_r = inversesqrt(max(r2, 1.0e-30));
+    float r = r2 * inv_r;
     float ratio = delta / den;
     float z = r * ratio;
-    float result = (den > 0.0 && z < 1.0e-3) ? ratio * (1.0 - z * z * (1.0 / 3.0)) : atan(r * delta, den) / r;
+    float angle = atan(z) + (den < 0.0 ? FOG_PI : 0.0);
+    float result = (den > 0.0 && z < 1.0e-3) ? ratio * (1.0 - z * z * (1.0 / 3.0)) : angle * inv_r;
     return delta > 0.0 ? result : 0.0;
 }
 
