@@ -86,7 +86,8 @@ def time_frames(renderer, camera, size, settings, runs: int, warmup: int, t: flo
 
 GOAL_ERROR = 0.01
 GOAL_MARCH_FOG_SIZE = (512, 512)
-GOAL_MIX16_SETTINGS = [("pixel", None), ("texture", (512, 512)), ("texture", (640, 360)), ("texture", (256, 256))]
+GOAL_MIX16_SETTINGS = [("pixel", None), ("adaptive", None), ("texture", (512, 512)), ("texture", (640, 360)),
+                       ("texture", (256, 256))]
 
 
 def _interleaved(renderer, cases, rounds: int, warmup: int) -> dict:
@@ -112,9 +113,27 @@ def _interleaved(renderer, cases, rounds: int, warmup: int) -> dict:
             frames[key].append(best[0])
             for name, ms in best[1].items():
                 passes[key].setdefault(name, []).append(ms)
+            if settings.method == "adaptive":
+                passes[key].setdefault("refined", []).append(renderer.last_refined)
     return {key: {"ms": float(statistics.median(frames[key])),
-                  **{f"{name}_ms": float(statistics.median(v)) for name, v in passes[key].items()}}
+                  **{(f"{name}_ms" if name != "refined" else name): float(statistics.median(v))
+                     for name, v in passes[key].items()}}
             for key in cases}
+
+
+def adaptive_error(renderer, design, camera, size) -> dict:
+    """The adaptive method's image against the pixel method's: the largest difference in 8-bit
+    levels of the final image and of the transmittance view (grey = f), and the refined fraction."""
+    out = {}
+    renderer.set_design(design)
+    for view in ("final", "transmittance"):
+        images = {}
+        for method in ("pixel", "adaptive"):
+            renderer.render(camera, size, RenderSettings(method=method, view=view))
+            images[method] = renderer.read_image().astype(int)
+        out[f"{view}_levels"] = int(np.abs(images["pixel"] - images["adaptive"]).max())
+    out["refined"] = float(renderer.last_refined)
+    return out
 
 
 def _march_error(renderer, camera, size, fog_size, n, closed) -> float:
@@ -185,19 +204,27 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
             "none": (designs["none"], camera, IMAGE, none),
             "fig7 pixel": (designs["fig7"], camera, IMAGE, RenderSettings(method="pixel")),
             "fig7 texture 256x256": (designs["fig7"], camera, IMAGE, RenderSettings(fog_size=(256, 256))),
+            "fig7 adaptive": (designs["fig7"], camera, IMAGE, RenderSettings(method="adaptive")),
         }
         big = (1280, 720)
         if "mix16" in designs:
             cases["none 1280x720"] = (designs["none"], camera, big, none)
             for method, fog_size in GOAL_MIX16_SETTINGS:
-                label = "pixel" if method == "pixel" else f"texture {fog_size[0]}x{fog_size[1]}"
+                label = method if fog_size is None else f"texture {fog_size[0]}x{fog_size[1]}"
                 cases[f"mix16 1280x720 {label}"] = (designs["mix16"], camera, big,
                                                     RenderSettings(method=method, fog_size=fog_size or (512, 512)))
         say("goals: frame times...")
         rounds, warmup = (3, 1) if quick else (9, 2)
         # frame times without profile_passes (it drains the GPU between passes), then pass times with it
         frames = _interleaved(r, cases, rounds, warmup)
+        say("goals: adaptive against pixel...")
+        adaptive_errors = {"fig7 800x600": adaptive_error(r, designs["fig7"], camera, IMAGE)}
+        if "mix16" in designs:
+            adaptive_errors["mix16 1280x720"] = adaptive_error(r, designs["mix16"], camera, big)
+        say("goals: pass times...")
+        # the passes of every frame above, drained after each one (profile_passes): where the time goes
         r.profile_passes = True
+        profiled = _interleaved(r, cases, 3 if quick else 5, 1)
         marches = {}
         fog_size = (128, 128) if quick else GOAL_MARCH_FOG_SIZE
         for name in [n for n in names if n != "none"]:
@@ -218,7 +245,7 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
     finally:
         r.release()
         ctx.release()
-    return {"frames": frames, "marches": marches}
+    return {"frames": frames, "passes": profiled, "adaptive_error": adaptive_errors, "marches": marches}
 
 
 def _record(scene_name, size, design, settings, ms, **extra) -> dict:
@@ -296,7 +323,10 @@ def run(quick: bool = False, scene_path=None, progress=None) -> dict:
         renderer.release()
         ctx.release()
     goal_data = measure_goals(scene, folder, quick=quick, progress=say)
-    return {"renderer": gl_renderer, "records": records, "goals": goal_data}
+    from ..shader.glsl_cost import family_counts
+
+    ops = {name: family_counts(design) for name, design in designs.items() if design is not None}
+    return {"renderer": gl_renderer, "records": records, "goals": goal_data, "operations": ops}
 
 
 def _find(records, **keys):
@@ -351,7 +381,25 @@ def table(result: dict) -> str:
                          f"  err {rec['max_err']:.4f}{ref}")
     lines.append("")
     lines.extend(goals(result))
+    lines.extend(operations(result))
     return "\n".join(lines)
+
+
+def operations(result: dict) -> list[str]:
+    """The operation counts of each design's generated GLSL, per term of each code family
+    (fogcore.shader.glsl_cost): transcendental calls, divisions, multiplies, additions, selects."""
+    ops = result.get("operations")
+    if not ops:
+        return []
+    out = ["", "operations per texel in the generated GLSL (per term; transc / div / mul / add / select):"]
+    for design, families in ops.items():
+        for label, entry in families.items():
+            c = entry["per_term"]
+            loop = " per tile piece" if c.get("loops") else ""
+            out.append(f"  {DESIGN_LABELS.get(design, design):<18}{label:<34}x{entry['terms']:<3}"
+                       f"{c['transcendental']:>4}{c['divisions']:>5}{c['multiplies']:>5}{c['additions']:>5}"
+                       f"{c['selects']:>5}{loop}")
+    return out
 
 
 def _cell(rec) -> str:
@@ -374,12 +422,24 @@ def goals(result: dict) -> list[str]:
         if not rec:
             return
         r = rec["ms"] / none
-        detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k != "ms")
+        detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k.endswith("_ms"))
+        if "refined" in rec:
+            detail += f"{', ' if detail else ''}{rec['refined']:.1%} of cells refined"
         out.append(f"  {label:<34}{rec['ms']:6.2f} ms / {none:.2f} ms = {r:.2f}x  (goal <= {goal})  "
                    f"{'met' if r <= goal else 'MISSED'}" + (f"  [{detail}]" if detail else ""))
 
     line("1. pixel fig7 800x600 / no fog", "fig7 pixel", 2.0)
     line("2. texture 256 fig7 / no fog", "fig7 texture 256x256", 1.2)
+    line("5. adaptive fig7 800x600 / no fog", "fig7 adaptive", 1.3)
+    big_none_rec = frames.get("none 1280x720")
+    if big_none_rec and "mix16 1280x720 adaptive" in frames:
+        r = frames["mix16 1280x720 adaptive"]["ms"] / big_none_rec["ms"]
+        out.append(f"  6. adaptive mix16 1280x720 / no fog    {r:.2f}x  (goal <= 1.6)  {'met' if r <= 1.6 else 'MISSED'}")
+    for key, err in data.get("adaptive_error", {}).items():
+        ok = err["final_levels"] <= 1 and err["transmittance_levels"] <= 1
+        out.append(f"  7. adaptive vs pixel, {key}: final image {err['final_levels']} level(s), f (transmittance view) "
+                   f"{err['transmittance_levels']} level(s) of 255, {err['refined']:.1%} of cells refined  "
+                   f"(goal within 1/255) {'met' if ok else 'MISSED'}")
     mix = [(k, v) for k, v in frames.items() if k.startswith("mix16")]
     if mix:
         big_none = frames.get("none 1280x720", {}).get("ms")
@@ -387,8 +447,13 @@ def goals(result: dict) -> list[str]:
                    else "  3. mix16 at 1280x720 (goal >= 30 fps):")
         for key, rec in mix:
             fps = 1000.0 / rec["ms"]
-            out.append(f"     {key[len('mix16 1280x720 '):]:<24}{fps:6.1f} fps ({rec['ms']:.1f} ms)  "
-                       f"{'met' if fps >= 30 else 'MISSED'}")
+            goal = 45 if key.endswith("adaptive") else 30
+            out.append(f"     {key[len('mix16 1280x720 '):]:<24}{fps:6.1f} fps ({rec['ms']:.1f} ms)  (goal >= {goal}) "
+                       f"{'met' if fps >= goal else 'MISSED'}")
+    for key, rec in data.get("passes", {}).items():
+        detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k.endswith("_ms"))
+        refined = f", {rec['refined']:.1%} refined" if "refined" in rec else ""
+        out.append(f"     passes of {key}: {detail} ms{refined}")
     for name, m in data.get("marches", {}).items():
         fs = "x".join(str(v) for v in m["fog_size"])
         if m.get("steps") is None:

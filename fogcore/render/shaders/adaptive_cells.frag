@@ -47,13 +47,18 @@ void main() {
     ivec2 end = ivec2(i0.x == last_cell.x ? u_image_size.x : step_end.x, i0.y == last_cell.y ? u_image_size.y : step_end.y);
     vec2 inv_span = 1.0 / vec2(max(x1 - x0, ivec2(1)));
     bool hit = G.x > 0.0;
+    // g_lin = G00 + (G10 - G00) tx + (G01 - G00) ty + (G00 - G10 - G01 + G11) tx ty, per row a line in tx
+    float gx = G.y - G.x, gy = G.z - G.x, gxy = G.x - G.y - G.z + G.w;
+    float tol = u_adaptive_tolerance.y;
     for (int dy = 0; dy <= STEP; ++dy) {
+        int py = min(x0.y + dy, end.y - 1);                   // (clamped: a row of the cell tested twice)
+        float ty = float(py - x0.y) * inv_span.y;
+        float base = G.x + gy * ty, slope = (gx + gxy * ty) * inv_span.x;
         for (int dx = 0; dx <= STEP; ++dx) {
-            ivec2 pix = min(x0 + ivec2(dx, dy), end - 1);     // (clamped: a pixel of the cell tested twice)
-            float g = texelFetch(u_color, pix, 0).a;           // 1 / view depth, 0 for the sky (scene pass)
-            vec2 t = vec2(pix - x0) * inv_span;
-            vec4 w = vec4((1.0 - t.x) * (1.0 - t.y), t.x * (1.0 - t.y), (1.0 - t.x) * t.y, t.x * t.y);
-            refine = refine || (g > 0.0) != hit || abs(g - dot(w, G)) > u_adaptive_tolerance.y * g;
+            int px = min(x0.x + dx, end.x - 1);
+            float g = texelFetch(u_color, ivec2(px, py), 0).a;   // 1 / view depth, 0 for the sky (scene pass)
+            float g_lin = base + slope * float(px - x0.x);
+            refine = refine || ((g > 0.0) != hit) || abs(g - g_lin) > tol * g;
         }
     }
     out_cell_f = F;
