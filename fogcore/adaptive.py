@@ -4,11 +4,13 @@ The renderer's ``adaptive`` method (``fogcore/render/shaders/composite.frag``, `
 and the CPU reference (:func:`fogcore.reference.adaptive_from_depth`) both follow this module;
 the numpy functions here *are* the rule, the GLSL is its float32 transcription.
 
-**Lattice.** With a step s (2, 4 or 8 pixels), lattice index i in [0, n) samples pixel column
-``x_i = min(s i, W - 1)``, ``n = ceil((W - 1) / s) + 1`` (:func:`lattice_size`), the same for rows:
-the lattice spans the image edge to edge, and f at a lattice sample is the exact closed form at that
-pixel (the pixel method's value). Pixel x lies in cell ``i = min(x // s, n - 2)`` between samples
-x_i and x_{i+1}, at ``t = (x - x_i) / (x_{i+1} - x_i)`` (:func:`cells`).
+**Lattice.** With a step s (2, 4 or 8 pixels), lattice node i in [0, n) sits at pixel column
+``s i``, ``n = ceil((W - 1) / s) + 1`` (:func:`lattice_size`), the same for rows: the nodes span the
+image edge to edge, the last one at or beyond the last pixel. A node holds the exact closed form
+along its own ray, to the depth of pixel ``min(s i, W - 1)`` (:func:`lattice_pixels`): the pixel
+method's f at every node inside the image. Pixel x lies in cell ``i = min(x // s, n - 2)`` between
+nodes i and i + 1, at ``t = (x - s i) / s`` (:func:`cells`): the weights a bilinear texture tap of the
+lattice gives, so the composite interpolates f and C_fog(u) in one fetch.
 
 **Test** (:func:`cell_test`, :func:`refine_cells`). A *cell* is refined, all its pixels computed
 exactly by the closed form (the pixel method's), unless it passes two tests; every pixel of a cell
@@ -72,19 +74,17 @@ def lattice_size(image_size, step: int) -> tuple[int, int]:
 
 
 def lattice_pixels(n_pixels: int, step: int) -> np.ndarray:
-    """The pixel index of each lattice sample along one axis: ``min(step i, n_pixels - 1)``."""
+    """The pixel whose depth each lattice node along one axis takes: ``min(step i, n_pixels - 1)``."""
     return np.minimum(step * np.arange(_lattice_count(n_pixels, step)), n_pixels - 1)
 
 
 def cells(n_pixels: int, step: int):
-    """Per pixel along one axis: (the cell's first lattice index i0, its second i1, the weight t of i1)."""
+    """Per pixel along one axis: (the cell's first node i0, its second i1, the weight t of i1)."""
     n = _lattice_count(n_pixels, step)
     x = np.arange(n_pixels)
     i0 = np.clip(x // step, 0, max(n - 2, 0))
     i1 = np.minimum(i0 + 1, n - 1)
-    samples = lattice_pixels(n_pixels, step)
-    span = np.maximum(samples[i1] - samples[i0], 1)
-    t = (x - samples[i0]) / span
+    t = np.where(i1 > i0, (x - step * i0) / step, 0.0)
     return i0, i1, t
 
 
@@ -136,7 +136,7 @@ def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
     """True per cell (rows - 1, columns - 1; at least 1 x 1) that is refined (module docstring, the test).
 
     ``lattice_f``, ``lattice_g``: (rows, columns) f and inverse view depth (0: sky) at the lattice
-    samples; ``pixel_g`` (h, w) every pixel's inverse view depth (0: sky). Arrays in one orientation
+    nodes (g: that of the node's depth pixel, :func:`lattice_pixels`); ``pixel_g`` (h, w) every pixel's inverse view depth (0: sky). Arrays in one orientation
     (row 0 at the bottom or top, the same for all).
     """
     pixel_g = np.asarray(pixel_g, dtype=np.float64)

@@ -136,11 +136,12 @@ def _blend(design, eye, world, hit, coverage, sky_dirs, t):
     return (c * f_hit + (1.0 - c) * f_sky).reshape(hit.shape)
 
 
-def _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t):
-    """The exact f at pixels (px, py) (GL orientation, same shapes) of the depth map, and their
-    inverse view depth g (0 for the sky): the pixel method's value."""
+def _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t, depth_px=None, depth_py=None):
+    """The exact f along the rays of pixel positions (px, py) (GL orientation, same shapes) to the depth
+    of pixels (depth_px, depth_py) (default the same), and that inverse view depth g (0 for the sky):
+    the pixel method's value where both are the same pixel."""
     height, width = gl_depth.shape
-    d = gl_depth[py, px]
+    d = gl_depth[py if depth_py is None else depth_py, px if depth_px is None else depth_px]
     hit = d < 1.0
     world = unproject(inv_view_proj, px, py, d, width, height)
     sky_dirs = unproject(inv_view_proj, px, py, np.ones_like(d), width, height) - eye
@@ -170,12 +171,15 @@ def adaptive_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, step:
     px, py = np.meshgrid(np.arange(width), np.arange(height))
     exact, g = _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t)
     xs, ys = adaptive.lattice_pixels(width, step), adaptive.lattice_pixels(height, step)
-    lattice_f, lattice_g = exact[np.ix_(ys, xs)], g[np.ix_(ys, xs)]
+    nx, ny = np.meshgrid(step * np.arange(len(xs)), step * np.arange(len(ys)))   # the nodes' positions
+    dx, dy = np.meshgrid(xs, ys)
+    lattice_f, _ = _pixel_transmittance(design, gl_depth, inv_view_proj, eye, nx, ny, t, dx, dy)
+    lattice_g = g[np.ix_(ys, xs)]
     refined = adaptive.refine_cells(lattice_f, lattice_g, g, step, tolerance)
     keep = adaptive.keep_mask(lattice_f, lattice_g, g, step, tolerance)
     f = np.where(keep, adaptive.interpolate(lattice_f, (width, height), step), exact)
     return {"transmittance": f[::-1].copy(), "exact": exact[::-1].copy(), "keep": keep[::-1].copy(),
-            "refined": refined[::-1].copy()}
+            "refined": refined[::-1].copy(), "lattice": lattice_f[::-1].copy()}
 
 
 def _average_world(inv_view_proj, gl_depth, fw: int, fh: int):

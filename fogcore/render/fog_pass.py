@@ -6,7 +6,7 @@
 * buffer pass (``fog_vertex.vert`` over ``fog_sky.frag``): the paper's buffer method, f per
   vertex, interpolated into a buffer of the fog size;
 * the adaptive method's cell pass (``adaptive_cells.frag``, :mod:`fogcore.adaptive`): per lattice
-  cell its corners' f and whether it is refined; its refinement pass (``adaptive_refine.vert`` +
+  cell whether it is refined; its refinement pass (``adaptive_refine.vert`` +
   ``composite.frag``): the refined cells' quads, instanced;
 * composite (``composite.frag``): the fog-coloured full-screen quad over the scene with f as
   transparency, or a diagnostic view; sRGB out.
@@ -32,7 +32,7 @@ _KINDS = {
     "cells": ("fullscreen.vert", "adaptive_cells.frag"),
     "refine": ("adaptive_refine.vert", "composite.frag"),
 }
-_OUTPUTS = {"composite": None, "refine": None, "cells": {"out_cell_f": 0, "out_refine": 1}}
+_OUTPUTS = {"composite": None, "refine": None, "cells": {"out_refine": 0}}
 
 NO_FOG_EVAL = "1.0"
 """FOG_EVAL without a design: no fog, f = 1 (used for the auxiliary buffers of a fogless frame)."""

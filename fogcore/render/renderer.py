@@ -376,9 +376,7 @@ class FogRenderer:
         targets.color.use(0)
         targets.depth.use(1)
         adaptive_frame = "FOG_ADAPTIVE" in composite
-        if adaptive_frame:
-            self._cells[0].use(2)
-        elif self._fog_tex is not None:
+        if self._fog_tex is not None:
             self._fog_tex.use(2)
         inputs = dict(values, u_color=0, u_depth=1, u_fog=2)
         self._prepare(prog, frame, inputs)
@@ -394,19 +392,16 @@ class FogRenderer:
 
     def _cell_pass(self, frame: Frame, values: dict) -> None:
         """The adaptive method's cells (``adaptive_cells.frag``) from its lattice in the fog texture:
-        their corner f into a texture, and the list of refined cells (read back) into the instance
-        buffer of the refinement pass (``self._refined`` cells)."""
+        which are refined, read back as runs into the instance buffer of the refinement pass."""
         ctx = self.ctx
         lattice = frame.fog_size
         size = (max(lattice[0] - 1, 1), max(lattice[1] - 1, 1))
         if self._cells is None or self._cells[0].size != size:
             self._release_cells()
-            corner_f = ctx.texture(size, 4, dtype="f4")
             refine = ctx.texture(size, 1, dtype="f1")
-            for tex in (corner_f, refine):
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._cells = [corner_f, refine, ctx.framebuffer([corner_f, refine])]
-        fbo = self._cells[2]
+            refine.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._cells = [refine, ctx.framebuffer([refine])]
+        fbo = self._cells[1]
         fbo.use()
         fbo.viewport = (0, 0, size[0], size[1])
         self._fog_tex.use(2)
@@ -415,7 +410,7 @@ class FogRenderer:
                                           "FOG_LATTICE_SHIFT": frame.settings.adaptive_step.bit_length() - 1})
         self._prepare(prog, frame, dict(values, u_fog=2, u_color=0))
         self.fog.fullscreen(prog)
-        flags = np.frombuffer(self._cells[1].read(alignment=1), dtype=np.uint8).reshape(size[1], size[0]) > 127
+        flags = np.frombuffer(self._cells[0].read(alignment=1), dtype=np.uint8).reshape(size[1], size[0]) > 127
         self.last_refined = float(flags.mean())
         runs = refined_runs(flags)
         self._refined = len(runs)

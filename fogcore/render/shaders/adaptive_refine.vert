@@ -8,7 +8,7 @@ uniform ivec2 u_fog_size;   // the lattice's size
 void main() {
     ivec2 cell = ivec2(in_run.xy);
     ivec2 last_cell = max(u_fog_size - 2, ivec2(0));
-    ivec2 x0 = min(cell << FOG_LATTICE_SHIFT, u_image_size - 1);
+    ivec2 x0 = cell << FOG_LATTICE_SHIFT;
     ivec2 end_cell = cell + ivec2(int(in_run.z) - 1, 0);
     ivec2 step_end = min((end_cell + 1) << FOG_LATTICE_SHIFT, u_image_size);
     ivec2 x1 = ivec2(end_cell.x == last_cell.x ? u_image_size.x : step_end.x,

@@ -59,12 +59,10 @@ vec3 window_ray(vec2 xy) {
 // view depth (0 for the sky, also for an aa texel less than half covered). One bilinear fetch then
 // gives the footprint's weighted means of f, g, f g and g^2, all the guided upsampling in
 // composite.frag needs. The optical-depth view keeps (f, tau, hit fraction, view depth) and the
-// four-tap bilateral; the adaptive method's lattice (FOG_LATTICE_SHIFT) keeps (f, g, hit, 0).
+// four-tap bilateral. (The adaptive method's lattice holds (f, C_fog): fog_texture.frag.)
 vec4 fog_texel(float f, float tau, float coverage, float z) {
-#if defined(VIEW_OPTICAL_DEPTH)
+#ifdef VIEW_OPTICAL_DEPTH
     return vec4(f, tau, coverage, z);
-#elif defined(FOG_LATTICE_SHIFT)
-    return vec4(f, coverage >= 0.5 ? 1.0 / z : 0.0, coverage, 0.0);   // the adaptive lattice: (f, g, hit, 0)
 #else
     float g = coverage >= 0.5 ? 1.0 / z : 0.0;
     return vec4(f, f * g, g, g * g);

@@ -4,10 +4,10 @@
 //   FOG_BILATERAL      depth-aware upsampling of a low-resolution fog texture: guided by the inverse
 //                      view depth (one bilinear fetch, see fog_sample), or with VIEW_OPTICAL_DEPTH the
 //                      four-tap joint bilateral
-//   FOG_ADAPTIVE       the adaptive method's first pass (fogcore.adaptive): u_fog holds its cells' corner
-//                      f (adaptive_cells.frag), FOG_LATTICE_SHIFT its step; every pixel takes the bilinear
-//                      f, then the refinement pass (this file with FOG_INLINE over adaptive_refine.vert)
-//                      draws the refined cells again
+//   FOG_ADAPTIVE       the adaptive method's first pass (fogcore.adaptive): u_fog is its lattice of
+//                      (f, C_fog), FOG_LATTICE_SHIFT its step; every pixel takes both interpolated, then
+//                      the refinement pass (this file with FOG_INLINE over adaptive_refine.vert) draws
+//                      the refined cells again
 //   FOG_FLAT_COLOR     the design has no in-scattering: C_fog is the uniform u_fog_rgb (skips
 //                      fog_color's normalize and pow per pixel, a quarter of this pass on llvmpipe)
 //   VIEW_FINAL | VIEW_TRANSMITTANCE | VIEW_OPTICAL_DEPTH | VIEW_DENSITY_SLICE | VIEW_SCENE
@@ -84,16 +84,17 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
 #endif
 
 #ifdef FOG_ADAPTIVE
-// f of the pixel: the bilinear interpolation of its lattice cell's four exact corners (u_fog holds them
-// per cell); the refined cells are drawn over by the refinement pass (fogcore.adaptive).
-float fog_adaptive(ivec2 pix) {
-    ivec2 last = u_fog_size - 1;
-    ivec2 i0 = clamp(pix >> FOG_LATTICE_SHIFT, ivec2(0), max(last - 1, ivec2(0)));
-    ivec2 x0 = min(i0 << FOG_LATTICE_SHIFT, u_image_size - 1);
-    ivec2 x1 = min(min(i0 + 1, last) << FOG_LATTICE_SHIFT, u_image_size - 1);
-    vec2 t = vec2(pix - x0) / vec2(max(x1 - x0, ivec2(1)));
-    vec4 w = vec4((1.0 - t.x) * (1.0 - t.y), t.x * (1.0 - t.y), (1.0 - t.x) * t.y, t.x * t.y);
-    return dot(w, texelFetch(u_fog, i0, 0));
+// (f, C_fog) of the pixel: the bilinear interpolation of the lattice (u_fog) between the four nodes
+// around it, node i at pixel i 2^shift, weights (x - node) / 2^shift. Four unfiltered fetches and the
+// weights here: on llvmpipe a filtered fetch of a float texture costs more. The refined cells are
+// drawn over by the refinement pass (fogcore.adaptive).
+vec4 fog_adaptive(ivec2 pix) {
+    ivec2 i0 = clamp(pix >> FOG_LATTICE_SHIFT, ivec2(0), max(u_fog_size - 2, ivec2(0)));
+    ivec2 i1 = min(i0 + 1, u_fog_size - 1);
+    vec2 t = vec2(pix - (i0 << FOG_LATTICE_SHIFT)) * (1.0 / float(1 << FOG_LATTICE_SHIFT));
+    vec4 bottom = mix(texelFetch(u_fog, i0, 0), texelFetch(u_fog, ivec2(i1.x, i0.y), 0), t.x);
+    vec4 top = mix(texelFetch(u_fog, ivec2(i0.x, i1.y), 0), texelFetch(u_fog, i1, 0), t.x);
+    return mix(bottom, top, t.y);
 }
 #endif
 
@@ -120,7 +121,8 @@ void main() {
     else tau = u_sky_distance < 0.0 ? 1.0e30 : fog_optical_depth(vec3(0.0), u * u_sky_distance);
 #endif
 #elif defined(FOG_ADAPTIVE)
-    f = fog_adaptive(pix);
+    vec4 lattice = fog_adaptive(pix);
+    f = lattice.x;
 #elif defined(FOG_TEXTURE) && defined(FOG_BILATERAL) && !defined(VIEW_OPTICAL_DEPTH)
     f = fog_sample_guided(gl_FragCoord.xy, scene.a);
 #elif defined(FOG_TEXTURE)
@@ -158,8 +160,10 @@ void main() {
     return;
 #else
 #if !defined(FOG_NONE) && !defined(VIEW_SCENE)
-#ifdef FOG_FLAT_COLOR
+#if defined(FOG_FLAT_COLOR)
     rgb = f * c_in + (1.0 - f) * u_fog_rgb;
+#elif defined(FOG_ADAPTIVE)
+    rgb = f * c_in + (1.0 - f) * lattice.yzw;     // C_fog interpolated with f (no pow per pixel)
 #else
     rgb = f * c_in + (1.0 - f) * fog_color_cos(dot(ray, fog_sun) * inv);   // u . sun, u unit
 #endif

@@ -6,7 +6,9 @@
 //
 // Texel (i, j) of an (fw, fh) texture stands for the pixel ((2i + 1) W / (2 fw), (2j + 1) H / (2 fh))
 // (integer division: the pixel under the texel's centre); GL orientation, row 0 at the bottom.
-// With FOG_LATTICE_SHIFT (the adaptive method) texel i stands for pixel min(i 2^shift, W - 1) instead.
+// With FOG_LATTICE_SHIFT (the adaptive method) texel i is the lattice node at pixel position i 2^shift:
+// its ray, the depth of pixel min(i 2^shift, W - 1) (the last node may lie beyond the image's edge),
+// and it holds (f, C_fog(ray)) (fogcore.adaptive).
 // fogcore.reference does exactly the same on the CPU.
 
 uniform sampler2D u_depth;       // full-resolution window depth
@@ -46,7 +48,11 @@ float eval_tau(vec3 p, bool hit) {
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy);
     ivec2 centre = texel_pixel(texel);
+#ifdef FOG_LATTICE_SHIFT   // the ray of the lattice position itself (beyond the image for the last node)
+    vec3 ray = window_ray(vec2(texel << FOG_LATTICE_SHIFT) + 0.5);
+#else
     vec3 ray = window_ray(vec2(centre) + 0.5);
+#endif
 #ifdef FOG_AA
     ivec2 lo = (texel * u_image_size) / u_fog_size;
     ivec2 hi = min(((texel + 1) * u_image_size) / u_fog_size, u_image_size - 1);
@@ -93,7 +99,11 @@ void main() {
     float rr = dot(ray, ray);
     float inv = inversesqrt(rr);            // u = ray / |ray|, |p| = z |ray|: no length, no division
     float f = FOG_EVAL_RAY(ray * inv, z * rr * inv, hit);
+#ifdef FOG_LATTICE_SHIFT
+    out_fog = vec4(f, fog_color(ray));     // (f, C_fog): the composite interpolates both in one tap
+#else
     out_fog = fog_texel(f, eval_tau(p, hit), hit ? 1.0 : 0.0, z);
+#endif
     #ifdef FOG_WRITE_WORLD
     out_world = vec4(hit ? u_eye + p : vec3(0.0), hit ? 1.0 : 0.0);
     #endif
