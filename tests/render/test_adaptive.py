@@ -98,23 +98,24 @@ def test_gpu_refines_the_cells_the_cpu_rule_refines(renderer, countryside):
     renderer.set_design(d)
     size = (160, 120)
     ref = cpu_adaptive(renderer, countryside.camera(), size, d)
-    gpu = np.frombuffer(renderer._cells[1].read(alignment=1), dtype=np.uint8).reshape(ref["refined"].shape)[::-1] > 127
+    gpu = np.frombuffer(renderer._cells[0].read(alignment=1), dtype=np.uint8).reshape(ref["refined"].shape)[::-1] > 127
     assert gpu.mean() == pytest.approx(renderer.last_refined)
     agree = (gpu == ref["refined"]).mean()
     assert agree >= 0.98, f"GPU and CPU refine different cells ({1 - agree:.1%})"
     assert 0.0 < gpu.mean() < 0.6
 
 
-def test_the_lattice_pass_is_the_exact_f_at_its_pixels(renderer, countryside):
+def test_the_lattice_pass_is_the_exact_f_at_its_nodes(renderer, countryside):
+    """Nodes inside the image hold the pixel method's f; the last one (beyond the edge here) its own ray's."""
     d = DESIGNS["all-terms-windy"]
     renderer.set_scene(countryside)
     renderer.set_design(d)
     ref = cpu_adaptive(renderer, countryside.camera(), (61, 47), d, t=2.0)
-    lattice = renderer.read_aux()["fog_transmittance"][::-1].astype(np.float64)
-    exact = ref["exact"][::-1]
-    cpu = exact[np.ix_(adaptive.lattice_pixels(47, 4), adaptive.lattice_pixels(61, 4))]
-    assert lattice.shape == cpu.shape == (13, 16)
-    assert np.abs(lattice - cpu).max() <= 2e-4
+    lattice = renderer.read_aux()["fog_transmittance"].astype(np.float64)
+    assert lattice.shape == ref["lattice"].shape == (13, 16)
+    assert np.abs(lattice - ref["lattice"]).max() <= 2e-4
+    inside = ref["exact"][::-1][np.ix_(4 * np.arange(12), 4 * np.arange(15))]
+    assert np.array_equal(ref["lattice"][::-1][:12, :15], inside)
 
 
 @pytest.mark.parametrize("size", [(1, 1), (2, 3), (5, 4), (9, 17)])
@@ -154,9 +155,9 @@ def test_lattice_geometry():
     i0, i1, t = adaptive.cells(10, 4)
     assert list(i0) == [0, 0, 0, 0, 1, 1, 1, 1, 2, 2]
     assert list(i1) == [1, 1, 1, 1, 2, 2, 2, 2, 3, 3]
-    assert t[9] == 1.0 and t[8] == 0.0 and t[5] == 0.25
-    # bilinear interpolation reproduces an affine function exactly
-    xs, ys = adaptive.lattice_pixels(10, 4), adaptive.lattice_pixels(7, 4)
+    assert t[9] == 0.25 and t[8] == 0.0 and t[5] == 0.25      # (the last node, 12, lies beyond the image)
+    # bilinear interpolation between the nodes' positions reproduces an affine function exactly
+    xs, ys = 4 * np.arange(4), 4 * np.arange(3)
     affine = lambda x, y: 0.3 + 0.01 * x - 0.02 * y
     lattice = affine(xs[None, :], ys[:, None])
     px, py = np.meshgrid(np.arange(10), np.arange(7))
