@@ -45,7 +45,7 @@ def register(subparsers) -> None:
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
     p.add_argument("--method", default="texture", metavar="METHOD",
-                   help="pixel | texture | vertex | march-N (default texture)")
+                   help="pixel | adaptive | texture | vertex | march-N (default texture)")
     p.add_argument("--fog-size", default="512x512", metavar="WxH|full", help="fog texture size (default 512x512)")
     p.add_argument("--aa", action="store_true", help="average the depth map down to the fog size (paper 4.3)")
     p.add_argument("--no-bilateral", action="store_true", help="plain bilinear upsampling of the fog texture")
@@ -155,7 +155,7 @@ def _render(args) -> int:
         what = "no fog"
     else:
         what = (f"{settings.method}"
-                f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
+                f"{'' if settings.method == 'pixel' else (' lattice ' if settings.method == 'adaptive' else ' fog ') + _size_text(settings.resolved_fog_size(size))}"
                 f"{' aa' if settings.aa else ''}")
     print(f"{out}: {size[0]}x{size[1]}, {what}, {renderer.last_frame_ms:.1f} ms")
     return 0
