@@ -385,8 +385,8 @@ class FogRenderer:
             self._refine(frame, refine, inputs)
         ctx.finish()
         end = time.perf_counter()
-        if self.profile_passes:
-            self.last_pass_ms["composite"] = (end - self._mark_time) * 1000.0
+        if self.profile_passes:   # (the adaptive method's last pass is its refinement)
+            self.last_pass_ms["refine" if adaptive_frame else "composite"] = (end - self._mark_time) * 1000.0
         self.last_frame_ms = (end - start) * 1000.0
         check_gl(ctx, "render")
 
@@ -426,7 +426,7 @@ class FogRenderer:
 
     def _refine(self, frame: Frame, defines: dict, inputs: dict) -> None:
         """The adaptive method's second pass: the closed form over the quads of the refined cells' runs."""
-        self._mark("composite")
+        self._mark("interpolate")
         if not self._refined:
             return
         shift = frame.settings.adaptive_step.bit_length() - 1
@@ -436,7 +436,6 @@ class FogRenderer:
         if vao is None:
             vao = self._refine_vaos[prog.glo] = self.ctx.vertex_array(prog, [(self._refine_buffer, "3f/i", "in_run")])
         vao.render(moderngl.TRIANGLES, vertices=6, instances=self._refined)
-        self._mark("refine")
 
     def _release_cells(self) -> None:
         if self._cells is not None:
