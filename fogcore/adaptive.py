@@ -5,12 +5,13 @@ and the CPU reference (:func:`fogcore.reference.adaptive_from_depth`) both follo
 the numpy functions here *are* the rule, the GLSL is its float32 transcription.
 
 **Lattice.** With a step s (2, 4 or 8 pixels), lattice node i in [0, n) sits at pixel column
-``s i``, ``n = ceil((W - 1) / s) + 1`` (:func:`lattice_size`), the same for rows: the nodes span the
-image edge to edge, the last one at or beyond the last pixel. A node holds the exact closed form
-along its own ray, to the depth of pixel ``min(s i, W - 1)`` (:func:`lattice_pixels`): the pixel
-method's f at every node inside the image. Pixel x lies in cell ``i = min(x // s, n - 2)`` between
-nodes i and i + 1, at ``t = (x - s i) / s`` (:func:`cells`): the weights a bilinear texture tap of the
-lattice gives, so the composite interpolates f and C_fog(u) in one fetch.
+``s i``, ``n = (W - 1) // s + 2`` (:func:`lattice_size`), the same for rows: the nodes span the image,
+the last one beyond the last pixel. A node holds the exact closed form along its own ray, to the depth
+of pixel ``min(s i, W - 1)`` (:func:`lattice_pixels`), and C_fog along that ray: the pixel method's f
+at every node inside the image. Pixel x lies in cell ``i = x // s``, between nodes i and i + 1, at
+``t = (x - s i) / s`` (:func:`cells`); every cell is the s x s pixels [s i, s i + s) (cut by the
+image's edge), so the composite interpolates f and C_fog(u) from four fetches and the cell pass reads
+each pixel once.
 
 **Test** (:func:`cell_test`, :func:`refine_cells`). A *cell* is refined, all its pixels computed
 exactly by the closed form (the pixel method's), unless it passes two tests; every pixel of a cell
@@ -65,7 +66,7 @@ DEPTH_TOLERANCE = 1.0 / 256.0
 
 
 def _lattice_count(n_pixels: int, step: int) -> int:
-    return 1 if n_pixels <= 1 else -(-(n_pixels - 1) // step) + 1
+    return (n_pixels - 1) // step + 2
 
 
 def lattice_size(image_size, step: int) -> tuple[int, int]:
@@ -80,12 +81,9 @@ def lattice_pixels(n_pixels: int, step: int) -> np.ndarray:
 
 def cells(n_pixels: int, step: int):
     """Per pixel along one axis: (the cell's first node i0, its second i1, the weight t of i1)."""
-    n = _lattice_count(n_pixels, step)
     x = np.arange(n_pixels)
-    i0 = np.clip(x // step, 0, max(n - 2, 0))
-    i1 = np.minimum(i0 + 1, n - 1)
-    t = np.where(i1 > i0, (x - step * i0) / step, 0.0)
-    return i0, i1, t
+    i0 = x // step
+    return i0, i0 + 1, (x - step * i0) / step
 
 
 def _corners(values: np.ndarray, width: int, height: int, step: int):
@@ -116,15 +114,14 @@ def _second_differences(values: np.ndarray) -> np.ndarray:
 
 
 def cell_test(lattice_f, lattice_g, tolerance: float) -> np.ndarray:
-    """True per cell (rows - 1, columns - 1; at least 1 x 1) where the cell is *smooth* (module
+    """True per cell (rows - 1, columns - 1) where the cell is *smooth* (module
     docstring): its corners agree on sky or geometry, and their spread or the curvature estimate
     is at most ``tolerance``. Cell (j, i) has the corners (j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1)."""
     f = np.asarray(lattice_f, dtype=np.float64)
     g = np.asarray(lattice_g, dtype=np.float64)
     rows, cols = f.shape
-    j = np.arange(max(rows - 1, 1))
-    i = np.arange(max(cols - 1, 1))
-    j1, i1 = np.minimum(j + 1, rows - 1), np.minimum(i + 1, cols - 1)
+    j, i = np.arange(rows - 1), np.arange(cols - 1)
+    j1, i1 = j + 1, i + 1
     pick = lambda a: [a[np.ix_(jj, ii)] for jj, ii in ((j, i), (j, i1), (j1, i), (j1, i1))]
     gc, ec = pick(g > 0), pick(_second_differences(f))
     same_class = np.logical_and.reduce(gc) | ~np.logical_or.reduce(gc)
@@ -133,7 +130,7 @@ def cell_test(lattice_f, lattice_g, tolerance: float) -> np.ndarray:
 
 def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
                  depth_tolerance: float = DEPTH_TOLERANCE) -> np.ndarray:
-    """True per cell (rows - 1, columns - 1; at least 1 x 1) that is refined (module docstring, the test).
+    """True per cell (rows - 1, columns - 1) that is refined (module docstring, the test).
 
     ``lattice_f``, ``lattice_g``: (rows, columns) f and inverse view depth (0: sky) at the lattice
     nodes (g: that of the node's depth pixel, :func:`lattice_pixels`); ``pixel_g`` (h, w) every pixel's inverse view depth (0: sky). Arrays in one orientation

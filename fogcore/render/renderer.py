@@ -395,7 +395,7 @@ class FogRenderer:
         which are refined, read back as runs into the instance buffer of the refinement pass."""
         ctx = self.ctx
         lattice = frame.fog_size
-        size = (max(lattice[0] - 1, 1), max(lattice[1] - 1, 1))
+        size = (lattice[0] - 1, lattice[1] - 1)
         if self._cells is None or self._cells[0].size != size:
             self._release_cells()
             refine = ctx.texture(size, 1, dtype="f1")

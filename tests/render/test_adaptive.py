@@ -112,10 +112,10 @@ def test_the_lattice_pass_is_the_exact_f_at_its_nodes(renderer, countryside):
     renderer.set_design(d)
     ref = cpu_adaptive(renderer, countryside.camera(), (61, 47), d, t=2.0)
     lattice = renderer.read_aux()["fog_transmittance"].astype(np.float64)
-    assert lattice.shape == ref["lattice"].shape == (13, 16)
+    assert lattice.shape == ref["lattice"].shape == (13, 17)
     assert np.abs(lattice - ref["lattice"]).max() <= 2e-4
-    inside = ref["exact"][::-1][np.ix_(4 * np.arange(12), 4 * np.arange(15))]
-    assert np.array_equal(ref["lattice"][::-1][:12, :15], inside)
+    inside = ref["exact"][::-1][np.ix_(4 * np.arange(12), 4 * np.arange(16))]   # nodes at pixels <= (60, 46)
+    assert np.array_equal(ref["lattice"][::-1][:12, :16], inside)
 
 
 @pytest.mark.parametrize("size", [(1, 1), (2, 3), (5, 4), (9, 17)])
@@ -150,11 +150,13 @@ def test_the_framebuffer_argument_gets_the_adaptive_image(ctx, renderer, country
 
 def test_lattice_geometry():
     assert adaptive.lattice_size((800, 600), 4) == (201, 151)
-    assert adaptive.lattice_size((1, 1), 4) == (1, 1)
+    assert adaptive.lattice_size((1, 1), 4) == (2, 2)
+    assert adaptive.lattice_size((9, 8), 4) == (4, 3)        # (the last node always beyond the last pixel)
     assert list(adaptive.lattice_pixels(10, 4)) == [0, 4, 8, 9]
     i0, i1, t = adaptive.cells(10, 4)
     assert list(i0) == [0, 0, 0, 0, 1, 1, 1, 1, 2, 2]
     assert list(i1) == [1, 1, 1, 1, 2, 2, 2, 2, 3, 3]
+    assert list(adaptive.lattice_pixels(9, 4)) == [0, 4, 8, 8]
     assert t[9] == 0.25 and t[8] == 0.0 and t[5] == 0.25      # (the last node, 12, lies beyond the image)
     # bilinear interpolation between the nodes' positions reproduces an affine function exactly
     xs, ys = 4 * np.arange(4), 4 * np.arange(3)

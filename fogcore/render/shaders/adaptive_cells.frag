@@ -31,10 +31,8 @@ float node_g(ivec2 i) {
 
 void main() {
     const int STEP = 1 << FOG_LATTICE_SHIFT;
-    ivec2 last = u_fog_size - 1;
-    ivec2 last_cell = max(last - 1, ivec2(0));
-    ivec2 i0 = min(ivec2(gl_FragCoord.xy), last_cell);
-    ivec2 i1 = min(i0 + 1, last);
+    ivec2 i0 = ivec2(gl_FragCoord.xy);
+    ivec2 i1 = i0 + 1;
     ivec2 c10 = ivec2(i1.x, i0.y), c01 = ivec2(i0.x, i1.y);
     vec4 F = vec4(lattice_f(i0), lattice_f(c10), lattice_f(c01), lattice_f(i1));
     vec4 G = vec4(node_g(i0), node_g(c10), node_g(c01), node_g(i1));
@@ -42,21 +40,20 @@ void main() {
     bool same_class = all(hits) || !any(hits);
     float estimate = max(max(curvature(i0, F.x), curvature(c10, F.y)), max(curvature(c01, F.z), curvature(i1, F.w)));
     bool refine = !(same_class && estimate <= u_adaptive_tolerance.x);
-    // every pixel of the cell: [x0, x0 + STEP) on each axis, up to the image's last pixel for the last cell
+    // every pixel of the cell, [x0, x0 + STEP) on each axis (clamped to the image: an edge pixel tested twice)
     ivec2 x0 = i0 << FOG_LATTICE_SHIFT;
-    ivec2 step_end = min(x0 + STEP, u_image_size);
-    ivec2 end = ivec2(i0.x == last_cell.x ? u_image_size.x : step_end.x, i0.y == last_cell.y ? u_image_size.y : step_end.y);
+    ivec2 edge = u_image_size - 1;
     bool hit = G.x > 0.0;
     // g_lin = G00 + (G10 - G00) tx + (G01 - G00) ty + (G00 - G10 - G01 + G11) tx ty, per row a line in tx
     const float INV_STEP = 1.0 / float(STEP);
     float gx = G.y - G.x, gy = G.z - G.x, gxy = G.x - G.y - G.z + G.w;
     float tol = u_adaptive_tolerance.y;
-    for (int dy = 0; dy <= STEP; ++dy) {
-        int py = min(x0.y + dy, end.y - 1);                   // (clamped: a row of the cell tested twice)
+    for (int dy = 0; dy < STEP; ++dy) {
+        int py = min(x0.y + dy, edge.y);
         float ty = float(py - x0.y) * INV_STEP;
         float base = G.x + gy * ty, slope = (gx + gxy * ty) * INV_STEP;
-        for (int dx = 0; dx <= STEP; ++dx) {
-            int px = min(x0.x + dx, end.x - 1);
+        for (int dx = 0; dx < STEP; ++dx) {
+            int px = min(x0.x + dx, edge.x);
             float g = texelFetch(u_color, ivec2(px, py), 0).a;   // 1 / view depth, 0 for the sky (scene pass)
             float g_lin = base + slope * float(px - x0.x);
             refine = refine || ((g > 0.0) != hit) || abs(g - g_lin) > tol * g;

@@ -1,18 +1,13 @@
 // The adaptive method's refinement pass: one quad per run of refined cells along a row (an instance),
-// covering the pixels [x0, x0 + 2^shift) on each axis of its cells (up to the image's edge for the last
-// cell); the fragment shader is the pixel method's composite (FOG_INLINE), which reads only gl_FragCoord.
+// covering the pixels [x0, x0 + 2^shift) on each axis of its cells (cut by the image's edge); the
+// fragment shader is the pixel method's composite (FOG_INLINE), which reads only gl_FragCoord.
 in vec3 in_run;             // (i, j, n): the run's first cell and its number of cells along x
 
-uniform ivec2 u_fog_size;   // the lattice's size
 
 void main() {
     ivec2 cell = ivec2(in_run.xy);
-    ivec2 last_cell = max(u_fog_size - 2, ivec2(0));
     ivec2 x0 = cell << FOG_LATTICE_SHIFT;
-    ivec2 end_cell = cell + ivec2(int(in_run.z) - 1, 0);
-    ivec2 step_end = min((end_cell + 1) << FOG_LATTICE_SHIFT, u_image_size);
-    ivec2 x1 = ivec2(end_cell.x == last_cell.x ? u_image_size.x : step_end.x,
-                     end_cell.y == last_cell.y ? u_image_size.y : step_end.y);
+    ivec2 x1 = min(x0 + ivec2(int(in_run.z), 1) * (1 << FOG_LATTICE_SHIFT), u_image_size);
     // two triangles: vertices 0 1 2, 2 1 3 of the corners (0, 0), (1, 0), (0, 1), (1, 1)
     const int ORDER[6] = int[6](0, 1, 2, 2, 1, 3);
     int v = ORDER[gl_VertexID];

@@ -89,8 +89,8 @@ vec2 fog_sample(ivec2 pix, bool hit, float z) {
 // weights here: on llvmpipe a filtered fetch of a float texture costs more. The refined cells are
 // drawn over by the refinement pass (fogcore.adaptive).
 vec4 fog_adaptive(ivec2 pix) {
-    ivec2 i0 = clamp(pix >> FOG_LATTICE_SHIFT, ivec2(0), max(u_fog_size - 2, ivec2(0)));
-    ivec2 i1 = min(i0 + 1, u_fog_size - 1);
+    ivec2 i0 = pix >> FOG_LATTICE_SHIFT;
+    ivec2 i1 = i0 + 1;
     vec2 t = vec2(pix - (i0 << FOG_LATTICE_SHIFT)) * (1.0 / float(1 << FOG_LATTICE_SHIFT));
     vec4 bottom = mix(texelFetch(u_fog, i0, 0), texelFetch(u_fog, ivec2(i1.x, i0.y), 0), t.x);
     vec4 top = mix(texelFetch(u_fog, ivec2(i0.x, i1.y), 0), texelFetch(u_fog, i1, 0), t.x);
