@@ -32,7 +32,8 @@ BUILTINS = ("dot", "cross", "mix", "clamp", "min", "max", "abs", "floor", "sign"
 _FUNCTION = re.compile(r"\b(?:float|vec[234]|bool|void|int|ivec[234])\s+([A-Za-z_]\w*)\s*\(([^)]*)\)\s*\{")
 _LOOP = re.compile(r"\bfor\s*\(\s*int\s+\w+\s*=\s*0\s*;\s*\w+\s*<=?\s*([A-Za-z_0-9]+)\s*;[^)]*\)\s*\{")
 _CALL = re.compile(r"\b([A-Za-z_]\w*)\s*\(")
-_TYPES = ("float", "vec2", "vec3", "vec4", "bool", "bvec2", "bvec3", "bvec4", "int", "ivec2", "ivec3", "ivec4")
+_NUMBER = r"\d+\.?\d*(?:e-?\d+)?"
+_LITERAL_PRODUCT = re.compile(rf"(?<![\w.)]){_NUMBER}[*/]{_NUMBER}(?![\w.(])")
 
 
 def _strip_comments(source: str) -> str:
@@ -79,7 +80,7 @@ def _flat_counts(text: str, functions: dict, totals) -> tuple[dict, list]:
                 counts[k] += inner[k]
             loops += inner_loops
     squeezed = re.sub(r"\s+", "", text)
-    squeezed = re.sub(r"\(?(?<![\w.])\d+\.?\d*(?:e-?\d+)?\)?[*/]\(?\d+\.?\d*(?:e-?\d+)?\)?", "C", squeezed)  # folded
+    squeezed = _LITERAL_PRODUCT.sub("C", squeezed)       # literal * or / literal: folded by the compiler
     counts["divisions"] += squeezed.count("/")
     counts["multiplies"] += len(re.findall(r"(?<![*=])\*(?!=)", squeezed)) + squeezed.count("*=")
     counts["additions"] += len(re.findall(r"(?<=[\w.)\]])[+-](?![+=-])", squeezed)) + len(re.findall(r"[+-]=", squeezed))
