@@ -48,7 +48,7 @@ about two cells (a point potential a few pixels wide, a cosine whose wavelength 
 2 s pixels) that every sample misses, or whose samples happen to fall on a straight line. Measured
 (``tests/render/test_adaptive.py``: |f - f_pixel| over every pixel, float64, for every family and the
 figure designs, on the default camera and a random one, at 320x240 and 301x229 with step 4, and steps
-2 and 8): at most 1/255 with the default tolerance 1/1024. At 96x72 the default design's sky shows
+2 and 8): at most 0.90/255 with the default tolerance 1/1024 (1/512 reaches 1.9/255). At 96x72 the default design's sky shows
 the limit: a cosine bank of 4-5 pixels per period, 3.2/255.
 
 The expected cost: lattice samples are 1 / s^2 of the pixels; the refined fraction is what fails the
