@@ -28,6 +28,8 @@ that passes takes the bilinear interpolation f_lin = sum_k w_k f_k of the cell's
    g_lin = sum_k w_k g_k within ``DEPTH_TOLERANCE`` relative (``|g - g_lin| <= eps g``). On a plane,
    1 / z is affine in window coordinates, so its bilinear interpolation is exact and the test
    passes; a depth discontinuity inside the cell (a silhouette, a thin pole the corners miss) fails it.
+   (The GPU reads g from the scene pass's colour alpha, a half float: 5e-4 relative, well inside
+   the tolerance; the CPU reference computes it in float64.)
 
 Whole cells are refined (not single pixels) so that the refinement pass draws only their quads:
 llvmpipe shades every 4 x 4 block a triangle covers, masked or not (a depth or stencil test that
@@ -48,17 +50,18 @@ about two cells (a point potential a few pixels wide, a cosine whose wavelength 
 2 s pixels) that every sample misses, or whose samples happen to fall on a straight line. Measured
 (``tests/render/test_adaptive.py``: |f - f_pixel| over every pixel, float64, for every family and the
 figure designs, on the default camera and a random one, at 320x240 and 301x229 with step 4, and steps
-2 and 8): at most 0.90/255 with the default tolerance 1/1024 (1/512 reaches 1.9/255). At 96x72 the default design's sky shows
-the limit: a cosine bank of 4-5 pixels per period, 3.2/255.
+2 and 8): at most 0.90/255 with the default tolerance 1/1024 (1/512 reaches 1.9/255). At 96x72
+the default design's sky shows the limit: a cosine bank of 4-5 pixels per period, 3.2/255.
 
-The expected cost: lattice samples are 1 / s^2 of the pixels; the refined fraction is what fails the
-test (silhouettes and steep fog), reported by the benchmark.
+The cost: the lattice is 1 / s^2 of the pixels' closed forms; the refined cells (silhouettes and steep
+fog, 7-9 % of them in the benchmark's frames) pay the closed form at each of their pixels.
 """
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["lattice_size", "lattice_pixels", "cells", "cell_test", "refine_cells", "keep_mask", "interpolate", "DEPTH_TOLERANCE"]
+__all__ = ["lattice_size", "lattice_pixels", "cells", "cell_test", "refine_cells", "keep_mask", "interpolate",
+           "DEPTH_TOLERANCE"]
 
 #: Largest relative difference |g - g_lin| / g between a pixel's inverse view depth and the bilinear
 #: one of its cell's corners for the pixel to count as on the corners' surface.
