@@ -2,10 +2,10 @@
 
 The countryside scene at 800x600; fog texture sizes 512x512, 512x256, 256x256, 256x128,
 128x128 and full; methods texture, texture + aa (the paper's antialiasing), vertex (its
-buffer method) and pixel; designs constant, fig 7 polynomials, fig 6 cosines, fig 8
+buffer method), pixel and adaptive; designs constant, fig 7 polynomials, fig 6 cosines, fig 8
 point potentials and mix16 (16 terms of every type), and the scene without fog ("none").
-Also the pixel method at 1280x720 and 1920x1080, and fixed-step marches (march-8/32/128)
-with their largest error against the closed form over the frame.
+Also the pixel and adaptive methods at 1280x720 and 1920x1080, and fixed-step marches
+(march-8/32/128) with their largest error against the closed form over the frame.
 
 Each record is the median of several GPU-synchronised frames after warm-up frames.
 
@@ -305,8 +305,10 @@ def run(quick: bool = False, scene_path=None, progress=None) -> dict:
                     s = RenderSettings(method=method, fog_size=fog_size, aa=aa)
                     records.append(_record(scene_name, IMAGE, name, s, time_frames(renderer, camera, IMAGE, s, runs, warmup)))
             for size in [IMAGE] + large:
-                s = RenderSettings(method="pixel")
-                records.append(_record(scene_name, size, name, s, time_frames(renderer, camera, size, s, runs, warmup)))
+                for exact in ("pixel", "adaptive"):
+                    s = RenderSettings(method=exact)
+                    records.append(_record(scene_name, size, name, s,
+                                           time_frames(renderer, camera, size, s, runs, warmup)))
             # marching against the closed form, same fog texture
             fog_size = MARCH_FOG_SIZE if not quick else (128, 128)
             closed = RenderSettings(method="texture", fog_size=fog_size)
@@ -361,15 +363,17 @@ def table(result: dict) -> str:
             cells = [_find(records, design=design, method=method, aa=aa, size=list(IMAGE), fog_size=s) for s in sizes]
             if any(cells):
                 lines.append(f"{DESIGN_LABELS.get(design, design):<20}{tag:<13}" + "".join(f"{_cell(c):>16}" for c in cells))
-        rec = _find(records, design=design, method="pixel", size=list(IMAGE))
-        if rec:
-            lines.append(f"{DESIGN_LABELS.get(design, design):<20}{'pixel':<13}{_cell(rec):>16}")
+        for exact in ("pixel", "adaptive"):
+            rec = _find(records, design=design, method=exact, size=list(IMAGE))
+            if rec:
+                lines.append(f"{DESIGN_LABELS.get(design, design):<20}{exact:<13}{_cell(rec):>16}")
     lines.append("")
-    larger = [rec for rec in records if rec["size"] != list(IMAGE) and rec["method"] in ("pixel", "none")]
+    larger = [rec for rec in records if rec["size"] != list(IMAGE) and rec["method"] in ("pixel", "adaptive", "none")]
     if larger:   # none in --quick: no heading over an empty table
-        lines.append("pixel method at larger images, fps (ms):")
+        lines.append("pixel and adaptive methods at larger images, fps (ms):")
         for rec in larger:
-            lines.append(f"  {rec['size'][0]}x{rec['size'][1]:<6} {DESIGN_LABELS.get(rec['design'], rec['design']):<20}{_cell(rec)}")
+            lines.append(f"  {rec['size'][0]}x{rec['size'][1]:<6} {DESIGN_LABELS.get(rec['design'], rec['design']):<20}"
+                         f"{rec['method']:<10}{_cell(rec)}")
         lines.append("")
     lines.append("fixed-step march vs closed form (same fog texture), fps (ms), max |f - f_closed|:")
     for rec in records:
