@@ -13,7 +13,9 @@ from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
 METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
-           ("pixel (exact per pixel)", "pixel"), ("vertex (per vertex, interpolated)", "vertex")]
+           ("pixel (exact per pixel)", "pixel"),
+           ("adaptive (the pixel image from a lattice, refined where it would be off)", "adaptive"),
+           ("vertex (per vertex, interpolated)", "vertex")]
 
 WIND_TIP = ("Wind velocity (x, y, z; scene units per second, here m/s): each term drifts with it times its "
             "wind factor")
@@ -99,7 +101,8 @@ class GlobalPanel(DocumentPanel):
         form = QFormLayout(render)
         self.method = QComboBox()
         self.method.setToolTip("How the viewport computes the fog: closed form per fog texel (texture), per pixel, "
-                               "or per vertex (the paper's 4.2 and 4.3); not saved in the design")
+                               "per pixel from a lattice refined where it would be off (adaptive), or per vertex "
+                               "(the paper's 4.2 and 4.3); not saved in the design")
         for label, key in METHODS:
             self.method.addItem(label, key)
         self.method.currentIndexChanged.connect(lambda: view.set_render(method=self.method.currentData()))

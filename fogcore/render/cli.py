@@ -44,7 +44,7 @@ def add_view_arguments(p) -> None:
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
     p.add_argument("--method", default="texture", metavar="METHOD",
-                   help="pixel | texture | vertex | march-N (default texture)")
+                   help="pixel | adaptive | texture | vertex | march-N (default texture)")
     p.add_argument("--fog-size", default="512x512", metavar="WxH|full", help="fog texture size (default 512x512)")
     p.add_argument("--aa", action="store_true", help="average the depth map down to the fog size (paper 4.3)")
     p.add_argument("--no-bilateral", action="store_true", help="plain bilinear upsampling of the fog texture")
@@ -137,12 +137,14 @@ def load_inputs(args):
 
 
 def what_text(design, settings, size) -> str:
-    """``texture fog 512x512 aa``: the method and fog size a frame was drawn with."""
+    """``texture fog 512x512 aa``: the method and fog size (adaptive: its lattice) a frame was drawn with."""
     if design is None or settings.view == "scene":
         return "no fog"
-    return (f"{settings.method}"
-            f"{'' if settings.method == 'pixel' else ' fog ' + _size_text(settings.resolved_fog_size(size))}"
-            f"{' aa' if settings.aa else ''}")
+    if settings.method == "pixel":
+        grid = ""
+    else:
+        grid = (" lattice " if settings.method == "adaptive" else " fog ") + _size_text(settings.resolved_fog_size(size))
+    return f"{settings.method}{grid}{' aa' if settings.aa else ''}"
 
 
 def _render(args) -> int:

@@ -396,3 +396,25 @@ def test_fog_edits_keep_the_scene_pass_and_camera_moves_redraw_it(qtbot, window)
     assert len(kept_previews) >= 2 and any(kept_previews[1:])
     quality, _image, drawn = next_frame(lambda: slider.setSliderDown(False))
     assert quality == "full" and drawn == 0 and vp.last_scene_reused
+
+
+@needs_renderer
+def test_the_adaptive_method_draws_the_pixel_methods_image_in_the_viewport(qtbot, window):
+    """Fog settings > Method > adaptive: the viewport shows the pixel method's image (within the
+    8-bit rounding of values 1/255 apart)."""
+    vp = _shown(qtbot, window)
+    frames = Frames(vp)
+    combo = window.global_panel.method
+
+    def full_frame_with(method):
+        frames.clear()
+        combo.setCurrentIndex(combo.findData(method))
+        assert window.view.settings.method == method
+        qtbot.waitUntil(lambda: "full" in frames.qualities, timeout=10000)
+        return frames.images[frames.qualities.index("full")]
+
+    pixel = full_frame_with("pixel")
+    adaptive = full_frame_with("adaptive")
+    texture = full_frame_with("texture")
+    assert np.abs(adaptive.astype(int) - pixel.astype(int)).max() <= 2
+    assert np.abs(texture.astype(int) - pixel.astype(int)).max() > 2   # the check can tell methods apart

@@ -59,7 +59,7 @@ vec3 window_ray(vec2 xy) {
 // view depth (0 for the sky, also for an aa texel less than half covered). One bilinear fetch then
 // gives the footprint's weighted means of f, g, f g and g^2, all the guided upsampling in
 // composite.frag needs. The optical-depth view keeps (f, tau, hit fraction, view depth) and the
-// four-tap bilateral.
+// four-tap bilateral. (The adaptive method's lattice holds (f, C_fog): fog_texture.frag.)
 vec4 fog_texel(float f, float tau, float coverage, float z) {
 #ifdef VIEW_OPTICAL_DEPTH
     return vec4(f, tau, coverage, z);
