@@ -16,8 +16,9 @@ packages=(libegl1 libgl1-mesa-dri libegl-mesa0 libgl1 libopengl0
           libglib2.0-0 libfreetype6 libfontconfig1 libdbus-1-3
           libxi6 libxfixes3)  # and what Blender's bpy wheel links against beyond those (export blender, glTF test scenes)
 # tests: Xvfb; vdb_print (OpenVDB 10) reads back the exported .vdb independently of the bpy wheel's OpenVDB 12;
-# ffmpeg: its ffprobe reads the recorded MP4 and GIF back in the tests (a reader apart from the encoder)
-if [ "$mode" = test ]; then packages+=(xvfb xauth libopenvdb-tools ffmpeg); fi
+# ffmpeg: its ffprobe reads the recorded MP4 and GIF back in the tests (a reader apart from the encoder);
+# libatomic1: Mitsuba's drjit links against it (a minimal Debian lacks it)
+if [ "$mode" = test ]; then packages+=(xvfb xauth libopenvdb-tools ffmpeg libatomic1); fi
 # The shader exports' tests run each export in its own compiler / runtime (platform notes):
 # glslangValidator (GLSL, HLSL), Mesa's Vulkan CPU driver for wgpu (WGSL, HLSL's SPIR-V),
 # headless Chromium for the three.js page.
