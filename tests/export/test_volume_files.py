@@ -131,8 +131,9 @@ def test_cancel_and_failure_leave_nothing(tmp_path, blob, monkeypatch):
 
 
 def test_streaming_memory_does_not_grow_with_the_grid(tmp_path, blob, monkeypatch):
-    """Baking to .npy and .vol in slabs of one layer: 8 times the layers allocate about the same peak,
-    far below the grid itself (96 x 96 x 384 float32 = 14 MB)."""
+    """Baking to .npy and .vol in slabs of one layer: 8 times the layers allocate about the same peak
+    (within 2x: how many slabs are in flight at once depends on the threads' timing, at most two per
+    worker), far below the grid itself (96 x 96 x 384 float32 = 14 MB)."""
     import tracemalloc
 
     monkeypatch.setattr(volume, "SLAB_POINTS", 96 * 96)
@@ -145,7 +146,7 @@ def test_streaming_memory_does_not_grow_with_the_grid(tmp_path, blob, monkeypatc
         peaks.append(tracemalloc.get_traced_memory()[1])
         tracemalloc.stop()
     full = 4 * 96 * 96 * 384
-    assert peaks[1] < 1.25 * peaks[0] and peaks[1] < full / 3, f"peaks {peaks} for a {full} byte grid"
+    assert peaks[1] < 2 * peaks[0] and peaks[1] < full / 4, f"peaks {peaks} for a {full} byte grid"
     np.testing.assert_array_equal(np.load(tmp_path / "384" / "density.npy")[300],
                                   np.frombuffer((tmp_path / "384" / "density.vol").read_bytes()[48:], "<f4")
                                   .reshape(384, 96, 96)[300])
