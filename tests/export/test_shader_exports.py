@@ -95,7 +95,7 @@ def test_two_designs_with_two_prefixes_live_in_one_wgsl_module():
 
 
 def test_godot_include_and_fog_shader_pass_glslang_with_godots_builtins_declared():
-    """Syntax check only (no Godot 4 fog-shader compiler runs here, see docs/readme-export.md):
+    """Syntax check only (no Godot 4 fog-shader compiler runs here, see the README's export section):
     the .gdshaderinc as GLSL ES 3.00, and the fog shader with Godot's fog built-ins declared."""
     text = shader_source.emit(DESIGNS["full"], "godot")
     status, messages, _ = harness.glslang("#version 300 es\nprecision highp float;\n" + text + GLSL_PROBE, ".frag", "-S", "frag")
