@@ -5,7 +5,7 @@
   at the current time instead, changing the key there or adding one (auto-key on; off: it asks
   once per edit or drag), since the track, not the plain value, decides what is shown.
 * :class:`KeyButtons`: a small key button at the end of each registered field's row (weights,
-  wind factors, positions, shape values, fog settings): "◆" checked when the field has a key at
+  wind factors, positions, shape values, a polynomial's control values as one array, fog settings): "◆" checked when the field has a key at
   the current time, "◇" when it has a track but no key there, "+" when it is not animated;
   clicking adds a key there with the value shown, or removes that key. A keyed field shows its
   animated value at the current time, marked by the button, and the inspector shows an animated
@@ -93,7 +93,7 @@ def _assign(document, target, value):
 
 class KeyButtons:
     """Key buttons for fields: ``add(field, target)`` with ``target()`` giving the field's JSON Pointer
-    (or None when nothing is shown)."""
+    (or None when nothing is shown); a field with ``set_value`` shows the animated value itself."""
 
     def __init__(self, document, view, inspector=None):
         self.document, self.view, self.inspector = document, view, inspector
@@ -150,8 +150,8 @@ class KeyButtons:
         button.setChecked(keyed)
         button.setToolTip("Remove the key at the current time" if keyed else
                           "Add a key at the current time" + (" (the value is animated)" if tracked else ""))
-        if tracked:
-            try:
+        if tracked and hasattr(field, "set_value"):   # (a row without one, the polynomial's control
+            try:                                        # values, shows them through the animated term)
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
@@ -178,7 +178,7 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     keys.add(common.wind, term_field("wind"))
     for kind, editor in window.inspector.editors.items():
         for name, field in editor.fields.items():
-            if hasattr(field, "set_value") and field.layout() is not None:
+            if field.layout() is not None:
                 keys.add(field, lambda n=name, k=kind: term_field(n)()
                          if document.selected_term is not None and document.selected_term.type == k else None)
     return keys

@@ -1,5 +1,6 @@
 """Polynomial terms: the curve (one axis) or heat map (two or three axes) of the control
-values, degree up/down, per-axis direction, half width and offset, tiling."""
+values (``fields["control"]``: the row above them, where the key button of the whole control
+array goes), degree up/down, per-axis direction, half width and offset, tiling."""
 from __future__ import annotations
 
 import math
@@ -66,6 +67,15 @@ class PolynomialEditor(TermEditor):
             lambda: self.commit("tiling", True, "Change tiling", tiling=self.tiling.currentData()))
         h.addWidget(self.tiling)
         self.form.addRow(top)
+
+        control_row = QWidget()     # app/keying.py puts the control values' key button at its end
+        h = QHBoxLayout(control_row)
+        h.setContentsMargins(0, 0, 0, 0)
+        h.addWidget(QLabel("the curve or grid below"), 1)
+        control_row.setToolTip(tooltip(self.family.field("control")) + "; keyed as one value, the whole curve "
+                               "or grid at once")
+        self.fields["control"] = control_row
+        self.form.addRow("Control values", control_row)
 
         self.views = QStackedWidget()
         self.curve = CurveWidget()

@@ -277,3 +277,49 @@ def test_the_inspector_shows_an_animated_term_at_the_current_time(qtbot, window)
     editor.curve.control_edited.emit((0.0, 0.5, 0.5, 0.0), True)          # a new degree: the track goes
     assert [t.target for t in doc.design.animation.tracks] == ["/terms/5/weight"]
     assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design
+
+
+def _key_button(row):
+    return row.layout().itemAt(row.layout().count() - 1).widget()
+
+
+def test_key_button_of_the_polynomial_control_values_keys_the_whole_array_undoably(qtbot, window, tmp_path):
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(4)                                             # rolling wall: its control values keyed at 0, 10, 20 s
+    before = tmp_path / "before.json"
+    assert window._save_to(str(before))
+    editor = window.inspector.current_editor()
+    button = _key_button(editor.fields["control"])            # one button for the whole curve
+    view.set_time(10.0)
+    assert button.text() == "◆" and button.isChecked()        # a key here
+    shown = {}
+    for t in (5.0, 15.0):
+        view.set_time(t)
+        assert button.text() == "◇" and not button.isChecked()    # animated, no key at this time
+        shown[t] = [float(v) for v in editor.curve.control]       # the curve as it is at t
+        assert shown[t] == pytest.approx(list(doc.design.at(t).terms[4].control))
+        button.click()                                        # a key with the values the curve shows
+        assert button.text() == "◆" and button.isChecked()
+    assert doc.undo_stack.count() == 2 and doc.undo_stack.undoText() == "Key /terms/4/control at 15 s"
+    out = tmp_path / "keyed.json"
+    assert window._save_to(str(out))
+    track = json.loads(out.read_text())["animation"]["tracks"][0]
+    assert track["target"] == "/terms/4/control" and track["interpolation"] == "smooth"
+    assert [k["t"] for k in track["keys"]] == [0.0, 5.0, 10.0, 15.0, 20.0]
+    assert track["keys"][1]["value"] == pytest.approx(shown[5.0])
+    assert track["keys"][3]["value"] == pytest.approx(shown[15.0])
+    assert track["keys"][2]["value"] == [0.0, 1.0, 0.1, 0.8, 0.0]     # the file's keys kept
+    button.click()                                            # at a key: the button removes it
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 5.0, 10.0, 20.0] and button.text() == "◇"
+    editor.dims.setCurrentIndex(1)                            # a grid: its keys no longer fit, the track goes
+    assert button.text() == "+"
+    view.set_time(2.0)
+    button.click()                                            # the grid's key button starts a track
+    track = doc.design.animation.tracks[-1]
+    assert track.target == "/terms/4/control" and [k.t for k in track.keys] == [2.0]
+    assert np.array_equal(np.asarray(track.keys[0].value), editor.grid.control)
+    while doc.undo_stack.canUndo():
+        doc.undo_stack.undo()
+    assert window._save_to(str(out))
+    assert out.read_bytes() == before.read_bytes() and canonical(out) == canonical(FIG10)    # restored exactly
