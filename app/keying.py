@@ -11,16 +11,22 @@
   animated value at the current time, marked by the button, and the inspector shows an animated
   term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
   keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
-Every change goes through the document (one undo step each).
+Every change goes through the document (one undo step each). While the timeline plays, the
+buttons and the animated term follow the time every :data:`PLAYING_FOLLOW_MS` (redrawing the
+inspector on every frame cost a third of the frame rate), and exactly when it pauses.
 """
 from __future__ import annotations
 
 import numpy as np
+from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QMessageBox, QToolButton
 
 import fogcore
 from fogcore.animation import assign, resolve
 from fogcore.keyframes import key_at, remove_key_at, set_key, track_index
+
+PLAYING_FOLLOW_MS = 100
+"""While playing, the key buttons and the inspector show the time at most this often (ms)."""
 
 
 def _plain(design):
@@ -93,14 +99,32 @@ def _assign(document, target, value):
 
 class KeyButtons:
     """Key buttons for fields: ``add(field, target)`` with ``target()`` giving the field's JSON Pointer
-    (or None when nothing is shown); a field with ``set_value`` shows the animated value itself."""
+    (or None when nothing is shown); a field with ``set_value`` shows the animated value itself.
+    ``player`` (app.timeline.Player, optional): while it plays they follow every PLAYING_FOLLOW_MS."""
 
-    def __init__(self, document, view, inspector=None):
-        self.document, self.view, self.inspector = document, view, inspector
+    def __init__(self, document, view, inspector=None, player=None):
+        self.document, self.view, self.inspector, self.player = document, view, inspector, player
         self.entries = []           # (field, target function, button)
+        self._follow = QTimer()     # while playing: one refresh per PLAYING_FOLLOW_MS
+        self._follow.setSingleShot(True)
+        self._follow.setInterval(PLAYING_FOLLOW_MS)
+        self._follow.timeout.connect(self.refresh)
         document.fields_changed.connect(lambda _names: self.refresh())   # after the panels' own refresh
         document.selection_changed.connect(lambda _i: self.refresh())
-        view.time_changed.connect(lambda _t: self.refresh())
+        view.time_changed.connect(lambda _t: self._on_time())
+        if player is not None:
+            player.playing_changed.connect(lambda playing: playing or self._on_pause())
+
+    def _on_time(self) -> None:
+        if self.player is not None and self.player.playing:
+            if not self._follow.isActive():
+                self._follow.start()
+        else:
+            self.refresh()
+
+    def _on_pause(self) -> None:
+        self._follow.stop()
+        self.refresh()
 
     def add(self, field, target) -> QToolButton:
         button = QToolButton()
@@ -162,7 +186,7 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     document's edit filter turning edits of animated fields into keys."""
     document, view = window.document, window.view
     document.edit_filter = KeyFilter(view, auto_key, window)
-    keys = KeyButtons(document, view, window.inspector)
+    keys = KeyButtons(document, view, window.inspector, window.timeline.player)
     panel = window.global_panel
     for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):
         keys.add(getattr(panel, name), lambda n=name: f"/{n}")

@@ -323,3 +323,19 @@ def test_key_button_of_the_polynomial_control_values_keys_the_whole_array_undoab
         doc.undo_stack.undo()
     assert window._save_to(str(out))
     assert out.read_bytes() == before.read_bytes() and canonical(out) == canonical(FIG10)    # restored exactly
+
+
+def test_while_playing_the_inspector_follows_and_shows_the_exact_time_on_pause(qtbot, window):
+    window.open_design(FIG10)
+    doc, view, player = window.document, window.view, window.timeline.player
+    doc.select(4)                                             # rolling wall: its control values have a track
+    editor = window.inspector.current_editor()
+    view.set_time(1.0)
+    player.play()
+    qtbot.waitUntil(lambda: view.t > 2.0 and editor.term.control != doc.design.at(1.0).terms[4].control,
+                    timeout=10000)                            # it follows while playing
+    view.set_time(7.3)                                        # scrubbed while playing, then paused at once
+    player.pause()
+    assert view.t == 7.3 and editor.term.control == doc.design.at(7.3).terms[4].control    # exactly then
+    assert editor.term.control != doc.design.at(1.0).terms[4].control
+    assert _key_button(editor.fields["control"]).text() == "◇"
