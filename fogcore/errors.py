@@ -1,4 +1,4 @@
-"""The one exception type for invalid designs."""
+"""The exception types for invalid designs and for bad command-line values."""
 from __future__ import annotations
 
 
@@ -19,3 +19,8 @@ class DesignError(ValueError):
         if len(self.problems) > 1:
             text += f" (and {len(self.problems) - 1} more problem{'s' if len(self.problems) > 2 else ''})"
         super().__init__(text)
+
+
+class UsageError(ValueError):
+    """A bad command-line value (a flag's text, an output path); the message is the one line
+    printed, naming the flag and the fix. The command line's guards map it to its exit status."""

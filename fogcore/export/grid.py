@@ -13,11 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import UsageError
+
 MAX_RESOLUTION = 4096
 """The most cells along one axis (4096^3 float32 would be 256 GiB)."""
 
 
-class GridError(ValueError):
+class GridError(UsageError):
     """A bad grid, bounds, resolution or time value; the message is one line naming the flag and the fix."""
 
 

@@ -12,16 +12,13 @@ import re
 import tempfile
 from pathlib import Path
 
+from ..errors import UsageError
 from .cli_common import fail
 
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
 
 #: format -> default file suffix
 SUFFIXES = {"glsl": ".glsl", "hlsl": ".hlsl", "wgsl": ".wgsl", "godot": ".gdshader"}
-
-
-class UsageError(ValueError):
-    """A bad flag value (exit 2)."""
 
 
 def add_arguments(p) -> None:
@@ -94,13 +91,12 @@ def guarded(args, body, out_words: str = "path") -> int:
     import sys
 
     from ..errors import DesignError
-    from ..render.cli import UsageError as RenderUsage
     from ..scene import SceneError
     from .timeline import ExportError
 
     try:
         line = body()
-    except (UsageError, RenderUsage) as error:
+    except UsageError as error:
         return fail(error, 2)
     except DesignError as error:
         for problem in error.problems:

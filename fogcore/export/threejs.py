@@ -131,7 +131,8 @@ def run(args) -> int:
     from .. import io
     from ..render.cli import MAX_IMAGE_SIDE, parse_size
     from ..scene import load_scene
-    from .shader_cli import UsageError, check_prefix, guarded
+    from ..errors import UsageError
+    from .shader_cli import check_prefix, guarded
 
     def body() -> str:
         prefix = check_prefix(args.prefix)

@@ -15,7 +15,8 @@ import re
 import sys
 from pathlib import Path
 
-from .cli import UsageError, add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
+from ..errors import UsageError
+from .cli import add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
 from .recording import frame_count, frame_time, open_writer, output_kind, record
 
 MAX_FPS = 240.0

@@ -12,14 +12,11 @@ import re
 import sys
 from pathlib import Path
 
+from ..errors import UsageError
 from .settings import MAX_FOG_SIZE, RenderSettings
 
 MAX_IMAGE_SIDE = 8192
 _SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
-
-
-class UsageError(Exception):
-    """A bad command-line value; the message is the one line printed."""
 
 
 def parse_size(text: str, flag: str, limit: int, allow_full: bool = False):
