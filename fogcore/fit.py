@@ -42,19 +42,14 @@ import numpy as np
 from . import io
 from .animation import pointer_tokens
 from .design import FogDesign
+from .families import COMMON_FIELDS, FAMILIES
 
-COMMON_FIELD_KINDS = {"weight": "extinction"}
 TERM_FIELD_KINDS = {
-    "constant": {},
-    "cosine": {"direction": "wave_direction", "wavelength": "wavelength", "phase": "phase"},
-    "polynomial": {"axes": "wave_direction", "half_width": "half_width", "offset": "offset"},
-    "point": {"center": "position", "d": "per_area"},
-    "line": {"point": "position", "direction": "line_direction", "length": "line_length", "d": "per_area"},
-    "sphere": {"center": "position", "radius": "length", "d": "per_area"},
-    "height": {"base": "height", "falloff": "per_height"},
-    "gaussian": {"center": "position", "sigma": "length"},
+    kind: {f.name: f.fit for f in COMMON_FIELDS + family.fields if f.fit is not None}
+    for kind, family in FAMILIES.items()
 }
-"""How each term field changes under the fit (see :meth:`SceneFit.value`); fields not named stay."""
+"""How each term field changes under the fit (see :meth:`SceneFit.value`), from the fields'
+descriptions (``Field.fit``); fields without one stay."""
 TOP_FIELD_KINDS = {"max_distance": "length", "sky_distance": "length", "start_distance": "length"}
 
 
@@ -215,8 +210,7 @@ def field_kind(document: dict, tokens: list[str]) -> tuple[str | None, list[str]
     into a complete design document; kind None: the value stays."""
     if len(tokens) >= 3 and tokens[0] == "terms":
         term = document["terms"][int(tokens[1])]
-        kinds = {**COMMON_FIELD_KINDS, **TERM_FIELD_KINDS.get(term.get("type"), {})}
-        return kinds.get(tokens[2]), tokens[3:], term
+        return TERM_FIELD_KINDS.get(term.get("type"), {}).get(tokens[2]), tokens[3:], term
     if len(tokens) == 1 and tokens[0] in TOP_FIELD_KINDS:
         return TOP_FIELD_KINDS[tokens[0]], [], None
     if tokens[:2] == ["wind", "velocity"]:

@@ -66,6 +66,10 @@ class Field:
     ``omit_default``: the canonical file leaves the field out while it holds its
     default (written ``complete``, it is always there). ``part``, ``min_items``
     and ``max_items`` describe what an ``object`` or ``list`` field holds.
+
+    ``fit``: how the value changes when a design is fitted to a scene of another size
+    (:meth:`fogcore.fit.SceneFit.value`: ``length``, ``extinction``, ``position``, ...); None:
+    it stays (a factor, a count, a colour).
     """
 
     name: str
@@ -83,6 +87,7 @@ class Field:
     part: object = None
     min_items: int = 0
     max_items: int | None = None
+    fit: str | None = None
 
     def __post_init__(self):
         if self.kind not in FIELD_KINDS:
@@ -147,7 +152,7 @@ class Family:
 
 
 COMMON_FIELDS: tuple[Field, ...] = (
-    Field("weight", "number", "scales the term's density; the density's unit is 1/m", "1/m",
+    Field("weight", "number", "scales the term's density; the density's unit is 1/m", "1/m", fit="extinction",
           ui=UI("Weight", -1e4, 1e4, 0.0, 0.1, decimals=6)),
     Field("enabled", "bool", "a disabled term is kept in the file but adds nothing", default=True,
           omit_default=True),

@@ -43,10 +43,10 @@ FAMILY = Family(
     type="cosine", term=Cosine, formula="rho = w cos(2 pi / wavelength (direction . x) + phase)",
     fields=(
         Field("direction", "direction", "the direction the layers vary along (normalised)",
-              ui=UI("Direction", -1.0, 1.0)),
-        Field("wavelength", "number", "distance between two crests", "m", low=0.0, low_open=True,
+              fit="wave_direction", ui=UI("Direction", -1.0, 1.0)),
+        Field("wavelength", "number", "distance between two crests", "m", low=0.0, low_open=True, fit="wavelength",
               ui=UI("Wavelength", 1e-4, 1e7, 0.5, 5000.0, log=True, suffix=" m")),
-        Field("phase", "number", "shift of the crests", "rad", default=0.0,
+        Field("phase", "number", "shift of the crests", "rad", default=0.0, fit="phase",
               ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
     ),
     density=_density_cosine, kernel=_kernel_cosine,

@@ -150,11 +150,12 @@ SHADER = FamilyShader(
 FAMILY = Family(
     type="polynomial", term=Polynomial, formula="rho = w B(q_1, .., q_k), q_j = (axes_j . x - offset_j) / half_width_j",
     fields=(
-        Field("axes", "axes", "1 to 3 directions the polynomial varies along (normalised)"),
+        Field("axes", "axes", "1 to 3 directions the polynomial varies along (normalised)",
+              fit="wave_direction"),
         Field("half_width", "per_axis", "half the width of one tile along each axis", "m", low=0.0, low_open=True,
-              ui=UI("Half width C", 1e-4, 1e7, 0.1, 2000.0, log=True, suffix=" m")),
+              fit="half_width", ui=UI("Half width C", 1e-4, 1e7, 0.1, 2000.0, log=True, suffix=" m")),
         Field("offset", "per_axis", "where each axis's tile is centred, along the axis", "m", default=0.0,
-              ui=UI("Offset", -1e7, 1e7, -500.0, 500.0, suffix=" m")),
+              fit="offset", ui=UI("Offset", -1e7, 1e7, -500.0, 500.0, suffix=" m")),
         Field("control", "control", f"Bernstein control values, one nesting level per axis, at most "
                                     f"{MAX_DEGREE + 1} per axis (degree {MAX_DEGREE})"),
         Field("tiling", "string", "periodic: tiles repeat; none: zero outside the box", default="periodic",

@@ -76,3 +76,16 @@ def test_code_family_names_and_orders_are_unique():
     codes = [c for record in FAMILIES.values() if record.shader is not None for c in record.shader.codes]
     assert len({c.name for c in codes}) == len(codes) == len({c.order for c in codes})
     assert len({c.array_name for c in codes}) == len(codes)
+
+
+FIT_KINDS = {"length", "extinction", "per_area", "per_height", "height", "position", "wave_direction",
+             "wavelength", "phase", "half_width", "offset", "line_direction", "line_length"}
+
+
+@pytest.mark.parametrize("kind", sorted(FAMILIES))
+def test_every_field_with_a_length_in_its_unit_says_how_a_scene_fit_changes_it(kind):
+    """Design > Fit to Scene reads ``Field.fit``: a new family's lengths cannot be left unscaled."""
+    for field in COMMON_FIELDS + FAMILIES[kind].fields:
+        if "m" in field.unit:
+            assert field.fit is not None, f"{kind}.{field.name} ({field.unit}) has no fit kind"
+        assert field.fit is None or field.fit in FIT_KINDS, f"{kind}.{field.name}: unknown fit {field.fit!r}"
