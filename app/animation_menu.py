@@ -60,6 +60,7 @@ class AnimationActions(QObject):
         self.window = window
         self.document, self.view, self.player = window.document, window.view, window.timeline.player
         self.job: RecordingJob | None = None
+        self._job_ended = True      # the last job said done (its thread may still be returning)
         self.open_result = True            # show the recording in the system viewer when done
         menu = window.menuBar().addMenu("&Animation")
         self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
@@ -152,18 +153,22 @@ class AnimationActions(QObject):
         """Start recording the viewport's camera, size (or ``size``) and settings into ``out``;
         returns the running job (its ``done(ok, message)`` says how it ended)."""
         if self.job is not None and self.job.isRunning():
-            raise RuntimeError("a recording is already running")
+            if not self._job_ended:
+                raise RuntimeError("a recording is already running")
+            self.job.wait()    # it said done (a queued signal) and is only returning from its thread
         if self.view.scene is None:
             raise ValueError("open a scene first: the recording shows the fog on it")
         size = tuple(size or self.window.viewport.frame_size())
         times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
         self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
                                 self.view.settings, times, str(out), fps, self)
+        self._job_ended = False
         self.job.done.connect(self._on_recorded)
         self.job.start()
         return self.job
 
     def _on_recorded(self, ok: bool, message: str) -> None:
+        self._job_ended = True
         self.window.statusBar().showMessage(message, 8000)
         if ok and self.open_result:
             QDesktopServices.openUrl(QUrl.fromLocalFile(str(self.job.out)))

@@ -2,7 +2,7 @@
 
 Opens the editor at 1280x720 viewport size on a design (default scenes/mix16.json),
 then sweeps the selected term's weight slider (held down, as a drag); each step is
-timed from the slider's setValue to the QOpenGLWidget's frameSwapped signal (the
+timed from the slider's setValue to the GL window's frameSwapped signal (the
 frame handed to the window system). The sweep runs twice on the same window: with
 the interactive preview off (every frame full quality) and on (frames while the
 slider is held are previews, see app/preview.py). Then the time to the refined

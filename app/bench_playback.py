@@ -3,7 +3,7 @@
 Opens the editor as ``fogdesign edit`` does (first-run window size: 90 % of the screen),
 figure 10 (scenes/fig10-bridge-wind.json) on the bridge from its "wind" camera, presses
 play at 1x and counts, for ``seconds`` of wall-clock time, the frames handed to the window
-system (QOpenGLWidget.frameSwapped carrying a new frame) and the preview scales the viewport
+system (the GL window's frameSwapped carrying a new frame) and the preview scales the viewport
 chose to keep up, then pauses and times the full-quality frame that follows.
 Run: ``xvfb-run -a fogdesign bench-editor`` (after the latency figures) or ``python -m app.bench_playback``.
 """

@@ -46,6 +46,21 @@ class FramePainter:
             self._fbo_key = key
         return self._fbo
 
+    def read_window(self, glo: int, size) -> bytes:
+        """The pixels of framebuffer ``glo`` (the window's back buffer: 0), RGBA bytes, row 0 at the
+        bottom. Through a blit into a framebuffer of our own: moderngl reads a framebuffer from its
+        colour attachment 0, which the window's default framebuffer does not have."""
+        ctx = self.ctx
+        texture = ctx.texture(tuple(size), 4)
+        target = ctx.framebuffer([texture])
+        try:
+            ctx.copy_framebuffer(target, self.framebuffer(glo, size))
+            return target.read(components=4, alignment=1)
+        finally:
+            self.framebuffer(glo, size).use()   # never leave the framebuffer about to go bound
+            target.release()
+            texture.release()
+
     def paint(self, fbo, size, camera, design, selected, scene, settings, t, quality, scale=2,
               reuse_scene=True, constraint=None) -> tuple[str, dict]:
         """Draw a frame of ``design`` on ``scene`` seen by ``camera`` (a CameraController) into ``fbo``.

@@ -1,10 +1,21 @@
-"""The live viewport: a QOpenGLWidget hosting the editor's GL frame on Qt's context.
+"""The live viewport: a native GL window (:class:`GLSurface`, a QOpenGLWindow in a window
+container) hosting the editor's GL frame, inside the widget the main window lays out.
+
+Why a native window and not a QOpenGLWidget: a QOpenGLWidget makes Qt compose the whole main
+window with OpenGL for every frame (the widgets' backing store and the GL widget's texture drawn
+again into the window, then the whole window swapped). On a software rasteriser at the first-run
+window size (1728x972) that costs 25-40 ms a frame, more than the fog; a native window swaps its
+own area only and the widgets around it are repainted only where they change
+(``fogdesign bench-editor`` measures playback).
 
 What is where:
 
 * this widget: the GL host (context, framebuffer, release of every GL object when Qt's context
-  goes away: ``QOpenGLContext.aboutToBeDestroyed``), the readout and notice labels, and the
-  input: camera moves, handle drags, placing a term by a click;
+  goes away: ``QOpenGLContext.aboutToBeDestroyed``), the readout and notice labels and the wind
+  arrow (native child windows stacked over the GL window: a plain child widget would be hidden
+  under it), and the input: camera moves, handle drags, placing a term by a click. The GL window
+  forwards its mouse and wheel events here and never takes the focus (keys come here as to any
+  widget), so the widget is the one place input is handled (and the place tests send events to);
 * :mod:`app.frame_painter` (no Qt): one frame on the context (fog, preview path, gizmos);
 * :mod:`app.preview_scheduler`: previews while input is live, the full frame when it stops;
 * :mod:`app.picking` and :mod:`app.handle_drag` (no Qt): rays, the handle under the cursor, the
@@ -18,9 +29,7 @@ the main axis of the move, Esc: cancel). F frames the scene, Tab toggles fly mod
 1-9 go to the scene's cameras.
 
 Frames: every repaint request goes through :meth:`Viewport.request_frame`: it sets the readout
-there and then (a label changed inside paintGL would make Qt compose the whole window a second
-time) and calls ``update()``, which Qt coalesces into one frame per event-loop turn, together
-with the panels' repaints. While a continuous edit (:attr:`Document.merging`) or a camera move
+there and then and calls ``update()``, which Qt coalesces into one frame per event-loop turn. While a continuous edit (:attr:`Document.merging`) or a camera move
 is in progress, and the interactive preview is on, frames are previews; when input stops, one
 full-quality frame follows, rendered exactly as without previews. paintGL records its phases
 in :attr:`Viewport.timings` (ms).
@@ -32,13 +41,16 @@ size and the scene itself and redraws the pass on any change, so the image is th
 """
 from __future__ import annotations
 
+import atexit
 import time
+import weakref
 
 import numpy as np
+import shiboken6
 from PySide6.QtCore import QObject, Qt, QTimer, Signal, Slot
-from PySide6.QtGui import QOffscreenSurface, QSurfaceFormat
-from PySide6.QtOpenGLWidgets import QOpenGLWidget
-from PySide6.QtWidgets import QLabel
+from PySide6.QtGui import QImage, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
+from PySide6.QtOpenGL import QOpenGLWindow
+from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from .frame_painter import FramePainter
 from .overlays import AXIS_NAMES
@@ -64,7 +76,9 @@ class GLResources(QObject):
     ``QOpenGLContext.aboutToBeDestroyed`` calls :meth:`release` on this object, which is apart
     from the widget (no parent; kept in :data:`_ALIVE` until then): when the widget is deleted,
     its Python side (and that of its context) is gone by the time the context is destroyed, so
-    the slot takes the context from ``sender()`` and makes it current on an offscreen surface.
+    the slot takes the context from ``sender()``. The GL window's destructor makes its context
+    current before it goes; otherwise (or if that is not so) it is made current on an offscreen
+    surface, while one can still be had.
     """
 
     def __init__(self, context, painter):
@@ -83,16 +97,21 @@ class GLResources(QObject):
 
     def release(self, context=None) -> None:
         """Release every GL object of the painter, its context current (once; later calls do nothing)."""
+        alive = shiboken6.isValid(self._surface)
         if self.painter is not None:
             context = context or self._context
-            current = context.makeCurrent(self._surface)
-            try:
+            current = QOpenGLContext.currentContext()
+            if current is not None and shiboken6.getCppPointer(current) == shiboken6.getCppPointer(context):
                 self.painter.release()
-            finally:
-                if current:
+            elif alive and context.makeCurrent(self._surface):
+                try:
+                    self.painter.release()
+                finally:
                     context.doneCurrent()
+            # (else no surface is left to make it current on: its objects go with the context)
             self.painter = None
-        self._surface.destroy()
+        if alive:
+            self._surface.destroy()
         _ALIVE.discard(self)
 
 
@@ -100,16 +119,84 @@ _ALIVE: set = set()
 """The GLResources whose context is alive (they must outlive the widget that made them)."""
 
 
-class Viewport(ViewportInput, QOpenGLWidget):
+class GLSurface(QOpenGLWindow):
+    """The viewport's native GL window: paints through its host (:class:`Viewport`) and hands it
+    every mouse and wheel event, so that input has one handler (keys go to the host, which has the focus).
+
+    ``NoPartialUpdate``: every frame is drawn whole into the window's own back buffer and swapped
+    (no extra framebuffer and blit); what was on screen is read again by :meth:`Viewport.read_frame`.
+    """
+
+    def __init__(self, host):
+        super().__init__(QOpenGLWindow.NoPartialUpdate)
+        self.setFormat(default_format())
+        # Focus stays with the host widget (a click focuses it, below): keys and the window's
+        # shortcuts then go the widgets' way, as for any other widget.
+        self.setFlag(Qt.WindowDoesNotAcceptFocus)
+        self._host = host
+
+    def initializeGL(self):  # noqa: N802
+        self._host.initializeGL()
+
+    def resizeGL(self, w, h):  # noqa: N802
+        self._host.resizeGL(w, h)
+
+    def paintGL(self):  # noqa: N802
+        self._host.paintGL()
+
+    def mousePressEvent(self, event):  # noqa: N802
+        self._host.setFocus(Qt.MouseFocusReason)
+        self._host.mousePressEvent(event)
+
+    def mouseMoveEvent(self, event):  # noqa: N802
+        self._host.mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event):  # noqa: N802
+        self._host.mouseReleaseEvent(event)
+
+    def wheelEvent(self, event):  # noqa: N802
+        self._host.wheelEvent(event)
+
+
+_CONTAINERS: "weakref.WeakSet[QWidget]" = weakref.WeakSet()
+"""The window containers of the GL windows alive: deleted at exit, before the application."""
+
+
+@atexit.register
+def _delete_containers() -> None:
+    """Qt crashes when the QApplication's destructor deletes a top-level widget holding a window
+    container whose window is gone (Python's teardown deletes in no set order: a main window left
+    open at exit, or one a test never closed); each container goes first, and its window with it."""
+    for container in list(_CONTAINERS):
+        if shiboken6.isValid(container):
+            shiboken6.delete(container)
+
+
+def overlay(widget: QWidget) -> QWidget:
+    """Make ``widget`` (a child of the viewport) a native window stacked over the GL window."""
+    widget.setAttribute(Qt.WA_NativeWindow)
+    widget.raise_()
+    return widget
+
+
+class Viewport(ViewportInput, QWidget):
     frame_rendered = Signal(float)   # ms of the last paintGL (emitted inside it, the context current)
+    frameSwapped = Signal()          # the GL window showed a new frame  # noqa: N815 (Qt's name)
     status_message = Signal(str)
     camera_bookmark = Signal(str)    # the name of the scene camera a number key went to
 
     def __init__(self, document, view, parent=None):
         super().__init__(parent)
-        self.setFormat(default_format())
         self.document = document
         self.view = view
+        self.surface = GLSurface(self)
+        self.surface.frameSwapped.connect(self.frameSwapped)
+        self.container = QWidget.createWindowContainer(self.surface, self)
+        _CONTAINERS.add(self.container)
+        self.container.setFocusPolicy(Qt.NoFocus)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.container)
         self.setFocusPolicy(Qt.StrongFocus)
         self.setMinimumSize(320, 240)
         self._gl = None               # the GLResources of the current GL context
@@ -129,12 +216,12 @@ class Viewport(ViewportInput, QOpenGLWidget):
         self._readout_timer.setInterval(IDLE_MS + 100)
         self._readout_timer.timeout.connect(self._refresh_readout)
 
-        self.notice = QLabel(self)
-        self.notice.setStyleSheet("QLabel { background: rgba(0,0,0,150); color: #fff; padding: 8px; }")
+        self.notice = overlay(QLabel(self))
+        self.notice.setStyleSheet("QLabel { background: #3a2a22; color: #fff; padding: 8px; }")
         self.notice.setWordWrap(True)
         self.notice.hide()
-        self.readout = QLabel(self)
-        self.readout.setStyleSheet("QLabel { background: rgba(0,0,0,110); color: #fff; padding: 2px 6px; }")
+        self.readout = overlay(QLabel(self))
+        self.readout.setStyleSheet("QLabel { background: #2e3238; color: #fff; padding: 2px 6px; }")
         self.readout.move(6, 6)
 
         document.changed.connect(self._on_design_change)
@@ -176,12 +263,44 @@ class Viewport(ViewportInput, QOpenGLWidget):
     def overlays(self):
         return self.painter.overlays if self.painter is not None else None
 
+    # --- the GL window ----------------------------------------------------------
+
+    def update(self) -> None:
+        """Ask the GL window for a frame (Qt coalesces the requests of an event-loop turn)."""
+        self.surface.update()
+
+    def context(self):
+        """The QOpenGLContext of the GL window (None before it is exposed)."""
+        return self.surface.context()
+
+    def defaultFramebufferObject(self) -> int:  # noqa: N802 (Qt's name)
+        return self.surface.defaultFramebufferObject()
+
+    def makeCurrent(self) -> None:  # noqa: N802
+        self.surface.makeCurrent()
+
+    def doneCurrent(self) -> None:  # noqa: N802
+        self.surface.doneCurrent()
+
+    def setCursor(self, cursor) -> None:  # noqa: N802 - the pointer is over the GL window
+        super().setCursor(cursor)
+        self.surface.setCursor(cursor)
+
+    def unsetCursor(self) -> None:  # noqa: N802
+        super().unsetCursor()
+        self.surface.unsetCursor()
+
+    def resizeEvent(self, event):  # noqa: N802
+        super().resizeEvent(event)
+        self.readout.resize(self.readout.sizeHint())   # the GL window is drawn again anyway
+        self._place_notice()
+
     # --- frame requests, previews ----------------------------------------------
 
     def request_frame(self) -> None:
         """Ask for a repaint. Qt makes one frame of all the update() calls of an event-loop turn; the
-        readout is set here, not in paintGL, so that the label and the frame are composed together."""
-        self._refresh_readout(self._next_quality(), frame_coming=True)
+        readout is set here, not in paintGL, so that the label and the frame show together."""
+        self._refresh_readout(self._next_quality())
         self.update()
 
     @property
@@ -265,15 +384,11 @@ class Viewport(ViewportInput, QOpenGLWidget):
         start = time.perf_counter()
         size = self.frame_size()
         painter = self.painter
-        fbo = painter.framebuffer(self.defaultFramebufferObject(), size)
         quality = self._next_quality()
         if quality == "preview" and painter.design_dirty and self.document.merging:
             self.note_input()  # a slider or gizmo drag: previews until it stops
         error = painter.renderer_error
-        quality, timings = painter.paint(
-            fbo, size, self.camera, self.document.design, self.document.selected, self.view.scene,
-            self.view.settings, self.view.t, quality, self.preview_scale.value, self.reuse_scene,
-            self.constraint())
+        quality, timings = self._draw(size, quality, self.preview_scale.value)
         if painter.renderer_error != error:
             self._show_notice()
         self.last_scene_reused = painter.scene_reused
@@ -289,20 +404,41 @@ class Viewport(ViewportInput, QOpenGLWidget):
         self._readout_timer.start()
         self.frame_rendered.emit(self.last_frame_ms)
 
+    def _draw(self, size, quality: str, scale: int):
+        """One frame of the current state at ``quality`` (and preview ``scale``) into the GL
+        window's back buffer; (the quality drawn, the painter's timings)."""
+        fbo = self.painter.framebuffer(self.defaultFramebufferObject(), size)
+        return self.painter.paint(
+            fbo, size, self.camera, self.document.design, self.document.selected, self.view.scene,
+            self.view.settings, self.view.t, quality, scale, self.reuse_scene, self.constraint())
+
     def read_frame(self) -> np.ndarray:
-        """The last frame as painted, (h, w, 4) uint8 RGBA, row 0 = top; unlike grabFramebuffer()
-        it does not render again. Callable from a ``frame_rendered`` slot or outside paintGL."""
+        """The frame on screen, (h, w, 4) uint8 RGBA, row 0 = top.
+
+        From a ``frame_rendered`` slot (inside paintGL): the back buffer just drawn. Outside paintGL
+        the back buffer of a swapped window holds nothing defined, so the last frame is drawn there
+        again, at its quality and preview scale, without swapping or counting it: the renderer is
+        deterministic, so these are the pixels on screen unless the state changed since (and then
+        the next frame, already asked for, shows the same)."""
         size = self.frame_size()
         inside = self._painting
         if not inside:
             self.makeCurrent()
         try:
-            fbo = self.painter.framebuffer(self.defaultFramebufferObject(), size)
-            data = fbo.read(viewport=(0, 0, size[0], size[1]), components=4, alignment=1)
+            if not inside:
+                quality = self.last_quality or "full"
+                self._draw(size, quality, self.timings.get("scale", self.preview_scale.value))
+            data = self.painter.read_window(self.defaultFramebufferObject(), size)
         finally:
             if not inside:
                 self.doneCurrent()
         return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
+
+    def grabFramebuffer(self) -> QImage:  # noqa: N802 (the QOpenGLWidget name the callers know)
+        """The frame on screen as an RGB888 QImage (see :meth:`read_frame`)."""
+        rgb = np.ascontiguousarray(self.read_frame()[..., :3])
+        h, w = rgb.shape[:2]
+        return QImage(rgb.data, w, h, 3 * w, QImage.Format_RGB888).copy()
 
     def readout_text(self, quality: str | None = None) -> str:
         quality = quality or self.last_quality or "full"
@@ -325,19 +461,15 @@ class Viewport(ViewportInput, QOpenGLWidget):
                 "  in " + "".join(AXIS_NAMES[a] for a in axes)
         return text
 
-    def _refresh_readout(self, quality: str | None = None, frame_coming: bool = False) -> None:
-        """Set the readout (outside paintGL: a label changed there would compose the window twice).
-
-        The label shrinks only when a frame is coming anyway: a smaller label uncovers viewport
-        pixels, and Qt repaints them by calling paintGL, a whole frame rendered again for a label."""
+    def _refresh_readout(self, quality: str | None = None) -> None:
+        """Set the readout's text. The label only grows (it fits its text again when the viewport
+        is resized): a smaller label would uncover pixels of the GL window, and the window system
+        has them repainted by an expose event, a whole frame rendered again for a label."""
         text = self.readout_text(quality)
         if text != self.readout.text():
             self.readout.setText(text)
             hint = self.readout.sizeHint()
-            if frame_coming:
-                self.readout.resize(hint)
-            else:
-                self.readout.resize(max(hint.width(), self.readout.width()), max(hint.height(), self.readout.height()))
+            self.readout.resize(max(hint.width(), self.readout.width()), max(hint.height(), self.readout.height()))
 
     # --- model -----------------------------------------------------------------
 

@@ -1,6 +1,7 @@
 """The wind drawn over the viewport: an arrow in a corner pointing where the mist goes on screen.
 
-A child widget of the viewport (it lets every mouse event through). The arrow is the
+A child widget of the viewport with a native window of its own, stacked over the viewport's
+GL window (it lets every mouse event through). The arrow is the
 wind velocity at the view state's time turned into the camera's frame: its screen
 direction is that of the velocity's (x, y) in camera space, its length grows with the
 speed across the screen, and a dot alone means the wind blows straight at or away
@@ -39,6 +40,7 @@ class WindOverlay(QWidget):
         # Opaque: a see-through child would make Qt repaint the GL viewport under it (a whole frame)
         # each time the arrow is redrawn.
         self.setAttribute(Qt.WA_OpaquePaintEvent)
+        self.setAttribute(Qt.WA_NativeWindow)   # stacked over the viewport's native GL window
         self.resize(SIDE, SIDE + 16)
         document.fields_changed.connect(lambda names: "wind" in names and self._follow_camera())
         view.time_changed.connect(lambda _t: self._follow_camera())
@@ -49,6 +51,7 @@ class WindOverlay(QWidget):
         self._watch.start()
         viewport.installEventFilter(self)
         self.place()
+        self.raise_()
 
     def eventFilter(self, watched, event):  # noqa: N802
         if watched is self.viewport and event.type() == QEvent.Resize:

@@ -43,6 +43,13 @@ def settle_frame(app, window, ms=300):
         settle(app, 50)
 
 
+def screen_grab(window):
+    """The window as the X server shows it (the GL viewport and its overlays included)."""
+    from PySide6.QtGui import QGuiApplication
+
+    return QGuiApplication.primaryScreen().grabWindow(window.winId())
+
+
 def viewport_size(app, window, size):
     """Resize the window so that the viewport is ``size`` (w, h) pixels."""
     vp = window.viewport
@@ -73,7 +80,8 @@ def main(out=ROOT / "docs" / "images") -> int:
     kinds = [t.type for t in doc.design.terms]
     doc.select(kinds.index("cosine") if "cosine" in kinds else 0)
     settle_frame(app, window, 800)
-    window.grab().save(str(out / "editor-main.png"))
+    # from the screen: window.grab() paints the widgets alone, and the viewport is a native GL window
+    screen_grab(window).save(str(out / "editor-main.png"))
     written = ["editor-main.png"]
 
     inspector = window.inspector.parentWidget().parentWidget()  # the scroll area

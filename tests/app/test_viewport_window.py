@@ -1,0 +1,98 @@
+"""The viewport as a native GL window (app.viewport.GLSurface in a window container): input that
+arrives at the GL window reaches the viewport, its shortcuts work after a click into it, the
+overlays are stacked over it on screen, and a frame read outside paintGL is the frame on screen.
+
+Events go through the window system's path here (QTest on the QWindow: QGuiApplication's delivery,
+the shortcut map), not to the widget's handlers directly as in the other viewport tests.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QGuiApplication
+from PySide6.QtTest import QTest
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+@pytest.fixture
+def shown(qtbot, window):
+    window.open_scene(SCENES / "countryside.json")
+    window.resize(1100, 700)
+    window.show()
+    qtbot.waitExposed(window)
+    window.activateWindow()
+    qtbot.waitActive(window)
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0 and vp.refined, timeout=20000)
+    return window
+
+
+def test_a_drag_on_the_gl_window_orbits_the_camera(qtbot, shown):
+    vp = shown.viewport
+    eye = np.array(vp.camera.camera().eye, float)
+    centre = QPoint(vp.surface.width() // 2, vp.surface.height() // 2)
+    QTest.mousePress(vp.surface, Qt.LeftButton, Qt.NoModifier, centre)
+    for dx in range(10, 121, 10):
+        QTest.mouseMove(vp.surface, centre + QPoint(dx, 0))
+    QTest.mouseRelease(vp.surface, Qt.LeftButton, Qt.NoModifier, centre + QPoint(120, 0))
+    moved = np.array(vp.camera.camera().eye, float)
+    assert np.linalg.norm(moved - eye) > 1.0
+
+
+def test_after_a_click_into_the_gl_window_the_keys_and_shortcuts_work(qtbot, shown):
+    vp, player = shown.viewport, shown.timeline.player
+    shown.timeline.speed.setFocus()                      # the focus somewhere else first
+    QTest.mouseClick(vp.surface, Qt.LeftButton, Qt.NoModifier, QPoint(30, vp.surface.height() - 30))
+    qtbot.waitUntil(vp.hasFocus, timeout=5000)             # a click focuses the viewport widget
+    QTest.keyClick(shown.windowHandle(), Qt.Key_Space)       # the window's Play shortcut, as typed
+    assert player.playing
+    QTest.keyClick(shown.windowHandle(), Qt.Key_Space)
+    assert not player.playing
+    QTest.keyClick(shown.windowHandle(), Qt.Key_Tab)         # the viewport's own key: fly mode
+    assert vp.camera.fly
+
+
+def test_the_readout_and_the_wind_arrow_show_over_the_gl_window(qtbot, shown):
+    vp = shown.viewport
+    qtbot.waitUntil(lambda: vp.refined and vp.readout.text().startswith("full"), timeout=10000)
+    arrow = shown.wind_overlay
+    assert arrow.isVisible()                               # the sample design has wind
+    qtbot.wait(200)
+    screen = QGuiApplication.primaryScreen().grabWindow(vp.winId()).toImage()
+    frame = vp.read_frame()
+
+    def rgb(colour):
+        return colour.red(), colour.green(), colour.blue()
+
+    label = vp.readout.geometry()
+    at = (label.x() + 2, label.y() + label.height() // 2)      # the label's padding
+    assert rgb(screen.pixelColor(*at)) == (0x2e, 0x32, 0x38)
+    assert tuple(int(v) for v in frame[at[1], at[0], :3]) != (0x2e, 0x32, 0x38)   # under it: the fog
+    corner = arrow.geometry()
+    at = (corner.x() + 2, corner.y() + 2)                      # the arrow's square
+    assert rgb(screen.pixelColor(*at)) == (48, 52, 58)
+    assert tuple(int(v) for v in frame[at[1], at[0], :3]) != (48, 52, 58)
+
+
+def test_a_frame_read_outside_paintgl_is_the_frame_painted(qtbot, shown):
+    vp = shown.viewport
+    painted = []
+    vp.frame_rendered.connect(lambda _ms: painted.append(vp.read_frame()))   # inside paintGL
+    shown.view.set_time(0.5)
+    qtbot.waitUntil(lambda: bool(painted) and vp.refined, timeout=10000)
+    qtbot.wait(100)
+    frames = vp.frames
+    vp.makeCurrent()                     # what a swap may leave in the back buffer: anything
+    vp.painter.framebuffer(vp.defaultFramebufferObject(), vp.frame_size()).use()
+    vp.ctx.clear(1.0, 0.0, 1.0, 1.0)
+    vp.doneCurrent()
+    outside = vp.read_frame()            # so the frame is drawn again, and not counted
+    assert vp.frames == frames
+    assert np.array_equal(outside, painted[-1])
+    image = vp.grabFramebuffer()
+    assert (image.width(), image.height()) == vp.frame_size()
+
