@@ -39,7 +39,8 @@ def _value_text(f: Field) -> str:
     elif f.kind == "per_axis":
         text = f"number {bounds}, or a list of one per axis".replace("number ,", "number,")
     elif f.kind == "control":
-        text = "numbers nested one level per axis, 1 to 17 a level, not ragged"
+        text = (f"numbers{' ' + bounds if bounds else ''} nested one level per axis, 1 to {MAX_DEGREE + 1} a level, "
+                "not ragged")
     elif f.kind == "const":
         text = f"`{json.dumps(f.choices[0])}`"
     elif f.kind == "object":

@@ -174,7 +174,7 @@ class Reader:
 
         def walk(node, depth, here):
             if depth == k:
-                return self.finite(node, here)
+                return self.finite(node, here, f.low, f.low_open, f.high)
             if not isinstance(node, list) or not 1 <= len(node) <= MAX_DEGREE + 1:
                 self.fail(here, f"{describe(node)} is not allowed; give a list of 1 to {MAX_DEGREE + 1} "
                                 f"values (degree at most {MAX_DEGREE}) nested {k} level(s) deep")

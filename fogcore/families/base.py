@@ -21,6 +21,19 @@ if TYPE_CHECKING:
 REQUIRED = object()
 """``Field.default`` of a field the file must give."""
 
+#: The bounds of a term's numbers. Without them a finite but huge value (1e308) overflowed:
+#: r^2 in the closed forms (float64), the float32 uniforms a shader gets (at most 3.4e38), the
+#: volume bake's box. Within them every sum, square and product the model and the shaders form
+#: stays finite: a span of 2 MAX_LENGTH squared times MAX_PER_AREA is 4e36.
+MAX_LENGTH = 1e9
+"""Largest length, and largest |coordinate|, a term's field holds (scene units; in metres a million km)."""
+MAX_FACTOR = 1e9
+"""Largest |value| of a term's weight (1/scene unit), control value, wind factor, phase (rad), constant c."""
+MAX_PER_AREA = 1e18
+"""Largest potential ``d`` (1/scene unit^2): half density at 1e-9 units from the centre (c = 1)."""
+MAX_PER_LENGTH = 1e9
+"""Largest height ``falloff`` (1/scene unit): a scale height of 1e-9 units."""
+
 #: The kinds of value a field holds, as the file writes them.
 FIELD_KINDS = (
     "number",      # a finite float within [low, high] (low exclusive if low_open); null if nullable
@@ -153,10 +166,10 @@ class Family:
 
 COMMON_FIELDS: tuple[Field, ...] = (
     Field("weight", "number", "scales the term's density; the density's unit is 1/m", "1/m", fit="extinction",
-          ui=UI("Weight", -1e4, 1e4, 0.0, 0.1, decimals=6)),
+          low=-MAX_FACTOR, high=MAX_FACTOR, ui=UI("Weight", -1e4, 1e4, 0.0, 0.1, decimals=6)),
     Field("enabled", "bool", "a disabled term is kept in the file but adds nothing", default=True,
           omit_default=True),
     Field("wind", "number", "how far the design's wind moves the term (0: fixed, 1: with the wind)", "",
-          default=1.0, low=0.0, omit_default=True, ui=UI("Wind factor", 0.0, 100.0, None, 2.0)),
+          default=1.0, low=0.0, high=MAX_FACTOR, omit_default=True, ui=UI("Wind factor", 0.0, 100.0, None, 2.0)),
     Field("name", "string", "a label shown in the editor", default=None, nullable=True, omit_default=True),
 )

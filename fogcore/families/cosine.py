@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..integrals.projections import _density_cosine, _kernel_cosine
-from .base import UI, Family, Field
+from .base import MAX_FACTOR, MAX_LENGTH, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term, Vec3
@@ -44,10 +44,10 @@ FAMILY = Family(
     fields=(
         Field("direction", "direction", "the direction the layers vary along (normalised)",
               fit="wave_direction", ui=UI("Direction", -1.0, 1.0)),
-        Field("wavelength", "number", "distance between two crests", "m", low=0.0, low_open=True, fit="wavelength",
-              ui=UI("Wavelength", 1e-4, 1e7, 0.5, 5000.0, log=True, suffix=" m")),
-        Field("phase", "number", "shift of the crests", "rad", default=0.0, fit="phase",
-              ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
+        Field("wavelength", "number", "distance between two crests", "m", low=0.0, low_open=True, high=MAX_LENGTH,
+              fit="wavelength", ui=UI("Wavelength", 1e-4, 1e7, 0.5, 5000.0, log=True, suffix=" m")),
+        Field("phase", "number", "shift of the crests", "rad", default=0.0, low=-MAX_FACTOR, high=MAX_FACTOR,
+              fit="phase", ui=UI("Phase", -360.0, 360.0, -180.0, 180.0, decimals=1, suffix=" deg")),
     ),
     density=_density_cosine, kernel=_kernel_cosine,
     minimum=lambda term: -abs(term.weight), new_term=_new, shader=SHADER,

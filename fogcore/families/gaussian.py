@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..integrals.gaussian import _density_gaussian, _kernel_gaussian
-from .base import UI, Family, Field
+from .base import MAX_LENGTH, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term, Vec3
@@ -40,9 +40,11 @@ SHADER = FamilyShader(codes=(CodeFamily("gaussian", order=30, rows=2, templates=
 FAMILY = Family(
     type="gaussian", term=Gaussian, formula="rho = w exp(-|x - center|^2 / (2 sigma^2))",
     fields=(
-        Field("center", "vec3", "the blob's centre", "m", fit="position", ui=UI("Centre")),
+        Field("center", "vec3", "the blob's centre", "m", low=-MAX_LENGTH, high=MAX_LENGTH, fit="position",
+              ui=UI("Centre")),
         Field("sigma", "number", "the blob's standard deviation (half density at 1.177 sigma)", "m",
-              low=0.0, low_open=True, fit="length", ui=UI("Sigma", 1e-4, 1e6, 0.1, 1000.0, log=True, suffix=" m")),
+              low=0.0, low_open=True, high=MAX_LENGTH, fit="length",
+              ui=UI("Sigma", 1e-4, 1e6, 0.1, 1000.0, log=True, suffix=" m")),
     ),
     density=_density_gaussian, kernel=_kernel_gaussian,
     minimum=lambda term: min(term.weight, 0.0), new_term=_new,

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..integrals.projections import _density_height, _kernel_height
-from .base import UI, Family, Field
+from .base import MAX_LENGTH, MAX_PER_LENGTH, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term
@@ -41,10 +41,12 @@ SHADER = FamilyShader(codes=(CodeFamily("height", order=20, rows=1, templates=("
 FAMILY = Family(
     type="height", term=Height, formula="rho = w exp(-falloff (y - base))",
     fields=(
-        Field("base", "number", "the height where the density is w", "m", fit="height",
+        Field("base", "number", "the height where the density is w", "m", low=-MAX_LENGTH, high=MAX_LENGTH,
+              fit="height",
               ui=UI("Base height (y0)", -1e6, 1e6, -100.0, 100.0, decimals=2, suffix=" m")),
         Field("falloff", "number", "how fast the density falls with height (1/falloff: the scale height)", "1/m",
-              low=0.0, fit="per_height", ui=UI("Falloff", 0.0, 1e4, None, 1.0, decimals=5, suffix=" /m")),
+              low=0.0, high=MAX_PER_LENGTH, fit="per_height",
+              ui=UI("Falloff", 0.0, 1e4, None, 1.0, decimals=5, suffix=" /m")),
     ),
     density=_density_height, kernel=_kernel_height, minimum=_minimum, new_term=_new, shader=SHADER,
 )

@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import bernstein
 from ..integrals.polynomial import _density_polynomial, _kernel_polynomial
-from .base import UI, Family, Field
+from .base import MAX_FACTOR, MAX_LENGTH, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term, Vec3
@@ -153,11 +153,12 @@ FAMILY = Family(
         Field("axes", "axes", "1 to 3 directions the polynomial varies along (normalised)",
               fit="wave_direction"),
         Field("half_width", "per_axis", "half the width of one tile along each axis", "m", low=0.0, low_open=True,
-              fit="half_width", ui=UI("Half width C", 1e-4, 1e7, 0.1, 2000.0, log=True, suffix=" m")),
+              high=MAX_LENGTH, fit="half_width", ui=UI("Half width C", 1e-4, 1e7, 0.1, 2000.0, log=True, suffix=" m")),
         Field("offset", "per_axis", "where each axis's tile is centred, along the axis", "m", default=0.0,
-              fit="offset", ui=UI("Offset", -1e7, 1e7, -500.0, 500.0, suffix=" m")),
+              low=-MAX_LENGTH, high=MAX_LENGTH, fit="offset", ui=UI("Offset", -1e7, 1e7, -500.0, 500.0, suffix=" m")),
         Field("control", "control", f"Bernstein control values, one nesting level per axis, at most "
-                                    f"{MAX_DEGREE + 1} per axis (degree {MAX_DEGREE})"),
+                                    f"{MAX_DEGREE + 1} per axis (degree {MAX_DEGREE})",
+              low=-MAX_FACTOR, high=MAX_FACTOR),
         Field("tiling", "string", "periodic: tiles repeat; none: zero outside the box", default="periodic",
               choices=TILINGS),
     ),

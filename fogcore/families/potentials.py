@@ -11,7 +11,7 @@ from typing import ClassVar
 
 from ..integrals.potentials import (_density_line, _density_point, _density_sphere, _kernel_line, _kernel_point,
                                     _kernel_sphere)
-from .base import UI, Family, Field
+from .base import MAX_FACTOR, MAX_LENGTH, MAX_PER_AREA, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
 from .scale import scene_extinction
 from .term import Term, Vec3
@@ -54,9 +54,9 @@ class Sphere(Term):
     d: float = 1.0
 
 _C = Field("c", "number", "the constant of the denominator: the peak is w / c", "", low=0.0, low_open=True,
-           ui=UI("c", 1e-9, 1e9, 1e-3, 1e3, log=True, decimals=6))
+           high=MAX_FACTOR, ui=UI("c", 1e-9, 1e9, 1e-3, 1e3, log=True, decimals=6))
 _D = Field("d", "number", "how fast the density falls with distance (half density at r = sqrt(c / d))", "1/m^2",
-           low=0.0, fit="per_area", ui=UI("d", 0.0, 1e9, decimals=8, slider=False))
+           low=0.0, high=MAX_PER_AREA, fit="per_area", ui=UI("d", 0.0, 1e9, decimals=8, slider=False))
 
 
 def _minimum(term) -> float:
@@ -123,7 +123,8 @@ SPHERE_SHADER = FamilyShader(
 
 POINT = Family(
     type="point", term=Point, formula="rho = w / (c + d |x - center|^2)",
-    fields=(Field("center", "vec3", "the point the fog gathers around", "m", fit="position", ui=UI("Centre")), _C, _D),
+    fields=(Field("center", "vec3", "the point the fog gathers around", "m", low=-MAX_LENGTH, high=MAX_LENGTH,
+                  fit="position", ui=UI("Centre")), _C, _D),
     density=_density_point, kernel=_kernel_point, minimum=_minimum, new_term=_new_point,
     handle="center", half_radius=_half_radius, shader=POINT_SHADER,
 )
@@ -131,11 +132,13 @@ POINT = Family(
 LINE = Family(
     type="line", term=Line, formula="rho = w / (c + d dist(x, line)^2)",
     fields=(
-        Field("point", "vec3", "a point of the line (a segment's start)", "m", fit="position", ui=UI("Point")),
+        Field("point", "vec3", "a point of the line (a segment's start)", "m", low=-MAX_LENGTH, high=MAX_LENGTH,
+              fit="position", ui=UI("Point")),
         Field("direction", "direction", "the line's direction (normalised)", fit="line_direction",
               ui=UI("Direction", -1.0, 1.0)),
         Field("length", "number", "a segment's length from point along direction; null: an infinite line", "m",
-              default=None, low=0.0, low_open=True, nullable=True, omit_default=True, fit="line_length",
+              default=None, low=0.0, low_open=True, high=MAX_LENGTH, nullable=True, omit_default=True,
+              fit="line_length",
               ui=UI("Length", 1e-4, 1e7, 0.1, 1e4, log=True, suffix=" m")),
         _C, _D,
     ),
@@ -146,9 +149,10 @@ LINE = Family(
 SPHERE = Family(
     type="sphere", term=Sphere, formula="rho = w / (c + d max(0, |x - center|^2 - radius^2))",
     fields=(
-        Field("center", "vec3", "the sphere's centre", "m", fit="position", ui=UI("Centre")),
+        Field("center", "vec3", "the sphere's centre", "m", low=-MAX_LENGTH, high=MAX_LENGTH, fit="position",
+              ui=UI("Centre")),
         Field("radius", "number", "the radius of the flat core of density w / c", "m", low=0.0, low_open=True,
-              fit="length",
+              high=MAX_LENGTH, fit="length",
               ui=UI("Core radius", 1e-4, 1e7, 0.1, 1000.0, log=True, suffix=" m")),
         _C, _D,
     ),

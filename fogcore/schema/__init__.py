@@ -109,9 +109,9 @@ def _vector(low, high, size=3) -> dict:
     return {"type": "array", "items": item, "minItems": size, "maxItems": size}
 
 
-def _levels(depth: int) -> dict:
-    """Control values nested ``depth`` levels, 1 to MAX_DEGREE + 1 a level."""
-    node: dict = {"type": "number"}
+def _levels(f: Field, depth: int) -> dict:
+    """Control values (numbers within ``f``'s bounds) nested ``depth`` levels, 1 to MAX_DEGREE + 1 a level."""
+    node: dict = _number(f)
     for _ in range(depth):
         node = {"type": "array", "items": node, "minItems": 1, "maxItems": MAX_DEGREE + 1}
     return node
@@ -138,7 +138,7 @@ def _field(f: Field, axes: int | None = None) -> dict:
         sizes = {"minItems": axes, "maxItems": axes} if axes else {"minItems": 1, "maxItems": 3}
         out = {"oneOf": [one, {"type": "array", "items": one, **sizes}]}
     elif f.kind == "control":
-        out = _levels(axes) if axes else {"anyOf": [_levels(k) for k in (1, 2, 3)]}
+        out = _levels(f, axes) if axes else {"anyOf": [_levels(f, k) for k in (1, 2, 3)]}
     elif f.kind == "const":
         out = {"const": f.choices[0]}
     elif f.kind == "object":

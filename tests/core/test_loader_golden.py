@@ -42,7 +42,30 @@ FIXES = (
     "is not a number; give numbers in the target's shape",
     # It kept NaN in a field it did not know, and the design could then not be saved.
     "NaN and infinities are not allowed, even in a field this version does not know",
+    # Finite but huge numbers in terms (a sphere's radius of 1e308) overflowed the model, the float32
+    # uniforms and the volume bake; the families' fields now have upper bounds (fogcore.families.base).
+    "is out of range; it must be <= 1e+09", "is out of range; it must be >= -1e+09",
+    "is out of range; it must be <= 1e+18",
 )
+
+
+REWORDED = (
+    # Messages that name a field's allowed values name the upper bounds those fields now have.
+    ("give a list of 3 numbers in [-1e+09, 1e+09]", "give a list of 3 numbers"),
+    ("give a number in (0, 1e+09] or a list of", "give a number > 0 or a list of"),
+)
+
+
+def in_old_words(got: dict) -> dict:
+    """``got`` with the :data:`REWORDED` messages put back in the words the corpus recorded."""
+    if "problems" not in got:
+        return got
+    problems = []
+    for problem in got["problems"]:
+        for new, old in REWORDED:
+            problem = problem.replace(new, old)
+        problems.append(problem)
+    return got | {"problems": problems}
 
 
 def fixed(expected, got) -> bool:
@@ -69,7 +92,7 @@ def test_loader_outcomes_are_unchanged(chunk):
     for case in CASES[chunk::8]:
         document = golden.mutate(BASES[case["base"]], case["mutations"])
         expected = {k: case[k] for k in ("problems", "saved", "warnings") if k in case}
-        got = golden.outcome(document)
+        got = in_old_words(golden.outcome(document))
         if got != expected and not fixed(expected, got):
             changed.append((case["base"], case["mutations"], expected, got))
     assert not changed, f"{len(changed)} outcomes changed; first: {changed[0]}"

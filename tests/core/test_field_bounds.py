@@ -1,0 +1,114 @@
+"""Every number a term holds is bounded by its field description (``Field.low`` / ``high``).
+
+A huge but finite value (1e308) used to get past the loader and overflow later: a sphere's
+radius squared in ``fogdesign validate`` (an OverflowError), the float32 uniforms of the
+shaders (inf), the volume bake's box. Now the loader refuses it with the usual one-line
+problem, and a value *at* each bound goes through everything a design goes through:
+validation, the uniforms (finite float32), the four shader exports and a volume bake.
+The sweep reads the fields from the registry, so a new family's fields are checked too.
+"""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import fogcore
+from fogcore import io, validation
+from fogcore.cli import main
+from fogcore.design import FogDesign
+from fogcore.families import COMMON_FIELDS, FAMILIES
+from fogcore.shader.glsl import FogShader
+from fogcore.wind import Wind
+
+NUMERIC_KINDS = ("number", "vec3", "per_axis", "control")
+FIELDS = [(kind, f) for kind, record in FAMILIES.items() for f in COMMON_FIELDS + record.fields
+          if f.kind in NUMERIC_KINDS]
+IDS = [f"{kind}.{f.name}" for kind, f in FIELDS]
+HUGE = (1e308, -1e308)
+
+
+def document(kind: str, field, value: float, everywhere: bool = True) -> dict:
+    """A one-term design of ``kind`` (its new-term defaults, a steady wind) with ``field`` set to ``value``
+    everywhere it holds a number (each component, each control value), or only in its first one."""
+    term = FAMILIES[kind].new_term(np.zeros(3), 100.0)
+    doc = io.to_dict(FogDesign(terms=(term,), wind=Wind(velocity=(1.0, 0.0, 0.5))))
+    raw = doc["terms"][0]
+    if field.kind == "vec3":
+        raw[field.name] = [value] * 3 if everywhere else [value, 0.0, 0.0]
+    elif field.kind == "control":
+        control = np.array(raw["control"], dtype=np.float64)
+        control.flat[:control.size if everywhere else 1] = value
+        raw[field.name] = control.tolist()
+    else:
+        raw[field.name] = value
+    return doc
+
+
+def write(tmp_path, name: str, doc: dict):
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps(doc), "utf-8")
+    return path
+
+
+def test_every_number_a_term_holds_has_finite_bounds():
+    for kind, f in FIELDS:
+        assert f.low is not None and f.high is not None, f"{kind}.{f.name}: give it low and high"
+        assert np.isfinite([f.low, f.high]).all() and f.low < f.high, f"{kind}.{f.name}"
+
+
+def test_validate_refuses_huge_values_in_one_line_each(tmp_path):
+    """One ``fogdesign validate`` over a file per field and sign: exit 1, exactly one line per file,
+    naming the file, the JSON Pointer of the value and the allowed range; no traceback."""
+    paths = {}
+    for (kind, f), name in zip(FIELDS, IDS):
+        for value in HUGE:
+            paths[write(tmp_path, f"{name}{value:+g}", document(kind, f, value, everywhere=False))] = f, value
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", *map(str, paths)],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 1 and result.stdout == "", result.stdout
+    assert "Traceback" not in result.stderr and "internal error" not in result.stderr, result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == len(paths), result.stderr
+    for path, line in zip(paths, lines):
+        f, value = paths[path]
+        first = {"vec3": "/0", "control": "/0"}.get(f.kind, "")
+        assert line.startswith(f"{path}: /terms/0/{f.name}{first}: "), line
+        low = f"it must be {'>' if f.low_open else '>='} {f.low:g}"
+        bound = f"it must be <= {f.high:g}" if value > 0 else low
+        assert line.endswith(f"is out of range; {bound}"), line
+
+
+def test_validate_refuses_the_reported_sphere_radius(tmp_path):
+    """The report: a sphere of radius 1e308 crashed ``fogdesign validate`` with an OverflowError."""
+    path = write(tmp_path, "sphere", document("sphere", FAMILIES["sphere"].field("radius"), 1e308))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", str(path)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    assert result.stderr == f"{path}: /terms/0/radius: 1e+308 is out of range; it must be <= 1e+09\n"
+
+
+def _at_bounds():
+    for (kind, f), name in zip(FIELDS, IDS):
+        yield pytest.param(kind, f, f.high, id=f"{name}=high")
+        if not f.low_open:
+            yield pytest.param(kind, f, f.low, id=f"{name}=low")
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # a density may overflow to +inf (height fog far below its base)
+@pytest.mark.parametrize("kind, field, value", list(_at_bounds()))
+def test_a_value_at_its_bound_validates_packs_exports_and_bakes(tmp_path, capsys, kind, field, value):
+    path = write(tmp_path, "edge", document(kind, field, value))
+    design = fogcore.load(path)
+    validation.validate(design)
+    assert main(["validate", str(path)]) == 0
+    shader = FogShader.from_design(design)
+    for t in (0.0, 3.0):
+        for name, uniform in shader.uniforms(design, t, sun_direction=(0.0, 1.0, 0.0), origin=(5.0, 2.0, -3.0)).items():
+            assert np.isfinite(np.asarray(uniform, dtype=np.float32)).all(), (name, uniform)
+    for fmt in ("glsl", "hlsl", "wgsl", "godot"):
+        assert main(["export", fmt, str(path), "--out", str(tmp_path / f"fog.{fmt}")]) == 0, capsys.readouterr().err
+    assert main(["export", "volume", str(path), "--out", str(tmp_path / "volume"), "--resolution", "4",
+                 "--time", "0,3", "--bounds=-20,-20,-20,20,20,20"]) == 0, capsys.readouterr().err
+    assert "Traceback" not in capsys.readouterr().err
