@@ -21,6 +21,8 @@ import sys
 import time
 from pathlib import Path
 
+from fogcore.render.cli import MAX_IMAGE_SIDE, parse_size
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -161,7 +163,7 @@ def main(args=None) -> int:
         parser.add_argument("--no-reuse-scene", dest="reuse_scene", action="store_false",
                             help="redraw the scene pass every frame (the editor before it kept it)")
         args = parser.parse_args(args)
-    w, h = (int(v) for v in args.size.lower().split("x"))
+    w, h = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
     reuse = getattr(args, "reuse_scene", True)
     info = measure(args.design, args.scene, (w, h), args.steps, reuse_scene=reuse)
     print(f"editor latency, slider change -> frame swapped, {Path(args.design).name} on "

@@ -97,10 +97,13 @@ def start_editor(design=None, scene=None, argv=None):
 
 
 def _cmd_bench(args) -> int:
+    from fogcore.render.cli import MAX_IMAGE_SIDE, parse_size
+
     from . import bench_playback
     from .bench_latency import main
     from .display_check import display_problem, message
 
+    parse_size(args.size, "--size", MAX_IMAGE_SIDE)  # a bad flag exits 2 before the display is looked at
     problem = display_problem()
     if problem is not None:
         print(message(problem, command="fogdesign bench-editor"), file=sys.stderr)

@@ -1,7 +1,8 @@
 """The ``fogdesign`` command line: one argparse entry point, a subcommand per task.
 
-Every subcommand turns bad input into one-line messages on stderr and exit
-status 1 (2 for bad usage), never a traceback.
+Every subcommand turns bad input into one-line messages on stderr, never a
+traceback: exit status 2 for a bad flag, 1 for a bad file (the rule is
+:class:`fogcore.errors.UsageError`'s).
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import sys
 from collections import Counter
 
 from . import __version__, new_command
-from .errors import DesignError
+from .errors import DesignError, UsageError
 
 
 def _cmd_validate(args) -> int:
@@ -44,8 +45,16 @@ def _cmd_schema(args) -> int:
     return 0
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An argparse parser whose errors are one line (argparse prints its usage first), exit 2.
+    The subcommands' parsers are of the same class (``add_subparsers`` makes its own kind)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="fogdesign",
         description="Design, render and export non-homogeneous fog (Biri, Michelin and Arques 2002).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -93,6 +102,9 @@ def main(argv=None) -> int:
         for problem in error.problems:
             print(problem, file=sys.stderr)
         return 1
+    except UsageError as error:
+        print(f"fogdesign: {error}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         return 130
     except Exception as error:  # a bug: say so in one line; FOGDESIGN_DEBUG=1 shows the traceback

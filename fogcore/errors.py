@@ -23,4 +23,9 @@ class DesignError(ValueError):
 
 class UsageError(ValueError):
     """A bad command-line value (a flag's text, an output path); the message is the one line
-    printed, naming the flag and the fix. The command line's guards map it to its exit status."""
+    printed, naming the flag and the fix.
+
+    Every ``fogdesign`` subcommand exits 2 for one: a flag whose text does not parse or is out of
+    range, or a path a flag names that cannot serve (a folder where a file is wanted, a folder that
+    does not exist, a folder of other files the export would replace). A file that does not load
+    (a design, a scene) or a write that fails exits 1."""

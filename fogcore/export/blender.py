@@ -204,15 +204,15 @@ def _run(args) -> int:
         raise GridError(f"--out {args.out!r}: give a file name ending in .blend")
     if not out.parent.is_dir():
         raise GridError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
-    if import_bpy() is None:
-        return fail(INSTALL_HINT)
     from .. import io
     from ..scene import load_scene
     from .cli_common import progress_bar
 
-    design = io.load(args.design)
+    design = io.load(args.design)                   # bad files first: importing bpy prints its own notices
     scene = load_scene(args.scene)
     scene.camera(args.camera)                       # a bad camera name fails before the bake
+    if import_bpy() is None:
+        return fail(INSTALL_HINT)
     progress, close = progress_bar(f"baking {Path(args.design).name}")
     try:
         files = write_blend(design, scene, out, camera=args.camera, resolution=resolution, t=times[0],

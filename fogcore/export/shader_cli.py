@@ -75,13 +75,15 @@ def write_atomically(files: dict[Path, str]) -> None:
 
 
 def check_out(text: str) -> Path:
+    """The file ``--out`` names; :class:`UsageError` (exit 2) if it cannot be one."""
     out = Path(text)
     if out.is_dir():
-        raise OSError(f"--out {text!r}: is a folder; give a file path")
+        raise UsageError(f"--out {text!r}: is a folder; give a file path")
     if not out.parent.is_dir():
-        raise OSError(f"--out {text!r}: the folder {str(out.parent)!r} does not exist; create it or give another path")
+        raise UsageError(f"--out {text!r}: the folder {str(out.parent)!r} does not exist; create it or give another "
+                         "path")
     if not os.access(out.parent, os.W_OK):
-        raise OSError(f"--out {text!r}: the folder {str(out.parent)!r} is not writable; give a writable path")
+        raise UsageError(f"--out {text!r}: the folder {str(out.parent)!r} is not writable; give a writable path")
     return out
 
 
@@ -107,8 +109,7 @@ def guarded(args, body, out_words: str = "path") -> int:
     except SceneError as error:
         return fail(error)
     except OSError as error:
-        return fail(str(error) if str(error).startswith("--") else
-                    f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable {out_words}")
+        return fail(f"--out {args.out!r}: cannot write ({error.strerror or error}); give a writable {out_words}")
     print(line)
     return 0
 

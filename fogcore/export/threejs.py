@@ -21,6 +21,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from ..errors import UsageError
+
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
 
@@ -70,13 +72,13 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
 
     out = Path(out)
     if out.is_dir() and any(out.iterdir()) and not ((out / "index.html").is_file() and (out / "fog.glsl").is_file()):
-        raise OSError(f"--out {str(out)!r}: the folder holds other files (not an earlier export); "
-                      "give a new or empty folder")
+        raise UsageError(f"--out {str(out)!r}: the folder holds other files (not an earlier export); "
+                         "give a new or empty folder")
     if three_dir is not None:
         missing = [f for f in THREE_FILES if not (three_dir / f).is_file()]
         if missing:
-            raise OSError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
-                          f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
+            raise UsageError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
+                             f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
         (temp / "fog.glsl").write_text(emit(design, "glsl", design_source, prefix), encoding="utf-8")
@@ -131,7 +133,6 @@ def run(args) -> int:
     from .. import io
     from ..render.cli import MAX_IMAGE_SIDE, parse_size
     from ..scene import load_scene
-    from ..errors import UsageError
     from .shader_cli import check_prefix, guarded
 
     def body() -> str:
@@ -141,7 +142,7 @@ def run(args) -> int:
         if out.exists() and not out.is_dir():
             raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created, or an earlier export replaced)")
         if not out.parent.is_dir():
-            raise OSError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
+            raise UsageError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
         design = io.load(args.design)
         scene = load_scene(args.scene)
         files = write_page(design, scene, scene.camera(args.camera), out, size, args.design, prefix,

@@ -36,7 +36,7 @@ def register(subparsers) -> None:
     p.add_argument("--fps", required=True, metavar="N", help="frames per second")
     p.add_argument("--frames", metavar="A:B", help="record only frames A to B-1 of the sequence (default all)")
     p.add_argument("--out", required=True, metavar="OUT", help="a folder, a .gif or an .mp4")
-    p.set_defaults(run=lambda args: guarded(_animate, args, usage_status=2))
+    p.set_defaults(run=lambda args: guarded(_animate, args))
 
 
 def _positive(text: str, flag: str, limit: float) -> float:
@@ -109,8 +109,8 @@ def _animate(args) -> int:
         try:
             writer = open_writer(out, size, fps)
         except OSError as error:
-            raise UsageError(f"--out {str(out)!r}: cannot write there ({error.strerror or error}); "
-                             "give a path in a folder you can write to") from None
+            raise OSError(f"--out {str(out)!r}: cannot write there ({error.strerror or error}); "
+                          "give a path in a folder you can write to") from None
         with tqdm(total=len(frames), unit="frame", desc=out.name, file=sys.stderr, dynamic_ncols=True,
                   disable=None) as bar:
             stats = record(renderer, camera, size, settings, [(k, frame_time(start, fps, k)) for k in frames],

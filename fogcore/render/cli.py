@@ -1,9 +1,10 @@
 """``fogdesign render`` and ``fogdesign bench``: the renderer on the command line.
 
 Registered by :func:`fogcore.cli.build_parser` through :func:`register`. Bad input
-(a design or scene that does not load, a malformed flag, an unwritable output)
-is one line on stderr naming the file or flag and how to fix it, exit status 1;
-never a traceback.
+is one line on stderr naming the file or flag and how to fix it, never a traceback:
+exit status 2 for a bad flag (a malformed value, an unusable output path), 1 for a
+design or scene that does not load or an output that cannot be written
+(:class:`fogcore.errors.UsageError`).
 """
 from __future__ import annotations
 
@@ -77,8 +78,8 @@ def _cmd_render(args) -> int:
     return guarded(_render, args)
 
 
-def guarded(body, args, usage_status: int = 1) -> int:
-    """``body(args)``, its bad input turned into one line on stderr: ``usage_status`` for a bad flag
+def guarded(body, args) -> int:
+    """``body(args)``, its bad input turned into one line on stderr: 2 for a bad flag
     (:class:`UsageError`), 1 for a design, scene, renderer or file that fails."""
     from ..errors import DesignError
 
@@ -86,7 +87,7 @@ def guarded(body, args, usage_status: int = 1) -> int:
         return body(args)
     except UsageError as error:
         print(f"fogdesign: {error}", file=sys.stderr)
-        return usage_status
+        return 2
     except DesignError as error:
         return _fail(str(error))
     except Exception as error:  # SceneError, RenderError, OSError: all one line
@@ -180,16 +181,16 @@ def _render(args) -> int:
     try:
         Image.fromarray(image).save(out)
     except OSError as error:
-        raise UsageError(f"--out {args.out!r}: cannot write it ({error.strerror or error}); "
-                         "give a path in a folder you can write to") from None
+        raise OSError(f"--out {args.out!r}: cannot write it ({error.strerror or error}); "
+                      "give a path in a folder you can write to") from None
     if aux is not None:
         try:
             aux_dir.mkdir(parents=True, exist_ok=True)
             for name in ("fog_world", "fog_transmittance", "eye"):
                 np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
         except OSError as error:
-            raise UsageError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
-                             "give a folder you can write to") from None
+            raise OSError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
+                          "give a folder you can write to") from None
     what = what_text(design, settings, size)
     print(f"{out}: {size[0]}x{size[1]}, {what}, {renderer.last_frame_ms:.1f} ms")
     return 0
@@ -207,7 +208,9 @@ def _cmd_bench(args) -> int:
     if args.json:
         target = Path(args.json)
         if not target.parent.exists():
-            return _fail(f"--json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first")
+            print(f"fogdesign: --json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first",
+                  file=sys.stderr)
+            return 2
     try:
         from . import bench
 

@@ -152,7 +152,7 @@ def test_cli_writes_the_files_and_refuses_bad_input_leaving_nothing(tmp_path):
     run = run_cli("glsl", str(bad), "--out", str(tmp_path / "x.glsl"))
     assert run.returncode == 1 and "bad.json: /terms/0/center" in run.stderr and "Traceback" not in run.stderr
     run = run_cli("wgsl", design, "--out", str(tmp_path / "missing" / "x.wgsl"))
-    assert run.returncode == 1 and run.stderr.count("\n") == 1 and "--out" in run.stderr
+    assert run.returncode == 2 and run.stderr.count("\n") == 1 and "--out" in run.stderr
     run = run_cli("hlsl", design, "--out", str(tmp_path / "x.hlsl"), "--prefix", "1bad")
     assert run.returncode == 2 and "--prefix" in run.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.json", "fog.gdshader", "fog.gdshaderinc"]

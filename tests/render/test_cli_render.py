@@ -44,10 +44,10 @@ def test_render_methods_and_aux_size(tmp_path, capsys, method, fog, expect):
     assert np.load(tmp_path / "fog_transmittance.npy").shape == expect
 
 
-def _one_line_failure(capsys, argv, *needles):
+def _one_line_failure(capsys, argv, *needles, status=1):
     code = main(argv)
     err = capsys.readouterr().err
-    assert code == 1
+    assert code == status
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
     assert "Traceback" not in err
@@ -56,7 +56,7 @@ def _one_line_failure(capsys, argv, *needles):
     return lines[0]
 
 
-def test_bad_inputs_are_one_line_exit_1(tmp_path, capsys):
+def test_bad_inputs_are_one_line_exit_1_bad_flags_2(tmp_path, capsys):
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "cosine", "weight": 1}]}')
     out = str(tmp_path / "o.png")
@@ -64,12 +64,16 @@ def test_bad_inputs_are_one_line_exit_1(tmp_path, capsys):
     _one_line_failure(capsys, ["render", str(tmp_path / "missing.json"), "--scene", SCENE, "--out", out], "missing.json")
     _one_line_failure(capsys, ["render", FIG6, "--scene", str(tmp_path / "nope.json"), "--out", out], "nope.json")
     _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--camera", "moon", "--out", out], "moon")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "80x", "--out", out], "--size")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--fog-size", "0x4", "--out", out], "--fog-size")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--method", "splat", "--out", out], "--method")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--time", "soon", "--out", out], "--time")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "o.jpg")], "--out")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "no" / "o.png")], "--out")
+    # bad flags exit 2
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "80x", "--out", out], "--size", status=2)
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--fog-size", "0x4", "--out", out], "--fog-size",
+                      status=2)
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--method", "splat", "--out", out], "--method",
+                      status=2)
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--time", "soon", "--out", out], "--time", status=2)
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "o.jpg")], "--out", status=2)
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--out", str(tmp_path / "no" / "o.png")], "--out",
+                      status=2)
 
 
 def test_entry_point_bad_design_subprocess(tmp_path):

@@ -1,0 +1,112 @@
+"""Every ``fogdesign`` subcommand: a bad flag exits 2, a bad file exits 1, each with one line on stderr.
+
+``render`` used to exit 1 for a bad ``--size`` / ``--method`` / ``--fog-size`` while ``animate`` and
+``export`` exited 2; the shader exports exited 1 for an ``--out`` that is a folder; argparse's own
+errors printed the usage too. The rule is :class:`fogcore.errors.UsageError`'s. Run through the
+real entry point (``fogcore.cli.main``, output captured at the file descriptors, so that anything
+a library prints itself counts), and once as a process.
+"""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fogcore.cli import main
+from fogcore.presets import PRESETS
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = str(ROOT / "scenes" / "countryside.json")
+GOOD = str(ROOT / "scenes" / "fig8-point-potentials.json")
+PRESET = next(iter(PRESETS))
+
+
+@pytest.fixture
+def files(tmp_path):
+    """(a design the loader refuses, a scene that is not JSON, a folder to write into)."""
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"format": "fogdesign", "version": 1, "terms": [
+        {"type": "sphere", "weight": 1.0, "center": [0, 0, 0], "radius": -1.0, "c": 1.0, "d": 1.0}]}))
+    scene = tmp_path / "broken-scene.json"
+    scene.write_text('{"nope')
+    out = tmp_path / "out"
+    out.mkdir()
+    return str(bad), str(scene), out
+
+
+#: subcommand -> (argv with a bad flag, argv with a bad file); {bad} {scene} {out} are filled in.
+CASES = {
+    "validate": (["validate", "--nope", GOOD], ["validate", "{bad}"]),
+    "schema": (["schema", "--nope"], None),
+    "new": (["new", "--preset", "nope", "--out", "{out}/n.json"],
+            ["new", "--preset", PRESET, "--scene", "{scene}", "--out", "{out}/n.json"]),
+    "export volume": (["export", "volume", GOOD, "--out", "{out}/v", "--resolution", "0"],
+                      ["export", "volume", "{bad}", "--out", "{out}/v", "--bounds", "0,0,0,1,1,1"]),
+    "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--resolution", "abc"],
+                       ["export", "mitsuba", "{bad}", "--scene", SCENE, "--out", "{out}/m"]),
+    "export blender": (["export", "blender", GOOD, "--scene", SCENE, "--out", "{out}/b.blend", "--time", "x"],
+                       ["export", "blender", "{bad}", "--scene", SCENE, "--out", "{out}/b.blend"]),
+    "export glsl": (["export", "glsl", GOOD, "--out", "{out}"],
+                    ["export", "glsl", "{bad}", "--out", "{out}/f.glsl"]),
+    "export hlsl": (["export", "hlsl", GOOD, "--out", "{out}/f.hlsl", "--prefix", "9x"],
+                    ["export", "hlsl", "{bad}", "--out", "{out}/f.hlsl"]),
+    "export wgsl": (["export", "wgsl", GOOD, "--out", "{out}/missing/f.wgsl"],
+                    ["export", "wgsl", "{bad}", "--out", "{out}/f.wgsl"]),
+    "export godot": (["export", "godot", GOOD, "--nope"], ["export", "godot", "{bad}", "--out", "{out}/f.gdshader"]),
+    "export threejs": (["export", "threejs", GOOD, "--scene", SCENE, "--out", "{out}/p", "--size", "0x5"],
+                       ["export", "threejs", GOOD, "--scene", "{scene}", "--out", "{out}/p"]),
+    "render --size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--size", "0x5"],
+                      ["render", "{bad}", "--scene", SCENE, "--out", "{out}/r.png"]),
+    "render --method": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--method", "nope"],
+                        ["render", GOOD, "--scene", "{scene}", "--out", "{out}/r.png"]),
+    "render --fog-size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--fog-size", "abc"], None),
+    "animate": (["animate", GOOD, "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "0"],
+                ["animate", "{bad}", "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "5", "--duration", "1"]),
+    "bench": (["bench", "--json", "{out}/missing/b.json"], ["bench", "--quick", "--scene", "{scene}"]),
+    "bench-editor": (["bench-editor", "--size", "abc"], None),
+    "edit": (["edit", "--nope"], None),
+}
+
+
+def _run(capfd, argv, files):
+    bad, scene, out = files
+    argv = [a.format(bad=bad, scene=scene, out=out) for a in argv]
+    try:
+        code = main(argv)
+    except SystemExit as stop:      # argparse's own errors
+        code = stop.code
+    return code, capfd.readouterr().err
+
+
+def _one_line(err: str) -> str:
+    assert "Traceback" not in err and "internal error" not in err, err
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    return lines[0]
+
+
+@pytest.mark.parametrize("name", [n for n, (flag, _) in CASES.items() if flag])
+def test_a_bad_flag_exits_2_in_one_line(capfd, files, name):
+    code, err = _run(capfd, CASES[name][0], files)
+    line = _one_line(err)
+    assert code == 2, line
+    assert list(files[2].iterdir()) == []       # nothing written
+
+
+@pytest.mark.parametrize("name", [n for n, (_, bad) in CASES.items() if bad])
+def test_a_bad_file_exits_1_in_one_line(capfd, files, name):
+    code, err = _run(capfd, CASES[name][1], files)
+    line = _one_line(err)
+    assert code == 1, line
+    assert "bad.json" in line or "broken-scene.json" in line, line
+    assert list(files[2].iterdir()) == []
+
+
+def test_the_entry_point_process_says_the_same(files):
+    """The installed command's process: render's bad --method exits 2 in one line, its bad design 1."""
+    bad, _, out = files
+    for argv, status in (([GOOD, "--method", "nope"], 2), ([bad], 1)):
+        result = subprocess.run([sys.executable, "-m", "fogcore.cli", "render", *argv, "--scene", SCENE,
+                                 "--out", str(out / "r.png")], capture_output=True, text=True, timeout=120)
+        assert result.returncode == status and len(result.stderr.splitlines()) == 1, result.stderr
