@@ -2,7 +2,9 @@
 
 The same files as the command line (:mod:`fogcore.export.shader_cli`, :mod:`fogcore.export.threejs`),
 written atomically; the status bar says where they went, a dialog says why not. The three.js page
-(a folder ``NAME-threejs`` in the folder picked) needs the open scene and loads three.js from its CDN (the command line's ``--three`` copies it).
+(a folder ``NAME-threejs`` in the folder picked) needs the open scene, starts from the viewport's
+camera as it is now (eye, target, field of view; the command line takes a scene camera) and loads
+three.js from its CDN (the command line's ``--three`` copies it).
 """
 from __future__ import annotations
 
@@ -73,7 +75,7 @@ def export_shader(window, fmt: str) -> list[str]:
         if fmt == "threejs":
             stem = Path(document.path).stem if document.path else "fog"
             out = Path(path) / f"{stem}-threejs"
-            camera = window.view.scene.camera(None)
+            camera = window.view.camera.camera()        # what the viewport shows now, not the scene's default
             write_page(document.design, window.view.scene, camera, out, (960, 540), source)
             written = [str(out)]
         else:

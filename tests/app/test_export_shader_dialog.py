@@ -1,9 +1,12 @@
 """File > Export offers the shader formats and writes what `fogdesign export` writes."""
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
+import numpy as np
+import pytest
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 from fogcore.scene import load_scene
@@ -49,3 +52,27 @@ def test_godot_writes_both_files_and_threejs_needs_a_scene(window, tmp_path, mon
     page = tmp_path / "valley-threejs"
     assert sorted(p.name for p in page.iterdir()) == ["fog.glsl", "index.html", "main.js", "scene.glb"]
     assert str(page) in window.statusBar().currentMessage()
+
+
+def _page_config(page) -> dict:
+    """The CONFIG object the page's main.js starts from."""
+    text = (page / "main.js").read_text()
+    start = text.index("const CONFIG = ") + len("const CONFIG = ")
+    return json.JSONDecoder().raw_decode(text[start:])[0]
+
+
+def test_the_threejs_page_starts_from_the_viewports_camera(window, tmp_path, monkeypatch):
+    """Not the scene's default camera: the view the user has moved to (eye, target, field of view)."""
+    scene = load_scene(SCENES / "countryside.json")
+    window.view.set_scene(scene, str(SCENES / "countryside.json"))
+    eye, target, fov = (37.0, 21.5, -48.0), (-6.0, 3.0, 12.0), 33.0
+    window.view.camera.set_look(eye, target, fov_y=fov)
+    default = scene.camera(None)
+    assert not np.allclose(default.eye, eye) and default.fov_y != fov     # the test would tell them apart
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path)))
+    window.shader_export_actions["threejs"].trigger()
+    camera = _page_config(tmp_path / "valley-threejs")["camera"]
+    assert camera["eye"] == pytest.approx(eye, abs=1e-9)
+    assert camera["target"] == pytest.approx(target, abs=1e-9)
+    assert camera["fov_y"] == pytest.approx(fov)
+    assert camera["up"] == [0.0, 1.0, 0.0]
