@@ -4,9 +4,9 @@ The bake is :func:`fogcore.export.volume.export_volume` run on a worker
 thread; a window-modal :class:`QProgressDialog` shows its slabs and its
 Cancel sets the flag that the bake's ``cancel`` callback polls, so a cancelled
 export writes nothing. The event loop keeps running meanwhile (the viewport
-repaints, the window moves). The grid is the scene's bounds when a scene is
-open, else the box of the design's fog (refused, with the reason, when the
-design fills all space).
+repaints, the window moves). :class:`VolumeExportDialog` asks for the grid: the cells
+per axis, the time (default: the editor's) and the box (default: the one
+``fogdesign export volume`` bakes without ``--bounds``, editable).
 """
 from __future__ import annotations
 
@@ -14,10 +14,14 @@ import threading
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QFileDialog, QInputDialog, QProgressDialog
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout, QLabel,
+                               QProgressDialog, QPushButton, QSpinBox)
 
-from fogcore.export.grid import BakeGrid
+from fogcore.export.grid import BakeGrid, GridError
 from fogcore.export.volume import Cancelled, export_volume
+from fogcore.families.base import MAX_LENGTH
+
+from .fields import Vec3Field
 
 
 class ExportJob(QObject):
@@ -88,37 +92,110 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
     return outcome.get("files", [])
 
 
-def grid_for(design, scene, resolution: int) -> BakeGrid:
-    """The scene's bounds if a scene is open, else the design's own box (ValueError saying why there is none)."""
+def automatic_bounds(design, scene, t: float):
+    """The box ``fogdesign export volume`` bakes without ``--bounds``: the scene's bounds if a scene is
+    open, else the box of the design's fog at time ``t`` (ValueError saying why there is none)."""
     from fogcore.export.extent import design_extent
 
     if scene is not None:
-        bounds = scene.bounds
-    else:
+        return scene.bounds
+    try:
+        return design_extent(design, [t])
+    except ValueError as error:
+        raise ValueError(f"The design's {error}: give the box, or open a scene (File > Open Scene) to bake over "
+                         "its bounds.") from None
+
+
+class VolumeExportDialog(QDialog):
+    """The bake's grid: cells per axis, the time (s) and the box (min and max corner, scene units).
+
+    The time starts at ``t`` (the editor's), the box at :func:`automatic_bounds` for that time, and
+    follows the time until the user edits it ("Automatic box" brings it back). Without an automatic
+    box (a design that fills all space, no scene) the box starts empty and says why; OK waits for a
+    valid grid. :meth:`grid` and :meth:`times` are what the bake gets.
+    """
+
+    def __init__(self, design, scene, t: float, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Export volume")
+        self._design, self._scene, self._box_edited = design, scene, False
+        self.cells = QSpinBox()
+        self.cells.setRange(4, 1024)
+        self.cells.setValue(128)
+        self.time = QDoubleSpinBox()
+        self.time.setRange(-1e6, 1e6)
+        self.time.setDecimals(3)
+        self.time.setSuffix(" s")
+        self.time.setValue(float(t))
+        self.low, self.high = (Vec3Field(-MAX_LENGTH, MAX_LENGTH, decimals=4, step=1.0) for _ in range(2))
+        self.note = QLabel()
+        self.note.setWordWrap(True)
+        automatic = QPushButton("Automatic box")
+        self.buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+        form = QFormLayout(self)
+        form.addRow("Cells per axis:", self.cells)
+        form.addRow("Time:", self.time)
+        form.addRow("Box min:", self.low)
+        form.addRow("Box max:", self.high)
+        form.addRow(automatic, self.note)
+        form.addRow(self.buttons)
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+        automatic.clicked.connect(self.fill_automatic_box)
+        self.time.valueChanged.connect(lambda _: self._box_edited or self.fill_automatic_box())
+        for corner in (self.low, self.high):
+            corner.edited.connect(self._on_box_edited)
+        self.cells.valueChanged.connect(self._check)
+        self.fill_automatic_box()
+
+    def fill_automatic_box(self) -> None:
+        """Show :func:`automatic_bounds` at the dialog's time (or why there is none)."""
+        self._box_edited = False
         try:
-            bounds = design_extent(design, [0.0])
+            low, high = automatic_bounds(self._design, self._scene, self.time.value())
         except ValueError as error:
-            raise ValueError(f"The design {error}. Open a scene (File > Open Scene) to bake over its bounds.") \
-                from None
-    return BakeGrid(tuple(map(tuple, bounds)), (resolution,) * 3)
+            low, high, self._reason = (0.0,) * 3, (0.0,) * 3, str(error)
+        else:
+            self._reason = ""
+        self.low.set_value(low)
+        self.high.set_value(high)
+        self._check()
+
+    def _on_box_edited(self, *_) -> None:
+        self._box_edited = True
+        self._reason = ""
+        self._check()
+
+    def grid(self) -> BakeGrid:
+        """The grid the fields describe (:class:`GridError` if the box is empty or reversed)."""
+        return BakeGrid((self.low.value(), self.high.value()), (self.cells.value(),) * 3)
+
+    def times(self) -> list[float]:
+        return [float(self.time.value())]
+
+    def _check(self, *_) -> None:
+        try:
+            self.grid()
+        except GridError as error:
+            self.note.setText(self._reason or str(error))
+            self.buttons.button(QDialogButtonBox.Ok).setEnabled(False)
+        else:
+            self.note.setText("")
+            self.buttons.button(QDialogButtonBox.Ok).setEnabled(True)
 
 
 def export_volume_dialog(window) -> None:
     """Ask for the grid and the folder, then export with a progress dialog; report the outcome."""
     document = window.document
-    resolution, ok = QInputDialog.getInt(window, "Export volume", "Cells per axis:", 128, 4, 1024)
-    if not ok:
+    dialog = VolumeExportDialog(document.design, window.view.scene, window.view.t, window)
+    if dialog.exec() != QDialog.Accepted:
         return
-    try:
-        grid = grid_for(document.design, window.view.scene, resolution)
-    except ValueError as error:
-        window.show_error("Cannot export the volume", error)
-        return
+    grid, times = dialog.grid(), dialog.times()
     folder = QFileDialog.getExistingDirectory(window, "Export volume into folder", window._folder())
     if not folder:
         return
     try:
-        files = run_export(window, document.design, folder, grid)
+        files = run_export(window, document.design, folder, grid, times)
     except RuntimeError as error:
         window.show_error("Cannot export the volume", error)
         return

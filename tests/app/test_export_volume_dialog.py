@@ -1,28 +1,61 @@
-"""File > Export > Volume...: the bake runs behind a progress dialog, the window stays live, Cancel writes nothing."""
+"""File > Export > Volume...: the grid dialog (cells, time, box), the bake behind a progress dialog, the window
+stays live, Cancel writes nothing."""
 from __future__ import annotations
 
 import json
 
 import numpy as np
+import pytest
 from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressDialog, QPushButton
+from PySide6.QtWidgets import QDialog, QDialogButtonBox, QFileDialog, QMessageBox, QProgressDialog, QPushButton
 
 import fogcore
 from app import export_dialogs
 from fogcore.export import volume
+from fogcore.export.extent import design_extent
 from fogcore.export.grid import BakeGrid
+from fogcore.scene import load_scene
+
+from conftest import SCENES
 
 FINITE = {"format": "fogdesign", "version": 1, "name": "puff",
           "terms": [{"type": "gaussian", "weight": 0.5, "center": [1.0, 2.0, 0.0], "sigma": 2.0}]}
+BLOWN = dict(FINITE, name="blown", wind={"velocity": [2.0, 0.0, -1.0]})
+"""The puff carried by the wind: at time t its centre is (1 + 2 t, 2, -t)."""
+
+
+def accept_with(monkeypatch, edit=lambda dialog: None):
+    """The grid dialog, when opened, gets ``edit(dialog)`` (what the user types) and OK if OK is enabled;
+    returns the list the dialogs opened are appended to."""
+    opened = []
+
+    def exec_(dialog):
+        opened.append(dialog)
+        edit(dialog)
+        ok = dialog.buttons.button(QDialogButtonBox.Ok).isEnabled()
+        return QDialog.Accepted if ok else QDialog.Rejected
+    monkeypatch.setattr(export_dialogs.VolumeExportDialog, "exec", exec_)
+    return opened
+
+
+def type_box(dialog, low, high) -> None:
+    """Type the box's corners into its spin boxes, as a user does."""
+    for corner, values in ((dialog.low, low), (dialog.high, high)):
+        for spin, value in zip(corner.spins, values):
+            spin.setValue(value)
+
+
+def open_design(window, tmp_path, document) -> None:
+    path = tmp_path / f"{document['name']}.json"
+    path.write_text(json.dumps(document))
+    assert window.open_design(path)
 
 
 def test_menu_exports_the_design_into_the_chosen_folder(window, tmp_path, monkeypatch):
-    design_path = tmp_path / "puff.json"
-    design_path.write_text(json.dumps(FINITE))
-    assert window.open_design(design_path)
+    open_design(window, tmp_path, FINITE)
     out = tmp_path / "out"
     out.mkdir()
-    monkeypatch.setattr(QInputDialog, "getInt", staticmethod(lambda *a, **k: (12, True)))
+    accept_with(monkeypatch, lambda dialog: dialog.cells.setValue(12))
     monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(out)))
     menu_texts = [a.text() for a in window.menuBar().actions()[0].menu().actions()]
     assert "E&xport" in menu_texts
@@ -35,14 +68,66 @@ def test_menu_exports_the_design_into_the_chosen_folder(window, tmp_path, monkey
     np.testing.assert_allclose(np.load(out / "density.npy").ravel(), truth, rtol=1e-5)
 
 
-def test_a_design_that_fills_space_without_a_scene_says_why(window, tmp_path, monkeypatch):
+def test_a_design_that_fills_space_without_a_scene_says_why_and_takes_a_typed_box(window, tmp_path, monkeypatch):
     errors = []
     monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda parent, title, text, *a: errors.append(text)))
-    monkeypatch.setattr(QInputDialog, "getInt", staticmethod(lambda *a, **k: (16, True)))
-    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path)))
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path / "out")))
+    opened = accept_with(monkeypatch)
     window.export_volume_action.trigger()
-    assert len(errors) == 1 and "(constant) fills all space" in errors[0] and "Open a scene" in errors[0]
-    assert list(tmp_path.iterdir()) == [tmp_path / "valley.json"]
+    note = opened[0].note.text()
+    assert "(constant) fills all space" in note and "give the box" in note and "open a scene" in note
+    assert list(tmp_path.iterdir()) == [tmp_path / "valley.json"] and errors == []     # OK was not enabled
+    accept_with(monkeypatch, lambda dialog: (dialog.cells.setValue(4), type_box(dialog, (-5, 0, -5), (5, 2, 5))))
+    window.export_volume_action.trigger()
+    doc = json.loads((tmp_path / "out" / "volume.json").read_text())
+    assert doc["bounds"] == [[-5, 0, -5], [5, 2, 5]] and errors == []
+
+
+def test_the_grid_starts_at_the_editors_time_and_the_automatic_box(window, tmp_path, monkeypatch):
+    """The time field starts at the editor's time; the box at fogcore's box of the fog at that time, following
+    the time until the user types a box (a scene's bounds instead when a scene is open)."""
+    open_design(window, tmp_path, BLOWN)
+    window.view.set_time(1.5)
+    design = window.document.design
+    dialog = export_dialogs.VolumeExportDialog(design, window.view.scene, window.view.t, window)
+    assert dialog.time.value() == 1.5
+    low, high = design_extent(design, [1.5])
+    assert dialog.low.value() == pytest.approx(low, abs=1e-4) and dialog.high.value() == pytest.approx(high, abs=1e-4)
+    middle = (np.array(dialog.low.value()) + dialog.high.value()) / 2
+    assert middle == pytest.approx((1.0 + 2.0 * 1.5, 2.0, -1.5), abs=1e-3)     # the puff where the wind took it
+    dialog.time.setValue(2.5)
+    low, high = design_extent(design, [2.5])
+    assert dialog.low.value() == pytest.approx(low, abs=1e-4) and dialog.high.value() == pytest.approx(high, abs=1e-4)
+    type_box(dialog, (-1, -1, -1), (1, 1, 1))
+    dialog.time.setValue(0.5)                               # a typed box stays
+    assert dialog.low.value() == (-1, -1, -1) and dialog.high.value() == (1, 1, 1)
+    scene = load_scene(SCENES / "countryside.json")
+    dialog = export_dialogs.VolumeExportDialog(design, scene, 0.0, window)
+    assert dialog.low.value() == pytest.approx(scene.bounds[0], abs=1e-4)
+    assert dialog.high.value() == pytest.approx(scene.bounds[1], abs=1e-4)
+
+
+def test_the_baked_file_has_the_dialogs_time_and_box(window, tmp_path, monkeypatch):
+    open_design(window, tmp_path, BLOWN)
+    window.view.set_time(1.5)
+    out = tmp_path / "out"
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(out)))
+    low, high = (-2.0, -1.5, -6.0), (12.0, 5.5, 3.0)
+
+    def edit(dialog):
+        dialog.cells.setValue(10)
+        dialog.time.setValue(2.5)
+        type_box(dialog, low, high)
+    accept_with(monkeypatch, edit)
+    window.export_volume_action.trigger()
+    doc = json.loads((out / "volume.json").read_text())
+    assert doc["time"] == 2.5 and doc["bounds"] == [list(low), list(high)] and doc["resolution"] == [10, 10, 10]
+    grid = BakeGrid((low, high), (10, 10, 10))
+    z, y, x = np.meshgrid(grid.centers(2), grid.centers(1), grid.centers(0), indexing="ij")
+    centre = np.array([1.0 + 2.0 * 2.5, 2.0, -2.5])           # where the wind has carried the puff at 2.5 s
+    r2 = (x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2
+    np.testing.assert_allclose(np.load(out / "density.npy"), 0.5 * np.exp(-r2 / (2 * 2.0 ** 2)), rtol=1e-5,
+                               atol=1e-9)
 
 
 def test_cancel_from_the_progress_dialog_writes_nothing_and_the_window_stays_live(window, tmp_path, monkeypatch):
