@@ -43,7 +43,10 @@ class DesignFrames:
         if scene is None:
             return "Open a scene first: Fit to scene maps the design onto it"
         before = self.document.design
-        after = fogcore.fit_to_scene(before, self.bounds, scene.bounds)
+        try:
+            after = fogcore.fit_to_scene(before, self.bounds, scene.bounds)
+        except fogcore.DesignError as error:   # a scene so large (1e12 units) the fog leaves the format's bounds
+            return f"Cannot fit the design: {error}"
         old, new = SceneFrame.of(self.bounds).width, SceneFrame.of(scene.bounds).width
         self.made_for(before, self.bounds)
         self._known[id(after)] = (after, np.asarray(scene.bounds, dtype=np.float64))

@@ -42,6 +42,7 @@ import numpy as np
 from . import io
 from .animation import pointer_tokens
 from .design import FogDesign
+from .errors import DesignError
 from .families import COMMON_FIELDS, FAMILIES
 
 TERM_FIELD_KINDS = {
@@ -247,7 +248,12 @@ def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
         if kind is not None:
             for key in track["keys"]:
                 key["value"] = _value(fit, kind, key["value"], rest, term)
-    return io.from_dict(fitted, source=f"<{design.name or 'design'} fitted to the scene>")
+    try:
+        return io.from_dict(fitted, source=f"<{design.name or 'design'} fitted to the scene>")
+    except DesignError as error:
+        # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units)
+        raise DesignError([f"{problem} (the fit scales lengths by {fit.horizontal:.4g}); fit the design to a scene "
+                           "nearer its own size" for problem in error.problems]) from None
 
 
 def _value(fit: SceneFit, kind, value, rest, term):

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import sys
 
+from .errors import DesignError
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -44,7 +46,11 @@ def _cmd_new(args) -> int:
         except SceneError as error:
             print(f"fogdesign: {error}", file=sys.stderr)
             return 1
-    design = instantiate(args.preset, bounds)
+    try:
+        design = instantiate(args.preset, bounds)
+    except DesignError as error:               # a scene too large for the format's bounds
+        print(f"fogdesign: {args.scene}: {error}", file=sys.stderr)
+        return 1
     try:
         io.save(design, args.out)
     except OSError as error:

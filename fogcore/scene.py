@@ -549,7 +549,12 @@ def _load_meshes(path: Path) -> list[SceneMesh]:
         geom = loaded.geometry.get(geom_name)
         if not isinstance(geom, trimesh.Trimesh) or len(geom.faces) == 0:
             continue  # paths, point clouds, empty meshes
-        meshes.append(_scene_mesh(str(node), geom, np.asarray(transform, np.float64), is_gltf))
+        with np.errstate(over="ignore", invalid="ignore"):   # checked here, in one line
+            mesh = _scene_mesh(str(node), geom, np.asarray(transform, np.float64), is_gltf)
+        if not np.isfinite(mesh.positions).all():
+            raise SceneError(f"{path}: mesh {mesh.name!r}: vertex coordinates beyond a float32's range (3.4e38) "
+                             "or not numbers; scale the mesh down")
+        meshes.append(mesh)
     if not meshes:
         raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
                          "give a mesh with faces")

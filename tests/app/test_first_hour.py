@@ -156,3 +156,15 @@ def test_presets_thumbnails_are_renders_of_the_bundled_scene():
     for name in PRESETS:
         image = np.asarray(Image.open(thumbnail_path(name)).convert("RGB"), dtype=float)
         assert image.shape[0] >= THUMBNAIL_SIZE.height() and image.std() > 5
+
+
+def test_fit_to_a_scene_too_large_for_the_format_says_why_and_changes_nothing(window, tmp_path):
+    """A scene 1e12 units wide would put the fog's lengths beyond the format's bounds (1e9)."""
+    path = tmp_path / "planet.stl"
+    trimesh.creation.box(extents=(1e12, 1e10, 1e12)).export(path)
+    window.open_scene(path)
+    before, steps = window.document.design, window.document.undo_stack.count()
+    window.fit_action.trigger()
+    message = window.statusBar().currentMessage()
+    assert window.document.design is before and window.document.undo_stack.count() == steps
+    assert message.startswith("Cannot fit the design: ") and "it must be" in message and "fit scales lengths" in message

@@ -89,6 +89,22 @@ def test_new_refuses_bad_input_in_one_line(args, status, message):
     assert not (ROOT / "x.json").exists()
 
 
+@pytest.mark.parametrize("size, words", [
+    (1e12, "is out of range; it must be <= 1e+09 (the fit scales lengths by"),   # the fog would leave the bounds
+    (1e300, "vertex coordinates beyond a float32's range"),                       # the mesh itself overflows
+])
+def test_new_refuses_a_scene_too_large_in_one_line(tmp_path, size, words):
+    """``fogdesign new --scene`` on a huge mesh: one line naming the scene, exit 1 (it was an internal error
+    for 1e300, and the fitted fog would break the format's bounds for 1e12)."""
+    mesh = tmp_path / "huge.obj"
+    mesh.write_text(f"v {-size} 0 {-size}\nv {size} 0 {-size}\nv 0 {size} {size}\nf 1 2 3\n")
+    out = tmp_path / "fog.json"
+    result = run("new", "--preset", "ground-fog", "--scene", str(mesh), "--out", str(out))
+    assert result.returncode == 1 and not out.exists()
+    line, = result.stderr.splitlines()
+    assert line.startswith(f"fogdesign: {mesh}: ") and words in line, line
+
+
 def test_version_prints_the_package_version():
     version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     result = run("--version")
