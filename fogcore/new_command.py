@@ -4,11 +4,13 @@
     fogdesign new --preset NAME [--scene SCENE] --out DESIGN.json
 
 Exit status 0 on success, 1 for a scene that does not load or a file that cannot be
-written, 2 for bad flags (an unknown preset, --preset without --out).
+written, 2 for bad flags (an unknown preset, --preset without --out, an --out that is a
+folder or in a folder that does not exist).
 """
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from .errors import DesignError
 
@@ -37,6 +39,11 @@ def _cmd_new(args) -> int:
         args.parser.error("give --preset NAME and --out DESIGN.json (or --list)")
     if args.preset not in PRESETS:
         args.parser.error(f"--preset {args.preset!r}: no such preset; choose one of {', '.join(PRESETS)}")
+    out = Path(args.out)
+    if out.is_dir():
+        args.parser.error(f"--out {args.out!r}: is a folder; give the design file to write")
+    if not out.parent.is_dir():
+        args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
     bounds = REFERENCE_BOUNDS
     if args.scene is not None:
         from .scene import SceneError, load_scene

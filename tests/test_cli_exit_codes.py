@@ -41,6 +41,7 @@ CASES = {
     "schema": (["schema", "--nope"], None),
     "new": (["new", "--preset", "nope", "--out", "{out}/n.json"],
             ["new", "--preset", PRESET, "--scene", "{scene}", "--out", "{out}/n.json"]),
+    "new --out": (["new", "--preset", PRESET, "--out", "{out}/missing/n.json"], None),
     "export volume": (["export", "volume", GOOD, "--out", "{out}/v", "--resolution", "0"],
                       ["export", "volume", "{bad}", "--out", "{out}/v", "--bounds", "0,0,0,1,1,1"]),
     "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--resolution", "abc"],

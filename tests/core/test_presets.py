@@ -80,7 +80,7 @@ def test_new_writes_the_preset_fitted_to_a_20_cm_mesh(tmp_path):
     (["new", "--preset", "fog-of-war", "--out", "x.json"], 2, "choose one of valley-morning-mist"),
     (["new", "--preset", "ground-fog"], 2, "give --preset NAME and --out"),
     (["new", "--preset", "ground-fog", "--scene", "no-such-scene.glb", "--out", "x.json"], 1, "no such file"),
-    (["new", "--preset", "ground-fog", "--out", "no/such/folder/x.json"], 1, "give --out a path"),
+    (["new", "--preset", "ground-fog", "--out", "no/such/folder/x.json"], 2, "does not exist; create it first"),
 ])
 def test_new_refuses_bad_input_in_one_line(args, status, message):
     result = run(*args)
