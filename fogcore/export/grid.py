@@ -17,6 +17,8 @@ from ..errors import UsageError
 
 MAX_RESOLUTION = 4096
 """The most cells along one axis (4096^3 float32 would be 256 GiB)."""
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""The largest |corner| of a box: .vol headers and OpenVDB transforms hold the box as float32 / float64."""
 
 
 class GridError(UsageError):
@@ -34,6 +36,9 @@ class BakeGrid:
         lo, hi = np.asarray(self.bounds[0], float), np.asarray(self.bounds[1], float)
         if lo.shape != (3,) or hi.shape != (3,) or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise GridError(f"bounds {self.bounds}: give six finite numbers x0,y0,z0,x1,y1,z1")
+        if np.abs(np.concatenate([lo, hi])).max() > FLOAT32_MAX:
+            raise GridError(f"bounds {_corners(lo, hi)}: the files store the box as 32-bit floats; give corners "
+                            f"within +-{FLOAT32_MAX:.3g}")
         if not np.all(hi > lo):
             raise GridError(f"bounds {self.bounds}: the max corner must exceed the min corner on every axis")
         if len(self.resolution) != 3 or not all(1 <= int(n) <= MAX_RESOLUTION for n in self.resolution):
@@ -83,6 +88,10 @@ class BakeGrid:
         m[:3, :3] = np.diag(self.hi - self.lo)
         m[:3, 3] = self.lo
         return m
+
+
+def _corners(lo, hi) -> str:
+    return f"({', '.join(f'{v:g}' for v in lo)}) to ({', '.join(f'{v:g}' for v in hi)})"
 
 
 def parse_numbers(text: str, flag: str, count: int, example: str) -> list[float]:

@@ -37,7 +37,7 @@ from typing import Callable, Iterator
 import numpy as np
 
 from ..design import FogDesign
-from .grid import BakeGrid
+from .grid import BakeGrid, GridError
 
 FORMATS = ("npy", "vol", "vdb")
 SLAB_POINTS = 1 << 18
@@ -140,7 +140,12 @@ class VdbWriter:
         self.grid.name = "density"
         self.grid.gridClass = self.vdb.GridClass.FOG_VOLUME
         # OpenVDB multiplies row vectors: the translation is the last row
-        self.grid.transform = self.vdb.createLinearTransform(grid.index_to_world().T.tolist())
+        try:
+            self.grid.transform = self.vdb.createLinearTransform(grid.index_to_world().T.tolist())
+        except ArithmeticError:    # "nearly singular": OpenVDB refuses cells of a volume below about 1e-15
+            size = " x ".join(f"{v:.3g}" for v in grid.cell_size)
+            raise GridError(f"cells of {size} (box over resolution) are too small for OpenVDB's transform; "
+                            "give a larger box or fewer cells") from None
         for key, value in meta.items():
             self.grid[key] = value
 

@@ -98,6 +98,9 @@ def test_export_volume_on_the_command_line(tmp_path):
     (["--bounds", "0,0,0,1,1"], "--bounds '0,0,0,1,1': give 6 finite numbers"),
     (["--bounds", "0,0,0,1,-1,1"], "each of x1, y1, z1 must exceed"),
     (["--time", "0:x:1"], "--time '0:x:1'"),
+    # a box a .vol header cannot hold, cells OpenVDB's transform refuses: both were internal errors
+    (["--bounds=-1e300,0,0,1e300,1,1"], "the files store the box as 32-bit floats"),
+    (["--bounds", "0,0,0,1e-5,1e-5,1e-5", "--resolution", "4"], "too small for OpenVDB's transform"),
 ])
 def test_bad_flags_exit_2_in_one_line(tmp_path, flags, message):
     result = fogdesign("export", "volume", SCENES / "fig8-point-potentials.json", "--out", tmp_path / "o", *flags)
