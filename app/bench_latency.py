@@ -21,7 +21,7 @@ import sys
 import time
 from pathlib import Path
 
-from fogcore.render.cli import MAX_IMAGE_SIDE, parse_size
+from fogcore.render import MAX_IMAGE_SIDE, parse_size
 
 ROOT = Path(__file__).resolve().parent.parent
 

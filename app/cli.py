@@ -97,7 +97,7 @@ def start_editor(design=None, scene=None, argv=None):
 
 
 def _cmd_bench(args) -> int:
-    from fogcore.render.cli import MAX_IMAGE_SIDE, parse_size
+    from fogcore.render import MAX_IMAGE_SIDE, parse_size
 
     from . import bench_playback
     from .bench_latency import main

@@ -23,12 +23,17 @@ Recording (what ``fogdesign animate`` runs, :mod:`fogcore.render.recording`)::
     stats = record(r, camera, (w, h), settings, [(k, frame_time(start, fps, k)) for k in ...], writer,
                    progress=None, should_stop=None)
 
+``parse_size("800x600", "--size", MAX_IMAGE_SIDE)`` reads a WIDTHxHEIGHT flag the commands share
+(:class:`fogcore.errors.UsageError` naming the flag when it is bad).
+
 Imports moderngl; nothing below :mod:`fogcore`'s model imports this package.
 """
+from .cli import MAX_IMAGE_SIDE, parse_size
 from .context import RenderError, create_context, renderer_string
 from .recording import RecordStats, frame_count, frame_time, open_writer, record
 from .renderer import FogRenderer, Frame
 from .settings import METHODS, VIEWS, RenderSettings
 
 __all__ = ["FogRenderer", "Frame", "RenderSettings", "RenderError", "create_context", "renderer_string",
-           "METHODS", "VIEWS", "RecordStats", "frame_count", "frame_time", "open_writer", "record"]
+           "METHODS", "VIEWS", "RecordStats", "frame_count", "frame_time", "open_writer", "record",
+           "MAX_IMAGE_SIDE", "parse_size"]
