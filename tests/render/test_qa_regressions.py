@@ -52,7 +52,7 @@ def _one_line(capsys, argv, *needles, code=1):
 def test_non_finite_time_is_a_usage_error(tmp_path, capsys, design, t):
     """--time nan crashed in the animation (IndexError, 'internal error'); with a wind it rendered NaN uniforms."""
     _one_line(capsys, ["render", design, "--scene", SCENE, "--size", "8x6", f"--time={t}",
-                       "--out", str(tmp_path / "o.png")], "--time", "finite")
+                       "--out", str(tmp_path / "o.png")], "--time", "finite", code=2)
     assert not (tmp_path / "o.png").exists()
 
 
@@ -143,7 +143,7 @@ def test_out_naming_a_folder_is_refused_before_rendering(tmp_path, capsys):
     folder = tmp_path / "dir.png"
     folder.mkdir()
     _one_line(capsys, ["render", DEFAULT, "--scene", SCENE, "--size", "8x6", "--out", str(folder)],
-              "--out", "dir.png", "folder")
+              "--out", "dir.png", "folder", code=2)
 
 
 def test_an_unwritable_out_names_the_flag(tmp_path, capsys, monkeypatch):
