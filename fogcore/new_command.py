@@ -4,11 +4,15 @@
     fogdesign new --preset NAME [--scene SCENE] --out DESIGN.json
 
 Exit status 0 on success, 1 for a scene that does not load or a file that cannot be
-written, 2 for bad flags (an unknown preset, --preset without --out).
+written, 2 for bad flags (an unknown preset, --preset without --out, an --out that is a
+folder or in a folder that does not exist).
 """
 from __future__ import annotations
 
 import sys
+from pathlib import Path
+
+from .errors import DesignError
 
 
 def register(subparsers) -> None:
@@ -35,6 +39,11 @@ def _cmd_new(args) -> int:
         args.parser.error("give --preset NAME and --out DESIGN.json (or --list)")
     if args.preset not in PRESETS:
         args.parser.error(f"--preset {args.preset!r}: no such preset; choose one of {', '.join(PRESETS)}")
+    out = Path(args.out)
+    if out.is_dir():
+        args.parser.error(f"--out {args.out!r}: is a folder; give the design file to write")
+    if not out.parent.is_dir():
+        args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
     bounds = REFERENCE_BOUNDS
     if args.scene is not None:
         from .scene import SceneError, load_scene
@@ -44,7 +53,11 @@ def _cmd_new(args) -> int:
         except SceneError as error:
             print(f"fogdesign: {error}", file=sys.stderr)
             return 1
-    design = instantiate(args.preset, bounds)
+    try:
+        design = instantiate(args.preset, bounds)
+    except DesignError as error:               # a scene too large for the format's bounds
+        print(f"fogdesign: {args.scene}: {error}", file=sys.stderr)
+        return 1
     try:
         io.save(design, args.out)
     except OSError as error:
