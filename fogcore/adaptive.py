@@ -55,17 +55,52 @@ the default design's sky shows the limit: a cosine bank of 4-5 pixels per period
 
 The cost: the lattice is 1 / s^2 of the pixels' closed forms; the refined cells (silhouettes and steep
 fog, 7-9 % of them in the benchmark's frames) pay the closed form at each of their pixels.
+
+**When the lattice pays** (:func:`lattice_pays`). Its passes cost about two full-screen passes of their
+own (the cell test reads every pixel's depth; the interpolation replaces the final pass and fetches
+the lattice), whatever the design. A closed form cheaper than that (a polynomial or two, a constant)
+costs less evaluated at every pixel, so the adaptive method does that instead: the pixel method's
+frame exactly, every pixel refined. The choice is by the design's closed form per texel as the
+generated GLSL counts it (:mod:`fogcore.shader.glsl_cost`), weighted by what llvmpipe pays per
+operation (:func:`texel_cost`), against :data:`LATTICE_MIN_COST`; it depends on the design's
+structure only, so it does not flicker as values change. Measured on llvmpipe (one interleaved
+run, ``fogdesign bench``'s scene at 800x600): figure 7 (cost 178) is faster per pixel, figure 6
+(304), figure 8 (384) and mix16 (1844) with the lattice. ``RenderSettings.adaptive_lattice =
+"always"`` takes the lattice whatever the cost (the tests of the rule above).
 """
 from __future__ import annotations
 
 import numpy as np
 
 __all__ = ["lattice_size", "lattice_pixels", "cells", "cell_test", "refine_cells", "keep_mask", "interpolate",
-           "DEPTH_TOLERANCE"]
+           "texel_cost", "lattice_pays", "DEPTH_TOLERANCE", "LATTICE_MIN_COST"]
 
 #: Largest relative difference |g - g_lin| / g between a pixel's inverse view depth and the bilinear
 #: one of its cell's corners for the pixel to count as on the corners' surface.
 DEPTH_TOLERANCE = 1.0 / 256.0
+
+
+#: The closed form's weighted operation count per texel (:func:`texel_cost`) from which the lattice
+#: costs less than evaluating every pixel (between figure 7's 178 and figure 6's 304, module docstring).
+LATTICE_MIN_COST = 250.0
+
+#: What one operation of each kind costs on llvmpipe, in additions: a transcendental call (exp, log,
+#: atan: a polynomial of some twenty operations) and a division (a reciprocal and a refinement).
+_WEIGHTS = {"transcendental": 20.0, "divisions": 8.0, "multiplies": 1.0, "additions": 1.0, "selects": 1.0}
+
+
+def texel_cost(counts: dict) -> float:
+    """The weighted operation count of one texel's closed form (``counts``: a
+    :func:`fogcore.shader.glsl_cost.family_counts` entry's ``per_term``)."""
+    return float(sum(weight * counts.get(kind, 0) for kind, weight in _WEIGHTS.items()))
+
+
+def lattice_pays(structure_key) -> bool:
+    """Whether the adaptive method's lattice costs less than the closed form at every pixel, for the
+    design structure ``structure_key`` (a FogShader's ``description.key``; module docstring)."""
+    from .shader.glsl_cost import texel_counts
+
+    return texel_cost(texel_counts(structure_key)) >= LATTICE_MIN_COST
 
 
 def _lattice_count(n_pixels: int, step: int) -> int:

@@ -205,6 +205,8 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
             "fig7 pixel": (designs["fig7"], camera, IMAGE, RenderSettings(method="pixel")),
             "fig7 texture 256x256": (designs["fig7"], camera, IMAGE, RenderSettings(fog_size=(256, 256))),
             "fig7 adaptive": (designs["fig7"], camera, IMAGE, RenderSettings(method="adaptive")),
+            "fig7 adaptive lattice": (designs["fig7"], camera, IMAGE,
+                                      RenderSettings(method="adaptive", adaptive_lattice="always")),
         }
         big = (1280, 720)
         if "mix16" in designs:
@@ -412,6 +414,13 @@ def _cell(rec) -> str:
     return f"{rec['fps']:.1f} ({rec['ms']:.1f})"
 
 
+def refined_text(fraction: float) -> str:
+    """The adaptive method's refined share of its cells, or that it evaluated every pixel."""
+    if fraction >= 1.0:
+        return "every pixel exact (the lattice does not pay for this design)"
+    return f"{fraction:.1%} of cells refined"
+
+
 def goals(result: dict) -> list[str]:
     """The issue's goals on this machine, as ratios of frame times measured interleaved in one run."""
     data = result.get("goals")
@@ -428,13 +437,14 @@ def goals(result: dict) -> list[str]:
         r = rec["ms"] / none
         detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k.endswith("_ms"))
         if "refined" in rec:
-            detail += f"{', ' if detail else ''}{rec['refined']:.1%} of cells refined"
+            detail += f"{', ' if detail else ''}{refined_text(rec['refined'])}"
         out.append(f"  {label:<34}{rec['ms']:6.2f} ms / {none:.2f} ms = {r:.2f}x  (goal <= {goal})  "
                    f"{'met' if r <= goal else 'MISSED'}" + (f"  [{detail}]" if detail else ""))
 
     line("1. pixel fig7 800x600 / no fog", "fig7 pixel", 2.0)
     line("2. texture 256 fig7 / no fog", "fig7 texture 256x256", 1.2)
     line("5. adaptive fig7 800x600 / no fog", "fig7 adaptive", 1.3)
+    line("   (its lattice, adaptive_lattice always)", "fig7 adaptive lattice", 1.3)
     big_none_rec = frames.get("none 1280x720")
     if big_none_rec and "mix16 1280x720 adaptive" in frames:
         r = frames["mix16 1280x720 adaptive"]["ms"] / big_none_rec["ms"]
@@ -442,7 +452,7 @@ def goals(result: dict) -> list[str]:
     for key, err in data.get("adaptive_error", {}).items():
         ok = err["final_levels"] <= 1 and err["transmittance_levels"] <= 1
         out.append(f"  7. adaptive vs pixel, {key}: final image {err['final_levels']} level(s), f (transmittance view) "
-                   f"{err['transmittance_levels']} level(s) of 255, {err['refined']:.1%} of cells refined  "
+                   f"{err['transmittance_levels']} level(s) of 255, {refined_text(err['refined'])}  "
                    f"(goal within 1/255) {'met' if ok else 'MISSED'}")
     mix = [(k, v) for k, v in frames.items() if k.startswith("mix16")]
     if mix:
@@ -456,7 +466,7 @@ def goals(result: dict) -> list[str]:
                        f"{'met' if fps >= goal else 'MISSED'}")
     for key, rec in data.get("passes", {}).items():
         detail = ", ".join(f"{k[:-3]} {v:.2f}" for k, v in rec.items() if k.endswith("_ms"))
-        refined = f", {rec['refined']:.1%} refined" if "refined" in rec else ""
+        refined = f", {refined_text(rec['refined'])}" if "refined" in rec else ""
         out.append(f"     passes of {key}: {detail} ms{refined}")
     for name, m in data.get("marches", {}).items():
         fs = "x".join(str(v) for v in m["fog_size"])

@@ -346,8 +346,10 @@ class FogRenderer:
             composite = {"FOG_NONE": True, "VIEW_SCENE": True, "FOG_NONE_LIBRARY": True}
         elif view_kind == "density_slice":
             composite = {"FOG_NONE": True, "VIEW_DENSITY_SLICE": True}
-        elif settings.method == "pixel" or (settings.method == "adaptive" and view_kind == "optical_depth"):
+        elif settings.method == "pixel" or (settings.method == "adaptive" and not self._lattice_pays(settings)):
             composite = {"FOG_INLINE": True, f"VIEW_{view_kind.upper()}": True, **fog_eval_define(None, True)}
+            if settings.method == "adaptive":
+                self.last_refined = 1.0       # every pixel exact: the pixel method's frame
         elif settings.method == "adaptive":
             self._fog_pass(frame, values)
             self._mark("lattice")
@@ -389,6 +391,13 @@ class FogRenderer:
             self.last_pass_ms["refine" if adaptive_frame else "composite"] = (end - self._mark_time) * 1000.0
         self.last_frame_ms = (end - start) * 1000.0
         check_gl(ctx, "render")
+
+    def _lattice_pays(self, settings: RenderSettings) -> bool:
+        """The adaptive method takes its lattice (else it evaluates every pixel, :func:`fogcore.adaptive.lattice_pays`);
+        never for the optical-depth view, which shows tau and the lattice holds f."""
+        if settings.view == "optical_depth":
+            return False
+        return settings.adaptive_lattice == "always" or adaptive.lattice_pays(self.shader.description.key)
 
     def _cell_pass(self, frame: Frame, values: dict) -> None:
         """The adaptive method's cells (``adaptive_cells.frag``) from its lattice in the fog texture:

@@ -11,6 +11,7 @@ SLICE_AXES = ("x", "y", "z")
 MAX_FOG_SIZE = 4096
 MAX_MARCH_STEPS = 4096
 ADAPTIVE_STEPS = (2, 4, 8)
+ADAPTIVE_LATTICE = ("auto", "always")
 _MARCH = re.compile(r"^march-(\d+)$")
 
 
@@ -58,6 +59,10 @@ class RenderSettings:
         The adaptive method's threshold on a lattice cell's curvature estimate (the bilinear
         interpolation's error bound), below which the cell is interpolated rather than computed per pixel
         (:mod:`fogcore.adaptive` states the bound).
+    adaptive_lattice
+        ``"auto"``: the adaptive method uses its lattice where that costs less than the closed form
+        at every pixel, and is the pixel method elsewhere (:func:`fogcore.adaptive.lattice_pays`);
+        ``"always"``: the lattice whatever the design.
     """
 
     method: str = "texture"
@@ -71,6 +76,7 @@ class RenderSettings:
     bilateral_sigma: float = 0.08
     adaptive_step: int = 4
     adaptive_tolerance: float = 1.0 / 1024.0
+    adaptive_lattice: str = "auto"
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -98,6 +104,8 @@ class RenderSettings:
             raise ValueError(f"adaptive_step {self.adaptive_step!r}: use one of {', '.join(map(str, ADAPTIVE_STEPS))}")
         if not 0 <= self.adaptive_tolerance <= 1:
             raise ValueError("adaptive_tolerance must be in [0, 1]")
+        if self.adaptive_lattice not in ADAPTIVE_LATTICE:
+            raise ValueError(f"adaptive_lattice {self.adaptive_lattice!r}: use one of {', '.join(ADAPTIVE_LATTICE)}")
 
     @property
     def march_steps(self) -> int | None:

@@ -160,3 +160,9 @@ def family_counts(design) -> dict:
     from .glsl import FogShader
 
     return _family_counts_for(FogShader.from_design(design).description.key)
+
+
+def texel_counts(structure_key) -> dict:
+    """The operation counts of one texel's whole closed form (``fog_transmittance_ray``) for the
+    design structure ``structure_key`` (a FogShader's ``description.key``)."""
+    return _family_counts_for(structure_key)["per texel (fog_transmittance_ray)"]["per_term"]

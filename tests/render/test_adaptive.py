@@ -32,7 +32,7 @@ SIZES = [(320, 240), (301, 229)]
 
 
 def cpu_adaptive(renderer, camera, size, d, step=4, t=0.0):
-    renderer.render(camera, size, RenderSettings(method="adaptive", adaptive_step=step), t=t)
+    renderer.render(camera, size, RenderSettings(adaptive_lattice="always", method="adaptive", adaptive_step=step), t=t)
     frame = renderer.frame
     return adaptive_from_depth(d, renderer.read_depth(), frame.inv_view_proj, frame.eye, t=t, step=step)
 
@@ -86,7 +86,7 @@ def test_gpu_adaptive_images_match_the_pixel_method(renderer, countryside, name)
         for view in ("final", "transmittance"):
             images = {}
             for method in ("pixel", "adaptive"):
-                renderer.render(cam, size, RenderSettings(method=method, view=view), t=k)
+                renderer.render(cam, size, RenderSettings(adaptive_lattice="always", method=method, view=view), t=k)
                 images[method] = renderer.read_image().astype(int)
             diff = np.abs(images["pixel"] - images["adaptive"]).max()
             assert diff <= ADAPTIVE_LEVELS, f"{name} {size} {view}: {diff} levels"
@@ -125,7 +125,7 @@ def test_tiny_images(renderer, countryside, size):
     renderer.set_design(d)
     images = {}
     for method in ("pixel", "adaptive"):
-        renderer.render(countryside.camera(), size, RenderSettings(method=method, view="transmittance"))
+        renderer.render(countryside.camera(), size, RenderSettings(adaptive_lattice="always", method=method, view="transmittance"))
         images[method] = renderer.read_image().astype(int)
     assert np.abs(images["pixel"] - images["adaptive"]).max() <= ADAPTIVE_LEVELS
 
@@ -133,7 +133,7 @@ def test_tiny_images(renderer, countryside, size):
 def test_the_framebuffer_argument_gets_the_adaptive_image(ctx, renderer, countryside):
     renderer.set_scene(countryside)
     renderer.set_design(DESIGNS["fig8-point-potentials"])
-    settings = RenderSettings(method="adaptive")
+    settings = RenderSettings(adaptive_lattice="always", method="adaptive")
     renderer.render(countryside.camera(), (64, 48), settings)
     own = renderer.read_image()
     colour = ctx.renderbuffer((64, 48), 4)
@@ -190,4 +190,44 @@ def test_refined_runs():
 @pytest.mark.parametrize("kwargs", [{"adaptive_step": 3}, {"adaptive_step": 16}, {"adaptive_tolerance": -0.1}])
 def test_adaptive_settings_reject_bad_values(kwargs):
     with pytest.raises(ValueError):
-        RenderSettings(method="adaptive", **kwargs)
+        RenderSettings(adaptive_lattice="always", method="adaptive", **kwargs)
+
+
+def _lattice_pays(design) -> bool:
+    from fogcore import adaptive
+    from fogcore.shader.glsl import FogShader
+
+    return adaptive.lattice_pays(FogShader.from_design(design).description.key)
+
+
+def test_the_cost_rule_puts_the_threshold_between_figure_7_and_figure_6():
+    """The measured order (fogcore.adaptive's docstring): figure 7's polynomials are cheaper per
+    pixel, figure 6's cosines and everything dearer take the lattice."""
+    assert not _lattice_pays(DESIGNS["fig7-polynomials"]) and not _lattice_pays(DESIGNS["constant"])
+    assert _lattice_pays(DESIGNS["fig6-cosine-layers"]) and _lattice_pays(DESIGNS["mix16"])
+
+
+@pytest.mark.parametrize("name", ["fig7-polynomials", "poly2-periodic", "point"])
+def test_adaptive_on_a_cheap_design_is_the_pixel_method(renderer, countryside, name):
+    renderer.set_scene(countryside)
+    renderer.set_design(DESIGNS[name])
+    images = {}
+    for method in ("pixel", "adaptive"):
+        renderer.render(countryside.camera(), (160, 120), RenderSettings(method=method))
+        images[method] = renderer.read_image()
+    assert renderer.last_refined == 1.0                     # every pixel exact
+    assert np.array_equal(images["pixel"], images["adaptive"])
+    renderer.render(countryside.camera(), (160, 120), RenderSettings(method="adaptive", adaptive_lattice="always"))
+    assert renderer.last_refined < 1.0                      # forced: the lattice, some cells kept
+
+
+def test_adaptive_on_a_dear_design_takes_its_lattice(renderer, countryside):
+    renderer.set_scene(countryside)
+    renderer.set_design(DESIGNS["mix16"])
+    renderer.render(countryside.camera(), (160, 120), RenderSettings(method="adaptive"))
+    assert renderer.last_refined < 1.0                      # some cells kept: the lattice ran
+
+
+def test_adaptive_lattice_setting_rejects_a_bad_value():
+    with pytest.raises(ValueError, match="adaptive_lattice"):
+        RenderSettings(method="adaptive", adaptive_lattice="sometimes")
