@@ -126,8 +126,8 @@ class OverlayRenderer:
     The gizmos are depth-tested against the scene's depth map (``set_scene_depth``):
     where terrain is in front they are drawn dimmed. Their geometry is rebuilt only
     when the design, the selection, the grid or the constraint changes. The blending
-    keeps the framebuffer's alpha at 1, so the widget composes opaque (``window.grab()``
-    and ``grabFramebuffer()`` agree).
+    keeps the framebuffer's alpha at 1, so the frame is opaque wherever it is shown (a
+    compositing window manager blends a window with its alpha; screenshots read it too).
     """
 
     def __init__(self, ctx):

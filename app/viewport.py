@@ -434,7 +434,7 @@ class Viewport(ViewportInput, QWidget):
                 self.doneCurrent()
         return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
 
-    def grabFramebuffer(self) -> QImage:  # noqa: N802 (the QOpenGLWidget name the callers know)
+    def grabFramebuffer(self) -> QImage:  # noqa: N802 (Qt's name for it on its GL widgets and windows)
         """The frame on screen as an RGB888 QImage (see :meth:`read_frame`)."""
         rgb = np.ascontiguousarray(self.read_frame()[..., :3])
         h, w = rgb.shape[:2]

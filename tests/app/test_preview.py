@@ -132,7 +132,7 @@ def test_slider_drag_previews_and_the_release_renders_exactly_the_full_frame(qtb
     assert frames.qualities == ["full"]
     assert np.array_equal(frames.images[0], refined)
     assert np.abs(preview.astype(int) - refined.astype(int)).max() > 0  # the preview was coarser
-    assert (refined[..., 3] == 255).all()  # opaque: window.grab() composes what grabFramebuffer() shows
+    assert (refined[..., 3] == 255).all()  # opaque: a compositing window manager would blend with alpha
 
 
 @needs_renderer
