@@ -233,7 +233,10 @@ def _same_shape(r, value, current, where):
     try:
         arr = np.asarray(value, dtype=np.float64)
         ok = not isinstance(value, bool) and arr.shape == np.shape(current)
-    except (TypeError, ValueError, OverflowError):
+    except OverflowError:  # an integer beyond any float (10**400)
+        r.fail(where, "the number is too large; give a finite number in the target's shape")
+        return None
+    except (TypeError, ValueError):
         ok = False
     if not ok:
         r.fail(where, f"{describe(value)} does not match the target's shape {list(np.shape(current)) or 'number'}")

@@ -9,11 +9,14 @@ and draw the same warnings (deliberate exceptions: :data:`FIXES`). ``data/broken
 ``fogdesign validate`` printed for them.
 """
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+from fogcore.format_fields import MAX_TIME
 
 DATA = Path(__file__).resolve().parent / "data"
 sys.path.insert(0, str(DATA))
@@ -46,6 +49,14 @@ FIXES = (
     # uniforms and the volume bake; the families' fields now have upper bounds (fogcore.families.base).
     "is out of range; it must be <= 1e+09", "is out of range; it must be >= -1e+09",
     "is out of range; it must be <= 1e+18",
+    # The same for the design's own numbers (distances, the glow, the wind, times): they now have upper
+    # bounds too (fogcore.format_fields), as huge ones made the uniforms inf and the wind overflow.
+    "is out of range; it must be <= 1000", "is out of range; it must be <= 10000",
+    "is out of range; it must be >= -10000", "is out of range; it must be <= 100000",
+    "is out of range; it must be >= -100000",
+    # A track value of 10**400 (an integer no float holds) was "does not match the target's shape",
+    # written out in its 401 digits: the only number the schema leaves unbounded now says what the others say.
+    "the number is too large; give a finite number in the target's shape",
 )
 
 
@@ -53,6 +64,8 @@ REWORDED = (
     # Messages that name a field's allowed values name the upper bounds those fields now have.
     ("give a list of 3 numbers in [-1e+09, 1e+09]", "give a list of 3 numbers"),
     ("give a number in (0, 1e+09] or a list of", "give a number > 0 or a list of"),
+    ("give a list of 3 numbers in [0, 1000]", "give a list of 3 numbers"),
+    ("give a list of 3 numbers in [-10000, 10000]", "give a list of 3 numbers"),
 )
 
 
@@ -73,7 +86,9 @@ def fixed(expected, got) -> bool:
 
     A document that loaded may now be refused for them; one that was refused keeps its
     problems, but those found after the design's fields (the animation's, read only
-    when the rest is valid) may no longer be reached.
+    when the rest is valid) may no longer be reached, and a key is no longer compared with
+    the one before it when either time is now out of range (the key is refused for its own
+    time, or the one before it was left out).
     """
     problems = got.get("problems", [])
     rest = [p for p in problems if not any(words in p for words in FIXES)]
@@ -81,8 +96,15 @@ def fixed(expected, got) -> bool:
         return False
     if "saved" in expected:
         return not rest
-    return expected["problems"][:len(rest)] == rest and (
-        rest == expected["problems"] or all("/animation" in p for p in expected["problems"][len(rest):]))
+    before = [p for p in expected["problems"] if not _after_a_refused_time(p)]
+    return before[:len(rest)] == rest and (
+        rest == before or all("/animation" in p for p in before[len(rest):]))
+
+
+def _after_a_refused_time(problem: str) -> bool:
+    """A key's "T is not after the previous key (P)" where T or P is beyond the times' bound (MAX_TIME)."""
+    found = re.search(r"/t: (\S+) is not after the previous key \(([^)]*)\)", problem)
+    return found is not None and max(abs(float(found.group(1))), abs(float(found.group(2)))) > MAX_TIME
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the corpus holds extreme designs (weights of 1e308)
