@@ -72,6 +72,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import UsageError
+
 __all__ = [
     "Camera",
     "Scene",
@@ -320,6 +322,14 @@ class Scene:
         except KeyError:
             raise SceneError(f"{self.source}: no camera {key!r}; choose one of "
                              f"{', '.join(sorted(self.cameras))}") from None
+
+    def camera_flag(self, name: str | None, flag: str = "--camera") -> Camera:
+        """:meth:`camera` for a command-line flag: a name the scene does not have is a bad flag value
+        (:class:`~fogcore.errors.UsageError`, exit 2), its one line listing the scene's cameras."""
+        if name is not None and name not in self.cameras:
+            raise UsageError(f"{flag} {name!r}: the scene {self.source} has no such camera; choose one of "
+                             f"{', '.join(sorted(self.cameras))}")
+        return self.camera(name)
 
 
 # --------------------------------------------------------------------------

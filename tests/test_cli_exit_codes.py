@@ -111,3 +111,29 @@ def test_the_entry_point_process_says_the_same(files):
         result = subprocess.run([sys.executable, "-m", "fogcore.cli", "render", *argv, "--scene", SCENE,
                                  "--out", str(out / "r.png")], capture_output=True, text=True, timeout=120)
         assert result.returncode == status and len(result.stderr.splitlines()) == 1, result.stderr
+
+
+#: Every subcommand with --camera, given a camera the scene does not have.
+CAMERA_CASES = {
+    "render": ["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png"],
+    "animate": ["animate", GOOD, "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "5", "--duration", "1"],
+    "export mitsuba": ["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m"],
+    "export blender": ["export", "blender", GOOD, "--scene", SCENE, "--out", "{out}/b.blend"],
+    "export threejs": ["export", "threejs", GOOD, "--scene", SCENE, "--out", "{out}/p"],
+}
+
+
+@pytest.mark.parametrize("name", CAMERA_CASES)
+def test_a_camera_the_scene_lacks_is_a_bad_flag(capfd, files, name):
+    """``--camera moon`` names no camera of the scene: a bad flag value (exit 2), one line naming the flag,
+    the scene and every camera it has; nothing written. It used to exit 1, as for a broken scene."""
+    from fogcore.scene import load_scene
+
+    code, err = _run(capfd, CAMERA_CASES[name] + ["--camera", "moon"], files)
+    line = _one_line(err)
+    assert code == 2, line
+    cameras = sorted(load_scene(SCENE).cameras)
+    assert len(cameras) > 1
+    assert line == f"fogdesign: --camera 'moon': the scene {SCENE} has no such camera; choose one of " \
+                   f"{', '.join(cameras)}", line
+    assert list(files[2].iterdir()) == []

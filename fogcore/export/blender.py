@@ -210,7 +210,7 @@ def _run(args) -> int:
 
     design = io.load(args.design)                   # bad files first: importing bpy prints its own notices
     scene = load_scene(args.scene)
-    scene.camera(args.camera)                       # a bad camera name fails before the bake
+    scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     if import_bpy() is None:
         return fail(INSTALL_HINT)
     progress, close = progress_bar(f"baking {Path(args.design).name}")

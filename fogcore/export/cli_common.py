@@ -24,7 +24,7 @@ def fail(message: str, status: int = 1) -> int:
 
 def guarded(body, args) -> int:
     """Run ``body(args)``; bad flags exit 2, bad files and failed writes 1, each as one line."""
-    from ..errors import DesignError
+    from ..errors import DesignError, UsageError
     from ..scene import SceneError
     from .extent import UnboundedError
     from .openvdb_module import MissingOpenVDB
@@ -32,7 +32,7 @@ def guarded(body, args) -> int:
 
     try:
         return body(args)
-    except GridError as error:
+    except UsageError as error:  # GridError among them
         return fail(error, 2)
     except DesignError as error:
         return fail(error)

@@ -178,7 +178,7 @@ def _run(args) -> int:
     out = check_out_folder(args.out)
     design = io.load(args.design)
     scene = load_scene(args.scene)
-    scene.camera(args.camera)
+    scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     progress, close = progress_bar(f"baking {Path(args.design).name}")
     try:
         write_mitsuba(design, scene, out, camera=args.camera, resolution=resolution, t=times[0], progress=progress)

@@ -145,7 +145,7 @@ def run(args) -> int:
             raise UsageError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
         design = io.load(args.design)
         scene = load_scene(args.scene)
-        files = write_page(design, scene, scene.camera(args.camera), out, size, args.design, prefix,
+        files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
         return f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000"
 

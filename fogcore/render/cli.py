@@ -131,7 +131,7 @@ def load_inputs(args):
 
     design = None if args.design.lower() == "none" else io.load(args.design)
     scene = load_scene(args.scene)
-    return design, scene, scene.camera(args.camera)
+    return design, scene, scene.camera_flag(args.camera)
 
 
 def what_text(design, settings, size) -> str:

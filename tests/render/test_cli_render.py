@@ -63,8 +63,9 @@ def test_bad_inputs_are_one_line_exit_1_bad_flags_2(tmp_path, capsys):
     _one_line_failure(capsys, ["render", str(bad), "--scene", SCENE, "--out", out], "bad.json")
     _one_line_failure(capsys, ["render", str(tmp_path / "missing.json"), "--scene", SCENE, "--out", out], "missing.json")
     _one_line_failure(capsys, ["render", FIG6, "--scene", str(tmp_path / "nope.json"), "--out", out], "nope.json")
-    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--camera", "moon", "--out", out], "moon")
     # bad flags exit 2
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--camera", "moon", "--out", out], "--camera",
+                      "moon", "house", status=2)
     _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "80x", "--out", out], "--size", status=2)
     _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--fog-size", "0x4", "--out", out], "--fog-size",
                       status=2)
