@@ -293,10 +293,15 @@ class MainWindow(QMainWindow):
             if gallery.exec() != QDialog.Accepted or gallery.chosen() is None:
                 return False
             name = gallery.chosen()
+        bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
+        try:
+            design = instantiate(name, bounds)
+        except DesignError as error:  # a scene so large (1e12 units) the fog leaves the format's bounds
+            self.show_error("Cannot make a design from the preset",
+                            f"{Path(self.view.scene_path).name or 'the scene'}: {error}")
+            return False
         if not self.maybe_save():
             return False
-        bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
-        design = instantiate(name, bounds)
         self.document.reset(design, "")
         self.frames.made_for(design, bounds)
         self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)

@@ -168,3 +168,20 @@ def test_fit_to_a_scene_too_large_for_the_format_says_why_and_changes_nothing(wi
     message = window.statusBar().currentMessage()
     assert window.document.design is before and window.document.undo_stack.count() == steps
     assert message.startswith("Cannot fit the design: ") and "it must be" in message and "fit scales lengths" in message
+
+
+def test_new_from_preset_on_a_scene_too_large_for_the_format_says_why_in_one_line(window, tmp_path, monkeypatch):
+    """Design > New from Preset on a 1e12-unit scene raised a DesignError out of the menu action; now one
+    error box names the scene and the bound (Fit to Scene's and ``fogdesign new``'s words) and the design stays."""
+    path = tmp_path / "planet.stl"
+    trimesh.creation.box(extents=(1e12, 1e10, 1e12)).export(path)
+    window.open_scene(path)
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda parent, title, text, *a: shown.append((title, text))))
+    before = window.document.design
+    assert window.new_from_preset(next(iter(PRESETS))) is False
+    assert window.document.design is before
+    assert len(shown) == 1, shown
+    title, text = shown[0]
+    assert title == "Cannot make a design from the preset" and "\n" not in text, text
+    assert text.startswith("planet.stl: ") and "it must be" in text and "fit scales lengths" in text, text
