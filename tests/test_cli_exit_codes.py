@@ -137,3 +137,38 @@ def test_a_camera_the_scene_lacks_is_a_bad_flag(capfd, files, name):
     assert line == f"fogdesign: --camera 'moon': the scene {SCENE} has no such camera; choose one of " \
                    f"{', '.join(cameras)}", line
     assert list(files[2].iterdir()) == []
+
+
+WIND = str(ROOT / "scenes" / "fig10-bridge-wind.json")
+"""A design with a wind, so that a time moves its terms."""
+
+#: Every time flag, given a time beyond the format's (fogcore.format_fields.MAX_TIME); {t} is filled in.
+TIME_CASES = {
+    "render --time": ["render", WIND, "--scene", SCENE, "--out", "{out}/r.png", "--size", "32x24", "--time={t}"],
+    "animate --start": ["animate", WIND, "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "1", "--duration", "1",
+                        "--size", "32x24", "--start={t}"],
+    "export volume --time": ["export", "volume", WIND, "--out", "{out}/v", "--resolution", "4",
+                             "--bounds=-1,-1,-1,1,1,1", "--time=0,{t}"],
+    "export volume --time range": ["export", "volume", WIND, "--out", "{out}/v", "--resolution", "4",
+                                   "--bounds=-1,-1,-1,1,1,1", "--time={t}:{t}:1"],
+    "export mitsuba --time": ["export", "mitsuba", WIND, "--scene", SCENE, "--out", "{out}/m", "--resolution", "4",
+                              "--time={t}"],
+}
+
+
+@pytest.mark.parametrize("t", ["1e308", "-1e308", "100001"])
+@pytest.mark.parametrize("name", TIME_CASES)
+def test_a_time_beyond_the_formats_times_is_a_bad_flag(capfd, files, name, t):
+    """``render --time 1e308`` was an internal error (the wind's displacement overflowed, then a math
+    domain error) and the volume bake wrote a file from overflowing numbers; now every time flag takes
+    seconds within the bound a design's own times have: exit 2, one line naming the flag and the range."""
+    from fogcore.format_fields import MAX_TIME
+
+    argv = [a.replace("{t}", t) for a in TIME_CASES[name]]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    flag = next(a for a in argv if a.startswith("--") and t in a).split("=")[0]
+    assert line.startswith(f"fogdesign: {flag} "), line
+    assert line.endswith(f"within -{MAX_TIME:g} and {MAX_TIME:g} seconds"), line
+    assert list(files[2].iterdir()) == []

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..format_fields import MAX_TIME
 
 MAX_RESOLUTION = 4096
 """The most cells along one axis (4096^3 float32 would be 256 GiB)."""
@@ -129,21 +130,30 @@ MAX_TIMES = 10000
 
 
 def parse_times(text: str, flag: str = "--time") -> list[float]:
-    """``"2.5"``, a list ``"0,1,2"`` or a range ``"a:b:step"`` (b included when on the step) -> times in seconds."""
+    """``"2.5"``, a list ``"0,1,2"`` or a range ``"a:b:step"`` (b included when on the step) -> times in seconds,
+    each within the format's times (+-MAX_TIME)."""
     text = str(text).strip()
-    fix = f"{flag} {text!r}: give seconds as T, a list T1,T2,... or a range START:STOP:STEP, e.g. 0:10:0.5"
+    fix = GridError(f"{flag} {text!r}: give seconds as T, a list T1,T2,... or a range START:STOP:STEP, e.g. 0:10:0.5")
+    ranged = ":" in text
     try:
-        if ":" in text:
-            a, b, step = (float(p) for p in text.split(":"))
-            if not all(math.isfinite(v) for v in (a, b, step)) or step <= 0 or b < a:
-                raise ValueError
-            count = int(math.floor((b - a) / step + 1e-9)) + 1
-            if count > MAX_TIMES:
-                raise GridError(f"{flag} {text!r}: {count} time steps; give at most {MAX_TIMES}")
-            return [a + i * step for i in range(count)]
-        times = [float(p) for p in text.split(",")]
+        values = [float(p) for p in text.split(":" if ranged else ",")]
     except ValueError:
-        raise GridError(fix) from None
-    if not times or not all(math.isfinite(t) for t in times):
-        raise GridError(fix)
-    return times
+        raise fix from None
+    if not all(math.isfinite(v) for v in values) or (ranged and len(values) != 3):
+        raise fix
+    if not ranged:
+        _within_bounds(values, flag, text)
+        return values
+    a, b, step = values
+    if step <= 0 or b < a:
+        raise fix
+    _within_bounds((a, b), flag, text)
+    count = int(math.floor((b - a) / step + 1e-9)) + 1
+    if count > MAX_TIMES:
+        raise GridError(f"{flag} {text!r}: {count} time steps; give at most {MAX_TIMES}")
+    return [a + i * step for i in range(count)]
+
+
+def _within_bounds(times, flag: str, text: str) -> None:
+    if max(abs(t) for t in times) > MAX_TIME:
+        raise GridError(f"{flag} {text!r}: give times within -{MAX_TIME:g} and {MAX_TIME:g} seconds")

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from ..errors import UsageError
+from ..format_fields import MAX_TIME
 from .cli import add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
 from .recording import frame_count, frame_time, open_writer, output_kind, record
 
@@ -84,7 +85,7 @@ def _animate(args) -> int:
     fps = _positive(args.fps, "--fps", MAX_FPS)
     out = Path(args.out)
     kind = _check_out(out, size)
-    duration = _positive(args.duration, "--duration", 1e6) if args.duration is not None else None
+    duration = _positive(args.duration, "--duration", MAX_TIME) if args.duration is not None else None
 
     design, scene, camera = load_inputs(args)
     if duration is None:

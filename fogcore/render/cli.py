@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from ..errors import UsageError
+from ..format_fields import MAX_TIME
 from .settings import MAX_FOG_SIZE, RenderSettings
 
 MAX_IMAGE_SIDE = 8192
@@ -100,7 +101,8 @@ def guarded(body, args) -> int:
 
 
 def parse_time(text: str, flag: str) -> float:
-    """A finite number of seconds from ``text``, else :class:`UsageError` naming ``flag``."""
+    """A number of seconds within the format's times (+-MAX_TIME) from ``text``, else :class:`UsageError`
+    naming ``flag`` (beyond them the wind's displacement overflowed)."""
     try:
         t = float(text)
     except ValueError:
@@ -108,6 +110,8 @@ def parse_time(text: str, flag: str) -> float:
     if not math.isfinite(t):
         raise UsageError(f"{flag} {text!r}: give a finite number of seconds, e.g. 2.5 "
                          f"(a negative one as {flag}=-2.5)")
+    if abs(t) > MAX_TIME:
+        raise UsageError(f"{flag} {text!r}: give a time within -{MAX_TIME:g} and {MAX_TIME:g} seconds")
     return t
 
 
