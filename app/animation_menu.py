@@ -22,6 +22,7 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget
 
 import fogcore
 from fogcore.animation import INTERPOLATIONS
+from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import frame_count, frame_time
@@ -227,7 +228,7 @@ def _accepted(dialog, form) -> bool:
 
 def _seconds(value: float) -> QDoubleSpinBox:
     spin = QDoubleSpinBox()
-    spin.setRange(0.0, 1e6)
+    spin.setRange(0.0, MAX_TIME)
     spin.setDecimals(2)
     spin.setSuffix(" s")
     spin.setValue(value)

@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QDoubleSpinBox, QFileD
 from fogcore.export.grid import BakeGrid, GridError
 from fogcore.export.volume import Cancelled, export_volume
 from fogcore.families.base import MAX_LENGTH
+from fogcore.format_fields import MAX_TIME
 
 from .fields import Vec3Field
 
@@ -123,7 +124,7 @@ class VolumeExportDialog(QDialog):
         self.cells.setRange(4, 1024)
         self.cells.setValue(128)
         self.time = QDoubleSpinBox()
-        self.time.setRange(-1e6, 1e6)
+        self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
         self.time.setSuffix(" s")
         self.time.setValue(float(t))

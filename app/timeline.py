@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout
                                QToolButton, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
+from fogcore.format_fields import MAX_TIME
 from fogcore.keyframes import DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation
 
 from .document import term_label
@@ -369,7 +370,7 @@ class TimelinePanel(QWidget):
         self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s", self.player.stop)
         bar.addWidget(self.play_button)
         bar.addWidget(self.stop_button)
-        self.time = _seconds_spin(-1e6, 3, view.set_time)
+        self.time = _seconds_spin(-MAX_TIME, 3, view.set_time)
         self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
@@ -439,8 +440,10 @@ class TimelinePanel(QWidget):
 
 
 def _seconds_spin(low: float, decimals: int, slot) -> QDoubleSpinBox:
+    """A box of seconds from ``low`` up to the format's bound on times (a key or duration beyond it
+    would make a design the loader refuses, and the save fail)."""
     spin = QDoubleSpinBox()
-    spin.setRange(low, 1e6)
+    spin.setRange(low, MAX_TIME)
     spin.setDecimals(decimals)
     spin.setSuffix(" s")
     spin.setKeyboardTracking(False)

@@ -339,3 +339,23 @@ def test_while_playing_the_inspector_follows_and_shows_the_exact_time_on_pause(q
     assert view.t == 7.3 and editor.term.control == doc.design.at(7.3).terms[4].control    # exactly then
     assert editor.term.control != doc.design.at(1.0).terms[4].control
     assert _key_button(editor.fields["control"]).text() == "◇"
+
+
+def test_times_typed_beyond_the_formats_bound_stop_at_it_and_the_design_saves(window, tmp_path):
+    """The timeline's time and duration boxes went to 1e6 s, past the format's times (MAX_TIME): a wind
+    key or a duration set there made a design the loader refuses, so it could not be saved. The boxes
+    (and the volume export's and the recording's) now stop at the bound, and what is keyed there saves."""
+    from fogcore.format_fields import MAX_TIME
+
+    window.timeline.duration.setValue(1e6)
+    window.timeline.time.setValue(1e6)
+    assert window.document.design.animation.duration == MAX_TIME and window.view.t == MAX_TIME
+    window.wind_panel.key_button.click()
+    assert window.document.design.wind.keys[-1].t == MAX_TIME
+    window.timeline.time.setValue(-1e6)
+    window.wind_panel.key_button.click()
+    assert window.document.design.wind.keys[0].t == -MAX_TIME
+    window.document.save(tmp_path / "far.json")
+    saved = fogcore.load(tmp_path / "far.json")
+    assert saved.animation.duration == MAX_TIME and [k.t for k in saved.wind.keys][::len(saved.wind.keys) - 1] == \
+        [-MAX_TIME, MAX_TIME]
