@@ -29,10 +29,10 @@ the main axis of the move, Esc: cancel). F frames the scene, Tab toggles fly mod
 1-9 go to the scene's cameras.
 
 Frames: every repaint request goes through :meth:`Viewport.request_frame`: it sets the readout
-there and then and calls ``update()``, which Qt coalesces into one frame per event-loop turn. While a continuous edit (:attr:`Document.merging`) or a camera move
-is in progress, and the interactive preview is on, frames are previews; when input stops, one
-full-quality frame follows, rendered exactly as without previews. paintGL records its phases
-in :attr:`Viewport.timings` (ms).
+there and then and calls ``update()``, which Qt coalesces into one frame per event-loop turn.
+While a continuous edit (:attr:`Document.merging`) or a camera move is in progress, and the
+interactive preview is on, frames are previews; when input stops, one full-quality frame follows,
+rendered exactly as without previews. paintGL records its phases in :attr:`Viewport.timings` (ms).
 
 A frame whose camera, size and scene are those of the last frame of its size (a slider or
 gizmo edit changes only the fog) keeps that frame's scene pass (:attr:`Viewport.reuse_scene`,
