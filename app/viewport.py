@@ -47,8 +47,9 @@ import weakref
 
 import numpy as np
 import shiboken6
-from PySide6.QtCore import QObject, Qt, QTimer, Signal, Slot
-from PySide6.QtGui import QImage, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
+from PySide6.QtCore import QEvent, QObject, QPointF, Qt, QTimer, Signal, Slot
+from PySide6.QtGui import (QDragEnterEvent, QDragLeaveEvent, QDragMoveEvent, QDropEvent, QImage, QOffscreenSurface,
+                           QOpenGLContext, QSurfaceFormat)
 from PySide6.QtOpenGL import QOpenGLWindow
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
@@ -121,7 +122,8 @@ _ALIVE: set = set()
 
 class GLSurface(QOpenGLWindow):
     """The viewport's native GL window: paints through its host (:class:`Viewport`) and hands it
-    every mouse and wheel event, so that input has one handler (keys go to the host, which has the focus).
+    every mouse and wheel event, so that input has one handler (keys go to the host, which has the
+    focus), and the drags of files over it.
 
     ``NoPartialUpdate``: every frame is drawn whole into the window's own back buffer and swapped
     (no extra framebuffer and blit); what was on screen is read again by :meth:`Viewport.read_frame`.
@@ -134,6 +136,7 @@ class GLSurface(QOpenGLWindow):
         # shortcuts then go the widgets' way, as for any other widget.
         self.setFlag(Qt.WindowDoesNotAcceptFocus)
         self._host = host
+        self._drag_accepted = False   # the file dragged over it was accepted on entering
 
     def initializeGL(self):  # noqa: N802
         self._host.initializeGL()
@@ -156,6 +159,53 @@ class GLSurface(QOpenGLWindow):
 
     def wheelEvent(self, event):  # noqa: N802
         self._host.wheelEvent(event)
+
+    def event(self, event):
+        if event.type() in _DRAG_EVENTS:
+            self._drag(event)
+            return True
+        return super().event(event)
+
+    def _drag(self, event) -> None:
+        """A file dragged over the viewport goes where it would over a widget: to the nearest
+        widget up from the host that accepts drops (the main window, which opens dropped designs
+        and scenes); a QWindow alone would take the drop and do nothing with it. As QWidgetWindow
+        does, the target gets events of its own at its own position, and a move after an accepted
+        enter starts accepted (the window system goes by the move's answer). Its handlers are called
+        directly: sent through the application, the event would come back here (a window container
+        hands drags on to its window)."""
+        target = self._host
+        while target is not None and not target.acceptDrops():
+            target = target.parentWidget()
+        kind = event.type()
+        if target is None:
+            event.ignore()
+            return
+        if kind == QEvent.DragLeave:
+            target.dragLeaveEvent(QDragLeaveEvent())
+            self._drag_accepted = False
+            return
+        at = QPointF(target.mapFromGlobal(self._host.mapToGlobal(event.position().toPoint())))
+        args = (at, event.possibleActions(), event.mimeData(), event.buttons(), event.modifiers())
+        if kind == QEvent.DragEnter:
+            translated, handler = QDragEnterEvent(*args), target.dragEnterEvent
+        elif kind == QEvent.DragMove:
+            translated, handler = QDragMoveEvent(*args), target.dragMoveEvent
+        else:
+            translated, handler = QDropEvent(*args), target.dropEvent
+        translated.setDropAction(event.dropAction())
+        if kind == QEvent.DragMove and self._drag_accepted:
+            translated.accept()
+        handler(translated)
+        event.setDropAction(translated.dropAction())
+        event.setAccepted(translated.isAccepted())
+        if kind == QEvent.DragEnter:
+            self._drag_accepted = translated.isAccepted()
+        elif kind == QEvent.Drop:
+            self._drag_accepted = False
+
+
+_DRAG_EVENTS = (QEvent.DragEnter, QEvent.DragMove, QEvent.DragLeave, QEvent.Drop)
 
 
 _CONTAINERS: "weakref.WeakSet[QWidget]" = weakref.WeakSet()

@@ -96,3 +96,26 @@ def test_a_frame_read_outside_paintgl_is_the_frame_painted(qtbot, shown):
     image = vp.grabFramebuffer()
     assert (image.width(), image.height()) == vp.frame_size()
 
+
+
+def test_a_design_dropped_on_the_gl_window_opens(qtbot, shown):
+    """A file dragged from a file manager over the viewport reaches the main window (which opens
+    it): the drag events the window system gives the GL window go the widgets' way."""
+    from PySide6.QtCore import QMimeData, QPointF, QUrl
+    from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
+    from PySide6.QtWidgets import QApplication
+
+    vp = shown.viewport
+    design = SCENES / "fig7-polynomials.json"
+    data = QMimeData()
+    data.setUrls([QUrl.fromLocalFile(str(design))])
+    at = QPointF(vp.surface.width() / 2, vp.surface.height() / 2)
+    enter = QDragEnterEvent(at, Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(vp.surface, enter)
+    assert enter.isAccepted()
+    move = QDragMoveEvent(at, Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)   # as the platform does
+    QApplication.sendEvent(vp.surface, move)
+    assert move.isAccepted()                        # the window system drops only on an accepted move
+    drop = QDropEvent(at, Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(vp.surface, drop)
+    assert shown.document.path == str(design)
