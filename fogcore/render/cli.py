@@ -205,20 +205,15 @@ def _size_text(size) -> str:
 
 
 def _cmd_bench(args) -> int:
-    from ..errors import DesignError
-    from ..scene import SceneError
-    from .context import RenderError
+    return guarded(_bench, args)
 
+
+def _bench(args) -> int:
     if args.json:
         target = Path(args.json)
         if not target.parent.exists():
-            print(f"fogdesign: --json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first",
-                  file=sys.stderr)
-            return 2
-    try:
-        from . import bench
+            raise UsageError(f"--json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first")
+    from . import bench
 
-        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
-    except (DesignError, SceneError, RenderError, OSError) as error:
-        return _fail(" ".join(str(error).split()))
+    bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
     return 0
