@@ -94,14 +94,12 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
 
 
 def automatic_bounds(design, scene, t: float):
-    """The box ``fogdesign export volume`` bakes without ``--bounds``: the scene's bounds if a scene is
-    open, else the box of the design's fog at time ``t`` (ValueError saying why there is none)."""
-    from fogcore.export.extent import design_extent
+    """The box ``fogdesign export volume`` bakes without ``--bounds``
+    (:func:`fogcore.export.extent.default_box` at time ``t``); ValueError saying why there is none."""
+    from fogcore.export.extent import default_box
 
-    if scene is not None:
-        return scene.bounds
     try:
-        return design_extent(design, [t])
+        return default_box(design, [t], scene)
     except ValueError as error:
         raise ValueError(f"The design's {error}: give the box, or open a scene (File > Open Scene) to bake over "
                          "its bounds.") from None

@@ -104,3 +104,13 @@ def design_extent(design: FogDesign, times, fraction: float = 0.01) -> np.ndarra
                 boxes.append(box)
     boxes = np.array(boxes)
     return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
+
+
+def default_box(design: FogDesign, times, scene=None) -> np.ndarray:
+    """(2, 3) box a bake covers when none is given: the ``scene``'s bounds (a
+    :class:`fogcore.scene.Scene`), else the box of the design's fog over ``times``
+    (:func:`design_extent`, its UnboundedError when the design fills space). Both
+    ``fogdesign export volume`` and the editor's volume dialog start from it."""
+    if scene is not None:
+        return np.asarray(scene.bounds, dtype=np.float64)
+    return design_extent(design, times)

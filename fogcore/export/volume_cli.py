@@ -16,15 +16,17 @@ def add_arguments(p) -> None:
 
 
 def default_bounds(design, times, scene_path=None, design_file="the design"):
-    """The scene's bounds when a scene is given, else the design's 1%-of-peak box (UnboundedError if none)."""
+    """:func:`~fogcore.export.extent.default_box` for the command line: the scene loaded from
+    ``scene_path``, and a design that fills space told to give --bounds or --scene."""
+    from .extent import UnboundedError, default_box
+
+    scene = None
     if scene_path is not None:
         from ..scene import load_scene
 
-        return load_scene(scene_path).bounds
-    from .extent import UnboundedError, design_extent
-
+        scene = load_scene(scene_path)
     try:
-        return design_extent(design, times)
+        return default_box(design, times, scene)
     except UnboundedError as error:
         raise UnboundedError(f"{design_file}: {error}, so the design has no box of its own to bake; "
                              "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE") from None
