@@ -18,11 +18,10 @@ import numpy as np
 import pytest
 
 import fogcore
-from fogcore import validation
+from bounds_checks import HUGE, assert_packs_exports_and_bakes, assert_validate_refuses, write
 from fogcore.cli import main
 from fogcore.format_fields import (ANIMATION, INSCATTERING, MAX_LENGTH, MAX_SPEED, MAX_TIME, TOP, TRACK_KEY, WIND,
                                    WIND_KEY)
-from fogcore.shader.glsl import FogShader
 from fogcore.wind import Wind, WindKey
 
 SCENE = Path(__file__).resolve().parents[2] / "scenes" / "countryside.json"
@@ -56,7 +55,6 @@ def _places():
 
 PLACES = list(_places())
 IDS = [f"{where.replace('/{}', '[]') or '/'}{f.name}" for where, f in PLACES]
-HUGE = (1e308, -1e308)
 
 
 def pointer(where: str, f, value: float) -> str:
@@ -75,12 +73,6 @@ def document(where: str, f, value: float, everywhere: bool = True) -> dict:
     return doc
 
 
-def write(tmp_path, name: str, doc: dict) -> Path:
-    path = tmp_path / f"{name.replace('/', '_').replace('[]', '')}.json"
-    path.write_text(json.dumps(doc), "utf-8")
-    return path
-
-
 def test_every_number_of_the_design_has_finite_bounds():
     for (where, f), name in zip(PLACES, IDS):
         assert f.low is not None and f.high is not None, f"{name}: give it low and high"
@@ -92,26 +84,13 @@ def test_the_wind_moves_a_term_at_most_a_length_within_the_bounds():
 
 
 def test_validate_refuses_huge_values_in_one_line_each(tmp_path):
-    """One ``fogdesign validate`` over a file per field and sign: exit 1, exactly one line per file,
-    naming the file, the JSON Pointer of the value and the allowed range; no traceback."""
-    paths = {}
+    """One ``fogdesign validate`` over a file per field and sign: one line per file (bounds_checks)."""
+    files = {}
     for (where, f), name in zip(PLACES, IDS):
         for value in HUGE:
             doc = document(where, f, value, everywhere=False)
-            paths[write(tmp_path, f"{name}{value:+g}", doc)] = where, f, value
-    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", *map(str, paths)],
-                            capture_output=True, text=True, timeout=300)
-    assert result.returncode == 1 and result.stdout == "", result.stdout
-    assert "Traceback" not in result.stderr and "internal error" not in result.stderr, result.stderr
-    lines = result.stderr.splitlines()
-    assert len(lines) == len(paths), result.stderr
-    for path, line in zip(paths, lines):
-        where, f, value = paths[path]
-        first = "/0" if f.kind == "vec3" else ""
-        assert line.startswith(f"{path}: {pointer(where, f, value)}{first}: "), line
-        low = f"it must be {'>' if f.low_open else '>='} {f.low:g}"
-        bound = f"it must be <= {f.high:g}" if value > 0 else low
-        assert line.endswith(f"is out of range; {bound}"), line
+            files[write(tmp_path, f"{name}{value:+g}", doc)] = pointer(where, f, value), f, value
+    assert_validate_refuses(files)
 
 
 @pytest.mark.parametrize("target, value, bound", [
@@ -158,29 +137,10 @@ def _at_bounds():
             yield pytest.param(where, f, f.low, id=f"{name}=low")
 
 
-def _packs_and_exports(path, tmp_path, capsys, times):
-    design = fogcore.load(path)
-    validation.validate(design)
-    assert main(["validate", str(path)]) == 0
-    shader = FogShader.from_design(design)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", RuntimeWarning)
-        for t in times:
-            uniforms = shader.uniforms(design, t, sun_direction=(0.0, 1.0, 0.0), origin=(5.0, 2.0, -3.0))
-            for name, uniform in uniforms.items():
-                assert np.isfinite(np.asarray(uniform, dtype=np.float32)).all(), (name, t, uniform)
-    for fmt in ("glsl", "hlsl", "wgsl", "godot"):
-        assert main(["export", fmt, str(path), "--out", str(tmp_path / f"fog.{fmt}")]) == 0, capsys.readouterr().err
-    assert main(["export", "volume", str(path), "--out", str(tmp_path / "volume"), "--resolution", "4",
-                 "--time=" + ",".join(f"{t:g}" for t in times), "--bounds=-20,-20,-20,20,20,20"]) == 0, \
-        capsys.readouterr().err
-    assert "Traceback" not in capsys.readouterr().err
-
-
 @pytest.mark.parametrize("where, field, value", list(_at_bounds()))
 def test_a_value_at_its_bound_validates_packs_exports_and_bakes(tmp_path, capsys, where, field, value):
     path = write(tmp_path, "edge", document(where, field, value))
-    _packs_and_exports(path, tmp_path, capsys, (-MAX_TIME, 0.0, 3.0, MAX_TIME))
+    assert_packs_exports_and_bakes(path, tmp_path, capsys, (-MAX_TIME, 0.0, 3.0, MAX_TIME))
 
 
 def _all_at(end: str) -> dict:
@@ -207,7 +167,7 @@ def test_a_design_at_all_its_bounds_renders_exports_and_bakes(tmp_path, capsys, 
     """Everything at once at its bound: it exports and bakes, and ``fogdesign render`` (EGL) draws it at the
     extreme times with finite fog (the --aux arrays, within 1 - max_opacity .. 1) and an image."""
     path = write(tmp_path, f"all-{end}", _all_at(end))
-    _packs_and_exports(path, tmp_path, capsys, (-MAX_TIME, 0.0, MAX_TIME))
+    assert_packs_exports_and_bakes(path, tmp_path, capsys, (-MAX_TIME, 0.0, MAX_TIME))
     for t in (-MAX_TIME, MAX_TIME):
         out, aux = tmp_path / f"frame{t:+g}.png", tmp_path / f"aux{t:+g}"
         assert main(["render", str(path), "--scene", str(SCENE), "--size", "64x48", "--fog-size", "32x24",

@@ -7,26 +7,22 @@ problem, and a value *at* each bound goes through everything a design goes throu
 validation, the uniforms (finite float32), the four shader exports and a volume bake.
 The sweep reads the fields from the registry, so a new family's fields are checked too.
 """
-import json
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-import fogcore
-from fogcore import io, validation
-from fogcore.cli import main
+from bounds_checks import HUGE, assert_packs_exports_and_bakes, assert_validate_refuses, write
+from fogcore import io
 from fogcore.design import FogDesign
 from fogcore.families import COMMON_FIELDS, FAMILIES
-from fogcore.shader.glsl import FogShader
 from fogcore.wind import Wind
 
 NUMERIC_KINDS = ("number", "vec3", "per_axis", "control")
 FIELDS = [(kind, f) for kind, record in FAMILIES.items() for f in COMMON_FIELDS + record.fields
           if f.kind in NUMERIC_KINDS]
 IDS = [f"{kind}.{f.name}" for kind, f in FIELDS]
-HUGE = (1e308, -1e308)
 
 
 def document(kind: str, field, value: float, everywhere: bool = True) -> dict:
@@ -46,12 +42,6 @@ def document(kind: str, field, value: float, everywhere: bool = True) -> dict:
     return doc
 
 
-def write(tmp_path, name: str, doc: dict):
-    path = tmp_path / f"{name}.json"
-    path.write_text(json.dumps(doc), "utf-8")
-    return path
-
-
 def test_every_number_a_term_holds_has_finite_bounds():
     for kind, f in FIELDS:
         assert f.low is not None and f.high is not None, f"{kind}.{f.name}: give it low and high"
@@ -59,25 +49,13 @@ def test_every_number_a_term_holds_has_finite_bounds():
 
 
 def test_validate_refuses_huge_values_in_one_line_each(tmp_path):
-    """One ``fogdesign validate`` over a file per field and sign: exit 1, exactly one line per file,
-    naming the file, the JSON Pointer of the value and the allowed range; no traceback."""
-    paths = {}
+    """One ``fogdesign validate`` over a file per field and sign: one line per file (bounds_checks)."""
+    files = {}
     for (kind, f), name in zip(FIELDS, IDS):
         for value in HUGE:
-            paths[write(tmp_path, f"{name}{value:+g}", document(kind, f, value, everywhere=False))] = f, value
-    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", *map(str, paths)],
-                            capture_output=True, text=True, timeout=300)
-    assert result.returncode == 1 and result.stdout == "", result.stdout
-    assert "Traceback" not in result.stderr and "internal error" not in result.stderr, result.stderr
-    lines = result.stderr.splitlines()
-    assert len(lines) == len(paths), result.stderr
-    for path, line in zip(paths, lines):
-        f, value = paths[path]
-        first = {"vec3": "/0", "control": "/0"}.get(f.kind, "")
-        assert line.startswith(f"{path}: /terms/0/{f.name}{first}: "), line
-        low = f"it must be {'>' if f.low_open else '>='} {f.low:g}"
-        bound = f"it must be <= {f.high:g}" if value > 0 else low
-        assert line.endswith(f"is out of range; {bound}"), line
+            doc = document(kind, f, value, everywhere=False)
+            files[write(tmp_path, f"{name}{value:+g}", doc)] = f"/terms/0/{f.name}", f, value
+    assert_validate_refuses(files)
 
 
 def test_validate_refuses_the_reported_sphere_radius(tmp_path):
@@ -99,16 +77,4 @@ def _at_bounds():
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # a density may overflow to +inf (height fog far below its base)
 @pytest.mark.parametrize("kind, field, value", list(_at_bounds()))
 def test_a_value_at_its_bound_validates_packs_exports_and_bakes(tmp_path, capsys, kind, field, value):
-    path = write(tmp_path, "edge", document(kind, field, value))
-    design = fogcore.load(path)
-    validation.validate(design)
-    assert main(["validate", str(path)]) == 0
-    shader = FogShader.from_design(design)
-    for t in (0.0, 3.0):
-        for name, uniform in shader.uniforms(design, t, sun_direction=(0.0, 1.0, 0.0), origin=(5.0, 2.0, -3.0)).items():
-            assert np.isfinite(np.asarray(uniform, dtype=np.float32)).all(), (name, uniform)
-    for fmt in ("glsl", "hlsl", "wgsl", "godot"):
-        assert main(["export", fmt, str(path), "--out", str(tmp_path / f"fog.{fmt}")]) == 0, capsys.readouterr().err
-    assert main(["export", "volume", str(path), "--out", str(tmp_path / "volume"), "--resolution", "4",
-                 "--time", "0,3", "--bounds=-20,-20,-20,20,20,20"]) == 0, capsys.readouterr().err
-    assert "Traceback" not in capsys.readouterr().err
+    assert_packs_exports_and_bakes(write(tmp_path, "edge", document(kind, field, value)), tmp_path, capsys, (0.0, 3.0))
