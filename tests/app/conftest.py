@@ -94,6 +94,20 @@ def window(qtbot, sample_path, monkeypatch):
     w.document.undo_stack.setClean()
 
 
+@pytest.fixture
+def show_active(qtbot):
+    """``show_active(window, (w, h))``: the window at that size, shown, exposed and the active one
+    (keys and shortcuts go to it)."""
+    def show(window, size):
+        window.resize(*size)
+        window.show()
+        qtbot.waitExposed(window)
+        window.activateWindow()
+        qtbot.waitActive(window)
+        return window.viewport
+    return show
+
+
 @pytest.fixture(autouse=True)
 def fresh_window_layout():
     """Each test's window starts at the first-run layout: a window closed by an earlier test

@@ -23,16 +23,11 @@ def _image(viewport) -> np.ndarray:
 
 
 @pytest.fixture
-def fig10_window(qtbot, window):
+def fig10_window(qtbot, window, show_active):
     window.open_design(FIG10)
     window.open_scene(SCENES / "bridge.json")
     window.viewport.go_to_camera(window.view.scene.camera("wind"))
-    window.resize(1100, 800)
-    window.show()
-    qtbot.waitExposed(window)
-    window.activateWindow()
-    qtbot.waitActive(window)
-    vp = window.viewport
+    vp = show_active(window, (1100, 800))
     qtbot.waitUntil(lambda: vp.renderer is not None and not vp.renderer_error and vp.frames > 0, timeout=20000)
     window.animation.open_result = False
     return window

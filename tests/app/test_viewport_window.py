@@ -19,14 +19,9 @@ SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
 @pytest.fixture
-def shown(qtbot, window):
+def shown(qtbot, window, show_active):
     window.open_scene(SCENES / "countryside.json")
-    window.resize(1100, 700)
-    window.show()
-    qtbot.waitExposed(window)
-    window.activateWindow()
-    qtbot.waitActive(window)
-    vp = window.viewport
+    vp = show_active(window, (1100, 700))
     qtbot.waitUntil(lambda: vp.frames > 0 and vp.refined, timeout=20000)
     return window
 
