@@ -240,7 +240,9 @@ def pack_term(family: str, term: dict, shift, eye) -> list[list]:
         proj = dot(a, [e - s for e, s in zip(eye, shift)])
         proj = proj - lam * floor(proj / lam)
         k = TWO_PI / lam
-        phase = reduce(term["phase"] + k * proj, Val(TWO_PI))
+        # the phase reduced first on its own (folded at export time when constant): a phase of 1e9 rad
+        # added to k * proj in float32 kept no digit of it
+        phase = reduce(reduce(Val.of(term["phase"]), Val(TWO_PI)) + k * proj, Val(TWO_PI))
         return [[*(k * c for c in a), phase], [w, 0.0, 0.0, 0.0]]
     if family == "height":
         return [[term["falloff"], (term["base"] - eye[1]) + shift[1], w, 0.0]]
@@ -249,14 +251,17 @@ def pack_term(family: str, term: dict, shift, eye) -> list[list]:
     if family == "gaussian":
         sigma = term["sigma"]
         return [[*centre, w], [1.0 / (sigma * math.sqrt(2.0)), sigma * math.sqrt(2.0), 0.0, 0.0]]
+    # the potentials: w, c and d divided by s = max(c, d) (fogcore.families.potentials, _scaled)
+    s = call("max", term["c"], term["d"], fold=max)
+    c, d = term["c"] / s, term["d"] / s
     if family == "point":
-        return [[*centre, w], [term["c"], term["d"], 0.0, 0.0]]
+        return [[*centre, w / s], [c, d, 0.0, 0.0]]
     if family == "sphere":
         r = term["radius"]
-        return [[*centre, w], [term["c"], term["d"], r * r, 1.0 / term["c"]]]
+        return [[*centre, w / s], [c, d, r * r, 1.0 / c]]
     if family in ("line", "segment"):
         length = term["length"] if term.get("length") is not None else 0.0
-        return [[*centre, w], [*normalize(term["direction"]), term["c"]], [term["d"], length, 0.0, 0.0]]
+        return [[*centre, w / s], [*normalize(term["direction"]), c], [d, length, 0.0, 0.0]]
     raise AssertionError(family)
 
 
@@ -278,9 +283,11 @@ def pack_polynomial(tiling: str, size: int, term: dict, shift, eye) -> list[list
     w = term["weight"]
     rows = []
     for j in range(k):
-        off = offset[j] + dot(axes[j], [s - e for s, e in zip(shift, eye)])
-        if tiling == "periodic":
-            off = reduce(off, 2.0 * half[j])
+        off = dot(axes[j], [s - e for s, e in zip(shift, eye)])
+        if tiling == "periodic":      # the offset reduced first on its own, as a cosine's phase
+            off = reduce(reduce(Val.of(offset[j]), 2.0 * half[j]) + off, 2.0 * half[j])
+        else:
+            off = offset[j] + off
         rows.append([*(c / half[j] for c in axes[j]), off / half[j]])
     control = np.array(term["control"], dtype=object)
     flat = list(control.ravel())

@@ -92,33 +92,53 @@ def _new_sphere(centre, size) -> Sphere:
     return Sphere(weight=w, center=c, radius=round(r, 3), c=1.0, d=d)
 
 
-# --- shaders: row 0 is (centre or line point, w), moved by the wind; the rest (c, d, ...)
+# --- shaders: row 0 is (centre or line point, w / s), moved by the wind; the rest (c / s, d / s, ...).
+# The rows hold w / (c + d e) as (w / s) / (c / s + (d / s) e) with s = max(c, d): the same density,
+# with both factors of the denominator in [0, 1]. The closed forms square d (r^2 = d (c + d e_min)),
+# which in float32 overflowed (NaN) for d above about 1e9 and a far centre (fields at their bounds);
+# scaled, r^2 <= 1 + e_min.
 _MOVES = (Shift(0, "point"),)
 
 
-def _head(position, term) -> list[float]:
-    return [*(float(v) for v in position), float(term.weight)]
+def _scaled(term) -> tuple[float, float, float]:
+    """(w / s, c / s, d / s), s = max(c, d) (c > 0, so s > 0)."""
+    s = max(float(term.c), float(term.d))
+    return float(term.weight) / s, float(term.c) / s, float(term.d) / s
+
+
+def _head(position, w: float) -> list[float]:
+    return [*(float(v) for v in position), w]
+
+
+def _point_rows(term):
+    """(centre, w / s), (c / s, d / s, 0, 0)."""
+    w, c, d = _scaled(term)
+    return [_head(term.center, w), [c, d, 0.0, 0.0]]
 
 
 def _line_rows(term):
-    """(point, w), (unit direction, c), (d, length or 0, 0, 0)."""
+    """(point, w / s), (unit direction, c / s), (d / s, length or 0, 0, 0)."""
+    w, c, d = _scaled(term)
     length = float(term.length) if term.length is not None else 0.0
-    return [_head(term.point, term), [*(float(v) for v in term.direction), float(term.c)],
-            [float(term.d), length, 0.0, 0.0]]
+    return [_head(term.point, w), [*(float(v) for v in term.direction), c], [d, length, 0.0, 0.0]]
+
+
+def _sphere_rows(term):
+    """(centre, w / s), (c / s, d / s, R^2, s / c)."""
+    w, c, d = _scaled(term)
+    return [_head(term.center, w), [c, d, float(term.radius) ** 2, 1.0 / c]]
 
 
 _LINE_CODE = CodeFamily("line", order=50, rows=3, templates=("line",))
 _SEGMENT_CODE = CodeFamily("segment", order=60, rows=3, templates=("segment",))
 
 POINT_SHADER = FamilyShader(codes=(CodeFamily("point", order=40, rows=2, templates=("point",)),),
-                            rows=lambda term: [_head(term.center, term), [float(term.c), float(term.d), 0.0, 0.0]],
-                            shifts=_MOVES)
+                            rows=_point_rows, shifts=_MOVES)
 LINE_SHADER = FamilyShader(codes=(_LINE_CODE, _SEGMENT_CODE), rows=_line_rows, shifts=_MOVES,
                            choose=lambda term: _LINE_CODE if term.length is None else _SEGMENT_CODE)
 SPHERE_SHADER = FamilyShader(
     codes=(CodeFamily("sphere", order=70, rows=2, templates=("sphere",)),),
-    rows=lambda term: [_head(term.center, term),
-                       [float(term.c), float(term.d), float(term.radius) ** 2, 1.0 / float(term.c)]],
+    rows=_sphere_rows,
     shifts=_MOVES)
 
 POINT = Family(

@@ -10,11 +10,37 @@ from pathlib import Path
 import numpy as np
 
 import fogcore
-from fogcore import validation
+from fogcore import io, validation
 from fogcore.cli import main
+from fogcore.design import FogDesign
+from fogcore.families import COMMON_FIELDS, FAMILIES
 from fogcore.shader.glsl import FogShader
+from fogcore.wind import Wind
 
 HUGE = (1e308, -1e308)
+
+NUMERIC_KINDS = ("number", "vec3", "per_axis", "control")
+#: (family, Field) of every number a term holds, and their test ids
+TERM_FIELDS = [(kind, f) for kind, record in FAMILIES.items() for f in COMMON_FIELDS + record.fields
+               if f.kind in NUMERIC_KINDS]
+TERM_IDS = [f"{kind}.{f.name}" for kind, f in TERM_FIELDS]
+
+
+def term_document(kind: str, field, value: float, everywhere: bool = True) -> dict:
+    """A one-term design of ``kind`` (its new-term defaults, a steady wind) with ``field`` set to ``value``
+    everywhere it holds a number (each component, each control value), or only in its first one."""
+    term = FAMILIES[kind].new_term(np.zeros(3), 100.0)
+    doc = io.to_dict(FogDesign(terms=(term,), wind=Wind(velocity=(1.0, 0.0, 0.5))))
+    raw = doc["terms"][0]
+    if field.kind == "vec3":
+        raw[field.name] = [value] * 3 if everywhere else [value, 0.0, 0.0]
+    elif field.kind == "control":
+        control = np.array(raw["control"], dtype=np.float64)
+        control.flat[:control.size if everywhere else 1] = value
+        raw[field.name] = control.tolist()
+    else:
+        raw[field.name] = value
+    return doc
 
 
 def write(tmp_path, name: str, doc: dict) -> Path:

@@ -13,37 +13,13 @@ import sys
 import numpy as np
 import pytest
 
-from bounds_checks import HUGE, assert_packs_exports_and_bakes, assert_validate_refuses, write
-from fogcore import io
-from fogcore.design import FogDesign
-from fogcore.families import COMMON_FIELDS, FAMILIES
-from fogcore.wind import Wind
-
-NUMERIC_KINDS = ("number", "vec3", "per_axis", "control")
-FIELDS = [(kind, f) for kind, record in FAMILIES.items() for f in COMMON_FIELDS + record.fields
-          if f.kind in NUMERIC_KINDS]
-IDS = [f"{kind}.{f.name}" for kind, f in FIELDS]
-
-
-def document(kind: str, field, value: float, everywhere: bool = True) -> dict:
-    """A one-term design of ``kind`` (its new-term defaults, a steady wind) with ``field`` set to ``value``
-    everywhere it holds a number (each component, each control value), or only in its first one."""
-    term = FAMILIES[kind].new_term(np.zeros(3), 100.0)
-    doc = io.to_dict(FogDesign(terms=(term,), wind=Wind(velocity=(1.0, 0.0, 0.5))))
-    raw = doc["terms"][0]
-    if field.kind == "vec3":
-        raw[field.name] = [value] * 3 if everywhere else [value, 0.0, 0.0]
-    elif field.kind == "control":
-        control = np.array(raw["control"], dtype=np.float64)
-        control.flat[:control.size if everywhere else 1] = value
-        raw[field.name] = control.tolist()
-    else:
-        raw[field.name] = value
-    return doc
+from bounds_checks import (HUGE, TERM_FIELDS, TERM_IDS, assert_packs_exports_and_bakes, assert_validate_refuses,
+                           term_document, write)
+from fogcore.families import FAMILIES
 
 
 def test_every_number_a_term_holds_has_finite_bounds():
-    for kind, f in FIELDS:
+    for kind, f in TERM_FIELDS:
         assert f.low is not None and f.high is not None, f"{kind}.{f.name}: give it low and high"
         assert np.isfinite([f.low, f.high]).all() and f.low < f.high, f"{kind}.{f.name}"
 
@@ -51,16 +27,16 @@ def test_every_number_a_term_holds_has_finite_bounds():
 def test_validate_refuses_huge_values_in_one_line_each(tmp_path):
     """One ``fogdesign validate`` over a file per field and sign: one line per file (bounds_checks)."""
     files = {}
-    for (kind, f), name in zip(FIELDS, IDS):
+    for (kind, f), name in zip(TERM_FIELDS, TERM_IDS):
         for value in HUGE:
-            doc = document(kind, f, value, everywhere=False)
+            doc = term_document(kind, f, value, everywhere=False)
             files[write(tmp_path, f"{name}{value:+g}", doc)] = f"/terms/0/{f.name}", f, value
     assert_validate_refuses(files)
 
 
 def test_validate_refuses_the_reported_sphere_radius(tmp_path):
     """The report: a sphere of radius 1e308 crashed ``fogdesign validate`` with an OverflowError."""
-    path = write(tmp_path, "sphere", document("sphere", FAMILIES["sphere"].field("radius"), 1e308))
+    path = write(tmp_path, "sphere", term_document("sphere", FAMILIES["sphere"].field("radius"), 1e308))
     result = subprocess.run([sys.executable, "-m", "fogcore.cli", "validate", str(path)],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 1
@@ -68,7 +44,7 @@ def test_validate_refuses_the_reported_sphere_radius(tmp_path):
 
 
 def _at_bounds():
-    for (kind, f), name in zip(FIELDS, IDS):
+    for (kind, f), name in zip(TERM_FIELDS, TERM_IDS):
         yield pytest.param(kind, f, f.high, id=f"{name}=high")
         if not f.low_open:
             yield pytest.param(kind, f, f.low, id=f"{name}=low")
@@ -77,4 +53,4 @@ def _at_bounds():
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # a density may overflow to +inf (height fog far below its base)
 @pytest.mark.parametrize("kind, field, value", list(_at_bounds()))
 def test_a_value_at_its_bound_validates_packs_exports_and_bakes(tmp_path, capsys, kind, field, value):
-    assert_packs_exports_and_bakes(write(tmp_path, "edge", document(kind, field, value)), tmp_path, capsys, (0.0, 3.0))
+    assert_packs_exports_and_bakes(write(tmp_path, "edge", term_document(kind, field, value)), tmp_path, capsys, (0.0, 3.0))

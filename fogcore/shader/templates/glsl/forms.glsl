@@ -95,8 +95,10 @@ float fog_gauss_integral(float ta, float tb, float hp) {
     float m = 0.5 * (ta + tb);
     float m2 = m * m;
     float d2 = delta * delta;
-    float series = delta * exp(-(hp + m2)) * (1.0 + d2 * (4.0 * m2 - 2.0) * (1.0 / 24.0)
-                   + d2 * d2 * (16.0 * m2 * m2 - 48.0 * m2 + 12.0) * (1.0 / 1920.0));
+    // (m2 capped in the polynomial: beyond 1e4 the exp is 0 in float32, and 0 * inf was NaN for a far centre)
+    float mp = min(m2, 1.0e4);
+    float series = delta * exp(-(hp + m2)) * (1.0 + d2 * (4.0 * mp - 2.0) * (1.0 / 24.0)
+                   + d2 * d2 * (16.0 * mp * mp - 48.0 * mp + 12.0) * (1.0 / 1920.0));
     bool right = ta >= 0.0;                     // [ta, tb] on the right of 0
     bool left = tb <= 0.0;                      // on the left (mirrored)
     bool straddles = !(right || left);

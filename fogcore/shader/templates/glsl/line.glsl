@@ -1,5 +1,6 @@
 // ---- line (infinite): rho = w / (c + d dist^2(x, line)) ----
-// fog_line[3i] = (point', w), fog_line[3i + 1] = (unit direction, c), fog_line[3i + 2] = (d, 0, 0, 0)
+// fog_line[3i] = (point', w / s), fog_line[3i + 1] = (unit direction, c / s), fog_line[3i + 2] = (d / s, 0, 0, 0),
+// s = max(c, d) (see point)
 uniform vec4 fog_line[{{vec4_count}}];
 
 float fog_tau_line(int i, vec3 o, vec3 p, vec3 u, float L) {

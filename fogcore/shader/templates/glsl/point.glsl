@@ -1,5 +1,6 @@
 // ---- point: rho = w / (c + d |x - centre|^2) ----
-// fog_point[2i] = (centre', w), fog_point[2i + 1] = (c, d, 0, 0)
+// fog_point[2i] = (centre', w / s), fog_point[2i + 1] = (c / s, d / s, 0, 0), s = max(c, d): the forms are
+// homogeneous in (w, c, d), and scaled their float32 r^2 stays below 1 + e (fogcore.families.potentials)
 uniform vec4 fog_point[{{vec4_count}}];
 
 float fog_tau_point(int i, vec3 o, vec3 p, vec3 u, float L) {

@@ -1,5 +1,6 @@
 // ---- line with a length (a segment from point to point + length v) ----
-// fog_segment[3i] = (point', w), fog_segment[3i + 1] = (unit direction, c), fog_segment[3i + 2] = (d, length, 0, 0)
+// fog_segment[3i] = (point', w / s), fog_segment[3i + 1] = (unit direction, c / s),
+// fog_segment[3i + 2] = (d / s, length, 0, 0), s = max(c, d) (see point)
 uniform vec4 fog_segment[{{vec4_count}}];
 
 // Split where t = (x - point) . v crosses 0 and length: the end met first (point form), the line form
