@@ -52,6 +52,15 @@ class OneLineParser(argparse.ArgumentParser):
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
+    def parse_known_args(self, args=None, namespace=None):
+        """As argparse's, but a subcommand's own parser (one without subcommands) refuses what it does
+        not know itself: argparse hands those leftovers up to the top parser, whose error would point
+        at ``fogdesign --help``, which lists none of the subcommand's flags."""
+        namespace, extras = super().parse_known_args(args, namespace)
+        if extras and self._subparsers is None:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return namespace, extras
+
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(

@@ -172,3 +172,27 @@ def test_a_time_beyond_the_formats_times_is_a_bad_flag(capfd, files, name, t):
     assert line.startswith(f"fogdesign: {flag} "), line
     assert line.endswith(f"within -{MAX_TIME:g} and {MAX_TIME:g} seconds"), line
     assert list(files[2].iterdir()) == []
+
+
+
+#: An unknown flag after each (nested) subcommand -> (argv, the leftovers argparse reports).
+UNKNOWN_FLAG_CASES = {
+    "render": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--spp", "4"], "--spp 4"),
+    "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--spp", "4"], "--spp 4"),
+    "export glsl": (["export", "glsl", GOOD, "--out", "{out}/f.glsl", "--precision"], "--precision"),
+    "new": (["new", "--preset", PRESET, "--out", "{out}/n.json", "extra.json"], "extra.json"),
+    "validate": (["validate", GOOD, "--strict"], "--strict"),
+}
+
+
+@pytest.mark.parametrize("name", UNKNOWN_FLAG_CASES)
+def test_an_unknown_flag_names_the_subcommand_whose_help_lists_the_flags(capfd, files, name):
+    """``fogdesign export mitsuba ... --spp 4`` said ``fogdesign: error: unrecognized arguments: --spp 4
+    (see fogdesign --help)``: argparse leaves a subcommand's leftovers to the top parser, whose help
+    lists no flag of any format. Now the subcommand that got them says so, exit 2, nothing written."""
+    argv, leftovers = UNKNOWN_FLAG_CASES[name]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    assert line == f"fogdesign {name}: error: unrecognized arguments: {leftovers} (see fogdesign {name} --help)"
+    assert list(files[2].iterdir()) == []
