@@ -196,3 +196,27 @@ def test_an_unknown_flag_names_the_subcommand_whose_help_lists_the_flags(capfd, 
     assert code == 2, line
     assert line == f"fogdesign {name}: error: unrecognized arguments: {leftovers} (see fogdesign {name} --help)"
     assert list(files[2].iterdir()) == []
+
+
+#: A bake whose --out cannot be written: /proc takes no new files, even for root (CI runs as root).
+UNWRITABLE_CASES = {
+    "export volume": ["export", "volume", GOOD, "--out", "/proc/fogdesign-test/v", "--resolution", "4",
+                      "--bounds", "0,0,0,1,1,1"],
+    "export mitsuba": ["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "/proc/fogdesign-test/m",
+                       "--resolution", "4"],
+}
+
+
+@pytest.mark.parametrize("name", UNWRITABLE_CASES)
+def test_a_bake_that_cannot_write_its_out_names_the_flag(capfd, files, name):
+    """``export volume --out /proc/v`` said ``fogdesign: [Errno 2] No such file or directory: '/proc/v'``
+    (and ``export blender`` named its hidden temporary file): no flag, no fix. A failed write exits 1
+    with the line render and animate give: the flag, the path, the reason, what to do."""
+    argv = UNWRITABLE_CASES[name]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 1, line
+    out = argv[argv.index("--out") + 1]
+    assert line == f"fogdesign: --out {out!r}: cannot write there (No such file or directory); " \
+                   "give a path in a folder you can write to", line
+    assert not Path(out).exists()

@@ -23,7 +23,7 @@ def fail(message: str, status: int = 1) -> int:
 
 
 def guarded(body, args) -> int:
-    """Run ``body(args)``; bad flags exit 2, bad files and failed writes 1, each as one line."""
+    """Run ``body(args)``; bad flags exit 2, bad files and failed writes 1 (naming ``--out``), each as one line."""
     from ..errors import DesignError, UsageError
     from ..scene import SceneError
     from .extent import UnboundedError
@@ -36,8 +36,11 @@ def guarded(body, args) -> int:
         return fail(error, 2)
     except DesignError as error:
         return fail(error)
-    except (SceneError, UnboundedError, MissingOpenVDB, OSError) as error:
+    except (SceneError, UnboundedError, MissingOpenVDB) as error:
         return fail(error)
+    except OSError as error:        # the inputs' own read errors are DesignError / SceneError: this is --out
+        return fail(f"--out {args.out!r}: cannot write there ({error.strerror or error}); "
+                    "give a path in a folder you can write to")
     except (Cancelled, KeyboardInterrupt):
         return fail("export cancelled; nothing was written", 130)
 
