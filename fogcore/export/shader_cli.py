@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import re
-import tempfile
 from pathlib import Path
 
 from ..errors import UsageError
@@ -57,21 +56,21 @@ def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_")
 
 
 def write_atomically(files: dict[Path, str]) -> None:
-    """Write every file through a temporary beside it, then rename them all; on failure remove the
-    temporaries (the targets are untouched)."""
+    """Write every file through a temporary beside it (with the mode a new file gets under the umask),
+    then rename them all; on failure remove the temporaries (the targets are untouched)."""
+    from .volume import temporary_beside
+
     temps = []
     try:
         for path, text in files.items():
-            fd, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            temp = temporary_beside(path.parent, path.name)
             temps.append((temp, path))
-            with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                handle.write(text)
+            temp.write_text(text, encoding="utf-8")
         for temp, path in temps:
             os.replace(temp, path)
     finally:
         for temp, _ in temps:
-            if os.path.exists(temp):
-                os.unlink(temp)
+            temp.unlink(missing_ok=True)
 
 
 def check_out(text: str) -> Path:

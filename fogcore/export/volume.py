@@ -220,7 +220,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
         for t, names in zip(times, file_names(times, formats)):
             writers = []
             for fmt in formats:
-                tmp = _temporary(out_dir, names[fmt])
+                tmp = temporary_beside(out_dir, names[fmt])
                 staged.append((tmp, out_dir / names[fmt]))
                 writers.append(WRITERS[fmt](tmp, grid, {**meta, "time": t}))
             for z0, slab in bake_slabs(design, grid, t, workers=workers, cancel=cancel):
@@ -232,7 +232,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
             for writer in writers:
                 writer.close()
         description = volume_description(design, grid, times, formats, design_file)
-        tmp = _temporary(out_dir, "volume.json")
+        tmp = temporary_beside(out_dir, "volume.json")
         staged.append((tmp, out_dir / "volume.json"))
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")
         for tmp, final in staged:
@@ -249,7 +249,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     return [final for _, final in staged]
 
 
-def _temporary(folder: Path, name: str) -> Path:
+def temporary_beside(folder: Path, name: str) -> Path:
     """A fresh hidden file name beside ``name`` in ``folder`` (same file system, so the rename is atomic)."""
     fd, path = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=folder)
     os.close(fd)

@@ -170,3 +170,18 @@ def test_a_track_the_export_cannot_carry_is_one_line_exit_1(tmp_path):
     run = run_cli("glsl", str(path), "--out", str(tmp_path / "x.glsl"))
     assert run.returncode == 1 and "track /sky_distance" in run.stderr and run.stderr.count("\n") == 1
     assert not (tmp_path / "x.glsl").exists()
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o027])
+def test_the_files_get_the_permissions_any_new_file_gets(tmp_path, umask):
+    """The shader files came out 0600 (``mkstemp``'s mode, kept by the rename), so a web server or a
+    teammate could not read ``fog.glsl`` while the three.js page's copy beside it was 0644. Now they
+    have the mode ``open()`` would give under the umask, as the volumes, the frames and the designs do."""
+    design = str(ROOT / "scenes" / "fig10-bridge-wind.json")
+    code = f"import os, sys; os.umask({umask:#o}); from fogcore.cli import main; sys.exit(main(sys.argv[1:]))"
+    for fmt, name in (("glsl", "f.glsl"), ("hlsl", "f.hlsl"), ("wgsl", "f.wgsl"), ("godot", "f.gdshader")):
+        run = subprocess.run([sys.executable, "-c", code, "export", fmt, design, "--out", str(tmp_path / name)],
+                             capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+    modes = {p.name: p.stat().st_mode & 0o777 for p in tmp_path.iterdir()}
+    assert modes == dict.fromkeys(["f.glsl", "f.hlsl", "f.wgsl", "f.gdshader", "f.gdshaderinc"], 0o666 & ~umask)
