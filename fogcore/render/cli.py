@@ -211,9 +211,15 @@ def _cmd_bench(args) -> int:
 def _bench(args) -> int:
     if args.json:
         target = Path(args.json)
+        if target.is_dir():
+            raise UsageError(f"--json {args.json!r}: is a folder; give the name of the JSON file to write")
         if not target.parent.exists():
             raise UsageError(f"--json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first")
     from . import bench
 
-    bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+    try:
+        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+    except OSError as error:        # the scene's own read errors are SceneError: this is the JSON at the end
+        raise OSError(f"--json {args.json!r}: cannot write it ({error.strerror or error}); "
+                      "give a path in a folder you can write to") from None
     return 0

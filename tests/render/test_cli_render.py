@@ -101,3 +101,22 @@ def test_bench_quick_json(tmp_path, capsys):
     assert {r["design"] for r in records} >= {"none", "constant", "fig7"}
     assert any("max_err" in r for r in records)
     assert all(r["ms"] > 0 and r["fps"] > 0 for r in records)
+
+
+def test_bench_json_that_cannot_be_written_is_refused_before_the_bench_runs(tmp_path, capsys):
+    """``bench --json FOLDER`` ran the whole bench (minutes without --quick) and then said
+    ``[Errno 21] Is a directory``, exit 1. A folder is a bad flag: exit 2 at once, one line, no table."""
+    line = _one_line_failure(capsys, ["bench", "--json", str(tmp_path)], "--json", "is a folder", status=2)
+    assert line.endswith("give the name of the JSON file to write"), line
+    assert capsys.readouterr().out == ""
+
+
+def test_bench_json_write_that_fails_names_the_flag(capsys):
+    """A --json the bench cannot write at the end (here under /proc, which takes no new file even for
+    root) is one line naming the flag and the fix, exit 1, not Python's errno text."""
+    target = "/proc/fogdesign-test-bench.json"
+    code = main(["bench", "--quick", "--json", target])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1
+    assert err[-1] == f"fogdesign: --json {target!r}: cannot write it (No such file or directory); " \
+                      "give a path in a folder you can write to", err[-1]
