@@ -220,3 +220,23 @@ def test_a_bake_that_cannot_write_its_out_names_the_flag(capfd, files, name):
     assert line == f"fogdesign: --out {out!r}: cannot write there (No such file or directory); " \
                    "give a path in a folder you can write to", line
     assert not Path(out).exists()
+
+
+@pytest.mark.parametrize("name", ["clip.avi", "clip.webm", "clip.png", "clip.MOV"])
+def test_animate_refuses_an_out_whose_suffix_it_does_not_write(capfd, files, name):
+    """``animate --out clip.avi`` recorded a folder named ``clip.avi`` full of PNGs (anything but .gif
+    and .mp4 was taken for a folder). A suffix animate does not write is a bad flag: exit 2, one line
+    saying what it writes; an existing folder keeps working whatever its name."""
+    argv = ["animate", GOOD, "--scene", SCENE, "--out", f"{{out}}/{name}", "--fps", "1", "--duration", "1",
+            "--size", "32x24"]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    suffix = name[name.index("."):]
+    assert line == f"fogdesign: --out '{files[2] / name}': animate writes a folder of PNG frames, a .gif or " \
+                   f"an .mp4, not {suffix}; give a folder name without a suffix, or end it in .gif or .mp4", line
+    assert list(files[2].iterdir()) == []
+    (files[2] / name).mkdir()
+    code, err = _run(capfd, argv, files)
+    assert code == 0, err
+    assert [p.name for p in (files[2] / name).iterdir()] == ["frame_00000.png"]

@@ -71,6 +71,9 @@ def _check_out(out: Path, size) -> str:
         raise UsageError(f"--out {str(out)!r}: folder {str(out.parent)!r} does not exist; create it first")
     if kind == "folder" and out.exists() and not out.is_dir():
         raise UsageError(f"--out {str(out)!r}: is a file; give a folder for PNG frames, or a .gif or .mp4")
+    if kind == "folder" and out.suffix and not out.is_dir():    # clip.avi meant a file, not a folder of PNGs
+        raise UsageError(f"--out {str(out)!r}: animate writes a folder of PNG frames, a .gif or an .mp4, not "
+                         f"{out.suffix}; give a folder name without a suffix, or end it in .gif or .mp4")
     if kind != "folder" and out.is_dir():
         raise UsageError(f"--out {str(out)!r}: is a folder; give the name of the {kind} file to write")
     if kind == "mp4" and (size[0] % 2 or size[1] % 2):
