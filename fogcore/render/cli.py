@@ -166,9 +166,9 @@ def _render(args) -> int:
     design, scene, camera = load_inputs(args)
 
     import numpy as np
-    from PIL import Image
 
     from .context import create_context
+    from .recording import write_png
     from .renderer import FogRenderer
 
     ctx = create_context()
@@ -183,7 +183,7 @@ def _render(args) -> int:
         renderer.release()
         ctx.release()
     try:
-        Image.fromarray(image).save(out)
+        write_png(out, image)
     except OSError as error:
         raise OSError(f"--out {args.out!r}: cannot write it ({error.strerror or error}); "
                       "give a path in a folder you can write to") from None

@@ -64,18 +64,7 @@ class FolderWriter:
         self.path.mkdir(exist_ok=True)
 
     def write(self, k: int, image: np.ndarray) -> None:
-        from PIL import Image
-
-        target = self.path / FRAME_NAME.format(k)
-        handle, temp = tempfile.mkstemp(prefix=".frame-", suffix=".png", dir=self.path)
-        try:
-            with os.fdopen(handle, "wb") as stream:
-                Image.fromarray(image).save(stream, format="PNG")
-            _usual_mode(temp)
-            os.replace(temp, target)
-        except BaseException:
-            _remove(temp)
-            raise
+        write_png(self.path / FRAME_NAME.format(k), image)
 
     def close(self, complete: bool = True) -> None:
         """Nothing to finish: every frame is already in place."""
@@ -232,6 +221,23 @@ def record(renderer, camera, size, settings, times, writer, progress=None, shoul
     stats.encode_s += time.perf_counter() - a
     stats.wall_s = time.perf_counter() - begin
     return stats
+
+
+def write_png(target, image: np.ndarray) -> None:
+    """``image`` (uint8, HxWx3) as the PNG ``target``, complete or not at all: written under a temporary
+    name beside it and renamed, so a failed write leaves what was there before."""
+    from PIL import Image
+
+    target = Path(target)
+    handle, temp = tempfile.mkstemp(prefix=f".{target.stem}-", suffix=".png", dir=target.parent)
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            Image.fromarray(image).save(stream, format="PNG")
+        _usual_mode(temp)
+        os.replace(temp, target)
+    except BaseException:
+        _remove(temp)
+        raise
 
 
 def _usual_mode(path) -> None:

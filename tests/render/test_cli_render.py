@@ -120,3 +120,27 @@ def test_bench_json_write_that_fails_names_the_flag(capsys):
     assert code == 1
     assert err[-1] == f"fogdesign: --json {target!r}: cannot write it (No such file or directory); " \
                       "give a path in a folder you can write to", err[-1]
+
+
+def test_a_render_whose_png_write_fails_keeps_the_old_image(tmp_path, capsys, monkeypatch):
+    """``render --out`` wrote the PNG in place: a write that failed half way (a full disk) truncated the
+    image that was there. Now it is written under a temporary name and renamed: the old file stays byte
+    for byte, nothing else is left, one line names --out."""
+    from PIL import PngImagePlugin
+
+    out = tmp_path / "shot.png"
+    assert main(["render", FIG6, "--scene", SCENE, "--size", "40x30", "--out", str(out)]) == 0
+    before = out.read_bytes()
+
+    def disk_full(im, fp, filename, *args, **kwargs):
+        fp.write(b"\x89PNG\r\n\x1a\n half")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(PngImagePlugin, "_save", disk_full)
+    monkeypatch.setitem(PngImagePlugin.Image.SAVE, "PNG", disk_full)
+    capsys.readouterr()
+    line = _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "40x30", "--time", "2",
+                                      "--out", str(out)], "--out", "No space left on device")
+    assert line.endswith("give a path in a folder you can write to"), line
+    assert out.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["shot.png"]
