@@ -1,6 +1,6 @@
 """``fogdesign export mitsuba DESIGN --scene SCENE --out DIR``: a Mitsuba 3 scene that renders the fog.
 
-``DIR`` receives ``scene.xml`` (``mitsuba DIR/scene.xml`` renders it), the
+``DIR`` receives ``scene.xml`` (``mitsuba -m scalar_rgb DIR/scene.xml`` renders it), the
 scene's meshes as binary PLY in ``DIR/meshes/`` (positions in scene units,
 float vertex colours, linear RGB, read as the ``vertex_color`` attribute of a
 diffuse BSDF), and ``density.vol`` with ``volume.json`` baked over the scene's
@@ -23,6 +23,10 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
+
+CLI_VARIANT = "scalar_rgb"
+"""The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
+system's libLLVM, and Debian 12's LLVM 15 cannot select the ``fminimum`` it emits (``LLVM ERROR``, exit 250)."""
 
 
 def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
@@ -185,5 +189,5 @@ def _run(args) -> int:
     finally:
         close()
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"render it with: mitsuba {out / 'scene.xml'}")
+          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'}")
     return 0

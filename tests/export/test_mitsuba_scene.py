@@ -36,3 +36,30 @@ def test_exported_scene_loads_and_renders_fog(tmp_path):
     clear = np.array(mi.render(scene, sensor=sensor, spp=8))
     assert np.all(np.isfinite(foggy)) and foggy.std() > 0.01
     assert np.abs(foggy - clear)[15:].mean() > 0.02, "the medium changes nothing on the ground"
+
+
+def test_the_command_the_export_prints_renders_the_scene(tmp_path):
+    """``export mitsuba`` said ``render it with: mitsuba DIR/scene.xml``; that picks Mitsuba's default
+    variant, llvm_ad_rgb, whose JIT fails on Debian 12's LLVM ("LLVM ERROR: Cannot select: fminimum",
+    exit 250). The printed command is run as printed (film and samples made small first) and renders."""
+    from pathlib import Path
+
+    out = tmp_path / "m"
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "export", "mitsuba",
+                             str(SCENES / "fig8-point-potentials.json"), "--scene", str(SCENES / "countryside.json"),
+                             "--resolution", "8", "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    command = result.stdout.strip().split("render it with: ")[1].split()
+    assert command == ["mitsuba", "-m", "scalar_rgb", str(out / "scene.xml")], command
+    xml = out / "scene.xml"
+    text = xml.read_text()
+    for old, new in (('name="width" value="800"', 'name="width" value="32"'),
+                     ('name="height" value="600"', 'name="height" value="24"'),
+                     ('name="sample_count" value="64"', 'name="sample_count" value="2"')):
+        assert old in text
+        text = text.replace(old, new)
+    xml.write_text(text)
+    run = subprocess.run([str(Path(sys.executable).parent / command[0]), *command[1:]], capture_output=True,
+                         text=True, timeout=120, cwd=tmp_path)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert (out / "scene.exr").stat().st_size > 0
