@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tempfile
 from dataclasses import replace
 from pathlib import Path
@@ -365,6 +366,9 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
                           "a design is a JSON object") from None
     except RecursionError:
         raise DesignError(f"{source}: /: the JSON is nested too deeply; a design is a flat JSON object") from None
+    except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
+        raise DesignError(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
+                          "write it with fewer (e.g. 1e300)") from None
     return from_dict(document, source)
 
 

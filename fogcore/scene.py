@@ -67,6 +67,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -355,6 +356,11 @@ def load_scene(path) -> Scene:
         except json.JSONDecodeError as e:
             raise SceneError(f"{path}: not valid JSON ({e.msg} at line {e.lineno} column {e.colno}); "
                              "fix the syntax") from None
+        except RecursionError:
+            raise SceneError(f"{path}: the JSON is nested too deeply; a scene is a flat JSON object") from None
+        except ValueError:          # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
+            raise SceneError(f"{path}: a number has more than {sys.get_int_max_str_digits()} digits; "
+                             "write it with fewer (e.g. 1e300)") from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
             return _scene_from_mesh(path)  # a glTF saved with a .json name
         if isinstance(doc, dict) and doc.get("format") == "fogdesign":

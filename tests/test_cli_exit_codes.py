@@ -240,3 +240,32 @@ def test_animate_refuses_an_out_whose_suffix_it_does_not_write(capfd, files, nam
     code, err = _run(capfd, argv, files)
     assert code == 0, err
     assert [p.name for p in (files[2] / name).iterdir()] == ["frame_00000.png"]
+
+
+#: JSON that Python's reader refuses with something else than a JSONDecodeError.
+CHOKING_JSON = {
+    "a 5000-digit number": ("9" * 5000, "has more than 4300 digits"),
+    "arrays nested 100000 deep": ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+}
+
+
+@pytest.mark.parametrize("what", CHOKING_JSON)
+@pytest.mark.parametrize("role", ["design", "scene"])
+def test_json_the_reader_chokes_on_is_a_bad_file(capfd, files, tmp_path, role, what):
+    """A 5000-digit number was an internal error (exit 3: Python's int-string limit raises a plain
+    ValueError), and so was a deeply nested scene (RecursionError; the design loader caught that one).
+    Both are a bad file: exit 1, one line naming it and the fix, nothing written."""
+    value, words = CHOKING_JSON[what]
+    path = tmp_path / f"choking-{role}.json"
+    if role == "design":
+        path.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": '
+                        f'{value}}}]}}')
+        argv = ["render", str(path), "--scene", SCENE, "--out", "{out}/r.png"]
+    else:
+        path.write_text(f'{{"mesh": "countryside.glb", "ambient": {value}}}')
+        argv = ["render", GOOD, "--scene", str(path), "--out", "{out}/r.png"]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 1, line
+    assert str(path) in line and words in line, line
+    assert list(files[2].iterdir()) == []
