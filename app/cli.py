@@ -16,10 +16,12 @@ def register(subparsers) -> None:
     p.set_defaults(run=_cmd_edit)
     b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor, "
                                                    "then frames per second playing figure 10")
-    b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"))
-    b.add_argument("--scene", default=str(DEFAULT_SCENE))
-    b.add_argument("--size", default="1280x720")
-    b.add_argument("--steps", type=int, default=60)
+    b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"), metavar="DESIGN",
+                   help="the design whose first term's weight slider is swept (default scenes/mix16.json)")
+    b.add_argument("--scene", default=str(DEFAULT_SCENE), metavar="SCENE",
+                   help="scene JSON or mesh file (default scenes/countryside.json)")
+    b.add_argument("--size", default="1280x720", metavar="WxH", help="viewport size (default 1280x720)")
+    b.add_argument("--steps", default="60", metavar="N", help="slider steps per sweep (default 60)")
     b.set_defaults(run=_cmd_bench)
 
 
@@ -103,7 +105,22 @@ def _cmd_bench(args) -> int:
     from .bench_latency import main
     from .display_check import display_problem, message
 
-    parse_size(args.size, "--size", MAX_IMAGE_SIDE)  # a bad flag exits 2 before the display is looked at
+    from fogcore import io
+    from fogcore.errors import UsageError
+    from fogcore.scene import SceneError, load_scene
+
+    # bad flags (exit 2) and files (exit 1) before the display is looked at: a design the window
+    # could not open waited for a frame that never came, and a missing scene was skipped
+    parse_size(args.size, "--size", MAX_IMAGE_SIDE)
+    if not args.steps.isdigit() or int(args.steps) < 1:
+        raise UsageError(f"--steps {args.steps!r}: give a whole number of slider steps, at least 1, e.g. 60")
+    args.steps = int(args.steps)
+    io.load(args.design)
+    try:
+        load_scene(args.scene)
+    except SceneError as error:
+        print(f"fogdesign: {error}", file=sys.stderr)
+        return 1
     problem = display_problem()
     if problem is not None:
         print(message(problem, command="fogdesign bench-editor"), file=sys.stderr)

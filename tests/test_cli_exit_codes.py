@@ -66,6 +66,8 @@ CASES = {
                 ["animate", "{bad}", "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "5", "--duration", "1"]),
     "bench": (["bench", "--json", "{out}/missing/b.json"], ["bench", "--quick", "--scene", "{scene}"]),
     "bench-editor": (["bench-editor", "--size", "abc"], None),
+    "bench-editor --design": (["bench-editor", "--steps", "0"], ["bench-editor", "--design", "{bad}"]),
+    "bench-editor --scene": (None, ["bench-editor", "--scene", "{scene}"]),
     "edit": (["edit", "--nope"], None),
 }
 
