@@ -139,14 +139,16 @@ def load_inputs(args):
 
 
 def what_text(design, settings, size) -> str:
-    """``texture fog 512x512 aa``: the method and fog size (adaptive: its lattice) a frame was drawn with."""
+    """``texture fog 512x512 aa``: the method and fog size (adaptive: its lattice) a frame was drawn with;
+    ``aa`` only where the depth map was averaged (the texture and march methods: the others ignore --aa)."""
     if design is None or settings.view == "scene":
         return "no fog"
     if settings.method == "pixel":
         grid = ""
     else:
         grid = (" lattice " if settings.method == "adaptive" else " fog ") + _size_text(settings.resolved_fog_size(size))
-    return f"{settings.method}{grid}{' aa' if settings.aa else ''}"
+    averaged = settings.aa and (settings.method == "texture" or settings.march_steps is not None)
+    return f"{settings.method}{grid}{' aa' if averaged else ''}"
 
 
 def _render(args) -> int:

@@ -144,3 +144,18 @@ def test_a_render_whose_png_write_fails_keeps_the_old_image(tmp_path, capsys, mo
     assert line.endswith("give a path in a folder you can write to"), line
     assert out.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["shot.png"]
+
+
+@pytest.mark.parametrize("method,averages", [("pixel", False), ("vertex", False), ("adaptive", False),
+                                             ("texture", True), ("march-8", True)])
+def test_the_summary_says_aa_only_where_the_depth_is_averaged(tmp_path, capsys, method, averages):
+    """``render --method pixel --aa`` printed ``pixel aa`` while the image was the one without --aa: only
+    the texture and march methods average the depth map down to a fog texture. The line now says aa
+    where the image shows it (checked against the same render without --aa)."""
+    argv = ["render", FIG6, "--scene", SCENE, "--size", "80x60", "--fog-size", "20x15", "--method", method]
+    assert main(argv + ["--out", str(tmp_path / "plain.png")]) == 0
+    assert main(argv + ["--aa", "--out", str(tmp_path / "aa.png")]) == 0
+    summary = capsys.readouterr().out.splitlines()[-1]
+    changed = (tmp_path / "plain.png").read_bytes() != (tmp_path / "aa.png").read_bytes()
+    assert changed == averages
+    assert (" aa, " in summary) == averages, summary
