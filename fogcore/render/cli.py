@@ -170,7 +170,7 @@ def _render(args) -> int:
     import numpy as np
 
     from .context import create_context
-    from .recording import write_png
+    from .recording import write_png, write_whole
     from .renderer import FogRenderer
 
     ctx = create_context()
@@ -193,7 +193,8 @@ def _render(args) -> int:
         try:
             aux_dir.mkdir(parents=True, exist_ok=True)
             for name in ("fog_world", "fog_transmittance", "eye"):
-                np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
+                array = aux[name].astype(np.float32)
+                write_whole(aux_dir / f"{name}.npy", lambda stream: np.save(stream, array))
         except OSError as error:
             raise OSError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
                           "give a folder you can write to") from None

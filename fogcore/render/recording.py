@@ -224,15 +224,20 @@ def record(renderer, camera, size, settings, times, writer, progress=None, shoul
 
 
 def write_png(target, image: np.ndarray) -> None:
-    """``image`` (uint8, HxWx3) as the PNG ``target``, complete or not at all: written under a temporary
-    name beside it and renamed, so a failed write leaves what was there before."""
+    """``image`` (uint8, HxWx3) as the PNG ``target``, complete or not at all (:func:`write_whole`)."""
     from PIL import Image
 
+    write_whole(target, lambda stream: Image.fromarray(image).save(stream, format="PNG"))
+
+
+def write_whole(target, write) -> None:
+    """``write(stream)`` into a temporary file beside ``target``, then renamed to it: a failed write
+    leaves what was there before and no temporary."""
     target = Path(target)
-    handle, temp = tempfile.mkstemp(prefix=f".{target.stem}-", suffix=".png", dir=target.parent)
+    handle, temp = tempfile.mkstemp(prefix=f".{target.stem}-", suffix=target.suffix, dir=target.parent)
     try:
         with os.fdopen(handle, "wb") as stream:
-            Image.fromarray(image).save(stream, format="PNG")
+            write(stream)
         _usual_mode(temp)
         os.replace(temp, target)
     except BaseException:

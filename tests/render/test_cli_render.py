@@ -159,3 +159,30 @@ def test_the_summary_says_aa_only_where_the_depth_is_averaged(tmp_path, capsys, 
     changed = (tmp_path / "plain.png").read_bytes() != (tmp_path / "aa.png").read_bytes()
     assert changed == averages
     assert (" aa, " in summary) == averages, summary
+
+
+def test_aux_files_are_complete_or_left_as_they_were(tmp_path, capsys, monkeypatch):
+    """``--aux`` saved each array in place: a write that failed half way left a truncated .npy where the
+    previous render's was. Each is now written under a temporary name and renamed."""
+    from contextlib import nullcontext
+
+    aux = tmp_path / "aux"
+    argv = ["render", FIG6, "--scene", SCENE, "--size", "40x30", "--fog-size", "20x15",
+            "--out", str(tmp_path / "a.png"), "--aux", str(aux)]
+    assert main(argv) == 0
+    before = {p.name: p.read_bytes() for p in aux.iterdir()}
+    save = np.save
+
+    def full_disk_on_the_transmittance(file, array, *args, **kwargs):
+        if array.ndim == 2:
+            with open(file, "wb") if isinstance(file, (str, Path)) else nullcontext(file) as handle:
+                handle.write(b"\x93NUMPY half")
+            raise OSError(28, "No space left on device")
+        save(file, array, *args, **kwargs)
+
+    monkeypatch.setattr(np, "save", full_disk_on_the_transmittance)
+    capsys.readouterr()
+    _one_line_failure(capsys, argv + ["--time", "2"], "--aux", "No space left on device")
+    assert {p.name: p.read_bytes() for p in aux.iterdir()}.keys() == before.keys()
+    assert (aux / "fog_transmittance.npy").read_bytes() == before["fog_transmittance.npy"]
+    np.load(aux / "fog_world.npy")
