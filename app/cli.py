@@ -10,12 +10,18 @@ DEFAULT_SCENE = ROOT / "scenes" / "countryside.json"
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("edit", help="open the fog editor (default: the paper's figure 8 on the countryside)")
+    p = subparsers.add_parser("edit", help="open the fog editor (default: the paper's figure 8 on the countryside)",
+                              description="Open the fog editor on DESIGN over SCENE (with neither: the paper's "
+                                          "figure 8 on the bundled countryside). Needs a display with OpenGL 3.3.")
     p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
     p.add_argument("--scene", metavar="SCENE", help="scene file to show the fog on")
     p.set_defaults(run=_cmd_edit)
     b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor, "
-                                                   "then frames per second playing figure 10")
+                                                   "then frames per second playing figure 10",
+                              description="Sweep the first term's weight slider of DESIGN in an editor window and "
+                                          "print the time from each change to the frame on screen (full quality "
+                                          "and with previews), then play figure 10 and print frames per second. "
+                                          "Needs a display (xvfb-run works).")
     b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"), metavar="DESIGN",
                    help="the design whose first term's weight slider is swept (default scenes/mix16.json)")
     b.add_argument("--scene", default=str(DEFAULT_SCENE), metavar="SCENE",

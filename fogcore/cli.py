@@ -67,10 +67,15 @@ def build_parser() -> argparse.ArgumentParser:
         prog="fogdesign",
         description="Design, render and export non-homogeneous fog (Biri, Michelin and Arques 2002).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    p = sub.add_parser("validate", help="check design files and report problems and warnings")
-    p.add_argument("files", nargs="+", metavar="FILE")
+    p = sub.add_parser("validate", help="check design files and report problems and warnings",
+                       description="Load each design FILE as the editor and the renderer would: a summary line "
+                                   "and its warnings on stdout, one line per problem on stderr; exit 1 if any "
+                                   "file is not a valid design.")
+    p.add_argument("files", nargs="+", metavar="FILE", help="fog design files (.json)")
     p.set_defaults(run=_cmd_validate)
-    p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)")
+    p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)",
+                       description="Print the JSON Schema (draft 2020-12) of the fog design format, version 1, "
+                                   "generated from the field descriptions: fogdesign schema > fog-design-v1.schema.json")
     p.set_defaults(run=_cmd_schema)
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     new_command.register(sub)

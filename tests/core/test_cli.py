@@ -62,3 +62,33 @@ def test_one_term_is_singular(tmp_path):
     path.write_text(json.dumps({"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 0.01}]}))
     result = run("validate", str(path))
     assert ": 1 term (1 constant), 0 warnings" in result.stdout, result.stdout
+
+
+def _leaf_parsers():
+    """(``fogdesign SUB [FORMAT]``, its parser) for every subcommand, export formats one by one."""
+    import argparse
+
+    from fogcore.cli import build_parser
+
+    def walk(parser):
+        subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]   # argparse keeps them here
+        if not subs:
+            yield parser.prog, parser
+        for action in subs:
+            for child in action.choices.values():
+                yield from walk(child)
+
+    return list(walk(build_parser()))
+
+
+def test_every_subcommand_says_what_it_does_and_what_each_flag_means():
+    """``fogdesign validate --help`` (and schema, edit, bench-editor) showed the usage and the flags'
+    names alone: no line saying what the command does, and bench-editor's --design/--scene/--size/
+    --steps had no word on what they are. Every subcommand's --help now has a description and a help
+    text for each argument."""
+    leaves = _leaf_parsers()
+    assert len(leaves) >= 16
+    missing = [f"{prog}: description" for prog, p in leaves if not (p.description or "").strip()]
+    missing += [f"{prog} {a.dest}: help" for prog, p in leaves for a in p._actions
+                if a.dest != "help" and not (a.help or "").strip()]
+    assert missing == []
