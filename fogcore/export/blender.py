@@ -18,7 +18,9 @@ imported only when the format runs.
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -32,10 +34,28 @@ Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 
 def import_bpy():
     """``bpy``, or None (the caller prints :data:`INSTALL_HINT`)."""
     try:
-        import bpy
+        with blender_notices_muted():
+            import bpy
     except ImportError:
         return None
     return bpy
+
+
+@contextmanager
+def blender_notices_muted():
+    """The process's stdout (file descriptor 1) to the null device for a while: Blender writes its own
+    notices there from C (``Unable to initialise audio`` on import, ``Info: Saved as ".x.blend.tmp"``
+    naming the hidden temporary), over the one line the command prints. Its errors raise, and stderr stays."""
+    sys.stdout.flush()
+    kept = os.dup(1)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        yield
+    finally:
+        os.dup2(kept, 1)
+        os.close(kept)
+        os.close(null)
 
 
 def add_fog_volume(bpy, vdb_path: str, color, name: str = "fog"):
@@ -173,7 +193,8 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
         os.close(fd)
         bpy.context.preferences.filepaths.save_version = 0      # no .blend1 backup of the temporary
         try:
-            bpy.ops.wm.save_as_mainfile(filepath=str(Path(tmp).resolve()), relative_remap=False, compress=True)
+            with blender_notices_muted():
+                bpy.ops.wm.save_as_mainfile(filepath=str(Path(tmp).resolve()), relative_remap=False, compress=True)
             os.replace(tmp, out)
         finally:
             Path(tmp).unlink(missing_ok=True)

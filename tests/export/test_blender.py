@@ -13,6 +13,7 @@ import numpy as np
 from volume_samples import ROOT, SCENES
 from fogcore.export import volume
 from fogcore.export.grid import BakeGrid
+from fogcore.scene import load_scene
 from transmittance import compare
 
 HERE = Path(__file__).parent
@@ -72,6 +73,17 @@ for name, hidden in (("fog", False), ("clear", True)):     # the same view with 
     image.pixels.foreach_get(pixels)
     np.save(f"{sys.argv[2]}/{name}.npy", pixels.reshape(60, 80, 4)[::-1, :, :3])
 """
+
+
+def test_export_blender_prints_its_one_line_and_not_blenders_notices(tmp_path):
+    """``export blender`` printed Blender's own ``Unable to initialise audio`` and ``Info: Saved as
+    ".bridge.blend.x8k2q.blend"`` (the hidden temporary's name) on stdout before its line; now stdout
+    is the line saying what was written."""
+    result = python("-m", "fogcore.cli", "export", "blender", SCENES / "fig8-point-potentials.json",
+                    "--scene", SCENES / "countryside.json", "--resolution", "4", "--out", tmp_path / "f.blend")
+    meshes = len(load_scene(SCENES / "countryside.json").meshes)
+    assert result.stdout.splitlines() == [f"{tmp_path / 'f.blend'}: Blender scene with {meshes} meshes and the fog "
+                                          "from density.vdb; render it in Blender (Cycles)"], result.stdout
 
 
 def test_exported_blend_opens_and_renders_visible_fog(tmp_path):
