@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections import Counter
 
@@ -45,9 +46,20 @@ def _cmd_schema(args) -> int:
     return 0
 
 
+_NUMBER = r"\d*\.?\d+(?:[eE][-+]?\d+)?"
+NEGATIVE_VALUE = re.compile(rf"^-{_NUMBER}(?:,[-+]?{_NUMBER})*$")
+"""A value that starts with '-' and is no flag: a number (``-2.5``, ``-1e-3``) or a comma list of them
+(``--bounds -100,0,-100,100,40,100``). argparse's own test knows plain numbers only."""
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """An argparse parser whose errors are one line (argparse prints its usage first), exit 2.
-    The subcommands' parsers are of the same class (``add_subparsers`` makes its own kind)."""
+    """An argparse parser whose errors are one line (argparse prints its usage first), exit 2, and which
+    takes :data:`NEGATIVE_VALUE` text as a flag's value. The subcommands' parsers are of the same class
+    (``add_subparsers`` makes its own kind)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_VALUE      # argparse keeps its test here
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")

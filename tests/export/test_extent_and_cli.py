@@ -136,3 +136,17 @@ def test_blender_without_bpy_says_what_to_install(tmp_path):
     assert result.stderr.strip() == ("fogdesign: the blender format needs Blender's bpy module: "
                                      "pip install 'fogdesign[blender]' (Python 3.11)")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_negative_values_need_no_equals_sign(tmp_path):
+    """The README's ``export volume design.json --out bake/ --bounds -100,0,-100,100,40,100`` failed with
+    ``argument --bounds: expected one argument``: argparse takes a value starting with '-' for a flag
+    unless it is a plain number. A comma list of numbers (or a number with an exponent) is a value too."""
+    from fogcore.cli import main
+
+    design = str(SCENES / "fig10-bridge-wind.json")
+    out = tmp_path / "bake"
+    assert main(["export", "volume", design, "--out", str(out), "--resolution", "2",
+                 "--bounds", "-100,0,-100,100,40,100", "--time", "-1e-1"]) == 0
+    written = json.loads((out / "volume.json").read_text())
+    assert written["bounds"] == [[-100, 0, -100], [100, 40, 100]] and written["time"] == -0.1
