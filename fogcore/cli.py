@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections import Counter
 
@@ -45,12 +46,32 @@ def _cmd_schema(args) -> int:
     return 0
 
 
+_NUMBER = r"\d*\.?\d+(?:[eE][-+]?\d+)?"
+NEGATIVE_VALUE = re.compile(rf"^-{_NUMBER}(?:,[-+]?{_NUMBER})*$")
+"""A value that starts with '-' and is no flag: a number (``-2.5``, ``-1e-3``) or a comma list of them
+(``--bounds -100,0,-100,100,40,100``). argparse's own test knows plain numbers only."""
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """An argparse parser whose errors are one line (argparse prints its usage first), exit 2.
-    The subcommands' parsers are of the same class (``add_subparsers`` makes its own kind)."""
+    """An argparse parser whose errors are one line (argparse prints its usage first), exit 2, and which
+    takes :data:`NEGATIVE_VALUE` text as a flag's value. The subcommands' parsers are of the same class
+    (``add_subparsers`` makes its own kind)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_VALUE      # argparse keeps its test here
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+    def parse_known_args(self, args=None, namespace=None):
+        """As argparse's, but a subcommand's own parser (one without subcommands) refuses what it does
+        not know itself: argparse hands those leftovers up to the top parser, whose error would point
+        at ``fogdesign --help``, which lists none of the subcommand's flags."""
+        namespace, extras = super().parse_known_args(args, namespace)
+        if extras and self._subparsers is None:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return namespace, extras
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -58,10 +79,15 @@ def build_parser() -> argparse.ArgumentParser:
         prog="fogdesign",
         description="Design, render and export non-homogeneous fog (Biri, Michelin and Arques 2002).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    p = sub.add_parser("validate", help="check design files and report problems and warnings")
-    p.add_argument("files", nargs="+", metavar="FILE")
+    p = sub.add_parser("validate", help="check design files and report problems and warnings",
+                       description="Load each design FILE as the editor and the renderer would: a summary line "
+                                   "and its warnings on stdout, one line per problem on stderr; exit 1 if any "
+                                   "file is not a valid design.")
+    p.add_argument("files", nargs="+", metavar="FILE", help="fog design files (.json)")
     p.set_defaults(run=_cmd_validate)
-    p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)")
+    p = sub.add_parser("schema", help="print the JSON Schema of the design file (generated from the field descriptions)",
+                       description="Print the JSON Schema (draft 2020-12) of the fog design format, version 1, "
+                                   "generated from the field descriptions: fogdesign schema > fog-design-v1.schema.json")
     p.set_defaults(run=_cmd_schema)
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     new_command.register(sub)

@@ -66,6 +66,8 @@ CASES = {
                 ["animate", "{bad}", "--scene", SCENE, "--out", "{out}/a.gif", "--fps", "5", "--duration", "1"]),
     "bench": (["bench", "--json", "{out}/missing/b.json"], ["bench", "--quick", "--scene", "{scene}"]),
     "bench-editor": (["bench-editor", "--size", "abc"], None),
+    "bench-editor --design": (["bench-editor", "--steps", "0"], ["bench-editor", "--design", "{bad}"]),
+    "bench-editor --scene": (None, ["bench-editor", "--scene", "{scene}"]),
     "edit": (["edit", "--nope"], None),
 }
 
@@ -171,4 +173,101 @@ def test_a_time_beyond_the_formats_times_is_a_bad_flag(capfd, files, name, t):
     flag = next(a for a in argv if a.startswith("--") and t in a).split("=")[0]
     assert line.startswith(f"fogdesign: {flag} "), line
     assert line.endswith(f"within -{MAX_TIME:g} and {MAX_TIME:g} seconds"), line
+    assert list(files[2].iterdir()) == []
+
+
+
+#: An unknown flag after each (nested) subcommand -> (argv, the leftovers argparse reports).
+UNKNOWN_FLAG_CASES = {
+    "render": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--spp", "4"], "--spp 4"),
+    "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--spp", "4"], "--spp 4"),
+    "export glsl": (["export", "glsl", GOOD, "--out", "{out}/f.glsl", "--precision"], "--precision"),
+    "new": (["new", "--preset", PRESET, "--out", "{out}/n.json", "extra.json"], "extra.json"),
+    "validate": (["validate", GOOD, "--strict"], "--strict"),
+}
+
+
+@pytest.mark.parametrize("name", UNKNOWN_FLAG_CASES)
+def test_an_unknown_flag_names_the_subcommand_whose_help_lists_the_flags(capfd, files, name):
+    """``fogdesign export mitsuba ... --spp 4`` said ``fogdesign: error: unrecognized arguments: --spp 4
+    (see fogdesign --help)``: argparse leaves a subcommand's leftovers to the top parser, whose help
+    lists no flag of any format. Now the subcommand that got them says so, exit 2, nothing written."""
+    argv, leftovers = UNKNOWN_FLAG_CASES[name]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    assert line == f"fogdesign {name}: error: unrecognized arguments: {leftovers} (see fogdesign {name} --help)"
+    assert list(files[2].iterdir()) == []
+
+
+#: A bake whose --out cannot be written: /proc takes no new files, even for root (CI runs as root).
+UNWRITABLE_CASES = {
+    "export volume": ["export", "volume", GOOD, "--out", "/proc/fogdesign-test/v", "--resolution", "4",
+                      "--bounds", "0,0,0,1,1,1"],
+    "export mitsuba": ["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "/proc/fogdesign-test/m",
+                       "--resolution", "4"],
+}
+
+
+@pytest.mark.parametrize("name", UNWRITABLE_CASES)
+def test_a_bake_that_cannot_write_its_out_names_the_flag(capfd, files, name):
+    """``export volume --out /proc/v`` said ``fogdesign: [Errno 2] No such file or directory: '/proc/v'``
+    (and ``export blender`` named its hidden temporary file): no flag, no fix. A failed write exits 1
+    with the line render and animate give: the flag, the path, the reason, what to do."""
+    argv = UNWRITABLE_CASES[name]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 1, line
+    out = argv[argv.index("--out") + 1]
+    assert line == f"fogdesign: --out {out!r}: cannot write there (No such file or directory); " \
+                   "give a path in a folder you can write to", line
+    assert not Path(out).exists()
+
+
+@pytest.mark.parametrize("name", ["clip.avi", "clip.webm", "clip.png", "clip.MOV"])
+def test_animate_refuses_an_out_whose_suffix_it_does_not_write(capfd, files, name):
+    """``animate --out clip.avi`` recorded a folder named ``clip.avi`` full of PNGs (anything but .gif
+    and .mp4 was taken for a folder). A suffix animate does not write is a bad flag: exit 2, one line
+    saying what it writes; an existing folder keeps working whatever its name."""
+    argv = ["animate", GOOD, "--scene", SCENE, "--out", f"{{out}}/{name}", "--fps", "1", "--duration", "1",
+            "--size", "32x24"]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    suffix = name[name.index("."):]
+    assert line == f"fogdesign: --out '{files[2] / name}': animate writes a folder of PNG frames, a .gif or " \
+                   f"an .mp4, not {suffix}; give a folder name without a suffix, or end it in .gif or .mp4", line
+    assert list(files[2].iterdir()) == []
+    (files[2] / name).mkdir()
+    code, err = _run(capfd, argv, files)
+    assert code == 0, err
+    assert [p.name for p in (files[2] / name).iterdir()] == ["frame_00000.png"]
+
+
+#: JSON that Python's reader refuses with something else than a JSONDecodeError.
+CHOKING_JSON = {
+    "a 5000-digit number": ("9" * 5000, "has more than 4300 digits"),
+    "arrays nested 100000 deep": ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+}
+
+
+@pytest.mark.parametrize("what", CHOKING_JSON)
+@pytest.mark.parametrize("role", ["design", "scene"])
+def test_json_the_reader_chokes_on_is_a_bad_file(capfd, files, tmp_path, role, what):
+    """A 5000-digit number was an internal error (exit 3: Python's int-string limit raises a plain
+    ValueError), and so was a deeply nested scene (RecursionError; the design loader caught that one).
+    Both are a bad file: exit 1, one line naming it and the fix, nothing written."""
+    value, words = CHOKING_JSON[what]
+    path = tmp_path / f"choking-{role}.json"
+    if role == "design":
+        path.write_text('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": '
+                        f'{value}}}]}}')
+        argv = ["render", str(path), "--scene", SCENE, "--out", "{out}/r.png"]
+    else:
+        path.write_text(f'{{"mesh": "countryside.glb", "ambient": {value}}}')
+        argv = ["render", GOOD, "--scene", str(path), "--out", "{out}/r.png"]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 1, line
+    assert str(path) in line and words in line, line
     assert list(files[2].iterdir()) == []

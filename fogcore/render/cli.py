@@ -139,14 +139,16 @@ def load_inputs(args):
 
 
 def what_text(design, settings, size) -> str:
-    """``texture fog 512x512 aa``: the method and fog size (adaptive: its lattice) a frame was drawn with."""
+    """``texture fog 512x512 aa``: the method and fog size (adaptive: its lattice) a frame was drawn with;
+    ``aa`` only where the depth map was averaged (the texture and march methods: the others ignore --aa)."""
     if design is None or settings.view == "scene":
         return "no fog"
     if settings.method == "pixel":
         grid = ""
     else:
         grid = (" lattice " if settings.method == "adaptive" else " fog ") + _size_text(settings.resolved_fog_size(size))
-    return f"{settings.method}{grid}{' aa' if settings.aa else ''}"
+    averaged = settings.aa and (settings.method == "texture" or settings.march_steps is not None)
+    return f"{settings.method}{grid}{' aa' if averaged else ''}"
 
 
 def _render(args) -> int:
@@ -166,9 +168,9 @@ def _render(args) -> int:
     design, scene, camera = load_inputs(args)
 
     import numpy as np
-    from PIL import Image
 
     from .context import create_context
+    from .recording import write_png, write_whole
     from .renderer import FogRenderer
 
     ctx = create_context()
@@ -183,7 +185,7 @@ def _render(args) -> int:
         renderer.release()
         ctx.release()
     try:
-        Image.fromarray(image).save(out)
+        write_png(out, image)
     except OSError as error:
         raise OSError(f"--out {args.out!r}: cannot write it ({error.strerror or error}); "
                       "give a path in a folder you can write to") from None
@@ -191,7 +193,8 @@ def _render(args) -> int:
         try:
             aux_dir.mkdir(parents=True, exist_ok=True)
             for name in ("fog_world", "fog_transmittance", "eye"):
-                np.save(aux_dir / f"{name}.npy", aux[name].astype(np.float32))
+                array = aux[name].astype(np.float32)
+                write_whole(aux_dir / f"{name}.npy", lambda stream: np.save(stream, array))
         except OSError as error:
             raise OSError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
                           "give a folder you can write to") from None
@@ -211,9 +214,15 @@ def _cmd_bench(args) -> int:
 def _bench(args) -> int:
     if args.json:
         target = Path(args.json)
+        if target.is_dir():
+            raise UsageError(f"--json {args.json!r}: is a folder; give the name of the JSON file to write")
         if not target.parent.exists():
             raise UsageError(f"--json {args.json!r}: folder {str(target.parent)!r} does not exist; create it first")
     from . import bench
 
-    bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+    try:
+        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+    except OSError as error:        # the scene's own read errors are SceneError: this is the JSON at the end
+        raise OSError(f"--json {args.json!r}: cannot write it ({error.strerror or error}); "
+                      "give a path in a folder you can write to") from None
     return 0

@@ -101,3 +101,88 @@ def test_bench_quick_json(tmp_path, capsys):
     assert {r["design"] for r in records} >= {"none", "constant", "fig7"}
     assert any("max_err" in r for r in records)
     assert all(r["ms"] > 0 and r["fps"] > 0 for r in records)
+
+
+def test_bench_json_that_cannot_be_written_is_refused_before_the_bench_runs(tmp_path, capsys):
+    """``bench --json FOLDER`` ran the whole bench (minutes without --quick) and then said
+    ``[Errno 21] Is a directory``, exit 1. A folder is a bad flag: exit 2 at once, one line, no table."""
+    line = _one_line_failure(capsys, ["bench", "--json", str(tmp_path)], "--json", "is a folder", status=2)
+    assert line.endswith("give the name of the JSON file to write"), line
+    assert capsys.readouterr().out == ""
+
+
+def test_bench_json_write_that_fails_names_the_flag(capsys):
+    """A --json the bench cannot write at the end (here under /proc, which takes no new file even for
+    root) is one line naming the flag and the fix, exit 1, not Python's errno text."""
+    target = "/proc/fogdesign-test-bench.json"
+    code = main(["bench", "--quick", "--json", target])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1
+    assert err[-1] == f"fogdesign: --json {target!r}: cannot write it (No such file or directory); " \
+                      "give a path in a folder you can write to", err[-1]
+
+
+def test_a_render_whose_png_write_fails_keeps_the_old_image(tmp_path, capsys, monkeypatch):
+    """``render --out`` wrote the PNG in place: a write that failed half way (a full disk) truncated the
+    image that was there. Now it is written under a temporary name and renamed: the old file stays byte
+    for byte, nothing else is left, one line names --out."""
+    from PIL import PngImagePlugin
+
+    out = tmp_path / "shot.png"
+    assert main(["render", FIG6, "--scene", SCENE, "--size", "40x30", "--out", str(out)]) == 0
+    before = out.read_bytes()
+
+    def disk_full(im, fp, filename, *args, **kwargs):
+        fp.write(b"\x89PNG\r\n\x1a\n half")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(PngImagePlugin, "_save", disk_full)
+    monkeypatch.setitem(PngImagePlugin.Image.SAVE, "PNG", disk_full)
+    capsys.readouterr()
+    line = _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, "--size", "40x30", "--time", "2",
+                                      "--out", str(out)], "--out", "No space left on device")
+    assert line.endswith("give a path in a folder you can write to"), line
+    assert out.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["shot.png"]
+
+
+@pytest.mark.parametrize("method,averages", [("pixel", False), ("vertex", False), ("adaptive", False),
+                                             ("texture", True), ("march-8", True)])
+def test_the_summary_says_aa_only_where_the_depth_is_averaged(tmp_path, capsys, method, averages):
+    """``render --method pixel --aa`` printed ``pixel aa`` while the image was the one without --aa: only
+    the texture and march methods average the depth map down to a fog texture. The line now says aa
+    where the image shows it (checked against the same render without --aa)."""
+    argv = ["render", FIG6, "--scene", SCENE, "--size", "80x60", "--fog-size", "20x15", "--method", method]
+    assert main(argv + ["--out", str(tmp_path / "plain.png")]) == 0
+    assert main(argv + ["--aa", "--out", str(tmp_path / "aa.png")]) == 0
+    summary = capsys.readouterr().out.splitlines()[-1]
+    changed = (tmp_path / "plain.png").read_bytes() != (tmp_path / "aa.png").read_bytes()
+    assert changed == averages
+    assert (" aa, " in summary) == averages, summary
+
+
+def test_aux_files_are_complete_or_left_as_they_were(tmp_path, capsys, monkeypatch):
+    """``--aux`` saved each array in place: a write that failed half way left a truncated .npy where the
+    previous render's was. Each is now written under a temporary name and renamed."""
+    from contextlib import nullcontext
+
+    aux = tmp_path / "aux"
+    argv = ["render", FIG6, "--scene", SCENE, "--size", "40x30", "--fog-size", "20x15",
+            "--out", str(tmp_path / "a.png"), "--aux", str(aux)]
+    assert main(argv) == 0
+    before = {p.name: p.read_bytes() for p in aux.iterdir()}
+    save = np.save
+
+    def full_disk_on_the_transmittance(file, array, *args, **kwargs):
+        if array.ndim == 2:
+            with open(file, "wb") if isinstance(file, (str, Path)) else nullcontext(file) as handle:
+                handle.write(b"\x93NUMPY half")
+            raise OSError(28, "No space left on device")
+        save(file, array, *args, **kwargs)
+
+    monkeypatch.setattr(np, "save", full_disk_on_the_transmittance)
+    capsys.readouterr()
+    _one_line_failure(capsys, argv + ["--time", "2"], "--aux", "No space left on device")
+    assert {p.name: p.read_bytes() for p in aux.iterdir()}.keys() == before.keys()
+    assert (aux / "fog_transmittance.npy").read_bytes() == before["fog_transmittance.npy"]
+    np.load(aux / "fog_world.npy")
