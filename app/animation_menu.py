@@ -168,6 +168,22 @@ class AnimationActions(QObject):
         self.job.start()
         return self.job
 
+    def stop_recording_for_close(self) -> bool:
+        """Before the window closes: a running recording is stopped (asked first) and waited for, so
+        its file is closed with the frames so far (a thread left running when the window goes aborts
+        the process, and leaves only the temporary file). False: the user keeps the window open."""
+        if self.job is None or not self.job.isRunning():
+            return True
+        answer = QMessageBox.question(
+            self.window, "Recording", f"A recording into {self.job.out} is running. Stop it and close? "
+            "The frames recorded so far are kept.", QMessageBox.Yes | QMessageBox.Cancel, QMessageBox.Cancel)
+        if answer == QMessageBox.Cancel:
+            return False
+        self.open_result = False
+        self.job.cancel()
+        self.job.wait()
+        return True
+
     def _on_recorded(self, ok: bool, message: str) -> None:
         self._job_ended = True
         self.window.statusBar().showMessage(message, 8000)

@@ -488,7 +488,7 @@ class MainWindow(QMainWindow):
         return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
 
     def closeEvent(self, event):  # noqa: N802
-        if self.maybe_save():
+        if self.animation.stop_recording_for_close() and self.maybe_save():
             self.autosaver.discard()
             self._save_layout()
             event.accept()

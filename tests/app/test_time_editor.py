@@ -354,3 +354,26 @@ def test_times_typed_beyond_the_formats_bound_stop_at_it_and_the_design_saves(wi
     saved = fogcore.load(tmp_path / "far.json")
     assert saved.animation.duration == MAX_TIME and [k.t for k in saved.wind.keys][::len(saved.wind.keys) - 1] == \
         [-MAX_TIME, MAX_TIME]
+
+
+@pytest.mark.needs_renderer
+def test_closing_the_window_while_recording_asks_then_stops_it_and_keeps_the_frames(qtbot, fig10_window, tmp_path,
+                                                                                    monkeypatch):
+    """Closing with a recording running aborted the process (QThread destroyed while running) and
+    left the half-written temporary file: now it asks, and stopping closes a playable file."""
+    from PySide6.QtWidgets import QMessageBox
+
+    folder = tmp_path / "recording"
+    folder.mkdir()
+    job = fig10_window.animation.record(folder / "long.mp4", 0.0, 100.0, 10, size=(64, 48))
+    qtbot.waitUntil(lambda: _started(folder), timeout=20000)
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question",
+                        staticmethod(lambda *a, **k: asked.append(a[2]) or QMessageBox.Cancel))
+    assert not fig10_window.close()                           # Cancel: the window and the recording go on
+    assert job.isRunning() and "recording" in asked[0]
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: QMessageBox.Yes))
+    assert fig10_window.close()
+    assert job.isFinished()
+    assert [p.name for p in folder.iterdir()] == ["long.mp4"]        # no temporary file left
+    assert 1 <= _probe_frames(folder / "long.mp4") < 1000
