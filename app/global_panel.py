@@ -20,6 +20,9 @@ METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
 WIND_TIP = ("Wind velocity (x, y, z; scene units per second, here m/s): each term drifts with it times its "
             "wind factor")
 
+KEYED_WIND_TIP = ("The wind has keys: this is its velocity at the current time (m/s); change it in the Wind "
+                  "panel, which adds or edits the key there, and move or delete keys on the timeline")
+
 
 class GlobalPanel(DocumentPanel):
     """The design's global fields (undoable, through the document) and the view state's render settings."""
@@ -134,6 +137,7 @@ class GlobalPanel(DocumentPanel):
 
         document.fields_changed.connect(self._on_fields_change)
         view.settings_changed.connect(self._on_settings_change)
+        view.time_changed.connect(lambda _t: self.document.design.wind.keys and self._show_wind())
         view.progressive_changed.connect(self._on_progressive_change)
         self._on_design_change(document.design)
         self._on_settings_change(view.settings)
@@ -153,9 +157,7 @@ class GlobalPanel(DocumentPanel):
         show_optional(self.sky_distance, design.sky_distance, self.has_sky)
         self.start_distance.set_value(design.start_distance)
         self.max_opacity.set_value(design.max_opacity)
-        self.wind.set_value(design.wind.velocity)
-        self.wind.setEnabled(not design.wind.keys)
-        self.wind.setToolTip("The wind has keys; edit them in the file" if design.wind.keys else WIND_TIP)
+        self._show_wind()
         ins = design.inscattering
         self.ins_group.blockSignals(True)
         self.ins_group.setChecked(ins is not None)
@@ -164,6 +166,14 @@ class GlobalPanel(DocumentPanel):
         self.ins_color.set_value(shown.color)
         self.ins_strength.set_value(shown.strength)
         self.ins_exponent.set_value(shown.exponent)
+
+    def _show_wind(self) -> None:
+        """The wind as the viewport draws it: with keys, the velocity at the view's time (the box
+        is read-only then; the Wind panel edits the keys)."""
+        wind = self.document.design.wind
+        self.wind.set_value(wind.velocity_at(self.view.t) if wind.keys else wind.velocity)
+        self.wind.setEnabled(not wind.keys)
+        self.wind.setToolTip(KEYED_WIND_TIP if wind.keys else WIND_TIP)
 
     def _on_settings_change(self, settings) -> None:
         for combo, value in ((self.method, settings.method), (self.fog_size, settings.fog_size)):

@@ -377,3 +377,16 @@ def test_closing_the_window_while_recording_asks_then_stops_it_and_keeps_the_fra
     assert job.isFinished()
     assert [p.name for p in folder.iterdir()] == ["long.mp4"]        # no temporary file left
     assert 1 <= _probe_frames(folder / "long.mp4") < 1000
+
+
+def test_fog_settings_wind_shows_the_keyed_wind_at_the_current_time(window):
+    """With wind keys the fog settings' wind box showed the file's unkeyed velocity (figure 10:
+    3, 0, 0.6 at every time, while the wind blows 5, 0, 1.2 at 8 s) and told to edit the keys
+    in the file; it shows the wind now, as the wind panel and the arrow do, and says where to edit."""
+    window.open_design(FIG10)
+    shown = window.global_panel.wind
+    for t in (0.0, 8.0, 12.0):
+        window.view.set_time(t)
+        expected = window.document.design.wind.velocity_at(t)
+        assert shown.value() == pytest.approx(tuple(expected), abs=0.005)
+    assert not shown.isEnabled() and "Wind panel" in shown.toolTip()
