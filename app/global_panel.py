@@ -108,6 +108,9 @@ class GlobalPanel(DocumentPanel):
                                "(the paper's 4.2 and 4.3); not saved in the design")
         for label, key in METHODS:
             self.method.addItem(label, key)
+        # its longest label (the adaptive method's) would set the whole left dock's minimum width
+        self.method.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.method.setMinimumContentsLength(24)
         self.method.currentIndexChanged.connect(lambda: view.set_render(method=self.method.currentData()))
         form.addRow("Method", self.method)
         self.fog_size = QComboBox()

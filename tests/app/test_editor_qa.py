@@ -264,3 +264,22 @@ def test_open_scene_dialog_lists_meshes(qtbot, monkeypatch):
     first = seen[0][3].split(";;")[0]
     for pattern in ("*.json", "*.glb", "*.gltf", "*.obj", "*.ply", "*.stl"):
         assert pattern in first
+
+
+def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, show_active):
+    """At 1280 x 720 the window could not be narrower than 1299 px (the render method's longest
+    label set the left dock's minimum width to 577 px) and the viewport was squeezed to 320 px,
+    its minimum; every term's inspector now leaves the viewport a third of the width."""
+    from fogcore.families import FAMILIES
+
+    from app.document import Document
+    from app.mainwindow import MainWindow
+
+    w = MainWindow(Document(_design_with(*(new_term(kind) for kind in FAMILIES))))
+    qtbot.addWidget(w)
+    show_active(w, (1280, 720))
+    for index, kind in enumerate(FAMILIES):
+        w.document.select(index)
+        qtbot.wait(30)
+        assert w.minimumSizeHint().width() <= 1280 and w.width() <= 1280, kind
+        assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
