@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QObject, QPointF, Qt, QTimer, Signal
+from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QMenu, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
@@ -194,17 +194,29 @@ class KeyStrip(QWidget):
 
     # --- drawing ---------------------------------------------------------------
 
+    def ruler_labels(self) -> list[tuple[float, QRectF, str]]:
+        """(tick x, label rect, text) of the ruler's seconds: each label right of its tick, the
+        last one left of it where it would run past the right edge (the duration's was cut off)."""
+        duration = duration_of(self.document.design)
+        step = _nice_step(duration / max(self.width() / 70.0, 1.0))
+        metrics = self.fontMetrics()
+        out = []
+        for t in np.arange(0.0, duration + 1e-9, step):
+            x, text = self.x_of(t), f"{t:g}"
+            width = metrics.horizontalAdvance(text) + 2
+            left = x + 2 if x + 2 + width <= self.width() else x - 2 - width
+            out.append((x, QRectF(left, 0.0, width, RULER - 5), text))
+        return out
+
     def paintEvent(self, event):  # noqa: N802
         p = QPainter(self)
         p.setRenderHint(QPainter.Antialiasing)
         p.fillRect(self.rect(), self.palette().base())
         duration = duration_of(self.document.design)
-        step = _nice_step(duration / max(self.width() / 70.0, 1.0))
         p.setPen(self.palette().text().color())
-        for t in np.arange(0.0, duration + 1e-9, step):
-            x = self.x_of(t)
+        for x, rect, text in self.ruler_labels():
             p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
-            p.drawText(QPointF(x + 2, RULER - 6), f"{t:g}")
+            p.drawText(QPointF(rect.left(), RULER - 6), text)
         for row, label in enumerate(self.rows()):
             y = RULER + row * ROW
             if row % 2:

@@ -390,3 +390,16 @@ def test_fog_settings_wind_shows_the_keyed_wind_at_the_current_time(window):
         expected = window.document.design.wind.velocity_at(t)
         assert shown.value() == pytest.approx(tuple(expected), abs=0.005)
     assert not shown.isEnabled() and "Wind panel" in shown.toolTip()
+
+
+@pytest.mark.parametrize("width", [700, 1280, 1900])
+def test_the_ruler_shows_the_duration_inside_the_strip(window, width):
+    """The last second's label was drawn right of its tick at the strip's right edge: '10' read '1'."""
+    strip = window.timeline.strip
+    strip.resize(width, strip.height())
+    labels = strip.ruler_labels()
+    assert labels[0][2] == "0" and labels[-1][2] == "10"      # the sample's duration, 10 s
+    metrics = strip.fontMetrics()
+    for _x, rect, text in labels:
+        assert rect.left() >= 0 and rect.right() <= strip.width(), (text, rect)
+        assert rect.width() >= metrics.horizontalAdvance(text) and rect.height() >= metrics.ascent()
