@@ -153,7 +153,7 @@ class GlobalPanel(DocumentPanel):
             self._on_design_change(self.document.design)
 
     def _on_design_change(self, design) -> None:
-        if not self.name.hasFocus():
+        if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, design.name)
         self.fog_color.set_value(design.fog_color)
         self.max_distance.set_value(design.max_distance)
@@ -198,6 +198,7 @@ class GlobalPanel(DocumentPanel):
             self.document.end_merge()
 
     def _on_name_edit(self) -> None:
+        self.name.setModified(False)
         if self.name.text() != self.document.design.name:
             self.document.set_fields("Rename design", name=self.name.text())
 

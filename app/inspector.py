@@ -132,7 +132,7 @@ class CommonEditor(QGroupBox):
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
         set_title(self, f"{term.type}: {term_label(term, index)}")
-        if not self.name.hasFocus():
+        if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, term.name or "")
         if reset_range:
             span = max(abs(term.weight) * 4, 1e-3)
@@ -150,6 +150,7 @@ class CommonEditor(QGroupBox):
                 self.document.end_merge()
 
     def _on_name(self):
+        self.name.setModified(False)
         if self.index >= 0:
             term = self.document.design.terms[self.index]
             name = self.name.text().strip() or None

@@ -7,10 +7,10 @@ import sys
 import traceback
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QComboBox, QDialog, QDockWidget, QDoubleSpinBox, QFileDialog, QLabel,
-                               QMainWindow, QMessageBox, QScrollArea, QToolBar)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QDoubleSpinBox,
+                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
 
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
@@ -76,6 +76,7 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.view, self)
         self.frames = DesignFrames(self.document, self.view)
         self._build_actions()
+        self.undo_keys = UndoKeysToDocument(self)
         self._build_toolbar()
         install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
@@ -494,6 +495,27 @@ class MainWindow(QMainWindow):
             event.accept()
         else:
             event.ignore()
+
+
+class UndoKeysToDocument(QObject):
+    """Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design.
+
+    A line edit or spin box takes these keys for its own text (ShortcutOverride): after typing a
+    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the
+    design kept the new name. The boxes commit on Enter or leaving them, so the design's stack
+    is what the keys mean there too."""
+
+    def __init__(self, window):
+        super().__init__(window)
+        self.window = window
+        QApplication.instance().installEventFilter(self)   # the boxes are the focus, not the window
+
+    def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
+        if (event.type() == QEvent.ShortcutOverride and isinstance(obj, (QLineEdit, QAbstractSpinBox))
+                and (event.matches(QKeySequence.Undo) or event.matches(QKeySequence.Redo))
+                and self.window.isAncestorOf(obj)):
+            return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
+        return False
 
 
 def _scroll(widget):

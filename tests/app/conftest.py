@@ -100,10 +100,11 @@ def show_active(qtbot):
     (keys and shortcuts go to it)."""
     def show(window, size):
         window.resize(*size)
-        window.show()
-        qtbot.waitExposed(window)
-        window.activateWindow()
-        qtbot.waitActive(window)
+        # pytest-qt's waitExposed / waitActive are context managers: called alone they wait for nothing
+        with qtbot.waitExposed(window):
+            window.show()
+        with qtbot.waitActive(window):
+            window.activateWindow()
         return window.viewport
     return show
 

@@ -283,3 +283,41 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         qtbot.wait(30)
         assert w.minimumSizeHint().width() <= 1280 and w.width() <= 1280, kind
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
+
+
+def test_ctrl_z_in_a_field_undoes_the_design_not_the_text(qtbot, window, show_active):
+    """Typing a weight, Enter, then Ctrl+Z (the focus still in the box) did nothing: the spin box
+    took the keys for its own text. In the design's name box the line edit's undo put the old
+    name back in the box while the design kept the new one (the box lied). The keys now go to
+    the design's undo stack from every field."""
+    show_active(window, (1600, 900))
+    doc = window.document
+    doc.select(0)
+    before = fogcore.dumps(doc.design)
+    spin = window.inspector.common.weight.spin
+    spin.setFocus()
+    spin.selectAll()
+    qtbot.keyClicks(spin, "0.25")
+    qtbot.keyClick(spin, Qt.Key_Return)
+    assert doc.design.terms[0].weight == 0.25
+    after = fogcore.dumps(doc.design)
+    qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier)
+    assert fogcore.dumps(doc.design) == before and spin.value() == 0.004
+    qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
+    assert fogcore.dumps(doc.design) == after and spin.value() == 0.25
+    name = window.global_panel.name
+    name.setFocus()
+    name.selectAll()
+    qtbot.keyClicks(name, "dawn")
+    qtbot.keyClick(name, Qt.Key_Return)
+    assert doc.design.name == "dawn"
+    qtbot.keyClick(name, Qt.Key_Z, Qt.ControlModifier)
+    assert doc.design.name == "valley mist" and name.text() == "valley mist"
+    assert fogcore.dumps(doc.design) == after
+    term_name = window.inspector.common.name                  # and a term's name in the inspector
+    term_name.setFocus()
+    qtbot.keyClicks(term_name, "haze")
+    qtbot.keyClick(term_name, Qt.Key_Return)
+    assert doc.design.terms[0].name == "haze"
+    qtbot.keyClick(term_name, Qt.Key_Z, Qt.ControlModifier)
+    assert doc.design.terms[0].name is None and term_name.text() == ""
