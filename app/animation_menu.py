@@ -25,7 +25,7 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import frame_count, frame_time
+from fogcore.render import check_output, frame_count, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
@@ -159,6 +159,10 @@ class AnimationActions(QObject):
             self.job.wait()    # it said done (a queued signal) and is only returning from its thread
         if self.view.scene is None:
             raise ValueError("open a scene first: the recording shows the fog on it")
+        try:
+            check_output(out)
+        except ValueError as error:
+            raise ValueError(f"{out}: {error}") from None
         size = tuple(size or self.window.viewport.frame_size())
         times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
         self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
@@ -187,6 +191,8 @@ class AnimationActions(QObject):
     def _on_recorded(self, ok: bool, message: str) -> None:
         self._job_ended = True
         self.window.statusBar().showMessage(message, 8000)
+        if not ok and self.job.stats is None:          # failed (a cancel has stats): not only for 8 s
+            self.window.show_error("Recording failed", message)
         if ok and self.open_result:
             QDesktopServices.openUrl(QUrl.fromLocalFile(str(self.job.out)))
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..format_fields import MAX_TIME
 from .cli import add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
-from .recording import frame_count, frame_time, open_writer, output_kind, record
+from .recording import check_output, frame_count, frame_time, open_writer, record
 
 MAX_FPS = 240.0
 _RANGE = re.compile(r"^\s*(\d*)\s*:\s*(\d*)\s*$")
@@ -66,13 +66,10 @@ def frame_range(text: str | None, total: int) -> range:
 
 
 def _check_out(out: Path, size) -> str:
-    kind = output_kind(out)
-    if not out.parent.exists():
-        raise UsageError(f"--out {str(out)!r}: folder {str(out.parent)!r} does not exist; create it first")
-    if kind == "folder" and out.exists() and not out.is_dir():
-        raise UsageError(f"--out {str(out)!r}: is a file; give a folder for PNG frames, or a .gif or .mp4")
-    if kind != "folder" and out.is_dir():
-        raise UsageError(f"--out {str(out)!r}: is a folder; give the name of the {kind} file to write")
+    try:
+        kind = check_output(out)
+    except ValueError as error:
+        raise UsageError(f"--out {str(out)!r}: {error}") from None
     if kind == "mp4" and (size[0] % 2 or size[1] % 2):
         raise UsageError(f"--size {size[0]}x{size[1]}: H.264 in yuv420p needs an even width and height; "
                          f"give e.g. {size[0] + size[0] % 2}x{size[1] + size[1] % 2}")

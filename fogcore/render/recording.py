@@ -52,6 +52,21 @@ def output_kind(out) -> str:
     return {".gif": "gif", ".mp4": "mp4"}.get(suffix, "folder")
 
 
+def check_output(out) -> str:
+    """The kind of output ``out`` names (:func:`output_kind`), once it is sure a recording can go
+    there, checked before the first frame is drawn (a name taken by a folder failed only at the
+    final rename, after every frame): ValueError with the reason and the fix, without the path."""
+    out = Path(out)
+    kind = output_kind(out)
+    if not out.parent.exists():
+        raise ValueError(f"folder {str(out.parent)!r} does not exist; create it first")
+    if kind == "folder" and out.exists() and not out.is_dir():
+        raise ValueError("is a file; give a folder for PNG frames, or a .gif or .mp4")
+    if kind != "folder" and out.is_dir():
+        raise ValueError(f"is a folder; give the name of the {kind} file to write")
+    return kind
+
+
 class Stopped(Exception):
     """Raised by a ``should_stop`` callback's owner to end a recording early (the frames so far are kept)."""
 

@@ -403,3 +403,41 @@ def test_the_ruler_shows_the_duration_inside_the_strip(window, width):
     for _x, rect, text in labels:
         assert rect.left() >= 0 and rect.right() <= strip.width(), (text, rect)
         assert rect.width() >= metrics.horizontalAdvance(text) and rect.height() >= metrics.ascent()
+
+
+@pytest.mark.parametrize("name, reason", [("missing/clip.mp4", "does not exist; create it first"),
+                                          ("taken.mp4", "is a folder; give the name of the mp4 file"),
+                                          ("notes.txt", "is a file; give a folder for PNG frames")])
+def test_recording_where_it_cannot_be_written_says_why_before_starting(window, tmp_path, name, reason):
+    """The editor started these recordings: a missing folder failed with the temporary file's
+    errno ('.clip-x8f2.mp4: No such file'), and an .mp4 name taken by a folder recorded every
+    frame, then failed at the rename and left the temporary file. Now: one line, nothing started."""
+    window.open_scene(SCENES / "countryside.json")
+    (tmp_path / "taken.mp4").mkdir()
+    (tmp_path / "notes.txt").write_text("keep me")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    with pytest.raises(ValueError, match=reason) as raised:
+        window.animation.record(tmp_path / name, 0.0, 1.0, 4, size=(64, 48))
+    message = str(raised.value)
+    assert message.startswith(str(tmp_path / name)) and "\n" not in message
+    assert window.animation.job is None and sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+@pytest.mark.needs_renderer
+def test_a_recording_that_fails_says_so_in_a_dialog(qtbot, fig10_window, tmp_path, monkeypatch):
+    """A failed recording was only a status-bar line for 8 s; the minutes it took deserve a dialog."""
+    import fogcore.render
+    from PySide6.QtWidgets import QMessageBox
+
+    def no_room(out, size, fps):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(fogcore.render, "open_writer", no_room)
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda *a, **k: shown.append(a[1:3])))
+    job = fig10_window.animation.record(tmp_path / "clip.mp4", 0.0, 1.0, 4, size=(64, 48))
+    with qtbot.waitSignal(job.done, timeout=60000):
+        pass
+    qtbot.waitUntil(lambda: bool(shown), timeout=5000)
+    title, text = shown[0]
+    assert "No space left on device" in text and str(tmp_path / "clip.mp4") in text and "\n" not in text
