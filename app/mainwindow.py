@@ -7,7 +7,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from PySide6.QtCore import QEvent, QObject, QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QDoubleSpinBox,
                                QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
@@ -236,6 +236,9 @@ class MainWindow(QMainWindow):
             self.view_combo.setCurrentIndex(max(self.view_combo.findData(settings.view), 0))
             self.view_combo.blockSignals(False)
             slicing = settings.view == "density_slice"
+            with QSignalBlocker(self.slice_axis), QSignalBlocker(self.slice_value):   # what is drawn
+                self.slice_axis.setCurrentText(settings.slice_axis)
+                self.slice_value.setValue(settings.slice_value)
             self.slice_axis.setEnabled(slicing)
             self.slice_value.setEnabled(slicing)
 

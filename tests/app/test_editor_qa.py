@@ -321,3 +321,17 @@ def test_ctrl_z_in_a_field_undoes_the_design_not_the_text(qtbot, window, show_ac
     assert doc.design.terms[0].name == "haze"
     qtbot.keyClick(term_name, Qt.Key_Z, Qt.ControlModifier)
     assert doc.design.terms[0].name is None and term_name.text() == ""
+
+
+def test_slice_boxes_show_the_slice_the_viewport_draws(window):
+    """The toolbar's slice axis box showed 'x' while the density slice was across y (the render
+    settings' default; the readout said 'density slice y = 0 m'), and picking x there changed
+    nothing, as the box already showed it. The boxes follow the render settings."""
+    view = window.view
+    window.view_combo.setCurrentIndex(window.view_combo.findData("density_slice"))
+    assert view.settings.view == "density_slice"
+    assert window.slice_axis.currentText() == view.settings.slice_axis == "y"
+    window.slice_axis.setCurrentText("x")
+    assert view.settings.slice_axis == "x"
+    view.set_render(slice_axis="z", slice_value=12.5)       # set elsewhere (a script, a test)
+    assert window.slice_axis.currentText() == "z" and window.slice_value.value() == 12.5
