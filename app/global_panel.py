@@ -12,10 +12,10 @@ from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
-METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
+METHODS = [("texture (a fog texture)", "texture"),        # short: the method box's tooltip says more
            ("pixel (exact per pixel)", "pixel"),
-           ("adaptive (the pixel image from a lattice, refined where it would be off)", "adaptive"),
-           ("vertex (per vertex, interpolated)", "vertex")]
+           ("adaptive (refined lattice)", "adaptive"),
+           ("vertex (per vertex)", "vertex")]
 
 WIND_TIP = ("Wind velocity (x, y, z; scene units per second, here m/s): each term drifts with it times its "
             "wind factor")
@@ -108,7 +108,7 @@ class GlobalPanel(DocumentPanel):
                                "(the paper's 4.2 and 4.3); not saved in the design")
         for label, key in METHODS:
             self.method.addItem(label, key)
-        # its longest label (the adaptive method's) would set the whole left dock's minimum width
+        # its longest label would set the whole left dock's minimum width
         self.method.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
         self.method.setMinimumContentsLength(24)
         self.method.currentIndexChanged.connect(lambda: view.set_render(method=self.method.currentData()))

@@ -335,3 +335,23 @@ def test_slice_boxes_show_the_slice_the_viewport_draws(window):
     assert view.settings.slice_axis == "x"
     view.set_render(slice_axis="z", slice_value=12.5)       # set elsewhere (a script, a test)
     assert window.slice_axis.currentText() == "z" and window.slice_value.value() == 12.5
+
+
+def _text_fits_combo(combo, text) -> bool:
+    from PySide6.QtWidgets import QStyle, QStyleOptionComboBox
+
+    option = QStyleOptionComboBox()
+    combo.initStyleOption(option)
+    field = combo.style().subControlRect(QStyle.CC_ComboBox, option, QStyle.SC_ComboBoxEditField, combo)
+    return combo.fontMetrics().horizontalAdvance(text) <= field.width()
+
+
+@pytest.mark.parametrize("size", [(1920, 1080), (1280, 720)])
+def test_render_method_names_are_not_cut_off(qtbot, window, show_active, size):
+    """Once the method box no longer set the dock's width, its long labels were cut off in the
+    first-run layout: 'texture (per-pixel integrals in a fog tex'. The labels are short; the
+    tooltip keeps the long description."""
+    show_active(window, size)
+    combo = window.global_panel.method
+    for i in range(combo.count()):
+        assert _text_fits_combo(combo, combo.itemText(i)), (combo.itemText(i), combo.width())
