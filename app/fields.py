@@ -12,7 +12,7 @@ import math
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QPushButton, QSlider,
+from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QLineEdit, QPushButton, QSlider,
                                QVBoxLayout, QWidget)
 
 SLIDER_STEPS = 1000
@@ -210,9 +210,12 @@ def _set_spin(spin, value: float) -> None:
 
 
 def set_text(widget, text: str) -> None:
-    """setText only when the text differs (a label or line edit set again repaints, and may relayout)."""
+    """setText only when the text differs (a label or line edit set again repaints, and may relayout);
+    a line edit then shows the text's beginning (setText leaves the cursor, and the view, at its end)."""
     if widget.text() != text:
         widget.setText(text)
+        if isinstance(widget, QLineEdit):
+            widget.setCursorPosition(0)
 
 
 def set_title(box, title: str) -> None:

@@ -1,6 +1,8 @@
 """Regressions found by driving the editor as an artist would (QA pass)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from PySide6.QtCore import Qt
 
@@ -355,3 +357,16 @@ def test_render_method_names_are_not_cut_off(qtbot, window, show_active, size):
     combo = window.global_panel.method
     for i in range(combo.count()):
         assert _text_fits_combo(combo, combo.itemText(i)), (combo.itemText(i), combo.width())
+
+
+def test_a_long_design_name_shows_its_beginning(qtbot, window, show_active):
+    """The name box showed the end of a long name ('t fog with point potentials on four trees'
+    for figure 8): QLineEdit.setText leaves the cursor, and the view, at the end."""
+    show_active(window, (1920, 1080))
+    window.open_design(Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json")
+    name = window.global_panel.name
+    assert name.fontMetrics().horizontalAdvance(name.text()) > name.width()      # too long to show whole
+    assert name.cursorPosition() == 0
+    window.document.select(1)
+    window.document.edit_term(1, name="a long name for the tree on the left of the house, by the road")
+    assert window.inspector.common.name.cursorPosition() == 0
