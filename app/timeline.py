@@ -47,6 +47,13 @@ def duration_of(design) -> float:
     return design.animation.duration if design.animation is not None else DEFAULT_DURATION
 
 
+def shown_span(design) -> tuple[float, float]:
+    """The times (s) the strip and the curve view show: 0 to the duration, widened to every key
+    (a key after a shortened duration still drives the fog, so it stays where it can be picked)."""
+    times = [t for _ref, t in all_keys(design)]
+    return min([0.0] + times), max([duration_of(design)] + times)
+
+
 def with_animation(design, **fields):
     """``design`` with animation fields changed (an animation made if there is none)."""
     animation = design.animation or Animation(duration=DEFAULT_DURATION)
@@ -156,12 +163,12 @@ class KeyStrip(QWidget):
         return 0 if ref.kind == "wind" else ref.track + 1
 
     def x_of(self, t: float) -> float:
-        return time_x(self, t, duration_of(self.document.design))
+        return time_x(self, t, self._span)
 
     def t_of(self, x: float) -> float:
-        duration = duration_of(self.document.design)
+        start, end = self._span
         span = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
-        return float(min(max((x - LABEL_WIDTH - MARGIN) / span * duration, 0.0), duration))
+        return float(min(max(start + (x - LABEL_WIDTH - MARGIN) / span * (end - start), start), end))
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
@@ -180,6 +187,7 @@ class KeyStrip(QWidget):
         keys = all_keys(design)
         if self.selected is not None and self.selected not in dict(keys):
             self.select(None)
+        self._span = shown_span(design)   # kept: x_of runs for every key of every frame drawn
         shown = (tuple(self.rows()), tuple(keys), duration_of(design))
         if shown != self._shown:       # a weight slider changes the terms but nothing drawn here
             self._shown = shown
@@ -197,12 +205,12 @@ class KeyStrip(QWidget):
     def ruler_labels(self) -> list[tuple[float, QRectF, str]]:
         """(tick x, label rect, text) of the ruler's seconds: each label right of its tick, the
         last one left of it where it would run past the right edge (the duration's was cut off)."""
-        duration = duration_of(self.document.design)
-        step = _nice_step(duration / max(self.width() / 70.0, 1.0))
+        start, end = self._span
+        step = _nice_step((end - start) / max(self.width() / 70.0, 1.0))
         metrics = self.fontMetrics()
         out = []
-        for t in np.arange(0.0, duration + 1e-9, step):
-            x, text = self.x_of(t), f"{t:g}"
+        for t in np.arange(np.ceil(start / step - 1e-9) * step, end + 1e-9, step):
+            x, text = self.x_of(t), f"{t + 0.0:g}"        # + 0.0: never "-0"
             width = metrics.horizontalAdvance(text) + 2
             left = x + 2 if x + 2 + width <= self.width() else x - 2 - width
             out.append((x, QRectF(left, 0.0, width, RULER - 5), text))
@@ -213,6 +221,12 @@ class KeyStrip(QWidget):
         p.setRenderHint(QPainter.Antialiasing)
         p.fillRect(self.rect(), self.palette().base())
         duration = duration_of(self.document.design)
+        start, end = self._span
+        outside = QColor(self.palette().text().color())
+        outside.setAlphaF(0.08)
+        for t0, t1 in ((start, 0.0), (duration, end)):     # before 0 and after the end: shaded
+            if t1 > t0:
+                p.fillRect(QRectF(self.x_of(t0), 0.0, self.x_of(t1) - self.x_of(t0), self.height()), outside)
         p.setPen(self.palette().text().color())
         for x, rect, text in self.ruler_labels():
             p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
@@ -230,7 +244,7 @@ class KeyStrip(QWidget):
             p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
             p.setPen(QPen(QColor("#202020"), 1))
             p.drawPolygon(diamond)
-        x = self.x_of(min(self.view.t, duration))
+        x = self.x_of(min(max(self.view.t, start), end))
         p.setPen(QPen(QColor("#e03030"), 2))
         p.drawLine(QPointF(x, 0), QPointF(x, self.height()))
         p.end()
@@ -319,7 +333,7 @@ class CurveView(QWidget):
         design, ref = self.document.design, self.ref
         if ref is None:
             return None
-        ts = np.linspace(0.0, duration_of(design), 161)
+        ts = np.linspace(*shown_span(design), 161)
         if ref.kind == "wind":
             return ts, np.array([design.wind.velocity_at(t) for t in ts]), [k.t for k in design.wind.keys]
         track = design.animation.tracks[ref.track]
@@ -336,12 +350,12 @@ class CurveView(QWidget):
             p.end()
             return
         ts, values, keys = found
-        duration = duration_of(self.document.design)
+        span = shown_span(self.document.design)
         low, high = float(values.min()), float(values.max())
         if high - low < 1e-12:
             low, high = low - 1.0, high + 1.0
         h = self.height() - 2 * MARGIN
-        point = lambda t, v: QPointF(time_x(self, t, duration), MARGIN + h * (1 - (v - low) / (high - low)))
+        point = lambda t, v: QPointF(time_x(self, t, span), MARGIN + h * (1 - (v - low) / (high - low)))
         for c in range(min(values.shape[1], 12)):
             path = QPainterPath(point(ts[0], values[0, c]))
             for t, v in zip(ts[1:], values[1:, c]):
@@ -352,7 +366,8 @@ class CurveView(QWidget):
         for t in keys:
             p.drawLine(point(t, low), point(t, high))
         p.setPen(QPen(QColor("#e03030"), 2))
-        p.drawLine(point(min(self.view.t, duration), low), point(min(self.view.t, duration), high))
+        now = min(max(self.view.t, span[0]), span[1])
+        p.drawLine(point(now, low), point(now, high))
         p.setPen(self.palette().text().color())
         p.drawText(QPointF(4, 12), f"{high:.4g}")
         p.drawText(QPointF(4, self.height() - 4), f"{low:.4g}")
@@ -463,10 +478,12 @@ def _seconds_spin(low: float, decimals: int, slot) -> QDoubleSpinBox:
     return spin
 
 
-def time_x(widget, t: float, duration: float) -> float:
-    """The x of time ``t`` in the strip and the curve view (both leave LABEL_WIDTH on the left)."""
-    span = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
-    return LABEL_WIDTH + MARGIN + span * t / duration
+def time_x(widget, t: float, span: tuple[float, float]) -> float:
+    """The x of time ``t`` in the strip and the curve view (both leave LABEL_WIDTH on the left),
+    ``span`` (start, end) seconds across their width (:func:`shown_span`)."""
+    start, end = span
+    width = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+    return LABEL_WIDTH + MARGIN + width * (t - start) / (end - start)
 
 
 def track_label(design, target: str) -> str:

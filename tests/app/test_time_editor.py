@@ -11,7 +11,7 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 
 import fogcore
-from fogcore.keyframes import KeyRef
+from fogcore.keyframes import KeyRef, all_keys
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 FIG10 = SCENES / "fig10-bridge-wind.json"
@@ -441,3 +441,28 @@ def test_a_recording_that_fails_says_so_in_a_dialog(qtbot, fig10_window, tmp_pat
     qtbot.waitUntil(lambda: bool(shown), timeout=5000)
     title, text = shown[0]
     assert "No space left on device" in text and str(tmp_path / "clip.mp4") in text and "\n" not in text
+
+
+def test_keys_after_the_duration_stay_in_the_strip(qtbot, window, show_active):
+    """Shortening figure 10's duration from 20 s to 6 s pushed its keys at 10 s and 20 s off the
+    strip's right edge (x = 2496 in a 1912 px strip): they still drove the fog, but could not be
+    seen, selected, moved or deleted. The strip spans the keys too, the time after the end shaded."""
+    window.open_design(FIG10)
+    show_active(window, (1600, 900))
+    timeline, strip = window.timeline, window.timeline.strip
+    timeline.duration.setValue(6.0)
+    assert window.document.design.animation.duration == 6.0
+    refs = [ref for ref, t in all_keys(window.document.design) if t > 6.0]
+    assert len(refs) == 6
+    for ref in refs:
+        at = strip.key_position(ref)
+        assert 0 <= at.x() <= strip.width(), (ref, at.x())
+        assert strip.key_at(at.x(), at.y()) == ref
+    assert strip.ruler_labels()[-1][2] == "20"
+    assert strip.x_of(6.0) < strip.x_of(20.0) <= strip.width()
+    late = refs[-1]                                           # and it can be deleted from there
+    at = strip.key_position(late)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=at.toPoint())
+    assert strip.selected == late
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert len([t for _r, t in all_keys(window.document.design) if t > 6.0]) == 5
