@@ -51,6 +51,15 @@ def starter_design() -> FogDesign:
                                             Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
 
 
+def first_run_size(width: int, height: int) -> tuple[int, int]:
+    """The window's first size on a screen of ``width`` x ``height`` free pixels: 90 % of it (at
+    most 1920 x 1200), or all of a screen under 1600 x 900, where a margin squeezes the viewport
+    between the docks (1152 x 648 on 1280 x 720 left it 332 px wide)."""
+    if width < 1600 or height < 900:
+        return width, height
+    return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
+
+
 def load_scene(path):
     from fogcore.scene import load_scene as load
 
@@ -88,12 +97,12 @@ class MainWindow(QMainWindow):
         self._restore_layout()
 
     def _fit_to_screen(self) -> None:
-        """A first-run size: 90 % of the screen (at most 1920 x 1200), so the viewport is not squeezed."""
+        """The first-run size, :func:`first_run_size` of the screen's available area."""
         screen = self.screen().availableGeometry() if self.screen() is not None else None
         if screen is None:
             self.resize(1500, 900)
             return
-        self.resize(min(int(screen.width() * 0.9), 1920), min(int(screen.height() * 0.9), 1200))
+        self.resize(*first_run_size(screen.width(), screen.height()))
 
     def _restore_layout(self) -> None:
         """The window's size, position and docks as the user left them (QSettings)."""

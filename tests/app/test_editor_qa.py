@@ -370,3 +370,14 @@ def test_a_long_design_name_shows_its_beginning(qtbot, window, show_active):
     window.document.select(1)
     window.document.edit_term(1, name="a long name for the tree on the left of the house, by the road")
     assert window.inspector.common.name.cursorPosition() == 0
+
+
+@pytest.mark.parametrize("screen, size", [((1280, 720), (1280, 720)), ((1366, 768), (1366, 768)),
+                                          ((1920, 1080), (1728, 972)), ((3840, 2160), (1920, 1200))])
+def test_first_run_size_uses_a_small_screen_whole(screen, size):
+    """On a 1280 x 720 screen the first-run window was 90 % of it, 1152 x 648: the viewport got
+    332 x 407 px between the docks. A screen under 1600 x 900 is used whole; larger ones keep
+    the margin (90 %, at most 1920 x 1200)."""
+    from app.mainwindow import first_run_size
+
+    assert first_run_size(*screen) == size
