@@ -155,12 +155,17 @@ class Document(QObject):
     # --- edits (all through the undo stack) ------------------------------------
 
     def apply(self, design: FogDesign, text: str, merge=None, select: int | None = None) -> None:
-        """Push a command that makes ``design`` current; ``merge``: a key for continuous edits."""
+        """Push a command that makes ``design`` current; ``merge``: a key for continuous edits.
+        An edit the edit filter refuses pushes nothing and re-emits the fields it would have changed."""
         if merge is None:
             self._merge_open = False
         key = None if merge is None else (merge, self._merge_session)
         if self.edit_filter is not None:
-            design = self.edit_filter(self._design, design, key)
+            asked, design = design, self.edit_filter(self._design, design, key)
+            if design == self._design and asked != design:
+                # refused (a key declined): the widget that made the edit shows the refused value;
+                # the panels showing those fields redraw from the unchanged design
+                self._emit_changed(changed_fields(self._design, asked))
         if design == self._design and select in (None, self._selected):
             return
         if merge is None:

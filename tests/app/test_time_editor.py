@@ -466,3 +466,32 @@ def test_keys_after_the_duration_stay_in_the_strip(qtbot, window, show_active):
     assert strip.selected == late
     qtbot.keyClick(strip, Qt.Key_Delete)
     assert len([t for _r, t in all_keys(window.document.design) if t > 6.0]) == 5
+
+
+def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
+    """Auto-key off, a keyed weight typed at a time without a key, 'Add a key?' answered no: the
+    design kept its value but the box (and its slider) went on showing the refused one; a curve
+    handle dragged on a keyed polynomial stayed where it was dropped. They show the design again."""
+    from PySide6.QtCore import QPointF
+
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    window.timeline.auto_key.setChecked(False)                # the tests' dialogs say no
+    view.set_time(5.0)
+    before = fogcore.dumps(doc.design)
+    doc.select(5)                                             # river mist: its weight has a track
+    weight = window.inspector.common.weight
+    shown = weight.value()
+    weight.spin.setValue(0.5)
+    assert fogcore.dumps(doc.design) == before
+    assert weight.value() == shown and weight.slider.value() == weight._to_slider(shown)
+    doc.select(4)                                             # rolling wall: its control values have a track
+    curve = window.inspector.current_editor().curve
+    handles = [(h.x(), h.y()) for h in curve.handle_positions()]
+    start = curve.handle_positions()[1]
+    qtbot.mousePress(curve, Qt.LeftButton, pos=start.toPoint())
+    qtbot.mouseMove(curve, pos=(start + QPointF(0, -30)).toPoint())
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=(start + QPointF(0, -30)).toPoint())
+    assert fogcore.dumps(doc.design) == before
+    assert [(h.x(), h.y()) for h in curve.handle_positions()] == handles
+    assert doc.undo_stack.count() == 0
