@@ -213,6 +213,7 @@ class AnimationActions(QObject):
         fps.setRange(1, 240)
         fps.setValue(24)
         w, h = self.window.viewport.frame_size()
+        w, h = w - w % 2, h - h % 2                    # an MP4 needs an even width and height
         form.addRow("File or folder", row)
         form.addRow("Start", start)
         form.addRow("Duration", duration)
@@ -221,7 +222,7 @@ class AnimationActions(QObject):
         if not _accepted(dialog, form):
             return
         try:
-            job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w - w % 2, h - h % 2))
+            job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w, h))
         except (ValueError, RuntimeError) as error:
             self.window.show_error("Cannot record", error)
             return

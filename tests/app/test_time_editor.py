@@ -495,3 +495,28 @@ def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
     assert fogcore.dumps(doc.design) == before
     assert [(h.x(), h.y()) for h in curve.handle_positions()] == handles
     assert doc.undo_stack.count() == 0
+
+
+def test_the_record_dialog_shows_the_size_it_records(window, tmp_path, monkeypatch):
+    """The dialog said '461x479, the viewport's camera...' and recorded 460x478 (an MP4 needs an
+    even width and height): it says the size it records."""
+    from PySide6.QtWidgets import QDialog, QLabel, QLineEdit
+
+    window.open_scene(SCENES / "countryside.json")
+    monkeypatch.setattr(window.viewport, "frame_size", lambda: (461, 479))
+    seen, recorded = [], []
+
+    def run(dialog):
+        seen.extend(label.text() for label in dialog.findChildren(QLabel))
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.mp4"))
+        return QDialog.Accepted
+
+    def record(out, start, duration, fps, size):
+        recorded.append(size)
+        raise ValueError("recorded nothing: the test stops here")    # the dialog shows it, patched
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(window.animation, "record", record)
+    window.animation.record_dialog()
+    assert recorded == [(460, 478)]
+    assert any(text.startswith("460x478,") for text in seen), seen
