@@ -27,8 +27,10 @@ def heading_speed_up(velocity) -> tuple[float, float, float]:
 
 
 def velocity_of(heading: float, speed: float, up: float) -> tuple[float, float, float]:
+    """The velocity (vx, vy, vz) of a heading (degrees), ground speed and vertical speed, to a
+    nanometre per second: cos(90 deg) is 6e-17 in floating point, and the file showed it."""
     a = math.radians(heading)
-    return (speed * math.cos(a), float(up), speed * math.sin(a))
+    return (round(speed * math.cos(a), 9) + 0.0, float(up), round(speed * math.sin(a), 9) + 0.0)
 
 
 class WindPanel(QWidget):

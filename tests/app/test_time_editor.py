@@ -520,3 +520,20 @@ def test_the_record_dialog_shows_the_size_it_records(window, tmp_path, monkeypat
     window.animation.record_dialog()
     assert recorded == [(460, 478)]
     assert any(text.startswith("460x478,") for text in seen), seen
+
+
+@pytest.mark.parametrize("heading, velocity", [(90, (0.0, 0.0, 3.0)), (180, (-3.0, 0.0, 0.0)),
+                                               (270, (0.0, 0.0, -3.0)), (45, (2.12132034, 0.0, 2.12132034))])
+def test_the_wind_dial_writes_clean_velocities(window, tmp_path, heading, velocity):
+    """Turning the dial to 90 degrees wrote 'velocity': [1.8369701987210297e-16, 0.0, 3.0] into
+    the file: cos(90 deg) in floating point. The panel's velocities are rounded to a nanometre
+    per second, which no one sees and every file reads cleanly."""
+    panel = window.wind_panel
+    panel.speed.setValue(3.0)
+    panel.dial.setValue(heading)
+    assert window.document.design.wind.velocity == pytest.approx(velocity, abs=1e-8)
+    path = tmp_path / "wind.json"
+    window.document.save(path)
+    saved = json.loads(path.read_text())["wind"]["velocity"]
+    assert all(v == 0.0 or abs(v) > 1e-6 for v in saved) and "e-" not in path.read_text()
+    assert "-0.0" not in json.dumps(saved)
