@@ -27,8 +27,8 @@ def test_inspector_editor_never_wider_than_its_box(qtbot):
                           Point(weight=0.02, center=(-45.4, 7.2, 47.4), c=1, d=0.05))
     w = MainWindow(Document(design))
     qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w):
+        w.show()
     inspector = w.inspector
     for index in (0, 1, 2, 1, 0, 1):
         w.document.select(index)
@@ -141,8 +141,8 @@ def test_readout_refresh_alone_never_renders_a_frame(qtbot, window):
     shorter, the label shrank, Qt repainted the viewport under it and paintGL rendered the whole
     frame again (an extra full frame after edits, now and then: the flaky one-frame test)."""
     window.resize(900, 600)
-    window.show()
-    qtbot.waitExposed(window)
+    with qtbot.waitExposed(window):
+        window.show()
     vp = window.viewport
     qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
     vp._ms["full"] = 12345.6
@@ -209,8 +209,8 @@ def test_three_axis_polynomial_fits_the_inspector(qtbot):
     design = _design_with(new_term("polynomial"))
     w = MainWindow(Document(design))
     qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w):
+        w.show()
     editor = w.inspector.current_editor()
     editor.dims.setCurrentIndex(2)
     qtbot.wait(30)

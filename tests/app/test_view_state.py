@@ -39,8 +39,8 @@ def test_the_document_holds_no_view():
 
 def test_the_viewport_renders_at_the_view_states_time(qtbot, window):
     window.resize(800, 600)
-    window.show()
-    qtbot.waitExposed(window)
+    with qtbot.waitExposed(window):
+        window.show()
     vp = window.viewport
     calls = []
 

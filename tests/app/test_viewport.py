@@ -19,8 +19,8 @@ def _image(viewport) -> np.ndarray:
 
 def _shown(qtbot, window):
     window.resize(1280, 800)
-    window.show()
-    qtbot.waitExposed(window)
+    with qtbot.waitExposed(window):
+        window.show()
     qtbot.waitUntil(lambda: window.viewport.frames > 0, timeout=10000)
     return window.viewport
 
