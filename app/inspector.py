@@ -139,8 +139,8 @@ class CommonEditor(QGroupBox):
             self.weight.set_slider_range(-span if term.weight < 0 else 0.0, 0.0 if term.weight < 0 else span)
         self.weight.set_value(term.weight)
         set_text(self.visibility_label, visibility_text(term.weight))
-        if term.weight > 0:
-            self.visibility.set_value(VISIBILITY / term.weight)
+        # no visibility (weight <= 0): the largest, not the last one shown, which typing again would not set
+        self.visibility.set_value(VISIBILITY / term.weight if term.weight > 0 else self.visibility.high)
         self.wind.set_value(term.wind)
 
     def _commit(self, key, final, **fields):

@@ -381,3 +381,19 @@ def test_first_run_size_uses_a_small_screen_whole(screen, size):
     from app.mainwindow import first_run_size
 
     assert first_run_size(*screen) == size
+
+
+@pytest.mark.parametrize("weight", [0.0, -0.002])
+def test_set_from_visibility_never_shows_a_stale_distance(window, weight):
+    """With the weight set to 0 (or negative) the box kept the last visibility (978.0 m), and
+    typing that very distance did nothing: the box already showed it, so no edit came. Without
+    a visibility it shows the largest (no fog from the term), and any distance typed sets the
+    weight."""
+    doc, common = window.document, window.inspector.common
+    doc.select(0)
+    assert common.visibility.value() == pytest.approx(978.0)       # 3.912 / 0.004
+    common.weight.spin.setValue(weight)
+    assert doc.design.terms[0].weight == weight
+    assert common.visibility.value() == common.visibility.spin.maximum()
+    common.visibility.spin.setValue(978.0)
+    assert doc.design.terms[0].weight == pytest.approx(3.912 / 978.0)
