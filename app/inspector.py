@@ -120,7 +120,7 @@ class CommonEditor(QGroupBox):
         form.addRow(common["weight"].ui.label, self.weight)
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
-        self.visibility = NumberField(0.01, 1e8, 1000, slider=False, decimals=1, suffix=" m")
+        self.visibility = NumberField(1e-4, 1e8, 1000, slider=False, decimals=4, suffix=" m")   # down to 0.1 mm
         self.visibility.setToolTip("Set the weight from a visibility (scene units, here metres): "
                                    "weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)

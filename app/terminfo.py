@@ -18,6 +18,8 @@ def visibility_text(k: float) -> str:
     if k <= 0:
         return "no fog from this term" if k == 0 else "negative: removes fog"
     v = VISIBILITY / k
+    if v < 10:          # three figures: a tabletop scene's fog is seen over centimetres
+        return f"visibility {v:.3g} m"
     return f"visibility {v:,.1f} m" if v < 1e5 else f"visibility {v / 1000:,.0f} km"
 
 

@@ -397,3 +397,21 @@ def test_set_from_visibility_never_shows_a_stale_distance(window, weight):
     assert common.visibility.value() == common.visibility.spin.maximum()
     common.visibility.spin.setValue(978.0)
     assert doc.design.terms[0].weight == pytest.approx(3.912 / 978.0)
+
+
+def test_visibility_reads_and_sets_at_a_tabletop_scale(window):
+    """Fitted to a 20 cm scene, the ground-fog preset's gaussians have a visibility of 4.89 cm:
+    the inspector said 'visibility 0.0 m', and the box (one decimal, so at least 0.1 m) showed
+    0.1 m and could not be set below it. Small distances read in three figures and set."""
+    from app.terminfo import visibility_text
+
+    assert visibility_text(3.912 / 0.0489) == "visibility 0.0489 m"
+    assert visibility_text(3.912 / 3.26) == "visibility 3.26 m"
+    assert visibility_text(3.912 / 1304.0) == "visibility 1,304.0 m"
+    doc, common = window.document, window.inspector.common
+    doc.select(0)
+    doc.edit_term(0, weight=3.912 / 0.0489)
+    assert common.visibility_label.text() == "visibility 0.0489 m"
+    assert common.visibility.value() == pytest.approx(0.0489)
+    common.visibility.spin.setValue(0.02)
+    assert doc.design.terms[0].weight == pytest.approx(3.912 / 0.02)
