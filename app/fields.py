@@ -111,7 +111,9 @@ class NumberField(QWidget):
 
 
 class Vec3Field(QWidget):
-    """Three spin boxes (x, y, z)."""
+    """Three spin boxes (x, y, z). It keeps the value set exactly: an edit of one box changes that
+    component alone (the others are not read back rounded to the boxes' decimals, which turned a
+    tabletop scene's 0.0016 m/s wind into 0 when another component was edited)."""
 
     edited = Signal(tuple, bool)
 
@@ -120,7 +122,7 @@ class Vec3Field(QWidget):
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.spins = []
-        for axis in "xyz":
+        for i, axis in enumerate("xyz"):
             spin = QDoubleSpinBox()
             spin.setRange(low, high)
             spin.setDecimals(decimals)
@@ -128,19 +130,25 @@ class Vec3Field(QWidget):
             spin.setKeyboardTracking(False)
             spin.setPrefix(f"{axis} ")
             spin.setMinimumWidth(62)
-            spin.valueChanged.connect(self._on_change)
+            spin.valueChanged.connect(lambda v, i=i: self._on_change(i, v))
             layout.addWidget(spin)
             self.spins.append(spin)
+        self._value = self._shown()
+
+    def _shown(self) -> tuple:
+        return tuple(float(s.value()) for s in self.spins)
 
     def value(self) -> tuple:
-        return tuple(float(s.value()) for s in self.spins)
+        return self._value
 
     def set_value(self, value) -> None:
         for spin, v in zip(self.spins, value):
             _set_spin(spin, float(v))
+        self._value = tuple(min(max(float(v), s.minimum()), s.maximum()) for s, v in zip(self.spins, value))
 
-    def _on_change(self, _value) -> None:
-        self.edited.emit(self.value(), True)
+    def _on_change(self, i: int, v: float) -> None:
+        self._value = self._value[:i] + (float(v),) + self._value[i + 1:]
+        self.edited.emit(self._value, True)
 
 
 class ColorButton(QPushButton):

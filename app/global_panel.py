@@ -73,7 +73,7 @@ class GlobalPanel(DocumentPanel):
                                     "(0 to 1, no unit)")
         self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
         form.addRow("Max opacity", self.max_opacity)
-        self.wind = Vec3Field(-1000, 1000, decimals=2, step=0.5)
+        self.wind = Vec3Field(-1000, 1000, decimals=4, step=0.5)    # a tabletop scene blows mm/s
         self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)

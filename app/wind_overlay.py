@@ -98,5 +98,9 @@ class WindOverlay(QWidget):
             p.setBrush(QColor("#ffffff"))
             p.drawEllipse(centre, 4, 4)
         p.setPen(QColor("#ffffff"))
-        p.drawText(0, SIDE, SIDE, 16, Qt.AlignCenter, f"wind {speed:.1f} m/s")
+        p.drawText(0, SIDE, SIDE, 16, Qt.AlignCenter, self.label_text())
         p.end()
+
+    def label_text(self) -> str:
+        """The speed under the arrow, in three figures (a tabletop scene's wind is mm/s)."""
+        return f"wind {self.arrow()[2]:.3g} m/s"

@@ -63,16 +63,23 @@ class WindPanel(QWidget):
         self.key_button.clicked.connect(self._on_key_button)
         form.addRow("", self.key_button)
         layout.addLayout(form)
-        self.dial.valueChanged.connect(lambda _v: self._edit(final=not self.dial.isSliderDown()))
+        self.dial.valueChanged.connect(lambda v: self._edit(not self.dial.isSliderDown(), heading=v))
         self.dial.sliderReleased.connect(self.document.end_merge)
-        self.speed.valueChanged.connect(lambda _v: self._edit(final=True))
-        self.up.valueChanged.connect(lambda _v: self._edit(final=True))
+        self.speed.valueChanged.connect(lambda v: self._edit(True, speed=v))
+        self.up.valueChanged.connect(lambda v: self._edit(True, up=v))
         document.fields_changed.connect(lambda names: "wind" in names and self.refresh())
         view.time_changed.connect(lambda _t: self.refresh())
         self.refresh()
 
-    def velocity_shown(self) -> tuple[float, float, float]:
-        return velocity_of(self.dial.value(), self.speed.value(), self.up.value())
+    def _velocity_with(self, heading=None, speed=None, up=None) -> tuple[float, float, float]:
+        """The design's velocity at the view's time with only the part given changed: the boxes
+        show it rounded (and the dial in whole degrees), so rebuilding it from all of them would
+        also change the parts not edited (a 2 mm/s wind shown as 0.00 became 0)."""
+        vx, vy, vz = (float(v) for v in self.document.design.wind.velocity_at(self.view.t))
+        if up is not None:
+            return vx, float(up), vz
+        old_heading, old_speed, _ = heading_speed_up((vx, vy, vz))
+        return velocity_of(old_heading if heading is None else heading, old_speed if speed is None else speed, vy)
 
     def refresh(self) -> None:
         wind = self.document.design.wind
@@ -84,9 +91,9 @@ class WindPanel(QWidget):
         self.heading.setText(f"{heading:.0f} deg" + ("  (keyed)" if wind.keys else ""))
         self.key_button.setChecked(wind_key_at(self.document.design, self.view.t) is not None)
 
-    def _edit(self, final: bool) -> None:
+    def _edit(self, final: bool, **part) -> None:
         design, t = self.document.design, self.view.t
-        velocity = self.velocity_shown()
+        velocity = self._velocity_with(**part)
         merge = None if final else "wind-dial"
         if not design.wind.keys:
             new = dataclasses.replace(design, wind=dataclasses.replace(design.wind, velocity=velocity))
@@ -116,8 +123,8 @@ class WindPanel(QWidget):
 def _spin(low: float, high: float, suffix: str) -> QDoubleSpinBox:
     spin = QDoubleSpinBox()
     spin.setRange(low, high)
-    spin.setDecimals(2)
-    spin.setSingleStep(0.5)
+    spin.setDecimals(4)                                    # a tabletop scene's wind is mm/s
+    spin.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
     spin.setSuffix(suffix)
     spin.setKeyboardTracking(False)
     return spin

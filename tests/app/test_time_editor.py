@@ -537,3 +537,30 @@ def test_the_wind_dial_writes_clean_velocities(window, tmp_path, heading, veloci
     saved = json.loads(path.read_text())["wind"]["velocity"]
     assert all(v == 0.0 or abs(v) > 1e-6 for v in saved) and "e-" not in path.read_text()
     assert "-0.0" not in json.dumps(saved)
+
+
+def test_wind_panel_edits_change_only_the_part_edited_at_a_tabletop_scale(window):
+    """The sea-fog-bank preset fitted to a 20 cm scene blows at 2.3 mm/s: the panel showed
+    '0.00 m/s' (two decimals), and changing the vertical speed rebuilt the velocity from the boxes
+    as shown, so the horizontal wind became 0. An edit now changes only the part edited (the
+    heading, the ground speed, or the vertical speed), from the design's exact velocity, and the
+    boxes and the arrow read millimetres per second."""
+    from fogcore.presets import REFERENCE_BOUNDS, instantiate
+
+    low, high = (np.array(corner) / 1000.0 for corner in REFERENCE_BOUNDS)
+    window.document.reset(instantiate("sea-fog-bank", (tuple(low), tuple(high))), "")
+    panel, doc = window.wind_panel, window.document
+    vx, _vy, vz = doc.design.wind.velocity
+    assert panel.speed.value() == pytest.approx(np.hypot(vx, vz), abs=5e-4) and panel.speed.value() > 0
+    panel.up.setValue(0.001)
+    assert doc.design.wind.velocity == pytest.approx((vx, 0.001, vz), rel=1e-9, abs=1e-15)
+    panel.speed.setValue(0.004)                               # the heading stays the design's (135 deg)
+    x, y, z = doc.design.wind.velocity
+    assert np.hypot(x, z) == pytest.approx(0.004) and np.arctan2(z, x) == pytest.approx(np.arctan2(vz, vx))
+    assert y == 0.001
+    panel.dial.setValue(90)                                   # and turning keeps the ground speed
+    assert doc.design.wind.velocity == pytest.approx((0.0, 0.001, 0.004), abs=1e-9)
+    assert window.wind_overlay.label_text() == "wind 0.00412 m/s"         # |(0, 0.001, 0.004)|
+    box = window.global_panel.wind                            # the fog settings' box: x alone changes
+    box.spins[0].setValue(0.5)
+    assert doc.design.wind.velocity == pytest.approx((0.5, 0.001, 0.004), abs=1e-12)
