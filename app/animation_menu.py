@@ -25,7 +25,7 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import frame_count, frame_time
+from fogcore.render import check_output, frame_count, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
@@ -159,6 +159,10 @@ class AnimationActions(QObject):
             self.job.wait()    # it said done (a queued signal) and is only returning from its thread
         if self.view.scene is None:
             raise ValueError("open a scene first: the recording shows the fog on it")
+        try:
+            check_output(out)
+        except ValueError as error:
+            raise ValueError(f"{out}: {error}") from None
         size = tuple(size or self.window.viewport.frame_size())
         times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
         self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
@@ -168,9 +172,27 @@ class AnimationActions(QObject):
         self.job.start()
         return self.job
 
+    def stop_recording_for_close(self) -> bool:
+        """Before the window closes: a running recording is stopped (asked first) and waited for, so
+        its file is closed with the frames so far (a thread left running when the window goes aborts
+        the process, and leaves only the temporary file). False: the user keeps the window open."""
+        if self.job is None or not self.job.isRunning():
+            return True
+        answer = QMessageBox.question(
+            self.window, "Recording", f"A recording into {self.job.out} is running. Stop it and close? "
+            "The frames recorded so far are kept.", QMessageBox.Yes | QMessageBox.Cancel, QMessageBox.Cancel)
+        if answer == QMessageBox.Cancel:
+            return False
+        self.open_result = False
+        self.job.cancel()
+        self.job.wait()
+        return True
+
     def _on_recorded(self, ok: bool, message: str) -> None:
         self._job_ended = True
         self.window.statusBar().showMessage(message, 8000)
+        if not ok and self.job.stats is None:          # failed (a cancel has stats): not only for 8 s
+            self.window.show_error("Recording failed", message)
         if ok and self.open_result:
             QDesktopServices.openUrl(QUrl.fromLocalFile(str(self.job.out)))
 
@@ -191,6 +213,7 @@ class AnimationActions(QObject):
         fps.setRange(1, 240)
         fps.setValue(24)
         w, h = self.window.viewport.frame_size()
+        w, h = w - w % 2, h - h % 2                    # an MP4 needs an even width and height
         form.addRow("File or folder", row)
         form.addRow("Start", start)
         form.addRow("Duration", duration)
@@ -199,7 +222,7 @@ class AnimationActions(QObject):
         if not _accepted(dialog, form):
             return
         try:
-            job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w - w % 2, h - h % 2))
+            job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w, h))
         except (ValueError, RuntimeError) as error:
             self.window.show_error("Cannot record", error)
             return

@@ -12,7 +12,7 @@ import math
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QPushButton, QSlider,
+from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QLineEdit, QPushButton, QSlider,
                                QVBoxLayout, QWidget)
 
 SLIDER_STEPS = 1000
@@ -111,7 +111,9 @@ class NumberField(QWidget):
 
 
 class Vec3Field(QWidget):
-    """Three spin boxes (x, y, z)."""
+    """Three spin boxes (x, y, z). It keeps the value set exactly: an edit of one box changes that
+    component alone (the others are not read back rounded to the boxes' decimals, which turned a
+    tabletop scene's 0.0016 m/s wind into 0 when another component was edited)."""
 
     edited = Signal(tuple, bool)
 
@@ -120,7 +122,7 @@ class Vec3Field(QWidget):
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.spins = []
-        for axis in "xyz":
+        for i, axis in enumerate("xyz"):
             spin = QDoubleSpinBox()
             spin.setRange(low, high)
             spin.setDecimals(decimals)
@@ -128,19 +130,25 @@ class Vec3Field(QWidget):
             spin.setKeyboardTracking(False)
             spin.setPrefix(f"{axis} ")
             spin.setMinimumWidth(62)
-            spin.valueChanged.connect(self._on_change)
+            spin.valueChanged.connect(lambda v, i=i: self._on_change(i, v))
             layout.addWidget(spin)
             self.spins.append(spin)
+        self._value = self._shown()
+
+    def _shown(self) -> tuple:
+        return tuple(float(s.value()) for s in self.spins)
 
     def value(self) -> tuple:
-        return tuple(float(s.value()) for s in self.spins)
+        return self._value
 
     def set_value(self, value) -> None:
         for spin, v in zip(self.spins, value):
             _set_spin(spin, float(v))
+        self._value = tuple(min(max(float(v), s.minimum()), s.maximum()) for s, v in zip(self.spins, value))
 
-    def _on_change(self, _value) -> None:
-        self.edited.emit(self.value(), True)
+    def _on_change(self, i: int, v: float) -> None:
+        self._value = self._value[:i] + (float(v),) + self._value[i + 1:]
+        self.edited.emit(self._value, True)
 
 
 class ColorButton(QPushButton):
@@ -210,9 +218,12 @@ def _set_spin(spin, value: float) -> None:
 
 
 def set_text(widget, text: str) -> None:
-    """setText only when the text differs (a label or line edit set again repaints, and may relayout)."""
+    """setText only when the text differs (a label or line edit set again repaints, and may relayout);
+    a line edit then shows the text's beginning (setText leaves the cursor, and the view, at its end)."""
     if widget.text() != text:
         widget.setText(text)
+        if isinstance(widget, QLineEdit):
+            widget.setCursorPosition(0)
 
 
 def set_title(box, title: str) -> None:

@@ -12,13 +12,16 @@ from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
-METHODS = [("texture (per-pixel integrals in a fog texture)", "texture"),
+METHODS = [("texture (a fog texture)", "texture"),        # short: the method box's tooltip says more
            ("pixel (exact per pixel)", "pixel"),
-           ("adaptive (the pixel image from a lattice, refined where it would be off)", "adaptive"),
-           ("vertex (per vertex, interpolated)", "vertex")]
+           ("adaptive (refined lattice)", "adaptive"),
+           ("vertex (per vertex)", "vertex")]
 
 WIND_TIP = ("Wind velocity (x, y, z; scene units per second, here m/s): each term drifts with it times its "
             "wind factor")
+
+KEYED_WIND_TIP = ("The wind has keys: this is its velocity at the current time (m/s); change it in the Wind "
+                  "panel, which adds or edits the key there, and move or delete keys on the timeline")
 
 
 class GlobalPanel(DocumentPanel):
@@ -70,7 +73,7 @@ class GlobalPanel(DocumentPanel):
                                     "(0 to 1, no unit)")
         self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
         form.addRow("Max opacity", self.max_opacity)
-        self.wind = Vec3Field(-1000, 1000, decimals=2, step=0.5)
+        self.wind = Vec3Field(-1000, 1000, decimals=4, step=0.5)    # a tabletop scene blows mm/s
         self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)
@@ -105,6 +108,9 @@ class GlobalPanel(DocumentPanel):
                                "(the paper's 4.2 and 4.3); not saved in the design")
         for label, key in METHODS:
             self.method.addItem(label, key)
+        # its longest label would set the whole left dock's minimum width
+        self.method.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.method.setMinimumContentsLength(24)
         self.method.currentIndexChanged.connect(lambda: view.set_render(method=self.method.currentData()))
         form.addRow("Method", self.method)
         self.fog_size = QComboBox()
@@ -134,6 +140,7 @@ class GlobalPanel(DocumentPanel):
 
         document.fields_changed.connect(self._on_fields_change)
         view.settings_changed.connect(self._on_settings_change)
+        view.time_changed.connect(lambda _t: self.document.design.wind.keys and self._show_wind())
         view.progressive_changed.connect(self._on_progressive_change)
         self._on_design_change(document.design)
         self._on_settings_change(view.settings)
@@ -146,16 +153,14 @@ class GlobalPanel(DocumentPanel):
             self._on_design_change(self.document.design)
 
     def _on_design_change(self, design) -> None:
-        if not self.name.hasFocus():
+        if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, design.name)
         self.fog_color.set_value(design.fog_color)
         self.max_distance.set_value(design.max_distance)
         show_optional(self.sky_distance, design.sky_distance, self.has_sky)
         self.start_distance.set_value(design.start_distance)
         self.max_opacity.set_value(design.max_opacity)
-        self.wind.set_value(design.wind.velocity)
-        self.wind.setEnabled(not design.wind.keys)
-        self.wind.setToolTip("The wind has keys; edit them in the file" if design.wind.keys else WIND_TIP)
+        self._show_wind()
         ins = design.inscattering
         self.ins_group.blockSignals(True)
         self.ins_group.setChecked(ins is not None)
@@ -164,6 +169,14 @@ class GlobalPanel(DocumentPanel):
         self.ins_color.set_value(shown.color)
         self.ins_strength.set_value(shown.strength)
         self.ins_exponent.set_value(shown.exponent)
+
+    def _show_wind(self) -> None:
+        """The wind as the viewport draws it: with keys, the velocity at the view's time (the box
+        is read-only then; the Wind panel edits the keys)."""
+        wind = self.document.design.wind
+        self.wind.set_value(wind.velocity_at(self.view.t) if wind.keys else wind.velocity)
+        self.wind.setEnabled(not wind.keys)
+        self.wind.setToolTip(KEYED_WIND_TIP if wind.keys else WIND_TIP)
 
     def _on_settings_change(self, settings) -> None:
         for combo, value in ((self.method, settings.method), (self.fog_size, settings.fog_size)):
@@ -185,6 +198,7 @@ class GlobalPanel(DocumentPanel):
             self.document.end_merge()
 
     def _on_name_edit(self) -> None:
+        self.name.setModified(False)
         if self.name.text() != self.document.design.name:
             self.document.set_fields("Rename design", name=self.name.text())
 

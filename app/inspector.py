@@ -120,7 +120,7 @@ class CommonEditor(QGroupBox):
         form.addRow(common["weight"].ui.label, self.weight)
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
-        self.visibility = NumberField(0.01, 1e8, 1000, slider=False, decimals=1, suffix=" m")
+        self.visibility = NumberField(1e-4, 1e8, 1000, slider=False, decimals=4, suffix=" m")   # down to 0.1 mm
         self.visibility.setToolTip("Set the weight from a visibility (scene units, here metres): "
                                    "weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)
@@ -132,15 +132,15 @@ class CommonEditor(QGroupBox):
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
         set_title(self, f"{term.type}: {term_label(term, index)}")
-        if not self.name.hasFocus():
+        if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, term.name or "")
         if reset_range:
             span = max(abs(term.weight) * 4, 1e-3)
             self.weight.set_slider_range(-span if term.weight < 0 else 0.0, 0.0 if term.weight < 0 else span)
         self.weight.set_value(term.weight)
         set_text(self.visibility_label, visibility_text(term.weight))
-        if term.weight > 0:
-            self.visibility.set_value(VISIBILITY / term.weight)
+        # no visibility (weight <= 0): the largest, not the last one shown, which typing again would not set
+        self.visibility.set_value(VISIBILITY / term.weight if term.weight > 0 else self.visibility.high)
         self.wind.set_value(term.wind)
 
     def _commit(self, key, final, **fields):
@@ -150,6 +150,7 @@ class CommonEditor(QGroupBox):
                 self.document.end_merge()
 
     def _on_name(self):
+        self.name.setModified(False)
         if self.index >= 0:
             term = self.document.design.terms[self.index]
             name = self.name.text().strip() or None

@@ -7,10 +7,10 @@ import sys
 import traceback
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QComboBox, QDialog, QDockWidget, QDoubleSpinBox, QFileDialog, QLabel,
-                               QMainWindow, QMessageBox, QScrollArea, QToolBar)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QDoubleSpinBox,
+                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
 
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
@@ -51,6 +51,15 @@ def starter_design() -> FogDesign:
                                             Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
 
 
+def first_run_size(width: int, height: int) -> tuple[int, int]:
+    """The window's first size on a screen of ``width`` x ``height`` free pixels: 90 % of it (at
+    most 1920 x 1200), or all of a screen under 1600 x 900, where a margin squeezes the viewport
+    between the docks (1152 x 648 on 1280 x 720 left it 332 px wide)."""
+    if width < 1600 or height < 900:
+        return width, height
+    return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
+
+
 def load_scene(path):
     from fogcore.scene import load_scene as load
 
@@ -76,6 +85,7 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.view, self)
         self.frames = DesignFrames(self.document, self.view)
         self._build_actions()
+        self.undo_keys = UndoKeysToDocument(self)
         self._build_toolbar()
         install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
@@ -87,12 +97,12 @@ class MainWindow(QMainWindow):
         self._restore_layout()
 
     def _fit_to_screen(self) -> None:
-        """A first-run size: 90 % of the screen (at most 1920 x 1200), so the viewport is not squeezed."""
+        """The first-run size, :func:`first_run_size` of the screen's available area."""
         screen = self.screen().availableGeometry() if self.screen() is not None else None
         if screen is None:
             self.resize(1500, 900)
             return
-        self.resize(min(int(screen.width() * 0.9), 1920), min(int(screen.height() * 0.9), 1200))
+        self.resize(*first_run_size(screen.width(), screen.height()))
 
     def _restore_layout(self) -> None:
         """The window's size, position and docks as the user left them (QSettings)."""
@@ -235,6 +245,9 @@ class MainWindow(QMainWindow):
             self.view_combo.setCurrentIndex(max(self.view_combo.findData(settings.view), 0))
             self.view_combo.blockSignals(False)
             slicing = settings.view == "density_slice"
+            with QSignalBlocker(self.slice_axis), QSignalBlocker(self.slice_value):   # what is drawn
+                self.slice_axis.setCurrentText(settings.slice_axis)
+                self.slice_value.setValue(settings.slice_value)
             self.slice_axis.setEnabled(slicing)
             self.slice_value.setEnabled(slicing)
 
@@ -488,12 +501,33 @@ class MainWindow(QMainWindow):
         return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
 
     def closeEvent(self, event):  # noqa: N802
-        if self.maybe_save():
+        if self.animation.stop_recording_for_close() and self.maybe_save():
             self.autosaver.discard()
             self._save_layout()
             event.accept()
         else:
             event.ignore()
+
+
+class UndoKeysToDocument(QObject):
+    """Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design.
+
+    A line edit or spin box takes these keys for its own text (ShortcutOverride): after typing a
+    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the
+    design kept the new name. The boxes commit on Enter or leaving them, so the design's stack
+    is what the keys mean there too."""
+
+    def __init__(self, window):
+        super().__init__(window)
+        self.window = window
+        QApplication.instance().installEventFilter(self)   # the boxes are the focus, not the window
+
+    def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
+        if (event.type() == QEvent.ShortcutOverride and isinstance(obj, (QLineEdit, QAbstractSpinBox))
+                and (event.matches(QKeySequence.Undo) or event.matches(QKeySequence.Redo))
+                and self.window.isAncestorOf(obj)):
+            return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
+        return False
 
 
 def _scroll(widget):

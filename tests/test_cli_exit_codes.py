@@ -235,7 +235,7 @@ def test_animate_refuses_an_out_whose_suffix_it_does_not_write(capfd, files, nam
     line = _one_line(err)
     assert code == 2, line
     suffix = name[name.index("."):]
-    assert line == f"fogdesign: --out '{files[2] / name}': animate writes a folder of PNG frames, a .gif or " \
+    assert line == f"fogdesign: --out '{files[2] / name}': a recording is a folder of PNG frames, a .gif or " \
                    f"an .mp4, not {suffix}; give a folder name without a suffix, or end it in .gif or .mp4", line
     assert list(files[2].iterdir()) == []
     (files[2] / name).mkdir()

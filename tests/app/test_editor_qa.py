@@ -1,6 +1,8 @@
 """Regressions found by driving the editor as an artist would (QA pass)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from PySide6.QtCore import Qt
 
@@ -25,8 +27,8 @@ def test_inspector_editor_never_wider_than_its_box(qtbot):
                           Point(weight=0.02, center=(-45.4, 7.2, 47.4), c=1, d=0.05))
     w = MainWindow(Document(design))
     qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w):
+        w.show()
     inspector = w.inspector
     for index in (0, 1, 2, 1, 0, 1):
         w.document.select(index)
@@ -139,8 +141,8 @@ def test_readout_refresh_alone_never_renders_a_frame(qtbot, window):
     shorter, the label shrank, Qt repainted the viewport under it and paintGL rendered the whole
     frame again (an extra full frame after edits, now and then: the flaky one-frame test)."""
     window.resize(900, 600)
-    window.show()
-    qtbot.waitExposed(window)
+    with qtbot.waitExposed(window):
+        window.show()
     vp = window.viewport
     qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
     vp._ms["full"] = 12345.6
@@ -207,8 +209,8 @@ def test_three_axis_polynomial_fits_the_inspector(qtbot):
     design = _design_with(new_term("polynomial"))
     w = MainWindow(Document(design))
     qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
+    with qtbot.waitExposed(w):
+        w.show()
     editor = w.inspector.current_editor()
     editor.dims.setCurrentIndex(2)
     qtbot.wait(30)
@@ -264,3 +266,152 @@ def test_open_scene_dialog_lists_meshes(qtbot, monkeypatch):
     first = seen[0][3].split(";;")[0]
     for pattern in ("*.json", "*.glb", "*.gltf", "*.obj", "*.ply", "*.stl"):
         assert pattern in first
+
+
+def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, show_active):
+    """At 1280 x 720 the window could not be narrower than 1299 px (the render method's longest
+    label set the left dock's minimum width to 577 px) and the viewport was squeezed to 320 px,
+    its minimum; every term's inspector now leaves the viewport a third of the width."""
+    from fogcore.families import FAMILIES
+
+    from app.document import Document
+    from app.mainwindow import MainWindow
+
+    w = MainWindow(Document(_design_with(*(new_term(kind) for kind in FAMILIES))))
+    qtbot.addWidget(w)
+    show_active(w, (1280, 720))
+    for index, kind in enumerate(FAMILIES):
+        w.document.select(index)
+        qtbot.wait(30)
+        assert w.minimumSizeHint().width() <= 1280 and w.width() <= 1280, kind
+        assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
+
+
+def test_ctrl_z_in_a_field_undoes_the_design_not_the_text(qtbot, window, show_active):
+    """Typing a weight, Enter, then Ctrl+Z (the focus still in the box) did nothing: the spin box
+    took the keys for its own text. In the design's name box the line edit's undo put the old
+    name back in the box while the design kept the new one (the box lied). The keys now go to
+    the design's undo stack from every field."""
+    show_active(window, (1600, 900))
+    doc = window.document
+    doc.select(0)
+    before = fogcore.dumps(doc.design)
+    spin = window.inspector.common.weight.spin
+    spin.setFocus()
+    spin.selectAll()
+    qtbot.keyClicks(spin, "0.25")
+    qtbot.keyClick(spin, Qt.Key_Return)
+    assert doc.design.terms[0].weight == 0.25
+    after = fogcore.dumps(doc.design)
+    qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier)
+    assert fogcore.dumps(doc.design) == before and spin.value() == 0.004
+    qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
+    assert fogcore.dumps(doc.design) == after and spin.value() == 0.25
+    name = window.global_panel.name
+    name.setFocus()
+    name.selectAll()
+    qtbot.keyClicks(name, "dawn")
+    qtbot.keyClick(name, Qt.Key_Return)
+    assert doc.design.name == "dawn"
+    qtbot.keyClick(name, Qt.Key_Z, Qt.ControlModifier)
+    assert doc.design.name == "valley mist" and name.text() == "valley mist"
+    assert fogcore.dumps(doc.design) == after
+    term_name = window.inspector.common.name                  # and a term's name in the inspector
+    term_name.setFocus()
+    qtbot.keyClicks(term_name, "haze")
+    qtbot.keyClick(term_name, Qt.Key_Return)
+    assert doc.design.terms[0].name == "haze"
+    qtbot.keyClick(term_name, Qt.Key_Z, Qt.ControlModifier)
+    assert doc.design.terms[0].name is None and term_name.text() == ""
+
+
+def test_slice_boxes_show_the_slice_the_viewport_draws(window):
+    """The toolbar's slice axis box showed 'x' while the density slice was across y (the render
+    settings' default; the readout said 'density slice y = 0 m'), and picking x there changed
+    nothing, as the box already showed it. The boxes follow the render settings."""
+    view = window.view
+    window.view_combo.setCurrentIndex(window.view_combo.findData("density_slice"))
+    assert view.settings.view == "density_slice"
+    assert window.slice_axis.currentText() == view.settings.slice_axis == "y"
+    window.slice_axis.setCurrentText("x")
+    assert view.settings.slice_axis == "x"
+    view.set_render(slice_axis="z", slice_value=12.5)       # set elsewhere (a script, a test)
+    assert window.slice_axis.currentText() == "z" and window.slice_value.value() == 12.5
+
+
+def _text_fits_combo(combo, text) -> bool:
+    from PySide6.QtWidgets import QStyle, QStyleOptionComboBox
+
+    option = QStyleOptionComboBox()
+    combo.initStyleOption(option)
+    field = combo.style().subControlRect(QStyle.CC_ComboBox, option, QStyle.SC_ComboBoxEditField, combo)
+    return combo.fontMetrics().horizontalAdvance(text) <= field.width()
+
+
+@pytest.mark.parametrize("size", [(1920, 1080), (1280, 720)])
+def test_render_method_names_are_not_cut_off(qtbot, window, show_active, size):
+    """Once the method box no longer set the dock's width, its long labels were cut off in the
+    first-run layout: 'texture (per-pixel integrals in a fog tex'. The labels are short; the
+    tooltip keeps the long description."""
+    show_active(window, size)
+    combo = window.global_panel.method
+    for i in range(combo.count()):
+        assert _text_fits_combo(combo, combo.itemText(i)), (combo.itemText(i), combo.width())
+
+
+def test_a_long_design_name_shows_its_beginning(qtbot, window, show_active):
+    """The name box showed the end of a long name ('t fog with point potentials on four trees'
+    for figure 8): QLineEdit.setText leaves the cursor, and the view, at the end."""
+    show_active(window, (1920, 1080))
+    window.open_design(Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json")
+    name = window.global_panel.name
+    assert name.fontMetrics().horizontalAdvance(name.text()) > name.width()      # too long to show whole
+    assert name.cursorPosition() == 0
+    window.document.select(1)
+    window.document.edit_term(1, name="a long name for the tree on the left of the house, by the road")
+    assert window.inspector.common.name.cursorPosition() == 0
+
+
+@pytest.mark.parametrize("screen, size", [((1280, 720), (1280, 720)), ((1366, 768), (1366, 768)),
+                                          ((1920, 1080), (1728, 972)), ((3840, 2160), (1920, 1200))])
+def test_first_run_size_uses_a_small_screen_whole(screen, size):
+    """On a 1280 x 720 screen the first-run window was 90 % of it, 1152 x 648: the viewport got
+    332 x 407 px between the docks. A screen under 1600 x 900 is used whole; larger ones keep
+    the margin (90 %, at most 1920 x 1200)."""
+    from app.mainwindow import first_run_size
+
+    assert first_run_size(*screen) == size
+
+
+@pytest.mark.parametrize("weight", [0.0, -0.002])
+def test_set_from_visibility_never_shows_a_stale_distance(window, weight):
+    """With the weight set to 0 (or negative) the box kept the last visibility (978.0 m), and
+    typing that very distance did nothing: the box already showed it, so no edit came. Without
+    a visibility it shows the largest (no fog from the term), and any distance typed sets the
+    weight."""
+    doc, common = window.document, window.inspector.common
+    doc.select(0)
+    assert common.visibility.value() == pytest.approx(978.0)       # 3.912 / 0.004
+    common.weight.spin.setValue(weight)
+    assert doc.design.terms[0].weight == weight
+    assert common.visibility.value() == common.visibility.spin.maximum()
+    common.visibility.spin.setValue(978.0)
+    assert doc.design.terms[0].weight == pytest.approx(3.912 / 978.0)
+
+
+def test_visibility_reads_and_sets_at_a_tabletop_scale(window):
+    """Fitted to a 20 cm scene, the ground-fog preset's gaussians have a visibility of 4.89 cm:
+    the inspector said 'visibility 0.0 m', and the box (one decimal, so at least 0.1 m) showed
+    0.1 m and could not be set below it. Small distances read in three figures and set."""
+    from app.terminfo import visibility_text
+
+    assert visibility_text(3.912 / 0.0489) == "visibility 0.0489 m"
+    assert visibility_text(3.912 / 3.26) == "visibility 3.26 m"
+    assert visibility_text(3.912 / 1304.0) == "visibility 1,304.0 m"
+    doc, common = window.document, window.inspector.common
+    doc.select(0)
+    doc.edit_term(0, weight=3.912 / 0.0489)
+    assert common.visibility_label.text() == "visibility 0.0489 m"
+    assert common.visibility.value() == pytest.approx(0.0489)
+    common.visibility.spin.setValue(0.02)
+    assert doc.design.terms[0].weight == pytest.approx(3.912 / 0.02)

@@ -11,7 +11,7 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 
 import fogcore
-from fogcore.keyframes import KeyRef
+from fogcore.keyframes import KeyRef, all_keys
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 FIG10 = SCENES / "fig10-bridge-wind.json"
@@ -354,3 +354,213 @@ def test_times_typed_beyond_the_formats_bound_stop_at_it_and_the_design_saves(wi
     saved = fogcore.load(tmp_path / "far.json")
     assert saved.animation.duration == MAX_TIME and [k.t for k in saved.wind.keys][::len(saved.wind.keys) - 1] == \
         [-MAX_TIME, MAX_TIME]
+
+
+@pytest.mark.needs_renderer
+def test_closing_the_window_while_recording_asks_then_stops_it_and_keeps_the_frames(qtbot, fig10_window, tmp_path,
+                                                                                    monkeypatch):
+    """Closing with a recording running aborted the process (QThread destroyed while running) and
+    left the half-written temporary file: now it asks, and stopping closes a playable file."""
+    from PySide6.QtWidgets import QMessageBox
+
+    folder = tmp_path / "recording"
+    folder.mkdir()
+    job = fig10_window.animation.record(folder / "long.mp4", 0.0, 100.0, 10, size=(64, 48))
+    qtbot.waitUntil(lambda: _started(folder), timeout=20000)
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question",
+                        staticmethod(lambda *a, **k: asked.append(a[2]) or QMessageBox.Cancel))
+    assert not fig10_window.close()                           # Cancel: the window and the recording go on
+    assert job.isRunning() and "recording" in asked[0]
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: QMessageBox.Yes))
+    assert fig10_window.close()
+    assert job.isFinished()
+    assert [p.name for p in folder.iterdir()] == ["long.mp4"]        # no temporary file left
+    assert 1 <= _probe_frames(folder / "long.mp4") < 1000
+
+
+def test_fog_settings_wind_shows_the_keyed_wind_at_the_current_time(window):
+    """With wind keys the fog settings' wind box showed the file's unkeyed velocity (figure 10:
+    3, 0, 0.6 at every time, while the wind blows 5, 0, 1.2 at 8 s) and told to edit the keys
+    in the file; it shows the wind now, as the wind panel and the arrow do, and says where to edit."""
+    window.open_design(FIG10)
+    shown = window.global_panel.wind
+    for t in (0.0, 8.0, 12.0):
+        window.view.set_time(t)
+        expected = window.document.design.wind.velocity_at(t)
+        assert shown.value() == pytest.approx(tuple(expected), abs=0.005)
+    assert not shown.isEnabled() and "Wind panel" in shown.toolTip()
+
+
+@pytest.mark.parametrize("width", [700, 1280, 1900])
+def test_the_ruler_shows_the_duration_inside_the_strip(window, width):
+    """The last second's label was drawn right of its tick at the strip's right edge: '10' read '1'."""
+    strip = window.timeline.strip
+    strip.resize(width, strip.height())
+    labels = strip.ruler_labels()
+    assert labels[0][2] == "0" and labels[-1][2] == "10"      # the sample's duration, 10 s
+    metrics = strip.fontMetrics()
+    for _x, rect, text in labels:
+        assert rect.left() >= 0 and rect.right() <= strip.width(), (text, rect)
+        assert rect.width() >= metrics.horizontalAdvance(text) and rect.height() >= metrics.ascent()
+
+
+@pytest.mark.parametrize("name, reason", [("missing/clip.mp4", "does not exist; create it first"),
+                                          ("taken.mp4", "is a folder; give the name of the mp4 file"),
+                                          ("notes.txt", "is a file; give a folder for PNG frames")])
+def test_recording_where_it_cannot_be_written_says_why_before_starting(window, tmp_path, name, reason):
+    """The editor started these recordings: a missing folder failed with the temporary file's
+    errno ('.clip-x8f2.mp4: No such file'), and an .mp4 name taken by a folder recorded every
+    frame, then failed at the rename and left the temporary file. Now: one line, nothing started."""
+    window.open_scene(SCENES / "countryside.json")
+    (tmp_path / "taken.mp4").mkdir()
+    (tmp_path / "notes.txt").write_text("keep me")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    with pytest.raises(ValueError, match=reason) as raised:
+        window.animation.record(tmp_path / name, 0.0, 1.0, 4, size=(64, 48))
+    message = str(raised.value)
+    assert message.startswith(str(tmp_path / name)) and "\n" not in message
+    assert window.animation.job is None and sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+@pytest.mark.needs_renderer
+def test_a_recording_that_fails_says_so_in_a_dialog(qtbot, fig10_window, tmp_path, monkeypatch):
+    """A failed recording was only a status-bar line for 8 s; the minutes it took deserve a dialog."""
+    import fogcore.render
+    from PySide6.QtWidgets import QMessageBox
+
+    def no_room(out, size, fps):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(fogcore.render, "open_writer", no_room)
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda *a, **k: shown.append(a[1:3])))
+    job = fig10_window.animation.record(tmp_path / "clip.mp4", 0.0, 1.0, 4, size=(64, 48))
+    with qtbot.waitSignal(job.done, timeout=60000):
+        pass
+    qtbot.waitUntil(lambda: bool(shown), timeout=5000)
+    title, text = shown[0]
+    assert "No space left on device" in text and str(tmp_path / "clip.mp4") in text and "\n" not in text
+
+
+def test_keys_after_the_duration_stay_in_the_strip(qtbot, window, show_active):
+    """Shortening figure 10's duration from 20 s to 6 s pushed its keys at 10 s and 20 s off the
+    strip's right edge (x = 2496 in a 1912 px strip): they still drove the fog, but could not be
+    seen, selected, moved or deleted. The strip spans the keys too, the time after the end shaded."""
+    window.open_design(FIG10)
+    show_active(window, (1600, 900))
+    timeline, strip = window.timeline, window.timeline.strip
+    timeline.duration.setValue(6.0)
+    assert window.document.design.animation.duration == 6.0
+    refs = [ref for ref, t in all_keys(window.document.design) if t > 6.0]
+    assert len(refs) == 6
+    for ref in refs:
+        at = strip.key_position(ref)
+        assert 0 <= at.x() <= strip.width(), (ref, at.x())
+        assert strip.key_at(at.x(), at.y()) == ref
+    assert strip.ruler_labels()[-1][2] == "20"
+    assert strip.x_of(6.0) < strip.x_of(20.0) <= strip.width()
+    late = refs[-1]                                           # and it can be deleted from there
+    at = strip.key_position(late)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=at.toPoint())
+    assert strip.selected == late
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert len([t for _r, t in all_keys(window.document.design) if t > 6.0]) == 5
+
+
+def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
+    """Auto-key off, a keyed weight typed at a time without a key, 'Add a key?' answered no: the
+    design kept its value but the box (and its slider) went on showing the refused one; a curve
+    handle dragged on a keyed polynomial stayed where it was dropped. They show the design again."""
+    from PySide6.QtCore import QPointF
+
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    window.timeline.auto_key.setChecked(False)                # the tests' dialogs say no
+    view.set_time(5.0)
+    before = fogcore.dumps(doc.design)
+    doc.select(5)                                             # river mist: its weight has a track
+    weight = window.inspector.common.weight
+    shown = weight.value()
+    weight.spin.setValue(0.5)
+    assert fogcore.dumps(doc.design) == before
+    assert weight.value() == shown and weight.slider.value() == weight._to_slider(shown)
+    doc.select(4)                                             # rolling wall: its control values have a track
+    curve = window.inspector.current_editor().curve
+    handles = [(h.x(), h.y()) for h in curve.handle_positions()]
+    start = curve.handle_positions()[1]
+    qtbot.mousePress(curve, Qt.LeftButton, pos=start.toPoint())
+    qtbot.mouseMove(curve, pos=(start + QPointF(0, -30)).toPoint())
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=(start + QPointF(0, -30)).toPoint())
+    assert fogcore.dumps(doc.design) == before
+    assert [(h.x(), h.y()) for h in curve.handle_positions()] == handles
+    assert doc.undo_stack.count() == 0
+
+
+def test_the_record_dialog_shows_the_size_it_records(window, tmp_path, monkeypatch):
+    """The dialog said '461x479, the viewport's camera...' and recorded 460x478 (an MP4 needs an
+    even width and height): it says the size it records."""
+    from PySide6.QtWidgets import QDialog, QLabel, QLineEdit
+
+    window.open_scene(SCENES / "countryside.json")
+    monkeypatch.setattr(window.viewport, "frame_size", lambda: (461, 479))
+    seen, recorded = [], []
+
+    def run(dialog):
+        seen.extend(label.text() for label in dialog.findChildren(QLabel))
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.mp4"))
+        return QDialog.Accepted
+
+    def record(out, start, duration, fps, size):
+        recorded.append(size)
+        raise ValueError("recorded nothing: the test stops here")    # the dialog shows it, patched
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(window.animation, "record", record)
+    window.animation.record_dialog()
+    assert recorded == [(460, 478)]
+    assert any(text.startswith("460x478,") for text in seen), seen
+
+
+@pytest.mark.parametrize("heading, velocity", [(90, (0.0, 0.0, 3.0)), (180, (-3.0, 0.0, 0.0)),
+                                               (270, (0.0, 0.0, -3.0)), (45, (2.12132034, 0.0, 2.12132034))])
+def test_the_wind_dial_writes_clean_velocities(window, tmp_path, heading, velocity):
+    """Turning the dial to 90 degrees wrote 'velocity': [1.8369701987210297e-16, 0.0, 3.0] into
+    the file: cos(90 deg) in floating point. The panel's velocities are rounded to a nanometre
+    per second, which no one sees and every file reads cleanly."""
+    panel = window.wind_panel
+    panel.speed.setValue(3.0)
+    panel.dial.setValue(heading)
+    assert window.document.design.wind.velocity == pytest.approx(velocity, abs=1e-8)
+    path = tmp_path / "wind.json"
+    window.document.save(path)
+    saved = json.loads(path.read_text())["wind"]["velocity"]
+    assert all(v == 0.0 or abs(v) > 1e-6 for v in saved) and "e-" not in path.read_text()
+    assert "-0.0" not in json.dumps(saved)
+
+
+def test_wind_panel_edits_change_only_the_part_edited_at_a_tabletop_scale(window):
+    """The sea-fog-bank preset fitted to a 20 cm scene blows at 2.3 mm/s: the panel showed
+    '0.00 m/s' (two decimals), and changing the vertical speed rebuilt the velocity from the boxes
+    as shown, so the horizontal wind became 0. An edit now changes only the part edited (the
+    heading, the ground speed, or the vertical speed), from the design's exact velocity, and the
+    boxes and the arrow read millimetres per second."""
+    from fogcore.presets import REFERENCE_BOUNDS, instantiate
+
+    low, high = (np.array(corner) / 1000.0 for corner in REFERENCE_BOUNDS)
+    window.document.reset(instantiate("sea-fog-bank", (tuple(low), tuple(high))), "")
+    panel, doc = window.wind_panel, window.document
+    vx, _vy, vz = doc.design.wind.velocity
+    assert panel.speed.value() == pytest.approx(np.hypot(vx, vz), abs=5e-4) and panel.speed.value() > 0
+    panel.up.setValue(0.001)
+    assert doc.design.wind.velocity == pytest.approx((vx, 0.001, vz), rel=1e-9, abs=1e-15)
+    panel.speed.setValue(0.004)                               # the heading stays the design's (135 deg)
+    x, y, z = doc.design.wind.velocity
+    assert np.hypot(x, z) == pytest.approx(0.004) and np.arctan2(z, x) == pytest.approx(np.arctan2(vz, vx))
+    assert y == 0.001
+    panel.dial.setValue(90)                                   # and turning keeps the ground speed
+    assert doc.design.wind.velocity == pytest.approx((0.0, 0.001, 0.004), abs=1e-9)
+    assert window.wind_overlay.label_text() == "wind 0.00412 m/s"         # |(0, 0.001, 0.004)|
+    box = window.global_panel.wind                            # the fog settings' box: x alone changes
+    box.spins[0].setValue(0.5)
+    assert doc.design.wind.velocity == pytest.approx((0.5, 0.001, 0.004), abs=1e-12)
