@@ -42,8 +42,8 @@ def _shown(qtbot, window, scene=True):
     if scene:
         window.open_scene(SCENES / "countryside.json")
     window.resize(1100, 700)
-    with qtbot.waitExposed(window):
-        window.show()
+    window.show()
+    qtbot.waitExposed(window)
     vp = window.viewport
     qtbot.waitUntil(lambda: vp.frames > 0 and vp.last_quality == "full", timeout=10000)
     if scene:
