@@ -52,14 +52,21 @@ def chromium(url: str, *extra: str, size=(400, 300)) -> str:
     return run.stdout
 
 
+def probe(folder: Path, time: float, kind: str) -> np.ndarray:
+    """What the page computes at ``time`` per pixel, rows top to bottom: ``kind`` "f" (H, W), or
+    "color" the final sRGB colour before its 8-bit rounding (H, W, 3)."""
+    with served(folder) as base:
+        dom = chromium(f"{base}/index.html?probe={kind}&time={time}", "--dump-dom")
+    match = re.search(r'id="fog-probe">(\d+) (\d+) (\d+) ([A-Za-z0-9+/=]+)<', dom)
+    assert match, "the page wrote no probe: " + (re.search(r'id="fog-probe">([^<]*)<', dom) or [None, dom[-500:]])[1]
+    w, h, channels = (int(match.group(i)) for i in (1, 2, 3))
+    values = np.frombuffer(base64.b64decode(match.group(4)), dtype=np.float32)
+    return values.reshape(h, w) if channels == 1 else values.reshape(h, w, channels)
+
+
 def probe_f(folder: Path, time: float) -> np.ndarray:
     """f per pixel (H, W), rows top to bottom, as the page computes it at ``time``."""
-    with served(folder) as base:
-        dom = chromium(f"{base}/index.html?probe=f&time={time}", "--dump-dom")
-    match = re.search(r'id="fog-probe">(\d+) (\d+) ([A-Za-z0-9+/=]+)<', dom)
-    assert match, "the page wrote no probe: " + (re.search(r'id="fog-probe">([^<]*)<', dom) or [None, dom[-500:]])[1]
-    w, h = int(match.group(1)), int(match.group(2))
-    return np.frombuffer(base64.b64decode(match.group(3)), dtype=np.float32).reshape(h, w)
+    return probe(folder, time, "f")
 
 
 def screenshot(folder: Path, time: float, out: Path, size) -> None:

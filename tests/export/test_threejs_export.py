@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 import pytest
+from PIL import Image
 from numpy.lib.stride_tricks import sliding_window_view
 
 import browser
@@ -54,17 +55,17 @@ def test_without_three_the_page_imports_the_pinned_version_from_the_cdn(tmp_path
     assert not (tmp_path / "p" / "three").exists()
 
 
-def test_page_f_matches_fogdesign_render_per_pixel_away_from_edges(page, tmp_path):
-    aux = tmp_path / "aux"
+def _render(tmp_path, view: str):
+    """``fogdesign render`` of the page's design, scene, camera and time, pixel method at full size: the
+    image (H, W, 3) uint8 and the masks of pixels whose 3x3 neighbourhood is all geometry at depths
+    within 3 % (interior) or all sky."""
+    aux = tmp_path / f"aux-{view}"
     run = fogdesign("render", str(DESIGN), "--scene", str(SCENE), "--camera", "bridge", "--size", f"{SIZE[0]}x{SIZE[1]}",
-                    "--method", "pixel", "--fog-size", "full", "--view", "transmittance", f"--time={TIME}",
-                    "--out", str(tmp_path / "r.png"), "--aux", str(aux))
+                    "--method", "pixel", "--fog-size", "full", "--view", view, f"--time={TIME}",
+                    "--out", str(tmp_path / f"{view}.png"), "--aux", str(aux))
     assert run.returncode == 0, run.stderr
-    reference = np.load(aux / "fog_transmittance.npy")
     world = np.load(aux / "fog_world.npy")
     eye = np.load(aux / "eye.npy")
-    f = browser.probe_f(page, TIME)
-    assert f.shape == reference.shape
     hit = np.isfinite(world[..., 0])
     dist = np.where(hit, np.linalg.norm(np.where(hit[..., None], world, 0.0) - eye, axis=-1), np.nan)
     windows = sliding_window_view(np.pad(dist, 1, constant_values=np.nan), (3, 3))
@@ -74,10 +75,33 @@ def test_page_f_matches_fogdesign_render_per_pixel_away_from_edges(page, tmp_pat
     interior = all_hit & (spread < 0.03 * np.nan_to_num(dist, nan=1.0))
     sky = np.all(~np.isfinite(sliding_window_view(np.pad(dist, 1, constant_values=0.0), (3, 3))), axis=(-1, -2))
     assert interior.sum() > 1000 and sky.sum() > 1000
+    image = np.asarray(Image.open(tmp_path / f"{view}.png").convert("RGB"))
+    return image, aux, interior, sky
+
+
+def test_page_f_matches_fogdesign_render_per_pixel_away_from_edges(page, tmp_path):
+    _, aux, interior, sky = _render(tmp_path, "transmittance")
+    reference = np.load(aux / "fog_transmittance.npy")
+    f = browser.probe_f(page, TIME)
+    assert f.shape == reference.shape
     error = np.abs(f - reference)
     assert error[interior].max() <= F_TOLERANCE, f"geometry: f error {error[interior].max():.2e}"
     assert error[sky].max() <= F_TOLERANCE, f"sky: f error {error[sky].max():.2e}"
     assert np.ptp(reference[interior]) > 0.2          # the fog varies over the picture
+
+
+def test_page_colour_matches_fogdesign_render_away_from_edges(page, tmp_path):
+    """The page lights the scene as the renderer does (Lambert, ambient + sun, lights times pi for
+    three.js's physical units). It used the glTF's PBR materials and plain intensities: 27 levels darker
+    and greyer on average. Measured now: mean 0.4, 99th percentile 0.5, at most 7.5 levels (8-bit)."""
+    reference, _, interior, sky = _render(tmp_path, "final")
+    colour = browser.probe(page, TIME, "color") * 255.0
+    assert colour.shape == reference.shape
+    error = np.abs(colour - reference).max(axis=-1)
+    assert error[interior].mean() <= 1.0 and np.percentile(error[interior], 99) <= 2.0, \
+        f"geometry: colour error mean {error[interior].mean():.2f}, 99th percentile {np.percentile(error[interior], 99):.2f}"
+    assert error[interior].max() <= 12.0, f"geometry: colour error {error[interior].max():.1f} levels"
+    assert error[sky].max() <= 1.0, f"sky: colour error {error[sky].max():.2f} levels"
 
 
 def test_a_bad_scene_or_out_is_one_line(tmp_path):

@@ -1,7 +1,14 @@
 // Written by `fogdesign export threejs`: the scene into a render target with a depth texture, then a
 // full-screen pass that turns each depth into a world point and applies {{prefix}}apply (fog.glsl).
-// URL options: ?time=T holds the time at T seconds; ?probe=f writes f per pixel (float32, rows top
-// to bottom, base64) into <pre id="fog-probe"> and stops.
+// URL options: ?time=T holds the time at T seconds; ?probe=f writes f per pixel, ?probe=color the
+// final sRGB colour before its 8-bit rounding (float32, rows top to bottom, base64) into
+// <pre id="fog-probe"> and stops.
+//
+// The scene is lit as fogdesign's renderer lights it (fogcore/render/scene_pass.py): albedo *
+// (ambient + sun colour * intensity * max(0, n . sun)). The glTF's materials become Lambert ones
+// with the same colour, texture and vertex colours (its PBR materials add a specular lobe and a
+// metalness fogdesign has not), and the lights carry a factor pi: three.js's lights are physical,
+// its Lambert BRDF is albedo / pi.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -39,11 +46,17 @@ async function main() {
   const linear = (rgb) => new THREE.Color().setRGB(rgb[0], rgb[1], rgb[2], THREE.LinearSRGBColorSpace);
   const scene = new THREE.Scene();
   scene.background = linear(CONFIG.sky_color);
-  scene.add(new THREE.AmbientLight(0xffffff, CONFIG.ambient));
-  const sun = new THREE.DirectionalLight(linear(CONFIG.sun.color), CONFIG.sun.intensity);
+  scene.add(new THREE.AmbientLight(0xffffff, Math.PI * CONFIG.ambient));
+  const sun = new THREE.DirectionalLight(linear(CONFIG.sun.color), Math.PI * CONFIG.sun.intensity);
   sun.position.set(...CONFIG.sun.direction.map((c) => 100 * c));
   scene.add(sun);
   const gltf = await new GLTFLoader().loadAsync('scene.glb');
+  gltf.scene.traverse((node) => {
+    if (!node.isMesh) return;
+    const lambert = (m) => new THREE.MeshLambertMaterial({ color: m.color, map: m.map,
+      vertexColors: m.vertexColors, side: m.side, transparent: m.transparent, opacity: m.opacity });
+    node.material = Array.isArray(node.material) ? node.material.map(lambert) : lambert(node.material);
+  });
   scene.add(gltf.scene);
   const fogSource = await (await fetch('fog.glsl')).text();
 
@@ -58,7 +71,8 @@ async function main() {
       sceneColor: { value: sceneTarget.texture }, sceneDepth: { value: depth },
       projectionInverse: { value: new THREE.Matrix4() }, cameraRotation: { value: new THREE.Matrix3() },
       eye: { value: new THREE.Vector3() }, time: { value: 0 },
-      sunDir: { value: new THREE.Vector3(...CONFIG.sun.direction) }, mode: { value: probe === 'f' ? 1 : 0 },
+      sunDir: { value: new THREE.Vector3(...CONFIG.sun.direction) },
+      mode: { value: probe === 'f' ? 1 : (probe === 'color' ? 2 : 0) },
     },
     vertexShader: `
       in vec3 position;
@@ -96,7 +110,7 @@ async function main() {
         vec3 fogged = {{prefix}}apply(color, eye, p, time, sunDir);
         float f = sky_far ? MIN_TRANSMITTANCE : {{prefix}}transmittance(eye, p, time);
         fogged = sky_far ? mix({{prefix}}color_at(dir, sunDir, time), color, MIN_TRANSMITTANCE) : fogged;
-        outColor = mode == 1 ? vec4(f, d, 0.0, 1.0) : vec4(to_srgb(fogged), 1.0);
+        outColor = mode == 1 ? vec4(f, d, 0.0, 1.0) : vec4(to_srgb(fogged), 1.0);   // 2: colour, in a float target
       }`,
     depthTest: false, depthWrite: false,
   });
@@ -118,19 +132,21 @@ async function main() {
     renderer.render(quadScene, quadCamera);
   }
 
-  if (probe === 'f') {
+  if (probe === 'f' || probe === 'color') {
+    const channels = probe === 'f' ? 1 : 3;
     const out = new THREE.WebGLRenderTarget(W, H, { type: THREE.FloatType });
     draw(heldTime ?? 0);
     renderer.setRenderTarget(out);
     renderer.render(quadScene, quadCamera);
     const pixels = new Float32Array(W * H * 4);
     renderer.readRenderTargetPixels(out, 0, 0, W, H, pixels);
-    const f = new Float32Array(W * H);
-    for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) f[y * W + x] = pixels[((H - 1 - y) * W + x) * 4];
+    const f = new Float32Array(W * H * channels);
+    for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) for (let c = 0; c < channels; c++)
+      f[(y * W + x) * channels + c] = pixels[((H - 1 - y) * W + x) * 4 + c];
     const bytes = new Uint8Array(f.buffer);
     let text = '';
     for (let i = 0; i < bytes.length; i++) text += String.fromCharCode(bytes[i]);
-    document.getElementById('fog-probe').textContent = `${W} ${H} ${btoa(text)}`;
+    document.getElementById('fog-probe').textContent = `${W} ${H} ${channels} ${btoa(text)}`;
     status.textContent = 'probe written';
     return;
   }
