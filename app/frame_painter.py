@@ -62,10 +62,11 @@ class FramePainter:
             texture.release()
 
     def paint(self, fbo, size, camera, design, selected, scene, settings, t, quality, scale=2,
-              reuse_scene=True, constraint=None) -> tuple[str, dict]:
+              reuse_scene=True, constraint=None, overlays=True) -> tuple[str, dict]:
         """Draw a frame of ``design`` on ``scene`` seen by ``camera`` (a CameraController) into ``fbo``.
 
         ``quality``: "preview" (at 1/``scale`` of ``size`` each side, scaled up) or "full".
+        ``overlays``: the gizmos over the fog (a frame without a scene always has its grid and gizmos).
         Returns (the quality drawn: "full" when there was no fog to draw, timings in ms).
         """
         timings = {}
@@ -94,8 +95,9 @@ class FramePainter:
         timings["depth"] = (time.perf_counter() - start) * 1000
         start = time.perf_counter()
         mvp = np.asarray(cam.projection_matrix(size[0] / size[1]), float) @ np.asarray(cam.view_matrix(), float)
-        self.overlays.draw(fbo, mvp, design, selected, grid, size=size, near_far=(cam.near, cam.far),
-                           constraint=constraint)
+        if overlays or not rendered:
+            self.overlays.draw(fbo, mvp, design, selected, grid, size=size, near_far=(cam.near, cam.far),
+                               constraint=constraint)
         timings["overlays"] = (time.perf_counter() - start) * 1000
         self.fog_ms = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
         return quality, timings

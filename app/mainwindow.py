@@ -12,9 +12,12 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QDoubleSpinBox,
                                QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
 
+import numpy as np
+
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
+from fogcore.render import write_png
 
 from . import environment
 from .animation_menu import install_time
@@ -156,7 +159,7 @@ class MainWindow(QMainWindow):
         self.save_as_action = self._action(file, "Save &As...", self.save_as, QKeySequence.SaveAs)
         self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
-                                          "Save the viewport's current frame as a PNG")
+                                          "Save the viewport's view as a PNG: full quality, without the gizmos")
         add_export_menu(self, file)
         add_shader_export_menu(self, file)
         file.addSeparator()
@@ -418,12 +421,16 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot revert", f"{self.document.path}: {error}")
 
     def export_image(self) -> None:
+        """The viewport's view at full quality without the gizmos (an artist's render, not the editing
+        view), as a PNG written whole or not at all."""
         path, _ = QFileDialog.getSaveFileName(self, "Export viewport image", self._folder(), "PNG images (*.png)")
         if path:
             if not path.lower().endswith(".png"):
                 path += ".png"
-            if not self.viewport.grabFramebuffer().save(path):
-                self.show_error("Cannot export", f"{path}: could not write the image")
+            try:
+                write_png(path, np.ascontiguousarray(self.viewport.clean_frame()[..., :3]))
+            except OSError as error:
+                self.show_error("Cannot export", f"{path}: could not write the image ({error.strerror or error})")
 
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""

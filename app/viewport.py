@@ -454,13 +454,13 @@ class Viewport(ViewportInput, QWidget):
         self._readout_timer.start()
         self.frame_rendered.emit(self.last_frame_ms)
 
-    def _draw(self, size, quality: str, scale: int):
+    def _draw(self, size, quality: str, scale: int, overlays: bool = True):
         """One frame of the current state at ``quality`` (and preview ``scale``) into the GL
         window's back buffer; (the quality drawn, the painter's timings)."""
         fbo = self.painter.framebuffer(self.defaultFramebufferObject(), size)
         return self.painter.paint(
             fbo, size, self.camera, self.document.design, self.document.selected, self.view.scene,
-            self.view.settings, self.view.t, quality, scale, self.reuse_scene, self.constraint())
+            self.view.settings, self.view.t, quality, scale, self.reuse_scene, self.constraint(), overlays)
 
     def read_frame(self) -> np.ndarray:
         """The frame on screen, (h, w, 4) uint8 RGBA, row 0 = top.
@@ -482,6 +482,19 @@ class Viewport(ViewportInput, QWidget):
         finally:
             if not inside:
                 self.doneCurrent()
+        return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
+
+    def clean_frame(self) -> np.ndarray:
+        """The current state at full quality without the gizmos, (h, w, 4) uint8 RGBA, row 0 = top: what
+        File > Export Viewport Image writes. Drawn into the back buffer outside paintGL and read there
+        (never swapped: the screen keeps its frame with the gizmos)."""
+        size = self.frame_size()
+        self.makeCurrent()
+        try:
+            self._draw(size, "full", self.preview_scale.value, overlays=False)
+            data = self.painter.read_window(self.defaultFramebufferObject(), size)
+        finally:
+            self.doneCurrent()
         return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
 
     def grabFramebuffer(self) -> QImage:  # noqa: N802 (Qt's name for it on its GL widgets and windows)

@@ -114,3 +114,78 @@ def test_a_design_dropped_on_the_gl_window_opens(qtbot, shown):
     drop = QDropEvent(at, Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
     QApplication.sendEvent(vp.surface, drop)
     assert shown.document.path == str(design)
+
+
+def test_export_viewport_image_writes_the_fog_without_the_gizmos(qtbot, shown, tmp_path, monkeypatch):
+    """File > Export Viewport Image: the renderer's own full-quality frame of the view (an offscreen
+    FogRenderer on its own context gives the same pixels), without the rings and handles of the
+    selected term that the screen shows; a failed write leaves the earlier file."""
+    from PIL import Image
+    from PySide6.QtWidgets import QFileDialog
+
+    window, vp = shown, shown.viewport
+    assert window.open_design(SCENES / "fig8-point-potentials.json")
+    window.document.select(1)                              # a point potential: its gizmo is drawn
+    qtbot.waitUntil(lambda: vp.refined and vp.readout.text().startswith("full"), timeout=20000)
+    screen = vp.read_frame()[..., :3]
+    (tmp_path / "export").mkdir()
+    out = tmp_path / "export" / "view.png"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(out), "PNG images (*.png)"))
+    window.export_image()
+    exported = np.asarray(Image.open(out).convert("RGB"))
+
+    truth = _offscreen_frame(tmp_path, window.document.design, window.view.scene.source, vp.camera.camera(),
+                             vp.frame_size(), window.view.settings, window.view.t)
+    assert exported.shape == truth.shape == screen.shape
+    assert np.abs(exported.astype(int) - truth).max() <= 1
+    assert np.count_nonzero(np.any(screen != exported, axis=-1)) > 200     # the screen has the gizmos
+
+    errors = []
+    monkeypatch.setattr(window, "show_error", lambda title, text: errors.append(text))
+    monkeypatch.setattr("fogcore.render.recording.os.replace", _failing_replace)
+    window.export_image()
+    assert len(errors) == 1 and str(out) in errors[0]
+    assert np.array_equal(np.asarray(Image.open(out).convert("RGB")), exported)
+    assert sorted(p.name for p in out.parent.iterdir()) == ["view.png"]   # no temporary left
+
+
+def _failing_replace(src, dst):
+    raise OSError(28, "No space left on device")
+
+
+_OFFSCREEN = """
+import json, sys
+import numpy as np
+import fogcore
+from fogcore.render import FogRenderer, RenderSettings, create_context
+from fogcore.scene import Camera, load_scene
+a = json.loads(sys.argv[1])
+ctx = create_context()
+renderer = FogRenderer(ctx)
+renderer.set_scene(load_scene(a["scene"]))
+renderer.set_design(fogcore.load(a["design"]))
+renderer.render(Camera(**a["camera"]), tuple(a["size"]), RenderSettings(**a["settings"]), t=a["t"])
+np.save(a["out"], renderer.read_image())
+"""
+
+
+def _offscreen_frame(tmp_path, design, scene_path, camera, size, settings, t) -> np.ndarray:
+    """The frame a FogRenderer of its own (another process: a second GL context in the editor's process
+    is not what is tested) draws of ``design`` on the scene at ``scene_path``."""
+    import dataclasses
+    import json
+    import subprocess
+    import sys
+
+    import fogcore
+
+    fogcore.save(design, tmp_path / "design.json")
+    cam = {f.name: (np.asarray(getattr(camera, f.name)).tolist() if f.name in ("eye", "target", "up")
+                    else getattr(camera, f.name)) for f in dataclasses.fields(camera)}
+    args = {"scene": str(scene_path), "design": str(tmp_path / "design.json"), "camera": cam, "size": list(size),
+            "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in dataclasses.asdict(settings).items()},
+            "t": float(t), "out": str(tmp_path / "truth.npy")}
+    run = subprocess.run([sys.executable, "-c", _OFFSCREEN, json.dumps(args)], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    return np.load(tmp_path / "truth.npy")
