@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QAction
+from PySide6.QtGui import QAction, QKeySequence, QShortcut
 from PySide6.QtWidgets import QHBoxLayout, QListWidget, QListWidgetItem, QMenu, QToolButton
 
 from fogcore.families import FAMILIES
@@ -22,11 +22,14 @@ class TermListPanel(DocumentPanel):
         layout = self.box
         self.list = QListWidget()
         self.list.setToolTip("The terms summed into the fog: select one to edit it in the Inspector; tick to "
-                             "enable, double-click to rename; Up and Down reorder")
+                             "enable, double-click (or F2) to rename, Delete removes it; the Up and Down "
+                             "buttons reorder")
         self.list.setEditTriggers(QListWidget.DoubleClicked | QListWidget.EditKeyPressed)
         self.list.currentRowChanged.connect(self._on_row_change)
         self.list.itemChanged.connect(self._on_item_change)
         self.list.setMinimumHeight(120)
+        remove = QShortcut(QKeySequence.Delete, self.list, self._remove)
+        remove.setContext(Qt.WidgetShortcut)     # the list's own key (the timeline's Delete removes keys)
         layout.addWidget(self.list, 1)
 
         buttons = QHBoxLayout()

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 from PySide6.QtCore import QPointF, Qt
+from PySide6.QtTest import QTest
 
 from app.cosine_editor import CosineEditor, negativity_warning
 from app.curve_widget import CurveWidget
@@ -87,6 +88,24 @@ def test_term_list_add_remove_reorder_enable_rename(qtbot, document, view):
     assert panel.list.item(0).text() == "constant 1"
     document.edit_term(0, enabled=True)
     assert panel.list.item(0).checkState() == Qt.Checked
+
+
+def test_delete_in_the_term_list_removes_the_selected_term_undoably(qtbot, document, view):
+    """The list's tooltip says Delete removes a term: typed in the list it does, one undo step."""
+    panel = TermListPanel(document, view)
+    qtbot.addWidget(panel)
+    with qtbot.waitExposed(panel):
+        panel.show()
+    with qtbot.waitActive(panel):
+        panel.activateWindow()
+    before = document.design
+    panel.list.setCurrentRow(2)
+    panel.list.setFocus()
+    qtbot.waitUntil(panel.list.hasFocus, timeout=5000)
+    QTest.keyClick(panel.list, Qt.Key_Delete)
+    assert panel.list.count() == 4 and document.design.terms == before.terms[:2] + before.terms[3:]
+    document.undo_stack.undo()
+    assert document.design == before
 
 
 def test_inspector_common_fields_and_visibility(qtbot, document, view):
