@@ -468,8 +468,11 @@ class MainWindow(QMainWindow):
         settings().setValue("recent", recent[:MAX_RECENT])
 
     def _fill_recent(self) -> None:
+        """The menu of recent files that still exist (a deleted or moved one leaves the list)."""
         self.recent_menu.clear()
-        recent = self._recent()
+        recent = [p for p in self._recent() if Path(p).is_file()]
+        if recent != self._recent():
+            settings().setValue("recent", recent)
         for path in recent:
             a = self.recent_menu.addAction(path)
             a.triggered.connect(lambda _=False, p=path: self.open_design(p))

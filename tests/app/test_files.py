@@ -135,6 +135,17 @@ def test_open_recent_lists_opened_files(window, sample_path):
     assert str(sample_path.resolve()) in paths
 
 
+def test_open_recent_drops_files_that_are_gone(window, sample_path, tmp_path):
+    gone = tmp_path / "gone.json"
+    gone.write_text(fogcore.dumps(fogcore.FogDesign(name="gone")))
+    assert window.open_design(gone)
+    gone.unlink()
+    window._fill_recent()
+    paths = [a.text() for a in window.recent_menu.actions()]
+    assert str(gone.resolve()) not in paths and str(sample_path.resolve()) in paths
+    assert str(gone.resolve()) not in window._recent()
+
+
 def test_autosave_and_recovery(qtbot, window, sample_path, monkeypatch):
     saver = window.autosaver
     window.document.edit_term(0, weight=0.75)
