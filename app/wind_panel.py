@@ -50,6 +50,7 @@ class WindPanel(QWidget):
         layout.addWidget(self.dial)
         form = QFormLayout()
         self.heading = QLabel()
+        self._still_heading = None   # the dial's heading while there is no horizontal wind to hold it
         form.addRow("Heading", self.heading)
         self.speed = _spin(0.0, 1000.0, " m/s")
         self.speed.setToolTip("Horizontal wind speed at the current time (scene units per second, here m/s)")
@@ -79,11 +80,17 @@ class WindPanel(QWidget):
         if up is not None:
             return vx, float(up), vz
         old_heading, old_speed, _ = heading_speed_up((vx, vy, vz))
+        if old_speed == 0.0 and self._still_heading is not None:
+            old_heading = self._still_heading           # the heading turned to before the speed was given
         return velocity_of(old_heading if heading is None else heading, old_speed if speed is None else speed, vy)
 
     def refresh(self) -> None:
         wind = self.document.design.wind
         heading, speed, up = heading_speed_up(wind.velocity_at(self.view.t))
+        if speed == 0.0 and self._still_heading is not None:
+            heading = self._still_heading
+        elif speed != 0.0:
+            self._still_heading = None
         for widget, value in ((self.dial, int(round(heading)) % 360), (self.speed, speed), (self.up, up)):
             widget.blockSignals(True)
             widget.setValue(value)
@@ -92,7 +99,13 @@ class WindPanel(QWidget):
         self.key_button.setChecked(wind_key_at(self.document.design, self.view.t) is not None)
 
     def _edit(self, final: bool, **part) -> None:
+        """Apply an edit of one part of the wind. Turning the dial with no horizontal wind changes no
+        velocity: the panel keeps the heading (dial and label) for the speed given next."""
         design, t = self.document.design, self.view.t
+        if "heading" in part and heading_speed_up(design.wind.velocity_at(t))[1] == 0.0:
+            self._still_heading = float(part["heading"])
+            self.refresh()
+            return
         velocity = self._velocity_with(**part)
         merge = None if final else "wind-dial"
         if not design.wind.keys:

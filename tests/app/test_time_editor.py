@@ -139,6 +139,21 @@ def test_wind_panel_edits_the_key_at_the_current_time_or_asks(qtbot, window):
     assert [k.t for k in doc.design.wind.keys] == [0.0, 5.0, 8.0, 16.0]
 
 
+def test_the_wind_dial_at_speed_zero_keeps_its_heading_for_the_speed_given_next(qtbot, window):
+    """With no horizontal wind the velocity holds no heading: turning the dial changed nothing, and
+    the dial jumped back to 0 deg. The panel keeps the heading turned to, and a speed then blows that way."""
+    import dataclasses
+
+    doc, panel = window.document, window.wind_panel
+    doc.apply(dataclasses.replace(doc.design, wind=fogcore.Wind(velocity=(0.0, 0.0, 0.0))), "still air")
+    steps = doc.undo_stack.count()
+    panel.dial.setValue(90)
+    assert panel.dial.value() == 90 and panel.heading.text().startswith("90 deg")
+    assert doc.undo_stack.count() == steps                 # no velocity changed, no undo step
+    panel.speed.setValue(2.0)
+    assert np.allclose(doc.design.wind.velocity, (0.0, 0.0, 2.0), atol=1e-12)   # 90 deg = +z
+
+
 def test_moving_and_removing_a_keyed_term_keeps_its_tracks(qtbot, window):
     window.open_design(FIG10)
     doc = window.document
