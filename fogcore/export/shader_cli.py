@@ -11,6 +11,7 @@ import os
 import re
 from pathlib import Path
 
+from ..atomic import temporary_beside
 from ..errors import UsageError
 from .cli_common import fail
 
@@ -58,12 +59,10 @@ def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_")
 def write_atomically(files: dict[Path, str]) -> None:
     """Write every file through a temporary beside it (with the mode a new file gets under the umask),
     then rename them all; on failure remove the temporaries (the targets are untouched)."""
-    from .volume import temporary_beside
-
     temps = []
     try:
         for path, text in files.items():
-            temp = temporary_beside(path.parent, path.name)
+            temp = temporary_beside(path.parent, f".{path.name}.", ".part")
             temps.append((temp, path))
             temp.write_text(text, encoding="utf-8")
         for temp, path in temps:

@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import os
 import struct
-import tempfile
 from collections import deque
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -36,6 +35,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
+from ..atomic import temporary_beside
 from ..design import FogDesign
 from .grid import BakeGrid, GridError
 
@@ -220,7 +220,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
         for t, names in zip(times, file_names(times, formats)):
             writers = []
             for fmt in formats:
-                tmp = temporary_beside(out_dir, names[fmt])
+                tmp = temporary_beside(out_dir, f".{names[fmt]}.", ".part")
                 staged.append((tmp, out_dir / names[fmt]))
                 writers.append(WRITERS[fmt](tmp, grid, {**meta, "time": t}))
             for z0, slab in bake_slabs(design, grid, t, workers=workers, cancel=cancel):
@@ -232,7 +232,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
             for writer in writers:
                 writer.close()
         description = volume_description(design, grid, times, formats, design_file)
-        tmp = temporary_beside(out_dir, "volume.json")
+        tmp = temporary_beside(out_dir, ".volume.json.", ".part")
         staged.append((tmp, out_dir / "volume.json"))
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")
         for tmp, final in staged:
@@ -247,13 +247,3 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
             out_dir.rmdir()
         raise
     return [final for _, final in staged]
-
-
-def temporary_beside(folder: Path, name: str) -> Path:
-    """A fresh hidden file name beside ``name`` in ``folder`` (same file system, so the rename is atomic)."""
-    fd, path = tempfile.mkstemp(prefix=f".{name}.", suffix=".part", dir=folder)
-    os.close(fd)
-    umask = os.umask(0o022)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)                    # mkstemp makes 0600; the export is an ordinary file
-    return Path(path)

@@ -170,7 +170,8 @@ def _render(args) -> int:
     import numpy as np
 
     from .context import create_context
-    from .recording import write_png, write_whole
+    from ..atomic import write_whole
+    from .recording import write_png
     from .renderer import FogRenderer
 
     ctx = create_context()

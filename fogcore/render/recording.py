@@ -25,12 +25,13 @@ complete file. Nothing here imports Qt.
 from __future__ import annotations
 
 import os
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from ..atomic import temporary_beside, usual_mode, write_whole
 
 FRAME_NAME = "frame_{:05d}.png"
 KINDS = ("folder", "gif", "mp4")
@@ -98,10 +99,7 @@ class _FileWriter:
         self.path = Path(out)
         self.size = tuple(size)
         self.fps = float(fps)
-        handle, temp = tempfile.mkstemp(prefix=f".{self.path.stem}-", suffix=self.path.suffix,
-                                        dir=self.path.parent)
-        os.close(handle)
-        self.temp = Path(temp)
+        self.temp = temporary_beside(self.path.parent, f".{self.path.stem}-", self.path.suffix)
         self.frames = 0
 
     def close(self, complete: bool = True) -> None:
@@ -110,7 +108,7 @@ class _FileWriter:
             self.discard()
             return
         self._finish()
-        _usual_mode(self.temp)
+        usual_mode(self.temp)                  # (the writer may have made the file anew)
         os.replace(self.temp, self.path)
 
     def discard(self) -> None:
@@ -118,7 +116,7 @@ class _FileWriter:
         try:
             self._abandon()
         finally:
-            _remove(self.temp)
+            self.temp.unlink(missing_ok=True)
 
     def _finish(self) -> None:
         raise NotImplementedError
@@ -246,32 +244,3 @@ def write_png(target, image: np.ndarray) -> None:
     from PIL import Image
 
     write_whole(target, lambda stream: Image.fromarray(image).save(stream, format="PNG"))
-
-
-def write_whole(target, write) -> None:
-    """``write(stream)`` into a temporary file beside ``target``, then renamed to it: a failed write
-    leaves what was there before and no temporary."""
-    target = Path(target)
-    handle, temp = tempfile.mkstemp(prefix=f".{target.stem}-", suffix=target.suffix, dir=target.parent)
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            write(stream)
-        _usual_mode(temp)
-        os.replace(temp, target)
-    except BaseException:
-        _remove(temp)
-        raise
-
-
-def _usual_mode(path) -> None:
-    """The permissions a plain ``open()`` would have given (mkstemp makes files only the owner reads)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(path, 0o666 & ~mask)
-
-
-def _remove(path) -> None:
-    try:
-        os.remove(path)
-    except FileNotFoundError:
-        pass

@@ -1,0 +1,41 @@
+"""Files written whole or not at all: a hidden temporary beside the target, then a rename.
+
+Shared by the design-independent writers (volume bakes, shader exports, PNG renders and recorded
+frames). A temporary gets the mode a plain ``open()`` would give under the umask (``mkstemp`` makes
+files only the owner reads, and the mode survives the rename).
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+
+def usual_mode(path) -> None:
+    """The permissions a plain ``open()`` would have given ``path``."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(path, 0o666 & ~mask)
+
+
+def temporary_beside(folder, prefix: str, suffix: str) -> Path:
+    """A fresh file ``<prefix>XXXX<suffix>`` in ``folder`` (the target's own, so the rename is atomic;
+    a prefix starting with '.' hides it), with :func:`usual_mode`."""
+    fd, path = tempfile.mkstemp(prefix=prefix, suffix=suffix, dir=folder)
+    os.close(fd)
+    usual_mode(path)
+    return Path(path)
+
+
+def write_whole(target, write) -> None:
+    """``write(stream)`` into a temporary beside ``target`` (binary), then renamed to it: a failed
+    write leaves what was there before and no temporary."""
+    target = Path(target)
+    temp = temporary_beside(target.parent, f".{target.stem}-", target.suffix)
+    try:
+        with open(temp, "wb") as stream:
+            write(stream)
+        os.replace(temp, target)
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
