@@ -470,31 +470,29 @@ class Viewport(ViewportInput, QWidget):
         again, at its quality and preview scale, without swapping or counting it: the renderer is
         deterministic, so these are the pixels on screen unless the state changed since (and then
         the next frame, already asked for, shows the same)."""
-        size = self.frame_size()
-        inside = self._painting
-        if not inside:
-            self.makeCurrent()
-        try:
-            if not inside:
-                quality = self.last_quality or "full"
-                self._draw(size, quality, self.timings.get("scale", self.preview_scale.value))
-            data = self.painter.read_window(self.defaultFramebufferObject(), size)
-        finally:
-            if not inside:
-                self.doneCurrent()
-        return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
+        if self._painting:
+            return self._read_back(self.frame_size())
+        return self._drawn_again(self.last_quality or "full", self.timings.get("scale", self.preview_scale.value))
 
     def clean_frame(self) -> np.ndarray:
         """The current state at full quality without the gizmos, (h, w, 4) uint8 RGBA, row 0 = top: what
         File > Export Viewport Image writes. Drawn into the back buffer outside paintGL and read there
         (never swapped: the screen keeps its frame with the gizmos)."""
+        return self._drawn_again("full", self.preview_scale.value, overlays=False)
+
+    def _drawn_again(self, quality: str, scale: int, overlays: bool = True) -> np.ndarray:
+        """A frame drawn outside paintGL into the back buffer (not swapped, not counted) and read back."""
         size = self.frame_size()
         self.makeCurrent()
         try:
-            self._draw(size, "full", self.preview_scale.value, overlays=False)
-            data = self.painter.read_window(self.defaultFramebufferObject(), size)
+            self._draw(size, quality, scale, overlays)
+            return self._read_back(size)
         finally:
             self.doneCurrent()
+
+    def _read_back(self, size) -> np.ndarray:
+        """The back buffer (the context current), (h, w, 4) uint8 RGBA, row 0 = top."""
+        data = self.painter.read_window(self.defaultFramebufferObject(), size)
         return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1].copy()
 
     def grabFramebuffer(self) -> QImage:  # noqa: N802 (Qt's name for it on its GL widgets and windows)
