@@ -470,8 +470,9 @@ class MainWindow(QMainWindow):
     def _fill_recent(self) -> None:
         """The menu of recent files that still exist (a deleted or moved one leaves the list)."""
         self.recent_menu.clear()
-        recent = [p for p in self._recent() if Path(p).is_file()]
-        if recent != self._recent():
+        stored = self._recent()
+        recent = [p for p in stored if Path(p).is_file()]
+        if recent != stored:
             settings().setValue("recent", recent)
         for path in recent:
             a = self.recent_menu.addAction(path)
