@@ -28,7 +28,7 @@ class RecordingJob(QThread):
         self._cancelled = True
 
     def run(self) -> None:  # in the worker thread
-        from fogcore.render import FogRenderer, create_context, open_writer, record
+        from fogcore.render import FogRenderer, create_context, open_writer, record, release_context
 
         try:
             ctx = create_context()
@@ -48,7 +48,7 @@ class RecordingJob(QThread):
             return
         finally:
             renderer.release()
-            ctx.release()
+            release_context(ctx)
         n = self.stats.frames
         if self.stats.stopped:
             self.done.emit(n > 0, f"cancelled: {self.out} holds the first {n} of {total} frames" if n

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from fogcore import io
 from fogcore.render import FogRenderer
-from fogcore.render.context import create_context, renderer_string
+from fogcore.render.context import create_context, release_context, renderer_string
 from fogcore.render.recording import frame_time, open_writer, record
 from fogcore.render.settings import RenderSettings
 from fogcore.scene import load_scene
@@ -58,7 +58,7 @@ def main() -> None:
                   f"{1000 * stats.render_s / n:10.1f} {1000 * stats.readback_s / n:12.1f} "
                   f"{1000 * stats.encode_s / n:10.1f}")
     renderer.release()
-    ctx.release()
+    release_context(ctx)
 
 
 if __name__ == "__main__":

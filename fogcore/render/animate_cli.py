@@ -96,7 +96,7 @@ def _animate(args) -> int:
 
     from tqdm import tqdm
 
-    from .context import create_context
+    from .context import create_context, release_context
     from .renderer import FogRenderer
 
     ctx = create_context()
@@ -115,7 +115,7 @@ def _animate(args) -> int:
                            writer, progress=lambda done: bar.update(1))
     finally:
         renderer.release()
-        ctx.release()
+        release_context(ctx)
     first, last = frames[0], frames[0] + stats.frames - 1
     what = what_text(design, settings, size)
     if stats.stopped:

@@ -188,7 +188,7 @@ def _empty_fog_pass_ms(renderer, camera, size, fog_size, runs: int) -> float:
 
 def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> dict:
     """The issue's four goals, measured interleaved in this process (see the module docstring)."""
-    from .context import create_context
+    from .context import create_context, release_context
     from .renderer import FogRenderer
 
     say = progress or (lambda text: None)
@@ -246,7 +246,7 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
             marches[name] = entry
     finally:
         r.release()
-        ctx.release()
+        release_context(ctx)
     return {"frames": frames, "passes": profiled, "adaptive_error": adaptive_errors, "marches": marches}
 
 
@@ -262,7 +262,7 @@ def _record(scene_name, size, design, settings, ms, **extra) -> dict:
 def run(quick: bool = False, scene_path=None, progress=None) -> dict:
     """Measure; returns ``{"renderer": GL_RENDERER, "records": [...]}``."""
     from ..scene import load_scene
-    from .context import create_context, renderer_string
+    from .context import create_context, release_context, renderer_string
     from .renderer import FogRenderer
 
     folder = scenes_dir()
@@ -325,7 +325,7 @@ def run(quick: bool = False, scene_path=None, progress=None) -> dict:
         gl_renderer = renderer_string(ctx)
     finally:
         renderer.release()
-        ctx.release()
+        release_context(ctx)
     goal_data = measure_goals(scene, folder, quick=quick, progress=say)
     from ..shader.glsl_cost import family_counts
 

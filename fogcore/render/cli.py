@@ -169,7 +169,7 @@ def _render(args) -> int:
 
     import numpy as np
 
-    from .context import create_context
+    from .context import create_context, release_context
     from ..atomic import write_whole
     from .recording import write_png
     from .renderer import FogRenderer
@@ -184,7 +184,7 @@ def _render(args) -> int:
         aux = renderer.read_aux() if aux_dir is not None else None
     finally:
         renderer.release()
-        ctx.release()
+        release_context(ctx)
     try:
         write_png(out, image)
     except OSError as error:

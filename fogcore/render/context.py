@@ -32,6 +32,44 @@ def create_context(backend: str = "egl") -> moderngl.Context:
     return ctx
 
 
+def release_thread() -> None:
+    """Leave the calling thread with no EGL context current (``eglReleaseThread``).
+
+    A standalone context stays current on the thread that made it, even after ``ctx.release()``.
+    With libglvnd (Debian's GL dispatch) a thread whose current context is EGL's cannot make a GLX
+    one current: Qt's viewport window then fails to ("QOpenGLWindow::beginPaint: Failed to make
+    context current") and its next GL call crashes the process. So a thread that used a
+    standalone context and may later run Qt's GL calls this when done with it
+    (:func:`release_context` does). Without libEGL it does nothing.
+    """
+    egl = _libegl()
+    if egl is not None:
+        egl.eglReleaseThread()
+
+
+def release_context(ctx: moderngl.Context) -> None:
+    """Release a context made by :func:`create_context` and the calling thread's hold on EGL
+    (:func:`release_thread`)."""
+    ctx.release()
+    release_thread()
+
+
+_EGL = []
+
+
+def _libegl():
+    """libEGL (loaded once; None where it cannot be)."""
+    if not _EGL:
+        import ctypes
+        import ctypes.util
+
+        try:
+            _EGL.append(ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1"))
+        except OSError:
+            _EGL.append(None)
+    return _EGL[0]
+
+
 def renderer_string(ctx: moderngl.Context) -> str:
     """``GL_RENDERER`` of ``ctx`` (e.g. ``llvmpipe (LLVM 15.0.6, 256 bits)``)."""
     return str(ctx.info.get("GL_RENDERER", "unknown"))

@@ -54,6 +54,15 @@ def pytest_unconfigure(config):
     shutil.rmtree(_TMP, ignore_errors=True)
 
 
+@pytest.fixture(autouse=True)
+def _no_egl_context_current():
+    """Qt's viewport cannot make its GLX context current on a thread that holds a standalone EGL
+    one (an earlier render or export test's): give the thread back first."""
+    from fogcore.render.context import release_thread
+
+    release_thread()
+
+
 @pytest.fixture
 def sample_path(tmp_path) -> Path:
     path = tmp_path / "valley.json"

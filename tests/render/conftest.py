@@ -1,5 +1,8 @@
 """The render tests' GL context: one standalone EGL context (llvmpipe here) for the session.
 
+It is current only inside ``ctx`` (``with``): Qt's GLX context cannot be made current on a thread
+that holds an EGL one (fogcore.render.context.release_thread), so the editor tests can run after these.
+
 ``ctx`` checks ``ctx.error`` before and after every test that uses it (the moderngl test suite's
 habit), so a GL error is reported by the test that caused it.
 """
@@ -7,6 +10,8 @@ from pathlib import Path
 
 import moderngl
 import pytest
+
+from fogcore.render.context import release_context
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
@@ -19,14 +24,17 @@ def gl_context():
         pytest.fail(f"no standalone EGL context ({error}); `make test` installs Mesa's EGL "
                     "(scripts/system-deps.sh)", pytrace=False)
     yield context
-    context.release()
+    release_context(context)
 
 
 @pytest.fixture
 def ctx(gl_context):
-    assert gl_context.error == "GL_NO_ERROR", "a GL error was left by an earlier test"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
+    """The session context, made current for the test (an editor test in between may have left the
+    thread without it: tests/app/conftest.py releases it before each of those)."""
+    with gl_context:
+        assert gl_context.error == "GL_NO_ERROR", "a GL error was left by an earlier test"
+        yield gl_context
+        assert gl_context.error == "GL_NO_ERROR"
 
 
 @pytest.fixture(scope="session")
