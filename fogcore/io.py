@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import json_strict
 from .animation import Animation, Key, Track, assign, pointer_tokens, resolve
 from .design import FogDesign, Inscattering
 from .errors import DesignError
@@ -360,7 +361,10 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
     if len(text) > MAX_FILE_BYTES:
         raise DesignError(f"{source}: /: the text has {len(text)} characters; at most {MAX_FILE_BYTES} are read")
     try:
-        document = json.loads(text)
+        document = json_strict.loads(text)
+    except json_strict.DuplicateKey as error:
+        raise DesignError(f"{source}: {error}; keep one of them (JSON readers would silently take the "
+                          "last)") from None
     except json.JSONDecodeError as error:
         raise DesignError(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
                           "a design is a JSON object") from None

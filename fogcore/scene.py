@@ -73,6 +73,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import json_strict
 from .errors import UsageError
 
 __all__ = [
@@ -350,7 +351,9 @@ def load_scene(path) -> Scene:
         raise SceneError(f"{path}: is a folder, not a file; give a scene JSON or a mesh file inside it")
     if path.suffix.lower() == ".json":
         try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
+            doc = json_strict.loads(path.read_text(encoding="utf-8"))
+        except json_strict.DuplicateKey as e:
+            raise SceneError(f"{path}: {e}; keep one of them (JSON readers would silently take the last)") from None
         except UnicodeDecodeError as e:
             raise SceneError(f"{path}: not UTF-8 text ({e.reason}); save the scene JSON as UTF-8") from None
         except json.JSONDecodeError as e:

@@ -100,6 +100,12 @@ def test_misspelt_field_gets_a_hint():
     ('{"format": "fogdesign", "version": 1}', "/terms: missing"),
     ('{"format": "fogdesign", "version": 1, "terms": {}}', "/terms"),
     ("[" * 100000 + "]" * 100000, "nested too deeply"),
+    # a key given twice: the standard library would keep the last one without a word
+    ('{"format": "fogdesign", "version": 1, "terms": [], "format": "fogdesign"}',
+     '/: the key "format" is given twice in one object; keep one'),
+    ('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 0.01}, '
+     '{"type": "cosine", "weight": 0.003, "wavelength": 60.0, "weight": 0.3}]}', '/terms/1: the key "weight"'),
+    ('{"format": "fogdesign", "version": 1, "terms": [], "x/y~": {"a": 1, "a": 2}}', '/x~1y~0: the key "a"'),
 ])
 def test_refusals_of_the_whole_file(text, fragment):
     with pytest.raises(fogcore.DesignError) as info:

@@ -343,6 +343,14 @@ def test_scene_json_syntax_error(tmp_path):
         load_scene(path)
 
 
+def test_scene_json_key_given_twice(tmp_path):
+    path = tmp_path / "twice.json"
+    path.write_text('{"mesh": "countryside.glb", "sun": {"direction": [0, 1, 0], "direction": [1, 1, 0]}}')
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert str(info.value).startswith(f"{path}: /sun: the key \"direction\" is given twice in one object; keep one")
+
+
 def test_mesh_without_triangles(tmp_path):
     path = tmp_path / "points.ply"
     trimesh.PointCloud(np.random.default_rng(0).normal(size=(20, 3))).export(path)
