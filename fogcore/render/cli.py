@@ -11,9 +11,11 @@ from __future__ import annotations
 import math
 import re
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import UsageError
+from ..families.base import MAX_LENGTH
 from ..format_fields import MAX_TIME
 from .settings import MAX_FOG_SIZE, RenderSettings
 
@@ -37,7 +39,7 @@ def parse_size(text: str, flag: str, limit: int, allow_full: bool = False):
 
 def add_view_arguments(p) -> None:
     """The flags that say what to draw and how, shared by ``render`` and ``animate``:
-    DESIGN, --scene, --camera, --size, --method, --fog-size, --aa, --no-bilateral, --view."""
+    DESIGN, --scene, --camera, --size, --method, --fog-size, --aa, --no-bilateral, --view, --slice."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json), or 'none' for no fog")
     p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
@@ -49,6 +51,9 @@ def add_view_arguments(p) -> None:
     p.add_argument("--no-bilateral", action="store_true", help="plain bilinear upsampling of the fog texture")
     p.add_argument("--view", default="final", metavar="VIEW",
                    help="final | transmittance | optical_depth | density_slice | scene (default final)")
+    p.add_argument("--slice", metavar="AXIS=VALUE",
+                   help="the density slice's plane, e.g. y=2.5 or x=-40 (scene units; default y=0; "
+                        "--view density_slice only)")
 
 
 def register(subparsers) -> None:
@@ -115,6 +120,28 @@ def parse_time(text: str, flag: str) -> float:
     return t
 
 
+_SLICE = re.compile(r"^\s*([xyzXYZ])\s*=\s*(\S+)\s*$")
+
+
+def parse_slice(text: str | None, view: str) -> tuple[str, float]:
+    """``--slice`` ("y=2.5") -> (axis, value); (y, 0) when not given; UsageError if malformed, beyond the
+    format's lengths, or given for a view other than the density slice (where it would do nothing)."""
+    if text is None:
+        return "y", 0.0
+    if view != "density_slice":
+        raise UsageError(f"--slice {text!r}: it places the density slice; add --view density_slice")
+    match = _SLICE.match(text)
+    try:
+        value = float(match.group(2)) if match else math.nan
+    except ValueError:
+        value = math.nan
+    if not match or not math.isfinite(value):
+        raise UsageError(f"--slice {text!r}: give AXIS=VALUE, an axis x, y or z and a number, e.g. y=2.5")
+    if abs(value) > MAX_LENGTH:
+        raise UsageError(f"--slice {text!r}: give a value within -{MAX_LENGTH:g} and {MAX_LENGTH:g}")
+    return match.group(1).lower(), value
+
+
 def view_settings(args):
     """(size, RenderSettings) from the flags of :func:`add_view_arguments`; UsageError if one is bad."""
     size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
@@ -125,7 +152,8 @@ def view_settings(args):
     except ValueError as error:
         flag = "--method" if "method" in str(error) else "--view" if "view" in str(error) else "--fog-size"
         raise UsageError(f"{flag}: {error}") from None
-    return size, settings
+    axis, value = parse_slice(args.slice, settings.view)
+    return size, replace(settings, slice_axis=axis, slice_value=value)
 
 
 def load_inputs(args):

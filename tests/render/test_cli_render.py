@@ -186,3 +186,39 @@ def test_aux_files_are_complete_or_left_as_they_were(tmp_path, capsys, monkeypat
     assert {p.name: p.read_bytes() for p in aux.iterdir()}.keys() == before.keys()
     assert (aux / "fog_transmittance.npy").read_bytes() == before["fog_transmittance.npy"]
     np.load(aux / "fog_world.npy")
+
+
+def test_slice_places_the_density_slice_as_the_renderer_does(tmp_path, capsys, renderer, countryside):
+    """``--slice x=-5`` draws the frame a FogRenderer draws with slice_axis x, slice_value -5; without
+    the flag the plane is y = 0."""
+    import fogcore
+    from fogcore.render import RenderSettings
+
+    cases = {"x": (["--slice", "x=-5"], "x", -5.0), "default": ([], "y", 0.0)}
+    images = {}
+    for label, (flag, _, _) in cases.items():
+        out = tmp_path / f"{label}.png"
+        code = main(["render", str(SCENES / "default.json"), "--scene", SCENE, "--size", "160x120",
+                     "--view", "density_slice", *flag, "--out", str(out)])
+        assert code == 0, capsys.readouterr().err
+        images[label] = np.asarray(Image.open(out))
+    with renderer.ctx:   # (the command's own context was current, then released)
+        renderer.set_scene(countryside)
+        renderer.set_design(fogcore.load(SCENES / "default.json"))
+        for label, (_, axis, value) in cases.items():
+            renderer.render(countryside.camera(), (160, 120),
+                            RenderSettings(view="density_slice", slice_axis=axis, slice_value=value))
+            np.testing.assert_array_equal(images[label], renderer.read_image()[..., :3])
+    assert np.abs(images["x"].astype(int) - images["default"]).mean() > 5     # another plane
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--view", "density_slice", "--slice", "w=1"], "give AXIS=VALUE"),
+    (["--view", "density_slice", "--slice", "y=high"], "give AXIS=VALUE"),
+    (["--view", "density_slice", "--slice", "y=inf"], "give AXIS=VALUE"),
+    (["--view", "density_slice", "--slice", "z=2e9"], "within -1e+09 and 1e+09"),
+    (["--slice", "y=2"], "add --view density_slice"),
+])
+def test_bad_slices_are_one_line_exit_2(tmp_path, capsys, argv, needle):
+    _one_line_failure(capsys, ["render", FIG6, "--scene", SCENE, *argv, "--out", str(tmp_path / "o.png")],
+                      "--slice", needle, status=2)
