@@ -1,8 +1,9 @@
 """Files written whole or not at all: a hidden temporary beside the target, then a rename.
 
-Shared by the design-independent writers (volume bakes, shader exports, PNG renders and recorded
-frames). A temporary gets the mode a plain ``open()`` would give under the umask (``mkstemp`` makes
-files only the owner reads, and the mode survives the rename).
+Shared by every writer of a file the user names (designs, volume bakes, shader exports, PNG renders
+and recorded frames). A temporary gets the mode a plain ``open()`` would give under the umask
+(``mkstemp`` makes files only the owner reads, and the mode survives the rename), or, replacing a
+file, that file's mode.
 """
 from __future__ import annotations
 
@@ -27,14 +28,21 @@ def temporary_beside(folder, prefix: str, suffix: str) -> Path:
     return Path(path)
 
 
-def write_whole(target, write) -> None:
+def write_whole(target, write, durable: bool = False) -> None:
     """``write(stream)`` into a temporary beside ``target`` (binary), then renamed to it: a failed
-    write leaves what was there before and no temporary."""
+    write leaves what was there before and no temporary. Replacing a file keeps its permissions.
+    ``durable``: the data reaches the disk (fsync) before the rename, so a crash of the machine
+    cannot leave an empty file under the name (a design; not every recorded frame)."""
     target = Path(target)
     temp = temporary_beside(target.parent, f".{target.stem}-", target.suffix)
     try:
         with open(temp, "wb") as stream:
             write(stream)
+            if durable:
+                stream.flush()
+                os.fsync(stream.fileno())
+        if target.exists():
+            os.chmod(temp, target.stat().st_mode & 0o777)
         os.replace(temp, target)
     except BaseException:
         temp.unlink(missing_ok=True)

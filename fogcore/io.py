@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
-import tempfile
 from dataclasses import replace
 from pathlib import Path
 
@@ -28,6 +26,7 @@ import numpy as np
 
 from . import json_strict
 from .animation import Animation, Key, Track, assign, pointer_tokens, resolve
+from .atomic import write_whole
 from .design import FogDesign, Inscattering
 from .errors import DesignError
 from .families import COMMON_FIELDS, FAMILIES, Field
@@ -504,23 +503,7 @@ def save(design: FogDesign, path) -> None:
     # The loader is the one judge of a valid design: never write a file it would refuse
     # (a design built in code can hold, say, a zero wavelength the loader does not allow).
     loads(text, str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        if path.exists():
-            os.chmod(tmp, path.stat().st_mode & 0o777)
-        else:
-            os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    write_whole(path, lambda stream: stream.write(text.encode("utf-8")), durable=True)
 
 
 def schema() -> dict:

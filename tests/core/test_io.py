@@ -7,7 +7,7 @@ import jsonschema
 import pytest
 
 import fogcore
-from fogcore import io
+from fogcore import atomic, io
 
 from samples import FULL
 
@@ -269,8 +269,7 @@ def test_failed_save_leaves_the_old_file(tmp_path, monkeypatch, fail_at):
         raise OSError(28, "No space left on device")
 
     if fail_at in ("write", "flush"):
-        real_fdopen = os.fdopen
-        monkeypatch.setattr(os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k), fail_at))
+        monkeypatch.setattr(atomic, "open", lambda *a, **k: _FailingFile(open(*a, **k), fail_at), raising=False)
     elif fail_at == "fsync":
         monkeypatch.setattr(os, "fsync", broken)
     else:
