@@ -66,6 +66,23 @@ def make_camera(eye, target, up, fov_y, near, far):
         return ViewCamera(**values)
 
 
+FLY_SPEED_RANGE = (1e-4, 1e7)
+"""The fly speeds the viewport takes, scene units per second (0.1 mm/s for a tabletop, 10,000 km/s)."""
+
+
+def fly_speed_for(low, high) -> float:
+    """A fly speed for the box ``low`` .. ``high``: one that crosses its diagonal in about 30 s,
+    rounded to 1, 2 or 5 times a power of ten (10 m/s for the 290 m countryside, 0.005 m/s for a
+    20 cm tabletop), within :data:`FLY_SPEED_RANGE`."""
+    diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))
+    if not math.isfinite(diagonal) or diagonal <= 0:
+        return 10.0
+    raw = diagonal / 30.0
+    decade = 10.0 ** math.floor(math.log10(raw))
+    nice = min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(raw / (m * decade))))
+    return float(min(max(nice * decade, FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
+
+
 class CameraController:
     def __init__(self):
         self.target = np.zeros(3)

@@ -110,6 +110,50 @@ class NumberField(QWidget):
         self.edited.emit(value, True)
 
 
+class DecadesSpinBox(QDoubleSpinBox):
+    """A number box for a value that spans many decades (the fly speed: 0.1 mm/s to 10 km/s): shown
+    with four significant digits (``0.005``, ``2500``, ``1e+06``), typed in any float notation,
+    stepped by a tenth of its own decade."""
+
+    SIGNIFICANT = 4
+
+    def __init__(self, low: float, high: float, parent=None):
+        super().__init__(parent)
+        self.setDecimals(12)                    # what it holds: the shown digits come from textFromValue
+        self.setRange(low, high)
+        self.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
+
+    def textFromValue(self, value: float) -> str:  # noqa: N802 (Qt's name)
+        return f"{value:.{self.SIGNIFICANT}g}"
+
+    def valueFromText(self, text: str) -> float:  # noqa: N802
+        try:
+            return float(self._number(text))
+        except ValueError:
+            return self.value()
+
+    def validate(self, text: str, pos: int):
+        from PySide6.QtGui import QValidator
+
+        number = self._number(text)
+        try:
+            value = float(number)
+        except ValueError:   # a number being typed ("1e", "-", "") or not a number at all
+            partial = number == "" or number[-1:] in "eE+-." and number.rstrip("eE+-.").replace(".", "", 1).isdigit()
+            return (QValidator.Intermediate if partial else QValidator.Invalid), text, pos
+        if not math.isfinite(value):
+            return QValidator.Invalid, text, pos
+        return (QValidator.Acceptable if self.minimum() <= value <= self.maximum()
+                else QValidator.Intermediate), text, pos
+
+    def _number(self, text: str) -> str:
+        text = text.strip()
+        suffix = self.suffix().strip()
+        if suffix and text.endswith(suffix):
+            text = text[:-len(suffix)]
+        return text.strip()
+
+
 class Vec3Field(QWidget):
     """Three spin boxes (x, y, z). It keeps the value set exactly: an edit of one box changes that
     component alone (the others are not read back rounded to the boxes' decimals, which turned a

@@ -21,9 +21,11 @@ from fogcore.render import write_png
 
 from . import environment
 from .animation_menu import install_time
+from .camera import FLY_SPEED_RANGE
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
+from .fields import DecadesSpinBox
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
@@ -226,12 +228,13 @@ class MainWindow(QMainWindow):
         bar.addWidget(self.camera_combo)
         bar.addAction(self.fly_action)
         bar.addWidget(QLabel(" speed "))
-        self.speed = QDoubleSpinBox()
-        self.speed.setRange(0.1, 10000)
+        self.speed = DecadesSpinBox(*FLY_SPEED_RANGE)
         self.speed.setValue(self.viewport.camera.speed)
         self.speed.setSuffix(" m/s")
-        self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; Ctrl + wheel changes it)")
+        self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; set from the scene's size when "
+                              "it opens; Ctrl + wheel changes it)")
         self.speed.valueChanged.connect(self.viewport.set_fly_speed)
+        self.viewport.fly_speed_changed.connect(self._show_fly_speed)
         bar.addWidget(self.speed)
         frame = QAction("Frame", self)
         frame.setToolTip("Frame the whole scene (F)")
@@ -253,6 +256,12 @@ class MainWindow(QMainWindow):
                 self.slice_value.setValue(settings.slice_value)
             self.slice_axis.setEnabled(slicing)
             self.slice_value.setEnabled(slicing)
+
+    def _show_fly_speed(self, speed: float) -> None:
+        if self.speed.value() != speed:
+            self.speed.blockSignals(True)
+            self.speed.setValue(speed)
+            self.speed.blockSignals(False)
 
     def _update_cameras(self):
         scene = self.view.scene

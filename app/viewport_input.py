@@ -2,8 +2,8 @@
 dragging a term's handle and placing a term by a click (app/CONTROLS.md lists them).
 
 A mixin of :class:`app.viewport.Viewport` (its ``document``, ``view``, ``camera``, ``painter``,
-``request_frame``, ``note_input``, ``end_input``, and the ``status_message`` / ``camera_bookmark``
-signals); the maths is in :mod:`app.picking`, :mod:`app.handle_drag` and :mod:`app.camera`.
+``request_frame``, ``note_input``, ``end_input``, and the ``status_message`` / ``camera_bookmark`` /
+``fly_speed_changed`` signals); the maths is in :mod:`app.picking`, :mod:`app.handle_drag` and :mod:`app.camera`.
 """
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, Qt, QTimer
 from PySide6.QtWidgets import QApplication
 
+from .camera import FLY_SPEED_RANGE, fly_speed_for
 from .document import term_label
 from .handle_drag import HandleDrag
 from .picking import ground_point, handle_at
@@ -50,6 +51,8 @@ class ViewportInput:
         elif bounds is not None:
             lo, hi = (np.asarray(b, float) for b in bounds)
             self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
+        if bounds is not None:   # a tabletop and a valley need fly speeds 2,000 times apart
+            self.set_fly_speed(fly_speed_for(*bounds))
         self.request_frame()
 
     def frame_all(self) -> None:
@@ -164,7 +167,9 @@ class ViewportInput:
         self.request_frame()
 
     def set_fly_speed(self, speed: float) -> None:
-        self.camera.speed = float(min(max(speed, 0.1), 10000))
+        """Set the fly speed (scene units per second, kept within FLY_SPEED_RANGE); emits fly_speed_changed."""
+        self.camera.speed = float(min(max(speed, FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
+        self.fly_speed_changed.emit(self.camera.speed)
         self.request_frame()
 
     def set_fly(self, on: bool) -> None:
