@@ -19,7 +19,7 @@ from fogcore import Constant, DesignError, FogDesign, Height
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
 from fogcore.render import write_png
 
-from . import environment
+from . import environment, term_clipboard
 from .animation_menu import install_time
 from .camera import FLY_SPEED_RANGE
 from .document import Document
@@ -173,6 +173,14 @@ class MainWindow(QMainWindow):
         self.redo_action.setShortcut(QKeySequence.Redo)
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
+        edit.addSeparator()
+        self.cut_action = self._action(edit, "Cu&t Term", lambda: self._clipboard(True), QKeySequence.Cut,
+                                       "Remove the selected term and put it on the clipboard (as JSON)")
+        self.copy_action = self._action(edit, "&Copy Term", lambda: self._clipboard(False), QKeySequence.Copy,
+                                        "Put the selected term on the clipboard, as the JSON a design file holds")
+        self.paste_action = self._action(edit, "&Paste Terms", self._paste, QKeySequence.Paste,
+                                         "Insert the clipboard's terms (a term's JSON, a list of them or a "
+                                         "design) after the selected term")
         design = bar.addMenu("&Design")
         self.fit_action = self._action(design, "&Fit to Scene", self.fit_to_scene, None,
                                        "Rescale the design from the scene it was made for to the open scene")
@@ -262,6 +270,15 @@ class MainWindow(QMainWindow):
             self.speed.blockSignals(True)
             self.speed.setValue(speed)
             self.speed.blockSignals(False)
+
+    def _clipboard(self, cut: bool) -> None:
+        self.statusBar().showMessage(term_clipboard.copy_selected(self.document, cut), 5000)
+
+    def _paste(self) -> None:
+        try:
+            self.statusBar().showMessage(term_clipboard.paste(self.document), 5000)
+        except DesignError as error:
+            self.statusBar().showMessage(str(error), 10000)
 
     def _update_cameras(self):
         scene = self.view.scene

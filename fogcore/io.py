@@ -36,8 +36,9 @@ from .format_fields import (ANIMATION, FORMAT, INSCATTERING, MAX_DEGREE, MAX_FIL
 from .reader import AXIS_KINDS, READ_ORDER, Reader, describe, escape
 from .wind import Wind, WindKey
 
-__all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "FORMAT", "VERSION",
-           "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME", "TOP_FIELD_NAMES"]
+__all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "terms_dumps",
+           "terms_loads", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME",
+           "TOP_FIELD_NAMES"]
 
 _MISSING = object()
 
@@ -349,6 +350,12 @@ def _check_keyed_designs(animation: Animation, complete: dict, source: str) -> N
 
 def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
     """Parse a design from JSON text; ``source`` names it in error messages."""
+    return from_dict(_parsed(text, source), source)
+
+
+def _parsed(text: str | bytes, source: str):
+    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: binary data,
+    too large, not JSON, a key given twice, nesting or digits beyond Python's limits."""
     if isinstance(text, bytes):
         if len(text) > MAX_FILE_BYTES:
             raise DesignError(f"{source}: /: the file is {len(text)} bytes; at most {MAX_FILE_BYTES} are read")
@@ -372,7 +379,38 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
     except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
         raise DesignError(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
                           "write it with fewer (e.g. 1e300)") from None
-    return from_dict(document, source)
+    return document
+
+
+def terms_dumps(terms) -> str:
+    """The JSON text of ``terms`` as a design file writes them: one term an object, several a list (what
+    the editor's Copy puts on the clipboard; :func:`terms_loads` reads it back)."""
+    objects = [_term_dict(term, complete=False) for term in terms]
+    return format_json(objects[0] if len(objects) == 1 else objects)
+
+
+def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
+    """The terms in JSON text: a term object, a list of them, or a whole design (its terms; its tracks
+    and top-level fields are not taken), each checked as a design file's term is. DesignError names
+    ``source`` and the place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
+    document = _parsed(text, source)
+    if isinstance(document, dict) and "format" in document:
+        return list(from_dict(document, source).terms)
+    r = Reader(source)
+    if isinstance(document, dict):
+        raws = [(document, "")]
+    elif isinstance(document, list) and document:
+        if len(document) > MAX_TERMS:
+            raise DesignError(f"{source}: /: {len(document)} terms; at most {MAX_TERMS} are allowed")
+        raws = [(raw, f"/{i}") for i, raw in enumerate(document)]
+    else:
+        what = "an empty list" if document == [] else describe(document)
+        raise DesignError(f"{source}: /: {what} holds no fog term; give a term object (with a \"type\"), "
+                          "a list of them or a fog design")
+    terms = [_read_term(r, raw, path) for raw, path in raws]
+    if r.problems:
+        raise DesignError(r.problems)
+    return terms
 
 
 def load(path) -> FogDesign:

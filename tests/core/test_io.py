@@ -335,3 +335,29 @@ def test_a_scene_json_given_as_the_design_says_so():
     assert text.startswith("countryside.json: /format: missing") and "is a scene" in text
     with pytest.raises(fogcore.DesignError, match=r"/format: missing; this is not a fog design"):
         fogcore.loads('{"version": 1, "terms": []}', source="x.json")
+
+
+def test_terms_text_round_trips_every_family_alone_and_as_a_list():
+    """What the editor's Copy writes: each term as the design file holds it, read back equal."""
+    design = fogcore.from_dict(FULL)
+    for term in design.terms:
+        text = io.terms_dumps([term])
+        assert json.loads(text) == io.to_dict(design)["terms"][design.terms.index(term)]
+        assert io.terms_loads(text) == [term]
+    assert io.terms_loads(io.terms_dumps(design.terms)) == list(design.terms)
+    assert io.terms_loads(io.dumps(design)) == list(design.terms)        # a whole design: its terms
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ('{"type": "point", "weight": 1, "c": 1, "d": 1}', "the clipboard: /center: missing"),
+    ('[{"type": "constant", "weight": 1}, {"type": "cosine", "weight": "x"}]', "the clipboard: /1/weight"),
+    ('{"format": "fogdesign", "version": 1, "terms": [{"type": "blob"}]}', "the clipboard: /terms/0/type"),
+    ("3", "the clipboard: /: 3 holds no fog term"),
+    ("[]", "the clipboard: /: an empty list holds no fog term"),
+    ("weight = 2", "the clipboard: line 1 column 1: not JSON"),
+    ('{"type": "constant", "weight": 1, "weight": 2}', 'the clipboard: /: the key "weight" is given twice'),
+])
+def test_terms_text_refusals_name_the_place(text, fragment):
+    with pytest.raises(fogcore.DesignError) as info:
+        io.terms_loads(text, "the clipboard")
+    assert str(info.value).startswith(fragment) and "\n" not in str(info.value)
