@@ -4,6 +4,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from fogcore.scene_flags import add_scene_flags
+
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_DESIGN = ROOT / "scenes" / "fig8-point-potentials.json"  # the paper's figure 8
 DEFAULT_SCENE = ROOT / "scenes" / "countryside.json"
@@ -14,7 +16,7 @@ def register(subparsers) -> None:
                               description="Open the fog editor on DESIGN over SCENE (with neither: the paper's "
                                           "figure 8 on the bundled countryside). Needs a display with OpenGL 3.3.")
     p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
-    p.add_argument("--scene", metavar="SCENE", help="scene file to show the fog on")
+    add_scene_flags(p, required=False, help="scene JSON or mesh file to show the fog on")
     p.set_defaults(run=_cmd_edit)
     b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor, "
                                                    "then frames per second playing figure 10",
@@ -37,10 +39,10 @@ def _cmd_edit(args) -> int:
     if design is None and scene is None:
         design = str(DEFAULT_DESIGN) if DEFAULT_DESIGN.exists() else None
         scene = str(DEFAULT_SCENE) if DEFAULT_SCENE.exists() else None
-    return run_editor(design, scene)
+    return run_editor(design, scene, up=args.up)
 
 
-def run_editor(design=None, scene=None, argv=None) -> int:
+def run_editor(design=None, scene=None, argv=None, up=None) -> int:
     """``fogdesign edit``: the editor window (see :func:`start_editor`), then Qt's event loop.
 
     Without a usable display or OpenGL 3.3 it prints one line saying what is missing and what
@@ -63,14 +65,14 @@ def run_editor(design=None, scene=None, argv=None) -> int:
     if problem is not None:
         print(message(problem, opengl=True), file=sys.stderr)
         return 1
-    start_editor(design, scene, argv)
+    start_editor(design, scene, argv, up)
     return app.exec()
 
 
-def start_editor(design=None, scene=None, argv=None):
+def start_editor(design=None, scene=None, argv=None, up=None):
     """Everything ``fogdesign edit`` does before the event loop; returns the main window.
 
-    Makes the QApplication if there is none, opens ``scene`` and ``design``, shows the
+    Makes the QApplication if there is none, opens ``scene`` (its mesh's up axis ``up``) and ``design``, shows the
     window, then offers the newest crashed session's autosave (a recovery file whose
     editor process is gone) and removes the orphaned recovery files.
     """
@@ -88,7 +90,7 @@ def start_editor(design=None, scene=None, argv=None):
     window = MainWindow()
     install_excepthook(window)
     if scene:
-        window.open_scene(scene)
+        window.open_scene(scene, up)
     if design:
         window.open_design(design)
     window.show()

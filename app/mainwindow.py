@@ -63,10 +63,10 @@ def first_run_size(width: int, height: int) -> tuple[int, int]:
     return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
 
 
-def load_scene(path):
+def load_scene(path, up=None):
     from fogcore.scene import load_scene as load
 
-    return load(path)
+    return load(path, up=up)
 
 
 class MainWindow(QMainWindow):
@@ -352,9 +352,10 @@ class MainWindow(QMainWindow):
         if path:
             self.open_scene(path)
 
-    def open_scene(self, path) -> bool:
+    def open_scene(self, path, up: str | None = None) -> bool:
+        """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene)."""
         try:
-            scene = load_scene(path)
+            scene = load_scene(path, up)
         except ImportError as error:
             self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
             return False

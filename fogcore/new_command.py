@@ -1,7 +1,7 @@
 """``fogdesign new``: a design file from a preset, fitted to a scene (registered by :mod:`fogcore.cli`).
 
     fogdesign new --list
-    fogdesign new --preset NAME [--scene SCENE] --out DESIGN.json
+    fogdesign new --preset NAME [--scene SCENE [--up z]] --out DESIGN.json
 
 Exit status 0 on success, 1 for a scene that does not load or a file that cannot be
 written, 2 for bad flags (an unknown preset, --preset without --out, an --out that is a
@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from .errors import DesignError
+from .scene_flags import add_scene_flags, scene_of
 
 
 def register(subparsers) -> None:
@@ -22,7 +23,7 @@ def register(subparsers) -> None:
                     "(without --scene: as authored, for the bundled 200 m countryside).")
     p.add_argument("--list", action="store_true", help="list the presets, one a line, name first")
     p.add_argument("--preset", metavar="NAME", help="the preset to start from (see --list)")
-    p.add_argument("--scene", metavar="SCENE", help="scene JSON or mesh file to fit the fog to")
+    add_scene_flags(p, required=False, help="scene JSON or mesh file to fit the fog to")
     p.add_argument("--out", metavar="DESIGN.json", help="the design file to write")
     p.set_defaults(run=_cmd_new, parser=p)
 
@@ -46,10 +47,10 @@ def _cmd_new(args) -> int:
         args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
     bounds = REFERENCE_BOUNDS
     if args.scene is not None:
-        from .scene import SceneError, load_scene
+        from .scene import SceneError
 
         try:
-            bounds = load_scene(args.scene).bounds
+            bounds = scene_of(args).bounds
         except SceneError as error:
             print(f"fogdesign: {error}", file=sys.stderr)
             return 1

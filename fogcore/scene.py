@@ -45,8 +45,17 @@ to the JSON file; every field but ``mesh`` is optional::
               "intensity": 1.0},
       "ambient": 0.55,                       # ambient term (the paper's "high ambient"), >= 0
       "sky_color": [r, g, b],                # linear RGB, the background
-      "landmarks": {"trees": [[x, y, z], ...], "house": [x, y, z], "bridge": [x, y, z]}
+      "landmarks": {"trees": [[x, y, z], ...], "house": [x, y, z], "bridge": [x, y, z]},
+      "up": "y"                              # the mesh file's up axis, "y" or "z" (default "y")
     }
+
+``up`` names the axis the *mesh file* calls up. ``"z"`` is for files whose ground is the xy
+plane (CAD tools, most STL and PLY exporters, Blender's own axes): the mesh, and the cameras and sun
+a glTF file carries, are turned to y up at load by :data:`Z_UP_TO_Y_UP` (x stays, z becomes y,
+y becomes -z, as Blender's glTF exporter does), a rotation, so shapes and windings stay. Everything
+else in the scene JSON (cameras, sun, landmarks), and every fog design, is in the y-up world the
+scene is turned into. ``load_scene(path, up="z")`` (``--up z`` on the command line) says the same
+for a bare mesh file and overrides a scene JSON's ``up``.
 
 ``landmarks`` maps a name to a point ``[x, y, z]`` or a list of points; they
 are where designs are placed (figure 8's point potentials on the trees). The
@@ -93,6 +102,14 @@ DEFAULT_SKY_COLOR = (0.40, 0.58, 0.81)  # linear (sRGB about 0.68, 0.79, 0.91)
 DEFAULT_GREY = (0.5, 0.5, 0.5, 1.0)  # linear base colour of a mesh without colours
 DEFAULT_SUN_DIRECTION = (0.55, 0.62, 0.42)  # towards the sun, normalised on use
 GLTF_SUFFIXES = (".glb", ".gltf")
+UP_AXES = ("y", "z")
+"""The values of a scene's ``up`` (the mesh file's up axis)."""
+Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0, 0.0],
+                         [0.0, 0.0, 1.0, 0.0],
+                         [0.0, -1.0, 0.0, 0.0],
+                         [0.0, 0.0, 0.0, 1.0]])
+"""Turns a z-up file's points to y up: (x, y, z) -> (x, z, -y), a rotation of -90 degrees about x
+(4x4, column vectors)."""
 MAX_DEPTH_RATIO = 1e6
 """The largest far / near a scene camera may have: beyond it a 24-bit depth buffer has no steps left
 (at 1e21 the projection's depth terms round to those of an infinite far plane and nothing is drawn)."""
@@ -286,7 +303,8 @@ class Scene:
 
     bounds (2, 3) float64 world box of all meshes; landmarks name -> (3,) or
     (K, 3) float64; source: the file loaded (the JSON for a scene file);
-    mesh_source: the mesh file.
+    mesh_source: the mesh file; up: the mesh file's up axis ("y" or "z"; the meshes
+    here are turned to y up already, a writer that copies ``mesh_source`` turns it too).
     """
 
     meshes: list[SceneMesh]
@@ -299,6 +317,7 @@ class Scene:
     landmarks: dict[str, np.ndarray]
     source: Path
     mesh_source: Path | None = None
+    up: str = "y"
 
     @property
     def triangle_count(self) -> int:
@@ -337,13 +356,18 @@ class Scene:
 # --------------------------------------------------------------------------
 # loading
 # --------------------------------------------------------------------------
-def load_scene(path) -> Scene:
+def load_scene(path, up: str | None = None) -> Scene:
     """Load a scene JSON file or a bare mesh file into a :class:`Scene`.
+
+    ``up`` is the mesh file's up axis, one of :data:`UP_AXES` (None: the scene JSON's
+    ``up``, else ``"y"``); a z-up mesh is turned to y up (see the module docstring).
 
     Raises :class:`SceneError` (one line: the file, what is wrong, the fix)
     for a missing or unreadable file, a mesh without triangles, or a scene
     JSON that does not follow the schema in this module's docstring.
     """
+    if up is not None and up not in UP_AXES:
+        raise ValueError(f"up {up!r}: give one of {', '.join(UP_AXES)}")
     path = Path(path)
     if not path.exists():
         raise SceneError(f"{path}: no such file; give the path of a scene JSON or a mesh file")
@@ -365,16 +389,17 @@ def load_scene(path) -> Scene:
             raise SceneError(f"{path}: a number has more than {sys.get_int_max_str_digits()} digits; "
                              "write it with fewer (e.g. 1e300)") from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
-            return _scene_from_mesh(path)  # a glTF saved with a .json name
+            return _scene_from_mesh(path, up or "y")  # a glTF saved with a .json name
         if isinstance(doc, dict) and doc.get("format") == "fogdesign":
             raise SceneError(f"{path}: is a fog design, not a scene; give it as the design and a scene JSON "
                              "or a mesh file as the scene")
-        return _scene_from_json(path, doc)
-    return _scene_from_mesh(path)
+        return _scene_from_json(path, doc, up)
+    return _scene_from_mesh(path, up or "y")
 
 
-def _file_views(path: Path, bounds) -> tuple[dict[str, Camera], Sun | None]:
-    """The cameras and sun a glTF mesh file carries (none for other formats)."""
+def _file_views(path: Path, bounds, up: str) -> tuple[dict[str, Camera], Sun | None]:
+    """The cameras and sun a glTF mesh file carries (none for other formats), turned to y up
+    where the file is z up (``bounds`` are the turned mesh's)."""
     if path.suffix.lower() not in (*GLTF_SUFFIXES, ".json"):
         return {}, None
     from .gltf_views import cameras_and_sun
@@ -382,18 +407,36 @@ def _file_views(path: Path, bounds) -> tuple[dict[str, Camera], Sun | None]:
     def fail(where, what, fix):
         raise SceneError(f"{path}: {where}: {what}; {fix}")
 
-    cameras, sun = cameras_and_sun(path, bounds, fail, MAX_DEPTH_RATIO)
+    turn = _up_transform(up)[:3, :3]
+    file_bounds = _bounds_turned(bounds, turn.T)                 # the glTF's own frame: turned back
+    cameras, sun = cameras_and_sun(path, file_bounds, fail, MAX_DEPTH_RATIO)
+    for fields in cameras.values():
+        for key in ("eye", "target", "up"):
+            fields[key] = turn @ np.asarray(fields[key], np.float64)
+    if sun:
+        sun["direction"] = turn @ np.asarray(sun["direction"], np.float64)
     return {name: Camera(**fields) for name, fields in cameras.items()}, (Sun(**sun) if sun else None)
 
 
-def _scene_from_mesh(path: Path) -> Scene:
-    meshes = _load_meshes(path)
+def _up_transform(up: str) -> np.ndarray:
+    """The 4x4 that turns a mesh file whose up axis is ``up`` to y up."""
+    return Z_UP_TO_Y_UP if up == "z" else np.eye(4)
+
+
+def _bounds_turned(bounds, rotation: np.ndarray) -> np.ndarray:
+    """The box (2, 3) round ``bounds`` turned by the axis permutation ``rotation`` (3x3)."""
+    corners = np.asarray(bounds, np.float64) @ np.asarray(rotation).T
+    return np.array([corners.min(axis=0), corners.max(axis=0)])
+
+
+def _scene_from_mesh(path: Path, up: str) -> Scene:
+    meshes = _load_meshes(path, up)
     bounds = _bounds(meshes)
-    cameras, sun = _file_views(path, bounds)
+    cameras, sun = _file_views(path, bounds, up)
     cameras = cameras or {"default": Camera.frame_bounds(bounds)}
     return Scene(meshes=meshes, cameras=cameras, default_camera=next(iter(cameras)), sun=sun or Sun(),
                  ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
-                 landmarks={}, source=path, mesh_source=path)
+                 landmarks={}, source=path, mesh_source=path, up=up)
 
 
 class _Checker:
@@ -448,16 +491,20 @@ def _short(v, n=40) -> str:
     return s if len(s) <= n else s[: n - 3] + "..."
 
 
-SCENE_FIELDS = ("mesh", "cameras", "default_camera", "sun", "ambient", "sky_color", "landmarks", "name",
+SCENE_FIELDS = ("mesh", "cameras", "default_camera", "sun", "ambient", "sky_color", "landmarks", "up", "name",
                 "description")
 CAMERA_FIELDS = ("eye", "target", "up", "fov_y", "near", "far")
 SUN_FIELDS = ("direction", "color", "intensity")
 
 
-def _scene_from_json(path: Path, doc) -> Scene:
+def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
     ck = _Checker(path)
     ck.obj(doc, "")
     ck.known(doc, SCENE_FIELDS, "")
+    if doc.get("up", "y") not in UP_AXES:
+        ck.fail("/up", f"expected \"y\" or \"z\", got {_short(doc['up'])}",
+                'write "z" for a mesh whose ground is its xy plane (CAD, STL and PLY exporters), else "y"')
+    mesh_up = up or doc.get("up", "y")
     if "mesh" not in doc:
         ck.fail("/mesh", "missing", 'name the mesh file, e.g. "mesh": "countryside.glb"')
     if not isinstance(doc["mesh"], str) or not doc["mesh"]:
@@ -519,9 +566,9 @@ def _scene_from_json(path: Path, doc) -> Scene:
     if not mesh_path.exists():
         ck.fail("/mesh", f"{doc['mesh']!r} not found (looked for {mesh_path})",
                 "give a mesh path relative to this file")
-    meshes = _load_meshes(mesh_path)
+    meshes = _load_meshes(mesh_path, mesh_up)
     bounds = _bounds(meshes)
-    file_cameras, file_sun = _file_views(mesh_path, bounds)
+    file_cameras, file_sun = _file_views(mesh_path, bounds, mesh_up)
     if "sun" not in doc and file_sun is not None:
         sun = file_sun
     if not cameras:
@@ -532,7 +579,8 @@ def _scene_from_json(path: Path, doc) -> Scene:
     if default_camera is None:
         default_camera = next(iter(cameras))
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
-                 sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path)
+                 sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path,
+                 up=mesh_up)
 
 
 def _bounds(meshes: list[SceneMesh]) -> np.ndarray:
@@ -545,7 +593,8 @@ def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def _load_meshes(path: Path) -> list[SceneMesh]:
+def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
+    """The triangle meshes of ``path`` in world coordinates, turned to y up from the file's ``up``."""
     try:
         import trimesh
     except ImportError as e:  # pragma: no cover - trimesh is a dependency
@@ -563,21 +612,33 @@ def _load_meshes(path: Path) -> list[SceneMesh]:
     is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"
     meshes: list[SceneMesh] = []
     graph = loaded.graph
+    turn = _up_transform(up)
     for node in graph.nodes_geometry:
         transform, geom_name = graph[node]
         geom = loaded.geometry.get(geom_name)
         if not isinstance(geom, trimesh.Trimesh) or len(geom.faces) == 0:
             continue  # paths, point clouds, empty meshes
         with np.errstate(over="ignore", invalid="ignore"):   # checked here, in one line
-            mesh = _scene_mesh(str(node), geom, np.asarray(transform, np.float64), is_gltf)
-        if not np.isfinite(mesh.positions).all():
-            raise SceneError(f"{path}: mesh {mesh.name!r}: vertex coordinates beyond a float32's range (3.4e38) "
-                             "or not numbers; scale the mesh down")
+            mesh = _scene_mesh(str(node), geom, turn @ np.asarray(transform, np.float64), is_gltf)
+        _check_finite(path, mesh.name, geom.vertices, mesh.positions)
         meshes.append(mesh)
     if not meshes:
         raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
                          "give a mesh with faces")
     return meshes
+
+
+def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -> None:
+    """A :class:`SceneError` for vertices the file gives as NaN or infinity, or that are beyond a
+    float32 in world coordinates (a huge transform), each with its own fix."""
+    unusable = ~np.isfinite(np.asarray(file_vertices, np.float64)).all(axis=1)
+    if unusable.any():
+        raise SceneError(f"{path}: mesh {name!r}: {int(unusable.sum())} of its {len(unusable)} vertices are "
+                         "not numbers (NaN or infinity); delete them in the modelling tool or export the "
+                         "mesh again")
+    if not np.isfinite(positions).all():
+        raise SceneError(f"{path}: mesh {name!r}: vertex coordinates beyond a float32's range (3.4e38); "
+                         "scale the mesh down")
 
 
 def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneMesh:

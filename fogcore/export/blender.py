@@ -226,11 +226,11 @@ def _run(args) -> int:
     if not out.parent.is_dir():
         raise GridError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
     from .. import io
-    from ..scene import load_scene
+    from ..scene_flags import scene_of
     from .cli_common import progress_bar
 
     design = io.load(args.design)                   # bad files first: importing bpy prints its own notices
-    scene = load_scene(args.scene)
+    scene = scene_of(args)
     scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     if import_bpy() is None:
         return fail(INSTALL_HINT)

@@ -4,13 +4,14 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..scene_flags import add_scene_flags
 from .grid import GridError, parse_resolution, parse_times
 
 
 def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128") -> None:
-    """DESIGN, --scene, --resolution, --time: the flags every volume-based format takes."""
+    """DESIGN, --scene, --up, --resolution, --time: the flags every volume-based format takes."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
-    p.add_argument("--scene", required=scene_required, metavar="SCENE", help="scene JSON or mesh file")
+    add_scene_flags(p, required=scene_required)
     p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
                    help=f"grid cells per axis (default {default_resolution})")
     p.add_argument("--time", default="0", metavar="T",

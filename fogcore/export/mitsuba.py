@@ -176,12 +176,12 @@ def run(args) -> int:
 
 def _run(args) -> int:
     from .. import io
-    from ..scene import load_scene
+    from ..scene_flags import scene_of
 
     times, resolution = read_times_and_resolution(args, single_time=True)
     out = check_out_folder(args.out)
     design = io.load(args.design)
-    scene = load_scene(args.scene)
+    scene = scene_of(args)
     scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     progress, close = progress_bar(f"baking {Path(args.design).name}")
     try:

@@ -22,6 +22,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import UsageError
+from ..scene_flags import add_scene_flags
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -38,7 +39,7 @@ def add_arguments(p) -> None:
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
     p.add_argument("--out", required=True, metavar="DIR", help="the folder to write (created; an earlier export there is replaced)")
     p.add_argument("--prefix", default="fog_", metavar="NAME", help="the functions' name prefix instead of fog_")
-    p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
+    add_scene_flags(p, required=True)
     p.add_argument("--camera", metavar="NAME", help="the scene camera the page starts from (default: the scene's)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="canvas size in pixels (default 960x540)")
     p.add_argument("--three", metavar="DIR",
@@ -108,14 +109,20 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
 
 
 def _write_glb(scene, path: Path) -> None:
-    """The scene's mesh as binary glTF: copied when it is one, else converted by trimesh."""
+    """The scene's mesh as binary glTF: copied when it is one (y up), else converted by trimesh
+    (a z-up mesh turned to y up as the scene loader turned it)."""
     source = scene.mesh_source
-    if source is not None and Path(source).suffix.lower() == ".glb":
+    if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y":
         shutil.copyfile(source, path)
         return
     import trimesh
 
-    trimesh.load(str(source)).export(str(path), file_type="glb")
+    from ..scene import Z_UP_TO_Y_UP
+
+    mesh = trimesh.load(str(source))
+    if scene.up == "z":
+        mesh.apply_transform(Z_UP_TO_Y_UP)
+    mesh.export(str(path), file_type="glb")
 
 
 def _replace_folder(new: Path, out: Path) -> None:
@@ -132,7 +139,7 @@ def _replace_folder(new: Path, out: Path) -> None:
 def run(args) -> int:
     from .. import io
     from ..render.cli import MAX_IMAGE_SIDE, parse_size
-    from ..scene import load_scene
+    from ..scene_flags import scene_of
     from .shader_cli import check_prefix, guarded
 
     def body() -> str:
@@ -144,7 +151,7 @@ def run(args) -> int:
         if not out.parent.is_dir():
             raise UsageError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
         design = io.load(args.design)
-        scene = load_scene(args.scene)
+        scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
         return f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000"

@@ -15,16 +15,17 @@ def add_arguments(p) -> None:
                         "else the box of the design's fog denser than 1%% of its peak)")
 
 
-def default_bounds(design, times, scene_path=None, design_file="the design"):
+def default_bounds(design, times, scene_path=None, design_file="the design", up=None):
     """:func:`~fogcore.export.extent.default_box` for the command line: the scene loaded from
-    ``scene_path``, and a design that fills space told to give --bounds or --scene."""
+    ``scene_path`` (its mesh's up axis ``up``, see :func:`~fogcore.scene.load_scene`), and a design
+    that fills space told to give --bounds or --scene."""
     from .extent import UnboundedError, default_box
 
     scene = None
     if scene_path is not None:
         from ..scene import load_scene
 
-        scene = load_scene(scene_path)
+        scene = load_scene(scene_path, up=up)
     try:
         return default_box(design, times, scene)
     except UnboundedError as error:
@@ -45,7 +46,7 @@ def _run(args) -> int:
     bounds = parse_bounds(args.bounds) if args.bounds else None
     design = io.load(args.design)
     if bounds is None:
-        bounds = default_bounds(design, times, args.scene, args.design)
+        bounds = default_bounds(design, times, args.scene, args.design, args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
     progress, close = progress_bar(f"baking {Path(args.design).name}")
     try:

@@ -17,6 +17,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..families.base import MAX_LENGTH
 from ..format_fields import MAX_TIME
+from ..scene_flags import add_scene_flags
 from .settings import MAX_FOG_SIZE, RenderSettings
 
 MAX_IMAGE_SIDE = 8192
@@ -39,9 +40,9 @@ def parse_size(text: str, flag: str, limit: int, allow_full: bool = False):
 
 def add_view_arguments(p) -> None:
     """The flags that say what to draw and how, shared by ``render`` and ``animate``:
-    DESIGN, --scene, --camera, --size, --method, --fog-size, --aa, --no-bilateral, --view, --slice."""
+    DESIGN, --scene, --up, --camera, --size, --method, --fog-size, --aa, --no-bilateral, --view, --slice."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json), or 'none' for no fog")
-    p.add_argument("--scene", required=True, metavar="SCENE", help="scene JSON or mesh file")
+    add_scene_flags(p, required=True)
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
     p.add_argument("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
     p.add_argument("--method", default="texture", metavar="METHOD",
@@ -159,10 +160,10 @@ def view_settings(args):
 def load_inputs(args):
     """(design or None, scene, camera) named by DESIGN, --scene and --camera."""
     from .. import io
-    from ..scene import load_scene
+    from ..scene_flags import scene_of
 
     design = None if args.design.lower() == "none" else io.load(args.design)
-    scene = load_scene(args.scene)
+    scene = scene_of(args)
     return design, scene, scene.camera_flag(args.camera)
 
 

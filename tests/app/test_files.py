@@ -214,7 +214,7 @@ def test_cli_registers_edit(monkeypatch):
     args = parser.parse_args(["edit", "x.json", "--scene", "s.json"])
     assert args.design == "x.json" and args.scene == "s.json"
     calls = []
-    monkeypatch.setattr(cli, "run_editor", lambda d, s: calls.append((d, s)) or 0)
+    monkeypatch.setattr(cli, "run_editor", lambda d, s, up=None: calls.append((d, s)) or 0)
     cli._cmd_edit(parser.parse_args(["edit"]))
     design, scene = calls[0]
     assert design.endswith("fig8-point-potentials.json") and scene.endswith("countryside.json")

@@ -1,0 +1,23 @@
+"""The ``--scene`` and ``--up`` flags of the subcommands that draw or fit to a scene.
+
+``--up z`` says that the mesh file is z up (its ground is the xy plane, as CAD tools and most STL
+and PLY exporters write it): :func:`fogcore.scene.load_scene` turns it to the y-up world the fog
+lives in. With a scene JSON it overrides the file's ``"up"``.
+"""
+from __future__ import annotations
+
+from .scene import UP_AXES, Scene, load_scene
+
+UP_HELP = ("the mesh file's up axis: y (glTF's, the default) or z (CAD tools, most STL and PLY "
+           "exporters: the ground is the xy plane); overrides a scene JSON's \"up\"")
+
+
+def add_scene_flags(p, *, required: bool, help: str = "scene JSON or mesh file", default=None) -> None:
+    """Add ``--scene SCENE`` and ``--up y|z`` to the argparse parser ``p``."""
+    p.add_argument("--scene", required=required, default=default, metavar="SCENE", help=help)
+    p.add_argument("--up", choices=UP_AXES, help=UP_HELP)
+
+
+def scene_of(args) -> Scene:
+    """The scene ``--scene`` and ``--up`` name (SceneError for a file that does not load)."""
+    return load_scene(args.scene, up=args.up)

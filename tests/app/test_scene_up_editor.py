@@ -1,0 +1,37 @@
+"""``fogdesign edit --scene model.stl --up z``: the editor opens a z-up mesh turned to y up, as
+:func:`fogcore.scene.load_scene` does for the command line (tests/render/test_scene_up.py)."""
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import trimesh
+
+from fogcore.scene import load_scene
+
+
+def _z_up_box(tmp_path):
+    """A 4 x 1 x 2 m box standing on y = 0 (y up), written z up (+90 degrees about x)."""
+    box = trimesh.creation.box(extents=(4.0, 1.0, 2.0))
+    box.apply_translation((1.0, 0.5, -3.0))
+    y_path, z_path = tmp_path / "y.stl", tmp_path / "z.stl"
+    box.export(y_path)
+    box.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, (1, 0, 0)))
+    box.export(z_path)
+    return y_path, z_path
+
+
+def test_edit_passes_up_to_the_window(window, tmp_path, monkeypatch):
+    from app import cli
+
+    y_path, z_path = _z_up_box(tmp_path)
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    args = parser.parse_args(["edit", "--scene", str(z_path), "--up", "z"])
+    calls = []
+    monkeypatch.setattr(cli, "run_editor", lambda design, scene, up=None: calls.append((design, scene, up)) or 0)
+    assert cli._cmd_edit(args) == 0
+    assert calls == [(None, str(z_path), "z")]
+    assert window.open_scene(z_path, up="z")
+    np.testing.assert_allclose(window.view.scene.bounds, load_scene(y_path).bounds, atol=1e-6)
+    np.testing.assert_allclose(window.view.scene.bounds, [[-1.0, 0.0, -4.0], [3.0, 1.0, -2.0]], atol=1e-6)
