@@ -436,7 +436,7 @@ class MainWindow(QMainWindow):
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""
         try:
-            design, original, scene, _time = read_session(session_path)
+            design, original, scene, scene_up, _time = read_session(session_path)
         except (DesignError, OSError, ValueError, KeyError) as error:
             self.show_error("Cannot recover", error)
             return False
@@ -451,7 +451,7 @@ class MainWindow(QMainWindow):
         self.document.reset(base, original)
         self.document.apply(design, "Recover unsaved changes")
         if scene and self.view.scene is None and Path(scene).exists():
-            self.open_scene(scene)
+            self.open_scene(scene, scene_up)
         return True
 
     def _folder(self) -> str:

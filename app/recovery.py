@@ -61,10 +61,12 @@ def orphaned_sessions() -> list[Path]:
 
 
 def read_session(path: Path):
-    """(design, original path, scene path, saved time) from a recovery file; raises DesignError/OSError."""
+    """(design, original path, scene path, the scene mesh's up axis, saved time) from a recovery file;
+    raises DesignError/OSError."""
     data = json.loads(Path(path).read_text(encoding="utf-8"))
     design = fogcore.from_dict(data["design"], source=str(path))
-    return design, data.get("path", ""), data.get("scene", ""), data.get("time", 0.0)
+    up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
+    return design, data.get("path", ""), data.get("scene", ""), up, data.get("time", 0.0)
 
 
 class Autosaver(QObject):
@@ -97,7 +99,8 @@ class Autosaver(QObject):
     def write(self) -> None:
         if not self.document.is_modified():
             return
-        data = {"path": self.document.path, "scene": self.view.scene_path, "time": time.time(),
+        data = {"path": self.document.path, "scene": self.view.scene_path,
+                "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(),
                 "design": fogcore.to_dict(self.document.design)}
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)

@@ -35,3 +35,24 @@ def test_edit_passes_up_to_the_window(window, tmp_path, monkeypatch):
     assert window.open_scene(z_path, up="z")
     np.testing.assert_allclose(window.view.scene.bounds, load_scene(y_path).bounds, atol=1e-6)
     np.testing.assert_allclose(window.view.scene.bounds, [[-1.0, 0.0, -4.0], [3.0, 1.0, -2.0]], atol=1e-6)
+
+
+def test_recovery_reopens_a_z_up_scene_turned(qtbot, window, tmp_path):
+    """The autosave keeps the scene's up axis: a crashed session's z-up mesh comes back standing."""
+    from app import recovery
+    from app.mainwindow import MainWindow
+
+    y_path, z_path = _z_up_box(tmp_path)
+    assert window.open_scene(z_path, up="z")
+    window.document.edit_term(0, weight=0.75)
+    window.autosaver.write()
+    dead = window.autosaver.path.with_name("session-999999998.json")
+    window.autosaver.path.replace(dead)
+    assert dead in recovery.orphaned_sessions()
+    other = MainWindow()
+    qtbot.addWidget(other)
+    assert other.recover(dead)
+    np.testing.assert_allclose(other.view.scene.bounds, load_scene(y_path).bounds, atol=1e-6)
+    other.document.undo_stack.setClean()
+    window.document.undo_stack.setClean()
+    dead.unlink()
