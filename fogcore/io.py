@@ -375,9 +375,25 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
     return from_dict(document, source)
 
 
+MESH_SUFFIXES = (".glb", ".gltf", ".obj", ".ply", ".stl", ".off", ".dae", ".3mf", ".fbx", ".blend")
+"""Names of mesh files: one given where a design is wanted is told to go to --scene."""
+
+
 def load(path) -> FogDesign:
     """Read and validate the design file at ``path``."""
     path = Path(path)
+    try:
+        return _load(path)
+    except DesignError as error:
+        unreadable = len(error.problems) == 1 and ("not JSON" in str(error) or "binary data" in str(error))
+        if not (unreadable and path.suffix.lower() in MESH_SUFFIXES):
+            raise
+        raise DesignError(f"{path}: is a mesh ({path.suffix.lower()}), not a fog design; give meshes as --scene, "
+                          f"with a design made for them: fogdesign new --preset ground-fog --scene {path} "
+                          "--out fog.json") from None
+
+
+def _load(path: Path) -> FogDesign:
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:

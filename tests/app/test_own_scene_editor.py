@@ -1,6 +1,6 @@
 """The editor over an artist's own mesh: ``fogdesign edit --scene model.stl --up z`` opens a z-up
 mesh turned to y up, as :func:`fogcore.scene.load_scene` does for the command line
-(tests/render/test_scene_up.py), a crashed session comes back so, and flying keeps to the scene's scale."""
+(tests/render/test_own_scene.py), a crashed session comes back so, and flying keeps to the scene's scale."""
 from __future__ import annotations
 
 import argparse

@@ -1,5 +1,6 @@
-"""Z-up mesh files (CAD tools, most STL and PLY exporters: the ground is the xy plane): the scene's
-``"up": "z"`` and the ``--up z`` flag turn them to the y-up world the fog lives in.
+"""An artist's own mesh on the command line. Z-up files (CAD tools, most STL and PLY exporters: the
+ground is the xy plane): the scene's ``"up": "z"`` and the ``--up z`` flag turn them to the y-up world
+the fog lives in; NaN vertices and a mesh given where the design goes get messages that say what to do.
 
 The truth each test compares with is the same model written y up: the z-up files here are made from
 it by trimesh's own rotation of +90 degrees about x ((x, y, z) -> (x, -z, y), the height into z), so a
@@ -160,3 +161,15 @@ def test_nan_vertices_are_named_as_such(tmp_path):
     assert message.startswith(f"{path}: mesh ") and "\n" not in message
     assert "1 of its 5 vertices are not numbers (NaN or infinity)" in message
     assert "scale the mesh down" not in message
+
+
+@pytest.mark.parametrize("name", ["y.ply", "y.stl"])
+def test_a_mesh_given_as_the_design_is_sent_to_scene(files, capsys, name):
+    """``fogdesign render model.stl --scene model.stl`` said "not a fog design: binary data" or
+    "line 1 column 1: not JSON": true, but not what to do."""
+    mesh = str(files[name])
+    assert main(["render", mesh, "--scene", mesh, "--out", "never.png"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert f"{mesh}: is a mesh (.{name[-3:]}), not a fog design; give meshes as --scene" in err
+    assert f"fogdesign new --preset ground-fog --scene {mesh} --out fog.json" in err
