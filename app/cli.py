@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from fogcore.scene_flags import add_scene_flags
+from fogcore.scene_flags import add_scene_flags, check_up
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_DESIGN = ROOT / "scenes" / "fig8-point-potentials.json"  # the paper's figure 8
@@ -34,6 +34,7 @@ def register(subparsers) -> None:
 
 
 def _cmd_edit(args) -> int:
+    check_up(args)
     design = args.design
     scene = args.scene
     if design is None and scene is None:

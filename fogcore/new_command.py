@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from .errors import DesignError
-from .scene_flags import add_scene_flags, scene_of
+from .scene_flags import add_scene_flags, check_up, scene_of
 
 
 def register(subparsers) -> None:
@@ -45,6 +45,7 @@ def _cmd_new(args) -> int:
         args.parser.error(f"--out {args.out!r}: is a folder; give the design file to write")
     if not out.parent.is_dir():
         args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
+    check_up(args)
     bounds = REFERENCE_BOUNDS
     if args.scene is not None:
         from .scene import SceneError

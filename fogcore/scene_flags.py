@@ -6,6 +6,7 @@ lives in. With a scene JSON it overrides the file's ``"up"``.
 """
 from __future__ import annotations
 
+from .errors import UsageError
 from .scene import UP_AXES, Scene, load_scene
 
 UP_HELP = ("the mesh file's up axis: y (glTF's, the default) or z (CAD tools, most STL and PLY "
@@ -16,6 +17,13 @@ def add_scene_flags(p, *, required: bool, help: str = "scene JSON or mesh file",
     """Add ``--scene SCENE`` and ``--up y|z`` to the argparse parser ``p``."""
     p.add_argument("--scene", required=required, default=default, metavar="SCENE", help=help)
     p.add_argument("--up", choices=UP_AXES, help=UP_HELP)
+
+
+def check_up(args) -> None:
+    """A :class:`~fogcore.errors.UsageError` (exit 2) for ``--up`` without ``--scene``: it says how a
+    mesh file is turned, and would otherwise be dropped (or turn the bundled scene a command opens)."""
+    if args.up is not None and args.scene is None:
+        raise UsageError(f"--up {args.up}: says which axis of the --scene mesh is up; give --scene MESH with it")
 
 
 def scene_of(args) -> Scene:

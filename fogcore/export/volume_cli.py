@@ -39,8 +39,10 @@ def run(args) -> int:
 
 def _run(args) -> int:
     from .. import io
+    from ..scene_flags import check_up
     from .volume import export_volume
 
+    check_up(args)
     times, resolution = read_times_and_resolution(args)
     out = check_out_folder(args.out)
     bounds = parse_bounds(args.bounds) if args.bounds else None

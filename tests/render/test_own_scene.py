@@ -173,3 +173,20 @@ def test_a_mesh_given_as_the_design_is_sent_to_scene(files, capsys, name):
     assert err.count("\n") == 1
     assert f"{mesh}: is a mesh (.{name[-3:]}), not a fog design; give meshes as --scene" in err
     assert f"fogdesign new --preset ground-fog --scene {mesh} --out fog.json" in err
+
+
+@pytest.mark.parametrize("argv", [["new", "--preset", "ground-fog", "--up", "z", "--out", "{tmp}/d.json"],
+                                  ["edit", "--up", "z"],
+                                  ["export", "volume", "{design}", "--up", "z", "--out", "{tmp}/vol"]])
+def test_up_without_a_scene_is_a_bad_flag(tmp_path, capsys, monkeypatch, argv):
+    """Dropped silently before (new, export volume), or turned the bundled countryside on its side (edit)."""
+    from app import cli as editor_cli
+
+    monkeypatch.setattr(editor_cli, "run_editor", lambda *a, **k: 0)   # never a window, even when broken
+    design = tmp_path / "fog.json"
+    assert main(["new", "--preset", "ground-fog", "--out", str(design)]) == 0
+    capsys.readouterr()
+    assert main([a.format(tmp=tmp_path, design=design) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--up z: says which axis of the --scene mesh is up; give --scene MESH" in err
+    assert not (tmp_path / "d.json").exists() and not (tmp_path / "vol").exists()
