@@ -11,25 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FLY_SPEED_RANGE = (1e-4, 1e6)
-"""The fly speeds the editor allows, scene units (m) per second: 0.1 mm/s to 1000 km/s, so that a
-20 cm tabletop and a 50 km region both get a speed that crosses them in seconds."""
-FLY_CROSSING_S = 20.0
-"""A scene's fly speed crosses its longest side in this many seconds (the 200 m countryside: 10 m/s)."""
-
-
-def fly_speed_for(bounds) -> float:
-    """The fly speed (m/s) for a scene of ``bounds`` ((2, 3): min, max): its longest side in
-    :data:`FLY_CROSSING_S`, within :data:`FLY_SPEED_RANGE`."""
-    b = np.asarray(bounds, dtype=np.float64).reshape(2, 3)
-    side = float(np.max(b[1] - b[0]))
-    speed = side / FLY_CROSSING_S if np.isfinite(side) and side > 0 else 10.0
-    return clamp_fly_speed(speed)
-
-
-def clamp_fly_speed(speed: float) -> float:
-    return float(min(max(float(speed), FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
-
 
 @dataclass(frozen=True)
 class ViewCamera:

@@ -21,7 +21,6 @@ from fogcore.render import write_png
 
 from . import environment
 from .animation_menu import install_time
-from .camera import FLY_SPEED_RANGE
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
@@ -228,14 +227,11 @@ class MainWindow(QMainWindow):
         bar.addAction(self.fly_action)
         bar.addWidget(QLabel(" speed "))
         self.speed = QDoubleSpinBox()
-        self.speed.setDecimals(4)
-        self.speed.setRange(*FLY_SPEED_RANGE)
+        self.speed.setRange(0.1, 10000)
         self.speed.setValue(self.viewport.camera.speed)
         self.speed.setSuffix(" m/s")
-        self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; set to cross the scene in "
-                              "20 s when it opens; Ctrl + wheel changes it)")
+        self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; Ctrl + wheel changes it)")
         self.speed.valueChanged.connect(self.viewport.set_fly_speed)
-        self.viewport.fly_speed_changed.connect(self._show_fly_speed)
         bar.addWidget(self.speed)
         frame = QAction("Frame", self)
         frame.setToolTip("Frame the whole scene (F)")
@@ -243,10 +239,6 @@ class MainWindow(QMainWindow):
         frame.triggered.connect(self.viewport.frame_all)
         bar.addAction(frame)
         self._on_view_change(self.view.settings)
-
-    def _show_fly_speed(self, speed: float) -> None:
-        with QSignalBlocker(self.speed):
-            self.speed.setValue(speed)
 
     def _on_view_change(self, settings):
         for key, action in getattr(self, "view_actions", {}).items():

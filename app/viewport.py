@@ -234,7 +234,6 @@ class Viewport(ViewportInput, QWidget):
     frameSwapped = Signal()          # the GL window showed a new frame  # noqa: N815 (Qt's name)
     status_message = Signal(str)
     camera_bookmark = Signal(str)    # the name of the scene camera a number key went to
-    fly_speed_changed = Signal(float)  # m/s: set for each scene's size, by Ctrl + wheel or the toolbar
 
     def __init__(self, document, view, parent=None):
         super().__init__(parent)

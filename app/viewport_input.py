@@ -2,8 +2,8 @@
 dragging a term's handle and placing a term by a click (app/CONTROLS.md lists them).
 
 A mixin of :class:`app.viewport.Viewport` (its ``document``, ``view``, ``camera``, ``painter``,
-``request_frame``, ``note_input``, ``end_input``, and the ``status_message`` / ``camera_bookmark`` /
-``fly_speed_changed`` signals); the maths is in :mod:`app.picking`, :mod:`app.handle_drag` and :mod:`app.camera`.
+``request_frame``, ``note_input``, ``end_input``, and the ``status_message`` / ``camera_bookmark``
+signals); the maths is in :mod:`app.picking`, :mod:`app.handle_drag` and :mod:`app.camera`.
 """
 from __future__ import annotations
 
@@ -13,7 +13,6 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, Qt, QTimer
 from PySide6.QtWidgets import QApplication
 
-from .camera import clamp_fly_speed, fly_speed_for
 from .document import term_label
 from .handle_drag import HandleDrag
 from .picking import ground_point, handle_at
@@ -41,11 +40,8 @@ class ViewportInput:
     # --- camera ------------------------------------------------------------------
 
     def frame_scene(self) -> None:
-        """Go to the scene's default camera (else frame its bounds) and fly at its scale."""
         scene = self.view.scene
         bounds = getattr(scene, "bounds", None) if scene is not None else None
-        if bounds is not None:
-            self.set_fly_speed(fly_speed_for(bounds))
         default = getattr(scene, "default_camera", None) if scene is not None else None
         if default is not None and isinstance(default, str):
             default = getattr(scene, "cameras", {}).get(default)
@@ -168,11 +164,7 @@ class ViewportInput:
         self.request_frame()
 
     def set_fly_speed(self, speed: float) -> None:
-        """Fly at ``speed`` m/s (kept in :data:`app.camera.FLY_SPEED_RANGE`); says so by ``fly_speed_changed``."""
-        speed = clamp_fly_speed(speed)
-        if speed != self.camera.speed:
-            self.camera.speed = speed
-            self.fly_speed_changed.emit(speed)
+        self.camera.speed = float(min(max(speed, 0.1), 10000))
         self.request_frame()
 
     def set_fly(self, on: bool) -> None:

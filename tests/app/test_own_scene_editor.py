@@ -1,12 +1,11 @@
 """The editor over an artist's own mesh: ``fogdesign edit --scene model.stl --up z`` opens a z-up
 mesh turned to y up, as :func:`fogcore.scene.load_scene` does for the command line
-(tests/render/test_own_scene.py), a crashed session comes back so, and flying keeps to the scene's scale."""
+(tests/render/test_own_scene.py), and a crashed session comes back so."""
 from __future__ import annotations
 
 import argparse
 
 import numpy as np
-import pytest
 import trimesh
 
 from fogcore.scene import load_scene
@@ -59,30 +58,3 @@ def test_recovery_reopens_a_z_up_scene_turned(qtbot, window, tmp_path):
     window.document.undo_stack.setClean()
     dead.unlink()
 
-
-def _box_file(tmp_path, name, extents, offset=(0.0, 0.0, 0.0)):
-    box = trimesh.creation.box(extents=extents)
-    box.apply_translation(offset)
-    path = tmp_path / name
-    box.export(path)
-    return path
-
-
-def test_fly_speed_follows_the_scene_size(qtbot, window, tmp_path):
-    """A fixed 10 m/s crossed a 20 cm tabletop in 20 ms (one 16 ms fly step moved 80 % of it, and
-    the toolbar's floor of 0.1 m/s still crossed it in 2 s); a 50 km region took 80 minutes."""
-    vp = window.viewport
-    for extents, offset, speed in (((0.2, 0.05, 0.15), (0, 0, 0), 0.01),
-                                   ((50_000.0, 800.0, 30_000.0), (1e6, 0, 1e6), 2500.0)):
-        assert window.open_scene(_box_file(tmp_path, f"box{speed}.stl", extents, offset))
-        assert vp.camera.speed == pytest.approx(speed)
-        assert window.speed.value() == pytest.approx(speed)      # the toolbar shows it
-        eye = vp.camera.eye.copy()
-        vp.set_fly(True)
-        vp.camera.fly_move(1, 0, 0, 1.0)                           # one second forward
-        assert np.linalg.norm(vp.camera.eye - eye) == pytest.approx(max(extents) / 20)
-        vp.set_fly(False)
-    vp.set_fly_speed(vp.camera.speed * 1.25)                       # Ctrl + wheel: the toolbar follows
-    assert window.speed.value() == pytest.approx(2500.0 * 1.25)
-    window.speed.setValue(0.0003)                                  # the toolbar drives the camera
-    assert vp.camera.speed == pytest.approx(0.0003)
