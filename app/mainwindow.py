@@ -65,10 +65,10 @@ def first_run_size(width: int, height: int) -> tuple[int, int]:
     return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
 
 
-def load_scene(path):
+def load_scene(path, up=None):
     from fogcore.scene import load_scene as load
 
-    return load(path)
+    return load(path, up=up)
 
 
 class MainWindow(QMainWindow):
@@ -378,9 +378,10 @@ class MainWindow(QMainWindow):
         if path:
             self.open_scene(path)
 
-    def open_scene(self, path) -> bool:
+    def open_scene(self, path, up: str | None = None) -> bool:
+        """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene)."""
         try:
-            scene = load_scene(path)
+            scene = load_scene(path, up)
         except ImportError as error:
             self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
             return False
@@ -461,7 +462,7 @@ class MainWindow(QMainWindow):
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""
         try:
-            design, original, scene, _time = read_session(session_path)
+            design, original, scene, scene_up, _time = read_session(session_path)
         except (DesignError, OSError, ValueError, KeyError) as error:
             self.show_error("Cannot recover", error)
             return False
@@ -476,7 +477,7 @@ class MainWindow(QMainWindow):
         self.document.reset(base, original)
         self.document.apply(design, "Recover unsaved changes")
         if scene and self.view.scene is None and Path(scene).exists():
-            self.open_scene(scene)
+            self.open_scene(scene, scene_up)
         return True
 
     def _folder(self) -> str:
