@@ -11,6 +11,8 @@
   animated value at the current time, marked by the button, and the inspector shows an animated
   term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
   keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
+  In a looping animation "the current time" of a key is the time the tracks read, t modulo the
+  duration (the end, t = duration, is the key at 0 s), since that key is the one shown.
 Every change goes through the document (one undo step each). While the timeline plays, the
 buttons and the animated term follow the time every :data:`PLAYING_FOLLOW_MS` (redrawing the
 inspector on every frame cost a third of the frame rate), and exactly when it pauses.
@@ -23,7 +25,7 @@ from PySide6.QtWidgets import QMessageBox, QToolButton
 
 import fogcore
 from fogcore.animation import assign, resolve
-from fogcore.keyframes import key_at, remove_key_at, set_key, track_index
+from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time
 
 PLAYING_FOLLOW_MS = 100
 """While playing, the key buttons and the inspector show the time at most this often (ms)."""
@@ -39,7 +41,8 @@ def animated_value(design, target: str, t: float):
 
 
 class KeyFilter:
-    """The document's edit filter: plain-value edits of animated fields become keys at ``view.t``."""
+    """The document's edit filter: plain-value edits of animated fields become keys at ``view.t`` (in a
+    looping animation at the time the tracks read then, :func:`~fogcore.keyframes.track_key_time`)."""
 
     def __init__(self, view, auto_key=None, parent=None):
         self.view, self.auto_key, self.parent = view, auto_key, parent
@@ -54,7 +57,7 @@ class KeyFilter:
         changed = [tr.target for tr in animation.tracks if _differs(was, now, tr.target)]
         if not changed:
             return after
-        t = self.view.t
+        t = track_key_time(before, self.view.t)
         result = after
         for target in changed:
             value = resolve(now, target)
@@ -140,7 +143,8 @@ class KeyButtons:
     def toggle(self, target) -> None:
         if target is None:
             return
-        design, t = self.document.design, self.view.t
+        design = self.document.design
+        t = track_key_time(design, self.view.t)
         if key_at(design, target, t) is not None:
             self.document.apply(remove_key_at(design, target, t), f"Remove key of {target} at {t:g} s")
         else:
@@ -164,7 +168,8 @@ class KeyButtons:
 
     def _show(self, field, target, button) -> None:
         pointer = target()
-        design, t = self.document.design, self.view.t
+        design = self.document.design
+        t = track_key_time(design, self.view.t)
         try:
             tracked = pointer is not None and track_index(design, pointer) >= 0
         except (KeyError, ValueError):

@@ -80,6 +80,13 @@ def set_interpolation(design: FogDesign, track: int, interpolation: str) -> FogD
     return replace(design, animation=replace(design.animation, tracks=tuple(tracks)))
 
 
+def track_key_time(design: FogDesign, t: float) -> float:
+    """The time on the tracks' keys that preview time ``t`` (seconds) shows: ``t`` modulo the duration
+    when the animation loops (the tracks read their keys there), else ``t``. A key made or changed at
+    ``t`` goes there, so that it changes what is shown at ``t``."""
+    return design.animation.track_time(t) if design.animation is not None else float(t)
+
+
 def track_index(design: FogDesign, target: str) -> int:
     """The index of the track on ``target`` (a JSON Pointer), or -1."""
     if design.animation is None:

@@ -579,3 +579,27 @@ def test_wind_panel_edits_change_only_the_part_edited_at_a_tabletop_scale(window
     box = window.global_panel.wind                            # the fog settings' box: x alone changes
     box.spins[0].setValue(0.5)
     assert doc.design.wind.velocity == pytest.approx((0.5, 0.001, 0.004), abs=1e-12)
+
+
+@pytest.mark.parametrize("t, key_time", [(20.0, 0.0), (25.0, 5.0), (-15.0, 5.0)])
+def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(window, t, key_time):
+    """Figure 10 loops over 20 s, so at its end (End, t = 20 s) the tracks read their keys at 0 s. Typing
+    the river mist's weight there changed the key at 20 s: the box and the fog went on showing the
+    value at 0 s. At 25 s the key button keyed 25 s and stretched the loop to 25 s, so the value shown
+    changed on the click. Keys now go to the time the tracks read, t modulo the duration."""
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(5)                                             # river mist: its weight has a track
+    weight = window.inspector.common.weight
+    button = _key_button(weight)
+    view.set_time(t)
+    shown = doc.design.at(t).terms[5].weight
+    assert weight.value() == pytest.approx(shown)
+    assert button.text() == ("◆" if key_time == 0.0 else "◇")        # 20 s is the key at 0 s
+    weight.edited.emit(0.08, True)
+    assert doc.design.at(t).terms[5].weight == 0.08 and weight.value() == 0.08    # the edit shows
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == sorted({0.0, key_time, 10.0, 20.0})
+    assert doc.design.animation.duration == 20.0 and button.text() == "◆"
+    button.click()                                            # the button removes that key again
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]
+    assert doc.undo_stack.undoText().endswith(f"at {key_time:g} s")
