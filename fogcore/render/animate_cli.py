@@ -90,8 +90,16 @@ def _animate(args) -> int:
             raise UsageError(f"--duration: {args.design!r} has no animation to take it from; give --duration S")
         duration = design.animation.duration
     total = frame_count(duration, fps)
+    if total < 1 and args.duration is None:
+        raise UsageError(f"{args.design}: its animation lasts {duration:g} s, no frame at --fps {fps:g}; "
+                         "give --duration S or a higher --fps")
     if total < 1:
         raise UsageError(f"--duration {duration:g} at --fps {fps:g} makes no frame; give a longer duration")
+    last = frame_time(start, fps, total - 1)
+    if abs(last) > MAX_TIME:       # frame k is render --time's image, which takes the format's times
+        raise UsageError(f"--start {start:.10g} --duration {duration:.10g}: the last frame is at {last:.10g} s, "
+                         f"past the format's times (-{MAX_TIME:g} to {MAX_TIME:g} s); give an earlier --start "
+                         "or a shorter --duration")
     frames = frame_range(args.frames, total)
 
     from tqdm import tqdm

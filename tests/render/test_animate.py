@@ -124,6 +124,9 @@ def test_gif_reads_back(tmp_path, capsys):
     (["--fps", "5", "--duration", "1", "--size", "95x72", "--out", "{tmp}/a.mp4"], "even width and height"),
     (["--fps", "5", "--duration", "1", "--out", "{tmp}/missing/a.gif"], "does not exist"),
     (["--fps", "5", "--duration", "1", "--method", "magic", "--out", "{tmp}/a"], "--method"),
+    (["--fps", "5", "--duration", "1", "--start", "99999.5", "--out", "{tmp}/a"],
+     "--start 99999.5 --duration 1: the last frame is at 100000.3 s, past the format's"),
+    (["--fps", "5", "--duration", "1", "--start=-100000.5", "--out", "{tmp}/a"], "--start '-100000.5'"),
 ])
 def test_bad_flags_exit_2_with_one_line(tmp_path, capsys, argv, needle):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
@@ -140,6 +143,28 @@ def test_missing_duration_without_animation_and_argparse_errors_exit_2(tmp_path,
     with pytest.raises(SystemExit) as stop:
         main(["animate", FIG10, *VIEW, "--duration", "1", "--out", str(tmp_path / "a")])   # no --fps
     assert stop.value.code == 2
+
+
+def test_a_design_too_short_for_one_frame_is_named_not_a_flag_never_given(tmp_path, capsys):
+    """A design whose animation lasts 0.01 s at 5 fps was refused as '--duration 0.01 at --fps 5 makes no
+    frame', naming a flag the command did not have; the line names the design's duration now."""
+    short = json.loads(Path(FIG10).read_text())
+    short["animation"]["duration"] = 0.01
+    design = tmp_path / "short.json"
+    design.write_text(json.dumps(short))
+    assert main(["animate", str(design), *VIEW, "--fps", "5", "--out", str(tmp_path / "a")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--duration 0.01" not in err and len(err.splitlines()) == 1, err
+    assert "short.json: its animation lasts 0.01 s, no frame at --fps 5; give --duration S" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["short.json"]
+
+
+def test_the_last_frame_at_the_formats_bound_is_recorded(tmp_path, capsys):
+    """A recording's last frame may be at 1e5 s, a time ``render --time`` takes (frame k is that image),
+    though start + duration (the time after it) is past it."""
+    out = animate(capsys, "--fps", "2", "--start", "99999.5", "--duration", "1", "--out", str(tmp_path / "f"))
+    assert "t 99999.5 to 100000 s" in out
+    assert sorted(p.name for p in (tmp_path / "f").iterdir()) == ["frame_00000.png", "frame_00001.png"]
 
 
 def test_bad_files_exit_1_with_one_line(tmp_path, capsys):
