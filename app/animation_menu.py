@@ -25,7 +25,7 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import check_output, frame_count, frame_time
+from fogcore.render import check_output, check_span, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
@@ -163,8 +163,12 @@ class AnimationActions(QObject):
             check_output(out)
         except ValueError as error:
             raise ValueError(f"{out}: {error}") from None
+        try:
+            total = check_span(start, duration, fps)
+        except ValueError as error:
+            raise ValueError(f"a recording of {duration:g} s from {start:g} s: {error}") from None
         size = tuple(size or self.window.viewport.frame_size())
-        times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
+        times = [(k, frame_time(start, fps, k)) for k in range(total)]
         self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
                                 self.view.settings, times, str(out), fps, self)
         self._job_ended = False

@@ -18,7 +18,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..format_fields import MAX_TIME
 from .cli import add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
-from .recording import check_output, frame_count, frame_time, open_writer, record
+from .recording import check_output, check_span, frame_time, open_writer, record
 
 MAX_FPS = 240.0
 _RANGE = re.compile(r"^\s*(\d*)\s*:\s*(\d*)\s*$")
@@ -89,17 +89,12 @@ def _animate(args) -> int:
         if design is None or design.animation is None:
             raise UsageError(f"--duration: {args.design!r} has no animation to take it from; give --duration S")
         duration = design.animation.duration
-    total = frame_count(duration, fps)
-    if total < 1 and args.duration is None:
-        raise UsageError(f"{args.design}: its animation lasts {duration:g} s, no frame at --fps {fps:g}; "
-                         "give --duration S or a higher --fps")
-    if total < 1:
-        raise UsageError(f"--duration {duration:g} at --fps {fps:g} makes no frame; give a longer duration")
-    last = frame_time(start, fps, total - 1)
-    if abs(last) > MAX_TIME:       # frame k is render --time's image, which takes the format's times
-        raise UsageError(f"--start {start:.10g} --duration {duration:.10g}: the last frame is at {last:.10g} s, "
-                         f"past the format's times (-{MAX_TIME:g} to {MAX_TIME:g} s); give an earlier --start "
-                         "or a shorter --duration")
+    try:
+        total = check_span(start, duration, fps)
+    except ValueError as error:
+        given = (f"{args.design}: its animation's duration" if args.duration is None else "--duration") + \
+            ("" if start == 0 else f" from --start {start:g}")
+        raise UsageError(f"{given} at --fps {fps:g}: {error}") from None
     frames = frame_range(args.frames, total)
 
     from tqdm import tqdm

@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import temporary_beside, usual_mode, write_whole
+from ..format_fields import MAX_TIME
 
 FRAME_NAME = "frame_{:05d}.png"
 KINDS = ("folder", "gif", "mp4")
@@ -45,6 +46,20 @@ def frame_time(start: float, fps: float, k: int) -> float:
 def frame_count(duration: float, fps: float) -> int:
     """Frames in a recording of ``duration`` seconds at ``fps``."""
     return int(round(float(duration) * float(fps)))
+
+
+def check_span(start: float, duration: float, fps: float) -> int:
+    """The number of frames of a recording of ``duration`` seconds from ``start`` at ``fps``, once it
+    is sure there is one and its last frame is within the format's times (+-MAX_TIME: frame k is
+    ``render --time``'s image, which takes those): ValueError with the reason and the fix otherwise."""
+    total = frame_count(duration, fps)
+    if total < 1:
+        raise ValueError(f"{duration:g} s at {fps:g} frames per second makes no frame; give a longer duration")
+    last = frame_time(start, fps, total - 1)
+    if abs(last) > MAX_TIME:
+        raise ValueError(f"the last frame is at {last:.10g} s, past the format's times (-{MAX_TIME:g} to "
+                         f"{MAX_TIME:g} s); give an earlier start or a shorter duration")
+    return total
 
 
 def output_kind(out) -> str:

@@ -603,3 +603,17 @@ def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(win
     button.click()                                            # the button removes that key again
     assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]
     assert doc.undo_stack.undoText().endswith(f"at {key_time:g} s")
+
+
+@pytest.mark.parametrize("start, duration, reason", [(0.0, 0.0, "makes no frame"), (0.0, 0.01, "makes no frame"),
+                                                     (99999.0, 5.0, "past the format's times")])
+def test_a_recording_of_no_frame_or_past_the_formats_times_is_refused_before_starting(window, tmp_path, start,
+                                                                                      duration, reason):
+    """The Record dialog takes a duration of 0 s: the job 'recorded' 0 frames, said '...: 0 frames' as
+    a success and opened a file that was never written. Now it says why, starting nothing, as
+    ``fogdesign animate`` does (and for a last frame past 1e5 s, a time no render takes)."""
+    window.open_scene(SCENES / "countryside.json")
+    with pytest.raises(ValueError, match=reason) as raised:
+        window.animation.record(tmp_path / "clip.mp4", start, duration, 24, size=(64, 48))
+    assert "\n" not in str(raised.value)
+    assert window.animation.job is None and not (tmp_path / "clip.mp4").exists()

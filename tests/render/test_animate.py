@@ -125,7 +125,7 @@ def test_gif_reads_back(tmp_path, capsys):
     (["--fps", "5", "--duration", "1", "--out", "{tmp}/missing/a.gif"], "does not exist"),
     (["--fps", "5", "--duration", "1", "--method", "magic", "--out", "{tmp}/a"], "--method"),
     (["--fps", "5", "--duration", "1", "--start", "99999.5", "--out", "{tmp}/a"],
-     "--start 99999.5 --duration 1: the last frame is at 100000.3 s, past the format's"),
+     "--duration from --start 99999.5 at --fps 5: the last frame is at 100000.3 s, past the format's"),
     (["--fps", "5", "--duration", "1", "--start=-100000.5", "--out", "{tmp}/a"], "--start '-100000.5'"),
 ])
 def test_bad_flags_exit_2_with_one_line(tmp_path, capsys, argv, needle):
@@ -155,7 +155,7 @@ def test_a_design_too_short_for_one_frame_is_named_not_a_flag_never_given(tmp_pa
     assert main(["animate", str(design), *VIEW, "--fps", "5", "--out", str(tmp_path / "a")]) == 2
     err = capsys.readouterr().err.strip()
     assert "--duration 0.01" not in err and len(err.splitlines()) == 1, err
-    assert "short.json: its animation lasts 0.01 s, no frame at --fps 5; give --duration S" in err, err
+    assert "short.json: its animation's duration at --fps 5: 0.01 s at 5 frames per second makes no frame" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["short.json"]
 
 
