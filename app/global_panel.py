@@ -7,6 +7,7 @@ import dataclasses
 from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit
 
 from fogcore import Inscattering
+from fogcore.format_fields import MAX_SPEED
 
 from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text, show_optional
 
@@ -73,7 +74,7 @@ class GlobalPanel(DocumentPanel):
                                     "(0 to 1, no unit)")
         self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
         form.addRow("Max opacity", self.max_opacity)
-        self.wind = Vec3Field(-1000, 1000, decimals=4, step=0.5)    # a tabletop scene blows mm/s
+        self.wind = Vec3Field(-MAX_SPEED, MAX_SPEED, decimals=4, step=0.5)    # a tabletop scene blows mm/s
         self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)

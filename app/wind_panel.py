@@ -17,7 +17,11 @@ import math
 
 from PySide6.QtWidgets import QDial, QDoubleSpinBox, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
 
+from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
+
+MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
+"""The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
 
 
 def heading_speed_up(velocity) -> tuple[float, float, float]:
@@ -28,9 +32,11 @@ def heading_speed_up(velocity) -> tuple[float, float, float]:
 
 def velocity_of(heading: float, speed: float, up: float) -> tuple[float, float, float]:
     """The velocity (vx, vy, vz) of a heading (degrees), ground speed and vertical speed, to a
-    nanometre per second: cos(90 deg) is 6e-17 in floating point, and the file showed it."""
+    nanometre per second: cos(90 deg) is 6e-17 in floating point, and the file showed it. Each
+    component stops at the format's bound, +-MAX_SPEED (as a box typed past its range does)."""
     a = math.radians(heading)
-    return (round(speed * math.cos(a), 9) + 0.0, float(up), round(speed * math.sin(a), 9) + 0.0)
+    vx, vz = (min(max(round(speed * f(a), 9), -MAX_SPEED), MAX_SPEED) + 0.0 for f in (math.cos, math.sin))
+    return vx, float(up), vz
 
 
 class WindPanel(QWidget):
@@ -52,10 +58,10 @@ class WindPanel(QWidget):
         self.heading = QLabel()
         self._still_heading = None   # the dial's heading while there is no horizontal wind to hold it
         form.addRow("Heading", self.heading)
-        self.speed = _spin(0.0, 1000.0, " m/s")
+        self.speed = _spin(0.0, MAX_GROUND_SPEED, " m/s")
         self.speed.setToolTip("Horizontal wind speed at the current time (scene units per second, here m/s)")
         form.addRow("Speed", self.speed)
-        self.up = _spin(-1000.0, 1000.0, " m/s")
+        self.up = _spin(-MAX_SPEED, MAX_SPEED, " m/s")
         self.up.setToolTip("Vertical wind speed at the current time (scene units per second, + is up)")
         form.addRow("Vertical", self.up)
         self.key_button = QPushButton("Key")

@@ -617,3 +617,27 @@ def test_a_recording_of_no_frame_or_past_the_formats_times_is_refused_before_sta
         window.animation.record(tmp_path / "clip.mp4", start, duration, 24, size=(64, 48))
     assert "\n" not in str(raised.value)
     assert window.animation.job is None and not (tmp_path / "clip.mp4").exists()
+
+
+def test_a_wind_as_fast_as_the_format_allows_is_shown_and_edited_as_it_is(window):
+    """The format takes wind components up to 1e4 m/s (MAX_SPEED), the panels' boxes stopped at 1000:
+    a 1e4 m/s wind showed as 1000 m/s, and editing its y in the fog settings' box wrote x = 1000 (the
+    box kept the value clamped to its range), a tenth of the wind, without a word."""
+    from fogcore.format_fields import MAX_SPEED
+
+    doc = window.document
+    doc.apply(fogcore.from_dict({**fogcore.to_dict(doc.design), "wind": {"velocity": [MAX_SPEED, 0.0, -2.0]}}),
+              "gale")
+    panel, box = window.wind_panel, window.global_panel.wind
+    assert panel.speed.value() == pytest.approx(np.hypot(MAX_SPEED, 2.0))
+    assert box.value() == (MAX_SPEED, 0.0, -2.0) and box.spins[0].value() == MAX_SPEED
+    box.spins[1].setValue(1.0)                                # y alone changes
+    assert doc.design.wind.velocity == (MAX_SPEED, 1.0, -2.0)
+    panel.up.setValue(-MAX_SPEED)                             # the vertical part reaches the bound too
+    assert doc.design.wind.velocity == (MAX_SPEED, -MAX_SPEED, -2.0)
+    panel.dial.setValue(90)                                   # turned: 1e4 m/s along +z
+    assert doc.design.wind.velocity == (0.0, -MAX_SPEED, MAX_SPEED)
+    panel.dial.setValue(0)
+    panel.speed.setValue(panel.speed.maximum())               # 1.41e4 m/s along +x: x stops at the bound
+    assert doc.design.wind.velocity == (MAX_SPEED, -MAX_SPEED, 0.0)
+    assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design       # and it saves
