@@ -14,6 +14,7 @@ import numpy as np
 
 from .overlays import OverlayRenderer, ground_grid
 from .preview import PreviewBuffer, preview_settings, preview_size
+from .terminfo import shown_design
 
 
 class FramePainter:
@@ -37,6 +38,7 @@ class FramePainter:
         self.scene_reused = False
         self.fog_ms = 0.0
         self._fbo_key = self._fbo = None
+        self._shown = (None, None, None)    # (design, t, shown_design of them): the gizmos' design, kept
 
     def framebuffer(self, glo: int, size):
         """The moderngl wrapper of framebuffer ``glo`` (Qt's; detected again when it or the size changes)."""
@@ -96,11 +98,19 @@ class FramePainter:
         start = time.perf_counter()
         mvp = np.asarray(cam.projection_matrix(size[0] / size[1]), float) @ np.asarray(cam.view_matrix(), float)
         if overlays or not rendered:
-            self.overlays.draw(fbo, mvp, design, selected, grid, size=size, near_far=(cam.near, cam.far),
-                               constraint=constraint)
+            self.overlays.draw(fbo, mvp, self._gizmo_design(design, t), selected, grid, size=size,
+                               near_far=(cam.near, cam.far), constraint=constraint)
         timings["overlays"] = (time.perf_counter() - start) * 1000
         self.fog_ms = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
         return quality, timings
+
+    def _gizmo_design(self, design, t):
+        """The design the gizmos show at time ``t``: its terms where their fog is then (tracks and wind,
+        :func:`app.terminfo.shown_design`); the same object while neither changes, so frames that only
+        move the camera reuse the gizmos' geometry."""
+        if self._shown[0] is not design or self._shown[1] != t:
+            self._shown = (design, t, shown_design(design, t))
+        return self._shown[2]
 
     def _render(self, fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene, timings) -> bool:
         """The fog (and scene) pass; False (and ``renderer_error`` set) if it failed."""

@@ -16,7 +16,7 @@ from PySide6.QtWidgets import QApplication
 from .document import term_label
 from .handle_drag import HandleDrag
 from .picking import ground_point, handle_at
-from .terminfo import handle_field, handle_position
+from .terminfo import handle_field, handle_position, shown_design, wind_shift
 
 FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.Key_A: (0, -1, 0),
             Qt.Key_E: (0, 0, 1), Qt.Key_Q: (0, 0, -1)}
@@ -29,6 +29,7 @@ class ViewportInput:
     def _init_input(self) -> None:
         self._place_index = -1        # the term a click places (-1: none)
         self._drag = None             # the HandleDrag in progress
+        self._drag_shift = np.zeros(3)  # the dragged term's wind shift: its gizmo is drawn that far from its value
         self._last_pos = None
         self._camera_drag = False
         self._keys = set()
@@ -103,8 +104,9 @@ class ViewportInput:
         self.request_frame()
 
     def handle_at(self, x, y) -> int:
-        return handle_at(self.camera, self.document.design.terms, x, y, self.width(), self.height(),
-                         self.document.selected)
+        """The term whose gizmo is under (x, y), where it is drawn: at the current time, moved by the wind."""
+        return handle_at(self.camera, shown_design(self.document.design, self.view.t).terms, x, y, self.width(),
+                         self.height(), self.document.selected)
 
     # --- mouse and keys ------------------------------------------------------------
 
@@ -118,8 +120,9 @@ class ViewportInput:
             hit = self.handle_at(pos.x(), pos.y())
             if hit >= 0:
                 self.document.select(hit)
-                start = handle_position(self.document.design.terms[hit])
+                start = handle_position(shown_design(self.document.design, self.view.t).terms[hit])
                 self._drag = HandleDrag(hit, start, self.camera, pos.x(), pos.y(), self.width(), self.height())
+                self._drag_shift = wind_shift(self.document.design, hit, self.view.t)
 
     def mouseMoveEvent(self, event):  # noqa: N802
         pos = event.position()
@@ -228,7 +231,7 @@ class ViewportInput:
             self.request_frame()
             return
         term = terms[index]
-        value = tuple(round(float(v), 4) for v in point)
+        value = tuple(round(float(v), 4) for v in point - wind_shift(self.document.design, index, self.view.t))
         self.document.edit_term(index, f"Place {term_label(term, index)}", **{handle_field(term): value})
         self.status_message.emit(f"Placed {term_label(term, index)} at {value}")
 
@@ -258,7 +261,7 @@ class ViewportInput:
             return
         index = drag.index
         term = self.document.design.terms[index]
-        value = tuple(float(v) for v in drag.start)
+        value = tuple(float(v) for v in drag.start - self._drag_shift)
         terms = list(self.document.design.terms)
         terms[index] = dataclasses.replace(term, **{handle_field(term): value})
         self.document.cancel_edit(dataclasses.replace(self.document.design, terms=tuple(terms)),
@@ -272,7 +275,7 @@ class ViewportInput:
         if new is not None:
             index = drag.index
             term = self.document.design.terms[index]
-            value = tuple(round(float(v), 4) for v in new)
+            value = tuple(round(float(v), 4) for v in new - self._drag_shift)     # the field's value
             self.document.edit_term(index, f"Move {term_label(term, index)}", merge=(index, "drag"),
                                     **{handle_field(term): value})
         if final:

@@ -641,3 +641,51 @@ def test_a_wind_as_fast_as_the_format_allows_is_shown_and_edited_as_it_is(window
     panel.speed.setValue(panel.speed.maximum())               # 1.41e4 m/s along +x: x stops at the bound
     assert doc.design.wind.velocity == (MAX_SPEED, -MAX_SPEED, 0.0)
     assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design       # and it saves
+
+
+def test_gizmos_stand_where_the_fog_is_at_the_current_time_and_a_drag_keys_what_it_shows(qtbot, window):
+    """The gizmos were drawn, picked and dragged at the file's plain values: a point whose centre is
+    keyed (or that the wind carries) kept its handle where the fog was not, at every time, and
+    dragging that handle keyed the centre at a place offset from where it was dropped. They stand
+    where the term is at the current time now (tracks, then the wind's shift), and a drag keys the
+    value that puts the fog under the cursor."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"][4]["wind"] = 1.0                             # the point: carried by the wind...
+    raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [      # ...and its centre keyed
+        {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
+    doc, view = window.document, window.view
+    doc.reset(fogcore.from_dict(raw), "")
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
+    vp.camera.set_look((20, 40, 60), (20, 2, -5))
+    view.set_time(2.0)
+    shown = np.array([20.0, 2.0, -5.0]) + doc.design.wind_displacement(2.0)     # (23, 2, -4.4)
+    assert shown_design(doc.design, 2.0).terms[4].center == pytest.approx(tuple(shown))
+    drawn = []
+    draw = vp.overlays.draw
+    vp.overlays.draw = lambda fbo, mvp, design, *a, **k: drawn.append(design) or draw(fbo, mvp, design, *a, **k)
+    vp.update()
+    qtbot.waitUntil(lambda: bool(drawn), timeout=10000)
+    assert drawn[-1].terms[4].center == pytest.approx(tuple(shown))        # the frame's gizmo
+    w, h = vp.width(), vp.height()
+    at = vp.camera.project(shown, w, h)
+    plain = vp.camera.project(np.array(doc.design.terms[4].center), w, h)
+    assert np.hypot(*(np.array(at) - plain)) > 40                # far apart on the screen
+    assert vp.handle_at(*plain) < 0 and vp.handle_at(*at) == 4   # picked where it is drawn
+    a = QPoint(int(round(at[0])), int(round(at[1])))
+    b = a + QPoint(0, 40)
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    for step in range(1, 5):
+        qtbot.mouseMove(vp, pos=a + QPoint(0, 10 * step))
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=b)
+    track = doc.design.animation.tracks[0]
+    assert [k.t for k in track.keys] == [0.0, 2.0, 4.0] and doc.undo_stack.count() == 1     # one drag: a key
+    dropped = shown_design(doc.design, 2.0).terms[4].center
+    assert np.hypot(*(np.array(vp.camera.project(np.array(dropped), w, h)) - (b.x(), b.y()))) < 2.0
+    assert np.array(track.keys[1].value) == pytest.approx(np.array(dropped) - doc.design.wind_displacement(2.0),
+                                                          abs=1e-3)
