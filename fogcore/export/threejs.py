@@ -4,8 +4,9 @@ The folder holds ``index.html``, ``main.js`` (a module script), ``scene.glb`` an
 (the GLSL export). As the paper does it: the scene is drawn into a render target with a float
 depth texture, then a full-screen pass turns each depth into a world point and applies
 ``fog_apply`` (the sky: the design's sky distance along the ray, or the fog colour at full
-opacity). Orbit controls, a time readout and play / pause; ``?time=T`` holds the time,
-``?probe=f`` writes f per pixel (float32, base64) into ``<pre id="fog-probe">`` for tests.
+opacity). Orbit controls, a time readout and play / pause (a looping animation wraps at its duration,
+one that does not loop stops at its end, as in the editor); ``?time=T`` holds the time, ``?start=T``
+plays from T, ``?step=DT`` advances DT seconds a frame (frame-exact, for tests), ``?probe=f`` writes f per pixel (float32, base64) into ``<pre id="fog-probe">`` for tests.
 
 three.js (:data:`THREE_VERSION`, pinned) comes from the jsDelivr CDN by default; with
 ``--three DIR`` (a ``node_modules/three`` folder, e.g. the one ``scripts/npm-deps.sh`` installs)
@@ -47,8 +48,9 @@ def add_arguments(p) -> None:
 
 
 def page_config(design, scene, camera, size, sky_distance) -> dict:
-    """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range."""
-    duration = design.animation.duration if design.animation is not None else 20.0
+    """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range
+    (``duration`` in seconds and ``loop``, as the editor plays them; duration None: no animation)."""
+    animation = design.animation
     return {
         "size": list(size),
         "camera": {"eye": list(map(float, camera.eye)), "target": list(map(float, camera.target)),
@@ -59,7 +61,8 @@ def page_config(design, scene, camera, size, sky_distance) -> dict:
         "sky_color": list(map(float, scene.sky_color)),
         "sky_distance": -1.0 if sky_distance is None else float(sky_distance),
         "min_transmittance": max(0.0, 1.0 - float(design.max_opacity)),
-        "duration": float(duration),
+        "duration": None if animation is None else float(animation.duration),
+        "loop": animation is not None and animation.loop,
         "design": design.name,
     }
 

@@ -118,3 +118,35 @@ def test_a_bad_scene_or_out_is_one_line(tmp_path):
     assert run.returncode == 2 and "not an earlier export" in run.stderr
     assert [p.name for p in mine.iterdir()] == ["notes.txt"]
     assert not re.search(r"^\.", " ".join(p.name for p in tmp_path.iterdir()))   # no temporary folder left
+
+
+def _played(page, start: float) -> tuple[float, str]:
+    """The page's time readout (s) and its play button's text after playing from ``start`` for the few
+    frames headless Chromium draws before it dumps the page (none to five here), 0.25 s a frame."""
+    with browser.served(page) as base:
+        dom = browser.chromium(f"{base}/index.html?start={start}&step=0.25", "--dump-dom")
+    readout = re.search(r'id="time">t = (-?[\d.]+) s<', dom)
+    button = re.search(r'id="play">(\w+)<', dom)
+    assert readout and button, dom[-500:]
+    return float(readout.group(1)), button.group(1)
+
+
+@pytest.mark.parametrize("loop", [True, False])
+def test_the_page_plays_the_animation_as_the_editor_does(tmp_path, loop):
+    """The page's clock ran on forever: figure 10's 20 s loop went on to 20.4 s, 21 s ... (its tracks
+    looped in the shader, the wind blew on), and a design that does not loop went on past its end. It
+    plays as the editor's timeline does now: a loop wraps at the duration, else it stops at the end."""
+    design = json.loads(DESIGN.read_text())
+    design["animation"]["loop"] = loop
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    page = tmp_path / "page"
+    run = fogdesign("export", "threejs", str(path), "--scene", str(SCENE), "--out", str(page), "--size", "64x48",
+                    "--three", str(THREE))
+    assert run.returncode == 0, run.stderr
+    t, button = _played(page, 25.0)                          # (past the end: the rule holds from the start)
+    if loop:
+        assert 5.0 <= t < 20.0 and button == "pause"         # wrapped at 20 s: 5 s + 0.25 s a frame
+        assert _played(page, -15.0)[0] >= 5.0                # and into [0, 20) from before 0 too
+    else:
+        assert t == 20.0 and button == "play"               # stopped at the end

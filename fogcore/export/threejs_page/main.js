@@ -1,8 +1,13 @@
 // Written by `fogdesign export threejs`: the scene into a render target with a depth texture, then a
 // full-screen pass that turns each depth into a world point and applies {{prefix}}apply (fog.glsl).
-// URL options: ?time=T holds the time at T seconds; ?probe=f writes f per pixel, ?probe=color the
-// final sRGB colour before its 8-bit rounding (float32, rows top to bottom, base64) into
-// <pre id="fog-probe"> and stops.
+// URL options: ?time=T holds the time at T seconds; ?start=T plays from T; ?step=DT advances DT seconds
+// a frame instead of the clock's time (frame-exact playing, for tests); ?probe=f writes f per pixel,
+// ?probe=color the final sRGB colour before its 8-bit rounding (float32, rows top to bottom, base64)
+// into <pre id="fog-probe"> and stops.
+//
+// Playing follows the clock as the editor's timeline does: a looping animation wraps at its duration,
+// one that does not loop stops at its end (play then starts it again from 0 s); a design without an
+// animation plays on.
 //
 // The scene is lit as fogdesign's renderer lights it (fogcore/render/scene_pass.py): albedo *
 // (ambient + sun colour * intensity * max(0, n . sun)). The glTF's materials become Lambert ones
@@ -18,6 +23,8 @@ const CONFIG = {{config}};
 const params = new URLSearchParams(location.search);
 const probe = params.get('probe');
 const heldTime = params.has('time') ? parseFloat(params.get('time')) : null;
+const startTime = params.has('start') ? parseFloat(params.get('start')) : 0;
+const fixedStep = params.has('step') ? parseFloat(params.get('step')) : null;
 const [W, H] = CONFIG.size;
 const status = document.getElementById('status');
 
@@ -152,16 +159,32 @@ async function main() {
   }
 
   const clock = new THREE.Clock();
+  const { duration, loop } = CONFIG;
   let playing = heldTime === null;
-  let t = heldTime ?? 0;
+  let t = heldTime ?? startTime;
   const button = document.getElementById('play');
-  button.textContent = playing ? 'pause' : 'play';
-  button.onclick = () => { playing = !playing; button.textContent = playing ? 'pause' : 'play'; };
+  const play = (on) => { playing = on; button.textContent = playing ? 'pause' : 'play'; };
+  play(playing);
+  button.onclick = () => {
+    if (!playing && duration !== null && !loop && t >= duration) t = 0;    // at the end: again from 0 s
+    play(!playing);
+  };
   status.textContent = CONFIG.design;
+  const readout = document.getElementById('time');
+  // The editor's rule (app/timeline.py, Player): a loop wraps t into [0, duration), else playing stops
+  // at the end. Applied to the start time too, before the first frame.
+  function advance(dt) {
+    if (!playing) return;
+    t += dt;
+    if (duration === null) return;
+    if (loop) t = ((t % duration) + duration) % duration;
+    else if (t >= duration) { t = duration; play(false); }
+  }
+  advance(0);
+  readout.textContent = `t = ${t.toFixed(1)} s`;
   renderer.setAnimationLoop(() => {
-    const dt = clock.getDelta();
-    if (playing) t += dt;
-    document.getElementById('time').textContent = `t = ${t.toFixed(1)} s`;
+    advance(fixedStep ?? clock.getDelta());
+    readout.textContent = `t = ${t.toFixed(1)} s`;
     controls.update();
     draw(t);
   });
