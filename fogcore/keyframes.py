@@ -14,6 +14,7 @@ import numpy as np
 
 from .animation import INTERPOLATIONS, Animation, Key, Track
 from .design import FogDesign
+from .format_fields import MAX_TIME
 from .wind import WindKey
 
 MIN_GAP = 1e-3
@@ -47,10 +48,12 @@ def key_time(design: FogDesign, ref: KeyRef) -> float:
 
 
 def move_key(design: FogDesign, ref: KeyRef, t: float) -> FogDesign:
-    """The key at time ``t``, held between its neighbours (and at or after 0 s for a track's)."""
+    """The key at time ``t``, held between its neighbours and within the format's times (+-MAX_TIME);
+    a track's key at or after 0 s stops at 0 s (one already before 0 moves from where it is)."""
     keys = list(_keys(design, ref))
-    low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else (0.0 if ref.kind == "track" else -np.inf)
-    high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else np.inf
+    floor = 0.0 if ref.kind == "track" and keys[ref.key].t >= 0.0 else -MAX_TIME
+    low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else floor
+    high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else MAX_TIME
     keys[ref.key] = replace(keys[ref.key], t=float(min(max(t, low), high)))
     return _with_keys(design, ref, keys)
 

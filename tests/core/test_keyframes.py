@@ -43,11 +43,26 @@ def test_move_keeps_keys_in_order_and_interpolation_changes():
     assert move_key(d, ref, 14.0).animation.tracks[0].keys[1].t == 14.0
     assert move_key(d, ref, 99.0).animation.tracks[0].keys[1].t == pytest.approx(20.0 - 1e-3)
     assert move_key(d, KeyRef("track", 0, 0), -5.0).animation.tracks[0].keys[0].t == 0.0
+    reloaded(move_key(fogcore.load(FIG10), KeyRef("wind", -1, 2), 1e9))     # within the format's times
     reloaded(move_key(d, ref, 99.0))
     stepped = reloaded(set_interpolation(d, 1, "step"))
     assert stepped.at(9.9).terms[5].weight == 0.02
     with pytest.raises(ValueError):
         set_interpolation(d, 1, "cubic")
+
+
+def test_a_key_before_0_moves_from_where_it_is():
+    """A track's key at -4 s (the format takes it, the strip shows it) jumped to 0 s as soon as it was
+    dragged, since a track's key stopped at 0: a key already before 0 moves freely now, one after 0
+    still stops at 0."""
+    raw = fogcore.to_dict(fogcore.load(FIG10))
+    raw["animation"]["tracks"][1]["keys"][0]["t"] = -4.0
+    d = fogcore.from_dict(raw)
+    first = KeyRef("track", 1, 0)
+    assert move_key(d, first, -3.9).animation.tracks[1].keys[0].t == -3.9
+    assert move_key(d, first, -6.0).animation.tracks[1].keys[0].t == -6.0
+    assert reloaded(move_key(d, first, -1e9)).animation.tracks[1].keys[0].t == -1e5
+    assert move_key(d, KeyRef("track", 0, 0), -1.0).animation.tracks[0].keys[0].t == 0.0
 
 
 def test_wind_keys():
