@@ -689,3 +689,8 @@ def test_gizmos_stand_where_the_fog_is_at_the_current_time_and_a_drag_keys_what_
     assert np.hypot(*(np.array(vp.camera.project(np.array(dropped), w, h)) - (b.x(), b.y()))) < 2.0
     assert np.array(track.keys[1].value) == pytest.approx(np.array(dropped) - doc.design.wind_displacement(2.0),
                                                           abs=1e-3)
+    window.inspector.editors["point"].place.click()           # Place: the click's point is where the fog goes
+    click = QPoint(w // 3, int(h * 0.8))
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=click)
+    placed = shown_design(doc.design, 2.0).terms[4].center
+    assert np.array(placed) == pytest.approx(vp.pick(click.x(), click.y()), abs=1e-3)
