@@ -108,7 +108,9 @@ def key_at(design: FogDesign, target: str, t: float) -> KeyRef | None:
 
 def set_key(design: FogDesign, target: str, t: float, value) -> FogDesign:
     """``target`` keyed to ``value`` at time ``t``: that key changed, or a key added (the track and the
-    animation made when missing; an animation shorter than ``t`` is lengthened)."""
+    animation made when missing; an animation shorter than ``t`` is lengthened). In a looping animation
+    0 s and the duration are one moment: a key set at one also changes the track's key at the other,
+    if it has one (so the loop does not jump where it starts again)."""
     frozen = frozen_value(np.asarray(value, dtype=np.float64))
     animation = design.animation or Animation(duration=max(DEFAULT_DURATION, t))
     if t > animation.duration:
@@ -118,8 +120,19 @@ def set_key(design: FogDesign, target: str, t: float, value) -> FogDesign:
     if i < 0:
         tracks.append(Track(target=target, keys=(Key(float(t), frozen),)))
     else:
-        tracks[i] = replace(tracks[i], keys=_placed(tracks[i].keys, Key(float(t), frozen)))
+        keys = _placed(tracks[i].keys, Key(float(t), frozen))
+        twin = _loop_twin(t, animation.duration) if animation.loop else None
+        if twin is not None:
+            keys = tuple(replace(k, value=frozen) if abs(k.t - twin) <= SAME_TIME else k for k in keys)
+        tracks[i] = replace(tracks[i], keys=keys)
     return replace(design, animation=replace(animation, tracks=tuple(tracks)))
+
+
+def _loop_twin(t: float, duration: float) -> float | None:
+    """The other end of a loop for a time at one of its ends (0 s or the duration), else None."""
+    if abs(t) <= SAME_TIME:
+        return float(duration)
+    return 0.0 if abs(t - duration) <= SAME_TIME else None
 
 
 def remove_key_at(design: FogDesign, target: str, t: float) -> FogDesign:

@@ -599,6 +599,8 @@ def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(win
     weight.edited.emit(0.08, True)
     assert doc.design.at(t).terms[5].weight == 0.08 and weight.value() == 0.08    # the edit shows
     assert [k.t for k in doc.design.animation.tracks[1].keys] == sorted({0.0, key_time, 10.0, 20.0})
+    if key_time == 0.0:                                       # the loop's two ends are one moment
+        assert doc.design.animation.tracks[1].keys[-1].value == 0.08
     assert doc.design.animation.duration == 20.0 and button.text() == "◆"
     button.click()                                            # the button removes that key again
     assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]

@@ -31,6 +31,19 @@ def test_set_key_adds_changes_and_removes():
     assert vector.animation.duration == 30.0          # lengthened to hold the key
 
 
+def test_in_a_loop_the_keys_at_0_and_at_the_duration_change_together():
+    """Figure 10's tracks loop over 20 s with equal keys at 0 s and 20 s (one moment of the loop): a key
+    set at 0 s left the one at 20 s as it was, so the loop jumped where it starts again."""
+    d = fogcore.load(FIG10)
+    for t in (0.0, 20.0):
+        keyed = reloaded(set_key(d, "/terms/5/weight", t, 0.05))
+        assert [(k.t, k.value) for k in keyed.animation.tracks[1].keys] == [(0.0, 0.05), (10.0, 0.035), (20.0, 0.05)]
+        assert keyed.at(19.999999).terms[5].weight == pytest.approx(keyed.at(0.0).terms[5].weight, abs=1e-7)
+    once = set_key(fogcore.from_dict({**fogcore.to_dict(d), "animation": {**fogcore.to_dict(d)["animation"],
+                                                                          "loop": False}}), "/terms/5/weight", 0.0, 0.05)
+    assert [k.value for k in once.animation.tracks[1].keys] == [0.05, 0.035, 0.02]     # no loop: the key alone
+
+
 def test_first_key_makes_an_animation():
     d = fogcore.from_dict({"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 1}]})
     keyed = reloaded(set_key(d, "/terms/0/weight", 2.0, 3.0))
