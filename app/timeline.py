@@ -9,7 +9,8 @@ through the document's undo stack.
   slowed; the ticks count as interactive input for the viewport, which draws
   previews at the scale that keeps up (app/preview.py). Pausing asks for the
   full-quality frame. With the animation's ``loop`` on, time wraps at the
-  duration; otherwise playing stops there.
+  duration; otherwise playing stops there. A time set while playing (the
+  ruler, the time box) is played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
   keys and one per track, keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step), Delete removes it, the right button sets
@@ -74,6 +75,8 @@ class Player(QObject):
         self._timer = QTimer(self)
         self._timer.setInterval(TICK_MS)
         self._timer.timeout.connect(self._tick)
+        self._ticked = None        # the time the last tick set: any other is a scrub, played on from
+        view.time_changed.connect(self._on_time)
 
     @property
     def playing(self) -> bool:
@@ -129,7 +132,13 @@ class Player(QObject):
             return
         if self.viewport is not None:
             self.viewport.note_input()     # previews while playing
+        self._ticked = t
         self.view.set_time(t)
+
+    def _on_time(self, t: float) -> None:
+        """A time set while playing by anything but the clock (the ruler, the time box): play on from it."""
+        if self.playing and t != self._ticked:
+            self._restart()
 
 
 class KeyStrip(QWidget):

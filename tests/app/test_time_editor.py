@@ -696,3 +696,23 @@ def test_gizmos_stand_where_the_fog_is_at_the_current_time_and_a_drag_keys_what_
     qtbot.mouseClick(vp, Qt.LeftButton, pos=click)
     placed = shown_design(doc.design, 2.0).terms[4].center
     assert np.array(placed) == pytest.approx(vp.pick(click.x(), click.y()), abs=1e-3)
+
+
+def test_scrubbing_while_playing_plays_on_from_the_time_scrubbed_to(qtbot, window):
+    """The player counted from where it started: a click on the ruler (or a time typed) while playing
+    was overwritten by the next tick (10 ms), so the playhead snapped back. It plays on from there."""
+    window.open_design(FIG10)
+    view, player, strip = window.view, window.timeline.player, window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    player.play()
+    qtbot.waitUntil(lambda: view.t > 0.1, timeout=5000)
+    x = strip.x_of(12.0)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(int(round(x)), 5))   # the ruler, while playing
+    scrubbed = strip.t_of(round(x))
+    qtbot.wait(300)
+    assert player.playing and scrubbed < view.t < scrubbed + 3.0
+    window.timeline.time.setValue(3.0)                         # typed
+    qtbot.wait(300)
+    assert player.playing and 3.0 < view.t < 6.0
+    player.pause()
