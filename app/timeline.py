@@ -14,8 +14,9 @@ through the document's undo stack.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
   keys and one per track, keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step), Delete removes it, the right button sets
-  its track's interpolation (linear, step, smooth).
-* :class:`CurveView`: the selected key's track over time (each component).
+  its track's interpolation (linear, step, smooth). The wheel zooms the time
+  about the cursor (zoomed out it spans every key).
+* :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
 from __future__ import annotations
 
@@ -38,6 +39,10 @@ TICK_MS = 10
 """The player's clock tick; frames are made at whatever rate the viewport manages."""
 ROW = 16
 RULER = 18
+ZOOM_STEP = 0.8
+"""The strip's span is this times as long after one wheel notch in (1 / it out)."""
+MIN_SPAN = 0.01
+"""The shortest span (s) the strip zooms to."""
 MARGIN = 8
 LABEL_WIDTH = 120
 SHOWN = frozenset({"wind", "animation", "terms"})
@@ -145,6 +150,7 @@ class KeyStrip(QWidget):
     """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None."""
 
     key_selected = Signal(object)
+    span_changed = Signal()
 
     def __init__(self, document, view, parent=None):
         super().__init__(parent)
@@ -153,6 +159,7 @@ class KeyStrip(QWidget):
         self._drag = None          # (design at press, KeyRef) while a key is dragged
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
+        self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
         self.setFocusPolicy(Qt.ClickFocus)
         self.setMinimumHeight(RULER + 2 * ROW + 4)
         self.setMouseTracking(False)
@@ -171,19 +178,25 @@ class KeyStrip(QWidget):
     def row_of(self, ref: KeyRef) -> int:
         return 0 if ref.kind == "wind" else ref.track + 1
 
+    @property
+    def span(self) -> tuple[float, float]:
+        """The times (s) across the strip: the wheel's zoom, else every key and the animation."""
+        return self._zoom or self._full
+
     def x_of(self, t: float) -> float:
-        return time_x(self, t, self._span)
+        return time_x(self, t, self.span)
 
     def t_of(self, x: float) -> float:
-        start, end = self._span
+        start, end = self.span
         span = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
         return float(min(max(start + (x - LABEL_WIDTH - MARGIN) / span * (end - start), start), end))
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
         best, best_d = None, 7.0
+        start, end = self.span
         for ref, t in all_keys(self.document.design):
-            if self.row_of(ref) == row and abs(self.x_of(t) - x) < best_d:
+            if self.row_of(ref) == row and start <= t <= end and abs(self.x_of(t) - x) < best_d:
                 best, best_d = ref, abs(self.x_of(t) - x)
         return best
 
@@ -196,12 +209,39 @@ class KeyStrip(QWidget):
         keys = all_keys(design)
         if self.selected is not None and self.selected not in dict(keys):
             self.select(None)
-        self._span = shown_span(design)   # kept: x_of runs for every key of every frame drawn
+        self._full = shown_span(design)   # kept: x_of runs for every key of every frame drawn
+        if self._zoom is not None:
+            self._zoom = self._within_full(*self._zoom)
         shown = (tuple(self.rows()), tuple(keys), duration_of(design))
         if shown != self._shown:       # a weight slider changes the terms but nothing drawn here
             self._shown = shown
             self.setMinimumHeight(RULER + len(self.rows()) * ROW + 4)
             self.update()
+
+    def zoom_at(self, x: float, notches: float) -> None:
+        """Zoom the time about the time under ``x`` by ``notches`` wheel notches (> 0: in)."""
+        start, end = self.span
+        at = self.t_of(x)
+        factor = ZOOM_STEP ** notches
+        width = max((end - start) * factor, MIN_SPAN)
+        low = at - (at - start) * width / (end - start)
+        self._zoom = self._within_full(low, low + width)
+        self.span_changed.emit()
+        self.update()
+
+    def _within_full(self, start: float, end: float):
+        """(start, end) moved inside the whole span, or None when it covers it."""
+        first, last = self._full
+        width = end - start
+        if width >= last - first:
+            return None
+        start = min(max(start, first), last - width)
+        return start, start + width
+
+    def wheelEvent(self, event):  # noqa: N802
+        notches = event.angleDelta().y() / 120.0
+        if notches:
+            self.zoom_at(event.position().x(), notches)
 
     def select(self, ref) -> None:
         if ref != self.selected:
@@ -214,7 +254,7 @@ class KeyStrip(QWidget):
     def ruler_labels(self) -> list[tuple[float, QRectF, str]]:
         """(tick x, label rect, text) of the ruler's seconds: each label right of its tick, the
         last one left of it where it would run past the right edge (the duration's was cut off)."""
-        start, end = self._span
+        start, end = self.span
         step = _nice_step((end - start) / max(self.width() / 70.0, 1.0))
         metrics = self.fontMetrics()
         out = []
@@ -230,7 +270,7 @@ class KeyStrip(QWidget):
         p.setRenderHint(QPainter.Antialiasing)
         p.fillRect(self.rect(), self.palette().base())
         duration = duration_of(self.document.design)
-        start, end = self._span
+        start, end = self.span
         outside = QColor(self.palette().text().color())
         outside.setAlphaF(0.08)
         for t0, t1 in ((start, 0.0), (duration, end)):     # before 0 and after the end: shaded
@@ -246,6 +286,8 @@ class KeyStrip(QWidget):
                 p.fillRect(0, y, self.width(), ROW, self.palette().alternateBase())
             p.drawText(QPointF(4, y + ROW - 4), p.fontMetrics().elidedText(label, Qt.ElideLeft, LABEL_WIDTH - 8))
         for ref, t in all_keys(self.document.design):
+            if not start <= t <= end:
+                continue
             centre = QPointF(self.x_of(t), RULER + self.row_of(ref) * ROW + ROW / 2)
             r = 5.0
             diamond = QPolygonF([centre + QPointF(0, -r), centre + QPointF(r, 0), centre + QPointF(0, r),
@@ -325,9 +367,10 @@ class CurveView(QWidget):
 
     COLORS = ("#d04040", "#40a040", "#4060d0", "#a040a0")
 
-    def __init__(self, document, view, parent=None):
+    def __init__(self, document, view, parent=None, span=None):
         super().__init__(parent)
         self.document, self.view = document, view
+        self.span = span or (lambda: shown_span(self.document.design))   # the times across it (s)
         self.ref: KeyRef | None = None
         self.setMinimumHeight(70)
         document.fields_changed.connect(lambda names: names & SHOWN and self.ref is not None and self.update())
@@ -342,11 +385,11 @@ class CurveView(QWidget):
         design, ref = self.document.design, self.ref
         if ref is None:
             return None
-        ts = np.linspace(*shown_span(design), 161)
+        ts = np.linspace(*self.span(), 161)
         if ref.kind == "wind":
             return ts, np.array([design.wind.velocity_at(t) for t in ts]), [k.t for k in design.wind.keys]
-        track = design.animation.tracks[ref.track]
-        values = np.array([np.ravel(track.value_at(t)) for t in ts])
+        track = design.animation.tracks[ref.track]      # read as the fog reads it (a loop repeats)
+        values = np.array([np.ravel(track.value_at(design.animation.track_time(t))) for t in ts])
         return ts, values, [k.t for k in track.keys]
 
     def paintEvent(self, event):  # noqa: N802
@@ -359,7 +402,7 @@ class CurveView(QWidget):
             p.end()
             return
         ts, values, keys = found
-        span = shown_span(self.document.design)
+        span = self.span()
         low, high = float(values.min()), float(values.max())
         if high - low < 1e-12:
             low, high = low - 1.0, high + 1.0
@@ -433,8 +476,9 @@ class TimelinePanel(QWidget):
         bar.addStretch(1)
         layout.addLayout(bar)
         self.strip = KeyStrip(document, view)
-        self.curve = CurveView(document, view)
+        self.curve = CurveView(document, view, span=lambda: self.strip.span)
         self.strip.key_selected.connect(self.curve.show_key)
+        self.strip.span_changed.connect(self.curve.update)
         layout.addWidget(self.strip, 1)
         layout.addWidget(self.curve)
         self.player.playing_changed.connect(self._on_playing)

@@ -716,3 +716,60 @@ def test_scrubbing_while_playing_plays_on_from_the_time_scrubbed_to(qtbot, windo
     qtbot.wait(300)
     assert player.playing and 3.0 < view.t < 6.0
     player.pause()
+
+
+def test_the_wheel_zooms_the_strip_so_keys_next_to_a_far_one_can_be_picked(qtbot, window, show_active):
+    """A key at 1e5 s (the format's last time) made the strip span 0 to 1e5 s: figure 10's keys at
+    0 s to 20 s all fell within a pixel of each other and could not be told apart, picked or dragged.
+    The wheel zooms the strip (and the curve view under it) about the cursor; zoomed out, it spans
+    every key again."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    from fogcore.keyframes import set_wind_key
+
+    window.open_design(FIG10)
+    doc = window.document
+    doc.apply(set_wind_key(doc.design, 1e5, (1.0, 0.0, 0.0)), "a far key")
+    show_active(window, (1600, 900))
+    strip, curve = window.timeline.strip, window.timeline.curve
+    near = [ref for ref, t in all_keys(doc.design) if t <= 20.0]
+    assert max(strip.key_position(r).x() for r in near) - min(strip.key_position(r).x() for r in near) < 1.0
+    at = QPoint(int(strip.x_of(0.0)), 5)                     # (x_of(0) is a whole pixel: the label column)
+
+    def wheel(notches):
+        event = QWheelEvent(QPointF(at), QPointF(strip.mapToGlobal(at)), QPoint(0, 0), QPoint(0, 120 * notches),
+                            Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+        QApplication.sendEvent(strip, event)
+
+    for _ in range(34):                                       # zoom in about 0 s: 1e5 s x 0.8^34 = 51 s
+        wheel(1)
+    start, end = strip.span
+    assert start == 0.0 and 20.0 < end < 200.0
+    xs = sorted(strip.key_position(r).x() for r in near if r.kind == "wind")     # wind keys 0, 8, 16 s
+    assert min(b - a for a, b in zip(xs, xs[1:])) > 50
+    for ref in near:                                          # each picked where it is drawn
+        p = strip.key_position(ref)
+        assert strip.key_at(p.x(), p.y()) == ref
+    far = KeyRef("wind", -1, 3)
+    p = strip.key_position(far)
+    assert strip.key_at(p.x(), p.y()) is None                 # off the zoomed strip: not picked
+    curve.show_key(near[0])
+    assert curve.samples()[0][-1] == end                      # the curve view shows the same span
+    for _ in range(60):
+        wheel(-1)                                             # zoomed out: every key again
+    assert strip.span == (0.0, 1e5)
+
+
+def test_the_curve_view_shows_a_loop_repeating_past_its_duration(window):
+    """Shortened to 6 s, figure 10's loop reads its tracks at t modulo 6 s, but the curve view drew
+    the keys' curve on to 20 s as if the animation did not loop: not what the fog does there."""
+    window.open_design(FIG10)
+    window.timeline.duration.setValue(6.0)
+    design = window.document.design
+    curve = window.timeline.curve
+    curve.show_key(KeyRef("track", 1, 0))                     # river mist weight, keys 0, 10, 20 s
+    ts, values, _keys = curve.samples()
+    assert ts[-1] == 20.0
+    assert values[:, 0] == pytest.approx([design.at(t).terms[5].weight for t in ts])
