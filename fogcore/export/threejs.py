@@ -4,8 +4,8 @@ The folder holds ``index.html``, ``main.js`` (a module script), ``scene.glb`` an
 (the GLSL export). As the paper does it: the scene is drawn into a render target with a float
 depth texture, then a full-screen pass turns each depth into a world point and applies
 ``fog_apply`` (the sky: the design's sky distance along the ray, or the fog colour at full
-opacity). Orbit controls, a time readout and play / pause (a looping animation wraps at its duration,
-one that does not loop stops at its end, as in the editor); ``?time=T`` holds the time, ``?start=T``
+opacity). Orbit controls, a time readout and play / pause (an animation that does not loop stops at
+its end, as in the editor; a looping one plays on, the wind blowing on); ``?time=T`` holds the time, ``?start=T``
 plays from T, ``?step=DT`` advances DT seconds a frame (frame-exact, for tests), ``?probe=f`` writes f per pixel (float32, base64) into ``<pre id="fog-probe">`` for tests.
 
 three.js (:data:`THREE_VERSION`, pinned) comes from the jsDelivr CDN by default; with
@@ -49,7 +49,7 @@ def add_arguments(p) -> None:
 
 def page_config(design, scene, camera, size, sky_distance) -> dict:
     """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range
-    (``duration`` in seconds and ``loop``, as the editor plays them; duration None: no animation)."""
+    (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation)."""
     animation = design.animation
     return {
         "size": list(size),

@@ -132,10 +132,10 @@ def _played(page, start: float) -> tuple[float, str]:
 
 
 @pytest.mark.parametrize("loop", [True, False])
-def test_the_page_plays_the_animation_as_the_editor_does(tmp_path, loop):
-    """The page's clock ran on forever: figure 10's 20 s loop went on to 20.4 s, 21 s ... (its tracks
-    looped in the shader, the wind blew on), and a design that does not loop went on past its end. It
-    plays as the editor's timeline does now: a loop wraps at the duration, else it stops at the end."""
+def test_the_page_stops_at_the_end_of_an_animation_that_does_not_loop(tmp_path, loop):
+    """The page's clock ran on past the end of an animation that does not loop (its tracks held, the
+    wind blew the fog away); it stops there now, as the editor's timeline does. A looping one plays
+    on: its tracks wrap in the shader and the wind keeps blowing, as the format's loop says."""
     design = json.loads(DESIGN.read_text())
     design["animation"]["loop"] = loop
     path = tmp_path / "design.json"
@@ -146,7 +146,6 @@ def test_the_page_plays_the_animation_as_the_editor_does(tmp_path, loop):
     assert run.returncode == 0, run.stderr
     t, button = _played(page, 25.0)                          # (past the end: the rule holds from the start)
     if loop:
-        assert 5.0 <= t < 20.0 and button == "pause"         # wrapped at 20 s: 5 s + 0.25 s a frame
-        assert _played(page, -15.0)[0] >= 5.0                # and into [0, 20) from before 0 too
+        assert 25.0 <= t < 30.0 and button == "pause"        # playing on, 0.25 s a frame
     else:
         assert t == 20.0 and button == "play"               # stopped at the end

@@ -5,9 +5,9 @@
 // ?probe=color the final sRGB colour before its 8-bit rounding (float32, rows top to bottom, base64)
 // into <pre id="fog-probe"> and stops.
 //
-// Playing follows the clock as the editor's timeline does: a looping animation wraps at its duration,
-// one that does not loop stops at its end (play then starts it again from 0 s); a design without an
-// animation plays on.
+// Playing follows the clock. An animation that does not loop stops at its end, as the editor's
+// timeline does (play then starts it again from 0 s); a looping one plays on, its tracks wrapping in
+// fog.glsl while the wind keeps blowing (the format's loop), as does a design without an animation.
 //
 // The scene is lit as fogdesign's renderer lights it (fogcore/render/scene_pass.py): albedo *
 // (ambient + sun colour * intensity * max(0, n . sun)). The glTF's materials become Lambert ones
@@ -171,14 +171,11 @@ async function main() {
   };
   status.textContent = CONFIG.design;
   const readout = document.getElementById('time');
-  // The editor's rule (app/timeline.py, Player): a loop wraps t into [0, duration), else playing stops
-  // at the end. Applied to the start time too, before the first frame.
+  // Applied to the start time too, before the first frame.
   function advance(dt) {
     if (!playing) return;
     t += dt;
-    if (duration === null) return;
-    if (loop) t = ((t % duration) + duration) % duration;
-    else if (t >= duration) { t = duration; play(false); }
+    if (duration !== null && !loop && t >= duration) { t = duration; play(false); }
   }
   advance(0);
   readout.textContent = `t = ${t.toFixed(1)} s`;
