@@ -27,6 +27,7 @@ import numpy as np
 
 from .animation import Animation
 from .design import FogDesign
+from .format_fields import MAX_SPEED, MAX_TIME
 from .wind import Wind, WindKey, check_time
 
 MODES = ("speed", "duration")
@@ -67,7 +68,8 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
 
     ``mode="speed"`` keeps the duration and scales the wind by a factor in
     ``search``; ``mode="duration"`` keeps the wind and picks a duration in
-    ``search`` times ``duration``. Of the candidates that bring every phase to
+    ``search`` times ``duration``; either within the format's speeds and times
+    (MAX_SPEED per component, MAX_TIME). Of the candidates that bring every phase to
     a whole period within ``tolerance`` the one nearest the present wind or
     duration wins; when none does (periods whose ratios are not rational
     along this wind) the one with the smallest ``phase_error``.
@@ -82,11 +84,14 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
     wind = design.wind
     if mode == "speed":
         phases = rows @ wind.displacement(duration)
-        candidates = _whole_multiples(_with_pairs(phases), lo, hi)
+        fastest = max((abs(c) for v in [wind.velocity] + [k.velocity for k in wind.keys] for c in v), default=0.0)
+        if fastest > 0:                    # the scaled wind stays within the format's speeds
+            hi = min(hi, MAX_SPEED / fastest)
+        candidates = _whole_multiples(_with_pairs(phases), min(lo, hi), hi)
         scale, error = _nearest(candidates, lambda c: _miss(c * phases), 1.0, tolerance)
         wind = _scaled(wind, scale)
-    else:
-        candidates = _whole_times(_with_pairs(rows), wind, duration * lo, duration * hi)
+    else:                                  # the loop stays within the format's times
+        candidates = _whole_times(_with_pairs(rows), wind, min(duration * lo, MAX_TIME), min(duration * hi, MAX_TIME))
         duration, error = _nearest(candidates, lambda t: _miss(rows @ wind.displacement(t)), duration, tolerance)
         scale = 1.0
     shift = wind.displacement(duration)

@@ -8,6 +8,7 @@ import fogcore
 from fogcore.loop import loop_mismatch, plan_loop
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
 
 
 def design(terms, wind):
@@ -127,3 +128,23 @@ def test_calm_wind_loops_at_any_duration_and_bad_arguments_fail():
             plan_loop(d, bad)
     with pytest.raises(ValueError, match="mode"):
         plan_loop(d, 3.0, "vector")
+
+
+def test_a_plan_stays_within_the_formats_speeds_and_times():
+    """Figure 10 blown at 9,000 m/s: the nearest loop of 7.3 s by speed scaled the wind by 1.93, to
+    17,342 m/s, past the format's 1e4 m/s, so the editor's Make loop made a design that could not be
+    saved or opened again; by duration, the nearest loop to 99,999.5 s was 100,002 s, past 1e5 s."""
+    from fogcore.format_fields import MAX_SPEED, MAX_TIME
+
+    raw = fogcore.to_dict(fogcore.load(FIG10))
+    raw["wind"] = {"velocity": [9000.0, 0.0, 0.0]}
+    fast = fogcore.from_dict(raw)
+    for duration in (1.0, 7.3, 20.0):
+        plan = plan_loop(fast, duration, "speed")
+        assert plan.scale <= MAX_SPEED / 9000.0 and abs(plan.wind.velocity[0]) <= MAX_SPEED
+        fogcore.loads(fogcore.dumps(plan.apply(fast)))                # it saves and opens again
+    waves = design([{"type": "cosine", "weight": 0.004, "direction": [1, 0, 0], "wavelength": 7.0}],
+                   {"velocity": [1.0, 0.0, 0.0]})             # loops every 7 s: 99,995 s and 100,002 s
+    plan = plan_loop(waves, 99999.5, "duration")
+    assert plan.duration == pytest.approx(99995.0) and plan.seamless()
+    fogcore.loads(fogcore.dumps(plan.apply(waves)))
