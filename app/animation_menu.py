@@ -29,7 +29,7 @@ from fogcore.render import check_output, check_span, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
-from .timeline import TimelinePanel, duration_of
+from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
 
@@ -124,7 +124,7 @@ class AnimationActions(QObject):
 
     def loop_dialog(self) -> None:
         dialog, form = _dialog(self.window, "Make loop")
-        duration = _seconds(duration_of(self.document.design))
+        duration = _seconds(duration_of(self.document.design), low=MIN_DURATION)
         mode = QComboBox()
         mode.addItems(MODES)
         result = QLabel()
@@ -253,9 +253,9 @@ def _accepted(dialog, form) -> bool:
     return dialog.exec() == QDialog.Accepted
 
 
-def _seconds(value: float) -> QDoubleSpinBox:
+def _seconds(value: float, low: float = 0.0) -> QDoubleSpinBox:
     spin = QDoubleSpinBox()
-    spin.setRange(0.0, MAX_TIME)
+    spin.setRange(low, MAX_TIME)
     spin.setDecimals(2)
     spin.setSuffix(" s")
     spin.setValue(value)

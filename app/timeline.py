@@ -43,6 +43,8 @@ ZOOM_STEP = 0.8
 """The strip's span is this times as long after one wheel notch in (1 / it out)."""
 MIN_SPAN = 0.01
 """The shortest span (s) the strip zooms to."""
+MIN_DURATION = 0.01
+"""The shortest animation (s) the duration boxes take (the format's is any above 0)."""
 MARGIN = 8
 LABEL_WIDTH = 120
 SHOWN = frozenset({"wind", "animation", "terms"})
@@ -457,7 +459,7 @@ class TimelinePanel(QWidget):
         self.loop.setToolTip("The animation's loop (saved): time wraps at the duration")
         self.loop.toggled.connect(self._on_loop)
         bar.addWidget(self.loop)
-        self.duration = _seconds_spin(0.01, 2, self._on_duration)
+        self.duration = _seconds_spin(MIN_DURATION, 2, self._on_duration)
         self.duration.setToolTip("The animation's duration (seconds, saved): where playing loops or stops")
         bar.addWidget(QLabel("duration"))
         bar.addWidget(self.duration)

@@ -773,3 +773,26 @@ def test_the_curve_view_shows_a_loop_repeating_past_its_duration(window):
     ts, values, _keys = curve.samples()
     assert ts[-1] == 20.0
     assert values[:, 0] == pytest.approx([design.at(t).terms[5].weight for t in ts])
+
+
+def test_the_make_loop_dialog_takes_no_zero_duration(window, monkeypatch):
+    """The dialog's duration went down to 0 s: the plan refused it (ValueError in the box's slot, a
+    traceback on the terminal), the text kept the previous plan, and OK applied that plan, not the
+    one for the duration shown. The box starts above 0 now."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLabel
+
+    window.open_design(FIG10)
+    seen = {}
+
+    def run(dialog):
+        box = dialog.findChildren(QDoubleSpinBox)[0]
+        box.setValue(0.0)
+        seen["duration"] = box.value()
+        seen["text"] = [label.text() for label in dialog.findChildren(QLabel) if "duration" in label.text()]
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert 0.0 < seen["duration"] <= 0.01
+    assert window.document.design.animation.duration == seen["duration"]
+    assert seen["text"] and seen["text"][0].startswith(f"duration {seen['duration']:.4g} s")
