@@ -25,11 +25,11 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import check_output, frame_count, frame_time
+from fogcore.render import check_output, check_span, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
-from .timeline import TimelinePanel, duration_of
+from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
 
@@ -124,7 +124,7 @@ class AnimationActions(QObject):
 
     def loop_dialog(self) -> None:
         dialog, form = _dialog(self.window, "Make loop")
-        duration = _seconds(duration_of(self.document.design))
+        duration = _seconds(duration_of(self.document.design), low=MIN_DURATION)
         mode = QComboBox()
         mode.addItems(MODES)
         result = QLabel()
@@ -163,8 +163,12 @@ class AnimationActions(QObject):
             check_output(out)
         except ValueError as error:
             raise ValueError(f"{out}: {error}") from None
+        try:
+            total = check_span(start, duration, fps)
+        except ValueError as error:
+            raise ValueError(f"a recording of {duration:g} s from {start:g} s: {error}") from None
         size = tuple(size or self.window.viewport.frame_size())
-        times = [(k, frame_time(start, fps, k)) for k in range(frame_count(duration, fps))]
+        times = [(k, frame_time(start, fps, k)) for k in range(total)]
         self.job = RecordingJob(self.document.design, self.view.scene, self.view.camera.camera(), size,
                                 self.view.settings, times, str(out), fps, self)
         self._job_ended = False
@@ -249,9 +253,9 @@ def _accepted(dialog, form) -> bool:
     return dialog.exec() == QDialog.Accepted
 
 
-def _seconds(value: float) -> QDoubleSpinBox:
+def _seconds(value: float, low: float = 0.0) -> QDoubleSpinBox:
     spin = QDoubleSpinBox()
-    spin.setRange(0.0, MAX_TIME)
+    spin.setRange(low, MAX_TIME)
     spin.setDecimals(2)
     spin.setSuffix(" s")
     spin.setValue(value)

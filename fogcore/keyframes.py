@@ -14,6 +14,7 @@ import numpy as np
 
 from .animation import INTERPOLATIONS, Animation, Key, Track
 from .design import FogDesign
+from .format_fields import MAX_TIME
 from .wind import WindKey
 
 MIN_GAP = 1e-3
@@ -47,10 +48,12 @@ def key_time(design: FogDesign, ref: KeyRef) -> float:
 
 
 def move_key(design: FogDesign, ref: KeyRef, t: float) -> FogDesign:
-    """The key at time ``t``, held between its neighbours (and at or after 0 s for a track's)."""
+    """The key at time ``t``, held between its neighbours and within the format's times (+-MAX_TIME);
+    a track's key at or after 0 s stops at 0 s (one already before 0 moves from where it is)."""
     keys = list(_keys(design, ref))
-    low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else (0.0 if ref.kind == "track" else -np.inf)
-    high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else np.inf
+    floor = 0.0 if ref.kind == "track" and keys[ref.key].t >= 0.0 else -MAX_TIME
+    low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else floor
+    high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else MAX_TIME
     keys[ref.key] = replace(keys[ref.key], t=float(min(max(t, low), high)))
     return _with_keys(design, ref, keys)
 
@@ -80,6 +83,13 @@ def set_interpolation(design: FogDesign, track: int, interpolation: str) -> FogD
     return replace(design, animation=replace(design.animation, tracks=tuple(tracks)))
 
 
+def track_key_time(design: FogDesign, t: float) -> float:
+    """The time on the tracks' keys that preview time ``t`` (seconds) shows: ``t`` modulo the duration
+    when the animation loops (the tracks read their keys there), else ``t``. A key made or changed at
+    ``t`` goes there, so that it changes what is shown at ``t``."""
+    return design.animation.track_time(t) if design.animation is not None else float(t)
+
+
 def track_index(design: FogDesign, target: str) -> int:
     """The index of the track on ``target`` (a JSON Pointer), or -1."""
     if design.animation is None:
@@ -98,7 +108,9 @@ def key_at(design: FogDesign, target: str, t: float) -> KeyRef | None:
 
 def set_key(design: FogDesign, target: str, t: float, value) -> FogDesign:
     """``target`` keyed to ``value`` at time ``t``: that key changed, or a key added (the track and the
-    animation made when missing; an animation shorter than ``t`` is lengthened)."""
+    animation made when missing; an animation shorter than ``t`` is lengthened). In a looping animation
+    0 s and the duration are one moment: a key set at one also changes the track's key at the other,
+    if it has one (so the loop does not jump where it starts again)."""
     frozen = frozen_value(np.asarray(value, dtype=np.float64))
     animation = design.animation or Animation(duration=max(DEFAULT_DURATION, t))
     if t > animation.duration:
@@ -108,8 +120,19 @@ def set_key(design: FogDesign, target: str, t: float, value) -> FogDesign:
     if i < 0:
         tracks.append(Track(target=target, keys=(Key(float(t), frozen),)))
     else:
-        tracks[i] = replace(tracks[i], keys=_placed(tracks[i].keys, Key(float(t), frozen)))
+        keys = _placed(tracks[i].keys, Key(float(t), frozen))
+        twin = _loop_twin(t, animation.duration) if animation.loop else None
+        if twin is not None:
+            keys = tuple(replace(k, value=frozen) if abs(k.t - twin) <= SAME_TIME else k for k in keys)
+        tracks[i] = replace(tracks[i], keys=keys)
     return replace(design, animation=replace(animation, tracks=tuple(tracks)))
+
+
+def _loop_twin(t: float, duration: float) -> float | None:
+    """The other end of a loop for a time at one of its ends (0 s or the duration), else None."""
+    if abs(t) <= SAME_TIME:
+        return float(duration)
+    return 0.0 if abs(t - duration) <= SAME_TIME else None
 
 
 def remove_key_at(design: FogDesign, target: str, t: float) -> FogDesign:

@@ -579,3 +579,220 @@ def test_wind_panel_edits_change_only_the_part_edited_at_a_tabletop_scale(window
     box = window.global_panel.wind                            # the fog settings' box: x alone changes
     box.spins[0].setValue(0.5)
     assert doc.design.wind.velocity == pytest.approx((0.5, 0.001, 0.004), abs=1e-12)
+
+
+@pytest.mark.parametrize("t, key_time", [(20.0, 0.0), (25.0, 5.0), (-15.0, 5.0)])
+def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(window, t, key_time):
+    """Figure 10 loops over 20 s, so at its end (End, t = 20 s) the tracks read their keys at 0 s. Typing
+    the river mist's weight there changed the key at 20 s: the box and the fog went on showing the
+    value at 0 s. At 25 s the key button keyed 25 s and stretched the loop to 25 s, so the value shown
+    changed on the click. Keys now go to the time the tracks read, t modulo the duration."""
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(5)                                             # river mist: its weight has a track
+    weight = window.inspector.common.weight
+    button = _key_button(weight)
+    view.set_time(t)
+    shown = doc.design.at(t).terms[5].weight
+    assert weight.value() == pytest.approx(shown)
+    assert button.text() == ("◆" if key_time == 0.0 else "◇")        # 20 s is the key at 0 s
+    weight.edited.emit(0.08, True)
+    assert doc.design.at(t).terms[5].weight == 0.08 and weight.value() == 0.08    # the edit shows
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == sorted({0.0, key_time, 10.0, 20.0})
+    if key_time == 0.0:                                       # the loop's two ends are one moment
+        assert doc.design.animation.tracks[1].keys[-1].value == 0.08
+    assert doc.design.animation.duration == 20.0 and button.text() == "◆"
+    button.click()                                            # the button removes that key again
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]
+    assert doc.undo_stack.undoText().endswith(f"at {key_time:g} s")
+
+
+@pytest.mark.parametrize("start, duration, reason", [(0.0, 0.0, "makes no frame"), (0.0, 0.01, "makes no frame"),
+                                                     (99999.0, 5.0, "past the format's times")])
+def test_a_recording_of_no_frame_or_past_the_formats_times_is_refused_before_starting(window, tmp_path, start,
+                                                                                      duration, reason):
+    """The Record dialog takes a duration of 0 s: the job 'recorded' 0 frames, said '...: 0 frames' as
+    a success and opened a file that was never written. Now it says why, starting nothing, as
+    ``fogdesign animate`` does (and for a last frame past 1e5 s, a time no render takes)."""
+    window.open_scene(SCENES / "countryside.json")
+    with pytest.raises(ValueError, match=reason) as raised:
+        window.animation.record(tmp_path / "clip.mp4", start, duration, 24, size=(64, 48))
+    assert "\n" not in str(raised.value)
+    assert window.animation.job is None and not (tmp_path / "clip.mp4").exists()
+
+
+def test_a_wind_as_fast_as_the_format_allows_is_shown_and_edited_as_it_is(window):
+    """The format takes wind components up to 1e4 m/s (MAX_SPEED), the panels' boxes stopped at 1000:
+    a 1e4 m/s wind showed as 1000 m/s, and editing its y in the fog settings' box wrote x = 1000 (the
+    box kept the value clamped to its range), a tenth of the wind, without a word."""
+    from fogcore.format_fields import MAX_SPEED
+
+    doc = window.document
+    doc.apply(fogcore.from_dict({**fogcore.to_dict(doc.design), "wind": {"velocity": [MAX_SPEED, 0.0, -2.0]}}),
+              "gale")
+    panel, box = window.wind_panel, window.global_panel.wind
+    assert panel.speed.value() == pytest.approx(np.hypot(MAX_SPEED, 2.0))
+    assert box.value() == (MAX_SPEED, 0.0, -2.0) and box.spins[0].value() == MAX_SPEED
+    box.spins[1].setValue(1.0)                                # y alone changes
+    assert doc.design.wind.velocity == (MAX_SPEED, 1.0, -2.0)
+    panel.up.setValue(-MAX_SPEED)                             # the vertical part reaches the bound too
+    assert doc.design.wind.velocity == (MAX_SPEED, -MAX_SPEED, -2.0)
+    panel.dial.setValue(90)                                   # turned: 1e4 m/s along +z
+    assert doc.design.wind.velocity == (0.0, -MAX_SPEED, MAX_SPEED)
+    panel.dial.setValue(0)
+    panel.speed.setValue(panel.speed.maximum())               # 1.41e4 m/s along +x: x stops at the bound
+    assert doc.design.wind.velocity == (MAX_SPEED, -MAX_SPEED, 0.0)
+    assert fogcore.loads(fogcore.dumps(doc.design)) == doc.design       # and it saves
+
+
+def test_gizmos_stand_where_the_fog_is_at_the_current_time_and_a_drag_keys_what_it_shows(qtbot, window):
+    """The gizmos were drawn, picked and dragged at the file's plain values: a point whose centre is
+    keyed (or that the wind carries) kept its handle where the fog was not, at every time, and
+    dragging that handle keyed the centre at a place offset from where it was dropped. They stand
+    where the term is at the current time now (tracks, then the wind's shift), and a drag keys the
+    value that puts the fog under the cursor."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"][4]["wind"] = 1.0                             # the point: carried by the wind...
+    raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [      # ...and its centre keyed
+        {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
+    doc, view = window.document, window.view
+    doc.reset(fogcore.from_dict(raw), "")
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
+    vp.camera.set_look((20, 40, 60), (20, 2, -5))
+    view.set_time(2.0)
+    shown = np.array([20.0, 2.0, -5.0]) + doc.design.wind_displacement(2.0)     # (23, 2, -4.4)
+    assert shown_design(doc.design, 2.0).terms[4].center == pytest.approx(tuple(shown))
+    drawn = []
+    draw = vp.overlays.draw
+    vp.overlays.draw = lambda fbo, mvp, design, *a, **k: drawn.append(design) or draw(fbo, mvp, design, *a, **k)
+    vp.update()
+    qtbot.waitUntil(lambda: bool(drawn), timeout=10000)
+    assert drawn[-1].terms[4].center == pytest.approx(tuple(shown))        # the frame's gizmo
+    w, h = vp.width(), vp.height()
+    at = vp.camera.project(shown, w, h)
+    plain = vp.camera.project(np.array(doc.design.terms[4].center), w, h)
+    assert np.hypot(*(np.array(at) - plain)) > 40                # far apart on the screen
+    assert vp.handle_at(*plain) < 0 and vp.handle_at(*at) == 4   # picked where it is drawn
+    a = QPoint(int(round(at[0])), int(round(at[1])))
+    b = a + QPoint(0, 40)
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    for step in range(1, 5):
+        qtbot.mouseMove(vp, pos=a + QPoint(0, 10 * step))
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=b)
+    track = doc.design.animation.tracks[0]
+    assert [k.t for k in track.keys] == [0.0, 2.0, 4.0] and doc.undo_stack.count() == 1     # one drag: a key
+    dropped = shown_design(doc.design, 2.0).terms[4].center
+    assert np.hypot(*(np.array(vp.camera.project(np.array(dropped), w, h)) - (b.x(), b.y()))) < 2.0
+    assert np.array(track.keys[1].value) == pytest.approx(np.array(dropped) - doc.design.wind_displacement(2.0),
+                                                          abs=1e-3)
+    window.inspector.editors["point"].place.click()           # Place: the click's point is where the fog goes
+    click = QPoint(w // 3, int(h * 0.8))
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=click)
+    placed = shown_design(doc.design, 2.0).terms[4].center
+    assert np.array(placed) == pytest.approx(vp.pick(click.x(), click.y()), abs=1e-3)
+
+
+def test_scrubbing_while_playing_plays_on_from_the_time_scrubbed_to(qtbot, window):
+    """The player counted from where it started: a click on the ruler (or a time typed) while playing
+    was overwritten by the next tick (10 ms), so the playhead snapped back. It plays on from there."""
+    window.open_design(FIG10)
+    view, player, strip = window.view, window.timeline.player, window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    player.play()
+    qtbot.waitUntil(lambda: view.t > 0.1, timeout=5000)
+    x = strip.x_of(12.0)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(int(round(x)), 5))   # the ruler, while playing
+    scrubbed = strip.t_of(round(x))
+    qtbot.wait(300)
+    assert player.playing and scrubbed < view.t < scrubbed + 3.0
+    window.timeline.time.setValue(3.0)                         # typed
+    qtbot.wait(300)
+    assert player.playing and 3.0 < view.t < 6.0
+    player.pause()
+
+
+def test_the_wheel_zooms_the_strip_so_keys_next_to_a_far_one_can_be_picked(qtbot, window, show_active):
+    """A key at 1e5 s (the format's last time) made the strip span 0 to 1e5 s: figure 10's keys at
+    0 s to 20 s all fell within a pixel of each other and could not be told apart, picked or dragged.
+    The wheel zooms the strip (and the curve view under it) about the cursor; zoomed out, it spans
+    every key again."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    from fogcore.keyframes import set_wind_key
+
+    window.open_design(FIG10)
+    doc = window.document
+    doc.apply(set_wind_key(doc.design, 1e5, (1.0, 0.0, 0.0)), "a far key")
+    show_active(window, (1600, 900))
+    strip, curve = window.timeline.strip, window.timeline.curve
+    near = [ref for ref, t in all_keys(doc.design) if t <= 20.0]
+    assert max(strip.key_position(r).x() for r in near) - min(strip.key_position(r).x() for r in near) < 1.0
+    at = QPoint(int(strip.x_of(0.0)), 5)                     # (x_of(0) is a whole pixel: the label column)
+
+    def wheel(notches):
+        event = QWheelEvent(QPointF(at), QPointF(strip.mapToGlobal(at)), QPoint(0, 0), QPoint(0, 120 * notches),
+                            Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+        QApplication.sendEvent(strip, event)
+
+    for _ in range(34):                                       # zoom in about 0 s: 1e5 s x 0.8^34 = 51 s
+        wheel(1)
+    start, end = strip.span
+    assert start == 0.0 and 20.0 < end < 200.0
+    xs = sorted(strip.key_position(r).x() for r in near if r.kind == "wind")     # wind keys 0, 8, 16 s
+    assert min(b - a for a, b in zip(xs, xs[1:])) > 50
+    for ref in near:                                          # each picked where it is drawn
+        p = strip.key_position(ref)
+        assert strip.key_at(p.x(), p.y()) == ref
+    far = KeyRef("wind", -1, 3)
+    p = strip.key_position(far)
+    assert strip.key_at(p.x(), p.y()) is None                 # off the zoomed strip: not picked
+    curve.show_key(near[0])
+    assert curve.samples()[0][-1] == end                      # the curve view shows the same span
+    for _ in range(60):
+        wheel(-1)                                             # zoomed out: every key again
+    assert strip.span == (0.0, 1e5)
+
+
+def test_the_curve_view_shows_a_loop_repeating_past_its_duration(window):
+    """Shortened to 6 s, figure 10's loop reads its tracks at t modulo 6 s, but the curve view drew
+    the keys' curve on to 20 s as if the animation did not loop: not what the fog does there."""
+    window.open_design(FIG10)
+    window.timeline.duration.setValue(6.0)
+    design = window.document.design
+    curve = window.timeline.curve
+    curve.show_key(KeyRef("track", 1, 0))                     # river mist weight, keys 0, 10, 20 s
+    ts, values, _keys = curve.samples()
+    assert ts[-1] == 20.0
+    assert values[:, 0] == pytest.approx([design.at(t).terms[5].weight for t in ts])
+
+
+def test_the_make_loop_dialog_takes_no_zero_duration(window, monkeypatch):
+    """The dialog's duration went down to 0 s: the plan refused it (ValueError in the box's slot, a
+    traceback on the terminal), the text kept the previous plan, and OK applied that plan, not the
+    one for the duration shown. The box starts above 0 now."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLabel
+
+    window.open_design(FIG10)
+    seen = {}
+
+    def run(dialog):
+        box = dialog.findChildren(QDoubleSpinBox)[0]
+        box.setValue(0.0)
+        seen["duration"] = box.value()
+        seen["text"] = [label.text() for label in dialog.findChildren(QLabel) if "duration" in label.text()]
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert 0.0 < seen["duration"] <= 0.01
+    assert window.document.design.animation.duration == seen["duration"]
+    assert seen["text"] and seen["text"][0].startswith(f"duration {seen['duration']:.4g} s")

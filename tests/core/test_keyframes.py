@@ -31,6 +31,19 @@ def test_set_key_adds_changes_and_removes():
     assert vector.animation.duration == 30.0          # lengthened to hold the key
 
 
+def test_in_a_loop_the_keys_at_0_and_at_the_duration_change_together():
+    """Figure 10's tracks loop over 20 s with equal keys at 0 s and 20 s (one moment of the loop): a key
+    set at 0 s left the one at 20 s as it was, so the loop jumped where it starts again."""
+    d = fogcore.load(FIG10)
+    for t in (0.0, 20.0):
+        keyed = reloaded(set_key(d, "/terms/5/weight", t, 0.05))
+        assert [(k.t, k.value) for k in keyed.animation.tracks[1].keys] == [(0.0, 0.05), (10.0, 0.035), (20.0, 0.05)]
+        assert keyed.at(19.999999).terms[5].weight == pytest.approx(keyed.at(0.0).terms[5].weight, abs=1e-7)
+    once = set_key(fogcore.from_dict({**fogcore.to_dict(d), "animation": {**fogcore.to_dict(d)["animation"],
+                                                                          "loop": False}}), "/terms/5/weight", 0.0, 0.05)
+    assert [k.value for k in once.animation.tracks[1].keys] == [0.05, 0.035, 0.02]     # no loop: the key alone
+
+
 def test_first_key_makes_an_animation():
     d = fogcore.from_dict({"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 1}]})
     keyed = reloaded(set_key(d, "/terms/0/weight", 2.0, 3.0))
@@ -43,11 +56,26 @@ def test_move_keeps_keys_in_order_and_interpolation_changes():
     assert move_key(d, ref, 14.0).animation.tracks[0].keys[1].t == 14.0
     assert move_key(d, ref, 99.0).animation.tracks[0].keys[1].t == pytest.approx(20.0 - 1e-3)
     assert move_key(d, KeyRef("track", 0, 0), -5.0).animation.tracks[0].keys[0].t == 0.0
+    reloaded(move_key(fogcore.load(FIG10), KeyRef("wind", -1, 2), 1e9))     # within the format's times
     reloaded(move_key(d, ref, 99.0))
     stepped = reloaded(set_interpolation(d, 1, "step"))
     assert stepped.at(9.9).terms[5].weight == 0.02
     with pytest.raises(ValueError):
         set_interpolation(d, 1, "cubic")
+
+
+def test_a_key_before_0_moves_from_where_it_is():
+    """A track's key at -4 s (the format takes it, the strip shows it) jumped to 0 s as soon as it was
+    dragged, since a track's key stopped at 0: a key already before 0 moves freely now, one after 0
+    still stops at 0."""
+    raw = fogcore.to_dict(fogcore.load(FIG10))
+    raw["animation"]["tracks"][1]["keys"][0]["t"] = -4.0
+    d = fogcore.from_dict(raw)
+    first = KeyRef("track", 1, 0)
+    assert move_key(d, first, -3.9).animation.tracks[1].keys[0].t == -3.9
+    assert move_key(d, first, -6.0).animation.tracks[1].keys[0].t == -6.0
+    assert reloaded(move_key(d, first, -1e9)).animation.tracks[1].keys[0].t == -1e5
+    assert move_key(d, KeyRef("track", 0, 0), -1.0).animation.tracks[0].keys[0].t == 0.0
 
 
 def test_wind_keys():

@@ -118,3 +118,34 @@ def test_a_bad_scene_or_out_is_one_line(tmp_path):
     assert run.returncode == 2 and "not an earlier export" in run.stderr
     assert [p.name for p in mine.iterdir()] == ["notes.txt"]
     assert not re.search(r"^\.", " ".join(p.name for p in tmp_path.iterdir()))   # no temporary folder left
+
+
+def _played(page, start: float) -> tuple[float, str]:
+    """The page's time readout (s) and its play button's text after playing from ``start`` for the few
+    frames headless Chromium draws before it dumps the page (none to five here), 0.25 s a frame."""
+    with browser.served(page) as base:
+        dom = browser.chromium(f"{base}/index.html?start={start}&step=0.25", "--dump-dom")
+    readout = re.search(r'id="time">t = (-?[\d.]+) s<', dom)
+    button = re.search(r'id="play">(\w+)<', dom)
+    assert readout and button, dom[-500:]
+    return float(readout.group(1)), button.group(1)
+
+
+@pytest.mark.parametrize("loop", [True, False])
+def test_the_page_stops_at_the_end_of_an_animation_that_does_not_loop(tmp_path, loop):
+    """The page's clock ran on past the end of an animation that does not loop (its tracks held, the
+    wind blew the fog away); it stops there now, as the editor's timeline does. A looping one plays
+    on: its tracks wrap in the shader and the wind keeps blowing, as the format's loop says."""
+    design = json.loads(DESIGN.read_text())
+    design["animation"]["loop"] = loop
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    page = tmp_path / "page"
+    run = fogdesign("export", "threejs", str(path), "--scene", str(SCENE), "--out", str(page), "--size", "64x48",
+                    "--three", str(THREE))
+    assert run.returncode == 0, run.stderr
+    t, button = _played(page, 25.0)                          # (past the end: the rule holds from the start)
+    if loop:
+        assert 25.0 <= t < 30.0 and button == "pause"        # playing on, 0.25 s a frame
+    else:
+        assert t == 20.0 and button == "play"               # stopped at the end
