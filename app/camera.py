@@ -83,6 +83,22 @@ def fly_speed_for(low, high) -> float:
     return float(min(max(nice * decade, FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
 
 
+def length_precision(low, high) -> tuple[int, float]:
+    """(decimals, arrow step) for boxes that hold positions and lengths in a scene of box ``low`` ..
+    ``high``: the decimals that show a thousandth of its diagonal (4 for a 20 cm tabletop, 0.1 mm; 1
+    for the 290 m countryside; 0 to 8), and a step of about a two-hundredth of it, rounded to 1, 2 or 5
+    times a power of ten and at most the 0.1 of a landscape's boxes. The boxes take these decimals
+    where they are finer than their own (``UI.decimals``, 3 for a position). No scene: (0, 0.1)."""
+    diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))
+    if not math.isfinite(diagonal) or diagonal <= 0:
+        return 0, 0.1
+    decimals = int(min(max(math.ceil(-math.log10(diagonal * 1e-3)), 0), 8))
+    raw = diagonal / 200.0
+    decade = 10.0 ** math.floor(math.log10(raw))
+    step = min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(raw / (m * decade)))) * decade
+    return decimals, float(min(step, 0.1))
+
+
 class CameraController:
     def __init__(self):
         self.target = np.zeros(3)

@@ -18,6 +18,13 @@ from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QLineE
 SLIDER_STEPS = 1000
 
 
+def _shown_low(low: float, decimals: int) -> float:
+    """The minimum a box with ``decimals`` can hold for a field whose minimum is ``low``: Qt rounds
+    the range to the shown decimals, so a minimum of 1e-4 shown with 3 decimals would become 0 and
+    let the user type 0 where the model needs > 0 (wavelength, length...)."""
+    return 10 ** -decimals if 0 < low < 10 ** -decimals else low
+
+
 class NumberField(QWidget):
     """A spin box with an optional slider beside it; log scale for positive ranges spanning decades."""
 
@@ -28,10 +35,8 @@ class NumberField(QWidget):
                  slider_low: float | None = None, slider_high: float | None = None, parent=None):
         super().__init__(parent)
         self.log = log
-        if 0 < low < 10 ** -decimals:
-            # Qt rounds the range to the shown decimals: a minimum of 1e-4 shown with 3 decimals
-            # would become 0 and let the user type 0 where the model needs > 0 (wavelength, length...)
-            low = 10 ** -decimals
+        self._asked_low = low
+        low = _shown_low(low, decimals)
         self.low, self.high = low, high
         self.slider_low = low if slider_low is None else slider_low
         self.slider_high = high if slider_high is None else slider_high
@@ -60,6 +65,19 @@ class NumberField(QWidget):
 
     def value(self) -> float:
         return self.spin.value()
+
+    def set_decimals(self, decimals: int) -> None:
+        """Show ``decimals`` decimals (a tabletop scene's lengths need more than a valley's); the value
+        shown and the design are left as they are (no signal)."""
+        if decimals == self.spin.decimals():
+            return
+        value = self.spin.value()
+        self.low = _shown_low(self._asked_low, decimals)
+        self.spin.blockSignals(True)
+        self.spin.setDecimals(decimals)
+        self.spin.setMinimum(self.low)
+        self.spin.setValue(value)
+        self.spin.blockSignals(False)
 
     def set_slider_range(self, low: float, high: float) -> None:
         """Change the range the slider covers (the spin box keeps its own limits)."""
@@ -181,6 +199,16 @@ class Vec3Field(QWidget):
 
     def _shown(self) -> tuple:
         return tuple(float(s.value()) for s in self.spins)
+
+    def set_precision(self, decimals: int, step: float) -> None:
+        """Show ``decimals`` decimals and step by ``step`` (a tabletop scene's positions need finer
+        boxes than a valley's); the value kept and the design are left as they are (no signal)."""
+        for spin, v in zip(self.spins, self._value):
+            spin.blockSignals(True)
+            spin.setDecimals(decimals)
+            spin.setSingleStep(step)
+            spin.setValue(v)
+            spin.blockSignals(False)
 
     def value(self) -> tuple:
         return self._value

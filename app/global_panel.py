@@ -9,6 +9,7 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLin
 from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
+from .camera import length_precision
 from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text, show_optional
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
@@ -69,6 +70,8 @@ class GlobalPanel(DocumentPanel):
         self.start_distance.edited.connect(
             lambda v, f: self._set("start distance", "start_distance", f, start_distance=v))
         form.addRow("Start distance", self.start_distance)
+        view.scene_changed.connect(self._follow_scene)
+        self._follow_scene(view.scene)
         self.max_opacity = NumberField(0, 1, 1, decimals=3)
         self.max_opacity.setToolTip("The most the fog hides: transmittance never falls below 1 - max opacity "
                                     "(0 to 1, no unit)")
@@ -197,6 +200,13 @@ class GlobalPanel(DocumentPanel):
         self.document.set_fields(f"Change {what}", merge=("global", key), **fields)
         if final:
             self.document.end_merge()
+
+    def _follow_scene(self, scene) -> None:
+        """The distances in the scene's length precision, at least 2 decimals (a 20 cm tabletop, whose
+        sky distance is 0.30 m: 4)."""
+        decimals = length_precision(*scene.bounds)[0] if scene is not None else 0
+        for field in (self.max_distance, self.sky_distance, self.start_distance):
+            field.set_decimals(max(2, decimals))
 
     def _on_name_edit(self) -> None:
         self.name.setModified(False)

@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineE
 
 from fogcore.families import COMMON_FIELDS, FAMILIES
 
+from .camera import length_precision
 from .cosine_editor import CosineEditor
 from .document import term_label
 from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
@@ -88,6 +89,12 @@ class FieldsEditor(TermEditor):
             show_optional(field, derived.get(term))
         for shown, text in self._readouts:
             set_text(shown, text(term))
+
+    def set_length_precision(self, decimals: int, step: float) -> None:
+        super().set_length_precision(decimals, step)
+        for derived, field in self.derived:          # the half-density radius is a length too
+            if derived.ui.suffix == " m":
+                field.set_decimals(max(decimals, derived.ui.decimals))
 
     def _on_toggle(self, name, toggle, on):
         value = None
@@ -188,7 +195,15 @@ class InspectorPanel(DocumentPanel):
         self._shown = None
         document.fields_changed.connect(lambda names: "terms" in names and self.refresh())
         document.selection_changed.connect(lambda _i: self.refresh())
+        view.scene_changed.connect(self._follow_scene)
+        self._follow_scene(view.scene)
         self.refresh()
+
+    def _follow_scene(self, scene) -> None:
+        """Positions and lengths in as many decimals as the scene's size needs (a 20 cm tabletop: 0.1 mm)."""
+        precision = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+        for editor in self.editors.values():
+            editor.set_length_precision(*precision)
 
     def current_editor(self):
         return self.stack.currentWidget()

@@ -21,7 +21,7 @@ from fogcore.render import write_png
 
 from . import environment, term_clipboard
 from .animation_menu import install_time
-from .camera import FLY_SPEED_RANGE
+from .camera import FLY_SPEED_RANGE, length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
@@ -96,6 +96,7 @@ class MainWindow(QMainWindow):
         self.document.path_changed.connect(lambda _p: self._update_title())
         self.document.modified_changed.connect(lambda _m: self._update_title())
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
+        self.view.scene_changed.connect(self._slice_precision)
         self.viewport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
         self._update_title()
         self._update_cameras()
@@ -264,6 +265,16 @@ class MainWindow(QMainWindow):
                 self.slice_value.setValue(settings.slice_value)
             self.slice_axis.setEnabled(slicing)
             self.slice_value.setEnabled(slicing)
+
+    def _slice_precision(self, scene) -> None:
+        """The slice box in the scene's length precision (a 20 cm tabletop: 0.1 mm, 2 mm a step)."""
+        decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+        value = self.slice_value.value()
+        self.slice_value.blockSignals(True)
+        self.slice_value.setDecimals(max(2, decimals))
+        self.slice_value.setSingleStep(step)
+        self.slice_value.setValue(value)
+        self.slice_value.blockSignals(False)
 
     def _show_fly_speed(self, speed: float) -> None:
         if self.speed.value() != speed:

@@ -12,6 +12,16 @@ from fogcore.families import family
 from .fields import NumberField, Vec3Field
 
 
+#: The fields' ``fit`` kinds that hold scene lengths (positions, sizes): their boxes follow the
+#: scene's size (:meth:`TermEditor.set_length_precision`); directions, factors and extinctions do not.
+SCENE_LENGTH_FITS = frozenset({"position", "length", "half_width", "height", "offset", "line_length",
+                               "wavelength"})
+
+
+POSITION_DECIMALS = 3
+"""A position's box at least: 1 mm (a Vec3Field's default)."""
+
+
 def tooltip(field) -> str:
     """A field's meaning and unit, as its widget's tooltip."""
     return f"{field.meaning} [{field.unit}]" if field.unit else field.meaning
@@ -82,6 +92,18 @@ class TermEditor(QWidget):
         field.edited.connect(edited)
         field.setToolTip(tooltip(spec))
         return self._row(spec, field)
+
+    def set_length_precision(self, decimals: int, step: float) -> None:
+        """Show the scene-length fields with ``decimals`` decimals where that is finer than their own
+        (positions, 3, also stepping by ``step``): :func:`app.camera.length_precision` of the open scene."""
+        for name, field in self.fields.items():
+            spec = self.family.field(name)
+            if spec.fit not in SCENE_LENGTH_FITS:
+                continue
+            if isinstance(field, Vec3Field):
+                field.set_precision(max(decimals, POSITION_DECIMALS), step)
+            else:
+                field.set_decimals(max(decimals, spec.ui.decimals))
 
     def _row(self, spec, field):
         self.fields[spec.name] = field

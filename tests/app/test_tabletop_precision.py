@@ -1,0 +1,53 @@
+"""Positions and lengths in the inspector (and the fog settings' distances, the slice box) follow the
+scene's size: on a 20 cm tabletop a centre stopped at 1 mm, its arrows moved it 10 cm a click, and
+the sky distance was set in whole centimetres."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from app.camera import length_precision
+from fogcore.scene import load_scene
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+@pytest.mark.parametrize("diagonal, decimals, step", [(0.287, 4, 0.002), (285.6, 1, 0.1), (5e4, 0, 0.1),
+                                                       (2.0, 3, 0.01), (0.0, 0, 0.1)])
+def test_length_precision_shows_a_thousandth_of_the_scene(diagonal, decimals, step):
+    high = np.full(3, diagonal / np.sqrt(3))
+    assert length_precision(np.zeros(3), high) == (decimals, pytest.approx(step))
+
+
+def _tabletop(tmp_path):
+    path = tmp_path / "table.glb"
+    trimesh.creation.box(extents=(0.2, 0.02, 0.12)).export(path)
+    return load_scene(path), str(path)
+
+
+def test_a_tabletop_scene_gives_the_inspector_and_the_fog_settings_fine_boxes(window, tmp_path):
+    doc, inspector, panel = window.document, window.inspector, window.global_panel
+    steps = doc.undo_stack.count()
+    window.view.set_scene(*_tabletop(tmp_path))
+    assert doc.undo_stack.count() == steps                      # the boxes changed, not the design
+    doc.select(4)                                                # the sample's point
+    centre = inspector.current_editor().fields["center"]
+    assert [s.decimals() for s in centre.spins] == [4, 4, 4]
+    assert centre.spins[0].singleStep() == pytest.approx(0.001)            # (a 0.23 m diagonal)
+    centre.spins[0].setValue(0.0123)                             # as typed: kept to the 0.1 mm
+    assert doc.design.terms[4].center[0] == pytest.approx(0.0123, abs=1e-12)
+    assert inspector.current_editor().derived[0][1].spin.decimals() == 4    # the half-density radius
+    doc.select(2)                                                # the cosine
+    assert inspector.current_editor().fields["wavelength"].spin.decimals() == 4
+    doc.select(1)                                                # the height fog: its base is a height
+    assert inspector.current_editor().fields["base"].spin.decimals() == 4
+    assert inspector.current_editor().fields["falloff"].spin.decimals() == 5  # not a length: its own
+    assert panel.sky_distance.spin.decimals() == 4 and window.slice_value.decimals() == 4
+
+    window.view.set_scene(load_scene(SCENES / "countryside.json"), str(SCENES / "countryside.json"))
+    assert [s.decimals() for s in inspector.editors["point"].fields["center"].spins] == [3, 3, 3]
+    assert inspector.editors["height"].fields["base"].spin.decimals() == 2     # the registry's own
+    assert panel.sky_distance.spin.decimals() == 2 and window.slice_value.decimals() == 2
