@@ -395,7 +395,11 @@ def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
     ``source`` and the place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
     document = _parsed(text, source)
     if isinstance(document, dict) and "format" in document:
-        return list(from_dict(document, source).terms)
+        terms = list(from_dict(document, source).terms)
+        if not terms:
+            raise DesignError(f"{source}: /terms: a design with no terms holds no fog term to paste; "
+                              "copy a design that has some")
+        return terms
     r = Reader(source)
     if isinstance(document, dict):
         raws = [(document, "")]

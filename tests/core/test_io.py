@@ -354,6 +354,7 @@ def test_terms_text_round_trips_every_family_alone_and_as_a_list():
     ('{"format": "fogdesign", "version": 1, "terms": [{"type": "blob"}]}', "the clipboard: /terms/0/type"),
     ("3", "the clipboard: /: 3 holds no fog term"),
     ("[]", "the clipboard: /: an empty list holds no fog term"),
+    ('{"format": "fogdesign", "version": 1, "terms": []}', "the clipboard: /terms: a design with no terms"),
     ("weight = 2", "the clipboard: line 1 column 1: not JSON"),
     ('{"type": "constant", "weight": 1, "weight": 2}', 'the clipboard: /: the key "weight" is given twice'),
 ])
