@@ -182,6 +182,8 @@ class MainWindow(QMainWindow):
         self.paste_action = self._action(edit, "&Paste Terms", self._paste, QKeySequence.Paste,
                                          "Insert the clipboard's terms (a term's JSON, a list of them or a "
                                          "design) after the selected term")
+        self.document.selection_changed.connect(self._enable_term_actions)
+        self._enable_term_actions()
         design = bar.addMenu("&Design")
         self.fit_action = self._action(design, "&Fit to Scene", self.fit_to_scene, None,
                                        "Rescale the design from the scene it was made for to the open scene")
@@ -281,6 +283,12 @@ class MainWindow(QMainWindow):
             self.speed.blockSignals(True)
             self.speed.setValue(speed)
             self.speed.blockSignals(False)
+
+    def _enable_term_actions(self, *_) -> None:
+        """Cut and Copy act on the selected term: greyed out while none is."""
+        selected = self.document.selected_term is not None
+        self.cut_action.setEnabled(selected)
+        self.copy_action.setEnabled(selected)
 
     def _clipboard(self, cut: bool) -> None:
         self.statusBar().showMessage(term_clipboard.copy_selected(self.document, cut), 5000)

@@ -105,3 +105,20 @@ def test_ctrl_c_copies_a_text_box_own_text_and_the_term_list_copies_the_term(qtb
     n = len(doc.design.terms)
     qtbot.keyClick(terms, Qt.Key_V, Qt.ControlModifier)
     assert len(doc.design.terms) == n + 1 and doc.design.terms[3] == doc.design.terms[2]
+
+
+def test_cut_and_copy_are_greyed_out_with_no_term_selected(window):
+    """As in any editor, the menu says what a click would do: with no term selected there is nothing
+    to cut or copy (the keys then reach nothing either), and paste stays on."""
+    doc = window.document
+    doc.select(1)
+    assert window.cut_action.isEnabled() and window.copy_action.isEnabled()
+    doc.select(-1)
+    assert not window.cut_action.isEnabled() and not window.copy_action.isEnabled()
+    assert window.paste_action.isEnabled()
+    doc.select(len(doc.design.terms) - 1)
+    while doc.design.terms:                            # cutting the last term leaves nothing selected
+        window.cut_action.trigger()
+    assert doc.selected == -1 and not window.copy_action.isEnabled()
+    doc.undo_stack.undo()                              # the term comes back, selected
+    assert doc.selected_term is not None and window.copy_action.isEnabled()
