@@ -9,9 +9,10 @@ panel can merge a drag into one undo step.
 from __future__ import annotations
 
 import math
+import re
 
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QValidator
 from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QLineEdit, QPushButton, QSlider,
                                QVBoxLayout, QWidget)
 
@@ -130,16 +131,20 @@ class NumberField(QWidget):
 
 class DecadesSpinBox(QDoubleSpinBox):
     """A number box for a value that spans many decades (the fly speed: 0.1 mm/s to 10 km/s): shown
-    with four significant digits (``0.005``, ``2500``, ``1e+06``), typed in any float notation,
-    stepped by a tenth of its own decade."""
+    with four significant digits (``0.005``, ``2500``, ``1e+06``), typed in any float notation
+    (``.5``, ``1e-3``), set when Enter is pressed or the focus leaves (a value beyond the range stops
+    at its end), stepped by a tenth of its own decade."""
 
     SIGNIFICANT = 4
+    PARTIAL = re.compile(r"\+?(\d+\.?\d*|\.\d*)?|\+?(\d+\.?\d*|\.\d+)[eE][+-]?\d*")
+    """A positive number being typed: ``""``, ``"."``, ``"2."``, ``"1e"``, ``"1e-"``."""
 
     def __init__(self, low: float, high: float, parent=None):
         super().__init__(parent)
         self.setDecimals(12)                    # what it holds: the shown digits come from textFromValue
         self.setRange(low, high)
         self.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
+        self.setKeyboardTracking(False)         # "0.5" is not 0, then 0.5
 
     def textFromValue(self, value: float) -> str:  # noqa: N802 (Qt's name)
         return f"{value:.{self.SIGNIFICANT}g}"
@@ -151,18 +156,26 @@ class DecadesSpinBox(QDoubleSpinBox):
             return self.value()
 
     def validate(self, text: str, pos: int):
-        from PySide6.QtGui import QValidator
-
         number = self._number(text)
         try:
             value = float(number)
-        except ValueError:   # a number being typed ("1e", "-", "") or not a number at all
-            partial = number == "" or number[-1:] in "eE+-." and number.rstrip("eE+-.").replace(".", "", 1).isdigit()
+        except ValueError:   # a number being typed ("1e", ".", "") or not a number at all
+            partial = self.PARTIAL.fullmatch(number) is not None
             return (QValidator.Intermediate if partial else QValidator.Invalid), text, pos
         if not math.isfinite(value):
             return QValidator.Invalid, text, pos
         return (QValidator.Acceptable if self.minimum() <= value <= self.maximum()
                 else QValidator.Intermediate), text, pos
+
+    def fixup(self, text: str) -> str:
+        """A number beyond the range becomes the range's end (Qt would keep the value before)."""
+        try:
+            value = float(self._number(text))
+        except ValueError:
+            return text
+        if not math.isfinite(value):
+            return text
+        return self.textFromValue(min(max(value, self.minimum()), self.maximum())) + self.suffix()
 
     def _number(self, text: str) -> str:
         text = text.strip()

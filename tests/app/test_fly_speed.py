@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from PySide6.QtCore import Qt
 
 from app.camera import FLY_SPEED_RANGE, fly_speed_for
 from fogcore.scene import load_scene
@@ -46,3 +47,26 @@ def test_a_tabletop_scene_sets_the_box_and_the_box_takes_small_speeds(window, tm
     qtbot.keyClicks(box, "5e-4")
     box.interpretText()
     assert viewport.camera.speed == pytest.approx(5e-4)
+
+
+def _type(qtbot, box, text):
+    """Select the box's text, type ``text`` key by key and press Enter, as a user does."""
+    box.setFocus()
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box.lineEdit(), text)
+    qtbot.keyClick(box.lineEdit(), Qt.Key_Return)
+
+
+@pytest.mark.parametrize("typed, speed", [(".5", 0.5), ("0.5", 0.5), ("1e-3", 1e-3), (".25e-2", 2.5e-3),
+                                          ("1e-9", FLY_SPEED_RANGE[0]), ("5e9", FLY_SPEED_RANGE[1]),
+                                          ("abc", 0.01)])
+def test_the_speed_box_takes_what_is_typed_and_stops_at_its_range(window, qtbot, typed, speed):
+    """'.5' was read as 5 m/s (the box refused the leading point and kept the 5), and a speed under the
+    range as the box's value after the first key (1e-9: 1 m/s, with the camera flying at each digit)."""
+    box, viewport = window.speed, window.viewport
+    box.setValue(0.01)
+    steps = []
+    box.valueChanged.connect(steps.append)
+    _type(qtbot, box, typed)
+    assert box.value() == pytest.approx(speed) and viewport.camera.speed == pytest.approx(speed)
+    assert len(steps) <= 1                             # set once, on Enter: not at each key
