@@ -23,38 +23,41 @@ class DuplicateKey(ValueError):
 
 
 def loads(text: str):
-    """The JSON value of ``text``; :class:`DuplicateKey` for the first object (in reading order)
-    that names a key twice."""
+    """The JSON value of ``text``; :class:`DuplicateKey` for the first object to be completed (an inner
+    one before the one holding it) that names a key twice and is still in the document (one held by
+    the value a repeated key dropped is not: the object that repeats that key is named)."""
     repeated = []
 
     def pairs(items):
         obj = {}
         for key, value in items:
-            if key in obj and not repeated:
+            if key in obj:
                 repeated.append((obj, key))
             obj[key] = value
         return obj
 
     document = json.loads(text, object_pairs_hook=pairs)
     if repeated:
-        obj, key = repeated[0]
-        raise DuplicateKey(_pointer_of(document, obj) or "", key)
+        pointers = _object_pointers(document)          # one walk, however many objects repeat a key
+        for obj, key in repeated:
+            if id(obj) in pointers:
+                raise DuplicateKey(pointers[id(obj)], key)
     return document
 
 
-def _pointer_of(node, target, pointer: str = ""):
-    """The JSON pointer of the object ``target`` (by identity) inside ``node``, or None."""
-    if node is target:
-        return pointer
-    if isinstance(node, dict):
-        children = node.items()
-    elif isinstance(node, list):
-        children = enumerate(node)
-    else:
-        return None
-    for key, child in children:
-        token = str(key).replace("~", "~0").replace("/", "~1")
-        found = _pointer_of(child, target, f"{pointer}/{token}")
-        if found is not None:
-            return found
-    return None
+def _object_pointers(document) -> dict:
+    """``id(object)`` -> the JSON pointer (RFC 6901) of every object in ``document``."""
+    pointers = {}
+    stack = [(document, "")]
+    while stack:
+        node, pointer = stack.pop()
+        if isinstance(node, dict):
+            pointers[id(node)] = pointer
+            children = node.items()
+        elif isinstance(node, list):
+            children = enumerate(node)
+        else:
+            continue
+        for key, child in children:
+            stack.append((child, f"{pointer}/{str(key).replace('~', '~0').replace('/', '~1')}"))
+    return pointers

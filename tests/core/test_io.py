@@ -106,6 +106,10 @@ def test_misspelt_field_gets_a_hint():
     ('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 0.01}, '
      '{"type": "cosine", "weight": 0.003, "wavelength": 60.0, "weight": 0.3}]}', '/terms/1: the key "weight"'),
     ('{"format": "fogdesign", "version": 1, "terms": [], "x/y~": {"a": 1, "a": 2}}', '/x~1y~0: the key "a"'),
+    ('{"format": "fogdesign", "version": 1, "terms": [], "w\\u0065ight": 1, "weight": 2}', '/: the key "weight"'),
+    # the object that repeats a key is itself dropped by a repeated key above it: that one is named
+    ('{"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 1, "weight": 2}], '
+     '"terms": []}', '/: the key "terms" is given twice'),
 ])
 def test_refusals_of_the_whole_file(text, fragment):
     with pytest.raises(fogcore.DesignError) as info:
