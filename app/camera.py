@@ -74,13 +74,10 @@ def fly_speed_for(low, high) -> float:
     """A fly speed for the box ``low`` .. ``high``: one that crosses its diagonal in about 30 s,
     rounded to 1, 2 or 5 times a power of ten (10 m/s for the 290 m countryside, 0.005 m/s for a
     20 cm tabletop), within :data:`FLY_SPEED_RANGE`."""
-    diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))
-    if not math.isfinite(diagonal) or diagonal <= 0:
+    diagonal = _diagonal(low, high)
+    if diagonal is None:
         return 10.0
-    raw = diagonal / 30.0
-    decade = 10.0 ** math.floor(math.log10(raw))
-    nice = min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(raw / (m * decade))))
-    return float(min(max(nice * decade, FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
+    return float(min(max(_round_125(diagonal / 30.0), FLY_SPEED_RANGE[0]), FLY_SPEED_RANGE[1]))
 
 
 def length_precision(low, high) -> tuple[int, float]:
@@ -89,14 +86,23 @@ def length_precision(low, high) -> tuple[int, float]:
     for the 290 m countryside; 0 to 8), and a step of about a two-hundredth of it, rounded to 1, 2 or 5
     times a power of ten and at most the 0.1 of a landscape's boxes. The boxes take these decimals
     where they are finer than their own (``UI.decimals``, 3 for a position). No scene: (0, 0.1)."""
-    diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))
-    if not math.isfinite(diagonal) or diagonal <= 0:
+    diagonal = _diagonal(low, high)
+    if diagonal is None:
         return 0, 0.1
     decimals = int(min(max(math.ceil(-math.log10(diagonal * 1e-3)), 0), 8))
-    raw = diagonal / 200.0
-    decade = 10.0 ** math.floor(math.log10(raw))
-    step = min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(raw / (m * decade)))) * decade
-    return decimals, float(min(step, 0.1))
+    return decimals, float(min(_round_125(diagonal / 200.0), 0.1))
+
+
+def _diagonal(low, high) -> float | None:
+    """The length of the box ``low`` .. ``high``'s diagonal (scene units); None if not finite and > 0."""
+    diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))
+    return diagonal if math.isfinite(diagonal) and diagonal > 0 else None
+
+
+def _round_125(value: float) -> float:
+    """The nearest (in ratio) of 1, 2 or 5 times a power of ten to ``value`` > 0."""
+    decade = 10.0 ** math.floor(math.log10(value))
+    return min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(value / (m * decade)))) * decade
 
 
 class CameraController:
