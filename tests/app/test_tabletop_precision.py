@@ -16,7 +16,7 @@ SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
 @pytest.mark.parametrize("diagonal, decimals, step", [(0.287, 4, 0.002), (285.6, 1, 0.1), (5e4, 0, 0.1),
-                                                       (2.0, 3, 0.01), (0.0, 0, 0.1)])
+                                                       (2.0, 3, 0.01), (1.1, 3, 0.005), (0.0, 0, 0.1)])
 def test_length_precision_shows_a_thousandth_of_the_scene(diagonal, decimals, step):
     high = np.full(3, diagonal / np.sqrt(3))
     assert length_precision(np.zeros(3), high) == (decimals, pytest.approx(step))
