@@ -62,22 +62,22 @@ class NumberField(QWidget):
             self.slider.sliderReleased.connect(self._on_slider_released)
         layout.addWidget(self.spin)
         self.spin.valueChanged.connect(self._on_spin)
+        self._exact = value         # the value set or edited, unrounded by the box's decimals
         self.set_value(value)
 
     def value(self) -> float:
         return self.spin.value()
 
     def set_decimals(self, decimals: int) -> None:
-        """Show ``decimals`` decimals (a tabletop scene's lengths need more than a valley's); the value
-        shown and the design are left as they are (no signal)."""
+        """Show ``decimals`` decimals (a tabletop scene's lengths need more than a valley's): the value
+        last set or edited, not the old decimals' rounding of it; the design is left as it is (no signal)."""
         if decimals == self.spin.decimals():
             return
-        value = self.spin.value()
         self.low = _shown_low(self._asked_low, decimals)
         self.spin.blockSignals(True)
         self.spin.setDecimals(decimals)
         self.spin.setMinimum(self.low)
-        self.spin.setValue(value)
+        self.spin.setValue(self._exact)
         self.spin.blockSignals(False)
 
     def set_slider_range(self, low: float, high: float) -> None:
@@ -87,6 +87,7 @@ class NumberField(QWidget):
             self._sync_slider(self.spin.value())
 
     def set_value(self, value: float) -> None:
+        self._exact = value
         _set_spin(self.spin, value)
         self._sync_slider(value)
 
@@ -118,13 +119,15 @@ class NumberField(QWidget):
         self.spin.setValue(value)
         self.spin.blockSignals(False)
         dragging = self.slider.isSliderDown()
-        self.edited.emit(self.spin.value(), not dragging)
+        self._exact = self.spin.value()
+        self.edited.emit(self._exact, not dragging)
 
     def _on_slider_released(self) -> None:
         self.edited.emit(self.spin.value(), True)
 
     def _on_spin(self, value: float) -> None:
         value = min(max(value, self.low), self.high)
+        self._exact = value
         self._sync_slider(value)
         self.edited.emit(value, True)
 

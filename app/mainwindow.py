@@ -271,11 +271,10 @@ class MainWindow(QMainWindow):
     def _slice_precision(self, scene) -> None:
         """The slice box in the scene's length precision (a 20 cm tabletop: 0.1 mm, 2 mm a step)."""
         decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
-        value = self.slice_value.value()
         self.slice_value.blockSignals(True)
         self.slice_value.setDecimals(max(2, decimals))
         self.slice_value.setSingleStep(step)
-        self.slice_value.setValue(value)
+        self.slice_value.setValue(self.view.settings.slice_value)     # the plane's own, not the box's rounding
         self.slice_value.blockSignals(False)
 
     def _show_fly_speed(self, speed: float) -> None:

@@ -51,3 +51,19 @@ def test_a_tabletop_scene_gives_the_inspector_and_the_fog_settings_fine_boxes(wi
     assert [s.decimals() for s in inspector.editors["point"].fields["center"].spins] == [3, 3, 3]
     assert inspector.editors["height"].fields["base"].spin.decimals() == 2     # the registry's own
     assert panel.sky_distance.spin.decimals() == 2 and window.slice_value.decimals() == 2
+
+
+def test_finer_boxes_show_the_design_s_own_values_not_the_coarse_boxes_rounding(window, tmp_path):
+    """Opening a tabletop scene showed a 0.28713 m max distance as 0.2900 m and a 0.012345 m base as
+    0.0100 m: the boxes took their own rounded text to the finer decimals, not the design's value."""
+    doc, panel = window.document, window.global_panel
+    doc.set_fields("max distance", max_distance=0.28713)
+    doc.edit_term(1, base=0.012345)
+    doc.select(1)                                                # the height fog
+    window.view.set_render(view="density_slice", slice_value=0.01234)
+    base = window.inspector.current_editor().fields["base"]
+    assert panel.max_distance.spin.text() == "0.29 m" and base.spin.text() == "0.01 m"     # 2 decimals
+    window.view.set_scene(*_tabletop(tmp_path))
+    assert panel.max_distance.spin.text() == "0.2871 m" and base.spin.text() == "0.0123 m"
+    assert window.slice_value.text() == "0.0123 m" and window.view.settings.slice_value == 0.01234
+    assert doc.design.max_distance == 0.28713 and doc.design.terms[1].base == 0.012345
