@@ -5,7 +5,7 @@ and under :data:`MIME`, so it goes from one design to another, between editor wi
 into a text editor and back; pasted text is read by :func:`fogcore.io.terms_loads` (a term, a list
 of terms or a whole design) and checked as a design file's terms are. A paste inserts after the
 selected term as one undo step. A term's animation tracks stay with its design (its values at rest
-are copied).
+are copied, and the status line says so).
 
 The keys are the window's, except where a text box has the focus: its own text is cut, copied and
 pasted there, as everywhere.
@@ -31,7 +31,7 @@ def copy_selected(document, cut: bool = False) -> str:
     data.setText(text)
     data.setData(MIME, text.encode("utf-8"))
     QGuiApplication.clipboard().setMimeData(data)
-    name = term.name or term.type
+    name = (term.name or term.type) + _at_rest(_tracks(document.design, f"/terms/{index}/"), "its", "stays here")
     if cut:
         document.remove_term(index)
         return f"Cut {name}"
@@ -55,4 +55,24 @@ def paste(document) -> str:
         raise fogcore.DesignError(f"the clipboard: {len(terms)} more terms would make "
                                   f"{len(document.design.terms) + len(terms)}; a design holds at most {io.MAX_TERMS}")
     document.add_terms(terms, at, f"Paste {len(terms)} term{'s' if len(terms) > 1 else ''}")
-    return f"Pasted {len(terms)} term{'s' if len(terms) > 1 else ''}"
+    return (f"Pasted {len(terms)} term{'s' if len(terms) > 1 else ''}"
+            + _at_rest(_tracks(_design_of(text), "/terms/"), "the", "of the design copied not taken"))
+
+
+def _tracks(design, prefix: str) -> int:
+    """How many of ``design``'s animation tracks key a field under the pointer ``prefix``."""
+    animation = design.animation if design is not None else None
+    return sum(track.target.startswith(prefix) for track in animation.tracks) if animation else 0
+
+
+def _at_rest(tracks: int, whose: str, where: str) -> str:
+    """The status line's note that ``tracks`` animation tracks did not travel with the terms."""
+    return f" at rest ({whose} {tracks} track{'s' if tracks > 1 else ''} {where})" if tracks else ""
+
+
+def _design_of(text: str):
+    """The design the pasted text is, or None (a term or a list of them)."""
+    try:
+        return io.loads(text, "the clipboard")
+    except fogcore.DesignError:
+        return None

@@ -122,3 +122,22 @@ def test_cut_and_copy_are_greyed_out_with_no_term_selected(window):
     assert doc.selected == -1 and not window.copy_action.isEnabled()
     doc.undo_stack.undo()                              # the term comes back, selected
     assert doc.selected_term is not None and window.copy_action.isEnabled()
+
+
+def test_copying_or_pasting_animated_terms_says_their_tracks_stay_behind(window):
+    """A term's tracks stay with its design: the status line says so, else an animated term pasted
+    still looked like a success in full (figure 10's rolling wall came out static)."""
+    from pathlib import Path
+
+    doc = window.document
+    fig10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
+    window.open_design(fig10)
+    doc.select(4)                                      # the polynomial wall, its control keyed
+    window.copy_action.trigger()
+    assert window.statusBar().currentMessage() == "Copied rolling wall at rest (its 1 track stays here)"
+    doc.select(0)                                      # the constant: not animated
+    window.copy_action.trigger()
+    assert window.statusBar().currentMessage() == "Copied base"
+    QApplication.clipboard().setText(fig10.read_text())
+    window.paste_action.trigger()
+    assert window.statusBar().currentMessage() == "Pasted 6 terms at rest (the 2 tracks of the design copied not taken)"
