@@ -59,5 +59,6 @@ def _object_pointers(document) -> dict:
         else:
             continue
         for key, child in children:
-            stack.append((child, f"{pointer}/{str(key).replace('~', '~0').replace('/', '~1')}"))
+            if isinstance(child, (dict, list)):     # (a number's pointer is never asked for)
+                stack.append((child, f"{pointer}/{str(key).replace('~', '~0').replace('/', '~1')}"))
     return pointers
