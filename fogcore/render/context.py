@@ -49,9 +49,11 @@ def release_thread() -> None:
 
 def release_context(ctx: moderngl.Context) -> None:
     """Release a context made by :func:`create_context` and the calling thread's hold on EGL
-    (:func:`release_thread`)."""
-    ctx.release()
-    release_thread()
+    (:func:`release_thread`), that one even if the release raises."""
+    try:
+        ctx.release()
+    finally:
+        release_thread()
 
 
 _EGL = []

@@ -155,3 +155,19 @@ def test_an_unwritable_out_names_the_flag(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(Image.Image, "save", refuse)
     _one_line(capsys, ["render", DEFAULT, "--scene", SCENE, "--size", "8x6", "--out", str(tmp_path / "o.png")],
               "--out", "o.png", "Permission denied")
+
+
+def test_release_context_gives_the_thread_back_even_when_the_context_fails_to_release(monkeypatch):
+    """The thread held EGL on when ``ctx.release()`` raised, and the editor's next GL call crashed."""
+    from fogcore.render import context
+
+    calls = []
+    monkeypatch.setattr(context, "release_thread", lambda: calls.append("thread"))
+
+    class Failing:
+        def release(self):
+            raise RuntimeError("context lost")
+
+    with pytest.raises(RuntimeError):
+        context.release_context(Failing())
+    assert calls == ["thread"]
