@@ -31,7 +31,7 @@ def copy_selected(document, cut: bool = False) -> str:
     data.setText(text)
     data.setData(MIME, text.encode("utf-8"))
     QGuiApplication.clipboard().setMimeData(data)
-    name = (term.name or term.type) + _at_rest(_tracks(document.design, f"/terms/{index}/"), "its", "stays here")
+    name = (term.name or term.type) + _at_rest(_tracks(document.design, f"/terms/{index}/"), "its", "not copied")
     if cut:
         document.remove_term(index)
         return f"Cut {name}"

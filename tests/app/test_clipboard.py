@@ -134,7 +134,10 @@ def test_copying_or_pasting_animated_terms_says_their_tracks_stay_behind(window)
     window.open_design(fig10)
     doc.select(4)                                      # the polynomial wall, its control keyed
     window.copy_action.trigger()
-    assert window.statusBar().currentMessage() == "Copied rolling wall at rest (its 1 track stays here)"
+    assert window.statusBar().currentMessage() == "Copied rolling wall at rest (its 1 track not copied)"
+    window.cut_action.trigger()                        # cut: the track goes with the term, not onto the clipboard
+    assert window.statusBar().currentMessage() == "Cut rolling wall at rest (its 1 track not copied)"
+    doc.undo_stack.undo()
     doc.select(0)                                      # the constant: not animated
     window.copy_action.trigger()
     assert window.statusBar().currentMessage() == "Copied base"
