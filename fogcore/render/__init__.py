@@ -2,7 +2,7 @@
 
 One renderer for both hosts::
 
-    from fogcore.render import FogRenderer, RenderSettings, create_context
+    from fogcore.render import FogRenderer, RenderSettings, create_context, release_context
     ctx = create_context()            # standalone EGL (CLI, tests, benchmark)
     r = FogRenderer(ctx)              # or moderngl.create_context() inside a QOpenGLWidget
     r.set_scene(scene)                # fogcore.scene.Scene: uploads the meshes
@@ -16,6 +16,7 @@ One renderer for both hosts::
     p = r.pick(x, y)                  # world point under a pixel of the last frame, or None
     r.last_frame_ms                   # GPU-synchronised frame time
     r.release()
+    release_context(ctx)              # and the thread's hold on EGL (Qt's GL can then run on it)
 
 Recording (what ``fogdesign animate`` runs, :mod:`fogcore.render.recording`)::
 
