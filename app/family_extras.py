@@ -57,13 +57,16 @@ TOGGLES = {("line", "length"): Toggle("segment of finite length", "Segment", lam
 @dataclass(frozen=True)
 class Derived:
     """An editable quantity derived from a term's fields: shown with ``get(term)`` (None: disabled),
-    edited through ``fields(term, value)`` (the fields to change, or None to refuse the value)."""
+    edited through ``fields(term, value)`` (the fields to change, or None to refuse the value).
+    ``fit``: how it scales with the scene, as a :class:`fogcore.families.Field`'s ``fit`` ("length":
+    its box follows the scene's size like the fields' lengths)."""
 
     ui: UI
     get: Callable
     fields: Callable
     undo: str
     tip: str = ""
+    fit: str | None = None
 
 
 def _d_for_half_radius(term, r):
@@ -74,7 +77,7 @@ def _d_for_half_radius(term, r):
 _HALF = Derived(UI("Half-density radius", 1e-4, 1e7, 0.1, 1000.0, log=True, suffix=" m"), half_radius,
                 _d_for_half_radius, "Change half-density radius",
                 "Distance from the centre (a line: from the line) where the density is half its peak, in scene "
-                "units (here metres); setting it sets d")
+                "units (here metres); setting it sets d", fit="length")
 DERIVED = {"point": (_HALF,), "line": (_HALF,), "sphere": (_HALF,)}
 
 

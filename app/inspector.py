@@ -21,7 +21,7 @@ from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
 from .fields import DocumentPanel, NumberField, set_text, set_title, show_optional
 from .poly_editor import PolynomialEditor
 from .term_defaults import scene_extent
-from .term_editor import TermEditor, number_field, tooltip
+from .term_editor import SCENE_LENGTH_FITS, TermEditor, number_field, tooltip
 from .terminfo import VISIBILITY, visibility_text
 
 CUSTOM_EDITORS = {"cosine": CosineEditor, "polynomial": PolynomialEditor}
@@ -93,7 +93,7 @@ class FieldsEditor(TermEditor):
     def set_length_precision(self, decimals: int, step: float) -> None:
         super().set_length_precision(decimals, step)
         for derived, field in self.derived:          # the half-density radius is a length too
-            if derived.ui.suffix == " m":
+            if derived.fit in SCENE_LENGTH_FITS:
                 field.set_decimals(max(decimals, derived.ui.decimals))
 
     def _on_toggle(self, name, toggle, on):
