@@ -353,16 +353,20 @@ def loads(text: str | bytes, source: str = "<string>") -> FogDesign:
     return from_dict(_parsed(text, source), source)
 
 
+class _NotJSONText(DesignError):
+    """The text is binary data or not JSON at all (:func:`load` then looks at the file's name)."""
+
+
 def _parsed(text: str | bytes, source: str):
-    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: binary data,
-    too large, not JSON, a key given twice, nesting or digits beyond Python's limits."""
+    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: binary data or
+    not JSON (:class:`_NotJSONText`), too large, a key given twice, nesting or digits beyond Python's limits."""
     if isinstance(text, bytes):
         if len(text) > MAX_FILE_BYTES:
             raise DesignError(f"{source}: /: the file is {len(text)} bytes; at most {MAX_FILE_BYTES} are read")
         try:
             text = text.decode("utf-8")
         except UnicodeDecodeError as error:
-            raise DesignError(f"{source}: /: not a fog design: binary data, not UTF-8 text ({error.reason} at "
+            raise _NotJSONText(f"{source}: /: not a fog design: binary data, not UTF-8 text ({error.reason} at "
                               f"byte {error.start}); a design is a UTF-8 JSON file") from None
     if len(text) > MAX_FILE_BYTES:
         raise DesignError(f"{source}: /: the text has {len(text)} characters; at most {MAX_FILE_BYTES} are read")
@@ -372,7 +376,7 @@ def _parsed(text: str | bytes, source: str):
         raise DesignError(f"{source}: {error}; keep one of them (JSON readers would silently take the "
                           "last)") from None
     except json.JSONDecodeError as error:
-        raise DesignError(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
+        raise _NotJSONText(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
                           "a design is a JSON object") from None
     except RecursionError:
         raise DesignError(f"{source}: /: the JSON is nested too deeply; a design is a flat JSON object") from None
@@ -426,9 +430,8 @@ def load(path) -> FogDesign:
     path = Path(path)
     try:
         return _load(path)
-    except DesignError as error:
-        unreadable = len(error.problems) == 1 and ("not JSON" in str(error) or "binary data" in str(error))
-        if not (unreadable and path.suffix.lower() in MESH_SUFFIXES):
+    except _NotJSONText:
+        if path.suffix.lower() not in MESH_SUFFIXES:
             raise
         raise DesignError(f"{path}: is a mesh ({path.suffix.lower()}), not a fog design; give meshes as --scene, "
                           f"with a design made for them: fogdesign new --preset ground-fog --scene {path} "
