@@ -6,6 +6,8 @@ context; the editor makes its own with ``moderngl.create_context()`` inside its
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import moderngl
 
 REQUIRED_VERSION = 330
@@ -56,20 +58,16 @@ def release_context(ctx: moderngl.Context) -> None:
         release_thread()
 
 
-_EGL = []
-
-
+@lru_cache(maxsize=None)
 def _libegl():
     """libEGL (loaded once; None where it cannot be)."""
-    if not _EGL:
-        import ctypes
-        import ctypes.util
+    import ctypes
+    import ctypes.util
 
-        try:
-            _EGL.append(ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1"))
-        except OSError:
-            _EGL.append(None)
-    return _EGL[0]
+    try:
+        return ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")
+    except OSError:
+        return None
 
 
 def renderer_string(ctx: moderngl.Context) -> str:
