@@ -88,7 +88,7 @@ class NumberField(QWidget):
 
     def set_value(self, value: float) -> None:
         self._exact = value
-        _set_spin(self.spin, value)
+        set_spin(self.spin, value)
         self._sync_slider(value)
 
     def _sync_slider(self, value):
@@ -231,7 +231,7 @@ class Vec3Field(QWidget):
 
     def set_value(self, value) -> None:
         for spin, v in zip(self.spins, value):
-            _set_spin(spin, float(v))
+            set_spin(spin, float(v))
         self._value = tuple(min(max(float(v), s.minimum()), s.maximum()) for s, v in zip(self.spins, value))
 
     def _on_change(self, i: int, v: float) -> None:
@@ -296,7 +296,7 @@ def show_optional(field, value, check=None) -> None:
         field.set_value(value)
 
 
-def _set_spin(spin, value: float) -> None:
+def set_spin(spin, value: float) -> None:
     """Show ``value`` in a spin box without a signal; nothing at all if it shows that value already."""
     if spin.value() == round(float(value), spin.decimals()) and spin.minimum() <= value <= spin.maximum():
         return

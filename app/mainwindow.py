@@ -25,7 +25,7 @@ from .camera import FLY_SPEED_RANGE, length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
-from .fields import DecadesSpinBox
+from .fields import DecadesSpinBox, set_spin
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
@@ -245,7 +245,7 @@ class MainWindow(QMainWindow):
         self.speed.setToolTip("Fly-mode speed (scene units per second, here m/s; set from the scene's size when "
                               "it opens; Ctrl + wheel changes it)")
         self.speed.valueChanged.connect(self.viewport.set_fly_speed)
-        self.viewport.fly_speed_changed.connect(self._show_fly_speed)
+        self.viewport.fly_speed_changed.connect(lambda speed: set_spin(self.speed, speed))
         bar.addWidget(self.speed)
         frame = QAction("Frame", self)
         frame.setToolTip("Frame the whole scene (F)")
@@ -276,12 +276,6 @@ class MainWindow(QMainWindow):
         self.slice_value.setSingleStep(step)
         self.slice_value.setValue(self.view.settings.slice_value)     # the plane's own, not the box's rounding
         self.slice_value.blockSignals(False)
-
-    def _show_fly_speed(self, speed: float) -> None:
-        if self.speed.value() != speed:
-            self.speed.blockSignals(True)
-            self.speed.setValue(speed)
-            self.speed.blockSignals(False)
 
     def _enable_term_actions(self, *_) -> None:
         """Cut and Copy act on the selected term: greyed out while none is."""
