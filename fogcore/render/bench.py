@@ -186,6 +186,55 @@ def _empty_fog_pass_ms(renderer, camera, size, fog_size, runs: int) -> float:
     return float(statistics.median(times[1:]))
 
 
+def family_terms(design) -> dict:
+    """The enabled terms of ``design`` grouped by code family, with the labels of the operation counts
+    (:func:`fogcore.shader.glsl_cost.family_counts`, such as ``sphere`` or ``polynomial 4/periodic``);
+    constant terms, summed into one value of the texel, are ``constant``. Design order within a group."""
+    from dataclasses import replace
+
+    from ..shader.glsl_cost import family_counts
+
+    groups = {}
+    for term in design.terms:
+        if not term.enabled:
+            continue
+        alone = replace(design, terms=(term,), animation=None)
+        labels = [k for k in family_counts(alone) if not k.startswith("per texel")]
+        groups.setdefault(labels[0] if labels else "constant", []).append(term)
+    return groups
+
+
+def family_fog_ms(renderer, design, camera, size, fog_size, rounds: int) -> dict:
+    """Where the closed form's time goes, per code family: the fog pass (``profile_passes``, ms) of
+    ``design`` and of each family's terms alone, interleaved, against two baselines: the same pass
+    with no design (f = 1: the depth fetch, the point and the texel write) and a design of one
+    constant term (that plus the texel's shared work: the view rules and the one ``exp``). A family's
+    cost is its pass minus the one-constant pass, so the families' costs, the shared work and the
+    empty pass add up to the whole design's pass (``sum_ms`` against ``all``'s ``fog_ms``)."""
+    from dataclasses import replace
+
+    groups = family_terms(design)
+    settings = RenderSettings(fog_size=fog_size)
+    one_constant = replace(design, terms=(constant_design().terms[0],), animation=None)
+    cases = {"all": (design, camera, size, settings), "one constant": (one_constant, camera, size, settings)}
+    for label, terms in groups.items():
+        cases[label] = (replace(design, terms=tuple(terms), animation=None), camera, size, settings)
+    kept, profiled = renderer.fog.KEEP_LIBRARIES, renderer.profile_passes
+    renderer.fog.KEEP_LIBRARIES = len(cases) + 1     # every case stays compiled: the rounds only draw
+    renderer.profile_passes = True
+    try:
+        timed = _interleaved(renderer, cases, rounds, 1)
+        empty = _empty_fog_pass_ms(renderer, camera, size, fog_size, rounds)
+    finally:
+        renderer.fog.KEEP_LIBRARIES, renderer.profile_passes = kept, profiled
+    shared = timed["one constant"]["fog_ms"]
+    families = {label: {"terms": len(terms), "ms": timed[label]["fog_ms"] - shared}
+                for label, terms in groups.items() if label != "constant"}
+    return {"fog_size": list(fog_size), "empty_ms": empty, "shared_ms": shared - empty,
+            "all": {"terms": sum(len(t) for t in groups.values()), "fog_ms": timed["all"]["fog_ms"]},
+            "families": families, "sum_ms": shared + sum(v["ms"] for v in families.values())}
+
+
 def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> dict:
     """The issue's four goals, measured interleaved in this process (see the module docstring)."""
     from .context import create_context, release_context
@@ -244,10 +293,14 @@ def measure_goals(scene, folder: Path, quick: bool = False, progress=None) -> di
             else:
                 entry.update({"steps": None, "max_err": round(err, 6)})
             marches[name] = entry
+        family_name = "fig7" if quick else "mix16"
+        say(f"goals: the closed form per family ({family_name})...")
+        families = {family_name: family_fog_ms(r, designs[family_name], camera, IMAGE, fog_size, 3 if quick else 9)}
     finally:
         r.release()
         release_context(ctx)
-    return {"frames": frames, "passes": profiled, "adaptive_error": adaptive_errors, "marches": marches}
+    return {"frames": frames, "passes": profiled, "adaptive_error": adaptive_errors, "marches": marches,
+            "families": families}
 
 
 def _record(scene_name, size, design, settings, ms, **extra) -> dict:
@@ -486,6 +539,23 @@ def goals(result: dict) -> list[str]:
             km, cm = k.get("fog_ms", 0.0) - empty, c.get("fog_ms", 0.0) - empty
             out.append(f"     fog arithmetic only (fog pass minus the same pass with f = 1, {empty:.2f} ms): "
                        f"{km:.2f} / {cm:.2f} ms = {km / max(cm, 1e-6):.1f}x")
+    out.extend(family_lines(data.get("families", {})))
+    return out
+
+
+def family_lines(families: dict) -> list[str]:
+    """The per-family cost of the closed form (:func:`family_fog_ms`), most expensive first."""
+    out = []
+    for name, fam in families.items():
+        fs = "x".join(str(v) for v in fam["fog_size"])
+        costs = fam["families"]
+        total = sum(v["ms"] for v in costs.values())
+        out.append(f"  where {name}'s closed form goes (fog pass {fs}; each family's terms alone, minus a design of one "
+                   f"constant): empty pass {fam['empty_ms']:.2f} ms, shared (view rules, exp) {fam['shared_ms']:.2f} ms")
+        for label, v in sorted(costs.items(), key=lambda kv: -kv[1]["ms"]):
+            share = v["ms"] / total if total > 0 else 0.0
+            out.append(f"     {label:<30}x{v['terms']:<3}{v['ms']:7.2f} ms  {v['ms'] / v['terms']:6.2f} per term  {share:4.0%}")
+        out.append(f"     empty + shared + families = {fam['sum_ms']:.2f} ms; the whole design's pass {fam['all']['fog_ms']:.2f} ms")
     return out
 
 

@@ -46,3 +46,27 @@ def test_family_counts_of_mix16():
     total = families["per texel (fog_transmittance_ray)"]["per_term"]["transcendental"]
     assert total == sum(f["terms"] * f["per_term"]["transcendental"] for k, f in families.items()
                         if not k.startswith("per texel")) + 1     # + the exp of f = exp(-tau)
+
+
+def test_bench_groups_mix16s_terms_by_the_families_of_the_counts():
+    """``fogdesign bench`` times each family's terms alone (bench.family_fog_ms): its groups are the
+    operation counts' labels, and each holds the file's terms of that kind, in file order."""
+    import json
+
+    from fogcore.render.bench import family_terms
+
+    design = io.load(SCENES / "mix16.json")
+    groups = family_terms(design)
+    counts = family_counts(design)
+    assert {k for k in counts if not k.startswith("per texel")} | {"constant"} == set(groups)
+    assert all(len(groups[k]) == counts[k]["terms"] for k in groups if k != "constant")
+    raw = json.loads((SCENES / "mix16.json").read_text())["terms"]
+    by_type = {}
+    for term in raw:
+        by_type[term["type"]] = by_type.get(term["type"], 0) + 1
+    grouped = {}
+    for label, terms in groups.items():
+        assert len({t.type for t in terms}) == 1, label     # one kind per group
+        grouped[terms[0].type] = grouped.get(terms[0].type, 0) + len(terms)
+    assert grouped == by_type
+    assert [t.type for t in groups["cosine"]] == ["cosine"] * 4

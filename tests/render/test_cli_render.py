@@ -101,6 +101,10 @@ def test_bench_quick_json(tmp_path, capsys):
     assert {r["design"] for r in records} >= {"none", "constant", "fig7"}
     assert any("max_err" in r for r in records)
     assert all(r["ms"] > 0 and r["fps"] > 0 for r in records)
+    # where the closed form's time goes, per family: fig 7 is two 1-axis periodic polynomials
+    families = result["goals"]["families"]["fig7"]
+    assert {k: v["terms"] for k, v in families["families"].items()} == {"polynomial 4/periodic": 2}
+    assert families["all"]["fog_ms"] > 0 and "where fig7's closed form goes" in printed
 
 
 def test_bench_json_that_cannot_be_written_is_refused_before_the_bench_runs(tmp_path, capsys):
