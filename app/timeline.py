@@ -8,14 +8,18 @@ through the document's undo stack.
   Each tick sets the time the clock says, so a slow frame is dropped, not
   slowed; the ticks count as interactive input for the viewport, which draws
   previews at the scale that keeps up (app/preview.py). Pausing asks for the
-  full-quality frame. With the animation's ``loop`` on, time wraps at the
-  duration; otherwise playing stops there. A time set while playing (the
-  ruler, the time box) is played on from.
+  full-quality frame. With the animation's ``loop`` on, the time runs on past
+  the duration (the wind keeps blowing, as the format says, and as a recording
+  shows it) while the tracks read it modulo the duration; otherwise playing
+  stops at the duration. A time set while playing (the ruler, the time box) is
+  played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
   keys and one per track, keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
-  about the cursor (zoomed out it spans every key).
+  about the cursor (zoomed out it spans every key). The playhead stands where
+  each row reads its keys: over the ruler and the tracks at the time the
+  tracks read (in a loop t modulo the duration), on the wind's row at t.
 * :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
 from __future__ import annotations
@@ -30,7 +34,8 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout
 
 from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
 from fogcore.format_fields import MAX_TIME
-from fogcore.keyframes import DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation
+from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation,
+                               track_key_time)
 
 from .document import term_label
 
@@ -53,6 +58,12 @@ SHOWN = frozenset({"wind", "animation", "terms"})
 
 def duration_of(design) -> float:
     return design.animation.duration if design.animation is not None else DEFAULT_DURATION
+
+
+def play_end(design) -> float:
+    """Where playing stops (s): the duration, or in a loop the format's last time (the time runs on,
+    the tracks read it modulo the duration, the wind keeps blowing)."""
+    return MAX_TIME if design.animation is not None and design.animation.loop else duration_of(design)
 
 
 def shown_span(design) -> tuple[float, float]:
@@ -92,9 +103,7 @@ class Player(QObject):
     def play(self) -> None:
         if self.playing:
             return
-        design = self.document.design
-        looping = design.animation is not None and design.animation.loop
-        if not looping and self.view.t >= duration_of(design):
+        if self.view.t >= play_end(self.document.design):
             self.view.set_time(0.0)
         self._restart()
         self._timer.start()
@@ -128,13 +137,10 @@ class Player(QObject):
         self._clock.start()
 
     def _tick(self) -> None:
-        design = self.document.design
-        duration = duration_of(design)
+        end = play_end(self.document.design)
         t = self._origin + self.speed * self._clock.elapsed() / 1000.0
-        if design.animation is not None and design.animation.loop:
-            t = t % duration
-        elif t >= duration:
-            self.view.set_time(duration)
+        if t >= end:
+            self.view.set_time(end)
             self.pause()
             return
         if self.viewport is not None:
@@ -297,10 +303,23 @@ class KeyStrip(QWidget):
             p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
             p.setPen(QPen(QColor("#202020"), 1))
             p.drawPolygon(diamond)
-        x = self.x_of(min(max(self.view.t, start), end))
         p.setPen(QPen(QColor("#e03030"), 2))
-        p.drawLine(QPointF(x, 0), QPointF(x, self.height()))
+        for x, top, bottom in self.playhead():
+            p.drawLine(QPointF(x, top), QPointF(x, bottom))
         p.end()
+
+    def playhead(self) -> list[tuple[float, float, float]]:
+        """(x, top, bottom) of the playhead's lines: the wind's row at the time itself, the ruler and
+        the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
+        when they are the same)."""
+        start, end = self.span
+        wind_x, track_x = (self.x_of(min(max(t, start), end))
+                           for t in (self.view.t, track_key_time(self.document.design, self.view.t)))
+        if wind_x == track_x:
+            return [(wind_x, 0.0, float(self.height()))]
+        wind_row = float(RULER)          # the first row, under the ruler
+        return [(track_x, 0.0, wind_row), (wind_x, wind_row, wind_row + ROW),
+                (track_x, wind_row + ROW, float(self.height()))]
 
     # --- input -----------------------------------------------------------------
 
@@ -420,7 +439,8 @@ class CurveView(QWidget):
         for t in keys:
             p.drawLine(point(t, low), point(t, high))
         p.setPen(QPen(QColor("#e03030"), 2))
-        now = min(max(self.view.t, span[0]), span[1])
+        now = self.view.t if self.ref.kind == "wind" else track_key_time(self.document.design, self.view.t)
+        now = min(max(now, span[0]), span[1])
         p.drawLine(point(now, low), point(now, high))
         p.setPen(self.palette().text().color())
         p.drawText(QPointF(4, 12), f"{high:.4g}")
@@ -455,12 +475,17 @@ class TimelinePanel(QWidget):
         self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
+        self.track_time = QLabel()
+        self.track_time.setToolTip("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
+                                   "read it modulo the duration, where the playhead stands over them")
+        bar.addWidget(self.track_time)
         self.loop = QCheckBox("loop")
-        self.loop.setToolTip("The animation's loop (saved): time wraps at the duration")
+        self.loop.setToolTip("The animation's loop (saved): the tracks wrap at the duration, the wind keeps "
+                             "blowing (playing runs on)")
         self.loop.toggled.connect(self._on_loop)
         bar.addWidget(self.loop)
         self.duration = _seconds_spin(MIN_DURATION, 2, self._on_duration)
-        self.duration.setToolTip("The animation's duration (seconds, saved): where playing loops or stops")
+        self.duration.setToolTip("The animation's duration (seconds, saved): where the tracks loop or playing stops")
         bar.addWidget(QLabel("duration"))
         bar.addWidget(self.duration)
         self.speed = QComboBox()
@@ -487,7 +512,6 @@ class TimelinePanel(QWidget):
         view.time_changed.connect(self._on_time)
         document.fields_changed.connect(lambda names: "animation" in names and self._on_design_change(document.design))
         self._on_design_change(document.design)
-        self._on_time(view.t)
 
     def _button(self, icon, tip, slot) -> QToolButton:
         button = QToolButton()
@@ -504,8 +528,11 @@ class TimelinePanel(QWidget):
         self.time.blockSignals(True)
         self.time.setValue(t)
         self.time.blockSignals(False)
+        tracks_at = track_key_time(self.document.design, t)
+        self.track_time.setText("" if tracks_at == t else f"tracks at {tracks_at:.3f} s")
 
     def _on_design_change(self, design) -> None:
+        self._on_time(self.view.t)            # a loop turned on or off, a new duration: the tracks' time
         for widget, value in ((self.loop, design.animation is not None and design.animation.loop),
                               (self.duration, duration_of(design))):
             widget.blockSignals(True)

@@ -61,7 +61,7 @@ def test_play_advances_time_and_the_frames_change_with_the_wind(qtbot, fig10_win
     assert w.view.t == w.document.design.animation.duration
 
 
-def test_play_wraps_with_loop_and_stops_at_the_end_without(qtbot, window):
+def test_play_stops_at_the_end_without_loop(qtbot, window):
     player = window.timeline.player
     window.document.apply(fogcore.from_dict({**fogcore.to_dict(window.document.design),
                                              "animation": {"duration": 0.3, "loop": False, "tracks": []}}), "short")
@@ -70,10 +70,57 @@ def test_play_wraps_with_loop_and_stops_at_the_end_without(qtbot, window):
     assert window.view.t == 0.3
     window.timeline.loop.setChecked(True)                     # the animation's loop, an undo step
     assert window.document.design.animation.loop and window.document.undo_stack.undoText() == "Loop on"
+
+
+class _Clock:
+    """The player's QElapsedTimer, told by the test how many milliseconds have passed."""
+
+    def __init__(self):
+        self.ms = 0
+
+    def start(self):
+        self.ms = 0
+
+    def elapsed(self):
+        return self.ms
+
+
+def test_a_looping_animation_plays_on_with_the_wind_while_its_tracks_wrap(window):
+    """With loop on, playing set the time to t modulo the duration: at every wrap the wind's
+    displacement went back to 0 and the fog jumped back, while the format (and a recording, frame k
+    at k / fps) has only the tracks wrap and the wind blow on. The time runs on now; the tracks read
+    it modulo the duration, and the strip's playhead stands there over them (the wind's row at t)."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"][4]["wind"] = 1.0                             # the point is carried by the wind
+    raw["animation"] = {"duration": 2.0, "loop": True, "tracks": [
+        {"target": "/terms/2/weight", "keys": [{"t": 0.0, "value": 0.003}, {"t": 2.0, "value": 0.009}]}]}
+    doc, view, panel = window.document, window.view, window.timeline
+    doc.reset(fogcore.from_dict(raw), "")
+    player, strip = panel.player, panel.strip
+    strip.resize(900, strip.minimumHeight())
+    player._clock = clock = _Clock()
     player.play()
-    qtbot.waitUntil(lambda: 0.0 < window.view.t < 0.15, timeout=5000)    # wrapped past 0.3 s
-    assert player.playing
+    times, centres, weights, heads = [], [], [], []
+    for ms in range(0, 5001, 250):                            # two and a half loops, tick by tick
+        clock.ms = ms
+        player._tick()
+        shown = shown_design(doc.design, view.t)
+        times.append(view.t)
+        centres.append(shown.terms[4].center)
+        weights.append(shown.terms[2].weight)
+        heads.append(strip.playhead())
     player.pause()
+    assert times == pytest.approx([ms / 1000 for ms in range(0, 5001, 250)])    # the time ran on
+    steps = np.diff(np.array(centres), axis=0)               # the fog moved with the wind, no jump back
+    assert steps == pytest.approx(np.tile([1.5 * 0.25, 0.0, 0.3 * 0.25], (len(steps), 1)))
+    assert weights[8] == pytest.approx(0.003) and weights[9] == pytest.approx(weights[1])   # 2 s is 0 s again
+    assert weights[10:18] == pytest.approx(weights[2:10]) and max(weights) < 0.009
+    assert len(heads[4]) == 1 and heads[4][0][0] == pytest.approx(strip.x_of(1.0))     # 1 s: one line
+    track_x, wind_x = heads[10][0][0], heads[10][1][0]        # 2.5 s: the tracks at 0.5 s, the wind at 2.5 s
+    assert track_x == pytest.approx(strip.x_of(0.5)) and wind_x == pytest.approx(strip.x_of(2.0))  # (the span's end)
+    assert panel.time.value() == 5.0 and panel.track_time.text() == "tracks at 1.000 s"
 
 
 def test_key_from_the_wind_field_dragged_on_the_timeline_and_undone_restores_the_file(qtbot, window, tmp_path):
