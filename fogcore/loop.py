@@ -15,7 +15,8 @@ A term with wind factor ``s`` is the field translated by ``s D(t)``
 every velocity times one factor) or the nearest duration (``mode="duration"``:
 the wind as it is) with which every cosine and periodic polynomial moved by
 the wind returns to its start, and names the terms that cannot loop (no wind
-of that direction brings them back). :func:`loop_mismatch` is the check: the
+of that direction brings them back). The periods are the terms' as the tracks
+have them at 0 s, where the loop starts again. :func:`loop_mismatch` is the check: the
 largest difference of the density at t = 0 and t = T over sample points.
 Phases are counted in periods, times in seconds, lengths in scene units.
 """
@@ -73,6 +74,9 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
     a whole period within ``tolerance`` the one nearest the present wind or
     duration wins; when none does (periods whose ratios are not rational
     along this wind) the one with the smallest ``phase_error``.
+
+    The periods are those of the terms as the tracks have them at 0 s, where a loop starts
+    again (a keyed wind factor, wavelength or tile).
     """
     duration = check_time(duration)
     if duration <= 0:
@@ -80,7 +84,8 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
     if mode not in MODES:
         raise ValueError(f"loop mode {mode!r}: choose one of {', '.join(MODES)}")
     lo, hi = search
-    rows = _phase_rows(design)
+    start = design.at(0.0)
+    rows = _phase_rows(start)
     wind = design.wind
     if mode == "speed":
         phases = rows @ wind.displacement(duration)
@@ -96,7 +101,7 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
         scale = 1.0
     shift = wind.displacement(duration)
     return LoopPlan(duration=duration, wind=wind, scale=scale, phase_error=error,
-                    blockers=_blockers(design, shift), jumps=_jumps(design, duration))
+                    blockers=_blockers(start, shift), jumps=_jumps(design, duration))
 
 
 def loop_mismatch(design: FogDesign, points=None, duration: float | None = None, samples: int = 512,

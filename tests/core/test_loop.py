@@ -148,3 +148,25 @@ def test_a_plan_stays_within_the_formats_speeds_and_times():
     plan = plan_loop(waves, 99999.5, "duration")
     assert plan.duration == pytest.approx(99995.0) and plan.seamless()
     fogcore.loads(fogcore.dumps(plan.apply(waves)))
+
+
+
+def test_the_periods_are_those_the_tracks_give_where_the_loop_starts():
+    """The plan read the file's wind factor and tile size while tracks keyed them (to 0.5 and 2.0, the
+    values of the whole loop): it said 'seamless' for a loop whose fog jumped by 5e-3 where it began
+    again. The periods are the terms' at 0 s, where the tracks are when the loop comes round."""
+    raw = {"format": "fogdesign", "version": 1, "wind": {"velocity": [2.0, 0.0, 1.0]}, "terms": [
+        {"type": "cosine", "weight": 0.004, "direction": [1, 0, 0], "wavelength": 5.0},
+        {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 3.0, "control": [0.1, 1.0, 0.3, 0.0]}],
+        "animation": {"duration": 10.0, "loop": True, "tracks": [
+            {"target": "/terms/0/wind", "keys": [{"t": 0, "value": 0.5}, {"t": 10, "value": 0.5}]},
+            {"target": "/terms/1/half_width", "keys": [{"t": 0, "value": [2.0]}, {"t": 10, "value": [2.0]}]}]}}
+    d = fogcore.from_dict(raw)
+    for mode in ("speed", "duration"):
+        plan = plan_loop(d, 10.0, mode)
+        assert plan.seamless(), mode
+        assert loop_mismatch(plan.apply(d), POINTS) < 1e-14, mode
+    raw["terms"][1]["wind"] = 0.0                               # a point the tracks carry with the wind
+    raw["terms"].append({"type": "point", "weight": 0.5, "center": [3, 1, 2], "c": 1, "d": 0.1, "wind": 0.0})
+    raw["animation"]["tracks"].append({"target": "/terms/2/wind", "keys": [{"t": 0, "value": 1.0}]})
+    assert any("(point)" in line for line in plan_loop(fogcore.from_dict(raw), 10.0).blockers)
