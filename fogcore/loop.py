@@ -16,12 +16,15 @@ every velocity times one factor) or the nearest duration (``mode="duration"``:
 the wind as it is) with which every cosine and periodic polynomial moved by
 the wind returns to its start, and names the terms that cannot loop (no wind
 of that direction brings them back). The periods are the terms' as the tracks
-have them at 0 s, where the loop starts again. :func:`loop_mismatch` is the check: the
+have them at 0 s, where the loop starts again. Given the frame rate a loop will
+be recorded at, the loop is a whole number of frames, so that the frame after a
+recording's last is its first. :func:`loop_mismatch` is the check: the
 largest difference of the density at t = 0 and t = T over sample points.
 Phases are counted in periods, times in seconds, lengths in scene units.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -64,7 +67,7 @@ class LoopPlan:
 
 
 def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance: float = 1e-6,
-              search: tuple[float, float] = (0.5, 2.0)) -> LoopPlan:
+              search: tuple[float, float] = (0.5, 2.0), fps: float | None = None) -> LoopPlan:
     """The nearest loop of about ``duration`` seconds.
 
     ``mode="speed"`` keeps the duration and scales the wind by a factor in
@@ -75,6 +78,12 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
     duration wins; when none does (periods whose ratios are not rational
     along this wind) the one with the smallest ``phase_error``.
 
+    With ``fps`` (frames per second of the recording to come) the loop is a whole number of
+    frames, at least one: a recording of it (frame k at k / fps, ``round(T fps)`` frames) then
+    ends one frame before its start comes round again, and a GIF or MP4 of it plays on without a
+    seam. By speed the duration is first moved to the nearest frame; by duration only frame
+    times are candidates (the largest miss is then seldom 0: by speed the loop is exact).
+
     The periods are those of the terms as the tracks have them at 0 s, where a loop starts
     again (a keyed wind factor, wavelength or tile).
     """
@@ -83,11 +92,15 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
         raise ValueError(f"loop duration {duration:g} s: give a positive number of seconds")
     if mode not in MODES:
         raise ValueError(f"loop mode {mode!r}: choose one of {', '.join(MODES)}")
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise ValueError(f"loop fps {fps!r}: give a positive number of frames per second")
     lo, hi = search
     start = design.at(0.0)
     rows = _phase_rows(start)
     wind = design.wind
     if mode == "speed":
+        if fps is not None:
+            duration = _nearest_frame(duration, fps)
         phases = rows @ wind.displacement(duration)
         fastest = max((abs(c) for v in [wind.velocity] + [k.velocity for k in wind.keys] for c in v), default=0.0)
         if fastest > 0:                    # the scaled wind stays within the format's speeds
@@ -96,7 +109,11 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
         scale, error = _nearest(candidates, lambda c: _miss(c * phases), 1.0, tolerance)
         wind = _scaled(wind, scale)
     else:                                  # the loop stays within the format's times
-        candidates = _whole_times(_with_pairs(rows), wind, min(duration * lo, MAX_TIME), min(duration * hi, MAX_TIME))
+        t_lo, t_hi = min(duration * lo, MAX_TIME), min(duration * hi, MAX_TIME)
+        candidates = _whole_times(_with_pairs(rows), wind, t_lo, t_hi)
+        if fps is not None:
+            candidates = _frame_times(candidates, fps, t_lo, t_hi)
+            duration = _nearest_frame(duration, fps)
         duration, error = _nearest(candidates, lambda t: _miss(rows @ wind.displacement(t)), duration, tolerance)
         scale = 1.0
     shift = wind.displacement(duration)
@@ -183,6 +200,20 @@ def _whole_times(rows: np.ndarray, wind: Wind, t_lo: float, t_hi: float, steps: 
             for n in range(int(np.floor(min(x[i], x[i + 1]))) + 1, int(np.floor(max(x[i], x[i + 1]))) + 1):
                 found.append(brentq(lambda t: rows[j] @ wind.displacement(t) - n, ts[i], ts[i + 1],
                                     xtol=1e-14, rtol=4 * np.finfo(float).eps))
+    return found
+
+
+def _nearest_frame(t: float, fps: float) -> float:
+    """The frame time n / fps nearest ``t`` seconds: at least one frame, at most MAX_TIME."""
+    return min(max(1, round(t * fps)), math.floor(MAX_TIME * fps)) / fps
+
+
+def _frame_times(times, fps: float, t_lo: float, t_hi: float) -> list[float]:
+    """The frame times n / fps (n >= 1) either side of each of ``times``, within [t_lo, t_hi]."""
+    found = []
+    for t in times:
+        n = math.floor(t * fps)
+        found.extend(k / fps for k in (n, n + 1) if k >= 1 and t_lo <= k / fps <= t_hi)
     return found
 
 

@@ -150,6 +150,60 @@ def test_a_plan_stays_within_the_formats_speeds_and_times():
     fogcore.loads(fogcore.dumps(plan.apply(waves)))
 
 
+# one design per family the wind moves and brings back, wind (2, 0, 1)
+ALONG_WIND = list(np.array([2.0, 0.0, 1.0]) / np.sqrt(5.0))
+LOOPING_FAMILIES = {
+    "cosine": {"type": "cosine", "weight": 0.004, "direction": [1, 0, 0], "wavelength": 6.0, "phase": 0.4},
+    "oblique cosine": {"type": "cosine", "weight": 0.004, "direction": [0.6, 0, 0.8], "wavelength": 5.0},
+    "polynomial": {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0]], "half_width": 3.0,
+                   "offset": 0.7, "control": [0.1, 1.0, 0.3, 0.0]},
+    "polynomial 2 axes": {"type": "polynomial", "weight": 0.01, "axes": [[1, 0, 0], [0, 0, 1]],
+                          "half_width": [3.0, 2.0], "control": [[0.1, 1.0, 0.3], [0.5, 0.0, 0.9]]},
+    "polynomial 3 axes": {"type": "polynomial", "weight": 0.01, "axes": [[0.6, 0, 0.8], [0, 1, 0], [-0.8, 0, 0.6]],
+                          "half_width": [2.5, 4.0, 1.25], "control": [[[0.1, 1.0], [0.3, 0.2]], [[0.5, 0.0], [0.9, 0.4]]]},
+    "height": {"type": "height", "weight": 0.02, "base": 0.0, "falloff": 0.2},
+    "line along the wind": {"type": "line", "weight": 0.5, "point": [0, 3, 1], "direction": ALONG_WIND, "c": 1, "d": 0.2},
+}
+SEGMENTS = np.random.default_rng(4).uniform((-60, -2, -60), (60, 20, 60), (2, 200, 3))
+
+
+def _frames_differ(d, fps: float) -> float:
+    """The largest difference of density and optical depth between frame 0 of a recording of ``d``'s
+    animation at ``fps`` and the frame one past its last (frame N, at N / fps s): what a GIF shows
+    where it starts again."""
+    from fogcore.render.recording import frame_count, frame_time
+
+    after = frame_time(0.0, fps, frame_count(d.animation.duration, fps))
+    return max(float(np.max(np.abs(d.density(POINTS, after) - d.density(POINTS, 0.0)))),
+               float(np.max(np.abs(d.optical_depth(*SEGMENTS, after) - d.optical_depth(*SEGMENTS, 0.0)))))
+
+
+@pytest.mark.parametrize("fps", [24, 25, 30])
+@pytest.mark.parametrize("family", sorted(LOOPING_FAMILIES))
+def test_a_loop_made_for_a_frame_rate_records_with_its_last_frame_joining_its_first(family, fps):
+    """A loop of 7.3 s is 175.2 frames at 24 fps: a recording has 175 (frame k at k / fps), the
+    frame after the last is at 7.2917 s, not at the loop's 7.3 s, so the GIF jumped back by a fifth
+    of a frame's motion where it started again. Made for a frame rate, the loop is a whole number of
+    frames and frame N is frame 0 (density and optical depth, the truth the renderer draws)."""
+    d = design([LOOPING_FAMILIES[family]], {"velocity": [2.0, 0.0, 1.0]})
+    plan = plan_loop(d, 7.3, "speed", fps=fps)
+    assert plan.seamless() and round(plan.duration * fps) == plan.duration * fps
+    assert _frames_differ(plan.apply(d), fps) < 1e-12
+
+
+@pytest.mark.parametrize("fps", [24, 25])
+def test_by_duration_only_frame_times_are_loops(fps):
+    d = design(COMMENSURATE, {"velocity": [2.0, 0.0, 1.0]})
+    plan = plan_loop(d, 10.0, "duration", fps=fps)                # 12 s: a whole number of frames at both
+    assert plan.duration == 12.0 and plan.seamless() and _frames_differ(plan.apply(d), fps) < 1e-12
+    wind = {"velocity": [0, 0, 0], "keys": [{"t": 0, "velocity": [1.0, 0.0, 0.0]}, {"t": 5, "velocity": [3.0, 0.0, 0.0]}]}
+    keyed = design([{"type": "cosine", "weight": 0.01, "direction": [1, 0, 0], "wavelength": 7.0}], wind)
+    plan = plan_loop(keyed, 6.0, "duration", fps=fps)
+    # D(T) = 14 at 5 + 4/3 s: 152 frames at 24 fps, 158.33 at 25; there the next loop, D = 28 at 11 s
+    assert plan.duration == pytest.approx({24: 5 + 4 / 3, 25: 11.0}[fps], rel=1e-12)
+    assert plan.duration * fps == round(plan.duration * fps) and plan.seamless()
+    assert _frames_differ(plan.apply(keyed), fps) < 1e-12
+
 
 def test_the_periods_are_those_the_tracks_give_where_the_loop_starts():
     """The plan read the file's wind factor and tile size while tracks keyed them (to 0.5 and 2.0, the
