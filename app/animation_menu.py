@@ -25,13 +25,16 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import check_output, check_span, frame_time
+from fogcore.render import MAX_FPS, check_output, check_span, frame_time
 
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
 from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
+
+DEFAULT_FPS = 24
+"""The frame rate the Make loop and Record dialogs start at (then the one last given)."""
 
 
 def install_time(window) -> "AnimationActions":
@@ -63,6 +66,7 @@ class AnimationActions(QObject):
         self.job: RecordingJob | None = None
         self._job_ended = True      # the last job said done (its thread may still be returning)
         self.open_result = True            # show the recording in the system viewer when done
+        self.fps = DEFAULT_FPS             # the frame rate last given to Make loop or Record (not saved)
         menu = window.menuBar().addMenu("&Animation")
         self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
         self._add(menu, "Go to &Start", self.player.stop, "Home")
@@ -116,8 +120,9 @@ class AnimationActions(QObject):
 
     # --- loop --------------------------------------------------------------------
 
-    def plan_loop(self, duration: float, mode: str = "speed"):
-        return plan_loop(self.document.design, duration, mode)
+    def plan_loop(self, duration: float, mode: str = "speed", fps: float | None = None):
+        """The nearest loop (:func:`fogcore.loop.plan_loop`), a whole number of frames at ``fps``."""
+        return plan_loop(self.document.design, duration, mode, fps=fps)
 
     def apply_loop(self, plan) -> None:
         self.document.apply(plan.apply(self.document.design), f"Make loop of {plan.duration:g} s")
@@ -127,25 +132,32 @@ class AnimationActions(QObject):
         duration = _seconds(duration_of(self.document.design), low=MIN_DURATION)
         mode = QComboBox()
         mode.addItems(MODES)
+        fps = _fps_box(self.fps)
+        fps.setToolTip("The frame rate you will record at: the loop is a whole number of frames, so the "
+                       "recording's last frame runs into its first without a seam")
         result = QLabel()
         result.setWordWrap(True)
         result.setMinimumWidth(420)
         form.addRow("Duration", duration)
         form.addRow("Change", mode)
+        form.addRow("Frames per second", fps)
         form.addRow(result)
         found = {}
 
         def update():
-            plan = found["plan"] = self.plan_loop(duration.value(), mode.currentText())
-            lines = [f"duration {plan.duration:.4g} s, wind x {plan.scale:.4g}",
+            plan = found["plan"] = self.plan_loop(duration.value(), mode.currentText(), fps.value())
+            frames = round(plan.duration * fps.value())
+            lines = [f"duration {plan.duration:.6g} s ({frames} frame{'s' * (frames != 1)}), wind x {plan.scale:.4g}",
                      "seamless" if plan.seamless() else f"largest miss {plan.phase_error:.3g} of a period"]
             lines += list(plan.blockers) + list(plan.jumps)
             result.setText("\n".join(lines))
 
-        duration.valueChanged.connect(update)
+        for box in (duration, fps):
+            box.valueChanged.connect(update)
         mode.currentIndexChanged.connect(update)
         update()
         if _accepted(dialog, form):
+            self.fps = fps.value()
             self.apply_loop(found["plan"])
 
     # --- record ------------------------------------------------------------------
@@ -213,9 +225,7 @@ class AnimationActions(QObject):
         line.addWidget(out, 1)
         line.addWidget(browse)
         start, duration = _seconds(0.0), _seconds(duration_of(self.document.design))
-        fps = QSpinBox()
-        fps.setRange(1, 240)
-        fps.setValue(24)
+        fps = _fps_box(self.fps)
         w, h = self.window.viewport.frame_size()
         w, h = w - w % 2, h - h % 2                    # an MP4 needs an even width and height
         form.addRow("File or folder", row)
@@ -225,6 +235,7 @@ class AnimationActions(QObject):
         form.addRow(QLabel(f"{w}x{h}, the viewport's camera and render settings ({self.view.settings.method})"))
         if not _accepted(dialog, form):
             return
+        self.fps = fps.value()
         try:
             job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w, h))
         except (ValueError, RuntimeError) as error:
@@ -251,6 +262,14 @@ def _accepted(dialog, form) -> bool:
     buttons.rejected.connect(dialog.reject)
     form.addRow(buttons)
     return dialog.exec() == QDialog.Accepted
+
+
+def _fps_box(value: int) -> QSpinBox:
+    """Frames per second, 1 to ``fogdesign animate``'s 240."""
+    box = QSpinBox()
+    box.setRange(1, int(MAX_FPS))
+    box.setValue(value)
+    return box
 
 
 def _seconds(value: float, low: float = 0.0) -> QDoubleSpinBox:

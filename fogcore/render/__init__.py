@@ -31,7 +31,8 @@ Imports moderngl; nothing below :mod:`fogcore`'s model imports this package.
 """
 from .cli import MAX_IMAGE_SIDE, parse_size
 from .context import RenderError, create_context, release_context, release_thread, renderer_string
-from .recording import RecordStats, check_output, check_span, frame_count, frame_time, open_writer, record, write_png
+from .recording import (MAX_FPS, RecordStats, check_output, check_span, frame_count, frame_time, open_writer, record,
+                        write_png)
 from .renderer import FogRenderer, Frame
 from .settings import METHODS, VIEWS, RenderSettings
 
@@ -39,4 +40,4 @@ __all__ = ["FogRenderer", "Frame", "RenderSettings", "RenderError", "create_cont
            "release_thread", "renderer_string",
            "METHODS", "VIEWS", "RecordStats", "check_output", "check_span", "frame_count", "frame_time", "open_writer", "record",
            "write_png",
-           "MAX_IMAGE_SIDE", "parse_size"]
+           "MAX_FPS", "MAX_IMAGE_SIDE", "parse_size"]

@@ -18,9 +18,8 @@ from pathlib import Path
 from ..errors import UsageError
 from ..format_fields import MAX_TIME
 from .cli import add_view_arguments, guarded, load_inputs, parse_time, view_settings, what_text
-from .recording import check_output, check_span, frame_time, open_writer, record
+from .recording import MAX_FPS, check_output, check_span, frame_time, open_writer, record
 
-MAX_FPS = 240.0
 _RANGE = re.compile(r"^\s*(\d*)\s*:\s*(\d*)\s*$")
 
 

@@ -35,6 +35,8 @@ from ..atomic import temporary_beside, usual_mode, write_whole
 from ..format_fields import MAX_TIME
 
 FRAME_NAME = "frame_{:05d}.png"
+MAX_FPS = 240.0
+"""The highest frame rate a recording takes (``fogdesign animate --fps``, the editor's Record)."""
 KINDS = ("folder", "gif", "mp4")
 
 

@@ -841,5 +841,38 @@ def test_the_make_loop_dialog_takes_no_zero_duration(window, monkeypatch):
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.loop_dialog()
     assert 0.0 < seen["duration"] <= 0.01
-    assert window.document.design.animation.duration == seen["duration"]
-    assert seen["text"] and seen["text"][0].startswith(f"duration {seen['duration']:.4g} s")
+    assert window.document.design.animation.duration == 1 / 24         # one frame at 24 fps, the least
+    assert seen["text"] and seen["text"][0].startswith("duration 0.0416667 s (1 frame),")
+
+
+def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(window, monkeypatch):
+    """A loop of 7.3 s is 182.5 frames at 25 fps: its recording (182 frames, frame k at k / 25 s) ran
+    into its first frame from 7.28 s, not from the loop's 7.3 s, a seam in every GIF of it. The Make
+    loop dialog asks the frame rate, makes the loop 7.28 s (182 frames, the wind scaled to fit), and
+    the Record dialog starts at that rate."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QSpinBox
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"] = raw["terms"][2:4]                          # a cosine and a periodic polynomial
+    raw["terms"][0].update(direction=[1, 0, 0], wavelength=5.0)     # both along x, a period of 5 m:
+    raw["terms"][1]["half_width"] = 2.5                       # they loop together
+    window.document.reset(fogcore.from_dict(raw), "")
+    asked = []
+
+    def make_loop(dialog):
+        dialog.findChildren(QDoubleSpinBox)[0].setValue(7.3)
+        dialog.findChildren(QSpinBox)[-1].setValue(25)
+        return QDialog.Accepted
+
+    def record(dialog):
+        asked.append([box.value() for box in dialog.findChildren(QSpinBox)])
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", make_loop)
+    window.animation.loop_dialog()
+    looped = window.document.design
+    assert looped.animation.loop and looped.animation.duration == 182 / 25
+    assert fogcore.loop.loop_mismatch(looped) < 1e-12
+    monkeypatch.setattr(QDialog, "exec", record)
+    window.animation.record_dialog()
+    assert asked == [[25]]
