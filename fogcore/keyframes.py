@@ -136,9 +136,16 @@ def _loop_twin(t: float, duration: float) -> float | None:
 
 
 def remove_key_at(design: FogDesign, target: str, t: float) -> FogDesign:
-    """Without ``target``'s key at ``t`` (the design itself if there is none)."""
+    """Without ``target``'s key at ``t`` (the design itself if there is none). In a looping animation
+    0 s and the duration are one moment, as for :func:`set_key`: the track's key at the other end
+    goes too (left alone, its value would be where the loop runs into its start)."""
     ref = key_at(design, target, t)
-    return design if ref is None else delete_key(design, ref)
+    if ref is None:
+        return design
+    twin = _loop_twin(t, design.animation.duration) if design.animation.loop else None
+    design = delete_key(design, ref)
+    other = key_at(design, target, twin) if twin is not None else None
+    return design if other is None else delete_key(design, other)
 
 
 def wind_key_at(design: FogDesign, t: float) -> KeyRef | None:

@@ -649,8 +649,9 @@ def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(win
     if key_time == 0.0:                                       # the loop's two ends are one moment
         assert doc.design.animation.tracks[1].keys[-1].value == 0.08
     assert doc.design.animation.duration == 20.0 and button.text() == "◆"
-    button.click()                                            # the button removes that key again
-    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]
+    button.click()                                            # the button removes that key again (at 0 s: the
+    gone = {key_time, 20.0} if key_time == 0.0 else {key_time}    # loop's end with it, one moment)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x not in gone]
     assert doc.undo_stack.undoText().endswith(f"at {key_time:g} s")
 
 
@@ -876,3 +877,29 @@ def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(w
     monkeypatch.setattr(QDialog, "exec", record)
     window.animation.record_dialog()
     assert asked == [[25]]
+
+
+@pytest.mark.parametrize("t", [0.0, 20.0])
+def test_the_key_button_at_either_end_of_a_loop_removes_the_key_of_that_moment_at_both_ends(qtbot, window, t):
+    """Figure 10 loops over 20 s and the river mist's weight has keys at 0, 10 and 20 s. A key set at
+    0 s (or at the end, the same moment) changes both ends, but the button's removal took only the
+    key at 0 s: the one at 20 s stayed, the button went on saying no key (the tracks read 0 s) and
+    the loop now jumped from that key's value back to the one at 10 s. It removes both, as it sets
+    both; undo brings both back."""
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(5)
+    button = _key_button(window.inspector.common.weight)
+    window.show()
+    view.set_time(t)
+    assert button.text() == "◆"
+    qtbot.mouseClick(button, Qt.LeftButton)
+    track = doc.design.animation.tracks[1]
+    assert [k.t for k in track.keys] == [10.0] and button.text() == "◇"
+    assert doc.design.at(0.0).terms[5].weight == doc.design.at(19.999).terms[5].weight     # no jump at the loop
+    qtbot.mouseClick(button, Qt.LeftButton)                    # the key again: at 0 s (20 s is read as 0 s)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 10.0] and button.text() == "◆"
+    doc.undo_stack.undo()
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
