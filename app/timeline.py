@@ -355,10 +355,19 @@ class KeyStrip(QWidget):
         self._scrubbing = False
 
     def keyPressEvent(self, event):  # noqa: N802
-        if event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
+        if event.key() == Qt.Key_Escape and self._drag is not None:
+            self.cancel_drag()
+        elif event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
             self.delete_selected()
         else:
             super().keyPressEvent(event)
+
+    def cancel_drag(self) -> None:
+        """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the
+        drag moves nothing."""
+        start, _ref = self._drag
+        self._drag = None
+        self.document.cancel_edit(start, "Move key", "timeline-key")
 
     def delete_selected(self) -> None:
         ref, self.selected = self.selected, None

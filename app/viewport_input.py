@@ -7,8 +7,6 @@ A mixin of :class:`app.viewport.Viewport` (its ``document``, ``view``, ``camera`
 """
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, Qt, QTimer
 from PySide6.QtWidgets import QApplication
@@ -31,6 +29,7 @@ class ViewportInput:
         self._place_index = -1        # the term a click places (-1: none)
         self._drag = None             # the HandleDrag in progress
         self._drag_shift = np.zeros(3)  # the dragged term's wind shift: its gizmo is drawn that far from its value
+        self._drag_from = None        # the design when the drag began (Esc goes back to it)
         self._last_pos = None
         self._camera_drag = False
         self._keys = set()
@@ -126,6 +125,7 @@ class ViewportInput:
                 start = handle_position(shown_design(self.document.design, self.view.t).terms[hit])
                 self._drag = HandleDrag(hit, start, self.camera, pos.x(), pos.y(), self.width(), self.height())
                 self._drag_shift = wind_shift(self.document.design, hit, self.view.t)
+                self._drag_from = self.document.design
 
     def mouseMoveEvent(self, event):  # noqa: N802
         pos = event.position()
@@ -260,18 +260,14 @@ class ViewportInput:
         self.request_frame()
 
     def cancel_drag(self) -> None:
-        """Esc during a drag: the handle goes back and the drag leaves no undo step."""
+        """Esc during a drag: the design as it was when the drag began (a key the drag added at the
+        current time goes too, not only the handle's value) and no undo step left."""
         drag = self._drag
         if drag is None:
             return
-        index = drag.index
-        term = self.document.design.terms[index]
-        value = tuple(float(v) for v in drag.start - self._drag_shift)
-        terms = list(self.document.design.terms)
-        terms[index] = dataclasses.replace(term, **{handle_field(term): value})
-        self.document.cancel_edit(dataclasses.replace(self.document.design, terms=tuple(terms)),
-                                  f"Move {term_label(term, index)}", (index, "drag"))
-        self._drag = None
+        label = term_label(self.document.design.terms[drag.index], drag.index)
+        self.document.cancel_edit(self._drag_from, f"Move {label}", (drag.index, "drag"))
+        self._drag = self._drag_from = None
         self.request_frame()
 
     def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:

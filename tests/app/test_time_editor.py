@@ -903,3 +903,63 @@ def test_the_key_button_at_either_end_of_a_loop_removes_the_key_of_that_moment_a
     doc.undo_stack.undo()
     assert fogcore.dumps(doc.design) == canonical(FIG10)
 
+
+def _keyed_point(qtbot, window):
+    """The sample with its point's centre keyed at 0 and 4 s, shown at 2 s (no key there): the
+    viewport, and the press position of the point's gizmo."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)
+    raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [
+        {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
+    window.document.reset(fogcore.from_dict(raw), "")
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
+    vp.camera.set_look((20, 40, 60), (20, 2, -5))
+    window.view.set_time(2.0)
+    at = vp.camera.project(np.array(shown_design(window.document.design, 2.0).terms[4].center), vp.width(), vp.height())
+    return vp, QPoint(int(round(at[0])), int(round(at[1])))
+
+
+def test_esc_during_a_drag_that_adds_a_key_takes_the_key_away_too(qtbot, window):
+    """Dragging a keyed centre's gizmo at a time without a key adds one (auto-key); Esc put the
+    centre back by an edit of its value, which the key filter made a key at 2 s with the old value:
+    the key stayed, with an undo step, though the drag was cancelled. Esc leaves the design as it
+    was before the drag (as Esc does in Blender's grab), and no undo step."""
+    vp, a = _keyed_point(qtbot, window)
+    doc = window.document
+    before = fogcore.dumps(doc.design)
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 20))
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 40))
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 2.0, 4.0]        # the drag keyed 2 s
+    qtbot.keyClick(vp, Qt.Key_Escape)
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=a + QPoint(0, 40))
+    assert fogcore.dumps(doc.design) == before and not doc.undo_stack.canUndo()
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)                 # a drag that is not cancelled still keys
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 40))
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=a + QPoint(0, 40))
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 2.0, 4.0] and doc.undo_stack.count() == 1
+
+
+def test_esc_during_a_key_drag_on_the_strip_puts_the_key_back(qtbot, window):
+    """Esc did nothing while a key was dragged along the strip: the move could only be undone after.
+    It cancels the drag, as Esc cancels a grab in Blender and After Effects: the key goes back, no
+    undo step is left, and the rest of the drag moves nothing."""
+    window.open_design(FIG10)
+    doc, strip = window.document, window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    ref = KeyRef("track", 1, 1)                                # the river mist's weight, its key at 10 s
+    a = strip.key_position(ref).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(strip, pos=a + QPoint(60, 0))
+    assert dict(all_keys(doc.design))[ref] > 10.5
+    qtbot.keyClick(strip, Qt.Key_Escape)
+    assert fogcore.dumps(doc.design) == canonical(FIG10) and not doc.undo_stack.canUndo()
+    qtbot.mouseMove(strip, pos=a + QPoint(90, 0))
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=a + QPoint(90, 0))
+    assert fogcore.dumps(doc.design) == canonical(FIG10) and not doc.undo_stack.canUndo()
