@@ -224,7 +224,8 @@ class AnimationActions(QObject):
         line.setContentsMargins(0, 0, 0, 0)
         line.addWidget(out, 1)
         line.addWidget(browse)
-        start, duration = _seconds(0.0), _seconds(duration_of(self.document.design))
+        start = _seconds(0.0, low=-MAX_TIME)          # as fogdesign animate --start: before 0 s too
+        duration = _seconds(duration_of(self.document.design))
         fps = _fps_box(self.fps)
         w, h = self.window.viewport.frame_size()
         w, h = w - w % 2, h - h % 2                    # an MP4 needs an even width and height

@@ -963,3 +963,31 @@ def test_esc_during_a_key_drag_on_the_strip_puts_the_key_back(qtbot, window):
     qtbot.mouseMove(strip, pos=a + QPoint(90, 0))
     qtbot.mouseRelease(strip, Qt.LeftButton, pos=a + QPoint(90, 0))
     assert fogcore.dumps(doc.design) == canonical(FIG10) and not doc.undo_stack.canUndo()
+
+
+def test_the_record_dialog_starts_where_fogdesign_animate_can(window, tmp_path, monkeypatch):
+    """``fogdesign animate --start`` takes any time within +-1e5 s, a negative one too (the wind
+    blows before 0 s: a clip can lead into the animation); the Record dialog's start stopped at
+    0 s. It takes what the command takes, and refuses past the format's times as it does."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLineEdit
+
+    from fogcore.format_fields import MAX_TIME
+
+    window.open_scene(SCENES / "countryside.json")
+    recorded, ranges = [], []
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.mp4"))
+        start = dialog.findChildren(QDoubleSpinBox)[0]
+        ranges.append((start.minimum(), start.maximum()))
+        start.setValue(-5.0)
+        return QDialog.Accepted
+
+    def record(out, start, duration, fps, size):
+        recorded.append(start)
+        raise ValueError("recorded nothing: the test stops here")
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(window.animation, "record", record)
+    window.animation.record_dialog()
+    assert recorded == [-5.0] and ranges == [(-MAX_TIME, MAX_TIME)]
