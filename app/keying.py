@@ -12,7 +12,8 @@
   term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
   keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
   In a looping animation "the current time" of a key is the time the tracks read, t modulo the
-  duration (the end, t = duration, is the key at 0 s), since that key is the one shown.
+  duration (the end, t = duration, is the key at 0 s), since that key is the one shown; removing
+  the key at 0 s removes the track's key at the duration too (one moment, as setting it).
 Every change goes through the document (one undo step each). While the timeline plays, the
 buttons and the animated term follow the time every :data:`PLAYING_FOLLOW_MS` (redrawing the
 inspector on every frame cost a third of the frame rate), and exactly when it pauses.

@@ -15,7 +15,7 @@ through the document's undo stack.
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
   keys and one per track, keys drawn as diamonds. Click a key to select it,
-  drag it in time (one undo step), Delete removes it, the right button sets
+  drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
