@@ -3,7 +3,8 @@
 :func:`install_time` adds them to a :class:`~app.mainwindow.MainWindow`. The menu:
 Play/Pause (Space), Go to Start (Home), Go to End (End), Morph to... (the tracks that
 carry this design into another of the same structure, :mod:`fogcore.morph`), Make
-Loop... (the nearest looping wind or duration, :mod:`fogcore.loop`), Record... (PNG
+Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
+it asks, :mod:`fogcore.loop`), Record... (PNG
 frames, GIF or MP4 of the viewport's camera, size and settings, in a worker thread
 with a cancellable progress dialog). Each change to the design is one command on the
 undo stack. The methods without dialogs (:meth:`AnimationActions.morph_to`,
