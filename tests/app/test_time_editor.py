@@ -61,7 +61,7 @@ def test_play_advances_time_and_the_frames_change_with_the_wind(qtbot, fig10_win
     assert w.view.t == w.document.design.animation.duration
 
 
-def test_play_wraps_with_loop_and_stops_at_the_end_without(qtbot, window):
+def test_play_stops_at_the_end_without_loop(qtbot, window):
     player = window.timeline.player
     window.document.apply(fogcore.from_dict({**fogcore.to_dict(window.document.design),
                                              "animation": {"duration": 0.3, "loop": False, "tracks": []}}), "short")
@@ -70,10 +70,57 @@ def test_play_wraps_with_loop_and_stops_at_the_end_without(qtbot, window):
     assert window.view.t == 0.3
     window.timeline.loop.setChecked(True)                     # the animation's loop, an undo step
     assert window.document.design.animation.loop and window.document.undo_stack.undoText() == "Loop on"
+
+
+class _Clock:
+    """The player's QElapsedTimer, told by the test how many milliseconds have passed."""
+
+    def __init__(self):
+        self.ms = 0
+
+    def start(self):
+        self.ms = 0
+
+    def elapsed(self):
+        return self.ms
+
+
+def test_a_looping_animation_plays_on_with_the_wind_while_its_tracks_wrap(window):
+    """With loop on, playing set the time to t modulo the duration: at every wrap the wind's
+    displacement went back to 0 and the fog jumped back, while the format (and a recording, frame k
+    at k / fps) has only the tracks wrap and the wind blow on. The time runs on now; the tracks read
+    it modulo the duration, and the strip's playhead stands there over them (the wind's row at t)."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"][4]["wind"] = 1.0                             # the point is carried by the wind
+    raw["animation"] = {"duration": 2.0, "loop": True, "tracks": [
+        {"target": "/terms/2/weight", "keys": [{"t": 0.0, "value": 0.003}, {"t": 2.0, "value": 0.009}]}]}
+    doc, view, panel = window.document, window.view, window.timeline
+    doc.reset(fogcore.from_dict(raw), "")
+    player, strip = panel.player, panel.strip
+    strip.resize(900, strip.minimumHeight())
+    player._clock = clock = _Clock()
     player.play()
-    qtbot.waitUntil(lambda: 0.0 < window.view.t < 0.15, timeout=5000)    # wrapped past 0.3 s
-    assert player.playing
+    times, centres, weights, heads = [], [], [], []
+    for ms in range(0, 5001, 250):                            # two and a half loops, tick by tick
+        clock.ms = ms
+        player._tick()
+        shown = shown_design(doc.design, view.t)
+        times.append(view.t)
+        centres.append(shown.terms[4].center)
+        weights.append(shown.terms[2].weight)
+        heads.append(strip.playhead())
     player.pause()
+    assert times == pytest.approx([ms / 1000 for ms in range(0, 5001, 250)])    # the time ran on
+    steps = np.diff(np.array(centres), axis=0)               # the fog moved with the wind, no jump back
+    assert steps == pytest.approx(np.tile([1.5 * 0.25, 0.0, 0.3 * 0.25], (len(steps), 1)))
+    assert weights[8] == pytest.approx(0.003) and weights[9] == pytest.approx(weights[1])   # 2 s is 0 s again
+    assert weights[10:18] == pytest.approx(weights[2:10]) and max(weights) < 0.009
+    assert len(heads[4]) == 1 and heads[4][0][0] == pytest.approx(strip.x_of(1.0))     # 1 s: one line
+    track_x, wind_x = heads[10][0][0], heads[10][1][0]        # 2.5 s: the tracks at 0.5 s, the wind at 2.5 s
+    assert track_x == pytest.approx(strip.x_of(0.5)) and wind_x == pytest.approx(strip.x_of(2.0))  # (the span's end)
+    assert panel.time.value() == 5.0 and panel.track_time.text() == "tracks at 1.000 s"
 
 
 def test_key_from_the_wind_field_dragged_on_the_timeline_and_undone_restores_the_file(qtbot, window, tmp_path):
@@ -602,8 +649,9 @@ def test_a_key_made_outside_a_looping_duration_goes_where_the_tracks_read_it(win
     if key_time == 0.0:                                       # the loop's two ends are one moment
         assert doc.design.animation.tracks[1].keys[-1].value == 0.08
     assert doc.design.animation.duration == 20.0 and button.text() == "◆"
-    button.click()                                            # the button removes that key again
-    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x != key_time]
+    button.click()                                            # the button removes that key again (at 0 s: the
+    gone = {key_time, 20.0} if key_time == 0.0 else {key_time}    # loop's end with it, one moment)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [x for x in (0.0, 10.0, 20.0) if x not in gone]
     assert doc.undo_stack.undoText().endswith(f"at {key_time:g} s")
 
 
@@ -794,5 +842,152 @@ def test_the_make_loop_dialog_takes_no_zero_duration(window, monkeypatch):
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.loop_dialog()
     assert 0.0 < seen["duration"] <= 0.01
-    assert window.document.design.animation.duration == seen["duration"]
-    assert seen["text"] and seen["text"][0].startswith(f"duration {seen['duration']:.4g} s")
+    assert window.document.design.animation.duration == 1 / 24         # one frame at 24 fps, the least
+    assert seen["text"] and seen["text"][0].startswith("duration 0.0416667 s (1 frame),")
+
+
+def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(window, monkeypatch):
+    """A loop of 7.3 s is 182.5 frames at 25 fps: its recording (182 frames, frame k at k / 25 s) ran
+    into its first frame from 7.28 s, not from the loop's 7.3 s, a seam in every GIF of it. The Make
+    loop dialog asks the frame rate, makes the loop 7.28 s (182 frames, the wind scaled to fit), and
+    the Record dialog starts at that rate."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QSpinBox
+
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"] = raw["terms"][2:4]                          # a cosine and a periodic polynomial
+    raw["terms"][0].update(direction=[1, 0, 0], wavelength=5.0)     # both along x, a period of 5 m:
+    raw["terms"][1]["half_width"] = 2.5                       # they loop together
+    window.document.reset(fogcore.from_dict(raw), "")
+    asked = []
+
+    def make_loop(dialog):
+        dialog.findChildren(QDoubleSpinBox)[0].setValue(7.3)
+        dialog.findChildren(QSpinBox)[-1].setValue(25)
+        return QDialog.Accepted
+
+    def record(dialog):
+        asked.append([box.value() for box in dialog.findChildren(QSpinBox)])
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", make_loop)
+    window.animation.loop_dialog()
+    looped = window.document.design
+    assert looped.animation.loop and looped.animation.duration == 182 / 25
+    assert fogcore.loop.loop_mismatch(looped) < 1e-12
+    monkeypatch.setattr(QDialog, "exec", record)
+    window.animation.record_dialog()
+    assert asked == [[25]]
+
+
+@pytest.mark.parametrize("t", [0.0, 20.0])
+def test_the_key_button_at_either_end_of_a_loop_removes_the_key_of_that_moment_at_both_ends(qtbot, window, t):
+    """Figure 10 loops over 20 s and the river mist's weight has keys at 0, 10 and 20 s. A key set at
+    0 s (or at the end, the same moment) changes both ends, but the button's removal took only the
+    key at 0 s: the one at 20 s stayed, the button went on saying no key (the tracks read 0 s) and
+    the loop now jumped from that key's value back to the one at 10 s. It removes both, as it sets
+    both; undo brings both back."""
+    window.open_design(FIG10)
+    doc, view = window.document, window.view
+    doc.select(5)
+    button = _key_button(window.inspector.common.weight)
+    window.show()
+    view.set_time(t)
+    assert button.text() == "◆"
+    qtbot.mouseClick(button, Qt.LeftButton)
+    track = doc.design.animation.tracks[1]
+    assert [k.t for k in track.keys] == [10.0] and button.text() == "◇"
+    assert doc.design.at(0.0).terms[5].weight == doc.design.at(19.999).terms[5].weight     # no jump at the loop
+    qtbot.mouseClick(button, Qt.LeftButton)                    # the key again: at 0 s (20 s is read as 0 s)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 10.0] and button.text() == "◆"
+    doc.undo_stack.undo()
+    doc.undo_stack.undo()
+    assert fogcore.dumps(doc.design) == canonical(FIG10)
+
+
+def _keyed_point(qtbot, window):
+    """The sample with its point's centre keyed at 0 and 4 s, shown at 2 s (no key there): the
+    viewport, and the press position of the point's gizmo."""
+    from app.terminfo import shown_design
+
+    raw = fogcore.to_dict(window.document.design)
+    raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [
+        {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
+    window.document.reset(fogcore.from_dict(raw), "")
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    vp = window.viewport
+    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
+    vp.camera.set_look((20, 40, 60), (20, 2, -5))
+    window.view.set_time(2.0)
+    at = vp.camera.project(np.array(shown_design(window.document.design, 2.0).terms[4].center), vp.width(), vp.height())
+    return vp, QPoint(int(round(at[0])), int(round(at[1])))
+
+
+def test_esc_during_a_drag_that_adds_a_key_takes_the_key_away_too(qtbot, window):
+    """Dragging a keyed centre's gizmo at a time without a key adds one (auto-key); Esc put the
+    centre back by an edit of its value, which the key filter made a key at 2 s with the old value:
+    the key stayed, with an undo step, though the drag was cancelled. Esc leaves the design as it
+    was before the drag (as Esc does in Blender's grab), and no undo step."""
+    vp, a = _keyed_point(qtbot, window)
+    doc = window.document
+    before = fogcore.dumps(doc.design)
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 20))
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 40))
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 2.0, 4.0]        # the drag keyed 2 s
+    qtbot.keyClick(vp, Qt.Key_Escape)
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=a + QPoint(0, 40))
+    assert fogcore.dumps(doc.design) == before and not doc.undo_stack.canUndo()
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)                 # a drag that is not cancelled still keys
+    qtbot.mouseMove(vp, pos=a + QPoint(0, 40))
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=a + QPoint(0, 40))
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 2.0, 4.0] and doc.undo_stack.count() == 1
+
+
+def test_esc_during_a_key_drag_on_the_strip_puts_the_key_back(qtbot, window):
+    """Esc did nothing while a key was dragged along the strip: the move could only be undone after.
+    It cancels the drag, as Esc cancels a grab in Blender and After Effects: the key goes back, no
+    undo step is left, and the rest of the drag moves nothing."""
+    window.open_design(FIG10)
+    doc, strip = window.document, window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    ref = KeyRef("track", 1, 1)                                # the river mist's weight, its key at 10 s
+    a = strip.key_position(ref).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(strip, pos=a + QPoint(60, 0))
+    assert dict(all_keys(doc.design))[ref] > 10.5
+    qtbot.keyClick(strip, Qt.Key_Escape)
+    assert fogcore.dumps(doc.design) == canonical(FIG10) and not doc.undo_stack.canUndo()
+    qtbot.mouseMove(strip, pos=a + QPoint(90, 0))
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=a + QPoint(90, 0))
+    assert fogcore.dumps(doc.design) == canonical(FIG10) and not doc.undo_stack.canUndo()
+
+
+def test_the_record_dialog_starts_where_fogdesign_animate_can(window, tmp_path, monkeypatch):
+    """``fogdesign animate --start`` takes any time within +-1e5 s, a negative one too (the wind
+    blows before 0 s: a clip can lead into the animation); the Record dialog's start stopped at
+    0 s. It takes what the command takes, and refuses past the format's times as it does."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLineEdit
+
+    from fogcore.format_fields import MAX_TIME
+
+    window.open_scene(SCENES / "countryside.json")
+    recorded, ranges = [], []
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.mp4"))
+        start = dialog.findChildren(QDoubleSpinBox)[0]
+        ranges.append((start.minimum(), start.maximum()))
+        start.setValue(-5.0)
+        return QDialog.Accepted
+
+    def record(out, start, duration, fps, size):
+        recorded.append(start)
+        raise ValueError("recorded nothing: the test stops here")
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(window.animation, "record", record)
+    window.animation.record_dialog()
+    assert recorded == [-5.0] and ranges == [(-MAX_TIME, MAX_TIME)]
