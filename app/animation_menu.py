@@ -235,6 +235,18 @@ class AnimationActions(QObject):
         form.addRow("Duration", duration)
         form.addRow("Frames per second", fps)
         form.addRow(QLabel(f"{w}x{h}, the viewport's camera and render settings ({self.view.settings.method})"))
+        seam = QLabel()
+        seam.setWordWrap(True)
+        form.addRow(seam)
+
+        def update_seam():
+            text = loop_seam_warning(self.document.design, duration.value(), fps.value())
+            seam.setText(text)
+            seam.setVisible(bool(text))
+
+        for box in (duration, fps):
+            box.valueChanged.connect(update_seam)
+        update_seam()
         if not _accepted(dialog, form):
             return
         self.fps = fps.value()
@@ -249,6 +261,21 @@ class AnimationActions(QObject):
         job.progress.connect(lambda n, _total: progress.setValue(n))
         job.done.connect(lambda _ok, _m: progress.close())
         progress.show()
+
+
+def loop_seam_warning(design, duration: float, fps: float) -> str:
+    """A looping design recorded over a whole number of its loops plays round only when that span is a
+    whole number of frames (frame k at k / fps): else the line saying how many frames it is and what
+    makes it whole; '' when it is whole, or the design does not loop or the span is not its loops."""
+    animation = design.animation
+    if animation is None or not animation.loop or duration <= 0:
+        return ""
+    loops = duration / animation.duration
+    frames = duration * fps
+    if abs(loops - round(loops)) > 1e-9 or round(loops) < 1 or abs(frames - round(frames)) < 1e-6:
+        return ""
+    return (f"{duration:g} s at {fps:g} fps is {frames:.4g} frames: played round, the recording jumps where it "
+            f"starts again. Animation > Make loop at {fps:g} fps makes the loop a whole number of frames.")
 
 
 def _dialog(parent, title):

@@ -991,3 +991,39 @@ def test_the_record_dialog_starts_where_fogdesign_animate_can(window, tmp_path, 
     monkeypatch.setattr(window.animation, "record", record)
     window.animation.record_dialog()
     assert recorded == [-5.0] and ranges == [(-MAX_TIME, MAX_TIME)]
+
+
+def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(window, monkeypatch):
+    """Make loop plans a whole number of frames at the rate given then, but that rate is not saved: a
+    7.3 s loop recorded at 24 fps is 175.2 frames, and the GIF jumps where it starts again. The Record
+    dialog says so for the duration and rate in its boxes, and is silent where the recording plays
+    round (73 frames at 10 fps) or does not span whole loops."""
+    from PySide6.QtWidgets import QDialog, QLabel, QSpinBox
+
+    from app.animation_menu import loop_seam_warning
+    from app.timeline import with_animation
+
+    window.open_scene(SCENES / "countryside.json")
+    window.open_design(FIG10)
+    window.document.apply(with_animation(window.document.design, loop=True, duration=7.3), "loop 7.3 s")
+    design = window.document.design
+    assert "175.2 frames" in loop_seam_warning(design, 7.3, 24)
+    assert "350.4 frames" in loop_seam_warning(design, 14.6, 24)        # two loops
+    assert loop_seam_warning(design, 7.3, 10) == ""                      # 73 frames
+    assert loop_seam_warning(design, 5.0, 24) == ""                      # not whole loops
+    assert loop_seam_warning(with_animation(design, loop=False), 7.3, 24) == ""    # no loop
+    shown = []
+
+    def run(dialog):
+        def warning():
+            return [w.text() for w in dialog.findChildren(QLabel) if "frames: played round" in w.text()
+                    and not w.isHidden()]
+        shown.append(warning())
+        dialog.findChildren(QSpinBox)[-1].setValue(10)
+        shown.append(warning())
+        return QDialog.Rejected
+
+    window.animation.fps = 24
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.record_dialog()
+    assert len(shown[0]) == 1 and shown[0][0].startswith("7.3 s at 24 fps is 175.2 frames") and shown[1] == []
