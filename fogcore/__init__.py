@@ -3,7 +3,8 @@
 Pure numpy: terms (:mod:`fogcore.terms`), their exact line integrals
 (:mod:`fogcore.integrals`), the design and its blend (:mod:`fogcore.design`),
 wind and animation, the design file (:mod:`fogcore.io`), refitting a design to
-another scene (:func:`fit_to_scene`) and ready-made fogs (:mod:`fogcore.presets`). The moderngl
+another scene (:func:`fit_design` from the design's own extent, :func:`fit_to_scene` between
+two given scene boxes) and ready-made fogs (:mod:`fogcore.presets`). The moderngl
 renderer (:mod:`fogcore.render`) sits on top and is imported only on demand.
 """
 from importlib import metadata as _metadata
@@ -11,7 +12,7 @@ from importlib import metadata as _metadata
 from .design import FogDesign, Inscattering
 from .errors import DesignError
 from .io import dumps, from_dict, load, loads, save, to_dict
-from .fit import fit_to_scene
+from .fit import fit_design, fit_to_scene
 from .terms import TERM_TYPES, Constant, Cosine, Gaussian, Height, Line, Point, Polynomial, Sphere, Term
 from .validation import Warning as DesignWarning, validate
 from .wind import Wind, WindKey
@@ -23,6 +24,6 @@ except _metadata.PackageNotFoundError:  # run from a source tree that was never 
 
 __all__ = [
     "FogDesign", "Inscattering", "DesignError", "DesignWarning", "dumps", "from_dict", "load", "loads",
-    "save", "to_dict", "fit_to_scene", "validate", "TERM_TYPES", "Term", "Constant", "Cosine", "Polynomial", "Point",
+    "save", "to_dict", "fit_design", "fit_to_scene", "validate", "TERM_TYPES", "Term", "Constant", "Cosine", "Polynomial", "Point",
     "Line", "Sphere", "Height", "Gaussian", "Wind", "WindKey",
 ]

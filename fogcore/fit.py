@@ -23,6 +23,16 @@ depth, hence the visibility relative to the scene's width, stays. Field by field
 * times, control values, colours, ``max_opacity``, ``c`` and the wind factors stay;
 * an animation track's keys are mapped as the field they target is.
 
+:func:`fit_design` (Design > Fit to Scene) reads where the design's own fog is
+(:class:`fogcore.fit_extent.FogExtent`) instead of assuming the scene it was made for. A design
+*fits* a scene when its positioned parts lie within the scene's frame box (``W`` square, ``H``
+high, from the floor), give or take :data:`FIT_MARGIN` of its size, no axis group (horizontal,
+vertical) is larger than the box plus those margins, and one is at least :data:`FIT_SMALLEST` of
+it. A design that fits is returned as it is; any other is mapped by the similarity (``h == v``)
+that makes its extent fill the box on its tighter group: the horizontal centre onto the box's, the
+lowest positioned height onto the floor, about the origin on axes where nothing has a place. The
+result fits, so a second fit is the identity.
+
 When the scene is scaled the same way in all three axes (``h == v``) the fit is a similarity
 and exact for every term: the transmittance image seen by a camera mapped the same way is
 unchanged. Otherwise it is exact for the constant, cosine, polynomial and height terms
@@ -44,6 +54,7 @@ from .animation import pointer_tokens
 from .design import FogDesign
 from .errors import DesignError
 from .families import COMMON_FIELDS, FAMILIES
+from .fit_extent import FogExtent
 
 TERM_FIELD_KINDS = {
     kind: {f.name: f.fit for f in COMMON_FIELDS + family.fields if f.fit is not None}
@@ -52,6 +63,10 @@ TERM_FIELD_KINDS = {
 """How each term field changes under the fit (see :meth:`SceneFit.value`), from the fields'
 descriptions (``Field.fit``); fields without one stay."""
 TOP_FIELD_KINDS = {"max_distance": "length", "sky_distance": "length", "start_distance": "length"}
+FIT_MARGIN = 0.25
+"""How far past the scene's frame box (a fraction of its width, or height) a design that fits may reach."""
+FIT_SMALLEST = 1.0 / 20.0
+"""A design whose every axis group is smaller than this fraction of the scene's is scaled up to it."""
 
 
 @dataclass(frozen=True)
@@ -219,6 +234,47 @@ def field_kind(document: dict, tokens: list[str]) -> tuple[str | None, list[str]
     if len(tokens) >= 4 and tokens[0] == "wind" and tokens[1] == "keys" and tokens[3] == "velocity":
         return "position_delta", tokens[4:], None
     return None, [], None
+
+
+def fit_design(design: FogDesign, bounds) -> FogDesign:
+    """``design`` fitted to a scene of ``bounds`` ((2, 3): min, max) from its own extent (module
+    docstring): ``design`` itself when it already fits, so ``fit_design(fit_design(d, b), b)`` is
+    ``fit_design(d, b)``."""
+    fit = design_fit(design, bounds)
+    return design if fit is None else apply_fit(design, fit)
+
+
+def design_fit(design: FogDesign, bounds) -> SceneFit | None:
+    """The similarity :func:`fit_design` applies to ``design`` for a scene of ``bounds``; None when the
+    design already fits the scene."""
+    frame, extent = SceneFrame.of(bounds), FogExtent.of(design)
+    groups = [(size, placed, scene) for (size, placed), scene in ((extent.horizontal_size(), frame.width),
+                                                                   (extent.vertical_size(), frame.height)) if size]
+    if _fits(extent, frame, groups):
+        return None
+    scale = min((scene / size for size, _, scene in groups), default=1.0)
+    x, y, z = extent.intervals
+    centre = np.array(frame.anchor)
+    from_anchor = [0.5 * (x[0] + x[1]) if x else 0.0, y[0] if y else 0.0, 0.5 * (z[0] + z[1]) if z else 0.0]
+    to_anchor = [centre[0] if x else 0.0, centre[1] if y else 0.0, centre[2] if z else 0.0]
+    return SceneFit(np.array(from_anchor), np.array(to_anchor), np.full(3, scale))
+
+
+def _fits(extent: FogExtent, frame: SceneFrame, groups) -> bool:
+    """True when the positioned parts lie in the frame's box (within the margins), no group's size
+    is over 1 + 2 FIT_MARGIN of the scene's and, where something has a place, one group is at least
+    FIT_SMALLEST of it (a pattern alone may be as fine as it likes). Any design :func:`design_fit`
+    maps passes: its largest group is then the scene's size."""
+    ratios = [size / scene for size, _, scene in groups]
+    if any(r > 1.0 + 2.0 * FIT_MARGIN for r in ratios):
+        return False
+    if any(placed for _, placed, _ in groups) and max(ratios) < FIT_SMALLEST:
+        return False
+    cx, floor, cz = frame.anchor
+    w, h = frame.width, frame.height
+    boxes = ((cx - w / 2, cx + w / 2, w), (floor, floor + h, h), (cz - w / 2, cz + w / 2, w))
+    return all(interval is None or (low - FIT_MARGIN * size <= interval[0] and interval[1] <= high + FIT_MARGIN * size)
+               for interval, (low, high, size) in zip(extent.intervals, boxes))
 
 
 def fit_to_scene(design: FogDesign, from_bounds, to_bounds) -> FogDesign:
