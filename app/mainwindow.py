@@ -31,7 +31,7 @@ from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
 from .recovery import Autosaver, read_session
-from .scene_fit import DesignFrames
+from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
 from .view_state import ViewState
 from .viewport import Viewport
@@ -88,7 +88,6 @@ class MainWindow(QMainWindow):
         self.resizeDocks([terms, fog], [230, 700], Qt.Vertical)
         self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
         self.autosaver = Autosaver(self.document, self.view, self)
-        self.frames = DesignFrames(self.document, self.view)
         self._build_actions()
         self.undo_keys = UndoKeysToDocument(self)
         self._build_toolbar()
@@ -186,7 +185,8 @@ class MainWindow(QMainWindow):
         self._enable_term_actions()
         design = bar.addMenu("&Design")
         self.fit_action = self._action(design, "&Fit to Scene", self.fit_to_scene, None,
-                                       "Rescale the design from the scene it was made for to the open scene")
+                                       "Move and rescale the design so its fog fills the open scene "
+                                       "(nothing when it already fits)")
         view = bar.addMenu("&View")
         self._action(view, "&Frame Scene", self.viewport.frame_all, "F")
         self.fly_action = self._action(view, "F&ly Mode (WASD + mouse)", lambda on: self.viewport.set_fly(on), "Tab")
@@ -357,13 +357,12 @@ class MainWindow(QMainWindow):
         if not self.maybe_save():
             return False
         self.document.reset(design, "")
-        self.frames.made_for(design, bounds)
         self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
         return True
 
     def fit_to_scene(self) -> None:
-        """Design > Fit to scene (one undo step; see :mod:`app.scene_fit`)."""
-        self.statusBar().showMessage(self.frames.fit(), 8000)
+        """Design > Fit to scene (one undo step, none when it already fits; see :mod:`app.scene_fit`)."""
+        self.statusBar().showMessage(fit_to_open_scene(self.document, self.view), 8000)
 
     def open_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Open fog design", self._folder(), DESIGN_FILTER)

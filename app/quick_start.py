@@ -7,8 +7,8 @@ STEPS = (
     ("Open your scene", "File &gt; Open Scene... (or drop the file on the window). A glTF from Blender keeps "
      "its cameras and sun (the toolbar's Camera list); OBJ, PLY and STL work too."),
     ("Start from a preset", "File &gt; New from Preset... and pick a fog: it is fitted to your scene's size. "
-     "Design &gt; Fit to Scene refits a design made for another scene (the bundled ones are in metres for a "
-     "200 m valley)."),
+     "Design &gt; Fit to Scene moves and rescales a design made for another scene until its fog fills "
+     "yours (a design that already fits is left alone)."),
     ("Shape it", "Select a term in Terms and change it in the Inspector; Add puts in more terms; Fog settings "
      "holds the colour, distances and wind. Hover over a control for its meaning and unit; Ctrl+Z undoes."),
     ("Check it", "Orbit with a left drag, fly with Tab; the View menu switches between the final image, the "

@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import trimesh
 from PySide6.QtCore import Qt, QTimer
+from PySide6.QtTest import QTest
 from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QApplication,
                                QComboBox, QLineEdit, QMessageBox, QScrollBar, QWidget)
 
 import fogcore
-from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate
+from fogcore.presets import PRESETS, instantiate
 
 from app.preset_gallery import THUMBNAIL_SIZE, PresetGallery, thumbnail_path
 from app.quick_start import STEPS, quick_start_html
@@ -63,25 +64,40 @@ def test_cancelling_the_gallery_keeps_the_design(window, monkeypatch):
     assert window.document.design is before
 
 
-def test_fit_to_scene_is_one_undo_step_and_undo_brings_the_frame_back(window, small_scene):
-    """The sample design is in the bundled designs' metres; the open scene is a 20 cm box."""
+def _fit_through_the_menu(window) -> str:
+    """Design > Fit to Scene as the user picks it (the menu's action), the status bar's message after."""
+    design_menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Design")
+    next(a for a in design_menu.actions() if a.text() == "&Fit to Scene").trigger()
+    QTest.qWait(0)
+    return window.statusBar().currentMessage()
+
+
+def test_fit_to_scene_twice_is_one_undo_step_and_the_second_changes_nothing(window, small_scene, tmp_path):
+    """The sample design (tens of metres of fog) over a 20 cm box: the first fit maps it (one undo step),
+    the second finds it fits and says so, pushing nothing; saved and reopened it still fits."""
     original = window.document.design
     assert window.open_scene(small_scene)
     bounds = window.view.scene.bounds
-    window.fit_action.trigger()
-    fitted = fogcore.fit_to_scene(original, REFERENCE_BOUNDS, bounds)
+    fitted = fogcore.fit_design(original, bounds)
+    assert fitted != original
+    assert "lengths x" in _fit_through_the_menu(window)
     assert window.document.design == fitted and window.document.undo_stack.count() == 1
     assert window.document.undo_stack.undoText() == "Fit to scene"
-    assert "x0.00099" in window.statusBar().currentMessage()  # 0.2 m wide / 201.8 m
-    window.fit_action.trigger()  # fitted already: no second step
-    assert window.document.undo_stack.count() == 1
+    current = window.document.design
+    assert "already fits the scene" in _fit_through_the_menu(window)
+    assert window.document.design is current and window.document.undo_stack.count() == 1
     window.document.undo_stack.undo()
     assert window.document.design is original
-    window.fit_action.trigger()  # the undone design is in metres again: the same fit
+    _fit_through_the_menu(window)  # the undone design is the original again: the same fit
     assert window.document.design == fitted and window.document.undo_stack.count() == 1
     window.document.undo_stack.undo()
     window.document.undo_stack.redo()
     assert window.document.design == fitted
+    # no memory of the fit is needed: the saved file, reopened over the scene, already fits
+    window.document.save(tmp_path / "fitted.json")
+    assert window.open_design(tmp_path / "fitted.json")
+    assert "already fits the scene" in _fit_through_the_menu(window)
+    assert window.document.undo_stack.count() == 0 and window.document.design == fitted
 
 
 def test_fit_to_scene_without_a_scene_says_what_to_do(window):
