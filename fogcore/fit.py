@@ -66,7 +66,8 @@ TOP_FIELD_KINDS = {"max_distance": "length", "sky_distance": "length", "start_di
 FIT_MARGIN = 0.25
 """How far past the scene's frame box (a fraction of its width, or height) a design that fits may reach."""
 FIT_SMALLEST = 1.0 / 20.0
-"""A design whose every axis group is smaller than this fraction of the scene's is scaled up to it."""
+"""A design with a positioned part whose every axis group is smaller than this fraction of the scene's
+is scaled up to fill the scene."""
 
 
 @dataclass(frozen=True)
