@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -358,32 +357,15 @@ class _NotJSONText(DesignError):
 
 
 def _parsed(text: str | bytes, source: str):
-    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: binary data or
-    not JSON (:class:`_NotJSONText`), too large, a key given twice, nesting or digits beyond Python's limits."""
-    if isinstance(text, bytes):
-        if len(text) > MAX_FILE_BYTES:
-            raise DesignError(f"{source}: /: the file is {len(text)} bytes; at most {MAX_FILE_BYTES} are read")
-        try:
-            text = text.decode("utf-8")
-        except UnicodeDecodeError as error:
-            raise _NotJSONText(f"{source}: /: not a fog design: binary data, not UTF-8 text ({error.reason} at "
-                              f"byte {error.start}); a design is a UTF-8 JSON file") from None
+    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: too large, or
+    :func:`json_strict.parse`'s line (binary data or not JSON: :class:`_NotJSONText`)."""
     if len(text) > MAX_FILE_BYTES:
-        raise DesignError(f"{source}: /: the text has {len(text)} characters; at most {MAX_FILE_BYTES} are read")
+        what = f"the file is {len(text)} bytes" if isinstance(text, bytes) else f"the text has {len(text)} characters"
+        raise DesignError(f"{source}: /: {what}; at most {MAX_FILE_BYTES} are read")
     try:
-        document = json_strict.loads(text)
-    except json_strict.DuplicateKey as error:
-        raise DesignError(f"{source}: {error}; keep one of them (JSON readers would silently take the "
-                          "last)") from None
-    except json.JSONDecodeError as error:
-        raise _NotJSONText(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
-                          "a design is a JSON object") from None
-    except RecursionError:
-        raise DesignError(f"{source}: /: the JSON is nested too deeply; a design is a flat JSON object") from None
-    except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
-        raise DesignError(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
-                          "write it with fewer (e.g. 1e300)") from None
-    return document
+        return json_strict.parse(text, source, "design")
+    except json_strict.Unreadable as error:
+        raise (_NotJSONText if error.not_json else DesignError)(str(error)) from None
 
 
 def terms_dumps(terms) -> str:

@@ -5,12 +5,52 @@ The standard library keeps the last of two equal keys without a word, so a desig
 with the JSON pointer of the object (RFC 6901) and the key, for the caller's one-line error.
 Everything else (syntax errors, nesting, huge integers) is the standard library's, raised as it
 raises it.
+
+:func:`parse` is what the design and scene loaders call: it turns every way the text can fail to be
+JSON into one :class:`Unreadable` line of one shape (the source, the line and column or the JSON
+pointer, what is wrong, the fix), so a mistake reads the same in a design as in a scene.
 """
 from __future__ import annotations
 
 import json
+import sys
 
-__all__ = ["DuplicateKey", "loads"]
+__all__ = ["DuplicateKey", "Unreadable", "loads", "parse"]
+
+
+class Unreadable(ValueError):
+    """The one-line reason a text is not a JSON document a loader can read. ``not_json``: binary
+    data or a syntax error (the text is not JSON at all, so it may be a file of another kind), rather
+    than JSON beyond a limit or with a key given twice."""
+
+    def __init__(self, message: str, not_json: bool):
+        super().__init__(message)
+        self.not_json = not_json
+
+
+def parse(text: str | bytes, source: str, kind: str):
+    """The JSON value of ``text`` (UTF-8 bytes or str), or :class:`Unreadable`: one line naming
+    ``source`` and the place, and telling what a ``kind`` ("design", "scene") must be."""
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as error:
+            raise Unreadable(f"{source}: /: binary data, not UTF-8 text ({error.reason} at byte "
+                             f"{error.start}); a {kind} is a UTF-8 JSON file", not_json=True) from None
+    try:
+        return loads(text)
+    except DuplicateKey as error:
+        raise Unreadable(f"{source}: {error}; keep one of them (JSON readers would silently take the last)",
+                         not_json=False) from None
+    except json.JSONDecodeError as error:
+        raise Unreadable(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
+                         f"a {kind} is a JSON object: fix the syntax there", not_json=True) from None
+    except RecursionError:
+        raise Unreadable(f"{source}: /: the JSON is nested too deeply; a {kind} is a flat JSON object",
+                         not_json=False) from None
+    except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
+        raise Unreadable(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
+                         "write it with fewer (e.g. 1e300)", not_json=False) from None
 
 
 class DuplicateKey(ValueError):

@@ -76,7 +76,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -375,19 +374,9 @@ def load_scene(path, up: str | None = None) -> Scene:
         raise SceneError(f"{path}: is a folder, not a file; give a scene JSON or a mesh file inside it")
     if path.suffix.lower() == ".json":
         try:
-            doc = json_strict.loads(path.read_text(encoding="utf-8"))
-        except json_strict.DuplicateKey as e:
-            raise SceneError(f"{path}: {e}; keep one of them (JSON readers would silently take the last)") from None
-        except UnicodeDecodeError as e:
-            raise SceneError(f"{path}: not UTF-8 text ({e.reason}); save the scene JSON as UTF-8") from None
-        except json.JSONDecodeError as e:
-            raise SceneError(f"{path}: not valid JSON ({e.msg} at line {e.lineno} column {e.colno}); "
-                             "fix the syntax") from None
-        except RecursionError:
-            raise SceneError(f"{path}: the JSON is nested too deeply; a scene is a flat JSON object") from None
-        except ValueError:          # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
-            raise SceneError(f"{path}: a number has more than {sys.get_int_max_str_digits()} digits; "
-                             "write it with fewer (e.g. 1e300)") from None
+            doc = json_strict.parse(path.read_bytes(), str(path), "scene")
+        except json_strict.Unreadable as e:
+            raise SceneError(str(e)) from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
             return _scene_from_mesh(path, up or "y")  # a glTF saved with a .json name
         if isinstance(doc, dict) and doc.get("format") == "fogdesign":

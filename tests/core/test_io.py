@@ -228,8 +228,38 @@ def test_load_errors_name_the_file(tmp_path):
         fogcore.load(tmp_path)
     bad = tmp_path / "latin1.json"
     bad.write_bytes(b'{"name": "\xe9"}')
-    with pytest.raises(fogcore.DesignError, match="latin1.json: /: not a fog design: binary data, not UTF-8"):
+    with pytest.raises(fogcore.DesignError, match="latin1.json: /: binary data, not UTF-8 text"):
         fogcore.load(bad)
+
+
+#: one mistake each, as the bytes of a file; a design and a scene must say the same about it
+BROKEN_JSON = {
+    "a trailing comma": b'{"format": "fogdesign", "mesh": "a.glb",}',
+    "binary data": b'{"mesh": "\xe9"}',
+    "a key given twice": b'{"mesh": "a.glb", "sun": {"direction": [0, 1, 0], "direction": [1, 1, 0]}}',
+    "a cut-off file": b'{"mesh": "a.glb", "cameras": [',
+    "nesting beyond Python's limit": b"[" * 100_000 + b"]" * 100_000,
+    "a 5000-digit number": b'{"ambient": ' + b"9" * 5000 + b"}",
+}
+
+
+@pytest.mark.parametrize("mistake", BROKEN_JSON)
+def test_a_design_and_a_scene_report_the_same_json_mistake_alike(tmp_path, mistake):
+    """The scene loader had its own parse errors: "not valid JSON (...); fix the syntax" for what a
+    design called "line 1 column 41: not JSON (...)", and no JSON pointer for a binary file or nesting."""
+    from fogcore.scene import SceneError, load_scene
+
+    messages = {}
+    for kind, load, error in (("design", fogcore.load, fogcore.DesignError), ("scene", load_scene, SceneError)):
+        path = tmp_path / f"{kind}.json"
+        path.write_bytes(BROKEN_JSON[mistake])
+        with pytest.raises(error) as info:
+            load(path)
+        message = str(info.value)
+        assert message.startswith(f"{path}: ") and "\n" not in message, message
+        messages[kind] = message.replace(str(path), "FILE").replace(kind, "KIND")
+    assert messages["design"] == messages["scene"]
+    assert messages["scene"].split(": ")[1].startswith("/") or " column " in messages["scene"]
 
 
 def test_save_then_load_is_identity(tmp_path):
