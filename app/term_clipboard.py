@@ -49,14 +49,14 @@ def paste(document) -> str:
         text = QGuiApplication.clipboard().text()
     if not text.strip():
         raise fogcore.DesignError("the clipboard: it holds no text; copy a term (Ctrl+C) or its JSON first")
-    terms = io.terms_loads(text, "the clipboard")
+    terms, design = io.terms_loads(text, "the clipboard")
     at = document.selected + 1 if document.selected_term is not None else len(document.design.terms)
     if len(document.design.terms) + len(terms) > io.MAX_TERMS:
         raise fogcore.DesignError(f"the clipboard: {len(terms)} more terms would make "
                                   f"{len(document.design.terms) + len(terms)}; a design holds at most {io.MAX_TERMS}")
     document.add_terms(terms, at, f"Paste {len(terms)} term{'s' if len(terms) > 1 else ''}")
     return (f"Pasted {len(terms)} term{'s' if len(terms) > 1 else ''}"
-            + _at_rest(_tracks(_design_of(text), "/terms/"), "the", "of the design copied not taken"))
+            + _at_rest(_tracks(design, "/terms/"), "the", "of the design copied not taken"))
 
 
 def _tracks(design, prefix: str) -> int:
@@ -69,10 +69,3 @@ def _at_rest(tracks: int, whose: str, where: str) -> str:
     """The status line's note that ``tracks`` animation tracks did not travel with the terms."""
     return f" at rest ({whose} {tracks} track{'s' if tracks > 1 else ''} {where})" if tracks else ""
 
-
-def _design_of(text: str):
-    """The design the pasted text is, or None (a term or a list of them)."""
-    try:
-        return io.loads(text, "the clipboard")
-    except fogcore.DesignError:
-        return None

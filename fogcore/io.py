@@ -20,6 +20,7 @@ import json
 import math
 from dataclasses import replace
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,7 +37,7 @@ from .reader import AXIS_KINDS, READ_ORDER, Reader, describe, escape
 from .wind import Wind, WindKey
 
 __all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "terms_dumps",
-           "terms_loads", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME",
+           "terms_loads", "TermsText", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME",
            "TOP_FIELD_NAMES"]
 
 _MISSING = object()
@@ -375,17 +376,24 @@ def terms_dumps(terms) -> str:
     return format_json(objects[0] if len(objects) == 1 else objects)
 
 
-def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
-    """The terms in JSON text: a term object, a list of them, or a whole design (its terms; its tracks
-    and top-level fields are not taken), each checked as a design file's term is. DesignError names
-    ``source`` and the place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
+class TermsText(NamedTuple):
+    """What :func:`terms_loads` read: the terms, and the design they came in (None for a term or a
+    list of them; its tracks and top-level fields are not taken, but a paste can say how many stay)."""
+    terms: list[Term]
+    design: FogDesign | None
+
+
+def terms_loads(text: str | bytes, source: str = "<terms>") -> TermsText:
+    """The terms in JSON text: a term object, a list of them, or a whole design (its terms), each
+    checked as a design file's term is; the text is parsed once. DesignError names ``source`` and the
+    place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
     document = _parsed(text, source)
     if isinstance(document, dict) and "format" in document:
-        terms = list(from_dict(document, source).terms)
-        if not terms:
+        design = from_dict(document, source)
+        if not design.terms:
             raise DesignError(f"{source}: /terms: a design with no terms holds no fog term to paste; "
                               "copy a design that has some")
-        return terms
+        return TermsText(list(design.terms), design)
     r = Reader(source)
     if isinstance(document, dict):
         raws = [(document, "")]
@@ -400,7 +408,7 @@ def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
     terms = [_read_term(r, raw, path) for raw, path in raws]
     if r.problems:
         raise DesignError(r.problems)
-    return terms
+    return TermsText(terms, None)
 
 
 MESH_SUFFIXES = (".glb", ".gltf", ".obj", ".ply", ".stl", ".off", ".dae", ".3mf", ".fbx", ".blend")

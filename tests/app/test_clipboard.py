@@ -101,7 +101,7 @@ def test_ctrl_c_copies_a_text_box_own_text_and_the_term_list_copies_the_term(qtb
     terms = window.term_list.list                      # the list: the selected term (not its row's label)
     terms.setFocus()
     qtbot.keyClick(terms, Qt.Key_C, Qt.ControlModifier)
-    assert io.terms_loads(QApplication.clipboard().text()) == [doc.design.terms[2]]
+    assert io.terms_loads(QApplication.clipboard().text()).terms == [doc.design.terms[2]]
     n = len(doc.design.terms)
     qtbot.keyClick(terms, Qt.Key_V, Qt.ControlModifier)
     assert len(doc.design.terms) == n + 1 and doc.design.terms[3] == doc.design.terms[2]
@@ -144,3 +144,29 @@ def test_copying_or_pasting_animated_terms_says_their_tracks_stay_behind(window)
     QApplication.clipboard().setText(fig10.read_text())
     window.paste_action.trigger()
     assert window.statusBar().currentMessage() == "Pasted 6 terms at rest (the 2 tracks of the design copied not taken)"
+
+
+def test_a_pasted_design_is_parsed_and_checked_once(window, monkeypatch):
+    """A paste read the clipboard as terms, then again as a design to count its tracks: figure 10's
+    text was parsed and checked twice (and a 20 MB design took twice as long to paste)."""
+    from pathlib import Path
+
+    from fogcore import json_strict
+
+    calls = {"parse": 0, "from_dict": 0}
+
+    def counted(name, real):
+        def call(*args, **kwargs):
+            calls[name] += 1
+            return real(*args, **kwargs)
+        return call
+
+    monkeypatch.setattr(json_strict, "parse", counted("parse", json_strict.parse))
+    monkeypatch.setattr(io, "from_dict", counted("from_dict", io.from_dict))
+    text = (Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json").read_text()
+    io.loads(text)                                     # one read of the file: the measure
+    once = dict(calls)
+    QApplication.clipboard().setText(text)
+    window.paste_action.trigger()
+    assert window.statusBar().currentMessage() == "Pasted 6 terms at rest (the 2 tracks of the design copied not taken)"
+    assert once["parse"] == 1 and calls == {name: 2 * n for name, n in once.items()}

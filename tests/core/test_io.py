@@ -377,9 +377,10 @@ def test_terms_text_round_trips_every_family_alone_and_as_a_list():
     for term in design.terms:
         text = io.terms_dumps([term])
         assert json.loads(text) == io.to_dict(design)["terms"][design.terms.index(term)]
-        assert io.terms_loads(text) == [term]
-    assert io.terms_loads(io.terms_dumps(design.terms)) == list(design.terms)
-    assert io.terms_loads(io.dumps(design)) == list(design.terms)        # a whole design: its terms
+        assert io.terms_loads(text).terms == [term]
+    assert io.terms_loads(io.terms_dumps(design.terms)).terms == list(design.terms)
+    assert io.terms_loads(io.dumps(design)) == (list(design.terms), design)   # a whole design: its terms
+    assert io.terms_loads(io.terms_dumps(design.terms)).design is None
 
 
 @pytest.mark.parametrize("text, fragment", [
