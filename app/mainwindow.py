@@ -16,6 +16,7 @@ import numpy as np
 
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
+from fogcore.families.base import MAX_LENGTH
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
 from fogcore.render import write_png
 
@@ -223,7 +224,7 @@ class MainWindow(QMainWindow):
         bar.addWidget(QLabel(" slice "))
         bar.addWidget(self.slice_axis)
         self.slice_value = QDoubleSpinBox()
-        self.slice_value.setRange(-1e6, 1e6)
+        self.slice_value.setRange(-MAX_LENGTH, MAX_LENGTH)          # as --slice: any coordinate a design holds
         self.slice_value.setSuffix(" m")
         self.slice_value.setToolTip("Where the density slice cuts its axis (scene units, here metres)")
         self.slice_value.valueChanged.connect(lambda v: self.view.set_render(slice_value=v))

@@ -241,8 +241,9 @@ class FogRenderer:
         design = self.design
         values["u_sky_distance"] = float(design.sky_distance) if design is not None and design.sky_distance else -1.0
         s = frame.settings
-        values["u_slice_axis"] = "xyz".index(s.slice_axis)
-        values["u_slice_value"] = float(s.slice_value)
+        values["u_slice_axis"] = axis = "xyz".index(s.slice_axis)
+        # eye-relative, as the fog is: two float32 coordinates near 1e9 differ by steps of 64 m
+        values["u_slice_offset"] = float(s.slice_value) - float(frame.eye[axis])
         values["u_bilateral_sigma"] = float(s.bilateral_sigma)
         if s.view == "density_slice" and design is not None:
             scale = s.density_scale

@@ -339,6 +339,19 @@ def test_slice_boxes_show_the_slice_the_viewport_draws(window):
     assert window.slice_axis.currentText() == "z" and window.slice_value.value() == 12.5
 
 
+def test_the_slice_box_takes_what_render_slice_takes(window):
+    """The box stopped at 1e6 m where ``--slice`` (and a term's centre) goes to 1e9: a slice through
+    fog at 5e8 could be rendered from the command line but not placed in the editor."""
+    from fogcore.families.base import MAX_LENGTH
+    from fogcore.render.cli import parse_slice
+
+    for value in (5e8, -MAX_LENGTH, MAX_LENGTH):
+        assert parse_slice(f"x={value!r}", "density_slice") == ("x", value)
+        window.slice_value.setValue(value)
+        assert window.slice_value.value() == value == window.view.settings.slice_value
+    assert (window.slice_value.minimum(), window.slice_value.maximum()) == (-MAX_LENGTH, MAX_LENGTH)
+
+
 def _text_fits_combo(combo, text) -> bool:
     from PySide6.QtWidgets import QStyle, QStyleOptionComboBox
 

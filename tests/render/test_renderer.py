@@ -464,3 +464,24 @@ def test_the_benchmark_never_reuses_the_scene_pass(renderer, countryside, monkey
     assert renderer.scene_passes - start == len(calls), "every benchmark frame draws the scene pass"
     source = (Path(bench.__file__).read_text() + Path(bench.__file__).with_name("cli.py").read_text())
     assert "reuse_scene" not in source
+
+
+def test_the_density_slice_is_placed_as_well_far_from_the_origin(renderer):
+    """The shader took the plane's offset from the eye as u_slice_value - u_eye, two float32s: at
+    x = 1e8 (float32 steps of 8 m there) a plane 2 m from the eye fell on the eye and vanished. The
+    offset is now taken in float64 before it reaches the GPU, so the slice is where it is at x = 0."""
+    from fogcore.scene import Camera
+
+    renderer.set_scene(top_band_scene())
+    renderer.set_design(constant())
+    size = (64, 48)
+    drawn = {}
+    for x in (0.0, 1e8, 9.9e8):                    # 9.9e8: near the largest coordinate a design holds
+        cam = Camera(eye=(x, 1.0, 500.0), target=(x, 1.0, 490.0), far=1e4)
+        slices = []
+        for view in ("density_slice", "scene"):
+            renderer.render(cam, size, RenderSettings(method="pixel", view=view, slice_axis="x", slice_value=x - 2.0))
+            slices.append(renderer.read_image().astype(int))
+        drawn[x] = np.abs(slices[0] - slices[1]).sum(axis=2) > 30
+    assert 0.3 < drawn[0.0].mean() < 0.6 and drawn[0.0][:, : size[0] // 3].all()    # the left of the image
+    assert (drawn[1e8] == drawn[0.0]).all() and (drawn[9.9e8] == drawn[0.0]).all()

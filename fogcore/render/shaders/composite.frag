@@ -18,7 +18,7 @@ uniform sampler2D u_fog;        // fog_texel(..) at fog size (common.glsl)
 uniform ivec2 u_fog_size;
 uniform float u_sky_distance;   // < 0: null
 uniform int u_slice_axis;       // 0 x, 1 y, 2 z
-uniform float u_slice_value;
+uniform float u_slice_offset;   // slice plane minus eye on that axis (taken in float64 on the CPU)
 uniform float u_density_scale;  // extinction shown at the top of the ramp (1/length)
 uniform float u_bilateral_sigma;// relative view-depth difference that halves a texel's weight
 uniform vec3 u_fog_rgb;         // C_fog (linear) when FOG_FLAT_COLOR
@@ -146,7 +146,7 @@ void main() {
 #elif defined(VIEW_DENSITY_SLICE)
     rgb = linear_to_srgb(c_in);
     float ra = ray[u_slice_axis];
-    float tz = abs(ra) > 1.0e-12 ? (u_slice_value - u_eye[u_slice_axis]) / ra : -1.0;
+    float tz = abs(ra) > 1.0e-12 ? u_slice_offset / ra : -1.0;
     if (tz > u_near_far.x && tz < z) {
         float k = fog_density(ray * tz);   // eye-relative
         float level = k / u_density_scale;
