@@ -32,6 +32,7 @@ from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
 from .recovery import Autosaver, read_session
+from .scene_dialog import choose_scene
 from .scene_fit import DesignFrames
 from .term_list import TermListPanel
 from .view_state import ViewState
@@ -387,9 +388,12 @@ class MainWindow(QMainWindow):
         return True
 
     def open_scene_dialog(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._folder(), SCENE_FILTER)
-        if path:
-            self.open_scene(path)
+        """File > Open Scene: a scene JSON or a mesh, and its up axis (the last one chosen, remembered)."""
+        chosen = choose_scene(self, self._folder(), SCENE_FILTER, settings().value("scene_up") or None)
+        if chosen:
+            path, up = chosen
+            settings().setValue("scene_up", up or "")
+            self.open_scene(path, up)
 
     def open_scene(self, path, up: str | None = None) -> bool:
         """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene)."""
@@ -407,7 +411,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open the scene", message)
             return False
         self.view.set_scene(scene, str(Path(path).resolve()))
-        self.statusBar().showMessage(f"Scene {path}", 5000)
+        self.statusBar().showMessage(f"Scene {path}" + (", its z up turned to y up" if up == "z" else ""), 5000)
         return True
 
     def save(self) -> bool:

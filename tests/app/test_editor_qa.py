@@ -254,16 +254,15 @@ def test_dropping_a_mesh_opens_it_as_the_scene(qtbot, window, tmp_path, monkeypa
 
 def test_open_scene_dialog_lists_meshes(qtbot, monkeypatch):
     """Open Scene's file dialog showed *.json only, hiding the bare meshes it can open."""
-    from PySide6.QtWidgets import QFileDialog
-
     from app.mainwindow import MainWindow
+    from app.scene_dialog import SceneFileDialog
 
     seen = []
-    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: seen.append(a) or ("", "")))
+    monkeypatch.setattr(SceneFileDialog, "exec", lambda dialog: seen.append(dialog.nameFilters()) or 0)
     w = MainWindow()
     qtbot.addWidget(w)
     w.open_scene_dialog()
-    first = seen[0][3].split(";;")[0]
+    first = seen[0][0]
     for pattern in ("*.json", "*.glb", "*.gltf", "*.obj", "*.ply", "*.stl"):
         assert pattern in first
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 
+import numpy as np
 import pytest
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
@@ -251,3 +252,38 @@ def test_window_layout_is_kept_between_sessions(qtbot):
     second = MainWindow()
     qtbot.addWidget(second)
     assert (second.size().width(), second.size().height()) == (1700, 950)
+
+
+@pytest.mark.needs_renderer
+def test_open_scene_takes_the_up_axis_chosen_beside_the_file(qtbot, window, tmp_path):
+    """Open Scene had no up axis, as ``--up z`` has: a CAD part (z up) lay on its side, its height
+    along z. The dialog's "Up axis" box turns it y up, and the next dialog starts on that choice."""
+    import trimesh
+    from PySide6.QtCore import Qt, QTimer
+    from PySide6.QtWidgets import QApplication, QLineEdit
+
+    from app.scene_dialog import SceneFileDialog
+
+    part = tmp_path / "part.stl"
+    trimesh.creation.box(extents=(10, 20, 2)).export(part)     # 2 units tall along its z
+    shown = []
+
+    def answer(up_key):
+        dialog = QApplication.activeModalWidget()
+        shown.append((type(dialog), getattr(dialog, "up", "no box")))
+        if not isinstance(dialog, SceneFileDialog):
+            dialog.close()
+            return
+        qtbot.keyClick(dialog.up_box, up_key)                      # the box's keys: Home the file's own, End z
+        dialog.setDirectory(str(tmp_path))
+        name = dialog.findChild(QLineEdit, "fileNameEdit")
+        qtbot.keyClicks(name, part.name)
+        qtbot.keyClick(name, Qt.Key_Return)
+
+    for up_key, extents in ((Qt.Key_End, (10, 2, 20)), (Qt.Key_Home, (10, 20, 2))):
+        QTimer.singleShot(0, lambda key=up_key: answer(key))
+        window.open_scene_dialog()
+        bounds = window.view.scene.bounds
+        assert np.allclose(bounds[1] - bounds[0], extents), (up_key, bounds)
+        assert window.view.scene_path == str(part.resolve())
+    assert shown == [(SceneFileDialog, None), (SceneFileDialog, "z")]   # the file's own, then z remembered
