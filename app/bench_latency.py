@@ -37,7 +37,7 @@ def _summary(times):
 
 
 def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines: int = 5,
-            reuse_scene: bool = True) -> dict:
+            reuse_scene: bool = True, up: str | None = None) -> dict:
     from PySide6.QtCore import QElapsedTimer
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication
@@ -49,7 +49,7 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     window = MainWindow()
     if scene and Path(scene).exists():
-        window.open_scene(scene)
+        window.open_scene(scene, up)              # up: the scene mesh's up axis (fogdesign bench-editor --up)
     if not window.open_design(design):
         raise SystemExit(f"cannot open {design}")
     window.show()
@@ -165,7 +165,7 @@ def main(args=None) -> int:
         args = parser.parse_args(args)
     w, h = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
     reuse = getattr(args, "reuse_scene", True)
-    info = measure(args.design, args.scene, (w, h), args.steps, reuse_scene=reuse)
+    info = measure(args.design, args.scene, (w, h), args.steps, reuse_scene=reuse, up=getattr(args, "up", None))
     print(f"editor latency, slider change -> frame swapped, {Path(args.design).name} on "
           f"{Path(args.scene).name}, viewport {info['size'][0]}x{info['size'][1]}, {info['renderer']}, "
           f"scene pass {'kept when only the fog changes' if reuse else 'redrawn every frame'}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from fogcore.scene_flags import add_scene_flags, check_up
+from fogcore.scene_flags import add_scene_flags, check_up, scene_of
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_DESIGN = ROOT / "scenes" / "fig8-point-potentials.json"  # the paper's figure 8
@@ -26,8 +26,7 @@ def register(subparsers) -> None:
                                           "Needs a display (xvfb-run works).")
     b.add_argument("--design", default=str(ROOT / "scenes" / "mix16.json"), metavar="DESIGN",
                    help="the design whose first term's weight slider is swept (default scenes/mix16.json)")
-    b.add_argument("--scene", default=str(DEFAULT_SCENE), metavar="SCENE",
-                   help="scene JSON or mesh file (default scenes/countryside.json)")
+    add_scene_flags(b, required=False, help="scene JSON or mesh file (default scenes/countryside.json)")
     b.add_argument("--size", default="1280x720", metavar="WxH", help="viewport size (default 1280x720)")
     b.add_argument("--steps", default="60", metavar="N", help="slider steps per sweep (default 60)")
     b.set_defaults(run=_cmd_bench)
@@ -116,17 +115,19 @@ def _cmd_bench(args) -> int:
 
     from fogcore import io
     from fogcore.errors import UsageError
-    from fogcore.scene import SceneError, load_scene
+    from fogcore.scene import SceneError
 
     # bad flags (exit 2) and files (exit 1) before the display is looked at: a design the window
     # could not open waited for a frame that never came, and a missing scene was skipped
+    check_up(args)                  # before the default scene: --up alone would turn the countryside
+    args.scene = args.scene or str(DEFAULT_SCENE)
     parse_size(args.size, "--size", MAX_IMAGE_SIDE)
     if not args.steps.isdigit() or int(args.steps) < 1:
         raise UsageError(f"--steps {args.steps!r}: give a whole number of slider steps, at least 1, e.g. 60")
     args.steps = int(args.steps)
     io.load(args.design)
     try:
-        load_scene(args.scene)
+        scene_of(args)
     except SceneError as error:
         print(f"fogdesign: {error}", file=sys.stderr)
         return 1

@@ -259,15 +259,16 @@ def _record(scene_name, size, design, settings, ms, **extra) -> dict:
     return rec
 
 
-def run(quick: bool = False, scene_path=None, progress=None) -> dict:
-    """Measure; returns ``{"renderer": GL_RENDERER, "records": [...]}``."""
+def run(quick: bool = False, scene_path=None, progress=None, up: str | None = None) -> dict:
+    """Measure on ``scene_path`` (its mesh's up axis ``up``, as ``--up``); returns
+    ``{"renderer": GL_RENDERER, "records": [...]}``."""
     from ..scene import load_scene
     from .context import create_context, release_context, renderer_string
     from .renderer import FogRenderer
 
     folder = scenes_dir()
     scene_path = Path(scene_path) if scene_path else folder / "countryside.json"
-    scene = load_scene(scene_path)
+    scene = load_scene(scene_path, up=up)
     scene_name = scene_path.stem
     camera = scene.camera()
     if quick:
@@ -489,10 +490,11 @@ def goals(result: dict) -> list[str]:
     return out
 
 
-def main(json_path=None, quick: bool = False, scene_path=None) -> dict:
+def main(json_path=None, quick: bool = False, scene_path=None, up: str | None = None) -> dict:
     import sys
 
-    result = run(quick=quick, scene_path=scene_path, progress=lambda s: print(s, file=sys.stderr, flush=True))
+    result = run(quick=quick, scene_path=scene_path, up=up,
+                 progress=lambda s: print(s, file=sys.stderr, flush=True))
     print(table(result))
     if json_path:
         Path(json_path).write_text(json.dumps(result, indent=1) + "\n", encoding="utf-8")

@@ -17,7 +17,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..families.base import MAX_LENGTH
 from ..format_fields import MAX_TIME
-from ..scene_flags import add_scene_flags
+from ..scene_flags import add_scene_flags, check_up
 from .settings import MAX_FOG_SIZE, RenderSettings
 
 MAX_IMAGE_SIDE = 8192
@@ -72,7 +72,7 @@ def register(subparsers) -> None:
                               description="Frame rates of the fog methods on the countryside scene.")
     b.add_argument("--json", metavar="FILE", help="also write the records as JSON")
     b.add_argument("--quick", action="store_true", help="a small smoke subset (seconds)")
-    b.add_argument("--scene", metavar="SCENE", help="scene JSON (default: the bundled countryside)")
+    add_scene_flags(b, required=False, help="scene JSON or mesh file (default: the bundled countryside)")
     b.set_defaults(run=_cmd_bench)
 
 
@@ -242,6 +242,7 @@ def _cmd_bench(args) -> int:
 
 
 def _bench(args) -> int:
+    check_up(args)
     if args.json:
         target = Path(args.json)
         if target.is_dir():
@@ -251,7 +252,7 @@ def _bench(args) -> int:
     from . import bench
 
     try:
-        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene)
+        bench.main(json_path=args.json, quick=args.quick, scene_path=args.scene, up=args.up)
     except OSError as error:        # the scene's own read errors are SceneError: this is the JSON at the end
         raise OSError(f"--json {args.json!r}: cannot write it ({error.strerror or error}); "
                       "give a path in a folder you can write to") from None

@@ -287,3 +287,27 @@ def test_open_scene_takes_the_up_axis_chosen_beside_the_file(qtbot, window, tmp_
         assert np.allclose(bounds[1] - bounds[0], extents), (up_key, bounds)
         assert window.view.scene_path == str(part.resolve())
     assert shown == [(SceneFileDialog, None), (SceneFileDialog, "z")]   # the file's own, then z remembered
+
+
+def test_bench_editor_opens_the_z_up_mesh_turned(tmp_path, monkeypatch):
+    """``fogdesign bench-editor --scene part.stl`` had no --up: the sweeps drew a CAD part on its side.
+    The window's scene is checked, then the bench stops (its timings are not what is tested)."""
+    import trimesh
+
+    from fogcore.cli import main
+
+    part = tmp_path / "part.stl"
+    trimesh.creation.box(extents=(10, 20, 2)).export(part)     # 2 units tall along its z
+    opened = []
+
+    def open_design(window, path):
+        opened.append(window.view.scene)
+        window.document.undo_stack.setClean()
+        window.deleteLater()
+        return False                    # measure: "cannot open", before any window is shown
+
+    monkeypatch.setattr(MainWindow, "open_design", open_design)
+    with pytest.raises(SystemExit, match="cannot open"):
+        main(["bench-editor", "--scene", str(part), "--up", "z"])
+    bounds = opened[0].bounds
+    assert np.allclose(bounds[1] - bounds[0], (10, 2, 20)), bounds

@@ -176,7 +176,8 @@ def test_a_mesh_given_as_the_design_is_sent_to_scene(files, capsys, name):
 
 
 @pytest.mark.parametrize("argv", [["new", "--preset", "ground-fog", "--up", "z", "--out", "{tmp}/d.json"],
-                                  ["edit", "--up", "z"],
+                                  ["edit", "--up", "z"], ["bench", "--quick", "--up", "z"],
+                                  ["bench-editor", "--up", "z"],
                                   ["export", "volume", "{design}", "--up", "z", "--out", "{tmp}/vol"]])
 def test_up_without_a_scene_is_a_bad_flag(tmp_path, capsys, monkeypatch, argv):
     """Dropped silently before (new, export volume), or turned the bundled countryside on its side (edit)."""
@@ -190,3 +191,21 @@ def test_up_without_a_scene_is_a_bad_flag(tmp_path, capsys, monkeypatch, argv):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--up z: says which axis of the --scene mesh is up; give --scene MESH" in err
     assert not (tmp_path / "d.json").exists() and not (tmp_path / "vol").exists()
+
+
+def test_bench_measures_the_z_up_mesh_turned(files, capsys, monkeypatch):
+    """``fogdesign bench --scene part.stl`` had no --up: the bench drew a CAD part on its side."""
+    import fogcore.scene
+
+    loaded = []
+
+    def load(path, up=None):            # the real load, then stop: the frames are not what is tested
+        loaded.append(real(path, up=up))
+        raise SceneError(f"{path}: loaded")
+
+    real = fogcore.scene.load_scene
+    monkeypatch.setattr(fogcore.scene, "load_scene", load)
+    assert main(["bench", "--quick", "--scene", str(files["z.stl"]), "--up", "z"]) == 1
+    assert capsys.readouterr().err.strip() == f"fogdesign: {files['z.stl']}: loaded"
+    _same_mesh(loaded[0], real(files["y.stl"]))
+
