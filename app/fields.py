@@ -232,7 +232,8 @@ class Vec3Field(QWidget):
     def set_value(self, value) -> None:
         for spin, v in zip(self.spins, value):
             set_spin(spin, float(v))
-        self._value = tuple(min(max(float(v), s.minimum()), s.maximum()) for s, v in zip(self.spins, value))
+        # kept as given, beyond the boxes' ends too: an edit of y moved a centre at x = 5e8 to the box's 1e6
+        self._value = tuple(float(v) for v in value)
 
     def _on_change(self, i: int, v: float) -> None:
         self._value = self._value[:i] + (float(v),) + self._value[i + 1:]

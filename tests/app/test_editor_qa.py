@@ -286,6 +286,17 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
 
 
+def test_editing_one_component_of_a_far_position_keeps_the_others(window):
+    """Editing the y of a centre at x = 5e8 (the format holds 1e9, the boxes stop at 1e7) moved it
+    to the boxes' end: the field kept its value clamped to them."""
+    doc = window.document
+    doc.edit_term(4, center=(5e8, 2.0, -5.0))
+    doc.select(4)
+    field = window.inspector.current_editor().fields["center"]
+    field.spins[1].setValue(3.0)
+    assert doc.design.terms[4].center == (5e8, 3.0, -5.0)
+
+
 def test_ctrl_z_in_a_field_undoes_the_design_not_the_text(qtbot, window, show_active):
     """Typing a weight, Enter, then Ctrl+Z (the focus still in the box) did nothing: the spin box
     took the keys for its own text. In the design's name box the line edit's undo put the old
