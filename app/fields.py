@@ -191,14 +191,23 @@ class DecadesSpinBox(QDoubleSpinBox):
 class Vec3Field(QWidget):
     """Three spin boxes (x, y, z). It keeps the value set exactly: an edit of one box changes that
     component alone (the others are not read back rounded to the boxes' decimals, which turned a
-    tabletop scene's 0.0016 m/s wind into 0 when another component was edited)."""
+    tabletop scene's 0.0016 m/s wind into 0 when another component was edited).
+
+    ``stacked``: the boxes one under another, each the field's whole width (a position's
+    "x -12345.678" was cut to "x -12345.6" by three boxes in a row in the inspector at 1280x720,
+    as Blender stacks a location's X, Y and Z); else side by side (directions, speeds: short).
+    Either way ``layout()`` is a row, so a widget added to it (a key button) goes on the right."""
 
     edited = Signal(tuple, bool)
 
-    def __init__(self, low=-1e6, high=1e6, decimals=3, step=0.1, parent=None):
+    def __init__(self, low=-1e6, high=1e6, decimals=3, step=0.1, parent=None, stacked=False):
         super().__init__(parent)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
+        boxes = layout
+        if stacked:
+            boxes = QVBoxLayout()
+            layout.addLayout(boxes)
         self.spins = []
         for i, axis in enumerate("xyz"):
             spin = QDoubleSpinBox()
@@ -209,7 +218,7 @@ class Vec3Field(QWidget):
             spin.setPrefix(f"{axis} ")
             spin.setMinimumWidth(62)
             spin.valueChanged.connect(lambda v, i=i: self._on_change(i, v))
-            layout.addWidget(spin)
+            boxes.addWidget(spin)
             self.spins.append(spin)
         self._value = self._shown()
 

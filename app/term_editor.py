@@ -79,7 +79,7 @@ class TermEditor(QWidget):
         if spec.kind == "direction":
             field = Vec3Field(ui.low, ui.high, step=0.05)
         else:
-            field = Vec3Field(ui.low, ui.high)          # the registry's range for the box, as a number's
+            field = Vec3Field(ui.low, ui.high, stacked=True)   # the registry's range for the box, as a number's
 
         def edited(v, f):
             if spec.kind == "direction":

@@ -37,8 +37,8 @@ from .reader import AXIS_KINDS, READ_ORDER, Reader, describe, escape
 from .wind import Wind, WindKey
 
 __all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "terms_dumps",
-           "terms_loads", "TermsText", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME",
-           "TOP_FIELD_NAMES"]
+           "terms_loads", "TermsText", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS",
+           "MAX_NAME", "TOP_FIELD_NAMES"]
 
 _MISSING = object()
 

@@ -286,6 +286,40 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
 
 
+def test_position_boxes_show_their_whole_number_at_1280x720(qtbot, show_active):
+    """At 1280 x 720 a centre's three boxes side by side were 63 px of text each: "x -12345.678" read
+    "x -12345.6". A position's boxes are stacked, each the field's width: 1e7, their end, fits."""
+    from dataclasses import replace
+
+    from fogcore.families import FAMILIES
+
+    from app.document import Document
+    from app.mainwindow import MainWindow
+
+    far = (-9876543.125, 98765.432, 1e7)                    # 1e7: the end of a position's boxes (its UI)
+    terms = []
+    for kind in FAMILIES:
+        term = new_term(kind)
+        positions = [f.name for f in term.family.fields if f.kind == "vec3" and f.fit == "position"]
+        terms += [replace(term, **{name: far for name in positions})] if positions else []
+    assert len(terms) >= 4                                  # gaussian, point, line, sphere
+    w = MainWindow(Document(_design_with(*terms)))
+    qtbot.addWidget(w)
+    show_active(w, (1280, 720))
+    for index, term in enumerate(terms):
+        w.document.select(index)
+        qtbot.wait(30)
+        editor = w.inspector.current_editor()
+        for name, field in editor.fields.items():
+            if getattr(term, name) != far:
+                continue
+            assert tuple(spin.value() for spin in field.spins) == far, (term.type, name)
+            for spin in field.spins:
+                room = spin.lineEdit().width() - 4           # a line edit's own text margins
+                assert spin.fontMetrics().horizontalAdvance(spin.text()) <= room, (term.type, spin.text(), room)
+    assert w.viewport.width() >= 1280 / 3
+
+
 def test_editing_one_component_of_a_far_position_keeps_the_others(window):
     """Editing the y of a centre at x = 5e8 (the format holds 1e9, the boxes stop at 1e7) moved it
     to the boxes' end: the field kept its value clamped to them."""
