@@ -16,6 +16,7 @@ import numpy as np
 
 import fogcore
 from fogcore import Constant, DesignError, FogDesign, Height
+from fogcore.families.base import MAX_LENGTH
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
 from fogcore.render import write_png
 
@@ -31,6 +32,7 @@ from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
 from .recovery import Autosaver, read_session
+from .scene_dialog import choose_scene
 from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
 from .view_state import ViewState
@@ -223,7 +225,7 @@ class MainWindow(QMainWindow):
         bar.addWidget(QLabel(" slice "))
         bar.addWidget(self.slice_axis)
         self.slice_value = QDoubleSpinBox()
-        self.slice_value.setRange(-1e6, 1e6)
+        self.slice_value.setRange(-MAX_LENGTH, MAX_LENGTH)          # as --slice: any coordinate a design holds
         self.slice_value.setSuffix(" m")
         self.slice_value.setToolTip("Where the density slice cuts its axis (scene units, here metres)")
         self.slice_value.valueChanged.connect(lambda v: self.view.set_render(slice_value=v))
@@ -385,9 +387,12 @@ class MainWindow(QMainWindow):
         return True
 
     def open_scene_dialog(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._folder(), SCENE_FILTER)
-        if path:
-            self.open_scene(path)
+        """File > Open Scene: a scene JSON or a mesh, and its up axis (the last one chosen, remembered)."""
+        chosen = choose_scene(self, self._folder(), SCENE_FILTER, settings().value("scene_up") or None)
+        if chosen:
+            path, up = chosen
+            settings().setValue("scene_up", up or "")
+            self.open_scene(path, up)
 
     def open_scene(self, path, up: str | None = None) -> bool:
         """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene)."""
@@ -405,7 +410,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open the scene", message)
             return False
         self.view.set_scene(scene, str(Path(path).resolve()))
-        self.statusBar().showMessage(f"Scene {path}", 5000)
+        self.statusBar().showMessage(f"Scene {path}" + (", its z up turned to y up" if up == "z" else ""), 5000)
         return True
 
     def save(self) -> bool:

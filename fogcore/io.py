@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from dataclasses import replace
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,8 +37,8 @@ from .reader import AXIS_KINDS, READ_ORDER, Reader, describe, escape
 from .wind import Wind, WindKey
 
 __all__ = ["load", "loads", "from_dict", "save", "dumps", "to_dict", "format_json", "schema", "terms_dumps",
-           "terms_loads", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS", "MAX_NAME",
-           "TOP_FIELD_NAMES"]
+           "terms_loads", "TermsText", "FORMAT", "VERSION", "MAX_FILE_BYTES", "MAX_TERMS", "MAX_DEGREE", "MAX_KEYS",
+           "MAX_NAME", "TOP_FIELD_NAMES"]
 
 _MISSING = object()
 
@@ -358,32 +358,15 @@ class _NotJSONText(DesignError):
 
 
 def _parsed(text: str | bytes, source: str):
-    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: binary data or
-    not JSON (:class:`_NotJSONText`), too large, a key given twice, nesting or digits beyond Python's limits."""
-    if isinstance(text, bytes):
-        if len(text) > MAX_FILE_BYTES:
-            raise DesignError(f"{source}: /: the file is {len(text)} bytes; at most {MAX_FILE_BYTES} are read")
-        try:
-            text = text.decode("utf-8")
-        except UnicodeDecodeError as error:
-            raise _NotJSONText(f"{source}: /: not a fog design: binary data, not UTF-8 text ({error.reason} at "
-                              f"byte {error.start}); a design is a UTF-8 JSON file") from None
+    """The JSON value of ``text`` (UTF-8 bytes or str), or DesignError naming ``source``: too large, or
+    :func:`json_strict.parse`'s line (binary data or not JSON: :class:`_NotJSONText`)."""
     if len(text) > MAX_FILE_BYTES:
-        raise DesignError(f"{source}: /: the text has {len(text)} characters; at most {MAX_FILE_BYTES} are read")
+        what = f"the file is {len(text)} bytes" if isinstance(text, bytes) else f"the text has {len(text)} characters"
+        raise DesignError(f"{source}: /: {what}; at most {MAX_FILE_BYTES} are read")
     try:
-        document = json_strict.loads(text)
-    except json_strict.DuplicateKey as error:
-        raise DesignError(f"{source}: {error}; keep one of them (JSON readers would silently take the "
-                          "last)") from None
-    except json.JSONDecodeError as error:
-        raise _NotJSONText(f"{source}: line {error.lineno} column {error.colno}: not JSON ({error.msg}); "
-                          "a design is a JSON object") from None
-    except RecursionError:
-        raise DesignError(f"{source}: /: the JSON is nested too deeply; a design is a flat JSON object") from None
-    except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
-        raise DesignError(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
-                          "write it with fewer (e.g. 1e300)") from None
-    return document
+        return json_strict.parse(text, source, "design")
+    except json_strict.Unreadable as error:
+        raise (_NotJSONText if error.not_json else DesignError)(str(error)) from None
 
 
 def terms_dumps(terms) -> str:
@@ -393,17 +376,24 @@ def terms_dumps(terms) -> str:
     return format_json(objects[0] if len(objects) == 1 else objects)
 
 
-def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
-    """The terms in JSON text: a term object, a list of them, or a whole design (its terms; its tracks
-    and top-level fields are not taken), each checked as a design file's term is. DesignError names
-    ``source`` and the place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
+class TermsText(NamedTuple):
+    """What :func:`terms_loads` read: the terms, and the design they came in (None for a term or a
+    list of them; its tracks and top-level fields are not taken, but a paste can say how many stay)."""
+    terms: list[Term]
+    design: FogDesign | None
+
+
+def terms_loads(text: str | bytes, source: str = "<terms>") -> TermsText:
+    """The terms in JSON text: a term object, a list of them, or a whole design (its terms), each
+    checked as a design file's term is; the text is parsed once. DesignError names ``source`` and the
+    place (``/weight`` in a lone term, ``/2/weight`` in a list)."""
     document = _parsed(text, source)
     if isinstance(document, dict) and "format" in document:
-        terms = list(from_dict(document, source).terms)
-        if not terms:
+        design = from_dict(document, source)
+        if not design.terms:
             raise DesignError(f"{source}: /terms: a design with no terms holds no fog term to paste; "
                               "copy a design that has some")
-        return terms
+        return TermsText(list(design.terms), design)
     r = Reader(source)
     if isinstance(document, dict):
         raws = [(document, "")]
@@ -418,7 +408,7 @@ def terms_loads(text: str | bytes, source: str = "<terms>") -> list[Term]:
     terms = [_read_term(r, raw, path) for raw, path in raws]
     if r.problems:
         raise DesignError(r.problems)
-    return terms
+    return TermsText(terms, None)
 
 
 MESH_SUFFIXES = (".glb", ".gltf", ".obj", ".ply", ".stl", ".off", ".dae", ".3mf", ".fbx", ".blend")

@@ -254,16 +254,15 @@ def test_dropping_a_mesh_opens_it_as_the_scene(qtbot, window, tmp_path, monkeypa
 
 def test_open_scene_dialog_lists_meshes(qtbot, monkeypatch):
     """Open Scene's file dialog showed *.json only, hiding the bare meshes it can open."""
-    from PySide6.QtWidgets import QFileDialog
-
     from app.mainwindow import MainWindow
+    from app.scene_dialog import SceneFileDialog
 
     seen = []
-    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: seen.append(a) or ("", "")))
+    monkeypatch.setattr(SceneFileDialog, "exec", lambda dialog: seen.append(dialog.nameFilters()) or 0)
     w = MainWindow()
     qtbot.addWidget(w)
     w.open_scene_dialog()
-    first = seen[0][3].split(";;")[0]
+    first = seen[0][0]
     for pattern in ("*.json", "*.glb", "*.gltf", "*.obj", "*.ply", "*.stl"):
         assert pattern in first
 
@@ -285,6 +284,51 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         qtbot.wait(30)
         assert w.minimumSizeHint().width() <= 1280 and w.width() <= 1280, kind
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
+
+
+def test_position_boxes_show_their_whole_number_at_1280x720(qtbot, show_active):
+    """At 1280 x 720 a centre's three boxes side by side were 63 px of text each: "x -12345.678" read
+    "x -12345.6". A position's boxes are stacked, each the field's width: 1e7, their end, fits."""
+    from dataclasses import replace
+
+    from fogcore.families import FAMILIES
+
+    from app.document import Document
+    from app.mainwindow import MainWindow
+
+    far = (-9876543.125, 98765.432, 1e7)                    # 1e7: the end of a position's boxes (its UI)
+    terms = []
+    for kind in FAMILIES:
+        term = new_term(kind)
+        positions = [f.name for f in term.family.fields if f.kind == "vec3" and f.fit == "position"]
+        terms += [replace(term, **{name: far for name in positions})] if positions else []
+    assert len(terms) >= 4                                  # gaussian, point, line, sphere
+    w = MainWindow(Document(_design_with(*terms)))
+    qtbot.addWidget(w)
+    show_active(w, (1280, 720))
+    for index, term in enumerate(terms):
+        w.document.select(index)
+        qtbot.wait(30)
+        editor = w.inspector.current_editor()
+        for name, field in editor.fields.items():
+            if getattr(term, name) != far:
+                continue
+            assert tuple(spin.value() for spin in field.spins) == far, (term.type, name)
+            for spin in field.spins:
+                room = spin.lineEdit().width() - 4           # a line edit's own text margins
+                assert spin.fontMetrics().horizontalAdvance(spin.text()) <= room, (term.type, spin.text(), room)
+    assert w.viewport.width() >= 1280 / 3
+
+
+def test_editing_one_component_of_a_far_position_keeps_the_others(window):
+    """Editing the y of a centre at x = 5e8 (the format holds 1e9, the boxes stop at 1e7) moved it
+    to the boxes' end: the field kept its value clamped to them."""
+    doc = window.document
+    doc.edit_term(4, center=(5e8, 2.0, -5.0))
+    doc.select(4)
+    field = window.inspector.current_editor().fields["center"]
+    field.spins[1].setValue(3.0)
+    assert doc.design.terms[4].center == (5e8, 3.0, -5.0)
 
 
 def test_ctrl_z_in_a_field_undoes_the_design_not_the_text(qtbot, window, show_active):
@@ -337,6 +381,19 @@ def test_slice_boxes_show_the_slice_the_viewport_draws(window):
     assert view.settings.slice_axis == "x"
     view.set_render(slice_axis="z", slice_value=12.5)       # set elsewhere (a script, a test)
     assert window.slice_axis.currentText() == "z" and window.slice_value.value() == 12.5
+
+
+def test_the_slice_box_takes_what_render_slice_takes(window):
+    """The box stopped at 1e6 m where ``--slice`` (and a term's centre) goes to 1e9: a slice through
+    fog at 5e8 could be rendered from the command line but not placed in the editor."""
+    from fogcore.families.base import MAX_LENGTH
+    from fogcore.render.cli import parse_slice
+
+    for value in (5e8, -MAX_LENGTH, MAX_LENGTH):
+        assert parse_slice(f"x={value!r}", "density_slice") == ("x", value)
+        window.slice_value.setValue(value)
+        assert window.slice_value.value() == value == window.view.settings.slice_value
+    assert (window.slice_value.minimum(), window.slice_value.maximum()) == (-MAX_LENGTH, MAX_LENGTH)
 
 
 def _text_fits_combo(combo, text) -> bool:
