@@ -70,8 +70,6 @@ class GlobalPanel(DocumentPanel):
         self.start_distance.edited.connect(
             lambda v, f: self._set("start distance", "start_distance", f, start_distance=v))
         form.addRow("Start distance", self.start_distance)
-        view.scene_changed.connect(self._follow_scene)
-        self._follow_scene(view.scene)
         self.max_opacity = NumberField(0, 1, 1, decimals=3)
         self.max_opacity.setToolTip("The most the fog hides: transmittance never falls below 1 - max opacity "
                                     "(0 to 1, no unit)")
@@ -81,6 +79,8 @@ class GlobalPanel(DocumentPanel):
         self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)
+        view.scene_changed.connect(self._follow_scene)
+        self._follow_scene(view.scene)
         layout.addWidget(fog)
 
         self.ins_group = QGroupBox("In-scattering (glow towards the sun)")
@@ -202,11 +202,12 @@ class GlobalPanel(DocumentPanel):
             self.document.end_merge()
 
     def _follow_scene(self, scene) -> None:
-        """The distances in the scene's length precision, at least 2 decimals (a 20 cm tabletop, whose
-        sky distance is 0.30 m: 4)."""
-        decimals = length_precision(*scene.bounds)[0] if scene is not None else 0
+        """The distances and the wind (m/s) in the scene's length precision, at least 2 decimals (a
+        20 cm tabletop, whose sky distance is 0.30 m and wind 1.2 mm/s: 4)."""
+        decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
         for field in (self.max_distance, self.sky_distance, self.start_distance):
             field.set_decimals(max(2, decimals))
+        self.wind.set_precision(max(2, decimals), min(0.5, 5.0 * step))   # 1.20 m/s, a tabletop's 0.0012
 
     def _on_name_edit(self) -> None:
         self.name.setModified(False)

@@ -136,6 +136,11 @@ class CommonEditor(QGroupBox):
         self.wind.edited.connect(lambda v, f: self._commit("wind", f, wind=v))
         form.addRow(common["wind"].ui.label, self.wind)
 
+    def set_length_precision(self, decimals: int) -> None:
+        """The visibility box in the scene's length decimals, at least 1 (2794.3 m over the valley,
+        0.0489 m over a 20 cm tabletop: 4), not always the 0.1 mm a tabletop needs."""
+        self.visibility.set_decimals(max(1, decimals))
+
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
         set_title(self, f"{term.type}: {term_label(term, index)}")
@@ -204,6 +209,7 @@ class InspectorPanel(DocumentPanel):
         precision = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
         for editor in self.editors.values():
             editor.set_length_precision(*precision)
+        self.common.set_length_precision(precision[0])
 
     def current_editor(self):
         return self.stack.currentWidget()

@@ -20,6 +20,8 @@ from PySide6.QtWidgets import QDial, QDoubleSpinBox, QFormLayout, QHBoxLayout, Q
 from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
+from .camera import length_precision
+
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
 
@@ -76,7 +78,19 @@ class WindPanel(QWidget):
         self.up.valueChanged.connect(lambda v: self._edit(True, up=v))
         document.fields_changed.connect(lambda names: "wind" in names and self.refresh())
         view.time_changed.connect(lambda _t: self.refresh())
+        view.scene_changed.connect(self._follow_scene)
+        self._follow_scene(view.scene)
         self.refresh()
+
+    def _follow_scene(self, scene) -> None:
+        """The speeds in the scene's length decimals, at least 2 (1.24 m/s over the valley, a 20 cm
+        tabletop's 0.0012 m/s: 4); the design is left as it is (no signal)."""
+        decimals = length_precision(*scene.bounds)[0] if scene is not None else 0
+        for spin in (self.speed, self.up):
+            spin.blockSignals(True)
+            spin.setDecimals(max(2, decimals))
+            spin.blockSignals(False)
+        self.refresh()        # the values again, not the old decimals' rounding of them
 
     def _velocity_with(self, heading=None, speed=None, up=None) -> tuple[float, float, float]:
         """The design's velocity at the view's time with only the part given changed: the boxes
@@ -142,7 +156,7 @@ class WindPanel(QWidget):
 def _spin(low: float, high: float, suffix: str) -> QDoubleSpinBox:
     spin = QDoubleSpinBox()
     spin.setRange(low, high)
-    spin.setDecimals(4)                                    # a tabletop scene's wind is mm/s
+    spin.setDecimals(4)                   # until the scene says (WindPanel._follow_scene): a tabletop's is mm/s
     spin.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
     spin.setSuffix(suffix)
     spin.setKeyboardTracking(False)

@@ -3,6 +3,7 @@ scene's size: on a 20 cm tabletop a centre stopped at 1 mm, its arrows moved it 
 the sky distance was set in whole centimetres."""
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -67,3 +68,24 @@ def test_finer_boxes_show_the_design_s_own_values_not_the_coarse_boxes_rounding(
     assert panel.max_distance.spin.text() == "0.2871 m" and base.spin.text() == "0.0123 m"
     assert window.slice_value.text() == "0.0123 m" and window.view.settings.slice_value == 0.01234
     assert doc.design.max_distance == 0.28713 and doc.design.terms[1].base == 0.012345
+
+
+def test_the_visibility_and_wind_boxes_follow_the_scene_not_always_a_tabletop_s_decimals(window, tmp_path):
+    """Over the valley the editor showed 'Set from visibility 2794.2857 m', 'Speed 1.2369 m/s' and the
+    wind as 'x 1.2000': the 0.1 mm and mm/s a tabletop needs, on every scene. They follow the scene's
+    size now (at least 1 decimal for a visibility, 2 for a speed) and keep the design's values."""
+    doc, inspector, panel, wind = window.document, window.inspector, window.global_panel, window.wind_panel
+    window.view.set_scene(load_scene(SCENES / "countryside.json"), str(SCENES / "countryside.json"))
+    doc.set_fields("wind", wind=dataclasses.replace(doc.design.wind, velocity=(1.2345, 0.0, 0.5)))
+    doc.select(2)
+    visibility = inspector.common.visibility.spin
+    assert visibility.decimals() == 1 and wind.speed.decimals() == 2 and wind.up.decimals() == 2
+    assert [s.decimals() for s in panel.wind.spins] == [2, 2, 2]
+    assert panel.wind.spins[0].text().startswith("x 1.23")
+    steps = doc.undo_stack.count()
+    window.view.set_scene(*_tabletop(tmp_path))
+    assert doc.undo_stack.count() == steps                      # the boxes changed, not the design
+    assert visibility.decimals() == 4 and wind.speed.decimals() == 4 and wind.up.decimals() == 4
+    assert [s.decimals() for s in panel.wind.spins] == [4, 4, 4] and panel.wind.spins[0].singleStep() < 0.5
+    assert panel.wind.spins[0].text().startswith("x 1.2345")    # the design's value, not 1.23's
+    assert tuple(doc.design.wind.velocity) == (1.2345, 0.0, 0.5)
