@@ -17,26 +17,27 @@ LANGUAGES = {
     "godot": (GodotEmitter, "Godot 4 shading language"),
 }
 
-#: How to call the functions from each language's engines (header lines).
+#: How to call the functions from each language's engines (header lines; ``{p}`` is the prefix).
 _USAGE = {
     "glsl": ["Paste or #include this text before your fragment shader's main (WebGL 2: after its",
-             "`precision highp float;`), then e.g. color.rgb = fog_apply(color.rgb, cameraPos, worldPos, time, sunDir);"],
-    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, Source this file, Name fog_apply",
-             "(it calls fog_apply_float at the end of this file: inputs Color, Eye, WorldPos, Time, SunDir,",
+             "`precision highp float;`), then e.g. color.rgb = {p}apply(color.rgb, cameraPos, worldPos, time, sunDir);"],
+    "hlsl": ["Unity (Shader Graph): a Custom Function node, Type File, Source this file, Name {p}apply",
+             "(it calls {p}apply_float at the end of this file: inputs Color, Eye, WorldPos, Time, SunDir,",
              "output Out; feed it the Camera node's position, the Position node (World), the Time node).",
              "Unreal: a Custom expression node whose Include File Paths lists this file (under a shader",
-             "directory mapping), Output Type CMOT Float 3, Code `return fog_apply(Color, Eye, WorldPos, Time, SunDir);`",
+             "directory mapping), Output Type CMOT Float 3, Code `return {p}apply(Color, Eye, WorldPos, Time, SunDir);`",
              "with inputs from CameraPositionWS, AbsoluteWorldPosition (Unreal: z up, cm: convert)."],
     "wgsl": ["Concatenate this text with your shader module (Bevy: a #import-free helper file added to your",
-             "material's shader), then e.g. let c = fog_apply(color, eye, world_pos, time, sun_dir);"],
+             "material's shader), then e.g. let c = {p}apply(color, eye, world_pos, time, sun_dir);"],
     "godot": ["In a spatial shader: #include \"res://path/to/this.gdshaderinc\" and call e.g.",
-              "ALBEDO = fog_apply(ALBEDO, CAMERA_POSITION_WORLD, world_pos, TIME, sun_dir);"],
+              "ALBEDO = {p}apply(ALBEDO, CAMERA_POSITION_WORLD, world_pos, TIME, sun_dir);"],
 }
 
+#: What the export does not carry (header lines; ``{p}`` is the prefix).
 _CANNOT = [
     "sky_distance (rays that hit nothing: the caller picks p) and tracks on it; tracks that change the structure.",
-    "fog_color(view_dir, sun_dir) has no time argument: it reads tracks on the colour at t = 0",
-    "(fog_apply reads them at its t).",
+    "{p}color(view_dir, sun_dir) has no time argument: it reads tracks on the colour at t = 0",
+    "({p}apply reads them at its t).",
     "The renderer's truncated-tile-walk flag is not exported: a 2-3 axis periodic polynomial integrates",
     "the first 65 tiles a segment crosses exactly and the rest as length x tile mean.",
 ]
@@ -61,8 +62,8 @@ def header(design, language: str, source: str, prefix: str) -> str:
         "Positions are world points; the functions subtract the eye (the density: p) before anything",
         "else, so they stay accurate far from the origin:",
         *textwrap.wrap(ERROR_NOTE, 96, initial_indent="  ", subsequent_indent="  "),
-        "How to call:", *("  " + u for u in _USAGE[language]),
-        "Not carried:", *("  " + c for c in _CANNOT),
+        "How to call:", *("  " + u.format(p=p) for u in _USAGE[language]),
+        "Not carried:", *("  " + c.format(p=p) for c in _CANNOT),
     ]
     return "\n".join("// " + line for line in lines) + "\n\n"
 

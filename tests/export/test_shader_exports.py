@@ -117,6 +117,16 @@ def test_the_header_names_the_design_the_file_and_what_is_not_carried():
     assert all(line.startswith("//") for line in head.splitlines())
 
 
+@pytest.mark.parametrize("language", sorted(shader_source.LANGUAGES))
+def test_with_a_prefix_the_header_names_the_renamed_functions_only(language):
+    """`--prefix mist`: the header's how-to-call and not-carried lines name mist_apply, mist_color (and
+    HLSL's mist_apply_float), never a fog_ function the file does not define."""
+    text = shader_source.emit(DESIGNS["full"], language, "scenes/full.json", prefix="mist_")
+    head = text[:text.index("\n\n")]
+    assert "fog_" not in text
+    assert "mist_apply(" in head and "mist_color(view_dir, sun_dir) has no time argument" in head
+
+
 def test_the_wind_keys_and_tracks_are_inside_the_functions():
     """Moving the time moves the fog in the exported functions as in numpy (the checks above use
     one random time per segment; here one segment at many times, to see the time matter)."""
