@@ -65,7 +65,7 @@ generated GLSL counts it (:mod:`fogcore.shader.glsl_cost`), weighted by what llv
 operation (:func:`texel_cost`), against :data:`LATTICE_MIN_COST`; it depends on the design's
 structure only, so it does not flicker as values change. Measured on llvmpipe (one interleaved
 run, ``fogdesign bench``'s scene at 800x600): figure 7 (cost 178) is faster per pixel, figure 6
-(304), figure 8 (384) and mix16 (1844) with the lattice. ``RenderSettings.adaptive_lattice =
+(304), figure 8 (384) and mix16 (1904) with the lattice. ``RenderSettings.adaptive_lattice =
 "always"`` takes the lattice whatever the cost (the tests of the rule above).
 """
 from __future__ import annotations
