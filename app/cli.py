@@ -46,11 +46,13 @@ def _cmd_edit(args) -> int:
 def run_editor(design=None, scene=None, argv=None, up=None) -> int:
     """``fogdesign edit``: the editor window (see :func:`start_editor`), then Qt's event loop.
 
-    Without a usable display or OpenGL 3.3 it prints one line saying what is missing and what
-    to do instead, and returns 1 (:mod:`app.display_check`).
+    Without Qt for Python, a usable display or OpenGL 3.3 it prints one line saying what is missing
+    and what to do instead, and returns 1 (:mod:`app.display_check`).
     """
-    from .display_check import display_problem, message, opengl_problem
+    from .display_check import WHAT_TO_DO_GL, display_problem, message, opengl_problem
 
+    if missing_qt():
+        return 1
     problem = display_problem()
     if problem is not None:
         print(message(problem), file=sys.stderr)
@@ -64,10 +66,20 @@ def run_editor(design=None, scene=None, argv=None, up=None) -> int:
     app = QApplication.instance() or QApplication(argv or sys.argv[:1])
     problem = opengl_problem()
     if problem is not None:
-        print(message(problem, opengl=True), file=sys.stderr)
+        print(message(problem, WHAT_TO_DO_GL), file=sys.stderr)
         return 1
     start_editor(design, scene, argv, up)
     return app.exec()
+
+
+def missing_qt(command: str = "fogdesign edit") -> bool:
+    """True (after printing the one line of :func:`app.display_check.message`) when PySide6 is not installed."""
+    from .display_check import WHAT_TO_DO_QT, message, qt_problem
+
+    problem = qt_problem()
+    if problem is not None:
+        print(message(problem, WHAT_TO_DO_QT, command), file=sys.stderr)
+    return problem is not None
 
 
 def start_editor(design=None, scene=None, argv=None, up=None):
@@ -129,6 +141,8 @@ def _cmd_bench(args) -> int:
         load_scene(args.scene)
     except SceneError as error:
         print(f"fogdesign: {error}", file=sys.stderr)
+        return 1
+    if missing_qt("fogdesign bench-editor"):
         return 1
     problem = display_problem()
     if problem is not None:

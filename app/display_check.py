@@ -1,6 +1,7 @@
 """Can the editor open a window here? Checked before Qt starts, so a machine without a display gets
 one line saying so and what to do, not Qt's abort (exit 134, "xcb-cursor0 ... is needed").
 
+:func:`qt_problem` says whether Qt for Python (PySide6, the ``gui`` extra) is installed at all;
 :func:`display_problem` needs no Qt (it asks libxcb whether the X server answers);
 :func:`opengl_problem` runs once the QApplication exists and makes the kind of context the
 viewport makes (OpenGL 3.3 core).
@@ -16,9 +17,21 @@ WHAT_TO_DO = ("run it on a desktop, through xvfb-run for screenshots (xvfb-run -
               "or use fogdesign render / animate / export, which need no display")
 WHAT_TO_DO_GL = ("give the display an OpenGL 3.3 driver (on Debian: bash scripts/system-deps.sh run installs "
                  "Mesa's), or use fogdesign render / animate / export, which need no display")
+WHAT_TO_DO_QT = ("install it with pip install 'fogdesign[gui]' (make run does), "
+                 "or use fogdesign render / animate / export, which need no Qt")
 HEADLESS_PLATFORMS = ("offscreen", "minimal", "vnc", "eglfs", "linuxfb", "vkkhrdisplay")
 """Qt platforms that need no window system (chosen on purpose through QT_QPA_PLATFORM)."""
 GL_RENDERER, GL_VERSION = 0x1F01, 0x1F02
+
+
+def qt_problem() -> str | None:
+    """None when the editor's Qt binding (PySide6) imports, else what is missing (a phrase for
+    :func:`message`): ``pip install fogdesign`` without the ``gui`` extra leaves it out."""
+    try:
+        import PySide6  # noqa: F401
+    except ImportError:
+        return "Qt for Python (PySide6) is not installed"
+    return None
 
 
 def display_problem(environ=None) -> str | None:
@@ -100,6 +113,7 @@ def opengl_problem() -> str | None:
     return None
 
 
-def message(problem: str, opengl: bool = False, command: str = "fogdesign edit") -> str:
-    """The one line ``command`` prints for ``problem`` (``opengl``: found by :func:`opengl_problem`)."""
-    return f"{command}: cannot open the editor's window: {problem}; {WHAT_TO_DO_GL if opengl else WHAT_TO_DO}"
+def message(problem: str, remedy: str = WHAT_TO_DO, command: str = "fogdesign edit") -> str:
+    """The one line ``command`` prints for ``problem``, ending in what to do: ``remedy`` (``WHAT_TO_DO``
+    for a display, ``WHAT_TO_DO_GL`` for :func:`opengl_problem`'s, ``WHAT_TO_DO_QT`` for :func:`qt_problem`'s)."""
+    return f"{command}: cannot open the editor's window: {problem}; {remedy}"

@@ -73,3 +73,18 @@ def test_headless_platforms_asked_for_by_name_are_not_refused():
     assert display_check.display_problem({"QT_QPA_PLATFORM": "offscreen"}) is None
     assert display_check.display_problem({"WAYLAND_DISPLAY": "wayland-0"}) is None
     assert "no Wayland display" in display_check.display_problem({"QT_QPA_PLATFORM": "wayland"})
+
+
+@pytest.mark.parametrize("command", ["edit", "bench-editor"])
+def test_without_pyside6_it_says_to_install_the_gui_extra(command):
+    """``pip install fogdesign`` without the ``gui`` extra: the editor's commands name what to install
+    (they said "internal error ... please report it", exit 3). PySide6 is hidden from a fresh process
+    as an uninstalled package is (the import fails), on the session's display."""
+    code = ("import sys; sys.modules['PySide6'] = None; from fogcore.cli import main; "
+            f"sys.exit(main([{command!r}]))")
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120,
+                            cwd=ROOT)
+    assert result.returncode == 1, result.stderr
+    assert result.stderr.strip() == (f"fogdesign {command}: cannot open the editor's window: Qt for Python "
+                                     "(PySide6) is not installed; " + display_check.WHAT_TO_DO_QT)
