@@ -216,7 +216,7 @@ def assign(document, pointer: str, value, carried: tuple) -> None:
     tokens = pointer_tokens(pointer)
     if not tokens or tokens[0] not in carried:
         raise ExportError(f"track {pointer}: the export carries tracks on {', '.join('/' + c for c in carried)} "
-                          "only (remove the track, or bake its value with `fogdesign` at a fixed time)")
+                          "only (remove the track; the field then keeps the value the design file gives it)")
     node = document
     for token in tokens[:-1]:
         node = node[int(token) if isinstance(node, list) else token]

@@ -179,6 +179,7 @@ def test_a_track_the_export_cannot_carry_is_one_line_exit_1(tmp_path):
     path.write_text(json.dumps(doc))
     run = run_cli("glsl", str(path), "--out", str(tmp_path / "x.glsl"))
     assert run.returncode == 1 and "track /sky_distance" in run.stderr and run.stderr.count("\n") == 1
+    assert "(remove the track; the field then keeps the value the design file gives it)" in run.stderr
     assert not (tmp_path / "x.glsl").exists()
 
 
