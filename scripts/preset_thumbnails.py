@@ -1,6 +1,6 @@
 """Render the preset gallery's thumbnails: every preset over the bundled countryside (headless EGL).
 
-    python scripts/preset_thumbnails.py [--out scenes/presets] [--size 320x200] [--camera default]
+    python scripts/preset_thumbnails.py [--out scenes/presets] [--size 320x200] [--camera NAME]
 
 Writes ``<out>/<preset name>.png`` (what File > New from preset shows); rerun it after changing a
 preset in ``fogcore/presets.py``.
@@ -46,7 +46,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "scenes" / "presets"))
     parser.add_argument("--scene", default=str(ROOT / "scenes" / "countryside.json"))
-    parser.add_argument("--camera", default="valley")
+    parser.add_argument("--camera", default=None, help="a camera of the scene (default: the scene's default)")
     parser.add_argument("--size", default="320x200")
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
