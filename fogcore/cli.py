@@ -133,6 +133,11 @@ def main(argv=None) -> int:
         return 2
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # the reader of the output went away (fogdesign schema | head -1): nothing is wrong to report;
+        # stdout goes to devnull so that the interpreter's last flush does not raise again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except Exception as error:  # a bug: say so in one line; FOGDESIGN_DEBUG=1 shows the traceback
         if os.environ.get("FOGDESIGN_DEBUG"):
             raise

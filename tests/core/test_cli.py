@@ -92,3 +92,18 @@ def test_every_subcommand_says_what_it_does_and_what_each_flag_means():
     missing += [f"{prog} {a.dest}: help" for prog, p in leaves for a in p._actions
                 if a.dest != "help" and not (a.help or "").strip()]
     assert missing == []
+
+
+def test_output_into_a_closed_pipe_is_no_internal_error():
+    """``fogdesign schema | head -1``: once the reader has gone, the write fails with EPIPE; that is
+    no bug to report (it said "internal error: BrokenPipeError ... please report it", exit 3)."""
+    import os
+
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        run = subprocess.run([sys.executable, "-m", "fogcore.cli", "schema"], stdout=write_end,
+                             stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write_end)
+    assert (run.returncode, run.stderr) == (1, "")
