@@ -22,7 +22,10 @@ that passes takes the bilinear interpolation f_lin = sum_k w_k f_k of the cell's
    d2x f is the lattice's second difference f_{i-1} - 2 f_i + f_{i+1} along x at the corner (its
    neighbour repeated at the lattice's edge), d2y the same along y. (A test on the corners' spread
    alone, max f_k - min f_k, is not enough: a ridge of fog between two lattice rows leaves the four
-   corners equal; the second differences of the neighbouring samples see it.)
+   corners equal; the second differences of the neighbouring samples see it.) The same estimate of
+   each channel of C_fog, which the composite interpolates from the lattice too, must be within the
+   tolerance: a sharp glow towards the sun (exponent 3000, a sun disc some twenty pixels wide) was
+   otherwise interpolated across its peak, 2 to 7 levels of 255 off the pixel method, with f smooth.
 2. *One surface* (from every pixel's depth): each pixel of the cell hits geometry exactly when the
    corners do, and its inverse view depth g = 1 / z agrees with the corners' bilinear
    g_lin = sum_k w_k g_k within ``DEPTH_TOLERANCE`` relative (``|g - g_lin| <= eps g``). On a plane,
@@ -36,7 +39,9 @@ llvmpipe shades every 4 x 4 block a triangle covers, masked or not (a depth or s
 fails everywhere still costs the whole shader), so per-pixel masks save nothing there.
 
 **Bound.** A refined pixel is exact (up to float32, as the pixel method). A kept pixel lies on the
-corners' surface (test 2), where f is a smooth function of the window position. Bilinear
+corners' surface (test 2), where f is a smooth function of the window position (and C_fog, a function
+of the direction alone, is smooth everywhere: what follows holds for each of its channels, whose error
+enters the final colour times 1 - f <= 1). Bilinear
 interpolation on a cell of width h errs by at most ``h^2 / 8 (max |f_xx| + max |f_yy|)`` over the cell
 (the classical bound; the bilinear form reproduces f_xy exactly), and each second difference is
 h^2 f'' at some point of its 2h span (mean value theorem), so::
@@ -151,32 +156,46 @@ def _second_differences(values: np.ndarray) -> np.ndarray:
     return (d2x + d2y) / 8.0
 
 
-def cell_test(lattice_f, lattice_g, tolerance: float) -> np.ndarray:
+def _curvature(lattice_f, lattice_c=None) -> np.ndarray:
+    """The curvature estimate per node (rows, columns): of f, and where ``lattice_c`` (rows, columns,
+    channels) is given the largest of it and of each C_fog channel's."""
+    e = _second_differences(np.asarray(lattice_f, dtype=np.float64))
+    if lattice_c is not None:
+        c = np.asarray(lattice_c, dtype=np.float64)
+        for k in range(c.shape[-1]):
+            e = np.maximum(e, _second_differences(c[..., k]))
+    return e
+
+
+def cell_test(lattice_f, lattice_g, tolerance: float, lattice_c=None) -> np.ndarray:
     """True per cell (rows - 1, columns - 1) where the cell is *smooth* (module
-    docstring): its corners agree on sky or geometry, and their spread or the curvature estimate
-    is at most ``tolerance``. Cell (j, i) has the corners (j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1)."""
+    docstring): its corners agree on sky or geometry, and the curvature estimate of f (and of each
+    channel of C_fog, ``lattice_c`` (rows, columns, 3), where given) is at most ``tolerance``. Cell
+    (j, i) has the corners (j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1)."""
     f = np.asarray(lattice_f, dtype=np.float64)
     g = np.asarray(lattice_g, dtype=np.float64)
     rows, cols = f.shape
     j, i = np.arange(rows - 1), np.arange(cols - 1)
     j1, i1 = j + 1, i + 1
     pick = lambda a: [a[np.ix_(jj, ii)] for jj, ii in ((j, i), (j, i1), (j1, i), (j1, i1))]
-    gc, ec = pick(g > 0), pick(_second_differences(f))
+    gc, ec = pick(g > 0), pick(_curvature(f, lattice_c))
     same_class = np.logical_and.reduce(gc) | ~np.logical_or.reduce(gc)
     return same_class & (np.maximum.reduce(ec) <= tolerance)
 
 
 def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
-                 depth_tolerance: float = DEPTH_TOLERANCE) -> np.ndarray:
+                 depth_tolerance: float = DEPTH_TOLERANCE, lattice_c=None) -> np.ndarray:
     """True per cell (rows - 1, columns - 1) that is refined (module docstring, the test).
 
     ``lattice_f``, ``lattice_g``: (rows, columns) f and inverse view depth (0: sky) at the lattice
-    nodes (g: that of the node's depth pixel, :func:`lattice_pixels`); ``pixel_g`` (h, w) every pixel's inverse view depth (0: sky). Arrays in one orientation
-    (row 0 at the bottom or top, the same for all).
+    nodes (g: that of the node's depth pixel, :func:`lattice_pixels`); ``pixel_g`` (h, w) every pixel's
+    inverse view depth (0: sky); ``lattice_c`` (rows, columns, 3) C_fog at the nodes, or None for a fog
+    colour that is the same everywhere. Arrays in one orientation (row 0 at the bottom or top, the same
+    for all).
     """
     pixel_g = np.asarray(pixel_g, dtype=np.float64)
     height, width = pixel_g.shape
-    smooth = cell_test(lattice_f, lattice_g, tolerance)
+    smooth = cell_test(lattice_f, lattice_g, tolerance, lattice_c)
     gc, weights, _ = _corners(np.asarray(lattice_g, dtype=np.float64), width, height, step)
     g_lin = sum(w * g for w, g in zip(weights, gc))
     fails = ((gc[0] > 0) != (pixel_g > 0)) | (np.abs(pixel_g - g_lin) > depth_tolerance * pixel_g)
@@ -188,11 +207,11 @@ def refine_cells(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
 
 
 def keep_mask(lattice_f, lattice_g, pixel_g, step: int, tolerance: float,
-              depth_tolerance: float = DEPTH_TOLERANCE) -> np.ndarray:
+              depth_tolerance: float = DEPTH_TOLERANCE, lattice_c=None) -> np.ndarray:
     """True where a pixel takes the lattice's bilinear f (its cell is not refined), (h, w)."""
     pixel_g = np.asarray(pixel_g)
     height, width = pixel_g.shape
-    refined = refine_cells(lattice_f, lattice_g, pixel_g, step, tolerance, depth_tolerance)
+    refined = refine_cells(lattice_f, lattice_g, pixel_g, step, tolerance, depth_tolerance, lattice_c)
     i0, _, _ = cells(width, step)
     j0, _, _ = cells(height, step)
     return ~refined[np.ix_(j0, i0)]

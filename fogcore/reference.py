@@ -153,11 +153,13 @@ def _pixel_transmittance(design, gl_depth, inv_view_proj, eye, px, py, t, depth_
 
 
 def adaptive_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, step: int = 4,
-                        tolerance: float = 1.0 / 1024.0) -> dict:
+                        tolerance: float = 1.0 / 1024.0, sun=None) -> dict:
     """The adaptive method's f at every pixel, computed on the CPU (float64, :mod:`fogcore.adaptive`).
 
     ``depth``, ``inv_view_proj``, ``eye``, ``t`` as for :func:`fog_texture_from_depth`; ``step`` and
-    ``tolerance`` as the settings' ``adaptive_step`` and ``adaptive_tolerance``. Returns
+    ``tolerance`` as the settings' ``adaptive_step`` and ``adaptive_tolerance``; ``sun`` the direction
+    towards the sun, for a design's glow (its C_fog at the nodes takes part in the cell test; None: no
+    glow, C_fog the same everywhere). Returns
     ``transmittance`` (H, W) f, ``exact`` (H, W) the pixel method's f, ``keep`` (H, W) True where
     f is the lattice's interpolation, and ``refined`` (cell rows, cell columns) the refined cells; row 0
     at the top.
@@ -175,8 +177,14 @@ def adaptive_from_depth(design, depth, inv_view_proj, eye, t: float = 0.0, step:
     dx, dy = np.meshgrid(xs, ys)
     lattice_f, _ = _pixel_transmittance(design, gl_depth, inv_view_proj, eye, nx, ny, t, dx, dy)
     lattice_g = g[np.ix_(ys, xs)]
-    refined = adaptive.refine_cells(lattice_f, lattice_g, g, step, tolerance)
-    keep = adaptive.keep_mask(lattice_f, lattice_g, g, step, tolerance)
+    lattice_c = None
+    still = design.at(t)
+    if sun is not None and still.inscattering is not None:
+        rays = unproject(inv_view_proj, nx, ny, np.ones(nx.shape), width, height) - eye
+        rays /= np.linalg.norm(rays, axis=-1, keepdims=True)
+        lattice_c = still.fog_color_along(rays.reshape(-1, 3), sun).reshape(rays.shape)
+    refined = adaptive.refine_cells(lattice_f, lattice_g, g, step, tolerance, lattice_c=lattice_c)
+    keep = adaptive.keep_mask(lattice_f, lattice_g, g, step, tolerance, lattice_c=lattice_c)
     f = np.where(keep, adaptive.interpolate(lattice_f, (width, height), step), exact)
     return {"transmittance": f[::-1].copy(), "exact": exact[::-1].copy(), "keep": keep[::-1].copy(),
             "refined": refined[::-1].copy(), "lattice": lattice_f[::-1].copy()}

@@ -105,6 +105,39 @@ def test_gpu_refines_the_cells_the_cpu_rule_refines(renderer, countryside):
     assert 0.0 < gpu.mean() < 0.6
 
 
+def test_a_sharp_glow_towards_the_sun_is_refined_not_interpolated(renderer, countryside):
+    """A sun disc in the fog (in-scattering exponent 10000, strength 2, the camera looking at the
+    sun): f is smooth there, so a cell test on f alone kept the cells across the glow's peak, and the
+    interpolated C_fog was 7 levels of 255 off the pixel method. The test covers C_fog's curvature,
+    on the GPU and in the CPU rule alike."""
+    import fogcore
+    from fogcore.scene import Camera
+
+    raw = fogcore.to_dict(DESIGNS["mix16"])
+    raw["inscattering"] = {"color": [1.0, 0.9, 0.7], "strength": 2.0, "exponent": 10000.0}
+    d = fogcore.from_dict(raw)
+    sun = np.asarray(countryside.sun.direction, dtype=np.float64)
+    sun /= np.linalg.norm(sun)
+    base = countryside.camera()
+    cam = Camera(eye=base.eye, target=base.eye + 100.0 * sun, fov_y=base.fov_y, near=base.near, far=base.far)
+    renderer.set_scene(countryside)
+    renderer.set_design(d)
+    size = (320, 240)
+    images = {}
+    for method in ("pixel", "adaptive"):
+        renderer.render(cam, size, RenderSettings(adaptive_lattice="always", method=method))
+        images[method] = renderer.read_image().astype(int)
+    diff = np.abs(images["pixel"] - images["adaptive"]).max()
+    assert diff <= ADAPTIVE_LEVELS, f"{diff} levels off the pixel method around the glow"
+    gpu = np.frombuffer(renderer._cells[0].read(alignment=1), dtype=np.uint8) > 127
+    frame = renderer.frame
+    ref = adaptive_from_depth(d, renderer.read_depth(), frame.inv_view_proj, frame.eye, sun=sun)
+    gpu = gpu.reshape(ref["refined"].shape)[::-1]
+    assert ref["refined"].any() and (gpu == ref["refined"]).mean() >= 0.98
+    without_glow = adaptive_from_depth(d, renderer.read_depth(), frame.inv_view_proj, frame.eye)
+    assert ref["refined"].sum() > without_glow["refined"].sum()      # the glow's cells
+
+
 def test_the_lattice_pass_is_the_exact_f_at_its_nodes(renderer, countryside):
     """Nodes inside the image hold the pixel method's f; the last one (beyond the edge here) its own ray's."""
     d = DESIGNS["all-terms-windy"]

@@ -2,7 +2,8 @@
 // lattice nodes (i, j) and (i + 1, j + 1) of u_fog (the lattice: (f, C_fog) per node). Writes 1 where
 // the cell is refined (its pixels computed by the closed form), 0 where it is interpolated: refined
 // unless its fog is smooth (the corners agree on sky or geometry, and the curvature estimate
-// max (|d2x f| + |d2y f|) / 8 over the corners is within the tolerance) and every pixel of the cell is
+// max (|d2x v| + |d2y v|) / 8 over the corners, of v = f and of each channel of C_fog, is within the
+// tolerance) and every pixel of the cell is
 // on the corners' surface (same sky / geometry class, 1 / depth within the relative depth tolerance
 // of the corners' bilinear one). A node's g is the scene pass's 1 / depth at its pixel
 // min(node, image - 1), as the pixels' are.
@@ -14,15 +15,16 @@ uniform vec2 u_adaptive_tolerance;   // (tolerance, relative depth tolerance)
 
 layout(location = 0) out float out_refine;
 
-float lattice_f(ivec2 i) {
-    return texelFetch(u_fog, clamp(i, ivec2(0), u_fog_size - 1), 0).x;
+vec4 lattice(ivec2 i) {
+    return texelFetch(u_fog, clamp(i, ivec2(0), u_fog_size - 1), 0);
 }
 
-// (|d2x f| + |d2y f|) / 8 at corner i of value f (neighbours clamped: edges repeated)
-float curvature(ivec2 i, float f) {
-    float d2x = lattice_f(i - ivec2(1, 0)) - 2.0 * f + lattice_f(i + ivec2(1, 0));
-    float d2y = lattice_f(i - ivec2(0, 1)) - 2.0 * f + lattice_f(i + ivec2(0, 1));
-    return (abs(d2x) + abs(d2y)) * 0.125;
+// max over (f, C_fog.rgb) of (|d2x| + |d2y|) / 8 at corner i of value v (neighbours clamped: edges repeated)
+float curvature(ivec2 i, vec4 v) {
+    vec4 d2x = lattice(i - ivec2(1, 0)) - 2.0 * v + lattice(i + ivec2(1, 0));
+    vec4 d2y = lattice(i - ivec2(0, 1)) - 2.0 * v + lattice(i + ivec2(0, 1));
+    vec4 e = (abs(d2x) + abs(d2y)) * 0.125;
+    return max(max(e.x, e.y), max(e.z, e.w));
 }
 
 float node_g(ivec2 i) {
@@ -34,11 +36,11 @@ void main() {
     ivec2 i0 = ivec2(gl_FragCoord.xy);
     ivec2 i1 = i0 + 1;
     ivec2 c10 = ivec2(i1.x, i0.y), c01 = ivec2(i0.x, i1.y);
-    vec4 F = vec4(lattice_f(i0), lattice_f(c10), lattice_f(c01), lattice_f(i1));
+    vec4 v00 = lattice(i0), v10 = lattice(c10), v01 = lattice(c01), v11 = lattice(i1);
     vec4 G = vec4(node_g(i0), node_g(c10), node_g(c01), node_g(i1));
     bvec4 hits = greaterThan(G, vec4(0.0));
     bool same_class = all(hits) || !any(hits);
-    float estimate = max(max(curvature(i0, F.x), curvature(c10, F.y)), max(curvature(c01, F.z), curvature(i1, F.w)));
+    float estimate = max(max(curvature(i0, v00), curvature(c10, v10)), max(curvature(c01, v01), curvature(i1, v11)));
     bool refine = !(same_class && estimate <= u_adaptive_tolerance.x);
     // every pixel of the cell, [x0, x0 + STEP) on each axis (clamped to the image: an edge pixel tested twice)
     ivec2 x0 = i0 << FOG_LATTICE_SHIFT;
