@@ -31,7 +31,10 @@ def _strip_version(source: str) -> str:
 
 def assemble(body: str, defines: dict[str, object] | None = None, library: str | None = None) -> str:
     """One stage's full source: version, defines, common helpers, fog library, ``body`` (a file name)."""
-    lines = [GLSL_VERSION]
+    text = template(body)
+    # a body's #extension lines go first, as GLSL wants them before any other token
+    extensions = re.findall(r"^#extension[^\n]*\n", text, flags=re.M)
+    lines = [GLSL_VERSION, *extensions]
     for key, value in (defines or {}).items():
         lines.append(f"#define {key} {'' if value is None or value is True else value}\n")
     lines.append(template("common.glsl"))
@@ -40,7 +43,7 @@ def assemble(body: str, defines: dict[str, object] | None = None, library: str |
         lines.append(_strip_version(library))
         lines.append("\n// ---- end of fog library ----\n")
     lines.append("#line 1 1\n")
-    lines.append(template(body))
+    lines.append(re.sub(r"^#extension[^\n]*$", "", text, flags=re.M))     # (the lines stay numbered)
     return "".join(lines)
 
 

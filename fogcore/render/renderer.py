@@ -64,6 +64,7 @@ class SceneTargets:
         self.size = size
         self.color = ctx.texture(size, 4, dtype="f2")
         self.color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.color.repeat_x = self.color.repeat_y = False   # the cell pass's gathers clamp at the edge
         self.depth = ctx.depth_texture(size)
         self.depth.compare_func = ""
         self.depth.filter = (moderngl.NEAREST, moderngl.NEAREST)

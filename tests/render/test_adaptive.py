@@ -138,6 +138,29 @@ def test_a_sharp_glow_towards_the_sun_is_refined_not_interpolated(renderer, coun
     assert ref["refined"].sum() > without_glow["refined"].sum()      # the glow's cells
 
 
+@pytest.mark.parametrize("step, size", [(4, (301, 229)), (2, (160, 121)), (8, (203, 150))])
+def test_the_cell_pass_reads_the_depths_by_gathers_as_by_single_fetches(ctx, renderer, countryside, monkeypatch,
+                                                                       step, size):
+    """The cell pass reads 2 x 2 pixels' 1 / depth a fetch (textureGather, GL_ARB_gpu_shader5: a
+    quarter of the fetches, 27 % of the pass at 1280x720 on llvmpipe). It refines exactly the cells the
+    one-pixel-a-fetch loop (FOG_CELLS_FETCH) refines, at the image's edges too (sizes that are not
+    multiples of the step: the colour texture's clamp to edge stands in for min(.., edge))."""
+    assert "GL_ARB_gpu_shader5" in ctx.extensions        # else the pass falls back to the loop
+    d = DESIGNS["mix16"]
+    renderer.set_scene(countryside)
+    renderer.set_design(d)
+    flags = {}
+    program = renderer.fog.program
+    for fetch in (False, True):
+        monkeypatch.setattr(renderer.fog, "program", lambda kind, defines, fetch=fetch: program(
+            kind, dict(defines, FOG_CELLS_FETCH=True) if fetch and kind == "cells" else defines))
+        renderer.render(random_camera(countryside, np.random.default_rng(7)), size,
+                        RenderSettings(adaptive_lattice="always", method="adaptive", adaptive_step=step))
+        flags[fetch] = np.frombuffer(renderer._cells[0].read(alignment=1), dtype=np.uint8).copy()
+    assert 0 < (flags[False] > 127).mean() < 1
+    assert np.array_equal(flags[False], flags[True])
+
+
 def test_the_lattice_pass_is_the_exact_f_at_its_nodes(renderer, countryside):
     """Nodes inside the image hold the pixel method's f; the last one (beyond the edge here) its own ray's."""
     d = DESIGNS["all-terms-windy"]

@@ -8,6 +8,7 @@
 // of the corners' bilinear one). A node's g is the scene pass's 1 / depth at its pixel
 // min(node, image - 1), as the pixels' are.
 
+#extension GL_ARB_gpu_shader5 : enable
 uniform sampler2D u_fog;
 uniform sampler2D u_color;           // the scene pass's colour; alpha: 1 / view depth (0: sky)
 uniform ivec2 u_fog_size;            // the lattice's size
@@ -50,6 +51,25 @@ void main() {
     const float INV_STEP = 1.0 / float(STEP);
     float gx = G.y - G.x, gy = G.z - G.x, gxy = G.x - G.y - G.z + G.w;
     float tol = u_adaptive_tolerance.y;
+#if defined(GL_ARB_gpu_shader5) && !defined(FOG_CELLS_FETCH)
+    // 2 x 2 pixels a fetch: textureGather's alpha of the footprint around the corner they share, which
+    // the colour texture's clamp to edge holds at the image's edge as min(.., edge) does below
+    // (components: (x, y + 1), (x + 1, y + 1), (x + 1, y), (x, y))
+    vec2 inv_size = 1.0 / vec2(u_image_size);
+    for (int dy = 0; dy < STEP; dy += 2) {
+        ivec2 py = min(x0.y + dy + ivec2(1, 0), edge.y);              // rows y + 1, y
+        vec2 ty = vec2(py - x0.y) * INV_STEP;
+        vec2 base = G.x + gy * ty, slope = (gx + gxy * ty) * INV_STEP;
+        for (int dx = 0; dx < STEP; dx += 2) {
+            ivec2 px = min(x0.x + dx + ivec2(0, 1), edge.x);          // columns x, x + 1
+            vec4 g = textureGather(u_color, (vec2(x0 + ivec2(dx, dy)) + 1.0) * inv_size, 3);
+            vec2 sx = vec2(px - x0.x);
+            vec4 g_lin = vec4(base.x + slope.x * sx, base.y + slope.y * sx.yx);
+            refine = refine || any(notEqual(greaterThan(g, vec4(0.0)), bvec4(hit))) ||
+                     any(greaterThan(abs(g - g_lin), tol * g));
+        }
+    }
+#else
     for (int dy = 0; dy < STEP; ++dy) {
         int py = min(x0.y + dy, edge.y);
         float ty = float(py - x0.y) * INV_STEP;
@@ -61,5 +81,6 @@ void main() {
             refine = refine || ((g > 0.0) != hit) || abs(g - g_lin) > tol * g;
         }
     }
+#endif
     out_refine = refine ? 1.0 : 0.0;
 }
