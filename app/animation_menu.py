@@ -17,7 +17,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
-from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QDoubleSpinBox, QFileDialog,
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QFileDialog,
                                QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
                                QPushButton, QSpinBox, QWidget)
 
@@ -28,6 +28,7 @@ from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import MAX_FPS, check_output, check_span, frame_time
 
+from .fields import NumberBox
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
 from .timeline import MIN_DURATION, TimelinePanel, duration_of
@@ -301,8 +302,8 @@ def _fps_box(value: int) -> QSpinBox:
     return box
 
 
-def _seconds(value: float, low: float = 0.0) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _seconds(value: float, low: float = 0.0) -> NumberBox:
+    spin = NumberBox()
     spin.setRange(low, MAX_TIME)
     spin.setDecimals(2)
     spin.setSuffix(" s")

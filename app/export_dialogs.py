@@ -14,7 +14,7 @@ import threading
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout, QLabel,
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QLabel,
                                QProgressDialog, QPushButton, QSpinBox)
 
 from fogcore.export.grid import BakeGrid, GridError
@@ -22,7 +22,7 @@ from fogcore.export.volume import Cancelled, export_volume
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
 
-from .fields import Vec3Field
+from .fields import NumberBox, Vec3Field
 
 
 class ExportJob(QObject):
@@ -121,7 +121,7 @@ class VolumeExportDialog(QDialog):
         self.cells = QSpinBox()
         self.cells.setRange(4, 1024)
         self.cells.setValue(128)
-        self.time = QDoubleSpinBox()
+        self.time = NumberBox()
         self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
         self.time.setSuffix(" s")

@@ -43,7 +43,7 @@ class NumberField(QWidget):
         self.slider_high = high if slider_high is None else slider_high
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.spin = QDoubleSpinBox()
+        self.spin = NumberBox()
         self.spin.setRange(low, high)
         self.spin.setDecimals(decimals)
         self.spin.setKeyboardTracking(False)
@@ -132,15 +132,60 @@ class NumberField(QWidget):
         self.edited.emit(value, True)
 
 
-class DecadesSpinBox(QDoubleSpinBox):
+class NumberBox(QDoubleSpinBox):
+    """A spin box that takes a number in any float notation a user types or pastes (``0.5``, ``.5``,
+    ``-2``, ``1e-4``, ``2.5E-3``), shown with its decimals, prefix and suffix. Qt's own box drops
+    the keys it does not expect: ``1e-4`` typed in a weight became 14 and ``2.5e-3`` became 2.53,
+    without a word. A number beyond the range stops at its end when Enter is pressed or the focus
+    leaves (Qt's would silently keep the value before); text that is no number keeps the value."""
+
+    PARTIAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d*)?|[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d*")
+    """A number being typed: ``""``, ``"-"``, ``"."``, ``"2."``, ``"1e"``, ``"1e-"``."""
+
+    def valueFromText(self, text: str) -> float:  # noqa: N802 (Qt's name)
+        try:
+            return float(self._number(text))
+        except ValueError:
+            return super().valueFromText(text)        # the locale's own notation ("0,5")
+
+    def validate(self, text: str, pos: int):
+        number = self._number(text)
+        try:
+            value = float(number)
+        except ValueError:   # a number being typed ("1e", ".", "-", "") or the locale's notation
+            if self.PARTIAL.fullmatch(number) is not None:
+                return QValidator.Intermediate, text, pos
+            return super().validate(text, pos)
+        if not math.isfinite(value):
+            return QValidator.Invalid, text, pos
+        return (QValidator.Acceptable if self.minimum() <= value <= self.maximum()
+                else QValidator.Intermediate), text, pos
+
+    def fixup(self, text: str) -> str:
+        """A number beyond the range becomes the range's end."""
+        try:
+            value = float(self._number(text))
+        except ValueError:
+            return super().fixup(text)
+        if not math.isfinite(value):
+            return text
+        return self.prefix() + self.textFromValue(min(max(value, self.minimum()), self.maximum())) + self.suffix()
+
+    def _number(self, text: str) -> str:
+        text = text.strip()
+        for affix, cut in ((self.prefix().strip(), str.removeprefix), (self.suffix().strip(), str.removesuffix)):
+            if affix:
+                text = cut(text, affix).strip()
+        return text
+
+
+class DecadesSpinBox(NumberBox):
     """A number box for a value that spans many decades (the fly speed: 0.1 mm/s to 10 km/s): shown
     with four significant digits (``0.005``, ``2500``, ``1e+06``), typed in any float notation
     (``.5``, ``1e-3``), set when Enter is pressed or the focus leaves (a value beyond the range stops
     at its end), stepped by a tenth of its own decade."""
 
     SIGNIFICANT = 4
-    PARTIAL = re.compile(r"\+?(\d+\.?\d*|\.\d*)?|\+?(\d+\.?\d*|\.\d+)[eE][+-]?\d*")
-    """A positive number being typed: ``""``, ``"."``, ``"2."``, ``"1e"``, ``"1e-"``."""
 
     def __init__(self, low: float, high: float, parent=None):
         super().__init__(parent)
@@ -151,41 +196,6 @@ class DecadesSpinBox(QDoubleSpinBox):
 
     def textFromValue(self, value: float) -> str:  # noqa: N802 (Qt's name)
         return f"{value:.{self.SIGNIFICANT}g}"
-
-    def valueFromText(self, text: str) -> float:  # noqa: N802
-        try:
-            return float(self._number(text))
-        except ValueError:
-            return self.value()
-
-    def validate(self, text: str, pos: int):
-        number = self._number(text)
-        try:
-            value = float(number)
-        except ValueError:   # a number being typed ("1e", ".", "") or not a number at all
-            partial = self.PARTIAL.fullmatch(number) is not None
-            return (QValidator.Intermediate if partial else QValidator.Invalid), text, pos
-        if not math.isfinite(value):
-            return QValidator.Invalid, text, pos
-        return (QValidator.Acceptable if self.minimum() <= value <= self.maximum()
-                else QValidator.Intermediate), text, pos
-
-    def fixup(self, text: str) -> str:
-        """A number beyond the range becomes the range's end (Qt would keep the value before)."""
-        try:
-            value = float(self._number(text))
-        except ValueError:
-            return text
-        if not math.isfinite(value):
-            return text
-        return self.textFromValue(min(max(value, self.minimum()), self.maximum())) + self.suffix()
-
-    def _number(self, text: str) -> str:
-        text = text.strip()
-        suffix = self.suffix().strip()
-        if suffix and text.endswith(suffix):
-            text = text[:-len(suffix)]
-        return text.strip()
 
 
 class Vec3Field(QWidget):
@@ -210,7 +220,7 @@ class Vec3Field(QWidget):
             layout.addLayout(boxes)
         self.spins = []
         for i, axis in enumerate("xyz"):
-            spin = QDoubleSpinBox()
+            spin = NumberBox()
             spin.setRange(low, high)
             spin.setDecimals(decimals)
             spin.setSingleStep(step)

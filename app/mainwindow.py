@@ -9,7 +9,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QDoubleSpinBox,
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
                                QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
 
 import numpy as np
@@ -26,7 +26,7 @@ from .camera import FLY_SPEED_RANGE, length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
-from .fields import DecadesSpinBox, set_spin
+from .fields import DecadesSpinBox, NumberBox, set_spin
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
@@ -224,7 +224,7 @@ class MainWindow(QMainWindow):
         self.slice_axis.currentTextChanged.connect(lambda a: self.view.set_render(slice_axis=a))
         bar.addWidget(QLabel(" slice "))
         bar.addWidget(self.slice_axis)
-        self.slice_value = QDoubleSpinBox()
+        self.slice_value = NumberBox()
         self.slice_value.setRange(-MAX_LENGTH, MAX_LENGTH)          # as --slice: any coordinate a design holds
         self.slice_value.setSuffix(" m")
         self.slice_value.setToolTip("Where the density slice cuts its axis (scene units, here metres)")

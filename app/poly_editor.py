@@ -6,14 +6,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QPushButton,
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QPushButton,
                                QSpinBox, QStackedWidget, QWidget)
 
 from fogcore import bernstein, validation
 from fogcore.families.polynomial import MAX_DEGREE
 
 from .curve_widget import CurveWidget
-from .fields import Vec3Field, set_text
+from .fields import NumberBox, Vec3Field, set_text
 from .grid_widget import GridWidget
 from .term_editor import TermEditor, number_field, tooltip
 
@@ -94,7 +94,7 @@ class PolynomialEditor(TermEditor):
         self.slice.setToolTip("Which control slice of the third axis the grid shows and paints")
         self.slice.valueChanged.connect(lambda _v: self._show_grid())
         g.addWidget(QLabel("brush"))
-        self.brush = QDoubleSpinBox()
+        self.brush = NumberBox()
         self.brush.setRange(-1e6, 1e6)
         self.brush.setDecimals(3)
         self.brush.setValue(1.0)
@@ -102,7 +102,7 @@ class PolynomialEditor(TermEditor):
         self.brush.valueChanged.connect(lambda v: setattr(self.grid, "brush", v))
         g.addWidget(self.brush)
         g.addWidget(QLabel("selected"))
-        self.cell = QDoubleSpinBox()
+        self.cell = NumberBox()
         self.cell.setRange(-1e6, 1e6)
         self.cell.setDecimals(4)
         self.cell.setKeyboardTracking(False)

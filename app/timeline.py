@@ -29,7 +29,7 @@ import dataclasses
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QMenu, QStyle,
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QMenu, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
@@ -38,6 +38,7 @@ from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, m
                                track_key_time)
 
 from .document import term_label
+from .fields import NumberBox
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 TICK_MS = 10
@@ -557,10 +558,10 @@ class TimelinePanel(QWidget):
                                 f"Duration {seconds:g} s")
 
 
-def _seconds_spin(low: float, decimals: int, slot) -> QDoubleSpinBox:
+def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     """A box of seconds from ``low`` up to the format's bound on times (a key or duration beyond it
     would make a design the loader refuses, and the save fail)."""
-    spin = QDoubleSpinBox()
+    spin = NumberBox()
     spin.setRange(low, MAX_TIME)
     spin.setDecimals(decimals)
     spin.setSuffix(" s")

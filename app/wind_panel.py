@@ -15,12 +15,13 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from PySide6.QtWidgets import QDial, QDoubleSpinBox, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
+from PySide6.QtWidgets import QDial, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
 
 from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import length_precision
+from .fields import NumberBox
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
@@ -153,11 +154,11 @@ class WindPanel(QWidget):
             self.document.apply(set_wind_key(design, t, design.wind.velocity_at(t)), f"Wind key at {t:g} s")
 
 
-def _spin(low: float, high: float, suffix: str) -> QDoubleSpinBox:
-    spin = QDoubleSpinBox()
+def _spin(low: float, high: float, suffix: str) -> NumberBox:
+    spin = NumberBox()
     spin.setRange(low, high)
     spin.setDecimals(4)                   # until the scene says (WindPanel._follow_scene): a tabletop's is mm/s
-    spin.setStepType(QDoubleSpinBox.AdaptiveDecimalStepType)
+    spin.setStepType(NumberBox.AdaptiveDecimalStepType)
     spin.setSuffix(suffix)
     spin.setKeyboardTracking(False)
     return spin
