@@ -8,6 +8,7 @@ three.js from its CDN (the command line's ``--three`` copies it).
 """
 from __future__ import annotations
 
+import shlex
 from pathlib import Path
 
 from PySide6.QtGui import QAction
@@ -85,6 +86,8 @@ def export_shader(window, fmt: str) -> list[str]:
     except (ExportError, OSError, ValueError) as error:
         window.show_error(f"Cannot export {fmt}", f"{path}: {getattr(error, 'strerror', None) or error}")
         return []
-    hint = " (serve it: python3 -m http.server -d FOLDER)" if fmt == "threejs" else ""
+    hint = ""
+    if fmt == "threejs":     # browsers refuse module scripts on file://: the command to paste, not a FOLDER to fill in
+        hint = f"; to see it: python3 -m http.server -d {shlex.quote(written[0])}, then open http://127.0.0.1:8000/"
     window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
     return written

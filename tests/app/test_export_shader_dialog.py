@@ -52,6 +52,9 @@ def test_godot_writes_both_files_and_threejs_needs_a_scene(window, tmp_path, mon
     page = tmp_path / "valley-threejs"
     assert sorted(p.name for p in page.iterdir()) == ["fog.glsl", "index.html", "main.js", "scene.glb"]
     assert str(page) in window.statusBar().currentMessage()
+    # the command to serve it, ready to paste (it said "-d FOLDER", leaving the folder to the user)
+    assert f"python3 -m http.server -d {page}, then open http://127.0.0.1:8000/" in \
+        window.statusBar().currentMessage()
 
 
 def _page_config(page) -> dict:
