@@ -104,7 +104,7 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     if scene:
         window.open_scene(scene, up)
     if design:
-        window.open_design(design)
+        window.open_design(design, with_scene=not scene)     # --scene: that one, not the design's last
     window.show()
     for session in orphaned_sessions()[:1]:
         answer = QMessageBox.question(

@@ -20,7 +20,7 @@ from fogcore.families.base import MAX_LENGTH
 from fogcore.presets import REFERENCE_BOUNDS, instantiate
 from fogcore.render import write_png
 
-from . import environment, term_clipboard
+from . import design_scenes, environment, term_clipboard
 from .animation_menu import install_time
 from .camera import FLY_SPEED_RANGE, length_precision
 from .document import Document
@@ -371,7 +371,10 @@ class MainWindow(QMainWindow):
         if path:
             self.open_design(path)
 
-    def open_design(self, path) -> bool:
+    def open_design(self, path, with_scene: bool = True) -> bool:
+        """Open the design file ``path``; ``with_scene``: over the scene it was last opened or saved
+        with (:mod:`app.design_scenes`), when that is not the open one (``fogdesign edit --scene``
+        names its own)."""
         if not self.maybe_save():
             return False
         try:
@@ -383,8 +386,19 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open the design", f"{path}: {error}")
             return False
         self._add_recent(path)
-        self.statusBar().showMessage(f"Opened {path}", 5000)
+        last = design_scenes.recall(settings(), path) if with_scene else None
+        if last is not None and last[0] != self.view.scene_path and self.open_scene(*last):
+            self.statusBar().showMessage(f"Opened {path} over {last[0]}, the scene it was last saved with", 8000)
+        else:
+            self._remember_scene()
+            self.statusBar().showMessage(f"Opened {path}", 5000)
         return True
+
+    def _remember_scene(self) -> None:
+        """The design's file is shown over the open scene: open them together next time."""
+        if self.document.path and self.view.scene is not None and self.view.scene_path:
+            design_scenes.remember(settings(), self.document.path, self.view.scene_path,
+                                   getattr(self.view.scene, "up", None))
 
     def open_scene_dialog(self) -> None:
         """File > Open Scene: a scene JSON or a mesh, and its up axis (the last one chosen, remembered)."""
@@ -410,6 +424,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open the scene", message)
             return False
         self.view.set_scene(scene, str(Path(path).resolve()))
+        self._remember_scene()
         self.statusBar().showMessage(f"Scene {path}" + (", its z up turned to y up" if up == "z" else ""), 5000)
         return True
 
@@ -429,6 +444,7 @@ class MainWindow(QMainWindow):
         except OSError as error:
             self.show_error("Cannot save", f"{target}: {error.strerror or error}")
             return False
+        self._remember_scene()
         self.statusBar().showMessage(f"Saved {target}", 5000)
         return True
 

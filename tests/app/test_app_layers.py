@@ -23,7 +23,7 @@ LAYERS = {
     "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
              "gl_programs", "frame_painter", "picking", "handle_drag"},
     "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit", "recording_job",
-              "term_clipboard"},
+              "term_clipboard", "design_scenes"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
                "viewport_input", "preset_gallery", "quick_start", "timeline", "wind_panel", "wind_overlay", "keying"},

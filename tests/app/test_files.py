@@ -14,6 +14,7 @@ import fogcore
 
 from app import recovery
 from app.mainwindow import MainWindow
+from conftest import SCENES
 
 
 class Answers:
@@ -311,3 +312,37 @@ def test_bench_editor_opens_the_z_up_mesh_turned(tmp_path, monkeypatch):
         main(["bench-editor", "--scene", str(part), "--up", "z"])
     bounds = opened[0].bounds
     assert np.allclose(bounds[1] - bounds[0], (10, 2, 20)), bounds
+
+
+def test_a_design_reopens_over_the_scene_it_was_saved_with(qtbot, window, tmp_path, monkeypatch):
+    """Save As over one's own mesh, close, File > Open Recent: the design came back over no scene
+    (a design file holds no scene). It comes back over its mesh, turned as it was (z up); a scene file
+    since deleted is skipped, and a scene given as well (``fogdesign edit --scene``) is kept."""
+    import trimesh
+
+    part = tmp_path / "part.stl"
+    trimesh.creation.box(extents=(10, 20, 2)).export(part)            # 2 units tall along its z
+    assert window.open_scene(part, up="z")
+    saved = tmp_path / "mine.json"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(saved), "")))
+    assert window.save_as()
+
+    again = MainWindow()
+    qtbot.addWidget(again)
+    again._fill_recent()
+    next(a for a in again.recent_menu.actions() if a.text() == str(saved.resolve())).trigger()
+    assert again.document.path and again.view.scene_path == str(part.resolve())
+    bounds = again.view.scene.bounds
+    assert np.allclose(bounds[1] - bounds[0], (10, 2, 20))            # turned y up, as it was saved
+    assert "the scene it was last saved with" in again.statusBar().currentMessage()
+
+    part.unlink()
+    gone = MainWindow()
+    qtbot.addWidget(gone)
+    assert gone.open_design(saved) and gone.view.scene is None
+
+    given = MainWindow()
+    qtbot.addWidget(given)
+    assert given.open_scene(SCENES / "countryside.json")
+    assert given.open_design(saved, with_scene=False)
+    assert given.view.scene_path == str((SCENES / "countryside.json").resolve())
