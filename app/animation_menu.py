@@ -127,7 +127,16 @@ class AnimationActions(QObject):
         return plan_loop(self.document.design, duration, mode, fps=fps)
 
     def apply_loop(self, plan) -> None:
+        """Apply ``plan`` (one undo step) and say in the status bar what it made, and what does not loop."""
         self.document.apply(plan.apply(self.document.design), f"Make loop of {plan.duration:g} s")
+        problems = [*plan.blockers, *plan.jumps]
+        if problems:
+            more = f" (and {len(problems) - 1} more: Make Loop lists them)" if len(problems) > 1 else ""
+            verdict = f"not seamless: {problems[0]}{more}"
+        else:
+            verdict = "seamless" if plan.seamless() else f"not seamless: a phase misses by {plan.phase_error:.3g} of a period"
+        self.window.statusBar().showMessage(
+            f"Made a loop of {plan.duration:g} s, the wind x {plan.scale:.4g}; {verdict}", 10000)
 
     def loop_dialog(self) -> None:
         dialog, form = _dialog(self.window, "Make loop")

@@ -1027,3 +1027,19 @@ def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(win
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.record_dialog()
     assert len(shown[0]) == 1 and shown[0][0].startswith("7.3 s at 24 fps is 175.2 frames") and shown[1] == []
+
+
+def test_make_loop_says_what_it_made_and_what_does_not_loop(window):
+    """OK in Make Loop changed the wind and the duration with no word: the status bar now says the
+    loop's length, the wind's scale and, when it is not seamless, the first thing that does not loop."""
+    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
+    raw["terms"] = raw["terms"][2:3]                          # a cosine alone, along x, a period of 5 m
+    raw["terms"][0].update(direction=[1, 0, 0], wavelength=5.0)
+    window.document.reset(fogcore.from_dict(raw), "")
+    window.animation.apply_loop(window.animation.plan_loop(10.0, "speed"))
+    message = window.statusBar().currentMessage()
+    assert message.startswith("Made a loop of 10 s, the wind x ") and message.endswith("; seamless")
+    raw["terms"].append({"type": "point", "weight": 0.05, "center": [10, 2, -5], "c": 1.0, "d": 0.05})
+    window.document.reset(fogcore.from_dict(raw), "")
+    window.animation.apply_loop(window.animation.plan_loop(10.0, "speed"))
+    assert "; not seamless: term 1 (point): it has no period" in window.statusBar().currentMessage()
