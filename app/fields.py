@@ -26,6 +26,17 @@ def _shown_low(low: float, decimals: int) -> float:
     return 10 ** -decimals if 0 < low < 10 ** -decimals else low
 
 
+def figure_decimals(value: float, floor: int, most: int = 4, figures: int = 3) -> int:
+    """The decimals that show ``|value|`` to ``figures`` significant figures, at least ``floor`` (the
+    open scene's) and at most ``most``: a valley's 2794.3 m visibility takes the floor, a 20 cm
+    tabletop design's 0.0489 m takes 4 over any scene (a box of the valley's one decimal showed it as
+    0.1 and could not be set below)."""
+    v = abs(float(value))
+    if not math.isfinite(v) or v == 0.0:
+        return floor
+    return int(min(max(floor, figures - 1 - math.floor(math.log10(v))), max(floor, most)))
+
+
 class NumberField(QWidget):
     """A spin box with an optional slider beside it; log scale for positive ranges spanning decades."""
 

@@ -3,6 +3,7 @@ and the render settings of the viewport (method, fog texture size, anti-aliasing
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit
 
@@ -10,7 +11,7 @@ from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
 from .camera import length_precision
-from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, set_text, show_optional
+from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, figure_decimals, set_text, show_optional
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
@@ -76,6 +77,7 @@ class GlobalPanel(DocumentPanel):
         self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
         form.addRow("Max opacity", self.max_opacity)
         self.wind = Vec3Field(-MAX_SPEED, MAX_SPEED, decimals=4, step=0.5)    # a tabletop scene blows mm/s
+        self._wind_precision = (4, 0.5)   # (decimals, step) until the scene says (_follow_scene)
         self.wind.setToolTip(WIND_TIP)
         self.wind.edited.connect(self._on_wind_edit)
         form.addRow("Wind (m/s)", self.wind)
@@ -178,7 +180,10 @@ class GlobalPanel(DocumentPanel):
         """The wind as the viewport draws it: with keys, the velocity at the view's time (the box
         is read-only then; the Wind panel edits the keys)."""
         wind = self.document.design.wind
-        self.wind.set_value(wind.velocity_at(self.view.t) if wind.keys else wind.velocity)
+        velocity = wind.velocity_at(self.view.t) if wind.keys else wind.velocity
+        floor, step = self._wind_precision     # the scene's, or more where the wind needs them
+        self.wind.set_precision(figure_decimals(math.hypot(*velocity), floor), step)
+        self.wind.set_value(velocity)
         self.wind.setEnabled(not wind.keys)
         self.wind.setToolTip(KEYED_WIND_TIP if wind.keys else WIND_TIP)
 
@@ -203,11 +208,13 @@ class GlobalPanel(DocumentPanel):
 
     def _follow_scene(self, scene) -> None:
         """The distances and the wind (m/s) in the scene's length precision, at least 2 decimals (a
-        20 cm tabletop, whose sky distance is 0.30 m and wind 1.2 mm/s: 4)."""
+        20 cm tabletop, whose sky distance is 0.30 m and wind 1.2 mm/s: 4); the wind in more where its
+        speed needs them (:func:`~app.fields.figure_decimals`)."""
         decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
         for field in (self.max_distance, self.sky_distance, self.start_distance):
             field.set_decimals(max(2, decimals))
-        self.wind.set_precision(max(2, decimals), min(0.5, 5.0 * step))   # 1.20 m/s, a tabletop's 0.0012
+        self._wind_precision = (max(2, decimals), min(0.5, 5.0 * step))   # 1.20 m/s, a tabletop's 0.0012
+        self._show_wind()
 
     def _on_name_edit(self) -> None:
         self.name.setModified(False)

@@ -18,7 +18,7 @@ from .camera import length_precision
 from .cosine_editor import CosineEditor
 from .document import term_label
 from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
-from .fields import DocumentPanel, NumberField, set_text, set_title, show_optional
+from .fields import DocumentPanel, NumberField, figure_decimals, set_text, set_title, show_optional
 from .poly_editor import PolynomialEditor
 from .term_defaults import scene_extent
 from .term_editor import SCENE_LENGTH_FITS, TermEditor, number_field, tooltip
@@ -128,6 +128,7 @@ class CommonEditor(QGroupBox):
         self.visibility_label = QLabel()
         form.addRow("", self.visibility_label)
         self.visibility = NumberField(1e-4, 1e8, 1000, slider=False, decimals=4, suffix=" m")   # down to 0.1 mm
+        self._scene_decimals = 1
         self.visibility.setToolTip("Set the weight from a visibility (scene units, here metres): "
                                    "weight = 3.912 / visibility")
         self.visibility.edited.connect(self._on_visibility)
@@ -137,9 +138,11 @@ class CommonEditor(QGroupBox):
         form.addRow(common["wind"].ui.label, self.wind)
 
     def set_length_precision(self, decimals: int) -> None:
-        """The visibility box in the scene's length decimals, at least 1 (2794.3 m over the valley,
-        0.0489 m over a 20 cm tabletop: 4), not always the 0.1 mm a tabletop needs."""
-        self.visibility.set_decimals(max(1, decimals))
+        """The visibility box in the scene's length decimals, at least 1, or more where the value needs
+        them (:func:`~app.fields.figure_decimals`: 2794.3 m over the valley, 0.0489 m over a 20 cm
+        tabletop: 4), not always the 0.1 mm a tabletop needs."""
+        self._scene_decimals = max(1, decimals)
+        self.visibility.set_decimals(figure_decimals(self.visibility.value(), self._scene_decimals))
 
     def show_term(self, index, term, reset_range: bool) -> None:
         self.index = index
@@ -152,7 +155,9 @@ class CommonEditor(QGroupBox):
         self.weight.set_value(term.weight)
         set_text(self.visibility_label, visibility_text(term.weight))
         # no visibility (weight <= 0): the largest, not the last one shown, which typing again would not set
-        self.visibility.set_value(VISIBILITY / term.weight if term.weight > 0 else self.visibility.high)
+        visibility = VISIBILITY / term.weight if term.weight > 0 else self.visibility.high
+        self.visibility.set_decimals(figure_decimals(visibility, self._scene_decimals))
+        self.visibility.set_value(visibility)
         self.wind.set_value(term.wind)
 
     def _commit(self, key, final, **fields):

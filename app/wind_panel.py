@@ -21,7 +21,7 @@ from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import length_precision
-from .fields import NumberBox
+from .fields import NumberBox, figure_decimals
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
@@ -66,6 +66,7 @@ class WindPanel(QWidget):
         form.addRow("Speed", self.speed)
         self.up = _spin(-MAX_SPEED, MAX_SPEED, " m/s")
         self.up.setToolTip("Vertical wind speed at the current time (scene units per second, + is up)")
+        self._scene_decimals = 4          # until the scene says (_follow_scene)
         form.addRow("Vertical", self.up)
         self.key_button = QPushButton("Key")
         self.key_button.setCheckable(True)
@@ -81,17 +82,13 @@ class WindPanel(QWidget):
         view.time_changed.connect(lambda _t: self.refresh())
         view.scene_changed.connect(self._follow_scene)
         self._follow_scene(view.scene)
-        self.refresh()
 
     def _follow_scene(self, scene) -> None:
-        """The speeds in the scene's length decimals, at least 2 (1.24 m/s over the valley, a 20 cm
-        tabletop's 0.0012 m/s: 4); the design is left as it is (no signal)."""
-        decimals = length_precision(*scene.bounds)[0] if scene is not None else 0
-        for spin in (self.speed, self.up):
-            spin.blockSignals(True)
-            spin.setDecimals(max(2, decimals))
-            spin.blockSignals(False)
-        self.refresh()        # the values again, not the old decimals' rounding of them
+        """The speeds in the scene's length decimals, at least 2, or more where the wind needs them
+        (:func:`~app.fields.figure_decimals` of its speed: 1.24 m/s over the valley, a 20 cm
+        tabletop's 0.0012 m/s: 4, over any scene); the design is left as it is (no signal)."""
+        self._scene_decimals = max(2, length_precision(*scene.bounds)[0] if scene is not None else 0)
+        self.refresh()
 
     def _velocity_with(self, heading=None, speed=None, up=None) -> tuple[float, float, float]:
         """The design's velocity at the view's time with only the part given changed: the boxes
@@ -112,8 +109,11 @@ class WindPanel(QWidget):
             heading = self._still_heading
         elif speed != 0.0:
             self._still_heading = None
+        decimals = figure_decimals(math.hypot(speed, up), self._scene_decimals)
         for widget, value in ((self.dial, int(round(heading)) % 360), (self.speed, speed), (self.up, up)):
             widget.blockSignals(True)
+            if widget is not self.dial:
+                widget.setDecimals(decimals)
             widget.setValue(value)
             widget.blockSignals(False)
         self.heading.setText(f"{heading:.0f} deg" + ("  (keyed)" if wind.keys else ""))
