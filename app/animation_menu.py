@@ -159,7 +159,7 @@ class AnimationActions(QObject):
             plan = found["plan"] = self.plan_loop(duration.value(), mode.currentText(), fps.value())
             frames = round(plan.duration * fps.value())
             lines = [f"duration {plan.duration:.6g} s ({frames} frame{'s' * (frames != 1)}), wind x {plan.scale:.4g}",
-                     "seamless" if plan.seamless() else f"largest miss {plan.phase_error:.3g} of a period"]
+                     loop_verdict(plan)]
             lines += list(plan.blockers) + list(plan.jumps)
             result.setText("\n".join(lines))
 
@@ -271,6 +271,20 @@ class AnimationActions(QObject):
         job.progress.connect(lambda n, _total: progress.setValue(n))
         job.done.connect(lambda _ok, _m: progress.close())
         progress.show()
+
+
+def loop_verdict(plan) -> str:
+    """The Make loop dialog's line on a plan: seamless, or why not (a term that cannot loop said so
+    apart from the periods' miss: 'largest miss 0 of a period' read as seamless beside the terms
+    listed under it that are not)."""
+    if plan.seamless():
+        return "seamless"
+    if not (plan.blockers or plan.jumps):
+        return f"largest miss {plan.phase_error:.3g} of a period"
+    parts = len(plan.blockers) + len(plan.jumps)
+    periods = ("the periodic terms loop" if plan.phase_error <= 1e-6
+               else f"the periodic terms miss by {plan.phase_error:.3g} of a period")
+    return f"not seamless: {parts} part{'s' * (parts != 1)} cannot loop (below); {periods}"
 
 
 def loop_seam_warning(design, duration: float, fps: float) -> str:

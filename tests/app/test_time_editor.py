@@ -1043,3 +1043,31 @@ def test_make_loop_says_what_it_made_and_what_does_not_loop(window):
     window.document.reset(fogcore.from_dict(raw), "")
     window.animation.apply_loop(window.animation.plan_loop(10.0, "speed"))
     assert "; not seamless: term 1 (point): it has no period" in window.statusBar().currentMessage()
+
+
+def test_the_make_loop_dialog_does_not_read_seamless_beside_a_term_that_cannot_loop(window, monkeypatch):
+    """With a point moved by the wind, the dialog said 'largest miss 0 of a period' (the cosine's
+    phase is whole), which read as seamless above the line saying the point cannot loop."""
+    from PySide6.QtWidgets import QDialog, QLabel
+
+    from app.animation_menu import loop_verdict
+
+    raw = fogcore.to_dict(window.document.design)
+    raw["terms"] = raw["terms"][2:3]
+    raw["terms"][0].update(direction=[1, 0, 0], wavelength=5.0)
+    window.document.reset(fogcore.from_dict(raw), "")
+    assert loop_verdict(window.animation.plan_loop(10.0, "speed")) == "seamless"
+    raw["terms"].append({"type": "point", "weight": 0.05, "center": [10, 2, -5], "c": 1.0, "d": 0.05})
+    window.document.reset(fogcore.from_dict(raw), "")
+    plan = window.animation.plan_loop(10.0, "speed")
+    assert loop_verdict(plan) == "not seamless: 1 part cannot loop (below); the periodic terms loop"
+    shown = []
+
+    def run(dialog):
+        shown.extend(label.text() for label in dialog.findChildren(QLabel) if "seamless" in label.text()
+                     or "miss" in label.text())
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert len(shown) == 1 and "not seamless: 1 part cannot loop" in shown[0] and "largest miss" not in shown[0]
