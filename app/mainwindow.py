@@ -351,7 +351,7 @@ class MainWindow(QMainWindow):
             name = gallery.chosen()
         bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
         try:
-            design = instantiate(name, bounds)
+            design = instantiate(name, bounds, scene.camera().eye if scene is not None else None)
         except DesignError as error:  # a scene so large (1e12 units) the fog leaves the format's bounds
             self.show_error("Cannot make a design from the preset",
                             f"{Path(self.view.scene_path).name or 'the scene'}: {error}")

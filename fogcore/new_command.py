@@ -46,17 +46,18 @@ def _cmd_new(args) -> int:
     if not out.parent.is_dir():
         args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
     check_up(args)
-    bounds = REFERENCE_BOUNDS
+    bounds, eye = REFERENCE_BOUNDS, None
     if args.scene is not None:
         from .scene import SceneError
 
         try:
-            bounds = scene_of(args).bounds
+            scene = scene_of(args)
         except SceneError as error:
             print(f"fogdesign: {error}", file=sys.stderr)
             return 1
+        bounds, eye = scene.bounds, scene.camera().eye
     try:
-        design = instantiate(args.preset, bounds)
+        design = instantiate(args.preset, bounds, eye)
     except DesignError as error:               # a scene too large for the format's bounds
         print(f"fogdesign: {args.scene}: {error}", file=sys.stderr)
         return 1

@@ -11,8 +11,10 @@ and look relative to the scene, over a 20 cm object as over a 5 km city.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
+
+import numpy as np
 
 from . import io
 from .design import FogDesign, Inscattering
@@ -157,6 +159,23 @@ def preset(name: str) -> Preset:
         raise ValueError(f"no preset {name!r}; choose one of {', '.join(PRESETS)}") from None
 
 
-def instantiate(name: str, bounds=REFERENCE_BOUNDS) -> FogDesign:
-    """Preset ``name`` fitted to a scene of ``bounds`` ((2, 3): min, max, scene units)."""
-    return fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)
+def instantiate(name: str, bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
+    """Preset ``name`` fitted to a scene of ``bounds`` ((2, 3): min, max, scene units).
+
+    ``eye``: where the scene is seen from (its default camera). The presets are authored with the
+    eye inside the valley, and their sky distance (the fog a sky pixel sees) scales with the scene;
+    from an eye outside the bounds, as a mesh's framing camera is, that distance could end before
+    the scene does (a 50 m model seen from 83 m got 64 m), so the sky showed none of the fog in front
+    of it. It then reaches the bounds' farthest corner from the eye, within the max distance."""
+    design = fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)
+    return _sky_past_the_scene(design, bounds, eye) if eye is not None else design
+
+
+def _sky_past_the_scene(design: FogDesign, bounds, eye) -> FogDesign:
+    low, high = (np.asarray(b, dtype=np.float64) for b in bounds)
+    eye = np.asarray(eye, dtype=np.float64)
+    if design.sky_distance is None or np.all((low <= eye) & (eye <= high)):
+        return design
+    far = float(np.linalg.norm(np.maximum(np.abs(eye - low), np.abs(high - eye))))
+    sky = min(max(design.sky_distance, far), design.max_distance)
+    return replace(design, sky_distance=sky) if sky != design.sky_distance else design

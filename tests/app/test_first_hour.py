@@ -49,7 +49,7 @@ def test_new_from_preset_is_fitted_to_the_open_scene(window, small_scene, monkey
     monkeypatch.setattr(PresetGallery, "exec", lambda self: (self.list.setCurrentRow(3), PresetGallery.Accepted)[1])
     assert window.new_from_preset()
     name = list(PRESETS)[3]
-    assert window.document.design == instantiate(name, bounds)
+    assert window.document.design == instantiate(name, bounds, window.view.scene.camera().eye)   # seen from it
     assert window.document.path == "" and window.document.undo_stack.count() == 0
     # Fit to scene right after is nothing to do: the preset already fits
     window.fit_to_scene()

@@ -1,5 +1,6 @@
 """Presets and ``fogdesign new`` / ``fogdesign --version``: what the user runs first."""
 import subprocess
+from dataclasses import replace
 import sys
 import tomllib
 from pathlib import Path
@@ -70,10 +71,36 @@ def test_new_writes_the_preset_fitted_to_a_20_cm_mesh(tmp_path):
 
     bounds = load_scene(mesh).bounds
     assert np.allclose(bounds, [[-0.1, -0.1, -0.1], [0.1, 0.1, 0.1]])
-    expected = instantiate("sea-fog-bank", bounds)
+    expected = instantiate("sea-fog-bank", bounds, load_scene(mesh).camera().eye)
     assert fogcore.dumps(fogcore.load(out)) == fogcore.dumps(expected)
     bank = next(t for t in expected.terms if t.type == "polynomial")
     assert max(bank.half_width) < 0.2  # a bank over the object, not over a 200 m valley
+
+
+def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
+    """A 50 m model framed from 83 m away got valley-morning-mist's sky distance scaled to 64 m: the
+    sky pixels saw no fog in front of the model, which stood in a clear blue sky. From an eye outside
+    the bounds the sky distance reaches the bounds' farthest corner (within the max distance); from
+    an eye inside them (the bundled scenes' cameras) the preset is as authored."""
+    from fogcore.scene import load_scene
+
+    mesh = tmp_path / "site.glb"
+    trimesh.util.concatenate([trimesh.creation.box(extents=(50, 0.2, 50)),
+                              trimesh.creation.box(extents=(4, 12, 4))]).export(mesh)
+    scene = load_scene(mesh)
+    eye, (low, high) = scene.camera().eye, scene.bounds
+    assert not np.all((low <= eye) & (eye <= high))                  # a framing camera, outside
+    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
+    far = np.linalg.norm(corners - eye, axis=1).max()
+    for name in PRESETS:
+        fitted, seen = instantiate(name, scene.bounds), instantiate(name, scene.bounds, eye)
+        assert seen.sky_distance == pytest.approx(min(max(fitted.sky_distance, far), fitted.max_distance))
+        assert fogcore.dumps(replace(seen, sky_distance=fitted.sky_distance)) == fogcore.dumps(fitted)
+    assert instantiate("valley-morning-mist", scene.bounds).sky_distance < far      # the case it mends
+    countryside = load_scene(ROOT / "scenes" / "countryside.json")
+    for name in PRESETS:
+        assert fogcore.dumps(instantiate(name, countryside.bounds, countryside.camera().eye)) == \
+            fogcore.dumps(instantiate(name, countryside.bounds))
 
 
 @pytest.mark.parametrize("args, status, message", [
