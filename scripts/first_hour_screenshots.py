@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 os.environ["FOGDESIGN_CONFIG_DIR"] = tempfile.mkdtemp(prefix="fogdesign-screenshots-")
 
-from screenshots import settle, settle_frame  # noqa: E402  (scripts/screenshots.py)
+from screenshots import screen_grab, settle, settle_frame  # noqa: E402  (scripts/screenshots.py)
 
 PRESETS_SHOWN = ("ground-fog", "sea-fog-bank")
 
@@ -114,7 +114,7 @@ def main(out=ROOT / "docs" / "images") -> int:
             window.viewport.go_to_camera(views[label])
             settle_frame(app, window, 1200)
             file = f"editor-preset-{name}-{label}.png"
-            window.grab().save(str(out / file))
+            screen_grab(window).save(str(out / file))   # the viewport is a native GL window: from the screen
             written.append(file)
     window.document.undo_stack.setClean()
     window.close()
