@@ -701,19 +701,8 @@ def test_gizmos_stand_where_the_fog_is_at_the_current_time_and_a_drag_keys_what_
     value that puts the fog under the cursor."""
     from app.terminfo import shown_design
 
-    raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
-    raw["terms"][4]["wind"] = 1.0                             # the point: carried by the wind...
-    raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [      # ...and its centre keyed
-        {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
-    doc, view = window.document, window.view
-    doc.reset(fogcore.from_dict(raw), "")
-    window.resize(1280, 800)
-    with qtbot.waitExposed(window):
-        window.show()
-    vp = window.viewport
-    qtbot.waitUntil(lambda: vp.frames > 0, timeout=10000)
-    vp.camera.set_look((20, 40, 60), (20, 2, -5))
-    view.set_time(2.0)
+    vp, _ = _keyed_point(qtbot, window, wind_factor=1.0)      # the point: carried by the wind (1.5, 0, 0.3)
+    doc = window.document
     shown = np.array([20.0, 2.0, -5.0]) + doc.design.wind_displacement(2.0)     # (23, 2, -4.4)
     assert shown_design(doc.design, 2.0).terms[4].center == pytest.approx(tuple(shown))
     drawn = []
@@ -904,12 +893,15 @@ def test_the_key_button_at_either_end_of_a_loop_removes_the_key_of_that_moment_a
     assert fogcore.dumps(doc.design) == canonical(FIG10)
 
 
-def _keyed_point(qtbot, window):
-    """The sample with its point's centre keyed at 0 and 4 s, shown at 2 s (no key there): the
-    viewport, and the press position of the point's gizmo."""
+def _keyed_point(qtbot, window, wind_factor=None):
+    """The sample with its point's centre keyed at 0 and 4 s (and the wind carrying it by
+    ``wind_factor``, if given), shown at 2 s (no key there): the viewport, and the press position of
+    the point's gizmo."""
     from app.terminfo import shown_design
 
     raw = fogcore.to_dict(window.document.design)
+    if wind_factor is not None:
+        raw["terms"][4]["wind"] = wind_factor
     raw["animation"] = {"duration": 4.0, "loop": False, "tracks": [
         {"target": "/terms/4/center", "keys": [{"t": 0.0, "value": [10, 2, -5]}, {"t": 4.0, "value": [30, 2, -5]}]}]}
     window.document.reset(fogcore.from_dict(raw), "")
