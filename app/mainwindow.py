@@ -58,6 +58,10 @@ def starter_design() -> FogDesign:
                                             Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
 
 
+#: A first-run window lower than this (px) puts the Wind dock in a tab behind the Fog settings.
+COMPACT_HEIGHT = 900
+
+
 def first_run_size(width: int, height: int) -> tuple[int, int]:
     """The window's first size on a screen of ``width`` x ``height`` free pixels: 90 % of it (at
     most 1920 x 1200), or all of a screen under 1600 x 900, where a margin squeezes the viewport
@@ -112,13 +116,19 @@ class MainWindow(QMainWindow):
         self.resize(*first_run_size(screen.width(), screen.height()))
 
     def _restore_layout(self) -> None:
-        """The window's size, position and docks as the user left them (QSettings)."""
+        """The window's size, position and docks as the user left them (QSettings); on the first run
+        in a window under :data:`COMPACT_HEIGHT` px (a 1366 x 768 laptop), the Wind dock a tab behind
+        the Fog settings, which one above the other kept three rows of settings in view."""
         store = settings()
         geometry, state = store.value("window/geometry"), store.value("window/state")
         if geometry is not None:
             self.restoreGeometry(geometry)
         if state is not None:
             self.restoreState(state)
+        elif self.height() < COMPACT_HEIGHT:
+            fog, wind = (self.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
+            self.tabifyDockWidget(wind, fog)          # the Fog settings on top, the Wind a tab behind
+            fog.raise_()
 
     def _save_layout(self) -> None:
         store = settings()

@@ -440,6 +440,38 @@ def test_first_run_size_uses_a_small_screen_whole(screen, size):
     assert first_run_size(*screen) == size
 
 
+@pytest.mark.parametrize("screen, tabbed", [((1366, 768), True), ((1920, 1080), False)])
+def test_on_a_laptop_screen_the_wind_dock_is_a_tab_behind_the_fog_settings(qtbot, monkeypatch, tmp_path, screen,
+                                                                           tabbed):
+    """At 1366 x 768 (or 1280 x 720) the Fog settings dock, with the Wind dock under it, showed three
+    rows of settings. On a first run in a window that low the Wind dock is a tab behind it; a saved
+    layout is restored as the user left it."""
+    from PySide6.QtWidgets import QDockWidget
+
+    from app import mainwindow
+    from app.mainwindow import MainWindow
+
+    monkeypatch.setenv("FOGDESIGN_CONFIG_DIR", str(tmp_path))
+    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: screen)
+    w = MainWindow()
+    qtbot.addWidget(w)
+    fog, wind = (w.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
+    assert (wind in w.tabifiedDockWidgets(fog)) is tabbed
+    w.show()
+    qtbot.waitExposed(w)
+    qtbot.wait(50)
+    assert not fog.visibleRegion().isEmpty()                       # the settings in front
+    assert wind.visibleRegion().isEmpty() is tabbed
+    if tabbed:
+        w.close()                                # the layout saved: a second window restores it, tabs and all
+        again = MainWindow()
+        qtbot.addWidget(again)
+        fog2, wind2 = (again.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
+        assert wind2 in again.tabifiedDockWidgets(fog2)
+        again.document.undo_stack.setClean()
+    w.document.undo_stack.setClean()
+
+
 @pytest.mark.parametrize("weight", [0.0, -0.002])
 def test_set_from_visibility_never_shows_a_stale_distance(window, weight):
     """With the weight set to 0 (or negative) the box kept the last visibility (978.0 m), and
