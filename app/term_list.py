@@ -125,7 +125,7 @@ class TermListPanel(DocumentPanel):
 
     def add(self, kind: str) -> None:
         index = self.document.selected + 1 if self.document.selected >= 0 else None
-        self.document.add_term(new_term(kind, self.view.scene), index)
+        self.document.add_term(new_term(kind, self.view.scene, self.document.design, self.view.t), index)
 
     def _remove(self) -> None:
         if self.document.selected >= 0:

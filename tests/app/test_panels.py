@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -300,3 +301,26 @@ def test_curve_widget_alone(qtbot):
     curve.show()
     curve.repaint()
     assert len(curve.handle_positions()) == 3
+
+
+def test_terms_add_over_a_preset_adds_a_share_of_its_fog_not_a_second_fog(qtbot, view):
+    """Terms > Add... over a preset fitted to the scene washed the view out: the new term had, alone,
+    a visibility of the scene's width. It now gets fogcore.new_terms' share of the design's fog."""
+    from app.document import Document
+    from fogcore.families import family
+    from fogcore.new_terms import new_term
+    from fogcore.presets import instantiate
+    from fogcore.scene import load_scene
+
+    scene = load_scene(Path(__file__).resolve().parents[2] / "scenes" / "countryside.json")
+    view.set_scene(scene)
+    view.set_time(3.0)
+    design = instantiate("valley-morning-mist", scene.bounds, scene.camera().eye)
+    document = Document(design)
+    panel = TermListPanel(document, view)
+    qtbot.addWidget(panel)
+    panel.add("constant")
+    added = document.design.terms[document.selected]
+    assert added == new_term("constant", scene.bounds, design, scene.camera().eye, 3.0)
+    low, high = scene.bounds
+    assert added.weight < family("constant").new_term((low + high) / 2, float(np.max(high - low))).weight / 4
