@@ -15,9 +15,9 @@ from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialo
 import numpy as np
 
 import fogcore
-from fogcore import Constant, DesignError, FogDesign, Height
+from fogcore import DesignError, FogDesign
 from fogcore.families.base import MAX_LENGTH
-from fogcore.presets import REFERENCE_BOUNDS, instantiate
+from fogcore.presets import REFERENCE_BOUNDS, instantiate, starter
 from fogcore.render import write_png
 
 from . import design_scenes, environment, term_clipboard
@@ -52,10 +52,13 @@ def settings() -> QSettings:
     return QSettings("fogdesign", "editor")
 
 
-def starter_design() -> FogDesign:
-    """What File > New opens: a light haze and some ground fog."""
-    return FogDesign(name="new fog", terms=(Constant(weight=0.002, name="haze"),
-                                            Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
+def starter_design(scene=None) -> FogDesign:
+    """What File > New opens: a light haze and some ground fog, fitted to ``scene`` (a
+    fogcore.scene.Scene; None: as over the bundled countryside) by :func:`fogcore.presets.starter`.
+    DesignError for a scene so large (1e12 units) the fog leaves the format's bounds."""
+    if scene is None:
+        return starter()
+    return starter(scene.bounds, scene.camera().eye)
 
 
 def first_run_size(width: int, height: int) -> tuple[int, int]:
@@ -336,8 +339,14 @@ class MainWindow(QMainWindow):
         return answer == QMessageBox.Discard
 
     def new(self) -> None:
+        """File > New: the starter design, fitted to the open scene."""
+        try:
+            design = starter_design(self.view.scene)
+        except DesignError as error:
+            self.show_error("Cannot make a new design", f"{Path(self.view.scene_path).name or 'the scene'}: {error}")
+            return
         if self.maybe_save():
-            self.document.reset(starter_design(), "")
+            self.document.reset(design, "")
 
     def new_from_preset(self, name: str | None = None) -> bool:
         """A new design from preset ``name`` (None: chosen in the gallery), fitted to the open scene."""

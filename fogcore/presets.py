@@ -159,6 +159,25 @@ def preset(name: str) -> Preset:
         raise ValueError(f"no preset {name!r}; choose one of {', '.join(PRESETS)}") from None
 
 
+def _starter() -> FogDesign:
+    return FogDesign(name="new fog", terms=(Constant(weight=0.002, name="haze"),
+                                            Height(weight=0.02, base=0.0, falloff=0.15, name="ground fog")))
+
+
+def starter(bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
+    """What File > New opens over a scene of ``bounds`` ((2, 3): min, max, scene units) seen from
+    ``eye``: a light haze and some ground fog, authored over :data:`REFERENCE_BOUNDS` and fitted as
+    the presets are (a 50 m model gets a max distance of 250 m, not the valley's 1000 m). Over the
+    reference box itself (the bundled countryside, whose float32 bounds differ from it in the fifth
+    figure) it is exactly as authored."""
+    design = _starter()
+    low, high = (np.asarray(b, dtype=np.float64) for b in bounds)
+    reference = np.asarray(REFERENCE_BOUNDS, dtype=np.float64)
+    if np.allclose((low, high), reference, rtol=0, atol=1e-4 * float(np.max(reference[1] - reference[0]))):
+        return design
+    return _fitted(design, (low, high), eye)
+
+
 def instantiate(name: str, bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
     """Preset ``name`` fitted to a scene of ``bounds`` ((2, 3): min, max, scene units).
 
@@ -167,7 +186,12 @@ def instantiate(name: str, bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
     from an eye outside the bounds, as a mesh's framing camera is, that distance could end before
     the scene does (a 50 m model seen from 83 m got 64 m), so the sky showed none of the fog in front
     of it. It then reaches the bounds' farthest corner from the eye, within the max distance."""
-    design = fit_to_scene(preset(name).design(), REFERENCE_BOUNDS, bounds)
+    return _fitted(preset(name).design(), bounds, eye)
+
+
+def _fitted(design: FogDesign, bounds, eye) -> FogDesign:
+    """``design`` (authored over :data:`REFERENCE_BOUNDS`) fitted to ``bounds``, seen from ``eye`` (or None)."""
+    design = fit_to_scene(design, REFERENCE_BOUNDS, bounds)
     return _sky_past_the_scene(design, bounds, eye) if eye is not None else design
 
 

@@ -109,3 +109,23 @@ def test_no_prompt_without_a_crashed_session(qtbot, monkeypatch, tmp_path, sampl
     qtbot.addWidget(window)
     assert prompt.asked == [] and live.exists()
     assert window.document.design == fogcore.load(sample_path)
+
+
+def test_edit_with_a_scene_and_no_design_starts_from_the_starter_fitted_to_it(qtbot, monkeypatch, tmp_path):
+    """``fogdesign edit --scene model.glb`` (and File > New over it, which it runs) opened the starter
+    authored for the 200 m valley: a 1000 m max distance and a haze for 200 m over a 50 m model."""
+    import trimesh
+
+    from fogcore.presets import starter
+    from fogcore.scene import load_scene
+
+    monkeypatch.setenv("FOGDESIGN_RECOVERY_DIR", str(tmp_path / "recovery"))
+    Prompt(monkeypatch, QMessageBox.No)
+    mesh = tmp_path / "model.glb"
+    trimesh.creation.box(extents=(50, 10, 50)).export(mesh)
+    window = cli.start_editor(None, str(mesh))
+    qtbot.addWidget(window)
+    scene = load_scene(mesh)
+    assert window.document.design == starter(scene.bounds, scene.camera().eye)
+    assert window.document.design.max_distance < 300
+    assert not window.document.is_modified() and window.document.path == ""

@@ -11,7 +11,7 @@ import trimesh
 
 import fogcore
 from fogcore.fit import fit_to_scene
-from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate, preset
+from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate, preset, starter
 
 ROOT = Path(__file__).resolve().parents[2]
 REQUIRED = {"valley-morning-mist", "ground-fog", "sea-fog-bank", "city-haze", "fog-in-hollows", "drifting-wisps"}
@@ -77,6 +77,14 @@ def test_new_writes_the_preset_fitted_to_a_20_cm_mesh(tmp_path):
     assert max(bank.half_width) < 0.2  # a bank over the object, not over a 200 m valley
 
 
+def _site(folder: Path) -> Path:
+    """A 50 m square of ground with a 12 m tower (a glb in ``folder``), framed from outside by its camera."""
+    mesh = folder / "site.glb"
+    trimesh.util.concatenate([trimesh.creation.box(extents=(50, 0.2, 50)),
+                              trimesh.creation.box(extents=(4, 12, 4))]).export(mesh)
+    return mesh
+
+
 def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
     """A 50 m model framed from 83 m away got valley-morning-mist's sky distance scaled to 64 m: the
     sky pixels saw no fog in front of the model, which stood in a clear blue sky. From an eye outside
@@ -84,10 +92,7 @@ def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
     an eye inside them (the bundled scenes' cameras) the preset is as authored."""
     from fogcore.scene import load_scene
 
-    mesh = tmp_path / "site.glb"
-    trimesh.util.concatenate([trimesh.creation.box(extents=(50, 0.2, 50)),
-                              trimesh.creation.box(extents=(4, 12, 4))]).export(mesh)
-    scene = load_scene(mesh)
+    scene = load_scene(_site(tmp_path))
     eye, (low, high) = scene.camera().eye, scene.bounds
     assert not np.all((low <= eye) & (eye <= high))                  # a framing camera, outside
     corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
@@ -136,3 +141,20 @@ def test_version_prints_the_package_version():
     version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     result = run("--version")
     assert result.returncode == 0 and result.stdout.strip() == f"fogdesign {version}"
+
+
+def test_the_starter_is_fitted_to_the_scene_and_as_authored_over_the_countryside(tmp_path):
+    """File > New over a 50 m model kept the valley's 1000 m max distance and its 200 m haze: the
+    starter is authored over the countryside and fitted as the presets are."""
+    from fogcore.scene import load_scene
+
+    countryside = load_scene(ROOT / "scenes" / "countryside.json")
+    authored = starter()
+    assert starter(countryside.bounds, countryside.camera().eye) == authored
+    assert (authored.max_distance, [t.weight for t in authored.terms]) == (1000.0, [0.002, 0.02])
+    scene = load_scene(_site(tmp_path))
+    fitted = starter(scene.bounds, scene.camera().eye)
+    scale = 50 / (REFERENCE_BOUNDS[1][2] - REFERENCE_BOUNDS[0][2])
+    assert fitted.max_distance == pytest.approx(1000 * scale)
+    assert fitted.terms[0].weight == pytest.approx(0.002 / scale)
+    assert fogcore.fit_design(fitted, scene.bounds) is fitted
