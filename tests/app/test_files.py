@@ -119,6 +119,20 @@ def test_new_and_quit_without_changes_do_not_ask(window, monkeypatch):
     assert window.close()
 
 
+def test_new_over_a_scene_too_large_for_the_starter_says_so_in_one_line(window, tmp_path, monkeypatch):
+    """File > New fits the starter to the open scene; over 1e9 m its max distance leaves the format."""
+    import trimesh
+
+    answers = Answers(monkeypatch)
+    mesh = tmp_path / "planet.glb"
+    trimesh.creation.box(extents=(1e9, 1e8, 1e9)).export(mesh)
+    assert window.open_scene(str(mesh))
+    before = window.document.design
+    window.new()
+    assert len(answers.errors) == 1 and "planet.glb" in answers.errors[0] and "/max_distance" in answers.errors[0]
+    assert "\n" not in answers.errors[0] and window.document.design is before
+
+
 def test_drop_a_design_or_a_scene(window, tmp_path, sample_path, monkeypatch):
     answers = Answers(monkeypatch)
     other = tmp_path / "other.json"
