@@ -7,6 +7,7 @@ traceback: exit status 2 for a bad flag, 1 for a bad file (the rule is
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import re
 import sys
@@ -139,11 +140,23 @@ def main(argv=None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
     except Exception as error:  # a bug: say so in one line; FOGDESIGN_DEBUG=1 shows the traceback
+        if _output_failed(error):   # the standard output cannot take the text (fogdesign schema > /dev/full)
+            print(f"fogdesign: cannot write the output: {error.strerror}; write it where there is room",
+                  file=sys.stderr)
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # (the last flush fails too)
+            return 1
         if os.environ.get("FOGDESIGN_DEBUG"):
             raise
         print(f"fogdesign: internal error: {type(error).__name__}: {error} "
               "(please report it; FOGDESIGN_DEBUG=1 shows the traceback)", file=sys.stderr)
         return 3
+
+
+def _output_failed(error: BaseException) -> bool:
+    """A write to the standard output that failed for want of room or of a device: an OSError with
+    no file name (the commands name the files they write in their own messages)."""
+    return (isinstance(error, OSError) and error.filename is None
+            and error.errno in (errno.ENOSPC, errno.EIO, errno.EFBIG))
 
 
 def _subcommands(parser: argparse.ArgumentParser) -> set[str]:

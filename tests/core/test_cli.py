@@ -107,3 +107,14 @@ def test_output_into_a_closed_pipe_is_no_internal_error():
     finally:
         os.close(write_end)
     assert (run.returncode, run.stderr) == (1, "")
+
+
+def test_output_onto_a_full_device_is_one_line_not_an_internal_error():
+    """``fogdesign schema > /dev/full``: the write fails with ENOSPC. It said "internal error: OSError
+    ... please report it" (exit 3); it says the output could not be written, in one line, exit 1."""
+    with open("/dev/full", "w") as full:
+        run = subprocess.run([sys.executable, "-m", "fogcore.cli", "schema"], stdout=full,
+                             stderr=subprocess.PIPE, text=True, timeout=120)
+    lines = run.stderr.strip().splitlines()
+    assert run.returncode == 1 and len(lines) == 1, run.stderr
+    assert lines[0].startswith("fogdesign: cannot write the output: No space left on device")
