@@ -93,6 +93,12 @@ def length_precision(low, high) -> tuple[int, float]:
     return decimals, float(min(_round_125(diagonal / 200.0), 0.1))
 
 
+def scene_length_precision(scene) -> tuple[int, float]:
+    """:func:`length_precision` of ``scene``'s bounds (a fogcore.scene.Scene); with no scene open,
+    what it gives a box of no size: (0, 0.1)."""
+    return length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+
+
 def _diagonal(low, high) -> float | None:
     """The length of the box ``low`` .. ``high``'s diagonal (scene units); None if not finite and > 0."""
     diagonal = float(np.linalg.norm(np.asarray(high, float) - np.asarray(low, float)))

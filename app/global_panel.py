@@ -10,7 +10,7 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLin
 from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
-from .camera import length_precision
+from .camera import scene_length_precision
 from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, figure_decimals, set_text, show_optional
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
@@ -210,7 +210,7 @@ class GlobalPanel(DocumentPanel):
         """The distances and the wind (m/s) in the scene's length precision, at least 2 decimals (a
         20 cm tabletop, whose sky distance is 0.30 m and wind 1.2 mm/s: 4); the wind in more where its
         speed needs them (:func:`~app.fields.figure_decimals`)."""
-        decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+        decimals, step = scene_length_precision(scene)
         for field in (self.max_distance, self.sky_distance, self.start_distance):
             field.set_decimals(max(2, decimals))
         self._wind_precision = (max(2, decimals), min(0.5, 5.0 * step))   # 1.20 m/s, a tabletop's 0.0012

@@ -14,7 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineE
 
 from fogcore.families import COMMON_FIELDS, FAMILIES
 
-from .camera import length_precision
+from .camera import scene_length_precision
 from .cosine_editor import CosineEditor
 from .document import term_label
 from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
@@ -211,7 +211,7 @@ class InspectorPanel(DocumentPanel):
 
     def _follow_scene(self, scene) -> None:
         """Positions and lengths in as many decimals as the scene's size needs (a 20 cm tabletop: 0.1 mm)."""
-        precision = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+        precision = scene_length_precision(scene)
         for editor in self.editors.values():
             editor.set_length_precision(*precision)
         self.common.set_length_precision(precision[0])

@@ -22,7 +22,7 @@ from fogcore.render import write_png
 
 from . import design_scenes, environment, term_clipboard
 from .animation_menu import install_time
-from .camera import FLY_SPEED_RANGE, length_precision
+from .camera import FLY_SPEED_RANGE, scene_length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
 from .export_shader_dialog import add_shader_export_menu
@@ -285,7 +285,7 @@ class MainWindow(QMainWindow):
 
     def _slice_precision(self, scene) -> None:
         """The slice box in the scene's length precision (a 20 cm tabletop: 0.1 mm, 2 mm a step)."""
-        decimals, step = length_precision(*scene.bounds) if scene is not None else (0, 0.1)
+        decimals, step = scene_length_precision(scene)
         self.slice_value.blockSignals(True)
         self.slice_value.setDecimals(max(2, decimals))
         self.slice_value.setSingleStep(step)
@@ -348,12 +348,16 @@ class MainWindow(QMainWindow):
             return self.save()
         return answer == QMessageBox.Discard
 
+    def _scene_name(self) -> str:
+        """The open scene's file name, for a message about a fog that cannot be fitted to it."""
+        return Path(self.view.scene_path).name or "the scene"
+
     def new(self) -> None:
         """File > New: the starter design, fitted to the open scene."""
         try:
             design = starter_design(self.view.scene)
         except DesignError as error:
-            self.show_error("Cannot make a new design", f"{Path(self.view.scene_path).name or 'the scene'}: {error}")
+            self.show_error("Cannot make a new design", f"{self._scene_name()}: {error}")
             return
         if self.maybe_save():
             self.document.reset(design, "")
@@ -372,8 +376,7 @@ class MainWindow(QMainWindow):
         try:
             design = instantiate(name, bounds, scene.camera().eye if scene is not None else None)
         except DesignError as error:  # a scene so large (1e12 units) the fog leaves the format's bounds
-            self.show_error("Cannot make a design from the preset",
-                            f"{Path(self.view.scene_path).name or 'the scene'}: {error}")
+            self.show_error("Cannot make a design from the preset", f"{self._scene_name()}: {error}")
             return False
         if not self.maybe_save():
             return False

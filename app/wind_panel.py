@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QDial, QFormLayout, QHBoxLayout, QLabel, QMessageB
 from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
-from .camera import length_precision
+from .camera import scene_length_precision
 from .fields import NumberBox, figure_decimals
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
@@ -87,7 +87,7 @@ class WindPanel(QWidget):
         """The speeds in the scene's length decimals, at least 2, or more where the wind needs them
         (:func:`~app.fields.figure_decimals` of its speed: 1.24 m/s over the valley, a 20 cm
         tabletop's 0.0012 m/s: 4, over any scene); the design is left as it is (no signal)."""
-        self._scene_decimals = max(2, length_precision(*scene.bounds)[0] if scene is not None else 0)
+        self._scene_decimals = max(2, scene_length_precision(scene)[0])
         self.refresh()
 
     def _velocity_with(self, heading=None, speed=None, up=None) -> tuple[float, float, float]:

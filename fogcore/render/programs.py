@@ -25,6 +25,11 @@ def template(name: str) -> str:
     return resources.files(__package__).joinpath("shaders").joinpath(name).read_text(encoding="utf-8")
 
 
+#: A body's ``#extension`` lines, which :func:`assemble` puts right after the version (GLSL wants them
+#: before any other token).
+_EXTENSION = re.compile(r"^#extension[^\n]*$", re.M)
+
+
 def _strip_version(source: str) -> str:
     return re.sub(r"^\s*#version[^\n]*\n", "", source, count=1)
 
@@ -32,9 +37,7 @@ def _strip_version(source: str) -> str:
 def assemble(body: str, defines: dict[str, object] | None = None, library: str | None = None) -> str:
     """One stage's full source: version, defines, common helpers, fog library, ``body`` (a file name)."""
     text = template(body)
-    # a body's #extension lines go first, as GLSL wants them before any other token
-    extensions = re.findall(r"^#extension[^\n]*\n", text, flags=re.M)
-    lines = [GLSL_VERSION, *extensions]
+    lines = [GLSL_VERSION, *(m.group(0) + "\n" for m in _EXTENSION.finditer(text))]   # before any other token
     for key, value in (defines or {}).items():
         lines.append(f"#define {key} {'' if value is None or value is True else value}\n")
     lines.append(template("common.glsl"))
@@ -43,7 +46,7 @@ def assemble(body: str, defines: dict[str, object] | None = None, library: str |
         lines.append(_strip_version(library))
         lines.append("\n// ---- end of fog library ----\n")
     lines.append("#line 1 1\n")
-    lines.append(re.sub(r"^#extension[^\n]*$", "", text, flags=re.M))     # (the lines stay numbered)
+    lines.append(_EXTENSION.sub("", text))     # moved up, their lines left empty: the numbers stay
     return "".join(lines)
 
 
