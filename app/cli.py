@@ -102,9 +102,7 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     window = MainWindow()
     install_excepthook(window)
     if scene:
-        window.open_scene(scene, up)
-        if not design:
-            window.new()                  # the starter design fitted to the scene, not to the valley
+        window.open_scene(scene, up)      # over the window's first design, the starter: fitted to the scene
     if design:
         window.open_design(design, with_scene=not scene)     # --scene: that one, not the design's last
     window.show()

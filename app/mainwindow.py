@@ -84,6 +84,9 @@ class MainWindow(QMainWindow):
     def __init__(self, document: Document | None = None, parent=None):
         super().__init__(parent)
         self.document = document or Document(starter_design(), parent=self)  # deleted with the window
+        # the starter as made (here or by File > New): while it is shown untouched, a scene opened over it
+        # gets a starter of its own (:meth:`open_scene`); None: the window opened with a document of its own
+        self._starter = self.document.design if document is None else None
         self.view = ViewState(self)  # render settings, camera, time and scene: not part of the document
         self.setAcceptDrops(True)
         self._fit_to_screen()
@@ -361,6 +364,24 @@ class MainWindow(QMainWindow):
             return
         if self.maybe_save():
             self.document.reset(design, "")
+            self._starter = design
+
+    def _showing_untouched_starter(self) -> bool:
+        """The starter design as made (the window's first, or File > New's), unsaved and unedited (or
+        edited and undone back to it): nothing of the user's would be lost in making another."""
+        document = self.document
+        return document.design is self._starter and not document.path and not document.is_modified()
+
+    def _starter_for_scene(self) -> str:
+        """The untouched starter made again for the scene just opened (a fresh document, as File > New
+        would make it: no undo step, the stack clean); returns the status bar's words for it."""
+        try:
+            design = starter_design(self.view.scene)
+        except DesignError as error:   # a scene so large (1e12 units) the fog leaves the format's bounds
+            return f"; the starter design kept, it cannot be fitted to the scene ({error})"
+        self.document.reset(design, "")
+        self._starter = design
+        return ", the starter design fitted to it"
 
     def new_from_preset(self, name: str | None = None) -> bool:
         """A new design from preset ``name`` (None: chosen in the gallery), fitted to the open scene."""
@@ -431,7 +452,9 @@ class MainWindow(QMainWindow):
             self.open_scene(path, up)
 
     def open_scene(self, path, up: str | None = None) -> bool:
-        """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene)."""
+        """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene).
+        Over the untouched starter design the starter is made again for the scene (as File > New
+        there would); any other design is kept as it is (Design > Fit to Scene fits it)."""
         try:
             scene = load_scene(path, up)
         except ImportError as error:
@@ -445,9 +468,11 @@ class MainWindow(QMainWindow):
                 message = f"{path}: {message}"
             self.show_error("Cannot open the scene", message)
             return False
+        starter = self._showing_untouched_starter()
         self.view.set_scene(scene, str(Path(path).resolve()))
         self._remember_scene()
-        self.statusBar().showMessage(f"Scene {path}" + (", its z up turned to y up" if up == "z" else ""), 5000)
+        turned = ", its z up turned to y up" if up == "z" else ""
+        self.statusBar().showMessage(f"Scene {path}{turned}" + (self._starter_for_scene() if starter else ""), 5000)
         return True
 
     def save(self) -> bool:

@@ -133,6 +133,76 @@ def test_new_over_a_scene_too_large_for_the_starter_says_so_in_one_line(window, 
     assert "\n" not in answers.errors[0] and window.document.design is before
 
 
+def _box_scene(folder, size: float):
+    """A glTF box ``size`` m wide and a fifth of that high, as File > Open Scene opens it."""
+    import trimesh
+
+    path = folder / f"box-{size:g}.glb"
+    trimesh.creation.box(extents=(size, size / 5, size)).export(path)
+    return str(path)
+
+
+def _starter_for(window):
+    from fogcore.presets import starter
+
+    scene = window.view.scene
+    return starter(scene.bounds, scene.camera().eye)
+
+
+def test_a_scene_opened_over_the_untouched_starter_gets_a_starter_fitted_to_it(qtbot, tmp_path, monkeypatch):
+    """Opening a 50 m model over the editor's first design (the starter, unedited) kept the fog made
+    for the 200 m valley: a 1000 m max distance. The starter is made again for the scene, as File >
+    New there makes it: a fresh document, nothing to undo, nothing to save; File > New's starter,
+    or one edited and undone back, likewise."""
+    answers = Answers(monkeypatch)
+    window = MainWindow()
+    qtbot.addWidget(window)
+    assert window.open_scene(_box_scene(tmp_path, 50))
+    doc = window.document
+    assert doc.design == _starter_for(window) and doc.design.max_distance < 300
+    assert not doc.is_modified() and doc.undo_stack.count() == 0 and doc.path == ""
+    assert "starter design fitted to it" in window.statusBar().currentMessage()
+    window.new()                                              # File > New's starter, edited and undone
+    doc.edit_term(0, weight=0.5)
+    doc.undo_stack.undo()
+    assert window.open_scene(str(SCENES / "countryside.json"))
+    assert doc.design == _starter_for(window) and doc.design.max_distance == 1000
+    assert not doc.is_modified() and doc.undo_stack.count() == 0
+    assert not answers.questions
+
+
+def test_a_scene_opened_over_an_edited_or_saved_design_keeps_it(qtbot, window, tmp_path):
+    """An edited starter, or a design from a file, is the user's: a scene opened under it leaves it
+    as it is (Design > Fit to Scene fits it), its undo steps and its file kept."""
+    fresh = MainWindow()
+    qtbot.addWidget(fresh)
+    fresh.document.edit_term(0, weight=0.5)
+    edited = fresh.document.design
+    assert fresh.open_scene(_box_scene(tmp_path, 50))
+    assert fresh.document.design is edited and fresh.document.undo_stack.count() == 1
+    fresh.document.undo_stack.setClean()
+    opened, path = window.document.design, window.document.path
+    assert window.open_scene(_box_scene(tmp_path, 20))
+    assert window.document.design is opened and window.document.path == path
+
+
+def test_a_scene_too_large_for_the_starter_keeps_it_and_says_so(qtbot, tmp_path, monkeypatch):
+    """Over 1e9 m the fitted starter leaves the format's bounds: the scene opens, the starter stays,
+    and the status bar says why in one line (no dialog, no traceback)."""
+    import trimesh
+
+    answers = Answers(monkeypatch)
+    window = MainWindow()
+    qtbot.addWidget(window)
+    before = window.document.design
+    mesh = tmp_path / "planet.glb"
+    trimesh.creation.box(extents=(1e9, 1e8, 1e9)).export(mesh)
+    assert window.open_scene(str(mesh))
+    message = window.statusBar().currentMessage()
+    assert window.document.design is before and "starter design kept" in message and "/max_distance" in message
+    assert "\n" not in message and not answers.errors
+
+
 def test_drop_a_design_or_a_scene(window, tmp_path, sample_path, monkeypatch):
     answers = Answers(monkeypatch)
     other = tmp_path / "other.json"

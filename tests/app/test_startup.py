@@ -112,7 +112,7 @@ def test_no_prompt_without_a_crashed_session(qtbot, monkeypatch, tmp_path, sampl
 
 
 def test_edit_with_a_scene_and_no_design_starts_from_the_starter_fitted_to_it(qtbot, monkeypatch, tmp_path):
-    """``fogdesign edit --scene model.glb`` (and File > New over it, which it runs) opened the starter
+    """``fogdesign edit --scene model.glb`` (the scene opened over the window's untouched starter) opened the starter
     authored for the 200 m valley: a 1000 m max distance and a haze for 200 m over a 50 m model."""
     import trimesh
 
