@@ -108,10 +108,16 @@ class MainWindow(QMainWindow):
         self.document.modified_changed.connect(lambda _m: self._update_title())
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
         self.view.scene_changed.connect(self._slice_precision)
-        self.viewport.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.viewport.status_message.connect(self._viewport_status)
         self._update_title()
         self._update_cameras()
         self._restore_layout()
+
+    def _viewport_status(self, text: str) -> None:
+        """The viewport's message on the status bar (6 s; "": cleared), painted now, not at the next
+        event-loop turn: "Rendering full quality..." comes just before a frame that blocks the loop."""
+        self.statusBar().showMessage(text, 6000)
+        self.statusBar().repaint()
 
     def _fit_to_screen(self) -> None:
         """The first-run size, :func:`first_run_size` of the screen's available area."""

@@ -5,13 +5,19 @@ previews (:mod:`app.preview`); :data:`~app.preview.IDLE_MS` after the last input
 the last preview, whichever is later, or at once when a drag is released
 (:meth:`PreviewScheduler.end_input`), ``idle`` is emitted and the viewport draws one full-quality
 frame. The preview's scale adapts to how long previews take
-(:class:`~app.preview.PreviewScale`).
+(:class:`~app.preview.PreviewScale`). A full frame blocks the event loop while it renders (about
+1 s for 10 terms at 1920 x 1080 on llvmpipe): when the last one took over :data:`SLOW_FULL_MS`,
+:meth:`PreviewScheduler.refine_is_slow` says the next refinement will too, and the viewport says so
+on the status bar before it starts.
 """
 from __future__ import annotations
 
 from PySide6.QtCore import QObject, QTimer, Signal
 
 from .preview import IDLE_MS, PreviewScale
+
+SLOW_FULL_MS = 300.0
+"""A full frame slower than this (ms) is a freeze the user notices: the next one is announced."""
 
 
 class PreviewScheduler(QObject):
@@ -24,6 +30,7 @@ class PreviewScheduler(QObject):
         self.live = False          # interactive input within the last IDLE_MS: previews
         self.scale = PreviewScale()
         self.last_quality = ""     # "preview" or "full": the last frame painted
+        self.full_ms = 0.0         # how long the last full-quality frame took (ms)
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(IDLE_MS)
@@ -41,6 +48,11 @@ class PreviewScheduler(QObject):
         """The frame on screen is the full-quality one and no input is live (nothing more will come)."""
         return self.last_quality == "full" and not self.live
 
+    def refine_is_slow(self) -> bool:
+        """The full frame that would replace the preview on screen is expected to freeze the editor:
+        the last full frame took over :data:`SLOW_FULL_MS` (the same design and size, most often)."""
+        return self.last_quality == "preview" and self.full_ms > SLOW_FULL_MS
+
     def note_input(self) -> None:
         """Interactive input: previews until IDLE_MS without input."""
         self.live = True
@@ -54,6 +66,8 @@ class PreviewScheduler(QObject):
     def frame_done(self, quality: str, ms: float) -> None:
         """Record the frame just painted (a preview's time adapts the next preview's scale)."""
         self.last_quality = quality
+        if quality == "full":
+            self.full_ms = ms
         if quality == "preview":
             self.scale.update(ms)
             if self.live:

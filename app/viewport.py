@@ -222,6 +222,10 @@ def _delete_containers() -> None:
             shiboken6.delete(container)
 
 
+RENDERING_FULL = "Rendering full quality\u2026"
+"""The status bar's words before a full frame expected to be slow (:meth:`PreviewScheduler.refine_is_slow`)."""
+
+
 def overlay(widget: QWidget) -> QWidget:
     """Make ``widget`` (a child of the viewport) a native window stacked over the GL window."""
     widget.setAttribute(Qt.WA_NativeWindow)
@@ -261,6 +265,7 @@ class Viewport(ViewportInput, QWidget):
         self._ms = {"preview": 0.0, "full": 0.0}
         self._fog_ms = {"preview": 0.0, "full": 0.0}
         self._painting = False
+        self._announced = False       # a slow full frame was announced on the status bar; its time follows
         self._init_input()
         self._readout_timer = QTimer(self)  # the readout's exact figures, once frames stop
         self._readout_timer.setSingleShot(True)
@@ -386,6 +391,9 @@ class Viewport(ViewportInput, QWidget):
 
     def _on_idle(self) -> None:
         if self.last_quality == "preview":
+            if self.scheduler.refine_is_slow():    # the editor freezes while it renders: say why first
+                self._announced = True
+                self.status_message.emit(RENDERING_FULL)
             self.request_frame()
         else:
             self._refresh_readout(self._next_quality())
@@ -453,6 +461,9 @@ class Viewport(ViewportInput, QWidget):
         self._fog_ms[quality] = painter.fog_ms
         self.frames += 1
         self._readout_timer.start()
+        if self._announced:
+            self._announced = False
+            self.status_message.emit(f"Full quality in {self.last_frame_ms / 1000:.1f} s" if quality == "full" else "")
         self.frame_rendered.emit(self.last_frame_ms)
 
     def _draw(self, size, quality: str, scale: int, overlays: bool = True):

@@ -25,3 +25,18 @@ def test_release_refines_at_once(qtbot):
     scheduler.note_input()
     scheduler.end_input()
     assert idles == [1] and not scheduler.live
+
+
+def test_a_refinement_is_slow_after_a_slow_full_frame_only(qtbot):
+    """A full frame over SLOW_FULL_MS froze the editor without a word: the next refinement of a
+    preview is announced. Previews leave the full frame's time alone; a fast full frame ends it."""
+    from app.preview_scheduler import SLOW_FULL_MS
+
+    scheduler = PreviewScheduler()
+    scheduler.frame_done("full", SLOW_FULL_MS + 50)
+    assert not scheduler.refine_is_slow()          # the full frame is on screen: nothing to refine
+    scheduler.frame_done("preview", 8.0)
+    assert scheduler.refine_is_slow()
+    scheduler.frame_done("full", SLOW_FULL_MS - 50)
+    scheduler.frame_done("preview", 8.0)
+    assert not scheduler.refine_is_slow()

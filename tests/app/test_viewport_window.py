@@ -189,3 +189,41 @@ def _offscreen_frame(tmp_path, design, scene_path, camera, size, settings, t) ->
                          timeout=120)
     assert run.returncode == 0, run.stderr[-2000:]
     return np.load(tmp_path / "truth.npy")
+
+
+def test_a_slow_full_frame_is_announced_on_the_status_bar_before_it_blocks(qtbot, shown):
+    """After a slider release the full frame (about 1 s of 10 terms on llvmpipe) froze the editor
+    without a word. When the last full frame was slow, "Rendering full quality..." is on the status
+    bar, painted, before the frame starts; its time follows it."""
+    from PySide6.QtCore import QEvent, QObject
+
+    from app.preview_scheduler import SLOW_FULL_MS
+    from app.viewport import RENDERING_FULL
+
+    vp, bar, doc = shown.viewport, shown.statusBar(), shown.document
+    painted, at_frame = [], []
+
+    class Paints(QObject):
+        def eventFilter(self, obj, event):  # noqa: N802
+            if event.type() == QEvent.Paint:
+                painted.append(bar.currentMessage())
+            return False
+
+    paints = Paints(bar)
+    bar.installEventFilter(paints)
+    vp.frame_rendered.connect(lambda _ms: at_frame.append((vp.last_quality, list(painted))))
+    vp.scheduler.full_ms = SLOW_FULL_MS * 3                     # the last full frame took 0.9 s
+    doc.edit_term(0, weight=0.006, merge=(0, "weight"))        # a slider drag: a preview
+    qtbot.waitUntil(lambda: vp.last_quality == "preview", timeout=10000)
+    doc.end_merge()                                             # released: the full frame comes
+    assert bar.currentMessage() == RENDERING_FULL and painted[-1] == RENDERING_FULL
+    qtbot.waitUntil(lambda: vp.refined, timeout=20000)
+    full = [seen for quality, seen in at_frame if quality == "full"]
+    assert full and RENDERING_FULL in full[0]                   # on screen before the frame was drawn
+    assert bar.currentMessage().startswith("Full quality in ")
+    vp.scheduler.full_ms = SLOW_FULL_MS / 3                     # a fast full frame: no word
+    doc.edit_term(0, weight=0.007, merge=(0, "weight"))
+    qtbot.waitUntil(lambda: vp.last_quality == "preview", timeout=10000)
+    bar.clearMessage()
+    doc.end_merge()
+    assert bar.currentMessage() == ""
