@@ -3,7 +3,7 @@ control points draggable, the neighbour tiles drawn faintly (the paper's figure 
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetrics, QPainter, QPainterPath, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
@@ -21,6 +21,11 @@ def tiled(control, q, tiling: str) -> np.ndarray:
     points = np.zeros((q.size, 3))
     points[:, 0] = q.ravel()
     return family("polynomial").density(term, points).reshape(q.shape)
+
+
+PLOT_HEIGHT = 240
+"""The curve's (and the grid's) height where the inspector has room (px); on a 1280 x 720 screen
+they shrink to their minimum (180) before the inspector needs a scroll bar."""
 
 
 class CurveWidget(QWidget):
@@ -42,6 +47,9 @@ class CurveWidget(QWidget):
         self._drag = None
         self._hover = None
         self._yrange = None
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt's name
+        return QSize(self.minimumWidth(), PLOT_HEIGHT)
 
     def set_curve(self, control, half_width, offset, tiling, allow_negative) -> None:
         self.control = np.asarray(control, dtype=np.float64).copy()

@@ -5,11 +5,13 @@ control value for direct editing (the editor shows it in a number field)."""
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QImage, QPainter, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from fogcore import bernstein
+
+from .curve_widget import PLOT_HEIGHT
 
 
 def heat(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -40,7 +42,7 @@ class GridWidget(QWidget):
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setMinimumSize(260, 240)
+        self.setMinimumSize(260, 180)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
         self.control = np.ones((2, 2))
         self.selected = (0, 0)
@@ -48,6 +50,9 @@ class GridWidget(QWidget):
         self.paint_mode = True
         self._painting = False
         self._moved = False
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt's name
+        return QSize(self.minimumWidth(), PLOT_HEIGHT)
 
     def set_grid(self, control) -> None:
         self.control = np.array(control, dtype=np.float64)

@@ -21,7 +21,7 @@ from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
 from .fields import DocumentPanel, NumberField, figure_decimals, set_text, set_title, show_optional
 from .poly_editor import PolynomialEditor
 from .term_defaults import scene_extent
-from .term_editor import SCENE_LENGTH_FITS, TermEditor, number_field, tooltip
+from .term_editor import ROW_SPACING, SCENE_LENGTH_FITS, TermEditor, number_field, tooltip
 from .terminfo import VISIBILITY, visibility_text
 
 CUSTOM_EDITORS = {"cosine": CosineEditor, "polynomial": PolynomialEditor}
@@ -117,6 +117,7 @@ class CommonEditor(QGroupBox):
         self.index = -1
         common = {f.name: f for f in COMMON_FIELDS}
         form = QFormLayout(self)
+        form.setVerticalSpacing(ROW_SPACING)
         self.name = QLineEdit()
         self.name.setPlaceholderText("(unnamed)")
         self.name.setToolTip(tooltip(common["name"]))
@@ -199,6 +200,8 @@ class InspectorPanel(DocumentPanel):
             self.stack.addWidget(editor)
         self.details = QGroupBox("Shape")
         box = QVBoxLayout(self.details)
+        margins = box.contentsMargins()
+        box.setContentsMargins(margins.left(), ROW_SPACING, margins.right(), ROW_SPACING)
         box.addWidget(self.stack)
         layout.addWidget(self.details)
         layout.addStretch(1)

@@ -99,7 +99,11 @@ class MainWindow(QMainWindow):
         fog = self._dock("Fog settings", _scroll(self.global_panel), Qt.LeftDockWidgetArea)
         self.resizeDocks([terms, fog], [230, 700], Qt.Vertical)
         self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
+        # the inspector the window's whole height, the timeline under the viewport and the left docks:
+        # at 1280 x 720 the timeline under it left a line's or a polynomial's fields 485 px, a scroll bar
+        self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
         self.autosaver = Autosaver(self.document, self.view, self)
+        self.statusBar()   # made now: made by the first message, it took 22 px from the docks and the viewport then
         self._build_actions()
         self.undo_keys = UndoKeysToDocument(self)
         self._build_toolbar()

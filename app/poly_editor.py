@@ -68,15 +68,6 @@ class PolynomialEditor(TermEditor):
         h.addWidget(self.tiling)
         self.form.addRow(top)
 
-        control_row = QWidget()     # app/keying.py puts the control values' key button at its end
-        h = QHBoxLayout(control_row)
-        h.setContentsMargins(0, 0, 0, 0)
-        h.addWidget(QLabel("the curve or grid below"), 1)
-        control_row.setToolTip(tooltip(self.family.field("control")) + "; keyed as one value, the whole curve "
-                               "or grid at once")
-        self.fields["control"] = control_row
-        self.form.addRow("Control values", control_row)
-
         self.views = QStackedWidget()
         self.curve = CurveWidget()
         self.curve.control_edited.connect(lambda c, f: self.commit("control", f, "Edit curve", control=tuple(c)))
@@ -85,7 +76,14 @@ class PolynomialEditor(TermEditor):
         self.grid.cell_selected.connect(lambda i, j: self._show_cell())
         self.views.addWidget(self.curve)
         self.views.addWidget(self.grid)
-        self.form.addRow(self.views)
+        self.views.setToolTip(tooltip(self.family.field("control")) + "; keyed as one value, the whole curve "
+                              "or grid at once")
+        control_row = QWidget()     # the curve or grid; app/keying.py puts its key button at the row's end,
+        h = QHBoxLayout(control_row)  # in the column of the other fields' (a row of its own cost 29 px)
+        h.setContentsMargins(0, 0, 0, 0)
+        h.addWidget(self.views, 1)
+        self.fields["control"] = control_row
+        self.form.addRow(control_row)
 
         grid_tools = QWidget()
         g = QHBoxLayout(grid_tools)
@@ -123,24 +121,26 @@ class PolynomialEditor(TermEditor):
         self.seam.setStyleSheet("color: #b00;")
         self.form.addRow(self.seam)
 
+        row = QWidget()             # which axis, and along what: one row
+        h = QHBoxLayout(row)
+        h.setContentsMargins(0, 0, 0, 0)
         self.axis_pick = QComboBox()
         self.axis_pick.setToolTip("Which of the polynomial's axes the fields below edit")
         self.axis_pick.currentIndexChanged.connect(lambda _i: self._show_axis())
-        self.form.addRow("Edit axis", self.axis_pick)
-        row = QWidget()
-        h = QHBoxLayout(row)
-        h.setContentsMargins(0, 0, 0, 0)
+        h.addWidget(self.axis_pick, 1)
+        along = QLabel("along")
+        h.addWidget(along)
         self.axis_kind = QComboBox()
         self.axis_kind.addItems(["x", "y", "z", "direction"])
         self.axis_kind.setToolTip("The world axis this polynomial axis projects on, or a direction of your own")
+        along.setBuddy(self.axis_kind)
         self.axis_kind.currentTextChanged.connect(self._on_axis_kind)
-        h.addWidget(self.axis_kind)
-        h.addStretch(1)
-        self.form.addRow("Along", row)
+        h.addWidget(self.axis_kind, 1)
+        self.form.addRow("Edit axis", row)
         self.axis_dir = Vec3Field(-1, 1, step=0.05)
         self.axis_dir.setToolTip("The axis's direction (normalised), when Along is 'direction'")
         self.axis_dir.edited.connect(lambda v, f: self._set_axis(v))
-        self.form.addRow("Direction", self.axis_dir)
+        self.form.addRow("Direction", self.axis_dir)   # shown while the axis is along a direction of its own
         self.half_width = self._per_axis("half_width")
         self.offset = self._per_axis("offset")
         row = QWidget()
@@ -240,7 +240,7 @@ class PolynomialEditor(TermEditor):
         self.axis_kind.setCurrentText(axis_name(direction))
         self.axis_kind.blockSignals(False)
         self.axis_dir.set_value(direction)
-        self.axis_dir.setEnabled(axis_name(direction) == "direction")
+        self.form.setRowVisible(self.axis_dir, axis_name(direction) == "direction")
         self.half_width.set_value(term.half_width[a])
         self.offset.set_value(term.offset[a])
         n = term.control_array.shape[a] - 1
@@ -295,7 +295,7 @@ class PolynomialEditor(TermEditor):
         if name in AXES:
             self._set_axis(AXES[name])
         else:
-            self.axis_dir.setEnabled(True)
+            self.form.setRowVisible(self.axis_dir, True)
 
     def _set_axis(self, v):
         n = math.sqrt(sum(x * x for x in v))

@@ -18,6 +18,11 @@ SCENE_LENGTH_FITS = frozenset({"position", "length", "half_width", "height", "of
                                "wavelength"})
 
 
+ROW_SPACING = 4
+"""Pixels between the inspector's form rows (the style's 6 left a 3-axis polynomial along a direction
+of its own a scroll bar at 1280 x 720)."""
+
+
 POSITION_DECIMALS = 3
 """A position's box at least: 1 mm (a Vec3Field's default)."""
 
@@ -50,6 +55,7 @@ class TermEditor(QWidget):
         self.fields = {}
         self.form = QFormLayout(self)
         self.form.setContentsMargins(0, 0, 0, 0)
+        self.form.setVerticalSpacing(ROW_SPACING)
 
     @property
     def family(self):

@@ -286,6 +286,46 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
 
 
+def test_every_family_s_inspector_fits_a_1280x720_window_without_a_scroll_bar(qtbot, monkeypatch, tmp_path,
+                                                                            show_active):
+    """At 1280 x 720 (the laptop layout: the Wind dock a tab behind the Fog settings) the timeline ran
+    under the inspector and left it 485 px: a line's fields, and a polynomial's more so, needed a
+    scroll bar. The inspector runs the window's height, the polynomial's rows are fewer, its curve or
+    grid shrinks to its minimum first: every family fits, a segment and a polynomial of three axes,
+    one along a direction of its own, too."""
+    from dataclasses import replace
+
+    from PySide6.QtWidgets import QDockWidget, QStatusBar
+
+    from fogcore.families import FAMILIES
+
+    from app import mainwindow
+    from app.document import Document
+
+    monkeypatch.setenv("FOGDESIGN_CONFIG_DIR", str(tmp_path))
+    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: (1280, 720))
+    terms = [new_term(kind) for kind in FAMILIES]
+    line, poly = new_term("line"), new_term("polynomial")
+    ones = tuple(tuple((1.0, 1.0, 1.0) for _ in range(3)) for _ in range(3))
+    terms += [replace(line, length=20.0),
+              replace(poly, axes=((0.6, 0.0, 0.8), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)), half_width=(20.0,) * 3,
+                      offset=(0.0,) * 3, control=ones)]
+    w = mainwindow.MainWindow(Document(_design_with(*terms)))
+    qtbot.addWidget(w)
+    fog, wind = (w.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
+    assert wind in w.tabifiedDockWidgets(fog)                    # the laptop layout
+    assert w.findChild(QStatusBar) is not None                   # its room taken before the first message
+    show_active(w, (1280, 720))
+    area = w.findChild(QDockWidget, "Inspector").widget()
+    for index, term in enumerate(terms):
+        w.document.select(index)
+        qtbot.wait(30)
+        bar = area.verticalScrollBar()
+        assert not bar.isVisible() and bar.maximum() == 0, (term.type, bar.maximum())
+        assert w.inspector.current_editor().isVisible(), term.type
+    w.document.undo_stack.setClean()
+
+
 def test_position_boxes_show_their_whole_number_at_1280x720(qtbot, show_active):
     """At 1280 x 720 a centre's three boxes side by side were 63 px of text each: "x -12345.678" read
     "x -12345.6". A position's boxes are stacked, each the field's width: 1e7, their end, fits."""
