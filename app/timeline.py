@@ -34,8 +34,8 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QMenu,
 
 from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
 from fogcore.format_fields import MAX_TIME
-from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation,
-                               track_key_time)
+from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, find_key, key_identity, move_key,
+                               set_interpolation, track_key_time)
 
 from .document import term_label
 from .fields import NumberBox
@@ -156,7 +156,8 @@ class Player(QObject):
 
 
 class KeyStrip(QWidget):
-    """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None."""
+    """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None. The selection stays on its key
+    through edits and undo (its indices may shift: a track or a key before it gone), or goes with it."""
 
     key_selected = Signal(object)
     span_changed = Signal()
@@ -165,6 +166,7 @@ class KeyStrip(QWidget):
         super().__init__(parent)
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
+        self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
         self._drag = None          # (design at press, KeyRef) while a key is dragged
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
@@ -216,8 +218,8 @@ class KeyStrip(QWidget):
 
     def _on_design_change(self, design) -> None:
         keys = all_keys(design)
-        if self.selected is not None and self.selected not in dict(keys):
-            self.select(None)
+        if self.selected is not None:      # the same key, wherever its indices went (or none)
+            self.select(find_key(design, self._selected_key))
         self._full = shown_span(design)   # kept: x_of runs for every key of every frame drawn
         if self._zoom is not None:
             self._zoom = self._within_full(*self._zoom)
@@ -253,6 +255,7 @@ class KeyStrip(QWidget):
             self.zoom_at(event.position().x(), notches)
 
     def select(self, ref) -> None:
+        self._selected_key = None if ref is None else key_identity(self.document.design, ref)
         if ref != self.selected:
             self.selected = ref
             self.key_selected.emit(ref)

@@ -47,6 +47,42 @@ def key_time(design: FogDesign, ref: KeyRef) -> float:
     return _keys(design, ref)[ref.key].t
 
 
+@dataclass(frozen=True)
+class KeyIdentity:
+    """Which key a :class:`KeyRef` names, told apart from its indices (which shift when a track or
+    a key before it goes): its track's ``target`` ("wind" for the wind), its time ``t`` (s), and its
+    ``index`` among the ``count`` keys of that track."""
+
+    target: str
+    t: float
+    index: int
+    count: int
+
+
+def key_identity(design: FogDesign, ref: KeyRef) -> KeyIdentity:
+    keys = _keys(design, ref)
+    target = "wind" if ref.kind == "wind" else design.animation.tracks[ref.track].target
+    return KeyIdentity(target, keys[ref.key].t, ref.key, len(keys))
+
+
+def find_key(design: FogDesign, key: KeyIdentity) -> KeyRef | None:
+    """The ref of ``key`` in ``design`` (after an edit, an undo): the key of the same track at the same
+    time, else the one at the same place among as many keys (the key moved in time: a drag, or its
+    undo), else None (the key or its track is gone, or it cannot be told which it is)."""
+    if key.target == "wind":
+        i, keys = -1, design.wind.keys
+    else:
+        i = track_index(design, key.target)
+        if i < 0:
+            return None
+        keys = design.animation.tracks[i].keys
+    kind = "wind" if i < 0 else "track"
+    j = next((j for j, k in enumerate(keys) if abs(k.t - key.t) <= SAME_TIME), None)
+    if j is None and len(keys) == key.count:
+        j = key.index
+    return None if j is None else KeyRef(kind, i, j)
+
+
 def move_key(design: FogDesign, ref: KeyRef, t: float) -> FogDesign:
     """The key at time ``t``, held between its neighbours and within the format's times (+-MAX_TIME);
     a track's key at or after 0 s stops at 0 s (one already before 0 moves from where it is)."""

@@ -1063,3 +1063,34 @@ def test_the_make_loop_dialog_does_not_read_seamless_beside_a_term_that_cannot_l
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.loop_dialog()
     assert len(shown) == 1 and "not seamless: 1 part cannot loop" in shown[0] and "largest miss" not in shown[0]
+
+
+def test_the_selected_key_stays_the_key_clicked_when_the_keys_before_it_go(qtbot, window):
+    """The strip kept its selection as indices: a term removed took its track, the next track took its
+    index, and the selection (and the curve view) jumped to that track's key, which Delete then
+    removed; a wind key removed before the selected one moved the selection onto the next key."""
+    window.open_design(FIG10)
+    doc, strip, curve = window.document, window.timeline.strip, window.timeline.curve
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("track", 0, 1)).toPoint())
+    assert curve.label == "rolling wall control"
+    doc.select(4)
+    window.term_list.remove_button.click()                      # the rolling wall, its track with it
+    assert strip.selected is None and curve.ref is None
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)                        # removes nothing
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 10.0, 20.0]
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("wind", -1, 1)).toPoint())   # 8 s
+    window.view.set_time(0.0)
+    window.wind_panel.key_button.click()                        # the wind key at 0 s removed
+    assert strip.selected == KeyRef("wind", -1, 0) and curve.ref == strip.selected
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert [k.t for k in doc.design.wind.keys] == [16.0]         # the 8 s key went, the one selected
+    p = strip.key_position(KeyRef("wind", -1, 0)).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=p)                # a drag, and its undo, keep the key selected
+    qtbot.mouseMove(strip, pos=p - QPoint(40, 0))
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=p - QPoint(40, 0))
+    doc.undo_stack.undo()
+    assert strip.selected == KeyRef("wind", -1, 0) and doc.design.wind.keys[0].t == 16.0
