@@ -185,7 +185,7 @@ class AnimationActions(QObject):
         try:
             check_output(out)
         except ValueError as error:
-            raise ValueError(f"{out}: {error}") from None
+            raise ValueError(f"{out}: {error}" if str(out).strip() else str(error)) from None
         try:
             total = check_span(start, duration, fps)
         except ValueError as error:

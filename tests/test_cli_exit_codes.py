@@ -244,6 +244,20 @@ def test_animate_refuses_an_out_whose_suffix_it_does_not_write(capfd, files, nam
     assert [p.name for p in (files[2] / name).iterdir()] == ["frame_00000.png"]
 
 
+@pytest.mark.parametrize("out", ["", "  "])
+def test_animate_refuses_an_empty_out(capfd, files, monkeypatch, out):
+    """``--out ''`` (an empty variable in a script) is ``Path('')``, the current folder: animate wrote
+    its frames among whatever files were there. It is a bad flag: exit 2, one line, nothing written."""
+    monkeypatch.chdir(files[2])
+    argv = ["animate", GOOD, "--scene", SCENE, "--out", out, "--fps", "1", "--duration", "1", "--size", "32x24"]
+    code, err = _run(capfd, argv, files)
+    line = _one_line(err)
+    assert code == 2, line
+    assert line == f"fogdesign: --out {out!r}: no file or folder named; give a folder for PNG frames, " \
+                   "or a .gif or .mp4", line
+    assert list(files[2].iterdir()) == []
+
+
 #: JSON that Python's reader refuses with something else than a JSONDecodeError.
 CHOKING_JSON = {
     "a 5000-digit number": ("9" * 5000, "has more than 4300 digits"),

@@ -64,7 +64,7 @@ def frame_range(text: str | None, total: int) -> range:
     return range(first, end)
 
 
-def _check_out(out: Path, size) -> str:
+def _check_out(out: str, size) -> str:
     try:
         kind = check_output(out)
     except ValueError as error:
@@ -79,8 +79,8 @@ def _animate(args) -> int:
     size, settings = view_settings(args)
     start = parse_time(args.start, "--start")
     fps = _positive(args.fps, "--fps", MAX_FPS)
+    kind = _check_out(args.out, size)
     out = Path(args.out)
-    kind = _check_out(out, size)
     duration = _positive(args.duration, "--duration", MAX_TIME) if args.duration is not None else None
 
     design, scene, camera = load_inputs(args)

@@ -73,7 +73,10 @@ def output_kind(out) -> str:
 def check_output(out) -> str:
     """The kind of output ``out`` names (:func:`output_kind`), once it is sure a recording can go
     there, checked before the first frame is drawn (a name taken by a folder failed only at the
-    final rename, after every frame): ValueError with the reason and the fix, without the path."""
+    final rename, after every frame): ValueError with the reason and the fix, without the path.
+    An empty name is refused (``Path("")`` is the current folder, which got the frames)."""
+    if not str(out).strip():
+        raise ValueError("no file or folder named; give a folder for PNG frames, or a .gif or .mp4")
     out = Path(out)
     kind = output_kind(out)
     if not out.parent.exists():

@@ -485,6 +485,18 @@ def test_recording_where_it_cannot_be_written_says_why_before_starting(window, t
     assert window.animation.job is None and sorted(p.name for p in tmp_path.iterdir()) == before
 
 
+def test_a_recording_with_the_file_box_emptied_is_refused(window, tmp_path, monkeypatch):
+    """An emptied 'File or folder' box recorded PNG frames into the editor's working folder (an empty
+    path is the current folder), and the status line read 'cancelled:  holds the first 12 frames'."""
+    window.open_scene(SCENES / "countryside.json")
+    (tmp_path / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "work")
+    with pytest.raises(ValueError) as raised:
+        window.animation.record("", 0.0, 1.0, 4, size=(64, 48))
+    assert str(raised.value) == "no file or folder named; give a folder for PNG frames, or a .gif or .mp4"
+    assert window.animation.job is None and list((tmp_path / "work").iterdir()) == []
+
+
 @pytest.mark.needs_renderer
 def test_a_recording_that_fails_says_so_in_a_dialog(qtbot, fig10_window, tmp_path, monkeypatch):
     """A failed recording was only a status-bar line for 8 s; the minutes it took deserve a dialog."""
