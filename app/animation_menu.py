@@ -6,7 +6,8 @@ carry this design into another of the same structure, :mod:`fogcore.morph`), Mak
 Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
 it asks, :mod:`fogcore.loop`), Record... (PNG
 frames, GIF or MP4 of the viewport's camera, size and settings, in a worker thread
-with a cancellable progress dialog). Each change to the design is one command on the
+with a cancellable progress dialog that says the frame and the time left; it asks before
+it replaces an earlier recording). Each change to the design is one command on the
 undo stack. The methods without dialogs (:meth:`AnimationActions.morph_to`,
 :meth:`~AnimationActions.plan_loop`, :meth:`~AnimationActions.record`) are what the
 dialogs call, and what the tests drive.
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QObject, Qt, QUrl
+from PySide6.QtCore import QElapsedTimer, QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QFileDialog,
                                QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
@@ -26,7 +27,7 @@ from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
-from fogcore.render import MAX_FPS, check_output, check_span, frame_time
+from fogcore.render import FRAME_NAME, MAX_FPS, check_output, check_span, frame_count, frame_time, output_kind
 
 from .fields import NumberBox
 from .keying import install_key_buttons
@@ -227,9 +228,16 @@ class AnimationActions(QObject):
         dialog, form = _dialog(self.window, "Record")
         out = QLineEdit(str(Path(self.window._folder()) / "fog.mp4"))
         browse = QPushButton("...")
-        browse.clicked.connect(lambda: out.setText(QFileDialog.getSaveFileName(
-            dialog, "Record to", out.text(), "MP4 video (*.mp4);;GIF (*.gif);;PNG frames (folder) (*)")[0]
-            or out.text()))
+        browsed = []              # the file dialog's choices: it asked before replacing a file
+
+        def choose():
+            chosen = QFileDialog.getSaveFileName(dialog, "Record to", out.text(),
+                                                 "MP4 video (*.mp4);;GIF (*.gif);;PNG frames (folder) (*)")[0]
+            if chosen:
+                browsed.append(chosen)
+                out.setText(chosen)
+
+        browse.clicked.connect(choose)
         row = QWidget()
         line = QHBoxLayout(row)
         line.setContentsMargins(0, 0, 0, 0)
@@ -260,17 +268,71 @@ class AnimationActions(QObject):
         if not _accepted(dialog, form):
             return
         self.fps = fps.value()
+        replaced = replaced_text(out.text(), frame_count(duration.value(), fps.value()))
+        if replaced and not (out.text() in browsed and output_kind(out.text()) != "folder") and QMessageBox.question(
+                self.window, "Record", replaced, QMessageBox.Yes | QMessageBox.Cancel,
+                QMessageBox.Cancel) != QMessageBox.Yes:
+            return
         try:
             job = self.record(out.text(), start.value(), duration.value(), fps.value(), (w, h))
         except (ValueError, RuntimeError) as error:
             self.window.show_error("Cannot record", error)
             return
-        progress = QProgressDialog("Recording...", "Cancel", 0, len(job.times), self.window)
+        name, clock = Path(job.out).name, QElapsedTimer()
+        progress = QProgressDialog(progress_text(name, 0, len(job.times), 0.0), "Cancel", 0, len(job.times),
+                                   self.window)
+        progress.setWindowTitle("Record")
         progress.setWindowModality(Qt.WindowModal)
         progress.canceled.connect(job.cancel)
-        job.progress.connect(lambda n, _total: progress.setValue(n))
+        clock.start()
+
+        def advance(n, total):
+            progress.setValue(n)
+            progress.setLabelText(progress_text(name, n, total, clock.elapsed() / 1000.0))
+
+        job.progress.connect(advance)
         job.done.connect(lambda _ok, _m: progress.close())
         progress.show()
+
+
+def progress_text(name: str, done: int, total: int, elapsed: float) -> str:
+    """The Record progress dialog's line: where, which frame, and the time left at the rate so far
+    (``elapsed`` seconds for ``done`` frames), as ``fogdesign animate``'s bar shows it."""
+    if done == 0:
+        return f"Recording {name}: {total} frames"
+    left = elapsed / done * (total - done)
+    return f"Recording {name}: frame {done} of {total}, {_duration_text(left)} left"
+
+
+def _duration_text(seconds: float) -> str:
+    """``8 s``, ``3 min 05 s``, ``1 h 02 min``."""
+    s = int(round(seconds))
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s // 3600} h {s % 3600 // 60:02d} min"
+
+
+def replaced_text(out: str, frames: int) -> str:
+    """The question to ask before a recording of ``frames`` frames into ``out`` replaces an earlier one
+    ('' when nothing is there): a file is replaced whole; in a folder the new frames replace theirs
+    and later ones stay, which would leave a mix of two recordings."""
+    if not out.strip() or frames < 1:        # refused by record() itself
+        return ""
+    path = Path(out)
+    if output_kind(out) != "folder":
+        return f"{path.name} exists. Replace it with the new recording?" if path.is_file() else ""
+    prefix = FRAME_NAME.split("{")[0]        # frame_
+    old = [int(p.stem[len(prefix):]) for p in path.glob(f"{prefix}*.png")
+           if p.stem[len(prefix):].isdigit()] if path.is_dir() else []
+    if not old:
+        return ""
+    after = [k for k in old if k >= frames]
+    kept = (f", and the {len(after)} after frame {frames - 1} stay: a mix of two recordings (give an empty "
+            "folder to keep them apart)" if after else "")
+    return (f"{path.name} holds {len(old)} PNG frames of an earlier recording. The new one writes frames 0 "
+            f"to {frames - 1} over them{kept}. Record into it?")
 
 
 def loop_verdict(plan) -> str:

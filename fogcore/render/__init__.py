@@ -31,13 +31,13 @@ Imports moderngl; nothing below :mod:`fogcore`'s model imports this package.
 """
 from .cli import MAX_IMAGE_SIDE, parse_size
 from .context import RenderError, create_context, release_context, release_thread, renderer_string
-from .recording import (MAX_FPS, RecordStats, check_output, check_span, frame_count, frame_time, open_writer, record,
-                        write_png)
+from .recording import (FRAME_NAME, MAX_FPS, RecordStats, check_output, check_span, frame_count, frame_time,
+                        open_writer, output_kind, record, write_png)
 from .renderer import FogRenderer, Frame
 from .settings import METHODS, VIEWS, RenderSettings
 
 __all__ = ["FogRenderer", "Frame", "RenderSettings", "RenderError", "create_context", "release_context",
            "release_thread", "renderer_string",
            "METHODS", "VIEWS", "RecordStats", "check_output", "check_span", "frame_count", "frame_time", "open_writer", "record",
-           "write_png",
-           "MAX_FPS", "MAX_IMAGE_SIDE", "parse_size"]
+           "output_kind", "write_png",
+           "FRAME_NAME", "MAX_FPS", "MAX_IMAGE_SIDE", "parse_size"]

@@ -1106,3 +1106,85 @@ def test_the_selected_key_stays_the_key_clicked_when_the_keys_before_it_go(qtbot
     qtbot.mouseRelease(strip, Qt.LeftButton, pos=p - QPoint(40, 0))
     doc.undo_stack.undo()
     assert strip.selected == KeyRef("wind", -1, 0) and doc.design.wind.keys[0].t == 16.0
+
+
+def _record_dialog_into(window, monkeypatch, out, duration, fps, answer):
+    """Run Record... into ``out`` (``duration`` s at ``fps``), the replace question answered ``answer``:
+    (the questions asked, the recordings started as (out, duration, fps))."""
+    from PySide6.QtWidgets import QDialog, QLineEdit, QMessageBox, QSpinBox
+
+    from app.fields import NumberBox
+
+    asked, started = [], []
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(out))
+        dialog.findChildren(NumberBox)[1].setValue(duration)
+        dialog.findChildren(QSpinBox)[-1].setValue(fps)
+        return QDialog.Accepted
+
+    def question(_parent, _title, text, *_args):
+        asked.append(text)
+        return answer
+
+    def record(out, start, duration, fps, size):
+        started.append((out, duration, fps))
+        raise ValueError("recorded nothing: the test stops here")
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(QMessageBox, "question", question)
+    monkeypatch.setattr(window.animation, "record", record)
+    monkeypatch.setattr(window, "show_error", lambda *_args: None)
+    window.animation.record_dialog()
+    return asked, started
+
+
+def test_recording_over_an_earlier_recording_asks_first(window, tmp_path, monkeypatch):
+    """Record... wrote over an earlier fog.mp4 (the name it offers every time) without a word, and into a
+    folder of a longer recording's frames it left that recording's later frames: a mix of two."""
+    from PySide6.QtWidgets import QMessageBox
+
+    window.open_scene(SCENES / "countryside.json")
+    clip, folder = tmp_path / "fog.mp4", tmp_path / "frames"
+    assert _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Cancel) == ([], [(str(clip), 1.0, 5)])
+    clip.write_bytes(b"an earlier recording")
+    asked, started = _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Cancel)
+    assert asked == ["fog.mp4 exists. Replace it with the new recording?"] and started == []
+    asked, started = _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Yes)
+    assert len(asked) == 1 and started == [(str(clip), 1.0, 5)]
+    folder.mkdir()
+    for k in range(8):
+        (folder / f"frame_{k:05d}.png").write_bytes(b"")
+    asked, started = _record_dialog_into(window, monkeypatch, folder, 1.0, 5, QMessageBox.Cancel)
+    assert asked == ["frames holds 8 PNG frames of an earlier recording. The new one writes frames 0 to 4 over "
+                     "them, and the 3 after frame 4 stay: a mix of two recordings (give an empty folder to keep "
+                     "them apart). Record into it?"] and started == []
+    asked, _started = _record_dialog_into(window, monkeypatch, folder, 2.0, 5, QMessageBox.Cancel)
+    assert asked == ["frames holds 8 PNG frames of an earlier recording. The new one writes frames 0 to 9 over "
+                     "them. Record into it?"]
+
+
+@pytest.mark.needs_renderer
+def test_the_record_progress_says_where_which_frame_and_the_time_left(qtbot, fig10_window, tmp_path, monkeypatch):
+    """The progress dialog said 'Recording...' and a percentage for minutes: not where to, nor how
+    long it had left, which fogdesign animate's bar shows."""
+    from PySide6.QtWidgets import QDialog, QLineEdit, QProgressDialog
+
+    from app.animation_menu import progress_text
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.gif"))
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(fig10_window.viewport, "frame_size", lambda: (64, 48))
+    fig10_window.document.apply(fogcore.loads(fogcore.dumps(fig10_window.document.design).replace(
+        '"duration": 20.0', '"duration": 0.25')), "a short animation")
+    fig10_window.animation.record_dialog()
+    progress = fig10_window.findChild(QProgressDialog)
+    assert progress.labelText() == "Recording clip.gif: 6 frames" and progress.windowTitle() == "Record"
+    qtbot.waitUntil(lambda: progress.labelText() == "Recording clip.gif: frame 6 of 6, 0 s left", timeout=60000)
+    qtbot.waitUntil(lambda: fig10_window.animation._job_ended and not fig10_window.animation.job.isRunning())
+    assert progress_text("clip.gif", 0, 480, 0.0) == "Recording clip.gif: 480 frames"
+    assert progress_text("clip.gif", 120, 480, 80.0) == "Recording clip.gif: frame 120 of 480, 4 min 00 s left"
+    assert progress_text("clip.gif", 1, 10001, 1.0) == "Recording clip.gif: frame 1 of 10001, 2 h 46 min left"
