@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from PySide6.QtCore import QEvent, Qt
 from PySide6.QtWidgets import QDial, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
 
 from fogcore.format_fields import MAX_SPEED
@@ -74,14 +75,28 @@ class WindPanel(QWidget):
         self.key_button.clicked.connect(self._on_key_button)
         form.addRow("", self.key_button)
         layout.addLayout(form)
-        self.dial.valueChanged.connect(lambda v: self._edit(not self.dial.isSliderDown(), heading=v))
-        self.dial.sliderReleased.connect(self.document.end_merge)
+        self._dial_held = False           # the mouse is down on the dial: its edits are one drag
+        self._drag_answer = None          # auto-key off: the answer to "add a key?" for this dial drag
+        self.dial.installEventFilter(self)
+        self.dial.valueChanged.connect(lambda v: self._edit(not self._dial_held, heading=v))
+        self.dial.sliderReleased.connect(self._on_dial_released)
         self.speed.valueChanged.connect(lambda v: self._edit(True, speed=v))
         self.up.valueChanged.connect(lambda v: self._edit(True, up=v))
         document.fields_changed.connect(lambda names: "wind" in names and self.refresh())
         view.time_changed.connect(lambda _t: self.refresh())
         view.scene_changed.connect(self._follow_scene)
         self._follow_scene(view.scene)
+
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 - Qt's name
+        """A press on the dial starts a drag before QDial moves to the point pressed (it says
+        sliderPressed only after that first move, which was an undo step of its own)."""
+        if watched is self.dial and event.type() == QEvent.MouseButtonPress and event.button() == Qt.LeftButton:
+            self._dial_held, self._drag_answer = True, None
+        return False
+
+    def _on_dial_released(self) -> None:
+        self._dial_held = False
+        self.document.end_merge()
 
     def _follow_scene(self, scene) -> None:
         """The speeds in the scene's length decimals, at least 2, or more where the wind needs them
@@ -139,11 +154,16 @@ class WindPanel(QWidget):
         self.document.apply(set_wind_key(design, t, velocity), f"Wind key at {t:g} s", merge=merge)
 
     def _may_add_key(self, t: float) -> bool:
+        """Auto-key on, or the user says yes; asked once per dial drag (each step of it asked again)."""
         if self.auto_key is None or self.auto_key.isChecked():
             return True
+        if self._dial_held and self._drag_answer is not None:
+            return self._drag_answer
         answer = QMessageBox.question(self, "Add a wind key?", f"The wind has no key at {t:g} s. Add one?",
-                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
-        return answer == QMessageBox.Yes
+                                      QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes) == QMessageBox.Yes
+        if self._dial_held:
+            self._drag_answer = answer
+        return answer
 
     def _on_key_button(self) -> None:
         design, t = self.document.design, self.view.t

@@ -1188,3 +1188,36 @@ def test_the_record_progress_says_where_which_frame_and_the_time_left(qtbot, fig
     assert progress_text("clip.gif", 0, 480, 0.0) == "Recording clip.gif: 480 frames"
     assert progress_text("clip.gif", 120, 480, 80.0) == "Recording clip.gif: frame 120 of 480, 4 min 00 s left"
     assert progress_text("clip.gif", 1, 10001, 1.0) == "Recording clip.gif: frame 1 of 10001, 2 h 46 min left"
+
+
+def _drag_dial(qtbot, dial):
+    qtbot.mousePress(dial, Qt.LeftButton, pos=QPoint(90, 48))
+    for y in range(55, 95, 5):
+        qtbot.mouseMove(dial, pos=QPoint(90, y))
+    qtbot.mouseRelease(dial, Qt.LeftButton, pos=QPoint(90, 94))
+
+
+@pytest.mark.parametrize("answer", ["no", "yes"])
+def test_a_wind_dial_drag_is_one_undo_step_and_asks_for_a_key_once(qtbot, window, monkeypatch, answer):
+    """QDial moves to the point pressed before it says the slider is down: that first move was an undo
+    step of its own (a drag was two), and with auto-key off each step of the drag asked again whether
+    to add a wind key (eleven questions in one turn of the dial, after the first 'No')."""
+    from PySide6.QtWidgets import QMessageBox
+
+    doc, dial = window.document, window.wind_panel.dial
+    window.show()
+    before = doc.design.wind.velocity
+    _drag_dial(qtbot, dial)
+    assert doc.undo_stack.count() == 1 and doc.undo_stack.text(0) == "Change wind" and doc.design.wind.velocity != before
+    window.open_design(FIG10)
+    window.timeline.auto_key.setChecked(False)
+    window.view.set_time(4.0)                                  # no wind key here
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *args: asked.append(args[2]) or
+                        (QMessageBox.Yes if answer == "yes" else QMessageBox.No))
+    _drag_dial(qtbot, dial)
+    assert asked == ["The wind has no key at 4 s. Add one?"]
+    if answer == "yes":
+        assert [k.t for k in doc.design.wind.keys] == [0.0, 4.0, 8.0, 16.0] and doc.undo_stack.count() == 1
+    else:
+        assert fogcore.dumps(doc.design) == canonical(FIG10) and doc.undo_stack.count() == 0
