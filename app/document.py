@@ -22,6 +22,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 
 import fogcore
 from fogcore import FogDesign
+from fogcore.animation import pointer_tokens
 from fogcore.retarget import follow_terms
 from fogcore.terms import Term
 
@@ -299,3 +300,12 @@ def term_label(term: Term, index: int | None = None) -> str:
     if term.name:
         return term.name
     return f"{term.type} {index + 1}" if index is not None else term.type
+
+
+def track_label(design, target: str) -> str:
+    """``rolling wall control`` for /terms/4/control; the pointer itself for fog settings."""
+    tokens = pointer_tokens(target)
+    if len(tokens) >= 3 and tokens[0] == "terms" and int(tokens[1]) < len(design.terms):
+        i = int(tokens[1])
+        return f"{term_label(design.terms[i], i)} {'/'.join(tokens[2:])}"
+    return target.lstrip("/")

@@ -28,6 +28,8 @@ import fogcore
 from fogcore.animation import assign, resolve
 from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time
 
+from .document import track_label
+
 PLAYING_FOLLOW_MS = 100
 """While playing, the key buttons and the inspector show the time at most this often (ms)."""
 
@@ -65,18 +67,19 @@ class KeyFilter:
             if np.shape(value) != np.shape(resolve(was, target)):
                 result = _without_track(result, target)    # a new degree: the keys cannot follow
                 continue
-            if key_at(before, target, t) is None and not self._may_add(session, target, t):
+            if key_at(before, target, t) is None and not self._may_add(session, track_label(before, target), t):
                 return before
             restored = fogcore.from_dict(_assign(_plain(result), target, resolve(was, target)))
             result = set_key(restored, target, t, value)
         return result
 
-    def _may_add(self, session, target, t) -> bool:
+    def _may_add(self, session, label, t) -> bool:
+        """``label``: the track's row on the timeline (``river mist weight``), not its JSON Pointer."""
         if self.auto_key is None or self.auto_key.isChecked():
             return True
         if session is not None and self._answer is not None and self._answer[0] == session:
             return self._answer[1]
-        answer = QMessageBox.question(self.parent, "Add a key?", f"{target} has no key at {t:g} s. Add one?",
+        answer = QMessageBox.question(self.parent, "Add a key?", f"{label} has no key at {t:g} s. Add one?",
                                       QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes) == QMessageBox.Yes
         self._answer = (session, answer)
         return answer

@@ -32,12 +32,12 @@ from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QMenu, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
 
-from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
+from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
 from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, find_key, key_identity, move_key,
                                set_interpolation, track_key_time)
 
-from .document import term_label
+from .document import track_label
 from .fields import NumberBox
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
@@ -579,15 +579,6 @@ def time_x(widget, t: float, span: tuple[float, float]) -> float:
     start, end = span
     width = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
     return LABEL_WIDTH + MARGIN + width * (t - start) / (end - start)
-
-
-def track_label(design, target: str) -> str:
-    """``rolling wall control`` for /terms/4/control; the pointer itself for fog settings."""
-    tokens = pointer_tokens(target)
-    if len(tokens) >= 3 and tokens[0] == "terms" and int(tokens[1]) < len(design.terms):
-        i = int(tokens[1])
-        return f"{term_label(design.terms[i], i)} {'/'.join(tokens[2:])}"
-    return target.lstrip("/")
 
 
 def _nice_step(span: float) -> float:

@@ -542,11 +542,12 @@ def test_keys_after_the_duration_stay_in_the_strip(qtbot, window, show_active):
     assert len([t for _r, t in all_keys(window.document.design) if t > 6.0]) == 5
 
 
-def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
+def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window, monkeypatch):
     """Auto-key off, a keyed weight typed at a time without a key, 'Add a key?' answered no: the
     design kept its value but the box (and its slider) went on showing the refused one; a curve
     handle dragged on a keyed polynomial stayed where it was dropped. They show the design again."""
     from PySide6.QtCore import QPointF
+    from PySide6.QtWidgets import QMessageBox
 
     window.open_design(FIG10)
     doc, view = window.document, window.view
@@ -556,7 +557,10 @@ def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
     doc.select(5)                                             # river mist: its weight has a track
     weight = window.inspector.common.weight
     shown = weight.value()
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *args: asked.append(args[2]) or QMessageBox.No)
     weight.spin.setValue(0.5)
+    assert asked == ["river mist weight has no key at 5 s. Add one?"]    # the timeline's row, not /terms/5/weight
     assert fogcore.dumps(doc.design) == before
     assert weight.value() == shown and weight.slider.value() == weight._to_slider(shown)
     doc.select(4)                                             # rolling wall: its control values have a track
