@@ -13,7 +13,8 @@ Three writers, picked by :func:`open_writer` from the output's name:
   recording (so pieces written into one folder make the whole), each PNG
   written to a temporary name and renamed, so every file there is complete;
 * ``.gif``: Pillow's GIF writer (frame durations are whole hundredths of a
-  second in GIF, so 24 fps plays at 25);
+  second in GIF: at 24 fps they are 4, 4, 4, 4, 4, 5 ... hundredths, so that it
+  plays at 24 on average, :func:`gif_delays`);
 * ``.mp4``: H.264 in yuv420p (plays in browsers) through imageio-ffmpeg's
   ffmpeg; width and height must be even.
 
@@ -24,6 +25,7 @@ complete file. Nothing here imports Qt.
 """
 from __future__ import annotations
 
+import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -145,24 +147,40 @@ class _FileWriter:
         """Stop without finishing (a failed recording)."""
 
 
+GIF_MIN_DELAY = 2
+"""The shortest frame a GIF is given (hundredths of a second): browsers show a frame of 0 or 1
+hundredth for 10 hundredths, so a GIF of 1-hundredth frames played ten times too slow."""
+
+
+def gif_delay(k: int, fps: float) -> int:
+    """How long frame ``k`` of a recording at ``fps`` lasts in a GIF (ms, whole hundredths of a second,
+    GIF's unit): from its time to the next frame's, each rounded to the hundredth, so the frames
+    keep to their times and the GIF plays at ``fps`` on average (24 fps: 40, 40, 40, 40, 40, 50 ms
+    ...; a fixed 40 ms played it at 25), at most 50 fps (:data:`GIF_MIN_DELAY`). ``k`` is the
+    frame's index in the whole recording, so the delays of pieces A:B add up to the whole's."""
+    start, end = (math.floor(100.0 * j / float(fps) + 0.5) for j in (k, k + 1))
+    return 10 * max(GIF_MIN_DELAY, end - start)
+
+
 class GifWriter(_FileWriter):
     """An animated GIF through Pillow; frames are kept as 8-bit palette images until it is closed."""
 
     def __init__(self, out, size, fps):
         super().__init__(out, size, fps)
-        self._images = []
+        self._images, self._delays = [], []
 
     def write(self, k: int, image: np.ndarray) -> None:
         from PIL import Image
 
         self._images.append(Image.fromarray(image).quantize(colors=256, method=Image.Quantize.MEDIANCUT))
+        self._delays.append(gif_delay(k, self.fps))
         self.frames += 1
 
     def _finish(self) -> None:
-        first, *rest = self._images
+        first, *rest = self._images      # (Pillow merges identical consecutive frames, adding their delays)
         first.save(self.temp, format="GIF", save_all=True, append_images=rest, loop=0,
-                   duration=max(10, int(round(100.0 / self.fps)) * 10), disposal=1, optimize=False)
-        self._images = []
+                   duration=self._delays, disposal=1, optimize=False)
+        self._images, self._delays = [], []
 
 
 class Mp4Writer(_FileWriter):

@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 from fogcore.cli import main
-from fogcore.render.recording import GifWriter, Mp4Writer, frame_time, record
+from fogcore.render.recording import GifWriter, Mp4Writer, frame_time, gif_delay, record
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"
@@ -229,3 +229,27 @@ def test_a_failed_recording_leaves_nothing_and_a_stopped_one_keeps_its_frames(tm
                    should_stop=lambda: asked.append(1) or len(asked) > 4)
     assert stats.stopped and stats.frames == 4
     assert int(probe(out)["nb_read_frames"]) == 4 and [p.name for p in tmp_path.iterdir()] == [out.name]
+
+
+@pytest.mark.parametrize("fps, shown_fps", [(24, 24), (30, 30), (15, 15), (7, 7), (60, 50), (240, 50)])
+def test_a_gif_plays_at_its_frame_rate(tmp_path, fps, shown_fps):
+    """Every GIF frame lasted round(100 / fps) hundredths: 24 fps played at 25, 30 at 33.3, 15 at 14.3 (a
+    20 s loop lasted 19.2, 18 or 21 s), and from 67 fps on the frames of 1 hundredth played at 10 fps in
+    browsers (they show 0 or 1 hundredth as 10). The delays keep to the frames' times: the GIF plays at
+    its rate (at most 50 fps, 2 hundredths a frame), pieces add up to the whole, identical frames merge."""
+    frames = 2 * fps
+    out = tmp_path / "clip.gif"
+    record(FakeRenderer((16, 8)), None, (16, 8), None, [(k, float(k)) for k in range(frames)],   # (all distinct)
+           GifWriter(out, (16, 8), fps))
+    with Image.open(out) as gif:
+        delays = []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            delays.append(gif.info["duration"])
+    assert gif.n_frames == frames and sum(delays) == pytest.approx(1000.0 * frames / shown_fps, abs=10)
+    assert min(delays) >= 20 and all(d % 10 == 0 for d in delays)
+    assert sum(gif_delay(k, fps) for k in range(7)) + sum(gif_delay(k, fps) for k in range(7, frames)) == sum(delays)
+    still = tmp_path / "still.gif"
+    record(FakeRenderer((16, 8)), None, (16, 8), None, [(k, 0.0) for k in range(frames)], GifWriter(still, (16, 8), fps))
+    with Image.open(still) as gif:
+        assert gif.n_frames == 1 and gif.info["duration"] == sum(delays)
