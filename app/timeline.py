@@ -14,7 +14,7 @@ through the document's undo stack.
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
-  keys and one per track, keys drawn as diamonds. Click a key to select it,
+  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
@@ -29,7 +29,7 @@ import dataclasses
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QMenu, QStyle,
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
@@ -51,6 +51,8 @@ MIN_SPAN = 0.01
 """The shortest span (s) the strip zooms to."""
 MIN_DURATION = 0.01
 """The shortest animation (s) the duration boxes take (the format's is any above 0)."""
+SCROLL_ROWS = 3
+"""Rows of keys the timeline shows at least (the wind and two tracks); more scroll."""
 MARGIN = 8
 LABEL_WIDTH = 120
 SHOWN = frozenset({"wind", "animation", "terms"})
@@ -519,7 +521,13 @@ class TimelinePanel(QWidget):
         self.curve = CurveView(document, view, span=lambda: self.strip.span)
         self.strip.key_selected.connect(self.curve.show_key)
         self.strip.span_changed.connect(self.curve.update)
-        layout.addWidget(self.strip, 1)
+        self.strip_area = QScrollArea()        # many tracks scroll: the strip's rows no longer grow the
+        self.strip_area.setWidget(self.strip)  # window past the screen (17 tracks: 850 px high at 768)
+        self.strip_area.setWidgetResizable(True)
+        self.strip_area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.strip_area.setFrameShape(QFrame.NoFrame)
+        self.strip_area.setMinimumHeight(RULER + SCROLL_ROWS * ROW + 4)
+        layout.addWidget(self.strip_area, 1)
         layout.addWidget(self.curve)
         self.player.playing_changed.connect(self._on_playing)
         view.time_changed.connect(self._on_time)

@@ -1225,3 +1225,32 @@ def test_a_wind_dial_drag_is_one_undo_step_and_asks_for_a_key_once(qtbot, window
         assert [k.t for k in doc.design.wind.keys] == [0.0, 4.0, 8.0, 16.0] and doc.undo_stack.count() == 1
     else:
         assert fogcore.dumps(doc.design) == canonical(FIG10) and doc.undo_stack.count() == 0
+
+
+def test_many_tracks_scroll_in_the_timeline_instead_of_growing_the_window(qtbot, window, show_active):
+    """Each track's row raised the key strip's minimum height, and with it the window's: with 17 to 20
+    tracks the window of a 1366 x 768 screen grew past it (850 px), its status line and curve view
+    below the screen, the viewport squeezed to 337 px. The rows scroll; the window keeps its size."""
+    from PySide6.QtCore import QEvent
+    from PySide6.QtWidgets import QApplication
+
+    from fogcore.keyframes import set_key
+
+    window.open_design(FIG10)
+    vp = show_active(window, (1366, 768))
+    design = window.document.design
+    for i in range(len(design.terms)):
+        for field in ("weight", "wind"):
+            design = set_key(design, f"/terms/{i}/{field}", 5.0, 0.01)
+    for field in ("max_distance", "sky_distance", "start_distance", "max_opacity", "inscattering/strength",
+                  "inscattering/exponent", "fog_color"):
+        design = set_key(design, f"/{field}", 5.0, [0.5] * 3 if field == "fog_color" else 1.0)
+    window.document.apply(design, "many tracks")
+    strip = window.timeline.strip
+    assert len(strip.rows()) == 21
+    for _nested in range(4):                                  # the layouts, from the strip out to the window
+        QApplication.sendPostedEvents(None, QEvent.LayoutRequest)
+    assert window.minimumSizeHint().height() <= 768           # (it grew to this, 962 px)
+    qtbot.waitUntil(lambda: strip.height() >= strip.minimumHeight())     # every row is laid out
+    assert window.height() == 768 and vp.height() > 400
+    assert window.timeline.strip_area.verticalScrollBar().maximum() > 0  # and scrolled to
