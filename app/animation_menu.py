@@ -20,7 +20,7 @@ from PySide6.QtCore import QElapsedTimer, QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QFileDialog,
                                QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
-                               QPushButton, QSpinBox, QWidget)
+                               QPushButton, QWidget)
 
 import fogcore
 from fogcore.animation import INTERPOLATIONS
@@ -379,10 +379,20 @@ def _accepted(dialog, form) -> bool:
     return dialog.exec() == QDialog.Accepted
 
 
-def _fps_box(value: int) -> QSpinBox:
-    """Frames per second, 1 to ``fogdesign animate``'s 240."""
-    box = QSpinBox()
-    box.setRange(1, int(MAX_FPS))
+class RateBox(NumberBox):
+    """Frames per second as ``fogdesign animate --fps`` takes them, video's 23.976 and 29.97 included
+    (the box took whole numbers only), shown without trailing zeros: ``24``, ``29.97``."""
+
+    def textFromValue(self, value: float) -> str:  # noqa: N802 (Qt's name)
+        return f"{value:.{self.decimals()}f}".rstrip("0").rstrip(".")
+
+
+def _fps_box(value: float) -> RateBox:
+    """Frames per second, 0.001 to ``fogdesign animate``'s 240."""
+    box = RateBox()
+    box.setObjectName("fps")
+    box.setDecimals(3)
+    box.setRange(0.001, MAX_FPS)
     box.setValue(value)
     return box
 

@@ -856,7 +856,7 @@ def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(w
     into its first frame from 7.28 s, not from the loop's 7.3 s, a seam in every GIF of it. The Make
     loop dialog asks the frame rate, makes the loop 7.28 s (182 frames, the wind scaled to fit), and
     the Record dialog starts at that rate."""
-    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QSpinBox
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox
 
     raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
     raw["terms"] = raw["terms"][2:4]                          # a cosine and a periodic polynomial
@@ -867,11 +867,11 @@ def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(w
 
     def make_loop(dialog):
         dialog.findChildren(QDoubleSpinBox)[0].setValue(7.3)
-        dialog.findChildren(QSpinBox)[-1].setValue(25)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(25)
         return QDialog.Accepted
 
     def record(dialog):
-        asked.append([box.value() for box in dialog.findChildren(QSpinBox)])
+        asked.append([dialog.findChild(QDoubleSpinBox, "fps").value()])
         return QDialog.Rejected
 
     monkeypatch.setattr(QDialog, "exec", make_loop)
@@ -1006,7 +1006,7 @@ def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(win
     7.3 s loop recorded at 24 fps is 175.2 frames, and the GIF jumps where it starts again. The Record
     dialog says so for the duration and rate in its boxes, and is silent where the recording plays
     round (73 frames at 10 fps) or does not span whole loops."""
-    from PySide6.QtWidgets import QDialog, QLabel, QSpinBox
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLabel
 
     from app.animation_menu import loop_seam_warning
     from app.timeline import with_animation
@@ -1027,7 +1027,7 @@ def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(win
             return [w.text() for w in dialog.findChildren(QLabel) if "frames: played round" in w.text()
                     and not w.isHidden()]
         shown.append(warning())
-        dialog.findChildren(QSpinBox)[-1].setValue(10)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(10)
         shown.append(warning())
         return QDialog.Rejected
 
@@ -1115,7 +1115,7 @@ def test_the_selected_key_stays_the_key_clicked_when_the_keys_before_it_go(qtbot
 def _record_dialog_into(window, monkeypatch, out, duration, fps, answer):
     """Run Record... into ``out`` (``duration`` s at ``fps``), the replace question answered ``answer``:
     (the questions asked, the recordings started as (out, duration, fps))."""
-    from PySide6.QtWidgets import QDialog, QLineEdit, QMessageBox, QSpinBox
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLineEdit, QMessageBox
 
     from app.fields import NumberBox
 
@@ -1124,7 +1124,7 @@ def _record_dialog_into(window, monkeypatch, out, duration, fps, answer):
     def run(dialog):
         dialog.findChildren(QLineEdit)[0].setText(str(out))
         dialog.findChildren(NumberBox)[1].setValue(duration)
-        dialog.findChildren(QSpinBox)[-1].setValue(fps)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(fps)
         return QDialog.Accepted
 
     def question(_parent, _title, text, *_args):
@@ -1254,3 +1254,28 @@ def test_many_tracks_scroll_in_the_timeline_instead_of_growing_the_window(qtbot,
     qtbot.waitUntil(lambda: strip.height() >= strip.minimumHeight())     # every row is laid out
     assert window.height() == 768 and vp.height() > 400
     assert window.timeline.strip_area.verticalScrollBar().maximum() > 0  # and scrolled to
+
+
+def test_the_record_and_make_loop_dialogs_take_a_video_frame_rate(window, tmp_path, monkeypatch):
+    """The dialogs' frame rate was a whole number (a QSpinBox): 29.97 typed became 2997 or 30, so
+    neither recorded at video's 29.97 or 23.976 fps, which fogdesign animate --fps takes."""
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QMessageBox
+
+    window.open_scene(SCENES / "countryside.json")
+    typed = []
+
+    def run(dialog):
+        box = dialog.findChild(QDoubleSpinBox, "fps")
+        box.selectAll()
+        QTest.keyClicks(box, "29.97")
+        QTest.keyClick(box, Qt.Key_Return)
+        typed.append(box.text())
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert typed == ["29.97"] and window.animation.fps == 29.97
+    assert round(window.document.design.animation.duration * 29.97, 9) % 1 == 0      # whole frames at 29.97
+    asked, started = _record_dialog_into(window, monkeypatch, tmp_path / "clip.mp4", 1.0, 23.976, QMessageBox.Yes)
+    assert started == [(str(tmp_path / "clip.mp4"), 1.0, 23.976)]
