@@ -546,9 +546,10 @@ class TimelinePanel(QWidget):
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
     def _on_time(self, t: float) -> None:
-        self.time.blockSignals(True)
-        self.time.setValue(t)
-        self.time.blockSignals(False)
+        if not (self.time.hasFocus() and self.time.lineEdit().isModified()):    # (a time being typed while
+            self.time.blockSignals(True)                                        # playing: each tick wiped it)
+            self.time.setValue(t)
+            self.time.blockSignals(False)
         tracks_at = track_key_time(self.document.design, t)
         self.track_time.setText("" if tracks_at == t else f"tracks at {tracks_at:.3f} s")
 

@@ -1279,3 +1279,28 @@ def test_the_record_and_make_loop_dialogs_take_a_video_frame_rate(window, tmp_pa
     assert round(window.document.design.animation.duration * 29.97, 9) % 1 == 0      # whole frames at 29.97
     asked, started = _record_dialog_into(window, monkeypatch, tmp_path / "clip.mp4", 1.0, 23.976, QMessageBox.Yes)
     assert started == [(str(tmp_path / "clip.mp4"), 1.0, 23.976)]
+
+
+def test_a_time_typed_while_playing_is_not_wiped_by_the_ticks(qtbot, window, show_active):
+    """While playing, each tick (10 ms) set the time box to the running time: a time typed key by key
+    was wiped between the keys ('1', then '0.650 s'), so no time could be typed while playing. The box
+    keeps what is typed until Enter, plays on from it, then follows the time again."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    view, panel = window.view, window.timeline
+    player, box = panel.player, panel.time
+    player._clock = clock = _Clock()
+    player.play()
+    box.setFocus()
+    box.selectAll()
+    for ms, key in zip((100, 200, 300, 400), "12.5"):
+        qtbot.keyClick(box, key)
+        clock.ms = ms
+        player._tick()                                        # a tick between two keys
+    assert box.text() == "12.5 s" and view.t == pytest.approx(0.4)
+    qtbot.keyClick(box, Qt.Key_Return)
+    assert view.t == 12.5
+    clock.ms = 500                                            # (the clock restarted at 12.5 s, at 0 ms)
+    player._tick()
+    player.pause()
+    assert view.t == pytest.approx(13.0) and box.text() == "13.000 s"
