@@ -190,6 +190,13 @@ class NumberBox(QDoubleSpinBox):
         return text
 
 
+def being_typed(box) -> bool:
+    """The user is typing in the spin box ``box`` (it has the focus and its text changed since it was
+    last set): what follows the time while playing leaves that text alone until Enter or leaving the
+    box commits it (each tick set it, and wiped the keys typed between two ticks)."""
+    return box.hasFocus() and box.lineEdit().isModified()
+
+
 class DecadesSpinBox(NumberBox):
     """A number box for a value that spans many decades (the fly speed: 0.1 mm/s to 10 km/s): shown
     with four significant digits (``0.005``, ``2500``, ``1e+06``), typed in any float notation

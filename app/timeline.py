@@ -38,7 +38,7 @@ from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, f
                                set_interpolation, track_key_time)
 
 from .document import track_label
-from .fields import NumberBox
+from .fields import NumberBox, being_typed
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 TICK_MS = 10
@@ -546,8 +546,8 @@ class TimelinePanel(QWidget):
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
     def _on_time(self, t: float) -> None:
-        if not (self.time.hasFocus() and self.time.lineEdit().isModified()):    # (a time being typed while
-            self.time.blockSignals(True)                                        # playing: each tick wiped it)
+        if not being_typed(self.time):
+            self.time.blockSignals(True)
             self.time.setValue(t)
             self.time.blockSignals(False)
         tracks_at = track_key_time(self.document.design, t)

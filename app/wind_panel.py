@@ -22,7 +22,7 @@ from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import scene_length_precision
-from .fields import NumberBox, figure_decimals
+from .fields import NumberBox, being_typed, figure_decimals
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
@@ -126,6 +126,8 @@ class WindPanel(QWidget):
             self._still_heading = None
         decimals = figure_decimals(math.hypot(speed, up), self._scene_decimals)
         for widget, value in ((self.dial, int(round(heading)) % 360), (self.speed, speed), (self.up, up)):
+            if widget is not self.dial and being_typed(widget):
+                continue
             widget.blockSignals(True)
             if widget is not self.dial:
                 widget.setDecimals(decimals)

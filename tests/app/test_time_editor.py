@@ -1281,10 +1281,10 @@ def test_the_record_and_make_loop_dialogs_take_a_video_frame_rate(window, tmp_pa
     assert started == [(str(tmp_path / "clip.mp4"), 1.0, 23.976)]
 
 
-def test_a_time_typed_while_playing_is_not_wiped_by_the_ticks(qtbot, window, show_active):
+def test_a_time_or_wind_typed_while_playing_is_not_wiped_by_the_ticks(qtbot, window, show_active):
     """While playing, each tick (10 ms) set the time box to the running time: a time typed key by key
-    was wiped between the keys ('1', then '0.650 s'), so no time could be typed while playing. The box
-    keeps what is typed until Enter, plays on from it, then follows the time again."""
+    was wiped between the keys ('1', then '0.650 s'), so no time could be typed while playing, and no
+    wind speed either. The boxes keep what is typed until Enter, then follow the time again."""
     window.open_design(FIG10)
     show_active(window, (1100, 800))
     view, panel = window.view, window.timeline
@@ -1304,3 +1304,15 @@ def test_a_time_typed_while_playing_is_not_wiped_by_the_ticks(qtbot, window, sho
     player._tick()
     player.pause()
     assert view.t == pytest.approx(13.0) and box.text() == "13.000 s"
+    speed = window.wind_panel.speed                           # the wind panel follows the time the same way
+    player.play()
+    speed.setFocus()
+    speed.selectAll()
+    for ms, key in zip((600, 700, 800), "4.5"):
+        qtbot.keyClick(speed, key)
+        clock.ms = ms
+        player._tick()
+    assert speed.text().startswith("4.5")
+    qtbot.keyClick(speed, Qt.Key_Return)
+    player.pause()
+    assert np.hypot(*window.document.design.wind.velocity_at(view.t)[::2]) == pytest.approx(4.5)
