@@ -14,7 +14,7 @@ through the document's undo stack.
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
-  keys and one per track, keys drawn as diamonds. Click a key to select it,
+  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
@@ -29,16 +29,16 @@ import dataclasses
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QHBoxLayout, QLabel, QMenu, QStyle,
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
 
-from fogcore.animation import INTERPOLATIONS, Animation, pointer_tokens
+from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
-from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, move_key, set_interpolation,
-                               track_key_time)
+from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, find_key, key_identity, move_key,
+                               set_interpolation, track_key_time)
 
-from .document import term_label
-from .fields import NumberBox
+from .document import track_label
+from .fields import NumberBox, being_typed
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 TICK_MS = 10
@@ -51,6 +51,8 @@ MIN_SPAN = 0.01
 """The shortest span (s) the strip zooms to."""
 MIN_DURATION = 0.01
 """The shortest animation (s) the duration boxes take (the format's is any above 0)."""
+SCROLL_ROWS = 3
+"""Rows of keys the timeline shows at least (the wind and two tracks); more scroll."""
 MARGIN = 8
 LABEL_WIDTH = 120
 SHOWN = frozenset({"wind", "animation", "terms"})
@@ -156,7 +158,8 @@ class Player(QObject):
 
 
 class KeyStrip(QWidget):
-    """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None."""
+    """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None. The selection stays on its key
+    through edits and undo (its indices may shift: a track or a key before it gone), or goes with it."""
 
     key_selected = Signal(object)
     span_changed = Signal()
@@ -165,6 +168,7 @@ class KeyStrip(QWidget):
         super().__init__(parent)
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
+        self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
         self._drag = None          # (design at press, KeyRef) while a key is dragged
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
@@ -216,8 +220,8 @@ class KeyStrip(QWidget):
 
     def _on_design_change(self, design) -> None:
         keys = all_keys(design)
-        if self.selected is not None and self.selected not in dict(keys):
-            self.select(None)
+        if self.selected is not None:      # the same key, wherever its indices went (or none)
+            self.select(find_key(design, self._selected_key))
         self._full = shown_span(design)   # kept: x_of runs for every key of every frame drawn
         if self._zoom is not None:
             self._zoom = self._within_full(*self._zoom)
@@ -253,6 +257,7 @@ class KeyStrip(QWidget):
             self.zoom_at(event.position().x(), notches)
 
     def select(self, ref) -> None:
+        self._selected_key = None if ref is None else key_identity(self.document.design, ref)
         if ref != self.selected:
             self.selected = ref
             self.key_selected.emit(ref)
@@ -516,7 +521,13 @@ class TimelinePanel(QWidget):
         self.curve = CurveView(document, view, span=lambda: self.strip.span)
         self.strip.key_selected.connect(self.curve.show_key)
         self.strip.span_changed.connect(self.curve.update)
-        layout.addWidget(self.strip, 1)
+        self.strip_area = QScrollArea()        # many tracks scroll: the strip's rows no longer grow the
+        self.strip_area.setWidget(self.strip)  # window past the screen (17 tracks: 850 px high at 768)
+        self.strip_area.setWidgetResizable(True)
+        self.strip_area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.strip_area.setFrameShape(QFrame.NoFrame)
+        self.strip_area.setMinimumHeight(RULER + SCROLL_ROWS * ROW + 4)
+        layout.addWidget(self.strip_area, 1)
         layout.addWidget(self.curve)
         self.player.playing_changed.connect(self._on_playing)
         view.time_changed.connect(self._on_time)
@@ -535,9 +546,10 @@ class TimelinePanel(QWidget):
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
     def _on_time(self, t: float) -> None:
-        self.time.blockSignals(True)
-        self.time.setValue(t)
-        self.time.blockSignals(False)
+        if not being_typed(self.time):
+            self.time.blockSignals(True)
+            self.time.setValue(t)
+            self.time.blockSignals(False)
         tracks_at = track_key_time(self.document.design, t)
         self.track_time.setText("" if tracks_at == t else f"tracks at {tracks_at:.3f} s")
 
@@ -576,15 +588,6 @@ def time_x(widget, t: float, span: tuple[float, float]) -> float:
     start, end = span
     width = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
     return LABEL_WIDTH + MARGIN + width * (t - start) / (end - start)
-
-
-def track_label(design, target: str) -> str:
-    """``rolling wall control`` for /terms/4/control; the pointer itself for fog settings."""
-    tokens = pointer_tokens(target)
-    if len(tokens) >= 3 and tokens[0] == "terms" and int(tokens[1]) < len(design.terms):
-        i = int(tokens[1])
-        return f"{term_label(design.terms[i], i)} {'/'.join(tokens[2:])}"
-    return target.lstrip("/")
 
 
 def _nice_step(span: float) -> float:

@@ -485,6 +485,18 @@ def test_recording_where_it_cannot_be_written_says_why_before_starting(window, t
     assert window.animation.job is None and sorted(p.name for p in tmp_path.iterdir()) == before
 
 
+def test_a_recording_with_the_file_box_emptied_is_refused(window, tmp_path, monkeypatch):
+    """An emptied 'File or folder' box recorded PNG frames into the editor's working folder (an empty
+    path is the current folder), and the status line read 'cancelled:  holds the first 12 frames'."""
+    window.open_scene(SCENES / "countryside.json")
+    (tmp_path / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "work")
+    with pytest.raises(ValueError) as raised:
+        window.animation.record("", 0.0, 1.0, 4, size=(64, 48))
+    assert str(raised.value) == "no file or folder named; give a folder for PNG frames, or a .gif or .mp4"
+    assert window.animation.job is None and list((tmp_path / "work").iterdir()) == []
+
+
 @pytest.mark.needs_renderer
 def test_a_recording_that_fails_says_so_in_a_dialog(qtbot, fig10_window, tmp_path, monkeypatch):
     """A failed recording was only a status-bar line for 8 s; the minutes it took deserve a dialog."""
@@ -530,11 +542,12 @@ def test_keys_after_the_duration_stay_in_the_strip(qtbot, window, show_active):
     assert len([t for _r, t in all_keys(window.document.design) if t > 6.0]) == 5
 
 
-def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
+def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window, monkeypatch):
     """Auto-key off, a keyed weight typed at a time without a key, 'Add a key?' answered no: the
     design kept its value but the box (and its slider) went on showing the refused one; a curve
     handle dragged on a keyed polynomial stayed where it was dropped. They show the design again."""
     from PySide6.QtCore import QPointF
+    from PySide6.QtWidgets import QMessageBox
 
     window.open_design(FIG10)
     doc, view = window.document, window.view
@@ -544,7 +557,10 @@ def test_a_declined_key_puts_the_field_back_to_the_value_it_has(qtbot, window):
     doc.select(5)                                             # river mist: its weight has a track
     weight = window.inspector.common.weight
     shown = weight.value()
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *args: asked.append(args[2]) or QMessageBox.No)
     weight.spin.setValue(0.5)
+    assert asked == ["river mist weight has no key at 5 s. Add one?"]    # the timeline's row, not /terms/5/weight
     assert fogcore.dumps(doc.design) == before
     assert weight.value() == shown and weight.slider.value() == weight._to_slider(shown)
     doc.select(4)                                             # rolling wall: its control values have a track
@@ -840,7 +856,7 @@ def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(w
     into its first frame from 7.28 s, not from the loop's 7.3 s, a seam in every GIF of it. The Make
     loop dialog asks the frame rate, makes the loop 7.28 s (182 frames, the wind scaled to fit), and
     the Record dialog starts at that rate."""
-    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QSpinBox
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox
 
     raw = fogcore.to_dict(window.document.design)             # the sample: wind (1.5, 0, 0.3)
     raw["terms"] = raw["terms"][2:4]                          # a cosine and a periodic polynomial
@@ -851,11 +867,11 @@ def test_make_loop_makes_a_whole_number_of_frames_at_the_rate_then_recorded_at(w
 
     def make_loop(dialog):
         dialog.findChildren(QDoubleSpinBox)[0].setValue(7.3)
-        dialog.findChildren(QSpinBox)[-1].setValue(25)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(25)
         return QDialog.Accepted
 
     def record(dialog):
-        asked.append([box.value() for box in dialog.findChildren(QSpinBox)])
+        asked.append([dialog.findChild(QDoubleSpinBox, "fps").value()])
         return QDialog.Rejected
 
     monkeypatch.setattr(QDialog, "exec", make_loop)
@@ -990,7 +1006,7 @@ def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(win
     7.3 s loop recorded at 24 fps is 175.2 frames, and the GIF jumps where it starts again. The Record
     dialog says so for the duration and rate in its boxes, and is silent where the recording plays
     round (73 frames at 10 fps) or does not span whole loops."""
-    from PySide6.QtWidgets import QDialog, QLabel, QSpinBox
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLabel
 
     from app.animation_menu import loop_seam_warning
     from app.timeline import with_animation
@@ -1011,7 +1027,7 @@ def test_the_record_dialog_warns_when_a_loop_is_not_a_whole_number_of_frames(win
             return [w.text() for w in dialog.findChildren(QLabel) if "frames: played round" in w.text()
                     and not w.isHidden()]
         shown.append(warning())
-        dialog.findChildren(QSpinBox)[-1].setValue(10)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(10)
         shown.append(warning())
         return QDialog.Rejected
 
@@ -1063,3 +1079,240 @@ def test_the_make_loop_dialog_does_not_read_seamless_beside_a_term_that_cannot_l
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.loop_dialog()
     assert len(shown) == 1 and "not seamless: 1 part cannot loop" in shown[0] and "largest miss" not in shown[0]
+
+
+def test_the_selected_key_stays_the_key_clicked_when_the_keys_before_it_go(qtbot, window):
+    """The strip kept its selection as indices: a term removed took its track, the next track took its
+    index, and the selection (and the curve view) jumped to that track's key, which Delete then
+    removed; a wind key removed before the selected one moved the selection onto the next key."""
+    window.open_design(FIG10)
+    doc, strip, curve = window.document, window.timeline.strip, window.timeline.curve
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("track", 0, 1)).toPoint())
+    assert curve.label == "rolling wall control"
+    doc.select(4)
+    window.term_list.remove_button.click()                      # the rolling wall, its track with it
+    assert strip.selected is None and curve.ref is None
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)                        # removes nothing
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 10.0, 20.0]
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("wind", -1, 1)).toPoint())   # 8 s
+    window.view.set_time(0.0)
+    window.wind_panel.key_button.click()                        # the wind key at 0 s removed
+    assert strip.selected == KeyRef("wind", -1, 0) and curve.ref == strip.selected
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert [k.t for k in doc.design.wind.keys] == [16.0]         # the 8 s key went, the one selected
+    p = strip.key_position(KeyRef("wind", -1, 0)).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=p)                # a drag, and its undo, keep the key selected
+    qtbot.mouseMove(strip, pos=p - QPoint(40, 0))
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=p - QPoint(40, 0))
+    doc.undo_stack.undo()
+    assert strip.selected == KeyRef("wind", -1, 0) and doc.design.wind.keys[0].t == 16.0
+
+
+def _record_dialog_into(window, monkeypatch, out, duration, fps, answer):
+    """Run Record... into ``out`` (``duration`` s at ``fps``), the replace question answered ``answer``:
+    (the questions asked, the recordings started as (out, duration, fps))."""
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QLineEdit, QMessageBox
+
+    from app.fields import NumberBox
+
+    asked, started = [], []
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(out))
+        dialog.findChildren(NumberBox)[1].setValue(duration)
+        dialog.findChild(QDoubleSpinBox, "fps").setValue(fps)
+        return QDialog.Accepted
+
+    def question(_parent, _title, text, *_args):
+        asked.append(text)
+        return answer
+
+    def record(out, start, duration, fps, size):
+        started.append((out, duration, fps))
+        raise ValueError("recorded nothing: the test stops here")
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(QMessageBox, "question", question)
+    monkeypatch.setattr(window.animation, "record", record)
+    monkeypatch.setattr(window, "show_error", lambda *_args: None)
+    window.animation.record_dialog()
+    return asked, started
+
+
+def test_recording_over_an_earlier_recording_asks_first(window, tmp_path, monkeypatch):
+    """Record... wrote over an earlier fog.mp4 (the name it offers every time) without a word, and into a
+    folder of a longer recording's frames it left that recording's later frames: a mix of two."""
+    from PySide6.QtWidgets import QMessageBox
+
+    window.open_scene(SCENES / "countryside.json")
+    clip, folder = tmp_path / "fog.mp4", tmp_path / "frames"
+    assert _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Cancel) == ([], [(str(clip), 1.0, 5)])
+    clip.write_bytes(b"an earlier recording")
+    asked, started = _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Cancel)
+    assert asked == ["fog.mp4 exists. Replace it with the new recording?"] and started == []
+    asked, started = _record_dialog_into(window, monkeypatch, clip, 1.0, 5, QMessageBox.Yes)
+    assert len(asked) == 1 and started == [(str(clip), 1.0, 5)]
+    folder.mkdir()
+    for k in range(8):
+        (folder / f"frame_{k:05d}.png").write_bytes(b"")
+    asked, started = _record_dialog_into(window, monkeypatch, folder, 1.0, 5, QMessageBox.Cancel)
+    assert asked == ["frames holds 8 PNG frames of an earlier recording. The new one writes frames 0 to 4 over "
+                     "them, and the 3 after frame 4 stay: a mix of two recordings (give an empty folder to keep "
+                     "them apart). Record into it?"] and started == []
+    asked, _started = _record_dialog_into(window, monkeypatch, folder, 2.0, 5, QMessageBox.Cancel)
+    assert asked == ["frames holds 8 PNG frames of an earlier recording. The new one writes frames 0 to 9 over "
+                     "them. Record into it?"]
+
+
+@pytest.mark.needs_renderer
+def test_the_record_progress_says_where_which_frame_and_the_time_left(qtbot, fig10_window, tmp_path, monkeypatch):
+    """The progress dialog said 'Recording...' and a percentage for minutes: not where to, nor how
+    long it had left, which fogdesign animate's bar shows."""
+    from PySide6.QtWidgets import QDialog, QLineEdit, QProgressDialog
+
+    from app.animation_menu import progress_text
+
+    def run(dialog):
+        dialog.findChildren(QLineEdit)[0].setText(str(tmp_path / "clip.gif"))
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    monkeypatch.setattr(fig10_window.viewport, "frame_size", lambda: (64, 48))
+    fig10_window.document.apply(fogcore.loads(fogcore.dumps(fig10_window.document.design).replace(
+        '"duration": 20.0', '"duration": 0.25')), "a short animation")
+    fig10_window.animation.record_dialog()
+    progress = fig10_window.findChild(QProgressDialog)
+    assert progress.labelText() == "Recording clip.gif: 6 frames" and progress.windowTitle() == "Record"
+    qtbot.waitUntil(lambda: progress.labelText() == "Recording clip.gif: frame 6 of 6, 0 s left", timeout=60000)
+    qtbot.waitUntil(lambda: fig10_window.animation._job_ended and not fig10_window.animation.job.isRunning())
+    assert progress_text("clip.gif", 0, 480, 0.0) == "Recording clip.gif: 480 frames"
+    assert progress_text("clip.gif", 120, 480, 80.0) == "Recording clip.gif: frame 120 of 480, 4 min 00 s left"
+    assert progress_text("clip.gif", 1, 10001, 1.0) == "Recording clip.gif: frame 1 of 10001, 2 h 46 min left"
+
+
+def _drag_dial(qtbot, dial):
+    qtbot.mousePress(dial, Qt.LeftButton, pos=QPoint(90, 48))
+    for y in range(55, 95, 5):
+        qtbot.mouseMove(dial, pos=QPoint(90, y))
+    qtbot.mouseRelease(dial, Qt.LeftButton, pos=QPoint(90, 94))
+
+
+@pytest.mark.parametrize("answer", ["no", "yes"])
+def test_a_wind_dial_drag_is_one_undo_step_and_asks_for_a_key_once(qtbot, window, monkeypatch, answer):
+    """QDial moves to the point pressed before it says the slider is down: that first move was an undo
+    step of its own (a drag was two), and with auto-key off each step of the drag asked again whether
+    to add a wind key (eleven questions in one turn of the dial, after the first 'No')."""
+    from PySide6.QtWidgets import QMessageBox
+
+    doc, dial = window.document, window.wind_panel.dial
+    window.show()
+    before = doc.design.wind.velocity
+    _drag_dial(qtbot, dial)
+    assert doc.undo_stack.count() == 1 and doc.undo_stack.text(0) == "Change wind" and doc.design.wind.velocity != before
+    window.open_design(FIG10)
+    window.timeline.auto_key.setChecked(False)
+    window.view.set_time(4.0)                                  # no wind key here
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *args: asked.append(args[2]) or
+                        (QMessageBox.Yes if answer == "yes" else QMessageBox.No))
+    _drag_dial(qtbot, dial)
+    assert asked == ["The wind has no key at 4 s. Add one?"]
+    if answer == "yes":
+        assert [k.t for k in doc.design.wind.keys] == [0.0, 4.0, 8.0, 16.0] and doc.undo_stack.count() == 1
+    else:
+        assert fogcore.dumps(doc.design) == canonical(FIG10) and doc.undo_stack.count() == 0
+
+
+def test_many_tracks_scroll_in_the_timeline_instead_of_growing_the_window(qtbot, window, show_active):
+    """Each track's row raised the key strip's minimum height, and with it the window's: with 17 to 20
+    tracks the window of a 1366 x 768 screen grew past it (850 px), its status line and curve view
+    below the screen, the viewport squeezed to 337 px. The rows scroll; the window keeps its size."""
+    from PySide6.QtCore import QEvent
+    from PySide6.QtWidgets import QApplication
+
+    from fogcore.keyframes import set_key
+
+    window.open_design(FIG10)
+    vp = show_active(window, (1366, 768))
+    design = window.document.design
+    for i in range(len(design.terms)):
+        for field in ("weight", "wind"):
+            design = set_key(design, f"/terms/{i}/{field}", 5.0, 0.01)
+    for field in ("max_distance", "sky_distance", "start_distance", "max_opacity", "inscattering/strength",
+                  "inscattering/exponent", "fog_color"):
+        design = set_key(design, f"/{field}", 5.0, [0.5] * 3 if field == "fog_color" else 1.0)
+    window.document.apply(design, "many tracks")
+    strip = window.timeline.strip
+    assert len(strip.rows()) == 21
+    for _nested in range(4):                                  # the layouts, from the strip out to the window
+        QApplication.sendPostedEvents(None, QEvent.LayoutRequest)
+    assert window.minimumSizeHint().height() <= 768           # (it grew to this, 962 px)
+    qtbot.waitUntil(lambda: strip.height() >= strip.minimumHeight())     # every row is laid out
+    assert window.height() == 768 and vp.height() > 400
+    assert window.timeline.strip_area.verticalScrollBar().maximum() > 0  # and scrolled to
+
+
+def test_the_record_and_make_loop_dialogs_take_a_video_frame_rate(window, tmp_path, monkeypatch):
+    """The dialogs' frame rate was a whole number (a QSpinBox): 29.97 typed became 2997 or 30, so
+    neither recorded at video's 29.97 or 23.976 fps, which fogdesign animate --fps takes."""
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QMessageBox
+
+    window.open_scene(SCENES / "countryside.json")
+    typed = []
+
+    def run(dialog):
+        box = dialog.findChild(QDoubleSpinBox, "fps")
+        box.selectAll()
+        QTest.keyClicks(box, "29.97")
+        QTest.keyClick(box, Qt.Key_Return)
+        typed.append(box.text())
+        return QDialog.Accepted
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert typed == ["29.97"] and window.animation.fps == 29.97
+    assert round(window.document.design.animation.duration * 29.97, 9) % 1 == 0      # whole frames at 29.97
+    asked, started = _record_dialog_into(window, monkeypatch, tmp_path / "clip.mp4", 1.0, 23.976, QMessageBox.Yes)
+    assert started == [(str(tmp_path / "clip.mp4"), 1.0, 23.976)]
+
+
+def test_a_time_or_wind_typed_while_playing_is_not_wiped_by_the_ticks(qtbot, window, show_active):
+    """While playing, each tick (10 ms) set the time box to the running time: a time typed key by key
+    was wiped between the keys ('1', then '0.650 s'), so no time could be typed while playing, and no
+    wind speed either. The boxes keep what is typed until Enter, then follow the time again."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    view, panel = window.view, window.timeline
+    player, box = panel.player, panel.time
+    player._clock = clock = _Clock()
+    player.play()
+    box.setFocus()
+    box.selectAll()
+    for ms, key in zip((100, 200, 300, 400), "12.5"):
+        qtbot.keyClick(box, key)
+        clock.ms = ms
+        player._tick()                                        # a tick between two keys
+    assert box.text() == "12.5 s" and view.t == pytest.approx(0.4)
+    qtbot.keyClick(box, Qt.Key_Return)
+    assert view.t == 12.5
+    clock.ms = 500                                            # (the clock restarted at 12.5 s, at 0 ms)
+    player._tick()
+    player.pause()
+    assert view.t == pytest.approx(13.0) and box.text() == "13.000 s"
+    speed = window.wind_panel.speed                           # the wind panel follows the time the same way
+    player.play()
+    speed.setFocus()
+    speed.selectAll()
+    for ms, key in zip((600, 700, 800), "4.5"):
+        qtbot.keyClick(speed, key)
+        clock.ms = ms
+        player._tick()
+    assert speed.text().startswith("4.5")
+    qtbot.keyClick(speed, Qt.Key_Return)
+    player.pause()
+    assert np.hypot(*window.document.design.wind.velocity_at(view.t)[::2]) == pytest.approx(4.5)
