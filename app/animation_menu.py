@@ -130,14 +130,8 @@ class AnimationActions(QObject):
     def apply_loop(self, plan) -> None:
         """Apply ``plan`` (one undo step) and say in the status bar what it made, and what does not loop."""
         self.document.apply(plan.apply(self.document.design), f"Make loop of {plan.duration:g} s")
-        problems = [*plan.blockers, *plan.jumps]
-        if problems:
-            more = f" (and {len(problems) - 1} more: Make Loop lists them)" if len(problems) > 1 else ""
-            verdict = f"not seamless: {problems[0]}{more}"
-        else:
-            verdict = "seamless" if plan.seamless() else f"not seamless: a phase misses by {plan.phase_error:.3g} of a period"
         self.window.statusBar().showMessage(
-            f"Made a loop of {plan.duration:g} s, the wind x {plan.scale:.4g}; {verdict}", 10000)
+            f"Made a loop of {plan.duration:g} s, the wind x {plan.scale:.4g}; {loop_verdict(plan, listed=False)}", 10000)
 
     def loop_dialog(self) -> None:
         dialog, form = _dialog(self.window, "Make loop")
@@ -335,18 +329,23 @@ def replaced_text(out: str, frames: int) -> str:
             f"to {frames - 1} over them{kept}. Record into it?")
 
 
-def loop_verdict(plan) -> str:
-    """The Make loop dialog's line on a plan: seamless, or why not (a term that cannot loop said so
-    apart from the periods' miss: 'largest miss 0 of a period' read as seamless beside the terms
-    listed under it that are not)."""
+def loop_verdict(plan, listed: bool = True) -> str:
+    """One line on a Make loop plan: seamless, or why not. The dialog (``listed``) shows the parts
+    that cannot loop under this line, so it counts them; the status bar (not ``listed``) names the
+    first and how many more. Either way the periods' miss is said apart from those parts: 'largest
+    miss 0 of a period' read as seamless beside the terms listed under it that are not."""
     if plan.seamless():
         return "seamless"
-    if not (plan.blockers or plan.jumps):
-        return f"largest miss {plan.phase_error:.3g} of a period"
-    parts = len(plan.blockers) + len(plan.jumps)
     periods = ("the periodic terms loop" if plan.phase_error <= 1e-6
                else f"the periodic terms miss by {plan.phase_error:.3g} of a period")
-    return f"not seamless: {parts} part{'s' * (parts != 1)} cannot loop (below); {periods}"
+    problems = [*plan.blockers, *plan.jumps]
+    if not problems:
+        return f"not seamless: {periods}"
+    if listed:
+        n = len(problems)
+        return f"not seamless: {n} part{'s' * (n != 1)} cannot loop (below); {periods}"
+    more = f" (and {len(problems) - 1} more: Make Loop lists them)" if len(problems) > 1 else ""
+    return f"not seamless: {problems[0]}{more}"
 
 
 def loop_seam_warning(design, duration: float, fps: float) -> str:

@@ -1081,6 +1081,31 @@ def test_the_make_loop_dialog_does_not_read_seamless_beside_a_term_that_cannot_l
     assert len(shown) == 1 and "not seamless: 1 part cannot loop" in shown[0] and "largest miss" not in shown[0]
 
 
+def test_the_make_loop_dialog_and_status_bar_say_the_same_of_periods_that_miss(window, monkeypatch):
+    """Two cosines whose periods have no common loop near 10 s: nothing is a blocker, the phases
+    miss. The dialog said 'largest miss 0.2 of a period' and the status bar 'not seamless: a phase
+    misses by 0.2 of a period', two wordings of one verdict (now one function, loop_verdict)."""
+    from PySide6.QtWidgets import QDialog, QLabel
+
+    raw = fogcore.to_dict(window.document.design)
+    cosine = raw["terms"][2]
+    raw["terms"] = [dict(cosine, direction=[1, 0, 0], wavelength=5.0), dict(cosine, direction=[0, 0, 1], wavelength=7.3)]
+    window.document.reset(fogcore.from_dict(raw), "")
+    shown = []
+
+    def run(dialog):
+        shown.extend(label.text() for label in dialog.findChildren(QLabel) if "miss" in label.text())
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    assert len(shown) == 1
+    verdict = shown[0].splitlines()[1]
+    assert verdict.startswith("not seamless: the periodic terms miss by 0.1") and verdict.endswith(" of a period")
+    window.animation.apply_loop(window.animation.plan_loop(10.0, "speed", window.animation.fps))   # the dialog's plan
+    assert window.statusBar().currentMessage().endswith("; " + verdict)
+
+
 def test_the_selected_key_stays_the_key_clicked_when_the_keys_before_it_go(qtbot, window):
     """The strip kept its selection as indices: a term removed took its track, the next track took its
     index, and the selection (and the curve view) jumped to that track's key, which Delete then
