@@ -22,11 +22,16 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..overwrite import check_replaceable, starts_with
 from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
 system's libLLVM, and Debian 12's LLVM 15 cannot select the ``fminimum`` it emits (``LLVM ERROR``, exit 250)."""
+
+
+XML_MARK = "<!-- fogdesign:"
+"""How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
 
 
 def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
@@ -71,7 +76,7 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
     limits = "; ".join(LIMITS).replace("--", "-")          # '--' may not appear in an XML comment
     lines = [
         '<scene version="3.0.0">',
-        f'    <!-- fogdesign: {design.name or "the fog"} baked on {cells} cells; cannot carry: {limits} -->',
+        f'    {XML_MARK} {design.name or "the fog"} baked on {cells} cells; cannot carry: {limits} -->',
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',
@@ -123,7 +128,9 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
 
     The meshes and the XML are staged in a temporary folder beside them and renamed at the end, after the
-    volume (itself atomic); on any failure nothing new is left.
+    volume (itself atomic); on any failure nothing new is left. A ``scene.xml`` or ``meshes`` there that an
+    earlier export did not write, or a volume file its ``volume.json`` does not list, is
+    :class:`~fogcore.errors.UsageError` before anything is written (:mod:`fogcore.overwrite`).
     """
     import os
     import shutil
@@ -133,10 +140,12 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     from .volume import export_volume
 
     out_dir = Path(out_dir)
-    created = not out_dir.exists()
-    out_dir.mkdir(parents=True, exist_ok=True)
     cam = scene.camera(camera)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    earlier = ["scene.xml", "meshes"] if starts_with(out_dir / "scene.xml", XML_MARK) else []
+    check_replaceable(out_dir, ["scene.xml", "meshes"], earlier)
+    created = not out_dir.exists()
+    out_dir.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".mitsuba-", dir=out_dir))
     written: list[Path] = []
     try:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from ..atomic import temporary_beside
 from ..errors import UsageError
+from ..overwrite import check_replaceable, starts_with
 from .cli_common import fail
 
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
@@ -47,13 +48,18 @@ def godot_fog_shader(functions: str, prefix: str) -> str:
 
 
 def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_") -> dict[Path, str]:
-    """Path -> text of the files ``fmt`` writes for ``design`` at ``out``."""
-    from .shader_source import emit
+    """Path -> text of the files ``fmt`` writes for ``design`` at ``out``: ``out`` itself (the user named it,
+    so it is replaced) and, for godot, the ``.gdshaderinc`` beside it, which replaces only an earlier export's
+    (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`)."""
+    from .shader_source import HEADER_MARK, emit
 
     text = emit(design, fmt, source, prefix)
     if fmt != "godot":
         return {out: text}
-    return {out: godot_fog_shader(text, prefix), out.with_suffix(".gdshaderinc"): text}
+    include = out.with_suffix(".gdshaderinc")
+    earlier = [include.name] if starts_with(include, HEADER_MARK) else []
+    check_replaceable(include.parent, [include.name], earlier)
+    return {out: godot_fog_shader(text, prefix), include: text}
 
 
 def write_atomically(files: dict[Path, str]) -> None:

@@ -43,13 +43,17 @@ _CANNOT = [
 ]
 
 
+HEADER_MARK = "exported by fogdesign from"
+"""Words of every export's first comment line (how a re-export knows a file beside it as its own)."""
+
+
 def header(design, language: str, source: str, prefix: str) -> str:
     """The header comment: name, origin, conventions, how to call, what is not carried, float32 error."""
     from .accuracy import ERROR_NOTE
 
     p = prefix.rstrip("_") + "_"
     lines = [
-        f"fog design {design.name or '(unnamed)'!r}, exported by fogdesign from {source}",
+        f"fog design {design.name or '(unnamed)'!r}, {HEADER_MARK} {source}",
         f"Language: {LANGUAGES[language][1]}.",
         "Conventions: y up, lengths in scene units, time t in seconds, colours linear RGB, directions",
         "need not be unit. Every value of the design is a constant below; time (wind and tracks) is inside.",

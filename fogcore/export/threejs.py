@@ -23,6 +23,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import UsageError
+from ..overwrite import check_replaceable, starts_with
 from ..scene_flags import add_scene_flags
 
 THREE_VERSION = "0.187.0"
@@ -34,6 +35,10 @@ THREE_FILES = ("build/three.module.js", "build/three.core.js", "examples/jsm/con
                "examples/jsm/utils/SkeletonUtils.js")
 
 _ASSETS = Path(__file__).with_name("threejs_page")
+PAGE_MARK = "<!-- Written by `fogdesign export threejs`."
+"""The comment in the page's index.html that tells a re-export the folder is its own."""
+PAGE_FILES = ("index.html", "main.js", "scene.glb", "fog.glsl", "three")
+"""What a page folder holds (``three`` with ``--three``): all a re-export may replace."""
 
 
 def add_arguments(p) -> None:
@@ -71,13 +76,14 @@ def page_config(design, scene, camera, size, sky_distance) -> dict:
 def write_page(design, scene, camera, out: Path, size, design_source: str, prefix: str = "fog_",
                three_dir: Path | None = None) -> list[str]:
     """Write the page folder ``out`` atomically (a temporary folder beside it, then a rename;
-    an existing ``out`` is replaced only once the new one is complete). Returns the file names."""
+    an existing ``out`` is replaced only once the new one is complete, and only when it is empty or holds an
+    earlier page and nothing else: else :class:`UsageError`). Returns the file names."""
     from .shader_source import emit
 
     out = Path(out)
-    if out.is_dir() and any(out.iterdir()) and not ((out / "index.html").is_file() and (out / "fog.glsl").is_file()):
-        raise UsageError(f"--out {str(out)!r}: the folder holds other files (not an earlier export); "
-                         "give a new or empty folder")
+    if out.is_dir():                # replaced whole: everything in it must be an earlier page's
+        earlier = PAGE_FILES if starts_with(out / "index.html", PAGE_MARK) else ()
+        check_replaceable(out, sorted(p.name for p in out.iterdir()), earlier)
     if three_dir is not None:
         missing = [f for f in THREE_FILES if not (three_dir / f).is_file()]
         if missing:

@@ -10,7 +10,8 @@ Units and layout: K in 1/scene unit at the cell centres of a
   puts voxel (i, j, k) at the centre of cell (x i, y j, z k); cells that bake
   to exactly 0 stay inactive (background 0), and constant leaves are pruned
   into tiles.
-* ``volume.json``: the grid, the time(s), the files, and what they cannot carry.
+* ``volume.json``: the grid, the time(s), the files, and what they cannot carry; with
+  ``"creator": "fogdesign"`` it is also the record of what the export wrote (:mod:`fogcore.overwrite`).
 
 Streaming: layers of z are baked a slab at a time by a pool of threads (numpy
 releases the GIL in its loops, so threads use every core) and handed to each
@@ -22,6 +23,12 @@ cells (4 bytes a cell plus the tree's overhead) until the end.
 Atomic: every file is written under a temporary name in the output folder and
 renamed only once all of them are complete; a failure or a cancel removes the
 temporary files and leaves the folder as it was.
+
+Replacing: a file of the same name already in the folder is replaced only when an
+earlier export's ``volume.json`` lists it (else :class:`~fogcore.errors.UsageError`
+before anything is written), and the earlier export's files that this one does not
+write (a longer time sequence, another format) are removed, so that the folder holds
+one bake and its ``volume.json`` describes all of it.
 """
 from __future__ import annotations
 
@@ -37,6 +44,7 @@ import numpy as np
 
 from ..atomic import temporary_beside
 from ..design import FogDesign
+from ..overwrite import CREATOR, check_replaceable, record_files
 from .grid import BakeGrid, GridError
 
 FORMATS = ("npy", "vol", "vdb")
@@ -176,6 +184,7 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
     """The content of ``volume.json``."""
     names = file_names(times, formats)
     return {
+        "creator": CREATOR,
         "bounds": [list(grid.bounds[0]), list(grid.bounds[1])],
         "resolution": list(grid.resolution),
         "cell_size": grid.cell_size.tolist(),
@@ -198,7 +207,8 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     ``progress(done, total)`` is called after each slab (total = slabs of all
     times). All files appear together at the end, or none (on an error or
     :class:`Cancelled`). The folder is created if missing (and removed again if
-    the export fails and it is left empty).
+    the export fails and it is left empty). A file of the user's under one of
+    the names is :class:`~fogcore.errors.UsageError`, nothing written (see the module's notes).
     """
     times = [float(t) for t in times]
     formats = tuple(formats)
@@ -206,9 +216,12 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     if unknown:
         raise ValueError(f"unknown volume formats {sorted(unknown)}; choose from {', '.join(FORMATS)}")
     out_dir = Path(out_dir)
+    earlier = record_files(out_dir, "volume.json")
+    new_names = [name for names in file_names(times, formats) for name in names.values()] + ["volume.json"]
+    check_replaceable(out_dir, new_names, earlier)
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)
-    meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": "fogdesign",
+    meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": CREATOR,
             "limits": "; ".join(LIMITS)}
     nz = grid.shape[0]
     step = max(1, SLAB_POINTS // (grid.shape[1] * grid.shape[2]))
@@ -237,6 +250,9 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")
         for tmp, final in staged:
             os.replace(tmp, final)
+        for stale in set(earlier) - set(new_names):
+            if (out_dir / stale).is_file():
+                (out_dir / stale).unlink()
     except BaseException:
         for writer in writers:
             if getattr(writer, "file", None) is not None:

@@ -8,6 +8,7 @@ design or scene that does not load or an output that cannot be written
 """
 from __future__ import annotations
 
+import json
 import math
 import re
 import sys
@@ -17,10 +18,17 @@ from pathlib import Path
 from ..errors import UsageError
 from ..families.base import MAX_LENGTH
 from ..format_fields import MAX_TIME
+from ..overwrite import CREATOR, check_replaceable, record_files
 from ..scene_flags import add_scene_flags, check_up
 from .settings import MAX_FOG_SIZE, RenderSettings
 
 MAX_IMAGE_SIDE = 8192
+AUX_FILES = ("aux.json", "fog_world.npy", "fog_transmittance.npy", "eye.npy")
+"""What ``--aux DIR`` writes: the record (what the arrays are, which a re-render may replace), then the arrays."""
+AUX_NOTES = {"fog_world.npy": "float32 (h, w, 3) at the fog texture's size, row 0 = top: the world point each "
+                              "texel's ray hit (scene units), NaN for the sky",
+             "fog_transmittance.npy": "float32 (h, w): the fog's transmittance f at those texels",
+             "eye.npy": "float32 (3,): the eye, scene units"}
 _SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
 
 
@@ -65,7 +73,8 @@ def register(subparsers) -> None:
     add_view_arguments(p)
     p.add_argument("--time", default="0", metavar="T", help="time in seconds (animation and wind)")
     p.add_argument("--out", required=True, metavar="IMAGE.png", help="the PNG to write")
-    p.add_argument("--aux", metavar="DIR", help="also write fog_world.npy, fog_transmittance.npy, eye.npy here")
+    p.add_argument("--aux", metavar="DIR", help="also write fog_world.npy, fog_transmittance.npy, eye.npy and "
+                                                "aux.json (what they are) here (created if missing)")
     p.set_defaults(run=_cmd_render)
 
     b = subparsers.add_parser("bench", help="the paper's Table 1 on this machine",
@@ -191,8 +200,10 @@ def _render(args) -> int:
     if not out.parent.exists():
         raise UsageError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
     aux_dir = Path(args.aux) if args.aux else None
-    if aux_dir is not None and aux_dir.exists() and not aux_dir.is_dir():
-        raise UsageError(f"--aux {args.aux!r}: is a file; give a folder (it is created if missing)")
+    if aux_dir is not None:
+        if aux_dir.exists() and not aux_dir.is_dir():
+            raise UsageError(f"--aux {args.aux!r}: is a file; give a folder (it is created if missing)")
+        check_replaceable(aux_dir, AUX_FILES, record_files(aux_dir, "aux.json"))
 
     design, scene, camera = load_inputs(args)
 
@@ -222,9 +233,11 @@ def _render(args) -> int:
     if aux is not None:
         try:
             aux_dir.mkdir(parents=True, exist_ok=True)
-            for name in ("fog_world", "fog_transmittance", "eye"):
-                array = aux[name].astype(np.float32)
-                write_whole(aux_dir / f"{name}.npy", lambda stream: np.save(stream, array))
+            for name in AUX_FILES[1:]:
+                array = aux[name[:-len(".npy")]].astype(np.float32)
+                write_whole(aux_dir / name, lambda stream: np.save(stream, array))
+            record = json.dumps({"creator": CREATOR, "files": list(AUX_FILES[1:]), "arrays": AUX_NOTES}, indent=2) + "\n"
+            write_whole(aux_dir / AUX_FILES[0], lambda stream: stream.write(record.encode("utf-8")))
         except OSError as error:
             raise OSError(f"--aux {args.aux!r}: cannot write there ({error.strerror or error}); "
                           "give a folder you can write to") from None

@@ -79,3 +79,23 @@ def test_the_threejs_page_starts_from_the_viewports_camera(window, tmp_path, mon
     assert camera["target"] == pytest.approx(target, abs=1e-9)
     assert camera["fov_y"] == pytest.approx(fov)
     assert camera["up"] == [0.0, 1.0, 0.0]
+
+
+def test_a_users_file_the_export_would_replace_is_a_message_and_kept(window, tmp_path, monkeypatch):
+    """godot's .gdshaderinc beside the file named, the three.js page's folder: a file of the user's there is
+    refused in a message (no traceback), and stays."""
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda *a, **k: errors.append(a[2]) or QMessageBox.Ok))
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "fog"), "")))
+    (tmp_path / "fog.gdshaderinc").write_text("// the user's own\n")
+    window.shader_export_actions["godot"].trigger()
+    assert len(errors) == 1 and "its fog.gdshaderinc is not from an earlier fogdesign export" in errors[0]
+    assert not (tmp_path / "fog.gdshader").exists()
+    assert (tmp_path / "fog.gdshaderinc").read_text() == "// the user's own\n"
+    window.view.set_scene(load_scene(SCENES / "countryside.json"), str(SCENES / "countryside.json"))
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path)))
+    (tmp_path / "valley-threejs").mkdir()
+    (tmp_path / "valley-threejs" / "notes.txt").write_text("keep")
+    window.shader_export_actions["threejs"].trigger()
+    assert len(errors) == 2 and "its notes.txt is not from an earlier fogdesign export" in errors[1]
+    assert [p.name for p in (tmp_path / "valley-threejs").iterdir()] == ["notes.txt"]

@@ -150,3 +150,25 @@ def test_cancel_from_the_progress_dialog_writes_nothing_and_the_window_stays_liv
     timer.stop()
     assert files == [] and seen and seen[0] < 400
     assert not (tmp_path / "out").exists()
+
+
+def test_a_folder_with_the_users_density_npy_is_refused_in_a_message_and_kept(window, tmp_path, monkeypatch):
+    """The folder picked holds a density.npy of the user's (not listed by an earlier export's volume.json): a
+    message names the folder and the fix, and the file and the folder stay as they were."""
+    open_design(window, tmp_path, FINITE)
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "density.npy").write_bytes(b"the user's own")
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda parent, title, text, *a: errors.append(text)))
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(out)))
+    accept_with(monkeypatch, lambda dialog: dialog.cells.setValue(4))
+    window.export_volume_action.trigger()
+    assert len(errors) == 1 and "Traceback" not in errors[0]
+    assert f"folder {str(out)!r}: its density.npy is not from an earlier fogdesign export" in errors[0]
+    assert "give a new or empty folder" in errors[0]
+    assert [p.name for p in out.iterdir()] == ["density.npy"] and (out / "density.npy").read_bytes() == b"the user's own"
+    (out / "density.npy").unlink()
+    window.export_volume_action.trigger()                    # an empty folder, then its own export again
+    window.export_volume_action.trigger()
+    assert len(errors) == 1 and len(list(out.iterdir())) == 4

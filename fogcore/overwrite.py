@@ -1,0 +1,67 @@
+"""What a command may replace when it writes: one rule for every ``fogdesign`` output.
+
+* A file the user names (``--out fog.glsl``, ``--out fig.png``, ``--out bridge.blend``) is theirs
+  to replace: they typed its name.
+* A file a command names itself, in a folder the user gives (``export volume``, ``mitsuba``,
+  ``threejs``, ``render --aux``) or beside a named file (godot's ``.gdshaderinc``, blender's
+  ``density.vdb`` and ``volume.json``), replaces only what an earlier export of the same kind wrote
+  there, as that export's own record says: a JSON record (``volume.json``, ``aux.json``) with
+  ``"creator": "fogdesign"`` and the ``files`` it wrote, or the header a shader file or page starts
+  with. Any other file of such a name is the user's: the command refuses with
+  :class:`~fogcore.errors.UsageError` (exit 2 on the command line, a message in the editor) before it
+  writes anything.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Iterable
+
+from .errors import UsageError
+
+CREATOR = "fogdesign"
+"""The ``creator`` of every record an export writes (``volume.json``, ``aux.json``)."""
+
+
+def check_replaceable(folder, names: Iterable[str], earlier: Iterable[str]) -> None:
+    """:class:`UsageError` if one of ``names`` exists in ``folder`` and is not among ``earlier``,
+    the names an earlier export of the same kind wrote there."""
+    folder = Path(folder)
+    earlier = set(earlier)
+    for name in names:
+        if name not in earlier and os.path.lexists(folder / name):
+            raise UsageError(f"folder {str(folder)!r}: its {name} is not from an earlier fogdesign export and would be "
+                             f"replaced; give a new or empty folder, or move {name} away (nothing was written)")
+
+
+def record_files(folder, record: str) -> list[str]:
+    """The names an earlier export listed in its record ``folder/record`` (``files``: names, or
+    mappings or lists of them), the record's own name included; [] when there is no such record, it
+    does not parse, or its ``creator`` is not fogdesign."""
+    try:
+        doc = json.loads((Path(folder) / record).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return []
+    if not isinstance(doc, dict) or doc.get("creator") != CREATOR:
+        return []
+    return [record, *_names(doc.get("files"))]
+
+
+def _names(value) -> list[str]:
+    if isinstance(value, str):
+        return [value] if Path(value).name == value else []    # a bare name, never a path elsewhere
+    if isinstance(value, dict):
+        value = list(value.values())
+    if isinstance(value, list):
+        return [name for item in value for name in _names(item)]
+    return []
+
+
+def starts_with(path, mark: str) -> bool:
+    """Whether the text file ``path`` holds ``mark`` in its first 4 kB (a header an export writes)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as stream:
+            return mark in stream.read(4096)
+    except OSError:
+        return False
