@@ -54,6 +54,14 @@ def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np
         f.write(faces.tobytes())
 
 
+def xml_comment(text: str) -> str:
+    """``<!-- text -->`` that stays well-formed XML whatever ``text`` holds (a design's name): a comment may
+    hold no ``--`` and may not end in ``-``."""
+    while "--" in text:
+        text = text.replace("--", "-")
+    return f"<!-- {text.rstrip('-')} -->"
+
+
 def _v(values) -> str:
     return ", ".join(f"{float(v):.9g}" for v in values)
 
@@ -73,10 +81,10 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
     from .volume import LIMITS
 
     cells = "x".join(map(str, grid.resolution))
-    limits = "; ".join(LIMITS).replace("--", "-")          # '--' may not appear in an XML comment
     lines = [
         '<scene version="3.0.0">',
-        f'    {XML_MARK} {design.name or "the fog"} baked on {cells} cells; cannot carry: {limits} -->',
+        "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells} cells; '
+                        f'cannot carry: {"; ".join(LIMITS)}'),
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',

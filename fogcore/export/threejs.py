@@ -20,6 +20,7 @@ import json
 import os
 import shutil
 import tempfile
+from html import escape
 from pathlib import Path
 
 from ..errors import UsageError
@@ -103,7 +104,7 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
         config = page_config(design, scene, camera, size, design.sky_distance)
         html = (_ASSETS / "index.html").read_text(encoding="utf-8")
         html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
-        html = html.replace("{{title}}", f"fog: {design.name or Path(design_source).stem}")
+        html = html.replace("{{title}}", escape(f"fog: {design.name or Path(design_source).stem}"))
         html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
         (temp / "index.html").write_text(html, encoding="utf-8")
         main = (_ASSETS / "main.js").read_text(encoding="utf-8")

@@ -63,3 +63,22 @@ def test_the_command_the_export_prints_renders_the_scene(tmp_path):
                          text=True, timeout=120, cwd=tmp_path)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert (out / "scene.exr").stat().st_size > 0
+
+
+def test_a_design_name_with_dashes_keeps_scene_xml_well_formed(tmp_path):
+    """The name goes into an XML comment, where '--' is not allowed: 'bridge -- draft' made a scene.xml that
+    Python's and most XML readers refuse (Mitsuba's own parser is lenient)."""
+    import json
+    import xml.etree.ElementTree as ET
+
+    design = json.loads((SCENES / "fig10-bridge-wind.json").read_text())
+    design["name"] = "bridge -- <draft> & 'final' -"
+    path = tmp_path / "odd.json"
+    path.write_text(json.dumps(design))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "export", "mitsuba", str(path), "--scene",
+                             str(SCENES / "bridge.json"), "--resolution", "4", "--out", str(tmp_path / "m")],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    comment = ET.parse(tmp_path / "m" / "scene.xml", ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
+    texts = [c.text for c in comment.getroot().iter(ET.Comment)]
+    assert texts and texts[0].startswith(" fogdesign: bridge - <draft> & 'final'")

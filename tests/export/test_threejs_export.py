@@ -149,3 +149,28 @@ def test_the_page_stops_at_the_end_of_an_animation_that_does_not_loop(tmp_path, 
         assert 25.0 <= t < 30.0 and button == "pause"        # playing on, 0.25 s a frame
     else:
         assert t == 20.0 and button == "play"               # stopped at the end
+
+
+def test_the_pages_title_is_the_design_name_as_text(tmp_path):
+    """The name went into <title> raw: '</title><b>x' ended the title and put markup in the page."""
+    from html.parser import HTMLParser
+
+    design = json.loads(DESIGN.read_text())
+    design["name"] = 'mist </title><b>x & "y"'
+    path = tmp_path / "odd.json"
+    path.write_text(json.dumps(design))
+    run = fogdesign("export", "threejs", str(path), "--scene", str(SCENE), "--out", str(tmp_path / "p"))
+    assert run.returncode == 0, run.stderr
+    titles = []
+
+    class Titles(HTMLParser):
+        def handle_starttag(self, tag, attrs):
+            self.inside = tag == "title"
+
+        def handle_data(self, data):
+            if getattr(self, "inside", False):
+                titles.append(data)
+                self.inside = False
+
+    Titles(convert_charrefs=True).feed((tmp_path / "p" / "index.html").read_text())
+    assert titles[0] == 'fog: mist </title><b>x & "y"'
