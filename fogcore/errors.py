@@ -27,5 +27,5 @@ class UsageError(ValueError):
 
     Every ``fogdesign`` subcommand exits 2 for one: a flag whose text does not parse or is out of
     range, or a path a flag names that cannot serve (a folder where a file is wanted, a folder that
-    does not exist, a folder of other files the export would replace). A file that does not load
-    (a design, a scene) or a write that fails exits 1."""
+    does not exist, a file of the user's the export would replace: :mod:`fogcore.overwrite`). A file
+    that does not load (a design, a scene) or a write that fails exits 1."""

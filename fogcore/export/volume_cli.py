@@ -9,7 +9,8 @@ from .grid import BakeGrid, parse_bounds
 
 def add_arguments(p) -> None:
     add_design_arguments(p, scene_required=False)
-    p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (created if missing)")
+    p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (created if missing; a file of the same name "
+                                                            "is replaced only if an earlier export wrote it)")
     p.add_argument("--bounds", metavar="x0,y0,z0,x1,y1,z1",
                    help="the box to bake, scene units (default: the scene's bounds with --scene, "
                         "else the box of the design's fog denser than 1%% of its peak)")
