@@ -125,9 +125,8 @@ def main(argv=None) -> int:
             return 0
     try:
         return args.run(args)
-    except DesignError as error:
-        for problem in error.problems:
-            print(problem, file=sys.stderr)
+    except DesignError as error:        # the first problem and how many more (validate lists them all)
+        print(f"fogdesign: {error}", file=sys.stderr)
         return 1
     except UsageError as error:
         print(f"fogdesign: {error}", file=sys.stderr)

@@ -106,6 +106,18 @@ def test_a_bad_file_exits_1_in_one_line(capfd, files, name):
     assert list(files[2].iterdir()) == []
 
 
+@pytest.mark.parametrize("name", [n for n, (_, bad) in CASES.items() if bad and "{bad}" in bad and n != "validate"])
+def test_a_design_with_several_problems_is_one_line_too(capfd, files, name):
+    """``validate`` lists every problem; the others say the first and how many more (the shader exports printed
+    each problem on a line of its own, without the ``fogdesign:`` that starts every other message)."""
+    Path(files[0]).write_text(json.dumps({"format": "fogdesign", "version": 1, "terms": [
+        {"type": "sphere", "weight": 1.0, "center": [0, 0, 0], "radius": -1.0, "c": 1.0, "d": 1.0},
+        {"type": "gaussian", "weight": 1.0, "center": [0, 0], "sigma": 1.0}]}))
+    code, err = _run(capfd, CASES[name][1], files)
+    line = _one_line(err)
+    assert code == 1 and line.startswith("fogdesign: ") and line.endswith("(and 1 more problem)"), line
+
+
 def test_the_entry_point_process_says_the_same(files):
     """The installed command's process: render's bad --method exits 2 in one line, its bad design 1."""
     bad, _, out = files

@@ -94,8 +94,6 @@ def check_out(text: str) -> Path:
 def guarded(args, body, out_words: str = "path") -> int:
     """Run ``body()`` (which writes and returns the line to print) with the shader exports' error rules:
     bad flags exit 2, bad designs / scenes / unwritable outputs 1, each as one line, never a traceback."""
-    import sys
-
     from ..errors import DesignError
     from ..scene import SceneError
     from .timeline import ExportError
@@ -104,10 +102,8 @@ def guarded(args, body, out_words: str = "path") -> int:
         line = body()
     except UsageError as error:
         return fail(error, 2)
-    except DesignError as error:
-        for problem in error.problems:
-            print(problem, file=sys.stderr)
-        return 1
+    except DesignError as error:    # the first problem and how many more (validate lists them all)
+        return fail(error)
     except ExportError as error:
         return fail(f"{args.design}: {error}")
     except SceneError as error:
