@@ -58,10 +58,16 @@ def _names(value) -> list[str]:
     return []
 
 
-def starts_with(path, mark: str) -> bool:
-    """Whether the text file ``path`` holds ``mark`` in its first 4 kB (a header an export writes)."""
+HEADER_CHARS = 65536
+"""How far into a file :func:`has_header` looks: past a design's name (at most 1,000 characters, 6 each when
+escaped) before the mark."""
+
+
+def has_header(path, mark: str) -> bool:
+    """Whether the text file ``path`` holds ``mark`` in its first :data:`HEADER_CHARS` characters (the header
+    an export writes)."""
     try:
         with open(path, encoding="utf-8", errors="replace") as stream:
-            return mark in stream.read(4096)
+            return mark in stream.read(HEADER_CHARS)
     except OSError:
         return False

@@ -22,7 +22,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from ..overwrite import check_replaceable, starts_with
+from ..overwrite import check_replaceable, has_header
 from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
 
 CLI_VARIANT = "scalar_rgb"
@@ -150,7 +150,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     out_dir = Path(out_dir)
     cam = scene.camera(camera)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
-    earlier = ["scene.xml", "meshes"] if starts_with(out_dir / "scene.xml", XML_MARK) else []
+    earlier = ["scene.xml", "meshes"] if has_header(out_dir / "scene.xml", XML_MARK) else []
     check_replaceable(out_dir, ["scene.xml", "meshes"], earlier)
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)

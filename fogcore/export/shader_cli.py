@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..atomic import temporary_beside
 from ..errors import UsageError
-from ..overwrite import check_replaceable, starts_with
+from ..overwrite import check_replaceable, has_header
 from .cli_common import fail
 
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
@@ -57,7 +57,7 @@ def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_")
     if fmt != "godot":
         return {out: text}
     include = out.with_suffix(".gdshaderinc")
-    earlier = [include.name] if starts_with(include, HEADER_MARK) else []
+    earlier = [include.name] if has_header(include, HEADER_MARK) else []
     check_replaceable(include.parent, [include.name], earlier)
     return {out: godot_fog_shader(text, prefix), include: text}
 

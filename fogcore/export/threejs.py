@@ -24,7 +24,7 @@ from html import escape
 from pathlib import Path
 
 from ..errors import UsageError
-from ..overwrite import check_replaceable, starts_with
+from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
 
 THREE_VERSION = "0.187.0"
@@ -83,7 +83,7 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
 
     out = Path(out)
     if out.is_dir():                # replaced whole: everything in it must be an earlier page's
-        earlier = PAGE_FILES if starts_with(out / "index.html", PAGE_MARK) else ()
+        earlier = PAGE_FILES if has_header(out / "index.html", PAGE_MARK) else ()
         check_replaceable(out, sorted(p.name for p in out.iterdir()), earlier)
     if three_dir is not None:
         missing = [f for f in THREE_FILES if not (three_dir / f).is_file()]

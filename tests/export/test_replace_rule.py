@@ -175,3 +175,16 @@ def test_blender_refuses_the_users_density_vdb(tmp_path):
     assert f"folder {str(tmp_path)!r}: its density.vdb is not from an earlier fogdesign export" in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["density.vdb"]
     assert (tmp_path / "density.vdb").read_text() == "the user's own"
+
+
+def test_a_page_and_gdshaderinc_of_the_longest_name_are_known_as_earlier_exports(tmp_path, capsys):
+    """The mark comes after the design's name (up to 1,000 characters, each '"' 6 in the escaped title)."""
+    from fogcore.format_fields import MAX_NAME
+
+    design = json.loads(DESIGN.read_text())
+    design["name"] = '"' * MAX_NAME
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(design))
+    for _ in range(2):
+        ok(capsys, ["export", "threejs", path, "--scene", COUNTRY, "--out", tmp_path / "page"])
+        ok(capsys, ["export", "godot", path, "--out", tmp_path / "fog.gdshader"])
