@@ -6,8 +6,9 @@
   ``threejs``, ``render --aux``) or beside a named file (godot's ``.gdshaderinc``, blender's
   ``density.vdb`` and ``volume.json``), replaces only what an earlier export of the same kind wrote
   there, as that export's own record says: a JSON record (``volume.json``, ``aux.json``) with
-  ``"creator": "fogdesign"`` and the ``files`` it wrote, or the header a shader file or page starts
-  with. Any other file of such a name is the user's: the command refuses with
+  ``"creator": "fogdesign"``, the ``files`` it wrote and, for a volume baked for a scene, ``for``
+  (``bridge.blend``, ``scene.xml``: another .blend's density.vdb is not this one's to replace), or
+  the header a shader file or page starts with. Any other file of such a name is the user's: the command refuses with
   :class:`~fogcore.errors.UsageError` (exit 2 on the command line, a message in the editor) before it
   writes anything.
 """
@@ -31,19 +32,20 @@ def check_replaceable(folder, names: Iterable[str], earlier: Iterable[str]) -> N
     earlier = set(earlier)
     for name in names:
         if name not in earlier and os.path.lexists(folder / name):
-            raise UsageError(f"folder {str(folder)!r}: its {name} is not from an earlier fogdesign export and would be "
-                             f"replaced; give a new or empty folder, or move {name} away (nothing was written)")
+            raise UsageError(f"folder {str(folder)!r}: its {name} is not from an earlier fogdesign export of this "
+                             f"kind and would be replaced; give a new or empty folder, or move {name} away (nothing was written)")
 
 
-def record_files(folder, record: str) -> list[str]:
-    """The names an earlier export listed in its record ``folder/record`` (``files``: names, or
-    mappings or lists of them), the record's own name included; [] when there is no such record, it
-    does not parse, or its ``creator`` is not fogdesign."""
+def record_files(folder, record: str, serves: str | None = None) -> list[str]:
+    """The names an earlier export of the same kind listed in its record ``folder/record`` (``files``:
+    names, or mappings or lists of them), the record's own name included; [] when there is no such
+    record, it does not parse, its ``creator`` is not fogdesign, or its ``for`` (the file the
+    export's data serves, e.g. a .blend reading the .vdb; absent for data alone) is not ``serves``."""
     try:
         doc = json.loads((Path(folder) / record).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return []
-    if not isinstance(doc, dict) or doc.get("creator") != CREATOR:
+    if not isinstance(doc, dict) or doc.get("creator") != CREATOR or doc.get("for") != serves:
         return []
     return [record, *_names(doc.get("files"))]
 

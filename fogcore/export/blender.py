@@ -181,7 +181,8 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 
     out = Path(out)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
-    files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel)
+    files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel,
+                          serves=out.name)
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
         add_scene(bpy, scene, camera)

@@ -164,7 +164,8 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
             write_ply(stage / name, mesh.positions, mesh.indices, mesh.colors)
             names.append(name)
         (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names), encoding="utf-8")
-        written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel)
+        written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel,
+                                serves="scene.xml")
         if (out_dir / "meshes").exists():
             shutil.rmtree(out_dir / "meshes")
         os.replace(stage / "meshes", out_dir / "meshes")

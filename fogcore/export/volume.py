@@ -24,11 +24,12 @@ Atomic: every file is written under a temporary name in the output folder and
 renamed only once all of them are complete; a failure or a cancel removes the
 temporary files and leaves the folder as it was.
 
-Replacing: a file of the same name already in the folder is replaced only when an
-earlier export's ``volume.json`` lists it (else :class:`~fogcore.errors.UsageError`
-before anything is written), and the earlier export's files that this one does not
-write (a longer time sequence, another format) are removed, so that the folder holds
-one bake and its ``volume.json`` describes all of it.
+Replacing: a file of the same name already in the folder is replaced only when the
+``volume.json`` of an earlier export of the same kind lists it (its ``for``: the same
+.blend or Mitsuba scene reads it, or none for a volume alone; else
+:class:`~fogcore.errors.UsageError` before anything is written), and the earlier
+export's files that this one does not write (a longer time sequence) are removed, so
+that the folder holds one bake and its ``volume.json`` describes all of it.
 """
 from __future__ import annotations
 
@@ -180,11 +181,13 @@ def file_names(times, formats=FORMATS) -> list[dict[str, str]]:
     return [{fmt: f"{stem}.{fmt}" for fmt in formats} for stem in stems]
 
 
-def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design_file=None) -> dict:
-    """The content of ``volume.json``."""
+def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design_file=None,
+                       serves=None) -> dict:
+    """The content of ``volume.json`` (``serves``: the file the volume is baked for, see :func:`export_volume`)."""
     names = file_names(times, formats)
     return {
         "creator": CREATOR,
+        **({} if serves is None else {"for": serves}),
         "bounds": [list(grid.bounds[0]), list(grid.bounds[1])],
         "resolution": list(grid.resolution),
         "cell_size": grid.cell_size.tolist(),
@@ -201,7 +204,8 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
 
 def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
                   design_file=None, progress: Callable[[int, int], None] | None = None,
-                  cancel: Callable[[], bool] | None = None, workers: int | None = None) -> list[Path]:
+                  cancel: Callable[[], bool] | None = None, workers: int | None = None,
+                  serves: str | None = None) -> list[Path]:
     """Bake ``design`` on ``grid`` at each of ``times`` into ``out_dir``; return the files written.
 
     ``progress(done, total)`` is called after each slab (total = slabs of all
@@ -209,6 +213,9 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     :class:`Cancelled`). The folder is created if missing (and removed again if
     the export fails and it is left empty). A file of the user's under one of
     the names is :class:`~fogcore.errors.UsageError`, nothing written (see the module's notes).
+    ``serves``: the name of the file in ``out_dir`` that reads the volume (``bridge.blend``,
+    ``scene.xml``), recorded as ``volume.json``'s ``for``; an export replaces only the files of an
+    earlier one that served the same (None: a volume on its own).
     """
     times = [float(t) for t in times]
     formats = tuple(formats)
@@ -216,7 +223,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     if unknown:
         raise ValueError(f"unknown volume formats {sorted(unknown)}; choose from {', '.join(FORMATS)}")
     out_dir = Path(out_dir)
-    earlier = record_files(out_dir, "volume.json")
+    earlier = record_files(out_dir, "volume.json", serves)
     new_names = [name for names in file_names(times, formats) for name in names.values()] + ["volume.json"]
     check_replaceable(out_dir, new_names, earlier)
     created = not out_dir.exists()
@@ -244,7 +251,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
                     progress(done, total)
             for writer in writers:
                 writer.close()
-        description = volume_description(design, grid, times, formats, design_file)
+        description = volume_description(design, grid, times, formats, design_file, serves)
         tmp = temporary_beside(out_dir, ".volume.json.", ".part")
         staged.append((tmp, out_dir / "volume.json"))
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")

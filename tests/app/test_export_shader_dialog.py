@@ -89,7 +89,7 @@ def test_a_users_file_the_export_would_replace_is_a_message_and_kept(window, tmp
     monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "fog"), "")))
     (tmp_path / "fog.gdshaderinc").write_text("// the user's own\n")
     window.shader_export_actions["godot"].trigger()
-    assert len(errors) == 1 and "its fog.gdshaderinc is not from an earlier fogdesign export" in errors[0]
+    assert len(errors) == 1 and "its fog.gdshaderinc is not from an earlier fogdesign export of this kind" in errors[0]
     assert not (tmp_path / "fog.gdshader").exists()
     assert (tmp_path / "fog.gdshaderinc").read_text() == "// the user's own\n"
     window.view.set_scene(load_scene(SCENES / "countryside.json"), str(SCENES / "countryside.json"))
@@ -97,5 +97,5 @@ def test_a_users_file_the_export_would_replace_is_a_message_and_kept(window, tmp
     (tmp_path / "valley-threejs").mkdir()
     (tmp_path / "valley-threejs" / "notes.txt").write_text("keep")
     window.shader_export_actions["threejs"].trigger()
-    assert len(errors) == 2 and "its notes.txt is not from an earlier fogdesign export" in errors[1]
+    assert len(errors) == 2 and "its notes.txt is not from an earlier fogdesign export of this kind" in errors[1]
     assert [p.name for p in (tmp_path / "valley-threejs").iterdir()] == ["notes.txt"]

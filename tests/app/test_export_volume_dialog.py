@@ -165,7 +165,7 @@ def test_a_folder_with_the_users_density_npy_is_refused_in_a_message_and_kept(wi
     accept_with(monkeypatch, lambda dialog: dialog.cells.setValue(4))
     window.export_volume_action.trigger()
     assert len(errors) == 1 and "Traceback" not in errors[0]
-    assert f"folder {str(out)!r}: its density.npy is not from an earlier fogdesign export" in errors[0]
+    assert f"folder {str(out)!r}: its density.npy is not from an earlier fogdesign export of this kind" in errors[0]
     assert "give a new or empty folder" in errors[0]
     assert [p.name for p in out.iterdir()] == ["density.npy"] and (out / "density.npy").read_bytes() == b"the user's own"
     (out / "density.npy").unlink()

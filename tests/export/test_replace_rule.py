@@ -31,7 +31,7 @@ def refused(capsys, argv, folder, name):
     err = capsys.readouterr().err
     assert code == 2, err
     assert err.count("\n") == 1 and "Traceback" not in err, err
-    assert f"folder {str(folder)!r}: its {name} is not from an earlier fogdesign export" in err, err
+    assert f"folder {str(folder)!r}: its {name} is not from an earlier fogdesign export of this kind" in err, err
     assert "give a new or empty folder" in err and "nothing was written" in err
     assert snapshot(folder) == before
 
@@ -60,11 +60,21 @@ def test_volume_refuses_a_volume_json_of_another_tool(tmp_path, capsys):
     refused(capsys, volume(tmp_path), tmp_path, "density.npy")
 
 
-def test_volume_refuses_a_file_its_earlier_export_did_not_write(tmp_path, capsys):
-    """An earlier export of the .vol alone (``export mitsuba``) does not own a density.npy put there later."""
-    ok(capsys, ["export", "mitsuba", DESIGN, "--scene", BRIDGE, "--resolution", "4", "--out", tmp_path])
+def test_volume_refuses_a_file_its_earlier_export_did_not_write(tmp_path, capsys, blob):
+    """An earlier export of the .vol alone does not own a density.npy put there later."""
+    from fogcore.export.grid import BakeGrid
+    from fogcore.export.volume import export_volume
+
+    export_volume(blob, tmp_path, BakeGrid(((-1, -1, -1), (1, 1, 1)), (4, 4, 4)), formats=("vol",))
     (tmp_path / "density.npy").write_text("the user's own")
     refused(capsys, volume(tmp_path), tmp_path, "density.npy")
+
+
+def test_volume_refuses_the_volume_of_a_mitsuba_scene(tmp_path, capsys):
+    """The scene.xml places its density.vol by the bounds it was baked on: a plain volume export over it (another
+    box) broke the scene without a word."""
+    ok(capsys, ["export", "mitsuba", DESIGN, "--scene", BRIDGE, "--resolution", "4", "--out", tmp_path])
+    refused(capsys, volume(tmp_path, "--bounds", "0,0,0,1,1,1"), tmp_path, "density.vol")
 
 
 def test_volume_writes_beside_other_files_and_over_its_earlier_export(tmp_path, capsys):
@@ -175,6 +185,23 @@ def test_blender_refuses_the_users_density_vdb(tmp_path):
     assert f"folder {str(tmp_path)!r}: its density.vdb is not from an earlier fogdesign export" in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["density.vdb"]
     assert (tmp_path / "density.vdb").read_text() == "the user's own"
+
+
+def test_a_second_blend_in_the_folder_does_not_take_the_firsts_density_vdb(tmp_path):
+    """Both read //density.vdb: exporting b.blend beside a.blend replaced a.blend's fog with b's, silently.
+    a.blend again replaces its own."""
+    def blender(name):
+        return subprocess.run([sys.executable, "-m", "fogcore.cli", "export", "blender", str(DESIGN), "--scene",
+                               str(BRIDGE), "--resolution", "4", "--out", str(tmp_path / name)],
+                              capture_output=True, text=True, timeout=300, cwd=ROOT)
+
+    assert blender("a.blend").returncode == 0
+    before = snapshot(tmp_path)
+    result = blender("b.blend")
+    assert result.returncode == 2 and "its density.vdb is not from an earlier fogdesign export" in result.stderr
+    assert snapshot(tmp_path) == before
+    assert json.loads((tmp_path / "volume.json").read_text())["for"] == "a.blend"
+    assert blender("a.blend").returncode == 0                  # its own again
 
 
 def test_a_page_and_gdshaderinc_of_the_longest_name_are_known_as_earlier_exports(tmp_path, capsys):

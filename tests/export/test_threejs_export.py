@@ -115,7 +115,7 @@ def test_a_bad_scene_or_out_is_one_line(tmp_path):
     mine.mkdir()
     (mine / "notes.txt").write_text("keep")
     run = fogdesign("export", "threejs", str(DESIGN), "--scene", str(SCENE), "--out", str(mine))
-    assert run.returncode == 2 and "its notes.txt is not from an earlier fogdesign export" in run.stderr
+    assert run.returncode == 2 and "its notes.txt is not from an earlier fogdesign export of this kind" in run.stderr
     assert [p.name for p in mine.iterdir()] == ["notes.txt"]
     assert not re.search(r"^\.", " ".join(p.name for p in tmp_path.iterdir()))   # no temporary folder left
 
