@@ -22,11 +22,16 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..overwrite import check_replaceable, has_header
 from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
 system's libLLVM, and Debian 12's LLVM 15 cannot select the ``fminimum`` it emits (``LLVM ERROR``, exit 250)."""
+
+
+XML_MARK = "<!-- fogdesign:"
+"""How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
 
 
 def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
@@ -49,6 +54,14 @@ def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np
         f.write(faces.tobytes())
 
 
+def xml_comment(text: str) -> str:
+    """``<!-- text -->`` that stays well-formed XML whatever ``text`` holds (a design's name): a comment may
+    hold no ``--`` and may not end in ``-``."""
+    while "--" in text:
+        text = text.replace("--", "-")
+    return f"<!-- {text.rstrip('-')} -->"
+
+
 def _v(values) -> str:
     return ", ".join(f"{float(v):.9g}" for v in values)
 
@@ -68,10 +81,10 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
     from .volume import LIMITS
 
     cells = "x".join(map(str, grid.resolution))
-    limits = "; ".join(LIMITS).replace("--", "-")          # '--' may not appear in an XML comment
     lines = [
         '<scene version="3.0.0">',
-        f'    <!-- fogdesign: {design.name or "the fog"} baked on {cells} cells; cannot carry: {limits} -->',
+        "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells} cells; '
+                        f'cannot carry: {"; ".join(LIMITS)}'),
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',
@@ -123,7 +136,9 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
 
     The meshes and the XML are staged in a temporary folder beside them and renamed at the end, after the
-    volume (itself atomic); on any failure nothing new is left.
+    volume (itself atomic); on any failure nothing new is left. A ``scene.xml`` or ``meshes`` there that an
+    earlier export did not write, or a volume file its ``volume.json`` does not list, is
+    :class:`~fogcore.errors.UsageError` before anything is written (:mod:`fogcore.overwrite`).
     """
     import os
     import shutil
@@ -133,10 +148,12 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     from .volume import export_volume
 
     out_dir = Path(out_dir)
-    created = not out_dir.exists()
-    out_dir.mkdir(parents=True, exist_ok=True)
     cam = scene.camera(camera)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    earlier = ["scene.xml", "meshes"] if has_header(out_dir / "scene.xml", XML_MARK) else []
+    check_replaceable(out_dir, ["scene.xml", "meshes"], earlier)
+    created = not out_dir.exists()
+    out_dir.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".mitsuba-", dir=out_dir))
     written: list[Path] = []
     try:
@@ -147,7 +164,8 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
             write_ply(stage / name, mesh.positions, mesh.indices, mesh.colors)
             names.append(name)
         (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names), encoding="utf-8")
-        written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel)
+        written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel,
+                                serves="scene.xml")
         if (out_dir / "meshes").exists():
             shutil.rmtree(out_dir / "meshes")
         os.replace(stage / "meshes", out_dir / "meshes")
@@ -166,7 +184,8 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
     add_design_arguments(p, scene_required=True)
-    p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol")
+    p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol (created if missing; "
+                        "a file of the same name is replaced only if an earlier export wrote it)")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
 
 
