@@ -12,9 +12,9 @@ Three writers, picked by :func:`open_writer` from the output's name:
 * a folder: ``frame_00000.png`` ... numbered by the frame's index in the whole
   recording (so pieces written into one folder make the whole), each PNG
   written to a temporary name and renamed, so every file there is complete;
-* ``.gif``: Pillow's GIF writer (frame durations are whole hundredths of a
-  second in GIF: at 24 fps they are 4, 4, 4, 4, 4, 5 ... hundredths, so that it
-  plays at 24 on average, :func:`gif_delays`);
+* ``.gif``: Pillow's GIF encoder, frame by frame (frame durations are whole hundredths of a
+  second in GIF: at 24 fps they are 4, 4, 5, 4, 4, 4 ... hundredths, so that it
+  plays at 24 on average, :func:`gif_delay`);
 * ``.mp4``: H.264 in yuv420p (plays in browsers) through imageio-ffmpeg's
   ffmpeg; width and height must be even.
 
@@ -155,7 +155,7 @@ hundredth for 10 hundredths, so a GIF of 1-hundredth frames played ten times too
 def gif_delay(k: int, fps: float) -> int:
     """How long frame ``k`` of a recording at ``fps`` lasts in a GIF (ms, whole hundredths of a second,
     GIF's unit): from its time to the next frame's, each rounded to the hundredth, so the frames
-    keep to their times and the GIF plays at ``fps`` on average (24 fps: 40, 40, 40, 40, 40, 50 ms
+    keep to their times and the GIF plays at ``fps`` on average (24 fps: 40, 40, 50, 40, 40, 40 ms
     ...; a fixed 40 ms played it at 25), at most 50 fps (:data:`GIF_MIN_DELAY`). ``k`` is the
     frame's index in the whole recording, so the delays of pieces A:B add up to the whole's."""
     start, end = (math.floor(100.0 * j / float(fps) + 0.5) for j in (k, k + 1))
@@ -163,24 +163,48 @@ def gif_delay(k: int, fps: float) -> int:
 
 
 class GifWriter(_FileWriter):
-    """An animated GIF through Pillow; frames are kept as 8-bit palette images until it is closed."""
+    """An animated GIF written frame by frame, each frame quantized to its own 256 colours (a local
+    colour table) by Pillow's GIF encoder (``GifImagePlugin.getheader`` / ``getdata``). It holds one
+    frame, not the recording: Pillow's ``save_all`` keeps every frame until the end (1920x1080 at
+    2 MB a frame: about 1 GB for 20 s at 24 fps). Identical consecutive frames become one longer
+    frame, as Pillow's writer makes them: the last frame waits until the next one differs."""
 
     def __init__(self, out, size, fps):
         super().__init__(out, size, fps)
-        self._images, self._delays = [], []
+        self._file = open(self.temp, "wb")
+        self._pending = None              # [rgb (h, w, 3) uint8, delay ms]: written once the next frame differs
 
     def write(self, k: int, image: np.ndarray) -> None:
-        from PIL import Image
-
-        self._images.append(Image.fromarray(image).quantize(colors=256, method=Image.Quantize.MEDIANCUT))
-        self._delays.append(gif_delay(k, self.fps))
+        delay = gif_delay(k, self.fps)
+        if self._pending is not None and np.array_equal(self._pending[0], image):
+            self._pending[1] += delay
+        else:
+            self._write_pending()
+            self._pending = [np.array(image, dtype=np.uint8, copy=True), delay]
         self.frames += 1
 
+    def _write_pending(self) -> None:
+        from PIL import GifImagePlugin, Image
+
+        if self._pending is None:
+            return
+        rgb, delay = self._pending
+        frame = Image.fromarray(rgb).quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+        if self._file.tell() == 0:        # the screen, the first frame's colours as the global table, loop forever
+            header, _ = GifImagePlugin.getheader(frame, info={"loop": 0, "duration": delay})
+            self._file.write(b"".join(header))
+        self._file.write(b"".join(GifImagePlugin.getdata(frame, duration=delay, disposal=1,
+                                                         include_color_table=True)))
+        self._file.flush()                # on disk, not in a buffer: the memory is one frame's
+        self._pending = None
+
     def _finish(self) -> None:
-        first, *rest = self._images      # (Pillow merges identical consecutive frames, adding their delays)
-        first.save(self.temp, format="GIF", save_all=True, append_images=rest, loop=0,
-                   duration=self._delays, disposal=1, optimize=False)
-        self._images, self._delays = [], []
+        self._write_pending()
+        self._file.write(b";")            # the GIF trailer
+        self._file.close()
+
+    def _abandon(self) -> None:
+        self._file.close()
 
 
 class Mp4Writer(_FileWriter):

@@ -1,6 +1,7 @@
 """``fogdesign animate``: frames are ``render --time`` images, pieces concatenate, files read back by ffprobe."""
 from __future__ import annotations
 
+import io
 import json
 import os
 import signal
@@ -253,3 +254,32 @@ def test_a_gif_plays_at_its_frame_rate(tmp_path, fps, shown_fps):
     record(FakeRenderer((16, 8)), None, (16, 8), None, [(k, 0.0) for k in range(frames)], GifWriter(still, (16, 8), fps))
     with Image.open(still) as gif:
         assert gif.n_frames == 1 and gif.info["duration"] == sum(delays)
+
+
+def test_a_gif_is_written_frame_by_frame_with_each_frame_its_own_colours(tmp_path):
+    """The GIF writer kept every frame in memory until it closed (about 1 GB for a 20 s recording at
+    1920x1080): now a frame is on disk once the next one differs, and the frames read back are the
+    recorded ones, each quantized to 256 colours of its own."""
+    rng = np.random.default_rng(3)
+    w, h = 40, 24
+    images = [rng.integers(0, 256, (h, w, 3), dtype=np.uint8) for _ in range(3)]
+    images[1][:, :, 0] = 255                       # a red frame among two others: its own palette
+    out = tmp_path / "clip.gif"
+    writer = GifWriter(out, (w, h), 10)
+    on_disk = []
+    for k, image in enumerate(images + [images[2]]):
+        writer.write(k, image)
+        partial = writer.temp.read_bytes() + b";"
+        on_disk.append(0 if len(partial) == 1 else Image.open(io.BytesIO(partial)).n_frames)
+    assert on_disk == [0, 1, 2, 2]                 # the last frame waits: the next may be the same
+    writer.close()
+    with Image.open(out) as gif:
+        frames, delays = [], []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            frames.append(np.asarray(gif.convert("RGB")))
+            delays.append(gif.info["duration"])
+    assert delays == [100, 100, 200]               # the repeated last frame: one frame of two delays
+    for image, read in zip(images, frames):
+        quantized = Image.fromarray(image).quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+        assert np.array_equal(read, np.asarray(quantized.convert("RGB")))
