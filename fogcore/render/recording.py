@@ -152,6 +152,11 @@ GIF_MIN_DELAY = 2
 hundredth for 10 hundredths, so a GIF of 1-hundredth frames played ten times too slow."""
 
 
+GIF_MAX_DELAY = 655350
+"""The longest frame a GIF can hold (ms: 65535 hundredths, a 16-bit field); a longer still stretch is
+written as several frames."""
+
+
 def gif_delay(k: int, fps: float) -> int:
     """How long frame ``k`` of a recording at ``fps`` lasts in a GIF (ms, whole hundredths of a second,
     GIF's unit): from its time to the next frame's, each rounded to the hundredth, so the frames
@@ -176,7 +181,8 @@ class GifWriter(_FileWriter):
 
     def write(self, k: int, image: np.ndarray) -> None:
         delay = gif_delay(k, self.fps)
-        if self._pending is not None and np.array_equal(self._pending[0], image):
+        if (self._pending is not None and self._pending[1] + delay <= GIF_MAX_DELAY
+                and np.array_equal(self._pending[0], image)):
             self._pending[1] += delay
         else:
             self._write_pending()

@@ -283,3 +283,19 @@ def test_a_gif_is_written_frame_by_frame_with_each_frame_its_own_colours(tmp_pat
     for image, read in zip(images, frames):
         quantized = Image.fromarray(image).quantize(colors=256, method=Image.Quantize.MEDIANCUT)
         assert np.array_equal(read, np.asarray(quantized.convert("RGB")))
+
+
+def test_a_still_stretch_longer_than_a_gif_frame_can_last_is_split():
+    """A GIF frame lasts at most 65535 hundredths (a 16-bit field): 11 min of one still image merged
+    into one frame overflowed it (OverflowError). It is split into frames that each fit."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "still.gif"
+        record(FakeRenderer((16, 8)), None, (16, 8), None, [(k, 0.0) for k in range(660)], GifWriter(out, (16, 8), 1))
+        with Image.open(out) as gif:
+            delays = []
+            for k in range(gif.n_frames):
+                gif.seek(k)
+                delays.append(gif.info["duration"])
+    assert delays == [655000, 5000]
