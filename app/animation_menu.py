@@ -1,7 +1,8 @@
 """The editor's time: the timeline and wind docks, the wind arrow, and the Animation menu.
 
 :func:`install_time` adds them to a :class:`~app.mainwindow.MainWindow`. The menu:
-Play/Pause (Space), Go to Start (Home), Go to End (End), Morph to... (the tracks that
+Play/Pause (Space), Go to Start (Home), Go to End (End), Previous Key and Next Key (Alt+Left,
+Alt+Right: of the selected key's track, or of every track), Morph to... (the tracks that
 carry this design into another of the same structure, :mod:`fogcore.morph`), Make
 Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
 it asks, :mod:`fogcore.loop`), Record... (PNG
@@ -74,6 +75,8 @@ class AnimationActions(QObject):
         self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
         self._add(menu, "Go to &Start", self.player.stop, "Home")
         self._add(menu, "Go to &End", self.player.go_to_end, "End")
+        self._add(menu, "Pre&vious Key", lambda: window.timeline.jump_to_key(-1), "Alt+Left")
+        self._add(menu, "Ne&xt Key", lambda: window.timeline.jump_to_key(1), "Alt+Right")
         menu.addSeparator()
         self._add(menu, "&Morph to...", self.morph_dialog)
         self._add(menu, "Make &Loop...", self.loop_dialog)

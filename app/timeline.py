@@ -20,6 +20,7 @@ through the document's undo stack.
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t.
+* :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right).
 * :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
 from __future__ import annotations
@@ -34,8 +35,8 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
-from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, all_keys, delete_key, find_key, key_identity, move_key,
-                               set_interpolation, track_key_time)
+from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_keys, delete_key, find_key, key_at,
+                               key_identity, move_key, set_interpolation, track_key_time, wind_key_at)
 
 from .document import track_label
 from .fields import NumberBox, being_typed
@@ -484,8 +485,12 @@ class TimelinePanel(QWidget):
         bar = QHBoxLayout()
         self.play_button = self._button(QStyle.SP_MediaPlay, "Play / pause (Space)", self.player.toggle)
         self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s", self.player.stop)
-        bar.addWidget(self.play_button)
-        bar.addWidget(self.stop_button)
+        self.previous_key_button = self._button(QStyle.SP_MediaSkipBackward, "Previous key (Alt+Left): of the "
+                                                "selected key's track, or of every track", lambda: self.jump_to_key(-1))
+        self.next_key_button = self._button(QStyle.SP_MediaSkipForward, "Next key (Alt+Right): of the selected "
+                                            "key's track, or of every track", lambda: self.jump_to_key(1))
+        for button in (self.play_button, self.stop_button, self.previous_key_button, self.next_key_button):
+            bar.addWidget(button)
         self.time = _seconds_spin(-MAX_TIME, 3, view.set_time)
         self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends)")
         bar.addWidget(QLabel("time"))
@@ -541,6 +546,23 @@ class TimelinePanel(QWidget):
         button.setFocusPolicy(Qt.NoFocus)
         button.clicked.connect(slot)
         return button
+
+    def jump_to_key(self, step: int) -> bool:
+        """Go to the key before (``step`` -1) or after (+1) the current time
+        (:func:`~fogcore.keyframes.adjacent_key_time`): of the selected key's track, the selection
+        moving onto the key gone to, or of every track and the wind when no key is selected. False
+        (the time left alone) when there is no key that way."""
+        design, selected = self.document.design, self.strip.selected
+        target = None if selected is None else key_identity(design, selected).target
+        t = adjacent_key_time(design, self.view.t, step, target)
+        if t is None:
+            return False
+        self.view.set_time(t)
+        if target == "wind":
+            self.strip.select(wind_key_at(design, t))
+        elif target is not None:        # the key at t itself (a loop's end), else where the tracks read t
+            self.strip.select(key_at(design, target, t) or key_at(design, target, track_key_time(design, t)))
+        return True
 
     def _on_playing(self, playing: bool) -> None:
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))

@@ -126,6 +126,31 @@ def track_key_time(design: FogDesign, t: float) -> float:
     return design.animation.track_time(t) if design.animation is not None else float(t)
 
 
+def adjacent_key_time(design: FogDesign, t: float, step: int, target: str | None = None) -> float | None:
+    """The time (s) of the nearest key after preview time ``t`` (``step`` +1) or before it (-1), or None:
+    among the keys of the track on ``target`` ("wind": the wind's keys), or of every key when None.
+    A track's keys are where the tracks read them: in a loop each repeats every duration, so at 25 s
+    of a 20 s loop the key at 7 s is at 27 s, and the one before 25 s may be the last of the loop
+    before; repeats before 0 s are left out (the first key is where jumping back stops). The wind's
+    keys stay at their times (the wind does not loop)."""
+    animation = design.animation
+    offset = t - track_key_time(design, t)
+    loops = (-1, 0, 1) if animation is not None and animation.loop else (0,)
+    times = []
+    for ref, key_t in all_keys(design):
+        if target is not None and (ref.kind == "wind") != (target == "wind"):
+            continue
+        if ref.kind == "wind":
+            times.append(key_t)
+            continue
+        if target is not None and animation.tracks[ref.track].target != target:
+            continue
+        repeats = [key_t + offset + n * animation.duration for n in loops]
+        times += [c for n, c in zip(loops, repeats) if n == 0 or 0.0 <= c <= MAX_TIME]
+    ahead = [c for c in times if (c - t) * step > SAME_TIME]
+    return (min(ahead) if step > 0 else max(ahead)) if ahead else None
+
+
 def track_index(design: FogDesign, target: str) -> int:
     """The index of the track on ``target`` (a JSON Pointer), or -1."""
     if design.animation is None:

@@ -1,11 +1,12 @@
 """fogcore.keyframes: adding, moving, deleting keys and their interpolation, as designs the loader takes."""
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 import fogcore
-from fogcore.keyframes import (KeyRef, all_keys, delete_key, key_at, move_key, remove_key_at, set_interpolation,
-                               set_key, set_wind_key, wind_key_at)
+from fogcore.keyframes import (KeyRef, adjacent_key_time, all_keys, delete_key, key_at, move_key, remove_key_at,
+                               set_interpolation, set_key, set_wind_key, wind_key_at)
 
 FIG10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
 
@@ -90,3 +91,19 @@ def test_wind_keys():
     calm = delete_key(fogcore.FogDesign(wind=only), KeyRef("wind", -1, 0))
     assert calm.wind.keys == () and calm.wind.velocity == (2.0, 0.0, 1.0)   # it keeps blowing
     assert delete_key(d, KeyRef("track", 1, 0)).animation.tracks[1].keys[0].t == 10.0
+
+
+def test_adjacent_key_time_goes_to_the_keys_where_the_fog_reads_them():
+    """Previous / next key: of one track, of the wind, or of every key; in a loop a track's keys repeat
+    every duration (never before 0 s), the wind's do not."""
+    design = fogcore.load(FIG10)
+    wall = design.animation.tracks[0].target          # keys at 0, 10, 20 s of a 20 s loop; wind at 0, 8, 16 s
+    assert [adjacent_key_time(design, 5.0, s) for s in (1, -1)] == [8.0, 0.0]
+    assert [adjacent_key_time(design, 5.0, s, wall) for s in (1, -1)] == [10.0, 0.0]
+    assert [adjacent_key_time(design, 5.0, s, "wind") for s in (1, -1)] == [8.0, 0.0]
+    assert adjacent_key_time(design, 0.0, -1) is None                     # the first key: nothing before
+    assert [adjacent_key_time(design, 25.0, s, wall) for s in (1, -1)] == [30.0, 20.0]   # the second loop
+    assert [adjacent_key_time(design, 20.0, s, wall) for s in (1, -1)] == [30.0, 10.0]
+    assert adjacent_key_time(design, 25.0, 1, "wind") is None             # the wind does not loop
+    still = replace(design, animation=replace(design.animation, loop=False))
+    assert adjacent_key_time(still, 20.0, 1, wall) is None and adjacent_key_time(still, 25.0, -1, wall) == 20.0
