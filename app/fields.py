@@ -193,7 +193,8 @@ class NumberBox(QDoubleSpinBox):
 def being_typed(box) -> bool:
     """The user is typing in the spin box ``box`` (it has the focus and its text changed since it was
     last set): what follows the time while playing leaves that text alone until Enter or leaving the
-    box commits it (each tick set it, and wiped the keys typed between two ticks)."""
+    box commits it (each tick set it, and wiped the keys typed between two ticks). :func:`set_spin`
+    leaves such a box alone, so every field shown through it keeps what is typed."""
     return box.hasFocus() and box.lineEdit().isModified()
 
 
@@ -335,7 +336,11 @@ def show_optional(field, value, check=None) -> None:
 
 
 def set_spin(spin, value: float) -> None:
-    """Show ``value`` in a spin box without a signal; nothing at all if it shows that value already."""
+    """Show ``value`` in a spin box without a signal; nothing at all if it shows that value already, or
+    while the user types in it (:func:`being_typed`: a keyed field follows the time while playing, and
+    each refresh wiped the keys typed between two refreshes; Enter commits what is typed)."""
+    if being_typed(spin):
+        return
     if spin.value() == round(float(value), spin.decimals()) and spin.minimum() <= value <= spin.maximum():
         return
     spin.blockSignals(True)

@@ -13,7 +13,7 @@ from fogcore import bernstein, validation
 from fogcore.families.polynomial import MAX_DEGREE
 
 from .curve_widget import CurveWidget
-from .fields import NumberBox, Vec3Field, set_text
+from .fields import NumberBox, Vec3Field, set_spin, set_text
 from .grid_widget import GridWidget
 from .term_editor import TermEditor, number_field, tooltip
 
@@ -228,9 +228,7 @@ class PolynomialEditor(TermEditor):
 
     def _show_cell(self):
         i, j = self.grid.selected
-        self.cell.blockSignals(True)
-        self.cell.setValue(float(self.grid.control[i, j]))
-        self.cell.blockSignals(False)
+        set_spin(self.cell, float(self.grid.control[i, j]))
 
     def _show_axis(self):
         term = self.term

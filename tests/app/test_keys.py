@@ -9,6 +9,7 @@ import pytest
 from PySide6.QtCore import Qt
 
 from fogcore.keyframes import KeyRef
+from test_time_editor import _Clock       # the player's clock, told how many ms passed
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 FIG10 = SCENES / "fig10-bridge-wind.json"
@@ -42,3 +43,42 @@ def test_alt_left_and_right_jump_to_the_keys_of_the_selected_track_or_of_all(qtb
     assert view.t == 0.0 and strip.selected == KeyRef("wind", -1, 0)
     assert not panel.jump_to_key(-1) and view.t == 0.0          # none before the first: the time stays
     assert window.document.undo_stack.count() == steps
+
+
+def test_a_keyed_field_typed_in_while_playing_keeps_the_text_until_enter(qtbot, window, show_active):
+    """While playing, the inspector's keyed fields follow the time every 100 ms: each refresh set the
+    box to the value then, wiping the keys typed between two ('0.0', then '0.0042'). Every box set
+    through app.fields.set_spin keeps what is typed until Enter, which keys it at that time (one undo
+    step), and follows the time again after."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    doc, view, player = window.document, window.view, window.timeline.player
+    doc.select(5)                                              # river mist: its weight keyed at 0, 10, 20 s
+    weight = window.inspector.common.weight.spin
+    player._clock = clock = _Clock()
+    player.play()
+    weight.setFocus()
+    weight.selectAll()
+    for ms, key in zip(range(100, 700, 100), "0.0125"):
+        qtbot.keyClick(weight, key)
+        clock.ms = ms
+        player._tick()
+        window.key_buttons.refresh()                          # what the 100 ms follow timer does
+    assert weight.text() == "0.0125" and view.t == pytest.approx(0.6)
+    steps = doc.undo_stack.count()
+    qtbot.keyClick(weight, Qt.Key_Return)
+    assert doc.undo_stack.count() == steps + 1
+    assert doc.design.at(0.6).terms[5].weight == pytest.approx(0.0125)   # a key where it was typed
+    clock.ms = 3000
+    player._tick()
+    player.pause()                                            # following again: the value at 3 s shown
+    assert weight.value() == pytest.approx(doc.design.at(view.t).terms[5].weight, abs=1e-4)
+    assert weight.value() != pytest.approx(0.0125, abs=1e-5)
+    window.timeline.auto_key.setChecked(False)                # a key declined (the question's answer: no)
+    weight.setFocus()
+    weight.selectAll()
+    qtbot.keyClicks(weight, "0.03")
+    qtbot.keyClick(weight, Qt.Key_Return)
+    assert doc.undo_stack.count() == steps + 1                 # nothing keyed, and the box says so at once
+    assert weight.value() == pytest.approx(doc.design.at(view.t).terms[5].weight, abs=1e-4)
+
