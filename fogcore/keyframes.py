@@ -8,11 +8,11 @@ neighbour stops :data:`MIN_GAP` seconds before it. Times are seconds.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .animation import INTERPOLATIONS, Animation, Key, Track
+from .animation import INTERPOLATIONS, Animation, Key, Track, pointer_tokens
 from .design import FogDesign
 from .format_fields import MAX_TIME
 from .wind import WindKey
@@ -51,28 +51,52 @@ def key_time(design: FogDesign, ref: KeyRef) -> float:
 class KeyIdentity:
     """Which key a :class:`KeyRef` names, told apart from its indices (which shift when a track or
     a key before it goes): its track's ``target`` ("wind" for the wind), its time ``t`` (s), and its
-    ``index`` among the ``count`` keys of that track."""
+    ``index`` among the ``count`` keys of that track. A term's track (``/terms/i/...``) also keeps
+    ``term``, the Term itself, and ``terms``, how many the design had: designs are frozen, and moving a
+    term (or undoing that) keeps the very object, so the track is found where the term went although
+    its index, and its target, changed (:func:`fogcore.retarget.follow_terms`)."""
 
     target: str
     t: float
     index: int
     count: int
+    term: object = field(default=None, compare=False)
+    terms: int = 0
 
 
 def key_identity(design: FogDesign, ref: KeyRef) -> KeyIdentity:
     keys = _keys(design, ref)
     target = "wind" if ref.kind == "wind" else design.animation.tracks[ref.track].target
-    return KeyIdentity(target, keys[ref.key].t, ref.key, len(keys))
+    tokens = pointer_tokens(target) if ref.kind == "track" else ()
+    term = design.terms[int(tokens[1])] if len(tokens) > 1 and tokens[0] == "terms" else None
+    return KeyIdentity(target, keys[ref.key].t, ref.key, len(keys), term, len(design.terms))
+
+
+def _followed_target(design: FogDesign, key: KeyIdentity) -> str | None:
+    """``key``'s track target in ``design``: a term's moved with the term (found as the same object);
+    where the term is no longer there (edited: a new object at its place) the same target while the
+    design has as many terms, else None (the term gone, its index another term's)."""
+    if key.term is None:
+        return key.target
+    index = pointer_tokens(key.target)[1]
+    if int(index) < len(design.terms) and design.terms[int(index)] is key.term:
+        return key.target
+    now = next((i for i, term in enumerate(design.terms) if term is key.term), None)
+    if now is None:
+        return key.target if len(design.terms) == key.terms else None
+    return f"/terms/{now}" + key.target[len(f"/terms/{index}"):]
 
 
 def find_key(design: FogDesign, key: KeyIdentity) -> KeyRef | None:
-    """The ref of ``key`` in ``design`` (after an edit, an undo): the key of the same track at the same
-    time, else the one at the same place among as many keys (the key moved in time: a drag, or its
-    undo), else None (the key or its track is gone, or it cannot be told which it is)."""
+    """The ref of ``key`` in ``design`` (after an edit, an undo): the key of the same track (a term's
+    track where the term went, a move) at the same time, else the one at the same place among as many
+    keys (the key moved in time: a drag, or its undo), else None (the key or its track is gone, or it
+    cannot be told which it is)."""
+    target = _followed_target(design, key)
     if key.target == "wind":
         i, keys = -1, design.wind.keys
     else:
-        i = track_index(design, key.target)
+        i = -1 if target is None else track_index(design, target)
         if i < 0:
             return None
         keys = design.animation.tracks[i].keys

@@ -82,3 +82,27 @@ def test_a_keyed_field_typed_in_while_playing_keeps_the_text_until_enter(qtbot, 
     assert doc.undo_stack.count() == steps + 1                 # nothing keyed, and the box says so at once
     assert weight.value() == pytest.approx(doc.design.at(view.t).terms[5].weight, abs=1e-4)
 
+
+def test_the_selected_key_stays_on_its_key_when_its_term_moves_up_or_down(qtbot, window):
+    """The strip found its selected key again by the track's JSON Pointer (/terms/5/weight), which a
+    move of the term changes: Up in the term list deselected the key (or, a track of the same field on
+    the term moved into the old place, selected that other term's key). It follows the term now,
+    through the move, its undo and its redo; Delete then removes that key."""
+    window.open_design(FIG10)             # track 0 the rolling wall's control (term 4), 1 river mist's weight (5)
+    doc, strip, curve = window.document, window.timeline.strip, window.timeline.curve
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())   # 10 s
+    assert curve.label == "river mist weight"
+    doc.select(5)
+    window.term_list.up_button.click()                        # river mist to 4, the rolling wall to 5
+    assert doc.design.animation.tracks[1].target == "/terms/4/weight"
+    assert strip.selected == KeyRef("track", 1, 1) and curve.label == "river mist weight"
+    doc.undo_stack.undo()
+    assert strip.selected == KeyRef("track", 1, 1) and doc.design.animation.tracks[1].target == "/terms/5/weight"
+    doc.undo_stack.redo()
+    assert strip.selected == KeyRef("track", 1, 1) and curve.label == "river mist weight"
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 20.0]
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 10.0, 20.0]
