@@ -262,8 +262,7 @@ class MainWindow(QMainWindow):
         self.camera_combo.setMinimumWidth(120)
         self.camera_combo.setToolTip("Go to one of the scene's cameras (from its glTF or scene JSON; keys 1 to 9)")
         self.camera_combo.activated.connect(self._on_camera_pick)
-        self.viewport.camera_bookmark.connect(
-            lambda name: self.camera_combo.setCurrentIndex(self.camera_combo.findData(name)))
+        self.viewport.camera_bookmark.connect(self._show_camera_name)
         bar.addWidget(self.camera_combo)
         bar.addAction(self.fly_action)
         bar.addWidget(QLabel(" speed "))
@@ -331,6 +330,13 @@ class MainWindow(QMainWindow):
             a.triggered.connect(lambda _=False, c=cam: self.viewport.go_to_camera(c))
         self.cameras_menu.setEnabled(bool(cameras))
         self.camera_combo.setEnabled(bool(cameras))
+        self.camera_combo.setPlaceholderText("(moved)" if cameras else "(none)")
+        self._show_camera_name(self.viewport.shown_camera)   # the scene's default, whichever camera it is
+
+    def _show_camera_name(self, name: str) -> None:
+        """The Camera box names the scene camera the view is at, or says "(moved)" once an orbit, pan,
+        zoom, fly or Frame took it off every camera (it showed the first camera's name whatever the view)."""
+        self.camera_combo.setCurrentIndex(self.camera_combo.findData(name) if name else -1)
 
     def _on_camera_pick(self, index):
         scene = self.view.scene

@@ -237,7 +237,7 @@ class Viewport(ViewportInput, QWidget):
     frame_rendered = Signal(float)   # ms of the last paintGL (emitted inside it, the context current)
     frameSwapped = Signal()          # the GL window showed a new frame  # noqa: N815 (Qt's name)
     status_message = Signal(str)
-    camera_bookmark = Signal(str)    # the name of the scene camera a number key went to
+    camera_bookmark = Signal(str)    # the scene camera shown (its name), or "" once the view moved off it
     fly_speed_changed = Signal(float)  # scene units per second (Ctrl + wheel, a new scene's size, the box)
 
     def __init__(self, document, view, parent=None):

@@ -26,6 +26,7 @@ class ViewportInput:
     """Mouse, wheel and keys of the viewport (call :meth:`_init_input` from the widget's __init__)."""
 
     def _init_input(self) -> None:
+        self.shown_camera = ""        # the name of the scene camera the view is at ("": moved off it, or none)
         self._place_index = -1        # the term a click places (-1: none)
         self._drag = None             # the HandleDrag in progress
         self._drag_shift = np.zeros(3)  # the dragged term's wind shift: its gizmo is drawn that far from its value
@@ -66,20 +67,32 @@ class ViewportInput:
             pts = [p for p in pts if p is not None] or [np.zeros(3)]
             lo, hi = np.min(pts, axis=0) - 10, np.max(pts, axis=0) + 10
         self.camera.frame(lo, hi, self.width() / max(self.height(), 1))
+        self._moved_off_camera()
         self.request_frame()
 
     def go_to_camera(self, cam) -> None:
+        """Look through ``cam``; a camera of the scene's (the toolbar, View > Cameras, keys 1 to 9, the
+        scene's default when it opens) is named by ``camera_bookmark``, which the toolbar's box follows."""
         self.camera.set_look(cam.eye, cam.target, getattr(cam, "fov_y", None), getattr(cam, "near", None),
                              getattr(cam, "far", None))
+        cameras = getattr(self.view.scene, "cameras", None) or {}
+        self._show_camera(next((name for name, scene_cam in cameras.items() if scene_cam is cam), ""))
         self.request_frame()
+
+    def _show_camera(self, name: str) -> None:
+        if name != self.shown_camera:
+            self.shown_camera = name
+            self.camera_bookmark.emit(name)
+
+    def _moved_off_camera(self) -> None:
+        """An orbit, pan, zoom, fly or Frame: the view is no scene camera's any more."""
+        self._show_camera("")
 
     def go_to_camera_index(self, index: int) -> bool:
         """Jump to the scene's index-th camera (keys 1-9); False if there is none."""
         cameras = list((getattr(self.view.scene, "cameras", None) or {}).items())
         if 0 <= index < len(cameras):
-            name, cam = cameras[index]
-            self.go_to_camera(cam)
-            self.camera_bookmark.emit(name)
+            self.go_to_camera(cameras[index][1])
             return True
         return False
 
@@ -145,6 +158,7 @@ class ViewportInput:
             self.camera.zoom(-dy / 20)
         else:
             return
+        self._moved_off_camera()
         self._camera_drag = True
         self.note_input()
         self.request_frame()
@@ -166,6 +180,7 @@ class ViewportInput:
             self.set_fly_speed(self.camera.speed * (1.25 ** steps))
         else:
             self.camera.zoom(steps)
+            self._moved_off_camera()
             self.note_input()
         self.request_frame()
 
@@ -220,6 +235,8 @@ class ViewportInput:
         move = np.sum([FLY_KEYS[k] for k in self._keys], axis=0) if self._keys else np.zeros(3)
         fast = 4.0 if QApplication.keyboardModifiers() & Qt.ShiftModifier else 1.0
         self.camera.fly_move(move[0] * fast, move[1] * fast, move[2] * fast, dt)
+        if move.any():
+            self._moved_off_camera()
         self.note_input()
         self.request_frame()
 

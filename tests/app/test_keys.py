@@ -3,10 +3,13 @@ a keyed field while playing, the selected key through a term's move, the toolbar
 value copied and pasted (pytest-qt under Xvfb)."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
+import numpy as np
 import pytest
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QWheelEvent
 
 from fogcore.keyframes import KeyRef
 from test_time_editor import _Clock       # the player's clock, told how many ms passed
@@ -106,3 +109,28 @@ def test_the_selected_key_stays_on_its_key_when_its_term_moves_up_or_down(qtbot,
     qtbot.keyClick(strip, Qt.Key_Delete)
     assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 20.0]
     assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 10.0, 20.0]
+
+
+def test_the_toolbar_camera_box_names_the_camera_shown_or_says_moved(qtbot, window, show_active, tmp_path):
+    """The Camera box showed the scene's first camera whatever the view: a scene whose default camera is
+    another opened at that one under 'default', and View > Cameras left the name before. It names the
+    scene camera the view is at, and says '(moved)' once an orbit, zoom, fly or Frame took it off."""
+    scene = json.loads((SCENES / "bridge.json").read_text(encoding="utf-8"))
+    scene.update(mesh=str(SCENES / "bridge.glb"), default_camera="wind")
+    (tmp_path / "scene.json").write_text(json.dumps(scene), encoding="utf-8")
+    vp = show_active(window, (1100, 800))
+    window.open_scene(tmp_path / "scene.json")
+    box = window.camera_combo
+    assert box.currentText() == "wind"                        # the scene's default, not its first
+    next(a for a in window.cameras_menu.actions() if a.text() == "house").trigger()
+    assert box.currentText() == "house"
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_F)                              # Frame: no camera's view any more
+    assert box.currentIndex() == -1 and box.placeholderText() == "(moved)"
+    qtbot.keyClick(vp, Qt.Key_3)
+    assert box.currentText() == "bridge"
+    vp.wheelEvent(QWheelEvent(QPointF(50, 50), QPointF(50, 50), QPoint(0, 0), QPoint(0, 120), Qt.NoButton,
+                              Qt.NoModifier, Qt.NoScrollPhase, False))
+    assert box.currentIndex() == -1
+    box.activated.emit(box.findData("bridge"))                # picked in the box again: back at it
+    assert box.currentText() == "bridge" and np.allclose(vp.camera.eye, window.view.scene.camera("bridge").eye)
