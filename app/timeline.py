@@ -19,7 +19,8 @@ through the document's undo stack.
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
-  tracks read (in a loop t modulo the duration), on the wind's row at t.
+  tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
+  key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
 * :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right).
 * :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
@@ -28,15 +29,16 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QObject, QPointF, QRectF, Qt, QTimer, Signal
-from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPolygonF
+from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
+from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
                                QToolButton, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
 from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_keys, delete_key, find_key, key_at,
-                               key_identity, move_key, set_interpolation, track_key_time, wind_key_at)
+                               key_identity, move_key, set_interpolation, set_key, set_wind_key, track_index,
+                               track_key_time, wind_key_at)
 
 from .document import track_label
 from .fields import NumberBox, being_typed
@@ -174,6 +176,7 @@ class KeyStrip(QWidget):
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
+        self.copied = None         # (target, value) of the key Ctrl+C copied ("wind": a velocity, m/s)
         self.setFocusPolicy(Qt.ClickFocus)
         self.setMinimumHeight(RULER + 2 * ROW + 4)
         self.setMouseTracking(False)
@@ -361,13 +364,50 @@ class KeyStrip(QWidget):
             self.document.end_merge()
         self._scrubbing = False
 
+    def _takes(self, event) -> bool:
+        """Ctrl+C with a key selected, Ctrl+V with one copied: the strip's (not Edit's Copy / Paste Term)."""
+        return (event.matches(QKeySequence.Copy) and self.selected is not None
+                or event.matches(QKeySequence.Paste) and self.copied is not None)
+
+    def event(self, event):
+        if event.type() == QEvent.ShortcutOverride and self._takes(event):
+            event.accept()       # the key goes to keyPressEvent, not to the window's shortcut
+            return True
+        return super().event(event)
+
     def keyPressEvent(self, event):  # noqa: N802
         if event.key() == Qt.Key_Escape and self._drag is not None:
             self.cancel_drag()
         elif event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
             self.delete_selected()
+        elif self._takes(event):
+            self.copy_selected() if event.matches(QKeySequence.Copy) else self.paste_key()
         else:
             super().keyPressEvent(event)
+
+    def copy_selected(self) -> None:
+        """Keep the selected key's track and value for :meth:`paste_key`."""
+        design, ref = self.document.design, self.selected
+        if ref.kind == "wind":
+            self.copied = ("wind", design.wind.keys[ref.key].velocity)
+        else:
+            track = design.animation.tracks[ref.track]
+            self.copied = (track.target, track.keys[ref.key].value)
+
+    def paste_key(self) -> None:
+        """The copied value keyed at the current time in its track (where the tracks read the time, as
+        the key buttons key it; the wind at the time itself), one undo step, and that key selected.
+        Nothing when the track is gone (its term removed)."""
+        target, value = self.copied
+        design, t = self.document.design, self.view.t
+        if target == "wind":
+            self.document.apply(set_wind_key(design, t, value), f"Paste wind key at {t:g} s")
+            self.select(wind_key_at(self.document.design, t))
+        elif track_index(design, target) >= 0:
+            at = track_key_time(design, t)
+            self.document.apply(set_key(design, target, at, value), f"Paste key of {track_label(design, target)} "
+                                                                     f"at {at:g} s")
+            self.select(key_at(self.document.design, target, at))
 
     def cancel_drag(self) -> None:
         """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the

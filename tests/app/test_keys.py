@@ -134,3 +134,31 @@ def test_the_toolbar_camera_box_names_the_camera_shown_or_says_moved(qtbot, wind
     assert box.currentIndex() == -1
     box.activated.emit(box.findData("bridge"))                # picked in the box again: back at it
     assert box.currentText() == "bridge" and np.allclose(vp.camera.eye, window.view.scene.camera("bridge").eye)
+
+
+def test_ctrl_c_and_ctrl_v_on_the_timeline_copy_a_key_to_the_current_time(qtbot, window, show_active):
+    """With the strip focused, Ctrl+C copies the selected key's value (not the term, as Edit > Copy Term
+    would) and Ctrl+V keys it at the current time in the same track, one undo step, the new key selected."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    doc, view, strip = window.document, window.view, window.timeline.strip
+    terms = len(doc.design.terms)
+    strip.select(KeyRef("track", 1, 1))                       # river mist weight at 10 s
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_C, Qt.ControlModifier)
+    view.set_time(5.0)
+    steps = doc.undo_stack.count()
+    qtbot.keyClick(strip, Qt.Key_V, Qt.ControlModifier)
+    track = doc.design.animation.tracks[1]
+    assert [k.t for k in track.keys] == [0.0, 5.0, 10.0, 20.0] and track.keys[1].value == track.keys[2].value
+    assert strip.selected == KeyRef("track", 1, 1) and doc.undo_stack.count() == steps + 1
+    assert len(doc.design.terms) == terms                      # no term pasted
+    doc.undo_stack.undo()
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 10.0, 20.0]
+    strip.select(KeyRef("wind", -1, 1))                        # the wind's key at 8 s
+    qtbot.keyClick(strip, Qt.Key_C, Qt.ControlModifier)
+    view.set_time(12.0)
+    qtbot.keyClick(strip, Qt.Key_V, Qt.ControlModifier)
+    keys = doc.design.wind.keys
+    assert [k.t for k in keys] == [0.0, 8.0, 12.0, 16.0] and keys[2].velocity == keys[1].velocity
+    assert strip.selected == KeyRef("wind", -1, 2)
