@@ -1,0 +1,164 @@
+"""The timeline's keys as a user of an animation tool expects them: jumping from key to key, typing in
+a keyed field while playing, the selected key through a term's move, the toolbar's camera, a key's
+value copied and pasted (pytest-qt under Xvfb)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QWheelEvent
+
+from fogcore.keyframes import KeyRef
+from test_time_editor import _Clock       # the player's clock, told how many ms passed
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
+
+
+def test_alt_left_and_right_jump_to_the_keys_of_the_selected_track_or_of_all(qtbot, window, show_active):
+    """Alt+Right / Alt+Left (Animation > Next Key, Previous Key, and the timeline's buttons) go to the
+    next / previous key: of every track and the wind with no key selected, else of the selected key's
+    track, the selection moving onto the key gone to. A jump is no edit: no undo step."""
+    window.open_design(FIG10)             # wind keys at 0, 8, 16 s; the tracks' at 0, 10, 20 s
+    vp = show_active(window, (1100, 800))
+    view, panel, strip = window.view, window.timeline, window.timeline.strip
+    steps = window.document.undo_stack.count()
+    view.set_time(5.0)
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_Right, Qt.AltModifier)
+    assert view.t == 8.0                                        # the wind's key, the nearest of all
+    qtbot.keyClick(vp, Qt.Key_Left, Qt.AltModifier)
+    assert view.t == 0.0
+    strip.select(KeyRef("track", 0, 0))                         # the rolling wall's control values
+    qtbot.keyClick(vp, Qt.Key_Right, Qt.AltModifier)
+    assert view.t == 10.0 and strip.selected == KeyRef("track", 0, 1)
+    panel.next_key_button.click()
+    assert view.t == 20.0 and strip.selected == KeyRef("track", 0, 2)
+    panel.previous_key_button.click()
+    assert view.t == 10.0 and strip.selected == KeyRef("track", 0, 1)
+    strip.select(KeyRef("wind", -1, 1))                         # 8 s
+    panel.previous_key_button.click()
+    assert view.t == 8.0 and strip.selected == KeyRef("wind", -1, 1)
+    panel.previous_key_button.click()
+    assert view.t == 0.0 and strip.selected == KeyRef("wind", -1, 0)
+    assert not panel.jump_to_key(-1) and view.t == 0.0          # none before the first: the time stays
+    assert window.document.undo_stack.count() == steps
+
+
+def test_a_keyed_field_typed_in_while_playing_keeps_the_text_until_enter(qtbot, window, show_active):
+    """While playing, the inspector's keyed fields follow the time every 100 ms: each refresh set the
+    box to the value then, wiping the keys typed between two ('0.0', then '0.0042'). Every box set
+    through app.fields.set_spin keeps what is typed until Enter, which keys it at that time (one undo
+    step), and follows the time again after."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    doc, view, player = window.document, window.view, window.timeline.player
+    doc.select(5)                                              # river mist: its weight keyed at 0, 10, 20 s
+    weight = window.inspector.common.weight.spin
+    player._clock = clock = _Clock()
+    player.play()
+    weight.setFocus()
+    weight.selectAll()
+    for ms, key in zip(range(100, 700, 100), "0.0125"):
+        qtbot.keyClick(weight, key)
+        clock.ms = ms
+        player._tick()
+        window.key_buttons.refresh()                          # what the 100 ms follow timer does
+    assert weight.text() == "0.0125" and view.t == pytest.approx(0.6)
+    steps = doc.undo_stack.count()
+    qtbot.keyClick(weight, Qt.Key_Return)
+    assert doc.undo_stack.count() == steps + 1
+    assert doc.design.at(0.6).terms[5].weight == pytest.approx(0.0125)   # a key where it was typed
+    clock.ms = 3000
+    player._tick()
+    player.pause()                                            # following again: the value at 3 s shown
+    assert weight.value() == pytest.approx(doc.design.at(view.t).terms[5].weight, abs=1e-4)
+    assert weight.value() != pytest.approx(0.0125, abs=1e-5)
+    window.timeline.auto_key.setChecked(False)                # a key declined (the question's answer: no)
+    weight.setFocus()
+    weight.selectAll()
+    qtbot.keyClicks(weight, "0.03")
+    qtbot.keyClick(weight, Qt.Key_Return)
+    assert doc.undo_stack.count() == steps + 1                 # nothing keyed, and the box says so at once
+    assert weight.value() == pytest.approx(doc.design.at(view.t).terms[5].weight, abs=1e-4)
+
+
+def test_the_selected_key_stays_on_its_key_when_its_term_moves_up_or_down(qtbot, window):
+    """The strip found its selected key again by the track's JSON Pointer (/terms/5/weight), which a
+    move of the term changes: Up in the term list deselected the key (or, a track of the same field on
+    the term moved into the old place, selected that other term's key). It follows the term now,
+    through the move, its undo and its redo; Delete then removes that key."""
+    window.open_design(FIG10)             # track 0 the rolling wall's control (term 4), 1 river mist's weight (5)
+    doc, strip, curve = window.document, window.timeline.strip, window.timeline.curve
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())   # 10 s
+    assert curve.label == "river mist weight"
+    doc.select(5)
+    window.term_list.up_button.click()                        # river mist to 4, the rolling wall to 5
+    assert doc.design.animation.tracks[1].target == "/terms/4/weight"
+    assert strip.selected == KeyRef("track", 1, 1) and curve.label == "river mist weight"
+    doc.undo_stack.undo()
+    assert strip.selected == KeyRef("track", 1, 1) and doc.design.animation.tracks[1].target == "/terms/5/weight"
+    doc.undo_stack.redo()
+    assert strip.selected == KeyRef("track", 1, 1) and curve.label == "river mist weight"
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 20.0]
+    assert [k.t for k in doc.design.animation.tracks[0].keys] == [0.0, 10.0, 20.0]
+
+
+def test_the_toolbar_camera_box_names_the_camera_shown_or_says_moved(qtbot, window, show_active, tmp_path):
+    """The Camera box showed the scene's first camera whatever the view: a scene whose default camera is
+    another opened at that one under 'default', and View > Cameras left the name before. It names the
+    scene camera the view is at, and says '(moved)' once an orbit, zoom, fly or Frame took it off."""
+    scene = json.loads((SCENES / "bridge.json").read_text(encoding="utf-8"))
+    scene.update(mesh=str(SCENES / "bridge.glb"), default_camera="wind")
+    (tmp_path / "scene.json").write_text(json.dumps(scene), encoding="utf-8")
+    vp = show_active(window, (1100, 800))
+    window.open_scene(tmp_path / "scene.json")
+    box = window.camera_combo
+    assert box.currentText() == "wind"                        # the scene's default, not its first
+    next(a for a in window.cameras_menu.actions() if a.text() == "house").trigger()
+    assert box.currentText() == "house"
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_F)                              # Frame: no camera's view any more
+    assert box.currentIndex() == -1 and box.placeholderText() == "(moved)"
+    qtbot.keyClick(vp, Qt.Key_3)
+    assert box.currentText() == "bridge"
+    vp.wheelEvent(QWheelEvent(QPointF(50, 50), QPointF(50, 50), QPoint(0, 0), QPoint(0, 120), Qt.NoButton,
+                              Qt.NoModifier, Qt.NoScrollPhase, False))
+    assert box.currentIndex() == -1
+    box.activated.emit(box.findData("bridge"))                # picked in the box again: back at it
+    assert box.currentText() == "bridge" and np.allclose(vp.camera.eye, window.view.scene.camera("bridge").eye)
+
+
+def test_ctrl_c_and_ctrl_v_on_the_timeline_copy_a_key_to_the_current_time(qtbot, window, show_active):
+    """With the strip focused, Ctrl+C copies the selected key's value (not the term, as Edit > Copy Term
+    would) and Ctrl+V keys it at the current time in the same track, one undo step, the new key selected."""
+    window.open_design(FIG10)
+    show_active(window, (1100, 800))
+    doc, view, strip = window.document, window.view, window.timeline.strip
+    terms = len(doc.design.terms)
+    strip.select(KeyRef("track", 1, 1))                       # river mist weight at 10 s
+    strip.setFocus()
+    qtbot.keyClick(strip, Qt.Key_C, Qt.ControlModifier)
+    view.set_time(5.0)
+    steps = doc.undo_stack.count()
+    qtbot.keyClick(strip, Qt.Key_V, Qt.ControlModifier)
+    track = doc.design.animation.tracks[1]
+    assert [k.t for k in track.keys] == [0.0, 5.0, 10.0, 20.0] and track.keys[1].value == track.keys[2].value
+    assert strip.selected == KeyRef("track", 1, 1) and doc.undo_stack.count() == steps + 1
+    assert len(doc.design.terms) == terms                      # no term pasted
+    doc.undo_stack.undo()
+    assert [k.t for k in doc.design.animation.tracks[1].keys] == [0.0, 10.0, 20.0]
+    strip.select(KeyRef("wind", -1, 1))                        # the wind's key at 8 s
+    qtbot.keyClick(strip, Qt.Key_C, Qt.ControlModifier)
+    view.set_time(12.0)
+    qtbot.keyClick(strip, Qt.Key_V, Qt.ControlModifier)
+    keys = doc.design.wind.keys
+    assert [k.t for k in keys] == [0.0, 8.0, 12.0, 16.0] and keys[2].velocity == keys[1].velocity
+    assert strip.selected == KeyRef("wind", -1, 2)
