@@ -1,6 +1,6 @@
 """Screenshots of the editor for the docs: run under Xvfb (``make screenshots``).
 
-Writes docs/images/editor-main.png (the whole window, 1920x1080), editor-inspector-<type>.png
+Writes docs/images/editor-main.png (the whole window, 1920x1080), editor-timeline.png, editor-inspector-<type>.png
 (the inspector for each term type, cropped to its content) and editor-view-<view>.png (each
 diagnostic view, the viewport alone at 1280x720). Every image is taken once the viewport has
 refined its frame to full quality (no interactive preview in the docs).
@@ -125,9 +125,32 @@ def main(out=ROOT / "docs" / "images") -> int:
     for dock in docks:
         dock.show()
     doc.undo_stack.setClean()
+    written.append(timeline_shot(app, window, out))
     window.close()
     print("\n".join(str(out / n) for n in written))
     return 0
+
+
+def timeline_shot(app, window, out: Path) -> str:
+    """editor-timeline.png: figure 10's wind and tracks on the bridge from its ``wind`` camera at 6 s,
+    the rolling wall's key at 10 s selected (its curve under the strip), the whole window at 1728x972."""
+    from fogcore.keyframes import all_keys
+
+    window.resize(1728, 972)
+    window.open_scene(ROOT / "scenes" / "bridge.json")
+    window.open_design(ROOT / "scenes" / "fig10-bridge-wind.json")
+    window.viewport.go_to_camera(window.view.scene.cameras["wind"])
+    doc = window.document
+    names = [t.name for t in doc.design.terms]
+    doc.select(names.index("river mist") if "river mist" in names else 0)
+    strip = window.timeline.strip
+    keys = [ref for ref, t in all_keys(doc.design) if ref.kind == "track" and ref.track == 0 and abs(t - 10.0) < 1e-9]
+    strip.select(keys[0] if keys else None)
+    window.view.set_time(6.0)
+    settle_frame(app, window, 1500)
+    screen_grab(window).save(str(out / "editor-timeline.png"))
+    doc.undo_stack.setClean()
+    return "editor-timeline.png"
 
 
 if __name__ == "__main__":
