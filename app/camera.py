@@ -120,6 +120,7 @@ class CameraController:
         self.fov_y = 50.0
         self.near = 0.1
         self.far = 5000.0
+        self.reach = self.far - self.distance  # how far past the target the far plane was set (scene units)
         self.fly = False
         self.speed = 10.0  # m/s in fly mode
 
@@ -135,15 +136,21 @@ class CameraController:
     def eye(self) -> np.ndarray:
         return self.target + self.distance * self.back
 
+    @property
+    def far_plane(self) -> float:
+        """The far clip distance (scene units): the far a look or Frame set, pushed out as a zoom
+        takes the eye away, so that what lay within it round the target stays in view."""
+        return max(self.far, self.distance + self.reach)
+
     def camera(self):
         near = max(self.near, self.distance * 1e-4)
-        return make_camera(self.eye, self.target, (0, 1, 0), self.fov_y, near, self.far)
+        return make_camera(self.eye, self.target, (0, 1, 0), self.fov_y, near, self.far_plane)
 
     def view_matrix(self) -> np.ndarray:
         return look_at(self.eye, self.target, (0, 1, 0))
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
-        return perspective(self.fov_y, aspect, max(self.near, self.distance * 1e-4), self.far)
+        return perspective(self.fov_y, aspect, max(self.near, self.distance * 1e-4), self.far_plane)
 
     def ray(self, x: float, y: float, w: int, h: int):
         """(origin, unit direction) of the ray through widget pixel (x, y) (top-left origin)."""
@@ -178,8 +185,9 @@ class CameraController:
             self.fov_y = float(fov_y)
         if near is not None:
             self.near = float(near)
-        if far is not None:
+        if far is not None:  # a look without its own far keeps the reach past the target
             self.far = float(far)
+            self.reach = max(self.far - self.distance, 0.0)
 
     def orbit(self, dx: float, dy: float) -> None:
         """Turn around the target by mouse pixels (or around the eye in fly mode)."""
@@ -219,3 +227,4 @@ class CameraController:
         half = min(half_y, math.atan(math.tan(half_y) * max(float(aspect), 1e-3)))
         self.distance = radius / math.sin(half) * 1.05
         self.far = max(self.far, self.distance + 4 * radius)
+        self.reach = self.far - self.distance

@@ -126,3 +126,25 @@ def test_framing_puts_the_whole_box_in_view():
     cam.frame(lo, hi, aspect=tall[0] / tall[1])
     pixels = np.array([cam.project(c, *tall) for c in corners])
     assert (pixels[:, 0] >= 0).all() and (pixels[:, 0] <= tall[0]).all()
+
+
+def _depth(cam, point) -> float:
+    """The point's normalized depth in the camera's view (-1 the near plane, 1 the far plane)."""
+    clip = cam.projection_matrix(W / H) @ cam.view_matrix() @ np.append(np.asarray(point, float), 1.0)
+    return float(clip[2] / clip[3])
+
+
+def test_zooming_out_keeps_the_scene_inside_the_far_plane():
+    """The 2 km town's default camera (3.4 km from its target, far 5.3 km): eight wheel notches out
+    (x3.7) the target and the town's far corner were past the far plane, the handle and the terrain
+    cut away; the far plane now follows the eye out, and the camera the renderer gets says the same."""
+    cam = CameraController()
+    target, corner = np.array([0.0, 37.1, 0.0]), np.array([-1000.0, 0.0, -1000.0])
+    cam.set_look((2091.2, 1744.5, 2091.2), target, 50.0, 2.83, 5312.7)
+    assert _depth(cam, corner) < 1.0
+    cam.zoom(-8)
+    assert cam.distance > 12000
+    assert _depth(cam, target) < 1.0 and _depth(cam, corner) < 1.0
+    assert cam.camera().far == pytest.approx(cam.far_plane) and cam.far_plane > cam.distance
+    cam.zoom(8)  # back in: the far plane the camera was given
+    assert cam.far_plane == pytest.approx(5312.7)
