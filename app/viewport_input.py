@@ -22,6 +22,12 @@ FLY_KEYS = {Qt.Key_W: (1, 0, 0), Qt.Key_S: (-1, 0, 0), Qt.Key_D: (0, 1, 0), Qt.K
 AXIS_KEYS = {Qt.Key_X: 0, Qt.Key_Y: 1, Qt.Key_Z: 2}
 
 
+def field_value(point) -> tuple:
+    """A handle's world point as the vec3 a term's field holds: to 0.1 mm, and 0.0 where rounding
+    left -0.0 (it read "(0.0761, -0.0, -0.0211)" in the status line and the saved file)."""
+    return tuple(round(float(v), 4) + 0.0 for v in point)
+
+
 class ViewportInput:
     """Mouse, wheel and keys of the viewport (call :meth:`_init_input` from the widget's __init__)."""
 
@@ -201,6 +207,7 @@ class ViewportInput:
         elif key == Qt.Key_Escape and self._place_index >= 0:
             self._place_index = -1
             self.unsetCursor()
+            self.status_message.emit("Placing cancelled")  # not the prompt to click, left standing
             self.request_frame()
         elif key in AXIS_KEYS and self._drag is not None and not event.isAutoRepeat():
             plane = bool(event.modifiers() & Qt.ShiftModifier)
@@ -253,7 +260,7 @@ class ViewportInput:
             self.request_frame()
             return
         term = terms[index]
-        value = tuple(round(float(v), 4) for v in point - wind_shift(self.document.design, index, self.view.t))
+        value = field_value(point - wind_shift(self.document.design, index, self.view.t))
         self.document.edit_term(index, f"Place {term_label(term, index)}", **{handle_field(term): value})
         self.status_message.emit(f"Placed {term_label(term, index)} at {value}")
 
@@ -293,7 +300,7 @@ class ViewportInput:
         if new is not None:
             index = drag.index
             term = self.document.design.terms[index]
-            value = tuple(round(float(v), 4) for v in new - self._drag_shift)     # the field's value
+            value = field_value(new - self._drag_shift)
             self.document.edit_term(index, f"Move {term_label(term, index)}", merge=(index, "drag"),
                                     **{handle_field(term): value})
         if final:

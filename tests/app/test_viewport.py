@@ -166,3 +166,24 @@ def test_controls_document_the_viewport_keys():
         assert f"`{name}`" in text, name
     for words in ("orbit", "pan", "zoom", "fly", "speed", "frame", "cameras", "select", "drag", "Esc", "place"):
         assert words.lower() in text.lower()
+
+
+def test_esc_while_placing_says_so_and_places_nothing(qtbot, window):
+    """Esc after "Place by clicking": the prompt to click gives way to "Placing cancelled", and a click
+    then selects or orbits as usual instead of moving the term."""
+    vp = _shown(qtbot, window)
+    doc = window.document
+    doc.select(4)
+    window.inspector.editors["point"].place.click()
+    assert "Click a surface" in window.statusBar().currentMessage()
+    qtbot.keyClick(vp, Qt.Key_Escape)
+    assert vp._place_index == -1 and window.statusBar().currentMessage() == "Placing cancelled"
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, int(vp.height() * 0.7)))
+    assert doc.design.terms[4].center == (10.0, 2.0, -5.0) and doc.undo_stack.count() == 0
+
+
+def test_a_placed_or_dragged_value_has_no_negative_zero():
+    from app.viewport_input import field_value
+
+    value = field_value((0.07612, -0.00001, -0.02109))
+    assert value == (0.0761, 0.0, -0.0211) and str(value) == "(0.0761, 0.0, -0.0211)"
