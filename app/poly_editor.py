@@ -286,7 +286,8 @@ class PolynomialEditor(TermEditor):
         hw = (list(term.half_width) + [term.half_width[-1]] * 3)[:k]
         off = (list(term.offset) + [0.0] * 3)[:k]
         control = change_dimensions(term.control_array, k)
-        self.commit("dims", True, f"Use {k} axes", axes=tuple(axes), half_width=tuple(hw), offset=tuple(off),
+        text = "Use 1 axis" if k == 1 else f"Use {k} axes"
+        self.commit("dims", True, text, axes=tuple(axes), half_width=tuple(hw), offset=tuple(off),
                     control=to_nested(control))
 
     def _on_axis_kind(self, name):

@@ -293,6 +293,15 @@ def test_polynomial_two_axes_grid_paint_and_edit(qtbot, document):
     assert np.asarray(document.design.terms[3].control)[4, 0] == 0.75
 
 
+def test_the_number_of_axes_is_one_undo_step_named_in_english(qtbot, document):
+    editor = shown_polynomial_editor(qtbot, document, (420, 600))
+    editor.dims.setCurrentIndex(1)
+    assert document.undo_stack.undoText() == "Use 2 axes"
+    editor.show_term(3, document.design.terms[3])
+    editor.dims.setCurrentIndex(0)   # it read "Undo Use 1 axes" in the Edit menu
+    assert document.undo_stack.undoText() == "Use 1 axis" and len(document.design.terms[3].axes) == 1
+
+
 def test_curve_widget_alone(qtbot):
     curve = CurveWidget()
     qtbot.addWidget(curve)
