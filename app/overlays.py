@@ -3,7 +3,8 @@ moderngl lines and points after the fog, on the same framebuffer, depth-tested a
 (occluded parts dimmed, app/shaders/gizmo.*); the axis guides of a constrained drag.
 
 A term whose family has a ``direction`` field is drawn as its line (a segment when it has a
-length); the others as rings around the handle at the radii of :func:`app.family_extras.gizmo_radii`."""
+length); the others as rings around the handle at the radii of :func:`app.family_extras.gizmo_radii` (none where
+there is no finite radius, as for d = 0: the handle's dot alone)."""
 from __future__ import annotations
 
 import math
@@ -45,8 +46,8 @@ def term_lines(term, far: float = 1000.0) -> np.ndarray:
     if "direction" in names:
         return _line_lines(term, np.asarray(getattr(term, record.handle), float), far)
     segs = [_circle(getattr(term, record.handle), radius, axis)
-            for radius in (gizmo_radii(term) or [1.0]) for axis in range(3)]
-    return np.concatenate(segs)
+            for radius in gizmo_radii(term) for axis in range(3)]
+    return np.concatenate(segs) if segs else np.zeros((0, 3))
 
 
 def _line_lines(term, p, far: float) -> np.ndarray:

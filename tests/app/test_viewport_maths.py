@@ -148,3 +148,17 @@ def test_zooming_out_keeps_the_scene_inside_the_far_plane():
     assert cam.camera().far == pytest.approx(cam.far_plane) and cam.far_plane > cam.distance
     cam.zoom(8)  # back in: the far plane the camera was given
     assert cam.far_plane == pytest.approx(5312.7)
+
+
+def test_a_potential_without_a_half_radius_has_no_rings():
+    """d = 0 (the same density everywhere) has no half-density radius: the gizmo is its dot, not
+    rings of 1 scene unit (five times a 20 cm tabletop, a speck on a 2 km town)."""
+    from app.overlays import overlay_geometry
+    from fogcore import FogDesign
+
+    design = FogDesign(terms=(Point(weight=1.0, center=(0.02, 0.01, 0.0), c=1.0, d=0.0),))
+    lines, points = overlay_geometry(design, 0)
+    assert len(lines) == 0 and np.allclose(points[:, :3], (0.02, 0.01, 0.0))
+    ringed = FogDesign(terms=(Point(weight=1.0, center=(0.0, 0.0, 0.0), c=1.0, d=1e4),))
+    radii = np.linalg.norm(overlay_geometry(ringed, 0)[0][:, :3], axis=1)
+    assert np.allclose(radii, 0.01)   # the half-density radius sqrt(c / d)
