@@ -37,6 +37,7 @@ class ViewportInput:
         self._drag = None             # the HandleDrag in progress
         self._drag_shift = np.zeros(3)  # the dragged term's wind shift: its gizmo is drawn that far from its value
         self._drag_from = None        # the design when the drag began (Esc goes back to it)
+        self._drag_term = None        # the dragged term as the drag last left it (another: an undo came between)
         self._last_pos = None
         self._camera_drag = False
         self._keys = set()
@@ -145,6 +146,7 @@ class ViewportInput:
                 self._drag = HandleDrag(hit, start, self.camera, pos.x(), pos.y(), self.width(), self.height())
                 self._drag_shift = wind_shift(self.document.design, hit, self.view.t)
                 self._drag_from = self.document.design
+                self._drag_term = self.document.design.terms[hit]
 
     def mouseMoveEvent(self, event):  # noqa: N802
         pos = event.position()
@@ -287,15 +289,33 @@ class ViewportInput:
         """Esc during a drag: the design as it was when the drag began (a key the drag added at the
         current time goes too, not only the handle's value) and no undo step left."""
         drag = self._drag
-        if drag is None:
+        if drag is None or not self._drag_intact():
             return
         label = term_label(self.document.design.terms[drag.index], drag.index)
         self.document.cancel_edit(self._drag_from, f"Move {label}", (drag.index, "drag"))
-        self._drag = self._drag_from = None
+        self._drag = self._drag_from = self._drag_term = None
         self.request_frame()
+
+    def _drag_intact(self) -> bool:
+        """Whether the dragged term is as the drag left it. An undo or redo (Ctrl+Z while the button
+        is held) that changed or removed it ends the drag here: the moves until the button is let go do
+        nothing (they wrote the handle into whichever term took its place, or raised on one without a
+        handle), and Esc does not bring back the design the undo left."""
+        terms = self.document.design.terms
+        index = self._drag.index
+        if index < len(terms) and terms[index] == self._drag_term:
+            return True
+        self._drag = self._drag_from = self._drag_term = None
+        self._last_pos = None
+        self.document.end_merge()
+        self.status_message.emit("Drag ended: an undo or redo changed the term")
+        self.request_frame()
+        return False
 
     def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:
         drag = self._drag
+        if not self._drag_intact():
+            return
         new = drag.target(self.camera, x, y, self.width(), self.height(), axis_only)
         if new is not None:
             index = drag.index
@@ -303,5 +323,6 @@ class ViewportInput:
             value = field_value(new - self._drag_shift)
             self.document.edit_term(index, f"Move {term_label(term, index)}", merge=(index, "drag"),
                                     **{handle_field(term): value})
+            self._drag_term = self.document.design.terms[index]   # as the edit (and any auto-key) left it
         if final:
             self.document.end_merge()

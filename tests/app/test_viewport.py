@@ -187,3 +187,36 @@ def test_a_placed_or_dragged_value_has_no_negative_zero():
 
     value = field_value((0.07612, -0.00001, -0.02109))
     assert value == (0.0761, 0.0, -0.0211) and str(value) == "(0.0761, 0.0, -0.0211)"
+
+
+def test_an_undo_while_dragging_ends_the_drag(qtbot, window):
+    """Ctrl+Z with the button held: the drag ends there. The moves until the release wrote the handle
+    into whatever term the undo left at its place (a traceback on one without a handle, and on a removed
+    term, an editor crash); now they do nothing, and the undo stays as the undo left it."""
+    vp = _shown(qtbot, window)
+    doc = window.document
+    vp.camera.set_look((10, 40, 60), (10, 2, -5))
+    doc.duplicate_term(4)   # the copy, term 5, is dragged; undoing the copy removes it mid-drag
+    assert doc.selected == 5 and doc.undo_stack.count() == 1
+    w, h = vp.width(), vp.height()
+    start = vp.camera.project(np.array(doc.design.terms[5].center), w, h)
+    a = QPoint(int(start[0]), int(start[1]))
+    qtbot.mousePress(vp, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(vp, pos=a + QPoint(20, 0))
+    qtbot.mouseMove(vp, pos=a + QPoint(40, 0))
+    assert doc.design.terms[5].center != (10.0, 2.0, -5.0) and doc.undo_stack.count() == 2
+    window.undo_action.trigger()   # Ctrl+Z: the move so far
+    window.undo_action.trigger()   # and the duplicate: term 5 is gone
+    assert len(doc.design.terms) == 5 and doc.undo_stack.index() == 0
+    eye = vp.camera.eye.copy()
+    for step in range(3, 7):
+        qtbot.mouseMove(vp, pos=a + QPoint(20 * step, 0))
+    qtbot.keyClick(vp, Qt.Key_Escape)
+    qtbot.mouseRelease(vp, Qt.LeftButton, pos=a + QPoint(120, 0))
+    assert len(doc.design.terms) == 5
+    assert doc.design.terms[4].center == (10.0, 2.0, -5.0)   # the term that took index 4's place is untouched
+    assert np.allclose(vp.camera.eye, eye) and doc.undo_stack.index() == 0 and doc.undo_stack.count() == 2
+    assert window.statusBar().currentMessage() == "Drag ended: an undo or redo changed the term"
+    doc.undo_stack.redo()
+    doc.undo_stack.redo()   # the move as far as it went before the undo
+    assert len(doc.design.terms) == 6 and doc.design.terms[5].center != (10.0, 2.0, -5.0)
