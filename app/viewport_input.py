@@ -255,9 +255,14 @@ class ViewportInput:
         index = self._place_index
         self._place_index = -1
         self.unsetCursor()
-        point = self.pick(x, y)
         terms = self.document.design.terms
-        if point is None or not (0 <= index < len(terms)):
+        if not (0 <= index < len(terms)) or handle_field(terms[index]) is None:
+            # an undo or redo since "Place" removed the term (its index: one without a handle, or none)
+            self.status_message.emit("Nothing to place: an undo or redo removed the term")
+            self.request_frame()
+            return
+        point = self.pick(x, y)
+        if point is None:
             self.status_message.emit("Nothing there to place on")
             self.request_frame()
             return

@@ -220,3 +220,25 @@ def test_an_undo_while_dragging_ends_the_drag(qtbot, window):
     doc.undo_stack.redo()
     doc.undo_stack.redo()   # the move as far as it went before the undo
     assert len(doc.design.terms) == 6 and doc.design.terms[5].center != (10.0, 2.0, -5.0)
+
+
+def test_a_click_to_place_after_the_term_was_undone_away_places_nothing(qtbot, window):
+    """Place, then Ctrl+Z of the term's Add, then the click: index 5 held no term (and, with a term
+    after it, one without a handle: a traceback that took the editor down); now a one-line message."""
+    vp = _shown(qtbot, window)
+    doc = window.document
+    doc.duplicate_term(4)
+    window.inspector.editors["point"].place.click()
+    assert vp._place_index == 5
+    window.undo_action.trigger()
+    assert len(doc.design.terms) == 5
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, int(vp.height() * 0.7)))
+    assert window.statusBar().currentMessage() == "Nothing to place: an undo or redo removed the term"
+    assert len(doc.design.terms) == 5 and doc.undo_stack.index() == 0 and vp._place_index == -1
+    doc.move_term(4, 0)   # the point first; undone, the constant (no handle) is term 0 again
+    doc.select(0)
+    window.inspector.editors["point"].place.click()
+    window.undo_action.trigger()
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, int(vp.height() * 0.7)))
+    assert window.statusBar().currentMessage() == "Nothing to place: an undo or redo removed the term"
+    assert doc.design.terms[0].type == "constant" and doc.undo_stack.index() == 0
