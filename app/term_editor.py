@@ -65,8 +65,9 @@ class TermEditor(QWidget):
         self.index = index
 
     def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
-        if self.index < 0:
-            return
+        terms = self.document.design.terms
+        if not (0 <= self.index < len(terms)) or terms[self.index].type != self.kind:
+            return  # an undo during a curve or slider drag took the term away: its fields are not there
         self.document.edit_term(self.index, text, merge=(self.index, key), **fields)
         if final:
             self.document.end_merge()

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPointF, Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtTest import QTest
 
 from app.cosine_editor import CosineEditor, negativity_warning
@@ -333,3 +333,26 @@ def test_terms_add_over_a_preset_adds_a_share_of_its_fog_not_a_second_fog(qtbot,
     assert added == new_term("constant", scene.bounds, design, scene.camera().eye, 3.0)
     low, high = scene.bounds
     assert added.weight < family("constant").new_term((low + high) / 2, float(np.max(high - low))).weight / 4
+
+
+def test_a_curve_drag_after_an_undo_took_its_term_away_edits_nothing(qtbot, window):
+    """Ctrl+Z while a control point is held: the undone Duplicate took the polynomial away and the
+    point term took its index; the drag's next moves raised TypeError (Point has no 'control')."""
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    doc = window.document
+    doc.duplicate_term(3)
+    assert doc.selected == 4
+    curve = window.inspector.editors["polynomial"].curve
+    qtbot.waitUntil(curve.isVisible)
+    a = curve.handle_positions()[1].toPoint()
+    qtbot.mousePress(curve, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(curve, pos=a + QPoint(0, -20))
+    assert doc.undo_stack.count() == 2
+    window.undo_action.trigger()
+    window.undo_action.trigger()
+    point = doc.design.terms[4]
+    qtbot.mouseMove(curve, pos=a + QPoint(0, -40))
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=a + QPoint(0, -40))
+    assert doc.design.terms[4] == point and doc.undo_stack.index() == 0 and len(doc.design.terms) == 5
