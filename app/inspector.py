@@ -59,7 +59,7 @@ class FieldsEditor(TermEditor):
                 self.vector(spec.name)
         for derived in DERIVED.get(kind, ()):
             field = number_field(derived.ui, derived.tip)
-            field.edited.connect(lambda v, f, d=derived: self._on_derived(d, v, f))
+            field.edited.connect(lambda v, f, d=derived, box=field: self._on_derived(d, v, f, box))
             self.form.addRow(derived.ui.label, field)
             self.derived.append((derived, field))
         for label, text in READOUTS.get(kind, ()):
@@ -102,10 +102,15 @@ class FieldsEditor(TermEditor):
             value = self._last.get(name) or toggle.default(scene_extent(self.view.scene)[1])
         self.commit(name, True, f"{toggle.undo} " + ("on" if on else "off"), **{name: value})
 
-    def _on_derived(self, derived, value, final):
-        fields = derived.fields(self.document.design.terms[self.index], value)
+    def _on_derived(self, derived, value, final, field):
+        term = self.current_term()
+        if term is None:
+            return
+        fields = derived.fields(term, value)
         if fields is not None:
             self.commit(next(iter(fields)), final, derived.undo, **fields)
+        elif final:   # refused (a sphere's half-density radius inside its core): the box shows the term's again
+            show_optional(field, derived.get(term))
 
 
 class CommonEditor(QGroupBox):

@@ -64,10 +64,17 @@ class TermEditor(QWidget):
     def show_term(self, index: int, term) -> None:
         self.index = index
 
-    def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
+    def current_term(self):
+        """The term this editor shows, or None once an undo took it away (a curve point or slider
+        still held: the term now at its index has not this family's fields)."""
         terms = self.document.design.terms
-        if not (0 <= self.index < len(terms)) or terms[self.index].type != self.kind:
-            return  # an undo during a curve or slider drag took the term away: its fields are not there
+        if 0 <= self.index < len(terms) and terms[self.index].type == self.kind:
+            return terms[self.index]
+        return None
+
+    def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
+        if self.current_term() is None:
+            return
         self.document.edit_term(self.index, text, merge=(self.index, key), **fields)
         if final:
             self.document.end_merge()

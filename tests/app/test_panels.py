@@ -172,6 +172,25 @@ def test_potential_editor_half_radius(qtbot, document, view):
     assert document.design.terms[4].center == (10.0, 7.0, -5.0)
 
 
+def test_a_sphere_half_radius_inside_its_core_is_refused_and_the_box_says_the_term_s(qtbot, document, view):
+    """A sphere's density is flat inside its radius: a half-density radius there sets no d; the box
+    kept the refused 3 m while the fog's stayed 11.2 m."""
+    from fogcore import Sphere
+
+    document.add_term(Sphere(weight=0.05, center=(0.0, 1.0, 0.0), radius=5.0, c=1.0, d=0.01))
+    index = len(document.design.terms) - 1
+    editor = FieldsEditor(document, view, "sphere")
+    qtbot.addWidget(editor)
+    editor.show_term(index, document.design.terms[index])
+    box = editor.derived[0][1]
+    shown = box.value()
+    assert shown == pytest.approx(math.sqrt(25.0 + 100.0), rel=1e-3)
+    steps = document.undo_stack.count()
+    box.spin.setValue(3.0)
+    assert document.design.terms[index].d == 0.01 and document.undo_stack.count() == steps
+    assert box.value() == pytest.approx(shown)
+
+
 def shown_polynomial_editor(qtbot, document, size=None):
     """A shown polynomial editor on the sample's polynomial (term 3)."""
     editor = PolynomialEditor(document)
