@@ -169,13 +169,12 @@ class CurveWidget(QWidget):
         return out
 
     def _segments(self, q0, q1):
-        edges = list(range(int(np.floor(q0)), int(np.ceil(q1)) + 1, 2))
-        start = -1.0 - 2 * self.tiles
+        """(lo, hi, central) of each tile from q0 to q1 (q units, a tile 2 wide; q0 a tile's edge)."""
+        start = q0
         out = []
         while start < q1:
             out.append((start, start + 2.0, abs(start + 1.0) < 1e-9))
             start += 2.0
-        del edges
         return out
 
     # --- dragging ------------------------------------------------------------
