@@ -64,8 +64,16 @@ class TermEditor(QWidget):
     def show_term(self, index: int, term) -> None:
         self.index = index
 
+    def current_term(self):
+        """The term this editor shows, or None once an undo took it away (a curve point or slider
+        still held: the term now at its index has not this family's fields)."""
+        terms = self.document.design.terms
+        if 0 <= self.index < len(terms) and terms[self.index].type == self.kind:
+            return terms[self.index]
+        return None
+
     def commit(self, key: str, final: bool, text: str | None = None, **fields) -> None:
-        if self.index < 0:
+        if self.current_term() is None:
             return
         self.document.edit_term(self.index, text, merge=(self.index, key), **fields)
         if final:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPointF, Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtTest import QTest
 
 from app.cosine_editor import CosineEditor, negativity_warning
@@ -172,6 +172,25 @@ def test_potential_editor_half_radius(qtbot, document, view):
     assert document.design.terms[4].center == (10.0, 7.0, -5.0)
 
 
+def test_a_sphere_half_radius_inside_its_core_is_refused_and_the_box_says_the_term_s(qtbot, document, view):
+    """A sphere's density is flat inside its radius: a half-density radius there sets no d; the box
+    kept the refused 3 m while the fog's stayed 11.2 m."""
+    from fogcore import Sphere
+
+    document.add_term(Sphere(weight=0.05, center=(0.0, 1.0, 0.0), radius=5.0, c=1.0, d=0.01))
+    index = len(document.design.terms) - 1
+    editor = FieldsEditor(document, view, "sphere")
+    qtbot.addWidget(editor)
+    editor.show_term(index, document.design.terms[index])
+    box = editor.derived[0][1]
+    shown = box.value()
+    assert shown == pytest.approx(math.sqrt(25.0 + 100.0), rel=1e-3)
+    steps = document.undo_stack.count()
+    box.spin.setValue(3.0)
+    assert document.design.terms[index].d == 0.01 and document.undo_stack.count() == steps
+    assert box.value() == pytest.approx(shown)
+
+
 def shown_polynomial_editor(qtbot, document, size=None):
     """A shown polynomial editor on the sample's polynomial (term 3)."""
     editor = PolynomialEditor(document)
@@ -293,6 +312,15 @@ def test_polynomial_two_axes_grid_paint_and_edit(qtbot, document):
     assert np.asarray(document.design.terms[3].control)[4, 0] == 0.75
 
 
+def test_the_number_of_axes_is_one_undo_step_named_in_english(qtbot, document):
+    editor = shown_polynomial_editor(qtbot, document, (420, 600))
+    editor.dims.setCurrentIndex(1)
+    assert document.undo_stack.undoText() == "Use 2 axes"
+    editor.show_term(3, document.design.terms[3])
+    editor.dims.setCurrentIndex(0)   # it read "Undo Use 1 axes" in the Edit menu
+    assert document.undo_stack.undoText() == "Use 1 axis" and len(document.design.terms[3].axes) == 1
+
+
 def test_curve_widget_alone(qtbot):
     curve = CurveWidget()
     qtbot.addWidget(curve)
@@ -324,3 +352,26 @@ def test_terms_add_over_a_preset_adds_a_share_of_its_fog_not_a_second_fog(qtbot,
     assert added == new_term("constant", scene.bounds, design, scene.camera().eye, 3.0)
     low, high = scene.bounds
     assert added.weight < family("constant").new_term((low + high) / 2, float(np.max(high - low))).weight / 4
+
+
+def test_a_curve_drag_after_an_undo_took_its_term_away_edits_nothing(qtbot, window):
+    """Ctrl+Z while a control point is held: the undone Duplicate took the polynomial away and the
+    point term took its index; the drag's next moves raised TypeError (Point has no 'control')."""
+    window.resize(1280, 800)
+    with qtbot.waitExposed(window):
+        window.show()
+    doc = window.document
+    doc.duplicate_term(3)
+    assert doc.selected == 4
+    curve = window.inspector.editors["polynomial"].curve
+    qtbot.waitUntil(curve.isVisible)
+    a = curve.handle_positions()[1].toPoint()
+    qtbot.mousePress(curve, Qt.LeftButton, pos=a)
+    qtbot.mouseMove(curve, pos=a + QPoint(0, -20))
+    assert doc.undo_stack.count() == 2
+    window.undo_action.trigger()
+    window.undo_action.trigger()
+    point = doc.design.terms[4]
+    qtbot.mouseMove(curve, pos=a + QPoint(0, -40))
+    qtbot.mouseRelease(curve, Qt.LeftButton, pos=a + QPoint(0, -40))
+    assert doc.design.terms[4] == point and doc.undo_stack.index() == 0 and len(doc.design.terms) == 5

@@ -126,3 +126,39 @@ def test_framing_puts_the_whole_box_in_view():
     cam.frame(lo, hi, aspect=tall[0] / tall[1])
     pixels = np.array([cam.project(c, *tall) for c in corners])
     assert (pixels[:, 0] >= 0).all() and (pixels[:, 0] <= tall[0]).all()
+
+
+def _depth(cam, point) -> float:
+    """The point's normalized depth in the camera's view (-1 the near plane, 1 the far plane)."""
+    clip = cam.projection_matrix(W / H) @ cam.view_matrix() @ np.append(np.asarray(point, float), 1.0)
+    return float(clip[2] / clip[3])
+
+
+def test_zooming_out_keeps_the_scene_inside_the_far_plane():
+    """The 2 km town's default camera (3.4 km from its target, far 5.3 km): eight wheel notches out
+    (x3.7) the target and the town's far corner were past the far plane, the handle and the terrain
+    cut away; the far plane now follows the eye out, and the camera the renderer gets says the same."""
+    cam = CameraController()
+    target, corner = np.array([0.0, 37.1, 0.0]), np.array([-1000.0, 0.0, -1000.0])
+    cam.set_look((2091.2, 1744.5, 2091.2), target, 50.0, 2.83, 5312.7)
+    assert _depth(cam, corner) < 1.0
+    cam.zoom(-8)
+    assert cam.distance > 12000
+    assert _depth(cam, target) < 1.0 and _depth(cam, corner) < 1.0
+    assert cam.camera().far == pytest.approx(cam.far_plane) and cam.far_plane > cam.distance
+    cam.zoom(8)  # back in: the far plane the camera was given
+    assert cam.far_plane == pytest.approx(5312.7)
+
+
+def test_a_potential_without_a_half_radius_has_no_rings():
+    """d = 0 (the same density everywhere) has no half-density radius: the gizmo is its dot, not
+    rings of 1 scene unit (five times a 20 cm tabletop, a speck on a 2 km town)."""
+    from app.overlays import overlay_geometry
+    from fogcore import FogDesign
+
+    design = FogDesign(terms=(Point(weight=1.0, center=(0.02, 0.01, 0.0), c=1.0, d=0.0),))
+    lines, points = overlay_geometry(design, 0)
+    assert len(lines) == 0 and np.allclose(points[:, :3], (0.02, 0.01, 0.0))
+    ringed = FogDesign(terms=(Point(weight=1.0, center=(0.0, 0.0, 0.0), c=1.0, d=1e4),))
+    radii = np.linalg.norm(overlay_geometry(ringed, 0)[0][:, :3], axis=1)
+    assert np.allclose(radii, 0.01)   # the half-density radius sqrt(c / d)
