@@ -16,9 +16,12 @@ def _density_gaussian(term, x):
 _ERFC_SAFE = 25.0
 
 
-def _gauss_integral(ta, tb, hp):
+def _gauss_integral(ta, tb, delta, hp):
     """``exp(-hp) * integral from ta to tb of exp(-t^2) dt`` for ta <= tb, stably.
 
+    ``delta`` is ``tb - ta`` as the caller knows it exactly (the segment's length, scaled): not
+    the difference of the two rounded ends, which for a short interval far from 0 has lost its
+    digits (1e-7 relative for a segment 1e-9 long one sigma out).
     Short intervals use the mid-point Taylor series (to delta^5). Otherwise,
     with E(t) = erfc(|t|) (no cancellation in either tail): intervals on one
     side of 0 take ``erfc(a) - erfc(b)`` (a < b their distances from 0),
@@ -26,7 +29,6 @@ def _gauss_integral(ta, tb, hp):
     Far out on one side (a > 25, where erfc(a) < 1e-270) the exponent is
     folded in through erfcx instead, so nothing underflows before it must.
     """
-    delta = tb - ta
     m = 0.5 * (ta + tb)
     short = delta * (1.0 + np.abs(m)) < 1e-2
     right = ta >= 0.0
@@ -68,7 +70,7 @@ def _kernel_gaussian(term):
         g0, g1 = _rdot(q, u, n), _rdot(qe, u, n)      # g1 from P: exact near P on long segments
         perp = _perp(q, g0, u)
         hp = _rdot(perp, perp, n) * scale * scale
-        tau = _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, hp)
+        tau = _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, seg.L * scale, hp)
         tau *= sigma * np.sqrt(2.0)
         return seg.finish(w, tau)
     return kernel

@@ -86,12 +86,13 @@ float fog_erfc_scaled(float a, float h) {
     return t * exp(p - h - a * a);
 }
 
-// exp(-hp) * integral from ta to tb of exp(-t^2) dt, ta <= tb (integrals.gaussian._gauss_integral):
+// exp(-hp) * integral from ta to ta + delta of exp(-t^2) dt, delta >= 0 (integrals.gaussian._gauss_integral):
 // short intervals by the mid-point series, one-sided ones by the erfc tails (no erf cancellation),
 // straddling ones as 2 - erfc - erfc; written with selects (4 exps in all). float32: the series is
 // used below delta (1 + |m|) < 0.1 (float64 uses 1e-2); its truncation error there is < 1e-9 relative.
-float fog_gauss_integral(float ta, float tb, float hp) {
-    float delta = tb - ta;
+// delta is the caller's exact length (scaled), not the difference of two rounded ends.
+float fog_gauss_integral(float ta, float delta, float hp) {
+    float tb = ta + delta;
     float m = 0.5 * (ta + tb);
     float m2 = m * m;
     float d2 = delta * delta;

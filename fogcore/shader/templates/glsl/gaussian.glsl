@@ -10,7 +10,7 @@ float fog_tau_gaussian(int i, vec3 o, vec3 p, vec3 u, float L) {
     float g0 = dot(q, u);
     vec3 perp = q - g0 * u;
     float hp = dot(perp, perp) * B.x * B.x;
-    return A.w * B.y * fog_gauss_integral(g0 * B.x, (g0 + L) * B.x, hp);
+    return A.w * B.y * fog_gauss_integral(g0 * B.x, L * B.x, hp);
 }
 
 float fog_rho_gaussian(int i, vec3 x) {
