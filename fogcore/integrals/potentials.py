@@ -255,9 +255,17 @@ def _kernel_sphere(term):
 
         r2 = d * (c + d * gap)
         neg_xc = -xc
-        tau = np.maximum(np.minimum(g1, xc) - np.maximum(g0, neg_xc), 0.0) / c    # interior
-        for ga, gb in ((g0, np.maximum(np.minimum(g1, neg_xc), g0)),              # side before the core
-                       (np.minimum(np.maximum(g0, xc), g1), g1)):                 # side after it
-            tau += _inverse_quadratic(gb - ga, excess(ga), excess(gb), ga, gb, c, d, r2)
+        # A piece's length is gb - ga (g1 from P keeps a piece ending at P exact on a long
+        # segment), except for a piece that is the whole segment: its length is L. g0 and g1
+        # are distances from the centre, and a short segment far from it lost its length in
+        # g1 - g0 (3e-8 relative for 1e-9 at distance 1).
+        L = seg.L
+        inside = crosses & (g0 >= neg_xc) & (g1 <= xc)
+        tau = np.where(inside, L, np.maximum(np.minimum(g1, xc) - np.maximum(g0, neg_xc), 0.0)) / c   # interior
+        before = np.maximum(np.minimum(g1, neg_xc), g0)                              # side before the core
+        after = np.minimum(np.maximum(g0, xc), g1)                                   # side after it
+        for dl, ga, gb in ((np.where(g1 <= neg_xc, L, before - g0), g0, before),
+                           (np.where(g0 >= xc, L, g1 - after), after, g1)):
+            tau += _inverse_quadratic(dl, excess(ga), excess(gb), ga, gb, c, d, r2)
         return seg.finish(w, tau)
     return kernel
