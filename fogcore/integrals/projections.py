@@ -76,6 +76,11 @@ def _kernel_height(term):
 
     Factoring out the larger end exponent keeps every intermediate finite
     (E(-|x|) is in (0, 1]); ``u_y -> 0`` and ``falloff = 0`` give E -> 1.
+
+    Where the larger exponent passes :data:`HEIGHT_EXPONENT_CAP` the density is saturated
+    (w exp(cap)) on the part of the segment beyond the cap: with hi, lo the end exponents and
+    x = hi - lo, that part is (hi - max(lo, cap)) / x of L, the rest the exponential up to the cap:
+    ``L exp(cap) (-expm1(-max(cap - lo, 0)) + hi - max(lo, cap)) / x`` in all (L exp(cap) when lo >= cap).
     """
     w, f, y0 = float(term.weight), float(term.falloff), float(term.base)
 
@@ -90,9 +95,18 @@ def _kernel_height(term):
         else:
             e = -np.expm1(-x)
             e /= x
-        top = np.minimum(np.maximum(a0, a1), HEIGHT_EXPONENT_CAP)
+        hi = np.maximum(a0, a1)
+        top = np.minimum(hi, HEIGHT_EXPONENT_CAP)
         if not seg.all_live:
             top = np.where(seg.live, top, 0.0)          # no overflow warning for L = 0
+        capped = hi > HEIGHT_EXPONENT_CAP
+        if capped.any():                                # saturated beyond the cap (docstring)
+            h, lo = hi[capped], np.minimum(a0, a1)[capped]
+            span = h - lo
+            below = np.maximum(HEIGHT_EXPONENT_CAP - lo, 0.0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                e[capped] = np.where(span > 0.0, (-np.expm1(-below) + (h - np.maximum(lo, HEIGHT_EXPONENT_CAP))) / span,
+                                     1.0)
         tau = np.exp(top)
         tau *= seg.L
         tau *= e
