@@ -214,8 +214,19 @@ def directions(term):
 
 @st.composite
 def cases(draw, kind, far=False):
-    """(term, O, P): a term and a segment at one of its edges; far: both moved 1e6-1e8 from 0."""
+    """(term, O, P, T): a term and a segment at one of its edges; far: both moved by T, 1e6-1e8 from 0
+    (T None: not moved)."""
     term = draw(terms(kind, axis_aligned=far))
+    O, P = draw(segments(term))
+    if far:
+        T = np.asarray(draw(UNIT)) * draw(log10_uniform(6, 8))
+        return translated(term, T), O + T, P + T, T
+    return term, O, P, None
+
+
+@st.composite
+def segments(draw, term):
+    """(O, P): a segment at one of the term's edges (its features, its directions, short and long)."""
     anchor = draw(st.sampled_from(features(term, draw)))
     special = directions(term)
     how = draw(st.sampled_from(["any", "axis", "along", "across"] if special else ["any", "axis"]))
@@ -243,11 +254,7 @@ def cases(draw, kind, far=False):
     P = O + length * u
     if draw(st.booleans()):
         O, P = P, O
-    if far:
-        T = np.asarray(draw(UNIT)) * draw(log10_uniform(6, 8))
-        term, O, P = translated(term, T), O + T, P + T
-        return term, O, P, T
-    return term, O, P, None
+    return O, P
 
 
 def translated(term, T):

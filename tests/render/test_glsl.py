@@ -143,15 +143,18 @@ def tau_rel(design, t):
     return np.array([TAU_REL[code(term)] for term in design.at(t).terms if term.enabled])
 
 
-def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=True):
-    """GPU tau / f / K at the float32 local points vs numpy at origin + those points (world)."""
+def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=True, floor=None):
+    """GPU tau / f / K at the float32 local points vs numpy at origin + those points (world).
+
+    ``floor(o, p)``: an extra allowed error per segment (N,), from the world points the GPU saw.
+    """
     base = np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64)
     got = gpu_eval(ctx, design, origins, ends, t=t, origin=origin)
     o = base + got["o32"]
     p = base + got["p32"]
     tau = design.optical_depth(o, p, t)
     taus = np.abs(per_term(design, t, lambda term, s: term.optical_depth(o - s, p - s), len(o)))
-    bound = tau_rel(design, t) @ taus + TAU_FLOOR
+    bound = tau_rel(design, t) @ taus + TAU_FLOOR + (0.0 if floor is None else floor(o, p))
     err = np.abs(got["tau"] - tau)
     worst = int(np.argmax(err / bound))
     assert np.all(err <= bound), (
