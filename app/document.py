@@ -73,6 +73,8 @@ class Document(QObject):
     path_changed(str)        the file path ('' for an unsaved design)
     modified_changed(bool)   the design differs from the saved file
     edit_finished()          a continuous edit (slider drag, gizmo drag) ended
+    notice(str)              one line on an edit a panel refused (a zero direction, a sphere's
+                             half-density radius inside its core): the window's status bar shows it
     """
 
     changed = Signal(object)
@@ -81,6 +83,7 @@ class Document(QObject):
     path_changed = Signal(str)
     modified_changed = Signal(bool)
     edit_finished = Signal()
+    notice = Signal(str)
 
     def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
         super().__init__(parent)

@@ -57,7 +57,8 @@ TOGGLES = {("line", "length"): Toggle("segment of finite length", "Segment", lam
 @dataclass(frozen=True)
 class Derived:
     """An editable quantity derived from a term's fields: shown with ``get(term)`` (None: disabled),
-    edited through ``fields(term, value)`` (the fields to change, or None to refuse the value).
+    edited through ``fields(term, value)`` (the fields to change, or why the value is refused: a
+    clause that follows "it", as "must be more than the sphere's radius, 5 m").
     ``fit``: how it scales with the scene, as a :class:`fogcore.families.Field`'s ``fit`` ("length":
     its box follows the scene's size like the fields' lengths)."""
 
@@ -71,7 +72,9 @@ class Derived:
 
 def _d_for_half_radius(term, r):
     core = term.radius ** 2 if term.type == "sphere" else 0.0
-    return None if r * r <= core else {"d": term.c / (r * r - core)}
+    if r * r <= core:
+        return f"must be more than the sphere's radius, {term.radius:g} m (inside it the density is flat)"
+    return {"d": term.c / (r * r - core)}
 
 
 _HALF = Derived(UI("Half-density radius", 1e-4, 1e7, 0.1, 1000.0, log=True, suffix=" m"), half_radius,

@@ -107,10 +107,12 @@ class FieldsEditor(TermEditor):
         if term is None:
             return
         fields = derived.fields(term, value)
-        if fields is not None:
-            self.commit(next(iter(fields)), final, derived.undo, **fields)
-        elif final:   # refused (a sphere's half-density radius inside its core): the box shows the term's again
-            show_optional(field, derived.get(term))
+        if isinstance(fields, str):   # refused (a sphere's half-density radius inside its core)
+            if final:                 # the box shows the term's again, the status bar says why
+                show_optional(field, derived.get(term))
+                self.document.notice.emit(f"{derived.ui.label} {value:g}{derived.ui.suffix} refused: it {fields}")
+            return
+        self.commit(next(iter(fields)), final, derived.undo, **fields)
 
 
 class CommonEditor(QGroupBox):

@@ -113,6 +113,7 @@ class MainWindow(QMainWindow):
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
         self.view.scene_changed.connect(self._slice_precision)
         self.viewport.status_message.connect(self._viewport_status)
+        self.document.notice.connect(lambda text: self.statusBar().showMessage(text, 8000))
         self._update_title()
         self._update_cameras()
         self._restore_layout()

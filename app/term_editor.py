@@ -99,7 +99,12 @@ class TermEditor(QWidget):
             if spec.kind == "direction":
                 n = math.sqrt(sum(x * x for x in v))
                 if n == 0:
-                    field.set_value(getattr(self.document.design.terms[self.index], name))
+                    term = self.current_term()
+                    if term is not None:
+                        field.set_value(getattr(term, name))
+                        if f:
+                            self.document.notice.emit(f"{spec.ui.label}: (0, 0, 0) has no direction; the term "
+                                                      f"keeps ({', '.join(f'{x:.4g}' for x in getattr(term, name))})")
                     return
                 v = tuple(x / n for x in v)
             self.commit(name, f, **{name: v})

@@ -375,3 +375,27 @@ def test_a_curve_drag_after_an_undo_took_its_term_away_edits_nothing(qtbot, wind
     qtbot.mouseMove(curve, pos=a + QPoint(0, -40))
     qtbot.mouseRelease(curve, Qt.LeftButton, pos=a + QPoint(0, -40))
     assert doc.design.terms[4] == point and doc.undo_stack.index() == 0 and len(doc.design.terms) == 5
+
+
+def test_refused_edits_say_why_on_the_status_bar(window):
+    """A zero direction typed into a cosine, and a sphere's half-density radius inside its core, were
+    put back without a word (the inspector had no way to the status line): now Document.notice says
+    what was refused and what the term keeps, and the window shows it."""
+    from fogcore import Sphere
+
+    doc = window.document
+    kinds = [t.type for t in doc.design.terms]
+    doc.select(kinds.index("cosine"))
+    before = doc.design.terms[kinds.index("cosine")].direction
+    steps = doc.undo_stack.count()
+    window.inspector.editors["cosine"].direction.edited.emit((0.0, 0.0, 0.0), True)
+    assert doc.design.terms[kinds.index("cosine")].direction == before and doc.undo_stack.count() == steps
+    message = window.statusBar().currentMessage()
+    assert message.startswith("Direction: (0, 0, 0) has no direction; the term keeps (") and "refused" not in message
+    doc.add_term(Sphere(weight=0.05, center=(0.0, 1.0, 0.0), radius=5.0, c=1.0, d=0.01))
+    doc.select(len(doc.design.terms) - 1)
+    box = window.inspector.editors["sphere"].derived[0][1]
+    box.edited.emit(3.0, True)
+    assert doc.design.terms[-1].d == 0.01
+    assert window.statusBar().currentMessage() == ("Half-density radius 3 m refused: it must be more than the "
+                                                   "sphere's radius, 5 m (inside it the density is flat)")
