@@ -41,7 +41,7 @@ from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_
                                track_key_time, wind_key_at)
 
 from .document import track_label
-from .fields import NumberBox, being_typed
+from .fields import NumberBox, set_spin
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 TICK_MS = 10
@@ -608,10 +608,7 @@ class TimelinePanel(QWidget):
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
     def _on_time(self, t: float) -> None:
-        if not being_typed(self.time):
-            self.time.blockSignals(True)
-            self.time.setValue(t)
-            self.time.blockSignals(False)
+        set_spin(self.time, t)       # (not while a time is typed in it: Enter plays on from that)
         tracks_at = track_key_time(self.document.design, t)
         self.track_time.setText("" if tracks_at == t else f"tracks at {tracks_at:.3f} s")
 

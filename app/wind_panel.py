@@ -22,7 +22,7 @@ from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import scene_length_precision
-from .fields import NumberBox, being_typed, figure_decimals
+from .fields import NumberBox, being_typed, figure_decimals, set_spin
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
@@ -125,14 +125,15 @@ class WindPanel(QWidget):
         elif speed != 0.0:
             self._still_heading = None
         decimals = figure_decimals(math.hypot(speed, up), self._scene_decimals)
-        for widget, value in ((self.dial, int(round(heading)) % 360), (self.speed, speed), (self.up, up)):
-            if widget is not self.dial and being_typed(widget):
-                continue
-            widget.blockSignals(True)
-            if widget is not self.dial:
-                widget.setDecimals(decimals)
-            widget.setValue(value)
-            widget.blockSignals(False)
+        self.dial.blockSignals(True)
+        self.dial.setValue(int(round(heading)) % 360)
+        self.dial.blockSignals(False)
+        for box, value in ((self.speed, speed), (self.up, up)):
+            if not being_typed(box):          # (set_spin leaves a box being typed in alone too)
+                box.blockSignals(True)
+                box.setDecimals(decimals)
+                box.blockSignals(False)
+            set_spin(box, value)
         self.heading.setText(f"{heading:.0f} deg" + ("  (keyed)" if wind.keys else ""))
         self.key_button.setChecked(wind_key_at(self.document.design, self.view.t) is not None)
 
