@@ -121,8 +121,21 @@ class CameraController:
         self.near = 0.1
         self.far = 5000.0
         self.reach = self.far - self.distance  # how far past the target the far plane was set (scene units)
-        self.fly = False
+        self._fly_from = None  # in fly mode: (the eye, the far plane) when it began or last looked, else None
         self.speed = 10.0  # m/s in fly mode
+
+    @property
+    def fly(self) -> bool:
+        """Fly mode: the mouse turns the view about the eye, the keys and the wheel move the eye."""
+        return self._fly_from is not None
+
+    @fly.setter
+    def fly(self, on: bool) -> None:
+        if on and self._fly_from is None:
+            self._fly_from = (self.eye, self.far_plane)
+        elif not on and self._fly_from is not None:
+            self.reach = self.far_plane - self.distance   # what the flight kept in view stays in view
+            self._fly_from = None
 
     # --- derived --------------------------------------------------------------
 
@@ -139,8 +152,14 @@ class CameraController:
     @property
     def far_plane(self) -> float:
         """The far clip distance (scene units): the far a look or Frame set, pushed out as a zoom
-        takes the eye away, so that what lay within it round the target stays in view."""
-        return max(self.far, self.distance + self.reach)
+        takes the eye away, so that what lay within it round the target stays in view. In fly mode it
+        is pushed out as far as the eye flew from where fly mode began (or the last look or Frame):
+        what lay within the far plane there is within it still (a 2 km town seen from 12 km)."""
+        far = max(self.far, self.distance + self.reach)
+        if self._fly_from is not None:
+            eye, start = self._fly_from
+            far = max(far, start + float(np.linalg.norm(self.eye - eye)))
+        return far
 
     def camera(self):
         near = max(self.near, self.distance * 1e-4)
@@ -188,6 +207,7 @@ class CameraController:
         if far is not None:  # a look without its own far keeps the reach past the target
             self.far = float(far)
             self.reach = max(self.far - self.distance, 0.0)
+        self._fly_again()
 
     def orbit(self, dx: float, dy: float) -> None:
         """Turn around the target by mouse pixels (or around the eye in fly mode)."""
@@ -228,3 +248,10 @@ class CameraController:
         self.distance = radius / math.sin(half) * 1.05
         self.far = max(self.far, self.distance + 4 * radius)
         self.reach = self.far - self.distance
+        self._fly_again()
+
+    def _fly_again(self) -> None:
+        """A look or Frame in fly mode: the flight is counted from the new eye and far plane."""
+        if self._fly_from is not None:
+            self._fly_from = None
+            self.fly = True

@@ -150,6 +150,33 @@ def test_zooming_out_keeps_the_scene_inside_the_far_plane():
     assert cam.far_plane == pytest.approx(5312.7)
 
 
+def test_flying_away_keeps_the_scene_inside_the_far_plane():
+    """In fly mode the far plane stayed where the scene camera set it (5.3 km on the 2 km town): flown
+    8 km back, the whole town was cut away. It follows the eye out as far as it flew, back in as it
+    comes back, and the view it flew to stays whole when fly mode ends."""
+    cam = CameraController()
+    target, corner = np.array([0.0, 37.1, 0.0]), np.array([-1000.0, 0.0, -1000.0])
+    cam.set_look((2091.2, 1744.5, 2091.2), target, 50.0, 2.83, 5312.7)
+    cam.fly = True
+    cam.speed = 1000.0
+    cam.fly_move(-1.0, 0.0, 0.0, 8.0)                    # 8 km straight back
+    assert np.linalg.norm(cam.eye - target) > 11000
+    assert _depth(cam, target) < 1.0 and _depth(cam, corner) < 1.0
+    assert cam.camera().far == pytest.approx(cam.far_plane)
+    cam.zoom(-4)                                          # the wheel flies too (2 km further back)
+    assert _depth(cam, corner) < 1.0
+    cam.fly = False                                       # orbiting from there: the town still whole
+    assert _depth(cam, corner) < 1.0
+    cam.zoom(2)
+    assert _depth(cam, corner) < 1.0
+    cam.fly = True
+    cam.set_look((2091.2, 1744.5, 2091.2), target, 50.0, 2.83, 5312.7)    # a scene camera: its own far
+    assert cam.far_plane == pytest.approx(5312.7)
+    cam.fly_move(1.0, 0.0, 0.0, 1.0)
+    cam.fly_move(-1.0, 0.0, 0.0, 1.0)                    # there and back: the camera's far again
+    assert cam.far_plane == pytest.approx(5312.7)
+
+
 def test_a_potential_without_a_half_radius_has_no_rings():
     """d = 0 (the same density everywhere) has no half-density radius: the gizmo is its dot, not
     rings of 1 scene unit (five times a 20 cm tabletop, a speck on a 2 km town)."""
