@@ -45,6 +45,7 @@ class ViewportInput:
         self._fly_timer = QTimer(self)
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
+        self.document.selection_changed.connect(self._place_follows)
 
     # --- camera ------------------------------------------------------------------
 
@@ -120,9 +121,36 @@ class ViewportInput:
         return ground_point(self.camera, x, y, self.width(), self.height())
 
     def begin_place(self, index: int) -> None:
+        """Place mode: the next click on a surface moves term ``index`` (and whichever term is selected
+        next: :meth:`_place_follows`) there."""
         self._place_index = index
         self.setCursor(Qt.CrossCursor)
-        self.status_message.emit("Click a surface in the viewport to place the term (Esc cancels)")
+        self._place_prompt()
+        self.request_frame()
+
+    def _place_prompt(self) -> None:
+        term = self.document.design.terms[self._place_index]
+        self.status_message.emit(f"Click a surface in the viewport to place {term_label(term, self._place_index)}"
+                                 " (Esc cancels)")
+
+    def _place_follows(self, index: int) -> None:
+        """The selection changed in Place mode: the click places the term selected now, as a Blender or
+        Maya tool acts on the selection (it placed the first one, which the term list no longer showed);
+        a term with nothing to place, or none, ends Place mode with a line saying so."""
+        if self._place_index < 0 or index == self._place_index:
+            return
+        terms = self.document.design.terms
+        if 0 <= index < len(terms) and handle_field(terms[index]) is not None:
+            self._place_index = index
+            self._place_prompt()
+            return
+        self._end_place(f"Placing ended: {term_label(terms[index], index)} has no position to place"
+                        if 0 <= index < len(terms) else "Placing ended: no term is selected")
+
+    def _end_place(self, message: str) -> None:
+        self._place_index = -1
+        self.unsetCursor()
+        self.status_message.emit(message)  # not the prompt to click, left standing
         self.request_frame()
 
     def handle_at(self, x, y) -> int:
@@ -207,10 +235,7 @@ class ViewportInput:
         if key == Qt.Key_Escape and self._drag is not None:
             self.cancel_drag()
         elif key == Qt.Key_Escape and self._place_index >= 0:
-            self._place_index = -1
-            self.unsetCursor()
-            self.status_message.emit("Placing cancelled")  # not the prompt to click, left standing
-            self.request_frame()
+            self._end_place("Placing cancelled")
         elif key in AXIS_KEYS and self._drag is not None and not event.isAutoRepeat():
             plane = bool(event.modifiers() & Qt.ShiftModifier)
             self.set_drag_lock(AXIS_KEYS[key], plane)

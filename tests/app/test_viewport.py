@@ -230,10 +230,10 @@ def test_a_click_to_place_after_the_term_was_undone_away_places_nothing(qtbot, w
     doc.duplicate_term(4)
     window.inspector.editors["point"].place.click()
     assert vp._place_index == 5
-    window.undo_action.trigger()
+    window.undo_action.trigger()     # the selection goes back to the constant: Place mode follows it, and ends
     assert len(doc.design.terms) == 5
+    assert window.statusBar().currentMessage() == "Placing ended: constant 1 has no position to place"
     qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, int(vp.height() * 0.7)))
-    assert window.statusBar().currentMessage() == "Nothing to place: an undo or redo removed the term"
     assert len(doc.design.terms) == 5 and doc.undo_stack.index() == 0 and vp._place_index == -1
     doc.move_term(4, 0)   # the point first; undone, the constant (no handle) is term 0 again
     doc.select(0)
