@@ -36,7 +36,7 @@ from .scene_dialog import choose_scene
 from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
 from .view_state import ViewState
-from .viewport import Viewport
+from .viewport import RENDERING_FULL, Viewport
 
 DESIGN_FILTER = "Fog designs (*.json *.fog.json);;All files (*)"
 SCENE_FILTER = "Scenes and meshes (*.json *.glb *.gltf *.obj *.ply *.stl *.off);;Scene JSON (*.json);;All files (*)"
@@ -113,6 +113,7 @@ class MainWindow(QMainWindow):
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
         self.view.scene_changed.connect(self._slice_precision)
         self.viewport.status_message.connect(self._viewport_status)
+        self.viewport.slow_frame_done.connect(self._slow_frame_done)
         self.document.notice.connect(lambda text: self.statusBar().showMessage(text, 8000))
         self._update_title()
         self._update_cameras()
@@ -123,6 +124,12 @@ class MainWindow(QMainWindow):
         event-loop turn: "Rendering full quality..." comes just before a frame that blocks the loop."""
         self.statusBar().showMessage(text, 6000)
         self.statusBar().repaint()
+
+    def _slow_frame_done(self, text: str) -> None:
+        """The time of the slow frame announced as "Rendering full quality...", in its place; a message
+        shown since (the edit that asked for the frame: "Placed point 5 at ...") is left standing."""
+        if self.statusBar().currentMessage() == RENDERING_FULL:
+            self._viewport_status(text)
 
     def _fit_to_screen(self) -> None:
         """The first-run size, :func:`first_run_size` of the screen's available area."""

@@ -7,8 +7,8 @@ the last preview, whichever is later, or at once when a drag is released
 frame. The preview's scale adapts to how long previews take
 (:class:`~app.preview.PreviewScale`). A full frame blocks the event loop while it renders (about
 1 s for 10 terms at 1920 x 1080 on llvmpipe): when the last one took over :data:`SLOW_FULL_MS`,
-:meth:`PreviewScheduler.refine_is_slow` says the next refinement will too, and the viewport says so
-on the status bar before it starts.
+:meth:`PreviewScheduler.full_is_slow` says the next full frame will too (a refinement, a typed value,
+a time jumped to), and the viewport says so on the status bar before it starts.
 """
 from __future__ import annotations
 
@@ -48,10 +48,12 @@ class PreviewScheduler(QObject):
         """The frame on screen is the full-quality one and no input is live (nothing more will come)."""
         return self.last_quality == "full" and not self.live
 
-    def refine_is_slow(self) -> bool:
-        """The full frame that would replace the preview on screen is expected to freeze the editor:
-        the last full frame took over :data:`SLOW_FULL_MS` (the same design and size, most often)."""
-        return self.last_quality == "preview" and self.full_ms > SLOW_FULL_MS
+    def full_is_slow(self) -> bool:
+        """A full frame asked for now (one to replace the preview on screen, or after a typed value or
+        a time jumped to) is expected to freeze the editor: no input is live (that frame is one, not
+        one of a stream, as playing with previews off makes) and the last full frame took over
+        :data:`SLOW_FULL_MS` (the same design and size, most often)."""
+        return not self.live and self.full_ms > SLOW_FULL_MS
 
     def note_input(self) -> None:
         """Interactive input: previews until IDLE_MS without input."""

@@ -223,7 +223,7 @@ def _delete_containers() -> None:
 
 
 RENDERING_FULL = "Rendering full quality\u2026"
-"""The status bar's words before a full frame expected to be slow (:meth:`PreviewScheduler.refine_is_slow`)."""
+"""The status bar's words before a full frame expected to be slow (:meth:`PreviewScheduler.full_is_slow`)."""
 
 
 def overlay(widget: QWidget) -> QWidget:
@@ -237,6 +237,7 @@ class Viewport(ViewportInput, QWidget):
     frame_rendered = Signal(float)   # ms of the last paintGL (emitted inside it, the context current)
     frameSwapped = Signal()          # the GL window showed a new frame  # noqa: N815 (Qt's name)
     status_message = Signal(str)
+    slow_frame_done = Signal(str)    # after an announced slow frame: its time ("Full quality in 1.0 s"), or ""
     camera_bookmark = Signal(str)    # the scene camera shown (its name), or "" once the view moved off it
     fly_speed_changed = Signal(float)  # scene units per second (Ctrl + wheel, a new scene's size, the box)
 
@@ -355,8 +356,14 @@ class Viewport(ViewportInput, QWidget):
 
     def request_frame(self) -> None:
         """Ask for a repaint. Qt makes one frame of all the update() calls of an event-loop turn; the
-        readout is set here, not in paintGL, so that the label and the frame show together."""
-        self._refresh_readout(self._next_quality())
+        readout is set here, not in paintGL, so that the label and the frame show together. A full
+        frame expected to freeze the editor (a preview's refinement, a value typed, a time jumped to)
+        is announced on the status bar first."""
+        quality = self._next_quality()
+        if quality == "full" and not self._announced and self.scheduler.full_is_slow():
+            self._announced = True
+            self.status_message.emit(RENDERING_FULL)
+        self._refresh_readout(quality)
         self.update()
 
     @property
@@ -391,9 +398,6 @@ class Viewport(ViewportInput, QWidget):
 
     def _on_idle(self) -> None:
         if self.last_quality == "preview":
-            if self.scheduler.refine_is_slow():    # the editor freezes while it renders: say why first
-                self._announced = True
-                self.status_message.emit(RENDERING_FULL)
             self.request_frame()
         else:
             self._refresh_readout(self._next_quality())
@@ -463,7 +467,7 @@ class Viewport(ViewportInput, QWidget):
         self._readout_timer.start()
         if self._announced:
             self._announced = False
-            self.status_message.emit(f"Full quality in {self.last_frame_ms / 1000:.1f} s" if quality == "full" else "")
+            self.slow_frame_done.emit(f"Full quality in {self.last_frame_ms / 1000:.1f} s" if quality == "full" else "")
         self.frame_rendered.emit(self.last_frame_ms)
 
     def _draw(self, size, quality: str, scale: int, overlays: bool = True):

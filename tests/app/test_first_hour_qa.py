@@ -33,3 +33,48 @@ def test_place_mode_places_the_term_selected_now_and_ends_on_one_without_a_posit
     before = doc.design
     qtbot.mouseClick(vp, Qt.LeftButton, pos=click)                               # an orbit click, no place
     assert doc.design is before and vp._place_index == -1
+
+
+def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, window, show_active):
+    """Only the refinement after previews said "Rendering full quality...": a value typed into a box
+    (no preview before it) or a time jumped to (Home, End, a key) froze the editor for the slow full
+    frame without a word. Any full frame expected to be slow is announced, painted before it starts;
+    its time follows, and a message the edit itself showed is not overwritten by it."""
+    from PySide6.QtCore import QEvent, QObject
+
+    from app.preview_scheduler import SLOW_FULL_MS
+    from app.viewport import RENDERING_FULL
+    from conftest import SCENES
+
+    window.open_scene(SCENES / "countryside.json")
+    vp = show_active(window, (1100, 700))
+    qtbot.waitUntil(lambda: vp.frames > 0 and vp.refined, timeout=20000)
+    bar, doc = window.statusBar(), window.document
+    painted, at_frame = [], []
+
+    class Paints(QObject):
+        def eventFilter(self, obj, event):  # noqa: N802
+            if event.type() == QEvent.Paint:
+                painted.append(bar.currentMessage())
+            return False
+
+    paints = Paints(bar)
+    bar.installEventFilter(paints)
+    vp.frame_rendered.connect(lambda _ms: at_frame.append(list(painted)))
+    for edit in (lambda: doc.edit_term(0, weight=0.006),            # typed: Enter in the weight box
+                 lambda: window.view.set_time(3.0)):                # a time jumped to
+        vp.scheduler.full_ms = SLOW_FULL_MS * 3                    # the last full frame took 0.9 s
+        bar.clearMessage()
+        at_frame.clear()
+        frames = vp.frames
+        edit()
+        assert bar.currentMessage() == RENDERING_FULL and painted[-1] == RENDERING_FULL
+        qtbot.waitUntil(lambda: vp.frames > frames and vp.refined, timeout=20000)
+        assert RENDERING_FULL in at_frame[0]                        # on screen before the frame was drawn
+        assert bar.currentMessage().startswith("Full quality in ")
+    vp.scheduler.full_ms = SLOW_FULL_MS * 3
+    frames = vp.frames
+    doc.edit_term(0, weight=0.007)
+    bar.showMessage("Placed point 5 at (1.0, 2.0, 3.0)")            # the edit's own words, after the notice
+    qtbot.waitUntil(lambda: vp.frames > frames and vp.refined, timeout=20000)
+    assert bar.currentMessage() == "Placed point 5 at (1.0, 2.0, 3.0)"

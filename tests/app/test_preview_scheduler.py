@@ -27,16 +27,21 @@ def test_release_refines_at_once(qtbot):
     assert idles == [1] and not scheduler.live
 
 
-def test_a_refinement_is_slow_after_a_slow_full_frame_only(qtbot):
-    """A full frame over SLOW_FULL_MS froze the editor without a word: the next refinement of a
-    preview is announced. Previews leave the full frame's time alone; a fast full frame ends it."""
+def test_a_full_frame_is_slow_after_a_slow_full_frame_only(qtbot):
+    """A full frame over SLOW_FULL_MS froze the editor without a word: the next full frame asked for
+    is announced (a preview's refinement, a typed value, a time jumped to), but not one of the stream
+    live input makes (playing with previews off). Previews leave the full frame's time alone; a fast
+    full frame ends it."""
     from app.preview_scheduler import SLOW_FULL_MS
 
     scheduler = PreviewScheduler()
     scheduler.frame_done("full", SLOW_FULL_MS + 50)
-    assert not scheduler.refine_is_slow()          # the full frame is on screen: nothing to refine
+    assert scheduler.full_is_slow()                # a typed value: another full frame, as slow
     scheduler.frame_done("preview", 8.0)
-    assert scheduler.refine_is_slow()
+    assert scheduler.full_is_slow()
+    scheduler.note_input()
+    assert not scheduler.full_is_slow()            # live input: frames of a stream, not announced
+    scheduler.end_input()
     scheduler.frame_done("full", SLOW_FULL_MS - 50)
     scheduler.frame_done("preview", 8.0)
-    assert not scheduler.refine_is_slow()
+    assert not scheduler.full_is_slow()
