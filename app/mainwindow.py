@@ -52,13 +52,16 @@ def settings() -> QSettings:
     return QSettings("fogdesign", "editor")
 
 
-def starter_design(scene=None) -> FogDesign:
-    """What File > New opens: a light haze and some ground fog, fitted to ``scene`` (a
-    fogcore.scene.Scene; None: as over the bundled countryside) by :func:`fogcore.presets.starter`.
-    DesignError for a scene so large (1e12 units) the fog leaves the format's bounds."""
-    if scene is None:
-        return starter()
-    return starter(scene.bounds, scene.camera().eye)
+def starter_design(scene=None, preset: str | None = None) -> FogDesign:
+    """What File > New opens (``preset`` None: a light haze and some ground fog,
+    :func:`fogcore.presets.starter`), or File > New from Preset (``preset``: its name,
+    :func:`fogcore.presets.instantiate`), fitted to ``scene`` (a fogcore.scene.Scene; None: as over the
+    bundled countryside). DesignError for a scene so large (1e12 units) the fog leaves the format's bounds."""
+    bounds = scene.bounds if scene is not None else None
+    eye = scene.camera().eye if scene is not None else None
+    if preset is not None:
+        return instantiate(preset, bounds if bounds is not None else REFERENCE_BOUNDS, eye)
+    return starter() if scene is None else starter(bounds, eye)
 
 
 #: A first-run window lower than this (px) puts the Wind dock in a tab behind the Fog settings.
@@ -84,9 +87,10 @@ class MainWindow(QMainWindow):
     def __init__(self, document: Document | None = None, parent=None):
         super().__init__(parent)
         self.document = document or Document(starter_design(), parent=self)  # deleted with the window
-        # the starter as made (here or by File > New): while it is shown untouched, a scene opened over it
-        # gets a starter of its own (:meth:`open_scene`); None: the window opened with a document of its own
-        self._starter = self.document.design if document is None else None
+        # (the starter or a preset's design as made here, by File > New or New from Preset, its preset's name
+        # or None): while it is shown untouched, a scene opened over it gets one of its own (:meth:`open_scene`);
+        # (None, None): the window opened with a document of its own
+        self._starter = (self.document.design if document is None else None, None)
         self.view = ViewState(self)  # render settings, camera, time and scene: not part of the document
         self.setAcceptDrops(True)
         self._fit_to_screen()
@@ -388,24 +392,28 @@ class MainWindow(QMainWindow):
             return
         if self.maybe_save():
             self.document.reset(design, "")
-            self._starter = design
+            self._starter = (design, None)
 
     def _showing_untouched_starter(self) -> bool:
-        """The starter design as made (the window's first, or File > New's), unsaved and unedited (or
-        edited and undone back to it): nothing of the user's would be lost in making another."""
+        """The starter design or a preset's as made (the window's first, File > New's or New from
+        Preset's), unsaved and unedited (or edited and undone back to it): nothing of the user's would
+        be lost in making another."""
         document = self.document
-        return document.design is self._starter and not document.path and not document.is_modified()
+        return document.design is self._starter[0] and not document.path and not document.is_modified()
 
     def _starter_for_scene(self) -> str:
-        """The untouched starter made again for the scene just opened (a fresh document, as File > New
-        would make it: no undo step, the stack clean); returns the status bar's words for it."""
+        """The untouched starter or preset design made again for the scene just opened (a fresh
+        document, as File > New or New from Preset would make it there: no undo step, the stack clean);
+        returns the status bar's words for it."""
+        preset = self._starter[1]
+        what = "the starter design" if preset is None else f"the preset {preset}"
         try:
-            design = starter_design(self.view.scene)
+            design = starter_design(self.view.scene, preset)
         except DesignError as error:   # a scene so large (1e12 units) the fog leaves the format's bounds
-            return f"; the starter design kept, it cannot be fitted to the scene ({error})"
+            return f"; {what} kept, it cannot be fitted to the scene ({error})"
         self.document.reset(design, "")
-        self._starter = design
-        return ", the starter design fitted to it"
+        self._starter = (design, preset)
+        return f", {what} fitted to it"
 
     def new_from_preset(self, name: str | None = None) -> bool:
         """A new design from preset ``name`` (None: chosen in the gallery), fitted to the open scene."""
@@ -417,15 +425,15 @@ class MainWindow(QMainWindow):
             if gallery.exec() != QDialog.Accepted or gallery.chosen() is None:
                 return False
             name = gallery.chosen()
-        bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
         try:
-            design = instantiate(name, bounds, scene.camera().eye if scene is not None else None)
+            design = starter_design(scene, name)
         except DesignError as error:  # a scene so large (1e12 units) the fog leaves the format's bounds
             self.show_error("Cannot make a design from the preset", f"{self._scene_name()}: {error}")
             return False
         if not self.maybe_save():
             return False
         self.document.reset(design, "")
+        self._starter = (design, name)
         self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
         return True
 
@@ -477,8 +485,8 @@ class MainWindow(QMainWindow):
 
     def open_scene(self, path, up: str | None = None) -> bool:
         """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene).
-        Over the untouched starter design the starter is made again for the scene (as File > New
-        there would); any other design is kept as it is (Design > Fit to Scene fits it)."""
+        Over the untouched starter design, or a preset's, it is made again for the scene (as File > New
+        or New from Preset there would); any other design is kept as it is (Design > Fit to Scene fits it)."""
         try:
             scene = load_scene(path, up)
         except ImportError as error:

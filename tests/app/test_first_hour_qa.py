@@ -7,6 +7,8 @@ from PySide6.QtCore import QPoint, Qt
 
 from fogcore.terms import Sphere
 
+from conftest import SCENES
+
 
 def test_place_mode_places_the_term_selected_now_and_ends_on_one_without_a_position(qtbot, window):
     """Place pressed on one term, another selected in the term list: the click still placed the first
@@ -44,7 +46,6 @@ def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, wi
 
     from app.preview_scheduler import SLOW_FULL_MS
     from app.viewport import RENDERING_FULL
-    from conftest import SCENES
 
     window.open_scene(SCENES / "countryside.json")
     vp = show_active(window, (1100, 700))
@@ -78,3 +79,27 @@ def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, wi
     bar.showMessage("Placed point 5 at (1.0, 2.0, 3.0)")            # the edit's own words, after the notice
     qtbot.waitUntil(lambda: vp.frames > frames and vp.refined, timeout=20000)
     assert bar.currentMessage() == "Placed point 5 at (1.0, 2.0, 3.0)"
+
+
+def test_a_scene_opened_over_an_untouched_preset_design_gets_the_preset_fitted_to_it(qtbot, window, tmp_path):
+    """File > New from Preset, then File > Open Scene on one's own model (the order a first hour
+    takes): the preset stayed fitted to the countryside, a fog 10,000 times too large over a 20 cm
+    product, while the untouched starter was made again. An untouched preset design is too (nothing of
+    the user's is in it); an edited one is the user's and is kept."""
+    import trimesh
+
+    from fogcore.presets import PRESETS, instantiate
+
+    name = list(PRESETS)[1]
+    assert window.new_from_preset(name)
+    mesh = tmp_path / "product.stl"
+    trimesh.creation.box(extents=(0.2, 0.2, 0.2)).export(mesh)
+    assert window.open_scene(mesh)
+    doc, scene = window.document, window.view.scene
+    assert doc.design == instantiate(name, scene.bounds, scene.camera().eye)
+    assert not doc.is_modified() and doc.undo_stack.count() == 0 and doc.path == ""
+    assert window.statusBar().currentMessage().endswith(f", the preset {name} fitted to it")
+    doc.edit_term(0, weight=doc.design.terms[0].weight * 2)                     # now it is the user's
+    edited = doc.design
+    assert window.open_scene(SCENES / "countryside.json")
+    assert doc.design is edited and doc.undo_stack.count() == 1
