@@ -107,6 +107,8 @@ class TermEditor(QWidget):
                                                       f"keeps ({', '.join(f'{x:.4g}' for x in getattr(term, name))})")
                     return
                 v = tuple(x / n for x in v)
+                if f:   # the boxes show the direction the term gets: 0.5 typed into (1, 0, 0) is (1, 0, 0) still
+                    field.set_value(v)
             self.commit(name, f, **{name: v})
         field.edited.connect(edited)
         field.setToolTip(tooltip(spec))

@@ -103,3 +103,30 @@ def test_a_scene_opened_over_an_untouched_preset_design_gets_the_preset_fitted_t
     edited = doc.design
     assert window.open_scene(SCENES / "countryside.json")
     assert doc.design is edited and doc.undo_stack.count() == 1
+
+
+def test_a_direction_box_shows_the_direction_the_term_keeps(qtbot, window, show_active):
+    """0.5 typed into the x box of a cosine along (1, 0, 0) is the same direction once normalised: no
+    edit, and the box went on showing "x 0.500" (and the field kept it: y typed next made the
+    direction of (0.5, 1, 0), not of (1, 1, 0)). The boxes show the normalised direction."""
+    from PySide6.QtTest import QTest
+
+    from fogcore.terms import Cosine
+
+    doc = window.document
+    doc.add_term(Cosine(weight=0.003, direction=(1.0, 0.0, 0.0), wavelength=60.0, phase=0.0))
+    show_active(window, (1600, 1000))
+    field = window.inspector.editors["cosine"].direction
+    design = doc.design
+
+    def type_into(spin, text):
+        spin.setFocus()
+        spin.lineEdit().selectAll()
+        QTest.keyClicks(spin.lineEdit(), text)
+        QTest.keyClick(spin.lineEdit(), Qt.Key_Return)
+
+    type_into(field.spins[0], "0.5")
+    assert doc.design is design and field.spins[0].text() == "x 1.000" and field.value() == (1.0, 0.0, 0.0)
+    type_into(field.spins[1], "1")
+    assert np.allclose(doc.design.terms[-1].direction, (2 ** -0.5, 2 ** -0.5, 0.0))
+    assert field.spins[0].text() == "x 0.707"
