@@ -106,12 +106,13 @@ def _assign(document, target, value):
 
 class KeyButtons:
     """Key buttons for fields: ``add(field, target)`` with ``target()`` giving the field's JSON Pointer
-    (or None when nothing is shown); a field with ``set_value`` shows the animated value itself.
+    (or None when nothing is shown); a field with ``set_value`` shows the animated value itself, unless
+    it shows a part of it (``whole=False``: a polynomial's half width of the axis picked, of a list).
     ``player`` (app.timeline.Player, optional): while it plays they follow every PLAYING_FOLLOW_MS."""
 
     def __init__(self, document, view, inspector=None, player=None):
         self.document, self.view, self.inspector, self.player = document, view, inspector, player
-        self.entries = []           # (field, target function, button)
+        self.entries = []           # (field, target function, button, whole: the field shows the whole value)
         self._follow = QTimer()     # while playing: one refresh per PLAYING_FOLLOW_MS
         self._follow.setSingleShot(True)
         self._follow.setInterval(PLAYING_FOLLOW_MS)
@@ -133,15 +134,15 @@ class KeyButtons:
         self._follow.stop()
         self.refresh()
 
-    def add(self, field, target) -> QToolButton:
+    def add(self, field, target, whole: bool = True) -> QToolButton:
         button = QToolButton()
         button.setAutoRaise(True)
         button.setCheckable(True)
         button.setFixedWidth(22)
         button.clicked.connect(lambda _=False: self.toggle(target()))
         field.layout().addWidget(button)
-        self.entries.append((field, target, button))
-        self._show(field, target, button)
+        self.entries.append((field, target, button, whole))
+        self._show(field, target, button, whole)
         return button
 
     def toggle(self, target) -> None:
@@ -170,7 +171,7 @@ class KeyButtons:
         self.inspector.common.show_term(i, term, reset_range=False)
         self.inspector.current_editor().show_term(i, term)
 
-    def _show(self, field, target, button) -> None:
+    def _show(self, field, target, button, whole) -> None:
         pointer = target()
         design = self.document.design
         t = track_key_time(design, self.view.t)
@@ -183,8 +184,8 @@ class KeyButtons:
         button.setChecked(keyed)
         button.setToolTip("Remove the key at the current time" if keyed else
                           "Add a key at the current time" + (" (the value is animated)" if tracked else ""))
-        if tracked and hasattr(field, "set_value"):   # (a row without one, the polynomial's control
-            try:                                        # values, shows them through the animated term)
+        if tracked and whole and hasattr(field, "set_value"):   # (a row without one, the polynomial's
+            try:                                 # control values, or of a part, shows them through the animated term)
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
@@ -213,5 +214,6 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
         for name, field in editor.fields.items():
             if field.layout() is not None:
                 keys.add(field, lambda n=name, k=kind: term_field(n)()
-                         if document.selected_term is not None and document.selected_term.type == k else None)
+                         if document.selected_term is not None and document.selected_term.type == k else None,
+                         whole=name not in getattr(editor, "PER_AXIS", ()))
     return keys

@@ -47,6 +47,8 @@ def change_dimensions(control: np.ndarray, k: int) -> np.ndarray:
 
 class PolynomialEditor(TermEditor):
     kind = "polynomial"
+    PER_AXIS = ("half_width", "offset")
+    """The fields (lists, a value per axis) whose box shows the value of the axis picked, not the list."""
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
@@ -141,8 +143,7 @@ class PolynomialEditor(TermEditor):
         self.axis_dir.setToolTip("The axis's direction (normalised), when Along is 'direction'")
         self.axis_dir.edited.connect(lambda v, f: self._set_axis(v))
         self.form.addRow("Direction", self.axis_dir)   # shown while the axis is along a direction of its own
-        self.half_width = self._per_axis("half_width")
-        self.offset = self._per_axis("offset")
+        self.half_width, self.offset = (self._per_axis(name) for name in self.PER_AXIS)
         row = QWidget()
         h = QHBoxLayout(row)
         h.setContentsMargins(0, 0, 0, 0)

@@ -130,3 +130,22 @@ def test_a_direction_box_shows_the_direction_the_term_keeps(qtbot, window, show_
     type_into(field.spins[1], "1")
     assert np.allclose(doc.design.terms[-1].direction, (2 ** -0.5, 2 ** -0.5, 0.0))
     assert field.spins[0].text() == "x 0.707"
+
+
+def test_keying_a_polynomial_s_half_width_shows_the_axis_value_at_the_time(qtbot, window):
+    """The key button beside a polynomial's half width keys its list (a value per axis), and showing
+    the animated value put that list into the one-number box: a TypeError in every refresh after it
+    (the editor's error dialog, the other key buttons not updated). The box shows the picked axis's
+    value at the current time."""
+    doc = window.document
+    doc.select(3)                                                  # the polynomial, half width 40 m
+    editor = window.inspector.editors["polynomial"]
+    button = editor.half_width.layout().itemAt(editor.half_width.layout().count() - 1).widget()
+    button.click()                                                 # a key at 0 s
+    assert [tr.target for tr in doc.design.animation.tracks] == ["/terms/3/half_width"]
+    assert button.text() == "◆"
+    window.view.set_time(2.0)
+    editor.half_width.spin.setValue(30.0)                          # auto-key: a key at 2 s
+    assert [tuple(k.value) for k in doc.design.animation.tracks[0].keys] == [(40.0,), (30.0,)]
+    window.view.set_time(1.0)
+    assert editor.half_width.value() == 35.0 and button.text() == "◇"
