@@ -9,8 +9,8 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
-                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QFileDialog,
+                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
 
 import numpy as np
 
@@ -109,7 +109,7 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.view, self)
         self.statusBar()   # made now: made by the first message, it took 22 px from the docks and the viewport then
         self._build_actions()
-        self.undo_keys = UndoKeysToDocument(self)
+        self.panel_keys = PanelKeys(self)
         self._build_toolbar()
         install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
@@ -658,13 +658,18 @@ class MainWindow(QMainWindow):
             event.ignore()
 
 
-class UndoKeysToDocument(QObject):
-    """Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design.
+class PanelKeys(QObject):
+    """The window's keys where the focus is in a panel (an app-wide event filter on ShortcutOverride).
 
-    A line edit or spin box takes these keys for its own text (ShortcutOverride): after typing a
-    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the
-    design kept the new name. The boxes commit on Enter or leaving them, so the design's stack
-    is what the keys mean there too."""
+    Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design:
+    a line edit or spin box takes these keys for its own text (ShortcutOverride), so after typing a
+    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the design
+    kept the new name. The boxes commit on Enter or leaving them, so the design's stack is what the
+    keys mean there too.
+
+    Tab moves the focus to the next box or control, as in any form; only the viewport takes it for
+    fly mode (View > Fly Mode's shortcut): typed in a position's x box, Tab turned fly mode on and
+    left the focus there instead of going to y."""
 
     def __init__(self, window):
         super().__init__(window)
@@ -672,10 +677,17 @@ class UndoKeysToDocument(QObject):
         QApplication.instance().installEventFilter(self)   # the boxes are the focus, not the window
 
     def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
-        if (event.type() == QEvent.ShortcutOverride and isinstance(obj, (QLineEdit, QAbstractSpinBox))
-                and (event.matches(QKeySequence.Undo) or event.matches(QKeySequence.Redo))
-                and self.window.isAncestorOf(obj)):
+        if event.type() != QEvent.ShortcutOverride or not isinstance(obj, QWidget):
+            return False
+        if not self.window.isAncestorOf(obj):
+            return False
+        if isinstance(obj, (QLineEdit, QAbstractSpinBox)) and (event.matches(QKeySequence.Undo)
+                                                                or event.matches(QKeySequence.Redo)):
             return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
+        if (event.key() == Qt.Key_Tab and event.modifiers() == Qt.NoModifier
+                and obj is QApplication.focusWidget() and obj is not self.window.viewport):
+            event.accept()  # the widget's own key: Qt moves the focus on
+            return True
         return False
 
 

@@ -149,3 +149,20 @@ def test_keying_a_polynomial_s_half_width_shows_the_axis_value_at_the_time(qtbot
     assert [tuple(k.value) for k in doc.design.animation.tracks[0].keys] == [(40.0,), (30.0,)]
     window.view.set_time(1.0)
     assert editor.half_width.value() == 35.0 and button.text() == "◇"
+
+
+def test_tab_in_a_box_goes_to_the_next_box_and_in_the_viewport_toggles_fly_mode(qtbot, window, show_active):
+    """View > Fly Mode's shortcut, Tab, took the key from every widget: Tab typed in a position's x
+    box (to go on to y, as in any form) turned fly mode on and left the focus in x. Only the
+    viewport takes Tab for fly mode."""
+    vp = show_active(window, (1600, 1000))
+    window.document.select(4)                                       # the point: x, y and z boxes
+    x, y, _z = window.inspector.editors["point"].fields["center"].spins
+    x.setFocus()
+    qtbot.waitUntil(lambda: x.hasFocus())
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)               # typed, through the window
+    assert not vp.camera.fly and y.hasFocus()
+    vp.setFocus()
+    qtbot.waitUntil(lambda: vp.hasFocus())
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
+    assert vp.camera.fly and window.fly_action.isChecked()
