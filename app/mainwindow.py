@@ -529,19 +529,24 @@ class MainWindow(QMainWindow):
 
     def save_as(self) -> bool:
         path, _ = QFileDialog.getSaveFileName(self, "Save fog design as", self._folder(), DESIGN_FILTER)
-        if not path:
-            return False
-        if not Path(path).suffix:
-            path += ".json"
-            # The dialog checked the name as typed; ask again for the name we really write.
-            if Path(path).exists() and QMessageBox.question(
-                    self, "Replace file?", f"{path} already exists. Replace it?",
-                    QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
-                return False
-        if not self._save_to(path):
+        path = self._with_suffix(path, ".json", Path(path).suffix == "") if path else ""
+        if not path or not self._save_to(path):
             return False
         self._add_recent(path)
         return True
+
+    def _with_suffix(self, path: str, suffix: str, add: bool) -> str:
+        """``path`` from a save dialog, ``suffix`` added when ``add``; "" when that makes the name of a
+        file that exists and the user will not replace it (the dialog asked about the name as typed, and
+        "view" typed over an earlier view.png replaced it without a word)."""
+        if not add:
+            return path
+        path += suffix
+        if Path(path).exists() and QMessageBox.question(
+                self, "Replace file?", f"{path} already exists. Replace it?",
+                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+            return ""
+        return path
 
     def revert(self) -> None:
         if not self.document.path:
@@ -562,9 +567,8 @@ class MainWindow(QMainWindow):
         """The viewport's view at full quality without the gizmos (an artist's render, not the editing
         view), as a PNG written whole or not at all."""
         path, _ = QFileDialog.getSaveFileName(self, "Export viewport image", self._folder(), "PNG images (*.png)")
+        path = self._with_suffix(path, ".png", not path.lower().endswith(".png")) if path else ""
         if path:
-            if not path.lower().endswith(".png"):
-                path += ".png"
             try:
                 write_png(path, np.ascontiguousarray(self.viewport.clean_frame()[..., :3]))
             except OSError as error:

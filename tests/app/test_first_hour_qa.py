@@ -166,3 +166,24 @@ def test_tab_in_a_box_goes_to_the_next_box_and_in_the_viewport_toggles_fly_mode(
     qtbot.waitUntil(lambda: vp.hasFocus())
     qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
     assert vp.camera.fly and window.fly_action.isChecked()
+
+
+def test_export_viewport_image_without_suffix_asks_before_replacing_the_png(qtbot, window, show_active, tmp_path,
+                                                                           monkeypatch):
+    """"view" typed in File > Export Viewport Image's dialog over an earlier view.png: the dialog asked
+    about "view", which is not there, and the export then replaced view.png without a word. It asks,
+    as Save As does for a design's .json."""
+    from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+    show_active(window, (1100, 700))
+    earlier = tmp_path / "view.png"
+    earlier.write_bytes(b"an earlier render")
+    asked = []
+    answer = [QMessageBox.No]
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(tmp_path / "view"), ""))
+    monkeypatch.setattr(QMessageBox, "question", lambda _w, _t, text, *a: asked.append(text) or answer[0])
+    window.export_image()
+    assert asked == [f"{earlier} already exists. Replace it?"] and earlier.read_bytes() == b"an earlier render"
+    answer[0] = QMessageBox.Yes
+    window.export_image()
+    assert earlier.read_bytes().startswith(b"\x89PNG")
