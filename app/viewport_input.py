@@ -126,12 +126,10 @@ class ViewportInput:
         self._place_index = index
         self.setCursor(Qt.CrossCursor)
         self._place_prompt()
-        self.request_frame()
 
     def _place_prompt(self) -> None:
         term = self.document.design.terms[self._place_index]
-        self.status_message.emit(f"Click a surface in the viewport to place {term_label(term, self._place_index)}"
-                                 " (Esc cancels)")
+        self._say(f"Click a surface in the viewport to place {term_label(term, self._place_index)} (Esc cancels)")
 
     def _place_follows(self, index: int) -> None:
         """The selection changed in Place mode: the click places the term selected now, as a Blender or
@@ -150,8 +148,13 @@ class ViewportInput:
     def _end_place(self, message: str) -> None:
         self._place_index = -1
         self.unsetCursor()
-        self.status_message.emit(message)  # not the prompt to click, left standing
+        self._say(message)  # not the prompt to click, left standing
+
+    def _say(self, message: str) -> None:
+        """A frame (the readout changed) and ``message`` on the status bar, in that order: the frame's
+        "Rendering full quality..." (when it is slow) would hide a message shown before it."""
         self.request_frame()
+        self.status_message.emit(message)
 
     def handle_at(self, x, y) -> int:
         """The term whose gizmo is under (x, y), where it is drawn: at the current time, moved by the wind."""
@@ -283,13 +286,11 @@ class ViewportInput:
         terms = self.document.design.terms
         if not (0 <= index < len(terms)) or handle_field(terms[index]) is None:
             # an undo or redo since "Place" removed the term (its index: one without a handle, or none)
-            self.status_message.emit("Nothing to place: an undo or redo removed the term")
-            self.request_frame()
+            self._say("Nothing to place: an undo or redo removed the term")
             return
         point = self.pick(x, y)
         if point is None:
-            self.status_message.emit("Nothing there to place on")
-            self.request_frame()
+            self._say("Nothing there to place on")
             return
         term = terms[index]
         value = field_value(point - wind_shift(self.document.design, index, self.view.t))
@@ -338,8 +339,7 @@ class ViewportInput:
         self._drag = self._drag_from = self._drag_term = None
         self._last_pos = None
         self.document.end_merge()
-        self.status_message.emit("Drag ended: an undo or redo changed the term")
-        self.request_frame()
+        self._say("Drag ended: an undo or redo changed the term")
         return False
 
     def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:

@@ -187,3 +187,30 @@ def test_export_viewport_image_without_suffix_asks_before_replacing_the_png(qtbo
     answer[0] = QMessageBox.Yes
     window.export_image()
     assert earlier.read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_place_prompt_and_its_end_stay_on_the_status_bar_when_the_frame_is_slow(qtbot, window, show_active):
+    """With full frames over SLOW_FULL_MS, "Rendering full quality..." of the frame that Place asked for
+    replaced the prompt to click before it was read, and its time then replaced that; "Placing
+    cancelled" likewise. The viewport's own lines come after the frame's notice and stay."""
+    from PySide6.QtCore import QEvent
+    from PySide6.QtGui import QKeyEvent
+
+    from app.preview_scheduler import SLOW_FULL_MS
+
+    vp = show_active(window, (1100, 700))
+    qtbot.waitUntil(lambda: vp.frames > 0)
+    bar = window.statusBar()
+    window.document.select(4)                                   # the point
+    vp.scheduler.full_ms = SLOW_FULL_MS * 3
+    window.inspector.editors["point"].place.click()
+    prompt = "Click a surface in the viewport to place point 5 (Esc cancels)"
+    assert bar.currentMessage() == prompt
+    frames = vp.frames
+    qtbot.waitUntil(lambda: vp.frames > frames)
+    assert bar.currentMessage() == prompt
+    vp.scheduler.full_ms = SLOW_FULL_MS * 3
+    vp.keyPressEvent(QKeyEvent(QEvent.KeyPress, Qt.Key_Escape, Qt.NoModifier))
+    frames = vp.frames
+    qtbot.waitUntil(lambda: vp.frames > frames)
+    assert bar.currentMessage() == "Placing cancelled"
