@@ -75,6 +75,8 @@ class Document(QObject):
     edit_finished()          a continuous edit (slider drag, gizmo drag) ended
     notice(str)              one line on an edit a panel refused (a zero direction, a sphere's
                              half-density radius inside its core): the window's status bar shows it
+    replaced()               another design took the document's place (open, new, recovery), before
+                             its changed(): what was under way on the old one (Place mode) ends
     """
 
     changed = Signal(object)
@@ -84,6 +86,7 @@ class Document(QObject):
     modified_changed = Signal(bool)
     edit_finished = Signal()
     notice = Signal(str)
+    replaced = Signal()
 
     def __init__(self, design: FogDesign | None = None, path: str | None = None, parent=None):
         super().__init__(parent)
@@ -267,6 +270,7 @@ class Document(QObject):
         self._design = design
         self._selected = 0 if design.terms else -1
         self._path = path
+        self.replaced.emit()
         self._emit_changed(frozenset(f.name for f in dataclasses.fields(design)))
         self.selection_changed.emit(self._selected)
         self.path_changed.emit(path)

@@ -46,6 +46,8 @@ class ViewportInput:
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
         self.document.selection_changed.connect(self._place_follows)
+        self.document.replaced.connect(
+            lambda: self._place_index >= 0 and self._end_place("Placing ended: another design was opened"))
 
     # --- camera ------------------------------------------------------------------
 

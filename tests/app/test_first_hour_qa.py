@@ -214,3 +214,25 @@ def test_the_place_prompt_and_its_end_stay_on_the_status_bar_when_the_frame_is_s
     frames = vp.frames
     qtbot.waitUntil(lambda: vp.frames > frames)
     assert bar.currentMessage() == "Placing cancelled"
+
+
+def test_opening_another_design_ends_place_mode(qtbot, window, tmp_path):
+    """Place pressed, then File > Open (or New, Open Recent, a drop) of a design whose first term is a
+    point: the next click, meant to orbit the new design's view, moved that point there. Place mode
+    ends with a line saying so."""
+    import fogcore
+    from fogcore.terms import Point
+
+    other = tmp_path / "trees.json"
+    other.write_text(fogcore.dumps(fogcore.FogDesign(terms=(Point(weight=0.05, center=(1.0, 2.0, 3.0), c=1.0,
+                                                                  d=0.05),))))
+    doc, vp = window.document, window.viewport
+    window.show()
+    qtbot.waitExposed(window)
+    doc.select(4)
+    window.inspector.editors["point"].place.click()
+    assert window.open_design(other)                              # its point is selected, term 1
+    assert vp._place_index == -1
+    before = doc.design
+    qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 3, int(vp.height() * 0.8)))
+    assert doc.design is before and doc.undo_stack.count() == 0
