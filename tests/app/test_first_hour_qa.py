@@ -83,7 +83,7 @@ def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, wi
 
 def test_a_scene_opened_over_an_untouched_preset_design_gets_the_preset_fitted_to_it(qtbot, window, tmp_path):
     """File > New from Preset, then File > Open Scene on one's own model (the order a first hour
-    takes): the preset stayed fitted to the countryside, a fog 10,000 times too large over a 20 cm
+    takes): the preset stayed fitted to the countryside, a fog 1,000 times too large over a 20 cm
     product, while the untouched starter was made again. An untouched preset design is too (nothing of
     the user's is in it); an edited one is the user's and is kept."""
     import trimesh
