@@ -455,7 +455,7 @@ class MainWindow(QMainWindow):
         try:
             self.document.load_file(path)
         except DesignError as error:
-            self.show_error("Cannot open the design", error)
+            self.show_error("Cannot open the design", _scene_not_design(path) or error)
             return False
         except (OSError, ValueError) as error:
             self.show_error("Cannot open the design", f"{path}: {error}")
@@ -638,15 +638,8 @@ class MainWindow(QMainWindow):
     def open_dropped(self, path) -> bool:
         """A dropped file: a fog design if it says so, a scene JSON or a mesh (glTF, OBJ, STL...)
         as the scene; a .json file that cannot be read goes to the design's error message."""
-        data = None
-        try:
-            with open(path, "rb") as handle:
-                head = handle.read(64).lstrip()
-            if head.startswith(b"{") and Path(path).stat().st_size <= fogcore.io.MAX_FILE_BYTES:
-                data = json.loads(Path(path).read_text(encoding="utf-8"))
-        except (OSError, ValueError, UnicodeDecodeError):
-            data = None
-        if isinstance(data, dict):
+        data = _json_object(path)
+        if data is not None:
             is_design = data.get("format") == "fogdesign" or "terms" in data
             return self.open_design(path) if is_design else self.open_scene(path)
         if str(path).lower().endswith(".json"):
@@ -693,6 +686,30 @@ class PanelKeys(QObject):
             event.accept()  # the widget's own key: Qt moves the focus on
             return True
         return False
+
+
+def _json_object(path) -> dict | None:
+    """The JSON object the file ``path`` holds (one the loaders would read), or None: not one."""
+    try:
+        with open(path, "rb") as handle:
+            head = handle.read(64).lstrip()
+        if head.startswith(b"{") and Path(path).stat().st_size <= fogcore.io.MAX_FILE_BYTES:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+            return data if isinstance(data, dict) else None
+    except (OSError, ValueError, UnicodeDecodeError):
+        pass
+    return None
+
+
+def _scene_not_design(path) -> str:
+    """The editor's line for a scene given to File > Open (a mesh, or a scene JSON naming one), "" for
+    any other file: the loader's fix for a mesh is the command line's (--scene)."""
+    data = _json_object(path)
+    if Path(path).suffix.lower() in fogcore.io.MESH_SUFFIXES or (data is not None and "mesh" in data
+                                                                 and "format" not in data):
+        return (f"{path}: is a scene, not a fog design; open it with File > Open Scene (Ctrl+Shift+O) "
+                "or drop it on the window")
+    return ""
 
 
 def _scroll(widget):

@@ -3,6 +3,7 @@ full-quality frame after a typed value, a preset design and a scene opened after
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from PySide6.QtCore import QPoint, Qt
 
 from fogcore.terms import Sphere
@@ -236,3 +237,22 @@ def test_opening_another_design_ends_place_mode(qtbot, window, tmp_path):
     before = doc.design
     qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 3, int(vp.height() * 0.8)))
     assert doc.design is before and doc.undo_stack.count() == 0
+
+
+@pytest.mark.parametrize("name", ["product.stl", "scene.json"])
+def test_a_scene_given_to_file_open_says_to_open_it_as_the_scene(window, tmp_path, monkeypatch, name):
+    """File > Open on one's model (or its scene JSON) answered with the command line's fix, "give
+    meshes as --scene ... fogdesign new ...", or "format: missing". The editor's line names its own
+    way: File > Open Scene, or a drop."""
+    import trimesh
+    from PySide6.QtWidgets import QMessageBox
+
+    trimesh.creation.box(extents=(0.2, 0.2, 0.2)).export(tmp_path / "product.stl")
+    (tmp_path / "scene.json").write_text('{"mesh": "product.stl"}')
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda _w, _t, text, *a: errors.append(text))
+    before = window.document.design
+    assert not window.open_design(tmp_path / name)
+    assert errors == [f"{tmp_path / name}: is a scene, not a fog design; open it with File > Open Scene "
+                      "(Ctrl+Shift+O) or drop it on the window"]
+    assert window.document.design is before
