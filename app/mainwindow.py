@@ -455,7 +455,7 @@ class MainWindow(QMainWindow):
         try:
             self.document.load_file(path)
         except DesignError as error:
-            self.show_error("Cannot open the design", _scene_not_design(path) or error)
+            self.show_error("Cannot open the design", _other_kind(path, "design") or error)
             return False
         except (OSError, ValueError) as error:
             self.show_error("Cannot open the design", f"{path}: {error}")
@@ -498,6 +498,7 @@ class MainWindow(QMainWindow):
                 message = error
             elif str(path) not in message:  # the scene loader's own messages name the file already
                 message = f"{path}: {message}"
+            message = _other_kind(path, "scene") or message
             self.show_error("Cannot open the scene", message)
             return False
         starter = self._showing_untouched_starter()
@@ -640,8 +641,7 @@ class MainWindow(QMainWindow):
         as the scene; a .json file that cannot be read goes to the design's error message."""
         data = _json_object(path)
         if data is not None:
-            is_design = data.get("format") == "fogdesign" or "terms" in data
-            return self.open_design(path) if is_design else self.open_scene(path)
+            return self.open_design(path) if _is_design(data) else self.open_scene(path)
         if str(path).lower().endswith(".json"):
             return self.open_design(path)
         return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
@@ -701,14 +701,23 @@ def _json_object(path) -> dict | None:
     return None
 
 
-def _scene_not_design(path) -> str:
-    """The editor's line for a scene given to File > Open (a mesh, or a scene JSON naming one), "" for
-    any other file: the loader's fix for a mesh is the command line's (--scene)."""
+def _is_design(data: dict) -> bool:
+    """Whether a file's JSON object is meant as a fog design (else it is taken for a scene)."""
+    return data.get("format") == "fogdesign" or "terms" in data
+
+
+def _other_kind(path, opening: str) -> str:
+    """The editor's line for a scene given to File > Open (a mesh, or a scene JSON naming one), or a
+    design to File > Open Scene (``opening``: "design" or "scene"); "" for any other file. The loaders
+    answered with the command line's fix (give meshes as --scene), "/format: missing" or "/mesh: missing"."""
     data = _json_object(path)
-    if Path(path).suffix.lower() in fogcore.io.MESH_SUFFIXES or (data is not None and "mesh" in data
-                                                                 and "format" not in data):
+    design = data is not None and _is_design(data)
+    if opening == "design" and (Path(path).suffix.lower() in fogcore.io.MESH_SUFFIXES
+                                or (data is not None and "mesh" in data and not design)):
         return (f"{path}: is a scene, not a fog design; open it with File > Open Scene (Ctrl+Shift+O) "
                 "or drop it on the window")
+    if opening == "scene" and design:
+        return f"{path}: is a fog design, not a scene; open it with File > Open (Ctrl+O) or drop it on the window"
     return ""
 
 

@@ -256,3 +256,15 @@ def test_a_scene_given_to_file_open_says_to_open_it_as_the_scene(window, tmp_pat
     assert errors == [f"{tmp_path / name}: is a scene, not a fog design; open it with File > Open Scene "
                       "(Ctrl+Shift+O) or drop it on the window"]
     assert window.document.design is before
+
+
+def test_a_design_given_to_open_scene_says_to_open_it_as_the_design(window, monkeypatch):
+    """File > Open Scene on a fog design answered "/mesh: missing; name the mesh file"."""
+    from PySide6.QtWidgets import QMessageBox
+
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda _w, _t, text, *a: errors.append(text))
+    design = SCENES / "fig8-point-potentials.json"
+    assert not window.open_scene(design) and window.view.scene is None
+    assert errors == [f"{design}: is a fog design, not a scene; open it with File > Open (Ctrl+O) or drop it "
+                      "on the window"]
