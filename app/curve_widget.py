@@ -155,18 +155,22 @@ class CurveWidget(QWidget):
         return font
 
     def x_labels(self):
-        """(rect, text) of the world positions under the tile boundaries, each rect kept inside
-        the widget (the outermost labels were centred on the plot's edges and cut off)."""
+        """(rect, text) of the world positions under the tile boundaries, left to right, each rect kept
+        inside the widget (the outermost labels were centred on the plot's edges and cut off). A label
+        that would touch one nearer the centre is left out: the central tile's come first, and at
+        1280 x 720 "95.188" and "125.188", both pushed inside the right edge, were drawn over each other."""
         r = self._plot_rect()
         q0, q1 = self._q_range()
         metrics = QFontMetrics(self._label_font())
-        out = []
-        for q in range(int(q0), int(q1) + 1):
+        shown = []
+        for q in sorted(range(int(q0), int(q1) + 1), key=abs):
             text = f"{self.offset + q * self.half_width:g}"
             width = metrics.horizontalAdvance(text) + 4
             x = min(max(self.to_screen(q, 0).x() - width / 2, 0.0), self.width() - width)
-            out.append((QRectF(x, r.bottom() + 2, width, 16), text))
-        return out
+            rect = QRectF(x, r.bottom() + 2, width, 16)
+            if not any(rect.adjusted(-2, 0, 2, 0).intersects(other) for other, _text in shown):
+                shown.append((rect, text))
+        return sorted(shown, key=lambda label: label[0].left())
 
     def _segments(self, q0, q1):
         """(lo, hi, central) of each tile from q0 to q1 (q units, a tile 2 wide; q0 a tile's edge)."""

@@ -268,3 +268,20 @@ def test_a_design_given_to_open_scene_says_to_open_it_as_the_design(window, monk
     assert not window.open_scene(design) and window.view.scene is None
     assert errors == [f"{design}: is a fog design, not a scene; open it with File > Open (Ctrl+O) or drop it "
                       "on the window"]
+
+
+def test_curve_axis_labels_never_overlap(qtbot):
+    """Figure 10's rolling wall in the inspector at 1280 x 720: the last two tile-boundary labels,
+    both pushed inside the right edge, were drawn over each other ("95.188125.188"). A label that
+    would touch one nearer the centre is left out; the central tile's are always there."""
+    from app.curve_widget import CurveWidget
+
+    widget = CurveWidget()
+    qtbot.addWidget(widget)
+    widget.resize(366, 240)
+    widget.set_curve([0.0, 1.0, 0.5, 0.8, 0.0], 30.0, 35.188, "periodic", False)
+    labels = widget.x_labels()
+    texts = [t for _r, t in labels]
+    assert {"5.188", "35.188", "65.188"} <= set(texts)
+    for (a, _ta), (b, _tb) in zip(labels, labels[1:]):
+        assert a.right() < b.left()
