@@ -122,6 +122,10 @@ class TermListPanel(DocumentPanel):
         text = item.text().strip()
         if text != term_label(term, i):
             self.document.edit_term(i, f"Rename {term_label(term, i)}", name=text or None)
+        elif item.text() != text:   # "haze " typed over "haze": no rename, and the row shows the name again
+            self.list.blockSignals(True)
+            item.setText(text)
+            self.list.blockSignals(False)
 
     def add(self, kind: str) -> None:
         index = self.document.selected + 1 if self.document.selected >= 0 else None

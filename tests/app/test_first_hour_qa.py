@@ -285,3 +285,13 @@ def test_curve_axis_labels_never_overlap(qtbot):
     assert {"5.188", "35.188", "65.188"} <= set(texts)
     for (a, _ta), (b, _tb) in zip(labels, labels[1:]):
         assert a.right() < b.left()
+
+
+def test_a_rename_to_the_same_name_with_spaces_shows_the_name(window):
+    """"haze " typed over "haze" in the term list is no rename (the name is stripped), and the row
+    kept showing "haze " with its space; it shows the name the term has."""
+    doc, rows = window.document, window.term_list.list
+    doc.edit_term(0, name="haze")
+    rows.item(0).setText("haze ")
+    assert doc.design.terms[0].name == "haze" and rows.item(0).text() == "haze"
+    assert doc.undo_stack.count() == 1
