@@ -76,6 +76,7 @@ class CosineEditor(TermEditor):
         self.octaves.setRange(1, 8)
         self.octaves.setValue(4)
         self.octaves.setSuffix(" octaves")
+        self.octaves.valueChanged.connect(lambda n: self.octaves.setSuffix(" octave" if n == 1 else " octaves"))
         self.octaves.setToolTip("How many layered cosines the button below adds")
         self.add_octaves = QPushButton("Add layered cosines")
         self.add_octaves.setToolTip("Adds cosines in random directions, each half the wavelength and weight "

@@ -295,3 +295,11 @@ def test_a_rename_to_the_same_name_with_spaces_shows_the_name(window):
     rows.item(0).setText("haze ")
     assert doc.design.terms[0].name == "haze" and rows.item(0).text() == "haze"
     assert doc.undo_stack.count() == 1
+
+
+def test_one_octave_is_not_one_octaves(window):
+    box = window.inspector.editors["cosine"].octaves
+    box.setValue(1)
+    assert box.text() == "1 octave"
+    box.setValue(3)
+    assert box.text() == "3 octaves"
