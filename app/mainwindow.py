@@ -2,7 +2,6 @@
 left, the inspector on the right; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
 from __future__ import annotations
 
-import json
 import sys
 import traceback
 from pathlib import Path
@@ -25,6 +24,7 @@ from .animation_menu import install_time
 from .camera import FLY_SPEED_RANGE, scene_length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
+from .file_kinds import is_design, json_object, other_kind
 from .export_shader_dialog import add_shader_export_menu
 from .fields import DecadesSpinBox, NumberBox, set_spin
 from .global_panel import GlobalPanel
@@ -455,7 +455,7 @@ class MainWindow(QMainWindow):
         try:
             self.document.load_file(path)
         except DesignError as error:
-            self.show_error("Cannot open the design", _other_kind(path, "design") or error)
+            self.show_error("Cannot open the design", other_kind(path, "design") or error)
             return False
         except (OSError, ValueError) as error:
             self.show_error("Cannot open the design", f"{path}: {error}")
@@ -498,7 +498,7 @@ class MainWindow(QMainWindow):
                 message = error
             elif str(path) not in message:  # the scene loader's own messages name the file already
                 message = f"{path}: {message}"
-            message = _other_kind(path, "scene") or message
+            message = other_kind(path, "scene") or message
             self.show_error("Cannot open the scene", message)
             return False
         starter = self._showing_untouched_starter()
@@ -639,9 +639,9 @@ class MainWindow(QMainWindow):
     def open_dropped(self, path) -> bool:
         """A dropped file: a fog design if it says so, a scene JSON or a mesh (glTF, OBJ, STL...)
         as the scene; a .json file that cannot be read goes to the design's error message."""
-        data = _json_object(path)
+        data = json_object(path)
         if data is not None:
-            return self.open_design(path) if _is_design(data) else self.open_scene(path)
+            return self.open_design(path) if is_design(data) else self.open_scene(path)
         if str(path).lower().endswith(".json"):
             return self.open_design(path)
         return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
@@ -686,39 +686,6 @@ class PanelKeys(QObject):
             event.accept()  # the widget's own key: Qt moves the focus on
             return True
         return False
-
-
-def _json_object(path) -> dict | None:
-    """The JSON object the file ``path`` holds (one the loaders would read), or None: not one."""
-    try:
-        with open(path, "rb") as handle:
-            head = handle.read(64).lstrip()
-        if head.startswith(b"{") and Path(path).stat().st_size <= fogcore.io.MAX_FILE_BYTES:
-            data = json.loads(Path(path).read_text(encoding="utf-8"))
-            return data if isinstance(data, dict) else None
-    except (OSError, ValueError, UnicodeDecodeError):
-        pass
-    return None
-
-
-def _is_design(data: dict) -> bool:
-    """Whether a file's JSON object is meant as a fog design (else it is taken for a scene)."""
-    return data.get("format") == "fogdesign" or "terms" in data
-
-
-def _other_kind(path, opening: str) -> str:
-    """The editor's line for a scene given to File > Open (a mesh, or a scene JSON naming one), or a
-    design to File > Open Scene (``opening``: "design" or "scene"); "" for any other file. The loaders
-    answered with the command line's fix (give meshes as --scene), "/format: missing" or "/mesh: missing"."""
-    data = _json_object(path)
-    design = data is not None and _is_design(data)
-    if opening == "design" and (Path(path).suffix.lower() in fogcore.io.MESH_SUFFIXES
-                                or (data is not None and "mesh" in data and not design)):
-        return (f"{path}: is a scene, not a fog design; open it with File > Open Scene (Ctrl+Shift+O) "
-                "or drop it on the window")
-    if opening == "scene" and design:
-        return f"{path}: is a fog design, not a scene; open it with File > Open (Ctrl+O) or drop it on the window"
-    return ""
 
 
 def _scroll(widget):
