@@ -492,7 +492,11 @@ class MainWindow(QMainWindow):
         except ImportError as error:
             self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
             return False
-        except (ValueError, OSError, KeyError, TypeError) as error:
+        except OSError as error:   # the loader names a missing file or a folder itself; not one it cannot read
+            self.show_error("Cannot open the scene", f"{error.filename or path}: cannot be read "
+                                                     f"({error.strerror or error}); check the path and permissions")
+            return False
+        except (ValueError, KeyError, TypeError) as error:
             message = str(error)
             if getattr(error, "problems", None):
                 message = error

@@ -303,3 +303,27 @@ def test_one_octave_is_not_one_octaves(window):
     assert box.text() == "1 octave"
     box.setValue(3)
     assert box.text() == "3 octaves"
+
+
+def test_a_scene_file_that_cannot_be_read_is_one_line_with_the_fix(window, tmp_path, monkeypatch):
+    """A scene JSON the user may not read (another user's, a mount gone) showed Python's
+    "[Errno 13] Permission denied: '...'"; it is the file, what is wrong and what to do, as a design's."""
+    from pathlib import Path
+
+    from PySide6.QtWidgets import QMessageBox
+
+    scene = tmp_path / "scene.json"
+    scene.write_text('{"mesh": "model.glb"}')
+    real = Path.read_bytes
+
+    def denied(self):
+        if self == scene:
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self)
+
+    monkeypatch.setattr(Path, "read_bytes", denied)
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: denied(self).decode())
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", lambda _w, _t, text, *a: errors.append(text))
+    assert not window.open_scene(scene)
+    assert errors == [f"{scene}: cannot be read (Permission denied); check the path and permissions"]
