@@ -2,15 +2,14 @@
 left, the inspector on the right; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
 from __future__ import annotations
 
-import json
 import sys
 import traceback
 from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
-                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QFileDialog,
+                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
 
 import numpy as np
 
@@ -25,6 +24,7 @@ from .animation_menu import install_time
 from .camera import FLY_SPEED_RANGE, scene_length_precision
 from .document import Document
 from .export_dialogs import add_export_menu
+from .file_kinds import is_design, json_object, other_kind
 from .export_shader_dialog import add_shader_export_menu
 from .fields import DecadesSpinBox, NumberBox, set_spin
 from .global_panel import GlobalPanel
@@ -36,7 +36,7 @@ from .scene_dialog import choose_scene
 from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
 from .view_state import ViewState
-from .viewport import Viewport
+from .viewport import RENDERING_FULL, Viewport
 
 DESIGN_FILTER = "Fog designs (*.json *.fog.json);;All files (*)"
 SCENE_FILTER = "Scenes and meshes (*.json *.glb *.gltf *.obj *.ply *.stl *.off);;Scene JSON (*.json);;All files (*)"
@@ -52,13 +52,16 @@ def settings() -> QSettings:
     return QSettings("fogdesign", "editor")
 
 
-def starter_design(scene=None) -> FogDesign:
-    """What File > New opens: a light haze and some ground fog, fitted to ``scene`` (a
-    fogcore.scene.Scene; None: as over the bundled countryside) by :func:`fogcore.presets.starter`.
-    DesignError for a scene so large (1e12 units) the fog leaves the format's bounds."""
-    if scene is None:
-        return starter()
-    return starter(scene.bounds, scene.camera().eye)
+def starter_design(scene=None, preset: str | None = None) -> FogDesign:
+    """What File > New opens (``preset`` None: a light haze and some ground fog,
+    :func:`fogcore.presets.starter`), or File > New from Preset (``preset``: its name,
+    :func:`fogcore.presets.instantiate`), fitted to ``scene`` (a fogcore.scene.Scene; None: as over the
+    bundled countryside). DesignError for a scene so large (1e12 units) the fog leaves the format's bounds."""
+    bounds = scene.bounds if scene is not None else None
+    eye = scene.camera().eye if scene is not None else None
+    if preset is not None:
+        return instantiate(preset, bounds if bounds is not None else REFERENCE_BOUNDS, eye)
+    return starter() if scene is None else starter(bounds, eye)
 
 
 #: A first-run window lower than this (px) puts the Wind dock in a tab behind the Fog settings.
@@ -84,9 +87,10 @@ class MainWindow(QMainWindow):
     def __init__(self, document: Document | None = None, parent=None):
         super().__init__(parent)
         self.document = document or Document(starter_design(), parent=self)  # deleted with the window
-        # the starter as made (here or by File > New): while it is shown untouched, a scene opened over it
-        # gets a starter of its own (:meth:`open_scene`); None: the window opened with a document of its own
-        self._starter = self.document.design if document is None else None
+        # (the starter or a preset's design as made here, by File > New or New from Preset, its preset's name
+        # or None): while it is shown untouched, a scene opened over it gets one of its own (:meth:`open_scene`);
+        # (None, None): the window opened with a document of its own
+        self._starter = (self.document.design if document is None else None, None)
         self.view = ViewState(self)  # render settings, camera, time and scene: not part of the document
         self.setAcceptDrops(True)
         self._fit_to_screen()
@@ -105,7 +109,7 @@ class MainWindow(QMainWindow):
         self.autosaver = Autosaver(self.document, self.view, self)
         self.statusBar()   # made now: made by the first message, it took 22 px from the docks and the viewport then
         self._build_actions()
-        self.undo_keys = UndoKeysToDocument(self)
+        self.panel_keys = PanelKeys(self)
         self._build_toolbar()
         install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
         self.document.path_changed.connect(lambda _p: self._update_title())
@@ -113,6 +117,7 @@ class MainWindow(QMainWindow):
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
         self.view.scene_changed.connect(self._slice_precision)
         self.viewport.status_message.connect(self._viewport_status)
+        self.viewport.slow_frame_done.connect(self._slow_frame_done)
         self.document.notice.connect(lambda text: self.statusBar().showMessage(text, 8000))
         self._update_title()
         self._update_cameras()
@@ -123,6 +128,12 @@ class MainWindow(QMainWindow):
         event-loop turn: "Rendering full quality..." comes just before a frame that blocks the loop."""
         self.statusBar().showMessage(text, 6000)
         self.statusBar().repaint()
+
+    def _slow_frame_done(self, text: str) -> None:
+        """The time of the slow frame announced as "Rendering full quality...", in its place; a message
+        shown since (the edit that asked for the frame: "Placed point 5 at ...") is left standing."""
+        if self.statusBar().currentMessage() == RENDERING_FULL:
+            self._viewport_status(text)
 
     def _fit_to_screen(self) -> None:
         """The first-run size, :func:`first_run_size` of the screen's available area."""
@@ -381,24 +392,28 @@ class MainWindow(QMainWindow):
             return
         if self.maybe_save():
             self.document.reset(design, "")
-            self._starter = design
+            self._starter = (design, None)
 
     def _showing_untouched_starter(self) -> bool:
-        """The starter design as made (the window's first, or File > New's), unsaved and unedited (or
-        edited and undone back to it): nothing of the user's would be lost in making another."""
+        """The starter design or a preset's as made (the window's first, File > New's or New from
+        Preset's), unsaved and unedited (or edited and undone back to it): nothing of the user's would
+        be lost in making another."""
         document = self.document
-        return document.design is self._starter and not document.path and not document.is_modified()
+        return document.design is self._starter[0] and not document.path and not document.is_modified()
 
     def _starter_for_scene(self) -> str:
-        """The untouched starter made again for the scene just opened (a fresh document, as File > New
-        would make it: no undo step, the stack clean); returns the status bar's words for it."""
+        """The untouched starter or preset design made again for the scene just opened (a fresh
+        document, as File > New or New from Preset would make it there: no undo step, the stack clean);
+        returns the status bar's words for it."""
+        preset = self._starter[1]
+        what = "the starter design" if preset is None else f"the preset {preset}"
         try:
-            design = starter_design(self.view.scene)
+            design = starter_design(self.view.scene, preset)
         except DesignError as error:   # a scene so large (1e12 units) the fog leaves the format's bounds
-            return f"; the starter design kept, it cannot be fitted to the scene ({error})"
+            return f"; {what} kept, it cannot be fitted to the scene ({error})"
         self.document.reset(design, "")
-        self._starter = design
-        return ", the starter design fitted to it"
+        self._starter = (design, preset)
+        return f", {what} fitted to it"
 
     def new_from_preset(self, name: str | None = None) -> bool:
         """A new design from preset ``name`` (None: chosen in the gallery), fitted to the open scene."""
@@ -410,15 +425,15 @@ class MainWindow(QMainWindow):
             if gallery.exec() != QDialog.Accepted or gallery.chosen() is None:
                 return False
             name = gallery.chosen()
-        bounds = scene.bounds if scene is not None else REFERENCE_BOUNDS
         try:
-            design = instantiate(name, bounds, scene.camera().eye if scene is not None else None)
+            design = starter_design(scene, name)
         except DesignError as error:  # a scene so large (1e12 units) the fog leaves the format's bounds
             self.show_error("Cannot make a design from the preset", f"{self._scene_name()}: {error}")
             return False
         if not self.maybe_save():
             return False
         self.document.reset(design, "")
+        self._starter = (design, name)
         self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
         return True
 
@@ -440,7 +455,7 @@ class MainWindow(QMainWindow):
         try:
             self.document.load_file(path)
         except DesignError as error:
-            self.show_error("Cannot open the design", error)
+            self.show_error("Cannot open the design", other_kind(path, "design") or error)
             return False
         except (OSError, ValueError) as error:
             self.show_error("Cannot open the design", f"{path}: {error}")
@@ -470,19 +485,24 @@ class MainWindow(QMainWindow):
 
     def open_scene(self, path, up: str | None = None) -> bool:
         """Show the scene or mesh file ``path`` (``up``: its mesh's up axis, see fogcore.load_scene).
-        Over the untouched starter design the starter is made again for the scene (as File > New
-        there would); any other design is kept as it is (Design > Fit to Scene fits it)."""
+        Over the untouched starter design, or a preset's, it is made again for the scene (as File > New
+        or New from Preset there would); any other design is kept as it is (Design > Fit to Scene fits it)."""
         try:
             scene = load_scene(path, up)
         except ImportError as error:
             self.show_error("Cannot open the scene", f"scenes are not supported yet ({error})")
             return False
-        except (ValueError, OSError, KeyError, TypeError) as error:
+        except OSError as error:   # the loader names a missing file or a folder itself; not one it cannot read
+            self.show_error("Cannot open the scene", f"{error.filename or path}: cannot be read "
+                                                     f"({error.strerror or error}); check the path and permissions")
+            return False
+        except (ValueError, KeyError, TypeError) as error:
             message = str(error)
             if getattr(error, "problems", None):
                 message = error
             elif str(path) not in message:  # the scene loader's own messages name the file already
                 message = f"{path}: {message}"
+            message = other_kind(path, "scene") or message
             self.show_error("Cannot open the scene", message)
             return False
         starter = self._showing_untouched_starter()
@@ -514,19 +534,24 @@ class MainWindow(QMainWindow):
 
     def save_as(self) -> bool:
         path, _ = QFileDialog.getSaveFileName(self, "Save fog design as", self._folder(), DESIGN_FILTER)
-        if not path:
-            return False
-        if not Path(path).suffix:
-            path += ".json"
-            # The dialog checked the name as typed; ask again for the name we really write.
-            if Path(path).exists() and QMessageBox.question(
-                    self, "Replace file?", f"{path} already exists. Replace it?",
-                    QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
-                return False
-        if not self._save_to(path):
+        path = self._with_suffix(path, ".json", Path(path).suffix == "") if path else ""
+        if not path or not self._save_to(path):
             return False
         self._add_recent(path)
         return True
+
+    def _with_suffix(self, path: str, suffix: str, add: bool) -> str:
+        """``path`` from a save dialog, ``suffix`` added when ``add``; "" when that makes the name of a
+        file that exists and the user will not replace it (the dialog asked about the name as typed, and
+        "view" typed over an earlier view.png replaced it without a word)."""
+        if not add:
+            return path
+        path += suffix
+        if Path(path).exists() and QMessageBox.question(
+                self, "Replace file?", f"{path} already exists. Replace it?",
+                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+            return ""
+        return path
 
     def revert(self) -> None:
         if not self.document.path:
@@ -547,9 +572,8 @@ class MainWindow(QMainWindow):
         """The viewport's view at full quality without the gizmos (an artist's render, not the editing
         view), as a PNG written whole or not at all."""
         path, _ = QFileDialog.getSaveFileName(self, "Export viewport image", self._folder(), "PNG images (*.png)")
+        path = self._with_suffix(path, ".png", not path.lower().endswith(".png")) if path else ""
         if path:
-            if not path.lower().endswith(".png"):
-                path += ".png"
             try:
                 write_png(path, np.ascontiguousarray(self.viewport.clean_frame()[..., :3]))
             except OSError as error:
@@ -619,17 +643,9 @@ class MainWindow(QMainWindow):
     def open_dropped(self, path) -> bool:
         """A dropped file: a fog design if it says so, a scene JSON or a mesh (glTF, OBJ, STL...)
         as the scene; a .json file that cannot be read goes to the design's error message."""
-        data = None
-        try:
-            with open(path, "rb") as handle:
-                head = handle.read(64).lstrip()
-            if head.startswith(b"{") and Path(path).stat().st_size <= fogcore.io.MAX_FILE_BYTES:
-                data = json.loads(Path(path).read_text(encoding="utf-8"))
-        except (OSError, ValueError, UnicodeDecodeError):
-            data = None
-        if isinstance(data, dict):
-            is_design = data.get("format") == "fogdesign" or "terms" in data
-            return self.open_design(path) if is_design else self.open_scene(path)
+        data = json_object(path)
+        if data is not None:
+            return self.open_design(path) if is_design(data) else self.open_scene(path)
         if str(path).lower().endswith(".json"):
             return self.open_design(path)
         return self.open_scene(path)  # a mesh: never the unsaved-changes prompt for it
@@ -643,13 +659,18 @@ class MainWindow(QMainWindow):
             event.ignore()
 
 
-class UndoKeysToDocument(QObject):
-    """Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design.
+class PanelKeys(QObject):
+    """The window's keys where the focus is in a panel (an app-wide event filter on ShortcutOverride).
 
-    A line edit or spin box takes these keys for its own text (ShortcutOverride): after typing a
-    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the
-    design kept the new name. The boxes commit on Enter or leaving them, so the design's stack
-    is what the keys mean there too."""
+    Ctrl+Z and Ctrl+Shift+Z typed in a text or number box of ``window`` undo and redo the design:
+    a line edit or spin box takes these keys for its own text (ShortcutOverride), so after typing a
+    weight and Enter, Ctrl+Z did nothing, and in a name box it put the old text back while the design
+    kept the new name. The boxes commit on Enter or leaving them, so the design's stack is what the
+    keys mean there too.
+
+    Tab moves the focus to the next box or control, as in any form; only the viewport takes it for
+    fly mode (View > Fly Mode's shortcut): typed in a position's x box, Tab turned fly mode on and
+    left the focus there instead of going to y."""
 
     def __init__(self, window):
         super().__init__(window)
@@ -657,10 +678,17 @@ class UndoKeysToDocument(QObject):
         QApplication.instance().installEventFilter(self)   # the boxes are the focus, not the window
 
     def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
-        if (event.type() == QEvent.ShortcutOverride and isinstance(obj, (QLineEdit, QAbstractSpinBox))
-                and (event.matches(QKeySequence.Undo) or event.matches(QKeySequence.Redo))
-                and self.window.isAncestorOf(obj)):
+        if event.type() != QEvent.ShortcutOverride or not isinstance(obj, QWidget):
+            return False
+        if not self.window.isAncestorOf(obj):
+            return False
+        if isinstance(obj, (QLineEdit, QAbstractSpinBox)) and (event.matches(QKeySequence.Undo)
+                                                                or event.matches(QKeySequence.Redo)):
             return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
+        if (event.key() == Qt.Key_Tab and event.modifiers() == Qt.NoModifier
+                and obj is QApplication.focusWidget() and obj is not self.window.viewport):
+            event.accept()  # the widget's own key: Qt moves the focus on
+            return True
         return False
 
 

@@ -45,6 +45,9 @@ class ViewportInput:
         self._fly_timer = QTimer(self)
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
+        self.document.selection_changed.connect(self._place_follows)
+        self.document.replaced.connect(
+            lambda: self._place_index >= 0 and self._end_place("Placing ended: another design was opened"))
 
     # --- camera ------------------------------------------------------------------
 
@@ -120,10 +123,40 @@ class ViewportInput:
         return ground_point(self.camera, x, y, self.width(), self.height())
 
     def begin_place(self, index: int) -> None:
+        """Place mode: the next click on a surface moves term ``index`` (and whichever term is selected
+        next: :meth:`_place_follows`) there."""
         self._place_index = index
         self.setCursor(Qt.CrossCursor)
-        self.status_message.emit("Click a surface in the viewport to place the term (Esc cancels)")
+        self._place_prompt()
+
+    def _place_prompt(self) -> None:
+        term = self.document.design.terms[self._place_index]
+        self._say(f"Click a surface in the viewport to place {term_label(term, self._place_index)} (Esc cancels)")
+
+    def _place_follows(self, index: int) -> None:
+        """The selection changed in Place mode: the click places the term selected now, as a Blender or
+        Maya tool acts on the selection (it placed the first one, which the term list no longer showed);
+        a term with nothing to place, or none, ends Place mode with a line saying so."""
+        if self._place_index < 0 or index == self._place_index:
+            return
+        terms = self.document.design.terms
+        if 0 <= index < len(terms) and handle_field(terms[index]) is not None:
+            self._place_index = index
+            self._place_prompt()
+            return
+        self._end_place(f"Placing ended: {term_label(terms[index], index)} has no position to place"
+                        if 0 <= index < len(terms) else "Placing ended: no term is selected")
+
+    def _end_place(self, message: str) -> None:
+        self._place_index = -1
+        self.unsetCursor()
+        self._say(message)  # not the prompt to click, left standing
+
+    def _say(self, message: str) -> None:
+        """A frame (the readout changed) and ``message`` on the status bar, in that order: the frame's
+        "Rendering full quality..." (when it is slow) would hide a message shown before it."""
         self.request_frame()
+        self.status_message.emit(message)
 
     def handle_at(self, x, y) -> int:
         """The term whose gizmo is under (x, y), where it is drawn: at the current time, moved by the wind."""
@@ -207,10 +240,7 @@ class ViewportInput:
         if key == Qt.Key_Escape and self._drag is not None:
             self.cancel_drag()
         elif key == Qt.Key_Escape and self._place_index >= 0:
-            self._place_index = -1
-            self.unsetCursor()
-            self.status_message.emit("Placing cancelled")  # not the prompt to click, left standing
-            self.request_frame()
+            self._end_place("Placing cancelled")
         elif key in AXIS_KEYS and self._drag is not None and not event.isAutoRepeat():
             plane = bool(event.modifiers() & Qt.ShiftModifier)
             self.set_drag_lock(AXIS_KEYS[key], plane)
@@ -258,13 +288,11 @@ class ViewportInput:
         terms = self.document.design.terms
         if not (0 <= index < len(terms)) or handle_field(terms[index]) is None:
             # an undo or redo since "Place" removed the term (its index: one without a handle, or none)
-            self.status_message.emit("Nothing to place: an undo or redo removed the term")
-            self.request_frame()
+            self._say("Nothing to place: an undo or redo removed the term")
             return
         point = self.pick(x, y)
         if point is None:
-            self.status_message.emit("Nothing there to place on")
-            self.request_frame()
+            self._say("Nothing there to place on")
             return
         term = terms[index]
         value = field_value(point - wind_shift(self.document.design, index, self.view.t))
@@ -313,8 +341,7 @@ class ViewportInput:
         self._drag = self._drag_from = self._drag_term = None
         self._last_pos = None
         self.document.end_merge()
-        self.status_message.emit("Drag ended: an undo or redo changed the term")
-        self.request_frame()
+        self._say("Drag ended: an undo or redo changed the term")
         return False
 
     def _drag_to(self, x, y, axis_only: bool, final: bool) -> None:
