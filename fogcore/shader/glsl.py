@@ -93,7 +93,7 @@ __all__ = [
 ]
 
 #: Bumped whenever a template changes what the generated code means (part of the structure key).
-TEMPLATE_VERSION = 3
+TEMPLATE_VERSION = 4
 
 
 # --------------------------------------------------------------------------- templates

@@ -18,17 +18,26 @@ there; the floor absorbs what a 1e-12 ray cannot carry in float32. One addition:
 cancels (a cosine over hundreds of periods, signed control values) is allowed 32 eps32 L max|rho|
 more, the float32 rounding of the integrand's own size over the segment (a cosine's sinc(k a.u L / 2)
 is off by eps32 for any argument: 1.3e-6 on a 272-unit ray of weight 0.11 whose tau is 4.6e-7).
+
+The height: the GLSL caps its exponent at 80 (float32), numpy at 700, with the same meaning (saturated past the
+cap, integrated piecewise across it); the GPU is held to numpy's height term with the cap at the GLSL's
+(GLSL_HEIGHT_CAP). Between the two caps tau exceeds 1e34 w L, and exp(-tau) is 0 in float32 for both.
 """
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
+from unittest.mock import patch
 
 import numpy as np
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 import fogcore
+from fogcore.integrals import projections
+from fogcore.shader.glsl import template
+from fogcore.terms import Height
 
 from test_glsl import check_against_numpy
 
@@ -42,11 +51,11 @@ GPU_FUZZ = settings(max_examples=4, deadline=None, derandomize=True, database=No
                                            HealthCheck.filter_too_much])
 # The families whose edges hold within the tolerance above. Left out (see docs/readme-fuzz.md): the
 # cosine (its float32 density misses 1e-4 relative at k x ~ 2400 rad; far, tau was 0.3% off once),
-# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean), the height
-# (the GLSL caps exponents at 80, numpy at 700), the line and the sphere far (2e-5 relative,
-# just over TAU_REL: float32 conditioning at c ~ 1e-3, not yet told apart from a defect).
-NEAR_KINDS = ["point", "sphere", "gaussian"]
-FAR_KINDS = ["point", "gaussian"]
+# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean), the line and
+# the sphere far (2e-5 relative, just over TAU_REL: float32 conditioning at c ~ 1e-3, not yet told
+# apart from a defect).
+NEAR_KINDS = ["point", "sphere", "gaussian", "height"]
+FAR_KINDS = ["point", "gaussian", "height"]
 SANE = {"c": (1e-3, 1e3), "d": (1e-3, 1e3), "falloff": (0.0, 2.0), "sigma": (0.05, 1e3), "radius": (0.05, 1e3),
         "wavelength": (0.5, 1e3), "half_width": (0.3, 1e3), "length": (0.05, 1e3)}
 
@@ -80,6 +89,22 @@ def gpu_cases(draw, kind, far=False):
 
 EPS32 = float(np.finfo(np.float32).eps)
 
+#: The GLSL's height exponent cap (height.glsl: 80, where float32 has room for w L; numpy's is 700). The GPU
+#: is held to numpy's height term with this cap: the same piecewise meaning, saturated past the cap.
+GLSL_HEIGHT_CAP = float(re.search(r"const float FOG_MAX_EXPONENT = ([0-9.]+);", template("height.glsl")).group(1))
+
+#: Cases that failed before their fix ((kind, far) -> [(term, O, P, eye)], O and P relative to the eye); each
+#: runs as an @example.
+REGRESSIONS = {
+    # a height segment crossing the cap was integrated as exp(80) E(x) over all of it: from 1000 below the base
+    # up to it, 920 units are saturated (tau = w e^80 (920 + 1 - e^-80)) and it came out 920x short; below: crossing
+    # the cap 3e-4 from one end, slanted, wholly past it, zero length there
+    ("height", False): [
+        (Height(weight=1.0, base=0.0, falloff=1.0), [[0.0, -1000.0, 0.0]], [[0.0, 0.0, 0.0]], None),
+        (Height(weight=0.5, base=2.0, falloff=2.0), [[0.0, -38.0, 0.0], [1.0, -60.0, 2.0], [3.0, -45.0, 0.0]],
+         [[0.5, -37.9997, 0.25], [0.0, -70.0, 0.0], [3.0, -45.0, 0.0]], None)],
+}
+
 
 def cancelled_floor(design):
     """32 eps32 L max|rho| per segment (module docstring): what float32 can carry in a cancelled tau."""
@@ -98,7 +123,11 @@ def _gpu_test(kind, far=False):
     @given(case=gpu_cases(kind, far=far))
     def test(ctx, case):
         design, O, P, eye = case
-        check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=cancelled_floor(design))
+        with patch.object(projections, "HEIGHT_EXPONENT_CAP", GLSL_HEIGHT_CAP):
+            check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=cancelled_floor(design))
+    for term, O, P, eye in REGRESSIONS.get((kind, far), []):
+        design = fogcore.FogDesign(terms=(term,), max_distance=1e4)
+        test = example(case=(design, np.array(O), np.array(P), np.array(eye if far else (0.0, 0.0, 0.0))))(test)
     return test
 
 
@@ -106,3 +135,4 @@ for _kind in NEAR_KINDS:
     globals()[f"test_gpu_{_kind}_matches_numpy_at_edges"] = _gpu_test(_kind)
 for _kind in FAR_KINDS:
     globals()[f"test_gpu_{_kind}_far_eye_relative"] = _gpu_test(_kind, far=True)
+
