@@ -55,9 +55,10 @@ to the box and never loops. :func:`fog_march_transmittance` caps its steps at
 **Cost** (llvmpipe, Mesa 22.3, 2 cores). llvmpipe executes both sides of
 every ``if``, even on a uniform condition, and runs a loop until its slowest
 lane is done, so the templates use selects and as few transcendental calls as
-possible over all their branches (point / line pieces one atan each, the
-sphere one atan and one log for both exterior pieces, the gaussian four exps,
-the cosine one cos and one sin, the height two exps, polynomials none). With
+possible over all their branches (point / line pieces one inversesqrt each and
+an atan that is a polynomial, ``fog_atan2``, since llvmpipe's own is 2e-5 off;
+the sphere two sqrts, that atan and one log per exterior piece, the gaussian
+four exps, the cosine one cos and one sin, the height two exps, polynomials none). With
 the bundled 16-term ``scenes/mix16.json`` a full-screen ``fog_transmittance``
 pass at 1280x720 measured about 35 ms (best of 9); per term roughly 1.5 ms
 (cosine, 1-axis polynomial, height), 2-2.5 ms (point, infinite line), 3-4 ms

@@ -33,10 +33,11 @@ def test_counts_inline_calls_and_unroll_literal_loops():
     assert walked["loops"] == ["FOG_MAX_TILE_STEPS"]
 
 
-def test_the_point_forms_take_one_division_and_two_transcendental_calls():
+def test_the_point_forms_take_one_division_and_one_transcendental_call():
+    """The division is fog_atan2's (its range reduction), the call inversesqrt: the atan is a polynomial."""
     counts = operation_counts(FogShader.from_design(io.load(SCENES / "fig8-point-potentials.json")).source)
-    assert (counts["fog_atan_form"]["divisions"], counts["fog_atan_form"]["transcendental"]) == (1, 2)
-    assert counts["fog_tau_point"]["transcendental"] == 2
+    assert (counts["fog_atan_form"]["divisions"], counts["fog_atan_form"]["transcendental"]) == (1, 1)
+    assert counts["fog_tau_point"]["transcendental"] == 1
 
 
 def test_family_counts_of_mix16():

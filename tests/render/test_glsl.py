@@ -42,10 +42,10 @@ TAU_REL = {   # relative error allowed per term, by code family (measured maximu
     "cosine": 1e-5,       # 2.4e-6
     "height": 1e-5,       # 3.0e-6 (also at tau ~ 1e13)
     "gaussian": 1e-5,     # 3e-8
-    "point": 1.5e-5,      # 4.0e-6
-    "line": 1e-5,         # 1.5e-6
-    "segment": 1e-5,      # 2.7e-6
-    "sphere": 1e-5,       # 2.3e-7
+    "point": 1e-5,        # 4.2e-6 (1.3e-5 with llvmpipe's atan, 2e-5 off: fog_atan2 replaced it)
+    "line": 1e-5,         # 3.4e-7
+    "segment": 1e-5,      # 1.4e-6
+    "sphere": 1e-5,       # 2.2e-7
     "polynomial": 1e-5,   # 3.0e-6
 }
 TAU_FLOOR = 1e-6
@@ -400,6 +400,46 @@ def test_sphere_branches(ctx):
         check_against_numpy(ctx, design, origins, ends)
         log_branch = np.mean(d * (c + d * (h2 - radius ** 2)) < 0)
         assert (log_branch > 0.3) if c / d < radius ** 2 else (log_branch == 0)
+
+
+ATAN_PASS = """#version 330 core
+{forms}
+uniform sampler2D args;
+out vec4 result;
+void main() {{
+    vec2 yx = texelFetch(args, ivec2(gl_FragCoord.xy), 0).xy;
+    result = vec4(fog_atan2(yx.x, yx.y), 0.0, 0.0, 0.0);
+}}
+"""
+
+
+def test_atan2_is_float32_accurate(ctx):
+    """fog_atan2 (forms.glsl) within 4 eps32 relative of float64 atan2 on the upper half plane, 1e-6 to 1e6 (the
+    builtin atan of llvmpipe, Mesa 22.3, is 2.1e-5 off here: the point, line and sphere forms inherited that)."""
+    rng = np.random.default_rng(5)
+    n = WIDTH * 64
+    yx = np.zeros((n, 4), dtype=np.float32)
+    yx[:, 0] = 10.0 ** rng.uniform(-6, 6, n)
+    yx[:, 1] = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-6, 6, n)
+    yx[:7, :2] = [[0, 1], [0, -1], [1, 0], [1, 1], [1, -1], [1e-3, 1], [1, 1e-3]]
+    program = ctx.program(vertex_shader=VERTEX, fragment_shader=ATAN_PASS.format(forms=glsl.template("forms.glsl")))
+    args = ctx.texture((WIDTH, 64), 4, yx.tobytes(), dtype="f4")
+    target = ctx.texture((WIDTH, 64), 4, dtype="f4")
+    fbo = ctx.framebuffer(color_attachments=[target])
+    quad = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype="f4").tobytes())
+    vao = ctx.vertex_array(program, [(quad, "2f", "pos")])
+    try:
+        args.use(0)
+        fbo.use()
+        vao.render(mode=ctx.TRIANGLE_STRIP)
+        out = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(-1, 4).astype(np.float64)
+    finally:
+        ctx.detect_framebuffer(0).use()
+        for obj in (vao, quad, fbo, target, args, program):
+            obj.release()
+    want = np.arctan2(yx[:, 0].astype(np.float64), yx[:, 1].astype(np.float64))
+    rel = np.abs(out[:, 0] - want) / np.where(want == 0.0, 1.0, want)
+    assert rel.max() <= 4.0 * np.finfo(np.float32).eps, (rel.max(), yx[np.argmax(rel), :2])
 
 
 @pytest.mark.parametrize("axes", [1, 2, 3])

@@ -37,7 +37,7 @@ from hypothesis import strategies as st
 import fogcore
 from fogcore.integrals import projections
 from fogcore.shader.glsl import template
-from fogcore.terms import Height
+from fogcore.terms import Height, Line, Sphere
 
 from test_glsl import check_against_numpy
 
@@ -50,12 +50,10 @@ GPU_FUZZ = settings(max_examples=4, deadline=None, derandomize=True, database=No
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
                                            HealthCheck.filter_too_much])
 # The families whose edges hold within the tolerance above. Left out (see docs/readme-fuzz.md): the
-# cosine (its float32 density misses 1e-4 relative at k x ~ 2400 rad; far, tau was 0.3% off once),
-# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean), the line and
-# the sphere far (2e-5 relative, just over TAU_REL: float32 conditioning at c ~ 1e-3, not yet told
-# apart from a defect).
-NEAR_KINDS = ["point", "sphere", "gaussian", "height"]
-FAR_KINDS = ["point", "gaussian", "height"]
+# cosine (its float32 density misses 1e-4 relative at k x ~ 2400 rad; far, tau was 0.3% off once) and
+# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean).
+NEAR_KINDS = ["point", "sphere", "gaussian", "height", "line"]
+FAR_KINDS = ["point", "gaussian", "height", "line", "sphere"]
 SANE = {"c": (1e-3, 1e3), "d": (1e-3, 1e3), "falloff": (0.0, 2.0), "sigma": (0.05, 1e3), "radius": (0.05, 1e3),
         "wavelength": (0.5, 1e3), "half_width": (0.3, 1e3), "length": (0.05, 1e3)}
 
@@ -103,6 +101,19 @@ REGRESSIONS = {
         (Height(weight=1.0, base=0.0, falloff=1.0), [[0.0, -1000.0, 0.0]], [[0.0, 0.0, 0.0]], None),
         (Height(weight=0.5, base=2.0, falloff=2.0), [[0.0, -38.0, 0.0], [1.0, -60.0, 2.0], [3.0, -45.0, 0.0]],
          [[0.5, -37.9997, 0.25], [0.0, -70.0, 0.0], [3.0, -45.0, 0.0]], None)],
+    # the point form's atan (llvmpipe's, 2.1e-5 relative off at small arguments) at z ~ 0.03: 2.0e-5 off
+    ("line", False): [
+        (Line(weight=-1.0, point=(-0.49972295151100443, -2.9289846950999094, -0.01511452338112207),
+              direction=(0.9977121154347467, 0.0, -0.06760572989564342), length=1.0, c=1.7281166770935277,
+              d=0.0017789800455571749),
+         [[1.7520615548544989, -3.019486007304407, -0.3361586752417687]],
+         [[2.802061554854499, -3.019486007304407, -0.3361586752417687]], None)],
+    # the same atan in the sphere's exterior pieces, 2.6e6 out: 2.0e-5 off
+    ("sphere", True): [
+        (Sphere(weight=2.106282976654226, center=(2628294.2703791023, 3.986373154023097, 1.5781013374489525),
+                radius=0.7154230907710794, c=1.000000137244776, d=0.009451680591019638),
+         [[-6.103515625e-05, 3.2709500632520174, 1.8573878802561032]],
+         [[-6.103515625e-05, 3.2709500632520174, 1.52405454692277]], (2628294.2704401375, 0.0, 0.0))],
 }
 
 

@@ -20,6 +20,20 @@ float fog_expm1_ratio(float x) {
     return (1.0 - exp(-x)) / x;
 }
 
+// atan2(y, x) for y >= 0 (in [0, pi]) to float32 accuracy (relative error < 2e-7, measured against float64).
+// The GL's own atan need not be: llvmpipe's (Mesa 22.3) is 2.1e-5 relative off at small arguments (measured),
+// which the point / line / sphere forms passed on whole (their tau is atan(z) / r). Same cost: one division (t = min / max, the builtin's own range reduction), then atan(t) on [0, 1]
+// as t (1 + s q(s)), s = t^2, q of degree 7 fitted for relative error (Lawson's minimax iteration).
+float fog_atan2(float y, float x) {
+    float ax = abs(x);
+    float t = min(y, ax) / max(max(y, ax), 1.0e-30);
+    float s = t * t;
+    float a = t * (1.0 + s * (-3.333315268e-01 + s * (1.999377146e-01 + s * (-1.421104384e-01 + s * (1.066595866e-01
+              + s * (-7.552115015e-02 + s * (4.321067872e-02 + s * (-1.636719676e-02 + s * 2.920508726e-03))))))));
+    a = y > ax ? 0.5 * FOG_PI - a : a;
+    return x < 0.0 ? FOG_PI - a : a;
+}
+
 // Cost note (llvmpipe, the CPU rasteriser this must run on): both sides of every `if` are executed,
 // even on a uniform condition, so the forms below are written with selects and as few
 // transcendental calls as possible over all of their branches.
@@ -29,7 +43,7 @@ float fog_expm1_ratio(float x) {
 // integrals.potentials._inverse_quadratic (den formed from the far end of the piece, a sum of non-negative terms
 // unless the piece straddles the closest approach; branch on the sign of r2):
 //   r2 > 0: atan2(r delta, den) / r       r2 < 0: artanh(r delta / den) / r       r2 = 0: delta / den
-// float32 additions: both branches switch to their series (delta / den) (1 -/+ z^2/3 ...) for small
+// float32 additions: the sphere's branches switch to their series (delta / den) (1 -/+ z^2/3 ...) for small
 // z = r delta / den (no 0/0 as r -> 0; GLSL has no log1p).
 
 // den of a piece, formed from its end on the far side of the closest approach.
@@ -38,19 +52,16 @@ float fog_iq_den(float delta, float ea, float eb, float ga, float gb, float c, f
 }
 
 // The r2 >= 0 case alone (point, line, finite line: r2 = d (c + d h^2) or d (alpha c + d triple^2)):
-// one atan and one division. The sphere, where r2 may be negative, has its own (sphere.glsl).
-// atan2(r delta, den) with r delta >= 0 is atan(z) + (pi where den < 0), z = r delta / den: the
-// one-argument atan of the ratio already formed (atan2 divides again), and 1 / r by inversesqrt
-// (r2 floored at 1e-30 so that r2 = 0 gives r = 0, 1 / r finite: the series branch is taken there).
+// atan2(r delta, den) / r by fog_atan2 (its one division; accurate for small arguments, so no series is needed)
+// and 1 / r by inversesqrt. r2 is floored at 1e-30: for r2 = 0 (d = 0) the angle is then 1e-15 delta / den and the
+// result delta / den (the atan's z^2 / 3 is 1e-22 at most there). The sphere, where r2 may be negative, has its
+// own (sphere.glsl).
 float fog_atan_form(float delta, float ea, float eb, float ga, float gb, float c, float d, float r2) {
     float den = fog_iq_den(delta, ea, eb, ga, gb, c, d);
-    float inv_r = inversesqrt(max(r2, 1.0e-30));
-    float r = r2 * inv_r;
-    float ratio = delta / den;
-    float z = r * ratio;
-    float angle = atan(z) + (den < 0.0 ? FOG_PI : 0.0);
-    float result = (den > 0.0 && z < 1.0e-3) ? ratio * (1.0 - z * z * (1.0 / 3.0)) : angle * inv_r;
-    return delta > 0.0 ? result : 0.0;
+    float floored = max(r2, 1.0e-30);
+    float inv_r = inversesqrt(floored);
+    float angle = fog_atan2(floored * inv_r * delta, den);
+    return delta > 0.0 ? angle * inv_r : 0.0;
 }
 
 // integral over [sa, sb] of ds / (c + d |q + s u|^2), q = O - centre (integrals.potentials, the point).

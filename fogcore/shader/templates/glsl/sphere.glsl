@@ -50,7 +50,7 @@ float fog_tau_sphere(int i, vec3 o, vec3 p, vec3 u, float L) {
     // r2 > 0: atan2(z1) + atan2(z2) = arg((1 + i z1)(1 + i z2)), both angles in [0, pi/2)
     float atan_branch = zmax < 1.0e-3
         ? ratio1 * (1.0 - zz1 * (1.0 / 3.0)) + ratio2 * (1.0 - zz2 * (1.0 / 3.0))
-        : atan(z1 + z2, 1.0 - z1 * z2) * inv_r;
+        : fog_atan2(z1 + z2, 1.0 - z1 * z2) * inv_r;
     // r2 < 0: artanh(z1) + artanh(z2) = 0.5 (log((1 + z1) / (1 - z1)) + log((1 + z2) / (1 - z2))), 0 <= z < 1;
     // 1 - z without cancellation near 1: den - r delta = (c + d e_near)(|g_far| + k) / (|g_near| + k)
     // (as numerator / denominator pairs). One log per piece: each argument is at most about den / c, and
