@@ -143,10 +143,12 @@ def tau_rel(design, t):
     return np.array([TAU_REL[code(term)] for term in design.at(t).terms if term.enabled])
 
 
-def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=True, floor=None):
+def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=True, floor=None,
+                        density_floor=None):
     """GPU tau / f / K at the float32 local points vs numpy at origin + those points (world).
 
-    ``floor(o, p)``: an extra allowed error per segment (N,), from the world points the GPU saw.
+    ``floor(o, p)``: an extra allowed error per segment (N,), from the world points the GPU saw;
+    ``density_floor(p)``: the same for the density at the end points.
     """
     base = np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64)
     got = gpu_eval(ctx, design, origins, ends, t=t, origin=origin)
@@ -169,8 +171,9 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
         rho = design.density(p, t)
         rscale = np.abs(per_term(design, t, lambda term, s: term.density(p - s), len(o))).sum(axis=0)
         derr = np.abs(got["rho"] - rho)
-        worst = int(np.argmax(derr / (rscale + 1e-3)))
-        assert np.all(derr <= K_REL * rscale + 1e-7), (
+        allowed = K_REL * rscale + 1e-7 + (0.0 if density_floor is None else density_floor(p))
+        worst = int(np.argmax(derr / allowed))
+        assert np.all(derr <= allowed), (
             f"density: worst point {worst}: gpu {got['rho'][worst]!r} numpy {rho[worst]!r} at {p[worst]}")
     return got, tau
 

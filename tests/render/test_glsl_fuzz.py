@@ -22,6 +22,13 @@ is off by eps32 for any argument: 1.3e-6 on a 272-unit ray of weight 0.11 whose 
 The height: the GLSL caps its exponent at 80 (float32), numpy at 700, with the same meaning (saturated past the
 cap, integrated piecewise across it); the GPU is held to numpy's height term with the cap at the GLSL's
 (GLSL_HEIGHT_CAP). Between the two caps tau exceeds 1e34 w L, and exp(-tau) is 0 in float32 for both.
+
+The cosine: its phase is a float32 number of up to k L / 2 radians (thousands here), so its absolute error
+grows with it: arg = (k a) . M + phase' carries 3 eps32 (sum |(k a)_i M_i| + pi), and tau = w L cos(arg)
+sinc(h) that times |w| L (phase_floors derives it). That is conditioning, not a defect: k a itself is rounded
+to float32 (a rotation of the layers by 6e-8 rad), and float32 has nothing finer (the far regression, a ray
+across the layers where cos(arg) ~ 0, is 0.3 % off and is the float32 formula to the ulp:
+test_cosine_far_gap_is_the_float32_formula). The bound is about 10x what is seen (roundings rarely align).
 """
 from __future__ import annotations
 
@@ -36,10 +43,10 @@ from hypothesis import strategies as st
 
 import fogcore
 from fogcore.integrals import projections
-from fogcore.shader.glsl import template
-from fogcore.terms import Height, Line, Sphere
+from fogcore.shader.glsl import FogShader, template
+from fogcore.terms import Cosine, Height, Line, Sphere
 
-from test_glsl import check_against_numpy
+from test_glsl import check_against_numpy, gpu_eval
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))     # the core tests' strategies
 from test_integrals_fuzz import log10_uniform, segments, terms, translated  # noqa: E402
@@ -49,11 +56,10 @@ GPU_FUZZ = settings(max_examples=4, deadline=None, derandomize=True, database=No
                     phases=[Phase.explicit, Phase.generate],
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
                                            HealthCheck.filter_too_much])
-# The families whose edges hold within the tolerance above. Left out (see docs/readme-fuzz.md): the
-# cosine (its float32 density misses 1e-4 relative at k x ~ 2400 rad; far, tau was 0.3% off once) and
-# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean).
-NEAR_KINDS = ["point", "sphere", "gaussian", "height", "line"]
-FAR_KINDS = ["point", "gaussian", "height", "line", "sphere"]
+# Every family with a closed form but the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes
+# the tile mean; docs/readme-fuzz.md). The constant is summed on the CPU.
+NEAR_KINDS = ["point", "sphere", "gaussian", "height", "line", "cosine"]
+FAR_KINDS = ["point", "gaussian", "height", "line", "sphere", "cosine"]
 SANE = {"c": (1e-3, 1e3), "d": (1e-3, 1e3), "falloff": (0.0, 2.0), "sigma": (0.05, 1e3), "radius": (0.05, 1e3),
         "wavelength": (0.5, 1e3), "half_width": (0.3, 1e3), "length": (0.05, 1e3)}
 
@@ -114,6 +120,16 @@ REGRESSIONS = {
                 radius=0.7154230907710794, c=1.000000137244776, d=0.009451680591019638),
          [[-6.103515625e-05, 3.2709500632520174, 1.8573878802561032]],
          [[-6.103515625e-05, 3.2709500632520174, 1.52405454692277]], (2628294.2704401375, 0.0, 0.0))],
+    # a ray across the layers (a . u = 0) where cos(arg) ~ -0.008: the float32 phase (k a rounded, the dot of
+    # components of 328 rad cancelling) is 2.3e-5 rad off, 0.3 % of this tau; phase_floors allows 2.3e-4
+    ("cosine", True): [
+        (Cosine(weight=-0.0020928830526796127, direction=(-0.37554827072767566, 0.9268028357495743, 0.0),
+                wavelength=1.5565322178970264, phase=-13.237819465401072),
+         [[0.0, 0.0, 0.0]], [[-432.7795420447615, -175.36589482894257, 0.0]], (0.0, 6e7, 8e7))],
+    # the density at a phase of 1198 rad, 3.6e-5 off (float32 spacing there: 1.2e-4 rad)
+    ("cosine", False): [
+        (Cosine(weight=1.0, direction=(0.0, -1.0, 0.0), wavelength=1.0, phase=9.0),
+         [[0.0, 0.0, 0.0]], [[0.0, 191.16497803, 0.0]], None)],
 }
 
 
@@ -129,13 +145,59 @@ def cancelled_floor(design):
     return floor
 
 
+EPS64 = float(np.finfo(np.float64).eps)
+
+
+def phase_floors(term, eye):
+    """(floor(o, p), density_floor(p)) of a cosine (module docstring, "The cosine"), from world points.
+
+    The GLSL forms arg = (k a) . M + phase' and h = (k a) . (P - O) / 2 in float32 from the eye-relative M, P - O:
+    rounding k a, M, the products and the sums moves them by at most 3 eps32 S (S = sum |(k a)_i M_i| + pi for
+    arg, sum |(k a)_i (P - O)_i| / 2 for h; cos and sin add eps32). tau = w L cos(arg) sinc(h) moves by
+    |w| L ((|sinc(h)| + d_sinc) d_arg + d_sinc + 4 eps32), d_sinc = (|sinc'(h)| + d_h / 6) d_h, the density
+    w cos(arg_x) by |w| (3 eps32 (S_x + pi) + eps32). numpy's own world phase carries k eps64 |eye| (4x, as
+    test_integrals_fuzz allows it).
+    """
+    A = (2.0 * np.pi / term.wavelength) * np.asarray(term.direction, dtype=np.float64)
+    w = abs(term.weight)
+    world = 4.0 * w * float(np.abs(A).sum()) * EPS64 * float(np.abs(eye).max())
+
+    def floor(o, p):
+        o, p = o - eye, p - eye
+        L = np.linalg.norm(p - o, axis=1)
+        d_arg = 3.0 * EPS32 * (np.abs(0.5 * (o + p) * A).sum(axis=1) + np.pi)
+        d_h = 3.0 * EPS32 * np.abs(0.5 * (p - o) * A).sum(axis=1)
+        h = 0.5 * (p - o) @ A
+        safe = np.where(h == 0.0, 1.0, h)
+        sinc = np.where(h == 0.0, 1.0, np.sin(safe) / safe)
+        slope = np.where(h == 0.0, 0.0, (np.cos(h) - sinc) / safe)                       # sinc'(h)
+        d_sinc = (np.abs(slope) + d_h / 6.0) * d_h
+        return w * L * ((np.abs(sinc) + d_sinc) * d_arg + d_sinc + 4.0 * EPS32) + world * L
+
+    def density_floor(p):
+        return w * (3.0 * EPS32 * (np.abs((p - eye) * A).sum(axis=1) + np.pi) + EPS32) + world
+    return floor, density_floor
+
+
+def floors(design, eye):
+    """check_against_numpy's floor and density_floor for the design's one term, from world points."""
+    cancelled = cancelled_floor(design)
+    term = design.terms[0]
+    if term.type != "cosine":
+        return cancelled, None
+    phase, density = phase_floors(term, eye)
+    return (lambda o, p: cancelled(o, p) + phase(o, p)), density
+
+
 def _gpu_test(kind, far=False):
     @GPU_FUZZ
     @given(case=gpu_cases(kind, far=far))
     def test(ctx, case):
         design, O, P, eye = case
+        floor, density_floor = floors(design, eye)
         with patch.object(projections, "HEIGHT_EXPONENT_CAP", GLSL_HEIGHT_CAP):
-            check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=cancelled_floor(design))
+            check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=floor,
+                                density_floor=density_floor)
     for term, O, P, eye in REGRESSIONS.get((kind, far), []):
         design = fogcore.FogDesign(terms=(term,), max_distance=1e4)
         test = example(case=(design, np.array(O), np.array(P), np.array(eye if far else (0.0, 0.0, 0.0))))(test)
@@ -147,3 +209,27 @@ for _kind in NEAR_KINDS:
 for _kind in FAR_KINDS:
     globals()[f"test_gpu_{_kind}_far_eye_relative"] = _gpu_test(_kind, far=True)
 
+
+def test_cosine_far_gap_is_the_float32_formula(ctx):
+    """The 0.3 % of the far cosine regression is float32 rounding, not a defect: the mid-point form of cosine.glsl
+    evaluated in numpy float32 (each operation rounded, the uniforms as the GPU got them) gives llvmpipe's tau to the
+    ulp, and the gap to float64 is 100x that. (Its phase: k a, rounded, moves each of two cancelling 328 rad
+    products by 1e-5 rad: 1.7e-5 of the 2.3e-5 rad; the dot's own roundings the rest.)"""
+    term, O, P, eye = REGRESSIONS[("cosine", True)][0]
+    design = fogcore.FogDesign(terms=(term,), max_distance=1e4)
+    got = gpu_eval(ctx, design, O, P, origin=eye)
+    rows = FogShader.from_design(design).uniforms(design, 0.0, None, eye)["fog_cosine"]
+    A, w = rows[0], rows[1][0]
+    o, p = np.float32(got["o32"][0]), np.float32(got["p32"][0])
+    f32 = np.float32
+
+    def dot(v):
+        return (A[0] * v[0] + A[1] * v[1]) + A[2] * v[2]
+    arg = dot(f32(0.5) * (o + p)) + A[3]
+    h = f32(0.5) * dot(p - o)
+    sinc = f32(1.0) - h * h * f32(1.0 / 6.0) * (f32(1.0) - h * h * f32(0.05)) if abs(h) < 1e-2 else np.sin(h) / h
+    tau32 = w * f32(np.linalg.norm(p - o)) * f32(np.cos(arg)) * sinc
+    tau64 = design.optical_depth(eye + got["o32"], eye + got["p32"])[0]
+    ulp = float(np.spacing(tau32))
+    assert abs(got["tau"][0] - tau32) <= 4 * ulp
+    assert abs(got["tau"][0] - tau64) > 100 * 4 * ulp
