@@ -29,6 +29,11 @@ sinc(h) that times |w| L (phase_floors derives it). That is conditioning, not a 
 to float32 (a rotation of the layers by 6e-8 rad), and float32 has nothing finer (the far regression, a ray
 across the layers where cos(arg) ~ 0, is 0.3 % off and is the float32 formula to the ulp:
 test_cosine_far_gap_is_the_float32_formula). The bound is about 10x what is seen (roundings rarely align).
+
+The sphere: its density on the core's surface is w / (c + d e), e = r^2 - R^2 a difference of two numbers of
+size R^2, so float32 (the centre rounded, r^2, R^2) moves it by d 3 eps32 (r^2 + R^2 + 2 r |centre'|) / c
+relative: 7e-7 per unit of d R^2 / c (and the centre's part), which the strategies allow up to 1e9
+(surface_density_floor).
 """
 from __future__ import annotations
 
@@ -114,12 +119,24 @@ REGRESSIONS = {
               d=0.0017789800455571749),
          [[1.7520615548544989, -3.019486007304407, -0.3361586752417687]],
          [[2.802061554854499, -3.019486007304407, -0.3361586752417687]], None)],
+    # the same, 1e7 out (drawn only in a full run of tests/render: hypothesis mixes the literals of the loaded
+    # modules into its draws, so derandomized examples depend on what was imported before)
+    ("line", True): [
+        (Line(weight=-0.0995942225501652, point=(9999995.040867513, -0.939761312239872, -1.0542129983945916),
+              direction=(0.13285041525387323, 0.0, 0.9911360992148724), c=1.0000014110861022, d=0.003672462746493111),
+         [[-4.95913249, -0.939761312, -4.46147931]], [[-4.95913249, -0.939761312, 0.270835013]], (1e7, 0.0, 0.0))],
     # the same atan in the sphere's exterior pieces, 2.6e6 out: 2.0e-5 off
     ("sphere", True): [
         (Sphere(weight=2.106282976654226, center=(2628294.2703791023, 3.986373154023097, 1.5781013374489525),
                 radius=0.7154230907710794, c=1.000000137244776, d=0.009451680591019638),
          [[-6.103515625e-05, 3.2709500632520174, 1.8573878802561032]],
          [[-6.103515625e-05, 3.2709500632520174, 1.52405454692277]], (2628294.2704401375, 0.0, 0.0))],
+    # a density on the core's surface with d / c = 608: the float32 centre (3.0747561, rounded by 1.2e-7) moves
+    # e = r^2 - R^2 by 2.4e-7 there, 1.5e-4 of the density (1.1e-4 seen, against K_REL = 1e-4)
+    ("sphere", False): [
+        (Sphere(weight=1.0, center=(2.157092332779275, 3.0747560546264, -5.960464477539063e-08), radius=1.0, c=1.0,
+                d=608.1263409084776),
+         [[2.15709233, 4.07475605, -5.96046448e-08]], [[2.15709233, 4.07475605, 4.69891181e-06]], None)],
     # a ray across the layers (a . u = 0) where cos(arg) ~ -0.008: the float32 phase (k a rounded, the dot of
     # components of 328 rad cancelling) is 2.3e-5 rad off, 0.3 % of this tau; phase_floors allows 2.3e-4
     ("cosine", True): [
@@ -179,10 +196,29 @@ def phase_floors(term, eye):
     return floor, density_floor
 
 
+def surface_density_floor(term, eye):
+    """density_floor(p) of a sphere (module docstring, "The sphere"), from world points.
+
+    e = |x - centre|^2 - R^2 from float32 x - centre' (centre' the eye-relative centre, rounded) and R^2 moves by
+    at most 3 eps32 (r^2 + R^2 + 2 r |centre'|), and rho = w / (c + d max(e, 0)) by |w| d de / (c + d max(e, 0))^2.
+    """
+    centre = np.asarray(term.center, dtype=np.float64)
+    local = float(np.linalg.norm(centre - eye))
+    radius2 = term.radius ** 2
+
+    def density_floor(p):
+        r2 = np.einsum("ij,ij->i", p - centre, p - centre)
+        de = 3.0 * EPS32 * (r2 + radius2 + 2.0 * np.sqrt(r2) * local)
+        return abs(term.weight) * term.d * de / (term.c + term.d * np.maximum(r2 - radius2, 0.0)) ** 2
+    return density_floor
+
+
 def floors(design, eye):
     """check_against_numpy's floor and density_floor for the design's one term, from world points."""
     cancelled = cancelled_floor(design)
     term = design.terms[0]
+    if term.type == "sphere":
+        return cancelled, surface_density_floor(term, eye)
     if term.type != "cosine":
         return cancelled, None
     phase, density = phase_floors(term, eye)
