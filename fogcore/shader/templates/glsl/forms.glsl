@@ -20,10 +20,11 @@ float fog_expm1_ratio(float x) {
     return (1.0 - exp(-x)) / x;
 }
 
-// atan2(y, x) for y >= 0 (in [0, pi]) to float32 accuracy (relative error < 2e-7, measured against float64).
+// atan2(y, x) for y >= 0 (in [0, pi]) to float32 accuracy (1.2e-7 relative on llvmpipe against float64).
 // The GL's own atan need not be: llvmpipe's (Mesa 22.3) is 2.1e-5 relative off at small arguments (measured),
-// which the point / line / sphere forms passed on whole (their tau is atan(z) / r). Same cost: one division (t = min / max, the builtin's own range reduction), then atan(t) on [0, 1]
-// as t (1 + s q(s)), s = t^2, q of degree 7 fitted for relative error (Lawson's minimax iteration).
+// which the point / line / sphere forms passed on whole (their tau is atan(z) / r). Same cost: one division
+// (t = min / max, the builtin's own range reduction), then atan(t) on [0, 1] as t (1 + s q(s)), s = t^2, q of
+// degree 7 fitted for relative error (Lawson's minimax iteration).
 float fog_atan2(float y, float x) {
     float ax = abs(x);
     float t = min(y, ax) / max(max(y, ax), 1.0e-30);
