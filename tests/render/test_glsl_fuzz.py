@@ -18,19 +18,40 @@ there; the floor absorbs what a 1e-12 ray cannot carry in float32. One addition:
 cancels (a cosine over hundreds of periods, signed control values) is allowed 32 eps32 L max|rho|
 more, the float32 rounding of the integrand's own size over the segment (a cosine's sinc(k a.u L / 2)
 is off by eps32 for any argument: 1.3e-6 on a 272-unit ray of weight 0.11 whose tau is 4.6e-7).
+
+The height: the GLSL caps its exponent at 80 (float32), numpy at 700, with the same meaning (saturated past the
+cap, integrated piecewise across it); the GPU is held to numpy's height term with the cap at the GLSL's
+(GLSL_HEIGHT_CAP). Between the two caps tau exceeds 1e34 w L, and exp(-tau) is 0 in float32 for both.
+
+The cosine: its phase is a float32 number of up to k L / 2 radians (thousands here), so its absolute error
+grows with it: arg = (k a) . M + phase' carries 3 eps32 (sum |(k a)_i M_i| + pi), and tau = w L cos(arg)
+sinc(h) that times |w| L (phase_floors derives it). That is conditioning, not a defect: k a itself is rounded
+to float32 (a rotation of the layers by 6e-8 rad), and float32 has nothing finer (the far regression, a ray
+across the layers where cos(arg) ~ 0, is 0.3 % off and is the float32 formula to the ulp:
+test_cosine_far_gap_is_the_float32_formula). The bound is about 10x what is seen (roundings rarely align).
+
+The sphere: its density on the core's surface is w / (c + d e), e = r^2 - R^2 a difference of two numbers of
+size R^2, so float32 (the centre rounded, r^2, R^2) moves it by d 3 eps32 (r^2 + R^2 + 2 r |centre'|) / c
+relative: 7e-7 per unit of d R^2 / c (and the centre's part), which the strategies allow up to 1e9
+(surface_density_floor).
 """
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
+from unittest.mock import patch
 
 import numpy as np
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 import fogcore
+from fogcore.integrals import projections
+from fogcore.shader.glsl import FogShader, template
+from fogcore.terms import Cosine, Height, Line, Sphere
 
-from test_glsl import check_against_numpy
+from test_glsl import check_against_numpy, gpu_eval
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))     # the core tests' strategies
 from test_integrals_fuzz import log10_uniform, segments, terms, translated  # noqa: E402
@@ -40,13 +61,10 @@ GPU_FUZZ = settings(max_examples=4, deadline=None, derandomize=True, database=No
                     phases=[Phase.explicit, Phase.generate],
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
                                            HealthCheck.filter_too_much])
-# The families whose edges hold within the tolerance above. Left out (see docs/readme-fuzz.md): the
-# cosine (its float32 density misses 1e-4 relative at k x ~ 2400 rad; far, tau was 0.3% off once),
-# the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes the tile mean), the height
-# (the GLSL caps exponents at 80, numpy at 700), the line and the sphere far (2e-5 relative,
-# just over TAU_REL: float32 conditioning at c ~ 1e-3, not yet told apart from a defect).
-NEAR_KINDS = ["point", "sphere", "gaussian"]
-FAR_KINDS = ["point", "gaussian"]
+# Every family with a closed form but the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes
+# the tile mean; docs/readme-fuzz.md). The constant is summed on the CPU.
+NEAR_KINDS = ["point", "sphere", "gaussian", "height", "line", "cosine"]
+FAR_KINDS = ["point", "gaussian", "height", "line", "sphere", "cosine"]
 SANE = {"c": (1e-3, 1e3), "d": (1e-3, 1e3), "falloff": (0.0, 2.0), "sigma": (0.05, 1e3), "radius": (0.05, 1e3),
         "wavelength": (0.5, 1e3), "half_width": (0.3, 1e3), "length": (0.05, 1e3)}
 
@@ -80,6 +98,57 @@ def gpu_cases(draw, kind, far=False):
 
 EPS32 = float(np.finfo(np.float32).eps)
 
+#: The GLSL's height exponent cap (height.glsl: 80, where float32 has room for w L; numpy's is 700). The GPU
+#: is held to numpy's height term with this cap: the same piecewise meaning, saturated past the cap.
+GLSL_HEIGHT_CAP = float(re.search(r"const float FOG_MAX_EXPONENT = ([0-9.]+);", template("height.glsl")).group(1))
+
+#: Cases that failed before their fix ((kind, far) -> [(term, O, P, eye)], O and P relative to the eye); each
+#: runs as an @example.
+REGRESSIONS = {
+    # a height segment crossing the cap was integrated as exp(80) E(x) over all of it: from 1000 below the base
+    # up to it, 920 units are saturated (tau = w e^80 (920 + 1 - e^-80)) and it came out 920x short; below: crossing
+    # the cap 3e-4 from one end, slanted, wholly past it, zero length there
+    ("height", False): [
+        (Height(weight=1.0, base=0.0, falloff=1.0), [[0.0, -1000.0, 0.0]], [[0.0, 0.0, 0.0]], None),
+        (Height(weight=0.5, base=2.0, falloff=2.0), [[0.0, -38.0, 0.0], [1.0, -60.0, 2.0], [3.0, -45.0, 0.0]],
+         [[0.5, -37.9997, 0.25], [0.0, -70.0, 0.0], [3.0, -45.0, 0.0]], None)],
+    # the point form's atan (llvmpipe's, 2.1e-5 relative off at small arguments) at z ~ 0.03: 2.0e-5 off
+    ("line", False): [
+        (Line(weight=-1.0, point=(-0.49972295151100443, -2.9289846950999094, -0.01511452338112207),
+              direction=(0.9977121154347467, 0.0, -0.06760572989564342), length=1.0, c=1.7281166770935277,
+              d=0.0017789800455571749),
+         [[1.7520615548544989, -3.019486007304407, -0.3361586752417687]],
+         [[2.802061554854499, -3.019486007304407, -0.3361586752417687]], None)],
+    # the same, 1e7 out (drawn only in a full run of tests/render: hypothesis mixes the literals of the loaded
+    # modules into its draws, so derandomized examples depend on what was imported before)
+    ("line", True): [
+        (Line(weight=-0.0995942225501652, point=(9999995.040867513, -0.939761312239872, -1.0542129983945916),
+              direction=(0.13285041525387323, 0.0, 0.9911360992148724), c=1.0000014110861022, d=0.003672462746493111),
+         [[-4.95913249, -0.939761312, -4.46147931]], [[-4.95913249, -0.939761312, 0.270835013]], (1e7, 0.0, 0.0))],
+    # the same atan in the sphere's exterior pieces, 2.6e6 out: 2.0e-5 off
+    ("sphere", True): [
+        (Sphere(weight=2.106282976654226, center=(2628294.2703791023, 3.986373154023097, 1.5781013374489525),
+                radius=0.7154230907710794, c=1.000000137244776, d=0.009451680591019638),
+         [[-6.103515625e-05, 3.2709500632520174, 1.8573878802561032]],
+         [[-6.103515625e-05, 3.2709500632520174, 1.52405454692277]], (2628294.2704401375, 0.0, 0.0))],
+    # a density on the core's surface with d / c = 608: the float32 centre (3.0747561, rounded by 1.2e-7) moves
+    # e = r^2 - R^2 by 2.4e-7 there, 1.5e-4 of the density (1.1e-4 seen, against K_REL = 1e-4)
+    ("sphere", False): [
+        (Sphere(weight=1.0, center=(2.157092332779275, 3.0747560546264, -5.960464477539063e-08), radius=1.0, c=1.0,
+                d=608.1263409084776),
+         [[2.15709233, 4.07475605, -5.96046448e-08]], [[2.15709233, 4.07475605, 4.69891181e-06]], None)],
+    # a ray across the layers (a . u = 0) where cos(arg) ~ -0.008: the float32 phase (k a rounded, the dot of
+    # components of 328 rad cancelling) is 2.3e-5 rad off, 0.3 % of this tau; phase_floors allows 2.3e-4
+    ("cosine", True): [
+        (Cosine(weight=-0.0020928830526796127, direction=(-0.37554827072767566, 0.9268028357495743, 0.0),
+                wavelength=1.5565322178970264, phase=-13.237819465401072),
+         [[0.0, 0.0, 0.0]], [[-432.7795420447615, -175.36589482894257, 0.0]], (0.0, 6e7, 8e7))],
+    # the density at a phase of 1198 rad, 3.6e-5 off (float32 spacing there: 1.2e-4 rad)
+    ("cosine", False): [
+        (Cosine(weight=1.0, direction=(0.0, -1.0, 0.0), wavelength=1.0, phase=9.0),
+         [[0.0, 0.0, 0.0]], [[0.0, 191.16497803, 0.0]], None)],
+}
+
 
 def cancelled_floor(design):
     """32 eps32 L max|rho| per segment (module docstring): what float32 can carry in a cancelled tau."""
@@ -93,12 +162,81 @@ def cancelled_floor(design):
     return floor
 
 
+EPS64 = float(np.finfo(np.float64).eps)
+
+
+def phase_floors(term, eye):
+    """(floor(o, p), density_floor(p)) of a cosine (module docstring, "The cosine"), from world points.
+
+    The GLSL forms arg = (k a) . M + phase' and h = (k a) . (P - O) / 2 in float32 from the eye-relative M, P - O:
+    rounding k a, M, the products and the sums moves them by at most 3 eps32 S (S = sum |(k a)_i M_i| + pi for
+    arg, sum |(k a)_i (P - O)_i| / 2 for h; cos and sin add eps32). tau = w L cos(arg) sinc(h) moves by
+    |w| L ((|sinc(h)| + d_sinc) d_arg + d_sinc + 4 eps32), d_sinc = (|sinc'(h)| + d_h / 6) d_h, the density
+    w cos(arg_x) by |w| (3 eps32 (S_x + pi) + eps32). numpy's own world phase carries k eps64 |eye| (4x, as
+    test_integrals_fuzz allows it).
+    """
+    A = (2.0 * np.pi / term.wavelength) * np.asarray(term.direction, dtype=np.float64)
+    w = abs(term.weight)
+    world = 4.0 * w * float(np.abs(A).sum()) * EPS64 * float(np.abs(eye).max())
+
+    def floor(o, p):
+        o, p = o - eye, p - eye
+        L = np.linalg.norm(p - o, axis=1)
+        d_arg = 3.0 * EPS32 * (np.abs(0.5 * (o + p) * A).sum(axis=1) + np.pi)
+        d_h = 3.0 * EPS32 * np.abs(0.5 * (p - o) * A).sum(axis=1)
+        h = 0.5 * (p - o) @ A
+        safe = np.where(h == 0.0, 1.0, h)
+        sinc = np.where(h == 0.0, 1.0, np.sin(safe) / safe)
+        slope = np.where(h == 0.0, 0.0, (np.cos(h) - sinc) / safe)                       # sinc'(h)
+        d_sinc = (np.abs(slope) + d_h / 6.0) * d_h
+        return w * L * ((np.abs(sinc) + d_sinc) * d_arg + d_sinc + 4.0 * EPS32) + world * L
+
+    def density_floor(p):
+        return w * (3.0 * EPS32 * (np.abs((p - eye) * A).sum(axis=1) + np.pi) + EPS32) + world
+    return floor, density_floor
+
+
+def surface_density_floor(term, eye):
+    """density_floor(p) of a sphere (module docstring, "The sphere"), from world points.
+
+    e = |x - centre|^2 - R^2 from float32 x - centre' (centre' the eye-relative centre, rounded) and R^2 moves by
+    at most 3 eps32 (r^2 + R^2 + 2 r |centre'|), and rho = w / (c + d max(e, 0)) by |w| d de / (c + d max(e, 0))^2.
+    """
+    centre = np.asarray(term.center, dtype=np.float64)
+    local = float(np.linalg.norm(centre - eye))
+    radius2 = term.radius ** 2
+
+    def density_floor(p):
+        r2 = np.einsum("ij,ij->i", p - centre, p - centre)
+        de = 3.0 * EPS32 * (r2 + radius2 + 2.0 * np.sqrt(r2) * local)
+        return abs(term.weight) * term.d * de / (term.c + term.d * np.maximum(r2 - radius2, 0.0)) ** 2
+    return density_floor
+
+
+def floors(design, eye):
+    """check_against_numpy's floor and density_floor for the design's one term, from world points."""
+    cancelled = cancelled_floor(design)
+    term = design.terms[0]
+    if term.type == "sphere":
+        return cancelled, surface_density_floor(term, eye)
+    if term.type != "cosine":
+        return cancelled, None
+    phase, density = phase_floors(term, eye)
+    return (lambda o, p: cancelled(o, p) + phase(o, p)), density
+
+
 def _gpu_test(kind, far=False):
     @GPU_FUZZ
     @given(case=gpu_cases(kind, far=far))
     def test(ctx, case):
         design, O, P, eye = case
-        check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=cancelled_floor(design))
+        floor, density_floor = floors(design, eye)
+        with patch.object(projections, "HEIGHT_EXPONENT_CAP", GLSL_HEIGHT_CAP):
+            check_against_numpy(ctx, design, O, P, origin=eye if far else None, floor=floor,
+                                density_floor=density_floor)
+    for term, O, P, eye in REGRESSIONS.get((kind, far), []):
+        design = fogcore.FogDesign(terms=(term,), max_distance=1e4)
+        test = example(case=(design, np.array(O), np.array(P), np.array(eye if far else (0.0, 0.0, 0.0))))(test)
     return test
 
 
@@ -106,3 +244,28 @@ for _kind in NEAR_KINDS:
     globals()[f"test_gpu_{_kind}_matches_numpy_at_edges"] = _gpu_test(_kind)
 for _kind in FAR_KINDS:
     globals()[f"test_gpu_{_kind}_far_eye_relative"] = _gpu_test(_kind, far=True)
+
+
+def test_cosine_far_gap_is_the_float32_formula(ctx):
+    """The 0.3 % of the far cosine regression is float32 rounding, not a defect: the mid-point form of cosine.glsl
+    evaluated in numpy float32 (each operation rounded, the uniforms as the GPU got them) gives llvmpipe's tau to the
+    ulp, and the gap to float64 is 100x that. (Its phase: k a, rounded, moves each of two cancelling 328 rad
+    products by 1e-5 rad: 1.7e-5 of the 2.3e-5 rad; the dot's own roundings the rest.)"""
+    term, O, P, eye = REGRESSIONS[("cosine", True)][0]
+    design = fogcore.FogDesign(terms=(term,), max_distance=1e4)
+    got = gpu_eval(ctx, design, O, P, origin=eye)
+    rows = FogShader.from_design(design).uniforms(design, 0.0, None, eye)["fog_cosine"]
+    A, w = rows[0], rows[1][0]
+    o, p = np.float32(got["o32"][0]), np.float32(got["p32"][0])
+    f32 = np.float32
+
+    def dot(v):
+        return (A[0] * v[0] + A[1] * v[1]) + A[2] * v[2]
+    arg = dot(f32(0.5) * (o + p)) + A[3]
+    h = f32(0.5) * dot(p - o)
+    sinc = f32(1.0) - h * h * f32(1.0 / 6.0) * (f32(1.0) - h * h * f32(0.05)) if abs(h) < 1e-2 else np.sin(h) / h
+    tau32 = w * f32(np.linalg.norm(p - o)) * f32(np.cos(arg)) * sinc
+    tau64 = design.optical_depth(eye + got["o32"], eye + got["p32"])[0]
+    ulp = float(np.spacing(tau32))
+    assert abs(got["tau"][0] - tau32) <= 4 * ulp
+    assert abs(got["tau"][0] - tau64) > 100 * 4 * ulp
