@@ -47,10 +47,12 @@ def _cmd_schema(args) -> int:
     return 0
 
 
-_NUMBER = r"\d*\.?\d+(?:[eE][-+]?\d+)?"
-NEGATIVE_VALUE = re.compile(rf"^-{_NUMBER}(?:,[-+]?{_NUMBER})*$")
-"""A value that starts with '-' and is no flag: a number (``-2.5``, ``-1e-3``) or a comma list of them
-(``--bounds -100,0,-100,100,40,100``). argparse's own test knows plain numbers only."""
+NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+"""A value that starts with '-' and is no flag: a minus then a digit (no flag of fogdesign's looks so):
+a number (``-2.5``, ``-1e-3``), a comma list (``--bounds -100,0,-100,100,40,100``), a range
+(``--time -2:2:0.5``, ``--frames -1:3``) or a size (``--size -800x600``), which the flag's own parser
+then takes or refuses with its fix. argparse's own test knows plain numbers only, and took the rest
+for an unknown flag (``argument --time: expected one argument``)."""
 
 
 class OneLineParser(argparse.ArgumentParser):

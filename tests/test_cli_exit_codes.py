@@ -297,3 +297,32 @@ def test_json_the_reader_chokes_on_is_a_bad_file(capfd, files, tmp_path, role, w
     assert code == 1, line
     assert str(path) in line and words in line, line
     assert list(files[2].iterdir()) == []
+
+
+#: A value that starts with a minus and is no number: argparse took each for an unknown flag and said
+#: ``argument --time: expected one argument``, which names neither the value nor the fix.
+NEGATIVE_TEXT_CASES = {
+    "export volume --time range": (["export", "volume", WIND, "--out", "{out}/v", "--resolution", "2",
+                                    "--bounds", "-1,-1,-1,1,1,1", "--time", "-2:2:1"], 0, None),
+    "animate --frames": (["animate", GOOD, "--scene", SCENE, "--out", "{out}/a", "--fps", "1",
+                          "--duration", "2", "--frames", "-1:2"], 2, "fogdesign: --frames '-1:2': "),
+    "render --size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--size", "-800x600"], 2,
+                      "fogdesign: --size '-800x600': "),
+    "render --fog-size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--fog-size", "-5x5"], 2,
+                          "fogdesign: --fog-size '-5x5': "),
+}
+
+
+@pytest.mark.parametrize("name", NEGATIVE_TEXT_CASES)
+def test_a_value_starting_with_a_minus_reaches_its_flag(capfd, files, name):
+    """``--time -2:2:1`` is a range of times (it bakes 5 volumes); ``--frames -1:2`` and ``--size -800x600``
+    are refused by their own flag's parser, in its words, not by argparse as a missing value."""
+    argv, status, start = NEGATIVE_TEXT_CASES[name]
+    code, err = _run(capfd, argv, files)
+    if status == 0:
+        assert code == 0, err
+        assert len(json.loads((files[2] / "v" / "volume.json").read_text())["time"]) == 5
+        return
+    line = _one_line(err)
+    assert code == 2 and line.startswith(start), line
+    assert list(files[2].iterdir()) == []
