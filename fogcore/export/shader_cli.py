@@ -24,7 +24,8 @@ SUFFIXES = {"glsl": ".glsl", "hlsl": ".hlsl", "wgsl": ".wgsl", "godot": ".gdshad
 
 def add_arguments(p) -> None:
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
-    p.add_argument("--out", required=True, metavar="PATH", help="the file to write")
+    p.add_argument("--out", required=True, metavar="PATH", help="the file to write (godot: NAME.gdshader, and NAME.gdshaderinc "
+                                                             "beside it)")
     p.add_argument("--prefix", default="fog_", metavar="NAME",
                    help="the functions' name prefix instead of fog_ (letters and digits), so that two "
                         "designs can live in one program")
@@ -34,6 +35,24 @@ def check_prefix(text: str) -> str:
     if not _PREFIX.match(text):
         raise UsageError(f"--prefix {text!r}: give letters and digits starting with a letter, e.g. mist_")
     return text.rstrip("_") + "_"
+
+
+def check_suffix(fmt: str, out: Path, what: str | None = None) -> None:
+    """:class:`UsageError` for a file name that says another language than ``fmt`` writes (``export glsl --out
+    fog.wgsl``), and for a godot shader not named ``.gdshader``: Godot loads only that suffix as a shader, and
+    the ``.gdshaderinc`` is named from it (``--out fog.gdshaderinc`` wrote the functions alone over the fog
+    shader of the same name). Any other name (``fog.frag``, ``fog.inc``) is the user's choice. ``what`` names
+    the file in the message (default: its path; the command line says ``--out 'PATH'``)."""
+    what = what or repr(str(out))
+    suffix = out.suffix.lower()
+    if fmt == "godot" and suffix != SUFFIXES["godot"]:
+        raise UsageError(f"{what}: a Godot shader is a .gdshader file (the .gdshaderinc is written beside it); "
+                         f"give a name ending in .gdshader, e.g. {out.stem or 'fog'}.gdshader")
+    suffixes = {**{s: f for f, s in SUFFIXES.items()}, ".gdshaderinc": "godot"}
+    other = suffixes.get(suffix, fmt)
+    if other != fmt:
+        raise UsageError(f"{what}: {suffix} is the {other} export's suffix, this writes {fmt}; give a name "
+                         f"ending in {SUFFIXES[fmt]}, or run fogdesign export {other}")
 
 
 def godot_fog_shader(functions: str, prefix: str) -> str:
@@ -53,6 +72,7 @@ def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_")
     (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`)."""
     from .shader_source import HEADER_MARK, emit
 
+    check_suffix(fmt, out)
     text = emit(design, fmt, source, prefix)
     if fmt != "godot":
         return {out: text}
@@ -78,9 +98,10 @@ def write_atomically(files: dict[Path, str]) -> None:
             temp.unlink(missing_ok=True)
 
 
-def check_out(text: str) -> Path:
-    """The file ``--out`` names; :class:`UsageError` (exit 2) if it cannot be one."""
+def check_out(text: str, fmt: str) -> Path:
+    """The file ``--out`` names for ``fmt``; :class:`UsageError` (exit 2) if it cannot be one."""
     out = Path(text)
+    check_suffix(fmt, out, f"--out {text!r}")
     if out.is_dir():
         raise UsageError(f"--out {text!r}: is a folder; give a file path")
     if not out.parent.is_dir():
@@ -120,7 +141,7 @@ def run(args) -> int:
     def body() -> str:
         prefix = check_prefix(args.prefix)
         design = io.load(args.design)
-        files = shader_files(args.format, design, check_out(args.out), args.design, prefix)
+        files = shader_files(args.format, design, check_out(args.out, args.format), args.design, prefix)
         write_atomically(files)
         return f"{args.format}: wrote {', '.join(str(p) for p in files)}"
 

@@ -196,3 +196,34 @@ def test_the_files_get_the_permissions_any_new_file_gets(tmp_path, umask):
         assert run.returncode == 0, run.stderr
     modes = {p.name: p.stat().st_mode & 0o777 for p in tmp_path.iterdir()}
     assert modes == dict.fromkeys(["f.glsl", "f.hlsl", "f.wgsl", "f.gdshader", "f.gdshaderinc"], 0o666 & ~umask)
+
+
+@pytest.mark.parametrize("fmt, name, wanted", [
+    ("godot", "fog.gdshaderinc", "a Godot shader is a .gdshader file"),
+    ("godot", "fog", "a Godot shader is a .gdshader file"),
+    ("glsl", "fog.wgsl", ".wgsl is the wgsl export's suffix, this writes glsl; give a name ending in .glsl"),
+    ("hlsl", "fog.gdshaderinc", ".gdshaderinc is the godot export's suffix, this writes hlsl"),
+    ("wgsl", "fog.GLSL", ".glsl is the glsl export's suffix, this writes wgsl"),
+])
+def test_an_out_named_for_another_language_is_refused(tmp_path, fmt, name, wanted):
+    """``export godot --out fog.gdshaderinc`` wrote the functions alone under that name (the fog shader and the
+    include it is named from were one path, the second text won) and said it wrote one file; ``export glsl
+    --out fog.wgsl`` wrote GLSL named WGSL. Both are a bad flag now: exit 2, one line, nothing written."""
+    design = str(ROOT / "scenes" / "fig10-bridge-wind.json")
+    run = run_cli(fmt, design, "--out", str(tmp_path / name))
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert run.stderr.startswith(f"fogdesign: --out {str(tmp_path / name)!r}: {wanted}"), run.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_library_refuses_a_godot_shader_not_named_gdshader_in_its_own_words(tmp_path):
+    """The editor's File > Export goes through ``shader_files``: the same refusal, naming the file, not a flag."""
+    from fogcore import io
+    from fogcore.errors import UsageError
+    from fogcore.export.shader_cli import shader_files
+
+    design = io.load(ROOT / "scenes" / "fig10-bridge-wind.json")
+    with pytest.raises(UsageError, match=r"^'.*fog\.gdshaderinc': a Godot shader is a \.gdshader file"):
+        shader_files("godot", design, tmp_path / "fog.gdshaderinc", "test")
+    assert set(shader_files("godot", design, tmp_path / "fog.gdshader", "test")) == {
+        tmp_path / "fog.gdshader", tmp_path / "fog.gdshaderinc"}
