@@ -45,6 +45,7 @@ import numpy as np
 
 from ..atomic import temporary_beside
 from ..design import FogDesign
+from ..errors import UsageError
 from ..overwrite import CREATOR, check_replaceable, record_files
 from .grid import BakeGrid, GridError
 
@@ -202,6 +203,24 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
     }
 
 
+def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
+    """:class:`~fogcore.errors.UsageError` naming the fix when ``out_dir`` holds a bake whose ``volume.json``
+    has no ``creator`` (a bake from before exports recorded what they wrote) and the new bake would
+    replace one of ``names``: the general refusal said its files were "not from an earlier fogdesign export",
+    which is untrue of those and did not say how to export there again."""
+    try:
+        doc = json.loads((out_dir / "volume.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return
+    if not isinstance(doc, dict) or "creator" in doc or doc.get("samples") != "cell-centers" or "files" not in doc:
+        return
+    if any(os.path.lexists(out_dir / name) for name in names):
+        raise UsageError(f"folder {str(out_dir)!r}: its volume.json has no \"creator\": \"fogdesign\", so its files "
+                         "are not replaced (bakes made before exports recorded what they wrote lack it); if fogdesign "
+                         "baked them, delete volume.json and the files it lists and export again, or give a new or "
+                         "empty folder (nothing was written)")
+
+
 def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
                   design_file=None, progress: Callable[[int, int], None] | None = None,
                   cancel: Callable[[], bool] | None = None, workers: int | None = None,
@@ -225,6 +244,8 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     out_dir = Path(out_dir)
     earlier = record_files(out_dir, "volume.json", serves)
     new_names = [name for names in file_names(times, formats) for name in names.values()] + ["volume.json"]
+    if not earlier:
+        check_not_an_unmarked_bake(out_dir, new_names)
     check_replaceable(out_dir, new_names, earlier)
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -215,3 +215,32 @@ def test_a_page_and_gdshaderinc_of_the_longest_name_are_known_as_earlier_exports
     for _ in range(2):
         ok(capsys, ["export", "threejs", path, "--scene", COUNTRY, "--out", tmp_path / "page"])
         ok(capsys, ["export", "godot", path, "--out", tmp_path / "fog.gdshader"])
+
+
+@pytest.mark.parametrize("kind", ["volume", "mitsuba"])
+def test_a_bake_from_before_the_record_is_refused_with_the_fix_that_works(capsys, tmp_path, kind):
+    """A volume.json written before exports recorded ``creator`` (fogdesign's own, but unmarked) was refused as
+    "not from an earlier fogdesign export", untrue and with no way to export there again. Now the line says
+    why and what to do; doing it (deleting volume.json and the files it lists) lets the export through."""
+    out = tmp_path / "bake"
+    argv = (["export", "volume", DESIGN, "--out", out, "--resolution", "4", "--bounds", "-1,-1,-1,1,1,1"]
+            if kind == "volume" else
+            ["export", "mitsuba", DESIGN, "--scene", BRIDGE, "--out", out, "--resolution", "4"])
+    ok(capsys, argv)
+    record = json.loads((out / "volume.json").read_text())
+    del record["creator"]
+    record.pop("for", None)
+    (out / "volume.json").write_text(json.dumps(record))
+    before = snapshot(out)
+    code = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err == (f"fogdesign: folder {str(out)!r}: its volume.json has no \"creator\": \"fogdesign\", so its "
+                   "files are not replaced (bakes made before exports recorded what they wrote lack it); if "
+                   "fogdesign baked them, delete volume.json and the files it lists and export again, or give a "
+                   "new or empty folder (nothing was written)\n")
+    assert snapshot(out) == before
+    for name in [*record["files"].values(), "volume.json"]:
+        (out / name).unlink()
+    ok(capsys, argv)
+    assert json.loads((out / "volume.json").read_text())["creator"] == "fogdesign"
