@@ -203,6 +203,38 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
     }
 
 
+def bake_bytes(grid: BakeGrid, steps: int, formats=FORMATS) -> int:
+    """About how many bytes ``steps`` time steps of ``grid`` take in ``formats``: 4 a cell in each file (the
+    .npy and .vol exactly, plus their headers; the .vdb at most about as much, less where it prunes)."""
+    return steps * len(formats) * (4 * int(np.prod(grid.shape)) + 128)
+
+
+def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> None:
+    """:class:`~fogcore.errors.UsageError` before the first slab when the disk under ``out_dir`` (or its
+    nearest existing parent) has less room than :func:`bake_bytes`: a 2000^3 bake ran for minutes and filled
+    the disk (96 GB) before it failed, its partial files left behind if it was killed."""
+    import shutil
+
+    folder = out_dir
+    while not folder.exists() and folder.parent != folder:
+        folder = folder.parent
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        return                                  # the write itself will say what is wrong with the folder
+    need = bake_bytes(grid, steps, formats)
+    if need > free:
+        nx, ny, nz = grid.resolution
+        raise UsageError(f"folder {str(out_dir)!r}: {nx}x{ny}x{nz} cells x {steps} time step"
+                         f"{'s' if steps != 1 else ''} need about {_size(need)} in {len(formats)} files a step, "
+                         f"and its disk has {_size(free)} free; give fewer cells or times, or a folder on a disk "
+                         "with room (nothing was written)")
+
+
+def _size(n: int) -> str:
+    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.1f} MiB"
+
+
 def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
     """:class:`~fogcore.errors.UsageError` naming the fix when ``out_dir`` holds a bake whose ``volume.json``
     has no ``creator`` (a bake from before exports recorded what they wrote) and the new bake would
@@ -247,6 +279,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     if not earlier:
         check_not_an_unmarked_bake(out_dir, new_names)
     check_replaceable(out_dir, new_names, earlier)
+    check_room(out_dir, grid, len(times), formats)
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": CREATOR,

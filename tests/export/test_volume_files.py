@@ -150,3 +150,32 @@ def test_streaming_memory_does_not_grow_with_the_grid(tmp_path, blob, monkeypatc
     np.testing.assert_array_equal(np.load(tmp_path / "384" / "density.npy")[300],
                                   np.frombuffer((tmp_path / "384" / "density.vol").read_bytes()[48:], "<f4")
                                   .reshape(384, 96, 96)[300])
+
+
+def test_a_bake_larger_than_the_disk_s_room_is_refused_before_the_first_slab(tmp_path, monkeypatch, capsys):
+    """``--resolution 2000`` (89 GiB for the three files) baked for minutes until the disk filled, and a
+    killed run left gigabytes of ``.part`` files. Now the room is checked first: one line with the size
+    needed and the room there, exit 2, nothing written (the folder not even made)."""
+    import shutil
+
+    from fogcore.cli import main
+    from volume_samples import SCENES
+
+    grid = BakeGrid(BOUNDS, (64, 64, 64))
+    need = volume.bake_bytes(grid, 2)
+    assert need == 2 * 3 * (4 * 64 ** 3 + 128)
+    usage = shutil.disk_usage(tmp_path)
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage._replace(free=need - 1))
+    out = tmp_path / "new" / "bake"
+    code = main(["export", "volume", str(SCENES / "fig10-bridge-wind.json"), "--out", str(out),
+                 "--resolution", "64", "--bounds", "-1,-1,-1,1,1,1", "--time", "0,1"])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (
+        f"fogdesign: folder {str(out)!r}: 64x64x64 cells x 2 time steps need about 6.0 MiB in 3 files a step, "
+        "and its disk has 6.0 MiB free; give fewer cells or times, or a folder on a disk with room "
+        "(nothing was written)\n"), err
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage._replace(free=need))
+    assert main(["export", "volume", str(SCENES / "fig10-bridge-wind.json"), "--out", str(out),
+                 "--resolution", "64", "--bounds", "-1,-1,-1,1,1,1", "--time", "0,1"]) == 0
+    assert sum(f.stat().st_size for f in out.iterdir() if f.suffix != ".json") <= need
