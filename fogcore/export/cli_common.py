@@ -1,7 +1,10 @@
 """Flags and error handling shared by the ``fogdesign export`` formats that bake a volume."""
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from ..scene_flags import add_scene_flags
@@ -23,6 +26,30 @@ def fail(message: str, status: int = 1) -> int:
     return status
 
 
+class Terminated(Exception):
+    """SIGTERM arrived (``timeout``, ``kill``) during a bake, raised in the main thread so that the bake's own
+    cleanup runs: a terminated bake left its ``.part`` files, gigabytes for a large grid."""
+
+
+@contextlib.contextmanager
+def terminate_as_exception():
+    """While the block runs, SIGTERM raises :class:`Terminated` (when its handler is the default, in the main
+    thread); the handler is put back after."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        yield
+        return
+
+    def terminated(signum, frame):
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def guarded(body, args) -> int:
     """Run ``body(args)``; bad flags exit 2, bad files and failed writes 1 (naming ``--out``), each as one line."""
     from ..errors import DesignError, UsageError
@@ -32,7 +59,10 @@ def guarded(body, args) -> int:
     from .volume import Cancelled
 
     try:
-        return body(args)
+        with terminate_as_exception():
+            return body(args)
+    except Terminated:
+        return fail("export stopped (terminated); nothing was written", 143)
     except UsageError as error:  # GridError among them
         return fail(error, 2)
     except DesignError as error:

@@ -150,3 +150,22 @@ def test_negative_values_need_no_equals_sign(tmp_path):
                  "--bounds", "-100,0,-100,100,40,100", "--time", "-1e-1"]) == 0
     written = json.loads((out / "volume.json").read_text())
     assert written["bounds"] == [[-100, 0, -100], [100, 40, 100]] and written["time"] == -0.1
+
+
+def test_a_terminated_bake_leaves_nothing(tmp_path):
+    """``timeout 120 fogdesign export volume ... --resolution 2000`` killed by SIGTERM left its ``.part`` files
+    (3.4 GB of them): only Ctrl+C ran the bake's cleanup. Now SIGTERM during a bake is a stop too: exit 143,
+    one line, the folder as it was (here: not there). The signal comes from the bake's first progress call."""
+    out = tmp_path / "bake"
+    code = ("import os, signal, sys\n"
+            "import fogcore.export.volume_cli as cli\n"
+            "def bar(description):\n"
+            "    return (lambda done, total: os.kill(os.getpid(), signal.SIGTERM)), (lambda: None)\n"
+            "cli.progress_bar = bar\n"
+            "from fogcore.cli import main\n"
+            f"sys.exit(main(['export', 'volume', {str(SCENES / 'fig10-bridge-wind.json')!r}, '--out', {str(out)!r},"
+            " '--resolution', '64', '--bounds', '-1,-1,-1,1,1,1', '--time', '0,1']))\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 143, (result.returncode, result.stderr)
+    assert result.stderr == "fogdesign: export stopped (terminated); nothing was written\n"
+    assert list(tmp_path.iterdir()) == []
