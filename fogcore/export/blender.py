@@ -208,8 +208,9 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
-    add_design_arguments(p, scene_required=True)
-    p.add_argument("--out", required=True, metavar="FILE.blend", help="the .blend to write (density.vdb goes beside it)")
+    add_design_arguments(p, scene_required=True, single_time=True)
+    p.add_argument("--out", required=True, metavar="FILE.blend", help="the .blend to write (density.vdb and volume.json go "
+                                                                          "beside it)")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
 
 

@@ -11,14 +11,17 @@ from ..scene_flags import add_scene_flags
 from .grid import GridError, parse_resolution, parse_times
 
 
-def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128") -> None:
-    """DESIGN, --scene, --up, --resolution, --time: the flags every volume-based format takes."""
+def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128",
+                         single_time: bool = False) -> None:
+    """DESIGN, --scene, --up, --resolution, --time: the flags every volume-based format takes (``single_time``:
+    the format bakes one time, see :func:`read_times_and_resolution`)."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
     add_scene_flags(p, required=scene_required)
     p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
                    help=f"grid cells per axis (default {default_resolution})")
     p.add_argument("--time", default="0", metavar="T",
-                   help="seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
+                   help="the time to bake, seconds (default 0)" if single_time else
+                        "seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
 
 
 def fail(message: str, status: int = 1) -> int:

@@ -39,14 +39,10 @@ FORMATS: tuple[ExportFormat, ...] = (
 
 def register(subparsers) -> None:
     """Add ``export`` with one sub-command per row of :data:`FORMATS` to ``fogdesign``'s parser."""
-    lines = "\n".join(f"  {f.name:<10} {f.help}" for f in FORMATS)
-    import argparse
-
     parser = subparsers.add_parser(
         "export", help="export a design for other tools (" + ", ".join(f.name for f in FORMATS) + ")",
-        description=f"Export DESIGN for another tool.\n\nformats:\n{lines}\n\n"
-                    "`fogdesign export FORMAT --help` lists the options of one format.",
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+        description="Export DESIGN for another tool in one of the FORMATs below; "
+                    "`fogdesign export FORMAT --help` lists the options of one format.")
     formats = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
     for fmt in FORMATS:
         module = importlib.import_module(fmt.module)

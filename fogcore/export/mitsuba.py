@@ -183,7 +183,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
-    add_design_arguments(p, scene_required=True)
+    add_design_arguments(p, scene_required=True, single_time=True)
     p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol (created if missing; "
                         "a file of the same name is replaced only if an earlier export wrote it)")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")

@@ -169,3 +169,17 @@ def test_a_terminated_bake_leaves_nothing(tmp_path):
     assert result.returncode == 143, (result.returncode, result.stderr)
     assert result.stderr == "fogdesign: export stopped (terminated); nothing was written\n"
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_help_says_what_each_format_takes():
+    """``export mitsuba --help`` and ``export blender --help`` offered ``--time`` as "a list T1,T2,... or a
+    range", which both refuse (one baked time); ``export --help`` listed every format twice (a table in its
+    description and argparse's own list)."""
+    help_of = lambda *argv: fogdesign("export", *argv, "--help").stdout   # noqa: E731
+    for fmt in ("mitsuba", "blender"):
+        text = " ".join(help_of(fmt).split())
+        assert "--time T the time to bake, seconds (default 0)" in text and "START:STOP:STEP" not in text, text
+    assert "START:STOP:STEP" in " ".join(help_of("volume").split())
+    text = help_of()
+    for fmt in ("volume", "mitsuba", "blender", "glsl", "hlsl", "wgsl", "godot", "threejs"):
+        assert len([line for line in text.splitlines() if line.split()[:1] == [fmt]]) == 1, text
