@@ -30,6 +30,12 @@ CLI_VARIANT = "scalar_rgb"
 system's libLLVM, and Debian 12's LLVM 15 cannot select the ``fminimum`` it emits (``LLVM ERROR``, exit 250)."""
 
 
+THREADS_NOTE = "a -t of 1 or 2 threads hangs Mitsuba 3.9.1 as it writes the EXR: leave -t out or give 3 or more"
+"""Said after the printed command: Mitsuba 3.9.1's ``mitsuba`` renders, then waits forever in OpenEXR's
+``OutputFile::writePixels`` (an IlmThread semaphore no thread is left to post) with ``-t 1`` or ``-t 2``, on
+any scene (an empty one too), leaving a 0-byte .exr; its default (cores + 1) and 3 or more work, and so do
+a PFM film and Python's ``mi.render`` after ``drjit.set_thread_count(1)``."""
+
 XML_MARK = "<!-- fogdesign:"
 """How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
 
@@ -208,5 +214,5 @@ def _run(args) -> int:
     finally:
         close()
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'}")
+          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'} ({THREADS_NOTE})")
     return 0

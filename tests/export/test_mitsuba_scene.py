@@ -49,8 +49,11 @@ def test_the_command_the_export_prints_renders_the_scene(tmp_path):
                              str(SCENES / "fig8-point-potentials.json"), "--scene", str(SCENES / "countryside.json"),
                              "--resolution", "8", "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    command = result.stdout.strip().split("render it with: ")[1].split()
+    command, note = result.stdout.strip().split("render it with: ")[1].split(" (", 1)
+    command = command.split()
     assert command == ["mitsuba", "-m", "scalar_rgb", str(out / "scene.xml")], command
+    assert note == "a -t of 1 or 2 threads hangs Mitsuba 3.9.1 as it writes the EXR: leave -t out or give 3 or " \
+                   "more)", note
     xml = out / "scene.xml"
     text = xml.read_text()
     for old, new in (('name="width" value="800"', 'name="width" value="32"'),
