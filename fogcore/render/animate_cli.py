@@ -10,9 +10,12 @@ each with one line.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import re
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from ..errors import UsageError
@@ -75,6 +78,24 @@ def _check_out(out: str, size) -> str:
     return kind
 
 
+@contextlib.contextmanager
+def stop_on_sigterm():
+    """A :class:`threading.Event` that SIGTERM (``timeout``, ``kill``) sets while the block runs, so that the
+    recording stops after the frame in hand as Ctrl+C stops it (what was recorded kept, the GIF or MP4 closed):
+    a terminated recording left its hidden temporary file. Only in the main thread and over the default
+    handler, which is put back after."""
+    terminated = threading.Event()
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        yield terminated
+        return
+    signal.signal(signal.SIGTERM, lambda signum, frame: terminated.set())
+    try:
+        yield terminated
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _animate(args) -> int:
     size, settings = view_settings(args)
     start = parse_time(args.start, "--start")
@@ -112,9 +133,9 @@ def _animate(args) -> int:
             raise OSError(f"--out {str(out)!r}: cannot write there ({error.strerror or error}); "
                           "give a path in a folder you can write to") from None
         with tqdm(total=len(frames), unit="frame", desc=out.name, file=sys.stderr, dynamic_ncols=True,
-                  disable=None) as bar:
-            stats = record(renderer, camera, size, settings, [(k, frame_time(start, fps, k)) for k in frames],
-                           writer, progress=lambda done: bar.update(1))
+                  disable=None) as bar, stop_on_sigterm() as terminated:
+            stats = record(renderer, camera, size, settings, ((k, frame_time(start, fps, k)) for k in frames),
+                           writer, progress=lambda done: bar.update(1), should_stop=terminated.is_set)
     finally:
         renderer.release()
         release_context(ctx)
@@ -124,7 +145,7 @@ def _animate(args) -> int:
         held = f"frames {first} to {last}" if stats.frames else "no frame"
         print(f"fogdesign: stopped after {stats.frames} of {len(frames)} frames; {out} holds {held}"
               f"{'' if kind == 'folder' or stats.frames else ' (nothing was written)'}", file=sys.stderr)
-        return 130
+        return 143 if terminated.is_set() else 130
     print(f"{out}: {stats.frames} frames {size[0]}x{size[1]} ({what}), frames {first} to {last} "
           f"(t {frame_time(start, fps, first):g} to {frame_time(start, fps, last):g} s) at {fps:g} fps; "
           f"{stats.fps:.1f} frames/s: {stats.split_text()}")

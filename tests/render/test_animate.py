@@ -200,6 +200,36 @@ def test_ctrl_c_keeps_a_playable_video(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["long.mp4"]
 
 
+@pytest.mark.parametrize("name", ["clip.gif", "frames"])
+def test_sigterm_stops_as_ctrl_c_does(tmp_path, name):
+    """``timeout 60 fogdesign animate ... --out clip.gif`` left its hidden ``.clip-*.gif`` when the SIGTERM
+    came; now SIGTERM stops after the frame in hand as Ctrl+C does: exit 143, the frames so far kept (the GIF
+    closed and playable), no temporary file. The signal is sent once the second frame is written."""
+    out = tmp_path / name
+    code = ("import os, signal, sys\n"
+            "import fogcore.render.animate_cli as cli\n"
+            "record = cli.record\n"
+            "def rec(*args, progress, **kwargs):\n"
+            "    def step(done):\n"
+            "        progress(done)\n"
+            "        if done == 2:\n"
+            "            os.kill(os.getpid(), signal.SIGTERM)\n"
+            "    return record(*args, progress=step, **kwargs)\n"
+            "cli.record = rec\n"
+            "from fogcore.cli import main\n"
+            "sys.exit(main(sys.argv[1:]))\n")
+    result = subprocess.run([sys.executable, "-c", code, "animate", FIG10, *VIEW, "--fps", "5", "--duration", "2",
+                             "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 143, (result.returncode, result.stderr)
+    assert result.stderr.endswith(f"fogdesign: stopped after 2 of 10 frames; {out} holds frames 0 to 1\n"), \
+        result.stderr
+    assert [p.name for p in tmp_path.iterdir()] == [name]
+    if out.suffix == ".gif":
+        assert Image.open(out).n_frames == 2
+    else:
+        assert sorted(p.name for p in out.iterdir()) == ["frame_00000.png", "frame_00001.png"]
+
+
 class FakeRenderer:
     """Frames of a moving gradient, and an error at ``fail_at`` (no GL: tests the recording loop)."""
 
