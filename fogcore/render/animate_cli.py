@@ -127,15 +127,15 @@ def _animate(args) -> int:
     try:
         renderer.set_scene(scene)
         renderer.set_design(design)
-        try:
+        try:    # opening, or a frame's write (a PNG folder is first written to with frame 0, a full disk later)
             writer = open_writer(out, size, fps)
+            with tqdm(total=len(frames), unit="frame", desc=out.name, file=sys.stderr, dynamic_ncols=True,
+                      disable=None) as bar, stop_on_sigterm() as terminated:
+                stats = record(renderer, camera, size, settings, ((k, frame_time(start, fps, k)) for k in frames),
+                               writer, progress=lambda done: bar.update(1), should_stop=terminated.is_set)
         except OSError as error:
             raise OSError(f"--out {str(out)!r}: cannot write there ({error.strerror or error}); "
                           "give a path in a folder you can write to") from None
-        with tqdm(total=len(frames), unit="frame", desc=out.name, file=sys.stderr, dynamic_ncols=True,
-                  disable=None) as bar, stop_on_sigterm() as terminated:
-            stats = record(renderer, camera, size, settings, ((k, frame_time(start, fps, k)) for k in frames),
-                           writer, progress=lambda done: bar.update(1), should_stop=terminated.is_set)
     finally:
         renderer.release()
         release_context(ctx)

@@ -230,6 +230,26 @@ def test_sigterm_stops_as_ctrl_c_does(tmp_path, name):
         assert sorted(p.name for p in out.iterdir()) == ["frame_00000.png", "frame_00001.png"]
 
 
+def test_a_frame_that_cannot_be_written_names_the_flag_not_a_temporary(tmp_path, capsys, monkeypatch):
+    """``--out FOLDER`` on a read-only file system said ``fogdesign: [Errno 30] Read-only file system:
+    '.../.frame_00000-xru6llig.png'``: the hidden temporary, no flag, no fix (a PNG folder is first written to
+    with frame 0; a full disk under a GIF or MP4 fails there too). Now: the line an --out that cannot be
+    opened gives, exit 1."""
+    import errno
+
+    from fogcore.render import recording
+
+    def read_only(target, image):
+        raise OSError(errno.EROFS, "Read-only file system", str(target.parent / ".frame_00000-xxxx.png"))
+
+    monkeypatch.setattr(recording, "write_png", read_only)
+    out = tmp_path / "frames"
+    code = main(["animate", FIG10, *VIEW, "--fps", "2", "--duration", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 1 and err == (f"fogdesign: --out {str(out)!r}: cannot write there (Read-only file system); "
+                                 "give a path in a folder you can write to\n"), err
+
+
 class FakeRenderer:
     """Frames of a moving gradient, and an error at ``fail_at`` (no GL: tests the recording loop)."""
 
