@@ -219,11 +219,11 @@ def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> No
     while not folder.exists() and folder.parent != folder:
         folder = folder.parent
     try:
-        free = shutil.disk_usage(folder).free
+        usage = shutil.disk_usage(folder)
     except OSError:
         return                                  # the write itself will say what is wrong with the folder
-    need = bake_bytes(grid, steps, formats)
-    if need > free:
+    need, free = bake_bytes(grid, steps, formats), usage.free
+    if need > free and usage.total > 0:         # (a total of 0: no disk, /proc: the write will say why)
         nx, ny, nz = grid.resolution
         raise UsageError(f"folder {str(out_dir)!r}: {nx}x{ny}x{nz} cells x {steps} time step"
                          f"{'s' if steps != 1 else ''} need about {_size(need)} in {len(formats)} files a step, "
@@ -232,7 +232,11 @@ def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> No
 
 
 def _size(n: int) -> str:
-    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.1f} MiB"
+    """``89.4 GiB``, ``6.0 MiB``, ``12.5 KiB``."""
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20)):
+        if n >= scale:
+            return f"{n / scale:.1f} {unit}"
+    return f"{n / 2**10:.1f} KiB"
 
 
 def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
