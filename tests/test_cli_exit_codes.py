@@ -326,3 +326,32 @@ def test_a_value_starting_with_a_minus_reaches_its_flag(capfd, files, name):
     line = _one_line(err)
     assert code == 2 and line.startswith(start), line
     assert list(files[2].iterdir()) == []
+
+
+#: Commands that take a design, run on one with a misspelt field; {design} {out} are filled in.
+TYPO_CASES = {
+    "export glsl": ["export", "glsl", "{design}", "--out", "{out}/f.glsl"],
+    "export volume": ["export", "volume", "{design}", "--out", "{out}/v", "--resolution", "2",
+                      "--bounds", "-1,-1,-1,1,1,1"],
+    "render": ["render", "{design}", "--scene", SCENE, "--size", "32x24", "--out", "{out}/r.png"],
+    "animate": ["animate", "{design}", "--scene", SCENE, "--size", "32x24", "--fps", "1", "--duration", "1",
+                "--out", "{out}/a.gif"],
+}
+
+
+@pytest.mark.parametrize("name", TYPO_CASES)
+def test_a_misspelt_field_is_said_not_dropped_in_silence(capfd, tmp_path, name):
+    """``"fog_colour"`` is no field of the format: the design loads (unknown fields are kept), ``validate``
+    warns, but render, animate and the exports used the default colour without a word. Now each says it on
+    stderr, one line naming the file, the field and the likely fix, and does its work (exit 0)."""
+    doc = json.loads(Path(GOOD).read_text())
+    doc["fog_colour"] = [1.0, 0.0, 0.0]
+    design = tmp_path / "typo.json"
+    design.write_text(json.dumps(doc))
+    out = tmp_path / "out"
+    out.mkdir()
+    code = main([a.format(design=design, out=out) for a in TYPO_CASES[name]])
+    err = capfd.readouterr().err
+    assert code == 0, err
+    assert err == f"fogdesign: {design}: warning: /fog_colour: unknown field, kept as is (did you mean " \
+                  "'fog_color'?)\n", err

@@ -227,11 +227,10 @@ def _run(args) -> int:
         raise GridError(f"--out {args.out!r}: give a file name ending in .blend")
     if not out.parent.is_dir():
         raise GridError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
-    from .. import io
     from ..scene_flags import scene_of
-    from .cli_common import progress_bar
+    from .cli_common import load_design, progress_bar
 
-    design = io.load(args.design)                   # bad files first: importing bpy prints its own notices
+    design = load_design(args.design)                   # bad files first: importing bpy prints its own notices
     scene = scene_of(args)
     scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     if import_bpy() is None:

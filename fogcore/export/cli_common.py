@@ -24,6 +24,24 @@ def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "
                         "seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
 
 
+UNKNOWN_FIELD = "unknown field"
+"""How :func:`fogcore.validation.validate` starts the warning for a field the format does not define."""
+
+
+def load_design(path):
+    """The design at ``path`` (:class:`~fogcore.errors.DesignError` when it does not load), each field it has
+    that the format does not define said on stderr, one line each: ``validate`` warns of them, but render,
+    animate and the exports kept them silently, so a typo (``fog_colour``) exported the default colour
+    without a word."""
+    from .. import io, validation
+
+    design = io.load(path)
+    for warning in validation.validate(design):
+        if warning.message.startswith(UNKNOWN_FIELD):
+            print(f"fogdesign: {path}: warning: {warning}", file=sys.stderr)
+    return design
+
+
 def fail(message: str, status: int = 1) -> int:
     print(f"fogdesign: {' '.join(str(message).split())}", file=sys.stderr)
     return status

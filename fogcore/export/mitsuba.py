@@ -23,7 +23,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..overwrite import check_replaceable, has_header
-from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
+from .cli_common import (add_design_arguments, check_out_folder, guarded, load_design, progress_bar,
+                         read_times_and_resolution)
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
@@ -200,12 +201,11 @@ def run(args) -> int:
 
 
 def _run(args) -> int:
-    from .. import io
     from ..scene_flags import scene_of
 
     times, resolution = read_times_and_resolution(args, single_time=True)
     out = check_out_folder(args.out)
-    design = io.load(args.design)
+    design = load_design(args.design)
     scene = scene_of(args)
     scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     progress, close = progress_bar(f"baking {Path(args.design).name}")

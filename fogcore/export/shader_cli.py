@@ -14,7 +14,7 @@ from pathlib import Path
 from ..atomic import temporary_beside
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
-from .cli_common import fail
+from .cli_common import fail, load_design
 
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
 
@@ -136,11 +136,9 @@ def guarded(args, body, out_words: str = "path") -> int:
 
 
 def run(args) -> int:
-    from .. import io
-
     def body() -> str:
         prefix = check_prefix(args.prefix)
-        design = io.load(args.design)
+        design = load_design(args.design)
         files = shader_files(args.format, design, check_out(args.out, args.format), args.design, prefix)
         write_atomically(files)
         return f"{args.format}: wrote {', '.join(str(p) for p in files)}"

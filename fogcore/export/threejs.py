@@ -147,9 +147,9 @@ def _replace_folder(new: Path, out: Path) -> None:
 
 
 def run(args) -> int:
-    from .. import io
     from ..render.cli import MAX_IMAGE_SIDE, parse_size
     from ..scene_flags import scene_of
+    from .cli_common import load_design
     from .shader_cli import check_prefix, guarded
 
     def body() -> str:
@@ -160,7 +160,7 @@ def run(args) -> int:
             raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created, or an earlier export replaced)")
         if not out.parent.is_dir():
             raise UsageError(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")
-        design = io.load(args.design)
+        design = load_design(args.design)
         scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)

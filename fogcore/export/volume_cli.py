@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
+from .cli_common import (add_design_arguments, check_out_folder, guarded, load_design, progress_bar,
+                         read_times_and_resolution)
 from .grid import BakeGrid, parse_bounds
 
 
@@ -39,7 +40,6 @@ def run(args) -> int:
 
 
 def _run(args) -> int:
-    from .. import io
     from ..scene_flags import check_up
     from .volume import export_volume
 
@@ -47,7 +47,7 @@ def _run(args) -> int:
     times, resolution = read_times_and_resolution(args)
     out = check_out_folder(args.out)
     bounds = parse_bounds(args.bounds) if args.bounds else None
-    design = io.load(args.design)
+    design = load_design(args.design)
     if bounds is None:
         bounds = default_bounds(design, times, args.scene, args.design, args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)

@@ -168,10 +168,10 @@ def view_settings(args):
 
 def load_inputs(args):
     """(design or None, scene, camera) named by DESIGN, --scene and --camera."""
-    from .. import io
+    from ..export.cli_common import load_design
     from ..scene_flags import scene_of
 
-    design = None if args.design.lower() == "none" else io.load(args.design)
+    design = None if args.design.lower() == "none" else load_design(args.design)
     scene = scene_of(args)
     return design, scene, scene.camera_flag(args.camera)
 
