@@ -39,17 +39,16 @@ def check_prefix(text: str) -> str:
 
 def check_suffix(fmt: str, out: Path, what: str | None = None) -> None:
     """:class:`UsageError` for a file name that says another language than ``fmt`` writes (``export glsl --out
-    fog.wgsl``), and for a godot shader not named ``.gdshader``: Godot loads only that suffix as a shader, and
-    the ``.gdshaderinc`` is named from it (``--out fog.gdshaderinc`` wrote the functions alone over the fog
-    shader of the same name). Any other name (``fog.frag``, ``fog.inc``) is the user's choice. ``what`` names
-    the file in the message (default: its path; the command line says ``--out 'PATH'``)."""
+    fog.wgsl``), and for a godot shader named ``.gdshaderinc``, the name of the include written beside it
+    (``--out fog.gdshaderinc`` wrote the functions alone over the fog shader of the same name). Any other name
+    (``fog.frag``, ``fog.inc``) is the user's choice. ``what`` names the file in the message (default: its
+    path; the command line says ``--out 'PATH'``)."""
     what = what or repr(str(out))
     suffix = out.suffix.lower()
-    if fmt == "godot" and suffix != SUFFIXES["godot"]:
-        raise UsageError(f"{what}: a Godot shader is a .gdshader file (the .gdshaderinc is written beside it); "
-                         f"give a name ending in .gdshader, e.g. {out.stem or 'fog'}.gdshader")
-    suffixes = {**{s: f for f, s in SUFFIXES.items()}, ".gdshaderinc": "godot"}
-    other = suffixes.get(suffix, fmt)
+    if fmt == "godot" and suffix == ".gdshaderinc":
+        raise UsageError(f"{what}: that is the name of the include written beside the shader; give the shader's "
+                         f"name, ending in .gdshader, e.g. {out.stem}.gdshader")
+    other = {**{s: f for f, s in SUFFIXES.items()}, ".gdshaderinc": "godot"}.get(suffix, fmt)
     if other != fmt:
         raise UsageError(f"{what}: {suffix} is the {other} export's suffix, this writes {fmt}; give a name "
                          f"ending in {SUFFIXES[fmt]}, or run fogdesign export {other}")

@@ -199,8 +199,8 @@ def test_the_files_get_the_permissions_any_new_file_gets(tmp_path, umask):
 
 
 @pytest.mark.parametrize("fmt, name, wanted", [
-    ("godot", "fog.gdshaderinc", "a Godot shader is a .gdshader file"),
-    ("godot", "fog", "a Godot shader is a .gdshader file"),
+    ("godot", "fog.gdshaderinc", "that is the name of the include written beside the shader; give the "
+                                 "shader's name, ending in .gdshader, e.g. fog.gdshader"),
     ("glsl", "fog.wgsl", ".wgsl is the wgsl export's suffix, this writes glsl; give a name ending in .glsl"),
     ("hlsl", "fog.gdshaderinc", ".gdshaderinc is the godot export's suffix, this writes hlsl"),
     ("wgsl", "fog.GLSL", ".glsl is the glsl export's suffix, this writes wgsl"),
@@ -208,7 +208,8 @@ def test_the_files_get_the_permissions_any_new_file_gets(tmp_path, umask):
 def test_an_out_named_for_another_language_is_refused(tmp_path, fmt, name, wanted):
     """``export godot --out fog.gdshaderinc`` wrote the functions alone under that name (the fog shader and the
     include it is named from were one path, the second text won) and said it wrote one file; ``export glsl
-    --out fog.wgsl`` wrote GLSL named WGSL. Both are a bad flag now: exit 2, one line, nothing written."""
+    --out fog.wgsl`` wrote GLSL named WGSL. Both are a bad flag now: exit 2, one line, nothing written. Other
+    names are the user's (``fog.frag``, ``fog.godot``)."""
     design = str(ROOT / "scenes" / "fig10-bridge-wind.json")
     run = run_cli(fmt, design, "--out", str(tmp_path / name))
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
@@ -216,14 +217,16 @@ def test_an_out_named_for_another_language_is_refused(tmp_path, fmt, name, wante
     assert list(tmp_path.iterdir()) == []
 
 
-def test_the_library_refuses_a_godot_shader_not_named_gdshader_in_its_own_words(tmp_path):
-    """The editor's File > Export goes through ``shader_files``: the same refusal, naming the file, not a flag."""
+def test_the_library_refuses_a_godot_shader_named_as_its_include_in_its_own_words(tmp_path):
+    """The editor's File > Export goes through ``shader_files``: the same refusal, naming the file, not a flag;
+    a name of the user's own (``fog.godot``) is written."""
     from fogcore import io
     from fogcore.errors import UsageError
     from fogcore.export.shader_cli import shader_files
 
     design = io.load(ROOT / "scenes" / "fig10-bridge-wind.json")
-    with pytest.raises(UsageError, match=r"^'.*fog\.gdshaderinc': a Godot shader is a \.gdshader file"):
+    with pytest.raises(UsageError, match=r"^'.*fog\.gdshaderinc': that is the name of the include written beside"):
         shader_files("godot", design, tmp_path / "fog.gdshaderinc", "test")
-    assert set(shader_files("godot", design, tmp_path / "fog.gdshader", "test")) == {
-        tmp_path / "fog.gdshader", tmp_path / "fog.gdshaderinc"}
+    for name in ("fog.gdshader", "fog.godot"):
+        assert set(shader_files("godot", design, tmp_path / name, "test")) == {
+            tmp_path / name, tmp_path / "fog.gdshaderinc"}
