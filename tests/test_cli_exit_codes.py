@@ -297,3 +297,61 @@ def test_json_the_reader_chokes_on_is_a_bad_file(capfd, files, tmp_path, role, w
     assert code == 1, line
     assert str(path) in line and words in line, line
     assert list(files[2].iterdir()) == []
+
+
+#: A value that starts with a minus and is no number: argparse took each for an unknown flag and said
+#: ``argument --time: expected one argument``, which names neither the value nor the fix.
+NEGATIVE_TEXT_CASES = {
+    "export volume --time range": (["export", "volume", WIND, "--out", "{out}/v", "--resolution", "2",
+                                    "--bounds", "-1,-1,-1,1,1,1", "--time", "-2:2:1"], 0, None),
+    "animate --frames": (["animate", GOOD, "--scene", SCENE, "--out", "{out}/a", "--fps", "1",
+                          "--duration", "2", "--frames", "-1:2"], 2, "fogdesign: --frames '-1:2': "),
+    "render --size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--size", "-800x600"], 2,
+                      "fogdesign: --size '-800x600': "),
+    "render --fog-size": (["render", GOOD, "--scene", SCENE, "--out", "{out}/r.png", "--fog-size", "-5x5"], 2,
+                          "fogdesign: --fog-size '-5x5': "),
+}
+
+
+@pytest.mark.parametrize("name", NEGATIVE_TEXT_CASES)
+def test_a_value_starting_with_a_minus_reaches_its_flag(capfd, files, name):
+    """``--time -2:2:1`` is a range of times (it bakes 5 volumes); ``--frames -1:2`` and ``--size -800x600``
+    are refused by their own flag's parser, in its words, not by argparse as a missing value."""
+    argv, status, start = NEGATIVE_TEXT_CASES[name]
+    code, err = _run(capfd, argv, files)
+    if status == 0:
+        assert code == 0, err
+        assert len(json.loads((files[2] / "v" / "volume.json").read_text())["time"]) == 5
+        return
+    line = _one_line(err)
+    assert code == 2 and line.startswith(start), line
+    assert list(files[2].iterdir()) == []
+
+
+#: Commands that take a design, run on one with a misspelt field; {design} {out} are filled in.
+TYPO_CASES = {
+    "export glsl": ["export", "glsl", "{design}", "--out", "{out}/f.glsl"],
+    "export volume": ["export", "volume", "{design}", "--out", "{out}/v", "--resolution", "2",
+                      "--bounds", "-1,-1,-1,1,1,1"],
+    "render": ["render", "{design}", "--scene", SCENE, "--size", "32x24", "--out", "{out}/r.png"],
+    "animate": ["animate", "{design}", "--scene", SCENE, "--size", "32x24", "--fps", "1", "--duration", "1",
+                "--out", "{out}/a.gif"],
+}
+
+
+@pytest.mark.parametrize("name", TYPO_CASES)
+def test_a_misspelt_field_is_said_not_dropped_in_silence(capfd, tmp_path, name):
+    """``"fog_colour"`` is no field of the format: the design loads (unknown fields are kept), ``validate``
+    warns, but render, animate and the exports used the default colour without a word. Now each says it on
+    stderr, one line naming the file, the field and the likely fix, and does its work (exit 0)."""
+    doc = json.loads(Path(GOOD).read_text())
+    doc["fog_colour"] = [1.0, 0.0, 0.0]
+    design = tmp_path / "typo.json"
+    design.write_text(json.dumps(doc))
+    out = tmp_path / "out"
+    out.mkdir()
+    code = main([a.format(design=design, out=out) for a in TYPO_CASES[name]])
+    err = capfd.readouterr().err
+    assert code == 0, err
+    assert err == f"fogdesign: {design}: warning: /fog_colour: unknown field, kept as is (did you mean " \
+                  "'fog_color'?)\n", err

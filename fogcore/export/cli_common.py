@@ -1,26 +1,74 @@
 """Flags and error handling shared by the ``fogdesign export`` formats that bake a volume."""
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from ..scene_flags import add_scene_flags
 from .grid import GridError, parse_resolution, parse_times
 
 
-def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128") -> None:
-    """DESIGN, --scene, --up, --resolution, --time: the flags every volume-based format takes."""
+def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128",
+                         single_time: bool = False) -> None:
+    """DESIGN, --scene, --up, --resolution, --time: the flags every volume-based format takes (``single_time``:
+    the format bakes one time, see :func:`read_times_and_resolution`)."""
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
     add_scene_flags(p, required=scene_required)
     p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
                    help=f"grid cells per axis (default {default_resolution})")
     p.add_argument("--time", default="0", metavar="T",
-                   help="seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
+                   help="the time to bake, seconds (default 0)" if single_time else
+                        "seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
+
+
+UNKNOWN_FIELD = "unknown field"
+"""How :func:`fogcore.validation.validate` starts the warning for a field the format does not define."""
+
+
+def load_design(path):
+    """The design at ``path`` (:class:`~fogcore.errors.DesignError` when it does not load), each field it has
+    that the format does not define said on stderr, one line each: ``validate`` warns of them, but render,
+    animate and the exports kept them silently, so a typo (``fog_colour``) exported the default colour
+    without a word."""
+    from .. import io, validation
+
+    design = io.load(path)
+    for warning in validation.validate(design):
+        if warning.message.startswith(UNKNOWN_FIELD):
+            print(f"fogdesign: {path}: warning: {warning}", file=sys.stderr)
+    return design
 
 
 def fail(message: str, status: int = 1) -> int:
     print(f"fogdesign: {' '.join(str(message).split())}", file=sys.stderr)
     return status
+
+
+class Terminated(Exception):
+    """SIGTERM arrived (``timeout``, ``kill``) during a bake, raised in the main thread so that the bake's own
+    cleanup runs: a terminated bake left its ``.part`` files, gigabytes for a large grid."""
+
+
+@contextlib.contextmanager
+def terminate_as_exception():
+    """While the block runs, SIGTERM raises :class:`Terminated` (when its handler is the default, in the main
+    thread); the handler is put back after."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        yield
+        return
+
+    def terminated(signum, frame):
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def guarded(body, args) -> int:
@@ -32,7 +80,10 @@ def guarded(body, args) -> int:
     from .volume import Cancelled
 
     try:
-        return body(args)
+        with terminate_as_exception():
+            return body(args)
+    except Terminated:
+        return fail("export stopped (terminated); nothing was written", 143)
     except UsageError as error:  # GridError among them
         return fail(error, 2)
     except DesignError as error:

@@ -23,12 +23,19 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..overwrite import check_replaceable, has_header
-from .cli_common import add_design_arguments, check_out_folder, guarded, progress_bar, read_times_and_resolution
+from .cli_common import (add_design_arguments, check_out_folder, guarded, load_design, progress_bar,
+                         read_times_and_resolution)
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
 system's libLLVM, and Debian 12's LLVM 15 cannot select the ``fminimum`` it emits (``LLVM ERROR``, exit 250)."""
 
+
+THREADS_NOTE = "a -t of 1 or 2 threads hangs Mitsuba 3.9.1 as it writes the EXR: leave -t out or give 3 or more"
+"""Said after the printed command: Mitsuba 3.9.1's ``mitsuba`` renders, then waits forever in OpenEXR's
+``OutputFile::writePixels`` (an IlmThread semaphore no thread is left to post) with ``-t 1`` or ``-t 2``, on
+any scene (an empty one too), leaving a 0-byte .exr; its default (cores + 1) and 3 or more work, and so do
+a PFM film and Python's ``mi.render`` after ``drjit.set_thread_count(1)``."""
 
 XML_MARK = "<!-- fogdesign:"
 """How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
@@ -183,7 +190,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
-    add_design_arguments(p, scene_required=True)
+    add_design_arguments(p, scene_required=True, single_time=True)
     p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol (created if missing; "
                         "a file of the same name is replaced only if an earlier export wrote it)")
     p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
@@ -194,12 +201,11 @@ def run(args) -> int:
 
 
 def _run(args) -> int:
-    from .. import io
     from ..scene_flags import scene_of
 
     times, resolution = read_times_and_resolution(args, single_time=True)
     out = check_out_folder(args.out)
-    design = io.load(args.design)
+    design = load_design(args.design)
     scene = scene_of(args)
     scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
     progress, close = progress_bar(f"baking {Path(args.design).name}")
@@ -208,5 +214,5 @@ def _run(args) -> int:
     finally:
         close()
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'}")
+          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'} ({THREADS_NOTE})")
     return 0

@@ -45,6 +45,7 @@ import numpy as np
 
 from ..atomic import temporary_beside
 from ..design import FogDesign
+from ..errors import UsageError
 from ..overwrite import CREATOR, check_replaceable, record_files
 from .grid import BakeGrid, GridError
 
@@ -202,6 +203,60 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
     }
 
 
+def bake_bytes(grid: BakeGrid, steps: int, formats=FORMATS) -> int:
+    """About how many bytes ``steps`` time steps of ``grid`` take in ``formats``: 4 a cell in each file (the
+    .npy and .vol exactly, plus their headers; the .vdb at most about as much, less where it prunes)."""
+    return steps * len(formats) * (4 * int(np.prod(grid.shape)) + 128)
+
+
+def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> None:
+    """:class:`~fogcore.errors.UsageError` before the first slab when the disk under ``out_dir`` (or its
+    nearest existing parent) has less room than :func:`bake_bytes`: a 2000^3 bake ran for minutes and filled
+    the disk (96 GB) before it failed, its partial files left behind if it was killed."""
+    import shutil
+
+    folder = out_dir
+    while not folder.exists() and folder.parent != folder:
+        folder = folder.parent
+    try:
+        usage = shutil.disk_usage(folder)
+    except OSError:
+        return                                  # the write itself will say what is wrong with the folder
+    need, free = bake_bytes(grid, steps, formats), usage.free
+    if need > free and usage.total > 0:         # (a total of 0: no disk, /proc: the write will say why)
+        nx, ny, nz = grid.resolution
+        raise UsageError(f"folder {str(out_dir)!r}: {nx}x{ny}x{nz} cells x {steps} time step"
+                         f"{'s' if steps != 1 else ''} need about {_size(need)} in {len(formats)} files a step, "
+                         f"and its disk has {_size(free)} free; give fewer cells or times, or a folder on a disk "
+                         "with room (nothing was written)")
+
+
+def _size(n: int) -> str:
+    """``89.4 GiB``, ``6.0 MiB``, ``12.5 KiB``."""
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20)):
+        if n >= scale:
+            return f"{n / scale:.1f} {unit}"
+    return f"{n / 2**10:.1f} KiB"
+
+
+def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
+    """:class:`~fogcore.errors.UsageError` naming the fix when ``out_dir`` holds a bake whose ``volume.json``
+    has no ``creator`` (a bake from before exports recorded what they wrote) and the new bake would
+    replace one of ``names``: the general refusal said its files were "not from an earlier fogdesign export",
+    which is untrue of those and did not say how to export there again."""
+    try:
+        doc = json.loads((out_dir / "volume.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return
+    if not isinstance(doc, dict) or "creator" in doc or doc.get("samples") != "cell-centers" or "files" not in doc:
+        return
+    if any(os.path.lexists(out_dir / name) for name in names):
+        raise UsageError(f"folder {str(out_dir)!r}: its volume.json has no \"creator\": \"fogdesign\", so its files "
+                         "are not replaced (bakes made before exports recorded what they wrote lack it); if fogdesign "
+                         "baked them, delete volume.json and the files it lists and export again, or give a new or "
+                         "empty folder (nothing was written)")
+
+
 def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
                   design_file=None, progress: Callable[[int, int], None] | None = None,
                   cancel: Callable[[], bool] | None = None, workers: int | None = None,
@@ -225,7 +280,10 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     out_dir = Path(out_dir)
     earlier = record_files(out_dir, "volume.json", serves)
     new_names = [name for names in file_names(times, formats) for name in names.values()] + ["volume.json"]
+    if not earlier:
+        check_not_an_unmarked_bake(out_dir, new_names)
     check_replaceable(out_dir, new_names, earlier)
+    check_room(out_dir, grid, len(times), formats)
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": CREATOR,

@@ -200,6 +200,56 @@ def test_ctrl_c_keeps_a_playable_video(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["long.mp4"]
 
 
+@pytest.mark.parametrize("name", ["clip.gif", "frames"])
+def test_sigterm_stops_as_ctrl_c_does(tmp_path, name):
+    """``timeout 60 fogdesign animate ... --out clip.gif`` left its hidden ``.clip-*.gif`` when the SIGTERM
+    came; now SIGTERM stops after the frame in hand as Ctrl+C does: exit 143, the frames so far kept (the GIF
+    closed and playable), no temporary file. The signal is sent once the second frame is written."""
+    out = tmp_path / name
+    code = ("import os, signal, sys\n"
+            "import fogcore.render.animate_cli as cli\n"
+            "record = cli.record\n"
+            "def rec(*args, progress, **kwargs):\n"
+            "    def step(done):\n"
+            "        progress(done)\n"
+            "        if done == 2:\n"
+            "            os.kill(os.getpid(), signal.SIGTERM)\n"
+            "    return record(*args, progress=step, **kwargs)\n"
+            "cli.record = rec\n"
+            "from fogcore.cli import main\n"
+            "sys.exit(main(sys.argv[1:]))\n")
+    result = subprocess.run([sys.executable, "-c", code, "animate", FIG10, *VIEW, "--fps", "5", "--duration", "2",
+                             "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 143, (result.returncode, result.stderr)
+    assert result.stderr.endswith(f"fogdesign: stopped after 2 of 10 frames; {out} holds frames 0 to 1\n"), \
+        result.stderr
+    assert [p.name for p in tmp_path.iterdir()] == [name]
+    if out.suffix == ".gif":
+        assert Image.open(out).n_frames == 2
+    else:
+        assert sorted(p.name for p in out.iterdir()) == ["frame_00000.png", "frame_00001.png"]
+
+
+def test_a_frame_that_cannot_be_written_names_the_flag_not_a_temporary(tmp_path, capsys, monkeypatch):
+    """``--out FOLDER`` on a read-only file system said ``fogdesign: [Errno 30] Read-only file system:
+    '.../.frame_00000-xru6llig.png'``: the hidden temporary, no flag, no fix (a PNG folder is first written to
+    with frame 0; a full disk under a GIF or MP4 fails there too). Now: the line an --out that cannot be
+    opened gives, exit 1."""
+    import errno
+
+    from fogcore.render import recording
+
+    def read_only(target, image):
+        raise OSError(errno.EROFS, "Read-only file system", str(target.parent / ".frame_00000-xxxx.png"))
+
+    monkeypatch.setattr(recording, "write_png", read_only)
+    out = tmp_path / "frames"
+    code = main(["animate", FIG10, *VIEW, "--fps", "2", "--duration", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 1 and err == (f"fogdesign: --out {str(out)!r}: cannot write there (Read-only file system); "
+                                 "give a path in a folder you can write to\n"), err
+
+
 class FakeRenderer:
     """Frames of a moving gradient, and an error at ``fail_at`` (no GL: tests the recording loop)."""
 
