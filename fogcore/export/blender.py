@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .cli_common import add_design_arguments, fail, guarded, read_times_and_resolution
+from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
 
 INSTALL_HINT = "the blender format needs Blender's bpy module: pip install 'fogdesign[blender]' (Python 3.11)"
 Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
@@ -208,39 +208,31 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
-    add_design_arguments(p, scene_required=True, single_time=True)
-    p.add_argument("--out", required=True, metavar="FILE.blend", help="the .blend to write (density.vdb and volume.json go "
-                                                                          "beside it)")
-    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+    add_scene_bake_arguments(p, "FILE.blend", "the .blend to write (density.vdb and volume.json go beside it)")
 
 
 def run(args) -> int:
     return guarded(_run, args)
 
 
-def _run(args) -> int:
+def _blend_out(text: str) -> Path:
+    """The .blend ``--out`` names (:class:`GridError`, exit 2, when it cannot be one)."""
     from .grid import GridError
 
-    times, resolution = read_times_and_resolution(args, single_time=True)
-    out = Path(args.out)
+    out = Path(text)
     if out.suffix.lower() != ".blend":
-        raise GridError(f"--out {args.out!r}: give a file name ending in .blend")
+        raise GridError(f"--out {text!r}: give a file name ending in .blend")
     if not out.parent.is_dir():
-        raise GridError(f"--out {args.out!r}: folder {str(out.parent)!r} does not exist; create it first")
-    from ..scene_flags import scene_of
-    from .cli_common import load_design, progress_bar
+        raise GridError(f"--out {text!r}: folder {str(out.parent)!r} does not exist; create it first")
+    return out
 
-    design = load_design(args.design)                   # bad files first: importing bpy prints its own notices
-    scene = scene_of(args)
-    scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
+
+def _run(args) -> int:
+    out, t, resolution, design, scene = scene_bake_inputs(args, _blend_out)   # bad files first: bpy prints notices
     if import_bpy() is None:
         return fail(INSTALL_HINT)
-    progress, close = progress_bar(f"baking {Path(args.design).name}")
-    try:
-        files = write_blend(design, scene, out, camera=args.camera, resolution=resolution, t=times[0],
-                            progress=progress)
-    finally:
-        close()
+    files = bake_with_progress(args.design, lambda progress: write_blend(
+        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
           "render it in Blender (Cycles)")
     return 0

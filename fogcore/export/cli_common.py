@@ -113,6 +113,38 @@ def check_out_folder(text: str, flag: str = "--out") -> Path:
     return out
 
 
+def add_scene_bake_arguments(p, out_metavar: str, out_help: str) -> None:
+    """The flags of a format that bakes one time of the fog into a scene for another renderer (``mitsuba``,
+    ``blender``): the design's, ``--out`` as ``out_metavar``/``out_help`` say, and ``--camera``."""
+    add_design_arguments(p, scene_required=True, single_time=True)
+    p.add_argument("--out", required=True, metavar=out_metavar, help=out_help)
+    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+
+
+def scene_bake_inputs(args, check_out):
+    """``(out, t, resolution, design, scene)`` for :func:`add_scene_bake_arguments`' flags, bad flags first
+    (``--time``, ``--resolution``, then ``check_out(args.out)``), then bad files (the design, the scene),
+    then a camera the scene lacks: each fails before the bake starts."""
+    from ..scene_flags import scene_of
+
+    times, resolution = read_times_and_resolution(args, single_time=True)
+    out = check_out(args.out)
+    design = load_design(args.design)
+    scene = scene_of(args)
+    scene.camera_flag(args.camera)
+    return out, times[0], resolution, design, scene
+
+
+def bake_with_progress(design_path, bake):
+    """``bake(progress)`` under a tqdm bar named for the design file (see :func:`progress_bar`), closed
+    however the bake ends; its result."""
+    progress, close = progress_bar(f"baking {Path(design_path).name}")
+    try:
+        return bake(progress)
+    finally:
+        close()
+
+
 def progress_bar(description: str):
     """A ``progress(done, total)`` callback drawing a tqdm bar on stderr (none when stderr is not a terminal),
     and a ``close()``."""

@@ -23,8 +23,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..overwrite import check_replaceable, has_header
-from .cli_common import (add_design_arguments, check_out_folder, guarded, load_design, progress_bar,
-                         read_times_and_resolution)
+from .cli_common import add_scene_bake_arguments, bake_with_progress, check_out_folder, guarded, scene_bake_inputs
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
@@ -190,10 +189,8 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 
 # --- command line ---------------------------------------------------------------
 def add_arguments(p) -> None:
-    add_design_arguments(p, scene_required=True, single_time=True)
-    p.add_argument("--out", required=True, metavar="DIR", help="folder for scene.xml, meshes/, density.vol (created if missing; "
-                        "a file of the same name is replaced only if an earlier export wrote it)")
-    p.add_argument("--camera", metavar="NAME", help="a camera of the scene (default: the scene's default)")
+    add_scene_bake_arguments(p, "DIR", "folder for scene.xml, meshes/, density.vol (created if missing; a file of the "
+                                       "same name is replaced only if an earlier export wrote it)")
 
 
 def run(args) -> int:
@@ -201,18 +198,9 @@ def run(args) -> int:
 
 
 def _run(args) -> int:
-    from ..scene_flags import scene_of
-
-    times, resolution = read_times_and_resolution(args, single_time=True)
-    out = check_out_folder(args.out)
-    design = load_design(args.design)
-    scene = scene_of(args)
-    scene.camera_flag(args.camera)                  # a bad camera name fails before the bake
-    progress, close = progress_bar(f"baking {Path(args.design).name}")
-    try:
-        write_mitsuba(design, scene, out, camera=args.camera, resolution=resolution, t=times[0], progress=progress)
-    finally:
-        close()
+    out, t, resolution, design, scene = scene_bake_inputs(args, check_out_folder)
+    bake_with_progress(args.design, lambda progress: write_mitsuba(
+        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
           f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'} ({THREADS_NOTE})")
     return 0

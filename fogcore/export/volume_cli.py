@@ -1,9 +1,8 @@
 """``fogdesign export volume DESIGN --out DIR``: the command-line face of :mod:`fogcore.export.volume`."""
 from __future__ import annotations
 
-from pathlib import Path
 
-from .cli_common import (add_design_arguments, check_out_folder, guarded, load_design, progress_bar,
+from .cli_common import (add_design_arguments, bake_with_progress, check_out_folder, guarded, load_design,
                          read_times_and_resolution)
 from .grid import BakeGrid, parse_bounds
 
@@ -51,11 +50,8 @@ def _run(args) -> int:
     if bounds is None:
         bounds = default_bounds(design, times, args.scene, args.design, args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
-    progress, close = progress_bar(f"baking {Path(args.design).name}")
-    try:
-        files = export_volume(design, out, grid, times, design_file=args.design, progress=progress)
-    finally:
-        close()
+    files = bake_with_progress(args.design, lambda progress: export_volume(
+        design, out, grid, times, design_file=args.design, progress=progress))
     nx, ny, nz = grid.resolution
     print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
           f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})")

@@ -158,7 +158,7 @@ def test_a_terminated_bake_leaves_nothing(tmp_path):
     one line, the folder as it was (here: not there). The signal comes from the bake's first progress call."""
     out = tmp_path / "bake"
     code = ("import os, signal, sys\n"
-            "import fogcore.export.volume_cli as cli\n"
+            "import fogcore.export.cli_common as cli\n"
             "def bar(description):\n"
             "    return (lambda done, total: os.kill(os.getpid(), signal.SIGTERM)), (lambda: None)\n"
             "cli.progress_bar = bar\n"
