@@ -9,6 +9,7 @@ from PySide6.QtCore import QPoint, Qt
 from fogcore.terms import Sphere
 
 from conftest import SCENES
+from status_paints import record_status_paints
 
 
 def test_place_mode_places_the_term_selected_now_and_ends_on_one_without_a_position(qtbot, window):
@@ -43,8 +44,6 @@ def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, wi
     (no preview before it) or a time jumped to (Home, End, a key) froze the editor for the slow full
     frame without a word. Any full frame expected to be slow is announced, painted before it starts;
     its time follows, and a message the edit itself showed is not overwritten by it."""
-    from PySide6.QtCore import QEvent, QObject
-
     from app.preview_scheduler import SLOW_FULL_MS
     from app.viewport import RENDERING_FULL
 
@@ -52,16 +51,7 @@ def test_a_typed_value_or_a_time_jumped_to_announces_a_slow_full_frame(qtbot, wi
     vp = show_active(window, (1100, 700))
     qtbot.waitUntil(lambda: vp.frames > 0 and vp.refined, timeout=20000)
     bar, doc = window.statusBar(), window.document
-    painted, at_frame = [], []
-
-    class Paints(QObject):
-        def eventFilter(self, obj, event):  # noqa: N802
-            if event.type() == QEvent.Paint:
-                painted.append(bar.currentMessage())
-            return False
-
-    paints = Paints(bar)
-    bar.installEventFilter(paints)
+    painted, at_frame = record_status_paints(bar), []
     vp.frame_rendered.connect(lambda _ms: at_frame.append(list(painted)))
     for edit in (lambda: doc.edit_term(0, weight=0.006),            # typed: Enter in the weight box
                  lambda: window.view.set_time(3.0)):                # a time jumped to

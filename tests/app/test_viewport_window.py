@@ -15,6 +15,8 @@ from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QGuiApplication
 from PySide6.QtTest import QTest
 
+from status_paints import record_status_paints
+
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
@@ -195,22 +197,11 @@ def test_a_slow_full_frame_is_announced_on_the_status_bar_before_it_blocks(qtbot
     """After a slider release the full frame (about 1 s of 10 terms on llvmpipe) froze the editor
     without a word. When the last full frame was slow, "Rendering full quality..." is on the status
     bar, painted, before the frame starts; its time follows it."""
-    from PySide6.QtCore import QEvent, QObject
-
     from app.preview_scheduler import SLOW_FULL_MS
     from app.viewport import RENDERING_FULL
 
     vp, bar, doc = shown.viewport, shown.statusBar(), shown.document
-    painted, at_frame = [], []
-
-    class Paints(QObject):
-        def eventFilter(self, obj, event):  # noqa: N802
-            if event.type() == QEvent.Paint:
-                painted.append(bar.currentMessage())
-            return False
-
-    paints = Paints(bar)
-    bar.installEventFilter(paints)
+    painted, at_frame = record_status_paints(bar), []
     vp.frame_rendered.connect(lambda _ms: at_frame.append((vp.last_quality, list(painted))))
     vp.scheduler.full_ms = SLOW_FULL_MS * 3                     # the last full frame took 0.9 s
     doc.edit_term(0, weight=0.006, merge=(0, "weight"))        # a slider drag: a preview
