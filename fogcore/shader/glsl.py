@@ -94,7 +94,7 @@ __all__ = [
 ]
 
 #: Bumped whenever a template changes what the generated code means (part of the structure key).
-TEMPLATE_VERSION = 4
+TEMPLATE_VERSION = 5
 
 
 # --------------------------------------------------------------------------- templates

@@ -147,7 +147,8 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
                         density_floor=None):
     """GPU tau / f / K at the float32 local points vs numpy at origin + those points (world).
 
-    ``floor(o, p)``: an extra allowed error per segment (N,), from the world points the GPU saw;
+    ``floor(o, p)``: an extra allowed error of tau per segment (N,), from the world points the GPU saw (f is
+    allowed what that error moves exp(-tau) by);
     ``density_floor(p)``: the same for the density at the end points.
     """
     base = np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64)
@@ -156,7 +157,8 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
     p = base + got["p32"]
     tau = design.optical_depth(o, p, t)
     taus = np.abs(per_term(design, t, lambda term, s: term.optical_depth(o - s, p - s), len(o)))
-    bound = tau_rel(design, t) @ taus + TAU_FLOOR + (0.0 if floor is None else floor(o, p))
+    extra = 0.0 if floor is None else floor(o, p)
+    bound = tau_rel(design, t) @ taus + TAU_FLOOR + extra
     err = np.abs(got["tau"] - tau)
     worst = int(np.argmax(err / bound))
     assert np.all(err <= bound), (
@@ -166,7 +168,15 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
     length = np.linalg.norm(p - o, axis=1)
     keep = np.abs(length - design.at(t).max_distance) > 1e-4 * design.at(t).max_distance
     f = design.transmittance(o, p, t)
-    np.testing.assert_array_less(np.abs(got["f_hit"] - f)[keep], F_ABS)
+    # a tau off by the floor's extra moves f = exp(-max(tau, 0)) by at most as much as tau -+ extra does
+    def f_of(x):
+        return np.exp(-np.maximum(x, 0.0))
+    f_allowed = F_ABS + np.maximum(f_of(tau - extra) - f_of(tau), f_of(tau) - f_of(tau + extra))
+    ferr = np.where(keep, np.abs(got["f_hit"] - f) - f_allowed, -1.0)
+    worst = int(np.argmax(ferr))
+    assert ferr[worst] < 0.0, (f"f: worst segment {worst}: gpu {got['f_hit'][worst]!r} numpy {f[worst]!r} allowed "
+                               f"{f_allowed[worst]!r} (tau gpu {got['tau'][worst]!r} numpy {tau[worst]!r}) o {o[worst]} "
+                               f"p {p[worst]}")
     if density:
         rho = design.density(p, t)
         rscale = np.abs(per_term(design, t, lambda term, s: term.density(p - s), len(o))).sum(axis=0)

@@ -34,6 +34,25 @@ The sphere: its density on the core's surface is w / (c + d e), e = r^2 - R^2 a 
 size R^2, so float32 (the centre rounded, r^2, R^2) moves it by d 3 eps32 (r^2 + R^2 + 2 r |centre'|) / c
 relative: 7e-7 per unit of d R^2 / c (and the centre's part), which the strategies allow up to 1e9
 (surface_density_floor).
+
+max|rho| of the cancelled floor is over 65 even samples and the points where a peak projects (peak_fractions):
+a line segment 0.07 long (c / d = 0.005) met end-on by a 658-unit ray was 1.2e-4 (6e-5 relative) off, its pieces
+cut at float32 distances of 548 along the ray (3e-5 each, at the peak w / c = 6.6): the 32 eps32 L max|rho| of
+any float32 position along the ray, once max|rho| is the peak the even samples stepped over.
+
+The polynomial (polynomial_cases: 1, 2 and 3 axes, periodic and boxed, degrees 0-6, half widths 0.03-300, the
+core strategy's segments at tile boundaries and box faces plus zero-length ones and long ones, to 2e3 units:
+up to 6e4 tiles of one axis; a 2-3 axis periodic term's segments cut back to 56 crossings, below the walk's
+bound): its q_k = A_k . x - w_k is a float32 number of size S_k = sum |A_k,i x_i| + |w_k|, off by delta_k = 5 eps32
+(S_k + L sum |A_k,i u_i|) anywhere on the segment. That moves tau by |w| (L D_k delta_k + n_k J_k min(delta_k /
+|b_k|, L)) at most: D_k bounds dB/dq_k, J_k the jump across a tile boundary (a box face), n_k the boundaries
+within delta_k of the segment's q_k, each crossing moved by delta_k / |b_k| along the ray; a 1-axis form, which
+integrates from its two ends, 3 |w| max|c| delta / |b| at most; never more than 2 |w| max|c| L
+(polynomial_floors). A segment along a tile boundary or a box face (q_k within delta_k of it all along: the
+strategies put rays there) is on either side of it in float32, and the GPU is off by the whole jump |w| J_k L
+there, which the bound allows (a few per cent of the segments; the others stay within TAU_REL). f is allowed what
+the floor's tau error moves exp(-tau) by. It found one defect, now fixed: a tile walk starting half an ulp
+below a boundary read its tile one too high (float32 rounds q + 1 up) and walked a piece backwards.
 """
 from __future__ import annotations
 
@@ -47,22 +66,24 @@ from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 import fogcore
+from fogcore import bernstein
 from fogcore.integrals import projections
-from fogcore.shader.glsl import FogShader, template
-from fogcore.terms import Cosine, Height, Line, Sphere
+from fogcore.shader.glsl import GPU_MAX_TILE_STEPS, FogShader, template
+from fogcore.terms import Cosine, Height, Line, Polynomial, Sphere
 
 from test_glsl import check_against_numpy, gpu_eval
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))     # the core tests' strategies
-from test_integrals_fuzz import log10_uniform, segments, terms, translated  # noqa: E402
+from test_integrals_fuzz import (AXES, UNIT, WEIGHT, _nested, floats, log10_uniform, segments, terms,  # noqa: E402
+                                 translated)
 
 # no shrinking: every step would compile and run again; the message names the worst segment anyway
 GPU_FUZZ = settings(max_examples=4, deadline=None, derandomize=True, database=None,
                     phases=[Phase.explicit, Phase.generate],
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
                                            HealthCheck.filter_too_much])
-# Every family with a closed form but the polynomial (long rays pass GPU_MAX_TILE_STEPS, where the GPU takes
-# the tile mean; docs/readme-fuzz.md). The constant is summed on the CPU.
+# Every family with a closed form; the polynomial by its own strategy (polynomial_cases, below: its segments stay
+# within GPU_MAX_TILE_STEPS, past which the GPU takes the tile mean by design). The constant is summed on the CPU.
 NEAR_KINDS = ["point", "sphere", "gaussian", "height", "line", "cosine"]
 FAR_KINDS = ["point", "gaussian", "height", "line", "sphere", "cosine"]
 SANE = {"c": (1e-3, 1e3), "d": (1e-3, 1e3), "falloff": (0.0, 2.0), "sigma": (0.05, 1e3), "radius": (0.05, 1e3),
@@ -87,6 +108,68 @@ def gpu_cases(draw, kind, far=False):
     P = np.array([p for _, p in pairs])
     lengths = np.linalg.norm(P - O, axis=1)
     keep = lengths < 2e3          # below max_distance, away from f's jump there
+    O, P = O[keep], P[keep]
+    eye = np.zeros(3)
+    if far:
+        T = np.asarray(draw(st.sampled_from([(1.0, 0.0, 0.0), (0.0, 0.6, 0.8), (-0.48, 0.6, 0.64)]))) \
+            * draw(log10_uniform(6, 8))
+        term, eye = translated(term, T), T
+    return fogcore.FogDesign(terms=(term,), max_distance=1e4), O, P, eye
+
+
+#: Most tile crossings (all axes) a drawn segment of a 2-3 axis periodic polynomial keeps: below the GPU's
+#: walk bound, with room for the crossings float32 may add at a boundary, so the walk is exact on both sides.
+WALK_CROSSINGS = GPU_MAX_TILE_STEPS - 8
+
+
+@st.composite
+def polynomial_terms(draw, k, tiling, axis_aligned=False):
+    """A polynomial of k axes: degrees 0-6 (0-3 for 3 axes), control values in [-1, 1], half widths 0.03-300."""
+    degrees = draw(st.lists(st.integers(0, 6 if k < 3 else 3), min_size=k, max_size=k))
+    shape = tuple(d + 1 for d in degrees)
+    control = np.array(draw(st.lists(floats(-1.0, 1.0), min_size=int(np.prod(shape)), max_size=int(np.prod(shape)))))
+    half = tuple(draw(log10_uniform(-1.5, 2.5)) for _ in range(k))
+    return Polynomial(weight=draw(WEIGHT), axes=tuple(draw(st.sampled_from(AXES) if axis_aligned else UNIT)
+                                                      for _ in range(k)),
+                      half_width=half, offset=tuple(draw(floats(-3.0, 3.0)) * c for c in half),
+                      control=_nested(control.reshape(shape)), tiling=tiling)
+
+
+def tile_crossings(term, O, P):
+    """Tile boundaries (all axes) crossed from O to P, in float64."""
+    axes, half = np.atleast_2d(term.axes), np.asarray(term.half_width)
+    tile = [np.floor(0.5 * ((X @ axes.T - np.asarray(term.offset)) / half + 1.0)) for X in (O, P)]
+    return np.abs(tile[1] - tile[0]).sum(axis=1)
+
+
+@st.composite
+def polynomial_segments(draw, term):
+    """test_integrals_fuzz's segments at the term's edges (tile boundaries or box faces, along and across
+    its axes, any axis), some made zero-length and some long (to 2e3: across thousands of tiles of one axis)."""
+    O, P = draw(segments(term))
+    how = draw(st.sampled_from(["as drawn", "as drawn", "zero", "long"]))
+    if how == "zero":
+        P = O.copy()
+    elif how == "long" and np.any(P != O):
+        P = O + (P - O) / np.linalg.norm(P - O) * draw(log10_uniform(1.5, 3.3))
+    return O, P
+
+
+@st.composite
+def polynomial_cases(draw, k, tiling, far=False):
+    """(design, O, P, eye) as gpu_cases, for one polynomial of k axes; a 2-3 axis periodic one's segments are
+    cut back (from O) to WALK_CROSSINGS crossings."""
+    term = draw(polynomial_terms(k, tiling, axis_aligned=far))
+    pairs = [draw(polynomial_segments(term)) for _ in range(48)]
+    O = np.array([o for o, _ in pairs])
+    P = np.array([p for _, p in pairs])
+    if k > 1 and tiling == "periodic":
+        for _ in range(60):
+            over = tile_crossings(term, O, P) > WALK_CROSSINGS
+            if not over.any():
+                break
+            P[over] = O[over] + 0.5 * (P[over] - O[over])
+    keep = np.linalg.norm(P - O, axis=1) < 2e3
     O, P = O[keep], P[keep]
     eye = np.zeros(3)
     if far:
@@ -143,6 +226,15 @@ REGRESSIONS = {
         (Cosine(weight=-0.0020928830526796127, direction=(-0.37554827072767566, 0.9268028357495743, 0.0),
                 wavelength=1.5565322178970264, phase=-13.237819465401072),
          [[0.0, 0.0, 0.0]], [[-432.7795420447615, -175.36589482894257, 0.0]], (0.0, 6e7, 8e7))],
+    # a 2-axis tile walk starting 6e-8 below a q_y boundary (q0.y = 0.99999994, q0.y + 1 rounds up to 2.0 in
+    # float32, so the tile index is one too high) at slope -3.7e-9: the first crossing came out at s = -16, and the
+    # walk integrated a piece from 0 back to -16: -5.96 for -0.433 (numpy; quadrature agrees to 4e-9)
+    ("polynomial 2 periodic", False): [
+        (Polynomial(weight=-1.0, axes=((-0.7936623326604365, 0.3994589643926479, 0.4588383565945067),
+                                       (0.02517180318752618, -0.9996831399620024, 1.0398862706960537e-69)),
+                    half_width=(1.0, 0.5707479355362334), offset=(-1.9950556809164954, -8.691537790508917e-221),
+                    control=((0.8899485595913617,), (0.0001,), (-0.45588414202303296,), (9.464958330076461e-54,))),
+         [[1.114018201828003, -0.5428780913352966, 0.0]], [[0.014366754330694675, -0.5705670714378357, 0.0]], None)],
     # the density at a phase of 1198 rad, 3.6e-5 off (float32 spacing there: 1.2e-4 rad)
     ("cosine", False): [
         (Cosine(weight=1.0, direction=(0.0, -1.0, 0.0), wavelength=1.0, phase=9.0),
@@ -150,13 +242,37 @@ REGRESSIONS = {
 }
 
 
+def peak_fractions(term, o, p):
+    """Fractions along each segment (N, m) where a point, sphere or gaussian's centre or a line's nearest point and
+    ends project: where the density peaks, which 65 even samples miss when it is narrow."""
+    d = p - o
+    L2 = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+
+    def onto(x):
+        return np.clip(np.einsum("ij,ij->i", x - o, d) / L2, 0.0, 1.0)
+    if hasattr(term, "center"):
+        return onto(np.broadcast_to(term.center, o.shape))[:, None]
+    if term.type != "line":
+        return np.zeros((len(o), 0))
+    v, point = np.asarray(term.direction, dtype=np.float64), np.asarray(term.point, dtype=np.float64)
+    ends = [point] + ([point + term.length * v] if term.length is not None else [])
+    w = o - point
+    a = d @ v                                             # nearest point of the infinite line, per unit of d
+    den = L2 - a * a
+    safe = np.where(den > 1e-12 * L2, den, 1.0)
+    nearest = np.where(den > 1e-12 * L2, (a * (w @ v) - np.einsum("ij,ij->i", w, d)) / safe, 0.0)
+    return np.stack([onto(np.broadcast_to(e, o.shape)) for e in ends] + [np.clip(nearest, 0.0, 1.0)], axis=1)
+
+
 def cancelled_floor(design):
-    """32 eps32 L max|rho| per segment (module docstring): what float32 can carry in a cancelled tau."""
+    """32 eps32 L max|rho| per segment (module docstring): what float32 can carry in a cancelled tau; max|rho| over
+    65 even samples and the peaks (peak_fractions)."""
     term = design.terms[0]
 
     def floor(o, p):
-        s = np.linspace(0.0, 1.0, 65)
-        x = o[:, None, :] + s[None, :, None] * (p - o)[:, None, :]
+        s = np.concatenate([np.broadcast_to(np.linspace(0.0, 1.0, 65), (len(o), 65)), peak_fractions(term, o, p)],
+                           axis=1)
+        x = o[:, None, :] + s[:, :, None] * (p - o)[:, None, :]
         rho = np.abs(term.density(x.reshape(-1, 3))).reshape(len(o), -1).max(axis=1)
         return 32.0 * EPS32 * np.linalg.norm(p - o, axis=1) * rho
     return floor
@@ -213,21 +329,89 @@ def surface_density_floor(term, eye):
     return density_floor
 
 
+def polynomial_floors(design, eye):
+    """(floor(o, p), density_floor(p)) of a polynomial (module docstring, "The polynomial"), from world points.
+
+    The GLSL forms q_k = A_k . x - w_k from the float32 rows (A_k = a_k / C_k, w_k = offset'_k / C_k reduced mod 2
+    when tiled) and the eye-relative x, then q_k(s) = q0_k + s b_k along the segment: each moves by at most
+    delta_k = 5 eps32 (S_k(o) + L sum |A_k,i u_i|), S_k(x) = sum |A_k,i x_i| + |w_k| (the dot's products and sums,
+    the row's own rounding, b_k's times s), plus numpy's world points (4 eps64 |eye| sum |A_k|). A q off by
+    delta moves tau by at most |w| (L D_k delta + n_k J_k min(delta / |b_k|, L)): D_k = n / 2 max |diff c| bounds
+    dB/dq_k, J_k the jump at a tile boundary (max |c_first - c_last| of the faces; a box face: max |c| there),
+    n_k the boundaries within delta of the q_k the segment covers (a crossing moves by delta / |b_k|). One axis,
+    whose form integrates from its two ends: also at most 3 |w| max|c| delta / |b|. Never more than 2 |w| max|c| L.
+    Horner in the power basis: 4 (degree + 2) eps32 sum |a| per unit length (bernstein's docstring). The
+    density: |w| (D_k delta_k(p) + J_k where q_k(p) is within delta_k(p) of a boundary) + the same Horner term.
+    """
+    term = design.terms[0]
+    c = term.control_array
+    k = c.ndim
+    periodic = term.tiling == "periodic"
+    rows = FogShader.from_design(design).uniforms(design, 0.0, None, eye)["fog_poly"][:k].astype(np.float64)
+    A, offset = rows[:, :3], rows[:, 3]
+    w = abs(term.weight)
+    cmax = float(np.abs(c).max())
+    D = np.array([0.5 * (n - 1) * np.abs(np.diff(c, axis=j)).max() if n > 1 else 0.0 for j, n in enumerate(c.shape)])
+    faces = [(np.take(c, 0, axis=j), np.take(c, -1, axis=j)) for j in range(k)]
+    J = np.array([np.abs(lo - hi).max() if periodic else max(np.abs(lo).max(), np.abs(hi).max()) for lo, hi in faces])
+    horner = 4.0 * (sum(c.shape) - k + 2) * EPS32 * float(np.abs(bernstein.to_power(c)).sum())
+    world = 4.0 * EPS64 * float(np.abs(eye).max()) * np.abs(A).sum(axis=1)
+
+    def q(x):
+        return x @ A.T - offset
+
+    def size(x):
+        return np.abs(x) @ np.abs(A).T + np.abs(offset)
+
+    def boundaries(lo, hi):
+        """Tile boundaries (odd q) or box faces (q = +-1) in [lo, hi]."""
+        if periodic:
+            return np.maximum(np.floor((hi - 1.0) / 2.0) - np.ceil((lo - 1.0) / 2.0) + 1.0, 0.0)
+        return ((lo <= -1.0) & (-1.0 <= hi)).astype(float) + ((lo <= 1.0) & (1.0 <= hi)).astype(float)
+
+    def floor(o, p):
+        o, p = o - eye, p - eye
+        L = np.linalg.norm(p - o, axis=1)
+        u = (p - o) / np.where(L > 0.0, L, 1.0)[:, None]
+        b = np.abs(u @ A.T)
+        delta = 5.0 * EPS32 * (size(o) + L[:, None] * (np.abs(u) @ np.abs(A).T)) + world
+        q0, q1 = q(o), q(p)
+        n = boundaries(np.minimum(q0, q1) - delta, np.maximum(q0, q1) + delta)
+        grazing = delta >= b * L[:, None]                      # delta / b >= L (b = 0 included)
+        per_b = delta / np.where(grazing, 1.0, b)
+        shift = L[:, None] * D * delta + n * J * np.where(grazing, L[:, None], per_b)
+        if k == 1:
+            shift = np.minimum(shift, np.where(grazing, np.inf, 3.0 * cmax * per_b))
+        shift = np.minimum(shift, 2.0 * cmax * L[:, None])
+        return w * (shift.sum(axis=1) + horner * L)
+
+    def density_floor(p):
+        p = p - eye
+        delta = 5.0 * EPS32 * size(p) + world
+        x = q(p)
+        edge = np.abs(x - (2.0 * np.round((x - 1.0) / 2.0) + 1.0)) if periodic else np.abs(np.abs(x) - 1.0)
+        return w * ((D * delta + J * (edge <= delta)).sum(axis=1) + horner)
+    return floor, density_floor
+
+
 def floors(design, eye):
     """check_against_numpy's floor and density_floor for the design's one term, from world points."""
     cancelled = cancelled_floor(design)
     term = design.terms[0]
     if term.type == "sphere":
         return cancelled, surface_density_floor(term, eye)
+    if term.type == "polynomial":
+        tiles, density = polynomial_floors(design, eye)
+        return (lambda o, p: cancelled(o, p) + tiles(o, p)), density
     if term.type != "cosine":
         return cancelled, None
     phase, density = phase_floors(term, eye)
     return (lambda o, p: cancelled(o, p) + phase(o, p)), density
 
 
-def _gpu_test(kind, far=False):
+def _gpu_test(kind, far=False, cases=None):
     @GPU_FUZZ
-    @given(case=gpu_cases(kind, far=far))
+    @given(case=cases if cases is not None else gpu_cases(kind, far=far))
     def test(ctx, case):
         design, O, P, eye = case
         floor, density_floor = floors(design, eye)
@@ -244,6 +428,11 @@ for _kind in NEAR_KINDS:
     globals()[f"test_gpu_{_kind}_matches_numpy_at_edges"] = _gpu_test(_kind)
 for _kind in FAR_KINDS:
     globals()[f"test_gpu_{_kind}_far_eye_relative"] = _gpu_test(_kind, far=True)
+for _axes in (1, 2, 3):
+    for _tiling in ("periodic", "none"):
+        for _far in (False, True):
+            globals()[f"test_gpu_polynomial_{_axes}_axis_{_tiling}_" + ("far_eye_relative" if _far else "matches_numpy_at_edges")] = \
+                _gpu_test(f"polynomial {_axes} {_tiling}", _far, polynomial_cases(_axes, _tiling, far=_far))
 
 
 def test_cosine_far_gap_is_the_float32_formula(ctx):

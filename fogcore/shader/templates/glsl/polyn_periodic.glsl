@@ -14,7 +14,9 @@ float fog_tau_poly{{id}}(vec3 o, vec3 p, vec3 u, float L) {
     float s = 0.0;
     float tau = 0.0;
     for (int crossing = 0; crossing <= FOG_MAX_TILE_STEPS; ++crossing) {
-        float sb = min(fog_min_component(s_next), L);
+        // never behind s: float32 rounds q0 + 1 up to the boundary for q0 half an ulp below it, so the first
+        // s_next can be negative (a backwards piece, 16 units long at slope 4e-9); the piece is empty instead
+        float sb = clamp(fog_min_component(s_next), s, L);
         {{vec}} tile = floor(0.5 * (q0 + (0.5 * (s + sb)) * slope + 1.0));
         tau += fog_poly{{id}}_piece(q0 - 2.0 * tile, slope, s, sb);
         s = sb;
