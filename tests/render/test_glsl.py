@@ -175,8 +175,8 @@ def check_against_numpy(ctx, design, origins, ends, t=0.0, origin=None, density=
     ferr = np.where(keep, np.abs(got["f_hit"] - f) - f_allowed, -1.0)
     worst = int(np.argmax(ferr))
     assert ferr[worst] < 0.0, (f"f: worst segment {worst}: gpu {got['f_hit'][worst]!r} numpy {f[worst]!r} allowed "
-                               f"{f_allowed[worst]!r} (tau gpu {got['tau'][worst]!r} numpy {tau[worst]!r}) o {o[worst]} "
-                               f"p {p[worst]}")
+                               f"{f_allowed[worst]!r} (tau gpu {got['tau'][worst]!r} numpy {tau[worst]!r}) "
+                               f"o {o[worst]} p {p[worst]}")
     if density:
         rho = design.density(p, t)
         rscale = np.abs(per_term(design, t, lambda term, s: term.density(p - s), len(o))).sum(axis=0)

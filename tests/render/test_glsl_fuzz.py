@@ -431,7 +431,8 @@ for _kind in FAR_KINDS:
 for _axes in (1, 2, 3):
     for _tiling in ("periodic", "none"):
         for _far in (False, True):
-            globals()[f"test_gpu_polynomial_{_axes}_axis_{_tiling}_" + ("far_eye_relative" if _far else "matches_numpy_at_edges")] = \
+            _where = "far_eye_relative" if _far else "matches_numpy_at_edges"
+            globals()[f"test_gpu_polynomial_{_axes}_axis_{_tiling}_{_where}"] = \
                 _gpu_test(f"polynomial {_axes} {_tiling}", _far, polynomial_cases(_axes, _tiling, far=_far))
 
 
