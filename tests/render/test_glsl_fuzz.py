@@ -201,8 +201,15 @@ REGRESSIONS = {
               direction=(0.9977121154347467, 0.0, -0.06760572989564342), length=1.0, c=1.7281166770935277,
               d=0.0017789800455571749),
          [[1.7520615548544989, -3.019486007304407, -0.3361586752417687]],
-         [[2.802061554854499, -3.019486007304407, -0.3361586752417687]], None)],
-    # the same, 1e7 out (drawn only in a full run of tests/render: hypothesis mixes the literals of the loaded
+         [[2.802061554854499, -3.019486007304407, -0.3361586752417687]], None),
+        # a segment 0.07 long (peak width 0.07) met end-on by a 658-unit ray: 1.2e-4 off a tau of 1.99 (quadrature
+        # agrees with numpy to 1e-8), within 32 eps32 L max|rho| of its peak w / c, which the 65 even samples missed
+        (Line(weight=-1.135010815672315, point=(0.89563367465216, 0.6866862320892784, -2.9435423643509058),
+              direction=(0.48827733484235725, 0.3615955187871918, 0.794250543010369), length=0.06917120323819169,
+              c=0.17075170623172048, d=31.793630840800862),
+         [[-266.6661376953125, -197.4571533203125, -438.16973876953125]],
+         [[54.74618911743164, 40.5659065246582, 84.65182495117188]], None)],
+    # the first, 1e7 out (drawn only in a full run of tests/render: hypothesis mixes the literals of the loaded
     # modules into its draws, so derandomized examples depend on what was imported before)
     ("line", True): [
         (Line(weight=-0.0995942225501652, point=(9999995.040867513, -0.939761312239872, -1.0542129983945916),
