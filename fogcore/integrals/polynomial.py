@@ -186,7 +186,7 @@ def _kernel_polynomial(term):
         k1, r1 = _wrap(q1[0])
         crossed = k1 != k0
         step = np.sign(b)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             s_first = np.where(crossed, (step - r0) / b, L)           # leaves tile k0
             s_last = np.where(crossed, L - (r1 + step) / b, L)        # enters tile k1
         s_first = np.clip(s_first, 0.0, L)
@@ -253,7 +253,7 @@ def _kernel_polynomial(term):
             step = np.sign(slope[j])
             base = 2.0 * k0[j] + step
             col = []
-            with np.errstate(divide="ignore", invalid="ignore"):
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 for i in range(cap):
                     s = np.clip((base + (2.0 * i) * step - q0[j]) / slope[j], 0.0, L)
                     col.append(np.where(counts[j] > i, s, L))
@@ -292,7 +292,7 @@ def _box_interval(q0, slope, length):
     """Arc-length interval [lo, hi] (clipped to [0, L]) where every |q_j(s)| <= 1; hi >= lo."""
     enter = leave = None
     for q, m in zip(q0, slope):
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             e1 = (-1.0 - q) / m
             e2 = (1.0 - q) / m
         flat = m == 0.0

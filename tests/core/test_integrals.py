@@ -365,6 +365,23 @@ def test_polynomial_perpendicular_ray():
             assert_matches_quadrature(t, O, P)
 
 
+@pytest.mark.parametrize("tiling", ["periodic", "none"])
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_polynomial_denormal_slope_is_a_flat_ray_without_warnings(k, tiling):
+    """A ray whose direction has a denormal component along an axis (5e-309 over 5 units: the tile
+    boundaries 1e309 away, past float64's range) is the ray with that component 0, and says nothing:
+    the division overflowed to inf, which the clip to [0, L] meant, but numpy warned of it."""
+    axes = ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, 1.0))[:k]
+    control = np.full((3,) * k, 0.5)
+    control.flat[0] = 1.0
+    term = Polynomial(weight=1.0, axes=axes, half_width=(1.0,) * k, offset=(0.1,) * k, tiling=tiling,
+                      control=control.tolist())
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tau = tau_of(term, [0.0, 0.0, 0.0], [5e-309, 5.0, 5e-309])
+    assert tau == pytest.approx(tau_of(term, [0.0, 0.0, 0.0], [0.0, 5.0, 0.0]), rel=1e-14)
+
+
 @pytest.mark.parametrize("k", [2, 3], ids=["2axes", "3axes"])
 def test_polynomial_many_tile_crossings(k):
     rng = np.random.default_rng(900 + k)
