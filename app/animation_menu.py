@@ -19,7 +19,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QElapsedTimer, QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
-from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QFileDialog,
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog,
                                QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
                                QPushButton, QWidget)
 
@@ -42,20 +42,12 @@ DEFAULT_FPS = 24
 
 
 def install_time(window) -> "AnimationActions":
-    """Timeline dock (bottom), wind dock (left), wind arrow on the viewport, key buttons beside the
-    panels' numeric fields, Animation menu."""
+    """Timeline dock (bottom), wind dock (in the column on the right), wind arrow on the viewport, key
+    buttons beside the panels' numeric fields, Animation menu."""
     window.timeline = TimelinePanel(window.document, window.view, window.viewport)
-    dock = QDockWidget("Timeline", window)
-    dock.setObjectName("Timeline")
-    dock.setWidget(window.timeline)
-    dock.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
-    window.addDockWidget(Qt.BottomDockWidgetArea, dock)
+    window.add_dock("Timeline", window.timeline, Qt.BottomDockWidgetArea)
     window.wind_panel = WindPanel(window.document, window.view, window.timeline.auto_key)
-    wind = QDockWidget("Wind", window)
-    wind.setObjectName("Wind")
-    wind.setWidget(window.wind_panel)
-    wind.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
-    window.addDockWidget(Qt.LeftDockWidgetArea, wind)
+    window.add_dock("Wind", window.wind_panel, Qt.RightDockWidgetArea)
     window.wind_overlay = WindOverlay(window.viewport, window.document, window.view)
     window.key_buttons = install_key_buttons(window, window.timeline.auto_key)
     window.animation = AnimationActions(window)

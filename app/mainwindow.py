@@ -1,5 +1,6 @@
-"""The editor's main window: viewport in the centre, term list and global settings on the
-left, the inspector on the right; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
+"""The editor's main window: the viewport on the left, most of the window; one column of docks on
+the right (the term list over the Inspector, the Fog settings and the Wind as tabs behind it); the
+timeline under the viewport; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
 from __future__ import annotations
 
 import sys
@@ -9,7 +10,8 @@ from pathlib import Path
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QFileDialog,
-                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
+                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QTabWidget, QToolBar,
+                               QWidget)
 
 import numpy as np
 
@@ -64,8 +66,11 @@ def starter_design(scene=None, preset: str | None = None) -> FogDesign:
     return starter() if scene is None else starter(bounds, eye)
 
 
-#: A first-run window lower than this (px) puts the Wind dock in a tab behind the Fog settings.
-COMPACT_HEIGHT = 900
+#: The first-run width (px) of the column of docks on the right: the Inspector's widest fields
+#: (394 px) and a scroll bar; at 1280 x 720 the viewport gets 844 px of the width (66 %).
+COLUMN_WIDTH = 430
+#: The first-run height (px) of the term list's dock, its title bar aside: six terms and the buttons.
+TERMS_HEIGHT = 150
 
 
 def first_run_size(width: int, height: int) -> tuple[int, int]:
@@ -99,19 +104,20 @@ class MainWindow(QMainWindow):
         self.term_list = TermListPanel(self.document, self.view)
         self.global_panel = GlobalPanel(self.document, self.view)
         self.inspector = InspectorPanel(self.document, self.view)
-        terms = self._dock("Terms", self.term_list, Qt.LeftDockWidgetArea)
-        fog = self._dock("Fog settings", _scroll(self.global_panel), Qt.LeftDockWidgetArea)
-        self.resizeDocks([terms, fog], [230, 700], Qt.Vertical)
-        self._dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea, width=430)
-        # the inspector the window's whole height, the timeline under the viewport and the left docks:
-        # at 1280 x 720 the timeline under it left a line's or a polynomial's fields 485 px, a scroll bar
+        self.add_dock("Terms", self.term_list, Qt.RightDockWidgetArea)
+        self.add_dock("Inspector", _scroll(self.inspector), Qt.RightDockWidgetArea)
+        self.add_dock("Fog settings", _scroll(self.global_panel), Qt.RightDockWidgetArea)
+        # the column the window's whole height, the timeline under the viewport alone
         self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
+        self.setTabPosition(Qt.RightDockWidgetArea, QTabWidget.North)   # tabs on top, where they are seen
         self.autosaver = Autosaver(self.document, self.view, self)
         self.statusBar()   # made now: made by the first message, it took 22 px from the docks and the viewport then
         self._build_actions()
         self.panel_keys = PanelKeys(self)
         self._build_toolbar()
         install_time(self)  # timeline and wind docks, wind arrow, Animation menu (app/animation_menu.py)
+        self._first_run_layout()
+        self.document.selection_changed.connect(lambda _i: self._show_inspector())
         self.document.path_changed.connect(lambda _p: self._update_title())
         self.document.modified_changed.connect(lambda _m: self._update_title())
         self.view.scene_changed.connect(lambda _s: self._update_cameras())
@@ -143,20 +149,38 @@ class MainWindow(QMainWindow):
             return
         self.resize(*first_run_size(screen.width(), screen.height()))
 
+    def _first_run_layout(self) -> None:
+        """The docks before a saved layout is restored (:meth:`_restore_layout`): one column on the
+        right, :data:`COLUMN_WIDTH` wide, the Terms (:data:`TERMS_HEIGHT`) over the Inspector,
+        the Fog settings and the Wind as tabs behind the Inspector, the timeline under the viewport.
+        A graphics tool gives the viewport most of the window: the Terms and Fog settings on the left
+        and the Inspector on the right left it 460 x 447 px of a 1280 x 720 window (36 % of the width),
+        908 px of 1728 at 1920 x 1080's first run. A tall editor (a line's, a polynomial's) scrolls in
+        the Inspector at 1280 x 720."""
+        terms, inspector, fog, wind = (self.findChild(QDockWidget, name)
+                                       for name in ("Terms", "Inspector", "Fog settings", "Wind"))
+        self.tabifyDockWidget(inspector, fog)
+        self.tabifyDockWidget(fog, wind)
+        inspector.raise_()
+        self.resizeDocks([terms], [COLUMN_WIDTH], Qt.Horizontal)
+        self.resizeDocks([terms], [TERMS_HEIGHT], Qt.Vertical)   # (else Qt shares out the height by size hints)
+
+    def _show_inspector(self) -> None:
+        """A term selected (in the list, the viewport, by Add or an undo): the Inspector's tab to the front,
+        where it is a tab behind the Fog settings or the Wind, so that the term's fields show."""
+        inspector = self.findChild(QDockWidget, "Inspector")
+        if self.tabifiedDockWidgets(inspector):
+            inspector.raise_()
+
     def _restore_layout(self) -> None:
-        """The window's size, position and docks as the user left them (QSettings); on the first run
-        in a window under :data:`COMPACT_HEIGHT` px (a 1366 x 768 laptop), the Wind dock a tab behind
-        the Fog settings, which one above the other kept three rows of settings in view."""
+        """The window's size, position and docks as the user left them (QSettings), over the first-run
+        layout."""
         store = settings()
         geometry, state = store.value("window/geometry"), store.value("window/state")
         if geometry is not None:
             self.restoreGeometry(geometry)
         if state is not None:
             self.restoreState(state)
-        elif self.height() < COMPACT_HEIGHT:
-            fog, wind = (self.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
-            self.tabifyDockWidget(wind, fog)          # the Fog settings on top, the Wind a tab behind
-            fog.raise_()
 
     def _save_layout(self) -> None:
         store = settings()
@@ -164,14 +188,14 @@ class MainWindow(QMainWindow):
         store.setValue("window/state", self.saveState())
         store.sync()
 
-    def _dock(self, title, widget, area, width=None):
+    def add_dock(self, title: str, widget, area) -> QDockWidget:
+        """``widget`` in a dock named ``title`` (its object name too: the saved layout's key) in ``area``,
+        movable and floatable, never closed (no panel can be lost)."""
         dock = QDockWidget(title, self)
         dock.setObjectName(title)
         dock.setWidget(widget)
         dock.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
         self.addDockWidget(area, dock)
-        if width:
-            self.resizeDocks([dock], [width], Qt.Horizontal)
         return dock
 
     # --- actions -------------------------------------------------------------

@@ -286,36 +286,112 @@ def test_the_window_fits_a_1280x720_screen_with_room_for_the_viewport(qtbot, sho
         assert w.viewport.width() >= 1280 / 3, (kind, w.viewport.width())
 
 
-def test_every_family_s_inspector_fits_a_1280x720_window_without_a_scroll_bar(qtbot, monkeypatch, tmp_path,
-                                                                            show_active):
-    """At 1280 x 720 (the laptop layout: the Wind dock a tab behind the Fog settings) the timeline ran
-    under the inspector and left it 485 px: a line's fields, and a polynomial's more so, needed a
-    scroll bar. The inspector runs the window's height, the polynomial's rows are fewer, its curve or
-    grid shrinks to its minimum first: every family fits, a segment and a polynomial of three axes,
-    one along a direction of its own, too."""
+def _controls(panel):
+    """The input controls of ``panel`` that it shows (its shown editor's, not the hidden ones')."""
+    from PySide6.QtWidgets import (QAbstractButton, QAbstractSlider, QAbstractSpinBox, QComboBox, QLineEdit,
+                                   QListWidget, QWidget)
+
+    kinds = (QAbstractButton, QAbstractSlider, QAbstractSpinBox, QComboBox, QLineEdit, QListWidget)
+    return [c for c in panel.findChildren(QWidget) if isinstance(c, kinds) and c.isVisibleTo(panel)
+            and not isinstance(c.parent(), QAbstractSpinBox)]       # a spin box's own line edit: the box
+
+
+def _within(control, frame) -> bool:
+    """``control`` is shown, and whole inside widget ``frame`` (an ancestor)."""
+    top_left = control.mapTo(frame, control.rect().topLeft())
+    bottom_right = control.mapTo(frame, control.rect().bottomRight())
+    return control.isVisible() and frame.rect().contains(top_left) and frame.rect().contains(bottom_right)
+
+
+def _reachable(qtbot, area, control) -> bool:
+    """``control`` in scroll area ``area`` can be brought into view whole by scrolling (its vertical
+    scroll bar set to show its bottom edge; ensureWidgetVisible shows a spin box's text cursor only)."""
+    bar = area.verticalScrollBar()
+    bottom = control.mapTo(area.widget(), control.rect().bottomLeft()).y()
+    bar.setValue(max(0, bottom + 1 - area.viewport().height()))
+    qtbot.wait(5)
+    return _within(control, area.viewport())
+
+
+def _tall_terms():
+    """A term of every family, a segment, and a polynomial of three axes (the tallest editor)."""
     from dataclasses import replace
 
-    from PySide6.QtWidgets import QDockWidget, QStatusBar
-
     from fogcore.families import FAMILIES
+
+    line, poly = new_term("line"), new_term("polynomial")
+    ones = tuple(tuple((1.0, 1.0, 1.0) for _ in range(3)) for _ in range(3))
+    return [new_term(kind) for kind in FAMILIES] + [
+        replace(line, length=20.0),
+        replace(poly, axes=((0.6, 0.0, 0.8), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)), half_width=(20.0,) * 3,
+                offset=(0.0,) * 3, control=ones)]
+
+
+@pytest.mark.parametrize("size", [(1280, 720), (1920, 1080)])
+def test_the_viewport_gets_most_of_the_window_and_every_panel_stays_reachable(qtbot, monkeypatch, tmp_path,
+                                                                              show_active, size):
+    """The Terms and Fog settings on the left and the Inspector on the right left the viewport
+    460 x 447 px of a 1280 x 720 window (36 % of its width), 908 of 1728 px at 1920 x 1080's first
+    run. One column of docks on the right: the viewport is most of the width and height, and every
+    control of every panel (each family's inspector, the Fog settings, the Wind, the Terms, the
+    timeline) can be scrolled into view whole; a tall editor scrolls rather than clips."""
+    from PySide6.QtWidgets import QDockWidget, QScrollArea
 
     from app import mainwindow
     from app.document import Document
 
     monkeypatch.setenv("FOGDESIGN_CONFIG_DIR", str(tmp_path))
-    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: (1280, 720))
-    terms = [new_term(kind) for kind in FAMILIES]
-    line, poly = new_term("line"), new_term("polynomial")
-    ones = tuple(tuple((1.0, 1.0, 1.0) for _ in range(3)) for _ in range(3))
-    terms += [replace(line, length=20.0),
-              replace(poly, axes=((0.6, 0.0, 0.8), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)), half_width=(20.0,) * 3,
-                      offset=(0.0,) * 3, control=ones)]
+    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: size)
+    terms = _tall_terms()
     w = mainwindow.MainWindow(Document(_design_with(*terms)))
     qtbot.addWidget(w)
-    fog, wind = (w.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
-    assert wind in w.tabifiedDockWidgets(fog)                    # the laptop layout
-    assert w.findChild(QStatusBar) is not None                   # its room taken before the first message
-    show_active(w, (1280, 720))
+    vp = show_active(w, size)
+    qtbot.wait(50)
+    assert w.size().toTuple() == size
+    assert vp.width() >= 0.6 * size[0] and vp.height() >= 0.6 * size[1], (vp.width(), vp.height())
+    docks = {d.objectName(): d for d in w.findChildren(QDockWidget)}
+    for name in ("Terms", "Timeline"):
+        for control in _controls(docks[name].widget()):
+            assert _within(control, docks[name]), (name, control)
+    for index, term in enumerate(terms):
+        w.document.select(index)                    # the Inspector in front, its editor shown
+        qtbot.wait(30)
+        area = docks["Inspector"].widget()
+        assert isinstance(area, QScrollArea) and not docks["Inspector"].visibleRegion().isEmpty()
+        controls = _controls(w.inspector)
+        assert len(controls) > 3, term.type
+        for control in controls:
+            assert _reachable(qtbot, area, control), (term.type, control)
+    for name in ("Fog settings", "Wind"):
+        docks[name].raise_()
+        qtbot.wait(30)
+        area = docks[name].widget()
+        panel = area.widget() if isinstance(area, QScrollArea) else area
+        for control in _controls(panel):
+            if isinstance(area, QScrollArea):
+                assert _reachable(qtbot, area, control), (name, control)
+            else:
+                assert _within(control, docks[name]), (name, control)
+    w.document.undo_stack.setClean()
+
+
+def test_every_family_s_inspector_fits_the_first_window_on_a_1920x1080_screen(qtbot, monkeypatch, tmp_path,
+                                                                            show_active):
+    """On a 1920 x 1080 screen (the first window 1728 x 972) the Inspector under the Terms fits every
+    family's new term without a scroll bar, a segment's too (a polynomial of three axes scrolls 25 px:
+    see the test above); its room for the status bar is taken before the first message."""
+    from PySide6.QtWidgets import QDockWidget, QStatusBar
+
+    from app import mainwindow
+    from app.document import Document
+
+    monkeypatch.setenv("FOGDESIGN_CONFIG_DIR", str(tmp_path))
+    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: (1728, 972))
+    terms = _tall_terms()[:-1]
+    w = mainwindow.MainWindow(Document(_design_with(*terms)))
+    qtbot.addWidget(w)
+    assert w.findChild(QStatusBar) is not None
+    show_active(w, (1728, 972))
     area = w.findChild(QDockWidget, "Inspector").widget()
     for index, term in enumerate(terms):
         w.document.select(index)
@@ -480,35 +556,44 @@ def test_first_run_size_uses_a_small_screen_whole(screen, size):
     assert first_run_size(*screen) == size
 
 
-@pytest.mark.parametrize("screen, tabbed", [((1366, 768), True), ((1920, 1080), False)])
-def test_on_a_laptop_screen_the_wind_dock_is_a_tab_behind_the_fog_settings(qtbot, monkeypatch, tmp_path, screen,
-                                                                           tabbed):
-    """At 1366 x 768 (or 1280 x 720) the Fog settings dock, with the Wind dock under it, showed three
-    rows of settings. On a first run in a window that low the Wind dock is a tab behind it; a saved
-    layout is restored as the user left it."""
+def test_the_fog_settings_and_wind_are_tabs_behind_the_inspector_and_a_term_brings_it_back(
+        qtbot, monkeypatch, tmp_path):
+    """The Fog settings and the Wind are tabs behind the Inspector in the column on the right; a term
+    selected while the Fog settings are in front brings the Inspector forward (its fields, not the
+    settings, are what the click asked for). A saved layout is restored as the user left it."""
     from PySide6.QtWidgets import QDockWidget
 
     from app import mainwindow
     from app.mainwindow import MainWindow
 
     monkeypatch.setenv("FOGDESIGN_CONFIG_DIR", str(tmp_path))
-    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: screen)
+    monkeypatch.setattr(mainwindow, "first_run_size", lambda w, h: (1366, 768))
     w = MainWindow()
     qtbot.addWidget(w)
-    fog, wind = (w.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
-    assert (wind in w.tabifiedDockWidgets(fog)) is tabbed
+    inspector, fog, wind = (w.findChild(QDockWidget, name) for name in ("Inspector", "Fog settings", "Wind"))
+    assert set(w.tabifiedDockWidgets(inspector)) == {fog, wind}
+    assert {w.dockWidgetArea(d) for d in (inspector, fog, wind, w.findChild(QDockWidget, "Terms"))} == {
+        Qt.RightDockWidgetArea}
     w.show()
     qtbot.waitExposed(w)
     qtbot.wait(50)
-    assert not fog.visibleRegion().isEmpty()                       # the settings in front
-    assert wind.visibleRegion().isEmpty() is tabbed
-    if tabbed:
-        w.close()                                # the layout saved: a second window restores it, tabs and all
-        again = MainWindow()
-        qtbot.addWidget(again)
-        fog2, wind2 = (again.findChild(QDockWidget, name) for name in ("Fog settings", "Wind"))
-        assert wind2 in again.tabifiedDockWidgets(fog2)
-        again.document.undo_stack.setClean()
+    assert not inspector.visibleRegion().isEmpty() and fog.visibleRegion().isEmpty()
+    fog.raise_()
+    qtbot.wait(30)
+    assert inspector.visibleRegion().isEmpty() and not fog.visibleRegion().isEmpty()
+    w.term_list.list.setCurrentRow(1)                       # a click on the second term
+    qtbot.wait(30)
+    assert w.document.selected == 1
+    assert not inspector.visibleRegion().isEmpty() and fog.visibleRegion().isEmpty()
+    w.removeDockWidget(wind)                                 # the user's own layout: the wind on the left
+    w.addDockWidget(Qt.LeftDockWidgetArea, wind)
+    wind.show()
+    w.close()                                # the layout saved: a second window restores it
+    again = MainWindow()
+    qtbot.addWidget(again)
+    wind2 = again.findChild(QDockWidget, "Wind")
+    assert again.dockWidgetArea(wind2) == Qt.LeftDockWidgetArea and not again.tabifiedDockWidgets(wind2)
+    again.document.undo_stack.setClean()
     w.document.undo_stack.setClean()
 
 

@@ -8,7 +8,7 @@ import trimesh
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QApplication,
-                               QComboBox, QLineEdit, QMessageBox, QScrollBar, QWidget)
+                               QComboBox, QLineEdit, QMessageBox, QScrollBar, QTabBar, QWidget)
 
 import fogcore
 from fogcore.presets import PRESETS, instantiate
@@ -126,8 +126,9 @@ def test_quick_start_shows_five_steps(window, qtbot):
 def controls_without_tooltips(root: QWidget, skip: QWidget | None = None) -> list[str]:
     """Controls under ``root`` with no tooltip of their own nor of the field they are part of, or a
     tooltip that only repeats their label. Not counted: Qt's own parts of widgets (object names
-    ``qt_*``: a spin box's line edit, a dock's float button), scroll bars, the parts of a combo box or
-    spin box (its popup list, its line edit), and everything under ``skip``."""
+    ``qt_*``: a spin box's line edit, a dock's float button), scroll bars, the parts of a combo box,
+    spin box or tab bar (its popup list, its line edit; the scroll arrows of the docks' tabs), and
+    everything under ``skip``."""
     missing = []
     for widget in root.findChildren(QWidget):
         if (not isinstance(widget, CONTROLS) or isinstance(widget, QScrollBar)
@@ -137,7 +138,8 @@ def controls_without_tooltips(root: QWidget, skip: QWidget | None = None) -> lis
         while parent is not None and parent is not root:
             parents.append(parent)
             parent = parent.parentWidget()
-        if skip is not None and skip in parents or any(isinstance(p, (QComboBox, QAbstractSpinBox)) for p in parents):
+        if skip is not None and skip in parents or any(isinstance(p, (QComboBox, QAbstractSpinBox, QTabBar))
+                                                            for p in parents):
             continue
         tip = widget.toolTip() or next((p.toolTip() for p in parents if type(p).__name__ in COMPOSITES
                                         and p.toolTip()), "")
