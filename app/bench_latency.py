@@ -110,7 +110,7 @@ def measure(design: str, scene: str, size=(1280, 720), steps: int = 60, refines:
         out["scales"] = sorted({int(p["scale"]) for p in phases if "scale" in p})
         out["scene_reused"] = sum(1 for p in phases if p.get("scene_reused"))
         out["phases"] = {k: statistics.median(p[k] for p in phases if k in p) for k in
-                         ("design", "render", "blit", "depth", "overlays", "total")
+                         ("design", "render", "blit", "keep", "depth", "overlays", "total")
                          if any(k in p for p in phases)}
         return out
 

@@ -4,6 +4,13 @@ preview path, the gizmos; and every GL object that takes, released in :meth:`Fra
 The widget (app/viewport.py) makes the context current and calls :meth:`FramePainter.paint`
 with the framebuffer Qt gives it; the painter never asks Qt anything. Without a renderer (it
 failed to start) or a scene, a frame is the ground grid and the gizmos on a plain background.
+
+The fog image of the last frame is kept (a full frame's copied before its gizmos are drawn, a
+preview's in the preview buffer) with the key of what it was drawn from (:meth:`FramePainter.fog_key`:
+size, quality, camera, render settings, time); a frame of the same key, the design and scene not
+changed since, draws its gizmos over the kept image without a fog pass (``fog_kept``): a term
+selected, a handle hovered, a frame read back or exported. A window's back buffer is undefined
+after a swap, so the image is kept in a texture of its own.
 """
 from __future__ import annotations
 
@@ -13,13 +20,14 @@ import traceback
 import numpy as np
 
 from .overlays import OverlayRenderer, ground_grid
-from .preview import PreviewBuffer, preview_settings, preview_size
+from .preview import ColourTarget, PreviewBuffer, preview_settings, preview_size
 from .terminfo import shown_design
 
 
 class FramePainter:
     """The GL side of the viewport on ``ctx``: the renderer (or why it is missing), the gizmos,
-    the preview buffer; what the last frame did (``timings`` in ms, ``scene_reused``)."""
+    the preview buffer, the kept fog image; what the last frame did (``timings`` in ms,
+    ``scene_reused``, ``fog_kept``: its fog image was the last one's, no fog pass drawn)."""
 
     def __init__(self, ctx):
         self.ctx = ctx
@@ -33,9 +41,12 @@ class FramePainter:
             self.renderer_error = f"{type(error).__name__}: {error}"
         self.overlays = OverlayRenderer(ctx)
         self.preview = PreviewBuffer(ctx)
+        self.kept = ColourTarget(ctx)      # the last full frame's fog image, before its gizmos
+        self._kept_key = None              # the fog_key of the image kept (None: nothing to reuse)
         self.design_dirty = self.scene_dirty = True
         self.scene_serial = 0
         self.scene_reused = False
+        self.fog_kept = False
         self.fog_ms = 0.0
         self._fbo_key = self._fbo = None
         self._shown = (None, None, None)    # (design, t, shown_design of them): the gizmos' design, kept
@@ -74,12 +85,19 @@ class FramePainter:
         timings = {}
         fbo.use()
         cam = camera.camera()
-        rendered = False
+        rendered = self.fog_kept = False
         grid = None
         if self.renderer is not None and scene is not None:
-            rendered = self._render(fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene, timings)
+            key = self.fog_key(size, cam, settings, t, quality, scale) if reuse_scene else None
+            if key is not None and self.keeps_fog(key):
+                self._restore(fbo, size, quality)
+                rendered = self.fog_kept = True
+            else:
+                rendered = self._render(fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene,
+                                        timings)
+                self._keep(fbo, size, quality, key if rendered else None, timings)
         start = time.perf_counter()
-        self.scene_reused = rendered and self.renderer.frame.scene_reused
+        self.scene_reused = rendered and (self.fog_kept or self.renderer.frame.scene_reused)
         if rendered:
             # the scene's depth for the gizmos: read again only when the camera, size or scene changed
             key = (self.renderer.frame.size, tuple(cam.eye), tuple(cam.target), cam.fov_y, cam.near, cam.far,
@@ -103,6 +121,42 @@ class FramePainter:
         timings["overlays"] = (time.perf_counter() - start) * 1000
         self.fog_ms = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
         return quality, timings
+
+    @staticmethod
+    def fog_key(size, cam, settings, t, quality, scale) -> tuple:
+        """What a frame's fog image is drawn from, besides the design and the scene (their own dirty
+        flags): the size (w, h) px, the quality ("full", or "preview" at 1/``scale``), the camera
+        (``cam``, a fogcore Camera: eye, view and projection), the RenderSettings and the time t (s)."""
+        size = (int(size[0]), int(size[1]))
+        view = np.asarray(cam.view_matrix(), float)
+        projection = np.asarray(cam.projection_matrix(size[0] / size[1]), float)
+        return (size, quality, scale if quality == "preview" else 0, np.asarray(cam.eye, float).tobytes(),
+                view.tobytes(), projection.tobytes(), settings, float(t))
+
+    def keeps_fog(self, key) -> bool:
+        """A frame of ``key`` (:meth:`fog_key`) would show the kept fog image: no fog pass."""
+        return (key == self._kept_key and not self.design_dirty and not self.scene_dirty
+                and not self.renderer_error)
+
+    def _keep(self, fbo, size, quality, key, timings) -> None:
+        """Keep the fog image just drawn into ``fbo`` (a full frame's: copied, its time in ``timings["keep"]``
+        (ms); a preview's stays in the preview buffer) under ``key`` (None: keep nothing, as for a
+        failed frame or reuse switched off)."""
+        self._kept_key = key
+        if key is not None and quality == "full":
+            start = time.perf_counter()
+            self.ctx.copy_framebuffer(self.kept.target(size), fbo)
+            fbo.use()
+            timings["keep"] = (time.perf_counter() - start) * 1000
+
+    def _restore(self, fbo, size, quality) -> None:
+        """The kept fog image into ``fbo`` at ``size`` (w, h), as the frame it came from drew it."""
+        if quality == "preview":
+            self.preview.blit(fbo, size)
+        else:
+            self.ctx.copy_framebuffer(fbo, self.kept.framebuffer)
+            fbo.use()
+            fbo.viewport = (0, 0, size[0], size[1])
 
     def _gizmo_design(self, design, t):
         """The design the gizmos show at time ``t``: its terms where their fog is then (tracks and wind,
@@ -153,8 +207,9 @@ class FramePainter:
 
     def release(self) -> None:
         """Release every GL object the painter made (the context current); the painter is done."""
-        for owner in (self.renderer, self.overlays, self.preview):
+        for owner in (self.renderer, self.overlays, self.preview, self.kept):
             if owner is not None:
                 owner.release()
-        self.renderer = self.overlays = self.preview = None
+        self.renderer = self.overlays = self.preview = self.kept = None
+        self._kept_key = None
         self._fbo_key = self._fbo = None

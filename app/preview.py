@@ -61,21 +61,19 @@ def preview_settings(settings, scale: int = PREVIEW_SCALE):
     return dataclasses.replace(settings, fog_size=(max(1, w // scale), max(1, h // scale)))
 
 
-class PreviewBuffer:
-    """An offscreen colour target for preview frames and the bilinear blit that scales it up."""
+class ColourTarget:
+    """An offscreen RGBA8 colour texture (bilinear, clamped) and its framebuffer, of one size."""
 
     def __init__(self, ctx):
         import moderngl
 
         self.ctx = ctx
         self.moderngl = moderngl
-        self.program = program(ctx, "blit")
-        self.vao = ctx.vertex_array(self.program, [])
         self.size = None
         self.texture = self.framebuffer = None
 
     def target(self, size):
-        """The framebuffer to render a preview of ``size`` into (made, or remade on a new size)."""
+        """The framebuffer of ``size`` (w, h) (made, or remade on a new size)."""
         size = (int(size[0]), int(size[1]))
         if size != self.size:
             old = (self.framebuffer, self.texture)
@@ -90,6 +88,28 @@ class PreviewBuffer:
                     obj.release()
         return self.framebuffer
 
+    def read(self) -> np.ndarray:
+        """The image (h, w, 4) uint8, row 0 = top (for tests)."""
+        w, h = self.size
+        data = np.frombuffer(self.texture.read(), np.uint8).reshape(h, w, 4)
+        return data[::-1].copy()
+
+    def release(self) -> None:
+        for obj in (self.framebuffer, self.texture):
+            if obj is not None:
+                obj.release()
+        self.framebuffer = self.texture = None
+        self.size = None
+
+
+class PreviewBuffer(ColourTarget):
+    """The colour target of preview frames and the bilinear blit that scales it up."""
+
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        self.program = program(ctx, "blit")
+        self.vao = ctx.vertex_array(self.program, [])
+
     def blit(self, framebuffer, size) -> None:
         """Draw the preview scaled to ``size`` (w, h) over all of ``framebuffer`` (alpha 1)."""
         ctx = self.ctx
@@ -100,15 +120,9 @@ class PreviewBuffer:
         self.program["u_image"].value = 0
         self.vao.render(self.moderngl.TRIANGLES, vertices=3)
 
-    def read(self) -> np.ndarray:
-        """The preview image (h, w, 4) uint8, row 0 = top (for tests)."""
-        w, h = self.size
-        data = np.frombuffer(self.texture.read(), np.uint8).reshape(h, w, 4)
-        return data[::-1].copy()
-
     def release(self) -> None:
-        for obj in (self.vao, self.framebuffer, self.texture, self.program):
+        for obj in (self.vao, self.program):
             if obj is not None:
                 obj.release()
-        self.vao = self.framebuffer = self.texture = self.program = None
-        self.size = None
+        self.vao = self.program = None
+        super().release()

@@ -34,7 +34,10 @@ While a continuous edit (:attr:`Document.merging`) or a camera move is in progre
 interactive preview is on, frames are previews; when input stops, one full-quality frame follows,
 rendered exactly as without previews. paintGL records its phases in :attr:`Viewport.timings` (ms).
 
-A frame whose camera, size and scene are those of the last frame of its size (a slider or
+A frame that changes only the gizmos (a term selected, a handle hovered, a frame read back)
+draws them over the last frame's fog image, kept by the painter, without a fog pass
+(:attr:`FramePainter.fog_kept`); the readout keeps that fog frame's times, and no slow frame is
+announced. A frame whose camera, size and scene are those of the last frame of its size (a slider or
 gizmo edit changes only the fog) keeps that frame's scene pass (:attr:`Viewport.reuse_scene`,
 ``FogRenderer.render(..., reuse_scene=True)``): the renderer compares the camera matrices, the
 size and the scene itself and redraws the pass on any change, so the image is the same to the bit.
@@ -261,7 +264,7 @@ class Viewport(ViewportInput, QWidget):
         self.last_frame_ms = 0.0
         self.reuse_scene = True       # fog-only changes keep the scene pass (False: redraw it every frame)
         self.last_scene_reused = False  # the last frame kept its scene pass
-        self.timings = {}             # ms per phase of the last frame (design, render, blit, depth, overlays)
+        self.timings = {}             # ms per phase of the last frame (design, render, blit, keep, depth, overlays)
         self.frames = 0
         self._ms = {"preview": 0.0, "full": 0.0}
         self._fog_ms = {"preview": 0.0, "full": 0.0}
@@ -360,7 +363,7 @@ class Viewport(ViewportInput, QWidget):
         frame expected to freeze the editor (a preview's refinement, a value typed, a time jumped to)
         is announced on the status bar first."""
         quality = self._next_quality()
-        if quality == "full" and not self._announced and self.scheduler.full_is_slow():
+        if quality == "full" and not self._announced and self.scheduler.full_is_slow() and not self._keeps_fog(quality):
             self._announced = True
             self.status_message.emit(RENDERING_FULL)
         self._refresh_readout(quality)
@@ -382,6 +385,16 @@ class Viewport(ViewportInput, QWidget):
         can_preview = self.renderer is not None and self.view.scene is not None and self.progressive
         editing = self.painter is not None and self.painter.design_dirty and self.document.merging
         return self.scheduler.next_quality(can_preview, editing)
+
+    def _keeps_fog(self, quality: str) -> bool:
+        """The next frame, at ``quality``, would draw its gizmos over the kept fog image (nothing of the
+        design, scene, camera, size, settings or time changed since the last fog pass: a selection)."""
+        painter = self.painter
+        if painter is None or painter.renderer is None or self.view.scene is None or not self.reuse_scene:
+            return False
+        key = painter.fog_key(self.frame_size(), self.camera.camera(), self.view.settings, self.view.t, quality,
+                              self.preview_scale.value)
+        return painter.keeps_fog(key)
 
     @property
     def refined(self) -> bool:
@@ -460,9 +473,10 @@ class Viewport(ViewportInput, QWidget):
         if quality == "preview":
             timings["scale"] = self.preview_scale.value
         self.timings = timings
-        self.scheduler.frame_done(quality, self.last_frame_ms)
-        self._ms[quality] = self.last_frame_ms
-        self._fog_ms[quality] = painter.fog_ms
+        if not painter.fog_kept:   # the gizmos over the kept fog image: the readout keeps the fog frame's times
+            self.scheduler.frame_done(quality, self.last_frame_ms)
+            self._ms[quality] = self.last_frame_ms
+            self._fog_ms[quality] = painter.fog_ms
         self.frames += 1
         self._readout_timer.start()
         if self._announced:

@@ -207,6 +207,57 @@ def test_orbiting_previews_without_new_design_or_gizmo_geometry(qtbot, window, m
     assert calls == [] and vp.overlays.builds == builds
 
 
+@needs_renderer
+def test_a_selection_redraws_the_gizmos_over_the_kept_fog_and_a_design_edit_renders_it(qtbot, window,
+                                                                                    monkeypatch):
+    """Clicking another term drew the whole fog frame again (about 1 s on llvmpipe) though only the
+    gizmos' selection colour changed. The gizmos are drawn over the last frame's fog image, kept:
+    no call to the renderer, no slow frame announced, and the pixels those of a frame drawn afresh;
+    a weight change (the design) still renders the fog, once."""
+    from app.viewport import RENDERING_FULL
+
+    vp = _shown(qtbot, window)
+    doc = window.document
+    vp.camera.set_look((10, 30, 50), (10, 2, -5))      # the point term's handle in view
+    vp.request_frame()
+    qtbot.wait(IDLE_MS * 2)
+    qtbot.waitUntil(lambda: vp.last_quality == "full", timeout=10000)
+    renders = []
+    original = vp.renderer.render
+    monkeypatch.setattr(vp.renderer, "render", lambda *a, **k: renders.append(k) or original(*a, **k))
+    messages = []
+    vp.status_message.connect(messages.append)
+    vp.scheduler.full_ms = 1000.0                       # full frames are slow (as on llvmpipe): announced
+    frames = Frames(vp)
+    ratio = vp.devicePixelRatioF()
+    xy = np.asarray(vp.camera.project(np.array(doc.design.terms[4].center), vp.width(), vp.height())[:2]) * ratio
+
+    def next_frame(action):
+        frames.clear()
+        action()
+        qtbot.waitUntil(lambda: bool(frames.qualities), timeout=10000)
+        qtbot.wait(50)
+        return frames.images[-1]
+
+    assert doc.selected == 0
+    before = next_frame(vp.request_frame)
+    assert renders == []                                # nothing changed: the kept fog image too
+    selected = next_frame(lambda: window.term_list.list.setCurrentRow(4))     # the point term
+    assert doc.selected == 4 and renders == [] and messages == []
+    assert vp.last_quality == "full" and frames.qualities == ["full"]
+    assert np.abs(_pixel(selected, xy) - _pixel(before, xy)).max() > 30   # its handle in the selection colour
+
+    edited = next_frame(lambda: doc.edit_term(0, weight=0.02))             # the design: the fog again
+    assert len(renders) == 1 and messages == [RENDERING_FULL] and frames.qualities == ["full"]
+    assert np.abs(edited.astype(int) - selected.astype(int)).max() > 0
+    renders.clear()
+    deselected = next_frame(lambda: window.term_list.list.setCurrentRow(0))
+    assert renders == [] and np.abs(_pixel(deselected, xy) - _pixel(edited, xy)).max() > 30
+    vp.reuse_scene = False                              # nothing kept: the fog drawn again, the same pixels
+    fresh = next_frame(vp.request_frame)
+    assert len(renders) == 1 and np.array_equal(fresh, deselected)
+
+
 # --- gizmos: depth, alpha, constraints ------------------------------------------------
 
 
