@@ -125,8 +125,9 @@ def test_slider_drag_previews_and_the_release_renders_exactly_the_full_frame(qtb
     qtbot.waitUntil(lambda: vp.readout.text().startswith("full"), timeout=5000)
     assert window.document.undo_stack.count() == 1
 
-    # the same state with previews switched off: the very same pixels
+    # the same state with previews switched off, drawn afresh (not the kept image): the very same pixels
     frames.clear()
+    vp.reuse_scene = False
     window.view.set_progressive(False)
     qtbot.waitUntil(lambda: bool(frames.qualities), timeout=5000)
     assert frames.qualities == ["full"]
