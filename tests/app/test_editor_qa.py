@@ -588,11 +588,19 @@ def test_the_fog_settings_and_wind_are_tabs_behind_the_inspector_and_a_term_brin
     w.removeDockWidget(wind)                                 # the user's own layout: the wind on the left
     w.addDockWidget(Qt.LeftDockWidgetArea, wind)
     wind.show()
+    w.resizeDocks([inspector], [560], Qt.Horizontal)         # and a wider column
+    qtbot.wait(50)
+    column = inspector.width()
+    assert column > mainwindow.COLUMN_WIDTH + 50
     w.close()                                # the layout saved: a second window restores it
     again = MainWindow()
     qtbot.addWidget(again)
-    wind2 = again.findChild(QDockWidget, "Wind")
+    again.show()
+    qtbot.waitExposed(again)
+    qtbot.wait(50)
+    wind2, inspector2 = (again.findChild(QDockWidget, name) for name in ("Wind", "Inspector"))
     assert again.dockWidgetArea(wind2) == Qt.LeftDockWidgetArea and not again.tabifiedDockWidgets(wind2)
+    assert abs(inspector2.width() - column) <= 2
     again.document.undo_stack.setClean()
     w.document.undo_stack.setClean()
 
