@@ -57,7 +57,7 @@ class WindPanel(QWidget):
         self.dial.setNotchesVisible(True)
         self.dial.setFixedSize(96, 96)
         self.dial.setToolTip("Heading the wind blows towards: 0 = +x, 90 = +z (seen from above)")
-        layout.addWidget(self.dial)
+        layout.addWidget(self.dial, 0, Qt.AlignTop)   # beside its fields in a tall tab, not half-way down
         form = QFormLayout()
         self.heading = QLabel()
         self._still_heading = None   # the dial's heading while there is no horizontal wind to hold it

@@ -560,7 +560,8 @@ def test_the_fog_settings_and_wind_are_tabs_behind_the_inspector_and_a_term_brin
         qtbot, monkeypatch, tmp_path):
     """The Fog settings and the Wind are tabs behind the Inspector in the column on the right; a term
     selected while the Fog settings are in front brings the Inspector forward (its fields, not the
-    settings, are what the click asked for). A saved layout is restored as the user left it."""
+    settings, are what the click asked for). In the tall Wind tab the dial stays beside its fields
+    (it sat half-way down). A saved layout is restored as the user left it."""
     from PySide6.QtWidgets import QDockWidget
 
     from app import mainwindow
@@ -585,9 +586,16 @@ def test_the_fog_settings_and_wind_are_tabs_behind_the_inspector_and_a_term_brin
     qtbot.wait(30)
     assert w.document.selected == 1
     assert not inspector.visibleRegion().isEmpty() and fog.visibleRegion().isEmpty()
+    wind.raise_()                                            # the Wind tab: its dial beside its fields
+    qtbot.wait(30)
+    panel = w.wind_panel
+    dial, key = panel.dial, panel.key_button
+    assert dial.isVisible() and panel.height() > 2 * dial.height()
+    assert dial.geometry().top() < key.mapTo(panel, key.rect().bottomLeft()).y()
     w.removeDockWidget(wind)                                 # the user's own layout: the wind on the left
     w.addDockWidget(Qt.LeftDockWidgetArea, wind)
     wind.show()
+    inspector.raise_()
     w.resizeDocks([inspector], [560], Qt.Horizontal)         # and a wider column
     qtbot.wait(50)
     column = inspector.width()
