@@ -497,9 +497,10 @@ class Viewport(ViewportInput, QWidget):
 
         From a ``frame_rendered`` slot (inside paintGL): the back buffer just drawn. Outside paintGL
         the back buffer of a swapped window holds nothing defined, so the last frame is drawn there
-        again, at its quality and preview scale, without swapping or counting it: the renderer is
-        deterministic, so these are the pixels on screen unless the state changed since (and then
-        the next frame, already asked for, shows the same)."""
+        again, at its quality and preview scale, without swapping or counting it (its fog the kept
+        image, when nothing the fog is drawn from changed): the renderer is deterministic, so these
+        are the pixels on screen unless the state changed since (and then the next frame, already
+        asked for, shows the same)."""
         if self._painting:
             return self._read_back(self.frame_size())
         return self._drawn_again(self.last_quality or "full", self.timings.get("scale", self.preview_scale.value))
