@@ -538,8 +538,11 @@ def goals(result: dict) -> list[str]:
         empty = m.get("empty_fog_ms")
         if empty is not None:
             km, cm = k.get("fog_ms", 0.0) - empty, c.get("fog_ms", 0.0) - empty
+            # on a busy machine the pass with f = 1 can time above a real one: no ratio then
+            ratio = (f"{km / cm:.1f}x" if km > 0 and cm > 0
+                     else "not measured (the pass with f = 1 took as long: timing noise; run on an idle machine)")
             out.append(f"     fog arithmetic only (fog pass minus the same pass with f = 1, {empty:.2f} ms): "
-                       f"{km:.2f} / {cm:.2f} ms = {km / max(cm, 1e-6):.1f}x")
+                       f"{km:.2f} / {cm:.2f} ms = {ratio}")
     out.extend(family_lines(data.get("families", {})))
     return out
 
