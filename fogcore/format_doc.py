@@ -15,6 +15,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from .atomic import write_whole
 from .families import COMMON_FIELDS, FAMILIES, Field
 from .format_fields import MAX_DEGREE, MAX_FILE_BYTES, MAX_KEYS, MAX_NAME, MAX_TERMS, TOP
 
@@ -122,7 +123,28 @@ def blocks(text: str) -> dict[str, str]:
     return {m.group("name"): m.group("body") for m in _BLOCK.finditer(text)}
 
 
-if __name__ == "__main__":
-    for name in sys.argv[1:]:
+def main(argv: list[str]) -> int:
+    """Rewrite the generated tables of each file named in ``argv``; 0, or 1 with one line on stderr
+    for a file that cannot be read or written or holds no generated table (it is left as it was)."""
+    if not argv:
+        print("usage: python -m fogcore.format_doc docs/format.md", file=sys.stderr)
+        return 2
+    for name in argv:
         path = Path(name)
-        path.write_text(rewrite(path.read_text("utf-8")), "utf-8")
+        try:
+            text = path.read_text("utf-8")
+            if not blocks(text):
+                print(f"format_doc: {name}: holds no '<!-- generated: NAME -->' table; give docs/format.md",
+                      file=sys.stderr)
+                return 1
+            new = rewrite(text).encode("utf-8")
+            write_whole(path, lambda stream: stream.write(new))
+        except (OSError, UnicodeDecodeError) as error:
+            print(f"format_doc: {name}: {getattr(error, 'strerror', None) or error}; give docs/format.md",
+                  file=sys.stderr)
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

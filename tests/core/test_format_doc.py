@@ -23,3 +23,26 @@ def test_every_family_and_field_has_a_row():
         for f in record.fields:
             row = next(r for r in rows if r.startswith(f"| `{kind}` | `{f.name}` |"))
             assert f.meaning in row and (f.bounds_text() in row)
+
+
+def test_the_command_rewrites_a_stale_copy(tmp_path):
+    stale = tmp_path / "format.md"
+    text = DOC.read_text("utf-8")
+    stale.write_text(text.replace("| `sigma` |", "| `sigma_old` |"), "utf-8")
+    assert format_doc.main([str(stale)]) == 0
+    assert stale.read_text("utf-8") == text
+    assert [p.name for p in tmp_path.iterdir()] == ["format.md"], "no temporary left beside it"
+
+
+def test_a_bad_path_is_one_line_and_changes_nothing(tmp_path, capsys):
+    """It raised FileNotFoundError with a traceback; a file without tables (a typo, '--help') was
+    rewritten as it was, without a word."""
+    assert format_doc.main([str(tmp_path / "missing.md")]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "missing.md: No such file or directory" in err
+    plain = tmp_path / "notes.md"
+    plain.write_text("# notes\n", "utf-8")
+    assert format_doc.main([str(plain)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "notes.md: holds no" in err
+    assert plain.read_text("utf-8") == "# notes\n"
