@@ -17,7 +17,7 @@ WHAT_TO_DO = ("run it on a desktop, through xvfb-run for screenshots (xvfb-run -
               "or use fogdesign render / animate / export, which need no display")
 WHAT_TO_DO_GL = ("give the display an OpenGL 3.3 driver (on Debian: bash scripts/system-deps.sh run installs "
                  "Mesa's), or use fogdesign render / animate / export, which need no display")
-WHAT_TO_DO_QT = ("install it with pip install 'fogdesign[gui]' (make run does), "
+WHAT_TO_DO_QT = ("install it with pip install '.[gui]' in the fogdesign checkout (make run does), "
                  "or use fogdesign render / animate / export, which need no Qt")
 HEADLESS_PLATFORMS = ("offscreen", "minimal", "vnc", "eglfs", "linuxfb", "vkkhrdisplay")
 """Qt platforms that need no window system (chosen on purpose through QT_QPA_PLATFORM)."""

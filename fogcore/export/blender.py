@@ -12,7 +12,7 @@ Axes: fogdesign is y up, Blender z up; every object gets :data:`Y_UP_TO_Z_UP`
 (x, y, z) -> (x, -z, y), the glTF importer's convention, and keeps its data in
 fogdesign's coordinates (the VDB's own transform included).
 
-Needs Blender's ``bpy`` module (``pip install 'fogdesign[blender]'``); it is
+Needs Blender's ``bpy`` module (``pip install '.[blender]' in the fogdesign checkout``); it is
 imported only when the format runs.
 """
 from __future__ import annotations
@@ -27,7 +27,7 @@ import numpy as np
 
 from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
 
-INSTALL_HINT = "the blender format needs Blender's bpy module: pip install 'fogdesign[blender]' (Python 3.11)"
+INSTALL_HINT = "the blender format needs Blender's bpy module: pip install '.[blender]' in the fogdesign checkout (Python 3.11)"
 Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 

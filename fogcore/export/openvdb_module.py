@@ -13,7 +13,7 @@ import sys
 from functools import lru_cache
 from pathlib import Path
 
-INSTALL_HINT = "pip install 'fogdesign[blender]' (Blender's bpy wheel ships OpenVDB's Python module)"
+INSTALL_HINT = "pip install '.[blender]' in the fogdesign checkout (Blender's bpy wheel ships OpenVDB's Python module)"
 
 
 class MissingOpenVDB(ImportError):

@@ -134,7 +134,7 @@ def test_blender_without_bpy_says_what_to_install(tmp_path):
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 1
     assert result.stderr.strip() == ("fogdesign: the blender format needs Blender's bpy module: "
-                                     "pip install 'fogdesign[blender]' (Python 3.11)")
+                                     "pip install '.[blender]' in the fogdesign checkout (Python 3.11)")
     assert list(tmp_path.iterdir()) == []
 
 
