@@ -36,6 +36,36 @@ def check_replaceable(folder, names: Iterable[str], earlier: Iterable[str]) -> N
                              f"kind and would be replaced; give a new or empty folder, or move {name} away (nothing was written)")
 
 
+def record_serves_another(folder, record: str, serves: str | None = None) -> str | None:
+    """The ``for`` of fogdesign's record ``folder/record`` when it names another file than ``serves`` (a
+    volume baked for ``a.blend`` where ``b.blend``'s would go; ``"a volume on its own"`` for a plain bake
+    where a scene's would go), else None: then the refusal can say whose the files are."""
+    try:
+        doc = json.loads((Path(folder) / record).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(doc, dict) or doc.get("creator") != CREATOR or doc.get("for") == serves:
+        return None
+    other = doc.get("for")
+    return other if isinstance(other, str) else "a volume on its own"
+
+
+def check_not_serving_another(folder, record: str, serves: str | None, names: Iterable[str]) -> None:
+    """:class:`UsageError` naming the file an earlier export's volume serves, when one of ``names`` exists in
+    ``folder`` and its record serves another file than ``serves`` (two .blend files would share one
+    density.vdb): the general refusal said the files were "not from an earlier fogdesign export", untrue."""
+    other = record_serves_another(folder, record, serves)
+    if other is None:
+        return
+    taken = [name for name in names if os.path.lexists(Path(folder) / name)]
+    if taken:
+        whose = (f"from fogdesign's export for {other}, which reads it," if other != "a volume on its own"
+                 else "from a plain fogdesign export volume")
+        raise UsageError(f"folder {str(folder)!r}: its {taken[0]} is {whose} and would be replaced; give another "
+                         "folder (one volume serves one file), or delete the earlier export's "
+                         f"{record} and the files it lists first (nothing was written)")
+
+
 def record_files(folder, record: str, serves: str | None = None) -> list[str]:
     """The names an earlier export of the same kind listed in its record ``folder/record`` (``files``:
     names, or mappings or lists of them), the record's own name included; [] when there is no such

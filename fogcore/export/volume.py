@@ -46,7 +46,7 @@ import numpy as np
 from ..atomic import temporary_beside
 from ..design import FogDesign
 from ..errors import UsageError
-from ..overwrite import CREATOR, check_replaceable, record_files
+from ..overwrite import CREATOR, check_not_serving_another, check_replaceable, record_files
 from .grid import BakeGrid, GridError
 
 FORMATS = ("npy", "vol", "vdb")
@@ -282,6 +282,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     new_names = [name for names in file_names(times, formats) for name in names.values()] + ["volume.json"]
     if not earlier:
         check_not_an_unmarked_bake(out_dir, new_names)
+        check_not_serving_another(out_dir, "volume.json", serves, new_names)
     check_replaceable(out_dir, new_names, earlier)
     check_room(out_dir, grid, len(times), formats)
     created = not out_dir.exists()

@@ -74,7 +74,28 @@ def test_volume_refuses_the_volume_of_a_mitsuba_scene(tmp_path, capsys):
     """The scene.xml places its density.vol by the bounds it was baked on: a plain volume export over it (another
     box) broke the scene without a word."""
     ok(capsys, ["export", "mitsuba", DESIGN, "--scene", BRIDGE, "--resolution", "4", "--out", tmp_path])
-    refused(capsys, volume(tmp_path, "--bounds", "0,0,0,1,1,1"), tmp_path, "density.vol")
+    served(capsys, volume(tmp_path, "--bounds", "0,0,0,1,1,1"), tmp_path,
+           "its density.vol is from fogdesign's export for scene.xml, which reads it, and would be replaced")
+
+
+def test_a_scene_export_refuses_a_plain_volume_and_says_whose_it_is(tmp_path, capsys):
+    """The other way round: a Mitsuba scene over a plain volume export's files would take that bake for its own;
+    the line said they were "not from an earlier fogdesign export", untrue: they are fogdesign's."""
+    ok(capsys, volume(tmp_path))
+    served(capsys, ["export", "mitsuba", DESIGN, "--scene", BRIDGE, "--resolution", "4", "--out", tmp_path],
+           tmp_path, "its density.vol is from a plain fogdesign export volume and would be replaced")
+
+
+def served(capsys, argv, folder, words):
+    """``fogdesign argv`` refuses, in one line saying ``words`` of whose the volume is and the fix, and changes
+    nothing in ``folder``."""
+    before = snapshot(folder)
+    code = main([str(a) for a in argv])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+    assert f"folder {str(folder)!r}: {words}; give another folder (one volume serves one file), or delete the " \
+           "earlier export's volume.json and the files it lists first (nothing was written)" in err, err
+    assert snapshot(folder) == before
 
 
 def test_volume_writes_beside_other_files_and_over_its_earlier_export(tmp_path, capsys):
@@ -198,7 +219,9 @@ def test_a_second_blend_in_the_folder_does_not_take_the_firsts_density_vdb(tmp_p
     assert blender("a.blend").returncode == 0
     before = snapshot(tmp_path)
     result = blender("b.blend")
-    assert result.returncode == 2 and "its density.vdb is not from an earlier fogdesign export" in result.stderr
+    assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
+    assert (f"folder {str(tmp_path)!r}: its density.vdb is from fogdesign's export for a.blend, which reads it, "
+            "and would be replaced; give another folder") in result.stderr
     assert snapshot(tmp_path) == before
     assert json.loads((tmp_path / "volume.json").read_text())["for"] == "a.blend"
     assert blender("a.blend").returncode == 0                  # its own again
