@@ -375,6 +375,8 @@ def load_scene(path, up: str | None = None) -> Scene:
     if path.suffix.lower() == ".json":
         try:
             doc = json_strict.parse(path.read_bytes(), str(path), "scene")
+        except OSError as e:
+            raise SceneError(_cannot_read(path, e)) from None
         except json_strict.Unreadable as e:
             raise SceneError(str(e)) from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
@@ -590,14 +592,17 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(f"{path}: cannot load meshes without trimesh ({e}); pip install trimesh") from None
     if not path.exists():
         raise SceneError(f"{path}: no such file; give the path of a mesh file")
-    if path.stat().st_size == 0:
+    try:
+        with path.open("rb") as file:
+            head = file.read(GLB_HEADER_BYTES)
+    except OSError as e:
+        raise SceneError(_cannot_read(path, e)) from None
+    if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
         loaded = trimesh.load(str(path), force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds
-        msg = " ".join(str(e).split())[:160] or type(e).__name__
-        raise SceneError(f"{path}: not a mesh trimesh can read ({msg}); "
-                         "give a glTF, OBJ, PLY or STL file") from None
+        raise SceneError(_not_a_mesh(path, e, head)) from None
     is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"
     meshes: list[SceneMesh] = []
     graph = loaded.graph
@@ -615,6 +620,57 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
                          "give a mesh with faces")
     return meshes
+
+
+GLB_HEADER_BYTES = 20
+"""A GLB's 12-byte header and its first chunk's 8: magic ``glTF``, version, total length, then the JSON
+chunk's length and type (glTF 2.0, section 4.4)."""
+MESH_SUFFIXES = ".glb, .gltf, .obj, .ply, .stl or .off"
+"""The mesh formats trimesh reads that a scene is made of, as a message names them."""
+
+
+def _cannot_read(path: Path, error: OSError) -> str:
+    """The one line for a scene or mesh file the system will not let us read."""
+    if isinstance(error, PermissionError):
+        return (f"{path}: cannot be read (permission denied); make it readable (chmod u+r '{path}') "
+                "or copy it somewhere you can read")
+    return f"{path}: cannot be read ({error.strerror or error}); check the file and the disk it is on"
+
+
+def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:
+    """The one line for a file trimesh refuses: what is wrong with it (a GLB cut short or misnamed, a
+    file a glTF refers to missing, a format trimesh does not know), judged from its first bytes
+    ``head`` and trimesh's ``error``, and the fix."""
+    import trimesh
+
+    suffix = path.suffix.lower()
+    is_glb = head[:4] == b"glTF"
+    if suffix == ".gltf" and is_glb:
+        return f"{path}: is a binary glTF, not JSON text; rename it to {path.stem}.glb"
+    if isinstance(error, FileNotFoundError) and error.args:
+        name = str(error.args[-1])
+        return (f"{path}: the file {name!r} it refers to is missing (looked for {path.parent / name}); put "
+                f"it beside {path.name}, or export the scene as one .glb (glTF Binary), which holds its data")
+    if suffix.lstrip(".") not in trimesh.available_formats():
+        kind = f"the extension {suffix!r}" if suffix else "no extension"
+        if is_glb:
+            return f"{path}: is a binary glTF with {kind}; rename it to {path.stem}.glb"
+        return (f"{path}: has {kind}, not one of a mesh format trimesh reads; give a {MESH_SUFFIXES} "
+                "file (rename it if it is one)")
+    if suffix == ".glb" and not is_glb:
+        if head.lstrip()[:1] == b"{":
+            return f"{path}: is a glTF in JSON text, not binary; rename it to {path.stem}.gltf"
+        return (f"{path}: not a binary glTF: a .glb begins with 'glTF', this one with {head[:4]!r}; "
+                "export it again as glTF Binary (.glb)")
+    if is_glb and len(head) >= 12:
+        declared = int.from_bytes(head[8:12], "little")
+        size = path.stat().st_size
+        if size < declared:
+            return (f"{path}: is cut short: its header gives {declared} bytes, the file has {size}; "
+                    "copy or download it again whole, or export it again")
+    msg = " ".join(str(error).split())[:160] or type(error).__name__
+    return (f"{path}: not a {suffix.lstrip('.').upper()} file trimesh can read ({msg}); export it again "
+            f"from the modelling tool, or give a {MESH_SUFFIXES} file")
 
 
 def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -> None:

@@ -1,0 +1,127 @@
+"""A mesh of one's own that does not load: one line naming the file, what is wrong with it and the
+fix (fogcore.scene.load_scene), for files that cannot be read, are cut short, misnamed, miss a file
+they refer to, or have no size. The meshes are made here with trimesh."""
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import trimesh
+
+from fogcore.scene import SceneError, load_scene
+
+
+def _box_glb(path: pathlib.Path) -> bytes:
+    """A 2 x 1 x 3 box written as a GLB at ``path``; its bytes."""
+    trimesh.creation.box(extents=(2.0, 1.0, 3.0)).export(path)
+    return path.read_bytes()
+
+
+def _error(path, **kwargs) -> str:
+    with pytest.raises(SceneError) as info:
+        load_scene(path, **kwargs)
+    message = str(info.value)
+    assert "\n" not in message and "Traceback" not in message
+    return message
+
+
+@pytest.fixture
+def unreadable(monkeypatch):
+    """Makes a file unreadable (mode 000); where the tests run as root, who reads it all the same,
+    opening it raises the PermissionError the system gives anyone else."""
+    def make(path: pathlib.Path) -> pathlib.Path:
+        path.chmod(0)
+        if os.access(path, os.R_OK):
+            real_open = pathlib.Path.open
+
+            def refuse(self, *args, **kwargs):
+                if self == path:
+                    raise PermissionError(13, "Permission denied", str(path))
+                return real_open(self, *args, **kwargs)
+            monkeypatch.setattr(pathlib.Path, "open", refuse)
+        return path
+    yield make
+
+
+@pytest.mark.parametrize("given", ["mesh", "scene JSON", "mesh of a scene JSON"])
+def test_an_unreadable_file_says_so_and_how_to_fix_it(tmp_path, unreadable, given):
+    mesh = tmp_path / "model.glb"
+    _box_glb(mesh)
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps({"mesh": "model.glb"}))
+    locked = unreadable(scene if given == "scene JSON" else mesh)
+    message = _error(mesh if given == "mesh" else scene)
+    assert message == (f"{locked}: cannot be read (permission denied); make it readable "
+                       f"(chmod u+r '{locked}') or copy it somewhere you can read")
+
+
+@pytest.mark.parametrize("keep", [20, 0.5])
+def test_a_glb_cut_short_gives_both_lengths(tmp_path, keep):
+    whole = _box_glb(tmp_path / "whole.glb")
+    cut = tmp_path / "cut.glb"
+    size = keep if isinstance(keep, int) else int(len(whole) * keep)
+    cut.write_bytes(whole[:size])
+    assert _error(cut) == (f"{cut}: is cut short: its header gives {len(whole)} bytes, the file has {size}; "
+                           "copy or download it again whole, or export it again")
+
+
+@pytest.mark.parametrize("name,fix", [
+    ("model.gltf", "is a binary glTF, not JSON text; rename it to model.glb"),
+    ("model", "is a binary glTF with no extension; rename it to model.glb"),
+    ("model.dat", "is a binary glTF with the extension '.dat'; rename it to model.glb"),
+])
+def test_a_misnamed_glb_is_told_its_name(tmp_path, name, fix):
+    path = tmp_path / name
+    path.write_bytes(_box_glb(tmp_path / "box.glb"))
+    assert _error(path) == f"{path}: {fix}"
+
+
+def test_a_gltf_text_named_glb_is_told_to_be_gltf(tmp_path):
+    source = tmp_path / "source"
+    source.mkdir()
+    trimesh.creation.box().export(source / "box.gltf")
+    path = tmp_path / "box.glb"
+    path.write_bytes((source / "box.gltf").read_bytes())
+    assert _error(path) == f"{path}: is a glTF in JSON text, not binary; rename it to box.gltf"
+
+
+def test_random_bytes_named_glb(tmp_path):
+    path = tmp_path / "noise.glb"
+    path.write_bytes(b"\x88\xa1\xd4\x91" + bytes(range(256)) * 4)
+    assert _error(path) == (f"{path}: not a binary glTF: a .glb begins with 'glTF', this one with "
+                            "b'\\x88\\xa1\\xd4\\x91'; export it again as glTF Binary (.glb)")
+
+
+def test_an_unknown_extension(tmp_path):
+    path = tmp_path / "notes.txt"
+    path.write_text("v 0 0 0\n")
+    assert _error(path) == (f"{path}: has the extension '.txt', not one of a mesh format trimesh reads; "
+                            "give a .glb, .gltf, .obj, .ply, .stl or .off file (rename it if it is one)")
+
+
+def test_a_gltf_missing_its_buffer_names_it(tmp_path):
+    trimesh.creation.box().export(tmp_path / "box.gltf")
+    buffer = json.loads((tmp_path / "box.gltf").read_text())["buffers"][-1]["uri"]
+    (tmp_path / buffer).unlink()
+    path = tmp_path / "box.gltf"
+    assert _error(path) == (f"{path}: the file {buffer!r} it refers to is missing (looked for "
+                            f"{tmp_path / buffer}); put it beside box.gltf, or export the scene as one "
+                            ".glb (glTF Binary), which holds its data")
+
+
+@pytest.mark.parametrize("command", [["new", "--preset", "ground-fog", "--out", "fog.json"],
+                                     ["render", "none", "--out", "fog.png"]])
+def test_the_command_line_gives_the_one_line_and_exit_1(tmp_path, command):
+    whole = _box_glb(tmp_path / "whole.glb")
+    (tmp_path / "cut.glb").write_bytes(whole[:100])
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", *command, "--scene", "cut.glb"],
+                            cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 1
+    assert result.stderr == (f"fogdesign: cut.glb: is cut short: its header gives {len(whole)} bytes, the file "
+                             "has 100; copy or download it again whole, or export it again\n")
+    assert not (tmp_path / command[-1]).exists()
