@@ -619,6 +619,11 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
     if not meshes:
         raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
                          "give a mesh with faces")
+    lo, hi = _bounds(meshes)
+    if np.array_equal(lo, hi):
+        at = ", ".join(f"{c:g}" for c in lo)
+        raise SceneError(f"{path}: all its vertices are at one point ({at}), so it has no size to frame or "
+                         "fit fog to; export the mesh again with its geometry (check the export's scale)")
     return meshes
 
 

@@ -114,6 +114,23 @@ def test_a_gltf_missing_its_buffer_names_it(tmp_path):
                             ".glb (glTF Binary), which holds its data")
 
 
+def test_a_mesh_all_at_one_point_has_no_size(tmp_path):
+    path = tmp_path / "point.obj"
+    path.write_text("v 1 2 -3\nv 1 2 -3\nv 1 2 -3\nf 1 2 3\n")
+    assert _error(path) == (f"{path}: all its vertices are at one point (1, 2, -3), so it has no size to "
+                            "frame or fit fog to; export the mesh again with its geometry (check the "
+                            "export's scale)")
+
+
+def test_a_line_and_a_single_triangle_still_load(tmp_path):
+    """A mesh flat in two axes (zero-area, along x) or in one (a triangle on the ground) has a size."""
+    line, triangle = tmp_path / "line.obj", tmp_path / "triangle.obj"
+    line.write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")
+    triangle.write_text("v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n")
+    np.testing.assert_array_equal(load_scene(line).bounds, [[0, 0, 0], [2, 0, 0]])
+    np.testing.assert_array_equal(load_scene(triangle).bounds, [[0, 0, 0], [1, 0, 1]])
+
+
 @pytest.mark.parametrize("command", [["new", "--preset", "ground-fog", "--out", "fog.json"],
                                      ["render", "none", "--out", "fog.png"]])
 def test_the_command_line_gives_the_one_line_and_exit_1(tmp_path, command):
