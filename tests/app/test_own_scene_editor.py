@@ -4,6 +4,7 @@ mesh turned to y up, as :func:`fogcore.scene.load_scene` does for the command li
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 import trimesh
@@ -58,3 +59,32 @@ def test_recovery_reopens_a_z_up_scene_turned(qtbot, window, tmp_path):
     window.document.undo_stack.setClean()
     dead.unlink()
 
+
+
+def test_open_scene_of_a_broken_mesh_shows_the_loaders_line_and_keeps_the_scene(window, tmp_path, monkeypatch):
+    """File > Open Scene (and ``edit --scene``) over a GLB cut short, or one the system will not let us
+    read, shows the loader's one line with its fix; the scene on screen stays."""
+    whole = tmp_path / "whole.glb"
+    trimesh.creation.box().export(whole)
+    cut = tmp_path / "cut.glb"
+    cut.write_bytes(whole.read_bytes()[:100])
+    locked = tmp_path / "locked.glb"
+    locked.write_bytes(whole.read_bytes())
+    real_open = Path.open
+
+    def refuse(self, *args, **kwargs):    # what opening a mode-000 file gives anyone but root
+        if self == locked:
+            raise PermissionError(13, "Permission denied", str(locked))
+        return real_open(self, *args, **kwargs)
+    monkeypatch.setattr(Path, "open", refuse)
+    shown = window.view.scene
+    errors = []
+    monkeypatch.setattr(window, "show_error", lambda title, text: errors.append((title, str(text))))
+    assert not window.open_scene(cut)
+    assert not window.open_scene(locked)
+    assert errors == [
+        ("Cannot open the scene", f"{cut}: is cut short: its header gives {whole.stat().st_size} bytes, "
+                                  "the file has 100; copy or download it again whole, or export it again"),
+        ("Cannot open the scene", f"{locked}: cannot be read (permission denied); make it readable "
+                                  f"(chmod u+r '{locked}') or copy it somewhere you can read")]
+    assert window.view.scene is shown
