@@ -739,6 +739,13 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         colors = c * base[None, :]
     else:
         colors = np.tile(base, (len(V), 1))
+    if normals is None and is_gltf and kind != "face":   # face colours: unshared above
+        # glTF 2.0 (3.7.2.1): a primitive without NORMAL is shaded flat, as three.js and Blender draw it;
+        # each face gets its own three vertices, whose normals below are then the face's
+        corners = F.reshape(-1)
+        V, colors = V[corners], colors[corners]
+        uv = None if uv is None else uv[corners]
+        F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
 
     # transform to world (float64 throughout; mirrored transforms flip the winding)
     M = transform[:3, :3]

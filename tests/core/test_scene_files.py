@@ -142,3 +142,38 @@ def test_the_command_line_gives_the_one_line_and_exit_1(tmp_path, command):
     assert result.stderr == (f"fogdesign: cut.glb: is cut short: its header gives {len(whole)} bytes, the file "
                              "has 100; copy or download it again whole, or export it again\n")
     assert not (tmp_path / command[-1]).exists()
+
+
+def _attributes(path) -> set[str]:
+    from fogcore.gltf_views import read_document
+
+    return {name for mesh in read_document(path)["meshes"] for p in mesh["primitives"] for name in p["attributes"]}
+
+
+def test_a_gltf_without_normals_is_shaded_flat(tmp_path):
+    """glTF 2.0, 3.7.2.1: without NORMAL the client computes flat normals (three.js and Blender do); a box
+    with its eight corners shared got normals averaged over three faces and looked rounded. Each
+    vertex's colour stays its own corner's."""
+    box = trimesh.creation.box(extents=(2.0, 1.0, 3.0))
+    box.visual.vertex_colors = np.c_[(box.vertices > 0) * 255, np.full(len(box.vertices), 255)].astype(np.uint8)
+    path = tmp_path / "box.glb"
+    box.export(path)
+    assert "NORMAL" not in _attributes(path)
+    (mesh,) = load_scene(path).meshes
+    p = mesh.positions[mesh.indices].astype(np.float64)                   # (faces, 3 corners, xyz)
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    face /= np.linalg.norm(face, axis=1)[:, None]
+    np.testing.assert_allclose(mesh.normals[mesh.indices], np.repeat(face[:, None], 3, axis=1), atol=1e-6)
+    assert np.all(np.sum(face * p.mean(axis=1), axis=1) > 0)              # outward from the box's centre
+    np.testing.assert_array_equal(mesh.colors[:, :3] > 0.5, mesh.positions > 0)
+
+
+def test_a_gltf_with_normals_keeps_them(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=2, radius=2.0)
+    ball.vertex_normals = ball.vertices / 2.0     # exactly radial: not what the loader would compute
+    path = tmp_path / "ball.glb"
+    ball.export(path, include_normals=True)
+    assert "NORMAL" in _attributes(path)
+    (mesh,) = load_scene(path).meshes
+    assert mesh.vertex_count == len(ball.vertices)
+    np.testing.assert_allclose(mesh.normals, ball.vertices / 2.0, atol=1e-6)
