@@ -100,14 +100,20 @@ def cameras_and_sun(path: Path, bounds, where_fail, max_depth_ratio: float) -> t
     sun = None
     lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
     b = np.asarray(bounds, dtype=np.float64)
+    specs = doc.get("cameras", [])
     for index, world in world_nodes(doc):
         node = nodes[index]
         axes = world[:3, :3]
         if "camera" in node:
-            spec = doc["cameras"][node["camera"]]
+            ref = node["camera"]
+            if isinstance(ref, bool) or not isinstance(ref, int) or not 0 <= ref < len(specs):
+                where_fail(f"/nodes/{index}/camera", f"{ref!r} is not one of the file's {len(specs)} cameras",
+                           "export the camera again")
+            spec = specs[ref]
             if spec.get("type") != "perspective":
                 continue
-            where = f"/cameras/{node['camera']}/perspective"
+            where = f"/cameras/{ref}/perspective"
+            _check_axes(axes, index, "camera", where_fail)
             p = spec.get("perspective", {})
             yfov, znear = p.get("yfov"), p.get("znear")
             if not isinstance(yfov, (int, float)) or not 0 < yfov < math.pi:
@@ -131,9 +137,25 @@ def cameras_and_sun(path: Path, bounds, where_fail, max_depth_ratio: float) -> t
         if sun is None and isinstance(light_ref, int) and 0 <= light_ref < len(lights):
             light = lights[light_ref]
             if light.get("type") == "directional":
+                _check_axes(axes, index, "light", where_fail)
+                color = light.get("color", [1.0, 1.0, 1.0])
+                if not (isinstance(color, list) and len(color) == 3 and all(
+                        isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) and c >= 0
+                        for c in color)):
+                    where_fail(f"/extensions/KHR_lights_punctual/lights/{light_ref}/color",
+                               f"{color!r} is not a linear RGB colour (3 numbers >= 0)", "export the light again")
                 towards = axes[:, 2] / np.linalg.norm(axes[:, 2])
-                sun = dict(direction=towards, color=np.asarray(light.get("color", (1.0, 1.0, 1.0)), dtype=float))
+                sun = dict(direction=towards, color=np.asarray(color, dtype=float))
     return cameras, sun
+
+
+def _check_axes(axes: np.ndarray, index: int, what: str, where_fail) -> None:
+    """``where_fail`` unless the node's world axes (3x3, its columns) give a direction: a zero scale
+    on it or a parent leaves a camera or light pointing nowhere."""
+    lengths = np.linalg.norm(axes, axis=0)
+    if not np.all(np.isfinite(lengths)) or not np.all(lengths[1:] > 0):
+        where_fail(f"/nodes/{index}", f"the {what}'s node (or a parent) scales it to nothing",
+                   "give its nodes a non-zero scale")
 
 
 def _corners(b: np.ndarray) -> np.ndarray:

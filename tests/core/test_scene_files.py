@@ -177,3 +177,49 @@ def test_a_gltf_with_normals_keeps_them(tmp_path):
     (mesh,) = load_scene(path).meshes
     assert mesh.vertex_count == len(ball.vertices)
     np.testing.assert_allclose(mesh.normals, ball.vertices / 2.0, atol=1e-6)
+
+
+def _glb_with_views(tmp_path, name, edit=None) -> pathlib.Path:
+    """A box GLB with a camera node (1, at (0, 1, 8)) and a directional light node (2), its JSON chunk
+    changed by ``edit(doc)``."""
+    whole = _box_glb(tmp_path / "plain.glb")
+    length = int.from_bytes(whole[12:16], "little")
+    doc, binary = json.loads(whole[20:20 + length]), whole[20 + length:]
+    doc["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]
+    doc["extensionsUsed"] = ["KHR_lights_punctual"]
+    doc["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "color": [1, 0.5, 0.2]}]}}
+    doc["nodes"] += [{"name": "Cam", "camera": 0, "translation": [0, 1, 8]},
+                     {"name": "Sun", "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    doc["scenes"][0]["nodes"] += [1, 2]
+    if edit:
+        edit(doc)
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = len(text).to_bytes(4, "little") + b"JSON" + text + binary
+    path = tmp_path / name
+    path.write_bytes(b"glTF" + (2).to_bytes(4, "little") + (12 + len(body)).to_bytes(4, "little") + body)
+    return path
+
+
+def test_a_glb_with_its_camera_and_sun(tmp_path):
+    scene = load_scene(_glb_with_views(tmp_path, "views.glb"))
+    assert list(scene.cameras) == ["Cam"]
+    np.testing.assert_allclose(scene.camera().eye, [0, 1, 8])
+    np.testing.assert_allclose(scene.camera().forward, [0, 0, -1], atol=1e-12)
+    np.testing.assert_allclose(scene.sun.direction, [0, 0, 1])       # a light shines down its local -z
+    np.testing.assert_allclose(scene.sun.color, [1, 0.5, 0.2])
+
+
+@pytest.mark.parametrize("edit,line", [
+    (lambda d: d.pop("cameras"), "/nodes/1/camera: 0 is not one of the file's 0 cameras; export the camera again"),
+    (lambda d: d["nodes"][1].update(scale=[0, 0, 0]), "/nodes/1: the camera's node (or a parent) scales it to "
+                                                      "nothing; give its nodes a non-zero scale"),
+    (lambda d: d["nodes"][2].update(scale=[1, 1, 0]), "/nodes/2: the light's node (or a parent) scales it to "
+                                                      "nothing; give its nodes a non-zero scale"),
+    (lambda d: d["extensions"]["KHR_lights_punctual"]["lights"][0].update(color="red"),
+     "/extensions/KHR_lights_punctual/lights/0/color: 'red' is not a linear RGB colour (3 numbers >= 0); "
+     "export the light again"),
+])
+def test_a_broken_camera_or_light_is_one_line(tmp_path, edit, line):
+    path = _glb_with_views(tmp_path, "views.glb", edit)
+    assert _error(path) == f"{path}: {line}"
