@@ -21,6 +21,10 @@ Conventions
   them in the sampler, e.g. ``GL_SRGB8_ALPHA8``), stored **bottom row first**
   so that ``uv`` (origin lower-left, v up) samples them directly once uploaded
   as they are: texel row ``floor(v * H)``, column ``floor(u * W)``.
+* Normals are the file's where it gives them. Without: a glTF primitive is shaded flat (its
+  specification, 3.7.2.1); an OBJ, PLY or OFF is smooth across edges under :data:`CREASE_ANGLE`
+  (30 degrees) and hard across sharper ones (Blender's *Smooth by Angle*); an STL's triangles
+  share no vertices, so it is flat.
 * A mesh's albedo is ``colors * texture(uv)`` where it has a texture and
   ``colors`` alone otherwise; ``colors`` already includes the material's base
   colour factor (kept apart in ``base_color`` for information). glTF multiplies
@@ -747,11 +751,14 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         uv = None if uv is None else uv[corners]
         F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
 
+    if normals is None or len(normals) != len(V):
+        keep, F, normals = _creased_normals(V, F, CREASE_ANGLE)
+        V, colors = V[keep], colors[keep]
+        uv = None if uv is None else uv[keep]
+
     # transform to world (float64 throughout; mirrored transforms flip the winding)
     M = transform[:3, :3]
     P = V @ M.T + transform[:3, 3]
-    if normals is None or len(normals) != len(V):
-        normals = _vertex_normals(V, F)
     try:
         Nm = np.linalg.inv(M).T
     except np.linalg.LinAlgError:
@@ -783,16 +790,59 @@ def _cached_normals(geom):
     return n
 
 
-def _vertex_normals(V: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals, computed relative to the mesh centre (precise at 1e5 offsets)."""
-    if len(V) == 0:
-        return np.zeros((0, 3))
+CREASE_ANGLE = 30.0
+"""Degrees. A mesh file without normals (OBJ without ``vn``, PLY, OFF) is shaded smoothly across an
+edge whose two faces meet at less than this angle and hard across a sharper one (Blender's
+*Smooth by Angle* default), so a scan or a sphere stays round and a box or a CAD part keeps its edges."""
+
+
+def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
+    """Vertex normals of the triangles ``F`` over ``V`` with hard edges sharper than ``crease_degrees``.
+
+    As Blender's *Smooth by Angle*: an edge whose two faces turn from each other by more than the
+    crease angle is sharp (a zero-area face joins any). Around a vertex the faces joined by edges that
+    are not sharp form a smooth fan; each fan becomes a vertex of its own, whose normal is the
+    area-weighted sum of its faces' (a vertex with no sharp edge keeps one normal, the plain
+    area-weighted one). Linear in the faces: the fans are the connected components of the corners.
+    Returns ``(keep, F', N)``: the old vertex of each new vertex (attributes follow as ``a[keep]``;
+    vertices no face uses are kept), the faces over the new vertices and their normals
+    (unnormalised; computed relative to the mesh centre, precise at 1e5 offsets)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n, m = len(V), len(F)
+    if m == 0:
+        return np.arange(n), F, np.zeros((n, 3))
     Vc = V - V.mean(axis=0)
-    fn = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
-    N = np.zeros_like(Vc)
-    for k in range(3):
-        np.add.at(N, F[:, k], fn)
-    return N
+    face = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
+    area = np.linalg.norm(face, axis=1)
+    unit = face / np.where(area > 0, area, 1.0)[:, None]
+    corner = np.arange(3 * m).reshape(m, 3)                     # corner 3 f + k: vertex F[f, k] of face f
+    # every face's three edges as (low vertex, high vertex) with the face's corners at those vertices
+    start, stop = F, np.roll(F, -1, axis=1)
+    c_start, c_stop = corner, np.roll(corner, -1, axis=1)
+    low, high = np.minimum(start, stop).ravel(), np.maximum(start, stop).ravel()
+    c_low = np.where(start <= stop, c_start, c_stop).ravel()
+    c_high = np.where(start <= stop, c_stop, c_start).ravel()
+    edge_face = np.repeat(np.arange(m), 3)
+    real = low != high                                           # a face with a repeated vertex has no edge there
+    low, high, c_low, c_high, edge_face = low[real], high[real], c_low[real], c_high[real], edge_face[real]
+    order = np.lexsort((high, low))                              # the faces of each edge next to each other
+    low, high, c_low, c_high, edge_face = low[order], high[order], c_low[order], c_high[order], edge_face[order]
+    same = (low[1:] == low[:-1]) & (high[1:] == high[:-1])       # neighbours along an edge (pairs in turn)
+    f, g = edge_face[:-1][same], edge_face[1:][same]
+    smooth = (np.einsum("ij,ij->i", unit[f], unit[g]) >= math.cos(math.radians(crease_degrees))) \
+        | (area[f] == 0) | (area[g] == 0)
+    a = np.r_[c_low[:-1][same][smooth], c_high[:-1][same][smooth]]
+    b = np.r_[c_low[1:][same][smooth], c_high[1:][same][smooth]]
+    graph = coo_matrix((np.ones(len(a), np.int8), (a, b)), shape=(3 * m, 3 * m))
+    count, fan = connected_components(graph, directed=False)
+    N = np.zeros((count, 3))
+    np.add.at(N, fan, np.repeat(face, 3, axis=0))
+    keep = np.zeros(count, np.int64)
+    keep[fan] = F.ravel()
+    unused = np.setdiff1d(np.arange(n), F.ravel())
+    return np.r_[keep, unused], fan.reshape(m, 3), np.r_[N, np.zeros((len(unused), 3))]
 
 
 def _normalize(N: np.ndarray) -> np.ndarray:

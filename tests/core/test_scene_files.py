@@ -223,3 +223,74 @@ def test_a_glb_with_its_camera_and_sun(tmp_path):
 def test_a_broken_camera_or_light_is_one_line(tmp_path, edit, line):
     path = _glb_with_views(tmp_path, "views.glb", edit)
     assert _error(path) == f"{path}: {line}"
+
+
+def _face_normals(mesh) -> np.ndarray:
+    """The unit normal of each triangle of ``mesh`` (a SceneMesh) from its positions, (M, 3)."""
+    p = mesh.positions[mesh.indices].astype(np.float64)
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    return face / np.linalg.norm(face, axis=1)[:, None]
+
+
+def test_a_box_without_normals_keeps_its_edges_and_colours(tmp_path):
+    """An OBJ without ``vn`` and a PLY without normals, corners shared by three faces at 90 degrees:
+    each face is shaded flat (the area-weighted average over the corner made a box look rounded)."""
+    box = trimesh.creation.box(extents=(2.0, 1.0, 3.0))
+    box.visual.vertex_colors = np.c_[(box.vertices > 0) * 255, np.full(len(box.vertices), 255)].astype(np.uint8)
+    for name in ("box.obj", "box.ply"):
+        path = tmp_path / name
+        box.export(path, **({"include_normals": False} if name.endswith(".obj") else {"vertex_normal": False}))
+        assert b"vn " not in path.read_bytes() and b"property float nx" not in path.read_bytes()
+        (mesh,) = load_scene(path).meshes
+        face = _face_normals(mesh)
+        np.testing.assert_allclose(mesh.normals[mesh.indices], np.repeat(face[:, None], 3, axis=1), atol=1e-6)
+        assert np.all(np.sum(face * mesh.positions[mesh.indices].mean(axis=1), axis=1) > 0)   # outward
+        np.testing.assert_array_equal(mesh.colors[:, :3] > 0.5, mesh.positions > 0)
+
+
+def test_a_cylinder_is_smooth_round_and_hard_at_its_rims(tmp_path):
+    """32 sides (11.25 degrees apart, under the 30 degree crease): the side's normals are radial; the
+    caps (90 degrees from the side) are flat."""
+    path = tmp_path / "can.ply"
+    trimesh.creation.cylinder(radius=1.0, height=2.0, sections=32).export(path)
+    (mesh,) = load_scene(path).meshes
+    cap = np.abs(_face_normals(mesh)[:, 2]) > 0.99
+    corners = mesh.indices[~cap].reshape(-1)
+    radial = mesh.positions[corners].astype(np.float64) * [1, 1, 0]
+    radial /= np.linalg.norm(radial, axis=1)[:, None]
+    assert np.all(np.sum(mesh.normals[corners] * radial, axis=1) > 0.999)   # within 2.6 degrees (the
+    np.testing.assert_allclose(mesh.normals[corners][:, 2], 0.0, atol=1e-6)  # sides' area weights)
+    cap_normals = mesh.normals[mesh.indices[cap].reshape(-1)]
+    np.testing.assert_allclose(np.abs(cap_normals), np.tile([0, 0, 1], (len(cap_normals), 1)), atol=1e-6)
+
+
+def test_a_ball_without_normals_stays_one_smooth_surface(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=2, radius=2.0)
+    path = tmp_path / "ball.off"
+    ball.export(path)
+    (mesh,) = load_scene(path).meshes
+    assert mesh.vertex_count == len(ball.vertices)                 # no vertex split: nothing is a crease
+    radial = mesh.positions / np.linalg.norm(mesh.positions, axis=1)[:, None]
+    assert np.all(np.sum(radial * mesh.normals, axis=1) > 0.999)   # a face's own normal is 8 degrees off
+
+
+def test_a_double_sided_sheet_gets_both_sides_normals(tmp_path):
+    """The same triangle twice, wound both ways (a double-sided sheet): each side its own normal; the
+    average of the two was zero, and the loader gave up to (0, 1, 0)."""
+    path = tmp_path / "sheet.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 2\n")
+    (mesh,) = load_scene(path).meshes
+    np.testing.assert_allclose(mesh.normals[mesh.indices[0]], np.tile([0, 0, 1], (3, 1)), atol=1e-7)
+    np.testing.assert_allclose(mesh.normals[mesh.indices[1]], np.tile([0, 0, -1], (3, 1)), atol=1e-7)
+
+
+def test_a_cone_tip_is_one_smooth_vertex(tmp_path):
+    """The faces round a cone's tip join edge by edge (5.6 degrees apart), though opposite ones are far
+    over the crease angle: one tip vertex, its normal the axis; each rim vertex one for the side, one
+    for the base."""
+    path = tmp_path / "cone.ply"
+    trimesh.creation.cone(radius=1.0, height=2.0, sections=64).export(path)
+    (mesh,) = load_scene(path).meshes
+    assert mesh.vertex_count == 2 * 64 + 2
+    (tip,) = np.flatnonzero(mesh.positions[:, 2] == 2.0)
+    np.testing.assert_allclose(mesh.normals[tip], [0, 0, 1], atol=1e-6)
