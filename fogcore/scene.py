@@ -598,7 +598,7 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(f"{path}: no such file; give the path of a mesh file")
     try:
         with path.open("rb") as file:
-            head = file.read(GLB_HEADER_BYTES)
+            head = file.read(HEAD_BYTES)
     except OSError as e:
         raise SceneError(_cannot_read(path, e)) from None
     if not head:
@@ -621,8 +621,8 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         _check_finite(path, mesh.name, geom.vertices, mesh.positions)
         meshes.append(mesh)
     if not meshes:
-        raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
-                         "give a mesh with faces")
+        raise SceneError(_stl_cut_short(path, head) or f"{path}: holds no triangles (points, lines or an "
+                         "empty file); give a mesh with faces")
     lo, hi = _bounds(meshes)
     if np.array_equal(lo, hi):
         at = ", ".join(f"{c:g}" for c in lo)
@@ -631,9 +631,10 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
     return meshes
 
 
-GLB_HEADER_BYTES = 20
-"""A GLB's 12-byte header and its first chunk's 8: magic ``glTF``, version, total length, then the JSON
-chunk's length and type (glTF 2.0, section 4.4)."""
+HEAD_BYTES = 84
+"""The first bytes of a mesh file that tell what it is: a GLB's 12-byte header (magic ``glTF``,
+version, total length; glTF 2.0, section 4.4), a binary STL's 80-byte header and its triangle count
+(uint32), an ASCII STL's ``solid``."""
 MESH_SUFFIXES = ".glb, .gltf, .obj, .ply, .stl or .off"
 """The mesh formats trimesh reads that a scene is made of, as a message names them."""
 
@@ -678,8 +679,28 @@ def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:
             return (f"{path}: is cut short: its header gives {declared} bytes, the file has {size}; "
                     "copy or download it again whole, or export it again")
     msg = " ".join(str(error).split())[:160] or type(error).__name__
-    return (f"{path}: not a {suffix.lstrip('.').upper()} file trimesh can read ({msg}); export it again "
+    return (f"{path}: trimesh cannot read it as {suffix.lstrip('.').upper()} ({msg}); export it again "
             f"from the modelling tool, or give a {MESH_SUFFIXES} file")
+
+
+def _stl_cut_short(path: Path, head: bytes) -> str:
+    """The one line for an STL in which trimesh found no triangles because it is not whole: a binary
+    one shorter than its triangle count says (84 + 50 bytes a triangle), an ASCII one (``solid``) without
+    its closing ``endsolid``; "" for any other file."""
+    if path.suffix.lower() != ".stl" or len(head) < HEAD_BYTES:
+        return ""
+    size = path.stat().st_size
+    count = int.from_bytes(head[80:84], "little")
+    if count and size < 84 + 50 * count:
+        if not head.startswith(b"solid"):
+            return (f"{path}: is not a whole binary STL: its header gives {count} triangles ({84 + 50 * count} "
+                    f"bytes), the file has {size}; copy it again whole or export it again")
+        with path.open("rb") as file:
+            file.seek(max(0, size - 1024))
+            if b"endsolid" not in file.read():
+                return (f"{path}: is cut short: an ASCII STL ends with 'endsolid', this one does not; copy it "
+                        "again whole or export it again")
+    return ""
 
 
 def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -> None:

@@ -294,3 +294,32 @@ def test_a_cone_tip_is_one_smooth_vertex(tmp_path):
     assert mesh.vertex_count == 2 * 64 + 2
     (tip,) = np.flatnonzero(mesh.positions[:, 2] == 2.0)
     np.testing.assert_allclose(mesh.normals[tip], [0, 0, 1], atol=1e-6)
+
+
+@pytest.mark.parametrize("kind", ["binary", "ascii"])
+def test_an_stl_cut_short_says_so(tmp_path, kind):
+    """trimesh finds no triangles in an STL cut in half (of either kind) and said "holds no triangles"."""
+    ball = trimesh.creation.icosphere(subdivisions=1)
+    whole = tmp_path / "whole.stl"
+    ball.export(whole, file_type="stl" if kind == "binary" else "stl_ascii")
+    data = whole.read_bytes()
+    cut = tmp_path / "cut.stl"
+    cut.write_bytes(data[:len(data) // 2])
+    if kind == "binary":
+        assert len(data) == 84 + 50 * len(ball.faces)
+        assert _error(cut) == (f"{cut}: is not a whole binary STL: its header gives {len(ball.faces)} triangles "
+                               f"({len(data)} bytes), the file has {len(data) // 2}; copy it again whole or "
+                               "export it again")
+    else:
+        assert _error(cut) == (f"{cut}: is cut short: an ASCII STL ends with 'endsolid', this one does not; "
+                               "copy it again whole or export it again")
+    assert load_scene(whole).triangle_count == len(ball.faces)
+
+
+def test_a_ply_trimesh_refuses_names_the_format(tmp_path):
+    path = tmp_path / "noise.ply"
+    path.write_bytes(b"\x01\x02" * 100)
+    message = _error(path)
+    assert message.startswith(f"{path}: trimesh cannot read it as PLY (")
+    assert message.endswith("); export it again from the modelling tool, or give a .glb, .gltf, .obj, .ply, "
+                            ".stl or .off file")
