@@ -270,7 +270,8 @@ def _unit(v) -> np.ndarray:
 class SceneMesh:
     """One drawable: world-space triangles with per-vertex attributes.
 
-    positions (N, 3) float32 world; normals (N, 3) float32 unit;
+    positions (N, 3) float64 world (a renderer uploads them relative to a nearby origin: in float32
+    a model at 5e6, georeferenced, moves in steps of 0.5); normals (N, 3) float32 unit;
     indices (M, 3) uint32 counter-clockwise seen from outside;
     colors (N, 4) float32 linear RGBA (base colour factor included);
     base_color (4,) float32 linear; uv (N, 2) float32 or None (origin
@@ -711,7 +712,7 @@ def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -
         raise SceneError(f"{path}: mesh {name!r}: {int(unusable.sum())} of its {len(unusable)} vertices are "
                          "not numbers (NaN or infinity); delete them in the modelling tool or export the "
                          "mesh again")
-    if not np.isfinite(positions).all():
+    if not (np.abs(positions) <= np.finfo(np.float32).max).all():     # NaN too: an inf times a zero scale
         raise SceneError(f"{path}: mesh {name!r}: vertex coordinates beyond a float32's range (3.4e38); "
                          "scale the mesh down")
 
@@ -790,7 +791,7 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
     N = _normalize(N)
     return SceneMesh(
         name=name,
-        positions=P.astype(np.float32),
+        positions=P,
         normals=N.astype(np.float32),
         indices=F.astype(np.uint32),
         colors=np.clip(colors, 0.0, None).astype(np.float32),

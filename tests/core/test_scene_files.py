@@ -323,3 +323,43 @@ def test_a_ply_trimesh_refuses_names_the_format(tmp_path):
     assert message.startswith(f"{path}: trimesh cannot read it as PLY (")
     assert message.endswith("); export it again from the modelling tool, or give a .glb, .gltf, .obj, .ply, "
                             ".stl or .off file")
+
+
+def _ball_on_a_plate(offset, path, node: bool) -> np.ndarray:
+    """A 1 m ball on a 4 m plate placed at ``offset``, by a glTF node's translation (``node``) or in
+    the vertices of a text OBJ; the local vertices (float64)."""
+    mesh = trimesh.util.concatenate([trimesh.creation.box((4.0, 0.1, 4.0)),
+                                     trimesh.creation.icosphere(3, radius=1.0).apply_translation((0, 1, 0))])
+    local = np.asarray(mesh.vertices, np.float32).astype(np.float64)    # what a GLB holds
+    if node:
+        scene = trimesh.Scene()
+        scene.add_geometry(mesh, transform=trimesh.transformations.translation_matrix(offset))
+        scene.export(path)
+    else:
+        mesh.apply_translation(offset)
+        mesh.export(path)
+    return local
+
+
+@pytest.mark.parametrize("name", ["far.glb", "far.obj"])
+def test_a_georeferenced_model_keeps_its_shape(tmp_path, name):
+    """5e6 m east (UTM): float32 steps by 0.5 m there, and the loader rounded the world positions to it
+    though the file held them exactly (a glTF node's translation is JSON, an OBJ's vertices text)."""
+    offset = np.array([5e6, 300.0, -4e6])
+    local = _ball_on_a_plate(offset, tmp_path / name, node=name.endswith(".glb"))
+    (mesh,) = load_scene(tmp_path / name).meshes
+    corners = np.unique(mesh.positions - offset, axis=0)
+    np.testing.assert_allclose(corners, np.unique(local, axis=0), atol=1e-8)
+
+
+def test_a_georeferenced_model_renders_as_at_the_origin(tmp_path):
+    for name, offset in (("here.glb", (0.0, 0.0, 0.0)), ("far.glb", (5e6, 300.0, -4e6))):
+        _ball_on_a_plate(offset, tmp_path / name, node=True)
+        result = subprocess.run([sys.executable, "-m", "fogcore.cli", "render", "none", "--scene", name, "--size",
+                                 "160x120", "--out", f"{name}.png"], cwd=tmp_path, capture_output=True, text=True,
+                                timeout=300)
+        assert result.returncode == 0, result.stderr
+    from PIL import Image
+
+    here, far = (np.asarray(Image.open(tmp_path / f"{n}.png").convert("RGB"), np.int16) for n in ("here.glb", "far.glb"))
+    assert np.abs(here - far).max() <= 1

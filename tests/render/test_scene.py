@@ -41,7 +41,7 @@ def test_bundled_scene_loads(name, lo, hi, request):
     assert 0 < scene.ambient < 1
     for m in scene.meshes:
         n = len(m.positions)
-        assert m.positions.dtype == np.float32 and m.positions.shape == (n, 3)
+        assert m.positions.dtype == np.float64 and m.positions.shape == (n, 3)
         assert m.normals.dtype == np.float32 and m.normals.shape == (n, 3)
         assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-4)
         assert m.indices.dtype == np.uint32 and m.indices.shape[1] == 3
