@@ -562,6 +562,11 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
     if not mesh_path.exists():
         ck.fail("/mesh", f"{doc['mesh']!r} not found (looked for {mesh_path})",
                 "give a mesh path relative to this file")
+    if mesh_path.is_dir():
+        ck.fail("/mesh", f"{doc['mesh']!r} is a folder ({mesh_path})", "name a mesh file in it")
+    if mesh_path.suffix.lower() == ".json" and not _is_gltf_json(mesh_path):
+        ck.fail("/mesh", f"{doc['mesh']!r} is JSON but not a glTF (it has no \"asset\")",
+                f"name the mesh file itself ({MESH_SUFFIXES})")
     meshes = _load_meshes(mesh_path, mesh_up)
     bounds = _bounds(meshes)
     file_cameras, file_sun = _file_views(mesh_path, bounds, mesh_up)
@@ -577,6 +582,17 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
                  sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path,
                  up=mesh_up)
+
+
+def _is_gltf_json(path: Path) -> bool:
+    """Whether the .json file ``path`` is a glTF (an object with ``asset``), not a scene or a design."""
+    from .gltf_views import read_document
+
+    try:
+        doc = read_document(path)
+    except OSError as e:
+        raise SceneError(_cannot_read(path, e)) from None
+    return doc is not None and "asset" in doc
 
 
 def _bounds(meshes: list[SceneMesh]) -> np.ndarray:
@@ -605,7 +621,9 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
     if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
-        loaded = trimesh.load(str(path), force="scene", process=False)
+        # a glTF saved with a .json name (load_scene sends only those here): trimesh knows .gltf alone
+        file_type = "gltf" if path.suffix.lower() == ".json" else None
+        loaded = trimesh.load(str(path), file_type=file_type, force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds
         raise SceneError(_not_a_mesh(path, e, head)) from None
     is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"

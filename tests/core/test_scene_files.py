@@ -363,3 +363,28 @@ def test_a_georeferenced_model_renders_as_at_the_origin(tmp_path):
 
     here, far = (np.asarray(Image.open(tmp_path / f"{n}.png").convert("RGB"), np.int16) for n in ("here.glb", "far.glb"))
     assert np.abs(here - far).max() <= 1
+
+
+def test_a_gltf_saved_as_json_loads(tmp_path):
+    """The loader takes a .json with ``asset`` as a glTF (given alone or as a scene's mesh), but trimesh
+    was asked to read it by its extension and refused ("file_type 'json' not supported")."""
+    trimesh.creation.box(extents=(2.0, 1.0, 3.0)).export(tmp_path / "box.gltf")
+    (tmp_path / "box.gltf").rename(tmp_path / "box.json")
+    (tmp_path / "scene.json").write_text(json.dumps({"mesh": "box.json"}))
+    for path in (tmp_path / "box.json", tmp_path / "scene.json"):
+        scene = load_scene(path)
+        assert scene.triangle_count == 12
+        np.testing.assert_allclose(scene.bounds, [[-1, -0.5, -1.5], [1, 0.5, 1.5]])
+
+
+@pytest.mark.parametrize("mesh,line", [
+    ("models", "/mesh: 'models' is a folder ({folder}); name a mesh file in it"),
+    ("other.json", "/mesh: 'other.json' is JSON but not a glTF (it has no \"asset\"); name the mesh file "
+                   "itself (.glb, .gltf, .obj, .ply, .stl or .off)"),
+])
+def test_a_scene_whose_mesh_is_not_a_mesh_file(tmp_path, mesh, line):
+    (tmp_path / "models").mkdir()
+    (tmp_path / "other.json").write_text(json.dumps({"mesh": "models/box.glb"}))
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps({"mesh": mesh}))
+    assert _error(path) == f"{path}: " + line.format(folder=tmp_path / "models")
