@@ -584,6 +584,13 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
                  up=mesh_up)
 
 
+def trimesh_type(path) -> str | None:
+    """The ``file_type`` to give ``trimesh.load`` for the mesh file ``path``: ``"gltf"`` for a glTF
+    saved with a .json name (the scene loader sends only those on; trimesh goes by the extension and
+    knows .gltf alone), else None (trimesh's own choice)."""
+    return "gltf" if Path(path).suffix.lower() == ".json" else None
+
+
 def _is_gltf_json(path: Path) -> bool:
     """Whether the .json file ``path`` is a glTF (an object with ``asset``), not a scene or a design."""
     from .gltf_views import read_document
@@ -621,9 +628,7 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
     if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
-        # a glTF saved with a .json name (load_scene sends only those here): trimesh knows .gltf alone
-        file_type = "gltf" if path.suffix.lower() == ".json" else None
-        loaded = trimesh.load(str(path), file_type=file_type, force="scene", process=False)
+        loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds
         raise SceneError(_not_a_mesh(path, e, head)) from None
     is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"

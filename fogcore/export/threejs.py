@@ -127,9 +127,9 @@ def _write_glb(scene, path: Path) -> None:
         return
     import trimesh
 
-    from ..scene import Z_UP_TO_Y_UP
+    from ..scene import Z_UP_TO_Y_UP, trimesh_type
 
-    mesh = trimesh.load(str(source))
+    mesh = trimesh.load(str(source), file_type=trimesh_type(source))
     if scene.up == "z":
         mesh.apply_transform(Z_UP_TO_Y_UP)
     mesh.export(str(path), file_type="glb")

@@ -388,3 +388,18 @@ def test_a_scene_whose_mesh_is_not_a_mesh_file(tmp_path, mesh, line):
     path = tmp_path / "scene.json"
     path.write_text(json.dumps({"mesh": mesh}))
     assert _error(path) == f"{path}: " + line.format(folder=tmp_path / "models")
+
+
+def test_a_three_js_page_over_a_gltf_saved_as_json(tmp_path):
+    """The page's scene.glb is converted by trimesh from a mesh that is not a .glb: told that a .json is a
+    glTF, as the loader is (it was an internal error once the scene loaded)."""
+    trimesh.creation.box(extents=(2.0, 1.0, 3.0)).export(tmp_path / "box.gltf")
+    (tmp_path / "box.gltf").rename(tmp_path / "box.json")
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "new", "--preset", "ground-fog", "--scene",
+                             "box.json", "--out", "fog.json"], cwd=tmp_path, capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "export", "threejs", "fog.json", "--scene",
+                             "box.json", "--out", "page"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    np.testing.assert_allclose(load_scene(tmp_path / "page" / "scene.glb").bounds, [[-1, -0.5, -1.5], [1, 0.5, 1.5]])
