@@ -509,7 +509,11 @@ class MainWindow(QMainWindow):
         self.view.set_scene(scene, str(Path(path).resolve()))
         self._remember_scene()
         turned = ", its z up turned to y up" if up == "z" else ""
-        self.statusBar().showMessage(f"Scene {path}{turned}" + (self._starter_for_scene() if starter else ""), 5000)
+        message = f"Scene {path}{turned}" + (self._starter_for_scene() if starter else "")
+        if scene.notes:   # a texture or material file the mesh names is not there: say why it is grey
+            more = f" (and {len(scene.notes) - 1} more missing)" if len(scene.notes) > 1 else ""
+            message += f". Note: {scene.notes[0]}{more}"
+        self.statusBar().showMessage(message, 20000 if scene.notes else 5000)
         return True
 
     def save(self) -> bool:

@@ -308,7 +308,10 @@ class Scene:
     bounds (2, 3) float64 world box of all meshes; landmarks name -> (3,) or
     (K, 3) float64; source: the file loaded (the JSON for a scene file);
     mesh_source: the mesh file; up: the mesh file's up axis ("y" or "z"; the meshes
-    here are turned to y up already, a writer that copies ``mesh_source`` turns it too).
+    here are turned to y up already, a writer that copies ``mesh_source`` turns it too);
+    notes: one line each (the file, what it lacks, the fix) for a file the mesh names that is not
+    there (a glTF's image, an OBJ's material library or its texture): the scene loads without it,
+    and a command line or the editor shows the lines so the grey is not a mystery.
     """
 
     meshes: list[SceneMesh]
@@ -322,6 +325,7 @@ class Scene:
     source: Path
     mesh_source: Path | None = None
     up: str = "y"
+    notes: tuple[str, ...] = ()
 
     @property
     def triangle_count(self) -> int:
@@ -432,7 +436,7 @@ def _scene_from_mesh(path: Path, up: str) -> Scene:
     cameras = cameras or {"default": Camera.frame_bounds(bounds)}
     return Scene(meshes=meshes, cameras=cameras, default_camera=next(iter(cameras)), sun=sun or Sun(),
                  ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
-                 landmarks={}, source=path, mesh_source=path, up=up)
+                 landmarks={}, source=path, mesh_source=path, up=up, notes=_missing_files(path))
 
 
 class _Checker:
@@ -581,7 +585,7 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
         default_camera = next(iter(cameras))
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
                  sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path,
-                 up=mesh_up)
+                 up=mesh_up, notes=_missing_files(mesh_path))
 
 
 def trimesh_type(path) -> str | None:
@@ -589,6 +593,58 @@ def trimesh_type(path) -> str | None:
     saved with a .json name (the scene loader sends only those on; trimesh goes by the extension and
     knows .gltf alone), else None (trimesh's own choice)."""
     return "gltf" if Path(path).suffix.lower() == ".json" else None
+
+
+OBJ_HEAD_BYTES = 1 << 16
+"""How much of an OBJ is searched for its ``mtllib`` lines (exporters write them first)."""
+
+
+def _missing_files(path: Path) -> tuple[str, ...]:
+    """:attr:`Scene.notes` for the mesh file ``path``: the images a glTF names (by ``uri``, relative to
+    it) and the material libraries an OBJ names (``mtllib``) with their ``map_Kd`` textures, that are
+    not there. trimesh loads the mesh without them, in its base colour (grey without a material)."""
+    from urllib.parse import unquote
+
+    suffix = path.suffix.lower()
+
+    def note(kind: str, name: str, where: Path, drawn: str) -> str:
+        fix = ("or export the scene as one .glb (glTF Binary), which holds its images" if suffix != ".obj"
+               else "or export the model again with its materials")
+        return (f"{path}: its {kind} {name!r} is missing (looked for {where}); the mesh is drawn {drawn}: "
+                f"put it there, {fix}")
+
+    notes = []
+    if suffix in (*GLTF_SUFFIXES, ".json"):
+        from .gltf_views import read_document
+
+        images = (read_document(path) or {}).get("images", [])
+        for image in images if isinstance(images, list) else []:
+            uri = image.get("uri") if isinstance(image, dict) else None
+            if isinstance(uri, str) and not uri.startswith("data:") and not (path.parent / unquote(uri)).exists():
+                notes.append(note("texture", uri, path.parent / unquote(uri), "without it"))
+    elif suffix == ".obj":
+        with path.open("rb") as file:
+            head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
+        for line in head.splitlines():
+            if not line.startswith("mtllib"):
+                continue
+            for name in line.split()[1:]:
+                library = path.parent / name
+                if not library.is_file():
+                    notes.append(note("material file", name, library, "grey"))
+                    continue
+                try:
+                    rows = library.read_text("utf-8", "replace").splitlines()
+                except OSError as e:
+                    notes.append(f"{_cannot_read(library, e)}; until then {path} is drawn grey")
+                    continue
+                for row in rows:
+                    words = row.split()
+                    if words and words[0] == "map_Kd" and len(words) > 1:
+                        texture = library.parent / words[-1]
+                        if not texture.exists():
+                            notes.append(note("texture", words[-1], texture, "in its material colour"))
+    return tuple(notes)
 
 
 def _is_gltf_json(path: Path) -> bool:

@@ -6,6 +6,8 @@ lives in. With a scene JSON it overrides the file's ``"up"``.
 """
 from __future__ import annotations
 
+import sys
+
 from .errors import UsageError
 from .scene import UP_AXES, Scene, load_scene
 
@@ -27,5 +29,10 @@ def check_up(args) -> None:
 
 
 def scene_of(args) -> Scene:
-    """The scene ``--scene`` and ``--up`` name (SceneError for a file that does not load)."""
-    return load_scene(args.scene, up=args.up)
+    """The scene ``--scene`` and ``--up`` name (SceneError for a file that does not load); its
+    :attr:`~fogcore.scene.Scene.notes` (a texture or material file it names that is not there) go to
+    the standard error, one line each, and the command goes on."""
+    scene = load_scene(args.scene, up=args.up)
+    for note in scene.notes:
+        print(f"fogdesign: note: {note}", file=sys.stderr)
+    return scene

@@ -88,3 +88,21 @@ def test_open_scene_of_a_broken_mesh_shows_the_loaders_line_and_keeps_the_scene(
         ("Cannot open the scene", f"{locked}: cannot be read (permission denied); make it readable "
                                   f"(chmod u+r '{locked}') or copy it somewhere you can read")]
     assert window.view.scene is shown
+
+
+def test_open_scene_says_which_texture_is_missing(window, tmp_path):
+    """An OBJ whose texture was not copied with it loads in its material colour; the status line says
+    which file is missing and where it was looked for."""
+    from PIL import Image
+
+    box = trimesh.creation.box()
+    image = Image.fromarray(np.full((4, 4, 3), 200, np.uint8))
+    box.visual = trimesh.visual.TextureVisuals(uv=np.zeros((len(box.vertices), 2)), image=image)
+    path = tmp_path / "box.obj"
+    box.export(path)
+    (texture,) = [p for p in tmp_path.iterdir() if p.suffix == ".png"]
+    texture.unlink()
+    assert window.open_scene(path)
+    assert window.statusBar().currentMessage().endswith(
+        f". Note: {path}: its texture {texture.name!r} is missing (looked for {texture}); the mesh is drawn "
+        "in its material colour: put it there, or export the model again with its materials")

@@ -361,7 +361,8 @@ def test_a_georeferenced_model_renders_as_at_the_origin(tmp_path):
         assert result.returncode == 0, result.stderr
     from PIL import Image
 
-    here, far = (np.asarray(Image.open(tmp_path / f"{n}.png").convert("RGB"), np.int16) for n in ("here.glb", "far.glb"))
+    here, far = (np.asarray(Image.open(tmp_path / f"{n}.png").convert("RGB"), np.int16)
+                 for n in ("here.glb", "far.glb"))
     assert np.abs(here - far).max() <= 1
 
 
@@ -403,3 +404,54 @@ def test_a_three_js_page_over_a_gltf_saved_as_json(tmp_path):
                              "box.json", "--out", "page"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     np.testing.assert_allclose(load_scene(tmp_path / "page" / "scene.glb").bounds, [[-1, -0.5, -1.5], [1, 0.5, 1.5]])
+
+
+def _textured_box():
+    from PIL import Image
+
+    box = trimesh.creation.box()
+    image = Image.fromarray(np.full((4, 4, 3), 200, np.uint8))
+    box.visual = trimesh.visual.TextureVisuals(uv=np.zeros((len(box.vertices), 2)), image=image)
+    return box
+
+
+def test_a_missing_texture_or_material_file_is_a_note(tmp_path):
+    """trimesh loads a mesh without a texture or material file it names that is not there, grey or in
+    its material colour, without a word; the scene says which file and where it was looked for."""
+    gltf = tmp_path / "gltf" / "box.gltf"
+    gltf.parent.mkdir()
+    doc = json.loads(_textured_box().export(file_type="gltf")["model.gltf"])
+    doc["images"] = [{"uri": "my%20texture.png"}]
+    for i, buffer in enumerate(doc["buffers"]):
+        (gltf.parent / f"b{i}.bin").write_bytes(_textured_box().export(file_type="gltf")[buffer["uri"]])
+        buffer["uri"] = f"b{i}.bin"
+    gltf.write_text(json.dumps(doc))
+    obj = tmp_path / "obj" / "box.obj"
+    obj.parent.mkdir()
+    _textured_box().export(obj)
+    (texture,) = [p for p in obj.parent.iterdir() if p.suffix == ".png"]
+    texture.unlink()
+    bare = tmp_path / "bare.obj"
+    bare.write_text("mtllib gone.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n")
+    whole = tmp_path / "whole" / "box.obj"
+    whole.parent.mkdir()
+    _textured_box().export(whole)
+    assert load_scene(gltf).notes == (
+        f"{gltf}: its texture 'my%20texture.png' is missing (looked for {gltf.parent / 'my texture.png'}); the mesh "
+        "is drawn without it: put it there, or export the scene as one .glb (glTF Binary), which holds its images",)
+    assert load_scene(obj).notes == (
+        f"{obj}: its texture {texture.name!r} is missing (looked for {texture}); the mesh is drawn in its material "
+        "colour: put it there, or export the model again with its materials",)
+    assert load_scene(bare).notes == (
+        f"{bare}: its material file 'gone.mtl' is missing (looked for {tmp_path / 'gone.mtl'}); the mesh is drawn "
+        "grey: put it there, or export the model again with its materials",)
+    assert load_scene(whole).notes == ()
+    (tmp_path / "scene.json").write_text(json.dumps({"mesh": "bare.obj"}))
+    assert load_scene(tmp_path / "scene.json").notes == load_scene(bare).notes
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "new", "--preset", "ground-fog", "--scene",
+                             "bare.obj", "--out", "fog.json"], cwd=tmp_path, capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0 and (tmp_path / "fog.json").exists()
+    assert result.stderr == ("fogdesign: note: bare.obj: its material file 'gone.mtl' is missing (looked for "
+                             "gone.mtl); the mesh is drawn grey: put it there, or export the model again with "
+                             "its materials\n")
