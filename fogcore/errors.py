@@ -29,3 +29,9 @@ class UsageError(ValueError):
     range, or a path a flag names that cannot serve (a folder where a file is wanted, a folder that
     does not exist, a file of the user's the export would replace: :mod:`fogcore.overwrite`). A file
     that does not load (a design, a scene) or a write that fails exits 1."""
+
+
+def cannot_read(path, error: OSError) -> str:
+    """The one line for a design or scene file (or a mesh, a material file) that the system will not
+    let us read: ``error`` is what opening or reading it raised (permission denied, an I/O error)."""
+    return f"{path}: cannot be read ({error.strerror or error}); check the path and permissions"

@@ -28,7 +28,7 @@ from . import json_strict
 from .animation import Animation, Key, Track, assign, pointer_tokens, resolve
 from .atomic import write_whole
 from .design import FogDesign, Inscattering
-from .errors import DesignError
+from .errors import DesignError, cannot_read
 from .families import COMMON_FIELDS, FAMILIES, Field
 from .families.term import Term
 from .format_fields import (ANIMATION, FORMAT, INSCATTERING, MAX_DEGREE, MAX_FILE_BYTES, MAX_KEYS, MAX_NAME,
@@ -441,7 +441,7 @@ def _load(path: Path) -> FogDesign:
     except IsADirectoryError:
         raise DesignError(f"{path}: is a folder; give a .json design file") from None
     except OSError as error:
-        raise DesignError(f"{path}: cannot be read ({error.strerror}); check the path and permissions") from None
+        raise DesignError(cannot_read(path, error)) from None
     return loads(data, str(path))
 
 

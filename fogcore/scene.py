@@ -86,7 +86,7 @@ from pathlib import Path
 import numpy as np
 
 from . import json_strict
-from .errors import UsageError
+from .errors import UsageError, cannot_read
 
 __all__ = [
     "Camera",
@@ -385,7 +385,7 @@ def load_scene(path, up: str | None = None) -> Scene:
         try:
             doc = json_strict.parse(path.read_bytes(), str(path), "scene")
         except OSError as e:
-            raise SceneError(_cannot_read(path, e)) from None
+            raise SceneError(cannot_read(path, e)) from None
         except json_strict.Unreadable as e:
             raise SceneError(str(e)) from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
@@ -636,7 +636,7 @@ def _missing_files(path: Path) -> tuple[str, ...]:
                 try:
                     rows = library.read_text("utf-8", "replace").splitlines()
                 except OSError as e:
-                    notes.append(f"{_cannot_read(library, e)}; until then {path} is drawn grey")
+                    notes.append(f"{cannot_read(library, e)}; until then {path} is drawn grey")
                     continue
                 for row in rows:
                     words = row.split()
@@ -654,7 +654,7 @@ def _is_gltf_json(path: Path) -> bool:
     try:
         doc = read_document(path)
     except OSError as e:
-        raise SceneError(_cannot_read(path, e)) from None
+        raise SceneError(cannot_read(path, e)) from None
     return doc is not None and "asset" in doc
 
 
@@ -680,7 +680,7 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         with path.open("rb") as file:
             head = file.read(HEAD_BYTES)
     except OSError as e:
-        raise SceneError(_cannot_read(path, e)) from None
+        raise SceneError(cannot_read(path, e)) from None
     if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
@@ -717,14 +717,6 @@ version, total length; glTF 2.0, section 4.4), a binary STL's 80-byte header and
 (uint32), an ASCII STL's ``solid``."""
 MESH_SUFFIXES = ".glb, .gltf, .obj, .ply, .stl or .off"
 """The mesh formats trimesh reads that a scene is made of, as a message names them."""
-
-
-def _cannot_read(path: Path, error: OSError) -> str:
-    """The one line for a scene or mesh file the system will not let us read."""
-    if isinstance(error, PermissionError):
-        return (f"{path}: cannot be read (permission denied); make it readable (chmod u+r '{path}') "
-                "or copy it somewhere you can read")
-    return f"{path}: cannot be read ({error.strerror or error}); check the file and the disk it is on"
 
 
 def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:

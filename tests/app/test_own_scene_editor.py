@@ -85,8 +85,8 @@ def test_open_scene_of_a_broken_mesh_shows_the_loaders_line_and_keeps_the_scene(
     assert errors == [
         ("Cannot open the scene", f"{cut}: is cut short: its header gives {whole.stat().st_size} bytes, "
                                   "the file has 100; copy or download it again whole, or export it again"),
-        ("Cannot open the scene", f"{locked}: cannot be read (permission denied); make it readable "
-                                  f"(chmod u+r '{locked}') or copy it somewhere you can read")]
+        ("Cannot open the scene", f"{locked}: cannot be read (Permission denied); check the path and "
+                                  "permissions")]
     assert window.view.scene is shown
 
 
