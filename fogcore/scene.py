@@ -622,28 +622,24 @@ def _missing_files(path: Path) -> tuple[str, ...]:
             uri = image.get("uri") if isinstance(image, dict) else None
             if isinstance(uri, str) and not uri.startswith("data:") and not (path.parent / unquote(uri)).exists():
                 notes.append(note("texture", uri, path.parent / unquote(uri), "without it"))
-    elif suffix == ".obj":
+    elif suffix == ".obj":   # as trimesh reads them: the first mtllib, and map_Kd, name the rest of their line
         with path.open("rb") as file:
             head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
-        for line in head.splitlines():
-            if not line.startswith("mtllib"):
+        first = [line[6:].strip() for line in head.splitlines() if line.startswith("mtllib")][:1]
+        for name in filter(None, first):
+            library = path.parent / name
+            if not library.is_file():
+                notes.append(note("material file", name, library, "grey"))
                 continue
-            for name in line.split()[1:]:
-                library = path.parent / name
-                if not library.is_file():
-                    notes.append(note("material file", name, library, "grey"))
-                    continue
-                try:
-                    rows = library.read_text("utf-8", "replace").splitlines()
-                except OSError as e:
-                    notes.append(f"{cannot_read(library, e)}; until then {path} is drawn grey")
-                    continue
-                for row in rows:
-                    words = row.split()
-                    if words and words[0] == "map_Kd" and len(words) > 1:
-                        texture = library.parent / words[-1]
-                        if not texture.exists():
-                            notes.append(note("texture", words[-1], texture, "in its material colour"))
+            try:
+                rows = library.read_text("utf-8", "replace").splitlines()
+            except OSError as e:
+                notes.append(f"{cannot_read(library, e)}; until then {path} is drawn grey")
+                continue
+            for row in (row.strip() for row in rows):
+                image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
+                if image and not (library.parent / image).exists():
+                    notes.append(note("texture", image, library.parent / image, "in its material colour"))
     return tuple(notes)
 
 

@@ -454,3 +454,14 @@ def test_a_missing_texture_or_material_file_is_a_note(tmp_path):
     assert result.stderr == ("fogdesign: note: bare.obj: its material file 'gone.mtl' is missing (looked for "
                              "gone.mtl); the mesh is drawn grey: put it there, or export the model again with "
                              "its materials\n")
+
+
+def test_a_material_file_name_with_spaces_is_one_name(tmp_path):
+    """trimesh reads the rest of the ``mtllib`` and ``map_Kd`` lines as one file name; so do the notes."""
+    (tmp_path / "my materials.mtl").write_text("newmtl a\nKd 1 0 0\nmap_Kd my texture.png\n")
+    path = tmp_path / "box.obj"
+    path.write_text("mtllib my materials.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                    "f 1/1 2/2 3/3\n")
+    assert load_scene(path).notes == (
+        f"{path}: its texture 'my texture.png' is missing (looked for {tmp_path / 'my texture.png'}); the mesh is "
+        "drawn in its material colour: put it there, or export the model again with its materials",)
