@@ -679,6 +679,8 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(cannot_read(path, e)) from None
     if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
+    if path.suffix.lower() in (*GLTF_SUFFIXES, ".json"):
+        _check_compression(path)
     try:
         loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds
@@ -749,6 +751,25 @@ def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:
     msg = " ".join(str(error).split())[:160] or type(error).__name__
     return (f"{path}: trimesh cannot read it as {suffix.lstrip('.').upper()} ({msg}); export it again "
             f"from the modelling tool, or give a {MESH_SUFFIXES} file")
+
+
+def _check_compression(path: Path) -> None:
+    """A :class:`SceneError` for a glTF whose meshes are compressed in a way trimesh cannot decode here:
+    ``EXT_meshopt_compression`` (not at all), ``KHR_draco_mesh_compression`` without the DracoPy package
+    (trimesh warns and gives every vertex as (0, 0, 0))."""
+    import importlib.util
+
+    from .gltf_views import read_document
+
+    required = (read_document(path) or {}).get("extensionsRequired", [])
+    required = required if isinstance(required, list) else []
+    again = "export it again without compression (Blender: File > Export > glTF 2.0, Data > Compression off)"
+    if "EXT_meshopt_compression" in required:
+        raise SceneError(f"{path}: its meshes are compressed (EXT_meshopt_compression), which trimesh cannot "
+                         "decode; export it again without it (gltfpack: without -c or -cc)")
+    if "KHR_draco_mesh_compression" in required and importlib.util.find_spec("DracoPy") is None:
+        raise SceneError(f"{path}: its meshes are Draco-compressed (KHR_draco_mesh_compression), which trimesh "
+                         f"decodes with DracoPy, not installed; pip install DracoPy, or {again}")
 
 
 def _stl_cut_short(path: Path, head: bytes) -> str:

@@ -465,3 +465,27 @@ def test_a_material_file_name_with_spaces_is_one_name(tmp_path):
     assert load_scene(path).notes == (
         f"{path}: its texture 'my texture.png' is missing (looked for {tmp_path / 'my texture.png'}); the mesh is "
         "drawn in its material colour: put it there, or export the model again with its materials",)
+
+
+@pytest.mark.parametrize("extension,line", [
+    ("KHR_draco_mesh_compression", "its meshes are Draco-compressed (KHR_draco_mesh_compression), which trimesh "
+     "decodes with DracoPy, not installed; pip install DracoPy, or export it again without compression (Blender: "
+     "File > Export > glTF 2.0, Data > Compression off)"),
+    ("EXT_meshopt_compression", "its meshes are compressed (EXT_meshopt_compression), which trimesh cannot "
+     "decode; export it again without it (gltfpack: without -c or -cc)"),
+])
+def test_a_compressed_gltf_says_how_to_read_it(tmp_path, monkeypatch, extension, line):
+    """Blender's glTF export with Compression on writes Draco: without DracoPy trimesh warned and gave
+    every vertex as (0, 0, 0), which read as a mesh with no size."""
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "DracoPy" else real(name, *a))
+
+    def compress(doc):
+        doc["extensionsUsed"] = doc["extensionsRequired"] = [extension]
+        for accessor in doc["accessors"]:          # as Draco's: the data is in the extension's buffer view
+            accessor.pop("bufferView")
+        doc["meshes"][0]["primitives"][0]["extensions"] = {extension: {"bufferView": 0, "attributes": {"POSITION": 0}}}
+    path = _glb_with_views(tmp_path, "packed.glb", compress)
+    assert _error(path) == f"{path}: {line}"
