@@ -735,8 +735,11 @@ def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:
         kind = f"the extension {suffix!r}" if suffix else "no extension"
         if is_glb:
             return f"{path}: is a binary glTF with {kind}; rename it to {path.stem}.glb"
-        return (f"{path}: has {kind}, not one of a mesh format trimesh reads; give a {MESH_SUFFIXES} "
-                "file (rename it if it is one)")
+        if not suffix:
+            return f"{path}: has no extension, so its format is unknown; name it for its format ({MESH_SUFFIXES})"
+        return (f"{path}: is a {suffix!r} file, a format trimesh does not read; export it as glTF Binary (.glb) "
+                "from the tool that made it (Blender: File > Export > glTF 2.0), or give a "
+                f"{MESH_SUFFIXES} file")
     if suffix == ".glb" and not is_glb:
         if head.lstrip()[:1] == b"{":
             return f"{path}: is a glTF in JSON text, not binary; rename it to {path.stem}.gltf"

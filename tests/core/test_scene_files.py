@@ -96,11 +96,15 @@ def test_random_bytes_named_glb(tmp_path):
                             "b'\\x88\\xa1\\xd4\\x91'; export it again as glTF Binary (.glb)")
 
 
-def test_an_unknown_extension(tmp_path):
-    path = tmp_path / "notes.txt"
-    path.write_text("v 0 0 0\n")
-    assert _error(path) == (f"{path}: has the extension '.txt', not one of a mesh format trimesh reads; "
-                            "give a .glb, .gltf, .obj, .ply, .stl or .off file (rename it if it is one)")
+def test_a_format_trimesh_does_not_read_or_no_extension(tmp_path):
+    fbx, bare = tmp_path / "part.fbx", tmp_path / "part"
+    fbx.write_bytes(b"Kaydara FBX Binary  \x00" + bytes(64))
+    bare.write_text("v 0 0 0\n")
+    assert _error(fbx) == (f"{fbx}: is a '.fbx' file, a format trimesh does not read; export it as glTF Binary "
+                           "(.glb) from the tool that made it (Blender: File > Export > glTF 2.0), or give a "
+                           ".glb, .gltf, .obj, .ply, .stl or .off file")
+    assert _error(bare) == (f"{bare}: has no extension, so its format is unknown; name it for its format "
+                            "(.glb, .gltf, .obj, .ply, .stl or .off)")
 
 
 def test_a_gltf_missing_its_buffer_names_it(tmp_path):
