@@ -21,6 +21,10 @@ Conventions
   them in the sampler, e.g. ``GL_SRGB8_ALPHA8``), stored **bottom row first**
   so that ``uv`` (origin lower-left, v up) samples them directly once uploaded
   as they are: texel row ``floor(v * H)``, column ``floor(u * W)``.
+* Normals are the file's where it gives them. Without: a glTF primitive is shaded flat (its
+  specification, 3.7.2.1); an OBJ, PLY or OFF is smooth across edges under :data:`CREASE_ANGLE`
+  (30 degrees) and hard across sharper ones (Blender's *Smooth by Angle*); an STL's triangles
+  share no vertices, so it is flat.
 * A mesh's albedo is ``colors * texture(uv)`` where it has a texture and
   ``colors`` alone otherwise; ``colors`` already includes the material's base
   colour factor (kept apart in ``base_color`` for information). glTF multiplies
@@ -82,7 +86,7 @@ from pathlib import Path
 import numpy as np
 
 from . import json_strict
-from .errors import UsageError
+from .errors import UsageError, cannot_read
 
 __all__ = [
     "Camera",
@@ -266,7 +270,8 @@ def _unit(v) -> np.ndarray:
 class SceneMesh:
     """One drawable: world-space triangles with per-vertex attributes.
 
-    positions (N, 3) float32 world; normals (N, 3) float32 unit;
+    positions (N, 3) float64 world (a renderer uploads them relative to a nearby origin: in float32
+    a model at 5e6, georeferenced, moves in steps of 0.5); normals (N, 3) float32 unit;
     indices (M, 3) uint32 counter-clockwise seen from outside;
     colors (N, 4) float32 linear RGBA (base colour factor included);
     base_color (4,) float32 linear; uv (N, 2) float32 or None (origin
@@ -303,7 +308,10 @@ class Scene:
     bounds (2, 3) float64 world box of all meshes; landmarks name -> (3,) or
     (K, 3) float64; source: the file loaded (the JSON for a scene file);
     mesh_source: the mesh file; up: the mesh file's up axis ("y" or "z"; the meshes
-    here are turned to y up already, a writer that copies ``mesh_source`` turns it too).
+    here are turned to y up already, a writer that copies ``mesh_source`` turns it too);
+    notes: one line each (the file, what it lacks, the fix) for a file the mesh names that is not
+    there (a glTF's image, an OBJ's material library or its texture): the scene loads without it,
+    and a command line or the editor shows the lines so the grey is not a mystery.
     """
 
     meshes: list[SceneMesh]
@@ -317,6 +325,7 @@ class Scene:
     source: Path
     mesh_source: Path | None = None
     up: str = "y"
+    notes: tuple[str, ...] = ()
 
     @property
     def triangle_count(self) -> int:
@@ -375,6 +384,8 @@ def load_scene(path, up: str | None = None) -> Scene:
     if path.suffix.lower() == ".json":
         try:
             doc = json_strict.parse(path.read_bytes(), str(path), "scene")
+        except OSError as e:
+            raise SceneError(cannot_read(path, e)) from None
         except json_strict.Unreadable as e:
             raise SceneError(str(e)) from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
@@ -425,7 +436,7 @@ def _scene_from_mesh(path: Path, up: str) -> Scene:
     cameras = cameras or {"default": Camera.frame_bounds(bounds)}
     return Scene(meshes=meshes, cameras=cameras, default_camera=next(iter(cameras)), sun=sun or Sun(),
                  ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
-                 landmarks={}, source=path, mesh_source=path, up=up)
+                 landmarks={}, source=path, mesh_source=path, up=up, notes=_missing_files(path))
 
 
 class _Checker:
@@ -555,6 +566,11 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
     if not mesh_path.exists():
         ck.fail("/mesh", f"{doc['mesh']!r} not found (looked for {mesh_path})",
                 "give a mesh path relative to this file")
+    if mesh_path.is_dir():
+        ck.fail("/mesh", f"{doc['mesh']!r} is a folder ({mesh_path})", "name a mesh file in it")
+    if mesh_path.suffix.lower() == ".json" and not _is_gltf_json(mesh_path):
+        ck.fail("/mesh", f"{doc['mesh']!r} is JSON but not a glTF (it has no \"asset\")",
+                f"name the mesh file itself ({MESH_SUFFIXES})")
     meshes = _load_meshes(mesh_path, mesh_up)
     bounds = _bounds(meshes)
     file_cameras, file_sun = _file_views(mesh_path, bounds, mesh_up)
@@ -569,7 +585,73 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
         default_camera = next(iter(cameras))
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
                  sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path,
-                 up=mesh_up)
+                 up=mesh_up, notes=_missing_files(mesh_path))
+
+
+def trimesh_type(path) -> str | None:
+    """The ``file_type`` to give ``trimesh.load`` for the mesh file ``path``: ``"gltf"`` for a glTF
+    saved with a .json name (the scene loader sends only those on; trimesh goes by the extension and
+    knows .gltf alone), else None (trimesh's own choice)."""
+    return "gltf" if Path(path).suffix.lower() == ".json" else None
+
+
+OBJ_HEAD_BYTES = 1 << 16
+"""How much of an OBJ is searched for its ``mtllib`` lines (exporters write them first)."""
+
+
+def _missing_files(path: Path) -> tuple[str, ...]:
+    """:attr:`Scene.notes` for the mesh file ``path``: the images a glTF names (by ``uri``, relative to
+    it) and the material libraries an OBJ names (``mtllib``) with their ``map_Kd`` textures, that are
+    not there. trimesh loads the mesh without them, in its base colour (grey without a material)."""
+    from urllib.parse import unquote
+
+    suffix = path.suffix.lower()
+
+    def note(kind: str, name: str, where: Path, drawn: str) -> str:
+        fix = ("or export the scene as one .glb (glTF Binary), which holds its images" if suffix != ".obj"
+               else "or export the model again with its materials")
+        return (f"{path}: its {kind} {name!r} is missing (looked for {where}); the mesh is drawn {drawn}: "
+                f"put it there, {fix}")
+
+    notes = []
+    if suffix in (*GLTF_SUFFIXES, ".json"):
+        from .gltf_views import read_document
+
+        images = (read_document(path) or {}).get("images", [])
+        for image in images if isinstance(images, list) else []:
+            uri = image.get("uri") if isinstance(image, dict) else None
+            if isinstance(uri, str) and not uri.startswith("data:") and not (path.parent / unquote(uri)).exists():
+                notes.append(note("texture", uri, path.parent / unquote(uri), "without it"))
+    elif suffix == ".obj":   # as trimesh reads them: the first mtllib, and map_Kd, name the rest of their line
+        with path.open("rb") as file:
+            head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
+        first = [line[6:].strip() for line in head.splitlines() if line.startswith("mtllib")][:1]
+        for name in filter(None, first):
+            library = path.parent / name
+            if not library.is_file():
+                notes.append(note("material file", name, library, "grey"))
+                continue
+            try:
+                rows = library.read_text("utf-8", "replace").splitlines()
+            except OSError as e:
+                notes.append(f"{cannot_read(library, e)}; until then {path} is drawn grey")
+                continue
+            for row in (row.strip() for row in rows):
+                image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
+                if image and not (library.parent / image).exists():
+                    notes.append(note("texture", image, library.parent / image, "in its material colour"))
+    return tuple(notes)
+
+
+def _is_gltf_json(path: Path) -> bool:
+    """Whether the .json file ``path`` is a glTF (an object with ``asset``), not a scene or a design."""
+    from .gltf_views import read_document
+
+    try:
+        doc = read_document(path)
+    except OSError as e:
+        raise SceneError(cannot_read(path, e)) from None
+    return doc is not None and "asset" in doc
 
 
 def _bounds(meshes: list[SceneMesh]) -> np.ndarray:
@@ -590,14 +672,19 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(f"{path}: cannot load meshes without trimesh ({e}); pip install trimesh") from None
     if not path.exists():
         raise SceneError(f"{path}: no such file; give the path of a mesh file")
-    if path.stat().st_size == 0:
-        raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
     try:
-        loaded = trimesh.load(str(path), force="scene", process=False)
+        with path.open("rb") as file:
+            head = file.read(HEAD_BYTES)
+    except OSError as e:
+        raise SceneError(cannot_read(path, e)) from None
+    if not head:
+        raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
+    if path.suffix.lower() in (*GLTF_SUFFIXES, ".json"):
+        _check_compression(path)
+    try:
+        loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False)
     except Exception as e:  # trimesh raises many kinds
-        msg = " ".join(str(e).split())[:160] or type(e).__name__
-        raise SceneError(f"{path}: not a mesh trimesh can read ({msg}); "
-                         "give a glTF, OBJ, PLY or STL file") from None
+        raise SceneError(_not_a_mesh(path, e, head)) from None
     is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"
     meshes: list[SceneMesh] = []
     graph = loaded.graph
@@ -612,9 +699,100 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         _check_finite(path, mesh.name, geom.vertices, mesh.positions)
         meshes.append(mesh)
     if not meshes:
-        raise SceneError(f"{path}: holds no triangles (points, lines or an empty file); "
-                         "give a mesh with faces")
+        raise SceneError(_stl_cut_short(path, head) or f"{path}: holds no triangles (points, lines or an "
+                         "empty file); give a mesh with faces")
+    lo, hi = _bounds(meshes)
+    if np.array_equal(lo, hi):
+        at = ", ".join(f"{c:g}" for c in lo)
+        raise SceneError(f"{path}: all its vertices are at one point ({at}), so it has no size to frame or "
+                         "fit fog to; export the mesh again with its geometry (check the export's scale)")
     return meshes
+
+
+HEAD_BYTES = 84
+"""The first bytes of a mesh file that tell what it is: a GLB's 12-byte header (magic ``glTF``,
+version, total length; glTF 2.0, section 4.4), a binary STL's 80-byte header and its triangle count
+(uint32), an ASCII STL's ``solid``."""
+MESH_SUFFIXES = ".glb, .gltf, .obj, .ply, .stl or .off"
+"""The mesh formats trimesh reads that a scene is made of, as a message names them."""
+
+
+def _not_a_mesh(path: Path, error: Exception, head: bytes) -> str:
+    """The one line for a file trimesh refuses: what is wrong with it (a GLB cut short or misnamed, a
+    file a glTF refers to missing, a format trimesh does not know), judged from its first bytes
+    ``head`` and trimesh's ``error``, and the fix."""
+    import trimesh
+
+    suffix = path.suffix.lower()
+    is_glb = head[:4] == b"glTF"
+    if suffix == ".gltf" and is_glb:
+        return f"{path}: is a binary glTF, not JSON text; rename it to {path.stem}.glb"
+    if isinstance(error, FileNotFoundError) and error.args:
+        name = str(error.args[-1])
+        return (f"{path}: the file {name!r} it refers to is missing (looked for {path.parent / name}); put "
+                f"it beside {path.name}, or export the scene as one .glb (glTF Binary), which holds its data")
+    if suffix.lstrip(".") not in trimesh.available_formats():
+        kind = f"the extension {suffix!r}" if suffix else "no extension"
+        if is_glb:
+            return f"{path}: is a binary glTF with {kind}; rename it to {path.stem}.glb"
+        if not suffix:
+            return f"{path}: has no extension, so its format is unknown; name it for its format ({MESH_SUFFIXES})"
+        return (f"{path}: is a {suffix!r} file, a format trimesh does not read; export it as glTF Binary (.glb) "
+                "from the tool that made it (Blender: File > Export > glTF 2.0), or give a "
+                f"{MESH_SUFFIXES} file")
+    if suffix == ".glb" and not is_glb:
+        if head.lstrip()[:1] == b"{":
+            return f"{path}: is a glTF in JSON text, not binary; rename it to {path.stem}.gltf"
+        return (f"{path}: not a binary glTF: a .glb begins with 'glTF', this one with {head[:4]!r}; "
+                "export it again as glTF Binary (.glb)")
+    if is_glb and len(head) >= 12:
+        declared = int.from_bytes(head[8:12], "little")
+        size = path.stat().st_size
+        if size < declared:
+            return (f"{path}: is cut short: its header gives {declared} bytes, the file has {size}; "
+                    "copy or download it again whole, or export it again")
+    msg = " ".join(str(error).split())[:160] or type(error).__name__
+    return (f"{path}: trimesh cannot read it as {suffix.lstrip('.').upper()} ({msg}); export it again "
+            f"from the modelling tool, or give a {MESH_SUFFIXES} file")
+
+
+def _check_compression(path: Path) -> None:
+    """A :class:`SceneError` for a glTF whose meshes are compressed in a way trimesh cannot decode here:
+    ``EXT_meshopt_compression`` (not at all), ``KHR_draco_mesh_compression`` without the DracoPy package
+    (trimesh warns and gives every vertex as (0, 0, 0))."""
+    import importlib.util
+
+    from .gltf_views import read_document
+
+    required = (read_document(path) or {}).get("extensionsRequired", [])
+    required = required if isinstance(required, list) else []
+    again = "export it again without compression (Blender: File > Export > glTF 2.0, Data > Compression off)"
+    if "EXT_meshopt_compression" in required:
+        raise SceneError(f"{path}: its meshes are compressed (EXT_meshopt_compression), which trimesh cannot "
+                         "decode; export it again without it (gltfpack: without -c or -cc)")
+    if "KHR_draco_mesh_compression" in required and importlib.util.find_spec("DracoPy") is None:
+        raise SceneError(f"{path}: its meshes are Draco-compressed (KHR_draco_mesh_compression), which trimesh "
+                         f"decodes with DracoPy, not installed; pip install DracoPy, or {again}")
+
+
+def _stl_cut_short(path: Path, head: bytes) -> str:
+    """The one line for an STL in which trimesh found no triangles because it is not whole: a binary
+    one shorter than its triangle count says (84 + 50 bytes a triangle), an ASCII one (``solid``) without
+    its closing ``endsolid``; "" for any other file."""
+    if path.suffix.lower() != ".stl" or len(head) < HEAD_BYTES:
+        return ""
+    size = path.stat().st_size
+    count = int.from_bytes(head[80:84], "little")
+    if count and size < 84 + 50 * count:
+        if not head.startswith(b"solid"):
+            return (f"{path}: is not a whole binary STL: its header gives {count} triangles ({84 + 50 * count} "
+                    f"bytes), the file has {size}; copy it again whole or export it again")
+        with path.open("rb") as file:
+            file.seek(max(0, size - 1024))
+            if b"endsolid" not in file.read():
+                return (f"{path}: is cut short: an ASCII STL ends with 'endsolid', this one does not; copy it "
+                        "again whole or export it again")
+    return ""
 
 
 def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -> None:
@@ -625,7 +803,7 @@ def _check_finite(path: Path, name: str, file_vertices, positions: np.ndarray) -
         raise SceneError(f"{path}: mesh {name!r}: {int(unusable.sum())} of its {len(unusable)} vertices are "
                          "not numbers (NaN or infinity); delete them in the modelling tool or export the "
                          "mesh again")
-    if not np.isfinite(positions).all():
+    if not (np.abs(positions) <= np.finfo(np.float32).max).all():     # NaN too: an inf times a zero scale
         raise SceneError(f"{path}: mesh {name!r}: vertex coordinates beyond a float32's range (3.4e38); "
                          "scale the mesh down")
 
@@ -678,12 +856,22 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         colors = c * base[None, :]
     else:
         colors = np.tile(base, (len(V), 1))
+    if normals is None and is_gltf and kind != "face":   # face colours: unshared above
+        # glTF 2.0 (3.7.2.1): a primitive without NORMAL is shaded flat, as three.js and Blender draw it;
+        # each face gets its own three vertices, whose normals below are then the face's
+        corners = F.reshape(-1)
+        V, colors = V[corners], colors[corners]
+        uv = None if uv is None else uv[corners]
+        F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
+
+    if normals is None or len(normals) != len(V):
+        keep, F, normals = _creased_normals(V, F, CREASE_ANGLE)
+        V, colors = V[keep], colors[keep]
+        uv = None if uv is None else uv[keep]
 
     # transform to world (float64 throughout; mirrored transforms flip the winding)
     M = transform[:3, :3]
     P = V @ M.T + transform[:3, 3]
-    if normals is None or len(normals) != len(V):
-        normals = _vertex_normals(V, F)
     try:
         Nm = np.linalg.inv(M).T
     except np.linalg.LinAlgError:
@@ -694,7 +882,7 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
     N = _normalize(N)
     return SceneMesh(
         name=name,
-        positions=P.astype(np.float32),
+        positions=P,
         normals=N.astype(np.float32),
         indices=F.astype(np.uint32),
         colors=np.clip(colors, 0.0, None).astype(np.float32),
@@ -715,16 +903,59 @@ def _cached_normals(geom):
     return n
 
 
-def _vertex_normals(V: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals, computed relative to the mesh centre (precise at 1e5 offsets)."""
-    if len(V) == 0:
-        return np.zeros((0, 3))
+CREASE_ANGLE = 30.0
+"""Degrees. A mesh file without normals (OBJ without ``vn``, PLY, OFF) is shaded smoothly across an
+edge whose two faces meet at less than this angle and hard across a sharper one (Blender's
+*Smooth by Angle* default), so a scan or a sphere stays round and a box or a CAD part keeps its edges."""
+
+
+def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
+    """Vertex normals of the triangles ``F`` over ``V`` with hard edges sharper than ``crease_degrees``.
+
+    As Blender's *Smooth by Angle*: an edge whose two faces turn from each other by more than the
+    crease angle is sharp (a zero-area face joins any). Around a vertex the faces joined by edges that
+    are not sharp form a smooth fan; each fan becomes a vertex of its own, whose normal is the
+    area-weighted sum of its faces' (a vertex with no sharp edge keeps one normal, the plain
+    area-weighted one). Linear in the faces: the fans are the connected components of the corners.
+    Returns ``(keep, F', N)``: the old vertex of each new vertex (attributes follow as ``a[keep]``;
+    vertices no face uses are kept), the faces over the new vertices and their normals
+    (unnormalised; computed relative to the mesh centre, precise at 1e5 offsets)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n, m = len(V), len(F)
+    if m == 0:
+        return np.arange(n), F, np.zeros((n, 3))
     Vc = V - V.mean(axis=0)
-    fn = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
-    N = np.zeros_like(Vc)
-    for k in range(3):
-        np.add.at(N, F[:, k], fn)
-    return N
+    face = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
+    area = np.linalg.norm(face, axis=1)
+    unit = face / np.where(area > 0, area, 1.0)[:, None]
+    corner = np.arange(3 * m).reshape(m, 3)                     # corner 3 f + k: vertex F[f, k] of face f
+    # every face's three edges as (low vertex, high vertex) with the face's corners at those vertices
+    start, stop = F, np.roll(F, -1, axis=1)
+    c_start, c_stop = corner, np.roll(corner, -1, axis=1)
+    low, high = np.minimum(start, stop).ravel(), np.maximum(start, stop).ravel()
+    c_low = np.where(start <= stop, c_start, c_stop).ravel()
+    c_high = np.where(start <= stop, c_stop, c_start).ravel()
+    edge_face = np.repeat(np.arange(m), 3)
+    real = low != high                                           # a face with a repeated vertex has no edge there
+    low, high, c_low, c_high, edge_face = low[real], high[real], c_low[real], c_high[real], edge_face[real]
+    order = np.lexsort((high, low))                              # the faces of each edge next to each other
+    low, high, c_low, c_high, edge_face = low[order], high[order], c_low[order], c_high[order], edge_face[order]
+    same = (low[1:] == low[:-1]) & (high[1:] == high[:-1])       # neighbours along an edge (pairs in turn)
+    f, g = edge_face[:-1][same], edge_face[1:][same]
+    smooth = (np.einsum("ij,ij->i", unit[f], unit[g]) >= math.cos(math.radians(crease_degrees))) \
+        | (area[f] == 0) | (area[g] == 0)
+    a = np.r_[c_low[:-1][same][smooth], c_high[:-1][same][smooth]]
+    b = np.r_[c_low[1:][same][smooth], c_high[1:][same][smooth]]
+    graph = coo_matrix((np.ones(len(a), np.int8), (a, b)), shape=(3 * m, 3 * m))
+    count, fan = connected_components(graph, directed=False)
+    N = np.zeros((count, 3))
+    np.add.at(N, fan, np.repeat(face, 3, axis=0))
+    keep = np.zeros(count, np.int64)
+    keep[fan] = F.ravel()
+    unused = np.setdiff1d(np.arange(n), F.ravel())
+    return np.r_[keep, unused], fan.reshape(m, 3), np.r_[N, np.zeros((len(unused), 3))]
 
 
 def _normalize(N: np.ndarray) -> np.ndarray:
