@@ -2,6 +2,8 @@
 step), Help > Quick start, and a tooltip on every control."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import trimesh
@@ -11,6 +13,7 @@ from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlid
                                QComboBox, QLineEdit, QMessageBox, QScrollBar, QTabBar, QWidget)
 
 import fogcore
+from conftest import SCENES
 from fogcore.presets import PRESETS, instantiate
 
 from app.preset_gallery import THUMBNAIL_SIZE, PresetGallery, thumbnail_path
@@ -70,6 +73,24 @@ def _fit_through_the_menu(window) -> str:
     next(a for a in design_menu.actions() if a.text() == "&Fit to Scene").trigger()
     QTest.qWait(0)
     return window.statusBar().currentMessage()
+
+
+def test_fit_to_scene_says_when_the_max_distance_walls_off_the_scene(window, tmp_path):
+    """Figure 7 (patterns alone, max distance 1000) over a site 40 000 units wide (millimetres) "already fits":
+    a pattern may be as fine as it likes. But beyond 1000 units everything is the fog's colour, a wall of
+    fog over most of the site, and the message said nothing of it. Now it says so and changes nothing;
+    with the max distance raised past the site's width the note goes."""
+    path = tmp_path / "site.stl"
+    trimesh.creation.box(extents=(40000.0, 3000.0, 40000.0)).export(path)
+    assert window.open_design(SCENES / "fig7-polynomials.json") and window.open_scene(path)
+    design = window.document.design
+    message = _fit_through_the_menu(window)
+    assert message == ("The design already fits the scene; its max distance (1000) is under the scene's width "
+                       "(4e+04), so everything farther is fully fogged: raise Max distance in the Fog settings if "
+                       "that is not meant")
+    assert window.document.design is design and window.document.undo_stack.count() == 0
+    window.document.apply(replace(design, max_distance=50000.0), "max distance")
+    assert _fit_through_the_menu(window) == "The design already fits the scene"
 
 
 def test_fit_to_scene_twice_is_one_undo_step_and_the_second_changes_nothing(window, small_scene, tmp_path):

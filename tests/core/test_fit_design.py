@@ -189,3 +189,16 @@ def test_a_tiny_design_is_scaled_up_and_a_far_one_moved_over():
         {"type": "gaussian", "weight": 0.04, "center": [3000, 5, 0], "sigma": 30.0}]})
     on = fit_design(moved, SCENES["countryside"]).terms[0]
     assert on.center[0] == pytest.approx(0.0, abs=1e-9) and on.center[1] == pytest.approx(-1.848, abs=1e-6)
+
+
+def test_a_max_distance_under_the_scenes_width_is_noted():
+    """The note is for a view shorter than the scene is wide (W, the frame's width), not as wide."""
+    from fogcore.fit import short_view_note
+
+    design = fogcore.load(ROOT / "scenes" / "fig8-point-potentials.json")     # max distance 1000
+    wide = np.array([[0.0, 0.0, 0.0], [1000.0, 10.0, 400.0]])
+    assert short_view_note(design, wide) is None                     # exactly as wide: the far side is seen
+    wider = wide * [1.0, 1.0, 1.0] + [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    assert short_view_note(design, wider) == (
+        "its max distance (1000) is under the scene's width (1001), so everything farther is fully fogged: "
+        "raise Max distance in the Fog settings if that is not meant")
