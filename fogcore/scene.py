@@ -343,8 +343,11 @@ class Scene:
     def radius(self) -> float:
         return 0.5 * float(np.linalg.norm(self.bounds[1] - self.bounds[0]))
 
-    def camera(self, name: str | None = None) -> Camera:
-        """The named camera (the default one if ``name`` is None)."""
+    def camera(self, name: "str | Camera | None" = None) -> Camera:
+        """The named camera (the default one if ``name`` is None); a :class:`Camera` given instead of a
+        name is returned as it is (the editor exports the view it shows, which may be no scene camera)."""
+        if isinstance(name, Camera):
+            return name
         key = self.default_camera if name is None else name
         try:
             return self.cameras[key]

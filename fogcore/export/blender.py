@@ -115,7 +115,7 @@ def to_blender(v) -> np.ndarray:
 
 
 def add_scene(bpy, scene, camera_name=None) -> None:
-    """The scene's meshes, its camera (the named or default one) and its sun."""
+    """The scene's meshes, its camera (the named or default one, or a :class:`~fogcore.scene.Camera`) and its sun."""
     from mathutils import Vector
 
     for mesh in scene.meshes:
@@ -172,7 +172,12 @@ def add_note(bpy, design, grid, t: float) -> None:
 
 def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
                 size=(800, 600), samples: int = 64, progress=None, cancel=None) -> list[Path]:
-    """Bake ``density.vdb`` beside ``out`` and write the .blend there; both appear only once complete."""
+    """Bake ``density.vdb`` beside ``out`` and write the .blend there; both appear only once complete.
+
+    ``camera``, ``resolution``, ``t``, ``progress`` and ``cancel`` as :func:`~fogcore.export.mitsuba.write_mitsuba`
+    takes them. ``bpy`` keeps one state per process and crashes when a second thread drives it (or when the
+    process exits after a thread other than the main one did): a program with threads of its own, the editor,
+    calls :func:`write_blend_apart` instead."""
     bpy = import_bpy()
     if bpy is None:
         raise ImportError(INSTALL_HINT)
@@ -204,6 +209,120 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
             f.unlink(missing_ok=True)
         raise
     return [out, *files]
+
+
+# --- in a process of its own -------------------------------------------------------
+PROGRESS_MARK = "fogdesign-progress"
+ERROR_MARK = "fogdesign-error"
+CANCEL_LINE = b"cancel\n"
+
+
+def bpy_available() -> bool:
+    """Whether ``bpy`` can be imported, found without importing it (it sets up Blender in the process)."""
+    from importlib.util import find_spec
+
+    return find_spec("bpy") is not None
+
+
+def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
+                      progress=None, cancel=None) -> list[Path]:
+    """:func:`write_blend` in a child Python process (:func:`_child`), so that ``bpy`` runs on that process's
+    main thread and a crash of Blender's takes only the child down.
+
+    The arguments go to the child pickled on its stdin; it reports each slab on stdout, and a ``cancel()``
+    that turns true sends it :data:`CANCEL_LINE` (its bake then stops before the next slab and writes
+    nothing: :class:`~fogcore.export.volume.Cancelled` here). A failure in the child is RuntimeError with
+    its one line (a refused overwrite, :data:`INSTALL_HINT`, a write error)."""
+    import pickle
+    import queue
+    import subprocess
+    import threading
+
+    from .volume import Cancelled
+
+    root = str(Path(__file__).resolve().parents[2])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")])))
+    child = subprocess.Popen([sys.executable, "-c", "from fogcore.export.blender import _child; _child()"],
+                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    lines: queue.Queue = queue.Queue()
+    errors: list[bytes] = []
+    readers = [threading.Thread(target=lambda: [lines.put(line) for line in child.stdout] + [lines.put(None)],
+                                daemon=True),
+               threading.Thread(target=lambda: errors.extend(child.stderr), daemon=True)]
+    for reader in readers:
+        reader.start()
+    cancelled = False
+    try:
+        arguments = pickle.dumps((design, scene, str(out), camera, tuple(resolution), float(t)))
+        child.stdin.write(len(arguments).to_bytes(8, "little") + arguments)
+        child.stdin.flush()
+        while True:
+            try:
+                line = lines.get(timeout=0.05)
+            except queue.Empty:
+                line = b""
+            if line is None:
+                break
+            words = line.decode("utf-8", "replace").split()
+            if progress is not None and len(words) == 3 and words[0] == PROGRESS_MARK:
+                progress(int(words[1]), int(words[2]))
+            if not cancelled and cancel is not None and cancel():
+                cancelled = True
+                child.stdin.write(CANCEL_LINE)
+                child.stdin.flush()
+    except BrokenPipeError:
+        pass                                         # the child ended early: its stderr says why
+    finally:
+        status = child.wait()
+        for reader in readers:
+            reader.join()
+    if status == 0:
+        folder = Path(out).parent
+        return [Path(out), folder / "density.vdb", folder / "volume.json"]
+    text = [line.decode("utf-8", "replace").strip() for line in errors]
+    if any(line == f"{ERROR_MARK} cancelled" for line in text):
+        raise Cancelled()
+    marked = [line[len(ERROR_MARK) + 1:] for line in text if line.startswith(ERROR_MARK + " ")]
+    last = next((line for line in reversed(text) if line), f"exit status {status}")
+    raise RuntimeError(marked[-1] if marked else f"Blender's export stopped: {last}")
+
+
+def _child() -> None:
+    """The child of :func:`write_blend_apart`: read the pickled arguments, write the .blend, exit 0; or say
+    ``fogdesign-error LINE`` on stderr and exit 1."""
+    import pickle
+    import threading
+
+    from .volume import Cancelled
+
+    def read(n: int) -> bytes:               # file descriptor 0 itself: a thread blocked in sys.stdin's
+        data = b""                           # buffered reader aborts the interpreter as it exits
+        while len(data) < n:
+            chunk = os.read(0, n - len(data))
+            if not chunk:
+                raise EOFError("the parent process closed the pipe before the arguments were complete")
+            data += chunk
+        return data
+
+    design, scene, out, camera, resolution, t = pickle.loads(read(int.from_bytes(read(8), "little")))
+    stop = threading.Event()
+
+    def wait_for_cancel():                   # the cancel line, or the parent gone (its end of the pipe closed)
+        os.read(0, len(CANCEL_LINE))
+        stop.set()
+    threading.Thread(target=wait_for_cancel, daemon=True).start()
+
+    def progress(done, total):
+        print(PROGRESS_MARK, done, total, flush=True)
+    try:
+        write_blend(design, scene, out, camera=camera, resolution=resolution, t=t, progress=progress,
+                    cancel=stop.is_set)
+    except Cancelled:
+        print(ERROR_MARK, "cancelled", file=sys.stderr, flush=True)
+        sys.exit(1)
+    except Exception as error:               # a refusal, the missing bpy, a write error: one line
+        print(ERROR_MARK, " ".join(str(error).split()), file=sys.stderr, flush=True)
+        sys.exit(1)
 
 
 # --- command line ---------------------------------------------------------------

@@ -36,6 +36,14 @@ THREADS_NOTE = "a -t of 1 or 2 threads hangs Mitsuba 3.9.1 as it writes the EXR:
 any scene (an empty one too), leaving a 0-byte .exr; its default (cores + 1) and 3 or more work, and so do
 a PFM film and Python's ``mi.render`` after ``drjit.set_thread_count(1)``."""
 
+def render_hint(xml) -> str:
+    """``render it with: mitsuba -m scalar_rgb XML (the threads note)``: what the command line prints after
+    an export and the editor's status bar says (the path quoted for a shell)."""
+    import shlex
+
+    return f"render it with: mitsuba -m {CLI_VARIANT} {shlex.quote(str(xml))} ({THREADS_NOTE})"
+
+
 XML_MARK = "<!-- fogdesign:"
 """How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
 
@@ -141,6 +149,11 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
                   size=(800, 600), spp: int = 64, progress=None, cancel=None) -> list[Path]:
     """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
 
+    ``camera``: the name of one of the scene's cameras, None for its default, or a
+    :class:`~fogcore.scene.Camera` (the editor's view); ``resolution``: cells per axis over the scene's
+    bounds; ``t``: the time baked, seconds; ``progress(done, total)`` after each slab; ``cancel()`` polled
+    before each slab (true: :class:`~fogcore.export.volume.Cancelled`, nothing written).
+
     The meshes and the XML are staged in a temporary folder beside them and renamed at the end, after the
     volume (itself atomic); on any failure nothing new is left. A ``scene.xml`` or ``meshes`` there that an
     earlier export did not write, or a volume file its ``volume.json`` does not list, is
@@ -202,5 +215,5 @@ def _run(args) -> int:
     bake_with_progress(args.design, lambda progress: write_mitsuba(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"render it with: mitsuba -m {CLI_VARIANT} {out / 'scene.xml'} ({THREADS_NOTE})")
+          f"{render_hint(out / 'scene.xml')}")
     return 0
