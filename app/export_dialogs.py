@@ -26,17 +26,21 @@ from .fields import NumberBox, Vec3Field
 
 
 class ExportJob(QObject):
-    """One export on a worker thread; emits ``progress(done, total)`` then ``finished(files)`` or ``failed(text)``."""
+    """One bake on a worker thread: ``bake(progress, cancel)`` returns the files written, calls
+    ``progress(done, total)`` as it goes and polls ``cancel()``, raising
+    :class:`~fogcore.export.volume.Cancelled` when it turns true (as :func:`~fogcore.export.volume.export_volume`
+    and the scene exports built on it do). Emits ``progress(done, total)`` then ``finished(files)`` or
+    ``failed(text)`` ("" when cancelled)."""
 
     progress = Signal(int, int)
     finished = Signal(list)
     failed = Signal(str)
 
-    def __init__(self, design, out_dir, grid: BakeGrid, times, parent=None):
+    def __init__(self, bake, parent=None):
         super().__init__(parent)
         self.cancel_requested = threading.Event()
-        self._args = (design, out_dir, grid, list(times))
-        self._thread = threading.Thread(target=self._run, name="volume-export", daemon=True)
+        self._bake = bake
+        self._thread = threading.Thread(target=self._run, name="export", daemon=True)
 
     def start(self) -> None:
         self._thread.start()
@@ -48,26 +52,24 @@ class ExportJob(QObject):
         self._thread.join(timeout)
 
     def _run(self) -> None:
-        design, out_dir, grid, times = self._args
         try:
-            files = export_volume(design, out_dir, grid, times, progress=self.progress.emit,
-                                  cancel=self.cancel_requested.is_set)
+            files = self._bake(self.progress.emit, self.cancel_requested.is_set)
         except Cancelled:
             self.failed.emit("")
-        except Exception as error:  # OSError, a missing OpenVDB: shown in a dialog, one line
+        except Exception as error:  # OSError, a refused overwrite, a missing OpenVDB: shown in a dialog, one line
             self.failed.emit(" ".join(str(error).split()))
         else:
             self.finished.emit([str(f) for f in files])
 
 
-def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
-    """Run the export behind a cancellable progress dialog; return the files, [] if cancelled, or raise
-    RuntimeError with the one-line reason it failed."""
-    dialog = QProgressDialog("Baking the fog volume...", "Cancel", 0, 1, parent)
-    dialog.setWindowTitle("Export volume")
+def run_job(parent, bake, title: str = "Export volume", label: str = "Baking the fog volume...") -> list[str]:
+    """Run ``bake`` (see :class:`ExportJob`) behind a cancellable progress dialog titled ``title``; return the
+    files, [] if cancelled, or raise RuntimeError with the one-line reason it failed."""
+    dialog = QProgressDialog(label, "Cancel", 0, 1, parent)
+    dialog.setWindowTitle(title)
     dialog.setWindowModality(Qt.WindowModal)
     dialog.setMinimumDuration(0)
-    job = ExportJob(design, out_dir, grid, times)
+    job = ExportJob(bake)
     outcome = {}
     loop = QEventLoop()
 
@@ -91,6 +93,13 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
     if outcome.get("error"):
         raise RuntimeError(outcome["error"])
     return outcome.get("files", [])
+
+
+def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
+    """:func:`run_job` of :func:`~fogcore.export.volume.export_volume`: the design on ``grid`` at ``times`` into
+    ``out_dir``, every format."""
+    return run_job(parent, lambda progress, cancel: export_volume(design, out_dir, grid, list(times),
+                                                                  progress=progress, cancel=cancel))
 
 
 def automatic_bounds(design, scene, t: float):
@@ -201,11 +210,12 @@ def export_volume_dialog(window) -> None:
     window.statusBar().showMessage(f"Exported {len(files)} files to {folder}" if files else "Export cancelled", 5000)
 
 
-def add_export_menu(window, file_menu) -> None:
-    """File > Export > Volume..."""
+def add_export_menu(window, file_menu):
+    """File > Export > Volume...; returns the Export menu."""
     menu = file_menu.addMenu("E&xport")
     action = QAction("&Volume (OpenVDB, Mitsuba, numpy)...", window)
     action.setStatusTip("Bake the fog's density on a grid for offline renderers")
     action.triggered.connect(lambda: export_volume_dialog(window))
     menu.addAction(action)
     window.export_volume_action = action
+    return menu

@@ -28,6 +28,7 @@ from .document import Document
 from .export_dialogs import add_export_menu
 from .file_kinds import is_design, json_object, other_kind
 from .export_shader_dialog import add_shader_export_menu
+from .export_scene_dialogs import add_scene_export_menu
 from .fields import DecadesSpinBox, NumberBox, set_spin
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
@@ -226,7 +227,7 @@ class MainWindow(QMainWindow):
         self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
                                           "Save the viewport's view as a PNG: full quality, without the gizmos")
-        add_export_menu(self, file)
+        add_scene_export_menu(self, add_export_menu(self, file))
         add_shader_export_menu(self, file)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)

@@ -1,0 +1,139 @@
+"""File > Export > Mitsuba 3 Scene... and Blender Scene (.blend)...: the open scene with the fog baked in.
+
+The same files as ``fogdesign export mitsuba`` (:func:`fogcore.export.mitsuba.write_mitsuba`: scene.xml,
+meshes/, density.vol, volume.json in the folder picked) and ``fogdesign export blender``
+(:func:`fogcore.export.blender.write_blend`: the .blend named, density.vdb and volume.json beside it),
+baked over the scene's bounds at the dialog's cells per axis and time (default: the editor's). The camera
+is the scene camera the view sits at (the toolbar's Camera box names it), exactly as ``--camera NAME``
+exports it, or the view itself once it has moved off every scene camera (eye, target, field of view as
+the viewport shows them). The bake runs behind the volume export's cancellable progress dialog
+(:func:`app.export_dialogs.run_job`); Blender runs in a child process (:func:`~fogcore.export.blender.write_blend_apart`:
+``bpy`` crashes when a thread drives it). A refused overwrite, a missing ``bpy`` or a write error is one
+line in an error dialog, nothing written; the status bar says where the files went.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
+
+from .export_dialogs import VolumeExportDialog, run_job
+
+NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > Open Scene)."
+
+
+class SceneExportDialog(VolumeExportDialog):
+    """:class:`VolumeExportDialog`'s cells per axis and time, without its box: a scene export bakes over the
+    scene's bounds, as the command line does. :meth:`resolution` and :meth:`time_s` are what the bake gets."""
+
+    def __init__(self, design, scene, t: float, title: str, parent=None):
+        super().__init__(design, scene, t, parent)
+        self.setWindowTitle(title)
+        form = self.layout()
+        for corner in (self.low, self.high):
+            form.setRowVisible(corner, False)
+        form.labelForField(self.note).hide()           # "Automatic box": the box is the scene's bounds
+        form.insertRow(2, QLabel("The fog is baked over the open scene's bounds."))
+
+    def resolution(self) -> tuple[int, int, int]:
+        return (self.cells.value(),) * 3
+
+    def time_s(self) -> float:
+        return self.times()[0]
+
+
+def export_camera(window):
+    """The camera to export: the name of the scene camera the view is at, else the view's own camera."""
+    return window.viewport.shown_camera or window.view.camera.camera()
+
+
+def _camera_text(camera) -> str:
+    return f"camera {camera!r}" if isinstance(camera, str) else "the view's camera"
+
+
+def _ask_grid(window, title: str, what: str):
+    """The grid dialog over the open scene: the accepted :class:`SceneExportDialog`, or None (no scene: said why)."""
+    scene = window.view.scene
+    if scene is None:
+        window.show_error(f"Cannot export the {what}", NO_SCENE.format(what=f"The {what}"))
+        return None
+    dialog = SceneExportDialog(window.document.design, scene, window.view.t, title, window)
+    return dialog if dialog.exec() == QDialog.Accepted else None
+
+
+def export_mitsuba_dialog(window) -> list[str]:
+    """Ask for the grid and the folder, write the Mitsuba 3 scene there; returns the paths written."""
+    from fogcore.export.mitsuba import render_hint, write_mitsuba
+
+    what, title = "Mitsuba 3 scene", "Export Mitsuba 3 scene"
+    dialog = _ask_grid(window, title, what)
+    if dialog is None:
+        return []
+    folder = QFileDialog.getExistingDirectory(window, "Export the Mitsuba 3 scene into folder", window._folder())
+    if not folder:
+        return []
+    design, scene, camera = window.document.design, window.view.scene, export_camera(window)
+    resolution, t = dialog.resolution(), dialog.time_s()
+    try:
+        files = run_job(window, lambda progress, cancel: write_mitsuba(
+            design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel),
+            title, "Baking the fog into the Mitsuba 3 scene...")
+    except RuntimeError as error:
+        window.show_error(f"Cannot export the {what}", error)
+        return []
+    if not files:
+        window.statusBar().showMessage("Export cancelled; nothing was written", 5000)
+        return []
+    window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
+                                   f"{render_hint(Path(folder) / 'scene.xml')}", 15000)
+    return files
+
+
+def export_blender_dialog(window) -> list[str]:
+    """Ask for the grid and the .blend, write it (density.vdb and volume.json beside it); returns the paths."""
+    from fogcore.export.blender import INSTALL_HINT, bpy_available, write_blend_apart
+
+    what, title = "Blender scene", "Export Blender scene"
+    if window.view.scene is not None and not bpy_available():
+        window.show_error(f"Cannot export the {what}", INSTALL_HINT)
+        return []
+    dialog = _ask_grid(window, title, what)
+    if dialog is None:
+        return []
+    stem = Path(window.document.path).stem if window.document.path else "fog"
+    path, _ = QFileDialog.getSaveFileName(window, title, str(Path(window._folder()) / f"{stem}.blend"),
+                                          "Blender (*.blend)")
+    if not path:
+        return []
+    if Path(path).suffix.lower() != ".blend":
+        path += ".blend"
+    design, scene, camera = window.document.design, window.view.scene, export_camera(window)
+    resolution, t = dialog.resolution(), dialog.time_s()
+    try:
+        files = run_job(window, lambda progress, cancel: write_blend_apart(
+            design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel),
+            title, "Baking the fog into the Blender scene...")
+    except RuntimeError as error:
+        window.show_error(f"Cannot export the {what}", error)
+        return []
+    if not files:
+        window.statusBar().showMessage("Export cancelled; nothing was written", 5000)
+        return []
+    window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
+                                   "and volume.json beside it; open it in Blender and render with Cycles", 15000)
+    return files
+
+
+def add_scene_export_menu(window, menu) -> None:
+    """Add Mitsuba 3 Scene... and Blender Scene (.blend)... to the Export ``menu``."""
+    for attribute, text, tip, run in (
+            ("export_mitsuba_action", "&Mitsuba 3 Scene...",
+             "The open scene with the fog baked in, ready to render in Mitsuba 3", export_mitsuba_dialog),
+            ("export_blender_action", "&Blender Scene (.blend)...",
+             "The open scene with the fog baked in, ready to render in Blender (Cycles)", export_blender_dialog)):
+        action = QAction(text, window)
+        action.setStatusTip(tip)
+        action.triggered.connect(lambda _=False, r=run: r(window))
+        menu.addAction(action)
+        setattr(window, attribute, action)
