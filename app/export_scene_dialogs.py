@@ -7,8 +7,8 @@ baked over the scene's bounds at the dialog's cells per axis and time (default: 
 is the scene camera the view sits at (the toolbar's Camera box names it), exactly as ``--camera NAME``
 exports it, or the view itself once it has moved off every scene camera (eye, target, field of view as
 the viewport shows them). The bake runs behind the volume export's cancellable progress dialog
-(:func:`app.export_dialogs.run_job`); Blender runs in a child process (:func:`~fogcore.export.blender.write_blend_apart`:
-``bpy`` crashes when a thread drives it). A refused overwrite, a missing ``bpy`` or a write error is one
+(:func:`app.export_dialogs.run_job`); Blender runs in a child process
+(:func:`~fogcore.export.blender.write_blend_apart`: ``bpy`` crashes when a thread drives it). A refused overwrite, a missing ``bpy`` or a write error is one
 line in an error dialog, nothing written; the status bar says where the files went.
 """
 from __future__ import annotations

@@ -213,6 +213,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 
 # --- in a process of its own -------------------------------------------------------
 PROGRESS_MARK = "fogdesign-progress"
+FILES_MARK = "fogdesign-files"
 ERROR_MARK = "fogdesign-error"
 CANCEL_LINE = b"cancel\n"
 
@@ -233,6 +234,7 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
     that turns true sends it :data:`CANCEL_LINE` (its bake then stops before the next slab and writes
     nothing: :class:`~fogcore.export.volume.Cancelled` here). A failure in the child is RuntimeError with
     its one line (a refused overwrite, :data:`INSTALL_HINT`, a write error)."""
+    import json
     import pickle
     import queue
     import subprocess
@@ -246,12 +248,15 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     lines: queue.Queue = queue.Queue()
     errors: list[bytes] = []
-    readers = [threading.Thread(target=lambda: [lines.put(line) for line in child.stdout] + [lines.put(None)],
-                                daemon=True),
+    def read_lines():                                # None: the child closed its stdout (it is ending)
+        for line in child.stdout:
+            lines.put(line)
+        lines.put(None)
+    readers = [threading.Thread(target=read_lines, daemon=True),
                threading.Thread(target=lambda: errors.extend(child.stderr), daemon=True)]
     for reader in readers:
         reader.start()
-    cancelled = False
+    cancelled, files = False, []
     try:
         arguments = pickle.dumps((design, scene, str(out), camera, tuple(resolution), float(t)))
         child.stdin.write(len(arguments).to_bytes(8, "little") + arguments)
@@ -266,6 +271,8 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
             words = line.decode("utf-8", "replace").split()
             if progress is not None and len(words) == 3 and words[0] == PROGRESS_MARK:
                 progress(int(words[1]), int(words[2]))
+            if words[:1] == [FILES_MARK]:
+                files = json.loads(line.decode("utf-8").split(" ", 1)[1])
             if not cancelled and cancel is not None and cancel():
                 cancelled = True
                 child.stdin.write(CANCEL_LINE)
@@ -276,9 +283,8 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
         status = child.wait()
         for reader in readers:
             reader.join()
-    if status == 0:
-        folder = Path(out).parent
-        return [Path(out), folder / "density.vdb", folder / "volume.json"]
+    if status == 0 and files:
+        return [Path(f) for f in files]
     text = [line.decode("utf-8", "replace").strip() for line in errors]
     if any(line == f"{ERROR_MARK} cancelled" for line in text):
         raise Cancelled()
@@ -288,8 +294,10 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
 
 
 def _child() -> None:
-    """The child of :func:`write_blend_apart`: read the pickled arguments, write the .blend, exit 0; or say
-    ``fogdesign-error LINE`` on stderr and exit 1."""
+    """The child of :func:`write_blend_apart`: read the pickled arguments, write the .blend, say
+    ``fogdesign-files [JSON list of the paths]`` on stdout and exit 0; or say ``fogdesign-error LINE`` on
+    stderr and exit 1."""
+    import json
     import pickle
     import threading
 
@@ -315,14 +323,15 @@ def _child() -> None:
     def progress(done, total):
         print(PROGRESS_MARK, done, total, flush=True)
     try:
-        write_blend(design, scene, out, camera=camera, resolution=resolution, t=t, progress=progress,
-                    cancel=stop.is_set)
+        files = write_blend(design, scene, out, camera=camera, resolution=resolution, t=t, progress=progress,
+                            cancel=stop.is_set)
     except Cancelled:
         print(ERROR_MARK, "cancelled", file=sys.stderr, flush=True)
         sys.exit(1)
     except Exception as error:               # a refusal, the missing bpy, a write error: one line
         print(ERROR_MARK, " ".join(str(error).split()), file=sys.stderr, flush=True)
         sys.exit(1)
+    print(FILES_MARK, json.dumps([str(f) for f in files]), flush=True)
 
 
 # --- command line ---------------------------------------------------------------

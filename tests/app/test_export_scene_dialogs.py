@@ -15,10 +15,9 @@ from PySide6.QtWidgets import QDialog, QDialogButtonBox, QFileDialog, QMessageBo
 
 from app import export_scene_dialogs
 from fogcore.export import blender
-from fogcore.scene import load_scene
 
-from conftest import ROOT, SCENES
-
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "scenes"          # (conftest's own: a run with tests/export too imports that folder's conftest)
 DESIGN = SCENES / "fig10-bridge-wind.json"
 """Fig. 10's fog blown by the wind: what is baked depends on the time."""
 SCENE = SCENES / "countryside.json"
