@@ -3,6 +3,7 @@ step), Help > Quick start, and a tooltip on every control."""
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,12 +14,12 @@ from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlid
                                QComboBox, QLineEdit, QMessageBox, QScrollBar, QTabBar, QWidget)
 
 import fogcore
-from conftest import SCENES
 from fogcore.presets import PRESETS, instantiate
 
 from app.preset_gallery import THUMBNAIL_SIZE, PresetGallery, thumbnail_path
 from app.quick_start import STEPS, quick_start_html
 
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
 CONTROLS = (QAbstractButton, QAbstractSpinBox, QComboBox, QAbstractSlider, QLineEdit, QAbstractItemView)
 COMPOSITES = ("NumberField", "Vec3Field")
 """Fields made of several controls (a slider and a spin box...): one tooltip on the field covers its parts."""
