@@ -15,6 +15,7 @@ quality then) and ``end_merge`` emits ``edit_finished``.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 from pathlib import Path
 
 from PySide6.QtCore import QObject, Signal
@@ -48,8 +49,10 @@ class DesignCommand(QUndoCommand):
             return False
         self.after = other.after
         self.selection_after = other.selection_after
-        if self.document._cancelling and self.after == self.before:
-            self.setObsolete(True)  # a cancelled drag is back where it started: no undo step is left
+        if self.after == self.before:
+            # back where it started (a drag cancelled with Esc, or a slider taken back): no undo step
+            # is left, and the design is unmodified again if it was saved there
+            self.setObsolete(True)
         return True
 
     def redo(self) -> None:
@@ -94,10 +97,10 @@ class Document(QObject):
         self.undo_stack.cleanChanged.connect(self._on_clean_changed)
         self._design = design if design is not None else FogDesign()
         self._path = str(path) if path else ""
+        self._on_disk = file_digest(self._path)
         self._selected = 0 if self._design.terms else -1
         self._merge_session = 0
         self._merge_open = False
-        self._cancelling = False
         # edit_filter(before, after, merge key or None) -> the design to apply instead (app.keying: an edit
         # of an animated field becomes a key at the current time); None: edits apply as they are
         self.edit_filter = None
@@ -192,11 +195,7 @@ class Document(QObject):
     def cancel_edit(self, design: FogDesign, text: str, merge) -> None:
         """End the continuous edit ``merge`` by going back to ``design`` (where it started, Esc):
         the merged undo step is dropped when nothing is left changed."""
-        self._cancelling = True
-        try:
-            self.apply(design, text, merge)
-        finally:
-            self._cancelling = False
+        self.apply(design, text, merge)
         self.end_merge()
 
     def set_fields(self, text: str, merge=None, **fields) -> None:
@@ -262,21 +261,20 @@ class Document(QObject):
         design = fogcore.load(path)
         self.reset(design, str(Path(path).resolve()))
 
-    def reset(self, design: FogDesign, path: str = "", modified: bool = False) -> None:
-        """Start over with ``design`` (open, new, recovery): empties the undo stack."""
+    def reset(self, design: FogDesign, path: str = "") -> None:
+        """Start over with ``design`` (open, new, recovery), the file ``path`` as it is now on disk
+        (:meth:`changed_on_disk`): empties the undo stack."""
         self.undo_stack.clear()
         self._merge_session += 1
         self._merge_open = False
         self._design = design
         self._selected = 0 if design.terms else -1
         self._path = path
+        self._on_disk = file_digest(path)
         self.replaced.emit()
         self._emit_changed(frozenset(f.name for f in dataclasses.fields(design)))
         self.selection_changed.emit(self._selected)
         self.path_changed.emit(path)
-        if modified:
-            # A recovered design differs from its file: one undoable step from the file's version.
-            self.modified_changed.emit(True)
         self.modified_changed.emit(self.is_modified())
 
     def save(self, path=None) -> None:
@@ -284,10 +282,17 @@ class Document(QObject):
         refuse, leaving the file and the state as they were."""
         path = str(Path(path or self._path).resolve())
         fogcore.save(self._design, path)
+        self._on_disk = file_digest(path)
         if path != self._path:
             self._path = path
             self.path_changed.emit(path)
         self.undo_stack.setClean()
+
+    def changed_on_disk(self) -> bool:
+        """Whether the design's file now holds other bytes than when it was opened or last saved here
+        (another program or editor wrote it); a file since removed is not (saving writes it again)."""
+        now = file_digest(self._path)
+        return now is not None and now != self._on_disk
 
     def revert(self) -> None:
         """Re-read the file from disk (raises DesignError if it became bad)."""
@@ -295,6 +300,16 @@ class Document(QObject):
             selected = self._selected
             self.load_file(self._path)
             self.select(selected)
+
+
+def file_digest(path) -> str | None:
+    """The SHA-256 of the file ``path``'s bytes; None for no path or a file that cannot be read."""
+    if not path:
+        return None
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
 
 
 def changed_fields(before: FogDesign, after: FogDesign) -> frozenset:

@@ -3,6 +3,7 @@ the right (the term list over the Inspector, the Fog settings and the Wind as ta
 timeline under the viewport; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
 from __future__ import annotations
 
+import errno
 import sys
 import traceback
 from pathlib import Path
@@ -546,27 +547,51 @@ class MainWindow(QMainWindow):
         return self._save_to(None)
 
     def _save_to(self, path) -> bool:
-        """Save to ``path`` (None: the document's own); errors go to a dialog and nothing is written."""
-        target = path or self.document.path
+        """Save to ``path`` (None: the document's own); errors go to a dialog and nothing is written.
+        The document's own file, changed on disk since it was opened or saved here, is replaced only if
+        the user says so (another program's or editor's work is in it)."""
+        target = str(Path(path).resolve()) if path else self.document.path
+        if target == self.document.path and self.document.changed_on_disk() and QMessageBox.question(
+                self, "File changed on disk",
+                f"{target} was changed by another program since it was opened or saved here. Replace it "
+                "with this design? (No: nothing is written; File > Save As keeps both)",
+                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+            return False
         try:
-            self.document.save(path)
+            self.document.save(target)
         except DesignError as error:  # a design the loader would refuse is never written
             self.show_error("Cannot save", str(error))
             return False
         except OSError as error:
-            self.show_error("Cannot save", f"{target}: {error.strerror or error}")
+            self.show_error("Cannot save", f"{target}: {_reason(error)}; {_save_fix(error, target)}. The file "
+                                           "there is as it was and the design is still open, unsaved")
             return False
         self._remember_scene()
         self.statusBar().showMessage(f"Saved {target}", 5000)
         return True
 
     def save_as(self) -> bool:
+        """File > Save As: ".json" added to a name typed without a suffix; a file there that is not a fog
+        design (a scene, an image) is replaced only if the user says so a second time."""
         path, _ = QFileDialog.getSaveFileName(self, "Save fog design as", self._folder(), DESIGN_FILTER)
         path = self._with_suffix(path, ".json", Path(path).suffix == "") if path else ""
-        if not path or not self._save_to(path):
+        if not path or not self._replace_other_kind(path) or not self._save_to(path):
             return False
         self._add_recent(path)
         return True
+
+    def _replace_other_kind(self, path: str) -> bool:
+        """True unless ``path`` is a file other than a fog design and the user will not replace it."""
+        if not Path(path).is_file():
+            return True
+        data = json_object(path)
+        if data is not None and is_design(data):
+            return True
+        what = "a scene" if other_kind(path, "design") else "not a fog design"
+        return QMessageBox.question(
+            self, "Replace a file that is not a design?",
+            f"{path} is {what}. Replace it with this fog design? (No: choose another name)",
+            QMessageBox.Yes | QMessageBox.No, QMessageBox.No) == QMessageBox.Yes
 
     def _with_suffix(self, path: str, suffix: str, add: bool) -> str:
         """``path`` from a save dialog, ``suffix`` added when ``add``; "" when that makes the name of a
@@ -718,6 +743,25 @@ class PanelKeys(QObject):
             event.accept()  # the widget's own key: Qt moves the focus on
             return True
         return False
+
+
+def _reason(error) -> str:
+    """An OSError's words (``No space left on device``), or a DesignError's line."""
+    return (getattr(error, "strerror", None) or str(error)) if isinstance(error, OSError) else str(error)
+
+
+def _save_fix(error: OSError, target: str) -> str:
+    """What to do about a save that failed with ``error`` (an OSError) at ``target``."""
+    code = error.errno
+    if code in (errno.ENOSPC, errno.EDQUOT):
+        return "free some space on that disk, or save elsewhere with File > Save As"
+    if code in (errno.EACCES, errno.EPERM, errno.EROFS):
+        return "the folder or the file is read-only: save elsewhere with File > Save As, or make it writable"
+    if code == errno.EISDIR:
+        return "a folder has that name: save under another name with File > Save As"
+    if code in (errno.ENOENT, errno.ENOTDIR):
+        return f"the folder {Path(target).parent} is not there: save elsewhere with File > Save As"
+    return "save elsewhere with File > Save As"
 
 
 def _scroll(widget):

@@ -1,0 +1,198 @@
+"""No lost work: every way of replacing the design asks first and Cancel keeps everything; a save that
+fails leaves the file byte for byte as it was; another program's changes are not overwritten unasked;
+crashed sessions are offered, never thrown away unoffered, and a bad recovery file never blocks startup.
+
+Dialogs are answered by the test (QMessageBox / QFileDialog monkeypatched); a crash is a real SIGKILL
+of an editor running in a subprocess (on this test's display)."""
+from __future__ import annotations
+
+import errno
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtGui import QDropEvent
+from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+import fogcore
+from fogcore.presets import PRESETS
+
+from conftest import SCENES
+
+
+class Dialogs:
+    """Answers the questions (``answer``, or each of ``answers`` in turn) and records every dialog."""
+
+    def __init__(self, monkeypatch, answer=QMessageBox.Cancel, save_path="", open_path=""):
+        self.questions, self.errors = [], []
+        self.answer, self.save_path, self.open_path = answer, save_path, open_path
+        monkeypatch.setattr(QMessageBox, "question", staticmethod(self._question))
+        monkeypatch.setattr(QMessageBox, "critical", staticmethod(self._critical))
+        monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (self.save_path, "")))
+        monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: (self.open_path, "")))
+        monkeypatch.setattr(sys, "excepthook", sys.excepthook)  # start_editor installs its own
+
+    def _question(self, parent, title, text, *args, **kwargs):
+        self.questions.append((title, text))
+        return self.answer
+
+    def _critical(self, parent, title, text, *args, **kwargs):
+        self.errors.append((title, text))
+        return QMessageBox.Ok
+
+
+def everything(window):
+    """What the user would lose: the design, its undo history, file, selection, title, scene and time."""
+    doc = window.document
+    history = [doc.undo_stack.text(i) for i in range(doc.undo_stack.count())]
+    return (fogcore.dumps(doc.design), history, doc.undo_stack.index(), doc.path, doc.selected,
+            window.windowTitle(), window.isWindowModified(), window.view.scene_path, window.view.t)
+
+
+def _drop(window, path):
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(path))])
+    window.dropEvent(QDropEvent(QPointF(10, 10), Qt.CopyAction, mime, Qt.LeftButton, Qt.NoModifier))
+
+
+def _open_recent(window, path):
+    window._add_recent(path)
+    window._fill_recent()
+    [action] = [a for a in window.recent_menu.actions() if a.text() == str(Path(path).resolve())]
+    action.trigger()
+
+
+WAYS = {
+    "close": lambda w, other: w.close(),
+    "quit": lambda w, other: w.quit_action.trigger(),
+    "new": lambda w, other: w.new_action.trigger(),
+    "open": lambda w, other: w.open_action.trigger(),
+    "open recent": _open_recent,
+    "new from preset": lambda w, other: w.new_from_preset(next(iter(PRESETS))),
+    "drop": _drop,
+}
+
+
+@pytest.mark.parametrize("way", WAYS)
+def test_every_way_to_replace_the_design_asks_and_cancel_keeps_everything(window, monkeypatch, tmp_path, way):
+    other = tmp_path / "other.json"
+    other.write_text(fogcore.dumps(fogcore.FogDesign(name="other")))
+    dialogs = Dialogs(monkeypatch, QMessageBox.Cancel, open_path=str(other))
+    assert window.open_scene(str(SCENES / "countryside.json"))
+    window.document.edit_term(0, weight=0.5)
+    window.document.set_fields("Rename", name="mine")
+    window.document.select(2)
+    window.view.set_time(3.25)
+    before = everything(window)
+    WAYS[way](window, other)
+    assert [title for title, _text in dialogs.questions] == ["Unsaved changes"]
+    assert everything(window) == before and window.document.undo_stack.count() == 2
+    assert not dialogs.errors
+
+
+def _failing_save(kind, monkeypatch, folder: Path):
+    """Make the next save of a file in ``folder`` fail as ``kind`` does."""
+    if kind == "read-only folder":   # (tests may run as root, whom a chmod does not stop)
+        def refuse(*args, **kwargs):
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(folder))
+        monkeypatch.setattr(tempfile, "mkstemp", refuse)
+        return "read-only", "Permission denied"
+    if kind == "disk full":           # the data fills the disk: the write (or its flush to disk) fails
+        def full(fd):
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        monkeypatch.setattr(os, "fsync", full)
+        return "free some space", "No space left on device"
+    raise AssertionError(kind)
+
+
+@pytest.mark.parametrize("kind", ["read-only folder", "disk full", "a folder at the path"])
+def test_a_save_that_fails_keeps_the_file_byte_for_byte_and_says_what_to_do(window, monkeypatch, sample_path,
+                                                                             capfd, kind):
+    dialogs = Dialogs(monkeypatch)
+    before = sample_path.read_bytes()
+    window.document.edit_term(0, weight=0.5)
+    if kind == "a folder at the path":   # the file was replaced by a folder of its name meanwhile
+        sample_path.unlink()
+        sample_path.mkdir()
+        (sample_path / "inside.txt").write_text("keep")
+        fix, reason = "a folder has that name", "Is a directory"
+        assert not window.save()
+    else:
+        with monkeypatch.context() as failing:
+            fix, reason = _failing_save(kind, failing, sample_path.parent)
+            assert not window.save()
+    [(title, text)] = dialogs.errors
+    assert title == "Cannot save" and "\n" not in text
+    assert text.startswith(f"{sample_path.resolve()}: {reason}; ") and fix in text and "File > Save As" in text
+    if kind == "a folder at the path":
+        assert [p.name for p in sample_path.iterdir()] == ["inside.txt"]
+    else:
+        assert sample_path.read_bytes() == before
+    assert sorted(p.name for p in sample_path.parent.iterdir()) == ["valley.json"]   # no temporary left
+    assert window.document.is_modified() and window.isWindowModified()
+    assert "Traceback" not in capfd.readouterr().err
+    window.document.undo_stack.setClean()
+
+
+def test_save_as_into_a_folder_that_is_not_there_names_it(window, monkeypatch, tmp_path, sample_path):
+    dialogs = Dialogs(monkeypatch, save_path=str(tmp_path / "gone" / "fog.json"))
+    window.document.edit_term(0, weight=0.5)
+    assert not window.save_as()
+    [(_title, text)] = dialogs.errors
+    assert f"the folder {tmp_path / 'gone'} is not there" in text
+    assert window.document.path == str(sample_path.resolve()) and window.document.is_modified()
+    window.document.undo_stack.setClean()
+
+
+def test_save_over_a_file_another_program_changed_asks_and_no_keeps_theirs(window, monkeypatch, sample_path):
+    dialogs = Dialogs(monkeypatch, QMessageBox.No)
+    window.document.edit_term(0, weight=0.5)
+    theirs = fogcore.dumps(fogcore.FogDesign(name="their edit")).encode()
+    sample_path.write_bytes(theirs)
+    assert not window.save()
+    [(title, text)] = dialogs.questions
+    assert title == "File changed on disk" and str(sample_path.resolve()) in text and "Save As" in text
+    assert sample_path.read_bytes() == theirs and window.document.is_modified()
+    dialogs.answer = QMessageBox.Yes
+    assert window.save() and len(dialogs.questions) == 2
+    assert fogcore.load(sample_path) == window.document.design and not window.document.is_modified()
+    # saved here: the next save asks nothing; a file deleted meanwhile is written again unasked
+    window.document.edit_term(0, weight=0.25)
+    assert window.save() and len(dialogs.questions) == 2
+    window.document.edit_term(0, weight=0.125)
+    sample_path.unlink()
+    assert window.save() and len(dialogs.questions) == 2
+    assert fogcore.load(sample_path).terms[0].weight == 0.125
+
+
+@pytest.mark.parametrize("other", ["scene.json", "picture.png"])
+def test_save_as_over_a_file_that_is_not_a_design_asks_again(window, monkeypatch, tmp_path, sample_path, other):
+    target = tmp_path / other
+    target.write_bytes(json.dumps({"mesh": "terrain.glb"}).encode() if other.endswith(".json")
+                       else b"\x89PNG\r\n\x1a\n not a design")
+    before = target.read_bytes()
+    dialogs = Dialogs(monkeypatch, QMessageBox.No, save_path=str(target))
+    assert not window.save_as()
+    [(title, text)] = dialogs.questions
+    assert title == "Replace a file that is not a design?" and str(target) in text
+    assert ("is a scene" in text) == other.endswith(".json")
+    assert target.read_bytes() == before and window.document.path == str(sample_path.resolve())
+    dialogs.answer = QMessageBox.Yes
+    assert window.save_as()
+    assert fogcore.load(target) == window.document.design and window.document.path == str(target.resolve())
+
+
+def test_a_slider_taken_back_to_where_it_was_saved_is_not_modified(window):
+    doc = window.document
+    start = doc.design.terms[0].weight
+    for weight in (0.5, 0.6, start):   # one drag (merged), back to the saved value
+        doc.edit_term(0, merge="weight", weight=weight)
+    doc.end_merge()
+    assert doc.undo_stack.count() == 0
+    assert not doc.is_modified() and not window.isWindowModified()
+    doc.edit_term(0, merge="weight", weight=0.5)   # a drag away from it is one step, and modified
+    assert doc.undo_stack.count() == 1 and window.isWindowModified()
