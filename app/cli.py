@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 from fogcore.scene_flags import add_scene_flags, check_up, scene_of
@@ -85,14 +86,12 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     """Everything ``fogdesign edit`` does before the event loop; returns the main window.
 
     Makes the QApplication if there is none, opens ``scene`` (its mesh's up axis ``up``) and ``design``, shows the
-    window, then offers the newest crashed session's autosave (a recovery file whose
-    editor process is gone) and removes the orphaned recovery files.
+    window, then offers the crashed sessions' autosaves (:func:`offer_recovery`).
     """
     from PySide6.QtGui import QSurfaceFormat
-    from PySide6.QtWidgets import QApplication, QMessageBox
+    from PySide6.QtWidgets import QApplication
 
     from .mainwindow import MainWindow, install_excepthook
-    from .recovery import orphaned_sessions
     from .viewport import default_format
 
     QSurfaceFormat.setDefaultFormat(default_format())
@@ -106,16 +105,50 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     if design:
         window.open_design(design, with_scene=not scene)     # --scene: that one, not the design's last
     window.show()
-    for session in orphaned_sessions()[:1]:
+    offer_recovery(window)
+    return window
+
+
+def offer_recovery(window) -> None:
+    """Offer the crashed sessions' autosaves (:func:`app.recovery.orphaned_sessions`), newest first, until
+    one is recovered into ``window``. A declined one is removed; one left over is kept, for the next
+    start (never removed unoffered: two editors that crashed together both left work). A file that
+    cannot be read is one line on stderr and the status bar, never a prompt: a corrupt one is removed, a
+    newer format's is kept for that fogdesign."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from .recovery import RecoveryError, orphaned_sessions, read_session, remove
+
+    sessions = orphaned_sessions()
+    for index, session in enumerate(sessions):
+        try:
+            design, original, _scene, _up, saved = read_session(session)
+        except RecoveryError as error:
+            line = f"fogdesign: cannot recover {error}; " + ("kept for the newer fogdesign to recover"
+                                                             if error.newer else "removed")
+            print(line, file=sys.stderr)
+            window.statusBar().showMessage(line, 20000)
+            if not error.newer:
+                remove(session)
+            continue
+        what = Path(original).name if original else f"the untitled design {design.name!r}" if design.name \
+            else "an untitled design"
+        when = time.strftime(" at %H:%M on %d %b", time.localtime(saved)) if saved else ""
         answer = QMessageBox.question(
             window, "Recover unsaved work?",
-            "fogdesign did not close normally last time. Open the work it autosaved?",
+            f"fogdesign did not close normally last time. Open the unsaved work on {what} it autosaved{when}?",
             QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
-        if answer == QMessageBox.Yes:
-            window.recover(session)
-    for session in orphaned_sessions():
-        session.unlink(missing_ok=True)
-    return window
+        if answer != QMessageBox.Yes:
+            remove(session)
+            continue
+        if window.recover(session):
+            remove(session)
+            left = len(sessions) - index - 1
+            if left:
+                window.statusBar().showMessage(
+                    f"Recovered {what}; {left} more autosave{'s' if left > 1 else ''} of crashed editors "
+                    "will be offered at the next start (save this work first)", 20000)
+            return
 
 
 def _cmd_bench(args) -> int:

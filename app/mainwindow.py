@@ -34,7 +34,7 @@ from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
-from .recovery import Autosaver, read_session
+from .recovery import Autosaver, RecoveryError, read_session
 from .scene_dialog import choose_scene
 from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
@@ -633,24 +633,27 @@ class MainWindow(QMainWindow):
                 self.show_error("Cannot export", f"{path}: could not write the image ({error.strerror or error})")
 
     def recover(self, session_path) -> bool:
-        """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""
+        """Open a crashed session's autosave: the file it came from, then the unsaved changes on top (one
+        undo step), over the scene it was shown on; autosaved again at once, under this editor's name.
+        A file that is gone or no longer a design it can read leaves the work untitled, and the status
+        bar says so (Save asks where)."""
         try:
             design, original, scene, scene_up, _time = read_session(session_path)
-        except (DesignError, OSError, ValueError, KeyError) as error:
+        except RecoveryError as error:
             self.show_error("Cannot recover", error)
             return False
-        base = FogDesign()
-        if original and Path(original).exists():
+        base, lost = FogDesign(), ""
+        if original:
             try:
                 base = fogcore.load(original)
-            except DesignError:
-                original = ""
-        else:
-            original = ""
+            except (DesignError, OSError) as error:
+                lost, original = f"; its file {original} cannot be opened now ({_reason(error)}): Save asks where", ""
         self.document.reset(base, original)
         self.document.apply(design, "Recover unsaved changes")
+        self.autosaver.write()
         if scene and self.view.scene is None and Path(scene).exists():
             self.open_scene(scene, scene_up)
+        self.statusBar().showMessage(f"Recovered the unsaved work on {self.document.display_name()}{lost}", 20000)
         return True
 
     def _folder(self) -> str:

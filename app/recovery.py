@@ -16,6 +16,8 @@ from pathlib import Path
 from PySide6.QtCore import QObject, QStandardPaths, QTimer
 
 import fogcore
+from fogcore import DesignError
+from fogcore.format_fields import VERSION
 
 from . import environment
 
@@ -48,25 +50,58 @@ def _alive(pid: int) -> bool:
 
 def orphaned_sessions() -> list[Path]:
     """Recovery files of editors that did not close normally, newest first."""
-    folder = recovery_dir()
-    out = []
-    for path in folder.glob("session-*.json"):
+    found = []
+    for path in recovery_dir().glob("session-*.json"):
         try:
             pid = int(path.stem.split("-", 1)[1])
-        except ValueError:
+            if not _alive(pid):
+                found.append((path.stat().st_mtime, path))
+        except (ValueError, OSError):   # another name; or removed meanwhile (another editor starting)
             continue
-        if not _alive(pid):
-            out.append(path)
-    return sorted(out, key=lambda p: p.stat().st_mtime, reverse=True)
+    return [path for _mtime, path in sorted(found, reverse=True)]
+
+
+def remove(path: Path) -> None:
+    """Remove the recovery file ``path`` if it is there (a read-only folder leaves it: best effort)."""
+    try:
+        Path(path).unlink(missing_ok=True)
+    except OSError:
+        pass
+
+
+class RecoveryError(ValueError):
+    """A recovery file this editor cannot open; ``str()`` is one line naming the file, what is wrong and
+    what to do. ``newer``: it holds a design of a newer format (a newer fogdesign can recover it)."""
+
+    def __init__(self, message: str, newer: bool = False):
+        super().__init__(message)
+        self.newer = newer
 
 
 def read_session(path: Path):
-    """(design, original path, scene path, the scene mesh's up axis, saved time) from a recovery file;
-    raises DesignError/OSError."""
-    data = json.loads(Path(path).read_text(encoding="utf-8"))
-    design = fogcore.from_dict(data["design"], source=str(path))
+    """(design, original path, scene path, the scene mesh's up axis, saved time) from a recovery file
+    (paths "" for none; the time in seconds since the epoch, 0.0 if it does not say); raises
+    :class:`RecoveryError` for any file it cannot read (not JSON, not a session, a design that is bad or
+    from a newer format)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as error:
+        raise RecoveryError(f"{path}: cannot be read ({getattr(error, 'strerror', None) or error})") from None
+    except ValueError as error:
+        raise RecoveryError(f"{path}: not JSON ({error}); it was cut short, nothing in it can be recovered") from None
+    if not isinstance(data, dict) or not isinstance(data.get("design"), dict):
+        raise RecoveryError(f"{path}: holds no autosaved design (not a fogdesign recovery file)")
+    newer = isinstance(data["design"].get("version"), int) and data["design"]["version"] > VERSION
+    try:
+        design = fogcore.from_dict(data["design"], source=f"{path} (its design)")
+    except DesignError as error:
+        raise RecoveryError(str(error), newer) from None
+    original, scene = (value if isinstance(value, str) else "" for value in (data.get("path"), data.get("scene")))
     up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
-    return design, data.get("path", ""), data.get("scene", ""), up, data.get("time", 0.0)
+    saved = data.get("time")
+    saved = float(saved) if isinstance(saved, (int, float)) and not isinstance(saved, bool) else 0.0
+    return design, original, scene, up, saved
 
 
 class Autosaver(QObject):
@@ -111,9 +146,4 @@ class Autosaver(QObject):
             pass  # autosave is best effort; the user still has the open document
 
     def discard(self) -> None:
-        try:
-            self.path.unlink()
-        except FileNotFoundError:
-            pass
-        except OSError:
-            pass
+        remove(self.path)

@@ -9,6 +9,8 @@ from __future__ import annotations
 import errno
 import json
 import os
+import signal
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -21,7 +23,8 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 import fogcore
 from fogcore.presets import PRESETS
 
-from conftest import SCENES
+from app import cli, recovery
+from conftest import ROOT, SCENES
 
 
 class Dialogs:
@@ -196,3 +199,157 @@ def test_a_slider_taken_back_to_where_it_was_saved_is_not_modified(window):
     assert not doc.is_modified() and not window.isWindowModified()
     doc.edit_term(0, merge="weight", weight=0.5)   # a drag away from it is one step, and modified
     assert doc.undo_stack.count() == 1 and window.isWindowModified()
+
+
+# --- recovery ------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def recovery_folder(tmp_path, monkeypatch) -> Path:
+    folder = tmp_path / "recovery"
+    folder.mkdir()
+    monkeypatch.setenv("FOGDESIGN_RECOVERY_DIR", str(folder))
+    return folder
+
+
+def _dead_pids(count: int) -> list[int]:
+    """Pids of processes that have exited (no editor owns a session file of those names)."""
+    pids = []
+    for _ in range(count):
+        proc = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                              text=True, check=True)
+        pids.append(int(proc.stdout))
+    assert not any(recovery._alive(pid) for pid in pids)
+    return pids
+
+
+EDITOR = """
+import sys, time
+from PySide6.QtWidgets import QMessageBox
+QMessageBox.question = staticmethod(lambda *a, **k: QMessageBox.No)
+from app import cli
+window = cli.start_editor(sys.argv[1], sys.argv[2])
+window.document.edit_term(0, weight=float(sys.argv[3]))
+window.document.set_fields("Rename", name=sys.argv[4])
+window.autosaver.write()        # what the autosave timer does 3 s after the edit
+print(window.autosaver.path, flush=True)
+while True:
+    time.sleep(1)
+"""
+
+
+def _editor_killed_after_an_edit(design: Path, weight: float, name: str) -> subprocess.Popen:
+    """An editor process (``fogdesign edit DESIGN --scene countryside``) that edited the design, autosaved it
+    and is still running; the caller kills it."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.Popen([sys.executable, "-c", EDITOR, str(design), str(SCENES / "countryside.json"),
+                             str(weight), name], stdout=subprocess.PIPE, text=True, env=env, cwd=ROOT)
+
+
+def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatch, recovery_folder, tmp_path,
+                                                               sample_path):
+    """Two editors at once, each its own recovery file; SIGKILL both; the next start offers one, keeps
+    the other for the start after, which offers it."""
+    second = tmp_path / "second.json"
+    second.write_bytes(sample_path.read_bytes())
+    editors = [_editor_killed_after_an_edit(sample_path, 0.0125, "first mist"),
+               _editor_killed_after_an_edit(second, 0.025, "second mist")]
+    sessions = []
+    for editor in editors:
+        sessions.append(Path(editor.stdout.readline().strip()))
+        assert sessions[-1].name == f"session-{editor.pid}.json"
+    for editor in editors:
+        editor.send_signal(signal.SIGKILL)
+        editor.wait()
+        editor.stdout.close()
+    assert sorted(recovery.orphaned_sessions()) == sorted(sessions)
+    dialogs = Dialogs(monkeypatch, QMessageBox.Yes)
+    window = cli.start_editor(None, None)
+    qtbot.addWidget(window)
+    [(title, text)] = dialogs.questions
+    doc = window.document
+    recovered = {"first mist": sample_path, "second mist": second}[doc.design.name]
+    assert title == "Recover unsaved work?" and recovered.name in text
+    assert doc.path == str(recovered.resolve()) and window.isWindowModified()
+    assert doc.design.terms[0].weight == {"first mist": 0.0125, "second mist": 0.025}[doc.design.name]
+    assert window.view.scene_path == str((SCENES / "countryside.json").resolve())
+    left = recovery.orphaned_sessions()
+    assert len(left) == 1 and "1 more autosave" in window.statusBar().currentMessage()
+    # the recovered work is autosaved at once under this editor's name
+    assert recovery.read_session(window.autosaver.path)[0] == doc.design
+    doc.undo_stack.setClean()
+    window.close()
+    dialogs.questions.clear()
+    again = cli.start_editor(None, None)
+    qtbot.addWidget(again)
+    [(_title, text)] = dialogs.questions
+    other = second if recovered == sample_path else sample_path
+    assert other.name in text and again.document.path == str(other.resolve())
+    assert recovery.orphaned_sessions() == []
+    again.document.undo_stack.setClean()
+
+
+def test_declining_the_newest_crashed_session_offers_the_next(qtbot, monkeypatch, recovery_folder, sample_path):
+    older, newer = (recovery_folder / f"session-{pid}.json" for pid in _dead_pids(2))
+    for path, name, stamp in ((older, "older", 1000), (newer, "newer", 2000)):
+        path.write_text(json.dumps({"path": "", "scene": "", "time": stamp,
+                                    "design": fogcore.to_dict(fogcore.FogDesign(name=name))}))
+        os.utime(path, (stamp, stamp))
+    dialogs = Dialogs(monkeypatch, QMessageBox.No)
+    window = cli.start_editor(None, None)
+    qtbot.addWidget(window)
+    assert ["'newer'" in text for _t, text in dialogs.questions] == [True, False]
+    assert "'older'" in dialogs.questions[1][1] and list(recovery_folder.iterdir()) == []
+
+
+BAD_SESSIONS = {
+    "cut short": ('{"path": "", "design": {"form', "not JSON", False),
+    "a list": ("[1, 2]", "holds no autosaved design", False),
+    "no design": ('{"path": "/x.json"}', "holds no autosaved design", False),
+    "bad names": ('{"path": 5, "scene": [], '
+                  '"design": {"format": "fogdesign", "version": 1, "name": "x", "terms": []}}', None, False),
+    "newer format": ('{"path": "", "design": {"format": "fogdesign", "version": 9, "terms": []}}',
+                     "/version: the file comes from a newer fogdesign", True),
+}
+
+
+@pytest.mark.parametrize("case", BAD_SESSIONS)
+def test_a_bad_recovery_file_is_one_line_and_never_blocks_startup(qtbot, monkeypatch, recovery_folder, capfd,
+                                                                   sample_path, case):
+    text, words, kept = BAD_SESSIONS[case]
+    session = recovery_folder / f"session-{_dead_pids(1)[0]}.json"
+    session.write_text(text)
+    dialogs = Dialogs(monkeypatch, QMessageBox.Yes)
+    window = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(window)
+    assert window.isVisible()
+    err = capfd.readouterr().err
+    if words is None:    # paths that are not text are taken as none: the design is offered and recovered
+        assert len(dialogs.questions) == 1 and not session.exists() and err == ""
+        assert window.document.path == "" and window.isWindowModified()
+        window.document.undo_stack.setClean()
+        return
+    assert dialogs.questions == [] and dialogs.errors == [] and "Traceback" not in err
+    assert window.document.path == str(sample_path.resolve()) and not window.isWindowModified()
+    [line] = err.splitlines()
+    assert line.startswith(f"fogdesign: cannot recover {session}") and words in line
+    assert line.endswith("kept for the newer fogdesign to recover" if kept else "removed")
+    assert session.exists() == kept and window.statusBar().currentMessage() == line
+
+
+def test_recovery_of_work_whose_file_is_gone_keeps_the_work_untitled_and_says_so(qtbot, monkeypatch,
+                                                                                 recovery_folder, tmp_path,
+                                                                                 sample_path):
+    """The original moved (saved elsewhere, then removed) or replaced by a folder after the crash."""
+    session = recovery_folder / f"session-{_dead_pids(1)[0]}.json"
+    unsaved = fogcore.FogDesign(name="unsaved")
+    session.write_text(json.dumps({"path": str(sample_path), "scene": "", "design": fogcore.to_dict(unsaved)}))
+    sample_path.unlink()
+    sample_path.mkdir()
+    Dialogs(monkeypatch, QMessageBox.Yes)
+    window = cli.start_editor(None, None)
+    qtbot.addWidget(window)
+    assert window.document.design == unsaved and window.document.path == "" and window.isWindowModified()
+    message = window.statusBar().currentMessage()
+    assert f"its file {sample_path} cannot be opened now" in message and "Save asks where" in message
+    window.document.undo_stack.setClean()
