@@ -1,15 +1,21 @@
 """Autosave to a recovery file while there are unsaved changes; offer it after a crash.
 
-One file per running editor, ``session-<pid>.json`` in the recovery folder
+One file per running editor, ``session-<host>-<pid>.json`` in the recovery folder
 (``$FOGDESIGN_RECOVERY_DIR``, else QStandardPaths AppLocalData/recovery, e.g.
 ~/.local/share/fogdesign/recovery). It is written a few seconds after a change
-and removed when the work is saved or the editor closes normally; a file whose
-process is gone is what a crash left behind.
+and removed when the work is saved or the editor closes normally; a file of this
+machine whose process is gone, or that was written before the machine last started
+(its pid since taken by another process), is what a crash left behind. Another
+machine's files (a home folder shared over the network) are left to that machine:
+its editor may be running. (A ``session-<pid>.json`` of earlier versions is this
+machine's.)
 """
 from __future__ import annotations
 
 import json
 import os
+import re
+import socket
 import time
 from pathlib import Path
 
@@ -48,13 +54,41 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def _host() -> str:
+    """This machine's name as a session file's name holds it (no '-', no '/')."""
+    return re.sub(r"[^A-Za-z0-9.]", "_", socket.gethostname()) or "localhost"
+
+
+def _boot() -> str:
+    """This boot's id (Linux; "" elsewhere): a session written under another one was a crash."""
+    try:
+        return Path("/proc/sys/kernel/random/boot_id").read_text(encoding="ascii").strip()
+    except OSError:
+        return ""
+
+
+def _orphaned(path: Path) -> bool:
+    """Whether the session file ``path`` is this machine's and its editor is gone; ValueError for
+    another name."""
+    host, _, pid = path.stem[len("session-"):].rpartition("-")
+    pid = int(pid)
+    if host and host != _host():
+        return False
+    if not _alive(pid):
+        return True
+    try:
+        boot = json.loads(path.read_text(encoding="utf-8")).get("boot", "")
+    except (OSError, ValueError, AttributeError):   # unreadable: read_session says why when it is offered
+        boot = ""
+    return bool(boot) and boot != _boot()
+
+
 def orphaned_sessions() -> list[Path]:
-    """Recovery files of editors that did not close normally, newest first."""
+    """Recovery files of editors of this machine that did not close normally, newest first."""
     found = []
     for path in recovery_dir().glob("session-*.json"):
         try:
-            pid = int(path.stem.split("-", 1)[1])
-            if not _alive(pid):
+            if _orphaned(path):
                 found.append((path.stat().st_mtime, path))
         except (ValueError, OSError):   # another name; or removed meanwhile (another editor starting)
             continue
@@ -111,7 +145,7 @@ class Autosaver(QObject):
         super().__init__(parent)
         self.document = document
         self.view = view
-        self.path = recovery_dir() / f"session-{os.getpid()}.json"
+        self.path = recovery_dir() / f"session-{_host()}-{os.getpid()}.json"
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
         self.timer.setInterval(interval_ms)
@@ -135,7 +169,7 @@ class Autosaver(QObject):
         if not self.document.is_modified():
             return
         data = {"path": self.document.path, "scene": self.view.scene_path,
-                "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(),
+                "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
                 "design": fogcore.to_dict(self.document.design)}
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)

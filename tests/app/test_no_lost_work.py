@@ -257,7 +257,7 @@ def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatc
     sessions = []
     for editor in editors:
         sessions.append(Path(editor.stdout.readline().strip()))
-        assert sessions[-1].name == f"session-{editor.pid}.json"
+        assert sessions[-1].name == f"session-{recovery._host()}-{editor.pid}.json"
     for editor in editors:
         editor.send_signal(signal.SIGKILL)
         editor.wait()
@@ -300,6 +300,29 @@ def test_declining_the_newest_crashed_session_offers_the_next(qtbot, monkeypatch
     qtbot.addWidget(window)
     assert ["'newer'" in text for _t, text in dialogs.questions] == [True, False]
     assert "'older'" in dialogs.questions[1][1] and list(recovery_folder.iterdir()) == []
+
+
+def test_only_this_machines_crashes_are_offered(qtbot, monkeypatch, recovery_folder):
+    """A home folder shared by two machines: the other's editors may be running (their pids mean nothing
+    here); a file of this machine written before it last started was a crash, whatever now has its pid."""
+    dead = _dead_pids(1)[0]
+    design = fogcore.to_dict(fogcore.FogDesign(name="work"))
+    elsewhere = recovery_folder / f"session-other_host.lan-{dead}.json"
+    elsewhere.write_text(json.dumps({"path": "", "design": design, "boot": "another boot"}))
+    before_reboot = recovery_folder / f"session-{recovery._host()}-{os.getppid()}.json"  # a live pid now
+    before_reboot.write_text(json.dumps({"path": "", "design": design, "boot": "before the reboot"}))
+    assert recovery._boot() not in ("", "before the reboot")   # (Linux: the test machine's boot id)
+    assert recovery.orphaned_sessions() == [before_reboot]
+    dialogs = Dialogs(monkeypatch, QMessageBox.No)
+    window = cli.start_editor(None, None)
+    qtbot.addWidget(window)
+    assert len(dialogs.questions) == 1 and elsewhere.exists() and not before_reboot.exists()
+    # this editor's own file says its boot, and is never another's orphan
+    window.document.edit_term(0, weight=0.5)
+    window.autosaver.write()
+    assert json.loads(window.autosaver.path.read_text())["boot"] == recovery._boot()
+    assert recovery.orphaned_sessions() == []
+    window.document.undo_stack.setClean()
 
 
 BAD_SESSIONS = {
