@@ -122,7 +122,7 @@ def offer_recovery(window) -> None:
     sessions = orphaned_sessions()
     for index, session in enumerate(sessions):
         try:
-            design, original, _scene, _up, saved = read_session(session)
+            found = read_session(session)
         except RecoveryError as error:
             line = f"fogdesign: cannot recover {error}; " + ("kept for the newer fogdesign to recover"
                                                              if error.newer else "removed")
@@ -131,9 +131,9 @@ def offer_recovery(window) -> None:
             if not error.newer:
                 remove(session)
             continue
-        what = Path(original).name if original else f"the untitled design {design.name!r}" if design.name \
-            else "an untitled design"
-        when = time.strftime(" at %H:%M on %d %b", time.localtime(saved)) if saved else ""
+        what = Path(found.path).name if found.path else f"the untitled design {found.design.name!r}" \
+            if found.design.name else "an untitled design"
+        when = time.strftime(" at %H:%M on %d %b", time.localtime(found.saved)) if found.saved else ""
         answer = QMessageBox.question(
             window, "Recover unsaved work?",
             f"fogdesign did not close normally last time. Open the unsaved work on {what} it autosaved{when}?",

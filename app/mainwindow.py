@@ -634,25 +634,26 @@ class MainWindow(QMainWindow):
 
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top (one
-        undo step), over the scene it was shown on; autosaved again at once, under this editor's name.
-        A file that is gone or no longer a design it can read leaves the work untitled, and the status
-        bar says so (Save asks where)."""
+        undo step), over the scene it was shown on, at the time the timeline was at; autosaved again at
+        once, under this editor's name. A file that is gone or no longer a design it can read leaves the
+        work untitled, and the status bar says so (Save asks where)."""
         try:
-            design, original, scene, scene_up, _time = read_session(session_path)
+            session = read_session(session_path)
         except RecoveryError as error:
             self.show_error("Cannot recover", error)
             return False
-        base, lost = FogDesign(), ""
+        base, original, lost = FogDesign(), session.path, ""
         if original:
             try:
                 base = fogcore.load(original)
             except (DesignError, OSError) as error:
                 lost, original = f"; its file {original} cannot be opened now ({_reason(error)}): Save asks where", ""
         self.document.reset(base, original)
-        self.document.apply(design, "Recover unsaved changes")
+        self.document.apply(session.design, "Recover unsaved changes")
+        if session.scene and self.view.scene is None and Path(session.scene).exists():
+            self.open_scene(session.scene, session.scene_up)
+        self.view.set_time(session.t)
         self.autosaver.write()
-        if scene and self.view.scene is None and Path(scene).exists():
-            self.open_scene(scene, scene_up)
         self.statusBar().showMessage(f"Recovered the unsaved work on {self.document.display_name()}{lost}", 20000)
         return True
 

@@ -13,16 +13,18 @@ machine's.)
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import socket
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 from PySide6.QtCore import QObject, QStandardPaths, QTimer
 
 import fogcore
-from fogcore import DesignError
+from fogcore import DesignError, FogDesign
 from fogcore.format_fields import VERSION
 
 from . import environment
@@ -112,11 +114,28 @@ class RecoveryError(ValueError):
         self.newer = newer
 
 
-def read_session(path: Path):
-    """(design, original path, scene path, the scene mesh's up axis, saved time) from a recovery file
-    (paths "" for none; the time in seconds since the epoch, 0.0 if it does not say); raises
-    :class:`RecoveryError` for any file it cannot read (not JSON, not a session, a design that is bad or
-    from a newer format)."""
+class Session(NamedTuple):
+    """What a recovery file holds: the unsaved design, the file it came from and the scene it was shown
+    on ("" for none), the scene mesh's up axis ("y", "z" or None), when it was written (seconds since
+    the epoch, 0.0 if it does not say) and the timeline's time then (seconds)."""
+
+    design: FogDesign
+    path: str
+    scene: str
+    scene_up: str | None
+    saved: float
+    t: float
+
+
+def _number(value) -> float:
+    """A finite JSON number as a float; 0.0 for anything else."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    return float(value) if number and math.isfinite(value) else 0.0
+
+
+def read_session(path: Path) -> Session:
+    """The :class:`Session` in a recovery file; raises :class:`RecoveryError` for any file it cannot read
+    (not JSON, not a session, a design that is bad or from a newer format)."""
     path = Path(path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -133,9 +152,7 @@ def read_session(path: Path):
         raise RecoveryError(str(error), newer) from None
     original, scene = (value if isinstance(value, str) else "" for value in (data.get("path"), data.get("scene")))
     up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
-    saved = data.get("time")
-    saved = float(saved) if isinstance(saved, (int, float)) and not isinstance(saved, bool) else 0.0
-    return design, original, scene, up, saved
+    return Session(design, original, scene, up, _number(data.get("time")), _number(data.get("t")))
 
 
 class Autosaver(QObject):
@@ -170,6 +187,7 @@ class Autosaver(QObject):
             return
         data = {"path": self.document.path, "scene": self.view.scene_path,
                 "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
+                "t": self.view.t,
                 "design": fogcore.to_dict(self.document.design)}
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)

@@ -231,6 +231,7 @@ from app import cli
 window = cli.start_editor(sys.argv[1], sys.argv[2])
 window.document.edit_term(0, weight=float(sys.argv[3]))
 window.document.set_fields("Rename", name=sys.argv[4])
+window.view.set_time(100 * float(sys.argv[3]))   # the timeline's time: 1.25 s, 2.5 s
 window.autosaver.write()        # what the autosave timer does 3 s after the edit
 print(window.autosaver.path, flush=True)
 while True:
@@ -273,10 +274,13 @@ def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatc
     assert doc.path == str(recovered.resolve()) and window.isWindowModified()
     assert doc.design.terms[0].weight == {"first mist": 0.0125, "second mist": 0.025}[doc.design.name]
     assert window.view.scene_path == str((SCENES / "countryside.json").resolve())
+    assert window.view.t == 100 * doc.design.terms[0].weight
     left = recovery.orphaned_sessions()
     assert len(left) == 1 and "1 more autosave" in window.statusBar().currentMessage()
     # the recovered work is autosaved at once under this editor's name
-    assert recovery.read_session(window.autosaver.path)[0] == doc.design
+    autosaved = recovery.read_session(window.autosaver.path)
+    assert autosaved.design == doc.design and autosaved.path == doc.path and autosaved.t == window.view.t
+    assert autosaved.scene == window.view.scene_path
     doc.undo_stack.setClean()
     window.close()
     dialogs.questions.clear()
