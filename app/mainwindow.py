@@ -126,6 +126,7 @@ class MainWindow(QMainWindow):
         self.viewport.status_message.connect(self._viewport_status)
         self.viewport.slow_frame_done.connect(self._slow_frame_done)
         self.document.notice.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        self.autosaver.failed.connect(lambda text: self.statusBar().showMessage(text, 20000))
         self._update_title()
         self._update_cameras()
         self._restore_layout()

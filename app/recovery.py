@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import NamedTuple
 
-from PySide6.QtCore import QObject, QStandardPaths, QTimer
+from PySide6.QtCore import QObject, QStandardPaths, QTimer, Signal
 
 import fogcore
 from fogcore import DesignError, FogDesign
@@ -156,10 +156,16 @@ def read_session(path: Path) -> Session:
 
 
 class Autosaver(QObject):
-    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file."""
+    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file.
+
+    ``failed(str)``: a write failed (a full disk, a read-only recovery folder), the line saying so and
+    that the work is not safe from a crash until saved; once, until a write succeeds again."""
+
+    failed = Signal(str)
 
     def __init__(self, document, view, parent=None, interval_ms: int = AUTOSAVE_MS):
         super().__init__(parent)
+        self._failing = False
         self.document = document
         self.view = view
         self.path = recovery_dir() / f"session-{_host()}-{os.getpid()}.json"
@@ -189,13 +195,19 @@ class Autosaver(QObject):
                 "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
                 "t": self.view.t,
                 "design": fogcore.to_dict(self.document.design)}
+        tmp = self.path.with_suffix(".tmp")
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = self.path.with_suffix(".tmp")
             tmp.write_text(json.dumps(data), encoding="utf-8")
             os.replace(tmp, self.path)
-        except OSError:
-            pass  # autosave is best effort; the user still has the open document
+        except OSError as error:   # best effort: the user still has the open document, and is told
+            remove(tmp)
+            if not self._failing:
+                self.failed.emit(f"Autosave failed: {self.path.parent}: {error.strerror or error}; the unsaved "
+                                 "work is not safe from a crash until you save it")
+            self._failing = True
+            return
+        self._failing = False
 
     def discard(self) -> None:
         remove(self.path)

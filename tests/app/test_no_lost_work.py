@@ -380,3 +380,27 @@ def test_recovery_of_work_whose_file_is_gone_keeps_the_work_untitled_and_says_so
     message = window.statusBar().currentMessage()
     assert f"its file {sample_path} cannot be opened now" in message and "Save asks where" in message
     window.document.undo_stack.setClean()
+
+
+def test_an_autosave_that_fails_says_so_once(window, monkeypatch, tmp_path):
+    """The recovery folder cannot be made (a file has its name): the status bar says the work is not safe
+    from a crash, once; no temporary is left; the next autosave that works clears the state."""
+    blocked = tmp_path / "blocked"
+    blocked.write_text("a file, not a folder")
+    saver = window.autosaver
+    monkeypatch.setattr(saver, "path", blocked / "session.json")
+    lines = []
+    saver.failed.connect(lines.append)
+    window.document.edit_term(0, weight=0.5)
+    saver.write()
+    saver.write()
+    assert len(lines) == 1 and window.statusBar().currentMessage() == lines[0]
+    assert lines[0].startswith(f"Autosave failed: {blocked}: ") and "not safe from a crash" in lines[0]
+    assert blocked.read_text() == "a file, not a folder"
+    monkeypatch.setattr(saver, "path", tmp_path / "recovery-ok" / "session.json")
+    saver.write()
+    assert recovery.read_session(saver.path).design == window.document.design
+    monkeypatch.setattr(saver, "path", blocked / "session.json")
+    saver.write()
+    assert len(lines) == 2
+    window.document.undo_stack.setClean()
