@@ -185,7 +185,6 @@ class Autosaver(QObject):
 
     def _on_modified(self, modified: bool) -> None:
         if not modified:
-            self.timer.stop()
             self.discard()
 
     def write(self) -> None:
@@ -210,4 +209,7 @@ class Autosaver(QObject):
         self._failing = False
 
     def discard(self) -> None:
+        """No recovery file, and none to come from an autosave already due (the work was saved, or
+        discarded as the window closed)."""
+        self.timer.stop()
         remove(self.path)

@@ -404,3 +404,15 @@ def test_an_autosave_that_fails_says_so_once(window, monkeypatch, tmp_path):
     saver.write()
     assert len(lines) == 2
     window.document.undo_stack.setClean()
+
+
+def test_changes_discarded_at_close_leave_no_recovery_file_to_come(window, monkeypatch):
+    """An autosave due when the window closes with Discard would have left a file that the next start
+    offers as a crash."""
+    Dialogs(monkeypatch, QMessageBox.Discard)
+    window.document.edit_term(0, weight=0.5)
+    saver = window.autosaver
+    assert saver.timer.isActive()
+    assert window.close()
+    assert not saver.timer.isActive() and not saver.path.exists()
+    window.document.undo_stack.setClean()
