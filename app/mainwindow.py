@@ -554,8 +554,8 @@ class MainWindow(QMainWindow):
         target = str(Path(path).resolve()) if path else self.document.path
         if target == self.document.path and self.document.changed_on_disk() and QMessageBox.question(
                 self, "File changed on disk",
-                f"{target} was changed by another program since it was opened or saved here. Replace it "
-                "with this design? (No: nothing is written; File > Save As keeps both)",
+                f"{target} was changed on disk (by another program or editor window) since it was opened or "
+                "saved here. Replace it with this design? (No: nothing is written; File > Save As keeps both)",
                 QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
             return False
         try:
