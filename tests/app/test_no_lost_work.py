@@ -416,3 +416,30 @@ def test_changes_discarded_at_close_leave_no_recovery_file_to_come(window, monke
     assert window.close()
     assert not saver.timer.isActive() and not saver.path.exists()
     window.document.undo_stack.setClean()
+
+
+def test_recovery_after_save_as_elsewhere_comes_back_on_the_new_file(qtbot, window, monkeypatch, tmp_path,
+                                                                     sample_path):
+    """Opened valley.json, saved as copy.json, edited on, crashed: the work comes back on copy.json, and
+    undo gives copy.json's contents, not valley.json's."""
+    from app.mainwindow import MainWindow
+
+    copy = tmp_path / "copy.json"
+    Dialogs(monkeypatch, QMessageBox.Discard, save_path=str(copy))
+    window.document.edit_term(0, weight=0.5)
+    assert window.save_as()
+    saved = copy.read_bytes()
+    window.document.edit_term(0, weight=0.25)
+    window.autosaver.write()
+    crashed = window.autosaver.path.with_name(f"session-{_dead_pids(1)[0]}.json")
+    os.replace(window.autosaver.path, crashed)
+    window.document.undo_stack.setClean()
+    other = MainWindow()
+    qtbot.addWidget(other)
+    assert other.recover(crashed)
+    assert other.document.path == str(copy.resolve()) and other.document.design.terms[0].weight == 0.25
+    other.document.undo_stack.undo()
+    assert fogcore.dumps(other.document.design).encode() == saved and not other.isWindowModified()
+    assert sample_path.read_text() != saved.decode()
+    crashed.unlink()
+    other.autosaver.discard()
