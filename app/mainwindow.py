@@ -3,6 +3,7 @@ the right (the term list over the Inspector, the Fog settings and the Wind as ta
 timeline under the viewport; file menu, undo/redo, drag and drop, unsaved-changes prompt."""
 from __future__ import annotations
 
+import errno
 import sys
 import traceback
 from pathlib import Path
@@ -34,7 +35,7 @@ from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
-from .recovery import Autosaver, read_session
+from .recovery import Autosaver, RecoveryError, read_session
 from .scene_dialog import choose_scene
 from .scene_fit import fit_to_open_scene
 from .term_list import TermListPanel
@@ -126,6 +127,7 @@ class MainWindow(QMainWindow):
         self.viewport.status_message.connect(self._viewport_status)
         self.viewport.slow_frame_done.connect(self._slow_frame_done)
         self.document.notice.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        self.autosaver.failed.connect(lambda text: self.statusBar().showMessage(text, 20000))
         self._update_title()
         self._update_cameras()
         self._restore_layout()
@@ -547,27 +549,51 @@ class MainWindow(QMainWindow):
         return self._save_to(None)
 
     def _save_to(self, path) -> bool:
-        """Save to ``path`` (None: the document's own); errors go to a dialog and nothing is written."""
-        target = path or self.document.path
+        """Save to ``path`` (None: the document's own); errors go to a dialog and nothing is written.
+        The document's own file, changed on disk since it was opened or saved here, is replaced only if
+        the user says so (another program's or editor's work is in it)."""
+        target = str(Path(path).resolve()) if path else self.document.path
+        if target == self.document.path and self.document.changed_on_disk() and QMessageBox.question(
+                self, "File changed on disk",
+                f"{target} was changed on disk (by another program or editor window) since it was opened or "
+                "saved here. Replace it with this design? (No: nothing is written; File > Save As keeps both)",
+                QMessageBox.Yes | QMessageBox.No, QMessageBox.No) != QMessageBox.Yes:
+            return False
         try:
-            self.document.save(path)
+            self.document.save(target)
         except DesignError as error:  # a design the loader would refuse is never written
             self.show_error("Cannot save", str(error))
             return False
         except OSError as error:
-            self.show_error("Cannot save", f"{target}: {error.strerror or error}")
+            self.show_error("Cannot save", f"{target}: {_reason(error)}; {_save_fix(error, target)}. The file "
+                                           "there is as it was and the design is still open, unsaved")
             return False
         self._remember_scene()
         self.statusBar().showMessage(f"Saved {target}", 5000)
         return True
 
     def save_as(self) -> bool:
+        """File > Save As: ".json" added to a name typed without a suffix; a file there that is not a fog
+        design (a scene, an image) is replaced only if the user says so a second time."""
         path, _ = QFileDialog.getSaveFileName(self, "Save fog design as", self._folder(), DESIGN_FILTER)
         path = self._with_suffix(path, ".json", Path(path).suffix == "") if path else ""
-        if not path or not self._save_to(path):
+        if not path or not self._replace_other_kind(path) or not self._save_to(path):
             return False
         self._add_recent(path)
         return True
+
+    def _replace_other_kind(self, path: str) -> bool:
+        """True unless ``path`` is a file other than a fog design and the user will not replace it."""
+        if not Path(path).is_file():
+            return True
+        data = json_object(path)
+        if data is not None and is_design(data):
+            return True
+        what = "a scene" if other_kind(path, "design") else "not a fog design"
+        return QMessageBox.question(
+            self, "Replace a file that is not a design?",
+            f"{path} is {what}. Replace it with this fog design? (No: choose another name)",
+            QMessageBox.Yes | QMessageBox.No, QMessageBox.No) == QMessageBox.Yes
 
     def _with_suffix(self, path: str, suffix: str, add: bool) -> str:
         """``path`` from a save dialog, ``suffix`` added when ``add``; "" when that makes the name of a
@@ -609,24 +635,28 @@ class MainWindow(QMainWindow):
                 self.show_error("Cannot export", f"{path}: could not write the image ({error.strerror or error})")
 
     def recover(self, session_path) -> bool:
-        """Open a crashed session's autosave: the file it came from, then the unsaved changes on top."""
+        """Open a crashed session's autosave: the file it came from, then the unsaved changes on top (one
+        undo step), over the scene it was shown on, at the time the timeline was at; autosaved again at
+        once, under this editor's name. A file that is gone or no longer a design it can read leaves the
+        work untitled, and the status bar says so (Save asks where)."""
         try:
-            design, original, scene, scene_up, _time = read_session(session_path)
-        except (DesignError, OSError, ValueError, KeyError) as error:
+            session = read_session(session_path)
+        except RecoveryError as error:
             self.show_error("Cannot recover", error)
             return False
-        base = FogDesign()
-        if original and Path(original).exists():
+        base, original, lost = FogDesign(), session.path, ""
+        if original:
             try:
                 base = fogcore.load(original)
-            except DesignError:
-                original = ""
-        else:
-            original = ""
+            except (DesignError, OSError) as error:
+                lost, original = f"; its file {original} cannot be opened now ({_reason(error)}): Save asks where", ""
         self.document.reset(base, original)
-        self.document.apply(design, "Recover unsaved changes")
-        if scene and self.view.scene is None and Path(scene).exists():
-            self.open_scene(scene, scene_up)
+        self.document.apply(session.design, "Recover unsaved changes")
+        if session.scene and self.view.scene is None and Path(session.scene).exists():
+            self.open_scene(session.scene, session.scene_up)
+        self.view.set_time(session.t)
+        self.autosaver.write()
+        self.statusBar().showMessage(f"Recovered the unsaved work on {self.document.display_name()}{lost}", 20000)
         return True
 
     def _folder(self) -> str:
@@ -719,6 +749,25 @@ class PanelKeys(QObject):
             event.accept()  # the widget's own key: Qt moves the focus on
             return True
         return False
+
+
+def _reason(error) -> str:
+    """An OSError's words (``No space left on device``), or a DesignError's line."""
+    return (getattr(error, "strerror", None) or str(error)) if isinstance(error, OSError) else str(error)
+
+
+def _save_fix(error: OSError, target: str) -> str:
+    """What to do about a save that failed with ``error`` (an OSError) at ``target``."""
+    code = error.errno
+    if code in (errno.ENOSPC, errno.EDQUOT):
+        return "free some space on that disk, or save elsewhere with File > Save As"
+    if code in (errno.EACCES, errno.EPERM, errno.EROFS):
+        return "the folder or the file is read-only: save elsewhere with File > Save As, or make it writable"
+    if code == errno.EISDIR:
+        return "a folder has that name: save under another name with File > Save As"
+    if code in (errno.ENOENT, errno.ENOTDIR):
+        return f"the folder {Path(target).parent} is not there: save elsewhere with File > Save As"
+    return "save elsewhere with File > Save As"
 
 
 def _scroll(widget):

@@ -1,21 +1,31 @@
 """Autosave to a recovery file while there are unsaved changes; offer it after a crash.
 
-One file per running editor, ``session-<pid>.json`` in the recovery folder
+One file per running editor, ``session-<host>-<pid>.json`` in the recovery folder
 (``$FOGDESIGN_RECOVERY_DIR``, else QStandardPaths AppLocalData/recovery, e.g.
 ~/.local/share/fogdesign/recovery). It is written a few seconds after a change
-and removed when the work is saved or the editor closes normally; a file whose
-process is gone is what a crash left behind.
+and removed when the work is saved or the editor closes normally; a file of this
+machine whose process is gone, or that was written before the machine last started
+(its pid since taken by another process), is what a crash left behind. Another
+machine's files (a home folder shared over the network) are left to that machine:
+its editor may be running. (A ``session-<pid>.json`` of earlier versions is this
+machine's.)
 """
 from __future__ import annotations
 
 import json
+import math
 import os
+import re
+import socket
 import time
 from pathlib import Path
+from typing import NamedTuple
 
-from PySide6.QtCore import QObject, QStandardPaths, QTimer
+from PySide6.QtCore import QObject, QStandardPaths, QTimer, Signal
 
 import fogcore
+from fogcore import DesignError, FogDesign
+from fogcore.format_fields import VERSION
 
 from . import environment
 
@@ -46,37 +56,119 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def _host() -> str:
+    """This machine's name as a session file's name holds it (no '-', no '/')."""
+    return re.sub(r"[^A-Za-z0-9.]", "_", socket.gethostname()) or "localhost"
+
+
+def _boot() -> str:
+    """This boot's id (Linux; "" elsewhere): a session written under another one was a crash."""
+    try:
+        return Path("/proc/sys/kernel/random/boot_id").read_text(encoding="ascii").strip()
+    except OSError:
+        return ""
+
+
+def _orphaned(path: Path) -> bool:
+    """Whether the session file ``path`` is this machine's and its editor is gone; ValueError for
+    another name."""
+    host, _, pid = path.stem[len("session-"):].rpartition("-")
+    pid = int(pid)
+    if host and host != _host():
+        return False
+    if not _alive(pid):
+        return True
+    try:
+        boot = json.loads(path.read_text(encoding="utf-8")).get("boot", "")
+    except (OSError, ValueError, AttributeError):   # unreadable: read_session says why when it is offered
+        boot = ""
+    return bool(boot) and boot != _boot()
+
+
 def orphaned_sessions() -> list[Path]:
-    """Recovery files of editors that did not close normally, newest first."""
-    folder = recovery_dir()
-    out = []
-    for path in folder.glob("session-*.json"):
+    """Recovery files of editors of this machine that did not close normally, newest first."""
+    found = []
+    for path in recovery_dir().glob("session-*.json"):
         try:
-            pid = int(path.stem.split("-", 1)[1])
-        except ValueError:
+            if _orphaned(path):
+                found.append((path.stat().st_mtime, path))
+        except (ValueError, OSError):   # another name; or removed meanwhile (another editor starting)
             continue
-        if not _alive(pid):
-            out.append(path)
-    return sorted(out, key=lambda p: p.stat().st_mtime, reverse=True)
+    return [path for _mtime, path in sorted(found, reverse=True)]
 
 
-def read_session(path: Path):
-    """(design, original path, scene path, the scene mesh's up axis, saved time) from a recovery file;
-    raises DesignError/OSError."""
-    data = json.loads(Path(path).read_text(encoding="utf-8"))
-    design = fogcore.from_dict(data["design"], source=str(path))
+def remove(path: Path) -> None:
+    """Remove the recovery file ``path`` if it is there (a read-only folder leaves it: best effort)."""
+    try:
+        Path(path).unlink(missing_ok=True)
+    except OSError:
+        pass
+
+
+class RecoveryError(ValueError):
+    """A recovery file this editor cannot open; ``str()`` is one line naming the file, what is wrong and
+    what to do. ``newer``: it holds a design of a newer format (a newer fogdesign can recover it)."""
+
+    def __init__(self, message: str, newer: bool = False):
+        super().__init__(message)
+        self.newer = newer
+
+
+class Session(NamedTuple):
+    """What a recovery file holds: the unsaved design, the file it came from and the scene it was shown
+    on ("" for none), the scene mesh's up axis ("y", "z" or None), when it was written (seconds since
+    the epoch, 0.0 if it does not say) and the timeline's time then (seconds)."""
+
+    design: FogDesign
+    path: str
+    scene: str
+    scene_up: str | None
+    saved: float
+    t: float
+
+
+def _number(value) -> float:
+    """A finite JSON number as a float; 0.0 for anything else."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    return float(value) if number and math.isfinite(value) else 0.0
+
+
+def read_session(path: Path) -> Session:
+    """The :class:`Session` in a recovery file; raises :class:`RecoveryError` for any file it cannot read
+    (not JSON, not a session, a design that is bad or from a newer format)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as error:
+        raise RecoveryError(f"{path}: cannot be read ({getattr(error, 'strerror', None) or error})") from None
+    except ValueError as error:
+        raise RecoveryError(f"{path}: not JSON ({error}); it was cut short, nothing in it can be recovered") from None
+    if not isinstance(data, dict) or not isinstance(data.get("design"), dict):
+        raise RecoveryError(f"{path}: holds no autosaved design (not a fogdesign recovery file)")
+    newer = isinstance(data["design"].get("version"), int) and data["design"]["version"] > VERSION
+    try:
+        design = fogcore.from_dict(data["design"], source=f"{path} (its design)")
+    except DesignError as error:
+        raise RecoveryError(str(error), newer) from None
+    original, scene = (value if isinstance(value, str) else "" for value in (data.get("path"), data.get("scene")))
     up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
-    return design, data.get("path", ""), data.get("scene", ""), up, data.get("time", 0.0)
+    return Session(design, original, scene, up, _number(data.get("time")), _number(data.get("t")))
 
 
 class Autosaver(QObject):
-    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file."""
+    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file.
+
+    ``failed(str)``: a write failed (a full disk, a read-only recovery folder), the line saying so and
+    that the work is not safe from a crash until saved; once, until a write succeeds again."""
+
+    failed = Signal(str)
 
     def __init__(self, document, view, parent=None, interval_ms: int = AUTOSAVE_MS):
         super().__init__(parent)
+        self._failing = False
         self.document = document
         self.view = view
-        self.path = recovery_dir() / f"session-{os.getpid()}.json"
+        self.path = recovery_dir() / f"session-{_host()}-{os.getpid()}.json"
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
         self.timer.setInterval(interval_ms)
@@ -93,27 +185,31 @@ class Autosaver(QObject):
 
     def _on_modified(self, modified: bool) -> None:
         if not modified:
-            self.timer.stop()
             self.discard()
 
     def write(self) -> None:
         if not self.document.is_modified():
             return
         data = {"path": self.document.path, "scene": self.view.scene_path,
-                "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(),
+                "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
+                "t": self.view.t,
                 "design": fogcore.to_dict(self.document.design)}
+        tmp = self.path.with_suffix(".tmp")
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = self.path.with_suffix(".tmp")
             tmp.write_text(json.dumps(data), encoding="utf-8")
             os.replace(tmp, self.path)
-        except OSError:
-            pass  # autosave is best effort; the user still has the open document
+        except OSError as error:   # best effort: the user still has the open document, and is told
+            remove(tmp)
+            if not self._failing:
+                self.failed.emit(f"Autosave failed: {self.path.parent}: {error.strerror or error}; the unsaved "
+                                 "work is not safe from a crash until you save it")
+            self._failing = True
+            return
+        self._failing = False
 
     def discard(self) -> None:
-        try:
-            self.path.unlink()
-        except FileNotFoundError:
-            pass
-        except OSError:
-            pass
+        """No recovery file, and none to come from an autosave already due (the work was saved, or
+        discarded as the window closed)."""
+        self.timer.stop()
+        remove(self.path)
