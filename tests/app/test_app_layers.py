@@ -27,7 +27,7 @@ LAYERS = {
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
                "viewport_input", "preset_gallery", "quick_start", "timeline", "wind_panel", "wind_overlay", "keying"},
-    "shell": {"mainwindow", "cli", "bench_latency", "bench_playback", "display_check", "export_dialogs",
+    "shell": {"mainwindow", "cli", "bench_latency", "bench_playback", "display_check", "export_dialogs", "export_scene_dialogs",
               "export_shader_dialog", "animation_menu", "scene_dialog", "__init__"},
 }
 ORDER = ["core", "model", "controls", "panels", "shell"]

@@ -205,19 +205,19 @@ def shown_polynomial_editor(qtbot, document, size=None):
 def test_polynomial_curve_drag_clamps_and_merges(qtbot, document):
     editor = shown_polynomial_editor(qtbot, document, (420, 500))
     curve = editor.curve
-    handle = curve.handle_positions()[2]
-    below = QPointF(handle.x(), curve.height() - 2.0)
+    handle = curve.handle_positions()[1]                    # control 0.1 (a drag that ends where it began
+    below = QPointF(handle.x(), curve.height() - 2.0)       # leaves no step: control 2 is 0 already)
     qtbot.mousePress(curve, Qt.LeftButton, pos=handle.toPoint())
     qtbot.mouseMove(curve, pos=QPointF(handle.x(), handle.y() - 20).toPoint())
     qtbot.mouseMove(curve, pos=below.toPoint())
     qtbot.mouseRelease(curve, Qt.LeftButton, pos=below.toPoint())
     control = document.design.terms[3].control
-    assert control[2] == 0.0  # clamped at 0 without "allow negative"
+    assert control[1] == 0.0  # clamped at 0 without "allow negative"
     assert document.undo_stack.count() == 1
     editor.allow_negative.setChecked(True)
-    qtbot.mousePress(curve, Qt.LeftButton, pos=curve.handle_positions()[2].toPoint())
+    qtbot.mousePress(curve, Qt.LeftButton, pos=curve.handle_positions()[1].toPoint())
     qtbot.mouseRelease(curve, Qt.LeftButton, pos=below.toPoint())
-    assert document.design.terms[3].control[2] < 0
+    assert document.design.terms[3].control[1] < 0
 
 
 def test_polynomial_degree_up_down_keeps_the_curve(qtbot, document):
