@@ -8,8 +8,8 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QFileDialog,
-                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
+from PySide6.QtWidgets import (QAbstractButton, QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
+                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
 
 import numpy as np
 
@@ -670,7 +670,14 @@ class PanelKeys(QObject):
 
     Tab moves the focus to the next box or control, as in any form; only the viewport takes it for
     fly mode (View > Fly Mode's shortcut): typed in a position's x box, Tab turned fly mode on and
-    left the focus there instead of going to y."""
+    left the focus there instead of going to y.
+
+    Space on a focused checkbox, button or drop-down list ticks, presses or opens it, as everywhere
+    in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
+    and left the box as it was. Elsewhere (the viewport, the timeline, the term list) Space plays.
+
+    A floating dock's widgets count as the window's: its shortcuts act there too (a floating dock is
+    a tool window of it)."""
 
     def __init__(self, window):
         super().__init__(window)
@@ -680,16 +687,23 @@ class PanelKeys(QObject):
     def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
         if event.type() != QEvent.ShortcutOverride or not isinstance(obj, QWidget):
             return False
-        if not self.window.isAncestorOf(obj):
+        if not self._in_window(obj):
             return False
         if isinstance(obj, (QLineEdit, QAbstractSpinBox)) and (event.matches(QKeySequence.Undo)
                                                                 or event.matches(QKeySequence.Redo)):
             return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
-        if (event.key() == Qt.Key_Tab and event.modifiers() == Qt.NoModifier
-                and obj is QApplication.focusWidget() and obj is not self.window.viewport):
-            event.accept()  # the widget's own key: Qt moves the focus on
+        if event.modifiers() != Qt.NoModifier or obj is not QApplication.focusWidget():
+            return False
+        if (event.key() == Qt.Key_Tab and obj is not self.window.viewport
+                or event.key() == Qt.Key_Space and isinstance(obj, (QAbstractButton, QComboBox))):
+            event.accept()  # the widget's own key: Qt moves the focus on, ticks or presses the widget
             return True
         return False
+
+    def _in_window(self, widget) -> bool:
+        """``widget`` is in the window, or in one of its docks floating as a window of its own."""
+        top = widget.window()
+        return top is self.window or isinstance(top, QDockWidget) and top.parentWidget() is self.window
 
 
 def _scroll(widget):

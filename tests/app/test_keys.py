@@ -162,3 +162,72 @@ def test_ctrl_c_and_ctrl_v_on_the_timeline_copy_a_key_to_the_current_time(qtbot,
     keys = doc.design.wind.keys
     assert [k.t for k in keys] == [0.0, 8.0, 12.0, 16.0] and keys[2].velocity == keys[1].velocity
     assert strip.selected == KeyRef("wind", -1, 2)
+
+
+def _type_to_window(qtbot, window, widget, key):
+    """``key`` typed with ``widget`` focused, through the window as a keyboard sends it (the window's
+    shortcuts get their ShortcutOverride first); its window (a floating dock's) made the active one."""
+    if not widget.window().isActiveWindow():
+        with qtbot.waitActive(widget.window()):
+            widget.window().activateWindow()
+    widget.setFocus()
+    qtbot.waitUntil(widget.hasFocus)
+    qtbot.keyClick(widget.window().windowHandle(), key)
+
+
+def test_space_ticks_a_focused_checkbox_presses_a_button_and_plays_elsewhere(qtbot, window, show_active):
+    """Animation > Play / Pause (Space) took the key from every widget: tabbed to the timeline's 'loop'
+    box, Space started playing and left the box as it was. A focused checkbox ticks, a button is
+    pressed and a drop-down list opens, as everywhere in Qt; with the focus in the viewport, the key
+    strip or the term list Space plays and pauses; in a text box it is a space."""
+    vp = show_active(window, (1400, 900))
+    doc, panel, player = window.document, window.timeline, window.timeline.player
+    auto_key = panel.auto_key.isChecked()
+    _type_to_window(qtbot, window, panel.auto_key, Qt.Key_Space)
+    assert panel.auto_key.isChecked() != auto_key and not player.playing
+    _type_to_window(qtbot, window, panel.loop, Qt.Key_Space)
+    assert panel.loop.isChecked() and doc.undo_stack.undoText() == "Loop on" and not player.playing
+    terms = len(doc.design.terms)
+    _type_to_window(qtbot, window, window.term_list.duplicate_button, Qt.Key_Space)
+    assert len(doc.design.terms) == terms + 1 and not player.playing
+    _type_to_window(qtbot, window, panel.speed, Qt.Key_Space)
+    qtbot.waitUntil(panel.speed.view().isVisible)                 # its list open, to pick a speed
+    assert not player.playing
+    qtbot.keyClick(panel.speed.view(), Qt.Key_Escape)
+    qtbot.waitUntil(lambda: not panel.speed.view().isVisible())
+    ticked = [window.term_list.list.item(i).checkState() for i in range(window.term_list.list.count())]
+    for widget in (vp, panel.strip, window.term_list.list):
+        _type_to_window(qtbot, window, widget, Qt.Key_Space)
+        assert player.playing, widget
+        _type_to_window(qtbot, window, widget, Qt.Key_Space)
+        assert not player.playing, widget
+    assert [window.term_list.list.item(i).checkState() for i in range(window.term_list.list.count())] == ticked
+    name = window.inspector.common.name
+    _type_to_window(qtbot, window, name, Qt.Key_End)
+    qtbot.keyClicks(name, " b")
+    assert name.text().endswith(" b") and not player.playing
+
+
+def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, window, show_active):
+    """A floating dock is a window of its own whose keys still reach the main window's shortcuts: there
+    Space on a checkbox played and Tab in a position's x box turned fly mode on, as in a docked panel
+    before. The focused widget keeps them there too; the key strip's Space plays."""
+    from PySide6.QtWidgets import QDockWidget
+
+    vp = show_active(window, (1400, 900))
+    panel, player = window.timeline, window.timeline.player
+    for name in ("Timeline", "Inspector"):
+        dock = window.findChild(QDockWidget, name)
+        dock.setFloating(True)
+        with qtbot.waitExposed(dock):
+            dock.show()
+    auto_key = panel.auto_key.isChecked()
+    _type_to_window(qtbot, window, panel.auto_key, Qt.Key_Space)
+    assert panel.auto_key.isChecked() != auto_key and not player.playing
+    _type_to_window(qtbot, window, panel.strip, Qt.Key_Space)
+    assert player.playing
+    player.pause()
+    window.document.select(4)                                       # the point: x, y and z boxes
+    x, y, _z = window.inspector.editors["point"].fields["center"].spins
+    _type_to_window(qtbot, window, x, Qt.Key_Tab)
+    assert y.hasFocus() and not vp.camera.fly
