@@ -85,7 +85,7 @@ DERIVED = {"point": (_HALF,), "line": (_HALF,), "sphere": (_HALF,)}
 
 
 def _scale_height(term) -> str:
-    return "infinite (constant)" if term.falloff == 0 else f"{1 / term.falloff:,.2f} m (density /e per this height)"
+    return "infinite (constant)" if term.falloff == 0 else f"{1 / term.falloff:.2f} m (density /e per this height)"
 
 
 def _peak(term) -> str:
@@ -95,10 +95,11 @@ def _peak(term) -> str:
 _PEAK = (("Peak", _peak),)
 READOUTS = {
     "height": (("Scale height", _scale_height),),
-    "gaussian": (("Half density at", lambda term: f"r = {term.sigma * math.sqrt(2 * math.log(2)):,.3f} m"),),
+    "gaussian": (("Half density at", lambda term: f"r = {term.sigma * math.sqrt(2 * math.log(2)):.3f} m"),),
     "point": _PEAK, "line": _PEAK, "sphere": _PEAK,
 }
-"""Read-only lines (label, term -> text) below a family's fields."""
+"""Read-only lines (label, term -> text) below a family's fields, their numbers without a thousands separator
+as the boxes above them write theirs."""
 
 RINGS = {"gaussian": ("sigma",), "sphere": ("radius", None)}
 """The gizmo's rings: field names whose values are radii, None for the half-density radius

@@ -202,7 +202,7 @@ class PolynomialEditor(TermEditor):
         lines = [f"The tiles do not meet along axis {a + 1} (the ends differ by {j:.3g}): "
                  "make the first and last control values equal." for a, j in jumps]
         if k > 1 and validation.polynomial_cost(term) > validation.POLYNOMIAL_COST_WARNING:
-            lines.append(f"These degrees cost about {validation.polynomial_cost(term):,} multiply-adds per tile "
+            lines.append(f"These degrees cost about {validation.polynomial_cost(term)} multiply-adds per tile "
                          "a ray crosses: the viewport will be slow. Lower the degree.")
         set_text(self.seam, "\n".join(lines))
         self.seam.setVisible(bool(lines))

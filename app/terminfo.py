@@ -18,13 +18,15 @@ __all__ = ["VISIBILITY", "visibility_text", "handle_field", "handle_position", "
 
 
 def visibility_text(k: float) -> str:
-    """The meteorological visibility 3.912 / K of an extinction K (1/m), in words."""
+    """The meteorological visibility 3.912 / K of an extinction K (1/m), in words: ``visibility 1304.0 m``,
+    without a thousands separator, as the editor's number boxes write their numbers (the label said
+    1,304.0 m beside the box's 1304.0 m)."""
     if k <= 0:
         return "no fog from this term" if k == 0 else "negative: removes fog"
     v = VISIBILITY / k
     if v < 10:          # three figures: a tabletop scene's fog is seen over centimetres
         return f"visibility {v:.3g} m"
-    return f"visibility {v:,.1f} m" if v < 1e5 else f"visibility {v / 1000:,.0f} km"
+    return f"visibility {v:.1f} m" if v < 1e5 else f"visibility {v / 1000:.0f} km"
 
 
 def handle_field(term) -> str | None:

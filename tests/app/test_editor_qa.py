@@ -536,7 +536,7 @@ def test_visibility_reads_and_sets_at_a_tabletop_scale(window):
 
     assert visibility_text(3.912 / 0.0489) == "visibility 0.0489 m"
     assert visibility_text(3.912 / 3.26) == "visibility 3.26 m"
-    assert visibility_text(3.912 / 1304.0) == "visibility 1,304.0 m"
+    assert visibility_text(3.912 / 1304.0) == "visibility 1304.0 m"
     doc, common = window.document, window.inspector.common
     doc.select(0)
     doc.edit_term(0, weight=3.912 / 0.0489)
