@@ -21,8 +21,8 @@ inspector on every frame cost a third of the frame rate), and exactly when it pa
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QMessageBox, QToolButton
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtWidgets import QMessageBox, QToolButton, QWidget
 
 import fogcore
 from fogcore.animation import assign, resolve
@@ -140,7 +140,10 @@ class KeyButtons:
         button.setCheckable(True)
         button.setFixedWidth(22)
         button.clicked.connect(lambda _=False: self.toggle(target()))
+        last = _last_tab_stop(field)
         field.layout().addWidget(button)
+        if last is not None:         # Tab: the field's box, then its key button (they came after every panel)
+            QWidget.setTabOrder(last, button)
         self.entries.append((field, target, button, whole))
         self._show(field, target, button, whole)
         return button
@@ -189,6 +192,17 @@ class KeyButtons:
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
+
+
+def _last_tab_stop(field):
+    """The last of ``field``'s own widgets that Tab stops at (its box; a vector's z box), or None. A
+    widget's children follow it in the focus chain."""
+    last, widget = None, field.nextInFocusChain()
+    while field.isAncestorOf(widget):
+        if widget.focusPolicy() & Qt.TabFocus:
+            last = widget
+        widget = widget.nextInFocusChain()
+    return last
 
 
 def install_key_buttons(window, auto_key) -> KeyButtons:

@@ -707,7 +707,10 @@ class PanelKeys(QObject):
 
 
 def _scroll(widget):
+    """``widget`` in a vertical scroll area without a tab stop of its own (Tab went from the term list's
+    buttons to the area, showing no focus, and only then to the Fog settings' first box)."""
     area = QScrollArea()
+    area.setFocusPolicy(Qt.NoFocus)
     area.setWidgetResizable(True)
     area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
     area.setWidget(widget)

@@ -571,6 +571,7 @@ class TimelinePanel(QWidget):
         self.strip_area.setWidgetResizable(True)
         self.strip_area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.strip_area.setFrameShape(QFrame.NoFrame)
+        self.strip_area.setFocusPolicy(Qt.NoFocus)   # no tab stop that shows nothing (the strip: a click)
         self.strip_area.setMinimumHeight(RULER + SCROLL_ROWS * ROW + 4)
         layout.addWidget(self.strip_area, 1)
         layout.addWidget(self.curve)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
+from PySide6.QtWidgets import QApplication, QListWidget
 
 from fogcore.keyframes import KeyRef
 from test_time_editor import _Clock       # the player's clock, told how many ms passed
@@ -231,3 +232,33 @@ def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, wi
     x, y, _z = window.inspector.editors["point"].fields["center"].spins
     _type_to_window(qtbot, window, x, Qt.Key_Tab)
     assert y.hasFocus() and not vp.camera.fly
+
+
+def test_tab_goes_from_a_field_to_its_key_button_and_never_stops_on_a_scroll_area(qtbot, window, show_active):
+    """Tab through the panels as a keyboard user does, from the term list round to the viewport. The
+    key buttons ('+' beside a field) came after every panel, so Tab from the weight went on to the
+    visibility and the '+' beside it came some 40 stops later; and the Fog settings' and Inspector's
+    scroll areas and the timeline's were stops of their own, where the focus showed nowhere. Each
+    key button follows its field's box (a position's: its z box), and every widget Tab stops at
+    is one a user sees take the keys."""
+    from PySide6.QtWidgets import QAbstractScrollArea
+
+    vp = show_active(window, (1600, 1000))
+    window.document.select(4)                                # the point: weight, wind, centre, c, d
+    stops = [window.term_list.list]
+    _type_to_window(qtbot, window, stops[0], Qt.Key_Tab)
+    while QApplication.focusWidget() is not vp and len(stops) < 200:
+        stops.append(QApplication.focusWidget())
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
+    assert QApplication.focusWidget() is vp and not vp.camera.fly
+    assert [w for w in stops if isinstance(w, QAbstractScrollArea) and not isinstance(w, QListWidget)] == []
+    shown = {field: button for field, _target, button, _whole in window.key_buttons.entries
+             if button.isVisible() and button.isEnabled()}
+    assert len(shown) == 3 + 5             # the fog settings' (sky distance off), the point's five
+    for field, button in shown.items():
+        assert field.isAncestorOf(stops[stops.index(button) - 1]), field
+    common, center = window.inspector.common, window.inspector.editors["point"].fields["center"]
+    at = stops.index(common.weight.spin)
+    assert stops[at:at + 3] == [common.weight.spin, shown[common.weight], common.visibility.spin]
+    at = stops.index(center.spins[0])
+    assert stops[at:at + 4] == [*center.spins, shown[center]]
