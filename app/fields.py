@@ -306,7 +306,9 @@ class ColorButton(QPushButton):
     def _pick(self) -> None:
         initial = QColor.fromRgbF(*[min(max(c, 0.0), 1.0) for c in self._color])
         chosen = QColorDialog.getColor(initial, self, "Choose a colour")
-        if chosen.isValid():
+        # the picker holds 8 bits a channel: OK on the colour it opened at is no edit (it made 0.66 0.6588,
+        # an undo step and an unsaved design for a look at the picker)
+        if chosen.isValid() and chosen.rgb() != initial.rgb():
             color = (round(chosen.redF(), 4), round(chosen.greenF(), 4), round(chosen.blueF(), 4))
             if color != self._color:
                 self.set_value(color)

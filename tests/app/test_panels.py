@@ -52,6 +52,35 @@ def test_colour_picker_sets_the_fog_colour(qtbot, document, view, monkeypatch):
     assert document.design.fog_color == (1.0, 0.0, 0.0)
 
 
+def _answer_the_dialog(qtbot, key):
+    """Press ``key`` in the next modal dialog, as a user does once it is up."""
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication
+
+    def press():
+        dialog = QApplication.activeModalWidget()
+        if dialog is None:
+            QTimer.singleShot(50, press)
+            return
+        QTest.keyClick(QApplication.focusWidget() or dialog, key)
+
+    QTimer.singleShot(0, press)
+
+
+@pytest.mark.parametrize("key", [Qt.Key_Return, Qt.Key_Escape])
+def test_the_colour_picker_closed_without_a_change_edits_nothing(qtbot, document, view, key):
+    """The picker holds 8 bits a channel: Enter (OK) on the colour it opened at set the fog colour
+    0.82 to 0.8196, an undo step and a modified design for a look at the picker. OK without a change,
+    like Esc, leaves the design as it was."""
+    panel = GlobalPanel(document, view)
+    qtbot.addWidget(panel)
+    before, steps = document.design.fog_color, document.undo_stack.count()
+    assert before == (0.82, 0.84, 0.88)
+    _answer_the_dialog(qtbot, key)
+    panel.fog_color.click()
+    assert document.design.fog_color == before and document.undo_stack.count() == steps
+
+
 def test_slider_drag_is_one_undo_step(qtbot, document, view):
     panel = GlobalPanel(document, view)
     qtbot.addWidget(panel)
