@@ -20,7 +20,7 @@ from pathlib import Path
 from PySide6.QtCore import QElapsedTimer, QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDockWidget, QFileDialog,
-                               QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMessageBox, QProgressDialog,
+                               QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMenu, QMessageBox, QProgressDialog,
                                QPushButton, QWidget)
 
 import fogcore
@@ -71,7 +71,8 @@ class AnimationActions(QObject):
         self._job_ended = True      # the last job said done (its thread may still be returning)
         self.open_result = True            # show the recording in the system viewer when done
         self.fps = DEFAULT_FPS             # the frame rate last given to Make loop or Record (not saved)
-        menu = window.menuBar().addMenu("&Animation")
+        menu = QMenu("&Animation", window)
+        window.menuBar().insertMenu(window.help_menu.menuAction(), menu)     # Help stays the last
         self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
         self._add(menu, "Go to &Start", self.player.stop, "Home")
         self._add(menu, "Go to &End", self.player.go_to_end, "End")

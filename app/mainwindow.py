@@ -194,7 +194,7 @@ class MainWindow(QMainWindow):
         self.open_action = self._action(file, "&Open...", self.open_dialog, QKeySequence.Open)
         self.recent_menu = file.addMenu("Open &Recent")
         self.recent_menu.aboutToShow.connect(self._fill_recent)
-        self._action(file, "Open &Scene...", self.open_scene_dialog, "Ctrl+Shift+O",
+        self._action(file, "Open S&cene...", self.open_scene_dialog, "Ctrl+Shift+O",
                      "Load the scene (terrain, cameras) the fog is shown on")
         file.addSeparator()
         self.save_action = self._action(file, "&Save", self.save, QKeySequence.Save)
@@ -240,8 +240,8 @@ class MainWindow(QMainWindow):
             self.view_actions[key] = a
         self.view.settings_changed.connect(self._on_view_change)
         self._on_view_change(self.view.settings)
-        help_menu = bar.addMenu("&Help")
-        self.quick_start_action = self._action(help_menu, "&Quick Start", lambda: show_quick_start(self), "F1",
+        self.help_menu = bar.addMenu("&Help")      # the last (the Animation menu goes before it)
+        self.quick_start_action = self._action(self.help_menu, "&Quick Start", lambda: show_quick_start(self), "F1",
                                                "The five steps from an empty design to an exported fog")
 
     def _build_toolbar(self):

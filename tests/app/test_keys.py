@@ -4,6 +4,7 @@ value copied and pasted (pytest-qt under Xvfb)."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -262,3 +263,26 @@ def test_tab_goes_from_a_field_to_its_key_button_and_never_stops_on_a_scroll_are
     assert stops[at:at + 3] == [common.weight.spin, shown[common.weight], common.visibility.spin]
     at = stops.index(center.spins[0])
     assert stops[at:at + 4] == [*center.spins, shown[center]]
+
+
+def _mnemonic(text: str) -> str | None:
+    """The Alt letter of a menu text ('Open S&cene...': 'c'; '&&' is a plain '&'), lower case."""
+    found = re.search(r"(?<!&)&([^&])", text.replace("&&", ""))
+    return found.group(1).lower() if found else None
+
+
+def test_each_menu_s_alt_letters_are_its_own_and_help_is_the_last_menu(window):
+    """File's 'Open &Scene...' and '&Save' shared S: Alt+F then S went to the first and waited for a
+    second S instead of opening the scene dialog. Within each menu, and along the menu bar, no two
+    items share a letter; Help is the last menu (Animation came after it)."""
+    def check(actions, where):
+        letters = [_mnemonic(a.text()) for a in actions if not a.isSeparator()]
+        letters = [letter for letter in letters if letter is not None]
+        assert len(letters) == len(set(letters)), (where, [a.text() for a in actions])
+        for action in actions:
+            if action.menu() is not None:
+                check(action.menu().actions(), action.text())
+
+    bar = window.menuBar().actions()
+    check(bar, "the menu bar")
+    assert [a.text() for a in bar] == ["&File", "&Edit", "&Design", "&View", "&Animation", "&Help"]
