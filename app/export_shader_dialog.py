@@ -50,8 +50,8 @@ def _ask_path(window, fmt: str) -> str:
         return QFileDialog.getExistingDirectory(window, "Export the three.js page into folder", str(folder))
     from fogcore.export.shader_cli import SUFFIXES
 
-    path, _ = QFileDialog.getSaveFileName(window, f"Export {fmt.upper()}", str(folder / (stem + SUFFIXES[fmt])),
-                                          file_filter)
+    title = "Export " + ENTRIES[fmt][0].replace("&", "").removesuffix("...")     # the menu's words, not 'GODOT'
+    path, _ = QFileDialog.getSaveFileName(window, title, str(folder / (stem + SUFFIXES[fmt])), file_filter)
     if path and not Path(path).suffix:
         path += SUFFIXES[fmt]
     return path

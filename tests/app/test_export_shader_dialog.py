@@ -25,6 +25,18 @@ def test_file_export_lists_the_five_shader_formats(window):
         assert any(word in t for t in texts), texts
 
 
+def test_each_export_s_file_dialog_is_titled_as_its_menu_item(window, monkeypatch):
+    """The file dialog's title was the format's name in capitals: 'Export GODOT'. It says what the
+    menu item said."""
+    titles = []
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda _w, title, *a, **k: titles.append(title)
+                                                                      or ("", "")))
+    for fmt in ("glsl", "hlsl", "wgsl", "godot"):
+        window.shader_export_actions[fmt].trigger()
+    assert titles == ["Export GLSL (three.js, WebGL 2, OpenGL)", "Export HLSL (Unity, Unreal)",
+                      "Export WGSL (WebGPU, Bevy)", "Export Godot 4 Fog Shader"]
+
+
 def test_exporting_glsl_writes_the_command_lines_file_and_says_where(window, tmp_path, monkeypatch):
     out = tmp_path / "editor.glsl"
     monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(out), "")))
