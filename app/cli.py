@@ -86,7 +86,8 @@ def start_editor(design=None, scene=None, argv=None, up=None):
 
     Makes the QApplication if there is none, opens ``scene`` (its mesh's up axis ``up``) and ``design``, shows the
     window, then offers the newest crashed session's autosave (a recovery file whose
-    editor process is gone) and removes the orphaned recovery files.
+    editor process is gone) and removes the orphaned recovery files: after Yes (recovered) or No,
+    not after Cancel or Esc (offered again at the next start).
     """
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication, QMessageBox
@@ -109,8 +110,11 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     for session in orphaned_sessions()[:1]:
         answer = QMessageBox.question(
             window, "Recover unsaved work?",
-            "fogdesign did not close normally last time. Open the work it autosaved?",
-            QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
+            "fogdesign did not close normally last time. Open the work it autosaved? (No throws it away; "
+            "Cancel keeps it, to be offered at the next start.)",
+            QMessageBox.Yes | QMessageBox.No | QMessageBox.Cancel, QMessageBox.Yes)
+        if answer == QMessageBox.Cancel:       # Esc too: a closed prompt throws nothing away
+            return window
         if answer == QMessageBox.Yes:
             window.recover(session)
     for session in orphaned_sessions():

@@ -12,6 +12,7 @@ import subprocess
 import sys
 
 import pytest
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QMessageBox
 
 import fogcore
@@ -19,6 +20,9 @@ import fogcore
 from app import cli, recovery
 from app.document import Document
 from app.view_state import ViewState
+
+REAL_QUESTION = QMessageBox.question
+"""Qt's own prompt, taken before the tests' fixture answers every question with Discard."""
 
 
 def _dead_pid() -> int:
@@ -129,3 +133,36 @@ def test_edit_with_a_scene_and_no_design_starts_from_the_starter_fitted_to_it(qt
     assert window.document.design == starter(scene.bounds, scene.camera().eye)
     assert window.document.design.max_distance < 300
     assert not window.document.is_modified() and window.document.path == ""
+
+
+def test_esc_on_the_prompt_keeps_the_session_for_the_next_start(qtbot, monkeypatch, sample_path, crashed_session):
+    """The prompt's No was its Esc too: a prompt closed with Esc deleted the autosaved work for good.
+    Esc (the prompt's Cancel) opens the file as it is and keeps the session, offered at the next start."""
+    from PySide6.QtCore import QTimer
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication
+
+    session, unsaved = crashed_session
+    monkeypatch.setattr(QMessageBox, "question", REAL_QUESTION)        # the real prompt, answered by a key
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)            # start_editor installs its own
+    seen = []
+
+    def press_esc():
+        box = QApplication.activeModalWidget()
+        if box is None:
+            QTimer.singleShot(50, press_esc)
+            return
+        seen.append(box.windowTitle())
+        QTest.keyClick(box, Qt.Key_Escape)
+
+    QTimer.singleShot(0, press_esc)
+    window = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(window)
+    assert seen == ["Recover unsaved work?"]
+    assert window.document.design == fogcore.load(sample_path) and not window.isWindowModified()
+    assert session.exists() and recovery.orphaned_sessions() == [session]
+    prompt = Prompt(monkeypatch, QMessageBox.Yes)                     # the next start offers it again
+    again = cli.start_editor(str(sample_path), None)
+    qtbot.addWidget(again)
+    assert len(prompt.asked) == 1 and again.document.design == unsaved and not session.exists()
+    again.document.undo_stack.setClean()
