@@ -172,3 +172,26 @@ def test_a_folder_with_the_users_density_npy_is_refused_in_a_message_and_kept(wi
     window.export_volume_action.trigger()                    # an empty folder, then its own export again
     window.export_volume_action.trigger()
     assert len(errors) == 1 and len(list(out.iterdir())) == 4
+
+
+def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_other_forms(qtbot):
+    """Enter in a box of the grid dialog presses OK (the default), not 'Automatic box', which would put
+    the computed box back over the one typed; its labels have no colon, as the editor's other forms
+    ('Cells per axis:' beside the Record dialog's 'Frames per second')."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QFormLayout, QLabel
+
+    dialog = export_dialogs.VolumeExportDialog(fogcore.from_dict(FINITE), None, 0.0)
+    qtbot.addWidget(dialog)
+    with qtbot.waitExposed(dialog):
+        dialog.show()
+    box = dialog.low.spins[0]
+    box.setFocus()
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box, "-20")
+    qtbot.keyClick(box, Qt.Key_Return)
+    assert dialog.result() == QDialog.Accepted and dialog.grid().bounds[0][0] == -20.0
+    form = dialog.findChild(QFormLayout)
+    labels = [form.itemAt(row, QFormLayout.LabelRole).widget() for row in range(form.rowCount())
+              if form.itemAt(row, QFormLayout.LabelRole) is not None]
+    assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells per axis", "Time", "Box min", "Box max"]
