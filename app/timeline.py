@@ -524,7 +524,7 @@ class TimelinePanel(QWidget):
         layout.setContentsMargins(4, 2, 4, 2)
         bar = QHBoxLayout()
         self.play_button = self._button(QStyle.SP_MediaPlay, "Play / pause (Space)", self.player.toggle)
-        self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s", self.player.stop)
+        self.stop_button = self._button(QStyle.SP_MediaStop, "Stop: back to 0 s (Home)", self.player.stop)
         self.previous_key_button = self._button(QStyle.SP_MediaSkipBackward, "Previous key (Alt+Left): of the "
                                                 "selected key's track, or of every track", lambda: self.jump_to_key(-1))
         self.next_key_button = self._button(QStyle.SP_MediaSkipForward, "Next key (Alt+Right): of the selected "
@@ -532,7 +532,8 @@ class TimelinePanel(QWidget):
         for button in (self.play_button, self.stop_button, self.previous_key_button, self.next_key_button):
             bar.addWidget(button)
         self.time = _seconds_spin(-MAX_TIME, 3, view.set_time)
-        self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends)")
+        self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends "
+                             "with the focus outside a box: in this one they move the text cursor)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
         self.track_time = QLabel()

@@ -286,3 +286,16 @@ def test_each_menu_s_alt_letters_are_its_own_and_help_is_the_last_menu(window):
     bar = window.menuBar().actions()
     check(bar, "the menu bar")
     assert [a.text() for a in bar] == ["&File", "&Edit", "&Design", "&View", "&Animation", "&Help"]
+
+
+def test_the_transport_buttons_name_the_keys_of_their_menu_items(window):
+    """The timeline's Stop (what Animation > Go to Start does) did not say its key, Home, as Play says
+    Space and the skip buttons Alt+Left and Alt+Right; the time box said Home and End jump to the ends,
+    which they do not with the focus in it (they move its text cursor)."""
+    menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Animation")
+    keys = {a.text().replace("&", ""): a.shortcut().toString() for a in menu.actions() if not a.isSeparator()}
+    panel = window.timeline
+    for button, item in ((panel.play_button, "Play / Pause"), (panel.stop_button, "Go to Start"),
+                         (panel.previous_key_button, "Previous Key"), (panel.next_key_button, "Next Key")):
+        assert f"({keys[item]})" in button.toolTip(), (item, button.toolTip())
+    assert "outside a box" in panel.time.toolTip()
