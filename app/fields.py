@@ -182,12 +182,41 @@ class NumberBox(QDoubleSpinBox):
             return text
         return self.prefix() + self.textFromValue(min(max(value, self.minimum()), self.maximum())) + self.suffix()
 
+    def keyPressEvent(self, event):  # noqa: N802 (Qt's name)
+        """Esc drops what was typed: the box shows its value again, and nothing is applied (a box that
+        applies each key, keyboard tracking, has nothing left to drop). The key goes on: a dialog closes."""
+        if event.key() == Qt.Key_Escape and self.lineEdit().isModified() and not self.keyboardTracking():
+            self.lineEdit().setText(self.prefix() + self.textFromValue(self.value()) + self.suffix())
+            self.selectAll()
+        super().keyPressEvent(event)
+
     def _number(self, text: str) -> str:
         text = text.strip()
         for affix, cut in ((self.prefix().strip(), str.removeprefix), (self.suffix().strip(), str.removesuffix)):
             if affix:
                 text = cut(text, affix).strip()
         return text
+
+
+class TextBox(QLineEdit):
+    """A line edit that a panel commits on Enter or leaving it (``editingFinished``), whose Esc drops
+    what was typed: it shows again the text set, or last committed, and nothing is applied (the typing
+    was applied when the focus left, after Esc too). The key goes on: a dialog closes."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._shown = ""
+        self.editingFinished.connect(lambda: setattr(self, "_shown", self.text()))
+
+    def setText(self, text: str) -> None:  # noqa: N802 (Qt's name)
+        super().setText(text)
+        self._shown = text
+
+    def keyPressEvent(self, event):  # noqa: N802 (Qt's name)
+        if event.key() == Qt.Key_Escape and self.isModified():
+            self.setText(self._shown)
+            self.selectAll()
+        super().keyPressEvent(event)
 
 
 def being_typed(box) -> bool:

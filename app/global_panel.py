@@ -5,13 +5,14 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QLineEdit
+from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox
 
 from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
 from .camera import scene_length_precision
-from .fields import ColorButton, DocumentPanel, NumberField, Vec3Field, figure_decimals, set_text, show_optional
+from .fields import (ColorButton, DocumentPanel, NumberField, TextBox, Vec3Field, figure_decimals, set_text,
+                     show_optional)
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
@@ -41,7 +42,7 @@ class GlobalPanel(DocumentPanel):
 
         fog = QGroupBox("Fog")
         form = QFormLayout(fog)
-        self.name = QLineEdit()
+        self.name = TextBox()   # Esc drops the typing
         self.name.setPlaceholderText("design name")
         self.name.setToolTip("The design's name, saved in its file (the window title shows the file's name)")
         self.name.editingFinished.connect(self._on_name_edit)

@@ -9,7 +9,7 @@ of a family with a handle); a family with widgets of its own is in ``CUSTOM_EDIT
 """
 from __future__ import annotations
 
-from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QLineEdit, QPushButton, QSizePolicy,
+from PySide6.QtWidgets import (QCheckBox, QFormLayout, QGroupBox, QLabel, QPushButton, QSizePolicy,
                                QStackedWidget, QVBoxLayout)
 
 from fogcore.families import COMMON_FIELDS, FAMILIES
@@ -18,7 +18,7 @@ from .camera import scene_length_precision
 from .cosine_editor import CosineEditor
 from .document import term_label
 from .family_extras import DERIVED, NOTES, READOUTS, TOGGLES
-from .fields import DocumentPanel, NumberField, figure_decimals, set_text, set_title, show_optional
+from .fields import DocumentPanel, NumberField, TextBox, figure_decimals, set_text, set_title, show_optional
 from .poly_editor import PolynomialEditor
 from .term_defaults import scene_extent
 from .term_editor import ROW_SPACING, SCENE_LENGTH_FITS, TermEditor, number_field, tooltip
@@ -125,7 +125,7 @@ class CommonEditor(QGroupBox):
         common = {f.name: f for f in COMMON_FIELDS}
         form = QFormLayout(self)
         form.setVerticalSpacing(ROW_SPACING)
-        self.name = QLineEdit()
+        self.name = TextBox()   # Esc drops the typing
         self.name.setPlaceholderText("(unnamed)")
         self.name.setToolTip(tooltip(common["name"]))
         self.name.editingFinished.connect(self._on_name)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
+from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QListWidget
 
 from fogcore.keyframes import KeyRef
@@ -299,3 +300,59 @@ def test_the_transport_buttons_name_the_keys_of_their_menu_items(window):
                          (panel.previous_key_button, "Previous Key"), (panel.next_key_button, "Next Key")):
         assert f"({keys[item]})" in button.toolTip(), (item, button.toolTip())
     assert "outside a box" in panel.time.toolTip()
+
+
+def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, window, show_active):
+    """Esc in the inspector's weight or name box did nothing: the number or name typed was applied
+    when the focus left (the term list's rename box dropped it, as a graphics tool's field does). Esc
+    now shows the box's value again (a name: the one last set or committed), nothing applied; in a
+    dialog's box one Esc still closes the dialog, with nothing done."""
+    from PySide6.QtCore import QTimer
+
+    from app.fields import NumberBox
+
+    show_active(window, (1400, 900))
+    doc, common = window.document, window.inspector.common
+    doc.select(4)
+    steps, weight = doc.undo_stack.count(), doc.design.terms[4].weight
+    box = common.weight.spin
+    _type_to_window(qtbot, window, box, Qt.Key_End)
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box, "0.5")
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+    assert box.text() == "0.050000"
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)                 # leaving the box applies nothing
+    assert doc.design.terms[4].weight == weight and doc.undo_stack.count() == steps
+    for name, term in ((common.name, lambda: doc.design.terms[4].name), (window.global_panel.name,
+                                                                         lambda: doc.design.name)):
+        _type_to_window(qtbot, window, name, Qt.Key_End)
+        qtbot.keyClicks(name, "fog")
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Return)          # committed: one step
+        committed = term()
+        assert committed.endswith("fog") and doc.undo_stack.count() == steps + 1
+        qtbot.keyClicks(name, " oops")
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+        assert name.text() == committed
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
+        assert term() == committed and doc.undo_stack.count() == steps + 1
+        steps += 1
+    closed = []
+
+    def escape_in_the_duration_box():
+        dialog = QApplication.activeModalWidget()
+        if dialog is None:
+            QTimer.singleShot(50, escape_in_the_duration_box)
+            return
+        try:
+            duration = dialog.findChildren(NumberBox)[0]
+            duration.lineEdit().selectAll()
+            qtbot.keyClicks(duration, "3")
+            QTest.keyClick(duration, Qt.Key_Escape)
+            closed.append(not dialog.isVisible())
+        finally:
+            dialog.reject()                                      # never a test left hanging on it
+
+    QTimer.singleShot(0, escape_in_the_duration_box)
+    window.animation.loop_dialog()
+    assert closed == [True] and doc.undo_stack.count() == steps
+
