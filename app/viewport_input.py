@@ -127,6 +127,7 @@ class ViewportInput:
         next: :meth:`_place_follows`) there."""
         self._place_index = index
         self.setCursor(Qt.CrossCursor)
+        self.setFocus(Qt.OtherFocusReason)   # Esc, the prompt's cancel, comes here (the Place button kept it)
         self._place_prompt()
 
     def _place_prompt(self) -> None:

@@ -356,3 +356,15 @@ def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, wi
     window.animation.loop_dialog()
     assert closed == [True] and doc.undo_stack.count() == steps
 
+
+def test_esc_cancels_placing_right_after_the_place_button_is_clicked(qtbot, window, show_active):
+    """'Place by clicking in the viewport' says '(Esc cancels)', but the button kept the focus, so
+    Esc went to it and placing went on until the next click in the viewport placed the term. The
+    viewport takes the focus when placing starts: Esc cancels there and then."""
+    vp = show_active(window, (1400, 900))
+    window.document.select(4)
+    place = window.inspector.editors["point"].place
+    qtbot.mouseClick(place, Qt.LeftButton)
+    assert "(Esc cancels)" in window.statusBar().currentMessage()
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+    assert vp._place_index == -1 and window.statusBar().currentMessage() == "Placing cancelled"
