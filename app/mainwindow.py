@@ -9,7 +9,8 @@ from pathlib import Path
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractButton, QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
-                               QFileDialog, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
+                               QFileDialog, QGroupBox, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea,
+                               QToolBar, QWidget)
 
 import numpy as np
 
@@ -672,8 +673,8 @@ class PanelKeys(QObject):
     fly mode (View > Fly Mode's shortcut): typed in a position's x box, Tab turned fly mode on and
     left the focus there instead of going to y.
 
-    Space on a focused checkbox, button or drop-down list ticks, presses or opens it, as everywhere
-    in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
+    Space on a focused checkbox (a group box's too), button or drop-down list ticks, presses or opens
+    it, as everywhere in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
     and left the box as it was. Elsewhere (the viewport, the timeline, the term list) Space plays.
 
     A floating dock's widgets count as the window's: its shortcuts act there too (a floating dock is
@@ -695,7 +696,7 @@ class PanelKeys(QObject):
         if event.modifiers() != Qt.NoModifier or obj is not QApplication.focusWidget():
             return False
         if (event.key() == Qt.Key_Tab and obj is not self.window.viewport
-                or event.key() == Qt.Key_Space and isinstance(obj, (QAbstractButton, QComboBox))):
+                or event.key() == Qt.Key_Space and isinstance(obj, (QAbstractButton, QComboBox, QGroupBox))):
             event.accept()  # the widget's own key: Qt moves the focus on, ticks or presses the widget
             return True
         return False

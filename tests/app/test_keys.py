@@ -190,6 +190,8 @@ def test_space_ticks_a_focused_checkbox_presses_a_button_and_plays_elsewhere(qtb
     assert panel.auto_key.isChecked() != auto_key and not player.playing
     _type_to_window(qtbot, window, panel.loop, Qt.Key_Space)
     assert panel.loop.isChecked() and doc.undo_stack.undoText() == "Loop on" and not player.playing
+    _type_to_window(qtbot, window, window.global_panel.ins_group, Qt.Key_Space)    # In-scattering's tick
+    assert doc.design.inscattering is not None and not player.playing
     terms = len(doc.design.terms)
     _type_to_window(qtbot, window, window.term_list.duplicate_button, Qt.Key_Space)
     assert len(doc.design.terms) == terms + 1 and not player.playing
