@@ -206,11 +206,14 @@ class TextBox(QLineEdit):
     def __init__(self, parent=None):
         super().__init__(parent)
         self._shown = ""
-        self.editingFinished.connect(lambda: setattr(self, "_shown", self.text()))
+        self.editingFinished.connect(self._keep)
 
     def setText(self, text: str) -> None:  # noqa: N802 (Qt's name)
         super().setText(text)
         self._shown = text
+
+    def _keep(self) -> None:
+        self._shown = self.text()       # committed: what Esc goes back to
 
     def keyPressEvent(self, event):  # noqa: N802 (Qt's name)
         if event.key() == Qt.Key_Escape and self.isModified():
