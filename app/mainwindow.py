@@ -78,6 +78,12 @@ def first_run_size(width: int, height: int) -> tuple[int, int]:
     return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
 
 
+def menu_text(name: str) -> str:
+    """``name`` (a camera's, a file's path) as a menu item shows it: an ``&`` in it is an ``&``, not
+    the underline of an Alt letter ('R&D' showed as 'RD')."""
+    return name.replace("&", "&&")
+
+
 def load_scene(path, up=None):
     from fogcore.scene import load_scene as load
 
@@ -337,9 +343,10 @@ class MainWindow(QMainWindow):
         cameras = dict(getattr(scene, "cameras", {}) or {}) if scene is not None else {}
         self.cameras_menu.clear()
         self.camera_combo.clear()
-        for name, cam in cameras.items():
+        for i, (name, cam) in enumerate(cameras.items()):
             self.camera_combo.addItem(name, name)
-            a = self.cameras_menu.addAction(name)
+            # the viewport's key for it in the shortcut column (keys 1 to 9: the scene's first nine cameras)
+            a = self.cameras_menu.addAction(menu_text(name) + (f"\t{i + 1}" if i < 9 else ""))
             a.triggered.connect(lambda _=False, c=cam: self.viewport.go_to_camera(c))
         self.cameras_menu.setEnabled(bool(cameras))
         self.camera_combo.setEnabled(bool(cameras))
@@ -623,7 +630,7 @@ class MainWindow(QMainWindow):
         if recent != stored:
             settings().setValue("recent", recent)
         for path in recent:
-            a = self.recent_menu.addAction(path)
+            a = self.recent_menu.addAction(menu_text(path))
             a.triggered.connect(lambda _=False, p=path: self.open_design(p))
         if not recent:
             a = self.recent_menu.addAction("(none)")

@@ -1,6 +1,7 @@
-"""The timeline's keys as a user of an animation tool expects them: jumping from key to key, typing in
-a keyed field while playing, the selected key through a term's move, the toolbar's camera, a key's
-value copied and pasted (pytest-qt under Xvfb)."""
+"""The editor's keys as a user of an animation or graphics tool expects them: jumping from key to key,
+typing in a keyed field while playing, the selected key through a term's move, the toolbar's camera, a
+key's value copied and pasted; Space, Tab and Esc with the focus on each kind of widget, the menus'
+letters and keys (pytest-qt under Xvfb)."""
 from __future__ import annotations
 
 import json
@@ -14,6 +15,7 @@ from PySide6.QtGui import QWheelEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QListWidget
 
+import fogcore
 from fogcore.keyframes import KeyRef
 from test_time_editor import _Clock       # the player's clock, told how many ms passed
 
@@ -125,7 +127,7 @@ def test_the_toolbar_camera_box_names_the_camera_shown_or_says_moved(qtbot, wind
     window.open_scene(tmp_path / "scene.json")
     box = window.camera_combo
     assert box.currentText() == "wind"                        # the scene's default, not its first
-    next(a for a in window.cameras_menu.actions() if a.text() == "house").trigger()
+    next(a for a in window.cameras_menu.actions() if a.text().split("\t")[0] == "house").trigger()
     assert box.currentText() == "house"
     vp.setFocus()
     qtbot.keyClick(vp, Qt.Key_F)                              # Frame: no camera's view any more
@@ -370,3 +372,22 @@ def test_esc_cancels_placing_right_after_the_place_button_is_clicked(qtbot, wind
     assert "(Esc cancels)" in window.statusBar().currentMessage()
     qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
     assert vp._place_index == -1 and window.statusBar().currentMessage() == "Placing cancelled"
+
+
+def test_view_cameras_shows_each_camera_s_key_and_a_name_s_ampersand(qtbot, window, tmp_path):
+    """View > Cameras listed the scene's cameras without the keys 1 to 9 that go to them in the
+    viewport, and a name (or an Open Recent path) with an '&' lost it to an Alt letter: 'R&D' read
+    'RD'. Each of the first nine shows its key in the shortcut column, and '&' shows as '&'."""
+    scene = json.loads((SCENES / "bridge.json").read_text(encoding="utf-8"))
+    names = list(scene["cameras"])
+    scene["mesh"] = str(SCENES / "bridge.glb")
+    scene["cameras"]["R&D"] = scene["cameras"][names[0]]
+    (tmp_path / "scene.json").write_text(json.dumps(scene), encoding="utf-8")
+    window.open_scene(tmp_path / "scene.json")
+    texts = [a.text() for a in window.cameras_menu.actions()]
+    assert texts == [f"{name}\t{i + 1}" for i, name in enumerate(names)] + [f"R&&D\t{len(names) + 1}"]
+    design = tmp_path / "R&D fog.json"
+    design.write_text(json.dumps(fogcore.to_dict(window.document.design)), encoding="utf-8")
+    window.open_design(design)                                # Open Recent's first, now
+    window._fill_recent()
+    assert window.recent_menu.actions()[0].text() == str(design).replace("&", "&&")
