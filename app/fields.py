@@ -392,7 +392,10 @@ def set_text(widget, text: str) -> None:
 
 
 def set_title(box, title: str) -> None:
-    """setTitle only when it differs (a group box's new title relays out everything in it)."""
+    """setTitle only when it differs (a group box's new title relays out everything in it). ``title``
+    as written: an ``&`` (a term named 'R&D') is shown, not taken for an Alt letter ('point: RD', and
+    Alt+D, the Design menu's, went to the group box)."""
+    title = title.replace("&", "&&")
     if box.title() != title:
         box.setTitle(title)
 

@@ -391,3 +391,14 @@ def test_view_cameras_shows_each_camera_s_key_and_a_name_s_ampersand(qtbot, wind
     window.open_design(design)                                # Open Recent's first, now
     window._fill_recent()
     assert window.recent_menu.actions()[0].text() == str(design).replace("&", "&&")
+
+
+def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
+    """The inspector's title 'point: R&D' showed 'point: RD', the '&' taken for an Alt letter (Alt+D
+    then went to the title's group box, not the Design menu). The title shows the name as written."""
+    doc = window.document
+    doc.edit_term(4, name="R&D")
+    doc.select(4)
+    assert window.inspector.common.title() == "point: R&&D"          # Qt's text for a shown '&'
+    doc.select(0)
+    assert window.inspector.common.title() == "constant: constant 1"
