@@ -402,3 +402,13 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "point: R&&D"          # Qt's text for a shown '&'
     doc.select(0)
     assert window.inspector.common.title() == "constant: constant 1"
+
+
+def test_edit_undo_and_redo_show_an_ampersand_in_the_step_s_text(window):
+    """Edit > Undo read 'Undo Rename RD' for the step 'Rename R&D' (the '&' taken for an Alt letter);
+    it shows the step as written, and Undo's own Alt letter stays U."""
+    doc = window.document
+    doc.edit_term(4, "Rename R&D", name="lab")
+    assert window.undo_action.text() == "&Undo Rename R&&D"
+    doc.undo_stack.undo()
+    assert window.redo_action.text() == "&Redo Rename R&&D" and window.undo_action.text() == "&Undo"
