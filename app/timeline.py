@@ -435,7 +435,9 @@ class KeyStrip(QWidget):
                 action.setChecked(name == current)
                 action.triggered.connect(lambda _=False, n=name: self.set_interpolation(ref, n))
             menu.addSeparator()
-        menu.addAction("Delete key", self.delete_selected)
+        # the strip's key for it in the shortcut column, as a menu shows an action's (Delete)
+        menu.addAction("Delete key\t" + QKeySequence(Qt.Key_Delete).toString(QKeySequence.NativeText),
+                       self.delete_selected)
         menu.exec(where)
 
 

@@ -412,3 +412,27 @@ def test_edit_undo_and_redo_show_an_ampersand_in_the_step_s_text(window):
     assert window.undo_action.text() == "&Undo Rename R&&D"
     doc.undo_stack.undo()
     assert window.redo_action.text() == "&Redo Rename R&&D" and window.undo_action.text() == "&Undo"
+
+
+def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
+    """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
+    which a menu shows beside its items. It is in the menu's shortcut column."""
+    from PySide6.QtCore import QTimer
+
+    window.open_design(FIG10)
+    strip = window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    shown = []
+
+    def read_and_close():
+        menu = QApplication.activePopupWidget()
+        if menu is None:
+            QTimer.singleShot(50, read_and_close)
+            return
+        shown.extend(action.text() for action in menu.actions())
+        menu.close()
+
+    QTimer.singleShot(0, read_and_close)
+    qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
+    assert shown[-1] == "Delete key\tDel"
