@@ -218,9 +218,6 @@ class MainWindow(QMainWindow):
         self.undo_action.setShortcut(QKeySequence.Undo)
         self.redo_action = self.document.undo_stack.createRedoAction(self, "&Redo")
         self.redo_action.setShortcut(QKeySequence.Redo)
-        stack = self.document.undo_stack      # a step's text as written: 'Rename R&D' lost its '&' to an Alt letter
-        stack.undoTextChanged.connect(lambda text: self.undo_action.setText(f"&Undo {menu_text(text)}".rstrip()))
-        stack.redoTextChanged.connect(lambda text: self.redo_action.setText(f"&Redo {menu_text(text)}".rstrip()))
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
         edit.addSeparator()

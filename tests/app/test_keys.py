@@ -404,16 +404,6 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "constant: constant 1"
 
 
-def test_edit_undo_and_redo_show_an_ampersand_in_the_step_s_text(window):
-    """Edit > Undo read 'Undo Rename RD' for the step 'Rename R&D' (the '&' taken for an Alt letter);
-    it shows the step as written, and Undo's own Alt letter stays U."""
-    doc = window.document
-    doc.edit_term(4, "Rename R&D", name="lab")
-    assert window.undo_action.text() == "&Undo Rename R&&D"
-    doc.undo_stack.undo()
-    assert window.redo_action.text() == "&Redo Rename R&&D" and window.undo_action.text() == "&Undo"
-
-
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
     """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
     which a menu shows beside its items. It is in the menu's shortcut column."""
