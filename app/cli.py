@@ -136,8 +136,11 @@ def offer_recovery(window) -> None:
         when = time.strftime(" at %H:%M on %d %b", time.localtime(found.saved)) if found.saved else ""
         answer = QMessageBox.question(
             window, "Recover unsaved work?",
-            f"fogdesign did not close normally last time. Open the unsaved work on {what} it autosaved{when}?",
-            QMessageBox.Yes | QMessageBox.No, QMessageBox.Yes)
+            f"fogdesign did not close normally last time. Open the unsaved work on {what} it autosaved{when}? "
+            "(No throws it away; Cancel keeps it, to be offered at the next start.)",
+            QMessageBox.Yes | QMessageBox.No | QMessageBox.Cancel, QMessageBox.Yes)
+        if answer == QMessageBox.Cancel:       # Esc too: a closed prompt throws nothing away
+            return
         if answer != QMessageBox.Yes:
             remove(session)
             continue

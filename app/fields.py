@@ -182,12 +182,44 @@ class NumberBox(QDoubleSpinBox):
             return text
         return self.prefix() + self.textFromValue(min(max(value, self.minimum()), self.maximum())) + self.suffix()
 
+    def keyPressEvent(self, event):  # noqa: N802 (Qt's name)
+        """Esc drops what was typed: the box shows its value again, and nothing is applied (a box that
+        applies each key, keyboard tracking, has nothing left to drop). The key goes on: a dialog closes."""
+        if event.key() == Qt.Key_Escape and self.lineEdit().isModified() and not self.keyboardTracking():
+            self.lineEdit().setText(self.prefix() + self.textFromValue(self.value()) + self.suffix())
+            self.selectAll()
+        super().keyPressEvent(event)
+
     def _number(self, text: str) -> str:
         text = text.strip()
         for affix, cut in ((self.prefix().strip(), str.removeprefix), (self.suffix().strip(), str.removesuffix)):
             if affix:
                 text = cut(text, affix).strip()
         return text
+
+
+class TextBox(QLineEdit):
+    """A line edit that a panel commits on Enter or leaving it (``editingFinished``), whose Esc drops
+    what was typed: it shows again the text set, or last committed, and nothing is applied (the typing
+    was applied when the focus left, after Esc too). The key goes on: a dialog closes."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._shown = ""
+        self.editingFinished.connect(self._keep)
+
+    def setText(self, text: str) -> None:  # noqa: N802 (Qt's name)
+        super().setText(text)
+        self._shown = text
+
+    def _keep(self) -> None:
+        self._shown = self.text()       # committed: what Esc goes back to
+
+    def keyPressEvent(self, event):  # noqa: N802 (Qt's name)
+        if event.key() == Qt.Key_Escape and self.isModified():
+            self.setText(self._shown)
+            self.selectAll()
+        super().keyPressEvent(event)
 
 
 def being_typed(box) -> bool:
@@ -306,7 +338,9 @@ class ColorButton(QPushButton):
     def _pick(self) -> None:
         initial = QColor.fromRgbF(*[min(max(c, 0.0), 1.0) for c in self._color])
         chosen = QColorDialog.getColor(initial, self, "Choose a colour")
-        if chosen.isValid():
+        # the picker holds 8 bits a channel: OK on the colour it opened at is no edit (it made 0.66 0.6588,
+        # an undo step and an unsaved design for a look at the picker)
+        if chosen.isValid() and chosen.rgb() != initial.rgb():
             color = (round(chosen.redF(), 4), round(chosen.greenF(), 4), round(chosen.blueF(), 4))
             if color != self._color:
                 self.set_value(color)
@@ -358,7 +392,10 @@ def set_text(widget, text: str) -> None:
 
 
 def set_title(box, title: str) -> None:
-    """setTitle only when it differs (a group box's new title relays out everything in it)."""
+    """setTitle only when it differs (a group box's new title relays out everything in it). ``title``
+    as written: an ``&`` (a term named 'R&D') is shown, not taken for an Alt letter ('point: RD', and
+    Alt+D, the Design menu's, went to the group box)."""
+    title = title.replace("&", "&&")
     if box.title() != title:
         box.setTitle(title)
 

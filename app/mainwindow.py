@@ -10,9 +10,9 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget, QFileDialog,
-                               QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea, QTabWidget, QToolBar,
-                               QWidget)
+from PySide6.QtWidgets import (QAbstractButton, QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
+                               QFileDialog, QGroupBox, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea,
+                               QTabWidget, QToolBar, QWidget)
 
 import numpy as np
 
@@ -82,6 +82,12 @@ def first_run_size(width: int, height: int) -> tuple[int, int]:
     if width < 1600 or height < 900:
         return width, height
     return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
+
+
+def menu_text(name: str) -> str:
+    """``name`` (a camera's, a file's path) as a menu item shows it: an ``&`` in it is an ``&``, not
+    the underline of an Alt letter ('R&D' showed as 'RD')."""
+    return name.replace("&", "&&")
 
 
 def load_scene(path, up=None):
@@ -221,7 +227,7 @@ class MainWindow(QMainWindow):
         self.open_action = self._action(file, "&Open...", self.open_dialog, QKeySequence.Open)
         self.recent_menu = file.addMenu("Open &Recent")
         self.recent_menu.aboutToShow.connect(self._fill_recent)
-        self._action(file, "Open &Scene...", self.open_scene_dialog, "Ctrl+Shift+O",
+        self._action(file, "Open S&cene...", self.open_scene_dialog, "Ctrl+Shift+O",
                      "Load the scene (terrain, cameras) the fog is shown on")
         file.addSeparator()
         self.save_action = self._action(file, "&Save", self.save, QKeySequence.Save)
@@ -267,8 +273,8 @@ class MainWindow(QMainWindow):
             self.view_actions[key] = a
         self.view.settings_changed.connect(self._on_view_change)
         self._on_view_change(self.view.settings)
-        help_menu = bar.addMenu("&Help")
-        self.quick_start_action = self._action(help_menu, "&Quick Start", lambda: show_quick_start(self), "F1",
+        self.help_menu = bar.addMenu("&Help")      # the last (the Animation menu goes before it)
+        self.quick_start_action = self._action(self.help_menu, "&Quick Start", lambda: show_quick_start(self), "F1",
                                                "The five steps from an empty design to an exported fog")
 
     def _build_toolbar(self):
@@ -363,9 +369,10 @@ class MainWindow(QMainWindow):
         cameras = dict(getattr(scene, "cameras", {}) or {}) if scene is not None else {}
         self.cameras_menu.clear()
         self.camera_combo.clear()
-        for name, cam in cameras.items():
+        for i, (name, cam) in enumerate(cameras.items()):
             self.camera_combo.addItem(name, name)
-            a = self.cameras_menu.addAction(name)
+            # the viewport's key for it in the shortcut column (keys 1 to 9: the scene's first nine cameras)
+            a = self.cameras_menu.addAction(menu_text(name) + (f"\t{i + 1}" if i < 9 else ""))
             a.triggered.connect(lambda _=False, c=cam: self.viewport.go_to_camera(c))
         self.cameras_menu.setEnabled(bool(cameras))
         self.camera_combo.setEnabled(bool(cameras))
@@ -681,7 +688,7 @@ class MainWindow(QMainWindow):
         if recent != stored:
             settings().setValue("recent", recent)
         for path in recent:
-            a = self.recent_menu.addAction(path)
+            a = self.recent_menu.addAction(menu_text(path))
             a.triggered.connect(lambda _=False, p=path: self.open_design(p))
         if not recent:
             a = self.recent_menu.addAction("(none)")
@@ -729,7 +736,14 @@ class PanelKeys(QObject):
 
     Tab moves the focus to the next box or control, as in any form; only the viewport takes it for
     fly mode (View > Fly Mode's shortcut): typed in a position's x box, Tab turned fly mode on and
-    left the focus there instead of going to y."""
+    left the focus there instead of going to y.
+
+    Space on a focused checkbox (a group box's too), button or drop-down list ticks, presses or opens
+    it, as everywhere in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
+    and left the box as it was. Elsewhere (the viewport, the timeline, the term list) Space plays.
+
+    A floating dock's widgets count as the window's: its shortcuts act there too (a floating dock is
+    a tool window of it)."""
 
     def __init__(self, window):
         super().__init__(window)
@@ -739,16 +753,23 @@ class PanelKeys(QObject):
     def eventFilter(self, obj, event):  # noqa: N802 - Qt's name
         if event.type() != QEvent.ShortcutOverride or not isinstance(obj, QWidget):
             return False
-        if not self.window.isAncestorOf(obj):
+        if not self._in_window(obj):
             return False
         if isinstance(obj, (QLineEdit, QAbstractSpinBox)) and (event.matches(QKeySequence.Undo)
                                                                 or event.matches(QKeySequence.Redo)):
             return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
-        if (event.key() == Qt.Key_Tab and event.modifiers() == Qt.NoModifier
-                and obj is QApplication.focusWidget() and obj is not self.window.viewport):
-            event.accept()  # the widget's own key: Qt moves the focus on
+        if event.modifiers() != Qt.NoModifier or obj is not QApplication.focusWidget():
+            return False
+        if (event.key() == Qt.Key_Tab and obj is not self.window.viewport
+                or event.key() == Qt.Key_Space and isinstance(obj, (QAbstractButton, QComboBox, QGroupBox))):
+            event.accept()  # the widget's own key: Qt moves the focus on, ticks or presses the widget
             return True
         return False
+
+    def _in_window(self, widget) -> bool:
+        """``widget`` is in the window, or in one of its docks floating as a window of its own."""
+        top = widget.window()
+        return top is self.window or isinstance(top, QDockWidget) and top.parentWidget() is self.window
 
 
 def _reason(error) -> str:
@@ -771,7 +792,10 @@ def _save_fix(error: OSError, target: str) -> str:
 
 
 def _scroll(widget):
+    """``widget`` in a vertical scroll area without a tab stop of its own (Tab went from the term list's
+    buttons to the area, showing no focus, and only then to the Fog settings' first box)."""
     area = QScrollArea()
+    area.setFocusPolicy(Qt.NoFocus)
     area.setWidgetResizable(True)
     area.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
     area.setWidget(widget)

@@ -1,16 +1,21 @@
-"""The timeline's keys as a user of an animation tool expects them: jumping from key to key, typing in
-a keyed field while playing, the selected key through a term's move, the toolbar's camera, a key's
-value copied and pasted (pytest-qt under Xvfb)."""
+"""The editor's keys as a user of an animation or graphics tool expects them: jumping from key to key,
+typing in a keyed field while playing, the selected key through a term's move, the toolbar's camera, a
+key's value copied and pasted; Space, Tab and Esc with the focus on each kind of widget, the menus'
+letters and keys (pytest-qt under Xvfb)."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication, QListWidget
 
+import fogcore
 from fogcore.keyframes import KeyRef
 from test_time_editor import _Clock       # the player's clock, told how many ms passed
 
@@ -122,7 +127,7 @@ def test_the_toolbar_camera_box_names_the_camera_shown_or_says_moved(qtbot, wind
     window.open_scene(tmp_path / "scene.json")
     box = window.camera_combo
     assert box.currentText() == "wind"                        # the scene's default, not its first
-    next(a for a in window.cameras_menu.actions() if a.text() == "house").trigger()
+    next(a for a in window.cameras_menu.actions() if a.text().split("\t")[0] == "house").trigger()
     assert box.currentText() == "house"
     vp.setFocus()
     qtbot.keyClick(vp, Qt.Key_F)                              # Frame: no camera's view any more
@@ -162,3 +167,262 @@ def test_ctrl_c_and_ctrl_v_on_the_timeline_copy_a_key_to_the_current_time(qtbot,
     keys = doc.design.wind.keys
     assert [k.t for k in keys] == [0.0, 8.0, 12.0, 16.0] and keys[2].velocity == keys[1].velocity
     assert strip.selected == KeyRef("wind", -1, 2)
+
+
+def _type_to_window(qtbot, window, widget, key):
+    """``key`` typed with ``widget`` focused, through the window as a keyboard sends it (the window's
+    shortcuts get their ShortcutOverride first); its window (a floating dock's) made the active one."""
+    if not widget.window().isActiveWindow():
+        with qtbot.waitActive(widget.window()):
+            widget.window().activateWindow()
+    widget.setFocus()
+    qtbot.waitUntil(widget.hasFocus)
+    qtbot.keyClick(widget.window().windowHandle(), key)
+
+
+def test_space_ticks_a_focused_checkbox_presses_a_button_and_plays_elsewhere(qtbot, window, show_active):
+    """Animation > Play / Pause (Space) took the key from every widget: tabbed to the timeline's 'loop'
+    box, Space started playing and left the box as it was. A focused checkbox ticks, a button is
+    pressed and a drop-down list opens, as everywhere in Qt; with the focus in the viewport, the key
+    strip or the term list Space plays and pauses; in a text box it is a space."""
+    vp = show_active(window, (1400, 900))
+    doc, panel, player = window.document, window.timeline, window.timeline.player
+    auto_key = panel.auto_key.isChecked()
+    _type_to_window(qtbot, window, panel.auto_key, Qt.Key_Space)
+    assert panel.auto_key.isChecked() != auto_key and not player.playing
+    _type_to_window(qtbot, window, panel.loop, Qt.Key_Space)
+    assert panel.loop.isChecked() and doc.undo_stack.undoText() == "Loop on" and not player.playing
+    _type_to_window(qtbot, window, window.global_panel.ins_group, Qt.Key_Space)    # In-scattering's tick
+    assert doc.design.inscattering is not None and not player.playing
+    terms = len(doc.design.terms)
+    _type_to_window(qtbot, window, window.term_list.duplicate_button, Qt.Key_Space)
+    assert len(doc.design.terms) == terms + 1 and not player.playing
+    _type_to_window(qtbot, window, panel.speed, Qt.Key_Space)
+    qtbot.waitUntil(panel.speed.view().isVisible)                 # its list open, to pick a speed
+    assert not player.playing
+    qtbot.keyClick(panel.speed.view(), Qt.Key_Escape)
+    qtbot.waitUntil(lambda: not panel.speed.view().isVisible())
+    ticked = [window.term_list.list.item(i).checkState() for i in range(window.term_list.list.count())]
+    for widget in (vp, panel.strip, window.term_list.list):
+        _type_to_window(qtbot, window, widget, Qt.Key_Space)
+        assert player.playing, widget
+        _type_to_window(qtbot, window, widget, Qt.Key_Space)
+        assert not player.playing, widget
+    assert [window.term_list.list.item(i).checkState() for i in range(window.term_list.list.count())] == ticked
+    name = window.inspector.common.name
+    _type_to_window(qtbot, window, name, Qt.Key_End)
+    qtbot.keyClicks(name, " b")
+    assert name.text().endswith(" b") and not player.playing
+
+
+def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, window, show_active):
+    """A floating dock is a window of its own whose keys still reach the main window's shortcuts: there
+    Space on a checkbox played and Tab in a position's x box turned fly mode on, as in a docked panel
+    before. The focused widget keeps them there too; the key strip's Space plays."""
+    from PySide6.QtWidgets import QDockWidget
+
+    vp = show_active(window, (1400, 900))
+    panel, player = window.timeline, window.timeline.player
+    for name in ("Timeline", "Inspector"):
+        dock = window.findChild(QDockWidget, name)
+        dock.setFloating(True)
+        with qtbot.waitExposed(dock):
+            dock.show()
+    auto_key = panel.auto_key.isChecked()
+    _type_to_window(qtbot, window, panel.auto_key, Qt.Key_Space)
+    assert panel.auto_key.isChecked() != auto_key and not player.playing
+    _type_to_window(qtbot, window, panel.strip, Qt.Key_Space)
+    assert player.playing
+    player.pause()
+    window.document.select(4)                                       # the point: x, y and z boxes
+    x, y, _z = window.inspector.editors["point"].fields["center"].spins
+    _type_to_window(qtbot, window, x, Qt.Key_Tab)
+    assert y.hasFocus() and not vp.camera.fly
+
+
+def test_tab_goes_from_a_field_to_its_key_button_and_never_stops_on_a_scroll_area(qtbot, window, show_active):
+    """Tab through the panels as a keyboard user does, from the term list round to the viewport. The
+    key buttons ('+' beside a field) came after every panel, so Tab from the weight went on to the
+    visibility and the '+' beside it came some 40 stops later; and the Fog settings' and Inspector's
+    scroll areas and the timeline's were stops of their own, where the focus showed nowhere. Each
+    key button follows its field's box (a position's: its z box), and every widget Tab stops at
+    is one a user sees take the keys."""
+    from PySide6.QtWidgets import QAbstractScrollArea
+
+    vp = show_active(window, (1600, 1000))
+    window.document.select(4)                                # the point: weight, wind, centre, c, d
+    stops = [window.term_list.list]
+    _type_to_window(qtbot, window, stops[0], Qt.Key_Tab)
+    while QApplication.focusWidget() is not vp and len(stops) < 200:
+        stops.append(QApplication.focusWidget())
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
+    assert QApplication.focusWidget() is vp and not vp.camera.fly
+    assert [w for w in stops if isinstance(w, QAbstractScrollArea) and not isinstance(w, QListWidget)] == []
+    shown = {field: button for field, _target, button, _whole in window.key_buttons.entries
+             if button.isVisible() and button.isEnabled()}
+    assert len(shown) == 3 + 5             # the fog settings' (sky distance off), the point's five
+    for field, button in shown.items():
+        assert field.isAncestorOf(stops[stops.index(button) - 1]), field
+    common, center = window.inspector.common, window.inspector.editors["point"].fields["center"]
+    at = stops.index(common.weight.spin)
+    assert stops[at:at + 3] == [common.weight.spin, shown[common.weight], common.visibility.spin]
+    at = stops.index(center.spins[0])
+    assert stops[at:at + 4] == [*center.spins, shown[center]]
+
+
+def _mnemonic(text: str) -> str | None:
+    """The Alt letter of a menu text ('Open S&cene...': 'c'; '&&' is a plain '&'), lower case."""
+    found = re.search(r"(?<!&)&([^&])", text.replace("&&", ""))
+    return found.group(1).lower() if found else None
+
+
+def test_each_menu_s_alt_letters_are_its_own_and_help_is_the_last_menu(window):
+    """File's 'Open &Scene...' and '&Save' shared S: Alt+F then S went to the first and waited for a
+    second S instead of opening the scene dialog. Within each menu, and along the menu bar, no two
+    items share a letter; Help is the last menu (Animation came after it)."""
+    def check(actions, where):
+        letters = [_mnemonic(a.text()) for a in actions if not a.isSeparator()]
+        letters = [letter for letter in letters if letter is not None]
+        assert len(letters) == len(set(letters)), (where, [a.text() for a in actions])
+        for action in actions:
+            if action.menu() is not None:
+                check(action.menu().actions(), action.text())
+
+    bar = window.menuBar().actions()
+    check(bar, "the menu bar")
+    assert [a.text() for a in bar] == ["&File", "&Edit", "&Design", "&View", "&Animation", "&Help"]
+
+
+def test_the_transport_buttons_name_the_keys_of_their_menu_items(window):
+    """The timeline's Stop (what Animation > Go to Start does) did not say its key, Home, as Play says
+    Space and the skip buttons Alt+Left and Alt+Right; the time box said Home and End jump to the ends,
+    which they do not with the focus in it (they move its text cursor)."""
+    menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Animation")
+    keys = {a.text().replace("&", ""): a.shortcut().toString() for a in menu.actions() if not a.isSeparator()}
+    panel = window.timeline
+    for button, item in ((panel.play_button, "Play / Pause"), (panel.stop_button, "Go to Start"),
+                         (panel.previous_key_button, "Previous Key"), (panel.next_key_button, "Next Key")):
+        assert f"({keys[item]})" in button.toolTip(), (item, button.toolTip())
+    assert "outside a box" in panel.time.toolTip()
+
+
+def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, window, show_active):
+    """Esc in the inspector's weight or name box did nothing: the number or name typed was applied
+    when the focus left (the term list's rename box dropped it, as a graphics tool's field does). Esc
+    now shows the box's value again (a name: the one last set or committed), nothing applied; in a
+    dialog's box one Esc still closes the dialog, with nothing done."""
+    from PySide6.QtCore import QTimer
+
+    from app.fields import NumberBox
+
+    show_active(window, (1400, 900))
+    doc, common = window.document, window.inspector.common
+    doc.select(4)
+    steps, weight = doc.undo_stack.count(), doc.design.terms[4].weight
+    box = common.weight.spin
+    _type_to_window(qtbot, window, box, Qt.Key_End)
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box, "0.5")
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+    assert box.text() == "0.050000"
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)                 # leaving the box applies nothing
+    assert doc.design.terms[4].weight == weight and doc.undo_stack.count() == steps
+    for name, term in ((common.name, lambda: doc.design.terms[4].name), (window.global_panel.name,
+                                                                         lambda: doc.design.name)):
+        _type_to_window(qtbot, window, name, Qt.Key_End)
+        qtbot.keyClicks(name, "fog")
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Return)          # committed: one step
+        committed = term()
+        assert committed.endswith("fog") and doc.undo_stack.count() == steps + 1
+        qtbot.keyClicks(name, " oops")
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+        assert name.text() == committed
+        qtbot.keyClick(window.windowHandle(), Qt.Key_Tab)
+        assert term() == committed and doc.undo_stack.count() == steps + 1
+        steps += 1
+    closed = []
+
+    def escape_in_the_duration_box():
+        dialog = QApplication.activeModalWidget()
+        if dialog is None:
+            QTimer.singleShot(50, escape_in_the_duration_box)
+            return
+        try:
+            duration = dialog.findChildren(NumberBox)[0]
+            duration.lineEdit().selectAll()
+            qtbot.keyClicks(duration, "3")
+            QTest.keyClick(duration, Qt.Key_Escape)
+            closed.append(not dialog.isVisible())
+        finally:
+            dialog.reject()                                      # never a test left hanging on it
+
+    QTimer.singleShot(0, escape_in_the_duration_box)
+    window.animation.loop_dialog()
+    assert closed == [True] and doc.undo_stack.count() == steps
+
+
+def test_esc_cancels_placing_right_after_the_place_button_is_clicked(qtbot, window, show_active):
+    """'Place by clicking in the viewport' says '(Esc cancels)', but the button kept the focus, so
+    Esc went to it and placing went on until the next click in the viewport placed the term. The
+    viewport takes the focus when placing starts: Esc cancels there and then."""
+    vp = show_active(window, (1400, 900))
+    window.document.select(4)
+    place = window.inspector.editors["point"].place
+    qtbot.mouseClick(place, Qt.LeftButton)
+    assert "(Esc cancels)" in window.statusBar().currentMessage()
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Escape)
+    assert vp._place_index == -1 and window.statusBar().currentMessage() == "Placing cancelled"
+
+
+def test_view_cameras_shows_each_camera_s_key_and_a_name_s_ampersand(qtbot, window, tmp_path):
+    """View > Cameras listed the scene's cameras without the keys 1 to 9 that go to them in the
+    viewport, and a name (or an Open Recent path) with an '&' lost it to an Alt letter: 'R&D' read
+    'RD'. Each of the first nine shows its key in the shortcut column, and '&' shows as '&'."""
+    scene = json.loads((SCENES / "bridge.json").read_text(encoding="utf-8"))
+    names = list(scene["cameras"])
+    scene["mesh"] = str(SCENES / "bridge.glb")
+    scene["cameras"]["R&D"] = scene["cameras"][names[0]]
+    (tmp_path / "scene.json").write_text(json.dumps(scene), encoding="utf-8")
+    window.open_scene(tmp_path / "scene.json")
+    texts = [a.text() for a in window.cameras_menu.actions()]
+    assert texts == [f"{name}\t{i + 1}" for i, name in enumerate(names)] + [f"R&&D\t{len(names) + 1}"]
+    design = tmp_path / "R&D fog.json"
+    design.write_text(json.dumps(fogcore.to_dict(window.document.design)), encoding="utf-8")
+    window.open_design(design)                                # Open Recent's first, now
+    window._fill_recent()
+    assert window.recent_menu.actions()[0].text() == str(design).replace("&", "&&")
+
+
+def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
+    """The inspector's title 'point: R&D' showed 'point: RD', the '&' taken for an Alt letter (Alt+D
+    then went to the title's group box, not the Design menu). The title shows the name as written."""
+    doc = window.document
+    doc.edit_term(4, name="R&D")
+    doc.select(4)
+    assert window.inspector.common.title() == "point: R&&D"          # Qt's text for a shown '&'
+    doc.select(0)
+    assert window.inspector.common.title() == "constant: constant 1"
+
+
+def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
+    """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
+    which a menu shows beside its items. It is in the menu's shortcut column."""
+    from PySide6.QtCore import QTimer
+
+    window.open_design(FIG10)
+    strip = window.timeline.strip
+    window.show()
+    strip.resize(900, strip.minimumHeight())
+    shown = []
+
+    def read_and_close():
+        menu = QApplication.activePopupWidget()
+        if menu is None:
+            QTimer.singleShot(50, read_and_close)
+            return
+        shown.extend(action.text() for action in menu.actions())
+        menu.close()
+
+    QTimer.singleShot(0, read_and_close)
+    qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
+    assert shown[-1] == "Delete key\tDel"
