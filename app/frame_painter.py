@@ -5,12 +5,14 @@ The widget (app/viewport.py) makes the context current and calls :meth:`FramePai
 with the framebuffer Qt gives it; the painter never asks Qt anything. Without a renderer (it
 failed to start) or a scene, a frame is the ground grid and the gizmos on a plain background.
 
-The fog image of the last frame is kept (a full frame's copied before its gizmos are drawn, a
-preview's in the preview buffer) with the key of what it was drawn from (:meth:`FramePainter.fog_key`:
-size, quality, camera, render settings, time); a frame of the same key, the design and scene not
-changed since, draws its gizmos over the kept image without a fog pass (``fog_kept``): a term
-selected, a handle hovered, a frame read back or exported. A window's back buffer is undefined
-after a swap, so the image is kept in a texture of its own.
+The fog image of the last frame is kept (a full frame's drawn into a texture of its own, then
+copied to the window under its gizmos; a preview's in the preview buffer) with the key of what it
+was drawn from (:meth:`FramePainter.fog_key`: size, quality, camera, render settings, time); a frame
+of the same key, the design and scene not changed since, draws its gizmos over the kept image
+without a fog pass (``fog_kept``): a term selected, a handle hovered, a frame read back or exported.
+The image is never taken from the window: its back buffer is undefined after a swap, and in the
+first frame after a resize it can still have the old size (the window's system has not resized it
+yet), which a copy from it kept as a black band on every later frame of that key.
 """
 from __future__ import annotations
 
@@ -93,9 +95,13 @@ class FramePainter:
                 self._restore(fbo, size, quality)
                 rendered = self.fog_kept = True
             else:
-                rendered = self._render(fbo, size, cam, design, scene, settings, t, quality, scale, reuse_scene,
+                kept = key is not None and quality == "full"
+                target = self.kept.target(size) if kept else fbo
+                rendered = self._render(target, size, cam, design, scene, settings, t, quality, scale, reuse_scene,
                                         timings)
-                self._keep(fbo, size, quality, key if rendered else None, timings)
+                self._kept_key = key if rendered else None
+                if rendered and kept:
+                    self._restore(fbo, size, quality, timings)
         start = time.perf_counter()
         self.scene_reused = rendered and (self.fog_kept or self.renderer.frame.scene_reused)
         if rendered:
@@ -138,25 +144,18 @@ class FramePainter:
         return (key == self._kept_key and not self.design_dirty and not self.scene_dirty
                 and not self.renderer_error)
 
-    def _keep(self, fbo, size, quality, key, timings) -> None:
-        """Keep the fog image just drawn into ``fbo`` (a full frame's: copied, its time in ``timings["keep"]``
-        (ms); a preview's stays in the preview buffer) under ``key`` (None: keep nothing, as for a
-        failed frame or reuse switched off)."""
-        self._kept_key = key
-        if key is not None and quality == "full":
-            start = time.perf_counter()
-            self.ctx.copy_framebuffer(self.kept.target(size), fbo)
-            fbo.use()
-            timings["keep"] = (time.perf_counter() - start) * 1000
-
-    def _restore(self, fbo, size, quality) -> None:
-        """The kept fog image into ``fbo`` at ``size`` (w, h), as the frame it came from drew it."""
+    def _restore(self, fbo, size, quality, timings=None) -> None:
+        """The kept fog image into ``fbo`` at ``size`` (w, h), as the frame it came from drew it (a full
+        frame's copy timed in ``timings["keep"]``, ms, when given)."""
         if quality == "preview":
             self.preview.blit(fbo, size)
         else:
+            start = time.perf_counter()
             self.ctx.copy_framebuffer(fbo, self.kept.framebuffer)
             fbo.use()
             fbo.viewport = (0, 0, size[0], size[1])
+            if timings is not None:
+                timings["keep"] = (time.perf_counter() - start) * 1000
 
     def _gizmo_design(self, design, t):
         """The design the gizmos show at time ``t``: its terms where their fog is then (tracks and wind,

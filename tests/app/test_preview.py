@@ -259,6 +259,39 @@ def test_a_selection_redraws_the_gizmos_over_the_kept_fog_and_a_design_edit_rend
     assert len(renders) == 1 and np.array_equal(fresh, deselected)
 
 
+def test_the_kept_fog_image_is_whole_after_a_frame_into_a_stale_window_buffer(qtbot, window, monkeypatch):
+    """In the first frame after a resize the window's back buffer can still have its old size (the
+    window system resizes it later): the kept image was copied from it, so every later frame of that
+    key (a selection, a hover) showed a black band where the buffer had been short (12 px at the
+    right of the README's timeline screenshot). The image is drawn into a texture of its own and
+    copied to the window, so a frame drawn into a short buffer leaves the kept image whole."""
+    vp = _shown(qtbot, window)
+    doc = window.document
+    painter = vp.painter
+    real = painter.framebuffer
+    stale = []
+
+    def short_buffer(glo, size):        # the window's buffer 12 px narrower than the frame, this once
+        if not stale:
+            ctx = painter.ctx
+            stale.append(ctx.framebuffer([ctx.texture((size[0] - 12, size[1]), 4)]))
+        return stale[0]
+
+    frames = Frames(vp, pixels=False)
+    monkeypatch.setattr(painter, "framebuffer", short_buffer)
+    doc.edit_term(0, weight=0.02)                      # the design: a full fog frame, into the short buffer
+    qtbot.waitUntil(lambda: "full" in frames.qualities, timeout=10000)
+    monkeypatch.setattr(painter, "framebuffer", real)
+    window.term_list.list.setCurrentRow(4)             # a kept frame: no fog pass
+    qtbot.wait(IDLE_MS)
+    kept = vp.read_frame()
+    assert painter.fog_kept
+    vp.reuse_scene = False                             # nothing kept: the same frame drawn afresh
+    fresh = vp.read_frame()
+    assert not painter.fog_kept
+    assert np.array_equal(kept, fresh), np.argwhere(np.any(kept != fresh, axis=-1))[[0, -1]]
+
+
 # --- gizmos: depth, alpha, constraints ------------------------------------------------
 
 
