@@ -62,6 +62,19 @@ def _ask_grid(window, title: str, what: str):
     return dialog if dialog.exec() == QDialog.Accepted else None
 
 
+def _bake(window, what: str, title: str, bake) -> list[str]:
+    """``bake(progress, cancel)`` behind the progress dialog (:func:`app.export_dialogs.run_job`); the paths
+    it wrote, or [] after saying why: a failure in an error dialog, a cancel on the status bar."""
+    try:
+        files = run_job(window, bake, title, f"Baking the fog into the {what}...")
+    except RuntimeError as error:
+        window.show_error(f"Cannot export the {what}", error)
+        return []
+    if not files:
+        window.statusBar().showMessage("Export cancelled; nothing was written", 5000)
+    return files
+
+
 def export_mitsuba_dialog(window) -> list[str]:
     """Ask for the grid and the folder, write the Mitsuba 3 scene there; returns the paths written."""
     from fogcore.export.mitsuba import render_hint, write_mitsuba
@@ -75,15 +88,9 @@ def export_mitsuba_dialog(window) -> list[str]:
         return []
     design, scene, camera = window.document.design, window.view.scene, export_camera(window)
     resolution, t = dialog.resolution(), dialog.time_s()
-    try:
-        files = run_job(window, lambda progress, cancel: write_mitsuba(
-            design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel),
-            title, "Baking the fog into the Mitsuba 3 scene...")
-    except RuntimeError as error:
-        window.show_error(f"Cannot export the {what}", error)
-        return []
+    files = _bake(window, what, title, lambda progress, cancel: write_mitsuba(
+        design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel))
     if not files:
-        window.statusBar().showMessage("Export cancelled; nothing was written", 5000)
         return []
     window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
                                    f"{render_hint(Path(folder) / 'scene.xml')}", 15000)
@@ -110,15 +117,9 @@ def export_blender_dialog(window) -> list[str]:
         path += ".blend"
     design, scene, camera = window.document.design, window.view.scene, export_camera(window)
     resolution, t = dialog.resolution(), dialog.time_s()
-    try:
-        files = run_job(window, lambda progress, cancel: write_blend_apart(
-            design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel),
-            title, "Baking the fog into the Blender scene...")
-    except RuntimeError as error:
-        window.show_error(f"Cannot export the {what}", error)
-        return []
+    files = _bake(window, what, title, lambda progress, cancel: write_blend_apart(
+        design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel))
     if not files:
-        window.statusBar().showMessage("Export cancelled; nothing was written", 5000)
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
                                    "and volume.json beside it; open it in Blender and render with Cycles", 15000)
