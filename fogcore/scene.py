@@ -95,6 +95,7 @@ __all__ = [
     "SceneMesh",
     "Sun",
     "load_scene",
+    "points_box",
     "DEFAULT_AMBIENT",
     "DEFAULT_SKY_COLOR",
     "DEFAULT_GREY",
@@ -297,8 +298,16 @@ class SceneMesh:
 
     @property
     def bounds(self) -> np.ndarray:
-        p = self.positions.astype(np.float64)
-        return np.array([p.min(axis=0), p.max(axis=0)])
+        """(2, 3) float64: the box of :attr:`positions` (:func:`points_box`)."""
+        return points_box(self.positions)
+
+
+def points_box(points) -> np.ndarray:
+    """The box (2, 3) float64, min then max, of the points (N >= 1, 3), taken column by column: numpy's
+    ``min(axis=0)`` of an (N, 3) array walks it three numbers at a time, 8 times slower (0.2 s for the
+    6 million vertices of a 2-million-triangle glTF)."""
+    p = np.asarray(points)
+    return np.array([[p[:, k].min() for k in range(3)], [p[:, k].max() for k in range(3)]], np.float64)
 
 
 @dataclass
@@ -655,9 +664,8 @@ def _is_gltf_json(path: Path) -> bool:
 
 
 def _bounds(meshes: list[SceneMesh]) -> np.ndarray:
-    lo = np.min([m.positions.min(axis=0) for m in meshes], axis=0).astype(np.float64)
-    hi = np.max([m.positions.max(axis=0) for m in meshes], axis=0).astype(np.float64)
-    return np.array([lo, hi])
+    boxes = np.array([m.bounds for m in meshes])
+    return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
 
 
 def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -845,7 +853,7 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
                 if visual.uv is not None and len(visual.uv) == len(V) and image is not None:
                     uv = np.asarray(visual.uv, np.float32)[:, :2]
                     texture = image
-    # colours: (N, 4) linear float
+    # colours: (N, 4) linear float32 (in float64 until then), before any vertex is unshared or split
     if vcol is not None:
         c = np.asarray(vcol)
         c = c.astype(np.float64) / 255.0 if c.dtype.kind in "ui" else c.astype(np.float64)
@@ -853,9 +861,9 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
             c = np.c_[c, np.ones(len(c))]
         if not is_gltf:
             c[:, :3] = _srgb_to_linear(c[:, :3])
-        colors = c * base[None, :]
+        colors = np.clip(c * base[None, :], 0.0, None).astype(np.float32)
     else:
-        colors = np.tile(base, (len(V), 1))
+        colors = np.tile(np.clip(base, 0.0, None).astype(np.float32), (len(V), 1))
     if normals is None and is_gltf and kind != "face":   # face colours: unshared above
         # glTF 2.0 (3.7.2.1): a primitive without NORMAL is shaded flat, as three.js and Blender draw it;
         # each face gets its own three vertices, whose normals below are then the face's
@@ -864,19 +872,25 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         uv = None if uv is None else uv[corners]
         F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
 
-    if normals is None or len(normals) != len(V):
+    if normals is None and len(V) == F.size and np.array_equal(F.reshape(-1), np.arange(F.size)):
+        # unshared (face colours, a flat glTF): every corner its own vertex, the normal its face's, as a
+        # crease would give them, without finding the edges of millions of faces no two of which share one
+        normals = np.repeat(_face_vectors(V, F), 3, axis=0)
+    elif normals is None or len(normals) != len(V):
         keep, F, normals = _creased_normals(V, F, CREASE_ANGLE)
         V, colors = V[keep], colors[keep]
         uv = None if uv is None else uv[keep]
 
-    # transform to world (float64 throughout; mirrored transforms flip the winding)
+    # transform to world (float64 throughout; mirrored transforms flip the winding); most files place
+    # their mesh with none, and multiplying millions of vertices by the identity takes half a second
     M = transform[:3, :3]
-    P = V @ M.T + transform[:3, 3]
+    moved = not np.array_equal(transform, np.eye(4))
+    P = V @ M.T + transform[:3, 3] if moved else V
     try:
         Nm = np.linalg.inv(M).T
     except np.linalg.LinAlgError:
         Nm = M
-    N = normals @ Nm.T
+    N = normals @ Nm.T if moved else normals
     if np.linalg.det(M) < 0:
         F = F[:, ::-1]
     N = _normalize(N)
@@ -885,7 +899,7 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         positions=P,
         normals=N.astype(np.float32),
         indices=F.astype(np.uint32),
-        colors=np.clip(colors, 0.0, None).astype(np.float32),
+        colors=colors,
         base_color=base.astype(np.float32),
         uv=uv,
         texture=texture,
@@ -909,6 +923,29 @@ edge whose two faces meet at less than this angle and hard across a sharper one 
 *Smooth by Angle* default), so a scan or a sphere stays round and a box or a CAD part keeps its edges."""
 
 
+def _face_vectors(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """(M, 3) float64: each triangle's normal times twice its area (the cross product of two of its
+    edges, counter-clockwise seen from outside), from ``V`` taken relative to the centre of its box so
+    that a mesh placed at 1e5 or 1e7 keeps its small faces' directions."""
+    Vc = V - points_box(V).mean(axis=0)
+    a = Vc[F[:, 0]]
+    return _cross(Vc[F[:, 1]] - a, Vc[F[:, 2]] - a)
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row by row cross products of (M, 3) arrays, as ``np.cross`` gives them, five times faster for
+    millions of rows (it works through a copy per component)."""
+    return np.stack([u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1],
+                     u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2],
+                     u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]], axis=1)
+
+
+def _row_norms(a: np.ndarray) -> np.ndarray:
+    """The length of each row of an (M, 3) array, as ``np.linalg.norm(a, axis=1)`` sums it (x, y, then z),
+    three times faster: numpy reduces along a short axis three numbers at a time."""
+    return np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2])
+
+
 def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
     """Vertex normals of the triangles ``F`` over ``V`` with hard edges sharper than ``crease_degrees``.
 
@@ -919,27 +956,28 @@ def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
     area-weighted one). Linear in the faces: the fans are the connected components of the corners.
     Returns ``(keep, F', N)``: the old vertex of each new vertex (attributes follow as ``a[keep]``;
     vertices no face uses are kept), the faces over the new vertices and their normals
-    (unnormalised; computed relative to the mesh centre, precise at 1e5 offsets)."""
+    (unnormalised; :func:`_face_vectors`, precise at 1e5 offsets)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     n, m = len(V), len(F)
     if m == 0:
         return np.arange(n), F, np.zeros((n, 3))
-    Vc = V - V.mean(axis=0)
-    face = np.cross(Vc[F[:, 1]] - Vc[F[:, 0]], Vc[F[:, 2]] - Vc[F[:, 0]])
-    area = np.linalg.norm(face, axis=1)
+    face = _face_vectors(V, F)
+    area = _row_norms(face)
     unit = face / np.where(area > 0, area, 1.0)[:, None]
     corner = np.arange(3 * m).reshape(m, 3)                     # corner 3 f + k: vertex F[f, k] of face f
     # every face's three edges as (low vertex, high vertex) with the face's corners at those vertices
     start, stop = F, np.roll(F, -1, axis=1)
     c_start, c_stop = corner, np.roll(corner, -1, axis=1)
-    low, high = np.minimum(start, stop).ravel(), np.maximum(start, stop).ravel()
-    c_low = np.where(start <= stop, c_start, c_stop).ravel()
-    c_high = np.where(start <= stop, c_stop, c_start).ravel()
+    forward = start <= stop
+    low, high = np.where(forward, start, stop).ravel(), np.where(forward, stop, start).ravel()
+    c_low = np.where(forward, c_start, c_stop).ravel()
+    c_high = np.where(forward, c_stop, c_start).ravel()
     edge_face = np.repeat(np.arange(m), 3)
     real = low != high                                           # a face with a repeated vertex has no edge there
-    low, high, c_low, c_high, edge_face = low[real], high[real], c_low[real], c_high[real], edge_face[real]
+    if not real.all():
+        low, high, c_low, c_high, edge_face = low[real], high[real], c_low[real], c_high[real], edge_face[real]
     order = np.lexsort((high, low))                              # the faces of each edge next to each other
     low, high, c_low, c_high, edge_face = low[order], high[order], c_low[order], c_high[order], edge_face[order]
     same = (low[1:] == low[:-1]) & (high[1:] == high[:-1])       # neighbours along an edge (pairs in turn)
@@ -950,16 +988,18 @@ def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
     b = np.r_[c_low[1:][same][smooth], c_high[1:][same][smooth]]
     graph = coo_matrix((np.ones(len(a), np.int8), (a, b)), shape=(3 * m, 3 * m))
     count, fan = connected_components(graph, directed=False)
-    N = np.zeros((count, 3))
-    np.add.at(N, fan, np.repeat(face, 3, axis=0))
+    # each fan's faces summed in corner order (bincount adds as np.add.at does, many times faster)
+    N = np.stack([np.bincount(fan, np.repeat(face[:, k], 3), count) for k in range(3)], axis=1)
     keep = np.zeros(count, np.int64)
     keep[fan] = F.ravel()
-    unused = np.setdiff1d(np.arange(n), F.ravel())
+    used = np.zeros(n, bool)
+    used[F.ravel()] = True
+    unused = np.flatnonzero(~used)
     return np.r_[keep, unused], fan.reshape(m, 3), np.r_[N, np.zeros((len(unused), 3))]
 
 
 def _normalize(N: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(N, axis=1)
+    n = _row_norms(N)
     bad = ~np.isfinite(n) | (n < 1e-30)
     N = N / np.where(bad, 1.0, n)[:, None]
     N[bad] = (0.0, 1.0, 0.0)
