@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from ..scene import points_box
 from . import programs
 
 GL_SRGB8_ALPHA8 = 0x8C43
@@ -68,7 +69,9 @@ def interleave(mesh, origin=None) -> np.ndarray:
     n = len(mesh.positions)
     rows = np.zeros((n, 12), dtype=np.float32)
     positions = np.asarray(mesh.positions, dtype=np.float64)
-    rows[:, 0:3] = positions - (np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64))
+    # in float64, rounded to float32 as each block is written (no (N, 3) float64 difference made first)
+    np.subtract(positions, np.zeros(3) if origin is None else np.asarray(origin, dtype=np.float64),
+                out=rows[:, 0:3], casting="same_kind")
     rows[:, 3:6] = mesh.normals if mesh.normals is not None else (0.0, 1.0, 0.0)
     colors = np.asarray(mesh.colors if mesh.colors is not None else np.ones((n, 4)), np.float32)
     rows[:, 6:6 + colors.shape[1]] = colors
@@ -93,8 +96,9 @@ class ScenePass:
         self.clear()
         self.origin = self.choose_origin(scene)
         for mesh in scene.meshes:
-            vbo = self.ctx.buffer(interleave(mesh, self.origin).tobytes())
-            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+            # the arrays themselves, not .tobytes() copies: 290 MB less for 6 million vertices
+            vbo = self.ctx.buffer(interleave(mesh, self.origin))
+            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32))
             texture = None
             if mesh.texture is not None and mesh.uv is not None:
                 image = np.ascontiguousarray(mesh.texture, dtype=np.uint8)
@@ -115,11 +119,10 @@ class ScenePass:
         """The centre of the meshes' box when it lies farther from the world origin than the box's
         half-diagonal (a scene placed at 1e5 or 1e7), else the world origin: rebasing a scene that
         surrounds the origin gains nothing and only changes the float32 rounding of the pass."""
-        boxes = [np.asarray(m.positions, np.float64) for m in scene.meshes if len(m.positions)]
-        if not boxes:
+        boxes = np.array([points_box(m.positions) for m in scene.meshes if len(m.positions)])
+        if not len(boxes):
             return np.zeros(3)
-        lo = np.min([b.min(axis=0) for b in boxes], axis=0)
-        hi = np.max([b.max(axis=0) for b in boxes], axis=0)
+        lo, hi = boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)
         centre = 0.5 * (lo + hi)
         radius = 0.5 * float(np.linalg.norm(hi - lo))
         return centre if np.all(np.isfinite(centre)) and np.linalg.norm(centre) > radius else np.zeros(3)
