@@ -95,7 +95,7 @@ class Stages:
                   "note": note}
         self.records.append(record)
         shown = "" if peak is None else f"{peak:6.0f} MB"
-        rise = "" if peak is None or start is None else f"+{peak - start:.0f}"
+        rise = "" if peak is None or start is None else f"+{max(peak - start, 0):.0f}"
         print(f"{name:<34} {seconds:8.3f} s  {shown:>9} {rise:>6}  {record['rss_mb']:6.0f} MB  {note}", flush=True)
 
     def time(self, name: str) -> "Timed":
@@ -224,7 +224,7 @@ def editor_child(glb: str) -> None:
     window.open_scene(glb)
     say("editor: File > Open Scene", time.perf_counter() - start)
     wait(lambda: vp.frames > frames)
-    say("editor: open to first frame", time.perf_counter() - start, vp.last_quality)
+    say("editor: first frame (from the open)", time.perf_counter() - start, vp.last_quality)
     times = []
     for _ in range(10):
         frames, step = vp.frames, time.perf_counter()

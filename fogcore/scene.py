@@ -966,20 +966,25 @@ def _creased_normals(V: np.ndarray, F: np.ndarray, crease_degrees: float):
     face = _face_vectors(V, F)
     area = _row_norms(face)
     unit = face / np.where(area > 0, area, 1.0)[:, None]
-    corner = np.arange(3 * m).reshape(m, 3)                     # corner 3 f + k: vertex F[f, k] of face f
+    index = np.int32 if max(n, 3 * m) < 2 ** 31 else np.int64  # half the memory of int64 for the edge arrays
+    corner = np.arange(3 * m, dtype=index).reshape(m, 3)        # corner 3 f + k: vertex F[f, k] of face f
     # every face's three edges as (low vertex, high vertex) with the face's corners at those vertices
-    start, stop = F, np.roll(F, -1, axis=1)
-    c_start, c_stop = corner, np.roll(corner, -1, axis=1)
+    start = F.astype(index)
+    stop, c_stop = np.roll(start, -1, axis=1), np.roll(corner, -1, axis=1)
     forward = start <= stop
-    low, high = np.where(forward, start, stop).ravel(), np.where(forward, stop, start).ravel()
-    c_low = np.where(forward, c_start, c_stop).ravel()
-    c_high = np.where(forward, c_stop, c_start).ravel()
-    edge_face = np.repeat(np.arange(m), 3)
-    real = low != high                                           # a face with a repeated vertex has no edge there
+    edges = [np.where(forward, start, stop).ravel(), np.where(forward, stop, start).ravel(),
+             np.where(forward, corner, c_stop).ravel(), np.where(forward, c_stop, corner).ravel(),
+             np.repeat(np.arange(m, dtype=index), 3)]              # low, high, c_low, c_high, edge_face
+    del start, stop, c_stop, forward, corner
+    real = edges[0] != edges[1]                                  # a face with a repeated vertex has no edge there
     if not real.all():
-        low, high, c_low, c_high, edge_face = low[real], high[real], c_low[real], c_high[real], edge_face[real]
-    order = np.lexsort((high, low))                              # the faces of each edge next to each other
-    low, high, c_low, c_high, edge_face = low[order], high[order], c_low[order], c_high[order], edge_face[order]
+        for i in range(len(edges)):                               # one array at a time: one copy alive, not five
+            edges[i] = edges[i][real]
+    order = np.lexsort((edges[1], edges[0]))                     # the faces of each edge next to each other
+    for i in range(len(edges)):
+        edges[i] = edges[i][order]
+    low, high, c_low, c_high, edge_face = edges
+    del edges, order, real
     same = (low[1:] == low[:-1]) & (high[1:] == high[:-1])       # neighbours along an edge (pairs in turn)
     f, g = edge_face[:-1][same], edge_face[1:][same]
     smooth = (np.einsum("ij,ij->i", unit[f], unit[g]) >= math.cos(math.radians(crease_degrees))) \
