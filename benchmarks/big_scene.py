@@ -96,7 +96,7 @@ class Stages:
         self.records.append(record)
         shown = "" if peak is None else f"{peak:6.0f} MB"
         rise = "" if peak is None or start is None else f"+{max(peak - start, 0):.0f}"
-        print(f"{name:<34} {seconds:8.3f} s  {shown:>9} {rise:>6}  {record['rss_mb']:6.0f} MB  {note}", flush=True)
+        print(f"{name:<36} {seconds:8.3f} s  {shown:>9} {rise:>6}  {record['rss_mb']:6.0f} MB  {note}", flush=True)
 
     def time(self, name: str) -> "Timed":
         return Timed(self, name)
@@ -141,7 +141,7 @@ def core_stages(paths: dict[str, Path], out: Path, stages: Stages) -> None:
         del loaded
     mesh_mb = sum(a.nbytes for m in scene.meshes for a in (m.positions, m.normals, m.indices, m.colors)) / 2 ** 20
     positions_mb = sum(m.positions.nbytes for m in scene.meshes) / 2 ** 20
-    print(f"{'':<34} the GLB's arrays: {mesh_mb:.0f} MB, of which float64 positions {positions_mb:.0f} MB "
+    print(f"{'':<36} the GLB's arrays: {mesh_mb:.0f} MB, of which float64 positions {positions_mb:.0f} MB "
           f"(float32 would be {positions_mb / 2:.0f})", flush=True)
     design = out / "design.json"
     glb = str(paths["glb"])
@@ -157,7 +157,7 @@ def core_stages(paths: dict[str, Path], out: Path, stages: Stages) -> None:
             raise SystemExit(f"{' '.join(argv)}: exit {code}")
 
     ctx = create_context()
-    print(f"{'':<34} OpenGL: {renderer_string(ctx)}", flush=True)
+    print(f"{'':<36} OpenGL: {renderer_string(ctx)}", flush=True)
     renderer = FogRenderer(ctx)
     renderer.set_design(fogcore.load(design))
     with stages.time("upload (set_scene)"):
@@ -286,7 +286,7 @@ def main() -> None:
         sizes = ", ".join(f"{p.suffix[1:]} {p.stat().st_size / 2 ** 20:.0f} MB" for p in paths.values())
         print(f"heightfield of ~{args.triangles:,} triangles written in {time.perf_counter() - start:.1f} s ({sizes}); "
               f"{os.cpu_count()} cores", flush=True)
-        print(f"{'stage':<34} {'time':>10}  {'peak RSS, rise':>16}  {'after':>9}", flush=True)
+        print(f"{'stage':<36} {'time':>10}  {'peak RSS, rise':>16}  {'after':>9}", flush=True)
         core_stages(paths, folder, stages)
         if args.editor:
             editor_stages(paths["glb"], stages)
