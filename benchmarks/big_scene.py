@@ -91,7 +91,8 @@ class Stages:
         """One line: ``seconds``; the ``peak``, the resident memory at the ``start`` and after (``rss``) in MiB
         (None: not measured; ``rss``: this process's now); ``note``."""
         record = {"stage": name, "seconds": round(seconds, 3), "peak_mb": None if peak is None else round(peak),
-                  "start_mb": None if start is None else round(start), "rss_mb": round(rss_mb() if rss is None else rss),
+                  "start_mb": None if start is None else round(start),
+                  "rss_mb": round(rss_mb() if rss is None else rss),
                   "note": note}
         self.records.append(record)
         shown = "" if peak is None else f"{peak:6.0f} MB"
@@ -146,7 +147,8 @@ def core_stages(paths: dict[str, Path], out: Path, stages: Stages) -> None:
     design = out / "design.json"
     glb = str(paths["glb"])
     for name, argv in (("fogdesign new --preset", ["new", "--preset", PRESET, "--scene", glb, "--out", str(design)]),
-                       ("fogdesign render 800x600", ["render", str(design), "--scene", glb, "--out", str(out / "r.png")]),
+                       ("fogdesign render 800x600", ["render", str(design), "--scene", glb,
+                                                     "--out", str(out / "r.png")]),
                        ("fogdesign export threejs", ["export", "threejs", str(design), "--scene", glb,
                                                      "--out", str(out / "page")]),
                        ("fogdesign export mitsuba (64^3)", ["export", "mitsuba", str(design), "--scene", glb,

@@ -873,7 +873,7 @@ def _scene_mesh(name: str, geom, transform: np.ndarray, is_gltf: bool) -> SceneM
         F = np.arange(len(V), dtype=np.int64).reshape(-1, 3)
 
     if normals is None and len(V) == F.size and np.array_equal(F.reshape(-1), np.arange(F.size)):
-        # unshared (face colours, a flat glTF): every corner its own vertex, the normal its face's, as a
+        # unshared (face colours, a flat glTF, an STL): every corner its own vertex, the normal its face's, as a
         # crease would give them, without finding the edges of millions of faces no two of which share one
         normals = np.repeat(_face_vectors(V, F), 3, axis=0)
     elif normals is None or len(normals) != len(V):

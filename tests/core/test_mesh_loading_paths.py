@@ -65,7 +65,8 @@ def _reference_corner_normals(V, F, crease_degrees):
 @pytest.mark.parametrize("name", ["terrain.ply", "terrain.off", "terrain.obj"])
 def test_smooth_by_angle_matches_a_corner_by_corner_reference(tmp_path, name):
     path = tmp_path / name
-    trimesh.Trimesh(*_terrain(), process=False).export(path, **({"include_normals": False} if name.endswith(".obj") else {}))
+    options = {"include_normals": False} if name.endswith(".obj") else {}
+    trimesh.Trimesh(*_terrain(), process=False).export(path, **options)
     read = trimesh.load(path, process=False)                            # the vertices as the file gives them
     V, F = np.asarray(read.vertices, np.float64), np.asarray(read.faces, np.int64)
     unused = np.setdiff1d(np.arange(len(V)), F)                          # the OBJ reader drops the unused one
