@@ -10,9 +10,9 @@ from pathlib import Path
 
 from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QAbstractButton, QAbstractSpinBox, QApplication, QComboBox, QDialog, QDockWidget,
-                               QFileDialog, QGroupBox, QLabel, QLineEdit, QMainWindow, QMessageBox, QScrollArea,
-                               QTabWidget, QToolBar, QWidget)
+from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QApplication,
+                               QComboBox, QDialog, QDockWidget, QFileDialog, QGroupBox, QLabel, QLineEdit, QMainWindow,
+                               QMessageBox, QScrollArea, QTabWidget, QToolBar, QWidget)
 
 import numpy as np
 
@@ -725,6 +725,11 @@ class MainWindow(QMainWindow):
             event.ignore()
 
 
+# the keys a slider, drop-down list or list moves by (key, modifiers), which are the window's shortcuts elsewhere
+_MOVE_KEYS = {(Qt.Key_Home, Qt.NoModifier), (Qt.Key_End, Qt.NoModifier),
+              (Qt.Key_Left, Qt.AltModifier), (Qt.Key_Right, Qt.AltModifier)}
+
+
 class PanelKeys(QObject):
     """The window's keys where the focus is in a panel (an app-wide event filter on ShortcutOverride).
 
@@ -742,6 +747,12 @@ class PanelKeys(QObject):
     it, as everywhere in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
     and left the box as it was. Elsewhere (the viewport, the timeline, the term list) Space plays.
 
+    Home, End, Alt+Left and Alt+Right on a focused slider, drop-down list or list (the term list) move
+    it, as in any form (a slider to its ends or a step, a list to its first or last row), and F there
+    picks the next item starting with F: Go to Start / End, Previous / Next Key and View > Frame Scene
+    took them, so Home on a slider moved the time to 0 and left the slider where it was. In the
+    viewport and the timeline's key strip they stay the window's.
+
     A floating dock's widgets count as the window's: its shortcuts act there too (a floating dock is
     a tool window of it)."""
 
@@ -758,11 +769,14 @@ class PanelKeys(QObject):
         if isinstance(obj, (QLineEdit, QAbstractSpinBox)) and (event.matches(QKeySequence.Undo)
                                                                 or event.matches(QKeySequence.Redo)):
             return True     # left unaccepted: the window's Undo / Redo shortcut takes the key
-        if event.modifiers() != Qt.NoModifier or obj is not QApplication.focusWidget():
+        if obj is not QApplication.focusWidget():
             return False
-        if (event.key() == Qt.Key_Tab and obj is not self.window.viewport
-                or event.key() == Qt.Key_Space and isinstance(obj, (QAbstractButton, QComboBox, QGroupBox))):
-            event.accept()  # the widget's own key: Qt moves the focus on, ticks or presses the widget
+        key = (event.key(), event.modifiers() & ~Qt.KeypadModifier)
+        if (key == (Qt.Key_Tab, Qt.NoModifier) and obj is not self.window.viewport
+                or key == (Qt.Key_Space, Qt.NoModifier) and isinstance(obj, (QAbstractButton, QComboBox, QGroupBox))
+                or key in _MOVE_KEYS and isinstance(obj, (QAbstractSlider, QComboBox, QAbstractItemView))
+                or key == (Qt.Key_F, Qt.NoModifier) and isinstance(obj, (QComboBox, QAbstractItemView))):
+            event.accept()  # the widget's own key: Qt moves the focus on, ticks, presses or moves the widget
             return True
         return False
 

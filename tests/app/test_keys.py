@@ -215,6 +215,52 @@ def test_space_ticks_a_focused_checkbox_presses_a_button_and_plays_elsewhere(qtb
     assert name.text().endswith(" b") and not player.playing
 
 
+def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_window_s_elsewhere(
+        qtbot, window, show_active):
+    """Home, End, Alt+Left / Alt+Right and F went to Go to Start / End, Previous / Next Key and Frame
+    Scene with the focus anywhere: Home on the weight's slider set the time to 0 and left the slider
+    where it was; Home and End in the term list did not select its first or last row, nor F the next
+    term starting with F. A focused slider or list takes them; in the viewport they are the window's."""
+    window.open_design(FIG10)                                   # keys at 0, 8, 10, 16, 20 s
+    vp = show_active(window, (1400, 900))
+    doc, view = window.document, window.view
+    doc.edit_term(2, name="far haze")
+    doc.select(0)
+    camera = vp.camera
+    vp.setFocus()
+    camera.distance, camera.yaw = 12345.0, 0.5                  # no frame of the scene looks so
+    view.set_time(5.0)
+    slider = window.inspector.common.weight.slider
+    slider.setValue((slider.minimum() + slider.maximum()) // 2)
+    middle = slider.value()
+    _type_to_window(qtbot, window, slider, Qt.Key_Home)
+    assert slider.value() == slider.minimum() and view.t == 5.0
+    _type_to_window(qtbot, window, slider, Qt.Key_End)
+    assert slider.value() == slider.maximum() and view.t == 5.0
+    slider.setValue(middle)
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Left, Qt.AltModifier)
+    assert slider.value() == middle - slider.singleStep() and view.t == 5.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert slider.value() == middle and view.t == 5.0
+    terms = window.term_list.list
+    _type_to_window(qtbot, window, terms, Qt.Key_End)
+    assert doc.selected == len(doc.design.terms) - 1 and view.t == 5.0
+    _type_to_window(qtbot, window, terms, Qt.Key_Home)
+    assert doc.selected == 0 and view.t == 5.0
+    _type_to_window(qtbot, window, terms, Qt.Key_F)
+    assert doc.selected == 2 and camera.distance == 12345.0     # the term named "far haze", not framed
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert view.t == 5.0
+    _type_to_window(qtbot, window, vp, Qt.Key_End)
+    assert view.t == 20.0
+    _type_to_window(qtbot, window, vp, Qt.Key_Home)
+    assert view.t == 0.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert view.t > 0.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_F)
+    assert camera.distance != 12345.0                           # framed
+
+
 def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, window, show_active):
     """A floating dock is a window of its own whose keys still reach the main window's shortcuts: there
     Space on a checkbox played and Tab in a position's x box turned fly mode on, as in a docked panel
