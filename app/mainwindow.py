@@ -254,6 +254,7 @@ class MainWindow(QMainWindow):
         self.paste_action = self._action(edit, "&Paste Terms", self._paste, QKeySequence.Paste,
                                          "Insert the clipboard's terms (a term's JSON, a list of them or a "
                                          "design) after the selected term")
+        edit.addAction(self.term_list.remove_action)
         self.document.selection_changed.connect(self._enable_term_actions)
         self._enable_term_actions()
         design = bar.addMenu("&Design")

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QAction, QKeySequence, QShortcut
+from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QHBoxLayout, QListWidget, QListWidgetItem, QMenu, QToolButton
 
 from fogcore.families import FAMILIES
@@ -28,8 +28,14 @@ class TermListPanel(DocumentPanel):
         self.list.currentRowChanged.connect(self._on_row_change)
         self.list.itemChanged.connect(self._on_item_change)
         self.list.setMinimumHeight(120)
-        remove = QShortcut(QKeySequence.Delete, self.list, self._remove)
-        remove.setContext(Qt.WidgetShortcut)     # the list's own key (the timeline's Delete removes keys)
+        # Edit > Remove Term: the menu shows its key, Delete, which acts in the list alone (in a text box
+        # it deletes a character, on the timeline's key strip it removes the selected key)
+        self.remove_action = QAction("Re&move Term", self.list)
+        self.remove_action.setShortcut(QKeySequence.Delete)
+        self.remove_action.setShortcutContext(Qt.WidgetShortcut)
+        self.remove_action.setStatusTip("Remove the selected term (one undo step)")
+        self.remove_action.triggered.connect(self._remove)
+        self.list.addAction(self.remove_action)
         layout.addWidget(self.list, 1)
 
         buttons = QHBoxLayout()
@@ -102,7 +108,7 @@ class TermListPanel(DocumentPanel):
 
     def _update_buttons(self) -> None:
         i, n = self.document.selected, len(self.document.design.terms)
-        for b in (self.remove_button, self.duplicate_button):
+        for b in (self.remove_button, self.duplicate_button, self.remove_action):
             b.setEnabled(i >= 0)
         self.up_button.setEnabled(i > 0)
         self.down_button.setEnabled(0 <= i < n - 1)

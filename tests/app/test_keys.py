@@ -261,6 +261,35 @@ def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_win
     assert camera.distance != 12345.0                           # framed
 
 
+def test_edit_remove_term_removes_the_selected_term_in_one_step_and_delete_is_its_key_in_the_list(
+        qtbot, window, show_active):
+    """There was no Edit menu item removing a term: the Delete key did it in the term list alone, which
+    the menus did not tell. Edit > Remove Term (greyed out with no term selected, its key shown as Del)
+    removes the selected term in one undo step; Delete in the list does it, in a text box it deletes a
+    character and removes no term."""
+    show_active(window, (1400, 900))
+    doc = window.document
+    edit = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Edit")
+    action = next(a for a in edit.actions() if a.text() == "Re&move Term")
+    assert action.shortcut().toString() == "Del"
+    doc.select(-1)
+    assert not action.isEnabled()
+    doc.select(1)
+    assert action.isEnabled()
+    before, steps = doc.design, doc.undo_stack.count()
+    action.trigger()
+    assert doc.design.terms == before.terms[:1] + before.terms[2:] and doc.undo_stack.count() == steps + 1
+    doc.undo_stack.undo()
+    assert doc.design == before
+    name = window.inspector.common.name
+    _type_to_window(qtbot, window, name, Qt.Key_Home)
+    text = name.text()
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Delete)
+    assert name.text() == text[1:] and doc.design == before
+    _type_to_window(qtbot, window, window.term_list.list, Qt.Key_Delete)
+    assert doc.design.terms == before.terms[:1] + before.terms[2:] and doc.undo_stack.count() == steps + 1
+
+
 def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, window, show_active):
     """A floating dock is a window of its own whose keys still reach the main window's shortcuts: there
     Space on a checkbox played and Tab in a position's x box turned fly mode on, as in a docked panel
