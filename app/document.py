@@ -27,6 +27,8 @@ from fogcore.animation import pointer_tokens
 from fogcore.retarget import follow_terms
 from fogcore.terms import Term
 
+from .literal_text import menu_text
+
 
 class DesignCommand(QUndoCommand):
     """Replace the document's design (and selection); undo puts the old one back."""
@@ -35,7 +37,9 @@ class DesignCommand(QUndoCommand):
 
     def __init__(self, document: "Document", before: FogDesign, after: FogDesign, text: str,
                  merge=None, selection_before: int = -1, selection_after: int = -1):
-        super().__init__(text)
+        # the text before the line break is the command's (the history's), the one after it the Undo /
+        # Redo menu items' (QUndoCommand.actionText), where an '&' would underline the next letter
+        super().__init__(f"{text}\n{menu_text(text)}")
         self.document = document
         self.before, self.after = before, after
         self.merge = merge

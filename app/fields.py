@@ -16,6 +16,8 @@ from PySide6.QtGui import QColor, QValidator
 from PySide6.QtWidgets import (QColorDialog, QDoubleSpinBox, QHBoxLayout, QLineEdit, QPushButton, QSlider,
                                QVBoxLayout, QWidget)
 
+from .literal_text import menu_text
+
 SLIDER_STEPS = 1000
 
 
@@ -395,7 +397,7 @@ def set_title(box, title: str) -> None:
     """setTitle only when it differs (a group box's new title relays out everything in it). ``title``
     as written: an ``&`` (a term named 'R&D') is shown, not taken for an Alt letter ('point: RD', and
     Alt+D, the Design menu's, went to the group box)."""
-    title = title.replace("&", "&&")
+    title = menu_text(title)
     if box.title() != title:
         box.setTitle(title)
 

@@ -33,6 +33,7 @@ from .export_scene_dialogs import add_scene_export_menu
 from .fields import DecadesSpinBox, NumberBox, set_spin
 from .global_panel import GlobalPanel
 from .inspector import InspectorPanel
+from .literal_text import menu_text
 from .preset_gallery import PresetGallery
 from .quick_start import show_quick_start
 from .recovery import Autosaver, RecoveryError, read_session
@@ -82,12 +83,6 @@ def first_run_size(width: int, height: int) -> tuple[int, int]:
     if width < 1600 or height < 900:
         return width, height
     return min(int(width * 0.9), 1920), min(int(height * 0.9), 1200)
-
-
-def menu_text(name: str) -> str:
-    """``name`` (a camera's, a file's path) as a menu item shows it: an ``&`` in it is an ``&``, not
-    the underline of an Alt letter ('R&D' showed as 'RD')."""
-    return name.replace("&", "&&")
 
 
 def load_scene(path, up=None):

@@ -479,6 +479,20 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "constant: constant 1"
 
 
+def test_undo_and_redo_show_a_term_name_s_ampersand(window):
+    """Edit > Undo read 'Undo Change weight of RD' for a term named 'R&D': the command's text went
+    into the menu item as written, its '&' taken for an Alt letter. The items show the name as written
+    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'."""
+    doc = window.document
+    doc.edit_term(4, name="R&D")
+    doc.edit_term(4, weight=0.5)
+    command = doc.undo_stack.command(doc.undo_stack.index() - 1)
+    assert command.text() == "Change weight of R&D"
+    assert window.undo_action.text() == "&Undo Change weight of R&&D"
+    doc.undo_stack.undo()
+    assert window.redo_action.text() == "&Redo Change weight of R&&D"
+
+
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
     """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
     which a menu shows beside its items. It is in the menu's shortcut column."""
