@@ -215,6 +215,81 @@ def test_space_ticks_a_focused_checkbox_presses_a_button_and_plays_elsewhere(qtb
     assert name.text().endswith(" b") and not player.playing
 
 
+def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_window_s_elsewhere(
+        qtbot, window, show_active):
+    """Home, End, Alt+Left / Alt+Right and F went to Go to Start / End, Previous / Next Key and Frame
+    Scene with the focus anywhere: Home on the weight's slider set the time to 0 and left the slider
+    where it was; Home and End in the term list did not select its first or last row, nor F the next
+    term starting with F. A focused slider or list takes them; in the viewport they are the window's."""
+    window.open_design(FIG10)                                   # keys at 0, 8, 10, 16, 20 s
+    vp = show_active(window, (1400, 900))
+    doc, view = window.document, window.view
+    doc.edit_term(2, name="far haze")
+    doc.select(0)
+    camera = vp.camera
+    vp.setFocus()
+    camera.distance, camera.yaw = 12345.0, 0.5                  # no frame of the scene looks so
+    view.set_time(5.0)
+    slider = window.inspector.common.weight.slider
+    slider.setValue((slider.minimum() + slider.maximum()) // 2)
+    middle = slider.value()
+    _type_to_window(qtbot, window, slider, Qt.Key_Home)
+    assert slider.value() == slider.minimum() and view.t == 5.0
+    _type_to_window(qtbot, window, slider, Qt.Key_End)
+    assert slider.value() == slider.maximum() and view.t == 5.0
+    slider.setValue(middle)
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Left, Qt.AltModifier)
+    assert slider.value() == middle - slider.singleStep() and view.t == 5.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert slider.value() == middle and view.t == 5.0
+    terms = window.term_list.list
+    _type_to_window(qtbot, window, terms, Qt.Key_End)
+    assert doc.selected == len(doc.design.terms) - 1 and view.t == 5.0
+    _type_to_window(qtbot, window, terms, Qt.Key_Home)
+    assert doc.selected == 0 and view.t == 5.0
+    _type_to_window(qtbot, window, terms, Qt.Key_F)
+    assert doc.selected == 2 and camera.distance == 12345.0     # the term named "far haze", not framed
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert view.t == 5.0
+    _type_to_window(qtbot, window, vp, Qt.Key_End)
+    assert view.t == 20.0
+    _type_to_window(qtbot, window, vp, Qt.Key_Home)
+    assert view.t == 0.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
+    assert view.t > 0.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_F)
+    assert camera.distance != 12345.0                           # framed
+
+
+def test_edit_remove_term_removes_the_selected_term_in_one_step_and_delete_is_its_key_in_the_list(
+        qtbot, window, show_active):
+    """There was no Edit menu item removing a term: the Delete key did it in the term list alone, which
+    the menus did not tell. Edit > Remove Term (greyed out with no term selected, its key shown as Del)
+    removes the selected term in one undo step; Delete in the list does it, in a text box it deletes a
+    character and removes no term."""
+    show_active(window, (1400, 900))
+    doc = window.document
+    edit = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Edit")
+    action = next(a for a in edit.actions() if a.text() == "Re&move Term")
+    assert action.shortcut().toString() == "Del"
+    doc.select(-1)
+    assert not action.isEnabled()
+    doc.select(1)
+    assert action.isEnabled()
+    before, steps = doc.design, doc.undo_stack.count()
+    action.trigger()
+    assert doc.design.terms == before.terms[:1] + before.terms[2:] and doc.undo_stack.count() == steps + 1
+    doc.undo_stack.undo()
+    assert doc.design == before
+    name = window.inspector.common.name
+    _type_to_window(qtbot, window, name, Qt.Key_Home)
+    text = name.text()
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Delete)
+    assert name.text() == text[1:] and doc.design == before
+    _type_to_window(qtbot, window, window.term_list.list, Qt.Key_Delete)
+    assert doc.design.terms == before.terms[:1] + before.terms[2:] and doc.undo_stack.count() == steps + 1
+
+
 def test_in_a_floating_dock_the_focused_widget_keeps_its_space_and_tab(qtbot, window, show_active):
     """A floating dock is a window of its own whose keys still reach the main window's shortcuts: there
     Space on a checkbox played and Tab in a position's x box turned fly mode on, as in a docked panel
@@ -402,6 +477,20 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "point: R&&D"          # Qt's text for a shown '&'
     doc.select(0)
     assert window.inspector.common.title() == "constant: constant 1"
+
+
+def test_undo_and_redo_show_a_term_name_s_ampersand(window):
+    """Edit > Undo read 'Undo Change weight of RD' for a term named 'R&D': the command's text went
+    into the menu item as written, its '&' taken for an Alt letter. The items show the name as written
+    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'."""
+    doc = window.document
+    doc.edit_term(4, name="R&D")
+    doc.edit_term(4, weight=0.5)
+    command = doc.undo_stack.command(doc.undo_stack.index() - 1)
+    assert command.text() == "Change weight of R&D"
+    assert window.undo_action.text() == "&Undo Change weight of R&&D"
+    doc.undo_stack.undo()
+    assert window.redo_action.text() == "&Redo Change weight of R&&D"
 
 
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
