@@ -106,8 +106,13 @@ def gpu_cases(draw, kind, far=False):
     pairs = [draw(segments(term)) for _ in range(48)]
     O = np.array([o for o, _ in pairs])
     P = np.array([p for _, p in pairs])
-    lengths = np.linalg.norm(P - O, axis=1)
-    keep = lengths < 2e3          # below max_distance, away from f's jump there
+    return _case(draw, term, O, P, far)
+
+
+def _case(draw, term, O, P, far):
+    """(design, O, P, eye) for ``term``'s segments: those under 2e3 long (below max_distance, away from
+    f's jump there), and with ``far`` the term and the eye moved 1e6 to 1e8 from the origin."""
+    keep = np.linalg.norm(P - O, axis=1) < 2e3
     O, P = O[keep], P[keep]
     eye = np.zeros(3)
     if far:
@@ -169,14 +174,7 @@ def polynomial_cases(draw, k, tiling, far=False):
             if not over.any():
                 break
             P[over] = O[over] + 0.5 * (P[over] - O[over])
-    keep = np.linalg.norm(P - O, axis=1) < 2e3
-    O, P = O[keep], P[keep]
-    eye = np.zeros(3)
-    if far:
-        T = np.asarray(draw(st.sampled_from([(1.0, 0.0, 0.0), (0.0, 0.6, 0.8), (-0.48, 0.6, 0.64)]))) \
-            * draw(log10_uniform(6, 8))
-        term, eye = translated(term, T), T
-    return fogcore.FogDesign(terms=(term,), max_distance=1e4), O, P, eye
+    return _case(draw, term, O, P, far)
 
 
 EPS32 = float(np.finfo(np.float32).eps)
