@@ -96,6 +96,7 @@ __all__ = [
     "Sun",
     "load_scene",
     "points_box",
+    "far_centre",
     "DEFAULT_AMBIENT",
     "DEFAULT_SKY_COLOR",
     "DEFAULT_GREY",
@@ -308,6 +309,17 @@ def points_box(points) -> np.ndarray:
     6 million vertices of a 2-million-triangle glTF)."""
     p = np.asarray(points)
     return np.array([[p[:, k].min() for k in range(3)], [p[:, k].max() for k in range(3)]], np.float64)
+
+
+def far_centre(box) -> np.ndarray:
+    """The centre of ``box`` ((2, 3) float64, min then max, scene units) when it lies farther from the world
+    origin than the box's half-diagonal (a scene placed at 1e5, or georeferenced at 5e6), else the world
+    origin (0, 0, 0): a point that positions relative to it stay small about, for a renderer that works in
+    float32. Rebasing a scene that surrounds the origin gains nothing and only changes the float32 rounding."""
+    lo, hi = np.asarray(box, np.float64)
+    centre = 0.5 * (lo + hi)
+    radius = 0.5 * float(np.linalg.norm(hi - lo))
+    return centre if np.all(np.isfinite(centre)) and np.linalg.norm(centre) > radius else np.zeros(3)
 
 
 @dataclass

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from ..scene import points_box
+from ..scene import far_centre, points_box
 from . import programs
 
 GL_SRGB8_ALPHA8 = 0x8C43
@@ -116,16 +116,12 @@ class ScenePass:
 
     @staticmethod
     def choose_origin(scene) -> np.ndarray:
-        """The centre of the meshes' box when it lies farther from the world origin than the box's
-        half-diagonal (a scene placed at 1e5 or 1e7), else the world origin: rebasing a scene that
-        surrounds the origin gains nothing and only changes the float32 rounding of the pass."""
+        """The meshes' box's :func:`~fogcore.scene.far_centre`: its centre when the box lies farther from
+        the world origin than its half-diagonal (a scene placed at 1e5 or 1e7), else the world origin."""
         boxes = np.array([points_box(m.positions) for m in scene.meshes if len(m.positions)])
         if not len(boxes):
             return np.zeros(3)
-        lo, hi = boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)
-        centre = 0.5 * (lo + hi)
-        radius = 0.5 * float(np.linalg.norm(hi - lo))
-        return centre if np.all(np.isfinite(centre)) and np.linalg.norm(centre) > radius else np.zeros(3)
+        return far_centre([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
 
     def mesh_view_proj(self, view_proj: np.ndarray) -> np.ndarray:
         """``view_proj`` (world -> clip) composed, in float64, with the translation from the uploaded
