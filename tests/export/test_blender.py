@@ -3,14 +3,11 @@
 Blender runs in a child process (bpy keeps one global state per process)."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from volume_samples import ROOT, SCENES
+from volume_samples import SCENES, python
 from fogcore.export import volume
 from fogcore.export.grid import BakeGrid
 from fogcore.scene import load_scene
@@ -20,14 +17,6 @@ HERE = Path(__file__).parent
 BOUNDS = ((-0.8, -0.6, -0.7), (0.9, 0.7, 0.75))
 X0, X1, W, H, SPP, BLOCK, SUB = -1.05, 1.15, 64, 48, 64, 16, 3
 Y0, Y1 = 0.05 - (X1 - X0) * H / W / 2, 0.05 + (X1 - X0) * H / W / 2
-
-
-def python(*args, timeout=300):
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
-    result = subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, timeout=timeout,
-                            env=env)
-    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
-    return result
 
 
 def test_cycles_transmittance_through_density_vdb(tmp_path, blob):

@@ -1,6 +1,9 @@
 """Designs and helpers shared by the export tests (volumes, Mitsuba, Blender)."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -33,3 +36,12 @@ def centres_by_formula(bounds, resolution):
             out[k, j, :, 1] = y0 + (j + 0.5) * (y1 - y0) / ny
             out[k, j, :, 2] = z0 + (k + 0.5) * (z1 - z0) / nz
     return out
+
+
+def python(*args, timeout=300):
+    """Run this Python with ``args`` (the checkout first on its path); assert it exits 0; the finished process."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    result = subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, timeout=timeout,
+                            env=env)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    return result
