@@ -77,6 +77,7 @@ def _bake(window, what: str, title: str, bake) -> list[str]:
 
 def export_mitsuba_dialog(window) -> list[str]:
     """Ask for the grid and the folder, write the Mitsuba 3 scene there; returns the paths written."""
+    from fogcore.export.local_frame import frame_clause
     from fogcore.export.mitsuba import render_hint, write_mitsuba
 
     what, title = "Mitsuba 3 scene", "Export Mitsuba 3 scene"
@@ -93,13 +94,14 @@ def export_mitsuba_dialog(window) -> list[str]:
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
-                                   f"{render_hint(Path(folder) / 'scene.xml')}", 15000)
+                                   f"{frame_clause(scene.bounds)}{render_hint(Path(folder) / 'scene.xml')}", 15000)
     return files
 
 
 def export_blender_dialog(window) -> list[str]:
     """Ask for the grid and the .blend, write it (density.vdb and volume.json beside it); returns the paths."""
     from fogcore.export.blender import INSTALL_HINT, bpy_available, write_blend_apart
+    from fogcore.export.local_frame import frame_clause
 
     what, title = "Blender scene", "Export Blender scene"
     if window.view.scene is not None and not bpy_available():
@@ -122,7 +124,8 @@ def export_blender_dialog(window) -> list[str]:
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
-                                   "and volume.json beside it; open it in Blender and render with Cycles", 15000)
+                                   f"and volume.json beside it; {frame_clause(scene.bounds)}open it in Blender and "
+                                   "render with Cycles", 15000)
     return files
 
 

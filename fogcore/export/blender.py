@@ -12,6 +12,11 @@ Axes: fogdesign is y up, Blender z up; every object gets :data:`Y_UP_TO_Z_UP`
 (x, y, z) -> (x, -z, y), the glTF importer's convention, and keeps its data in
 fogdesign's coordinates (the VDB's own transform included).
 
+Far from the world origin (a georeferenced scene), those coordinates are relative to
+:func:`~fogcore.export.local_frame.local_origin` (the vertices, the camera, the VDB's transform): Cycles and
+Blender's objects are float32, 0.5 m steps at 5e6. The note in the file, its scene's ``fogdesign_origin``
+property (Blender's axes) and the command's line name that point.
+
 Needs Blender's ``bpy`` module (``pip install '.[blender]' in the fogdesign checkout``); it is
 imported only when the format runs.
 """
@@ -26,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
+from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_text, origin_words
 
 INSTALL_HINT = "the blender format needs Blender's bpy module: pip install '.[blender]' in the fogdesign checkout (Python 3.11)"
 Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
@@ -114,14 +120,15 @@ def to_blender(v) -> np.ndarray:
     return Y_UP_TO_Z_UP[:3, :3] @ np.asarray(v, float)
 
 
-def add_scene(bpy, scene, camera_name=None) -> None:
-    """The scene's meshes, its camera (the named or default one, or a :class:`~fogcore.scene.Camera`) and its sun."""
+def add_scene(bpy, scene, camera_name=None, origin=(0.0, 0.0, 0.0)) -> None:
+    """The scene's meshes, its camera (the named or default one, or a :class:`~fogcore.scene.Camera`) and its sun,
+    their positions relative to the world point ``origin`` (scene units, fogdesign's axes)."""
     from mathutils import Vector
 
     for mesh in scene.meshes:
         data = bpy.data.meshes.new(mesh.name)
         data.vertices.add(len(mesh.positions))
-        data.vertices.foreach_set("co", mesh.positions.astype(np.float32).ravel())
+        data.vertices.foreach_set("co", (mesh.positions - origin).astype(np.float32).ravel())
         n = len(mesh.indices)
         data.loops.add(3 * n)
         data.loops.foreach_set("vertex_index", mesh.indices.astype(np.int32).ravel())
@@ -140,7 +147,7 @@ def add_scene(bpy, scene, camera_name=None) -> None:
         obj = bpy.data.objects.new(mesh.name, data)
         obj.matrix_world = _matrix(Y_UP_TO_Z_UP)
         bpy.context.scene.collection.objects.link(obj)
-    cam = scene.camera(camera_name)
+    cam = local_camera(scene.camera(camera_name), origin)
     data = bpy.data.cameras.new("camera")
     data.sensor_fit = "VERTICAL"
     data.angle_y = np.radians(cam.fov_y)
@@ -160,14 +167,20 @@ def add_scene(bpy, scene, camera_name=None) -> None:
     bpy.context.scene.collection.objects.link(sun)
 
 
-def add_note(bpy, design, grid, t: float) -> None:
-    """A text block ``fogdesign`` saying what was baked and what the volume cannot carry."""
+def add_note(bpy, design, grid, t: float, origin=(0.0, 0.0, 0.0)) -> None:
+    """A text block ``fogdesign`` saying what was baked and what the volume cannot carry; for a scene written in
+    a local frame, where its origin is (and the scene's ``fogdesign_origin``, that point in Blender's axes)."""
     from .volume import LIMITS
 
     note = bpy.data.texts.new("fogdesign")
     note.write(f"The fog of {design.name or 'the design'} baked into density.vdb on "
                f"{'x'.join(map(str, grid.resolution))} cells at t = {t} s.\nIt cannot carry:\n"
                + "".join(f"- {line}\n" for line in LIMITS))
+    if not is_world(origin):
+        note.write(f"Far from the origin: {origin_words(origin)} (fogdesign's axes, y up); in Blender's axes "
+                   f"(z up) the point is {origin_text(to_blender(origin))}, the scene's property "
+                   "'fogdesign_origin'.\n")
+        bpy.context.scene["fogdesign_origin"] = to_blender(origin).tolist()
 
 
 def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
@@ -186,15 +199,16 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 
     out = Path(out)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    origin = local_origin(scene.bounds)
     files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel,
-                          serves=out.name)
+                          serves=out.name, origin=origin)
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
-        add_scene(bpy, scene, camera)
+        add_scene(bpy, scene, camera, origin)
         set_world_color(bpy, scene.sky_color)
         add_fog_volume(bpy, "//density.vdb", design.fog_color)
         set_up_cycles(bpy, size[0], size[1], samples)
-        add_note(bpy, design, grid, t)
+        add_note(bpy, design, grid, t, origin)
         fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".blend", dir=out.parent)
         os.close(fd)
         bpy.context.preferences.filepaths.save_version = 0      # no .blend1 backup of the temporary
@@ -362,5 +376,5 @@ def _run(args) -> int:
     files = bake_with_progress(args.design, lambda progress: write_blend(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
-          "render it in Blender (Cycles)")
+          f"{frame_clause(scene.bounds)}render it in Blender (Cycles)")
     return 0

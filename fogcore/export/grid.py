@@ -76,6 +76,12 @@ class BakeGrid:
         z, y, x = np.meshgrid(self.centers(2)[z0:z1], self.centers(1), self.centers(0), indexing="ij")
         return np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
 
+    def shifted(self, origin) -> "BakeGrid":
+        """The same cells with the world point ``origin`` (3, scene units) subtracted from the bounds, in
+        float64: the grid as a file placed in a local frame holds it (:mod:`fogcore.export.local_frame`)."""
+        origin = np.asarray(origin, np.float64)
+        return BakeGrid((tuple(self.lo - origin), tuple(self.hi - origin)), self.resolution)
+
     def index_to_world(self) -> np.ndarray:
         """4x4 matrix (column vectors) taking index (i, j, k) = (x, y, z cell) to its centre in world space."""
         m = np.eye(4)

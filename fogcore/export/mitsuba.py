@@ -11,6 +11,10 @@ and, when its eye is inside the box, the camera lie in it. The camera is the
 scene's (perspective, vertical field of view), the sun a ``directional``
 emitter, the sky a ``constant`` emitter of the scene's sky colour.
 
+Far from the world origin (a georeferenced scene), every position (the PLY vertices, the camera, the fog's
+box) is written relative to :func:`~fogcore.export.local_frame.local_origin`, which the XML's comment, the
+``volume.json`` and the command's line name: Mitsuba computes in float32, 0.5 m steps at 5e6.
+
 What it cannot carry: the in-scattering glow (the path tracer computes its own
 scattering from the sun and sky instead), the design's distances and max
 opacity, and any animation beyond the one baked time.
@@ -24,6 +28,7 @@ import numpy as np
 
 from ..overwrite import check_replaceable, has_header
 from .cli_common import add_scene_bake_arguments, bake_with_progress, check_out_folder, guarded, scene_bake_inputs
+from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_words
 
 CLI_VARIANT = "scalar_rgb"
 """The variant the printed ``mitsuba -m ...`` command names: the CLI's default (llvm_ad_rgb) JITs through the
@@ -84,8 +89,13 @@ def _matrix(m) -> str:
     return " ".join(f"{float(v):.9g}" for v in np.asarray(m).ravel())
 
 
-def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
-    """The Mitsuba 3 XML (version 3.0.0) of ``scene`` with the fog of ``grid`` read from density.vol."""
+def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0.0, 0.0, 0.0)) -> str:
+    """The Mitsuba 3 XML (version 3.0.0) of ``scene`` with the fog of ``grid`` read from density.vol.
+
+    ``grid`` and ``camera`` are the world's; the XML places them relative to the world point ``origin``
+    (:mod:`~fogcore.export.local_frame`, as the meshes' PLY files are written) and its comment says so when
+    that is not the world origin."""
+    grid, camera = grid.shifted(origin), local_camera(camera, origin)
     lo, hi = grid.lo, grid.hi
     inside = bool(np.all(camera.eye > lo) and np.all(camera.eye < hi))
     cube = np.eye(4)
@@ -98,7 +108,8 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files) -> str:
     lines = [
         '<scene version="3.0.0">',
         "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells} cells; '
-                        f'cannot carry: {"; ".join(LIMITS)}'),
+                        f'cannot carry: {"; ".join(LIMITS)}'
+                        + ("" if is_world(origin) else f"; {origin_words(origin)}")),
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',
@@ -169,6 +180,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     out_dir = Path(out_dir)
     cam = scene.camera(camera)
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    origin = local_origin(scene.bounds)
     earlier = ["scene.xml", "meshes"] if has_header(out_dir / "scene.xml", XML_MARK) else []
     check_replaceable(out_dir, ["scene.xml", "meshes"], earlier)
     created = not out_dir.exists()
@@ -180,11 +192,12 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
         names = []
         for i, mesh in enumerate(scene.meshes):
             name = f"meshes/{i:02d}_{''.join(c if c.isalnum() or c in '-_' else '_' for c in mesh.name)}.ply"
-            write_ply(stage / name, mesh.positions, mesh.indices, mesh.colors)
+            write_ply(stage / name, mesh.positions - origin, mesh.indices, mesh.colors)
             names.append(name)
-        (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names), encoding="utf-8")
+        (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names, origin),
+                                         encoding="utf-8")
         written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel,
-                                serves="scene.xml")
+                                serves="scene.xml", origin=origin)
         if (out_dir / "meshes").exists():
             shutil.rmtree(out_dir / "meshes")
         os.replace(stage / "meshes", out_dir / "meshes")
@@ -215,5 +228,5 @@ def _run(args) -> int:
     bake_with_progress(args.design, lambda progress: write_mitsuba(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"{render_hint(out / 'scene.xml')}")
+          f"{frame_clause(scene.bounds)}{render_hint(out / 'scene.xml')}")
     return 0

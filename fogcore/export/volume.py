@@ -48,6 +48,7 @@ from ..design import FogDesign
 from ..errors import UsageError
 from ..overwrite import CREATOR, check_not_serving_another, check_replaceable, record_files
 from .grid import BakeGrid, GridError
+from .local_frame import is_world, origin_words
 
 FORMATS = ("npy", "vol", "vdb")
 SLAB_POINTS = 1 << 18
@@ -183,13 +184,18 @@ def file_names(times, formats=FORMATS) -> list[dict[str, str]]:
 
 
 def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design_file=None,
-                       serves=None) -> dict:
-    """The content of ``volume.json`` (``serves``: the file the volume is baked for, see :func:`export_volume`)."""
+                       serves=None, origin=None) -> dict:
+    """The content of ``volume.json`` (``serves`` and ``origin`` as :func:`export_volume` takes them; ``bounds``
+    are the world's, and an ``origin`` other than the world's is recorded beside them)."""
     names = file_names(times, formats)
     return {
         "creator": CREATOR,
         **({} if serves is None else {"for": serves}),
         "bounds": [list(grid.bounds[0]), list(grid.bounds[1])],
+        **({} if origin is None or is_world(origin) else
+           {"origin": [float(v) for v in origin],
+            "origin_note": "the files place the grid at bounds - origin (a local frame: float32 renderers "
+                           "lose precision far from the world origin); add origin for world coordinates"}),
         "resolution": list(grid.resolution),
         "cell_size": grid.cell_size.tolist(),
         "time": times[0] if len(times) == 1 else list(times),
@@ -260,7 +266,7 @@ def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
 def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
                   design_file=None, progress: Callable[[int, int], None] | None = None,
                   cancel: Callable[[], bool] | None = None, workers: int | None = None,
-                  serves: str | None = None) -> list[Path]:
+                  serves: str | None = None, origin=None) -> list[Path]:
     """Bake ``design`` on ``grid`` at each of ``times`` into ``out_dir``; return the files written.
 
     ``progress(done, total)`` is called after each slab (total = slabs of all
@@ -271,6 +277,10 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     ``serves``: the name of the file in ``out_dir`` that reads the volume (``bridge.blend``,
     ``scene.xml``), recorded as ``volume.json``'s ``for``; an export replaces only the files of an
     earlier one that served the same (None: a volume on its own).
+    ``origin``: a world point (3, scene units) that the files place the grid relative to (the .vol header's
+    box, the .vdb's transform: ``grid.shifted(origin)``), the local frame of a scene exported for a float32
+    renderer (:mod:`fogcore.export.local_frame`); the bake itself samples the world's cell centres. None: the
+    world origin.
     """
     times = [float(t) for t in times]
     formats = tuple(formats)
@@ -288,7 +298,9 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     created = not out_dir.exists()
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": CREATOR,
-            "limits": "; ".join(LIMITS)}
+            "limits": "; ".join(LIMITS),
+            **({} if origin is None or is_world(origin) else {"origin": origin_words(origin)})}
+    placed = grid if origin is None else grid.shifted(origin)
     nz = grid.shape[0]
     step = max(1, SLAB_POINTS // (grid.shape[1] * grid.shape[2]))
     total = len(times) * -(-nz // step)
@@ -301,7 +313,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
             for fmt in formats:
                 tmp = temporary_beside(out_dir, f".{names[fmt]}.", ".part")
                 staged.append((tmp, out_dir / names[fmt]))
-                writers.append(WRITERS[fmt](tmp, grid, {**meta, "time": t}))
+                writers.append(WRITERS[fmt](tmp, placed, {**meta, "time": t}))
             for z0, slab in bake_slabs(design, grid, t, workers=workers, cancel=cancel):
                 for writer in writers:
                     writer.write(z0, slab)
@@ -310,7 +322,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
                     progress(done, total)
             for writer in writers:
                 writer.close()
-        description = volume_description(design, grid, times, formats, design_file, serves)
+        description = volume_description(design, grid, times, formats, design_file, serves, origin)
         tmp = temporary_beside(out_dir, ".volume.json.", ".part")
         staged.append((tmp, out_dir / "volume.json"))
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")

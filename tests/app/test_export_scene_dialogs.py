@@ -211,3 +211,38 @@ def test_a_missing_bpy_says_how_to_install_it(scene_window, tmp_path, monkeypatc
     pick_file(monkeypatch, tmp_path / "out" / "bridge.blend")
     scene_window.export_blender_action.trigger()
     assert errors == [blender.INSTALL_HINT] and opened == [] and list((tmp_path / "out").iterdir()) == []
+
+
+@pytest.mark.parametrize("fmt", ["mitsuba", "blender"])
+def test_a_far_scene_is_exported_about_a_world_point_the_status_bar_names(window, tmp_path, monkeypatch, errors,
+                                                                          fmt):
+    """A ball 5e6 units east (UTM): Mitsuba and Cycles compute in float32, 0.5 units apart there, so the files
+    hold positions relative to a rounded world point, the view's eye among them, and the status bar names it
+    as the command line does (tests/export/test_far_from_origin.py renders both against the same ball near
+    the origin)."""
+    import json
+
+    import trimesh
+
+    if fmt == "blender" and not blender.bpy_available():
+        pytest.skip(blender.INSTALL_HINT)
+    ball = trimesh.Scene()
+    ball.add_geometry(trimesh.creation.icosphere(2, radius=1.0),
+                      transform=trimesh.transformations.translation_matrix((5e6, 300.0, -4e6)))
+    ball.export(tmp_path / "far.glb")
+    assert window.open_design(DESIGN) and window.open_scene(tmp_path / "far.glb")
+    window.viewport.frame_all()
+    eye = window.view.camera.camera().eye
+    out = tmp_path / "out"
+    out.mkdir()
+    accept_with(monkeypatch, 4)
+    pick_folder(monkeypatch, out)
+    pick_file(monkeypatch, out / "far.blend")
+    getattr(window, f"export_{fmt}_action").trigger()
+    assert errors == []
+    assert ("; positions are relative to the world point (5000000, 300, -4000000) (scene units): add it to get "
+            "world coordinates; ") in window.statusBar().currentMessage()
+    assert json.loads((out / "volume.json").read_text())["origin"] == [5e6, 300.0, -4e6]
+    if fmt == "mitsuba":
+        lookat = ET.parse(out / "scene.xml").getroot().find("sensor/transform/lookat").attrib
+        assert np.fromstring(lookat["origin"], sep=",") == pytest.approx(eye - (5e6, 300.0, -4e6), abs=1e-6)

@@ -1,0 +1,63 @@
+"""The local frame a scene is exported in for a renderer that computes in float32 (Mitsuba 3, Blender's Cycles).
+
+A georeferenced scene (UTM, 5e6 m east) written with world positions would move in steps of 0.5 m in
+float32 there, its 1 m ball drawn as blocks and its fog volume shifted by as much. As DCC tools do, the
+exports then write every position (vertices, the camera's eye and target, the fog's box) relative to one
+world point, :func:`local_origin`, and say which (:func:`origin_words`). A scene round the world origin
+is written as it is: its origin is (0, 0, 0), and the files do not change.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..scene import Camera, far_centre
+
+
+def local_origin(bounds) -> np.ndarray:
+    """The world point (3,) float64, scene units, that an export subtracts from every position of a scene whose
+    box is ``bounds`` ((2, 3), min then max): (0, 0, 0) for a box round the world origin, else its centre
+    (:func:`~fogcore.scene.far_centre`) rounded to a whole power of ten no larger than the box's half-diagonal
+    (5000000, 301, -4000000 for a 5 m scene there), so that the offset is a short number a user can read and
+    type, and the local positions stay within two half-diagonals of the local origin."""
+    centre = far_centre(bounds)
+    if not np.any(centre):
+        return centre
+    lo, hi = np.asarray(bounds, np.float64)
+    exponent = math.floor(math.log10(0.5 * float(np.linalg.norm(hi - lo))))
+    return np.array([float(f"{round(v / 10.0 ** exponent)}e{exponent}") for v in centre])
+
+
+def is_world(origin) -> bool:
+    """Whether ``origin`` is the world origin: positions are written as they are."""
+    return not np.any(origin)
+
+
+def origin_text(origin) -> str:
+    """``(5000000, 301, -4000000)``: each coordinate in the fewest digits that read back as it."""
+    return "(" + ", ".join(np.format_float_positional(float(v), trim="-") for v in origin) + ")"
+
+
+def origin_words(origin) -> str:
+    """The clause the exports add where a user looks (the one line they print, the scene file's comment):
+    ``positions are relative to the world point (5000000, 301, -4000000) (scene units): add it to get world
+    coordinates``."""
+    return (f"positions are relative to the world point {origin_text(origin)} (scene units): add it to get "
+            "world coordinates")
+
+
+def frame_clause(bounds) -> str:
+    """``positions are relative to the world point (...) ...; `` for a scene of box ``bounds`` that the exports
+    write in a local frame, else nothing: what the one line of the command line and of the editor's status bar
+    says before the rest."""
+    origin = local_origin(bounds)
+    return "" if is_world(origin) else f"{origin_words(origin)}; "
+
+
+def local_camera(camera: Camera, origin) -> Camera:
+    """``camera`` with ``origin`` subtracted (float64) from its eye and target; its up, field of view and clip
+    distances as they are."""
+    origin = np.asarray(origin, np.float64)
+    return dataclasses.replace(camera, eye=camera.eye - origin, target=camera.target - origin)
