@@ -111,6 +111,14 @@ def _round_125(value: float) -> float:
     return min((1.0, 2.0, 5.0, 10.0), key=lambda m: abs(math.log(value / (m * decade)))) * decade
 
 
+_STATE_KEYS = frozenset({"target", "distance", "yaw", "pitch", "fov_y", "near", "far", "reach", "speed"})
+
+
+def _finite(value) -> bool:
+    """``value`` is a finite JSON number (not a bool)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
 class CameraController:
     def __init__(self):
         self.target = np.zeros(3)
@@ -189,6 +197,41 @@ class CameraController:
             return None
         ndc = clip[:3] / clip[3]
         return ((ndc[0] + 1) / 2 * w, (1 - ndc[1]) / 2 * h)
+
+    # --- kept between sessions -------------------------------------------------
+
+    def state(self) -> dict:
+        """The view as the editor keeps it (its settings, for the design; the recovery file), JSON-ready:
+        ``target`` (a point), ``distance``, ``near``, ``far`` and ``reach`` (scene units), ``yaw`` and
+        ``pitch`` (radians), ``fov_y`` (degrees) and the fly ``speed`` (scene units per second).
+        :meth:`restore` gives back this very view; in fly mode, ``reach`` keeps what the flight kept in
+        view (a view kept in fly mode comes back out of it)."""
+        reach = self.far_plane - self.distance if self.fly else self.reach
+        return {"target": [float(v) for v in self.target], "distance": float(self.distance),
+                "yaw": float(self.yaw), "pitch": float(self.pitch), "fov_y": float(self.fov_y),
+                "near": float(self.near), "far": float(self.far), "reach": float(reach), "speed": float(self.speed)}
+
+    def restore(self, state) -> bool:
+        """Back to a view :meth:`state` gave; False, and the camera left as it is, for anything else: not
+        a dict of those numbers, one not finite (NaN), or one out of the camera's range (a distance under
+        1 mm, a pitch past straight up or down, a field of view outside 0 to 180 degrees, a near plane not
+        > 0, a far plane not beyond it, a negative reach, a speed outside :data:`FLY_SPEED_RANGE`)."""
+        if not isinstance(state, dict) or set(state) != _STATE_KEYS:
+            return False
+        target = state["target"]
+        numbers = [state[k] for k in sorted(_STATE_KEYS - {"target"})]
+        if not (isinstance(target, list) and len(target) == 3 and all(_finite(v) for v in target + numbers)):
+            return False
+        s = {k: float(v) for k, v in state.items() if k != "target"}
+        if not (s["distance"] >= 1e-3 and abs(s["pitch"]) <= math.pi / 2 and 0 < s["fov_y"] < 180
+                and 0 < s["near"] < s["far"] and s["reach"] >= 0
+                and FLY_SPEED_RANGE[0] <= s["speed"] <= FLY_SPEED_RANGE[1]):
+            return False
+        self.target = np.array(target, float)
+        for name, value in s.items():
+            setattr(self, name, value)
+        self._fly_again()
+        return True
 
     # --- moves ----------------------------------------------------------------
 

@@ -118,7 +118,7 @@ class MainWindow(QMainWindow):
         # the column the window's whole height, the timeline under the viewport alone
         self.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
         self.setTabPosition(Qt.RightDockWidgetArea, QTabWidget.North)   # tabs on top, where they are seen
-        self.autosaver = Autosaver(self.document, self.view, self)
+        self.autosaver = Autosaver(self.document, self.view, self, kept_view=self._kept_view)
         self.statusBar()   # made now: made by the first message, it took 22 px from the docks and the viewport then
         self._build_actions()
         self.panel_keys = PanelKeys(self)
@@ -425,6 +425,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot make a new design", f"{self._scene_name()}: {error}")
             return
         if self.maybe_save():
+            self._remember_scene()
             self.document.reset(design, "")
             self._starter = (design, None)
 
@@ -466,6 +467,7 @@ class MainWindow(QMainWindow):
             return False
         if not self.maybe_save():
             return False
+        self._remember_scene()
         self.document.reset(design, "")
         self._starter = (design, name)
         self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
@@ -483,9 +485,11 @@ class MainWindow(QMainWindow):
     def open_design(self, path, with_scene: bool = True) -> bool:
         """Open the design file ``path``; ``with_scene``: over the scene it was last opened or saved
         with (:mod:`app.design_scenes`), when that is not the open one (``fogdesign edit --scene``
-        names its own)."""
+        names its own). Over the very scene file it was last seen over, unchanged since (that one,
+        or the one ``--scene`` names when it is the same), the view comes back as it was left."""
         if not self.maybe_save():
             return False
+        self._remember_scene()    # the view the design leaving the window was seen at
         try:
             self.document.load_file(path)
         except DesignError as error:
@@ -496,18 +500,33 @@ class MainWindow(QMainWindow):
             return False
         self._add_recent(path)
         last = design_scenes.recall(settings(), path) if with_scene else None
+        view = design_scenes.recall_view(settings(), path)   # before the scene opening writes its own
+        message, timeout = f"Opened {path}", 5000
         if last is not None and last[0] != self.view.scene_path and self.open_scene(*last):
-            self.statusBar().showMessage(f"Opened {path} over {last[0]}, the scene it was last saved with", 8000)
-        else:
-            self._remember_scene()
-            self.statusBar().showMessage(f"Opened {path}", 5000)
+            message, timeout = f"{message} over {last[0]}, the scene it was last saved with", 8000
+        if self._restore_view(view):
+            message, timeout = f"{message}, at the view it was left at", 8000
+        self._remember_scene()
+        self.statusBar().showMessage(message, timeout)
         return True
 
     def _remember_scene(self) -> None:
-        """The design's file is shown over the open scene: open them together next time."""
+        """The design's file is shown over the open scene, at this view: open them together, at it,
+        next time."""
         if self.document.path and self.view.scene is not None and self.view.scene_path:
             design_scenes.remember(settings(), self.document.path, self.view.scene_path,
-                                   getattr(self.view.scene, "up", None))
+                                   getattr(self.view.scene, "up", None), self._kept_view())
+
+    def _kept_view(self) -> dict | None:
+        """The view as the settings (per design) and the recovery file keep it (None: no scene file)."""
+        return design_scenes.kept_view(self.view.camera, self.viewport.shown_camera, self.view.scene_file)
+
+    def _restore_view(self, kept) -> bool:
+        """Back to the view ``kept`` (a :meth:`_kept_view` as stored) if it was kept over the open scene's
+        file as it is now; False, the view left as it is, for any other scene or a stored value that is
+        not a view (NaN, out of range, corrupt)."""
+        back = design_scenes.view_over(kept, self.view.scene_file)
+        return back is not None and self.viewport.restore_view(*back)
 
     def open_scene_dialog(self) -> None:
         """File > Open Scene: a scene JSON or a mesh, and its up axis (the last one chosen, remembered)."""
@@ -643,8 +662,8 @@ class MainWindow(QMainWindow):
 
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top (one
-        undo step), over the scene it was shown on, at the time the timeline was at; autosaved again at
-        once, under this editor's name. A file that is gone or no longer a design it can read leaves the
+        undo step), over the scene it was shown on, at the view and the time it was at (the view only over
+        that scene file unchanged since); autosaved again at once, under this editor's name. A file that is gone or no longer a design it can read leaves the
         work untitled, and the status bar says so (Save asks where)."""
         try:
             session = read_session(session_path)
@@ -657,10 +676,12 @@ class MainWindow(QMainWindow):
                 base = fogcore.load(original)
             except (DesignError, OSError) as error:
                 lost, original = f"; its file {original} cannot be opened now ({_reason(error)}): Save asks where", ""
+        self._remember_scene()
         self.document.reset(base, original)
         self.document.apply(session.design, "Recover unsaved changes")
         if session.scene and self.view.scene is None and Path(session.scene).exists():
             self.open_scene(session.scene, session.scene_up)
+        self._restore_view(session.view)
         self.view.set_time(session.t)
         self.autosaver.write()
         self.statusBar().showMessage(f"Recovered the unsaved work on {self.document.display_name()}{lost}", 20000)
@@ -719,6 +740,7 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event):  # noqa: N802
         if self.animation.stop_recording_for_close() and self.maybe_save():
             self.autosaver.discard()
+            self._remember_scene()
             self._save_layout()
             event.accept()
         else:

@@ -27,7 +27,7 @@ import fogcore
 from fogcore import DesignError, FogDesign
 from fogcore.format_fields import VERSION
 
-from . import environment
+from . import design_scenes, environment
 
 AUTOSAVE_MS = 3000
 
@@ -117,7 +117,9 @@ class RecoveryError(ValueError):
 class Session(NamedTuple):
     """What a recovery file holds: the unsaved design, the file it came from and the scene it was shown
     on ("" for none), the scene mesh's up axis ("y", "z" or None), when it was written (seconds since
-    the epoch, 0.0 if it does not say) and the timeline's time then (seconds)."""
+    the epoch, 0.0 if it does not say), the timeline's time then (seconds) and the view then (a
+    :func:`app.design_scenes.kept_view` as written, checked where it is restored; None in a file of
+    an earlier version, or written with no scene open)."""
 
     design: FogDesign
     path: str
@@ -125,6 +127,7 @@ class Session(NamedTuple):
     scene_up: str | None
     saved: float
     t: float
+    view: dict | None = None
 
 
 def _number(value) -> float:
@@ -152,27 +155,35 @@ def read_session(path: Path) -> Session:
         raise RecoveryError(str(error), newer) from None
     original, scene = (value if isinstance(value, str) else "" for value in (data.get("path"), data.get("scene")))
     up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
-    return Session(design, original, scene, up, _number(data.get("time")), _number(data.get("t")))
+    return Session(design, original, scene, up, _number(data.get("time")), _number(data.get("t")), data.get("view"))
 
 
 class Autosaver(QObject):
-    """Writes the document's unsaved design (and the view's scene file) to this editor's recovery file.
+    """Writes the document's unsaved design (and the view's scene file, time and camera) to this editor's
+    recovery file: a few seconds after an edit, and while the work is unsaved, again when the view moved
+    (looked at every ``interval_ms``). ``kept_view()``: the view to write (a
+    :func:`app.design_scenes.kept_view`; None: the view state's camera, naming no scene camera).
 
     ``failed(str)``: a write failed (a full disk, a read-only recovery folder), the line saying so and
     that the work is not safe from a crash until saved; once, until a write succeeds again."""
 
     failed = Signal(str)
 
-    def __init__(self, document, view, parent=None, interval_ms: int = AUTOSAVE_MS):
+    def __init__(self, document, view, parent=None, interval_ms: int = AUTOSAVE_MS, kept_view=None):
         super().__init__(parent)
         self._failing = False
         self.document = document
         self.view = view
+        self.kept_view = kept_view or (lambda: design_scenes.kept_view(view.camera, "", view.scene_file))
+        self._written_view = None   # the view the last autosave wrote
         self.path = recovery_dir() / f"session-{_host()}-{os.getpid()}.json"
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
         self.timer.setInterval(interval_ms)
         self.timer.timeout.connect(self.write)
+        self.watch = QTimer(self)     # while the work is unsaved: the view moved since the last autosave?
+        self.watch.setInterval(interval_ms)
+        self.watch.timeout.connect(self._on_watch)
         document.undo_stack.indexChanged.connect(self._on_change)
         document.modified_changed.connect(self._on_modified)
 
@@ -184,15 +195,23 @@ class Autosaver(QObject):
             pass
 
     def _on_modified(self, modified: bool) -> None:
-        if not modified:
+        if modified:
+            self.watch.start()
+        else:
             self.discard()
+
+    def _on_watch(self) -> None:
+        """A camera move changes no design: an autosave for it too, unless one is due anyway."""
+        if not self.timer.isActive() and self.kept_view() != self._written_view:
+            self.write()
 
     def write(self) -> None:
         if not self.document.is_modified():
             return
+        view = self.kept_view()
         data = {"path": self.document.path, "scene": self.view.scene_path,
                 "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
-                "t": self.view.t,
+                "t": self.view.t, "view": view,
                 "design": fogcore.to_dict(self.document.design)}
         tmp = self.path.with_suffix(".tmp")
         try:
@@ -207,9 +226,11 @@ class Autosaver(QObject):
             self._failing = True
             return
         self._failing = False
+        self._written_view = view
 
     def discard(self) -> None:
         """No recovery file, and none to come from an autosave already due (the work was saved, or
         discarded as the window closed)."""
         self.timer.stop()
+        self.watch.stop()
         remove(self.path)

@@ -9,7 +9,9 @@ saved in the design nor undoable:
 * ``progressive``: the interactive preview (reduced-quality frames while input is live);
 * ``camera``: the viewport's :class:`~app.camera.CameraController`;
 * ``t``: the time (seconds) the design is rendered at (its wind and animation tracks);
-* ``scene``: the :class:`fogcore.scene.Scene` the fog is shown on (or None) and its file.
+* ``scene``: the :class:`fogcore.scene.Scene` the fog is shown on (or None), its file's path and
+  ``scene_file``, what tells that file as it was read from any other (:func:`app.design_scenes.scene_file`:
+  a view kept over it comes back only over it).
 
 Each field has its own signal, emitted only when its value really changed, so a panel
 connects to the fields it shows. ``place_requested(i)``: a panel asks the viewport to
@@ -24,6 +26,7 @@ from PySide6.QtCore import QObject, Signal
 from fogcore.render import RenderSettings
 
 from .camera import CameraController
+from .design_scenes import scene_file
 
 
 class ViewState(QObject):
@@ -44,6 +47,7 @@ class ViewState(QObject):
         self.camera = CameraController()
         self.scene = None
         self.scene_path = ""
+        self.scene_file = None
 
     def set_render(self, **fields) -> None:
         """Change RenderSettings fields (method=..., view=...); raises ValueError for a bad value."""
@@ -65,6 +69,7 @@ class ViewState(QObject):
     def set_scene(self, scene, path: str = "") -> None:
         self.scene = scene
         self.scene_path = str(path) if path else ""
+        self.scene_file = scene_file(self.scene_path, getattr(scene, "up", None)) if scene is not None else None
         self.scene_changed.emit(scene)
 
     def request_place(self, index: int) -> None:

@@ -89,6 +89,19 @@ class ViewportInput:
         self._show_camera(next((name for name, scene_cam in cameras.items() if scene_cam is cam), ""))
         self.request_frame()
 
+    def restore_view(self, state, name: str = "") -> bool:
+        """Back to a view the camera's :meth:`~app.camera.CameraController.state` kept (a design reopened
+        over its scene, a recovered session), fly speed included; ``name``: the scene camera it was at,
+        named in the toolbar's box if the scene has one of that name. False, and the view left as it is
+        (the scene's default camera), for a state that is not a camera's (NaN, out of range, corrupt)."""
+        if not self.camera.restore(state):
+            return False
+        cameras = getattr(self.view.scene, "cameras", None) or {}
+        self._show_camera(name if name in cameras else "")
+        self.fly_speed_changed.emit(self.camera.speed)
+        self.request_frame()
+        return True
+
     def _show_camera(self, name: str) -> None:
         if name != self.shown_camera:
             self.shown_camera = name
