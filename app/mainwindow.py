@@ -663,8 +663,9 @@ class MainWindow(QMainWindow):
     def recover(self, session_path) -> bool:
         """Open a crashed session's autosave: the file it came from, then the unsaved changes on top (one
         undo step), over the scene it was shown on, at the view and the time it was at (the view only over
-        that scene file unchanged since); autosaved again at once, under this editor's name. A file that is gone or no longer a design it can read leaves the
-        work untitled, and the status bar says so (Save asks where)."""
+        that scene file unchanged since); autosaved again at once, under this editor's name. A file that
+        is gone or no longer a design it can read leaves the work untitled, and the status bar says so
+        (Save asks where)."""
         try:
             session = read_session(session_path)
         except RecoveryError as error:

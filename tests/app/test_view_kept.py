@@ -53,6 +53,13 @@ def recovery_folder(tmp_path, monkeypatch):
     return folder
 
 
+@pytest.fixture
+def views_table():
+    """The settings' table of views, for a test to spoil: removed after it (the next test's is sound)."""
+    yield
+    settings().remove(design_scenes.VIEWS_KEY)
+
+
 def _window(qtbot) -> MainWindow:
     window = MainWindow()
     qtbot.addWidget(window)
@@ -122,6 +129,9 @@ def test_open_recent_brings_back_the_view_it_was_left_at(qtbot, window, sample_p
     assert again.statusBar().currentMessage().endswith(
         "the scene it was last saved with, at the view it was left at")
     assert errors == []
+    plain = sample_path.parent / "plain.json"      # the design file holds the fog alone, as fogcore writes it
+    fogcore.save(again.document.design, plain)
+    assert sample_path.read_bytes() == plain.read_bytes()
 
 
 def test_a_view_at_a_scene_camera_comes_back_named(qtbot, window, sample_path, scene):
@@ -137,32 +147,37 @@ def test_a_view_at_a_scene_camera_comes_back_named(qtbot, window, sample_path, s
     assert _same(_seen(again), valley) and again.viewport.shown_camera == "valley"
 
 
-def test_another_scene_or_the_scene_file_changed_opens_at_its_default_camera(qtbot, window, sample_path, scene,
-                                                                            tmp_path):
-    """The view belongs to the scene file it was seen over: over another scene (``--scene`` naming it),
-    or over that file written again since (a mesh exported again), the scene's default camera."""
+def test_over_another_scene_a_design_opens_at_its_default_camera(qtbot, window, sample_path, scene, tmp_path):
+    """The view belongs to the scene file it was seen over: a design opened over another scene (here
+    ``--scene`` naming it) shows that scene's default camera."""
     import trimesh
 
     assert window.open_scene(scene)
     _look_around(window)
     assert window.save()
-
-    stat = scene.stat()
-    os.utime(scene, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))   # the same bytes, written again
-    changed = _window(qtbot)
-    assert changed.open_design(sample_path)
-    assert changed.view.scene_path == str(scene.resolve())                     # the scene still comes back
-    assert _same(_seen(changed), _default(qtbot, scene)) and _seen(changed)[3] == "default"
-    assert "at the view" not in changed.statusBar().currentMessage()
-
-    _look_around(changed)                     # kept over the file as it is now, then opened over another
-    assert changed.save()
     part = tmp_path / "part.stl"
     trimesh.creation.box(extents=(10, 20, 2)).export(part)
     other = _window(qtbot)
     assert other.open_scene(part)
     assert other.open_design(sample_path, with_scene=False)
     assert _same(_seen(other), _default(qtbot, part))
+    assert "at the view" not in other.statusBar().currentMessage()
+
+
+def test_over_the_scene_file_written_since_a_design_opens_at_its_default_camera(qtbot, window, sample_path,
+                                                                                 scene):
+    """The scene file written again since the view was kept (a mesh exported again, here the same bytes):
+    the scene comes back with the design, at its default camera."""
+    assert window.open_scene(scene)
+    _look_around(window)
+    assert window.save()
+    stat = scene.stat()
+    os.utime(scene, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    changed = _window(qtbot)
+    assert changed.open_design(sample_path)
+    assert changed.view.scene_path == str(scene.resolve())
+    assert _same(_seen(changed), _default(qtbot, scene)) and _seen(changed)[3] == "default"
+    assert changed.statusBar().currentMessage().endswith("the scene it was last saved with")
 
 
 def test_fogdesign_edit_naming_the_same_scene_brings_the_view_back(qtbot, monkeypatch, window, sample_path, scene,
@@ -205,7 +220,8 @@ def test_recovery_brings_back_the_view_the_session_was_at(qtbot, window, scene, 
 
     other = _window(qtbot)
     assert other.recover(dead)
-    assert other.view.scene_path == str(scene.resolve()) and _same(_seen(other), left)
+    assert other.view.scene_path == str(scene.resolve())
+    assert _same(_seen(other), left)
     assert other.document.design.terms[0].weight == 0.5
     other.document.undo_stack.setClean()
 
@@ -257,7 +273,8 @@ def test_a_bad_view_in_a_recovery_file_recovers_at_the_default_camera(qtbot, win
 
 @pytest.mark.parametrize("case", ["a NaN", "a pitch past straight up", "a number as text", "the table not JSON",
                                   "the table a list", "the entry a list"])
-def test_a_bad_view_in_the_settings_opens_at_the_default_camera(qtbot, window, sample_path, scene, errors, case):
+def test_a_bad_view_in_the_settings_opens_at_the_default_camera(qtbot, window, sample_path, scene, errors,
+                                                                views_table, case):
     """A settings file spoiled by hand, by a crash mid-write or by another version: the design and its
     scene open as ever, at the scene's default camera, without a word of error (every way a state can
     be bad: the last test)."""
