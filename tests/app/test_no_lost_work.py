@@ -15,6 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDropEvent
@@ -224,7 +225,7 @@ def _dead_pids(count: int) -> list[int]:
 
 
 EDITOR = """
-import sys, time
+import json, sys, time
 from PySide6.QtWidgets import QMessageBox
 QMessageBox.question = staticmethod(lambda *a, **k: QMessageBox.No)
 from app import cli
@@ -232,16 +233,19 @@ window = cli.start_editor(sys.argv[1], sys.argv[2])
 window.document.edit_term(0, weight=float(sys.argv[3]))
 window.document.set_fields("Rename", name=sys.argv[4])
 window.view.set_time(100 * float(sys.argv[3]))   # the timeline's time: 1.25 s, 2.5 s
+window.view.camera.orbit(4000 * float(sys.argv[3]), 0)   # a view of its own: 50 px, 100 px of orbit
 window.autosaver.write()        # what the autosave timer does 3 s after the edit
 print(window.autosaver.path, flush=True)
+print(json.dumps(window.view.camera.view_matrix().tolist()), flush=True)
 while True:
     time.sleep(1)
 """
 
 
 def _editor_killed_after_an_edit(design: Path, weight: float, name: str) -> subprocess.Popen:
-    """An editor process (``fogdesign edit DESIGN --scene countryside``) that edited the design, autosaved it
-    and is still running; the caller kills it."""
+    """An editor process (``fogdesign edit DESIGN --scene countryside``) that edited the design, orbited,
+    autosaved it and is still running; the caller kills it. It prints its recovery file's path, then its
+    view matrix (JSON)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.Popen([sys.executable, "-c", EDITOR, str(design), str(SCENES / "countryside.json"),
                              str(weight), name], stdout=subprocess.PIPE, text=True, env=env, cwd=ROOT)
@@ -249,15 +253,16 @@ def _editor_killed_after_an_edit(design: Path, weight: float, name: str) -> subp
 
 def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatch, recovery_folder, tmp_path,
                                                                sample_path):
-    """Two editors at once, each its own recovery file; SIGKILL both; the next start offers one, keeps
-    the other for the start after, which offers it."""
+    """Two editors at once, each its own recovery file; SIGKILL both; the next start offers one, at the
+    view it was at, keeps the other for the start after, which offers it."""
     second = tmp_path / "second.json"
     second.write_bytes(sample_path.read_bytes())
     editors = [_editor_killed_after_an_edit(sample_path, 0.0125, "first mist"),
                _editor_killed_after_an_edit(second, 0.025, "second mist")]
-    sessions = []
-    for editor in editors:
+    sessions, views = [], {}
+    for editor, name in zip(editors, ("first mist", "second mist")):
         sessions.append(Path(editor.stdout.readline().strip()))
+        views[name] = np.array(json.loads(editor.stdout.readline()))
         assert sessions[-1].name == f"session-{recovery._host()}-{editor.pid}.json"
     for editor in editors:
         editor.send_signal(signal.SIGKILL)
@@ -275,6 +280,7 @@ def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatc
     assert doc.design.terms[0].weight == {"first mist": 0.0125, "second mist": 0.025}[doc.design.name]
     assert window.view.scene_path == str((SCENES / "countryside.json").resolve())
     assert window.view.t == 100 * doc.design.terms[0].weight
+    assert np.array_equal(window.view.camera.view_matrix(), views[doc.design.name])
     left = recovery.orphaned_sessions()
     assert len(left) == 1 and "1 more autosave" in window.statusBar().currentMessage()
     # the recovered work is autosaved at once under this editor's name
@@ -289,6 +295,7 @@ def test_two_editors_killed_with_unsaved_work_both_are_offered(qtbot, monkeypatc
     [(_title, text)] = dialogs.questions
     other = second if recovered == sample_path else sample_path
     assert other.name in text and again.document.path == str(other.resolve())
+    assert np.array_equal(again.view.camera.view_matrix(), views[again.document.design.name])
     assert recovery.orphaned_sessions() == []
     again.document.undo_stack.setClean()
 
