@@ -213,16 +213,17 @@ class CameraController:
 
     def restore(self, state) -> bool:
         """Back to a view :meth:`state` gave; False, and the camera left as it is, for anything else: not
-        a dict of those numbers, one not finite (NaN), or one out of the camera's range (a distance under
-        1 mm, a pitch past straight up or down, a field of view outside 0 to 180 degrees, a near plane not
-        > 0, a far plane not beyond it, a negative reach, a speed outside :data:`FLY_SPEED_RANGE`)."""
-        if not isinstance(state, dict) or set(state) != _STATE_KEYS:
-            return False
+        a dict of those numbers (keys beyond them, a later editor's, are passed over), one not finite
+        (NaN), or one out of the camera's range (a distance under 1 mm, a pitch past straight up or down,
+        a field of view outside 0 to 180 degrees, a near plane not > 0, a far plane not beyond it, a
+        negative reach, a speed outside :data:`FLY_SPEED_RANGE`)."""
+        if not isinstance(state, dict) or not _STATE_KEYS <= set(state):
+            return False            # (a key it does not know, from a later editor, is passed over)
         target = state["target"]
         numbers = [state[k] for k in sorted(_STATE_KEYS - {"target"})]
         if not (isinstance(target, list) and len(target) == 3 and all(_finite(v) for v in target + numbers)):
             return False
-        s = {k: float(v) for k, v in state.items() if k != "target"}
+        s = {k: float(state[k]) for k in _STATE_KEYS - {"target"}}
         if not (s["distance"] >= 1e-3 and abs(s["pitch"]) <= math.pi / 2 and 0 < s["fov_y"] < 180
                 and 0 < s["near"] < s["far"] and s["reach"] >= 0
                 and FLY_SPEED_RANGE[0] <= s["speed"] <= FLY_SPEED_RANGE[1]):

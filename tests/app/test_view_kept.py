@@ -319,7 +319,8 @@ def test_the_camera_state_gives_back_the_very_view_and_refuses_what_is_not_one()
     for case in BAD_VIEWS:
         if BAD_VIEWS[case] is not None:
             assert not back.restore(_spoiled({"camera": cam.state()}, case)["camera"]), case
-    assert not back.restore("a view") and not back.restore({**cam.state(), "roll": 0.0})
+    assert not back.restore("a view")
     assert back.state() == before
+    assert back.restore({**before, "roll": 0.0}) and back.state() == before    # a later editor's key
     fresh = CameraController()
     assert fresh.restore(before) and fresh.state() == before
