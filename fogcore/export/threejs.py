@@ -13,6 +13,14 @@ three.js (:data:`THREE_VERSION`, pinned) comes from the jsDelivr CDN by default;
 its few files are copied into the folder, and the page needs no internet. A browser refuses
 module scripts and ``fetch`` on ``file://``: serve the folder, ``python3 -m http.server -d DIR``,
 and open http://127.0.0.1:8000/.
+
+A scene far from the origin (georeferenced, 5e6 units east) is written as three.js users place one: in a local
+frame (:func:`~fogcore.export.local_frame.local_origin`, as the Mitsuba and Blender exports). ``scene.glb`` and
+``fog.glsl`` hold positions relative to that world point, ``main.js`` puts the glTF scene at it
+(``gltf.scene.position``: three.js composes ``modelViewMatrix`` in float64 JavaScript, relative to the eye,
+before it uploads it) and gives the fog the eye relative to it, subtracted in float64. With world positions a
+float32 vertex or eye there moves in steps of 0.5 units: the 1 m ball came out as blocks, the fog as facets.
+The camera and the orbit controls stay in world coordinates. A scene round the origin is written as before.
 """
 from __future__ import annotations
 
@@ -23,9 +31,12 @@ import tempfile
 from html import escape
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
+from .local_frame import frame_clause, is_world, local_origin, origin_text, origin_words
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -54,12 +65,14 @@ def add_arguments(p) -> None:
                         "so that it needs no internet (default: load three from the jsDelivr CDN)")
 
 
-def page_config(design, scene, camera, size, sky_distance) -> dict:
-    """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range
-    (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation)."""
+def page_config(design, scene, camera, size, sky_distance, origin=(0.0, 0.0, 0.0)) -> dict:
+    """What main.js reads: the camera (world coordinates), the lights, the sky, the fog's sky rule, the time
+    range (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation) and
+    ``origin``, the world point (scene units) that scene.glb's and fog.glsl's positions are relative to."""
     animation = design.animation
     return {
         "size": list(size),
+        "origin": list(map(float, origin)),
         "camera": {"eye": list(map(float, camera.eye)), "target": list(map(float, camera.target)),
                    "up": list(map(float, camera.up)), "fov_y": camera.fov_y, "near": camera.near, "far": camera.far},
         "sun": {"direction": list(map(float, scene.sun.direction)), "color": list(map(float, scene.sun.color)),
@@ -78,9 +91,8 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
                three_dir: Path | None = None) -> list[str]:
     """Write the page folder ``out`` atomically (a temporary folder beside it, then a rename;
     an existing ``out`` is replaced only once the new one is complete, and only when it is empty or holds an
-    earlier page and nothing else: else :class:`UsageError`). Returns the file names."""
-    from .shader_source import emit
-
+    earlier page and nothing else: else :class:`UsageError`). Returns the file names. A scene far from the
+    origin is written in a local frame (module docstring)."""
     out = Path(out)
     if out.is_dir():                # replaced whole: everything in it must be an earlier page's
         earlier = PAGE_FILES if has_header(out / "index.html", PAGE_MARK) else ()
@@ -90,10 +102,11 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
         if missing:
             raise UsageError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
                              f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
+    origin = local_origin(scene.bounds)
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        (temp / "fog.glsl").write_text(emit(design, "glsl", design_source, prefix), encoding="utf-8")
-        _write_glb(scene, temp / "scene.glb")
+        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, origin), encoding="utf-8")
+        _write_glb(scene, temp / "scene.glb", origin)
         local = three_dir is not None
         if local:
             for name in THREE_FILES:
@@ -101,9 +114,12 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
                 shutil.copyfile(three_dir / name, temp / "three" / name)
         base = "./three" if local else CDN
         imports = {"three": f"{base}/build/three.module.js", "three/addons/": f"{base}/examples/jsm/"}
-        config = page_config(design, scene, camera, size, design.sky_distance)
+        config = page_config(design, scene, camera, size, design.sky_distance, origin)
         html = (_ASSETS / "index.html").read_text(encoding="utf-8")
         html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
+        html = html.replace("{{frame}}", "" if is_world(origin) else
+                            f"\n     Far from the origin: scene.glb's and fog.glsl's {origin_words(origin)};\n"
+                            f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus it.")
         html = html.replace("{{title}}", escape(f"fog: {design.name or Path(design_source).stem}"))
         html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
         (temp / "index.html").write_text(html, encoding="utf-8")
@@ -118,11 +134,25 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     return sorted(p.name for p in out.iterdir())
 
 
-def _write_glb(scene, path: Path) -> None:
-    """The scene's mesh as binary glTF: copied when it is one (y up), else converted by trimesh
-    (a z-up mesh turned to y up as the scene loader turned it)."""
+def _fog_source(design, design_source: str, prefix: str, origin) -> str:
+    """fog.glsl: the GLSL export of ``design``, moved by ``-origin`` (float64, tracks and phases with it,
+    :func:`~fogcore.fit.apply_fit`) for a scene written in a local frame, and saying so in its first line."""
+    from ..fit import SceneFit, apply_fit
+    from .shader_source import emit
+
+    if is_world(origin):
+        return emit(design, "glsl", design_source, prefix)
+    moved = apply_fit(design, SceneFit(np.asarray(origin, np.float64), np.zeros(3), np.ones(3)))
+    return (f"// In this page's local frame: {origin_words(origin)}. Pass the eye and p minus it.\n"
+            + emit(moved, "glsl", design_source, prefix))
+
+
+def _write_glb(scene, path: Path, origin) -> None:
+    """The scene's mesh as binary glTF, its positions relative to ``origin`` ((3,) scene units, y up): copied when
+    it is one (y up) and ``origin`` is the world's, else converted by trimesh (a z-up mesh turned to y up as the
+    scene loader turned it, then moved by ``-origin`` in float64, into its vertices or its node matrices)."""
     source = scene.mesh_source
-    if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y":
+    if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y" and is_world(origin):
         shutil.copyfile(source, path)
         return
     import trimesh
@@ -132,6 +162,8 @@ def _write_glb(scene, path: Path) -> None:
     mesh = trimesh.load(str(source), file_type=trimesh_type(source))
     if scene.up == "z":
         mesh.apply_transform(Z_UP_TO_Y_UP)
+    if not is_world(origin):
+        mesh.apply_transform(trimesh.transformations.translation_matrix(-np.asarray(origin, np.float64)))
     mesh.export(str(path), file_type="glb")
 
 
@@ -164,6 +196,6 @@ def run(args) -> int:
         scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
-        return f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000"
+        return (f"threejs: wrote {out}/ ({', '.join(files)}); {frame_clause(scene.bounds)}serve it with: python3 -m http.server -d {out} 8000")
 
     return guarded(args, body, "folder")

@@ -17,7 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
+from designs import ROOT
 from harness import tool
+
+THREE = ROOT / ".cache" / "npm" / "node_modules" / "three"
+"""The three.js package `make test` installs (scripts/npm-deps.sh), for pages that need no internet."""
 
 FLAGS = ("--headless=new", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
          "--disable-gpu-sandbox", "--no-first-run", "--virtual-time-budget=30000")

@@ -1,8 +1,10 @@
-"""A georeferenced scene (5e6 m east) exported to Mitsuba 3 and Blender renders as the same scene at the origin.
+"""A georeferenced scene (5e6 m east) exported to Mitsuba 3, Blender and three.js renders as the same scene at the origin.
 
 Both renderers compute in float32, where 5e6 steps by 0.5 m: written with world positions, the 1 m ball
 came out as blocks, Mitsuba drew the fog's box black and Cycles speckled the ball. The exports write a
 local frame (every position minus a rounded world point, named in the files and the command's line).
+three.js uploads vertices and the fog's eye in float32 too: its page had the ball's fog in facets (a world eye and
+world design constants), and blocks for a ball converted from an OBJ (world vertices).
 
 The tolerance: the far scene's image may differ from the near one's (same seed) by no more, block by
 block, than the near scene's own image differs from itself rendered with another seed (Monte Carlo noise),
@@ -19,6 +21,7 @@ import trimesh
 
 from fogcore.export.local_frame import local_origin, origin_text
 from fogcore.export.openvdb_module import openvdb
+import browser
 from volume_samples import python
 
 FAR = (5e6 + 0.3, 300.0, -4e6 - 0.2)
@@ -29,23 +32,35 @@ CLAUSE = ("positions are relative to the world point (5000000, 301, -4000000) (s
 W, H, SPP, BLOCK = 80, 60, 32, 10
 
 
-def _export(tmp_path, fmt: str, offset, name: str):
-    """A ball of radius 1 centred 1 unit above ``offset`` (by a glTF node's translation, exact in float64)
-    with a dark gaussian puff in front of it, exported by the command line (24^3 cells over the ball's box);
-    the output path and the line it printed. (No ground plate: the fog's box is the scene's bounds, and a
-    plate's sides would lie on its faces, where which of the two a ray meets first is a float32 tie.)"""
+def _site(tmp_path, offset, name: str, mesh: str = "glb"):
+    """A folder ``name`` with a ball of radius 1 centred 1 unit above ``offset`` and a dark gaussian puff in
+    front of it (``puff.json``): the ball as ``site.glb`` placed by a glTF node's translation (exact in
+    float64), or as ``site.obj`` with world vertices in text (10 digits). The folder and the scene's path."""
     folder = tmp_path / name
     folder.mkdir()
-    scene = trimesh.Scene()
-    scene.add_geometry(trimesh.creation.icosphere(3, radius=1.0),
-                       transform=trimesh.transformations.translation_matrix(np.add(offset, (0.0, 1.0, 0.0))))
-    scene.export(folder / "site.glb")
+    ball = trimesh.creation.icosphere(3, radius=1.0)
+    place = trimesh.transformations.translation_matrix(np.add(offset, (0.0, 1.0, 0.0)))
+    if mesh == "glb":
+        scene = trimesh.Scene()
+        scene.add_geometry(ball, transform=place)
+        scene.export(folder / "site.glb")
+    else:
+        ball.apply_transform(place)
+        (folder / "site.obj").write_text(trimesh.exchange.obj.export_obj(ball, digits=10))
     design = {"format": "fogdesign", "version": 1, "name": "puff", "fog_color": [0.3, 0.3, 0.35],
               "terms": [{"type": "gaussian", "weight": 6.0, "center": list(np.add(offset, (0.6, 1.4, 0.7))),
                          "sigma": 0.3}]}
     (folder / "puff.json").write_text(json.dumps(design))
+    return folder, folder / f"site.{mesh}"
+
+
+def _export(tmp_path, fmt: str, offset, name: str):
+    """:func:`_site` exported by the command line (24^3 cells over the ball's box); the output path and the line
+    it printed. (No ground plate: the fog's box is the scene's bounds, and a plate's sides would lie on its
+    faces, where which of the two a ray meets first is a float32 tie.)"""
+    folder, site = _site(tmp_path, offset, name)
     out = folder / ("mitsuba" if fmt == "mitsuba" else "site.blend")
-    result = python("-m", "fogcore.cli", "export", fmt, folder / "puff.json", "--scene", folder / "site.glb",
+    result = python("-m", "fogcore.cli", "export", fmt, folder / "puff.json", "--scene", site,
                     "--resolution", "24", "--out", out)
     return out, result.stdout.strip()
 
@@ -156,6 +171,46 @@ def test_a_far_scene_renders_in_blender_as_at_the_origin(tmp_path):
     np.testing.assert_allclose(found["camera"], np.add(near_found["camera"], (x, -z, y)), atol=1e-5)
     images = np.load(tmp_path / "renders.npz")
     _assert_same_render(images["near"], images["near_reseeded"], images["far"], images["clear"], "blender")
+
+
+THREEJS_SIZE = (160, 120)
+THREEJS_TOLERANCE = 1.0
+"""8-bit levels: the largest difference, any pixel and channel, between the far page's final colour (read back
+before its 8-bit rounding) and the near page's. Measured 0 (the glTF) and 0.07 (the OBJ); in world
+coordinates (before the local frame) it was 65 levels (the glTF: the puff in facets) and 106 (the OBJ: the
+ball in blocks too)."""
+
+
+def _threejs_page(tmp_path, offset, name: str, mesh: str = "glb"):
+    """:func:`_site` exported as a three.js page (three from .cache/npm): the page folder and the line printed."""
+    folder, site = _site(tmp_path, offset, name, mesh)
+    result = python("-m", "fogcore.cli", "export", "threejs", folder / "puff.json", "--scene", site,
+                    "--out", folder / "page", "--size", "x".join(map(str, THREEJS_SIZE)), "--three", browser.THREE)
+    return folder / "page", result.stdout.strip()
+
+
+def test_a_far_scene_renders_in_the_threejs_page_as_at_the_origin(tmp_path):
+    """In headless Chromium (WebGL 2 on SwiftShader): the far page's image is the near one's, whether the far
+    ball comes as a glTF node's translation (copied before: the mesh was right, the fog was not) or as an OBJ's
+    world vertices (converted to float32 glTF before: the ball was blocks)."""
+    near, near_line = _threejs_page(tmp_path, (0.0, 0.0, 0.0), "near")
+    assert "world point (" not in near_line + (near / "index.html").read_text() + (near / "fog.glsl").read_text()
+    assert '"origin": [\n    0.0,\n    0.0,\n    0.0\n  ]' in (near / "main.js").read_text()
+    f = browser.probe_f(near, 0.0)
+    assert f.min() < 0.5 < f.max(), "the puff hardly shows: the test could not see it out of place"
+    image = browser.probe(near, 0.0, "color") * 255.0
+    near_vertices = trimesh.load(near / "scene.glb").bounds
+    for mesh in ("glb", "obj"):
+        far, far_line = _threejs_page(tmp_path, FAR, f"far-{mesh}", mesh)
+        assert f"; {CLAUSE}; serve it with: " in far_line
+        assert f"scene.glb's and fog.glsl's {CLAUSE};" in (far / "index.html").read_text()
+        assert (far / "fog.glsl").read_text().startswith(f"// In this page's local frame: {CLAUSE}.")
+        assert '"origin": [\n    5000000.0,\n    301.0,\n    -4000000.0\n  ]' in (far / "main.js").read_text()
+        np.testing.assert_allclose(trimesh.load(far / "scene.glb").bounds, near_vertices + np.subtract(FAR, ORIGIN),
+                                   atol=1e-6)
+        error = np.abs(browser.probe(far, 0.0, "color") * 255.0 - image)
+        print(f"\nthree.js, {mesh}: far vs near {error.max():.3f} levels (largest)")
+        assert error.max() <= THREEJS_TOLERANCE, f"{mesh}: the far page draws unlike the near one: {error.max():.1f} levels"
 
 
 @pytest.mark.parametrize("bounds, origin, text", [

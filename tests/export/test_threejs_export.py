@@ -13,10 +13,10 @@ from PIL import Image
 from numpy.lib.stride_tricks import sliding_window_view
 
 import browser
+from browser import THREE
 from designs import ROOT
 from fogcore.export.threejs import CDN, THREE_VERSION
 
-THREE = ROOT / ".cache" / "npm" / "node_modules" / "three"
 DESIGN = ROOT / "scenes" / "fig10-bridge-wind.json"
 SCENE = ROOT / "scenes" / "countryside.json"
 SIZE = (160, 120)

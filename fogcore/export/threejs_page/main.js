@@ -14,6 +14,13 @@
 // with the same colour, texture and vertex colours (its PBR materials add a specular lobe and a
 // metalness fogdesign has not), and the lights carry a factor pi: three.js's lights are physical,
 // its Lambert BRDF is albedo / pi.
+//
+// Far from the origin (CONFIG.origin not zero, a georeferenced scene): scene.glb and fog.glsl hold
+// positions relative to the world point CONFIG.origin (scene units). The glTF scene is placed there
+// (gltf.scene.position): three.js composes modelViewMatrix in float64 here, relative to the eye, before
+// it uploads it in float32; and the fog gets the eye minus CONFIG.origin, subtracted here in float64.
+// The camera and the controls stay in world coordinates. World vertices or a world eye in float32
+// would move in steps of 0.5 units at 5e6.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -64,6 +71,8 @@ async function main() {
       vertexColors: m.vertexColors, side: m.side, transparent: m.transparent, opacity: m.opacity });
     node.material = Array.isArray(node.material) ? node.material.map(lambert) : lambert(node.material);
   });
+  const origin = new THREE.Vector3(...CONFIG.origin);
+  gltf.scene.position.copy(origin);
   scene.add(gltf.scene);
   const fogSource = await (await fetch('fog.glsl')).text();
 
@@ -108,7 +117,7 @@ async function main() {
       void main() {
         float d = texture(sceneDepth, vUv).r;
         vec4 view = projectionInverse * vec4(vUv * 2.0 - 1.0, d * 2.0 - 1.0, 1.0);
-        vec3 ray = cameraRotation * (view.xyz / view.w);       // world offset from the eye
+        vec3 ray = cameraRotation * (view.xyz / view.w);       // world offset from the eye (eye: local frame)
         vec3 dir = normalize(ray);
         bool hit = d < 1.0;
         bool sky_far = !hit && SKY_DISTANCE < 0.0;
@@ -131,7 +140,7 @@ async function main() {
     camera.updateMatrixWorld();
     material.uniforms.projectionInverse.value.copy(camera.projectionMatrixInverse);
     material.uniforms.cameraRotation.value.setFromMatrix4(camera.matrixWorld);
-    material.uniforms.eye.value.copy(camera.position);
+    material.uniforms.eye.value.copy(camera.position).sub(origin);     // float64, then uploaded
     material.uniforms.time.value = t;
     renderer.setRenderTarget(sceneTarget);
     renderer.render(scene, camera);
