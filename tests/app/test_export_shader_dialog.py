@@ -93,6 +93,23 @@ def test_the_threejs_page_starts_from_the_viewports_camera(window, tmp_path, mon
     assert camera["up"] == [0.0, 1.0, 0.0]
 
 
+def test_a_far_scenes_page_names_its_world_point_in_the_status_bar(window, tmp_path, monkeypatch):
+    """As the command's line does (tests/export/test_far_from_origin.py renders such a page): a ball 5e6 east
+    is written relative to (5000000, 301, -4000000), which main.js places the glTF scene at."""
+    import trimesh
+
+    ball = trimesh.Scene()
+    ball.add_geometry(trimesh.creation.icosphere(2, radius=1.0),
+                      transform=trimesh.transformations.translation_matrix((5e6 + 0.3, 301.0, -4e6 - 0.2)))
+    ball.export(tmp_path / "site.glb")
+    window.view.set_scene(load_scene(tmp_path / "site.glb"), str(tmp_path / "site.glb"))
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path)))
+    window.shader_export_actions["threejs"].trigger()
+    assert ("; positions are relative to the world point (5000000, 301, -4000000) (scene units): add it to get world "
+            "coordinates; to see it: python3 -m http.server") in window.statusBar().currentMessage()
+    assert _page_config(tmp_path / "valley-threejs")["origin"] == [5000000.0, 301.0, -4000000.0]
+
+
 def test_a_users_file_the_export_would_replace_is_a_message_and_kept(window, tmp_path, monkeypatch):
     """godot's .gdshaderinc beside the file named, the three.js page's folder: a file of the user's there is
     refused in a message (no traceback), and stays."""
