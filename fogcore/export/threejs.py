@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import struct
 import tempfile
 from html import escape
 from pathlib import Path
@@ -148,13 +149,17 @@ def _fog_source(design, design_source: str, prefix: str, origin) -> str:
 
 
 def _write_glb(scene, path: Path, origin) -> None:
-    """The scene's mesh as binary glTF, its positions relative to ``origin`` ((3,) scene units, y up): copied when
-    it is one (y up) and ``origin`` is the world's, else converted by trimesh (a z-up mesh turned to y up as the
-    scene loader turned it, then moved by ``-origin`` in float64, into its vertices or its node matrices)."""
+    """The scene's mesh as binary glTF, its positions relative to ``origin`` ((3,) scene units, y up). One (y up)
+    is copied, far from the origin with its default scene's root nodes put under a node translated by
+    ``-origin`` (:func:`_moved_glb`); any other is converted by trimesh (a z-up mesh turned to y up as the scene
+    loader turned it, then moved by ``-origin`` in float64, into its vertices or its node matrices)."""
     source = scene.mesh_source
-    if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y" and is_world(origin):
-        shutil.copyfile(source, path)
-        return
+    if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y":
+        data = Path(source).read_bytes()
+        moved = data if is_world(origin) else _moved_glb(data, origin)
+        if moved is not None:
+            path.write_bytes(moved)
+            return
     import trimesh
 
     from ..scene import Z_UP_TO_Y_UP, trimesh_type
@@ -165,6 +170,28 @@ def _write_glb(scene, path: Path, origin) -> None:
     if not is_world(origin):
         mesh.apply_transform(trimesh.transformations.translation_matrix(-np.asarray(origin, np.float64)))
     mesh.export(str(path), file_type="glb")
+
+
+def _moved_glb(data: bytes, origin) -> bytes | None:
+    """The GLB ``data`` with its default scene's root nodes under one new node translated by ``-origin``
+    (float64 in its JSON; three.js composes it with theirs in float64) and its binary chunk as it is: materials,
+    textures and extensions kept. None for a GLB without a scene (trimesh converts it)."""
+    from ..gltf_views import GLB_MAGIC, JSON_CHUNK
+
+    length, _ = struct.unpack_from("<II", data, 12)
+    doc = json.loads(data[20:20 + length])
+    if not doc.get("scenes"):
+        return None
+    nodes = doc.setdefault("nodes", [])
+    default = doc["scenes"][doc.get("scene", 0)]
+    nodes.append({"name": "fogdesign local frame", "translation": [-float(v) for v in origin],
+                  "children": default.get("nodes", [])})
+    default["nodes"] = [len(nodes) - 1]
+    text = json.dumps(doc, separators=(",", ":")).encode("utf-8")
+    text += b" " * (-len(text) % 4)
+    rest = data[20 + length:]
+    return (struct.pack("<III", GLB_MAGIC, 2, 20 + len(text) + len(rest)) + struct.pack("<II", len(text), JSON_CHUNK)
+            + text + rest)
 
 
 def _replace_folder(new: Path, out: Path) -> None:
