@@ -59,9 +59,8 @@ def _ask_path(window, fmt: str) -> str:
 
 def export_shader(window, fmt: str) -> list[str]:
     """Ask where, write ``fmt`` for the window's design, and say where it went; returns the paths written."""
-    from fogcore.export.local_frame import frame_clause
     from fogcore.export.shader_cli import shader_files, write_atomically
-    from fogcore.export.threejs import write_page
+    from fogcore.export.threejs import page_frame_clause, write_page
     from fogcore.export.timeline import ExportError
 
     document = window.document
@@ -89,7 +88,7 @@ def export_shader(window, fmt: str) -> list[str]:
         return []
     hint = ""
     if fmt == "threejs":     # browsers refuse module scripts on file://: the command to paste, not a FOLDER to fill in
-        hint = (f"; {frame_clause(window.view.scene.bounds)}to see it: python3 -m http.server -d "
+        hint = (f"; {page_frame_clause(document.design, window.view.scene.bounds)}to see it: python3 -m http.server -d "
                 f"{shlex.quote(written[0])}, then open http://127.0.0.1:8000/")
     window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
     return written

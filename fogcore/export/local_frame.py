@@ -13,7 +13,13 @@ import math
 
 import numpy as np
 
+from ..animation import pointer_tokens
 from ..scene import Camera, far_centre
+
+UNMOVABLE_KINDS = ("wave_direction", "wavelength")
+"""The fields (:data:`fogcore.fit.TERM_FIELD_KINDS`) whose track a design moved into a local frame cannot follow
+exactly: a cosine's direction and wavelength, a polynomial's axes. Their layers' phase is anchored at the world
+origin, so the phase at the local origin changes with them over time, which no constant (nor track) can hold."""
 
 
 def local_origin(bounds) -> np.ndarray:
@@ -61,3 +67,29 @@ def local_camera(camera: Camera, origin) -> Camera:
     distances as they are."""
     origin = np.asarray(origin, np.float64)
     return dataclasses.replace(camera, eye=camera.eye - origin, target=camera.target - origin)
+
+
+def unmovable_tracks(design) -> list[str]:
+    """The targets of ``design``'s tracks on :data:`UNMOVABLE_KINDS` (e.g. ``/terms/1/wavelength``): none, and
+    :func:`local_design` is exact."""
+    from ..fit import field_kind
+    from ..io import to_dict
+
+    if design.animation is None:
+        return []
+    document = to_dict(design, complete=True)
+    return [track.target for track in design.animation.tracks
+            if field_kind(document, pointer_tokens(track.target))[0] in UNMOVABLE_KINDS]
+
+
+def local_design(design, origin):
+    """``design`` moved by ``-origin`` ((3,) scene units, float64): a translation by :func:`fogcore.fit.apply_fit`,
+    its centres, points, bases, phases and offsets and their tracks' keys with it, so that its fog at ``x - origin``
+    is ``design``'s at ``x`` at every time, the wind included (f within 1e-10 in float64; for a design without
+    :func:`unmovable_tracks`, else its layers' phase is right at t = 0 of the still values only). ``design``
+    itself for the world origin."""
+    from ..fit import SceneFit, apply_fit
+
+    if is_world(origin):
+        return design
+    return apply_fit(design, SceneFit(np.asarray(origin, np.float64), np.zeros(3), np.ones(3)))

@@ -20,7 +20,9 @@ frame (:func:`~fogcore.export.local_frame.local_origin`, as the Mitsuba and Blen
 (``gltf.scene.position``: three.js composes ``modelViewMatrix`` in float64 JavaScript, relative to the eye,
 before it uploads it) and gives the fog the eye relative to it, subtracted in float64. With world positions a
 float32 vertex or eye there moves in steps of 0.5 units: the 1 m ball came out as blocks, the fog as facets.
-The camera and the orbit controls stay in world coordinates. A scene round the origin is written as before.
+The camera and the orbit controls stay in world coordinates. A scene round the origin is written as before. A
+design with a track that a local frame cannot carry (:func:`~fogcore.export.local_frame.unmovable_tracks`: a
+cosine's wavelength or direction, a polynomial's axes) keeps its fog in world coordinates, and the line says so.
 """
 from __future__ import annotations
 
@@ -37,7 +39,7 @@ import numpy as np
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
-from .local_frame import frame_clause, is_world, local_origin, origin_text, origin_words
+from .local_frame import frame_clause, is_world, local_design, local_origin, origin_text, origin_words, unmovable_tracks
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -66,14 +68,15 @@ def add_arguments(p) -> None:
                         "so that it needs no internet (default: load three from the jsDelivr CDN)")
 
 
-def page_config(design, scene, camera, size, sky_distance, origin=(0.0, 0.0, 0.0)) -> dict:
+def page_config(design, scene, camera, size, sky_distance, origin=(0.0, 0.0, 0.0), fog_origin=(0.0, 0.0, 0.0)) -> dict:
     """What main.js reads: the camera (world coordinates), the lights, the sky, the fog's sky rule, the time
-    range (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation) and
-    ``origin``, the world point (scene units) that scene.glb's and fog.glsl's positions are relative to."""
+    range (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation), ``origin``
+    and ``fog_origin``, the world points (scene units) that scene.glb's and fog.glsl's positions are relative to."""
     animation = design.animation
     return {
         "size": list(size),
         "origin": list(map(float, origin)),
+        "fog_origin": list(map(float, fog_origin)),
         "camera": {"eye": list(map(float, camera.eye)), "target": list(map(float, camera.target)),
                    "up": list(map(float, camera.up)), "fov_y": camera.fov_y, "near": camera.near, "far": camera.far},
         "sun": {"direction": list(map(float, scene.sun.direction)), "color": list(map(float, scene.sun.color)),
@@ -104,9 +107,10 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
             raise UsageError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
                              f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
     origin = local_origin(scene.bounds)
+    fog_origin = np.zeros(3) if unmovable_tracks(design) else origin
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, origin), encoding="utf-8")
+        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, fog_origin), encoding="utf-8")
         _write_glb(scene, temp / "scene.glb", origin)
         local = three_dir is not None
         if local:
@@ -115,12 +119,10 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
                 shutil.copyfile(three_dir / name, temp / "three" / name)
         base = "./three" if local else CDN
         imports = {"three": f"{base}/build/three.module.js", "three/addons/": f"{base}/examples/jsm/"}
-        config = page_config(design, scene, camera, size, design.sky_distance, origin)
+        config = page_config(design, scene, camera, size, design.sky_distance, origin, fog_origin)
         html = (_ASSETS / "index.html").read_text(encoding="utf-8")
         html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
-        html = html.replace("{{frame}}", "" if is_world(origin) else
-                            f"\n     Far from the origin: scene.glb's and fog.glsl's {origin_words(origin)};\n"
-                            f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus it.")
+        html = html.replace("{{frame}}", _frame_comment(origin, fog_origin))
         html = html.replace("{{title}}", escape(f"fog: {design.name or Path(design_source).stem}"))
         html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
         (temp / "index.html").write_text(html, encoding="utf-8")
@@ -135,17 +137,38 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     return sorted(p.name for p in out.iterdir())
 
 
+def page_frame_clause(design, bounds) -> str:
+    """What the command's line and the editor's status bar say, before the rest, of the frame of a page for
+    ``design`` over a scene of box ``bounds``: :func:`~fogcore.export.local_frame.frame_clause`, and for a far
+    scene whose design keeps its fog in world coordinates, why."""
+    clause = frame_clause(bounds)
+    blockers = unmovable_tracks(design)
+    if not clause or not blockers:
+        return clause
+    return (f"{clause}the fog stays in world coordinates, as coarse as float32 is there: its track {blockers[0]} "
+            "turns layers anchored at the world origin, which a local frame cannot carry; ")
+
+
+def _frame_comment(origin, fog_origin) -> str:
+    """The lines index.html's comment adds for a scene far from the origin."""
+    if is_world(origin):
+        return ""
+    fog = ("fog.glsl's too" if not is_world(fog_origin) else
+           "fog.glsl's are world positions (a track of the design's layers cannot be moved)")
+    return (f"\n     Far from the origin: scene.glb's {origin_words(origin)}; {fog}.\n"
+            f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus "
+            f"{origin_text(fog_origin)}.")
+
+
 def _fog_source(design, design_source: str, prefix: str, origin) -> str:
-    """fog.glsl: the GLSL export of ``design``, moved by ``-origin`` (float64, tracks and phases with it,
-    :func:`~fogcore.fit.apply_fit`) for a scene written in a local frame, and saying so in its first line."""
-    from ..fit import SceneFit, apply_fit
+    """fog.glsl: the GLSL export of ``design`` moved by ``-origin`` (:func:`~fogcore.export.local_frame.local_design`),
+    saying so in its first line when ``origin`` is not the world's."""
     from .shader_source import emit
 
+    text = emit(local_design(design, origin), "glsl", design_source, prefix)
     if is_world(origin):
-        return emit(design, "glsl", design_source, prefix)
-    moved = apply_fit(design, SceneFit(np.asarray(origin, np.float64), np.zeros(3), np.ones(3)))
-    return (f"// In this page's local frame: {origin_words(origin)}. Pass the eye and p minus it.\n"
-            + emit(moved, "glsl", design_source, prefix))
+        return text
+    return f"// In this page's local frame: {origin_words(origin)}. Pass the eye and p minus it.\n" + text
 
 
 def _write_glb(scene, path: Path, origin) -> None:
@@ -223,6 +246,7 @@ def run(args) -> int:
         scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
-        return (f"threejs: wrote {out}/ ({', '.join(files)}); {frame_clause(scene.bounds)}serve it with: python3 -m http.server -d {out} 8000")
+        return (f"threejs: wrote {out}/ ({', '.join(files)}); {page_frame_clause(design, scene.bounds)}"
+                f"serve it with: python3 -m http.server -d {out} 8000")
 
     return guarded(args, body, "folder")

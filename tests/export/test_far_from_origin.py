@@ -12,6 +12,7 @@ and the fog changes the near image by several times that, so a fog or a mesh out
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import struct
 
@@ -19,9 +20,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from fogcore.export.local_frame import local_origin, origin_text
+from fogcore.export.local_frame import local_design, local_origin, origin_text, unmovable_tracks
 from fogcore.export.openvdb_module import openvdb
 import browser
+from designs import DESIGNS, segments
 from volume_samples import python
 
 FAR = (5e6 + 0.3, 300.0, -4e6 - 0.2)
@@ -194,8 +196,9 @@ def test_a_far_scene_renders_in_the_threejs_page_as_at_the_origin(tmp_path):
     ball comes as a glTF node's translation (copied before: the mesh was right, the fog was not) or as an OBJ's
     world vertices (converted to float32 glTF before: the ball was blocks)."""
     near, near_line = _threejs_page(tmp_path, (0.0, 0.0, 0.0), "near")
+    assert (near / "scene.glb").read_bytes() == (near.parent / "site.glb").read_bytes()      # copied, as before
     assert "world point (" not in near_line + (near / "index.html").read_text() + (near / "fog.glsl").read_text()
-    assert '"origin": [\n    0.0,\n    0.0,\n    0.0\n  ]' in (near / "main.js").read_text()
+    assert _page_config(near)["origin"] == _page_config(near)["fog_origin"] == [0.0, 0.0, 0.0]
     f = browser.probe_f(near, 0.0)
     assert f.min() < 0.5 < f.max(), "the puff hardly shows: the test could not see it out of place"
     image = browser.probe(near, 0.0, "color") * 255.0
@@ -203,14 +206,61 @@ def test_a_far_scene_renders_in_the_threejs_page_as_at_the_origin(tmp_path):
     for mesh in ("glb", "obj"):
         far, far_line = _threejs_page(tmp_path, FAR, f"far-{mesh}", mesh)
         assert f"; {CLAUSE}; serve it with: " in far_line
-        assert f"scene.glb's and fog.glsl's {CLAUSE};" in (far / "index.html").read_text()
+        assert f"scene.glb's {CLAUSE}; fog.glsl's too." in (far / "index.html").read_text()
         assert (far / "fog.glsl").read_text().startswith(f"// In this page's local frame: {CLAUSE}.")
-        assert '"origin": [\n    5000000.0,\n    301.0,\n    -4000000.0\n  ]' in (far / "main.js").read_text()
+        assert _page_config(far)["origin"] == _page_config(far)["fog_origin"] == list(ORIGIN)
         np.testing.assert_allclose(trimesh.load(far / "scene.glb").bounds, near_vertices + np.subtract(FAR, ORIGIN),
                                    atol=1e-6)
         error = np.abs(browser.probe(far, 0.0, "color") * 255.0 - image)
         print(f"\nthree.js, {mesh}: far vs near {error.max():.3f} levels (largest)")
         assert error.max() <= THREEJS_TOLERANCE, f"{mesh}: the far page draws unlike the near one: {error.max():.1f} levels"
+
+
+def _page_config(page) -> dict:
+    """The CONFIG object the page's main.js starts from."""
+    text = (page / "main.js").read_text()
+    return json.JSONDecoder().raw_decode(text[text.index("const CONFIG = ") + len("const CONFIG = "):])[0]
+
+
+def test_a_design_moved_into_a_local_frame_is_the_same_fog():
+    """The page's fog.glsl is the design moved by -origin (float64): its f along x - origin is the design's along
+    x at every time, tracks and wind included, by the numpy model; except for a track on a cosine's wavelength
+    (or direction, or a polynomial's axes), whose layers' phase at the local origin changes with it: f off by 0.14
+    with every_family's, which the page then keeps in world coordinates."""
+    assert unmovable_tracks(DESIGNS["every_family"]) == ["/terms/1/wavelength"]
+    every = DESIGNS["every_family"]
+    kept = dataclasses.replace(every, animation=dataclasses.replace(
+        every.animation, tracks=tuple(t for t in every.animation.tracks if t.target != "/terms/1/wavelength")))
+    eyes, ends, times = segments(256, 3)
+    origin = np.array(ORIGIN)
+    for name, design in [*((n, d) for n, d in DESIGNS.items() if n != "every_family"), ("every_family", kept)]:
+        assert unmovable_tracks(design) == []
+        moved = local_design(design, origin)
+        for t in np.unique(times):
+            at = times == t
+            np.testing.assert_allclose(moved.transmittance(eyes[at] - origin, ends[at] - origin, t),
+                                       design.transmittance(eyes[at], ends[at], t), rtol=0, atol=1e-9, err_msg=name)
+    assert local_design(every, np.zeros(3)) is every
+
+
+def test_a_far_page_keeps_the_fog_of_a_design_with_an_unmovable_track_in_world_coordinates(tmp_path):
+    """A cosine whose wavelength is animated: its layers turn about the world origin, which the local frame cannot
+    follow, so fog.glsl stays the plain GLSL export, main.js passes the world eye, and the line says why."""
+    folder, site = _site(tmp_path, FAR, "far")
+    design = {"format": "fogdesign", "version": 1, "name": "layers", "animation": {"duration": 4.0, "tracks": [
+        {"target": "/terms/0/wavelength", "keys": [{"t": 0, "value": 2.0}, {"t": 4, "value": 3.0}]}]},
+        "terms": [{"type": "cosine", "weight": 0.5, "direction": [0, 1, 0], "wavelength": 2.0}]}
+    (folder / "layers.json").write_text(json.dumps(design))
+    page = folder / "page"
+    line = python("-m", "fogcore.cli", "export", "threejs", folder / "layers.json", "--scene", site, "--out", page,
+                  "--size", "64x48").stdout.strip()
+    assert (f"; {CLAUSE}; the fog stays in world coordinates, as coarse as float32 is there: its track "
+            "/terms/0/wavelength turns layers anchored at the world origin, which a local frame cannot carry; "
+            "serve it with: ") in line
+    assert _page_config(page)["origin"] == list(ORIGIN) and _page_config(page)["fog_origin"] == [0.0, 0.0, 0.0]
+    glsl = python("-m", "fogcore.cli", "export", "glsl", folder / "layers.json", "--out", folder / "plain.glsl")
+    assert glsl.returncode == 0 and (page / "fog.glsl").read_text() == (folder / "plain.glsl").read_text()
+    assert "fog.glsl's are world positions" in (page / "index.html").read_text()
 
 
 @pytest.mark.parametrize("bounds, origin, text", [

@@ -15,12 +15,13 @@
 // metalness fogdesign has not), and the lights carry a factor pi: three.js's lights are physical,
 // its Lambert BRDF is albedo / pi.
 //
-// Far from the origin (CONFIG.origin not zero, a georeferenced scene): scene.glb and fog.glsl hold
-// positions relative to the world point CONFIG.origin (scene units). The glTF scene is placed there
+// Far from the origin (CONFIG.origin not zero, a georeferenced scene): scene.glb holds positions
+// relative to the world point CONFIG.origin (scene units), fog.glsl relative to CONFIG.fog_origin (the
+// same, or zero for a design whose tracks a local frame cannot carry). The glTF scene is placed there
 // (gltf.scene.position): three.js composes modelViewMatrix in float64 here, relative to the eye, before
-// it uploads it in float32; and the fog gets the eye minus CONFIG.origin, subtracted here in float64.
-// The camera and the controls stay in world coordinates. World vertices or a world eye in float32
-// would move in steps of 0.5 units at 5e6.
+// it uploads it in float32; and the fog gets the eye minus CONFIG.fog_origin, subtracted here in
+// float64. The camera and the controls stay in world coordinates. World vertices or a world eye in
+// float32 would move in steps of 0.5 units at 5e6.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -71,8 +72,8 @@ async function main() {
       vertexColors: m.vertexColors, side: m.side, transparent: m.transparent, opacity: m.opacity });
     node.material = Array.isArray(node.material) ? node.material.map(lambert) : lambert(node.material);
   });
-  const origin = new THREE.Vector3(...CONFIG.origin);
-  gltf.scene.position.copy(origin);
+  gltf.scene.position.set(...CONFIG.origin);
+  const fogOrigin = new THREE.Vector3(...CONFIG.fog_origin);
   scene.add(gltf.scene);
   const fogSource = await (await fetch('fog.glsl')).text();
 
@@ -140,7 +141,7 @@ async function main() {
     camera.updateMatrixWorld();
     material.uniforms.projectionInverse.value.copy(camera.projectionMatrixInverse);
     material.uniforms.cameraRotation.value.setFromMatrix4(camera.matrixWorld);
-    material.uniforms.eye.value.copy(camera.position).sub(origin);     // float64, then uploaded
+    material.uniforms.eye.value.copy(camera.position).sub(fogOrigin);     // float64, then uploaded
     material.uniforms.time.value = t;
     renderer.setRenderTarget(sceneTarget);
     renderer.render(scene, camera);
