@@ -1,10 +1,11 @@
-"""The local frame a scene is exported in for a renderer that computes in float32 (Mitsuba 3, Blender's Cycles).
+"""The local frame a scene is exported in for a renderer that computes in float32 (Mitsuba 3, Cycles, WebGL).
 
 A georeferenced scene (UTM, 5e6 m east) written with world positions would move in steps of 0.5 m in
 float32 there, its 1 m ball drawn as blocks and its fog volume shifted by as much. As DCC tools do, the
 exports then write every position (vertices, the camera's eye and target, the fog's box) relative to one
 world point, :func:`local_origin`, and say which (:func:`origin_words`). A scene round the world origin
-is written as it is: its origin is (0, 0, 0), and the files do not change.
+is written as it is: its origin is (0, 0, 0), and the files do not change. The three.js page moves the design
+itself into the frame (:func:`local_design`), as its shader evaluates it in float32.
 """
 from __future__ import annotations
 
@@ -85,9 +86,9 @@ def unmovable_tracks(design) -> list[str]:
 def local_design(design, origin):
     """``design`` moved by ``-origin`` ((3,) scene units, float64): a translation by :func:`fogcore.fit.apply_fit`,
     its centres, points, bases, phases and offsets and their tracks' keys with it, so that its fog at ``x - origin``
-    is ``design``'s at ``x`` at every time, the wind included (f within 1e-10 in float64; for a design without
-    :func:`unmovable_tracks`, else its layers' phase is right at t = 0 of the still values only). ``design``
-    itself for the world origin."""
+    is ``design``'s at ``x`` at every time, the wind included (f within 1e-9 by the numpy model). That holds for a
+    design without :func:`unmovable_tracks`; with one, the moved layers' phase is the one of the field's value in
+    the design file, not of the track's. ``design`` itself for the world origin."""
     from ..fit import SceneFit, apply_fit
 
     if is_world(origin):

@@ -1,4 +1,4 @@
-"""A georeferenced scene (5e6 m east) exported to Mitsuba 3, Blender and three.js renders as the same scene at the origin.
+"""A georeferenced scene (5e6 m east) exported to Mitsuba 3, Blender and three.js renders as the scene at the origin.
 
 Both renderers compute in float32, where 5e6 steps by 0.5 m: written with world positions, the 1 m ball
 came out as blocks, Mitsuba drew the fog's box black and Cycles speckled the ball. The exports write a
@@ -213,7 +213,7 @@ def test_a_far_scene_renders_in_the_threejs_page_as_at_the_origin(tmp_path):
                                    atol=1e-6)
         error = np.abs(browser.probe(far, 0.0, "color") * 255.0 - image)
         print(f"\nthree.js, {mesh}: far vs near {error.max():.3f} levels (largest)")
-        assert error.max() <= THREEJS_TOLERANCE, f"{mesh}: the far page draws unlike the near one: {error.max():.1f} levels"
+        assert error.max() <= THREEJS_TOLERANCE, f"{mesh}: the far page draws unlike the near one: {error.max():.1f}"
 
 
 def _page_config(page) -> dict:
