@@ -13,19 +13,33 @@ three.js (:data:`THREE_VERSION`, pinned) comes from the jsDelivr CDN by default;
 its few files are copied into the folder, and the page needs no internet. A browser refuses
 module scripts and ``fetch`` on ``file://``: serve the folder, ``python3 -m http.server -d DIR``,
 and open http://127.0.0.1:8000/.
+
+A scene far from the origin (georeferenced, 5e6 units east) is written as three.js users place one: in a local
+frame (:func:`~fogcore.export.local_frame.local_origin`, as the Mitsuba and Blender exports). ``scene.glb`` and
+``fog.glsl`` hold positions relative to that world point, ``main.js`` puts the glTF scene at it
+(``gltf.scene.position``: three.js composes ``modelViewMatrix`` in float64 JavaScript, relative to the eye,
+before it uploads it) and gives the fog the eye relative to it, subtracted in float64. With world positions a
+float32 vertex or eye there moves in steps of 0.5 units: the 1 m ball came out as blocks, the fog as facets.
+The camera and the orbit controls stay in world coordinates. A scene round the origin is written as before. A
+design with a track that a local frame cannot carry (:func:`~fogcore.export.local_frame.unmovable_tracks`: a
+cosine's wavelength or direction, a polynomial's axes) keeps its fog in world coordinates, and the line says so.
 """
 from __future__ import annotations
 
 import json
 import os
 import shutil
+import struct
 import tempfile
 from html import escape
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
+from .local_frame import frame_clause, is_world, local_design, local_origin, origin_text, origin_words, unmovable_tracks
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -54,12 +68,15 @@ def add_arguments(p) -> None:
                         "so that it needs no internet (default: load three from the jsDelivr CDN)")
 
 
-def page_config(design, scene, camera, size, sky_distance) -> dict:
-    """What main.js reads: the camera, the lights, the sky, the fog's sky rule and the time range
-    (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation)."""
+def page_config(design, scene, camera, size, sky_distance, origin=(0.0, 0.0, 0.0), fog_origin=(0.0, 0.0, 0.0)) -> dict:
+    """What main.js reads: the camera (world coordinates), the lights, the sky, the fog's sky rule, the time
+    range (``duration`` in seconds and ``loop``: where playing stops; duration None: no animation), ``origin``
+    and ``fog_origin``, the world points (scene units) that scene.glb's and fog.glsl's positions are relative to."""
     animation = design.animation
     return {
         "size": list(size),
+        "origin": list(map(float, origin)),
+        "fog_origin": list(map(float, fog_origin)),
         "camera": {"eye": list(map(float, camera.eye)), "target": list(map(float, camera.target)),
                    "up": list(map(float, camera.up)), "fov_y": camera.fov_y, "near": camera.near, "far": camera.far},
         "sun": {"direction": list(map(float, scene.sun.direction)), "color": list(map(float, scene.sun.color)),
@@ -78,9 +95,8 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
                three_dir: Path | None = None) -> list[str]:
     """Write the page folder ``out`` atomically (a temporary folder beside it, then a rename;
     an existing ``out`` is replaced only once the new one is complete, and only when it is empty or holds an
-    earlier page and nothing else: else :class:`UsageError`). Returns the file names."""
-    from .shader_source import emit
-
+    earlier page and nothing else: else :class:`UsageError`). Returns the file names. A scene far from the
+    origin is written in a local frame (module docstring)."""
     out = Path(out)
     if out.is_dir():                # replaced whole: everything in it must be an earlier page's
         earlier = PAGE_FILES if has_header(out / "index.html", PAGE_MARK) else ()
@@ -90,10 +106,12 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
         if missing:
             raise UsageError(f"--three {str(three_dir)!r}: no {missing[0]} there; give a node_modules/three "
                              f"folder of three {THREE_VERSION} (scripts/npm-deps.sh installs one in .cache/npm)")
+    origin = local_origin(scene.bounds)
+    fog_origin = np.zeros(3) if unmovable_tracks(design) else origin
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        (temp / "fog.glsl").write_text(emit(design, "glsl", design_source, prefix), encoding="utf-8")
-        _write_glb(scene, temp / "scene.glb")
+        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, fog_origin), encoding="utf-8")
+        _write_glb(scene, temp / "scene.glb", origin)
         local = three_dir is not None
         if local:
             for name in THREE_FILES:
@@ -101,9 +119,10 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
                 shutil.copyfile(three_dir / name, temp / "three" / name)
         base = "./three" if local else CDN
         imports = {"three": f"{base}/build/three.module.js", "three/addons/": f"{base}/examples/jsm/"}
-        config = page_config(design, scene, camera, size, design.sky_distance)
+        config = page_config(design, scene, camera, size, design.sky_distance, origin, fog_origin)
         html = (_ASSETS / "index.html").read_text(encoding="utf-8")
         html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
+        html = html.replace("{{frame}}", _frame_comment(origin, fog_origin))
         html = html.replace("{{title}}", escape(f"fog: {design.name or Path(design_source).stem}"))
         html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
         (temp / "index.html").write_text(html, encoding="utf-8")
@@ -118,13 +137,52 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     return sorted(p.name for p in out.iterdir())
 
 
-def _write_glb(scene, path: Path) -> None:
-    """The scene's mesh as binary glTF: copied when it is one (y up), else converted by trimesh
-    (a z-up mesh turned to y up as the scene loader turned it)."""
+def page_frame_clause(design, bounds) -> str:
+    """What the command's line and the editor's status bar say, before the rest, of the frame of a page for
+    ``design`` over a scene of box ``bounds``: :func:`~fogcore.export.local_frame.frame_clause`, and for a far
+    scene whose design keeps its fog in world coordinates, why."""
+    clause = frame_clause(bounds)
+    blockers = unmovable_tracks(design)
+    if not clause or not blockers:
+        return clause
+    return (f"{clause}the fog stays in world coordinates, as coarse as float32 is there: its track {blockers[0]} "
+            "turns layers anchored at the world origin, which a local frame cannot carry; ")
+
+
+def _frame_comment(origin, fog_origin) -> str:
+    """The lines index.html's comment adds for a scene far from the origin."""
+    if is_world(origin):
+        return ""
+    fog = ("fog.glsl's too" if not is_world(fog_origin) else
+           "fog.glsl's are world positions (a track of the design's layers cannot be moved)")
+    return (f"\n     Far from the origin: scene.glb's {origin_words(origin)}; {fog}.\n"
+            f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus "
+            f"{origin_text(fog_origin)}.")
+
+
+def _fog_source(design, design_source: str, prefix: str, origin) -> str:
+    """fog.glsl: the GLSL export of ``design`` moved by ``-origin`` (:func:`~fogcore.export.local_frame.local_design`),
+    saying so in its first line when ``origin`` is not the world's."""
+    from .shader_source import emit
+
+    text = emit(local_design(design, origin), "glsl", design_source, prefix)
+    if is_world(origin):
+        return text
+    return f"// In this page's local frame: {origin_words(origin)}. Pass the eye and p minus it.\n" + text
+
+
+def _write_glb(scene, path: Path, origin) -> None:
+    """The scene's mesh as binary glTF, its positions relative to ``origin`` ((3,) scene units, y up). One (y up)
+    is copied, far from the origin with its default scene's root nodes put under a node translated by
+    ``-origin`` (:func:`_moved_glb`); any other is converted by trimesh (a z-up mesh turned to y up as the scene
+    loader turned it, then moved by ``-origin`` in float64, into its vertices or its node matrices)."""
     source = scene.mesh_source
     if source is not None and Path(source).suffix.lower() == ".glb" and scene.up == "y":
-        shutil.copyfile(source, path)
-        return
+        data = Path(source).read_bytes()
+        moved = data if is_world(origin) else _moved_glb(data, origin)
+        if moved is not None:
+            path.write_bytes(moved)
+            return
     import trimesh
 
     from ..scene import Z_UP_TO_Y_UP, trimesh_type
@@ -132,7 +190,31 @@ def _write_glb(scene, path: Path) -> None:
     mesh = trimesh.load(str(source), file_type=trimesh_type(source))
     if scene.up == "z":
         mesh.apply_transform(Z_UP_TO_Y_UP)
+    if not is_world(origin):
+        mesh.apply_transform(trimesh.transformations.translation_matrix(-np.asarray(origin, np.float64)))
     mesh.export(str(path), file_type="glb")
+
+
+def _moved_glb(data: bytes, origin) -> bytes | None:
+    """The GLB ``data`` with its default scene's root nodes under one new node translated by ``-origin``
+    (float64 in its JSON; three.js composes it with theirs in float64) and its binary chunk as it is: materials,
+    textures and extensions kept. None for a GLB without a scene (trimesh converts it)."""
+    from ..gltf_views import GLB_MAGIC, JSON_CHUNK
+
+    length, _ = struct.unpack_from("<II", data, 12)
+    doc = json.loads(data[20:20 + length])
+    if not doc.get("scenes"):
+        return None
+    nodes = doc.setdefault("nodes", [])
+    default = doc["scenes"][doc.get("scene", 0)]
+    nodes.append({"name": "fogdesign local frame", "translation": [-float(v) for v in origin],
+                  "children": default.get("nodes", [])})
+    default["nodes"] = [len(nodes) - 1]
+    text = json.dumps(doc, separators=(",", ":")).encode("utf-8")
+    text += b" " * (-len(text) % 4)
+    rest = data[20 + length:]
+    return (struct.pack("<III", GLB_MAGIC, 2, 20 + len(text) + len(rest)) + struct.pack("<II", len(text), JSON_CHUNK)
+            + text + rest)
 
 
 def _replace_folder(new: Path, out: Path) -> None:
@@ -164,6 +246,7 @@ def run(args) -> int:
         scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
-        return f"threejs: wrote {out}/ ({', '.join(files)}); serve it with: python3 -m http.server -d {out} 8000"
+        return (f"threejs: wrote {out}/ ({', '.join(files)}); {page_frame_clause(design, scene.bounds)}"
+                f"serve it with: python3 -m http.server -d {out} 8000")
 
     return guarded(args, body, "folder")

@@ -14,6 +14,14 @@
 // with the same colour, texture and vertex colours (its PBR materials add a specular lobe and a
 // metalness fogdesign has not), and the lights carry a factor pi: three.js's lights are physical,
 // its Lambert BRDF is albedo / pi.
+//
+// Far from the origin (CONFIG.origin not zero, a georeferenced scene): scene.glb holds positions
+// relative to the world point CONFIG.origin (scene units), fog.glsl relative to CONFIG.fog_origin (the
+// same, or zero for a design whose tracks a local frame cannot carry). The glTF scene is placed there
+// (gltf.scene.position): three.js composes modelViewMatrix in float64 here, relative to the eye, before
+// it uploads it in float32; and the fog gets the eye minus CONFIG.fog_origin, subtracted here in
+// float64. The camera and the controls stay in world coordinates. World vertices or a world eye in
+// float32 would move in steps of 0.5 units at 5e6.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -64,6 +72,8 @@ async function main() {
       vertexColors: m.vertexColors, side: m.side, transparent: m.transparent, opacity: m.opacity });
     node.material = Array.isArray(node.material) ? node.material.map(lambert) : lambert(node.material);
   });
+  gltf.scene.position.set(...CONFIG.origin);
+  const fogOrigin = new THREE.Vector3(...CONFIG.fog_origin);
   scene.add(gltf.scene);
   const fogSource = await (await fetch('fog.glsl')).text();
 
@@ -108,7 +118,7 @@ async function main() {
       void main() {
         float d = texture(sceneDepth, vUv).r;
         vec4 view = projectionInverse * vec4(vUv * 2.0 - 1.0, d * 2.0 - 1.0, 1.0);
-        vec3 ray = cameraRotation * (view.xyz / view.w);       // world offset from the eye
+        vec3 ray = cameraRotation * (view.xyz / view.w);       // world offset from the eye (eye: local frame)
         vec3 dir = normalize(ray);
         bool hit = d < 1.0;
         bool sky_far = !hit && SKY_DISTANCE < 0.0;
@@ -131,7 +141,7 @@ async function main() {
     camera.updateMatrixWorld();
     material.uniforms.projectionInverse.value.copy(camera.projectionMatrixInverse);
     material.uniforms.cameraRotation.value.setFromMatrix4(camera.matrixWorld);
-    material.uniforms.eye.value.copy(camera.position);
+    material.uniforms.eye.value.copy(camera.position).sub(fogOrigin);     // float64, then uploaded
     material.uniforms.time.value = t;
     renderer.setRenderTarget(sceneTarget);
     renderer.render(scene, camera);
