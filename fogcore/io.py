@@ -225,7 +225,7 @@ def _target_value(r, document, target, where):
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
         arr = None
-    if arr is None or isinstance(value, bool) or arr.dtype == object or (arr.ndim and arr.size == 0):
+    if value is None or arr is None or isinstance(value, bool) or arr.dtype == object or (arr.ndim and arr.size == 0):
         r.fail(where, f"{target!r} holds {describe(value)}; only numbers and lists of numbers can be animated")
         return None
     return value

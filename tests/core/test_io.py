@@ -198,6 +198,9 @@ TOP_CASES = {
     "animation value of strings": ({"animation": {"duration": 1, "tracks": [
         {"target": "/max_distance", "keys": [{"t": 0, "value": "1"}]}]}},
         "/animation/tracks/0/keys/0/value: the string '1' is not a number"),
+    "animation of a field turned off": ({"sky_distance": None, "animation": {"duration": 1, "tracks": [
+        {"target": "/sky_distance", "keys": [{"t": 0, "value": 50.0}]}]}},
+        "/animation/tracks/0/target: '/sky_distance' holds null"),   # was dropped without a word
 }
 
 
