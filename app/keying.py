@@ -10,7 +10,8 @@
   clicking adds a key there with the value shown, or removes that key. A keyed field shows its
   animated value at the current time, marked by the button, and the inspector shows an animated
   term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
-  keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
+  keyed value (a polynomial's degree) drops that value's track: its keys no longer fit; so does
+  an edit that turns the keyed field off (the sky distance, in-scattering, a line's length).
   In a looping animation "the current time" of a key is the time the tracks read, t modulo the
   duration (the end, t = duration, is the key at 0 s), since that key is the one shown; removing
   the key at 0 s removes the track's key at the duration too (one moment, as setting it).
@@ -57,11 +58,14 @@ class KeyFilter:
                 or len(after.terms) != len(before.terms):
             return after
         was, now = _plain(before), _plain(after)
-        changed = [tr.target for tr in animation.tracks if _differs(was, now, tr.target)]
-        if not changed:
+        gone = [tr.target for tr in animation.tracks if not _holds_number(now, tr.target)]
+        changed = [tr.target for tr in animation.tracks if tr.target not in gone and _differs(was, now, tr.target)]
+        if not changed and not gone:
             return after
         t = track_key_time(before, self.view.t)
         result = after
+        for target in gone:        # its field turned off (the sky distance, in-scattering): no value to key
+            result = _without_track(result, target)
         for target in changed:
             value = resolve(now, target)
             if np.shape(value) != np.shape(resolve(was, target)):
@@ -90,6 +94,14 @@ def _without_track(design, target):
 
     tracks = tuple(tr for tr in design.animation.tracks if tr.target != target)
     return replace(design, animation=replace(design.animation, tracks=tracks))
+
+
+def _holds_number(document, target) -> bool:
+    """``target`` names a value in ``document`` (a plain dict), not null: what a track can key."""
+    try:
+        return resolve(document, target) is not None
+    except (KeyError, TypeError, ValueError, IndexError):
+        return False
 
 
 def _differs(a, b, target) -> bool:

@@ -1,0 +1,59 @@
+"""Time in the editor, found in a fresh-eyes QA pass: a keyed field turned off, ..."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import fogcore
+from fogcore.keyframes import track_index
+
+LINE = {"type": "line", "weight": 0.02, "point": [0, 1, 0], "direction": [1, 0, 0], "c": 1.0, "d": 0.05,
+        "length": 30.0}
+
+
+def _turn_on_and_key(window, case) -> str:
+    """Turn the field on (or add the term that has it), key it at 0 s with its key button; its pointer."""
+    panel, document = window.global_panel, window.document
+    if case == "sky":
+        panel.has_sky.setChecked(True)
+        target = "/sky_distance"
+    elif case == "in-scattering":
+        panel.ins_group.setChecked(True)
+        target = "/inscattering/strength"
+    else:
+        document.add_term(fogcore.from_dict({**json.loads(fogcore.dumps(document.design)), "terms": [LINE]}).terms[0])
+        target = f"/terms/{document.selected}/length"
+    window.key_buttons.toggle(target)
+    assert track_index(document.design, target) >= 0
+    return target
+
+
+def _turn_off(window, case) -> None:
+    if case == "sky":
+        window.global_panel.has_sky.setChecked(False)
+    elif case == "in-scattering":
+        window.global_panel.ins_group.setChecked(False)
+    else:
+        window.inspector.current_editor().toggles["length"].setChecked(False)
+
+
+@pytest.mark.parametrize("case", ["sky", "in-scattering", "segment"])
+def test_turning_a_keyed_field_off_drops_its_track_and_the_design_saves(window, tmp_path, case):
+    """Keyed, then turned off: the sky's key became NaN (the sky stayed on, the save raised), and
+    in-scattering's track named nothing (the viewport's paint raised KeyError, the save refused)."""
+    document = window.document
+    target = _turn_on_and_key(window, case)
+    keyed = fogcore.dumps(document.design)
+    _turn_off(window, case)
+    assert track_index(document.design, target) < 0
+    design = document.design
+    field = {"sky": lambda: design.sky_distance, "in-scattering": lambda: design.inscattering,
+             "segment": lambda: design.terms[document.selected].length}[case]()
+    assert field is None                                     # off, as the box says
+    document.design.at(1.0)                                  # what the viewport draws from
+    path = tmp_path / "off.json"
+    assert window._save_to(str(path))
+    assert fogcore.dumps(fogcore.load(path)) == fogcore.dumps(document.design)
+    document.undo_stack.undo()                               # one step: the field and its keys back
+    assert fogcore.dumps(document.design) == keyed
