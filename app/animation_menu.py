@@ -153,6 +153,7 @@ class AnimationActions(QObject):
                      loop_verdict(plan)]
             lines += list(plan.blockers) + list(plan.jumps)
             result.setText("\n".join(lines))
+            _fit_height(dialog)
 
         for box in (duration, fps):
             box.valueChanged.connect(update)
@@ -251,6 +252,7 @@ class AnimationActions(QObject):
             text = loop_seam_warning(self.document.design, duration.value(), fps.value())
             seam.setText(text)
             seam.setVisible(bool(text))
+            _fit_height(dialog)
 
         for box in (duration, fps):
             box.valueChanged.connect(update_seam)
@@ -363,6 +365,15 @@ def _dialog(parent, title):
     dialog = QDialog(parent)
     dialog.setWindowTitle(title)
     return dialog, QFormLayout(dialog)
+
+
+def _fit_height(dialog) -> None:
+    """Grow a shown dialog to the height its rows need at its width: Qt grows a window by its rows'
+    heights at their widest, so a word-wrapped line that got longer (Make loop's verdict, Record's
+    seam warning) was cut off at its top and bottom."""
+    if dialog.isVisible():
+        dialog.layout().activate()
+        dialog.resize(dialog.width(), max(dialog.height(), dialog.heightForWidth(dialog.width())))
 
 
 def _accepted(dialog, form) -> bool:

@@ -1,13 +1,17 @@
-"""Time in the editor, found in a fresh-eyes QA pass: a keyed field turned off, ..."""
+"""Time in the editor, from a fresh-eyes QA pass: a keyed field turned off, the Make loop and Record
+dialogs' word-wrapped lines."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
 import fogcore
 from fogcore.keyframes import track_index
 
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
 LINE = {"type": "line", "weight": 0.02, "point": [0, 1, 0], "direction": [1, 0, 0], "c": 1.0, "d": 0.05,
         "length": 30.0}
 
@@ -57,3 +61,53 @@ def test_turning_a_keyed_field_off_drops_its_track_and_the_design_saves(window, 
     assert fogcore.dumps(fogcore.load(path)) == fogcore.dumps(document.design)
     document.undo_stack.undo()                               # one step: the field and its keys back
     assert fogcore.dumps(document.design) == keyed
+
+
+def _cut_lines(dialog) -> list[str]:
+    """The word-wrapped labels of a shown dialog given less height than their text takes."""
+    from PySide6.QtWidgets import QLabel
+
+    return [label.text() for label in dialog.findChildren(QLabel) if label.wordWrap() and label.isVisible()
+            and label.height() < label.heightForWidth(label.width())]
+
+
+def _shown_and_changed(qtbot, monkeypatch, change, cut):
+    """Run the next dialog shown, ``change(dialog)`` made, and keep what :func:`_cut_lines` finds."""
+    from PySide6.QtWidgets import QDialog
+
+    def run(dialog):
+        with qtbot.waitExposed(dialog):
+            dialog.show()
+        change(dialog)
+        qtbot.wait(50)
+        cut.append(_cut_lines(dialog))
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", run)
+
+
+def test_the_make_loop_verdict_is_shown_whole_when_it_grows(qtbot, window, monkeypatch):
+    """Figure 10 by speed is two lines; by duration six (two tracks that jump): the dialog kept the
+    height of two, and cut the six off at the top and bottom."""
+    from PySide6.QtWidgets import QComboBox
+
+    window.open_design(FIG10)
+    cut = []
+    _shown_and_changed(qtbot, monkeypatch, lambda d: d.findChild(QComboBox).setCurrentText("duration"), cut)
+    window.animation.loop_dialog()
+    assert cut == [[]]
+
+
+def test_the_record_dialog_shows_its_seam_warning_whole_when_it_appears(qtbot, window, monkeypatch):
+    from PySide6.QtWidgets import QDoubleSpinBox
+
+    from app.timeline import with_animation
+
+    window.open_scene(SCENES / "countryside.json")
+    window.open_design(FIG10)
+    window.document.apply(with_animation(window.document.design, loop=True, duration=7.3), "loop 7.3 s")
+    window.animation.fps = 10                                         # 73 frames: no warning at first
+    cut = []
+    _shown_and_changed(qtbot, monkeypatch, lambda d: d.findChild(QDoubleSpinBox, "fps").setValue(24), cut)
+    window.animation.record_dialog()
+    assert cut == [[]]
