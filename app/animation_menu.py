@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog
 import fogcore
 from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
+from fogcore.keyframes import track_key_time
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import FRAME_NAME, MAX_FPS, check_output, check_span, frame_count, frame_time, output_kind
@@ -103,8 +104,9 @@ class AnimationActions(QObject):
         if not path:
             return
         dialog, form = _dialog(self.window, f"Morph to {Path(path).name}")
-        t0 = _seconds(self.view.t)
-        t1 = _seconds(max(self.view.t + 5.0, duration_of(self.document.design)))
+        now = track_key_time(self.document.design, self.view.t)   # in a loop where the tracks read the
+        t0 = _seconds(now)                                        # time, as a key made now: the loop keeps
+        t1 = _seconds(max(now + 5.0, duration_of(self.document.design)))     # its length
         how = QComboBox()
         how.addItems(INTERPOLATIONS)
         form.addRow("From (this design)", t0)

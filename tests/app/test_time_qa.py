@@ -111,3 +111,25 @@ def test_the_record_dialog_shows_its_seam_warning_whole_when_it_appears(qtbot, w
     _shown_and_changed(qtbot, monkeypatch, lambda d: d.findChild(QDoubleSpinBox, "fps").setValue(24), cut)
     window.animation.record_dialog()
     assert cut == [[]]
+
+
+def test_morph_from_past_a_loop_starts_where_the_tracks_read_the_time_and_keeps_the_loop(window, tmp_path,
+                                                                                       monkeypatch):
+    """At 25 s of figure 10's 20 s loop the dialog offered a morph from 25 s to 30 s, which made the
+    loop 30 s long (its keys at 0, 10 and 20 s then held still from 20 to 25 s). It starts where a
+    key made now goes, 5 s, to the loop's end."""
+    from PySide6.QtWidgets import QDialog, QFileDialog
+
+    window.open_design(FIG10)
+    raw = json.loads(FIG10.read_text(encoding="utf-8"))
+    raw["terms"][0]["weight"] = 0.01
+    other = tmp_path / "thicker.json"
+    other.write_text(json.dumps(raw), encoding="utf-8")
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", lambda *a, **k: (str(other), ""))
+    monkeypatch.setattr(QDialog, "exec", lambda self: QDialog.Accepted)
+    window.view.set_time(25.0)
+    window.animation.morph_dialog()
+    animation = window.document.design.animation
+    assert (animation.duration, animation.loop) == (20.0, True)
+    track = animation.tracks[track_index(window.document.design, "/terms/0/weight")]
+    assert [k.t for k in track.keys] == [5.0, 20.0] and track.keys[-1].value == 0.01
