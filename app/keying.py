@@ -195,7 +195,7 @@ class KeyButtons:
         except (KeyError, ValueError):
             tracked = False
         keyed = tracked and key_at(design, pointer, t) is not None
-        button.setText("◆" if keyed else "◇" if tracked else "+")
+        button.setText(key_mark(keyed, tracked))
         button.setChecked(keyed)
         button.setToolTip("Remove the key at the current time" if keyed else
                           "Add a key at the current time" + (" (the value is animated)" if tracked else ""))
@@ -204,6 +204,11 @@ class KeyButtons:
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
+
+
+def key_mark(keyed: bool, animated: bool) -> str:
+    """A key button's mark: "◆" a key at the current time, "◇" animated without one here, "+" not animated."""
+    return "◆" if keyed else "◇" if animated else "+"
 
 
 def _last_tab_stop(field):

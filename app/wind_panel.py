@@ -7,7 +7,8 @@ vertical velocity vy. The panel shows the velocity at the view state's time.
 
 Editing: with no wind keys the edit changes ``wind.velocity``; with keys it
 changes the key at the current time, or adds one there (auto-key on; off: it
-asks). The key button adds or removes a key at the current time. Every change
+asks). The key button adds or removes a key at the current time, marked as the fields' key buttons
+(◆ a key here, ◇ keys elsewhere, + none). Every change
 is a command on the document's undo stack (a dial or spin drag is one step).
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import scene_length_precision
 from .fields import NumberBox, being_typed, figure_decimals, set_spin
+from .keying import key_mark
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""
@@ -69,9 +71,8 @@ class WindPanel(QWidget):
         self.up.setToolTip("Vertical wind speed at the current time (scene units per second, + is up)")
         self._scene_decimals = 4          # until the scene says (_follow_scene)
         form.addRow("Vertical", self.up)
-        self.key_button = QPushButton("Key")
+        self.key_button = QPushButton()       # its text: refresh
         self.key_button.setCheckable(True)
-        self.key_button.setToolTip("Add or remove a wind key at the current time")
         self.key_button.clicked.connect(self._on_key_button)
         form.addRow("", self.key_button)
         layout.addLayout(form)
@@ -135,7 +136,10 @@ class WindPanel(QWidget):
                 box.blockSignals(False)
             set_spin(box, value)
         self.heading.setText(f"{heading:.0f} deg" + ("  (keyed)" if wind.keys else ""))
-        self.key_button.setChecked(wind_key_at(self.document.design, self.view.t) is not None)
+        keyed = wind_key_at(self.document.design, self.view.t) is not None
+        self.key_button.setChecked(keyed)     # marked as the fields' key buttons: checked alone hardly showed
+        self.key_button.setText(f"{key_mark(keyed, bool(wind.keys))} Key")
+        self.key_button.setToolTip(("Remove the wind key at" if keyed else "Add a wind key at") + " the current time")
 
     def _edit(self, final: bool, **part) -> None:
         """Apply an edit of one part of the wind. Turning the dial with no horizontal wind changes no

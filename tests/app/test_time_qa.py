@@ -133,3 +133,19 @@ def test_morph_from_past_a_loop_starts_where_the_tracks_read_the_time_and_keeps_
     assert (animation.duration, animation.loop) == (20.0, True)
     track = animation.tracks[track_index(window.document.design, "/terms/0/weight")]
     assert [k.t for k in track.keys] == [5.0, 20.0] and track.keys[-1].value == 0.01
+
+
+def test_the_wind_key_button_is_marked_as_the_fields_key_buttons(window):
+    """Checked or not, the wind panel's Key button looked the same (a shade of grey): it says, as the
+    fields' buttons do, a key here, keys elsewhere, or none."""
+    panel, view = window.wind_panel, window.view
+    button = panel.key_button
+    assert (button.text(), button.isChecked()) == ("+ Key", False)
+    button.click()                                            # a wind key at 0 s
+    assert (button.text(), button.isChecked()) == ("◆ Key", True) and len(window.document.design.wind.keys) == 1
+    assert button.toolTip() == "Remove the wind key at the current time"
+    view.set_time(3.0)
+    assert (button.text(), button.isChecked()) == ("◇ Key", False)
+    assert button.toolTip() == "Add a wind key at the current time"
+    window.document.undo_stack.undo()
+    assert (button.text(), button.isChecked()) == ("+ Key", False)
