@@ -464,12 +464,19 @@ class CurveView(QWidget):
         design, ref = self.document.design, self.ref
         if ref is None:
             return None
-        ts = np.linspace(*self.span(), 161)
+        span = self.span()
         if ref.kind == "wind":
-            return ts, np.array([design.wind.velocity_at(t) for t in ts]), [k.t for k in design.wind.keys]
-        track = design.animation.tracks[ref.track]      # read as the fog reads it (a loop repeats)
-        values = np.array([np.ravel(track.value_at(design.animation.track_time(t))) for t in ts])
-        return ts, values, [k.t for k in track.keys]
+            keys = [k.t for k in design.wind.keys]
+            ts = sample_times(span, keys)
+            return ts, np.array([design.wind.velocity_at(t) for t in ts]), keys
+        animation = design.animation
+        track = animation.tracks[ref.track]      # read as the fog reads it (a loop repeats)
+        keys = [k.t for k in track.keys]
+        repeats = range(int(np.floor(span[0] / animation.duration)) - 1,
+                        int(np.ceil(span[1] / animation.duration)) + 1) if animation.loop else (0,)
+        ts = sample_times(span, [t + n * animation.duration for t in keys for n in repeats])
+        values = np.array([np.ravel(track.value_at(animation.track_time(t))) for t in ts])
+        return ts, values, keys
 
     def paintEvent(self, event):  # noqa: N802
         p = QPainter(self)
@@ -643,6 +650,15 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     spin.setKeyboardTracking(False)
     spin.valueChanged.connect(slot)
     return spin
+
+
+def sample_times(span: tuple[float, float], key_times) -> np.ndarray:
+    """The times (s) the curve view reads a track at: 161 across ``span``, and each key time in it
+    with one a millionth of the span before: a step track jumps there and a linear one turns (the
+    161 alone drew a step as a slope and cut a turn's corner)."""
+    start, end = span
+    at = np.array([t for t in key_times if start < t <= end], dtype=float)
+    return np.unique(np.concatenate([np.linspace(start, end, 161), at, at - (end - start) * 1e-6]))
 
 
 def time_x(widget, t: float, span: tuple[float, float]) -> float:

@@ -149,3 +149,27 @@ def test_the_wind_key_button_is_marked_as_the_fields_key_buttons(window):
     assert button.toolTip() == "Add a wind key at the current time"
     window.document.undo_stack.undo()
     assert (button.text(), button.isChecked()) == ("+ Key", False)
+
+
+@pytest.mark.parametrize("loop", [False, True])
+def test_the_curve_view_draws_a_step_track_as_steps(window, loop):
+    """Figure 10's river mist weight set to step: its curve rose on a slope over the sample before each
+    key (0.125 s of the 20 s shown), where the fog jumps. Looping, the key at 10 s repeats at 30 s."""
+    from fogcore.keyframes import KeyRef, set_interpolation
+
+    from app.timeline import with_animation
+
+    window.open_design(FIG10)
+    document, timeline = window.document, window.timeline
+    design = with_animation(set_interpolation(document.design, 1, "step"), loop=loop)
+    design = fogcore.from_dict({**fogcore.to_dict(design), "wind": {"velocity": [1, 0, 0],
+                                                                    "keys": [{"t": 40, "velocity": [1, 0, 0]}]}})
+    document.apply(design, "step, the strip to 40 s")       # (a wind key at 40 s: the strip shows 0 to 40 s)
+    timeline.strip.select(KeyRef("track", 1, 1))
+    ts, values, _keys = timeline.curve.samples()
+    low, high = 0.02, 0.035                                  # the keys at 0 and 20 s, at 10 s
+    assert set(values[:, 0]) == {low, high}
+    jumps = [10.0, 20.0] + ([30.0, 40.0] if loop else [])
+    for jump in jumps:                                       # the last sample before the jump is at it
+        before = ts[ts < jump - 1e-9]
+        assert jump - before[-1] < 1e-3, (jump, before[-1])
