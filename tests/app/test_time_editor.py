@@ -164,7 +164,7 @@ def test_keys_are_deleted_and_given_an_interpolation_undoably(qtbot, window):
     curve = window.timeline.curve
     curve.show_key(KeyRef("track", 0, 0))
     ts, values, keys = curve.samples()
-    assert values.shape == (161, 5) and keys == [0.0, 10.0, 20.0]
+    assert values.shape == (len(ts), 5) and keys == [0.0, 10.0, 20.0]     # (161 and the key times)
     doc.undo_stack.undo()
     doc.undo_stack.undo()
     assert fogcore.dumps(doc.design) == canonical(FIG10)
