@@ -13,7 +13,7 @@ through the document's undo stack.
   shows it) while the tracks read it modulo the duration; otherwise playing
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
-* :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
+* :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
   keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
@@ -58,6 +58,8 @@ SCROLL_ROWS = 3
 """Rows of keys the timeline shows at least (the wind and two tracks); more scroll."""
 MARGIN = 8
 LABEL_WIDTH = 120
+PICK = 7.0
+"""How near (px, across) a click must be to a key's diamond to pick it, or to scrub onto its time."""
 SHOWN = frozenset({"wind", "animation", "terms"})
 """The design fields the strip and the curve show (keys, tracks, the terms' labels): they redraw for these only."""
 
@@ -210,12 +212,22 @@ class KeyStrip(QWidget):
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
-        best, best_d = None, 7.0
+        best, best_d = None, PICK
         start, end = self.span
         for ref, t in all_keys(self.document.design):
             if self.row_of(ref) == row and start <= t <= end and abs(self.x_of(t) - x) < best_d:
                 best, best_d = ref, abs(self.x_of(t) - x)
         return best
+
+    def scrub_time(self, x: float) -> float:
+        """The time (s) a click or drag on the strip at ``x`` goes to: the time of the nearest key whose
+        diamond is within PICK of it (in any row), else :meth:`t_of`. Clicked over a key, the time was
+        a pixel's time beside it (9.989 s for 10 s): its key buttons said no key here, and an edit
+        added one on top of it instead of changing it."""
+        start, end = self.span
+        near = [(abs(self.x_of(t) - x), t) for _ref, t in all_keys(self.document.design)
+                if start <= t <= end and abs(self.x_of(t) - x) < PICK]
+        return min(near)[1] if near else self.t_of(x)
 
     def key_position(self, ref: KeyRef) -> QPointF:
         """The centre of ``ref``'s diamond (for tests and tooltips)."""
@@ -348,7 +360,7 @@ class KeyStrip(QWidget):
             self._drag = (self.document.design, ref)
         else:
             self._scrubbing = True
-            self.view.set_time(self.t_of(pos.x()))
+            self.view.set_time(self.scrub_time(pos.x()))
 
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
@@ -356,7 +368,7 @@ class KeyStrip(QWidget):
             start, ref = self._drag
             self.document.apply(move_key(start, ref, self.t_of(x)), "Move key", merge="timeline-key")
         elif self._scrubbing:
-            self.view.set_time(self.t_of(x))
+            self.view.set_time(self.scrub_time(x))
 
     def mouseReleaseEvent(self, event):  # noqa: N802
         if self._drag is not None:

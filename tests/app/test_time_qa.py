@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+from PySide6.QtCore import QPoint, Qt
 
 import fogcore
 from fogcore.keyframes import track_index
@@ -173,3 +174,27 @@ def test_the_curve_view_draws_a_step_track_as_steps(window, loop):
     for jump in jumps:                                       # the last sample before the jump is at it
         before = ts[ts < jump - 1e-9]
         assert jump - before[-1] < 1e-3, (jump, before[-1])
+
+
+def test_a_click_on_the_ruler_over_a_key_goes_to_the_keys_time(qtbot, window, show_active):
+    """At 1517 px figure 10's key at 10 s stands at x = 596.5: a click over it went to 9.989 s, the
+    weight's key button said no key here, and an edit added a key at 9.989 s on top of the one at
+    10 s. Within a diamond's pick distance the click goes to the key's time; elsewhere where it is."""
+    from app.timeline import PICK
+
+    window.open_design(FIG10)
+    show_active(window, (1517, 950))
+    strip, view, document = window.timeline.strip, window.view, window.document
+    document.select(5)                                         # river mist: its weight keyed at 0, 10, 20 s
+    for key_t, off in ((10.0, 0.4), (10.0, -PICK + 1), (8.0, 2.6), (16.0, -3.4)):       # (8, 16: the wind's)
+        qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(round(strip.x_of(key_t) + off), 5))
+        assert view.t == key_t
+    weight = window.inspector.common.weight
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(round(strip.x_of(10.0)), 5))
+    assert [b for f, _t, b, _w in window.key_buttons.entries if f is weight][0].text() == "◆"
+    weight.spin.setValue(0.05)
+    track = document.design.animation.tracks[track_index(document.design, "/terms/5/weight")]
+    assert [(k.t, k.value) for k in track.keys] == [(0.0, 0.02), (10.0, 0.05), (20.0, 0.02)]
+    x = round(strip.x_of(10.0) + 3 * PICK)                     # away from every key: the time there
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(x, 5))
+    assert view.t == pytest.approx(strip.t_of(x)) and view.t != 10.0
