@@ -325,23 +325,25 @@ class KeyStrip(QWidget):
             p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
             p.setPen(QPen(QColor("#202020"), 1))
             p.drawPolygon(diamond)
-        p.setPen(QPen(QColor("#e03030"), 2))
-        for x, top, bottom in self.playhead():
+        for x, top, bottom, within in self.playhead():
+            p.setPen(playhead_pen(within))
             p.drawLine(QPointF(x, top), QPointF(x, bottom))
         p.end()
 
-    def playhead(self) -> list[tuple[float, float, float]]:
-        """(x, top, bottom) of the playhead's lines: the wind's row at the time itself, the ruler and
-        the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
-        when they are the same)."""
+    def playhead(self) -> list[tuple[float, float, float, bool]]:
+        """(x, top, bottom, within) of the playhead's lines: the wind's row at the time itself, the ruler
+        and the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
+        when they are the same). A time outside the span (zoomed in; the wind's past a loop's end)
+        stands at the edge it is beyond, ``within`` False (drawn dashed)."""
         start, end = self.span
-        wind_x, track_x = (self.x_of(min(max(t, start), end))
-                           for t in (self.view.t, track_key_time(self.document.design, self.view.t)))
+        (wind_x, wind_in), (track_x, track_in) = (
+            (self.x_of(min(max(t, start), end)), start <= t <= end)
+            for t in (self.view.t, track_key_time(self.document.design, self.view.t)))
         if wind_x == track_x:
-            return [(wind_x, 0.0, float(self.height()))]
+            return [(wind_x, 0.0, float(self.height()), wind_in or track_in)]
         wind_row = float(RULER)          # the first row, under the ruler
-        return [(track_x, 0.0, wind_row), (wind_x, wind_row, wind_row + ROW),
-                (track_x, wind_row + ROW, float(self.height()))]
+        return [(track_x, 0.0, wind_row, track_in), (wind_x, wind_row, wind_row + ROW, wind_in),
+                (track_x, wind_row + ROW, float(self.height()), track_in)]
 
     # --- input -----------------------------------------------------------------
 
@@ -515,8 +517,8 @@ class CurveView(QWidget):
         p.setPen(QPen(QColor("#808080"), 1, Qt.DashLine))
         for t in keys:
             p.drawLine(point(t, low), point(t, high))
-        p.setPen(QPen(QColor("#e03030"), 2))
         now = self.view.t if self.ref.kind == "wind" else track_key_time(self.document.design, self.view.t)
+        p.setPen(playhead_pen(span[0] <= now <= span[1]))
         now = min(max(now, span[0]), span[1])
         p.drawLine(point(now, low), point(now, high))
         p.setPen(self.palette().text().color())
@@ -662,6 +664,12 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     spin.setKeyboardTracking(False)
     spin.valueChanged.connect(slot)
     return spin
+
+
+def playhead_pen(within: bool) -> QPen:
+    """The playhead's pen: solid red at its time; dashed at the strip's edge when the time is beyond it
+    (solid there, zoomed in to 7 to 12 s, it read as 7 s while the time was -3 s)."""
+    return QPen(QColor("#e03030"), 2, Qt.SolidLine if within else Qt.DashLine)
 
 
 def sample_times(span: tuple[float, float], key_times) -> np.ndarray:

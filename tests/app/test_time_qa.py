@@ -198,3 +198,30 @@ def test_a_click_on_the_ruler_over_a_key_goes_to_the_keys_time(qtbot, window, sh
     x = round(strip.x_of(10.0) + 3 * PICK)                     # away from every key: the time there
     qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(x, 5))
     assert view.t == pytest.approx(strip.t_of(x)) and view.t != 10.0
+
+
+def _red_share(strip, x: float, top: float, bottom: float) -> float:
+    """The share of the strip's pixels in column ``x`` from ``top`` to ``bottom`` that are the playhead's red."""
+    image = strip.grab().toImage()
+    dpr = image.devicePixelRatio()
+    column = [image.pixelColor(round(x * dpr), round(y * dpr)) for y in range(int(top) + 2, int(bottom) - 2)]
+    return sum(c.red() > 180 and c.green() < 110 and c.blue() < 110 for c in column) / len(column)
+
+
+def test_a_playhead_beyond_the_span_is_drawn_dashed_at_its_edge(qtbot, window, show_active):
+    """Zoomed in on 6.6 to 12.6 s with the time at -3 s, the playhead stood solid at the left edge, where
+    it read as 6.6 s. It still stands at the edge it is beyond, dashed; solid at a time in the span."""
+    window.open_design(FIG10)
+    show_active(window, (1500, 950))
+    strip, view = window.timeline.strip, window.view
+    window.timeline.loop.setChecked(False)                   # (one line: the tracks read the time itself)
+    view.set_time(-3.0)
+    strip.zoom_at(strip.x_of(10.0), 6)
+    start, end = strip.span
+    assert start > 0.0
+    [(x, top, bottom, within)] = strip.playhead()
+    assert x == strip.x_of(start) and not within
+    assert 0.3 < _red_share(strip, x, top, bottom) < 0.9           # dashes
+    view.set_time(10.0)
+    [(x, top, bottom, within)] = strip.playhead()
+    assert within and _red_share(strip, x, top, bottom) > 0.95      # solid
