@@ -32,12 +32,12 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
-                               QToolButton, QVBoxLayout, QWidget)
+                               QToolButton, QToolTip, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
 from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_keys, delete_key, find_key, key_at,
-                               key_identity, move_key, set_interpolation, set_key, set_wind_key, track_index,
+                               key_identity, key_time, move_key, set_interpolation, set_key, set_wind_key, track_index,
                                track_key_time, wind_key_at)
 
 from .document import track_label
@@ -387,7 +387,24 @@ class KeyStrip(QWidget):
         if event.type() == QEvent.ShortcutOverride and self._takes(event):
             event.accept()       # the key goes to keyPressEvent, not to the window's shortcut
             return True
+        if event.type() == QEvent.ToolTip:
+            text = self.tip_at(event.pos().x(), event.pos().y())
+            QToolTip.showText(event.globalPos(), text, self) if text else QToolTip.hideText()
+            return True
         return super().event(event)
+
+    def tip_at(self, x: float, y: float) -> str:
+        """The tooltip at (x, y): a row's whole label (elided at LABEL_WIDTH, "...s along x control" was
+        either polynomial's), with its key's time over a key ('river mist weight: key at 11.9608 s', a
+        time a drag left that the ruler does not show); '' elsewhere."""
+        row = int((y - RULER) // ROW)
+        rows = self.rows()
+        if y < RULER or row >= len(rows):
+            return ""
+        ref = self.key_at(x, y)
+        if ref is not None:
+            return f"{rows[row]}: key at {key_time(self.document.design, ref):.6g} s"
+        return rows[row] if x < LABEL_WIDTH else ""
 
     def keyPressEvent(self, event):  # noqa: N802
         if event.key() == Qt.Key_Escape and self._drag is not None:

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
 
 import fogcore
 from fogcore.keyframes import track_index
@@ -225,3 +225,33 @@ def test_a_playhead_beyond_the_span_is_drawn_dashed_at_its_edge(qtbot, window, s
     view.set_time(10.0)
     [(x, top, bottom, within)] = strip.playhead()
     assert within and _red_share(strip, x, top, bottom) > 0.95      # solid
+
+
+def test_the_strip_says_a_rows_whole_label_and_a_keys_time_in_a_tooltip(qtbot, window, show_active):
+    """Figure 7's rows read '...s along x control' (the label cut at 120 px, from the left): which
+    polynomial's was not to be told. The tooltip says the whole label, and over a key its time (a
+    dragged key's 11.9608 s, which neither the ruler nor the time box shows)."""
+    from PySide6.QtCore import QEvent
+    from PySide6.QtGui import QHelpEvent
+    from PySide6.QtWidgets import QApplication, QToolTip
+
+    from fogcore.keyframes import KeyRef, move_key
+
+    window.open_design(SCENES / "fig7-polynomials.json")
+    show_active(window, (1500, 950))
+    document, strip = window.document, window.timeline.strip
+    document.select(0)
+    window.key_buttons.toggle("/terms/0/control")
+    document.apply(move_key(document.design, KeyRef("track", 0, 0), 11.96078431), "Move key")
+    label = "waves along x control"
+    assert strip.rows()[1] == label
+    assert strip.fontMetrics().horizontalAdvance(label) > 120 - 8          # cut in the strip
+
+    def tip(point):
+        QApplication.sendEvent(strip, QHelpEvent(QEvent.ToolTip, point.toPoint(), strip.mapToGlobal(point.toPoint())))
+        return QToolTip.text() if QToolTip.isVisible() else ""
+
+    y = strip.key_position(KeyRef("track", 0, 0)).y()
+    assert tip(QPointF(20, y)) == label
+    assert tip(strip.key_position(KeyRef("track", 0, 0))) == "waves along x control: key at 11.9608 s"
+    assert strip.tip_at(strip.x_of(3.0), y) == ""                          # no key there
