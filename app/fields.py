@@ -347,6 +347,21 @@ class ColorButton(QPushButton):
                 self.edited.emit(color, True)
 
 
+class FieldRow(QWidget):
+    """A field with no layout of its own (a colour swatch) in a row that has one, where app/keying.py
+    puts its key button; it shows a value through the field's ``set_value``."""
+
+    def __init__(self, field, parent=None):
+        super().__init__(parent)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(field, 1)
+        self.field = field
+
+    def set_value(self, value) -> None:
+        self.field.set_value(value)
+
+
 class DocumentPanel(QWidget):
     """Base of the dock panels: the document they edit and a vertical layout with the panels' margins."""
 

@@ -11,8 +11,8 @@ from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
 from .camera import scene_length_precision
-from .fields import (ColorButton, DocumentPanel, NumberField, TextBox, Vec3Field, figure_decimals, set_text,
-                     show_optional)
+from .fields import (ColorButton, DocumentPanel, FieldRow, NumberField, TextBox, Vec3Field, figure_decimals,
+                     set_text, show_optional)
 
 FOG_SIZES = [("128 x 128", (128, 128)), ("256 x 256", (256, 256)), ("512 x 512", (512, 512)),
              ("1024 x 1024", (1024, 1024)), ("full resolution", "full")]
@@ -50,7 +50,8 @@ class GlobalPanel(DocumentPanel):
         self.fog_color = ColorButton()
         self.fog_color.setToolTip("Colour of the fog veil (linear RGB, 0 to 1): what a fully fogged point turns to")
         self.fog_color.edited.connect(lambda v, f: self._set("fog colour", "fog_color", f, fog_color=v))
-        form.addRow("Colour", self.fog_color)
+        self.fog_color_row = FieldRow(self.fog_color)    # (its key button at the row's end)
+        form.addRow("Colour", self.fog_color_row)
         self.max_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
                                         decimals=2, suffix=" m")
         self.max_distance.setToolTip("Beyond this distance from the eye everything is fully fogged "
@@ -95,7 +96,8 @@ class GlobalPanel(DocumentPanel):
         self.ins_color = ColorButton()
         self.ins_color.setToolTip("Colour of the glow towards the sun (linear RGB, 0 to 1)")
         self.ins_color.edited.connect(lambda v, f: self._set_ins("glow colour", f, color=v))
-        form.addRow("Colour", self.ins_color)
+        self.ins_color_row = FieldRow(self.ins_color)
+        form.addRow("Colour", self.ins_color_row)
         self.ins_strength = NumberField(0, 100, 0.5, slider_high=4, decimals=3)
         self.ins_strength.setToolTip("How bright the glow is where one looks at the sun (0: none; no unit)")
         self.ins_strength.edited.connect(lambda v, f: self._set_ins("glow strength", f, strength=v))

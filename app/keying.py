@@ -5,7 +5,8 @@
   at the current time instead, changing the key there or adding one (auto-key on; off: it asks
   once per edit or drag), since the track, not the plain value, decides what is shown.
 * :class:`KeyButtons`: a small key button at the end of each registered field's row (weights,
-  wind factors, positions, shape values, a polynomial's control values as one array, fog settings): "◆" checked when the field has a key at
+  wind factors, positions, shape values, a polynomial's control values as one array, fog settings, their
+  colours included): "◆" checked when the field has a key at
   the current time, "◇" when it has a track but no key there, "+" when it is not animated;
   clicking adds a key there with the value shown, or removes that key. A keyed field shows its
   animated value at the current time, marked by the button, and the inspector shows an animated
@@ -231,7 +232,8 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     panel = window.global_panel
     for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):
         keys.add(getattr(panel, name), lambda n=name: f"/{n}")
-    for name, attr in (("strength", "ins_strength"), ("exponent", "ins_exponent")):
+    keys.add(panel.fog_color_row, lambda: "/fog_color")    # (a morph animates the colours too)
+    for name, attr in (("color", "ins_color_row"), ("strength", "ins_strength"), ("exponent", "ins_exponent")):
         keys.add(getattr(panel, attr), lambda n=name: f"/inscattering/{n}"
                  if document.design.inscattering is not None else None)
 

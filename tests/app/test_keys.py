@@ -260,7 +260,7 @@ def test_tab_goes_from_a_field_to_its_key_button_and_never_stops_on_a_scroll_are
     assert [w for w in stops if isinstance(w, QAbstractScrollArea) and not isinstance(w, QListWidget)] == []
     shown = {field: button for field, _target, button, _whole in window.key_buttons.entries
              if button.isVisible() and button.isEnabled()}
-    assert len(shown) == 3 + 5             # the fog settings' (sky distance off), the point's five
+    assert len(shown) == 4 + 5             # the fog settings' (colour; sky distance off), the point's five
     for field, button in shown.items():
         assert field.isAncestorOf(stops[stops.index(button) - 1]), field
     common, center = window.inspector.common, window.inspector.editors["point"].fields["center"]

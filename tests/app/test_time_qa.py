@@ -255,3 +255,29 @@ def test_the_strip_says_a_rows_whole_label_and_a_keys_time_in_a_tooltip(qtbot, w
     assert tip(QPointF(20, y)) == label
     assert tip(strip.key_position(KeyRef("track", 0, 0))) == "waves along x control: key at 11.9608 s"
     assert strip.tip_at(strip.x_of(3.0), y) == ""                          # no key there
+
+
+def test_the_colours_have_key_buttons_and_show_their_animated_value(window):
+    """A morph animates the fog colour and the glow's (figure 10 into a warmer one): the Fog settings'
+    swatches showed the colours at rest at every time, with no mark that they moved, while the
+    viewport drew the morph. They show the colour at the current time, beside a key button."""
+    from fogcore.keyframes import key_at, set_key
+
+    panel, document, view = window.global_panel, window.document, window.view
+    panel.ins_group.setChecked(True)
+    buttons = {f: b for f, _t, b, _w in window.key_buttons.entries}
+    fog, glow = buttons[panel.fog_color_row], buttons[panel.ins_color_row]
+    assert (fog.text(), glow.text()) == ("+", "+")
+    rest = document.design.fog_color
+    design = set_key(set_key(document.design, "/fog_color", 0.0, rest), "/fog_color", 8.0, (0.9, 0.5, 0.3))
+    document.apply(design, "a warmer fog by 8 s")
+    view.set_time(4.0)
+    assert panel.fog_color.value() == pytest.approx(document.design.at(4.0).fog_color) != rest
+    assert fog.text() == "◇"
+    view.set_time(8.0)
+    assert panel.fog_color.value() == (0.9, 0.5, 0.3) and fog.text() == "◆"
+    glow.click()                                             # the glow's colour keyed at 8 s
+    assert key_at(document.design, "/inscattering/color", 8.0) is not None and glow.text() == "◆"
+    panel.fog_color.edited.emit((0.1, 0.2, 0.3), True)       # the picker at 8 s: that key changed
+    assert key_at(document.design, "/fog_color", 8.0) is not None
+    assert document.design.at(8.0).fog_color == (0.1, 0.2, 0.3) and document.design.fog_color == rest
