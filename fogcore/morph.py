@@ -24,7 +24,7 @@ import numpy as np
 from .animation import INTERPOLATIONS, Animation, Key, Track
 from .design import FogDesign
 from .errors import DesignError
-from .keyframes import frozen_value
+from .keyframes import frozen_value, is_direction_target, opposite_directions
 
 #: Top-level fields that tracks do not reach (format section "Animation").
 _NOT_MORPHED = ("format", "version", "wind", "animation", "name")
@@ -59,7 +59,7 @@ def morph(a: FogDesign, b: FogDesign, t0: float, t1: float,
     for pointer, va, vb in _numeric_pairs(da, db, ""):
         if np.array_equal(va, vb):
             continue
-        if pointer.endswith("/direction") or pointer.endswith("/axes"):
+        if is_direction_target(pointer):
             _check_no_zero_direction(pointer, va, vb)
         tracks.append(Track(target=pointer, interpolation=interpolation,
                             keys=(Key(t0, frozen_value(va)), Key(t1, frozen_value(vb)))))
@@ -128,11 +128,9 @@ def _is_numeric(value) -> bool:
 
 def _check_no_zero_direction(pointer: str, va: np.ndarray, vb: np.ndarray) -> None:
     """Directions are interpolated component by component; opposite ones would meet at zero."""
-    for u, v in zip(va.reshape(-1, 3), vb.reshape(-1, 3)):
-        cross = np.cross(u, v)
-        if np.allclose(cross, 0.0, atol=1e-12 * (np.linalg.norm(u) * np.linalg.norm(v) + 1e-300)) and u @ v < 0:
-            raise ValueError(f"{pointer}: a's and b's directions are opposite, so the morph would pass through "
-                             "a zero direction; turn one of them a little")
+    if opposite_directions(va, vb):
+        raise ValueError(f"{pointer}: a's and b's directions are opposite, so the morph would pass through "
+                         "a zero direction; turn one of them a little")
 
 
 def _shape_text(shape) -> str:

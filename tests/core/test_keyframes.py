@@ -6,7 +6,7 @@ import pytest
 
 import fogcore
 from fogcore.keyframes import (KeyRef, adjacent_key_time, all_keys, delete_key, key_at, move_key, remove_key_at,
-                               set_interpolation, set_key, set_wind_key, wind_key_at)
+                               set_interpolation, set_key, set_wind_key, wind_key_at, zero_direction)
 
 FIG10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
 
@@ -107,3 +107,18 @@ def test_adjacent_key_time_goes_to_the_keys_where_the_fog_reads_them():
     assert adjacent_key_time(design, 25.0, 1, "wind") is None             # the wind does not loop
     still = replace(design, animation=replace(design.animation, loop=False))
     assert adjacent_key_time(still, 20.0, 1, wall) is None and adjacent_key_time(still, 25.0, -1, wall) == 20.0
+
+
+def test_zero_direction_finds_neighbouring_keys_that_point_opposite_ways():
+    """Keyed (1, 0, 0) at 0 s and (-1, 0, 0) at 10 s, the cosine's direction is (0, 0, 0) at 5 s and
+    ``at(5)`` refuses the time: found, with the two keys' times; a step track jumps, and is fine."""
+    d = fogcore.load(FIG10)                                    # term 1: a cosine
+    assert zero_direction(d) is None
+    a = set_key(d, "/terms/1/direction", 0.0, (1.0, 0.0, 0.0))
+    assert zero_direction(set_key(a, "/terms/1/direction", 10.0, (-1.0, 0.2, 0.0))) is None   # turned a little
+    b = set_key(a, "/terms/1/direction", 10.0, (-2.0, 0.0, 0.0))                               # opposite, longer
+    assert zero_direction(b) == ("/terms/1/direction", 0.0, 10.0)
+    with pytest.raises(fogcore.DesignError, match="zero direction"):
+        b.at(10.0 / 3)                                        # 1 - 3 s: zero at a third of the way
+    i = next(i for i, tr in enumerate(b.animation.tracks) if tr.target == "/terms/1/direction")
+    assert zero_direction(set_interpolation(b, i, "step")) is None
