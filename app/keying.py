@@ -28,7 +28,7 @@ from PySide6.QtWidgets import QMessageBox, QToolButton, QWidget
 
 import fogcore
 from fogcore.animation import assign, resolve
-from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time
+from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time, zero_direction
 
 from .document import track_label
 
@@ -49,11 +49,24 @@ class KeyFilter:
     """The document's edit filter: plain-value edits of animated fields become keys at ``view.t`` (in a
     looping animation at the time the tracks read then, :func:`~fogcore.keyframes.track_key_time`)."""
 
-    def __init__(self, view, auto_key=None, parent=None):
+    def __init__(self, view, auto_key=None, parent=None, notice=None):
         self.view, self.auto_key, self.parent = view, auto_key, parent
+        self.notice = notice       # notice(text): says why an edit was refused (the status line)
         self._answer = None        # (merge session, yes/no) of the last question
 
     def __call__(self, before, after, session):
+        result = self._keyed(before, after, session)
+        found = zero_direction(result) if result is not before else None
+        if found is not None and zero_direction(before) is None:
+            target, t0, t1 = found     # (keys opposite at 0 and 10 s: no direction at 5 s, nothing drawn)
+            if self.notice is not None:
+                self.notice(f"Refused: {track_label(before, target)}'s keys at {t0:g} s and {t1:g} s would point "
+                            "opposite ways, so between them it would pass through no direction; turn one a little")
+            return before
+        return result
+
+    def _keyed(self, before, after, session):
+        """``after`` with plain-value edits of animated fields made keys (or ``before``: a key declined)."""
         animation = before.animation
         if animation is None or not animation.tracks or after.animation != animation \
                 or len(after.terms) != len(before.terms):
@@ -227,7 +240,7 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     """Key buttons beside the fog settings, the common term fields and each family's fields; the
     document's edit filter turning edits of animated fields into keys."""
     document, view = window.document, window.view
-    document.edit_filter = KeyFilter(view, auto_key, window)
+    document.edit_filter = KeyFilter(view, auto_key, window, document.notice.emit)
     keys = KeyButtons(document, view, window.inspector, window.timeline.player)
     panel = window.global_panel
     for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):

@@ -281,3 +281,33 @@ def test_the_colours_have_key_buttons_and_show_their_animated_value(window):
     panel.fog_color.edited.emit((0.1, 0.2, 0.3), True)       # the picker at 8 s: that key changed
     assert key_at(document.design, "/fog_color", 8.0) is not None
     assert document.design.at(8.0).fog_color == (0.1, 0.2, 0.3) and document.design.fog_color == rest
+
+
+def test_a_key_opposite_to_its_neighbour_is_refused_with_a_line_not_a_traceback(qtbot, window):
+    """The cosine's direction keyed (1, 0, 0) at 0 s, then turned round to (-1, 0, 0) at 10 s: at 5 s
+    it is no direction; the key buttons' refresh raised DesignError into the excepthook and the
+    viewport's every paint raised. The edit is refused, the status line says why; as a step track
+    (it jumps) the key is taken, and turning that track linear again is refused."""
+    from fogcore.keyframes import KeyRef
+
+    document, view, strip = window.document, window.view, window.timeline.strip
+    document.select(2)
+    field = window.inspector.current_editor().fields["direction"]
+    field.spins[2].setValue(0.0)                                # (1, 0, 0)
+    window.key_buttons.toggle("/terms/2/direction")
+    keyed = fogcore.dumps(document.design)
+    view.set_time(10.0)
+    field.spins[0].setValue(-1.0)
+    assert fogcore.dumps(document.design) == keyed
+    message = window.statusBar().currentMessage()
+    assert message.startswith("Refused: cosine") and "keys at 0 s and 10 s would point opposite ways" in message
+    assert [s.value() for s in field.spins] == [1.0, 0.0, 0.0]   # the field shows the direction it keeps
+    view.set_time(5.0)
+    document.design.at(5.0)
+    strip.set_interpolation(KeyRef("track", 0, 0), "step")
+    view.set_time(10.0)
+    field.spins[0].setValue(-1.0)                               # a step jumps at 10 s: taken
+    assert [k.value for k in document.design.animation.tracks[0].keys] == [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0)]
+    stepped = fogcore.dumps(document.design)
+    strip.set_interpolation(KeyRef("track", 0, 0), "linear")
+    assert fogcore.dumps(document.design) == stepped and window.statusBar().currentMessage().startswith("Refused")
