@@ -49,6 +49,32 @@ class Track:
         return _plain(va + (vb - va) * s)
 
 
+def is_direction_target(target: str) -> bool:
+    """A track on a term's direction or a polynomial's axes: its values are directions, made unit length."""
+    return target.endswith("/direction") or target.endswith("/axes")
+
+
+def opposite_directions(a, b) -> bool:
+    """Directions ``a`` and ``b`` (3 values, or rows of 3: a polynomial's axes) of which some row points
+    opposite to the other's: interpolated component by component they meet at zero, no direction."""
+    for u, v in zip(np.reshape(np.asarray(a, dtype=np.float64), (-1, 3)),
+                    np.reshape(np.asarray(b, dtype=np.float64), (-1, 3))):
+        tolerance = 1e-12 * (np.linalg.norm(u) * np.linalg.norm(v) + 1e-300)
+        if np.allclose(np.cross(u, v), 0.0, atol=tolerance) and u @ v < 0:
+            return True
+    return False
+
+
+def opposite_key(track: Track) -> int | None:
+    """The index of the first key of a direction track (:func:`is_direction_target`) that points
+    opposite to the key before it, so that between them (linear or smooth; a step track jumps) the
+    direction passes through zero; None when there is none."""
+    if not is_direction_target(track.target) or track.interpolation == "step":
+        return None
+    return next((j for j in range(1, len(track.keys))
+                 if opposite_directions(track.keys[j - 1].value, track.keys[j].value)), None)
+
+
 @dataclass(frozen=True)
 class Animation:
     duration: float

@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import json_strict
-from .animation import Animation, Key, Track, assign, pointer_tokens, resolve
+from .animation import Animation, Key, Track, assign, opposite_key, pointer_tokens, resolve
 from .atomic import write_whole
 from .design import FogDesign, Inscattering
 from .errors import DesignError, cannot_read
@@ -195,7 +195,15 @@ def _read_animation(r, raw, document, path="/animation"):
                            lambda key, kw, current=current: _track_value(r, key, kw, current))
         keys = [Key(t=t, value=v) for t, v in pairs]
         if target is not None and current is not None and len(keys) == len(keys_raw):
-            tracks.append(Track(target=target, keys=tuple(keys), interpolation=interpolation or "linear"))
+            track = Track(target=target, keys=tuple(keys), interpolation=interpolation or "linear")
+            j = opposite_key(track)
+            if j is not None:       # (design.at refused the times between them; validate said valid)
+                a, b = keys[j - 1].t, keys[j].t
+                r.fail(f"{where}/keys/{j}/value", f"points opposite to the key before it (at {a:g} s), so from "
+                       f"{a:g} to {b:g} s the direction passes through zero; turn one a little, or give the "
+                       "track \"interpolation\": \"step\"")
+                continue
+            tracks.append(track)
     if duration is None or loop is None:
         return None
     return Animation(duration=duration, loop=loop, tracks=tuple(tracks))

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .animation import INTERPOLATIONS, Animation, Key, Track, pointer_tokens
+from .animation import INTERPOLATIONS, Animation, Key, Track, opposite_key, pointer_tokens
 from .design import FogDesign
 from .format_fields import MAX_TIME
 from .wind import WindKey
@@ -267,33 +267,13 @@ def frozen_value(value: np.ndarray):
     return float(value) if value.ndim == 0 else tuple(frozen_value(v) for v in value)
 
 
-def is_direction_target(target: str) -> bool:
-    """A track on a term's direction or a polynomial's axes: its values are directions, made unit length."""
-    return target.endswith("/direction") or target.endswith("/axes")
-
-
-def opposite_directions(a, b) -> bool:
-    """Directions ``a`` and ``b`` (3 values, or rows of 3: a polynomial's axes) of which some row points
-    opposite to the other's: interpolated component by component they meet at zero, no direction."""
-    for u, v in zip(np.reshape(np.asarray(a, dtype=np.float64), (-1, 3)),
-                    np.reshape(np.asarray(b, dtype=np.float64), (-1, 3))):
-        tolerance = 1e-12 * (np.linalg.norm(u) * np.linalg.norm(v) + 1e-300)
-        if np.allclose(np.cross(u, v), 0.0, atol=tolerance) and u @ v < 0:
-            return True
-    return False
-
-
 def zero_direction(design: FogDesign) -> tuple[str, float, float] | None:
-    """(target, t0, t1) of the first direction track (:func:`is_direction_target`) with neighbouring
-    keys at t0 and t1 seconds that point opposite ways, so that between them (linear or smooth; a
-    step track jumps) the direction passes through zero and :meth:`FogDesign.at` refuses the time;
-    None when there is none."""
+    """(target, t0, t1) of the first direction track with neighbouring keys at t0 and t1 seconds that
+    point opposite ways (:func:`~fogcore.animation.opposite_key`), so that between them the direction
+    passes through zero and :meth:`FogDesign.at` refuses the time; None when there is none."""
     tracks = design.animation.tracks if design.animation is not None else ()
     for track in tracks:
-        if not is_direction_target(track.target) or track.interpolation == "step":
-            continue
-        for a, b in zip(track.keys, track.keys[1:]):
-            if opposite_directions(a.value, b.value):
-                return track.target, a.t, b.t
+        j = opposite_key(track)
+        if j is not None:
+            return track.target, track.keys[j - 1].t, track.keys[j].t
     return None
-

@@ -21,10 +21,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from .animation import INTERPOLATIONS, Animation, Key, Track
+from .animation import INTERPOLATIONS, Animation, Key, Track, is_direction_target, opposite_directions
 from .design import FogDesign
 from .errors import DesignError
-from .keyframes import frozen_value, is_direction_target, opposite_directions
+from .keyframes import frozen_value
 
 #: Top-level fields that tracks do not reach (format section "Animation").
 _NOT_MORPHED = ("format", "version", "wind", "animation", "name")

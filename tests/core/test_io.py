@@ -210,6 +210,28 @@ def test_design_refusals_name_the_place(top, fragment):
     assert any(fragment in p for p in problems), problems
 
 
+@pytest.mark.parametrize("axes", [False, True])
+def test_direction_keys_that_point_opposite_ways_are_refused_and_a_step_between_them_is_not(axes):
+    """Keyed (1, 0, 0) at 0 s and (-1, 0, 0) at 10 s, a direction is zero at 5 s: `fogdesign validate` said
+    valid and `render --time 5` failed with '<animated design>: ... give a non-zero [x, y, z]' (no file,
+    no time, and both keys were non-zero). A polynomial's axes the same, axis by axis."""
+    if axes:
+        term = {"type": "polynomial", "weight": 1, "axes": [[0, 1, 0], [1, 0, 0]], "half_width": [1, 1],
+                "control": [[1, 1], [1, 1]]}
+        target, keys = "/terms/0/axes", [[[0, 1, 0], [1, 0, 0]], [[0, 1, 0], [-3, 0, 0]]]
+    else:
+        term = {"type": "cosine", "weight": 1, "direction": [1, 0, 0], "wavelength": 5}
+        target, keys = "/terms/0/direction", [[1, 0, 0], [-1, 0, 0]]
+    track = {"target": target, "keys": [{"t": 0, "value": keys[0]}, {"t": 10, "value": keys[1]}]}
+    problems = problems_of(with_term(term, animation={"duration": 10, "tracks": [track]}))
+    assert problems == ["t.json: /animation/tracks/0/keys/1/value: points opposite to the key before it (at 0 s), "
+                        "so from 0 to 10 s the direction passes through zero; turn one a little, or give the "
+                        "track \"interpolation\": \"step\""]
+    step = {**track, "interpolation": "step"}
+    stepped = fogcore.from_dict(with_term(term, animation={"duration": 10, "tracks": [step]}))
+    assert stepped.at(5.0).terms[0] == fogcore.from_dict(with_term(term)).terms[0]        # the first key's, held
+
+
 def test_every_problem_is_reported_not_only_the_first():
     doc = with_term({"type": "cosine", "weight": "x", "direction": [0, 0, 0], "wavelength": -1})
     problems = problems_of(doc)

@@ -76,9 +76,11 @@ def test_at_equals_the_json_round_trip(name):
 
 
 def test_a_direction_through_zero_is_refused_as_before():
-    design = fogcore.from_dict({"format": "fogdesign", "version": 1, "animation": {"duration": 2, "tracks": [
-        {"target": "/terms/0/direction", "keys": [{"t": 0, "value": [1, 0, 0]}, {"t": 2, "value": [-1, 0, 0]}]}]},
-        "terms": [{"type": "cosine", "weight": 0.1, "direction": [1, 0, 0], "wavelength": 3}]})
+    """(Built on the model: the loader refuses such keys, tests/core/test_io.py.)"""
+    still = fogcore.from_dict({"format": "fogdesign", "version": 1,
+                               "terms": [{"type": "cosine", "weight": 0.1, "direction": [1, 0, 0], "wavelength": 3}]})
+    design = replace(still, animation=Animation(duration=2.0, tracks=(Track(target="/terms/0/direction", keys=(
+        Key(t=0.0, value=(1.0, 0.0, 0.0)), Key(t=2.0, value=(-1.0, 0.0, 0.0)))),)))
     with pytest.raises(fogcore.DesignError) as new:
         design.at(1.0)
     with pytest.raises(fogcore.DesignError) as old:
