@@ -34,6 +34,9 @@ UNEXPRESSED = {
     "key value shape": ("a track key's value has its target's shape", "does not match the target's shape"),
     "key value valid": ("every track key's value, written into the design, makes a valid design",
                         "a value the design refuses"),
+    "direction keys not opposite": ("neighbouring keys of a linear or smooth track on a direction or a polynomial's "
+                                    "axes do not point opposite ways (between them the direction would be zero)",
+                                    "points opposite to the key before it"),
     "keys in all tracks": ("at most 10000 keys in all tracks together", "in all tracks together"),
     "finite numbers": ("numbers fit a 64-bit float (an integer like 1e400 is refused)", "the number is too large"),
     "integer version": ("the version is written as an integer (1, not 1.0)", "give the integer"),

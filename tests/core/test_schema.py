@@ -230,6 +230,8 @@ EXAMPLES = {
     "track target exists": ("/animation/tracks/0/target", "/terms/99/weight"),
     "key value shape": ("/animation/tracks/1/keys/0/value", [0.1, 0.2]),
     "key value valid": ("/animation/tracks/1/keys/0/value", [0.1, 0.2, 3.0]),
+    "direction keys not opposite": ("/animation/tracks/1", {"target": "/terms/1/direction", "keys": [
+        {"t": 0, "value": [1, 0, 0]}, {"t": 2, "value": [-1, 0, 0]}]}),
     "keys in all tracks": ("/animation/tracks/0/keys", [{"t": i, "value": 0.01} for i in range(MAX_KEYS + 1)]),
     "finite numbers": ("/animation/tracks/0/keys/0/value", 10 ** 400),  # the one number the schema leaves unbounded
     "integer version": ("/version", 1.0),
