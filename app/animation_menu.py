@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog
 import fogcore
 from fogcore.animation import INTERPOLATIONS
 from fogcore.format_fields import MAX_TIME
+from fogcore.keyframes import track_key_time
 from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import FRAME_NAME, MAX_FPS, check_output, check_span, frame_count, frame_time, output_kind
@@ -103,8 +104,9 @@ class AnimationActions(QObject):
         if not path:
             return
         dialog, form = _dialog(self.window, f"Morph to {Path(path).name}")
-        t0 = _seconds(self.view.t)
-        t1 = _seconds(max(self.view.t + 5.0, duration_of(self.document.design)))
+        now = track_key_time(self.document.design, self.view.t)   # in a loop where the tracks read the
+        t0 = _seconds(now)                                        # time, as a key made now: the loop keeps
+        t1 = _seconds(max(now + 5.0, duration_of(self.document.design)))     # its length
         how = QComboBox()
         how.addItems(INTERPOLATIONS)
         form.addRow("From (this design)", t0)
@@ -153,6 +155,7 @@ class AnimationActions(QObject):
                      loop_verdict(plan)]
             lines += list(plan.blockers) + list(plan.jumps)
             result.setText("\n".join(lines))
+            _fit_height(dialog)
 
         for box in (duration, fps):
             box.valueChanged.connect(update)
@@ -251,6 +254,7 @@ class AnimationActions(QObject):
             text = loop_seam_warning(self.document.design, duration.value(), fps.value())
             seam.setText(text)
             seam.setVisible(bool(text))
+            _fit_height(dialog)
 
         for box in (duration, fps):
             box.valueChanged.connect(update_seam)
@@ -363,6 +367,15 @@ def _dialog(parent, title):
     dialog = QDialog(parent)
     dialog.setWindowTitle(title)
     return dialog, QFormLayout(dialog)
+
+
+def _fit_height(dialog) -> None:
+    """Grow a shown dialog to the height its rows need at its width: Qt grows a window by its rows'
+    heights at their widest, so a word-wrapped line that got longer (Make loop's verdict, Record's
+    seam warning) was cut off at its top and bottom."""
+    if dialog.isVisible():
+        dialog.layout().activate()
+        dialog.resize(dialog.width(), max(dialog.height(), dialog.heightForWidth(dialog.width())))
 
 
 def _accepted(dialog, form) -> bool:

@@ -5,12 +5,14 @@
   at the current time instead, changing the key there or adding one (auto-key on; off: it asks
   once per edit or drag), since the track, not the plain value, decides what is shown.
 * :class:`KeyButtons`: a small key button at the end of each registered field's row (weights,
-  wind factors, positions, shape values, a polynomial's control values as one array, fog settings): "◆" checked when the field has a key at
+  wind factors, positions, shape values, a polynomial's control values as one array, fog settings, their
+  colours included): "◆" checked when the field has a key at
   the current time, "◇" when it has a track but no key there, "+" when it is not animated;
   clicking adds a key there with the value shown, or removes that key. A keyed field shows its
   animated value at the current time, marked by the button, and the inspector shows an animated
   term as it is at that time (a polynomial's curve too). An edit that changes the shape of a
-  keyed value (a polynomial's degree) drops that value's track: its keys no longer fit.
+  keyed value (a polynomial's degree) drops that value's track: its keys no longer fit; so does
+  an edit that turns the keyed field off (the sky distance, in-scattering, a line's length).
   In a looping animation "the current time" of a key is the time the tracks read, t modulo the
   duration (the end, t = duration, is the key at 0 s), since that key is the one shown; removing
   the key at 0 s removes the track's key at the duration too (one moment, as setting it).
@@ -26,7 +28,7 @@ from PySide6.QtWidgets import QMessageBox, QToolButton, QWidget
 
 import fogcore
 from fogcore.animation import assign, resolve
-from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time
+from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time, zero_direction
 
 from .document import track_label
 
@@ -47,21 +49,37 @@ class KeyFilter:
     """The document's edit filter: plain-value edits of animated fields become keys at ``view.t`` (in a
     looping animation at the time the tracks read then, :func:`~fogcore.keyframes.track_key_time`)."""
 
-    def __init__(self, view, auto_key=None, parent=None):
+    def __init__(self, view, auto_key=None, parent=None, notice=None):
         self.view, self.auto_key, self.parent = view, auto_key, parent
+        self.notice = notice       # notice(text): says why an edit was refused (the status line)
         self._answer = None        # (merge session, yes/no) of the last question
 
     def __call__(self, before, after, session):
+        result = self._keyed(before, after, session)
+        found = zero_direction(result) if result is not before else None
+        if found is not None and zero_direction(before) is None:
+            target, t0, t1 = found     # (keys opposite at 0 and 10 s: no direction at 5 s, nothing drawn)
+            if self.notice is not None:
+                self.notice(f"Refused: {track_label(before, target)}'s keys at {t0:g} s and {t1:g} s would point "
+                            "opposite ways, so between them it would pass through no direction; turn one a little")
+            return before
+        return result
+
+    def _keyed(self, before, after, session):
+        """``after`` with plain-value edits of animated fields made keys (or ``before``: a key declined)."""
         animation = before.animation
         if animation is None or not animation.tracks or after.animation != animation \
                 or len(after.terms) != len(before.terms):
             return after
         was, now = _plain(before), _plain(after)
-        changed = [tr.target for tr in animation.tracks if _differs(was, now, tr.target)]
-        if not changed:
+        gone = [tr.target for tr in animation.tracks if not _holds_number(now, tr.target)]
+        changed = [tr.target for tr in animation.tracks if tr.target not in gone and _differs(was, now, tr.target)]
+        if not changed and not gone:
             return after
         t = track_key_time(before, self.view.t)
         result = after
+        for target in gone:        # its field turned off (the sky distance, in-scattering): no value to key
+            result = _without_track(result, target)
         for target in changed:
             value = resolve(now, target)
             if np.shape(value) != np.shape(resolve(was, target)):
@@ -90,6 +108,14 @@ def _without_track(design, target):
 
     tracks = tuple(tr for tr in design.animation.tracks if tr.target != target)
     return replace(design, animation=replace(design.animation, tracks=tracks))
+
+
+def _holds_number(document, target) -> bool:
+    """``target`` names a value in ``document`` (a plain dict), not null: what a track can key."""
+    try:
+        return resolve(document, target) is not None
+    except (KeyError, TypeError, ValueError, IndexError):
+        return False
 
 
 def _differs(a, b, target) -> bool:
@@ -183,7 +209,7 @@ class KeyButtons:
         except (KeyError, ValueError):
             tracked = False
         keyed = tracked and key_at(design, pointer, t) is not None
-        button.setText("◆" if keyed else "◇" if tracked else "+")
+        button.setText(key_mark(keyed, tracked))
         button.setChecked(keyed)
         button.setToolTip("Remove the key at the current time" if keyed else
                           "Add a key at the current time" + (" (the value is animated)" if tracked else ""))
@@ -192,6 +218,11 @@ class KeyButtons:
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
+
+
+def key_mark(keyed: bool, animated: bool) -> str:
+    """A key button's mark: "◆" a key at the current time, "◇" animated without one here, "+" not animated."""
+    return "◆" if keyed else "◇" if animated else "+"
 
 
 def _last_tab_stop(field):
@@ -209,12 +240,13 @@ def install_key_buttons(window, auto_key) -> KeyButtons:
     """Key buttons beside the fog settings, the common term fields and each family's fields; the
     document's edit filter turning edits of animated fields into keys."""
     document, view = window.document, window.view
-    document.edit_filter = KeyFilter(view, auto_key, window)
+    document.edit_filter = KeyFilter(view, auto_key, window, document.notice.emit)
     keys = KeyButtons(document, view, window.inspector, window.timeline.player)
     panel = window.global_panel
     for name in ("max_distance", "sky_distance", "start_distance", "max_opacity"):
         keys.add(getattr(panel, name), lambda n=name: f"/{n}")
-    for name, attr in (("strength", "ins_strength"), ("exponent", "ins_exponent")):
+    keys.add(panel.fog_color_row, lambda: "/fog_color")    # (a morph animates the colours too)
+    for name, attr in (("color", "ins_color_row"), ("strength", "ins_strength"), ("exponent", "ins_exponent")):
         keys.add(getattr(panel, attr), lambda n=name: f"/inscattering/{n}"
                  if document.design.inscattering is not None else None)
 

@@ -13,7 +13,7 @@ through the document's undo stack.
   shows it) while the tracks read it modulo the duration; otherwise playing
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
-* :class:`KeyStrip`: a ruler (click or drag: scrub), one row for the wind's
+* :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
   keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
   drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
@@ -32,12 +32,12 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
-                               QToolButton, QVBoxLayout, QWidget)
+                               QToolButton, QToolTip, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
 from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_keys, delete_key, find_key, key_at,
-                               key_identity, move_key, set_interpolation, set_key, set_wind_key, track_index,
+                               key_identity, key_time, move_key, set_interpolation, set_key, set_wind_key, track_index,
                                track_key_time, wind_key_at)
 
 from .document import track_label
@@ -58,6 +58,8 @@ SCROLL_ROWS = 3
 """Rows of keys the timeline shows at least (the wind and two tracks); more scroll."""
 MARGIN = 8
 LABEL_WIDTH = 120
+PICK = 7.0
+"""How near (px, across) a click must be to a key's diamond to pick it, or to scrub onto its time."""
 SHOWN = frozenset({"wind", "animation", "terms"})
 """The design fields the strip and the curve show (keys, tracks, the terms' labels): they redraw for these only."""
 
@@ -210,12 +212,22 @@ class KeyStrip(QWidget):
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
-        best, best_d = None, 7.0
+        best, best_d = None, PICK
         start, end = self.span
         for ref, t in all_keys(self.document.design):
             if self.row_of(ref) == row and start <= t <= end and abs(self.x_of(t) - x) < best_d:
                 best, best_d = ref, abs(self.x_of(t) - x)
         return best
+
+    def scrub_time(self, x: float) -> float:
+        """The time (s) a click or drag on the strip at ``x`` goes to: the time of the nearest key whose
+        diamond is within PICK of it (in any row), else :meth:`t_of`. Clicked over a key, the time was
+        a pixel's time beside it (9.989 s for 10 s): its key buttons said no key here, and an edit
+        added one on top of it instead of changing it."""
+        start, end = self.span
+        near = [(abs(self.x_of(t) - x), t) for _ref, t in all_keys(self.document.design)
+                if start <= t <= end and abs(self.x_of(t) - x) < PICK]
+        return min(near)[1] if near else self.t_of(x)
 
     def key_position(self, ref: KeyRef) -> QPointF:
         """The centre of ``ref``'s diamond (for tests and tooltips)."""
@@ -313,23 +325,25 @@ class KeyStrip(QWidget):
             p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
             p.setPen(QPen(QColor("#202020"), 1))
             p.drawPolygon(diamond)
-        p.setPen(QPen(QColor("#e03030"), 2))
-        for x, top, bottom in self.playhead():
+        for x, top, bottom, within in self.playhead():
+            p.setPen(playhead_pen(within))
             p.drawLine(QPointF(x, top), QPointF(x, bottom))
         p.end()
 
-    def playhead(self) -> list[tuple[float, float, float]]:
-        """(x, top, bottom) of the playhead's lines: the wind's row at the time itself, the ruler and
-        the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
-        when they are the same)."""
+    def playhead(self) -> list[tuple[float, float, float, bool]]:
+        """(x, top, bottom, within) of the playhead's lines: the wind's row at the time itself, the ruler
+        and the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
+        when they are the same). A time outside the span (zoomed in; the wind's past a loop's end)
+        stands at the edge it is beyond, ``within`` False (drawn dashed)."""
         start, end = self.span
-        wind_x, track_x = (self.x_of(min(max(t, start), end))
-                           for t in (self.view.t, track_key_time(self.document.design, self.view.t)))
+        (wind_x, wind_in), (track_x, track_in) = (
+            (self.x_of(min(max(t, start), end)), start <= t <= end)
+            for t in (self.view.t, track_key_time(self.document.design, self.view.t)))
         if wind_x == track_x:
-            return [(wind_x, 0.0, float(self.height()))]
+            return [(wind_x, 0.0, float(self.height()), wind_in or track_in)]
         wind_row = float(RULER)          # the first row, under the ruler
-        return [(track_x, 0.0, wind_row), (wind_x, wind_row, wind_row + ROW),
-                (track_x, wind_row + ROW, float(self.height()))]
+        return [(track_x, 0.0, wind_row, track_in), (wind_x, wind_row, wind_row + ROW, wind_in),
+                (track_x, wind_row + ROW, float(self.height()), track_in)]
 
     # --- input -----------------------------------------------------------------
 
@@ -348,7 +362,7 @@ class KeyStrip(QWidget):
             self._drag = (self.document.design, ref)
         else:
             self._scrubbing = True
-            self.view.set_time(self.t_of(pos.x()))
+            self.view.set_time(self.scrub_time(pos.x()))
 
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
@@ -356,7 +370,7 @@ class KeyStrip(QWidget):
             start, ref = self._drag
             self.document.apply(move_key(start, ref, self.t_of(x)), "Move key", merge="timeline-key")
         elif self._scrubbing:
-            self.view.set_time(self.t_of(x))
+            self.view.set_time(self.scrub_time(x))
 
     def mouseReleaseEvent(self, event):  # noqa: N802
         if self._drag is not None:
@@ -373,7 +387,24 @@ class KeyStrip(QWidget):
         if event.type() == QEvent.ShortcutOverride and self._takes(event):
             event.accept()       # the key goes to keyPressEvent, not to the window's shortcut
             return True
+        if event.type() == QEvent.ToolTip:
+            text = self.tip_at(event.pos().x(), event.pos().y())
+            QToolTip.showText(event.globalPos(), text, self) if text else QToolTip.hideText()
+            return True
         return super().event(event)
+
+    def tip_at(self, x: float, y: float) -> str:
+        """The tooltip at (x, y): a row's whole label (elided at LABEL_WIDTH, "...s along x control" was
+        either polynomial's), with its key's time over a key ('river mist weight: key at 11.9608 s', a
+        time a drag left that the ruler does not show); '' elsewhere."""
+        row = int((y - RULER) // ROW)
+        rows = self.rows()
+        if y < RULER or row >= len(rows):
+            return ""
+        ref = self.key_at(x, y)
+        if ref is not None:
+            return f"{rows[row]}: key at {key_time(self.document.design, ref):.6g} s"
+        return rows[row] if x < LABEL_WIDTH else ""
 
     def keyPressEvent(self, event):  # noqa: N802
         if event.key() == Qt.Key_Escape and self._drag is not None:
@@ -464,12 +495,19 @@ class CurveView(QWidget):
         design, ref = self.document.design, self.ref
         if ref is None:
             return None
-        ts = np.linspace(*self.span(), 161)
+        span = self.span()
         if ref.kind == "wind":
-            return ts, np.array([design.wind.velocity_at(t) for t in ts]), [k.t for k in design.wind.keys]
-        track = design.animation.tracks[ref.track]      # read as the fog reads it (a loop repeats)
-        values = np.array([np.ravel(track.value_at(design.animation.track_time(t))) for t in ts])
-        return ts, values, [k.t for k in track.keys]
+            keys = [k.t for k in design.wind.keys]
+            ts = sample_times(span, keys)
+            return ts, np.array([design.wind.velocity_at(t) for t in ts]), keys
+        animation = design.animation
+        track = animation.tracks[ref.track]      # read as the fog reads it (a loop repeats)
+        keys = [k.t for k in track.keys]
+        repeats = range(int(np.floor(span[0] / animation.duration)) - 1,
+                        int(np.ceil(span[1] / animation.duration)) + 1) if animation.loop else (0,)
+        ts = sample_times(span, [t + n * animation.duration for t in keys for n in repeats])
+        values = np.array([np.ravel(track.value_at(animation.track_time(t))) for t in ts])
+        return ts, values, keys
 
     def paintEvent(self, event):  # noqa: N802
         p = QPainter(self)
@@ -496,8 +534,8 @@ class CurveView(QWidget):
         p.setPen(QPen(QColor("#808080"), 1, Qt.DashLine))
         for t in keys:
             p.drawLine(point(t, low), point(t, high))
-        p.setPen(QPen(QColor("#e03030"), 2))
         now = self.view.t if self.ref.kind == "wind" else track_key_time(self.document.design, self.view.t)
+        p.setPen(playhead_pen(span[0] <= now <= span[1]))
         now = min(max(now, span[0]), span[1])
         p.drawLine(point(now, low), point(now, high))
         p.setPen(self.palette().text().color())
@@ -643,6 +681,21 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     spin.setKeyboardTracking(False)
     spin.valueChanged.connect(slot)
     return spin
+
+
+def playhead_pen(within: bool) -> QPen:
+    """The playhead's pen: solid red at its time; dashed at the strip's edge when the time is beyond it
+    (solid there, zoomed in to 7 to 12 s, it read as 7 s while the time was -3 s)."""
+    return QPen(QColor("#e03030"), 2, Qt.SolidLine if within else Qt.DashLine)
+
+
+def sample_times(span: tuple[float, float], key_times) -> np.ndarray:
+    """The times (s) the curve view reads a track at: 161 across ``span``, and each key time in it
+    with one a millionth of the span before: a step track jumps there and a linear one turns (the
+    161 alone drew a step as a slope and cut a turn's corner)."""
+    start, end = span
+    at = np.array([t for t in key_times if start < t <= end], dtype=float)
+    return np.unique(np.concatenate([np.linspace(start, end, 161), at, at - (end - start) * 1e-6]))
 
 
 def time_x(widget, t: float, span: tuple[float, float]) -> float:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .animation import INTERPOLATIONS, Animation, Key, Track, pointer_tokens
+from .animation import INTERPOLATIONS, Animation, Key, Track, opposite_key, pointer_tokens
 from .design import FogDesign
 from .format_fields import MAX_TIME
 from .wind import WindKey
@@ -265,3 +265,15 @@ def _with_keys(design: FogDesign, ref: KeyRef, keys) -> FogDesign:
 def frozen_value(value: np.ndarray):
     """A key's value as the loader keeps it: a float, or nested tuples of floats."""
     return float(value) if value.ndim == 0 else tuple(frozen_value(v) for v in value)
+
+
+def zero_direction(design: FogDesign) -> tuple[str, float, float] | None:
+    """(target, t0, t1) of the first direction track with neighbouring keys at t0 and t1 seconds that
+    point opposite ways (:func:`~fogcore.animation.opposite_key`), so that between them the direction
+    passes through zero and :meth:`FogDesign.at` refuses the time; None when there is none."""
+    tracks = design.animation.tracks if design.animation is not None else ()
+    for track in tracks:
+        j = opposite_key(track)
+        if j is not None:
+            return track.target, track.keys[j - 1].t, track.keys[j].t
+    return None
