@@ -744,9 +744,10 @@ class MainWindow(QMainWindow):
             event.ignore()
 
 
-# the keys a slider, drop-down list or list moves by (key, modifiers), which are the window's shortcuts elsewhere
-_MOVE_KEYS = {(Qt.Key_Home, Qt.NoModifier), (Qt.Key_End, Qt.NoModifier),
-              (Qt.Key_Left, Qt.AltModifier), (Qt.Key_Right, Qt.AltModifier)}
+# the keys (key, modifiers) a slider, drop-down list or list moves by, which are the window's shortcuts elsewhere
+_END_KEYS = {(Qt.Key_Home, Qt.NoModifier), (Qt.Key_End, Qt.NoModifier)}
+# those a slider alone moves by (a step): a list or drop-down list ignores them, so they stay the window's there
+_STEP_KEYS = {(Qt.Key_Left, Qt.AltModifier), (Qt.Key_Right, Qt.AltModifier)}
 
 
 class PanelKeys(QObject):
@@ -766,11 +767,12 @@ class PanelKeys(QObject):
     it, as everywhere in Qt: Animation > Play / Pause took it, so tabbing to "loop" and pressing Space started playing
     and left the box as it was. Elsewhere (the viewport, the timeline, the term list) Space plays.
 
-    Home, End, Alt+Left and Alt+Right on a focused slider, drop-down list or list (the term list) move
-    it, as in any form (a slider to its ends or a step, a list to its first or last row), and F there
-    picks the next item starting with F: Go to Start / End, Previous / Next Key and View > Frame Scene
-    took them, so Home on a slider moved the time to 0 and left the slider where it was. In the
-    viewport and the timeline's key strip they stay the window's.
+    Home and End on a focused slider, drop-down list or list (the term list) move it to its ends (its
+    first or last row), as in any form, Alt+Left and Alt+Right a slider a step, and F on a list or
+    drop-down list picks the next item starting with F: Go to Start / End, Previous / Next Key and
+    View > Frame Scene took them, so Home on a slider moved the time to 0 and left the slider where it
+    was. Alt+Left and Alt+Right stay Previous / Next Key on a list or drop-down list (which does nothing
+    with them), and all of them in the viewport and the timeline's key strip.
 
     A floating dock's widgets count as the window's: its shortcuts act there too (a floating dock is
     a tool window of it)."""
@@ -793,7 +795,8 @@ class PanelKeys(QObject):
         key = (event.key(), event.modifiers() & ~Qt.KeypadModifier)
         if (key == (Qt.Key_Tab, Qt.NoModifier) and obj is not self.window.viewport
                 or key == (Qt.Key_Space, Qt.NoModifier) and isinstance(obj, (QAbstractButton, QComboBox, QGroupBox))
-                or key in _MOVE_KEYS and isinstance(obj, (QAbstractSlider, QComboBox, QAbstractItemView))
+                or key in _END_KEYS and isinstance(obj, (QAbstractSlider, QComboBox, QAbstractItemView))
+                or key in _STEP_KEYS and isinstance(obj, QAbstractSlider)
                 or key == (Qt.Key_F, Qt.NoModifier) and isinstance(obj, (QComboBox, QAbstractItemView))):
             event.accept()  # the widget's own key: Qt moves the focus on, ticks, presses or moves the widget
             return True

@@ -220,7 +220,9 @@ def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_win
     """Home, End, Alt+Left / Alt+Right and F went to Go to Start / End, Previous / Next Key and Frame
     Scene with the focus anywhere: Home on the weight's slider set the time to 0 and left the slider
     where it was; Home and End in the term list did not select its first or last row, nor F the next
-    term starting with F. A focused slider or list takes them; in the viewport they are the window's."""
+    term starting with F. A focused slider takes them all, a focused list or drop-down list Home, End
+    and F; Alt+Left / Alt+Right, which move neither (taken from the window, they did nothing at all),
+    stay the window's there, as everything does in the viewport."""
     window.open_design(FIG10)                                   # keys at 0, 8, 10, 16, 20 s
     vp = show_active(window, (1400, 900))
     doc, view = window.document, window.view
@@ -250,7 +252,12 @@ def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_win
     _type_to_window(qtbot, window, terms, Qt.Key_F)
     assert doc.selected == 2 and camera.distance == 12345.0     # the term named "far haze", not framed
     qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
-    assert view.t == 5.0
+    assert view.t == 8.0 and doc.selected == 2      # a list has no use for Alt+arrows: the window's Next Key
+    method = window.global_panel.method
+    _type_to_window(qtbot, window, method, Qt.Key_End)
+    assert method.currentIndex() == method.count() - 1 and view.t == 8.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Left, Qt.AltModifier)
+    assert view.t == 0.0 and method.currentIndex() == method.count() - 1     # nor a drop-down list
     _type_to_window(qtbot, window, vp, Qt.Key_End)
     assert view.t == 20.0
     _type_to_window(qtbot, window, vp, Qt.Key_Home)
