@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .json_number import finite_number
+
 
 @dataclass(frozen=True)
 class ViewCamera:
@@ -114,11 +116,6 @@ def _round_125(value: float) -> float:
 _STATE_KEYS = frozenset({"target", "distance", "yaw", "pitch", "fov_y", "near", "far", "reach", "speed"})
 
 
-def _finite(value) -> bool:
-    """``value`` is a finite JSON number (not a bool)."""
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 class CameraController:
     def __init__(self):
         self.target = np.zeros(3)
@@ -214,14 +211,15 @@ class CameraController:
     def restore(self, state) -> bool:
         """Back to a view :meth:`state` gave; False, and the camera left as it is, for anything else: not
         a dict of those numbers (keys beyond them, a later editor's, are passed over), one not finite
-        (NaN), or one out of the camera's range (a distance under 1 mm, a pitch past straight up or down,
-        a field of view outside 0 to 180 degrees, a near plane not > 0, a far plane not beyond it, a
-        negative reach, a speed outside :data:`FLY_SPEED_RANGE`)."""
+        (NaN, an integer past a float's range), or one out of the camera's range (a distance under 1 mm,
+        a pitch past straight up or down, a field of view outside 0 to 180 degrees, a near plane not > 0,
+        a far plane not beyond it, a negative reach, a speed outside :data:`FLY_SPEED_RANGE`)."""
         if not isinstance(state, dict) or not _STATE_KEYS <= set(state):
             return False            # (a key it does not know, from a later editor, is passed over)
         target = state["target"]
         numbers = [state[k] for k in sorted(_STATE_KEYS - {"target"})]
-        if not (isinstance(target, list) and len(target) == 3 and all(_finite(v) for v in target + numbers)):
+        if not (isinstance(target, list) and len(target) == 3
+                and all(finite_number(v) is not None for v in target + numbers)):
             return False
         s = {k: float(state[k]) for k in _STATE_KEYS - {"target"}}
         if not (s["distance"] >= 1e-3 and abs(s["pitch"]) <= math.pi / 2 and 0 < s["fov_y"] < 180

@@ -13,7 +13,6 @@ machine's.)
 from __future__ import annotations
 
 import json
-import math
 import os
 import re
 import socket
@@ -28,6 +27,7 @@ from fogcore import DesignError, FogDesign
 from fogcore.format_fields import VERSION
 
 from . import design_scenes, environment
+from .json_number import finite_number
 
 AUTOSAVE_MS = 3000
 
@@ -130,12 +130,6 @@ class Session(NamedTuple):
     view: dict | None = None
 
 
-def _number(value) -> float:
-    """A finite JSON number as a float; 0.0 for anything else."""
-    number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    return float(value) if number and math.isfinite(value) else 0.0
-
-
 def read_session(path: Path) -> Session:
     """The :class:`Session` in a recovery file; raises :class:`RecoveryError` for any file it cannot read
     (not JSON, not a session, a design that is bad or from a newer format)."""
@@ -155,7 +149,8 @@ def read_session(path: Path) -> Session:
         raise RecoveryError(str(error), newer) from None
     original, scene = (value if isinstance(value, str) else "" for value in (data.get("path"), data.get("scene")))
     up = data.get("scene_up") if data.get("scene_up") in ("y", "z") else None
-    return Session(design, original, scene, up, _number(data.get("time")), _number(data.get("t")), data.get("view"))
+    return Session(design, original, scene, up, finite_number(data.get("time")) or 0.0,
+                   finite_number(data.get("t")) or 0.0, data.get("view"))
 
 
 class Autosaver(QObject):

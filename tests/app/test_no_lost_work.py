@@ -344,6 +344,8 @@ BAD_SESSIONS = {
                   '"design": {"format": "fogdesign", "version": 1, "name": "x", "terms": []}}', None, False),
     "newer format": ('{"path": "", "design": {"format": "fogdesign", "version": 9, "terms": []}}',
                      "/version: the file comes from a newer fogdesign", True),
+    "times past a float": ('{"path": "", "time": 1' + "0" * 400 + ', "t": -1' + "0" * 400 + ', '
+                           '"design": {"format": "fogdesign", "version": 1, "name": "x", "terms": []}}', None, False),
 }
 
 
@@ -358,7 +360,8 @@ def test_a_bad_recovery_file_is_one_line_and_never_blocks_startup(qtbot, monkeyp
     qtbot.addWidget(window)
     assert window.isVisible()
     err = capfd.readouterr().err
-    if words is None:    # paths that are not text are taken as none: the design is offered and recovered
+    if words is None:    # paths that are not text, times that are not floats, are taken as none: the design is
+        # offered and recovered
         assert len(dialogs.questions) == 1 and not session.exists() and err == ""
         assert window.document.path == "" and window.isWindowModified()
         window.document.undo_stack.setClean()

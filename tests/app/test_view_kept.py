@@ -230,6 +230,7 @@ BAD_VIEWS = {
     "none (an earlier version's file)": None,
     "a NaN": lambda kept: kept["camera"]["target"].__setitem__(1, math.nan),
     "an infinity": lambda kept: kept["camera"].update(distance=math.inf),
+    "a number past a float": lambda kept: kept["camera"].update(distance=10 ** 400),    # JSON's integers have no end
     "a pitch past straight up": lambda kept: kept["camera"].update(pitch=2.0),
     "no field of view": lambda kept: kept["camera"].update(fov_y=0.0),
     "the far plane inside the near": lambda kept: kept["camera"].update(far=kept["camera"]["near"] / 2),
@@ -249,7 +250,8 @@ def _spoiled(kept, case):
     return kept
 
 
-@pytest.mark.parametrize("case", ["none (an earlier version's file)", "a NaN", "a camera that is not one"])
+@pytest.mark.parametrize("case", ["none (an earlier version's file)", "a NaN", "a number past a float",
+                                  "a camera that is not one"])
 def test_a_bad_view_in_a_recovery_file_recovers_at_the_default_camera(qtbot, window, scene, recovery_folder,
                                                                       errors, case):
     window.autosaver.path = recovery_folder / "session-mine.json"
@@ -271,8 +273,8 @@ def test_a_bad_view_in_a_recovery_file_recovers_at_the_default_camera(qtbot, win
     other.document.undo_stack.setClean()
 
 
-@pytest.mark.parametrize("case", ["a NaN", "a pitch past straight up", "a number as text", "the table not JSON",
-                                  "the table a list", "the entry a list"])
+@pytest.mark.parametrize("case", ["a NaN", "a pitch past straight up", "a number as text", "a number past a float",
+                                  "the table not JSON", "the table a list", "the entry a list"])
 def test_a_bad_view_in_the_settings_opens_at_the_default_camera(qtbot, window, sample_path, scene, errors,
                                                                 views_table, case):
     """A settings file spoiled by hand, by a crash mid-write or by another version: the design and its
