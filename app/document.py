@@ -37,8 +37,10 @@ class DesignCommand(QUndoCommand):
 
     def __init__(self, document: "Document", before: FogDesign, after: FogDesign, text: str,
                  merge=None, selection_before: int = -1, selection_after: int = -1):
-        # the text before the line break is the command's (the history's), the one after it the Undo /
-        # Redo menu items' (QUndoCommand.actionText), where an '&' would underline the next letter
+        # the text before the first line break is the command's (the history's), the one after it the
+        # Undo / Redo menu items' (QUndoCommand.actionText), where an '&' would underline the next letter;
+        # a line break of the text's own (a term named on two lines) is a space in both
+        text = " ".join(text.splitlines())
         super().__init__(f"{text}\n{menu_text(text)}")
         self.document = document
         self.before, self.after = before, after

@@ -500,6 +500,18 @@ def test_undo_and_redo_show_a_term_name_s_ampersand(window):
     assert window.redo_action.text() == "&Redo Change weight of R&&D"
 
 
+def test_undo_and_redo_name_a_term_whose_name_has_a_line_break(window):
+    """A design file may name a term on two lines ("north\nbank"); Qt takes a command text's first line
+    break for the one between the history's text and the menu item's, so the history read 'Change weight
+    of north' and Edit > Undo 'Undo bank' and a second line. Both read the name on one line."""
+    doc = window.document
+    doc.edit_term(4, name="north\nbank")
+    doc.edit_term(4, weight=0.5)
+    command = doc.undo_stack.command(doc.undo_stack.index() - 1)
+    assert command.text() == "Change weight of north bank"
+    assert window.undo_action.text() == "&Undo Change weight of north bank"
+
+
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
     """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
     which a menu shows beside its items. It is in the menu's shortcut column."""
