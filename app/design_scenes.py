@@ -8,7 +8,8 @@ with the design; the settings keep the last :data:`KEPT` designs.
 
 The view goes with it (the design file format has no place for a camera, and other renderers read
 that format): :func:`kept_view` is the camera's state, the scene camera the view is at, and the scene
-file it was seen over; :func:`view_over` gives it back only over that very file, unchanged since.
+file it was seen over; :func:`view_over` gives it back only over that very file, unchanged since
+(and the mesh file a scene JSON names unchanged too).
 The views are a table of their own (:data:`VIEWS_KEY`), so that an editor of an earlier version,
 sharing these settings, still reads the scenes' table as it wrote it.
 """
@@ -62,17 +63,25 @@ def recall_view(store, design_path):
     return _table(store, VIEWS_KEY).get(str(Path(design_path).resolve()))
 
 
-def scene_file(path, up: str | None) -> list | None:
+def scene_file(path, up: str | None, mesh=None) -> list | None:
     """What tells the scene file ``path`` read with mesh axis ``up`` from any other, or from itself
-    changed: [its resolved path, "y" or "z", its modification time (ns), its size (bytes)]; None for
-    no path or a file that cannot be read."""
+    changed: [its resolved path, "y" or "z", its modification time (ns), its size (bytes)], and for a
+    scene JSON whose ``mesh`` is another file (the artist's mesh, exported again as the work goes on)
+    that file's resolved path, modification time and size after them; None for no path or a file that
+    cannot be read."""
     if not path:
         return None
+    files = [Path(path).resolve()]
+    if mesh and Path(mesh).resolve() != files[0]:
+        files.append(Path(mesh).resolve())
     try:
-        stat = os.stat(path)
+        stats = [os.stat(file) for file in files]
     except OSError:
         return None
-    return [str(Path(path).resolve()), up or "y", stat.st_mtime_ns, stat.st_size]
+    found = [str(files[0]), up or "y", stats[0].st_mtime_ns, stats[0].st_size]
+    for file, stat in zip(files[1:], stats[1:]):
+        found += [str(file), stat.st_mtime_ns, stat.st_size]
+    return found
 
 
 def kept_view(camera, camera_name: str, scene: list | None) -> dict | None:

@@ -10,8 +10,8 @@ saved in the design nor undoable:
 * ``camera``: the viewport's :class:`~app.camera.CameraController`;
 * ``t``: the time (seconds) the design is rendered at (its wind and animation tracks);
 * ``scene``: the :class:`fogcore.scene.Scene` the fog is shown on (or None), its file's path and
-  ``scene_file``, what tells that file as it was read from any other (:func:`app.design_scenes.scene_file`:
-  a view kept over it comes back only over it).
+  ``scene_file``, what tells that file (and the mesh file a scene JSON names) as it was read from any
+  other (:func:`app.design_scenes.scene_file`: a view kept over it comes back only over it).
 
 Each field has its own signal, emitted only when its value really changed, so a panel
 connects to the fields it shows. ``place_requested(i)``: a panel asks the viewport to
@@ -69,7 +69,8 @@ class ViewState(QObject):
     def set_scene(self, scene, path: str = "") -> None:
         self.scene = scene
         self.scene_path = str(path) if path else ""
-        self.scene_file = scene_file(self.scene_path, getattr(scene, "up", None)) if scene is not None else None
+        self.scene_file = (scene_file(self.scene_path, getattr(scene, "up", None), getattr(scene, "mesh_source", None))
+                           if scene is not None else None)
         self.scene_changed.emit(scene)
 
     def request_place(self, index: int) -> None:

@@ -164,15 +164,16 @@ def test_over_another_scene_a_design_opens_at_its_default_camera(qtbot, window, 
     assert "at the view" not in other.statusBar().currentMessage()
 
 
+@pytest.mark.parametrize("written", ["countryside.json", "countryside.glb"])
 def test_over_the_scene_file_written_since_a_design_opens_at_its_default_camera(qtbot, window, sample_path,
-                                                                                 scene):
-    """The scene file written again since the view was kept (a mesh exported again, here the same bytes):
-    the scene comes back with the design, at its default camera."""
+                                                                                 scene, written):
+    """The scene file, or the mesh file a scene JSON names, written again since the view was kept (a mesh
+    exported again, here the same bytes): the scene comes back with the design, at its default camera."""
     assert window.open_scene(scene)
     _look_around(window)
     assert window.save()
-    stat = scene.stat()
-    os.utime(scene, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    stat = (scene.parent / written).stat()
+    os.utime(scene.parent / written, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
     changed = _window(qtbot)
     assert changed.open_design(sample_path)
     assert changed.view.scene_path == str(scene.resolve())
