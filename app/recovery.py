@@ -156,7 +156,7 @@ def read_session(path: Path) -> Session:
 class Autosaver(QObject):
     """Writes the document's unsaved design (and the view's scene file, time and camera) to this editor's
     recovery file: a few seconds after an edit, and while the work is unsaved, again when the view moved
-    (looked at every ``interval_ms``). ``kept_view()``: the view to write (a
+    or the timeline's time did (looked at every ``interval_ms``). ``kept_view()``: the view to write (a
     :func:`app.design_scenes.kept_view`; None: the view state's camera, naming no scene camera).
 
     ``failed(str)``: a write failed (a full disk, a read-only recovery folder), the line saying so and
@@ -170,13 +170,13 @@ class Autosaver(QObject):
         self.document = document
         self.view = view
         self.kept_view = kept_view or (lambda: design_scenes.kept_view(view.camera, "", view.scene_file))
-        self._written_view = None   # the view the last autosave wrote
+        self._written = None   # (view, time) the last autosave wrote
         self.path = recovery_dir() / f"session-{_host()}-{os.getpid()}.json"
         self.timer = QTimer(self)
         self.timer.setSingleShot(True)
         self.timer.setInterval(interval_ms)
         self.timer.timeout.connect(self.write)
-        self.watch = QTimer(self)     # while the work is unsaved: the view moved since the last autosave?
+        self.watch = QTimer(self)     # while the work is unsaved: the view or time moved since the last autosave?
         self.watch.setInterval(interval_ms)
         self.watch.timeout.connect(self._on_watch)
         document.undo_stack.indexChanged.connect(self._on_change)
@@ -196,17 +196,18 @@ class Autosaver(QObject):
             self.discard()
 
     def _on_watch(self) -> None:
-        """A camera move changes no design: an autosave for it too, unless one is due anyway."""
-        if not self.timer.isActive() and self.kept_view() != self._written_view:
+        """A camera move or a time scrubbed to changes no design: an autosave for it too, unless one is due
+        anyway."""
+        if not self.timer.isActive() and (self.kept_view(), self.view.t) != self._written:
             self.write()
 
     def write(self) -> None:
         if not self.document.is_modified():
             return
-        view = self.kept_view()
+        view, t = self.kept_view(), self.view.t
         data = {"path": self.document.path, "scene": self.view.scene_path,
                 "scene_up": getattr(self.view.scene, "up", "y"), "time": time.time(), "boot": _boot(),
-                "t": self.view.t, "view": view,
+                "t": t, "view": view,
                 "design": fogcore.to_dict(self.document.design)}
         tmp = self.path.with_suffix(".tmp")
         try:
@@ -221,7 +222,7 @@ class Autosaver(QObject):
             self._failing = True
             return
         self._failing = False
-        self._written_view = view
+        self._written = (view, t)
 
     def discard(self) -> None:
         """No recovery file, and none to come from an autosave already due (the work was saved, or

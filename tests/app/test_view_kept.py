@@ -227,6 +227,22 @@ def test_recovery_brings_back_the_view_the_session_was_at(qtbot, window, scene, 
     other.document.undo_stack.setClean()
 
 
+def test_a_time_scrubbed_to_after_the_last_edit_is_autosaved_too(qtbot, window, scene, recovery_folder):
+    """An edit, autosaved; then the timeline moved to 7.5 s, no edit since, the camera as it was: the time
+    is autosaved too (recovery opens at the time the session was at, as at its view)."""
+    saver = window.autosaver
+    saver.path = recovery_folder / "session-mine.json"
+    saver.timer.setInterval(20)
+    saver.watch.setInterval(20)
+    assert window.open_scene(scene)
+    window.document.edit_term(0, weight=0.5)
+    qtbot.waitUntil(saver.path.exists, timeout=3000)
+    assert recovery.read_session(saver.path).t == 0.0
+    window.view.set_time(7.5)
+    qtbot.waitUntil(lambda: recovery.read_session(saver.path).t == 7.5, timeout=3000)
+    window.document.undo_stack.setClean()
+
+
 BAD_VIEWS = {
     "none (an earlier version's file)": None,
     "a NaN": lambda kept: kept["camera"]["target"].__setitem__(1, math.nan),
