@@ -486,30 +486,23 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "constant: constant 1"
 
 
-def test_undo_and_redo_show_a_term_name_s_ampersand(window):
+@pytest.mark.parametrize("name, history, item", [("R&D", "R&D", "R&&D"),
+                                                 ("north\nbank", "north bank", "north bank")])
+def test_undo_and_redo_show_a_term_name_as_written(window, name, history, item):
     """Edit > Undo read 'Undo Change weight of RD' for a term named 'R&D': the command's text went
     into the menu item as written, its '&' taken for an Alt letter. The items show the name as written
-    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'."""
+    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'. A name on two
+    lines (a design file may have one) read 'Change weight of north' in the history and 'Undo bank'
+    and a second line in the menu: Qt takes a command text's first line break for the one between the
+    two texts. Both read it on one line."""
     doc = window.document
-    doc.edit_term(4, name="R&D")
+    doc.edit_term(4, name=name)
     doc.edit_term(4, weight=0.5)
     command = doc.undo_stack.command(doc.undo_stack.index() - 1)
-    assert command.text() == "Change weight of R&D"
-    assert window.undo_action.text() == "&Undo Change weight of R&&D"
+    assert command.text() == f"Change weight of {history}"
+    assert window.undo_action.text() == f"&Undo Change weight of {item}"
     doc.undo_stack.undo()
-    assert window.redo_action.text() == "&Redo Change weight of R&&D"
-
-
-def test_undo_and_redo_name_a_term_whose_name_has_a_line_break(window):
-    """A design file may name a term on two lines ("north\nbank"); Qt takes a command text's first line
-    break for the one between the history's text and the menu item's, so the history read 'Change weight
-    of north' and Edit > Undo 'Undo bank' and a second line. Both read the name on one line."""
-    doc = window.document
-    doc.edit_term(4, name="north\nbank")
-    doc.edit_term(4, weight=0.5)
-    command = doc.undo_stack.command(doc.undo_stack.index() - 1)
-    assert command.text() == "Change weight of north bank"
-    assert window.undo_action.text() == "&Undo Change weight of north bank"
+    assert window.redo_action.text() == f"&Redo Change weight of {item}"
 
 
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
