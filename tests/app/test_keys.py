@@ -220,7 +220,9 @@ def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_win
     """Home, End, Alt+Left / Alt+Right and F went to Go to Start / End, Previous / Next Key and Frame
     Scene with the focus anywhere: Home on the weight's slider set the time to 0 and left the slider
     where it was; Home and End in the term list did not select its first or last row, nor F the next
-    term starting with F. A focused slider or list takes them; in the viewport they are the window's."""
+    term starting with F. A focused slider takes them all, a focused list or drop-down list Home, End
+    and F; Alt+Left / Alt+Right, which move neither (taken from the window, they did nothing at all),
+    stay the window's there, as everything does in the viewport."""
     window.open_design(FIG10)                                   # keys at 0, 8, 10, 16, 20 s
     vp = show_active(window, (1400, 900))
     doc, view = window.document, window.view
@@ -250,7 +252,12 @@ def test_home_end_alt_arrows_and_f_move_a_focused_slider_or_list_and_are_the_win
     _type_to_window(qtbot, window, terms, Qt.Key_F)
     assert doc.selected == 2 and camera.distance == 12345.0     # the term named "far haze", not framed
     qtbot.keyClick(window.windowHandle(), Qt.Key_Right, Qt.AltModifier)
-    assert view.t == 5.0
+    assert view.t == 8.0 and doc.selected == 2      # a list has no use for Alt+arrows: the window's Next Key
+    method = window.global_panel.method
+    _type_to_window(qtbot, window, method, Qt.Key_End)
+    assert method.currentIndex() == method.count() - 1 and view.t == 8.0
+    qtbot.keyClick(window.windowHandle(), Qt.Key_Left, Qt.AltModifier)
+    assert view.t == 0.0 and method.currentIndex() == method.count() - 1     # nor a drop-down list
     _type_to_window(qtbot, window, vp, Qt.Key_End)
     assert view.t == 20.0
     _type_to_window(qtbot, window, vp, Qt.Key_Home)
@@ -479,18 +486,23 @@ def test_a_term_named_with_an_ampersand_keeps_it_in_the_inspector_title(window):
     assert window.inspector.common.title() == "constant: constant 1"
 
 
-def test_undo_and_redo_show_a_term_name_s_ampersand(window):
+@pytest.mark.parametrize("name, history, item", [("R&D", "R&D", "R&&D"),
+                                                 ("north\nbank", "north bank", "north bank")])
+def test_undo_and_redo_show_a_term_name_as_written(window, name, history, item):
     """Edit > Undo read 'Undo Change weight of RD' for a term named 'R&D': the command's text went
     into the menu item as written, its '&' taken for an Alt letter. The items show the name as written
-    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'."""
+    (Qt's '&&'), and the command's own text (the undo history's) keeps the single '&'. A name on two
+    lines (a design file may have one) read 'Change weight of north' in the history and 'Undo bank'
+    and a second line in the menu: Qt takes a command text's first line break for the one between the
+    two texts. Both read it on one line."""
     doc = window.document
-    doc.edit_term(4, name="R&D")
+    doc.edit_term(4, name=name)
     doc.edit_term(4, weight=0.5)
     command = doc.undo_stack.command(doc.undo_stack.index() - 1)
-    assert command.text() == "Change weight of R&D"
-    assert window.undo_action.text() == "&Undo Change weight of R&&D"
+    assert command.text() == f"Change weight of {history}"
+    assert window.undo_action.text() == f"&Undo Change weight of {item}"
     doc.undo_stack.undo()
-    assert window.redo_action.text() == "&Redo Change weight of R&&D"
+    assert window.redo_action.text() == f"&Redo Change weight of {item}"
 
 
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):

@@ -164,15 +164,16 @@ def test_over_another_scene_a_design_opens_at_its_default_camera(qtbot, window, 
     assert "at the view" not in other.statusBar().currentMessage()
 
 
+@pytest.mark.parametrize("written", ["countryside.json", "countryside.glb"])
 def test_over_the_scene_file_written_since_a_design_opens_at_its_default_camera(qtbot, window, sample_path,
-                                                                                 scene):
-    """The scene file written again since the view was kept (a mesh exported again, here the same bytes):
-    the scene comes back with the design, at its default camera."""
+                                                                                 scene, written):
+    """The scene file, or the mesh file a scene JSON names, written again since the view was kept (a mesh
+    exported again, here the same bytes): the scene comes back with the design, at its default camera."""
     assert window.open_scene(scene)
     _look_around(window)
     assert window.save()
-    stat = scene.stat()
-    os.utime(scene, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    stat = (scene.parent / written).stat()
+    os.utime(scene.parent / written, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
     changed = _window(qtbot)
     assert changed.open_design(sample_path)
     assert changed.view.scene_path == str(scene.resolve())
@@ -226,10 +227,27 @@ def test_recovery_brings_back_the_view_the_session_was_at(qtbot, window, scene, 
     other.document.undo_stack.setClean()
 
 
+def test_a_time_scrubbed_to_after_the_last_edit_is_autosaved_too(qtbot, window, scene, recovery_folder):
+    """An edit, autosaved; then the timeline moved to 7.5 s, no edit since, the camera as it was: the time
+    is autosaved too (recovery opens at the time the session was at, as at its view)."""
+    saver = window.autosaver
+    saver.path = recovery_folder / "session-mine.json"
+    saver.timer.setInterval(20)
+    saver.watch.setInterval(20)
+    assert window.open_scene(scene)
+    window.document.edit_term(0, weight=0.5)
+    qtbot.waitUntil(saver.path.exists, timeout=3000)
+    assert recovery.read_session(saver.path).t == 0.0
+    window.view.set_time(7.5)
+    qtbot.waitUntil(lambda: recovery.read_session(saver.path).t == 7.5, timeout=3000)
+    window.document.undo_stack.setClean()
+
+
 BAD_VIEWS = {
     "none (an earlier version's file)": None,
     "a NaN": lambda kept: kept["camera"]["target"].__setitem__(1, math.nan),
     "an infinity": lambda kept: kept["camera"].update(distance=math.inf),
+    "a number past a float": lambda kept: kept["camera"].update(distance=10 ** 400),    # JSON's integers have no end
     "a pitch past straight up": lambda kept: kept["camera"].update(pitch=2.0),
     "no field of view": lambda kept: kept["camera"].update(fov_y=0.0),
     "the far plane inside the near": lambda kept: kept["camera"].update(far=kept["camera"]["near"] / 2),
@@ -249,7 +267,8 @@ def _spoiled(kept, case):
     return kept
 
 
-@pytest.mark.parametrize("case", ["none (an earlier version's file)", "a NaN", "a camera that is not one"])
+@pytest.mark.parametrize("case", ["none (an earlier version's file)", "a NaN", "a number past a float",
+                                  "a camera that is not one"])
 def test_a_bad_view_in_a_recovery_file_recovers_at_the_default_camera(qtbot, window, scene, recovery_folder,
                                                                       errors, case):
     window.autosaver.path = recovery_folder / "session-mine.json"
@@ -271,8 +290,8 @@ def test_a_bad_view_in_a_recovery_file_recovers_at_the_default_camera(qtbot, win
     other.document.undo_stack.setClean()
 
 
-@pytest.mark.parametrize("case", ["a NaN", "a pitch past straight up", "a number as text", "the table not JSON",
-                                  "the table a list", "the entry a list"])
+@pytest.mark.parametrize("case", ["a NaN", "a pitch past straight up", "a number as text", "a number past a float",
+                                  "the table not JSON", "the table a list", "the entry a list"])
 def test_a_bad_view_in_the_settings_opens_at_the_default_camera(qtbot, window, sample_path, scene, errors,
                                                                 views_table, case):
     """A settings file spoiled by hand, by a crash mid-write or by another version: the design and its
