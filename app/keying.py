@@ -31,6 +31,7 @@ from fogcore.animation import assign, resolve
 from fogcore.keyframes import key_at, remove_key_at, set_key, track_index, track_key_time, zero_direction
 
 from .document import track_label
+from .key_marks import key_mark
 
 PLAYING_FOLLOW_MS = 100
 """While playing, the key buttons and the inspector show the time at most this often (ms)."""
@@ -218,11 +219,6 @@ class KeyButtons:
                 field.set_value(animated_value(design, pointer, t))
             except (KeyError, ValueError):
                 pass
-
-
-def key_mark(keyed: bool, animated: bool) -> str:
-    """A key button's mark: "◆" a key at the current time, "◇" animated without one here, "+" not animated."""
-    return "◆" if keyed else "◇" if animated else "+"
 
 
 def _last_tab_stop(field):

@@ -24,7 +24,7 @@ from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
 
 from .camera import scene_length_precision
 from .fields import NumberBox, being_typed, figure_decimals, set_spin
-from .keying import key_mark
+from .key_marks import key_mark
 
 MAX_GROUND_SPEED = MAX_SPEED * math.sqrt(2.0)
 """The fastest ground speed a design holds (m/s): both horizontal components at the format's bound."""

@@ -21,7 +21,7 @@ APP = Path(__file__).resolve().parents[2] / "app"
 
 LAYERS = {
     "core": {"camera", "environment", "terminfo", "term_defaults", "family_extras", "overlays", "preview",
-             "gl_programs", "frame_painter", "picking", "handle_drag", "file_kinds", "literal_text",
+             "gl_programs", "frame_painter", "picking", "handle_drag", "file_kinds", "literal_text", "key_marks",
              "json_number"},
     "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit", "recording_job",
               "term_clipboard", "design_scenes"},
