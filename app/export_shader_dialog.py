@@ -4,7 +4,9 @@ The same files as the command line (:mod:`fogcore.export.shader_cli`, :mod:`fogc
 written atomically; the status bar says where they went, a dialog says why not. The three.js page
 (a folder ``NAME-threejs`` in the folder picked) needs the open scene, starts from the viewport's
 camera as it is now (eye, target, field of view; the command line takes a scene camera) and loads
-three.js from its CDN (the command line's ``--three`` copies it).
+three.js from its CDN (the command line's ``--three`` copies it). With a scene open far from the origin
+(georeferenced, 5e6 units out) the GLSL, HLSL, WGSL and Godot exports offer the scene's local frame, as
+``--origin auto --scene SCENE`` does: the functions then take positions relative to the point the status bar names.
 """
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ import shlex
 from pathlib import Path
 
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QFileDialog
+from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 #: format -> (menu text, status tip, file dialog filter; None: a folder)
 ENTRIES = {
@@ -57,9 +59,30 @@ def _ask_path(window, fmt: str) -> str:
     return path
 
 
+def _ask_origin(window):
+    """For an open scene far from the origin: its local origin ((3,) scene units) if the user takes the offered
+    local frame, None for world coordinates (a scene round the origin, a design whose tracks a local frame cannot
+    carry, or the user's No), False for Cancel."""
+    from fogcore.export.local_frame import is_world, local_origin, origin_text, unmovable_tracks
+
+    scene = window.view.scene
+    origin = None if scene is None else local_origin(scene.bounds)
+    if origin is None or is_world(origin) or unmovable_tracks(window.document.design):
+        return None
+    answer = QMessageBox.question(
+        window, "Export in the scene's local frame?",
+        f"The open scene lies far from the world origin, where float32 world positions step by as much as the fog "
+        f"changes. Export the fog relative to {origin_text(origin)} (the point the scene exports use)? Your shader then "
+        "passes the eye and every point minus it, as an engine with a large-world or floating origin does.\n\n"
+        "No: world coordinates.",
+        QMessageBox.Yes | QMessageBox.No | QMessageBox.Cancel, QMessageBox.Yes)
+    return {QMessageBox.Yes: origin, QMessageBox.No: None}.get(answer, False)
+
+
 def export_shader(window, fmt: str) -> list[str]:
     """Ask where, write ``fmt`` for the window's design, and say where it went; returns the paths written."""
-    from fogcore.export.shader_cli import shader_files, write_atomically
+    from fogcore.export.local_frame import frame_clause, world_kept_clause
+    from fogcore.export.shader_cli import origin_clause, shader_files, write_atomically
     from fogcore.export.threejs import page_frame_clause, write_page
     from fogcore.export.timeline import ExportError
 
@@ -71,6 +94,9 @@ def export_shader(window, fmt: str) -> list[str]:
     path = _ask_path(window, fmt)
     if not path:
         return []
+    origin = None if fmt == "threejs" else _ask_origin(window)
+    if origin is False:
+        return []
     source = document.path or "an unsaved design"
     try:
         if fmt == "threejs":
@@ -80,13 +106,15 @@ def export_shader(window, fmt: str) -> list[str]:
             write_page(document.design, window.view.scene, camera, out, (960, 540), source)
             written = [str(out)]
         else:
-            files = shader_files(fmt, document.design, Path(path), source)
+            files = shader_files(fmt, document.design, Path(path), source, origin=origin)
             write_atomically(files)
             written = [str(p) for p in files]
     except (ExportError, OSError, ValueError) as error:
         window.show_error(f"Cannot export {fmt}", f"{path}: {getattr(error, 'strerror', None) or error}")
         return []
-    hint = ""
+    far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
+    kept = world_kept_clause(document.design) if far else ""       # why no local frame was offered
+    hint = origin_clause(origin) or (f"; {kept.removesuffix('; ')}" if kept else "")
     if fmt == "threejs":     # browsers refuse module scripts on file://: the command to paste, not a FOLDER to fill in
         hint = (f"; {page_frame_clause(document.design, window.view.scene.bounds)}to see it: python3 -m http.server -d "
                 f"{shlex.quote(written[0])}, then open http://127.0.0.1:8000/")

@@ -5,7 +5,8 @@ float32 there, its 1 m ball drawn as blocks and its fog volume shifted by as muc
 exports then write every position (vertices, the camera's eye and target, the fog's box) relative to one
 world point, :func:`local_origin`, and say which (:func:`origin_words`). A scene round the world origin
 is written as it is: its origin is (0, 0, 0), and the files do not change. The three.js page moves the design
-itself into the frame (:func:`local_design`), as its shader evaluates it in float32.
+itself into the frame (:func:`local_design`), as its shader evaluates it in float32, and so do the plain shader
+exports when given a point (``--origin``), which the caller subtracts from what it passes (:func:`input_words`).
 """
 from __future__ import annotations
 
@@ -55,12 +56,28 @@ def origin_words(origin) -> str:
             "world coordinates")
 
 
+def input_words(origin) -> str:
+    """The clause the shader exports of a design moved into a local frame add to their one line and header:
+    ``the fog takes positions relative to the world point (5000000, 301, -4000000) (scene units): subtract it from
+    the eye and every p, in float64, before they become float32``."""
+    return (f"the fog takes positions relative to the world point {origin_text(origin)} (scene units): subtract it "
+            "from the eye and every p, in float64, before they become float32")
+
+
 def frame_clause(bounds) -> str:
     """``positions are relative to the world point (...) ...; `` for a scene of box ``bounds`` that the exports
     write in a local frame, else nothing: what the one line of the command line and of the editor's status bar
     says before the rest."""
     origin = local_origin(bounds)
     return "" if is_world(origin) else f"{origin_words(origin)}; "
+
+
+def world_kept_clause(design) -> str:
+    """Why a far export keeps ``design``'s fog in world coordinates (its first :func:`unmovable_tracks`), ending in
+    ``; ``, or nothing when it has none: what the three.js page's line and the editor's shader export say."""
+    blockers = unmovable_tracks(design)
+    return (f"the fog stays in world coordinates, as coarse as float32 is there: its track {blockers[0]} turns layers "
+            "anchored at the world origin, which a local frame cannot carry; ") if blockers else ""
 
 
 def local_camera(camera: Camera, origin) -> Camera:

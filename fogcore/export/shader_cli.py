@@ -1,4 +1,11 @@
-"""``fogdesign export glsl|hlsl|wgsl|godot DESIGN --out PATH [--prefix NAME]``: shader code files.
+"""``fogdesign export glsl|hlsl|wgsl|godot DESIGN --out PATH [--prefix NAME] [--origin X,Y,Z | --origin auto
+--scene SCENE]``: shader code files.
+
+``--origin`` writes a design far from the origin (georeferenced, 5e6 units out) in a local frame, as game engines
+place such worlds (a large-world or floating origin): the functions take positions relative to that world point
+(the design moved by :func:`~fogcore.export.local_frame.local_design`), which the header and the printed line name.
+``auto`` takes the point the scene exports (mitsuba, blender, threejs) write ``--scene`` relative to
+(:func:`~fogcore.export.local_frame.local_origin`), so the fog lines up with a scene exported in that frame.
 
 Each writes its files atomically (a temporary file beside each, then renames): a failed export
 leaves nothing behind. ``godot`` writes PATH (a ``shader_type fog;`` shader for a FogVolume,
@@ -11,10 +18,14 @@ import os
 import re
 from pathlib import Path
 
+import numpy as np
+
 from ..atomic import temporary_beside
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
+from ..scene_flags import add_scene_flags, check_up, scene_of
 from .cli_common import fail, load_design
+from .local_frame import input_words, is_world, local_origin
 
 _PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*_?$")
 
@@ -29,6 +40,38 @@ def add_arguments(p) -> None:
     p.add_argument("--prefix", default="fog_", metavar="NAME",
                    help="the functions' name prefix instead of fog_ (letters and digits), so that two "
                         "designs can live in one program")
+    p.add_argument("--origin", metavar="X,Y,Z|auto",
+                   help="a world point (scene units): the functions take the eye and p minus it, for a design far "
+                        "from the origin; auto: the point the scene exports write --scene relative to (give a "
+                        "negative first number as --origin=-5e6,0,0)")
+    add_scene_flags(p, required=False, help="with --origin auto: the scene (JSON or mesh file) whose point it takes")
+
+
+def parse_origin(args):
+    """The world point (3,) float64, scene units, that ``--origin`` names (``auto``: the local origin of
+    ``--scene``'s bounds, loading it), or None without ``--origin``; :class:`UsageError` for malformed text, for
+    ``auto`` without ``--scene`` and for ``--scene`` (or ``--up``) without ``auto``, which would read it for
+    nothing."""
+    check_up(args)
+    auto = args.origin is not None and args.origin.strip().lower() == "auto"
+    if args.scene is not None and not auto:
+        raise UsageError(f"--scene {args.scene!r}: only --origin auto reads a scene; give --origin auto with it, "
+                         "or leave --scene out")
+    if auto and args.scene is None:
+        raise UsageError("--origin auto: takes the point of a scene's local frame; give --scene SCENE with it, "
+                         "or --origin X,Y,Z")
+    if args.origin is None:
+        return None
+    if auto:
+        return local_origin(scene_of(args).bounds)
+    try:
+        point = np.array([float(v) for v in args.origin.split(",")], np.float64)
+    except ValueError:
+        point = np.zeros(0)
+    if point.shape != (3,) or not np.all(np.isfinite(point)):
+        raise UsageError(f"--origin {args.origin!r}: give three numbers X,Y,Z in scene units, e.g. "
+                         "--origin=5000000,301,-4000000, or auto with --scene SCENE")
+    return point
 
 
 def check_prefix(text: str) -> str:
@@ -65,14 +108,15 @@ def godot_fog_shader(functions: str, prefix: str) -> str:
             "}\n")
 
 
-def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_") -> dict[Path, str]:
+def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_", origin=None) -> dict[Path, str]:
     """Path -> text of the files ``fmt`` writes for ``design`` at ``out``: ``out`` itself (the user named it,
     so it is replaced) and, for godot, the ``.gdshaderinc`` beside it, which replaces only an earlier export's
-    (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`)."""
+    (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`). ``origin``: the world point the
+    functions take positions relative to (:func:`~fogcore.export.shader_source.emit`), None for world ones."""
     from .shader_source import HEADER_MARK, emit
 
     check_suffix(fmt, out)
-    text = emit(design, fmt, source, prefix)
+    text = emit(design, fmt, source, prefix, origin=origin)
     if fmt != "godot":
         return {out: text}
     include = out.with_suffix(".gdshaderinc")
@@ -134,12 +178,20 @@ def guarded(args, body, out_words: str = "path") -> int:
     return 0
 
 
+def origin_clause(origin) -> str:
+    """What the one line (the command's, the editor's status bar) adds after the files written in a local frame:
+    ``; the fog takes positions relative to the world point (...) ...``; nothing in world coordinates."""
+    return "" if origin is None or is_world(origin) else f"; {input_words(origin)}"
+
+
 def run(args) -> int:
     def body() -> str:
         prefix = check_prefix(args.prefix)
         design = load_design(args.design)
-        files = shader_files(args.format, design, check_out(args.out, args.format), args.design, prefix)
+        out = check_out(args.out, args.format)
+        origin = parse_origin(args)
+        files = shader_files(args.format, design, out, args.design, prefix, origin)
         write_atomically(files)
-        return f"{args.format}: wrote {', '.join(str(p) for p in files)}"
+        return f"{args.format}: wrote {', '.join(str(p) for p in files)}{origin_clause(origin)}"
 
     return guarded(args, body)

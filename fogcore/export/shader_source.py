@@ -47,13 +47,27 @@ HEADER_MARK = "exported by fogdesign from"
 """Words of every export's first comment line (how a re-export knows a file beside it as its own)."""
 
 
-def header(design, language: str, source: str, prefix: str) -> str:
-    """The header comment: name, origin, conventions, how to call, what is not carried, float32 error."""
+def frame_lines(origin) -> list[str]:
+    """The header lines of an export in a local frame (``origin``, (3,) scene units, not the world origin): the
+    point, what to subtract, and why (a far design's world coordinates are coarse in float32)."""
+    from .local_frame import input_words, origin_text
+
+    text = (f"Local frame: {input_words(origin)}. The design is moved by -{origin_text(origin)}: an engine that "
+            "places its world relative to that point (a large-world or floating origin, origin shifting, Cesium's "
+            "relative-to-centre) passes its own positions; world coordinates are too coarse in float32 out there "
+            "(steps of 0.5 at 5e6).")
+    return textwrap.wrap(text, 96, subsequent_indent="  ")
+
+
+def header(design, language: str, source: str, prefix: str, origin=None) -> str:
+    """The header comment: name, file, the local frame (``origin`` given: :func:`frame_lines`), conventions,
+    how to call, what is not carried, float32 error."""
     from .accuracy import ERROR_NOTE
 
     p = prefix.rstrip("_") + "_"
     lines = [
         f"fog design {design.name or '(unnamed)'!r}, {HEADER_MARK} {source}",
+        *(frame_lines(origin) if origin is not None else []),
         f"Language: {LANGUAGES[language][1]}.",
         "Conventions: y up, lengths in scene units, time t in seconds, colours linear RGB, directions",
         "need not be unit. Every value of the design is a constant below; time (wind and tracks) is inside.",
@@ -63,7 +77,8 @@ def header(design, language: str, source: str, prefix: str) -> str:
         f"  float {p}transmittance(vec3 eye, vec3 p, float t) f: start/max distance, max opacity",
         f"  vec3  {p}color(vec3 view_dir, vec3 sun_dir)       C_fog, in-scattering towards sun_dir (0: none)",
         f"  vec3  {p}apply(vec3 color, vec3 eye, vec3 p, float t, vec3 sun_dir)   f C + (1 - f) C_fog",
-        "Positions are world points; the functions subtract the eye (the density: p) before anything",
+        f"Positions are {'world points' if origin is None else 'points of the local frame above'}; the functions "
+        "subtract the eye (the density: p) before anything",
         "else, so they stay accurate far from the origin:",
         *textwrap.wrap(ERROR_NOTE, 96, initial_indent="  ", subsequent_indent="  "),
         "How to call:", *("  " + u.format(p=p) for u in _USAGE[language]),
@@ -79,11 +94,27 @@ def program(design, prefix: str = "fog_") -> dialect.Program:
     return dialect.parse(library.with_prefix(text, prefix))
 
 
-def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None) -> str:
-    """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``)."""
+def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None, origin=None) -> str:
+    """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``). ``origin``, a world
+    point ((3,) scene units) other than the world origin: the functions take positions relative to it, ``design``
+    moved by :func:`~fogcore.export.local_frame.local_design` and the header saying so (``tree``, if given, is then
+    the moved design's); :class:`~fogcore.export.timeline.ExportError` for a design with
+    :func:`~fogcore.export.local_frame.unmovable_tracks`. The world origin or None: the text as without."""
+    from .local_frame import is_world, local_design, unmovable_tracks
+    from .timeline import ExportError
+
+    if origin is not None and is_world(origin):
+        origin = None
+    if origin is not None:
+        blockers = unmovable_tracks(design)
+        if blockers:
+            raise ExportError(f"its track {blockers[0]} turns layers anchored at the world origin, which a local "
+                              "frame cannot carry; export it without --origin (in world coordinates, as coarse as "
+                              "float32 is far out)")
+        design = local_design(design, origin)
     emitter_class = LANGUAGES[language][0]
     tree = program(design, prefix) if tree is None else tree
-    text = header(design, language, source, prefix) + emitter_class(tree).emit()
+    text = header(design, language, source, prefix, origin) + emitter_class(tree).emit()
     if language == "hlsl":
         p = prefix.rstrip("_") + "_"
         text += (f"\n// Unity Shader Graph's Custom Function node (Type File, Name {p}apply) calls this one.\n"

@@ -39,7 +39,8 @@ import numpy as np
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
-from .local_frame import frame_clause, is_world, local_design, local_origin, origin_text, origin_words, unmovable_tracks
+from .local_frame import (frame_clause, is_world, local_design, local_origin, origin_text, origin_words, unmovable_tracks,
+                          world_kept_clause)
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -142,11 +143,7 @@ def page_frame_clause(design, bounds) -> str:
     ``design`` over a scene of box ``bounds``: :func:`~fogcore.export.local_frame.frame_clause`, and for a far
     scene whose design keeps its fog in world coordinates, why."""
     clause = frame_clause(bounds)
-    blockers = unmovable_tracks(design)
-    if not clause or not blockers:
-        return clause
-    return (f"{clause}the fog stays in world coordinates, as coarse as float32 is there: its track {blockers[0]} "
-            "turns layers anchored at the world origin, which a local frame cannot carry; ")
+    return f"{clause}{world_kept_clause(design)}" if clause else ""
 
 
 def _frame_comment(origin, fog_origin) -> str:

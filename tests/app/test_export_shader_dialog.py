@@ -128,3 +128,68 @@ def test_a_users_file_the_export_would_replace_is_a_message_and_kept(window, tmp
     window.shader_export_actions["threejs"].trigger()
     assert len(errors) == 2 and "its notes.txt is not from an earlier fogdesign export of this kind" in errors[1]
     assert [p.name for p in (tmp_path / "valley-threejs").iterdir()] == ["notes.txt"]
+
+
+def _far_ball(tmp_path):
+    """A ball 5e6 east (test_far_from_origin's), saved as site.glb: its scene's local origin is (5000000, 301,
+    -4000000)."""
+    import trimesh
+
+    ball = trimesh.Scene()
+    ball.add_geometry(trimesh.creation.icosphere(2, radius=1.0),
+                      transform=trimesh.transformations.translation_matrix((5e6 + 0.3, 301.0, -4e6 - 0.2)))
+    ball.export(tmp_path / "site.glb")
+    return tmp_path / "site.glb"
+
+
+FAR_WORDS = ("the fog takes positions relative to the world point (5000000, 301, -4000000) (scene units): subtract it "
+             "from the eye and every p, in float64, before they become float32")
+
+
+@pytest.mark.parametrize("fmt, suffix", [("wgsl", ".wgsl"), ("godot", ".gdshaderinc")])
+def test_over_a_far_scene_the_shader_export_offers_its_local_frame_as_origin_auto(window, tmp_path, monkeypatch, fmt,
+                                                                                   suffix):
+    """Yes writes what ``--origin auto --scene`` writes and the status bar says what to subtract; No writes the
+    plain export (world coordinates); Cancel writes nothing."""
+    site = _far_ball(tmp_path)
+    window.view.set_scene(load_scene(site), str(site))
+    stem = "fog" + (".gdshader" if fmt == "godot" else suffix)
+    questions, answers = [], []
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda _w, title, text, *a: questions.append(text)
+                                                              or answers.pop(0)))
+    for answer, flags in ((QMessageBox.Yes, ["--origin", "auto", "--scene", str(site)]), (QMessageBox.No, [])):
+        folder = tmp_path / str(len(questions))
+        folder.mkdir()
+        monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(folder / stem), "")))
+        answers.append(answer)
+        window.shader_export_actions[fmt].trigger()
+        assert "(5000000, 301, -4000000)" in questions[-1]
+        assert (FAR_WORDS in window.statusBar().currentMessage()) == bool(flags)
+        run = subprocess.run([sys.executable, "-m", "fogcore.cli", "export", fmt, window.document.path,
+                              "--out", str(tmp_path / stem), *flags], capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+        assert (folder / stem).with_suffix(suffix).read_text() == (tmp_path / stem).with_suffix(suffix).read_text()
+    (tmp_path / "c").mkdir()
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "c" / stem), "")))
+    answers.append(QMessageBox.Cancel)
+    window.shader_export_actions[fmt].trigger()
+    assert not answers and not list((tmp_path / "c").iterdir())
+
+
+def test_a_design_a_local_frame_cannot_carry_is_not_offered_one_and_the_status_bar_says_why(window, tmp_path,
+                                                                                            monkeypatch):
+    site = _far_ball(tmp_path)
+    layers = tmp_path / "layers.json"
+    layers.write_text(json.dumps({"format": "fogdesign", "version": 1, "name": "layers", "animation": {
+        "duration": 4.0, "tracks": [{"target": "/terms/0/wavelength", "keys": [{"t": 0, "value": 2.0},
+                                                                             {"t": 4, "value": 3.0}]}]},
+        "terms": [{"type": "cosine", "weight": 0.5, "direction": [0, 1, 0], "wavelength": 2.0}]}))
+    window.open_design(str(layers))
+    window.view.set_scene(load_scene(site), str(site))
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a: pytest.fail("a local frame was offered")))
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "fog.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    assert window.statusBar().currentMessage().endswith(
+        "fog.glsl; the fog stays in world coordinates, as coarse as float32 is there: its track /terms/0/wavelength "
+        "turns layers anchored at the world origin, which a local frame cannot carry")
+    assert "Local frame" not in (tmp_path / "fog.glsl").read_text()
