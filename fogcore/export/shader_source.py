@@ -65,6 +65,7 @@ def header(design, language: str, source: str, prefix: str, origin=None) -> str:
     from .accuracy import ERROR_NOTE
 
     p = prefix.rstrip("_") + "_"
+    points, far_from = ("world points", "the origin") if origin is None else ("local", "its point")
     lines = [
         f"fog design {design.name or '(unnamed)'!r}, {HEADER_MARK} {source}",
         *(frame_lines(origin) if origin is not None else []),
@@ -77,9 +78,8 @@ def header(design, language: str, source: str, prefix: str, origin=None) -> str:
         f"  float {p}transmittance(vec3 eye, vec3 p, float t) f: start/max distance, max opacity",
         f"  vec3  {p}color(vec3 view_dir, vec3 sun_dir)       C_fog, in-scattering towards sun_dir (0: none)",
         f"  vec3  {p}apply(vec3 color, vec3 eye, vec3 p, float t, vec3 sun_dir)   f C + (1 - f) C_fog",
-        f"Positions are {'world points' if origin is None else 'points of the local frame above'}; the functions "
-        "subtract the eye (the density: p) before anything",
-        "else, so they stay accurate far from the origin:",
+        f"Positions are {points}; the functions subtract the eye (the density: p) before anything",
+        f"else, so they stay accurate far from {far_from}:",
         *textwrap.wrap(ERROR_NOTE, 96, initial_indent="  ", subsequent_indent="  "),
         "How to call:", *("  " + u.format(p=p) for u in _USAGE[language]),
         "Not carried:", *("  " + c.format(p=p) for c in _CANNOT),
