@@ -111,8 +111,8 @@ def godot_fog_shader(functions: str, prefix: str) -> str:
 def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_", origin=None) -> dict[Path, str]:
     """Path -> text of the files ``fmt`` writes for ``design`` at ``out``: ``out`` itself (the user named it,
     so it is replaced) and, for godot, the ``.gdshaderinc`` beside it, which replaces only an earlier export's
-    (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`). ``origin``: the world point the
-    functions take positions relative to (:func:`~fogcore.export.shader_source.emit`), None for world ones."""
+    (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`). ``origin``: the world point ((3,) scene
+    units) the functions take positions relative to (:func:`~fogcore.export.shader_source.emit`), None for world ones."""
     from .shader_source import HEADER_MARK, emit
 
     check_suffix(fmt, out)

@@ -2,8 +2,8 @@
 the real runtimes (GLSL on the GL driver, WGSL on wgpu, HLSL compiled by glslang and run on wgpu) at x - origin it
 is the numpy model at x, within the exports' tolerance (tau 2e-3 relative, f 2e-3, test_shader_exports). Without
 it the functions get world positions in float32, which step by 0.5 there, and the design's constants round as
-much (5000000.9 is 5000001 in float32): f came out off by 1.7e-3 to 4.8e-3, over a thousand times the local
-frame's 1.6e-7, on the same float32 inputs."""
+much (5000000.9 is 5000001 in float32): f came out off by 1.9e-3 to 3.7e-3, over ten thousand times the local
+frame's 1.5e-7, on the same float32 inputs."""
 from __future__ import annotations
 
 import json
