@@ -38,10 +38,6 @@ from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
 
-DEFAULT_FPS = 24
-"""The frame rate the Make loop and Record dialogs start at (then the one last given)."""
-
-
 def install_time(window) -> "AnimationActions":
     """Timeline dock (bottom), wind dock (in the column on the right), wind arrow on the viewport, key
     buttons beside the panels' numeric fields, Animation menu."""
@@ -63,7 +59,6 @@ class AnimationActions(QObject):
         self.job: RecordingJob | None = None
         self._job_ended = True      # the last job said done (its thread may still be returning)
         self.open_result = True            # show the recording in the system viewer when done
-        self.fps = DEFAULT_FPS             # the frame rate last given to Make loop or Record (not saved)
         menu = QMenu("&Animation", window)
         window.menuBar().insertMenu(window.help_menu.menuAction(), menu)     # Help stays the last
         self.play_action = self._add(menu, "&Play / Pause", self.player.toggle, "Space")
@@ -75,6 +70,17 @@ class AnimationActions(QObject):
         self._add(menu, "&Morph to...", self.morph_dialog)
         self._add(menu, "Make &Loop...", self.loop_dialog)
         self._add(menu, "&Record...", self.record_dialog)
+
+    @property
+    def fps(self) -> float:
+        """The frame rate last given to Make loop or Record (not saved; the timeline's DEFAULT_FPS at
+        first): their dialogs start at it, and the timeline's dragged keys land on its frames. Kept by
+        the key strip, which snaps to it."""
+        return self.window.timeline.strip.fps
+
+    @fps.setter
+    def fps(self, fps: float) -> None:
+        self.window.timeline.strip.fps = fps
 
     def _add(self, menu, text, slot, shortcut=None) -> QAction:
         action = QAction(text, self.window)

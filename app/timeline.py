@@ -15,7 +15,8 @@ through the document's undo stack.
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
   keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
-  drag it in time (one undo step; Esc puts it back), Delete removes it, the right button sets
+  drag it in time (one undo step; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`,
+  with Shift anywhere), Delete removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
@@ -30,9 +31,9 @@ import dataclasses
 
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
-from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea, QStyle,
-                               QToolButton, QToolTip, QVBoxLayout, QWidget)
+from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF, QStatusTipEvent
+from PySide6.QtWidgets import (QApplication, QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea,
+                               QStyle, QToolButton, QToolTip, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
@@ -43,6 +44,9 @@ from fogcore.keyframes import (DEFAULT_DURATION, KeyRef, adjacent_key_time, all_
 from .document import track_label
 from .fields import NumberBox, set_spin
 
+DEFAULT_FPS = 24
+"""Frames per second until Make loop or Record is given one: the rate their dialogs start at and the strip's
+dragged keys snap to."""
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 TICK_MS = 10
 """The player's clock tick; frames are made at whatever rate the viewport manages."""
@@ -179,6 +183,7 @@ class KeyStrip(QWidget):
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
         self.copied = None         # (target, value) of the key Ctrl+C copied ("wind": a velocity, m/s)
+        self.fps = DEFAULT_FPS
         self.setFocusPolicy(Qt.ClickFocus)
         self.setMinimumHeight(RULER + 2 * ROW + 4)
         self.setMouseTracking(False)
@@ -193,6 +198,19 @@ class KeyStrip(QWidget):
         design = self.document.design
         tracks = design.animation.tracks if design.animation is not None else ()
         return ["wind"] + [track_label(design, track.target) for track in tracks]
+
+    @property
+    def fps(self) -> float:
+        """Frames per second a dragged key lands on whole frames of: the rate last given to Make loop or
+        Record (not saved), as After Effects and Blender snap keys to their frames."""
+        return self._fps
+
+    @fps.setter
+    def fps(self, fps: float) -> None:
+        self._fps = fps
+        self.setStatusTip(f"Click or drag the ruler to scrub; drag a key to move it, onto whole frames at {fps:g} "
+                          "fps (Make loop's and Record's rate), with Shift held anywhere; Esc puts it back, "
+                          "Delete removes it, the right button sets its interpolation")
 
     def row_of(self, ref: KeyRef) -> int:
         return 0 if ref.kind == "wind" else ref.track + 1
@@ -368,7 +386,13 @@ class KeyStrip(QWidget):
         x = event.position().x()
         if self._drag is not None:
             start, ref = self._drag
-            self.document.apply(move_key(start, ref, self.t_of(x)), "Move key", merge="timeline-key")
+            free = bool(event.modifiers() & Qt.ShiftModifier)
+            self.document.apply(move_key(start, ref, self.t_of(x), None if free else self.fps), "Move key",
+                                merge="timeline-key")
+            t = key_time(self.document.design, ref)
+            where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
+            QApplication.sendEvent(self, QStatusTipEvent(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s "
+                                                         f"({where})"))
         elif self._scrubbing:
             self.view.set_time(self.scrub_time(x))
 

@@ -107,13 +107,19 @@ def find_key(design: FogDesign, key: KeyIdentity) -> KeyRef | None:
     return None if j is None else KeyRef(kind, i, j)
 
 
-def move_key(design: FogDesign, ref: KeyRef, t: float) -> FogDesign:
-    """The key at time ``t``, held between its neighbours and within the format's times (+-MAX_TIME);
-    a track's key at or after 0 s stops at 0 s (one already before 0 moves from where it is)."""
+def move_key(design: FogDesign, ref: KeyRef, t: float, fps: float | None = None) -> FogDesign:
+    """The key at time ``t`` (s), held between its neighbours and within the format's times (+-MAX_TIME);
+    a track's key at or after 0 s stops at 0 s (one already before 0 moves from where it is). With
+    ``fps`` (frames per second) it lands on the whole frame (k / fps s) nearest ``t`` of those between
+    the neighbours; where no frame lies between them, held as without."""
     keys = list(_keys(design, ref))
     floor = 0.0 if ref.kind == "track" and keys[ref.key].t >= 0.0 else -MAX_TIME
     low = keys[ref.key - 1].t + MIN_GAP if ref.key > 0 else floor
     high = keys[ref.key + 1].t - MIN_GAP if ref.key + 1 < len(keys) else MAX_TIME
+    if fps is not None:
+        first, last = np.ceil(low * fps), np.floor(high * fps)
+        if first <= last:
+            t = min(max(np.round(t * fps), first), last) / fps
     keys[ref.key] = replace(keys[ref.key], t=float(min(max(t, low), high)))
     return _with_keys(design, ref, keys)
 

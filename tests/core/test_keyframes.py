@@ -122,3 +122,23 @@ def test_zero_direction_finds_neighbouring_keys_that_point_opposite_ways():
         b.at(10.0 / 3)                                        # 1 - 3 s: zero at a third of the way
     i = next(i for i, tr in enumerate(b.animation.tracks) if tr.target == "/terms/1/direction")
     assert zero_direction(set_interpolation(b, i, "step")) is None
+
+
+def test_a_key_moved_at_a_frame_rate_lands_on_a_whole_frame_between_its_neighbours():
+    """Dragged on the strip a key landed at any time (11.9608 s). At ``fps`` it lands on the nearest
+    whole frame, k / fps s, still before its neighbours, at or after 0 s and within +-1e5 s."""
+    d = fogcore.load(FIG10)
+    ref = KeyRef("track", 0, 1)                        # control at 10 s, between 0 and 20
+    assert move_key(d, ref, 11.9608, fps=24).animation.tracks[0].keys[1].t == 287 / 24       # 11.9583 s
+    assert move_key(d, ref, 11.9608, fps=29.97).animation.tracks[0].keys[1].t == 358 / 29.97
+    assert move_key(d, ref, 11.9608).animation.tracks[0].keys[1].t == 11.9608                 # no rate: free
+    assert move_key(d, ref, 99.0, fps=24).animation.tracks[0].keys[1].t == 479 / 24           # the frame before 20 s
+    assert move_key(d, ref, -3.0, fps=24).animation.tracks[0].keys[1].t == 1 / 24             # the frame after 0 s
+    assert move_key(d, KeyRef("track", 0, 0), -0.4, fps=24).animation.tracks[0].keys[0].t == 0.0
+    assert reloaded(move_key(d, KeyRef("wind", -1, 2), 1e9, fps=24)).wind.keys[2].t == 1e5
+    raw = fogcore.to_dict(d)
+    raw["animation"]["tracks"][0]["keys"][0]["t"] = 19.98                 # no whole frame between 19.98 and 20 s
+    raw["animation"]["tracks"][0]["keys"][1]["t"] = 19.99
+    close = fogcore.from_dict(raw)
+    assert move_key(close, ref, 5.0, fps=24).animation.tracks[0].keys[1].t == 19.98 + 1e-3    # held as without
+    assert move_key(close, ref, 30.0, fps=24).animation.tracks[0].keys[1].t == 20.0 - 1e-3

@@ -1,0 +1,56 @@
+"""Time in the editor, polished after a QA pass of the timeline: dragged keys on whole frames, the wind
+dial's axes, the loop note's room, the strip's and Make loop's names for tracks, Morph saying what it
+replaced."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from fogcore.keyframes import KeyRef, all_keys
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
+
+
+def _drag_key(qtbot, strip, ref, dx, modifier=Qt.NoModifier) -> float:
+    """Drag ``ref``'s diamond ``dx`` px along the strip (``modifier`` held); the strip's time under the
+    release point (s). The moves are sent as the window system sends them, with the keys held (QTest's
+    carry none)."""
+    from PySide6.QtCore import QEvent, QPointF
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication
+
+    a = strip.key_position(ref).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, modifier, pos=a)
+    for step in (dx // 2, dx):
+        at = QPointF(a + QPoint(step, 0))
+        QApplication.sendEvent(strip, QMouseEvent(QEvent.MouseMove, at, strip.mapToGlobal(at), Qt.NoButton,
+                                                  Qt.LeftButton, modifier))
+    qtbot.mouseRelease(strip, Qt.LeftButton, modifier, pos=a + QPoint(dx, 0))
+    return strip.t_of(a.x() + dx)
+
+
+@pytest.mark.parametrize("fps", [24, 29.97])
+def test_a_key_dragged_on_the_strip_lands_on_a_whole_frame_of_the_last_recording_rate(qtbot, window, fps):
+    """A dragged key landed at any time (11.9608 s), between the frames a recording shows. It lands on
+    the nearest whole frame at the rate Make loop or Record was last given (24 fps until then), as
+    After Effects and Blender snap keys to frames; Shift drags it anywhere; the status line says so."""
+    window.open_design(FIG10)
+    window.show()
+    strip, document = window.timeline.strip, window.document
+    strip.resize(900, strip.minimumHeight())
+    if fps != 24:
+        window.animation.fps = fps                              # as the Record dialog leaves it
+    ref = KeyRef("track", 1, 1)                                 # the river mist's weight, its key at 10 s
+    there = _drag_key(qtbot, strip, ref, 37)
+    moved = dict(all_keys(document.design))[ref]
+    assert moved * fps == pytest.approx(round(there * fps), abs=1e-9) and abs(moved - there) <= 0.5 / fps
+    assert moved != pytest.approx(there, abs=1e-6)              # (37 px is no whole frame)
+    assert f"at {fps:g} fps" in window.statusBar().currentMessage()
+    assert f"{fps:g} fps" in strip.statusTip() and "Shift" in strip.statusTip()
+    document.undo_stack.undo()
+    there = _drag_key(qtbot, strip, ref, 37, Qt.ShiftModifier)
+    assert dict(all_keys(document.design))[ref] == pytest.approx(there)         # Shift: where it is dropped
+    assert "Shift: anywhere" in window.statusBar().currentMessage()
