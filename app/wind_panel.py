@@ -2,7 +2,8 @@
 
 Conventions: the dial's angle is the heading the wind blows towards in the ground
 plane, 0 degrees along +x and 90 degrees along +z (clockwise seen from above, y
-up); ``speed`` is the ground-plane speed sqrt(vx^2 + vz^2) in m/s and ``up`` the
+up); the dial draws 0 at its bottom, labelled ``+x``, and 90 on its left, labelled ``+z`` (QDial's
+minimum is at the bottom, its values clockwise). ``speed`` is the ground-plane speed sqrt(vx^2 + vz^2) in m/s and ``up`` the
 vertical velocity vy. The panel shows the velocity at the view state's time.
 
 Editing: with no wind keys the edit changes ``wind.velocity``; with keys it
@@ -16,8 +17,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from PySide6.QtCore import QEvent, Qt
-from PySide6.QtWidgets import QDial, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QWidget
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
+from PySide6.QtGui import QPainter
+from PySide6.QtWidgets import (QDial, QFormLayout, QHBoxLayout, QLabel, QMessageBox, QPushButton, QStyle,
+                               QStyleOptionSlider, QWidget)
 
 from fogcore.format_fields import MAX_SPEED
 from fogcore.keyframes import delete_key, set_wind_key, wind_key_at
@@ -45,6 +48,51 @@ def velocity_of(heading: float, speed: float, up: float) -> tuple[float, float, 
     return vx, float(up), vz
 
 
+DIAL_SIZE = 96
+"""The compass dial's face, px across."""
+AXES = (("+x", 0), ("+z", 90))
+"""The dial's axis labels and the headings (degrees) they stand at."""
+
+
+class CompassDial(QDial):
+    """A wrapping QDial of headings 0 to 359 degrees, its face DIAL_SIZE px across with the axes' labels
+    (AXES) outside it, where the dial points at their headings: its heading reads without the tooltip."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setRange(0, 359)
+        self.setWrapping(True)
+        self.setNotchesVisible(True)
+        self._margin = max(self.fontMetrics().horizontalAdvance(text) for text, _h in AXES) + 4
+        self.setFixedSize(DIAL_SIZE + 2 * self._margin, DIAL_SIZE + 2 * self._margin)
+
+    def axis_labels(self) -> list[tuple[str, QRectF]]:
+        """(text, rect) of each axis label: centred on the line from the dial's centre through where
+        the dial points at its heading, in the margin around the face. The face is centred in the
+        widget, as QDial reads a press by its angle about the centre, so the mouse is as before."""
+        centre, out = QRectF(self.rect()).center(), []
+        radius = DIAL_SIZE / 2 + self._margin / 2
+        metrics = self.fontMetrics()
+        for text, heading in AXES:
+            a = 2 * math.pi * (heading - self.minimum()) / (self.maximum() - self.minimum())
+            at = centre + QPointF(-math.sin(a), math.cos(a)) * radius      # the minimum down, clockwise
+            w, h = metrics.horizontalAdvance(text) + 2, metrics.height()
+            out.append((text, QRectF(at.x() - w / 2, at.y() - h / 2, w, h)))
+        return out
+
+    def paintEvent(self, event):  # noqa: N802 - Qt's name
+        option = QStyleOptionSlider()
+        self.initStyleOption(option)
+        m = self._margin
+        option.rect = self.rect().adjusted(m, m, -m, -m)
+        p = QPainter(self)
+        self.style().drawComplexControl(QStyle.CC_Dial, option, p, self)
+        p.setPen(self.palette().text().color())
+        for text, rect in self.axis_labels():
+            p.drawText(rect, Qt.AlignCenter, text)
+        p.end()
+
+
 class WindPanel(QWidget):
     """Direction dial, speed, vertical speed, and a key button; reads and edits the wind at ``view.t``."""
 
@@ -53,11 +101,7 @@ class WindPanel(QWidget):
         self.document, self.view = document, view
         self.auto_key = auto_key          # a QCheckBox (the timeline's), or None: always add keys
         layout = QHBoxLayout(self)
-        self.dial = QDial()
-        self.dial.setRange(0, 359)
-        self.dial.setWrapping(True)
-        self.dial.setNotchesVisible(True)
-        self.dial.setFixedSize(96, 96)
+        self.dial = CompassDial()
         self.dial.setToolTip("Heading the wind blows towards: 0 = +x, 90 = +z (seen from above)")
         layout.addWidget(self.dial, 0, Qt.AlignTop)   # beside its fields in a tall tab, not half-way down
         form = QFormLayout()

@@ -54,3 +54,43 @@ def test_a_key_dragged_on_the_strip_lands_on_a_whole_frame_of_the_last_recording
     there = _drag_key(qtbot, strip, ref, 37, Qt.ShiftModifier)
     assert dict(all_keys(document.design))[ref] == pytest.approx(there)         # Shift: where it is dropped
     assert "Shift: anywhere" in window.statusBar().currentMessage()
+
+
+def _handle_direction(dial, value: float) -> float:
+    """The screen angle (degrees, atan2 of down and right from the dial's centre) of the dial's handle at
+    ``value``, found in what Qt's style draws: the pixels that differ from the dial at each of the
+    three other quarter turns are its handle's."""
+    import numpy as np
+
+    def image(v):
+        dial.setValue(int(v) % 360)
+        grabbed = dial.grab().toImage()
+        return np.array([[grabbed.pixel(x, y) for x in range(grabbed.width())] for y in range(grabbed.height())])
+
+    here = image(value)
+    others = [image(value + turn) for turn in (90, 180, 270)]
+    ys, xs = np.nonzero(np.logical_and.reduce([here != other for other in others]))
+    dpr = dial.grab().devicePixelRatio()
+    centre = dial.width() / 2 * dpr, dial.height() / 2 * dpr
+    return float(np.degrees(np.arctan2(ys.mean() - centre[1], xs.mean() - centre[0])))
+
+
+def test_the_wind_dial_labels_its_axes_where_it_points_at_their_headings(qtbot, window):
+    """The dial drew 0 degrees at its bottom and said nowhere (but its tooltip) that 0 is +x and 90 is +z:
+    a heading did not read from it. '+x' and '+z' stand outside its face, each where its handle points
+    at that heading (found in what the style draws), inside the widget."""
+    import math
+
+    from app.wind_panel import AXES
+
+    dial = window.wind_panel.dial
+    window.show()
+    labels = dict(dial.axis_labels())
+    assert set(labels) == {"+x", "+z"}
+    for text, heading in AXES:
+        rect = labels[text]
+        assert dial.rect().contains(rect.toAlignedRect())
+        centre = rect.center()
+        label_angle = math.degrees(math.atan2(centre.y() - dial.height() / 2, centre.x() - dial.width() / 2))
+        assert abs((label_angle - _handle_direction(dial, heading) + 180) % 360 - 180) < 10, text
+        assert math.hypot(centre.x() - dial.width() / 2, centre.y() - dial.height() / 2) > 48   # off the face
