@@ -600,7 +600,8 @@ class TimelinePanel(QWidget):
                              "with the focus outside a box: in this one they move the text cursor)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
-        self.track_time = QLabel()
+        self.track_time = QLabel()          # its room kept when empty: the note coming and going moved the bar
+        self.track_time.setFixedWidth(self.track_time.fontMetrics().horizontalAdvance(_tracks_at(MAX_TIME)) + 4)
         self.track_time.setToolTip("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
                                    "read it modulo the duration, where the playhead stands over them")
         bar.addWidget(self.track_time)
@@ -676,7 +677,7 @@ class TimelinePanel(QWidget):
     def _on_time(self, t: float) -> None:
         set_spin(self.time, t)       # (not while a time is typed in it: Enter plays on from that)
         tracks_at = track_key_time(self.document.design, t)
-        self.track_time.setText("" if tracks_at == t else f"tracks at {tracks_at:.3f} s")
+        self.track_time.setText("" if tracks_at == t else _tracks_at(tracks_at))
 
     def _on_design_change(self, design) -> None:
         self._on_time(self.view.t)            # a loop turned on or off, a new duration: the tracks' time
@@ -693,6 +694,11 @@ class TimelinePanel(QWidget):
         if seconds != duration_of(self.document.design):
             self.document.apply(with_animation(self.document.design, duration=float(seconds)),
                                 f"Duration {seconds:g} s")
+
+
+def _tracks_at(t: float) -> str:
+    """The note beside the time box past a loop's end: where the tracks read the time (s)."""
+    return f"tracks at {t:.3f} s"
 
 
 def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:

@@ -94,3 +94,31 @@ def test_the_wind_dial_labels_its_axes_where_it_points_at_their_headings(qtbot, 
         label_angle = math.degrees(math.atan2(centre.y() - dial.height() / 2, centre.x() - dial.width() / 2))
         assert abs((label_angle - _handle_direction(dial, heading) + 180) % 360 - 180) < 10, text
         assert math.hypot(centre.x() - dial.width() / 2, centre.y() - dial.height() / 2) > 48   # off the face
+
+
+def test_the_tracks_at_note_beside_the_time_box_moves_nothing_when_it_appears(qtbot, window):
+    """Past a loop's end the note 'tracks at 5.000 s' appeared beside the time box and pushed the loop
+    box, the duration and the speed sideways (under the mouse). Its room is kept: they stay where they
+    are, and the note is shown whole, its longest (a 5e4 s loop at 1e5 s) too."""
+    from app.timeline import with_animation
+
+    window.open_design(FIG10)                                   # a 20 s loop
+    window.show()
+    qtbot.waitExposed(window)
+    panel, view, document = window.timeline, window.view, window.document
+    bar = (panel.loop, panel.duration, panel.speed, panel.auto_key)
+
+    def places():
+        return [w.mapTo(panel, w.rect().topLeft()).x() for w in bar]
+
+    view.set_time(5.0)
+    assert panel.track_time.text() == ""
+    before = places()
+    for duration, t, note in ((20.0, 25.0, "tracks at 5.000 s"), (5e4, 99999.999, "tracks at 49999.999 s")):
+        document.apply(with_animation(document.design, duration=duration), "duration")
+        view.set_time(t)
+        qtbot.wait(10)
+        label = panel.track_time
+        assert label.text() == note and label.isVisible()
+        assert label.fontMetrics().horizontalAdvance(note) <= label.contentsRect().width()    # whole
+        assert places() == before
