@@ -328,10 +328,20 @@ def term_label(term: Term, index: int | None = None) -> str:
     return f"{term.type} {index + 1}" if index is not None else term.type
 
 
+FOG_SETTING_LABELS = {
+    "/fog_color": "fog colour", "/max_distance": "max distance", "/sky_distance": "sky distance",
+    "/start_distance": "start distance", "/max_opacity": "max opacity",
+    "/inscattering/color": "in-scattering colour", "/inscattering/strength": "in-scattering strength",
+    "/inscattering/exponent": "in-scattering exponent"}
+"""The Fog settings' animatable fields in the words their panel shows (its rows, its group's title):
+the key strip's rows, Make loop's lines and the panel's undo steps name them so."""
+
+
 def track_label(design, target: str) -> str:
-    """``rolling wall control`` for /terms/4/control; the pointer itself for fog settings."""
+    """``rolling wall control`` for /terms/4/control (the term's label and its field), ``fog colour`` for
+    /fog_color (:data:`FOG_SETTING_LABELS`); any other pointer as it is, without its first slash."""
     tokens = pointer_tokens(target)
     if len(tokens) >= 3 and tokens[0] == "terms" and int(tokens[1]) < len(design.terms):
         i = int(tokens[1])
         return f"{term_label(design.terms[i], i)} {'/'.join(tokens[2:])}"
-    return target.lstrip("/")
+    return FOG_SETTING_LABELS.get(target, target.lstrip("/"))

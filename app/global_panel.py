@@ -11,6 +11,7 @@ from fogcore import Inscattering
 from fogcore.format_fields import MAX_SPEED
 
 from .camera import scene_length_precision
+from .document import FOG_SETTING_LABELS
 from .fields import (ColorButton, DocumentPanel, FieldRow, NumberField, TextBox, Vec3Field, figure_decimals,
                      set_text, show_optional)
 
@@ -49,14 +50,14 @@ class GlobalPanel(DocumentPanel):
         form.addRow("Name", self.name)
         self.fog_color = ColorButton()
         self.fog_color.setToolTip("Colour of the fog veil (linear RGB, 0 to 1): what a fully fogged point turns to")
-        self.fog_color.edited.connect(lambda v, f: self._set("fog colour", "fog_color", f, fog_color=v))
+        self.fog_color.edited.connect(lambda v, f: self._set("fog_color", f, v))
         self.fog_color_row = FieldRow(self.fog_color)    # (its key button at the row's end)
         form.addRow("Colour", self.fog_color_row)
         self.max_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
                                         decimals=2, suffix=" m")
         self.max_distance.setToolTip("Beyond this distance from the eye everything is fully fogged "
                                      "(scene units, here metres)")
-        self.max_distance.edited.connect(lambda v, f: self._set("max distance", "max_distance", f, max_distance=v))
+        self.max_distance.edited.connect(lambda v, f: self._set("max_distance", f, v))
         form.addRow("Max distance", self.max_distance)
         self.has_sky = QCheckBox("sky at a distance (else fully fogged)")
         self.has_sky.setToolTip("On: the sky is fogged as a surface at the sky distance; off: the sky is the fog colour")
@@ -66,17 +67,16 @@ class GlobalPanel(DocumentPanel):
                                         decimals=2, suffix=" m")
         self.sky_distance.setToolTip("How far away the sky counts as, for the fog in front of it "
                                      "(scene units, here metres)")
-        self.sky_distance.edited.connect(lambda v, f: self._set("sky distance", "sky_distance", f, sky_distance=v))
+        self.sky_distance.edited.connect(lambda v, f: self._set("sky_distance", f, v))
         form.addRow("Sky distance", self.sky_distance)
         self.start_distance = NumberField(0, 1e6, 0, slider_high=500, decimals=2, suffix=" m")
         self.start_distance.setToolTip("The fog starts this far from the eye; nearer is clear (scene units, here metres)")
-        self.start_distance.edited.connect(
-            lambda v, f: self._set("start distance", "start_distance", f, start_distance=v))
+        self.start_distance.edited.connect(lambda v, f: self._set("start_distance", f, v))
         form.addRow("Start distance", self.start_distance)
         self.max_opacity = NumberField(0, 1, 1, decimals=3)
         self.max_opacity.setToolTip("The most the fog hides: transmittance never falls below 1 - max opacity "
                                     "(0 to 1, no unit)")
-        self.max_opacity.edited.connect(lambda v, f: self._set("max opacity", "max_opacity", f, max_opacity=v))
+        self.max_opacity.edited.connect(lambda v, f: self._set("max_opacity", f, v))
         form.addRow("Max opacity", self.max_opacity)
         self.wind = Vec3Field(-MAX_SPEED, MAX_SPEED, decimals=4, step=0.5)    # a tabletop scene blows mm/s
         self._wind_precision = (4, 0.5)   # (decimals, step) until the scene says (_follow_scene)
@@ -95,17 +95,17 @@ class GlobalPanel(DocumentPanel):
         form = QFormLayout(self.ins_group)
         self.ins_color = ColorButton()
         self.ins_color.setToolTip("Colour of the glow towards the sun (linear RGB, 0 to 1)")
-        self.ins_color.edited.connect(lambda v, f: self._set_ins("glow colour", f, color=v))
+        self.ins_color.edited.connect(lambda v, f: self._set_ins("color", f, v))
         self.ins_color_row = FieldRow(self.ins_color)
         form.addRow("Colour", self.ins_color_row)
         self.ins_strength = NumberField(0, 100, 0.5, slider_high=4, decimals=3)
         self.ins_strength.setToolTip("How bright the glow is where one looks at the sun (0: none; no unit)")
-        self.ins_strength.edited.connect(lambda v, f: self._set_ins("glow strength", f, strength=v))
+        self.ins_strength.edited.connect(lambda v, f: self._set_ins("strength", f, v))
         form.addRow("Strength", self.ins_strength)
         self.ins_exponent = NumberField(0.01, 10000, 8, log=True, slider_low=0.5, slider_high=256, decimals=2)
         self.ins_exponent.setToolTip("How tight the glow is round the sun: the power of cos(angle) "
                                      "(larger: a smaller halo; no unit)")
-        self.ins_exponent.edited.connect(lambda v, f: self._set_ins("glow exponent", f, exponent=v))
+        self.ins_exponent.edited.connect(lambda v, f: self._set_ins("exponent", f, v))
         form.addRow("Exponent", self.ins_exponent)
         layout.addWidget(self.ins_group)
 
@@ -204,7 +204,11 @@ class GlobalPanel(DocumentPanel):
 
     # --- widgets -> model (commands) -----------------------------------------------
 
-    def _set(self, what, key, final, **fields) -> None:
+    def _set(self, name, final, value) -> None:
+        """The fog setting ``name`` (a design field) set to ``value``, its undo step named as its track is."""
+        self._set_fields(FOG_SETTING_LABELS[f"/{name}"], name, final, **{name: value})
+
+    def _set_fields(self, what, key, final, **fields) -> None:
         self.document.set_fields(f"Change {what}", merge=("global", key), **fields)
         if final:
             self.document.end_merge()
@@ -236,9 +240,11 @@ class GlobalPanel(DocumentPanel):
         ins = Inscattering(self.ins_color.value(), self.ins_strength.value(), self.ins_exponent.value()) if on else None
         self.document.set_fields("In-scattering " + ("on" if on else "off"), inscattering=ins)
 
-    def _set_ins(self, what, final, **fields) -> None:
+    def _set_ins(self, name, final, value) -> None:
+        """In-scattering's field ``name`` (color, strength, exponent) set to ``value``."""
         ins = self.document.design.inscattering or Inscattering()
-        self._set(what, "ins." + next(iter(fields)), final, inscattering=dataclasses.replace(ins, **fields))
+        self._set_fields(FOG_SETTING_LABELS[f"/inscattering/{name}"], "ins." + name, final,
+                         inscattering=dataclasses.replace(ins, **{name: value}))
 
 
 def _check(box, on) -> None:

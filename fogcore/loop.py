@@ -25,6 +25,7 @@ Phases are counted in periods, times in seconds, lengths in scene units.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -67,7 +68,8 @@ class LoopPlan:
 
 
 def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance: float = 1e-6,
-              search: tuple[float, float] = (0.5, 2.0), fps: float | None = None) -> LoopPlan:
+              search: tuple[float, float] = (0.5, 2.0), fps: float | None = None,
+              track_name: Callable[[str], str] | None = None) -> LoopPlan:
     """The nearest loop of about ``duration`` seconds.
 
     ``mode="speed"`` keeps the duration and scales the wind by a factor in
@@ -86,6 +88,9 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
 
     The periods are those of the terms as the tracks have them at 0 s, where a loop starts
     again (a keyed wind factor, wavelength or tile).
+
+    ``track_name(target)`` is what a line of ``jumps`` calls a track (an editor's label for it, as
+    its key strip shows it); by default ``track /terms/4/control``.
     """
     duration = check_time(duration)
     if duration <= 0:
@@ -118,7 +123,7 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
         scale = 1.0
     shift = wind.displacement(duration)
     return LoopPlan(duration=duration, wind=wind, scale=scale, phase_error=error,
-                    blockers=_blockers(start, shift), jumps=_jumps(design, duration))
+                    blockers=_blockers(start, shift), jumps=_jumps(design, duration, track_name))
 
 
 def loop_mismatch(design: FogDesign, points=None, duration: float | None = None, samples: int = 512,
@@ -251,11 +256,13 @@ def _blockers(design: FogDesign, shift: np.ndarray) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _jumps(design: FogDesign, duration: float) -> tuple[str, ...]:
-    """Tracks whose value at ``duration`` (read without wrapping) differs from their value at 0."""
+def _jumps(design: FogDesign, duration: float, track_name=None) -> tuple[str, ...]:
+    """Tracks whose value at ``duration`` (read without wrapping) differs from their value at 0, each
+    named by ``track_name(target)`` (default ``track <target>``)."""
     if design.animation is None:
         return ()
-    return tuple(f"track {track.target}: its value at {duration:g} s is not its value at 0 s, "
+    name = track_name or (lambda target: f"track {target}")
+    return tuple(f"{name(track.target)}: its value at {duration:g} s is not its value at 0 s, "
                  "so it jumps where the loop starts again"
                  for track in design.animation.tracks
                  if not np.allclose(track.value_at(duration), track.value_at(0.0), rtol=1e-12, atol=0.0))

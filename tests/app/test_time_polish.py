@@ -122,3 +122,44 @@ def test_the_tracks_at_note_beside_the_time_box_moves_nothing_when_it_appears(qt
         assert label.text() == note and label.isVisible()
         assert label.fontMetrics().horizontalAdvance(note) <= label.contentsRect().width()    # whole
         assert places() == before
+
+
+def test_the_strip_names_fog_settings_tracks_as_their_panel_does_and_make_loop_as_the_strip(
+        qtbot, window, monkeypatch):
+    """The Fog settings' rows in the strip read 'fog_color', 'sky_distance' (the file's names), and
+    Make loop's lines 'track /terms/4/control: ...'. The strip says the panel's words ('sky distance',
+    the row's label; 'fog colour', its group's and the row's), and Make loop the strip's row labels."""
+    from PySide6.QtWidgets import QComboBox, QDialog, QGroupBox, QLabel
+
+    panel, strip = window.global_panel, window.timeline.strip
+    panel.has_sky.setChecked(True)
+    panel.ins_group.setChecked(True)
+    fields = {"/fog_color": panel.fog_color_row, "/sky_distance": panel.sky_distance,
+              "/max_opacity": panel.max_opacity, "/inscattering/strength": panel.ins_strength}
+    for target in fields:
+        window.key_buttons.toggle(target)
+    rows = strip.rows()[1:]
+    assert rows == ["fog colour", "sky distance", "max opacity", "in-scattering strength"]
+    for (target, widget), row in zip(fields.items(), rows):
+        group = widget.parentWidget()
+        while not isinstance(group, QGroupBox):
+            group = group.parentWidget()
+        said = group.layout().labelForField(widget).text().lower()            # the panel's row: 'Sky distance'
+        assert row in (said, f"{group.title().split()[0].lower()} {said}"), target   # or 'Fog' 'Colour'
+    panel.sky_distance.spin.setValue(333.0)
+    assert window.document.undo_stack.undoText() == "Change sky distance"
+
+    window.open_design(FIG10)                                    # by duration two tracks jump
+    shown = []
+
+    def run(dialog):
+        dialog.findChild(QComboBox).setCurrentText("duration")
+        shown.extend(label.text() for label in dialog.findChildren(QLabel) if label.wordWrap())
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.loop_dialog()
+    text = "\n".join(shown)
+    assert "/terms/" not in text
+    for row in window.timeline.strip.rows()[1:]:                 # rolling wall control, river mist weight
+        assert f"\n{row}: its value at " in text
