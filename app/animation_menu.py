@@ -3,7 +3,8 @@
 :func:`install_time` adds them to a :class:`~app.mainwindow.MainWindow`. The menu:
 Play/Pause (Space), Go to Start (Home), Go to End (End), Previous Key and Next Key (Alt+Left,
 Alt+Right: of the selected key's track, or of every track), Morph to... (the tracks that
-carry this design into another of the same structure, :mod:`fogcore.morph`), Make
+carry this design into another of the same structure, :mod:`fogcore.morph`; the status line
+names the tracks it replaced), Make
 Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
 it asks, :mod:`fogcore.loop`), Record... (PNG
 frames, GIF or MP4 of the viewport's camera, size and settings, in a worker thread
@@ -97,13 +98,15 @@ class AnimationActions(QObject):
     def morph_to(self, path, t0: float, t1: float, interpolation: str = "linear") -> None:
         """Add the tracks that carry the design into the one at ``path`` between ``t0`` and ``t1`` s.
         Raises DesignError (a file that does not load, or of another structure: the message names
-        the first difference) or ValueError (a bad span)."""
-        target = fogcore.load(path)
+        the first difference) or ValueError (a bad span). The status line says how many tracks it made
+        and names those it replaced (a track already on a field the morph animates goes)."""
+        target, before = fogcore.load(path), self.document.design
         try:
-            morphed = with_morph(self.document.design, target, t0, t1, interpolation)
+            morphed = with_morph(before, target, t0, t1, interpolation)
         except StructureError as error:
             raise StructureError(f"{path}: {error}") from None
         self.document.apply(morphed, f"Morph to {Path(path).name}")
+        self.window.statusBar().showMessage(morph_text(before, morphed, Path(path).name, t0, t1), 15000)
 
     def morph_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self.window, "Morph to design", self.window._folder(),
@@ -296,6 +299,21 @@ class AnimationActions(QObject):
         job.progress.connect(advance)
         job.done.connect(lambda _ok, _m: progress.close())
         progress.show()
+
+
+def morph_text(before, after, name: str, t0: float, t1: float) -> str:
+    """The status line after a morph into ``name`` from ``t0`` to ``t1`` s: the tracks it made, and the
+    tracks of ``before`` it replaced by name (``replaced 2 tracks: rolling wall control, fog colour``),
+    which went without a word."""
+    old = {track.target: track for track in before.animation.tracks} if before.animation is not None else {}
+    made = [track for track in after.animation.tracks if old.get(track.target) != track]
+    replaced = [track_label(before, track.target) for track in made if track.target in old]
+    text = f"Morph to {name} from {t0:g} s to {t1:g} s: {len(made)} track{'s' * (len(made) != 1)}"
+    if replaced:
+        many = len(replaced) != 1
+        text += (f"; replaced {len(replaced)} track{'s' * many}: {', '.join(replaced)} "
+                 f"(Undo brings {'them' if many else 'it'} back)")
+    return text
 
 
 def progress_text(name: str, done: int, total: int, elapsed: float) -> str:

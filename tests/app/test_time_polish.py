@@ -163,3 +163,33 @@ def test_the_strip_names_fog_settings_tracks_as_their_panel_does_and_make_loop_a
     assert "/terms/" not in text
     for row in window.timeline.strip.rows()[1:]:                 # rolling wall control, river mist weight
         assert f"\n{row}: its value at " in text
+
+
+def test_morph_says_which_tracks_it_replaced(window, tmp_path):
+    """Morph to... replaced a track already on a field it animates (figure 10's river mist weight, its
+    keys at 0, 10 and 20 s) without a word. The status line names each replaced track as the strip
+    does; tracks it leaves alone (the rolling wall control) it does not name."""
+    import json
+
+    import fogcore
+
+    window.open_design(FIG10)
+    raw = json.loads(FIG10.read_text(encoding="utf-8"))
+    raw["terms"][5]["weight"] = 0.05                          # the river mist: keyed in figure 10
+    raw["fog_color"] = [0.9, 0.8, 0.7]                        # not keyed
+    other = tmp_path / "warmer.json"
+    other.write_text(json.dumps(raw), encoding="utf-8")
+    before = window.document.design
+    window.animation.morph_to(other, 2.0, 12.0)
+    tracks = {track.target: track for track in window.document.design.animation.tracks}
+    assert [k.t for k in tracks["/terms/5/weight"].keys] == [2.0, 12.0]          # the old keys went
+    assert tracks["/terms/4/control"] == before.animation.tracks[0]             # kept
+    assert window.statusBar().currentMessage() == (
+        "Morph to warmer.json from 2 s to 12 s: 2 tracks; replaced 1 track: river mist weight "
+        "(Undo brings it back)")
+    window.document.undo_stack.undo()
+    assert fogcore.dumps(window.document.design) == fogcore.dumps(before)
+    raw["terms"][5]["weight"] = before.terms[5].weight                          # nothing keyed changes
+    other.write_text(json.dumps(raw), encoding="utf-8")
+    window.animation.morph_to(other, 2.0, 12.0)
+    assert window.statusBar().currentMessage() == "Morph to warmer.json from 2 s to 12 s: 1 track"
