@@ -2,9 +2,9 @@
 
 Conventions: the dial's angle is the heading the wind blows towards in the ground
 plane, 0 degrees along +x and 90 degrees along +z (clockwise seen from above, y
-up); the dial draws 0 at its bottom, labelled ``+x``, and 90 on its left, labelled ``+z`` (QDial's
-minimum is at the bottom, its values clockwise). ``speed`` is the ground-plane speed sqrt(vx^2 + vz^2) in m/s and ``up`` the
-vertical velocity vy. The panel shows the velocity at the view state's time.
+up); the dial draws 0 at its bottom, labelled ``+x``, and 90 on its left, labelled ``+z``
+(QDial's minimum is at the bottom, its values clockwise). ``speed`` is the ground-plane speed
+sqrt(vx^2 + vz^2) in m/s and ``up`` the vertical velocity vy. The panel shows the velocity at the view state's time.
 
 Editing: with no wind keys the edit changes ``wind.velocity``; with keys it
 changes the key at the current time, or adds one there (auto-key on; off: it
