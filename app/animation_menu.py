@@ -32,7 +32,7 @@ from fogcore.loop import MODES, plan_loop
 from fogcore.morph import StructureError, with_morph
 from fogcore.render import FRAME_NAME, MAX_FPS, check_output, check_span, frame_count, frame_time, output_kind
 
-from .document import track_label
+from .document import term_label, track_label
 from .fields import NumberBox
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
@@ -133,9 +133,11 @@ class AnimationActions(QObject):
 
     def plan_loop(self, duration: float, mode: str = "speed", fps: float | None = None):
         """The nearest loop (:func:`fogcore.loop.plan_loop`), a whole number of frames at ``fps``; its
-        lines name the tracks as the key strip does (``rolling wall control``, not /terms/4/control)."""
+        lines name the tracks as the key strip does (``rolling wall control``, not /terms/4/control) and
+        the terms as the term list does (``point 2``, not term 1 (point))."""
         design = self.document.design
-        return plan_loop(design, duration, mode, fps=fps, track_name=lambda target: track_label(design, target))
+        return plan_loop(design, duration, mode, fps=fps, track_name=lambda target: track_label(design, target),
+                         term_name=lambda i: term_label(design.terms[i], i))
 
     def apply_loop(self, plan) -> None:
         """Apply ``plan`` (one undo step) and say in the status bar what it made, and what does not loop."""

@@ -69,7 +69,8 @@ class LoopPlan:
 
 def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance: float = 1e-6,
               search: tuple[float, float] = (0.5, 2.0), fps: float | None = None,
-              track_name: Callable[[str], str] | None = None) -> LoopPlan:
+              track_name: Callable[[str], str] | None = None,
+              term_name: Callable[[int], str] | None = None) -> LoopPlan:
     """The nearest loop of about ``duration`` seconds.
 
     ``mode="speed"`` keeps the duration and scales the wind by a factor in
@@ -90,7 +91,9 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
     again (a keyed wind factor, wavelength or tile).
 
     ``track_name(target)`` is what a line of ``jumps`` calls a track (an editor's label for it, as
-    its key strip shows it); by default ``track /terms/4/control``.
+    its key strip shows it); by default ``track /terms/4/control``. ``term_name(i)`` is what a line of
+    ``blockers`` calls term ``i`` (an editor's term list label, ``point 2``); by default
+    ``term 1 (point)``, with its name if it has one, numbered from 0 as the file's /terms/1.
     """
     duration = check_time(duration)
     if duration <= 0:
@@ -123,7 +126,7 @@ def plan_loop(design: FogDesign, duration: float, mode: str = "speed", tolerance
         scale = 1.0
     shift = wind.displacement(duration)
     return LoopPlan(duration=duration, wind=wind, scale=scale, phase_error=error,
-                    blockers=_blockers(start, shift), jumps=_jumps(design, duration, track_name))
+                    blockers=_blockers(start, shift, term_name), jumps=_jumps(design, duration, track_name))
 
 
 def loop_mismatch(design: FogDesign, points=None, duration: float | None = None, samples: int = 512,
@@ -227,15 +230,16 @@ def _scaled(wind: Wind, factor: float) -> Wind:
     return Wind(velocity=scale(wind.velocity), keys=tuple(WindKey(k.t, scale(k.velocity)) for k in wind.keys))
 
 
-def _blockers(design: FogDesign, shift: np.ndarray) -> tuple[str, ...]:
-    """The terms that the loop's displacement ``shift`` does not bring back, one line each."""
+def _blockers(design: FogDesign, shift: np.ndarray, term_name=None) -> tuple[str, ...]:
+    """The terms that the loop's displacement ``shift`` does not bring back, one line each, each named
+    by ``term_name(i)`` (default ``term 4 'rolling wall' (polynomial)``)."""
     eps = 1e-9 * (1.0 + float(np.linalg.norm(shift)))
     out = []
     for i, term in enumerate(design.terms):
         if not term.enabled or term.wind == 0 or term.type == "cosine":
             continue
         delta = term.wind * shift
-        label = f"term {i}{f' {term.name!r}' if term.name else ''} ({term.type})"
+        label = term_name(i) if term_name else f"term {i}{f' {term.name!r}' if term.name else ''} ({term.type})"
         if term.type == "constant":
             continue
         if term.type == "polynomial":

@@ -1050,7 +1050,7 @@ def test_make_loop_says_what_it_made_and_what_does_not_loop(window):
     raw["terms"].append({"type": "point", "weight": 0.05, "center": [10, 2, -5], "c": 1.0, "d": 0.05})
     window.document.reset(fogcore.from_dict(raw), "")
     window.animation.apply_loop(window.animation.plan_loop(10.0, "speed"))
-    assert "; not seamless: term 1 (point): it has no period" in window.statusBar().currentMessage()
+    assert "; not seamless: point 2: it has no period" in window.statusBar().currentMessage()   # as the list says
 
 
 def test_the_make_loop_dialog_does_not_read_seamless_beside_a_term_that_cannot_loop(window, monkeypatch):
