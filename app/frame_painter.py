@@ -123,7 +123,8 @@ class FramePainter:
         mvp = np.asarray(cam.projection_matrix(size[0] / size[1]), float) @ np.asarray(cam.view_matrix(), float)
         if overlays or not rendered:
             self.overlays.draw(fbo, mvp, self._gizmo_design(design, t), selected, grid, size=size,
-                               near_far=(cam.near, cam.far), constraint=constraint)
+                               near_far=(cam.near, cam.far), constraint=constraint,
+                               origin=self.renderer.scene_pass.origin if rendered else None)
         timings["overlays"] = (time.perf_counter() - start) * 1000
         self.fog_ms = getattr(self.renderer, "last_frame_ms", 0.0) if rendered else 0.0
         return quality, timings

@@ -90,15 +90,19 @@ def constraint_lines(origin, axes, length: float) -> np.ndarray:
     return np.array(out, float).reshape(-1, 3)
 
 
-def overlay_geometry(design, selected: int, grid=None, constraint=None):
+def overlay_geometry(design, selected: int, grid=None, constraint=None, origin=None):
     """(line vertices+colours (N, 7), point vertices+colours (M, 7)) float32 of every gizmo.
 
-    ``constraint``: (origin, axes) of a constrained drag, drawn as axis-coloured lines.
+    ``constraint``: (origin, axes) of a constrained drag, drawn as axis-coloured lines. ``origin`` ((3,) scene
+    units, None: the world origin): the world point the vertices are given relative to, subtracted in float64
+    before they become float32, as the scene pass uploads a far scene (5e6 units out, float32 steps 0.5 units:
+    a 5 m ring drawn as a wobble).
     """
+    shift = np.zeros(3) if origin is None else np.asarray(origin, float)
     lines, points = [], []
 
     def add(target, verts, color):
-        verts = np.asarray(verts, float).reshape(-1, 3)
+        verts = np.asarray(verts, float).reshape(-1, 3) - shift
         if len(verts):
             target.append(np.hstack([verts, np.tile(color, (len(verts), 1))]))
 
@@ -175,10 +179,10 @@ class OverlayRenderer:
 
     # --- drawing ---------------------------------------------------------------
 
-    def _geometry(self, design, selected, grid, constraint):
+    def _geometry(self, design, selected, grid, constraint, origin):
         grid_key = None if grid is None else (grid.shape, grid[0].tobytes(), grid[-1].tobytes())
         c_key = None if constraint is None else (tuple(np.round(constraint[0], 6)), tuple(constraint[1]))
-        key = (id(design), design, selected, grid_key, c_key)
+        key = (id(design), design, selected, grid_key, c_key, origin.tobytes())
         if key == self._key:
             return
         self._key = key
@@ -187,7 +191,7 @@ class OverlayRenderer:
             vao.release()
             vbo.release()
         self._buffers = {}
-        lines, points = overlay_geometry(design, selected, grid, constraint)
+        lines, points = overlay_geometry(design, selected, grid, constraint, origin)
         for mode, data in ((self.moderngl.LINES, lines), (self.moderngl.POINTS, points)):
             if len(data):
                 vbo = self.ctx.buffer(data.tobytes())
@@ -195,9 +199,15 @@ class OverlayRenderer:
                 self._buffers[mode] = (vbo, vao, len(data))
 
     def draw(self, framebuffer, mvp: np.ndarray, design, selected: int, grid=None, *, size=None,
-             near_far=(0.1, 1000.0), constraint=None) -> None:
-        """Draw the gizmos over ``framebuffer`` (``size``: its (w, h); default its viewport)."""
-        self._geometry(design, selected, grid, constraint)
+             near_far=(0.1, 1000.0), constraint=None, origin=None) -> None:
+        """Draw the gizmos over ``framebuffer`` (``size``: its (w, h); default its viewport). ``mvp``: world to
+        clip; ``origin`` ((3,) scene units, None: the world origin): the world point the vertices are uploaded
+        relative to (the scene pass's), composed with ``mvp`` in float64."""
+        origin = np.zeros(3) if origin is None else np.asarray(origin, float)
+        self._geometry(design, selected, grid, constraint, origin)
+        shift = np.eye(4)
+        shift[:3, 3] = origin
+        mvp = np.asarray(mvp, float) @ shift
         framebuffer.use()
         ctx = self.ctx
         mgl = self.moderngl
