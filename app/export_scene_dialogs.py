@@ -94,7 +94,7 @@ def export_mitsuba_dialog(window) -> list[str]:
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
-                                   f"{frame_clause(scene.bounds)}{render_hint(Path(folder) / 'scene.xml')}", 15000)
+                                   f"{frame_clause(scene.bounds, scene.up)}{render_hint(Path(folder) / 'scene.xml')}", 15000)
     return files
 
 
@@ -124,7 +124,7 @@ def export_blender_dialog(window) -> list[str]:
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
-                                   f"and volume.json beside it; {frame_clause(scene.bounds)}open it in Blender and "
+                                   f"and volume.json beside it; {frame_clause(scene.bounds, scene.up)}open it in Blender and "
                                    "render with Cycles", 15000)
     return files
 

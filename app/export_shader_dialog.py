@@ -63,7 +63,7 @@ def _ask_origin(window):
     """For an open scene far from the origin: its local origin ((3,) scene units) if the user takes the offered
     local frame, None for world coordinates (a scene round the origin, a design whose tracks a local frame cannot
     carry, or the user's No), False for Cancel."""
-    from fogcore.export.local_frame import is_world, local_origin, origin_text, unmovable_tracks
+    from fogcore.export.local_frame import is_world, local_origin, origin_text, units_words, unmovable_tracks
 
     scene = window.view.scene
     origin = None if scene is None else local_origin(scene.bounds)
@@ -72,8 +72,9 @@ def _ask_origin(window):
     answer = QMessageBox.question(
         window, "Export in the scene's local frame?",
         f"The open scene lies far from the world origin, where float32 world positions step by as much as the fog "
-        f"changes. Export the fog relative to {origin_text(origin)} (the point the scene exports use)? Your shader then "
-        "passes the eye and every point minus it, as an engine with a large-world or floating origin does.\n\n"
+        f"changes. Export the fog relative to {origin_text(origin)} ({units_words(origin, scene.up)}; the point the "
+        "scene exports use)? Your shader then passes the eye and every point minus it, as an engine with a "
+        "large-world or floating origin does.\n\n"
         "No: world coordinates.",
         QMessageBox.Yes | QMessageBox.No | QMessageBox.Cancel, QMessageBox.Yes)
     return {QMessageBox.Yes: origin, QMessageBox.No: None}.get(answer, False)
@@ -114,9 +115,11 @@ def export_shader(window, fmt: str) -> list[str]:
         return []
     far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
     kept = world_kept_clause(document.design) if far else ""       # why no local frame was offered
-    hint = origin_clause(origin) or (f"; {kept.removesuffix('; ')}" if kept else "")
+    up = window.view.scene.up if origin is not None else "y"
+    hint = origin_clause(origin, up) or (f"; {kept.removesuffix('; ')}" if kept else "")
     if fmt == "threejs":     # browsers refuse module scripts on file://: the command to paste, not a FOLDER to fill in
-        hint = (f"; {page_frame_clause(document.design, window.view.scene.bounds)}to see it: python3 -m http.server -d "
+        scene = window.view.scene
+        hint = (f"; {page_frame_clause(document.design, scene.bounds, scene.up)}to see it: python3 -m http.server -d "
                 f"{shlex.quote(written[0])}, then open http://127.0.0.1:8000/")
     window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
     return written

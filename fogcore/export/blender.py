@@ -376,5 +376,5 @@ def _run(args) -> int:
     files = bake_with_progress(args.design, lambda progress: write_blend(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
-          f"{frame_clause(scene.bounds)}render it in Blender (Cycles)")
+          f"{frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
     return 0

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ..animation import pointer_tokens
-from ..scene import Camera, far_centre
+from ..scene import Z_UP_TO_Y_UP, Camera, far_centre
 
 UNMOVABLE_KINDS = ("wave_direction", "wavelength")
 """The fields (:data:`fogcore.fit.TERM_FIELD_KINDS`) whose track a design moved into a local frame cannot follow
@@ -48,28 +48,39 @@ def origin_text(origin) -> str:
     return "(" + ", ".join(np.format_float_positional(float(v), trim="-") for v in origin) + ")"
 
 
-def origin_words(origin) -> str:
+def units_words(origin, up: str = "y") -> str:
+    """How to read ``origin`` ((3,) in fogdesign's axes, y up): ``scene units``, and for a scene whose mesh file is z
+    up (``up``, turned to y up on loading), the point in the file's own axes as well: ``scene units, fogdesign's
+    y-up axes; (500000, 5400000, 300) in the z-up file's own``, so that a georeferenced model's east, north and
+    height are recognisable."""
+    if up != "z":
+        return "scene units"
+    file_point = Z_UP_TO_Y_UP[:3, :3].T @ np.asarray(origin, np.float64)
+    return f"scene units, fogdesign's y-up axes; {origin_text(file_point + 0.0)} in the z-up file's own"
+
+
+def origin_words(origin, up: str = "y") -> str:
     """The clause the exports add where a user looks (the one line they print, the scene file's comment):
     ``positions are relative to the world point (5000000, 301, -4000000) (scene units): add it to get world
-    coordinates``."""
-    return (f"positions are relative to the world point {origin_text(origin)} (scene units): add it to get "
-            "world coordinates")
+    coordinates`` (``up``: the scene's mesh file's up axis, see :func:`units_words`)."""
+    return (f"positions are relative to the world point {origin_text(origin)} ({units_words(origin, up)}): add it "
+            "to get world coordinates")
 
 
-def input_words(origin) -> str:
+def input_words(origin, up: str = "y") -> str:
     """The clause the shader exports of a design moved into a local frame add to their one line and header:
     ``the fog takes positions relative to the world point (5000000, 301, -4000000) (scene units): subtract it from
-    the eye and every p, in float64, before they become float32``."""
-    return (f"the fog takes positions relative to the world point {origin_text(origin)} (scene units): subtract it "
-            "from the eye and every p, in float64, before they become float32")
+    the eye and every p, in float64, before they become float32`` (``up``: as :func:`origin_words`)."""
+    return (f"the fog takes positions relative to the world point {origin_text(origin)} ({units_words(origin, up)}): "
+            "subtract it from the eye and every p, in float64, before they become float32")
 
 
-def frame_clause(bounds) -> str:
-    """``positions are relative to the world point (...) ...; `` for a scene of box ``bounds`` that the exports
-    write in a local frame, else nothing: what the one line of the command line and of the editor's status bar
-    says before the rest."""
+def frame_clause(bounds, up: str = "y") -> str:
+    """``positions are relative to the world point (...) ...; `` for a scene of box ``bounds`` (its mesh file's up
+    axis ``up``) that the exports write in a local frame, else nothing: what the one line of the command line and
+    of the editor's status bar says before the rest."""
     origin = local_origin(bounds)
-    return "" if is_world(origin) else f"{origin_words(origin)}; "
+    return "" if is_world(origin) else f"{origin_words(origin, up)}; "
 
 
 def world_kept_clause(design) -> str:

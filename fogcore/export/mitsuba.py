@@ -109,7 +109,7 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0
         '<scene version="3.0.0">',
         "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells} cells; '
                         f'cannot carry: {"; ".join(LIMITS)}'
-                        + ("" if is_world(origin) else f"; {origin_words(origin)}")),
+                        + ("" if is_world(origin) else f"; {origin_words(origin, scene.up)}")),
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',
         '    <medium type="heterogeneous" id="fog">',
         '        <volume name="sigma_t" type="gridvolume">',
@@ -228,5 +228,5 @@ def _run(args) -> int:
     bake_with_progress(args.design, lambda progress: write_mitsuba(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"{frame_clause(scene.bounds)}{render_hint(out / 'scene.xml')}")
+          f"{frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
     return 0

@@ -48,8 +48,9 @@ def add_arguments(p) -> None:
 
 
 def parse_origin(args):
-    """The world point (3,) float64, scene units, that ``--origin`` names (``auto``: the local origin of
-    ``--scene``'s bounds, loading it), or None without ``--origin``; :class:`UsageError` for malformed text, for
+    """(the world point (3,) float64, scene units, that ``--origin`` names (``auto``: the local origin of
+    ``--scene``'s bounds, loading it), or None without ``--origin``; the up axis of the mesh file it was taken from,
+    "y" for a point given as numbers, which are fogdesign's axes); :class:`UsageError` for malformed text, for
     ``auto`` without ``--scene`` and for ``--scene`` (or ``--up``) without ``auto``, which would read it for
     nothing."""
     check_up(args)
@@ -61,9 +62,10 @@ def parse_origin(args):
         raise UsageError("--origin auto: takes the point of a scene's local frame; give --scene SCENE with it, "
                          "or --origin X,Y,Z")
     if args.origin is None:
-        return None
+        return None, "y"
     if auto:
-        return local_origin(scene_of(args).bounds)
+        scene = scene_of(args)
+        return local_origin(scene.bounds), scene.up
     try:
         point = np.array([float(v) for v in args.origin.split(",")], np.float64)
     except ValueError:
@@ -71,7 +73,7 @@ def parse_origin(args):
     if point.shape != (3,) or not np.all(np.isfinite(point)):
         raise UsageError(f"--origin {args.origin!r}: give three numbers X,Y,Z in scene units, e.g. "
                          "--origin=5000000,301,-4000000, or auto with --scene SCENE")
-    return point
+    return point, "y"
 
 
 def check_prefix(text: str) -> str:
@@ -178,10 +180,11 @@ def guarded(args, body, out_words: str = "path") -> int:
     return 0
 
 
-def origin_clause(origin) -> str:
+def origin_clause(origin, up: str = "y") -> str:
     """What the one line (the command's, the editor's status bar) adds after the files written in a local frame:
-    ``; the fog takes positions relative to the world point (...) ...``; nothing in world coordinates."""
-    return "" if origin is None or is_world(origin) else f"; {input_words(origin)}"
+    ``; the fog takes positions relative to the world point (...) ...``; nothing in world coordinates. ``up``: the
+    up axis of the mesh file the point was taken from (:func:`~fogcore.export.local_frame.units_words`)."""
+    return "" if origin is None or is_world(origin) else f"; {input_words(origin, up)}"
 
 
 def run(args) -> int:
@@ -189,9 +192,9 @@ def run(args) -> int:
         prefix = check_prefix(args.prefix)
         design = load_design(args.design)
         out = check_out(args.out, args.format)
-        origin = parse_origin(args)
+        origin, up = parse_origin(args)
         files = shader_files(args.format, design, out, args.design, prefix, origin)
         write_atomically(files)
-        return f"{args.format}: wrote {', '.join(str(p) for p in files)}{origin_clause(origin)}"
+        return f"{args.format}: wrote {', '.join(str(p) for p in files)}{origin_clause(origin, up)}"
 
     return guarded(args, body)

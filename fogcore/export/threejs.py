@@ -138,11 +138,11 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     return sorted(p.name for p in out.iterdir())
 
 
-def page_frame_clause(design, bounds) -> str:
+def page_frame_clause(design, bounds, up: str = "y") -> str:
     """What the command's line and the editor's status bar say, before the rest, of the frame of a page for
-    ``design`` over a scene of box ``bounds``: :func:`~fogcore.export.local_frame.frame_clause`, and for a far
+    ``design`` over a scene of box ``bounds`` (its mesh file's up axis ``up``): :func:`~fogcore.export.local_frame.frame_clause`, and for a far
     scene whose design keeps its fog in world coordinates, why."""
-    clause = frame_clause(bounds)
+    clause = frame_clause(bounds, up)
     return f"{clause}{world_kept_clause(design)}" if clause else ""
 
 
@@ -243,7 +243,7 @@ def run(args) -> int:
         scene = scene_of(args)
         files = write_page(design, scene, scene.camera_flag(args.camera), out, size, args.design, prefix,
                            Path(args.three) if args.three else None)
-        return (f"threejs: wrote {out}/ ({', '.join(files)}); {page_frame_clause(design, scene.bounds)}"
+        return (f"threejs: wrote {out}/ ({', '.join(files)}); {page_frame_clause(design, scene.bounds, scene.up)}"
                 f"serve it with: python3 -m http.server -d {out} 8000")
 
     return guarded(args, body, "folder")

@@ -176,6 +176,26 @@ def test_over_a_far_scene_the_shader_export_offers_its_local_frame_as_origin_aut
     assert not answers and not list((tmp_path / "c").iterdir())
 
 
+def test_over_a_z_up_far_scene_the_question_and_the_status_bar_name_the_files_own_point(window, tmp_path,
+                                                                                         monkeypatch):
+    """A georeferenced model is z up: the point offered and the one to subtract are in fogdesign's y-up axes
+    (north is -z), and given as the file's east, north and height too (the numbers it was written at)."""
+    import trimesh
+
+    site = trimesh.creation.box(extents=(40.0, 30.0, 10.0))
+    site.apply_translation((500000.0, 5400000.0, 300.0))
+    site.export(tmp_path / "site.obj")
+    window.view.set_scene(load_scene(tmp_path / "site.obj", up="z"), str(tmp_path / "site.obj"))
+    questions = []
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda _w, title, text, *a: questions.append(text)
+                                                              or QMessageBox.Yes))
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "fog.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    words = "(500000, 300, -5400000) (scene units, fogdesign's y-up axes; (500000, 5400000, 300) in the z-up file's own"
+    assert words in questions[0]
+    assert f"the fog takes positions relative to the world point {words}): " in window.statusBar().currentMessage()
+
+
 def test_a_design_a_local_frame_cannot_carry_is_not_offered_one_and_the_status_bar_says_why(window, tmp_path,
                                                                                             monkeypatch):
     site = _far_ball(tmp_path)

@@ -278,3 +278,24 @@ def test_the_local_origin_is_the_far_centre_rounded_to_a_power_of_ten(bounds, or
     found = local_origin(np.array(bounds, float))
     np.testing.assert_allclose(found, origin, rtol=1e-15)
     assert origin_text(found) == text
+
+
+def test_a_z_up_files_point_is_named_in_its_own_axes_too(tmp_path, capsys):
+    """A georeferenced model is z up (east, north, height). Its point is in fogdesign's y-up axes, where north
+    becomes -z: the lines say so, and name the point as the file's east, north and height, the numbers written."""
+    from fogcore import cli
+
+    east, north, height = 500000.0, 5400000.0, 300.0
+    site = trimesh.creation.box(extents=(40.0, 30.0, 10.0))
+    site.apply_translation((east, north, height))
+    site.export(tmp_path / "site.obj")                      # OBJ text: the 5e6 coordinates exact
+    design = tmp_path / "fog.json"
+    scene = ["--scene", str(tmp_path / "site.obj"), "--up", "z"]
+    assert cli.main(["new", "--preset", "ground-fog", *scene, "--out", str(design)]) == 0
+    assert cli.main(["export", "mitsuba", str(design), *scene, "--out", str(tmp_path / "mitsuba")]) == 0
+    assert cli.main(["export", "glsl", str(design), "--origin", "auto", *scene, "--out", str(tmp_path / "f.glsl")]) == 0
+    words = "(scene units, fogdesign's y-up axes; (500000, 5400000, 300) in the z-up file's own)"
+    lines = capsys.readouterr().out.splitlines()
+    said = [line for line in lines if "relative to the world point (500000, 300, -5400000) " + words in line]
+    assert len(said) == 2, lines
+    assert "(500000, 300, -5400000) " + words in (tmp_path / "mitsuba" / "scene.xml").read_text()
