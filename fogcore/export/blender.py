@@ -1,7 +1,8 @@
 """``fogdesign export blender DESIGN --scene SCENE --out FILE.blend``: a Blender file that renders the fog in Cycles.
 
-The .blend holds the scene's meshes (vertex colours into a Principled BSDF),
-its camera, a sun, the sky colour as the world, and the fog as a Volume
+The .blend holds the scene's meshes (vertex colours into a Principled BSDF without specular, a
+Lambertian diffuse as Mitsuba's and the editor's), its camera, a sun and the sky as the world (both as
+:mod:`~fogcore.export.daylight` matches them to the editor's shading), and the fog as a Volume
 object reading ``density.vdb`` beside the .blend (a relative path, so the two
 move together) through a Principled Volume: density = the grid's ``density``
 (extinction in 1/scene unit, one Blender unit = one scene unit), colour = the
@@ -31,9 +32,14 @@ from pathlib import Path
 import numpy as np
 
 from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
+from .daylight import sky_radiance, sun_irradiance
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_text, origin_words
 
 INSTALL_HINT = "the blender format needs Blender's bpy module: pip install '.[blender]' in the fogdesign checkout (Python 3.11)"
+COLOR_ATTRIBUTE = "fogdesign_color"
+"""The meshes' colour attribute. Not ``color``: Cycles (Blender 5.0) reads a Color Attribute or Attribute node
+naming ``color`` as black, so every mesh rendered with a black base colour, lit only by its specular (a tenth
+of Mitsuba's ground); under any other name the same mesh renders its colours."""
 Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 
@@ -88,7 +94,8 @@ def add_fog_volume(bpy, vdb_path: str, color, name: str = "fog"):
 
 
 def set_up_cycles(bpy, width: int, height: int, samples: int) -> None:
-    """Cycles on the CPU, linear 'Standard' view, a box pixel filter, no denoiser."""
+    """Cycles on the CPU, the 'Standard' view (the sRGB curve alone, as the editor's image: Blender's default AgX
+    would tone-map it), a box pixel filter, no denoiser."""
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
@@ -102,6 +109,7 @@ def set_up_cycles(bpy, width: int, height: int, samples: int) -> None:
 
 
 def set_world_color(bpy, color, strength: float = 1.0) -> None:
+    """The world a uniform background of ``color`` (linear RGB radiance) times ``strength``."""
     world = bpy.data.worlds.new("sky")
     world.use_nodes = True
     background = world.node_tree.nodes["Background"]
@@ -135,14 +143,16 @@ def add_scene(bpy, scene, camera_name=None, origin=(0.0, 0.0, 0.0)) -> None:
         data.polygons.add(n)
         data.polygons.foreach_set("loop_start", np.arange(0, 3 * n, 3, dtype=np.int32))
         data.update()
-        colors = data.color_attributes.new("color", "FLOAT_COLOR", "POINT")
+        colors = data.color_attributes.new(COLOR_ATTRIBUTE, "FLOAT_COLOR", "POINT")
         colors.data.foreach_set("color", mesh.colors.astype(np.float32).ravel())
         material = bpy.data.materials.new(mesh.name)
         material.use_nodes = True
         tree = material.node_tree
         attribute = tree.nodes.new("ShaderNodeVertexColor")
-        attribute.layer_name = "color"
-        tree.links.new(attribute.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
+        attribute.layer_name = COLOR_ATTRIBUTE
+        principled = tree.nodes["Principled BSDF"]
+        tree.links.new(attribute.outputs["Color"], principled.inputs["Base Color"])
+        principled.inputs["Specular IOR Level"].default_value = 0.0   # its default adds a glossy layer
         data.materials.append(material)
         obj = bpy.data.objects.new(mesh.name, data)
         obj.matrix_world = _matrix(Y_UP_TO_Z_UP)
@@ -160,8 +170,10 @@ def add_scene(bpy, scene, camera_name=None, origin=(0.0, 0.0, 0.0)) -> None:
     bpy.context.scene.collection.objects.link(obj)
     bpy.context.scene.camera = obj
     light = bpy.data.lights.new("sun", "SUN")
-    light.energy = 3.0 * scene.sun.intensity        # W/m^2: a clear-day look with the 'Standard' view
-    light.color = tuple(scene.sun.color / max(scene.sun.color.max(), 1e-9))
+    irradiance = sun_irradiance(scene.sun)          # W/m^2: a sun's Strength is its irradiance
+    light.energy = float(irradiance.max())
+    light.color = tuple(irradiance / max(irradiance.max(), 1e-300))
+    light.angle = 0.0                               # a point-like sun, as Mitsuba's directional and the editor's
     sun = bpy.data.objects.new("sun", light)
     sun.rotation_euler = Vector(to_blender(scene.sun.direction).tolist()).to_track_quat("Z", "Y").to_euler()
     bpy.context.scene.collection.objects.link(sun)
@@ -205,7 +217,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
         add_scene(bpy, scene, camera, origin)
-        set_world_color(bpy, scene.sky_color)
+        set_world_color(bpy, sky_radiance(scene))
         add_fog_volume(bpy, "//density.vdb", design.fog_color)
         set_up_cycles(bpy, size[0], size[1], samples)
         add_note(bpy, design, grid, t, origin)

@@ -9,7 +9,9 @@ K, 1/scene unit, ``scale`` 1), albedo = the design's fog colour, isotropic
 phase; it fills a ``cube`` with a ``null`` BSDF over the bounds. Every mesh
 and, when its eye is inside the box, the camera lie in it. The camera is the
 scene's (perspective, vertical field of view), the sun a ``directional``
-emitter, the sky a ``constant`` emitter of the scene's sky colour.
+emitter, the sky a ``constant`` emitter, both as :mod:`~fogcore.export.daylight` matches them to the editor's
+shading; the meshes' diffuse BSDF is ``twosided`` (shaded on both sides, as Blender and the editor draw
+them: a mesh's faces wound the other way rendered black).
 
 Far from the world origin (a georeferenced scene), every position (the PLY vertices, the camera, the fog's
 box) is written relative to :func:`~fogcore.export.local_frame.local_origin`, which the XML's comment, the
@@ -28,6 +30,7 @@ import numpy as np
 
 from ..overwrite import check_replaceable, has_header
 from .cli_common import add_scene_bake_arguments, bake_with_progress, check_out_folder, guarded, scene_bake_inputs
+from .daylight import sky_radiance, sun_irradiance
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_words
 
 CLI_VARIANT = "scalar_rgb"
@@ -134,9 +137,9 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0
         '    </sensor>',
         '    <emitter type="directional">',
         f'        <vector name="direction" value="{_v(-sun.direction)}"/>',
-        f'        <rgb name="irradiance" value="{_v(sun.color * sun.intensity * np.pi)}"/>',
+        f'        <rgb name="irradiance" value="{_v(sun_irradiance(sun))}"/>',
         '    </emitter>',
-        f'    <emitter type="constant"><rgb name="radiance" value="{_v(scene.sky_color)}"/></emitter>',
+        f'    <emitter type="constant"><rgb name="radiance" value="{_v(sky_radiance(scene))}"/></emitter>',
         '    <shape type="cube">',
         f'        <transform name="to_world"><matrix value="{_matrix(cube)}"/></transform>',
         '        <bsdf type="null"/>',
@@ -147,8 +150,8 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0
         lines += [
             '    <shape type="ply">',
             f'        <string name="filename" value={quoteattr(mesh_file)}/>',
-            '        <bsdf type="diffuse"><texture type="mesh_attribute" name="reflectance">'
-            '<string name="name" value="vertex_color"/></texture></bsdf>',
+            '        <bsdf type="twosided"><bsdf type="diffuse"><texture type="mesh_attribute" name="reflectance">'
+            '<string name="name" value="vertex_color"/></texture></bsdf></bsdf>',
             '        <ref name="exterior" id="fog"/>',
             '    </shape>',
         ]
