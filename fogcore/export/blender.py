@@ -173,7 +173,6 @@ def add_scene(bpy, scene, camera_name=None, origin=(0.0, 0.0, 0.0)) -> None:
     irradiance = sun_irradiance(scene.sun)          # W/m^2: a sun's Strength is its irradiance
     light.energy = float(irradiance.max())
     light.color = tuple(irradiance / max(irradiance.max(), 1e-300))
-    light.angle = 0.0                               # a point-like sun, as Mitsuba's directional and the editor's
     sun = bpy.data.objects.new("sun", light)
     sun.rotation_euler = Vector(to_blender(scene.sun.direction).tolist()).to_track_quat("Z", "Y").to_euler()
     bpy.context.scene.collection.objects.link(sun)
