@@ -31,10 +31,10 @@ DESIGN = {"format": "fogdesign", "version": 1, "name": "puff", "fog_color": [0.8
 
 
 def _site(tmp_path, name: str, winding: str, sky=GREY_SKY):
-    """A folder ``name``: a 40 x 40 grey plane at y = 0 (MTL Kd 0.5, sRGB: albedo 0.214 linear) whose two
+    """A folder ``name``: a 40 x 40 grey plane at y = 0 (MTL Kd 0.5, read as sRGB: albedo 0.216 linear) whose two
     triangles are wound so that their normal is +y (``"up"``, towards the camera and the sun) or -y
-    (``"down"``), and a unit box far behind the camera (so that the scene's bounds, the fog's box, have a
-    height); the scene JSON's path. The camera looks down at 45 degrees and sees the plane only."""
+    (``"down"``), and two 2 x 1 walls 30 units behind the camera (so that the scene's bounds, the fog's box, have
+    a height); the folder. The camera looks down at 45 degrees and sees the plane only."""
     folder = tmp_path / name
     folder.mkdir()
     faces = "f 1 3 2\nf 1 4 3\n" if winding == "up" else "f 1 2 3\nf 1 3 4\n"
