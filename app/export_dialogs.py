@@ -95,11 +95,13 @@ def run_job(parent, bake, title: str = "Export volume", label: str = "Baking the
     return outcome.get("files", [])
 
 
-def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,)):
+def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_file=None):
     """:func:`run_job` of :func:`~fogcore.export.volume.export_volume`: the design on ``grid`` at ``times`` into
-    ``out_dir``, every format."""
+    ``out_dir``, every format; ``design_file`` is the design's file that ``volume.json`` names (None, written
+    null: a design never saved)."""
     return run_job(parent, lambda progress, cancel: export_volume(design, out_dir, grid, list(times),
-                                                                  progress=progress, cancel=cancel))
+                                                                  design_file=design_file, progress=progress,
+                                                                  cancel=cancel))
 
 
 def automatic_bounds(design, scene, t: float):
@@ -203,7 +205,7 @@ def export_volume_dialog(window) -> None:
     if not folder:
         return
     try:
-        files = run_export(window, document.design, folder, grid, times)
+        files = run_export(window, document.design, folder, grid, times, document.path or None)
     except RuntimeError as error:
         window.show_error("Cannot export the volume", error)
         return

@@ -9,7 +9,8 @@ exports it, or the view itself once it has moved off every scene camera (eye, ta
 the viewport shows them). The bake runs behind the volume export's cancellable progress dialog
 (:func:`app.export_dialogs.run_job`); Blender runs in a child process
 (:func:`~fogcore.export.blender.write_blend_apart`: ``bpy`` crashes when a thread drives it). A refused overwrite, a missing ``bpy`` or a write error is one
-line in an error dialog, nothing written; the status bar says where the files went.
+line in an error dialog, nothing written; the status bar says where the files went. Their ``volume.json`` names the design's file, as the command
+line's does (null for a design never saved).
 """
 from __future__ import annotations
 
@@ -88,9 +89,11 @@ def export_mitsuba_dialog(window) -> list[str]:
     if not folder:
         return []
     design, scene, camera = window.document.design, window.view.scene, export_camera(window)
+    design_file = window.document.path or None          # never saved: volume.json's file is null
     resolution, t = dialog.resolution(), dialog.time_s()
     files = _bake(window, what, title, lambda progress, cancel: write_mitsuba(
-        design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel))
+        design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
+        design_file=design_file))
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
@@ -118,9 +121,11 @@ def export_blender_dialog(window) -> list[str]:
     if Path(path).suffix.lower() != ".blend":
         path += ".blend"
     design, scene, camera = window.document.design, window.view.scene, export_camera(window)
+    design_file = window.document.path or None          # never saved: volume.json's file is null
     resolution, t = dialog.resolution(), dialog.time_s()
     files = _bake(window, what, title, lambda progress, cancel: write_blend_apart(
-        design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel))
+        design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
+        design_file=design_file))
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "

@@ -184,11 +184,11 @@ def add_note(bpy, design, grid, t: float, origin=(0.0, 0.0, 0.0)) -> None:
 
 
 def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
-                size=(800, 600), samples: int = 64, progress=None, cancel=None) -> list[Path]:
+                size=(800, 600), samples: int = 64, progress=None, cancel=None, design_file=None) -> list[Path]:
     """Bake ``density.vdb`` beside ``out`` and write the .blend there; both appear only once complete.
 
-    ``camera``, ``resolution``, ``t``, ``progress`` and ``cancel`` as :func:`~fogcore.export.mitsuba.write_mitsuba`
-    takes them. ``bpy`` keeps one state per process and crashes when a second thread drives it (or when the
+    ``camera``, ``resolution``, ``t``, ``progress``, ``cancel`` and ``design_file`` as
+    :func:`~fogcore.export.mitsuba.write_mitsuba` takes them. ``bpy`` keeps one state per process and crashes when a second thread drives it (or when the
     process exits after a thread other than the main one did): a program with threads of its own, the editor,
     calls :func:`write_blend_apart` instead."""
     bpy = import_bpy()
@@ -201,7 +201,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
     origin = local_origin(scene.bounds)
     files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel,
-                          serves=out.name, origin=origin)
+                          design_file=design_file, serves=out.name, origin=origin)
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
         add_scene(bpy, scene, camera, origin)
@@ -240,7 +240,7 @@ def bpy_available() -> bool:
 
 
 def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
-                      progress=None, cancel=None) -> list[Path]:
+                      progress=None, cancel=None, design_file=None) -> list[Path]:
     """:func:`write_blend` in a child Python process (:func:`_child`), so that ``bpy`` runs on that process's
     main thread and a crash of Blender's takes only the child down.
 
@@ -272,7 +272,8 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
         reader.start()
     cancelled, files = False, []
     try:
-        arguments = pickle.dumps((design, scene, str(out), camera, tuple(resolution), float(t)))
+        arguments = pickle.dumps((design, scene, str(out), camera, tuple(resolution), float(t),
+                                  None if design_file is None else str(design_file)))
         child.stdin.write(len(arguments).to_bytes(8, "little") + arguments)
         child.stdin.flush()
         while True:
@@ -326,7 +327,7 @@ def _child() -> None:
             data += chunk
         return data
 
-    design, scene, out, camera, resolution, t = pickle.loads(read(int.from_bytes(read(8), "little")))
+    design, scene, out, camera, resolution, t, design_file = pickle.loads(read(int.from_bytes(read(8), "little")))
     stop = threading.Event()
 
     def wait_for_cancel():                   # the cancel line, or the parent gone (its end of the pipe closed)
@@ -338,7 +339,7 @@ def _child() -> None:
         print(PROGRESS_MARK, done, total, flush=True)
     try:
         files = write_blend(design, scene, out, camera=camera, resolution=resolution, t=t, progress=progress,
-                            cancel=stop.is_set)
+                            cancel=stop.is_set, design_file=design_file)
     except Cancelled:
         print(ERROR_MARK, "cancelled", file=sys.stderr, flush=True)
         sys.exit(1)
@@ -374,7 +375,8 @@ def _run(args) -> int:
     if import_bpy() is None:
         return fail(INSTALL_HINT)
     files = bake_with_progress(args.design, lambda progress: write_blend(
-        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
+        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
+        design_file=args.design))
     print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
           f"{frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
     return 0

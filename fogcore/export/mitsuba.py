@@ -157,13 +157,14 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0
 
 
 def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 128), t: float = 0.0,
-                  size=(800, 600), spp: int = 64, progress=None, cancel=None) -> list[Path]:
+                  size=(800, 600), spp: int = 64, progress=None, cancel=None, design_file=None) -> list[Path]:
     """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
 
     ``camera``: the name of one of the scene's cameras, None for its default, or a
     :class:`~fogcore.scene.Camera` (the editor's view); ``resolution``: cells per axis over the scene's
     bounds; ``t``: the time baked, seconds; ``progress(done, total)`` after each slab; ``cancel()`` polled
-    before each slab (true: :class:`~fogcore.export.volume.Cancelled`, nothing written).
+    before each slab (true: :class:`~fogcore.export.volume.Cancelled`, nothing written); ``design_file``: the
+    design's file as ``volume.json``'s ``"design"`` records it (None, written null: a design never saved).
 
     The meshes and the XML are staged in a temporary folder beside them and renamed at the end, after the
     volume (itself atomic); on any failure nothing new is left. A ``scene.xml`` or ``meshes`` there that an
@@ -197,7 +198,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
         (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names, origin),
                                          encoding="utf-8")
         written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel,
-                                serves="scene.xml", origin=origin)
+                                design_file=design_file, serves="scene.xml", origin=origin)
         if (out_dir / "meshes").exists():
             shutil.rmtree(out_dir / "meshes")
         os.replace(stage / "meshes", out_dir / "meshes")
@@ -226,7 +227,8 @@ def run(args) -> int:
 def _run(args) -> int:
     out, t, resolution, design, scene = scene_bake_inputs(args, check_out_folder)
     bake_with_progress(args.design, lambda progress: write_mitsuba(
-        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress))
+        design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
+        design_file=args.design))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
           f"{frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
     return 0

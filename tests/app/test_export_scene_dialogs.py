@@ -2,6 +2,7 @@
 the view's camera and the dialog's time and cells; Cancel and a refused overwrite leave the folder as it was."""
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -102,6 +103,7 @@ def test_mitsuba_export_is_the_command_lines_and_loads_in_mitsuba(scene_window, 
     mine, theirs = tree(out), tree(cli)
     assert sorted(mine) == sorted(theirs) and "scene.xml" in mine and "density.vol" in mine
     assert all(mine[name] == theirs[name] for name in theirs), [n for n in theirs if mine[n] != theirs[n]]
+    assert json.loads(mine["volume.json"])["design"]["file"] == str(DESIGN)
     hint = result.stdout.split("; ", 1)[1].strip().replace(str(cli), str(out))
     assert scene_window.statusBar().currentMessage().endswith(hint) and "camera 'house'" in \
         scene_window.statusBar().currentMessage()
@@ -110,6 +112,17 @@ def test_mitsuba_export_is_the_command_lines_and_loads_in_mitsuba(scene_window, 
     mi.set_variant("scalar_rgb")
     loaded = mi.load_file(str(out / "scene.xml"))
     assert len(loaded.shapes()) == 1 + len(list((out / "meshes").iterdir()))
+
+
+def test_a_never_saved_design_is_recorded_without_a_file(window, tmp_path, monkeypatch, errors):
+    """File > New over a scene, then a scene export: the design has no file, and volume.json says so (null)."""
+    assert window.open_scene(SCENE)
+    window.new()
+    assert window.document.path == ""
+    accept_with(monkeypatch, 4)
+    pick_folder(monkeypatch, tmp_path)
+    window.export_mitsuba_action.trigger()
+    assert errors == [] and json.loads((tmp_path / "volume.json").read_text())["design"]["file"] is None
 
 
 def test_a_view_off_every_scene_camera_is_the_exported_camera(scene_window, tmp_path, monkeypatch, errors):
@@ -152,6 +165,7 @@ def test_the_blend_opens_in_blender_with_the_fog_volume(scene_window, tmp_path, 
                                                                           "volume.json"]
     doc = json.loads((tmp_path / "volume.json").read_text())
     assert doc["time"] == 1.5 and doc["resolution"] == [6, 6, 6] and doc["for"] == "bridge.blend"
+    assert doc["design"]["file"] == str(DESIGN)          # through the child process that runs Blender
     script = tmp_path.parent / "check_blend.py"
     script.write_text(CHECK_BLEND)
     result = python(script, tmp_path / "bridge.blend")

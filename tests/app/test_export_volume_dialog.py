@@ -62,6 +62,7 @@ def test_menu_exports_the_design_into_the_chosen_folder(window, tmp_path, monkey
     window.export_volume_action.trigger()
     assert sorted(p.name for p in out.iterdir()) == ["density.npy", "density.vdb", "density.vol", "volume.json"]
     doc = json.loads((out / "volume.json").read_text())
+    assert doc["design"]["file"] == str((tmp_path / f"{FINITE['name']}.json").resolve())
     grid = BakeGrid(tuple(map(tuple, doc["bounds"])), tuple(doc["resolution"]))
     z, y, x = np.meshgrid(grid.centers(2), grid.centers(1), grid.centers(0), indexing="ij")
     truth = fogcore.from_dict(FINITE).density(np.stack([x.ravel(), y.ravel(), z.ravel()], 1))

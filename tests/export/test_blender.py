@@ -3,6 +3,7 @@
 Blender runs in a child process (bpy keeps one global state per process)."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -73,6 +74,8 @@ def test_export_blender_prints_its_one_line_and_not_blenders_notices(tmp_path):
     meshes = len(load_scene(SCENES / "countryside.json").meshes)
     assert result.stdout.splitlines() == [f"{tmp_path / 'f.blend'}: Blender scene with {meshes} meshes and the fog "
                                           "from density.vdb; render it in Blender (Cycles)"], result.stdout
+    design = json.loads((tmp_path / "volume.json").read_text())["design"]
+    assert design["file"] == str(SCENES / "fig8-point-potentials.json"), design      # as export volume's names it
 
 
 def test_exported_blend_opens_and_renders_visible_fog(tmp_path):

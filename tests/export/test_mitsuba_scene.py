@@ -1,6 +1,7 @@
 """export mitsuba: the written scene.xml loads in Mitsuba 3, carries the baked grid, and renders visible fog."""
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -20,6 +21,8 @@ def test_exported_scene_loads_and_renders_fog(tmp_path):
     assert result.returncode == 0, result.stderr
     assert sorted(p.name for p in out.iterdir()) == ["density.vol", "meshes", "scene.xml", "volume.json"]
     assert "cannot carry: one time step" in (out / "scene.xml").read_text()
+    design = json.loads((out / "volume.json").read_text())["design"]
+    assert design["file"] == str(SCENES / "fig10-bridge-wind.json"), design     # as export volume records it
     scene = mi.load_file(str(out / "scene.xml"))
     assert len(scene.shapes()) == 1 + len(list((out / "meshes").iterdir()))     # the fog box and each mesh
     params = mi.traverse(scene)
