@@ -98,6 +98,7 @@ def export_shader(window, fmt: str) -> list[str]:
     origin = None if fmt == "threejs" else _ask_origin(window)
     if origin is False:
         return []
+    up = window.view.scene.up if origin is not None else "y"      # the axes the header names the point in too
     source = document.path or "an unsaved design"
     try:
         if fmt == "threejs":
@@ -107,7 +108,7 @@ def export_shader(window, fmt: str) -> list[str]:
             write_page(document.design, window.view.scene, camera, out, (960, 540), source)
             written = [str(out)]
         else:
-            files = shader_files(fmt, document.design, Path(path), source, origin=origin)
+            files = shader_files(fmt, document.design, Path(path), source, origin=origin, up=up)
             write_atomically(files)
             written = [str(p) for p in files]
     except (ExportError, OSError, ValueError) as error:
@@ -115,7 +116,6 @@ def export_shader(window, fmt: str) -> list[str]:
         return []
     far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
     kept = world_kept_clause(document.design) if far else ""       # why no local frame was offered
-    up = window.view.scene.up if origin is not None else "y"
     hint = origin_clause(origin, up) or (f"; {kept.removesuffix('; ')}" if kept else "")
     if fmt == "threejs":     # browsers refuse module scripts on file://: the command to paste, not a FOLDER to fill in
         scene = window.view.scene

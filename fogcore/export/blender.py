@@ -201,7 +201,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
     grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
     origin = local_origin(scene.bounds)
     files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel,
-                          design_file=design_file, serves=out.name, origin=origin)
+                          design_file=design_file, serves=out.name, origin=origin, up=scene.up)
     try:
         bpy.ops.wm.read_factory_settings(use_empty=True)
         add_scene(bpy, scene, camera, origin)

@@ -48,15 +48,29 @@ def origin_text(origin) -> str:
     return "(" + ", ".join(np.format_float_positional(float(v), trim="-") for v in origin) + ")"
 
 
+def file_point(origin, up: str = "y") -> np.ndarray:
+    """``origin`` ((3,) scene units, fogdesign's y-up axes) in the axes of the scene's mesh file whose up axis is
+    ``up``: as it is for y up; for z up (turned to y up on loading, :data:`~fogcore.scene.Z_UP_TO_Y_UP`) the
+    coordinates the file itself gives that point, a georeferenced model's east, north and height."""
+    origin = np.asarray(origin, np.float64)
+    return origin if up != "z" else Z_UP_TO_Y_UP[:3, :3].T @ origin + 0.0
+
+
 def units_words(origin, up: str = "y") -> str:
     """How to read ``origin`` ((3,) in fogdesign's axes, y up): ``scene units``, and for a scene whose mesh file is z
-    up (``up``, turned to y up on loading), the point in the file's own axes as well: ``scene units, fogdesign's
-    y-up axes; (500000, 5400000, 300) in the z-up file's own``, so that a georeferenced model's east, north and
-    height are recognisable."""
+    up (``up``, turned to y up on loading), the point in the file's own axes as well (:func:`file_point`):
+    ``scene units, fogdesign's y-up axes; (500000, 5400000, 300) in the z-up file's own``, so that a georeferenced
+    model's east, north and height are recognisable."""
     if up != "z":
         return "scene units"
-    file_point = Z_UP_TO_Y_UP[:3, :3].T @ np.asarray(origin, np.float64)
-    return f"scene units, fogdesign's y-up axes; {origin_text(file_point + 0.0)} in the z-up file's own"
+    return f"scene units, fogdesign's y-up axes; {origin_text(file_point(origin, up))} in the z-up file's own"
+
+
+def source_axes(origin, up: str = "y") -> dict:
+    """What ``volume.json`` adds beside its ``"origin"`` (fogdesign's y-up axes) for a scene whose mesh file is z
+    up: ``{"origin_source_axes": {"up": "z", "origin": [500000, 5400000, 300]}}``, the point in the file's own
+    axes (:func:`file_point`, scene units); nothing for a y-up one."""
+    return {} if up != "z" else {"origin_source_axes": {"up": up, "origin": file_point(origin, up).tolist()}}
 
 
 def origin_words(origin, up: str = "y") -> str:

@@ -198,7 +198,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
         (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names, origin),
                                          encoding="utf-8")
         written = export_volume(design, out_dir, grid, [t], formats=("vol",), progress=progress, cancel=cancel,
-                                design_file=design_file, serves="scene.xml", origin=origin)
+                                design_file=design_file, serves="scene.xml", origin=origin, up=scene.up)
         if (out_dir / "meshes").exists():
             shutil.rmtree(out_dir / "meshes")
         os.replace(stage / "meshes", out_dir / "meshes")

@@ -110,15 +110,17 @@ def godot_fog_shader(functions: str, prefix: str) -> str:
             "}\n")
 
 
-def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_", origin=None) -> dict[Path, str]:
+def shader_files(fmt: str, design, out: Path, source: str, prefix: str = "fog_", origin=None,
+                 up: str = "y") -> dict[Path, str]:
     """Path -> text of the files ``fmt`` writes for ``design`` at ``out``: ``out`` itself (the user named it,
     so it is replaced) and, for godot, the ``.gdshaderinc`` beside it, which replaces only an earlier export's
     (:class:`UsageError` for one of the user's, see :mod:`fogcore.overwrite`). ``origin``: the world point ((3,) scene
-    units) the functions take positions relative to (:func:`~fogcore.export.shader_source.emit`), None for world ones."""
+    units) the functions take positions relative to (:func:`~fogcore.export.shader_source.emit`), None for world ones;
+    ``up``: the up axis of the mesh file of the scene it was taken from, the header naming the point in its axes too."""
     from .shader_source import HEADER_MARK, emit
 
     check_suffix(fmt, out)
-    text = emit(design, fmt, source, prefix, origin=origin)
+    text = emit(design, fmt, source, prefix, origin=origin, up=up)
     if fmt != "godot":
         return {out: text}
     include = out.with_suffix(".gdshaderinc")
@@ -193,7 +195,7 @@ def run(args) -> int:
         design = load_design(args.design)
         out = check_out(args.out, args.format)
         origin, up = parse_origin(args)
-        files = shader_files(args.format, design, out, args.design, prefix, origin)
+        files = shader_files(args.format, design, out, args.design, prefix, origin, up)
         write_atomically(files)
         return f"{args.format}: wrote {', '.join(str(p) for p in files)}{origin_clause(origin, up)}"
 

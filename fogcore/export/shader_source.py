@@ -47,28 +47,30 @@ HEADER_MARK = "exported by fogdesign from"
 """Words of every export's first comment line (how a re-export knows a file beside it as its own)."""
 
 
-def frame_lines(origin) -> list[str]:
+def frame_lines(origin, up: str = "y") -> list[str]:
     """The header lines of an export in a local frame (``origin``, (3,) scene units, not the world origin): the
-    point, what to subtract, and why (a far design's world coordinates are coarse in float32)."""
+    point (for a scene whose mesh file is z up, ``up``, in that file's axes too:
+    :func:`~fogcore.export.local_frame.units_words`), what to subtract, and why (a far design's world coordinates
+    are coarse in float32)."""
     from .local_frame import input_words, origin_text
 
-    text = (f"Local frame: {input_words(origin)}. The design is moved by -{origin_text(origin)}: an engine that "
+    text = (f"Local frame: {input_words(origin, up)}. The design is moved by -{origin_text(origin)}: an engine that "
             "places its world relative to that point (a large-world or floating origin, origin shifting, Cesium's "
             "relative-to-centre) passes its own positions; world coordinates are too coarse in float32 out there "
             "(steps of 0.5 at 5e6).")
     return textwrap.wrap(text, 96, subsequent_indent="  ")
 
 
-def header(design, language: str, source: str, prefix: str, origin=None) -> str:
-    """The header comment: name, file, the local frame (``origin`` given: :func:`frame_lines`), conventions,
-    how to call, what is not carried, float32 error."""
+def header(design, language: str, source: str, prefix: str, origin=None, up: str = "y") -> str:
+    """The header comment: name, file, the local frame (``origin`` given: :func:`frame_lines`, ``up`` as it takes
+    it), conventions, how to call, what is not carried, float32 error."""
     from .accuracy import ERROR_NOTE
 
     p = prefix.rstrip("_") + "_"
     points, far_from = ("world points", "the origin") if origin is None else ("local", "its point")
     lines = [
         f"fog design {design.name or '(unnamed)'!r}, {HEADER_MARK} {source}",
-        *(frame_lines(origin) if origin is not None else []),
+        *(frame_lines(origin, up) if origin is not None else []),
         f"Language: {LANGUAGES[language][1]}.",
         "Conventions: y up, lengths in scene units, time t in seconds, colours linear RGB, directions",
         "need not be unit. Every value of the design is a constant below; time (wind and tracks) is inside.",
@@ -94,12 +96,14 @@ def program(design, prefix: str = "fog_") -> dialect.Program:
     return dialect.parse(library.with_prefix(text, prefix))
 
 
-def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None, origin=None) -> str:
+def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", tree=None, origin=None,
+         up: str = "y") -> str:
     """The full text of ``design`` in ``language`` (``glsl``, ``hlsl``, ``wgsl`` or ``godot``). ``origin``, a world
     point ((3,) scene units) other than the world origin: the functions take positions relative to it, ``design``
     moved by :func:`~fogcore.export.local_frame.local_design` and the header saying so (``tree``, if given, is then
     the moved design's); :class:`~fogcore.export.timeline.ExportError` for a design with
-    :func:`~fogcore.export.local_frame.unmovable_tracks`. The world origin or None: the text as without."""
+    :func:`~fogcore.export.local_frame.unmovable_tracks`. The world origin or None: the text as without. ``up``: the
+    up axis of the mesh file of the scene ``origin`` was taken from, whose axes the header names the point in too."""
     from .local_frame import is_world, local_design, unmovable_tracks
     from .timeline import ExportError
 
@@ -114,7 +118,7 @@ def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", 
         design = local_design(design, origin)
     emitter_class = LANGUAGES[language][0]
     tree = program(design, prefix) if tree is None else tree
-    text = header(design, language, source, prefix, origin) + emitter_class(tree).emit()
+    text = header(design, language, source, prefix, origin, up) + emitter_class(tree).emit()
     if language == "hlsl":
         p = prefix.rstrip("_") + "_"
         text += (f"\n// Unity Shader Graph's Custom Function node (Type File, Name {p}apply) calls this one.\n"

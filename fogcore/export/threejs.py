@@ -111,7 +111,8 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     fog_origin = np.zeros(3) if unmovable_tracks(design) else origin
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, fog_origin), encoding="utf-8")
+        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, fog_origin, scene.up),
+                                       encoding="utf-8")
         _write_glb(scene, temp / "scene.glb", origin)
         local = three_dir is not None
         if local:
@@ -123,7 +124,7 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
         config = page_config(design, scene, camera, size, design.sky_distance, origin, fog_origin)
         html = (_ASSETS / "index.html").read_text(encoding="utf-8")
         html = html.replace("{{importmap}}", json.dumps({"imports": imports}, indent=2))
-        html = html.replace("{{frame}}", _frame_comment(origin, fog_origin))
+        html = html.replace("{{frame}}", _frame_comment(origin, fog_origin, scene.up))
         html = html.replace("{{title}}", escape(f"fog: {design.name or Path(design_source).stem}"))
         html = html.replace("{{width}}", str(size[0])).replace("{{height}}", str(size[1]))
         (temp / "index.html").write_text(html, encoding="utf-8")
@@ -146,26 +147,26 @@ def page_frame_clause(design, bounds, up: str = "y") -> str:
     return f"{clause}{world_kept_clause(design)}" if clause else ""
 
 
-def _frame_comment(origin, fog_origin) -> str:
-    """The lines index.html's comment adds for a scene far from the origin."""
+def _frame_comment(origin, fog_origin, up: str = "y") -> str:
+    """The lines index.html's comment adds for a scene far from the origin (its mesh file's up axis ``up``)."""
     if is_world(origin):
         return ""
     fog = ("fog.glsl's too" if not is_world(fog_origin) else
            "fog.glsl's are world positions (a track of the design's layers cannot be moved)")
-    return (f"\n     Far from the origin: scene.glb's {origin_words(origin)}; {fog}.\n"
+    return (f"\n     Far from the origin: scene.glb's {origin_words(origin, up)}; {fog}.\n"
             f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus "
             f"{origin_text(fog_origin)}.")
 
 
-def _fog_source(design, design_source: str, prefix: str, origin) -> str:
+def _fog_source(design, design_source: str, prefix: str, origin, up: str = "y") -> str:
     """fog.glsl: the GLSL export of ``design`` moved by ``-origin`` (:func:`~fogcore.export.local_frame.local_design`),
-    saying so in its first line when ``origin`` is not the world's."""
+    saying so in its first line when ``origin`` is not the world's (in the axes of a z-up mesh file too, ``up``)."""
     from .shader_source import emit
 
     text = emit(local_design(design, origin), "glsl", design_source, prefix)
     if is_world(origin):
         return text
-    return f"// In this page's local frame: {origin_words(origin)}. Pass the eye and p minus it.\n" + text
+    return f"// In this page's local frame: {origin_words(origin, up)}. Pass the eye and p minus it.\n" + text
 
 
 def _write_glb(scene, path: Path, origin) -> None:

@@ -48,7 +48,7 @@ from ..design import FogDesign
 from ..errors import UsageError
 from ..overwrite import CREATOR, check_not_serving_another, check_replaceable, record_files
 from .grid import BakeGrid, GridError
-from .local_frame import is_world, origin_words
+from .local_frame import file_point, is_world, origin_text, origin_words, source_axes
 
 FORMATS = ("npy", "vol", "vdb")
 SLAB_POINTS = 1 << 18
@@ -184,9 +184,10 @@ def file_names(times, formats=FORMATS) -> list[dict[str, str]]:
 
 
 def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design_file=None,
-                       serves=None, origin=None) -> dict:
-    """The content of ``volume.json`` (``serves`` and ``origin`` as :func:`export_volume` takes them; ``bounds``
-    are the world's, and an ``origin`` other than the world's is recorded beside them)."""
+                       serves=None, origin=None, up: str = "y") -> dict:
+    """The content of ``volume.json`` (``serves``, ``origin`` and ``up`` as :func:`export_volume` takes them;
+    ``bounds`` are the world's, and an ``origin`` other than the world's is recorded beside them, for a z-up mesh
+    file in its own axes too: :func:`~fogcore.export.local_frame.source_axes`)."""
     names = file_names(times, formats)
     return {
         "creator": CREATOR,
@@ -195,7 +196,8 @@ def volume_description(design: FogDesign, grid: BakeGrid, times, formats, design
         **({} if origin is None or is_world(origin) else
            {"origin": [float(v) for v in origin],
             "origin_note": "the files place the grid at bounds - origin (a local frame: float32 renderers "
-                           "lose precision far from the world origin); add origin for world coordinates"}),
+                           "lose precision far from the world origin); add origin for world coordinates",
+            **source_axes(origin, up)}),
         "resolution": list(grid.resolution),
         "cell_size": grid.cell_size.tolist(),
         "time": times[0] if len(times) == 1 else list(times),
@@ -266,7 +268,7 @@ def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
 def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, formats=FORMATS,
                   design_file=None, progress: Callable[[int, int], None] | None = None,
                   cancel: Callable[[], bool] | None = None, workers: int | None = None,
-                  serves: str | None = None, origin=None) -> list[Path]:
+                  serves: str | None = None, origin=None, up: str = "y") -> list[Path]:
     """Bake ``design`` on ``grid`` at each of ``times`` into ``out_dir``; return the files written.
 
     ``progress(done, total)`` is called after each slab (total = slabs of all
@@ -280,7 +282,8 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     ``origin``: a world point (3, scene units) that the files place the grid relative to (the .vol header's
     box, the .vdb's transform: ``grid.shifted(origin)``), the local frame of a scene exported for a float32
     renderer (:mod:`fogcore.export.local_frame`); the bake itself samples the world's cell centres. None: the
-    world origin.
+    world origin. ``up``: the up axis of the scene's mesh file; for ``"z"`` the ``volume.json`` and the .vdb's
+    metadata add ``origin_source_axes``, the point in that file's own axes (``origin`` itself stays y up).
     """
     times = [float(t) for t in times]
     formats = tuple(formats)
@@ -299,7 +302,9 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = {"units": "1/scene unit", "samples": "cell-centers", "creator": CREATOR,
             "limits": "; ".join(LIMITS),
-            **({} if origin is None or is_world(origin) else {"origin": origin_words(origin)})}
+            **({} if origin is None or is_world(origin) else {"origin": origin_words(origin)}),
+            **({} if origin is None or is_world(origin) or up != "z" else
+               {"origin_source_axes": f"{origin_text(file_point(origin, up))} in the z-up mesh file's own axes"})}
     placed = grid if origin is None else grid.shifted(origin)
     nz = grid.shape[0]
     step = max(1, SLAB_POINTS // (grid.shape[1] * grid.shape[2]))
@@ -322,7 +327,7 @@ def export_volume(design: FogDesign, out_dir, grid: BakeGrid, times=(0.0,), *, f
                     progress(done, total)
             for writer in writers:
                 writer.close()
-        description = volume_description(design, grid, times, formats, design_file, serves, origin)
+        description = volume_description(design, grid, times, formats, design_file, serves, origin, up)
         tmp = temporary_beside(out_dir, ".volume.json.", ".part")
         staged.append((tmp, out_dir / "volume.json"))
         tmp.write_text(json.dumps(description, indent=2) + "\n", encoding="utf-8")

@@ -194,6 +194,9 @@ def test_over_a_z_up_far_scene_the_question_and_the_status_bar_name_the_files_ow
     words = "(500000, 300, -5400000) (scene units, fogdesign's y-up axes; (500000, 5400000, 300) in the z-up file's own"
     assert words in questions[0]
     assert f"the fog takes positions relative to the world point {words}): " in window.statusBar().currentMessage()
+    header = (tmp_path / "fog.glsl").read_text().split("\n\n", 1)[0]
+    assert f"the fog takes positions relative to the world point {words}): " in " ".join(
+        line.lstrip("/ ") for line in header.splitlines()), header                # the file's header too
 
 
 def test_a_design_a_local_frame_cannot_carry_is_not_offered_one_and_the_status_bar_says_why(window, tmp_path,

@@ -299,3 +299,42 @@ def test_a_z_up_files_point_is_named_in_its_own_axes_too(tmp_path, capsys):
     said = [line for line in lines if "relative to the world point (500000, 300, -5400000) " + words in line]
     assert len(said) == 2, lines
     assert "(500000, 300, -5400000) " + words in (tmp_path / "mitsuba" / "scene.xml").read_text()
+    assert "(500000, 300, -5400000) " + words in comment_text(tmp_path / "f.glsl")           # its header
+    assert cli.main(["export", "threejs", str(design), *scene, "--out", str(tmp_path / "page")]) == 0
+    first = (tmp_path / "page" / "fog.glsl").read_text().splitlines()[0]
+    assert first.startswith("// In this page's local frame: positions are relative to the world point "
+                            "(500000, 300, -5400000) " + words + ": add it"), first
+    assert "scene.glb's positions are relative to the world point (500000, 300, -5400000) " + words in \
+        (tmp_path / "page" / "index.html").read_text()
+    doc = json.loads((tmp_path / "mitsuba" / "volume.json").read_text())
+    assert doc["origin"] == [500000.0, 300.0, -5400000.0]                          # still fogdesign's axes
+    assert doc["origin_source_axes"] == {"up": "z", "origin": [east, north, height]}
+
+
+def comment_text(path) -> str:
+    """The words of the ``//`` comment lines that open the file at ``path``, joined as one line (unwrapped)."""
+    lines = path.read_text().splitlines()
+    end = next(i for i, line in enumerate(lines) if not line.startswith("//"))
+    return " ".join(" ".join(line.lstrip("/ ") for line in lines[:end]).split())
+
+
+def test_the_vdb_of_a_z_up_scene_names_its_point_in_the_files_axes_beside_fogdesigns(tmp_path):
+    """export blender's density.vdb: its ``origin`` keeps fogdesign's y-up words; ``origin_source_axes`` gives the
+    z-up mesh file's own point (the numbers the file was written at), and a y-up scene's has none."""
+    from fogcore.export import volume
+    from fogcore.export.grid import BakeGrid
+
+    import fogcore
+    from volume_samples import SCENES
+
+    design = fogcore.load(SCENES / "fig8-point-potentials.json")          # what it bakes does not matter here
+    grid = BakeGrid(((499980.0, 295.0, -5400015.0), (500020.0, 305.0, -5399985.0)), (2, 2, 2))
+    origin = local_origin(np.array(grid.bounds))
+    metadata = {}
+    for up in ("z", "y"):
+        volume.export_volume(design, tmp_path / up, grid, formats=("vdb",), origin=origin, up=up)
+        metadata[up] = openvdb().readAllGridMetadata(str(tmp_path / up / "density.vdb"))[0]
+    assert metadata["z"]["origin_source_axes"] == "(500000, 5400000, 300) in the z-up mesh file's own axes"
+    assert metadata["z"]["origin"] == metadata["y"]["origin"] and "(500000, 300, -5400000) (scene units)" in \
+        metadata["y"]["origin"]
+    assert "origin_source_axes" not in metadata["y"]
