@@ -311,7 +311,9 @@ class ViewportInput:
         term = terms[index]
         value = field_value(point - wind_shift(self.document.design, index, self.view.t))
         self.document.edit_term(index, f"Place {term_label(term, index)}", **{handle_field(term): value})
-        self.status_message.emit(f"Placed {term_label(term, index)} at {value}")
+        scene = self.view.scene          # a z-up file's numbers differ from the design's: say whose these are
+        axes = " in fogdesign's y-up axes (the scene's z up turned to y up)" if scene and scene.up == "z" else ""
+        self.status_message.emit(f"Placed {term_label(term, index)} at {value}{axes}")
 
     def constraint_axes(self) -> tuple:
         """The world axes the current drag is held to: (a,) along an axis, (a, b) in a plane, () free."""

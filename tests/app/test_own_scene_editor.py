@@ -106,3 +106,23 @@ def test_open_scene_says_which_texture_is_missing(window, tmp_path):
     assert window.statusBar().currentMessage().endswith(
         f". Note: {path}: its texture {texture.name!r} is missing (looked for {texture}); the mesh is drawn "
         "in its material colour: put it there, or export the model again with its materials")
+
+
+def test_a_point_placed_on_a_z_up_scene_says_whose_axes_its_numbers_are(qtbot, window, tmp_path):
+    """Placed on a z-up mesh, the point is in the design's y-up axes, not the file's: the status line says so
+    (as opening the scene says it was turned); on a y-up one it says the point alone."""
+    from PySide6.QtCore import QPoint, Qt
+
+    y_path, z_path = _z_up_box(tmp_path)
+    window.show()
+    qtbot.waitExposed(window)
+    vp = window.viewport
+    for path, up, axes in ((z_path, "z", " in fogdesign's y-up axes (the scene's z up turned to y up)"),
+                           (y_path, "y", "")):
+        assert window.open_scene(path, up=up)
+        vp.frame_all()
+        window.document.select(4)                                                # the point term
+        window.inspector.editors["point"].place.click()
+        qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, vp.height() // 2))
+        value = window.document.design.terms[4].center
+        assert window.statusBar().currentMessage() == f"Placed point 5 at {value}{axes}"
