@@ -105,8 +105,9 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_fil
 
 
 def automatic_bounds(design, scene, t: float):
-    """The box ``fogdesign export volume`` bakes without ``--bounds``
-    (:func:`fogcore.export.extent.default_box` at time ``t``); ValueError saying why there is none."""
+    """((2, 3) box, note): the box ``fogdesign export volume`` bakes without ``--bounds``
+    (:func:`fogcore.export.extent.default_box` at time ``t``), the note saying how a flat scene's box grew ("" for
+    any other); ValueError saying why there is none."""
     from fogcore.export.extent import default_box
 
     try:
@@ -120,7 +121,8 @@ class VolumeExportDialog(QDialog):
     """The bake's grid: cells per axis, the time (s) and the box (min and max corner, scene units).
 
     The time starts at ``t`` (the editor's), the box at :func:`automatic_bounds` for that time, and
-    follows the time until the user edits it ("Automatic box" brings it back). Without an automatic
+    follows the time until the user edits it ("Automatic box" brings it back); the note under it says how a
+    flat scene's box was given a height. Without an automatic
     box (a design that fills all space, no scene) the box starts empty and says why; OK waits for a
     valid grid. :meth:`grid` and :meth:`times` are what the bake gets.
     """
@@ -162,9 +164,9 @@ class VolumeExportDialog(QDialog):
         """Show :func:`automatic_bounds` at the dialog's time (or why there is none)."""
         self._box_edited = False
         try:
-            low, high = automatic_bounds(self._design, self._scene, self.time.value())
+            (low, high), self._flat = automatic_bounds(self._design, self._scene, self.time.value())
         except ValueError as error:
-            low, high, self._reason = (0.0,) * 3, (0.0,) * 3, str(error)
+            low, high, self._reason, self._flat = (0.0,) * 3, (0.0,) * 3, str(error), ""
         else:
             self._reason = ""
         self.low.set_value(low)
@@ -190,7 +192,7 @@ class VolumeExportDialog(QDialog):
             self.note.setText(self._reason or str(error))
             self.buttons.button(QDialogButtonBox.Ok).setEnabled(False)
         else:
-            self.note.setText("")
+            self.note.setText("" if self._box_edited else self._flat)
             self.buttons.button(QDialogButtonBox.Ok).setEnabled(True)
 
 

@@ -19,6 +19,8 @@ from pathlib import Path
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
 
+from fogcore.export.extent import scene_box_clause
+
 from .export_dialogs import VolumeExportDialog, run_job
 
 NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > Open Scene)."
@@ -26,7 +28,7 @@ NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > 
 
 class SceneExportDialog(VolumeExportDialog):
     """:class:`VolumeExportDialog`'s cells per axis and time, without its box: a scene export bakes over the
-    scene's bounds, as the command line does. :meth:`resolution` and :meth:`time_s` are what the bake gets."""
+    scene's bounds (a flat scene's given the fog's height, the note says how), as the command line does. :meth:`resolution` and :meth:`time_s` are what the bake gets."""
 
     def __init__(self, design, scene, t: float, title: str, parent=None):
         super().__init__(design, scene, t, parent)
@@ -96,7 +98,8 @@ def export_mitsuba_dialog(window) -> list[str]:
         design_file=design_file))
     if not files:
         return []
-    window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}; "
+    window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}"
+                                   f"{scene_box_clause(design, [t], scene)}; "
                                    f"{frame_clause(scene.bounds, scene.up)}{render_hint(Path(folder) / 'scene.xml')}", 15000)
     return files
 
@@ -129,7 +132,7 @@ def export_blender_dialog(window) -> list[str]:
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
-                                   f"and volume.json beside it; {frame_clause(scene.bounds, scene.up)}open it in Blender and "
+                                   f"and volume.json beside it{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}open it in Blender and "
                                    "render with Cycles", 15000)
     return files
 

@@ -33,6 +33,7 @@ import numpy as np
 
 from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
 from .daylight import sky_radiance, sun_irradiance
+from .extent import scene_bake_box, scene_box_clause
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_text, origin_words
 
 INSTALL_HINT = "the blender format needs Blender's bpy module: pip install '.[blender]' in the fogdesign checkout (Python 3.11)"
@@ -209,7 +210,7 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
     from .volume import export_volume
 
     out = Path(out)
-    grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    grid = BakeGrid(tuple(map(tuple, scene_bake_box(design, [t], scene)[0])), resolution)
     origin = local_origin(scene.bounds)
     files = export_volume(design, out.parent, grid, [t], formats=("vdb",), progress=progress, cancel=cancel,
                           design_file=design_file, serves=out.name, origin=origin, up=scene.up)
@@ -388,6 +389,6 @@ def _run(args) -> int:
     files = bake_with_progress(args.design, lambda progress: write_blend(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
         design_file=args.design))
-    print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}; "
-          f"{frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
+    print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}"
+          f"{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
     return 0

@@ -106,11 +106,73 @@ def design_extent(design: FogDesign, times, fraction: float = 0.01) -> np.ndarra
     return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
 
 
-def default_box(design: FogDesign, times, scene=None) -> np.ndarray:
-    """(2, 3) box a bake covers when none is given: the ``scene``'s bounds (a
-    :class:`fogcore.scene.Scene`), else the box of the design's fog over ``times``
-    (:func:`design_extent`, its UnboundedError when the design fills space). Both
+FLAT_SHARE = 0.25
+"""The size a bake box is given along an axis on which the scene is flat (a ground quad) and the design has no
+extent of its own (it fills space: a height fog, a haze), as a share of the scene's largest size: upward from
+the plane along y, centred on it along x or z. A quarter holds a ground fog or a low cloud layer over the whole
+scene (the README's example box is 200 wide and 40 high) without spending the grid's cells on empty sky."""
+
+AXES = "xyz"
+
+
+def _axis_span(lo: float, design_span, largest: float, axis: int) -> tuple[float, float, str]:
+    """(low, high, why) along ``axis`` (0 x, 1 y up, 2 z) of a box whose scene is flat at ``lo``:
+    the design's own extent there joined with the plane, else :data:`FLAT_SHARE` of ``largest``."""
+    if design_span is not None and design_span[1] > design_span[0]:
+        return min(lo, design_span[0]), max(lo, design_span[1]), "where the design's fog is denser than 1% of its peak"
+    size = FLAT_SHARE * largest
+    low = lo if axis == 1 else lo - 0.5 * size
+    return low, low + size, f"{FLAT_SHARE:.0%} of the scene's largest size, {largest:g}, as the design fills space"
+
+
+def scene_bake_box(design: FogDesign, times, scene) -> tuple[np.ndarray, str]:
+    """((2, 3) box, note) a bake over ``scene`` (a :class:`fogcore.scene.Scene`) covers at ``times``, scene units.
+
+    The scene's bounds, except along an axis where they have no size (a flat ground plane): there the box
+    holds the design's own fog (:func:`design_extent`) and the plane, or where the design fills space
+    :data:`FLAT_SHARE` of the scene's largest size. ``note`` says which axis grew and why, "" when the box
+    is the scene's bounds. UnboundedError (one line) for a scene with no size at all and a design that
+    fills space."""
+    box = np.array(scene.bounds, dtype=np.float64)
+    size = box[1] - box[0]
+    flat = [axis for axis in range(3) if not size[axis] > 0]
+    if not flat:
+        return box, ""
+    try:
+        extent = design_extent(design, times)
+    except UnboundedError as error:
+        if not size.max() > 0:
+            raise UnboundedError(f"the scene's bounds have no size and the design's {error}; "
+                                 "give a scene with some extent or --bounds x0,y0,z0,x1,y1,z1") from None
+        extent = None
+    words = []
+    for axis in flat:
+        span = None if extent is None else (extent[0, axis], extent[1, axis])
+        box[0, axis], box[1, axis], why = _axis_span(box[0, axis], span, float(size.max()), axis)
+        words.append(f"{AXES[axis]} {box[0, axis]:g} to {box[1, axis]:g} ({why})")
+    return box, f"the scene is flat in {', '.join(AXES[a] for a in flat)}, so the box takes {'; '.join(words)}"
+
+
+def default_box(design: FogDesign, times, scene=None) -> tuple[np.ndarray, str]:
+    """((2, 3) box, note) a bake covers when none is given: :func:`scene_bake_box` over ``scene``
+    (a :class:`fogcore.scene.Scene`), else the box of the design's fog over ``times``
+    (:func:`design_extent`, its UnboundedError when the design fills space; note ""). Both
     ``fogdesign export volume`` and the editor's volume dialog start from it."""
     if scene is not None:
-        return np.asarray(scene.bounds, dtype=np.float64)
-    return design_extent(design, times)
+        return scene_bake_box(design, times, scene)
+    return design_extent(design, times), ""
+
+
+
+def flat_clause(box, note: str) -> str:
+    """``; box (..) to (..): NOTE`` for a flat scene's grown ``box`` ((2, 3), scene units; ``note`` from
+    :func:`scene_bake_box`), nothing when ``note`` is "": what a summary line and the editor's status bar end with."""
+    from .grid import box_text
+
+    return f"; box {box_text(*box)}: {note}" if note else ""
+
+
+def scene_box_clause(design: FogDesign, times, scene) -> str:
+    """:func:`flat_clause` of the box a bake over ``scene`` at ``times`` covers (:func:`scene_bake_box`): what the
+    scene exports' summary line and the editor's status bar say of a flat scene, nothing for any other."""
+    return flat_clause(*scene_bake_box(design, times, scene))

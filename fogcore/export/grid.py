@@ -38,7 +38,7 @@ class BakeGrid:
         if lo.shape != (3,) or hi.shape != (3,) or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise GridError(f"bounds {self.bounds}: give six finite numbers x0,y0,z0,x1,y1,z1")
         if np.abs(np.concatenate([lo, hi])).max() > FLOAT32_MAX:
-            raise GridError(f"bounds {_corners(lo, hi)}: the files store the box as 32-bit floats; give corners "
+            raise GridError(f"bounds {box_text(lo, hi)}: the files store the box as 32-bit floats; give corners "
                             f"within +-{FLOAT32_MAX:.3g}")
         if not np.all(hi > lo):
             raise GridError(f"bounds {self.bounds}: the max corner must exceed the min corner on every axis")
@@ -97,7 +97,8 @@ class BakeGrid:
         return m
 
 
-def _corners(lo, hi) -> str:
+def box_text(lo, hi) -> str:
+    """``(-50, 0, -50) to (50, 25, 50)``: a box's min and max corners (scene units) as a one-line message says them."""
     return f"({', '.join(f'{v:g}' for v in lo)}) to ({', '.join(f'{v:g}' for v in hi)})"
 
 
@@ -117,8 +118,11 @@ def parse_bounds(text: str, flag: str = "--bounds") -> tuple[tuple[float, ...], 
     """``"x0,y0,z0,x1,y1,z1"`` -> ((x0, y0, z0), (x1, y1, z1)), max above min on each axis."""
     v = parse_numbers(text, flag, 6, "-100,0,-100,100,40,100")
     lo, hi = tuple(v[:3]), tuple(v[3:])
-    if not all(b > a for a, b in zip(lo, hi)):
-        raise GridError(f"{flag} {text!r}: each of x1, y1, z1 must exceed x0, y0, z0")
+    flat = [axis for axis, a, b in zip("xyz", lo, hi) if not b > a]
+    if flat:
+        raise GridError(f"{flag} {text!r}: each of x1, y1, z1 must exceed x0, y0, z0 ({', '.join(f'{a}1' for a in flat)} "
+                        f"{'does' if len(flat) == 1 else 'do'} not): give the box a size on every axis, or leave {flag} out to bake over the scene's "
+                        "bounds (a flat scene's box is given the fog's height)")
     return lo, hi
 
 

@@ -31,6 +31,7 @@ import numpy as np
 from ..overwrite import check_replaceable, has_header
 from .cli_common import add_scene_bake_arguments, bake_with_progress, check_out_folder, guarded, scene_bake_inputs
 from .daylight import sky_radiance, sun_irradiance
+from .extent import scene_bake_box, scene_box_clause
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_words
 
 CLI_VARIANT = "scalar_rgb"
@@ -183,7 +184,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 
     out_dir = Path(out_dir)
     cam = scene.camera(camera)
-    grid = BakeGrid(tuple(map(tuple, scene.bounds)), resolution)
+    grid = BakeGrid(tuple(map(tuple, scene_bake_box(design, [t], scene)[0])), resolution)
     origin = local_origin(scene.bounds)
     earlier = ["scene.xml", "meshes"] if has_header(out_dir / "scene.xml", XML_MARK) else []
     check_replaceable(out_dir, ["scene.xml", "meshes"], earlier)
@@ -232,6 +233,6 @@ def _run(args) -> int:
     bake_with_progress(args.design, lambda progress: write_mitsuba(
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
         design_file=args.design))
-    print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol; "
-          f"{frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
+    print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol"
+          f"{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
     return 0

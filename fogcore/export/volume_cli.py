@@ -19,16 +19,16 @@ def add_arguments(p) -> None:
 def default_bounds(design, times, scene_path=None, design_file="the design", up=None):
     """:func:`~fogcore.export.extent.default_box` for the command line: the scene loaded from
     ``scene_path`` (its mesh's up axis ``up``, see :func:`~fogcore.scene.load_scene`), and a design
-    that fills space told to give --bounds or --scene."""
+    that fills space told to give --bounds or --scene: ((2, 3) box, note), the note saying how the box of a
+    flat scene grew ("" for any other)."""
     from .extent import UnboundedError, default_box
 
-    scene = None
     if scene_path is not None:
         from ..scene import load_scene
 
-        scene = load_scene(scene_path, up=up)
+        return default_box(design, times, load_scene(scene_path, up=up))
     try:
-        return default_box(design, times, scene)
+        return default_box(design, times)
     except UnboundedError as error:
         raise UnboundedError(f"{design_file}: {error}, so the design has no box of its own to bake; "
                              "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE") from None
@@ -40,6 +40,7 @@ def run(args) -> int:
 
 def _run(args) -> int:
     from ..scene_flags import check_up
+    from .extent import flat_clause
     from .volume import export_volume
 
     check_up(args)
@@ -47,12 +48,13 @@ def _run(args) -> int:
     out = check_out_folder(args.out)
     bounds = parse_bounds(args.bounds) if args.bounds else None
     design = load_design(args.design)
-    if bounds is None:
-        bounds = default_bounds(design, times, args.scene, args.design, args.up)
+    bounds, note = (bounds, "") if bounds is not None else default_bounds(design, times, args.scene, args.design,
+                                                                          args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
     files = bake_with_progress(args.design, lambda progress: export_volume(
         design, out, grid, times, design_file=args.design, progress=progress))
     nx, ny, nz = grid.resolution
     print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
-          f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})")
+          f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})"
+          f"{flat_clause(grid.bounds, note)}")
     return 0

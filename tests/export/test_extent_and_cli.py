@@ -11,7 +11,8 @@ import pytest
 import fogcore
 from volume_samples import SCENES
 from fogcore.export.extent import UnboundedError, design_extent
-from fogcore.export.grid import GridError, parse_times
+from fogcore.export.grid import BakeGrid, GridError, parse_times
+from fogcore.scene import load_scene
 
 FINITE = {"format": "fogdesign", "version": 1, "name": "finite",
           "wind": {"velocity": [2.0, 0.0, 0.0]},
@@ -97,6 +98,9 @@ def test_export_volume_on_the_command_line(tmp_path):
     (["--resolution", "4,4"], "--resolution '4,4'"),
     (["--bounds", "0,0,0,1,1"], "--bounds '0,0,0,1,1': give 6 finite numbers"),
     (["--bounds", "0,0,0,1,-1,1"], "each of x1, y1, z1 must exceed"),
+    # a flat box given on purpose: the axis named, and the fix (a size, or the scene's own box)
+    (["--bounds", "0,0,0,1,0,1"], "--bounds '0,0,0,1,0,1': each of x1, y1, z1 must exceed x0, y0, z0 (y1 does not): "
+                                  "give the box a size on every axis, or leave --bounds out"),
     (["--time", "0:x:1"], "--time '0:x:1'"),
     # a box a .vol header cannot hold, cells OpenVDB's transform refuses: both were internal errors
     (["--bounds=-1e300,0,0,1e300,1,1"], "the files store the box as 32-bit floats"),
@@ -114,6 +118,49 @@ def test_a_design_without_extent_and_no_bounds_is_refused(tmp_path):
     line, = result.stderr.strip().splitlines()
     assert "fig8-point-potentials.json: term 0 'haze' (constant) fills all space" in line
     assert "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE" in line
+
+
+def dense_points(design, lo, hi, n=41):
+    """The points of an n^3 lattice over the box ``lo``..``hi`` where the design's K exceeds 1% of its largest
+    there: where a bake must reach."""
+    x, y, z = np.meshgrid(*(np.linspace(a, b, n) for a, b in zip(lo, hi)), indexing="ij")
+    points = np.stack([x.ravel(), y.ravel(), z.ravel()], 1)
+    k = design.density(points)
+    return points[k > 0.01 * k.max()]
+
+
+def test_a_flat_ground_bakes_the_fog_above_it(tmp_path, flat_ground):
+    """A scene that is one quad at y = 0 (bounds 0 high) was refused ("the max corner must exceed the min corner");
+    now its box takes x and z from the scene and y from the fog: the puff's 1% region, or for a height fog that
+    fills space, 25% of the scene's 100 up from the ground. The line says the box."""
+    for design, y_range in ((flat_ground.haze, (0.0, 25.0)), (flat_ground.puff, None)):
+        out = tmp_path / design.stem
+        result = fogdesign("export", "volume", design, "--scene", flat_ground.scene, "--out", out,
+                           "--resolution", "4,8,4")
+        assert result.returncode == 0, result.stderr
+        doc = json.loads((out / "volume.json").read_text())
+        (x0, y0, z0), (x1, y1, z1) = doc["bounds"]
+        assert (x0, z0, x1, z1) == (-50, -50, 50, 50)
+        fog = fogcore.load(design)
+        if y_range is not None:
+            assert (y0, y1) == y_range
+        else:                              # every point of the puff above 1% of its peak, the ground included
+            dense = dense_points(fog, (-50, -30, -50), (50, 40, 50))
+            assert y0 <= min(0.0, dense[:, 1].min()) and y1 >= dense[:, 1].max() and y1 - y0 < 40
+        assert f"; box ({x0:g}, {y0:g}, {z0:g}) to ({x1:g}, {y1:g}, {z1:g}): the scene is flat in y" in result.stdout
+        grid = BakeGrid(tuple(map(tuple, doc["bounds"])), (4, 8, 4))
+        z, y, x = np.meshgrid(grid.centers(2), grid.centers(1), grid.centers(0), indexing="ij")
+        np.testing.assert_allclose(np.load(out / "density.npy").ravel(),
+                                   fog.density(np.stack([x.ravel(), y.ravel(), z.ravel()], 1)), rtol=1e-5, atol=1e-30)
+
+
+def test_a_scene_with_height_keeps_its_bounds_and_its_line(tmp_path):
+    result = fogdesign("export", "volume", SCENES / "fig10-bridge-wind.json", "--scene", SCENES / "countryside.json",
+                       "--out", tmp_path / "o", "--resolution", "4")
+    assert result.returncode == 0, result.stderr
+    assert "; box" not in result.stdout and result.stdout.rstrip().endswith("volume.json)")
+    scene = load_scene(SCENES / "countryside.json")
+    assert json.loads((tmp_path / "o" / "volume.json").read_text())["bounds"] == scene.bounds.tolist()
 
 
 def test_bad_files_exit_1(tmp_path):
