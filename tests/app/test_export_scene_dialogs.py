@@ -260,3 +260,26 @@ def test_a_far_scene_is_exported_about_a_world_point_the_status_bar_names(window
     if fmt == "mitsuba":
         lookat = ET.parse(out / "scene.xml").getroot().find("sensor/transform/lookat").attrib
         assert np.fromstring(lookat["origin"], sep=",") == pytest.approx(eye - (5e6, 300.0, -4e6), abs=1e-6)
+
+
+def test_a_flat_ground_exports_to_mitsuba_with_the_fog_above_it(window, tmp_path, monkeypatch, errors, flat_ground):
+    """One quad at y = 0 under a height fog: the export failed ("the max corner must exceed the min corner");
+    now the files are the command line's, the fog box 25 high, and the dialog and the status bar say the box."""
+    assert window.open_design(flat_ground.haze) and window.open_scene(flat_ground.scene)
+    out, cli = tmp_path / "editor", tmp_path / "cli"
+    opened = accept_with(monkeypatch, 4)
+    pick_folder(monkeypatch, out)
+    window.export_mitsuba_action.trigger()
+    assert export_scene_dialogs.export_camera(window) == "default"
+    assert errors == [] and "the scene is flat in y" in opened[0].note.text()
+    assert json.loads((out / "volume.json").read_text())["bounds"] == [[-50, 0, -50], [50, 25, 50]]
+    assert "; box (-50, 0, -50) to (50, 25, 50): the scene is flat in y" in window.statusBar().currentMessage()
+    result = python("-m", "fogcore.cli", "export", "mitsuba", flat_ground.haze, "--scene", flat_ground.scene,
+                    "--resolution", "4", "--out", cli)       # the view at the scene's camera, 'default'
+    assert result.returncode == 0, result.stderr
+    mine, theirs = tree(out), tree(cli)
+    assert sorted(mine) == sorted(theirs) and all(mine[n] == theirs[n] for n in ("density.vol", "scene.xml"))
+    import mitsuba as mi
+
+    mi.set_variant("scalar_rgb")
+    assert mi.load_file(str(out / "scene.xml")).bbox().max.y == pytest.approx(25.0)

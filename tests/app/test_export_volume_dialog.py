@@ -196,3 +196,18 @@ def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_othe
     labels = [form.itemAt(row, QFormLayout.LabelRole).widget() for row in range(form.rowCount())
               if form.itemAt(row, QFormLayout.LabelRole) is not None]
     assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells per axis", "Time", "Box min", "Box max"]
+
+
+def test_a_flat_ground_starts_with_a_box_that_holds_the_fog_and_bakes(window, tmp_path, monkeypatch, flat_ground):
+    """A scene that is one quad at y = 0 (bounds 0 high): the automatic box was 0 high and OK stayed disabled;
+    now it is the scene's x and z and the puff's 1% region in y, the note says so, and the bake runs."""
+    assert window.open_design(flat_ground.puff) and window.open_scene(flat_ground.scene)
+    out = tmp_path / "out"
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(out)))
+    opened = accept_with(monkeypatch, lambda dialog: dialog.cells.setValue(4))
+    window.export_volume_action.trigger()
+    assert "the scene is flat in y" in opened[0].note.text()
+    (x0, y0, z0), (x1, y1, z1) = json.loads((out / "volume.json").read_text())["bounds"]
+    assert (x0, z0, x1, z1) == pytest.approx((-50, -50, 50, 50))
+    low, high = design_extent(window.document.design, [0.0])
+    assert (y0, y1) == pytest.approx((low[1], high[1]), abs=1e-4) and y0 < 0 < 5 < y1    # the puff at 5 inside

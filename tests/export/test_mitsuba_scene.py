@@ -88,3 +88,22 @@ def test_a_design_name_with_dashes_keeps_scene_xml_well_formed(tmp_path):
     comment = ET.parse(tmp_path / "m" / "scene.xml", ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
     texts = [c.text for c in comment.getroot().iter(ET.Comment)]
     assert texts and texts[0].startswith(" fogdesign: bridge - <draft> & 'final'")
+
+
+def test_a_flat_ground_exports_and_loads_with_the_fog_above_it(tmp_path, flat_ground):
+    """One quad at y = 0 (bounds 0 high), under a height fog: the export was refused; now it writes a scene whose
+    fog box (Mitsuba's own bounding box of what it loaded) stands 25 (25% of the scene's 100) above the ground."""
+    import mitsuba as mi
+
+    mi.set_variant("scalar_rgb")
+    out = tmp_path / "m"
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "export", "mitsuba", str(flat_ground.haze),
+                             "--scene", str(flat_ground.scene), "--resolution", "4", "--out", str(out)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "; box (-50, 0, -50) to (50, 25, 50): the scene is flat in y" in result.stdout
+    scene = mi.load_file(str(out / "scene.xml"))
+    box = scene.bbox()
+    np.testing.assert_allclose([list(box.min), list(box.max)], [[-50, 0, -50], [50, 25, 50]], atol=1e-4)
+    vol = np.frombuffer((out / "density.vol").read_bytes()[48:], "<f4")
+    assert vol.size == 4 ** 3 and vol.max() > 0
