@@ -166,7 +166,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
 
     ``camera``: the name of one of the scene's cameras, None for its default, or a
     :class:`~fogcore.scene.Camera` (the editor's view); ``resolution``: cells per axis over the scene's
-    bounds; ``t``: the time baked, seconds; ``progress(done, total)`` after each slab; ``cancel()`` polled
+    bounds (an axis on which the scene is flat grown to hold the fog, :func:`~fogcore.export.extent.scene_bake_box`); ``t``: the time baked, seconds; ``progress(done, total)`` after each slab; ``cancel()`` polled
     before each slab (true: :class:`~fogcore.export.volume.Cancelled`, nothing written); ``design_file``: the
     design's file as ``volume.json``'s ``"design"`` records it (None, written null: a design never saved).
 

@@ -12,8 +12,9 @@ def add_arguments(p) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (created if missing; a file of the same name "
                                                             "is replaced only if an earlier export wrote it)")
     p.add_argument("--bounds", metavar="x0,y0,z0,x1,y1,z1",
-                   help="the box to bake, scene units (default: the scene's bounds with --scene, "
-                        "else the box of the design's fog denser than 1%% of its peak)")
+                   help="the box to bake, scene units (default: the scene's bounds with --scene, an axis on which "
+                        "the scene is flat given the fog's extent or 25%% of the scene's size; else the box of the "
+                        "design's fog denser than 1%% of its peak)")
 
 
 def default_bounds(design, times, scene_path=None, design_file="the design", up=None):
