@@ -116,13 +116,14 @@ AXES = "xyz"
 
 
 def _axis_span(lo: float, design_span, largest: float, axis: int) -> tuple[float, float, str]:
-    """(low, high, why) along ``axis`` (0 x, 1 y up, 2 z) of a box whose scene is flat at ``lo``:
+    """(low, high, why) along ``axis`` (0 x, 1 y up, 2 z) of a box whose scene is flat at ``lo`` (scene units):
     the design's own extent there joined with the plane, else :data:`FLAT_SHARE` of ``largest``."""
     if design_span is not None and design_span[1] > design_span[0]:
         return min(lo, design_span[0]), max(lo, design_span[1]), "where the design's fog is denser than 1% of its peak"
     size = FLAT_SHARE * largest
     low = lo if axis == 1 else lo - 0.5 * size
-    return low, low + size, f"{FLAT_SHARE:.0%} of the scene's largest size, {largest:g}, as the design fills space"
+    return low, low + size, (f"{FLAT_SHARE:.0%} of the scene's largest size, {largest:g}, as the design's fog "
+                             "has no extent of its own")
 
 
 def scene_bake_box(design: FogDesign, times, scene) -> tuple[np.ndarray, str]:
@@ -131,8 +132,8 @@ def scene_bake_box(design: FogDesign, times, scene) -> tuple[np.ndarray, str]:
     The scene's bounds, except along an axis where they have no size (a flat ground plane): there the box
     holds the design's own fog (:func:`design_extent`) and the plane, or where the design fills space
     :data:`FLAT_SHARE` of the scene's largest size. ``note`` says which axis grew and why, "" when the box
-    is the scene's bounds. UnboundedError (one line) for a scene with no size at all and a design that
-    fills space."""
+    is the scene's bounds. A scene has a size on one axis at least (:func:`~fogcore.scene.load_scene` refuses
+    a mesh whose vertices are all at one point)."""
     box = np.array(scene.bounds, dtype=np.float64)
     size = box[1] - box[0]
     flat = [axis for axis in range(3) if not size[axis] > 0]
@@ -140,10 +141,7 @@ def scene_bake_box(design: FogDesign, times, scene) -> tuple[np.ndarray, str]:
         return box, ""
     try:
         extent = design_extent(design, times)
-    except UnboundedError as error:
-        if not size.max() > 0:
-            raise UnboundedError(f"the scene's bounds have no size and the design's {error}; "
-                                 "give a scene with some extent or --bounds x0,y0,z0,x1,y1,z1") from None
+    except UnboundedError:
         extent = None
     words = []
     for axis in flat:
@@ -161,7 +159,6 @@ def default_box(design: FogDesign, times, scene=None) -> tuple[np.ndarray, str]:
     if scene is not None:
         return scene_bake_box(design, times, scene)
     return design_extent(design, times), ""
-
 
 
 def flat_clause(box, note: str) -> str:
