@@ -12,23 +12,24 @@ def add_arguments(p) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (created if missing; a file of the same name "
                                                             "is replaced only if an earlier export wrote it)")
     p.add_argument("--bounds", metavar="x0,y0,z0,x1,y1,z1",
-                   help="the box to bake, scene units (default: the scene's bounds with --scene, "
-                        "else the box of the design's fog denser than 1%% of its peak)")
+                   help="the box to bake, scene units (default: the scene's bounds with --scene, an axis on which "
+                        "the scene is flat given the fog's extent or 25%% of the scene's size; else the box of the "
+                        "design's fog denser than 1%% of its peak)")
 
 
 def default_bounds(design, times, scene_path=None, design_file="the design", up=None):
     """:func:`~fogcore.export.extent.default_box` for the command line: the scene loaded from
     ``scene_path`` (its mesh's up axis ``up``, see :func:`~fogcore.scene.load_scene`), and a design
-    that fills space told to give --bounds or --scene."""
+    that fills space told to give --bounds or --scene: ((2, 3) box, note), the note saying how the box of a
+    flat scene grew ("" for any other)."""
     from .extent import UnboundedError, default_box
 
-    scene = None
     if scene_path is not None:
         from ..scene import load_scene
 
-        scene = load_scene(scene_path, up=up)
+        return default_box(design, times, load_scene(scene_path, up=up))
     try:
-        return default_box(design, times, scene)
+        return default_box(design, times)
     except UnboundedError as error:
         raise UnboundedError(f"{design_file}: {error}, so the design has no box of its own to bake; "
                              "give --bounds x0,y0,z0,x1,y1,z1 or --scene SCENE") from None
@@ -40,6 +41,7 @@ def run(args) -> int:
 
 def _run(args) -> int:
     from ..scene_flags import check_up
+    from .extent import flat_clause
     from .volume import export_volume
 
     check_up(args)
@@ -47,12 +49,13 @@ def _run(args) -> int:
     out = check_out_folder(args.out)
     bounds = parse_bounds(args.bounds) if args.bounds else None
     design = load_design(args.design)
-    if bounds is None:
-        bounds = default_bounds(design, times, args.scene, args.design, args.up)
+    bounds, note = (bounds, "") if bounds is not None else default_bounds(design, times, args.scene, args.design,
+                                                                          args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
     files = bake_with_progress(args.design, lambda progress: export_volume(
         design, out, grid, times, design_file=args.design, progress=progress))
     nx, ny, nz = grid.resolution
     print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
-          f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})")
+          f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})"
+          f"{flat_clause(grid.bounds, note)}")
     return 0
