@@ -24,7 +24,7 @@ from fogcore.export.local_frame import local_design, local_origin, origin_text, 
 from fogcore.export.openvdb_module import openvdb
 import browser
 from designs import DESIGNS, segments
-from volume_samples import python
+from volume_samples import mitsuba_render, python
 
 FAR = (5e6 + 0.3, 300.0, -4e6 - 0.2)
 ORIGIN = (5000000.0, 301.0, -4000000.0)
@@ -90,9 +90,6 @@ def _ply_vertices(path) -> np.ndarray:
 
 
 def test_a_far_scene_renders_in_mitsuba_as_at_the_origin(tmp_path):
-    import mitsuba as mi
-
-    mi.set_variant("scalar_rgb")
     (near, near_line), (far, far_line) = (_export(tmp_path, "mitsuba", offset, name)
                                           for offset, name in (((0.0, 0.0, 0.0), "near"), (FAR, "far")))
     assert "world point" not in near_line and "world point" not in (near / "scene.xml").read_text()
@@ -108,15 +105,7 @@ def test_a_far_scene_renders_in_mitsuba_as_at_the_origin(tmp_path):
     np.testing.assert_allclose(far_box, near_box + np.tile(shift, 2), atol=1e-6)
 
     def render(folder, seed=0, fog=True):
-        scene = mi.load_file(str(folder / "scene.xml"))
-        if not fog:
-            params = mi.traverse(scene)
-            params[next(k for k in params.keys() if k.endswith("scale"))] = 0.0
-            params.update()
-        sensor = mi.load_dict({"type": "perspective", "fov": 50.0, "fov_axis": "y",
-                               "to_world": scene.sensors()[0].world_transform(),
-                               "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "box"}}})
-        return np.array(mi.render(scene, sensor=sensor, spp=SPP, seed=seed))[..., :3]
+        return mitsuba_render(folder / "scene.xml", 50.0, (W, H), SPP, seed=seed, fog=fog)
 
     _assert_same_render(render(near), render(near, seed=1), render(far), render(near, fog=False), "mitsuba")
 

@@ -21,7 +21,7 @@ import numpy as np
 from PIL import Image
 
 from fogcore.export.daylight import LUMINANCE
-from volume_samples import python
+from volume_samples import mitsuba_render, python
 
 W, H, SPP = 64, 48, 16
 TOLERANCE = 0.006
@@ -67,17 +67,8 @@ def _export(folder, fmt: str):
 
 def _mitsuba(folder) -> np.ndarray:
     """The mean colour of the exported Mitsuba scene rendered without its fog (the medium's scale 0)."""
-    import mitsuba as mi
-
-    mi.set_variant("scalar_rgb")
-    scene = mi.load_file(str(_export(folder, "mitsuba") / "scene.xml"))
-    params = mi.traverse(scene)
-    params[next(k for k in params.keys() if k.endswith("scale"))] = 0.0
-    params.update()
-    sensor = mi.load_dict({"type": "perspective", "fov": 30.0, "fov_axis": "y",
-                           "to_world": scene.sensors()[0].world_transform(),
-                           "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "box"}}})
-    return np.array(mi.render(scene, sensor=sensor, spp=SPP))[..., :3].reshape(-1, 3).mean(axis=0)
+    image = mitsuba_render(_export(folder, "mitsuba") / "scene.xml", 30.0, (W, H), SPP, fog=False)
+    return image.reshape(-1, 3).mean(axis=0)
 
 
 RENDER_BLENDS = f"""

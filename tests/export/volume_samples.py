@@ -45,3 +45,23 @@ def python(*args, timeout=300):
                             env=env)
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     return result
+
+
+def mitsuba_render(scene_xml, fov_y: float, size: tuple[int, int], spp: int, seed: int = 0,
+                   fog: bool = True) -> np.ndarray:
+    """An exported Mitsuba scene rendered from its own sensor's place (``fov_y`` degrees, ``size`` =
+    (width, height) pixels, a box filter), linear RGB (height, width, 3); ``fog=False`` sets the
+    medium's scale to 0 (the scene as lit, without its fog)."""
+    import mitsuba as mi
+
+    mi.set_variant("scalar_rgb")
+    scene = mi.load_file(str(scene_xml))
+    if not fog:
+        params = mi.traverse(scene)
+        params[next(k for k in params.keys() if k.endswith("scale"))] = 0.0
+        params.update()
+    width, height = size
+    sensor = mi.load_dict({"type": "perspective", "fov": fov_y, "fov_axis": "y",
+                           "to_world": scene.sensors()[0].world_transform(),
+                           "film": {"type": "hdrfilm", "width": width, "height": height, "rfilter": {"type": "box"}}})
+    return np.array(mi.render(scene, sensor=sensor, spp=spp, seed=seed))[..., :3]
