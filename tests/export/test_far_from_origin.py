@@ -24,7 +24,7 @@ from fogcore.export.local_frame import local_design, local_origin, origin_text, 
 from fogcore.export.openvdb_module import openvdb
 import browser
 from designs import DESIGNS, segments
-from volume_samples import mitsuba_render, python
+from volume_samples import CYCLES_RENDER, mitsuba_render, python
 
 FAR = (5e6 + 0.3, 300.0, -4e6 - 0.2)
 ORIGIN = (5000000.0, 301.0, -4000000.0)
@@ -110,21 +110,9 @@ def test_a_far_scene_renders_in_mitsuba_as_at_the_origin(tmp_path):
     _assert_same_render(render(near), render(near, seed=1), render(far), render(near, fog=False), "mitsuba")
 
 
-RENDER_BLENDS = f"""
-import json, sys, numpy as np, bpy
+RENDER_BLENDS = CYCLES_RENDER + f"""
 def render(path, seed=0, fog=True):
-    bpy.ops.wm.open_mainfile(filepath=path)
-    scene = bpy.context.scene
-    scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = {W}, {H}, {SPP}
-    scene.cycles.seed = seed
-    bpy.data.objects["fog"].hide_render = not fog
-    scene.render.image_settings.file_format = "OPEN_EXR"
-    scene.render.filepath = path + ".exr"
-    bpy.ops.render.render(write_still=True)
-    image = bpy.data.images.load(scene.render.filepath)
-    pixels = np.empty({W} * {H} * 4, np.float32)
-    image.pixels.foreach_get(pixels)
-    return pixels.reshape({H}, {W}, 4)[::-1, :, :3]
+    return cycles_render(path, {W}, {H}, {SPP}, seed=seed, fog=fog)
 near, far, out = sys.argv[1:4]
 np.savez(out, near=render(near), near_reseeded=render(near, seed=1), clear=render(near, fog=False), far=render(far))
 found = {{}}

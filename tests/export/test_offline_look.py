@@ -21,7 +21,7 @@ import numpy as np
 from PIL import Image
 
 from fogcore.export.daylight import LUMINANCE
-from volume_samples import mitsuba_render, python
+from volume_samples import CYCLES_RENDER, mitsuba_render, python
 
 W, H, SPP = 64, 48, 16
 TOLERANCE = 0.006
@@ -71,21 +71,12 @@ def _mitsuba(folder) -> np.ndarray:
     return image.reshape(-1, 3).mean(axis=0)
 
 
-RENDER_BLENDS = f"""
-import json, sys, numpy as np, bpy
+RENDER_BLENDS = CYCLES_RENDER + f"""
 found = {{}}
 for path in sys.argv[1:]:
-    bpy.ops.wm.open_mainfile(filepath=path)
+    image = cycles_render(path, {W}, {H}, {SPP}, fog=False)
     scene = bpy.context.scene
-    scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = {W}, {H}, {SPP}
-    bpy.data.objects["fog"].hide_render = True
-    scene.render.image_settings.file_format = "OPEN_EXR"
-    scene.render.filepath = path + ".exr"
-    bpy.ops.render.render(write_still=True)
-    image = bpy.data.images.load(scene.render.filepath)
-    pixels = np.empty({W} * {H} * 4, np.float32)
-    image.pixels.foreach_get(pixels)
-    found[path] = {{"mean": pixels.reshape(-1, 4)[:, :3].mean(axis=0).tolist(),
+    found[path] = {{"mean": image.reshape(-1, 3).mean(axis=0).tolist(),
                    "view": [scene.view_settings.view_transform, scene.view_settings.look,
                             scene.view_settings.exposure, scene.view_settings.gamma]}}
 print("fogdesign-means", json.dumps(found))

@@ -65,3 +65,24 @@ def mitsuba_render(scene_xml, fov_y: float, size: tuple[int, int], spp: int, see
                            "to_world": scene.sensors()[0].world_transform(),
                            "film": {"type": "hdrfilm", "width": width, "height": height, "rfilter": {"type": "box"}}})
     return np.array(mi.render(scene, sensor=sensor, spp=spp, seed=seed))[..., :3]
+
+
+#: Python for Blender's own interpreter (a script run with ``python``): ``cycles_render(path, width,
+#: height, spp, seed=0, fog=True)`` opens an exported .blend and renders it in Cycles, linear RGB
+#: (height, width, 3), top row first; ``fog=False`` hides the fog object. A script starts with it.
+CYCLES_RENDER = """
+import json, sys, numpy as np, bpy
+def cycles_render(path, width, height, spp, seed=0, fog=True):
+    bpy.ops.wm.open_mainfile(filepath=path)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.cycles.samples = width, height, spp
+    scene.cycles.seed = seed
+    bpy.data.objects["fog"].hide_render = not fog
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.filepath = path + ".exr"
+    bpy.ops.render.render(write_still=True)
+    image = bpy.data.images.load(scene.render.filepath)
+    pixels = np.empty(width * height * 4, np.float32)
+    image.pixels.foreach_get(pixels)
+    return pixels.reshape(height, width, 4)[::-1, :, :3]
+"""
