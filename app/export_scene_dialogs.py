@@ -78,9 +78,25 @@ def _bake(window, what: str, title: str, bake) -> list[str]:
     return files
 
 
+def _bake_scene(window, what: str, title: str, dialog, write, target):
+    """Bake the open design over the open scene into ``target`` with ``write`` (``write_mitsuba`` or
+    ``write_blend_apart``) at the dialog's cells and time, from the view's camera (:func:`_bake`).
+
+    Returns (the paths written, [] when cancelled or failed; the camera; the flat scene's box clause;
+    the far scene's local frame clause), the last two as the command line's summary says them. A
+    design never saved gets null as volume.json's file."""
+    from fogcore.export.local_frame import frame_clause
+
+    design, scene, camera = window.document.design, window.view.scene, export_camera(window)
+    resolution, t, design_file = dialog.resolution(), dialog.time_s(), window.document.path or None
+    files = _bake(window, what, title, lambda progress, cancel: write(
+        design, scene, target, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
+        design_file=design_file))
+    return files, camera, scene_box_clause(design, [t], scene), frame_clause(scene.bounds, scene.up)
+
+
 def export_mitsuba_dialog(window) -> list[str]:
     """Ask for the grid and the folder, write the Mitsuba 3 scene there; returns the paths written."""
-    from fogcore.export.local_frame import frame_clause
     from fogcore.export.mitsuba import render_hint, write_mitsuba
 
     what, title = "Mitsuba 3 scene", "Export Mitsuba 3 scene"
@@ -90,24 +106,17 @@ def export_mitsuba_dialog(window) -> list[str]:
     folder = QFileDialog.getExistingDirectory(window, "Export the Mitsuba 3 scene into folder", window._folder())
     if not folder:
         return []
-    design, scene, camera = window.document.design, window.view.scene, export_camera(window)
-    design_file = window.document.path or None          # never saved: volume.json's file is null
-    resolution, t = dialog.resolution(), dialog.time_s()
-    files = _bake(window, what, title, lambda progress, cancel: write_mitsuba(
-        design, scene, folder, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
-        design_file=design_file))
+    files, camera, box, frame = _bake_scene(window, what, title, dialog, write_mitsuba, folder)
     if not files:
         return []
-    window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}"
-                                   f"{scene_box_clause(design, [t], scene)}; "
-                                   f"{frame_clause(scene.bounds, scene.up)}{render_hint(Path(folder) / 'scene.xml')}", 15000)
+    window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}{box}; "
+                                   f"{frame}{render_hint(Path(folder) / 'scene.xml')}", 15000)
     return files
 
 
 def export_blender_dialog(window) -> list[str]:
     """Ask for the grid and the .blend, write it (density.vdb and volume.json beside it); returns the paths."""
     from fogcore.export.blender import INSTALL_HINT, bpy_available, write_blend_apart
-    from fogcore.export.local_frame import frame_clause
 
     what, title = "Blender scene", "Export Blender scene"
     if window.view.scene is not None and not bpy_available():
@@ -123,17 +132,12 @@ def export_blender_dialog(window) -> list[str]:
         return []
     if Path(path).suffix.lower() != ".blend":
         path += ".blend"
-    design, scene, camera = window.document.design, window.view.scene, export_camera(window)
-    design_file = window.document.path or None          # never saved: volume.json's file is null
-    resolution, t = dialog.resolution(), dialog.time_s()
-    files = _bake(window, what, title, lambda progress, cancel: write_blend_apart(
-        design, scene, path, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
-        design_file=design_file))
+    files, camera, box, frame = _bake_scene(window, what, title, dialog, write_blend_apart, path)
     if not files:
         return []
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
-                                   f"and volume.json beside it{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}open it in Blender and "
-                                   "render with Cycles", 15000)
+                                   f"and volume.json beside it{box}; {frame}open it in Blender and render with Cycles",
+                                   15000)
     return files
 
 
