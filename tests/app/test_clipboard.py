@@ -11,6 +11,7 @@ import fogcore
 from fogcore import io
 
 from app.term_clipboard import MIME
+from call_counts import counted
 
 
 @pytest.fixture
@@ -154,15 +155,8 @@ def test_a_pasted_design_is_parsed_and_checked_once(window, monkeypatch):
     from fogcore import json_strict
 
     calls = {"parse": 0, "from_dict": 0}
-
-    def counted(name, real):
-        def call(*args, **kwargs):
-            calls[name] += 1
-            return real(*args, **kwargs)
-        return call
-
-    monkeypatch.setattr(json_strict, "parse", counted("parse", json_strict.parse))
-    monkeypatch.setattr(io, "from_dict", counted("from_dict", io.from_dict))
+    monkeypatch.setattr(json_strict, "parse", counted(calls, "parse", json_strict.parse))
+    monkeypatch.setattr(io, "from_dict", counted(calls, "from_dict", io.from_dict))
     text = (Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json").read_text()
     io.loads(text)                                     # one read of the file: the measure
     once = dict(calls)

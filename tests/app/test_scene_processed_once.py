@@ -8,6 +8,7 @@ import trimesh
 from PySide6.QtCore import QPoint, Qt
 
 from fogcore.terms import Sphere
+from call_counts import counted
 
 
 def _terrain(path, n=30):
@@ -26,15 +27,9 @@ def test_orbit_pick_place_and_fit_do_not_process_the_mesh_again(qtbot, window, s
     import fogcore.scene as scene_module
 
     calls = {"read": 0, "normals": 0, "upload": 0}
-
-    def counted(name, real):
-        def spy(*args, **kwargs):
-            calls[name] += 1
-            return real(*args, **kwargs)
-        return spy
-    monkeypatch.setattr(scene_module, "_load_meshes", counted("read", scene_module._load_meshes))
-    monkeypatch.setattr(scene_module, "_creased_normals", counted("normals", scene_module._creased_normals))
-    monkeypatch.setattr(scene_pass.ScenePass, "upload", counted("upload", scene_pass.ScenePass.upload))
+    monkeypatch.setattr(scene_module, "_load_meshes", counted(calls, "read", scene_module._load_meshes))
+    monkeypatch.setattr(scene_module, "_creased_normals", counted(calls, "normals", scene_module._creased_normals))
+    monkeypatch.setattr(scene_pass.ScenePass, "upload", counted(calls, "upload", scene_pass.ScenePass.upload))
     doc = window.document
     doc.add_term(Sphere(weight=0.05, center=(0.0, 20.0, 0.0), radius=5.0))
     assert window.open_scene(_terrain(tmp_path / "terrain.ply"))
