@@ -18,6 +18,7 @@ from PySide6.QtWidgets import QApplication, QListWidget
 import fogcore
 from fogcore.keyframes import KeyRef
 from test_time_editor import _Clock       # the player's clock, told how many ms passed
+from when_shown import when_shown
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 FIG10 = SCENES / "fig10-bridge-wind.json"
@@ -393,8 +394,6 @@ def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, wi
     when the focus left (the term list's rename box dropped it, as a graphics tool's field does). Esc
     now shows the box's value again (a name: the one last set or committed), nothing applied; in a
     dialog's box one Esc still closes the dialog, with nothing done."""
-    from PySide6.QtCore import QTimer
-
     from app.fields import NumberBox
 
     show_active(window, (1400, 900))
@@ -424,11 +423,7 @@ def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, wi
         steps += 1
     closed = []
 
-    def escape_in_the_duration_box():
-        dialog = QApplication.activeModalWidget()
-        if dialog is None:
-            QTimer.singleShot(50, escape_in_the_duration_box)
-            return
+    def escape_in_the_duration_box(dialog):
         try:
             duration = dialog.findChildren(NumberBox)[0]
             duration.lineEdit().selectAll()
@@ -438,7 +433,7 @@ def test_esc_in_a_panel_box_drops_the_typing_and_in_a_dialog_closes_it(qtbot, wi
         finally:
             dialog.reject()                                      # never a test left hanging on it
 
-    QTimer.singleShot(0, escape_in_the_duration_box)
+    when_shown(QApplication.activeModalWidget, escape_in_the_duration_box)
     window.animation.loop_dialog()
     assert closed == [True] and doc.undo_stack.count() == steps
 
@@ -508,22 +503,16 @@ def test_undo_and_redo_show_a_term_name_as_written(window, name, history, item):
 def test_a_key_s_context_menu_shows_delete_s_key(qtbot, window):
     """Right-clicking a key offered 'Delete key' without the key that does it on the strip (Delete),
     which a menu shows beside its items. It is in the menu's shortcut column."""
-    from PySide6.QtCore import QTimer
-
     window.open_design(FIG10)
     strip = window.timeline.strip
     window.show()
     strip.resize(900, strip.minimumHeight())
     shown = []
 
-    def read_and_close():
-        menu = QApplication.activePopupWidget()
-        if menu is None:
-            QTimer.singleShot(50, read_and_close)
-            return
+    def read_and_close(menu):
         shown.extend(action.text() for action in menu.actions())
         menu.close()
 
-    QTimer.singleShot(0, read_and_close)
+    when_shown(QApplication.activePopupWidget, read_and_close)
     qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
     assert shown[-1] == "Delete key\tDel"

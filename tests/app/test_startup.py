@@ -138,24 +138,21 @@ def test_edit_with_a_scene_and_no_design_starts_from_the_starter_fitted_to_it(qt
 def test_esc_on_the_prompt_keeps_the_session_for_the_next_start(qtbot, monkeypatch, sample_path, crashed_session):
     """The prompt's No was its Esc too: a prompt closed with Esc deleted the autosaved work for good.
     Esc (the prompt's Cancel) opens the file as it is and keeps the session, offered at the next start."""
-    from PySide6.QtCore import QTimer
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QApplication
+
+    from when_shown import when_shown
 
     session, unsaved = crashed_session
     monkeypatch.setattr(QMessageBox, "question", REAL_QUESTION)        # the real prompt, answered by a key
     monkeypatch.setattr(sys, "excepthook", sys.excepthook)            # start_editor installs its own
     seen = []
 
-    def press_esc():
-        box = QApplication.activeModalWidget()
-        if box is None:
-            QTimer.singleShot(50, press_esc)
-            return
+    def press_esc(box):
         seen.append(box.windowTitle())
         QTest.keyClick(box, Qt.Key_Escape)
 
-    QTimer.singleShot(0, press_esc)
+    when_shown(QApplication.activeModalWidget, press_esc)
     window = cli.start_editor(str(sample_path), None)
     qtbot.addWidget(window)
     assert seen == ["Recover unsaved work?"]
