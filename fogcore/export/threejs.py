@@ -39,8 +39,9 @@ import numpy as np
 from ..errors import UsageError
 from ..overwrite import check_replaceable, has_header
 from ..scene_flags import add_scene_flags
-from .local_frame import (frame_clause, is_world, local_design, local_origin, origin_text, origin_words, unmovable_tracks,
+from .local_frame import (frame_clause, is_world, local_origin, origin_text, origin_words, unmovable_tracks,
                           world_kept_clause)
+from .shader_source import emit
 
 THREE_VERSION = "0.187.0"
 CDN = f"https://cdn.jsdelivr.net/npm/three@{THREE_VERSION}"
@@ -111,7 +112,7 @@ def write_page(design, scene, camera, out: Path, size, design_source: str, prefi
     fog_origin = np.zeros(3) if unmovable_tracks(design) else origin
     temp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
-        (temp / "fog.glsl").write_text(_fog_source(design, design_source, prefix, fog_origin, scene.up),
+        (temp / "fog.glsl").write_text(emit(design, "glsl", design_source, prefix, origin=fog_origin, up=scene.up),
                                        encoding="utf-8")
         _write_glb(scene, temp / "scene.glb", origin)
         local = three_dir is not None
@@ -156,17 +157,6 @@ def _frame_comment(origin, fog_origin, up: str = "y") -> str:
     return (f"\n     Far from the origin: scene.glb's {origin_words(origin, up)}; {fog}.\n"
             f"     main.js places the glTF scene at {origin_text(origin)} and passes the fog the eye minus "
             f"{origin_text(fog_origin)}.")
-
-
-def _fog_source(design, design_source: str, prefix: str, origin, up: str = "y") -> str:
-    """fog.glsl: the GLSL export of ``design`` moved by ``-origin`` (:func:`~fogcore.export.local_frame.local_design`),
-    saying so in its first line when ``origin`` is not the world's (in the axes of a z-up mesh file too, ``up``)."""
-    from .shader_source import emit
-
-    text = emit(local_design(design, origin), "glsl", design_source, prefix)
-    if is_world(origin):
-        return text
-    return f"// In this page's local frame: {origin_words(origin, up)}. Pass the eye and p minus it.\n" + text
 
 
 def _write_glb(scene, path: Path, origin) -> None:

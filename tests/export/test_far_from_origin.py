@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from fogcore.export.local_frame import local_design, local_origin, origin_text, unmovable_tracks
+from fogcore.export.local_frame import input_words, local_design, local_origin, origin_text, unmovable_tracks
 from fogcore.export.openvdb_module import openvdb
 import browser
 from designs import DESIGNS, segments
@@ -184,7 +184,7 @@ def test_a_far_scene_renders_in_the_threejs_page_as_at_the_origin(tmp_path):
         far, far_line = _threejs_page(tmp_path, FAR, f"far-{mesh}", mesh)
         assert f"; {CLAUSE}; serve it with: " in far_line
         assert f"scene.glb's {CLAUSE}; fog.glsl's too." in (far / "index.html").read_text()
-        assert (far / "fog.glsl").read_text().startswith(f"// In this page's local frame: {CLAUSE}.")
+        assert f"Local frame: {input_words(ORIGIN)}." in comment_text(far / "fog.glsl")
         assert _page_config(far)["origin"] == _page_config(far)["fog_origin"] == list(ORIGIN)
         np.testing.assert_allclose(trimesh.load(far / "scene.glb").bounds, near_vertices + np.subtract(FAR, ORIGIN),
                                    atol=1e-6)
@@ -278,9 +278,7 @@ def test_a_z_up_files_point_is_named_in_its_own_axes_too(tmp_path, capsys):
     assert "(500000, 300, -5400000) " + words in (tmp_path / "mitsuba" / "scene.xml").read_text()
     assert "(500000, 300, -5400000) " + words in comment_text(tmp_path / "f.glsl")           # its header
     assert cli.main(["export", "threejs", str(design), *scene, "--out", str(tmp_path / "page")]) == 0
-    first = (tmp_path / "page" / "fog.glsl").read_text().splitlines()[0]
-    assert first.startswith("// In this page's local frame: positions are relative to the world point "
-                            "(500000, 300, -5400000) " + words + ": add it"), first
+    assert (tmp_path / "page" / "fog.glsl").read_text() == (tmp_path / "f.glsl").read_text()   # the --origin export
     assert "scene.glb's positions are relative to the world point (500000, 300, -5400000) " + words in \
         (tmp_path / "page" / "index.html").read_text()
     doc = json.loads((tmp_path / "mitsuba" / "volume.json").read_text())
