@@ -28,13 +28,17 @@ JSON_CHUNK = 0x4E4F534A  # "JSON"
 
 
 def read_document(path: Path) -> dict | None:
-    """The glTF JSON of a .gltf or .glb file, or None when it has none to read (not glTF)."""
-    data = path.read_bytes()
-    if len(data) >= 20 and struct.unpack_from("<I", data, 0)[0] == GLB_MAGIC:
-        length, kind = struct.unpack_from("<II", data, 12)
-        if kind != JSON_CHUNK:
-            return None
-        data = data[20:20 + length]
+    """The glTF JSON of a .gltf or .glb file, or None when it has none to read (not glTF). Of a .glb
+    only the 20-byte header and the JSON chunk are read, not the binary chunk after it."""
+    with path.open("rb") as file:
+        data = file.read(20)
+        if len(data) == 20 and struct.unpack_from("<I", data, 0)[0] == GLB_MAGIC:
+            length, kind = struct.unpack_from("<II", data, 12)
+            if kind != JSON_CHUNK:
+                return None
+            data = file.read(length)
+        else:
+            data += file.read()
     try:
         doc = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):

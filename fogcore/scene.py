@@ -95,6 +95,7 @@ __all__ = [
     "SceneMesh",
     "Sun",
     "load_scene",
+    "mesh_files",
     "points_box",
     "far_centre",
     "DEFAULT_AMBIENT",
@@ -623,47 +624,74 @@ OBJ_HEAD_BYTES = 1 << 16
 """How much of an OBJ is searched for its ``mtllib`` lines (exporters write them first)."""
 
 
-def _missing_files(path: Path) -> tuple[str, ...]:
-    """:attr:`Scene.notes` for the mesh file ``path``: the images a glTF names (by ``uri``, relative to
-    it) and the material libraries an OBJ names (``mtllib``) with their ``map_Kd`` textures, that are
-    not there. trimesh loads the mesh without them, in its base colour (grey without a material)."""
+def _named_files(path: Path):
+    """The other files the mesh file ``path`` names, as trimesh reads them with it, without loading the
+    mesh: (kind, name as written, where it is looked for), named whether it is there or not. A glTF's
+    (its JSON, a .glb's JSON chunk alone) ``buffers`` and ``images`` by a ``uri`` that is not a data:
+    URI (kinds "buffer", "texture"; percent-escapes decoded, relative to it); an OBJ's first ``mtllib``
+    (found in its first :data:`OBJ_HEAD_BYTES`; kind "material file", the rest of its line) and, once
+    that is yielded and is a file, its ``map_Kd`` textures (kind "texture", relative to it). A generator:
+    OSError (``path`` or the material file unreadable) comes where it is read."""
     from urllib.parse import unquote
 
     suffix = path.suffix.lower()
-
-    def note(kind: str, name: str, where: Path, drawn: str) -> str:
-        fix = ("or export the scene as one .glb (glTF Binary), which holds its images" if suffix != ".obj"
-               else "or export the model again with its materials")
-        return (f"{path}: its {kind} {name!r} is missing (looked for {where}); the mesh is drawn {drawn}: "
-                f"put it there, {fix}")
-
-    notes = []
     if suffix in (*GLTF_SUFFIXES, ".json"):
         from .gltf_views import read_document
 
-        images = (read_document(path) or {}).get("images", [])
-        for image in images if isinstance(images, list) else []:
-            uri = image.get("uri") if isinstance(image, dict) else None
-            if isinstance(uri, str) and not uri.startswith("data:") and not (path.parent / unquote(uri)).exists():
-                notes.append(note("texture", uri, path.parent / unquote(uri), "without it"))
-    elif suffix == ".obj":   # as trimesh reads them: the first mtllib, and map_Kd, name the rest of their line
+        doc = read_document(path) or {}
+        for kind, key in (("buffer", "buffers"), ("texture", "images")):
+            items = doc.get(key)
+            for item in items if isinstance(items, list) else []:
+                uri = item.get("uri") if isinstance(item, dict) else None
+                if isinstance(uri, str) and not uri.startswith("data:"):
+                    yield kind, uri, path.parent / unquote(uri)
+    elif suffix == ".obj":
         with path.open("rb") as file:
             head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
         first = [line[6:].strip() for line in head.splitlines() if line.startswith("mtllib")][:1]
         for name in filter(None, first):
             library = path.parent / name
-            if not library.is_file():
-                notes.append(note("material file", name, library, "grey"))
-                continue
-            try:
-                rows = library.read_text("utf-8", "replace").splitlines()
-            except OSError as e:
-                notes.append(f"{cannot_read(library, e)}; until then {path} is drawn grey")
-                continue
-            for row in (row.strip() for row in rows):
-                image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
-                if image and not (library.parent / image).exists():
-                    notes.append(note("texture", image, library.parent / image, "in its material colour"))
+            yield "material file", name, library
+            if library.is_file():
+                for row in (row.strip() for row in library.read_text("utf-8", "replace").splitlines()):
+                    image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
+                    if image:
+                        yield "texture", image, library.parent / image
+
+
+def mesh_files(path) -> list[Path]:
+    """Every file trimesh reads to load the mesh file ``path``: ``path`` itself, then the files it
+    names (a glTF's buffers and images by relative ``uri``, an OBJ's material file and its textures;
+    see :func:`_named_files`), a missing one at the place it is looked for. Reads the glTF's JSON or the
+    OBJ's first lines and its .mtl, never the geometry (nor a .glb's binary chunk); a file that
+    cannot be read names nothing further (no OSError)."""
+    path = Path(path)
+    files = [path]
+    try:
+        for _kind, _name, where in _named_files(path):
+            files.append(where)
+    except OSError:          # the ones named before it stay
+        pass
+    return files
+
+
+def _missing_files(path: Path) -> tuple[str, ...]:
+    """:attr:`Scene.notes` for the mesh file ``path``: the images a glTF names (by ``uri``, relative to
+    it) and the material libraries an OBJ names (``mtllib``) with their ``map_Kd`` textures, that are
+    not there (:func:`_named_files`). trimesh loads the mesh without them, in its base colour (grey
+    without a material)."""
+    suffix = path.suffix.lower()
+    drawn = {"texture": "without it" if suffix != ".obj" else "in its material colour", "material file": "grey"}
+    fix = ("or export the scene as one .glb (glTF Binary), which holds its images" if suffix != ".obj"
+           else "or export the model again with its materials")
+    notes = []
+    try:
+        for kind, name, where in _named_files(path):
+            if kind in drawn and not where.exists():
+                notes.append(f"{path}: its {kind} {name!r} is missing (looked for {where}); the mesh is drawn "
+                             f"{drawn[kind]}: put it there, {fix}")
+    except OSError as e:      # the material file, there but unreadable
+        notes.append(f"{cannot_read(e.filename or path, e)}; until then {path} is drawn grey")
     return tuple(notes)
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from fogcore.scene import SceneError, load_scene
+from fogcore.scene import SceneError, load_scene, mesh_files
 
 
 def _box_glb(path: pathlib.Path) -> bytes:
@@ -469,6 +469,93 @@ def test_a_material_file_name_with_spaces_is_one_name(tmp_path):
     assert load_scene(path).notes == (
         f"{path}: its texture 'my texture.png' is missing (looked for {tmp_path / 'my texture.png'}); the mesh is "
         "drawn in its material colour: put it there, or export the model again with its materials",)
+
+
+class _Reads(trimesh.resolvers.FilePathResolver):
+    """The resolver trimesh loads a mesh file through, noting every other file it reads (absolute)."""
+
+    def __init__(self, path):
+        super().__init__(path)
+        self.read = []
+
+    def get(self, name):
+        data = super().get(name)
+        self.read.append(self.absolute(name))
+        return data
+
+
+def _gltf_with_image_file(path: pathlib.Path) -> None:
+    """A textured box as a .gltf with .bin buffers whose texture is an image file of its own, ``tex.png``."""
+    from PIL import Image
+
+    files = _textured_box().export(file_type="gltf")
+    doc = json.loads(files.pop("model.gltf"))
+    doc["images"] = [{"uri": "tex.png"}]
+    for name, data in files.items():
+        (path.parent / name).write_bytes(data)
+    Image.fromarray(np.full((4, 4, 3), 90, np.uint8)).save(path.parent / "tex.png")
+    path.write_text(json.dumps(doc))
+
+
+MESHES_WITH_FILES = {   # name -> (mesh file name, writer)
+    "a .gltf and its .bin buffers": ("box.gltf", lambda path: _textured_box().export(path)),
+    "a .gltf, its buffers and an image file": ("box.gltf", _gltf_with_image_file),
+    "a .gltf with its buffers inside (data: URIs)": (
+        "box.gltf", lambda path: path.write_bytes(trimesh.exchange.gltf.export_gltf(
+            trimesh.Scene(_textured_box()), embed_buffers=True)["model.gltf"])),
+    "an OBJ, its .mtl and its texture": ("box.obj", lambda path: _textured_box().export(path)),
+    "a .glb": ("box.glb", lambda path: _textured_box().export(path)),
+    "a bare OBJ": ("box.obj", lambda path: trimesh.creation.box().export(path)),
+}
+
+
+@pytest.mark.parametrize("case", MESHES_WITH_FILES)
+def test_mesh_files_are_the_files_trimesh_reads(tmp_path, case):
+    """:func:`mesh_files` (the editor's scene identity covers them) names, without loading the mesh, the
+    very files trimesh reads to load it, as its resolver sees them."""
+    name, write = MESHES_WITH_FILES[case]
+    path = tmp_path / name
+    write(path)
+    reads = _Reads(path)
+    trimesh.load(str(path), resolver=reads, force="scene", process=False)
+    assert mesh_files(path)[0] == path
+    assert sorted(mesh_files(path)[1:]) == sorted(reads.read)
+    assert len(reads.read) == {"a .gltf and its .bin buffers": 4, "a .gltf, its buffers and an image file": 5,
+                               "an OBJ, its .mtl and its texture": 2}.get(case, 0)
+
+
+@pytest.mark.parametrize("case", ["the buffer gone", "no such file", "not JSON", "buffers not a list",
+                                  "a buffer not an object", "a uri not text", "the material file unreadable"])
+def test_mesh_files_of_a_bad_file_never_raise(tmp_path, monkeypatch, case):
+    """A file it names missing is still named (where trimesh looks); a mesh file it cannot read or make
+    sense of names nothing more; nothing raises."""
+    path = tmp_path / "box.gltf"
+    trimesh.creation.box().export(path)
+    doc = json.loads(path.read_text())
+    buffers = [tmp_path / b["uri"] for b in doc["buffers"]]
+    expected = [path, *buffers]
+    if case == "the buffer gone":
+        buffers[0].unlink()
+    elif case == "no such file":
+        path, expected = tmp_path / "gone.gltf", [tmp_path / "gone.gltf"]
+    elif case == "the material file unreadable":
+        path = tmp_path / "box.obj"
+        path.write_text("mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\n")
+        (tmp_path / "box.mtl").write_text("newmtl a\nmap_Kd box.png\n")
+        real_read = pathlib.Path.read_text
+
+        def refuse(self, *args, **kwargs):
+            if self.name == "box.mtl":
+                raise PermissionError(13, "Permission denied", str(self))
+            return real_read(self, *args, **kwargs)
+        monkeypatch.setattr(pathlib.Path, "read_text", refuse)
+        expected = [path, tmp_path / "box.mtl"]
+    else:
+        path.write_text({"not JSON": "{\"buffers\": [", "buffers not a list": '{"buffers": "b.bin"}',
+                         "a buffer not an object": '{"buffers": ["b.bin"]}',
+                         "a uri not text": '{"buffers": [{"uri": 7}]}'}[case])
+        expected = [path]
+    assert mesh_files(path) == expected
 
 
 @pytest.mark.parametrize("extension,line", [
