@@ -9,7 +9,8 @@ with the design; the settings keep the last :data:`KEPT` designs.
 The view goes with it (the design file format has no place for a camera, and other renderers read
 that format): :func:`kept_view` is the camera's state, the scene camera the view is at, and the scene
 file it was seen over; :func:`view_over` gives it back only over that very file, unchanged since
-(and the mesh file a scene JSON names unchanged too).
+(and the mesh file a scene JSON names, and every file the mesh loads, its .bin and textures, unchanged
+too).
 The views are a table of their own (:data:`VIEWS_KEY`), so that an editor of an earlier version,
 sharing these settings, still reads the scenes' table as it wrote it.
 """
@@ -18,6 +19,8 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+
+from fogcore.scene import mesh_files
 
 KEY = "design_scenes"
 VIEWS_KEY = "design_views"
@@ -65,22 +68,29 @@ def recall_view(store, design_path):
 
 def scene_file(path, up: str | None, mesh=None) -> list | None:
     """What tells the scene file ``path`` read with mesh axis ``up`` from any other, or from itself
-    changed: [its resolved path, "y" or "z", its modification time (ns), its size (bytes)], and for a
-    scene JSON whose ``mesh`` is another file (the artist's mesh, exported again as the work goes on)
-    that file's resolved path, modification time and size after them; None for no path or a file that
-    cannot be read."""
+    changed: [its resolved path, "y" or "z", its modification time (ns), its size (bytes)], then, for
+    each other file the scene is loaded from, its resolved path, modification time and size: the mesh
+    file ``mesh`` a scene JSON names (the artist's mesh, exported again as the work goes on), and every
+    file the mesh reads (:func:`fogcore.scene.mesh_files`: a .gltf's .bin buffers and texture images,
+    an OBJ's .mtl, each of which can be written again with the mesh file untouched), one of those that
+    is missing or cannot be looked at with None, None. None for no path, or ``path`` or ``mesh`` that
+    cannot be looked at."""
     if not path:
         return None
-    files = [Path(path).resolve()]
-    if mesh and Path(mesh).resolve() != files[0]:
-        files.append(Path(mesh).resolve())
+    files = [Path(path).resolve(), Path(mesh or path).resolve()]
     try:
         stats = [os.stat(file) for file in files]
     except OSError:
         return None
     found = [str(files[0]), up or "y", stats[0].st_mtime_ns, stats[0].st_size]
-    for file, stat in zip(files[1:], stats[1:]):
-        found += [str(file), stat.st_mtime_ns, stat.st_size]
+    if files[1] != files[0]:
+        found += [str(files[1]), stats[1].st_mtime_ns, stats[1].st_size]
+    for file in mesh_files(files[1])[1:]:      # named in the mesh's folder, resolved: as found there
+        try:
+            stat = os.stat(file)
+            found += [str(file), stat.st_mtime_ns, stat.st_size]
+        except (OSError, ValueError):          # missing, unreachable, a name no file has (a NUL in it)
+            found += [str(file), None, None]
     return found
 
 

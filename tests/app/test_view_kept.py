@@ -19,6 +19,7 @@ from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QMessageBox
 
 import fogcore
+from fogcore.scene import load_scene
 
 from app import cli, design_scenes, recovery
 from app.camera import CameraController
@@ -179,6 +180,118 @@ def test_over_the_scene_file_written_since_a_design_opens_at_its_default_camera(
     assert changed.view.scene_path == str(scene.resolve())
     assert _same(_seen(changed), _default(qtbot, scene)) and _seen(changed)[3] == "default"
     assert changed.statusBar().currentMessage().endswith("the scene it was last saved with")
+
+
+def _box_gltf(extents) -> dict:
+    """A box of ``extents`` as a .gltf and one .bin buffer beside it ({file name: bytes}), as trimesh writes
+    it (as Blender's glTF Separate does)."""
+    import trimesh
+
+    return trimesh.exchange.gltf.export_gltf(trimesh.Scene(trimesh.creation.box(extents=extents)), merge_buffers=True)
+
+
+def _gltf_scene(folder, through_json: bool = False):
+    """A 40 x 6 x 30 box as ``folder``/model.gltf with its geometry in a .bin; the file to open: the .gltf,
+    or (``through_json``) a scene JSON naming it."""
+    folder.mkdir()
+    for name, data in _box_gltf((40.0, 6.0, 30.0)).items():
+        (folder / name).write_bytes(data)
+    if not through_json:
+        return folder / "model.gltf"
+    (folder / "scene.json").write_text(json.dumps({"mesh": "model.gltf"}))
+    return folder / "scene.json"
+
+
+@pytest.fixture(params=["the .gltf", "a scene JSON naming the .gltf"])
+def gltf_scene(tmp_path, request):
+    """:func:`_gltf_scene`, opened as it is and through a scene JSON."""
+    return _gltf_scene(tmp_path / "gltf", request.param != "the .gltf")
+
+
+@pytest.mark.parametrize("bin_file", ["unchanged", "exported again"])
+def test_a_gltf_whose_bin_is_exported_again_opens_at_its_default_camera(qtbot, window, sample_path, gltf_scene,
+                                                                        bin_file):
+    """The geometry of a .gltf lives in its .bin: the .bin exported again (other vertices, the same size,
+    a later time), the .gltf untouched, is another scene, opened at its default camera; the .bin as it
+    was gives the view back."""
+    assert window.open_scene(gltf_scene)
+    _look_around(window)
+    assert window.save()
+    left, bounds = _seen(window), window.view.scene.bounds
+    gltf = gltf_scene.parent / "model.gltf"
+    untouched = gltf.read_bytes(), gltf.stat().st_mtime_ns
+    (bin_name,) = [b["uri"] for b in json.loads(gltf.read_text())["buffers"]]
+    if bin_file == "exported again":
+        buffer, again = gltf.parent / bin_name, _box_gltf((20.0, 9.0, 50.0))[bin_name]
+        assert again != buffer.read_bytes() and len(again) == buffer.stat().st_size
+        stat = buffer.stat()
+        buffer.write_bytes(again)
+        os.utime(buffer, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    assert (gltf.read_bytes(), gltf.stat().st_mtime_ns) == untouched
+
+    reopened = _window(qtbot)
+    assert reopened.open_design(sample_path)
+    assert reopened.view.scene_path == str(gltf_scene.resolve())
+    if bin_file == "unchanged":
+        assert _same(_seen(reopened), left)
+        assert reopened.statusBar().currentMessage().endswith("at the view it was left at")
+    else:
+        assert not np.array_equal(reopened.view.scene.bounds, bounds)     # the new geometry is shown
+        assert _same(_seen(reopened), _default(qtbot, gltf_scene)) and not _same(_seen(reopened), left)
+        assert reopened.statusBar().currentMessage().endswith("the scene it was last saved with")
+
+
+@pytest.mark.parametrize("case", ["its .bin gone", "an image named with a NUL", "the .gltf not JSON"])
+def test_a_scene_file_missing_or_bad_is_another_scene_never_an_error(tmp_path, case):
+    """What tells a scene (:func:`app.design_scenes.scene_file`) for a .gltf whose .bin is gone since, one
+    naming a file no system can have, or one spoiled: another scene than the one kept (a view kept over it
+    does not come back), as the settings' JSON keeps it, and never an exception."""
+    gltf = _gltf_scene(tmp_path / "gltf")
+    kept = design_scenes.scene_file(gltf, "y", gltf)
+    doc = json.loads(gltf.read_text())
+    if case == "its .bin gone":
+        (gltf.parent / doc["buffers"][0]["uri"]).unlink()
+    else:
+        stat = gltf.stat()
+        gltf.write_text(json.dumps({**doc, "images": [{"uri": "a\x00b.png"}]}) if case == "an image named with a NUL"
+                        else "{not JSON")
+        os.utime(gltf, ns=(stat.st_atime_ns, stat.st_mtime_ns))        # the .gltf's time as it was
+    now = design_scenes.scene_file(gltf, "y", gltf)
+    assert now != kept and json.loads(json.dumps(now)) == now
+    assert design_scenes.view_over(json.loads(json.dumps({"scene": kept, "camera": {}})), now) is None
+
+
+def _previous_identity(scene) -> list:
+    """The scene as the editor before this one told it: the scene file's and the mesh file's resolved
+    path, modification time and size (its up axis after the first), and no other file."""
+    loaded = load_scene(scene)
+    files = [scene.resolve(), loaded.mesh_source.resolve()]
+    found = [str(files[0]), loaded.up, files[0].stat().st_mtime_ns, files[0].stat().st_size]
+    if files[1] != files[0]:
+        found += [str(files[1]), files[1].stat().st_mtime_ns, files[1].stat().st_size]
+    return found
+
+
+@pytest.mark.parametrize("kind", ["a scene JSON and its .glb", "a .gltf and its .bin"])
+def test_a_view_the_previous_editor_kept(qtbot, window, sample_path, scene, views_table, kind):
+    """A settings entry from the editor before this one, its scene told by the scene and mesh files alone:
+    over a scene of no other files it is the same entry, the view comes back as it did; over a .gltf with
+    a .bin it cannot tell whether the .bin changed since, so it is another scene, at the default camera."""
+    path = scene if kind == "a scene JSON and its .glb" else _gltf_scene(scene.parent.parent / "gltf")
+    assert window.open_scene(path)
+    _look_around(window)
+    assert window.save()
+    left = _seen(window)
+    store = settings()
+    table = json.loads(store.value(design_scenes.VIEWS_KEY))
+    table[str(sample_path.resolve())]["scene"] = _previous_identity(path)
+    store.setValue(design_scenes.VIEWS_KEY, json.dumps(table))
+    del store
+
+    again = _window(qtbot)
+    assert again.open_design(sample_path)
+    assert again.view.scene_path == str(path.resolve())
+    assert _same(_seen(again), left if path is scene else _default(qtbot, path))
 
 
 def test_fogdesign_edit_naming_the_same_scene_brings_the_view_back(qtbot, monkeypatch, window, sample_path, scene,
