@@ -10,8 +10,9 @@ saved in the design nor undoable:
 * ``camera``: the viewport's :class:`~app.camera.CameraController`;
 * ``t``: the time (seconds) the design is rendered at (its wind and animation tracks);
 * ``scene``: the :class:`fogcore.scene.Scene` the fog is shown on (or None), its file's path and
-  ``scene_file``, what tells that file (and the mesh file a scene JSON names) as it was read from any
-  other (:func:`app.design_scenes.scene_file`: a view kept over it comes back only over it).
+  ``scene_file``, what tells that file (and the mesh file a scene JSON names, and the files the mesh
+  loads: a .gltf's .bin and images, an OBJ's .mtl) as it was read from any other
+  (:func:`app.design_scenes.scene_file`: a view kept over it comes back only over it).
 
 Each field has its own signal, emitted only when its value really changed, so a panel
 connects to the fields it shows. ``place_requested(i)``: a panel asks the viewport to

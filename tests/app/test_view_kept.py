@@ -1,6 +1,7 @@
 """The view kept with a design: orbit to a good view, save, close, Open Recent (or crash and recover),
 and the view comes back exactly, over the very scene file it was seen over; another scene, that file
-changed, or a stored value that is not a view gives the scene's default camera, as a fresh open does.
+changed (or a file its mesh loads: a .gltf's .bin exported again), or a stored value that is not a view
+gives the scene's default camera, as a fresh open does.
 
 The design file holds no camera (the format is a contract for other renderers): the editor's settings
 keep the view per design, and the recovery file keeps the view of the session."""
@@ -208,6 +209,19 @@ def gltf_scene(tmp_path, request):
     return _gltf_scene(tmp_path / "gltf", request.param != "the .gltf")
 
 
+def _export_bin_again(gltf) -> None:
+    """The .bin of :func:`_gltf_scene`'s ``gltf`` written again as a 20 x 9 x 50 box (other bytes, the same
+    size, a modification time 1 s later), the .gltf left as it is, byte for byte and its time."""
+    untouched = gltf.read_bytes(), gltf.stat().st_mtime_ns
+    (bin_name,) = [b["uri"] for b in json.loads(gltf.read_text())["buffers"]]
+    buffer, again = gltf.parent / bin_name, _box_gltf((20.0, 9.0, 50.0))[bin_name]
+    assert again != buffer.read_bytes() and len(again) == buffer.stat().st_size
+    stat = buffer.stat()
+    buffer.write_bytes(again)
+    os.utime(buffer, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
+    assert (gltf.read_bytes(), gltf.stat().st_mtime_ns) == untouched
+
+
 @pytest.mark.parametrize("bin_file", ["unchanged", "exported again"])
 def test_a_gltf_whose_bin_is_exported_again_opens_at_its_default_camera(qtbot, window, sample_path, gltf_scene,
                                                                         bin_file):
@@ -218,16 +232,8 @@ def test_a_gltf_whose_bin_is_exported_again_opens_at_its_default_camera(qtbot, w
     _look_around(window)
     assert window.save()
     left, bounds = _seen(window), window.view.scene.bounds
-    gltf = gltf_scene.parent / "model.gltf"
-    untouched = gltf.read_bytes(), gltf.stat().st_mtime_ns
-    (bin_name,) = [b["uri"] for b in json.loads(gltf.read_text())["buffers"]]
     if bin_file == "exported again":
-        buffer, again = gltf.parent / bin_name, _box_gltf((20.0, 9.0, 50.0))[bin_name]
-        assert again != buffer.read_bytes() and len(again) == buffer.stat().st_size
-        stat = buffer.stat()
-        buffer.write_bytes(again)
-        os.utime(buffer, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
-    assert (gltf.read_bytes(), gltf.stat().st_mtime_ns) == untouched
+        _export_bin_again(gltf_scene.parent / "model.gltf")
 
     reopened = _window(qtbot)
     assert reopened.open_design(sample_path)
@@ -337,6 +343,27 @@ def test_recovery_brings_back_the_view_the_session_was_at(qtbot, window, scene, 
     assert other.view.scene_path == str(scene.resolve())
     assert _same(_seen(other), left)
     assert other.document.design.terms[0].weight == 0.5
+    other.document.undo_stack.setClean()
+
+
+def test_recovery_over_a_gltf_whose_bin_is_exported_since_opens_at_its_default_camera(qtbot, window, tmp_path,
+                                                                                       recovery_folder):
+    """The session's view was autosaved over a .gltf whose .bin is exported again before the recovery:
+    the work comes back over the new geometry at the scene's default camera."""
+    gltf = _gltf_scene(tmp_path / "gltf")
+    window.autosaver.path = recovery_folder / "session-mine.json"
+    assert window.open_scene(gltf)
+    window.document.edit_term(0, weight=0.5)
+    _look_around(window)
+    left = _seen(window)
+    window.autosaver.write()
+    dead = _crashed(window, recovery_folder)
+    _export_bin_again(gltf)
+
+    other = _window(qtbot)
+    assert other.recover(dead)
+    assert other.view.scene_path == str(gltf.resolve()) and other.document.design.terms[0].weight == 0.5
+    assert _same(_seen(other), _default(qtbot, gltf)) and not _same(_seen(other), left)
     other.document.undo_stack.setClean()
 
 
