@@ -69,12 +69,12 @@ def recall_view(store, design_path):
 def scene_file(path, up: str | None, mesh=None) -> list | None:
     """What tells the scene file ``path`` read with mesh axis ``up`` from any other, or from itself
     changed: [its resolved path, "y" or "z", its modification time (ns), its size (bytes)], then, for
-    each other file the scene is loaded from, its resolved path, modification time and size: the mesh
-    file ``mesh`` a scene JSON names (the artist's mesh, exported again as the work goes on), and every
-    file the mesh reads (:func:`fogcore.scene.mesh_files`: a .gltf's .bin buffers and texture images,
-    an OBJ's .mtl, each of which can be written again with the mesh file untouched), one of those that
-    is missing or cannot be looked at with None, None. None for no path, or ``path`` or ``mesh`` that
-    cannot be looked at."""
+    each other file the scene is loaded from, its path, modification time and size: the mesh file
+    ``mesh`` a scene JSON names (resolved; the artist's mesh, exported again as the work goes on), and
+    every file the mesh reads (:func:`fogcore.scene.mesh_files`, named from the mesh's resolved folder:
+    a .gltf's .bin buffers and texture images, an OBJ's .mtl, each of which can be written again with
+    the mesh file untouched), one of those that is missing or cannot be looked at with None, None.
+    None for no path, or ``path`` or ``mesh`` that cannot be looked at."""
     if not path:
         return None
     files = [Path(path).resolve(), Path(mesh or path).resolve()]
@@ -85,7 +85,7 @@ def scene_file(path, up: str | None, mesh=None) -> list | None:
     found = [str(files[0]), up or "y", stats[0].st_mtime_ns, stats[0].st_size]
     if files[1] != files[0]:
         found += [str(files[1]), stats[1].st_mtime_ns, stats[1].st_size]
-    for file in mesh_files(files[1])[1:]:      # named in the mesh's folder, resolved: as found there
+    for file in mesh_files(files[1])[1:]:
         try:
             stat = os.stat(file)
             found += [str(file), stat.st_mtime_ns, stat.st_size]
