@@ -166,6 +166,20 @@ class Player(QObject):
             self._restart()
 
 
+@dataclasses.dataclass
+class KeyDrag:
+    """A key pressed on the strip: the design at the press, the key, the press's x (px) and the key's
+    time then (s). It moves once the press has moved the platform's drag distance
+    (``QApplication.startDragDistance``), by the drag, from that time: pressed beside its diamond's
+    centre or off the frames, it jumped to the frame under the cursor on the first pixel."""
+
+    start: object
+    ref: KeyRef
+    x: float
+    t: float
+    moving: bool = False
+
+
 class KeyStrip(QWidget):
     """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None. The selection stays on its key
     through edits and undo (its indices may shift: a track or a key before it gone), or goes with it."""
@@ -178,7 +192,7 @@ class KeyStrip(QWidget):
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
         self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
-        self._drag = None          # (design at press, KeyRef) while a key is dragged
+        self._drag: KeyDrag | None = None
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
@@ -224,9 +238,15 @@ class KeyStrip(QWidget):
         return time_x(self, t, self.span)
 
     def t_of(self, x: float) -> float:
+        return self._in_span(self.span[0] + (x - LABEL_WIDTH - MARGIN) * self._seconds_per_px())
+
+    def _seconds_per_px(self) -> float:
         start, end = self.span
-        span = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
-        return float(min(max(start + (x - LABEL_WIDTH - MARGIN) / span * (end - start), start), end))
+        return (end - start) / max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+
+    def _in_span(self, t: float) -> float:
+        start, end = self.span
+        return float(min(max(t, start), end))
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
@@ -377,17 +397,22 @@ class KeyStrip(QWidget):
             return
         if ref is not None:
             self.select(ref)
-            self._drag = (self.document.design, ref)
+            self._drag = KeyDrag(self.document.design, ref, pos.x(), key_time(self.document.design, ref))
         else:
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
 
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
-        if self._drag is not None:
-            start, ref = self._drag
+        drag = self._drag
+        if drag is not None:
+            if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
+                return         # a click's jitter: the key stays where it is (an off-frame one too)
+            drag.moving = True
             free = bool(event.modifiers() & Qt.ShiftModifier)
-            self.document.apply(move_key(start, ref, self.t_of(x), None if free else self.fps), "Move key",
+            at = self._in_span(drag.t + (x - drag.x) * self._seconds_per_px())     # moved by the drag
+            ref = drag.ref
+            self.document.apply(move_key(drag.start, ref, at, None if free else self.fps), "Move key",
                                 merge="timeline-key")
             t = key_time(self.document.design, ref)
             where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
@@ -467,7 +492,7 @@ class KeyStrip(QWidget):
     def cancel_drag(self) -> None:
         """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the
         drag moves nothing."""
-        start, _ref = self._drag
+        start = self._drag.start
         self._drag = None
         self.document.cancel_edit(start, "Move key", "timeline-key")
 

@@ -139,7 +139,8 @@ def test_key_from_the_wind_field_dragged_on_the_timeline_and_undone_restores_the
         qtbot.mouseMove(strip, pos=start + QPoint(dx, 0))
     qtbot.mouseRelease(strip, Qt.LeftButton, pos=start + QPoint(80, 0))
     moved = doc.design.wind.keys[1].t
-    assert moved == pytest.approx(round(strip.t_of(start.x() + 80) * 24) / 24) and moved > 4.5   # a whole frame
+    by = strip.t_of(start.x() + 80) - strip.t_of(start.x())                  # moved by the drag, onto a whole frame
+    assert moved == pytest.approx(round((4.0 + by) * 24) / 24) and moved > 4.5
     assert doc.undo_stack.count() == 2                        # the key, then one drag
     out = tmp_path / "keyed.json"
     assert window._save_to(str(out))

@@ -1,0 +1,67 @@
+"""The timeline's bar and key drags after a QA pass: an off-frame key stays put until it is dragged (then
+snaps as any key does)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+import fogcore
+from fogcore.keyframes import KeyRef, all_keys, move_key
+
+FIG10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
+RIVER_MIST = KeyRef("track", 1, 1)
+"""fig10's river mist weight, its key at 10 s."""
+
+
+def _drag(qtbot, strip, ref, offset, moves, modifier=Qt.NoModifier) -> QPoint:
+    """Press ``offset`` px right of ``ref``'s diamond, move by each of ``moves`` px from there (the keys
+    held, as the window system sends them: QTest's moves carry none), release at the last; the press."""
+    a = strip.key_position(ref).toPoint() + QPoint(offset, 0)
+    qtbot.mousePress(strip, Qt.LeftButton, modifier, pos=a)
+    for dx in moves:
+        at = QPointF(a + QPoint(dx, 0))
+        QApplication.sendEvent(strip, QMouseEvent(QEvent.MouseMove, at, strip.mapToGlobal(at), Qt.NoButton,
+                                                  Qt.LeftButton, modifier))
+    qtbot.mouseRelease(strip, Qt.LeftButton, modifier, pos=a + QPoint(moves[-1] if moves else 0, 0))
+    return a
+
+
+def test_an_off_frame_key_stays_put_until_dragged_then_moves_by_the_drag(qtbot, window):
+    """A key off the frames (10.013 s, from an older editor or a file) jumped to the frame nearest the
+    time under the cursor on the first pixel of a press: a click's jitter moved it and left an undo
+    step, and a press beside its centre moved it by that much. It stays where it is until the press has
+    moved the platform's drag distance; then it moves by the drag, snapped as any key (Shift: free),
+    one undo step a drag."""
+    design = fogcore.load(FIG10)
+    off = 10.013
+    window.document.apply(move_key(design, RIVER_MIST, off), "an older editor's key")
+    window.document.undo_stack.clear()
+    window.show()
+    document, strip, stack = window.document, window.timeline.strip, window.document.undo_stack
+    strip.resize(900, strip.minimumHeight())
+    as_made = document.design
+    threshold = QApplication.startDragDistance()
+    for offset, moves in ((0, []), (0, [1]), (-4, [threshold - 1, -(threshold - 1), 2])):
+        _drag(qtbot, strip, RIVER_MIST, offset, moves)               # a click, jitter: nothing changes
+        assert strip.selected == RIVER_MIST
+        assert document.design == as_made and stack.count() == 0
+
+    per_px = 1.0 / (strip.x_of(1.0) - strip.x_of(0.0))               # the strip's seconds a pixel, as drawn
+    fps = strip.fps
+    for drags, (offset, moves, modifier) in enumerate(((-5, [threshold, 20, 37], Qt.NoModifier),
+                                                       (4, [-threshold, -30], Qt.ShiftModifier)), start=1):
+        t0 = dict(all_keys(document.design))[RIVER_MIST]
+        _drag(qtbot, strip, RIVER_MIST, offset, moves, modifier)
+        moved, by = dict(all_keys(document.design))[RIVER_MIST], moves[-1] * per_px
+        if modifier == Qt.ShiftModifier:
+            assert moved == pytest.approx(t0 + by, abs=1e-9)         # free: by the drag exactly
+        else:
+            assert moved == round((t0 + by) * fps) / fps             # the frame nearest where the drag put it
+        assert stack.count() == drags                                # one undo step a drag
+    stack.undo()
+    stack.undo()
+    assert document.design == as_made
