@@ -195,7 +195,7 @@ class MainWindow(QMainWindow):
     def add_dock(self, title: str, widget, area) -> QDockWidget:
         """``widget`` in a dock named ``title`` (its object name too: the saved layout's key) in ``area``,
         movable and floatable, never closed (no panel can be lost)."""
-        dock = QDockWidget(title, self)
+        dock = Dock(title, self)
         dock.setObjectName(title)
         dock.setWidget(widget)
         dock.setFeatures(QDockWidget.DockWidgetMovable | QDockWidget.DockWidgetFloatable)
@@ -748,6 +748,17 @@ class MainWindow(QMainWindow):
 _END_KEYS = {(Qt.Key_Home, Qt.NoModifier), (Qt.Key_End, Qt.NoModifier)}
 # those a slider alone moves by (a step): a list or drop-down list ignores them, so they stay the window's there
 _STEP_KEYS = {(Qt.Key_Left, Qt.AltModifier), (Qt.Key_Right, Qt.AltModifier)}
+
+
+class Dock(QDockWidget):
+    """A dock whose widgets' status tips (their hover text, a dragged key's time) reach the main window's
+    status line when it floats too: Qt hands a status tip up the parents only to the first window, the
+    floating dock itself, so a floating timeline said nothing there."""
+
+    def event(self, event):
+        if event.type() == QEvent.StatusTip and self.isWindow():
+            return QApplication.sendEvent(self.parentWidget(), event)
+        return super().event(event)
 
 
 class PanelKeys(QObject):

@@ -621,34 +621,34 @@ class TimelinePanel(QWidget):
         for button in (self.play_button, self.stop_button, self.previous_key_button, self.next_key_button):
             bar.addWidget(button)
         self.time = _seconds_spin(-MAX_TIME, 3, view.set_time)
-        self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends "
-                             "with the focus outside a box: in this one they move the text cursor)")
+        _tip(self.time, "The time the viewport shows the fog at (seconds; Home and End jump to the ends with the "
+                        "focus outside a box: in this one they move the text cursor)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
         self.track_time = QLabel()          # its room kept when empty: the note coming and going moved the bar
         self.track_time.setFixedWidth(self.track_time.fontMetrics().horizontalAdvance(_tracks_at(MAX_TIME)) + 4)
-        self.track_time.setToolTip("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
-                                   "read it modulo the duration, where the playhead stands over them")
+        _tip(self.track_time, "Past a loop's end the time runs on (the wind keeps blowing): the tracks "
+                              "read it modulo the duration, where the playhead stands over them")
         bar.addWidget(self.track_time)
         self.loop = QCheckBox("loop")
-        self.loop.setToolTip("The animation's loop (saved): the tracks wrap at the duration, the wind keeps "
-                             "blowing (playing runs on)")
+        _tip(self.loop, "The animation's loop (saved): the tracks wrap at the duration, the wind keeps blowing "
+                        "(playing runs on)")
         self.loop.toggled.connect(self._on_loop)
         bar.addWidget(self.loop)
         self.duration = _seconds_spin(MIN_DURATION, 2, self._on_duration)
-        self.duration.setToolTip("The animation's duration (seconds, saved): where the tracks loop or playing stops")
+        _tip(self.duration, "The animation's duration (seconds, saved): where the tracks loop or playing stops")
         bar.addWidget(QLabel("duration"))
         bar.addWidget(self.duration)
         self.speed = QComboBox()
         for s in SPEEDS:
             self.speed.addItem(f"{s:g}x", s)
         self.speed.setCurrentIndex(SPEEDS.index(1.0))
-        self.speed.setToolTip("Playback speed: seconds of animation per second of wall clock (not saved)")
+        _tip(self.speed, "Playback speed: seconds of animation per second of wall clock (not saved)")
         self.speed.currentIndexChanged.connect(lambda _i: self.player.set_speed(self.speed.currentData()))
         bar.addWidget(QLabel("speed"))
         bar.addWidget(self.speed)
         self.auto_key = QCheckBox("auto-key")
-        self.auto_key.setToolTip("Editing a keyed value at a time without a key adds one (off: asks)")
+        _tip(self.auto_key, "Editing a keyed value at a time without a key adds one (off: asks)")
         self.auto_key.setChecked(True)
         bar.addWidget(self.auto_key)
         bar.addStretch(1)
@@ -674,7 +674,7 @@ class TimelinePanel(QWidget):
     def _button(self, icon, tip, slot) -> QToolButton:
         button = QToolButton()
         button.setIcon(self.style().standardIcon(icon))
-        button.setToolTip(tip)
+        _tip(button, tip)
         button.setFocusPolicy(Qt.NoFocus)
         button.clicked.connect(slot)
         return button
@@ -719,6 +719,13 @@ class TimelinePanel(QWidget):
         if seconds != duration_of(self.document.design):
             self.document.apply(with_animation(self.document.design, duration=float(seconds)),
                                 f"Duration {seconds:g} s")
+
+
+def _tip(widget: QWidget, text: str) -> None:
+    """``text`` as ``widget``'s tooltip and its status tip: the status line says it on hover, the
+    tooltip after a pause."""
+    widget.setToolTip(text)
+    widget.setStatusTip(text)
 
 
 def _tracks_at(t: float) -> str:

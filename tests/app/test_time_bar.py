@@ -1,13 +1,13 @@
-"""The timeline's bar and key drags after a QA pass: an off-frame key stays put until it is dragged (then
-snaps as any key does)."""
+"""The timeline's bar and key drags after a QA pass: the timeline's status tips reach the status bar when
+it floats, and an off-frame key stays put until it is dragged (then snaps as any key does)."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
-from PySide6.QtGui import QMouseEvent
-from PySide6.QtWidgets import QApplication
+from PySide6.QtGui import QEnterEvent, QMouseEvent
+from PySide6.QtWidgets import QApplication, QDockWidget
 
 import fogcore
 from fogcore.keyframes import KeyRef, all_keys, move_key
@@ -65,3 +65,31 @@ def test_an_off_frame_key_stays_put_until_dragged_then_moves_by_the_drag(qtbot, 
     stack.undo()
     stack.undo()
     assert document.design == as_made
+
+
+def _hover(widget) -> None:
+    """The mouse entering ``widget``, as the window system reports it (Qt then sends its status tip)."""
+    centre = QPointF(widget.rect().center())
+    QApplication.sendEvent(widget, QEnterEvent(centre, centre, QPointF(widget.mapToGlobal(centre))))
+
+
+@pytest.mark.parametrize("floating", [False, True])
+def test_the_timelines_status_tips_reach_the_status_bar_docked_or_floating(qtbot, window, floating):
+    """Floated, the timeline is a window of its own, and Qt stops a status tip at the first window up
+    its parents: hovering the key strip, or dragging a key (its time and frame), said nothing in the
+    main window's status line. Its buttons and boxes said nothing docked too (they had tooltips only)."""
+    window.open_design(FIG10)
+    window.show()
+    dock = window.findChild(QDockWidget, "Timeline")
+    dock.setFloating(floating)
+    qtbot.waitUntil(lambda: dock.isWindow() == floating)
+    panel, bar = window.timeline, window.statusBar()
+    for widget in (panel.play_button, panel.stop_button, panel.previous_key_button, panel.next_key_button,
+                   panel.time, panel.loop, panel.duration, panel.speed, panel.auto_key, panel.strip):
+        bar.clearMessage()
+        _hover(widget)
+        assert widget.statusTip() and bar.currentMessage() == widget.statusTip(), widget
+    strip = panel.strip
+    strip.resize(900, strip.minimumHeight())
+    _drag(qtbot, strip, RIVER_MIST, 0, [40])
+    assert bar.currentMessage().startswith("river mist weight: key at ")
