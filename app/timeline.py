@@ -33,7 +33,7 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF, QStatusTipEvent
 from PySide6.QtWidgets import (QApplication, QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea,
-                               QStyle, QToolButton, QToolTip, QVBoxLayout, QWidget)
+                               QSizePolicy, QStyle, QToolButton, QToolTip, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
@@ -625,11 +625,12 @@ class TimelinePanel(QWidget):
                         "focus outside a box: in this one they move the text cursor)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
-        self.track_time = QLabel()          # its room kept when empty: the note coming and going moved the bar
-        self.track_time.setFixedWidth(self.track_time.fontMetrics().horizontalAdvance(_tracks_at(MAX_TIME)) + 4)
-        _tip(self.track_time, "Past a loop's end the time runs on (the wind keeps blowing): the tracks "
-                              "read it modulo the duration, where the playhead stands over them")
-        bar.addWidget(self.track_time)
+        # the bar's spare width, between the transport and the animation's settings: the note coming and
+        # going moves nothing, and keeps no more room from the window than "tracks at…" (143 px were kept)
+        self.track_time = NoteLabel("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
+                                    "read it modulo the duration, where the playhead stands over them",
+                                    least="tracks at…")
+        bar.addWidget(self.track_time, 1)
         self.loop = QCheckBox("loop")
         _tip(self.loop, "The animation's loop (saved): the tracks wrap at the duration, the wind keeps blowing "
                         "(playing runs on)")
@@ -651,7 +652,6 @@ class TimelinePanel(QWidget):
         _tip(self.auto_key, "Editing a keyed value at a time without a key adds one (off: asks)")
         self.auto_key.setChecked(True)
         bar.addWidget(self.auto_key)
-        bar.addStretch(1)
         layout.addLayout(bar)
         self.strip = KeyStrip(document, view)
         self.curve = CurveView(document, view, span=lambda: self.strip.span)
@@ -702,7 +702,7 @@ class TimelinePanel(QWidget):
     def _on_time(self, t: float) -> None:
         set_spin(self.time, t)       # (not while a time is typed in it: Enter plays on from that)
         tracks_at = track_key_time(self.document.design, t)
-        self.track_time.setText("" if tracks_at == t else _tracks_at(tracks_at))
+        self.track_time.show_note("" if tracks_at == t else _tracks_at(tracks_at))
 
     def _on_design_change(self, design) -> None:
         self._on_time(self.view.t)            # a loop turned on or off, a new duration: the tracks' time
@@ -719,6 +719,35 @@ class TimelinePanel(QWidget):
         if seconds != duration_of(self.document.design):
             self.document.apply(with_animation(self.document.design, duration=float(seconds)),
                                 f"Duration {seconds:g} s")
+
+
+class NoteLabel(QLabel):
+    """A one-line note that asks its layout for no more than the width of ``least`` and takes what it is
+    given (its text coming and going moves nothing beside it); a note wider than that is drawn cut at its
+    end ("tracks at 4999…"), whole in its tooltip, above what the note means (``about``). Never narrower
+    than ``least``: at the narrowest the note says there is one, rather than vanishing."""
+
+    def __init__(self, about: str, least: str):
+        super().__init__()
+        self.about = about
+        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
+        self.setMinimumWidth(self.fontMetrics().horizontalAdvance(least) + 2)
+        self.setStatusTip(about)
+        self.show_note("")
+
+    def show_note(self, text: str) -> None:
+        self.setText(text)
+        self.setToolTip(f"{text}\n\n{self.about}" if text else self.about)
+
+    def shown_text(self) -> str:
+        """The note as drawn: whole, or cut at its end to the label's width."""
+        return self.fontMetrics().elidedText(self.text(), Qt.ElideRight, self.contentsRect().width())
+
+    def paintEvent(self, event):  # noqa: N802
+        p = QPainter(self)
+        p.setPen(self.palette().windowText().color())
+        p.drawText(self.contentsRect(), Qt.AlignLeft | Qt.AlignVCenter, self.shown_text())
+        p.end()
 
 
 def _tip(widget: QWidget, text: str) -> None:

@@ -1,5 +1,6 @@
-"""The timeline's bar and key drags after a QA pass: the timeline's status tips reach the status bar when
-it floats, and an off-frame key stays put until it is dragged (then snaps as any key does)."""
+"""The timeline's bar and key drags after a QA pass: the 'tracks at' note takes no room of its own, the
+timeline's status tips reach the status bar when it floats, and an off-frame key stays put until it is
+dragged (then snaps as any key does)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -93,3 +94,39 @@ def test_the_timelines_status_tips_reach_the_status_bar_docked_or_floating(qtbot
     strip.resize(900, strip.minimumHeight())
     _drag(qtbot, strip, RIVER_MIST, 0, [40])
     assert bar.currentMessage().startswith("river mist weight: key at ")
+
+
+def test_the_tracks_at_note_leaves_its_width_to_the_window_when_there_is_none(qtbot, window, show_active):
+    """The note's room (143 px) was kept empty beside the time box for a note shown only past a loop's
+    end: at 1280 x 720 the timeline could grow no narrower than it was, so the right column could not be
+    widened (the window's minimum width was 1244 px). Now the column takes most of what the note held
+    (all but 'tracks at…'), the note still appears whole at the first-run layout without moving anything,
+    and where the bar is too narrow for it, it is cut at its end and whole in its tooltip."""
+    from app.mainwindow import COLUMN_WIDTH
+    from app.timeline import with_animation
+
+    window.open_design(FIG10)                                   # a 20 s loop
+    show_active(window, (1280, 720))
+    panel, document, view = window.timeline, window.document, window.view
+    bar = (panel.loop, panel.duration, panel.speed, panel.auto_key)
+
+    def places():
+        return [w.mapTo(panel, w.rect().topLeft()).x() for w in bar]
+
+    before = places()
+    longest = "tracks at 49999.999 s"
+    document.apply(with_animation(document.design, duration=5e4), "duration")
+    view.set_time(99999.999)
+    qtbot.wait(10)
+    note = panel.track_time
+    assert note.text() == longest                                         # whole at the first-run layout
+    assert note.fontMetrics().horizontalAdvance(longest) <= note.contentsRect().width()
+    assert places() == before                                             # nothing moved
+
+    terms = window.findChild(QDockWidget, "Terms")
+    window.resizeDocks([terms], [COLUMN_WIDTH + 300], Qt.Horizontal)      # as wide as the window lets it
+    qtbot.waitUntil(lambda: terms.width() >= COLUMN_WIDTH + 75)           # most of the note's room
+    shown = note.shown_text()                                             # cut at its end, never gone
+    assert shown.endswith("…") and shown.startswith("tracks at") and len(shown) < len(longest)
+    assert note.fontMetrics().horizontalAdvance(shown) <= note.contentsRect().width()
+    assert longest in note.toolTip()
