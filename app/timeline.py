@@ -15,8 +15,9 @@ through the document's undo stack.
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
   keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
-  drag it in time (one undo step; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`,
-  with Shift anywhere), Delete removes it, the right button sets
+  drag it in time (one undo step; by the drag from where it is, once the press moves the platform's drag
+  distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
+  removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
