@@ -15,8 +15,9 @@ through the document's undo stack.
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
   keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
-  drag it in time (one undo step; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`,
-  with Shift anywhere), Delete removes it, the right button sets
+  drag it in time (one undo step; by the drag from where it is, once the press moves the platform's drag
+  distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
+  removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
@@ -33,7 +34,7 @@ import numpy as np
 from PySide6.QtCore import QElapsedTimer, QEvent, QObject, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QKeySequence, QPainter, QPainterPath, QPen, QPolygonF, QStatusTipEvent
 from PySide6.QtWidgets import (QApplication, QCheckBox, QComboBox, QFrame, QHBoxLayout, QLabel, QMenu, QScrollArea,
-                               QStyle, QToolButton, QToolTip, QVBoxLayout, QWidget)
+                               QSizePolicy, QStyle, QToolButton, QToolTip, QVBoxLayout, QWidget)
 
 from fogcore.animation import INTERPOLATIONS, Animation
 from fogcore.format_fields import MAX_TIME
@@ -166,6 +167,20 @@ class Player(QObject):
             self._restart()
 
 
+@dataclasses.dataclass
+class KeyDrag:
+    """A key pressed on the strip: the design at the press, the key, the press's x (px) and the key's
+    time then (s). It moves once the press has moved the platform's drag distance
+    (``QApplication.startDragDistance``), by the drag, from that time: pressed beside its diamond's
+    centre or off the frames, it jumped to the frame under the cursor on the first pixel."""
+
+    start: object
+    ref: KeyRef
+    x: float
+    t: float
+    moving: bool = False
+
+
 class KeyStrip(QWidget):
     """Ruler and key rows. ``key_selected(object)``: a KeyRef, or None. The selection stays on its key
     through edits and undo (its indices may shift: a track or a key before it gone), or goes with it."""
@@ -178,7 +193,7 @@ class KeyStrip(QWidget):
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
         self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
-        self._drag = None          # (design at press, KeyRef) while a key is dragged
+        self._drag: KeyDrag | None = None
         self._scrubbing = False
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
@@ -224,9 +239,15 @@ class KeyStrip(QWidget):
         return time_x(self, t, self.span)
 
     def t_of(self, x: float) -> float:
+        return self._in_span(self.span[0] + (x - LABEL_WIDTH - MARGIN) * self._seconds_per_px())
+
+    def _seconds_per_px(self) -> float:
         start, end = self.span
-        span = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
-        return float(min(max(start + (x - LABEL_WIDTH - MARGIN) / span * (end - start), start), end))
+        return (end - start) / max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+
+    def _in_span(self, t: float) -> float:
+        start, end = self.span
+        return float(min(max(t, start), end))
 
     def key_at(self, x: float, y: float) -> KeyRef | None:
         row = int((y - RULER) // ROW)
@@ -377,17 +398,22 @@ class KeyStrip(QWidget):
             return
         if ref is not None:
             self.select(ref)
-            self._drag = (self.document.design, ref)
+            self._drag = KeyDrag(self.document.design, ref, pos.x(), key_time(self.document.design, ref))
         else:
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
 
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
-        if self._drag is not None:
-            start, ref = self._drag
+        drag = self._drag
+        if drag is not None:
+            if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
+                return         # a click's jitter: the key stays where it is (an off-frame one too)
+            drag.moving = True
             free = bool(event.modifiers() & Qt.ShiftModifier)
-            self.document.apply(move_key(start, ref, self.t_of(x), None if free else self.fps), "Move key",
+            at = self._in_span(drag.t + (x - drag.x) * self._seconds_per_px())     # moved by the drag
+            ref = drag.ref
+            self.document.apply(move_key(drag.start, ref, at, None if free else self.fps), "Move key",
                                 merge="timeline-key")
             t = key_time(self.document.design, ref)
             where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
@@ -467,7 +493,7 @@ class KeyStrip(QWidget):
     def cancel_drag(self) -> None:
         """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the
         drag moves nothing."""
-        start, _ref = self._drag
+        start = self._drag.start
         self._drag = None
         self.document.cancel_edit(start, "Move key", "timeline-key")
 
@@ -596,37 +622,37 @@ class TimelinePanel(QWidget):
         for button in (self.play_button, self.stop_button, self.previous_key_button, self.next_key_button):
             bar.addWidget(button)
         self.time = _seconds_spin(-MAX_TIME, 3, view.set_time)
-        self.time.setToolTip("The time the viewport shows the fog at (seconds; Home and End jump to the ends "
-                             "with the focus outside a box: in this one they move the text cursor)")
+        _tip(self.time, "The time the viewport shows the fog at (seconds; Home and End jump to the ends with the "
+                        "focus outside a box: in this one they move the text cursor)")
         bar.addWidget(QLabel("time"))
         bar.addWidget(self.time)
-        self.track_time = QLabel()          # its room kept when empty: the note coming and going moved the bar
-        self.track_time.setFixedWidth(self.track_time.fontMetrics().horizontalAdvance(_tracks_at(MAX_TIME)) + 4)
-        self.track_time.setToolTip("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
-                                   "read it modulo the duration, where the playhead stands over them")
-        bar.addWidget(self.track_time)
+        # the bar's spare width, between the transport and the animation's settings: the note coming and
+        # going moves nothing, and keeps no more room from the window than "tracks at…" (143 px were kept)
+        self.track_time = NoteLabel("Past a loop's end the time runs on (the wind keeps blowing): the tracks "
+                                    "read it modulo the duration, where the playhead stands over them",
+                                    least="tracks at…")
+        bar.addWidget(self.track_time, 1)
         self.loop = QCheckBox("loop")
-        self.loop.setToolTip("The animation's loop (saved): the tracks wrap at the duration, the wind keeps "
-                             "blowing (playing runs on)")
+        _tip(self.loop, "The animation's loop (saved): the tracks wrap at the duration, the wind keeps blowing "
+                        "(playing runs on)")
         self.loop.toggled.connect(self._on_loop)
         bar.addWidget(self.loop)
         self.duration = _seconds_spin(MIN_DURATION, 2, self._on_duration)
-        self.duration.setToolTip("The animation's duration (seconds, saved): where the tracks loop or playing stops")
+        _tip(self.duration, "The animation's duration (seconds, saved): where the tracks loop or playing stops")
         bar.addWidget(QLabel("duration"))
         bar.addWidget(self.duration)
         self.speed = QComboBox()
         for s in SPEEDS:
             self.speed.addItem(f"{s:g}x", s)
         self.speed.setCurrentIndex(SPEEDS.index(1.0))
-        self.speed.setToolTip("Playback speed: seconds of animation per second of wall clock (not saved)")
+        _tip(self.speed, "Playback speed: seconds of animation per second of wall clock (not saved)")
         self.speed.currentIndexChanged.connect(lambda _i: self.player.set_speed(self.speed.currentData()))
         bar.addWidget(QLabel("speed"))
         bar.addWidget(self.speed)
         self.auto_key = QCheckBox("auto-key")
-        self.auto_key.setToolTip("Editing a keyed value at a time without a key adds one (off: asks)")
+        _tip(self.auto_key, "Editing a keyed value at a time without a key adds one (off: asks)")
         self.auto_key.setChecked(True)
         bar.addWidget(self.auto_key)
-        bar.addStretch(1)
         layout.addLayout(bar)
         self.strip = KeyStrip(document, view)
         self.curve = CurveView(document, view, span=lambda: self.strip.span)
@@ -649,7 +675,7 @@ class TimelinePanel(QWidget):
     def _button(self, icon, tip, slot) -> QToolButton:
         button = QToolButton()
         button.setIcon(self.style().standardIcon(icon))
-        button.setToolTip(tip)
+        _tip(button, tip)
         button.setFocusPolicy(Qt.NoFocus)
         button.clicked.connect(slot)
         return button
@@ -677,7 +703,7 @@ class TimelinePanel(QWidget):
     def _on_time(self, t: float) -> None:
         set_spin(self.time, t)       # (not while a time is typed in it: Enter plays on from that)
         tracks_at = track_key_time(self.document.design, t)
-        self.track_time.setText("" if tracks_at == t else _tracks_at(tracks_at))
+        self.track_time.show_note("" if tracks_at == t else _tracks_at(tracks_at))
 
     def _on_design_change(self, design) -> None:
         self._on_time(self.view.t)            # a loop turned on or off, a new duration: the tracks' time
@@ -694,6 +720,42 @@ class TimelinePanel(QWidget):
         if seconds != duration_of(self.document.design):
             self.document.apply(with_animation(self.document.design, duration=float(seconds)),
                                 f"Duration {seconds:g} s")
+
+
+class NoteLabel(QLabel):
+    """A one-line note that asks its layout for no more than the width of ``least`` and takes what it is
+    given (its text coming and going moves nothing beside it); a note wider than that is drawn cut at its
+    end ("tracks at 4999…"), whole in its tooltip, above what the note means (``about``). Never narrower
+    than ``least``: at the narrowest the note says there is one, rather than vanishing."""
+
+    def __init__(self, about: str, least: str):
+        super().__init__()
+        self.about = about
+        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
+        self.setMinimumWidth(self.fontMetrics().horizontalAdvance(least) + 2)
+        self.setStatusTip(about)
+        self.show_note("")
+
+    def show_note(self, text: str) -> None:
+        self.setText(text)
+        self.setToolTip(f"{text}\n\n{self.about}" if text else self.about)
+
+    def shown_text(self) -> str:
+        """The note as drawn: whole, or cut at its end to the label's width."""
+        return self.fontMetrics().elidedText(self.text(), Qt.ElideRight, self.contentsRect().width())
+
+    def paintEvent(self, event):  # noqa: N802
+        p = QPainter(self)
+        p.setPen(self.palette().windowText().color())
+        p.drawText(self.contentsRect(), Qt.AlignLeft | Qt.AlignVCenter, self.shown_text())
+        p.end()
+
+
+def _tip(widget: QWidget, text: str) -> None:
+    """``text`` as ``widget``'s tooltip and its status tip: the status line says it on hover, the
+    tooltip after a pause."""
+    widget.setToolTip(text)
+    widget.setStatusTip(text)
 
 
 def _tracks_at(t: float) -> str:
