@@ -36,8 +36,11 @@ $(NPM_CACHE)/.stamp: scripts/npm-deps.sh
 	bash scripts/npm-deps.sh $(NPM_CACHE)
 	touch $@
 
+# one test process per core (pytest-xdist), each starting an Xvfb of its own (pytest-xvfb, sized in pyproject.toml)
+TEST_WORKERS ?= auto
+
 test: .stamp-system-test $(VENV)/.stamp-test $(NPM_CACHE)/.stamp
-	xvfb-run -a -s "-screen 0 1920x1080x24" $(PY) -m pytest -q $(PYTEST_ARGS)
+	$(PY) -m pytest -q -n $(TEST_WORKERS) $(PYTEST_ARGS)
 
 bench: $(VENV)/.stamp-base
 	$(VENV)/bin/fogdesign bench
