@@ -624,6 +624,15 @@ OBJ_HEAD_BYTES = 1 << 16
 """How much of an OBJ is searched for its ``mtllib`` lines (exporters write them first)."""
 
 
+def _uri_file(folder: Path, uri: str) -> Path:
+    """The file a glTF in ``folder`` names by the relative ``uri``, as :func:`_uri_resolver` reads it: the name
+    as written if there is such a file, else with its percent-escapes decoded (``my%20tex.png``: ``my tex.png``)."""
+    from urllib.parse import unquote
+
+    written = folder / uri
+    return written if written.exists() else folder / unquote(uri)
+
+
 def _named_files(path: Path):
     """The other files the mesh file ``path`` names, as trimesh reads them with it, without loading the
     mesh: (kind, name as written, where it is looked for), named whether it is there or not. A glTF's
@@ -632,8 +641,6 @@ def _named_files(path: Path):
     (found in its first :data:`OBJ_HEAD_BYTES`; kind "material file", the rest of its line) and, once
     that is yielded and is a file, its ``map_Kd`` textures (kind "texture", relative to it). A generator:
     OSError (``path`` or the material file unreadable) comes where it is read."""
-    from urllib.parse import unquote
-
     suffix = path.suffix.lower()
     if suffix in (*GLTF_SUFFIXES, ".json"):
         from .gltf_views import read_document
@@ -644,7 +651,7 @@ def _named_files(path: Path):
             for item in items if isinstance(items, list) else []:
                 uri = item.get("uri") if isinstance(item, dict) else None
                 if isinstance(uri, str) and not uri.startswith("data:"):
-                    yield kind, uri, path.parent / unquote(uri)
+                    yield kind, uri, _uri_file(path.parent, uri)
     elif suffix == ".obj":
         with path.open("rb") as file:
             head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
@@ -715,6 +722,28 @@ def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
+def _uri_resolver(path: Path):
+    """trimesh's resolver of the files a glTF ``path`` names, from its folder, reading each ``uri`` as the
+    URI it is (glTF 2.0, RFC 3986): percent-escapes decoded, ``my%20scene.bin`` the file ``my scene.bin``
+    (Blender writes a name with a space so); the name as written first (a file whose name holds a literal
+    ``%``), as :func:`_uri_file` finds them. trimesh 5.2 reads the name as written only: such a
+    glTF did not load ("'my%20scene.bin' is missing") and its textures were dropped without a note."""
+    from urllib.parse import unquote
+
+    from trimesh.resolvers import FilePathResolver
+
+    class UriResolver(FilePathResolver):
+        def get(self, name: str):
+            try:
+                return super().get(name)
+            except FileNotFoundError:
+                if unquote(name) == name:
+                    raise
+                return super().get(unquote(name))
+
+    return UriResolver(path)
+
+
 def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
     """The triangle meshes of ``path`` in world coordinates, turned to y up from the file's ``up``."""
     try:
@@ -730,13 +759,14 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         raise SceneError(cannot_read(path, e)) from None
     if not head:
         raise SceneError(f"{path}: is empty (0 bytes); give a mesh file with triangles")
-    if path.suffix.lower() in (*GLTF_SUFFIXES, ".json"):
+    is_gltf = path.suffix.lower() in (*GLTF_SUFFIXES, ".json")
+    if is_gltf:
         _check_compression(path)
     try:
-        loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False)
+        loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False,
+                              resolver=_uri_resolver(path) if is_gltf else None)
     except Exception as e:  # trimesh raises many kinds
         raise SceneError(_not_a_mesh(path, e, head)) from None
-    is_gltf = path.suffix.lower() in GLTF_SUFFIXES or path.suffix.lower() == ".json"
     meshes: list[SceneMesh] = []
     graph = loaded.graph
     turn = _up_transform(up)

@@ -471,6 +471,35 @@ def test_a_material_file_name_with_spaces_is_one_name(tmp_path):
         "drawn in its material colour: put it there, or export the model again with its materials",)
 
 
+def test_a_gltf_names_its_files_as_uris_with_spaces_escaped(tmp_path):
+    """A .gltf whose .bin and texture have spaces in their names, written as URIs (``my%20scene.bin``, as
+    Blender's glTF Separate export writes them): it loads with its texture (trimesh alone read the name as
+    written: "'my%20scene.bin' is missing"); a file named with a literal ``%`` still loads as written; a
+    missing one is named where it was looked for, decoded."""
+    from PIL import Image
+
+    files = _textured_box().export(file_type="gltf")
+    doc = json.loads(files.pop("model.gltf"))
+    for i, buffer in enumerate(doc["buffers"]):
+        (tmp_path / f"my scene {i}.bin").write_bytes(files[buffer["uri"]])
+        buffer["uri"] = f"my%20scene%20{i}.bin"
+    doc["images"] = [{"uri": "my%20texture.png"}]
+    Image.fromarray(np.full((4, 4, 3), (10, 200, 90), np.uint8)).save(tmp_path / "my texture.png")
+    path = tmp_path / "my scene.gltf"
+    path.write_text(json.dumps(doc))
+    (mesh,) = load_scene(path).meshes
+    assert load_scene(path).notes == ()
+    assert mesh.texture is not None and tuple(mesh.texture[0, 0, :3]) == (10, 200, 90)
+    literal = tmp_path / "literal.gltf"                     # a name with a % in it, written as is
+    (tmp_path / "100%20.png").write_bytes((tmp_path / "my texture.png").read_bytes())
+    literal.write_text(json.dumps({**doc, "images": [{"uri": "100%20.png"}]}))
+    assert load_scene(literal).meshes[0].texture is not None and load_scene(literal).notes == ()
+    (tmp_path / "my scene 0.bin").unlink()
+    assert _error(path) == (f"{path}: the file 'my scene 0.bin' it refers to is missing (looked for "
+                            f"{tmp_path / 'my scene 0.bin'}); put it beside my scene.gltf, or export the scene as "
+                            "one .glb (glTF Binary), which holds its data")
+
+
 class _Reads(trimesh.resolvers.FilePathResolver):
     """The resolver trimesh loads a mesh file through, noting every other file it reads (absolute)."""
 
