@@ -53,6 +53,8 @@ TICK_MS = 10
 """The player's clock tick; frames are made at whatever rate the viewport manages."""
 ROW = 16
 RULER = 18
+RULER_GAP = 12
+"""Pixels at least between two of the ruler's labels."""
 ZOOM_STEP = 0.8
 """The strip's span is this times as long after one wheel notch in (1 / it out)."""
 MIN_SPAN = 0.01
@@ -322,15 +324,39 @@ class KeyStrip(QWidget):
 
     def ruler_labels(self) -> list[tuple[float, QRectF, str]]:
         """(tick x, label rect, text) of the ruler's seconds: each label right of its tick, the
-        last one left of it where it would run past the right edge (the duration's was cut off)."""
+        last one left of it where it would run past the right edge (the duration's was cut off). The
+        step (1, 2 or 5 times a power of ten) leaves room for the widest label, about every 70 px, more
+        where the labels are long, but keeps two ticks in the span; a label that would still come within
+        :data:`RULER_GAP` / 2 of the one before it loses its text (its tick stays), the one before the
+        last where the last is turned left ("45000" was drawn over "50000" on a narrow strip)."""
         start, end = self.span
-        step = _nice_step((end - start) / max(self.width() / 70.0, 1.0))
         metrics = self.fontMetrics()
+
+        def ticks(step):
+            times = np.arange(np.ceil(start / step - 1e-9) * step, end + 1e-9, step)
+            return times, [f"{t + 0.0:g}" for t in times]    # + 0.0: never "-0"
+
+        step = _nice_step((end - start) / max(self.width() / 70.0, 1.0))
+        times, texts = ticks(step)
+        widest = max((metrics.horizontalAdvance(text) for text in texts), default=0)
+        while self.x_of(start + step) - self.x_of(start) < widest + RULER_GAP:
+            wider = _nice_step(step * 1.001)                 # the next of 1, 2, 5 x 10^k
+            if 2 * wider > end - start:
+                break
+            step = wider
+            times, texts = ticks(step)
+            widest = max((metrics.horizontalAdvance(text) for text in texts), default=0)
         out = []
-        for t in np.arange(np.ceil(start / step - 1e-9) * step, end + 1e-9, step):
-            x, text = self.x_of(t), f"{t + 0.0:g}"        # + 0.0: never "-0"
+        for t, text in zip(times, texts):
+            x = self.x_of(t)
             width = metrics.horizontalAdvance(text) + 2
             left = x + 2 if x + 2 + width <= self.width() else x - 2 - width
+            shown = [rect for _x, rect, label in out if label]
+            if shown and shown[-1].right() + RULER_GAP / 2 > left:
+                if t != times[-1]:
+                    out.append((x, QRectF(), ""))
+                    continue
+                out = [(x0, QRectF(), "") if rect is shown[-1] else (x0, rect, label) for x0, rect, label in out]
             out.append((x, QRectF(left, 0.0, width, RULER - 5), text))
         return out
 

@@ -468,6 +468,30 @@ def test_the_ruler_shows_the_duration_inside_the_strip(window, width):
         assert rect.width() >= metrics.horizontalAdvance(text) and rect.height() >= metrics.ascent()
 
 
+@pytest.mark.parametrize("zoomed", [False, True])
+@pytest.mark.parametrize("duration", [10.0, 3.7, 987.0, 50000.0, 99999.99])
+@pytest.mark.parametrize("width", [300, 700, 1280])
+def test_the_rulers_labels_never_run_into_each_other(window, width, duration, zoomed):
+    """A long animation on a narrow strip: "45000" was drawn over "50000" (a step of about 70 px whatever
+    the labels' width). Every label shown keeps a gap to the next and stays inside the strip; with room, a
+    tick's label is left out only where the last one, turned left of its tick, would cover it."""
+    from app.timeline import RULER_GAP
+
+    strip = window.timeline.strip
+    window.timeline.duration.setValue(duration)
+    strip.resize(width, strip.height())
+    if zoomed:                          # to the shortest span at the end: "99999.991" is wide
+        strip.zoom_at(strip.width() - 10, 60)
+    labels = strip.ruler_labels()
+    shown = [(rect, text) for _x, rect, text in labels if text]
+    assert labels[-1][2] and len(shown) >= (2 if width >= 700 else 1), labels
+    assert all(0 <= rect.left() and rect.right() <= strip.width() for rect, _text in shown), labels
+    for (a, text_a), (b, text_b) in zip(shown, shown[1:]):
+        assert a.right() + RULER_GAP / 2 <= b.left(), (text_a, a, text_b, b)
+    if width >= 700:                    # room: a step that fits them, only a label the last covers left out
+        assert all(text for _x, _rect, text in labels[:-2]), labels
+
+
 @pytest.mark.parametrize("name, reason", [("missing/clip.mp4", "does not exist; create it first"),
                                           ("taken.mp4", "is a folder; give the name of the mp4 file"),
                                           ("notes.txt", "is a file; give a folder for PNG frames")])
