@@ -336,7 +336,7 @@ class FogRenderer:
             ctx.enable(moderngl.DEPTH_TEST)
             ctx.depth_func = "<"
             targets.fbo.clear(float(sky[0]), float(sky[1]), float(sky[2]), 0.0, depth=1.0)  # alpha: 1 / depth
-            self.scene_pass.draw(view_proj, sun_dir, sun_color, (ambient, ambient, ambient))
+            self.scene_pass.draw(view_proj, frame.eye, sun_dir, sun_color, (ambient, ambient, ambient))
             targets.key = key
             self.scene_passes += 1
             self._mark("scene")

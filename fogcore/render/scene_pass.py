@@ -1,7 +1,10 @@
 """The scene pass: the meshes lit by the paper's daylight into a linear colour + depth target.
 
 Lighting (linear RGB): ``albedo * (ambient + sun_color * intensity * max(0, n . sun))``, a
-directional sun and a high ambient (the paper's section 6), the sky colour as background.
+directional sun and a high ambient (the paper's section 6), the sky colour as background. Two-sided, as
+the Mitsuba 3 (``twosided`` diffuse) and Blender (Cycles) exports shade a mesh: ``n`` is the mesh's
+normal turned to the side of its triangle that the eye is on, whichever way the triangle is wound
+(``shaders/scene.frag``), so a plane seen from below, an open shell or a leaf is lit on the side in view.
 
 Positions are uploaded relative to the scene's centre when it is far from the world origin
 (:attr:`ScenePass.origin`, float64; :meth:`ScenePass.choose_origin`) and the
@@ -130,10 +133,12 @@ class ScenePass:
         shift[:3, 3] = self.origin
         return np.asarray(view_proj, dtype=np.float64) @ shift
 
-    def draw(self, view_proj: np.ndarray, sun_direction, sun_color, ambient) -> None:
-        """Draw every mesh into the bound framebuffer (depth test on, no culling)."""
+    def draw(self, view_proj: np.ndarray, eye, sun_direction, sun_color, ambient) -> None:
+        """Draw every mesh into the bound framebuffer (depth test on, no culling), lit on the side that
+        ``eye`` (world point, scene units) sees."""
         prog = self.program
         programs.write_matrix(prog, "u_view_proj", self.mesh_view_proj(view_proj))
+        programs.set_uniform(prog, "u_mesh_to_eye", self._mesh_to_eye(eye))
         programs.set_uniform(prog, "u_sun_dir", tuple(float(v) for v in sun_direction))
         programs.set_uniform(prog, "u_sun_color", tuple(float(v) for v in sun_color))
         programs.set_uniform(prog, "u_ambient", tuple(float(v) for v in ambient))
@@ -149,11 +154,14 @@ class ScenePass:
         ``u_view_proj`` for the uploaded positions, ``u_mesh_to_eye`` (origin - eye, float64
         difference) to make them eye-relative and ``u_mesh_origin`` to make them world points."""
         programs.write_matrix(program, "u_view_proj", self.mesh_view_proj(view_proj))
-        to_eye = self.origin - np.asarray(eye, dtype=np.float64)
-        programs.set_uniform(program, "u_mesh_to_eye", tuple(float(v) for v in to_eye))
+        programs.set_uniform(program, "u_mesh_to_eye", self._mesh_to_eye(eye))
         programs.set_uniform(program, "u_mesh_origin", tuple(float(v) for v in self.origin))
         for mesh in self.meshes:
             mesh.vao(self.ctx, program).render(moderngl.TRIANGLES)
+
+    def _mesh_to_eye(self, eye) -> tuple:
+        """:attr:`origin` - ``eye``, subtracted in float64: added to an uploaded position it is eye-relative."""
+        return tuple(float(v) for v in self.origin - np.asarray(eye, dtype=np.float64))
 
     @property
     def triangle_count(self) -> int:
