@@ -1,10 +1,11 @@
 """The Mitsuba 3 and Blender exports render a fogless lit ground as the editor shows it (``fogdesign render none``).
 
-The editor shades ``albedo * (ambient + sun * max(0, n . sun))`` (:mod:`fogcore.render.scene_pass`); the exports
-light it with a sun of irradiance pi * colour * intensity and a constant sky whose luminance is the ambient
-(:mod:`fogcore.export.daylight`), on a Lambertian diffuse. Before: Mitsuba drew a quad wound away from the
-camera black (its ``diffuse`` is one-sided), and Cycles drew the ground at a tenth of Mitsuba's (its colour
-attribute read as black, a glossy layer on top, a sun of 3 W/m^2 for pi).
+The editor shades ``albedo * (ambient + sun * max(0, n . sun))`` (:mod:`fogcore.render.scene_pass`), ``n`` on the
+side of the face in view; the exports light it with a sun of irradiance pi * colour * intensity and a constant
+sky whose luminance is the ambient (:mod:`fogcore.export.daylight`), on a two-sided Lambertian diffuse. Before:
+Mitsuba drew a quad wound away from the camera black (its ``diffuse`` is one-sided), Cycles drew the ground at a
+tenth of Mitsuba's (its colour attribute read as black, a glossy layer on top, a sun of 3 W/m^2 for pi), and
+the editor lit a quad wound away from the camera (and the sun) by its ambient alone.
 
 TOLERANCE, linear RGB, on the mean of a 64x48 image of a uniform plane: the editor's PNG is 8-bit sRGB, whose
 step near 0.32 linear is 0.0046, so its mean is off by up to 0.0023 (a uniform plane rounds the same in every
@@ -101,13 +102,15 @@ def _near(found, expected, what: str) -> None:
 
 
 def test_mitsuba_lights_the_ground_as_the_editor_on_either_winding(tmp_path):
-    """Either winding renders as the editor's camera-facing plane (the editor itself lights a face wound away
-    from the sun by its ambient alone); and under the blue sky, the luminance is the editor's."""
+    """Either winding renders as the editor's plane, which is the same either way (the editor lit the plane
+    wound away from the camera and the sun by its ambient alone: 0.1195 for 0.3231); and under the blue sky, the
+    luminance is the editor's."""
     up, down, blue = (_site(tmp_path, name, winding, sky) for name, winding, sky in
                       (("up", "up", GREY_SKY), ("down", "down", GREY_SKY), ("blue", "up", [0.4, 0.58, 0.81])))
     editor = _editor(up)
+    _near(_editor(down), editor, "the editor, the plane wound away from the camera")
     _near(_mitsuba(up), editor, "mitsuba, the plane wound towards the camera")
-    _near(_mitsuba(down), editor, "mitsuba, the plane wound away from the camera")
+    _near(_mitsuba(down), _editor(down), "mitsuba, the plane wound away from the camera")
     _near(LUMINANCE @ _mitsuba(blue), LUMINANCE @ _editor(blue), "mitsuba's luminance under the blue sky")
 
 
@@ -118,6 +121,6 @@ def test_cycles_lights_the_ground_as_the_editor_and_as_mitsuba(tmp_path):
     cycles_up, cycles_down, cycles_blue = _cycles(tmp_path, [up, down, blue])
     assert cycles_up["view"] == ["Standard", "None", 0.0, 1.0], "a tone-mapping view changes the colours"
     _near(cycles_up["mean"], editor, "cycles, the plane wound towards the camera")
-    _near(cycles_down["mean"], editor, "cycles, the plane wound away from the camera")
+    _near(cycles_down["mean"], _editor(down), "cycles, the plane wound away from the camera")
     _near(LUMINANCE @ cycles_blue["mean"], LUMINANCE @ _editor(blue), "cycles' luminance under the blue sky")
     _near(cycles_blue["mean"], _mitsuba(blue), "cycles against mitsuba under the blue sky")
