@@ -144,7 +144,7 @@ def test_a_face_flipped_on_a_smooth_mesh_is_lit_as_if_wound_outwards(renderer, t
     (mesh,) = _sphere_obj(tmp_path / "flipped.obj", flip)
     outward = SceneMesh(name="outward", positions=mesh.positions, normals=mesh.normals.copy(),
                         indices=mesh.indices.copy(), colors=mesh.colors, base_color=mesh.base_color)
-    corners = np.unique(mesh.indices[flip])          # each flipped face is a fan of its own: no other face uses its corners
+    corners = np.unique(mesh.indices[flip])   # each flipped face is a fan of its own: no other face uses its corners
     assert not np.isin(corners, np.delete(mesh.indices, flip, axis=0)).any()
     outward.normals[corners] *= -1
     outward.indices[flip] = outward.indices[flip][:, ::-1]
