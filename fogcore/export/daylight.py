@@ -4,10 +4,11 @@ The editor shades (:mod:`fogcore.render.scene_pass`, linear RGB)
 ``albedo * (ambient + sun.color * sun.intensity * max(0, n . sun))``, ``n`` on the side of the face in view
 (both sides shaded, as the exports' meshes are: Mitsuba's ``twosided`` diffuse, Cycles' BSDFs), and draws
 ``sky_color`` behind. A Lambertian surface of albedo ``albedo`` under a directional light of irradiance ``E``
-(normal incidence) leaves radiance ``albedo * E * cos / pi``, and under a uniform sky of radiance ``S`` that it sees whole leaves
-``albedo * S``: so the sun's irradiance is ``pi * color * intensity`` and the sky's radiance one whose luminance
-is the ambient term. A path tracer's sky both lights the scene and is seen behind it, so it keeps the sky's hue
-at the ambient's brightness (:func:`sky_radiance`); an open ground then renders as the editor's within the hue.
+(normal incidence) leaves radiance ``albedo * E * cos / pi``, and under a uniform sky of radiance ``S`` that it
+sees whole leaves ``albedo * S``: so the sun's irradiance is ``pi * color * intensity`` and the sky's radiance
+one whose luminance is the ambient term. A path tracer's sky both lights the scene and is seen behind it, so it
+keeps the sky's hue at the ambient's brightness (:func:`sky_radiance`); an open ground then renders as the
+editor's within the hue.
 """
 from __future__ import annotations
 
