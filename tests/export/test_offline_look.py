@@ -22,6 +22,7 @@ import numpy as np
 from PIL import Image
 
 from fogcore.export.daylight import LUMINANCE
+import browser
 from volume_samples import CYCLES_RENDER, mitsuba_render, python
 
 W, H, SPP = 64, 48, 16
@@ -124,3 +125,20 @@ def test_cycles_lights_the_ground_as_the_editor_and_as_mitsuba(tmp_path):
     _near(cycles_down["mean"], _editor(down), "cycles, the plane wound away from the camera")
     _near(LUMINANCE @ cycles_blue["mean"], LUMINANCE @ _editor(blue), "cycles' luminance under the blue sky")
     _near(cycles_blue["mean"], _mitsuba(blue), "cycles against mitsuba under the blue sky")
+
+
+def test_the_threejs_page_draws_the_plane_wound_away_as_the_one_wound_towards(tmp_path):
+    """The page (headless Chromium) draws both sides of a face, as the editor and the offline renderers do: the
+    glTF's materials are single-sided (``doubleSided`` false), and three.js culled the plane wound away from
+    the camera, leaving the sky where the editor shows the lit ground. Every pixel within 1 level (8-bit) of
+    the page of the plane wound towards the camera, the puff of fog included."""
+    images = {}
+    for winding in ("up", "down"):
+        folder = _site(tmp_path, winding, winding)
+        python("-m", "fogcore.cli", "export", "threejs", folder / "puff.json", "--scene", folder / "site.json",
+               "--camera", "c", "--size", f"{W}x{H}", "--out", folder / "page", "--three", browser.THREE)
+        images[winding] = browser.probe(folder / "page", 0.0, "color") * 255.0
+    sky = 255.0 * ((1.055 * 0.5 ** (1 / 2.4)) - 0.055)            # the grey sky, sRGB
+    assert np.abs(images["up"] - sky).mean() > 10, "the page of the plane wound towards the camera shows no plane"
+    error = np.abs(images["down"] - images["up"]).max()
+    assert error <= 1.0, f"the plane wound away from the camera draws {error:.1f} levels off the one wound towards"

@@ -13,7 +13,9 @@
 // (ambient + sun colour * intensity * max(0, n . sun)). The glTF's materials become Lambert ones
 // with the same colour, texture and vertex colours (its PBR materials add a specular lobe and a
 // metalness fogdesign has not), and the lights carry a factor pi: three.js's lights are physical,
-// its Lambert BRDF is albedo / pi.
+// its Lambert BRDF is albedo / pi. Both sides of every face are drawn and lit on the side in view, as
+// fogdesign's scene pass does (a plane seen from below, an open shell: culled by a single-sided glTF
+// material before).
 //
 // Far from the origin (CONFIG.origin not zero, a georeferenced scene): scene.glb holds positions
 // relative to the world point CONFIG.origin (scene units), fog.glsl relative to CONFIG.fog_origin (the
@@ -69,7 +71,7 @@ async function main() {
   gltf.scene.traverse((node) => {
     if (!node.isMesh) return;
     const lambert = (m) => new THREE.MeshLambertMaterial({ color: m.color, map: m.map,
-      vertexColors: m.vertexColors, side: m.side, transparent: m.transparent, opacity: m.opacity });
+      vertexColors: m.vertexColors, side: THREE.DoubleSide, transparent: m.transparent, opacity: m.opacity });
     node.material = Array.isArray(node.material) ? node.material.map(lambert) : lambert(node.material);
   });
   gltf.scene.position.set(...CONFIG.origin);
