@@ -6,7 +6,8 @@ wind velocity at the view state's time turned into the camera's frame: its scree
 direction is that of the velocity's (x, y) in camera space, its length grows with the
 speed across the screen, and a dot alone means the wind blows straight at or away
 from the camera. The label gives the speed in m/s. Nothing is drawn in a calm.
-An opaque square of its own (see :class:`WindOverlay`), redrawn only when the arrow changes.
+An opaque square of its own (see :class:`WindOverlay`), redrawn only when the arrow changes, widened
+when the label is longer than the square (a tabletop's "wind 0.0125 m/s" was cut at both sides).
 """
 from __future__ import annotations
 
@@ -18,6 +19,9 @@ from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QWidget
 
 SIDE = 92
+"""The square's side (pixels); the label goes under it, LABEL_HEIGHT high, LABEL_MARGIN pixels clear each side."""
+LABEL_HEIGHT = 16
+LABEL_MARGIN = 4
 
 
 def screen_arrow(view_matrix, velocity) -> tuple[float, float, float]:
@@ -41,7 +45,7 @@ class WindOverlay(QWidget):
         # each time the arrow is redrawn.
         self.setAttribute(Qt.WA_OpaquePaintEvent)
         self.setAttribute(Qt.WA_NativeWindow)   # stacked over the viewport's native GL window
-        self.resize(SIDE, SIDE + 16)
+        self.resize(SIDE, SIDE + LABEL_HEIGHT)
         document.fields_changed.connect(lambda names: "wind" in names and self._follow_camera())
         view.time_changed.connect(lambda _t: self._follow_camera())
         self._shown = None
@@ -50,6 +54,7 @@ class WindOverlay(QWidget):
         self._watch.timeout.connect(self._follow_camera)
         self._watch.start()
         viewport.installEventFilter(self)
+        self._fit_label()
         self.place()
         self.raise_()
 
@@ -63,7 +68,15 @@ class WindOverlay(QWidget):
         if arrow != self._shown:
             self._shown = arrow
             self.setVisible(arrow[2] > 0.0)       # nothing in a calm
+            self._fit_label()
             self.update()
+
+    def _fit_label(self) -> None:
+        """As wide as the square or the label and its margins, whichever is wider (pixels), in the corner."""
+        width = max(SIDE, self.fontMetrics().horizontalAdvance(self.label_text()) + 2 * LABEL_MARGIN)
+        if width != self.width():
+            self.resize(width, SIDE + LABEL_HEIGHT)
+            self.place()
 
     def place(self) -> None:
         """In the viewport's bottom-right corner."""
@@ -80,9 +93,9 @@ class WindOverlay(QWidget):
         p = QPainter(self)
         p.setRenderHint(QPainter.Antialiasing)
         p.fillRect(self.rect(), QColor(48, 52, 58))
+        centre = QPointF(self.width() / 2, SIDE / 2)
         p.setPen(QPen(QColor(110, 116, 124), 1))
-        p.drawEllipse(QPointF(SIDE / 2, SIDE / 2), SIDE / 2 - 4, SIDE / 2 - 4)
-        centre = QPointF(SIDE / 2, SIDE / 2)
+        p.drawEllipse(centre, SIDE / 2 - 4, SIDE / 2 - 4)
         reach = SIDE / 2 - 10
         tip = centre + QPointF(dx * reach, dy * reach)
         p.setPen(QPen(QColor("#ffffff"), 3))
@@ -98,7 +111,7 @@ class WindOverlay(QWidget):
             p.setBrush(QColor("#ffffff"))
             p.drawEllipse(centre, 4, 4)
         p.setPen(QColor("#ffffff"))
-        p.drawText(0, SIDE, SIDE, 16, Qt.AlignCenter, self.label_text())
+        p.drawText(0, SIDE, self.width(), LABEL_HEIGHT, Qt.AlignCenter, self.label_text())
         p.end()
 
     def label_text(self) -> str:
