@@ -424,6 +424,8 @@ class MainWindow(QMainWindow):
             self._remember_scene()
             self.document.reset(design, "")
             self._starter = (design, None)
+            fitted = "fitted to the scene" if self.view.scene is not None else "at the bundled countryside's size"
+            self.statusBar().showMessage(f"New design: a light haze and some ground fog, {fitted}", 6000)
 
     def _showing_untouched_starter(self) -> bool:
         """The starter design or a preset's as made (the window's first, File > New's or New from

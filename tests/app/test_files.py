@@ -119,6 +119,21 @@ def test_new_and_quit_without_changes_do_not_ask(window, monkeypatch):
     assert window.close()
 
 
+def test_new_says_what_it_made_in_the_status_bar(window, sample_path, tmp_path):
+    """File > New left the last message up ("Opened valley.json", a file no longer open) where New
+    from Preset says what it made."""
+    window.open_design(sample_path)
+    assert sample_path.name in window.statusBar().currentMessage()
+    window.new()
+    assert window.statusBar().currentMessage() == ("New design: a light haze and some ground fog, "
+                                                   "at the bundled countryside's size")
+    assert window.open_scene(_box_scene(tmp_path, 4))
+    window.document.edit_term(0, weight=0.5)
+    window.document.undo_stack.setClean()
+    window.new()
+    assert window.statusBar().currentMessage() == "New design: a light haze and some ground fog, fitted to the scene"
+
+
 def test_new_over_a_scene_too_large_for_the_starter_says_so_in_one_line(window, tmp_path, monkeypatch):
     """File > New fits the starter to the open scene; over 1e9 m its max distance leaves the format."""
     import trimesh
