@@ -5,7 +5,8 @@ from PySide6.QtWidgets import QMessageBox
 
 STEPS = (
     ("Open your scene", "File &gt; Open Scene... (or drop the file on the window). A glTF from Blender keeps "
-     "its cameras and sun (the toolbar's Camera list); OBJ, PLY and STL work too."),
+     "its cameras and sun (the toolbar's Camera list); OBJ, PLY and STL work too. A model from CAD, or an STL "
+     "or PLY whose ground is its xy plane, stands on its side: set the dialog's Up axis to Z up."),
     ("Start from a preset", "File &gt; New from Preset... and pick a fog: it is fitted to your scene's size. "
      "Design &gt; Fit to Scene moves and rescales a design made for another scene until its fog fills "
      "yours (a design that already fits is left alone)."),

@@ -145,6 +145,18 @@ def test_quick_start_shows_five_steps(window, qtbot):
     assert shown == [html]
 
 
+def test_quick_start_says_how_a_z_up_model_stands_up():
+    """Its first step said "OBJ, PLY and STL work too" and nothing of the up axis: a CAD part or an
+    STL opened so lies on its side under a height fog across it. It names the Open Scene dialog's
+    box and the choice as the dialog shows them."""
+    from app.scene_dialog import UP_CHOICES, SceneFileDialog
+
+    dialog = SceneFileDialog(None, "", "")
+    label = dialog.layout().itemAtPosition(dialog.layout().rowCount() - 1, 0).widget().text().rstrip(":")
+    z_up = next(text for text, up in UP_CHOICES if up == "z").split(" (")[0]
+    assert f"{label} to {z_up}" in quick_start_html()          # "Up axis to Z up"
+
+
 def controls_without_tooltips(root: QWidget, skip: QWidget | None = None) -> list[str]:
     """Controls under ``root`` with no tooltip of their own nor of the field they are part of, or a
     tooltip that only repeats their label. Not counted: Qt's own parts of widgets (object names
