@@ -42,6 +42,9 @@ CASES = {
     "new": (["new", "--preset", "nope", "--out", "{out}/n.json"],
             ["new", "--preset", PRESET, "--scene", "{scene}", "--out", "{out}/n.json"]),
     "new --out": (["new", "--preset", PRESET, "--out", "{out}/missing/n.json"], None),
+    "fit": (["fit", GOOD, "--scene", SCENE, "--out", "{out}/missing/f.json"],
+            ["fit", "{bad}", "--scene", SCENE, "--out", "{out}/f.json"]),
+    "fit --scene": (["fit", GOOD, "--out", "{out}/f.json"], ["fit", GOOD, "--scene", "{scene}", "--out", "{out}/f.json"]),
     "export volume": (["export", "volume", GOOD, "--out", "{out}/v", "--resolution", "0"],
                       ["export", "volume", "{bad}", "--out", "{out}/v", "--bounds", "0,0,0,1,1,1"]),
     "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--resolution", "abc"],
@@ -195,6 +198,7 @@ UNKNOWN_FLAG_CASES = {
     "export mitsuba": (["export", "mitsuba", GOOD, "--scene", SCENE, "--out", "{out}/m", "--spp", "4"], "--spp 4"),
     "export glsl": (["export", "glsl", GOOD, "--out", "{out}/f.glsl", "--precision"], "--precision"),
     "new": (["new", "--preset", PRESET, "--out", "{out}/n.json", "extra.json"], "extra.json"),
+    "fit": (["fit", GOOD, "--scene", SCENE, "--out", "{out}/f.json", "--up-axis", "z"], "--up-axis z"),
     "validate": (["validate", GOOD, "--strict"], "--strict"),
 }
 
