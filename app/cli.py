@@ -16,7 +16,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("edit", help="open the fog editor (default: the paper's figure 8 on the countryside)",
                               description="Open the fog editor on DESIGN over SCENE (with neither: the paper's "
                                           "figure 8 on the bundled countryside). Needs a display with OpenGL 3.3.")
-    p.add_argument("design", nargs="?", metavar="DESIGN", help="fog design file to open")
+    p.add_argument("design", nargs="?", metavar="DESIGN",
+                   help="fog design file to open (without --scene, a mesh or scene JSON here opens as the scene)")
     add_scene_flags(p, required=False, help="scene JSON or mesh file to show the fog on")
     p.set_defaults(run=_cmd_edit)
     b = subparsers.add_parser("bench-editor", help="time from a slider change to the new frame in the editor, "
@@ -86,7 +87,9 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     """Everything ``fogdesign edit`` does before the event loop; returns the main window.
 
     Makes the QApplication if there is none, opens ``scene`` (its mesh's up axis ``up``) and ``design``, shows the
-    window, then offers the crashed sessions' autosaves (:func:`offer_recovery`).
+    window, then offers the crashed sessions' autosaves (:func:`offer_recovery`). Without ``scene``, a mesh or a
+    scene JSON given as ``design`` (``fogdesign edit part.glb``, an artist's first try) opens as the scene, as a
+    file dropped on the window does: it was refused with "is a scene, not a fog design" over an empty view.
     """
     from PySide6.QtGui import QSurfaceFormat
     from PySide6.QtWidgets import QApplication
@@ -102,8 +105,10 @@ def start_editor(design=None, scene=None, argv=None, up=None):
     install_excepthook(window)
     if scene:
         window.open_scene(scene, up)      # over the window's first design, the starter: fitted to the scene
-    if design:
-        window.open_design(design, with_scene=not scene)     # --scene: that one, not the design's last
+    if design and scene:
+        window.open_design(design, with_scene=False)         # --scene: that one, not the design's last
+    elif design:
+        window.open_dropped(design)     # a design (over the scene it was last saved with), or a scene
     window.show()
     offer_recovery(window)
     return window

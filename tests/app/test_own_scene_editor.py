@@ -4,6 +4,7 @@ mesh turned to y up, as :func:`fogcore.scene.load_scene` does for the command li
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -126,3 +127,24 @@ def test_a_point_placed_on_a_z_up_scene_says_whose_axes_its_numbers_are(qtbot, w
         qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, vp.height() // 2))
         value = window.document.design.terms[4].center
         assert window.statusBar().currentMessage() == f"Placed point 5 at {value}{axes}"
+
+
+def test_edit_with_a_mesh_where_the_design_goes_opens_it_as_the_scene(qtbot, tmp_path, monkeypatch):
+    """``fogdesign edit part.stl`` (no --scene) was refused with "is a scene, not a fog design" and left
+    an empty view; it opens the mesh as the scene, under the starter fitted to it, as a drop does."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from app import cli
+    from fogcore.presets import starter
+
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda parent, title, text, *a, **k: errors.append(text)))
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)            # start_editor installs its own
+    y_path, _ = _z_up_box(tmp_path)
+    window = cli.start_editor(str(y_path), None)
+    qtbot.addWidget(window)
+    assert errors == []
+    scene = window.view.scene
+    np.testing.assert_allclose(scene.bounds, [[-1.0, 0.0, -4.0], [3.0, 1.0, -2.0]], atol=1e-6)
+    assert window.document.design == starter(scene.bounds, scene.camera().eye) and window.document.path == ""
+
