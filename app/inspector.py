@@ -153,11 +153,13 @@ class CommonEditor(QGroupBox):
         self.visibility.set_decimals(figure_decimals(self.visibility.value(), self._scene_decimals))
 
     def show_term(self, index, term, reset_range: bool) -> None:
+        """Show ``term``; the weight slider spans 0 .. 4 x its weight when ``reset_range`` (another term,
+        a new document) or when the weight has left the slider's span (Fit to Scene, a typed value)."""
         self.index = index
         set_title(self, f"{term.type}: {term_label(term, index)}")
         if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, term.name or "")
-        if reset_range:
+        if reset_range or not self.weight.slider_low <= term.weight <= self.weight.slider_high:
             span = max(abs(term.weight) * 4, 1e-3)
             self.weight.set_slider_range(-span if term.weight < 0 else 0.0, 0.0 if term.weight < 0 else span)
         self.weight.set_value(term.weight)
@@ -215,6 +217,7 @@ class InspectorPanel(DocumentPanel):
         self._shown = None
         document.fields_changed.connect(lambda names: "terms" in names and self.refresh())
         document.selection_changed.connect(lambda _i: self.refresh())
+        document.replaced.connect(self._forget_shown)
         view.scene_changed.connect(self._follow_scene)
         self._follow_scene(view.scene)
         self.refresh()
@@ -225,6 +228,12 @@ class InspectorPanel(DocumentPanel):
         for editor in self.editors.values():
             editor.set_length_precision(*precision)
         self.common.set_length_precision(precision[0])
+
+    def _forget_shown(self) -> None:
+        """A new document (open, File > New, a preset, a scene opened over the starter): its first term gets
+        a weight slider of its own range even where it is the same family as the last design's (a 4 m room's
+        haze, 0.096, was shown on the countryside's 0 .. 0.008, the handle pinned at the end)."""
+        self._shown = None
 
     def current_editor(self):
         return self.stack.currentWidget()

@@ -148,3 +148,32 @@ def test_edit_with_a_mesh_where_the_design_goes_opens_it_as_the_scene(qtbot, tmp
     np.testing.assert_allclose(scene.bounds, [[-1.0, 0.0, -4.0], [3.0, 1.0, -2.0]], atol=1e-6)
     assert window.document.design == starter(scene.bounds, scene.camera().eye) and window.document.path == ""
 
+
+def _handle_free(window) -> bool:
+    """The selected term's weight slider has its handle where a fresh span puts it (a quarter along, or a
+    fifth where the span's 0.001 floor holds): room to drag either way, not pinned at an end."""
+    slider = window.inspector.common.weight.slider
+    return 0.15 * slider.maximum() <= slider.value() <= 0.3 * slider.maximum()
+
+
+def test_the_weight_slider_follows_a_design_made_for_the_scene(window, tmp_path):
+    """The sample's haze (0.004) gave the weight slider 0 .. 0.016; File > New over a 4 m room made a
+    haze of 0.1 and the slider kept that span, its handle pinned at the end, so any drag dropped the fog
+    to a tenth; over a 2 km block (0.0002) the handle sat at the very start. Fit to Scene likewise."""
+    window.document.select(0)
+    for size in (4.0, 2000.0):
+        path = tmp_path / f"box-{size:g}.stl"
+        trimesh.creation.box(extents=(size, size / 5, size)).export(path)
+        assert window.open_scene(path)
+        window.document.undo_stack.setClean()
+        window.new()
+        assert window.document.selected == 0 and window.document.design.terms[0].type == "constant"
+        assert _handle_free(window), size
+    window.open_design(Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json",
+                       with_scene=False)
+    assert window.open_scene(tmp_path / "box-4.stl")
+    before = window.document.design.terms[0].weight
+    window.fit_to_scene()
+    assert window.document.design.terms[0].weight > 4 * before      # the haze thickens with the 50x smaller scene
+    assert _handle_free(window)
+
