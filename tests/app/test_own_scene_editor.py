@@ -169,8 +169,9 @@ def test_the_weight_slider_follows_a_design_made_for_the_scene(window, tmp_path)
         window.new()
         assert window.document.selected == 0 and window.document.design.terms[0].type == "constant"
         assert _handle_free(window), size
-    window.open_design(Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json",
-                       with_scene=False)
+    fig8 = tmp_path / "fig8.json"       # a copy: the window remembers which scene a design file was seen over
+    fig8.write_bytes((Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json").read_bytes())
+    window.open_design(fig8, with_scene=False)
     assert window.open_scene(tmp_path / "box-4.stl")
     before = window.document.design.terms[0].weight
     window.fit_to_scene()
