@@ -424,8 +424,11 @@ class MainWindow(QMainWindow):
             self._remember_scene()
             self.document.reset(design, "")
             self._starter = (design, None)
-            fitted = "fitted to the scene" if self.view.scene is not None else "at the bundled countryside's size"
-            self.statusBar().showMessage(f"New design: a light haze and some ground fog, {fitted}", 6000)
+            self.statusBar().showMessage(f"New design: a light haze and some ground fog, {self._fitted_to()}", 6000)
+
+    def _fitted_to(self) -> str:
+        """What File > New and New from Preset fitted their design to, for the status bar."""
+        return "fitted to the scene" if self.view.scene is not None else "at the bundled countryside's size"
 
     def _showing_untouched_starter(self) -> bool:
         """The starter design or a preset's as made (the window's first, File > New's or New from
@@ -468,7 +471,7 @@ class MainWindow(QMainWindow):
         self._remember_scene()
         self.document.reset(design, "")
         self._starter = (design, name)
-        self.statusBar().showMessage(f"New design from the preset {name}, fitted to the scene", 6000)
+        self.statusBar().showMessage(f"New design from the preset {name}, {self._fitted_to()}", 6000)
         return True
 
     def fit_to_scene(self) -> None:

@@ -127,6 +127,8 @@ def test_new_says_what_it_made_in_the_status_bar(window, sample_path, tmp_path):
     window.new()
     assert window.statusBar().currentMessage() == ("New design: a light haze and some ground fog, "
                                                    "at the bundled countryside's size")
+    assert window.new_from_preset("ground-fog")           # no scene: it said "fitted to the scene" too
+    assert window.statusBar().currentMessage() == "New design from the preset ground-fog, at the bundled countryside's size"
     assert window.open_scene(_box_scene(tmp_path, 4))
     window.document.edit_term(0, weight=0.5)
     window.document.undo_stack.setClean()
