@@ -4,6 +4,7 @@ mesh turned to y up, as :func:`fogcore.scene.load_scene` does for the command li
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -126,3 +127,54 @@ def test_a_point_placed_on_a_z_up_scene_says_whose_axes_its_numbers_are(qtbot, w
         qtbot.mouseClick(vp, Qt.LeftButton, pos=QPoint(vp.width() // 2, vp.height() // 2))
         value = window.document.design.terms[4].center
         assert window.statusBar().currentMessage() == f"Placed point 5 at {value}{axes}"
+
+
+def test_edit_with_a_mesh_where_the_design_goes_opens_it_as_the_scene(qtbot, tmp_path, monkeypatch):
+    """``fogdesign edit part.stl`` (no --scene) was refused with "is a scene, not a fog design" and left
+    an empty view; it opens the mesh as the scene, under the starter fitted to it, as a drop does."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from app import cli
+    from fogcore.presets import starter
+
+    errors = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda parent, title, text, *a, **k: errors.append(text)))
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)            # start_editor installs its own
+    y_path, _ = _z_up_box(tmp_path)
+    window = cli.start_editor(str(y_path), None)
+    qtbot.addWidget(window)
+    assert errors == []
+    scene = window.view.scene
+    np.testing.assert_allclose(scene.bounds, [[-1.0, 0.0, -4.0], [3.0, 1.0, -2.0]], atol=1e-6)
+    assert window.document.design == starter(scene.bounds, scene.camera().eye) and window.document.path == ""
+
+
+def _handle_free(window) -> bool:
+    """The selected term's weight slider has its handle where a fresh span puts it (a quarter along, or a
+    fifth where the span's 0.001 floor holds): room to drag either way, not pinned at an end."""
+    slider = window.inspector.common.weight.slider
+    return 0.15 * slider.maximum() <= slider.value() <= 0.3 * slider.maximum()
+
+
+def test_the_weight_slider_follows_a_design_made_for_the_scene(window, tmp_path):
+    """The sample's haze (0.004) gave the weight slider 0 .. 0.016; File > New over a 4 m room made a
+    haze of 0.1 and the slider kept that span, its handle pinned at the end, so any drag dropped the fog
+    to a tenth; over a 2 km block (0.0002) the handle sat at the very start. Fit to Scene likewise."""
+    window.document.select(0)
+    for size in (4.0, 2000.0):
+        path = tmp_path / f"box-{size:g}.stl"
+        trimesh.creation.box(extents=(size, size / 5, size)).export(path)
+        assert window.open_scene(path)
+        window.document.undo_stack.setClean()
+        window.new()
+        assert window.document.selected == 0 and window.document.design.terms[0].type == "constant"
+        assert _handle_free(window), size
+    fig8 = tmp_path / "fig8.json"       # a copy: the window remembers which scene a design file was seen over
+    fig8.write_bytes((Path(__file__).resolve().parents[2] / "scenes" / "fig8-point-potentials.json").read_bytes())
+    window.open_design(fig8, with_scene=False)
+    assert window.open_scene(tmp_path / "box-4.stl")
+    before = window.document.design.terms[0].weight
+    window.fit_to_scene()
+    assert window.document.design.terms[0].weight > 4 * before      # the haze thickens with the 50x smaller scene
+    assert _handle_free(window)
+
