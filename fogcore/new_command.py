@@ -1,14 +1,15 @@
 """``fogdesign new`` and ``fogdesign fit``: a design file made for a scene (registered by :mod:`fogcore.cli`).
 
     fogdesign new --list
-    fogdesign new --preset NAME [--scene SCENE [--up z]] --out DESIGN.json
+    fogdesign new [--preset NAME] [--scene SCENE [--up z]] --out DESIGN.json
     fogdesign fit DESIGN --scene SCENE [--up z] --out FITTED.json
 
-``new`` writes a preset fitted to the scene; ``fit`` writes DESIGN moved and rescaled until its fog
+``new`` writes a preset fitted to the scene (without ``--preset``, the starter File > New opens: a light
+haze and some ground fog, :func:`fogcore.presets.starter`); ``fit`` writes DESIGN moved and rescaled until its fog
 fills the scene, as the editor's Design > Fit to Scene does (:func:`fogcore.fit.fit_design`; a design
 that already fits is written as it is, and the line says so). Exit status 0 on success, 1 for a design
 or scene that does not load or a file that cannot be written, 2 for bad flags (an unknown preset,
---preset without --out, an --out that is a folder or in a folder that does not exist).
+no --out, an --out that is a folder or in a folder that does not exist).
 """
 from __future__ import annotations
 
@@ -21,11 +22,12 @@ from .scene_flags import add_scene_flags, check_up, scene_of
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "new", help="write a new design from a preset, fitted to a scene",
-        description="Write a new fog design from a preset, fitted to SCENE's size and height "
+        "new", help="write a new design (a preset, or the editor's File > New starter), fitted to a scene",
+        description="Write a new fog design from a preset (without --preset: the starter the editor's File > "
+                    "New opens, a light haze and some ground fog), fitted to SCENE's size and height "
                     "(without --scene: as authored, for the bundled 200 m countryside).")
     p.add_argument("--list", action="store_true", help="list the presets, one a line, name first")
-    p.add_argument("--preset", metavar="NAME", help="the preset to start from (see --list)")
+    p.add_argument("--preset", metavar="NAME", help="the preset to start from (see --list; default: the starter)")
     add_scene_flags(p, required=False, help="scene JSON or mesh file to fit the fog to")
     p.add_argument("--out", metavar="DESIGN.json", help="the design file to write")
     p.set_defaults(run=_cmd_new, parser=p)
@@ -74,15 +76,15 @@ def _write(design, args) -> bool:
 
 
 def _cmd_new(args) -> int:
-    from .presets import PRESETS, REFERENCE_BOUNDS, instantiate
+    from .presets import PRESETS, REFERENCE_BOUNDS, instantiate, starter
 
     if args.list:
         for preset in PRESETS.values():
             print(f"{preset.name}\t{preset.title}: {preset.summary}")
         return 0
-    if args.preset is None or args.out is None:
-        args.parser.error("give --preset NAME and --out DESIGN.json (or --list)")
-    if args.preset not in PRESETS:
+    if args.out is None:
+        args.parser.error("give --out DESIGN.json (and --preset NAME, or none for the starter; or --list)")
+    if args.preset is not None and args.preset not in PRESETS:
         args.parser.error(f"--preset {args.preset!r}: no such preset; choose one of {', '.join(PRESETS)}")
     _check_out(args)
     check_up(args)
@@ -93,7 +95,7 @@ def _cmd_new(args) -> int:
             return 1
         bounds, eye = scene.bounds, scene.camera().eye
     try:
-        design = instantiate(args.preset, bounds, eye)
+        design = instantiate(args.preset, bounds, eye) if args.preset else starter(bounds, eye)
     except DesignError as error:               # a scene too large for the format's bounds
         print(f"fogdesign: {args.scene}: {error}", file=sys.stderr)
         return 1

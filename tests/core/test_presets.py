@@ -110,7 +110,7 @@ def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
 
 @pytest.mark.parametrize("args, status, message", [
     (["new", "--preset", "fog-of-war", "--out", "x.json"], 2, "choose one of valley-morning-mist"),
-    (["new", "--preset", "ground-fog"], 2, "give --preset NAME and --out"),
+    (["new", "--preset", "ground-fog"], 2, "give --out DESIGN.json (and --preset NAME, or none for the starter"),
     (["new", "--preset", "ground-fog", "--scene", "no-such-scene.glb", "--out", "x.json"], 1, "no such file"),
     (["new", "--preset", "ground-fog", "--out", "no/such/folder/x.json"], 2, "does not exist; create it first"),
 ])
@@ -152,9 +152,14 @@ def test_the_starter_is_fitted_to_the_scene_and_as_authored_over_the_countryside
     authored = starter()
     assert starter(countryside.bounds, countryside.camera().eye) == authored
     assert (authored.max_distance, [t.weight for t in authored.terms]) == (1000.0, [0.002, 0.02])
-    scene = load_scene(_site(tmp_path))
+    site = _site(tmp_path)
+    scene = load_scene(site)
     fitted = starter(scene.bounds, scene.camera().eye)
     scale = 50 / (REFERENCE_BOUNDS[1][2] - REFERENCE_BOUNDS[0][2])
     assert fitted.max_distance == pytest.approx(1000 * scale)
     assert fitted.terms[0].weight == pytest.approx(0.002 / scale)
     assert fogcore.fit_design(fitted, scene.bounds) is fitted
+    result = run("new", "--scene", str(site), "--out", str(tmp_path / "new.json"))   # no --preset: File > New's
+    assert result.returncode == 0, result.stderr
+    assert fogcore.load(tmp_path / "new.json") == fitted
+    assert result.stdout == f"{tmp_path / 'new.json'}: 'new fog' fitted to {site}\n"
