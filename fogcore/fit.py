@@ -261,16 +261,17 @@ def design_fit(design: FogDesign, bounds) -> SceneFit | None:
     return SceneFit(np.array(from_anchor), np.array(to_anchor), np.full(3, scale))
 
 
-def short_view_note(design: FogDesign, bounds) -> str | None:
+def short_view_note(design: FogDesign, bounds, fix: str = "raise Max distance in the Fog settings") -> str | None:
     """A line for a design whose ``max_distance`` is under the width ``W`` of a scene of ``bounds``
     (its :class:`SceneFrame`), else None. Everything farther than it is the fog's colour, so across such
     a scene the far side is a wall of fog. A design of patterns alone fits any scene as it is (its view
-    distances unscaled), so Fit to Scene says this instead of changing it (a short view may be meant)."""
+    distances unscaled), so Fit to Scene says this instead of changing it (a short view may be meant).
+    ``fix``: how to raise it where the line is read (the editor's words by default)."""
     width = SceneFrame.of(bounds).width
     if not design.max_distance < width:
         return None
     return (f"its max distance ({design.max_distance:.4g}) is under the scene's width ({width:.4g}), so everything "
-            "farther is fully fogged: raise Max distance in the Fog settings if that is not meant")
+            f"farther is fully fogged: {fix} if that is not meant")
 
 
 def _fits(extent: FogExtent, frame: SceneFrame, groups) -> bool:

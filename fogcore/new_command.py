@@ -127,6 +127,6 @@ def _cmd_fit(args) -> int:
                 f"(lengths x{fit.horizontal:.4g})")
     if not _write(design, args):
         return 1
-    note = short_view_note(design, scene.bounds)
+    note = short_view_note(design, scene.bounds, "raise the design's max_distance")
     print(f"{args.out}: {done}" + (f"; {note}" if note else ""))
     return 0

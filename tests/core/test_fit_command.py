@@ -69,3 +69,17 @@ def test_a_z_up_mesh_is_turned_before_the_fit(tmp_path, capsys):
     assert main(["fit", str(FIG8), "--scene", str(path), "--up", "z", "--out", str(out)]) == 0
     heights = [t.center[1] for t in fogcore.load(out).terms if t.type == "point"]
     assert -1.0 - 1e-9 <= min(heights) and max(heights) <= 1.0 + 1e-9   # y is the turned z: -1 .. 1 m, not -15 .. 15
+
+
+def test_a_short_view_is_noted_in_the_command_lines_words(room, tmp_path, capsys):
+    """A design of a pattern alone fits any scene as it is; its max distance under the scene's width gets
+    the editor's note, with the fix in the file's words (the editor's says "raise Max distance in the Fog
+    settings", which a command line user has not got)."""
+    design = tmp_path / "layers.json"
+    design.write_text('{"format": "fogdesign", "version": 1, "max_distance": 2.5, "terms": [{"type": "cosine", '
+                      '"weight": 0.2, "direction": [0, 1, 0], "wavelength": 1.0}]}')
+    out = tmp_path / "fitted.json"
+    assert main(["fit", str(design), "--scene", str(room), "--out", str(out)]) == 0
+    assert capsys.readouterr().out.strip() == (
+        f"{out}: {design} already fits {room}, written as it is; its max distance (2.5) is under the scene's width "
+        "(4), so everything farther is fully fogged: raise the design's max_distance if that is not meant")
