@@ -1,7 +1,8 @@
 """``fogdesign export blender DESIGN --scene SCENE --out FILE.blend``: a Blender file that renders the fog in Cycles.
 
-The .blend holds the scene's meshes (vertex colours into a Principled BSDF without specular, a
-Lambertian diffuse as Mitsuba's and the editor's), its camera, a sun and the sky as the world (both as
+The .blend holds the scene's meshes (shaded by the normals the editor shades by, :data:`NORMAL_ATTRIBUTE`;
+vertex colours into a Principled BSDF without specular, a Lambertian diffuse as Mitsuba's and the editor's),
+its camera, a sun and the sky as the world (both as
 :mod:`~fogcore.export.daylight` matches them to the editor's shading), and the fog as a Volume
 object reading ``density.vdb`` beside the .blend (a relative path, so the two
 move together) through a Principled Volume: density = the grid's ``density``
@@ -41,6 +42,12 @@ COLOR_ATTRIBUTE = "fogdesign_color"
 """The meshes' colour attribute. Not ``color``: Cycles (Blender 5.0) reads a Color Attribute or Attribute node
 naming ``color`` as black, so every mesh rendered with a black base colour, lit only by its specular (a tenth
 of Mitsuba's ground); under any other name the same mesh renders its colours."""
+NORMAL_ATTRIBUTE = "custom_normal"
+"""Where a mesh's normals go: Blender 5's *free* custom normals, a float vector per vertex under this name (what
+Geometry Nodes' Set Mesh Normal stores in its Free mode), which Blender and Cycles shade by as given, each face
+smooth. The :class:`~fogcore.scene.SceneMesh` normals the editor shades by, in fogdesign's axes: the object's
+:data:`Y_UP_TO_Z_UP` turns them with the positions. Without them Blender made its own, smooth across every shared
+vertex and angle-weighted; ``normals_split_custom_set_from_vertices`` would store them as 16-bit angles (1e-4 off)."""
 Y_UP_TO_Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 
@@ -144,6 +151,8 @@ def add_scene(bpy, scene, camera_name=None, origin=(0.0, 0.0, 0.0)) -> None:
         data.polygons.add(n)
         data.polygons.foreach_set("loop_start", np.arange(0, 3 * n, 3, dtype=np.int32))
         data.update()
+        normals = data.attributes.new(NORMAL_ATTRIBUTE, "FLOAT_VECTOR", "POINT")
+        normals.data.foreach_set("vector", mesh.normals.astype(np.float32).ravel())
         colors = data.color_attributes.new(COLOR_ATTRIBUTE, "FLOAT_COLOR", "POINT")
         colors.data.foreach_set("color", mesh.colors.astype(np.float32).ravel())
         material = bpy.data.materials.new(mesh.name)

@@ -1,9 +1,9 @@
 """``fogdesign export mitsuba DESIGN --scene SCENE --out DIR``: a Mitsuba 3 scene that renders the fog.
 
 ``DIR`` receives ``scene.xml`` (``mitsuba -m scalar_rgb DIR/scene.xml`` renders it), the
-scene's meshes as binary PLY in ``DIR/meshes/`` (positions in scene units,
-float vertex colours, linear RGB, read as the ``vertex_color`` attribute of a
-diffuse BSDF), and ``density.vol`` with ``volume.json`` baked over the scene's
+scene's meshes as binary PLY in ``DIR/meshes/`` (positions in scene units, the
+:class:`~fogcore.scene.SceneMesh` normals the editor shades by, float vertex
+colours, linear RGB, read as the ``vertex_color`` attribute of a diffuse BSDF), and ``density.vol`` with ``volume.json`` baked over the scene's
 bounds. The fog is a ``heterogeneous`` medium: sigma_t = the grid (the baked
 K, 1/scene unit, ``scale`` 1), albedo = the design's fog colour, isotropic
 phase; it fills a ``cube`` with a ``null`` BSDF over the bounds. Every mesh
@@ -57,18 +57,19 @@ XML_MARK = "<!-- fogdesign:"
 """How the comment on the second line of an exported ``scene.xml`` starts (how a re-export knows its own)."""
 
 
-def write_ply(path: Path, positions: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
-    """Binary little-endian PLY: float x y z, float r g b (linear) per vertex, uint8-count int faces."""
+def write_ply(path: Path, positions: np.ndarray, normals: np.ndarray, indices: np.ndarray, colors: np.ndarray) -> None:
+    """Binary little-endian PLY: float x y z (scene units), float nx ny nz (unit), float r g b (linear) per vertex,
+    uint8-count int faces. Mitsuba's PLY loader shades by the file's vertex normals when it has them (its
+    ``face_normals`` left false); without them it made its own, smooth across every shared vertex."""
     n, m = len(positions), len(indices)
+    names = ("x", "y", "z", "nx", "ny", "nz", "r", "g", "b")
     header = ("ply\nformat binary_little_endian 1.0\n"
-              f"element vertex {n}\nproperty float x\nproperty float y\nproperty float z\n"
-              "property float r\nproperty float g\nproperty float b\n"
-              f"element face {m}\nproperty list uchar int vertex_indices\nend_header\n")
-    vertices = np.empty(n, dtype=[(c, "<f4") for c in "xyzrgb"])
-    for i, c in enumerate("xyz"):
-        vertices[c] = positions[:, i]
-    for i, c in enumerate("rgb"):
-        vertices[c] = colors[:, i]
+              f"element vertex {n}\n" + "".join(f"property float {c}\n" for c in names)
+              + f"element face {m}\nproperty list uchar int vertex_indices\nend_header\n")
+    vertices = np.empty(n, dtype=[(c, "<f4") for c in names])
+    for columns, values in ((names[:3], positions), (names[3:6], normals), (names[6:], colors)):
+        for i, c in enumerate(columns):
+            vertices[c] = values[:, i]
     faces = np.empty(m, dtype=[("n", "u1"), ("v", "<i4", 3)])
     faces["n"], faces["v"] = 3, indices
     with open(path, "wb") as f:
@@ -197,7 +198,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
         names = []
         for i, mesh in enumerate(scene.meshes):
             name = f"meshes/{i:02d}_{''.join(c if c.isalnum() or c in '-_' else '_' for c in mesh.name)}.ply"
-            write_ply(stage / name, mesh.positions - origin, mesh.indices, mesh.colors)
+            write_ply(stage / name, mesh.positions - origin, mesh.normals, mesh.indices, mesh.colors)
             names.append(name)
         (stage / "scene.xml").write_text(scene_xml(scene, design, grid, cam, size, spp, names, origin),
                                          encoding="utf-8")

@@ -24,7 +24,7 @@ from fogcore.export.local_frame import input_words, local_design, local_origin, 
 from fogcore.export.openvdb_module import openvdb
 import browser
 from designs import DESIGNS, segments
-from volume_samples import CYCLES_RENDER, mitsuba_render, python
+from volume_samples import CYCLES_RENDER, mitsuba_render, python, read_ply
 
 FAR = (5e6 + 0.3, 300.0, -4e6 - 0.2)
 ORIGIN = (5000000.0, 301.0, -4000000.0)
@@ -83,10 +83,8 @@ def _assert_same_render(near, near_reseeded, far, clear, renderer: str) -> None:
 
 
 def _ply_vertices(path) -> np.ndarray:
-    data = path.read_bytes()
-    end = data.index(b"end_header\n") + len(b"end_header\n")
-    n = int(next(line.split()[2] for line in data[:end].decode().splitlines() if line.startswith("element vertex")))
-    return np.frombuffer(data[end:end + 24 * n], "<f4").reshape(n, 6)[:, :3].astype(np.float64)
+    ply = read_ply(path)
+    return np.c_[ply["x"], ply["y"], ply["z"]]
 
 
 def test_a_far_scene_renders_in_mitsuba_as_at_the_origin(tmp_path):

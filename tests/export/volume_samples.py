@@ -47,6 +47,21 @@ def python(*args, timeout=300):
     return result
 
 
+def read_ply(path) -> dict[str, np.ndarray]:
+    """A binary little-endian PLY as the exports write it, read from its header: each vertex property by name
+    (float64 columns) and ``"faces"`` (M, 3), triangles."""
+    data = Path(path).read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    lines = data[:end].decode("ascii").splitlines()
+    assert lines[1] == "format binary_little_endian 1.0", lines[1]
+    count = {line.split()[1]: int(line.split()[2]) for line in lines if line.startswith("element ")}
+    names = [line.split()[2] for line in lines if line.startswith("property float ")]
+    vertices = np.frombuffer(data, "<f4", count["vertex"] * len(names), end).reshape(-1, len(names))
+    faces = np.frombuffer(data, [("n", "u1"), ("v", "<i4", 3)], count["face"], end + vertices.nbytes)
+    assert np.all(faces["n"] == 3)
+    return {**{name: vertices[:, i].astype(np.float64) for i, name in enumerate(names)}, "faces": faces["v"]}
+
+
 def mitsuba_render(scene_xml, fov_y: float, size: tuple[int, int], spp: int, seed: int = 0,
                    fog: bool = True) -> np.ndarray:
     """An exported Mitsuba scene rendered from its own sensor's place (``fov_y`` degrees, ``size`` =
