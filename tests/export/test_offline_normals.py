@@ -20,6 +20,9 @@ not the smooth surface, so its terminator is a little jagged (the "shadow termin
 triangles: the editor casts no shadows; Cycles offsets its shadow rays off such facets). Measured: Mitsuba 0.0016
 (round) and 0.0035 (bent), Cycles 0.0008 and 0.0008; a flat-shaded sphere is 0.018 from the round one and the
 unbent sphere 0.025 from the bent one, in the editor (at least twice TOLERANCE, or the test could not tell).
+Before (no normals in the files): the bent sphere 0.0255 off in Mitsuba and 0.0252 in Cycles, both drawing it
+unbent; the round one 0.0021 and 0.0015 (their own smooth normals are close to the editor's on a sphere: the
+read-back tests tell). Mitsuba with ``face_normals`` on draws the round sphere flat, 0.0158 off.
 """
 from __future__ import annotations
 
