@@ -4,9 +4,9 @@
 scene's meshes as binary PLY in ``DIR/meshes/`` (positions in scene units, the
 :class:`~fogcore.scene.SceneMesh` normals the editor shades by, float vertex
 colours, linear RGB, read as the ``vertex_color`` attribute of a diffuse BSDF),
-and ``density.vol`` with ``volume.json`` baked over the scene's bounds. The fog is a ``heterogeneous`` medium: sigma_t = the grid (the baked
-K, 1/scene unit, ``scale`` 1), albedo = the design's fog colour, isotropic
-phase; it fills a ``cube`` with a ``null`` BSDF over the bounds. Every mesh
+and ``density.vol`` with ``volume.json`` baked over the scene's bounds. The
+fog is a ``heterogeneous`` medium: sigma_t = the grid (the baked K, 1/scene
+unit, ``scale`` 1), albedo = the design's fog colour, isotropic phase; it fills a ``cube`` with a ``null`` BSDF over the bounds. Every mesh
 and, when its eye is inside the box, the camera lie in it. The camera is the
 scene's (perspective, vertical field of view), the sun a ``directional``
 emitter, the sky a ``constant`` emitter, both as :mod:`~fogcore.export.daylight` matches them to the editor's
