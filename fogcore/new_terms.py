@@ -9,6 +9,13 @@ term's weight down until its *peak* optical depth over the default view's rays i
 the design's optical depth along a *typical* (the median) one of them. So along every view ray the
 transmittance falls by at most the factor ``exp(-SHARE * typical)``: the new term shows where it is,
 but the look the design had stays. A term that is already weaker than that keeps its weight.
+
+A term that subtracts somewhere (a cosine: half of each wave is negative) added to a design whose
+density has a floor above 0 (a haze: :func:`fogcore.validation.density_lower_bound`) is kept above
+it: its weight at most what leaves the density >= 0 everywhere, so adding one never brings up the
+editor's "the density may go negative" warning (over a fitted preset a cosine's peak optical depth
+cancels along long rays, and the share rule kept it at 5 to 10 times the haze). Over a design with no
+floor (no constant) it keeps the share rule: any ripple there goes negative somewhere.
 """
 from __future__ import annotations
 
@@ -20,6 +27,7 @@ from .design import FogDesign
 from .families import family
 from .families.term import Term
 from .scene import Camera
+from .validation import density_lower_bound, term_minimum
 
 SHARE = 0.5
 """The new term's peak optical depth over the view rays, as a share of the design's median one."""
@@ -52,5 +60,23 @@ def new_term(kind: str, bounds, design: FogDesign | None = None, eye=None, t: fl
     typical = float(np.median(design.optical_depth(origins, ends, t)))
     peak = float(np.max(term.optical_depth(origins, ends)))
     if typical <= 0 or peak <= SHARE * typical:
+        return _kept_non_negative(term, design)
+    return _kept_non_negative(replace(term, weight=_digits(term.weight * SHARE * typical / peak)), design)
+
+
+def _kept_non_negative(term: Term, design: FogDesign) -> Term:
+    """``term`` with its weight lowered, where it subtracts, until ``design`` with it keeps a density
+    >= 0 everywhere, when ``design``'s own floor is above 0 (module docstring)."""
+    floor, dip = density_lower_bound(design), -term_minimum(term)
+    if not (floor > 0 and dip > floor and np.isfinite(dip)):
         return term
-    return replace(term, weight=float(f"{term.weight * SHARE * typical / peak:.4g}"))
+    weight = term.weight * floor / dip
+    shown = _digits(weight)
+    if shown > weight:                   # rounded up past the floor: one step of the 4th digit down
+        shown = float(f"{shown - 10.0 ** (np.floor(np.log10(shown)) - 3):.4g}")
+    return replace(term, weight=shown)
+
+
+def _digits(weight: float) -> float:
+    """``weight`` to 4 significant digits (what a new term's weight shows in the inspector)."""
+    return float(f"{weight:.4g}")

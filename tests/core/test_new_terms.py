@@ -14,6 +14,8 @@ import pytest
 import trimesh
 
 from fogcore.design import FogDesign
+from fogcore.terms import Constant, Height
+from fogcore.validation import density_lower_bound
 from fogcore.families import FAMILIES, family
 from fogcore.new_terms import SHARE, new_term, view_rays
 from fogcore.presets import PRESETS, instantiate
@@ -52,8 +54,34 @@ def test_a_new_term_over_each_preset_keeps_the_default_view_from_washing_out(sce
         after = added.transmittance(origins, ends)
         assert after.mean() >= FLOOR * before.mean(), name
         assert np.all(after >= before * np.exp(-SHARE * typical) * (1 - 1e-3)), name   # no ray loses more
+        assert density_lower_bound(added) >= 0, name     # no new term makes the density negative anywhere
         shown = np.max(added.optical_depth(origins, ends) - design.optical_depth(origins, ends))
+        floor = density_lower_bound(design)
+        if kind == "cosine" and added.terms[-1].weight >= floor * (1 - 1e-3):
+            continue                         # a ripple as deep as the haze allows: its optical depth cancels
         assert shown > 0.03, name            # and it shows: 3 % less light along some ray (max_opacity aside)
+
+
+GROUND = Height(weight=0.02, base=0.0, falloff=0.15)
+
+
+@pytest.mark.parametrize("terms, weight", [
+    ((Constant(weight=1e-5), GROUND), 1e-5),                  # a faint haze under ground fog: as deep as the haze
+    ((Constant(weight=1.23456e-5), GROUND), 1.234e-5),        # rounded down, never past it
+    ((GROUND,), None),                                        # no floor: any ripple dips below 0
+])
+def test_a_new_cosine_keeps_a_hazes_density_non_negative(scene, terms, weight):
+    """A cosine added to a fitted preset was 5 to 10 times its haze (its optical depth cancels along long
+    rays, so the share rule did not scale it down): the editor at once said the density may go negative. Over
+    a design with a floor above 0 it dips at most to 0; over one with no floor it keeps the share rule."""
+    eye = scene.camera().eye
+    design = FogDesign(terms=terms)
+    term = new_term("cosine", scene.bounds, design, eye)
+    if weight is None:
+        assert term.weight > 0 and density_lower_bound(replace(design, terms=terms + (term,))) < 0
+    else:
+        assert term.weight == weight
+        assert density_lower_bound(replace(design, terms=terms + (term,))) >= 0
 
 
 @pytest.mark.parametrize("kind", FAMILIES)
