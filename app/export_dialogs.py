@@ -6,11 +6,15 @@ Cancel sets the flag that the bake's ``cancel`` callback polls, so a cancelled
 export writes nothing. The event loop keeps running meanwhile (the viewport
 repaints, the window moves). :class:`VolumeExportDialog` asks for the grid: the cells
 per axis, the time (default: the editor's) and the box (default: the one
-``fogdesign export volume`` bakes without ``--bounds``, editable).
+``fogdesign export volume`` bakes without ``--bounds``, editable). Each export's file dialog starts in
+the folder that kind of export last wrote to (:func:`export_folder`), and the grid dialogs at the cells
+per axis last exported: both kept in the editor's settings.
 """
 from __future__ import annotations
 
+import errno
 import threading
+from pathlib import Path
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
@@ -25,21 +29,58 @@ from fogcore.format_fields import MAX_TIME
 from .fields import NumberBox, Vec3Field
 
 
+CELLS_KEY = "export/cells"
+"""The settings key of the cells per axis the last grid dialog was accepted with."""
+
+
+def _settings():
+    from .mainwindow import settings      # mainwindow imports this module
+
+    return settings()
+
+
+def export_folder(window, kind: str) -> str:
+    """The folder the file dialog of the export ``kind`` ("glsl", "volume", "blender", ...) starts in: the one
+    that kind last wrote to, while it is there, else the design's (the editor's other file dialogs' folder)."""
+    last = _settings().value(f"export/folder/{kind}") or ""
+    return last if last and Path(last).is_dir() else window._folder()
+
+
+def remember_export_folder(kind: str, folder) -> None:
+    """Keep ``folder`` (where the export ``kind`` just wrote) for that kind's next file dialog."""
+    _settings().setValue(f"export/folder/{kind}", str(Path(folder).resolve()))
+
+
+def write_failure(place, error: OSError) -> str:
+    """The line for an export that could not write at ``place`` (the file or folder the user picked): the
+    system's words and what to do (the OSError itself names a temporary file beside it, or nothing)."""
+    if error.errno in (errno.ENOSPC, errno.EDQUOT):
+        fix = "free some space on that disk, or export to a folder on another"
+    elif error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+        fix = "the folder is read-only: export to one you can write to"
+    elif error.errno in (errno.ENOENT, errno.ENOTDIR):
+        fix = "the folder is not there (moved or deleted?): export to one that is"
+    else:
+        fix = "export to another folder"
+    return f"{place}: cannot write the export ({error.strerror or error}); {fix}"
+
+
 class ExportJob(QObject):
     """One bake on a worker thread: ``bake(progress, cancel)`` returns the files written, calls
     ``progress(done, total)`` as it goes and polls ``cancel()``, raising
     :class:`~fogcore.export.volume.Cancelled` when it turns true (as :func:`~fogcore.export.volume.export_volume`
     and the scene exports built on it do). Emits ``progress(done, total)`` then ``finished(files)`` or
-    ``failed(text)`` ("" when cancelled)."""
+    ``failed(text)`` ("" when cancelled); ``place`` is the file or folder the bake writes, which a
+    write error's line names (:func:`write_failure`)."""
 
     progress = Signal(int, int)
     finished = Signal(list)
     failed = Signal(str)
 
-    def __init__(self, bake, parent=None):
+    def __init__(self, bake, place, parent=None):
         super().__init__(parent)
         self.cancel_requested = threading.Event()
-        self._bake = bake
+        self._bake, self._place = bake, place
         self._thread = threading.Thread(target=self._run, name="export", daemon=True)
 
     def start(self) -> None:
@@ -56,20 +97,22 @@ class ExportJob(QObject):
             files = self._bake(self.progress.emit, self.cancel_requested.is_set)
         except Cancelled:
             self.failed.emit("")
+        except OSError as error:
+            self.failed.emit(write_failure(self._place, error))
         except Exception as error:  # OSError, a refused overwrite, a missing OpenVDB: shown in a dialog, one line
             self.failed.emit(" ".join(str(error).split()))
         else:
             self.finished.emit([str(f) for f in files])
 
 
-def run_job(parent, bake, title: str = "Export volume", label: str = "Baking the fog volume...") -> list[str]:
-    """Run ``bake`` (see :class:`ExportJob`) behind a cancellable progress dialog titled ``title``; return the
+def run_job(parent, bake, place, title: str = "Export volume", label: str = "Baking the fog volume...") -> list[str]:
+    """Run ``bake`` (see :class:`ExportJob`; ``place``: the file or folder it writes) behind a cancellable progress dialog titled ``title``; return the
     files, [] if cancelled, or raise RuntimeError with the one-line reason it failed."""
     dialog = QProgressDialog(label, "Cancel", 0, 1, parent)
     dialog.setWindowTitle(title)
     dialog.setWindowModality(Qt.WindowModal)
     dialog.setMinimumDuration(0)
-    job = ExportJob(bake)
+    job = ExportJob(bake, place)
     outcome = {}
     loop = QEventLoop()
 
@@ -101,7 +144,7 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_fil
     null: a design never saved)."""
     return run_job(parent, lambda progress, cancel: export_volume(design, out_dir, grid, list(times),
                                                                   design_file=design_file, progress=progress,
-                                                                  cancel=cancel))
+                                                                  cancel=cancel), out_dir)
 
 
 def automatic_bounds(design, scene, t: float):
@@ -133,7 +176,7 @@ class VolumeExportDialog(QDialog):
         self._design, self._scene, self._box_edited = design, scene, False
         self.cells = QSpinBox()
         self.cells.setRange(4, 1024)
-        self.cells.setValue(128)
+        self.cells.setValue(int(_settings().value(CELLS_KEY, 128)))
         self.time = NumberBox()
         self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
@@ -178,6 +221,11 @@ class VolumeExportDialog(QDialog):
         self._reason = ""
         self._check()
 
+    def accept(self) -> None:
+        """OK: the cells per axis are kept for the next grid dialog."""
+        _settings().setValue(CELLS_KEY, self.cells.value())
+        super().accept()
+
     def grid(self) -> BakeGrid:
         """The grid the fields describe (:class:`GridError` if the box is empty or reversed)."""
         return BakeGrid((self.low.value(), self.high.value()), (self.cells.value(),) * 3)
@@ -203,7 +251,7 @@ def export_volume_dialog(window) -> None:
     if dialog.exec() != QDialog.Accepted:
         return
     grid, times = dialog.grid(), dialog.times()
-    folder = QFileDialog.getExistingDirectory(window, "Export volume into folder", window._folder())
+    folder = QFileDialog.getExistingDirectory(window, "Export volume into folder", export_folder(window, "volume"))
     if not folder:
         return
     try:
@@ -211,6 +259,8 @@ def export_volume_dialog(window) -> None:
     except RuntimeError as error:
         window.show_error("Cannot export the volume", error)
         return
+    if files:
+        remember_export_folder("volume", folder)
     window.statusBar().showMessage(f"Exported {len(files)} files to {folder}" if files else "Export cancelled", 5000)
 
 

@@ -21,7 +21,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
 
 from fogcore.export.extent import scene_box_clause
 
-from .export_dialogs import VolumeExportDialog, run_job
+from .export_dialogs import VolumeExportDialog, export_folder, remember_export_folder, run_job
 
 NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > Open Scene)."
 
@@ -65,11 +65,11 @@ def _ask_grid(window, title: str, what: str):
     return dialog if dialog.exec() == QDialog.Accepted else None
 
 
-def _bake(window, what: str, title: str, bake) -> list[str]:
-    """``bake(progress, cancel)`` behind the progress dialog (:func:`app.export_dialogs.run_job`); the paths
-    it wrote, or [] after saying why: a failure in an error dialog, a cancel on the status bar."""
+def _bake(window, what: str, title: str, bake, target) -> list[str]:
+    """``bake(progress, cancel)`` writing ``target`` behind the progress dialog (:func:`app.export_dialogs.run_job`);
+    the paths it wrote, or [] after saying why: a failure in an error dialog, a cancel on the status bar."""
     try:
-        files = run_job(window, bake, title, f"Baking the fog into the {what}...")
+        files = run_job(window, bake, target, title, f"Baking the fog into the {what}...")
     except RuntimeError as error:
         window.show_error(f"Cannot export the {what}", error)
         return []
@@ -91,7 +91,7 @@ def _bake_scene(window, what: str, title: str, dialog, write, target):
     resolution, t, design_file = dialog.resolution(), dialog.time_s(), window.document.path or None
     files = _bake(window, what, title, lambda progress, cancel: write(
         design, scene, target, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
-        design_file=design_file))
+        design_file=design_file), target)
     return files, camera, scene_box_clause(design, [t], scene), frame_clause(scene.bounds, scene.up)
 
 
@@ -103,12 +103,14 @@ def export_mitsuba_dialog(window) -> list[str]:
     dialog = _ask_grid(window, title, what)
     if dialog is None:
         return []
-    folder = QFileDialog.getExistingDirectory(window, "Export the Mitsuba 3 scene into folder", window._folder())
+    folder = QFileDialog.getExistingDirectory(window, "Export the Mitsuba 3 scene into folder",
+                                              export_folder(window, "mitsuba"))
     if not folder:
         return []
     files, camera, box, frame = _bake_scene(window, what, title, dialog, write_mitsuba, folder)
     if not files:
         return []
+    remember_export_folder("mitsuba", folder)
     window.statusBar().showMessage(f"Exported the Mitsuba 3 scene ({_camera_text(camera)}) to {folder}{box}; "
                                    f"{frame}{render_hint(Path(folder) / 'scene.xml')}", 15000)
     return files
@@ -126,7 +128,7 @@ def export_blender_dialog(window) -> list[str]:
     if dialog is None:
         return []
     stem = Path(window.document.path).stem if window.document.path else "fog"
-    path, _ = QFileDialog.getSaveFileName(window, title, str(Path(window._folder()) / f"{stem}.blend"),
+    path, _ = QFileDialog.getSaveFileName(window, title, str(Path(export_folder(window, "blender")) / f"{stem}.blend"),
                                           "Blender (*.blend)")
     if not path:
         return []
@@ -135,6 +137,7 @@ def export_blender_dialog(window) -> list[str]:
     files, camera, box, frame = _bake_scene(window, what, title, dialog, write_blend_apart, path)
     if not files:
         return []
+    remember_export_folder("blender", Path(path).parent)
     window.statusBar().showMessage(f"Exported the Blender scene ({_camera_text(camera)}) to {path}, density.vdb "
                                    f"and volume.json beside it{box}; {frame}open it in Blender and render with Cycles",
                                    15000)

@@ -45,8 +45,10 @@ def add_shader_export_menu(window, file_menu) -> None:
 
 
 def _ask_path(window, fmt: str) -> str:
+    from .export_dialogs import export_folder
+
     stem = Path(window.document.path).stem if window.document.path else "fog"
-    folder = Path(window._folder())
+    folder = Path(export_folder(window, fmt))
     _, _, file_filter = ENTRIES[fmt]
     if file_filter is None:
         return QFileDialog.getExistingDirectory(window, "Export the three.js page into folder", str(folder))
@@ -87,6 +89,8 @@ def export_shader(window, fmt: str) -> list[str]:
     from fogcore.export.threejs import page_frame_clause, write_page
     from fogcore.export.timeline import ExportError
 
+    from .export_dialogs import remember_export_folder, write_failure
+
     document = window.document
     if fmt == "threejs" and window.view.scene is None:
         window.show_error("Cannot export the three.js page", "The page shows the fog over a scene: open one first "
@@ -111,9 +115,13 @@ def export_shader(window, fmt: str) -> list[str]:
             files = shader_files(fmt, document.design, Path(path), source, origin=origin, up=up)
             write_atomically(files)
             written = [str(p) for p in files]
-    except (ExportError, OSError, ValueError) as error:
-        window.show_error(f"Cannot export {fmt}", f"{path}: {getattr(error, 'strerror', None) or error}")
+    except OSError as error:
+        window.show_error(f"Cannot export {fmt}", write_failure(path, error))
         return []
+    except (ExportError, ValueError) as error:
+        window.show_error(f"Cannot export {fmt}", f"{path}: {error}")
+        return []
+    remember_export_folder(fmt, path if fmt == "threejs" else Path(path).parent)
     far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
     kept = world_kept_clause(document.design) if far else ""       # why no local frame was offered
     hint = origin_clause(origin, up) or (f"; {kept.removesuffix('; ')}" if kept else "")

@@ -121,10 +121,12 @@ def show_active(qtbot):
 @pytest.fixture(autouse=True)
 def fresh_window_layout():
     """Each test's window starts at the first-run layout: a window closed by an earlier test
-    (resized, say) saved its geometry and docks into the shared test settings."""
+    (resized, say) saved its geometry and docks into the shared test settings; and its exports at
+    the design's folder and the default cells, not where an earlier test's export went."""
     from app.mainwindow import settings
 
     settings().remove("window")
+    settings().remove("export")
     yield
 
 
