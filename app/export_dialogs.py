@@ -58,8 +58,10 @@ def write_failure(place, error: OSError) -> str:
         fix = "free some space on that disk, or export to a folder on another"
     elif error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
         fix = "the folder is read-only: export to one you can write to"
-    elif error.errno in (errno.ENOENT, errno.ENOTDIR):
+    elif error.errno == errno.ENOENT:
         fix = "the folder is not there (moved or deleted?): export to one that is"
+    elif error.errno in (errno.EEXIST, errno.ENOTDIR):
+        fix = "a file has the folder's name: export to another folder"
     else:
         fix = "export to another folder"
     return f"{place}: cannot write the export ({error.strerror or error}); {fix}"

@@ -87,6 +87,7 @@ def export_shader(window, fmt: str) -> list[str]:
     from fogcore.export.local_frame import frame_clause, world_kept_clause
     from fogcore.export.shader_cli import origin_clause, shader_files, write_atomically
     from fogcore.export.threejs import page_frame_clause, write_page
+    from fogcore.errors import UsageError
     from fogcore.export.timeline import ExportError
 
     from .export_dialogs import remember_export_folder, write_failure
@@ -118,7 +119,13 @@ def export_shader(window, fmt: str) -> list[str]:
     except OSError as error:
         window.show_error(f"Cannot export {fmt}", write_failure(path, error))
         return []
-    except (ExportError, ValueError) as error:
+    except ExportError as error:            # what the design holds that the export cannot carry
+        window.show_error(f"Cannot export {fmt}", f"{source}: {error}")
+        return []
+    except UsageError as error:             # a refused overwrite or name: the line names its file
+        window.show_error(f"Cannot export {fmt}", str(error))
+        return []
+    except ValueError as error:
         window.show_error(f"Cannot export {fmt}", f"{path}: {error}")
         return []
     remember_export_folder(fmt, path if fmt == "threejs" else Path(path).parent)

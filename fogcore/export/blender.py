@@ -241,6 +241,8 @@ def write_blend(design, scene, out, *, camera=None, resolution=(128, 128, 128), 
 PROGRESS_MARK = "fogdesign-progress"
 FILES_MARK = "fogdesign-files"
 ERROR_MARK = "fogdesign-error"
+OS_ERROR = "oserror"
+"""After :data:`ERROR_MARK`: the child could not write; its errno and the system's words follow."""
 CANCEL_LINE = b"cancel\n"
 
 
@@ -258,8 +260,9 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
 
     The arguments go to the child pickled on its stdin; it reports each slab on stdout, and a ``cancel()``
     that turns true sends it :data:`CANCEL_LINE` (its bake then stops before the next slab and writes
-    nothing: :class:`~fogcore.export.volume.Cancelled` here). A failure in the child is RuntimeError with
-    its one line (a refused overwrite, :data:`INSTALL_HINT`, a write error)."""
+    nothing: :class:`~fogcore.export.volume.Cancelled` here). A write that failed in the child is OSError
+    here (its errno and words: the caller names the place); any other failure RuntimeError with its one line
+    (a refused overwrite, :data:`INSTALL_HINT`)."""
     import json
     import pickle
     import queue
@@ -316,6 +319,9 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
     if any(line == f"{ERROR_MARK} cancelled" for line in text):
         raise Cancelled()
     marked = [line[len(ERROR_MARK) + 1:] for line in text if line.startswith(ERROR_MARK + " ")]
+    if marked and marked[-1].startswith(OS_ERROR + " "):
+        _, code, words = marked[-1].split(" ", 2)
+        raise OSError(int(code) if code.lstrip("-").isdigit() else None, words)
     last = next((line for line in reversed(text) if line), f"exit status {status}")
     raise RuntimeError(marked[-1] if marked else f"Blender's export stopped: {last}")
 
@@ -354,6 +360,10 @@ def _child() -> None:
                             cancel=stop.is_set, design_file=design_file)
     except Cancelled:
         print(ERROR_MARK, "cancelled", file=sys.stderr, flush=True)
+        sys.exit(1)
+    except OSError as error:                 # the parent raises it again, for its caller to name the place
+        print(ERROR_MARK, OS_ERROR, error.errno, " ".join((error.strerror or str(error)).split()), file=sys.stderr,
+              flush=True)
         sys.exit(1)
     except Exception as error:               # a refusal, the missing bpy, a write error: one line
         print(ERROR_MARK, " ".join(str(error).split()), file=sys.stderr, flush=True)

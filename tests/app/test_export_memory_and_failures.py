@@ -3,6 +3,7 @@ export last wrote and the grid at the cells last used; a write that fails says w
 from __future__ import annotations
 
 import errno
+import json
 from pathlib import Path
 
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QFileDialog, QMessageBox
@@ -10,9 +11,8 @@ from PySide6.QtWidgets import QDialog, QDialogButtonBox, QFileDialog, QMessageBo
 from app import export_dialogs, export_scene_dialogs
 from fogcore.scene import load_scene
 
-from conftest import SCENES
-
-COUNTRYSIDE = SCENES / "countryside.json"
+COUNTRYSIDE = Path(__file__).resolve().parents[2] / "scenes" / "countryside.json"
+"""(Not conftest's SCENES: a run with tests/export too imports that folder's conftest.)"""
 
 
 def open_scene(window):
@@ -92,3 +92,48 @@ def test_a_bake_that_cannot_write_names_the_folder_and_the_fix(window, tmp_path,
     assert said[-1] == (f"{folder}: cannot write the export (No space left on device); free some space on that disk, "
                         "or export to a folder on another")
     assert list(folder.iterdir()) == []
+
+
+def test_a_blend_that_cannot_be_written_names_the_blend_and_the_fix(window, tmp_path, monkeypatch):
+    """Blender writes in a child process, whose write error came back as text: "[Errno 30] Read-only file
+    system: '.../.density.vdb.qthrllw9.part'". Here the .blend's folder is a file (a real error, root or not)."""
+    said = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _parent, _title, text, *a: said.append(text)))
+    (tmp_path / "renders").write_text("not a folder")
+    blend = tmp_path / "renders" / "valley.blend"
+    open_scene(window)
+    monkeypatch.setattr(export_scene_dialogs.SceneExportDialog, "exec", lambda dialog: (dialog.cells.setValue(4),
+                                                                                      QDialog.Accepted)[1])
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(blend), "")))
+    window.export_blender_action.trigger()
+    assert len(said) == 1 and said[0].startswith(f"{blend}: cannot write the export ("), said
+    assert said[0].endswith("; a file has the folder's name: export to another folder") and "[Errno" not in said[0]
+    assert (tmp_path / "renders").read_text() == "not a folder"
+
+
+def test_a_design_the_shader_cannot_carry_is_named_not_the_file_it_would_write(window, tmp_path, monkeypatch,
+                                                                             sample_path):
+    """A track on the sky distance was reported under the output's name ("out/sky.glsl: track /sky_distance:
+    ...") as if that file were wrong; the command line names the design, and so does the editor now. A
+    refused overwrite names its own file once (it was "x.gdshader: folder '...': its x.gdshaderinc ...")."""
+    said = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _parent, _title, text, *a: said.append(text)))
+    design = json.loads(sample_path.read_text())
+    design["sky_distance"] = 250.0
+    design["animation"] = {"duration": 10.0, "tracks": [{"target": "/sky_distance", "interpolation": "linear",
+                                                          "keys": [{"t": 0.0, "value": 200.0},
+                                                                   {"t": 10.0, "value": 300.0}]}]}
+    path = tmp_path / "sky.json"
+    path.write_text(json.dumps(design))
+    assert window.open_design(path)
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "out.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    assert said[-1].startswith(f"{path}: track /sky_distance: "), said
+    assert not (tmp_path / "out.glsl").exists()
+
+    (tmp_path / "fog.gdshaderinc").write_text("// mine\n")
+    assert window.open_design(sample_path)          # the sample: nothing it cannot carry
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "fog.gdshader"),
+                                                                                      "")))
+    window.shader_export_actions["godot"].trigger()
+    assert said[-1].startswith(f"folder {str(tmp_path)!r}: its fog.gdshaderinc is not from"), said
