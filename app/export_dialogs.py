@@ -26,6 +26,7 @@ from fogcore.export.volume import Cancelled, export_volume
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
 
+from .editor_settings import settings
 from .fields import NumberBox, Vec3Field
 
 
@@ -33,22 +34,16 @@ CELLS_KEY = "export/cells"
 """The settings key of the cells per axis the last grid dialog was accepted with."""
 
 
-def _settings():
-    from .mainwindow import settings      # mainwindow imports this module
-
-    return settings()
-
-
 def export_folder(window, kind: str) -> str:
     """The folder the file dialog of the export ``kind`` ("glsl", "volume", "blender", ...) starts in: the one
     that kind last wrote to, while it is there, else the design's (the editor's other file dialogs' folder)."""
-    last = _settings().value(f"export/folder/{kind}") or ""
+    last = settings().value(f"export/folder/{kind}") or ""
     return last if last and Path(last).is_dir() else window._folder()
 
 
 def remember_export_folder(kind: str, folder) -> None:
     """Keep ``folder`` (where the export ``kind`` just wrote) for that kind's next file dialog."""
-    _settings().setValue(f"export/folder/{kind}", str(Path(folder).resolve()))
+    settings().setValue(f"export/folder/{kind}", str(Path(folder).resolve()))
 
 
 def write_failure(place, error: OSError) -> str:
@@ -178,7 +173,7 @@ class VolumeExportDialog(QDialog):
         self._design, self._scene, self._box_edited = design, scene, False
         self.cells = QSpinBox()
         self.cells.setRange(4, 1024)
-        self.cells.setValue(int(_settings().value(CELLS_KEY, 128)))
+        self.cells.setValue(int(settings().value(CELLS_KEY, 128)))
         self.time = NumberBox()
         self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
@@ -225,7 +220,7 @@ class VolumeExportDialog(QDialog):
 
     def accept(self) -> None:
         """OK: the cells per axis are kept for the next grid dialog."""
-        _settings().setValue(CELLS_KEY, self.cells.value())
+        settings().setValue(CELLS_KEY, self.cells.value())
         super().accept()
 
     def grid(self) -> BakeGrid:

@@ -44,6 +44,12 @@ def add_shader_export_menu(window, file_menu) -> None:
         window.shader_export_actions[fmt] = action
 
 
+def format_name(fmt: str) -> str:
+    """The format as its menu item names it ("GLSL", "Godot 4 Fog Shader", "three.js Page"), for the messages:
+    they said "glsl" and "threejs", the command line's words."""
+    return ENTRIES[fmt][0].replace("&", "").removesuffix("...").split(" (")[0]
+
+
 def _ask_path(window, fmt: str) -> str:
     from .export_dialogs import export_folder
 
@@ -117,16 +123,17 @@ def export_shader(window, fmt: str) -> list[str]:
             write_atomically(files)
             written = [str(p) for p in files]
     except OSError as error:
-        window.show_error(f"Cannot export {fmt}", write_failure(path, error))
-        return []
+        problem = write_failure(path, error)
     except ExportError as error:            # what the design holds that the export cannot carry
-        window.show_error(f"Cannot export {fmt}", f"{source}: {error}")
-        return []
+        problem = f"{source}: {error}"
     except UsageError as error:             # a refused overwrite or name: the line names its file
-        window.show_error(f"Cannot export {fmt}", str(error))
-        return []
+        problem = str(error)
     except ValueError as error:
-        window.show_error(f"Cannot export {fmt}", f"{path}: {error}")
+        problem = f"{path}: {error}"
+    else:
+        problem = ""
+    if problem:
+        window.show_error(f"Cannot export {format_name(fmt)}", problem)
         return []
     remember_export_folder(fmt, path if fmt == "threejs" else Path(path).parent)
     far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
@@ -136,5 +143,5 @@ def export_shader(window, fmt: str) -> list[str]:
         scene = window.view.scene
         hint = (f"; {page_frame_clause(document.design, scene.bounds, scene.up)}to see it: python3 -m http.server -d "
                 f"{shlex.quote(written[0])}, then open http://127.0.0.1:8000/")
-    window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
+    window.statusBar().showMessage(f"Exported {format_name(fmt)} to {', '.join(written)}{hint}", 10000)
     return written

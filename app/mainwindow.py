@@ -8,7 +8,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from PySide6.QtCore import QEvent, QObject, QSettings, QSignalBlocker, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSignalBlocker, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QApplication,
                                QComboBox, QDialog, QDockWidget, QFileDialog, QGroupBox, QLabel, QLineEdit, QMainWindow,
@@ -22,10 +22,11 @@ from fogcore.families.base import MAX_LENGTH
 from fogcore.presets import REFERENCE_BOUNDS, instantiate, starter
 from fogcore.render import write_png
 
-from . import design_scenes, environment, term_clipboard
+from . import design_scenes, term_clipboard
 from .animation_menu import install_time
 from .camera import FLY_SPEED_RANGE, scene_length_precision
 from .document import Document
+from .editor_settings import settings
 from .export_dialogs import add_export_menu
 from .file_kinds import is_design, json_object, other_kind
 from .export_shader_dialog import add_shader_export_menu
@@ -48,13 +49,6 @@ SCENE_FILTER = "Scenes and meshes (*.json *.glb *.gltf *.obj *.ply *.stl *.off);
 VIEWS = [("Final image", "final"), ("Transmittance", "transmittance"), ("Optical depth", "optical_depth"),
          ("Density slice", "density_slice"), ("Scene only", "scene")]
 MAX_RECENT = 8
-
-
-def settings() -> QSettings:
-    folder = environment.config_dir()
-    if folder is not None:
-        return QSettings(str(folder / "editor.ini"), QSettings.IniFormat)
-    return QSettings("fogdesign", "editor")
 
 
 def starter_design(scene=None, preset: str | None = None) -> FogDesign:

@@ -137,3 +137,18 @@ def test_a_design_the_shader_cannot_carry_is_named_not_the_file_it_would_write(w
                                                                                       "")))
     window.shader_export_actions["godot"].trigger()
     assert said[-1].startswith(f"folder {str(tmp_path)!r}: its fog.gdshaderinc is not from"), said
+
+
+def test_the_shader_messages_name_the_format_as_the_menu_does(window, tmp_path, monkeypatch):
+    """Titles and status said the command line's ids: "Cannot export glsl", "Exported threejs to ..."."""
+    titles = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _parent, title, *a: titles.append(title)))
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "x.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    assert window.statusBar().currentMessage().startswith(f"Exported GLSL to {tmp_path / 'x.glsl'}")
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(tmp_path / "x.wgsl"), "")))
+    window.shader_export_actions["godot"].trigger()          # the other export's suffix: refused
+    open_scene(window)
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path / "gone")))
+    window.shader_export_actions["threejs"].trigger()
+    assert titles == ["Cannot export Godot 4 Fog Shader", "Cannot export three.js Page"]
