@@ -44,9 +44,17 @@ def add_shader_export_menu(window, file_menu) -> None:
         window.shader_export_actions[fmt] = action
 
 
+def format_name(fmt: str) -> str:
+    """The format as its menu item names it ("GLSL", "Godot 4 Fog Shader", "three.js Page"), for the messages:
+    they said "glsl" and "threejs", the command line's words."""
+    return ENTRIES[fmt][0].replace("&", "").removesuffix("...").split(" (")[0]
+
+
 def _ask_path(window, fmt: str) -> str:
+    from .export_dialogs import export_folder
+
     stem = Path(window.document.path).stem if window.document.path else "fog"
-    folder = Path(window._folder())
+    folder = Path(export_folder(window, fmt))
     _, _, file_filter = ENTRIES[fmt]
     if file_filter is None:
         return QFileDialog.getExistingDirectory(window, "Export the three.js page into folder", str(folder))
@@ -85,7 +93,10 @@ def export_shader(window, fmt: str) -> list[str]:
     from fogcore.export.local_frame import frame_clause, world_kept_clause
     from fogcore.export.shader_cli import origin_clause, shader_files, write_atomically
     from fogcore.export.threejs import page_frame_clause, write_page
+    from fogcore.errors import UsageError
     from fogcore.export.timeline import ExportError
+
+    from .export_dialogs import remember_export_folder, write_failure
 
     document = window.document
     if fmt == "threejs" and window.view.scene is None:
@@ -111,9 +122,20 @@ def export_shader(window, fmt: str) -> list[str]:
             files = shader_files(fmt, document.design, Path(path), source, origin=origin, up=up)
             write_atomically(files)
             written = [str(p) for p in files]
-    except (ExportError, OSError, ValueError) as error:
-        window.show_error(f"Cannot export {fmt}", f"{path}: {getattr(error, 'strerror', None) or error}")
+    except OSError as error:
+        problem = write_failure(path, error)
+    except ExportError as error:            # what the design holds that the export cannot carry
+        problem = f"{source}: {error}"
+    except UsageError as error:             # a refused overwrite or name: the line names its file
+        problem = str(error)
+    except ValueError as error:
+        problem = f"{path}: {error}"
+    else:
+        problem = ""
+    if problem:
+        window.show_error(f"Cannot export {format_name(fmt)}", problem)
         return []
+    remember_export_folder(fmt, path if fmt == "threejs" else Path(path).parent)
     far = window.view.scene is not None and frame_clause(window.view.scene.bounds)
     kept = world_kept_clause(document.design) if far else ""       # why no local frame was offered
     hint = origin_clause(origin, up) or (f"; {kept.removesuffix('; ')}" if kept else "")
@@ -121,5 +143,5 @@ def export_shader(window, fmt: str) -> list[str]:
         scene = window.view.scene
         hint = (f"; {page_frame_clause(document.design, scene.bounds, scene.up)}to see it: python3 -m http.server -d "
                 f"{shlex.quote(written[0])}, then open http://127.0.0.1:8000/")
-    window.statusBar().showMessage(f"Exported {fmt} to {', '.join(written)}{hint}", 10000)
+    window.statusBar().showMessage(f"Exported {format_name(fmt)} to {', '.join(written)}{hint}", 10000)
     return written
