@@ -24,7 +24,7 @@ LAYERS = {
              "gl_programs", "frame_painter", "picking", "handle_drag", "file_kinds", "literal_text", "key_marks",
              "json_number"},
     "model": {"document", "recovery", "view_state", "preview_scheduler", "scene_fit", "recording_job",
-              "term_clipboard", "design_scenes"},
+              "term_clipboard", "design_scenes", "editor_settings"},
     "controls": {"fields", "curve_widget", "grid_widget"},
     "panels": {"term_list", "global_panel", "inspector", "term_editor", "cosine_editor", "poly_editor", "viewport",
                "viewport_input", "preset_gallery", "quick_start", "timeline", "wind_panel", "wind_overlay", "keying"},
