@@ -16,12 +16,13 @@ import errno
 import threading
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QLabel,
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel,
                                QProgressDialog, QPushButton, QSpinBox)
 
-from fogcore.export.grid import BakeGrid, GridError
+from fogcore.export.grid import BakeGrid, GridError, resolution_along_longest
 from fogcore.export.volume import Cancelled, export_volume
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
@@ -31,7 +32,7 @@ from .fields import NumberBox, Vec3Field
 
 
 CELLS_KEY = "export/cells"
-"""The settings key of the cells per axis the last grid dialog was accepted with."""
+"""The settings key of the cells along the box's longest side the last grid dialog was accepted with."""
 
 
 def export_folder(window, kind: str) -> str:
@@ -158,7 +159,9 @@ def automatic_bounds(design, scene, t: float):
 
 
 class VolumeExportDialog(QDialog):
-    """The bake's grid: cells per axis, the time (s) and the box (min and max corner, scene units).
+    """The bake's grid: cells along the box's longest side (the others in proportion, cells about cubic:
+    :func:`~fogcore.export.grid.resolution_along_longest`; the line under it gives the grid, the cell and the
+    memory a grid takes), the time (s) and the box (min and max corner, scene units).
 
     The time starts at ``t`` (the editor's), the box at :func:`automatic_bounds` for that time, and
     follows the time until the user edits it ("Automatic box" brings it back); the note under it says how a
@@ -174,6 +177,9 @@ class VolumeExportDialog(QDialog):
         self.cells = QSpinBox()
         self.cells.setRange(4, 1024)
         self.cells.setValue(int(settings().value(CELLS_KEY, 128)))
+        self.cells.setToolTip("Cells along the box's longest side; the other sides get cells of about the same "
+                              "size (fogdesign export volume --resolution NX,NY,NZ sets each axis)")
+        self.shape = QLabel()
         self.time = NumberBox()
         self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
@@ -185,7 +191,10 @@ class VolumeExportDialog(QDialog):
         automatic = QPushButton("Automatic box")
         self.buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
         form = QFormLayout(self)
-        form.addRow("Cells per axis", self.cells)   # no colons: as the editor's other forms
+        cells = QHBoxLayout()
+        cells.addWidget(self.cells)
+        cells.addWidget(self.shape, 1)
+        form.addRow("Cells along the longest side", cells)   # no colons: as the editor's other forms
         form.addRow("Time", self.time)
         form.addRow("Box min", self.low)
         form.addRow("Box max", self.high)
@@ -219,26 +228,46 @@ class VolumeExportDialog(QDialog):
         self._check()
 
     def accept(self) -> None:
-        """OK: the cells per axis are kept for the next grid dialog."""
+        """OK: the cells along the longest side are kept for the next grid dialog."""
         settings().setValue(CELLS_KEY, self.cells.value())
         super().accept()
 
+    def bake_box(self) -> tuple:
+        """The box (min, max corner, scene units) the bake covers: the fields'."""
+        return self.low.value(), self.high.value()
+
+    def resolution(self) -> tuple[int, int, int]:
+        """(nx, ny, nz): the cells along :meth:`bake_box`'s longest side, the others in proportion."""
+        return resolution_along_longest(self.bake_box(), self.cells.value())
+
     def grid(self) -> BakeGrid:
         """The grid the fields describe (:class:`GridError` if the box is empty or reversed)."""
-        return BakeGrid((self.low.value(), self.high.value()), (self.cells.value(),) * 3)
+        return BakeGrid(self.bake_box(), self.resolution())
 
     def times(self) -> list[float]:
         return [float(self.time.value())]
 
     def _check(self, *_) -> None:
         try:
-            self.grid()
+            grid = self.grid()
         except GridError as error:
+            self.shape.setText("")
             self.note.setText(self._reason or str(error))
             self.buttons.button(QDialogButtonBox.Ok).setEnabled(False)
         else:
+            self.shape.setText(grid_text(grid))
             self.note.setText("" if self._box_edited else self._flat)
             self.buttons.button(QDialogButtonBox.Ok).setEnabled(True)
+
+
+def grid_text(grid: BakeGrid) -> str:
+    """``127 x 18 x 128 cells of 1.57 x 1.62 x 1.58 (1.12 MiB a grid)``: the grid's shape, its cell (scene
+    units) and the memory of one float32 grid (each file a bake writes holds about one per time)."""
+    cell = " x ".join(f"{d:.3g}" for d in grid.cell_size)
+    size = 4.0 * float(np.prod(grid.resolution))
+    unit = next((u for u, power in (("GiB", 30), ("MiB", 20)) if size >= 2 ** power), "KiB")
+    memory = size / 2 ** {"GiB": 30, "MiB": 20, "KiB": 10}[unit]
+    return f"{' x '.join(map(str, grid.resolution))} cells of {cell} ({memory:.3g} {unit} a grid)"
 
 
 def export_volume_dialog(window) -> None:

@@ -3,7 +3,7 @@
 The same files as ``fogdesign export mitsuba`` (:func:`fogcore.export.mitsuba.write_mitsuba`: scene.xml,
 meshes/, density.vol, volume.json in the folder picked) and ``fogdesign export blender``
 (:func:`fogcore.export.blender.write_blend`: the .blend named, density.vdb and volume.json beside it),
-baked over the scene's bounds at the dialog's cells per axis and time (default: the editor's). The camera
+baked over the scene's bounds at the dialog's cells (along the longest side, cells about cubic) and time (default: the editor's). The camera
 is the scene camera the view sits at (the toolbar's Camera box names it), exactly as ``--camera NAME``
 exports it, or the view itself once it has moved off every scene camera (eye, target, field of view as
 the viewport shows them). The bake runs behind the volume export's cancellable progress dialog
@@ -19,7 +19,7 @@ from pathlib import Path
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
 
-from fogcore.export.extent import scene_box_clause
+from fogcore.export.extent import scene_bake_box, scene_box_clause
 
 from .export_dialogs import VolumeExportDialog, export_folder, remember_export_folder, run_job
 
@@ -27,7 +27,7 @@ NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > 
 
 
 class SceneExportDialog(VolumeExportDialog):
-    """:class:`VolumeExportDialog`'s cells per axis and time, without its box: a scene export bakes over the
+    """:class:`VolumeExportDialog`'s cells along the longest side and time, without its box: a scene export bakes over the
     scene's bounds (a flat scene's given the fog's height, the note says how), as the command line does. :meth:`resolution` and :meth:`time_s` are what the bake gets."""
 
     def __init__(self, design, scene, t: float, title: str, parent=None):
@@ -39,8 +39,10 @@ class SceneExportDialog(VolumeExportDialog):
         form.labelForField(self.note).hide()           # "Automatic box": the box is the scene's bounds
         form.insertRow(2, QLabel("The fog is baked over the open scene's bounds."))
 
-    def resolution(self) -> tuple[int, int, int]:
-        return (self.cells.value(),) * 3
+    def bake_box(self) -> tuple:
+        """The box the scene export bakes over (:func:`~fogcore.export.extent.scene_bake_box` at the dialog's
+        time), which the cells along the longest side are counted on."""
+        return tuple(scene_bake_box(self._design, self.times(), self._scene)[0])
 
     def time_s(self) -> float:
         return self.times()[0]

@@ -126,6 +126,20 @@ def parse_bounds(text: str, flag: str = "--bounds") -> tuple[tuple[float, ...], 
     return lo, hi
 
 
+def resolution_along_longest(bounds, longest: int, least: int = 4) -> tuple[int, int, int]:
+    """(nx, ny, nz) for a grid of the box ``bounds`` ((2, 3): min, max, scene units) with ``longest`` cells
+    along its longest side and the others in proportion, so its cells are about cubic: the editor's grid
+    dialogs (a 200 x 29 x 200 valley at 128 gives 128 x 19 x 128, cells of 1.56 x 1.53 x 1.56, where 128^3
+    made them 1.56 x 0.23 x 1.57 for 6.7 times the memory). At least ``least`` cells (at most ``longest``)
+    on any axis; a box with no size on an axis (not a valid grid) gets ``least`` there."""
+    size = np.asarray(bounds[1], np.float64) - np.asarray(bounds[0], np.float64)
+    top = float(np.max(size))
+    if not (top > 0 and np.isfinite(top)):
+        return (int(longest),) * 3
+    share = np.where(size > 0, size / top, 0.0)
+    return tuple(int(min(max(round(longest * s), least), longest)) for s in share)
+
+
 def parse_resolution(text: str, flag: str = "--resolution") -> tuple[int, int, int]:
     """``"128"`` -> (128, 128, 128); ``"256,64,256"`` -> (256, 64, 256)."""
     parts = [p.strip() for p in str(text).split(",")]

@@ -89,16 +89,26 @@ def test_the_menu_has_both_scene_exports(window):
     assert "&Mitsuba 3 Scene..." in texts and "&Blender Scene (.blend)..." in texts
 
 
+def assert_about_cubic(doc, longest: int) -> None:
+    """The grid volume.json describes has ``longest`` cells along its box's longest side and, along the others,
+    as many cells of that size as fit, rounded, at least 4 (cubic cells but for the rounding and the floor)."""
+    size = np.subtract(doc["bounds"][1], doc["bounds"][0])
+    assert doc["resolution"] == [max(4, int(round(longest * s / size.max()))) for s in size], doc
+
+
 def test_mitsuba_export_is_the_command_lines_and_loads_in_mitsuba(scene_window, tmp_path, monkeypatch, errors):
-    """The editor at camera 'house', 1.5 s, 6 cells: the same files, byte for byte, as ``fogdesign export mitsuba
-    --camera house --time 1.5 --resolution 6``; the status bar says the command the command line prints."""
+    """The editor at camera 'house', 1.5 s, 6 cells along the longest side: the same files, byte for byte, as
+    ``fogdesign export mitsuba --camera house --time 1.5 --resolution NX,NY,NZ`` of the grid it baked (about cubic
+    cells); the status bar says the command the command line prints."""
     out, cli = tmp_path / "editor", tmp_path / "cli"
     opened = accept_with(monkeypatch, 6)
     pick_folder(monkeypatch, out)
     scene_window.export_mitsuba_action.trigger()
     assert errors == [] and opened[0].time.value() == 1.5
+    resolution = json.loads((out / "volume.json").read_text())["resolution"]
+    assert_about_cubic(json.loads((out / "volume.json").read_text()), 6)
     result = python("-m", "fogcore.cli", "export", "mitsuba", DESIGN, "--scene", SCENE, "--camera", "house",
-                    "--time", "1.5", "--resolution", "6", "--out", cli)
+                    "--time", "1.5", "--resolution", ",".join(map(str, resolution)), "--out", cli)
     assert result.returncode == 0, result.stderr
     mine, theirs = tree(out), tree(cli)
     assert sorted(mine) == sorted(theirs) and "scene.xml" in mine and "density.vol" in mine
@@ -164,7 +174,8 @@ def test_the_blend_opens_in_blender_with_the_fog_volume(scene_window, tmp_path, 
     assert errors == [] and sorted(p.name for p in tmp_path.iterdir()) == ["bridge.blend", "density.vdb",
                                                                           "volume.json"]
     doc = json.loads((tmp_path / "volume.json").read_text())
-    assert doc["time"] == 1.5 and doc["resolution"] == [6, 6, 6] and doc["for"] == "bridge.blend"
+    assert doc["time"] == 1.5 and doc["for"] == "bridge.blend"
+    assert_about_cubic(doc, 6)
     assert doc["design"]["file"] == str(DESIGN)          # through the child process that runs Blender
     script = tmp_path.parent / "check_blend.py"
     script.write_text(CHECK_BLEND)

@@ -122,8 +122,9 @@ def test_the_baked_file_has_the_dialogs_time_and_box(window, tmp_path, monkeypat
     accept_with(monkeypatch, edit)
     window.export_volume_action.trigger()
     doc = json.loads((out / "volume.json").read_text())
-    assert doc["time"] == 2.5 and doc["bounds"] == [list(low), list(high)] and doc["resolution"] == [10, 10, 10]
-    grid = BakeGrid((low, high), (10, 10, 10))
+    # 10 cells along the 14-unit side, the 7 and 9 ones in proportion: cells of 1.4 x 1.4 x 1.5
+    assert doc["time"] == 2.5 and doc["bounds"] == [list(low), list(high)] and doc["resolution"] == [10, 5, 6]
+    grid = BakeGrid((low, high), (10, 5, 6))
     z, y, x = np.meshgrid(grid.centers(2), grid.centers(1), grid.centers(0), indexing="ij")
     centre = np.array([1.0 + 2.0 * 2.5, 2.0, -2.5])           # where the wind has carried the puff at 2.5 s
     r2 = (x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2
@@ -175,6 +176,21 @@ def test_a_folder_with_the_users_density_npy_is_refused_in_a_message_and_kept(wi
     assert len(errors) == 1 and len(list(out.iterdir())) == 4
 
 
+def test_the_dialog_says_the_grid_its_cells_and_its_memory(qtbot):
+    """Beside the cells along the longest side: the grid they give over the box typed, its cell and what one
+    float32 grid of it takes (a 384 bake wrote 626 MB in three files without a word of its size)."""
+    dialog = export_dialogs.VolumeExportDialog(fogcore.from_dict(FINITE), None, 0.0)
+    qtbot.addWidget(dialog)
+    dialog.cells.setValue(10)
+    type_box(dialog, (0, 0, 0), (14, 7, 9))
+    assert dialog.shape.text() == "10 x 5 x 6 cells of 1.4 x 1.4 x 1.5 (1.17 KiB a grid)"
+    type_box(dialog, (-100, -1.848, -101.242), (100, 27.292, 100.562))       # the countryside's box
+    dialog.cells.setValue(384)
+    assert dialog.shape.text() == "381 x 55 x 384 cells of 0.525 x 0.53 x 0.526 (30.7 MiB a grid)"
+    type_box(dialog, (0, 0, 0), (0, 7, 9))
+    assert dialog.shape.text() == "" and not dialog.buttons.button(QDialogButtonBox.Ok).isEnabled()
+
+
 def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_other_forms(qtbot):
     """Enter in a box of the grid dialog presses OK (the default), not 'Automatic box', which would put
     the computed box back over the one typed; its labels have no colon, as the editor's other forms
@@ -195,7 +211,8 @@ def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_othe
     form = dialog.findChild(QFormLayout)
     labels = [form.itemAt(row, QFormLayout.LabelRole).widget() for row in range(form.rowCount())
               if form.itemAt(row, QFormLayout.LabelRole) is not None]
-    assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells per axis", "Time", "Box min", "Box max"]
+    assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells along the longest side", "Time", "Box min",
+                                                                "Box max"]
 
 
 def test_a_flat_ground_starts_with_a_box_that_holds_the_fog_and_bakes(window, tmp_path, monkeypatch, flat_ground):

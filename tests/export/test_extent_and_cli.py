@@ -230,3 +230,19 @@ def test_the_help_says_what_each_format_takes():
     text = help_of()
     for fmt in ("volume", "mitsuba", "blender", "glsl", "hlsl", "wgsl", "godot", "threejs"):
         assert len([line for line in text.splitlines() if line.split()[:1] == [fmt]]) == 1, text
+
+
+@pytest.mark.parametrize("bounds, longest, expected", [
+    (((-100, -1.8, -101.2), (100, 27.3, 100.6)), 128, (127, 18, 128)),   # the countryside: cells 1.57 x 1.62 x 1.58
+    (((0, 0, 0), (14, 7, 9)), 10, (10, 5, 6)),
+    (((0, 0, 0), (1, 1, 1)), 64, (64, 64, 64)),                          # a cube: as many on each axis
+    (((0, 0, 0), (1000, 0.001, 1000)), 256, (256, 4, 256)),               # a sheet: 4 cells at least
+    (((0, 0, 0), (1000, 0, 1000)), 8, (8, 4, 8)),                         # no size on an axis: the least too
+    (((5e6, 0, 0), (5e6 + 3, 1, 2)), 9, (9, 4, 6)),                       # far out: the box's sizes count
+])
+def test_cells_along_the_longest_side_keep_the_cells_about_cubic(bounds, longest, expected):
+    """The editor's grid dialogs count cells along the box's longest side and give the other sides cells of
+    about that size (at 128, a 128^3 countryside grid had cells 0.23 high and 1.57 wide)."""
+    from fogcore.export.grid import resolution_along_longest
+
+    assert resolution_along_longest(bounds, longest) == expected
