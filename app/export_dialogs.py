@@ -20,7 +20,7 @@ import numpy as np
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel,
-                               QProgressDialog, QPushButton, QSpinBox)
+                               QMessageBox, QProgressDialog, QPushButton, QSpinBox)
 
 from fogcore.export.grid import BakeGrid, GridError, resolution_along_longest
 from fogcore.export.volume import Cancelled, export_volume
@@ -270,6 +270,20 @@ def grid_text(grid: BakeGrid) -> str:
     return f"{' x '.join(map(str, grid.resolution))} cells of {cell} ({memory:.3g} {unit} a grid)"
 
 
+def replace_earlier(window, folder, mark: str, what: str) -> bool:
+    """Before an export into ``folder`` replaces an earlier one there, known by its file ``mark`` (relative to
+    ``folder``: the ``volume.json`` every bake writes, a page's ``index.html``): ask, as the file exports' Save
+    dialogs ask before replacing a file (the folder exports replaced an earlier one without a word). True to
+    go on: no earlier export there, or Replace pressed. A folder holding the user's own files is refused by
+    the export itself (:mod:`fogcore.overwrite`), in a message."""
+    if not (Path(folder) / mark).is_file():
+        return True
+    answer = QMessageBox.question(window, f"Replace the earlier {what}?",
+                                  f"{folder} holds an earlier {what} ({mark}). Replace it with the new export?",
+                                  QMessageBox.Yes | QMessageBox.Cancel, QMessageBox.Cancel)
+    return answer == QMessageBox.Yes
+
+
 def export_volume_dialog(window) -> None:
     """Ask for the grid and the folder, then export with a progress dialog; report the outcome."""
     document = window.document
@@ -278,7 +292,7 @@ def export_volume_dialog(window) -> None:
         return
     grid, times = dialog.grid(), dialog.times()
     folder = QFileDialog.getExistingDirectory(window, "Export volume into folder", export_folder(window, "volume"))
-    if not folder:
+    if not folder or not replace_earlier(window, folder, "volume.json", "volume export"):
         return
     try:
         files = run_export(window, document.design, folder, grid, times, document.path or None)

@@ -21,7 +21,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
 
 from fogcore.export.extent import scene_bake_box, scene_box_clause
 
-from .export_dialogs import VolumeExportDialog, export_folder, remember_export_folder, run_job
+from .export_dialogs import VolumeExportDialog, export_folder, remember_export_folder, replace_earlier, run_job
 
 NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > Open Scene)."
 
@@ -107,7 +107,7 @@ def export_mitsuba_dialog(window) -> list[str]:
         return []
     folder = QFileDialog.getExistingDirectory(window, "Export the Mitsuba 3 scene into folder",
                                               export_folder(window, "mitsuba"))
-    if not folder:
+    if not folder or not replace_earlier(window, folder, "volume.json", what):
         return []
     files, camera, box, frame = _bake_scene(window, what, title, dialog, write_mitsuba, folder)
     if not files:

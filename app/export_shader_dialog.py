@@ -96,7 +96,7 @@ def export_shader(window, fmt: str) -> list[str]:
     from fogcore.errors import UsageError
     from fogcore.export.timeline import ExportError
 
-    from .export_dialogs import remember_export_folder, write_failure
+    from .export_dialogs import remember_export_folder, replace_earlier, write_failure
 
     document = window.document
     if fmt == "threejs" and window.view.scene is None:
@@ -104,7 +104,9 @@ def export_shader(window, fmt: str) -> list[str]:
                           "(File > Open Scene).")
         return []
     path = _ask_path(window, fmt)
-    if not path:
+    stem = Path(document.path).stem if document.path else "fog"
+    if not path or fmt == "threejs" and not replace_earlier(window, path, f"{stem}-threejs/index.html",
+                                                                 "three.js page"):
         return []
     origin = None if fmt == "threejs" else _ask_origin(window)
     if origin is False:
@@ -113,7 +115,6 @@ def export_shader(window, fmt: str) -> list[str]:
     source = document.path or "an unsaved design"
     try:
         if fmt == "threejs":
-            stem = Path(document.path).stem if document.path else "fog"
             out = Path(path) / f"{stem}-threejs"
             camera = window.view.camera.camera()        # what the viewport shows now, not the scene's default
             write_page(document.design, window.view.scene, camera, out, (960, 540), source)

@@ -152,3 +152,44 @@ def test_the_shader_messages_name_the_format_as_the_menu_does(window, tmp_path, 
     monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(tmp_path / "gone")))
     window.shader_export_actions["threejs"].trigger()
     assert titles == ["Cannot export Godot 4 Fog Shader", "Cannot export three.js Page"]
+
+
+def _stamps(folder: Path) -> dict:
+    return {p.relative_to(folder).as_posix(): p.stat().st_mtime_ns for p in folder.rglob("*") if p.is_file()}
+
+
+def test_a_folder_export_asks_before_it_replaces_an_earlier_one(window, tmp_path, monkeypatch):
+    """The volume, Mitsuba and three.js exports, made again into the folder of an earlier one, replaced it
+    without a word (the file exports' Save dialogs ask). They ask now: Cancel leaves it as it was, Replace
+    writes the new one; a first export into a folder asks nothing."""
+    open_scene(window)
+    asked = []
+    answer = [QMessageBox.Cancel]
+
+    def question(_parent, title, text, *_a):
+        asked.append((title, text))
+        return answer[0]
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(question))
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _p, _t, text, *a: asked.append(("error", text))))
+    for dialog in (export_dialogs.VolumeExportDialog, export_scene_dialogs.SceneExportDialog):
+        monkeypatch.setattr(dialog, "exec", lambda d: (d.cells.setValue(4), QDialog.Accepted)[1])
+    folders = {"volume": tmp_path / "bake", "mitsuba": tmp_path / "mitsuba", "threejs": tmp_path / "web"}
+    for folder in folders.values():
+        folder.mkdir()
+    actions = {"volume": window.export_volume_action, "mitsuba": window.export_mitsuba_action,
+               "threejs": window.shader_export_actions["threejs"]}
+    marks = {"volume": "volume.json", "mitsuba": "volume.json", "threejs": "valley-threejs/index.html"}
+    for kind, action in actions.items():
+        folder = folders[kind]
+        monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, f=folder: str(f)))
+        answer[0] = QMessageBox.Cancel
+        action.trigger()                                  # the first: nothing to ask
+        assert asked == [] and (folder / marks[kind]).is_file(), (kind, asked)
+        before = _stamps(folder)
+        action.trigger()                                  # again: asked, and Cancel keeps the earlier one
+        assert len(asked) == 1 and asked[0][0].startswith("Replace the earlier") and marks[kind] in asked[0][1]
+        assert _stamps(folder) == before, kind
+        answer[0] = QMessageBox.Yes
+        action.trigger()                                  # Replace: written again
+        assert len(asked) == 2 and _stamps(folder)[marks[kind]] != before[marks[kind]], kind
+        asked.clear()
