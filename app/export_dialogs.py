@@ -104,9 +104,10 @@ class ExportJob(QObject):
 
 
 def run_job(parent, bake, place, title: str = "Export volume", label: str = "Baking the fog volume...") -> list[str]:
-    """Run ``bake`` (see :class:`ExportJob`; ``place``: the file or folder it writes) behind a cancellable progress dialog titled ``title``; return the
-    files, [] if cancelled, or raise RuntimeError with the one-line reason it failed."""
-    dialog = QProgressDialog(label, "Cancel", 0, 1, parent)
+    """Run ``bake`` (see :class:`ExportJob`; ``place``: the file or folder it writes) behind a cancellable progress
+    dialog titled ``title`` that says ``label`` and, under it, ``place`` (it said "Baking the fog volume..." alone);
+    return the files, [] if cancelled, or raise RuntimeError with the one-line reason it failed."""
+    dialog = QProgressDialog(f"{label}\ninto {place}", "Cancel", 0, 1, parent)
     dialog.setWindowTitle(title)
     dialog.setWindowModality(Qt.WindowModal)
     dialog.setMinimumDuration(0)
@@ -142,7 +143,8 @@ def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_fil
     null: a design never saved)."""
     return run_job(parent, lambda progress, cancel: export_volume(design, out_dir, grid, list(times),
                                                                   design_file=design_file, progress=progress,
-                                                                  cancel=cancel), out_dir)
+                                                                  cancel=cancel), out_dir,
+                   label=f"Baking the fog volume, {grid_text(grid)}...")
 
 
 def automatic_bounds(design, scene, t: float):

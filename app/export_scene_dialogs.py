@@ -39,6 +39,12 @@ class SceneExportDialog(VolumeExportDialog):
         form.labelForField(self.note).hide()           # "Automatic box": the box is the scene's bounds
         form.insertRow(2, QLabel("The fog is baked over the open scene's bounds."))
 
+    def _check(self, *_) -> None:
+        """As the volume dialog's, and the note's row shown only when it has a word (a flat scene's box):
+        empty, it was a blank row above OK."""
+        super()._check()
+        self.layout().setRowVisible(self.note, bool(self.note.text()))
+
     def bake_box(self) -> tuple:
         """The box the scene export bakes over (:func:`~fogcore.export.extent.scene_bake_box` at the dialog's
         time), which the cells along the longest side are counted on."""
@@ -67,11 +73,12 @@ def _ask_grid(window, title: str, what: str):
     return dialog if dialog.exec() == QDialog.Accepted else None
 
 
-def _bake(window, what: str, title: str, bake, target) -> list[str]:
-    """``bake(progress, cancel)`` writing ``target`` behind the progress dialog (:func:`app.export_dialogs.run_job`);
-    the paths it wrote, or [] after saying why: a failure in an error dialog, a cancel on the status bar."""
+def _bake(window, what: str, title: str, bake, target, grid: str) -> list[str]:
+    """``bake(progress, cancel)`` writing ``target`` behind the progress dialog (:func:`app.export_dialogs.run_job`),
+    which says the ``grid`` (the grid dialog's words for it); the paths it wrote, or [] after saying why: a failure
+    in an error dialog, a cancel on the status bar."""
     try:
-        files = run_job(window, bake, target, title, f"Baking the fog into the {what}...")
+        files = run_job(window, bake, target, title, f"Baking the fog into the {what}, {grid}...")
     except RuntimeError as error:
         window.show_error(f"Cannot export the {what}", error)
         return []
@@ -93,7 +100,7 @@ def _bake_scene(window, what: str, title: str, dialog, write, target):
     resolution, t, design_file = dialog.resolution(), dialog.time_s(), window.document.path or None
     files = _bake(window, what, title, lambda progress, cancel: write(
         design, scene, target, camera=camera, resolution=resolution, t=t, progress=progress, cancel=cancel,
-        design_file=design_file), target)
+        design_file=design_file), target, dialog.shape.text())
     return files, camera, scene_box_clause(design, [t], scene), frame_clause(scene.bounds, scene.up)
 
 

@@ -388,6 +388,9 @@ class MainWindow(QMainWindow):
     # --- files -----------------------------------------------------------------
 
     def show_error(self, title, error) -> None:
+        """``error`` (its ``problems``, else its text) in a message box titled ``title``; the status line's
+        message goes first (after a failed export it still said the last one's "Exported ... to ...")."""
+        self.statusBar().clearMessage()
         problems = getattr(error, "problems", None) or [str(error)]
         box_text = "\n".join(problems[:12]) + (f"\n... and {len(problems) - 12} more" if len(problems) > 12 else "")
         QMessageBox.critical(self, title, box_text)

@@ -193,3 +193,41 @@ def test_a_folder_export_asks_before_it_replaces_an_earlier_one(window, tmp_path
         action.trigger()                                  # Replace: written again
         assert len(asked) == 2 and _stamps(folder)[marks[kind]] != before[marks[kind]], kind
         asked.clear()
+
+
+def test_a_failed_export_takes_the_last_ones_message_off_the_status_line(window, tmp_path, monkeypatch):
+    """After a failed export the status line still said the one before's "Exported GLSL to ...", beside the
+    error: it is cleared as the error shows."""
+    said = []
+    monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda _p, _t, text, *a: said.append(text)))
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a: (str(tmp_path / "mist.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    assert window.statusBar().currentMessage().startswith("Exported GLSL to ") and said == []
+    monkeypatch.setattr(QFileDialog, "getSaveFileName",
+                        staticmethod(lambda *a: (str(tmp_path / "gone" / "mist.glsl"), "")))
+    window.shader_export_actions["glsl"].trigger()
+    assert len(said) == 1 and window.statusBar().currentMessage() == ""
+
+
+def test_the_progress_dialog_says_the_grid_and_where(window, tmp_path, monkeypatch):
+    """It said "Baking the fog volume..." alone: now the grid (as the grid dialog gave it) and the place."""
+    from PySide6.QtWidgets import QProgressDialog
+
+    labels = []
+
+    class Recorded(QProgressDialog):
+        def __init__(self, label, *args):
+            labels.append(label)
+            super().__init__(label, *args)
+    monkeypatch.setattr(export_dialogs, "QProgressDialog", Recorded)
+    open_scene(window)
+    for dialog in (export_dialogs.VolumeExportDialog, export_scene_dialogs.SceneExportDialog):
+        monkeypatch.setattr(dialog, "exec", lambda d: (d.cells.setValue(8), QDialog.Accepted)[1])
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a: str(tmp_path)))
+    window.export_volume_action.trigger()
+    (tmp_path / "mitsuba").mkdir()
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a: str(tmp_path / "mitsuba")))
+    window.export_mitsuba_action.trigger()
+    grid = "8 x 4 x 8 cells of 25 x 7.29 x 25.2 (1 KiB a grid)"     # the countryside's 200 x 29.1 x 201.8 box
+    assert labels == [f"Baking the fog volume, {grid}...\ninto {tmp_path}",
+                      f"Baking the fog into the Mitsuba 3 scene, {grid}...\ninto {tmp_path / 'mitsuba'}"]

@@ -294,3 +294,16 @@ def test_a_flat_ground_exports_to_mitsuba_with_the_fog_above_it(window, tmp_path
 
     mi.set_variant("scalar_rgb")
     assert mi.load_file(str(out / "scene.xml")).bbox().max.y == pytest.approx(25.0)
+
+
+def test_the_grid_dialog_has_no_blank_row_and_a_flat_scenes_note(qtbot, flat_ground):
+    """The scene exports' grid dialog hides the volume dialog's box and its button: the note's row stayed, a
+    blank row above OK. It shows only with a note (a flat scene's box grown), and then says it."""
+    import fogcore
+    from fogcore.scene import load_scene
+
+    design = fogcore.load(flat_ground.haze)
+    for scene, noted in ((load_scene(SCENE), False), (load_scene(flat_ground.scene), True)):
+        dialog = export_scene_dialogs.SceneExportDialog(design, scene, 0.0, "Export Mitsuba 3 scene")
+        qtbot.addWidget(dialog)
+        assert dialog.note.isVisibleTo(dialog) == noted and bool(dialog.note.text()) == noted, dialog.note.text()
