@@ -57,7 +57,8 @@ def _ask_path(window, fmt: str) -> str:
     folder = Path(export_folder(window, fmt))
     _, _, file_filter = ENTRIES[fmt]
     if file_filter is None:
-        return QFileDialog.getExistingDirectory(window, "Export the three.js page into folder", str(folder))
+        return QFileDialog.getExistingDirectory(            # the page is a folder of its own in the one picked
+            window, f"Export the three.js page: pick the folder to make {stem}-threejs in", str(folder))
     from fogcore.export.shader_cli import SUFFIXES
 
     title = "Export " + ENTRIES[fmt][0].replace("&", "").removesuffix("...")     # the menu's words, not 'GODOT'

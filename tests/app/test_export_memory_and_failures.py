@@ -231,3 +231,15 @@ def test_the_progress_dialog_says_the_grid_and_where(window, tmp_path, monkeypat
     grid = "8 x 4 x 8 cells of 25 x 7.29 x 25.2 (1 KiB a grid)"     # the countryside's 200 x 29.1 x 201.8 box
     assert labels == [f"Baking the fog volume, {grid}...\ninto {tmp_path}",
                       f"Baking the fog into the Mitsuba 3 scene, {grid}...\ninto {tmp_path / 'mitsuba'}"]
+
+
+def test_the_threejs_folder_picker_says_the_page_is_a_folder_made_in_it(window, tmp_path, monkeypatch):
+    """The picker said "Export the three.js page into folder"; the page went into valley-threejs inside the
+    folder picked, which only the status line said afterwards."""
+    open_scene(window)
+    titles = []
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory",
+                        staticmethod(lambda _w, title, _start: titles.append(title) or str(tmp_path)))
+    window.shader_export_actions["threejs"].trigger()
+    assert titles == ["Export the three.js page: pick the folder to make valley-threejs in"]
+    assert (tmp_path / "valley-threejs" / "index.html").is_file()
