@@ -19,11 +19,11 @@ from pathlib import Path
 import numpy as np
 from PySide6.QtCore import QEventLoop, QObject, Qt, Signal
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel,
+from PySide6.QtWidgets import (QCheckBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel,
                                QMessageBox, QProgressDialog, QPushButton, QSpinBox)
 
 from fogcore.export.grid import BakeGrid, GridError, resolution_along_longest
-from fogcore.export.volume import Cancelled, export_volume
+from fogcore.export.volume import FORMATS, Cancelled, export_volume
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
 
@@ -31,6 +31,9 @@ from .editor_settings import settings
 from .fields import NumberBox, Vec3Field
 
 
+FORMATS_KEY = "export/volume_formats"
+"""The settings key of the volume files (``npy,vol,vdb``) the last volume dialog was accepted with."""
+FORMAT_LABELS = {"npy": ".npy (numpy)", "vol": ".vol (Mitsuba)", "vdb": ".vdb (OpenVDB: Blender, Houdini)"}
 CELLS_KEY = "export/cells"
 """The settings key of the cells along the box's longest side the last grid dialog was accepted with."""
 
@@ -137,13 +140,13 @@ def run_job(parent, bake, place, title: str = "Export volume", label: str = "Bak
     return outcome.get("files", [])
 
 
-def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_file=None):
+def run_export(parent, design, out_dir, grid: BakeGrid, times=(0.0,), design_file=None, formats=FORMATS):
     """:func:`run_job` of :func:`~fogcore.export.volume.export_volume`: the design on ``grid`` at ``times`` into
-    ``out_dir``, every format; ``design_file`` is the design's file that ``volume.json`` names (None, written
-    null: a design never saved)."""
+    ``out_dir``, its ``formats`` (and volume.json); ``design_file`` is the design's file that ``volume.json`` names
+    (None, written null: a design never saved)."""
     return run_job(parent, lambda progress, cancel: export_volume(design, out_dir, grid, list(times),
-                                                                  design_file=design_file, progress=progress,
-                                                                  cancel=cancel), out_dir,
+                                                                  formats=formats, design_file=design_file,
+                                                                  progress=progress, cancel=cancel), out_dir,
                    label=f"Baking the fog volume, {grid_text(grid)}...")
 
 
@@ -182,6 +185,11 @@ class VolumeExportDialog(QDialog):
         self.cells.setToolTip("Cells along the box's longest side; the other sides get cells of about the same "
                               "size (fogdesign export volume --resolution NX,NY,NZ sets each axis)")
         self.shape = QLabel()
+        kept = str(settings().value(FORMATS_KEY, ",".join(FORMATS))).split(",")
+        self.format_boxes = {fmt: QCheckBox(label) for fmt, label in FORMAT_LABELS.items()}
+        for fmt, box in self.format_boxes.items():
+            box.setChecked(fmt in kept or not any(f in FORMATS for f in kept))
+            box.toggled.connect(self._check)
         self.time = NumberBox()
         self.time.setRange(-MAX_TIME, MAX_TIME)
         self.time.setDecimals(3)
@@ -197,6 +205,12 @@ class VolumeExportDialog(QDialog):
         cells.addWidget(self.cells)
         cells.addWidget(self.shape, 1)
         form.addRow("Cells along the longest side", cells)   # no colons: as the editor's other forms
+        files = QHBoxLayout()
+        for box in self.format_boxes.values():
+            files.addWidget(box)
+        files.addStretch(1)
+        self.files_row = files
+        form.addRow("Files", files)
         form.addRow("Time", self.time)
         form.addRow("Box min", self.low)
         form.addRow("Box max", self.high)
@@ -230,8 +244,10 @@ class VolumeExportDialog(QDialog):
         self._check()
 
     def accept(self) -> None:
-        """OK: the cells along the longest side are kept for the next grid dialog."""
+        """OK: the cells along the longest side (and the volume files) are kept for the next grid dialog."""
         settings().setValue(CELLS_KEY, self.cells.value())
+        if self.formats():
+            settings().setValue(FORMATS_KEY, ",".join(self.formats()))
         super().accept()
 
     def bake_box(self) -> tuple:
@@ -246,6 +262,10 @@ class VolumeExportDialog(QDialog):
         """The grid the fields describe (:class:`GridError` if the box is empty or reversed)."""
         return BakeGrid(self.bake_box(), self.resolution())
 
+    def formats(self) -> tuple[str, ...]:
+        """The volume files ticked, in :data:`~fogcore.export.volume.FORMATS`' order (volume.json comes with any)."""
+        return tuple(fmt for fmt, box in self.format_boxes.items() if box.isChecked())
+
     def times(self) -> list[float]:
         return [float(self.time.value())]
 
@@ -256,10 +276,13 @@ class VolumeExportDialog(QDialog):
             self.shape.setText("")
             self.note.setText(self._reason or str(error))
             self.buttons.button(QDialogButtonBox.Ok).setEnabled(False)
+            return
+        self.shape.setText(grid_text(grid))
+        if not self.formats():
+            self.note.setText("Tick one kind of file at least (.npy, .vol or .vdb) to write.")
         else:
-            self.shape.setText(grid_text(grid))
             self.note.setText("" if self._box_edited else self._flat)
-            self.buttons.button(QDialogButtonBox.Ok).setEnabled(True)
+        self.buttons.button(QDialogButtonBox.Ok).setEnabled(bool(self.formats()))
 
 
 def grid_text(grid: BakeGrid) -> str:
@@ -297,7 +320,7 @@ def export_volume_dialog(window) -> None:
     if not folder or not replace_earlier(window, folder, "volume.json", "volume export"):
         return
     try:
-        files = run_export(window, document.design, folder, grid, times, document.path or None)
+        files = run_export(window, document.design, folder, grid, times, document.path or None, dialog.formats())
     except RuntimeError as error:
         window.show_error("Cannot export the volume", error)
         return

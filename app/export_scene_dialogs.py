@@ -34,8 +34,8 @@ class SceneExportDialog(VolumeExportDialog):
         super().__init__(design, scene, t, parent)
         self.setWindowTitle(title)
         form = self.layout()
-        for corner in (self.low, self.high):
-            form.setRowVisible(corner, False)
+        for row in (self.low, self.high, self.files_row):      # the box and the files are the scene export's
+            form.setRowVisible(row, False)
         form.labelForField(self.note).hide()           # "Automatic box": the box is the scene's bounds
         form.insertRow(2, QLabel("The fog is baked over the open scene's bounds."))
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .cli_common import (add_design_arguments, bake_with_progress, check_out_folder, guarded, load_design,
                          read_times_and_resolution)
-from .grid import BakeGrid, parse_bounds
+from .grid import BakeGrid, GridError, parse_bounds
 
 
 def add_arguments(p) -> None:
@@ -15,6 +15,21 @@ def add_arguments(p) -> None:
                    help="the box to bake, scene units (default: the scene's bounds with --scene, an axis on which "
                         "the scene is flat given the fog's extent or 25%% of the scene's size; else the box of the "
                         "design's fog denser than 1%% of its peak)")
+    p.add_argument("--format", metavar="LIST", default="npy,vol,vdb",
+                   help="the grid's files to write, any of npy (numpy), vol (Mitsuba), vdb (OpenVDB: Blender, Houdini) "
+                        "joined by commas (default: all three; volume.json is always written)")
+
+
+def parse_formats(text: str) -> tuple[str, ...]:
+    """``"vdb"`` -> ("vdb",); ``"npy,vol"`` -> ("npy", "vol"), in :data:`~fogcore.export.volume.FORMATS`' order;
+    :class:`~fogcore.export.grid.GridError` (exit 2) naming the choices for an unknown or empty one."""
+    from .volume import FORMATS
+
+    asked = [part.strip().lower() for part in str(text).split(",")]
+    unknown = [part for part in asked if part not in FORMATS]
+    if unknown or not asked:
+        raise GridError(f"--format {text!r}: give any of {', '.join(FORMATS)} joined by commas, e.g. vdb or npy,vol")
+    return tuple(fmt for fmt in FORMATS if fmt in asked)
 
 
 def default_bounds(design, times, scene_path=None, design_file="the design", up=None):
@@ -46,6 +61,7 @@ def _run(args) -> int:
 
     check_up(args)
     times, resolution = read_times_and_resolution(args)
+    formats = parse_formats(args.format)
     out = check_out_folder(args.out)
     bounds = parse_bounds(args.bounds) if args.bounds else None
     design = load_design(args.design)
@@ -53,7 +69,7 @@ def _run(args) -> int:
                                                                           args.up)
     grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
     files = bake_with_progress(args.design, lambda progress: export_volume(
-        design, out, grid, times, design_file=args.design, progress=progress))
+        design, out, grid, times, formats=formats, design_file=args.design, progress=progress))
     nx, ny, nz = grid.resolution
     print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
           f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})"

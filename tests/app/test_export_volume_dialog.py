@@ -25,15 +25,18 @@ BLOWN = dict(FINITE, name="blown", wind={"velocity": [2.0, 0.0, -1.0]})
 
 
 def accept_with(monkeypatch, edit=lambda dialog: None):
-    """The grid dialog, when opened, gets ``edit(dialog)`` (what the user types) and OK if OK is enabled;
+    """The grid dialog, when opened, gets ``edit(dialog)`` (what the user types) and OK clicked if OK is enabled;
     returns the list the dialogs opened are appended to."""
     opened = []
 
     def exec_(dialog):
         opened.append(dialog)
         edit(dialog)
-        ok = dialog.buttons.button(QDialogButtonBox.Ok).isEnabled()
-        return QDialog.Accepted if ok else QDialog.Rejected
+        ok = dialog.buttons.button(QDialogButtonBox.Ok)
+        if ok.isEnabled():
+            ok.click()                  # as the user does: the dialog's accept() keeps its choices
+            return dialog.result()
+        return QDialog.Rejected
     monkeypatch.setattr(export_dialogs.VolumeExportDialog, "exec", exec_)
     return opened
 
@@ -211,7 +214,7 @@ def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_othe
     form = dialog.findChild(QFormLayout)
     labels = [form.itemAt(row, QFormLayout.LabelRole).widget() for row in range(form.rowCount())
               if form.itemAt(row, QFormLayout.LabelRole) is not None]
-    assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells along the longest side", "Time", "Box min",
+    assert [w.text() for w in labels if isinstance(w, QLabel)] == ["Cells along the longest side", "Files", "Time", "Box min",
                                                                 "Box max"]
 
 
@@ -228,3 +231,31 @@ def test_a_flat_ground_starts_with_a_box_that_holds_the_fog_and_bakes(window, tm
     assert (x0, z0, x1, z1) == pytest.approx((-50, -50, 50, 50))
     low, high = design_extent(window.document.design, [0.0])
     assert (y0, y1) == pytest.approx((low[1], high[1]), abs=1e-4) and y0 < 0 < 5 < y1    # the puff at 5 inside
+
+
+def test_the_dialog_writes_the_files_ticked_and_keeps_the_choice(window, tmp_path, monkeypatch):
+    """Files: .npy, .vol, .vdb ticked by default; the .vdb alone writes it and volume.json; none ticked, OK waits
+    with a word; the next dialog starts at the files last written."""
+    open_design(window, tmp_path, FINITE)
+    out = tmp_path / "out"
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", staticmethod(lambda *a, **k: str(out)))
+
+    def vdb_only(dialog):
+        assert all(box.isChecked() for box in dialog.format_boxes.values())
+        dialog.cells.setValue(6)
+        for fmt in ("npy", "vol"):
+            dialog.format_boxes[fmt].setChecked(False)
+    accept_with(monkeypatch, vdb_only)
+    window.export_volume_action.trigger()
+    assert sorted(p.name for p in out.iterdir()) == ["density.vdb", "volume.json"]
+    seen = []
+
+    def none_ticked(dialog):
+        seen.append({fmt: box.isChecked() for fmt, box in dialog.format_boxes.items()})
+        dialog.format_boxes["vdb"].setChecked(False)
+        seen.append((dialog.buttons.button(QDialogButtonBox.Ok).isEnabled(), dialog.note.text()))
+    accept_with(monkeypatch, none_ticked)
+    window.export_volume_action.trigger()
+    assert seen == [{"npy": False, "vol": False, "vdb": True},
+                    (False, "Tick one kind of file at least (.npy, .vol or .vdb) to write.")]
+    assert sorted(p.name for p in out.iterdir()) == ["density.vdb", "volume.json"]     # nothing new written

@@ -93,6 +93,22 @@ def test_export_volume_on_the_command_line(tmp_path):
     np.testing.assert_allclose(doc["bounds"], design_extent(fogcore.load(design), [0.0, 1.0]))
 
 
+def test_export_volume_writes_the_files_asked(tmp_path):
+    """--format vdb: the .vdb (for Blender, Houdini) and volume.json alone, which names it alone; a 384 bake of
+    all three wrote 626 MB where a Houdini user wanted one 226 MB file. Again with npy,vol over it: the .vdb,
+    the earlier export's, goes (volume.json describes the folder), the two others come."""
+    design = tmp_path / "finite.json"
+    design.write_text(json.dumps(FINITE))
+    out = tmp_path / "out"
+    result = fogdesign("export", "volume", design, "--out", out, "--resolution", "6", "--format", "vdb")
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["density.vdb", "volume.json"]
+    assert json.loads((out / "volume.json").read_text())["files"] == {"vdb": "density.vdb"}
+    result = fogdesign("export", "volume", design, "--out", out, "--resolution", "6", "--format", "VOL, npy")
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["density.npy", "density.vol", "volume.json"]
+
+
 @pytest.mark.parametrize("flags, message", [
     (["--resolution", "0"], "--resolution '0': give N or NX,NY,NZ"),
     (["--resolution", "4,4"], "--resolution '4,4'"),
@@ -102,6 +118,8 @@ def test_export_volume_on_the_command_line(tmp_path):
     (["--bounds", "0,0,0,1,0,1"], "--bounds '0,0,0,1,0,1': each of x1, y1, z1 must exceed x0, y0, z0 (y1 does not): "
                                   "give the box a size on every axis, or leave --bounds out"),
     (["--time", "0:x:1"], "--time '0:x:1'"),
+    (["--format", "png"], "--format 'png': give any of npy, vol, vdb joined by commas, e.g. vdb or npy,vol"),
+    (["--format", "vdb,"], "--format 'vdb,': give any of npy, vol, vdb"),
     # a box a .vol header cannot hold, cells OpenVDB's transform refuses: both were internal errors
     (["--bounds=-1e300,0,0,1e300,1,1"], "the files store the box as 32-bit floats"),
     (["--bounds", "0,0,0,1e-5,1e-5,1e-5", "--resolution", "4"], "too small for OpenVDB's transform"),
