@@ -37,7 +37,8 @@ class SceneExportDialog(VolumeExportDialog):
         for row in (self.low, self.high, self.files_row):      # the box and the files are the scene export's
             form.setRowVisible(row, False)
         form.labelForField(self.note).hide()           # "Automatic box": the box is the scene's bounds
-        form.insertRow(2, QLabel("The fog is baked over the open scene's bounds."))
+        form.insertRow(form.getWidgetPosition(self.time)[0] + 1,       # where the box was
+                       QLabel("The fog is baked over the open scene's bounds."))
 
     def _check(self, *_) -> None:
         """As the volume dialog's, and the note's row shown only when it has a word (a flat scene's box):

@@ -307,3 +307,21 @@ def test_the_grid_dialog_has_no_blank_row_and_a_flat_scenes_note(qtbot, flat_gro
         dialog = export_scene_dialogs.SceneExportDialog(design, scene, 0.0, "Export Mitsuba 3 scene")
         qtbot.addWidget(dialog)
         assert dialog.note.isVisibleTo(dialog) == noted and bool(dialog.note.text()) == noted, dialog.note.text()
+
+
+def test_the_scene_bounds_line_comes_after_the_time_where_the_box_was(qtbot):
+    """The scene exports' dialog says "The fog is baked over the open scene's bounds." where the volume dialog
+    has its box, after the time: inserted at a fixed row, the volume dialog's new Files row moved it up,
+    between the cells and the time."""
+    import fogcore
+    from PySide6.QtWidgets import QFormLayout
+    from fogcore.scene import load_scene
+
+    dialog = export_scene_dialogs.SceneExportDialog(fogcore.load(DESIGN), load_scene(SCENE), 0.0, "Export")
+    qtbot.addWidget(dialog)
+    form = dialog.layout()
+    (line,) = [form.itemAt(row, QFormLayout.SpanningRole).widget() for row in range(form.rowCount())
+               if form.itemAt(row, QFormLayout.SpanningRole) is not None
+               and "open scene's bounds" in getattr(form.itemAt(row, QFormLayout.SpanningRole).widget(), "text",
+                                                    lambda: "")()]
+    assert form.getWidgetPosition(line)[0] == form.getWidgetPosition(dialog.time)[0] + 1
