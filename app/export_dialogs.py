@@ -38,6 +38,15 @@ CELLS_KEY = "export/cells"
 """The settings key of the cells along the box's longest side the last grid dialog was accepted with."""
 
 
+def kept_cells() -> int:
+    """The cells along the longest side the last grid dialog was accepted with (:data:`CELLS_KEY`), 128 at first
+    or where the settings hold no whole number there (an editor.ini edited by hand)."""
+    try:
+        return int(str(settings().value(CELLS_KEY, 128)))
+    except ValueError:
+        return 128
+
+
 def export_folder(window, kind: str) -> str:
     """The folder the file dialog of the export ``kind`` ("glsl", "volume", "blender", ...) starts in: the one
     that kind last wrote to, while it is there, else the design's (the editor's other file dialogs' folder)."""
@@ -181,7 +190,7 @@ class VolumeExportDialog(QDialog):
         self._design, self._scene, self._box_edited = design, scene, False
         self.cells = QSpinBox()
         self.cells.setRange(4, 1024)
-        self.cells.setValue(int(settings().value(CELLS_KEY, 128)))
+        self.cells.setValue(kept_cells())
         self.cells.setToolTip("Cells along the box's longest side; the other sides get cells of about the same "
                               "size (fogdesign export volume --resolution NX,NY,NZ sets each axis)")
         self.shape = QLabel()

@@ -64,6 +64,19 @@ def test_the_grid_dialogs_start_at_the_cells_last_exported(window):
     assert export_dialogs.VolumeExportDialog(design, scene, 0.0, window).cells.value() == 48
 
 
+def test_a_kept_cells_value_that_is_no_number_opens_the_dialog_at_128(window):
+    """editor.ini edited by hand (or by another tool) to ``cells=lots``: the grid dialog raised ValueError
+    (int('lots')) and File > Export > Volume... opened nothing; it opens at the default."""
+    from app.editor_settings import settings
+
+    design, scene = window.document.design, open_scene(window)
+    for kept in ("lots", "", "64.5"):
+        settings().setValue(export_dialogs.CELLS_KEY, kept)
+        assert export_dialogs.VolumeExportDialog(design, scene, 0.0, window).cells.value() == 128, kept
+    settings().setValue(export_dialogs.CELLS_KEY, "64")
+    assert export_dialogs.VolumeExportDialog(design, scene, 0.0, window).cells.value() == 64
+
+
 def test_a_bake_that_cannot_write_names_the_folder_and_the_fix(window, tmp_path, monkeypatch):
     """The dialog said "[Errno 30] Read-only file system: '.../.density.npy.j3nv4e5u.part'" (a temporary the user
     never sees) and, for a full disk under the Mitsuba scene, "[Errno 28] No space left on device" (no place)."""
