@@ -639,7 +639,8 @@ def _named_files(path: Path):
     (its JSON, a .glb's JSON chunk alone) ``buffers`` and ``images`` by a ``uri`` that is not a data:
     URI (kinds "buffer", "texture"; percent-escapes decoded, relative to it); an OBJ's first ``mtllib``
     (found in its first :data:`OBJ_HEAD_BYTES`; kind "material file", the rest of its line) and, once
-    that is yielded and is a file, its ``map_Kd`` textures (kind "texture", relative to it). A generator:
+    that is yielded and is a file, its ``map_Kd`` textures (kind "texture", relative to the OBJ's folder, not the
+    .mtl's: trimesh reads them through the OBJ's resolver). A generator:
     OSError (``path`` or the material file unreadable) comes where it is read."""
     suffix = path.suffix.lower()
     if suffix in (*GLTF_SUFFIXES, ".json"):
@@ -663,7 +664,7 @@ def _named_files(path: Path):
                 for row in (row.strip() for row in library.read_text("utf-8", "replace").splitlines()):
                     image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
                     if image:
-                        yield "texture", image, library.parent / image
+                        yield "texture", image, path.parent / image
 
 
 def mesh_files(path) -> list[Path]:

@@ -471,6 +471,35 @@ def test_a_material_file_name_with_spaces_is_one_name(tmp_path):
         "drawn in its material colour: put it there, or export the model again with its materials",)
 
 
+@pytest.mark.parametrize("beside", ["the OBJ", "the .mtl"])
+def test_a_material_file_in_a_subfolder_names_its_textures_from_the_objs_folder(tmp_path, beside):
+    """trimesh reads an .mtl's ``map_Kd`` through the OBJ's resolver, from the OBJ's folder, not the .mtl's
+    (``mtllib materials/box.mtl``, ``map_Kd rock.png``): the notes and :func:`mesh_files` looked beside the .mtl,
+    so a texture beside the OBJ, loaded, was noted missing with the fix "put it there" (in materials/, where
+    trimesh does not look), and one beside the .mtl, dropped, had no note."""
+    from PIL import Image
+
+    (tmp_path / "materials").mkdir()
+    (tmp_path / "materials" / "box.mtl").write_text("newmtl a\nKd 1 1 1\nmap_Kd rock.png\n")
+    path = tmp_path / "box.obj"
+    path.write_text("mtllib materials/box.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                    "f 1/1 2/2 3/3\n")
+    image = tmp_path / ("rock.png" if beside == "the OBJ" else "materials/rock.png")
+    Image.fromarray(np.full((4, 4, 3), (200, 20, 20), np.uint8)).save(image)
+    reads = _Reads(path)
+    trimesh.load(str(path), resolver=reads, force="scene", process=False)
+    assert sorted(mesh_files(path)[1:]) == sorted([tmp_path / "materials" / "box.mtl", tmp_path / "rock.png"])
+    (mesh,) = load_scene(path).meshes
+    if beside == "the OBJ":
+        assert reads.read == [tmp_path / "materials" / "box.mtl", tmp_path / "rock.png"]
+        assert mesh.texture is not None and load_scene(path).notes == ()
+    else:
+        assert reads.read == [tmp_path / "materials" / "box.mtl"] and mesh.texture is None
+        assert load_scene(path).notes == (
+            f"{path}: its texture 'rock.png' is missing (looked for {tmp_path / 'rock.png'}); the mesh is drawn in its "
+            "material colour: put it there, or export the model again with its materials",)
+
+
 def test_a_gltf_names_its_files_as_uris_with_spaces_escaped(tmp_path):
     """A .gltf whose .bin and texture have spaces in their names, written as URIs (``my%20scene.bin``, as
     Blender's glTF Separate export writes them): it loads with its texture (trimesh alone read the name as
