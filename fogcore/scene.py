@@ -625,7 +625,7 @@ OBJ_HEAD_BYTES = 1 << 16
 
 
 def _uri_file(folder: Path, uri: str) -> Path:
-    """The file a glTF in ``folder`` names by the relative ``uri``, as :func:`_uri_resolver` reads it: the name
+    """The file a glTF in ``folder`` names by the relative ``uri``, as :func:`_file_resolver` reads it: the name
     as written if there is such a file, else with its percent-escapes decoded (``my%20tex.png``: ``my tex.png``)."""
     from urllib.parse import unquote
 
@@ -723,26 +723,29 @@ def _srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def _uri_resolver(path: Path):
-    """trimesh's resolver of the files a glTF ``path`` names, from its folder, reading each ``uri`` as the
-    URI it is (glTF 2.0, RFC 3986): percent-escapes decoded, ``my%20scene.bin`` the file ``my scene.bin``
-    (Blender writes a name with a space so); the name as written first (a file whose name holds a literal
-    ``%``), as :func:`_uri_file` finds them. trimesh 5.2 reads the name as written only: such a
-    glTF did not load ("'my%20scene.bin' is missing") and its textures were dropped without a note."""
+def _file_resolver(path: Path, uris: bool):
+    """trimesh's resolver of the files the mesh file ``path`` names (a glTF's buffers and images, an OBJ's
+    .mtl and textures), from its folder, wherever they are: ``../textures/rock.png`` too, as Blender and the
+    engines read them (trimesh 5 keeps to the mesh's folder by default, so such an OBJ texture was dropped
+    without a note and such a glTF failed with a line telling the user to pass ``allow_anywhere=True``).
+    ``uris`` (a glTF): each name is the URI it is (glTF 2.0, RFC 3986), percent-escapes decoded,
+    ``my%20scene.bin`` the file ``my scene.bin`` (Blender writes a name with a space so); the name as
+    written first (a file whose name holds a literal ``%``), as :func:`_uri_file` finds them. trimesh 5.2
+    reads the name as written only: such a glTF did not load ("'my%20scene.bin' is missing")."""
     from urllib.parse import unquote
 
     from trimesh.resolvers import FilePathResolver
 
-    class UriResolver(FilePathResolver):
+    class Resolver(FilePathResolver):
         def get(self, name: str):
             try:
                 return super().get(name)
             except FileNotFoundError:
-                if unquote(name) == name:
+                if not uris or unquote(name) == name:
                     raise
                 return super().get(unquote(name))
 
-    return UriResolver(path)
+    return Resolver(path, allow_anywhere=True)
 
 
 def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
@@ -765,7 +768,7 @@ def _load_meshes(path: Path, up: str = "y") -> list[SceneMesh]:
         _check_compression(path)
     try:
         loaded = trimesh.load(str(path), file_type=trimesh_type(path), force="scene", process=False,
-                              resolver=_uri_resolver(path) if is_gltf else None)
+                              resolver=_file_resolver(path, uris=is_gltf))
     except Exception as e:  # trimesh raises many kinds
         raise SceneError(_not_a_mesh(path, e, head)) from None
     meshes: list[SceneMesh] = []

@@ -500,6 +500,33 @@ def test_a_material_file_in_a_subfolder_names_its_textures_from_the_objs_folder(
             "material colour: put it there, or export the model again with its materials",)
 
 
+def test_files_a_mesh_names_outside_its_folder_are_read(tmp_path):
+    """A game project's layout: model/part.obj, its .mtl beside it naming ``../textures/rock.png``, and a .gltf
+    whose buffer is ``../buffers/part.bin``. trimesh 5 keeps to the mesh's folder: the texture was dropped
+    without a note, and the glTF failed with "pass FilePathResolver(path, allow_anywhere=True)". Both load
+    now, as Blender and the engines read them, and :func:`mesh_files` names the files read."""
+    from PIL import Image
+
+    for folder in ("model", "textures", "buffers"):
+        (tmp_path / folder).mkdir()
+    Image.fromarray(np.full((4, 4, 3), (30, 160, 60), np.uint8)).save(tmp_path / "textures" / "rock.png")
+    (tmp_path / "model" / "part.mtl").write_text("newmtl a\nKd 1 1 1\nmap_Kd ../textures/rock.png\n")
+    obj = tmp_path / "model" / "part.obj"
+    obj.write_text("mtllib part.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    scene = load_scene(obj)
+    assert scene.notes == () and tuple(scene.meshes[0].texture[0, 0, :3]) == (30, 160, 60)
+    assert [f.resolve() for f in mesh_files(obj)[1:]] == [tmp_path / "model" / "part.mtl",
+                                                           tmp_path / "textures" / "rock.png"]
+    files = trimesh.creation.box(extents=(2.0, 1.0, 3.0)).export(file_type="gltf")
+    doc = json.loads(files.pop("model.gltf"))
+    for i, buffer in enumerate(doc["buffers"]):
+        (tmp_path / "buffers" / f"part{i}.bin").write_bytes(files[buffer["uri"]])
+        buffer["uri"] = f"../buffers/part{i}.bin"
+    gltf = tmp_path / "model" / "part.gltf"
+    gltf.write_text(json.dumps(doc))
+    np.testing.assert_allclose(load_scene(gltf).bounds, [[-1, -0.5, -1.5], [1, 0.5, 1.5]])
+
+
 def test_a_gltf_names_its_files_as_uris_with_spaces_escaped(tmp_path):
     """A .gltf whose .bin and texture have spaces in their names, written as URIs (``my%20scene.bin``, as
     Blender's glTF Separate export writes them): it loads with its texture (trimesh alone read the name as
