@@ -26,6 +26,8 @@ from .terminfo import VISIBILITY, visibility_text
 
 CUSTOM_EDITORS = {"cosine": CosineEditor, "polynomial": PolynomialEditor}
 """Families whose editor has widgets of its own (built with the document); the others get a FieldsEditor."""
+SPAN_LOW = 0.025
+"""A weight set from elsewhere than its field below this share of the slider's span gets a span of its own."""
 
 
 class FieldsEditor(TermEditor):
@@ -153,14 +155,20 @@ class CommonEditor(QGroupBox):
         self.visibility.set_decimals(figure_decimals(self.visibility.value(), self._scene_decimals))
 
     def show_term(self, index, term, reset_range: bool) -> None:
-        """Show ``term``; the weight slider spans 0 .. 4 x its weight when ``reset_range`` (another term,
-        a new document) or when the weight has left the slider's span (Fit to Scene, a typed value)."""
+        """Show ``term``; the weight slider spans 0 .. 4 x its weight (0 .. 0.001 for a weight of 0) when
+        ``reset_range`` (another term, a new document), when the weight has left the slider's span (Fit to
+        Scene, a typed value), or when it came from elsewhere than the field itself (Fit to a larger scene,
+        an undo) to under :data:`SPAN_LOW` of the span, where one slider step was more than the weight. A
+        drag of the slider towards 0 keeps its span (the field holds the weight it set)."""
         self.index = index
         set_title(self, f"{term.type}: {term_label(term, index)}")
         if not self.name.isModified():      # not over the user's uncommitted typing
             set_text(self.name, term.name or "")
-        if reset_range or not self.weight.slider_low <= term.weight <= self.weight.slider_high:
-            span = max(abs(term.weight) * 4, 1e-3)
+        low, high = self.weight.slider_low, self.weight.slider_high
+        elsewhere = term.weight != self.weight.value()
+        lost = elsewhere and abs(term.weight) < SPAN_LOW * max(abs(low), abs(high))
+        if reset_range or not low <= term.weight <= high or lost:
+            span = abs(term.weight) * 4 if term.weight != 0 else 1e-3
             self.weight.set_slider_range(-span if term.weight < 0 else 0.0, 0.0 if term.weight < 0 else span)
         self.weight.set_value(term.weight)
         set_text(self.visibility_label, visibility_text(term.weight))

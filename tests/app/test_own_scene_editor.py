@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import trimesh
 
 from fogcore.scene import load_scene
@@ -150,8 +151,8 @@ def test_edit_with_a_mesh_where_the_design_goes_opens_it_as_the_scene(qtbot, tmp
 
 
 def _handle_free(window) -> bool:
-    """The selected term's weight slider has its handle where a fresh span puts it (a quarter along, or a
-    fifth where the span's 0.001 floor holds): room to drag either way, not pinned at an end."""
+    """The selected term's weight slider has its handle where a fresh span puts it (a quarter along): room to
+    drag either way, not pinned at an end."""
     slider = window.inspector.common.weight.slider
     return 0.15 * slider.maximum() <= slider.value() <= 0.3 * slider.maximum()
 
@@ -159,7 +160,8 @@ def _handle_free(window) -> bool:
 def test_the_weight_slider_follows_a_design_made_for_the_scene(window, tmp_path):
     """The sample's haze (0.004) gave the weight slider 0 .. 0.016; File > New over a 4 m room made a
     haze of 0.1 and the slider kept that span, its handle pinned at the end, so any drag dropped the fog
-    to a tenth; over a 2 km block (0.0002) the handle sat at the very start. Fit to Scene likewise."""
+    to a tenth; over a 2 km block (0.0002) the handle sat at the very start. Fit to Scene likewise, to a
+    smaller scene and to a larger one (the weight far under the span it had)."""
     window.document.select(0)
     for size in (4.0, 2000.0):
         path = tmp_path / f"box-{size:g}.stl"
@@ -177,4 +179,13 @@ def test_the_weight_slider_follows_a_design_made_for_the_scene(window, tmp_path)
     window.fit_to_scene()
     assert window.document.design.terms[0].weight > 4 * before      # the haze thickens with the 50x smaller scene
     assert _handle_free(window)
+    assert window.open_scene(tmp_path / "box-2000.stl")            # and the other way: the room's haze to a block
+    window.fit_to_scene()
+    assert window.document.design.terms[0].weight < before / 4
+    assert _handle_free(window)                                     # it sat at 0 of 1000, a step 9 times it
+    slider = window.inspector.common.weight.slider
+    span = window.inspector.common.weight.slider_high
+    slider.setValue(20)                                             # a drag to near 0 keeps the slider's span
+    assert window.inspector.common.weight.slider_high == span and 0 < slider.value() < 50
+    assert window.document.design.terms[0].weight == pytest.approx(0.02 * span, rel=0.1)
 
