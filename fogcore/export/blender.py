@@ -278,8 +278,6 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
     import subprocess
     import threading
 
-    from .volume import Cancelled
-
     root = str(Path(__file__).resolve().parents[2])
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")])))
     child = subprocess.Popen([sys.executable, "-c", "from fogcore.export.blender import _child; _child()"],
@@ -324,13 +322,21 @@ def write_blend_apart(design, scene, out, *, camera=None, resolution=(128, 128, 
             reader.join()
     if status == 0 and files:
         return [Path(f) for f in files]
-    text = [line.decode("utf-8", "replace").strip() for line in errors]
+    _raise_child_failure([line.decode("utf-8", "replace").strip() for line in errors], status)
+
+
+def _raise_child_failure(text: list[str], status: int):
+    """Raise what the Blender child's stderr lines ``text`` (and its exit ``status``) say went wrong:
+    :class:`Cancelled`, the OSError it marked (``ERROR_MARK OS_ERROR errno words``, its words possibly
+    none), the error it marked, or a RuntimeError with its last line."""
+    from .volume import Cancelled
+
     if any(line == f"{ERROR_MARK} cancelled" for line in text):
         raise Cancelled()
     marked = [line[len(ERROR_MARK) + 1:] for line in text if line.startswith(ERROR_MARK + " ")]
-    if marked and marked[-1].startswith(OS_ERROR + " "):
-        _, code, words = marked[-1].split(" ", 2)
-        raise OSError(int(code) if code.lstrip("-").isdigit() else None, words)
+    if marked and (marked[-1] + " ").startswith(OS_ERROR + " "):
+        _, code, words = (marked[-1].split(" ", 2) + ["", ""])[:3]       # an OSError with no words: ("", "")
+        raise OSError(int(code) if code.lstrip("-").isdigit() else None, words or "no reason given")
     last = next((line for line in reversed(text) if line), f"exit status {status}")
     raise RuntimeError(marked[-1] if marked else f"Blender's export stopped: {last}")
 

@@ -91,3 +91,25 @@ def test_exported_blend_opens_and_renders_visible_fog(tmp_path):
     fog, clear = np.load(tmp_path / "fog.npy"), np.load(tmp_path / "clear.npy")
     assert np.all(np.isfinite(fog)) and fog.std() > 0.01
     assert np.abs(fog - clear).mean() > 0.05, "the fog changes nothing"
+
+
+def test_what_the_blender_child_says_went_wrong_is_raised_as_it_was():
+    """The parent reads the child's marked stderr lines back into the error it raised: an OSError with its
+    errno and words (the editor's one line names the file and the fix from them), one with no words (it was
+    "not enough values to unpack"), a cancel, anything else as its last line."""
+    import pytest
+
+    from fogcore.export.blender import ERROR_MARK, OS_ERROR, _raise_child_failure
+    from fogcore.export.volume import Cancelled
+
+    for line, errno_, words in ((f"{ERROR_MARK} {OS_ERROR} 28 No space left on device", 28,
+                                 "No space left on device"),
+                                (f"{ERROR_MARK} {OS_ERROR} 30", 30, "no reason given"),
+                                (f"{ERROR_MARK} {OS_ERROR}", None, "no reason given")):
+        with pytest.raises(OSError) as info:
+            _raise_child_failure(["Blender 5.0 ...", line], 1)
+        assert (info.value.errno, info.value.strerror) == (errno_, words)
+    with pytest.raises(Cancelled):
+        _raise_child_failure([f"{ERROR_MARK} cancelled"], 1)
+    with pytest.raises(RuntimeError, match="^Blender's export stopped: Segmentation fault$"):
+        _raise_child_failure(["Segmentation fault", ""], -11)
