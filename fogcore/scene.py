@@ -624,13 +624,20 @@ OBJ_HEAD_BYTES = 1 << 16
 """How much of an OBJ is searched for its ``mtllib`` lines (exporters write them first)."""
 
 
-def _uri_file(folder: Path, uri: str) -> Path:
-    """The file a glTF in ``folder`` names by the relative ``uri``, as :func:`_file_resolver` reads it: the name
-    as written if there is such a file, else with its percent-escapes decoded (``my%20tex.png``: ``my tex.png``)."""
+def _found_file(folder: Path, name: str, uri: bool = False) -> Path:
+    """The file a mesh file in ``folder`` names ``name`` (relative to it), as :func:`_file_resolver` finds it:
+    trimesh's candidates, the name, without a leading ``/`` and its last part alone (a glTF's
+    ``textures/a.png`` that sits beside it), then for a glTF's ``uri`` the same with its percent-escapes
+    decoded (``my%20tex.png``: ``my tex.png``); the first that exists, else the name (decoded) where it
+    was looked for."""
+    import os
     from urllib.parse import unquote
 
-    written = folder / uri
-    return written if written.exists() else folder / unquote(uri)
+    names = [name, unquote(name)] if uri else [name]
+    for candidate in (c for n in names for c in (n.strip(), n.strip().lstrip("/"), os.path.split(n)[-1])):
+        if candidate and (folder / candidate).exists():
+            return folder / candidate
+    return folder / names[-1]
 
 
 def _named_files(path: Path):
@@ -652,19 +659,19 @@ def _named_files(path: Path):
             for item in items if isinstance(items, list) else []:
                 uri = item.get("uri") if isinstance(item, dict) else None
                 if isinstance(uri, str) and not uri.startswith("data:"):
-                    yield kind, uri, _uri_file(path.parent, uri)
+                    yield kind, uri, _found_file(path.parent, uri, uri=True)
     elif suffix == ".obj":
         with path.open("rb") as file:
             head = file.read(OBJ_HEAD_BYTES).decode("utf-8", "replace")
         first = [line[6:].strip() for line in head.splitlines() if line.startswith("mtllib")][:1]
         for name in filter(None, first):
-            library = path.parent / name
+            library = _found_file(path.parent, name)
             yield "material file", name, library
             if library.is_file():
                 for row in (row.strip() for row in library.read_text("utf-8", "replace").splitlines()):
                     image = row[6:].strip() if row[:6].lower() == "map_kd" else ""
                     if image:
-                        yield "texture", image, path.parent / image
+                        yield "texture", image, _found_file(path.parent, image)
 
 
 def mesh_files(path) -> list[Path]:
@@ -730,7 +737,7 @@ def _file_resolver(path: Path, uris: bool):
     without a note and such a glTF failed with a line telling the user to pass ``allow_anywhere=True``).
     ``uris`` (a glTF): each name is the URI it is (glTF 2.0, RFC 3986), percent-escapes decoded,
     ``my%20scene.bin`` the file ``my scene.bin`` (Blender writes a name with a space so); the name as
-    written first (a file whose name holds a literal ``%``), as :func:`_uri_file` finds them. trimesh 5.2
+    written first (a file whose name holds a literal ``%``), as :func:`_found_file` finds them. trimesh 5.2
     reads the name as written only: such a glTF did not load ("'my%20scene.bin' is missing")."""
     from urllib.parse import unquote
 

@@ -527,6 +527,29 @@ def test_files_a_mesh_names_outside_its_folder_are_read(tmp_path):
     np.testing.assert_allclose(load_scene(gltf).bounds, [[-1, -0.5, -1.5], [1, 0.5, 1.5]])
 
 
+def test_a_file_named_in_a_folder_but_beside_the_mesh_is_found_as_trimesh_finds_it(tmp_path):
+    """trimesh also tries a name's last part in the mesh's folder: a glTF image ``textures/a.png`` (or an OBJ's
+    ``map_Kd tex/rock.png``) that sits beside the mesh loads, and the note called it missing; the notes and
+    :func:`mesh_files` find it there too (the scene's identity then watches the file read)."""
+    from PIL import Image
+
+    Image.fromarray(np.full((4, 4, 3), (90, 30, 200), np.uint8)).save(tmp_path / "a.png")
+    files = _textured_box().export(file_type="gltf")
+    doc = json.loads(files.pop("model.gltf"))
+    for name, data in files.items():
+        (tmp_path / name).write_bytes(data)
+    doc["images"] = [{"uri": "textures/a.png"}]
+    gltf = tmp_path / "box.gltf"
+    gltf.write_text(json.dumps(doc))
+    (tmp_path / "m.mtl").write_text("newmtl a\nKd 1 1 1\nmap_Kd tex/a.png\n")
+    obj = tmp_path / "box.obj"
+    obj.write_text("mtllib m.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    for path in (gltf, obj):
+        assert tmp_path / "a.png" in mesh_files(path), path
+        scene = load_scene(path)
+        assert scene.notes == () and tuple(scene.meshes[0].texture[0, 0, :3]) == (90, 30, 200), path
+
+
 def test_a_gltf_names_its_files_as_uris_with_spaces_escaped(tmp_path):
     """A .gltf whose .bin and texture have spaces in their names, written as URIs (``my%20scene.bin``, as
     Blender's glTF Separate export writes them): it loads with its texture (trimesh alone read the name as
