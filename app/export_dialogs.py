@@ -23,7 +23,7 @@ from PySide6.QtWidgets import (QCheckBox, QDialog, QDialogButtonBox, QFileDialog
                                QMessageBox, QProgressDialog, QPushButton, QSpinBox)
 
 from fogcore.export.grid import BakeGrid, GridError, resolution_along_longest
-from fogcore.export.volume import FORMATS, Cancelled, export_volume
+from fogcore.export.volume import FORMATS, Cancelled, export_volume, size_text
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
 
@@ -298,10 +298,8 @@ def grid_text(grid: BakeGrid) -> str:
     """``127 x 18 x 128 cells of 1.57 x 1.62 x 1.58 (1.12 MiB a grid)``: the grid's shape, its cell (scene
     units) and the memory of one float32 grid (each file a bake writes holds about one per time)."""
     cell = " x ".join(f"{d:.3g}" for d in grid.cell_size)
-    size = 4.0 * float(np.prod(grid.resolution))
-    unit = next((u for u, power in (("GiB", 30), ("MiB", 20)) if size >= 2 ** power), "KiB")
-    memory = size / 2 ** {"GiB": 30, "MiB": 20, "KiB": 10}[unit]
-    return f"{' x '.join(map(str, grid.resolution))} cells of {cell} ({memory:.3g} {unit} a grid)"
+    memory = size_text(4.0 * float(np.prod(grid.resolution)), ".3g")
+    return f"{' x '.join(map(str, grid.resolution))} cells of {cell} ({memory} a grid)"
 
 
 def replace_earlier(window, folder, mark: str, what: str) -> bool:

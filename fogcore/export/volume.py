@@ -234,17 +234,18 @@ def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> No
     if need > free and usage.total > 0:         # (a total of 0: no disk, /proc: the write will say why)
         nx, ny, nz = grid.resolution
         raise UsageError(f"folder {str(out_dir)!r}: {nx}x{ny}x{nz} cells x {steps} time step"
-                         f"{'s' if steps != 1 else ''} need about {_size(need)} in {len(formats)} files a step, "
-                         f"and its disk has {_size(free)} free; give fewer cells or times, or a folder on a disk "
+                         f"{'s' if steps != 1 else ''} need about {size_text(need)} in {len(formats)} files a step, "
+                         f"and its disk has {size_text(free)} free; give fewer cells or times, or a folder on a disk "
                          "with room (nothing was written)")
 
 
-def _size(n: int) -> str:
-    """``89.4 GiB``, ``6.0 MiB``, ``12.5 KiB``."""
+def size_text(n: float, spec: str = ".1f") -> str:
+    """``n`` bytes in the largest of GiB, MiB and KiB it reaches (KiB below), the number written with the
+    format ``spec``: ``89.4 GiB``, ``6.0 MiB``, ``12.5 KiB``."""
     for unit, scale in (("GiB", 2**30), ("MiB", 2**20)):
         if n >= scale:
-            return f"{n / scale:.1f} {unit}"
-    return f"{n / 2**10:.1f} KiB"
+            return f"{n / scale:{spec}} {unit}"
+    return f"{n / 2**10:{spec}} KiB"
 
 
 def check_not_an_unmarked_bake(out_dir: Path, names) -> None:
