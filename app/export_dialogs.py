@@ -54,6 +54,12 @@ def export_folder(window, kind: str) -> str:
     return last if last and Path(last).is_dir() else window._folder()
 
 
+def export_stem(window) -> str:
+    """The name an export's files start from: the design file's stem (``bridge`` for bridge.json), ``fog`` for
+    a design never saved."""
+    return Path(window.document.path).stem if window.document.path else "fog"
+
+
 def remember_export_folder(kind: str, folder) -> None:
     """Keep ``folder`` (where the export ``kind`` just wrote) for that kind's next file dialog."""
     settings().setValue(f"export/folder/{kind}", str(Path(folder).resolve()))

@@ -21,7 +21,8 @@ from PySide6.QtWidgets import QDialog, QFileDialog, QLabel
 
 from fogcore.export.extent import scene_bake_box, scene_box_clause
 
-from .export_dialogs import VolumeExportDialog, export_folder, remember_export_folder, replace_earlier, run_job
+from .export_dialogs import (VolumeExportDialog, export_folder, export_stem, remember_export_folder, replace_earlier,
+                             run_job)
 
 NO_SCENE = "{what} is the open scene with the fog in it: open one first (File > Open Scene)."
 
@@ -137,7 +138,7 @@ def export_blender_dialog(window) -> list[str]:
     dialog = _ask_grid(window, title, what)
     if dialog is None:
         return []
-    stem = Path(window.document.path).stem if window.document.path else "fog"
+    stem = export_stem(window)
     path, _ = QFileDialog.getSaveFileName(window, title, str(Path(export_folder(window, "blender")) / f"{stem}.blend"),
                                           "Blender (*.blend)")
     if not path:

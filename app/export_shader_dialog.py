@@ -51,9 +51,9 @@ def format_name(fmt: str) -> str:
 
 
 def _ask_path(window, fmt: str) -> str:
-    from .export_dialogs import export_folder
+    from .export_dialogs import export_folder, export_stem
 
-    stem = Path(window.document.path).stem if window.document.path else "fog"
+    stem = export_stem(window)
     folder = Path(export_folder(window, fmt))
     _, _, file_filter = ENTRIES[fmt]
     if file_filter is None:
@@ -97,7 +97,7 @@ def export_shader(window, fmt: str) -> list[str]:
     from fogcore.errors import UsageError
     from fogcore.export.timeline import ExportError
 
-    from .export_dialogs import remember_export_folder, replace_earlier, write_failure
+    from .export_dialogs import export_stem, remember_export_folder, replace_earlier, write_failure
 
     document = window.document
     if fmt == "threejs" and window.view.scene is None:
@@ -105,7 +105,7 @@ def export_shader(window, fmt: str) -> list[str]:
                           "(File > Open Scene).")
         return []
     path = _ask_path(window, fmt)
-    stem = Path(document.path).stem if document.path else "fog"
+    stem = export_stem(window)
     if not path or fmt == "threejs" and not replace_earlier(window, path, f"{stem}-threejs/index.html",
                                                                  "three.js page"):
         return []
