@@ -333,30 +333,30 @@ class KeyStrip(QWidget):
         metrics = self.fontMetrics()
 
         def ticks(step):
+            """(times, texts, the widest text's width in px) of the ticks ``step`` seconds apart."""
             times = np.arange(np.ceil(start / step - 1e-9) * step, end + 1e-9, step)
-            return times, [f"{t + 0.0:g}" for t in times]    # + 0.0: never "-0"
+            texts = [f"{t + 0.0:g}" for t in times]          # + 0.0: never "-0"
+            return times, texts, max((metrics.horizontalAdvance(text) for text in texts), default=0)
 
         step = _nice_step((end - start) / max(self.width() / 70.0, 1.0))
-        times, texts = ticks(step)
-        widest = max((metrics.horizontalAdvance(text) for text in texts), default=0)
+        times, texts, widest = ticks(step)
         while self.x_of(start + step) - self.x_of(start) < widest + RULER_GAP:
             wider = _nice_step(step * 1.001)                 # the next of 1, 2, 5 x 10^k
             if 2 * wider > end - start:
                 break
             step = wider
-            times, texts = ticks(step)
-            widest = max((metrics.horizontalAdvance(text) for text in texts), default=0)
-        out = []
+            times, texts, widest = ticks(step)
+        out, shown = [], None                                # shown: the index in out of the last label with text
         for t, text in zip(times, texts):
             x = self.x_of(t)
             width = metrics.horizontalAdvance(text) + 2
             left = x + 2 if x + 2 + width <= self.width() else x - 2 - width
-            shown = [rect for _x, rect, label in out if label]
-            if shown and shown[-1].right() + RULER_GAP / 2 > left:
+            if shown is not None and out[shown][1].right() + RULER_GAP / 2 > left:
                 if t != times[-1]:
                     out.append((x, QRectF(), ""))
                     continue
-                out = [(x0, QRectF(), "") if rect is shown[-1] else (x0, rect, label) for x0, rect, label in out]
+                out[shown] = (out[shown][0], QRectF(), "")
+            shown = len(out)
             out.append((x, QRectF(left, 0.0, width, RULER - 5), text))
         return out
 
