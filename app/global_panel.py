@@ -53,22 +53,16 @@ class GlobalPanel(DocumentPanel):
         self.fog_color.edited.connect(lambda v, f: self._set("fog_color", f, v))
         self.fog_color_row = FieldRow(self.fog_color)    # (its key button at the row's end)
         form.addRow("Colour", self.fog_color_row)
-        self.max_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
-                                        decimals=2, suffix=" m")
-        self.max_distance.setToolTip("Beyond this distance from the eye everything is fully fogged "
-                                     "(scene units, here metres)")
-        self.max_distance.edited.connect(lambda v, f: self._set("max_distance", f, v))
-        form.addRow("Max distance", self.max_distance)
+        self.max_distance = self._far_distance(
+            form, "Max distance", "max_distance",
+            "Beyond this distance from the eye everything is fully fogged (scene units, here metres)")
         self.has_sky = QCheckBox("sky at a distance (else fully fogged)")
         self.has_sky.setToolTip("On: the sky is fogged as a surface at the sky distance; off: the sky is the fog colour")
         self.has_sky.toggled.connect(self._on_sky_toggle)
         form.addRow("", self.has_sky)
-        self.sky_distance = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5,
-                                        decimals=2, suffix=" m")
-        self.sky_distance.setToolTip("How far away the sky counts as, for the fog in front of it "
-                                     "(scene units, here metres)")
-        self.sky_distance.edited.connect(lambda v, f: self._set("sky_distance", f, v))
-        form.addRow("Sky distance", self.sky_distance)
+        self.sky_distance = self._far_distance(
+            form, "Sky distance", "sky_distance",
+            "How far away the sky counts as, for the fog in front of it (scene units, here metres)")
         self.start_distance = NumberField(0, 1e6, 0, slider_high=500, decimals=2, suffix=" m")
         self.start_distance.setToolTip("The fog starts this far from the eye; nearer is clear (scene units, here metres)")
         self.start_distance.edited.connect(lambda v, f: self._set("start_distance", f, v))
@@ -154,6 +148,14 @@ class GlobalPanel(DocumentPanel):
         self._on_design_change(document.design)
         self._on_settings_change(view.settings)
         self._on_progressive_change(view.progressive)
+
+    def _far_distance(self, form, label: str, name: str, tip: str) -> NumberField:
+        """A row for a distance from the eye out to 1e7 scene units (a log slider, 1 to 1e5 m), editing ``name``."""
+        field = NumberField(0.01, 1e7, 1000, log=True, slider_low=1, slider_high=1e5, decimals=2, suffix=" m")
+        field.setToolTip(tip)
+        field.edited.connect(lambda v, f: self._set(name, f, v))
+        form.addRow(label, field)
+        return field
 
     # --- model -> widgets ------------------------------------------------------
 

@@ -110,10 +110,8 @@ def _read_fields(r: Reader, section: Section, raw: dict, path: str, names) -> di
 def _read_inscattering(r, raw, path="/inscattering"):
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        r.fail(path, f"{describe(raw)} is not allowed; {INSCATTERING.hint}")
+    if not r.section_object(raw, path, INSCATTERING):
         return None
-    r.check_fields(raw, path, INSCATTERING.names)
     values = _read_fields(r, INSCATTERING, raw, path, INSCATTERING.names)
     if None in values.values():
         return None
@@ -128,10 +126,8 @@ def _read_keys(r, keys_raw, path, section: Section, read_value):
     pairs = []
     for i, key in enumerate(keys_raw):
         where = f"{path}/{i}"
-        if not isinstance(key, dict):
-            r.fail(where, f"{describe(key)} is not allowed; {section.hint}")
+        if not r.section_object(key, where, section):
             continue
-        r.check_fields(key, where, section.names)
         t = r.field(section.field("t"), key, where)
         value = read_value(key, where)
         if t is not None and pairs and t <= pairs[-1][0]:
@@ -144,10 +140,8 @@ def _read_keys(r, keys_raw, path, section: Section, read_value):
 
 
 def _read_wind(r, raw, path="/wind"):
-    if not isinstance(raw, dict):
-        r.fail(path, f"{describe(raw)} is not allowed; {WIND.hint}")
+    if not r.section_object(raw, path, WIND):
         return Wind()
-    r.check_fields(raw, path, WIND.names)
     velocity = r.field(WIND.field("velocity"), raw, path)
     keys_raw = raw.get("keys", [])
     if not isinstance(keys_raw, list) or len(keys_raw) > MAX_KEYS:
@@ -163,10 +157,8 @@ def _read_wind(r, raw, path="/wind"):
 def _read_animation(r, raw, document, path="/animation"):
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        r.fail(path, f"{describe(raw)} is not allowed; {ANIMATION.hint}")
+    if not r.section_object(raw, path, ANIMATION):
         return None
-    r.check_fields(raw, path, ANIMATION.names)
     duration, loop = _read_fields(r, ANIMATION, raw, path, ("duration", "loop")).values()
     tracks_raw = raw.get("tracks", [])
     if not isinstance(tracks_raw, list):
@@ -176,10 +168,8 @@ def _read_animation(r, raw, document, path="/animation"):
     total_keys = 0
     for i, tr in enumerate(tracks_raw):
         where = f"{path}/tracks/{i}"
-        if not isinstance(tr, dict):
-            r.fail(where, f"{describe(tr)} is not allowed; {TRACK.hint}")
+        if not r.section_object(tr, where, TRACK):
             continue
-        r.check_fields(tr, where, TRACK.names)
         target, interpolation = _read_fields(r, TRACK, tr, where, ("target", "interpolation")).values()
         current = _target_value(r, document, target, f"{where}/target") if target is not None else None
         keys_raw = tr.get("keys")

@@ -194,6 +194,15 @@ class Reader:
             return None
         return control
 
+    def section_object(self, raw, path: str, section) -> bool:
+        """Whether ``raw`` is an object holding only ``section``'s fields; reports what is not (a
+        non-object with the section's hint, each unknown field by name) and says False for a non-object."""
+        if not isinstance(raw, dict):
+            self.fail(path, f"{describe(raw)} is not allowed; {section.hint}")
+            return False
+        self.check_fields(raw, path, section.names)
+        return True
+
     def check_fields(self, obj: dict, path: str, known) -> None:
         """Refuse fields this version cannot keep (in places that have no ``extra``)."""
         for key in obj:
