@@ -7,7 +7,10 @@ rendered). :func:`instantiate` fits it to another scene's bounds with
 :func:`fogcore.fit.fit_to_scene`: the floor centre of the box is the anchor,
 horizontal lengths scale with its width and heights with its height range, and
 extinctions keep the visibility relative to the width, so the fog keeps its place
-and look relative to the scene, over a 20 cm object as over a 5 km city.
+and look relative to the scene, over a 20 cm object as over a 5 km city. Seen from a
+camera outside the scene (a mesh's framing camera, :meth:`fogcore.scene.Camera.frame_bounds`)
+each term is made no heavier along that view than it is along the valley's default
+view (:data:`REFERENCE_EYE`), so a user's own model is seen through the fog, not walled off.
 """
 from __future__ import annotations
 
@@ -18,12 +21,15 @@ import numpy as np
 
 from . import io
 from .design import FogDesign, Inscattering
-from .fit import fit_to_scene
+from .fit import SceneFit, SceneFrame, fit_to_scene
+from .new_terms import view_rays
 from .terms import Constant, Cosine, Gaussian, Height, Line, Polynomial
 from .wind import Wind
 
 REFERENCE_BOUNDS = ((-100.0, -1.848, -101.242), (100.0, 27.292, 100.562))
 """The box (min, max; metres) the presets are authored for: ``scenes/countryside.json``'s bounds."""
+REFERENCE_EYE = (-55.0, 23.567, 88.0)
+"""Where the presets are authored to be seen from (metres): ``scenes/countryside.json``'s default camera."""
 
 
 @dataclass(frozen=True)
@@ -167,7 +173,8 @@ def _starter() -> FogDesign:
 def starter(bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
     """What File > New opens over a scene of ``bounds`` ((2, 3): min, max, scene units) seen from
     ``eye``: a light haze and some ground fog, authored over :data:`REFERENCE_BOUNDS` and fitted as
-    the presets are (a 50 m model gets a max distance of 250 m, not the valley's 1000 m). Over the
+    the presets are (a 50 m model gets a max distance of 250 m, not the valley's 1000 m), and seen
+    from an ``eye`` outside ``bounds`` made no heavier than as authored (:func:`instantiate`). Over the
     reference box itself (the bundled countryside, whose float32 bounds differ from it in the fifth
     figure) it is exactly as authored."""
     design = _starter()
@@ -185,20 +192,83 @@ def instantiate(name: str, bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
     eye inside the valley, and their sky distance (the fog a sky pixel sees) scales with the scene;
     from an eye outside the bounds, as a mesh's framing camera is, that distance could end before
     the scene does (a 50 m model seen from 83 m got 64 m), so the sky showed none of the fog in front
-    of it. It then reaches the bounds' farthest corner from the eye, within the max distance."""
+    of it. It then reaches the bounds' farthest corner from the eye, within the max distance. From such an
+    eye each term is also made no heavier along the view than as authored along the valley's
+    (:func:`_seen_as_authored`): the fog between a framing camera and the model had walled it off."""
     return _fitted(preset(name).design(), bounds, eye)
 
 
 def _fitted(design: FogDesign, bounds, eye) -> FogDesign:
     """``design`` (authored over :data:`REFERENCE_BOUNDS`) fitted to ``bounds``, seen from ``eye`` (or None)."""
-    design = fit_to_scene(design, REFERENCE_BOUNDS, bounds)
-    return _sky_past_the_scene(design, bounds, eye) if eye is not None else design
+    fitted = fit_to_scene(design, REFERENCE_BOUNDS, bounds)
+    low, high = (np.asarray(b, dtype=np.float64) for b in bounds)
+    if eye is None or np.all((low <= eye) & (eye <= high)):   # a camera in the scene (the bundled ones)
+        return fitted
+    eye = np.asarray(eye, dtype=np.float64)
+    return _sky_past_the_scene(_seen_as_authored(design, fitted, (low, high), eye), (low, high), eye)
+
+
+def _fills_space(term) -> bool:
+    """True for a term with no place, the same everywhere on average: a haze (constant), its ripples
+    (cosine, periodic polynomial)."""
+    return term.type in ("constant", "cosine") or (term.type == "polynomial" and term.tiling != "none")
+
+
+def _stretched(term) -> bool:
+    """True for a term the fit maps by ``A = diag(h, v, h)`` as a whole (a height fog, a polynomial's
+    layers); the radial families stay round (:mod:`fogcore.fit`)."""
+    return term.type in ("height", "polynomial")
+
+
+def _mean_view_depth(term, bounds, eye) -> float:
+    """The mean optical depth of ``term`` over :func:`fogcore.new_terms.view_rays` from ``eye`` over ``bounds``."""
+    origins, ends = view_rays(bounds, eye)
+    return float(np.mean(term.optical_depth(origins, ends)))
+
+
+def _mean_view_length(bounds, eye) -> float:
+    """The mean length of the view rays from ``eye`` over ``bounds``, in widths ``W`` of its frame."""
+    origins, ends = view_rays(bounds, eye)
+    return float(np.mean(np.linalg.norm(ends - origins, axis=1))) / SceneFrame.of(bounds).width
+
+
+def _seen_as_authored(authored: FogDesign, fitted: FogDesign, bounds, eye) -> FogDesign:
+    """``fitted`` (``authored`` fitted to ``bounds``) seen from ``eye`` outside ``bounds``, as a mesh's
+    framing camera is: the weight of each term that is heavier over that view than as authored over
+    the valley's (:data:`REFERENCE_EYE`) divided down to it (a lighter one keeps its weight).
+    ``bounds``: (min, max) arrays; ``eye``: (3,) array, scene units.
+
+    The fit keeps the optical depth along mapped *horizontal* paths. Two things make the view of a
+    user's own mesh heavier than the authored view of the valley: (1) a mesh's framing camera stands
+    outside the scene, its rays to the scene's box 2.6 to 2.8 times as long for the scene's width as the
+    valley camera's (it sees a mesh's surfaces 1.3 to 1.6 widths away, the valley's at a third of one),
+    most of that through the haze between the camera and the model; so a term that fills space is
+    divided by the ratio of the mean view ray lengths (in widths); a placed term by the ratio of its mean
+    optical depth over the two views' rays. (2) Over a scene taller for its width than the valley
+    (``v > h``) a height fog or polynomial, stretched up by ``v`` but divided by ``h``, is ``v / h``
+    times heavier along a vertical path (a 0.3 m object on a table: 3.7 times), so it is divided by
+    ``v / h`` too: then no path through it is heavier than its authored counterpart."""
+    fit = SceneFit.between(REFERENCE_BOUNDS, bounds)
+    stretch = float(fit.scale[1] / fit.scale[0])
+    longer = _mean_view_length(bounds, eye) / _mean_view_length(REFERENCE_BOUNDS, REFERENCE_EYE)
+    terms = []
+    for before, after in zip(authored.terms, fitted.terms):
+        if _fills_space(after):
+            ratio = longer
+        else:
+            was = _mean_view_depth(before, REFERENCE_BOUNDS, REFERENCE_EYE)
+            ratio = _mean_view_depth(after, bounds, eye) / was if was > 0 else 1.0
+            if _stretched(after):
+                ratio = max(ratio, stretch)
+        terms.append(replace(after, weight=float(f"{after.weight / ratio:.4g}")) if ratio > 1 + 1e-6 else after)
+    return replace(fitted, terms=tuple(terms))
 
 
 def _sky_past_the_scene(design: FogDesign, bounds, eye) -> FogDesign:
-    low, high = (np.asarray(b, dtype=np.float64) for b in bounds)
-    eye = np.asarray(eye, dtype=np.float64)
-    if design.sky_distance is None or np.all((low <= eye) & (eye <= high)):
+    """``design`` with its sky distance reaching the farthest corner of ``bounds`` from ``eye`` (outside
+    them; arrays, scene units), within its max distance (:func:`instantiate`)."""
+    low, high = bounds
+    if design.sky_distance is None:
         return design
     far = float(np.linalg.norm(np.maximum(np.abs(eye - low), np.abs(high - eye))))
     sky = min(max(design.sky_distance, far), design.max_distance)

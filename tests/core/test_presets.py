@@ -11,7 +11,7 @@ import trimesh
 
 import fogcore
 from fogcore.fit import fit_to_scene
-from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate, preset, starter
+from fogcore.presets import PRESETS, REFERENCE_BOUNDS, REFERENCE_EYE, instantiate, preset, starter
 
 ROOT = Path(__file__).resolve().parents[2]
 REQUIRED = {"valley-morning-mist", "ground-fog", "sea-fog-bank", "city-haze", "fog-in-hollows", "drifting-wisps"}
@@ -34,7 +34,9 @@ def test_the_presets_the_issue_asks_for_exist_and_use_term_families_only():
 def test_the_reference_bounds_are_the_bundled_countryside():
     from fogcore.scene import load_scene
 
-    assert np.allclose(load_scene(ROOT / "scenes" / "countryside.json").bounds, REFERENCE_BOUNDS, atol=1e-3)
+    countryside = load_scene(ROOT / "scenes" / "countryside.json")
+    assert np.allclose(countryside.bounds, REFERENCE_BOUNDS, atol=1e-3)
+    assert np.array_equal(countryside.camera().eye, REFERENCE_EYE)      # the view the presets are drawn for
 
 
 @pytest.mark.parametrize("bounds", [[[-0.1, 0.0, -0.1], [0.1, 0.2, 0.1]], [[0.0, 20.0, 0.0], [5000.0, 400.0, 5000.0]]])
@@ -89,7 +91,8 @@ def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
     """A 50 m model framed from 83 m away got valley-morning-mist's sky distance scaled to 64 m: the
     sky pixels saw no fog in front of the model, which stood in a clear blue sky. From an eye outside
     the bounds the sky distance reaches the bounds' farthest corner (within the max distance); from
-    an eye inside them (the bundled scenes' cameras) the preset is as authored."""
+    an eye inside them (the bundled scenes' cameras) the preset is as authored. (From outside, weights
+    may also fall: tests/core/test_starting_fog.py.)"""
     from fogcore.scene import load_scene
 
     scene = load_scene(_site(tmp_path))
@@ -100,7 +103,10 @@ def test_seen_from_outside_the_scene_the_sky_distance_reaches_past_it(tmp_path):
     for name in PRESETS:
         fitted, seen = instantiate(name, scene.bounds), instantiate(name, scene.bounds, eye)
         assert seen.sky_distance == pytest.approx(min(max(fitted.sky_distance, far), fitted.max_distance))
-        assert fogcore.dumps(replace(seen, sky_distance=fitted.sky_distance)) == fogcore.dumps(fitted)
+        assert all(0 < abs(a.weight) <= abs(b.weight) for a, b in zip(seen.terms, fitted.terms))  # test_starting_fog
+        same = replace(seen, sky_distance=fitted.sky_distance,
+                       terms=tuple(replace(a, weight=b.weight) for a, b in zip(seen.terms, fitted.terms)))
+        assert fogcore.dumps(same) == fogcore.dumps(fitted)
     assert instantiate("valley-morning-mist", scene.bounds).sky_distance < far      # the case it mends
     countryside = load_scene(ROOT / "scenes" / "countryside.json")
     for name in PRESETS:
@@ -157,7 +163,9 @@ def test_the_starter_is_fitted_to_the_scene_and_as_authored_over_the_countryside
     fitted = starter(scene.bounds, scene.camera().eye)
     scale = 50 / (REFERENCE_BOUNDS[1][2] - REFERENCE_BOUNDS[0][2])
     assert fitted.max_distance == pytest.approx(1000 * scale)
-    assert fitted.terms[0].weight == pytest.approx(0.002 / scale)
+    # the haze as fitted is 0.002 / scale; seen from the framing camera, 2.8 times farther for the scene's
+    # width than the valley's, it is lighter (how much: tests/core/test_starting_fog.py)
+    assert 0.002 / scale / 4 < fitted.terms[0].weight < 0.002 / scale / 2
     assert fogcore.fit_design(fitted, scene.bounds) is fitted
     result = run("new", "--scene", str(site), "--out", str(tmp_path / "new.json"))   # no --preset: File > New's
     assert result.returncode == 0, result.stderr
