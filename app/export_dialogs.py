@@ -5,10 +5,10 @@ thread; a window-modal :class:`QProgressDialog` shows its slabs and its
 Cancel sets the flag that the bake's ``cancel`` callback polls, so a cancelled
 export writes nothing. The event loop keeps running meanwhile (the viewport
 repaints, the window moves). :class:`VolumeExportDialog` asks for the grid: the cells
-per axis, the time (default: the editor's) and the box (default: the one
-``fogdesign export volume`` bakes without ``--bounds``, editable). Each export's file dialog starts in
-the folder that kind of export last wrote to (:func:`export_folder`), and the grid dialogs at the cells
-per axis last exported: both kept in the editor's settings.
+along the box's longest side (as ``fogdesign export --resolution N`` counts them), the time (default: the
+editor's) and the box (default: the one ``fogdesign export volume`` bakes without ``--bounds``, editable).
+Each export's file dialog starts in the folder that kind of export last wrote to (:func:`export_folder`),
+and the grid dialogs at the cells along the longest side last exported: both kept in the editor's settings.
 """
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import (QCheckBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel,
                                QMessageBox, QProgressDialog, QPushButton, QSpinBox)
 
-from fogcore.export.grid import BakeGrid, GridError, resolution_along_longest
+from fogcore.export.grid import BakeGrid, GridError, cells_text, resolution_along_longest
 from fogcore.export.volume import FORMATS, Cancelled, export_volume, size_text
 from fogcore.families.base import MAX_LENGTH
 from fogcore.format_fields import MAX_TIME
@@ -198,7 +198,7 @@ class VolumeExportDialog(QDialog):
         self.cells.setRange(4, 1024)
         self.cells.setValue(kept_cells())
         self.cells.setToolTip("Cells along the box's longest side; the other sides get cells of about the same "
-                              "size (fogdesign export volume --resolution NX,NY,NZ sets each axis)")
+                              "size (as fogdesign export --resolution N counts them; NX,NY,NZ sets each axis)")
         self.shape = QLabel()
         kept = str(settings().value(FORMATS_KEY, ",".join(FORMATS))).split(",")
         self.format_boxes = {fmt: QCheckBox(label) for fmt, label in FORMAT_LABELS.items()}
@@ -305,7 +305,7 @@ def grid_text(grid: BakeGrid) -> str:
     units) and the memory of one float32 grid (each file a bake writes holds about one per time)."""
     cell = " x ".join(f"{d:.3g}" for d in grid.cell_size)
     memory = size_text(4.0 * float(np.prod(grid.resolution)), ".3g")
-    return f"{' x '.join(map(str, grid.resolution))} cells of {cell} ({memory} a grid)"
+    return f"{cells_text(grid.resolution)} of {cell} ({memory} a grid)"
 
 
 def replace_earlier(window, folder, mark: str, what: str) -> bool:

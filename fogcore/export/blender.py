@@ -35,6 +35,7 @@ import numpy as np
 from .cli_common import add_scene_bake_arguments, bake_with_progress, fail, guarded, scene_bake_inputs
 from .daylight import sky_radiance, sun_irradiance
 from .extent import scene_bake_box, scene_box_clause
+from .grid import cells_text
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_text, origin_words
 
 INSTALL_HINT = "the blender format needs Blender's bpy module: pip install '.[blender]' in the fogdesign checkout (Python 3.11)"
@@ -415,5 +416,5 @@ def _run(args) -> int:
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
         design_file=args.design))
     print(f"{out}: Blender scene with {len(scene.meshes)} meshes and the fog from {files[1].name}"
-          f"{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
+          f" ({cells_text(resolution)}){scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}render it in Blender (Cycles)")
     return 0

@@ -8,7 +8,7 @@ import threading
 from pathlib import Path
 
 from ..scene_flags import add_scene_flags
-from .grid import GridError, parse_resolution, parse_times
+from .grid import GridError, grid_resolution, parse_resolution, parse_times
 
 
 def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "128",
@@ -18,7 +18,9 @@ def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "
     p.add_argument("design", metavar="DESIGN", help="fog design file (.json)")
     add_scene_flags(p, required=scene_required)
     p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
-                   help=f"grid cells per axis (default {default_resolution})")
+                   help=f"the grid: N cells along the longest side of the box baked, the other sides in proportion "
+                        f"(cells about cubic, as the editor's export dialogs count them), or NX,NY,NZ "
+                        f"cells on each axis (default {default_resolution} along the longest side)")
     p.add_argument("--time", default="0", metavar="T",
                    help="the time to bake, seconds (default 0)" if single_time else
                         "seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
@@ -98,7 +100,9 @@ def guarded(body, args) -> int:
 
 
 def read_times_and_resolution(args, single_time: bool = False):
-    """(times, resolution) from --time and --resolution (GridError, exit 2, when malformed)."""
+    """(times, resolution) from --time and --resolution (GridError, exit 2, when malformed); the resolution as
+    :func:`~fogcore.export.grid.parse_resolution` reads it, N or (nx, ny, nz), for
+    :func:`~fogcore.export.grid.grid_resolution` to count over the box baked."""
     times = parse_times(args.time)
     if single_time and len(times) != 1:
         raise GridError(f"--time {args.time!r}: this format takes one time; give one number of seconds")
@@ -124,15 +128,18 @@ def add_scene_bake_arguments(p, out_metavar: str, out_help: str) -> None:
 def scene_bake_inputs(args, check_out):
     """``(out, t, resolution, design, scene)`` for :func:`add_scene_bake_arguments`' flags, bad flags first
     (``--time``, ``--resolution``, then ``check_out(args.out)``), then bad files (the design, the scene),
-    then a camera the scene lacks: each fails before the bake starts."""
+    then a camera the scene lacks: each fails before the bake starts. ``resolution`` is (nx, ny, nz) over the
+    box the scene exports bake (:func:`~fogcore.export.extent.scene_bake_box`, the one the editor's scene
+    dialogs count their cells on): ``--resolution N`` is N cells along its longest side."""
     from ..scene_flags import scene_of
+    from .extent import scene_bake_box
 
-    times, resolution = read_times_and_resolution(args, single_time=True)
+    times, asked = read_times_and_resolution(args, single_time=True)
     out = check_out(args.out)
     design = load_design(args.design)
     scene = scene_of(args)
     scene.camera_flag(args.camera)
-    return out, times[0], resolution, design, scene
+    return out, times[0], grid_resolution(scene_bake_box(design, times, scene)[0], asked), design, scene
 
 
 def bake_with_progress(design_path, bake):

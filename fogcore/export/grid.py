@@ -140,14 +140,32 @@ def resolution_along_longest(bounds, longest: int, least: int = 4) -> tuple[int,
     return tuple(int(min(max(round(longest * s), least), longest)) for s in share)
 
 
-def parse_resolution(text: str, flag: str = "--resolution") -> tuple[int, int, int]:
-    """``"128"`` -> (128, 128, 128); ``"256,64,256"`` -> (256, 64, 256)."""
+def parse_resolution(text: str, flag: str = "--resolution") -> int | tuple[int, int, int]:
+    """``"128"`` -> 128: cells along the longest side of the box baked, the others in proportion
+    (:func:`grid_resolution`, the editor's grid dialogs' rule); ``"256,64,256"`` -> (256, 64, 256), cells on
+    each axis as given."""
     parts = [p.strip() for p in str(text).split(",")]
     if len(parts) not in (1, 3) or not all(p.isdigit() and 1 <= int(p) <= MAX_RESOLUTION for p in parts):
-        raise GridError(f"{flag} {text!r}: give N or NX,NY,NZ, whole numbers from 1 to {MAX_RESOLUTION}, "
+        raise GridError(f"{flag} {text!r}: give N or NX,NY,NZ, whole numbers from 1 to {MAX_RESOLUTION} (N: cells "
+                        "along the box's longest side, the others in proportion; NX,NY,NZ: cells on each axis), "
                         "e.g. 128 or 256,64,256")
     n = [int(p) for p in parts]
-    return (n[0],) * 3 if len(n) == 1 else (n[0], n[1], n[2])
+    return n[0] if len(n) == 1 else (n[0], n[1], n[2])
+
+
+def grid_resolution(bounds, asked: int | tuple[int, int, int]) -> tuple[int, int, int]:
+    """(nx, ny, nz) over the box ``bounds`` ((2, 3): min, max corner, scene units) for what
+    :func:`parse_resolution` read: N cells along the box's longest side and the others in proportion
+    (:func:`resolution_along_longest`, so the command line's N and the editor's give one grid), or NX,NY,NZ
+    as given."""
+    if isinstance(asked, int):
+        return resolution_along_longest(bounds, asked)
+    return tuple(asked)
+
+
+def cells_text(resolution) -> str:
+    """``128 x 19 x 128 cells``: a grid's (nx, ny, nz) as the exports' summary lines and the editor's dialogs say it."""
+    return f"{' x '.join(map(str, resolution))} cells"
 
 
 MAX_TIMES = 10000

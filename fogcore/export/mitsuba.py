@@ -32,6 +32,7 @@ from ..overwrite import check_replaceable, has_header
 from .cli_common import add_scene_bake_arguments, bake_with_progress, check_out_folder, guarded, scene_bake_inputs
 from .daylight import sky_radiance, sun_irradiance
 from .extent import scene_bake_box, scene_box_clause
+from .grid import cells_text
 from .local_frame import frame_clause, is_world, local_camera, local_origin, origin_words
 
 CLI_VARIANT = "scalar_rgb"
@@ -166,7 +167,7 @@ def write_mitsuba(design, scene, out_dir, *, camera=None, resolution=(128, 128, 
     """Write ``scene.xml``, ``meshes/*.ply``, ``density.vol`` and ``volume.json`` into ``out_dir``.
 
     ``camera``: the name of one of the scene's cameras, None for its default, or a
-    :class:`~fogcore.scene.Camera` (the editor's view); ``resolution``: cells per axis over the scene's
+    :class:`~fogcore.scene.Camera` (the editor's view); ``resolution``: (nx, ny, nz) cells over the scene's
     bounds (an axis on which the scene is flat grown to hold the fog, :func:`~fogcore.export.extent.scene_bake_box`); ``t``: the time baked, seconds; ``progress(done, total)`` after each slab; ``cancel()`` polled
     before each slab (true: :class:`~fogcore.export.volume.Cancelled`, nothing written); ``design_file``: the
     design's file as ``volume.json``'s ``"design"`` records it (None, written null: a design never saved).
@@ -235,5 +236,5 @@ def _run(args) -> int:
         design, scene, out, camera=args.camera, resolution=resolution, t=t, progress=progress,
         design_file=args.design))
     print(f"{out / 'scene.xml'}: Mitsuba 3 scene with {len(scene.meshes)} meshes and the fog in density.vol"
-          f"{scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
+          f" ({cells_text(resolution)}){scene_box_clause(design, [t], scene)}; {frame_clause(scene.bounds, scene.up)}{render_hint(out / 'scene.xml')}")
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .cli_common import (add_design_arguments, bake_with_progress, check_out_folder, guarded, load_design,
                          read_times_and_resolution)
-from .grid import BakeGrid, GridError, parse_bounds
+from .grid import BakeGrid, GridError, cells_text, grid_resolution, parse_bounds
 
 
 def add_arguments(p) -> None:
@@ -67,11 +67,10 @@ def _run(args) -> int:
     design = load_design(args.design)
     bounds, note = (bounds, "") if bounds is not None else default_bounds(design, times, args.scene, args.design,
                                                                           args.up)
-    grid = BakeGrid(tuple(map(tuple, bounds)), resolution)
+    grid = BakeGrid(tuple(map(tuple, bounds)), grid_resolution(bounds, resolution))
     files = bake_with_progress(args.design, lambda progress: export_volume(
         design, out, grid, times, formats=formats, design_file=args.design, progress=progress))
-    nx, ny, nz = grid.resolution
-    print(f"{out}: {nx}x{ny}x{nz} cells, {len(times)} time step{'s' if len(times) != 1 else ''}, "
+    print(f"{out}: {cells_text(grid.resolution)}, {len(times)} time step{'s' if len(times) != 1 else ''}, "
           f"{len(files)} files ({', '.join(f.name for f in files[:4])}{', ...' if len(files) > 4 else ''})"
           f"{flat_clause(grid.bounds, note)}")
     return 0

@@ -98,17 +98,17 @@ def assert_about_cubic(doc, longest: int) -> None:
 
 def test_mitsuba_export_is_the_command_lines_and_loads_in_mitsuba(scene_window, tmp_path, monkeypatch, errors):
     """The editor at camera 'house', 1.5 s, 6 cells along the longest side: the same files, byte for byte, as
-    ``fogdesign export mitsuba --camera house --time 1.5 --resolution NX,NY,NZ`` of the grid it baked (about cubic
-    cells); the status bar says the command the command line prints."""
+    ``fogdesign export mitsuba --camera house --time 1.5 --resolution 6`` (about cubic cells, 6 along the
+    longest side, in both: the command line's 6 was 6^3); the status bar says the command the command line
+    prints."""
     out, cli = tmp_path / "editor", tmp_path / "cli"
     opened = accept_with(monkeypatch, 6)
     pick_folder(monkeypatch, out)
     scene_window.export_mitsuba_action.trigger()
     assert errors == [] and opened[0].time.value() == 1.5
-    resolution = json.loads((out / "volume.json").read_text())["resolution"]
     assert_about_cubic(json.loads((out / "volume.json").read_text()), 6)
     result = python("-m", "fogcore.cli", "export", "mitsuba", DESIGN, "--scene", SCENE, "--camera", "house",
-                    "--time", "1.5", "--resolution", ",".join(map(str, resolution)), "--out", cli)
+                    "--time", "1.5", "--resolution", "6", "--out", cli)
     assert result.returncode == 0, result.stderr
     mine, theirs = tree(out), tree(cli)
     assert sorted(mine) == sorted(theirs) and "scene.xml" in mine and "density.vol" in mine

@@ -194,6 +194,24 @@ def test_the_dialog_says_the_grid_its_cells_and_its_memory(qtbot):
     assert dialog.shape.text() == "" and not dialog.buttons.button(QDialogButtonBox.Ok).isEnabled()
 
 
+def test_the_dialogs_cells_and_the_command_lines_resolution_give_one_grid(qtbot, tmp_path):
+    """128 in the dialog over a flat 200 x 30 x 200 box and ``fogdesign export volume --bounds ... --resolution
+    128`` over the same box: both 128 x 19 x 128 (30 / 200 x 128 = 19.2, rounded), where the command line baked
+    128^3, cells 6.7 times taller than wide."""
+    from fogcore.cli import main
+
+    dialog = export_dialogs.VolumeExportDialog(fogcore.from_dict(FINITE), None, 0.0)
+    qtbot.addWidget(dialog)
+    dialog.cells.setValue(128)
+    type_box(dialog, (-100, 0, -100), (100, 30, 100))
+    assert dialog.grid().resolution == (128, 19, 128) and dialog.shape.text().startswith("128 x 19 x 128 cells of")
+    design, out = tmp_path / "puff.json", tmp_path / "bake"
+    design.write_text(json.dumps(FINITE))
+    assert main(["export", "volume", str(design), "--out", str(out), "--bounds", "-100,0,-100,100,30,100",
+                 "--resolution", "128", "--format", "npy"]) == 0
+    assert json.loads((out / "volume.json").read_text())["resolution"] == [128, 19, 128]
+
+
 def test_enter_in_a_box_is_ok_with_the_box_typed_and_the_labels_read_as_the_other_forms(qtbot):
     """Enter in a box of the grid dialog presses OK (the default), not 'Automatic box', which would put
     the computed box back over the one typed; its labels have no colon, as the editor's other forms

@@ -73,14 +73,15 @@ def test_export_blender_prints_its_one_line_and_not_blenders_notices(tmp_path):
                     "--scene", SCENES / "countryside.json", "--resolution", "4", "--out", tmp_path / "f.blend")
     meshes = len(load_scene(SCENES / "countryside.json").meshes)
     assert result.stdout.splitlines() == [f"{tmp_path / 'f.blend'}: Blender scene with {meshes} meshes and the fog "
-                                          "from density.vdb; render it in Blender (Cycles)"], result.stdout
+                                          "from density.vdb (4 x 4 x 4 cells); render it in Blender (Cycles)"], \
+        result.stdout                       # 4 along the countryside's longest side, and at least 4 on each
     design = json.loads((tmp_path / "volume.json").read_text())["design"]
     assert design["file"] == str(SCENES / "fig8-point-potentials.json"), design      # as export volume's names it
 
 
 def test_exported_blend_opens_and_renders_visible_fog(tmp_path):
-    """export blender of fig. 10 over the countryside (a 24^3 grid); the .blend, reopened, renders fog: finite, not flat,
-    and unlike the same view with the fog hidden."""
+    """export blender of fig. 10 over the countryside (24 cells along its longest side: 24 x 4 x 24); the .blend,
+    reopened, renders fog: finite, not flat, and unlike the same view with the fog hidden."""
     result = python("-m", "fogcore.cli", "export", "blender", SCENES / "fig10-bridge-wind.json",
                     "--scene", SCENES / "countryside.json", "--resolution", "24", "--out", tmp_path / "bridge.blend")
     assert "bridge.blend" in result.stdout

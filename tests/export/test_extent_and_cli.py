@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import struct
 import subprocess
 import sys
 
@@ -87,10 +88,53 @@ def test_export_volume_on_the_command_line(tmp_path):
     result = fogdesign("export", "volume", design, "--out", tmp_path / "out", "--resolution", "8,6,4",
                        "--time", "0:1:1")
     assert result.returncode == 0, result.stderr
-    assert "8x6x4 cells, 2 time steps, 7 files" in result.stdout
+    assert "8 x 6 x 4 cells, 2 time steps, 7 files" in result.stdout
     assert np.load(tmp_path / "out" / "density_0001.npy").shape == (4, 6, 8)
     doc = json.loads((tmp_path / "out" / "volume.json").read_text())
     np.testing.assert_allclose(doc["bounds"], design_extent(fogcore.load(design), [0.0, 1.0]))
+
+
+def test_one_resolution_is_the_cells_along_the_boxs_longest_side(tmp_path):
+    """``--resolution N`` baked N^3 cells whatever the box: over a flat 200 x 30 x 200 box, cells 6.7 times taller
+    than wide, and not the grid the editor's dialogs give for the same N. Now N is the cells along the box's
+    longest side and the others in proportion, as the editor counts them: 128 over 200 x 30 x 200 is
+    128 x 19 x 128 (30 / 200 x 128 = 19.2, rounded); the default, 128, is counted so too."""
+    design = tmp_path / "finite.json"
+    design.write_text(json.dumps(FINITE))
+    for flags in (["--resolution", "128"], []):
+        out = tmp_path / f"out{len(flags)}"
+        result = fogdesign("export", "volume", design, "--out", out, "--bounds", "-100,0,-100,100,30,100",
+                           "--format", "npy", *flags)
+        assert result.returncode == 0, result.stderr
+        assert result.stdout.startswith(f"{out}: 128 x 19 x 128 cells, 1 time step, 2 files"), result.stdout
+        assert json.loads((out / "volume.json").read_text())["resolution"] == [128, 19, 128]
+        assert np.load(out / "density.npy").shape == (128, 19, 128)                 # [z, y, x]
+
+
+@pytest.mark.parametrize("fmt", ["mitsuba", "blender"])
+@pytest.mark.parametrize("where, longest, expected", [
+    # the countryside's bounds, 200 x 29.14 x 201.80: 128 x 200 / 201.80 = 126.9, 128 x 29.14 / 201.80 = 18.5
+    ("countryside", 128, (127, 18, 128)),
+    # a flat 100 x 100 ground under a haze: the box grown to 25 high, counted after it grew (40 x 25 / 100 = 10)
+    ("flat ground", 40, (40, 10, 40)),
+])
+def test_scene_exports_count_one_resolution_along_the_box_they_bake(tmp_path, flat_ground, fmt, where, longest,
+                                                                    expected):
+    """``export mitsuba`` and ``export blender`` baked ``--resolution N`` as N^3 over the scene's box; now as N along
+    its longest side (the box they bake: a flat scene's once grown), the grid the editor's scene dialogs give for
+    N, which their line now says."""
+    if fmt == "blender":
+        pytest.importorskip("bpy")
+    design, scene = ((SCENES / "fig8-point-potentials.json", SCENES / "countryside.json") if where == "countryside"
+                     else (flat_ground.haze, flat_ground.scene))
+    out = tmp_path / ("m" if fmt == "mitsuba" else "f.blend")
+    result = fogdesign("export", fmt, design, "--scene", scene, "--resolution", longest, "--out", out)
+    assert result.returncode == 0, result.stderr
+    folder = out if fmt == "mitsuba" else tmp_path
+    assert json.loads((folder / "volume.json").read_text())["resolution"] == list(expected)
+    assert f" ({' x '.join(map(str, expected))} cells)" in result.stdout, result.stdout
+    if fmt == "mitsuba":
+        assert struct.unpack("<5i", (folder / "density.vol").read_bytes()[4:24])[1:4] == expected
 
 
 def test_export_volume_writes_the_files_asked(tmp_path):
@@ -112,6 +156,11 @@ def test_export_volume_writes_the_files_asked(tmp_path):
 @pytest.mark.parametrize("flags, message", [
     (["--resolution", "0"], "--resolution '0': give N or NX,NY,NZ"),
     (["--resolution", "4,4"], "--resolution '4,4'"),
+    # N (now counted along the box's longest side) or NX,NY,NZ: one or three whole numbers from 1, as before
+    (["--resolution=-3"], "--resolution '-3': give N or NX,NY,NZ, whole numbers from 1 to 4096 (N: cells along "
+                          "the box's longest side"),
+    (["--resolution", "1.5"], "--resolution '1.5': give N or NX,NY,NZ"),
+    (["--resolution", "4,4,4,4"], "--resolution '4,4,4,4': give N or NX,NY,NZ"),
     (["--bounds", "0,0,0,1,1"], "--bounds '0,0,0,1,1': give 6 finite numbers"),
     (["--bounds", "0,0,0,1,-1,1"], "each of x1, y1, z1 must exceed"),
     # a flat box given on purpose: the axis named, and the fix (a size, or the scene's own box)

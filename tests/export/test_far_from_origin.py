@@ -57,9 +57,9 @@ def _site(tmp_path, offset, name: str, mesh: str = "glb"):
 
 
 def _export(tmp_path, fmt: str, offset, name: str):
-    """:func:`_site` exported by the command line (24^3 cells over the ball's box); the output path and the line
-    it printed. (No ground plate: the fog's box is the scene's bounds, and a plate's sides would lie on its
-    faces, where which of the two a ray meets first is a float32 tie.)"""
+    """:func:`_site` exported by the command line (24 cells along the ball's box, a cube: 24^3); the output path
+    and the line it printed. (No ground plate: the fog's box is the scene's bounds, and a plate's sides would lie
+    on its faces, where which of the two a ray meets first is a float32 tie.)"""
     folder, site = _site(tmp_path, offset, name)
     out = folder / ("mitsuba" if fmt == "mitsuba" else "site.blend")
     result = python("-m", "fogcore.cli", "export", fmt, folder / "puff.json", "--scene", site,
@@ -91,7 +91,7 @@ def test_a_far_scene_renders_in_mitsuba_as_at_the_origin(tmp_path):
     (near, near_line), (far, far_line) = (_export(tmp_path, "mitsuba", offset, name)
                                           for offset, name in (((0.0, 0.0, 0.0), "near"), (FAR, "far")))
     assert "world point" not in near_line and "world point" not in (near / "scene.xml").read_text()
-    assert f"density.vol; {CLAUSE}; render it with: " in far_line
+    assert f"density.vol (24 x 24 x 24 cells); {CLAUSE}; render it with: " in far_line
     assert f"; {CLAUSE} -->" in (far / "scene.xml").read_text().splitlines()[1]
     assert json.loads((far / "volume.json").read_text())["origin"] == list(ORIGIN)
     assert "origin" not in json.loads((near / "volume.json").read_text())
@@ -128,7 +128,7 @@ def test_a_far_scene_renders_in_blender_as_at_the_origin(tmp_path):
     (near, near_line), (far, far_line) = (_export(tmp_path, "blender", offset, name)
                                           for offset, name in (((0.0, 0.0, 0.0), "near"), (FAR, "far")))
     assert "world point" not in near_line
-    assert f"density.vdb; {CLAUSE}; render it in Blender (Cycles)" in far_line
+    assert f"density.vdb (24 x 24 x 24 cells); {CLAUSE}; render it in Blender (Cycles)" in far_line
     assert json.loads((far.parent / "volume.json").read_text())["origin"] == list(ORIGIN)
     vdb = openvdb()
     (near_grid,), (far_grid,) = (vdb.readAll(str(path.parent / "density.vdb"))[0] for path in (near, far))

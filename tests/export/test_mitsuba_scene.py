@@ -106,4 +106,4 @@ def test_a_flat_ground_exports_and_loads_with_the_fog_above_it(tmp_path, flat_gr
     box = scene.bbox()
     np.testing.assert_allclose([list(box.min), list(box.max)], [[-50, 0, -50], [50, 25, 50]], atol=1e-4)
     vol = np.frombuffer((out / "density.vol").read_bytes()[48:], "<f4")
-    assert vol.size == 4 ** 3 and vol.max() > 0
+    assert vol.size == 4 ** 3 and vol.max() > 0      # 4 along the box's longest side (100), at least 4 on each
