@@ -152,7 +152,8 @@ def core_stages(paths: dict[str, Path], out: Path, stages: Stages) -> None:
                        ("fogdesign export threejs", ["export", "threejs", str(design), "--scene", glb,
                                                      "--out", str(out / "page")]),
                        ("fogdesign export mitsuba (64^3)", ["export", "mitsuba", str(design), "--scene", glb,
-                                                            "--resolution", "64", "--out", str(out / "mitsuba")])):
+                                                            "--resolution", "64,64,64",      # 64 on every axis
+                                                            "--out", str(out / "mitsuba")])):
         with stages.time(name):
             code = cli(argv)
         if code:
