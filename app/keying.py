@@ -180,11 +180,12 @@ class KeyButtons:
             return
         design = self.document.design
         t = track_key_time(design, self.view.t)
+        label = track_label(design, target)      # the strip's row (long banks weight), not /terms/1/weight
         if key_at(design, target, t) is not None:
-            self.document.apply(remove_key_at(design, target, t), f"Remove key of {target} at {t:g} s")
+            self.document.apply(remove_key_at(design, target, t), f"Remove key of {label} at {t:g} s")
         else:
             self.document.apply(set_key(design, target, t, animated_value(design, target, t)),
-                                f"Key {target} at {t:g} s")
+                                f"Key {label} at {t:g} s")
 
     def refresh(self) -> None:
         for entry in self.entries:

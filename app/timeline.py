@@ -443,10 +443,13 @@ class KeyStrip(QWidget):
                                 merge="timeline-key")
             t = key_time(self.document.design, ref)
             where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
-            QApplication.sendEvent(self, QStatusTipEvent(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s "
-                                                         f"({where})"))
+            self._say(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s ({where})")
         elif self._scrubbing:
             self.view.set_time(self.scrub_time(x))
+
+    def _say(self, text: str) -> None:
+        """``text`` in the status line, as a hover's status tip goes there (a floating dock's too)."""
+        QApplication.sendEvent(self, QStatusTipEvent(text))
 
     def mouseReleaseEvent(self, event):  # noqa: N802
         if self._drag is not None:
@@ -519,9 +522,11 @@ class KeyStrip(QWidget):
     def cancel_drag(self) -> None:
         """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the
         drag moves nothing."""
-        start = self._drag.start
+        start, ref = self._drag.start, self._drag.ref
         self._drag = None
         self.document.cancel_edit(start, "Move key", "timeline-key")
+        # the drag's line ("key at 12.75 s") said where it no longer is
+        self._say(f"{self.rows()[self.row_of(ref)]}: key back at {key_time(start, ref):.6g} s")
 
     def delete_selected(self) -> None:
         ref, self.selected = self.selected, None

@@ -359,7 +359,7 @@ def test_key_button_of_the_polynomial_control_values_keys_the_whole_array_undoab
         assert shown[t] == pytest.approx(list(doc.design.at(t).terms[4].control))
         button.click()                                        # a key with the values the curve shows
         assert button.text() == "◆" and button.isChecked()
-    assert doc.undo_stack.count() == 2 and doc.undo_stack.undoText() == "Key /terms/4/control at 15 s"
+    assert doc.undo_stack.count() == 2 and doc.undo_stack.undoText() == "Key rolling wall control at 15 s"
     out = tmp_path / "keyed.json"
     assert window._save_to(str(out))
     track = json.loads(out.read_text())["animation"]["tracks"][0]

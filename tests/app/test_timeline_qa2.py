@@ -1,0 +1,48 @@
+"""Time in the editor, from an animator's QA pass (After Effects and Blender habits): what the status line
+and the Edit menu say about keys, stepping a frame, the key strip's menu."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from fogcore.keyframes import KeyRef, all_keys
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+FIG10 = SCENES / "fig10-bridge-wind.json"
+
+
+@pytest.fixture
+def fig10(window):
+    window.open_design(FIG10)
+    window.show()
+    window.timeline.strip.resize(900, window.timeline.strip.minimumHeight())
+    return window
+
+
+def test_esc_during_a_key_drag_says_where_the_key_is_back(qtbot, fig10):
+    """Esc put the dragged key back at 10 s, and the status line went on saying 'key at 12.75 s (frame
+    306 ...)', the time it had been dragged to."""
+    strip, document = fig10.timeline.strip, fig10.document
+    ref = KeyRef("track", 1, 1)                                   # the river mist's weight, its key at 10 s
+    start = strip.key_position(ref).toPoint()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=start)
+    for dx in range(10, 81, 10):
+        qtbot.mouseMove(strip, pos=start + QPoint(dx, 0))
+    assert dict(all_keys(document.design))[ref] > 11.0
+    qtbot.keyClick(strip, Qt.Key_Escape)
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=start + QPoint(80, 0))
+    assert dict(all_keys(document.design))[ref] == 10.0
+    assert fig10.statusBar().currentMessage() == "river mist weight: key back at 10 s"
+
+
+def test_the_key_buttons_undo_steps_name_the_track_as_the_strip_does(fig10):
+    """Edit > Undo said 'Undo Key /terms/1/weight at 2 s': the JSON Pointer, where the strip's row and
+    every other message say 'long banks weight'."""
+    fig10.document.select(1)
+    fig10.view.set_time(2.0)
+    fig10.key_buttons.toggle("/terms/1/weight")
+    assert fig10.undo_action.text() == "&Undo Key long banks weight at 2 s"
+    fig10.key_buttons.toggle("/terms/1/weight")
+    assert fig10.undo_action.text() == "&Undo Remove key of long banks weight at 2 s"
