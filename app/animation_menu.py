@@ -2,7 +2,8 @@
 
 :func:`install_time` adds them to a :class:`~app.mainwindow.MainWindow`. The menu:
 Play/Pause (Space), Go to Start (Home), Go to End (End), Previous Key and Next Key (Alt+Left,
-Alt+Right: of the selected key's track, or of every track), Morph to... (the tracks that
+Alt+Right: of the selected key's track, or of every track), Previous Frame and Next Frame
+(Ctrl+Left, Ctrl+Right: at the rate last given to Make loop or Record), Morph to... (the tracks that
 carry this design into another of the same structure, :mod:`fogcore.morph`; the status line
 names the tracks it replaced), Make
 Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
@@ -68,6 +69,8 @@ class AnimationActions(QObject):
         self._add(menu, "Go to &End", self.player.go_to_end, "End")
         self._add(menu, "Pre&vious Key", lambda: window.timeline.jump_to_key(-1), "Alt+Left")
         self._add(menu, "Ne&xt Key", lambda: window.timeline.jump_to_key(1), "Alt+Right")
+        self._add(menu, "Previous &Frame", lambda: window.timeline.step_frame(-1), "Ctrl+Left")   # After
+        self._add(menu, "Next Fr&ame", lambda: window.timeline.step_frame(1), "Ctrl+Right")       # Effects' keys
         menu.addSeparator()
         self._add(menu, "&Morph to...", self.morph_dialog)
         self._add(menu, "Make &Loop...", self.loop_dialog)

@@ -23,7 +23,8 @@ through the document's undo stack.
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
-* :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right).
+* :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right);
+  :meth:`TimelinePanel.step_frame`: the previous or next frame (Ctrl+Left, Ctrl+Right).
 * :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
 from __future__ import annotations
@@ -728,6 +729,12 @@ class TimelinePanel(QWidget):
             self.strip.select(key_at(design, target, t) or key_at(design, target, track_key_time(design, t)))
         return True
 
+    def step_frame(self, step: int) -> None:
+        """Go ``step`` whole frames on (-1: back) at the key strip's rate (:attr:`KeyStrip.fps`, the one
+        Make loop or Record was last given), as After Effects' Ctrl+Left / Ctrl+Right and Blender's arrows
+        do; played on from while playing, as any time set then."""
+        self.view.set_time(frame_step(self.view.t, self.strip.fps, step))
+
     def _on_playing(self, playing: bool) -> None:
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
@@ -804,6 +811,19 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     spin.setKeyboardTracking(False)
     spin.valueChanged.connect(slot)
     return spin
+
+
+def frame_step(t: float, fps: float, step: int) -> float:
+    """The time (s) ``step`` frames at ``fps`` from ``t``: from a whole frame to the frame ``step`` on, from
+    between frames (a time scrubbed or typed) to the whole frame on that side first, so frames counted
+    from 0 s are what a recording at ``fps`` shows. Never below 0 s (unless ``t`` is), nor past the
+    format's times."""
+    frame = t * fps
+    near = round(frame)
+    if abs(frame - near) > 1e-6:      # between frames: the whole one that way is the first step
+        near = np.floor(frame) if step > 0 else np.ceil(frame)
+    low = 0.0 if t >= 0.0 else -MAX_TIME
+    return float(min(max((near + step) / fps, low), MAX_TIME))
 
 
 def playhead_pen(within: bool) -> QPen:

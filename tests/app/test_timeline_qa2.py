@@ -46,3 +46,35 @@ def test_the_key_buttons_undo_steps_name_the_track_as_the_strip_does(fig10):
     assert fig10.undo_action.text() == "&Undo Key long banks weight at 2 s"
     fig10.key_buttons.toggle("/terms/1/weight")
     assert fig10.undo_action.text() == "&Undo Remove key of long banks weight at 2 s"
+
+
+def test_ctrl_left_and_right_step_a_frame_at_the_recording_rate_and_the_menu_shows_them(qtbot, fig10):
+    """There was no way to step one frame (After Effects: Ctrl+Left / Ctrl+Right or Page Up / Down;
+    Blender: the arrows): only scrubbing, or typing times in the box. The Animation menu's Previous Frame
+    and Next Frame step at the rate last given to Make loop or Record (24 fps until then)."""
+    from PySide6.QtWidgets import QApplication
+
+    view, strip, box = fig10.view, fig10.timeline.strip, fig10.timeline.time
+    menu = {action.text(): action.shortcut().toString() for action in fig10.animation.play_action.parent()
+            .findChildren(type(fig10.animation.play_action)) if action.text()}
+    assert menu["Previous &Frame"] == "Ctrl+Left" and menu["Next Fr&ame"] == "Ctrl+Right"
+    with qtbot.waitActive(fig10):
+        fig10.activateWindow()
+    strip.setFocus()
+    seen = []
+    for key in (Qt.Key_Right, Qt.Key_Right, Qt.Key_Left, Qt.Key_Left, Qt.Key_Left):
+        qtbot.keyClick(strip, key, Qt.ControlModifier)
+        seen.append(view.t)
+    assert seen == pytest.approx([1 / 24, 2 / 24, 1 / 24, 0.0, 0.0])      # never before 0 s
+    fig10.animation.fps = 10                                   # as Record leaves it
+    view.set_time(0.25)                                        # between frames: that side's whole frame first
+    qtbot.keyClick(strip, Qt.Key_Right, Qt.ControlModifier)
+    assert view.t == pytest.approx(0.3)
+    view.set_time(0.25)
+    qtbot.keyClick(strip, Qt.Key_Left, Qt.ControlModifier)
+    assert view.t == pytest.approx(0.2)
+    box.setFocus()                                             # in a box Ctrl+Left moves the text cursor a word
+    assert QApplication.focusWidget() is box.lineEdit() or QApplication.focusWidget() is box
+    qtbot.keyClick(QApplication.focusWidget(), Qt.Key_Left, Qt.ControlModifier)
+    assert view.t == pytest.approx(0.2)
+    assert fig10.document.undo_stack.count() == 0              # a step is no edit
