@@ -539,7 +539,9 @@ class KeyStrip(QWidget):
                             f"Interpolate {self.rows()[ref.track + 1]} {interpolation}")
 
     def _key_menu(self, ref: KeyRef, where) -> None:
-        menu = QMenu(self)
+        # the window's (the main window, or the timeline floated): the strip's dock is made native beside the
+        # viewport's native windows, and a menu of a widget in it warned "must be a top level window" on stderr
+        menu = QMenu(self.window())
         if ref.kind == "track":
             current = self.document.design.animation.tracks[ref.track].interpolation
             for name in INTERPOLATIONS:
@@ -552,6 +554,7 @@ class KeyStrip(QWidget):
         menu.addAction("Delete key\t" + QKeySequence(Qt.Key_Delete).toString(QKeySequence.NativeText),
                        self.delete_selected)
         menu.exec(where)
+        menu.deleteLater()         # (a child of the window: one left behind at each right click)
 
 
 class CurveView(QWidget):

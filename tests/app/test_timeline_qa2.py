@@ -78,3 +78,24 @@ def test_ctrl_left_and_right_step_a_frame_at_the_recording_rate_and_the_menu_sho
     qtbot.keyClick(QApplication.focusWidget(), Qt.Key_Left, Qt.ControlModifier)
     assert view.t == pytest.approx(0.2)
     assert fig10.document.undo_stack.count() == 0              # a step is no edit
+
+
+def test_the_key_menu_opens_without_a_warning_on_stderr(qtbot, fig10, qtlog):
+    """A right click on a key printed 'QWidgetWindow(..., name="TimelineWindow") must be a top level
+    window.' on stderr each time: the menu's parent was the strip, inside a dock made native by the
+    viewport's native windows, so Qt gave the menu a window that is not top level to stay above."""
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication
+
+    strip = fig10.timeline.strip
+    shown = []
+
+    def close():
+        menu = QApplication.activePopupWidget()
+        shown.append([action.text() for action in menu.actions()])
+        menu.close()
+
+    QTimer.singleShot(200, close)              # (the menu's exec returns when it closes)
+    qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
+    assert shown[0][:3] == ["linear", "step", "smooth"]
+    assert [record.message for record in qtlog.records if "top level" in record.message] == []
