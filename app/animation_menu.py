@@ -34,6 +34,7 @@ from fogcore.morph import StructureError, with_morph
 from fogcore.render import FRAME_NAME, MAX_FPS, check_output, check_span, frame_count, frame_time, output_kind
 
 from .document import term_label, track_label
+from .export_dialogs import export_stem
 from .fields import NumberBox
 from .keying import install_key_buttons
 from .recording_job import RecordingJob
@@ -236,7 +237,7 @@ class AnimationActions(QObject):
 
     def record_dialog(self) -> None:
         dialog, form = _dialog(self.window, "Record")
-        out = QLineEdit(str(Path(self.window._folder()) / "fog.mp4"))
+        out = QLineEdit(str(Path(self.window._folder()) / f"{export_stem(self.window)}.mp4"))   # as exports name theirs
         browse = QPushButton("...")
         browsed = []              # the file dialog's choices: it asked before replacing a file
 

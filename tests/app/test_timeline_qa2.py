@@ -99,3 +99,21 @@ def test_the_key_menu_opens_without_a_warning_on_stderr(qtbot, fig10, qtlog):
     qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
     assert shown[0][:3] == ["linear", "step", "smooth"]
     assert [record.message for record in qtlog.records if "top level" in record.message] == []
+
+
+def test_record_offers_a_file_named_after_the_design_as_the_exports_do(window, monkeypatch):
+    """Record... offered fog.mp4 beside figure 10's file, where every export names its files after the
+    design (fig10-bridge-wind.png, .glsl, .vdb): two designs recorded from one folder asked to replace
+    each other's clip."""
+    from PySide6.QtWidgets import QDialog, QLineEdit
+
+    window.open_design(FIG10)
+    offered = []
+
+    def run(dialog):
+        offered.append(dialog.findChild(QLineEdit).text())
+        return QDialog.Rejected
+
+    monkeypatch.setattr(QDialog, "exec", run)
+    window.animation.record_dialog()
+    assert offered == [str(SCENES / "fig10-bridge-wind.mp4")]
