@@ -175,12 +175,15 @@ class KeyDrag:
     """A key pressed on the strip: the design at the press, the key, the press's x (px) and the key's
     time then (s). It moves once the press has moved the platform's drag distance
     (``QApplication.startDragDistance``), by the drag, from that time: pressed beside its diamond's
-    centre or off the frames, it jumped to the frame under the cursor on the first pixel."""
+    centre or off the frames, it jumped to the frame under the cursor on the first pixel. ``left``: the
+    design its last move left (``start`` until it moves); the document showing another is an undo or
+    redo meanwhile."""
 
     start: object
     ref: KeyRef
     x: float
     t: float
+    left: object
     moving: bool = False
 
 
@@ -425,7 +428,8 @@ class KeyStrip(QWidget):
             return
         if ref is not None:
             self.select(ref)
-            self._drag = KeyDrag(self.document.design, ref, pos.x(), key_time(self.document.design, ref))
+            design = self.document.design
+            self._drag = KeyDrag(design, ref, pos.x(), key_time(design, ref), left=design)
         else:
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
@@ -434,6 +438,8 @@ class KeyStrip(QWidget):
         x = event.position().x()
         drag = self._drag
         if drag is not None:
+            if not self._drag_intact():
+                return
             if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
                 return         # a click's jitter: the key stays where it is (an off-frame one too)
             drag.moving = True
@@ -442,6 +448,7 @@ class KeyStrip(QWidget):
             ref = drag.ref
             self.document.apply(move_key(drag.start, ref, at, None if free else self.fps), "Move key",
                                 merge="timeline-key")
+            drag.left = self.document.design
             t = key_time(self.document.design, ref)
             where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
             self._say(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s ({where})")
@@ -452,8 +459,19 @@ class KeyStrip(QWidget):
         """``text`` in the status line, as a hover's status tip goes there (a floating dock's too)."""
         QApplication.sendEvent(self, QStatusTipEvent(text))
 
+    def _drag_intact(self) -> bool:
+        """Whether the design is as the key drag left it. An undo or redo meanwhile (Ctrl+Z with the
+        button held) ends the drag, as it ends a gizmo's: its next moves moved the key again as a new step
+        (the redo lost), and Esc would have undone the undo."""
+        if self.document.design == self._drag.left:
+            return True
+        self._drag = None
+        self.document.end_merge()
+        self._say("Drag ended: an undo or redo changed the keys")
+        return False
+
     def mouseReleaseEvent(self, event):  # noqa: N802
-        if self._drag is not None:
+        if self._drag is not None and self._drag_intact():
             self._drag = None
             self.document.end_merge()
         self._scrubbing = False
@@ -488,7 +506,8 @@ class KeyStrip(QWidget):
 
     def keyPressEvent(self, event):  # noqa: N802
         if event.key() == Qt.Key_Escape and self._drag is not None:
-            self.cancel_drag()
+            if self._drag_intact():
+                self.cancel_drag()
         elif event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
             self.delete_selected()
         elif self._takes(event):

@@ -117,3 +117,30 @@ def test_record_offers_a_file_named_after_the_design_as_the_exports_do(window, m
     monkeypatch.setattr(QDialog, "exec", run)
     window.animation.record_dialog()
     assert offered == [str(SCENES / "fig10-bridge-wind.mp4")]
+
+
+def test_undo_while_dragging_a_key_ends_the_drag_as_it_ends_a_gizmos(qtbot, fig10):
+    """Ctrl+Z with the button held undid the move, and the next moves of the mouse moved the key again
+    as a new step: the redo was lost, and the status line went on saying the undone time. As with a
+    gizmo's drag (app/CONTROLS.md), the undo ends the drag: the moves until the button is let go do
+    nothing, Esc does not undo the undo, and the status line says so."""
+    strip, document = fig10.timeline.strip, fig10.document
+    ref = KeyRef("track", 1, 1)                                   # the river mist's weight, its key at 10 s
+    start = strip.key_position(ref).toPoint()
+    strip.setFocus()
+    qtbot.mousePress(strip, Qt.LeftButton, pos=start)
+    for dx in range(10, 61, 10):
+        qtbot.mouseMove(strip, pos=start + QPoint(dx, 0))
+    moved = dict(all_keys(document.design))[ref]
+    assert moved > 11.0
+    document.undo_stack.undo()                                    # Edit > Undo's shortcut, the button held
+    for dx in range(70, 121, 10):
+        qtbot.mouseMove(strip, pos=start + QPoint(dx, 0))
+    assert dict(all_keys(document.design))[ref] == 10.0
+    assert fig10.statusBar().currentMessage() == "Drag ended: an undo or redo changed the keys"
+    qtbot.keyClick(strip, Qt.Key_Escape)
+    qtbot.mouseRelease(strip, Qt.LeftButton, pos=start + QPoint(120, 0))
+    assert dict(all_keys(document.design))[ref] == 10.0
+    assert (document.undo_stack.count(), document.undo_stack.index()) == (1, 0)
+    document.undo_stack.redo()                                    # the drag's step, as it was
+    assert dict(all_keys(document.design))[ref] == moved
