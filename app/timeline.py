@@ -14,7 +14,8 @@ through the document's undo stack.
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
-  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
+  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it (beside the keys:
+  none selected, and scrub),
   drag it in time (one undo step; by the drag from where it is, once the press moves the platform's drag
   distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
   removes it, the right button sets
@@ -431,6 +432,8 @@ class KeyStrip(QWidget):
             design = self.document.design
             self._drag = KeyDrag(design, ref, pos.x(), key_time(design, ref), left=design)
         else:
+            if pos.y() >= RULER:       # beside the keys (not the ruler): none selected, as in After Effects and
+                self.select(None)      # Blender (Previous / Next Key of every track again)
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
 

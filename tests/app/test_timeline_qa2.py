@@ -144,3 +144,21 @@ def test_undo_while_dragging_a_key_ends_the_drag_as_it_ends_a_gizmos(qtbot, fig1
     assert (document.undo_stack.count(), document.undo_stack.index()) == (1, 0)
     document.undo_stack.redo()                                    # the drag's step, as it was
     assert dict(all_keys(document.design))[ref] == moved
+
+
+def test_a_click_on_an_empty_spot_of_the_rows_deselects_the_key(qtbot, fig10):
+    """Once a key was clicked nothing deselected it (a click beside the keys scrubbed and kept it), so
+    Alt+Left and Alt+Right stayed on its track for good: 'of every track and the wind when no key is
+    selected' could not be had again. A click on an empty spot of the rows deselects, as in After Effects
+    and Blender, and still scrubs; a click on the ruler scrubs and keeps the selection."""
+    from app.timeline import RULER, ROW
+
+    strip, view = fig10.timeline.strip, fig10.view
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
+    assert strip.selected == KeyRef("track", 1, 1)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(int(strip.x_of(5.0)), RULER // 2))      # the ruler
+    assert strip.selected == KeyRef("track", 1, 1) and view.t == pytest.approx(5.0, abs=0.05)
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(int(strip.x_of(3.0)), RULER + 2 * ROW + ROW // 2))
+    assert strip.selected is None and view.t == pytest.approx(3.0, abs=0.05)
+    assert fig10.timeline.curve.ref is None
+    assert fig10.timeline.jump_to_key(1) and view.t == 8.0      # the wind's key: every track and the wind
