@@ -572,9 +572,13 @@ class KeyStrip(QWidget):
                 action.setChecked(name == current)
                 action.triggered.connect(lambda _=False, n=name: self.set_interpolation(ref, n))
             menu.addSeparator()
-        # the strip's key for it in the shortcut column, as a menu shows an action's (Delete)
-        menu.addAction("Delete key\t" + QKeySequence(Qt.Key_Delete).toString(QKeySequence.NativeText),
-                       self.delete_selected)
+        # the strip's keys for them in the shortcut column, as a menu shows an action's (Ctrl+C, Ctrl+V, Delete:
+        # said nowhere else)
+        for text, key, slot, enabled in (
+                ("Copy value", QKeySequence.Copy, self.copy_selected, True),
+                ("Paste at the current time", QKeySequence.Paste, self.paste_key, self.copied is not None),
+                ("Delete key", Qt.Key_Delete, self.delete_selected, True)):
+            menu.addAction(f"{text}\t{QKeySequence(key).toString(QKeySequence.NativeText)}", slot).setEnabled(enabled)
         menu.exec(where)
         menu.deleteLater()         # (a child of the window: one left behind at each right click)
 

@@ -162,3 +162,34 @@ def test_a_click_on_an_empty_spot_of_the_rows_deselects_the_key(qtbot, fig10):
     assert strip.selected is None and view.t == pytest.approx(3.0, abs=0.05)
     assert fig10.timeline.curve.ref is None
     assert fig10.timeline.jump_to_key(1) and view.t == 8.0      # the wind's key: every track and the wind
+
+
+def test_the_key_menu_shows_the_strips_copy_and_paste_and_does_them(qtbot, fig10):
+    """Ctrl+C and Ctrl+V on the strip (copy a key's value, key it at the current time) were said nowhere
+    in the editor: not in a menu, not in the strip's status tip. The key's right-click menu has them,
+    with their keys in its shortcut column, as it has Delete."""
+    from PySide6.QtCore import QTimer
+    from PySide6.QtGui import QKeySequence
+    from PySide6.QtWidgets import QApplication
+
+    strip, document = fig10.timeline.strip, fig10.document
+    copy, paste = (f"{text}\t{QKeySequence(key).toString(QKeySequence.NativeText)}"
+                   for text, key in (("Copy value", QKeySequence.Copy), ("Paste at the current time", QKeySequence.Paste)))
+    seen = []
+
+    def pick(text):
+        def run():
+            menu = QApplication.activePopupWidget()
+            actions = {action.text(): action for action in menu.actions()}
+            seen.append({name: action.isEnabled() for name, action in actions.items() if name in (copy, paste)})
+            menu.close()
+            actions[text].trigger()
+        QTimer.singleShot(200, run)
+        qtbot.mouseClick(strip, Qt.RightButton, pos=strip.key_position(KeyRef("track", 1, 1)).toPoint())
+
+    pick(copy)                                                    # the river mist's weight at 10 s: 0.035
+    fig10.view.set_time(4.0)
+    pick(paste)
+    assert seen == [{copy: True, paste: False}, {copy: True, paste: True}]
+    assert [(k.t, k.value) for k in document.design.animation.tracks[1].keys][1] == (4.0, 0.035)
+    assert document.undo_stack.undoText() == "Paste key of river mist weight at 4 s"
