@@ -173,8 +173,8 @@ def test_the_key_menu_shows_the_strips_copy_and_paste_and_does_them(qtbot, fig10
     from PySide6.QtWidgets import QApplication
 
     strip, document = fig10.timeline.strip, fig10.document
-    copy, paste = (f"{text}\t{QKeySequence(key).toString(QKeySequence.NativeText)}"
-                   for text, key in (("Copy value", QKeySequence.Copy), ("Paste at the current time", QKeySequence.Paste)))
+    copy, paste = (f"{text}\t{QKeySequence(key).toString(QKeySequence.NativeText)}" for text, key in
+                   (("Copy value", QKeySequence.Copy), ("Paste at the current time", QKeySequence.Paste)))
     seen = []
 
     def pick(text):
