@@ -14,7 +14,8 @@ through the document's undo stack.
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
-  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it,
+  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it (beside the keys:
+  none selected, and scrub),
   drag it in time (one undo step; by the drag from where it is, once the press moves the platform's drag
   distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
   removes it, the right button sets
@@ -23,7 +24,8 @@ through the document's undo stack.
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
-* :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right).
+* :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right);
+  :meth:`TimelinePanel.step_frame`: the previous or next frame (Ctrl+Left, Ctrl+Right).
 * :class:`CurveView`: the selected key's track over the strip's span (each component).
 """
 from __future__ import annotations
@@ -174,12 +176,15 @@ class KeyDrag:
     """A key pressed on the strip: the design at the press, the key, the press's x (px) and the key's
     time then (s). It moves once the press has moved the platform's drag distance
     (``QApplication.startDragDistance``), by the drag, from that time: pressed beside its diamond's
-    centre or off the frames, it jumped to the frame under the cursor on the first pixel."""
+    centre or off the frames, it jumped to the frame under the cursor on the first pixel. ``left``: the
+    design its last move left (``start`` until it moves); the document showing another is an undo or
+    redo meanwhile."""
 
     start: object
     ref: KeyRef
     x: float
     t: float
+    left: object
     moving: bool = False
 
 
@@ -424,8 +429,11 @@ class KeyStrip(QWidget):
             return
         if ref is not None:
             self.select(ref)
-            self._drag = KeyDrag(self.document.design, ref, pos.x(), key_time(self.document.design, ref))
+            design = self.document.design
+            self._drag = KeyDrag(design, ref, pos.x(), key_time(design, ref), left=design)
         else:
+            if pos.y() >= RULER:       # beside the keys (not the ruler): none selected, as in After Effects and
+                self.select(None)      # Blender (Previous / Next Key of every track again)
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
 
@@ -433,6 +441,8 @@ class KeyStrip(QWidget):
         x = event.position().x()
         drag = self._drag
         if drag is not None:
+            if not self._drag_intact():
+                return
             if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
                 return         # a click's jitter: the key stays where it is (an off-frame one too)
             drag.moving = True
@@ -441,15 +451,30 @@ class KeyStrip(QWidget):
             ref = drag.ref
             self.document.apply(move_key(drag.start, ref, at, None if free else self.fps), "Move key",
                                 merge="timeline-key")
+            drag.left = self.document.design
             t = key_time(self.document.design, ref)
             where = "Shift: anywhere" if free else f"frame {t * self.fps:.10g} at {self.fps:g} fps; Shift: anywhere"
-            QApplication.sendEvent(self, QStatusTipEvent(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s "
-                                                         f"({where})"))
+            self._say(f"{self.rows()[self.row_of(ref)]}: key at {t:.6g} s ({where})")
         elif self._scrubbing:
             self.view.set_time(self.scrub_time(x))
 
+    def _say(self, text: str) -> None:
+        """``text`` in the status line, as a hover's status tip goes there (a floating dock's too)."""
+        QApplication.sendEvent(self, QStatusTipEvent(text))
+
+    def _drag_intact(self) -> bool:
+        """Whether the design is as the key drag left it. An undo or redo meanwhile (Ctrl+Z with the
+        button held) ends the drag, as it ends a gizmo's: its next moves moved the key again as a new step
+        (the redo lost), and Esc would have undone the undo."""
+        if self.document.design == self._drag.left:
+            return True
+        self._drag = None
+        self.document.end_merge()
+        self._say("Drag ended: an undo or redo changed the keys")
+        return False
+
     def mouseReleaseEvent(self, event):  # noqa: N802
-        if self._drag is not None:
+        if self._drag is not None and self._drag_intact():
             self._drag = None
             self.document.end_merge()
         self._scrubbing = False
@@ -484,7 +509,8 @@ class KeyStrip(QWidget):
 
     def keyPressEvent(self, event):  # noqa: N802
         if event.key() == Qt.Key_Escape and self._drag is not None:
-            self.cancel_drag()
+            if self._drag_intact():
+                self.cancel_drag()
         elif event.key() in (Qt.Key_Delete, Qt.Key_Backspace) and self.selected is not None:
             self.delete_selected()
         elif self._takes(event):
@@ -519,9 +545,11 @@ class KeyStrip(QWidget):
     def cancel_drag(self) -> None:
         """Esc while a key is dragged: the key back where it was, no undo step left; the rest of the
         drag moves nothing."""
-        start = self._drag.start
+        start, ref = self._drag.start, self._drag.ref
         self._drag = None
         self.document.cancel_edit(start, "Move key", "timeline-key")
+        # the drag's line ("key at 12.75 s") said where it no longer is
+        self._say(f"{self.rows()[self.row_of(ref)]}: key back at {key_time(start, ref):.6g} s")
 
     def delete_selected(self) -> None:
         ref, self.selected = self.selected, None
@@ -533,7 +561,9 @@ class KeyStrip(QWidget):
                             f"Interpolate {self.rows()[ref.track + 1]} {interpolation}")
 
     def _key_menu(self, ref: KeyRef, where) -> None:
-        menu = QMenu(self)
+        # the window's (the main window, or the timeline floated): the strip's dock is made native beside the
+        # viewport's native windows, and a menu of a widget in it warned "must be a top level window" on stderr
+        menu = QMenu(self.window())
         if ref.kind == "track":
             current = self.document.design.animation.tracks[ref.track].interpolation
             for name in INTERPOLATIONS:
@@ -542,10 +572,15 @@ class KeyStrip(QWidget):
                 action.setChecked(name == current)
                 action.triggered.connect(lambda _=False, n=name: self.set_interpolation(ref, n))
             menu.addSeparator()
-        # the strip's key for it in the shortcut column, as a menu shows an action's (Delete)
-        menu.addAction("Delete key\t" + QKeySequence(Qt.Key_Delete).toString(QKeySequence.NativeText),
-                       self.delete_selected)
+        # the strip's keys for them in the shortcut column, as a menu shows an action's (Ctrl+C, Ctrl+V, Delete:
+        # said nowhere else)
+        for text, key, slot, enabled in (
+                ("Copy value", QKeySequence.Copy, self.copy_selected, True),
+                ("Paste at the current time", QKeySequence.Paste, self.paste_key, self.copied is not None),
+                ("Delete key", Qt.Key_Delete, self.delete_selected, True)):
+            menu.addAction(f"{text}\t{QKeySequence(key).toString(QKeySequence.NativeText)}", slot).setEnabled(enabled)
         menu.exec(where)
+        menu.deleteLater()         # (a child of the window: one left behind at each right click)
 
 
 class CurveView(QWidget):
@@ -723,6 +758,12 @@ class TimelinePanel(QWidget):
             self.strip.select(key_at(design, target, t) or key_at(design, target, track_key_time(design, t)))
         return True
 
+    def step_frame(self, step: int) -> None:
+        """Go ``step`` whole frames on (-1: back) at the key strip's rate (:attr:`KeyStrip.fps`, the one
+        Make loop or Record was last given), as After Effects' Ctrl+Left / Ctrl+Right and Blender's arrows
+        do; played on from while playing, as any time set then."""
+        self.view.set_time(frame_step(self.view.t, self.strip.fps, step))
+
     def _on_playing(self, playing: bool) -> None:
         self.play_button.setIcon(self.style().standardIcon(QStyle.SP_MediaPause if playing else QStyle.SP_MediaPlay))
 
@@ -799,6 +840,19 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     spin.setKeyboardTracking(False)
     spin.valueChanged.connect(slot)
     return spin
+
+
+def frame_step(t: float, fps: float, step: int) -> float:
+    """The time (s) ``step`` frames at ``fps`` from ``t``: from a whole frame to the frame ``step`` on, from
+    between frames (a time scrubbed or typed) to the whole frame on that side first, so frames counted
+    from 0 s are what a recording at ``fps`` shows. Never below 0 s (unless ``t`` is), nor past the
+    format's times."""
+    frame = t * fps
+    near = round(frame)
+    if abs(frame - near) > 1e-6:      # between frames: the whole one that way is the first step
+        near = np.floor(frame) if step > 0 else np.ceil(frame)
+    low = 0.0 if t >= 0.0 else -MAX_TIME
+    return float(min(max((near + step) / fps, low), MAX_TIME))
 
 
 def playhead_pen(within: bool) -> QPen:
