@@ -176,13 +176,14 @@ def starter(bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
     the presets are (a 50 m model gets a max distance of 250 m, not the valley's 1000 m), and seen
     from an ``eye`` outside ``bounds`` made no heavier than as authored (:func:`instantiate`). Over the
     reference box itself (the bundled countryside, whose float32 bounds differ from it in the fifth
-    figure) it is exactly as authored."""
-    design = _starter()
+    figure) it is fitted from that box to itself, the identity: exactly as authored, seen from an eye
+    inside it (the countryside's cameras); from outside (``countryside.glb`` opened as a mesh) made
+    lighter as over any other mesh."""
     low, high = (np.asarray(b, dtype=np.float64) for b in bounds)
     reference = np.asarray(REFERENCE_BOUNDS, dtype=np.float64)
     if np.allclose((low, high), reference, rtol=0, atol=1e-4 * float(np.max(reference[1] - reference[0]))):
-        return design
-    return _fitted(design, (low, high), eye)
+        low, high = reference
+    return _fitted(_starter(), (low, high), eye)
 
 
 def instantiate(name: str, bounds=REFERENCE_BOUNDS, eye=None) -> FogDesign:
