@@ -19,8 +19,9 @@ def add_design_arguments(p, *, scene_required: bool, default_resolution: str = "
     add_scene_flags(p, required=scene_required)
     p.add_argument("--resolution", default=default_resolution, metavar="N|NX,NY,NZ",
                    help=f"the grid: N cells along the longest side of the box baked, the other sides in proportion "
-                        f"(cells about cubic, as the editor's export dialogs count them), or NX,NY,NZ "
-                        f"cells on each axis (default {default_resolution} along the longest side)")
+                        f"(cells about cubic, as the editor's export dialogs count them) but at least 4, or N if N "
+                        f"is under 4; or NX,NY,NZ cells on each axis (default {default_resolution} along the "
+                        f"longest side)")
     p.add_argument("--time", default="0", metavar="T",
                    help="the time to bake, seconds (default 0)" if single_time else
                         "seconds: T, a list T1,T2,... or a range START:STOP:STEP (default 0)")
