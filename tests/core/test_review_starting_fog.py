@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fogcore.presets import REFERENCE_BOUNDS, instantiate, starter
+from fogcore.presets import PRESETS, REFERENCE_BOUNDS, instantiate, starter
 from fogcore.scene import load_scene
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
@@ -33,3 +33,26 @@ def test_the_starter_over_the_reference_box_seen_from_inside_is_as_authored():
     countryside = load_scene(SCENES / "countryside.json")
     assert starter(countryside.bounds, countryside.camera().eye) == starter()
     assert starter(countryside.bounds) == starter()
+
+
+@pytest.mark.parametrize("scale, offset", [(1e-7, 0.0), (1e5, 0.0), (1.0, 1e6)])
+def test_how_much_lighter_a_view_is_made_depends_on_the_scenes_shape_not_its_size_or_place(scale, offset):
+    """A 10 x 3 x 8 room framed from outside, and the same room 1e-7 or 1e5 times the size, or 1e6 units from
+    the origin: each term of the starter and every preset is lightened by the same factor (to the 4 figures
+    the weights keep). The fit is a similarity there and the framing camera moves with the room, so any
+    difference would be the lightening measuring in absolute units instead of the scene's width."""
+    from fogcore.scene import Camera
+
+    room = np.array(((-5.0, 0.0, -4.0), (5.0, 3.0, 4.0)))
+    other = room * scale + offset
+
+    def factors(bounds):
+        eye = Camera.frame_bounds(bounds).eye
+        assert not np.all((bounds[0] <= eye) & (eye <= bounds[1]))
+        pairs = [(starter(bounds, eye), starter(bounds))]
+        pairs += [(instantiate(name, bounds, eye), instantiate(name, bounds)) for name in PRESETS]
+        return [seen.weight / fitted.weight for a, b in pairs for seen, fitted in zip(a.terms, b.terms)]
+
+    here, there = factors(room), factors(other)
+    assert min(here) < 0.5                                                    # lightened, by a real factor
+    np.testing.assert_allclose(there, here, rtol=2e-3)
