@@ -195,8 +195,9 @@ class Reader:
         return control
 
     def section_object(self, raw, path: str, section) -> bool:
-        """Whether ``raw`` is an object holding only ``section``'s fields; reports what is not (a
-        non-object with the section's hint, each unknown field by name) and says False for a non-object."""
+        """Whether ``raw`` is an object, so its fields can be read: False for anything else, reported with
+        ``section``'s hint; True for an object, each field ``section`` does not know reported by name (the
+        others are still read)."""
         if not isinstance(raw, dict):
             self.fail(path, f"{describe(raw)} is not allowed; {section.hint}")
             return False
