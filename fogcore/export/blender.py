@@ -196,7 +196,7 @@ def add_note(bpy, design, grid, t: float, origin=(0.0, 0.0, 0.0)) -> None:
 
     note = bpy.data.texts.new("fogdesign")
     note.write(f"The fog of {design.name or 'the design'} baked into density.vdb on "
-               f"{'x'.join(map(str, grid.resolution))} cells at t = {t} s.\nIt cannot carry:\n"
+               f"{cells_text(grid.resolution)} at t = {t} s.\nIt cannot carry:\n"
                + "".join(f"- {line}\n" for line in LIMITS))
     if not is_world(origin):
         note.write(f"Far from the origin: {origin_words(origin)} (fogdesign's axes, y up); in Blender's axes "

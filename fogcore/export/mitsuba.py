@@ -110,10 +110,9 @@ def scene_xml(scene, design, grid, camera, size, spp: int, mesh_files, origin=(0
     sun = scene.sun
     from .volume import LIMITS
 
-    cells = "x".join(map(str, grid.resolution))
     lines = [
         '<scene version="3.0.0">',
-        "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells} cells; '
+        "    " + xml_comment(f'fogdesign: {design.name or "the fog"} baked on {cells_text(grid.resolution)}; '
                         f'cannot carry: {"; ".join(LIMITS)}'
                         + ("" if is_world(origin) else f"; {origin_words(origin, scene.up)}")),
         '    <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>',

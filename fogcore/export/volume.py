@@ -47,7 +47,7 @@ from ..atomic import temporary_beside
 from ..design import FogDesign
 from ..errors import UsageError
 from ..overwrite import CREATOR, check_not_serving_another, check_replaceable, record_files
-from .grid import BakeGrid, GridError
+from .grid import BakeGrid, GridError, cells_text
 from .local_frame import file_point, is_world, origin_text, origin_words, source_axes
 
 FORMATS = ("npy", "vol", "vdb")
@@ -232,8 +232,7 @@ def check_room(out_dir: Path, grid: BakeGrid, steps: int, formats=FORMATS) -> No
         return                                  # the write itself will say what is wrong with the folder
     need, free = bake_bytes(grid, steps, formats), usage.free
     if need > free and usage.total > 0:         # (a total of 0: no disk, /proc: the write will say why)
-        nx, ny, nz = grid.resolution
-        raise UsageError(f"folder {str(out_dir)!r}: {nx}x{ny}x{nz} cells x {steps} time step"
+        raise UsageError(f"folder {str(out_dir)!r}: {cells_text(grid.resolution)} over {steps} time step"
                          f"{'s' if steps != 1 else ''} need about {size_text(need)} in {len(formats)} files a step, "
                          f"and its disk has {size_text(free)} free; give fewer cells or times, or a folder on a disk "
                          "with room (nothing was written)")

@@ -171,7 +171,7 @@ def test_a_bake_larger_than_the_disk_s_room_is_refused_before_the_first_slab(tmp
                  "--resolution", "64", "--bounds", "-1,-1,-1,1,1,1", "--time", "0,1"])
     err = capsys.readouterr().err
     assert code == 2 and err == (
-        f"fogdesign: folder {str(out)!r}: 64x64x64 cells x 2 time steps need about 6.0 MiB in 3 files a step, "
+        f"fogdesign: folder {str(out)!r}: 64 x 64 x 64 cells over 2 time steps need about 6.0 MiB in 3 files a step, "
         "and its disk has 6.0 MiB free; give fewer cells or times, or a folder on a disk with room "
         "(nothing was written)\n"), err
     assert list(tmp_path.iterdir()) == []
