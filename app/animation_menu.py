@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QElapsedTimer, QObject, Qt, QUrl
+from PySide6.QtCore import QObject, Qt, QUrl
 from PySide6.QtGui import QAction, QDesktopServices
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog,
                                QFormLayout, QHBoxLayout, QLabel, QLineEdit, QMenu, QMessageBox, QProgressDialog,
@@ -37,7 +37,7 @@ from .document import term_label, track_label
 from .export_dialogs import export_stem
 from .fields import NumberBox
 from .keying import install_key_buttons
-from .recording_job import RecordingJob
+from .recording_job import RecordingJob, TimeLeft
 from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
@@ -290,17 +290,16 @@ class AnimationActions(QObject):
         except (ValueError, RuntimeError) as error:
             self.window.show_error("Cannot record", error)
             return
-        name, clock = Path(job.out).name, QElapsedTimer()
-        progress = QProgressDialog(progress_text(name, 0, len(job.times), 0.0), "Cancel", 0, len(job.times),
+        name, left = Path(job.out).name, TimeLeft(len(job.times))
+        progress = QProgressDialog(progress_text(name, 0, len(job.times), None), "Cancel", 0, len(job.times),
                                    self.window)
         progress.setWindowTitle("Record")
         progress.setWindowModality(Qt.WindowModal)
         progress.canceled.connect(job.cancel)
-        clock.start()
 
         def advance(n, total):
             progress.setValue(n)
-            progress.setLabelText(progress_text(name, n, total, clock.elapsed() / 1000.0))
+            progress.setLabelText(progress_text(name, n, total, left.after(n)))
 
         job.progress.connect(advance)
         job.done.connect(lambda _ok, _m: progress.close())
@@ -322,13 +321,13 @@ def morph_text(before, after, name: str, t0: float, t1: float) -> str:
     return text
 
 
-def progress_text(name: str, done: int, total: int, elapsed: float) -> str:
-    """The Record progress dialog's line: where, which frame, and the time left at the rate so far
-    (``elapsed`` seconds for ``done`` frames), as ``fogdesign animate``'s bar shows it."""
+def progress_text(name: str, done: int, total: int, left: float | None) -> str:
+    """The Record progress dialog's line: where, which frame, and the time ``left`` (s, :class:`TimeLeft`;
+    None: not known yet, "estimating…"), as ``fogdesign animate``'s bar shows it."""
     if done == 0:
         return f"Recording {name}: {total} frames"
-    left = elapsed / done * (total - done)
-    return f"Recording {name}: frame {done} of {total}, {_duration_text(left)} left"
+    return f"Recording {name}: frame {done} of {total}, " + (
+        "estimating…" if left is None else f"{_duration_text(left)} left")
 
 
 def _duration_text(seconds: float) -> str:

@@ -1239,9 +1239,10 @@ def test_the_record_progress_says_where_which_frame_and_the_time_left(qtbot, fig
     assert progress.labelText() == "Recording clip.gif: 6 frames" and progress.windowTitle() == "Record"
     qtbot.waitUntil(lambda: progress.labelText() == "Recording clip.gif: frame 6 of 6, 0 s left", timeout=60000)
     qtbot.waitUntil(lambda: fig10_window.animation._job_ended and not fig10_window.animation.job.isRunning())
-    assert progress_text("clip.gif", 0, 480, 0.0) == "Recording clip.gif: 480 frames"
-    assert progress_text("clip.gif", 120, 480, 80.0) == "Recording clip.gif: frame 120 of 480, 4 min 00 s left"
-    assert progress_text("clip.gif", 1, 10001, 1.0) == "Recording clip.gif: frame 1 of 10001, 2 h 46 min left"
+    assert progress_text("clip.gif", 0, 480, None) == "Recording clip.gif: 480 frames"
+    assert progress_text("clip.gif", 120, 480, 240.0) == "Recording clip.gif: frame 120 of 480, 4 min 00 s left"
+    assert progress_text("clip.gif", 1, 10001, 9999.0) == "Recording clip.gif: frame 1 of 10001, 2 h 46 min left"
+    assert progress_text("clip.gif", 1, 10001, None) == "Recording clip.gif: frame 1 of 10001, estimating…"
 
 
 def _drag_dial(qtbot, dial):
