@@ -20,7 +20,8 @@ through the document's undo stack.
   distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
   removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
-  about the cursor (zoomed out it spans every key). The playhead stands where
+  about the cursor (zoomed out it spans every key); zoomed in, Shift+wheel, a horizontal wheel or the middle
+  button's drag pans it (the curve view's with it), the time and the keys left as they are. The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
@@ -59,6 +60,8 @@ RULER_GAP = 12
 """Pixels at least between two of the ruler's labels."""
 ZOOM_STEP = 0.8
 """The strip's span is this times as long after one wheel notch in (1 / it out)."""
+PAN_STEP = 0.1
+"""The part of the strip's span one notch of Shift+wheel (or a horizontal wheel) pans it by."""
 MIN_SPAN = 0.01
 """The shortest span (s) the strip zooms to."""
 MIN_DURATION = 0.01
@@ -202,6 +205,7 @@ class KeyStrip(QWidget):
         self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
         self._drag: KeyDrag | None = None
         self._scrubbing = False
+        self._panning = None       # (x, span) at a middle-button press: the drag pans the time
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
         self.copied = None         # (target, value) of the key Ctrl+C copied ("wind": a velocity, m/s)
@@ -232,7 +236,8 @@ class KeyStrip(QWidget):
         self._fps = fps
         self.setStatusTip(f"Click or drag the ruler to scrub; drag a key to move it, onto whole frames at {fps:g} "
                           "fps (Make loop's and Record's rate), with Shift held anywhere; Esc puts it back, "
-                          "Delete removes it, the right button sets its interpolation")
+                          "Delete removes it, the right button sets its interpolation; the wheel zooms, "
+                          "Shift+wheel or a middle drag pans")
 
     def row_of(self, ref: KeyRef) -> int:
         return 0 if ref.kind == "wind" else ref.track + 1
@@ -304,6 +309,16 @@ class KeyStrip(QWidget):
         self.span_changed.emit()
         self.update()
 
+    def pan_by(self, seconds: float, span=None) -> None:
+        """Move the zoomed span (``span``, else the current one) ``seconds`` later (< 0: earlier), as far as
+        every key and the animation reach; zoomed out, nothing. The time and the keys stay as they are."""
+        if self._zoom is None:
+            return
+        start, end = span or self.span
+        self._zoom = self._within_full(start + seconds, end + seconds)
+        self.span_changed.emit()
+        self.update()
+
     def _within_full(self, start: float, end: float):
         """(start, end) moved inside the whole span, or None when it covers it."""
         first, last = self._full
@@ -314,9 +329,17 @@ class KeyStrip(QWidget):
         return start, start + width
 
     def wheelEvent(self, event):  # noqa: N802
-        notches = event.angleDelta().y() / 120.0
-        if notches:
-            self.zoom_at(event.position().x(), notches)
+        """The wheel (Ctrl+wheel too) zooms; Shift+wheel, a horizontal wheel or a touchpad's sideways
+        swipe pans, as Blender's and After Effects' timelines do (a notch up or left: earlier)."""
+        angle, pixels = event.angleDelta(), event.pixelDelta()
+        if event.modifiers() & Qt.ShiftModifier or angle.x() and not angle.y():
+            if pixels.x() and not event.modifiers() & Qt.ShiftModifier:      # a touchpad: the time follows it
+                self.pan_by(-pixels.x() * self._seconds_per_px())
+            else:
+                start, end = self.span
+                self.pan_by(-(angle.y() or angle.x()) / 120.0 * PAN_STEP * (end - start))
+        elif angle.y():
+            self.zoom_at(event.position().x(), angle.y() / 120.0)
 
     def select(self, ref) -> None:
         self._selected_key = None if ref is None else key_identity(self.document.design, ref)
@@ -425,6 +448,9 @@ class KeyStrip(QWidget):
                 self.select(ref)
                 self._key_menu(ref, event.globalPosition().toPoint())
             return
+        if event.button() == Qt.MiddleButton:
+            self._panning = (pos.x(), self.span)
+            return
         if event.button() != Qt.LeftButton:
             return
         if ref is not None:
@@ -440,7 +466,10 @@ class KeyStrip(QWidget):
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
         drag = self._drag
-        if drag is not None:
+        if self._panning is not None:        # the time under the press stays under the cursor
+            at, span = self._panning
+            self.pan_by((at - x) * self._seconds_per_px(), span)
+        elif drag is not None:
             if not self._drag_intact():
                 return
             if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
@@ -474,6 +503,9 @@ class KeyStrip(QWidget):
         return False
 
     def mouseReleaseEvent(self, event):  # noqa: N802
+        if event.button() == Qt.MiddleButton:
+            self._panning = None
+            return
         if self._drag is not None and self._drag_intact():
             self._drag = None
             self.document.end_merge()

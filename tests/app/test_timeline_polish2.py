@@ -26,6 +26,67 @@ def fig10(window):
     return window
 
 
+def _wheel(strip, x, angle, pixels=QPoint(0, 0), modifiers=Qt.NoModifier):
+    at = QPointF(x, 30)
+    QApplication.sendEvent(strip, QWheelEvent(at, QPointF(strip.mapToGlobal(at)), pixels, angle, Qt.NoButton,
+                                              modifiers, Qt.NoScrollPhase, False))
+
+
+def _middle(strip, kind, x, buttons):
+    at = QPointF(x, 30)
+    button = Qt.NoButton if kind == QEvent.MouseMove else Qt.MiddleButton
+    QApplication.sendEvent(strip, QMouseEvent(kind, at, strip.mapToGlobal(at), button, buttons, Qt.NoModifier))
+
+
+def test_the_zoomed_strip_pans_with_the_middle_drag_shift_wheel_and_a_sideways_wheel(fig10):
+    """Zoomed in, the strip could not be panned: only zoomed out and in again at the cursor. The middle
+    drag pans it (the time under the press stays under the cursor), Shift+wheel and a horizontal wheel a
+    tenth of the span a notch (up or left: earlier), a touchpad's sideways swipe by its pixels, the curve
+    view with it; the plain wheel and Ctrl+wheel zoom as before. The time, the keys and the undo stack
+    are left alone."""
+    strip, curve, view, document = fig10.timeline.strip, fig10.timeline.curve, fig10.view, fig10.document
+    view.set_time(7.0)
+    keys = all_keys(document.design)
+    full = strip.span
+    assert full == (0.0, 20.0)
+    _wheel(strip, strip.x_of(5.0), QPoint(0, 120 * 5))              # zoom in about 5 s: 0.8^5 = 0.328 of it
+    start, end = strip.span
+    width = end - start
+    assert width == pytest.approx(20 * 0.8 ** 5) and start > 0.0
+    _wheel(strip, 300, QPoint(0, -120), modifiers=Qt.ShiftModifier)           # a notch down: later
+    assert strip.span == pytest.approx((start + 0.1 * width, end + 0.1 * width))
+    assert curve.span() == strip.span                                          # the curve view with it
+    _wheel(strip, 300, QPoint(240, 0))                                         # two notches left: earlier
+    assert strip.span == pytest.approx((start - 0.1 * width, end - 0.1 * width))
+    _wheel(strip, 300, QPoint(-30, 0), pixels=QPoint(-45, 0))                 # a swipe: 45 px later
+    seconds_per_px = width / (strip.width() - 120 - 16)
+    assert strip.span[0] == pytest.approx(start - 0.1 * width + 45 * seconds_per_px)
+
+    before = strip.span
+    under = strip.t_of(500)
+    _middle(strip, QEvent.MouseButtonPress, 500, Qt.MiddleButton)
+    for x in (480, 450, 400):
+        _middle(strip, QEvent.MouseMove, x, Qt.MiddleButton)
+    _middle(strip, QEvent.MouseButtonRelease, 400, Qt.NoButton)
+    assert strip.span[1] - strip.span[0] == pytest.approx(width)
+    assert strip.t_of(400) == pytest.approx(under) and strip.span[0] > before[0]
+    _middle(strip, QEvent.MouseMove, 300, Qt.NoButton)                        # released: no more panning
+    assert strip.t_of(400) == pytest.approx(under)
+
+    for _ in range(40):                                                        # as far as the animation goes
+        _wheel(strip, 300, QPoint(0, -120), modifiers=Qt.ShiftModifier)
+    assert strip.span == pytest.approx((20.0 - width, 20.0))
+    _wheel(strip, 300, QPoint(0, -120), modifiers=Qt.ControlModifier)         # Ctrl+wheel zooms out
+    assert strip.span[1] - strip.span[0] == pytest.approx(width / 0.8)
+    assert view.t == 7.0 and all_keys(document.design) == keys and document.undo_stack.count() == 0
+    assert "Shift+wheel or a middle drag pans" in strip.statusTip()
+
+    for _ in range(10):
+        _wheel(strip, 300, QPoint(0, -120))                                    # zoomed out: nothing to pan
+    _wheel(strip, 300, QPoint(0, 120), modifiers=Qt.ShiftModifier)
+    assert strip.span == full
+
+
 def test_records_first_estimate_leaves_out_the_first_frames_setup():
     """Frame 1 took 1.6 s on llvmpipe (the renderer's setup with it), each later one 0.8 s: counting it in,
     frame 1 of 167 said '4 min 26 s left', twice the 2 min 12 s it took. Until two frames are done the
