@@ -21,7 +21,8 @@ through the document's undo stack.
   removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
   about the cursor (zoomed out it spans every key); zoomed in, Shift+wheel, a horizontal wheel or the middle
-  button's drag pans it (the curve view's with it), the time and the keys left as they are. The playhead stands where
+  button's drag pans it (the curve view's with it), the time and the keys left as they are. Its top left
+  corner says the frame of the time at :attr:`KeyStrip.fps` (:func:`frame_text`). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
@@ -234,6 +235,7 @@ class KeyStrip(QWidget):
     @fps.setter
     def fps(self, fps: float) -> None:
         self._fps = fps
+        self.update()           # the frame readout
         self.setStatusTip(f"Click or drag the ruler to scrub; drag a key to move it, onto whole frames at {fps:g} "
                           "fps (Make loop's and Record's rate), with Shift held anywhere; Esc puts it back, "
                           "Delete removes it, the right button sets its interpolation; the wheel zooms, "
@@ -400,6 +402,7 @@ class KeyStrip(QWidget):
             if t1 > t0:
                 p.fillRect(QRectF(self.x_of(t0), 0.0, self.x_of(t1) - self.x_of(t0), self.height()), outside)
         p.setPen(self.palette().text().color())
+        p.drawText(QPointF(4, RULER - 6), self.frame_readout())    # over the row labels, under the time box
         for x, rect, text in self.ruler_labels():
             p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
             p.drawText(QPointF(rect.left(), RULER - 6), text)
@@ -422,6 +425,12 @@ class KeyStrip(QWidget):
             p.setPen(playhead_pen(within))
             p.drawLine(QPointF(x, top), QPointF(x, bottom))
         p.end()
+
+    def frame_readout(self) -> str:
+        """The frame of the current time at :attr:`fps` (:func:`frame_text`), in the strip's top left corner
+        as After Effects shows it over its layer names: the bar beside the time box had no room left at a
+        1280 x 720 window (the 'tracks at' note was cut there, and the right column narrowed)."""
+        return frame_text(self.view.t, self.fps)
 
     def playhead(self) -> list[tuple[float, float, float, bool]]:
         """(x, top, bottom, within) of the playhead's lines: the wind's row at the time itself, the ruler
@@ -532,6 +541,10 @@ class KeyStrip(QWidget):
         time a drag left that the ruler does not show); '' elsewhere."""
         row = int((y - RULER) // ROW)
         rows = self.rows()
+        if y < RULER and x < LABEL_WIDTH:
+            return (f"{self.frame_readout()}: the frame the time is in at {self.fps:g} fps (Make loop's and "
+                    "Record's rate, the one dragged keys snap to and Ctrl+Left / Ctrl+Right step at); between "
+                    "frames with its tenths")
         if y < RULER or row >= len(rows):
             return ""
         ref = self.key_at(x, y)
@@ -874,6 +887,25 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     return spin
 
 
+ON_FRAME = 1e-6
+"""How near (in frames) a time must be to a whole frame to be on it (for stepping and the readout)."""
+WIDEST_FRAME = "frame 999999.9"
+"""The frame readout's widest text: it fits the strip's corner (LABEL_WIDTH) at any rate and time."""
+
+
+def frame_text(t: float, fps: float) -> str:
+    """The strip's frame readout: ``frame 287`` on a whole frame at ``fps`` (within :data:`ON_FRAME`),
+    else the frame the time ``t`` (s) is in with its tenths, floored (``frame 286.9`` at 286.96): never
+    the frame it has not reached (rounded, 286.96 read "287.0" while Ctrl+Left went to 286): the whole part
+    is where Ctrl+Left goes, the next frame where Ctrl+Right goes, and ``frame 286.0`` (just past it) is
+    told from ``frame 286`` (on it). Never wider than :data:`WIDEST_FRAME`: a frame of a million or more
+    (11.5 hours at 24 fps, 69 minutes at 240), or before -99999.9, in two digits (``frame 2.4e+06``)."""
+    frame = t * fps
+    near = round(frame)
+    text = f"frame {near}" if abs(frame - near) <= ON_FRAME else f"frame {np.floor(frame * 10) / 10:.1f}"
+    return text if -99999.9 <= frame < 1e6 else f"frame {frame:.2g}"
+
+
 def frame_step(t: float, fps: float, step: int) -> float:
     """The time (s) ``step`` frames at ``fps`` from ``t``: from a whole frame to the frame ``step`` on, from
     between frames (a time scrubbed or typed) to the whole frame on that side first, so frames counted
@@ -881,7 +913,7 @@ def frame_step(t: float, fps: float, step: int) -> float:
     format's times."""
     frame = t * fps
     near = round(frame)
-    if abs(frame - near) > 1e-6:      # between frames: the whole one that way is the first step
+    if abs(frame - near) > ON_FRAME:      # between frames: the whole one that way is the first step
         near = np.floor(frame) if step > 0 else np.ceil(frame)
     low = 0.0 if t >= 0.0 else -MAX_TIME
     return float(min(max((near + step) / fps, low), MAX_TIME))

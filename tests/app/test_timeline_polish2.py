@@ -87,6 +87,48 @@ def test_the_zoomed_strip_pans_with_the_middle_drag_shift_wheel_and_a_sideways_w
     assert strip.span == full
 
 
+def test_the_strip_shows_the_frame_of_the_time_at_the_key_rate(qtbot, fig10):
+    """The time box showed seconds only, where an animator counts frames (287 / 24 = 11.9583 s read
+    "11.958 s"). The strip's corner over the row labels says the frame at the rate keys snap to and
+    Ctrl+Left / Ctrl+Right step at (24 fps until Make loop or Record gives one), between frames with its
+    tenths floored (the frame it is in: Ctrl+Left goes to its whole part), and follows the time while
+    playing."""
+    from app.timeline import LABEL_WIDTH, WIDEST_FRAME, frame_text
+    from fogcore.format_fields import MAX_TIME
+
+    strip, view, panel = fig10.timeline.strip, fig10.view, fig10.timeline
+    assert strip.frame_readout() == "frame 0"
+    view.set_time(287 / 24)
+    assert strip.frame_readout() == "frame 287"
+    view.set_time(286.96 / 24)
+    assert strip.frame_readout() == "frame 286.9"                    # not 287.0: frame 287 is not reached
+    panel.step_frame(-1)                                             # Ctrl+Left
+    assert strip.frame_readout() == "frame 286"
+    fig10.animation.fps = 10                                         # as Record leaves it
+    assert strip.frame_readout() == "frame 119.1"                    # 286 / 24 s = 11.9167 s
+    view.set_time(-0.25)
+    assert strip.frame_readout() == "frame -2.5"
+
+    corner = lambda: strip.grab().toImage().copy(0, 0, LABEL_WIDTH, 18)
+    view.set_time(0.0)
+    player = panel.player
+    player._clock = clock = _Clock()
+    player.play()
+    clock.ms = 1234
+    player._tick()
+    player.pause()
+    assert view.t == pytest.approx(1.234) and strip.frame_readout() == "frame 12.3"
+    shown = corner()
+    view.set_time(0.0)
+    assert corner() != shown                                         # drawn again as the time goes
+
+    metrics = strip.fontMetrics()
+    assert metrics.horizontalAdvance(WIDEST_FRAME) <= LABEL_WIDTH - 8
+    for t in (MAX_TIME, -MAX_TIME, 41666.66, -4166.66, 0.5):
+        for fps in (0.001, 24, 240):
+            assert metrics.horizontalAdvance(frame_text(t, fps)) <= metrics.horizontalAdvance(WIDEST_FRAME), (t, fps)
+
+
 def test_records_first_estimate_leaves_out_the_first_frames_setup():
     """Frame 1 took 1.6 s on llvmpipe (the renderer's setup with it), each later one 0.8 s: counting it in,
     frame 1 of 167 said '4 min 26 s left', twice the 2 min 12 s it took. Until two frames are done the
