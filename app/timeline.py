@@ -204,6 +204,7 @@ class KeyStrip(QWidget):
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
         self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
+        self._deleted = None       # (the design before, the KeyIdentity) of the selected key Delete last removed
         self._drag: KeyDrag | None = None
         self._scrubbing = False
         self._panning = None       # (x, span) at a middle-button press: the drag pans the time
@@ -290,7 +291,9 @@ class KeyStrip(QWidget):
     def _on_design_change(self, design) -> None:
         keys = all_keys(design)
         if self.selected is not None:      # the same key, wherever its indices went (or none)
-            self.select(find_key(design, self._selected_key))
+            self._show_selected(find_key(design, self._selected_key))
+        elif self._deleted is not None and design is self._deleted[0]:    # its Delete undone: selected again
+            self._show_selected(find_key(design, self._deleted[1]))
         self._full = shown_span(design)   # kept: x_of runs for every key of every frame drawn
         if self._zoom is not None:
             self._zoom = self._within_full(*self._zoom)
@@ -344,6 +347,12 @@ class KeyStrip(QWidget):
             self.zoom_at(event.position().x(), angle.y() / 120.0)
 
     def select(self, ref) -> None:
+        """Select ``ref`` (None: none) as the user does (a click, a key jumped to, a paste): a Delete undone
+        after it no longer selects its key again."""
+        self._deleted = None
+        self._show_selected(ref)
+
+    def _show_selected(self, ref) -> None:
         self._selected_key = None if ref is None else key_identity(self.document.design, ref)
         if ref != self.selected:
             self.selected = ref
@@ -597,8 +606,11 @@ class KeyStrip(QWidget):
         self._say(f"{self.rows()[self.row_of(ref)]}: key back at {key_time(start, ref):.6g} s")
 
     def delete_selected(self) -> None:
-        ref, self.selected = self.selected, None
-        self.document.apply(delete_key(self.document.design, ref), "Delete key")
+        """Remove the selected key (one undo step); undoing it brings the very design back, and the key
+        is selected again, as a selected key stays selected through other undos."""
+        design, ref, self.selected = self.document.design, self.selected, None
+        self._deleted = (design, self._selected_key)
+        self.document.apply(delete_key(design, ref), "Delete key")
         self.key_selected.emit(None)
 
     def set_interpolation(self, ref: KeyRef, interpolation: str) -> None:

@@ -163,3 +163,27 @@ def test_a_cancelled_recording_says_so_in_a_sentence(qtbot, fig10_window, tmp_pa
     frames = int(message.split("holds the first ")[1].split()[0])
     assert ok and message == f"Recording cancelled: {tmp_path / 'long.mp4'} holds the first {frames} of 1000 frames"
     qtbot.waitUntil(lambda: fig10.statusBar().currentMessage() == message)
+
+
+def test_undoing_a_delete_selects_the_key_again(qtbot, fig10):
+    """Undo of a Delete brought the key back unselected, where a selected key stays selected through
+    other undos; redo deletes it again (none selected), and undo selects it again."""
+    strip, document = fig10.timeline.strip, fig10.document
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=strip.key_position(RIVER_MIST).toPoint())
+    assert strip.selected == RIVER_MIST
+    seen = []
+    strip.key_selected.connect(seen.append)
+    qtbot.keyClick(strip, Qt.Key_Delete)
+    assert strip.selected is None and [k.t for k in document.design.animation.tracks[1].keys] == [0.0, 20.0]
+    document.undo_stack.undo()
+    assert strip.selected == RIVER_MIST and fig10.timeline.curve.ref == RIVER_MIST
+    document.undo_stack.redo()
+    assert strip.selected is None
+    document.undo_stack.undo()
+    assert strip.selected == RIVER_MIST and seen == [None, RIVER_MIST, None, RIVER_MIST]
+    qtbot.mouseClick(strip, Qt.LeftButton, pos=QPoint(strip.width() - 20, strip.key_position(RIVER_MIST).toPoint().y() - 16))
+    assert strip.selected is None                                    # deselected by a click: an undo of
+    fig10.view.set_time(3.0)                                         # something else leaves it so
+    fig10.timeline.loop.setChecked(False)
+    document.undo_stack.undo()
+    assert strip.selected is None
