@@ -20,7 +20,9 @@ through the document's undo stack.
   distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
   removes it, the right button sets
   its track's interpolation (linear, step, smooth). The wheel zooms the time
-  about the cursor (zoomed out it spans every key). The playhead stands where
+  about the cursor (zoomed out it spans every key); zoomed in, Shift+wheel, a horizontal wheel or the middle
+  button's drag pans it (the curve view's with it), the time and the keys left as they are. Its top left
+  corner says the frame of the time at :attr:`KeyStrip.fps` (:func:`frame_text`). The playhead stands where
   each row reads its keys: over the ruler and the tracks at the time the
   tracks read (in a loop t modulo the duration), on the wind's row at t. Ctrl+C copies the selected
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
@@ -59,6 +61,8 @@ RULER_GAP = 12
 """Pixels at least between two of the ruler's labels."""
 ZOOM_STEP = 0.8
 """The strip's span is this times as long after one wheel notch in (1 / it out)."""
+PAN_STEP = 0.1
+"""The part of the strip's span one notch of Shift+wheel (or a horizontal wheel) pans it by."""
 MIN_SPAN = 0.01
 """The shortest span (s) the strip zooms to."""
 MIN_DURATION = 0.01
@@ -200,8 +204,10 @@ class KeyStrip(QWidget):
         self.document, self.view = document, view
         self.selected: KeyRef | None = None
         self._selected_key = None  # the KeyIdentity of the selected key, followed through edits
+        self._deleted = None       # (the design before, the KeyIdentity) of the selected key Delete last removed
         self._drag: KeyDrag | None = None
         self._scrubbing = False
+        self._panning = None       # (x, span) at a middle-button press: the drag pans the time
         self._shown = None         # (rows, keys, duration) last drawn
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
         self.copied = None         # (target, value) of the key Ctrl+C copied ("wind": a velocity, m/s)
@@ -230,9 +236,11 @@ class KeyStrip(QWidget):
     @fps.setter
     def fps(self, fps: float) -> None:
         self._fps = fps
+        self.update()           # the frame readout
         self.setStatusTip(f"Click or drag the ruler to scrub; drag a key to move it, onto whole frames at {fps:g} "
                           "fps (Make loop's and Record's rate), with Shift held anywhere; Esc puts it back, "
-                          "Delete removes it, the right button sets its interpolation")
+                          "Delete removes it, the right button sets its interpolation; the wheel zooms, "
+                          "Shift+wheel or a middle drag pans")
 
     def row_of(self, ref: KeyRef) -> int:
         return 0 if ref.kind == "wind" else ref.track + 1
@@ -283,7 +291,9 @@ class KeyStrip(QWidget):
     def _on_design_change(self, design) -> None:
         keys = all_keys(design)
         if self.selected is not None:      # the same key, wherever its indices went (or none)
-            self.select(find_key(design, self._selected_key))
+            self._show_selected(find_key(design, self._selected_key))
+        elif self._deleted is not None and design is self._deleted[0]:    # its Delete undone: selected again
+            self._show_selected(find_key(design, self._deleted[1]))
         self._full = shown_span(design)   # kept: x_of runs for every key of every frame drawn
         if self._zoom is not None:
             self._zoom = self._within_full(*self._zoom)
@@ -304,6 +314,16 @@ class KeyStrip(QWidget):
         self.span_changed.emit()
         self.update()
 
+    def pan_by(self, seconds: float, span=None) -> None:
+        """Move the zoomed span (``span``, else the current one) ``seconds`` later (< 0: earlier), as far as
+        every key and the animation reach; zoomed out, nothing. The time and the keys stay as they are."""
+        if self._zoom is None:
+            return
+        start, end = span or self.span
+        self._zoom = self._within_full(start + seconds, end + seconds)
+        self.span_changed.emit()
+        self.update()
+
     def _within_full(self, start: float, end: float):
         """(start, end) moved inside the whole span, or None when it covers it."""
         first, last = self._full
@@ -314,11 +334,25 @@ class KeyStrip(QWidget):
         return start, start + width
 
     def wheelEvent(self, event):  # noqa: N802
-        notches = event.angleDelta().y() / 120.0
-        if notches:
-            self.zoom_at(event.position().x(), notches)
+        """The wheel (Ctrl+wheel too) zooms; Shift+wheel, a horizontal wheel or a touchpad's sideways
+        swipe pans, as Blender's and After Effects' timelines do (a notch up or left: earlier)."""
+        angle, pixels = event.angleDelta(), event.pixelDelta()
+        if event.modifiers() & Qt.ShiftModifier or angle.x() and not angle.y():
+            if pixels.x() and not event.modifiers() & Qt.ShiftModifier:      # a touchpad: the time follows it
+                self.pan_by(-pixels.x() * self._seconds_per_px())
+            else:
+                start, end = self.span
+                self.pan_by(-(angle.y() or angle.x()) / 120.0 * PAN_STEP * (end - start))
+        elif angle.y():
+            self.zoom_at(event.position().x(), angle.y() / 120.0)
 
     def select(self, ref) -> None:
+        """Select ``ref`` (None: none) as the user does (a click, a key jumped to, a paste): a Delete undone
+        after it no longer selects its key again."""
+        self._deleted = None
+        self._show_selected(ref)
+
+    def _show_selected(self, ref) -> None:
         self._selected_key = None if ref is None else key_identity(self.document.design, ref)
         if ref != self.selected:
             self.selected = ref
@@ -377,6 +411,7 @@ class KeyStrip(QWidget):
             if t1 > t0:
                 p.fillRect(QRectF(self.x_of(t0), 0.0, self.x_of(t1) - self.x_of(t0), self.height()), outside)
         p.setPen(self.palette().text().color())
+        p.drawText(QPointF(4, RULER - 6), self.frame_readout())    # over the row labels, under the time box
         for x, rect, text in self.ruler_labels():
             p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
             p.drawText(QPointF(rect.left(), RULER - 6), text)
@@ -399,6 +434,12 @@ class KeyStrip(QWidget):
             p.setPen(playhead_pen(within))
             p.drawLine(QPointF(x, top), QPointF(x, bottom))
         p.end()
+
+    def frame_readout(self) -> str:
+        """The frame of the current time at :attr:`fps` (:func:`frame_text`), in the strip's top left corner
+        as After Effects shows it over its layer names: the bar beside the time box had no room left at a
+        1280 x 720 window (the 'tracks at' note was cut there, and the right column narrowed)."""
+        return frame_text(self.view.t, self.fps)
 
     def playhead(self) -> list[tuple[float, float, float, bool]]:
         """(x, top, bottom, within) of the playhead's lines: the wind's row at the time itself, the ruler
@@ -425,6 +466,9 @@ class KeyStrip(QWidget):
                 self.select(ref)
                 self._key_menu(ref, event.globalPosition().toPoint())
             return
+        if event.button() == Qt.MiddleButton:
+            self._panning = (pos.x(), self.span)
+            return
         if event.button() != Qt.LeftButton:
             return
         if ref is not None:
@@ -440,7 +484,10 @@ class KeyStrip(QWidget):
     def mouseMoveEvent(self, event):  # noqa: N802
         x = event.position().x()
         drag = self._drag
-        if drag is not None:
+        if self._panning is not None:        # the time under the press stays under the cursor
+            at, span = self._panning
+            self.pan_by((at - x) * self._seconds_per_px(), span)
+        elif drag is not None:
             if not self._drag_intact():
                 return
             if not drag.moving and abs(x - drag.x) < QApplication.startDragDistance():
@@ -474,6 +521,9 @@ class KeyStrip(QWidget):
         return False
 
     def mouseReleaseEvent(self, event):  # noqa: N802
+        if event.button() == Qt.MiddleButton:
+            self._panning = None
+            return
         if self._drag is not None and self._drag_intact():
             self._drag = None
             self.document.end_merge()
@@ -500,6 +550,10 @@ class KeyStrip(QWidget):
         time a drag left that the ruler does not show); '' elsewhere."""
         row = int((y - RULER) // ROW)
         rows = self.rows()
+        if y < RULER and x < LABEL_WIDTH:
+            return (f"{self.frame_readout()}: the frame the time is in at {self.fps:g} fps (Make loop's and "
+                    "Record's rate, the one dragged keys snap to and Ctrl+Left / Ctrl+Right step at); between "
+                    "frames with its tenths")
         if y < RULER or row >= len(rows):
             return ""
         ref = self.key_at(x, y)
@@ -552,8 +606,11 @@ class KeyStrip(QWidget):
         self._say(f"{self.rows()[self.row_of(ref)]}: key back at {key_time(start, ref):.6g} s")
 
     def delete_selected(self) -> None:
-        ref, self.selected = self.selected, None
-        self.document.apply(delete_key(self.document.design, ref), "Delete key")
+        """Remove the selected key (one undo step); undoing it brings the very design back, and the key
+        is selected again, as a selected key stays selected through other undos."""
+        design, ref, self.selected = self.document.design, self.selected, None
+        self._deleted = (design, self._selected_key)
+        self.document.apply(delete_key(design, ref), "Delete key")
         self.key_selected.emit(None)
 
     def set_interpolation(self, ref: KeyRef, interpolation: str) -> None:
@@ -842,6 +899,25 @@ def _seconds_spin(low: float, decimals: int, slot) -> NumberBox:
     return spin
 
 
+ON_FRAME = 1e-6
+"""How near (in frames) a time must be to a whole frame to be on it (for stepping and the readout)."""
+WIDEST_FRAME = "frame 999999.9"
+"""The frame readout's widest text: it fits the strip's corner (LABEL_WIDTH) at any rate and time."""
+
+
+def frame_text(t: float, fps: float) -> str:
+    """The strip's frame readout: ``frame 287`` on a whole frame at ``fps`` (within :data:`ON_FRAME`),
+    else the frame the time ``t`` (s) is in with its tenths, floored (``frame 286.9`` at 286.96): never
+    the frame it has not reached (rounded, 286.96 read "287.0" while Ctrl+Left went to 286): the whole part
+    is where Ctrl+Left goes, the next frame where Ctrl+Right goes, and ``frame 286.0`` (just past it) is
+    told from ``frame 286`` (on it). Never wider than :data:`WIDEST_FRAME`: a frame of a million or more
+    (11.5 hours at 24 fps, 69 minutes at 240), or before -99999.9, in two digits (``frame 2.4e+06``)."""
+    frame = t * fps
+    near = round(frame)
+    text = f"frame {near}" if abs(frame - near) <= ON_FRAME else f"frame {np.floor(frame * 10) / 10:.1f}"
+    return text if -99999.9 <= frame < 1e6 else f"frame {frame:.2g}"
+
+
 def frame_step(t: float, fps: float, step: int) -> float:
     """The time (s) ``step`` frames at ``fps`` from ``t``: from a whole frame to the frame ``step`` on, from
     between frames (a time scrubbed or typed) to the whole frame on that side first, so frames counted
@@ -849,7 +925,7 @@ def frame_step(t: float, fps: float, step: int) -> float:
     format's times."""
     frame = t * fps
     near = round(frame)
-    if abs(frame - near) > 1e-6:      # between frames: the whole one that way is the first step
+    if abs(frame - near) > ON_FRAME:      # between frames: the whole one that way is the first step
         near = np.floor(frame) if step > 0 else np.ceil(frame)
     low = 0.0 if t >= 0.0 else -MAX_TIME
     return float(min(max((near + step) / fps, low), MAX_TIME))
