@@ -438,18 +438,16 @@ def load(path) -> FogDesign:
 
 def _load(path: Path) -> FogDesign:
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise DesignError(f"{path}: /: the file is {size} bytes; at most {MAX_FILE_BYTES} are read")
-        data = path.read_bytes()
-    except DesignError:
-        raise
+        with path.open("rb") as file:
+            data = file.read(MAX_FILE_BYTES + 1)    # no more: a device (/dev/zero) or a pipe has no size to stat
     except FileNotFoundError:
         raise DesignError(f"{path}: no such file; check the path") from None
     except IsADirectoryError:
         raise DesignError(f"{path}: is a folder; give a .json design file") from None
     except OSError as error:
         raise DesignError(cannot_read(path, error)) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise DesignError(f"{path}: /: the file is larger than {MAX_FILE_BYTES} bytes; at most {MAX_FILE_BYTES} are read")
     return loads(data, str(path))
 
 

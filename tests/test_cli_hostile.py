@@ -1,0 +1,51 @@
+"""Hostile input on the command line (a pass over every subcommand with files and values made to
+break it, ``/tmp/badinput/fuzz.py`` in the badinput branch's report): each case here once ended in a
+traceback, an ``internal error`` (exit 3), a message of several lines or one naming neither the file
+nor the flag. Run as processes through ``python -m fogcore.cli``, what the ``fogdesign`` entry point
+calls, so that whatever a library prints counts.
+"""
+import resource
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = str(ROOT / "scenes" / "countryside.json")
+GOOD = str(ROOT / "scenes" / "fig8-point-potentials.json")
+MEMORY = 2 << 30
+"""The data limit of each run (RLIMIT_DATA): a reader that takes what it is given without end fails
+fast with a MemoryError instead of filling the machine."""
+
+
+def _limit_memory():
+    resource.setrlimit(resource.RLIMIT_DATA, (MEMORY, MEMORY))
+
+
+def fogdesign(*argv, cwd=None):
+    """(exit status, stderr) of ``fogdesign ARGV`` as a process."""
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", *map(str, argv)], capture_output=True,
+                            text=True, timeout=120, cwd=cwd, preexec_fn=_limit_memory, stdin=subprocess.DEVNULL)
+    return result.returncode, result.stderr
+
+
+def one_line(err: str) -> str:
+    assert "Traceback" not in err and "internal error" not in err, err
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    return lines[0]
+
+
+def filled(argv, **names):
+    return [a.format(**names) for a in argv]
+
+
+@pytest.mark.parametrize("argv", [["validate", "{design}"], ["export", "glsl", "{design}", "--out", "{tmp}/f.glsl"]],
+                         ids=lambda a: a[0])
+def test_a_design_that_never_ends_is_refused_at_the_size_limit(tmp_path, argv):
+    """/dev/zero (a device: its size reads 0) was read whole, until memory ran out: exit 3, MemoryError."""
+    code, err = fogdesign(*filled(argv, design="/dev/zero", tmp=tmp_path))
+    line = one_line(err)
+    assert code == 1, err
+    assert "/dev/zero" in line and "16777216" in line, line
