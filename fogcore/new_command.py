@@ -13,6 +13,7 @@ no --out, an --out that is a folder or in a folder that does not exist).
 """
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -45,7 +46,7 @@ def register(subparsers) -> None:
 def _check_out(args) -> None:
     """Exit 2 (through argparse) for an ``--out`` that is a folder or in a folder that does not exist."""
     out = Path(args.out)
-    if out.is_dir():
+    if os.path.isdir(out):      # (Path.is_dir raises for a name too long: that write fails, exit 1, in _write)
         args.parser.error(f"--out {args.out!r}: is a folder; give the design file to write")
     if not out.parent.is_dir():
         args.parser.error(f"--out {args.out!r}: the folder {str(out.parent)!r} does not exist; create it first")

@@ -49,3 +49,22 @@ def test_a_design_that_never_ends_is_refused_at_the_size_limit(tmp_path, argv):
     line = one_line(err)
     assert code == 1, err
     assert "/dev/zero" in line and "16777216" in line, line
+
+
+LONG = "x" * 300        # one name longer than a file system allows (255 bytes): ENAMETOOLONG
+
+
+@pytest.mark.parametrize("argv", [
+    ["new", "--out", "{out}"],
+    ["fit", GOOD, "--scene", SCENE, "--out", "{out}"],
+], ids=lambda a: a[0])
+def test_an_out_name_too_long_for_the_file_system_is_one_line(tmp_path, argv):
+    """new and fit asked Path.is_dir() whether --out was a folder, which raises for a name too long
+    (only 'not there' is an answer): internal error, exit 3. It is a write that fails: exit 1, the
+    system's words."""
+    out = tmp_path / f"{LONG}.json"
+    code, err = fogdesign(*filled(argv, out=out))
+    line = one_line(err)
+    assert code == 1, err
+    assert str(out) in line and "File name too long" in line, line
+    assert list(tmp_path.iterdir()) == []
