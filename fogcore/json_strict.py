@@ -13,6 +13,7 @@ pointer, what is wrong, the fix), so a mistake reads the same in a design as in 
 from __future__ import annotations
 
 import json
+import re
 import sys
 
 __all__ = ["DuplicateKey", "Unreadable", "loads", "parse"]
@@ -38,7 +39,7 @@ def parse(text: str | bytes, source: str, kind: str):
             raise Unreadable(f"{source}: /: binary data, not UTF-8 text ({error.reason} at byte "
                              f"{error.start}); a {kind} is a UTF-8 JSON file", not_json=True) from None
     try:
-        return loads(text)
+        document = loads(text)
     except DuplicateKey as error:
         raise Unreadable(f"{source}: {error}; keep one of them (JSON readers would silently take the last)",
                          not_json=False) from None
@@ -51,6 +52,41 @@ def parse(text: str | bytes, source: str, kind: str):
     except ValueError:              # Python's limit on the digits of an integer (sys.get_int_max_str_digits)
         raise Unreadable(f"{source}: /: a number has more than {sys.get_int_max_str_digits()} digits; "
                          "write it with fewer (e.g. 1e300)", not_json=False) from None
+    surrogate = _lone_surrogate(document) if LONE_SURROGATE_ESCAPE.search(text) else None
+    if surrogate is not None:
+        raise Unreadable(f"{source}: {surrogate}: the string holds half of a UTF-16 surrogate pair "
+                         "(an escape \\ud800 to \\udfff alone), which UTF-8 cannot hold, so it could not be written "
+                         "back; write the character itself", not_json=False)
+    return document
+
+
+LONE_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
+"""The escape of a UTF-16 surrogate: json.loads joins a pair into one character and leaves one alone
+as it is, a str no UTF-8 writer takes (an export's, a save's)."""
+
+
+def _lone_surrogate(document) -> str | None:
+    """The JSON pointer of the first string (a key or a value) of ``document`` that holds a lone
+    surrogate, or None."""
+    stack = [(document, "")]
+    while stack:
+        node, pointer = stack.pop()
+        children = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+        for key, child in children:
+            here = f"{pointer}/{_token(key)}"
+            for text in (key, child):
+                if isinstance(text, str) and not _utf8(text):
+                    return here.encode("utf-8", "backslashreplace").decode("ascii")
+            stack.append((child, here))
+    return None
+
+
+def _utf8(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 class DuplicateKey(ValueError):
@@ -100,5 +136,10 @@ def _object_pointers(document) -> dict:
             continue
         for key, child in children:
             if isinstance(child, (dict, list)):     # (a number's pointer is never asked for)
-                stack.append((child, f"{pointer}/{str(key).replace('~', '~0').replace('/', '~1')}"))
+                stack.append((child, f"{pointer}/{_token(key)}"))
     return pointers
+
+
+def _token(key) -> str:
+    """A JSON pointer's reference token (RFC 6901) for a key or an index."""
+    return str(key).replace("~", "~0").replace("/", "~1")

@@ -68,3 +68,33 @@ def test_an_out_name_too_long_for_the_file_system_is_one_line(tmp_path, argv):
     assert code == 1, err
     assert str(out) in line and "File name too long" in line, line
     assert list(tmp_path.iterdir()) == []
+
+
+SURROGATE_DESIGN = ('{"format": "fogdesign", "version": 1, "name": "fog \\ud800", "terms": '
+                    '[{"type": "constant", "weight": 0.01}]}')
+"""A design whose name is the JSON escape of half a surrogate pair: json.loads keeps it as a str that
+no UTF-8 writer takes."""
+
+
+@pytest.mark.parametrize("argv", [
+    ["validate", "{design}"],
+    ["export", "mitsuba", "{design}", "--scene", SCENE, "--resolution", "4", "--out", "{tmp}/mi"],
+    ["export", "threejs", "{design}", "--scene", SCENE, "--out", "{tmp}/page"],
+], ids=lambda a: a[1] if a[0] == "export" else a[0])
+def test_a_lone_surrogate_escape_is_refused_at_load_with_its_place(tmp_path, argv):
+    """validate called it valid; mitsuba's scene.xml and three.js's page, written as UTF-8, failed on
+    it: internal error, UnicodeEncodeError, exit 3."""
+    design = tmp_path / "d.json"
+    design.write_text(SURROGATE_DESIGN)
+    code, err = fogdesign(*filled(argv, design=design, tmp=tmp_path))
+    line = one_line(err)
+    assert code == 1, err
+    assert f"{design}: /name: " in line and "surrogate" in line, line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.json"]
+
+
+def test_a_surrogate_pair_escape_is_one_character_and_loads(tmp_path):
+    design = tmp_path / "d.json"
+    design.write_text(SURROGATE_DESIGN.replace("\\ud800", "\\ud83c\\udf2b"))     # U+1F32B FOG
+    code, err = fogdesign("validate", design)
+    assert code == 0 and err == "", err
