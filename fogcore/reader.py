@@ -202,8 +202,11 @@ class Reader:
 
 
 def escape(token: str) -> str:
-    """A JSON Pointer reference token for ``token`` (RFC 6901)."""
-    return str(token).replace("~", "~0").replace("/", "~1")
+    """A JSON Pointer reference token for ``token`` (RFC 6901) as a message shows it: a character that
+    does not print (a newline, an escape sequence's ESC) as its Python escape, so that the message stays
+    one line and cannot drive the terminal."""
+    token = str(token).replace("~", "~0").replace("/", "~1")
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in token)
 
 
 def _choices(choices) -> str:

@@ -14,6 +14,7 @@ from .design import FogDesign
 from .families.polynomial import Polynomial
 from .families.term import Term
 from .format_fields import TOP_FIELD_NAMES
+from .reader import escape
 
 SEAM_TOLERANCE = 1e-9
 """Relative jump at a periodic polynomial's tile boundary that is reported."""
@@ -119,9 +120,9 @@ def validate(design: FogDesign) -> list[Warning]:
         for key, _ in term.extra:
             hint = difflib.get_close_matches(key, known, n=1)
             warnings.append(Warning(
-                f"/terms/{i}/{key}",
+                f"/terms/{i}/{escape(key)}",
                 "unknown field, kept as is" + (f" (did you mean {hint[0]!r}?)" if hint else "")))
     for key, _ in design.extra:
         hint = difflib.get_close_matches(key, TOP_FIELD_NAMES, n=1)
-        warnings.append(Warning(f"/{key}", "unknown field, kept as is" + (f" (did you mean {hint[0]!r}?)" if hint else "")))
+        warnings.append(Warning(f"/{escape(key)}", "unknown field, kept as is" + (f" (did you mean {hint[0]!r}?)" if hint else "")))
     return warnings

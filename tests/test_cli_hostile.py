@@ -98,3 +98,29 @@ def test_a_surrogate_pair_escape_is_one_character_and_loads(tmp_path):
     design.write_text(SURROGATE_DESIGN.replace("\\ud800", "\\ud83c\\udf2b"))     # U+1F32B FOG
     code, err = fogdesign("validate", design)
     assert code == 0 and err == "", err
+
+
+KEY = "bad\nkey\x1b[31m"
+"""An unknown field's name with a newline and a terminal escape sequence (ESC [ 31 m: red text)."""
+
+
+@pytest.mark.parametrize("argv, stream", [
+    (["validate", "{design}"], "stdout"),
+    (["export", "glsl", "{design}", "--out", "{tmp}/f.glsl"], "stderr"),
+], ids=["validate", "export"])
+@pytest.mark.parametrize("where", ["top", "term"])
+def test_an_unknown_fields_odd_name_is_warned_about_in_one_printable_line(tmp_path, argv, stream, where):
+    """The warning printed the name as it is: two lines, the second turning the terminal red."""
+    import json
+
+    doc = {"format": "fogdesign", "version": 1, "terms": [{"type": "constant", "weight": 0.01}]}
+    (doc if where == "top" else doc["terms"][0])[KEY] = 1
+    design = tmp_path / "d.json"
+    design.write_text(json.dumps(doc))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", *filled(argv, design=design, tmp=tmp_path)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    warnings = [line for line in getattr(result, stream).splitlines() if ": warning: " in line]
+    pointer = "/bad\\nkey\\x1b[31m" if where == "top" else "/terms/0/bad\\nkey\\x1b[31m"
+    assert len(warnings) == 1 and f"warning: {pointer}: unknown field, kept as is" in warnings[0], warnings
+    assert "\x1b" not in result.stdout + result.stderr
