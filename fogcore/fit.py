@@ -299,6 +299,17 @@ def fit_to_scene(design: FogDesign, from_bounds, to_bounds) -> FogDesign:
 
 def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
     """``design`` with ``fit`` applied to its positions, lengths and extinctions (module docstring)."""
+    try:
+        return io.from_dict(fitted_document(design, fit), source=f"<{design.name or 'design'} fitted to the scene>")
+    except DesignError as error:
+        # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units)
+        raise DesignError([f"{problem} (the fit scales lengths by {fit.horizontal:.4g}); fit the design to a scene "
+                           "nearer its own size" for problem in error.problems]) from None
+
+
+def fitted_document(design: FogDesign, fit: SceneFit) -> dict:
+    """The design document (``io.to_dict(complete=True)``'s) of ``design`` with ``fit`` applied, not yet
+    loaded: its numbers may leave the format's bounds."""
     original = io.to_dict(design, complete=True)
     fitted = copy.deepcopy(original)
     pointers = [["terms", str(i), name] for i, term in enumerate(original["terms"]) for name in term]
@@ -318,12 +329,7 @@ def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
         if kind is not None:
             for key in track["keys"]:
                 key["value"] = _value(fit, kind, key["value"], rest, term)
-    try:
-        return io.from_dict(fitted, source=f"<{design.name or 'design'} fitted to the scene>")
-    except DesignError as error:
-        # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units)
-        raise DesignError([f"{problem} (the fit scales lengths by {fit.horizontal:.4g}); fit the design to a scene "
-                           "nearer its own size" for problem in error.problems]) from None
+    return fitted
 
 
 def _value(fit: SceneFit, kind, value, rest, term):

@@ -124,3 +124,16 @@ def test_an_unknown_fields_odd_name_is_warned_about_in_one_printable_line(tmp_pa
     pointer = "/bad\\nkey\\x1b[31m" if where == "top" else "/terms/0/bad\\nkey\\x1b[31m"
     assert len(warnings) == 1 and f"warning: {pointer}: unknown field, kept as is" in warnings[0], warnings
     assert "\x1b" not in result.stdout + result.stderr
+
+
+@pytest.mark.parametrize("fmt", ["glsl", "wgsl"])
+def test_an_origin_so_far_that_the_fog_leaves_the_bounds_names_the_design_and_the_flag(tmp_path, fmt):
+    """The moved design's problem read '<... fitted to the scene>: ...; fit the design to a scene nearer its
+    own size', naming neither the file nor --origin, and telling to fit a scene the command never read."""
+    out = tmp_path / f"f.{fmt}"
+    code, err = fogdesign("export", fmt, GOOD, "--origin=1e30,0,0", "--out", out)
+    line = one_line(err)
+    assert code == 1, err
+    assert line.startswith(f"fogdesign: {GOOD}: relative to the world point (1"), line
+    assert "is out of range" in line and "give --origin a point nearer the fog" in line, line
+    assert "fitted to the scene" not in line and not out.exists()

@@ -130,9 +130,12 @@ def local_design(design, origin):
     its centres, points, bases, phases and offsets and their tracks' keys with it, so that its fog at ``x - origin``
     is ``design``'s at ``x`` at every time, the wind included (f within 1e-9 by the numpy model). That holds for a
     design without :func:`unmovable_tracks`; with one, the moved layers' phase is the one of the field's value in
-    the design file, not of the track's. ``design`` itself for the world origin."""
-    from ..fit import SceneFit, apply_fit
+    the design file, not of the track's. ``design`` itself for the world origin. DesignError, each problem
+    naming the point, where a moved value leaves the format's bounds (a point 1e30 away)."""
+    from .. import io
+    from ..fit import SceneFit, fitted_document
 
     if is_world(origin):
         return design
-    return apply_fit(design, SceneFit(np.asarray(origin, np.float64), np.zeros(3), np.ones(3)))
+    moved = fitted_document(design, SceneFit(np.asarray(origin, np.float64), np.zeros(3), np.ones(3)))
+    return io.from_dict(moved, source=f"relative to the world point {origin_text(origin)}")

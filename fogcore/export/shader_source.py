@@ -104,6 +104,7 @@ def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", 
     the moved design's); :class:`~fogcore.export.timeline.ExportError` for a design with
     :func:`~fogcore.export.local_frame.unmovable_tracks`. The world origin or None: the text as without. ``up``: the
     up axis of the mesh file of the scene ``origin`` was taken from, whose axes the header names the point in too."""
+    from ..errors import DesignError
     from .local_frame import is_world, local_design, unmovable_tracks
     from .timeline import ExportError
 
@@ -115,7 +116,11 @@ def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", 
             raise ExportError(f"its track {blockers[0]} turns layers anchored at the world origin, which a local "
                               "frame cannot carry; export it without --origin (in world coordinates, as coarse as "
                               "float32 is far out)")
-        design = local_design(design, origin)
+        try:
+            design = local_design(design, origin)
+        except DesignError as error:       # the point is so far from the fog that its positions leave the bounds
+            raise ExportError(str(DesignError([f"{problem}; give --origin a point nearer the fog, or export without it"
+                                               for problem in error.problems]))) from None
     emitter_class = LANGUAGES[language][0]
     tree = program(design, prefix) if tree is None else tree
     text = header(design, language, source, prefix, origin, up) + emitter_class(tree).emit()
