@@ -135,5 +135,5 @@ def test_an_origin_so_far_that_the_fog_leaves_the_bounds_names_the_design_and_th
     line = one_line(err)
     assert code == 1, err
     assert line.startswith(f"fogdesign: {GOOD}: relative to the world point (1"), line
-    assert "is out of range" in line and "give --origin a point nearer the fog" in line, line
+    assert "is out of range" in line and "take a world point nearer the fog as the origin (--origin)" in line, line
     assert "fitted to the scene" not in line and not out.exists()

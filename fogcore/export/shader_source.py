@@ -119,8 +119,8 @@ def emit(design, language: str, source: str = "<design>", prefix: str = "fog_", 
         try:
             design = local_design(design, origin)
         except DesignError as error:       # the point is so far from the fog that its positions leave the bounds
-            raise ExportError(str(DesignError([f"{problem}; give --origin a point nearer the fog, or export without it"
-                                               for problem in error.problems]))) from None
+            fix = "take a world point nearer the fog as the origin (--origin), or export in world coordinates"
+            raise ExportError(str(DesignError([f"{problem}; {fix}" for problem in error.problems]))) from None
     emitter_class = LANGUAGES[language][0]
     tree = program(design, prefix) if tree is None else tree
     text = header(design, language, source, prefix, origin, up) + emitter_class(tree).emit()
