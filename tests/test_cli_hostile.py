@@ -137,3 +137,11 @@ def test_an_origin_so_far_that_the_fog_leaves_the_bounds_names_the_design_and_th
     assert line.startswith(f"fogdesign: {GOOD}: relative to the world point (1"), line
     assert "is out of range" in line and "take a world point nearer the fog as the origin (--origin)" in line, line
     assert "fitted to the scene" not in line and not out.exists()
+
+
+def test_an_empty_bounds_is_a_bad_flag_not_the_default_box(tmp_path):
+    """``--bounds=`` (a variable that expanded to nothing) baked the default box without a word."""
+    code, err = fogdesign("export", "volume", GOOD, "--resolution", "4", "--bounds=", "--out", tmp_path / "v")
+    line = one_line(err)
+    assert code == 2 and line.startswith("fogdesign: --bounds '': give 6 finite numbers"), err
+    assert not (tmp_path / "v").exists()

@@ -63,7 +63,7 @@ def _run(args) -> int:
     times, resolution = read_times_and_resolution(args)
     formats = parse_formats(args.format)
     out = check_out_folder(args.out)
-    bounds = parse_bounds(args.bounds) if args.bounds else None
+    bounds = parse_bounds(args.bounds) if args.bounds is not None else None     # (--bounds= is a bad box too)
     design = load_design(args.design)
     bounds, note = (bounds, "") if bounds is not None else default_bounds(design, times, args.scene, args.design,
                                                                           args.up)
