@@ -145,3 +145,11 @@ def test_an_empty_bounds_is_a_bad_flag_not_the_default_box(tmp_path):
     line = one_line(err)
     assert code == 2 and line.startswith("fogdesign: --bounds '': give 6 finite numbers"), err
     assert not (tmp_path / "v").exists()
+
+
+def test_threejs_refuses_an_empty_out_rather_than_take_the_current_folder(tmp_path):
+    """``--out ""`` is Path("") (the current folder), which an empty working folder let the page fill."""
+    code, err = fogdesign("export", "threejs", GOOD, "--scene", SCENE, "--out", "", cwd=tmp_path)
+    line = one_line(err)
+    assert code == 2 and line == "fogdesign: --out '': no folder named; give the folder to write the page into", err
+    assert list(tmp_path.iterdir()) == []

@@ -226,6 +226,8 @@ def run(args) -> int:
         prefix = check_prefix(args.prefix)
         size = parse_size(args.size, "--size", MAX_IMAGE_SIDE)
         out = Path(args.out)
+        if not args.out.strip():        # Path("") is the current folder, which the page would replace whole
+            raise UsageError(f"--out {args.out!r}: no folder named; give the folder to write the page into")
         if out.exists() and not out.is_dir():
             raise UsageError(f"--out {args.out!r}: is a file; give a folder (it is created, or an earlier export replaced)")
         if not out.parent.is_dir():
