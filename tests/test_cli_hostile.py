@@ -153,3 +153,23 @@ def test_threejs_refuses_an_empty_out_rather_than_take_the_current_folder(tmp_pa
     line = one_line(err)
     assert code == 2 and line == "fogdesign: --out '': no folder named; give the folder to write the page into", err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("fmt", ["volume", "mitsuba"])
+def test_folder_exports_refuse_an_empty_out_rather_than_fill_the_current_folder(tmp_path, fmt):
+    """``--out ""`` is Path("") (the current folder): export mitsuba wrote scene.xml, meshes/ and density.vol
+    into the folder the command ran in."""
+    code, err = fogdesign("export", fmt, GOOD, "--scene", SCENE, "--resolution", "4", "--out", "", cwd=tmp_path)
+    line = one_line(err)
+    assert code == 2 and line.startswith("fogdesign: --out '': no folder named; give the folder to write into"), err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("prefix", ["gl", "gl_"])
+def test_a_prefix_glsl_reserves_is_a_bad_flag(tmp_path, prefix):
+    """``--prefix gl_`` named the functions gl_density ..., which GLSL reserves: the file did not compile."""
+    out = tmp_path / "f.glsl"
+    code, err = fogdesign("export", "glsl", GOOD, "--prefix", prefix, "--out", out)
+    line = one_line(err)
+    assert code == 2 and "GLSL reserves every name that starts with gl_" in line, err
+    assert not out.exists()

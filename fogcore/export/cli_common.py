@@ -111,7 +111,10 @@ def read_times_and_resolution(args, single_time: bool = False):
 
 
 def check_out_folder(text: str, flag: str = "--out") -> Path:
-    """The output folder (created later if missing); a file there is a bad flag."""
+    """The output folder (created later if missing); a file there, or no name at all (``Path("")`` is the
+    current folder, which the export would fill), is a bad flag."""
+    if not text.strip():
+        raise GridError(f"{flag} {text!r}: no folder named; give the folder to write into (it is created if missing)")
     out = Path(text)
     if out.exists() and not out.is_dir():
         raise GridError(f"{flag} {text!r}: is a file; give a folder (it is created if missing)")

@@ -79,7 +79,11 @@ def parse_origin(args):
 def check_prefix(text: str) -> str:
     if not _PREFIX.match(text):
         raise UsageError(f"--prefix {text!r}: give letters and digits starting with a letter, e.g. mist_")
-    return text.rstrip("_") + "_"
+    prefix = text.rstrip("_") + "_"
+    if prefix == "gl_":
+        raise UsageError(f"--prefix {text!r}: GLSL reserves every name that starts with gl_, so the functions "
+                         "would not compile; give another, e.g. mist_")
+    return prefix
 
 
 def check_suffix(fmt: str, out: Path, what: str | None = None) -> None:
