@@ -3,7 +3,6 @@ Shift+wheel, a horizontal wheel), the frame readout, Record's first estimate of 
 line, and a deleted key selected again when its Delete is undone."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
@@ -12,18 +11,10 @@ from PySide6.QtWidgets import QApplication
 
 from fogcore.keyframes import KeyRef, all_keys
 from test_time_editor import _Clock, fig10_window  # noqa: F401 (the player's clock; fig10 over the bridge, drawn)
+from test_timeline_qa2 import FIG10, fig10  # noqa: F401 (fig10 over the countryside, its strip 900 px wide)
 
-FIG10 = Path(__file__).resolve().parents[2] / "scenes" / "fig10-bridge-wind.json"
 RIVER_MIST = KeyRef("track", 1, 1)
 """fig10's river mist weight, its key at 10 s."""
-
-
-@pytest.fixture
-def fig10(window):
-    window.open_design(FIG10)
-    window.show()
-    window.timeline.strip.resize(900, window.timeline.strip.minimumHeight())
-    return window
 
 
 def _wheel(strip, x, angle, pixels=QPoint(0, 0), modifiers=Qt.NoModifier):
