@@ -14,7 +14,8 @@ through the document's undo stack.
   stops at the duration. A time set while playing (the ruler, the time box) is
   played on from.
 * :class:`KeyStrip`: a ruler (click or drag: scrub, onto a key's time within its diamond), one row for the wind's
-  keys and one per track (many scroll), keys drawn as diamonds. Click a key to select it (beside the keys:
+  keys and one per track (many scroll, under the ruler, which stays put; a row added is scrolled to:
+  :meth:`TimelinePanel.show_row`), keys drawn as diamonds. Click a key to select it (beside the keys:
   none selected, and scrub),
   drag it in time (one undo step; by the drag from where it is, once the press moves the platform's drag
   distance; Esc puts it back; it lands on whole frames at :attr:`KeyStrip.fps`, with Shift anywhere), Delete
@@ -198,6 +199,8 @@ class KeyStrip(QWidget):
 
     key_selected = Signal(object)
     span_changed = Signal()
+    row_added = Signal(int)
+    """The index of the first row a design change added (a field keyed for the first time, a morph's tracks)."""
 
     def __init__(self, document, view, parent=None):
         super().__init__(parent)
@@ -209,6 +212,7 @@ class KeyStrip(QWidget):
         self._scrubbing = False
         self._panning = None       # (x, span) at a middle-button press: the drag pans the time
         self._shown = None         # (rows, keys, duration) last drawn
+        self._targets = None       # the tracks' targets last shown: a new one is a row added
         self._zoom = None          # (start, end) s the wheel zoomed to, or None: the whole shown_span
         self.copied = None         # (target, value) of the key Ctrl+C copied ("wind": a velocity, m/s)
         self.fps = DEFAULT_FPS
@@ -264,7 +268,25 @@ class KeyStrip(QWidget):
         start, end = self.span
         return float(min(max(t, start), end))
 
+    def ruler_top(self) -> float:
+        """The y (px) of the ruler's top in the strip: the top of what the scroll area shows of it (0 not
+        scrolled), so the ruler stands still over the rows as they scroll under it, as a pro timeline's header."""
+        return 0.0 if self.isWindow() else float(max(-self.y(), 0))
+
+    def on_ruler(self, y: float) -> bool:
+        """Whether ``y`` (px) is on the ruler (or above it), not on the rows scrolled under it."""
+        return y < self.ruler_top() + RULER
+
+    def moveEvent(self, event):  # noqa: N802
+        """Scrolled: drawn again whole (Qt moves what was drawn, the ruler with it, and draws only what it uncovers)."""
+        self.update()
+        super().moveEvent(event)
+
     def key_at(self, x: float, y: float) -> KeyRef | None:
+        """The key whose diamond is within PICK (px) of ``x`` in the row at ``y`` (px); None on the ruler,
+        over the rows scrolled under it too."""
+        if self.on_ruler(y):
+            return None
         row = int((y - RULER) // ROW)
         best, best_d = None, PICK
         start, end = self.span
@@ -302,6 +324,11 @@ class KeyStrip(QWidget):
             self._shown = shown
             self.setMinimumHeight(RULER + len(self.rows()) * ROW + 4)
             self.update()
+        targets = [track.target for track in design.animation.tracks] if design.animation is not None else []
+        added = [i for i, target in enumerate(targets) if self._targets is not None and target not in self._targets]
+        self._targets = targets
+        if added:
+            self.row_added.emit(added[0] + 1)
 
     def zoom_at(self, x: float, notches: float) -> None:
         """Zoom the time about the time under ``x`` by ``notches`` wheel notches (> 0: in)."""
@@ -407,14 +434,11 @@ class KeyStrip(QWidget):
         start, end = self.span
         outside = QColor(self.palette().text().color())
         outside.setAlphaF(0.08)
-        for t0, t1 in ((start, 0.0), (duration, end)):     # before 0 and after the end: shaded
-            if t1 > t0:
-                p.fillRect(QRectF(self.x_of(t0), 0.0, self.x_of(t1) - self.x_of(t0), self.height()), outside)
+        shaded = [(self.x_of(t0), self.x_of(t1) - self.x_of(t0))
+                  for t0, t1 in ((start, 0.0), (duration, end)) if t1 > t0]    # before 0 and after the end
+        for x, width in shaded:
+            p.fillRect(QRectF(x, 0.0, width, self.height()), outside)
         p.setPen(self.palette().text().color())
-        p.drawText(QPointF(4, RULER - 6), self.frame_readout())    # over the row labels, under the time box
-        for x, rect, text in self.ruler_labels():
-            p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
-            p.drawText(QPointF(rect.left(), RULER - 6), text)
         for row, label in enumerate(self.rows()):
             y = RULER + row * ROW
             if row % 2:
@@ -430,9 +454,22 @@ class KeyStrip(QWidget):
             p.setBrush(QColor("#ff9900") if ref == self.selected else QColor("#3b7dd8"))
             p.setPen(QPen(QColor("#202020"), 1))
             p.drawPolygon(diamond)
-        for x, top, bottom, within in self.playhead():
+        heads = self.playhead()
+        for x, top, bottom, within in heads:
             p.setPen(playhead_pen(within))
             p.drawLine(QPointF(x, top), QPointF(x, bottom))
+        p.translate(0.0, self.ruler_top())     # the ruler over the rows scrolled under it
+        p.fillRect(QRectF(0.0, 0.0, self.width(), RULER), self.palette().base())
+        for x, width in shaded:
+            p.fillRect(QRectF(x, 0.0, width, RULER), outside)
+        p.setPen(self.palette().text().color())
+        p.drawText(QPointF(4, RULER - 6), self.frame_readout())    # over the row labels, under the time box
+        for x, rect, text in self.ruler_labels():
+            p.drawLine(QPointF(x, RULER - 5), QPointF(x, RULER))
+            p.drawText(QPointF(rect.left(), RULER - 6), text)
+        x, _top, _bottom, within = heads[0]    # the ruler's: at the time the tracks read
+        p.setPen(playhead_pen(within))
+        p.drawLine(QPointF(x, 0.0), QPointF(x, RULER))
         p.end()
 
     def frame_readout(self) -> str:
@@ -445,7 +482,8 @@ class KeyStrip(QWidget):
         """(x, top, bottom, within) of the playhead's lines: the wind's row at the time itself, the ruler
         and the tracks at the time the tracks read (:func:`~fogcore.keyframes.track_key_time`; one line
         when they are the same). A time outside the span (zoomed in; the wind's past a loop's end)
-        stands at the edge it is beyond, ``within`` False (drawn dashed)."""
+        stands at the edge it is beyond, ``within`` False (drawn dashed). The first line is the ruler's (the
+        ruler drawn at :meth:`ruler_top` over the rows scrolled under it)."""
         start, end = self.span
         (wind_x, wind_in), (track_x, track_in) = (
             (self.x_of(min(max(t, start), end)), start <= t <= end)
@@ -460,7 +498,7 @@ class KeyStrip(QWidget):
 
     def mousePressEvent(self, event):  # noqa: N802
         pos = event.position()
-        ref = self.key_at(pos.x(), pos.y()) if pos.y() >= RULER else None
+        ref = self.key_at(pos.x(), pos.y())
         if event.button() == Qt.RightButton:
             if ref is not None:
                 self.select(ref)
@@ -476,7 +514,7 @@ class KeyStrip(QWidget):
             design = self.document.design
             self._drag = KeyDrag(design, ref, pos.x(), key_time(design, ref), left=design)
         else:
-            if pos.y() >= RULER:       # beside the keys (not the ruler): none selected, as in After Effects and
+            if not self.on_ruler(pos.y()):    # beside the keys (not the ruler): none selected, as in After Effects and
                 self.select(None)      # Blender (Previous / Next Key of every track again)
             self._scrubbing = True
             self.view.set_time(self.scrub_time(pos.x()))
@@ -550,11 +588,11 @@ class KeyStrip(QWidget):
         time a drag left that the ruler does not show); '' elsewhere."""
         row = int((y - RULER) // ROW)
         rows = self.rows()
-        if y < RULER and x < LABEL_WIDTH:
+        if self.on_ruler(y) and x < LABEL_WIDTH:
             return (f"{self.frame_readout()}: the frame the time is in at {self.fps:g} fps (Make loop's and "
                     "Record's rate, the one dragged keys snap to and Ctrl+Left / Ctrl+Right step at); between "
                     "frames with its tenths")
-        if y < RULER or row >= len(rows):
+        if self.on_ruler(y) or row >= len(rows):
             return ""
         ref = self.key_at(x, y)
         if ref is not None:
@@ -785,10 +823,25 @@ class TimelinePanel(QWidget):
         self.strip_area.setMinimumHeight(RULER + SCROLL_ROWS * ROW + 4)
         layout.addWidget(self.strip_area, 1)
         layout.addWidget(self.curve)
+        self._new_row = None      # a row just added, scrolled to once the strip is laid out down to it
+        self.strip.row_added.connect(self.show_row)
+        self.strip_area.verticalScrollBar().rangeChanged.connect(lambda _low, _high: self.show_row(self._new_row))
         self.player.playing_changed.connect(self._on_playing)
         view.time_changed.connect(self._on_time)
         document.fields_changed.connect(lambda names: "animation" in names and self._on_design_change(document.design))
         self._on_design_change(document.design)
+
+    def show_row(self, row) -> None:
+        """Scroll the strip's rows the least that shows row ``row`` (0: the wind's) whole under the ruler
+        (its top where the rows are fewer than a row high); None: nothing. A row the strip is not yet laid
+        out down to (a field keyed for the first time: the layout comes later) is scrolled to when it is."""
+        self._new_row = row
+        top = RULER + (row or 0) * ROW                   # the row's top in the strip (px)
+        if row is None or self.strip.height() < top + ROW:
+            return
+        self._new_row = None
+        bar = self.strip_area.verticalScrollBar()        # its value: the strip's y at the viewport's top
+        bar.setValue(min(max(bar.value(), top + ROW - self.strip_area.viewport().height()), top - RULER))
 
     def _button(self, icon, tip, slot) -> QToolButton:
         button = QToolButton()
