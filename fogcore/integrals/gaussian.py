@@ -4,12 +4,31 @@ from __future__ import annotations
 import numpy as np
 from scipy import special
 
-from .segments import _dot, _perp, _rdot, _vec
+from .segments import _perp, _rdot, _vec
+
+
+#: |t| beyond which exp(-t^2) is exactly 0 in float64 (exp(-745.2) is the smallest subnormal): distances
+#: are clipped to ``_T_ZERO`` sigma sqrt 2 before they are divided by it, which changes no result and keeps
+#: every quotient finite for any sigma > 0 (sigma = 5e-324 divided 1.0 to inf; sigma^2 underflowed to 0
+#: below 1e-162, and r^2 / 0 gave inf, 0 / 0 NaN at the centre).
+_T_ZERO = 40.0
+
+
+def _scaled(distance, s):
+    """``distance / s`` (s = sigma sqrt 2 > 0) with ``|distance|`` clipped to ``_T_ZERO s`` first."""
+    lim = _T_ZERO * s
+    return np.clip(distance, -lim, lim) / s
+
+
+def _length(x, y, z):
+    """|(x, y, z)| by hypot: no square underflows (a distance of 1e-300 stays 1e-300, as r . r gave 0)."""
+    return np.hypot(np.hypot(x, y), z)
 
 
 def _density_gaussian(term, x):
     r = _vec(x) - _vec(term.center)
-    return float(term.weight) * np.exp(-_dot(r, r) / (2.0 * float(term.sigma) ** 2))
+    t = _scaled(_length(r[:, 0], r[:, 1], r[:, 2]), float(term.sigma) * np.sqrt(2.0))
+    return float(term.weight) * np.exp(-(t * t))
 
 
 #: Beyond this |t| erfc underflows towards subnormals; one-sided pieces there use erfcx.
@@ -60,8 +79,7 @@ def _gauss_integral(ta, tb, delta, hp):
 
 def _kernel_gaussian(term):
     w = float(term.weight)
-    sigma = float(term.sigma)
-    scale = 1.0 / (sigma * np.sqrt(2.0))
+    s = float(term.sigma) * np.sqrt(2.0)             # > 0 (a subnormal sigma too); nothing divides 1 by it
     centre = _vec(term.center)
 
     def kernel(seg):
@@ -69,8 +87,11 @@ def _kernel_gaussian(term):
         q, qe = seg.relative(centre)
         g0, g1 = _rdot(q, u, n), _rdot(qe, u, n)      # g1 from P: exact near P on long segments
         perp = _perp(q, g0, u)
-        hp = _rdot(perp, perp, n) * scale * scale
-        tau = _gauss_integral(g0 * scale, np.maximum(g1, g0) * scale, seg.L * scale, hp)
-        tau *= sigma * np.sqrt(2.0)
+        h = _scaled(_length(*perp), s)
+        # Clipping at _T_ZERO changes nothing: ends beyond it add erfc(40) = 0, a closest approach beyond
+        # it has exp(-hp) = 0; a segment longer than 2 _T_ZERO s is never "short" either way.
+        tau = _gauss_integral(_scaled(g0, s), _scaled(np.maximum(g1, g0), s),
+                              np.minimum(seg.L, 2.0 * _T_ZERO * s) / s, h * h)
+        tau *= s
         return seg.finish(w, tau)
     return kernel
