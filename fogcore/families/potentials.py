@@ -67,8 +67,8 @@ def _half_radius(term) -> float | None:
     """Distance from the centre (line: from the line) where the density is half the peak."""
     if term.d <= 0:
         return None
-    core = term.radius ** 2 if isinstance(term, Sphere) else 0.0
-    return math.sqrt(term.c / term.d + core)
+    core = term.radius if isinstance(term, Sphere) else 0.0
+    return math.hypot(math.sqrt(term.c) / math.sqrt(term.d), core)   # c / d overflowed for d = 5e-324
 
 
 def _shape(centre, size):

@@ -98,9 +98,28 @@ def _point_piece(delta, ga, gb, h2, c, d):
 
 
 
+#: Largest |density| a potential takes (1/length), as the height fog saturates at exp(700): its peak
+#: w / c exceeds float64 for c < |w| / 1.8e308 (c = 5e-324 gave inf and an overflow warning). Any
+#: segment longer than 1e-280 through such a peak is opaque (tau 1e10), and the cap times the longest
+#: segment within the bounds (4e9) stays finite. A sphere's core, of density w / c, is capped in its
+#: optical depth too; the atan forms need no cap (pi w / sqrt(c d) through a point, finite for c > 0).
+DENSITY_CAP = 1e290
+
+
+def _potential(term, e):
+    """``w / (c + d e)`` for the excess ``e`` >= 0 (squared distance), |value| at most :data:`DENSITY_CAP`."""
+    w = float(term.weight)
+    return w / np.maximum(float(term.c) + float(term.d) * e, _floor(w))
+
+
+def _floor(w: float) -> float:
+    """The least denominator of a potential of weight ``w``: ``|w| / DENSITY_CAP``."""
+    return abs(w) / DENSITY_CAP
+
+
 def _density_point(term, x):
     r = _vec(x) - _vec(term.center)
-    return float(term.weight) / (float(term.c) + float(term.d) * _dot(r, r))
+    return _potential(term, _dot(r, r))
 
 
 def _kernel_point(term):
@@ -128,7 +147,7 @@ def _line_dist2(term, x):
 
 
 def _density_line(term, x):
-    return float(term.weight) / (float(term.c) + float(term.d) * _line_dist2(term, x))
+    return _potential(term, _line_dist2(term, x))
 
 
 def _kernel_line(term):
@@ -220,8 +239,7 @@ def _kernel_line(term):
 
 def _density_sphere(term, x):
     r = _vec(x) - _vec(term.center)
-    excess = np.maximum(_dot(r, r) - float(term.radius) ** 2, 0.0)
-    return float(term.weight) / (float(term.c) + float(term.d) * excess)
+    return _potential(term, np.maximum(_dot(r, r) - float(term.radius) ** 2, 0.0))
 
 
 def _kernel_sphere(term):
@@ -261,7 +279,8 @@ def _kernel_sphere(term):
         # g1 - g0 (3e-8 relative for 1e-9 at distance 1).
         L = seg.L
         inside = crosses & (g0 >= neg_xc) & (g1 <= xc)
-        tau = np.where(inside, L, np.maximum(np.minimum(g1, xc) - np.maximum(g0, neg_xc), 0.0)) / c   # interior
+        core = max(c, _floor(w))                      # the core's density w / c, capped (_potential)
+        tau = np.where(inside, L, np.maximum(np.minimum(g1, xc) - np.maximum(g0, neg_xc), 0.0)) / core   # interior
         before = np.maximum(np.minimum(g1, neg_xc), g0)                              # side before the core
         after = np.minimum(np.maximum(g0, xc), g1)                                   # side after it
         for dl, ga, gb in ((np.where(g1 <= neg_xc, L, before - g0), g0, before),

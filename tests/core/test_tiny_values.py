@@ -12,21 +12,29 @@ import warnings
 import numpy as np
 import pytest
 
-from fogcore.terms import Cosine, Gaussian
+from fogcore.terms import Cosine, Gaussian, Line, Point, Sphere
 
 pytestmark = pytest.mark.filterwarnings("error")
 
 TINY = (5e-324, 1e-300, 1e-150)
 
 
-def simpson(term, O, P, n=200_001):
-    """Composite Simpson of ``term.density`` along O -> P (n odd nodes), by arc length."""
+def simpson(term, O, P, n=200_001, near=None, scale=None):
+    """Composite Simpson of ``term.density`` along O -> P by arc length (n odd nodes). With ``near`` (a
+    point) and ``scale`` (a length), in s = s0 + scale sinh(t), s0 the arc length closest to ``near``: the
+    nodes crowd there, so a peak ``scale`` wide is resolved on a segment a million times longer."""
     O, P = np.asarray(O, float), np.asarray(P, float)
-    s = np.linspace(0.0, 1.0, n)
-    rho = term.density(O + s[:, None] * (P - O))
+    L = float(np.linalg.norm(P - O))
+    u = (P - O) / L
+    if near is None:
+        s, ds = np.linspace(0.0, L, n), np.full(n, L / (n - 1))
+    else:
+        s0 = float((np.asarray(near, float) - O) @ u)
+        t = np.linspace(np.arcsinh(-s0 / scale), np.arcsinh((L - s0) / scale), n)
+        s, ds = s0 + scale * np.sinh(t), scale * np.cosh(t) * (t[1] - t[0])
     weights = np.ones(n)
     weights[1:-1:2], weights[2:-1:2] = 4.0, 2.0
-    return float(np.linalg.norm(P - O) * (weights @ rho) / (3.0 * (n - 1)))
+    return float((weights * ds) @ term.density(O + s[:, None] * u) / 3.0)
 
 
 def tau(term, O, P):
@@ -59,3 +67,79 @@ def test_a_gaussian_matches_quadrature(sigma):
                  ((0.0, 0.0, 0.0), (0.5 * sigma, 0.5 * sigma, 0.0))):
         want = simpson(term, O, P)
         assert tau(term, O, P) == pytest.approx(want, rel=1e-10)
+
+
+# --- potentials: the density at the centre is w / c, capped where float64 cannot hold it ------------------
+
+@pytest.mark.parametrize("c", TINY)
+@pytest.mark.parametrize("kind", ["point", "line", "segment", "sphere"])
+def test_a_potential_with_a_tiny_c_is_finite(kind, c):
+    """Density finite (w / c, or the cap where that overflows); tau through the centre finite and equal to
+    the closed form's limit pi w / sqrt(c d) for an (effectively) infinite segment (sphere: plus the core)."""
+    from fogcore.integrals.potentials import DENSITY_CAP
+    w, d, radius = 0.4, 1.0, 0.5
+    term = {"point": Point(weight=w, center=(0.0, 0.0, 0.0), c=c, d=d),
+            "line": Line(weight=w, point=(0.0, 0.0, 0.0), direction=(0.0, 0.0, 1.0), c=c, d=d),
+            "segment": Line(weight=w, point=(0.0, 0.0, -1.0), direction=(0.0, 0.0, 1.0), length=2.0, c=c, d=d),
+            "sphere": Sphere(weight=w, center=(0.0, 0.0, 0.0), radius=radius, c=c, d=d)}[kind]
+    rho = term.density(np.array([[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]))
+    assert rho[0] == pytest.approx(min(w / c, DENSITY_CAP), rel=1e-15)
+    assert rho[1] == pytest.approx(w / (c + d * (9.0 - (radius ** 2 if kind == "sphere" else 0.0))), rel=1e-15)
+    got = tau(term, (-1e6, 0.0, 0.0), (1e6, 0.0, 0.0))
+    if kind == "sphere":
+        want = 2 * radius * w / max(c, w / DENSITY_CAP)    # the core dominates: l_in w / c, capped as rho
+    else:
+        want = math.pi * w / math.sqrt(c * d) if c * d > 0 else math.pi * w / (math.sqrt(c) * math.sqrt(d))
+    assert math.isfinite(got) and got == pytest.approx(want, rel=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["point", "sphere"])
+def test_potentials_at_their_bounds_match_quadrature(kind):
+    """c at 1e9 and d at 5e-324, 1e-150, 1e18 (d = 0 too): tau equals Simpson of the density."""
+    for c, d in ((1e9, 1e18), (1.0, 5e-324), (1.0, 1e-150), (1e-3, 0.0), (1.0, 1e18)):
+        term = (Point(weight=1e9, center=(0.3, 0.0, 0.0), c=c, d=d) if kind == "point" else
+                Sphere(weight=1e9, center=(0.3, 0.0, 0.0), radius=0.2, c=c, d=d))
+        O, P = (-1.0, 2e-9, 0.0), (1.5, -1e-9, 0.0)
+        width = min(math.sqrt(c / d) if d > 0 else 1.0, 0.01)   # d = 1e18: a peak 1e-9 wide
+        if kind == "point":
+            want = simpson(term, O, P, near=term.center, scale=width)
+        else:                       # split where the ray crosses the core (x = 0.1, 0.5): the density's kinks
+            a, b = (0.1, 0.68e-9, 0.0), (0.5, 0.2e-9, 0.0)
+            want = (simpson(term, O, a, near=a, scale=width) + simpson(term, a, b)
+                    + simpson(term, b, P, near=b, scale=width))
+        assert tau(term, O, P) == pytest.approx(want, rel=1e-9), (c, d)
+
+
+# --- the bake box (fogcore.export.extent): finite, or one line naming the term --------------------------
+
+def _design(*terms):
+    from fogcore.design import FogDesign
+    return FogDesign(terms=tuple(terms))
+
+
+@pytest.mark.parametrize("sigma", TINY)
+def test_a_blob_too_narrow_for_float64_has_no_box(sigma):
+    from fogcore.export.extent import UnboundedError, design_extent
+    with pytest.raises(UnboundedError, match=r"^term 0 \(gaussian\) is too small to hold a grid"):
+        design_extent(_design(Gaussian(weight=0.4, center=(0.0, 5.0, 0.0), sigma=sigma)), [0.0])
+
+
+def test_the_box_of_tiny_and_huge_values():
+    """A weight of 5e-324 has the box of any weight (the threshold is relative); a d of 5e-324 reaches
+    beyond MAX_LENGTH (one line); weights x control values that underflow have no fog (one line)."""
+    from fogcore.export.extent import UnboundedError, design_extent
+    from fogcore.terms import Polynomial
+    box = design_extent(_design(Gaussian(weight=5e-324, center=(1.0, 5.0, 0.0), sigma=3.0)), [0.0])
+    np.testing.assert_allclose(box, [[1 - 3 * math.sqrt(2 * math.log(100)), 5 - 3 * math.sqrt(2 * math.log(100)),
+                                      -3 * math.sqrt(2 * math.log(100))],
+                                     [1 + 3 * math.sqrt(2 * math.log(100)), 5 + 3 * math.sqrt(2 * math.log(100)),
+                                      3 * math.sqrt(2 * math.log(100))]], rtol=1e-12)
+    box = design_extent(_design(Point(weight=5e-324, center=(0.0, 0.0, 0.0), c=1.0, d=1.0)), [0.0])
+    np.testing.assert_allclose(box[1], [math.sqrt(99)] * 3, rtol=1e-12)
+    with pytest.raises(UnboundedError, match=r"^term 0 \(point\) reaches 4.48e\+162 from its centre, beyond the 1e\+09"):
+        design_extent(_design(Point(weight=0.4, center=(0.0, 0.0, 0.0), c=1.0, d=5e-324)), [0.0])
+    with pytest.raises(UnboundedError, match="density of 0 everywhere"):
+        design_extent(_design(Polynomial(weight=5e-324, axes=((1.0, 0.0, 0.0),), half_width=(1.0,), offset=(0.0,),
+                                         control=(5e-324, 0.0), tiling="none")), [0.0])
+    box = design_extent(_design(Point(weight=0.4, center=(0.0, 0.0, 0.0), c=5e-324, d=1.0)), [0.0])
+    assert np.all(np.isfinite(box)) and np.all(box[1] > box[0])      # centred on 0, float64 resolves it
