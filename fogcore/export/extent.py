@@ -22,6 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..design import FogDesign
+from ..families.base import MAX_LENGTH
+from ..integrals.potentials import DENSITY_CAP
 
 
 class UnboundedError(ValueError):
@@ -32,7 +34,7 @@ def term_peak(term) -> float:
     """The largest |rho| of one term (weight included), 1/length."""
     w = abs(term.weight)
     if term.type in ("point", "line", "sphere"):
-        return w / term.c if term.c > 0 else np.inf
+        return min(w / term.c, DENSITY_CAP)           # the density's own cap (c = 5e-324: w / c is inf)
     if term.type == "polynomial":
         return w * float(np.max(np.abs(term.control_array)))
     if term.type == "height":
@@ -47,22 +49,25 @@ def _centre(term, shift) -> np.ndarray | None:
     return None
 
 
-def _term_box(term, shift, e: float) -> np.ndarray | None:
-    """(2, 3) box holding ``|rho| >= e`` for one term at wind shift ``shift``; None where it is empty;
-    raises :class:`UnboundedError` when it is not finite."""
-    w = abs(term.weight)
+def _term_box(term, shift, ratio: float) -> np.ndarray | None:
+    """(2, 3) box holding ``|rho| >= e`` for one term at wind shift ``shift``, where ``ratio = |w| / e``
+    (the caller forms it without dividing by e, which is 0 for a design of weight 5e-324); None where it
+    is empty; raises :class:`UnboundedError` when it is not finite or reaches beyond :data:`MAX_LENGTH`."""
     if term.type in ("point", "sphere", "line", "gaussian"):
         if term.type == "gaussian":
-            if w < e:
+            if ratio < 1.0:
                 return None
-            r2 = 2.0 * term.sigma ** 2 * np.log(w / e)
+            r = term.sigma * np.sqrt(2.0 * np.log(ratio))         # no sigma^2 (0 below 1e-162)
         else:
-            if term.c > 0 and w / term.c < e:
+            if ratio < term.c:                                     # its peak w / c is under e
                 return None
             if term.d <= 0 or (term.type == "line" and term.length is None):
                 raise UnboundedError("fills all space")
-            r2 = (w / e - term.c) / term.d + (term.radius ** 2 if term.type == "sphere" else 0.0)
-        r = np.sqrt(max(r2, 0.0))
+            # r^2 = (w / e - c) / d (+ radius^2): square roots first, (w / e) / 5e-324 overflowed
+            r = np.hypot(np.sqrt(ratio - term.c) / np.sqrt(term.d), term.radius if term.type == "sphere" else 0.0)
+        if r > MAX_LENGTH:
+            raise UnboundedError(f"reaches {r:.3g} from its centre, beyond the {MAX_LENGTH:g} a term's field holds: "
+                                 "it fills all space")
         a = _centre(term, shift)
         b = a + term.length * np.asarray(term.direction, float) if term.type == "line" else a
         return np.array([np.minimum(a, b) - r, np.maximum(a, b) + r])
@@ -93,17 +98,33 @@ def design_extent(design: FogDesign, times, fraction: float = 0.01) -> np.ndarra
         centres = [c for c in (_centre(term, term.wind * displacement) for _, term in live) if c is not None]
         peak = max(max(term_peak(term) for _, term in live),
                    float(np.max(np.abs(still.density(np.array(centres), t)))) if centres else 0.0)
-        e = fraction * peak / len(live)
+        if not peak > 0:                              # weights x control values that underflow (5e-324 x 5e-324)
+            raise UnboundedError("has a density of 0 everywhere (its weights are below what float64 holds): "
+                                 "there is no fog to bake")
+        share = fraction / len(live)                  # e = share * peak
         for i, term in live:
             try:
-                box = _term_box(term, term.wind * displacement, e)
+                box = _term_box(term, term.wind * displacement, abs(term.weight) / peak / share)
             except UnboundedError as error:
-                label = f" {term.name!r}" if term.name else ""
-                raise UnboundedError(f"term {i}{label} ({term.type}) {error}") from None
+                raise UnboundedError(f"{_label(i, term)} {error}") from None
             if box is not None:
-                boxes.append(box)
-    boxes = np.array(boxes)
-    return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
+                boxes.append((i, term, box))
+    union = np.array([np.min([b[0] for *_, b in boxes], axis=0), np.max([b[1] for *_, b in boxes], axis=0)])
+    if not np.all(union[1] > union[0]):
+        # every term is narrower than float64 tells apart at its centre (sigma 1e-150 at y = 5): no box to bake
+        i, term, box = next(b for b in boxes if not np.all(b[2][1] > b[2][0]))
+        raise UnboundedError(f"{_label(i, term)} is too small to hold a grid: its fog lies within "
+                             f"{_radius(box):.3g} of {_centre(term, 0.0).tolist()}, less than float64 resolves there")
+    return union
+
+
+def _label(i: int, term) -> str:
+    return f"term {i}{f' {term.name!r}' if term.name else ''} ({term.type})"
+
+
+def _radius(box) -> float:
+    """Half the widest side of a (2, 3) box."""
+    return float(np.max(box[1] - box[0])) / 2
 
 
 FLAT_SHARE = 0.25
