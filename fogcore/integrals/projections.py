@@ -21,7 +21,18 @@ def _kernel_constant(term):
 def _cosine_phase(term, x):
     """``k (a . x) + phase`` with ``a . x`` reduced modulo the wavelength first (exact fmod)."""
     lam = float(term.wavelength)
-    return (2.0 * np.pi / lam) * np.fmod(_dot(x, _vec(term.direction)), lam) + float(term.phase)
+    return _turns(np.fmod(_dot(x, _vec(term.direction)), lam), lam) + float(term.phase)
+
+
+def _turns(z, lam: float):
+    """``2 pi z / lam`` as ``2 pi (z / lam)``: 2 pi / lam overflowed for lam = 5e-324 (inf times fmod's 0, NaN)."""
+    return (2.0 * np.pi) * (z / lam)
+
+
+#: Largest |k b L / 2| :func:`_kernel_cosine` forms (radians). Past it |sinc| is below 1e-290, so a segment
+#: crossing more than 1e289 layers (a wavelength of 1e-300) holds at most 1e-290 of w L: the clip keeps
+#: (b L) / wavelength from overflowing and changes tau by less than that.
+_SINC_ARG_CAP = 1e290
 
 
 def _density_cosine(term, x):
@@ -44,7 +55,7 @@ def _kernel_cosine(term):
     """Mid-point form ``L cos(k (a . M) + phase) sinc(k (a . u) L / 2)``, M = (O + P) / 2."""
     w = float(term.weight)
     lam = float(term.wavelength)
-    k = 2.0 * np.pi / lam
+    lim = _SINC_ARG_CAP / np.pi * lam                   # |b L| beyond which the sinc argument is capped
     a = _vec(term.direction)
     phase = float(term.phase)
 
@@ -52,11 +63,11 @@ def _kernel_cosine(term):
         n = seg.n
         b = _cdot(seg.u, a, n)
         mid = [0.5 * (o + p) if a[j] != 0.0 else None for j, (o, p) in enumerate(zip(seg.O, seg.P))]
-        arg = k * np.fmod(_cdot(mid, a, n), lam)
+        arg = _turns(np.fmod(_cdot(mid, a, n), lam), lam)
         arg += phase
         tau = np.cos(arg)
         tau *= seg.L
-        tau *= _sinc(0.5 * k * b * seg.L)
+        tau *= _sinc(0.5 * _turns(np.clip(b * seg.L, -lim, lim), lam))
         return seg.finish(w, tau)
     return kernel
 

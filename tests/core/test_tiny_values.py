@@ -143,3 +143,26 @@ def test_the_box_of_tiny_and_huge_values():
                                          control=(5e-324, 0.0), tiling="none")), [0.0])
     box = design_extent(_design(Point(weight=0.4, center=(0.0, 0.0, 0.0), c=5e-324, d=1.0)), [0.0])
     assert np.all(np.isfinite(box)) and np.all(box[1] > box[0])      # centred on 0, float64 resolves it
+
+
+# --- cosine: wavelengths down to 5e-324 ----------------------------------------------------------------
+
+@pytest.mark.parametrize("wavelength", TINY)
+def test_layers_finer_than_float64_average_out(wavelength):
+    """|tau| <= w wavelength / (pi |b|) (the sinc bound) along the layers' direction; across them (b = 0)
+    the density is constant and tau is L times it; the density stays in [-w, w]."""
+    term = Cosine(weight=0.4, direction=(1.0, 0.0, 0.0), wavelength=wavelength, phase=0.3)
+    x = np.array([[0.0, 0.0, 0.0], [1.7, 2.0, 0.0], [1e9, 0.0, 0.0]])
+    rho = term.density(x)
+    assert np.all(np.abs(rho) <= 0.4)
+    assert rho[0] == pytest.approx(0.4 * math.cos(0.3), rel=1e-15)
+    assert abs(tau(term, (0.0, 0.0, 0.0), (3.0, 0.0, 0.0))) <= 0.4 * wavelength / math.pi + 0.4 * 3.0 * 1e-290   # + the cap on the sinc
+    across = tau(term, (1.7, 0.0, 0.0), (1.7, 5.0, -2.0))
+    assert across == pytest.approx(math.sqrt(29.0) * float(term.density(np.array([[1.7, 0.0, 0.0]]))[0]), rel=1e-14)
+
+
+@pytest.mark.parametrize("wavelength", [1e-3, 1.0, 1e9])
+def test_a_cosine_matches_quadrature(wavelength):
+    term = Cosine(weight=1e9, direction=(0.6, 0.8, 0.0), wavelength=wavelength, phase=-1.0)
+    O, P = (0.1, 0.2, 0.3), (0.1 + 2.5 * wavelength, 0.2 - 0.7 * wavelength, 0.3)
+    assert tau(term, O, P) == pytest.approx(simpson(term, O, P), rel=1e-9, abs=1e-6)
