@@ -102,11 +102,13 @@ class SceneFrame:
 @dataclass(frozen=True)
 class SceneFit:
     """``x' = to_anchor + scale * (x - from_anchor)`` with ``scale = (h, v, h)``: what
-    :func:`fit_to_scene` applies."""
+    :func:`fit_to_scene` applies. ``why``: what set the scale, in words, for a message ("" if nothing
+    but the two scenes' frames did)."""
 
     from_anchor: np.ndarray
     to_anchor: np.ndarray
     scale: np.ndarray
+    why: str = ""
 
     @classmethod
     def between(cls, from_bounds, to_bounds) -> "SceneFit":
@@ -253,12 +255,13 @@ def design_fit(design: FogDesign, bounds) -> SceneFit | None:
                                                                    (extent.vertical_size(), frame.height)) if size]
     if _fits(extent, frame, groups):
         return None
-    scale = min((scene / size for size, _, scene in groups), default=1.0)
+    scale, why = min(((scene / size, f"the design's fog is {size:.3g} {word} and the scene {scene:.3g}")
+                      for (size, _, scene), word in zip(groups, ("across", "high"))), default=(1.0, ""))
     x, y, z = extent.intervals
     centre = np.array(frame.anchor)
     from_anchor = [0.5 * (x[0] + x[1]) if x else 0.0, y[0] if y else 0.0, 0.5 * (z[0] + z[1]) if z else 0.0]
     to_anchor = [centre[0] if x else 0.0, centre[1] if y else 0.0, centre[2] if z else 0.0]
-    return SceneFit(np.array(from_anchor), np.array(to_anchor), np.full(3, scale))
+    return SceneFit(np.array(from_anchor), np.array(to_anchor), np.full(3, scale), why)
 
 
 def short_view_note(design: FogDesign, bounds, fix: str = "raise Max distance in the Fog settings") -> str | None:
@@ -302,9 +305,11 @@ def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
     try:
         return io.from_dict(fitted_document(design, fit), source=f"<{design.name or 'design'} fitted to the scene>")
     except DesignError as error:
-        # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units)
-        raise DesignError([f"{problem} (the fit scales lengths by {fit.horizontal:.4g}); fit the design to a scene "
-                           "nearer its own size" for problem in error.problems]) from None
+        # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units), or a
+        # design whose fog is of one (a sigma of 1e-150, a d of 5e-324): ``why`` says which
+        cause = f", as {fit.why}" if fit.why else ""
+        raise DesignError([f"{problem} (the fit scales lengths by {fit.horizontal:.4g}{cause}); fit the design to a "
+                           "scene nearer its own size" for problem in error.problems]) from None
 
 
 def fitted_document(design: FogDesign, fit: SceneFit) -> dict:

@@ -9,7 +9,7 @@ not applied) and collects, per axis, the interval its *positioned* parts cover, 
   line: its point on the axes its direction does not run along;
 * polynomial with ``tiling: none``: the exact range of each axis over its tile, where the tile
   bounds it (a slab across y bounds only y);
-* height: ``base`` to ``base + 1 / falloff`` (one scale height).
+* height: ``base`` to ``base + 1 / falloff`` (one scale height; none beyond MAX_LENGTH).
 
 Constants, cosines and periodic polynomials have no place; their *periods* (a cosine's wavelength,
 ``2 half_width`` of a periodic axis) give a size for an axis group (horizontal: x and z; vertical: y)
@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import FogDesign
+from .families.base import MAX_LENGTH
 
 Interval = tuple[float, float]
 
@@ -83,7 +84,7 @@ def _collect(term, parts: list[list[Interval]], periods: list[list[float]]) -> N
                     grow = 0.0 if k == 1 else r
                     parts[k].append((float(p[k]) - grow, float(p[k]) + grow))
     elif kind == "height":
-        if term.falloff > 0:
+        if term.falloff > 1.0 / MAX_LENGTH:     # a scale height beyond 1e9 (1 / 5e-324 is inf) is a haze, no place
             parts[1].append((term.base, term.base + 1.0 / term.falloff))
     elif kind == "polynomial":
         axes = np.asarray(term.axes, dtype=np.float64)

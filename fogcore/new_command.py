@@ -121,8 +121,9 @@ def _cmd_fit(args) -> int:
     else:
         try:
             design = apply_fit(design, fit)
-        except DesignError as error:           # a scene so large (1e12 units) the fog leaves the format's bounds
-            print(f"fogdesign: {args.scene}: {error}", file=sys.stderr)
+        except DesignError as error:           # a scene (1e12 units), or a design's fog (1e-150), so far from the
+            # other in size that the fitted fog leaves the format's bounds; the line says which sizes
+            print(f"fogdesign: {args.design} fitted to {args.scene}: {error}", file=sys.stderr)
             return 1
         done = (f"{args.design} fitted to {args.scene}, {SceneFrame.of(scene.bounds).width:.4g} wide "
                 f"(lengths x{fit.horizontal:.4g})")
