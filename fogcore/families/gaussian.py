@@ -26,10 +26,20 @@ def _new(centre, size) -> Gaussian:
                     sigma=round(size / 20, 3))
 
 
+#: The least optical depth a gaussian's rows carry to a shader: a term whose largest tau, w sigma sqrt(2 pi)
+#: (through its centre), is below it changes no float32 transmittance (exp(-1e-18) is 1) and is sent with
+#: weight 0. It also keeps 1 / (sigma sqrt 2) under 2e27 for every weight within the bounds, so the float32
+#: products of the shader stay finite: 1 / sigma overflowed float32 below 2.4e-39 (NaN on the GPU).
+SHADER_TAU_FLOOR = 1e-18
+
+
 def _rows(term):
-    """(centre, w), (1 / (sigma sqrt 2), sigma sqrt 2, 0, 0)."""
+    """(centre, w), (1 / (sigma sqrt 2), sigma sqrt 2, 0, 0); w = 0 and sigma 1 below :data:`SHADER_TAU_FLOOR`."""
     s = float(term.sigma) * math.sqrt(2.0)
-    return [[*(float(v) for v in term.center), float(term.weight)], [1.0 / s, s, 0.0, 0.0]]
+    w = float(term.weight)
+    if abs(w) * s * math.sqrt(math.pi) < SHADER_TAU_FLOOR:
+        w, s = 0.0, 1.0
+    return [[*(float(v) for v in term.center), w], [1.0 / s, s, 0.0, 0.0]]
 
 
 _SHIFTS = (Shift(0, "point"),)
