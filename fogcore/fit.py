@@ -302,8 +302,12 @@ def fit_to_scene(design: FogDesign, from_bounds, to_bounds) -> FogDesign:
 
 def apply_fit(design: FogDesign, fit: SceneFit) -> FogDesign:
     """``design`` with ``fit`` applied to its positions, lengths and extinctions (module docstring)."""
+    source = f"<{design.name or 'design'} fitted to the scene>"
+    if not np.all(np.isfinite(fit.scale)):               # a fog 1e-323 across: the scale overflows float64
+        raise DesignError([f"{source}: the fit would scale lengths by {fit.horizontal:.4g}"
+                           f"{f', as {fit.why}' if fit.why else ''}; fit the design to a scene nearer its own size"])
     try:
-        return io.from_dict(fitted_document(design, fit), source=f"<{design.name or 'design'} fitted to the scene>")
+        return io.from_dict(fitted_document(design, fit), source=source)
     except DesignError as error:
         # a valid design leaves the format's bounds only for a scene of an extreme size (1e12 units), or a
         # design whose fog is of one (a sigma of 1e-150, a d of 5e-324): ``why`` says which

@@ -22,8 +22,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..design import FogDesign
-from ..families.base import MAX_LENGTH
 from ..integrals.potentials import DENSITY_CAP
+
+
+MAX_REACH = 1e12
+"""Farthest a term's box reaches from its centre (scene units): a thousand times the format's largest length
+(fogcore.families.base.MAX_LENGTH), where a grid's cells would be 1e10 across; a term beyond it (a point of
+d = 5e-324 reaches 4e162, a gaussian of the largest sigma, 1e9, only 3e9) fills all space."""
 
 
 class UnboundedError(ValueError):
@@ -52,7 +57,7 @@ def _centre(term, shift) -> np.ndarray | None:
 def _term_box(term, shift, ratio: float) -> np.ndarray | None:
     """(2, 3) box holding ``|rho| >= e`` for one term at wind shift ``shift``, where ``ratio = |w| / e``
     (the caller forms it without dividing by e, which is 0 for a design of weight 5e-324); None where it
-    is empty; raises :class:`UnboundedError` when it is not finite or reaches beyond :data:`MAX_LENGTH`."""
+    is empty; raises :class:`UnboundedError` when it is not finite or reaches beyond :data:`MAX_REACH`."""
     if term.type in ("point", "sphere", "line", "gaussian"):
         if term.type == "gaussian":
             if ratio < 1.0:
@@ -65,9 +70,8 @@ def _term_box(term, shift, ratio: float) -> np.ndarray | None:
                 raise UnboundedError("fills all space")
             # r^2 = (w / e - c) / d (+ radius^2): square roots first, (w / e) / 5e-324 overflowed
             r = np.hypot(np.sqrt(ratio - term.c) / np.sqrt(term.d), term.radius if term.type == "sphere" else 0.0)
-        if r > MAX_LENGTH:
-            raise UnboundedError(f"reaches {r:.3g} from its centre, beyond the {MAX_LENGTH:g} a term's field holds: "
-                                 "it fills all space")
+        if r > MAX_REACH:
+            raise UnboundedError(f"reaches {r:.3g} from its centre, beyond {MAX_REACH:g}: it fills all space")
         a = _centre(term, shift)
         b = a + term.length * np.asarray(term.direction, float) if term.type == "line" else a
         return np.array([np.minimum(a, b) - r, np.maximum(a, b) + r])

@@ -136,7 +136,7 @@ def test_the_box_of_tiny_and_huge_values():
                                       3 * math.sqrt(2 * math.log(100))]], rtol=1e-12)
     box = design_extent(_design(Point(weight=5e-324, center=(0.0, 0.0, 0.0), c=1.0, d=1.0)), [0.0])
     np.testing.assert_allclose(box[1], [math.sqrt(99)] * 3, rtol=1e-12)
-    with pytest.raises(UnboundedError, match=r"^term 0 \(point\) reaches 4.48e\+162 from its centre, beyond the 1e\+09"):
+    with pytest.raises(UnboundedError, match=r"^term 0 \(point\) reaches 4.48e\+162 from its centre, beyond 1e\+12: it fills all space"):
         design_extent(_design(Point(weight=0.4, center=(0.0, 0.0, 0.0), c=1.0, d=5e-324)), [0.0])
     with pytest.raises(UnboundedError, match="density of 0 everywhere"):
         design_extent(_design(Polynomial(weight=5e-324, axes=((1.0, 0.0, 0.0),), half_width=(1.0,), offset=(0.0,),
@@ -166,3 +166,73 @@ def test_a_cosine_matches_quadrature(wavelength):
     term = Cosine(weight=1e9, direction=(0.6, 0.8, 0.0), wavelength=wavelength, phase=-1.0)
     O, P = (0.1, 0.2, 0.3), (0.1 + 2.5 * wavelength, 0.2 - 0.7 * wavelength, 0.3)
     assert tau(term, O, P) == pytest.approx(simpson(term, O, P), rel=1e-9, abs=1e-6)
+
+
+# --- the command line: exit 0 and nothing on stderr, or one clear line -----------------------------------
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+SCENE = ROOT / "scenes" / "countryside.json"
+EDGE_TERMS = {
+    "gaussian-5e-324": {"type": "gaussian", "weight": 0.4, "center": [0, 5, 0], "sigma": 5e-324},
+    "gaussian-1e-300": {"type": "gaussian", "weight": 0.4, "center": [0, 5, 0], "sigma": 1e-300},
+    "gaussian-weight-5e-324": {"type": "gaussian", "weight": 5e-324, "center": [0, 5, 0], "sigma": 3.0},
+    "point-c-5e-324": {"type": "point", "weight": 0.4, "center": [0, 5, 0], "c": 5e-324, "d": 1.0},
+    "point-d-5e-324": {"type": "point", "weight": 0.4, "center": [0, 5, 0], "c": 1.0, "d": 5e-324},
+    "point-weight-5e-324": {"type": "point", "weight": 5e-324, "center": [0, 5, 0], "c": 1.0, "d": 1.0},
+    "sphere-c-1e-300": {"type": "sphere", "weight": 0.4, "center": [0, 5, 0], "radius": 1.0, "c": 1e-300, "d": 1.0},
+    "cosine-5e-324": {"type": "cosine", "weight": 0.4, "direction": [1, 0, 0], "wavelength": 5e-324},
+    "height-falloff-5e-324": {"type": "height", "weight": 0.4, "base": 0.0, "falloff": 5e-324},
+}
+
+
+def fogdesign(tmp_path, name, *args):
+    import json
+    import subprocess
+    import sys
+    design = tmp_path / f"{name}.json"
+    design.write_text(json.dumps({"format": "fogdesign", "version": 1, "name": name, "terms": [EDGE_TERMS[name]]}))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", *[str(a).replace("DESIGN", str(design)) for a in args]],
+                            capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    return result.returncode, result.stderr.splitlines()
+
+
+@pytest.mark.parametrize("name", sorted(EDGE_TERMS))
+def test_validate_says_nothing_of_an_edge_value(tmp_path, name):
+    assert fogdesign(tmp_path, name, "validate", "DESIGN") == (0, [])
+
+
+@pytest.mark.parametrize("name, code, words", [
+    ("gaussian-5e-324", 1, "the fit would scale lengths by inf, as the design's fog is 9.88e-324 across"),
+    ("gaussian-1e-300", 1, "as the design's fog is 2.35e-300 across and the scene"),
+    ("point-d-5e-324", 1, "as the design's fog is 9e+161 across"),
+    ("height-falloff-5e-324", 0, None),
+    ("gaussian-weight-5e-324", 0, None),
+])
+def test_fit_of_an_edge_value(tmp_path, name, code, words):
+    got, lines = fogdesign(tmp_path, name, "fit", "DESIGN", "--scene", SCENE, "--out", tmp_path / "fitted.json")
+    assert got == code, lines
+    if words is None:
+        assert lines == []
+    else:
+        line, = lines
+        assert line.startswith(f"fogdesign: {tmp_path / name}.json fitted to {SCENE}: ") and words in line, line
+
+
+@pytest.mark.parametrize("name, code, words", [
+    ("gaussian-1e-300", 1, "term 0 (gaussian) is too small to hold a grid: its fog lies within 3.03e-300 of"),
+    ("gaussian-5e-324", 1, "term 0 (gaussian) is too small to hold a grid"),
+    ("point-d-5e-324", 1, "term 0 (point) reaches 4.48e+162 from its centre, beyond 1e+12: it fills all space"),
+    ("gaussian-weight-5e-324", 0, None),
+    ("point-weight-5e-324", 0, None),
+])
+def test_export_volume_of_an_edge_value(tmp_path, name, code, words):
+    got, lines = fogdesign(tmp_path, name, "export", "volume", "DESIGN", "--resolution", "8", "--format", "npy",
+                           "--out", tmp_path / "vol")
+    assert got == code, lines
+    if words is None:
+        assert lines == []
+    else:
+        line, = lines
+        assert line.startswith(f"fogdesign: {tmp_path / name}.json: {words}"), line
+        assert line.endswith("so the design has no box of its own to bake; give --bounds x0,y0,z0,x1,y1,z1 "
+                             "or --scene SCENE"), line
