@@ -28,3 +28,20 @@ def test_a_gaussian_of_any_sigma_is_finite_on_the_gpu(ctx, sigma, weight):
     # float32: 1e-5 of the term's largest tau (w sigma sqrt(2 pi)), or 1e-18 where that is all float32 shows
     allowed = 1e-5 * weight * sigma * np.sqrt(2 * np.pi) + 1e-18 + 2e-4 * np.abs(want)
     assert np.all(np.abs(got["tau"] - want) <= allowed), np.max(np.abs(got["tau"] - want) - allowed)
+
+
+@pytest.mark.parametrize("sigma", [5e-324, 1e-300, 1e-150])
+def test_render_of_a_tiny_gaussian_says_nothing(tmp_path, sigma):
+    """``fogdesign render`` printed numpy's cast-overflow warning (1 / sigma into float32) and drew NaN."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2]
+    design = tmp_path / "blob.json"
+    design.write_text(json.dumps({"format": "fogdesign", "version": 1, "terms": [
+        {"type": "gaussian", "weight": 0.4, "center": [0, 5, 0], "sigma": sigma}]}))
+    result = subprocess.run([sys.executable, "-m", "fogcore.cli", "render", str(design), "--scene",
+                             str(root / "scenes" / "countryside.json"), "--size", "64x48", "--fog-size", "32x32",
+                             "--out", str(tmp_path / "out.png")], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0 and result.stderr == "", result.stderr
