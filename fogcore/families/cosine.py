@@ -27,10 +27,21 @@ def _new(centre, size) -> Cosine:
                   wavelength=round(size / 4, 3), phase=0.0)
 
 
+#: Largest wave number (rad per scene unit) a cosine's rows carry to a shader. Beyond it (a wavelength under
+#: 6e-20) float32 positions hold no digit of the phase (a coordinate of 1e-3 has an ulp of 1e-10, 1e10
+#: wavelengths) and the layers average to 0 over anything a pixel sees (|tau| <= w wavelength / (pi |u . a|)):
+#: the term goes with weight 0 and k 1. Its k a overflowed float32 below 2e-38 (NaN on the GPU everywhere).
+SHADER_K_MAX = 1e20
+
+
 def _rows(term):
-    """(k a, phase), (w, 0, 0, 0) with k = 2 pi / wavelength: rho = w cos(dot(k a, x) + phase)."""
+    """(k a, phase), (w, 0, 0, 0) with k = 2 pi / wavelength: rho = w cos(dot(k a, x) + phase); weight 0 and
+    k = 1 past :data:`SHADER_K_MAX`."""
     k = 2.0 * math.pi / float(term.wavelength)
-    return [[*(k * v for v in term.direction), float(term.phase)], [float(term.weight), 0.0, 0.0, 0.0]]
+    w = float(term.weight)
+    if not k <= SHADER_K_MAX:                       # (2 pi / 5e-324 is inf)
+        k, w = 1.0, 0.0
+    return [[*(k * v for v in term.direction), float(term.phase)], [w, 0.0, 0.0, 0.0]]
 
 
 # phase' = phase - k a . d, reduced modulo 2 pi (float64, so huge coordinates keep a small phase)

@@ -45,3 +45,17 @@ def test_render_of_a_tiny_gaussian_says_nothing(tmp_path, sigma):
                              str(root / "scenes" / "countryside.json"), "--size", "64x48", "--fog-size", "32x32",
                              "--out", str(tmp_path / "out.png")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0 and result.stderr == "", result.stderr
+
+
+@pytest.mark.parametrize("wavelength", [5e-324, 1e-300, 1e-150, 1e-30, 1e-21])
+def test_layers_finer_than_float32_average_out_on_the_gpu(ctx, wavelength):
+    """No NaN (k a overflowed float32); tau within the sinc bound w wavelength / (pi |u . a|) of numpy's."""
+    from fogcore.terms import Cosine
+    design = FogDesign(terms=(Cosine(weight=0.4, direction=(0.6, 0.0, 0.8), wavelength=wavelength, phase=0.3),))
+    got = gpu_eval(ctx, design, O, P)
+    assert np.all(np.isfinite(got["tau"])) and np.all(np.isfinite(got["rho"]))
+    want = design.optical_depth(got["o32"], got["p32"])
+    d = got["p32"] - got["o32"]
+    b = np.abs(d @ np.array([0.6, 0.0, 0.8])) / np.maximum(np.linalg.norm(d, axis=1), 1e-300)
+    live = b > 1e-3
+    assert np.all(np.abs(got["tau"] - want)[live] <= 2 * 0.4 * wavelength / (np.pi * b[live]) + 1e-7)
