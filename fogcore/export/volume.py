@@ -58,6 +58,9 @@ LIMITS = ("one time step per file (a --time list or range writes one file per st
           "extinction only: no fog colour, no in-scattering glow, no start/max distance or max opacity")
 
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
 class Cancelled(Exception):
     """The bake was cancelled through its ``cancel`` callback; nothing was written."""
 
@@ -78,6 +81,9 @@ def bake_slabs(design: FogDesign, grid: BakeGrid, t: float = 0.0, *, workers: in
     def bake(z0: int) -> np.ndarray:
         z1 = min(z0 + step, nz)
         k = still.density(grid.slab_points(z0, z1), t)
+        # a density past float32 (a potential's peak w / c for c = 1e-300) is stored as the largest float32,
+        # opaque over any cell, not as inf (a cast-overflow warning, and inf * 0 in a renderer's empty space)
+        np.clip(k, -_FLOAT32_MAX, _FLOAT32_MAX, out=k)
         return k.astype(np.float32).reshape(z1 - z0, ny, nx)
 
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="bake") as pool:

@@ -236,3 +236,12 @@ def test_export_volume_of_an_edge_value(tmp_path, name, code, words):
         assert line.startswith(f"fogdesign: {tmp_path / name}.json: {words}"), line
         assert line.endswith("so the design has no box of its own to bake; give --bounds x0,y0,z0,x1,y1,z1 "
                              "or --scene SCENE"), line
+
+
+def test_a_bake_stores_a_peak_past_float32_as_its_largest_value(tmp_path):
+    """sphere c = 1e-300: its core is 4e299 per unit; the grid holds float32's largest, no cast warning."""
+    got, lines = fogdesign(tmp_path, "sphere-c-1e-300", "export", "volume", "DESIGN", "--resolution", "8",
+                           "--format", "npy", "--out", tmp_path / "vol")
+    assert (got, lines) == (0, [])
+    grid = np.load(tmp_path / "vol" / "density.npy")
+    assert np.all(np.isfinite(grid)) and grid.max() == np.finfo(np.float32).max
