@@ -6,6 +6,7 @@ makes it zero outside the box.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import ClassVar
@@ -67,7 +68,21 @@ def _minimum(term) -> float:
 #   axes k = 0 .. K-1: (a_k / C_k, offset_k / C_k), so q_k = dot(xyz, x) - w;
 #   K: (w * mean of the control values, 0, 0, 0): w times the mean over a tile;
 #   K + 1 ...: w * the power coefficients of B(q) on [-1, 1] (bernstein.to_power, tensor order,
-#   four per row), for one axis followed by those of its antiderivative, a_j / (j + 1).
+#   four per row), for one axis followed by those of its antiderivative, a_j / (j + 1); for a 2- or
+#   3-axis one of more than SCALED_BERNSTEIN_ABOVE values (bernstein_rows) w * the scaled Bernstein
+#   values c_ij.. C(n_0, i) C(n_1, j) .. instead.
+
+SCALED_BERNSTEIN_ABOVE = 64
+"""Control values of a 2- or 3-axis polynomial above which its rows hold scaled Bernstein values, not
+power coefficients. float32 Horner in the power basis is off by about eps32 S_n per axis multiplied
+(bernstein's docstring: S_16 = 450, so 450^3 eps32 ~ 5 for 3 axes of degree 16: a quarter of tau
+was wrong); the Bernstein form's error is eps32 times the control values' size. The shader loops
+over these values instead of unrolling them (fogcore.shader.glsl)."""
+
+
+def bernstein_rows(shape) -> bool:
+    """Whether a polynomial of control ``shape`` keeps scaled Bernstein values in its rows."""
+    return len(shape) > 1 and int(np.prod(shape)) > SCALED_BERNSTEIN_ABOVE
 
 
 def signature(term) -> tuple:
@@ -104,12 +119,20 @@ def walks(sig) -> bool:
 
 
 @lru_cache(maxsize=256)
-def _power_coefficients(shape: tuple, control: bytes) -> np.ndarray:
-    """bernstein.to_power of a control array (given as shape + float64 bytes), cached: the rows
-    are rebuilt every frame and the control values rarely change between frames."""
-    power = bernstein.to_power(np.frombuffer(control, dtype=np.float64).reshape(shape))
-    power.setflags(write=False)
-    return power
+def _coefficients(shape: tuple, control: bytes) -> np.ndarray:
+    """The row coefficients of a control array (given as shape + float64 bytes): bernstein.to_power,
+    or where :func:`bernstein_rows` the values times their binomials. Cached: the rows are rebuilt
+    every frame and the control values rarely change between frames."""
+    values = np.frombuffer(control, dtype=np.float64).reshape(shape)
+    if bernstein_rows(shape):
+        out = values.copy()
+        for axis, n in enumerate(shape):
+            binomial = np.array([math.comb(n - 1, i) for i in range(n)], dtype=np.float64)
+            out *= binomial.reshape((-1,) + (1,) * (len(shape) - 1 - axis))
+    else:
+        out = bernstein.to_power(values)
+    out.setflags(write=False)
+    return out
 
 
 def _rows(term) -> np.ndarray:
@@ -124,7 +147,7 @@ def _rows(term) -> np.ndarray:
     rows[:k, 3] = offset / half
     w = float(term.weight)
     rows[k, 0] = w * float(control.mean())
-    floats = w * _power_coefficients(control.shape, np.ascontiguousarray(control, dtype=np.float64).tobytes()).ravel()
+    floats = w * _coefficients(control.shape, np.ascontiguousarray(control, dtype=np.float64).tobytes()).ravel()
     if k == 1:
         floats = np.concatenate([floats, floats / np.arange(1, floats.size + 1)])
     rows[k + 1:].reshape(-1)[:floats.size] = floats

@@ -85,7 +85,7 @@ from importlib import resources
 
 import numpy as np
 
-from ..families.polynomial import coefficient_count, quadrature_nodes
+from ..families.polynomial import bernstein_rows, coefficient_count, quadrature_nodes
 from .description import GLOBALS, GPU_MAX_MARCH_STEPS, GPU_MAX_TILE_STEPS, ShaderDescription, structure_key
 
 __all__ = [
@@ -94,7 +94,7 @@ __all__ = [
 ]
 
 #: Bumped whenever a template changes what the generated code means (part of the structure key).
-TEMPLATE_VERSION = 5
+TEMPLATE_VERSION = 6
 
 
 # --------------------------------------------------------------------------- templates
@@ -150,6 +150,49 @@ def _horner(shape: tuple, index, variables: list[str]) -> str:
         return expr
 
     return build(0, ())
+
+
+def _bernstein_loops(shape: tuple, coeff_index: int, comps: str) -> str:
+    """GLSL statements returning w B(r) from the scaled Bernstein values d (rows from ``coeff_index`` on,
+    four per row, flat tensor order; fogcore.families.polynomial.bernstein_rows) as nested loops.
+
+    Per axis, with t = (r + 1) / 2: B = (1 - t)^n sum_i d_i s^i, s = t / (1 - t), for t < 1/2, and
+    t^n sum_i d_i s^(n - i), s = (1 - t) / t, otherwise (s <= 1: Horner in s, highest power first,
+    is as stable as de Casteljau and costs one multiply-add per value). The code's length does not grow
+    with the degree (an unrolled form made llvmpipe's first draw take minutes at 3 axes, degree 16)."""
+    k = len(shape)
+    vec = f"vec{k}"
+    pad = "    "
+    last, n_last = comps[k - 1], shape[k - 1]
+    lines = [f"{pad}{vec} t = 0.5 * (r + 1.0);",
+             f"{pad}bvec{k} flip = greaterThanEqual(t, {vec}(0.5));",
+             f"{pad}{vec} s = mix(t / (1.0 - t), (1.0 - t) / t, flip);",
+             f"{pad}{vec} scale = pow(mix(1.0 - t, t, flip), {vec}(" + ", ".join(f"{n - 1}.0" for n in shape) + "));",
+             f"{pad}float acc0 = 0.0;",
+             f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{",
+             f"{pad * 2}int j0 = flip.x ? i0 : {shape[0] - 1} - i0;"]
+
+    def innermost(indent: str, row: str, out: str) -> list:
+        """Horner along the last axis of the values from flat index ``row`` * n_last on, into ``out``."""
+        return [f"{indent}float {out} = 0.0;",
+                f"{indent}for (int i = 0; i < {n_last}; ++i) {{",
+                f"{indent}{pad}int c = ({row}) * {n_last} + (flip.{last} ? i : {n_last - 1} - i);",
+                f"{indent}{pad}{out} = {out} * s.{last} + fog_poly[{coeff_index} + c / 4][c % 4];",
+                f"{indent}}}"]
+
+    if k == 2:
+        lines += innermost(pad * 2, "j0", "acc1")
+    else:
+        # the middle axis written out: llvmpipe stops a shader invocation after 65,535 loop iterations in
+        # all (gallivm's loop limiter), and a loop of constant short count (the last axis) is unrolled
+        n1 = shape[1]
+        lines.append(f"{pad * 2}float acc1 = 0.0;")
+        for i1 in range(n1):
+            lines += innermost(pad * 2, f"j0 * {n1} + (flip.y ? {i1} : {n1 - 1 - i1})", f"acc2_{i1}")
+            lines.append(f"{pad * 2}acc1 = acc1 * s.y + acc2_{i1};")
+    lines += [f"{pad * 2}acc0 = acc0 * s.x + acc1;", f"{pad}}}",
+              f"{pad}return acc0 * " + " * ".join(f"scale.{c}" for c in comps) + ";"]
+    return "\n".join(lines)
 
 
 # --------------------------------------------------------------------------- the shader
@@ -306,7 +349,7 @@ def _poly_block(slot, templates) -> str:
               "degree": shape[0] - 1, "tiling": tiling}
     if k == 1:
         n_coeff = coefficient_count(shape) // 2
-        values["horner"] = _horner(shape, ref, ["r"])
+        values["value_body"] = f"    return {_horner(shape, ref, ['r'])};"
         g = [ref(n_coeff + j) for j in range(n_coeff)]
         lines = [f"    float T = {g[-1]};", "    float R = T;"]
         for gj in reversed(g[:-1]):
@@ -324,7 +367,8 @@ def _poly_block(slot, templates) -> str:
             "line_degree": sum(shape) - k,
             "q_expr": f"{vec}(" + ", ".join(f"dot({r}.xyz, x) - {r}.w" for r in rows) + ")",
             "slope_expr": f"{vec}(" + ", ".join(f"dot({r}.xyz, u)" for r in rows) + ")",
-            "horner": _horner(shape, ref, [f"r.{c}" for c in comps]),
+            "value_body": (_bernstein_loops(shape, coeff_index, comps) if bernstein_rows(shape) else
+                           f"    return {_horner(shape, ref, [f'r.{c}' for c in comps])};"),
             "advance": _advance_code(comps),
         })
     return "\n".join(_render_file(f"{name}.glsl", values) for name in templates)

@@ -3,7 +3,7 @@
 // control values (= w * the curve's mean over a period); then w * power coefficients of B(q) and of its
 // antiderivative (see fogcore.families.polynomial).
 float fog_poly{{id}}_value(float r) {
-    return {{horner}};
+{{value_body}}
 }
 
 // (G(rb) - G(ra)) / (rb - ra) for G the antiderivative of w B: the divided difference evaluated by two

@@ -9,9 +9,10 @@
     return {{slope_expr}};
 }
 
-// w B(r), tensor Horner in the power basis of q on [-1, 1] (bernstein.to_power)
+// w B(r), tensor Horner in the power basis of q on [-1, 1] (bernstein.to_power), unrolled or as loops
+// over fog_poly (fogcore.shader.glsl.UNROLLED_MAX_VALUES)
 float fog_poly{{id}}_value({{vec}} r) {
-    return {{horner}};
+{{value_body}}
 }
 
 // One piece inside one tile: integral over [sa, sb] of w B(anchor + s slope) ds by {{nodes}}-node
