@@ -7,7 +7,7 @@ library's size (characters), the program link (``ctx.program``, s) and the first
 at 320x240 of three after it (ms, ``FogRenderer.last_frame_ms``), and the numpy reference
 (``FogDesign.optical_depth``) over 10^4 random segments up to 250 units long (s). Run:
 
-    PYTHONPATH=. xvfb-run -a python benchmarks/polynomial_degree.py [--unrolled 8]
+    PYTHONPATH=. xvfb-run -a python benchmarks/polynomial_degree.py [--unrolled 8] [--axes 2 3] [--degrees 4 8 12 16]
 
 ``--unrolled N`` also measures the code before the fix up to degree N per axis (every polynomial
 as one unrolled power-basis Horner expression; its first frame takes minutes from degree 12 on 3 axes).
@@ -106,6 +106,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--unrolled", type=int, default=0, metavar="N",
                         help="also measure the unrolled form up to degree N per axis (default: not)")
+    parser.add_argument("--axes", type=int, nargs="+", default=[2, 3], choices=[2, 3])
+    parser.add_argument("--degrees", type=int, nargs="+", default=list(DEGREES))
     args = parser.parse_args()
     ctx = create_context()
     scene = load_scene(ROOT / "scenes" / "countryside.json")
@@ -114,8 +116,8 @@ def main() -> None:
     forms = [("loops", False)] + ([("unrolled", True)] if args.unrolled else [])
     for form, on in forms:
         unrolled(on)
-        for axes in (2, 3):
-            for degree in DEGREES:
+        for axes in args.axes:
+            for degree in args.degrees:
                 if on and degree > args.unrolled:
                     continue
                 for tiling in ("periodic", "none"):

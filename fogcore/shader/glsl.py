@@ -154,44 +154,48 @@ def _horner(shape: tuple, index, variables: list[str]) -> str:
 
 def _bernstein_loops(shape: tuple, coeff_index: int, comps: str) -> str:
     """GLSL statements returning w B(r) from the scaled Bernstein values d (rows from ``coeff_index`` on,
-    four per row, flat tensor order; fogcore.families.polynomial.bernstein_rows) as nested loops.
+    four per row, flat tensor order; fogcore.families.polynomial.bernstein_rows) as loops.
 
-    Per axis, with t = (r + 1) / 2: B = (1 - t)^n sum_i d_i s^i, s = t / (1 - t), for t < 1/2, and
-    t^n sum_i d_i s^(n - i), s = (1 - t) / t, otherwise (s <= 1: Horner in s, highest power first,
-    is as stable as de Casteljau and costs one multiply-add per value). The code's length does not grow
-    with the degree (an unrolled form made llvmpipe's first draw take minutes at 3 axes, degree 16)."""
+    Per axis, with t = (r + 1) / 2 and u = 1 - t, B = sum_i d_i t^i u^(n - i) by the recurrence
+    ``acc = acc t + d_i U; U *= u`` from i = n down to 0: every factor lies in [0, 1] and every term
+    is a basis weight, so float32 is off by about 3 n eps32 times the values' size (the power basis
+    was off by eps32 S_n per axis multiplied, 450^3 eps32 at 3 axes of degree 16). The values' index
+    depends on the loop counters only, the same for every pixel (scalar loads on llvmpipe). Code
+    length grows with the middle axis only, not with the values: an unrolled form made llvmpipe's
+    first draw take minutes at 3 axes, degree 16."""
     k = len(shape)
     vec = f"vec{k}"
     pad = "    "
     last, n_last = comps[k - 1], shape[k - 1]
     lines = [f"{pad}{vec} t = 0.5 * (r + 1.0);",
-             f"{pad}bvec{k} flip = greaterThanEqual(t, {vec}(0.5));",
-             f"{pad}{vec} s = mix(t / (1.0 - t), (1.0 - t) / t, flip);",
-             f"{pad}{vec} scale = pow(mix(1.0 - t, t, flip), {vec}(" + ", ".join(f"{n - 1}.0" for n in shape) + "));",
+             f"{pad}{vec} u = 1.0 - t;",
              f"{pad}float acc0 = 0.0;",
-             f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{",
-             f"{pad * 2}int j0 = flip.x ? i0 : {shape[0] - 1} - i0;"]
+             f"{pad}float U0 = 1.0;",
+             f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{"]
 
     def innermost(indent: str, row: str, out: str) -> list:
-        """Horner along the last axis of the values from flat index ``row`` * n_last on, into ``out``."""
+        """The recurrence along the last axis over the values from flat index ``row`` * n_last on."""
         return [f"{indent}float {out} = 0.0;",
+                f"{indent}float U_{out} = 1.0;",
                 f"{indent}for (int i = 0; i < {n_last}; ++i) {{",
-                f"{indent}{pad}int c = ({row}) * {n_last} + (flip.{last} ? i : {n_last - 1} - i);",
-                f"{indent}{pad}{out} = {out} * s.{last} + fog_poly[{coeff_index} + c / 4][c % 4];",
+                f"{indent}{pad}int c = ({row}) * {n_last} + {n_last - 1} - i;",
+                f"{indent}{pad}{out} = {out} * t.{last} + fog_poly[{coeff_index} + c / 4][c % 4] * U_{out};",
+                f"{indent}{pad}U_{out} *= u.{last};",
                 f"{indent}}}"]
 
+    row0 = f"{shape[0] - 1} - i0"
     if k == 2:
-        lines += innermost(pad * 2, "j0", "acc1")
+        lines += innermost(pad * 2, row0, "acc1")
     else:
         # the middle axis written out: llvmpipe stops a shader invocation after 65,535 loop iterations in
-        # all (gallivm's loop limiter), and a loop of constant short count (the last axis) is unrolled
+        # all (gallivm's loop limiter), and only a loop of short constant count (the last axis) is unrolled
         n1 = shape[1]
-        lines.append(f"{pad * 2}float acc1 = 0.0;")
+        lines += [f"{pad * 2}float acc1 = 0.0;", f"{pad * 2}float U1 = 1.0;"]
         for i1 in range(n1):
-            lines += innermost(pad * 2, f"j0 * {n1} + (flip.y ? {i1} : {n1 - 1 - i1})", f"acc2_{i1}")
-            lines.append(f"{pad * 2}acc1 = acc1 * s.y + acc2_{i1};")
-    lines += [f"{pad * 2}acc0 = acc0 * s.x + acc1;", f"{pad}}}",
-              f"{pad}return acc0 * " + " * ".join(f"scale.{c}" for c in comps) + ";"]
+            lines += innermost(pad * 2, f"({row0}) * {n1} + {n1 - 1 - i1}", f"acc2_{i1}")
+            lines += [f"{pad * 2}acc1 = acc1 * t.y + acc2_{i1} * U1;", f"{pad * 2}U1 *= u.y;"]
+    lines += [f"{pad * 2}acc0 = acc0 * t.x + acc1 * U0;", f"{pad * 2}U0 *= u.x;", f"{pad}}}",
+              f"{pad}return acc0;"]
     return "\n".join(lines)
 
 
