@@ -4,10 +4,10 @@ For 2 and 3 axes at degrees 4, 8, 12, 16 per axis, tiling periodic and none, one
 over the bundled countryside scene, it prints: the shader generation in Python (ms), the GLSL
 library's size (characters), the program link (``ctx.program``, s) and the first frame at 64x48
 (s: llvmpipe compiles the shader with LLVM at the first draw, not at the link), the median frame
-at 320x240 of three after it (ms, ``FogRenderer.last_frame_ms``), and the numpy reference
+at ``--size`` (default 160x120) of two after it (ms, ``FogRenderer.last_frame_ms``), and the numpy reference
 (``FogDesign.optical_depth``) over 10^4 random segments up to 250 units long (s). Run:
 
-    PYTHONPATH=. xvfb-run -a python benchmarks/polynomial_degree.py [--unrolled 8] [--axes 2 3] [--degrees 4 8 12 16]
+    PYTHONPATH=. xvfb-run -a python benchmarks/polynomial_degree.py [--unrolled 8] [--axes 2 3] [--degrees 4 8 12 16] [--size 160x120]
 
 ``--unrolled N`` also measures the code before the fix up to degree N per axis (every polynomial
 as one unrolled power-basis Horner expression; its first frame takes minutes from degree 12 on 3 axes).
@@ -55,7 +55,7 @@ def rays(n: int):
     return origins, origins + directions * 250.0 * rng.uniform(0.0, 1.0, (n, 1))
 
 
-def measure(ctx, scene, d) -> dict:
+def measure(ctx, scene, d, size) -> dict:
     start = time.perf_counter()
     shader = glsl.FogShader(ShaderDescription.for_key(structure_key(d, GPU_MAX_TILE_STEPS)))
     generate = time.perf_counter() - start
@@ -63,14 +63,14 @@ def measure(ctx, scene, d) -> dict:
     renderer.set_scene(scene)
     renderer.set_design(d)
     camera = scene.camera()
-    settings = RenderSettings()
+    settings = RenderSettings(fog_size="full")
     start = time.perf_counter()
     renderer.render(camera, (64, 48), settings)
     ctx.finish()
     first = time.perf_counter() - start
     frames = []
-    for _ in range(4):
-        renderer.render(camera, (320, 240), settings)
+    for _ in range(3):
+        renderer.render(camera, size, settings)
         frames.append(renderer.last_frame_ms)
     renderer.release()
     origins, ends = rays(RAYS)
@@ -108,7 +108,9 @@ def main() -> None:
                         help="also measure the unrolled form up to degree N per axis (default: not)")
     parser.add_argument("--axes", type=int, nargs="+", default=[2, 3], choices=[2, 3])
     parser.add_argument("--degrees", type=int, nargs="+", default=list(DEGREES))
+    parser.add_argument("--size", default="160x120", metavar="WxH", help="frame size (default 160x120)")
     args = parser.parse_args()
+    size = tuple(int(v) for v in args.size.split("x"))
     ctx = create_context()
     scene = load_scene(ROOT / "scenes" / "countryside.json")
     print(f"{'form':9} {'axes':>4} {'degree':>6} {'tiling':9} {'values':>6} {'gen ms':>7} {'chars':>7} "
@@ -123,7 +125,7 @@ def main() -> None:
                 for tiling in ("periodic", "none"):
                     d = design(axes, degree, tiling)
                     link = link_seconds(ctx, d)
-                    m = measure(ctx, scene, d)
+                    m = measure(ctx, scene, d, size)
                     form_here = form if polynomial.bernstein_rows((degree + 1,) * axes) or on else "unrolled"
                     print(f"{form_here:9} {axes:4} {degree:6} {tiling:9} {(degree + 1) ** axes:6} "
                           f"{m['generate_ms']:7.1f} {m['chars']:7} {link:7.2f} {m['first_s']:11.2f} "

@@ -70,7 +70,7 @@ def _minimum(term) -> float:
 #   K + 1 ...: w * the power coefficients of B(q) on [-1, 1] (bernstein.to_power, tensor order,
 #   four per row), for one axis followed by those of its antiderivative, a_j / (j + 1); for a 2- or
 #   3-axis one of more than SCALED_BERNSTEIN_ABOVE values (bernstein_rows) w * the scaled Bernstein
-#   values c_ij.. C(n_0, i) C(n_1, j) .. instead.
+#   values c_ij.. C(n_0, i) C(n_1, j) .. instead, each slice of the first axis from a new row (slice_rows).
 
 SCALED_BERNSTEIN_ABOVE = 64
 """Control values of a 2- or 3-axis polynomial above which its rows hold scaled Bernstein values, not
@@ -97,9 +97,18 @@ def signature(term) -> tuple:
     return shape, term.tiling
 
 
+def slice_rows(shape) -> int:
+    """vec4 rows of one slice of the first axis in a scaled-Bernstein block (:func:`bernstein_rows`):
+    each slice starts a row, so the shader reads every value at a constant component."""
+    return (int(np.prod(shape[1:])) + 3) // 4
+
+
 def coefficient_count(shape) -> int:
-    """Floats of the coefficient block: the power coefficients (and, for one axis, the antiderivative's)."""
+    """Floats of the coefficient block: the power coefficients (and, for one axis, the antiderivative's),
+    or the scaled Bernstein values, each slice of the first axis padded to whole rows."""
     n = int(np.prod(shape))
+    if bernstein_rows(shape):
+        return 4 * shape[0] * slice_rows(shape)
     return 2 * n if len(shape) == 1 else n
 
 
@@ -125,10 +134,12 @@ def _coefficients(shape: tuple, control: bytes) -> np.ndarray:
     every frame and the control values rarely change between frames."""
     values = np.frombuffer(control, dtype=np.float64).reshape(shape)
     if bernstein_rows(shape):
-        out = values.copy()
+        scaled = values.copy()
         for axis, n in enumerate(shape):
             binomial = np.array([math.comb(n - 1, i) for i in range(n)], dtype=np.float64)
-            out *= binomial.reshape((-1,) + (1,) * (len(shape) - 1 - axis))
+            scaled *= binomial.reshape((-1,) + (1,) * (len(shape) - 1 - axis))
+        out = np.zeros((shape[0], 4 * slice_rows(shape)))
+        out[:, :scaled[0].size] = scaled.reshape(shape[0], -1)
     else:
         out = bernstein.to_power(values)
     out.setflags(write=False)

@@ -50,7 +50,11 @@ pixel. With the default 64 and a half_width C, a ray along one axis is exact
 up to about 128 C scene units of length. (The numpy reference raises beyond its own, larger bound.) The
 1-axis polynomial counts whole periods and never loops; ``none`` tiling clips
 to the box and never loops. :func:`fog_march_transmittance` caps its steps at
-:data:`GPU_MAX_MARCH_STEPS`.
+:data:`GPU_MAX_MARCH_STEPS`. A 2- or 3-axis polynomial of more than 64 control values
+(``fogcore.families.polynomial.SCALED_BERNSTEIN_ABOVE``) evaluates itself in loops of constant count
+over its Bernstein values (:func:`_bernstein_loops`), smaller ones as one unrolled Horner expression;
+llvmpipe ends an invocation after 65,535 loop iterations in all, so the loops are kept to the first axis
+(and the last, which the compiler unrolls): at most 17 x 25 nodes x 65 pieces = 27,625 per tau.
 
 **Cost** (llvmpipe, Mesa 22.3, 2 cores). llvmpipe executes both sides of
 every ``if``, even on a uniform condition, and runs a loop until its slowest
@@ -85,7 +89,7 @@ from importlib import resources
 
 import numpy as np
 
-from ..families.polynomial import bernstein_rows, coefficient_count, quadrature_nodes
+from ..families.polynomial import bernstein_rows, coefficient_count, quadrature_nodes, slice_rows
 from .description import GLOBALS, GPU_MAX_MARCH_STEPS, GPU_MAX_TILE_STEPS, ShaderDescription, structure_key
 
 __all__ = [
@@ -164,38 +168,35 @@ def _bernstein_loops(shape: tuple, coeff_index: int, comps: str) -> str:
     length grows with the middle axis only, not with the values: an unrolled form made llvmpipe's
     first draw take minutes at 3 axes, degree 16."""
     k = len(shape)
-    vec = f"vec{k}"
     pad = "    "
-    last, n_last = comps[k - 1], shape[k - 1]
-    lines = [f"{pad}{vec} t = 0.5 * (r + 1.0);",
-             f"{pad}{vec} u = 1.0 - t;",
-             f"{pad}float acc0 = 0.0;",
-             f"{pad}float U0 = 1.0;",
-             f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{"]
+    lines = [f"{pad}vec{k} t = 0.5 * (r + 1.0);", f"{pad}vec{k} u = 1.0 - t;"]
+    for axis in range(1, k):        # U<axis>_<i> = u^(n - 1 - i) along the axes read written out
+        c, n = comps[axis], shape[axis]
+        lines.append(f"{pad}float U{axis}_{n - 1} = 1.0;")
+        lines += [f"{pad}float U{axis}_{i} = U{axis}_{i + 1} * u.{c};" for i in range(n - 2, -1, -1)]
+    lines += [f"{pad}float acc = 0.0;", f"{pad}float U0 = 1.0;",
+              f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{",
+              f"{pad * 2}int h = {coeff_index} + ({shape[0] - 1} - i0) * {slice_rows(shape)};"]
 
-    def innermost(indent: str, row: str, out: str) -> list:
-        """The recurrence along the last axis over the values from flat index ``row`` * n_last on."""
-        return [f"{indent}float {out} = 0.0;",
-                f"{indent}float U_{out} = 1.0;",
-                f"{indent}for (int i = 0; i < {n_last}; ++i) {{",
-                f"{indent}{pad}int c = ({row}) * {n_last} + {n_last - 1} - i;",
-                f"{indent}{pad}{out} = {out} * t.{last} + fog_poly[{coeff_index} + c / 4][c % 4] * U_{out};",
-                f"{indent}{pad}U_{out} *= u.{last};",
-                f"{indent}}}"]
+    def value(flat: int) -> str:
+        return f"fog_poly[h + {flat // 4}].{'xyzw'[flat % 4]}"
 
-    row0 = f"{shape[0] - 1} - i0"
-    if k == 2:
-        lines += innermost(pad * 2, row0, "acc1")
-    else:
-        # the middle axis written out: llvmpipe stops a shader invocation after 65,535 loop iterations in
-        # all (gallivm's loop limiter), and only a loop of short constant count (the last axis) is unrolled
-        n1 = shape[1]
-        lines += [f"{pad * 2}float acc1 = 0.0;", f"{pad * 2}float U1 = 1.0;"]
-        for i1 in range(n1):
-            lines += innermost(pad * 2, f"({row0}) * {n1} + {n1 - 1 - i1}", f"acc2_{i1}")
-            lines += [f"{pad * 2}acc1 = acc1 * t.y + acc2_{i1} * U1;", f"{pad * 2}U1 *= u.y;"]
-    lines += [f"{pad * 2}acc0 = acc0 * t.x + acc1 * U0;", f"{pad * 2}U0 *= u.x;", f"{pad}}}",
-              f"{pad}return acc0;"]
+    def along(axis: int, prefix: int, out: str) -> list:
+        """The recurrence along ``axis`` (1 or 2) of the slice's values from flat index ``prefix`` on."""
+        n, c = shape[axis], comps[axis]
+        body = [f"{pad * 2}float {out} = 0.0;"]
+        for i in range(n - 1, -1, -1):
+            if axis == k - 1:
+                term = value(prefix + i)
+            else:
+                inner = f"{out}_{i}"
+                body += along(axis + 1, (prefix + i) * shape[axis + 1], inner)
+                term = inner
+            body.append(f"{pad * 2}{out} = {out} * t.{c} + {term} * U{axis}_{i};")
+        return body
+
+    lines += along(1, 0, "s1")
+    lines += [f"{pad * 2}acc = acc * t.x + s1 * U0;", f"{pad * 2}U0 *= u.x;", f"{pad}}}", f"{pad}return acc;"]
     return "\n".join(lines)
 
 

@@ -31,10 +31,11 @@ def source_of(axes, degree, tiling="periodic"):
 
 @pytest.mark.parametrize("axes", [2, 3])
 def test_source_does_not_grow_with_the_control_values(axes):
-    """Past the unrolled sizes, the code reads the values in loops: from degree 8 to 16 (3 axes: 729 to
-    4,913 values) the source grows linearly in the degree (the Gauss-Legendre constants, the written-out
-    middle axis), at most 400 characters per degree (the unrolled form grew by about 80 per value)."""
+    """Past the unrolled sizes, the code reads the values in a loop over the first axis: from degree 8
+    to 16 (3 axes: 729 to 4,913 values) the source grows with the values of one slice of that axis (one
+    statement each) and the degree (the Gauss-Legendre constants), not with all the values (the unrolled
+    form grew by about 26 characters per value)."""
     assert bernstein_rows((9,) * axes) and not bernstein_rows((2,) * axes)
     assert 9 ** axes > SCALED_BERNSTEIN_ABOVE
     small, big = source_of(axes, 8), source_of(axes, 16)
-    assert len(big) - len(small) <= 400 * (16 - 8)
+    assert len(big) - len(small) <= 400 * (16 - 8) + 60 * (17 ** (axes - 1) - 9 ** (axes - 1))
