@@ -22,8 +22,9 @@ SEAM_TOLERANCE = 1e-9
 POLYNOMIAL_COST_WARNING = 2000
 """Control values times Gauss-Legendre nodes per tile piece above which a 2- or 3-axis
 polynomial is reported as slow: each piece of a ray costs about that many multiply-adds
-per pixel (a 3-axis degree-16 polynomial, 4,913 values x 25 nodes, takes minutes a frame
-on a software rasteriser; a 2-axis degree-4 one, 25 x 5, is interactive)."""
+per pixel (a 3-axis degree-16 polynomial, 4,913 values x 25 nodes, periodic, takes about 25 s a
+frame with a 512x512 fog texture on llvmpipe, 2 cores; a 2-axis degree-4 one, 25 x 5, is interactive;
+benchmarks/polynomial_degree.py)."""
 
 
 def polynomial_cost(term: Polynomial) -> int:
