@@ -15,6 +15,7 @@ as one unrolled power-basis Horner expression; its first frame takes minutes fro
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -22,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")   # else a first frame is a cache hit, not a compile
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -100,6 +102,7 @@ def unrolled(on: bool) -> None:
     polynomial.bernstein_rows = glsl.bernstein_rows = rule
     polynomial._coefficients.cache_clear()
     glsl._shader_for_key.cache_clear()
+    ShaderDescription.for_key.cache_clear()      # its layout (rows per term) follows the rule
 
 
 def main() -> None:
