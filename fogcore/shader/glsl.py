@@ -53,8 +53,8 @@ to the box and never loops. :func:`fog_march_transmittance` caps its steps at
 :data:`GPU_MAX_MARCH_STEPS`. A 2- or 3-axis polynomial of more than 64 control values
 (``fogcore.families.polynomial.SCALED_BERNSTEIN_ABOVE``) evaluates itself in loops of constant count
 over its Bernstein values (:func:`_bernstein_loops`), smaller ones as one unrolled Horner expression;
-llvmpipe ends an invocation after 65,535 loop iterations in all, so the loops are kept to the first axis
-(and the last, which the compiler unrolls): at most 17 x 25 nodes x 65 pieces = 27,625 per tau.
+llvmpipe ends an invocation after 65,535 loop iterations in all, silently, so only the first axis is a loop
+(the others are written out): at most 17 x 25 nodes x 65 pieces = 27,625 iterations per tau.
 
 **Cost** (llvmpipe, Mesa 22.3, 2 cores). llvmpipe executes both sides of
 every ``if``, even on a uniform condition, and runs a loop until its slowest
@@ -158,15 +158,17 @@ def _horner(shape: tuple, index, variables: list[str]) -> str:
 
 def _bernstein_loops(shape: tuple, coeff_index: int, comps: str) -> str:
     """GLSL statements returning w B(r) from the scaled Bernstein values d (rows from ``coeff_index`` on,
-    four per row, flat tensor order; fogcore.families.polynomial.bernstein_rows) as loops.
+    fogcore.families.polynomial.bernstein_rows) as a loop over the first axis.
 
     Per axis, with t = (r + 1) / 2 and u = 1 - t, B = sum_i d_i t^i u^(n - i) by the recurrence
     ``acc = acc t + d_i U; U *= u`` from i = n down to 0: every factor lies in [0, 1] and every term
     is a basis weight, so float32 is off by about 3 n eps32 times the values' size (the power basis
-    was off by eps32 S_n per axis multiplied, 450^3 eps32 at 3 axes of degree 16). The values' index
-    depends on the loop counters only, the same for every pixel (scalar loads on llvmpipe). Code
-    length grows with the middle axis only, not with the values: an unrolled form made llvmpipe's
-    first draw take minutes at 3 axes, degree 16."""
+    was off by eps32 S_n per axis multiplied, 450^3 eps32 at 3 axes of degree 16). The values are
+    four per row in tensor order, each slice of the first axis from a new row
+    (fogcore.families.polynomial.slice_rows). Only the first axis is a loop (llvmpipe ends an
+    invocation after 65,535 loop iterations in all); each slice is written out, read at constant
+    components. Code length grows with one slice's values, not with all of them: an unrolled form
+    made llvmpipe's first draw take minutes at 3 axes, degree 16."""
     k = len(shape)
     pad = "    "
     lines = [f"{pad}vec{k} t = 0.5 * (r + 1.0);", f"{pad}vec{k} u = 1.0 - t;"]
