@@ -50,7 +50,11 @@ pixel. With the default 64 and a half_width C, a ray along one axis is exact
 up to about 128 C scene units of length. (The numpy reference raises beyond its own, larger bound.) The
 1-axis polynomial counts whole periods and never loops; ``none`` tiling clips
 to the box and never loops. :func:`fog_march_transmittance` caps its steps at
-:data:`GPU_MAX_MARCH_STEPS`.
+:data:`GPU_MAX_MARCH_STEPS`. A 2- or 3-axis polynomial of more than 64 control values
+(``fogcore.families.polynomial.SCALED_BERNSTEIN_ABOVE``) evaluates itself in loops of constant count
+over its Bernstein values (:func:`_bernstein_loops`), smaller ones as one unrolled Horner expression;
+llvmpipe ends an invocation after 65,535 loop iterations in all, silently, so only the first axis is a loop
+(the others are written out): at most 17 x 25 nodes x 65 pieces = 27,625 iterations per tau.
 
 **Cost** (llvmpipe, Mesa 22.3, 2 cores). llvmpipe executes both sides of
 every ``if``, even on a uniform condition, and runs a loop until its slowest
@@ -85,7 +89,7 @@ from importlib import resources
 
 import numpy as np
 
-from ..families.polynomial import coefficient_count, quadrature_nodes
+from ..families.polynomial import bernstein_rows, coefficient_count, quadrature_nodes, slice_rows
 from .description import GLOBALS, GPU_MAX_MARCH_STEPS, GPU_MAX_TILE_STEPS, ShaderDescription, structure_key
 
 __all__ = [
@@ -94,7 +98,7 @@ __all__ = [
 ]
 
 #: Bumped whenever a template changes what the generated code means (part of the structure key).
-TEMPLATE_VERSION = 5
+TEMPLATE_VERSION = 6
 
 
 # --------------------------------------------------------------------------- templates
@@ -150,6 +154,52 @@ def _horner(shape: tuple, index, variables: list[str]) -> str:
         return expr
 
     return build(0, ())
+
+
+def _bernstein_loops(shape: tuple, coeff_index: int, comps: str) -> str:
+    """GLSL statements returning w B(r) from the scaled Bernstein values d (rows from ``coeff_index`` on,
+    fogcore.families.polynomial.bernstein_rows) as a loop over the first axis.
+
+    Per axis, with t = (r + 1) / 2 and u = 1 - t, B = sum_i d_i t^i u^(n - i) by the recurrence
+    ``acc = acc t + d_i U; U *= u`` from i = n down to 0: every factor lies in [0, 1] and every term
+    is a basis weight, so float32 is off by about 3 n eps32 times the values' size (the power basis
+    was off by eps32 S_n per axis multiplied, 450^3 eps32 at 3 axes of degree 16). The values are
+    four per row in tensor order, each slice of the first axis from a new row
+    (fogcore.families.polynomial.slice_rows). Only the first axis is a loop (llvmpipe ends an
+    invocation after 65,535 loop iterations in all); each slice is written out, read at constant
+    components. Code length grows with one slice's values, not with all of them: an unrolled form
+    made llvmpipe's first draw take minutes at 3 axes, degree 16."""
+    k = len(shape)
+    pad = "    "
+    lines = [f"{pad}vec{k} t = 0.5 * (r + 1.0);", f"{pad}vec{k} u = 1.0 - t;"]
+    for axis in range(1, k):        # U<axis>_<i> = u^(n - 1 - i) along the axes read written out
+        c, n = comps[axis], shape[axis]
+        lines.append(f"{pad}float U{axis}_{n - 1} = 1.0;")
+        lines += [f"{pad}float U{axis}_{i} = U{axis}_{i + 1} * u.{c};" for i in range(n - 2, -1, -1)]
+    lines += [f"{pad}float acc = 0.0;", f"{pad}float U0 = 1.0;",
+              f"{pad}for (int i0 = 0; i0 < {shape[0]}; ++i0) {{",
+              f"{pad * 2}int h = {coeff_index} + ({shape[0] - 1} - i0) * {slice_rows(shape)};"]
+
+    def value(flat: int) -> str:
+        return f"fog_poly[h + {flat // 4}].{'xyzw'[flat % 4]}"
+
+    def along(axis: int, prefix: int, out: str) -> list:
+        """The recurrence along ``axis`` (1 or 2) of the slice's values from flat index ``prefix`` on."""
+        n, c = shape[axis], comps[axis]
+        body = [f"{pad * 2}float {out} = 0.0;"]
+        for i in range(n - 1, -1, -1):
+            if axis == k - 1:
+                term = value(prefix + i)
+            else:
+                inner = f"{out}_{i}"
+                body += along(axis + 1, (prefix + i) * shape[axis + 1], inner)
+                term = inner
+            body.append(f"{pad * 2}{out} = {out} * t.{c} + {term} * U{axis}_{i};")
+        return body
+
+    lines += along(1, 0, "s1")
+    lines += [f"{pad * 2}acc = acc * t.x + s1 * U0;", f"{pad * 2}U0 *= u.x;", f"{pad}}}", f"{pad}return acc;"]
+    return "\n".join(lines)
 
 
 # --------------------------------------------------------------------------- the shader
@@ -306,7 +356,7 @@ def _poly_block(slot, templates) -> str:
               "degree": shape[0] - 1, "tiling": tiling}
     if k == 1:
         n_coeff = coefficient_count(shape) // 2
-        values["horner"] = _horner(shape, ref, ["r"])
+        values["value_body"] = f"    return {_horner(shape, ref, ['r'])};"
         g = [ref(n_coeff + j) for j in range(n_coeff)]
         lines = [f"    float T = {g[-1]};", "    float R = T;"]
         for gj in reversed(g[:-1]):
@@ -324,7 +374,8 @@ def _poly_block(slot, templates) -> str:
             "line_degree": sum(shape) - k,
             "q_expr": f"{vec}(" + ", ".join(f"dot({r}.xyz, x) - {r}.w" for r in rows) + ")",
             "slope_expr": f"{vec}(" + ", ".join(f"dot({r}.xyz, u)" for r in rows) + ")",
-            "horner": _horner(shape, ref, [f"r.{c}" for c in comps]),
+            "value_body": (_bernstein_loops(shape, coeff_index, comps) if bernstein_rows(shape) else
+                           f"    return {_horner(shape, ref, [f'r.{c}' for c in comps])};"),
             "advance": _advance_code(comps),
         })
     return "\n".join(_render_file(f"{name}.glsl", values) for name in templates)
