@@ -29,7 +29,9 @@ through the document's undo stack.
   key's value, Ctrl+V pastes it at the current time into the track it came from (one undo step).
 * :meth:`TimelinePanel.jump_to_key`: the previous or next key (its buttons, Alt+Left and Alt+Right);
   :meth:`TimelinePanel.step_frame`: the previous or next frame (Ctrl+Left, Ctrl+Right).
-* :class:`CurveView`: the selected key's track over the strip's span (each component).
+* :class:`CurveView`: the selected key's track over the strip's span (each component), each time at the
+  x the strip puts it at (:meth:`CurveView.x_of`), so a key's point stands under its diamond with the
+  rows' scroll bar shown too (the strip is narrower by it).
 """
 from __future__ import annotations
 
@@ -199,6 +201,8 @@ class KeyStrip(QWidget):
 
     key_selected = Signal(object)
     span_changed = Signal()
+    """The x a time is at changed: the span (zoomed, panned) or the strip's width (the rows' scroll bar
+    shown or hidden, the window resized)."""
     row_added = Signal(int)
     """The index of the first row a design change added (a field keyed for the first time, a morph's tracks)."""
 
@@ -255,7 +259,10 @@ class KeyStrip(QWidget):
         return self._zoom or self._full
 
     def x_of(self, t: float) -> float:
-        return time_x(self, t, self.span)
+        """The x (px, in the strip) of time ``t`` (s): :attr:`span` across the strip's width right of the
+        row labels (LABEL_WIDTH), MARGIN px in from each side."""
+        start, end = self.span
+        return LABEL_WIDTH + MARGIN + (t - start) / self._seconds_per_px()
 
     def t_of(self, x: float) -> float:
         return self._in_span(self.span[0] + (x - LABEL_WIDTH - MARGIN) * self._seconds_per_px())
@@ -276,6 +283,11 @@ class KeyStrip(QWidget):
     def on_ruler(self, y: float) -> bool:
         """Whether ``y`` (px) is on the ruler (or above it), not on the rows scrolled under it."""
         return y < self.ruler_top() + RULER
+
+    def resizeEvent(self, event):  # noqa: N802
+        """A new width: each time at a new x, the curve view's with it."""
+        self.span_changed.emit()
+        super().resizeEvent(event)
 
     def moveEvent(self, event):  # noqa: N802
         """Scrolled: drawn again whole (Qt moves what was drawn, the ruler with it, and draws only what it uncovers)."""
@@ -679,14 +691,14 @@ class KeyStrip(QWidget):
 
 
 class CurveView(QWidget):
-    """One track's value over the animation (each component a line), keys marked, the time drawn."""
+    """One track's value over the animation (each component a line), keys marked, the time drawn: over the
+    key strip ``strip``'s span, each time at the x (in window coordinates) the strip puts it at."""
 
     COLORS = ("#d04040", "#40a040", "#4060d0", "#a040a0")
 
-    def __init__(self, document, view, parent=None, span=None):
+    def __init__(self, document, view, strip: KeyStrip, parent=None):
         super().__init__(parent)
-        self.document, self.view = document, view
-        self.span = span or (lambda: shown_span(self.document.design))   # the times across it (s)
+        self.document, self.view, self.strip = document, view, strip
         self.ref: KeyRef | None = None
         self.setMinimumHeight(70)
         document.fields_changed.connect(lambda names: names & SHOWN and self.ref is not None and self.update())
@@ -695,6 +707,17 @@ class CurveView(QWidget):
     def show_key(self, ref) -> None:
         self.ref = ref
         self.update()
+
+    def span(self) -> tuple[float, float]:
+        """The times (s) across the view: the strip's."""
+        return self.strip.span
+
+    def x_of(self, t: float) -> float:
+        """The x (px, in this view) of time ``t`` (s): where the strip draws it (:meth:`KeyStrip.x_of`), in
+        window coordinates. The view is as wide as the strip's scroll area, which, once the rows' scroll bar
+        shows, is wider than the strip by it: mapped over its own width a key's point stood that many px
+        right of its diamond at the span's end."""
+        return self.mapFromGlobal(self.strip.mapToGlobal(QPointF(self.strip.x_of(t), 0.0))).x()
 
     def samples(self):
         """(times (n,), values (n, components), key times) of the shown track, or None."""
@@ -730,7 +753,7 @@ class CurveView(QWidget):
         if high - low < 1e-12:
             low, high = low - 1.0, high + 1.0
         h = self.height() - 2 * MARGIN
-        point = lambda t, v: QPointF(time_x(self, t, span), MARGIN + h * (1 - (v - low) / (high - low)))
+        point = lambda t, v: QPointF(self.x_of(t), MARGIN + h * (1 - (v - low) / (high - low)))
         for c in range(min(values.shape[1], 12)):
             path = QPainterPath(point(ts[0], values[0, c]))
             for t, v in zip(ts[1:], values[1:, c]):
@@ -811,7 +834,7 @@ class TimelinePanel(QWidget):
         bar.addWidget(self.auto_key)
         layout.addLayout(bar)
         self.strip = KeyStrip(document, view)
-        self.curve = CurveView(document, view, span=lambda: self.strip.span)
+        self.curve = CurveView(document, view, self.strip)
         self.strip.key_selected.connect(self.curve.show_key)
         self.strip.span_changed.connect(self.curve.update)
         self.strip_area = QScrollArea()        # many tracks scroll: the strip's rows no longer grow the
@@ -997,14 +1020,6 @@ def sample_times(span: tuple[float, float], key_times) -> np.ndarray:
     start, end = span
     at = np.array([t for t in key_times if start < t <= end], dtype=float)
     return np.unique(np.concatenate([np.linspace(start, end, 161), at, at - (end - start) * 1e-6]))
-
-
-def time_x(widget, t: float, span: tuple[float, float]) -> float:
-    """The x of time ``t`` in the strip and the curve view (both leave LABEL_WIDTH on the left),
-    ``span`` (start, end) seconds across their width (:func:`shown_span`)."""
-    start, end = span
-    width = max(widget.width() - LABEL_WIDTH - 2 * MARGIN, 1)
-    return LABEL_WIDTH + MARGIN + width * (t - start) / (end - start)
 
 
 def _nice_step(span: float) -> float:
