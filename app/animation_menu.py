@@ -7,7 +7,7 @@ Alt+Right: of the selected key's track, or of every track), Previous Frame and N
 carry this design into another of the same structure, :mod:`fogcore.morph`; the status line
 names the tracks it replaced), Make
 Loop... (the nearest looping wind or duration, a whole number of frames at the frame rate
-it asks, :mod:`fogcore.loop`), Record... (PNG
+it asks, :mod:`fogcore.loop`), Record Animation... (Ctrl+Shift+R, also in File > Export; PNG
 frames, GIF or MP4 of the viewport's camera, size and settings, in a worker thread
 with a cancellable progress dialog that says the frame and the time left; it asks before
 it replaces an earlier recording). Each change to the design is one command on the
@@ -42,6 +42,11 @@ from .timeline import MIN_DURATION, TimelinePanel, duration_of
 from .wind_overlay import WindOverlay
 from .wind_panel import WindPanel
 
+RECORD_KEY = "Ctrl+Shift+R"
+"""Record Animation...'s shortcut (Animation menu, File > Export): free among the window's, as Ctrl+E
+(Export Viewport Image) is the still's."""
+
+
 def install_time(window) -> "AnimationActions":
     """Timeline dock (bottom), wind dock (in the column on the right), wind arrow on the viewport, key
     buttons beside the panels' numeric fields, Animation menu."""
@@ -75,7 +80,11 @@ class AnimationActions(QObject):
         menu.addSeparator()
         self._add(menu, "&Morph to...", self.morph_dialog)
         self._add(menu, "Make &Loop...", self.loop_dialog)
-        self._add(menu, "&Record...", self.record_dialog)
+        self.record_action = self._add(menu, "&Record Animation...", self.record_dialog, RECORD_KEY)
+        self.record_action.setStatusTip("Render PNG frames, a GIF or an MP4 of the viewport's camera, size and "
+                                        "settings over a time range")
+        window.export_menu.addSeparator()
+        window.export_menu.addAction(self.record_action)     # the same action: File > Export lists it too
 
     @property
     def fps(self) -> float:

@@ -224,7 +224,8 @@ class MainWindow(QMainWindow):
         self.revert_action = self._action(file, "Re&vert", self.revert, None, "Reload the design from its file")
         self.export_action = self._action(file, "&Export Viewport Image...", self.export_image, "Ctrl+E",
                                           "Save the viewport's view as a PNG: full quality, without the gizmos")
-        add_scene_export_menu(self, add_export_menu(self, file))
+        self.export_menu = add_export_menu(self, file)     # (the Animation menu adds Record Animation... to it)
+        add_scene_export_menu(self, self.export_menu)
         add_shader_export_menu(self, file)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)

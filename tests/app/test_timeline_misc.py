@@ -1,13 +1,19 @@
-"""The curve view under the key strip maps time to x as the strip does: with many tracks the rows' vertical
-scroll bar shows, the strip is narrower by it, and the curve view, as wide as the strip's scroll area, put
-a key's point that many px right of its diamond at the span's end (each mapped time over its own width)."""
+"""Two small timeline defects. The curve view under the key strip maps time to x as the strip does: with many
+tracks the rows' vertical scroll bar shows, the strip is narrower by it, and the curve view, as wide as the
+strip's scroll area, put a key's point that many px right of its diamond at the span's end (each mapped time
+over its own width). Record Animation... has a shortcut, and File > Export lists it beside the other exports."""
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QGuiApplication
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QShortcut
+from PySide6.QtWidgets import QDialog
 
 from fogcore.keyframes import KeyRef, set_key
+from app.animation_menu import RECORD_KEY
+from test_export_shader_dialog import export_menu
 from test_timeline_ruler import FIG10, MORE, six_tracks  # noqa: F401 (fig10 at 1280 x 720, six tracks: the rows scroll)
 
 LAST_KEY = KeyRef("track", 1, 2)
@@ -113,3 +119,31 @@ def test_the_scroll_bar_coming_redraws_the_curve_at_the_strips_new_width(qtbot, 
     two_tracks.document.apply(design, "four more tracks")
     qtbot.waitUntil(area.verticalScrollBar().isVisible)
     _check_the_key_and_its_point_align(qtbot, two_tracks, click=False)
+
+
+def _menu(window, title):
+    return next(a.menu() for a in window.menuBar().actions() if a.text().replace("&", "") == title)
+
+
+def test_record_animation_has_a_shortcut_of_its_own_in_both_menus(qtbot, two_tracks, monkeypatch):
+    """Record... was only in the Animation menu, without a key. Ctrl+Shift+R is its shortcut, no other action's
+    or shortcut's of the window; the Animation menu and File > Export list the one action (its key shown beside
+    it in both), and the key, with the focus in the viewport or the key strip, opens the Record dialog."""
+    window = two_tracks
+    record = window.animation.record_action
+    assert record.shortcut() == QKeySequence("Ctrl+Shift+R") == QKeySequence(RECORD_KEY)
+    keys = [(key, action) for action in window.findChildren(QAction) for key in action.shortcuts()]
+    keys += [(shortcut.key(), shortcut) for shortcut in window.findChildren(QShortcut)]
+    assert len(keys) > 20                                             # (the window's, every menu's)
+    assert [owner for key, owner in keys if key == record.shortcut()] == [record]
+    assert record in _menu(window, "Animation").actions() and record in export_menu(window).actions()
+    assert record.text().replace("&", "") == "Record Animation..."
+    assert "`Ctrl+Shift+R`" in (Path(__file__).resolve().parents[2] / "app" / "CONTROLS.md").read_text()
+    shown = []
+    monkeypatch.setattr(QDialog, "exec", lambda dialog: shown.append(dialog.windowTitle()) or QDialog.Rejected)
+    for focus in (window.viewport, window.timeline.strip):
+        focus.setFocus()
+        qtbot.waitUntil(focus.hasFocus)
+        qtbot.keyClick(focus, Qt.Key_R, Qt.ControlModifier | Qt.ShiftModifier)
+    export_menu(window).actions()[-1].trigger()                       # File > Export's last item: the same
+    assert shown == ["Record"] * 3
