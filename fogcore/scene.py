@@ -333,7 +333,10 @@ class Scene:
     here are turned to y up already, a writer that copies ``mesh_source`` turns it too);
     notes: one line each (the file, what it lacks, the fix) for a file the mesh names that is not
     there (a glTF's image, an OBJ's material library or its texture): the scene loads without it,
-    and a command line or the editor shows the lines so the grey is not a mystery.
+    and a command line or the editor shows the lines so the grey is not a mystery;
+    up_hint: :func:`up_hint`'s line for a mesh read y up that nothing said the up axis of (None
+    where ``up`` was given, or the format is not one CAD tools write z up); the command line and
+    the editor each add their own fix (``--up z``, the dialog's Up axis).
     """
 
     meshes: list[SceneMesh]
@@ -348,6 +351,7 @@ class Scene:
     mesh_source: Path | None = None
     up: str = "y"
     notes: tuple[str, ...] = ()
+    up_hint: str | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -414,12 +418,31 @@ def load_scene(path, up: str | None = None) -> Scene:
         except json_strict.Unreadable as e:
             raise SceneError(str(e)) from None
         if isinstance(doc, dict) and "asset" in doc and "mesh" not in doc:
-            return _scene_from_mesh(path, up or "y")  # a glTF saved with a .json name
+            return _scene_from_mesh(path, up)  # a glTF saved with a .json name
         if isinstance(doc, dict) and doc.get("format") == "fogdesign":
             raise SceneError(f"{path}: is a fog design, not a scene; give it as the design and a scene JSON "
                              "or a mesh file as the scene")
         return _scene_from_json(path, doc, up)
-    return _scene_from_mesh(path, up or "y")
+    return _scene_from_mesh(path, up)
+
+
+UP_UNSAID_SUFFIXES = (".stl", ".ply")
+"""The mesh formats that say nothing of their up axis and that CAD tools and most exporters write z up
+(the ground the xy plane). glTF is y up by its specification; OBJ says nothing either, but Blender,
+Maya and 3ds Max write it y up by default; OFF is rare enough that a hint there would mostly be noise."""
+
+
+def up_hint(mesh_path: Path, up: str | None) -> str | None:
+    """The line that says the mesh file ``mesh_path`` was read y up where nothing chose its up axis
+    (``up`` None: no ``--up``, no scene JSON ``"up"``, the editor's dialog on "the file's own") and its
+    format is one CAD tools write z up (:data:`UP_UNSAID_SUFFIXES`); None otherwise.
+
+    It does not look at the mesh: a z-up tower read y up is long in z, as an upright street or bridge
+    is, and a low z-up site read y up is tall in y, as an upright tower is, so no extent test tells a
+    model on its side from an upright one; the line says "if", and any ``up`` given silences it."""
+    if up is not None or mesh_path.suffix.lower() not in UP_UNSAID_SUFFIXES:
+        return None
+    return f"{mesh_path}: read y up; STL and PLY files from CAD tools are often z up"
 
 
 def _file_views(path: Path, bounds, up: str) -> tuple[dict[str, Camera], Sun | None]:
@@ -454,14 +477,16 @@ def _bounds_turned(bounds, rotation: np.ndarray) -> np.ndarray:
     return np.array([corners.min(axis=0), corners.max(axis=0)])
 
 
-def _scene_from_mesh(path: Path, up: str) -> Scene:
+def _scene_from_mesh(path: Path, given_up: str | None) -> Scene:
+    up = given_up or "y"
     meshes = _load_meshes(path, up)
     bounds = _bounds(meshes)
     cameras, sun = _file_views(path, bounds, up)
     cameras = cameras or {"default": Camera.frame_bounds(bounds)}
     return Scene(meshes=meshes, cameras=cameras, default_camera=next(iter(cameras)), sun=sun or Sun(),
                  ambient=DEFAULT_AMBIENT, sky_color=np.array(DEFAULT_SKY_COLOR), bounds=bounds,
-                 landmarks={}, source=path, mesh_source=path, up=up, notes=_missing_files(path))
+                 landmarks={}, source=path, mesh_source=path, up=up, notes=_missing_files(path),
+                 up_hint=up_hint(path, given_up))
 
 
 class _Checker:
@@ -529,7 +554,8 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
     if doc.get("up", "y") not in UP_AXES:
         ck.fail("/up", f"expected \"y\" or \"z\", got {_short(doc['up'])}",
                 'write "z" for a mesh whose ground is its xy plane (CAD, STL and PLY exporters), else "y"')
-    mesh_up = up or doc.get("up", "y")
+    said_up = up or doc.get("up")        # None: nothing chose the axis (for up_hint)
+    mesh_up = said_up or "y"
     if "mesh" not in doc:
         ck.fail("/mesh", "missing", 'name the mesh file, e.g. "mesh": "countryside.glb"')
     if not isinstance(doc["mesh"], str) or not doc["mesh"]:
@@ -610,7 +636,7 @@ def _scene_from_json(path: Path, doc, up: str | None) -> Scene:
         default_camera = next(iter(cameras))
     return Scene(meshes=meshes, cameras=cameras, default_camera=default_camera, sun=sun, ambient=ambient,
                  sky_color=sky, bounds=bounds, landmarks=landmarks, source=path, mesh_source=mesh_path,
-                 up=mesh_up, notes=_missing_files(mesh_path))
+                 up=mesh_up, notes=_missing_files(mesh_path), up_hint=up_hint(mesh_path, said_up))
 
 
 def trimesh_type(path) -> str | None:

@@ -30,9 +30,20 @@ def check_up(args) -> None:
 
 def scene_of(args) -> Scene:
     """The scene ``--scene`` and ``--up`` name (SceneError for a file that does not load); its
-    :attr:`~fogcore.scene.Scene.notes` (a texture or material file it names that is not there) go to
-    the standard error, one line each, and the command goes on."""
+    :attr:`~fogcore.scene.Scene.notes` (a texture or material file it names that is not there) and
+    :attr:`~fogcore.scene.Scene.up_hint` (an STL or PLY read y up unasked) go to the standard error,
+    one line each, and the command goes on."""
     scene = load_scene(args.scene, up=args.up)
     for note in scene.notes:
         print(f"fogdesign: note: {note}", file=sys.stderr)
+    note_up(scene)
     return scene
+
+
+def note_up(scene: Scene) -> None:
+    """The scene's :attr:`~fogcore.scene.Scene.up_hint` (an STL or PLY read y up, no ``--up`` and no
+    scene JSON ``"up"``) on the standard error, with the command line's fix; nothing where it has none."""
+    if scene.up_hint:
+        json_fix = f' (or write "up": "z" in {scene.source})' if scene.source != scene.mesh_source else ""
+        print(f"fogdesign: note: {scene.up_hint}: if the model lies on its side, give --up z{json_fix}",
+              file=sys.stderr)

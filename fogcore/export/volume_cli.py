@@ -41,8 +41,11 @@ def default_bounds(design, times, scene_path=None, design_file="the design", up=
 
     if scene_path is not None:
         from ..scene import load_scene
+        from ..scene_flags import note_up
 
-        return default_box(design, times, load_scene(scene_path, up=up))
+        scene = load_scene(scene_path, up=up)
+        note_up(scene)                  # a z-up STL read y up bakes a box on its side
+        return default_box(design, times, scene)
     try:
         return default_box(design, times)
     except UnboundedError as error:
