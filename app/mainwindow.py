@@ -564,7 +564,9 @@ class MainWindow(QMainWindow):
         if scene.notes:   # a texture or material file the mesh names is not there: say why it is grey
             more = f" (and {len(scene.notes) - 1} more missing)" if len(scene.notes) > 1 else ""
             message += f". Note: {scene.notes[0]}{more}"
-        self.statusBar().showMessage(message, 20000 if scene.notes else 5000)
+        if scene.up_hint:   # an STL or PLY read y up unasked: a CAD model lies on its side
+            message += f". {scene.up_hint}: if the model lies on its side, open it again with Up axis Z up (--up z)"
+        self.statusBar().showMessage(message, 20000 if scene.notes or scene.up_hint else 5000)
         return True
 
     def save(self) -> bool:

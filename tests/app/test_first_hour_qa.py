@@ -85,7 +85,7 @@ def test_a_scene_opened_over_an_untouched_preset_design_gets_the_preset_fitted_t
     assert window.new_from_preset(name)
     mesh = tmp_path / "product.stl"
     trimesh.creation.box(extents=(0.2, 0.2, 0.2)).export(mesh)
-    assert window.open_scene(mesh)
+    assert window.open_scene(mesh, "y")           # an axis chosen: the status line ends with the fit
     doc, scene = window.document, window.view.scene
     assert doc.design == instantiate(name, scene.bounds, scene.camera().eye)
     assert not doc.is_modified() and doc.undo_stack.count() == 0 and doc.path == ""
