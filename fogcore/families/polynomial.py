@@ -14,9 +14,10 @@ from typing import ClassVar
 import numpy as np
 
 from .. import bernstein
-from ..integrals.polynomial import _density_polynomial, _kernel_polynomial
+from ..integrals.polynomial import _density_polynomial, _kernel_polynomial, resolved
 from .base import MAX_FACTOR, MAX_LENGTH, UI, Family, Field
 from .shader import CodeFamily, FamilyShader, Shift
+from .cosine import SHADER_K_MAX
 from .scale import scene_extinction
 from .term import Term, Vec3
 
@@ -72,6 +73,19 @@ def _minimum(term) -> float:
 #   3-axis one of more than SCALED_BERNSTEIN_ABOVE values (bernstein_rows) w * the scaled Bernstein
 #   values c_ij.. C(n_0, i) C(n_1, j) .. instead, each slice of the first axis from a new row (slice_rows).
 
+#: Least half_width a polynomial's rows carry to a shader (scene units): a period 2 half_width under the
+#: shortest wavelength a cosine's rows carry (2 pi / cosine.SHADER_K_MAX, 6e-20), where float32 positions
+#: hold no digit of the tile. A periodic axis that fine goes as its mean along it, a box (tiling none) that
+#: thin with weight 0 (integrals.polynomial.resolved): its axis / half_width overflowed float32 below 3e-39
+#: (a cast warning, inf in the rows). The code's signature is the shown term's (its control shape).
+SHADER_HALF_WIDTH_MIN = math.pi / SHADER_K_MAX
+
+
+def shown(term):
+    """The term the shader draws: :func:`fogcore.integrals.polynomial.resolved` at :data:`SHADER_HALF_WIDTH_MIN`."""
+    return resolved(term, SHADER_HALF_WIDTH_MIN)
+
+
 SCALED_BERNSTEIN_ABOVE = 64
 """Control values of a 2- or 3-axis polynomial above which its rows hold scaled Bernstein values, not
 power coefficients. float32 Horner in the power basis is off by about eps32 S_n per axis multiplied
@@ -86,7 +100,9 @@ def bernstein_rows(shape) -> bool:
 
 
 def signature(term) -> tuple:
-    """(control shape, tiling): everything about a polynomial that changes its shader code."""
+    """(control shape, tiling) of the :func:`shown` term: everything about a polynomial that changes its
+    shader code."""
+    term = shown(term)
     shape = tuple(int(n) for n in np.shape(term.control))
     k = len(np.atleast_2d(np.asarray(term.axes, dtype=np.float64)))
     if len(shape) != k or not 1 <= k <= 3:
@@ -147,6 +163,7 @@ def _coefficients(shape: tuple, control: bytes) -> np.ndarray:
 
 
 def _rows(term) -> np.ndarray:
+    term = shown(term)
     axes = np.atleast_2d(np.asarray(term.axes, dtype=np.float64))
     k = axes.shape[0]
     half = np.broadcast_to(np.asarray(term.half_width, dtype=np.float64), (k,))
@@ -167,6 +184,7 @@ def _rows(term) -> np.ndarray:
 
 def _shifts(term) -> tuple:
     """q_k's offset follows d: w_k += (a_k / C_k) . d; a tiled one modulo its period 2 (in q)."""
+    term = shown(term)
     period = 2.0 if term.tiling == "periodic" else None
     return tuple(Shift(j, "plane", sign=1.0, period=period) for j in range(len(term.control_array.shape)))
 

@@ -1,6 +1,7 @@
 """Tiled Bernstein polynomials of 1 to 3 projections: whole periods counted (1 axis), tile walks (2-3)."""
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
@@ -15,6 +16,51 @@ MAX_TILE_CROSSINGS = 4096
 
 # Gauss-Legendre evaluations per batch in the polynomial's general tile walk (memory bound).
 _POLY_BATCH_POINTS = 1 << 16
+
+
+#: Least half_width (scene units) the numpy model resolves. A narrower axis has a period 2 half_width
+#: below the float64 ulp of every coordinate above 1e-264, so float64 holds no digit of the tile a point
+#: lies in; it also keeps q = x / half_width and q0 + L dq/ds under 1e300 for coordinates and lengths
+#: up to 1e12 (q overflowed float64 below 1e-300: RuntimeWarnings, and a render exited 3).
+RESOLVED_HALF_WIDTH = 1e-280
+
+
+def _nested(values):
+    return tuple(_nested(v) for v in values) if isinstance(values, list) else values
+
+
+def resolved(term, least: float):
+    """The term as seen where no half_width under ``least`` (scene units) can be resolved.
+
+    A periodic axis that fine averages out along any ray that crosses its tiles: it is dropped and the
+    control values are averaged along it (the mean of a Bernstein polynomial over [-1, 1] in one
+    variable is the mean of its control values along that axis), so a term with every axis that fine
+    is its tile mean (one axis, degree 0, half_width 1). A box that thin (tiling ``none``) is 0 almost
+    everywhere: weight 0, its thin half_widths 1. Other terms (and malformed ones, which
+    :class:`_PolyGeometry` reports) are returned as they are.
+    """
+    axes = np.atleast_2d(_vec(term.axes))
+    k = axes.shape[0]
+    half = _vec(term.half_width)
+    control = term.control_array
+    if control.ndim != k or half.size not in (1, k):
+        return term
+    half = np.broadcast_to(half, (k,))
+    thin = half < least
+    if not thin.any():
+        return term
+    if term.tiling != "periodic":
+        return replace(term, weight=0.0, half_width=tuple(float(c) for c in np.where(thin, 1.0, half)))
+    offset = _vec(term.offset)
+    offset = np.broadcast_to(offset if offset.size else 0.0, (k,))
+    mean = control.mean(axis=tuple(np.flatnonzero(thin)))
+    keep = np.flatnonzero(~thin)
+    if not keep.size:
+        return replace(term, axes=(tuple(float(v) for v in axes[0]),), half_width=(1.0,), offset=(0.0,),
+                       control=(float(mean),))
+    return replace(term, axes=tuple(tuple(float(v) for v in axes[j]) for j in keep),
+                   half_width=tuple(float(half[j]) for j in keep), offset=tuple(float(offset[j]) for j in keep),
+                   control=_nested(mean.tolist()))
 
 
 class _PolyGeometry:
@@ -50,6 +96,7 @@ def _wrap(q):
 
 
 def _density_polynomial(term, x):
+    term = resolved(term, RESOLVED_HALF_WIDTH)
     geo = _PolyGeometry(term)
     q = geo.q(_vec(x))
     if geo.periodic:
@@ -143,6 +190,7 @@ _WALK_CLASSES = (0, 1, 2, 3, 5, 7, 15)
 
 
 def _kernel_polynomial(term):
+    term = resolved(term, RESOLVED_HALF_WIDTH)
     geo = _PolyGeometry(term)
     w = float(term.weight)
     k = geo.k
@@ -168,7 +216,10 @@ def _kernel_polynomial(term):
         q0, slope, _ = coordinates(seg)
         lo, hi = _box_interval(q0, slope, L)
         delta = hi - lo
-        tau = _gl_sum(coeffs, wts, q0, slope, [lo + delta * x for x in xi])
+        # from where the segment enters the box, clipped into it: a segment that misses a thin box far
+        # away (q0 ~ 1e151 for half_width 1e-150) put q0 ** degree past float64 (inf times delta 0: NaN)
+        enter = [np.clip(q + lo * m, -1.0, 1.0) for q, m in zip(q0, slope)]
+        tau = _gl_sum(coeffs, wts, enter, slope, [delta * x for x in xi])
         tau *= delta
         return seg.finish(w, tau)
 
