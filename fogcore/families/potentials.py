@@ -100,10 +100,25 @@ def _new_sphere(centre, size) -> Sphere:
 _MOVES = (Shift(0, "point"),)
 
 
+#: Largest |w / s| the rows carry (per scene unit). Beyond it (c and d both below |w| / 1e28: a point with
+#: d = 0 and a tiny c, say) w / s overflowed float32 (inf on the GPU) and is sent as +-1e28 instead: tau
+#: is then scaled down by 1e28 / |w / s| but stays opaque. Proof, for a ray of length L whose points lie
+#: within r of the centre: c / s, d / s <= 1, so the form integral is at least L / (1 + r^2) and |tau| at
+#: least 1e28 L / (1 + r^2); for r up to 3.5e9 (coordinates and lengths within 1e9 and max_distance) that
+#: is over 8e8 L, above 104 (where exp(-tau) is exactly 0 in float32: exp(-104) < 2^-149 / 2) for any
+#: L over 1.3e-7, and the true tau is larger still. Finite where s = c (d = 0 among them): the form
+#: integral is at most L / (c / s) = L, so |tau| <= 1e28 x 3.5e9 < 3.4e38. Not where s = d and c / d is
+#: small: there the form reaches pi / sqrt(c / d) through the centre, and a clipped tau overflows for
+#: c / d below about 1e-19 (and c / s is 0 in float32 below 1.2e-38, clipped or not): still open.
+SHADER_WEIGHT_MAX = 1e28
+
+
 def _scaled(term) -> tuple[float, float, float]:
-    """(w / s, c / s, d / s), s = max(c, d) (c > 0, so s > 0)."""
+    """(w / s, c / s, d / s), s = max(c, d) (c > 0, so s > 0); w / s clipped to +-:data:`SHADER_WEIGHT_MAX`."""
     s = max(float(term.c), float(term.d))
-    return float(term.weight) / s, float(term.c) / s, float(term.d) / s
+    w = float(term.weight) / s if abs(float(term.weight)) <= SHADER_WEIGHT_MAX * s else math.copysign(
+        SHADER_WEIGHT_MAX, float(term.weight))
+    return w, float(term.c) / s, float(term.d) / s
 
 
 def _head(position, w: float) -> list[float]:
