@@ -221,15 +221,14 @@ def _stretched(term) -> bool:
     return term.type in ("height", "polynomial")
 
 
-def _mean_view_depth(term, bounds, eye) -> float:
-    """The mean optical depth of ``term`` over :func:`fogcore.new_terms.view_rays` from ``eye`` over ``bounds``."""
-    origins, ends = view_rays(bounds, eye)
-    return float(np.mean(term.optical_depth(origins, ends)))
+def _mean_view_depth(term, rays) -> float:
+    """The mean optical depth of ``term`` over ``rays`` ((origins, ends), :func:`fogcore.new_terms.view_rays`)."""
+    return float(np.mean(term.optical_depth(*rays)))
 
 
-def _mean_view_length(bounds, eye) -> float:
-    """The mean length of the view rays from ``eye`` over ``bounds``, in widths ``W`` of its frame."""
-    origins, ends = view_rays(bounds, eye)
+def _mean_view_length(rays, bounds) -> float:
+    """The mean length of ``rays`` ((origins, ends) over ``bounds``), in widths ``W`` of the bounds' frame."""
+    origins, ends = rays
     return float(np.mean(np.linalg.norm(ends - origins, axis=1))) / SceneFrame.of(bounds).width
 
 
@@ -251,14 +250,15 @@ def _seen_as_authored(authored: FogDesign, fitted: FogDesign, bounds, eye) -> Fo
     ``v / h`` too: then no path through it is heavier than its authored counterpart."""
     fit = SceneFit.between(REFERENCE_BOUNDS, bounds)
     stretch = float(fit.scale[1] / fit.scale[0])
-    longer = _mean_view_length(bounds, eye) / _mean_view_length(REFERENCE_BOUNDS, REFERENCE_EYE)
+    view, authored_view = view_rays(bounds, eye), view_rays(REFERENCE_BOUNDS, REFERENCE_EYE)
+    longer = _mean_view_length(view, bounds) / _mean_view_length(authored_view, REFERENCE_BOUNDS)
     terms = []
     for before, after in zip(authored.terms, fitted.terms):
         if _fills_space(after):
             ratio = longer
         else:
-            was = _mean_view_depth(before, REFERENCE_BOUNDS, REFERENCE_EYE)
-            ratio = _mean_view_depth(after, bounds, eye) / was if was > 0 else 1.0
+            was = _mean_view_depth(before, authored_view)
+            ratio = _mean_view_depth(after, view) / was if was > 0 else 1.0
             if _stretched(after):
                 ratio = max(ratio, stretch)
         terms.append(replace(after, weight=float(f"{after.weight / ratio:.4g}")) if ratio > 1 + 1e-6 else after)
