@@ -981,6 +981,13 @@ WIDEST_FRAME = "frame 999999.9"
 """The frame readout's widest text: it fits the strip's corner (LABEL_WIDTH) at any rate and time."""
 
 
+def _frame_at(t: float, fps: float) -> tuple[float, int | None]:
+    """``(t * fps, the whole frame t is on within ON_FRAME, or None between frames)``; ``t`` in s."""
+    frame = t * fps
+    near = round(frame)
+    return frame, (near if abs(frame - near) <= ON_FRAME else None)
+
+
 def frame_text(t: float, fps: float) -> str:
     """The strip's frame readout: ``frame 287`` on a whole frame at ``fps`` (within :data:`ON_FRAME`),
     else the frame the time ``t`` (s) is in with its tenths, floored (``frame 286.9`` at 286.96): never
@@ -988,9 +995,8 @@ def frame_text(t: float, fps: float) -> str:
     is where Ctrl+Left goes, the next frame where Ctrl+Right goes, and ``frame 286.0`` (just past it) is
     told from ``frame 286`` (on it). Never wider than :data:`WIDEST_FRAME`: a frame of a million or more
     (11.5 hours at 24 fps, 69 minutes at 240), or before -99999.9, in two digits (``frame 2.4e+06``)."""
-    frame = t * fps
-    near = round(frame)
-    text = f"frame {near}" if abs(frame - near) <= ON_FRAME else f"frame {np.floor(frame * 10) / 10:.1f}"
+    frame, whole = _frame_at(t, fps)
+    text = f"frame {whole}" if whole is not None else f"frame {np.floor(frame * 10) / 10:.1f}"
     return text if -99999.9 <= frame < 1e6 else f"frame {frame:.2g}"
 
 
@@ -999,9 +1005,8 @@ def frame_step(t: float, fps: float, step: int) -> float:
     between frames (a time scrubbed or typed) to the whole frame on that side first, so frames counted
     from 0 s are what a recording at ``fps`` shows. Never below 0 s (unless ``t`` is), nor past the
     format's times."""
-    frame = t * fps
-    near = round(frame)
-    if abs(frame - near) > ON_FRAME:      # between frames: the whole one that way is the first step
+    frame, near = _frame_at(t, fps)
+    if near is None:                      # between frames: the whole one that way is the first step
         near = np.floor(frame) if step > 0 else np.ceil(frame)
     low = 0.0 if t >= 0.0 else -MAX_TIME
     return float(min(max((near + step) / fps, low), MAX_TIME))
