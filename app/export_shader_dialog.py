@@ -28,12 +28,8 @@ ENTRIES = {
 }
 
 
-def add_shader_export_menu(window, file_menu) -> None:
-    """Add the shader formats to File > Export (made here if no other module made it yet)."""
-    menu = next((a.menu() for a in file_menu.actions() if a.menu() is not None and
-                 a.menu().title().replace("&", "") == "Export"), None)
-    if menu is None:
-        menu = file_menu.addMenu("E&xport")
+def add_shader_export_menu(window, menu) -> None:
+    """Add the shader formats to the Export ``menu``."""
     menu.addSeparator()
     window.shader_export_actions = {}
     for fmt, (text, tip, _) in ENTRIES.items():

@@ -226,7 +226,7 @@ class MainWindow(QMainWindow):
                                           "Save the viewport's view as a PNG: full quality, without the gizmos")
         self.export_menu = add_export_menu(self, file)     # (the Animation menu adds Record Animation... to it)
         add_scene_export_menu(self, self.export_menu)
-        add_shader_export_menu(self, file)
+        add_shader_export_menu(self, self.export_menu)
         file.addSeparator()
         self.quit_action = self._action(file, "&Quit", self.close, QKeySequence.Quit)
         edit = bar.addMenu("&Edit")
