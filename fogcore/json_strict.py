@@ -16,7 +16,7 @@ import json
 import re
 import sys
 
-__all__ = ["DuplicateKey", "Unreadable", "loads", "parse"]
+__all__ = ["DuplicateKey", "Unreadable", "loads", "parse", "pointer_token"]
 
 
 class Unreadable(ValueError):
@@ -73,10 +73,10 @@ def _lone_surrogate(document) -> str | None:
         node, pointer = stack.pop()
         children = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
         for key, child in children:
-            here = f"{pointer}/{_token(key)}"
+            here = f"{pointer}/{pointer_token(key)}"
             for text in (key, child):
                 if isinstance(text, str) and not _utf8(text):
-                    return here.encode("utf-8", "backslashreplace").decode("ascii")
+                    return here
             stack.append((child, here))
     return None
 
@@ -136,10 +136,13 @@ def _object_pointers(document) -> dict:
             continue
         for key, child in children:
             if isinstance(child, (dict, list)):     # (a number's pointer is never asked for)
-                stack.append((child, f"{pointer}/{_token(key)}"))
+                stack.append((child, f"{pointer}/{pointer_token(key)}"))
     return pointers
 
 
-def _token(key) -> str:
-    """A JSON pointer's reference token (RFC 6901) for a key or an index."""
-    return str(key).replace("~", "~0").replace("/", "~1")
+def pointer_token(key) -> str:
+    """A JSON Pointer reference token for a key or an index (RFC 6901) as a message shows it: a character
+    that does not print (a newline, an escape sequence's ESC, half a surrogate pair) as its Python escape,
+    so that the message stays one line, cannot drive the terminal, and can be written as UTF-8."""
+    token = str(key).replace("~", "~0").replace("/", "~1")
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in token)

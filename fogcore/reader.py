@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from .families.base import Field
+from .json_strict import pointer_token as escape   # (a message's JSON Pointer token; io and validation take it here)
 from .format_fields import MAX_DEGREE, MAX_NAME
 
 #: The order a term's own fields are read in, by kind (then in file order): directions
@@ -209,14 +210,6 @@ class Reader:
         for key in obj:
             if key not in known:
                 self.fail(f"{path}/{escape(key)}", f"unknown field; allowed here: {', '.join(known)}")
-
-
-def escape(token: str) -> str:
-    """A JSON Pointer reference token for ``token`` (RFC 6901) as a message shows it: a character that
-    does not print (a newline, an escape sequence's ESC) as its Python escape, so that the message stays
-    one line and cannot drive the terminal."""
-    token = str(token).replace("~", "~0").replace("/", "~1")
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in token)
 
 
 def _choices(choices) -> str:

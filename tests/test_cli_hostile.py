@@ -93,6 +93,18 @@ def test_a_lone_surrogate_escape_is_refused_at_load_with_its_place(tmp_path, arg
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d.json"]
 
 
+@pytest.mark.parametrize("where, pointer", [("namé", "/namé"), ("\\ud800", "/\\ud800")])
+def test_a_lone_surrogate_under_a_non_ascii_or_surrogate_key_is_named_by_its_place(tmp_path, where, pointer):
+    """The place was ASCII-decoded after a backslash escape of the surrogate alone: under the key 'namé' that
+    decode failed, an internal error (exit 3). A key that is itself half a pair shows its escape."""
+    design = tmp_path / "d.json"
+    design.write_text('{"format": "fogdesign", "version": 1, "' + where + '": "\\ud800", "terms": []}',
+                      encoding="utf-8")
+    code, err = fogdesign("validate", design)
+    line = one_line(err)
+    assert code == 1 and line.startswith(f"{design}: {pointer}: the string holds half of a UTF-16 surrogate"), err
+
+
 def test_a_surrogate_pair_escape_is_one_character_and_loads(tmp_path):
     design = tmp_path / "d.json"
     design.write_text(SURROGATE_DESIGN.replace("\\ud800", "\\ud83c\\udf2b"))     # U+1F32B FOG
